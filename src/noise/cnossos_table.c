@@ -132,7 +132,7 @@ static int read_row(int table, const char *path, int want_id, wr_cnossos_row *ro
     FILE *fp = fopen(path, "r");
     if (!fp) return wr_error_set(err, WR_EIO, "cannot open %s: %s", path, strerror(errno));
     char hline[4096], line[4096], *h[MAXF], *f[MAXF];
-    int rc = WR_OK, lineno = 1, found = 0, ndata = 0;
+    int rc = WR_OK, lineno = 1, found = 0;
     if (!fgets(hline, sizeof hline, fp)) {
         rc = wr_error_set(err, WR_EFORMAT, "%s: empty file (expected the %s header)", path,
                           table_files[table]);
@@ -165,7 +165,6 @@ static int read_row(int table, const char *path, int want_id, wr_cnossos_row *ro
         lineno++;
         if (line[strspn(line, " \r\n")] == '\0') continue;
         int n = split(line, f);
-        ndata++;
         double idv;
         if (c_id >= n || parse_num(f[c_id], &idv) != 0 || idv != floor(idv)) {
             rc = wr_error_set(err, WR_EFORMAT, "%s line %d: id '%s' is not an integer", path,
@@ -173,7 +172,7 @@ static int read_row(int table, const char *path, int want_id, wr_cnossos_row *ro
             goto done;
         }
         if (want_id >= 0 && (int)idv != want_id) continue;
-        if (want_id < 0 && ndata > 1) {
+        if (want_id < 0 && found) {
             rc = wr_error_set(err, WR_EINVAL, "%s has several rows: select one with %s:<id>",
                               path, path);
             goto done;
@@ -201,13 +200,12 @@ static int read_row(int table, const char *path, int want_id, wr_cnossos_row *ro
             row->value_dB[got++] = v;
         }
         row->nvalues = got;
-        if (table == WR_CNOSSOS_BRIDGE && got == 0 && isfinite(row->constant_dB)) break;
-        if (got != nv) {
+        if (got != nv && !(table == WR_CNOSSOS_BRIDGE && got == 0 && isfinite(row->constant_dB))) {
             rc = wr_error_set(err, WR_EFORMAT, "%s line %d (id %d): %d of the %d band values "
                               "given: an incomplete row", path, lineno, row->id, got, nv);
             goto done;
         }
-        break;
+        if (want_id >= 0) break; /* else read on: a file without an id must hold one row */
     }
     if (!found)
         rc = want_id >= 0

@@ -1,0 +1,224 @@
+/* wrsim impact: the impact force of a wheel flat, a rail joint or a dipped joint, its
+ * spectrum and the equivalent roughness in the CNOSSOS impact-roughness layout
+ * (docs/noise.md). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+const char wr_cli_impact_summary[] =
+    "impact force of a flat or rail joint, as equivalent roughness for CNOSSOS (beyond TM 852)";
+
+static double complex alpha_R(const void *ctx, double f_Hz) { return wr_cli_model_alpha_R(ctx, f_Hz); }
+
+/* "A[:B]" with both quantities in metres (suffixes allowed); B optional (NAN). */
+static int two_lengths(const char *text, double *a, double *b, char *msg, size_t n)
+{
+    char buf[128];
+    if (strlen(text) >= sizeof buf) {
+        snprintf(msg, n, "'%.40s...' too long", text);
+        return -1;
+    }
+    snprintf(buf, sizeof buf, "%s", text);
+    char *c = strchr(buf, ':');
+    *b = NAN;
+    if (c) {
+        *c = '\0';
+        if (wr_cli_quantity(c + 1, Q_LENGTH, b, msg, n)) return -1;
+    }
+    return wr_cli_quantity(buf, Q_LENGTH, a, msg, n);
+}
+
+int wr_cli_impact(int argc, char **argv)
+{
+    static const wr_cmd cmd = {
+        "impact", "(--flat L | --joint step:H[:GAP] | --dip D:L) --speed V [--load W] [options]",
+        "Simulates one passage of an impact at --speed with the non-linear Hertz contact (loss of\n"
+        "contact allowed), from static equilibrium: a wheel flat (new, or --rounded, as 'wrsim\n"
+        "flat'), a step joint (the rail surface beyond a gap GAP (default 5 mm) lies H lower; H < 0:\n"
+        "a step up) or a dipped joint (1 - cos dip of depth D over length L; with --joint too, the\n"
+        "step sits at its centre), each as the wheel-centre trajectory it imposes. The force energy\n"
+        "per passage in each 1/3-octave band times the passage rate (V/(2 pi R) for a flat, V n/100 m\n"
+        "for --joint-density n joints per 100 m) is the force spectrum; divided by the band-averaged\n"
+        "linear transfer |F/R|^2 of eq. (1) it gives the EQUIVALENT ROUGHNESS (the roughness that,\n"
+        "through the linear model, gives the same force). Per CNOSSOS wavelength band (image band\n"
+        "f = V/lambda), for one impact per 100 m, in the layout of data/cnossos-eu/impact_roughness.csv\n"
+        "(JoinDensity = impacts per 100 m), so that 'wrsim emission --impact FILE.csv' uses it. Bands\n"
+        "whose image lies outside 50 Hz..10 kHz hold the nearest computed value. --contact-filter ROW\n"
+        "subtracts that CNOSSOS A_3 so that an emission using the same filter is not filtered twice.",
+        "  wrsim impact --flat 50mm --speed 80km/h --load 50kN --out flat50.csv\n"
+        "  wrsim impact --joint step:2mm --speed 100km/h --joint-density 2 --json\n"
+        "  wrsim emission --speed 80km/h --impact flat50.csv"};
+    wr_cli_model m;
+    wr_cli_model_defaults(&m);
+    wr_impact imp;
+    wr_impact_default(&imp);
+    wr_impact_params ip;
+    wr_impact_params_default(&ip);
+    double flat_len = NAN, speed = NAN, R = 0.46;
+    const char *joint = NULL, *dip = NULL, *out = NULL, *cf = NULL;
+    int rounded = 0, json = 0;
+    double depth = 0.0;
+    wr_optset s = {0};
+    wr_opt_add(&s, (wr_opt){"flat", OPT_DOUBLE, Q_LENGTH, &flat_len, "L", "wheel flat of length L (e.g. 50mm)", NULL});
+    wr_opt_add(&s, (wr_opt){"rounded", OPT_FLAG, Q_NUMBER, &rounded, NULL, "the flat is rounded (1 - cos, as 'wrsim flat --rounded')", NULL});
+    wr_opt_add(&s, (wr_opt){"depth", OPT_DOUBLE, Q_LENGTH, &depth, "M", "rounded flat depth (default: that of a new flat of length L/sqrt 2)", NULL});
+    wr_opt_add(&s, (wr_opt){"joint", OPT_STRING, Q_NUMBER, &joint, "step:H[:GAP]", "step joint: height H (down > 0, up < 0), gap GAP (default 5 mm)", NULL});
+    wr_opt_add(&s, (wr_opt){"dip", OPT_STRING, Q_NUMBER, &dip, "D:L", "dipped joint: depth D over length L (e.g. 1mm:0.6m)", NULL});
+    wr_opt_add(&s, (wr_opt){"joint-density", OPT_DOUBLE, Q_NUMBER, &imp.joint_density_per_100m, "N", "joints per 100 m (joints, dips; default 1)", NULL});
+    wr_opt_add(&s, (wr_opt){"wheel-radius", OPT_DOUBLE, Q_LENGTH, &R, "M", "wheel rolling radius R (default 0.46 m)", NULL});
+    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "V", "train speed (required)", NULL});
+    wr_opt_add(&s, (wr_opt){"tail", OPT_DOUBLE, Q_TIME, &ip.tail_s, "S", "simulated time after the impact (default 0.1 s)", NULL});
+    wr_opt_add(&s, (wr_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cf, "ROW", "CNOSSOS contact filter to subtract from the wavelength-band values (default none)", NULL});
+    wr_cli_model_options(&m, &s);
+    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the CNOSSOS impact-roughness row here", NULL});
+    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary with the band spectra", NULL});
+    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    if (rc || ex) return rc;
+    int nkind = !isnan(flat_len) + (joint != NULL && dip == NULL) + (dip != NULL);
+    if (nkind != 1) {
+        wr_cli_error(cmd.name, "give one of --flat, --joint or --dip (--joint with --dip: a dipped "
+                               "joint with a step)");
+        return WR_EXIT_USAGE;
+    }
+    if (isnan(speed)) {
+        wr_cli_error(cmd.name, "--speed is required");
+        return WR_EXIT_USAGE;
+    }
+    if ((rounded || depth != 0.0) && isnan(flat_len)) {
+        wr_cli_error(cmd.name, "--rounded and --depth apply to a --flat");
+        return WR_EXIT_USAGE;
+    }
+    if (depth != 0.0 && !rounded) {
+        wr_cli_error(cmd.name, "--depth %g m applies to a --rounded flat", depth);
+        return WR_EXIT_USAGE;
+    }
+    char msg[256], what[160];
+    imp.speed_m_s = speed;
+    imp.joint.wheel_radius_m = R;
+    if (!isnan(flat_len)) {
+        imp.kind = WR_IMPACT_FLAT;
+        imp.flat.kind = rounded ? WR_FLAT_ROUNDED : WR_FLAT_NEW;
+        imp.flat.length_m = flat_len;
+        imp.flat.depth_m = depth;
+        imp.flat.wheel_radius_m = R;
+        snprintf(what, sizeof what, "%s %.4g mm wheel flat", rounded ? "rounded" : "new", 1e3 * flat_len);
+    }
+    if (joint) {
+        if (strncmp(joint, "step:", 5) != 0) {
+            wr_cli_error(cmd.name, "--joint %s: expected step:H[:GAP], e.g. step:2mm or step:-1mm:10mm", joint);
+            return WR_EXIT_USAGE;
+        }
+        double h, g;
+        if (two_lengths(joint + 5, &h, &g, msg, sizeof msg)) {
+            wr_cli_error(cmd.name, "--joint %s: %s", joint, msg);
+            return WR_EXIT_USAGE;
+        }
+        imp.kind = WR_IMPACT_JOINT;
+        imp.joint.height_m = h;
+        if (!isnan(g)) imp.joint.gap_m = g;
+        snprintf(what, sizeof what, "step joint %+.3g mm, gap %.3g mm", 1e3 * h, 1e3 * imp.joint.gap_m);
+    }
+    if (dip) {
+        double d, L;
+        if (two_lengths(dip, &d, &L, msg, sizeof msg) || isnan(L)) {
+            wr_cli_error(cmd.name, "--dip %s: expected D:L, e.g. 1mm:0.6m%s%s", dip, isnan(L) ? "" : ": ",
+                         isnan(L) ? "" : msg);
+            return WR_EXIT_USAGE;
+        }
+        imp.kind = WR_IMPACT_DIP;
+        imp.dip = (wr_dip){d, L};
+        imp.dip_with_joint = joint != NULL;
+        size_t w = (size_t)snprintf(what, sizeof what, "dipped joint %.3g mm over %.3g m", 1e3 * d, L);
+        if (joint && w < sizeof what)
+            snprintf(what + w, sizeof what - w, " with a %+.3g mm step", 1e3 * imp.joint.height_m);
+    }
+    wr_error err = {0};
+    if (wr_impact_check(&imp, &err)) {
+        wr_cli_error(cmd.name, "%s", err.msg);
+        return WR_EXIT_USAGE;
+    }
+    wr_cnossos_row A3;
+    if (cf && (rc = wr_cnossos_row_load(WR_CNOSSOS_CONTACT_FILTER, cf, NULL, &A3, &err))) {
+        wr_cli_error(cmd.name, "--contact-filter: %s", err.msg);
+        return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+    }
+    if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
+    ip.sim = m.sim;
+    wr_impact_result r;
+    rc = wr_impact_run(&ip, &imp, wr_cli_model_law(&m), &m.ops, alpha_R, &m, cf ? A3.value_dB : NULL,
+                       &r, &err);
+    wr_cli_model_free(&m);
+    if (rc) {
+        wr_cli_error(cmd.name, "%s", err.msg);
+        return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+    }
+    char desc[160];
+    snprintf(desc, sizeof desc, "wrsim impact: %.100s, %.4g km/h, %.4g kN", what, 3.6 * speed,
+             1e-3 * r.load_N);
+    if (out) {
+        wr_cnossos_row row;
+        wr_impact_to_cnossos_row(&r, 1, desc, &row);
+        wr_out o;
+        if (wr_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
+        if (wr_cnossos_row_write(o.fp, &row, cf ? "wrsim (A3 removed)" : "wrsim", &err)) {
+            wr_cli_error(cmd.name, "%s", err.msg);
+            wr_out_abort(&o);
+            return WR_EXIT_FAIL;
+        }
+        if (wr_out_commit(&o, cmd.name)) return WR_EXIT_FAIL;
+    }
+    if (json) {
+        printf("{\n  \"description\": \"%s\",\n  \"speed_m_s\": ", desc);
+        wr_json_num(stdout, r.speed_m_s);
+        printf(",\n  \"load_N\": ");
+        wr_json_num(stdout, r.load_N);
+        printf(",\n  \"impacts_per_100m\": ");
+        wr_json_num(stdout, r.density_per_100m);
+        printf(",\n  \"rate_per_s\": ");
+        wr_json_num(stdout, r.rate_per_s);
+        printf(",\n  \"max_force_N\": ");
+        wr_json_num(stdout, r.max_force_N);
+        printf(",\n  \"max_force_over_load\": ");
+        wr_json_num(stdout, r.max_force_over_load);
+        printf(",\n  \"min_force_N\": ");
+        wr_json_num(stdout, r.min_force_N);
+        printf(",\n  \"loss_of_contact_s\": ");
+        wr_json_num(stdout, r.loss_of_contact_s);
+        printf(",\n  \"separations\": %zu,\n  \"dt_s\": ", r.separations);
+        wr_json_num(stdout, r.dt_s);
+        printf(",\n  \"bands\": [\n");
+        for (int j = 0; j < WR_CNOSSOS_NFREQ; j++) {
+            printf("    {\"f_Hz\": %g, \"force_level_dB\": ", r.f_nominal_Hz[j]);
+            wr_json_num(stdout, r.force_level_dB[j]);
+            printf(", \"energy_N2s\": ");
+            wr_json_num(stdout, r.energy_N2s[j]);
+            printf(", \"transfer_dB\": ");
+            wr_json_num(stdout, r.transfer_dB[j]);
+            printf(", \"roughness_eq_dB\": ");
+            wr_json_num(stdout, r.roughness_eq_dB[j]);
+            printf("}%s\n", j + 1 < WR_CNOSSOS_NFREQ ? "," : "");
+        }
+        printf("  ],\n  \"wavelength_bands\": [\n");
+        for (int i = 0; i < WR_CNOSSOS_NLAMBDA; i++) {
+            printf("    {\"lambda_mm\": %g, \"f_image_Hz\": ", wr_cnossos_lambda_nominal_mm(i));
+            wr_json_num(stdout, speed / wr_cnossos_lambda_m(i));
+            printf(", \"roughness_eq_single_dB\": ");
+            wr_json_num(stdout, r.roughness_eq_lambda_dB[i]);
+            printf(", \"computed\": %s}%s\n", r.lambda_computed[i] ? "true" : "false",
+                   i + 1 < WR_CNOSSOS_NLAMBDA ? "," : "");
+        }
+        printf("  ]\n}\n");
+    } else {
+        printf("%s: peak force %.6g N (%.3f W), min %.6g N, loss of contact %.4g ms in %zu "
+               "separation(s); %.4g impacts per 100 m (%.4g per s)\n",
+               desc, r.max_force_N, r.max_force_over_load, r.min_force_N, 1e3 * r.loss_of_contact_s,
+               r.separations, r.density_per_100m, r.rate_per_s);
+        printf("  f_Hz  L_F_dB  |F/R|^2_dB  L_R,eq_dB_re_1um\n");
+        for (int j = 0; j < WR_CNOSSOS_NFREQ; j++)
+            printf("%6g %7.2f %10.2f %8.2f\n", r.f_nominal_Hz[j], r.force_level_dB[j],
+                   r.transfer_dB[j], r.roughness_eq_dB[j]);
+    }
+    return WR_EXIT_OK;
+}
