@@ -19,5 +19,7 @@
 #include "wrsim/spectrum.h"
 #include "wrsim/defect.h"
 #include "wrsim/random.h"
+#include "wrsim/track_transfer.h"
+#include "wrsim/system.h"
 
 #endif

@@ -1,0 +1,272 @@
+/*
+ * wrsim/system.h: the multibody core (docs/multibody.md). Subsystems with ports, contacts that
+ * join a wheel port and a track port through a contact law with the roughness at that contact,
+ * the static equilibrium, linearisation, RK4 stability check and N-contact eq. (1) of the whole
+ * system, and an integrator layer (step type -> driver, GSL odeiv2 style) over one flat state
+ * vector (SUNDIALS style).
+ *
+ * Conventions (docs/theory.md): e^{+i omega t}; displacements and port forces positive
+ * downward; a contact's force f_j >= 0 pushes the rail down (+f_j on the track port) and the
+ * wheel up (-f_j on the wheel port); u_j = y_wheel - y_track - r_j(t).
+ *
+ * Ownership: a system borrows its subsystems (they must outlive it and are destroyed by the
+ * caller with wr_subsys_destroy), the contact laws are copied, the roughness inputs borrowed.
+ *
+ * Example (the paper's configuration: Table 2 track, rigid 600 kg wheel, Hertz):
+ *     wr_tf tf; wr_tf_table2(&tf); wr_ss *ss; wr_ss_from_tf(&tf, WR_SS_OBSERVABLE, &ss, &err);
+ *     wr_subsys sub[2]; wr_subsys_track_ss(ss, &sub[0], &err);
+ *     wr_wheel_params wp; wr_wheel_params_default(&wp); wr_subsys_wheel(&wp, &sub[1], &err);
+ *     wr_system_contact c = {1, 0, 0, 0, hertz_law, &roughness};
+ *     wr_system *sys; wr_system_create(2, sub, 1, &c, &sys, &err);
+ *     wr_driver_params dp; wr_driver_params_default(&dp); wr_driver *drv;
+ *     wr_driver_create(sys, &dp, &drv, &err); wr_driver_reset(drv, 0.0, &err);
+ *     wr_driver_run(drv, 20480, NULL, NULL);
+ */
+#ifndef WRSIM_SYSTEM_H
+#define WRSIM_SYSTEM_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "wrsim/common.h"
+#include "wrsim/contact.h"
+#include "wrsim/lti.h"
+#include "wrsim/sim.h"
+#include "wrsim/track.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- subsystems ------------------------------------------------------------------------- */
+
+typedef enum wr_subsys_kind {
+    WR_SUBSYS_USER = 0,
+    WR_SUBSYS_TRACK_SS = 1,         /* SISO wr_ss track */
+    WR_SUBSYS_TRACK_LSS = 2,        /* dense MIMO state-space track */
+    WR_SUBSYS_TRACK_RECEPTANCE = 3, /* exact receptance matrix, frequency domain only */
+    WR_SUBSYS_WHEEL = 4             /* wheel assembly: mass, modes, suspension, bogie */
+} wr_subsys_kind;
+
+/* Callbacks of a subsystem (docs/multibody.md "Subsystems"). Every subsystem is affine in its
+ * state x and port forces u; deriv and output never allocate. y and u are nport long; H is
+ * nport x nport row-major, H[p * nport + q] = y_p / u_q (m/N). deriv/output may be NULL for a
+ * frequency-domain-only subsystem (nstate = 0). */
+typedef struct wr_subsys_ops {
+    void (*deriv)(const void *self, double t_s, const double *x, const double *u, double *dxdt);
+    void (*output)(const void *self, double t_s, const double *x, double *y);
+    /* grounded: static state under u (y_target ignored); floating: also outputs = y_target */
+    int (*equilibrium)(const void *self, const double *u, const double *y_target, double *x,
+                       wr_error *err);
+    int (*freqresp)(const void *self, double omega_rad_s, double complex *H, wr_error *err);
+    /* floating only: the port forces holding the constant loads (a wheel carrying W: -W) */
+    void (*static_port_forces)(const void *self, double *u);
+    void (*destroy)(void *self);
+} wr_subsys_ops;
+
+typedef struct wr_subsys {
+    wr_subsys_kind kind;
+    int nstate, nport;
+    int floating;           /* 1: has a rigid-body mode; its ports carry its static loads */
+    /* structural facts integrator kernels may rely on (set by the constructors):
+     * siso_obs4: a SISO track in observable canonical form with 4 states (y = x[0]);
+     * rigid: a wheel that is one rigid mass carrying its load (states x_w, v_w). */
+    int siso_obs4, rigid;
+    const wr_subsys_ops *ops;
+    void *self;             /* owned by the subsystem: wr_subsys_destroy frees it */
+    const void *borrowed;   /* kind-specific borrowed model (WR_SUBSYS_TRACK_SS: the wr_ss) */
+} wr_subsys;
+
+/* Frees s->self (through ops->destroy) and clears *s; NULL or an empty subsystem: no-op. */
+void wr_subsys_destroy(wr_subsys *s);
+
+/* SISO track over a wr_ss (borrowed, must outlive the subsystem). Its derivative is the one
+ * wr_track_ops_from_ss gives wr_sim, so the arithmetic is the same. */
+int wr_subsys_track_ss(const wr_ss *ss, wr_subsys *out, wr_error *err);
+
+/* Dense real MIMO state space x' = A x + B u, y = C x: n states, p ports. Row-major, owned. */
+typedef struct wr_lss {
+    int n, p;
+    double *A; /* n x n */
+    double *B; /* n x p */
+    double *C; /* p x n */
+} wr_lss;
+
+/* Allocate a zeroed n-state, p-port model (n, p >= 1). */
+int wr_lss_create(int n, int p, wr_lss **out, wr_error *err);
+void wr_lss_destroy(wr_lss *m);
+/* C (i omega I - A)^-1 B, p x p row-major (one complex LU). */
+int wr_lss_freqresp(const wr_lss *m, double omega_rad_s, double complex *H, wr_error *err);
+/* Block-diagonal model of k SISO state spaces: port i is ss[i]'s input and output. */
+int wr_lss_from_ss_blocks(int k, const wr_ss *const *ss, wr_lss **out, wr_error *err);
+
+/* MIMO track over a wr_lss (copied: the subsystem owns its copy). Must be stable. */
+int wr_subsys_track_lss(const wr_lss *m, wr_subsys *out, wr_error *err);
+
+/* Frequency-domain-only track: alpha(x_i <- x_j) of tm at the n positions x_m (copied) along
+ * the rail, through wr_track_transfer. tm is copied (a WR_TRACK_FINITE handle is borrowed). */
+int wr_subsys_track_receptance(const wr_track_model *tm, int n, const double *x_m,
+                               wr_subsys *out, wr_error *err);
+
+/* A radial wheel mode at the contact: alpha_n = 1/(m_n (w_n^2 - w^2 + 2 i zeta_n w_n w)). */
+typedef struct wr_wheel_mode {
+    double f_Hz;
+    double modal_mass_kg;
+    double damping_ratio;
+} wr_wheel_mode;
+
+#define WR_WHEEL_MAX_MODES 64
+
+typedef struct wr_wheel_params {
+    double mass_kg;            /* M_w, unsprung mass (TM 852 Table 1: 600 kg) */
+    double load_N;             /* W, static load carried (25 kN) */
+    int n_modes;               /* 0..WR_WHEEL_MAX_MODES radial modes */
+    wr_wheel_mode modes[WR_WHEEL_MAX_MODES];
+    double k_susp_N_m;         /* primary suspension stiffness; 0 with bogie_mass_kg = 0: none */
+    double c_susp_N_s_m;       /* primary suspension damping */
+    double bogie_mass_kg;      /* M_b; > 0 requires k_susp_N_m > 0 */
+} wr_wheel_params;
+
+void wr_wheel_params_default(wr_wheel_params *p); /* rigid 600 kg, 25 kN, no modes, no bogie */
+int wr_wheel_params_check(const wr_wheel_params *p, wr_error *err);
+/* alpha_W(omega) in closed form (docs/multibody.md), m/N; omega > 0. */
+double complex wr_wheel_receptance(const wr_wheel_params *p, double omega_rad_s);
+/* Wheel assembly: states [x_w, v_w, (q_n, qdot_n)..., (x_b, v_b)], one port y = x_w + sum q_n. */
+int wr_subsys_wheel(const wr_wheel_params *p, wr_subsys *out, wr_error *err);
+
+/* ---- the system ---------------------------------------------------------------------------- */
+
+typedef struct wr_system_contact {
+    int wheel, wheel_port;               /* floating subsystem index and its port */
+    int track, track_port;               /* grounded subsystem index and its port */
+    wr_contact law;                      /* copied */
+    const wr_roughness_input *roughness; /* borrowed; r_j(t) in m at this contact */
+} wr_system_contact;
+
+typedef struct wr_system wr_system;
+
+/* Check the wiring (indices, ports, every contact floating-to-grounded, each floating port on
+ * exactly one contact) and allocate the work space. Subsystems are borrowed. */
+int wr_system_create(int nsub, const wr_subsys *subs, int ncontact,
+                     const wr_system_contact *contacts, wr_system **out, wr_error *err);
+void wr_system_destroy(wr_system *sys);
+
+int wr_system_nstate(const wr_system *sys);
+int wr_system_ncontact(const wr_system *sys);
+int wr_system_offset(const wr_system *sys, int sub); /* first state of subsystem sub */
+const wr_subsys *wr_system_subsys(const wr_system *sys, int sub);
+const wr_system_contact *wr_system_get_contact(const wr_system *sys, int j);
+/* 1 if every subsystem has a time-domain realisation (no frequency-domain-only track). */
+int wr_system_has_states(const wr_system *sys);
+
+/* dx/dt at (t, x); f (ncontact, may be NULL) receives the contact forces there. Uses the
+ * system's work space: not for concurrent calls on one system. Never allocates. */
+void wr_system_rhs(wr_system *sys, double t_s, const double *x, double *dxdt, double *f);
+/* Contact forces f and deflections u (either may be NULL) at (t, x). */
+void wr_system_contact_state(wr_system *sys, double t_s, const double *x, double *f,
+                             double *u);
+/* Port outputs: y_wheel and y_track of contact j at (t, x). */
+void wr_system_contact_outputs(wr_system *sys, double t_s, const double *x, int j,
+                               double *y_wheel_m, double *y_track_m);
+
+/* Static equilibrium (docs/multibody.md) with the roughness at t_s: x (nstate), the static
+ * contact forces f0_N and deflections u0_m (ncontact each, may be NULL). */
+int wr_system_equilibrium(wr_system *sys, double t_s, double *x, double *f0_N, double *u0_m,
+                          wr_error *err);
+/* Jacobian J (nstate x nstate, row-major) of the system linearised about the static
+ * equilibrium, contact stiffness K_j = f_j'(u0_j). */
+int wr_system_linearise(wr_system *sys, double *J, wr_error *err);
+/* WR_OK if max |lambda(J)| dt <= 2.5 (RK4 stability region), else WR_EINVAL naming dt and
+ * the largest step allowed. lambda_max (may be NULL) receives max |lambda| in 1/s. */
+int wr_system_check_step(wr_system *sys, double dt_s, double *lambda_max, wr_error *err);
+
+/* The receptance matrices of eq. (1) at f_Hz, each ncontact x ncontact row-major (any may be
+ * NULL): A_W (wheel side), A_C = diag(1/K_j) at the static loads, A_R (track side). */
+int wr_system_receptances(wr_system *sys, double f_Hz, double complex *A_W,
+                          double complex *A_C, double complex *A_R, wr_error *err);
+/* Eq. (1) for N contacts: F = -(A_W + A_C + A_R)^-1 R for the complex roughness amplitudes R
+ * (m, ncontact). U, Xw, Xr (may be NULL): contact deflection, wheel and rail displacement. */
+int wr_system_eq1(wr_system *sys, double f_Hz, const double complex *R, double complex *F,
+                  double complex *U, double complex *Xw, double complex *Xr, wr_error *err);
+/* Effective rail receptance at contact j with every other contact present but unexcited:
+ * X_r,j / F_j (m/N). */
+int wr_system_effective_receptance(wr_system *sys, double f_Hz, int j, double complex *alpha,
+                                   wr_error *err);
+
+/* ---- integrator layer ----------------------------------------------------------------------- */
+
+/* An ODE system over a flat state vector: dxdt = rhs(t, x). Returns 0 (callback contract of
+ * SUNDIALS: > 0 recoverable, < 0 abort). */
+typedef struct wr_ode {
+    int n;
+    int (*rhs)(void *ctx, double t_s, const double *x, double *dxdt);
+    void *ctx;
+} wr_ode;
+
+/* The system as an ODE (ctx = sys). */
+void wr_system_ode(wr_system *sys, wr_ode *ode);
+
+typedef enum wr_step_id { WR_STEP_ID_RK4 = 1 } wr_step_id;
+
+/* One method (GSL's gsl_odeiv2_step_type). apply advances x from t to t_end = t + h (t_end as
+ * the driver computes it, t0 + (n+1) h, so stage times carry no accumulated rounding) using
+ * work (work_size(n) doubles). */
+typedef struct wr_step_type {
+    wr_step_id id;
+    const char *name;
+    int order;
+    size_t (*work_size)(int n);
+    int (*apply)(const wr_ode *ode, double t_s, double h_s, double t_end_s, double *x,
+                 double *work);
+} wr_step_type;
+
+/* Classical RK4 (TM 852's method), in the arithmetic order of wr_sim's generic loop. */
+extern const wr_step_type wr_step_rk4;
+
+typedef enum wr_kernel_policy { WR_KERNEL_AUTO = 0, WR_KERNEL_GENERIC = 1 } wr_kernel_policy;
+
+typedef struct wr_driver_params {
+    const wr_step_type *method; /* default &wr_step_rk4 */
+    double h_s;                 /* fixed step, default 0.2 s / 20480 */
+    wr_kernel_policy kernel;    /* AUTO: first registered kernel that matches */
+} wr_driver_params;
+
+void wr_driver_params_default(wr_driver_params *p);
+
+/* Statistics of one contact, integrated in time since the last reset (docs/multibody.md). */
+typedef struct wr_contact_stats {
+    double duration_s;
+    double mean_force_N;             /* (1/T) int f dt, trapezoid */
+    double rms_dynamic_force_N;      /* sqrt((1/T) int (f - W)^2 dt), W the static force */
+    double max_force_N, min_force_N, t_max_force_s;
+    double time_out_of_contact_s;    /* f <= 0, crossings interpolated within a step */
+    double loss_of_contact_fraction; /* time_out_of_contact_s / duration_s */
+    size_t separations;              /* transitions from contact to loss of contact */
+    size_t steps;
+} wr_contact_stats;
+
+/* Observer after each step: t, state x, contact forces f (ncontact). Non-zero stops the run
+ * (wr_driver_run returns WR_ESTOP). */
+typedef int (*wr_driver_observer)(void *ctx, double t_s, const double *x, const double *f);
+
+typedef struct wr_driver wr_driver;
+
+/* Allocates the work space and picks the kernel. The system is borrowed. */
+int wr_driver_create(wr_system *sys, const wr_driver_params *p, wr_driver **out,
+                     wr_error *err);
+void wr_driver_destroy(wr_driver *d);
+/* Static equilibrium at t0_s, the step checked against RK4 stability, statistics reset. */
+int wr_driver_reset(wr_driver *d, double t0_s, wr_error *err);
+/* Start from a given state at t_s (statistics reset). */
+int wr_driver_set_state(wr_driver *d, double t_s, const double *x, wr_error *err);
+int wr_driver_run(wr_driver *d, size_t nsteps, wr_driver_observer obs, void *ctx);
+const double *wr_driver_state(const wr_driver *d);
+double wr_driver_time(const wr_driver *d);
+const char *wr_driver_kernel_name(const wr_driver *d);
+void wr_driver_reset_stats(wr_driver *d);
+int wr_driver_get_stats(const wr_driver *d, int contact, wr_contact_stats *st);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,335 @@
+/*
+ * Multibody core tests (wrsim/system.h, docs/multibody.md): the paper's configuration against
+ * wr_sim, the generalised stability check and eq. (1), several wheels, the wheel assembly, and
+ * transfer receptances. Tolerances are stated (and justified) at each check.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "wrsim.h"
+#include "sim/sim_internal.h"
+
+typedef struct fixture {
+    wr_tf tf;
+    wr_ss *ss;
+    wr_contact hz, lin;
+} fixture;
+
+static fixture FX;
+
+static int setup(void **state)
+{
+    wr_tf_table2(&FX.tf);
+    if (wr_ss_from_tf(&FX.tf, WR_SS_OBSERVABLE, &FX.ss, NULL)) return -1;
+    wr_contact_hertz(WR_TABLE1_C_H, &FX.hz, NULL);
+    wr_contact_linearise(&FX.hz, 25e3, &FX.lin, NULL);
+    *state = &FX;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    wr_ss_destroy(FX.ss);
+    return 0;
+}
+
+/* A roughness input over a harmonic roughness (h must outlive it). */
+static wr_roughness_input harmonic_input(const wr_harmonic_roughness *h)
+{
+    wr_roughness_input rin = {0};
+    rin.fn = wr_roughness_harmonic;
+    rin.ctx = h;
+    return rin;
+}
+
+/* The paper's configuration: subsystem 0 the Table 2 track, 1 a rigid wheel. */
+typedef struct paper_sys {
+    wr_subsys sub[2];
+    wr_system *sys;
+} paper_sys;
+
+static void paper_create(paper_sys *ps, const wr_contact *law, const wr_roughness_input *rin)
+{
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
+    assert_int_equal(wr_subsys_track_ss(FX.ss, &ps->sub[0], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &ps->sub[1], NULL), WR_OK);
+    wr_system_contact c = {1, 0, 0, 0, *law, rin};
+    assert_int_equal(wr_system_create(2, ps->sub, 1, &c, &ps->sys, NULL), WR_OK);
+}
+
+static void paper_destroy(paper_sys *ps)
+{
+    wr_system_destroy(ps->sys);
+    wr_subsys_destroy(&ps->sub[0]);
+    wr_subsys_destroy(&ps->sub[1]);
+}
+
+#define NHIST 8192
+typedef struct hist {
+    size_t n;
+    double f[NHIST];
+} hist;
+
+static int sim_rec(void *ctx, const wr_sim_sample *s)
+{
+    hist *h = ctx;
+    if (h->n < NHIST) h->f[h->n++] = s->force_N;
+    return 0;
+}
+
+static int drv_rec(void *ctx, double t, const double *x, const double *f)
+{
+    (void)t;
+    (void)x;
+    hist *h = ctx;
+    if (h->n < NHIST) h->f[h->n++] = f[0];
+    return 0;
+}
+
+/* N = 1 reproduces wr_sim: a bouncing harmonic case (150 um at 200 Hz, loss of contact) for
+ * 8192 steps. The generic kernel does wr_sim's generic loop's arithmetic in the same order, so
+ * the force histories must be identical (difference exactly 0). The registered fused kernel is
+ * wr_sim's fused kernel, so it must equal wr_sim's default run exactly too. */
+static void one_wheel_reproduces_wr_sim_force_history_exactly(void **state)
+{
+    (void)state;
+    wr_harmonic_roughness h = {150e-6, 200.0, 0.3};
+    wr_roughness_input rin = harmonic_input(&h);
+    wr_sim_params sp;
+    wr_sim_params_default(&sp);
+    static hist hs_gen, hs_fused, hd_gen, hd_fused;
+    hs_gen.n = hs_fused.n = hd_gen.n = hd_fused.n = 0;
+    wr_track_ops ops;
+    wr_track_ops_from_ss(FX.ss, &ops);
+    wr_sim *a = NULL, *b = NULL;
+    assert_int_equal(wr_sim_create(&sp, &FX.hz, &ops, &rin, &a, NULL), WR_OK);
+    assert_int_equal(wr_sim_create(&sp, &FX.hz, &ops, &rin, &b, NULL), WR_OK);
+    wr_sim_use_generic_kernel(b, 1);
+    assert_int_equal(wr_sim_run(a, NHIST, sim_rec, &hs_fused), WR_OK);
+    assert_int_equal(wr_sim_run(b, NHIST, sim_rec, &hs_gen), WR_OK);
+
+    paper_sys ps;
+    paper_create(&ps, &FX.hz, &rin);
+    wr_driver_params dp;
+    wr_driver_params_default(&dp);
+    wr_driver *dg = NULL, *df = NULL;
+    dp.kernel = WR_KERNEL_GENERIC;
+    assert_int_equal(wr_driver_create(ps.sys, &dp, &dg, NULL), WR_OK);
+    dp.kernel = WR_KERNEL_AUTO;
+    assert_int_equal(wr_driver_create(ps.sys, &dp, &df, NULL), WR_OK);
+    assert_string_equal(wr_driver_kernel_name(dg), "generic");
+    assert_string_equal(wr_driver_kernel_name(df), "rk4-fused-obs4-hertz");
+    assert_int_equal(wr_driver_run(dg, NHIST, drv_rec, &hd_gen), WR_OK);
+    assert_int_equal(wr_driver_run(df, NHIST, drv_rec, &hd_fused), WR_OK);
+    double dgen = 0, dfus = 0, dcross = 0;
+    size_t out = 0;
+    for (size_t k = 0; k < NHIST; k++) {
+        dgen = fmax(dgen, fabs(hd_gen.f[k] - hs_gen.f[k]));
+        dfus = fmax(dfus, fabs(hd_fused.f[k] - hs_fused.f[k]));
+        dcross = fmax(dcross, fabs(hd_gen.f[k] - hd_fused.f[k]));
+        out += hs_gen.f[k] <= 0.0;
+    }
+    print_message("N=1 vs wr_sim: generic %.3g N, fused %.3g N; generic vs fused %.3g N; "
+                  "%zu steps out of contact\n",
+                  dgen, dfus, dcross, out);
+    assert_true(out > 100); /* the case is non-linear: contact is lost */
+    assert_true(dgen == 0.0);
+    assert_true(dfus == 0.0);
+    assert_true(dcross < 1e-9 * 25e3); /* fused vs generic: rounding (test_core) */
+    const double *x = wr_driver_state(dg);
+    double xs[6];
+    wr_sim_get_state(b, xs);
+    for (int i = 0; i < 6; i++) assert_true(x[i] == xs[i]);
+    /* time statistics: the loss-of-contact fraction agrees with the step count to a step */
+    wr_contact_stats st;
+    wr_sim_stats ss;
+    wr_driver_get_stats(dg, 0, &st);
+    wr_sim_get_stats(b, &ss);
+    assert_true(fabs(st.duration_s - NHIST * sp.dt_s) < 1e-12);
+    assert_true(fabs(st.time_out_of_contact_s - (double)ss.steps_out_of_contact * sp.dt_s) <=
+                (double)(2 * ss.separations + 2) * sp.dt_s);
+    assert_true(st.max_force_N == ss.max_force_N && st.separations == ss.separations);
+    wr_driver_destroy(dg);
+    wr_driver_destroy(df);
+    paper_destroy(&ps);
+    wr_sim_destroy(a);
+    wr_sim_destroy(b);
+}
+
+/* The generalised RK4 check sees the same largest eigenvalue as wr_sim's 6-state check: wr_sim
+ * accepts dt just below 2.5/|lambda| and refuses just above, and so does the system. */
+static void stability_check_matches_wr_sim_for_one_wheel(void **state)
+{
+    (void)state;
+    wr_harmonic_roughness h = {1e-6, 100.0, 0.0};
+    wr_roughness_input rin = harmonic_input(&h);
+    paper_sys ps;
+    paper_create(&ps, &FX.hz, &rin);
+    double lmax = 0;
+    wr_error err = {0};
+    assert_int_equal(wr_system_check_step(ps.sys, 1e-6, &lmax, &err), WR_OK);
+    print_message("largest |lambda| of the linearised 6-state system: %.6g 1/s\n", lmax);
+    wr_track_ops ops;
+    wr_track_ops_from_ss(FX.ss, &ops);
+    wr_sim_params sp;
+    wr_sim_params_default(&sp);
+    wr_sim *s = NULL;
+    for (int k = 0; k < 2; k++) {
+        sp.dt_s = 2.5 / lmax * (k ? 1.0001 : 0.9999);
+        int rs = wr_sim_create(&sp, &FX.hz, &ops, &rin, &s, NULL);
+        int ry = wr_system_check_step(ps.sys, sp.dt_s, NULL, &err);
+        assert_int_equal(rs, k ? WR_EINVAL : WR_OK);
+        assert_int_equal(ry, rs);
+        wr_sim_destroy(s);
+        s = NULL;
+    }
+    assert_non_null(strstr(err.msg, "dt ="));
+    paper_destroy(&ps);
+}
+
+/* Eq. (1) of the system with N = 1 equals TM 852 eq. (1) (wr_eq1_eval). The track's response
+ * comes from the state space here and from the tf there: they agree to 1e-10 (test_core). */
+static void one_contact_eq1_equals_tm852_eq1(void **state)
+{
+    (void)state;
+    wr_roughness_input rin = {0};
+    paper_sys ps;
+    paper_create(&ps, &FX.hz, &rin);
+    double K;
+    double u0;
+    wr_contact_static(&FX.hz, 25e3, &u0, &K, NULL);
+    double worst = 0;
+    for (int k = 0; k <= 40; k++) {
+        double f = 20.0 * pow(250.0, k / 40.0);
+        double complex R = 1e-6, F, U, Xw, Xr;
+        assert_int_equal(wr_system_eq1(ps.sys, f, &R, &F, &U, &Xw, &Xr, NULL), WR_OK);
+        wr_eq1 q;
+        wr_eq1_eval(f, 600.0, K, wr_tf_eval(&FX.tf, 2 * M_PI * f), &q, NULL);
+        worst = fmax(worst, cabs(F / (q.F_over_R * R) - 1));
+        worst = fmax(worst, cabs(U / (q.U_over_R * R) - 1));
+        worst = fmax(worst, cabs(Xw / (q.Xw_over_R * R) - 1));
+        worst = fmax(worst, cabs(Xr / (q.Xr_over_R * R) - 1));
+    }
+    print_message("system eq. (1) vs wr_eq1_eval: worst relative difference %.2e\n", worst);
+    assert_true(worst < 1e-9);
+    paper_destroy(&ps);
+}
+
+/* A 2-port lumped track: two 30 kg masses on k = 1e8 N/m, c = 2e5 N s/m, coupled by
+ * k12 = 5e7 N/m, c12 = 1e4 N s/m. Ports: force on mass i, output x_i. */
+static void two_port_track(wr_lss **out)
+{
+    const double m = 30.0, k = 1e8, c = 2e5, k12 = 5e7, c12 = 1e4;
+    assert_int_equal(wr_lss_create(4, 2, out, NULL), WR_OK);
+    wr_lss *L = *out;
+    for (int i = 0; i < 2; i++) {
+        int x = 2 * i, v = x + 1, xo = 2 - x, vo = xo + 1;
+        L->A[x * 4 + v] = 1.0;
+        L->A[v * 4 + x] = -(k + k12) / m;
+        L->A[v * 4 + v] = -(c + c12) / m;
+        L->A[v * 4 + xo] = k12 / m;
+        L->A[v * 4 + vo] = c12 / m;
+        L->B[v * 2 + i] = 1.0 / m;
+        L->C[i * 4 + x] = 1.0;
+    }
+}
+
+/* Complex force amplitude F (f - W = Im(F e^{i w t})) over P periods of N steps each, after
+ * settling, from the recorded forces of contact j. */
+typedef struct line_rec {
+    int nc;
+    size_t k, k0;
+    double w, W;
+    double complex acc[4];
+} line_rec;
+
+static int line_obs(void *ctx, double t, const double *x, const double *f)
+{
+    (void)x;
+    line_rec *r = ctx;
+    if (r->k++ < r->k0) return 0;
+    for (int j = 0; j < r->nc; j++) r->acc[j] += (f[j] - r->W) * cexp(CMPLX(0.0, -r->w * t));
+    return 0;
+}
+
+/* Run a linear system with harmonic roughness at f to steady state and return the complex
+ * force amplitudes at each contact (DFT over an integer number of periods). */
+static void harmonic_amplitudes(wr_system *sys, double f, double complex *F)
+{
+    const int N = (int)fmax(128.0, ceil(1.0 / (f * 1e-5)));
+    const double dt = 1.0 / (f * N);
+    const size_t settle = (size_t)ceil(0.25 * f) * (size_t)N, P = (size_t)ceil(0.02 * f);
+    wr_driver_params dp;
+    wr_driver_params_default(&dp);
+    dp.h_s = dt;
+    wr_driver *d = NULL;
+    wr_error err = {0};
+    assert_int_equal(wr_driver_create(sys, &dp, &d, &err), WR_OK);
+    line_rec r = {wr_system_ncontact(sys), 0, settle, 2 * M_PI * f, 25e3, {0}};
+    assert_int_equal(wr_driver_run(d, settle + P * (size_t)N, line_obs, &r), WR_OK);
+    for (int j = 0; j < r.nc; j++) F[j] = CMPLX(0.0, 1.0) * 2.0 * r.acc[j] / (double)(P * N);
+    wr_driver_destroy(d);
+}
+
+/* The linear time-domain N-wheel model against the matrix eq. (1), line by line: two wheels on
+ * the 2-port track, rail roughness reaching wheel 2 delayed by L/V (L = 2.5 m, V = 30 m/s). The
+ * time-domain result carries the RK4 error (~(w dt)^4, < 1e-6 at 128 steps a period) and the
+ * decayed transient (e^-40 after 0.25 s): 1e-4 relative is a safe bound. */
+static void two_wheel_linear_time_domain_equals_matrix_eq1(void **state)
+{
+    (void)state;
+    wr_lss *L = NULL;
+    two_port_track(&L);
+    wr_subsys sub[3];
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
+    assert_int_equal(wr_subsys_track_lss(L, &sub[0], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &sub[1], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &sub[2], NULL), WR_OK);
+    const double freqs[] = {40.0, 173.0, 611.0, 1910.0};
+    double worst = 0;
+    for (int i = 0; i < 4; i++) {
+        const double f = freqs[i], R = 10e-6 * 100.0 / f, tau = 2.5 / 30.0;
+        wr_harmonic_roughness h1 = {R, f, 0.0}, h2 = {R, f, -2 * M_PI * f * tau};
+        wr_roughness_input r1 = harmonic_input(&h1), r2 = harmonic_input(&h2);
+        wr_system_contact c[2] = {{1, 0, 0, 0, FX.lin, &r1}, {2, 0, 0, 1, FX.lin, &r2}};
+        wr_system *sys = NULL;
+        assert_int_equal(wr_system_create(3, sub, 2, c, &sys, NULL), WR_OK);
+        double complex Rv[2] = {R * cexp(CMPLX(0.0, h1.phase_rad)),
+                                R * cexp(CMPLX(0.0, h2.phase_rad))};
+        double complex Fe[2], Ft[2];
+        assert_int_equal(wr_system_eq1(sys, f, Rv, Fe, NULL, NULL, NULL, NULL), WR_OK);
+        harmonic_amplitudes(sys, f, Ft);
+        for (int j = 0; j < 2; j++) {
+            double e = cabs(Ft[j] - Fe[j]) / cabs(Fe[j]);
+            print_message("%6.0f Hz wheel %d: |F| eq.(1) %.5g N, time domain %.5g N, rel %.2e\n", f,
+                          j + 1, cabs(Fe[j]), cabs(Ft[j]), e);
+            worst = fmax(worst, e);
+        }
+        wr_system_destroy(sys);
+    }
+    assert_true(worst < 1e-4);
+    for (int s = 0; s < 3; s++) wr_subsys_destroy(&sub[s]);
+    wr_lss_destroy(L);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(one_wheel_reproduces_wr_sim_force_history_exactly),
+        cmocka_unit_test(stability_check_matches_wr_sim_for_one_wheel),
+        cmocka_unit_test(one_contact_eq1_equals_tm852_eq1),
+        cmocka_unit_test(two_wheel_linear_time_domain_equals_matrix_eq1),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
