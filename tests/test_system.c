@@ -323,6 +323,210 @@ static void two_wheel_linear_time_domain_equals_matrix_eq1(void **state)
     wr_lss_destroy(L);
 }
 
+/* ---- transfer receptances ------------------------------------------------------------------ */
+
+/* Method B transfer against method A (121 supports each side of the span, a second method with
+ * its own truncation error, ~0.1 % up to 4 kHz: model.md 3.1), forces at mid-span and above a
+ * sleeper, responses up to 2.5 m away; reciprocity and the zero-distance limit of method B. */
+static void discrete_transfer_agrees_with_method_a_and_is_reciprocal(void **state)
+{
+    (void)state;
+    wr_track_discrete td;
+    wr_track_discrete_default(&td);
+    const int nh = 120;
+    double *xs = malloc(sizeof(double) * (2 * nh + 1));
+    assert_int_equal(wr_finite_track_regular(nh, td.d_m, xs, NULL), WR_OK);
+    wr_finite_track_params fp = {0};
+    fp.rail = td.rail;
+    fp.n_supports = 2 * nh + 1;
+    fp.x_m = xs;
+    fp.support = td.support;
+    wr_finite_track *ft = NULL;
+    assert_int_equal(wr_finite_track_create(&fp, &ft, NULL), WR_OK);
+    const double xf[] = {0.3, 0.0}, dx[] = {0.0, 0.45, 1.8, 2.5};
+    const double fr[] = {95.0, 480.0, 1020.0, 2600.0};
+    double worst_ab = 0, worst_rec = 0, worst_pt = 0;
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 4; b++)
+            for (int c = 0; c < 4; c++) {
+                double complex B, Bt, A, P;
+                assert_int_equal(wr_track_discrete_transfer(&td, xf[a], xf[a] + dx[b], fr[c], &B,
+                                                            NULL, NULL),
+                                 WR_OK);
+                assert_int_equal(wr_track_discrete_transfer(&td, xf[a] + dx[b], xf[a], fr[c],
+                                                            &Bt, NULL, NULL),
+                                 WR_OK);
+                assert_int_equal(
+                    wr_finite_track_receptance(ft, xf[a], xf[a] + dx[b], fr[c], &A, NULL), WR_OK);
+                worst_ab = fmax(worst_ab, cabs(B - A) / cabs(A));
+                worst_rec = fmax(worst_rec, cabs(B - Bt) / cabs(B));
+                if (b == 0) {
+                    assert_int_equal(
+                        wr_track_discrete_receptance(&td, xf[a], fr[c], &P, NULL, NULL), WR_OK);
+                    worst_pt = fmax(worst_pt, cabs(B - P) / cabs(P));
+                }
+            }
+    print_message("discrete transfer: B vs A %.2e, reciprocity %.2e, point limit %.2e\n",
+                  worst_ab, worst_rec, worst_pt);
+    assert_true(worst_ab < 2e-3);
+    assert_true(worst_rec < 1e-7);  /* quadrature tolerance 1e-9, two quadratures */
+    assert_true(worst_pt < 1e-7);
+    wr_finite_track_destroy(ft);
+    free(xs);
+}
+
+/* The continuous transfer receptance (closed form, model.md 2.4) against method A with supports
+ * every 0.05 m carrying k d of the continuous foundation: the lumping error is O((k_b d)^2) with
+ * k_b the bending wavenumber (< 3 1/m up to 1.2 kHz, so (k d)^2 < 0.02). */
+static void continuous_transfer_agrees_with_densely_supported_rail(void **state)
+{
+    (void)state;
+    wr_track_continuous tc;
+    wr_track_continuous_default(&tc);
+    const double d = 0.05;
+    const int nh = 600;
+    double *xs = malloc(sizeof(double) * (2 * nh + 1));
+    assert_int_equal(wr_finite_track_regular(nh, d, xs, NULL), WR_OK);
+    wr_finite_track_params fp = {0};
+    fp.rail = tc.rail;
+    fp.n_supports = 2 * nh + 1;
+    fp.x_m = xs;
+    assert_int_equal(wr_support_from_foundation(&tc.foundation, d, &fp.support, NULL), WR_OK);
+    wr_finite_track *ft = NULL;
+    assert_int_equal(wr_finite_track_create(&fp, &ft, NULL), WR_OK);
+    wr_track_model tm;
+    wr_track_model_default(&tm, WR_TRACK_CONTINUOUS);
+    const double dx[] = {0.0, 0.7, 2.5}, fr[] = {150.0, 600.0, 1200.0};
+    double worst = 0;
+    for (int b = 0; b < 3; b++)
+        for (int c = 0; c < 3; c++) {
+            double complex C, A;
+            /* force midway between two supports, as the continuous rail has no sleeper */
+            assert_int_equal(wr_track_transfer(&tm, 0.025, 0.025 + dx[b], fr[c], &C, NULL), WR_OK);
+            assert_int_equal(wr_finite_track_receptance(ft, 0.025, 0.025 + dx[b], fr[c], &A, NULL),
+                             WR_OK);
+            print_message("continuous %4.1f m %5.0f Hz: |a| %.4e, dense method A rel %.2e\n",
+                          dx[b], fr[c], cabs(C), cabs(C - A) / cabs(C));
+            worst = fmax(worst, cabs(C - A) / cabs(C));
+        }
+    assert_true(worst < 0.02);
+    wr_finite_track_destroy(ft);
+    free(xs);
+}
+
+static void transfer_rejects_a_distance_on_a_rational_track(void **state)
+{
+    (void)state;
+    wr_track_model tm;
+    wr_track_model_default(&tm, WR_TRACK_RATIONAL);
+    double complex a;
+    wr_error err = {0};
+    assert_int_equal(wr_track_transfer(&tm, 0.0, 2.5, 100.0, &a, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "2.5 m"));
+    assert_int_equal(wr_track_transfer(&tm, 1.0, 1.0, 100.0, &a, &err), WR_OK);
+    assert_true(cabs(a - wr_tf_eval(&FX.tf, 2 * M_PI * 100.0)) < 1e-15);
+}
+
+/* ---- several wheels in the frequency domain ------------------------------------------------ */
+
+/* N rigid 600 kg wheels at x_m on a receptance track, linearised Hertz contacts at 25 kN. */
+typedef struct fd_sys {
+    int n;
+    wr_subsys sub[5];
+    wr_system *sys;
+    wr_roughness_input rin;
+} fd_sys;
+
+static void fd_create(fd_sys *s, const wr_track_model *tm, int n, const double *x_m)
+{
+    memset(s, 0, sizeof *s);
+    s->n = n;
+    assert_int_equal(wr_subsys_track_receptance(tm, n, x_m, &s->sub[0], NULL), WR_OK);
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
+    wr_system_contact c[4];
+    for (int j = 0; j < n; j++) {
+        assert_int_equal(wr_subsys_wheel(&wp, &s->sub[1 + j], NULL), WR_OK);
+        c[j] = (wr_system_contact){1 + j, 0, 0, j, FX.hz, &s->rin};
+    }
+    assert_int_equal(wr_system_create(1 + n, s->sub, n, c, &s->sys, NULL), WR_OK);
+}
+
+static void fd_destroy(fd_sys *s)
+{
+    wr_system_destroy(s->sys);
+    for (int i = 0; i <= s->n; i++) wr_subsys_destroy(&s->sub[i]);
+}
+
+/* Two wheels 100 m apart behave as two single wheels. Below ~1 kHz the rail waves decay by
+ * several dB/m and the coupling vanishes to rounding; at 1.5-3 kHz, with only the rail's loss
+ * factor (0.01) left, the decay is ~0.4 dB/m, 40 dB over 100 m, and alpha_12 alpha_21/alpha_11^2
+ * reaches ~1e-4 (measured 1.4e-4 continuous): the forces agree within 1e-3 (0.01 dB). */
+static void wheels_100m_apart_behave_as_single_wheels(void **state)
+{
+    (void)state;
+    for (int kind = 0; kind < 2; kind++) {
+        wr_track_model tm;
+        wr_track_model_default(&tm, kind ? WR_TRACK_DISCRETE : WR_TRACK_CONTINUOUS);
+        const double x2[2] = {0.3, 100.5}, x1[1] = {0.3};
+        fd_sys two, one;
+        fd_create(&two, &tm, 2, x2);
+        fd_create(&one, &tm, 1, x1);
+        double worst = 0;
+        for (int k = 0; k <= 8; k++) {
+            double f = 50.0 * pow(100.0, k / 8.0);
+            double complex R2[2] = {1e-6, CMPLX(0.0, 1e-6)}, F2[2], R1 = 1e-6, F1;
+            assert_int_equal(wr_system_eq1(two.sys, f, R2, F2, NULL, NULL, NULL, NULL), WR_OK);
+            assert_int_equal(wr_system_eq1(one.sys, f, &R1, &F1, NULL, NULL, NULL, NULL), WR_OK);
+            double e = fmax(cabs(F2[0] / F1 - 1), cabs(F2[1] / (CMPLX(0.0, 1.0) * F1) - 1));
+            worst = fmax(worst, e);
+        }
+        print_message("%s track, wheels 100 m apart vs one wheel: worst %.2e\n",
+                      kind ? "discrete" : "continuous", worst);
+        assert_true(worst < 1e-3);
+        fd_destroy(&two);
+        fd_destroy(&one);
+    }
+}
+
+/* Wu & Thompson (JSV 239, 2001): a second wheel 1.8-2.5 m away suppresses the pinned-pinned
+ * peak of the rail receptance seen at wheel 1 (mid-span on the Table 1 discrete track). The
+ * effective receptance alpha_11 - alpha_12 alpha_21/(alpha_22 + alpha_W + alpha_C) is scanned
+ * over 0.8-1.25 f_pp; its peak must lie at least 1 dB below the single-wheel peak. */
+static void second_wheel_lowers_the_pinned_pinned_peak(void **state)
+{
+    (void)state;
+    wr_track_model tm;
+    wr_track_model_default(&tm, WR_TRACK_DISCRETE);
+    double fpp;
+    assert_int_equal(wr_rail_pinned_pinned_Hz(&tm.discrete.rail, tm.discrete.d_m, &fpp, NULL),
+                     WR_OK);
+    const double sep[] = {1.8, 2.4};
+    for (int s = 0; s < 2; s++) {
+        const double x[2] = {0.3, 0.3 + sep[s]};
+        fd_sys two, one;
+        fd_create(&two, &tm, 2, x);
+        fd_create(&one, &tm, 1, x);
+        double p1 = 0, p2 = 0, f1 = 0, f2 = 0;
+        for (int k = 0; k <= 45; k++) {
+            double f = fpp * (0.8 + 0.01 * k);
+            double complex a1, a2;
+            assert_int_equal(wr_system_effective_receptance(one.sys, f, 0, &a1, NULL), WR_OK);
+            assert_int_equal(wr_system_effective_receptance(two.sys, f, 0, &a2, NULL), WR_OK);
+            if (cabs(a1) > p1) p1 = cabs(a1), f1 = f;
+            if (cabs(a2) > p2) p2 = cabs(a2), f2 = f;
+        }
+        double drop = 20 * log10(p1 / p2);
+        print_message("second wheel at %.1f m: pinned-pinned peak %.3e m/N at %.0f Hz -> %.3e "
+                      "m/N at %.0f Hz (%.1f dB lower)\n",
+                      sep[s], p1, f1, p2, f2, drop);
+        assert_true(f1 > 0.85 * fpp && f1 < 1.2 * fpp); /* the peak is inside the scan */
+        assert_true(drop > 1.0);
+        fd_destroy(&two);
+        fd_destroy(&one);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -330,6 +534,11 @@ int main(void)
         cmocka_unit_test(stability_check_matches_wr_sim_for_one_wheel),
         cmocka_unit_test(one_contact_eq1_equals_tm852_eq1),
         cmocka_unit_test(two_wheel_linear_time_domain_equals_matrix_eq1),
+        cmocka_unit_test(discrete_transfer_agrees_with_method_a_and_is_reciprocal),
+        cmocka_unit_test(continuous_transfer_agrees_with_densely_supported_rail),
+        cmocka_unit_test(transfer_rejects_a_distance_on_a_rational_track),
+        cmocka_unit_test(wheels_100m_apart_behave_as_single_wheels),
+        cmocka_unit_test(second_wheel_lowers_the_pinned_pinned_peak),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -20,7 +20,10 @@
  * Quadrature rule as discrete.c (start at WR_QT_MIN_INTERVALS, refine until the propagating
  * wave's peak of width |Im k| d is resolved by WR_QT_POINTS_PER_WIDTH points, then double until
  * two successive doublings agree to rel_tol), and in addition at least WR_QT_PER_BAY intervals
- * per bay of separation, for the oscillating factor e^{i (p_R - p_F) th}.
+ * per bay of separation, for the oscillating factor e^{i (p_R - p_F) th}. Far from the force the
+ * result is many orders below the terms that cancel to give it, so convergence is judged against
+ * max(|alpha|, WR_QT_ABS_FLOOR |g(0)|): a far transfer receptance is accurate to about
+ * rel_tol * 1e-3 of the free rail's point receptance, absolutely.
  *
  * Symbols: d sleeper spacing (m), K_s(omega) support stiffness (N/m), c_j (m/N), k_j (1/m).
  */
@@ -33,6 +36,7 @@
 #define WR_QT_MIN_INTERVALS 64     /* first trapezoid level on [0, pi], as discrete.c */
 #define WR_QT_POINTS_PER_WIDTH 4.0 /* points per singularity distance |Im k| d */
 #define WR_QT_PER_BAY 8            /* intervals on [0, pi] per bay of separation, at least */
+#define WR_QT_ABS_FLOOR 1e-3       /* absolute tolerance scale, relative to |g(0)| (see below) */
 
 typedef struct transfer_ctx {
     double complex c[2], z[2];
@@ -137,8 +141,9 @@ int wr_track_discrete_transfer(const wr_track_discrete *td, double x_force_m, do
         if (!isfinite(creal(next)) || !isfinite(cimag(next)))
             return wr_error_set(err, WR_ENUMERIC,
                                 "discrete transfer receptance at %g Hz: not finite", f_Hz);
-        /* relative to the point-receptance scale |g0(0)| too: far transfers are tiny */
-        double scale = fmax(cabs(next), 1e-6 * cabs(wr_rail_waves_eval(&w, 0.0)));
+        /* a far transfer receptance is tiny: converged to rel_tol of itself or of
+         * WR_QT_ABS_FLOOR times the free rail's point receptance, whichever is larger */
+        double scale = fmax(cabs(next), WR_QT_ABS_FLOOR * cabs(wr_rail_waves_eval(&w, 0.0)));
         agreed = cabs(next - alpha) <= td->rel_tol * scale ? agreed + 1 : 0;
         alpha = next;
     }
