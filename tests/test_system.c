@@ -281,6 +281,16 @@ static void harmonic_amplitudes(wr_system *sys, double f, double complex *F)
     wr_driver_destroy(d);
 }
 
+/* sub[0] the MIMO track L (copied), sub[1], sub[2] two default rigid wheels. */
+static void two_wheels_on(const wr_lss *L, wr_subsys *sub)
+{
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
+    assert_int_equal(wr_subsys_track_lss(L, &sub[0], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &sub[1], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &sub[2], NULL), WR_OK);
+}
+
 /* The linear time-domain N-wheel model against the matrix eq. (1), line by line: two wheels on
  * the 2-port track, rail roughness reaching wheel 2 delayed by L/V (L = 2.5 m, V = 30 m/s). The
  * time-domain result carries the RK4 error (~(w dt)^4, < 1e-6 at 128 steps a period) and the
@@ -291,11 +301,7 @@ static void two_wheel_linear_time_domain_equals_matrix_eq1(void **state)
     wr_lss *L = NULL;
     two_port_track(&L);
     wr_subsys sub[3];
-    wr_wheel_params wp;
-    wr_wheel_params_default(&wp);
-    assert_int_equal(wr_subsys_track_lss(L, &sub[0], NULL), WR_OK);
-    assert_int_equal(wr_subsys_wheel(&wp, &sub[1], NULL), WR_OK);
-    assert_int_equal(wr_subsys_wheel(&wp, &sub[2], NULL), WR_OK);
+    two_wheels_on(L, sub);
     const double freqs[] = {40.0, 173.0, 611.0, 1910.0};
     double worst = 0;
     for (int i = 0; i < 4; i++) {
@@ -527,6 +533,343 @@ static void second_wheel_lowers_the_pinned_pinned_peak(void **state)
     }
 }
 
+/* ---- the wheel assembly ---------------------------------------------------------------------- */
+
+/* A wheel with two radial modes, a primary suspension and a bogie. */
+static void full_wheel(wr_wheel_params *wp)
+{
+    wr_wheel_params_default(wp);
+    wp->n_modes = 2;
+    wp->modes[0] = (wr_wheel_mode){1130.0, 85.0, 0.012};
+    wp->modes[1] = (wr_wheel_mode){2870.0, 140.0, 0.02};
+    wp->k_susp_N_m = 1.2e6;
+    wp->c_susp_N_s_m = 1.5e4;
+    wp->bogie_mass_kg = 2400.0;
+}
+
+/* The closed-form alpha_W against C (i w I - A)^-1 B of the wheel's own time-domain equations
+ * (A, B, C read by probing deriv and output): two independent evaluations, rounding only. */
+static void wheel_receptance_closed_form_equals_its_state_space(void **state)
+{
+    (void)state;
+    wr_wheel_params wp;
+    full_wheel(&wp);
+    wr_subsys w;
+    assert_int_equal(wr_subsys_wheel(&wp, &w, NULL), WR_OK);
+    const int n = w.nstate;
+    assert_int_equal(n, 8);
+    wr_lss *L = NULL;
+    assert_int_equal(wr_lss_create(n, 1, &L, NULL), WR_OK);
+    double x[8] = {0}, u0 = 0.0, u1 = 1.0, d0[8], d[8], y;
+    w.ops->deriv(w.self, 0.0, x, &u0, d0);
+    for (int j = 0; j < n; j++) {
+        x[j] = 1.0;
+        w.ops->deriv(w.self, 0.0, x, &u0, d);
+        w.ops->output(w.self, 0.0, x, &y);
+        x[j] = 0.0;
+        for (int i = 0; i < n; i++) L->A[i * n + j] = d[i] - d0[i];
+        L->C[j] = y;
+    }
+    w.ops->deriv(w.self, 0.0, x, &u1, d);
+    for (int i = 0; i < n; i++) L->B[i] = d[i] - d0[i];
+    double worst = 0;
+    for (int k = 0; k <= 60; k++) {
+        double om = 2 * M_PI * 10.0 * pow(1000.0, k / 60.0);
+        double complex Hs, Hc = wr_wheel_receptance(&wp, om), Hf;
+        assert_int_equal(wr_lss_freqresp(L, om, &Hs, NULL), WR_OK);
+        assert_int_equal(w.ops->freqresp(w.self, om, &Hf, NULL), WR_OK);
+        assert_true(Hf == Hc);
+        worst = fmax(worst, cabs(Hs / Hc - 1));
+    }
+    print_message("wheel alpha_W closed form vs state space: %.2e\n", worst);
+    assert_true(worst < 1e-9);
+    wr_lss_destroy(L);
+    wr_subsys_destroy(&w);
+}
+
+/* Static equilibrium with modes, suspension and bogie: with no roughness nothing moves
+ * (0.1 s; the Hertz force stays W to rounding). */
+static void wheel_assembly_equilibrium_stays_put(void **state)
+{
+    (void)state;
+    wr_wheel_params wp;
+    full_wheel(&wp);
+    wr_subsys sub[2];
+    assert_int_equal(wr_subsys_track_ss(FX.ss, &sub[0], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &sub[1], NULL), WR_OK);
+    wr_roughness_input rin = {0};
+    double zero[2] = {0, 0};
+    rin.samples_m = zero;
+    rin.n_samples = 2;
+    rin.sample_dt_s = 1.0;
+    wr_system_contact c = {1, 0, 0, 0, FX.hz, &rin};
+    wr_system *sys = NULL;
+    assert_int_equal(wr_system_create(2, sub, 1, &c, &sys, NULL), WR_OK);
+    wr_driver_params dp;
+    wr_driver_params_default(&dp);
+    wr_driver *d = NULL;
+    assert_int_equal(wr_driver_create(sys, &dp, &d, NULL), WR_OK);
+    assert_string_equal(wr_driver_kernel_name(d), "generic");
+    double x0[12];
+    memcpy(x0, wr_driver_state(d), sizeof(double) * 12);
+    assert_int_equal(wr_driver_run(d, 10240, NULL, NULL), WR_OK);
+    const double *x = wr_driver_state(d);
+    double dmax = 0;
+    for (int i = 0; i < 12; i++) dmax = fmax(dmax, fabs(x[i] - x0[i]));
+    wr_contact_stats st;
+    wr_driver_get_stats(d, 0, &st);
+    print_message("equilibrium drift over 0.1 s: %.2e m; force %.9g..%.9g N\n", dmax,
+                  st.min_force_N, st.max_force_N);
+    assert_true(dmax < 1e-12);
+    assert_true(fabs(st.max_force_N - 25e3) < 1e-6 && fabs(st.min_force_N - 25e3) < 1e-6);
+    /* the bogie sits W/k_s above the wheel hub: static suspension deflection */
+    assert_true(fabs(x0[10] - x0[4] - 25e3 / 1.2e6) < 1e-15);
+    wr_driver_destroy(d);
+    wr_system_destroy(sys);
+    wr_subsys_destroy(&sub[0]);
+    wr_subsys_destroy(&sub[1]);
+}
+
+/* Eq. (1) with the modal alpha_W against the linear time-domain model (Table 2 track, a wheel
+ * with radial modes at 1130 and 2870 Hz), lines on and between the modes; tolerance as for
+ * the two-wheel test (RK4 error and decayed transient, 1e-4). */
+static void modal_wheel_eq1_equals_linear_time_domain(void **state)
+{
+    (void)state;
+    wr_wheel_params wp;
+    full_wheel(&wp);
+    wp.k_susp_N_m = wp.c_susp_N_s_m = wp.bogie_mass_kg = 0.0; /* slow bogie transient: no */
+    wr_subsys sub[2];
+    assert_int_equal(wr_subsys_track_ss(FX.ss, &sub[0], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &sub[1], NULL), WR_OK);
+    const double freqs[] = {310.0, 1130.0, 1700.0, 2870.0};
+    double worst = 0;
+    for (int i = 0; i < 4; i++) {
+        const double f = freqs[i], R = 1e-6;
+        wr_harmonic_roughness h = {R, f, 0.0};
+        wr_roughness_input rin = harmonic_input(&h);
+        wr_system_contact c = {1, 0, 0, 0, FX.lin, &rin};
+        wr_system *sys = NULL;
+        assert_int_equal(wr_system_create(2, sub, 1, &c, &sys, NULL), WR_OK);
+        double complex Rv = R, Fe, Ft;
+        assert_int_equal(wr_system_eq1(sys, f, &Rv, &Fe, NULL, NULL, NULL, NULL), WR_OK);
+        harmonic_amplitudes(sys, f, &Ft);
+        double K;
+        double u0;
+        wr_contact_static(&FX.lin, 25e3, &u0, &K, NULL);
+        wr_eq1 rigid;
+        wr_eq1_eval(f, 600.0, K, wr_tf_eval(&FX.tf, 2 * M_PI * f), &rigid, NULL);
+        double e = cabs(Ft - Fe) / cabs(Fe);
+        print_message("%6.0f Hz: |F| modal eq.(1) %.5g N, time domain %.5g N (rel %.2e); "
+                      "rigid wheel %.5g N\n",
+                      f, cabs(Fe), cabs(Ft), e, cabs(rigid.F_over_R) * R);
+        worst = fmax(worst, e);
+        wr_system_destroy(sys);
+    }
+    assert_true(worst < 1e-4);
+    wr_subsys_destroy(&sub[0]);
+    wr_subsys_destroy(&sub[1]);
+}
+
+/* max over 20 Hz - 5 kHz of |20 log10 |F_a/F_b|| for two wheels on the Table 2 track. */
+static double force_change_dB(const wr_wheel_params *a, const wr_wheel_params *b, double fmin)
+{
+    double worst = 0;
+    wr_roughness_input rin = {0};
+    wr_subsys sa[2], sb[2];
+    assert_int_equal(wr_subsys_track_ss(FX.ss, &sa[0], NULL), WR_OK);
+    assert_int_equal(wr_subsys_track_ss(FX.ss, &sb[0], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(a, &sa[1], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(b, &sb[1], NULL), WR_OK);
+    wr_system_contact c = {1, 0, 0, 0, FX.hz, &rin};
+    wr_system *ya = NULL, *yb = NULL;
+    assert_int_equal(wr_system_create(2, sa, 1, &c, &ya, NULL), WR_OK);
+    assert_int_equal(wr_system_create(2, sb, 1, &c, &yb, NULL), WR_OK);
+    for (int k = 0; k <= 100; k++) {
+        double f = fmin * pow(5000.0 / fmin, k / 100.0);
+        double complex R = 1e-6, Fa, Fb;
+        assert_int_equal(wr_system_eq1(ya, f, &R, &Fa, NULL, NULL, NULL, NULL), WR_OK);
+        assert_int_equal(wr_system_eq1(yb, f, &R, &Fb, NULL, NULL, NULL, NULL), WR_OK);
+        worst = fmax(worst, fabs(20 * log10(cabs(Fa / Fb))));
+    }
+    wr_system_destroy(ya);
+    wr_system_destroy(yb);
+    for (int i = 0; i < 2; i++) {
+        wr_subsys_destroy(&sa[i]);
+        wr_subsys_destroy(&sb[i]);
+    }
+    return worst;
+}
+
+/* A radial mode at 50 kHz (m_n = 50 kg) adds 1/(m_n w_n^2) = 2e-13 m/N, 2e-4 of alpha_C: the
+ * force changes by < 0.01 dB over 20 Hz - 5 kHz; but the stability check sees its eigenvalue
+ * (|lambda| >= w_n) and refuses the paper's step. */
+static void wheel_mode_far_above_the_band_changes_nothing(void **state)
+{
+    (void)state;
+    wr_wheel_params rigid, modal;
+    wr_wheel_params_default(&rigid);
+    modal = rigid;
+    modal.n_modes = 1;
+    modal.modes[0] = (wr_wheel_mode){50e3, 50.0, 0.02};
+    double dB = force_change_dB(&modal, &rigid, 20.0);
+    print_message("mode at 50 kHz: largest force change %.2e dB\n", dB);
+    assert_true(dB < 0.01);
+    wr_roughness_input rin = {0};
+    wr_subsys sub[2];
+    assert_int_equal(wr_subsys_track_ss(FX.ss, &sub[0], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&modal, &sub[1], NULL), WR_OK);
+    wr_system_contact c = {1, 0, 0, 0, FX.hz, &rin};
+    wr_system *sys = NULL;
+    assert_int_equal(wr_system_create(2, sub, 1, &c, &sys, NULL), WR_OK);
+    double lmax;
+    wr_error err = {0};
+    assert_int_equal(wr_system_check_step(sys, 0.2 / 20480, &lmax, &err), WR_EINVAL);
+    assert_true(lmax >= 2 * M_PI * 50e3);
+    assert_non_null(strstr(err.msg, "8 states"));
+    assert_int_equal(wr_system_check_step(sys, 2.4 / lmax, NULL, NULL), WR_OK);
+    wr_system_destroy(sys);
+    wr_subsys_destroy(&sub[0]);
+    wr_subsys_destroy(&sub[1]);
+}
+
+/* A primary suspension (1.2 MN/m, lightly damped: 2 kN s/m) with a 2400 kg bogie carrying the
+ * load: above 50 Hz the bogie is isolated and the suspension adds k_s/(M_w w^2) < 2 % to the
+ * wheel's dynamic stiffness. The force is most sensitive at the low end, next to the
+ * wheel-on-track resonance, where the change is ~0.3 dB; asserted: < 0.5 dB. (With a strongly
+ * damped primary, 15 kN s/m, the change at 50 Hz reaches 1.07 dB: the damper's c w is 8 % of
+ * M_w w^2 there.) */
+static void stiff_suspension_with_heavy_bogie_changes_force_well_under_1dB(void **state)
+{
+    (void)state;
+    wr_wheel_params rigid, susp;
+    wr_wheel_params_default(&rigid);
+    full_wheel(&susp);
+    susp.n_modes = 0;
+    susp.c_susp_N_s_m = 2e3;
+    double dB = force_change_dB(&susp, &rigid, 50.0);
+    double dB100 = force_change_dB(&susp, &rigid, 100.0);
+    print_message("suspension and bogie: largest force change above 50 Hz %.3f dB, above "
+                  "100 Hz %.3f dB\n",
+                  dB, dB100);
+    assert_true(dB < 0.5);
+    assert_true(dB100 < dB);
+}
+
+/* Two wheels on a block-diagonal MIMO track (two uncoupled Table 2 tracks) are two single
+ * wheels: non-linear Hertz runs, different roughness at each wheel, against two wr_sim runs.
+ * The dense MIMO derivative sums in another order than the observable form, so the histories
+ * agree to rounding (1e-9 of W over 4096 steps, no loss of contact). */
+static void uncoupled_two_wheel_track_reproduces_two_single_wheels(void **state)
+{
+    (void)state;
+    const wr_ss *blocks[2] = {FX.ss, FX.ss};
+    wr_lss *L = NULL;
+    assert_int_equal(wr_lss_from_ss_blocks(2, blocks, &L, NULL), WR_OK);
+    wr_subsys sub[3];
+    two_wheels_on(L, sub);
+    wr_harmonic_roughness h[2] = {{20e-6, 210.0, 0.1}, {5e-6, 730.0, 1.3}};
+    wr_roughness_input r[2] = {harmonic_input(&h[0]), harmonic_input(&h[1])};
+    wr_system_contact c[2] = {{1, 0, 0, 0, FX.hz, &r[0]}, {2, 0, 0, 1, FX.hz, &r[1]}};
+    wr_system *sys = NULL;
+    assert_int_equal(wr_system_create(3, sub, 2, c, &sys, NULL), WR_OK);
+    wr_driver_params dp;
+    wr_driver_params_default(&dp);
+    wr_driver *d = NULL;
+    assert_int_equal(wr_driver_create(sys, &dp, &d, NULL), WR_OK);
+    static hist two[2];
+    two[0].n = two[1].n = 0;
+    for (size_t k = 0; k < 4096; k++) {
+        assert_int_equal(wr_driver_run(d, 1, NULL, NULL), WR_OK);
+        double f[2];
+        wr_system_contact_state(sys, wr_driver_time(d), wr_driver_state(d), f, NULL);
+        two[0].f[two[0].n++] = f[0];
+        two[1].f[two[1].n++] = f[1];
+    }
+    wr_track_ops ops;
+    wr_track_ops_from_ss(FX.ss, &ops);
+    wr_sim_params sp;
+    wr_sim_params_default(&sp);
+    double worst = 0;
+    for (int j = 0; j < 2; j++) {
+        static hist one;
+        one.n = 0;
+        wr_sim *s = NULL;
+        assert_int_equal(wr_sim_create(&sp, &FX.hz, &ops, &r[j], &s, NULL), WR_OK);
+        assert_int_equal(wr_sim_run(s, 4096, sim_rec, &one), WR_OK);
+        for (size_t k = 0; k < 4096; k++) worst = fmax(worst, fabs(one.f[k] - two[j].f[k]));
+        wr_sim_destroy(s);
+    }
+    wr_contact_stats st;
+    wr_driver_get_stats(d, 1, &st);
+    print_message("uncoupled two-wheel track vs two wr_sim runs: %.2e N (wheel 2: %.5g..%.5g N)\n",
+                  worst, st.min_force_N, st.max_force_N);
+    assert_true(st.min_force_N > 0.0 && st.max_force_N - st.min_force_N > 1e3);
+    assert_true(worst < 1e-9 * 25e3);
+    wr_driver_destroy(d);
+    wr_system_destroy(sys);
+    for (int i = 0; i < 3; i++) wr_subsys_destroy(&sub[i]);
+    wr_lss_destroy(L);
+}
+
+/* ---- errors --------------------------------------------------------------------------------- */
+
+static void system_rejects_bad_wiring_and_parameters(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
+    wp.bogie_mass_kg = 2000.0;
+    wr_subsys sub[3];
+    assert_int_equal(wr_subsys_wheel(&wp, &sub[1], &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "2000 kg"));
+    wp.bogie_mass_kg = 0.0;
+    wp.n_modes = 1;
+    wp.modes[0] = (wr_wheel_mode){-3.0, 10.0, 0.01};
+    assert_int_equal(wr_subsys_wheel(&wp, &sub[1], &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "f_Hz"));
+    wr_wheel_params_default(&wp);
+    assert_int_equal(wr_subsys_track_ss(FX.ss, &sub[0], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &sub[1], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &sub[2], NULL), WR_OK);
+    wr_roughness_input rin = {0};
+    wr_system *sys = NULL;
+    wr_system_contact c = {1, 0, 2, 0, FX.hz, &rin}; /* wheel to wheel */
+    assert_int_equal(wr_system_create(3, sub, 1, &c, &sys, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "floating"));
+    c = (wr_system_contact){1, 0, 0, 0, FX.hz, &rin}; /* wheel 2 left without a contact */
+    assert_int_equal(wr_system_create(3, sub, 1, &c, &sys, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "has no contact"));
+    wr_system_contact c2[2] = {c, c}; /* two contacts on one wheel port */
+    c2[1].wheel = 1;
+    assert_int_equal(wr_system_create(3, sub, 2, c2, &sys, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "already has a contact"));
+    c.track_port = 1;
+    assert_int_equal(wr_system_create(2, sub, 1, &c, &sys, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "port out of range"));
+    for (int i = 0; i < 3; i++) wr_subsys_destroy(&sub[i]);
+    /* a receptance track has no states: eq. (1) works, a time-domain driver is refused */
+    wr_track_model tm;
+    wr_track_model_default(&tm, WR_TRACK_CONTINUOUS);
+    double x = 0.0;
+    assert_int_equal(wr_subsys_track_receptance(&tm, 1, &x, &sub[0], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &sub[1], NULL), WR_OK);
+    c = (wr_system_contact){1, 0, 0, 0, FX.hz, &rin};
+    assert_int_equal(wr_system_create(2, sub, 1, &c, &sys, NULL), WR_OK);
+    wr_driver_params dp;
+    wr_driver_params_default(&dp);
+    wr_driver *d = NULL;
+    assert_int_equal(wr_driver_create(sys, &dp, &d, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "fitted"));
+    assert_null(d);
+    wr_system_destroy(sys);
+    for (int i = 0; i < 2; i++) wr_subsys_destroy(&sub[i]);
+    wr_subsys_destroy(NULL);
+    wr_system_destroy(NULL);
+    wr_driver_destroy(NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -539,6 +882,13 @@ int main(void)
         cmocka_unit_test(transfer_rejects_a_distance_on_a_rational_track),
         cmocka_unit_test(wheels_100m_apart_behave_as_single_wheels),
         cmocka_unit_test(second_wheel_lowers_the_pinned_pinned_peak),
+        cmocka_unit_test(wheel_receptance_closed_form_equals_its_state_space),
+        cmocka_unit_test(wheel_assembly_equilibrium_stays_put),
+        cmocka_unit_test(modal_wheel_eq1_equals_linear_time_domain),
+        cmocka_unit_test(wheel_mode_far_above_the_band_changes_nothing),
+        cmocka_unit_test(stiff_suspension_with_heavy_bogie_changes_force_well_under_1dB),
+        cmocka_unit_test(uncoupled_two_wheel_track_reproduces_two_single_wheels),
+        cmocka_unit_test(system_rejects_bad_wiring_and_parameters),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
