@@ -21,5 +21,6 @@
 #include "wrsim/random.h"
 #include "wrsim/track_transfer.h"
 #include "wrsim/system.h"
+#include "wrsim/fit_mimo.h"
 
 #endif

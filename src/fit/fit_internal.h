@@ -49,6 +49,22 @@ double complex wr_fit_poly_eval(int deg, const double *c, int monic, double comp
 /* Roots of the monic polynomial of degree n (wr_tf_poles). */
 int wr_fit_poly_roots(int n, const double *a, double complex *roots, wr_error *err);
 
+/* Vector-fitting building blocks shared by the SISO (vecfit.c) and the common-pole MIMO
+ * (vecfit_mimo.c) kernels. A pole with Im p > 0 and pair = 1 stands for the conjugate pair. */
+#define WR_VF_MAX_POLES 96 /* the most poles wr_vf_relocate takes (>= WR_MIMO_MAX_POLES) */
+typedef struct wr_vf_pole {
+    double complex p;
+    int pair;
+} wr_vf_pole;
+/* The N real basis functions at s: 1/(s-p) for a real pole, 1/(s-p) + 1/(s-p*) and
+ * i/(s-p) - i/(s-p*) for a pair. */
+void wr_vf_basis(int ns, const wr_vf_pole *P, double complex s, double complex *phi);
+/* Starting poles over [wmin, wmax] (scaled rad/s); returns their count (pairs + real). */
+int wr_vf_start_poles(int N, double wmin, double wmax, wr_vf_pole *P);
+/* New poles = zeros of sigma (eig(A_r - b_r ct'/dt)), flipped stable, sorted; H: N*N work. */
+int wr_vf_relocate(int N, int *ns, wr_vf_pole *P, const double *ct, double dt, double *H,
+                   wr_error *err);
+
 int wr_fit_invfreqs(const wr_fit_params *p, wr_fit_data *d, wr_fit_scaled *out,
                     wr_error *err);
 int wr_fit_vector(const wr_fit_params *p, wr_fit_data *d, wr_fit_scaled *out, wr_error *err);

@@ -30,13 +30,7 @@
 #define WR_VF_DT_MIN 1e-8        /* relaxed dt below this: fall back to dt = 1 */
 #define WR_VF_START_DAMPING 0.01 /* starting poles: Re p = -0.01 Im p */
 
-typedef struct vf_pole {
-    double complex p; /* Im p > 0 for a pair (the conjugate is implied) */
-    int pair;
-} vf_pole;
-
-/* The N real basis functions at s. */
-static void basis(int ns, const vf_pole *P, double complex s, double complex *phi)
+void wr_vf_basis(int ns, const wr_vf_pole *P, double complex s, double complex *phi)
 {
     int c = 0;
     for (int i = 0; i < ns; i++) {
@@ -53,14 +47,31 @@ static void basis(int ns, const vf_pole *P, double complex s, double complex *ph
 
 static int cmp_pole(const void *x, const void *y)
 {
-    const vf_pole *a = x, *b = y;
+    const wr_vf_pole *a = x, *b = y;
     if (cimag(a->p) != cimag(b->p))
         return cimag(a->p) < cimag(b->p) ? -1 : 1;
     return creal(a->p) < creal(b->p) ? -1 : (creal(a->p) > creal(b->p));
 }
 
+int wr_vf_start_poles(int N, double wmin, double wmax, wr_vf_pole *P)
+{
+    int ns = 0, npair = N / 2;
+    for (int i = 0; i < npair; i++) {
+        double t = npair > 1 ? (double)i / (npair - 1) : 0.5;
+        double b = wmin * pow(wmax / wmin, t);
+        P[ns].p = CMPLX(-WR_VF_START_DAMPING * b, b);
+        P[ns++].pair = 1;
+    }
+    if (N % 2) {
+        P[ns].p = -sqrt(wmin * wmax);
+        P[ns++].pair = 0;
+    }
+    qsort(P, (size_t)ns, sizeof *P, cmp_pole);
+    return ns;
+}
+
 /* Solve the pole-identification problem; ct receives N values, *dt the constant. */
-static int identify(wr_fit_data *d, int N, int ns, const vf_pole *P, double complex *phi,
+static int identify(wr_fit_data *d, int N, int ns, const wr_vf_pole *P, double complex *phi,
                     double *x, double *ct, double *dt, wr_error *err)
 {
     int rc, K = d->K;
@@ -77,7 +88,7 @@ static int identify(wr_fit_data *d, int N, int ns, const vf_pole *P, double comp
         double scale = sqrt(hn) / K;
         for (int k = 0; k < K; k++) {
             double w = sqrt(d->wt[k]);
-            basis(ns, P, d->s[k], phi);
+            wr_vf_basis(ns, P, d->s[k], phi);
             for (int j = 0; j < cols; j++) {
                 double complex v = j < N ? phi[j] : j < 2 * N ? -d->h[k] * phi[j - N] : -d->h[k];
                 d->M[(size_t)j * (size_t)rows + (size_t)k] = w * creal(v);
@@ -101,11 +112,10 @@ static int identify(wr_fit_data *d, int N, int ns, const vf_pole *P, double comp
     return WR_OK;
 }
 
-/* Zeros of sigma -> new poles (flipped into the left half-plane), sorted. */
-static int relocate(int N, int *ns, vf_pole *P, const double *ct, double dt, double *H,
+int wr_vf_relocate(int N, int *ns, wr_vf_pole *P, const double *ct, double dt, double *H,
                     wr_error *err)
 {
-    double wr[WR_TF_MAX_ORDER], wi[WR_TF_MAX_ORDER], b[WR_TF_MAX_ORDER];
+    double wr[WR_VF_MAX_POLES], wi[WR_VF_MAX_POLES], b[WR_VF_MAX_POLES];
     memset(H, 0, (size_t)N * (size_t)N * sizeof *H);
     int c = 0;
     for (int i = 0; i < *ns; i++) {
@@ -149,33 +159,21 @@ static int relocate(int N, int *ns, vf_pole *P, const double *ct, double dt, dou
 int wr_fit_vector(const wr_fit_params *p, wr_fit_data *d, wr_fit_scaled *out, wr_error *err)
 {
     int rc, N = p->n, K = d->K, ns = 0;
-    vf_pole P[WR_TF_MAX_ORDER], Pold[WR_TF_MAX_ORDER];
+    wr_vf_pole P[WR_TF_MAX_ORDER], Pold[WR_TF_MAX_ORDER];
     double x[2 * WR_TF_MAX_ORDER + 1], ct[WR_TF_MAX_ORDER], dt;
     double complex phi[WR_TF_MAX_ORDER];
     double *Hm = malloc((size_t)N * (size_t)N * sizeof *Hm);
     if (!Hm)
         return wr_error_set(err, WR_ENOMEM, "vector fitting: out of memory");
 
-    double wmin = cimag(d->s[0]), wmax = cimag(d->s[K - 1]);
-    int npair = N / 2;
-    for (int i = 0; i < npair; i++) {
-        double t = npair > 1 ? (double)i / (npair - 1) : 0.5;
-        double b = wmin * pow(wmax / wmin, t);
-        P[ns].p = CMPLX(-WR_VF_START_DAMPING * b, b);
-        P[ns++].pair = 1;
-    }
-    if (N % 2) {
-        P[ns].p = -sqrt(wmin * wmax);
-        P[ns++].pair = 0;
-    }
-    qsort(P, (size_t)ns, sizeof *P, cmp_pole);
+    ns = wr_vf_start_poles(N, cimag(d->s[0]), cimag(d->s[K - 1]), P);
 
     out->iterations = 0;
     for (int it = 0; it < p->vf_iter; it++) {
         int ns_old = ns;
         memcpy(Pold, P, (size_t)ns * sizeof *P);
         if ((rc = identify(d, N, ns, P, phi, x, ct, &dt, err)) ||
-            (rc = relocate(N, &ns, P, ct, dt, Hm, err)))
+            (rc = wr_vf_relocate(N, &ns, P, ct, dt, Hm, err)))
             goto fail;
         out->iterations++;
         double move = ns == ns_old ? 0.0 : HUGE_VAL;
@@ -188,7 +186,7 @@ int wr_fit_vector(const wr_fit_params *p, wr_fit_data *d, wr_fit_scaled *out, wr
     /* Residues with the final poles. */
     for (int k = 0; k < K; k++) {
         double w = sqrt(d->wt[k]);
-        basis(ns, P, d->s[k], phi);
+        wr_vf_basis(ns, P, d->s[k], phi);
         for (int j = 0; j < N; j++) {
             d->M[(size_t)j * (size_t)(2 * K) + (size_t)k] = w * creal(phi[j]);
             d->M[(size_t)j * (size_t)(2 * K) + (size_t)(K + k)] = w * cimag(phi[j]);
