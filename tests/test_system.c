@@ -812,6 +812,79 @@ static void uncoupled_two_wheel_track_reproduces_two_single_wheels(void **state)
     wr_lss_destroy(L);
 }
 
+/* The whole chain for several wheels in the time domain: the continuous track's 2 x 2
+ * receptance (2.5 m apart) fitted with 30 common poles, realised as one 60-state, 2-port state
+ * space, two wheels on it with linearised contacts. (a) The linear time domain equals eq. (1)
+ * of the same fitted system line by line (1e-4, as above). (b) Eq. (1) with the fitted track
+ * is within the fit error of eq. (1) with the exact receptances (asserted: 1.5 dB). */
+static void fitted_two_port_track_carries_two_wheels_in_the_time_domain(void **state)
+{
+    (void)state;
+    wr_track_model tm;
+    wr_track_model_default(&tm, WR_TRACK_CONTINUOUS);
+    const double x[2] = {0.0, 2.5};
+    enum { NK = 120 };
+    static double f[NK];
+    static double complex h[4 * NK];
+    wr_subsys exact[3];
+    assert_int_equal(wr_subsys_track_receptance(&tm, 2, x, &exact[0], NULL), WR_OK);
+    for (int k = 0; k < NK; k++) {
+        f[k] = 20.0 * pow(250.0, k / (NK - 1.0));
+        assert_int_equal(exact[0].ops->freqresp(exact[0].self, 2 * M_PI * f[k], h + 4 * k, NULL),
+                         WR_OK);
+    }
+    wr_mimo_fit_params p;
+    wr_mimo_fit_params_default(&p);
+    p.n_poles = 30;
+    wr_mimo_fit *m = NULL;
+    assert_int_equal(wr_mimo_fit_create(&p, 2, NK, f, h, &m, NULL), WR_OK);
+    wr_passivity_report rep;
+    assert_int_equal(wr_mimo_fit_check_passivity(m, 20.0, 5000.0, 200, &rep, NULL), WR_OK);
+    assert_true(rep.passive); /* passive in the band it is used in */
+    wr_lss *L = NULL;
+    assert_int_equal(wr_mimo_fit_realise(m, &L, NULL), WR_OK);
+    wr_subsys sub[3];
+    two_wheels_on(L, sub);
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
+    assert_int_equal(wr_subsys_wheel(&wp, &exact[1], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &exact[2], NULL), WR_OK);
+    const double freqs[] = {95.0, 480.0, 1250.0};
+    double worst_td = 0, worst_fit = 0;
+    for (int i = 0; i < 3; i++) {
+        const double fq = freqs[i], R = 1e-6;
+        wr_harmonic_roughness h1 = {R, fq, 0.0}, h2 = {R, fq, -2 * M_PI * fq * 2.5 / 30.0};
+        wr_roughness_input r1 = harmonic_input(&h1), r2 = harmonic_input(&h2);
+        wr_system_contact c[2] = {{1, 0, 0, 0, FX.lin, &r1}, {2, 0, 0, 1, FX.lin, &r2}};
+        wr_system *sys = NULL, *sx = NULL;
+        assert_int_equal(wr_system_create(3, sub, 2, c, &sys, NULL), WR_OK);
+        assert_int_equal(wr_system_create(3, exact, 2, c, &sx, NULL), WR_OK);
+        double complex Rv[2] = {R, R * cexp(CMPLX(0.0, h2.phase_rad))}, Ff[2], Fx[2], Ft[2];
+        assert_int_equal(wr_system_eq1(sys, fq, Rv, Ff, NULL, NULL, NULL, NULL), WR_OK);
+        assert_int_equal(wr_system_eq1(sx, fq, Rv, Fx, NULL, NULL, NULL, NULL), WR_OK);
+        harmonic_amplitudes(sys, fq, Ft);
+        for (int j = 0; j < 2; j++) {
+            double etd = cabs(Ft[j] - Ff[j]) / cabs(Ff[j]);
+            double efit = fabs(20 * log10(cabs(Ff[j] / Fx[j])));
+            print_message("%6.0f Hz wheel %d: |F| exact %.5g N, fitted %.5g N (%.2f dB), time "
+                          "domain rel %.1e\n",
+                          fq, j + 1, cabs(Fx[j]), cabs(Ff[j]), efit, etd);
+            worst_td = fmax(worst_td, etd);
+            worst_fit = fmax(worst_fit, efit);
+        }
+        wr_system_destroy(sys);
+        wr_system_destroy(sx);
+    }
+    assert_true(worst_td < 1e-4);
+    assert_true(worst_fit < 1.5);
+    for (int i = 0; i < 3; i++) {
+        wr_subsys_destroy(&sub[i]);
+        wr_subsys_destroy(&exact[i]);
+    }
+    wr_lss_destroy(L);
+    wr_mimo_fit_destroy(m);
+}
+
 /* ---- errors --------------------------------------------------------------------------------- */
 
 static void system_rejects_bad_wiring_and_parameters(void **state)
@@ -888,6 +961,7 @@ int main(void)
         cmocka_unit_test(wheel_mode_far_above_the_band_changes_nothing),
         cmocka_unit_test(stiff_suspension_with_heavy_bogie_changes_force_well_under_1dB),
         cmocka_unit_test(uncoupled_two_wheel_track_reproduces_two_single_wheels),
+        cmocka_unit_test(fitted_two_port_track_carries_two_wheels_in_the_time_domain),
         cmocka_unit_test(system_rejects_bad_wiring_and_parameters),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
