@@ -156,10 +156,11 @@ static void discrete_track_two_port_fit_is_accurate_and_its_passivity_reported(v
     const double x[2] = {0.3, 2.8};
     wr_subsys tr;
     assert_int_equal(wr_subsys_track_receptance(&tm, 2, x, &tr, NULL), WR_OK);
-    static double f[K];
-    static double complex h[4 * K];
-    for (int k = 0; k < K; k++) {
-        f[k] = 20.0 * pow(250.0, k / (K - 1.0));
+    enum { KD = 80 }; /* enough for 30 poles; each point costs 3 method-B quadratures */
+    static double f[KD];
+    static double complex h[4 * KD];
+    for (int k = 0; k < KD; k++) {
+        f[k] = 20.0 * pow(250.0, k / (KD - 1.0));
         assert_int_equal(tr.ops->freqresp(tr.self, 2 * M_PI * f[k], h + 4 * k, NULL), WR_OK);
     }
     wr_mimo_fit_params p;
@@ -167,12 +168,12 @@ static void discrete_track_two_port_fit_is_accurate_and_its_passivity_reported(v
     p.n_poles = 30;
     wr_mimo_fit *m = NULL;
     wr_error err = {0};
-    assert_int_equal(wr_mimo_fit_create(&p, 2, K, f, h, &m, &err), WR_OK);
+    assert_int_equal(wr_mimo_fit_create(&p, 2, KD, f, h, &m, &err), WR_OK);
     print_message("discrete 2-port, 30 poles: rms %.3f dB (max %.2f), rms %.2f deg\n", m->rms_dB,
                   m->max_dB, m->rms_deg);
     assert_true(m->rms_dB < 1.0);
     wr_passivity_report rep;
-    int rc = wr_mimo_fit_enforce_passivity(m, K, f, h, 20.0, 20e3, 400, 10, &rep, &err);
+    int rc = wr_mimo_fit_enforce_passivity(m, KD, f, h, 20.0, 20e3, 400, 10, &rep, &err);
     print_message("passivity 20 Hz-20 kHz: before %s (%d of %d frequencies, worst %.3g at %.0f "
                   "Hz); %s after %d passes; fit rms %.3f -> %.3f dB\n",
                   rep.n_violations ? "violated" : "passive", rep.n_violations, rep.n_checked,
@@ -214,5 +215,7 @@ int main(void)
         cmocka_unit_test(discrete_track_two_port_fit_is_accurate_and_its_passivity_reported),
         cmocka_unit_test(mimo_fit_rejects_bad_input),
     };
+    /* WR_TEST_FILTER=pattern: run only the matching tests (developer use) */
+    if (getenv("WR_TEST_FILTER")) cmocka_set_test_filter(getenv("WR_TEST_FILTER"));
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

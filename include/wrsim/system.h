@@ -74,7 +74,8 @@ typedef struct wr_subsys {
     int siso_obs4, rigid;
     const wr_subsys_ops *ops;
     void *self;             /* owned by the subsystem: wr_subsys_destroy frees it */
-    const void *borrowed;   /* kind-specific borrowed model (WR_SUBSYS_TRACK_SS: the wr_ss) */
+    const void *borrowed;   /* kind-specific model: WR_SUBSYS_TRACK_SS the wr_ss (borrowed),
+                               TRACK_LSS its wr_lss copy, WHEEL its wr_wheel_params */
 } wr_subsys;
 
 /* Frees s->self (through ops->destroy) and clears *s; NULL or an empty subsystem: no-op. */

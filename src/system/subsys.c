@@ -170,24 +170,46 @@ int wr_lss_from_ss_blocks(int k, const wr_ss *const *ss, wr_lss **out, wr_error 
     return WR_OK;
 }
 
+/* A MIMO track subsystem: its own copy of the model and, per row of A and B, the range of
+ * columns holding non-zeros (a fitted model's A is block-diagonal, B has one entry per row), so
+ * the derivative skips the zeros; skipping s += 0 * x changes no result. */
+typedef struct lss_track {
+    wr_lss *m;
+    int *lo, *hi; /* n each for A, then n each for B */
+} lss_track;
+
 static void lss_deriv(const void *self, double t, const double *x, const double *u, double *dx)
 {
     (void)t;
-    const wr_lss *m = self;
+    const lss_track *L = self;
+    const wr_lss *m = L->m;
     const int n = m->n, p = m->p;
     for (int i = 0; i < n; i++) {
         const double *Ai = m->A + (size_t)i * n, *Bi = m->B + (size_t)i * p;
         double s = 0.0;
-        for (int j = 0; j < n; j++) s += Ai[j] * x[j];
-        for (int q = 0; q < p; q++) s += Bi[q] * u[q];
+        for (int j = L->lo[i]; j < L->hi[i]; j++) s += Ai[j] * x[j];
+        for (int q = L->lo[n + i]; q < L->hi[n + i]; q++) s += Bi[q] * u[q];
         dx[i] = s;
+    }
+}
+
+/* [lo, hi): the columns of row i of the rows x cols matrix M between its first and last
+ * non-zero (lo = hi = 0 for a zero row). */
+static void nonzero_range(const double *M, int rows, int cols, int *lo, int *hi)
+{
+    for (int i = 0; i < rows; i++) {
+        int a = 0, b = cols;
+        while (a < cols && M[(size_t)i * cols + a] == 0.0) a++;
+        while (b > a && M[(size_t)i * cols + b - 1] == 0.0) b--;
+        lo[i] = a < b ? a : 0;
+        hi[i] = a < b ? b : 0;
     }
 }
 
 static void lss_output(const void *self, double t, const double *x, double *y)
 {
     (void)t;
-    const wr_lss *m = self;
+    const wr_lss *m = ((const lss_track *)self)->m;
     for (int a = 0; a < m->p; a++) {
         const double *Ca = m->C + (size_t)a * m->n;
         double s = 0.0;
@@ -200,7 +222,7 @@ static int lss_equilibrium(const void *self, const double *u, const double *y, d
                            wr_error *err)
 {
     (void)y;
-    const wr_lss *m = self;
+    const wr_lss *m = ((const lss_track *)self)->m;
     const int n = m->n;
     double *M = malloc(sizeof(double) * (size_t)n * (size_t)n);
     lapack_int *piv = malloc(sizeof *piv * (size_t)n);
@@ -225,10 +247,17 @@ done:
 
 static int lss_freqresp_cb(const void *self, double omega, double complex *H, wr_error *err)
 {
-    return wr_lss_freqresp(self, omega, H, err);
+    return wr_lss_freqresp(((const lss_track *)self)->m, omega, H, err);
 }
 
-static void lss_free(void *self) { wr_lss_destroy(self); }
+static void lss_free(void *self)
+{
+    lss_track *L = self;
+    if (!L) return;
+    wr_lss_destroy(L->m);
+    free(L->lo);
+    free(L);
+}
 
 static const wr_subsys_ops lss_track_ops = {lss_deriv, lss_output, lss_equilibrium,
                                             lss_freqresp_cb, NULL, lss_free};
@@ -253,15 +282,25 @@ int wr_subsys_track_lss(const wr_lss *m, wr_subsys *out, wr_error *err)
                               wr[i], wi[i]);
     free(buf);
     if (rc) return rc;
-    wr_lss *c = NULL;
-    if ((rc = wr_lss_create(n, m->p, &c, err))) return rc;
-    memcpy(c->A, m->A, sizeof(double) * (size_t)n * (size_t)(n + 2 * m->p));
+    lss_track *L = calloc(1, sizeof *L);
+    if (!L || !(L->lo = malloc(sizeof(int) * (size_t)(4 * n)))) {
+        free(L);
+        return wr_error_set(err, WR_ENOMEM, "out of memory");
+    }
+    L->hi = L->lo + 2 * n;
+    if ((rc = wr_lss_create(n, m->p, &L->m, err))) {
+        lss_free(L);
+        return rc;
+    }
+    memcpy(L->m->A, m->A, sizeof(double) * (size_t)n * (size_t)(n + 2 * m->p));
+    nonzero_range(L->m->A, n, n, L->lo, L->hi);
+    nonzero_range(L->m->B, n, m->p, L->lo + n, L->hi + n);
     out->kind = WR_SUBSYS_TRACK_LSS;
     out->nstate = n;
     out->nport = m->p;
     out->ops = &lss_track_ops;
-    out->self = c;
-    out->borrowed = c;
+    out->self = L;
+    out->borrowed = L->m;
     return WR_OK;
 }
 
