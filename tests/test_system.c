@@ -885,6 +885,72 @@ static void fitted_two_port_track_carries_two_wheels_in_the_time_domain(void **s
     wr_mimo_fit_destroy(m);
 }
 
+/* Rail roughness delayed to the second wheel: r_2(t) = r(t - tau) exactly for a function and a
+ * sampled input; on an uncoupled two-wheel track with tau a whole number of steps, wheel 2's
+ * force history is wheel 1's shifted by tau (after wheel 2 has seen the same roughness from the
+ * same equilibrium: both start at the static state, r = 0 before the profile reaches them). */
+static void delayed_rail_roughness_shifts_the_second_wheel(void **state)
+{
+    (void)state;
+    const double dt = 0.2 / 20480, tau = 300 * dt;
+    static double smp[4096];
+    for (int k = 0; k < 4096; k++) smp[k] = k < 200 ? 0.0 : 30e-6 * sin(2 * M_PI * 0.004 * (k - 200));
+    wr_roughness_input rs = {0};
+    rs.samples_m = smp;
+    rs.n_samples = 4096;
+    rs.sample_dt_s = 0.5 * dt;
+    wr_harmonic_roughness hh = {10e-6, 333.0, 0.2};
+    wr_roughness_input rf = harmonic_input(&hh);
+    wr_delayed_roughness ds, df;
+    wr_roughness_input r2s, r2f;
+    assert_int_equal(wr_roughness_delay(&rs, tau, &ds, &r2s, NULL), WR_OK);
+    assert_int_equal(wr_roughness_delay(&rf, tau, &df, &r2f, NULL), WR_OK);
+    for (int k = 0; k < 50; k++) {
+        double t = 0.37e-3 * k;
+        assert_true(wr_roughness_eval(&r2f, t) == wr_roughness_eval(&rf, t - tau));
+        assert_true(fabs(wr_roughness_eval(&r2s, t) - wr_roughness_eval(&rs, t - tau)) < 1e-18);
+    }
+    wr_error err = {0};
+    assert_int_equal(wr_roughness_delay(&rs, NAN, &ds, &r2s, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "delay"));
+    assert_int_equal(wr_roughness_delay(&rs, tau, &ds, &r2s, NULL), WR_OK);
+
+    const wr_ss *blocks[2] = {FX.ss, FX.ss};
+    wr_lss *L = NULL;
+    assert_int_equal(wr_lss_from_ss_blocks(2, blocks, &L, NULL), WR_OK);
+    wr_subsys sub[3];
+    two_wheels_on(L, sub);
+    wr_system_contact c[2] = {{1, 0, 0, 0, FX.hz, &rs}, {2, 0, 0, 1, FX.hz, &r2s}};
+    wr_system *sys = NULL;
+    assert_int_equal(wr_system_create(3, sub, 2, c, &sys, NULL), WR_OK);
+    wr_driver_params dp;
+    wr_driver_params_default(&dp);
+    wr_driver *d = NULL;
+    assert_int_equal(wr_driver_create(sys, &dp, &d, NULL), WR_OK);
+    static double f1[1800], f2[1800];
+    for (int k = 0; k < 1800; k++) {
+        double f[2];
+        assert_int_equal(wr_driver_run(d, 1, NULL, NULL), WR_OK);
+        wr_system_contact_state(sys, wr_driver_time(d), wr_driver_state(d), f, NULL);
+        f1[k] = f[0];
+        f2[k] = f[1];
+    }
+    double worst = 0, range = 0;
+    for (int k = 0; k + 300 < 1800; k++) {
+        worst = fmax(worst, fabs(f2[k + 300] - f1[k]));
+        range = fmax(range, fabs(f1[k] - 25e3));
+    }
+    print_message("delayed wheel 2 vs wheel 1 shifted by %.0f steps: %.2e N (dynamic force up to "
+                  "%.0f N)\n",
+                  tau / dt, worst, range);
+    assert_true(range > 1e3);
+    assert_true(worst < 1e-6 * range); /* rounding of t - tau in the interpolation only */
+    wr_driver_destroy(d);
+    wr_system_destroy(sys);
+    for (int i = 0; i < 3; i++) wr_subsys_destroy(&sub[i]);
+    wr_lss_destroy(L);
+}
+
 /* ---- errors --------------------------------------------------------------------------------- */
 
 static void system_rejects_bad_wiring_and_parameters(void **state)
@@ -962,6 +1028,7 @@ int main(void)
         cmocka_unit_test(stiff_suspension_with_heavy_bogie_changes_force_well_under_1dB),
         cmocka_unit_test(uncoupled_two_wheel_track_reproduces_two_single_wheels),
         cmocka_unit_test(fitted_two_port_track_carries_two_wheels_in_the_time_domain),
+        cmocka_unit_test(delayed_rail_roughness_shifts_the_second_wheel),
         cmocka_unit_test(system_rejects_bad_wiring_and_parameters),
     };
     /* WR_TEST_FILTER=pattern: run only the matching tests (developer use) */

@@ -135,6 +135,22 @@ double complex wr_wheel_receptance(const wr_wheel_params *p, double omega_rad_s)
 /* Wheel assembly: states [x_w, v_w, (q_n, qdot_n)..., (x_b, v_b)], one port y = x_w + sum q_n. */
 int wr_subsys_wheel(const wr_wheel_params *p, wr_subsys *out, wr_error *err);
 
+/* ---- roughness at several wheels --------------------------------------------------------------- */
+
+/* Rail roughness reaches wheel j (at x_j, travelling at V) delayed by tau_j = (x_j - x_1)/V:
+ * r_j(t) = r(t - tau_j). For a sampled input the result is the same samples with t0 moved by
+ * delay_s (exact, and still aligned with the RK4 stages when delay_s is a multiple of dt/2);
+ * for a function input it is the function wr_roughness_delayed over *ctx. src (and ctx) must
+ * outlive out. Wheel roughness is instead an independent input per contact. */
+typedef struct wr_delayed_roughness {
+    const wr_roughness_input *src;
+    double delay_s;
+} wr_delayed_roughness;
+
+double wr_roughness_delayed(const void *ctx, double t_s); /* ctx: wr_delayed_roughness */
+int wr_roughness_delay(const wr_roughness_input *src, double delay_s, wr_delayed_roughness *ctx,
+                       wr_roughness_input *out, wr_error *err);
+
 /* ---- the system ---------------------------------------------------------------------------- */
 
 typedef struct wr_system_contact {

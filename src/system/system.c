@@ -497,6 +497,30 @@ done:
     return rc;
 }
 
+double wr_roughness_delayed(const void *ctx, double t)
+{
+    const wr_delayed_roughness *d = ctx;
+    return wr_roughness_eval(d->src, t - d->delay_s);
+}
+
+int wr_roughness_delay(const wr_roughness_input *src, double delay_s, wr_delayed_roughness *ctx,
+                       wr_roughness_input *out, wr_error *err)
+{
+    int rc;
+    if (!src || !ctx || !out) return wr_error_set(err, WR_EINVAL, "delayed roughness: NULL input");
+    if ((rc = wr_check_finite(err, "roughness delay", delay_s, "s"))) return rc;
+    *out = *src;
+    ctx->src = src;
+    ctx->delay_s = delay_s;
+    if (src->fn) {
+        out->fn = wr_roughness_delayed;
+        out->ctx = ctx;
+    } else {
+        out->t0_s = src->t0_s + delay_s;
+    }
+    return WR_OK;
+}
+
 static int system_ode_rhs(void *ctx, double t, const double *x, double *dx)
 {
     wr_system_rhs(ctx, t, x, dx, NULL);
