@@ -760,32 +760,45 @@ static void stiff_suspension_with_heavy_bogie_changes_force_well_under_1dB(void 
  * wheels: non-linear Hertz runs, different roughness at each wheel, against two wr_sim runs.
  * The dense MIMO derivative sums in another order than the observable form, so the histories
  * agree to rounding (1e-9 of W over 4096 steps, no loss of contact). */
-static void uncoupled_two_wheel_track_reproduces_two_single_wheels(void **state)
+/* Two rigid wheels with Hertz contacts on the uncoupled (block-diagonal) two-Table-2 track:
+ * run n steps from equilibrium, recording the forces after each step and wheel 2's stats. */
+static void run_uncoupled_pair(const wr_roughness_input *r1, const wr_roughness_input *r2,
+                               size_t n, double *f1, double *f2, wr_contact_stats *st2)
 {
-    (void)state;
     const wr_ss *blocks[2] = {FX.ss, FX.ss};
     wr_lss *L = NULL;
     assert_int_equal(wr_lss_from_ss_blocks(2, blocks, &L, NULL), WR_OK);
     wr_subsys sub[3];
     two_wheels_on(L, sub);
-    wr_harmonic_roughness h[2] = {{20e-6, 210.0, 0.1}, {5e-6, 730.0, 1.3}};
-    wr_roughness_input r[2] = {harmonic_input(&h[0]), harmonic_input(&h[1])};
-    wr_system_contact c[2] = {{1, 0, 0, 0, FX.hz, &r[0]}, {2, 0, 0, 1, FX.hz, &r[1]}};
+    wr_system_contact c[2] = {{1, 0, 0, 0, FX.hz, r1}, {2, 0, 0, 1, FX.hz, r2}};
     wr_system *sys = NULL;
     assert_int_equal(wr_system_create(3, sub, 2, c, &sys, NULL), WR_OK);
     wr_driver_params dp;
     wr_driver_params_default(&dp);
     wr_driver *d = NULL;
     assert_int_equal(wr_driver_create(sys, &dp, &d, NULL), WR_OK);
-    static hist two[2];
-    two[0].n = two[1].n = 0;
-    for (size_t k = 0; k < 4096; k++) {
-        assert_int_equal(wr_driver_run(d, 1, NULL, NULL), WR_OK);
+    for (size_t k = 0; k < n; k++) {
         double f[2];
+        assert_int_equal(wr_driver_run(d, 1, NULL, NULL), WR_OK);
         wr_system_contact_state(sys, wr_driver_time(d), wr_driver_state(d), f, NULL);
-        two[0].f[two[0].n++] = f[0];
-        two[1].f[two[1].n++] = f[1];
+        f1[k] = f[0];
+        f2[k] = f[1];
     }
+    wr_driver_get_stats(d, 1, st2);
+    wr_driver_destroy(d);
+    wr_system_destroy(sys);
+    for (int i = 0; i < 3; i++) wr_subsys_destroy(&sub[i]);
+    wr_lss_destroy(L);
+}
+
+static void uncoupled_two_wheel_track_reproduces_two_single_wheels(void **state)
+{
+    (void)state;
+    wr_harmonic_roughness h[2] = {{20e-6, 210.0, 0.1}, {5e-6, 730.0, 1.3}};
+    wr_roughness_input r[2] = {harmonic_input(&h[0]), harmonic_input(&h[1])};
+    static hist two[2];
+    wr_contact_stats st;
+    run_uncoupled_pair(&r[0], &r[1], 4096, two[0].f, two[1].f, &st);
     wr_track_ops ops;
     wr_track_ops_from_ss(FX.ss, &ops);
     wr_sim_params sp;
@@ -800,16 +813,10 @@ static void uncoupled_two_wheel_track_reproduces_two_single_wheels(void **state)
         for (size_t k = 0; k < 4096; k++) worst = fmax(worst, fabs(one.f[k] - two[j].f[k]));
         wr_sim_destroy(s);
     }
-    wr_contact_stats st;
-    wr_driver_get_stats(d, 1, &st);
     print_message("uncoupled two-wheel track vs two wr_sim runs: %.2e N (wheel 2: %.5g..%.5g N)\n",
                   worst, st.min_force_N, st.max_force_N);
     assert_true(st.min_force_N > 0.0 && st.max_force_N - st.min_force_N > 1e3);
     assert_true(worst < 1e-9 * 25e3);
-    wr_driver_destroy(d);
-    wr_system_destroy(sys);
-    for (int i = 0; i < 3; i++) wr_subsys_destroy(&sub[i]);
-    wr_lss_destroy(L);
 }
 
 /* The whole chain for several wheels in the time domain: the continuous track's 2 x 2
@@ -915,26 +922,9 @@ static void delayed_rail_roughness_shifts_the_second_wheel(void **state)
     assert_non_null(strstr(err.msg, "delay"));
     assert_int_equal(wr_roughness_delay(&rs, tau, &ds, &r2s, NULL), WR_OK);
 
-    const wr_ss *blocks[2] = {FX.ss, FX.ss};
-    wr_lss *L = NULL;
-    assert_int_equal(wr_lss_from_ss_blocks(2, blocks, &L, NULL), WR_OK);
-    wr_subsys sub[3];
-    two_wheels_on(L, sub);
-    wr_system_contact c[2] = {{1, 0, 0, 0, FX.hz, &rs}, {2, 0, 0, 1, FX.hz, &r2s}};
-    wr_system *sys = NULL;
-    assert_int_equal(wr_system_create(3, sub, 2, c, &sys, NULL), WR_OK);
-    wr_driver_params dp;
-    wr_driver_params_default(&dp);
-    wr_driver *d = NULL;
-    assert_int_equal(wr_driver_create(sys, &dp, &d, NULL), WR_OK);
     static double f1[1800], f2[1800];
-    for (int k = 0; k < 1800; k++) {
-        double f[2];
-        assert_int_equal(wr_driver_run(d, 1, NULL, NULL), WR_OK);
-        wr_system_contact_state(sys, wr_driver_time(d), wr_driver_state(d), f, NULL);
-        f1[k] = f[0];
-        f2[k] = f[1];
-    }
+    wr_contact_stats st;
+    run_uncoupled_pair(&rs, &r2s, 1800, f1, f2, &st);
     double worst = 0, range = 0;
     for (int k = 0; k + 300 < 1800; k++) {
         worst = fmax(worst, fabs(f2[k + 300] - f1[k]));
@@ -945,10 +935,6 @@ static void delayed_rail_roughness_shifts_the_second_wheel(void **state)
                   tau / dt, worst, range);
     assert_true(range > 1e3);
     assert_true(worst < 1e-6 * range); /* rounding of t - tau in the interpolation only */
-    wr_driver_destroy(d);
-    wr_system_destroy(sys);
-    for (int i = 0; i < 3; i++) wr_subsys_destroy(&sub[i]);
-    wr_lss_destroy(L);
 }
 
 /* ---- errors --------------------------------------------------------------------------------- */
