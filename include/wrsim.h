@@ -20,5 +20,8 @@
 #include "wrsim/defect.h"
 #include "wrsim/random.h"
 #include "wrsim/noise.h"
+#include "wrsim/track_transfer.h"
+#include "wrsim/system.h"
+#include "wrsim/fit_mimo.h"
 
 #endif
