@@ -82,6 +82,10 @@ typedef struct wr_cmd {
  * error on stderr. Positional arguments are not accepted unless npos != NULL. */
 int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *exit_now);
 
+/* True when wrsim batch runs this command only to check a case (hidden --batch-probe=validate):
+ * the command returns WR_EXIT_OK after its last input check, before computing or writing. */
+int wr_cli_validate_only(void);
+
 void wr_cli_help(const wr_cmd *cmd, const wr_optset *s, FILE *out);
 
 /* Error reporting: "wrsim NAME: error: msg". */

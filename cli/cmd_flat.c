@@ -67,6 +67,10 @@ int wr_cli_flat(int argc, char **argv)
         }
     }
     if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
+    if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
+        wr_cli_model_free(&m);
+        return WR_EXIT_OK;
+    }
     double Vc = wr_flat_critical_speed_m_s(f.wheel_radius_m, m.sim.load_N, m.sim.wheel_mass_kg);
     fprintf(stderr, "wrsim flat: %s flat, length %.4g m, depth %.4g mm; critical speed V_c = %.3g m/s (%.3g km/h)\n",
             rounded ? "rounded" : "new", f.length_m, 1e3 * wr_flat_effective_depth_m(&f), Vc, 3.6 * Vc);

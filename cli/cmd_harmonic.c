@@ -61,6 +61,10 @@ int wr_cli_harmonic(int argc, char **argv)
         wr_cli_model_free(&m);
         return WR_EXIT_USAGE;
     }
+    if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
+        wr_cli_model_free(&m);
+        return WR_EXIT_OK;
+    }
     wr_out o;
     FILE *hf = NULL;
     if (out) {

@@ -242,6 +242,11 @@ int wr_cli_random(int argc, char **argv)
         else
             rp.record_s = duration;
     }
+    if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
+        wr_rough_series_destroy(r);
+        wr_cli_model_free(&m);
+        return WR_EXIT_OK;
+    }
     if (spec) fprintf(stderr, "wrsim random: spectrum %s, seed %u\n", info.name, sp.seed);
     wr_random_result *res = calloc((size_t)nreal, sizeof *res);
     wr_random_stats st;

@@ -60,6 +60,10 @@ int wr_cli_sweep(int argc, char **argv)
         wr_cli_model_free(&m);
         return WR_EXIT_USAGE;
     }
+    if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
+        wr_cli_model_free(&m);
+        return WR_EXIT_OK;
+    }
     double f[512];
     for (int i = 0; i < nb; i++) f[i] = bands[i].centre_Hz;
     wr_sweep_row *rows = calloc((size_t)nb, sizeof *rows);

@@ -222,10 +222,16 @@ void wr_cli_help(const wr_cmd *cmd, const wr_optset *s, FILE *out)
     fprintf(out, "\nQuantities are SI numbers; a unit suffix is accepted (25kN, 10um, 100km/h).\n");
 }
 
+/* wrsim batch (cli/batch_*.c) probes a command with the hidden --batch-probe=MODE: "options"
+ * prints its option names, one a line, with '=' after those taking a value, and exits;
+ * "validate" makes wr_cli_validate_only() true, so the command stops after checking its inputs. */
+static int validate_only;
+int wr_cli_validate_only(void) { return validate_only; }
+
 int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *exit_now)
 {
     *exit_now = 0;
-    struct option lo[WR_MAX_OPTS + 3];
+    struct option lo[WR_MAX_OPTS + 4];
     int k = 0;
     for (int i = 0; i < s->n; i++) {
         lo[k].name = s->o[i].name;
@@ -236,6 +242,7 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
     }
     lo[k++] = (struct option){"case", required_argument, NULL, 998};
     lo[k++] = (struct option){"help", no_argument, NULL, 999};
+    lo[k++] = (struct option){"batch-probe", required_argument, NULL, 997};
     lo[k] = (struct option){NULL, 0, NULL, 0};
     /* first pass: --help and --case */
     for (int i = 1; i < argc; i++) {
@@ -244,6 +251,14 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
             *exit_now = 1;
             return 0;
         }
+        if (!strcmp(argv[i], "--batch-probe=options")) {
+            for (int j = 0; j < s->n; j++)
+                printf("%s%s\n", s->o[j].name, s->o[j].type == OPT_FLAG ? "" : "=");
+            printf("case=\n");
+            *exit_now = 1;
+            return 0;
+        }
+        if (!strcmp(argv[i], "--batch-probe=validate")) validate_only = 1;
         const char *file = NULL;
         if (!strcmp(argv[i], "--case") && i + 1 < argc) file = argv[i + 1];
         else if (!strncmp(argv[i], "--case=", 7)) file = argv[i] + 7;
@@ -268,7 +283,7 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
     opterr = 0;
     int c;
     while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
-        if (c == 998) continue;
+        if (c == 998 || c == 997) continue;
         if (c == '?' || c == ':') {
             const char *bad = argv[optind - 1];
             if (c == ':' || (optopt && optopt >= 1000))

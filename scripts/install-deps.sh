@@ -3,7 +3,8 @@
 # Idempotent: does nothing when everything is present. Needs root (or sudo) to install.
 set -euo pipefail
 PKGS="build-essential cmake pkg-config libfftw3-dev liblapacke-dev libopenblas-dev \
-libcmocka-dev libinih-dev libcjson-dev libgsl-dev gnuplot-nox fonts-dejavu-core python3"
+libcmocka-dev libinih-dev libcjson-dev libgsl-dev gnuplot-nox fonts-dejavu-core python3 \
+libcsv-dev zlib1g-dev libopenmpi-dev openmpi-bin"  # wrsim batch: case tables, journal CRC, MPI
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

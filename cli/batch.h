@@ -1,0 +1,170 @@
+/*
+ * batch.h: the parts of `wrsim batch` (cli/cmd_batch.c): the case table, the process pool that
+ * runs one wrsim child per case, the journal that commits finished cases, the results table
+ * and the MPI distribution. Not part of the library API.
+ *
+ * A case is the wrsim binary itself (/proc/self/exe) run with the row's options plus --json,
+ * its stdout and stderr captured (docs/batch.md says why a child process and not a function
+ * call). Rows are numbered from 1 in file order; that number, not the order in which cases
+ * finish, orders the journal's replay and the results, so results do not depend on the number
+ * of processes, ranks or threads.
+ */
+#ifndef WRSIM_CLI_BATCH_H
+#define WRSIM_CLI_BATCH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "cli.h"
+
+/* ---- the case table (cli/batch_table.c) ----------------------------------------------------- */
+
+typedef struct wr_batch_table {
+    int ncols, nrows;
+    char **col;     /* header names (trimmed) */
+    char ***cell;   /* cell[r][c], "" when empty; trimmed unless quoted */
+    int *line;      /* 1-based file line on which row r starts */
+    char *bytes;    /* the file's bytes (hashed for --resume, broadcast under MPI) */
+    size_t nbytes;
+} wr_batch_table;
+
+/* Parse CSV text (RFC 4180 quoting, by libcsv): a header row, then one row per case; blank
+ * lines skipped; every row must have the header's number of cells. Takes ownership of bytes
+ * (malloc'd). Returns 0, or -1 with "LINE: reason" in msg. */
+int wr_batch_table_parse(char *bytes, size_t nbytes, wr_batch_table *t, char *msg, size_t msglen);
+int wr_batch_table_read(const char *path, wr_batch_table *t, char *msg, size_t msglen);
+void wr_batch_table_free(wr_batch_table *t);
+/* Column index of name, or -1. */
+int wr_batch_table_col(const wr_batch_table *t, const char *name);
+
+/* ---- the process pool (cli/batch_pool.c) ---------------------------------------------------- */
+
+typedef struct wr_batch_pool wr_batch_pool;
+
+typedef struct wr_batch_done {
+    long tag;        /* as given to wr_batch_pool_start */
+    int exit_code;   /* the child's exit status, or 128 + signal number if it was killed */
+    int signaled;    /* 1 if killed by a signal (not committed: --resume runs it again) */
+    char *out, *err; /* captured stdout/stderr, NUL-terminated, owned by the pool until the
+                        next wr_batch_pool_wait */
+    size_t nout, nerr;
+} wr_batch_done;
+
+/* slots concurrent children of exe; each gets OMP_NUM_THREADS=threads (and one OpenBLAS
+ * thread) in its environment, stdin from /dev/null. */
+int wr_batch_pool_create(int slots, int threads, wr_batch_pool **out);
+void wr_batch_pool_destroy(wr_batch_pool *p);
+int wr_batch_pool_free_slots(const wr_batch_pool *p);
+int wr_batch_pool_running(const wr_batch_pool *p);
+/* Spawn argv (argv[0] is ignored: the child is this executable). -1 on failure (errno). */
+int wr_batch_pool_start(wr_batch_pool *p, long tag, char *const argv[]);
+/* Wait up to timeout_ms (-1: until one finishes) for a child to finish: 1 and *done filled,
+ * 0 on timeout or when nothing runs, -1 on error. */
+int wr_batch_pool_wait(wr_batch_pool *p, int timeout_ms, wr_batch_done *done);
+/* Run one child to completion (used for the option probe). */
+int wr_batch_run_one(char *const argv[], wr_batch_done *done, char **out_owned);
+
+/* ---- commands and their options ------------------------------------------------------------- */
+
+typedef struct wr_batch_cmdinfo {
+    char name[32];
+    int nopt;
+    char **opt;      /* option names */
+    int *has_value;  /* 0 for flags */
+    int has_json;    /* the command takes --json; otherwise its stdout is a CSV table */
+} wr_batch_cmdinfo;
+
+/* The commands a batch may run. */
+int wr_batch_command_allowed(const char *name);
+/* Ask the wrsim binary for name's options (--batch-probe=options). Prints the error. */
+int wr_batch_cmdinfo_probe(const char *name, wr_batch_cmdinfo *ci);
+void wr_batch_cmdinfo_free(wr_batch_cmdinfo *ci);
+
+/* ---- the journal (cli/batch_journal.c) ------------------------------------------------------ */
+
+/* What is known about each row: committed (from the journal or this run) or not. */
+typedef struct wr_batch_record {
+    int done;      /* 1 once committed */
+    int exit_code;
+    char *out, *err;
+    size_t nout, nerr;
+} wr_batch_record;
+
+typedef struct wr_batch_journal {
+    int fd;
+    char path[4200];
+} wr_batch_journal;
+
+/* Create DIR/journal with the identity line id (a new batch), or with resume, read the
+ * existing journal, check that its identity equals id, load every intact record into rec[]
+ * (nrows entries) and truncate a torn last record. Prints errors; returns a WR_EXIT_* code. */
+int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, int resume,
+                          wr_batch_record *rec, int nrows, int *ncommitted);
+/* Append one record and fdatasync it; 0 or -1 (prints the error). */
+int wr_batch_journal_append(wr_batch_journal *j, int row, int exit_code, const char *out,
+                            size_t nout, const char *err, size_t nerr);
+void wr_batch_journal_close(wr_batch_journal *j);
+
+/* ---- results (cli/batch_results.c) ---------------------------------------------------------- */
+
+/* Write DIR/results.csv atomically: row, the table's columns, exit_code, then the flattened
+ * summary of every committed row (JSON, or the command's CSV table flattened row by row),
+ * columns in order of first appearance over rows 1..n. Prints errors; 0 or -1. */
+int wr_batch_results_write(const char *dir, const wr_batch_table *t, const wr_batch_record *rec,
+                           const char *default_command);
+
+/* ---- the run ------------------------------------------------------------------------------- */
+
+/* Everything a rank needs to turn a row into a child's argv. */
+typedef struct wr_batch {
+    const char *outdir;
+    const char *default_command;
+    int jobs, threads;
+    wr_batch_table table;
+    int col_command, col_out;   /* column indices or -1 */
+    int ncmd;
+    wr_batch_cmdinfo cmd[8];
+    int progress;               /* print progress on stderr (a terminal) */
+} wr_batch;
+
+/* The argv of row r (0-based): [exe, command, --json, (--batch-probe=validate), --opt=value...,
+ * --out=DIR/cases/<r+1>/NAME]. Returns a NULL-terminated vector to free with
+ * wr_batch_argv_free, or NULL with msg filled. */
+char **wr_batch_argv(const wr_batch *b, int r, int validate, char *msg, size_t msglen);
+void wr_batch_argv_free(char **argv);
+/* The per-case directory DIR/cases/<r+1> when row r writes --out files, else "" (0);
+ * -1 on a bad name (msg). */
+int wr_batch_case_dir(const wr_batch *b, int r, char *path, size_t n, char *msg, size_t msglen);
+/* Make a finished case durable before it is committed: fsync its files and directory. */
+int wr_batch_case_sync(const char *case_dir);
+
+/* Progress line on stderr (only when b->progress). */
+void wr_batch_progress(const wr_batch *b, const char *what, int done, int total, int failed,
+                       double t0_s, int final);
+double wr_batch_now_s(void);
+
+/* MPI (cli/batch_mpi.c, when built with WRSIM_HAVE_MPI): is this process one of several ranks
+ * started by mpirun/srun? Initialises MPI if so. */
+int wr_batch_mpi_init(int *argc, char ***argv, int *rank, int *size);
+void wr_batch_mpi_finalize(void);
+/* Share rank 0's table bytes with every rank (the others parse them). */
+int wr_batch_mpi_bcast_bytes(char **bytes, size_t *n);
+/* The largest of every rank's v (an exit code), known to all. */
+int wr_batch_mpi_agree(int v);
+/* Run the rows todo[0..ntodo) over all ranks: rank 0 hands out rows one at a time as slots
+ * free up (dynamic scheduling) and receives every result, calling commit(row, done) for each;
+ * the other ranks run what they are given. validate selects the probe mode. Every rank calls
+ * it; returns 0 or -1. */
+typedef int (*wr_batch_commit_fn)(void *ctx, int row, const wr_batch_done *d);
+int wr_batch_mpi_run(const wr_batch *b, int validate, const int *todo, int ntodo,
+                     wr_batch_commit_fn commit, void *ctx);
+/* Run the rows todo[0..ntodo) in this process only (the same contract). */
+int wr_batch_local_run(const wr_batch *b, int validate, const int *todo, int ntodo,
+                       wr_batch_commit_fn commit, void *ctx);
+/* Start row r in pool (argv built, case directory made in run mode); -1 with the error
+ * printed. */
+int wr_batch_start_row(const wr_batch *b, wr_batch_pool *pool, int r, int validate);
+/* After a case finished in run mode: sync its case directory (before it is committed). */
+int wr_batch_finish_row(const wr_batch *b, int r);
+
+#endif

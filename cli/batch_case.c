@@ -1,0 +1,291 @@
+/*
+ * One case of `wrsim batch`: which command a row runs, the options that command takes (asked of
+ * the wrsim binary itself, so the batch never keeps a second copy of any option table), the
+ * child's argv, its per-case directory, making a finished case durable, and the local run
+ * loop (one process, a pool of children).
+ */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
+#include <ftw.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "batch.h"
+
+static const char *ALLOWED[] = {"harmonic", "random", "flat", "sweep", "threshold"};
+
+int wr_batch_command_allowed(const char *name)
+{
+    for (size_t i = 0; i < sizeof ALLOWED / sizeof *ALLOWED; i++)
+        if (!strcmp(name, ALLOWED[i])) return 1;
+    return 0;
+}
+
+int wr_batch_cmdinfo_probe(const char *name, wr_batch_cmdinfo *ci)
+{
+    memset(ci, 0, sizeof *ci);
+    snprintf(ci->name, sizeof ci->name, "%s", name);
+    char *argv[] = {"wrsim", (char *)name, "--batch-probe=options", NULL};
+    wr_batch_done d;
+    char *out = NULL;
+    if (wr_batch_run_one(argv, &d, &out) || d.exit_code != 0 || !out) {
+        wr_cli_error("batch", "cannot list the options of 'wrsim %s'", name);
+        free(out);
+        return -1;
+    }
+    int n = 0;
+    for (char *p = out; *p; p++) n += *p == '\n';
+    ci->opt = calloc((size_t)n + 1, sizeof *ci->opt);
+    ci->has_value = calloc((size_t)n + 1, sizeof *ci->has_value);
+    if (!ci->opt || !ci->has_value) {
+        free(out);
+        return -1;
+    }
+    for (char *save = NULL, *tok = strtok_r(out, "\n", &save); tok; tok = strtok_r(NULL, "\n", &save)) {
+        size_t len = strlen(tok);
+        int hv = len && tok[len - 1] == '=';
+        if (hv) tok[len - 1] = 0;
+        if (!strcmp(tok, "json")) ci->has_json = 1;
+        if (!(ci->opt[ci->nopt] = strdup(tok))) break;
+        ci->has_value[ci->nopt++] = hv;
+    }
+    free(out);
+    return 0;
+}
+
+void wr_batch_cmdinfo_free(wr_batch_cmdinfo *ci)
+{
+    for (int i = 0; i < ci->nopt; i++) free(ci->opt[i]);
+    free(ci->opt);
+    free(ci->has_value);
+    memset(ci, 0, sizeof *ci);
+}
+
+static const wr_batch_cmdinfo *info_of(const wr_batch *b, const char *name)
+{
+    for (int i = 0; i < b->ncmd; i++)
+        if (!strcmp(b->cmd[i].name, name)) return &b->cmd[i];
+    return NULL;
+}
+
+static const char *command_of(const wr_batch *b, int r)
+{
+    const char *c = b->col_command >= 0 ? b->table.cell[r][b->col_command] : "";
+    return *c ? c : b->default_command;
+}
+
+static int is_true(const char *v) { return !strcmp(v, "1") || !strcmp(v, "true") || !strcmp(v, "yes"); }
+static int is_false(const char *v) { return !*v || !strcmp(v, "0") || !strcmp(v, "false") || !strcmp(v, "no"); }
+
+int wr_batch_case_dir(const wr_batch *b, int r, char *path, size_t n, char *msg, size_t msglen)
+{
+    *path = 0;
+    if (b->col_out < 0) return 0;
+    const char *v = b->table.cell[r][b->col_out];
+    if (is_false(v)) return 0;
+    if (strchr(v, '/') || !strcmp(v, ".") || !strcmp(v, "..") || strlen(v) > 200) {
+        snprintf(msg, msglen, "out = '%s': give a plain file name (it is written into "
+                              "DIR/cases/<row>/), or leave the cell empty", v);
+        return -1;
+    }
+    snprintf(path, n, "%s/cases/%d", b->outdir, r + 1);
+    return 1;
+}
+
+char **wr_batch_argv(const wr_batch *b, int r, int validate, char *msg, size_t msglen)
+{
+    const wr_batch_table *t = &b->table;
+    const char *cmd = command_of(b, r);
+    const wr_batch_cmdinfo *ci = info_of(b, cmd ? cmd : "");
+    if (!ci) {
+        snprintf(msg, msglen, "command '%s': not one batch runs (harmonic, random, flat, sweep, "
+                              "threshold)", cmd ? cmd : "");
+        return NULL;
+    }
+    char **v = calloc((size_t)t->ncols + 6, sizeof *v);
+    if (!v) {
+        snprintf(msg, msglen, "out of memory");
+        return NULL;
+    }
+    int n = 0, bad = 0;
+    v[n++] = strdup("wrsim");
+    v[n++] = strdup(cmd);
+    if (ci->has_json) v[n++] = strdup("--json");
+    if (validate) v[n++] = strdup("--batch-probe=validate");
+    for (int c = 0; c < t->ncols && !bad; c++) {
+        const char *name = t->col[c], *val = t->cell[r][c];
+        if (c == b->col_command || c == b->col_out || !*val) continue;
+        int k = -1;
+        for (int i = 0; i < ci->nopt; i++)
+            if (!strcmp(ci->opt[i], name)) k = i;
+        char *a = NULL;
+        if (k >= 0 && !ci->has_value[k]) {
+            if (is_true(val)) {
+                if (asprintf(&a, "--%s", name) < 0) a = NULL;
+            } else if (!is_false(val)) {
+                snprintf(msg, msglen, "%s = '%s': a switch takes true/false, yes/no or 1/0",
+                         name, val);
+                bad = 1;
+                break;
+            } else {
+                continue;
+            }
+        } else if (asprintf(&a, "--%s=%s", name, val) < 0) {
+            a = NULL;
+        }
+        if (!a) {
+            snprintf(msg, msglen, "out of memory");
+            bad = 1;
+            break;
+        }
+        v[n++] = a;
+    }
+    char dir[4300];
+    if (!bad) {
+        int has = wr_batch_case_dir(b, r, dir, sizeof dir, msg, msglen);
+        if (has < 0) bad = 1;
+        else if (has && asprintf(&v[n++], "--out=%s/%s", dir, t->cell[r][b->col_out]) < 0) {
+            v[--n] = NULL;
+            snprintf(msg, msglen, "out of memory");
+            bad = 1;
+        }
+    }
+    for (int i = 0; i < n && !bad; i++)
+        if (!v[i]) {
+            snprintf(msg, msglen, "out of memory");
+            bad = 1;
+        }
+    if (bad) {
+        wr_batch_argv_free(v);
+        return NULL;
+    }
+    return v;
+}
+
+void wr_batch_argv_free(char **argv)
+{
+    if (!argv) return;
+    for (char **p = argv; *p; p++) free(*p);
+    free(argv);
+}
+
+static int mkdir_p(const char *path)
+{
+    char tmp[4300];
+    snprintf(tmp, sizeof tmp, "%s", path);
+    for (char *p = tmp + 1; *p; p++)
+        if (*p == '/') {
+            *p = 0;
+            if (mkdir(tmp, 0755) && errno != EEXIST) return -1;
+            *p = '/';
+        }
+    return mkdir(tmp, 0755) && errno != EEXIST ? -1 : 0;
+}
+
+int wr_batch_start_row(const wr_batch *b, wr_batch_pool *pool, int r, int validate)
+{
+    char msg[512], dir[4300];
+    char **argv = wr_batch_argv(b, r, validate, msg, sizeof msg);
+    if (!argv) {
+        wr_cli_error("batch", "line %d: %s", b->table.line[r], msg);
+        return -1;
+    }
+    if (!validate && wr_batch_case_dir(b, r, dir, sizeof dir, msg, sizeof msg) > 0 &&
+        mkdir_p(dir)) {
+        wr_cli_error("batch", "cannot create '%s': %s", dir, strerror(errno));
+        wr_batch_argv_free(argv);
+        return -1;
+    }
+    int rc = wr_batch_pool_start(pool, r, argv);
+    if (rc) wr_cli_error("batch", "cannot start the case of line %d: %s", b->table.line[r],
+                         strerror(errno));
+    wr_batch_argv_free(argv);
+    return rc;
+}
+
+static int sync_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+    (void)ftw;
+    if (flag != FTW_F && flag != FTW_D && flag != FTW_DP) return 0;
+    if (!S_ISREG(st->st_mode) && !S_ISDIR(st->st_mode)) return 0;
+    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return -1;
+    int rc = fsync(fd);
+    close(fd);
+    return rc;
+}
+
+int wr_batch_case_sync(const char *case_dir)
+{
+    return nftw(case_dir, sync_entry, 16, FTW_PHYS | FTW_DEPTH);
+}
+
+int wr_batch_finish_row(const wr_batch *b, int r)
+{
+    char msg[512], dir[4300];
+    if (wr_batch_case_dir(b, r, dir, sizeof dir, msg, sizeof msg) <= 0) return 0;
+    if (wr_batch_case_sync(dir)) {
+        wr_cli_error("batch", "cannot sync '%s': %s", dir, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+double wr_batch_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void wr_batch_progress(const wr_batch *b, const char *what, int done, int total, int failed,
+                       double t0_s, int final)
+{
+    static double last;
+    if (!b->progress) return;
+    double now = wr_batch_now_s();
+    if (!final && now - last < 0.25) return;
+    last = now;
+    double el = now - t0_s, rate = el > 0 ? done / el : 0.0;
+    char eta[32] = "";
+    if (!final && rate > 0 && done < total)
+        snprintf(eta, sizeof eta, ", ETA %.0f s", (total - done) / rate);
+    fprintf(stderr, "\rwrsim batch: %s %d/%d%s%.0d%s, %.3g cases/s%s   %s", what, done, total,
+            failed ? " (failed: " : "", failed, failed ? ")" : "", rate, eta, final ? "\n" : "");
+}
+
+int wr_batch_local_run(const wr_batch *b, int validate, const int *todo, int ntodo,
+                       wr_batch_commit_fn commit, void *ctx)
+{
+    wr_batch_pool *pool;
+    if (wr_batch_pool_create(b->jobs, b->threads, &pool)) {
+        wr_cli_error("batch", "cannot start the process pool: %s", strerror(errno));
+        return -1;
+    }
+    int next = 0, done = 0, rc = 0;
+    while (done < ntodo) {
+        while (!rc && next < ntodo && wr_batch_pool_free_slots(pool) > 0)
+            if (wr_batch_start_row(b, pool, todo[next++], validate)) rc = -1;
+        if (rc && wr_batch_pool_running(pool) == 0) break;
+        wr_batch_done d;
+        int w = wr_batch_pool_wait(pool, b->progress ? 250 : -1, &d);
+        if (w < 0) {
+            wr_cli_error("batch", "waiting for the cases: %s", strerror(errno));
+            rc = -1;
+            break;
+        }
+        if (w == 1) {
+            done++;
+            int r = (int)d.tag;
+            if (!validate && !d.signaled && wr_batch_finish_row(b, r)) rc = -1;
+            if (!rc && commit(ctx, r, &d)) rc = -1;
+        }
+        if (commit(ctx, -1, NULL)) rc = -1; /* progress tick */
+    }
+    wr_batch_pool_destroy(pool);
+    return rc;
+}

@@ -1,0 +1,220 @@
+/*
+ * The journal of `wrsim batch`: DIR/journal, an append-only file in which every finished case
+ * is committed as one record, written with a single write(2) and made durable by fdatasync(2)
+ * before the next case is committed. A killed batch (SIGKILL, power loss) therefore loses at
+ * most the cases that had not been committed; --resume replays the journal and runs only the
+ * others.
+ *
+ * Format (text header, records of byte counts so any output can be stored):
+ *   line 1:  wrsim-batch-journal 1 <identity>\n     (the table's CRC-32, size and rows and the
+ *                                                  batch options that change results)
+ *   record:  @ <row> <exit> <nout> <nerr> <crc>\n<nout bytes of stdout><nerr bytes of stderr>\n
+ * crc is the zlib CRC-32 of "<row> <exit> <nout> <nerr>" followed by both payloads. On replay a
+ * record that is short (a write cut by the kill) or whose CRC does not match ends the journal:
+ * the file is truncated there, and that row counts as not committed.
+ */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
+#include <inttypes.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include "batch.h"
+
+#define MAGIC "wrsim-batch-journal 1 "
+
+static uint32_t record_crc(const char *head, const char *out, size_t nout, const char *err,
+                           size_t nerr)
+{
+    uLong c = crc32(0L, Z_NULL, 0);
+    c = crc32(c, (const Bytef *)head, (uInt)strlen(head));
+    for (size_t off = 0; off < nout; off += 1u << 30)
+        c = crc32(c, (const Bytef *)out + off, (uInt)(nout - off < (1u << 30) ? nout - off : 1u << 30));
+    for (size_t off = 0; off < nerr; off += 1u << 30)
+        c = crc32(c, (const Bytef *)err + off, (uInt)(nerr - off < (1u << 30) ? nerr - off : 1u << 30));
+    return (uint32_t)c;
+}
+
+static int write_all(int fd, const char *p, size_t n)
+{
+    while (n) {
+        ssize_t k = write(fd, p, n);
+        if (k < 0) {
+            if (errno == EINTR) continue;
+            return -1;
+        }
+        p += k;
+        n -= (size_t)k;
+    }
+    return 0;
+}
+
+static int fsync_dir(const char *dir)
+{
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return -1;
+    int rc = fsync(fd);
+    close(fd);
+    return rc;
+}
+
+static char *slurp(int fd, size_t *n)
+{
+    struct stat st;
+    if (fstat(fd, &st)) return NULL;
+    size_t len = (size_t)st.st_size;
+    char *b = malloc(len + 1);
+    if (!b) return NULL;
+    size_t got = 0;
+    while (got < len) {
+        ssize_t k = pread(fd, b + got, len - got, (off_t)got);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) break;
+        got += (size_t)k;
+    }
+    b[got] = 0;
+    *n = got;
+    return b;
+}
+
+static char *dup_bytes(const char *p, size_t n)
+{
+    char *d = malloc(n + 1);
+    if (!d) return NULL;
+    memcpy(d, p, n);
+    d[n] = 0;
+    return d;
+}
+
+/* Replay records from b[off..n); returns the offset where intact records end. */
+static size_t replay(const char *b, size_t off, size_t n, wr_batch_record *rec, int nrows,
+                     int *ncommitted)
+{
+    while (off < n) {
+        const char *nl = memchr(b + off, '\n', n - off);
+        if (!nl || b[off] != '@') break;
+        int row, ex;
+        size_t nout, nerr;
+        unsigned crc;
+        char head[128];
+        if (sscanf(b + off, "@ %d %d %zu %zu %x\n", &row, &ex, &nout, &nerr, &crc) != 5) break;
+        size_t body = (size_t)(nl - b) + 1;
+        if (row < 1 || row > nrows || nout > n || nerr > n || body + nout + nerr + 1 > n) break;
+        snprintf(head, sizeof head, "%d %d %zu %zu", row, ex, nout, nerr);
+        const char *po = b + body, *pe = po + nout;
+        if (record_crc(head, po, nout, pe, nerr) != crc || pe[nerr] != '\n') break;
+        wr_batch_record *r = &rec[row - 1];
+        if (!r->done) {
+            r->out = dup_bytes(po, nout);
+            r->err = dup_bytes(pe, nerr);
+            if (!r->out || !r->err) break;
+            r->nout = nout;
+            r->nerr = nerr;
+            r->exit_code = ex;
+            r->done = 1;
+            (*ncommitted)++;
+        }
+        off = body + nout + nerr + 1;
+    }
+    return off;
+}
+
+int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, int resume,
+                          wr_batch_record *rec, int nrows, int *ncommitted)
+{
+    static const char *cmd = "batch";
+    *ncommitted = 0;
+    snprintf(j->path, sizeof j->path, "%s/journal", dir);
+    if (!resume) {
+        j->fd = open(j->path, O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0644);
+        char head[512];
+        snprintf(head, sizeof head, MAGIC "%s\n", id);
+        if (j->fd < 0 || write_all(j->fd, head, strlen(head)) || fdatasync(j->fd) ||
+            fsync_dir(dir)) {
+            wr_cli_error(cmd, "cannot write '%s': %s", j->path, strerror(errno));
+            if (j->fd >= 0) close(j->fd);
+            j->fd = -1;
+            return WR_EXIT_FAIL;
+        }
+        return WR_EXIT_OK;
+    }
+    j->fd = open(j->path, O_RDWR | O_APPEND | O_CLOEXEC);
+    if (j->fd < 0) {
+        wr_cli_error(cmd, "--resume: cannot open '%s': %s (is '%s' a batch directory?)", j->path,
+                     strerror(errno), dir);
+        return WR_EXIT_USAGE;
+    }
+    size_t n = 0;
+    char *b = slurp(j->fd, &n);
+    if (!b) {
+        wr_cli_error(cmd, "cannot read '%s': %s", j->path, strerror(errno));
+        goto fail;
+    }
+    const char *nl = memchr(b, '\n', n);
+    size_t idlen = strlen(id);
+    if (!nl || strncmp(b, MAGIC, strlen(MAGIC)) != 0) {
+        wr_cli_error(cmd, "--resume: '%s' is not a wrsim batch journal", j->path);
+        free(b);
+        close(j->fd);
+        j->fd = -1;
+        return WR_EXIT_USAGE;
+    }
+    const char *jid = b + strlen(MAGIC);
+    if ((size_t)(nl - jid) != idlen || strncmp(jid, id, idlen) != 0) {
+        wr_cli_error(cmd, "--resume: the case table or batch options differ from those of the "
+                          "interrupted batch in '%s' (journal: %.*s; now: %s)",
+                     dir, (int)(nl - jid), jid, id);
+        free(b);
+        close(j->fd);
+        j->fd = -1;
+        return WR_EXIT_USAGE;
+    }
+    size_t end = replay(b, (size_t)(nl - b) + 1, n, rec, nrows, ncommitted);
+    free(b);
+    if (end < n) {
+        fprintf(stderr, "wrsim batch: journal: dropped an incomplete last record (%zu bytes "
+                        "at offset %zu; its case runs again)\n", n - end, end);
+        if (ftruncate(j->fd, (off_t)end) || fdatasync(j->fd)) {
+            wr_cli_error(cmd, "cannot truncate '%s': %s", j->path, strerror(errno));
+            goto fail;
+        }
+    }
+    return WR_EXIT_OK;
+fail:
+    close(j->fd);
+    j->fd = -1;
+    return WR_EXIT_FAIL;
+}
+
+int wr_batch_journal_append(wr_batch_journal *j, int row, int exit_code, const char *out,
+                            size_t nout, const char *err, size_t nerr)
+{
+    char head[128], line[160];
+    snprintf(head, sizeof head, "%d %d %zu %zu", row, exit_code, nout, nerr);
+    uint32_t crc = record_crc(head, out, nout, err, nerr);
+    int hl = snprintf(line, sizeof line, "@ %s %08" PRIx32 "\n", head, crc);
+    size_t n = (size_t)hl + nout + nerr + 1;
+    char *rec = malloc(n);
+    if (!rec) {
+        wr_cli_error("batch", "out of memory");
+        return -1;
+    }
+    memcpy(rec, line, (size_t)hl);
+    if (nout) memcpy(rec + hl, out, nout);
+    if (nerr) memcpy(rec + hl + nout, err, nerr);
+    rec[n - 1] = '\n';
+    int rc = write_all(j->fd, rec, n) || fdatasync(j->fd) ? -1 : 0;
+    free(rec);
+    if (rc) wr_cli_error("batch", "cannot write '%s': %s", j->path, strerror(errno));
+    return rc;
+}
+
+void wr_batch_journal_close(wr_batch_journal *j)
+{
+    if (j->fd >= 0) close(j->fd);
+    j->fd = -1;
+}

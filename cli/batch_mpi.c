@@ -1,0 +1,231 @@
+/*
+ * `wrsim batch` over MPI ranks (built when CMake finds MPI; WRSIM_HAVE_MPI).
+ *
+ * Dynamic scheduling, because cases differ in cost by 100x or more: rank 0 holds the list of
+ * rows to run. Every rank (rank 0 included) runs a pool of --jobs child processes. A rank
+ * other than 0 with free slots sends a request (TAG_REQ: how many rows it can take) and gets
+ * back at most that many row numbers (TAG_WORK; none means the list is exhausted), so a rank
+ * that drew cheap cases simply asks again sooner. Each finished case goes back to rank 0 as
+ * one message (TAG_RES: row, exit code, whether it was killed, and the captured stdout and
+ * stderr), and rank 0 alone commits it to the journal and finally writes results.csv. Rows,
+ * not arrival order, index everything rank 0 keeps, so the output is the single-process
+ * output byte for byte. Per-case --out files are written by the rank that ran the case, into
+ * DIR/cases/<row>/ (DIR on a file system all ranks share), and synced before the result is
+ * sent, so a committed case's files are durable.
+ *
+ * Rank 0 never blocks: it polls its children with a 2 ms timeout and MPI_Iprobe's for
+ * messages in between. Workers block only when they have nothing running and wait for rows.
+ */
+#include <mpi.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "batch.h"
+
+enum { TAG_REQ = 11, TAG_WORK = 12, TAG_RES = 13 };
+
+static int inited;
+
+int wr_batch_mpi_init(int *argc, char ***argv, int *rank, int *size)
+{
+    static const char *vars[] = {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE",
+                                 "MPI_LOCALNRANKS"};
+    int launched = 0;
+    for (size_t i = 0; i < sizeof vars / sizeof *vars; i++) launched |= getenv(vars[i]) != NULL;
+    *rank = 0;
+    *size = 1;
+    if (!launched) return 0; /* not started by mpirun/srun: one process, no MPI */
+    if (MPI_Init(argc, argv) != MPI_SUCCESS) return 0;
+    inited = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, rank);
+    MPI_Comm_size(MPI_COMM_WORLD, size);
+    return *size > 1;
+}
+
+void wr_batch_mpi_finalize(void)
+{
+    if (inited) MPI_Finalize();
+    inited = 0;
+}
+
+int wr_batch_mpi_agree(int v)
+{
+    int out = v;
+    if (inited) MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return out;
+}
+
+int wr_batch_mpi_bcast_bytes(char **bytes, size_t *n)
+{
+    long long len = (long long)*n;
+    MPI_Bcast(&len, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+    int rank;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    if (rank != 0) {
+        *bytes = malloc((size_t)len + 1);
+        *n = (size_t)len;
+    }
+    int ok = *bytes != NULL, all = 0;
+    MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (!all) return -1;
+    for (long long off = 0; off < len; off += 1 << 30) {
+        int k = (int)(len - off < (1 << 30) ? len - off : (1 << 30));
+        MPI_Bcast(*bytes + off, k, MPI_BYTE, 0, MPI_COMM_WORLD);
+    }
+    return 0;
+}
+
+/* A result as one message: 5 header ints (row, exit, signaled, nout, nerr), then the bytes. */
+static int send_result(int row, const wr_batch_done *d)
+{
+    size_t n = 5 * sizeof(long long) + d->nout + d->nerr;
+    char *m = malloc(n);
+    if (!m) return -1;
+    long long h[5] = {row, d->exit_code, d->signaled, (long long)d->nout, (long long)d->nerr};
+    memcpy(m, h, sizeof h);
+    memcpy(m + sizeof h, d->out, d->nout);
+    memcpy(m + sizeof h + d->nout, d->err, d->nerr);
+    int rc = MPI_Send(m, (int)n, MPI_BYTE, 0, TAG_RES, MPI_COMM_WORLD) == MPI_SUCCESS ? 0 : -1;
+    free(m);
+    return rc;
+}
+
+static int recv_result(const MPI_Status *st, wr_batch_commit_fn commit, void *ctx)
+{
+    int n;
+    MPI_Get_count(st, MPI_BYTE, &n);
+    char *m = malloc((size_t)n + 2);
+    if (!m) return -1;
+    MPI_Recv(m, n, MPI_BYTE, st->MPI_SOURCE, TAG_RES, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    long long h[5];
+    memcpy(h, m, sizeof h);
+    /* NUL-terminate both streams in place: move stderr up by one byte */
+    char *out = m + sizeof h, *err = out + h[3] + 1;
+    memmove(err, out + h[3], (size_t)h[4]);
+    out[h[3]] = 0;
+    err[h[4]] = 0;
+    wr_batch_done d = {.tag = h[0], .exit_code = (int)h[1], .signaled = (int)h[2], .out = out,
+                       .err = err, .nout = (size_t)h[3], .nerr = (size_t)h[4]};
+    int rc = commit(ctx, (int)h[0], &d);
+    free(m);
+    return rc;
+}
+
+static int master(const wr_batch *b, int validate, const int *todo, int ntodo, int size,
+                  wr_batch_commit_fn commit, void *ctx)
+{
+    wr_batch_pool *pool;
+    if (wr_batch_pool_create(b->jobs, b->threads, &pool)) return -1;
+    int next = 0, handed = 0, received = 0, finished_workers = 0, rc = 0, stop = 0;
+    while (received < handed || (!stop && next < ntodo) || finished_workers < size - 1) {
+        while (!stop && next < ntodo && wr_batch_pool_free_slots(pool) > 0) {
+            if (wr_batch_start_row(b, pool, todo[next], validate)) {
+                stop = 1; /* hand out nothing more; collect what runs */
+                rc = -1;
+                break;
+            }
+            next++;
+            handed++;
+        }
+        for (;;) {
+            int flag;
+            MPI_Status st;
+            MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+            if (!flag) break;
+            if (st.MPI_TAG == TAG_REQ) {
+                int want;
+                MPI_Recv(&want, 1, MPI_INT, st.MPI_SOURCE, TAG_REQ, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+                int k = stop ? 0 : ntodo - next < want ? ntodo - next : want;
+                MPI_Send(todo + next, k, MPI_INT, st.MPI_SOURCE, TAG_WORK, MPI_COMM_WORLD);
+                next += k;
+                handed += k;
+                if (k == 0) finished_workers++;
+            } else if (st.MPI_TAG == TAG_RES) {
+                if (recv_result(&st, commit, ctx)) rc = -1;
+                received++;
+            }
+        }
+        wr_batch_done d;
+        int w = wr_batch_pool_wait(pool, 2, &d);
+        if (w < 0) {
+            rc = -1;
+            stop = 1;
+        }
+        if (w == 1) {
+            int r = (int)d.tag;
+            if (!validate && !d.signaled && wr_batch_finish_row(b, r)) rc = -1;
+            if (commit(ctx, r, &d)) rc = -1;
+            received++;
+        }
+        commit(ctx, -1, NULL);
+    }
+    wr_batch_pool_destroy(pool);
+    return rc;
+}
+
+static int worker(const wr_batch *b, int validate)
+{
+    wr_batch_pool *pool;
+    if (wr_batch_pool_create(b->jobs, b->threads, &pool)) return -1;
+    int nomore = 0, asked = 0, rc = 0;
+    int *rows = malloc(sizeof *rows * (size_t)b->jobs);
+    if (!rows) return -1;
+    for (;;) {
+        int free_slots = wr_batch_pool_free_slots(pool);
+        if (!nomore && !asked && free_slots > 0) {
+            MPI_Send(&free_slots, 1, MPI_INT, 0, TAG_REQ, MPI_COMM_WORLD);
+            asked = 1;
+        }
+        if (asked) {
+            int flag = 0;
+            MPI_Status st;
+            if (wr_batch_pool_running(pool) == 0)
+                MPI_Probe(0, TAG_WORK, MPI_COMM_WORLD, &st), flag = 1;
+            else
+                MPI_Iprobe(0, TAG_WORK, MPI_COMM_WORLD, &flag, &st);
+            if (flag) {
+                int k;
+                MPI_Get_count(&st, MPI_INT, &k);
+                MPI_Recv(rows, k, MPI_INT, 0, TAG_WORK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+                asked = 0;
+                if (k == 0) nomore = 1;
+                for (int i = 0; i < k; i++)
+                    if (wr_batch_start_row(b, pool, rows[i], validate)) {
+                        /* report it as failed so that rank 0 still counts every row */
+                        wr_batch_done d = {.tag = rows[i], .exit_code = 2, .out = "", .err = "wrsim batch: error: cannot start the case\n", .nerr = 42};
+                        send_result(rows[i], &d);
+                        rc = -1;
+                    }
+            }
+        }
+        if (nomore && wr_batch_pool_running(pool) == 0) break;
+        wr_batch_done d;
+        int w = wr_batch_pool_wait(pool, asked ? 2 : -1, &d);
+        if (w < 0) {
+            rc = -1;
+            break;
+        }
+        if (w == 1) {
+            int r = (int)d.tag;
+            if (!validate && !d.signaled && wr_batch_finish_row(b, r)) {
+                d.exit_code = 2;
+                d.signaled = 1; /* not durable: do not commit, run again on --resume */
+                rc = -1;
+            }
+            if (send_result(r, &d)) rc = -1;
+        }
+    }
+    free(rows);
+    wr_batch_pool_destroy(pool);
+    return rc;
+}
+
+int wr_batch_mpi_run(const wr_batch *b, int validate, const int *todo, int ntodo,
+                     wr_batch_commit_fn commit, void *ctx)
+{
+    int rank, size;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    int rc = rank == 0 ? master(b, validate, todo, ntodo, size, commit, ctx) : worker(b, validate);
+    return wr_batch_mpi_agree(rc ? 1 : 0) ? -1 : 0;
+}

@@ -1,0 +1,442 @@
+/*
+ * wrsim batch: run a table of cases (one CSV row each) through the harmonic, random, flat,
+ * sweep or threshold command, in parallel, over MPI ranks when started by mpirun, committing
+ * each finished case to a journal so that a killed batch resumes where it stopped.
+ *
+ * Order of work: read the table (rank 0; shared with the other ranks), check its structure,
+ * ask the binary for each command's options, check every row by running it in validation
+ * mode (the command parses and checks everything, then stops: no row computes before all
+ * are known to be good), create DIR and its journal, run the rows not yet committed, write
+ * DIR/results.csv from the journal in row order. docs/batch.md has the design.
+ */
+#define _GNU_SOURCE
+#include <dirent.h>
+#include <errno.h>
+#include <sched.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include "batch.h"
+
+const char wr_cli_batch_summary[] = "run a table of cases in parallel (MPI, resumable): results.csv";
+
+#define BATCH_MARKER ".wrsim-batch"
+
+typedef struct run_ctx {
+    const wr_batch *b;
+    int validate;
+    wr_batch_record *rec;
+    wr_batch_journal *j;
+    int done, total, failed, bad_rows;
+    double t0;
+    int io_failed;
+} run_ctx;
+
+/* "wrsim harmonic: error: X" -> "harmonic: X" (the first error line of a child's stderr). */
+static void child_error(const char *err, char *s, size_t n)
+{
+    const char *p = err ? strstr(err, "error: ") : NULL;
+    const char *line = p;
+    while (line && line > err && line[-1] != '\n') line--;
+    if (!p) {
+        snprintf(s, n, "%s", err && *err ? err : "(no message)");
+    } else {
+        const char *e = strchr(p, '\n');
+        const char *name = line;
+        if (!strncmp(name, "wrsim ", 6)) name += 6;
+        int nl = (int)(p - name);
+        while (nl > 0 && (name[nl - 1] == ' ' || name[nl - 1] == ':')) nl--;
+        snprintf(s, n, "%.*s: %.*s", nl, name, (int)(e ? e - p - 7 : (long)strlen(p + 7)), p + 7);
+    }
+    size_t l = strlen(s);
+    while (l && (s[l - 1] == '\n' || s[l - 1] == '\r')) s[--l] = 0;
+}
+
+static int on_result(void *vctx, int row, const wr_batch_done *d)
+{
+    run_ctx *c = vctx;
+    if (row < 0) {
+        wr_batch_progress(c->b, c->validate ? "checked" : "cases", c->done, c->total, c->failed,
+                          c->t0, 0);
+        return 0;
+    }
+    c->done++;
+    if (c->validate) {
+        if (d->exit_code != 0) {
+            char m[600];
+            child_error(d->err, m, sizeof m);
+            if (c->bad_rows < 20)
+                fprintf(stderr, "%swrsim batch: error: line %d (row %d): %s\n",
+                        c->b->progress ? "\n" : "", c->b->table.line[row], row + 1, m);
+            c->bad_rows++;
+        }
+        return 0;
+    }
+    if (d->exit_code != 0) c->failed++;
+    wr_batch_record *r = &c->rec[row];
+    if (!d->signaled && c->j &&
+        wr_batch_journal_append(c->j, row + 1, d->exit_code, d->out, d->nout, d->err, d->nerr)) {
+        c->io_failed = 1;
+        return -1;
+    }
+    free(r->out);
+    free(r->err);
+    r->out = strdup(d->out ? d->out : "");
+    r->err = strdup(d->err ? d->err : "");
+    if (!r->out || !r->err) return -1;
+    r->nout = d->nout;
+    r->nerr = d->nerr;
+    r->exit_code = d->exit_code;
+    r->done = !d->signaled;
+    if (d->signaled && d->nerr == 0) {
+        free(r->err);
+        r->err = NULL;
+        if (asprintf(&r->err, "wrsim batch: error: killed by signal %d\n", d->exit_code - 128) < 0)
+            r->err = NULL;
+    }
+    return 0;
+}
+
+static int run_rows(const wr_batch *b, int mpi, int validate, const int *todo, int ntodo,
+                    run_ctx *c)
+{
+    c->validate = validate;
+    c->done = c->failed = c->bad_rows = 0;
+    c->total = ntodo;
+    c->t0 = wr_batch_now_s();
+#ifdef WRSIM_HAVE_MPI
+    int rc = mpi ? wr_batch_mpi_run(b, validate, todo, ntodo, on_result, c)
+                 : wr_batch_local_run(b, validate, todo, ntodo, on_result, c);
+#else
+    (void)mpi;
+    int rc = wr_batch_local_run(b, validate, todo, ntodo, on_result, c);
+#endif
+    wr_batch_progress(b, validate ? "checked" : "cases", c->done, c->total, c->failed, c->t0, 1);
+    return rc;
+}
+
+static int default_jobs(int threads)
+{
+    cpu_set_t set;
+    int n = 0;
+    if (sched_getaffinity(0, sizeof set, &set) == 0) n = CPU_COUNT(&set);
+    if (n <= 0) n = (int)sysconf(_SC_NPROCESSORS_ONLN);
+    n /= threads > 0 ? threads : 1;
+    return n > 0 ? n : 1;
+}
+
+/* Can a new batch be written into dir? 0: absent or empty; 1: an earlier finished batch (to be
+ * replaced); -1: refused (printed). */
+static int check_dir(const char *dir, int resume)
+{
+    struct stat st;
+    if (stat(dir, &st) != 0) {
+        if (resume) {
+            wr_cli_error("batch", "--resume: '%s' does not exist (nothing to resume)", dir);
+            return -1;
+        }
+        return 0;
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        wr_cli_error("batch", "--out %s: exists and is not a directory", dir);
+        return -1;
+    }
+    char m[4300], res[4300];
+    snprintf(m, sizeof m, "%s/" BATCH_MARKER, dir);
+    snprintf(res, sizeof res, "%s/results.csv", dir);
+    int marked = access(m, F_OK) == 0;
+    if (resume) {
+        if (!marked) {
+            wr_cli_error("batch", "--resume: '%s' is not a wrsim batch directory", dir);
+            return -1;
+        }
+        return 2;
+    }
+    DIR *d = opendir(dir);
+    int empty = 1;
+    for (struct dirent *e; d && (e = readdir(d));)
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) empty = 0;
+    if (d) closedir(d);
+    if (empty) return 0;
+    if (!marked) {
+        wr_cli_error("batch", "--out %s: exists and is not a wrsim batch directory; it is left "
+                              "alone: remove it or choose another directory", dir);
+        return -1;
+    }
+    if (access(res, F_OK) != 0) {
+        wr_cli_error("batch", "--out %s: holds an unfinished batch: continue it with --resume, "
+                              "or remove the directory", dir);
+        return -1;
+    }
+    return 1;
+}
+
+static int prepare_dir(const char *dir, int replace)
+{
+    if (replace && wr_cli_rmtree(dir) != 0) {
+        wr_cli_error("batch", "--out %s: cannot remove the earlier batch: %s", dir, strerror(errno));
+        return -1;
+    }
+    if (mkdir(dir, 0755) && errno != EEXIST) {
+        wr_cli_error("batch", "--out %s: cannot create it: %s", dir, strerror(errno));
+        return -1;
+    }
+    char m[4300];
+    snprintf(m, sizeof m, "%s/" BATCH_MARKER, dir);
+    FILE *f = fopen(m, "w");
+    if (!f || fprintf(f, "a wrsim batch directory (wrsim %s)\n", WRSIM_VERSION) < 0 || fclose(f)) {
+        wr_cli_error("batch", "cannot write '%s': %s", m, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* Structure checks every rank makes identically: commands, special columns. Prints each
+ * problem with its line; returns the number of bad rows. */
+static int check_structure(wr_batch *b)
+{
+    const wr_batch_table *t = &b->table;
+    int bad = 0;
+    static const char *reserved[] = {"json", "help", "batch-probe"};
+    for (int c = 0; c < t->ncols; c++)
+        for (size_t k = 0; k < sizeof reserved / sizeof *reserved; k++)
+            if (!strcmp(t->col[c], reserved[k])) {
+                wr_cli_error("batch", "line 1: column '%s': the batch sets --%s itself; remove the "
+                                      "column", t->col[c], t->col[c]);
+                return 1;
+            }
+    for (int r = 0; r < t->nrows && bad < 1000; r++) {
+        const char *c = b->col_command >= 0 ? t->cell[r][b->col_command] : "";
+        if (!*c) c = b->default_command;
+        if (!c) {
+            if (bad++ < 20)
+                wr_cli_error("batch", "line %d (row %d): no command (a 'command' cell or "
+                                      "--command NAME)", t->line[r], r + 1);
+            continue;
+        }
+        if (!wr_batch_command_allowed(c)) {
+            if (bad++ < 20)
+                wr_cli_error("batch", "line %d (row %d): command '%s': batch runs harmonic, "
+                                      "random, flat, sweep or threshold", t->line[r], r + 1, c);
+            continue;
+        }
+        int known = 0;
+        for (int i = 0; i < b->ncmd; i++) known |= !strcmp(b->cmd[i].name, c);
+        if (!known && b->ncmd < (int)(sizeof b->cmd / sizeof *b->cmd)) {
+            if (wr_batch_cmdinfo_probe(c, &b->cmd[b->ncmd])) return bad + 1;
+            b->ncmd++;
+        }
+        char msg[512];
+        char **argv = wr_batch_argv(b, r, 1, msg, sizeof msg);
+        if (!argv && bad++ < 20) wr_cli_error("batch", "line %d (row %d): %s", t->line[r], r + 1, msg);
+        wr_batch_argv_free(argv);
+    }
+    if (bad > 20) wr_cli_error("batch", "... and %d more bad rows", bad - 20);
+    return bad;
+}
+
+int wr_cli_batch(int argc, char **argv)
+{
+    static const wr_cmd cmd = {
+        "batch", "CASES.csv --out DIR [options]",
+        "Runs one case per row of CASES.csv: a header of option names without dashes (load,\n"
+        "freq, spectrum, track, speed, seed, pad-stiffness, ...; values as on the command line,\n"
+        "units accepted), a 'command' column (harmonic, random, flat, sweep, threshold) unless\n"
+        "--command gives it, an optional 'out' column naming a file (or, for random, a directory)\n"
+        "written into DIR/cases/<row>/. Empty cells take the command's default; switches take\n"
+        "true/false. Every row is checked before any is computed; a bad row is reported with its\n"
+        "line and nothing runs (exit 1). Each case is the wrsim command itself with --json,\n"
+        "run as a child process; --jobs of them at once (default: one per core), each with\n"
+        "--threads OpenMP threads. Finished cases are committed to DIR/journal (fsync'd);\n"
+        "--resume after a kill runs only the others. DIR/results.csv: row, the table's columns,\n"
+        "exit_code, error, then the flattened --json summary (harmonics_1_amplitude_N, ...; a\n"
+        "sweep's table as sweep_<i>_<column>), in row order, bit-identical whatever the number\n"
+        "of jobs, threads or MPI ranks. Under mpirun the rows are shared among the ranks one at\n"
+        "a time as slots free up; rank 0 writes the results. A case that fails (e.g. no steady\n"
+        "state) is recorded with its exit code and message; the batch then exits 2.\n"
+        "Progress (cases done, rate, ETA) is shown when stderr is a terminal. See docs/batch.md.",
+        "  wrsim batch study.csv --out study --command harmonic\n"
+        "  mpirun -np 4 wrsim batch study.csv --out study --resume"};
+    const char *table_path = NULL, *outdir = NULL, *command = NULL;
+    int jobs = 0, threads = 1, resume = 0, check_only = 0;
+    if (argc > 1 && argv[1][0] != '-') {
+        table_path = argv[1];
+        argv[1] = argv[0];
+        argv++;
+        argc--;
+    }
+    wr_optset s = {0};
+    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "the batch directory: results.csv, journal, cases/ (required)", NULL});
+    wr_opt_add(&s, (wr_opt){"command", OPT_STRING, Q_NUMBER, &command, "NAME", "command of rows without a 'command' cell", NULL});
+    wr_opt_add(&s, (wr_opt){"jobs", OPT_INT, Q_NUMBER, &jobs, "N", "cases run at once by each process (default: cores / threads)", NULL});
+    wr_opt_add(&s, (wr_opt){"threads", OPT_INT, Q_NUMBER, &threads, "N", "OpenMP threads of each case (default 1)", NULL});
+    wr_opt_add(&s, (wr_opt){"resume", OPT_FLAG, Q_NUMBER, &resume, NULL, "continue an interrupted batch in DIR: run only the rows not committed", NULL});
+    wr_opt_add(&s, (wr_opt){"check", OPT_FLAG, Q_NUMBER, &check_only, NULL, "check every row, run none", NULL});
+    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    if (rc || ex) return rc;
+    if (!table_path) {
+        wr_cli_error(cmd.name, "give the case table: wrsim batch CASES.csv --out DIR");
+        return WR_EXIT_USAGE;
+    }
+    if (!outdir || !*outdir) {
+        wr_cli_error(cmd.name, "--out DIR is required (the batch directory)");
+        return WR_EXIT_USAGE;
+    }
+    if (threads < 1 || threads > 1024) {
+        wr_cli_error(cmd.name, "--threads %d: must be 1..1024", threads);
+        return WR_EXIT_USAGE;
+    }
+    if (jobs < 0 || jobs > 4096) {
+        wr_cli_error(cmd.name, "--jobs %d: must be 1..4096", jobs);
+        return WR_EXIT_USAGE;
+    }
+    if (command && !wr_batch_command_allowed(command)) {
+        wr_cli_error(cmd.name, "--command %s: batch runs harmonic, random, flat, sweep or threshold",
+                     command);
+        return WR_EXIT_USAGE;
+    }
+    int rank = 0, size = 1, mpi = 0;
+#ifdef WRSIM_HAVE_MPI
+    mpi = wr_batch_mpi_init(&argc, &argv, &rank, &size);
+#endif
+    wr_batch b;
+    memset(&b, 0, sizeof b);
+    b.outdir = outdir;
+    b.default_command = command;
+    b.threads = threads;
+    b.jobs = jobs ? jobs : default_jobs(threads);
+    b.progress = rank == 0 && isatty(2);
+    wr_batch_record *rec = NULL;
+    int *todo = NULL;
+    wr_batch_journal j = {.fd = -1};
+    int replace = 0, n = 0;
+    /* rank 0 reads the table and checks the directory; every rank learns the outcome */
+    char *bytes = NULL;
+    size_t nbytes = 0;
+    char msg[600] = "";
+    rc = WR_EXIT_OK;
+    if (rank == 0) {
+        wr_batch_table t;
+        int r = wr_batch_table_read(table_path, &t, msg, sizeof msg);
+        if (r == -2) {
+            wr_cli_error(cmd.name, "%s", msg);
+            rc = WR_EXIT_FAIL;
+        } else if (r) {
+            wr_cli_error(cmd.name, "%s: %s", table_path, msg);
+            rc = WR_EXIT_USAGE;
+        } else {
+            bytes = t.bytes; /* parsed again below, identically on every rank */
+            nbytes = t.nbytes;
+            t.bytes = NULL;
+            wr_batch_table_free(&t);
+        }
+        if (!rc) {
+            int d = check_dir(outdir, resume);
+            if (d < 0) rc = WR_EXIT_USAGE;
+            replace = d == 1;
+        }
+    }
+#ifdef WRSIM_HAVE_MPI
+    if (mpi) {
+        rc = wr_batch_mpi_agree(rc);
+        if (!rc && wr_batch_mpi_bcast_bytes(&bytes, &nbytes)) rc = WR_EXIT_FAIL;
+    }
+#endif
+    if (rc) goto done;
+    int bad_table = wr_batch_table_parse(bytes, nbytes, &b.table, msg, sizeof msg);
+    bytes = NULL; /* the table owns them now */
+    if (bad_table) {
+        wr_cli_error(cmd.name, "%s: %s", table_path, msg);
+        rc = WR_EXIT_USAGE;
+        goto done;
+    }
+    b.col_command = wr_batch_table_col(&b.table, "command");
+    b.col_out = wr_batch_table_col(&b.table, "out");
+    n = b.table.nrows;
+    rc = check_structure(&b) ? WR_EXIT_USAGE : WR_EXIT_OK;
+#ifdef WRSIM_HAVE_MPI
+    if (mpi) rc = wr_batch_mpi_agree(rc);
+#endif
+    if (rc) goto done;
+    rec = calloc((size_t)n, sizeof *rec);
+    todo = malloc(sizeof *todo * (size_t)n);
+    if (!rec || !todo) {
+        wr_cli_error(cmd.name, "out of memory");
+        rc = WR_EXIT_FAIL;
+        goto done;
+    }
+    char id[256];
+    snprintf(id, sizeof id, "table crc32 %08lx, %zu bytes, %d rows; --command %s",
+             crc32(crc32(0L, Z_NULL, 0), (const Bytef *)b.table.bytes, (uInt)b.table.nbytes),
+             b.table.nbytes, n, command ? command : "(none)");
+    int ncommitted = 0;
+    if (rank == 0 && resume && !check_only) {
+        rc = wr_batch_journal_open(&j, outdir, id, 1, rec, n, &ncommitted);
+        if (!rc)
+            fprintf(stderr, "wrsim batch: resuming: %d of %d cases committed, %d to run\n",
+                    ncommitted, n, n - ncommitted);
+    }
+#ifdef WRSIM_HAVE_MPI
+    if (mpi) rc = wr_batch_mpi_agree(rc);
+#endif
+    if (rc) goto done;
+    int ntodo = 0;
+    for (int r = 0; r < n; r++)
+        if (!rec[r].done) todo[ntodo++] = r; /* ranks other than 0 get rows from rank 0 */
+    run_ctx c = {.b = &b, .rec = rec, .j = NULL};
+    /* every row is checked before any computes */
+    if (run_rows(&b, mpi, 1, todo, ntodo, &c)) {
+        rc = WR_EXIT_FAIL;
+    } else if (rank == 0 && c.bad_rows) {
+        if (c.bad_rows > 20) wr_cli_error(cmd.name, "... and %d more bad rows", c.bad_rows - 20);
+        wr_cli_error(cmd.name, "%d of %d rows are bad: nothing was run", c.bad_rows, ntodo);
+        rc = WR_EXIT_USAGE;
+    }
+    if (rank == 0 && !rc && check_only)
+        fprintf(stderr, "wrsim batch: %d rows checked, all good\n", ntodo);
+    if (rank == 0 && !rc && !check_only && !resume) {
+        if (prepare_dir(outdir, replace)) rc = WR_EXIT_FAIL;
+        else rc = wr_batch_journal_open(&j, outdir, id, 0, rec, n, &ncommitted);
+    }
+#ifdef WRSIM_HAVE_MPI
+    if (mpi) rc = wr_batch_mpi_agree(rc);
+#endif
+    if (rc || check_only) goto done;
+    c.j = rank == 0 ? &j : NULL;
+    if (run_rows(&b, mpi, 0, todo, ntodo, &c) || c.io_failed) rc = WR_EXIT_FAIL;
+    if (rank == 0 && !rc) {
+        int failed = 0, notrun = 0;
+        for (int r = 0; r < n; r++) {
+            notrun += !rec[r].done;
+            failed += rec[r].done && rec[r].exit_code != 0;
+        }
+        if (wr_batch_results_write(outdir, &b.table, rec, command)) rc = WR_EXIT_FAIL;
+        else if (failed || notrun) {
+            wr_cli_error(cmd.name, "%d of %d cases failed%s (see exit_code and error in "
+                                   "%s/results.csv)", failed + notrun, n,
+                         notrun ? " or were killed (--resume runs those again)" : "", outdir);
+            rc = WR_EXIT_FAIL;
+        }
+    }
+done:
+#ifdef WRSIM_HAVE_MPI
+    if (mpi) {
+        rc = wr_batch_mpi_agree(rc);
+        wr_batch_mpi_finalize();
+    }
+#endif
+    wr_batch_journal_close(&j);
+    for (int r = 0; rec && r < n; r++) {
+        free(rec[r].out);
+        free(rec[r].err);
+    }
+    free(rec);
+    free(todo);
+    for (int i = 0; i < b.ncmd; i++) wr_batch_cmdinfo_free(&b.cmd[i]);
+    wr_batch_table_free(&b.table);
+    free(bytes);
+    return rc;
+}
