@@ -31,6 +31,7 @@ typedef struct run_ctx {
     wr_batch_record *rec;
     wr_batch_journal *j;
     int done, total, failed, bad_rows;
+    char **why; /* validation: the message of each bad row, printed in row order */
     double t0;
     int io_failed;
 } run_ctx;
@@ -68,9 +69,8 @@ static int on_result(void *vctx, int row, const wr_batch_done *d)
         if (d->exit_code != 0) {
             char m[600];
             child_error(d->err, m, sizeof m);
-            if (c->bad_rows < 20)
-                fprintf(stderr, "%swrsim batch: error: line %d (row %d): %s\n",
-                        c->b->progress ? "\n" : "", c->b->table.line[row], row + 1, m);
+            free(c->why[row]);
+            c->why[row] = strdup(m);
             c->bad_rows++;
         }
         return 0;
@@ -311,6 +311,7 @@ int wr_cli_batch(int argc, char **argv)
     b.progress = rank == 0 && isatty(2);
     wr_batch_record *rec = NULL;
     int *todo = NULL;
+    char **why = NULL;
     wr_batch_journal j = {.fd = -1};
     int replace = 0, n = 0;
     /* rank 0 reads the table and checks the directory; every rank learns the outcome */
@@ -363,7 +364,8 @@ int wr_cli_batch(int argc, char **argv)
     if (rc) goto done;
     rec = calloc((size_t)n, sizeof *rec);
     todo = malloc(sizeof *todo * (size_t)n);
-    if (!rec || !todo) {
+    why = calloc((size_t)n, sizeof *why);
+    if (!rec || !todo || !why) {
         wr_cli_error(cmd.name, "out of memory");
         rc = WR_EXIT_FAIL;
         goto done;
@@ -386,11 +388,14 @@ int wr_cli_batch(int argc, char **argv)
     int ntodo = 0;
     for (int r = 0; r < n; r++)
         if (!rec[r].done) todo[ntodo++] = r; /* ranks other than 0 get rows from rank 0 */
-    run_ctx c = {.b = &b, .rec = rec, .j = NULL};
+    run_ctx c = {.b = &b, .rec = rec, .j = NULL, .why = why};
     /* every row is checked before any computes */
     if (run_rows(&b, mpi, 1, todo, ntodo, &c)) {
         rc = WR_EXIT_FAIL;
     } else if (rank == 0 && c.bad_rows) {
+        for (int r = 0, k = 0; r < n; r++)
+            if (c.why[r] && k++ < 20)
+                wr_cli_error(cmd.name, "line %d (row %d): %s", b.table.line[r], r + 1, c.why[r]);
         if (c.bad_rows > 20) wr_cli_error(cmd.name, "... and %d more bad rows", c.bad_rows - 20);
         wr_cli_error(cmd.name, "%d of %d rows are bad: nothing was run", c.bad_rows, ntodo);
         rc = WR_EXIT_USAGE;
@@ -433,6 +438,8 @@ done:
         free(rec[r].out);
         free(rec[r].err);
     }
+    for (int r = 0; why && r < n; r++) free(why[r]);
+    free(why);
     free(rec);
     free(todo);
     for (int i = 0; i < b.ncmd; i++) wr_batch_cmdinfo_free(&b.cmd[i]);

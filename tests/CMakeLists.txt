@@ -26,3 +26,9 @@ foreach(t ${WRSIM_CLI_TESTS})
   add_test(NAME ${n} COMMAND bash ${t} $<TARGET_FILE:wrsim_cli> ${CMAKE_SOURCE_DIR})
   set_tests_properties(${n} PROPERTIES TIMEOUT 900)
 endforeach()
+# wrsim batch over 2 MPI ranks (when built with MPI).
+if(WRSIM_MPIEXEC)
+  add_test(NAME mpi_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_batch.sh
+           $<TARGET_FILE:wrsim_cli> ${CMAKE_SOURCE_DIR} ${WRSIM_MPIEXEC})
+  set_tests_properties(mpi_batch PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# wrsim batch: results equal the commands' own --json, do not depend on --jobs/--threads, bad
+# rows are refused with their line before anything runs, a batch killed by SIGKILL half-way
+# resumes to the same results.csv byte for byte, a torn journal record is dropped.
+set -u
+W="$1"; SRC="$2"
+. "$(dirname "$0")/clilib.sh"
+cd "$T"
+
+cat >cases.csv <<'EOF'
+command,load,freq,amplitude,spectrum,seed,out
+harmonic,25kN,200,,,,
+harmonic,50000,180,30um,,,h.csv
+random,25kN,,,corrugated,3,r
+sweep,25000,,,,,
+EOF
+# sweep over 3 bands only: a fmin/fmax column for that row
+python3 - <<'PY'
+import csv
+rows=list(csv.reader(open("cases.csv")))
+rows[0]+=["fmin","fmax"]
+for r in rows[1:]: r+=["160","250"] if r[0]=="sweep" else ["",""]
+csv.writer(open("cases.csv","w"),lineterminator="\n").writerows(rows)
+PY
+"$W" batch cases.csv --out b1 --jobs 1 2>err1 || bad "batch --jobs 1 failed: $(cat err1)"
+"$W" batch cases.csv --out b2 --jobs 3 --threads 2 2>err2 || bad "batch --jobs 3 failed: $(cat err2)"
+cmp -s b1/results.csv b2/results.csv && ok || bad "results.csv depends on --jobs/--threads"
+"$W" harmonic --load 50000 --freq 180 --amplitude 30um --json >h.json
+"$W" random --load 25kN --spectrum corrugated --seed 3 --json >r.json 2>/dev/null
+"$W" sweep --load 25000 --fmin 160 --fmax 250 >s.csv
+r=$(python3 - <<'PY'
+import csv, json
+rows = list(csv.DictReader(open("b1/results.csv")))
+h, r = json.load(open("h.json")), json.load(open("r.json"))
+s = list(csv.DictReader(open("s.csv")))
+bad = []
+if [x["row"] for x in rows] != ["1", "2", "3", "4"]: bad.append("rows")
+if any(x["exit_code"] != "0" for x in rows): bad.append("exit codes")
+# every number equals the command's own output exactly (same double)
+if float(rows[1]["max_dynamic_force_N"]) != h["max_dynamic_force_N"]: bad.append("harmonic force")
+if float(rows[1]["harmonics_2_amplitude_N"]) != h["harmonics"][1]["amplitude_N"]: bad.append("harmonic 2f")
+if float(rows[2]["mean_abs_diff_dB"]) != r["mean_abs_diff_dB"]: bad.append("random diff")
+if float(rows[2]["bands_12_diff_dB"]) != r["bands"][11]["diff_dB"]: bad.append("random band 12")
+if rows[2]["summary_seed"] != "3": bad.append("seed clash column")
+if rows[3]["sweep_2_max_force_nl_N"] != s[1]["max_force_nl_N"] or rows[3]["sweep_3_f_Hz"] != s[2]["f_Hz"]: bad.append("sweep table")
+if rows[0]["harmonics_1_amplitude_N"] == "" or rows[3]["max_dynamic_force_N"] != "": bad.append("union of columns")
+print("ok" if not bad else "bad " + ",".join(bad))
+PY
+)
+[ "$r" = ok ] && ok || bad "batch results against the commands: $r"
+[ -s b1/cases/2/h.csv ] && [ -s b1/cases/3/r/bands.csv ] && [ ! -e b1/cases/1 ] && ok || bad "per-case --out files"
+[ "$(head -1 b1/cases/2/h.csv)" = "t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N" ] && ok || bad "case file header"
+
+# bad rows: every one reported with its line, nothing created
+printf 'command,load,freq,spectrum,colour\nharmonic,25kN,200,,\nharmonic,25kg,200,,\nrandom,25kN,,,\nharmonic,25kN,200,,red\nplot,1,2,,\n' >bad.csv
+expect_fail 1 "line 6 (row 5): command 'plot'" "$W" batch bad.csv --out nb
+printf 'command,load,freq,spectrum,colour\nharmonic,25kN,200,,\nharmonic,25kg,200,,\nrandom,25kN,,,\nharmonic,25kN,200,,red\n' >bad.csv
+"$W" batch bad.csv --out nb 2>err; rc=$?
+[ $rc -eq 1 ] && grep -q "line 3 (row 2): harmonic: --load 25kg: .*unit 'kg' is not a unit of N" err &&
+  grep -q "line 4 (row 3): random: give exactly one of --spectrum" err &&
+  grep -q "line 5 (row 4): harmonic: unknown option '--colour=red'" err && grep -q "3 of 4 rows are bad" err &&
+  [ ! -e nb ] && ok || bad "bad rows (exit $rc): $(cat err)"
+printf 'load,freq\n25kN,200,3\n' >ragged.csv
+expect_fail 1 "line 2: 3 cells, the header has 2" "$W" batch ragged.csv --out nb --command harmonic
+printf 'load,freq,out\n25kN,200,../x.csv\n' >esc.csv
+expect_fail 1 "give a plain file name" "$W" batch esc.csv --out nb --command harmonic
+printf 'load,json\n25kN,1\n' >js.csv
+expect_fail 1 "the batch sets --json itself" "$W" batch js.csv --out nb --command harmonic
+mkdir other && touch other/x
+expect_fail 1 "not a wrsim batch directory" "$W" batch cases.csv --out other
+
+# kill -9 half-way, then --resume: the same bytes as an uninterrupted run
+python3 -c "
+print('load,freq')
+for l in (20e3, 25e3, 30e3, 40e3):
+    for f in (100, 160, 250, 400): print(f'{l:g},{f}')" >k.csv
+"$W" batch k.csv --out kfull --command harmonic --jobs 2 || bad "uninterrupted batch"
+"$W" batch k.csv --out kpart --command harmonic --jobs 1 & pid=$!
+for _ in $(seq 1000); do
+  n=$(grep -c '^@' kpart/journal 2>/dev/null); [ "${n:-0}" -ge 4 ] && break; sleep 0.01
+done
+kill -9 $pid; wait $pid 2>/dev/null
+n=$(grep -c '^@' kpart/journal)
+[ "$n" -ge 4 ] && [ "$n" -lt 16 ] && [ ! -e kpart/results.csv ] && ok || bad "kill half-way: $n of 16 committed"
+expect_fail 1 "holds an unfinished batch" "$W" batch k.csv --out kpart --command harmonic
+expect_fail 1 "differ from those of the interrupted batch" "$W" batch k.csv --out kpart --command random --resume
+# a record torn by the kill (or a power cut) is dropped and its case run again
+printf '@ 16 0 900 0 0badf00d\n{"truncated' >>kpart/journal
+"$W" batch k.csv --out kpart --command harmonic --resume 2>err || bad "resume failed: $(cat err)"
+grep -q "resuming: $n of 16 cases committed" err && grep -q "dropped an incomplete last record" err && ok ||
+  bad "resume messages: $(cat err)"
+cmp -s kfull/results.csv kpart/results.csv && ok || bad "resumed results.csv differs from the uninterrupted run"
+"$W" batch k.csv --out kpart --command harmonic 2>err && cmp -s kfull/results.csv kpart/results.csv && ok ||
+  bad "re-running into a finished batch directory: $(cat err)"
+
+# a failing case is recorded, the others still run; the batch exits 2
+printf 'freq,t-max\n200,\n200,0.05\n' >fail.csv
+"$W" batch fail.csv --out bf --command harmonic 2>err; rc=$?
+r=$(python3 -c "
+import csv; r=list(csv.DictReader(open('bf/results.csv')))
+print('ok' if r[0]['exit_code']=='0' and r[1]['exit_code']=='2' and 'no periodic steady state' in r[1]['error'] and r[1]['max_dynamic_force_N']=='' else r)")
+[ $rc -eq 2 ] && [ "$r" = ok ] && ok || bad "failing case (exit $rc): $r"
+finish
