@@ -125,9 +125,12 @@ typedef struct wr_batch {
     int ncmd;
     wr_batch_cmdinfo cmd[8];
     int progress;               /* print progress on stderr (a terminal) */
+    int ncommon;                /* options after "--" on the batch's command line, given to */
+    char **common;              /* every case before its row's (so a cell overrides them) */
 } wr_batch;
 
-/* The argv of row r (0-based): [exe, command, --json, (--batch-probe=validate), --opt=value...,
+/* The argv of row r (0-based): [exe, command, --json, (--batch-probe=validate), common...,
+ * --opt=value...,
  * --out=DIR/cases/<r+1>/NAME]. Returns a NULL-terminated vector to free with
  * wr_batch_argv_free, or NULL with msg filled. */
 char **wr_batch_argv(const wr_batch *b, int r, int validate, char *msg, size_t msglen);

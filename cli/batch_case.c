@@ -106,7 +106,7 @@ char **wr_batch_argv(const wr_batch *b, int r, int validate, char *msg, size_t m
                               "threshold)", cmd ? cmd : "");
         return NULL;
     }
-    char **v = calloc((size_t)t->ncols + 6, sizeof *v);
+    char **v = calloc((size_t)t->ncols + (size_t)b->ncommon + 6, sizeof *v);
     if (!v) {
         snprintf(msg, msglen, "out of memory");
         return NULL;
@@ -116,6 +116,7 @@ char **wr_batch_argv(const wr_batch *b, int r, int validate, char *msg, size_t m
     v[n++] = strdup(cmd);
     if (ci->has_json) v[n++] = strdup("--json");
     if (validate) v[n++] = strdup("--batch-probe=validate");
+    for (int i = 0; i < b->ncommon; i++) v[n++] = strdup(b->common[i]);
     for (int c = 0; c < t->ncols && !bad; c++) {
         const char *name = t->col[c], *val = t->cell[r][c];
         if (c == b->col_command || c == b->col_out || !*val) continue;

@@ -241,8 +241,9 @@ static int check_structure(wr_batch *b)
 int wr_cli_batch(int argc, char **argv)
 {
     static const wr_cmd cmd = {
-        "batch", "CASES.csv --out DIR [options]",
-        "Runs one case per row of CASES.csv: a header of option names without dashes (load,\n"
+        "batch", "CASES.csv --out DIR [options] [-- options of every case]",
+        "Runs one case per row of CASES.csv (options after -- are given to every case first, so a\n"
+        "cell overrides them): a header of option names without dashes (load,\n"
         "freq, spectrum, track, speed, seed, pad-stiffness, ...; values as on the command line,\n"
         "units accepted), a 'command' column (harmonic, random, flat, sweep, threshold) unless\n"
         "--command gives it, an optional 'out' column naming a file (or, for random, a directory)\n"
@@ -258,9 +259,10 @@ int wr_cli_batch(int argc, char **argv)
         "a time as slots free up; rank 0 writes the results. A case that fails (e.g. no steady\n"
         "state) is recorded with its exit code and message; the batch then exits 2.\n"
         "Progress (cases done, rate, ETA) is shown when stderr is a terminal. See docs/batch.md.",
-        "  wrsim batch study.csv --out study --command harmonic\n"
+        "  wrsim batch study.csv --out study --command random -- --spectrum corrugated\n"
         "  mpirun -np 4 wrsim batch study.csv --out study --resume"};
     const char *table_path = NULL, *outdir = NULL, *command = NULL;
+    /* usage: wrsim batch CASES.csv --out DIR [options] [-- options for every case] */
     int jobs = 0, threads = 1, resume = 0, check_only = 0;
     if (argc > 1 && argv[1][0] != '-') {
         table_path = argv[1];
@@ -268,6 +270,16 @@ int wr_cli_batch(int argc, char **argv)
         argv++;
         argc--;
     }
+    /* options after "--" go to every case */
+    int ncommon = 0;
+    char **common = NULL;
+    for (int i = 1; i < argc; i++)
+        if (!strcmp(argv[i], "--")) {
+            common = argv + i + 1;
+            ncommon = argc - i - 1;
+            argc = i;
+            break;
+        }
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "the batch directory: results.csv, journal, cases/ (required)", NULL});
     wr_opt_add(&s, (wr_opt){"command", OPT_STRING, Q_NUMBER, &command, "NAME", "command of rows without a 'command' cell", NULL});
@@ -309,6 +321,8 @@ int wr_cli_batch(int argc, char **argv)
     b.threads = threads;
     b.jobs = jobs ? jobs : default_jobs(threads);
     b.progress = rank == 0 && isatty(2);
+    b.common = common;
+    b.ncommon = ncommon;
     wr_batch_record *rec = NULL;
     int *todo = NULL;
     char **why = NULL;
@@ -370,10 +384,15 @@ int wr_cli_batch(int argc, char **argv)
         rc = WR_EXIT_FAIL;
         goto done;
     }
-    char id[256];
-    snprintf(id, sizeof id, "table crc32 %08lx, %zu bytes, %d rows; --command %s",
-             crc32(crc32(0L, Z_NULL, 0), (const Bytef *)b.table.bytes, (uInt)b.table.nbytes),
-             b.table.nbytes, n, command ? command : "(none)");
+    /* what makes the results: the table, the default command and the options for every case */
+    char id[512];
+    int il = snprintf(id, sizeof id, "table crc32 %08lx, %zu bytes, %d rows; --command %s; --",
+                      crc32(crc32(0L, Z_NULL, 0), (const Bytef *)b.table.bytes, (uInt)b.table.nbytes),
+                      b.table.nbytes, n, command ? command : "(none)");
+    uLong h = crc32(0L, Z_NULL, 0);
+    for (int i = 0; i < ncommon; i++) h = crc32(h, (const Bytef *)common[i], (uInt)strlen(common[i]) + 1);
+    if (il > 0 && il < (int)sizeof id)
+        snprintf(id + il, sizeof id - (size_t)il, " %d options, crc32 %08lx", ncommon, h);
     int ncommitted = 0;
     if (rank == 0 && resume && !check_only) {
         rc = wr_batch_journal_open(&j, outdir, id, 1, rec, n, &ncommitted);

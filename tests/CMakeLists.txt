@@ -30,5 +30,7 @@ endforeach()
 if(WRSIM_MPIEXEC)
   add_test(NAME mpi_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_batch.sh
            $<TARGET_FILE:wrsim_cli> ${CMAKE_SOURCE_DIR} ${WRSIM_MPIEXEC})
-  set_tests_properties(mpi_batch PROPERTIES TIMEOUT 300)
+  # Open MPI's own allocations live until exit: no leak report for this test's processes
+  set_tests_properties(mpi_batch PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:exitcode=86")
 endif()
