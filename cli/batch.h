@@ -50,17 +50,20 @@ typedef struct wr_batch_done {
     size_t nout, nerr;
 } wr_batch_done;
 
-/* slots concurrent children of exe; each gets OMP_NUM_THREADS=threads (and one OpenBLAS
- * thread) in its environment, stdin from /dev/null. */
+/* slots concurrent cases, each in a child of one of slots worker processes (started on
+ * demand); workers get OMP_NUM_THREADS=threads and one OpenBLAS thread, cases stdin /dev/null. */
 int wr_batch_pool_create(int slots, int threads, wr_batch_pool **out);
 void wr_batch_pool_destroy(wr_batch_pool *p);
 int wr_batch_pool_free_slots(const wr_batch_pool *p);
 int wr_batch_pool_running(const wr_batch_pool *p);
-/* Spawn argv (argv[0] is ignored: the child is this executable). -1 on failure (errno). */
+/* Run argv (argv[0] is ignored: the case is this executable's argv[1] command). -1 on
+ * failure (errno). */
 int wr_batch_pool_start(wr_batch_pool *p, long tag, char *const argv[]);
 /* Wait up to timeout_ms (-1: until one finishes) for a child to finish: 1 and *done filled,
  * 0 on timeout or when nothing runs, -1 on error. */
 int wr_batch_pool_wait(wr_batch_pool *p, int timeout_ms, wr_batch_done *done);
+/* The worker loop (wrsim batch --batch-worker): cases from stdin, results to stdout. */
+int wr_batch_worker_main(void);
 /* Run one child to completion (used for the option probe). */
 int wr_batch_run_one(char *const argv[], wr_batch_done *done, char **out_owned);
 

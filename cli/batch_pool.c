@@ -1,12 +1,19 @@
 /*
- * The process pool of `wrsim batch`: up to `slots` children of this executable run at once,
- * each with its stdout and stderr on pipes that one poll(2) loop drains (so a child never
- * blocks on a full pipe), in the manner of make -j. Children are started with posix_spawn,
- * never fork: the batch process may already hold threads (OpenBLAS, Open MPI), and only
- * async-signal-safe work may follow a fork in a threaded process. Each child gets
+ * The process pool of `wrsim batch`: `slots` long-lived worker processes, each this executable
+ * started once with posix_spawn as `wrsim batch --batch-worker` (never fork in the batch
+ * process itself: it may hold threads, OpenBLAS's or Open MPI's). A worker is single-threaded
+ * and has run no OpenMP region and no MPI; for each case it receives the case's argv on its
+ * stdin, forks, and the child runs the command's function exactly as main() would after exec
+ * (same binary, same state: nothing but the loader has run), with stdout and stderr on pipes
+ * the worker drains; the worker then sends back one frame: exit status and both streams.
+ * Forking a loaded, idle process costs about 1 ms where exec'ing this binary costs about
+ * 25 ms of CPU on the test machine (dynamic linking of LAPACK, OpenBLAS, gfortran, Open MPI),
+ * more than a cheap harmonic case computes.
+ * Frames: to the worker "<bytes>\n" + argv strings each NUL-terminated; from the worker
+ * "@ <exit> <signaled> <nout> <nerr>\n" + stdout bytes + stderr bytes. Each worker gets
  * OMP_NUM_THREADS = threads and OPENBLAS_NUM_THREADS = 1 (the cases' parallelism is the pool;
- * OpenMP inside a case is optional, its results do not depend on the thread count).
- * Pipes are created close-on-exec, so no child inherits another's pipe ends.
+ * OpenMP inside a case is optional, its results do not depend on the thread count). A worker
+ * that dies is replaced; its case is reported as killed (not committed; --resume reruns it).
  */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -15,12 +22,14 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "batch.h"
+#include "cli_commands.h"
 
 extern char **environ;
 
@@ -32,10 +41,11 @@ typedef struct buf {
 } buf;
 
 typedef struct slot {
-    pid_t pid; /* 0: free */
+    pid_t pid;  /* worker, 0: none (spawned on demand) */
+    int to, from; /* its stdin (write end), its stdout (read end) */
+    int busy;
     long tag;
-    int fd[2]; /* stdout, stderr read ends; -1 once at EOF */
-    buf b[2];
+    buf in;     /* bytes of the frame being received */
 } slot;
 
 struct wr_batch_pool {
@@ -43,7 +53,7 @@ struct wr_batch_pool {
     slot *s;
     char **envp;
     char exe[PATH_MAX];
-    char *last_out, *last_err; /* handed out by the last wait */
+    char *last;  /* the frame handed out by the last wait */
 };
 
 static int buf_add(buf *b, const char *data, size_t n)
@@ -51,15 +61,29 @@ static int buf_add(buf *b, const char *data, size_t n)
     if (b->n + n + 1 > b->cap) {
         size_t cap = b->cap ? b->cap : 4096;
         while (cap < b->n + n + 1) cap *= 2;
-        if (cap > WR_BATCH_MAX_CAPTURE) return -1;
+        if (cap > 2 * WR_BATCH_MAX_CAPTURE + 4096) return -1;
         char *p = realloc(b->p, cap);
         if (!p) return -1;
         b->p = p;
         b->cap = cap;
     }
-    memcpy(b->p + b->n, data, n);
+    if (n) memcpy(b->p + b->n, data, n);
     b->n += n;
     b->p[b->n] = 0;
+    return 0;
+}
+
+static int write_all(int fd, const char *p, size_t n)
+{
+    while (n) {
+        ssize_t k = write(fd, p, n);
+        if (k < 0) {
+            if (errno == EINTR) continue;
+            return -1;
+        }
+        p += k;
+        n -= (size_t)k;
+    }
     return 0;
 }
 
@@ -76,11 +100,11 @@ static char **make_env(int threads)
             e[k++] = environ[i];
     char t[48];
     snprintf(t, sizeof t, "OMP_NUM_THREADS=%d", threads);
-    e[k++] = strdup(t);
-    e[k++] = strdup("OPENBLAS_NUM_THREADS=1");
-    if (!e[k - 1] || !e[k - 2]) {
-        free(e[k - 1]);
-        free(e[k - 2]);
+    e[k] = strdup(t);
+    e[k + 1] = strdup("OPENBLAS_NUM_THREADS=1");
+    if (!e[k] || !e[k + 1]) {
+        free(e[k]);
+        free(e[k + 1]);
         free(e);
         return NULL;
     }
@@ -97,27 +121,71 @@ static void free_env(char **e)
     free(e);
 }
 
-static int self_exe(char *path, size_t n)
+static void stop_worker(slot *s)
 {
-    ssize_t k = readlink("/proc/self/exe", path, n - 1);
-    if (k <= 0) return -1;
-    path[k] = 0;
+    if (s->busy && s->pid > 0) kill(s->pid, SIGTERM); /* abandoning its case */
+    if (s->to >= 0) close(s->to); /* EOF: the worker exits */
+    if (s->from >= 0) close(s->from);
+    if (s->pid > 0)
+        while (waitpid(s->pid, NULL, 0) < 0 && errno == EINTR) {
+        }
+    s->pid = 0;
+    s->to = s->from = -1;
+    s->busy = 0;
+    s->in.n = 0;
+}
+
+static int start_worker(wr_batch_pool *p, slot *s)
+{
+    int pi[2], po[2];
+    if (pipe2(pi, O_CLOEXEC)) return -1;
+    if (pipe2(po, O_CLOEXEC)) {
+        close(pi[0]);
+        close(pi[1]);
+        return -1;
+    }
+    posix_spawn_file_actions_t fa;
+    pid_t pid = -1;
+    int e = posix_spawn_file_actions_init(&fa);
+    if (!e) {
+        e = posix_spawn_file_actions_adddup2(&fa, pi[0], 0) ||
+            posix_spawn_file_actions_adddup2(&fa, po[1], 1);
+        char *argv[] = {"wrsim", "batch", "--batch-worker", NULL};
+        if (!e) e = posix_spawn(&pid, p->exe, &fa, NULL, argv, p->envp);
+        posix_spawn_file_actions_destroy(&fa);
+    }
+    close(pi[0]);
+    close(po[1]);
+    if (e) {
+        close(pi[1]);
+        close(po[0]);
+        errno = e;
+        return -1;
+    }
+    s->pid = pid;
+    s->to = pi[1];
+    s->from = po[0];
+    s->busy = 0;
+    s->in.n = 0;
     return 0;
 }
 
 int wr_batch_pool_create(int slots, int threads, wr_batch_pool **out)
 {
     *out = NULL;
+    signal(SIGPIPE, SIG_IGN); /* a dead worker is seen as EPIPE/EOF, not a fatal signal */
     wr_batch_pool *p = calloc(1, sizeof *p);
     if (!p) return -1;
     p->nslots = slots;
     p->s = calloc((size_t)slots, sizeof *p->s);
     p->envp = make_env(threads);
-    if (!p->s || !p->envp || self_exe(p->exe, sizeof p->exe)) {
+    ssize_t k = readlink("/proc/self/exe", p->exe, sizeof p->exe - 1);
+    if (!p->s || !p->envp || k <= 0) {
         wr_batch_pool_destroy(p);
         return -1;
     }
-    for (int i = 0; i < slots; i++) p->s[i].fd[0] = p->s[i].fd[1] = -1;
+    p->exe[k] = 0;
+    for (int i = 0; i < slots; i++) p->s[i].to = p->s[i].from = -1;
     *out = p;
     return 0;
 }
@@ -126,127 +194,121 @@ void wr_batch_pool_destroy(wr_batch_pool *p)
 {
     if (!p) return;
     for (int i = 0; p->s && i < p->nslots; i++) {
-        slot *s = &p->s[i];
-        if (s->pid > 0) {
-            kill(s->pid, SIGTERM);
-            waitpid(s->pid, NULL, 0);
-        }
-        for (int k = 0; k < 2; k++) {
-            if (s->fd[k] >= 0) close(s->fd[k]);
-            free(s->b[k].p);
-        }
+        stop_worker(&p->s[i]);
+        free(p->s[i].in.p);
     }
     free(p->s);
     free_env(p->envp);
-    free(p->last_out);
-    free(p->last_err);
+    free(p->last);
     free(p);
 }
 
 int wr_batch_pool_running(const wr_batch_pool *p)
 {
     int n = 0;
-    for (int i = 0; i < p->nslots; i++) n += p->s[i].pid > 0;
+    for (int i = 0; i < p->nslots; i++) n += p->s[i].busy;
     return n;
 }
 
 int wr_batch_pool_free_slots(const wr_batch_pool *p) { return p->nslots - wr_batch_pool_running(p); }
 
-static pid_t spawn(const char *exe, char *const argv[], char **envp, int out_fd, int err_fd)
-{
-    posix_spawn_file_actions_t fa;
-    if (posix_spawn_file_actions_init(&fa)) return -1;
-    int bad = posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0) ||
-              posix_spawn_file_actions_adddup2(&fa, out_fd, 1) ||
-              posix_spawn_file_actions_adddup2(&fa, err_fd, 2);
-    pid_t pid = -1;
-    if (!bad) {
-        int e = posix_spawn(&pid, exe, &fa, NULL, argv, envp);
-        if (e) {
-            errno = e;
-            pid = -1;
-        }
-    }
-    posix_spawn_file_actions_destroy(&fa);
-    return pid;
-}
-
 int wr_batch_pool_start(wr_batch_pool *p, long tag, char *const argv[])
 {
     slot *s = NULL;
     for (int i = 0; i < p->nslots && !s; i++)
-        if (p->s[i].pid == 0) s = &p->s[i];
+        if (!p->s[i].busy) s = &p->s[i];
     if (!s) {
         errno = EBUSY;
         return -1;
     }
-    int po[2], pe[2];
-    if (pipe2(po, O_CLOEXEC)) return -1;
-    if (pipe2(pe, O_CLOEXEC)) {
-        close(po[0]);
-        close(po[1]);
-        return -1;
+    if (s->pid == 0 && start_worker(p, s)) return -1;
+    buf f = {0};
+    size_t len = 0;
+    for (char *const *a = argv; *a; a++) len += strlen(*a) + 1;
+    char head[32];
+    int hl = snprintf(head, sizeof head, "%zu\n", len);
+    int rc = buf_add(&f, head, (size_t)hl);
+    for (char *const *a = argv; *a && !rc; a++) rc = buf_add(&f, *a, strlen(*a) + 1);
+    if (!rc && write_all(s->to, f.p, f.n)) {
+        /* the worker is gone: start another and try once more */
+        stop_worker(s);
+        rc = start_worker(p, s) || write_all(s->to, f.p, f.n) ? -1 : 0;
     }
-    pid_t pid = spawn(p->exe, argv, p->envp, po[1], pe[1]);
-    int e = errno;
-    close(po[1]);
-    close(pe[1]);
-    if (pid < 0) {
-        close(po[0]);
-        close(pe[0]);
-        errno = e;
-        return -1;
-    }
-    s->pid = pid;
+    free(f.p);
+    if (rc) return -1;
+    s->busy = 1;
     s->tag = tag;
-    s->fd[0] = po[0];
-    s->fd[1] = pe[0];
-    s->b[0].n = s->b[1].n = 0;
+    s->in.n = 0;
     return 0;
 }
 
-/* A slot whose pipes are both at EOF: reap it. Returns 1 with done filled. */
-static int reap(wr_batch_pool *p, slot *s, wr_batch_done *done)
+/* A complete frame in s->in? Fill done (pointers into the buffer, handed to the pool). */
+static int frame(wr_batch_pool *p, slot *s, wr_batch_done *done)
 {
-    int st = 0;
-    while (waitpid(s->pid, &st, 0) < 0)
-        if (errno != EINTR) return -1;
+    char *nl = s->in.n ? memchr(s->in.p, '\n', s->in.n) : NULL;
+    if (!nl) return 0;
+    int ex, sig;
+    size_t nout, nerr;
+    if (sscanf(s->in.p, "@ %d %d %zu %zu", &ex, &sig, &nout, &nerr) != 4) return -1;
+    size_t body = (size_t)(nl - s->in.p) + 1;
+    if (s->in.n < body + nout + nerr) return 0;
     memset(done, 0, sizeof *done);
     done->tag = s->tag;
-    if (WIFEXITED(st)) {
-        done->exit_code = WEXITSTATUS(st);
-    } else {
-        done->signaled = 1;
-        done->exit_code = 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
-    }
-    free(p->last_out);
-    free(p->last_err);
-    /* hand the buffers over; the slot starts afresh */
-    for (int k = 0; k < 2; k++)
-        if (!s->b[k].p && buf_add(&s->b[k], "", 0)) return -1;
-    p->last_out = done->out = s->b[0].p;
-    p->last_err = done->err = s->b[1].p;
-    done->nout = s->b[0].n;
-    done->nerr = s->b[1].n;
-    memset(s->b, 0, sizeof s->b);
+    done->exit_code = ex;
+    done->signaled = sig;
+    /* hand the buffer over: stdout NUL-terminated in place by moving stderr up one byte */
+    char *b = s->in.p;
+    memmove(b, b + body, nout + nerr);
+    memmove(b + nout + 1, b + nout, nerr);
+    b[nout] = 0;
+    b[nout + 1 + nerr] = 0;
+    done->out = b;
+    done->nout = nout;
+    done->err = b + nout + 1;
+    done->nerr = nerr;
+    free(p->last);
+    p->last = b;
+    memset(&s->in, 0, sizeof s->in);
+    s->busy = 0;
+    return 1;
+}
+
+/* The worker of a busy slot died: report its case as killed and drop the worker. */
+static int died(wr_batch_pool *p, slot *s, wr_batch_done *done)
+{
+    long tag = s->tag;
+    int st = 0;
+    if (s->pid > 0) waitpid(s->pid, &st, 0);
     s->pid = 0;
+    close(s->to);
+    close(s->from);
+    s->to = s->from = -1;
+    s->busy = 0;
+    s->in.n = 0;
+    free(p->last);
+    p->last = NULL;
+    memset(done, 0, sizeof *done);
+    done->tag = tag;
+    done->signaled = 1;
+    done->exit_code = 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+    static const char msg[] = "wrsim batch: error: the worker running this case died\n";
+    done->out = "";
+    done->err = (char *)msg;
+    done->nerr = sizeof msg - 1;
     return 1;
 }
 
 int wr_batch_pool_wait(wr_batch_pool *p, int timeout_ms, wr_batch_done *done)
 {
     for (;;) {
-        struct pollfd pf[2 * p->nslots];
-        int map[2 * p->nslots], n = 0;
+        struct pollfd pf[p->nslots];
+        int map[p->nslots], n = 0;
         for (int i = 0; i < p->nslots; i++) {
-            slot *s = &p->s[i];
-            if (s->pid <= 0) continue;
-            if (s->fd[0] < 0 && s->fd[1] < 0) return reap(p, s, done);
-            for (int k = 0; k < 2; k++)
-                if (s->fd[k] >= 0) {
-                    pf[n] = (struct pollfd){.fd = s->fd[k], .events = POLLIN};
-                    map[n++] = 2 * i + k;
-                }
+            if (!p->s[i].busy) continue;
+            int f = frame(p, &p->s[i], done);
+            if (f) return f;
+            pf[n] = (struct pollfd){.fd = p->s[i].from, .events = POLLIN};
+            map[n++] = i;
         }
         if (n == 0) return 0;
         int r = poll(pf, (nfds_t)n, timeout_ms);
@@ -257,16 +319,12 @@ int wr_batch_pool_wait(wr_batch_pool *p, int timeout_ms, wr_batch_done *done)
         if (r == 0) return 0;
         for (int j = 0; j < n; j++) {
             if (!(pf[j].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-            slot *s = &p->s[map[j] / 2];
-            int k = map[j] % 2;
+            slot *s = &p->s[map[j]];
             char tmp[65536];
-            ssize_t got = read(s->fd[k], tmp, sizeof tmp);
+            ssize_t got = read(s->from, tmp, sizeof tmp);
             if (got < 0 && errno == EINTR) continue;
-            if (got > 0 && buf_add(&s->b[k], tmp, (size_t)got) == 0) continue;
-            /* EOF, a read error or an over-long capture: stop reading this stream */
-            if (got > 0) kill(s->pid, SIGKILL);
-            close(s->fd[k]);
-            s->fd[k] = -1;
+            if (got > 0 && buf_add(&s->in, tmp, (size_t)got) == 0) continue;
+            return died(p, s, done); /* EOF mid-case, a read error or an over-long frame */
         }
         timeout_ms = 0; /* data arrived: return promptly once nothing more is ready */
     }
@@ -282,13 +340,140 @@ int wr_batch_run_one(char *const argv[], wr_batch_done *done, char **out_owned)
         int w;
         while ((w = wr_batch_pool_wait(p, -1, done)) == 0) {
         }
-        rc = w == 1 ? 0 : -1;
+        rc = w == 1 && !done->signaled ? 0 : -1;
     }
     if (!rc) {
-        *out_owned = p->last_out;
-        p->last_out = NULL;
+        *out_owned = p->last; /* done->out points at its start */
+        p->last = NULL;
         done->err = NULL;
     }
     wr_batch_pool_destroy(p);
     return rc;
+}
+
+/* ---- the worker ------------------------------------------------------------------------------ */
+
+typedef struct command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} command;
+
+static const command COMMANDS[] = {WR_CLI_COMMAND_TABLE};
+
+static int read_all(int fd, char *p, size_t n)
+{
+    while (n) {
+        ssize_t k = read(fd, p, n);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) return -1;
+        p += k;
+        n -= (size_t)k;
+    }
+    return 0;
+}
+
+/* One case in a forked child: streams on pipes, the command's function, exit with its code. */
+static void run_case(int argc, char **argv, int out_fd, int err_fd)
+{
+    int null = open("/dev/null", O_RDONLY);
+    if (null >= 0) dup2(null, 0);
+    dup2(out_fd, 1);
+    dup2(err_fd, 2);
+    signal(SIGPIPE, SIG_DFL);
+    for (size_t i = 0; i < sizeof COMMANDS / sizeof *COMMANDS; i++)
+        if (argc > 1 && !strcmp(argv[1], COMMANDS[i].name)) {
+            int rc = COMMANDS[i].run(argc - 1, argv + 1);
+            exit(rc); /* flushes stdio as returning from main would */
+        }
+    fprintf(stderr, "wrsim: error: unknown command '%s'\n", argc > 1 ? argv[1] : "");
+    exit(WR_EXIT_USAGE);
+}
+
+int wr_batch_worker_main(void)
+{
+    signal(SIGPIPE, SIG_IGN);
+    for (;;) {
+        char head[32];
+        size_t k = 0;
+        while (k < sizeof head - 1) { /* "<bytes>\n" */
+            ssize_t g = read(0, head + k, 1);
+            if (g < 0 && errno == EINTR) continue;
+            if (g <= 0) return 0; /* the batch closed our stdin: done */
+            if (head[k++] == '\n') break;
+        }
+        head[k] = 0;
+        size_t len = strtoul(head, NULL, 10);
+        if (len == 0 || len > (1u << 24)) return WR_EXIT_FAIL;
+        char *a = malloc(len + 1);
+        if (!a || read_all(0, a, len)) return WR_EXIT_FAIL;
+        a[len] = 0;
+        int argc = 0;
+        for (size_t i = 0; i < len; i++) argc += a[i] == 0;
+        char **argv = calloc((size_t)argc + 1, sizeof *argv);
+        if (!argv) return WR_EXIT_FAIL;
+        for (size_t i = 0, j = 0; i < len; i += strlen(a + i) + 1) argv[j++] = a + i;
+        int po[2], pe[2];
+        if (pipe2(po, O_CLOEXEC) || pipe2(pe, O_CLOEXEC)) return WR_EXIT_FAIL;
+        fflush(NULL);
+        pid_t pid = fork();
+        if (pid == 0) run_case(argc, argv, po[1], pe[1]);
+        close(po[1]);
+        close(pe[1]);
+        buf b[2] = {{0}};
+        int fds[2] = {po[0], pe[0]}, big = 0;
+        while (pid > 0 && (fds[0] >= 0 || fds[1] >= 0)) {
+            struct pollfd pf[2];
+            int map[2], n = 0;
+            for (int s = 0; s < 2; s++)
+                if (fds[s] >= 0) {
+                    pf[n] = (struct pollfd){.fd = fds[s], .events = POLLIN};
+                    map[n++] = s;
+                }
+            if (poll(pf, (nfds_t)n, -1) < 0) {
+                if (errno == EINTR) continue;
+                break;
+            }
+            for (int j = 0; j < n; j++) {
+                if (!(pf[j].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+                char tmp[65536];
+                ssize_t g = read(fds[map[j]], tmp, sizeof tmp);
+                if (g < 0 && errno == EINTR) continue;
+                if (g > 0 && b[map[j]].n + (size_t)g <= WR_BATCH_MAX_CAPTURE &&
+                    buf_add(&b[map[j]], tmp, (size_t)g) == 0)
+                    continue;
+                if (g > 0) { /* over-long output: stop the case */
+                    big = 1;
+                    kill(pid, SIGKILL);
+                }
+                close(fds[map[j]]);
+                fds[map[j]] = -1;
+            }
+        }
+        for (int s = 0; s < 2; s++)
+            if (fds[s] >= 0) close(fds[s]);
+        int st = 0, ex = WR_EXIT_FAIL, sig = 0;
+        if (pid > 0) {
+            while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+            }
+            if (WIFEXITED(st)) ex = WEXITSTATUS(st);
+            else {
+                sig = !big; /* killed from outside: not committed, run again on --resume */
+                ex = 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+            }
+        }
+        if (big) {
+            b[1].n = 0;
+            buf_add(&b[1], "wrsim batch: error: the case wrote more than 256 MiB\n", 53);
+        }
+        char fh[96];
+        int hl = snprintf(fh, sizeof fh, "@ %d %d %zu %zu\n", ex, sig, b[0].n, b[1].n);
+        int bad = write_all(1, fh, (size_t)hl) || write_all(1, b[0].p ? b[0].p : "", b[0].n) ||
+                  write_all(1, b[1].p ? b[1].p : "", b[1].n);
+        free(b[0].p);
+        free(b[1].p);
+        free(argv);
+        free(a);
+        if (bad) return WR_EXIT_FAIL;
+    }
 }

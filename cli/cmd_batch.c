@@ -261,6 +261,7 @@ int wr_cli_batch(int argc, char **argv)
         "Progress (cases done, rate, ETA) is shown when stderr is a terminal. See docs/batch.md.",
         "  wrsim batch study.csv --out study --command random -- --spectrum corrugated\n"
         "  mpirun -np 4 wrsim batch study.csv --out study --resume"};
+    if (argc == 2 && !strcmp(argv[1], "--batch-worker")) return wr_batch_worker_main();
     const char *table_path = NULL, *outdir = NULL, *command = NULL;
     /* usage: wrsim batch CASES.csv --out DIR [options] [-- options for every case] */
     int jobs = 0, threads = 1, resume = 0, check_only = 0;

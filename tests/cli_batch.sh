@@ -72,22 +72,22 @@ expect_fail 1 "not a wrsim batch directory" "$W" batch cases.csv --out other
 # kill -9 half-way, then --resume: the same bytes as an uninterrupted run
 python3 -c "
 print('load,freq')
-for l in (20e3, 25e3, 30e3, 40e3):
-    for f in (100, 160, 250, 400): print(f'{l:g},{f}')" >k.csv
+for l in (20e3, 40e3):
+    for f in (160, 250, 400, 630, 1000): print(f'{l:g},{f}')" >k.csv
 "$W" batch k.csv --out kfull --command harmonic --jobs 2 || bad "uninterrupted batch"
 "$W" batch k.csv --out kpart --command harmonic --jobs 1 & pid=$!
 for _ in $(seq 1000); do
-  n=$(grep -c '^@' kpart/journal 2>/dev/null); [ "${n:-0}" -ge 4 ] && break; sleep 0.01
+  n=$(grep -c '^@' kpart/journal 2>/dev/null); [ "${n:-0}" -ge 3 ] && break; sleep 0.01
 done
 kill -9 $pid; wait $pid 2>/dev/null
 n=$(grep -c '^@' kpart/journal)
-[ "$n" -ge 4 ] && [ "$n" -lt 16 ] && [ ! -e kpart/results.csv ] && ok || bad "kill half-way: $n of 16 committed"
+[ "$n" -ge 3 ] && [ "$n" -lt 10 ] && [ ! -e kpart/results.csv ] && ok || bad "kill half-way: $n of 10 committed"
 expect_fail 1 "holds an unfinished batch" "$W" batch k.csv --out kpart --command harmonic
 expect_fail 1 "differ from those of the interrupted batch" "$W" batch k.csv --out kpart --command random --resume
 # a record torn by the kill (or a power cut) is dropped and its case run again
-printf '@ 16 0 900 0 0badf00d\n{"truncated' >>kpart/journal
+printf '@ 10 0 900 0 0badf00d\n{"truncated' >>kpart/journal
 "$W" batch k.csv --out kpart --command harmonic --resume 2>err || bad "resume failed: $(cat err)"
-grep -q "resuming: $n of 16 cases committed" err && grep -q "dropped an incomplete last record" err && ok ||
+grep -q "resuming: $n of 10 cases committed" err && grep -q "dropped an incomplete last record" err && ok ||
   bad "resume messages: $(cat err)"
 cmp -s kfull/results.csv kpart/results.csv && ok || bad "resumed results.csv differs from the uninterrupted run"
 "$W" batch k.csv --out kpart --command harmonic 2>err && cmp -s kfull/results.csv kpart/results.csv && ok ||
