@@ -95,7 +95,7 @@ target_link_libraries(wrsim_cli PRIVATE ${CSV_LIBRARY} ZLIB::ZLIB)
 if(WRSIM_MPI AND MPI_C_FOUND)
   target_link_libraries(wrsim_cli PRIVATE MPI::MPI_C)
   target_compile_definitions(wrsim_cli PRIVATE WRSIM_HAVE_MPI=1)
-  set(WRSIM_MPIEXEC "${MPIEXEC_EXECUTABLE}" CACHE INTERNAL "")
+  set(WRSIM_MPIEXEC "${MPIEXEC_EXECUTABLE}") # tests/: the 2-rank test
 endif()
 set_target_properties(wrsim_cli PROPERTIES OUTPUT_NAME wrsim)
 target_include_directories(wrsim_cli PRIVATE ${CMAKE_BINARY_DIR}/generated ${CMAKE_SOURCE_DIR}/cli)

@@ -303,7 +303,7 @@ int wr_cli_batch(int argc, char **argv)
         return WR_EXIT_USAGE;
     }
     if (jobs < 0 || jobs > 4096) {
-        wr_cli_error(cmd.name, "--jobs %d: must be 1..4096", jobs);
+        wr_cli_error(cmd.name, "--jobs %d: must be 1..4096 (0 or none: one per core)", jobs);
         return WR_EXIT_USAGE;
     }
     if (command && !wr_batch_command_allowed(command)) {
