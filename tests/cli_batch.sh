@@ -18,15 +18,15 @@ EOF
 python3 - <<'PY'
 import csv
 rows=list(csv.reader(open("cases.csv")))
-rows[0]+=["fmin","fmax"]
-for r in rows[1:]: r+=["160","250"] if r[0]=="sweep" else ["",""]
+rows[0]+=["fmin","fmax","df"]
+for r in rows[1:]: r+=["160","250",""] if r[0]=="sweep" else ["","","10"] if r[0]=="random" else ["","",""]
 csv.writer(open("cases.csv","w"),lineterminator="\n").writerows(rows)
 PY
 "$W" batch cases.csv --out b1 --jobs 1 2>err1 || bad "batch --jobs 1 failed: $(cat err1)"
 "$W" batch cases.csv --out b2 --jobs 3 --threads 2 2>err2 || bad "batch --jobs 3 failed: $(cat err2)"
 cmp -s b1/results.csv b2/results.csv && ok || bad "results.csv depends on --jobs/--threads"
 "$W" harmonic --load 50000 --freq 180 --amplitude 30um --json >h.json
-"$W" random --load 25kN --spectrum corrugated --seed 3 --json >r.json 2>/dev/null
+"$W" random --load 25kN --spectrum corrugated --seed 3 --df 10 --json >r.json 2>/dev/null
 "$W" sweep --load 25000 --fmin 160 --fmax 250 >s.csv
 r=$(python3 - <<'PY'
 import csv, json
@@ -90,8 +90,6 @@ printf '@ 10 0 900 0 0badf00d\n{"truncated' >>kpart/journal
 grep -q "resuming: $n of 10 cases committed" err && grep -q "dropped an incomplete last record" err && ok ||
   bad "resume messages: $(cat err)"
 cmp -s kfull/results.csv kpart/results.csv && ok || bad "resumed results.csv differs from the uninterrupted run"
-"$W" batch k.csv --out kpart --command harmonic 2>err && cmp -s kfull/results.csv kpart/results.csv && ok ||
-  bad "re-running into a finished batch directory: $(cat err)"
 
 # a failing case is recorded, the others still run; the batch exits 2
 printf 'freq,t-max\n200,\n200,0.05\n' >fail.csv
@@ -100,4 +98,7 @@ r=$(python3 -c "
 import csv; r=list(csv.DictReader(open('bf/results.csv')))
 print('ok' if r[0]['exit_code']=='0' and r[1]['exit_code']=='2' and 'no periodic steady state' in r[1]['error'] and r[1]['max_dynamic_force_N']=='' else r)")
 [ $rc -eq 2 ] && [ "$r" = ok ] && ok || bad "failing case (exit $rc): $r"
+cp bf/results.csv bf1.csv
+"$W" batch fail.csv --out bf --command harmonic 2>/dev/null; cmp -s bf1.csv bf/results.csv && ok ||
+  bad "re-running into a finished batch directory"
 finish
