@@ -40,7 +40,7 @@ else()
 endif()
 add_library(wrsim STATIC ${WRSIM_SOURCES})
 # The RK4 step is latency-bound; -O3 lets GCC keep the 4-state step in registers (bench_core).
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/sim.c PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/sim.c ${CMAKE_SOURCE_DIR}/src/sim/sim_batch.c PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
 target_include_directories(wrsim PUBLIC ${CMAKE_SOURCE_DIR}/include
                                  PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(wrsim PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data")

@@ -11,6 +11,7 @@
 #include "wrsim/contact.h"
 #include "wrsim/bands.h"
 #include "wrsim/sim.h"
+#include "wrsim/sim_batch.h"
 #include "wrsim/harmonic.h"
 /* module headers added by later modules go below this line */
 #include "wrsim/track.h"

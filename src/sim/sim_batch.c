@@ -1,0 +1,459 @@
+/*
+ * Batched RK4: independent simulations of TM 852 eq. (7) advanced side by side, one SIMD lane
+ * per case (wrsim/sim_batch.h; docs/simd.md).
+ *
+ * Why: one RK4 step of the 4-state model is a chain of dependent operations (four contact
+ * forces, each sqrt -> multiply -> multiply-add -> next deflection) and costs ~47 ns while the
+ * core's execution ports stay mostly idle. Independent cases fill them: a vector of W lanes
+ * costs about what one scalar step costs, and the steps of several vectors interleave.
+ *
+ * Layout (structure of arrays). Lanes are packed into blocks of W (8 AVX-512, 4 AVX2, 2
+ * generic) of one law each: Hertz lanes first, then linearised lanes, in lane order. A block
+ * owns NROWS rows of W doubles, 64-byte aligned: the state x_0..x_5, the force f at the
+ * current state, the per-lane constants (track -a_i, b_i, law, W, 1/M_w, dt, dt/2, dt/6) and
+ * the step's roughness r_m, r_1 and end time t_1. A partial block is padded with copies of
+ * its last lane, computed and never written back.
+ *
+ * A step, per block: the lanes' roughness and t_1 are read as sim.c reads them
+ * (step_roughness), the vector step is computed (sim_batch_kernel.h), and each active lane's
+ * bookkeeping (statistics, observer) is done by the scalar kernel's own end_step(). The state
+ * goes back into the lane's wr_sim when its steps are done. So a lane's wr_sim ends exactly as
+ * wr_sim_run() would leave it (same operations in the same order; tested bit for bit).
+ *
+ * Dispatch: the kernel instance is chosen at create time from the CPU (x86-64-v4 -> AVX-512,
+ * x86-64-v3 -> AVX2 + FMA, else generic): FMA is used exactly when the scalar fused kernel's
+ * FMA clone (target_clones "arch=x86-64-v3" in sim.c) is, so both contract the same products.
+ * Lanes the vector kernel does not cover (other tracks, laws, generic-only test handles) run
+ * through wr_sim_run() in the same call.
+ *
+ * Threads: blocks are grouped into chunks of up to MAX_CHUNK_BLOCKS, enough chunks to occupy
+ * every OpenMP thread, and the chunks (and scalar lanes) are scheduled dynamically. A lane's
+ * result does not depend on the chunking (lanes never interact).
+ */
+#include "wrsim/sim_batch.h"
+#include "sim/sim_internal.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define WRB_X86 1
+#include <immintrin.h>
+#else
+#define WRB_X86 0
+#endif
+
+/* Up to this many blocks interleave in one thread's step loop (4 vectors hide most of the
+ * ~40-cycle latency of a force evaluation). */
+#define MAX_CHUNK_BLOCKS 4
+/* Below this many case-steps per call the run stays on the calling thread. */
+#define MIN_PARALLEL_WORK 20000
+#define MAX_W 8
+
+/* Rows of a block. */
+enum {
+    R_X0 = 0,  /* x_0..x_5: rows 0..5 */
+    R_F = 6,   /* f at the current state (N) */
+    R_A0 = 7,  /* -a_1..-a_4: rows 7..10 */
+    R_B0 = 11, /* b_1..b_4: rows 11..14 */
+    R_C = 15,  /* Hertz: C_H (N/m^1.5); linearised: W_l (N) */
+    R_K = 16,  /* linearised: K_t (N/m) */
+    R_U0 = 17, /* linearised: u0 (m) */
+    R_W = 18,  /* W (N) */
+    R_IM = 19, /* 1/M_w (1/kg) */
+    R_DT = 20,
+    R_H2 = 21,
+    R_H6 = 22,
+    R_RM = 23, /* r at t_n + dt/2 */
+    R_R1 = 24, /* r at t_n+1 */
+    R_T1 = 25, /* t_n+1 */
+    NROWS = 26
+};
+
+typedef struct batch_block {
+    int lane[MAX_W]; /* batch lane of each vector lane; padding repeats the last real one */
+    int real;        /* real lanes */
+    int linear;      /* 0: Hertz block, 1: linearised block */
+    size_t smax;     /* steps of this run: the most of its lanes */
+    double *d;       /* NROWS x W */
+} batch_block;
+
+typedef void (*batch_kernel)(wr_sim_batch *B, batch_block *const *blk, int nblk, size_t smax,
+                             const wr_sim_observer *obs, void *const *ctx);
+
+struct wr_sim_batch {
+    int n;             /* lanes */
+    wr_sim **sim;      /* borrowed */
+    size_t *left;      /* steps still to take in this run, per lane */
+    int *status;       /* per lane, this run */
+    int *scalar;       /* lanes run by wr_sim_run(), nscalar of them */
+    int nscalar;
+    wr_simd_isa isa;
+    int W;
+    batch_kernel kernel;
+    int nblk;
+    batch_block *blk;
+    batch_block **order; /* blocks by chunk, filled per run */
+    double *mem;
+};
+
+/* ---- per-lane bookkeeping, shared by every instance ------------------------------------ */
+
+/* Roughness and end time of the step for the active lanes (as run_steps reads them). */
+static inline __attribute__((always_inline)) void block_pre_step(wr_sim_batch *B, batch_block *K,
+                                                                 const int W)
+{
+    double *d = K->d;
+    for (int l = 0; l < K->real; l++) {
+        int ln = K->lane[l];
+        if (!B->left[ln]) continue;
+        wr_sim *s = B->sim[ln];
+        double t1 = s->t_start + (double)(s->n + 1) * s->p.dt_s;
+        d[R_T1 * W + l] = t1;
+        step_roughness(s, t1, &d[R_RM * W + l], &d[R_R1 * W + l]);
+    }
+}
+
+/* Statistics and observer of each active lane; the state goes back to a lane that is done. */
+static inline __attribute__((always_inline)) void
+block_post_step(wr_sim_batch *B, batch_block *K, const int W, const wr_sim_observer *obs,
+                void *const *ctx)
+{
+    const double *d = K->d;
+    for (int l = 0; l < K->real; l++) {
+        int ln = K->lane[l];
+        if (!B->left[ln]) continue;
+        wr_sim *s = B->sim[ln];
+        wr_sim_observer o = obs ? obs[ln] : NULL;
+        double x[6];
+        if (o)
+            for (int j = 0; j < 6; j++) x[j] = d[(R_X0 + j) * W + l];
+        int stop =
+            end_step(s, x, d[R_T1 * W + l], d[R_R1 * W + l], d[R_F * W + l], o, ctx ? ctx[ln] : NULL, 4);
+        if (stop) B->status[ln] = WR_ESTOP;
+        if (--B->left[ln] == 0 || stop) {
+            B->left[ln] = 0;
+            for (int j = 0; j < 6; j++) s->x[j] = d[(R_X0 + j) * W + l];
+        }
+    }
+}
+
+/* ---- the kernel instances -------------------------------------------------------------- */
+
+#define WRB_CAT_(a, b) a##b
+#define WRB_CAT(a, b) WRB_CAT_(a, b)
+
+typedef double wrb_v2d __attribute__((vector_size(16)));
+typedef long long wrb_v2i __attribute__((vector_size(16)));
+
+#if WRB_X86
+typedef double wrb_v4d __attribute__((vector_size(32)));
+typedef long long wrb_v4i __attribute__((vector_size(32)));
+typedef double wrb_v8d __attribute__((vector_size(64)));
+typedef long long wrb_v8i __attribute__((vector_size(64)));
+
+#define WRB_NAME kernel_avx512
+#define WRB_W 8
+#define WRB_VT wrb_v8d
+#define WRB_VI wrb_v8i
+#define WRB_TARGET __attribute__((target("arch=x86-64-v4")))
+#define WRB_SQRT(v) ((wrb_v8d)_mm512_sqrt_pd((__m512d)(v)))
+#define WRB_FMA(a, b, c) ((wrb_v8d)_mm512_fmadd_pd((__m512d)(a), (__m512d)(b), (__m512d)(c)))
+#define WRB_FNMA(a, b, c) ((wrb_v8d)_mm512_fnmadd_pd((__m512d)(a), (__m512d)(b), (__m512d)(c)))
+#define WRB_BARRIER 1
+#include "sim/sim_batch_kernel.h"
+#undef WRB_NAME
+#undef WRB_W
+#undef WRB_VT
+#undef WRB_VI
+#undef WRB_TARGET
+#undef WRB_SQRT
+#undef WRB_FMA
+#undef WRB_FNMA
+#undef WRB_BARRIER
+
+#define WRB_NAME kernel_avx2
+#define WRB_W 4
+#define WRB_VT wrb_v4d
+#define WRB_VI wrb_v4i
+#define WRB_TARGET __attribute__((target("arch=x86-64-v3")))
+#define WRB_SQRT(v) ((wrb_v4d)_mm256_sqrt_pd((__m256d)(v)))
+#define WRB_FMA(a, b, c) ((wrb_v4d)_mm256_fmadd_pd((__m256d)(a), (__m256d)(b), (__m256d)(c)))
+#define WRB_FNMA(a, b, c) ((wrb_v4d)_mm256_fnmadd_pd((__m256d)(a), (__m256d)(b), (__m256d)(c)))
+#define WRB_BARRIER 1
+#include "sim/sim_batch_kernel.h"
+#undef WRB_NAME
+#undef WRB_W
+#undef WRB_VT
+#undef WRB_VI
+#undef WRB_TARGET
+#undef WRB_SQRT
+#undef WRB_FMA
+#undef WRB_FNMA
+#undef WRB_BARRIER
+#endif
+
+#if defined(__SSE2__) && !WRB_X86
+#include <emmintrin.h>
+#endif
+/* Generic: the build's baseline instruction set, contracting exactly as the scalar kernels'
+ * default code does (no barrier needed). */
+static inline wrb_v2d wrb_sqrt2(wrb_v2d v)
+{
+#if defined(__SSE2__)
+    return (wrb_v2d)_mm_sqrt_pd((__m128d)v);
+#else
+    wrb_v2d r = {sqrt(v[0]), sqrt(v[1])};
+    return r;
+#endif
+}
+#define WRB_NAME kernel_generic
+#define WRB_W 2
+#define WRB_VT wrb_v2d
+#define WRB_VI wrb_v2i
+#define WRB_TARGET
+#define WRB_SQRT(v) wrb_sqrt2(v)
+#define WRB_FMA(a, b, c) ((a) * (b) + (c))
+#define WRB_FNMA(a, b, c) ((c) - (a) * (b))
+#define WRB_BARRIER 0
+#include "sim/sim_batch_kernel.h"
+#undef WRB_NAME
+#undef WRB_W
+#undef WRB_VT
+#undef WRB_VI
+#undef WRB_TARGET
+#undef WRB_SQRT
+#undef WRB_FMA
+#undef WRB_FNMA
+#undef WRB_BARRIER
+
+/* ---- dispatch -------------------------------------------------------------------------- */
+
+wr_simd_isa wr_simd_isa_best(void)
+{
+#if WRB_X86
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("x86-64-v4")) return WR_SIMD_AVX512;
+    if (__builtin_cpu_supports("x86-64-v3")) return WR_SIMD_AVX2;
+#endif
+    return WR_SIMD_GENERIC;
+}
+
+const char *wr_simd_isa_name(wr_simd_isa isa)
+{
+    switch (isa) {
+    case WR_SIMD_AVX512: return "avx512";
+    case WR_SIMD_AVX2: return "avx2";
+    default: return "generic";
+    }
+}
+
+/* ---- create / run / destroy ------------------------------------------------------------ */
+
+/* 0: scalar lane, 1: Hertz lane, 2: linearised lane. A linear law is recognised by its kind
+ * and checked to compute W_l + K_t (u - u0) (a user law could carry the kind). */
+static int lane_kind(const wr_sim *s)
+{
+    if (s->nt != 4 || !s->obs_ss || s->generic_only) return 0;
+    if (s->C_H > 0.0) return 1;
+    if (s->law.kind != WR_CONTACT_LINEAR) return 0;
+    const double *p = s->law.p;
+    for (int i = 0; i < 2; i++) {
+        double u = p[2] * (i ? 0.613 : 1.385);
+        if (s->law.force(&s->law, u, NULL) != p[0] + p[1] * (u - p[2])) return 0;
+    }
+    return 2;
+}
+
+static int ptr_cmp(const void *a, const void *b)
+{
+    uintptr_t x = (uintptr_t) * (wr_sim *const *)a, y = (uintptr_t) * (wr_sim *const *)b;
+    return x < y ? -1 : x > y;
+}
+
+static void fill_params(batch_block *K, const wr_sim_batch *B)
+{
+    const int W = B->W;
+    double *d = K->d;
+    for (int l = 0; l < W; l++) {
+        const wr_sim *s = B->sim[K->lane[l]];
+        const wr_ss *ss = s->obs_ss;
+        for (int i = 0; i < 4; i++) {
+            d[(R_A0 + i) * W + l] = ss->A[i * 4];
+            d[(R_B0 + i) * W + l] = ss->B[i];
+        }
+        d[R_C * W + l] = K->linear ? s->law.p[0] : s->C_H;
+        d[R_K * W + l] = K->linear ? s->law.p[1] : 0.0;
+        d[R_U0 * W + l] = K->linear ? s->law.p[2] : 0.0;
+        d[R_W * W + l] = s->p.load_N;
+        d[R_IM * W + l] = s->inv_M;
+        const double dt = s->p.dt_s;
+        d[R_DT * W + l] = dt;
+        d[R_H2 * W + l] = 0.5 * dt;
+        d[R_H6 * W + l] = dt / 6.0;
+    }
+}
+
+int wr_sim_batch_create_isa(wr_sim *const *sims, int n, wr_simd_isa isa, wr_sim_batch **out,
+                            wr_error *err)
+{
+    *out = NULL;
+    if (n < 1 || !sims) return wr_error_set(err, WR_EINVAL, "batch of %d simulations: need >= 1", n);
+    for (int i = 0; i < n; i++)
+        if (!sims[i]) return wr_error_set(err, WR_EINVAL, "batch lane %d: no simulation given", i);
+    if (isa < wr_simd_isa_best() || isa > WR_SIMD_GENERIC)
+        return wr_error_set(err, WR_EINVAL, "SIMD instruction set %d (%s): not available on this CPU",
+                            (int)isa, wr_simd_isa_name(isa));
+    wr_sim_batch *B = calloc(1, sizeof *B);
+    if (!B) return wr_error_set(err, WR_ENOMEM, "out of memory");
+    int rc = WR_OK;
+    B->n = n;
+    B->isa = isa;
+    B->W = isa == WR_SIMD_AVX512 ? 8 : isa == WR_SIMD_AVX2 ? 4 : 2;
+#if WRB_X86
+    B->kernel = isa == WR_SIMD_AVX512 ? kernel_avx512 : isa == WR_SIMD_AVX2 ? kernel_avx2
+                                                                             : kernel_generic;
+#else
+    B->kernel = kernel_generic;
+#endif
+    B->sim = malloc(sizeof(wr_sim *) * (size_t)n);
+    B->left = calloc((size_t)n, sizeof(size_t));
+    B->status = calloc((size_t)n, sizeof(int));
+    B->scalar = malloc(sizeof(int) * (size_t)n);
+    int *kind = malloc(sizeof(int) * (size_t)n);
+    if (!B->sim || !B->left || !B->status || !B->scalar || !kind) goto nomem;
+    memcpy(B->sim, sims, sizeof(wr_sim *) * (size_t)n);
+    qsort(B->sim, (size_t)n, sizeof(wr_sim *), ptr_cmp);
+    for (int i = 1; i < n; i++)
+        if (B->sim[i] == B->sim[i - 1]) {
+            rc = wr_error_set(err, WR_EINVAL, "batch: the same simulation is given for two lanes");
+            goto fail;
+        }
+    memcpy(B->sim, sims, sizeof(wr_sim *) * (size_t)n);
+    int count[3] = {0, 0, 0};
+    for (int i = 0; i < n; i++) count[kind[i] = lane_kind(sims[i])]++;
+    const int W = B->W;
+    B->nblk = (count[1] + W - 1) / W + (count[2] + W - 1) / W;
+    B->blk = calloc((size_t)B->nblk + 1, sizeof(batch_block));
+    B->order = calloc((size_t)B->nblk + 1, sizeof(batch_block *));
+    size_t rowbytes = sizeof(double) * (size_t)(NROWS * W);
+    if (B->nblk) B->mem = aligned_alloc(64, rowbytes * (size_t)B->nblk);
+    if (!B->blk || !B->order || (B->nblk && !B->mem)) goto nomem;
+    memset(B->mem, 0, B->nblk ? rowbytes * (size_t)B->nblk : 0);
+    int nb = 0;
+    for (int k = 1; k <= 2; k++) {
+        batch_block *K = NULL;
+        for (int i = 0; i < n; i++) {
+            if (kind[i] != k) continue;
+            if (!K || K->real == W) {
+                K = &B->blk[nb];
+                K->d = B->mem + (size_t)nb * (size_t)(NROWS * W);
+                K->linear = k == 2;
+                nb++;
+            }
+            K->lane[K->real++] = i;
+        }
+    }
+    for (int b = 0; b < nb; b++) {
+        batch_block *K = &B->blk[b];
+        for (int l = K->real; l < W; l++) K->lane[l] = K->lane[K->real - 1];
+        fill_params(K, B);
+    }
+    for (int i = 0; i < n; i++)
+        if (!kind[i]) B->scalar[B->nscalar++] = i;
+    free(kind);
+    *out = B;
+    return WR_OK;
+nomem:
+    rc = wr_error_set(err, WR_ENOMEM, "out of memory for a batch of %d simulations", n);
+fail:
+    free(kind);
+    wr_sim_batch_destroy(B);
+    return rc;
+}
+
+int wr_sim_batch_create(wr_sim *const *sims, int n, wr_sim_batch **out, wr_error *err)
+{
+    return wr_sim_batch_create_isa(sims, n, wr_simd_isa_best(), out, err);
+}
+
+void wr_sim_batch_destroy(wr_sim_batch *b)
+{
+    if (!b) return;
+    free(b->sim);
+    free(b->left);
+    free(b->status);
+    free(b->scalar);
+    free(b->blk);
+    free(b->order);
+    free(b->mem);
+    free(b);
+}
+
+int wr_sim_batch_lanes(const wr_sim_batch *b, int *vector_lanes)
+{
+    if (vector_lanes) *vector_lanes = b->n - b->nscalar;
+    return b->n;
+}
+
+wr_simd_isa wr_sim_batch_isa(const wr_sim_batch *b) { return b->isa; }
+
+int wr_sim_batch_run(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observer *obs,
+                     void *const *obs_ctx, int *lane_status)
+{
+    const int W = B->W;
+    size_t work = 0;
+    for (int i = 0; i < B->n; i++) {
+        B->left[i] = nsteps[i];
+        B->status[i] = WR_OK;
+        work += nsteps[i];
+    }
+    /* gather: the state of every vector lane (padding included) and the blocks' step counts */
+    int active = 0;
+    for (int b = 0; b < B->nblk; b++) {
+        batch_block *K = &B->blk[b];
+        double *d = K->d;
+        K->smax = 0;
+        for (int l = 0; l < W; l++) {
+            const wr_sim *s = B->sim[K->lane[l]];
+            for (int j = 0; j < 6; j++) d[(R_X0 + j) * W + l] = s->x[j];
+            d[R_F * W + l] = s->f_now;
+            d[R_RM * W + l] = d[R_R1 * W + l] = s->r_now;
+            if (nsteps[K->lane[l]] > K->smax) K->smax = nsteps[K->lane[l]];
+        }
+        if (K->smax) B->order[active++] = K;
+    }
+    int nthreads = omp_in_parallel() ? 1 : omp_get_max_threads();
+    if (work < MIN_PARALLEL_WORK) nthreads = 1;
+    int per = nthreads > 1 ? (active + nthreads - 1) / nthreads : MAX_CHUNK_BLOCKS;
+    if (per > MAX_CHUNK_BLOCKS) per = MAX_CHUNK_BLOCKS;
+    if (per < 1) per = 1;
+    const int nchunks = (active + per - 1) / per;
+    const int ntasks = nchunks + B->nscalar;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads) if (nthreads > 1 && ntasks > 1)
+    for (int t = 0; t < ntasks; t++) {
+        if (t < nchunks) {
+            int c0 = t * per, c1 = c0 + per < active ? c0 + per : active;
+            size_t smax = 0;
+            for (int c = c0; c < c1; c++)
+                if (B->order[c]->smax > smax) smax = B->order[c]->smax;
+            B->kernel(B, B->order + c0, c1 - c0, smax, obs, obs_ctx);
+        } else {
+            int ln = B->scalar[t - nchunks];
+            if (nsteps[ln]) {
+                int rc = wr_sim_run(B->sim[ln], nsteps[ln], obs ? obs[ln] : NULL,
+                                    obs_ctx ? obs_ctx[ln] : NULL);
+                B->status[ln] = rc;
+            }
+        }
+    }
+    int rc = WR_OK;
+    for (int i = 0; i < B->n; i++) {
+        if (lane_status) lane_status[i] = B->status[i];
+        if (B->status[i]) rc = B->status[i];
+    }
+    return rc;
+}

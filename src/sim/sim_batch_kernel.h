@@ -1,0 +1,159 @@
+/*
+ * sim_batch_kernel.h: one instance of the batched RK4 step, included by sim_batch.c once per
+ * instruction set with
+ *   WRB_NAME    the kernel's name            WRB_W      lanes per vector (doubles)
+ *   WRB_VT      the vector type (WRB_W doubles)  WRB_VI the integer vector of the same size
+ *   WRB_TARGET  the function attribute selecting the instruction set (may be empty)
+ *   WRB_SQRT(v) lane-wise sqrt       WRB_FMA(a, b, c), WRB_FNMA(a, b, c): a b + c and c - a b,
+ *               fused (one rounding) where the target has FMA, else two roundings
+ *   WRB_BARRIER 1 where the target has FMA: WRB_ROUND(v) then passes v through an empty asm
+ *               that owns it, so a product is rounded before any later add (no contraction)
+ *
+ * Both block steps are TM 852 eq. (7) by classical RK4, lane-wise, with the operations of the
+ * scalar kernels of sim.c in the same order, so that every lane reproduces the scalar result
+ * bit for bit:
+ *   - Hertz blocks repeat run_obs4_hertz() (the fused kernel). Its FMA clone lets GCC contract
+ *     a*b + c; the contractions GCC makes there (-fdump-tree-widening_mul, GCC 12) are written
+ *     out here as explicit FMAs, every other product is rounded (WRB_ROUND), so the compiler
+ *     has no choice left (checked lane by lane in tests/test_batch.c).
+ *   - Linearised blocks repeat run_steps() of the generic loop, compiled without FMA: each of
+ *     their products passes through WRB_ROUND so that it is rounded before it is added.
+ * Symbols (per lane): x_0..x_3 track state (x_0 = x_r, m), x_4 = x_w (m), x_5 = v_w (m/s),
+ * -a_i = A[i][0] and b_i = B[i] of the observable-form track, C_H (N/m^1.5), W (N), 1/M_w
+ * (1/kg), dt (s), r_m and r_1 the roughness at the mid-step and end-of-step stage times (m).
+ * Loss of contact, branch-free: f = (C_H u') sqrt(u') with u' = u where u > 0, else +0
+ * (the scalar law's u > 0 ? (C_H u) sqrt(u) : 0, operation for operation).
+ */
+
+static inline __attribute__((always_inline)) WRB_TARGET WRB_VT WRB_CAT(round_, WRB_NAME)(WRB_VT v)
+{
+#if WRB_BARRIER
+    __asm__("" : "+v"(v));
+#endif
+    return v;
+}
+#define WRB_ROUND(v) WRB_CAT(round_, WRB_NAME)(v)
+
+#define WRB_LD(r) (*(const WRB_VT *)(d + (r) * WRB_W))
+#define WRB_ST(r, v) (*(WRB_VT *)(d + (r) * WRB_W) = (v))
+
+static inline __attribute__((always_inline)) WRB_TARGET WRB_VT WRB_CAT(hertz_, WRB_NAME)(WRB_VT C,
+                                                                                     WRB_VT u)
+{
+    const WRB_VT zero = {0.0};
+    WRB_VI in = u > zero;
+    WRB_VT up = (WRB_VT)((WRB_VI)u & in);
+    return WRB_ROUND(WRB_ROUND(C * up) * WRB_SQRT(up));
+}
+
+/* One step of a Hertz block: run_obs4_hertz() lane-wise, with its multiply-adds fused where
+ * the scalar FMA clone fuses them (fma(a, b, c) = a b + c rounded once; fnma = c - a b) and
+ * rounded separately in the generic instance, like the scalar default clone. */
+static inline __attribute__((always_inline)) WRB_TARGET void WRB_CAT(hertz_step_,
+                                                                     WRB_NAME)(double *d)
+{
+    const WRB_VT a[4] = {WRB_LD(R_A0), WRB_LD(R_A0 + 1), WRB_LD(R_A0 + 2), WRB_LD(R_A0 + 3)};
+    const WRB_VT b[4] = {WRB_LD(R_B0), WRB_LD(R_B0 + 1), WRB_LD(R_B0 + 2), WRB_LD(R_B0 + 3)};
+    const WRB_VT C = WRB_LD(R_C), W = WRB_LD(R_W), iM = WRB_LD(R_IM);
+    const WRB_VT dt = WRB_LD(R_DT), h2 = WRB_LD(R_H2), h6 = WRB_LD(R_H6);
+    const WRB_VT rm = WRB_LD(R_RM), r1 = WRB_LD(R_R1);
+    const WRB_VT zero = {0.0}, two = zero + 2.0;
+    WRB_VT x[6], k[4][6], xs[6], P[4];
+    for (int j = 0; j < 6; j++) x[j] = WRB_LD(R_X0 + j);
+    const WRB_VT cst[4] = {zero, h2, h2, dt};
+    const WRB_VT base_m = x[4] - x[0] - rm, base_1 = x[4] - x[0] - r1;
+    WRB_VT f = WRB_LD(R_F);
+    for (int i = 0; i < 4; i++) {
+        const WRB_VT *y = x;
+        if (i > 0) {
+            const WRB_VT c = cst[i];
+            for (int j = 0; j < 6; j++) xs[j] = WRB_FMA(c, k[i - 1][j], x[j]);
+            y = xs;
+            WRB_VT base = i < 3 ? base_m : base_1;
+            WRB_VT u = WRB_FNMA(WRB_ROUND(c * b[0]), f, WRB_FMA(c, k[i - 1][4] - P[i - 1], base));
+            f = WRB_CAT(hertz_, WRB_NAME)(C, u);
+        }
+        P[i] = WRB_FMA(a[0], y[0], y[1]);
+        k[i][0] = WRB_FMA(b[0], f, P[i]);
+        k[i][1] = WRB_FMA(b[1], f, WRB_FMA(a[1], y[0], y[2]));
+        k[i][2] = WRB_FMA(b[2], f, WRB_FMA(a[2], y[0], y[3]));
+        k[i][3] = WRB_FMA(a[3], y[0], WRB_ROUND(b[3] * f));
+        k[i][4] = y[5];
+        k[i][5] = WRB_ROUND((W - f) * iM);
+    }
+    /* x_0 at the step end without its b_1 f_4 term, then u_end (see run_obs4_hertz) */
+    WRB_VT sum0 = WRB_FMA(two, k[1][0] + k[2][0], k[0][0]);
+    WRB_VT x0p = WRB_FMA(h6, sum0 + P[3], x[0]);
+    for (int j = 1; j < 6; j++)
+        x[j] = WRB_FMA(h6, WRB_FMA(two, k[1][j] + k[2][j], k[0][j]) + k[3][j], x[j]);
+    x[0] = WRB_FMA(h6, sum0 + k[3][0], x[0]);
+    WRB_VT u = WRB_FNMA(WRB_ROUND(h6 * b[0]), f, (x[4] - x0p) - r1);
+    for (int j = 0; j < 6; j++) WRB_ST(R_X0 + j, x[j]);
+    WRB_ST(R_F, WRB_CAT(hertz_, WRB_NAME)(C, u));
+}
+
+/* Right-hand side of a linearised lane (rhs_f() of sim.c), products rounded (no FMA). */
+static inline __attribute__((always_inline)) WRB_TARGET void
+WRB_CAT(lin_rhs_, WRB_NAME)(const WRB_VT *a, const WRB_VT *b, WRB_VT W, WRB_VT iM,
+                            const WRB_VT *y, WRB_VT f, WRB_VT *dx)
+{
+    dx[0] = WRB_ROUND(a[0] * y[0]) + y[1] + WRB_ROUND(b[0] * f);
+    dx[1] = WRB_ROUND(a[1] * y[0]) + y[2] + WRB_ROUND(b[1] * f);
+    dx[2] = WRB_ROUND(a[2] * y[0]) + y[3] + WRB_ROUND(b[2] * f);
+    dx[3] = WRB_ROUND(a[3] * y[0]) + WRB_ROUND(b[3] * f);
+    dx[4] = y[5];
+    dx[5] = WRB_ROUND((W - f) * iM);
+}
+
+/* f = W_l + K_t (u - u0), u = x_w - x_r - r (linear_force() of contact.c). */
+#define WRB_LIN_F(y, r) (Wl + WRB_ROUND(Kt * (((y)[4] - (y)[0] - (r)) - u0)))
+
+/* One step of a linearised block: run_steps() lane-wise. */
+static inline __attribute__((always_inline)) WRB_TARGET void WRB_CAT(lin_step_,
+                                                                     WRB_NAME)(double *d)
+{
+    const WRB_VT a[4] = {WRB_LD(R_A0), WRB_LD(R_A0 + 1), WRB_LD(R_A0 + 2), WRB_LD(R_A0 + 3)};
+    const WRB_VT b[4] = {WRB_LD(R_B0), WRB_LD(R_B0 + 1), WRB_LD(R_B0 + 2), WRB_LD(R_B0 + 3)};
+    const WRB_VT Wl = WRB_LD(R_C), Kt = WRB_LD(R_K), u0 = WRB_LD(R_U0);
+    const WRB_VT W = WRB_LD(R_W), iM = WRB_LD(R_IM);
+    const WRB_VT dt = WRB_LD(R_DT), h2 = WRB_LD(R_H2), h6 = WRB_LD(R_H6);
+    const WRB_VT rm = WRB_LD(R_RM), r1 = WRB_LD(R_R1);
+    WRB_VT x[6], xs[6], k1[6], k2[6], k3[6], k4[6];
+    for (int j = 0; j < 6; j++) x[j] = WRB_LD(R_X0 + j);
+    WRB_CAT(lin_rhs_, WRB_NAME)(a, b, W, iM, x, WRB_LD(R_F), k1);
+    for (int j = 0; j < 6; j++) xs[j] = x[j] + WRB_ROUND(h2 * k1[j]);
+    WRB_CAT(lin_rhs_, WRB_NAME)(a, b, W, iM, xs, WRB_LIN_F(xs, rm), k2);
+    for (int j = 0; j < 6; j++) xs[j] = x[j] + WRB_ROUND(h2 * k2[j]);
+    WRB_CAT(lin_rhs_, WRB_NAME)(a, b, W, iM, xs, WRB_LIN_F(xs, rm), k3);
+    for (int j = 0; j < 6; j++) xs[j] = x[j] + WRB_ROUND(dt * k3[j]);
+    WRB_CAT(lin_rhs_, WRB_NAME)(a, b, W, iM, xs, WRB_LIN_F(xs, r1), k4);
+    for (int j = 0; j < 6; j++)
+        x[j] += WRB_ROUND(h6 * (k1[j] + WRB_ROUND(2.0 * (k2[j] + k3[j])) + k4[j]));
+    for (int j = 0; j < 6; j++) WRB_ST(R_X0 + j, x[j]);
+    WRB_ST(R_F, WRB_LIN_F(x, r1));
+}
+#undef WRB_LIN_F
+
+/* The step loop over a chunk of blocks, step-major so that the blocks' dependency chains
+ * interleave (one block's step is latency-bound). */
+WRB_TARGET static void WRB_NAME(wr_sim_batch *B, batch_block *const *blk, int nblk, size_t smax,
+                                const wr_sim_observer *obs, void *const *ctx)
+{
+    for (size_t step = 0; step < smax; step++) {
+        for (int q = 0; q < nblk; q++) {
+            batch_block *K = blk[q];
+            if (step >= K->smax) continue;
+            double *d = K->d;
+            block_pre_step(B, K, WRB_W);
+            if (K->linear)
+                WRB_CAT(lin_step_, WRB_NAME)(d);
+            else
+                WRB_CAT(hertz_step_, WRB_NAME)(d);
+            block_post_step(B, K, WRB_W, obs, ctx);
+        }
+    }
+}
+
+#undef WRB_LD
+#undef WRB_ROUND
+#undef WRB_ST
