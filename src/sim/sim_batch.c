@@ -67,27 +67,39 @@ enum {
     R_DT = 20,
     R_H2 = 21,
     R_H6 = 22,
-    R_RM = 23, /* r at t_n + dt/2 */
-    R_R1 = 24, /* r at t_n+1 */
-    R_T1 = 25, /* t_n+1 */
-    NROWS = 26
+    R_RM = 23,   /* r at t_n + dt/2 */
+    R_R1 = 24,   /* r at t_n+1 (after the run: r at the current state) */
+    R_T1 = 25,   /* t_n+1 */
+    R_T0 = 26,   /* t_n (lanes with unaligned roughness) */
+    R_NS = 27,   /* n: steps since reset (exact in a double up to 2^53) */
+    R_TS = 28,   /* t_start */
+    R_END = 29,  /* steps of this run (0: padding); a lane is active while step < R_END */
+    R_MAX = 30,  /* statistics of end_step(): max f, min f, time of max f, */
+    R_MIN = 31,
+    R_TMAX = 32,
+    R_OUT = 33,  /* steps out of contact, separations, in contact (1/0) */
+    R_SEP = 34,
+    R_INC = 35,
+    NROWS = 36
 };
 
 typedef struct batch_block {
     int lane[MAX_W]; /* batch lane of each vector lane; padding repeats the last real one */
     int real;        /* real lanes */
     int linear;      /* 0: Hertz block, 1: linearised block */
+    int all_aligned; /* every real lane reads aligned roughness samples by index */
+    int observed;    /* some lane has an observer in this run */
     size_t smax;     /* steps of this run: the most of its lanes */
-    double *d;       /* NROWS x W */
+    size_t n0[MAX_W]; /* n at the start of the run */
+    size_t k[MAX_W];  /* aligned lanes: sample index of t_n (wr_sim.k_now) */
+    double *d;        /* NROWS x W */
 } batch_block;
-
 typedef void (*batch_kernel)(wr_sim_batch *B, batch_block *const *blk, int nblk, size_t smax,
                              const wr_sim_observer *obs, void *const *ctx);
 
 struct wr_sim_batch {
     int n;             /* lanes */
     wr_sim **sim;      /* borrowed */
-    size_t *left;      /* steps still to take in this run, per lane */
     int *status;       /* per lane, this run */
     int *scalar;       /* lanes run by wr_sim_run(), nscalar of them */
     int nscalar;
@@ -100,43 +112,57 @@ struct wr_sim_batch {
     double *mem;
 };
 
-/* ---- per-lane bookkeeping, shared by every instance ------------------------------------ */
+/* ---- per-lane work, shared by every instance ---------------------------------------------- */
 
-/* Roughness and end time of the step for the active lanes (as run_steps reads them). */
-static inline __attribute__((always_inline)) void block_pre_step(wr_sim_batch *B, batch_block *K,
-                                                                 const int W)
+static inline int lane_active(const double *d, int W, int l, double step)
+{
+    return step < d[R_END * W + l];
+}
+
+/* Roughness at the stage times of the step for the active lanes: by index for aligned
+ * samples (step_roughness() of sim.c with the index kept in the block), else evaluated at
+ * t_n + dt/2 and t_n+1 (rows R_T0, R_T1). */
+static inline __attribute__((always_inline)) void block_roughness(wr_sim_batch *B, batch_block *K,
+                                                                  const int W, double step)
+{
+    double *d = K->d;
+    for (int l = 0; l < K->real; l++) {
+        if (!lane_active(d, W, l, step)) continue;
+        const wr_sim *s = B->sim[K->lane[l]];
+        const wr_roughness_input *in = s->rough;
+        if (s->aligned) {
+            const size_t nr = in->n_samples, k = K->k[l];
+            size_t k1s = k + 1 < nr ? k + 1 : k + 1 - nr;
+            size_t k2s = k1s + 1 < nr ? k1s + 1 : 0;
+            d[R_RM * W + l] = in->samples_m[k1s];
+            d[R_R1 * W + l] = in->samples_m[k2s];
+            K->k[l] = k2s;
+        } else {
+            d[R_RM * W + l] = wr_roughness_eval(in, d[R_T0 * W + l] + 0.5 * s->p.dt_s);
+            d[R_R1 * W + l] = wr_roughness_eval(in, d[R_T1 * W + l]);
+        }
+    }
+}
+
+/* The observers of the active lanes (after the statistics, as in end_step()); a lane whose
+ * observer stops becomes inactive from the next step. */
+static void block_observe(wr_sim_batch *B, batch_block *K, const int W, double step,
+                          const wr_sim_observer *obs, void *const *ctx)
 {
     double *d = K->d;
     for (int l = 0; l < K->real; l++) {
         int ln = K->lane[l];
-        if (!B->left[ln]) continue;
-        wr_sim *s = B->sim[ln];
-        double t1 = s->t_start + (double)(s->n + 1) * s->p.dt_s;
-        d[R_T1 * W + l] = t1;
-        step_roughness(s, t1, &d[R_RM * W + l], &d[R_R1 * W + l]);
-    }
-}
-
-/* Statistics and observer of each active lane; the state goes back to a lane that is done. */
-static inline __attribute__((always_inline)) void
-block_post_step(wr_sim_batch *B, batch_block *K, const int W, const wr_sim_observer *obs,
-                void *const *ctx)
-{
-    const double *d = K->d;
-    for (int l = 0; l < K->real; l++) {
-        int ln = K->lane[l];
-        if (!B->left[ln]) continue;
-        wr_sim *s = B->sim[ln];
-        wr_sim_observer o = obs ? obs[ln] : NULL;
-        double x[6];
-        if (o)
-            for (int j = 0; j < 6; j++) x[j] = d[(R_X0 + j) * W + l];
-        int stop =
-            end_step(s, x, d[R_T1 * W + l], d[R_R1 * W + l], d[R_F * W + l], o, ctx ? ctx[ln] : NULL, 4);
-        if (stop) B->status[ln] = WR_ESTOP;
-        if (--B->left[ln] == 0 || stop) {
-            B->left[ln] = 0;
-            for (int j = 0; j < 6; j++) s->x[j] = d[(R_X0 + j) * W + l];
+        if (!obs[ln] || !lane_active(d, W, l, step)) continue;
+        wr_sim_sample smp;
+        smp.t_s = d[R_T1 * W + l];
+        smp.roughness_m = d[R_R1 * W + l];
+        smp.wheel_m = d[(R_X0 + 4) * W + l];
+        smp.rail_m = d[R_X0 * W + l];
+        smp.deflection_m = smp.wheel_m - smp.rail_m - smp.roughness_m;
+        smp.force_N = d[R_F * W + l];
+        if (obs[ln](ctx ? ctx[ln] : NULL, &smp)) {
+            B->status[ln] = WR_ESTOP;
+            d[R_END * W + l] = step + 1.0;
         }
     }
 }
@@ -320,11 +346,10 @@ int wr_sim_batch_create_isa(wr_sim *const *sims, int n, wr_simd_isa isa, wr_sim_
     B->kernel = kernel_generic;
 #endif
     B->sim = malloc(sizeof(wr_sim *) * (size_t)n);
-    B->left = calloc((size_t)n, sizeof(size_t));
     B->status = calloc((size_t)n, sizeof(int));
     B->scalar = malloc(sizeof(int) * (size_t)n);
     int *kind = malloc(sizeof(int) * (size_t)n);
-    if (!B->sim || !B->left || !B->status || !B->scalar || !kind) goto nomem;
+    if (!B->sim || !B->status || !B->scalar || !kind) goto nomem;
     memcpy(B->sim, sims, sizeof(wr_sim *) * (size_t)n);
     qsort(B->sim, (size_t)n, sizeof(wr_sim *), ptr_cmp);
     for (int i = 1; i < n; i++)
@@ -384,7 +409,6 @@ void wr_sim_batch_destroy(wr_sim_batch *b)
 {
     if (!b) return;
     free(b->sim);
-    free(b->left);
     free(b->status);
     free(b->scalar);
     free(b->blk);
@@ -401,31 +425,80 @@ int wr_sim_batch_lanes(const wr_sim_batch *b, int *vector_lanes)
 
 wr_simd_isa wr_sim_batch_isa(const wr_sim_batch *b) { return b->isa; }
 
-int wr_sim_batch_run(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observer *obs,
-                     void *const *obs_ctx, int *lane_status)
+/* The lanes' state, statistics and step counts into the blocks' rows (padding included). */
+static void gather(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observer *obs)
 {
     const int W = B->W;
-    size_t work = 0;
-    for (int i = 0; i < B->n; i++) {
-        B->left[i] = nsteps[i];
-        B->status[i] = WR_OK;
-        work += nsteps[i];
-    }
-    /* gather: the state of every vector lane (padding included) and the blocks' step counts */
-    int active = 0;
     for (int b = 0; b < B->nblk; b++) {
         batch_block *K = &B->blk[b];
         double *d = K->d;
         K->smax = 0;
+        K->observed = 0;
+        K->all_aligned = 1;
         for (int l = 0; l < W; l++) {
-            const wr_sim *s = B->sim[K->lane[l]];
+            const int ln = K->lane[l];
+            const wr_sim *s = B->sim[ln];
             for (int j = 0; j < 6; j++) d[(R_X0 + j) * W + l] = s->x[j];
             d[R_F * W + l] = s->f_now;
             d[R_RM * W + l] = d[R_R1 * W + l] = s->r_now;
-            if (nsteps[K->lane[l]] > K->smax) K->smax = nsteps[K->lane[l]];
+            d[R_T0 * W + l] = d[R_T1 * W + l] = s->t_start;
+            d[R_NS * W + l] = (double)s->n;
+            d[R_TS * W + l] = s->t_start;
+            d[R_MAX * W + l] = s->st.max_force_N;
+            d[R_MIN * W + l] = s->st.min_force_N;
+            d[R_TMAX * W + l] = s->st.t_max_force_s;
+            d[R_OUT * W + l] = (double)s->st.steps_out_of_contact;
+            d[R_SEP * W + l] = (double)s->st.separations;
+            d[R_INC * W + l] = s->in_contact ? 1.0 : 0.0;
+            const size_t m = l < K->real ? nsteps[ln] : 0;
+            d[R_END * W + l] = (double)m;
+            if (l >= K->real) continue;
+            K->n0[l] = s->n;
+            K->k[l] = s->k_now;
+            if (!s->aligned) K->all_aligned = 0;
+            if (obs && obs[ln]) K->observed = 1;
+            if (m > K->smax) K->smax = m;
         }
-        if (K->smax) B->order[active++] = K;
     }
+}
+
+/* The rows back into the lanes' wr_sim: what end_step() would have left there. */
+static void scatter(wr_sim_batch *B)
+{
+    const int W = B->W;
+    for (int b = 0; b < B->nblk; b++) {
+        batch_block *K = &B->blk[b];
+        const double *d = K->d;
+        for (int l = 0; l < K->real; l++) {
+            wr_sim *s = B->sim[K->lane[l]];
+            for (int j = 0; j < 6; j++) s->x[j] = d[(R_X0 + j) * W + l];
+            s->f_now = d[R_F * W + l];
+            s->r_now = d[R_R1 * W + l];
+            s->n = (size_t)d[R_NS * W + l];
+            s->k_now = K->k[l];
+            s->st.steps += s->n - K->n0[l];
+            s->st.max_force_N = d[R_MAX * W + l];
+            s->st.min_force_N = d[R_MIN * W + l];
+            s->st.t_max_force_s = d[R_TMAX * W + l];
+            s->st.steps_out_of_contact = (size_t)d[R_OUT * W + l];
+            s->st.separations = (size_t)d[R_SEP * W + l];
+            s->in_contact = d[R_INC * W + l] > 0.0;
+        }
+    }
+}
+
+int wr_sim_batch_run(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observer *obs,
+                     void *const *obs_ctx, int *lane_status)
+{
+    size_t work = 0;
+    for (int i = 0; i < B->n; i++) {
+        B->status[i] = WR_OK;
+        work += nsteps[i];
+    }
+    gather(B, nsteps, obs);
+    int active = 0;
+    for (int b = 0; b < B->nblk; b++)
+        if (B->blk[b].smax) B->order[active++] = &B->blk[b];
     int nthreads = omp_in_parallel() ? 1 : omp_get_max_threads();
     if (work < MIN_PARALLEL_WORK) nthreads = 1;
     int per = nthreads > 1 ? (active + nthreads - 1) / nthreads : MAX_CHUNK_BLOCKS;
@@ -443,13 +516,12 @@ int wr_sim_batch_run(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observe
             B->kernel(B, B->order + c0, c1 - c0, smax, obs, obs_ctx);
         } else {
             int ln = B->scalar[t - nchunks];
-            if (nsteps[ln]) {
-                int rc = wr_sim_run(B->sim[ln], nsteps[ln], obs ? obs[ln] : NULL,
-                                    obs_ctx ? obs_ctx[ln] : NULL);
-                B->status[ln] = rc;
-            }
+            if (nsteps[ln])
+                B->status[ln] = wr_sim_run(B->sim[ln], nsteps[ln], obs ? obs[ln] : NULL,
+                                           obs_ctx ? obs_ctx[ln] : NULL);
         }
     }
+    scatter(B);
     int rc = WR_OK;
     for (int i = 0; i < B->n; i++) {
         if (lane_status) lane_status[i] = B->status[i];

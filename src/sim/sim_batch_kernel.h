@@ -36,6 +36,10 @@ static inline __attribute__((always_inline)) WRB_TARGET WRB_VT WRB_CAT(round_, W
 
 #define WRB_LD(r) (*(const WRB_VT *)(d + (r) * WRB_W))
 #define WRB_ST(r, v) (*(WRB_VT *)(d + (r) * WRB_W) = (v))
+/* m ? a : b lane-wise (m all ones or all zeros per lane) */
+#define WRB_SEL(m, a, b) ((WRB_VT)(((WRB_VI)(a) & (m)) | ((WRB_VI)(b) & ~(m))))
+/* store v into row r in the active lanes only: an inactive lane keeps its state */
+#define WRB_STA(r, v) WRB_ST(r, WRB_SEL(act, v, WRB_LD(r)))
 
 static inline __attribute__((always_inline)) WRB_TARGET WRB_VT WRB_CAT(hertz_, WRB_NAME)(WRB_VT C,
                                                                                      WRB_VT u)
@@ -49,8 +53,8 @@ static inline __attribute__((always_inline)) WRB_TARGET WRB_VT WRB_CAT(hertz_, W
 /* One step of a Hertz block: run_obs4_hertz() lane-wise, with its multiply-adds fused where
  * the scalar FMA clone fuses them (fma(a, b, c) = a b + c rounded once; fnma = c - a b) and
  * rounded separately in the generic instance, like the scalar default clone. */
-static inline __attribute__((always_inline)) WRB_TARGET void WRB_CAT(hertz_step_,
-                                                                     WRB_NAME)(double *d)
+static inline __attribute__((always_inline)) WRB_TARGET void
+WRB_CAT(hertz_step_, WRB_NAME)(double *d, WRB_VI act)
 {
     const WRB_VT a[4] = {WRB_LD(R_A0), WRB_LD(R_A0 + 1), WRB_LD(R_A0 + 2), WRB_LD(R_A0 + 3)};
     const WRB_VT b[4] = {WRB_LD(R_B0), WRB_LD(R_B0 + 1), WRB_LD(R_B0 + 2), WRB_LD(R_B0 + 3)};
@@ -88,8 +92,8 @@ static inline __attribute__((always_inline)) WRB_TARGET void WRB_CAT(hertz_step_
         x[j] = WRB_FMA(h6, WRB_FMA(two, k[1][j] + k[2][j], k[0][j]) + k[3][j], x[j]);
     x[0] = WRB_FMA(h6, sum0 + k[3][0], x[0]);
     WRB_VT u = WRB_FNMA(WRB_ROUND(h6 * b[0]), f, (x[4] - x0p) - r1);
-    for (int j = 0; j < 6; j++) WRB_ST(R_X0 + j, x[j]);
-    WRB_ST(R_F, WRB_CAT(hertz_, WRB_NAME)(C, u));
+    for (int j = 0; j < 6; j++) WRB_STA(R_X0 + j, x[j]);
+    WRB_STA(R_F, WRB_CAT(hertz_, WRB_NAME)(C, u));
 }
 
 /* Right-hand side of a linearised lane (rhs_f() of sim.c), products rounded (no FMA). */
@@ -109,8 +113,8 @@ WRB_CAT(lin_rhs_, WRB_NAME)(const WRB_VT *a, const WRB_VT *b, WRB_VT W, WRB_VT i
 #define WRB_LIN_F(y, r) (Wl + WRB_ROUND(Kt * (((y)[4] - (y)[0] - (r)) - u0)))
 
 /* One step of a linearised block: run_steps() lane-wise. */
-static inline __attribute__((always_inline)) WRB_TARGET void WRB_CAT(lin_step_,
-                                                                     WRB_NAME)(double *d)
+static inline __attribute__((always_inline)) WRB_TARGET void
+WRB_CAT(lin_step_, WRB_NAME)(double *d, WRB_VI act)
 {
     const WRB_VT a[4] = {WRB_LD(R_A0), WRB_LD(R_A0 + 1), WRB_LD(R_A0 + 2), WRB_LD(R_A0 + 3)};
     const WRB_VT b[4] = {WRB_LD(R_B0), WRB_LD(R_B0 + 1), WRB_LD(R_B0 + 2), WRB_LD(R_B0 + 3)};
@@ -129,27 +133,64 @@ static inline __attribute__((always_inline)) WRB_TARGET void WRB_CAT(lin_step_,
     WRB_CAT(lin_rhs_, WRB_NAME)(a, b, W, iM, xs, WRB_LIN_F(xs, r1), k4);
     for (int j = 0; j < 6; j++)
         x[j] += WRB_ROUND(h6 * (k1[j] + WRB_ROUND(2.0 * (k2[j] + k3[j])) + k4[j]));
-    for (int j = 0; j < 6; j++) WRB_ST(R_X0 + j, x[j]);
-    WRB_ST(R_F, WRB_LIN_F(x, r1));
+    for (int j = 0; j < 6; j++) WRB_STA(R_X0 + j, x[j]);
+    WRB_STA(R_F, WRB_LIN_F(x, r1));
 }
 #undef WRB_LIN_F
 
+/* Times of step n of the active lanes: t_n+1 = t_start + (n+1) dt (row R_T1) and, for lanes
+ * with unaligned roughness, t_n (row R_T0), rounded as the lane's scalar kernel rounds them
+ * (the fused kernel's FMA clone fuses the product; the generic loop does not). */
+static inline __attribute__((always_inline)) WRB_TARGET void
+WRB_CAT(times_, WRB_NAME)(double *d, int linear, int all_aligned)
+{
+    const WRB_VT n = WRB_LD(R_NS), dt = WRB_LD(R_DT), ts = WRB_LD(R_TS);
+    const WRB_VT n1 = n + 1.0;
+    WRB_ST(R_T1, linear ? WRB_ROUND(n1 * dt) + ts : WRB_FMA(dt, n1, ts));
+    if (!all_aligned) WRB_ST(R_T0, linear ? WRB_ROUND(n * dt) + ts : WRB_FMA(n, dt, ts));
+}
+
+/* end_step() of sim.c for the active lanes, lane-wise: step count, force extremes and the
+ * time of the peak, steps out of contact and separations. */
+static inline __attribute__((always_inline)) WRB_TARGET void WRB_CAT(stats_, WRB_NAME)(double *d,
+                                                                                     WRB_VI act)
+{
+    const WRB_VT zero = {0.0}, one = zero + 1.0;
+    const WRB_VT f = WRB_LD(R_F), mx = WRB_LD(R_MAX), mn = WRB_LD(R_MIN);
+    WRB_VI up = (f > mx) & act, down = (f < mn) & act;
+    WRB_ST(R_MAX, WRB_SEL(up, f, mx));
+    WRB_ST(R_TMAX, WRB_SEL(up, WRB_LD(R_T1), WRB_LD(R_TMAX)));
+    WRB_ST(R_MIN, WRB_SEL(down, f, mn));
+    WRB_VI contact = f > zero, out = ~contact & act;
+    WRB_VI was_in = WRB_LD(R_INC) > zero;
+    WRB_ST(R_OUT, WRB_LD(R_OUT) + (WRB_VT)((WRB_VI)one & out));
+    WRB_ST(R_SEP, WRB_LD(R_SEP) + (WRB_VT)((WRB_VI)one & out & was_in));
+    WRB_ST(R_INC, WRB_SEL(act, (WRB_VT)((WRB_VI)one & contact), WRB_LD(R_INC)));
+    WRB_ST(R_NS, WRB_LD(R_NS) + (WRB_VT)((WRB_VI)one & act));
+}
+
 /* The step loop over a chunk of blocks, step-major so that the blocks' dependency chains
- * interleave (one block's step is latency-bound). */
+ * interleave (one block's step is latency-bound). Lane l of a block is active at step
+ * `step` while step < R_END[l] (its step count in this run; 0 for padding). */
 WRB_TARGET static void WRB_NAME(wr_sim_batch *B, batch_block *const *blk, int nblk, size_t smax,
                                 const wr_sim_observer *obs, void *const *ctx)
 {
     for (size_t step = 0; step < smax; step++) {
+        const WRB_VT sv = {0.0};
+        const WRB_VT sd = sv + (double)step;
         for (int q = 0; q < nblk; q++) {
             batch_block *K = blk[q];
             if (step >= K->smax) continue;
             double *d = K->d;
-            block_pre_step(B, K, WRB_W);
+            const WRB_VI act = sd < WRB_LD(R_END);
+            WRB_CAT(times_, WRB_NAME)(d, K->linear, K->all_aligned);
+            block_roughness(B, K, WRB_W, (double)step);
             if (K->linear)
-                WRB_CAT(lin_step_, WRB_NAME)(d);
+                WRB_CAT(lin_step_, WRB_NAME)(d, act);
             else
-                WRB_CAT(hertz_step_, WRB_NAME)(d);
-            block_post_step(B, K, WRB_W, obs, ctx);
+                WRB_CAT(hertz_step_, WRB_NAME)(d, act);
+            WRB_CAT(stats_, WRB_NAME)(d, act);
+            if (K->observed) block_observe(B, K, WRB_W, (double)step, obs, ctx);
         }
     }
 }
@@ -157,3 +198,5 @@ WRB_TARGET static void WRB_NAME(wr_sim_batch *B, batch_block *const *blk, int nb
 #undef WRB_LD
 #undef WRB_ROUND
 #undef WRB_ST
+#undef WRB_STA
+#undef WRB_SEL

@@ -1,0 +1,146 @@
+/*
+ * Batched kernel benchmark (issue 11 part 4): case-steps per second of the scalar fused kernel
+ * and of wr_sim_batch_run() with 4, 8 and 16 cases (and 32, and 8 NL + 8 linearised), on one
+ * and on two OpenMP threads, and the ratio to the scalar kernel on one thread.
+ * Each case: Table 2 track, Hertz contact, its own load and harmonic roughness table (the
+ * harmonic study's input), 0.1 s simulated per repetition. Median of 7 repetitions (the
+ * machine is shared: medians are robust to another process taking a core for a while).
+ * Target: >= 4x the scalar throughput on two cores.
+ */
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "wrsim.h"
+
+#include "bench_util.h"
+
+#define NREP 7
+#define MAXC 32
+
+typedef struct bcase {
+    double table[2 * 128];
+    wr_roughness_input in;
+    wr_sim_params p;
+    wr_contact law;
+} bcase;
+
+static wr_ss *g_ss;
+static wr_track_ops g_ops;
+static bcase g_c[2 * MAXC];
+
+static void make_case(int i, int linear)
+{
+    bcase *c = &g_c[i];
+    wr_sim_params_default(&c->p);
+    c->p.load_N = 25e3 * (0.8 + 0.02 * (i % 16));
+    wr_contact hz;
+    wr_contact_hertz(WR_TABLE1_C_H, &hz, NULL);
+    c->law = hz;
+    if (linear) wr_contact_linearise(&hz, c->p.load_N, &c->law, NULL);
+    const int N = 128; /* steps per period */
+    for (int k = 0; k < 2 * N; k++)
+        c->table[k] = (20e-6 + 1e-6 * (i % 7)) * sin(M_PI * k / N + 0.1 * i);
+    memset(&c->in, 0, sizeof c->in);
+    c->in.samples_m = c->table;
+    c->in.n_samples = (size_t)(2 * N);
+    c->in.sample_dt_s = 0.5 * c->p.dt_s;
+    c->in.periodic = 1;
+}
+
+static double median(double *v, int n)
+{
+    for (int i = 1; i < n; i++)
+        for (int j = i; j > 0 && v[j] < v[j - 1]; j--) {
+            double t = v[j];
+            v[j] = v[j - 1];
+            v[j - 1] = t;
+        }
+    return v[n / 2];
+}
+
+/* Scalar: nthreads independent cases, one per thread; case-steps per second (median). */
+static double scalar_rate(int nthreads, size_t steps)
+{
+    wr_sim *s[2] = {NULL, NULL};
+    for (int t = 0; t < nthreads; t++)
+        if (wr_sim_create(&g_c[t].p, &g_c[t].law, &g_ops, &g_c[t].in, &s[t], NULL)) return NAN;
+    double r[NREP];
+    for (int rep = 0; rep < NREP; rep++) {
+        double t0 = bench_now_s();
+#pragma omp parallel for num_threads(nthreads) schedule(static, 1)
+        for (int t = 0; t < nthreads; t++) wr_sim_run(s[t], steps, NULL, NULL);
+        r[rep] = (double)nthreads * (double)steps / (bench_now_s() - t0);
+    }
+    for (int t = 0; t < nthreads; t++) wr_sim_destroy(s[t]);
+    return median(r, NREP);
+}
+
+/* Batch of n cases (nlin of them linearised) on nthreads threads. */
+static double batch_rate(int n, int nlin, int nthreads, size_t steps, wr_simd_isa *isa)
+{
+    wr_sim *s[MAXC];
+    size_t ns[MAXC];
+    for (int i = 0; i < n; i++) {
+        make_case(i, i >= n - nlin);
+        if (wr_sim_create(&g_c[i].p, &g_c[i].law, &g_ops, &g_c[i].in, &s[i], NULL)) return NAN;
+        ns[i] = steps;
+    }
+    wr_sim_batch *b = NULL;
+    if (wr_sim_batch_create(s, n, &b, NULL)) return NAN;
+    *isa = wr_sim_batch_isa(b);
+    omp_set_num_threads(nthreads);
+    wr_sim_batch_run(b, ns, NULL, NULL, NULL); /* warm up */
+    double r[NREP];
+    for (int rep = 0; rep < NREP; rep++) {
+        double t0 = bench_now_s();
+        wr_sim_batch_run(b, ns, NULL, NULL, NULL);
+        r[rep] = (double)n * (double)steps / (bench_now_s() - t0);
+    }
+    wr_sim_batch_destroy(b);
+    for (int i = 0; i < n; i++) wr_sim_destroy(s[i]);
+    return median(r, NREP);
+}
+
+int main(void)
+{
+    char cpu[256];
+    bench_cpu_model(cpu, sizeof cpu);
+    double load[3] = {0, 0, 0};
+    FILE *la = fopen("/proc/loadavg", "r");
+    if (la) {
+        if (fscanf(la, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3) load[0] = NAN;
+        fclose(la);
+    }
+    printf("CPU: %s; best SIMD: %s; load average %.2f %.2f %.2f\n", cpu,
+           wr_simd_isa_name(wr_simd_isa_best()), load[0], load[1], load[2]);
+    wr_tf tf;
+    wr_tf_table2(&tf);
+    if (wr_ss_from_tf(&tf, WR_SS_OBSERVABLE, &g_ss, NULL)) return 1;
+    wr_track_ops_from_ss(g_ss, &g_ops);
+    for (int i = 0; i < 2; i++) make_case(i, 0);
+    const size_t steps = 10240; /* 0.1 s */
+    double s1 = scalar_rate(1, steps), s2 = scalar_rate(2, steps);
+    printf("scalar fused kernel, 1 thread : %7.2f M case-steps/s (%.1f ns/step)\n", s1 * 1e-6,
+           1e9 / s1);
+    printf("scalar fused kernel, 2 threads: %7.2f M case-steps/s (%.2fx)\n", s2 * 1e-6, s2 / s1);
+    const int sizes[5][2] = {{4, 0}, {8, 0}, {16, 0}, {32, 0}, {16, 8}};
+    for (int th = 1; th <= 2; th++)
+        for (int k = 0; k < 5; k++) {
+            wr_simd_isa isa = WR_SIMD_GENERIC;
+            double r = batch_rate(sizes[k][0], sizes[k][1], th, steps, &isa);
+            char label[64];
+            snprintf(label, sizeof label, "%d cases%s", sizes[k][0],
+                     sizes[k][1] ? " (8 NL + 8 lin)" : "");
+            printf("batch %-6s %-20s %d thread(s): %7.2f M case-steps/s = %5.2fx scalar "
+                   "(1 thread)%s\n",
+                   wr_simd_isa_name(isa), label, th, r * 1e-6, r / s1,
+                   th == 2 && k == 2 ? (r / s1 >= 4.0 ? "  [target >= 4x: met]"
+                                                      : "  [target >= 4x: NOT met]")
+                                     : "");
+        }
+    wr_ss_destroy(g_ss);
+    return 0;
+}
