@@ -54,6 +54,7 @@ typedef struct fixture {
     wr_band_spectrum bs;
     lane_case c[MAXL];
     int n;
+    double t_start_s; /* if > 0: lane i restarts from its equilibrium at t_start_s (1 + 0.1 i) */
 } fixture;
 
 static int setup(void **state)
@@ -77,6 +78,7 @@ static void free_cases(fixture *fx)
     }
     memset(fx->c, 0, sizeof fx->c);
     fx->n = 0;
+    fx->t_start_s = 0.0;
 }
 
 static int teardown(void **state)
@@ -146,6 +148,11 @@ static wr_sim *sim_of(fixture *fx, int i)
     int rc = wr_sim_create(&fx->c[i].p, &fx->c[i].law, &fx->ops, &fx->c[i].in, &s, &err);
     if (rc) print_error("lane %d: %s\n", i, err.msg);
     assert_int_equal(rc, WR_OK);
+    if (fx->t_start_s > 0.0) {
+        double x[6];
+        wr_sim_get_state(s, x);
+        wr_sim_set_state(s, fx->t_start_s * (1.0 + 0.1 * i), x);
+    }
     return s;
 }
 
@@ -301,6 +308,18 @@ static void mixed_lanes_and_unaligned_roughness_equal_the_scalar_kernels(void **
     free_cases(fx);
 }
 
+/* A run that starts at t > 0 (wr_sim_set_state): the step times t_start + n dt are rounded
+ * as each lane's scalar kernel rounds them (fused in the FMA clone, not in the generic loop). */
+static void lanes_started_later_equal_the_scalar_kernels(void **state)
+{
+    fixture *fx = *state;
+    for (int i = 0; i < 8; i++)
+        make_case(fx, i, i % 4 == 0 ? R_FUNCTION : i % 4 == 1 ? R_NONPERIODIC : R_TABLE, i % 2, 0);
+    fx->t_start_s = 0.01234567;
+    for_each_isa(fx, "started at t > 0", 0);
+    free_cases(fx);
+}
+
 /* Second method: the generic scalar loop (another summation order for the Hertz deflection)
  * agrees with every batched lane to REL_TOL; linear lanes (the generic loop is their scalar
  * kernel) bit for bit. */
@@ -450,6 +469,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(hertz_lanes_equal_the_fused_kernel_random_input, setup, teardown),
         cmocka_unit_test_setup_teardown(linear_lanes_equal_the_generic_loop, setup, teardown),
         cmocka_unit_test_setup_teardown(mixed_lanes_and_unaligned_roughness_equal_the_scalar_kernels, setup, teardown),
+        cmocka_unit_test_setup_teardown(lanes_started_later_equal_the_scalar_kernels, setup, teardown),
         cmocka_unit_test_setup_teardown(batch_agrees_with_the_generic_loop, setup, teardown),
         cmocka_unit_test_setup_teardown(observers_see_the_scalar_samples_and_a_stop_stops_one_lane, setup, teardown),
         cmocka_unit_test_setup_teardown(batch_rejects_bad_input, setup, teardown),

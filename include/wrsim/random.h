@@ -114,6 +114,16 @@ int wr_random_run(const wr_random_params *p, const wr_contact *law_nl,
                   wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_observer obs,
                   void *obs_ctx, wr_random_result *res, wr_error *err);
 
+/* m runs side by side (p[i], rough[i]: run i's parameters and roughness; law, track and the
+ * receptance shared): wr_random_run() for each, with the 2 m simulations advanced together
+ * by the batched SIMD kernel (wrsim/sim_batch.h). res[i] and status[i] are exactly what
+ * wr_random_run(p[i], ...) returns (bit for bit: tested). Returns WR_OK or the status of the
+ * first failing run (its details in err); every run is attempted. */
+int wr_random_run_many(const wr_random_params *const *p, const wr_contact *law_nl,
+                       const wr_track_ops *track, const wr_rough_series *const *rough, int m,
+                       wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_result *res,
+                       int *status, wr_error *err);
+
 /* Spread over realisations, per band and for scalars. */
 typedef struct wr_spread {
     double mean, min, max, p05, p95; /* 90 % interval: empirical 5th and 95th percentiles,

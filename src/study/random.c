@@ -27,6 +27,7 @@
  * statistics are formed afterwards in index order, so results do not depend on thread count.
  */
 #include "wrsim/random.h"
+#include "wrsim/sim_batch.h"
 
 #include <complex.h>
 #include <math.h>
@@ -95,24 +96,6 @@ static int record(void *ctx, const wr_sim_sample *s)
     if (rc->s) rc->s[rc->pos] = *s;
     rc->pos++;
     return 0;
-}
-
-static int run_into(wr_sim *sim, recorder *rec, size_t offset, size_t nsteps)
-{
-    rec->pos = offset;
-    return wr_sim_run(sim, nsteps, record, rec);
-}
-
-/* Both models over the same nsteps, recorded from offset (rn/rl NULL: not recorded). */
-static int run_pair(wr_sim *snl, recorder *rn, wr_sim *slin, recorder *rl, size_t offset,
-                    size_t nsteps, wr_error *err)
-{
-    int a = rn ? run_into(snl, rn, offset, nsteps) : wr_sim_run(snl, nsteps, NULL, NULL);
-    int b = a ? a : rl ? run_into(slin, rl, offset, nsteps) : wr_sim_run(slin, nsteps, NULL, NULL);
-    if (a || b)
-        return wr_error_set(err, WR_ENUMERIC, "random run: the simulation stopped (status %d)",
-                            a ? a : b);
-    return WR_OK;
 }
 
 /* ---- eq. (1) --------------------------------------------------------------------------- */
@@ -209,30 +192,75 @@ static int choose_step(double dt_max, const wr_rough_series *s, double *dt, size
     return WR_OK;
 }
 
-/* ---- one run --------------------------------------------------------------------------- */
+/* ---- one run as a sequence of legs --------------------------------------------------------- */
 
-int wr_random_run(const wr_random_params *p, const wr_contact *law_nl,
-                  const wr_track_ops *track, const wr_rough_series *rough,
-                  wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_observer obs,
-                  void *obs_ctx, wr_random_result *res, wr_error *err)
+/* A run is a sequence of legs, each a number of steps of both models in lockstep: periodic
+ * input, transient periods until the criterion holds, then the extra analysed periods;
+ * non-periodic input, the fixed transient then the analysed record. The legs of several runs
+ * (realisations) are advanced together by one batched kernel (wrsim/sim_batch.h), two lanes
+ * per run, which leaves every lane exactly as wr_sim_run() would (bit for bit), so a run's
+ * result does not depend on the runs beside it. */
+typedef enum leg_kind { LEG_PERIOD, LEG_EXTRA, LEG_NP_TRANSIENT, LEG_NP_RECORD, LEG_DONE } leg_kind;
+
+typedef struct rrun {
+    const wr_random_params *p;
+    const wr_rough_series *rough;
+    wr_random_result *res;
+    int status;
+    wr_error err;
+    int periodic, nb;
+    double W, M_w, u0, K_t, dt;
+    size_t L, nfft, NT, n_transient;
+    wr_contact lin;
+    wr_roughness_input in;
+    wr_sim *snl, *slin;
+    wr_analysis *a1, *aA, *a;
+    double *buf;
+    wr_sim_sample *sbuf;
+    recorder rn, rl;
+    leg_kind leg;
+    size_t extra_k;                  /* next extra analysed period */
+    int pcount, conv_n, conv_l;
+    int in_nl, in_lin;               /* contact state entering the analysed block */
+    double Ln0[WR_RANDOM_MAXBANDS], Ll0[WR_RANDOM_MAXBANDS];
+} rrun;
+
+static void rrun_free(rrun *R)
+{
+    wr_analysis_destroy(R->a1);
+    wr_analysis_destroy(R->aA);
+    wr_sim_destroy(R->snl);
+    wr_sim_destroy(R->slin);
+    free(R->buf);
+    free(R->sbuf);
+    R->a1 = R->aA = NULL;
+    R->snl = R->slin = NULL;
+    R->buf = NULL;
+    R->sbuf = NULL;
+}
+
+/* Checks, step, models, buffers and plans; both models at static equilibrium. */
+static int rrun_setup(rrun *R, const wr_random_params *p, const wr_contact *law_nl,
+                      const wr_track_ops *track, const wr_rough_series *rough, int samples,
+                      wr_random_result *res, wr_error *err)
 {
     int rc;
-    wr_sim *snl = NULL, *slin = NULL;
-    wr_analysis *a1 = NULL, *aA = NULL;
-    double *buf = NULL;
-    wr_sim_sample *sbuf = NULL;
+    memset(R, 0, sizeof *R);
+    R->p = p;
+    R->rough = rough;
+    R->res = res;
+    R->leg = LEG_DONE;
     memset(res, 0, sizeof *res);
     if ((rc = wr_random_params_check(p, err))) return rc;
     if (!law_nl || !track || !rough || !rough->r_m || rough->n < 2)
         return wr_error_set(err, WR_EINVAL, "random run: missing law, track or roughness "
                                             "(a series needs >= 2 samples)");
     if ((rc = wr_check_positive(err, "roughness sample interval", rough->dt_s, "s"))) return rc;
-    const double W = p->sim.load_N, M_w = p->sim.wheel_mass_kg;
-    const int nb = p->nbands;
-    double u0, K_t;
-    wr_contact lin;
-    if ((rc = wr_contact_static(law_nl, W, &u0, &K_t, err))) return rc;
-    if ((rc = wr_contact_linearise(law_nl, W, &lin, err))) return rc;
+    R->W = p->sim.load_N;
+    R->M_w = p->sim.wheel_mass_kg;
+    R->nb = p->nbands;
+    if ((rc = wr_contact_static(law_nl, R->W, &R->u0, &R->K_t, err))) return rc;
+    if ((rc = wr_contact_linearise(law_nl, R->W, &R->lin, err))) return rc;
 
     double dt = 0.0;
     size_t NT = 0;
@@ -247,9 +275,11 @@ int wr_random_run(const wr_random_params *p, const wr_contact *law_nl,
                                 dt, 1.0 / dt, p->bands[p->nbands - 1].nominal_Hz, fu,
                                 0.5 / fu);
     }
-    const int periodic = rough->periodic != 0;
+    R->dt = dt;
+    R->NT = NT;
+    R->periodic = rough->periodic != 0;
     size_t L, nfft, n_transient = 0;
-    if (periodic) {
+    if (R->periodic) {
         nfft = NT;
         L = NT * (size_t)p->analysis_periods;
     } else {
@@ -268,93 +298,217 @@ int wr_random_run(const wr_random_params *p, const wr_contact *law_nl,
                                 p->nonperiodic_transient_s, p->welch_segment_s);
         L = total - n_transient;
     }
+    R->L = L;
+    R->nfft = nfft;
+    R->n_transient = n_transient;
 
-    wr_roughness_input in;
-    wr_rough_series_input(rough, &in);
-    in.t0_s = 0.0; /* simulation time 0 = the first sample */
+    wr_rough_series_input(rough, &R->in);
+    R->in.t0_s = 0.0; /* simulation time 0 = the first sample */
     wr_sim_params sp = p->sim;
     sp.dt_s = dt;
-    if ((rc = wr_sim_create(&sp, law_nl, track, &in, &snl, err)) ||
-        (rc = wr_sim_create(&sp, &lin, track, &in, &slin, err)))
+    if ((rc = wr_sim_create(&sp, law_nl, track, &R->in, &R->snl, err)) ||
+        (rc = wr_sim_create(&sp, &R->lin, track, &R->in, &R->slin, err)))
         goto fail;
-    buf = malloc(4 * L * sizeof *buf);
-    if (!buf) goto nomem;
-    recorder rn = {buf, buf + L, NULL, 0, L}, rl = {buf + 2 * L, buf + 3 * L, NULL, 0, L};
-    if (obs) {
-        sbuf = malloc(2 * L * sizeof *sbuf);
-        if (!sbuf) goto nomem;
-        rn.s = sbuf;
-        rl.s = sbuf + L;
+    R->buf = malloc(4 * L * sizeof *R->buf);
+    if (!R->buf) goto nomem;
+    recorder rn = {R->buf, R->buf + L, NULL, 0, L}, rl = {R->buf + 2 * L, R->buf + 3 * L, NULL, 0, L};
+    R->rn = rn;
+    R->rl = rl;
+    if (samples) {
+        R->sbuf = malloc(2 * L * sizeof *R->sbuf);
+        if (!R->sbuf) goto nomem;
+        R->rn.s = R->sbuf;
+        R->rl.s = R->sbuf + L;
     }
     wr_analysis_params ap;
     wr_analysis_params_default(&ap, nfft, 1.0 / dt);
-    ap.window = periodic ? WR_WINDOW_RECT : WR_WINDOW_HANN;
-    ap.nbands = nb;
-    memcpy(ap.bands, p->bands, sizeof(wr_band) * (size_t)nb);
-    if ((rc = wr_analysis_create(&ap, &a1, err))) goto fail;
-    wr_analysis *a = a1;
-    if (periodic && L != nfft) {
+    ap.window = R->periodic ? WR_WINDOW_RECT : WR_WINDOW_HANN;
+    ap.nbands = R->nb;
+    memcpy(ap.bands, p->bands, sizeof(wr_band) * (size_t)R->nb);
+    if ((rc = wr_analysis_create(&ap, &R->a1, err))) goto fail;
+    R->a = R->a1;
+    if (R->periodic && L != nfft) {
         ap.nfft = L;
-        if ((rc = wr_analysis_create(&ap, &aA, err))) goto fail;
-        a = aA;
+        if ((rc = wr_analysis_create(&ap, &R->aA, err))) goto fail;
+        R->a = R->aA;
     }
-    if ((rc = wr_sim_reset(snl, err)) || (rc = wr_sim_reset(slin, err))) goto fail;
+    if ((rc = wr_sim_reset(R->snl, err)) || (rc = wr_sim_reset(R->slin, err))) goto fail;
+    R->in_nl = R->in_lin = 1;
+    R->leg = R->periodic ? LEG_PERIOD : LEG_NP_TRANSIENT;
+    return WR_OK;
+nomem:
+    rc = wr_error_set(err, WR_ENOMEM, "random run: out of memory");
+fail:
+    rrun_free(R);
+    return rc;
+}
 
-    double ms[WR_RANDOM_MAXBANDS], Ln[WR_RANDOM_MAXBANDS], Ll[WR_RANDOM_MAXBANDS];
-    double Ln0[WR_RANDOM_MAXBANDS], Ll0[WR_RANDOM_MAXBANDS];
-    int in_nl = 1, in_lin = 1; /* contact state entering the analysed block */
-    if (periodic) {
-        int pcount = 0, conv_n = 0, conv_l = 0;
-        for (;;) {
-            wr_sim_sample cur;
-            wr_sim_current(snl, &cur);
-            in_nl = cur.force_N > 0.0;
-            wr_sim_current(slin, &cur);
-            in_lin = cur.force_N > 0.0;
-            if ((rc = run_pair(snl, &rn, slin, &rl, 0, NT, err))) goto fail;
-            pcount++;
-            wr_random_model_result mn, ml;
-            force_stats(rn.f, NT, W, in_nl, &mn);
-            force_stats(rl.f, NT, W, in_lin, &ml);
-            if ((rc = wr_analysis_execute(a1, rn.f, NT, ms, err))) goto fail;
-            levels(ms, nb, 1.0, Ln);
-            if ((rc = wr_analysis_execute(a1, rl.f, NT, ms, err))) goto fail;
-            levels(ms, nb, 1.0, Ll);
-            if (pcount >= 2) {
-                conv_n = levels_agree(Ln, Ln0, nb, p->transient_tol_dB) && mean_ok(&mn, W);
-                conv_l = levels_agree(Ll, Ll0, nb, p->transient_tol_dB) && mean_ok(&ml, W);
-                if ((conv_n && conv_l) || pcount - 1 >= p->max_transient_periods) break;
+static void contact_states(rrun *R)
+{
+    wr_sim_sample cur;
+    wr_sim_current(R->snl, &cur);
+    R->in_nl = cur.force_N > 0.0;
+    wr_sim_current(R->slin, &cur);
+    R->in_lin = cur.force_N > 0.0;
+}
+
+/* The next leg: steps of both models, recorded (from R->rn.pos, R->rl.pos) or not. */
+static size_t rrun_leg(rrun *R, int *recorded)
+{
+    *recorded = 1;
+    switch (R->leg) {
+    case LEG_PERIOD:
+        contact_states(R);
+        R->rn.pos = R->rl.pos = 0;
+        return R->NT;
+    case LEG_EXTRA:
+        R->rn.pos = R->rl.pos = R->extra_k * R->NT;
+        return R->NT;
+    case LEG_NP_TRANSIENT:
+        *recorded = 0;
+        return R->n_transient;
+    case LEG_NP_RECORD:
+        contact_states(R);
+        R->rn.pos = R->rl.pos = 0;
+        return R->L;
+    default:
+        *recorded = 0;
+        return 0;
+    }
+}
+
+/* After a leg: the transient criterion (periodic), the next leg. */
+static int rrun_after(rrun *R, wr_error *err)
+{
+    const wr_random_params *p = R->p;
+    const int nb = R->nb;
+    int rc;
+    switch (R->leg) {
+    case LEG_PERIOD: {
+        double ms[WR_RANDOM_MAXBANDS], Ln[WR_RANDOM_MAXBANDS], Ll[WR_RANDOM_MAXBANDS];
+        R->pcount++;
+        wr_random_model_result mn, ml;
+        force_stats(R->rn.f, R->NT, R->W, R->in_nl, &mn);
+        force_stats(R->rl.f, R->NT, R->W, R->in_lin, &ml);
+        if ((rc = wr_analysis_execute(R->a1, R->rn.f, R->NT, ms, err))) return rc;
+        levels(ms, nb, 1.0, Ln);
+        if ((rc = wr_analysis_execute(R->a1, R->rl.f, R->NT, ms, err))) return rc;
+        levels(ms, nb, 1.0, Ll);
+        if (R->pcount >= 2) {
+            R->conv_n = levels_agree(Ln, R->Ln0, nb, p->transient_tol_dB) && mean_ok(&mn, R->W);
+            R->conv_l = levels_agree(Ll, R->Ll0, nb, p->transient_tol_dB) && mean_ok(&ml, R->W);
+            if ((R->conv_n && R->conv_l) || R->pcount - 1 >= p->max_transient_periods) {
+                wr_random_result *res = R->res;
+                res->transient_periods = R->pcount - 1;
+                res->nl.transient_converged = R->conv_n;
+                res->lin.transient_converged = R->conv_l;
+                res->nl.transient_s = res->lin.transient_s =
+                    (double)(R->pcount - 1) * (double)R->NT * R->dt;
+                R->extra_k = 1;
+                R->leg = R->extra_k < (size_t)p->analysis_periods ? LEG_EXTRA : LEG_DONE;
+                return WR_OK;
             }
-            memcpy(Ln0, Ln, sizeof(double) * (size_t)nb);
-            memcpy(Ll0, Ll, sizeof(double) * (size_t)nb);
         }
-        res->transient_periods = pcount - 1;
-        res->nl.transient_converged = conv_n;
-        res->lin.transient_converged = conv_l;
-        res->nl.transient_s = res->lin.transient_s = (double)(pcount - 1) * (double)NT * dt;
-        for (size_t k = 1; k < (size_t)p->analysis_periods; k++)
-            if ((rc = run_pair(snl, &rn, slin, &rl, k * NT, NT, err))) goto fail;
-    } else {
-        if ((rc = run_pair(snl, NULL, slin, NULL, 0, n_transient, err))) goto fail;
-        wr_sim_sample cur;
-        wr_sim_current(snl, &cur);
-        in_nl = cur.force_N > 0.0;
-        wr_sim_current(slin, &cur);
-        in_lin = cur.force_N > 0.0;
-        if ((rc = run_pair(snl, &rn, slin, &rl, 0, L, err))) goto fail;
-        res->nl.transient_converged = res->lin.transient_converged = 1;
-        res->nl.transient_s = res->lin.transient_s = (double)n_transient * dt;
+        memcpy(R->Ln0, Ln, sizeof(double) * (size_t)nb);
+        memcpy(R->Ll0, Ll, sizeof(double) * (size_t)nb);
+        return WR_OK;
     }
+    case LEG_EXTRA:
+        if (++R->extra_k >= (size_t)p->analysis_periods) R->leg = LEG_DONE;
+        return WR_OK;
+    case LEG_NP_TRANSIENT:
+        R->leg = LEG_NP_RECORD;
+        return WR_OK;
+    case LEG_NP_RECORD:
+        R->res->nl.transient_converged = R->res->lin.transient_converged = 1;
+        R->res->nl.transient_s = R->res->lin.transient_s = (double)R->n_transient * R->dt;
+        R->leg = LEG_DONE;
+        return WR_OK;
+    default:
+        return WR_OK;
+    }
+}
 
-    /* analysis of the block */
-    force_stats(rn.f, L, W, in_nl, &res->nl);
-    force_stats(rl.f, L, W, in_lin, &res->lin);
-    if ((rc = wr_analysis_execute(a, rn.f, L, ms, err))) goto fail;
+/* Every leg of runs R[0..m-1] (set up, status WR_OK): both models of each run are two lanes
+ * of one batch. A run that fails gets its status and stops; the others go on. */
+static void rrun_drive(rrun *R, int m)
+{
+    wr_sim **sims = calloc(2 * (size_t)m, sizeof *sims);
+    size_t *ns = malloc(2 * (size_t)m * sizeof *ns);
+    wr_sim_observer *obs = malloc(2 * (size_t)m * sizeof *obs);
+    void **ctx = malloc(2 * (size_t)m * sizeof *ctx);
+    int *st = malloc(2 * (size_t)m * sizeof *st);
+    wr_sim_batch *b = NULL;
+    int rc = WR_ENOMEM;
+    if (!sims || !ns || !obs || !ctx || !st) goto fail;
+    for (int r = 0; r < m; r++) {
+        sims[2 * r] = R[r].snl;
+        sims[2 * r + 1] = R[r].slin;
+        ctx[2 * r] = &R[r].rn;
+        ctx[2 * r + 1] = &R[r].rl;
+    }
+    wr_error e = {0};
+    if ((rc = wr_sim_batch_create(sims, 2 * m, &b, &e))) goto fail;
+    for (;;) {
+        int any = 0;
+        for (int r = 0; r < m; r++) {
+            int rec = 0;
+            size_t n = 0;
+            /* a leg of no steps (no transient) is passed at once */
+            while (!R[r].status && R[r].leg != LEG_DONE && !(n = rrun_leg(&R[r], &rec)))
+                R[r].status = rrun_after(&R[r], &R[r].err);
+            ns[2 * r] = ns[2 * r + 1] = n;
+            obs[2 * r] = obs[2 * r + 1] = rec ? record : NULL;
+            if (n) any = 1;
+        }
+        if (!any) break;
+        wr_sim_batch_run(b, ns, obs, ctx, st);
+        for (int r = 0; r < m; r++) {
+            if (!ns[2 * r]) continue;
+            if (st[2 * r] || st[2 * r + 1]) {
+                R[r].status = wr_error_set(&R[r].err, WR_ENUMERIC,
+                                           "random run: the simulation stopped (status %d)",
+                                           st[2 * r] ? st[2 * r] : st[2 * r + 1]);
+                continue;
+            }
+            R[r].status = rrun_after(&R[r], &R[r].err);
+        }
+    }
+    rc = WR_OK;
+fail:
+    if (rc)
+        for (int r = 0; r < m; r++)
+            if (!R[r].status)
+                R[r].status = wr_error_set(&R[r].err, rc, "random run: out of memory for the "
+                                                          "batched kernel (%d runs)", m);
+    wr_sim_batch_destroy(b);
+    free(sims);
+    free(ns);
+    free(obs);
+    free(ctx);
+    free(st);
+}
+
+/* The analysis of the recorded block and the result. */
+static int rrun_finish(rrun *R, wr_receptance_fn alpha_R, const void *alpha_ctx,
+                       wr_random_observer obs, void *obs_ctx, wr_error *err)
+{
+    const wr_random_params *p = R->p;
+    const wr_rough_series *rough = R->rough;
+    wr_random_result *res = R->res;
+    const int nb = R->nb;
+    const size_t L = R->L;
+    const double W = R->W;
+    int rc;
+    double ms[WR_RANDOM_MAXBANDS];
+    force_stats(R->rn.f, L, W, R->in_nl, &res->nl);
+    force_stats(R->rl.f, L, W, R->in_lin, &res->lin);
+    if ((rc = wr_analysis_execute(R->a, R->rn.f, L, ms, err))) return rc;
     levels(ms, nb, 1.0, res->nl.level_dB);
-    res->welch_segments = wr_analysis_segments(a);
-    if ((rc = wr_analysis_execute(a, rl.f, L, ms, err))) goto fail;
+    res->welch_segments = wr_analysis_segments(R->a);
+    if ((rc = wr_analysis_execute(R->a, R->rl.f, L, ms, err))) return rc;
     levels(ms, nb, 1.0, res->lin.level_dB);
-    if ((rc = wr_analysis_execute(a, rn.r, L, ms, err))) goto fail;
+    if ((rc = wr_analysis_execute(R->a, R->rn.r, L, ms, err))) return rc;
     levels(ms, nb, 1e-6, res->roughness_level_dB);
     double ms250 = 0.0;
     int n250 = 0;
@@ -367,10 +521,10 @@ int wr_random_run(const wr_random_params *p, const wr_contact *law_nl,
 
     for (int b = 0; b < nb; b++) res->level_eq1_dB[b] = NAN;
     if (alpha_R && rough->nlines > 0) {
-        eq1_ctx ec = {M_w, K_t, alpha_R, alpha_ctx};
+        eq1_ctx ec = {R->M_w, R->K_t, alpha_R, alpha_ctx};
         if ((rc = wr_lines_band_ms(rough->f_Hz, rough->amp_m, rough->nlines, eq1_F_over_R, &ec,
                                    p->bands, nb, ms, err)))
-            goto fail;
+            return rc;
         levels(ms, nb, 1.0, res->level_eq1_dB);
     }
     double sad = 0.0;
@@ -381,33 +535,77 @@ int wr_random_run(const wr_random_params *p, const wr_contact *law_nl,
     res->nbands = nb;
     memcpy(res->bands, p->bands, sizeof(wr_band) * (size_t)nb);
     res->mean_abs_diff_dB = sad / nb;
-    res->u0_m = u0;
-    res->K_t_N_m = K_t;
-    res->rms_over_u0 = res->rms_roughness_m / u0;
+    res->u0_m = R->u0;
+    res->K_t_N_m = R->K_t;
+    res->rms_over_u0 = res->rms_roughness_m / R->u0;
     res->max_force_over_load = res->nl.max_force_N / W;
-    res->dt_s = dt;
-    res->analysed_s = (double)L * dt;
-    res->periodic = periodic;
+    res->dt_s = R->dt;
+    res->analysed_s = (double)L * R->dt;
+    res->periodic = R->periodic;
     res->seed = rough->seed;
-    if (!periodic) res->transient_periods = 0;
+    if (!R->periodic) res->transient_periods = 0;
 
     if (obs)
         for (size_t i = 0; i < L; i++)
-            if (obs(obs_ctx, &sbuf[i], &sbuf[L + i])) {
-                rc = wr_error_set(err, WR_ESTOP, "random run: the observer stopped the run");
-                goto fail;
-            }
-    rc = WR_OK;
-    goto done;
-nomem:
-    rc = wr_error_set(err, WR_ENOMEM, "random run: out of memory");
-fail:
-done:
-    wr_analysis_destroy(a1);
-    wr_analysis_destroy(aA);
-    wr_sim_destroy(snl);
-    wr_sim_destroy(slin);
-    free(buf);
-    free(sbuf);
+            if (obs(obs_ctx, &R->sbuf[i], &R->sbuf[L + i]))
+                return wr_error_set(err, WR_ESTOP, "random run: the observer stopped the run");
+    return WR_OK;
+}
+
+int wr_random_run(const wr_random_params *p, const wr_contact *law_nl,
+                  const wr_track_ops *track, const wr_rough_series *rough,
+                  wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_observer obs,
+                  void *obs_ctx, wr_random_result *res, wr_error *err)
+{
+    rrun R;
+    int rc = rrun_setup(&R, p, law_nl, track, rough, obs != NULL, res, err);
+    if (rc) return rc;
+    rrun_drive(&R, 1);
+    rc = R.status;
+    if (rc) {
+        if (err) *err = R.err;
+    } else {
+        rc = rrun_finish(&R, alpha_R, alpha_ctx, obs, obs_ctx, err);
+    }
+    rrun_free(&R);
     return rc;
+}
+
+/* ---- several runs side by side ------------------------------------------------------------ */
+
+int wr_random_run_many(const wr_random_params *const *p, const wr_contact *law_nl,
+                       const wr_track_ops *track, const wr_rough_series *const *rough, int m,
+                       wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_result *res,
+                       int *status, wr_error *err)
+{
+    if (m < 1) return wr_error_set(err, WR_EINVAL, "random runs: %d runs, need >= 1", m);
+    rrun *R = malloc((size_t)m * sizeof *R);
+    if (!R) return wr_error_set(err, WR_ENOMEM, "out of memory for %d random runs", m);
+    int nset = 0, first_bad = -1;
+    for (int r = 0; r < m; r++) {
+        wr_error e = {0};
+        status[r] = rrun_setup(&R[nset], p[r], law_nl, track, rough[r], 0, &res[r], &e);
+        if (status[r]) {
+            if (first_bad < 0) {
+                first_bad = r;
+                if (err) *err = e;
+            }
+            continue;
+        }
+        nset++;
+    }
+    if (nset) rrun_drive(R, nset);
+    for (int r = 0, k = 0; r < m; r++) {
+        if (status[r]) continue;
+        rrun *Q = &R[k++];
+        wr_error e = Q->err;
+        status[r] = Q->status ? Q->status : rrun_finish(Q, alpha_R, alpha_ctx, NULL, NULL, &e);
+        if (status[r] && (first_bad < 0 || r < first_bad)) {
+            first_bad = r;
+            if (err) *err = e;
+        }
+        rrun_free(Q);
+    }
+    free(R);
+    return first_bad < 0 ? WR_OK : status[first_bad];
 }
