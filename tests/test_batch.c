@@ -18,6 +18,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -428,6 +429,63 @@ static void observers_see_the_scalar_samples_and_a_stop_stops_one_lane(void **st
     free_cases(fx);
 }
 
+static double complex alpha_tf(const void *ctx, double f_Hz)
+{
+    return wr_tf_eval(ctx, 2 * M_PI * f_Hz);
+}
+
+/* wr_random_run_many (the random study's realisations side by side in lanes) gives each run
+ * exactly the result of wr_random_run on its own: periodic and non-periodic input, different
+ * loads, and a run that fails (record longer than its roughness) failing alone. */
+static void random_runs_side_by_side_equal_single_runs(void **state)
+{
+    fixture *fx = *state;
+    enum { M = 5 };
+    wr_contact hz;
+    assert_int_equal(wr_contact_hertz(WR_TABLE1_C_H, &hz, NULL), WR_OK);
+    wr_random_params p[M];
+    const wr_random_params *pp[M];
+    wr_rough_series *s[M];
+    const wr_rough_series *cs[M];
+    for (int i = 0; i < M; i++) {
+        wr_random_params_default(&p[i]);
+        p[i].sim.load_N = 25e3 * (1.0 + 0.31 * i);
+        wr_synth_params sp;
+        wr_synth_params_default(&sp);
+        sp.seed = 3u + (uint32_t)i;
+        assert_int_equal(wr_rough_synth(&fx->bs, &sp, &s[i], NULL), WR_OK);
+        if (i == 1 || i == 3) { /* non-periodic: Welch after a fixed transient */
+            s[i]->periodic = 0;
+            p[i].nonperiodic_transient_s = 0.05;
+            p[i].welch_segment_s = 0.1;
+        }
+        if (i == 3) p[i].record_s = 10.0; /* longer than the record: fails */
+        pp[i] = &p[i];
+        cs[i] = s[i];
+    }
+    static wr_random_result many[M], one[M];
+    int st[M];
+    wr_error err = {0};
+    assert_int_equal(wr_random_run_many(pp, &hz, &fx->ops, cs, M, alpha_tf, &fx->tf, many, st,
+                                        &err),
+                     WR_EINVAL);
+    assert_non_null(strstr(err.msg, "record_s"));
+    for (int i = 0; i < M; i++) {
+        int rc = wr_random_run(&p[i], &hz, &fx->ops, s[i], alpha_tf, &fx->tf, NULL, NULL, &one[i],
+                               NULL);
+        assert_int_equal(st[i], rc);
+        assert_int_equal(rc, i == 3 ? WR_EINVAL : WR_OK);
+        if (rc) continue;
+        print_message("  run %d (%s, %.0f N): mean |dL| %.6f dB, loss %.4f %%, peak/W %.6f\n", i,
+                      one[i].periodic ? "periodic" : "Welch", p[i].sim.load_N,
+                      many[i].mean_abs_diff_dB, 100 * many[i].nl.loss_of_contact_fraction,
+                      many[i].max_force_over_load);
+        assert_memory_equal(&many[i], &one[i], sizeof one[i]);
+        assert_true(many[i].nl.rms_dynamic_force_N > 0.0);
+    }
+    for (int i = 0; i < M; i++) wr_rough_series_destroy(s[i]);
+}
+
 static void batch_rejects_bad_input(void **state)
 {
     fixture *fx = *state;
@@ -472,6 +530,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(lanes_started_later_equal_the_scalar_kernels, setup, teardown),
         cmocka_unit_test_setup_teardown(batch_agrees_with_the_generic_loop, setup, teardown),
         cmocka_unit_test_setup_teardown(observers_see_the_scalar_samples_and_a_stop_stops_one_lane, setup, teardown),
+        cmocka_unit_test_setup_teardown(random_runs_side_by_side_equal_single_runs, setup, teardown),
         cmocka_unit_test_setup_teardown(batch_rejects_bad_input, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

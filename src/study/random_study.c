@@ -3,9 +3,13 @@
  * same band spectrum, and the matrix of spectra x loads, run in parallel.
  *
  * Determinism: realisation j of a case uses seed synth->seed + j; every (case, realisation)
- * task writes its own result slot; statistics are formed afterwards in index order. Nothing
+ * writes its own result slot; statistics are formed afterwards in index order. Nothing
  * depends on which thread ran which task, so results are byte-identical for any
  * OMP_NUM_THREADS (tested with 1 and 2 threads).
+ *
+ * Speed: the realisations of a case run in groups of the SIMD width side by side (the
+ * non-linear runs in one vector block, the linear runs in another: wr_random_run_many and
+ * wrsim/sim_batch.h), which leaves every result bit-identical to a run on its own.
  *
  * Spread (wr_spread_of): mean, min, max and the empirical 5 % / 95 % points by linear
  * interpolation between order statistics, x_(h) with h = (n-1) q (Hyndman & Fan type 7, the
@@ -16,6 +20,7 @@
 #include <string.h>
 
 #include "wrsim/random.h"
+#include "wrsim/sim_batch.h"
 
 static void sort_small(double *v, int n)
 {
@@ -95,21 +100,58 @@ int wr_random_stats_of(const wr_random_result *r, int nreal, wr_random_stats *st
     return WR_OK;
 }
 
-/* One task: synthesise with seed, run, free. */
-static int one_realisation(const wr_random_params *p, const wr_contact *law_nl,
-                           const wr_track_ops *track, const wr_band_spectrum *spec,
-                           const wr_synth_params *synth, uint32_t seed, wr_receptance_fn alpha_R,
-                           const void *alpha_ctx, wr_random_result *res, wr_error *err)
+/* Realisations per batched group: enough to fill one vector block with the non-linear
+ * runs and one with the linear ones (8 AVX-512, 4 AVX2, 2 generic). */
+static int group_size(void)
 {
-    wr_synth_params sp = *synth;
-    sp.seed = seed;
-    wr_rough_series *s = NULL;
-    int rc;
-    rc = wr_rough_synth(spec, &sp, &s, err);
-    if (rc) return rc;
-    rc = wr_random_run(p, law_nl, track, s, alpha_R, alpha_ctx, NULL, NULL, res, err);
-    wr_rough_series_destroy(s);
-    return rc;
+    wr_simd_isa isa = wr_simd_isa_best();
+    return isa == WR_SIMD_AVX512 ? 8 : isa == WR_SIMD_AVX2 ? 4 : 2;
+}
+
+/* One task: realisations j0 .. j0+m-1 of one case (seeds seed0 + j), synthesised, run side by
+ * side (wr_random_run_many: each result as wr_random_run gives it), freed. status[j] per
+ * realisation; the first failure's details in err. */
+static int realisation_group(const wr_random_params *p, const wr_contact *law_nl,
+                             const wr_track_ops *track, const wr_band_spectrum *spec,
+                             const wr_synth_params *synth, uint32_t seed0, int m,
+                             wr_receptance_fn alpha_R, const void *alpha_ctx,
+                             wr_random_result *res, int *status, wr_error *err)
+{
+    wr_rough_series *s[64] = {0};
+    const wr_rough_series *cs[64];
+    const wr_random_params *pp[64];
+    int run[64], nrun = 0, first_bad = -1;
+    wr_random_result rr[64];
+    int st[64];
+    for (int j = 0; j < m; j++) {
+        wr_synth_params sp = *synth;
+        sp.seed = seed0 + (uint32_t)j;
+        wr_error e = {0};
+        status[j] = wr_rough_synth(spec, &sp, &s[j], &e);
+        if (status[j]) {
+            if (first_bad < 0 && err) *err = e;
+            if (first_bad < 0) first_bad = j;
+            continue;
+        }
+        cs[nrun] = s[j];
+        pp[nrun] = p;
+        run[nrun++] = j;
+    }
+    if (nrun) {
+        wr_error e = {0};
+        wr_random_run_many(pp, law_nl, track, cs, nrun, alpha_R, alpha_ctx, rr, st, &e);
+        for (int k = 0; k < nrun; k++) {
+            int j = run[k];
+            res[j] = rr[k];
+            status[j] = st[k];
+            if (st[k] && (first_bad < 0 || j < first_bad)) {
+                first_bad = j;
+                if (err) *err = e;
+            }
+        }
+    }
+    for (int j = 0; j < m; j++) wr_rough_series_destroy(s[j]);
+    return first_bad < 0 ? WR_OK : status[first_bad];
 }
 
 int wr_random_realisations(const wr_random_params *p, const wr_contact *law_nl,
@@ -130,13 +172,18 @@ int wr_random_realisations(const wr_random_params *p, const wr_contact *law_nl,
         free(status);
         return wr_error_set(err, WR_ENOMEM, "out of memory for %d realisations", nreal);
     }
+    /* groups of realisations side by side in SIMD lanes; one group: the batch itself spreads
+     * its blocks over the threads */
     int first_bad = -1;
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int j = 0; j < nreal; j++) {
+    const int G = group_size(), ngroup = (nreal + G - 1) / G;
+#pragma omp parallel for schedule(dynamic, 1) if (ngroup > 1)
+    for (int g = 0; g < ngroup; g++) {
         wr_error e = {0};
-        status[j] = one_realisation(p, law_nl, track, spec, synth, synth->seed + (uint32_t)j,
-                                    alpha_R, alpha_ctx, &r[j], &e);
-        if (status[j]) {
+        const int j0 = g * G, m = nreal - j0 < G ? nreal - j0 : G;
+        if (realisation_group(p, law_nl, track, spec, synth, synth->seed + (uint32_t)j0, m,
+                              alpha_R, alpha_ctx, &r[j0], &status[j0], &e)) {
+            int j = j0;
+            while (!status[j]) j++;
 #pragma omp critical(wr_random_err)
             if (first_bad < 0 || j < first_bad) {
                 first_bad = j;
@@ -174,23 +221,33 @@ int wr_random_study(const wr_random_params *p, const wr_contact *law_nl,
         free(status);
         return wr_error_set(err, WR_ENOMEM, "out of memory for %d runs", ntask);
     }
+    /* tasks: groups of up to G realisations of one case, side by side in SIMD lanes */
     int first_bad = -1, done = 0;
+    const int G = group_size(), gpc = (nreal + G - 1) / G, ngroup = ncase * gpc;
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int t = 0; t < ntask; t++) {
-        int c = t / nreal, j = t % nreal;
+    for (int g = 0; g < ngroup; g++) {
+        int c = g / gpc, j0 = (g % gpc) * G, m = nreal - j0 < G ? nreal - j0 : G;
+        int t0 = c * nreal + j0;
         wr_random_params pc = *p;
         pc.sim.load_N = loads_N[c % nloads];
         wr_error e = {0};
-        status[t] = one_realisation(&pc, law_nl, track, &spectra[c / nloads], synth,
-                                    synth->seed + (uint32_t)j, alpha_R, alpha_ctx, &r[t], &e);
+        int bad = realisation_group(&pc, law_nl, track, &spectra[c / nloads], synth,
+                                    synth->seed + (uint32_t)j0, m, alpha_R, alpha_ctx, &r[t0],
+                                    &status[t0], &e);
 #pragma omp critical(wr_random_err)
         {
-            if (status[t] && (first_bad < 0 || t < first_bad)) {
-                first_bad = t;
-                if (err) *err = e;
+            if (bad) {
+                int t = t0;
+                while (!status[t]) t++;
+                if (first_bad < 0 || t < first_bad) {
+                    first_bad = t;
+                    if (err) *err = e;
+                }
             }
-            done++;
-            if (progress) progress(progress_ctx, done, ntask);
+            for (int k = 0; k < m; k++) {
+                done++;
+                if (progress) progress(progress_ctx, done, ntask);
+            }
         }
     }
     rc = WR_OK;
