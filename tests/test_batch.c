@@ -429,6 +429,56 @@ static void observers_see_the_scalar_samples_and_a_stop_stops_one_lane(void **st
     free_cases(fx);
 }
 
+/* wr_sim_batch_record: the recorded forces and roughness are the scalar observer's samples,
+ * for a vector lane and a scalar lane (power law p = 2); a full record stops its lane after
+ * the step that did not fit (as an observer returning non-zero). */
+static void record_holds_the_scalar_samples_and_a_full_record_stops_the_lane(void **state)
+{
+    fixture *fx = *state;
+    for (int i = 0; i < 3; i++) make_case(fx, i, R_TABLE, i == 1, i == 0);
+    assert_int_equal(wr_contact_power(WR_TABLE1_C_H * 7e2, 2.0, &fx->c[2].law, NULL), WR_OK);
+    static trace tr[3];
+    static double f[3][4000], r[3][4000];
+    memset(tr, 0, sizeof tr);
+    wr_sim *ref[3], *bat[3];
+    size_t ns[3];
+    const size_t cap[3] = {4000, 100, 4000};
+    for (int i = 0; i < 3; i++) {
+        ref[i] = sim_of(fx, i);
+        bat[i] = sim_of(fx, i);
+        ns[i] = fx->c[i].nsteps;
+        if (i == 1) tr[i].stop_at = cap[1] + 1;
+        wr_sim_run(ref[i], ns[i], trace_obs, &tr[i]);
+    }
+    wr_sim_batch *b = NULL;
+    wr_error err = {0};
+    assert_int_equal(wr_sim_batch_create(bat, 3, &b, &err), WR_OK);
+    for (int i = 0; i < 3; i++)
+        assert_int_equal(wr_sim_batch_record(b, i, f[i], r[i], cap[i], &err), WR_OK);
+    assert_int_equal(wr_sim_batch_record(b, 3, f[0], r[0], 1, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "lane 3"));
+    int st[3];
+    assert_int_equal(wr_sim_batch_run(b, ns, NULL, NULL, st), WR_ESTOP);
+    for (int i = 0; i < 3; i++) {
+        assert_int_equal(st[i], i == 1 ? WR_ESTOP : WR_OK);
+        size_t n = wr_sim_batch_recorded(b, i);
+        assert_int_equal(n, i == 1 ? cap[1] : ns[i]);
+        double worst = 0.0;
+        for (size_t k = 0; k < n; k++) worst = fmax(worst, fabs(f[i][k] - tr[i].f[k]));
+        print_message("  lane %d: %zu samples recorded, largest force difference %.3g N\n", i, n,
+                      worst);
+        if (exact_for(wr_simd_isa_best())) assert_true(worst == 0.0);
+        assert_true(worst <= REL_TOL * fx->c[i].p.load_N * 10.0);
+        assert_true(r[i][n - 1] != 0.0 || fx->c[i].in.samples_m[0] == 0.0);
+        diff d = compare(ref[i], bat[i], exact_for(wr_simd_isa_best()));
+        assert_equal_to_scalar(&d, i, "recorded", exact_for(wr_simd_isa_best()));
+        wr_sim_destroy(ref[i]);
+        wr_sim_destroy(bat[i]);
+    }
+    wr_sim_batch_destroy(b);
+    free_cases(fx);
+}
+
 static double complex alpha_tf(const void *ctx, double f_Hz)
 {
     return wr_tf_eval(ctx, 2 * M_PI * f_Hz);
@@ -530,6 +580,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(lanes_started_later_equal_the_scalar_kernels, setup, teardown),
         cmocka_unit_test_setup_teardown(batch_agrees_with_the_generic_loop, setup, teardown),
         cmocka_unit_test_setup_teardown(observers_see_the_scalar_samples_and_a_stop_stops_one_lane, setup, teardown),
+        cmocka_unit_test_setup_teardown(record_holds_the_scalar_samples_and_a_full_record_stops_the_lane, setup, teardown),
         cmocka_unit_test_setup_teardown(random_runs_side_by_side_equal_single_runs, setup, teardown),
         cmocka_unit_test_setup_teardown(batch_rejects_bad_input, setup, teardown),
     };

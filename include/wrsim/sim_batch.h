@@ -74,6 +74,16 @@ void wr_sim_batch_destroy(wr_sim_batch *b); /* NULL: no-op; the sims are not des
 int wr_sim_batch_run(wr_sim_batch *b, const size_t *nsteps, const wr_sim_observer *obs,
                      void *const *obs_ctx, int *lane_status);
 
+/* Record lane's force (N) and roughness (m) at every step end of the following runs into
+ * force_N[k] and roughness_m[k], k = 0, 1, ... counted from this call, without an observer
+ * call per step (the buffers are borrowed; both NULL: stop recording). A lane whose record
+ * holds n values stops at its next step, as if its observer had returned non-zero (WR_ESTOP).
+ * A lane may have a record and an observer. */
+int wr_sim_batch_record(wr_sim_batch *b, int lane, double *force_N, double *roughness_m,
+                        size_t n, wr_error *err);
+/* Values recorded for lane since its wr_sim_batch_record() call. */
+size_t wr_sim_batch_recorded(const wr_sim_batch *b, int lane);
+
 /* Lanes: total, and how many run in vector blocks (the rest use the scalar kernel). */
 int wr_sim_batch_lanes(const wr_sim_batch *b, int *vector_lanes);
 wr_simd_isa wr_sim_batch_isa(const wr_sim_batch *b);

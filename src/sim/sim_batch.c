@@ -88,12 +88,20 @@ typedef struct batch_block {
     int real;        /* real lanes */
     int linear;      /* 0: Hertz block, 1: linearised block */
     int all_aligned; /* every real lane reads aligned roughness samples by index */
-    int observed;    /* some lane has an observer in this run */
+    int observed;    /* some lane has an observer or a record in this run */
     size_t smax;     /* steps of this run: the most of its lanes */
     size_t n0[MAX_W]; /* n at the start of the run */
     size_t k[MAX_W];  /* aligned lanes: sample index of t_n (wr_sim.k_now) */
     double *d;        /* NROWS x W */
 } batch_block;
+/* A lane's record (wr_sim_batch_record) and, for scalar lanes, the observer it wraps. */
+typedef struct lane_record {
+    double *f, *r;
+    size_t n, pos;
+    wr_sim_observer obs;
+    void *ctx;
+} lane_record;
+
 typedef void (*batch_kernel)(wr_sim_batch *B, batch_block *const *blk, int nblk, size_t smax,
                              const wr_sim_observer *obs, void *const *ctx);
 
@@ -101,6 +109,7 @@ struct wr_sim_batch {
     int n;             /* lanes */
     wr_sim **sim;      /* borrowed */
     int *status;       /* per lane, this run */
+    lane_record *rec;  /* per lane; f == NULL: not recorded */
     int *scalar;       /* lanes run by wr_sim_run(), nscalar of them */
     int nscalar;
     wr_simd_isa isa;
@@ -144,27 +153,52 @@ static inline __attribute__((always_inline)) void block_roughness(wr_sim_batch *
     }
 }
 
-/* The observers of the active lanes (after the statistics, as in end_step()); a lane whose
- * observer stops becomes inactive from the next step. */
+/* Append a sample to a lane's record; non-zero when the record is full (the lane stops). */
+static inline int record_put(lane_record *rc, double f, double r)
+{
+    if (rc->pos >= rc->n) return 1;
+    rc->f[rc->pos] = f;
+    rc->r[rc->pos] = r;
+    rc->pos++;
+    return 0;
+}
+
+/* The records and observers of the active lanes (after the statistics, as in end_step()); a
+ * lane whose observer stops, or whose record is full, becomes inactive from the next step. */
 static void block_observe(wr_sim_batch *B, batch_block *K, const int W, double step,
                           const wr_sim_observer *obs, void *const *ctx)
 {
     double *d = K->d;
     for (int l = 0; l < K->real; l++) {
         int ln = K->lane[l];
-        if (!obs[ln] || !lane_active(d, W, l, step)) continue;
-        wr_sim_sample smp;
-        smp.t_s = d[R_T1 * W + l];
-        smp.roughness_m = d[R_R1 * W + l];
-        smp.wheel_m = d[(R_X0 + 4) * W + l];
-        smp.rail_m = d[R_X0 * W + l];
-        smp.deflection_m = smp.wheel_m - smp.rail_m - smp.roughness_m;
-        smp.force_N = d[R_F * W + l];
-        if (obs[ln](ctx ? ctx[ln] : NULL, &smp)) {
+        wr_sim_observer o = obs ? obs[ln] : NULL;
+        lane_record *rc = &B->rec[ln];
+        if ((!o && !rc->f) || !lane_active(d, W, l, step)) continue;
+        int stop = rc->f && record_put(rc, d[R_F * W + l], d[R_R1 * W + l]);
+        if (o) {
+            wr_sim_sample smp;
+            smp.t_s = d[R_T1 * W + l];
+            smp.roughness_m = d[R_R1 * W + l];
+            smp.wheel_m = d[(R_X0 + 4) * W + l];
+            smp.rail_m = d[R_X0 * W + l];
+            smp.deflection_m = smp.wheel_m - smp.rail_m - smp.roughness_m;
+            smp.force_N = d[R_F * W + l];
+            if (o(ctx ? ctx[ln] : NULL, &smp)) stop = 1;
+        }
+        if (stop) {
             B->status[ln] = WR_ESTOP;
             d[R_END * W + l] = step + 1.0;
         }
     }
+}
+
+/* Scalar lanes: the record and the caller's observer as one wr_sim observer. */
+static int scalar_lane_observer(void *ctx, const wr_sim_sample *smp)
+{
+    lane_record *rc = ctx;
+    int stop = rc->f && record_put(rc, smp->force_N, smp->roughness_m);
+    if (rc->obs && rc->obs(rc->ctx, smp)) stop = 1;
+    return stop;
 }
 
 /* ---- the kernel instances -------------------------------------------------------------- */
@@ -347,9 +381,10 @@ int wr_sim_batch_create_isa(wr_sim *const *sims, int n, wr_simd_isa isa, wr_sim_
 #endif
     B->sim = malloc(sizeof(wr_sim *) * (size_t)n);
     B->status = calloc((size_t)n, sizeof(int));
+    B->rec = calloc((size_t)n, sizeof(lane_record));
     B->scalar = malloc(sizeof(int) * (size_t)n);
     int *kind = malloc(sizeof(int) * (size_t)n);
-    if (!B->sim || !B->status || !B->scalar || !kind) goto nomem;
+    if (!B->sim || !B->status || !B->rec || !B->scalar || !kind) goto nomem;
     memcpy(B->sim, sims, sizeof(wr_sim *) * (size_t)n);
     qsort(B->sim, (size_t)n, sizeof(wr_sim *), ptr_cmp);
     for (int i = 1; i < n; i++)
@@ -410,11 +445,33 @@ void wr_sim_batch_destroy(wr_sim_batch *b)
     if (!b) return;
     free(b->sim);
     free(b->status);
+    free(b->rec);
     free(b->scalar);
     free(b->blk);
     free(b->order);
     free(b->mem);
     free(b);
+}
+
+int wr_sim_batch_record(wr_sim_batch *b, int lane, double *force_N, double *roughness_m,
+                        size_t n, wr_error *err)
+{
+    if (lane < 0 || lane >= b->n)
+        return wr_error_set(err, WR_EINVAL, "batch record: lane %d of %d lanes", lane, b->n);
+    if (!force_N != !roughness_m)
+        return wr_error_set(err, WR_EINVAL, "batch record: lane %d needs both buffers or none",
+                            lane);
+    lane_record *rc = &b->rec[lane];
+    rc->f = force_N;
+    rc->r = roughness_m;
+    rc->n = force_N ? n : 0;
+    rc->pos = 0;
+    return WR_OK;
+}
+
+size_t wr_sim_batch_recorded(const wr_sim_batch *b, int lane)
+{
+    return lane >= 0 && lane < b->n ? b->rec[lane].pos : 0;
 }
 
 int wr_sim_batch_lanes(const wr_sim_batch *b, int *vector_lanes)
@@ -456,7 +513,7 @@ static void gather(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observer 
             K->n0[l] = s->n;
             K->k[l] = s->k_now;
             if (!s->aligned) K->all_aligned = 0;
-            if (obs && obs[ln]) K->observed = 1;
+            if ((obs && obs[ln]) || B->rec[ln].f) K->observed = 1;
             if (m > K->smax) K->smax = m;
         }
     }
@@ -516,9 +573,12 @@ int wr_sim_batch_run(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observe
             B->kernel(B, B->order + c0, c1 - c0, smax, obs, obs_ctx);
         } else {
             int ln = B->scalar[t - nchunks];
+            lane_record *rc = &B->rec[ln];
+            rc->obs = obs ? obs[ln] : NULL;
+            rc->ctx = obs_ctx ? obs_ctx[ln] : NULL;
             if (nsteps[ln])
-                B->status[ln] = wr_sim_run(B->sim[ln], nsteps[ln], obs ? obs[ln] : NULL,
-                                           obs_ctx ? obs_ctx[ln] : NULL);
+                B->status[ln] = rc->f ? wr_sim_run(B->sim[ln], nsteps[ln], scalar_lane_observer, rc)
+                                      : wr_sim_run(B->sim[ln], nsteps[ln], rc->obs, rc->ctx);
         }
     }
     scatter(B);

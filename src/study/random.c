@@ -462,6 +462,17 @@ static void rrun_drive(rrun *R, int m)
             if (n) any = 1;
         }
         if (!any) break;
+        for (int r = 0; r < m; r++) {
+            /* records without an observer call per step, unless full samples are wanted */
+            recorder *q[2] = {&R[r].rn, &R[r].rl};
+            for (int k = 0; k < 2; k++) {
+                int fast = obs[2 * r + k] && !q[k]->s;
+                if (fast) obs[2 * r + k] = NULL;
+                wr_sim_batch_record(b, 2 * r + k, fast ? q[k]->f + q[k]->pos : NULL,
+                                    fast ? q[k]->r + q[k]->pos : NULL, q[k]->cap - q[k]->pos,
+                                    NULL);
+            }
+        }
         wr_sim_batch_run(b, ns, obs, ctx, st);
         for (int r = 0; r < m; r++) {
             if (!ns[2 * r]) continue;
