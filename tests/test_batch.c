@@ -374,8 +374,8 @@ static int trace_obs(void *ctx, const wr_sim_sample *s)
 }
 
 /* Each lane's observer sees the samples the scalar observer sees; a lane that stops leaves the
- * others running; a lane the vector kernel does not cover (a power law, p = 2) is run by the
- * scalar kernel in the same call. */
+ * others running; a lane the vector kernel does not cover (a power law, p = 2) and the only
+ * lane of a law are run by the scalar kernel in the same call. */
 static void observers_see_the_scalar_samples_and_a_stop_stops_one_lane(void **state)
 {
     fixture *fx = *state;
@@ -403,7 +403,7 @@ static void observers_see_the_scalar_samples_and_a_stop_stops_one_lane(void **st
     assert_int_equal(wr_sim_batch_create(bat, n, &b, NULL), WR_OK);
     int vec, st[6];
     wr_sim_batch_lanes(b, &vec);
-    assert_int_equal(vec, n - 1);
+    assert_int_equal(vec, n - 2); /* the power law and the only linearised lane: scalar */
     assert_int_equal(wr_sim_batch_run(b, ns, obs, ctx, st), WR_ESTOP);
     for (int i = 0; i < n; i++) {
         assert_int_equal(st[i], i == 3 ? WR_ESTOP : WR_OK);

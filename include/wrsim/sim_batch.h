@@ -19,8 +19,10 @@
  * the guarantee holds for builds without -march flags; tests/test_batch.c checks it). Read
  * results with the ordinary wr_sim_get_stats(), wr_sim_current(), wr_sim_get_state().
  *
- * Dispatch: the widest instruction set the CPU has (AVX-512: x86-64-v4; AVX2 + FMA:
- * x86-64-v3; otherwise the generic kernel), chosen once in wr_sim_batch_create().
+ * Dispatch, once in wr_sim_batch_create(): the widest instruction set the CPU has (AVX-512:
+ * x86-64-v4; AVX2 + FMA: x86-64-v3; otherwise the generic kernel), but AVX2 where no law has
+ * more than 4 lanes, and a law with a single lane runs in the scalar kernel (a mostly empty
+ * vector is slower than the scalar step).
  *
  * Threads: the lane blocks are spread over the OpenMP threads (omp_get_max_threads()) when
  * the call is not already inside a parallel region. Each lane's observer is called from one
@@ -56,7 +58,7 @@ typedef enum wr_simd_isa {
     WR_SIMD_GENERIC = 2 /* 2 lanes, no FMA: SSE2 on x86-64, portable vectors elsewhere */
 } wr_simd_isa;
 
-/* The instruction set wr_sim_batch_create() picks on this CPU. */
+/* The widest instruction set the CPU has (wr_sim_batch_create() may use a narrower one). */
 wr_simd_isa wr_simd_isa_best(void);
 /* "avx512", "avx2" or "generic". */
 const char *wr_simd_isa_name(wr_simd_isa isa);

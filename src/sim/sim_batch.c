@@ -357,21 +357,38 @@ static void fill_params(batch_block *K, const wr_sim_batch *B)
     }
 }
 
-int wr_sim_batch_create_isa(wr_sim *const *sims, int n, wr_simd_isa isa, wr_sim_batch **out,
-                            wr_error *err)
+/* isa < 0: choose by occupancy (see wr_sim_batch_create). */
+static int batch_create(wr_sim *const *sims, int n, int isa, wr_sim_batch **out, wr_error *err)
 {
     *out = NULL;
     if (n < 1 || !sims) return wr_error_set(err, WR_EINVAL, "batch of %d simulations: need >= 1", n);
     for (int i = 0; i < n; i++)
         if (!sims[i]) return wr_error_set(err, WR_EINVAL, "batch lane %d: no simulation given", i);
-    if (isa < wr_simd_isa_best() || isa > WR_SIMD_GENERIC)
+    if (isa >= 0 && (isa < (int)wr_simd_isa_best() || isa > WR_SIMD_GENERIC))
         return wr_error_set(err, WR_EINVAL, "SIMD instruction set %d (%s): not available on this CPU",
-                            (int)isa, wr_simd_isa_name(isa));
+                            isa, wr_simd_isa_name((wr_simd_isa)isa));
     wr_sim_batch *B = calloc(1, sizeof *B);
     if (!B) return wr_error_set(err, WR_ENOMEM, "out of memory");
     int rc = WR_OK;
     B->n = n;
-    B->isa = isa;
+    int count[3] = {0, 0, 0};
+    int *kind = malloc(sizeof(int) * (size_t)n);
+    if (!kind) goto nomem;
+    for (int i = 0; i < n; i++) count[kind[i] = lane_kind(sims[i])]++;
+    if (isa < 0) {
+        /* a law with one lane runs faster in the scalar kernel; a vector much wider than the
+         * lanes of each law wastes most of its work */
+        for (int k = 1; k <= 2; k++)
+            if (count[k] == 1) {
+                for (int i = 0; i < n; i++)
+                    if (kind[i] == k) kind[i] = 0;
+                count[0]++;
+                count[k] = 0;
+            }
+        isa = (int)wr_simd_isa_best();
+        if (isa == WR_SIMD_AVX512 && count[1] <= 4 && count[2] <= 4) isa = WR_SIMD_AVX2;
+    }
+    B->isa = (wr_simd_isa)isa;
     B->W = isa == WR_SIMD_AVX512 ? 8 : isa == WR_SIMD_AVX2 ? 4 : 2;
 #if WRB_X86
     B->kernel = isa == WR_SIMD_AVX512 ? kernel_avx512 : isa == WR_SIMD_AVX2 ? kernel_avx2
@@ -383,8 +400,7 @@ int wr_sim_batch_create_isa(wr_sim *const *sims, int n, wr_simd_isa isa, wr_sim_
     B->status = calloc((size_t)n, sizeof(int));
     B->rec = calloc((size_t)n, sizeof(lane_record));
     B->scalar = malloc(sizeof(int) * (size_t)n);
-    int *kind = malloc(sizeof(int) * (size_t)n);
-    if (!B->sim || !B->status || !B->rec || !B->scalar || !kind) goto nomem;
+    if (!B->sim || !B->status || !B->rec || !B->scalar) goto nomem;
     memcpy(B->sim, sims, sizeof(wr_sim *) * (size_t)n);
     qsort(B->sim, (size_t)n, sizeof(wr_sim *), ptr_cmp);
     for (int i = 1; i < n; i++)
@@ -393,8 +409,6 @@ int wr_sim_batch_create_isa(wr_sim *const *sims, int n, wr_simd_isa isa, wr_sim_
             goto fail;
         }
     memcpy(B->sim, sims, sizeof(wr_sim *) * (size_t)n);
-    int count[3] = {0, 0, 0};
-    for (int i = 0; i < n; i++) count[kind[i] = lane_kind(sims[i])]++;
     const int W = B->W;
     B->nblk = (count[1] + W - 1) / W + (count[2] + W - 1) / W;
     B->blk = calloc((size_t)B->nblk + 1, sizeof(batch_block));
@@ -435,9 +449,15 @@ fail:
     return rc;
 }
 
+int wr_sim_batch_create_isa(wr_sim *const *sims, int n, wr_simd_isa isa, wr_sim_batch **out,
+                            wr_error *err)
+{
+    return batch_create(sims, n, (int)isa, out, err);
+}
+
 int wr_sim_batch_create(wr_sim *const *sims, int n, wr_sim_batch **out, wr_error *err)
 {
-    return wr_sim_batch_create_isa(sims, n, wr_simd_isa_best(), out, err);
+    return batch_create(sims, n, -1, out, err);
 }
 
 void wr_sim_batch_destroy(wr_sim_batch *b)
