@@ -3,10 +3,14 @@
  * and of wr_sim_batch_run() with 4, 8 and 16 cases (and 32, and 8 NL + 8 linearised), on one
  * and on two OpenMP threads, and the ratio to the scalar kernel on one thread.
  * Each case: Table 2 track, Hertz contact, its own load and harmonic roughness table (the
- * harmonic study's input), 0.1 s simulated per repetition. Median of 7 repetitions (the
+ * harmonic study's input), 0.5 s simulated per repetition. Median of 7 repetitions (the
  * machine is shared: medians are robust to another process taking a core for a while).
  * Target: >= 4x the scalar throughput on two cores.
+ * Then the random study that uses the batch: 32 realisations of the corrugated spectrum at
+ * 25 kN (wr_random_realisations: groups of realisations in lanes) against the same 32 runs one
+ * at a time (wr_random_run: the scalar kernel), 1 and 2 threads, results compared bit for bit.
  */
+#include <complex.h>
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
@@ -14,6 +18,7 @@
 #include <string.h>
 
 #include "wrsim.h"
+#include "sim/sim_internal.h"
 
 #include "bench_util.h"
 
@@ -81,6 +86,7 @@ static double scalar_rate(int nthreads, size_t steps)
 /* Batch of n cases (nlin of them linearised) on nthreads threads. */
 static double batch_rate(int n, int nlin, int nthreads, size_t steps, wr_simd_isa *isa)
 {
+    int force = *isa >= 0 && *isa <= WR_SIMD_GENERIC ? 1 : 0;
     wr_sim *s[MAXC];
     size_t ns[MAXC];
     for (int i = 0; i < n; i++) {
@@ -89,7 +95,8 @@ static double batch_rate(int n, int nlin, int nthreads, size_t steps, wr_simd_is
         ns[i] = steps;
     }
     wr_sim_batch *b = NULL;
-    if (wr_sim_batch_create(s, n, &b, NULL)) return NAN;
+    if (force ? wr_sim_batch_create_isa(s, n, *isa, &b, NULL) : wr_sim_batch_create(s, n, &b, NULL))
+        return NAN;
     *isa = wr_sim_batch_isa(b);
     omp_set_num_threads(nthreads);
     wr_sim_batch_run(b, ns, NULL, NULL, NULL); /* warm up */
@@ -102,6 +109,66 @@ static double batch_rate(int n, int nlin, int nthreads, size_t steps, wr_simd_is
     wr_sim_batch_destroy(b);
     for (int i = 0; i < n; i++) wr_sim_destroy(s[i]);
     return median(r, NREP);
+}
+
+static double complex alpha_tf(const void *ctx, double f_Hz)
+{
+    return wr_tf_eval(ctx, 2 * M_PI * f_Hz);
+}
+
+/* The random study through the batch against one run at a time. */
+static int random_study(void)
+{
+    enum { NREAL = 32 };
+    wr_band_spectrum bs;
+    wr_error err = {0};
+    if (wr_random_spectrum_bands("corrugated", NULL, NAN, 50, 5000, &bs, NULL, &err)) {
+        fprintf(stderr, "%s\n", err.msg);
+        return 1;
+    }
+    wr_tf tf;
+    wr_tf_table2(&tf);
+    wr_contact hz;
+    wr_contact_hertz(WR_TABLE1_C_H, &hz, NULL);
+    wr_random_params p;
+    wr_random_params_default(&p);
+    wr_synth_params sp;
+    wr_synth_params_default(&sp);
+    static wr_random_result one[NREAL], many[NREAL];
+    for (int th = 1; th <= 2; th++) {
+        omp_set_num_threads(th);
+        double t_one[3], t_many[3];
+        for (int rep = 0; rep < 3; rep++) {
+            double t0 = bench_now_s();
+            int bad = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : bad)
+            for (int j = 0; j < NREAL; j++) {
+                wr_synth_params q = sp;
+                q.seed = sp.seed + (uint32_t)j;
+                wr_rough_series *s = NULL;
+                bad += wr_rough_synth(&bs, &q, &s, NULL) != 0 ||
+                       wr_random_run(&p, &hz, &g_ops, s, alpha_tf, &tf, NULL, NULL, &one[j],
+                                     NULL) != 0;
+                wr_rough_series_destroy(s);
+            }
+            t_one[rep] = bench_now_s() - t0;
+            t0 = bench_now_s();
+            bad += wr_random_realisations(&p, &hz, &g_ops, &bs, &sp, NREAL, alpha_tf, &tf, many,
+                                          NULL, &err) != 0;
+            t_many[rep] = bench_now_s() - t0;
+            if (bad) {
+                fprintf(stderr, "random study failed: %s\n", err.msg);
+                return 1;
+            }
+        }
+        int same = 1;
+        for (int j = 0; j < NREAL; j++) same &= !memcmp(&one[j], &many[j], sizeof one[j]);
+        double a = median(t_one, 3), b = median(t_many, 3);
+        printf("random study, %d realisations (corrugated, 25 kN), %d thread(s): one at a time "
+               "%.3f s, in SIMD groups %.3f s: %.2fx; results %s\n",
+               NREAL, th, a, b, a / b, same ? "bit-identical" : "DIFFER");
+    }
+    return 0;
 }
 
 int main(void)
@@ -121,7 +188,7 @@ int main(void)
     if (wr_ss_from_tf(&tf, WR_SS_OBSERVABLE, &g_ss, NULL)) return 1;
     wr_track_ops_from_ss(g_ss, &g_ops);
     for (int i = 0; i < 2; i++) make_case(i, 0);
-    const size_t steps = 10240; /* 0.1 s */
+    const size_t steps = 51200; /* 0.5 s */
     double s1 = scalar_rate(1, steps), s2 = scalar_rate(2, steps);
     printf("scalar fused kernel, 1 thread : %7.2f M case-steps/s (%.1f ns/step)\n", s1 * 1e-6,
            1e9 / s1);
@@ -129,7 +196,7 @@ int main(void)
     const int sizes[5][2] = {{4, 0}, {8, 0}, {16, 0}, {32, 0}, {16, 8}};
     for (int th = 1; th <= 2; th++)
         for (int k = 0; k < 5; k++) {
-            wr_simd_isa isa = WR_SIMD_GENERIC;
+            wr_simd_isa isa = (wr_simd_isa)-1;
             double r = batch_rate(sizes[k][0], sizes[k][1], th, steps, &isa);
             char label[64];
             snprintf(label, sizeof label, "%d cases%s", sizes[k][0],
@@ -141,6 +208,13 @@ int main(void)
                                                       : "  [target >= 4x: NOT met]")
                                      : "");
         }
+    for (int isa = wr_simd_isa_best(); isa <= WR_SIMD_GENERIC; isa++) {
+        wr_simd_isa is = (wr_simd_isa)isa;
+        double r = batch_rate(16, 0, 1, steps, &is);
+        printf("batch %-6s (forced) 16 cases, 1 thread: %7.2f M case-steps/s = %5.2fx scalar\n",
+               wr_simd_isa_name(is), r * 1e-6, r / s1);
+    }
+    if (random_study() != 0) return 1;
     wr_ss_destroy(g_ss);
     return 0;
 }

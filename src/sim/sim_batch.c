@@ -225,15 +225,6 @@ typedef long long wrb_v8i __attribute__((vector_size(64)));
 #define WRB_FNMA(a, b, c) ((wrb_v8d)_mm512_fnmadd_pd((__m512d)(a), (__m512d)(b), (__m512d)(c)))
 #define WRB_BARRIER 1
 #include "sim/sim_batch_kernel.h"
-#undef WRB_NAME
-#undef WRB_W
-#undef WRB_VT
-#undef WRB_VI
-#undef WRB_TARGET
-#undef WRB_SQRT
-#undef WRB_FMA
-#undef WRB_FNMA
-#undef WRB_BARRIER
 
 #define WRB_NAME kernel_avx2
 #define WRB_W 4
@@ -245,15 +236,6 @@ typedef long long wrb_v8i __attribute__((vector_size(64)));
 #define WRB_FNMA(a, b, c) ((wrb_v4d)_mm256_fnmadd_pd((__m256d)(a), (__m256d)(b), (__m256d)(c)))
 #define WRB_BARRIER 1
 #include "sim/sim_batch_kernel.h"
-#undef WRB_NAME
-#undef WRB_W
-#undef WRB_VT
-#undef WRB_VI
-#undef WRB_TARGET
-#undef WRB_SQRT
-#undef WRB_FMA
-#undef WRB_FNMA
-#undef WRB_BARRIER
 #endif
 
 #if defined(__SSE2__) && !WRB_X86
@@ -280,15 +262,6 @@ static inline wrb_v2d wrb_sqrt2(wrb_v2d v)
 #define WRB_FNMA(a, b, c) ((c) - (a) * (b))
 #define WRB_BARRIER 0
 #include "sim/sim_batch_kernel.h"
-#undef WRB_NAME
-#undef WRB_W
-#undef WRB_VT
-#undef WRB_VI
-#undef WRB_TARGET
-#undef WRB_SQRT
-#undef WRB_FMA
-#undef WRB_FNMA
-#undef WRB_BARRIER
 
 /* ---- dispatch -------------------------------------------------------------------------- */
 

@@ -1,6 +1,6 @@
 /*
  * sim_batch_kernel.h: one instance of the batched RK4 step, included by sim_batch.c once per
- * instruction set with
+ * instruction set (the header undefines its parameters at the end) with
  *   WRB_NAME    the kernel's name            WRB_W      lanes per vector (doubles)
  *   WRB_VT      the vector type (WRB_W doubles)  WRB_VI the integer vector of the same size
  *   WRB_TARGET  the function attribute selecting the instruction set (may be empty)
@@ -200,3 +200,13 @@ WRB_TARGET static void WRB_NAME(wr_sim_batch *B, batch_block *const *blk, int nb
 #undef WRB_ST
 #undef WRB_STA
 #undef WRB_SEL
+/* the instance's parameters, for the next instance */
+#undef WRB_NAME
+#undef WRB_W
+#undef WRB_VT
+#undef WRB_VI
+#undef WRB_TARGET
+#undef WRB_SQRT
+#undef WRB_FMA
+#undef WRB_FNMA
+#undef WRB_BARRIER
