@@ -206,6 +206,18 @@ static int scalar_lane_observer(void *ctx, const wr_sim_sample *smp)
 #define WRB_CAT_(a, b) a##b
 #define WRB_CAT(a, b) WRB_CAT_(a, b)
 
+/* GCC forms FMAs only with -fexpensive-optimizations (-O2, -O3, -Os; assumed wherever it
+ * optimises): an -O0 build (the sanitizer build) runs the scalar FMA clone without any, and
+ * the batch then rounds every product too. */
+#if defined(__OPTIMIZE__)
+#define WRB_CONTRACTS 1
+#else
+#define WRB_CONTRACTS 0
+#endif
+/* Products rounded separately (the FMA instances when the compiler does not contract). */
+#define WRB_FMA_ROUNDED(a, b, c) (WRB_ROUND((a) * (b)) + (c))
+#define WRB_FNMA_ROUNDED(a, b, c) ((c) - WRB_ROUND((a) * (b)))
+
 typedef double wrb_v2d __attribute__((vector_size(16)));
 typedef long long wrb_v2i __attribute__((vector_size(16)));
 
@@ -221,8 +233,10 @@ typedef long long wrb_v8i __attribute__((vector_size(64)));
 #define WRB_VI wrb_v8i
 #define WRB_TARGET __attribute__((target("arch=x86-64-v4")))
 #define WRB_SQRT(v) ((wrb_v8d)_mm512_sqrt_pd((__m512d)(v)))
+#if WRB_CONTRACTS
 #define WRB_FMA(a, b, c) ((wrb_v8d)_mm512_fmadd_pd((__m512d)(a), (__m512d)(b), (__m512d)(c)))
 #define WRB_FNMA(a, b, c) ((wrb_v8d)_mm512_fnmadd_pd((__m512d)(a), (__m512d)(b), (__m512d)(c)))
+#endif
 #define WRB_BARRIER 1
 #include "sim/sim_batch_kernel.h"
 
@@ -232,8 +246,10 @@ typedef long long wrb_v8i __attribute__((vector_size(64)));
 #define WRB_VI wrb_v4i
 #define WRB_TARGET __attribute__((target("arch=x86-64-v3")))
 #define WRB_SQRT(v) ((wrb_v4d)_mm256_sqrt_pd((__m256d)(v)))
+#if WRB_CONTRACTS
 #define WRB_FMA(a, b, c) ((wrb_v4d)_mm256_fmadd_pd((__m256d)(a), (__m256d)(b), (__m256d)(c)))
 #define WRB_FNMA(a, b, c) ((wrb_v4d)_mm256_fnmadd_pd((__m256d)(a), (__m256d)(b), (__m256d)(c)))
+#endif
 #define WRB_BARRIER 1
 #include "sim/sim_batch_kernel.h"
 #endif

@@ -33,6 +33,10 @@ static inline __attribute__((always_inline)) WRB_TARGET WRB_VT WRB_CAT(round_, W
     return v;
 }
 #define WRB_ROUND(v) WRB_CAT(round_, WRB_NAME)(v)
+#ifndef WRB_FMA
+#define WRB_FMA(a, b, c) WRB_FMA_ROUNDED(a, b, c)
+#define WRB_FNMA(a, b, c) WRB_FNMA_ROUNDED(a, b, c)
+#endif
 
 #define WRB_LD(r) (*(const WRB_VT *)(d + (r) * WRB_W))
 #define WRB_ST(r, v) (*(WRB_VT *)(d + (r) * WRB_W) = (v))
