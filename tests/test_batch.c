@@ -400,10 +400,16 @@ static void observers_see_the_scalar_samples_and_a_stop_stops_one_lane(void **st
         assert_int_equal(rc, i == 3 ? WR_ESTOP : WR_OK);
     }
     wr_sim_batch *b = NULL;
+    /* automatic choice: the power law and the only linearised lane run scalar */
     assert_int_equal(wr_sim_batch_create(bat, n, &b, NULL), WR_OK);
     int vec, st[6];
     wr_sim_batch_lanes(b, &vec);
-    assert_int_equal(vec, n - 2); /* the power law and the only linearised lane: scalar */
+    assert_int_equal(vec, n - 2);
+    wr_sim_batch_destroy(b);
+    /* the widest instruction set, every lane it covers vectorised: the power law only scalar */
+    assert_int_equal(wr_sim_batch_create_isa(bat, n, wr_simd_isa_best(), &b, NULL), WR_OK);
+    wr_sim_batch_lanes(b, &vec);
+    assert_int_equal(vec, n - 1);
     assert_int_equal(wr_sim_batch_run(b, ns, obs, ctx, st), WR_ESTOP);
     for (int i = 0; i < n; i++) {
         assert_int_equal(st[i], i == 3 ? WR_ESTOP : WR_OK);
@@ -452,7 +458,10 @@ static void record_holds_the_scalar_samples_and_a_full_record_stops_the_lane(voi
     }
     wr_sim_batch *b = NULL;
     wr_error err = {0};
-    assert_int_equal(wr_sim_batch_create(bat, 3, &b, &err), WR_OK);
+    assert_int_equal(wr_sim_batch_create_isa(bat, 3, wr_simd_isa_best(), &b, &err), WR_OK);
+    int vec;
+    wr_sim_batch_lanes(b, &vec);
+    assert_int_equal(vec, 2); /* lanes 0, 1 vector, the power law scalar */
     for (int i = 0; i < 3; i++)
         assert_int_equal(wr_sim_batch_record(b, i, f[i], r[i], cap[i], &err), WR_OK);
     assert_int_equal(wr_sim_batch_record(b, 3, f[0], r[0], 1, &err), WR_EINVAL);

@@ -405,7 +405,7 @@ static int batch_create(wr_sim *const *sims, int n, int isa, wr_sim_batch **out,
     size_t rowbytes = sizeof(double) * (size_t)(NROWS * W);
     if (B->nblk) B->mem = aligned_alloc(64, rowbytes * (size_t)B->nblk);
     if (!B->blk || !B->order || (B->nblk && !B->mem)) goto nomem;
-    memset(B->mem, 0, B->nblk ? rowbytes * (size_t)B->nblk : 0);
+    if (B->nblk) memset(B->mem, 0, rowbytes * (size_t)B->nblk);
     int nb = 0;
     for (int k = 1; k <= 2; k++) {
         batch_block *K = NULL;
