@@ -1,7 +1,8 @@
 /*
  * Batched kernel benchmark (issue 11 part 4): case-steps per second of the scalar fused kernel
  * and of wr_sim_batch_run() with 4, 8 and 16 cases (and 32, and 8 NL + 8 linearised), on one
- * and on two OpenMP threads, and the ratio to the scalar kernel on one thread.
+ * and on two OpenMP threads, and the ratio to the scalar kernel on one thread (timed beside
+ * each repetition, the median of the ratios).
  * Each case: Table 2 track, Hertz contact, its own load and harmonic roughness table (the
  * harmonic study's input), 0.5 s simulated per repetition. Median of 7 repetitions (the
  * machine is shared: medians are robust to another process taking a core for a while).
@@ -83,31 +84,45 @@ static double scalar_rate(int nthreads, size_t steps)
     return median(r, NREP);
 }
 
-/* Batch of n cases (nlin of them linearised) on nthreads threads. */
-static double batch_rate(int n, int nlin, int nthreads, size_t steps, wr_simd_isa *isa)
+/* Batch of n cases (nlin of them linearised) on nthreads threads; *ratio: the median over
+ * repetitions of the batch's rate over the scalar kernel's, each repetition timing one scalar
+ * case on one thread just before the batch (so both see the same load on the shared machine).
+ * *isa in: an instruction set to force, or -1; out: the one used. */
+static double batch_rate(int n, int nlin, int nthreads, size_t steps, wr_simd_isa *isa,
+                         double *ratio)
 {
-    int force = *isa >= 0 && *isa <= WR_SIMD_GENERIC ? 1 : 0;
-    wr_sim *s[MAXC];
+    int force = (int)*isa >= 0 && *isa <= WR_SIMD_GENERIC;
+    wr_sim *s[MAXC], *ref = NULL;
     size_t ns[MAXC];
     for (int i = 0; i < n; i++) {
         make_case(i, i >= n - nlin);
         if (wr_sim_create(&g_c[i].p, &g_c[i].law, &g_ops, &g_c[i].in, &s[i], NULL)) return NAN;
         ns[i] = steps;
     }
+    bcase *rc = &g_c[2 * MAXC - 1];
+    *rc = g_c[0];
+    rc->in.samples_m = rc->table;
+    if (wr_sim_create(&rc->p, &rc->law, &g_ops, &rc->in, &ref, NULL)) return NAN;
     wr_sim_batch *b = NULL;
     if (force ? wr_sim_batch_create_isa(s, n, *isa, &b, NULL) : wr_sim_batch_create(s, n, &b, NULL))
         return NAN;
     *isa = wr_sim_batch_isa(b);
     omp_set_num_threads(nthreads);
     wr_sim_batch_run(b, ns, NULL, NULL, NULL); /* warm up */
-    double r[NREP];
+    double r[NREP], q[NREP];
     for (int rep = 0; rep < NREP; rep++) {
         double t0 = bench_now_s();
+        wr_sim_run(ref, steps, NULL, NULL);
+        double scalar = (double)steps / (bench_now_s() - t0);
+        t0 = bench_now_s();
         wr_sim_batch_run(b, ns, NULL, NULL, NULL);
         r[rep] = (double)n * (double)steps / (bench_now_s() - t0);
+        q[rep] = r[rep] / scalar;
     }
     wr_sim_batch_destroy(b);
+    wr_sim_destroy(ref);
     for (int i = 0; i < n; i++) wr_sim_destroy(s[i]);
+    *ratio = median(q, NREP);
     return median(r, NREP);
 }
 
@@ -197,22 +212,22 @@ int main(void)
     for (int th = 1; th <= 2; th++)
         for (int k = 0; k < 5; k++) {
             wr_simd_isa isa = (wr_simd_isa)-1;
-            double r = batch_rate(sizes[k][0], sizes[k][1], th, steps, &isa);
+            double q, r = batch_rate(sizes[k][0], sizes[k][1], th, steps, &isa, &q);
             char label[64];
             snprintf(label, sizeof label, "%d cases%s", sizes[k][0],
                      sizes[k][1] ? " (8 NL + 8 lin)" : "");
             printf("batch %-6s %-20s %d thread(s): %7.2f M case-steps/s = %5.2fx scalar "
                    "(1 thread)%s\n",
-                   wr_simd_isa_name(isa), label, th, r * 1e-6, r / s1,
-                   th == 2 && k == 2 ? (r / s1 >= 4.0 ? "  [target >= 4x: met]"
-                                                      : "  [target >= 4x: NOT met]")
+                   wr_simd_isa_name(isa), label, th, r * 1e-6, q,
+                   th == 2 && k == 2 ? (q >= 4.0 ? "  [target >= 4x: met]"
+                                                 : "  [target >= 4x: NOT met]")
                                      : "");
         }
     for (int isa = wr_simd_isa_best(); isa <= WR_SIMD_GENERIC; isa++) {
         wr_simd_isa is = (wr_simd_isa)isa;
-        double r = batch_rate(16, 0, 1, steps, &is);
+        double q, r = batch_rate(16, 0, 1, steps, &is, &q);
         printf("batch %-6s (forced) 16 cases, 1 thread: %7.2f M case-steps/s = %5.2fx scalar\n",
-               wr_simd_isa_name(is), r * 1e-6, r / s1);
+               wr_simd_isa_name(is), r * 1e-6, q);
     }
     if (random_study() != 0) return 1;
     wr_ss_destroy(g_ss);
