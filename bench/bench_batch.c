@@ -5,7 +5,9 @@
  * each repetition, the median of the ratios).
  * Each case: Table 2 track, Hertz contact, its own load and harmonic roughness table (the
  * harmonic study's input), 0.5 s simulated per repetition. Median of 7 repetitions (the
- * machine is shared: medians are robust to another process taking a core for a while).
+ * machine is shared: medians are robust to another process taking a core for a while);
+ * one-thread runs are timed in thread CPU time (what a free core would give), two-thread
+ * runs by the wall clock (they suffer from any other load).
  * Target: >= 4x the scalar throughput on two cores.
  * Then the random study that uses the batch: 32 realisations of the corrugated spectrum at
  * 25 kN (wr_random_realisations: groups of realisations in lanes) against the same 32 runs one
@@ -56,6 +58,15 @@ static void make_case(int i, int linear)
     c->in.periodic = 1;
 }
 
+/* CPU time of the calling thread (s): on one thread, immune to the time other processes of
+ * the shared machine take from it; two-thread runs are timed by the wall clock. */
+static double thread_cpu_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static double median(double *v, int n)
 {
     for (int i = 1; i < n; i++)
@@ -74,11 +85,12 @@ static double scalar_rate(int nthreads, size_t steps)
     for (int t = 0; t < nthreads; t++)
         if (wr_sim_create(&g_c[t].p, &g_c[t].law, &g_ops, &g_c[t].in, &s[t], NULL)) return NAN;
     double r[NREP];
+    double (*clk)(void) = nthreads == 1 ? thread_cpu_s : bench_now_s;
     for (int rep = 0; rep < NREP; rep++) {
-        double t0 = bench_now_s();
+        double t0 = clk();
 #pragma omp parallel for num_threads(nthreads) schedule(static, 1)
         for (int t = 0; t < nthreads; t++) wr_sim_run(s[t], steps, NULL, NULL);
-        r[rep] = (double)nthreads * (double)steps / (bench_now_s() - t0);
+        r[rep] = (double)nthreads * (double)steps / (clk() - t0);
     }
     for (int t = 0; t < nthreads; t++) wr_sim_destroy(s[t]);
     return median(r, NREP);
@@ -110,13 +122,14 @@ static double batch_rate(int n, int nlin, int nthreads, size_t steps, wr_simd_is
     omp_set_num_threads(nthreads);
     wr_sim_batch_run(b, ns, NULL, NULL, NULL); /* warm up */
     double r[NREP], q[NREP];
+    double (*clk)(void) = nthreads == 1 ? thread_cpu_s : bench_now_s;
     for (int rep = 0; rep < NREP; rep++) {
-        double t0 = bench_now_s();
+        double t0 = thread_cpu_s();
         wr_sim_run(ref, steps, NULL, NULL);
-        double scalar = (double)steps / (bench_now_s() - t0);
-        t0 = bench_now_s();
+        double scalar = (double)steps / (thread_cpu_s() - t0);
+        t0 = clk();
         wr_sim_batch_run(b, ns, NULL, NULL, NULL);
-        r[rep] = (double)n * (double)steps / (bench_now_s() - t0);
+        r[rep] = (double)n * (double)steps / (clk() - t0);
         q[rep] = r[rep] / scalar;
     }
     wr_sim_batch_destroy(b);
@@ -153,8 +166,9 @@ static int random_study(void)
     for (int th = 1; th <= 2; th++) {
         omp_set_num_threads(th);
         double t_one[3], t_many[3];
+        double (*clk)(void) = th == 1 ? thread_cpu_s : bench_now_s;
         for (int rep = 0; rep < 3; rep++) {
-            double t0 = bench_now_s();
+            double t0 = clk();
             int bad = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : bad)
             for (int j = 0; j < NREAL; j++) {
@@ -166,11 +180,11 @@ static int random_study(void)
                                      NULL) != 0;
                 wr_rough_series_destroy(s);
             }
-            t_one[rep] = bench_now_s() - t0;
-            t0 = bench_now_s();
+            t_one[rep] = clk() - t0;
+            t0 = clk();
             bad += wr_random_realisations(&p, &hz, &g_ops, &bs, &sp, NREAL, alpha_tf, &tf, many,
                                           NULL, &err) != 0;
-            t_many[rep] = bench_now_s() - t0;
+            t_many[rep] = clk() - t0;
             if (bad) {
                 fprintf(stderr, "random study failed: %s\n", err.msg);
                 return 1;
@@ -180,8 +194,9 @@ static int random_study(void)
         for (int j = 0; j < NREAL; j++) same &= !memcmp(&one[j], &many[j], sizeof one[j]);
         double a = median(t_one, 3), b = median(t_many, 3);
         printf("random study, %d realisations (corrugated, 25 kN), %d thread(s): one at a time "
-               "%.3f s, in SIMD groups %.3f s: %.2fx; results %s\n",
-               NREAL, th, a, b, a / b, same ? "bit-identical" : "DIFFER");
+               "%.3f s, in SIMD groups %.3f s (%s): %.2fx; results %s\n",
+               NREAL, th, a, b, th == 1 ? "CPU time" : "wall", a / b,
+               same ? "bit-identical" : "DIFFER");
     }
     return 0;
 }
@@ -205,8 +220,8 @@ int main(void)
     for (int i = 0; i < 2; i++) make_case(i, 0);
     const size_t steps = 51200; /* 0.5 s */
     double s1 = scalar_rate(1, steps), s2 = scalar_rate(2, steps);
-    printf("scalar fused kernel, 1 thread : %7.2f M case-steps/s (%.1f ns/step)\n", s1 * 1e-6,
-           1e9 / s1);
+    printf("scalar fused kernel, 1 thread : %7.2f M case-steps/s (%.1f ns/step, thread CPU time)\n",
+           s1 * 1e-6, 1e9 / s1);
     printf("scalar fused kernel, 2 threads: %7.2f M case-steps/s (%.2fx)\n", s2 * 1e-6, s2 / s1);
     const int sizes[5][2] = {{4, 0}, {8, 0}, {16, 0}, {32, 0}, {16, 8}};
     for (int th = 1; th <= 2; th++)
