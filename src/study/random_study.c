@@ -16,6 +16,7 @@
  * numpy default). Levels are averaged in dB (the mean of the per-realisation levels).
  */
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -172,10 +173,14 @@ int wr_random_realisations(const wr_random_params *p, const wr_contact *law_nl,
         free(status);
         return wr_error_set(err, WR_ENOMEM, "out of memory for %d realisations", nreal);
     }
-    /* groups of realisations side by side in SIMD lanes; one group: the batch itself spreads
-     * its blocks over the threads */
+    /* groups of realisations side by side in SIMD lanes, at least one group per thread where
+     * there are enough realisations (synthesis and analysis run per group); one group: the
+     * batch itself spreads its blocks over the threads */
     int first_bad = -1;
-    const int G = group_size(), ngroup = (nreal + G - 1) / G;
+    const int nth = omp_in_parallel() ? 1 : omp_get_max_threads();
+    int G = group_size();
+    if (nth > 1 && (nreal + nth - 1) / nth < G) G = (nreal + nth - 1) / nth;
+    const int ngroup = (nreal + G - 1) / G;
 #pragma omp parallel for schedule(dynamic, 1) if (ngroup > 1)
     for (int g = 0; g < ngroup; g++) {
         wr_error e = {0};
