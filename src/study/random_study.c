@@ -7,9 +7,10 @@
  * depends on which thread ran which task, so results are byte-identical for any
  * OMP_NUM_THREADS (tested with 1 and 2 threads).
  *
- * Speed: the realisations of a case run in groups of the SIMD width side by side (the
+ * Speed: the realisations of a case run in groups of up to the SIMD width side by side (the
  * non-linear runs in one vector block, the linear runs in another: wr_random_run_many and
- * wrsim/sim_batch.h), which leaves every result bit-identical to a run on its own.
+ * wrsim/sim_batch.h), which leaves every result bit-identical to a run on its own, so the
+ * grouping (which depends on the CPU and the thread count) changes no result.
  *
  * Spread (wr_spread_of): mean, min, max and the empirical 5 % / 95 % points by linear
  * interpolation between order statistics, x_(h) with h = (n-1) q (Hyndman & Fan type 7, the
