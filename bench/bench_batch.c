@@ -1,0 +1,250 @@
+/*
+ * Batched kernel benchmark (issue 11 part 4): case-steps per second of the scalar fused kernel
+ * and of wr_sim_batch_run() with 4, 8 and 16 cases (and 32, and 8 NL + 8 linearised), on one
+ * and on two OpenMP threads, and the ratio to the scalar kernel on one thread (timed beside
+ * each repetition, the median of the ratios).
+ * Each case: Table 2 track, Hertz contact, its own load and harmonic roughness table (the
+ * harmonic study's input), 0.5 s simulated per repetition. Median of 7 repetitions (the
+ * machine is shared: medians are robust to another process taking a core for a while);
+ * one-thread runs are timed in thread CPU time (what a free core would give), two-thread
+ * runs by the wall clock (they suffer from any other load).
+ * Target: >= 4x the scalar throughput on two cores.
+ * Then the random study that uses the batch: 32 realisations of the corrugated spectrum at
+ * 25 kN (wr_random_realisations: groups of realisations in lanes) against the same 32 runs one
+ * at a time (wr_random_run: the scalar kernel), 1 and 2 threads, results compared bit for bit.
+ */
+#include <complex.h>
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "wrsim.h"
+#include "sim/sim_internal.h"
+
+#include "bench_util.h"
+
+#define NREP 7
+#define MAXC 32
+
+typedef struct bcase {
+    double table[2 * 128];
+    wr_roughness_input in;
+    wr_sim_params p;
+    wr_contact law;
+} bcase;
+
+static wr_ss *g_ss;
+static wr_track_ops g_ops;
+static bcase g_c[2 * MAXC];
+
+static void make_case(int i, int linear)
+{
+    bcase *c = &g_c[i];
+    wr_sim_params_default(&c->p);
+    c->p.load_N = 25e3 * (0.8 + 0.02 * (i % 16));
+    wr_contact hz;
+    wr_contact_hertz(WR_TABLE1_C_H, &hz, NULL);
+    c->law = hz;
+    if (linear) wr_contact_linearise(&hz, c->p.load_N, &c->law, NULL);
+    const int N = 128; /* steps per period */
+    for (int k = 0; k < 2 * N; k++)
+        c->table[k] = (20e-6 + 1e-6 * (i % 7)) * sin(M_PI * k / N + 0.1 * i);
+    memset(&c->in, 0, sizeof c->in);
+    c->in.samples_m = c->table;
+    c->in.n_samples = (size_t)(2 * N);
+    c->in.sample_dt_s = 0.5 * c->p.dt_s;
+    c->in.periodic = 1;
+}
+
+/* CPU time of the calling thread (s): on one thread, immune to the time other processes of
+ * the shared machine take from it; two-thread runs are timed by the wall clock. */
+static double thread_cpu_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static double median(double *v, int n)
+{
+    for (int i = 1; i < n; i++)
+        for (int j = i; j > 0 && v[j] < v[j - 1]; j--) {
+            double t = v[j];
+            v[j] = v[j - 1];
+            v[j - 1] = t;
+        }
+    return v[n / 2];
+}
+
+/* Scalar: nthreads independent cases, one per thread; case-steps per second (median). */
+static double scalar_rate(int nthreads, size_t steps)
+{
+    wr_sim *s[2] = {NULL, NULL};
+    for (int t = 0; t < nthreads; t++)
+        if (wr_sim_create(&g_c[t].p, &g_c[t].law, &g_ops, &g_c[t].in, &s[t], NULL)) return NAN;
+    double r[NREP];
+    double (*clk)(void) = nthreads == 1 ? thread_cpu_s : bench_now_s;
+    for (int rep = 0; rep < NREP; rep++) {
+        double t0 = clk();
+#pragma omp parallel for num_threads(nthreads) schedule(static, 1)
+        for (int t = 0; t < nthreads; t++) wr_sim_run(s[t], steps, NULL, NULL);
+        r[rep] = (double)nthreads * (double)steps / (clk() - t0);
+    }
+    for (int t = 0; t < nthreads; t++) wr_sim_destroy(s[t]);
+    return median(r, NREP);
+}
+
+/* Batch of n cases (nlin of them linearised) on nthreads threads; *ratio: the median over
+ * repetitions of the batch's rate over the scalar kernel's, each repetition timing one scalar
+ * case on one thread just before the batch (so both see the same load on the shared machine).
+ * *isa in: an instruction set to force, or -1; out: the one used. */
+static double batch_rate(int n, int nlin, int nthreads, size_t steps, wr_simd_isa *isa,
+                         double *ratio)
+{
+    int force = (int)*isa >= 0 && *isa <= WR_SIMD_GENERIC;
+    wr_sim *s[MAXC], *ref = NULL;
+    size_t ns[MAXC];
+    for (int i = 0; i < n; i++) {
+        make_case(i, i >= n - nlin);
+        if (wr_sim_create(&g_c[i].p, &g_c[i].law, &g_ops, &g_c[i].in, &s[i], NULL)) return NAN;
+        ns[i] = steps;
+    }
+    bcase *rc = &g_c[2 * MAXC - 1];
+    *rc = g_c[0];
+    rc->in.samples_m = rc->table;
+    if (wr_sim_create(&rc->p, &rc->law, &g_ops, &rc->in, &ref, NULL)) return NAN;
+    wr_sim_batch *b = NULL;
+    if (force ? wr_sim_batch_create_isa(s, n, *isa, &b, NULL) : wr_sim_batch_create(s, n, &b, NULL))
+        return NAN;
+    *isa = wr_sim_batch_isa(b);
+    omp_set_num_threads(nthreads);
+    wr_sim_batch_run(b, ns, NULL, NULL, NULL); /* warm up */
+    double r[NREP], q[NREP];
+    double (*clk)(void) = nthreads == 1 ? thread_cpu_s : bench_now_s;
+    for (int rep = 0; rep < NREP; rep++) {
+        double t0 = thread_cpu_s();
+        wr_sim_run(ref, steps, NULL, NULL);
+        double scalar = (double)steps / (thread_cpu_s() - t0);
+        t0 = clk();
+        wr_sim_batch_run(b, ns, NULL, NULL, NULL);
+        r[rep] = (double)n * (double)steps / (clk() - t0);
+        q[rep] = r[rep] / scalar;
+    }
+    wr_sim_batch_destroy(b);
+    wr_sim_destroy(ref);
+    for (int i = 0; i < n; i++) wr_sim_destroy(s[i]);
+    *ratio = median(q, NREP);
+    return median(r, NREP);
+}
+
+static double complex alpha_tf(const void *ctx, double f_Hz)
+{
+    return wr_tf_eval(ctx, 2 * M_PI * f_Hz);
+}
+
+/* The random study through the batch against one run at a time. */
+static int random_study(void)
+{
+    enum { NREAL = 32 };
+    wr_band_spectrum bs;
+    wr_error err = {0};
+    if (wr_random_spectrum_bands("corrugated", NULL, NAN, 50, 5000, &bs, NULL, &err)) {
+        fprintf(stderr, "%s\n", err.msg);
+        return 1;
+    }
+    wr_tf tf;
+    wr_tf_table2(&tf);
+    wr_contact hz;
+    wr_contact_hertz(WR_TABLE1_C_H, &hz, NULL);
+    wr_random_params p;
+    wr_random_params_default(&p);
+    wr_synth_params sp;
+    wr_synth_params_default(&sp);
+    static wr_random_result one[NREAL], many[NREAL];
+    for (int th = 1; th <= 2; th++) {
+        omp_set_num_threads(th);
+        double t_one[3], t_many[3];
+        double (*clk)(void) = th == 1 ? thread_cpu_s : bench_now_s;
+        for (int rep = 0; rep < 3; rep++) {
+            double t0 = clk();
+            int bad = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : bad)
+            for (int j = 0; j < NREAL; j++) {
+                wr_synth_params q = sp;
+                q.seed = sp.seed + (uint32_t)j;
+                wr_rough_series *s = NULL;
+                bad += wr_rough_synth(&bs, &q, &s, NULL) != 0 ||
+                       wr_random_run(&p, &hz, &g_ops, s, alpha_tf, &tf, NULL, NULL, &one[j],
+                                     NULL) != 0;
+                wr_rough_series_destroy(s);
+            }
+            t_one[rep] = clk() - t0;
+            t0 = clk();
+            bad += wr_random_realisations(&p, &hz, &g_ops, &bs, &sp, NREAL, alpha_tf, &tf, many,
+                                          NULL, &err) != 0;
+            t_many[rep] = clk() - t0;
+            if (bad) {
+                fprintf(stderr, "random study failed: %s\n", err.msg);
+                return 1;
+            }
+        }
+        int same = 1;
+        for (int j = 0; j < NREAL; j++) same &= !memcmp(&one[j], &many[j], sizeof one[j]);
+        double a = median(t_one, 3), b = median(t_many, 3);
+        printf("random study, %d realisations (corrugated, 25 kN), %d thread(s): one at a time "
+               "%.3f s, in SIMD groups %.3f s (%s): %.2fx; results %s\n",
+               NREAL, th, a, b, th == 1 ? "CPU time" : "wall", a / b,
+               same ? "bit-identical" : "DIFFER");
+    }
+    return 0;
+}
+
+int main(void)
+{
+    char cpu[256];
+    bench_cpu_model(cpu, sizeof cpu);
+    double load[3] = {0, 0, 0};
+    FILE *la = fopen("/proc/loadavg", "r");
+    if (la) {
+        if (fscanf(la, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3) load[0] = NAN;
+        fclose(la);
+    }
+    printf("CPU: %s; best SIMD: %s; load average %.2f %.2f %.2f\n", cpu,
+           wr_simd_isa_name(wr_simd_isa_best()), load[0], load[1], load[2]);
+    wr_tf tf;
+    wr_tf_table2(&tf);
+    if (wr_ss_from_tf(&tf, WR_SS_OBSERVABLE, &g_ss, NULL)) return 1;
+    wr_track_ops_from_ss(g_ss, &g_ops);
+    for (int i = 0; i < 2; i++) make_case(i, 0);
+    const size_t steps = 51200; /* 0.5 s */
+    double s1 = scalar_rate(1, steps), s2 = scalar_rate(2, steps);
+    printf("scalar fused kernel, 1 thread : %7.2f M case-steps/s (%.1f ns/step, thread CPU time)\n",
+           s1 * 1e-6, 1e9 / s1);
+    printf("scalar fused kernel, 2 threads: %7.2f M case-steps/s (%.2fx)\n", s2 * 1e-6, s2 / s1);
+    const int sizes[5][2] = {{4, 0}, {8, 0}, {16, 0}, {32, 0}, {16, 8}};
+    for (int th = 1; th <= 2; th++)
+        for (int k = 0; k < 5; k++) {
+            wr_simd_isa isa = (wr_simd_isa)-1;
+            double q, r = batch_rate(sizes[k][0], sizes[k][1], th, steps, &isa, &q);
+            char label[64];
+            snprintf(label, sizeof label, "%d cases%s", sizes[k][0],
+                     sizes[k][1] ? " (8 NL + 8 lin)" : "");
+            printf("batch %-6s %-20s %d thread(s): %7.2f M case-steps/s = %5.2fx scalar "
+                   "(1 thread)%s\n",
+                   wr_simd_isa_name(isa), label, th, r * 1e-6, q,
+                   th == 2 && k == 2 ? (q >= 4.0 ? "  [target >= 4x: met]"
+                                                 : "  [target >= 4x: NOT met]")
+                                     : "");
+        }
+    for (int isa = wr_simd_isa_best(); isa <= WR_SIMD_GENERIC; isa++) {
+        wr_simd_isa is = (wr_simd_isa)isa;
+        double q, r = batch_rate(16, 0, 1, steps, &is, &q);
+        printf("batch %-6s (forced) 16 cases, 1 thread: %7.2f M case-steps/s = %5.2fx scalar\n",
+               wr_simd_isa_name(is), r * 1e-6, q);
+    }
+    if (random_study() != 0) return 1;
+    wr_ss_destroy(g_ss);
+    return 0;
+}
