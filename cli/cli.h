@@ -127,20 +127,26 @@ int wr_cli_rmtree(const char *path);
 /* ---- the model shared by every simulating command ---------------------------------------- */
 
 /* Track options: rail, supports, position, and how an exact or measured receptance is fitted
- * to the rational model that drives the time-domain simulation. Per-metre support values;
- * the discrete track uses them x sleeper spacing (per sleeper). */
+ * to the rational model that drives the time-domain simulation (cli/track_opts.c). Every
+ * field holds its default (TM 852 Table 1) until an option sets it; `given` records which
+ * options were given, so that one a --track model does not use is refused, never ignored.
+ * Per-metre support values (fdn) are used x sleeper spacing by the discrete and finite
+ * tracks, unless the per-support value (sup) of the same quantity is given. */
 typedef struct wr_cli_track_opts {
-    const char *position; /* midspan | sleeper | X (m from a sleeper) */
-    const char *beam;     /* timoshenko | euler */
-    const char *rail;     /* section name, default TM852 (Table 1) */
-    double rail_eta;      /* NAN: the section's */
+    char position[48];    /* midspan | sleeper | X (m from a sleeper) */
+    const char *beam;     /* "timoshenko" | "euler" */
+    char rail[32];        /* section name, default TM852 (Table 1) */
+    wr_rail rail_set;     /* values of the --rail-* options given (others unused) */
     int layers;           /* 1 or 2 */
     wr_foundation fdn;    /* per metre */
+    wr_support sup;       /* per support: only the fields whose option was given */
     double d_m;           /* sleeper spacing */
+    int n_supports;       /* finite track */
     const char *fit_method; /* NULL: invfreqs for continuous and CSV, vf for discrete */
     int fit_num, fit_den;   /* -1: defaults (3/4 continuous, CSV; 15/16 discrete) */
     double fit_fmin_Hz, fit_fmax_Hz;
     int fit_points;
+    unsigned long long given; /* bit i: entry i of the track option table was given */
 } wr_cli_track_opts;
 
 typedef struct wr_cli_model {
@@ -149,12 +155,16 @@ typedef struct wr_cli_model {
     const char *contact; /* "hertz" | "linear" */
     wr_dlist track_a;    /* rational track model coefficients a1..an (Table 2 default) */
     wr_dlist track_b;    /* b1..b(m+1) */
-    const char *track;   /* mdof | continuous | discrete | FILE.json | FILE.csv */
+    const char *track;   /* mdof | continuous | discrete | finite | FILE.json | FILE.csv */
     wr_cli_track_opts tk; /* exact-track and fitting options (cli/track_opts.c) */
     wr_tf tf;            /* filled by wr_cli_model_build() */
     int fitted;          /* tf was fitted on the fly to the exact or measured receptance */
     int quiet;           /* do not report an on-the-fly fit on stderr */
     wr_fit_result fit;   /* that fit's result */
+    const char *fit_method; /* the method that fit used */
+    int fit_npts;        /* points it was fitted to */
+    int has_exact;       /* exact holds the continuous/discrete/finite model fitted */
+    wr_track_model exact; /* (finite: exact.discrete holds rail, support, spacing; no handle) */
     wr_ss *ss;
     wr_track_ops ops;
     wr_contact law_nl, law_lin; /* Hertz and its linearisation about W */
@@ -175,13 +185,29 @@ double complex wr_cli_model_alpha_R(const wr_cli_model *m, double f_Hz);
 /* Track options alone (for receptance/fit, which do not simulate). */
 void wr_cli_track_defaults(wr_cli_track_opts *t);
 void wr_cli_track_options(wr_cli_track_opts *t, wr_optset *s, int with_fit);
-/* Build the exact model named by name (continuous | discrete | mdof); prints errors and
- * returns a WR_EXIT_* code. mdof gives a WR_TRACK_RATIONAL model of tf. */
+/* Refuse every track option given that the model `track` names (mdof, continuous, discrete,
+ * finite, FILE.json, FILE.csv) does not use, naming the option and the --track models that
+ * use it; also refuses contradictory pairs (a quantity given per metre and per support).
+ * Prints the error and returns a WR_EXIT_* code. */
+int wr_cli_track_refuse_unused(const wr_cli_track_opts *t, const char *track, const char *cmd);
+/* Build the exact model named by name (continuous | discrete | finite | mdof); prints errors
+ * and returns a WR_EXIT_* code. mdof gives a WR_TRACK_RATIONAL model of tf. finite creates
+ * tm->finite, owned by the caller: wr_finite_track_destroy(tm->finite). *n_supports (may be
+ * NULL) receives the finite track's number of supports. */
 int wr_cli_track_exact(const wr_cli_track_opts *t, const char *name, const wr_tf *tf,
-                       wr_track_model *tm, const char *cmd);
-/* Fit a sampled receptance with the options' method and orders (kind chooses defaults). */
+                       wr_track_model *tm, int *n_supports, const char *cmd);
+/* Fit a sampled receptance with the options' method and orders (kind chooses defaults);
+ * *method receives the method's name. */
 int wr_cli_track_fit(const wr_cli_track_opts *t, int discrete, int npts, const double *f_Hz,
-                     const double complex *h, wr_fit_result *fit, const char *cmd);
+                     const double complex *h, wr_fit_result *fit, const char **method,
+                     const char *cmd);
+/* The track model a command used, as the JSON member "track_model": {...} (no leading
+ * comma): the --track name, its kind, the rail and supports of an exact model, the fit that
+ * turned it into the rational H(s), and H(s)'s coefficients. Every JSON summary of a
+ * simulating command writes it. */
+void wr_cli_track_json(FILE *f, const wr_cli_model *m);
+/* The same as text lines for `params` (rail section, supports, fit). */
+void wr_cli_track_print(FILE *f, const wr_cli_model *m);
 /* Does name denote a file (contains '.' or '/')? */
 int wr_cli_is_path(const char *name);
 

@@ -71,7 +71,9 @@ int wr_cli_fit(int argc, char **argv)
     wr_tf t2;
     wr_tf_table2(&t2);
     if (json) {
-        printf("{\n  \"track\": \"%s\",\n  \"n\": %d,\n  \"m\": %d,\n  \"a\": [", track, r->tf.n, r->tf.m);
+        printf("{\n  ");
+        wr_cli_track_json(stdout, &m);
+        printf(",\n  \"track\": \"%s\",\n  \"n\": %d,\n  \"m\": %d,\n  \"a\": [", track, r->tf.n, r->tf.m);
         for (int i = 0; i < r->tf.n; i++) printf("%s%.10g", i ? ", " : "", r->tf.a[i]);
         printf("],\n  \"b\": [");
         for (int i = 0; i <= r->tf.m; i++) printf("%s%.10g", i ? ", " : "", r->tf.b[i]);

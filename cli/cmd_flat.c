@@ -99,7 +99,9 @@ int wr_cli_flat(int argc, char **argv)
                     r.max_force_N, r.max_force_over_load, r.min_force_N, 1e3 * r.loss_of_contact_s,
                     r.separations);
         } else if (json) {
-            printf("{\n  \"speed_m_s\": %.17g,\n  \"depth_m\": %.17g,\n  \"critical_speed_m_s\": %.17g,\n"
+            printf("{\n  ");
+            wr_cli_track_json(stdout, &m);
+            printf(",\n  \"speed_m_s\": %.17g,\n  \"depth_m\": %.17g,\n  \"critical_speed_m_s\": %.17g,\n"
                    "  \"max_force_N\": %.17g,\n  \"max_force_over_load\": %.17g,\n  \"t_max_force_s\": %.17g,\n"
                    "  \"min_force_N\": %.17g,\n  \"loss_of_contact_s\": %.17g,\n  \"separations\": %zu,\n"
                    "  \"dt_s\": %.17g\n}\n",

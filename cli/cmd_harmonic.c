@@ -98,7 +98,9 @@ int wr_cli_harmonic(int argc, char **argv)
     wr_eq1_eval(freq, m.sim.wheel_mass_kg, m.K_t, wr_cli_model_alpha_R(&m, freq), &q, &err);
     double f_eq1 = cabs(q.F_over_R) * hp.amplitude_m;
     if (json) {
-        printf("{\n  \"freq_Hz\": ");
+        printf("{\n  ");
+        wr_cli_track_json(stdout, &m);
+        printf(",\n  \"freq_Hz\": ");
         wr_json_num(stdout, freq);
         printf(",\n  \"load_N\": ");
         wr_json_num(stdout, m.sim.load_N);

@@ -12,7 +12,9 @@ int wr_cli_params(int argc, char **argv)
         "params", "[model options]",
         "Prints the parameters every simulating command would use (defaults: TM 852 Tables 1\n"
         "and 2), after applying a case file and options, with derived quantities: static\n"
-        "deflection u0, tangent stiffness K_t, track static receptance H(0) and the poles of H.",
+        "deflection u0, tangent stiffness K_t, track static receptance H(0) and the poles of H.\n"
+        "For an exact --track it prints the rail section (with any --rail-* values), the\n"
+        "supports (per metre, or per support for the discrete and finite tracks) and the fit.",
         "  wrsim params --load 50kN\n  wrsim params --case mycase.ini --json"};
     wr_cli_model m;
     wr_cli_model_defaults(&m);
@@ -39,14 +41,17 @@ int wr_cli_params(int argc, char **argv)
                "  \"wheel_contact_resonance_Hz\": %.17g,\n  \"poles\": [",
                m.u0, m.K_t, H0, f_wc);
         for (int i = 0; i < m.tf.n; i++) printf("%s[%.17g, %.17g]", i ? ", " : "", creal(p[i]), cimag(p[i]));
-        printf("]\n}\n");
+        printf("],\n  ");
+        wr_cli_track_json(stdout, &m);
+        printf("\n}\n");
     } else {
         printf("wheel mass M_w            %.6g kg\n", m.sim.wheel_mass_kg);
         printf("static load W             %.6g N\n", m.sim.load_N);
         printf("Hertz constant C_H        %.6g N/m^1.5\n", m.C_H);
         printf("contact law               %s\n", m.contact);
         printf("RK4 time step (max) dt    %.6g s\n", m.sim.dt_s);
-        printf("track                     %s, H(s) = B(s)/A(s), m = %d, n = %d\n", m.track, m.tf.m, m.tf.n);
+        wr_cli_track_print(stdout, &m);
+        printf("track H(s) = B(s)/A(s)    m = %d, n = %d\n", m.tf.m, m.tf.n);
         for (int i = 0; i < m.tf.n; i++) printf("  a%-2d = %-14.6g s^-%d\n", i + 1, m.tf.a[i], i + 1);
         for (int i = 0; i <= m.tf.m; i++) printf("  b%-2d = %-14.6g m/N s^-%d\n", i + 1, m.tf.b[i], i + 1 + m.tf.n - m.tf.m - 1);
         printf("derived:\n");

@@ -294,7 +294,9 @@ int wr_cli_random(int argc, char **argv)
         fprintf(stderr, "wrsim random: warning: the transient criterion was not met after %d "
                         "periods (analysed anyway)\n", q->transient_periods);
     if (json) {
-        printf("{\n  \"roughness\": \"%s\",\n  \"load_N\": ", info.name);
+        printf("{\n  ");
+        wr_cli_track_json(stdout, &m);
+        printf(",\n  \"roughness\": \"%s\",\n  \"load_N\": ", info.name);
         wr_json_num(stdout, m.sim.load_N);
         printf(",\n  \"seed\": %u,\n  \"realisations\": %d,\n  \"periodic\": %s,\n", sp.seed, nreal,
                q->periodic ? "true" : "false");

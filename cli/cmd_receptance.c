@@ -1,7 +1,9 @@
 /* wrsim receptance: point receptance of a track model (TM 852 Figs 2, 3). */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cli.h"
 
@@ -28,33 +30,93 @@ static void print_extrema(const double *f, const double complex *a, int n, FILE 
     }
 }
 
+/* --freqs: a list F1,F2,... (unit suffixes allowed) or a CSV file with a column f_Hz (a value
+ * ending in .csv or containing '/'). Strictly increasing, finite, > 0. *f is allocated. */
+static int parse_freqs(const char *text, double **f, int *n, const char *cmd)
+{
+    *f = NULL;
+    *n = 0;
+    size_t len = strlen(text);
+    if ((len > 4 && !strcasecmp(text + len - 4, ".csv")) || strchr(text, '/')) {
+        wr_error err = {0};
+        if (wr_freq_list_load_csv(text, f, n, &err)) {
+            wr_cli_error(cmd, "--freqs %s: %s", text, err.msg);
+            return err.status == WR_EIO ? WR_EXIT_FAIL : WR_EXIT_USAGE;
+        }
+        return WR_EXIT_OK;
+    }
+    int cap = 1;
+    for (const char *c = text; *c; c++) cap += *c == ',';
+    char *buf = strdup(text);
+    double *v = malloc(sizeof(double) * (size_t)cap);
+    int rc = WR_EXIT_OK, k = 0;
+    if (!buf || !v) {
+        wr_cli_error(cmd, "out of memory");
+        rc = WR_EXIT_FAIL;
+        goto done;
+    }
+    char *p = buf;
+    for (int i = 0; i < cap; i++) {
+        char *comma = strchr(p, ',');
+        if (comma) *comma = '\0';
+        char msg[512];
+        if (wr_cli_quantity(p, Q_FREQ, &v[k], msg, sizeof msg)) {
+            wr_cli_error(cmd, "--freqs: item %d: %s", i + 1, msg);
+            rc = WR_EXIT_USAGE;
+            goto done;
+        }
+        if (!(v[k] > 0) || !isfinite(v[k]) || (k > 0 && !(v[k] > v[k - 1]))) {
+            wr_cli_error(cmd, "--freqs: item %d = %g Hz: frequencies must be finite, > 0 and "
+                         "strictly increasing", i + 1, v[k]);
+            rc = WR_EXIT_USAGE;
+            goto done;
+        }
+        k++;
+        p = comma ? comma + 1 : p + strlen(p);
+    }
+    *f = v;
+    *n = k;
+    v = NULL;
+done:
+    free(buf);
+    free(v);
+    return rc;
+}
+
 int wr_cli_receptance(int argc, char **argv)
 {
     static const wr_cmd cmd = {
-        "receptance", "[--track continuous|discrete|mdof|FILE.json] [options]",
+        "receptance", "[--track continuous|discrete|finite|mdof|FILE.json] [options]",
         "Point receptance alpha = w/F (m/N, e^{+i omega t}, downward positive) of an infinite\n"
         "track: continuous support (exact Timoshenko or Euler-Bernoulli rail on a one- or\n"
-        "two-layer foundation), discrete supports (exact periodic model, force at --position),\n"
-        "or the rational MDOF model H(i omega) (Table 2 unless --track-a/-b, or a saved fit).\n"
+        "two-layer foundation), discrete supports (exact periodic model, method B, force at\n"
+        "--position), a finite set of --n-supports supports on an infinite rail (method A), or\n"
+        "the rational MDOF model H(i omega) (Table 2 unless --track-a/-b, or a saved fit).\n"
+        "Frequencies: --points on a log (default) or --grid lin grid over --fmin..--fmax,\n"
+        "--thirds (exact 1/3-octave centres), or --freqs (a list, or a CSV with a column f_Hz).\n"
         "CSV columns f_Hz,re_m_N,im_m_N,mag_m_N,phase_deg. --peaks lists the resonances and\n"
-        "anti-resonances of |alpha| on stderr.",
+        "anti-resonances of |alpha| on stderr. A track option the model does not use is an error.",
         "  wrsim receptance --track discrete --position midspan --peaks --out fig2_discrete.csv\n"
-        "  wrsim receptance --track continuous --thirds"};
+        "  wrsim receptance --track continuous --thirds\n"
+        "  wrsim receptance --track discrete --rail UIC60 --pad-stiffness-per-support 1e8 --freqs 100,500,1kHz\n"
+        "  wrsim receptance --track finite --n-supports 101 --grid lin --fmin 100 --fmax 2000 --points 20"};
     wr_cli_track_opts t;
     wr_cli_track_defaults(&t);
-    const char *track = "continuous", *out = NULL;
-    double fmin = 10, fmax = 10000;
-    int points = 400, thirds = 0, peaks = 0;
+    const char *track = "continuous", *out = NULL, *grid = NULL, *freqs = NULL;
+    double fmin = NAN, fmax = NAN; /* NAN, INT_MIN, NULL: not given */
+    int points = INT_MIN, thirds = 0, peaks = 0;
     wr_dlist ta = {0}, tb = {0};
     wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &track, "MODEL", "continuous (default), discrete, mdof, or FILE.json (saved fit)", NULL});
+    wr_opt_add(&s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &track, "MODEL", "continuous (default), discrete, finite, mdof, or FILE.json (saved fit)", NULL});
     wr_cli_track_options(&t, &s, 0);
     wr_opt_add(&s, (wr_opt){"track-a", OPT_DLIST, Q_NUMBER, &ta, "a1,..,an", "mdof: denominator coefficients (default Table 2)", NULL});
     wr_opt_add(&s, (wr_opt){"track-b", OPT_DLIST, Q_NUMBER, &tb, "b1,..,bm+1", "mdof: numerator coefficients (default Table 2)", NULL});
     wr_opt_add(&s, (wr_opt){"fmin", OPT_DOUBLE, Q_FREQ, &fmin, "HZ", "lowest frequency (default 10 Hz)", NULL});
     wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "highest frequency (default 10000 Hz)", NULL});
-    wr_opt_add(&s, (wr_opt){"points", OPT_INT, Q_NUMBER, &points, "N", "log-spaced points (default 400)", NULL});
-    wr_opt_add(&s, (wr_opt){"thirds", OPT_FLAG, Q_NUMBER, &thirds, NULL, "exact 1/3-octave centres instead of log-spaced points", NULL});
+    wr_opt_add(&s, (wr_opt){"points", OPT_INT, Q_NUMBER, &points, "N", "points of the grid, fmin and fmax included (default 400)", NULL});
+    wr_opt_add(&s, (wr_opt){"grid", OPT_STRING, Q_NUMBER, &grid, "log|lin", "spacing of the --points grid: log (default) or lin", NULL});
+    wr_opt_add(&s, (wr_opt){"thirds", OPT_FLAG, Q_NUMBER, &thirds, NULL, "exact 1/3-octave centres in fmin..fmax instead of a grid", NULL});
+    wr_opt_add(&s, (wr_opt){"freqs", OPT_STRING, Q_NUMBER, &freqs, "F1,F2,..|FILE.csv", "these frequencies (increasing; a list with units, or a CSV, path ending .csv or containing '/', with a column f_Hz) instead of a grid", NULL});
     wr_opt_add(&s, (wr_opt){"peaks", OPT_FLAG, Q_NUMBER, &peaks, NULL, "list the peaks and minima of |alpha| on stderr", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
@@ -64,6 +126,12 @@ int wr_cli_receptance(int argc, char **argv)
     wr_error err = {0};
     const char *kind = track;
     size_t len = strlen(track);
+    if ((rc = wr_cli_track_refuse_unused(&t, track, cmd.name))) return rc;
+    if ((ta.n || tb.n) && strcmp(track, "mdof") != 0) {
+        wr_cli_error(cmd.name, "--%s is a parameter of --track mdof; --track %s does not use it",
+                     ta.n ? "track-a" : "track-b", track);
+        return WR_EXIT_USAGE;
+    }
     if (len > 5 && !strcmp(track + len - 5, ".json")) {
         if (wr_fit_load_tf_json(track, &tf, &err)) {
             wr_cli_error(cmd.name, "--track %s: %s", track, err.msg);
@@ -75,59 +143,92 @@ int wr_cli_receptance(int argc, char **argv)
             wr_cli_error(cmd.name, "--track-a and --track-b go together");
             return WR_EXIT_USAGE;
         }
+        if (ta.n > WR_TF_MAX_ORDER || tb.n > WR_TF_MAX_ORDER + 1) {
+            wr_cli_error(cmd.name, "--track-a/-b: %d and %d coefficients, at most %d and %d",
+                         ta.n, tb.n, WR_TF_MAX_ORDER, WR_TF_MAX_ORDER + 1);
+            return WR_EXIT_USAGE;
+        }
         memset(&tf, 0, sizeof tf);
-        tf.n = ta.n < WR_TF_MAX_ORDER ? ta.n : WR_TF_MAX_ORDER;
+        tf.n = ta.n;
         tf.m = tb.n - 1;
         memcpy(tf.a, ta.v, sizeof(double) * (size_t)tf.n);
-        memcpy(tf.b, tb.v, sizeof(double) * (size_t)(tb.n < WR_TF_MAX_ORDER ? tb.n : WR_TF_MAX_ORDER));
+        memcpy(tf.b, tb.v, sizeof(double) * (size_t)tb.n);
     }
-    if (strcmp(kind, "discrete") != 0 && strcmp(t.position, "midspan") != 0) {
-        wr_cli_error(cmd.name, "--position %s applies to the discrete track only", t.position);
+    const char *grid_opts[] = {!isnan(fmin) ? "--fmin" : NULL, !isnan(fmax) ? "--fmax" : NULL,
+                               points != INT_MIN ? "--points" : NULL,
+                               grid ? "--grid" : NULL, thirds ? "--thirds" : NULL};
+    for (int i = 0; freqs && i < 5; i++)
+        if (grid_opts[i]) {
+            wr_cli_error(cmd.name, "--freqs gives the frequencies: %s would be ignored; give one "
+                         "or the other", grid_opts[i]);
+            return WR_EXIT_USAGE;
+        }
+    if (thirds && (points != INT_MIN || grid)) {
+        wr_cli_error(cmd.name, "give --points N (or --grid) or --thirds, not both");
         return WR_EXIT_USAGE;
     }
-    if (thirds && points != 400) {
-        wr_cli_error(cmd.name, "give --points N or --thirds, not both");
+    int lin = 0;
+    if (grid && !(lin = !strcmp(grid, "lin")) && strcmp(grid, "log") != 0) {
+        wr_cli_error(cmd.name, "--grid %s: unknown (log or lin)", grid);
         return WR_EXIT_USAGE;
     }
-    wr_track_model tm;
-    if ((rc = wr_cli_track_exact(&t, kind, &tf, &tm, cmd.name))) return rc;
+    if (isnan(fmin)) fmin = 10;
+    if (isnan(fmax)) fmax = 10000;
+    if (points == INT_MIN) points = 400;
     if (!(fmin > 0 && fmax > fmin && isfinite(fmax))) {
         wr_cli_error(cmd.name, "--fmin %g Hz, --fmax %g Hz: need 0 < fmin < fmax", fmin, fmax);
         return WR_EXIT_USAGE;
     }
-    if (!thirds && (points < 2 || points > 1000000)) {
+    if (!thirds && !freqs && (points < 2 || points > 1000000)) {
         wr_cli_error(cmd.name, "--points %d: must be 2..1000000", points);
         return WR_EXIT_USAGE;
     }
+    double *f = NULL;
+    double complex *a = NULL;
     int n = thirds ? 200 : points;
-    double *f = malloc(sizeof(double) * (size_t)n);
-    double complex *a = malloc(sizeof(double complex) * (size_t)n);
-    if (!f || !a) {
+    if (freqs && (rc = parse_freqs(freqs, &f, &n, cmd.name))) return rc;
+    wr_track_model tm;
+    if ((rc = wr_cli_track_exact(&t, kind, &tf, &tm, NULL, cmd.name))) {
         free(f);
-        free(a);
-        wr_cli_error(cmd.name, "out of memory");
-        return WR_EXIT_FAIL;
+        return rc;
     }
-    rc = thirds ? wr_track_sample_bands(&tm, fmin, fmax, n, f, a, &n, &err)
-                : wr_track_sample_log(&tm, fmin, fmax, n, f, a, &err);
+    if (!f) f = malloc(sizeof(double) * (size_t)n);
+    a = malloc(sizeof(double complex) * (size_t)n);
+    if (!f || !a) {
+        wr_cli_error(cmd.name, "out of memory");
+        rc = WR_EXIT_FAIL;
+        goto done;
+    }
+    if (thirds) {
+        rc = wr_track_sample_bands(&tm, fmin, fmax, n, f, a, &n, &err);
+    } else if (freqs) {
+        rc = wr_track_sample(&tm, n, f, a, &err);
+    } else if (lin) {
+        for (int i = 0; i < n; i++)
+            f[i] = i == n - 1 ? fmax : fmin + (fmax - fmin) * (double)i / (double)(n - 1);
+        rc = wr_track_sample(&tm, n, f, a, &err);
+    } else {
+        rc = wr_track_sample_log(&tm, fmin, fmax, n, f, a, &err);
+    }
     if (rc) {
         wr_cli_error(cmd.name, "%s", err.msg);
-        free(f);
-        free(a);
-        return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+        rc = rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+        goto done;
     }
     wr_out o;
     if (wr_out_open(&o, out, cmd.name)) {
-        free(f);
-        free(a);
-        return WR_EXIT_FAIL;
+        rc = WR_EXIT_FAIL;
+        goto done;
     }
     fprintf(o.fp, "f_Hz,re_m_N,im_m_N,mag_m_N,phase_deg\n");
     for (int i = 0; i < n; i++)
         fprintf(o.fp, "%.6f,%.8e,%.8e,%.8e,%.4f\n", f[i], creal(a[i]), cimag(a[i]), cabs(a[i]),
                 carg(a[i]) * 180 / M_PI);
     if (peaks) print_extrema(f, a, n, stderr);
+    rc = wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
+done:
+    wr_finite_track_destroy(tm.finite);
     free(f);
     free(a);
-    return wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
+    return rc;
 }

@@ -17,12 +17,7 @@ void wr_cli_model_defaults(wr_cli_model *m)
     m->contact = "hertz";
     m->track = "mdof";
     wr_cli_track_defaults(&m->tk);
-    wr_tf t2;
-    wr_tf_table2(&t2);
-    m->track_a.n = t2.n;
-    m->track_b.n = t2.m + 1;
-    memcpy(m->track_a.v, t2.a, sizeof(double) * (size_t)t2.n);
-    memcpy(m->track_b.v, t2.b, sizeof(double) * (size_t)(t2.m + 1));
+    /* track_a/track_b: n = 0 means not given (Table 2's, for --track mdof only) */
 }
 
 void wr_cli_model_options(wr_cli_model *m, wr_optset *s)
@@ -40,13 +35,14 @@ void wr_cli_model_options(wr_cli_model *m, wr_optset *s)
                            "largest RK4 time step (default 0.2/20480 = 9.765625e-6 s)", NULL});
     wr_opt_add(s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &m->track, "MODEL",
                            "mdof (rational H(s), Table 2 unless --track-a/-b; default), continuous, "
-                           "discrete (exact models, fitted for the time domain), FILE.json (a saved "
-                           "fit), FILE.csv (measured receptance f_Hz,re_m_N,im_m_N, fitted on load)",
+                           "discrete, finite (exact models, fitted for the time domain), FILE.json (a "
+                           "saved fit), FILE.csv (measured receptance f_Hz,re_m_N,im_m_N, fitted on "
+                           "load). A track option the chosen model does not use is an error",
                            NULL});
     wr_opt_add(s, (wr_opt){"track-a", OPT_DLIST, Q_NUMBER, &m->track_a, "a1,..,an",
-                           "denominator of H(s), monic, descending (s^-j units)", NULL});
+                           "--track mdof: denominator of H(s), monic, descending (s^-j units)", NULL});
     wr_opt_add(s, (wr_opt){"track-b", OPT_DLIST, Q_NUMBER, &m->track_b, "b1,..,bm+1",
-                           "numerator of H(s), descending (m/N units)", NULL});
+                           "--track mdof: numerator of H(s), descending (m/N units)", NULL});
     wr_cli_track_options(&m->tk, s, 1);
 }
 
@@ -55,17 +51,36 @@ void wr_cli_model_options(wr_cli_model *m, wr_optset *s)
 static int build_tf(wr_cli_model *m, const char *cmd)
 {
     wr_error err = {0};
+    int rc;
     m->fitted = 0;
+    m->has_exact = 0;
     memset(&m->tf, 0, sizeof m->tf);
+    if ((rc = wr_cli_track_refuse_unused(&m->tk, m->track, cmd))) return rc;
+    if (strcmp(m->track, "mdof") != 0 && (m->track_a.n || m->track_b.n)) {
+        wr_cli_error(cmd, "--%s is a parameter of --track mdof; --track %s does not use it",
+                     m->track_a.n ? "track-a" : "track-b", m->track);
+        return WR_EXIT_USAGE;
+    }
     if (!strcmp(m->track, "mdof")) {
-        m->tf.n = m->track_a.n;
-        m->tf.m = m->track_b.n - 1;
-        if (m->tf.n > WR_TF_MAX_ORDER) {
-            wr_cli_error(cmd, "--track-a: %d coefficients, at most %d", m->tf.n, WR_TF_MAX_ORDER);
+        wr_tf t2;
+        wr_tf_table2(&t2);
+        m->tf = t2;
+        if (m->track_a.n > WR_TF_MAX_ORDER || m->track_b.n > WR_TF_MAX_ORDER + 1) {
+            wr_cli_error(cmd, "--track-%s: %d coefficients, at most %d",
+                         m->track_a.n > WR_TF_MAX_ORDER ? "a" : "b",
+                         m->track_a.n > WR_TF_MAX_ORDER ? m->track_a.n : m->track_b.n,
+                         m->track_a.n > WR_TF_MAX_ORDER ? WR_TF_MAX_ORDER : WR_TF_MAX_ORDER + 1);
             return WR_EXIT_USAGE;
         }
-        memcpy(m->tf.a, m->track_a.v, sizeof(double) * (size_t)m->tf.n);
-        memcpy(m->tf.b, m->track_b.v, sizeof(double) * (size_t)m->track_b.n);
+        if (m->track_a.n) {
+            m->tf.n = m->track_a.n;
+            memcpy(m->tf.a, m->track_a.v, sizeof(double) * (size_t)m->tf.n);
+        }
+        if (m->track_b.n) {
+            m->tf.m = m->track_b.n - 1;
+            memset(m->tf.b, 0, sizeof m->tf.b);
+            memcpy(m->tf.b, m->track_b.v, sizeof(double) * (size_t)m->track_b.n);
+        }
         return WR_EXIT_OK;
     }
     size_t len = strlen(m->track);
@@ -82,7 +97,7 @@ static int build_tf(wr_cli_model *m, const char *cmd)
                      t->fit_fmin_Hz, t->fit_fmax_Hz);
         return WR_EXIT_USAGE;
     }
-    int rc, n = 0, discrete = 0;
+    int n = 0, discrete = 0;
     double *f = NULL;
     double complex *h = NULL;
     wr_receptance *meas = NULL;
@@ -99,21 +114,26 @@ static int build_tf(wr_cli_model *m, const char *cmd)
                 h[n++] = meas->alpha_m_N[i];
             }
     } else {
-        wr_track_model tm;
-        if ((rc = wr_cli_track_exact(t, m->track, NULL, &tm, cmd))) return rc;
-        discrete = tm.kind == WR_TRACK_DISCRETE;
         if (t->fit_points < 8 || t->fit_points > 100000) {
             wr_cli_error(cmd, "fit points = %d: must be 8..100000", t->fit_points);
             return WR_EXIT_USAGE;
         }
+        wr_track_model tm;
+        if ((rc = wr_cli_track_exact(t, m->track, NULL, &tm, NULL, cmd))) return rc;
+        discrete = tm.kind == WR_TRACK_DISCRETE || tm.kind == WR_TRACK_FINITE;
         n = t->fit_points;
         f = malloc(sizeof(double) * (size_t)n);
         h = malloc(sizeof(double complex) * (size_t)n);
-        if (f && h && wr_track_sample_log(&tm, t->fit_fmin_Hz, t->fit_fmax_Hz, n, f, h, &err)) {
+        rc = f && h ? wr_track_sample_log(&tm, t->fit_fmin_Hz, t->fit_fmax_Hz, n, f, h, &err) : 0;
+        wr_finite_track_destroy(tm.finite);
+        tm.finite = NULL;
+        m->exact = tm;
+        m->has_exact = 1;
+        if (rc) {
             wr_cli_error(cmd, "track receptance: %s", err.msg);
             free(f);
             free(h);
-            return WR_EXIT_FAIL;
+            return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
         }
     }
     rc = WR_EXIT_FAIL;
@@ -123,9 +143,10 @@ static int build_tf(wr_cli_model *m, const char *cmd)
         wr_cli_error(cmd, "--track %s: %d receptance points within %g..%g Hz: need >= 8",
                      m->track, n, t->fit_fmin_Hz, t->fit_fmax_Hz);
         rc = WR_EXIT_USAGE;
-    } else if (!(rc = wr_cli_track_fit(t, discrete, n, f, h, &m->fit, cmd))) {
+    } else if (!(rc = wr_cli_track_fit(t, discrete, n, f, h, &m->fit, &m->fit_method, cmd))) {
         m->tf = m->fit.tf;
         m->fitted = 1;
+        m->fit_npts = n;
         if (!m->quiet)
         fprintf(stderr,
                 "wrsim %s: track '%s' fitted with m = %d, n = %d over %g-%g Hz: rms error %.3g dB, "
@@ -153,7 +174,9 @@ int wr_cli_model_build(wr_cli_model *m, const char *cmd)
     }
     int rc;
     if ((rc = build_tf(m, cmd))) return rc;
-    if ((rc = wr_tf_check(&m->tf, &err)) || (rc = wr_ss_from_tf(&m->tf, WR_SS_AUTO, &m->ss, &err))) {
+    /* Every check that can fail comes before the state space is allocated, so that a
+     * failed build owns nothing (the caller frees only after success). */
+    if (wr_tf_check(&m->tf, &err)) {
         wr_cli_error(cmd, "track model: %s", err.msg);
         return WR_EXIT_USAGE;
     }
@@ -162,11 +185,16 @@ int wr_cli_model_build(wr_cli_model *m, const char *cmd)
                      wr_tf_static_gain(&m->tf));
         return WR_EXIT_USAGE;
     }
-    wr_track_ops_from_ss(m->ss, &m->ops);
     if (wr_contact_linearise(&m->law_nl, m->sim.load_N, &m->law_lin, &err)) {
         wr_cli_error(cmd, "%s", err.msg);
         return WR_EXIT_USAGE;
     }
+    if ((rc = wr_ss_from_tf(&m->tf, WR_SS_AUTO, &m->ss, &err))) {
+        wr_cli_error(cmd, "track model: %s", err.msg);
+        m->ss = NULL;
+        return rc == WR_ENOMEM ? WR_EXIT_FAIL : WR_EXIT_USAGE;
+    }
+    wr_track_ops_from_ss(m->ss, &m->ops);
     m->u0 = m->law_lin.p[2];
     m->K_t = m->law_lin.p[1];
     return WR_EXIT_OK;

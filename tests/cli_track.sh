@@ -56,7 +56,7 @@ grep -q "m = 15, n = 16" "$T/fitd" && ok || bad "discrete fit order: $(cat "$T/f
 # bad input
 expect_fail 1 "pad" "$W" receptance --track continuous --pad-stiffness -5e8
 expect_fail 1 "sleeper" "$W" receptance --track discrete --sleeper-mass -270
-expect_fail 1 "sleeper spacing d = 0 m" "$W" receptance --track discrete --sleeper-spacing 0
+expect_fail 1 "sleeper-spacing d = 0 m" "$W" receptance --track discrete --sleeper-spacing 0
 expect_fail 1 "fmin 5000 Hz, --fmax 50 Hz" "$W" receptance --fmin 5000 --fmax 50
 expect_fail 1 "m = 4" "$W" fit --track continuous --num 4 --den 4
 expect_fail 1 "unknown track" "$W" receptance --track wobbly
@@ -69,7 +69,7 @@ printf 'f_Hz,re_m_N,im_m_N\n100,abc,-1e-9\n' >"$T/nonnum.csv"
 expect_fail 1 "nonnum.csv:2:" "$W" fit --track "$T/nonnum.csv"
 expect_fail 2 "cannot\|No such" "$W" fit --track "$T/missing.csv"
 
-expect_fail 1 "applies to the discrete track only" "$W" receptance --track continuous --position sleeper
+expect_fail 1 "position is a parameter of --track discrete or finite; --track continuous does not use it" "$W" receptance --track continuous --position sleeper
 expect_fail 1 "not both" "$W" receptance --thirds --points 5
 expect_fail 1 "denominator order must be 1..40" "$W" fit --den 0
 expect_fail 1 "numerator order must be >= 0" "$W" fit --num -2

@@ -135,21 +135,29 @@ static void continuous_transfer_receptance_is_even_and_decays(void **st)
     assert_true(cabs(ap) < cabs(a0));
 }
 
+/* Method A with 2 n_half + 1 supports of the discrete track td, centred on x = 0. */
+static wr_finite_track *finite_like(const wr_track_discrete *td, int n_half)
+{
+    double x[401];
+    assert_true(n_half <= 200);
+    assert_int_equal(wr_finite_track_regular(n_half, td->d_m, x, NULL), WR_OK);
+    wr_finite_track_params fp;
+    memset(&fp, 0, sizeof fp);
+    fp.rail = td->rail;
+    fp.n_supports = 2 * n_half + 1;
+    fp.x_m = x;
+    fp.support = td->support;
+    wr_finite_track *ft = NULL;
+    assert_int_equal(wr_finite_track_create(&fp, &ft, NULL), WR_OK);
+    return ft;
+}
+
 static void discrete_methods_A_and_B_agree(void **st)
 {
     (void)st;
     wr_track_discrete td;
     wr_track_discrete_default(&td);
-    double x[201];
-    assert_int_equal(wr_finite_track_regular(100, td.d_m, x, NULL), WR_OK);
-    wr_finite_track_params fp;
-    memset(&fp, 0, sizeof fp);
-    fp.rail = td.rail;
-    fp.n_supports = 201;
-    fp.x_m = x;
-    fp.support = td.support;
-    wr_finite_track *ft = NULL;
-    assert_int_equal(wr_finite_track_create(&fp, &ft, NULL), WR_OK);
+    wr_finite_track *ft = finite_like(&td, 100);
     const double f[] = {50.0, 75.0, 160.0, 525.0, 1060.0, 1095.0, 2000.0, 3000.0};
     const double xf[] = {0.0, 0.3, 0.137};
     double worst = 0.0;
@@ -177,16 +185,74 @@ static void discrete_quadrature_adapts_and_converges(void **st)
     int q50 = 0, q3k = 0;
     assert_int_equal(wr_track_discrete_receptance(&td, 0.3, 50.0, &a, &q50, NULL), WR_OK);
     assert_int_equal(wr_track_discrete_receptance(&td, 0.3, 3000.0, &a, &q3k, NULL), WR_OK);
-    assert_true(q50 > 20001); /* model.md 3.2: 2001 points are 50 % wrong below 100 Hz */
-    assert_true(q3k < q50);
+    /* With the free-rail poles subtracted the integrand is smooth: a few hundred points
+     * (before subtraction 65 537 were needed at 50 Hz). */
+    print_message("trapezoid points: %d at 50 Hz, %d at 3 kHz\n", q50, q3k);
+    assert_true(q50 >= 257 && q50 <= 4097);
+    assert_true(q3k >= 257 && q3k <= 16385);
     td.rel_tol = 1e-6;
     assert_int_equal(wr_track_discrete_receptance(&td, 0.3, 50.0, &a, NULL, NULL), WR_OK);
     td.rel_tol = 1e-12;
     assert_int_equal(wr_track_discrete_receptance(&td, 0.3, 50.0, &b, NULL, NULL), WR_OK);
     assert_true(rel(a, b) < 1e-6);
-    /* A cap too low for the peak is an error, never a silent answer. */
-    td.max_q_points = 1024;
+    /* A cap too low for two agreeing doublings is an error, never a silent answer. */
+    td.max_q_points = 128;
     assert_int_equal(wr_track_discrete_receptance(&td, 0.3, 50.0, &a, NULL, NULL), WR_ECONVERGE);
+    /* Undamped rail and supports: the Bloch wave propagates without decay and the integral
+     * has a pole on the axis; reported as not converged, never as a number. */
+    wr_track_discrete_default(&td);
+    td.rail.eta = td.support.eta_pad = td.support.eta_ballast = 0.0;
+    assert_int_equal(wr_track_discrete_receptance(&td, 0.3, 87.0, &a, NULL, NULL), WR_ECONVERGE);
+}
+
+/* Issue 8: a lossless rail (eta_r = 0) on damped supports failed "quadrature not converged"
+ * (the free-rail poles lie on the integration path). It must converge, agree with method A
+ * (whose truncation error falls as supports are added: measured 4.9e-2, 2.8e-3, 9.0e-6 at
+ * 101, 201, 401 supports, 20-2000 Hz) and be the limit of a small rail loss factor. */
+static void discrete_lossless_rail_converges_and_matches_method_A(void **st)
+{
+    (void)st;
+    wr_track_discrete td;
+    wr_track_discrete_default(&td);
+    td.rail.eta = 0.0;
+    wr_finite_track *ft = finite_like(&td, 200);
+    const double f[] = {20.0, 75.0, 300.0, 525.0, 1012.25, 1100.0, 1500.0, 2000.0};
+    const double xf[] = {0.0, 0.3, 0.137};
+    double worst = 0.0, worst_eta = 0.0;
+    for (int i = 0; i < 8; i++) {
+        for (int j = 0; j < 3; j++) {
+            double complex a, b, c;
+            int q = 0;
+            td.rail.eta = 0.0;
+            assert_int_equal(wr_track_discrete_receptance(&td, xf[j], f[i], &b, &q, NULL), WR_OK);
+            assert_true(q <= 65537);
+            assert_int_equal(wr_finite_track_receptance(ft, xf[j], xf[j], f[i], &a, NULL), WR_OK);
+            worst = fmax(worst, rel(a, b));
+            td.rail.eta = 1e-7; /* continuity: the change is O(eta) */
+            assert_int_equal(wr_track_discrete_receptance(&td, xf[j], f[i], &c, NULL, NULL), WR_OK);
+            worst_eta = fmax(worst_eta, rel(c, b));
+        }
+    }
+    print_message("lossless rail: method A (401) vs B %.2e; eta 1e-7 vs 0 %.2e\n", worst, worst_eta);
+    assert_true(worst < 1e-4);  /* measured 9.0e-6 */
+    assert_true(worst_eta < 2e-5); /* measured 5.0e-6, at 1100 Hz near the pinned-pinned edge */
+    wr_finite_track_destroy(ft);
+    /* Limiting case: without rail loss the pinned-pinned mode (nodes at the supports) is
+     * undamped, a band edge at f_pp where the mid-span receptance grows as |f - f_pp|^-1/2:
+     * ten times closer is sqrt(10) = 3.162 times larger (measured 3.138 above, 3.163 below). */
+    td.rail.eta = 0.0;
+    double fpp, r[2];
+    assert_int_equal(wr_rail_pinned_pinned_Hz(&td.rail, td.d_m, &fpp, NULL), WR_OK);
+    for (int side = 0; side < 2; side++) {
+        double sgn = side ? 1.0 : -1.0;
+        double complex a1, a2;
+        assert_int_equal(wr_track_discrete_receptance(&td, 0.3, fpp + sgn * 0.1, &a1, NULL, NULL), WR_OK);
+        assert_int_equal(wr_track_discrete_receptance(&td, 0.3, fpp + sgn * 0.01, &a2, NULL, NULL), WR_OK);
+        r[side] = cabs(a2) / cabs(a1);
+    }
+    print_message("lossless band edge at %.4f Hz: ratios %.4f below, %.4f above\n", fpp, r[0], r[1]);
+    assert_true(fabs(r[0] - sqrt(10.0)) < 0.03 * sqrt(10.0));
+    assert_true(fabs(r[1] - sqrt(10.0)) < 0.03 * sqrt(10.0));
 }
 
 static void discrete_tends_to_continuous_as_spacing_shrinks(void **st)
@@ -477,6 +543,7 @@ int main(void)
         cmocka_unit_test(continuous_transfer_receptance_is_even_and_decays),
         cmocka_unit_test(discrete_methods_A_and_B_agree),
         cmocka_unit_test(discrete_quadrature_adapts_and_converges),
+        cmocka_unit_test(discrete_lossless_rail_converges_and_matches_method_A),
         cmocka_unit_test(discrete_tends_to_continuous_as_spacing_shrinks),
         cmocka_unit_test(pinned_pinned_resonance_and_antiresonance_near_model_md_3_4),
         cmocka_unit_test(finite_track_takes_irregular_spacing_and_per_sleeper_supports),

@@ -5,8 +5,9 @@
  * w the rail deflection and F the vertical force, both positive downward. Frequencies f_Hz
  * are in Hz (omega = 2 pi f). Damping of every element is k* = k (1 + i eta) + i omega c,
  * i.e. a hysteretic loss factor eta (the TM 852 default) and/or a viscous coefficient c; set
- * the one you do not want to zero. The rail itself has a loss factor only, applied as
- * E(1 + i eta_r) and G(1 + i eta_r).
+ * the one you do not want to zero. The rail has a loss factor, applied as E(1 + i eta_r) and
+ * G(1 + i eta_r), and optionally a viscous damping c_r per metre (a force c_r dw/dt per
+ * metre, added to the foundation stiffness as i omega c_r).
  *
  * Models:
  *   - continuous: an infinite Timoshenko (default) or Euler-Bernoulli rail on a continuous
@@ -47,9 +48,11 @@ typedef struct wr_rail {
     double A_m2;        /* cross-section area */
     double I_m4;        /* second moment of area, vertical bending */
     double kappa;       /* shear coefficient (Timoshenko only) */
+    double m_kg_m;      /* mass per metre; 0: rho_kg_m3 * A_m2 (rotary inertia stays rho I) */
+    double c_N_s_m2;    /* viscous damping per metre of rail (force c dw/dt per metre), 0 */
 } wr_rail;
 
-/* TM 852 Table 1 rail (UIC60 section, Timoshenko, eta = 0.01). */
+/* TM 852 Table 1 rail (UIC60 section, Timoshenko, eta = 0.01, m_kg_m = c_N_s_m2 = 0). */
 void wr_rail_default(wr_rail *rail);
 
 /* A named section: "TM852" (Table 1), "UIC60", "60E1", "UIC54", "54E1" (case-insensitive).
@@ -165,6 +168,9 @@ int wr_track_model_check(const wr_track_model *tm, wr_error *err);
 int wr_track_receptance(const wr_track_model *tm, double f_Hz, double complex *alpha_m_N,
                         wr_error *err);
 
+/* The receptance at n given frequencies f_Hz (n >= 1, any order). */
+int wr_track_sample(const wr_track_model *tm, int n, const double *f_Hz,
+                    double complex *alpha_m_N, wr_error *err);
 /* n log-spaced points fmin..fmax (both included, n >= 2) and the receptance there. */
 int wr_track_sample_log(const wr_track_model *tm, double fmin_Hz, double fmax_Hz, int n,
                         double *f_Hz, double complex *alpha_m_N, wr_error *err);
@@ -173,6 +179,15 @@ int wr_track_sample_log(const wr_track_model *tm, double fmin_Hz, double fmax_Hz
 int wr_track_sample_bands(const wr_track_model *tm, double fmin_Hz, double fmax_Hz,
                           int max_points, double *f_Hz, double complex *alpha_m_N, int *count,
                           wr_error *err);
+
+/* ---- frequency lists ---- */
+#define WR_FREQ_LIST_MAX 1000000    /* rows */
+#define WR_FREQ_LIST_LINE_MAX 4096  /* bytes per line */
+/* CSV with a header row holding a column f_Hz (other columns ignored), then frequencies in
+ * Hz, finite, > 0, strictly increasing. *f_Hz is allocated (the caller frees it), *n >= 1.
+ * WR_EIO if unreadable; WR_EFORMAT naming path:line otherwise (also for a line over
+ * WR_FREQ_LIST_LINE_MAX bytes or more than WR_FREQ_LIST_MAX rows). */
+int wr_freq_list_load_csv(const char *path, double **f_Hz, int *n, wr_error *err);
 
 /* ---- measured receptance ---- */
 typedef struct wr_receptance {

@@ -12,25 +12,38 @@
  * Symbols: d sleeper spacing (m), 0 <= x_F < d force position (m), K_s(omega) support
  * stiffness (N/m), c_j (m/N), k_j (1/m).
  *
- * Quadrature: the integrand is even and 2 pi-periodic, so the trapezoid rule on [0, pi]
- * converges geometrically, at a rate set by the distance of its nearest complex singularity
- * from the real axis. The singularities nearest the axis are those of Phi and G at
- * theta = +-k_j d, distance |Im k_j| d, which is tiny for the lightly damped propagating
- * free-rail wave at low frequency (peak width ~ 1e-3 rad at 50 Hz). Rule:
- *   1. start with WR_Q_MIN_INTERVALS intervals, raised (by doubling) until the spacing pi/M
- *      is at most |Im k_j| d / WR_Q_POINTS_PER_WIDTH for every propagating wave j
- *      (|Im k_j| < |Re k_j|): with h <= w/4 the trapezoid error is ~ exp(-2 pi w/h) < 1e-10;
- *   2. then double M (reusing every earlier point) until two successive doublings both
- *      change alpha by at most rel_tol |alpha|;
- *   3. beyond max_q_points: WR_ECONVERGE.
+ * Singularity subtraction: the integrand I(th) = Phi(th) Phi(-th) / (1 + K_s G(th)) has a
+ * simple pole at each free-rail pole u = e^{i th} = z_j (and, I being even, at u = 1/z_j),
+ * with residue c_j z_j / K_s in u whatever x_F (Phi and G have simple poles there with
+ * residues c_j e^{+-i k_j x_F} z_j and c_j z_j). The periodic function
+ *   S_j(th)  = (c_j / K_s) [1 / (1 - z_j e^{-i th}) + 1 / (1 - z_j e^{i th})]
+ *            = (c_j + G_j(th)) / K_s,   G_j the j-th term of G,
+ * has the same poles and residues, and its mean over a period is 2 c_j / K_s (|z_j| < 1;
+ * also the limit |z_j| -> 1 from inside, which is the lossless rail's limit eta_r -> 0+).
+ * With g(0) = sum_j c_j this gives
+ *   alpha    = -g(0) - K_s (1/2pi) int_{-pi}^{pi} [I(th) - sum_j S_j(th)] dth,
+ * whose integrand is analytic near the real axis even for a lossless rail (eta_r = 0, where
+ * the free-rail poles lie on the axis and the unsubtracted integral has no convergent
+ * quadrature). What remains is the pole of the supported rail's own Bloch wave, 1 + K_s G = 0,
+ * whose distance from the axis is set by the support damping.
+ *
+ * Quadrature: the subtracted integrand is even and 2 pi-periodic, so the trapezoid rule on
+ * [0, pi] converges geometrically, at a rate set by the distance of its nearest complex
+ * singularity from the real axis. Rule:
+ *   1. start with WR_Q_MIN_INTERVALS intervals on [0, pi];
+ *   2. double M (reusing every earlier point) until two successive doublings both change
+ *      alpha by at most rel_tol |alpha|;
+ *   3. beyond max_q_points: WR_ECONVERGE (undamped supports, or a support resonance so
+ *      sharp that the Bloch pole nearly touches the axis).
+ * Special case: K_s = 0 (a support with no stiffness at this frequency) is the free rail,
+ * alpha = g(0).
  */
 #include <math.h>
 
 #include "track/track_internal.h"
 
 #define WR_TWO_PI 6.283185307179586476925286766559
-#define WR_Q_MIN_INTERVALS 64     /* first trapezoid level on [0, pi] */
-#define WR_Q_POINTS_PER_WIDTH 4.0 /* points per singularity distance |Im k| d */
+#define WR_Q_MIN_INTERVALS 64 /* first trapezoid level on [0, pi] */
 
 void wr_track_discrete_default(wr_track_discrete *td)
 {
@@ -61,19 +74,20 @@ typedef struct periodic_ctx {
     double complex Ks;
 } periodic_ctx;
 
+/* I(th) - sum_j S_j(th) of the opening block. */
 static double complex integrand(const periodic_ctx *p, double theta)
 {
     double complex e = cexp(WR_I * theta), ec = conj(e);
-    double cth = cos(theta);
-    double complex phi_p = 0.0, phi_m = 0.0, G = 0.0;
+    double complex phi_p = 0.0, phi_m = 0.0, G = 0.0, S = 0.0;
     for (int j = 0; j < 2; j++) {
         double complex z = p->z[j];
         double complex a = 1.0 - z * ec, b = 1.0 - z * e;
         phi_p += p->c[j] * (p->ep[j] * z * ec / a + p->em[j] / b);
         phi_m += p->c[j] * (p->ep[j] * z * e / b + p->em[j] / a);
-        G += p->c[j] * (1.0 - z * z) / (1.0 - 2.0 * z * cth + z * z);
+        G += p->c[j] * (1.0 - z * z) / (a * b);
+        S += p->c[j] * (1.0 / a + 1.0 / b);
     }
-    return phi_p * phi_m / (1.0 + p->Ks * G);
+    return phi_p * phi_m / (1.0 + p->Ks * G) - S / p->Ks;
 }
 
 int wr_track_discrete_receptance(const wr_track_discrete *td, double x_m, double f_Hz,
@@ -97,42 +111,38 @@ int wr_track_discrete_receptance(const wr_track_discrete *td, double x_m, double
         return rc;
     periodic_ctx p;
     p.Ks = wr_support_stiffness(&td->support, f_Hz);
-    long M = WR_Q_MIN_INTERVALS;
+    double complex g0 = wr_rail_waves_eval(&w, 0.0);
+    if (p.Ks == 0.0) { /* no support at this frequency: the free rail */
+        *alpha_m_N = g0;
+        if (q_points)
+            *q_points = 0;
+        return WR_OK;
+    }
     for (int j = 0; j < 2; j++) {
         p.c[j] = w.c[j];
         p.z[j] = cexp(-WR_I * w.k[j] * d);
         p.ep[j] = cexp(WR_I * w.k[j] * xF);
         p.em[j] = cexp(-WR_I * w.k[j] * xF);
-        double width = fabs(cimag(w.k[j])) * d;
-        if (fabs(cimag(w.k[j])) < fabs(creal(w.k[j])) && width > 0.0) {
-            while ((double)M * width < M_PI * WR_Q_POINTS_PER_WIDTH && M < td->max_q_points)
-                M *= 2;
-        }
     }
-    if (M >= td->max_q_points)
-        return wr_error_set(err, WR_ECONVERGE,
-                            "discrete track at %g Hz: the integrand's peak (width %g rad) needs "
-                            "more than max_q_points = %d quadrature points",
-                            f_Hz, fabs(cimag(w.k[0])) * d, td->max_q_points);
 
     /* First level: M intervals on [0, pi]. */
+    long M = WR_Q_MIN_INTERVALS;
     double complex ends = 0.5 * (integrand(&p, 0.0) + integrand(&p, M_PI));
     double complex inner = 0.0;
     for (long i = 1; i < M; i++)
         inner += integrand(&p, M_PI * (double)i / (double)M);
-    double complex g0 = wr_rail_waves_eval(&w, 0.0);
-    double complex alpha = g0 - p.Ks * (ends + inner) / (double)M;
+    double complex alpha = -g0 - p.Ks * (ends + inner) / (double)M;
     int agreed = 0;
     while (agreed < 2) {
         if (2 * M > td->max_q_points)
             return wr_error_set(err, WR_ECONVERGE,
                                 "discrete track at %g Hz: quadrature not converged to rel_tol "
-                                "= %g within max_q_points = %d",
+                                "= %g within max_q_points = %d (are the supports undamped?)",
                                 f_Hz, td->rel_tol, td->max_q_points);
         for (long i = 0; i < M; i++)
             inner += integrand(&p, M_PI * (double)(2 * i + 1) / (double)(2 * M));
         M *= 2;
-        double complex next = g0 - p.Ks * (ends + inner) / (double)M;
+        double complex next = -g0 - p.Ks * (ends + inner) / (double)M;
         if (!isfinite(creal(next)) || !isfinite(cimag(next)))
             return wr_error_set(err, WR_ENUMERIC, "discrete track at %g Hz: receptance not "
                                 "finite", f_Hz);

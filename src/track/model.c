@@ -65,6 +65,18 @@ int wr_track_receptance(const wr_track_model *tm, double f_Hz, double complex *a
     return WR_EINVAL; /* unreachable: kind checked above */
 }
 
+int wr_track_sample(const wr_track_model *tm, int n, const double *f_Hz,
+                    double complex *alpha_m_N, wr_error *err)
+{
+    int rc;
+    if (n < 1 || !f_Hz || !alpha_m_N)
+        return wr_error_set(err, WR_EINVAL, "n = %d frequencies: must be >= 1, with arrays", n);
+    for (int i = 0; i < n; i++)
+        if ((rc = wr_track_receptance(tm, f_Hz[i], &alpha_m_N[i], err)))
+            return rc;
+    return WR_OK;
+}
+
 int wr_track_sample_log(const wr_track_model *tm, double fmin_Hz, double fmax_Hz, int n,
                         double *f_Hz, double complex *alpha_m_N, wr_error *err)
 {
@@ -79,12 +91,9 @@ int wr_track_sample_log(const wr_track_model *tm, double fmin_Hz, double fmax_Hz
         return wr_error_set(err, WR_EINVAL, "n = %d points: must be >= 2, with output arrays",
                             n);
     double r = log(fmax_Hz / fmin_Hz);
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n; i++)
         f_Hz[i] = i == n - 1 ? fmax_Hz : fmin_Hz * exp(r * (double)i / (double)(n - 1));
-        if ((rc = wr_track_receptance(tm, f_Hz[i], &alpha_m_N[i], err)))
-            return rc;
-    }
-    return WR_OK;
+    return wr_track_sample(tm, n, f_Hz, alpha_m_N, err);
 }
 
 int wr_track_sample_bands(const wr_track_model *tm, double fmin_Hz, double fmax_Hz,

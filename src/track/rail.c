@@ -2,7 +2,8 @@
  * Rail sections, supports and the continuously supported rail (model.md 2; docs/track.md).
  *
  * Symbols (SI): E, G (Pa), rho (kg/m^3), A (m^2), I (m^4), kappa (-), eta_r (-);
- * EI = E(1 + i eta_r) I (N m^2), kGA = kappa G(1 + i eta_r) A (N), rhoA (kg/m), rhoI (kg m);
+ * EI = E(1 + i eta_r) I (N m^2), kGA = kappa G(1 + i eta_r) A (N), rhoA (kg/m: rho A, or the
+ * given mass per metre m_kg_m), rhoI (kg m), c_r rail viscous damping per metre (N s/m^2);
  * s(omega): foundation stiffness per metre (N/m^2); omega = 2 pi f (rad/s);
  * q = k^2 (1/m^2), k_j wavenumbers (1/m) with Im k_j < 0 (waves exp(i(omega t - k x)) that
  * decay for x > 0).
@@ -26,6 +27,8 @@ void wr_rail_default(wr_rail *rail)
     rail->A_m2 = 7.69e-3;
     rail->I_m4 = 30.55e-6;
     rail->kappa = 0.4;
+    rail->m_kg_m = 0.0;
+    rail->c_N_s_m2 = 0.0;
 }
 
 /* Section library. A and I (vertical bending, about the horizontal axis):
@@ -87,7 +90,9 @@ int wr_rail_check(const wr_rail *rail, wr_error *err)
         (rc = wr_check_positive(err, "rail rho_kg_m3", rail->rho_kg_m3, "kg/m^3")) ||
         (rc = wr_check_positive(err, "rail A_m2", rail->A_m2, "m^2")) ||
         (rc = wr_check_positive(err, "rail I_m4", rail->I_m4, "m^4")) ||
-        (rc = wr_check_nonnegative(err, "rail eta", rail->eta, "(loss factor)")))
+        (rc = wr_check_nonnegative(err, "rail eta", rail->eta, "(loss factor)")) ||
+        (rc = wr_check_nonnegative(err, "rail m_kg_m", rail->m_kg_m, "kg/m")) ||
+        (rc = wr_check_nonnegative(err, "rail c_N_s_m2", rail->c_N_s_m2, "N s/m^2")))
         return rc;
     if (rail->beam == WR_BEAM_TIMOSHENKO &&
         ((rc = wr_check_positive(err, "rail G_Pa", rail->G_Pa, "Pa")) ||
@@ -106,7 +111,8 @@ int wr_rail_pinned_pinned_Hz(const wr_rail *rail, double d_m, double *f_Hz, wr_e
         return rc;
     if (!f_Hz)
         return wr_error_set(err, WR_EINVAL, "f_Hz must not be NULL");
-    double k = M_PI / d_m, EI = rail->E_Pa * rail->I_m4, rhoA = rail->rho_kg_m3 * rail->A_m2;
+    double k = M_PI / d_m, EI = rail->E_Pa * rail->I_m4;
+    double rhoA = rail->m_kg_m > 0.0 ? rail->m_kg_m : rail->rho_kg_m3 * rail->A_m2;
     double w2;
     if (rail->beam == WR_BEAM_EULER_BERNOULLI) {
         w2 = k * k * k * k * EI / rhoA;
@@ -268,8 +274,9 @@ void wr_beam_coef_from_rail(const wr_rail *r, wr_beam_coef *bc)
     bc->timoshenko = r->beam == WR_BEAM_TIMOSHENKO;
     bc->EI = r->E_Pa * (1.0 + WR_I * r->eta) * r->I_m4;
     bc->kGA = r->kappa * r->G_Pa * (1.0 + WR_I * r->eta) * r->A_m2;
-    bc->rhoA = r->rho_kg_m3 * r->A_m2;
+    bc->rhoA = r->m_kg_m > 0.0 ? r->m_kg_m : r->rho_kg_m3 * r->A_m2;
     bc->rhoI = r->rho_kg_m3 * r->I_m4;
+    bc->c = r->c_N_s_m2;
 }
 
 /* The root of k^2 = q with Im k < 0; for a lossless real q > 0, Re k > 0. */
@@ -290,8 +297,9 @@ int wr_rail_waves_compute(const wr_beam_coef *bc, double omega, double complex s
      *                                        - (EI q2 + kGA - R) e^{-i k2|x|} / k2 ].
      * Euler-Bernoulli (model.md 2.5): k1^4 = -D / EI, k1 the root with Re > 0, Im < 0,
      *   k2 = -i k1, alpha(x) = -i/(2 EI (q1 - q2)) [e^{-ik1|x|}/k1 - e^{-ik2|x|}/k2].
-     * The quadratic is solved without cancellation (q1 = t/a, q2 = c/t). */
-    double complex D = s - bc->rhoA * omega * omega;
+     * The quadratic is solved without cancellation (q1 = t/a, q2 = c/t). The rail's viscous
+     * damping per metre c_r enters as part of the foundation: s -> s + i omega c_r. */
+    double complex D = s + WR_I * omega * bc->c - bc->rhoA * omega * omega;
     double complex q1, q2, n1, n2, den;
     if (bc->timoshenko) {
         double R = bc->rhoI * omega * omega;

@@ -15,11 +15,12 @@
 #define WR_I CMPLX(0.0, 1.0)
 
 /* Complex beam coefficients: EI = E(1 + i eta) I (N m^2), kGA = kappa G(1 + i eta) A (N),
- * rhoA (kg/m), rhoI (kg m). timoshenko = 0 ignores kGA and rhoI. */
+ * rhoA (kg/m), rhoI (kg m), c rail viscous damping per metre (N s/m^2). timoshenko = 0
+ * ignores kGA and rhoI. */
 typedef struct wr_beam_coef {
     int timoshenko;
     double complex EI, kGA;
-    double rhoA, rhoI;
+    double rhoA, rhoI, c;
 } wr_beam_coef;
 
 /* Wavenumbers k_j (1/m, Im k_j < 0) and amplitudes c_j (m/N). */
