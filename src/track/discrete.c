@@ -25,7 +25,13 @@
  * whose integrand is analytic near the real axis even for a lossless rail (eta_r = 0, where
  * the free-rail poles lie on the axis and the unsubtracted integral has no convergent
  * quadrature). What remains is the pole of the supported rail's own Bloch wave, 1 + K_s G = 0,
- * whose distance from the axis is set by the support damping.
+ * whose distance from the axis is set by the support damping. Numerically, G_j and S_j are
+ * formed from the same computed factors a = 1 - z_j e^{-i th}, b = 1 - z_j e^{i th}
+ * (G_j = c_j (1 - z_j^2)/(a b), S_j = (c_j/K_s)(1/a + 1/b)), so that the rounding of the pole
+ * position cancels between I and S_j; the Poisson-kernel form of G stalls near 1e-8.
+ * Valid range: any damping of rail and supports with K_s(omega) != 0 and damped supports;
+ * a lossless rail has an undamped pinned-pinned band edge (|alpha| ~ |f - f_pp|^-1/2 at
+ * mid-span), resolved with more points as f approaches f_pp.
  *
  * Quadrature: the subtracted integrand is even and 2 pi-periodic, so the trapezoid rule on
  * [0, pi] converges geometrically, at a rate set by the distance of its nearest complex
