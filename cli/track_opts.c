@@ -409,7 +409,13 @@ int wr_cli_track_fit(const wr_cli_track_opts *t, int discrete, int npts, const d
     wr_fit_params fp;
     wr_fit_params_default(&fp);
     const char *method = t->fit_method ? t->fit_method : (discrete ? "vf" : "invfreqs");
-    fp.method = !strcmp(method, "vf") ? WR_FIT_VECTOR : WR_FIT_INVFREQS;
+    if (!strcmp(method, "vector")) method = "vf";
+    if (!strcmp(method, "vf")) fp.method = WR_FIT_VECTOR;
+    else if (!strcmp(method, "invfreqs")) fp.method = WR_FIT_INVFREQS;
+    else {
+        wr_cli_error(cmd, "--method %s: unknown (invfreqs or vf)", method);
+        return WR_EXIT_USAGE;
+    }
     fp.n = t->fit_den > 0 ? t->fit_den : (discrete ? 16 : 4);
     fp.m = t->fit_num >= 0 ? t->fit_num : fp.n - 1;
     if (method_used) *method_used = method;

@@ -119,6 +119,14 @@ assert b["track_model"]["foundation_per_metre"]["pad_stiffness_N_m2"]==1.67e8
 assert abs(b["max_dynamic_force_N"]/a["max_dynamic_force_N"]-1)>0.01, (a["max_dynamic_force_N"],b["max_dynamic_force_N"])
 PY
 
+expect_fail 1 "--method cubic: unknown" "$W" fit --track continuous --method cubic
+expect_fail 1 "--fit-method cubic: unknown fit method" "$W" params --track continuous --fit-method cubic
+# a case file means what the same options mean on the command line
+printf 'rail = UIC60\npad-stiffness-per-support = 2.4e8\nposition = sleeper\nrail-mass = 65\n' >"$T/c.ini"
+"$W" receptance --track discrete --case "$T/c.ini" --freqs "$F" >"$T/c1.csv" 2>&1
+"$W" receptance --track discrete --rail UIC60 --pad-stiffness-per-support 2.4e8 --position sleeper --rail-mass 65 --freqs "$F" >"$T/c2.csv" 2>&1
+cmp -s "$T/c1.csv" "$T/c2.csv" && ! cmp -s "$T/c1.csv" "$T/base_discrete.csv" && ok || bad "case file track options: $(cat "$T/c1.csv")"
+
 # ---- physics against numbers ----
 # --rail-mass: Euler-Bernoulli rail on pads alone (continuous, one layer) peaks at the cut-on
 # f0 = sqrt(k_p/m')/2pi: 494.60 Hz for m' = rho A = 60.37 kg/m, 349.74 Hz (1/sqrt 2) for 2 rho A.
