@@ -34,6 +34,9 @@ enum {
 #define U_FIT (U_EXACT | U_MEASURED)
 
 #define WR_FINITE_DEFAULT_SUPPORTS 201 /* method A vs B within 2e-4 (docs/track.md) */
+/* A dense N x N complex solve per frequency: 2001 supports are 64 MB and ~1e10 flops per
+ * frequency; method A has converged to ~1e-5 by 401 even for a lossless rail. */
+#define WR_FINITE_MAX_SUPPORTS 2001
 
 typedef struct track_opt {
     const char *name;
@@ -73,7 +76,7 @@ static const track_opt TRACK_OPTS[] = {
     {"ballast-damping-per-support", OPT_DOUBLE, Q_DAMPING, F(sup.C_ballast_N_s_m), "NS/M", "discrete/finite: ballast viscous damping per support", U_SUPPORTS, 0},
     {"sleeper-spacing", OPT_DOUBLE, Q_LENGTH, F(d_m), "M", "sleeper spacing d of the discrete and finite tracks (default 0.6 m)", U_SUPPORTS, 0},
     {"position", OPT_STRING, Q_NUMBER, F(position), "midspan|sleeper|X", "discrete/finite track: force position in the bay (X in m from a sleeper; default midspan)", U_SUPPORTS, 0},
-    {"n-supports", OPT_INT, Q_NUMBER, F(n_supports), "N", "finite track: number of supports, centred on the force (default 201)", U_FINITE, 0},
+    {"n-supports", OPT_INT, Q_NUMBER, F(n_supports), "N", "finite track: number of supports, centred on the force (default 201, at most 2001)", U_FINITE, 0},
     {"fit-method", OPT_STRING, Q_NUMBER, F(fit_method), "invfreqs|vf", "how a receptance is fitted for the time domain (default invfreqs; vf for discrete, finite)", U_FIT, 1},
     {"fit-num", OPT_INT, Q_NUMBER, F(fit_num), "M", "numerator order of the fit (default n - 1)", U_FIT, 1},
     {"fit-den", OPT_INT, Q_NUMBER, F(fit_den), "N", "denominator order of the fit (default 4; discrete, finite 16)", U_FIT, 1},
@@ -367,8 +370,8 @@ int wr_cli_track_exact(const wr_cli_track_opts *t, const char *name, const wr_tf
         /* supports at (i - h) d, i = 0..N-1, h = (N-1)/2 rounded down: centred on the
          * force, which stays in the bay [0, d) at x_m reduced modulo d. */
         int N = t->n_supports;
-        if (N < 1 || N > 20000) {
-            wr_cli_error(cmd, "--n-supports %d: must be 1..20000", N);
+        if (N < 1 || N > WR_FINITE_MAX_SUPPORTS) {
+            wr_cli_error(cmd, "--n-supports %d: must be 1..%d", N, WR_FINITE_MAX_SUPPORTS);
             return WR_EXIT_USAGE;
         }
         double *x = malloc(sizeof(double) * (size_t)N);

@@ -456,6 +456,107 @@ static void receptance_csv_round_trip_and_rejections(void **st)
     assert_int_equal(wr_receptance_save_csv("/nonexistent/dir/x.csv", 3, f, a, &e), WR_EIO);
 }
 
+/* Frequency lists: a column f_Hz anywhere, BOM, CRLF, blank lines; every rejection names
+ * path:line; an endless input stops at the line limit. */
+static void frequency_list_csv_reads_its_column_and_rejects_bad_rows(void **st)
+{
+    (void)st;
+    wr_error e;
+    double *f = NULL;
+    int n = 0;
+    char *p = write_tmp("\xEF\xBB\xBFre_m_N, f_Hz ,x\r\n1,12.5,a\r\n\r\n2,100,b\r\n3,2.5e3\r\n");
+    assert_int_equal(wr_freq_list_load_csv(p, &f, &n, &e), WR_OK);
+    assert_int_equal(n, 3);
+    assert_true(f[0] == 12.5 && f[1] == 100.0 && f[2] == 2500.0);
+    free(f);
+    unlink(p);
+    struct {
+        const char *text, *needle;
+    } bad[] = {
+        {"", "empty file"},
+        {"\n\n", "empty file"},
+        {"f_Hz\n", "no frequencies"},
+        {"freq,re\n1,2\n", ":1: the header has no column f_Hz"},
+        {"f_Hz\n10\nabc\n", ":3: column 1 (f_Hz) is not a number"},
+        {"a,f_Hz\n1\n", ":2: column 2"},
+        {"f_Hz\n10\n10\n", ":3: f_Hz = 10 Hz"},
+        {"f_Hz\n-1\n", ":2:"},
+        {"f_Hz\ninf\n", ":2:"},
+        {"f_Hz\n10 Hz\n", ":2:"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        p = write_tmp(bad[i].text);
+        f = (double *)&e; /* reset to NULL on failure */
+        assert_int_equal(wr_freq_list_load_csv(p, &f, &n, &e), WR_EFORMAT);
+        assert_null(f);
+        if (!strstr(e.msg, bad[i].needle)) print_message("%zu: %s\n", i, e.msg);
+        assert_non_null(strstr(e.msg, bad[i].needle));
+        unlink(p);
+    }
+    assert_int_equal(wr_freq_list_load_csv("/dev/zero", &f, &n, &e), WR_EFORMAT);
+    assert_non_null(strstr(e.msg, "line longer than 4096 bytes"));
+    assert_int_equal(wr_freq_list_load_csv("/nonexistent/f.csv", &f, &n, &e), WR_EIO);
+    assert_int_equal(wr_freq_list_load_csv("/tmp", &f, &n, &e), WR_EIO);
+    assert_int_equal(wr_freq_list_load_csv(NULL, &f, &n, &e), WR_EINVAL);
+}
+
+/* Rail mass per metre and viscous rail damping (issue 8). */
+static void rail_mass_and_viscous_damping_enter_as_stated(void **st)
+{
+    (void)st;
+    wr_rail r;
+    wr_error e;
+    wr_rail_default(&r);
+    r.beam = WR_BEAM_EULER_BERNOULLI;
+    double f1, f2;
+    /* Euler-Bernoulli pinned-pinned w = (pi/d)^2 sqrt(EI/m'): twice the mass, 1/sqrt 2 */
+    assert_int_equal(wr_rail_pinned_pinned_Hz(&r, 0.6, &f1, NULL), WR_OK);
+    r.m_kg_m = 2.0 * r.rho_kg_m3 * r.A_m2;
+    assert_int_equal(wr_rail_pinned_pinned_Hz(&r, 0.6, &f2, NULL), WR_OK);
+    assert_true(fabs(f2 / f1 - M_SQRT1_2) < 1e-14);
+    /* the continuous track on pads alone: rail damping c_r is the pad's viscous term */
+    wr_track_continuous a, b;
+    wr_track_continuous_default(&a);
+    a.foundation.layers = 1;
+    b = a;
+    a.rail.c_N_s_m2 = 3.7e4;
+    b.foundation.c_pad_N_s_m2 = 3.7e4;
+    const double f[] = {1.0, 80.0, 549.0, 2385.0};
+    for (int i = 0; i < 4; i++) {
+        double complex x, y;
+        assert_int_equal(wr_track_continuous_receptance(&a, 0.0, f[i], &x, NULL), WR_OK);
+        assert_int_equal(wr_track_continuous_receptance(&b, 0.0, f[i], &y, NULL), WR_OK);
+        assert_true(rel(x, y) < 1e-13);
+    }
+    /* m_kg_m = rho A is the default exactly; negative values are refused by name */
+    wr_track_discrete td, tm;
+    wr_track_discrete_default(&td);
+    tm = td;
+    tm.rail.m_kg_m = td.rail.rho_kg_m3 * td.rail.A_m2;
+    double complex x, y;
+    assert_int_equal(wr_track_discrete_receptance(&td, 0.3, 700.0, &x, NULL, NULL), WR_OK);
+    assert_int_equal(wr_track_discrete_receptance(&tm, 0.3, 700.0, &y, NULL, NULL), WR_OK);
+    assert_true(x == y);
+    wr_rail_default(&r);
+    r.m_kg_m = -1.0;
+    assert_int_equal(wr_rail_check(&r, &e), WR_EINVAL);
+    assert_non_null(strstr(e.msg, "m_kg_m"));
+    wr_rail_default(&r);
+    r.c_N_s_m2 = -1.0;
+    assert_int_equal(wr_rail_check(&r, &e), WR_EINVAL);
+    assert_non_null(strstr(e.msg, "c_N_s_m2"));
+    /* wr_track_sample is wr_track_receptance at each frequency */
+    wr_track_model m;
+    wr_track_model_default(&m, WR_TRACK_DISCRETE);
+    double complex h[4];
+    assert_int_equal(wr_track_sample(&m, 4, f, h, NULL), WR_OK);
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(wr_track_receptance(&m, f[i], &x, NULL), WR_OK);
+        assert_true(h[i] == x);
+    }
+    assert_int_equal(wr_track_sample(&m, 0, f, h, &e), WR_EINVAL);
+}
+
 static void invalid_parameters_are_rejected_with_named_messages(void **st)
 {
     (void)st;
@@ -544,6 +645,8 @@ int main(void)
         cmocka_unit_test(discrete_methods_A_and_B_agree),
         cmocka_unit_test(discrete_quadrature_adapts_and_converges),
         cmocka_unit_test(discrete_lossless_rail_converges_and_matches_method_A),
+        cmocka_unit_test(frequency_list_csv_reads_its_column_and_rejects_bad_rows),
+        cmocka_unit_test(rail_mass_and_viscous_damping_enter_as_stated),
         cmocka_unit_test(discrete_tends_to_continuous_as_spacing_shrinks),
         cmocka_unit_test(pinned_pinned_resonance_and_antiresonance_near_model_md_3_4),
         cmocka_unit_test(finite_track_takes_irregular_spacing_and_per_sleeper_supports),
