@@ -143,9 +143,9 @@ int wr_cli_receptance(int argc, char **argv)
             wr_cli_error(cmd.name, "--track-a and --track-b go together");
             return WR_EXIT_USAGE;
         }
-        if (ta.n > WR_TF_MAX_ORDER || tb.n > WR_TF_MAX_ORDER + 1) {
-            wr_cli_error(cmd.name, "--track-a/-b: %d and %d coefficients, at most %d and %d",
-                         ta.n, tb.n, WR_TF_MAX_ORDER, WR_TF_MAX_ORDER + 1);
+        if (ta.n > WR_TF_MAX_ORDER || tb.n > WR_TF_MAX_ORDER) {
+            wr_cli_error(cmd.name, "--track-a/-b: %d and %d coefficients, at most %d each",
+                         ta.n, tb.n, WR_TF_MAX_ORDER);
             return WR_EXIT_USAGE;
         }
         memset(&tf, 0, sizeof tf);

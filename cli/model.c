@@ -65,11 +65,10 @@ static int build_tf(wr_cli_model *m, const char *cmd)
         wr_tf t2;
         wr_tf_table2(&t2);
         m->tf = t2;
-        if (m->track_a.n > WR_TF_MAX_ORDER || m->track_b.n > WR_TF_MAX_ORDER + 1) {
-            wr_cli_error(cmd, "--track-%s: %d coefficients, at most %d",
-                         m->track_a.n > WR_TF_MAX_ORDER ? "a" : "b",
-                         m->track_a.n > WR_TF_MAX_ORDER ? m->track_a.n : m->track_b.n,
-                         m->track_a.n > WR_TF_MAX_ORDER ? WR_TF_MAX_ORDER : WR_TF_MAX_ORDER + 1);
+        if (m->track_a.n > WR_TF_MAX_ORDER || m->track_b.n > WR_TF_MAX_ORDER) {
+            int a = m->track_a.n > WR_TF_MAX_ORDER;
+            wr_cli_error(cmd, "--track-%s: %d coefficients, at most %d", a ? "a" : "b",
+                         a ? m->track_a.n : m->track_b.n, WR_TF_MAX_ORDER);
             return WR_EXIT_USAGE;
         }
         if (m->track_a.n) {

@@ -91,6 +91,10 @@ expect_fail 1 "--fit-den is a parameter of --track continuous, discrete, finite 
 expect_fail 1 "--fit-points is a parameter" "$W" params --track "$T/meas.csv" --fit-points 100
 expect_fail 1 "--pad-stiffness is a parameter" "$W" params --track "$T/meas.csv" --pad-stiffness 4e8
 expect_fail 1 "--track-b is a parameter of --track mdof; --track continuous" "$W" params --track continuous --track-b 1,2
+b41=$(python3 -c "print(','.join(['1e-9']*41))"); b64=$(python3 -c "print(','.join(['1e-9']*64))")
+expect_fail 1 "--track-b: 41 coefficients, at most 40" "$W" params --track-b "$b41"
+expect_fail 1 "--track-b: 64 coefficients, at most 40" "$W" params --track-b "$b64"
+expect_fail 1 "at most 40 each" "$W" receptance --track mdof --track-a 1,2 --track-b "$b41"
 expect_fail 1 "static receptance H(0)" "$W" params --track-b 3.28e-6,1.87e-2,23.6,-3.97e4 # leaked its state space (LeakSanitizer)
 "$W" params --track continuous --json >"$T/p0.json" 2>/dev/null || bad "params continuous"
 for o in "--fit-method vf" "--fit-num 2" "--fit-den 5" "--fit-fmin 40" "--fit-fmax 4000" "--fit-points 200"; do
