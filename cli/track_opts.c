@@ -86,6 +86,7 @@ static const track_opt TRACK_OPTS[] = {
 };
 #undef F
 #define N_TRACK_OPTS (sizeof TRACK_OPTS / sizeof TRACK_OPTS[0])
+_Static_assert(N_TRACK_OPTS <= 64, "wr_cli_track_opts.given holds one bit per track option");
 
 static int opt_index(const char *name)
 {

@@ -36,9 +36,10 @@ SUP_OPTS=("--pad-stiffness-per-support 2e8" "--pad-damping-per-support 6e3"
   "--sleeper-mass-per-support 150" "--ballast-stiffness-per-support 6e7"
   "--ballast-damping-per-support 6e3" "--sleeper-spacing 0.65" "--position sleeper" "--position 0.1")
 for o in "${RAIL_OPTS[@]}" "${FDN_OPTS[@]}"; do
-  for tr in continuous discrete finite; do row $tr changes $o; done
+  for tr in continuous discrete; do row $tr changes $o; done
   row mdof "refused:--track mdof does not use it" $o
 done
+for o in "${FDN_OPTS[@]}" "--rail 60E1" "--rail-mass 65" "--beam euler"; do row finite changes $o; done # the rail shares the discrete path
 for o in "${SUP_OPTS[@]}"; do
   row discrete changes $o; row finite changes $o
   row continuous "refused:parameter of --track discrete or finite; --track continuous does not use it" $o
