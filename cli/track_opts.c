@@ -46,43 +46,45 @@ typedef struct track_opt {
     const char *arg, *help;
     int uses;
     int fit;          /* a fitting option (added only with_fit) */
+    char check;       /* doubles: 'P' finite > 0, 'N' finite >= 0; ints: lo..hi; 0: none */
+    int lo, hi;
 } track_opt;
 
 #define F(field) offsetof(wr_cli_track_opts, field)
 static const track_opt TRACK_OPTS[] = {
-    {"rail", OPT_STRING, Q_NUMBER, F(rail), "NAME", "rail section: TM852 (Table 1, default), UIC60, 60E1, UIC54 or 54E1 (each its own A and I; EN/UIC values as commonly quoted, not checked against the standards: docs/track.md)", U_EXACT, 0},
-    {"beam", OPT_STRING, Q_NUMBER, F(beam), "timoshenko|euler", "rail beam theory (default timoshenko)", U_EXACT, 0},
-    {"rail-E", OPT_DOUBLE, Q_NUMBER, F(rail_set.E_Pa), "PA", "rail Young's modulus, overriding --rail (default 2.1e11 Pa)", U_EXACT, 0},
-    {"rail-G", OPT_DOUBLE, Q_NUMBER, F(rail_set.G_Pa), "PA", "rail shear modulus, Timoshenko only (default 0.77e11 Pa TM852, 0.81e11 Pa others)", U_EXACT, 0},
-    {"rail-density", OPT_DOUBLE, Q_NUMBER, F(rail_set.rho_kg_m3), "KG/M3", "rail density (default 7850 kg/m^3)", U_EXACT, 0},
-    {"rail-area", OPT_DOUBLE, Q_NUMBER, F(rail_set.A_m2), "M2", "rail cross-section area, overriding --rail (TM852 7.69e-3 m^2)", U_EXACT, 0},
-    {"rail-I", OPT_DOUBLE, Q_NUMBER, F(rail_set.I_m4), "M4", "rail second moment of area, vertical bending (TM852 30.55e-6 m^4)", U_EXACT, 0},
-    {"rail-shear-coefficient", OPT_DOUBLE, Q_NUMBER, F(rail_set.kappa), "K", "rail shear coefficient kappa, Timoshenko only (default 0.4)", U_EXACT, 0},
-    {"rail-mass", OPT_DOUBLE, Q_MASS_PM, F(rail_set.m_kg_m), "KG/M", "rail mass per metre when it is not density x area (default density x area)", U_EXACT, 0},
-    {"rail-loss-factor", OPT_DOUBLE, Q_NUMBER, F(rail_set.eta), "ETA", "rail loss factor (default 0.01; 0 allowed)", U_EXACT, 0},
-    {"rail-damping", OPT_DOUBLE, Q_DAMP_PM, F(rail_set.c_N_s_m2), "NS/M2", "rail viscous damping per metre, beside the loss factor (default 0)", U_EXACT, 0},
-    {"supports", OPT_INT, Q_NUMBER, F(layers), "1|2", "support layers: 2 = pad-sleeper-ballast (default), 1 = pad on rigid base", U_EXACT, 0},
-    {"pad-stiffness", OPT_DOUBLE, Q_STIFF_PM, F(fdn.k_pad_N_m2), "N/m2", "pad stiffness per metre (default 5.83e8 N/m^2)", U_EXACT, 0},
-    {"pad-loss-factor", OPT_DOUBLE, Q_NUMBER, F(fdn.eta_pad), "ETA", "pad loss factor (default 0.25)", U_EXACT, 0},
-    {"pad-damping", OPT_DOUBLE, Q_DAMP_PM, F(fdn.c_pad_N_s_m2), "Ns/m2", "pad viscous damping per metre (default 0)", U_EXACT, 0},
-    {"sleeper-mass", OPT_DOUBLE, Q_MASS_PM, F(fdn.m_sleeper_kg_m), "KG/M", "sleeper mass per metre of rail (default 270 kg/m)", U_EXACT, 0},
-    {"ballast-stiffness", OPT_DOUBLE, Q_STIFF_PM, F(fdn.k_ballast_N_m2), "N/m2", "ballast stiffness per metre (default 8.33e7 N/m^2)", U_EXACT, 0},
-    {"ballast-loss-factor", OPT_DOUBLE, Q_NUMBER, F(fdn.eta_ballast), "ETA", "ballast loss factor (default 1.0)", U_EXACT, 0},
-    {"ballast-damping", OPT_DOUBLE, Q_DAMP_PM, F(fdn.c_ballast_N_s_m2), "Ns/m2", "ballast viscous damping per metre (default 0)", U_EXACT, 0},
-    {"pad-stiffness-per-support", OPT_DOUBLE, Q_STIFFNESS, F(sup.K_pad_N_m), "N/M", "discrete/finite: pad stiffness per support, instead of --pad-stiffness x spacing", U_SUPPORTS, 0},
-    {"pad-damping-per-support", OPT_DOUBLE, Q_DAMPING, F(sup.C_pad_N_s_m), "NS/M", "discrete/finite: pad viscous damping per support", U_SUPPORTS, 0},
-    {"sleeper-mass-per-support", OPT_DOUBLE, Q_MASS, F(sup.M_sleeper_kg), "KG", "discrete/finite: sleeper mass per support (half sleeper for one rail)", U_SUPPORTS, 0},
-    {"ballast-stiffness-per-support", OPT_DOUBLE, Q_STIFFNESS, F(sup.K_ballast_N_m), "N/M", "discrete/finite: ballast stiffness per support", U_SUPPORTS, 0},
-    {"ballast-damping-per-support", OPT_DOUBLE, Q_DAMPING, F(sup.C_ballast_N_s_m), "NS/M", "discrete/finite: ballast viscous damping per support", U_SUPPORTS, 0},
-    {"sleeper-spacing", OPT_DOUBLE, Q_LENGTH, F(d_m), "M", "sleeper spacing d of the discrete and finite tracks (default 0.6 m)", U_SUPPORTS, 0},
-    {"position", OPT_STRING, Q_NUMBER, F(position), "midspan|sleeper|X", "discrete/finite track: force position in the bay (X in m from a sleeper; default midspan)", U_SUPPORTS, 0},
-    {"n-supports", OPT_INT, Q_NUMBER, F(n_supports), "N", "finite track: number of supports, centred on the force (default 201, at most 2001)", U_FINITE, 0},
-    {"fit-method", OPT_STRING, Q_NUMBER, F(fit_method), "invfreqs|vf", "how a receptance is fitted for the time domain (default invfreqs; vf for discrete, finite)", U_FIT, 1},
-    {"fit-num", OPT_INT, Q_NUMBER, F(fit_num), "M", "numerator order of the fit (default n - 1)", U_FIT, 1},
-    {"fit-den", OPT_INT, Q_NUMBER, F(fit_den), "N", "denominator order of the fit (default 4; discrete, finite 16)", U_FIT, 1},
-    {"fit-fmin", OPT_DOUBLE, Q_FREQ, F(fit_fmin_Hz), "HZ", "lowest fitted frequency (default 50 Hz)", U_FIT, 1},
-    {"fit-fmax", OPT_DOUBLE, Q_FREQ, F(fit_fmax_Hz), "HZ", "highest fitted frequency (default 5000 Hz)", U_FIT, 1},
-    {"fit-points", OPT_INT, Q_NUMBER, F(fit_points), "N", "log-spaced points fitted (default 300; a measured CSV is fitted at its own points)", U_EXACT, 1},
+    {"rail", OPT_STRING, Q_NUMBER, F(rail), "NAME", "rail section: TM852 (Table 1, default), UIC60, 60E1, UIC54 or 54E1 (each its own A and I; EN/UIC values as commonly quoted, not checked against the standards: docs/track.md)", U_EXACT, 0, 0, 0, 0},
+    {"beam", OPT_STRING, Q_NUMBER, F(beam), "timoshenko|euler", "rail beam theory (default timoshenko)", U_EXACT, 0, 0, 0, 0},
+    {"rail-E", OPT_DOUBLE, Q_NUMBER, F(rail_set.E_Pa), "PA", "rail Young's modulus, overriding --rail (default 2.1e11 Pa)", U_EXACT, 0, 'P', 0, 0},
+    {"rail-G", OPT_DOUBLE, Q_NUMBER, F(rail_set.G_Pa), "PA", "rail shear modulus, Timoshenko only (default 0.77e11 Pa TM852, 0.81e11 Pa others)", U_EXACT, 0, 'P', 0, 0},
+    {"rail-density", OPT_DOUBLE, Q_NUMBER, F(rail_set.rho_kg_m3), "KG/M3", "rail density (default 7850 kg/m^3)", U_EXACT, 0, 'P', 0, 0},
+    {"rail-area", OPT_DOUBLE, Q_NUMBER, F(rail_set.A_m2), "M2", "rail cross-section area, overriding --rail (TM852 7.69e-3 m^2)", U_EXACT, 0, 'P', 0, 0},
+    {"rail-I", OPT_DOUBLE, Q_NUMBER, F(rail_set.I_m4), "M4", "rail second moment of area, vertical bending (TM852 30.55e-6 m^4)", U_EXACT, 0, 'P', 0, 0},
+    {"rail-shear-coefficient", OPT_DOUBLE, Q_NUMBER, F(rail_set.kappa), "K", "rail shear coefficient kappa, Timoshenko only (default 0.4)", U_EXACT, 0, 'P', 0, 0},
+    {"rail-mass", OPT_DOUBLE, Q_MASS_PM, F(rail_set.m_kg_m), "KG/M", "rail mass per metre when it is not density x area (default density x area)", U_EXACT, 0, 'P', 0, 0},
+    {"rail-loss-factor", OPT_DOUBLE, Q_NUMBER, F(rail_set.eta), "ETA", "rail loss factor (default 0.01; 0 allowed)", U_EXACT, 0, 'N', 0, 0},
+    {"rail-damping", OPT_DOUBLE, Q_DAMP_PM, F(rail_set.c_N_s_m2), "NS/M2", "rail viscous damping per metre, beside the loss factor (default 0)", U_EXACT, 0, 'N', 0, 0},
+    {"supports", OPT_INT, Q_NUMBER, F(layers), "1|2", "support layers: 2 = pad-sleeper-ballast (default), 1 = pad on rigid base", U_EXACT, 0, 'I', 1, 2},
+    {"pad-stiffness", OPT_DOUBLE, Q_STIFF_PM, F(fdn.k_pad_N_m2), "N/m2", "pad stiffness per metre (default 5.83e8 N/m^2)", U_EXACT, 0, 'P', 0, 0},
+    {"pad-loss-factor", OPT_DOUBLE, Q_NUMBER, F(fdn.eta_pad), "ETA", "pad loss factor (default 0.25)", U_EXACT, 0, 'N', 0, 0},
+    {"pad-damping", OPT_DOUBLE, Q_DAMP_PM, F(fdn.c_pad_N_s_m2), "Ns/m2", "pad viscous damping per metre (default 0)", U_EXACT, 0, 'N', 0, 0},
+    {"sleeper-mass", OPT_DOUBLE, Q_MASS_PM, F(fdn.m_sleeper_kg_m), "KG/M", "sleeper mass per metre of rail (default 270 kg/m)", U_EXACT, 0, 'N', 0, 0},
+    {"ballast-stiffness", OPT_DOUBLE, Q_STIFF_PM, F(fdn.k_ballast_N_m2), "N/m2", "ballast stiffness per metre (default 8.33e7 N/m^2)", U_EXACT, 0, 'P', 0, 0},
+    {"ballast-loss-factor", OPT_DOUBLE, Q_NUMBER, F(fdn.eta_ballast), "ETA", "ballast loss factor (default 1.0)", U_EXACT, 0, 'N', 0, 0},
+    {"ballast-damping", OPT_DOUBLE, Q_DAMP_PM, F(fdn.c_ballast_N_s_m2), "Ns/m2", "ballast viscous damping per metre (default 0)", U_EXACT, 0, 'N', 0, 0},
+    {"pad-stiffness-per-support", OPT_DOUBLE, Q_STIFFNESS, F(sup.K_pad_N_m), "N/M", "discrete/finite: pad stiffness per support, instead of --pad-stiffness x spacing", U_SUPPORTS, 0, 'P', 0, 0},
+    {"pad-damping-per-support", OPT_DOUBLE, Q_DAMPING, F(sup.C_pad_N_s_m), "NS/M", "discrete/finite: pad viscous damping per support", U_SUPPORTS, 0, 'N', 0, 0},
+    {"sleeper-mass-per-support", OPT_DOUBLE, Q_MASS, F(sup.M_sleeper_kg), "KG", "discrete/finite: sleeper mass per support (half sleeper for one rail)", U_SUPPORTS, 0, 'N', 0, 0},
+    {"ballast-stiffness-per-support", OPT_DOUBLE, Q_STIFFNESS, F(sup.K_ballast_N_m), "N/M", "discrete/finite: ballast stiffness per support", U_SUPPORTS, 0, 'P', 0, 0},
+    {"ballast-damping-per-support", OPT_DOUBLE, Q_DAMPING, F(sup.C_ballast_N_s_m), "NS/M", "discrete/finite: ballast viscous damping per support", U_SUPPORTS, 0, 'N', 0, 0},
+    {"sleeper-spacing", OPT_DOUBLE, Q_LENGTH, F(d_m), "M", "sleeper spacing d of the discrete and finite tracks (default 0.6 m)", U_SUPPORTS, 0, 'P', 0, 0},
+    {"position", OPT_STRING, Q_NUMBER, F(position), "midspan|sleeper|X", "discrete/finite track: force position in the bay (X in m from a sleeper; default midspan)", U_SUPPORTS, 0, 0, 0, 0},
+    {"n-supports", OPT_INT, Q_NUMBER, F(n_supports), "N", "finite track: number of supports, centred on the force (default 201, at most 2001)", U_FINITE, 0, 'I', 1, WR_FINITE_MAX_SUPPORTS},
+    {"fit-method", OPT_STRING, Q_NUMBER, F(fit_method), "invfreqs|vf", "how a receptance is fitted for the time domain (default invfreqs; vf for discrete, finite)", U_FIT, 1, 0, 0, 0},
+    {"fit-num", OPT_INT, Q_NUMBER, F(fit_num), "M", "numerator order of the fit (default n - 1)", U_FIT, 1, 'I', 0, WR_TF_MAX_ORDER - 1},
+    {"fit-den", OPT_INT, Q_NUMBER, F(fit_den), "N", "denominator order of the fit (default 4; discrete, finite 16)", U_FIT, 1, 'I', 1, WR_TF_MAX_ORDER},
+    {"fit-fmin", OPT_DOUBLE, Q_FREQ, F(fit_fmin_Hz), "HZ", "lowest fitted frequency (default 50 Hz)", U_FIT, 1, 'P', 0, 0},
+    {"fit-fmax", OPT_DOUBLE, Q_FREQ, F(fit_fmax_Hz), "HZ", "highest fitted frequency (default 5000 Hz)", U_FIT, 1, 'P', 0, 0},
+    {"fit-points", OPT_INT, Q_NUMBER, F(fit_points), "N", "log-spaced points fitted (default 300; a measured CSV is fitted at its own points)", U_EXACT, 1, 'I', 8, 100000},
 };
 #undef F
 #define N_TRACK_OPTS (sizeof TRACK_OPTS / sizeof TRACK_OPTS[0])
@@ -135,11 +137,22 @@ static int apply_track_opt(const wr_opt *o, const char *val, char *msg, size_t n
     const track_opt *d = &TRACK_OPTS[i];
     char *field = (char *)t + d->off;
     if (d->type == OPT_DOUBLE) {
-        if (wr_cli_quantity(val, d->qty, (double *)(void *)field, msg, n)) return -1;
+        double v;
+        if (wr_cli_quantity(val, d->qty, &v, msg, n)) return -1;
+        if (!isfinite(v) || (d->check == 'P' && !(v > 0)) || (d->check == 'N' && !(v >= 0))) {
+            snprintf(msg, n, "must be a finite number %s 0 (%s)", d->check == 'P' ? ">" : ">=",
+                     wr_cli_unit(d->qty));
+            return -1;
+        }
+        *(double *)(void *)field = v;
     } else if (d->type == OPT_INT) {
         double v;
         if (wr_cli_quantity(val, Q_NUMBER, &v, msg, n) || v != floor(v) || fabs(v) > 1e9) {
             snprintf(msg, n, "'%s' is not an integer", val);
+            return -1;
+        }
+        if (v < d->lo || v > d->hi) {
+            snprintf(msg, n, "must be %d..%d", d->lo, d->hi);
             return -1;
         }
         *(int *)(void *)field = (int)v;
@@ -282,13 +295,7 @@ static int build_rail(const wr_cli_track_opts *t, wr_rail *rail, const char *cmd
     if (given(t, "rail-shear-coefficient")) rail->kappa = g->kappa;
     if (given(t, "rail-loss-factor")) rail->eta = g->eta;
     if (given(t, "rail-damping")) rail->c_N_s_m2 = g->c_N_s_m2;
-    if (given(t, "rail-mass")) {
-        if (!(g->m_kg_m > 0.0) || !isfinite(g->m_kg_m)) {
-            wr_cli_error(cmd, "--rail-mass %g kg/m: must be a positive mass per metre", g->m_kg_m);
-            return WR_EXIT_USAGE;
-        }
-        rail->m_kg_m = g->m_kg_m;
-    }
+    if (given(t, "rail-mass")) rail->m_kg_m = g->m_kg_m;
     if (wr_rail_check(rail, &err)) {
         wr_cli_error(cmd, "rail: %s", err.msg);
         return WR_EXIT_USAGE;
@@ -312,7 +319,8 @@ static int build_support(const wr_cli_track_opts *t, const wr_foundation *fdn, w
     if (given(t, "ballast-stiffness-per-support")) sup->K_ballast_N_m = t->sup.K_ballast_N_m;
     if (given(t, "ballast-damping-per-support")) sup->C_ballast_N_s_m = t->sup.C_ballast_N_s_m;
     if (wr_support_check(sup, &err)) {
-        wr_cli_error(cmd, "support: %s", err.msg);
+        wr_cli_error(cmd, "support (per-metre values x --sleeper-spacing %g m, or per support): "
+                     "%s", t->d_m, err.msg);
         return WR_EXIT_USAGE;
     }
     return WR_EXIT_OK;

@@ -56,7 +56,7 @@ grep -q "m = 15, n = 16" "$T/fitd" && ok || bad "discrete fit order: $(cat "$T/f
 # bad input
 expect_fail 1 "pad" "$W" receptance --track continuous --pad-stiffness -5e8
 expect_fail 1 "sleeper" "$W" receptance --track discrete --sleeper-mass -270
-expect_fail 1 "sleeper-spacing d = 0 m" "$W" receptance --track discrete --sleeper-spacing 0
+expect_fail 1 "--sleeper-spacing 0: must be a finite number > 0 (m)" "$W" receptance --track discrete --sleeper-spacing 0
 expect_fail 1 "fmin 5000 Hz, --fmax 50 Hz" "$W" receptance --fmin 5000 --fmax 50
 expect_fail 1 "m = 4" "$W" fit --track continuous --num 4 --den 4
 expect_fail 1 "unknown track" "$W" receptance --track wobbly

@@ -80,8 +80,17 @@ expect_fail 1 "line longer than 4096 bytes" "$W" receptance --freqs /dev/zero
 expect_fail 2 "cannot read" "$W" receptance --freqs "$T/"
 expect_fail 1 "--n-supports 2002: must be 1..2001" "$W" receptance --track finite --n-supports 2002
 expect_fail 1 "--n-supports 0: must be 1..2001" "$W" receptance --track finite --n-supports 0
-expect_fail 1 "rail-mass -5 kg/m: must be a positive" "$W" receptance --rail-mass -5
-expect_fail 1 "rail E_Pa" "$W" receptance --rail-E 0
+# each value is checked where it is given, naming the option (command line and case file)
+expect_fail 1 "--rail-mass -5: must be a finite number > 0 (kg/m)" "$W" receptance --rail-mass -5
+expect_fail 1 "--rail-E 0: must be a finite number > 0" "$W" receptance --rail-E 0
+expect_fail 1 "--rail-loss-factor -0.1: must be a finite number >= 0" "$W" receptance --rail-loss-factor -0.1
+expect_fail 1 "--pad-stiffness-per-support inf: must be a finite number > 0 (N/m)" "$W" receptance --track discrete --pad-stiffness-per-support inf
+expect_fail 1 "--supports 3: must be 1..2" "$W" receptance --supports 3
+expect_fail 1 "--fit-den 41: must be 1..40" "$W" params --track continuous --fit-den 41
+expect_fail 1 "--fit-num -3: must be 0..39" "$W" params --track continuous --fit-num -3
+expect_fail 1 "x --sleeper-spacing 1e+300 m" "$W" receptance --track discrete --sleeper-spacing 1e300
+printf 'ballast-damping = -1\n' >"$T/neg.ini"
+expect_fail 1 "ballast-damping = -1: must be a finite number >= 0" "$W" receptance --case "$T/neg.ini"
 
 # simulating commands: the defect as reported, fit options, and what JSON records
 expect_fail 1 "--rail is a parameter of --track continuous, discrete or finite; --track mdof does not use it" \
