@@ -180,13 +180,19 @@ for tr in discrete finite; do
   same "$tr ballast stiffness" --track $tr --ballast-stiffness 1e8 --vs --track $tr --ballast-stiffness-per-support 6e7
   same "$tr ballast damping" --track $tr --ballast-damping 1e4 --vs --track $tr --ballast-damping-per-support 6e3
 done
-# finite track (method A, 201 supports) against the periodic one (method B): 1.3e-5 measured
-python3 - "$T/base_discrete.csv" "$T/base_finite.csv" <<'PY' && ok || bad "finite (201) vs discrete"
+# finite track (method A, 201 supports) against the periodic one (method B), force at mid-span,
+# above a sleeper and at 0.1 m (0.7 m is the same point of the next bay): 1.1e-5 to 1.7e-5 measured
+rec discrete --position sleeper >"$T/ds.csv"; rec finite --position sleeper >"$T/fs.csv"
+rec discrete --position 0.1 >"$T/d1.csv"; rec finite --position 0.7 >"$T/f7.csv"
+for pair in "base_discrete base_finite" "ds fs" "d1 f7"; do
+  set -- $pair
+  python3 - "$T/$1.csv" "$T/$2.csv" <<'PY' && ok || bad "finite (201) vs discrete: $pair"
 import csv,sys
 a,b=(list(csv.DictReader(open(p))) for p in sys.argv[1:3])
 w=max(abs(complex(float(x["re_m_N"]),float(x["im_m_N"]))-complex(float(y["re_m_N"]),float(y["im_m_N"])))/float(x["mag_m_N"]) for x,y in zip(a,b))
 assert len(a)==5 and w<2e-4, w
 PY
+done
 # lossless rail on damped supports converges (it failed "quadrature not converged")
 rec discrete --rail-loss-factor 0 >"$T/l0.csv" 2>"$T/l0.err" && [ "$(wc -l <"$T/l0.csv")" -eq 6 ] && ok || bad "lossless discrete: $(cat "$T/l0.err")"
 # --freqs gives the default grid's own values at its points; a CSV list gives the same
