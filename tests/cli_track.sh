@@ -20,7 +20,7 @@ peak_near "$T/cp" peak 548.8 2 && ok || bad "continuous 549 Hz peak"
 "$W" receptance --track discrete --fmin 20 --fmax 3000 --points 600 --peaks --out "$T/d.csv" 2>"$T/dp" || bad "receptance discrete"
 peak_near "$T/dp" peak 525 5 && ok || bad "discrete 525 Hz peak: $(cat "$T/dp")"
 peak_near "$T/dp" peak 1058 10 && ok || bad "discrete pinned-pinned peak"
-"$W" receptance --track discrete --position sleeper --fmin 800 --fmax 1500 --points 300 --peaks --out /dev/null 2>"$T/sp"
+"$W" receptance --track discrete --position sleeper --fmin 800 --fmax 1500 --points 300 --peaks --out "$T/sp.csv" 2>"$T/sp"
 peak_near "$T/sp" minimum 1095 10 && ok || bad "above-sleeper anti-resonance: $(cat "$T/sp")"
 head -1 "$T/c.csv" | grep -qx 'f_Hz,re_m_N,im_m_N,mag_m_N,phase_deg' && ok || bad "receptance header"
 n=$("$W" receptance --track mdof --thirds --fmin 50 --fmax 5000 | wc -l); [ "$n" -eq 22 ] && ok || bad "--thirds rows $n"
@@ -56,7 +56,7 @@ grep -q "m = 15, n = 16" "$T/fitd" && ok || bad "discrete fit order: $(cat "$T/f
 # bad input
 expect_fail 1 "pad" "$W" receptance --track continuous --pad-stiffness -5e8
 expect_fail 1 "sleeper" "$W" receptance --track discrete --sleeper-mass -270
-expect_fail 1 "sleeper spacing d = 0 m" "$W" receptance --track discrete --sleeper-spacing 0
+expect_fail 1 "--sleeper-spacing 0: must be a finite number > 0 (m)" "$W" receptance --track discrete --sleeper-spacing 0
 expect_fail 1 "fmin 5000 Hz, --fmax 50 Hz" "$W" receptance --fmin 5000 --fmax 50
 expect_fail 1 "m = 4" "$W" fit --track continuous --num 4 --den 4
 expect_fail 1 "unknown track" "$W" receptance --track wobbly
@@ -69,7 +69,7 @@ printf 'f_Hz,re_m_N,im_m_N\n100,abc,-1e-9\n' >"$T/nonnum.csv"
 expect_fail 1 "nonnum.csv:2:" "$W" fit --track "$T/nonnum.csv"
 expect_fail 2 "cannot\|No such" "$W" fit --track "$T/missing.csv"
 
-expect_fail 1 "applies to the discrete track only" "$W" receptance --track continuous --position sleeper
+expect_fail 1 "position is a parameter of --track discrete or finite; --track continuous does not use it" "$W" receptance --track continuous --position sleeper
 expect_fail 1 "not both" "$W" receptance --thirds --points 5
 expect_fail 1 "denominator order must be 1..40" "$W" fit --den 0
 expect_fail 1 "numerator order must be >= 0" "$W" fit --num -2
