@@ -144,9 +144,9 @@ int wr_cli_random(int argc, char **argv)
     const char *cfilter = "none";
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"spectrum", OPT_STRING, Q_NUMBER, &spec, "NAME|FILE.csv", "roughness spectrum to synthesise: a built-in name or a spectrum CSV, or A+B+.. (roughness terms energy-summed, filter terms added in dB)", NULL});
-    wr_opt_add(&s, (wr_opt){"roughness-file", OPT_STRING, Q_NUMBER, &file, "FILE.csv", "roughness series t_s,roughness_m instead of a spectrum", NULL});
+    wr_opt_add(&s, (wr_opt){"roughness-file", OPT_STRING, Q_NUMBER, &file, "FILE.csv", "roughness series instead of a spectrum: time-sampled t_s,roughness_m, or distance-sampled x_m,roughness_m (converted to time at --speed, then required; x uniform within 1e-6, a non-uniform file is refused naming its line); roughness_um for micrometres", NULL});
     wr_opt_add(&s, (wr_opt){"period", OPT_DOUBLE, Q_TIME, &period, "S", "the roughness file is periodic with this period (it must hold whole periods)", NULL});
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed for wavelength-domain spectra (default: the file's)", NULL});
+    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed for wavelength-domain spectra (default: the file's) and distance-sampled roughness files (x_m; required for them, refused for t_s files)", NULL});
     wr_opt_add(&s, (wr_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cfilter, "none|hertz", "average the roughness over the Hertz contact patch at this load (band-averaged 1-D filter |2 J1(ka)/ka|^2; default none, as TM 852)", NULL});
     wr_opt_add(&s, (wr_opt){"duration", OPT_DOUBLE, Q_TIME, &duration, "S", "analysed time (periodic: rounded up to whole periods, default 1) or record length (file, default all)", NULL});
     wr_cli_synth_options(&so, &s, 1);
@@ -226,7 +226,7 @@ int wr_cli_random(int argc, char **argv)
         }
         rc = wr_rough_synth(&bs, &sp, &r, &err);
     } else {
-        rc = wr_rough_series_load(file, 1e-6, &r, &err);
+        rc = wr_rough_series_load_speed(file, speed, 1e-6, &r, &err);
         if (!rc && !isnan(period)) rc = wr_random_series_set_period(r, period, 1e-6, &err);
         snprintf(info.name, sizeof info.name, "%s", file);
     }
@@ -298,6 +298,12 @@ int wr_cli_random(int argc, char **argv)
         wr_json_num(stdout, m.sim.load_N);
         printf(",\n  \"seed\": %u,\n  \"realisations\": %d,\n  \"periodic\": %s,\n", sp.seed, nreal,
                q->periodic ? "true" : "false");
+        if (file) { /* a distance-sampled file: the speed its x_m was converted to time at */
+            printf("  \"roughness_sampled\": \"%s\",\n  \"roughness_speed_m_s\": ",
+                   isfinite(r->speed_m_s) ? "distance" : "time");
+            wr_json_num(stdout, r->speed_m_s);
+            printf(",\n");
+        }
         printf("  \"transient_converged\": %s,\n  \"transient_periods\": %d,\n",
                q->nl.transient_converged && q->lin.transient_converged ? "true" : "false",
                q->transient_periods);

@@ -149,6 +149,7 @@ typedef struct wr_rough_series {
     double *amp_m;
     double *phase_rad;
     size_t *bin;      /* DFT bin index of each line: f_k = bin_k df */
+    double speed_m_s; /* a distance-sampled file: the speed x was converted at; else NAN */
 } wr_rough_series;
 
 /* Synthesise one period of r(t) from the band spectrum spec (levels dB re 1 um):
@@ -163,6 +164,13 @@ int wr_rough_synth(const wr_band_spectrum *spec, const wr_synth_params *p,
  * interval within rel_tol (e.g. 1e-6) of the mean interval; at least 2 samples. */
 int wr_rough_series_load(const char *path, double rel_tol, wr_rough_series **out,
                          wr_error *err);
+/* The same, also reading distance-sampled files: header t_s,roughness_m | t_s,roughness_um
+ * (time) or x_m,roughness_m | x_m,roughness_um (distance, converted to time at speed_m_s:
+ * t = x / V). speed_m_s is NAN for none: required (WR_EINVAL) for a distance-sampled file and
+ * refused for a time-sampled one. A non-uniform abscissa is refused (WR_EFORMAT) naming its
+ * line. Input limits (line length, lines, bytes, binary data): see docs/bad-input.md. */
+int wr_rough_series_load_speed(const char *path, double speed_m_s, double rel_tol,
+                               wr_rough_series **out, wr_error *err);
 void wr_rough_series_destroy(wr_rough_series *s);
 
 /* Borrow the series as a simulation input (samples, linear interpolation; periodic flag). */

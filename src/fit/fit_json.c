@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/textio.h"
 #include "fit/fit_internal.h"
 #include "track/track_internal.h"
 
@@ -77,31 +78,11 @@ int wr_fit_load_tf_json(const char *path, wr_tf *tf, wr_error *err)
     int rc = WR_OK;
     char *text = NULL;
     cJSON *root = NULL;
-    FILE *fp = NULL;
     if (!path || !tf)
         return wr_error_set(err, WR_EINVAL, "tf JSON: path and tf must not be NULL");
-    fp = fopen(path, "rb");
-    if (!fp)
-        return wr_error_set(err, WR_EIO, "cannot open '%s'", path);
-    if (fseek(fp, 0, SEEK_END) != 0) {
-        rc = wr_error_set(err, WR_EIO, "cannot read '%s'", path);
-        goto fail;
-    }
-    long len = ftell(fp);
-    if (len < 0 || len > (1L << 24) || fseek(fp, 0, SEEK_SET) != 0) {
-        rc = wr_error_set(err, WR_EIO, "cannot read '%s' (size %ld)", path, len);
-        goto fail;
-    }
-    text = malloc((size_t)len + 1);
-    if (!text) {
-        rc = wr_error_set(err, WR_ENOMEM, "out of memory reading '%s'", path);
-        goto fail;
-    }
-    if (fread(text, 1, (size_t)len, fp) != (size_t)len) {
-        rc = wr_error_set(err, WR_EIO, "cannot read '%s'", path);
-        goto fail;
-    }
-    text[len] = '\0';
+    size_t len;
+    if ((rc = wr_text_read_all(path, WR_TEXT_MAX_JSON_BYTES, &text, &len, err)))
+        return rc;
     root = cJSON_Parse(text);
     if (!root) {
         rc = wr_error_set(err, WR_EFORMAT, "%s: not valid JSON", path);
@@ -118,8 +99,15 @@ int wr_fit_load_tf_json(const char *path, wr_tf *tf, wr_error *err)
     }
     wr_tf t;
     memset(&t, 0, sizeof t);
-    t.n = jn->valueint;
-    t.m = jm->valueint;
+    /* orders must be whole numbers: 1.9 is not truncated to 1 */
+    double dn = jn->valuedouble, dm = jm->valuedouble;
+    if (dn != floor(dn) || dm != floor(dm) || !(fabs(dn) <= 1e6) || !(fabs(dm) <= 1e6)) {
+        rc = wr_error_set(err, WR_EFORMAT, "%s: orders \"n\": %.17g, \"m\": %.17g: must be "
+                          "whole numbers", path, dn, dm);
+        goto fail;
+    }
+    t.n = (int)dn;
+    t.m = (int)dm;
     if (t.n < 1 || t.n > WR_TF_MAX_ORDER || t.m < 0 || t.m >= t.n) {
         rc = wr_error_set(err, WR_EFORMAT, "%s: orders n = %d, m = %d: need 1 <= n <= %d and "
                           "0 <= m < n", path, t.n, t.m, WR_TF_MAX_ORDER);
@@ -132,6 +120,5 @@ int wr_fit_load_tf_json(const char *path, wr_tf *tf, wr_error *err)
 fail:
     cJSON_Delete(root);
     free(text);
-    fclose(fp);
     return rc;
 }

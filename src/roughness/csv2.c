@@ -1,7 +1,9 @@
 /*
- * Two-column numeric CSV reader (see csv2.h). Lines may end in LF or CRLF and may be of any
- * length up to 4095 characters; a longer line is a format error rather than being split.
- * Numbers are parsed with strtod (C locale assumed by the library) and must be finite.
+ * Two-column numeric CSV reader (see csv2.h) over the bounded line reader (common/textio.h):
+ * lines may end in LF or CRLF, a UTF-8 byte-order mark is skipped, and a line longer than
+ * 4095 characters, more than 10 million lines, 1 GiB or a NUL byte is a format error naming
+ * the limit. Numbers are parsed with strtod (C locale assumed by the library) and must be
+ * finite.
  */
 #include "roughness/csv2.h"
 
@@ -67,23 +69,18 @@ void wr_csv2_free(wr_csv2 *c)
     c->n = 0;
 }
 
-int wr_csv2_read(const char *path, wr_csv2_comment_fn on_comment, void *ctx, wr_csv2 *out,
-                 wr_error *err)
+int wr_csv2_read(const char *path, const wr_text_limits *lim, wr_csv2_comment_fn on_comment,
+                 void *ctx, wr_csv2 *out, wr_error *err)
 {
     memset(out, 0, sizeof *out);
-    FILE *fp = fopen(path, "r");
-    if (!fp) return wr_error_set(err, WR_EIO, "cannot open '%s': %s", path, strerror(errno));
-    char buf[4096];
-    size_t lineno = 0, cap = 0;
-    int have_header = 0, rc = WR_OK;
-    while (fgets(buf, sizeof buf, fp)) {
-        lineno++;
-        size_t len = strlen(buf);
-        if (len == sizeof buf - 1 && buf[len - 1] != '\n' && !feof(fp)) {
-            rc = wr_error_set(err, WR_EFORMAT, "%s:%zu: line longer than %zu characters", path,
-                              lineno, sizeof buf - 2);
-            goto fail;
-        }
+    wr_lines rd;
+    int rc = wr_lines_open(&rd, path, lim, err);
+    if (rc) return rc;
+    size_t cap = 0;
+    int have_header = 0;
+    char *buf;
+    while ((rc = wr_lines_next(&rd, &buf, err)) == 1) {
+        size_t lineno = rd.lineno;
         rstrip(buf);
         const char *s = lstrip(buf);
         if (*s == '\0') continue;
@@ -102,7 +99,7 @@ int wr_csv2_read(const char *path, wr_csv2_comment_fn on_comment, void *ctx, wr_
         int pr = parse_field(s, ',', &x, &next);
         if (pr == 0) pr = parse_field(next + 1, '\0', &y, &next);
         if (pr != 0) {
-            rc = wr_error_set(err, WR_EFORMAT, "%s:%zu: '%s': %s", path, lineno, s,
+            rc = wr_error_set(err, WR_EFORMAT, "%s:%zu: '%.200s': %s", path, lineno, s,
                               pr == -2 ? "value is not finite"
                                        : "expected two comma-separated numbers");
             goto fail;
@@ -116,10 +113,8 @@ int wr_csv2_read(const char *path, wr_csv2_comment_fn on_comment, void *ctx, wr_
         out->line[out->n] = lineno;
         out->n++;
     }
-    if (ferror(fp)) {
-        rc = wr_error_set(err, WR_EIO, "%s: read error after line %zu", path, lineno);
-        goto fail;
-    }
+    if (rc < 0) goto fail;
+    rc = WR_OK;
     if (!have_header) {
         rc = wr_error_set(err, WR_EFORMAT, "%s: empty file (no header line)", path);
         goto fail;
@@ -129,10 +124,10 @@ int wr_csv2_read(const char *path, wr_csv2_comment_fn on_comment, void *ctx, wr_
                           out->header, out->header_line);
         goto fail;
     }
-    fclose(fp);
+    wr_lines_close(&rd);
     return WR_OK;
 fail:
-    fclose(fp);
+    wr_lines_close(&rd);
     wr_csv2_free(out);
     return rc;
 }

@@ -7,6 +7,7 @@
 
 #include <stddef.h>
 
+#include "common/textio.h"
 #include "wrsim/common.h"
 
 /* Called for each '#' comment line (text after '#', newline stripped); may be NULL. */
@@ -22,11 +23,13 @@ typedef struct wr_csv2 {
 } wr_csv2;
 
 /* Read path: comments and blank lines skipped; the first other line is the header (copied,
- * trailing whitespace/CR stripped); every later line must be "number,number" with both finite.
- * WR_EIO if the file cannot be opened; WR_EFORMAT with line number and text otherwise
- * (including "no data rows"). On failure nothing is left allocated. */
-int wr_csv2_read(const char *path, wr_csv2_comment_fn on_comment, void *ctx, wr_csv2 *out,
-                 wr_error *err);
+ * byte-order mark and trailing whitespace/CR stripped); every later line must be
+ * "number,number" with both finite. lim: the reader's limits (NULL: the defaults of
+ * common/textio.h). WR_EIO if the file cannot be opened or is a directory; WR_EFORMAT with
+ * line number and text otherwise (including "no data rows" and a limit reached). On failure
+ * nothing is left allocated. */
+int wr_csv2_read(const char *path, const wr_text_limits *lim, wr_csv2_comment_fn on_comment,
+                 void *ctx, wr_csv2 *out, wr_error *err);
 void wr_csv2_free(wr_csv2 *c);
 
 #endif

@@ -67,7 +67,7 @@ int wr_rough_spectrum_load(const char *path, wr_rough_spectrum **out, wr_error *
     if (!s) return wr_error_set(err, WR_ENOMEM, "out of memory loading '%s'", path);
     s->speed_m_s = NAN;
     set_name(s, path);
-    if ((rc = wr_csv2_read(path, on_comment, s, &c, err))) {
+    if ((rc = wr_csv2_read(path, NULL, on_comment, s, &c, err))) {
         free(s);
         return rc;
     }

@@ -132,6 +132,7 @@ int wr_rough_synth(const wr_band_spectrum *spec, const wr_synth_params *p,
     }
     s = calloc(1, sizeof *s);
     if (!s) goto nomem;
+    s->speed_m_s = NAN;
     s->n = N;
     s->fs_Hz = fs;
     s->dt_s = 1.0 / fs;
@@ -208,51 +209,91 @@ fail:
 }
 
 /*
- * Roughness time series CSV "t_s,roughness_m". Uniform sampling: dt = (t_{n-1} - t_0)/(n-1)
- * and every interval t_i - t_{i-1} within rel_tol dt of dt.
+ * Roughness series CSV: time-sampled "t_s,roughness_m" or distance-sampled "x_m,roughness_m"
+ * (either with roughness_um, micrometres). A distance-sampled record is converted to time at
+ * the train speed V: t_i = x_i / V, so dt = dx / V (f = V / lambda). Uniform sampling:
+ * h = (a_{n-1} - a_0)/(n-1) for the abscissa a (t or x) and every interval a_i - a_{i-1}
+ * within rel_tol h of h; a non-uniform record is refused naming its first offending line
+ * (not resampled).
  */
-int wr_rough_series_load(const char *path, double rel_tol, wr_rough_series **out,
-                         wr_error *err)
+int wr_rough_series_load_speed(const char *path, double speed_m_s, double rel_tol,
+                               wr_rough_series **out, wr_error *err)
 {
+    static const struct { const char *header, *xname, *xunit; int distance; double scale; }
+        kinds[4] = {{"t_s,roughness_m", "t_s", "s", 0, 1.0},
+                    {"t_s,roughness_um", "t_s", "s", 0, 1e-6},
+                    {"x_m,roughness_m", "x_m", "m", 1, 1.0},
+                    {"x_m,roughness_um", "x_m", "m", 1, 1e-6}};
     wr_csv2 c;
-    int rc;
+    int rc, k = -1;
     wr_rough_series *s = NULL;
     *out = NULL;
     if ((rc = wr_check_positive(err, "rel_tol", rel_tol, "")))
         return rc;
-    if ((rc = wr_csv2_read(path, NULL, NULL, &c, err))) return rc;
-    if (strcmp(c.header, "t_s,roughness_m") != 0) {
-        rc = wr_error_set(err, WR_EFORMAT, "%s:%zu: header '%s': expected 't_s,roughness_m'",
+    if (!isnan(speed_m_s) && (rc = wr_check_positive(err, "train speed", speed_m_s, "m/s")))
+        return rc;
+    if ((rc = wr_csv2_read(path, NULL, NULL, NULL, &c, err))) return rc;
+    for (int i = 0; i < 4 && k < 0; i++)
+        if (strcmp(c.header, kinds[i].header) == 0) k = i;
+    if (k < 0) {
+        rc = wr_error_set(err, WR_EFORMAT,
+                          "%s:%zu: header '%.100s': expected 't_s,roughness_m' (time-sampled) or "
+                          "'x_m,roughness_m' (distance-sampled; or roughness_um)",
                           path, c.header_line, c.header);
+        goto fail;
+    }
+    const char *xn = kinds[k].xname, *xu = kinds[k].xunit;
+    if (kinds[k].distance && isnan(speed_m_s)) {
+        rc = wr_error_set(err, WR_EINVAL, "%s: distance-sampled roughness (x_m): a train speed "
+                          "is needed to convert it to time (t = x/V)", path);
+        goto fail;
+    }
+    if (!kinds[k].distance && !isnan(speed_m_s)) {
+        rc = wr_error_set(err, WR_EINVAL, "%s: time-sampled roughness (t_s): a train speed "
+                          "(%g m/s) does not apply to it", path, speed_m_s);
         goto fail;
     }
     if (c.n < 2) {
         rc = wr_error_set(err, WR_EFORMAT, "%s: %zu sample(s): need at least 2", path, c.n);
         goto fail;
     }
-    double dt = (c.a[c.n - 1] - c.a[0]) / (double)(c.n - 1);
-    if (!(dt > 0.0)) {
-        rc = wr_error_set(err, WR_EFORMAT, "%s: time does not increase (t = %g .. %g s)", path,
-                          c.a[0], c.a[c.n - 1]);
+    double h = (c.a[c.n - 1] - c.a[0]) / (double)(c.n - 1);
+    if (!(h > 0.0)) {
+        rc = wr_error_set(err, WR_EFORMAT, "%s: %s does not increase (%s = %g .. %g %s)", path,
+                          xn, xn, c.a[0], c.a[c.n - 1], xu);
         goto fail;
     }
     for (size_t i = 1; i < c.n; i++) {
-        double h = c.a[i] - c.a[i - 1];
-        if (!(fabs(h - dt) <= rel_tol * dt)) {
+        double d = c.a[i] - c.a[i - 1];
+        if (!(fabs(d - h) <= rel_tol * h)) {
             rc = wr_error_set(err, WR_EFORMAT,
-                              "%s:%zu: t_s = %.17g: interval %.9g s differs from the mean "
-                              "interval %.9g s by more than rel_tol = %g (non-uniform sampling)",
-                              path, c.line[i], c.a[i], h, dt, rel_tol);
+                              "%s:%zu: %s = %.17g: interval %.9g %s differs from the mean "
+                              "interval %.9g %s by more than rel_tol = %g (non-uniform sampling)",
+                              path, c.line[i], xn, c.a[i], d, xu, h, xu, rel_tol);
             goto fail;
         }
+    }
+    for (size_t i = 0; i < c.n; i++) {
+        c.b[i] *= kinds[k].scale;
+        if (!isfinite(c.b[i])) {
+            rc = wr_error_set(err, WR_EFORMAT, "%s:%zu: roughness out of range", path, c.line[i]);
+            goto fail;
+        }
+    }
+    double V = kinds[k].distance ? speed_m_s : 1.0, dt = h / V;
+    if (!(dt > 0.0 && isfinite(dt) && isfinite(c.a[0] / V))) {
+        rc = wr_error_set(err, WR_EINVAL, "%s: sample interval %g m at %g m/s is not a usable "
+                          "time step", path, h, V);
+        goto fail;
     }
     s = calloc(1, sizeof *s);
     if (!s) goto nomem;
     s->n = c.n;
     s->r_m = c.b; /* take ownership of the second column */
     c.b = NULL;
-    s->t0_s = c.a[0];
+    s->t0_s = c.a[0] / V;
     s->dt_s = dt;
+    s->speed_m_s = kinds[k].distance ? V : (double)NAN;
     s->fs_Hz = 1.0 / dt;
     s->period_s = (double)c.n * dt;
     s->periodic = 0;
@@ -265,4 +306,10 @@ fail:
     wr_csv2_free(&c);
     wr_rough_series_destroy(s);
     return rc;
+}
+
+int wr_rough_series_load(const char *path, double rel_tol, wr_rough_series **out,
+                         wr_error *err)
+{
+    return wr_rough_series_load_speed(path, NAN, rel_tol, out, err);
 }

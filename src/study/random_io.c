@@ -39,8 +39,11 @@ int wr_random_spectrum_bands(const char *spec, const char *data_dir, double spee
                             speed_m_s);
     enum { MAXTERMS = 8 };
     char buf[1024];
-    snprintf(buf, sizeof buf, "%s", spec);
-    size_t sl = strlen(buf);
+    size_t sl = strlen(spec);
+    if (sl >= sizeof buf)
+        return wr_error_set(err, WR_EINVAL, "spectrum expression of %zu characters: longer than "
+                            "%zu", sl, sizeof buf - 1);
+    memcpy(buf, spec, sl + 1);
     if (buf[0] == '+' || buf[sl - 1] == '+' || strstr(buf, "++"))
         return wr_error_set(err, WR_EINVAL, "spectrum '%s': empty term", spec);
     char *terms[MAXTERMS];

@@ -5,14 +5,19 @@
  *     f_Hz,re_m_N,im_m_N
  * with f_Hz > 0 strictly increasing and finite real and imaginary parts of alpha in m/N.
  * Further columns are ignored, so the output of `wrsim receptance` reads back as it is.
- * Blank lines are ignored. Every rejection names the line number (1 = the header).
+ * Blank lines are ignored. Every rejection names the line number (1 = the header). A first
+ * line of three numbers is refused (a file without its header would lose its first point).
+ * Input is bounded (common/textio.h): line length, lines, bytes, no NUL bytes; CRLF and a
+ * UTF-8 byte-order mark are accepted.
  */
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "common/textio.h"
 #include "track/track_internal.h"
 
 int wr_atomic_write(const char *path, int (*emit)(FILE *fp, const void *ctx), const void *ctx,
@@ -102,53 +107,72 @@ static int is_blank(const char *s)
     return 1;
 }
 
+/* Does the line hold three numbers as a data line would (then it is not a header)? */
+static int looks_like_data(char *line)
+{
+    char *p = line;
+    double v;
+    while (*p == ' ' || *p == '\t') p++;
+    for (int k = 0; k < 3; k++)
+        if (parse_field(&p, k == 2, &v)) return 0;
+    return 1;
+}
+
 int wr_receptance_load_csv(const char *path, wr_receptance **out, wr_error *err)
 {
     int rc = WR_OK, cap = 0;
-    long lineno = 0;
+    size_t lineno = 0;
     char *line = NULL;
-    size_t linecap = 0;
-    FILE *fp = NULL;
+    wr_lines rd;
     wr_receptance *r = NULL;
     if (!path || !out)
         return wr_error_set(err, WR_EINVAL, "receptance CSV: path and out must not be NULL");
     *out = NULL;
-    fp = fopen(path, "r");
-    if (!fp)
-        return wr_error_set(err, WR_EIO, "cannot open '%s': %s", path, strerror(errno));
+    if ((rc = wr_lines_open(&rd, path, NULL, err)))
+        return rc;
     r = calloc(1, sizeof *r);
     if (!r)
         goto nomem;
-    if (getline(&line, &linecap, fp) < 0) {
-        rc = wr_error_set(err, WR_EFORMAT, "%s: empty file (expected a header line, then "
-                          "f_Hz,re_m_N,im_m_N)", path);
+    if ((rc = wr_lines_next(&rd, &line, err)) <= 0) {
+        if (rc == 0)
+            rc = wr_error_set(err, WR_EFORMAT, "%s: empty file (expected a header line, then "
+                              "f_Hz,re_m_N,im_m_N)", path);
         goto fail;
     }
-    lineno = 1;
-    while (getline(&line, &linecap, fp) >= 0) {
-        lineno++;
+    if (looks_like_data(line)) {
+        rc = wr_error_set(err, WR_EFORMAT, "%s:1: '%.100s' is data, not a header: a receptance "
+                          "CSV starts with a header line (f_Hz,re_m_N,im_m_N)", path, line);
+        goto fail;
+    }
+    while ((rc = wr_lines_next(&rd, &line, err)) == 1) {
+        lineno = rd.lineno;
         if (is_blank(line))
             continue;
         double v[3];
         char *p = line;
         for (int k = 0; k < 3; k++) {
             if (parse_field(&p, k == 2, &v[k])) {
-                rc = wr_error_set(err, WR_EFORMAT, "%s:%ld: field %d is not a number "
+                rc = wr_error_set(err, WR_EFORMAT, "%s:%zu: field %d is not a number "
                                   "(expected f_Hz,re_m_N,im_m_N)", path, lineno, k + 1);
                 goto fail;
             }
             if (!isfinite(v[k])) {
-                rc = wr_error_set(err, WR_EFORMAT, "%s:%ld: field %d = %g is not finite", path,
+                rc = wr_error_set(err, WR_EFORMAT, "%s:%zu: field %d = %g is not finite", path,
                                   lineno, k + 1, v[k]);
                 goto fail;
             }
         }
         if (!(v[0] > 0.0) || (r->n > 0 && !(v[0] > r->f_Hz[r->n - 1]))) {
-            rc = wr_error_set(err, WR_EFORMAT, "%s:%ld: f_Hz = %g Hz: frequencies must be "
+            rc = wr_error_set(err, WR_EFORMAT, "%s:%zu: f_Hz = %g Hz: frequencies must be "
                               "positive and strictly increasing", path, lineno, v[0]);
             goto fail;
         }
         if (r->n == cap) {
+            if (cap > INT_MAX / 2) {
+                rc = wr_error_set(err, WR_EFORMAT, "%s:%zu: more than %d frequencies", path,
+                                  lineno, cap);
+                goto fail;
+            }
             cap = cap ? 2 * cap : 256;
             double *nf = realloc(r->f_Hz, (size_t)cap * sizeof *nf);
             if (!nf)
@@ -163,19 +187,20 @@ int wr_receptance_load_csv(const char *path, wr_receptance **out, wr_error *err)
         r->alpha_m_N[r->n] = v[1] + WR_I * v[2];
         r->n++;
     }
+    if (rc < 0)
+        goto fail;
+    rc = WR_OK;
     if (r->n == 0) {
         rc = wr_error_set(err, WR_EFORMAT, "%s: no data lines after the header", path);
         goto fail;
     }
-    free(line);
-    fclose(fp);
+    wr_lines_close(&rd);
     *out = r;
     return WR_OK;
 nomem:
-    rc = wr_error_set(err, WR_ENOMEM, "%s: out of memory at line %ld", path, lineno);
+    rc = wr_error_set(err, WR_ENOMEM, "%s: out of memory at line %zu", path, lineno);
 fail:
-    free(line);
-    fclose(fp);
+    wr_lines_close(&rd);
     wr_receptance_destroy(r);
     return rc;
 }
