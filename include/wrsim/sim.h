@@ -106,8 +106,17 @@ void wr_sim_destroy(wr_sim *sim);
  * static solution), x_w = x_r + u0 + r(0), v_w = 0. Also resets the statistics. */
 int wr_sim_reset(wr_sim *sim, wr_error *err);
 
-/* Advance nsteps RK4 steps, calling obs (may be NULL) after each. Never allocates. */
+/* Advance nsteps RK4 steps, calling obs (may be NULL) after each. Never allocates.
+ * Returns WR_OK, WR_ESTOP (the observer asked to stop) or WR_ENUMERIC when a step produced a
+ * non-finite state, contact deflection or force (a NaN deflection would otherwise read as
+ * loss of contact): the run stops at that step, wr_sim_error() names its time, the values and
+ * the likely cause, and every later wr_sim_run() returns the same status until
+ * wr_sim_reset() or wr_sim_set_state(). */
 int wr_sim_run(wr_sim *sim, size_t nsteps, wr_sim_observer obs, void *ctx);
+
+/* Details of the failure of the last wr_sim_run() (copied into err, which may be NULL);
+ * returns its status, WR_OK if the runs since the last reset succeeded. */
+int wr_sim_error(const wr_sim *sim, wr_error *err);
 
 /* Current sample, statistics since the last reset or stats reset. */
 void wr_sim_current(const wr_sim *sim, wr_sim_sample *s);

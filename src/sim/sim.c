@@ -53,6 +53,7 @@ struct wr_sim {
     int aligned;
     size_t k_now; /* sample index of t_n */
     int generic_only; /* testing: never use the fused kernel */
+    wr_error err;     /* details of the last failed wr_sim_run (status WR_OK if none) */
 };
 
 /* ---- roughness ---------------------------------------------------------------------- */
@@ -352,6 +353,7 @@ int wr_sim_reset(wr_sim *sim, wr_error *err)
     if ((rc = sim->track.equilibrium(sim->track.self, sim->p.load_N, sim->x, err))) return rc;
     sim->t_start = 0.0;
     sim->n = 0;
+    memset(&sim->err, 0, sizeof sim->err);
     align_roughness(sim, 0.0);
     sim->r_now = wr_roughness_eval(sim->rough, 0.0);
     double xr = sim->track.output(sim->track.self, sim->x);
@@ -382,13 +384,50 @@ static inline __attribute__((always_inline)) void step_roughness(wr_sim *s, doub
     }
 }
 
-/* Per-step bookkeeping after the state has advanced to t1 with force f: statistics and the
- * observer. Returns non-zero if the observer asks to stop. */
+/*
+ * A step produced a non-finite (or overflowing) state, deflection or force: record where and
+ * the likely cause on the handle. Cold path, called at most once per run. The statistics are
+ * those up to the last good step; the handle keeps the failed state until reset.
+ */
+static __attribute__((noinline, cold)) int nonfinite_step(wr_sim *s, const double *x,
+                                                           double t1, double r1, double f,
+                                                           const int nt)
+{
+    double xr = s->obs_ss ? x[0] : s->track.output(s->track.self, x);
+    double xw = x[nt], vw = x[nt + 1];
+    int states_ok = 1;
+    for (int i = 0; i < nt + 2; i++) states_ok &= isfinite(x[i]) != 0;
+    const char *cause;
+    if (!isfinite(r1))
+        cause = "the roughness input r(t) is not finite there";
+    else if (states_ok && !isfinite(f))
+        cause = "the contact law gave a non-finite force for a finite deflection (a roughness "
+                "or deflection far outside its range?)";
+    else if (states_ok)
+        cause = "the contact deflection overflowed (a roughness far outside the physical range?)";
+    else
+        cause = "the integration diverged: a time step too large for the model (RK4 unstable), "
+                "an unstable or ill-scaled track model, or an absurd input";
+    wr_error_set(&s->err, WR_ENUMERIC,
+                 "simulation: non-finite state at t = %.9g s (step %zu, dt = %g s): roughness r "
+                 "= %g m, wheel x_w = %g m, v_w = %g m/s, rail x_r = %g m, contact force f = %g "
+                 "N; likely cause: %s",
+                 t1, s->n + 1, s->p.dt_s, r1, xw, vw, xr, f, cause);
+    return WR_ENUMERIC;
+}
+
+/* Per-step bookkeeping after the state has advanced to t1 with force f: the finiteness check,
+ * statistics and the observer. chk is the sum of every state, the deflection and the force of
+ * the step: it is finite exactly when all of them are (NaN and inf propagate through a sum; a
+ * finite sum can only overflow when a term is within a factor nt + 4 of DBL_MAX, itself a
+ * divergence), so one test per step, off the step's critical path, catches any non-finite
+ * value. Returns WR_OK, WR_ESTOP (the observer asks to stop) or WR_ENUMERIC (non-finite). */
 static inline __attribute__((always_inline)) int end_step(wr_sim *s, const double *x, double t1,
-                                                          double r1, double f,
+                                                          double r1, double f, double chk,
                                                           wr_sim_observer obs, void *ctx,
                                                           const int nt)
 {
+    if (__builtin_expect(!isfinite(chk), 0)) return nonfinite_step(s, x, t1, r1, f, nt);
     s->n++;
     s->r_now = r1;
     s->f_now = f;
@@ -405,7 +444,7 @@ static inline __attribute__((always_inline)) int end_step(wr_sim *s, const doubl
         if (s->in_contact) st->separations++;
     }
     s->in_contact = contact;
-    if (!obs) return 0;
+    if (!obs) return WR_OK;
     wr_sim_sample smp;
     smp.t_s = t1;
     smp.roughness_m = r1;
@@ -413,7 +452,7 @@ static inline __attribute__((always_inline)) int end_step(wr_sim *s, const doubl
     smp.rail_m = s->obs_ss ? x[0] : s->track.output(s->track.self, x);
     smp.deflection_m = smp.wheel_m - smp.rail_m - r1;
     smp.force_N = f;
-    return obs(ctx, &smp);
+    return obs(ctx, &smp) ? WR_ESTOP : WR_OK;
 }
 
 /* The step loop, always inlined so that wr_sim_run() can instantiate it for the common
@@ -439,7 +478,10 @@ run_steps(wr_sim *s, size_t nsteps, wr_sim_observer obs, void *ctx, const int nt
         rhs(s, xs, r1, k4, nt);
         for (int i = 0; i < ns; i++) x[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
         double f = force_at_n(s, x, r1, nt);
-        if (end_step(s, x, t1, r1, f, obs, ctx, nt)) return WR_ESTOP;
+        double chk = f + r1;
+        for (int i = 0; i < ns; i++) chk += x[i];
+        int rc = end_step(s, x, t1, r1, f, chk, obs, ctx, nt);
+        if (rc) return rc;
     }
     return WR_OK;
 }
@@ -500,10 +542,9 @@ static int run_obs4_hertz(wr_sim *s, size_t nsteps, wr_sim_observer obs, void *c
         x[0] += h6 * (sum0 + k[3][0]);
         double u = ((x[4] - x0p - r1)) - (h6 * b[0]) * f;
         double fe = hertz(C, u);
-        if (end_step(s, x, t1, r1, fe, obs, ctx, 4)) {
-            rc = WR_ESTOP;
-            break;
-        }
+        /* u carries r1 (hertz() maps a NaN deflection to f = 0, so u itself is checked) */
+        double chk = (u + fe) + ((x[0] + x[1]) + (x[2] + x[3])) + (x[4] + x[5]);
+        if ((rc = end_step(s, x, t1, r1, fe, chk, obs, ctx, 4))) break;
     }
     memcpy(s->x, x, sizeof x);
     return rc;
@@ -512,6 +553,7 @@ static int run_obs4_hertz(wr_sim *s, size_t nsteps, wr_sim_observer obs, void *c
 int wr_sim_run(wr_sim *s, size_t nsteps, wr_sim_observer obs, void *ctx)
 {
     int rc;
+    if (s->err.status) return s->err.status; /* a non-finite state is final until reset */
     if (s->nt == 4 && s->obs_ss && s->C_H > 0.0 && !s->generic_only) {
         rc = run_obs4_hertz(s, nsteps, obs, ctx);
     } else if (s->nt == 4) {
@@ -523,6 +565,12 @@ int wr_sim_run(wr_sim *s, size_t nsteps, wr_sim_observer obs, void *ctx)
         rc = run_steps(s, nsteps, obs, ctx, s->nt, s->x, s->xs, s->k1, s->k2, s->k3, s->k4);
     }
     return rc;
+}
+
+int wr_sim_error(const wr_sim *s, wr_error *err)
+{
+    if (s->err.status) return wr_error_set(err, s->err.status, "%s", s->err.msg);
+    return WR_OK;
 }
 
 void wr_sim_current(const wr_sim *s, wr_sim_sample *smp)
@@ -552,6 +600,7 @@ void wr_sim_set_state(wr_sim *s, double t_s, const double *x)
     memcpy(s->x, x, sizeof(double) * (size_t)s->ns);
     s->t_start = t_s;
     s->n = 0;
+    memset(&s->err, 0, sizeof s->err);
     align_roughness(s, t_s);
     s->r_now = wr_roughness_eval(s->rough, t_s);
     s->f_now = force_at(s, s->x, s->r_now);

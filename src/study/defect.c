@@ -114,6 +114,7 @@ int wr_flat_run(const wr_sim_params *p, const wr_flat *flat, double tail_s,
     wr_sim *sim = NULL;
     if ((rc = wr_sim_create(&sp, law, track, &rin, &sim, err))) return rc;
     rc = wr_sim_run(sim, n, obs, obs_ctx);
+    if (rc == WR_ENUMERIC) wr_sim_error(sim, err);
     wr_sim_stats st;
     wr_sim_get_stats(sim, &st);
     memset(res, 0, sizeof *res);

@@ -211,7 +211,10 @@ int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
     double resid = HUGE_VAL;
     long period;
     for (period = 1; period <= max_periods; period++) {
-        if ((rc = wr_sim_run(sim, (size_t)N, ring_obs, &rg))) goto done;
+        if ((rc = wr_sim_run(sim, (size_t)N, ring_obs, &rg))) {
+            if (rc == WR_ENUMERIC) wr_sim_error(sim, err);
+            goto done;
+        }
         for (int q = 1; q <= qmax && !q_found; q++) {
             size_t nq = (size_t)q * (size_t)N;
             if (rg.pos < 2 * nq) continue;

@@ -109,6 +109,8 @@ static int run_pair(wr_sim *snl, recorder *rn, wr_sim *slin, recorder *rl, size_
 {
     int a = rn ? run_into(snl, rn, offset, nsteps) : wr_sim_run(snl, nsteps, NULL, NULL);
     int b = a ? a : rl ? run_into(slin, rl, offset, nsteps) : wr_sim_run(slin, nsteps, NULL, NULL);
+    if (a == WR_ENUMERIC) return wr_sim_error(snl, err);
+    if (b == WR_ENUMERIC) return wr_sim_error(slin, err);
     if (a || b)
         return wr_error_set(err, WR_ENUMERIC, "random run: the simulation stopped (status %d)",
                             a ? a : b);
