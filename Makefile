@@ -3,11 +3,13 @@
 #   make test   install missing Debian packages, build, run every test (CTest + cmocka)
 #   make test-sanitize   the same tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench  build and run the benchmarks
+#   make fuzz   build the libFuzzer targets (clang, ASan+UBSan) and run each FUZZ_SECONDS
+#               (default 60); make fuzz-short runs each 5 s (CI). See fuzz/README.md.
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 BUILD ?= build
 RESULTS ?= results
 
-.PHONY: all deps build run test test-sanitize bench clean
+.PHONY: all deps build run test test-sanitize bench clean fuzz fuzz-short fuzz-build
 
 all: build
 
@@ -33,5 +35,17 @@ bench: build
 	@cmake --build $(BUILD) -j $(JOBS) >/dev/null
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; "$$b" || exit 1; done
 
+FUZZ_SECONDS ?= 60
+fuzz-build: deps
+	@bash scripts/install-fuzz-deps.sh
+	@cmake -S fuzz -B $(BUILD)-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=Debug >/dev/null
+	@cmake --build $(BUILD)-fuzz -j $(JOBS)
+
+fuzz: fuzz-build
+	FUZZ_SECONDS=$(FUZZ_SECONDS) bash fuzz/run.sh $(BUILD)-fuzz
+
+fuzz-short:
+	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=5
+
 clean:
-	rm -rf $(BUILD) $(BUILD)-san
+	rm -rf $(BUILD) $(BUILD)-san $(BUILD)-fuzz
