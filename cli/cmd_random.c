@@ -234,7 +234,8 @@ int wr_cli_random(int argc, char **argv)
         wr_cli_error(cmd.name, "%s", err.msg);
         wr_rough_series_destroy(r);
         wr_cli_model_free(&m);
-        return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+        /* a malformed file is the user's input (1), as for --spectrum; unreadable is I/O (2) */
+        return rc == WR_EINVAL || rc == WR_EFORMAT ? WR_EXIT_USAGE : WR_EXIT_FAIL;
     }
     if (!isnan(duration)) {
         if (r->periodic)

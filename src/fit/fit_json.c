@@ -102,7 +102,7 @@ int wr_fit_load_tf_json(const char *path, wr_tf *tf, wr_error *err)
     /* orders must be whole numbers: 1.9 is not truncated to 1 */
     double dn = jn->valuedouble, dm = jm->valuedouble;
     if (dn != floor(dn) || dm != floor(dm) || !(fabs(dn) <= 1e6) || !(fabs(dm) <= 1e6)) {
-        rc = wr_error_set(err, WR_EFORMAT, "%s: orders \"n\": %.17g, \"m\": %.17g: must be "
+        rc = wr_error_set(err, WR_EFORMAT, "%s: orders \"n\": %.15g, \"m\": %.15g: must be "
                           "whole numbers", path, dn, dm);
         goto fail;
     }

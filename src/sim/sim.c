@@ -400,6 +400,8 @@ static __attribute__((noinline, cold)) int nonfinite_step(wr_sim *s, const doubl
     const char *cause;
     if (!isfinite(r1))
         cause = "the roughness input r(t) is not finite there";
+    else if (fabs(r1) > 1.0)
+        cause = "the roughness input r(t) is far outside the physical range (|r| > 1 m)";
     else if (states_ok && !isfinite(f))
         cause = "the contact law gave a non-finite force for a finite deflection (a roughness "
                 "or deflection far outside its range?)";

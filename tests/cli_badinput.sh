@@ -1,0 +1,164 @@
+#!/usr/bin/env bash
+# The bad-input table (docs/bad-input.md) as a test: every class of bad input tried, with the
+# exit code and a fragment of the message wrsim must give. Table-driven: one row per line,
+#   class | command | expected exit | message fragment (fixed string; stderr, or stdout+stderr
+#   when the expected exit is 0)
+# The command is run by the shell in a directory of fixtures (made below), with `wrsim` the
+# binary under test; it may use pipes and redirections. Every command must also appear
+# verbatim in docs/bad-input.md, so the document and the test cannot drift apart.
+#
+# Never point an --out row at /dev/...: an unfixed wrsim running as root replaces the device
+# (see the fixtures). Redirections (> /dev/full) are safe.
+#
+# PENDING rows need fixes from the CLI branch (i8-cli: --out targets, /dev/full, case files,
+# exit codes, did-you-mean) or the track branch (i8-track); they run only with
+# WRSIM_BADINPUT_PENDING=1 (enable by default once those branches are merged).
+set -u
+W=$(cd "$(dirname "$1")" && pwd)/$(basename "$1"); SRC="$2"
+. "$(dirname "$0")/clilib.sh"
+DOC="$SRC/docs/bad-input.md"
+export W
+
+# ---- fixtures ---------------------------------------------------------------------------
+F="$T/in"; mkdir -p "$F" "$F/adir" "$F/dir.json" "$F/dir.csv" && cd "$F" || exit 1
+python3 - <<'PY'
+import math
+n, fs, V = 8192, 40960.0, 30.0
+r = [20e-6*math.sin(2*math.pi*180*i/fs) + 5e-6*math.sin(2*math.pi*1015*i/fs) for i in range(n)]
+with open('t.csv', 'w') as f:
+    f.write('t_s,roughness_m\n'); f.writelines('%.17g,%.17g\n' % (i/fs, r[i]) for i in range(n))
+with open('x.csv', 'w') as f:
+    f.write('x_m,roughness_um\n'); f.writelines('%.17g,%.17g\n' % (i/fs*V, 1e6*r[i]) for i in range(n))
+with open('t_crlf_bom.csv', 'w', newline='') as f:
+    f.write('\ufefft_s,roughness_m\r\n'); f.writelines('%.17g,%.17g\r\n' % (i/fs, r[i]) for i in range(n))
+with open('huge.csv', 'w') as f:
+    f.write('t_s,roughness_m\n'); f.writelines('%.17g,%g\n' % (i/fs, 1e300 if i > 4000 else 0.0) for i in range(n))
+with open('xgap.csv', 'w') as f:
+    f.write('x_m,roughness_m\n0,0\n0.001,0\n0.002,0\n0.0035,0\n0.004,0\n')
+PY
+printf 't_s,roughness_m\n0,0\n1e-4,nan\n2e-4,0\n' > nan.csv
+printf 't_s,roughness_m\n0,0\n1e-4,inf\n2e-4,0\n' > inf.csv
+printf '' > empty.csv
+printf 't_s,roughness_m\n0,1e-6\n0.0001,' > trunc.csv
+printf 't_s,roughness_mm\n0,1\n1,2\n' > wrongunit.csv
+printf '\xEF\xBB\xBFf_Hz,level_dB_re_1um\r\n100,-5\r\n200,-8\r\n400,-12\r\n800,-15\r\n1600,-20\r\n3150,-25\r\n6300,-30\r\n' > spec_bom.csv
+printf 'f_Hz,level_dB_re_1um\n100,1e300\n200,1e300\n' > spec_huge.csv
+printf 'f_Hz,re_m_N,im_m_N\n100,1e-9' > rec_trunc.csv
+printf '100,1e-9,-2e-9\n200,5e-10,-1e-9\n300,4e-10,-8e-10\n400,3e-10,-6e-10\n' > rec_nohdr.csv
+printf '{"format": "wrsim-tf", "n": 1.9, "m": 0, "a": [2.5], "b": [1e-9]}' > frac.json
+printf '{"format": "wrsim-tf", "n": 4' > trunc.json
+printf '[harmonic]\nload = 50kN\n[sweep]\nload = 10kN\n' > sections.ini
+ln -s /dev/zero zero.csv; ln -s /dev/zero zero.json; ln -s /dev/zero zero.ini
+# Output targets that are not regular files, made HERE so that a wrsim which renames its
+# temporary file over them (issue 8, defect 5) damages only this directory, never /dev:
+# full.dev is a /dev/full device node (mknod: root only), stdout.lnk a link like /dev/stdout.
+mknod full.dev c 1 7 2>/dev/null || true
+ln -s /proc/self/fd/1 stdout.lnk
+printf '\x1f\x8b\x08\x00\x00\x00\x00\x00\x00\x03t_s' > binary.csv # a gzip header
+B41=$(seq -s, 1 41)
+
+# ---- the table --------------------------------------------------------------------------
+ROWS=$(cat <<'TABLE'
+NaN | wrsim harmonic --freq 180 --load nan | 1 | 'nan' is NaN (expected a number in N)
+NaN | wrsim harmonic --freq NaN | 1 | 'NaN' is NaN
+NaN | wrsim random --roughness-file nan.csv | 1 | nan.csv:3: '1e-4,nan': value is not finite
+NaN state | wrsim random --roughness-file huge.csv --transient 0.05 --welch-segment 0.05 | 2 | non-finite state at t =
+inf | wrsim sweep --dt inf | 1 | time step dt = inf s: must be a positive finite number
+inf | wrsim random --roughness-file inf.csv | 1 | inf.csv:3: '1e-4,inf': value is not finite
+negative | wrsim harmonic --freq -180 | 1 | --freq -180 Hz: must be a positive frequency
+negative | wrsim random --spectrum corrugated --speed -5 | 1 | speed = -5 m/s: must be a positive speed
+negative | wrsim random --roughness-file x.csv --speed -30 | 1 | train speed = -30 m/s
+zero | wrsim harmonic --freq 0 | 1 | --freq 0 Hz: must be a positive frequency
+zero | wrsim roughness --spectrum corrugated --speed 0 | 1 | speed = 0 m/s: must be a positive speed
+huge | wrsim random --spectrum $(printf 'a%.0s' $(seq 1100)) | 1 | spectrum expression of 1100 characters: longer than 1023
+huge | wrsim params --track-b $B41 | 1 | 40
+non-numeric | wrsim harmonic --freq 180 --load abc | 1 | 'abc' is not a decimal number (expected N)
+non-numeric | wrsim harmonic --freq 180 --load 25kNx | 1 | unknown unit 'kNx' (expected N)
+wrong unit | wrsim harmonic --freq 180 --load 25km/h | 1 | unit 'km/h' is not a unit of N
+wrong unit | wrsim harmonic --freq 10um | 1 | unit 'um' is not a unit of Hz
+wrong unit | wrsim random --roughness-file wrongunit.csv | 1 | expected 't_s,roughness_m' (time-sampled) or 'x_m,roughness_m'
+missing value | wrsim harmonic --freq 180 --load | 1 | option '--load' needs a value
+missing value | wrsim random --roughness-file x.csv | 1 | a train speed is needed to convert it to time
+unknown option | wrsim harmonic --freq 180 --lod 25kN | 1 | unknown option '--lod'
+contradictory | wrsim random --spectrum corrugated --roughness-file t.csv | 1 | give exactly one of --spectrum NAME and --roughness-file FILE
+contradictory | wrsim random --roughness-file t.csv --speed 30 | 1 | time-sampled roughness (t_s): a train speed (30 m/s) does not apply
+non-uniform | wrsim random --roughness-file xgap.csv --speed 30 | 1 | xgap.csv:5: x_m = 0.0035
+empty file | wrsim random --roughness-file empty.csv | 1 | empty.csv: empty file (no header line)
+empty file | wrsim roughness --spectrum empty.csv | 1 | empty.csv: empty file (no header line)
+binary file | wrsim random --roughness-file binary.csv | 1 | binary.csv:1: NUL byte: binary data
+binary file | wrsim fit --track zero.csv | 1 | zero.csv:1: NUL byte: binary data, not a text file
+binary file | wrsim params --track zero.json | 1 | zero.json: NUL byte: binary data, not a text file
+truncated file | wrsim random --roughness-file trunc.csv | 1 | trunc.csv:3: '0.0001,': expected two comma-separated numbers
+truncated file | wrsim fit --track rec_trunc.csv | 1 | rec_trunc.csv:2: field 2 is not a number
+truncated file | wrsim params --track trunc.json | 1 | trunc.json: not valid JSON
+CRLF + BOM | wrsim random --roughness-file t_crlf_bom.csv --transient 0.05 --welch-segment 0.05 | 0 | mean |diff|
+CRLF + BOM | wrsim roughness --spectrum spec_bom.csv --bands | 0 | f_Hz,level_dB_re_1um
+no header | wrsim fit --track rec_nohdr.csv | 1 | rec_nohdr.csv:1: '100,1e-9,-2e-9' is data, not a header
+non-integer | wrsim params --track frac.json | 1 | orders "n": 1.9, "m": 0: must be whole numbers
+directory | wrsim random --roughness-file adir | 2 | cannot read 'adir': it is a directory
+directory | wrsim fit --track dir.csv | 2 | cannot read 'dir.csv': it is a directory
+unreadable | wrsim random --roughness-file nodir/r.csv | 2 | cannot open 'nodir/r.csv': No such file or directory
+unreadable | wrsim params --track nodir/t.json | 2 | cannot open 'nodir/t.json': No such file or directory
+unreadable | wrsim fit --track nodir/m.csv | 2 | cannot open 'nodir/m.csv': No such file or directory
+endless input | wrsim random --roughness-file /dev/zero | 1 | /dev/zero:1: NUL byte: binary data, not a text file
+endless input | wrsim random --spectrum /dev/zero | 1 | /dev/zero:1: NUL byte
+endless input | wrsim harmonic --freq 180 --track zero.csv | 1 | zero.csv:1: NUL byte
+endless input | yes 1 | tr -d '\n' | wrsim random --roughness-file /dev/stdin | 1 | /dev/stdin:1: line longer than 4095 characters
+endless input | yes 0,0 | wrsim random --roughness-file /dev/stdin | 1 | more than 10000000 lines (the limit of wrsim's readers)
+TABLE
+)
+
+# Rows that pass only after the CLI branch (i8-cli) or the track branch (i8-track) is merged.
+PENDING=$(cat <<'TABLE'
+huge | wrsim harmonic --freq 180 --load 1e300 | 1 | --load
+huge | wrsim contact --umax 1e300 | 1 | --umax
+unknown option | wrsim harmonic --freq 180 --lod 25kN | 1 | did you mean '--load'
+contradictory | wrsim harmonic --case sections.ini --freq 180 --json | 0 | "load_N": 50000
+exit code | wrsim random --spectrum nodir/s.csv | 2 | cannot open 'nodir/s.csv'
+exit code | wrsim roughness --spectrum nodir/s.csv | 2 | cannot open 'nodir/s.csv'
+directory | wrsim random --spectrum dir.csv | 2 | it is a directory
+directory | wrsim params --track dir.json | 2 | it is a directory
+directory | wrsim harmonic --freq 180 --case adir | 2 | is a directory
+endless input | wrsim harmonic --freq 180 --case zero.ini | 1 | longer than
+endless input | wrsim harmonic --freq 180 --case /dev/zero | 1 | longer than
+special output | wrsim params > /dev/full | 2 | No space left on device
+special output | wrsim harmonic --freq 180 --json > /dev/full | 2 | No space left on device
+special output | wrsim receptance --track mdof --out full.dev; rc=$?; test -c full.dev && exit $rc | 2 | No space left on device
+special output | wrsim receptance --track mdof --out - | head -1 | 0 | f_Hz
+special output | wrsim receptance --track mdof --out stdout.lnk > rec.out && test -L stdout.lnk && head -1 rec.out | 0 | f_Hz
+special output | mkfifo pipe.csv && (cat pipe.csv > got.csv &) && wrsim receptance --track mdof --out pipe.csv && sleep 1 && test -p pipe.csv && head -1 got.csv | 0 | f_Hz
+special output | echo old > target.csv && ln -s target.csv link.csv && wrsim receptance --track mdof --out link.csv && test -L link.csv && head -1 target.csv | 0 | f_Hz
+TABLE
+)
+
+run_rows() {
+  while IFS= read -r row; do
+    [ -z "$row" ] && continue
+    # class | command | exit | fragment; the command itself may hold '|' (pipes): split on
+    # the first and the last two ' | ' separators
+    local cls=${row%% | *} rest=${row#* | }
+    local frag=${rest##* | }; rest=${rest% | *}
+    local code=${rest##* | } cmd=${rest% | *}
+    # the command as the document shows it (with $B41 and the $(printf ...) left unexpanded)
+    # the document escapes the pipes of a Markdown table cell as \|
+    grep -qF -- "${cmd//|/\\|}" "$DOC" || bad "row '$cmd' is not in docs/bad-input.md"
+    rm -f "$T/out" "$T/err"
+    timeout 120 bash -c 'wrsim() { "$W" "$@"; }; '"B41=$B41; $cmd" >"$T/out" 2>"$T/err"
+    local rc=$?
+    if [ "$rc" -ne "$code" ]; then
+      bad "[$cls] $cmd -> exit $rc, expected $code: $(head -c 300 "$T/err")"; continue
+    fi
+    local where="$T/err"
+    if [ "$code" -eq 0 ]; then cat "$T/err" >>"$T/out"; where="$T/out"; fi
+    grep -qF -- "$frag" "$where" || { bad "[$cls] $cmd -> output lacks '$frag': $(head -c 300 "$where")"; continue; }
+    ok
+  done <<<"$1"
+}
+
+run_rows "$ROWS"
+if [ "${WRSIM_BADINPUT_PENDING:-0}" = 1 ]; then
+  run_rows "$PENDING"
+else
+  echo "cli_badinput: $(grep -c . <<<"$PENDING") pending rows skipped (WRSIM_BADINPUT_PENDING=1 runs them)"
+fi
+finish
