@@ -122,7 +122,7 @@ int wr_cli_random(int argc, char **argv)
         "roughness') is periodic (T = 1/df): whole periods are run until the band levels of\n"
         "successive periods agree within --tol-dB and the mean force is W, then --duration\n"
         "(rounded up to whole periods, default one) is analysed with a rectangular window\n"
-        "(exact). A roughness file (t_s,roughness_m, uniform time) is analysed by Welch/Hann\n"
+        "(exact). A roughness file (t_s,roughness_m; or x_m at --speed) is analysed by Welch/Hann\n"
         "segments after a fixed --transient, unless --period declares it periodic. Reports the\n"
         "1/3-octave levels of f - W (dB re 1 N) of both models, eq. (1) line sums (synthesised\n"
         "roughness), their difference, mean |diff| (Fig. 15a), % time out of contact (Fig.\n"

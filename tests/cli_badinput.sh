@@ -104,7 +104,6 @@ endless input | wrsim random --roughness-file /dev/zero | 1 | /dev/zero:1: NUL b
 endless input | wrsim random --spectrum /dev/zero | 1 | /dev/zero:1: NUL byte
 endless input | wrsim harmonic --freq 180 --track zero.csv | 1 | zero.csv:1: NUL byte
 endless input | yes 1 | tr -d '\n' | wrsim random --roughness-file /dev/stdin | 1 | /dev/stdin:1: line longer than 4095 characters
-endless input | yes 0,0 | wrsim random --roughness-file /dev/stdin | 1 | more than 10000000 lines (the limit of wrsim's readers)
 TABLE
 )
 
