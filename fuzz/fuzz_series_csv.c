@@ -9,6 +9,7 @@ static void check(const wr_rough_series *s)
 {
     FUZZ_CHECK(s->n >= 2 && s->r_m);
     FUZZ_CHECK(s->dt_s > 0.0 && isfinite(s->dt_s) && isfinite(s->t0_s));
+    FUZZ_CHECK(isfinite(s->fs_Hz) && s->fs_Hz > 0.0 && isfinite(s->period_s));
     for (size_t i = 0; i < s->n; i++) FUZZ_CHECK(isfinite(s->r_m[i]));
 }
 

@@ -39,6 +39,7 @@ PY
 printf 't_s,roughness_m\n0,0\n1e-4,nan\n2e-4,0\n' > nan.csv
 printf 't_s,roughness_m\n0,0\n1e-4,inf\n2e-4,0\n' > inf.csv
 printf '' > empty.csv
+printf 't_s,roughness_m\n0,0\n1e-310,0\n2e-310,0\n' > tiny_dt.csv
 printf 't_s,roughness_m\n0,1e-6\n0.0001,' > trunc.csv
 printf 't_s,roughness_mm\n0,1\n1,2\n' > wrongunit.csv
 printf '\xEF\xBB\xBFf_Hz,level_dB_re_1um\r\n100,-5\r\n200,-8\r\n400,-12\r\n800,-15\r\n1600,-20\r\n3150,-25\r\n6300,-30\r\n' > spec_bom.csv
@@ -72,6 +73,7 @@ zero | wrsim harmonic --freq 0 | 1 | --freq 0 Hz: must be a positive frequency
 zero | wrsim roughness --spectrum corrugated --speed 0 | 1 | speed = 0 m/s: must be a positive speed
 huge | wrsim random --spectrum $(printf 'a%.0s' $(seq 1100)) | 1 | spectrum expression of 1100 characters: longer than 1023
 huge | wrsim params --track-b $B41 | 1 | 40
+tiny | wrsim random --roughness-file tiny_dt.csv | 1 | sample interval 1e-310 s (time step 1e-310 s, 3 samples from t_s = 0 s) is not a usable time step
 non-numeric | wrsim harmonic --freq 180 --load abc | 1 | 'abc' is not a decimal number (expected N)
 non-numeric | wrsim harmonic --freq 180 --load 25kNx | 1 | unknown unit 'kNx' (expected N)
 wrong unit | wrsim harmonic --freq 180 --load 25km/h | 1 | unit 'km/h' is not a unit of N

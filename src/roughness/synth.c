@@ -281,9 +281,11 @@ int wr_rough_series_load_speed(const char *path, double speed_m_s, double rel_to
         }
     }
     double V = kinds[k].distance ? speed_m_s : 1.0, dt = h / V;
-    if (!(dt > 0.0 && isfinite(dt) && isfinite(c.a[0] / V))) {
-        rc = wr_error_set(err, WR_EINVAL, "%s: sample interval %g m at %g m/s is not a usable "
-                          "time step", path, h, V);
+    if (!(dt > 0.0 && isfinite(1.0 / dt) && isfinite((double)c.n * dt) &&
+          isfinite(c.a[0] / V))) {
+        rc = wr_error_set(err, WR_EINVAL, "%s: sample interval %g %s (time step %g s, %zu "
+                          "samples from %s = %g %s) is not a usable time step",
+                          path, h, xu, dt, c.n, xn, c.a[0], xu);
         goto fail;
     }
     s = calloc(1, sizeof *s);
