@@ -16,7 +16,7 @@ static void check(const wr_rough_series *s)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     const char *path = fuzz_as_file(data, size);
-    const double speeds[2] = {NAN, 27.5};
+    const double speeds[2] = {(double)NAN, 27.5};
     for (int k = 0; k < 2; k++) {
         wr_rough_series *s = NULL;
         wr_error err = {0};

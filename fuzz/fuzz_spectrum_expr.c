@@ -16,7 +16,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         free(spec);
         return 0;
     }
-    const double speeds[4] = {NAN, 10.0, 38.9, 1e300};
+    const double speeds[4] = {(double)NAN, 10.0, 38.9, 1e300};
     wr_band_spectrum b;
     wr_random_spectrum_info info;
     wr_error err = {0};
