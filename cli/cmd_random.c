@@ -300,7 +300,7 @@ int wr_cli_random(int argc, char **argv)
         printf(",\n  \"seed\": %u,\n  \"realisations\": %d,\n  \"periodic\": %s,\n", sp.seed, nreal,
                q->periodic ? "true" : "false");
         if (file) { /* a distance-sampled file: the speed its x_m was converted to time at */
-            printf("  \"roughness_sampled\": \"%s\",\n  \"roughness_speed_m_s\": ",
+            printf("  \"roughness_sampled\": \"%s\",\n  \"speed_m_s\": ",
                    isfinite(r->speed_m_s) ? "distance" : "time");
             wr_json_num(stdout, r->speed_m_s);
             printf(",\n");

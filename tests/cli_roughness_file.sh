@@ -27,15 +27,15 @@ bad = []
 def cmp(a, b, path):
     if isinstance(a, dict):
         for k in a:
-            if k not in ('roughness', 'roughness_sampled', 'roughness_speed_m_s'): cmp(a[k], b[k], path + '.' + k)
+            if k not in ('roughness', 'roughness_sampled', 'speed_m_s'): cmp(a[k], b[k], path + '.' + k)
     elif isinstance(a, list):
         for i, (u, v) in enumerate(zip(a, b)): cmp(u, v, '%s[%d]' % (path, i))
     elif isinstance(a, float) and b is not None:
         if abs(a - b) > 1e-9 * max(abs(a), abs(b), 1e-300) + 1e-12: bad.append('%s: %r vs %r' % (path, a, b))
     elif a != b: bad.append('%s: %r vs %r' % (path, a, b))
 cmp(t, x, '')
-if x['roughness_sampled'] != 'distance' or x['roughness_speed_m_s'] != 27.5: bad.append('x.json kind/speed')
-if t['roughness_sampled'] != 'time' or t['roughness_speed_m_s'] is not None: bad.append('t.json kind/speed')
+if x['roughness_sampled'] != 'distance' or x['speed_m_s'] != 27.5: bad.append('x.json kind/speed')
+if t['roughness_sampled'] != 'time' or t['speed_m_s'] is not None: bad.append('t.json kind/speed')
 # another speed is another excitation (the 212 Hz line moves to 257 Hz): the result must differ
 if abs(x99['max_force_N'] - x['max_force_N']) < 1e-6 * x['max_force_N']: bad.append('speed ignored')
 print('ok' if not bad else '; '.join(bad[:5]))
