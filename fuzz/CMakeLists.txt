@@ -13,6 +13,14 @@ set(WRSIM_FUZZ_CLI_TARGETS quantity optlist case_ini) # these link cli/util.c an
 # needs from the rest, so a new dependency of util.c needs no change here.
 file(GLOB WRSIM_FUZZ_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/../cli/*.c)
 list(FILTER WRSIM_FUZZ_CLI_SOURCES EXCLUDE REGEX "/main\\.c$")
+list(APPEND WRSIM_FUZZ_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli_stubs.c)
+file(GLOB _cmds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/../cli/cmd_*.c)
+set(WRSIM_FUZZ_COMMANDS "")
+foreach(f ${_cmds})
+  get_filename_component(n ${f} NAME_WE)
+  string(REPLACE "cmd_" "" n ${n})
+  string(APPEND WRSIM_FUZZ_COMMANDS "\"${n}\",")
+endforeach()
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   project(wrsim_fuzz LANGUAGES C)
@@ -44,7 +52,8 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   add_library(wrsim_fuzzcli STATIC ${WRSIM_FUZZ_CLI_SOURCES})
   target_compile_options(wrsim_fuzzcli PRIVATE -fsanitize=fuzzer-no-link)
   target_include_directories(wrsim_fuzzcli PRIVATE ${WRSIM_ROOT}/cli)
-  target_compile_definitions(wrsim_fuzzcli PRIVATE WRSIM_DATA_DIR="${WRSIM_ROOT}/data")
+  target_compile_definitions(wrsim_fuzzcli PRIVATE WRSIM_DATA_DIR="${WRSIM_ROOT}/data"
+                             WRSIM_FUZZ_COMMANDS=${WRSIM_FUZZ_COMMANDS})
   target_link_libraries(wrsim_fuzzcli PUBLIC wrsim_fuzzlib PkgConfig::INIH PkgConfig::CJSON)
   add_custom_target(fuzz_targets)
   foreach(t ${WRSIM_FUZZ_TARGETS})
@@ -65,7 +74,8 @@ endif()
 # Replay build, inside the top-level project: links the library target `wrsim`.
 add_library(wrsim_replaycli STATIC ${WRSIM_FUZZ_CLI_SOURCES})
 target_include_directories(wrsim_replaycli PRIVATE ${CMAKE_SOURCE_DIR}/cli)
-target_compile_definitions(wrsim_replaycli PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+target_compile_definitions(wrsim_replaycli PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+                           WRSIM_FUZZ_COMMANDS=${WRSIM_FUZZ_COMMANDS})
 target_link_libraries(wrsim_replaycli PUBLIC wrsim PkgConfig::INIH PkgConfig::CJSON)
 foreach(t ${WRSIM_FUZZ_TARGETS})
   add_executable(fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${t}.c

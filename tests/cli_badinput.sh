@@ -23,7 +23,7 @@ export W
 F="$T/in"; mkdir -p "$F" "$F/adir" "$F/dir.json" "$F/dir.csv" && cd "$F" || exit 1
 python3 - <<'PY'
 import math
-n, fs, V = 8192, 40960.0, 30.0
+n, fs, V = 16384, 40960.0, 30.0
 r = [20e-6*math.sin(2*math.pi*180*i/fs) + 5e-6*math.sin(2*math.pi*1015*i/fs) for i in range(n)]
 with open('t.csv', 'w') as f:
     f.write('t_s,roughness_m\n'); f.writelines('%.17g,%.17g\n' % (i/fs, r[i]) for i in range(n))
@@ -93,7 +93,7 @@ binary file | wrsim params --track zero.json | 1 | zero.json: NUL byte: binary d
 truncated file | wrsim random --roughness-file trunc.csv | 1 | trunc.csv:3: '0.0001,': expected two comma-separated numbers
 truncated file | wrsim fit --track rec_trunc.csv | 1 | rec_trunc.csv:2: field 2 is not a number
 truncated file | wrsim params --track trunc.json | 1 | trunc.json: not valid JSON
-CRLF + BOM | wrsim random --roughness-file t_crlf_bom.csv --transient 0.05 --welch-segment 0.05 | 0 | mean |diff|
+CRLF + BOM | wrsim random --roughness-file t_crlf_bom.csv --transient 0.1 --welch-segment 0.1 | 0 | mean |diff|
 CRLF + BOM | wrsim roughness --spectrum spec_bom.csv --bands | 0 | f_Hz,level_dB_re_1um
 no header | wrsim fit --track rec_nohdr.csv | 1 | rec_nohdr.csv:1: '100,1e-9,-2e-9' is data, not a header
 non-integer | wrsim params --track frac.json | 1 | orders "n": 1.9, "m": 0: must be whole numbers
