@@ -311,7 +311,10 @@ int wr_cli_batch(int argc, char **argv)
                      command);
         return WR_EXIT_USAGE;
     }
-    int rank = 0, size = 1, mpi = 0;
+    int rank = 0, mpi = 0;
+#ifdef WRSIM_HAVE_MPI
+    int size = 1;
+#endif
 #ifdef WRSIM_HAVE_MPI
     mpi = wr_batch_mpi_init(&argc, &argv, &rank, &size);
 #endif

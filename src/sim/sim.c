@@ -326,6 +326,7 @@ int wr_sim_reset(wr_sim *sim, wr_error *err)
     if ((rc = sim->track.equilibrium(sim->track.self, sim->p.load_N, sim->x, err))) return rc;
     sim->t_start = 0.0;
     sim->n = 0;
+    memset(&sim->err, 0, sizeof sim->err);
     align_roughness(sim, 0.0);
     sim->r_now = wr_roughness_eval(sim->rough, 0.0);
     double xr = sim->track.output(sim->track.self, sim->x);
@@ -336,6 +337,39 @@ int wr_sim_reset(wr_sim *sim, wr_error *err)
     return WR_OK;
 }
 
+
+/*
+ * A step produced a non-finite (or overflowing) state, deflection or force: record where and
+ * the likely cause on the handle. Cold path, called at most once per run. The statistics are
+ * those up to the last good step; the handle keeps the failed state until reset.
+ */
+__attribute__((noinline, cold)) int wr_sim_nonfinite_(wr_sim *s, const double *x, double t1,
+                                                      double r1, double f, const int nt)
+{
+    double xr = s->obs_ss ? x[0] : s->track.output(s->track.self, x);
+    double xw = x[nt], vw = x[nt + 1];
+    int states_ok = 1;
+    for (int i = 0; i < nt + 2; i++) states_ok &= isfinite(x[i]) != 0;
+    const char *cause;
+    if (!isfinite(r1))
+        cause = "the roughness input r(t) is not finite there";
+    else if (fabs(r1) > 1.0)
+        cause = "the roughness input r(t) is far outside the physical range (|r| > 1 m)";
+    else if (states_ok && !isfinite(f))
+        cause = "the contact law gave a non-finite force for a finite deflection (a roughness "
+                "or deflection far outside its range?)";
+    else if (states_ok)
+        cause = "the contact deflection overflowed (a roughness far outside the physical range?)";
+    else
+        cause = "the integration diverged: a time step too large for the model (RK4 unstable), "
+                "an unstable or ill-scaled track model, or an absurd input";
+    wr_error_set(&s->err, WR_ENUMERIC,
+                 "simulation: non-finite state at t = %.9g s (step %zu, dt = %g s): roughness r "
+                 "= %g m, wheel x_w = %g m, v_w = %g m/s, rail x_r = %g m, contact force f = %g "
+                 "N; likely cause: %s",
+                 t1, s->n + 1, s->p.dt_s, r1, xw, vw, xr, f, cause);
+    return WR_ENUMERIC;
+}
 
 
 /* The step loop, always inlined so that wr_sim_run() can instantiate it for the common
@@ -361,7 +395,10 @@ run_steps(wr_sim *s, size_t nsteps, wr_sim_observer obs, void *ctx, const int nt
         rhs(s, xs, r1, k4, nt);
         for (int i = 0; i < ns; i++) x[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
         double f = force_at_n(s, x, r1, nt);
-        if (end_step(s, x, t1, r1, f, obs, ctx, nt)) return WR_ESTOP;
+        double chk = f + r1;
+        for (int i = 0; i < ns; i++) chk += x[i];
+        int rc = end_step(s, x, t1, r1, f, chk, obs, ctx, nt);
+        if (rc) return rc;
     }
     return WR_OK;
 }
@@ -422,10 +459,9 @@ static int run_obs4_hertz(wr_sim *s, size_t nsteps, wr_sim_observer obs, void *c
         x[0] += h6 * (sum0 + k[3][0]);
         double u = ((x[4] - x0p - r1)) - (h6 * b[0]) * f;
         double fe = hertz(C, u);
-        if (end_step(s, x, t1, r1, fe, obs, ctx, 4)) {
-            rc = WR_ESTOP;
-            break;
-        }
+        /* u carries r1 (hertz() maps a NaN deflection to f = 0, so u itself is checked) */
+        double chk = (u + fe) + ((x[0] + x[1]) + (x[2] + x[3])) + (x[4] + x[5]);
+        if ((rc = end_step(s, x, t1, r1, fe, chk, obs, ctx, 4))) break;
     }
     memcpy(s->x, x, sizeof x);
     return rc;
@@ -434,6 +470,7 @@ static int run_obs4_hertz(wr_sim *s, size_t nsteps, wr_sim_observer obs, void *c
 int wr_sim_run(wr_sim *s, size_t nsteps, wr_sim_observer obs, void *ctx)
 {
     int rc;
+    if (s->err.status) return s->err.status; /* a non-finite state is final until reset */
     if (s->nt == 4 && s->obs_ss && s->C_H > 0.0 && !s->generic_only) {
         rc = run_obs4_hertz(s, nsteps, obs, ctx);
     } else if (s->nt == 4) {
@@ -445,6 +482,12 @@ int wr_sim_run(wr_sim *s, size_t nsteps, wr_sim_observer obs, void *ctx)
         rc = run_steps(s, nsteps, obs, ctx, s->nt, s->x, s->xs, s->k1, s->k2, s->k3, s->k4);
     }
     return rc;
+}
+
+int wr_sim_error(const wr_sim *s, wr_error *err)
+{
+    if (s->err.status) return wr_error_set(err, s->err.status, "%s", s->err.msg);
+    return WR_OK;
 }
 
 void wr_sim_current(const wr_sim *s, wr_sim_sample *smp)
@@ -474,6 +517,7 @@ void wr_sim_set_state(wr_sim *s, double t_s, const double *x)
     memcpy(s->x, x, sizeof(double) * (size_t)s->ns);
     s->t_start = t_s;
     s->n = 0;
+    memset(&s->err, 0, sizeof s->err);
     align_roughness(s, t_s);
     s->r_now = wr_roughness_eval(s->rough, t_s);
     s->f_now = force_at(s, s->x, s->r_now);

@@ -80,7 +80,8 @@ enum {
     R_OUT = 33,  /* steps out of contact, separations, in contact (1/0) */
     R_SEP = 34,
     R_INC = 35,
-    NROWS = 36
+    R_CHK = 36,  /* sum of the step's state, deflection and force: finite iff all of them are */
+    NROWS = 37
 };
 
 typedef struct batch_block {
@@ -109,6 +110,7 @@ struct wr_sim_batch {
     int n;             /* lanes */
     wr_sim **sim;      /* borrowed */
     int *status;       /* per lane, this run */
+    double *fail;      /* per lane: t_1, r_1, f of the step that went non-finite (3 doubles) */
     lane_record *rec;  /* per lane; f == NULL: not recorded */
     int *scalar;       /* lanes run by wr_sim_run(), nscalar of them */
     int nscalar;
@@ -189,6 +191,25 @@ static void block_observe(wr_sim_batch *B, batch_block *K, const int W, double s
             B->status[ln] = WR_ESTOP;
             d[R_END * W + l] = step + 1.0;
         }
+    }
+}
+
+/* Lanes of the step whose check sum (row R_CHK) is not finite: as end_step() of sim.c, the
+ * lane stops at that step without counting it; its time, roughness and force are kept for
+ * wr_sim_nonfinite_() after the run (scatter). Cold path. bad: lane mask bits. */
+static __attribute__((noinline, cold)) void block_nonfinite(wr_sim_batch *B, batch_block *K,
+                                                            const int W, double step,
+                                                            unsigned bad)
+{
+    double *d = K->d;
+    for (int l = 0; l < K->real; l++) {
+        if (!(bad >> l & 1u)) continue;
+        int ln = K->lane[l];
+        B->status[ln] = WR_ENUMERIC;
+        B->fail[3 * ln] = d[R_T1 * W + l];
+        B->fail[3 * ln + 1] = d[R_R1 * W + l];
+        B->fail[3 * ln + 2] = d[R_F * W + l];
+        d[R_END * W + l] = step; /* inactive from this step on */
     }
 }
 
@@ -387,9 +408,10 @@ static int batch_create(wr_sim *const *sims, int n, int isa, wr_sim_batch **out,
 #endif
     B->sim = malloc(sizeof(wr_sim *) * (size_t)n);
     B->status = calloc((size_t)n, sizeof(int));
+    B->fail = calloc(3 * (size_t)n, sizeof(double));
     B->rec = calloc((size_t)n, sizeof(lane_record));
     B->scalar = malloc(sizeof(int) * (size_t)n);
-    if (!B->sim || !B->status || !B->rec || !B->scalar) goto nomem;
+    if (!B->sim || !B->status || !B->fail || !B->rec || !B->scalar) goto nomem;
     memcpy(B->sim, sims, sizeof(wr_sim *) * (size_t)n);
     qsort(B->sim, (size_t)n, sizeof(wr_sim *), ptr_cmp);
     for (int i = 1; i < n; i++)
@@ -454,6 +476,7 @@ void wr_sim_batch_destroy(wr_sim_batch *b)
     if (!b) return;
     free(b->sim);
     free(b->status);
+    free(b->fail);
     free(b->rec);
     free(b->scalar);
     free(b->blk);
@@ -516,7 +539,7 @@ static void gather(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observer 
             d[R_OUT * W + l] = (double)s->st.steps_out_of_contact;
             d[R_SEP * W + l] = (double)s->st.separations;
             d[R_INC * W + l] = s->in_contact ? 1.0 : 0.0;
-            const size_t m = l < K->real ? nsteps[ln] : 0;
+            const size_t m = l < K->real && !s->err.status ? nsteps[ln] : 0;
             d[R_END * W + l] = (double)m;
             if (l >= K->real) continue;
             K->n0[l] = s->n;
@@ -549,6 +572,10 @@ static void scatter(wr_sim_batch *B)
             s->st.steps_out_of_contact = (size_t)d[R_OUT * W + l];
             s->st.separations = (size_t)d[R_SEP * W + l];
             s->in_contact = d[R_INC * W + l] > 0.0;
+            if (B->status[K->lane[l]] == WR_ENUMERIC) {
+                const double *fl = &B->fail[3 * K->lane[l]];
+                wr_sim_nonfinite_(s, s->x, fl[0], fl[1], fl[2], 4);
+            }
         }
     }
 }
@@ -558,7 +585,7 @@ int wr_sim_batch_run(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observe
 {
     size_t work = 0;
     for (int i = 0; i < B->n; i++) {
-        B->status[i] = WR_OK;
+        B->status[i] = B->sim[i]->err.status; /* a failed handle stays failed until reset */
         work += nsteps[i];
     }
     gather(B, nsteps, obs);

@@ -97,7 +97,10 @@ WRB_CAT(hertz_step_, WRB_NAME)(double *d, WRB_VI act)
     x[0] = WRB_FMA(h6, sum0 + k[3][0], x[0]);
     WRB_VT u = WRB_FNMA(WRB_ROUND(h6 * b[0]), f, (x[4] - x0p) - r1);
     for (int j = 0; j < 6; j++) WRB_STA(R_X0 + j, x[j]);
-    WRB_STA(R_F, WRB_CAT(hertz_, WRB_NAME)(C, u));
+    const WRB_VT fe = WRB_CAT(hertz_, WRB_NAME)(C, u);
+    WRB_STA(R_F, fe);
+    /* the check of run_obs4_hertz(): u carries r1 (a NaN deflection gives f = 0) */
+    WRB_ST(R_CHK, (u + fe) + ((x[0] + x[1]) + (x[2] + x[3])) + (x[4] + x[5]));
 }
 
 /* Right-hand side of a linearised lane (rhs_f() of sim.c), products rounded (no FMA). */
@@ -138,7 +141,10 @@ WRB_CAT(lin_step_, WRB_NAME)(double *d, WRB_VI act)
     for (int j = 0; j < 6; j++)
         x[j] += WRB_ROUND(h6 * (k1[j] + WRB_ROUND(2.0 * (k2[j] + k3[j])) + k4[j]));
     for (int j = 0; j < 6; j++) WRB_STA(R_X0 + j, x[j]);
-    WRB_STA(R_F, WRB_LIN_F(x, r1));
+    const WRB_VT fe = WRB_LIN_F(x, r1);
+    WRB_STA(R_F, fe);
+    /* the check of run_steps() */
+    WRB_ST(R_CHK, (fe + r1) + ((x[0] + x[1]) + (x[2] + x[3])) + (x[4] + x[5]));
 }
 #undef WRB_LIN_F
 
@@ -193,7 +199,19 @@ WRB_TARGET static void WRB_NAME(wr_sim_batch *B, batch_block *const *blk, int nb
                 WRB_CAT(lin_step_, WRB_NAME)(d, act);
             else
                 WRB_CAT(hertz_step_, WRB_NAME)(d, act);
-            WRB_CAT(stats_, WRB_NAME)(d, act);
+            {
+                /* a non-finite check sum (x - x != 0 for NaN and inf) stops its lane there */
+                const WRB_VT c = WRB_LD(R_CHK);
+                const WRB_VI bad = ~((c - c) == (WRB_VT){0.0}) & act;
+                unsigned bits = 0;
+                for (int l = 0; l < WRB_W; l++) bits |= (bad[l] != 0) << l;
+                if (__builtin_expect(bits != 0, 0)) {
+                    block_nonfinite(B, K, WRB_W, (double)step, bits);
+                    WRB_CAT(stats_, WRB_NAME)(d, act & ~bad);
+                } else {
+                    WRB_CAT(stats_, WRB_NAME)(d, act);
+                }
+            }
             if (K->observed) block_observe(B, K, WRB_W, (double)step, obs, ctx);
         }
     }

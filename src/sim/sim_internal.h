@@ -6,6 +6,7 @@
 #include "wrsim/sim.h"
 #include "wrsim/sim_batch.h"
 
+#include <math.h>
 #include <stddef.h>
 
 /* on != 0: always use the generic step loop, never the fused 4-state Hertz kernel. */
@@ -41,7 +42,13 @@ struct wr_sim {
     int aligned;
     size_t k_now; /* sample index of t_n */
     int generic_only; /* testing: never use the fused kernel */
+    wr_error err;     /* details of the last failed wr_sim_run (status WR_OK if none) */
 };
+
+/* A step produced a non-finite (or overflowing) state, deflection or force at t1: record the
+ * time, the values and the likely cause on the handle (sim.c; cold path, at most once per
+ * run). Returns WR_ENUMERIC. */
+int wr_sim_nonfinite_(wr_sim *s, const double *x, double t1, double r1, double f, const int nt);
 
 /* Roughness at the mid-step and end-of-step stage times of step n (t1 = t_(n+1)): read by
  * index for aligned samples (no interpolation), evaluated otherwise. */
@@ -63,13 +70,18 @@ static inline __attribute__((always_inline)) void step_roughness(wr_sim *s, doub
     }
 }
 
-/* Per-step bookkeeping after the state has advanced to t1 with force f: statistics and the
- * observer. Returns non-zero if the observer asks to stop. */
+/* Per-step bookkeeping after the state has advanced to t1 with force f: the finiteness check,
+ * statistics and the observer. chk is the sum of every state, the deflection and the force of
+ * the step: it is finite exactly when all of them are (NaN and inf propagate through a sum; a
+ * finite sum can only overflow when a term is within a factor nt + 4 of DBL_MAX, itself a
+ * divergence), so one test per step, off the step's critical path, catches any non-finite
+ * value. Returns WR_OK, WR_ESTOP (the observer asks to stop) or WR_ENUMERIC (non-finite). */
 static inline __attribute__((always_inline)) int end_step(wr_sim *s, const double *x, double t1,
-                                                          double r1, double f,
+                                                          double r1, double f, double chk,
                                                           wr_sim_observer obs, void *ctx,
                                                           const int nt)
 {
+    if (__builtin_expect(!isfinite(chk), 0)) return wr_sim_nonfinite_(s, x, t1, r1, f, nt);
     s->n++;
     s->r_now = r1;
     s->f_now = f;
@@ -86,7 +98,7 @@ static inline __attribute__((always_inline)) int end_step(wr_sim *s, const doubl
         if (s->in_contact) st->separations++;
     }
     s->in_contact = contact;
-    if (!obs) return 0;
+    if (!obs) return WR_OK;
     wr_sim_sample smp;
     smp.t_s = t1;
     smp.roughness_m = r1;
@@ -94,7 +106,7 @@ static inline __attribute__((always_inline)) int end_step(wr_sim *s, const doubl
     smp.rail_m = s->obs_ss ? x[0] : s->track.output(s->track.self, x);
     smp.deflection_m = smp.wheel_m - smp.rail_m - r1;
     smp.force_N = f;
-    return obs(ctx, &smp);
+    return obs(ctx, &smp) ? WR_ESTOP : WR_OK;
 }
 
 #endif

@@ -476,6 +476,11 @@ static void rrun_drive(rrun *R, int m)
         wr_sim_batch_run(b, ns, obs, ctx, st);
         for (int r = 0; r < m; r++) {
             if (!ns[2 * r]) continue;
+            if (st[2 * r] == WR_ENUMERIC || st[2 * r + 1] == WR_ENUMERIC) {
+                R[r].status = wr_sim_error(st[2 * r] == WR_ENUMERIC ? R[r].snl : R[r].slin,
+                                           &R[r].err);
+                continue;
+            }
             if (st[2 * r] || st[2 * r + 1]) {
                 R[r].status = wr_error_set(&R[r].err, WR_ENUMERIC,
                                            "random run: the simulation stopped (status %d)",
