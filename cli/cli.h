@@ -64,6 +64,7 @@ struct wr_opt {
 typedef struct wr_optset {
     wr_opt o[WR_MAX_OPTS];
     int n;
+    unsigned char given[WR_MAX_OPTS]; /* set by wr_cli_parse: the option was given (argv or case) */
 } wr_optset;
 
 void wr_opt_add(wr_optset *s, wr_opt o);
@@ -83,17 +84,30 @@ typedef struct wr_cmd {
 int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *exit_now);
 
 void wr_cli_help(const wr_cmd *cmd, const wr_optset *s, FILE *out);
+/* Was the option given on the command line or in the case file (after wr_cli_parse)? */
+int wr_opt_given(const wr_optset *s, const char *name);
+/* Is name a wrsim command (cli/main.c)? Case-file sections name commands. */
+int wr_cli_is_command(const char *name);
+/* The exit code for a library status: WR_EINVAL, WR_EFORMAT, WR_EUNSTABLE (the input is wrong)
+ * give WR_EXIT_USAGE; I/O, memory, convergence and numerical failures WR_EXIT_FAIL. */
+int wr_cli_exit_code(int status);
+/* Report a failed write to standard output (errno) and return WR_EXIT_FAIL. */
+int wr_cli_stdout_failed(const char *cmd);
 
 /* Error reporting: "wrsim NAME: error: msg". */
 void wr_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Atomic output: a temporary file next to path, renamed into place by wr_out_commit().
- * path NULL or "-" means stdout. wr_out_abort() removes the temporary file. */
+ * path NULL, "-" or /dev/stdout means stdout; a FIFO, a device or /dev/fd/N is written
+ * through (never replaced); a symlink is kept and its target replaced. wr_out_commit() checks
+ * every write and the final flush/close (message, -1). wr_out_abort() removes the temporary. */
 typedef struct wr_out {
     FILE *fp;
-    char path[4096];
+    char path[4096]; /* the file replaced (a symlink's target) */
     char tmp[4160];
+    char name[4096]; /* as given, for messages */
     int is_stdout;
+    int direct;      /* a FIFO, device or descriptor: written through, no rename */
 } wr_out;
 int wr_out_open(wr_out *o, const char *path, const char *cmd);
 /* Temporary paths removed if the process is interrupted (wr_out and wr_cli_outdir register
@@ -123,6 +137,9 @@ int wr_cli_outdir_commit(wr_cli_outdir *d, const char *cmd);
 /* Remove the temporary directory and everything in it. */
 void wr_cli_outdir_abort(wr_cli_outdir *d);
 int wr_cli_rmtree(const char *path);
+/* Remove temporaries FINAL.tmp.PID.* (and, for directories, FINAL.old.PID.*) left by killed
+ * runs: only ours, older than a minute, whose process is gone (cli/util.c). */
+void wr_cli_clean_stale(const char *final, int is_dir, const char *cmd);
 
 /* ---- the model shared by every simulating command ---------------------------------------- */
 
@@ -191,5 +208,7 @@ int wr_cli_history_row(void *fp, const wr_sim_sample *s);
 
 /* JSON helpers: numbers with 17 significant digits, non-finite as null. */
 void wr_json_num(FILE *f, double v);
+/* A JSON string, quoted and escaped (cJSON). */
+void wr_json_str(FILE *f, const char *text);
 
 #endif

@@ -2,11 +2,11 @@
  * Atomic output directories for the commands that write a result set (random, study,
  * reproduce).
  *
- * Everything is written into a fresh temporary directory DIR.tmp.XXXXXX (mkdtemp, next to DIR,
+ * Everything is written into a fresh temporary directory DIR.tmp.PID.XXXXXX (mkdtemp, next to DIR,
  * hence on the same file system). Only when every file is complete is a marker file written
  * and the directory renamed to DIR. An existing DIR is replaced only if it is an earlier
  * result set of the same kind (it holds the marker) or is empty: it is first renamed onto a
- * fresh empty DIR.old.XXXXXX (rename(2) may replace an empty directory), the new set is
+ * fresh empty DIR.old.PID.XXXXXX (rename(2) may replace an empty directory), the new set is
  * renamed into place, and only then is the old one removed. So at every instant DIR is absent,
  * the old complete set or the new complete set; an interrupted run leaves at most a DIR.tmp.*
  * or DIR.old.* directory whose name says what it is. Any other existing DIR is left alone.
@@ -81,7 +81,8 @@ int wr_cli_outdir_open(wr_cli_outdir *d, const char *dir, const char *marker, co
     if (wr_cli_outdir_check(dir, marker, cmd)) return -1;
     snprintf(d->dir, sizeof d->dir, "%s", dir);
     snprintf(d->marker, sizeof d->marker, "%s", marker);
-    snprintf(d->tmp, sizeof d->tmp, "%s.tmp.XXXXXX", dir);
+    wr_cli_clean_stale(dir, 1, cmd);
+    snprintf(d->tmp, sizeof d->tmp, "%s.tmp.%ld.XXXXXX", dir, (long)getpid());
     if (!mkdtemp(d->tmp)) {
         wr_cli_error(cmd, "--out %s: cannot create the temporary directory '%s': %s", dir, d->tmp,
                      strerror(errno));
@@ -114,7 +115,7 @@ int wr_cli_outdir_commit(wr_cli_outdir *d, const char *cmd)
     struct stat st;
     char old[4200] = "";
     if (stat(d->dir, &st) == 0) {
-        snprintf(old, sizeof old, "%s.old.XXXXXX", d->dir);
+        snprintf(old, sizeof old, "%s.old.%ld.XXXXXX", d->dir, (long)getpid());
         int made = mkdtemp(old) != NULL;
         if (!made || rename(d->dir, old) != 0) {
             wr_cli_error(cmd, "--out %s: cannot move the previous result set aside: %s", d->dir,

@@ -2,8 +2,12 @@
  * Option tables, unit-suffix parsing, case files, atomic output and JSON numbers for the
  * wrsim CLI. Unit conversion happens here and nowhere else.
  */
+#include <cjson/cJSON.h>
+#include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <getopt.h>
+#include <limits.h>
 #include <ini.h>
 #include <math.h>
 #include <signal.h>
@@ -11,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -93,6 +98,7 @@ void wr_opt_remove(wr_optset *s, const char *name)
     for (int i = 0; i < s->n; i++)
         if (!strcmp(s->o[i].name, name)) {
             memmove(&s->o[i], &s->o[i + 1], sizeof(wr_opt) * (size_t)(s->n - i - 1));
+            memmove(&s->given[i], &s->given[i + 1], (size_t)(s->n - i - 1));
             s->n--;
             return;
         }
@@ -108,7 +114,27 @@ void wr_cli_error(const char *cmd, const char *fmt, ...)
     va_end(ap);
 }
 
-static int apply(const wr_opt *o, const char *val, char *msg, size_t n)
+/* Text given in a case file must outlive the parser's line buffer: each value is copied into
+ * a block kept for the life of the process (reachable from here, so not a leak). */
+typedef struct kept_text {
+    struct kept_text *next;
+    char text[];
+} kept_text;
+static kept_text *kept_texts;
+
+static const char *keep_text(const char *v)
+{
+    size_t n = strlen(v);
+    kept_text *k = malloc(sizeof *k + n + 1);
+    if (!k) return NULL;
+    memcpy(k->text, v, n + 1);
+    k->next = kept_texts;
+    kept_texts = k;
+    return k->text;
+}
+
+/* from_case: val lives in a transient buffer (the case-file parser's line). */
+static int apply(const wr_opt *o, const char *val, int from_case, char *msg, size_t n)
 {
     switch (o->type) {
     case OPT_DOUBLE: return wr_cli_quantity(val, o->qty, (double *)o->dest, msg, n);
@@ -123,7 +149,15 @@ static int apply(const wr_opt *o, const char *val, char *msg, size_t n)
         *(int *)o->dest = (int)v;
         return 0;
     }
-    case OPT_STRING: *(const char **)o->dest = val; return 0;
+    case OPT_STRING: {
+        const char *v = from_case ? keep_text(val) : val;
+        if (!v) {
+            snprintf(msg, n, "out of memory");
+            return -1;
+        }
+        *(const char **)o->dest = v;
+        return 0;
+    }
     case OPT_FLAG: {
         if (!val || !strcmp(val, "1") || !strcmp(val, "true") || !strcmp(val, "yes")) {
             *(int *)o->dest = 1;
@@ -138,45 +172,108 @@ static int apply(const wr_opt *o, const char *val, char *msg, size_t n)
     }
     case OPT_DLIST: {
         wr_dlist *l = o->dest;
-        l->n = 0;
         size_t vl = strlen(val);
         if (vl == 0 || val[0] == ',' || val[vl - 1] == ',' || strstr(val, ",,")) {
-            snprintf(msg, n, "'%s': empty item in the list", val);
+            snprintf(msg, n, "'%.64s': empty item in the list", val);
             return -1;
         }
-        char buf[4096];
-        snprintf(buf, sizeof buf, "%s", val);
-        for (char *save = NULL, *tok = strtok_r(buf, ", ", &save); tok;
+        char *buf = strdup(val); /* the whole list, however long: no tail is dropped */
+        if (!buf) {
+            snprintf(msg, n, "out of memory");
+            return -1;
+        }
+        wr_dlist got = {0};
+        int rc = 0;
+        for (char *save = NULL, *tok = strtok_r(buf, ", ", &save); tok && !rc;
              tok = strtok_r(NULL, ", ", &save)) {
-            if (l->n >= WR_DLIST_MAX) {
+            if (got.n >= WR_DLIST_MAX) {
                 snprintf(msg, n, "more than %d values", WR_DLIST_MAX);
-                return -1;
+                rc = -1;
+            } else if (wr_cli_quantity(tok, o->qty, &got.v[got.n], msg, n)) {
+                rc = -1;
+            } else {
+                got.n++;
             }
-            if (wr_cli_quantity(tok, o->qty, &l->v[l->n], msg, n)) return -1;
-            l->n++;
         }
-        if (l->n == 0) {
+        free(buf);
+        if (!rc && got.n == 0) {
             snprintf(msg, n, "empty list");
+            rc = -1;
+        }
+        if (!rc) *l = got;
+        return rc;
+    }
+    case OPT_FN: {
+        const char *v = from_case ? keep_text(val) : val;
+        if (!v) {
+            snprintf(msg, n, "out of memory");
             return -1;
         }
-        return 0;
+        return o->fn(o, v, msg, n);
     }
-    case OPT_FN: return o->fn(o, val, msg, n);
     }
     return -1;
 }
 
-static const wr_opt *find(const wr_optset *s, const char *name)
+static int find_index(const wr_optset *s, const char *name)
 {
     for (int i = 0; i < s->n; i++)
-        if (!strcmp(s->o[i].name, name)) return &s->o[i];
-    return NULL;
+        if (!strcmp(s->o[i].name, name)) return i;
+    return -1;
 }
 
+int wr_opt_given(const wr_optset *s, const char *name)
+{
+    int i = find_index(s, name);
+    return i >= 0 && s->given[i];
+}
+
+/* Levenshtein distance of a and b (both short option names), capped at 99. */
+static int edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 63 || lb > 63) return 99;
+    int d[64][64];
+    for (size_t i = 0; i <= la; i++) d[i][0] = (int)i;
+    for (size_t j = 0; j <= lb; j++) d[0][j] = (int)j;
+    for (size_t i = 1; i <= la; i++)
+        for (size_t j = 1; j <= lb; j++) {
+            int sub = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+            int del = d[i - 1][j] + 1, ins = d[i][j - 1] + 1;
+            d[i][j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+        }
+    return d[la][lb];
+}
+
+/* " (did you mean '--NAME'?)" for the option nearest to name, or "" if none is near. */
+static void suggest(const wr_optset *s, const char *name, char *out, size_t n)
+{
+    out[0] = '\0';
+    int best = 99;
+    const char *hit = NULL;
+    size_t ln = strlen(name);
+    for (int i = 0; i < s->n; i++) {
+        const char *o = s->o[i].name;
+        int d = edit_distance(name, o);
+        /* a word of the name given (--wheel for --wheel-mass) counts as near */
+        if (ln >= 3 && strstr(o, name)) d = d < 2 ? d : 2;
+        if (d < best) {
+            best = d;
+            hit = o;
+        }
+    }
+    int limit = ln <= 4 ? 1 : (ln <= 8 ? 2 : 3);
+    if (hit && best <= limit) snprintf(out, n, " (did you mean '--%s'?)", hit);
+}
+
+/* Case files: at most this many bytes and this many characters per line (inih's buffer is
+ * sized from it), so that an endless input (/dev/zero, a FIFO) or a binary file is refused. */
+#define CASE_MAX_BYTES (1 << 20)
+#define CASE_MAX_LINE 4096
+
 typedef struct ini_ctx {
-    const wr_optset *s;
+    wr_optset *s;
     const char *cmd;
-    const char *file;
     int failed;
     char msg[768];
 } ini_ctx;
@@ -184,23 +281,123 @@ typedef struct ini_ctx {
 static int case_handler(void *user, const char *section, const char *name, const char *value)
 {
     ini_ctx *c = user;
-    const wr_opt *o = find(c->s, name);
-    char msg[512];
-    if (!o) {
-        /* keys of other commands are allowed in a shared case file only in their section */
-        if (section && *section && strcmp(section, c->cmd) != 0 && strcmp(section, "model") != 0)
-            return 1;
-        snprintf(c->msg, sizeof c->msg, "unknown parameter '%s' (see 'wrsim %s --help')", name,
-                 c->cmd);
+    char msg[512], hint[96];
+    if (c->failed) return 0;
+    /* A section names the command it is for; [model] (or none) holds keys for every command. */
+    if (section && *section && strcmp(section, "model") != 0 && strcmp(section, c->cmd) != 0) {
+        if (wr_cli_is_command(section)) return 1; /* another command's keys */
+        snprintf(c->msg, sizeof c->msg,
+                 "unknown section [%s] (sections: [model] or a command name, e.g. [%s])",
+                 section, c->cmd);
         c->failed = 1;
         return 0;
     }
-    if (apply(o, value, msg, sizeof msg)) {
-        snprintf(c->msg, sizeof c->msg, "%s = %s: %s", name, value, msg);
+    int i = find_index(c->s, name);
+    if (i < 0) {
+        suggest(c->s, name, hint, sizeof hint);
+        snprintf(c->msg, sizeof c->msg, "unknown parameter '%s'%s (see 'wrsim %s --help')", name,
+                 hint, c->cmd);
         c->failed = 1;
         return 0;
     }
+    if (apply(&c->s->o[i], value, 1, msg, sizeof msg)) {
+        snprintf(c->msg, sizeof c->msg, "%s = %.200s: %s", name, value, msg);
+        c->failed = 1;
+        return 0;
+    }
+    c->s->given[i] = 1;
     return 1;
+}
+
+/* Read a case file whole, bounded: returns the text (caller frees) or NULL with *code set to
+ * WR_EXIT_FAIL (cannot read) or WR_EXIT_USAGE (not a case file), the error printed. */
+static char *read_case(const char *cmd, const char *file, int *code)
+{
+    *code = WR_EXIT_FAIL;
+    int fd = open(file, O_RDONLY | O_NOCTTY);
+    struct stat st;
+    if (fd < 0 || fstat(fd, &st) != 0) {
+        wr_cli_error(cmd, "cannot open case file '%s': %s", file, strerror(errno));
+        if (fd >= 0) close(fd);
+        return NULL;
+    }
+    if (S_ISDIR(st.st_mode)) {
+        wr_cli_error(cmd, "case file '%s' is a directory", file);
+        close(fd);
+        return NULL;
+    }
+    char *buf = malloc(CASE_MAX_BYTES + 1);
+    size_t len = 0;
+    ssize_t got = 1;
+    while (buf && len <= CASE_MAX_BYTES && got > 0) {
+        got = read(fd, buf + len, CASE_MAX_BYTES + 1 - len);
+        if (got < 0 && errno == EINTR) got = 1;
+        else if (got > 0) len += (size_t)got;
+    }
+    int e = errno;
+    close(fd);
+    if (!buf || got < 0) {
+        wr_cli_error(cmd, "cannot read case file '%s': %s", file, buf ? strerror(e) : "out of memory");
+        free(buf);
+        return NULL;
+    }
+    *code = WR_EXIT_USAGE;
+    if (len > CASE_MAX_BYTES) {
+        wr_cli_error(cmd, "case file '%s': longer than %d bytes (the limit for a case file)", file,
+                     CASE_MAX_BYTES);
+        free(buf);
+        return NULL;
+    }
+    buf[len] = '\0';
+    size_t line = 1, col = 0;
+    for (size_t i = 0; i < len; i++) {
+        if (buf[i] == '\0') {
+            wr_cli_error(cmd, "%s:%zu: a NUL byte: not a text file", file, line);
+            free(buf);
+            return NULL;
+        }
+        if (buf[i] == '\n') {
+            line++;
+            col = 0;
+        } else if (++col > CASE_MAX_LINE) {
+            wr_cli_error(cmd, "%s:%zu: line longer than %d characters", file, line, CASE_MAX_LINE);
+            free(buf);
+            return NULL;
+        }
+    }
+    return buf;
+}
+
+static int parse_case(const wr_cmd *cmd, wr_optset *s, const char *file)
+{
+    int code;
+    char *text = read_case(cmd->name, file, &code);
+    if (!text) return code;
+    ini_ctx c = {s, cmd->name, 0, ""};
+    /* Debian's inih takes its limits at run time: a heap line buffer that may grow to the
+     * longest line allowed, stop at the first error (so the line number is that error's), and
+     * no continuation lines (an indented line is a line of its own, as on the command line). */
+    ini_use_stack = false;
+    ini_allow_realloc = true;
+    ini_max_line = CASE_MAX_LINE + 3;
+    ini_stop_on_first_error = true;
+    ini_allow_multiline = false;
+    int r = ini_parse_string(text, case_handler, &c);
+    free(text);
+    if (r == -2) {
+        wr_cli_error(cmd->name, "%s: out of memory", file);
+        return WR_EXIT_FAIL;
+    }
+    if (c.failed) {
+        wr_cli_error(cmd->name, "%s:%d: %s", file, r, c.msg);
+        return WR_EXIT_USAGE;
+    }
+    if (r > 0) {
+        wr_cli_error(cmd->name, "%s:%d: malformed line (expected 'name = value' or '[section]')",
+                     file, r);
+        return WR_EXIT_USAGE;
+    }
+    return 0;
 }
 
 void wr_cli_help(const wr_cmd *cmd, const wr_optset *s, FILE *out)
@@ -216,10 +413,12 @@ void wr_cli_help(const wr_cmd *cmd, const wr_optset *s, FILE *out)
         fprintf(out, "  %-28s %s\n", left, o->help);
     }
     fprintf(out, "  %-28s %s\n", "--case FILE",
-            "read parameters from an INI case file (keys = option names); options override it");
+            "read parameters from an INI case file (keys = option names, sections [model] or "
+            "[COMMAND]); options override it");
     fprintf(out, "  %-28s %s\n", "--help", "show this help");
     if (cmd->example) fprintf(out, "\nexample:\n%s\n", cmd->example);
-    fprintf(out, "\nQuantities are SI numbers; a unit suffix is accepted (25kN, 10um, 100km/h).\n");
+    fprintf(out, "\nQuantities are SI numbers; a unit suffix is accepted (25kN, 10um, 100km/h).\n"
+                 "Exit codes: 0 ok, 1 usage error, 2 computation or I/O failure.\n");
 }
 
 int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *exit_now)
@@ -227,6 +426,7 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
     *exit_now = 0;
     struct option lo[WR_MAX_OPTS + 3];
     int k = 0;
+    memset(s->given, 0, sizeof s->given);
     for (int i = 0; i < s->n; i++) {
         lo[k].name = s->o[i].name;
         lo[k].has_arg = s->o[i].type == OPT_FLAG ? no_argument : required_argument;
@@ -239,30 +439,17 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
     lo[k] = (struct option){NULL, 0, NULL, 0};
     /* first pass: --help and --case */
     for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--")) break;
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             wr_cli_help(cmd, s, stdout);
             *exit_now = 1;
-            return 0;
+            return fflush(stdout) == 0 ? 0 : wr_cli_stdout_failed(cmd->name);
         }
         const char *file = NULL;
         if (!strcmp(argv[i], "--case") && i + 1 < argc) file = argv[i + 1];
         else if (!strncmp(argv[i], "--case=", 7)) file = argv[i] + 7;
-        if (file) {
-            ini_ctx c = {s, cmd->name, file, 0, ""};
-            int r = ini_parse(file, case_handler, &c);
-            if (r == -1) {
-                wr_cli_error(cmd->name, "cannot open case file '%s': %s", file, strerror(errno));
-                return WR_EXIT_FAIL;
-            }
-            if (c.failed) {
-                wr_cli_error(cmd->name, "%s:%d: %s", file, r, c.msg);
-                return WR_EXIT_USAGE;
-            }
-            if (r > 0) {
-                wr_cli_error(cmd->name, "%s:%d: malformed line", file, r);
-                return WR_EXIT_USAGE;
-            }
-        }
+        int rc;
+        if (file && (rc = parse_case(cmd, s, file))) return rc;
     }
     optind = 1;
     opterr = 0;
@@ -271,20 +458,26 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
         if (c == 998) continue;
         if (c == '?' || c == ':') {
             const char *bad = argv[optind - 1];
-            if (c == ':' || (optopt && optopt >= 1000))
+            if (c == ':' || (optopt && optopt >= 1000)) {
                 wr_cli_error(cmd->name, "option '%s' needs a value", bad);
-            else
-                wr_cli_error(cmd->name, "unknown option '%s' (see 'wrsim %s --help')", bad,
-                             cmd->name);
+            } else {
+                char name[128], hint[96] = "";
+                snprintf(name, sizeof name, "%s", bad + strspn(bad, "-"));
+                name[strcspn(name, "=")] = '\0';
+                suggest(s, name, hint, sizeof hint);
+                wr_cli_error(cmd->name, "unknown option '%s'%s (see 'wrsim %s --help')", bad,
+                             hint, cmd->name);
+            }
             return WR_EXIT_USAGE;
         }
         if (c >= 1000) {
             const wr_opt *o = &s->o[c - 1000];
             char msg[512];
-            if (apply(o, optarg, msg, sizeof msg)) {
-                wr_cli_error(cmd->name, "--%s %s: %s", o->name, optarg ? optarg : "", msg);
+            if (apply(o, optarg, 0, msg, sizeof msg)) {
+                wr_cli_error(cmd->name, "--%s %.200s: %s", o->name, optarg ? optarg : "", msg);
                 return WR_EXIT_USAGE;
             }
+            s->given[c - 1000] = 1;
         }
     }
     if (optind < argc) {
@@ -293,6 +486,23 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
         return WR_EXIT_USAGE;
     }
     return 0;
+}
+
+int wr_cli_stdout_failed(const char *cmd)
+{
+    wr_cli_error(cmd, "cannot write to standard output: %s", strerror(errno ? errno : EIO));
+    return WR_EXIT_FAIL;
+}
+
+int wr_cli_exit_code(int status)
+{
+    switch (status) {
+    case WR_OK: return WR_EXIT_OK;
+    case WR_EINVAL:
+    case WR_EFORMAT:
+    case WR_EUNSTABLE: return WR_EXIT_USAGE;
+    default: return WR_EXIT_FAIL;
+    }
 }
 
 /* Temporary files and directories in progress, removed if the process is interrupted
@@ -342,40 +552,170 @@ void wr_cli_install_cleanup(void)
     sigaction(SIGHUP, &sa, NULL);
 }
 
+/* ---- stale temporaries ----------------------------------------------------------------- */
+
+/* A temporary is named FINAL.tmp.PID.XXXXXX (FINAL.old.PID.XXXXXX for a result set moved
+ * aside), PID that of the process writing it. One left by a killed run (SIGKILL cannot be
+ * caught) is removed by a later run that writes the same FINAL, only if all of these hold:
+ * the name matches that pattern exactly, it is ours (same user) and of the kind we make (a
+ * regular file, or a directory for result sets; never a symlink), it was last modified more
+ * than WR_STALE_AGE_S ago, and no process PID exists. A .old set is removed only when FINAL
+ * exists (else it may be the only complete copy). */
+#define WR_STALE_AGE_S 60
+
+static int stale_name(const char *entry, const char *base, const char *kind, long *pid)
+{
+    size_t lb = strlen(base), lk = strlen(kind);
+    if (strncmp(entry, base, lb) || strncmp(entry + lb, kind, lk)) return 0;
+    const char *p = entry + lb + lk;
+    char *e;
+    errno = 0;
+    long v = strtol(p, &e, 10);
+    if (e == p || errno || v <= 0 || *e != '.') return 0;
+    e++;
+    if (strlen(e) != 6) return 0;
+    for (int i = 0; i < 6; i++)
+        if (!((e[i] >= 'a' && e[i] <= 'z') || (e[i] >= 'A' && e[i] <= 'Z') ||
+              (e[i] >= '0' && e[i] <= '9')))
+            return 0;
+    *pid = v;
+    return 1;
+}
+
+void wr_cli_clean_stale(const char *final, int is_dir, const char *cmd)
+{
+    char dir[4096], base[4096];
+    const char *slash = strrchr(final, '/');
+    if (slash) {
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - final), final);
+        if (!dir[0]) snprintf(dir, sizeof dir, "/");
+        snprintf(base, sizeof base, "%s", slash + 1);
+    } else {
+        snprintf(dir, sizeof dir, ".");
+        snprintf(base, sizeof base, "%s", final);
+    }
+    if (!base[0]) return;
+    DIR *d = opendir(dir);
+    if (!d) return;
+    struct stat fst;
+    int final_exists = stat(final, &fst) == 0;
+    time_t now = time(NULL);
+    for (struct dirent *e; (e = readdir(d));) {
+        long pid = 0;
+        int old = 0;
+        if (!stale_name(e->d_name, base, ".tmp.", &pid)) {
+            if (!is_dir || !final_exists || !stale_name(e->d_name, base, ".old.", &pid)) continue;
+            old = 1;
+        }
+        char path[8300];
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        struct stat st;
+        if (lstat(path, &st) != 0 || st.st_uid != geteuid()) continue;
+        if (is_dir ? !S_ISDIR(st.st_mode) : !S_ISREG(st.st_mode)) continue;
+        if (difftime(now, st.st_mtime) < WR_STALE_AGE_S) continue;
+        if (pid > INT_MAX || kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue;
+        int rc = is_dir ? wr_cli_rmtree(path) : unlink(path);
+        fprintf(stderr, "wrsim %s: %s the stale %s '%s' of a run that was killed (process %ld)\n",
+                cmd, rc == 0 ? "removed" : "could not remove",
+                old ? "previous result set" : "temporary", path, pid);
+    }
+    closedir(d);
+}
+
+/* ---- atomic output ----------------------------------------------------------------------- */
+
+/* The descriptor a path names directly (/dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N),
+ * or -1. Writing to it shares the descriptor's file offset, as the shell's redirection does. */
+static int fd_alias(const char *path)
+{
+    if (!strcmp(path, "/dev/stdout")) return 1;
+    if (!strcmp(path, "/dev/stderr")) return 2;
+    const char *p = NULL;
+    if (!strncmp(path, "/dev/fd/", 8)) p = path + 8;
+    else if (!strncmp(path, "/proc/self/fd/", 14)) p = path + 14;
+    if (!p || !*p) return -1;
+    char *e;
+    long v = strtol(p, &e, 10);
+    return *e || v < 0 || v > INT_MAX ? -1 : (int)v;
+}
+
 int wr_out_open(wr_out *o, const char *path, const char *cmd)
 {
     memset(o, 0, sizeof *o);
-    if (!path || !strcmp(path, "-")) {
+    int alias = path ? fd_alias(path) : -1;
+    if (!path || !strcmp(path, "-") || alias == 1) {
         o->fp = stdout;
         o->is_stdout = 1;
         return 0;
     }
-    snprintf(o->path, sizeof o->path, "%s", path);
-    snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", path);
-    int fd = mkstemp(o->tmp);
-    if (fd >= 0) fchmod(fd, 0644);
-    if (fd < 0 || !(o->fp = fdopen(fd, "w"))) {
-        wr_cli_error(cmd, "cannot write '%s': %s", path, strerror(errno));
-        if (fd >= 0) {
-            close(fd);
-            unlink(o->tmp);
-        }
+    if (!*path || strlen(path) >= sizeof o->path - 32) {
+        wr_cli_error(cmd, "--out '%.64s': %s", path, *path ? "path too long" : "empty file name");
         return -1;
     }
-    wr_cli_temp_register(o->tmp, 0);
+    snprintf(o->path, sizeof o->path, "%s", path);
+    snprintf(o->name, sizeof o->name, "%s", path);
+    struct stat st;
+    int exists = stat(path, &st) == 0;
+    int fd = -1;
+    if (exists && S_ISDIR(st.st_mode)) {
+        wr_cli_error(cmd, "cannot write '%s': it is a directory", path);
+        return -1;
+    }
+    if (alias >= 0 || (exists && !S_ISREG(st.st_mode))) {
+        /* a FIFO, a device, a terminal or an open descriptor: written through, never replaced */
+        fd = alias >= 0 ? dup(alias) : open(path, O_WRONLY | O_NOCTTY);
+        o->direct = 1;
+    } else {
+        struct stat lst;
+        if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode)) {
+            /* a symlink stays a symlink: its target is replaced atomically, or created */
+            char *real = exists ? realpath(path, NULL) : NULL;
+            if (real && strlen(real) < sizeof o->path - 32) {
+                snprintf(o->path, sizeof o->path, "%s", real);
+            } else {
+                o->direct = 1;
+                fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_NOCTTY, 0644);
+            }
+            free(real);
+        }
+        if (!o->direct) {
+            wr_cli_clean_stale(o->path, 0, cmd);
+            snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld.XXXXXX", o->path, (long)getpid());
+            fd = mkstemp(o->tmp);
+            if (fd >= 0) fchmod(fd, exists ? (st.st_mode & 07777) : 0644);
+        }
+    }
+    if (fd < 0 || !(o->fp = fdopen(fd, "w"))) {
+        wr_cli_error(cmd, "cannot write '%s': %s", path, strerror(errno));
+        if (fd >= 0) close(fd);
+        if (fd >= 0 && !o->direct) unlink(o->tmp);
+        return -1;
+    }
+    if (!o->direct) wr_cli_temp_register(o->tmp, 0);
     return 0;
 }
 
 int wr_out_commit(wr_out *o, const char *cmd)
 {
-    if (o->is_stdout) return fflush(stdout) == 0 ? 0 : -1;
-    wr_cli_temp_forget(o->tmp);
-    int bad = ferror(o->fp);
-    if (fclose(o->fp) != 0) bad = 1;
+    errno = 0;
+    if (o->is_stdout)
+        return fflush(stdout) == 0 && !ferror(stdout) ? 0 : (wr_cli_stdout_failed(cmd), -1);
+    if (!o->direct) wr_cli_temp_forget(o->tmp);
+    int bad = fflush(o->fp) != 0 || ferror(o->fp); /* the flush gives the write's errno */
+    int e = bad ? (errno ? errno : EIO) : 0;
+    if (fclose(o->fp) != 0 && !bad) {
+        bad = 1;
+        e = errno;
+    }
     o->fp = NULL;
-    if (bad || rename(o->tmp, o->path) != 0) {
-        wr_cli_error(cmd, "cannot write '%s': %s", o->path, strerror(errno));
-        unlink(o->tmp);
+    if (!bad && !o->direct && rename(o->tmp, o->path) != 0) {
+        bad = 1;
+        e = errno;
+    }
+    if (bad) {
+        wr_cli_error(cmd, "cannot write '%s': %s%s", o->name, strerror(e),
+                     o->direct ? "" : " (nothing written)");
+        if (!o->direct) unlink(o->tmp);
         return -1;
     }
     return 0;
@@ -384,10 +724,19 @@ int wr_out_commit(wr_out *o, const char *cmd)
 void wr_out_abort(wr_out *o)
 {
     if (o->is_stdout || !o->fp) return;
-    wr_cli_temp_forget(o->tmp);
+    if (!o->direct) wr_cli_temp_forget(o->tmp);
     fclose(o->fp);
     o->fp = NULL;
-    unlink(o->tmp);
+    if (!o->direct) unlink(o->tmp);
+}
+
+void wr_json_str(FILE *f, const char *text)
+{
+    cJSON *j = cJSON_CreateString(text ? text : "");
+    char *t = j ? cJSON_PrintUnformatted(j) : NULL;
+    fputs(t ? t : "null", f);
+    cJSON_free(t);
+    cJSON_Delete(j);
 }
 
 int wr_cli_history_row(void *fp, const wr_sim_sample *s)
