@@ -60,4 +60,17 @@ for c in "params" "params --json" "harmonic --freq 180" "harmonic --freq 180 --j
   [ "$rc" -eq 2 ] && grep -q "No space left" "$T/err" && ok || bad "$c >/dev/full -> exit $rc: $(cat "$T/err")"
 done
 
+# --- harmonic steady state at round-off: 1, 5, 8 Hz and 1 kN at 180 Hz converge; linear = eq. (1)
+for f in 1 5 8; do
+  "$W" harmonic --freq $f --contact linear --amplitude 1e-6 --json >"$T/hl.json" 2>"$T/err" || { bad "harmonic --freq $f: $(cat "$T/err")"; continue; }
+  python3 - "$T/hl.json" <<'PY' && ok || bad "harmonic --freq $f linear differs from eq. (1)"
+import json,sys
+d=json.load(open(sys.argv[1]))
+assert d["converged"] and abs(d["max_dynamic_force_N"]/d["max_force_eq1_N"]-1) < 1e-6, d
+PY
+  "$W" harmonic --freq $f >/dev/null 2>"$T/err" && ok || bad "harmonic --freq $f (hertz): $(cat "$T/err")"
+done
+"$W" harmonic --load 1kN --freq 180 >/dev/null 2>"$T/err" && ok || bad "harmonic --load 1kN --freq 180: $(cat "$T/err")"
+expect_fail 1 "maximum simulated time = 1e+18 s" "$W" harmonic --freq 180 --t-max 1e18
+
 finish

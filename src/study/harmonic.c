@@ -15,7 +15,8 @@
  * geometrically, so with rho = d_p/d_(p-q) the remaining error is bounded by about
  * d_p/(1 - rho) (the tail of a geometric series). Steady state is declared when that bound
  * is below tol for confirm_periods successive comparisons with the same q; the smallest
- * such q is reported. The analysed block is the last q periods.
+ * such q is reported. Once d_p has fallen to round-off (8 N eps |f|max / range for N steps
+ * per period) rho is noise, so the bound is d_p itself. The analysed block is the last q periods.
  *
  * Peak force: the largest sample and a parabola through it and its neighbours (the peak
  * lies between samples). Harmonic amplitudes: DFT bins h q of the q-period block,
@@ -23,9 +24,17 @@
  */
 #include "wrsim/harmonic.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* The steady-state test's round-off floor: rounding of about this many ulps of |f| per RK4
+ * step, accumulated over one period of N steps (a period-to-period change below it is noise,
+ * not transient; 1 Hz needs ~1e5 steps per period and shows ~1e-11). */
+#define ROUNDOFF_ULPS 8.0
+/* A run may take at most this many periods (--t-max / T; beyond it a long would overflow). */
+#define WR_HARMONIC_MAX_PERIODS 1e9
 
 int wr_eq1_eval(double f_Hz, double wheel_mass_kg, double K_t_N_m, double complex alpha_R_m_N,
                 wr_eq1 *o, wr_error *err)
@@ -104,6 +113,11 @@ static int check_params(const wr_harmonic_params *p, wr_error *err)
                             "frequency = %g Hz: one period needs %.3g RK4 steps of dt = %g s "
                             "(at most 1e7; the lowest frequency is %.3g Hz)",
                             p->freq_Hz, T / p->sim.dt_s, p->sim.dt_s, 1.0 / (1e7 * p->sim.dt_s));
+    if (p->t_max_s / T > WR_HARMONIC_MAX_PERIODS)
+        return wr_error_set(err, WR_EINVAL,
+                            "maximum simulated time = %g s: %.3g periods of %g Hz, more than the "
+                            "%.0e a run may take",
+                            p->t_max_s, p->t_max_s / T, p->freq_Hz, WR_HARMONIC_MAX_PERIODS);
     if (p->t_max_s < 4.0 * T)
         return wr_error_set(err, WR_EINVAL,
                             "maximum simulated time = %g s: must cover at least 4 periods of "
@@ -206,7 +220,7 @@ int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
         last_d[q] = HUGE_VAL;
         agree[q] = 0;
     }
-    long max_periods = (long)ceil(p->t_max_s / T);
+    long max_periods = (long)ceil(p->t_max_s / T); /* <= WR_HARMONIC_MAX_PERIODS (checked) */
     int q_found = 0;
     double resid = HUGE_VAL;
     long period;
@@ -234,6 +248,12 @@ int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
             if (!(mean_err <= 1e-3 * fmax(range, 1e-6 * p->sim.load_N))) d = HUGE_VAL;
             double rho = last_d[q] > 0 && isfinite(last_d[q]) ? d / last_d[q] : 1.0;
             double bound = rho < 0.99 ? d / (1.0 - rho) : (d == 0.0 ? 0.0 : HUGE_VAL);
+            /* At round-off the change no longer decays (rho ~ 1 or above, noise): there is no
+             * transient left to extrapolate, and d itself is the residual. The floor is the
+             * rounding accumulated over one period, ROUNDOFF_ULPS ulps of |f| per step. */
+            double fabs_max = fmax(fabs(fmx), fabs(fmn));
+            double floor_d = ROUNDOFF_ULPS * (double)N * DBL_EPSILON * fabs_max / range;
+            if (d <= floor_d) bound = d;
             last_d[q] = d;
             if (q == 1) resid = d;
             if (bound < p->tol) {
