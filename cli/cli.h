@@ -189,6 +189,17 @@ const wr_contact *wr_cli_model_law(const wr_cli_model *m);
 /* Rail receptance used by eq. (1): H(i omega) of the rational model. */
 double complex wr_cli_model_alpha_R(const wr_cli_model *m, double f_Hz);
 
+/* Several static loads: replace the model's --load by a list option (cli/util.c), and set one
+ * load on a built model (checks it, re-linearises the contact; errors name --opt; WR_EXIT_*). */
+void wr_cli_load_option(wr_optset *s, wr_dlist *loads);
+int wr_cli_model_set_load(wr_cli_model *m, double W, const char *opt, const char *cmd);
+/* Refuse a value given twice in a list option (prints; WR_EXIT_*). */
+int wr_cli_dlist_unique(const wr_dlist *l, const char *opt, const char *cmd);
+/* Build the model at the first of the loads and check every one (the model is freed on
+ * failure). */
+int wr_cli_model_build_loads(wr_cli_model *m, const wr_dlist *loads, const char *opt,
+                             const char *cmd);
+
 /* Track options alone (for receptance/fit, which do not simulate). */
 void wr_cli_track_defaults(wr_cli_track_opts *t);
 void wr_cli_track_options(wr_cli_track_opts *t, wr_optset *s, int with_fit);
@@ -208,6 +219,10 @@ int wr_cli_history_row(void *fp, const wr_sim_sample *s);
 
 /* JSON helpers: numbers with 17 significant digits, non-finite as null. */
 void wr_json_num(FILE *f, double v);
+/* The provenance sidecar of a CSV written to a file: FILE.meta.json beside FILE.csv (CSVs hold
+ * no comment lines). Returns 1 (meta opened with wr_out), 0 (data goes to stdout or a device:
+ * no sidecar) or -1 (error printed). */
+int wr_cli_meta_open(const wr_out *data, wr_out *meta, const char *cmd);
 /* A JSON string, quoted and escaped (cJSON). */
 void wr_json_str(FILE *f, const char *text);
 

@@ -1,10 +1,62 @@
 /* wrsim harmonic: one harmonic-roughness case run to periodic steady state (TM 852 3). */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 
 const char wr_cli_harmonic_summary[] = "one harmonic-roughness run to steady state (TM 852 §3)";
+
+typedef struct hist {
+    FILE *fp;
+    double load_N; /* NaN: one load, no load_N column */
+} hist;
+
+static int history_row(void *ctx, const wr_sim_sample *x)
+{
+    const hist *h = ctx;
+    if (!isnan(h->load_N)) fprintf(h->fp, "%.6g,", h->load_N);
+    return wr_cli_history_row(h->fp, x);
+}
+
+static void json_case(FILE *f, const wr_harmonic_result *r, double W, double freq, double R,
+                      const char *contact, double f_eq1, double u_eq1, double u0, double K_t,
+                      const char *ind)
+{
+    fprintf(f, "%s{\n%s  \"freq_Hz\": ", ind, ind);
+    wr_json_num(f, freq);
+    fprintf(f, ",\n%s  \"load_N\": ", ind);
+    wr_json_num(f, W);
+    fprintf(f, ",\n%s  \"contact\": ", ind);
+    wr_json_str(f, contact);
+    fprintf(f, ",\n%s  \"roughness_amplitude_m\": ", ind);
+    wr_json_num(f, R);
+    const struct { const char *k; double v; } v[] = {
+        {"max_dynamic_force_N", r->max_dynamic_force_N}, {"max_force_N", r->max_force_N},
+        {"min_force_N", r->min_force_N}, {"mean_force_N", r->mean_force_N},
+        {"loss_of_contact_fraction", r->loss_of_contact_fraction},
+        {"separations_per_period", r->separations_per_period},
+        {"deflection_over_roughness", r->deflection_over_roughness},
+        {"wheel_amplitude_m", r->wheel_amplitude_m}, {"rail_amplitude_m", r->rail_amplitude_m},
+        {"max_force_eq1_N", f_eq1}, {"deflection_over_roughness_eq1", u_eq1},
+        {"u0_m", u0}, {"K_t_N_m", K_t}, {"dt_s", r->dt_s},
+        {"t_steady_s", r->t_steady_s}, {"steady_state_residual", r->residual}};
+    for (size_t i = 0; i < sizeof v / sizeof *v; i++) {
+        fprintf(f, ",\n%s  \"%s\": ", ind, v[i].k);
+        wr_json_num(f, v[i].v);
+    }
+    fprintf(f, ",\n%s  \"steps_per_period\": %d,\n%s  \"converged\": %s,\n%s  \"period_multiple\": %d,\n"
+               "%s  \"harmonics\": [", ind, r->steps_per_period, ind, r->converged ? "true" : "false",
+            ind, r->period_multiple, ind);
+    for (int k = 0; k < WR_HARMONIC_NHARM; k++) {
+        fprintf(f, "%s{\"f_Hz\": ", k ? ", " : "");
+        wr_json_num(f, (k + 1) * freq);
+        fprintf(f, ", \"amplitude_N\": ");
+        wr_json_num(f, r->harmonic_N[k]);
+        fprintf(f, "}");
+    }
+    fprintf(f, "]\n%s}", ind);
+}
 
 int wr_cli_harmonic(int argc, char **argv)
 {
@@ -14,6 +66,7 @@ int wr_cli_harmonic(int argc, char **argv)
         "--amplitude R. Runs eq. (7) by RK4 from static equilibrium until the response is\n"
         "periodic (period-to-period change, extrapolated geometrically, below --tol), then\n"
         "reports the steady-state force statistics; the non-linear Hertz contact by default.\n"
+        "Several loads (--load 25kN,50kN) run one after the other: a block each, a JSON array.\n"
         "A case that does not settle within --t-max is an error (exit 2, nothing written).",
         "  wrsim harmonic --load 25000 --freq 180 --json\n"
         "  wrsim harmonic --load 25kN --freq 80 --amp-scale 3 --out bounce.csv"};
@@ -24,17 +77,19 @@ int wr_cli_harmonic(int argc, char **argv)
     double freq = NAN, amp = NAN, scale = 1.0;
     const char *out = NULL;
     int json = 0;
+    wr_dlist loads = {1, {m.sim.load_N}};
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"freq", OPT_DOUBLE, Q_FREQ, &freq, "HZ", "roughness frequency (required)", NULL});
     wr_opt_add(&s, (wr_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &scale, "X", "factor on the Fig. 4 amplitude (default 1; the paper also uses 3)", NULL});
-    wr_opt_add(&s, (wr_opt){"amplitude", OPT_DOUBLE, Q_LENGTH, &amp, "M", "roughness amplitude R, overriding Fig. 4", NULL});
+    wr_opt_add(&s, (wr_opt){"amplitude", OPT_DOUBLE, Q_LENGTH, &amp, "M", "roughness amplitude R, instead of Fig. 4 (not with --amp-scale)", NULL});
     wr_cli_model_options(&m, &s);
+    wr_cli_load_option(&s, &loads);
     wr_opt_add(&s, (wr_opt){"steps-per-period", OPT_INT, Q_NUMBER, &hp.min_steps_per_period, "N", "at least N RK4 steps per period (default 128)", NULL});
     wr_opt_add(&s, (wr_opt){"tol", OPT_DOUBLE, Q_NUMBER, &hp.tol, "X", "steady-state tolerance, relative to the force range (default 1e-7)", NULL});
     wr_opt_add(&s, (wr_opt){"t-max", OPT_DOUBLE, Q_TIME, &hp.t_max_s, "S", "give up after this simulated time (default 10 s)", NULL});
     wr_opt_add(&s, (wr_opt){"periods", OPT_INT, Q_NUMBER, &hp.history_periods, "N", "periods of steady-state history written by --out (default 2)", NULL});
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the time history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N)", NULL});
-    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout", NULL});
+    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the time history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N; load_N first for several loads)", NULL});
+    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout (an array for several loads)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (isnan(freq)) {
@@ -45,13 +100,22 @@ int wr_cli_harmonic(int argc, char **argv)
         wr_cli_error(cmd.name, "--freq %g Hz: must be a positive frequency", freq);
         return WR_EXIT_USAGE;
     }
-    if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
-    hp.sim = m.sim;
+    if (!isnan(amp) && wr_opt_given(&s, "amp-scale")) {
+        wr_cli_error(cmd.name, "give --amplitude R or --amp-scale X (a factor on the Fig. 4 "
+                               "amplitude), not both");
+        return WR_EXIT_USAGE;
+    }
+    if (!wr_opt_given(&s, "out") && wr_opt_given(&s, "periods")) {
+        wr_cli_error(cmd.name, "--periods sets the history written by --out: give --out FILE");
+        return WR_EXIT_USAGE;
+    }
+    if ((rc = wr_cli_model_build_loads(&m, &loads, "load", cmd.name))) return rc;
     hp.freq_Hz = freq;
     hp.amplitude_m = isnan(amp) ? wr_fig4_amplitude_m(freq, scale) : amp;
     if (!(scale > 0) || !isfinite(scale) || !(hp.amplitude_m > 0) || !isfinite(hp.amplitude_m)) {
-        wr_cli_error(cmd.name, "roughness amplitude %g m (--amp-scale %g): must be positive",
-                     hp.amplitude_m, scale);
+        wr_cli_error(cmd.name, "roughness amplitude %g m (%s %g): must be positive and finite",
+                     hp.amplitude_m, isnan(amp) ? "--amp-scale" : "--amplitude",
+                     isnan(amp) ? scale : amp);
         wr_cli_model_free(&m);
         return WR_EXIT_USAGE;
     }
@@ -61,88 +125,101 @@ int wr_cli_harmonic(int argc, char **argv)
         wr_cli_model_free(&m);
         return WR_EXIT_USAGE;
     }
+    const int nl = loads.n;
+    wr_harmonic_result *res = calloc((size_t)nl, sizeof *res);
+    double *f_eq1 = calloc((size_t)nl, sizeof *f_eq1), *u_eq1 = calloc((size_t)nl, sizeof *u_eq1);
+    double *u0 = calloc((size_t)nl, sizeof *u0), *Kt = calloc((size_t)nl, sizeof *Kt);
     wr_out o;
-    FILE *hf = NULL;
+    hist h = {NULL, NAN};
+    int have_out = 0;
+    rc = WR_EXIT_FAIL;
+    if (!res || !f_eq1 || !u_eq1 || !u0 || !Kt) {
+        wr_cli_error(cmd.name, "out of memory");
+        goto done;
+    }
     if (out) {
-        if (wr_out_open(&o, out, cmd.name)) {
-            wr_cli_model_free(&m);
-            return WR_EXIT_FAIL;
+        if (wr_out_open(&o, out, cmd.name)) goto done;
+        have_out = 1;
+        h.fp = o.fp;
+        fprintf(h.fp, "%s" WR_CLI_HISTORY_HEADER "\n", nl > 1 ? "load_N," : "");
+    }
+    for (int l = 0; l < nl; l++) {
+        if ((rc = wr_cli_model_set_load(&m, loads.v[l], "load", cmd.name))) goto done;
+        hp.sim = m.sim;
+        h.load_N = nl > 1 ? loads.v[l] : (double)NAN;
+        wr_harmonic_result *r = &res[l];
+        wr_error err = {0};
+        int st = wr_harmonic_run(&hp, wr_cli_model_law(&m), &m.ops, r, h.fp ? history_row : NULL,
+                                 &h, &err);
+        if (st) {
+            wr_cli_error(cmd.name, "%s", err.msg);
+            rc = wr_cli_exit_code(st);
+            goto done;
         }
-        hf = o.fp;
-        fprintf(hf, WR_CLI_HISTORY_HEADER "\n");
+        if (!r->converged) {
+            wr_cli_error(cmd.name,
+                         "no periodic steady state within --t-max %g s at %g N (period-to-period "
+                         "residual %.3g, mean force %.6g N): nothing written; raise --t-max or "
+                         "check the case",
+                         hp.t_max_s, m.sim.load_N, r->residual, r->mean_force_N);
+            rc = WR_EXIT_FAIL;
+            goto done;
+        }
+        wr_eq1 q;
+        wr_eq1_eval(freq, m.sim.wheel_mass_kg, m.K_t, wr_cli_model_alpha_R(&m, freq), &q, &err);
+        f_eq1[l] = cabs(q.F_over_R) * hp.amplitude_m;
+        u_eq1[l] = cabs(q.U_over_R);
+        u0[l] = m.u0;
+        Kt[l] = m.K_t;
+        if (!isfinite(r->max_force_N) || !isfinite(r->min_force_N) || !isfinite(f_eq1[l])) {
+            wr_cli_error(cmd.name, "--load %g N: the force is not finite (max %g N): nothing "
+                         "written", m.sim.load_N, r->max_force_N);
+            rc = WR_EXIT_FAIL;
+            goto done;
+        }
     }
-    wr_harmonic_result r;
-    wr_error err = {0};
-    rc = wr_harmonic_run(&hp, wr_cli_model_law(&m), &m.ops, &r, hf ? wr_cli_history_row : NULL, hf, &err);
-    if (!rc && !r.converged) {
-        wr_cli_error(cmd.name,
-                     "no periodic steady state within --t-max %g s (period-to-period residual "
-                     "%.3g, mean force %.6g N for W = %.6g N): nothing written; raise --t-max or "
-                     "check the case",
-                     hp.t_max_s, r.residual, r.mean_force_N, m.sim.load_N);
-        if (out) wr_out_abort(&o);
-        wr_cli_model_free(&m);
-        return WR_EXIT_FAIL;
+    if (out) {
+        have_out = 0;
+        if (wr_out_commit(&o, cmd.name)) {
+            rc = WR_EXIT_FAIL;
+            goto done;
+        }
     }
-    if (rc) {
-        wr_cli_error(cmd.name, "%s", err.msg);
-        if (out) wr_out_abort(&o);
-        wr_cli_model_free(&m);
-        return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
-    }
-    if (out && wr_out_commit(&o, cmd.name)) {
-        wr_cli_model_free(&m);
-        return WR_EXIT_FAIL;
-    }
-    wr_eq1 q;
-    wr_eq1_eval(freq, m.sim.wheel_mass_kg, m.K_t, wr_cli_model_alpha_R(&m, freq), &q, &err);
-    double f_eq1 = cabs(q.F_over_R) * hp.amplitude_m;
     if (json) {
-        printf("{\n  \"freq_Hz\": ");
-        wr_json_num(stdout, freq);
-        printf(",\n  \"load_N\": ");
-        wr_json_num(stdout, m.sim.load_N);
-        printf(",\n  \"contact\": \"%s\",\n  \"roughness_amplitude_m\": ", m.contact);
-        wr_json_num(stdout, hp.amplitude_m);
-        const struct { const char *k; double v; } f[] = {
-            {"max_dynamic_force_N", r.max_dynamic_force_N}, {"max_force_N", r.max_force_N},
-            {"min_force_N", r.min_force_N}, {"mean_force_N", r.mean_force_N},
-            {"loss_of_contact_fraction", r.loss_of_contact_fraction},
-            {"separations_per_period", r.separations_per_period},
-            {"deflection_over_roughness", r.deflection_over_roughness},
-            {"wheel_amplitude_m", r.wheel_amplitude_m}, {"rail_amplitude_m", r.rail_amplitude_m},
-            {"max_force_eq1_N", f_eq1}, {"deflection_over_roughness_eq1", cabs(q.U_over_R)},
-            {"u0_m", m.u0}, {"K_t_N_m", m.K_t}, {"dt_s", r.dt_s},
-            {"t_steady_s", r.t_steady_s}, {"steady_state_residual", r.residual}};
-        for (size_t i = 0; i < sizeof f / sizeof *f; i++) {
-            printf(",\n  \"%s\": ", f[i].k);
-            wr_json_num(stdout, f[i].v);
+        if (nl > 1) printf("[\n");
+        for (int l = 0; l < nl; l++) {
+            json_case(stdout, &res[l], loads.v[l], freq, hp.amplitude_m, m.contact, f_eq1[l],
+                      u_eq1[l], u0[l], Kt[l], nl > 1 ? "  " : "");
+            printf("%s\n", nl > 1 && l + 1 < nl ? "," : "");
         }
-        printf(",\n  \"steps_per_period\": %d,\n  \"converged\": %s,\n  \"period_multiple\": %d,\n"
-               "  \"harmonics\": [", r.steps_per_period, r.converged ? "true" : "false",
-               r.period_multiple);
-        for (int k = 0; k < WR_HARMONIC_NHARM; k++) {
-            printf("%s{\"f_Hz\": ", k ? ", " : "");
-            wr_json_num(stdout, (k + 1) * freq);
-            printf(", \"amplitude_N\": ");
-            wr_json_num(stdout, r.harmonic_N[k]);
-            printf("}");
-        }
-        printf("]\n}\n");
+        if (nl > 1) printf("]\n");
     } else {
-        printf("harmonic roughness %.4g Hz, amplitude %.4g um, load %.6g N, %s contact\n", freq,
-               hp.amplitude_m * 1e6, m.sim.load_N, m.contact);
-        printf("  steady state %s after %.4g s (%d steps/period, dt %.4g s, response period %d T)\n",
-               r.converged ? "reached" : "NOT reached", r.t_steady_s, r.steps_per_period, r.dt_s,
-               r.period_multiple);
-        printf("  max dynamic force      %.6g N   (eq. 1, linear: %.6g N)\n", r.max_dynamic_force_N, f_eq1);
-        printf("  min force              %.6g N\n", r.min_force_N);
-        printf("  loss of contact        %.4g %% of the time\n", 100 * r.loss_of_contact_fraction);
-        printf("  deflection/roughness   %.4g    (eq. 1: %.4g)\n", r.deflection_over_roughness, cabs(q.U_over_R));
-        printf("  harmonics (N)         ");
-        for (int k = 0; k < WR_HARMONIC_NHARM; k++) printf(" %df: %.4g", k + 1, r.harmonic_N[k]);
-        printf("\n");
+        for (int l = 0; l < nl; l++) {
+            const wr_harmonic_result *r = &res[l];
+            printf("harmonic roughness %.4g Hz, amplitude %.4g um, load %.6g N, %s contact\n", freq,
+                   hp.amplitude_m * 1e6, loads.v[l], m.contact);
+            printf("  steady state %s after %.4g s (%d steps/period, dt %.4g s, response period %d T)\n",
+                   r->converged ? "reached" : "NOT reached", r->t_steady_s, r->steps_per_period,
+                   r->dt_s, r->period_multiple);
+            printf("  max dynamic force      %.6g N   (eq. 1, linear: %.6g N)\n",
+                   r->max_dynamic_force_N, f_eq1[l]);
+            printf("  min force              %.6g N\n", r->min_force_N);
+            printf("  loss of contact        %.4g %% of the time\n", 100 * r->loss_of_contact_fraction);
+            printf("  deflection/roughness   %.4g    (eq. 1: %.4g)\n", r->deflection_over_roughness,
+                   u_eq1[l]);
+            printf("  harmonics (N)         ");
+            for (int k = 0; k < WR_HARMONIC_NHARM; k++) printf(" %df: %.4g", k + 1, r->harmonic_N[k]);
+            printf("\n");
+        }
     }
+    rc = WR_EXIT_OK;
+done:
+    if (have_out) wr_out_abort(&o);
+    free(res);
+    free(f_eq1);
+    free(u_eq1);
+    free(u0);
+    free(Kt);
     wr_cli_model_free(&m);
-    return WR_EXIT_OK;
+    return rc;
 }

@@ -12,6 +12,12 @@
 const char wr_cli_random_summary[] =
     "broadband random roughness: non-linear vs linear contact force spectra (TM 852 §4.2)";
 
+/* Band levels beyond this (dB re 1 um) are not a roughness: +200 dB is 1e4 m r.m.s. */
+#define WR_CLI_MAX_LEVEL_DB 200.0
+
+/* Whole periods analysed in one run at most (the library's limit, wr_random_params_check). */
+#define WR_CLI_MAX_ANALYSIS_PERIODS 1e4
+
 /* Does a spectrum expression use one of the paper's (reconstructed) Fig. 11 spectra? */
 static int uses_tm852(const char *spec)
 {
@@ -33,6 +39,9 @@ void wr_cli_synth_options(wr_cli_synth *o, wr_optset *s, int with_realisations)
     wr_opt_add(s, (wr_opt){"df", OPT_DOUBLE, Q_FREQ, &o->sp.df_Hz, "HZ", "line spacing; period 1/df (default 5 Hz)", NULL});
 }
 
+/* One synthesised period holds fs/df samples (doubles, several copies): at most this many. */
+#define WR_CLI_MAX_PERIOD_SAMPLES 5e7
+
 int wr_cli_synth_check(wr_cli_synth *o, const char *cmd)
 {
     if (o->nreal < 1 || o->nreal > 10000) {
@@ -41,6 +50,22 @@ int wr_cli_synth_check(wr_cli_synth *o, const char *cmd)
     }
     if (!(o->seed >= 0 && o->seed <= 4294967295.0 && o->seed == floor(o->seed))) {
         wr_cli_error(cmd, "--seed %g: must be an integer 0..4294967295", o->seed);
+        return WR_EXIT_USAGE;
+    }
+    if (o->seed + o->nreal - 1 > 4294967295.0) {
+        wr_cli_error(cmd, "--seed %.0f with --realisations %d: the seeds would pass 4294967295 "
+                     "(they do not wrap round)", o->seed, o->nreal);
+        return WR_EXIT_USAGE;
+    }
+    if (!(o->sp.fs_Hz > 0 && isfinite(o->sp.fs_Hz)) || !(o->sp.df_Hz > 0 && isfinite(o->sp.df_Hz))) {
+        wr_cli_error(cmd, "--fs %g Hz, --df %g Hz: both must be positive", o->sp.fs_Hz,
+                     o->sp.df_Hz);
+        return WR_EXIT_USAGE;
+    }
+    if (o->sp.fs_Hz / o->sp.df_Hz > WR_CLI_MAX_PERIOD_SAMPLES) {
+        wr_cli_error(cmd, "--fs %g Hz / --df %g Hz: one period of 1/df holds %.3g samples, more "
+                     "than the %.0e wrsim synthesises", o->sp.fs_Hz, o->sp.df_Hz,
+                     o->sp.fs_Hz / o->sp.df_Hz, WR_CLI_MAX_PERIOD_SAMPLES);
         return WR_EXIT_USAGE;
     }
     o->sp.seed = (uint32_t)o->seed;
@@ -53,29 +78,184 @@ static double complex alpha_R(const void *ctx, double f_Hz) { return wr_cli_mode
 
 typedef struct hist {
     FILE *fp;
+    double load_N; /* NaN: one load, no load_N column */
 } hist;
 
 static int write_pair(void *ctx, const wr_sim_sample *n, const wr_sim_sample *l)
 {
     hist *h = ctx;
+    if (!isnan(h->load_N)) fprintf(h->fp, "%.6g,", h->load_N);
     fprintf(h->fp, "%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e\n", n->t_s, n->roughness_m,
             n->wheel_m, n->rail_m, n->deflection_m, n->force_N, l->force_N);
     return 0;
 }
 
-static void json_spread(const char *key, const wr_spread *s)
+static void json_spread(FILE *f, const char *key, const wr_spread *s)
 {
-    printf("\"%s\": {\"mean\": ", key);
-    wr_json_num(stdout, s->mean);
-    printf(", \"min\": ");
-    wr_json_num(stdout, s->min);
-    printf(", \"max\": ");
-    wr_json_num(stdout, s->max);
-    printf(", \"p05\": ");
-    wr_json_num(stdout, s->p05);
-    printf(", \"p95\": ");
-    wr_json_num(stdout, s->p95);
-    printf("}");
+    fprintf(f, "\"%s\": {\"mean\": ", key);
+    wr_json_num(f, s->mean);
+    fprintf(f, ", \"min\": ");
+    wr_json_num(f, s->min);
+    fprintf(f, ", \"max\": ");
+    wr_json_num(f, s->max);
+    fprintf(f, ", \"p05\": ");
+    wr_json_num(f, s->p05);
+    fprintf(f, ", \"p95\": ");
+    wr_json_num(f, s->p95);
+    fprintf(f, "}");
+}
+
+/* One load's results: the first realisation (seed's) and, for several, their statistics. */
+typedef struct load_run {
+    double load_N;
+    wr_random_result *res; /* nreal */
+    wr_random_stats st;
+} load_run;
+
+typedef struct run_info {
+    const char *roughness; /* the spectrum's or file's name */
+    int from_file, nreal, reconstructed;
+    uint32_t seed;
+    double speed_m_s;
+} run_info;
+
+static void json_case(FILE *f, const run_info *ri, const load_run *lr, const char *ind)
+{
+    const wr_random_result *q = &lr->res[0];
+    const int nreal = ri->nreal;
+    fprintf(f, "{\n%s  \"roughness\": ", ind);
+    wr_json_str(f, ri->roughness);
+    fprintf(f, ",\n%s  \"reconstructed_tm852_spectrum\": %s", ind, ri->reconstructed ? "true" : "false");
+    fprintf(f, ",\n%s  \"speed_m_s\": ", ind);
+    wr_json_num(f, ri->speed_m_s);
+    fprintf(f, ",\n%s  \"load_N\": ", ind);
+    wr_json_num(f, lr->load_N);
+    if (ri->from_file) fprintf(f, ",\n%s  \"seed\": null", ind); /* a measured record */
+    else fprintf(f, ",\n%s  \"seed\": %u", ind, ri->seed);
+    fprintf(f, ",\n%s  \"realisations\": %d,\n%s  \"periodic\": %s,\n", ind, nreal, ind,
+            q->periodic ? "true" : "false");
+    fprintf(f, "%s  \"transient_converged\": %s,\n%s  \"transient_periods\": %d,\n", ind,
+            q->nl.transient_converged && q->lin.transient_converged ? "true" : "false", ind,
+            q->transient_periods);
+    const struct { const char *k; double v; } v[] = {
+        {"mean_abs_diff_dB", q->mean_abs_diff_dB},
+        {"loss_of_contact_percent", 100 * q->nl.loss_of_contact_fraction},
+        {"max_force_over_load", q->max_force_over_load},
+        {"max_force_N", q->nl.max_force_N}, {"min_force_N", q->nl.min_force_N},
+        {"mean_force_N", q->nl.mean_force_N}, {"mean_force_lin_N", q->lin.mean_force_N},
+        {"rms_dynamic_force_N", q->nl.rms_dynamic_force_N},
+        {"rms_dynamic_force_lin_N", q->lin.rms_dynamic_force_N},
+        {"rms_roughness_m", q->rms_roughness_m}, {"u0_m", q->u0_m},
+        {"rms_over_u0", q->rms_over_u0}, {"K_t_N_m", q->K_t_N_m}, {"dt_s", q->dt_s},
+        {"analysed_s", q->analysed_s}, {"transient_s", q->nl.transient_s}};
+    for (size_t i = 0; i < sizeof v / sizeof *v; i++) {
+        fprintf(f, "%s  \"%s\": ", ind, v[i].k);
+        wr_json_num(f, v[i].v);
+        fprintf(f, ",\n");
+    }
+    fprintf(f, "%s  \"separations\": %zu,\n", ind, q->nl.separations);
+    if (!q->periodic) fprintf(f, "%s  \"welch_segments\": %zu,\n", ind, q->welch_segments);
+    if (nreal > 1) {
+        fprintf(f, "%s  ", ind);
+        json_spread(f, "mean_abs_diff_dB_spread", &lr->st.mean_abs_diff_dB);
+        fprintf(f, ",\n%s  ", ind);
+        json_spread(f, "loss_of_contact_percent_spread", &lr->st.loss_of_contact_percent);
+        fprintf(f, ",\n%s  ", ind);
+        json_spread(f, "max_force_over_load_spread", &lr->st.max_force_over_load);
+        fprintf(f, ",\n");
+    }
+    fprintf(f, "%s  \"bands\": [", ind);
+    for (int b = 0; b < q->nbands; b++) {
+        const struct { const char *k; double v; } g[] = {
+            {"f_Hz", q->bands[b].nominal_Hz}, {"f_centre_Hz", q->bands[b].centre_Hz},
+            {"level_nl_dB", q->nl.level_dB[b]}, {"level_lin_dB", q->lin.level_dB[b]},
+            {"level_eq1_dB", q->level_eq1_dB[b]}, {"diff_dB", q->diff_dB[b]},
+            {"roughness_level_dB_re_1um", q->roughness_level_dB[b]}};
+        fprintf(f, "%s\n%s    {", b ? "," : "", ind);
+        for (size_t i = 0; i < sizeof g / sizeof *g; i++) {
+            fprintf(f, "%s\"%s\": ", i ? ", " : "", g[i].k);
+            wr_json_num(f, g[i].v);
+        }
+        if (nreal > 1) {
+            fprintf(f, ", ");
+            json_spread(f, "level_nl_dB_spread", &lr->st.level_nl_dB[b]);
+            fprintf(f, ", ");
+            json_spread(f, "level_lin_dB_spread", &lr->st.level_lin_dB[b]);
+            fprintf(f, ", ");
+            json_spread(f, "diff_dB_spread", &lr->st.diff_dB[b]);
+        }
+        fprintf(f, "}");
+    }
+    fprintf(f, "\n%s  ]\n%s}", ind, ind);
+}
+
+/* The JSON summary: one object, or an array of them for several loads. */
+static void json_summary(FILE *f, const run_info *ri, const load_run *lr, int nloads)
+{
+    if (nloads == 1) {
+        json_case(f, ri, &lr[0], "");
+    } else {
+        fprintf(f, "[\n");
+        for (int l = 0; l < nloads; l++) {
+            fprintf(f, "  ");
+            json_case(f, ri, &lr[l], "  ");
+            fprintf(f, "%s\n", l + 1 < nloads ? "," : "");
+        }
+        fprintf(f, "]");
+    }
+    fprintf(f, "\n");
+}
+
+static void text_summary(const run_info *ri, const load_run *lr)
+{
+    const wr_random_result *q = &lr->res[0];
+    const wr_random_stats *st = &lr->st;
+    const int nreal = ri->nreal;
+    printf("random roughness %s, load %g N", ri->roughness, lr->load_N);
+    if (!ri->from_file) printf(", seed %u", ri->seed);
+    printf("%s\n", ri->reconstructed ? " (TM 852 spectrum RECONSTRUCTED)" : "");
+    printf("  %s analysis of %.4g s after %.4g s transient (%s), dt %.4g s\n",
+           q->periodic ? "rectangular (whole periods)" : "Welch/Hann", q->analysed_s,
+           q->nl.transient_s,
+           q->nl.transient_converged && q->lin.transient_converged ? "criterion met"
+                                                                    : "criterion NOT met",
+           q->dt_s);
+    printf("  rms roughness (>= 250 Hz) %.4g um, u0 %.4g um, rms/u0 %.3f\n",
+           q->rms_roughness_m * 1e6, q->u0_m * 1e6, q->rms_over_u0);
+    printf("  mean |diff| %.3f dB, loss of contact %.3f %%, peak force / W %.3f\n",
+           q->mean_abs_diff_dB, 100 * q->nl.loss_of_contact_fraction, q->max_force_over_load);
+    if (nreal > 1)
+        printf("  over %d realisations: mean |diff| %.3f [%.3f, %.3f] dB, loss %.3f [%.3f, "
+               "%.3f] %%, peak/W %.3f [%.3f, %.3f]\n",
+               nreal, st->mean_abs_diff_dB.mean, st->mean_abs_diff_dB.min,
+               st->mean_abs_diff_dB.max, st->loss_of_contact_percent.mean,
+               st->loss_of_contact_percent.min, st->loss_of_contact_percent.max,
+               st->max_force_over_load.mean, st->max_force_over_load.min,
+               st->max_force_over_load.max);
+    printf("  %8s %10s %10s %10s %8s\n", "f_Hz", "NL_dB", "L_dB", "eq1_dB", "diff_dB");
+    for (int b = 0; b < q->nbands; b++)
+        printf("  %8g %10.2f %10.2f %10.2f %8.3f\n", q->bands[b].nominal_Hz, q->nl.level_dB[b],
+               q->lin.level_dB[b], q->level_eq1_dB[b], q->diff_dB[b]);
+}
+
+/* A result is reported only if it is a physical steady response: every band level finite
+ * (a wheel that never touches again has f = 0, so f - W has no band content) and, periodic,
+ * the mean force within 1 % of W. Prints why not; returns 0 or WR_EXIT_FAIL. */
+static int check_result(const char *cmd, const wr_random_result *q, double W, int realisation)
+{
+    int bad = !isfinite(q->mean_abs_diff_dB) || !isfinite(q->max_force_over_load);
+    for (int b = 0; b < q->nbands; b++)
+        bad |= !isfinite(q->nl.level_dB[b]) || !isfinite(q->lin.level_dB[b]);
+    /* a periodic steady state has mean force W (a measured record is judged on finiteness) */
+    if (!bad && (!q->periodic || fabs(q->nl.mean_force_N - W) <= 0.01 * W)) return 0;
+    wr_cli_error(cmd,
+                 "--load %g N: no steady response to report (realisation %d: mean force %.4g N, "
+                 "loss of contact %.1f %% of the time%s): the roughness is too large for this load "
+                 "(rms %.3g um = %.3g u0)",
+                 W, realisation + 1, q->nl.mean_force_N, 100 * q->nl.loss_of_contact_fraction,
+                 bad ? ", band levels not finite: the wheel never returns to the rail" : "",
+                 1e6 * q->rms_roughness_m, q->rms_over_u0);
+    return WR_EXIT_FAIL;
 }
 
 int wr_cli_random_spectrum(const char *cmd, const char *spec, double speed_m_s, double fmin_Hz,
@@ -84,22 +264,31 @@ int wr_cli_random_spectrum(const char *cmd, const char *spec, double speed_m_s, 
     wr_error err = {0};
     if (wr_random_spectrum_bands(spec, NULL, speed_m_s, fmin_Hz, fmax_Hz, bs, info, &err)) {
         wr_cli_error(cmd, "%s%s", err.msg, info->needs_speed ? " (give --speed M/S)" : "");
-        return WR_EXIT_USAGE;
+        return wr_cli_exit_code(err.status);
     }
+    for (int b = 0; b < bs->nbands; b++)
+        if (!isfinite(bs->level_dB[b]) || fabs(bs->level_dB[b]) > WR_CLI_MAX_LEVEL_DB) {
+            wr_cli_error(cmd, "spectrum '%s': band %g Hz level %g dB re 1 um is outside +-%g dB "
+                         "(a roughness of %s)", spec, bs->bands[b].nominal_Hz, bs->level_dB[b],
+                         WR_CLI_MAX_LEVEL_DB, bs->level_dB[b] > 0 ? "kilometres" : "nothing");
+            return WR_EXIT_USAGE;
+        }
     return 0;
 }
 
-void wr_cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_random_stats *st)
+void wr_cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_random_stats *st,
+                             int header, double load_N)
 {
-    fprintf(fp, "# force band levels of f - W in dB re 1 N (level_*_dB, diff_dB = NL - L); "
-                "f_Hz nominal, f_centre_Hz exact\n");
-    fprintf(fp, "f_Hz,f_centre_Hz,level_nl_dB,level_lin_dB,level_eq1_dB,diff_dB,"
-                "roughness_level_dB_re_1um");
-    if (st)
-        fprintf(fp, ",diff_mean_dB,diff_min_dB,diff_max_dB,diff_p05_dB,diff_p95_dB,"
-                    "level_nl_mean_dB,level_lin_mean_dB,level_nl_p05_dB,level_nl_p95_dB");
-    fprintf(fp, "\n");
+    if (header) {
+        fprintf(fp, "%sf_Hz,f_centre_Hz,level_nl_dB,level_lin_dB,level_eq1_dB,diff_dB,"
+                    "roughness_level_dB_re_1um", isnan(load_N) ? "" : "load_N,");
+        if (st)
+            fprintf(fp, ",diff_mean_dB,diff_min_dB,diff_max_dB,diff_p05_dB,diff_p95_dB,"
+                        "level_nl_mean_dB,level_lin_mean_dB,level_nl_p05_dB,level_nl_p95_dB");
+        fprintf(fp, "\n");
+    }
     for (int b = 0; b < r->nbands; b++) {
+        if (!isnan(load_N)) fprintf(fp, "%.6g,", load_N);
         fprintf(fp, "%g,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r->bands[b].nominal_Hz,
                 r->bands[b].centre_Hz, r->nl.level_dB[b], r->lin.level_dB[b],
                 r->level_eq1_dB[b], r->diff_dB[b], r->roughness_level_dB[b]);
@@ -128,9 +317,12 @@ int wr_cli_random(int argc, char **argv)
         "roughness), their difference, mean |diff| (Fig. 15a), % time out of contact (Fig.\n"
         "15b), peak force / W and rms roughness (bands >= 250 Hz) / u0. With --realisations N,\n"
         "seeds seed..seed+N-1 and their spread (mean/min/max/5-95 %); the main values are those\n"
-        "of --seed. The paper's spectra are RECONSTRUCTED (model.md 5.4). --out DIR writes\n"
-        "bands.csv and history.csv (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N,\n"
-        "force_lin_N; the analysed part, seed's realisation).",
+        "of --seed. Several loads (--load 25kN,50kN) run the same roughness at each: the JSON is\n"
+        "an array, the CSVs gain a leading load_N column. A load at which the wheel never\n"
+        "returns to the rail (no steady response) is an error (exit 2). The paper's spectra are\n"
+        "RECONSTRUCTED (model.md 5.4). --out DIR writes bands.csv, history.csv\n"
+        "(t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N,force_lin_N; the analysed part,\n"
+        "seed's realisation) and summary.json (the --json summary: provenance and results).",
         "  wrsim random --load 25kN --spectrum corrugated --json\n"
         "  wrsim random --load 50kN --spectrum extreme --realisations 5 --out ex50"};
     wr_cli_model m;
@@ -142,11 +334,12 @@ int wr_cli_random(int argc, char **argv)
     double speed = NAN, duration = NAN, period = NAN;
     int json = 0;
     const char *cfilter = "none";
+    wr_dlist loads = {1, {m.sim.load_N}};
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"spectrum", OPT_STRING, Q_NUMBER, &spec, "NAME|FILE.csv", "roughness spectrum to synthesise: a built-in name or a spectrum CSV, or A+B+.. (roughness terms energy-summed, filter terms added in dB)", NULL});
     wr_opt_add(&s, (wr_opt){"roughness-file", OPT_STRING, Q_NUMBER, &file, "FILE.csv", "roughness series t_s,roughness_m instead of a spectrum", NULL});
     wr_opt_add(&s, (wr_opt){"period", OPT_DOUBLE, Q_TIME, &period, "S", "the roughness file is periodic with this period (it must hold whole periods)", NULL});
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed for wavelength-domain spectra (default: the file's)", NULL});
+    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed: maps wavelength spectra and the paper's spectra (stated at their own speed; twice the speed moves every band up an octave); default: the file's", NULL});
     wr_opt_add(&s, (wr_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cfilter, "none|hertz", "average the roughness over the Hertz contact patch at this load (band-averaged 1-D filter |2 J1(ka)/ka|^2; default none, as TM 852)", NULL});
     wr_opt_add(&s, (wr_opt){"duration", OPT_DOUBLE, Q_TIME, &duration, "S", "analysed time (periodic: rounded up to whole periods, default 1) or record length (file, default all)", NULL});
     wr_cli_synth_options(&so, &s, 1);
@@ -155,32 +348,45 @@ int wr_cli_random(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"transient", OPT_DOUBLE, Q_TIME, &rp.nonperiodic_transient_s, "S", "non-periodic file: time discarded (default 0.2 s)", NULL});
     wr_opt_add(&s, (wr_opt){"welch-segment", OPT_DOUBLE, Q_TIME, &rp.welch_segment_s, "S", "non-periodic file: Hann segment length (default 0.2 s)", NULL});
     wr_cli_model_options(&m, &s);
+    wr_cli_load_option(&s, &loads);
     wr_opt_remove(&s, "contact"); /* both models always run */
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout", NULL});
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "write bands.csv and history.csv into DIR (atomically)", NULL});
+    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "write bands.csv, history.csv and summary.json into DIR (atomically)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (!!spec == !!file) {
         wr_cli_error(cmd.name, "give exactly one of --spectrum NAME and --roughness-file FILE");
         return WR_EXIT_USAGE;
     }
-    {
-        wr_random_params d;
-        wr_random_params_default(&d);
-        if (spec && (rp.welch_segment_s != d.welch_segment_s ||
-                     rp.nonperiodic_transient_s != d.nonperiodic_transient_s)) {
-            wr_cli_error(cmd.name, "--welch-segment and --transient apply to a non-periodic "
-                                   "--roughness-file only (a synthesised series is periodic)");
-            return WR_EXIT_USAGE;
-        }
+    if (spec && (wr_opt_given(&s, "welch-segment") || wr_opt_given(&s, "transient"))) {
+        wr_cli_error(cmd.name, "--welch-segment and --transient apply to a non-periodic "
+                               "--roughness-file only (a synthesised series is periodic)");
+        return WR_EXIT_USAGE;
+    }
+    if (file && !isnan(period) &&
+        (wr_opt_given(&s, "welch-segment") || wr_opt_given(&s, "transient"))) {
+        wr_cli_error(cmd.name, "--welch-segment and --transient apply to a non-periodic file; "
+                               "with --period it is analysed in whole periods");
+        return WR_EXIT_USAGE;
+    }
+    if (file) {
+        static const char *synth_only[] = {"seed", "fs", "df", "realisations", "contact-filter"};
+        for (size_t i = 0; i < sizeof synth_only / sizeof *synth_only; i++)
+            if (wr_opt_given(&s, synth_only[i])) {
+                wr_cli_error(cmd.name, "--%s applies to a synthesised --spectrum, not to a "
+                             "--roughness-file (a measured time series)", synth_only[i]);
+                return WR_EXIT_USAGE;
+            }
+    }
+    if (file && (wr_opt_given(&s, "tol-dB") || wr_opt_given(&s, "max-transient-periods")) &&
+        isnan(period)) {
+        wr_cli_error(cmd.name, "--tol-dB and --max-transient-periods apply to periodic roughness "
+                               "(a --spectrum, or a file with --period)");
+        return WR_EXIT_USAGE;
     }
     if ((rc = wr_cli_synth_check(&so, cmd.name))) return rc;
     wr_synth_params sp = so.sp;
     const int nreal = so.nreal;
-    if (file && nreal > 1) {
-        wr_cli_error(cmd.name, "--realisations needs --spectrum (a file is one realisation)");
-        return WR_EXIT_USAGE;
-    }
     if (!isnan(duration) && !(duration > 0 && isfinite(duration))) {
         wr_cli_error(cmd.name, "--duration %g s: must be positive", duration);
         return WR_EXIT_USAGE;
@@ -189,195 +395,165 @@ int wr_cli_random(int argc, char **argv)
         wr_cli_error(cmd.name, "--period applies to --roughness-file only");
         return WR_EXIT_USAGE;
     }
+    if (outdir && !strcmp(outdir, "-")) {
+        wr_cli_error(cmd.name, "--out -: random writes a directory of files; --json prints the "
+                               "summary on stdout");
+        return WR_EXIT_USAGE;
+    }
     if (outdir && wr_cli_outdir_check(outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
-    if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
-    rp.sim = m.sim;
+    if ((rc = wr_cli_model_build_loads(&m, &loads, "load", cmd.name))) return rc;
     wr_error err = {0};
     wr_rough_series *r = NULL;
     wr_band_spectrum bs;
     wr_random_spectrum_info info;
     memset(&info, 0, sizeof info);
     if (spec) {
-        if (wr_cli_random_spectrum(cmd.name, spec, speed, 50, 5000, &bs, &info)) {
+        if ((rc = wr_cli_random_spectrum(cmd.name, spec, speed, 50, 5000, &bs, &info))) {
+            wr_cli_model_free(&m);
+            return rc;
+        }
+        if (strcmp(cfilter, "none") != 0 && strcmp(cfilter, "hertz") != 0) {
+            wr_cli_error(cmd.name, "--contact-filter %s: unknown (none or hertz)", cfilter);
             wr_cli_model_free(&m);
             return WR_EXIT_USAGE;
         }
-        if (strcmp(cfilter, "none") != 0) {
-            if (strcmp(cfilter, "hertz") != 0) {
-                wr_cli_error(cmd.name, "--contact-filter %s: unknown (none or hertz)", cfilter);
-                wr_cli_model_free(&m);
-                return WR_EXIT_USAGE;
-            }
-            /* the patch half-length a follows from the load (Hertz; model.md 6) */
-            wr_hertz_patch_params hpp;
-            wr_hertz_patch_params_default(&hpp);
-            hpp.load_N = m.sim.load_N;
-            double a_m;
-            double V = isnan(speed) ? info.speed_m_s : speed;
-            if (!(V > 0) || wr_hertz_patch(&hpp, &a_m, NULL, NULL, &err) ||
-                wr_contact_filter_apply(&bs, V, a_m, &err)) {
-                wr_cli_error(cmd.name, "--contact-filter hertz: %s",
-                             V > 0 ? err.msg : "needs a train speed (--speed)");
-                wr_cli_model_free(&m);
-                return WR_EXIT_USAGE;
-            }
-            fprintf(stderr, "wrsim random: Hertz contact filter, half-length a = %.3g mm at %g N, %.4g m/s\n",
-                    1e3 * a_m, m.sim.load_N, V);
-        }
-        rc = wr_rough_synth(&bs, &sp, &r, &err);
     } else {
         rc = wr_rough_series_load(file, 1e-6, &r, &err);
         if (!rc && !isnan(period)) rc = wr_random_series_set_period(r, period, 1e-6, &err);
         snprintf(info.name, sizeof info.name, "%s", file);
+        if (rc) {
+            wr_cli_error(cmd.name, "--roughness-file %s: %s", file, err.msg);
+            wr_rough_series_destroy(r);
+            wr_cli_model_free(&m);
+            return wr_cli_exit_code(rc);
+        }
     }
-    if (rc) {
-        wr_cli_error(cmd.name, "%s", err.msg);
-        wr_rough_series_destroy(r);
-        wr_cli_model_free(&m);
-        return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
-    }
+    /* the analysed length: whole periods of a periodic series (1/df when synthesised) */
+    double T_per = spec ? 1.0 / sp.df_Hz : (r->periodic ? r->period_s : (double)NAN);
     if (!isnan(duration)) {
-        if (r->periodic)
-            rp.analysis_periods = fmax(1.0, ceil(duration / r->period_s - 1e-9));
-        else
+        if (!isnan(T_per)) {
+            double np = fmax(1.0, ceil(duration / T_per - 1e-9));
+            if (np > WR_CLI_MAX_ANALYSIS_PERIODS) {
+                wr_cli_error(cmd.name, "--duration %g s: %.0f periods of %g s, more than the %.0f "
+                             "analysed in one run", duration, np, T_per,
+                             WR_CLI_MAX_ANALYSIS_PERIODS);
+                wr_rough_series_destroy(r);
+                wr_cli_model_free(&m);
+                return WR_EXIT_USAGE;
+            }
+            rp.analysis_periods = np;
+        } else {
             rp.record_s = duration;
+        }
     }
+    run_info ri = {info.name, file != NULL, nreal, spec && uses_tm852(spec), sp.seed,
+                   spec ? info.speed_m_s : (double)NAN};
+    if (spec && !isnan(speed)) ri.speed_m_s = speed;
     if (spec) fprintf(stderr, "wrsim random: spectrum %s, seed %u\n", info.name, sp.seed);
-    wr_random_result *res = calloc((size_t)nreal, sizeof *res);
-    wr_random_stats st;
+    const int nl = loads.n;
+    load_run *lr = calloc((size_t)nl, sizeof *lr);
     wr_cli_outdir od;
-    wr_out oh, ob;
-    hist h = {NULL};
+    wr_out oh, ob, oj;
     int have_dir = 0, have_hist = 0;
-    if (!res) {
+    if (!lr) {
         wr_cli_error(cmd.name, "out of memory");
         rc = WR_ENOMEM;
         goto fail;
     }
+    for (int l = 0; l < nl; l++) {
+        lr[l].load_N = loads.v[l];
+        if (!(lr[l].res = calloc((size_t)nreal, sizeof *lr[l].res))) {
+            wr_cli_error(cmd.name, "out of memory");
+            rc = WR_ENOMEM;
+            goto fail;
+        }
+    }
+    hist h = {NULL, nl > 1 ? 0.0 : (double)NAN};
     if (outdir) {
         if (wr_cli_outdir_open(&od, outdir, WR_OUTDIR_MARKER, cmd.name)) goto fail_io;
         have_dir = 1;
         if (wr_cli_outdir_file(&od, "history.csv", &oh, cmd.name)) goto fail_io;
         have_hist = 1;
         h.fp = oh.fp;
-        fprintf(h.fp, "t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N,force_lin_N\n");
+        fprintf(h.fp, "%st_s,roughness_m,wheel_m,rail_m,deflection_m,force_N,force_lin_N\n",
+                nl > 1 ? "load_N," : "");
     }
-    rc = wr_random_run(&rp, &m.law_nl, &m.ops, r, alpha_R, &m, outdir ? write_pair : NULL, &h,
-                       &res[0], &err);
-    if (!rc && nreal > 1) {
-        wr_synth_params s2 = sp;
-        s2.seed = sp.seed + 1;
-        rc = wr_random_realisations(&rp, &m.law_nl, &m.ops, &bs, &s2, nreal - 1, alpha_R, &m,
-                                    res + 1, NULL, &err);
-    }
-    if (!rc && nreal > 1) rc = wr_random_stats_of(res, nreal, &st, &err);
-    if (rc) {
-        wr_cli_error(cmd.name, "%s", err.msg);
-        goto fail;
+    for (int l = 0; l < nl; l++) {
+        const double W = loads.v[l];
+        rp.sim = m.sim;
+        rp.sim.load_N = W;
+        h.load_N = nl > 1 ? W : (double)NAN;
+        wr_band_spectrum bl = bs;
+        if (spec && !strcmp(cfilter, "hertz")) {
+            /* the patch half-length a follows from the load (Hertz; model.md 6) */
+            wr_hertz_patch_params hpp;
+            wr_hertz_patch_params_default(&hpp);
+            hpp.load_N = W;
+            double a_m, V = isnan(speed) ? info.speed_m_s : speed;
+            if (!(V > 0) || wr_hertz_patch(&hpp, &a_m, NULL, NULL, &err) ||
+                wr_contact_filter_apply(&bl, V, a_m, &err)) {
+                wr_cli_error(cmd.name, "--contact-filter hertz: %s",
+                             V > 0 ? err.msg : "needs a train speed (--speed)");
+                rc = WR_EINVAL;
+                goto fail;
+            }
+            fprintf(stderr, "wrsim random: Hertz contact filter, half-length a = %.3g mm at %g N, %.4g m/s\n",
+                    1e3 * a_m, W, V);
+        }
+        if (spec) {
+            wr_rough_series_destroy(r);
+            r = NULL;
+            if ((rc = wr_rough_synth(&bl, &sp, &r, &err))) {
+                wr_cli_error(cmd.name, "%s", err.msg);
+                goto fail;
+            }
+        }
+        rc = wr_random_run(&rp, &m.law_nl, &m.ops, r, alpha_R, &m, outdir ? write_pair : NULL,
+                           &h, &lr[l].res[0], &err);
+        if (!rc && nreal > 1) {
+            wr_synth_params s2 = sp;
+            s2.seed = sp.seed + 1;
+            rc = wr_random_realisations(&rp, &m.law_nl, &m.ops, &bl, &s2, nreal - 1, alpha_R,
+                                        &m, lr[l].res + 1, NULL, &err);
+        }
+        if (!rc && nreal > 1) rc = wr_random_stats_of(lr[l].res, nreal, &lr[l].st, &err);
+        if (rc) {
+            wr_cli_error(cmd.name, "%s", err.msg);
+            goto fail;
+        }
+        for (int k = 0; k < nreal; k++)
+            if ((rc = check_result(cmd.name, &lr[l].res[k], W, k))) {
+                rc = WR_ENUMERIC;
+                goto fail;
+            }
+        const wr_random_result *q = &lr[l].res[0];
+        if (!q->nl.transient_converged || !q->lin.transient_converged)
+            fprintf(stderr, "wrsim random: warning: %g N: the transient criterion was not met "
+                            "after %d periods (analysed anyway)\n", W, q->transient_periods);
     }
     if (outdir) {
         have_hist = 0;
         if (wr_out_commit(&oh, cmd.name)) goto fail_io;
         if (wr_cli_outdir_file(&od, "bands.csv", &ob, cmd.name)) goto fail_io;
-        fprintf(ob.fp, "# wrsim random: roughness %s%s, load %g N, seed %u, realisations %d\n",
-                info.name, spec && uses_tm852(spec) ? " (TM 852 spectra are RECONSTRUCTED, model.md 5.4)" : "",
-                m.sim.load_N, sp.seed, nreal);
-        wr_cli_random_bands_csv(ob.fp, &res[0], nreal > 1 ? &st : NULL);
-        if (wr_out_commit(&ob, cmd.name) || wr_cli_outdir_commit(&od, cmd.name)) {
+        for (int l = 0; l < nl; l++)
+            wr_cli_random_bands_csv(ob.fp, &lr[l].res[0], nreal > 1 ? &lr[l].st : NULL, l == 0,
+                                    nl > 1 ? lr[l].load_N : (double)NAN);
+        if (wr_out_commit(&ob, cmd.name)) goto fail_io;
+        if (wr_cli_outdir_file(&od, "summary.json", &oj, cmd.name)) goto fail_io;
+        json_summary(oj.fp, &ri, lr, nl);
+        if (wr_out_commit(&oj, cmd.name) || wr_cli_outdir_commit(&od, cmd.name)) {
             have_dir = 0;
             goto fail_io;
         }
         have_dir = 0;
     }
-    const wr_random_result *q = &res[0];
-    if (!q->nl.transient_converged || !q->lin.transient_converged)
-        fprintf(stderr, "wrsim random: warning: the transient criterion was not met after %d "
-                        "periods (analysed anyway)\n", q->transient_periods);
     if (json) {
-        printf("{\n  \"roughness\": \"%s\",\n  \"load_N\": ", info.name);
-        wr_json_num(stdout, m.sim.load_N);
-        printf(",\n  \"seed\": %u,\n  \"realisations\": %d,\n  \"periodic\": %s,\n", sp.seed, nreal,
-               q->periodic ? "true" : "false");
-        printf("  \"transient_converged\": %s,\n  \"transient_periods\": %d,\n",
-               q->nl.transient_converged && q->lin.transient_converged ? "true" : "false",
-               q->transient_periods);
-        const struct { const char *k; double v; } f[] = {
-            {"mean_abs_diff_dB", q->mean_abs_diff_dB},
-            {"loss_of_contact_percent", 100 * q->nl.loss_of_contact_fraction},
-            {"max_force_over_load", q->max_force_over_load},
-            {"max_force_N", q->nl.max_force_N}, {"min_force_N", q->nl.min_force_N},
-            {"mean_force_N", q->nl.mean_force_N}, {"mean_force_lin_N", q->lin.mean_force_N},
-            {"rms_dynamic_force_N", q->nl.rms_dynamic_force_N},
-            {"rms_dynamic_force_lin_N", q->lin.rms_dynamic_force_N},
-            {"rms_roughness_m", q->rms_roughness_m}, {"u0_m", q->u0_m},
-            {"rms_over_u0", q->rms_over_u0}, {"K_t_N_m", q->K_t_N_m}, {"dt_s", q->dt_s},
-            {"analysed_s", q->analysed_s}, {"transient_s", q->nl.transient_s}};
-        for (size_t i = 0; i < sizeof f / sizeof *f; i++) {
-            printf("  \"%s\": ", f[i].k);
-            wr_json_num(stdout, f[i].v);
-            printf(",\n");
-        }
-        printf("  \"separations\": %zu,\n", q->nl.separations);
-        if (!q->periodic) printf("  \"welch_segments\": %zu,\n", q->welch_segments);
-        if (nreal > 1) {
-            printf("  ");
-            json_spread("mean_abs_diff_dB_spread", &st.mean_abs_diff_dB);
-            printf(",\n  ");
-            json_spread("loss_of_contact_percent_spread", &st.loss_of_contact_percent);
-            printf(",\n  ");
-            json_spread("max_force_over_load_spread", &st.max_force_over_load);
-            printf(",\n");
-        }
-        printf("  \"bands\": [");
-        for (int b = 0; b < q->nbands; b++) {
-            const struct { const char *k; double v; } g[] = {
-                {"f_Hz", q->bands[b].nominal_Hz}, {"f_centre_Hz", q->bands[b].centre_Hz},
-                {"level_nl_dB", q->nl.level_dB[b]}, {"level_lin_dB", q->lin.level_dB[b]},
-                {"level_eq1_dB", q->level_eq1_dB[b]}, {"diff_dB", q->diff_dB[b]},
-                {"roughness_level_dB_re_1um", q->roughness_level_dB[b]}};
-            printf("%s\n    {", b ? "," : "");
-            for (size_t i = 0; i < sizeof g / sizeof *g; i++) {
-                printf("%s\"%s\": ", i ? ", " : "", g[i].k);
-                wr_json_num(stdout, g[i].v);
-            }
-            if (nreal > 1) {
-                printf(", ");
-                json_spread("level_nl_dB_spread", &st.level_nl_dB[b]);
-                printf(", ");
-                json_spread("level_lin_dB_spread", &st.level_lin_dB[b]);
-                printf(", ");
-                json_spread("diff_dB_spread", &st.diff_dB[b]);
-            }
-            printf("}");
-        }
-        printf("\n  ]\n}\n");
+        json_summary(stdout, &ri, lr, nl);
     } else {
-        printf("random roughness %s, load %g N, seed %u%s\n", info.name, m.sim.load_N, file ? 0u : sp.seed,
-               spec && uses_tm852(spec) ? " (TM 852 spectrum RECONSTRUCTED)" : "");
-        printf("  %s analysis of %.4g s after %.4g s transient (%s), dt %.4g s\n",
-               q->periodic ? "rectangular (whole periods)" : "Welch/Hann", q->analysed_s,
-               q->nl.transient_s,
-               q->nl.transient_converged && q->lin.transient_converged ? "criterion met"
-                                                                        : "criterion NOT met",
-               q->dt_s);
-        printf("  rms roughness (>= 250 Hz) %.4g um, u0 %.4g um, rms/u0 %.3f\n",
-               q->rms_roughness_m * 1e6, q->u0_m * 1e6, q->rms_over_u0);
-        printf("  mean |diff| %.3f dB, loss of contact %.3f %%, peak force / W %.3f\n",
-               q->mean_abs_diff_dB, 100 * q->nl.loss_of_contact_fraction, q->max_force_over_load);
-        if (nreal > 1)
-            printf("  over %d realisations: mean |diff| %.3f [%.3f, %.3f] dB, loss %.3f [%.3f, "
-                   "%.3f] %%, peak/W %.3f [%.3f, %.3f]\n",
-                   nreal, st.mean_abs_diff_dB.mean, st.mean_abs_diff_dB.min,
-                   st.mean_abs_diff_dB.max, st.loss_of_contact_percent.mean,
-                   st.loss_of_contact_percent.min, st.loss_of_contact_percent.max,
-                   st.max_force_over_load.mean, st.max_force_over_load.min,
-                   st.max_force_over_load.max);
-        printf("  %8s %10s %10s %10s %8s\n", "f_Hz", "NL_dB", "L_dB", "eq1_dB", "diff_dB");
-        for (int b = 0; b < q->nbands; b++)
-            printf("  %8g %10.2f %10.2f %10.2f %8.3f\n", q->bands[b].nominal_Hz,
-                   q->nl.level_dB[b], q->lin.level_dB[b], q->level_eq1_dB[b], q->diff_dB[b]);
+        for (int l = 0; l < nl; l++) text_summary(&ri, &lr[l]);
     }
-    free(res);
+    for (int l = 0; l < nl; l++) free(lr[l].res);
+    free(lr);
     wr_rough_series_destroy(r);
     wr_cli_model_free(&m);
     return WR_EXIT_OK;
@@ -386,8 +562,9 @@ fail_io:
 fail:
     if (have_hist) wr_out_abort(&oh);
     if (have_dir) wr_cli_outdir_abort(&od);
-    free(res);
+    for (int l = 0; lr && l < nl; l++) free(lr[l].res);
+    free(lr);
     wr_rough_series_destroy(r);
     wr_cli_model_free(&m);
-    return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+    return wr_cli_exit_code(rc);
 }

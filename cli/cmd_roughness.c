@@ -7,6 +7,42 @@
 const char wr_cli_roughness_summary[] =
     "random-phase roughness time series from a 1/3-octave spectrum (TM 852 §4.1)";
 
+static int uses_tm852(const char *spec)
+{
+    static const char *names[] = {"tread-braked", "intermediate", "corrugated", "extreme"};
+    for (int i = 0; i < 4; i++)
+        if (strstr(spec, names[i])) return 1;
+    return 0;
+}
+
+/* The opening fields of a sidecar FILE.meta.json (the object is left open). */
+static void meta_head(FILE *f, const char *what, const wr_random_spectrum_info *info,
+                      int reconstructed)
+{
+    fprintf(f, "{\n  \"command\": ");
+    wr_json_str(f, what);
+    fprintf(f, ",\n  \"wrsim_version\": ");
+    wr_json_str(f, WRSIM_VERSION);
+    fprintf(f, ",\n  \"spectrum\": ");
+    wr_json_str(f, info->name);
+    fprintf(f, ",\n  \"speed_m_s\": ");
+    wr_json_num(f, info->speed_m_s);
+    fprintf(f, ",\n  \"reconstructed_tm852_spectrum\": %s", reconstructed ? "true" : "false");
+    if (reconstructed)
+        fprintf(f, ",\n  \"note\": \"the paper's Fig. 11 spectra are RECONSTRUCTED (model.md "
+                   "5.4), not digitised from TM 852\"");
+}
+
+/* Commit the data and then its sidecar (if any); a failure of either fails the command. */
+static int commit_both(wr_out *o, wr_out *meta, const char *cmd)
+{
+    if (wr_out_commit(o, cmd)) {
+        if (meta) wr_out_abort(meta);
+        return WR_EXIT_FAIL;
+    }
+    return meta && wr_out_commit(meta, cmd) ? WR_EXIT_FAIL : WR_EXIT_OK;
+}
+
 int wr_cli_roughness(int argc, char **argv)
 {
     static const wr_cmd cmd = {
@@ -16,8 +52,12 @@ int wr_cli_roughness(int argc, char **argv)
         "T = 1/df of r(t) = sum_k A_k cos(2 pi k df t + phi_k), equal energy per line, phases\n"
         "uniform in (-pi, pi) from MT19937(--seed), sampled at --fs. Writes CSV t_s,roughness_m\n"
         "over --duration (the periodic series repeated; default one period). With --bands,\n"
-        "writes the band spectrum used instead (f_Hz,level_dB_re_1um) and its r.m.s. over the\n"
-        "bands >= 250 Hz and over all bands. The paper's four spectra (tread-braked at 100 km/h,\n"
+        "writes the band spectrum used instead (f_Hz,level_dB_re_1um) and prints its r.m.s.\n"
+        "over the bands >= 250 Hz and over all bands. CSVs start with their header row; written\n"
+        "to FILE.csv, the provenance (spectrum, speed, seed, df, fs, r.m.s.) goes to a sidecar\n"
+        "FILE.meta.json. --speed maps a wavelength spectrum, and also the paper's spectra,\n"
+        "which are stated at their own speed: at twice the speed every band level moves up one\n"
+        "octave (the same wavelengths). A frequency spectrum stating no speed refuses --speed. The paper's four spectra (tread-braked at 100 km/h,\n"
         "intermediate, corrugated at 140 km/h, extreme) are RECONSTRUCTED (model.md 5.4), not\n"
         "digitised from TM 852 Fig. 11. Built-in names: tread-braked, intermediate, corrugated,\n"
         "extreme, iso3095, cnossos-cast-iron, cnossos-composite, cnossos-disc, cnossos-rail.",
@@ -64,29 +104,42 @@ int wr_cli_roughness(int argc, char **argv)
     wr_band_spectrum bs;
     wr_random_spectrum_info info;
     wr_error err = {0};
-    if (wr_cli_random_spectrum(cmd.name, spec, speed, fmin, fmax, &bs, &info)) return WR_EXIT_USAGE;
-    wr_out o;
+    if ((rc = wr_cli_random_spectrum(cmd.name, spec, speed, fmin, fmax, &bs, &info))) return rc;
+    const int reconstructed = uses_tm852(spec);
+    wr_out o, om;
+    int meta = 0;
     if (bands) {
         double rms250 = NAN, rmsall = NAN;
         wr_band_spectrum_rms(&bs, 250.0, 1e9, &rms250, NULL);
         wr_band_spectrum_rms(&bs, 0.0, 1e9, &rmsall, NULL);
         if (wr_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
-        fprintf(o.fp, "# wrsim roughness --bands: spectrum %s", info.name);
-        if (isfinite(info.speed_m_s)) fprintf(o.fp, ", speed %.6g m/s", info.speed_m_s);
-        fprintf(o.fp, "%s\n# rms_250Hz_up_m: %.6e\n# rms_all_bands_m: %.6e\nf_Hz,level_dB_re_1um\n",
-                info.n_extrapolated ? " (some bands extrapolated: end level held)" : "", rms250,
-                rmsall);
+        if ((meta = wr_cli_meta_open(&o, &om, cmd.name)) < 0) {
+            wr_out_abort(&o);
+            return WR_EXIT_FAIL;
+        }
+        fprintf(o.fp, "f_Hz,level_dB_re_1um\n");
         for (int b = 0; b < bs.nbands; b++)
             fprintf(o.fp, "%g,%.4f\n", bs.bands[b].nominal_Hz, bs.level_dB[b]);
-        if (!out || !strcmp(out, "-"))
-            fprintf(stderr, "wrsim roughness: rms (bands >= 250 Hz) %.4g um, all bands %.4g um\n",
-                    rms250 * 1e6, rmsall * 1e6);
-        return wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
+        if (meta) {
+            meta_head(om.fp, "roughness --bands", &info, reconstructed);
+            fprintf(om.fp, ",\n  \"rms_250Hz_up_m\": ");
+            wr_json_num(om.fp, rms250);
+            fprintf(om.fp, ",\n  \"rms_all_bands_m\": ");
+            wr_json_num(om.fp, rmsall);
+            fprintf(om.fp, ",\n  \"bands_extrapolated\": %d,\n  \"columns\": "
+                           "{\"f_Hz\": \"nominal 1/3-octave band centre\", \"level_dB_re_1um\": "
+                           "\"band r.m.s. roughness, 20 log10(r_rms / 1 um)\"}\n}\n",
+                    info.n_extrapolated);
+        }
+        fprintf(stderr, "wrsim roughness: rms (bands >= 250 Hz) %.4g um, all bands %.4g um%s\n",
+                rms250 * 1e6, rmsall * 1e6,
+                info.n_extrapolated ? " (some bands extrapolated: end level held)" : "");
+        return commit_both(&o, meta ? &om : NULL, cmd.name);
     }
     wr_rough_series *r = NULL;
     if ((rc = wr_rough_synth(&bs, &sp, &r, &err))) {
         wr_cli_error(cmd.name, "%s", err.msg);
-        return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+        return wr_cli_exit_code(rc);
     }
     fprintf(stderr, "wrsim roughness: spectrum %s, seed %u, %zu lines, period %g s, fs %g Hz\n",
             info.name, sp.seed, r->nlines, r->period_s, r->fs_Hz);
@@ -96,10 +149,29 @@ int wr_cli_roughness(int argc, char **argv)
         wr_rough_series_destroy(r);
         return WR_EXIT_FAIL;
     }
-    fprintf(o.fp, "# wrsim roughness: spectrum %s, seed %u, df %g Hz, fs %g Hz, period %.10g s\n"
-                  "t_s,roughness_m\n", info.name, sp.seed, sp.df_Hz, r->fs_Hz, r->period_s);
+    if ((meta = wr_cli_meta_open(&o, &om, cmd.name)) < 0) {
+        wr_out_abort(&o);
+        wr_rough_series_destroy(r);
+        return WR_EXIT_FAIL;
+    }
+    fprintf(o.fp, "t_s,roughness_m\n");
     for (size_t i = 0; i < n; i++)
         fprintf(o.fp, "%.17g,%.10e\n", (double)i / r->fs_Hz, r->r_m[i % r->n]);
+    if (meta) {
+        meta_head(om.fp, "roughness", &info, reconstructed);
+        fprintf(om.fp, ",\n  \"seed\": %u,\n  \"lines\": %zu,\n  \"low_mode\": ", sp.seed,
+                r->nlines);
+        wr_json_str(om.fp, low);
+        const struct { const char *k; double v; } f[] = {{"df_Hz", sp.df_Hz}, {"fs_Hz", r->fs_Hz},
+                                                          {"period_s", r->period_s},
+                                                          {"duration_s", (double)n / r->fs_Hz}};
+        for (size_t i = 0; i < sizeof f / sizeof *f; i++) {
+            fprintf(om.fp, ",\n  \"%s\": ", f[i].k);
+            wr_json_num(om.fp, f[i].v);
+        }
+        fprintf(om.fp, ",\n  \"columns\": {\"t_s\": \"time\", \"roughness_m\": \"roughness, "
+                       "positive = dip\"}\n}\n");
+    }
     wr_rough_series_destroy(r);
-    return wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
+    return commit_both(&o, meta ? &om : NULL, cmd.name);
 }

@@ -36,9 +36,6 @@ static void spread_head(FILE *fp, const char *k)
 static void write_table(FILE *fp, const wr_random_case *cases, int ncase,
                         const wr_random_spectrum_info *info, int nreal, uint32_t seed)
 {
-    fprintf(fp, "# wrsim study: TM 852 section 4; the paper's Fig. 11 spectra are RECONSTRUCTED "
-                "(model.md 5.4), not digitised; seeds %u..%u\n",
-            seed, seed + (uint32_t)nreal - 1);
     fprintf(fp, "spectrum,speed_m_s,load_N,rms_roughness_m,u0_m,rms_over_u0,mean_abs_diff_dB");
     if (nreal > 1) spread_head(fp, "mean_abs_diff_dB");
     fprintf(fp, ",loss_of_contact_percent");
@@ -68,6 +65,54 @@ static void write_table(FILE *fp, const wr_random_case *cases, int ncase,
                 r->transient_periods, r->nl.transient_converged && r->lin.transient_converged,
                 seed, nreal, k->status ? wr_strerror(k->status) : "ok");
     }
+}
+
+static int is_tm852(const char *name)
+{
+    static const char *names[] = {"tread-braked", "intermediate", "corrugated", "extreme"};
+    for (int i = 0; i < 4; i++)
+        if (strstr(name, names[i])) return 1;
+    return 0;
+}
+
+static int any_tm852(const wr_random_spectrum_info *info, int ns)
+{
+    for (int i = 0; i < ns; i++)
+        if (is_tm852(info[i].name)) return 1;
+    return 0;
+}
+
+/* study.json: the provenance of the result set (what the CSVs hold no comment lines for). */
+static void write_meta(FILE *fp, const wr_random_case *cases, int ncase,
+                       const wr_random_spectrum_info *info, int ns, int nreal, uint32_t seed,
+                       const wr_cli_synth *so)
+{
+    fprintf(fp, "{\n  \"command\": \"study\",\n  \"wrsim_version\": ");
+    wr_json_str(fp, WRSIM_VERSION);
+    fprintf(fp, ",\n  \"source\": \"Wu & Thompson, ISVR TM 852 (2000), section 4\",\n"
+                "  \"seed_first\": %u,\n  \"seed_last\": %u,\n  \"realisations\": %d,\n"
+                "  \"df_Hz\": ", seed, seed + (uint32_t)(nreal - 1), nreal);
+    wr_json_num(fp, so->sp.df_Hz);
+    fprintf(fp, ",\n  \"fs_Hz\": ");
+    wr_json_num(fp, so->sp.fs_Hz);
+    fprintf(fp, ",\n  \"spectra\": [");
+    for (int i = 0; i < ns; i++) {
+        fprintf(fp, "%s\n    {\"name\": ", i ? "," : "");
+        wr_json_str(fp, info[i].name);
+        fprintf(fp, ", \"speed_m_s\": ");
+        wr_json_num(fp, info[i].speed_m_s);
+        fprintf(fp, ", \"reconstructed_tm852_spectrum\": %s}", is_tm852(info[i].name) ? "true" : "false");
+    }
+    fprintf(fp, "\n  ],\n  \"files\": [\"table.csv\"");
+    for (int c = 0; c < ncase; c++) {
+        char name[256];
+        snprintf(name, sizeof name, "bands_%s_%.0fN.csv", info[cases[c].spectrum].name,
+                 cases[c].load_N);
+        fprintf(fp, ", ");
+        wr_json_str(fp, name);
+    }
+    fprintf(fp, "],\n  \"note\": \"the paper's Fig. 11 spectra are RECONSTRUCTED (model.md 5.4), "
+                "not digitised\"\n}\n");
 }
 
 int wr_cli_study(int argc, char **argv)
@@ -123,6 +168,11 @@ int wr_cli_study(int argc, char **argv)
     wr_random_spectrum_info info[MAX_SPECTRA];
     int ns = 0;
     char list[4096];
+    if (strlen(spectra) >= sizeof list) {
+        wr_cli_error(cmd.name, "--spectra: a list of %zu characters, longer than %zu",
+                     strlen(spectra), sizeof list - 1);
+        return WR_EXIT_USAGE;
+    }
     snprintf(list, sizeof list, "%s", spectra);
     size_t ll = strlen(list);
     if (ll == 0 || list[0] == ',' || list[ll - 1] == ',' || strstr(list, ",,")) {
@@ -134,8 +184,8 @@ int wr_cli_study(int argc, char **argv)
             wr_cli_error(cmd.name, "--spectra: at most %d spectra", MAX_SPECTRA);
             return WR_EXIT_USAGE;
         }
-        if (wr_cli_random_spectrum(cmd.name, tok, speed, 50, 5000, &bs[ns], &info[ns]))
-            return WR_EXIT_USAGE;
+        if ((rc = wr_cli_random_spectrum(cmd.name, tok, speed, 50, 5000, &bs[ns], &info[ns])))
+            return rc;
         ns++;
     }
     if (ns == 0) {
@@ -143,7 +193,7 @@ int wr_cli_study(int argc, char **argv)
         return WR_EXIT_USAGE;
     }
     if (outdir && wr_cli_outdir_check(outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
-    if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
+    if ((rc = wr_cli_model_build_loads(&m, &loads, "loads", cmd.name))) return rc;
     rp.sim = m.sim;
     const int ncase = ns * loads.n;
     wr_random_case *cases = calloc((size_t)ncase, sizeof *cases);
@@ -152,8 +202,10 @@ int wr_cli_study(int argc, char **argv)
         wr_cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
-    fprintf(stderr, "wrsim study: %d spectra x %d loads x %d realisations (seeds from %u)\n", ns,
-            loads.n, nreal, sp.seed);
+    fprintf(stderr, "wrsim study: %d spectra x %d loads x %d realisations (seeds %u..%u)%s\n", ns,
+            loads.n, nreal, sp.seed, sp.seed + (uint32_t)(nreal - 1),
+            any_tm852(info, ns) ? "; the paper's Fig. 11 spectra are RECONSTRUCTED (model.md 5.4)"
+                                : "");
     wr_error err = {0};
     rc = wr_random_study(&rp, &m.law_nl, &m.ops, bs, ns, loads.v, loads.n, &sp, nreal, alpha_R, &m,
                          isatty(2) ? progress_bar : NULL, NULL, cases, &err);
@@ -192,10 +244,12 @@ int wr_cli_study(int argc, char **argv)
                 rc = WR_EIO;
                 break;
             }
-            fprintf(o.fp, "# wrsim study: spectrum %s (RECONSTRUCTED if a TM 852 spectrum), "
-                          "load %g N, seed %u, realisations %d\n",
-                    info[k->spectrum].name, k->load_N, sp.seed, nreal);
-            wr_cli_random_bands_csv(o.fp, &k->first, nreal > 1 ? &k->stats : NULL);
+            wr_cli_random_bands_csv(o.fp, &k->first, nreal > 1 ? &k->stats : NULL, 1, (double)NAN);
+            if (wr_out_commit(&o, cmd.name)) rc = WR_EIO;
+        }
+        if (!rc && wr_cli_outdir_file(&od, "study.json", &o, cmd.name)) rc = WR_EIO;
+        if (!rc) {
+            write_meta(o.fp, cases, ncase, info, ns, nreal, sp.seed, &so);
             if (wr_out_commit(&o, cmd.name)) rc = WR_EIO;
         }
         if (!rc && wr_cli_outdir_commit(&od, cmd.name)) rc = WR_EIO;

@@ -22,6 +22,7 @@ int wr_cli_sweep(int argc, char **argv)
         "  f_Hz,roughness_amplitude_m,max_force_nl_N,max_force_lin_N,max_force_eq1_N,\n"
         "  ratio_nl_lin,loss_of_contact_fraction,deflection_ratio_lin,deflection_ratio_nl,\n"
         "  h2_over_h1_nl,period_multiple_nl,converged\n"
+        "Several loads (--load 25kN,50kN) add a leading load_N column, a row per load and band.\n"
         "A case that does not settle within --t-max is flagged converged = 0 and the command\n"
         "exits 2 (the table is still written).\n"
         "(max force = peak - W; loss of contact and h2/h1 of the non-linear model; deflection\n"
@@ -34,6 +35,7 @@ int wr_cli_sweep(int argc, char **argv)
     double fmin = 50, fmax = 5000, scale = 1.0;
     int per_octave = 3;
     const char *out = NULL;
+    wr_dlist loads = {1, {m.sim.load_N}};
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"fmin", OPT_DOUBLE, Q_FREQ, &fmin, "HZ", "lowest nominal band centre (default 50 Hz)", NULL});
     wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "highest nominal band centre (default 5000 Hz)", NULL});
@@ -41,6 +43,7 @@ int wr_cli_sweep(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &scale, "X", "factor on the Fig. 4 amplitudes (default 1)", NULL});
     wr_cli_model_options(&m, &s);
     wr_opt_remove(&s, "contact"); /* both models always run */
+    wr_cli_load_option(&s, &loads);
     wr_opt_add(&s, (wr_opt){"steps-per-period", OPT_INT, Q_NUMBER, &hp.min_steps_per_period, "N", "at least N RK4 steps per period (default 128)", NULL});
     wr_opt_add(&s, (wr_opt){"tol", OPT_DOUBLE, Q_NUMBER, &hp.tol, "X", "steady-state tolerance (default 1e-7)", NULL});
     wr_opt_add(&s, (wr_opt){"t-max", OPT_DOUBLE, Q_TIME, &hp.t_max_s, "S", "give up after this simulated time (default 10 s)", NULL});
@@ -51,7 +54,7 @@ int wr_cli_sweep(int argc, char **argv)
         wr_cli_error(cmd.name, "--amp-scale %g: must be a positive factor", scale);
         return WR_EXIT_USAGE;
     }
-    if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
+    if ((rc = wr_cli_model_build_loads(&m, &loads, "load", cmd.name))) return rc;
     wr_band bands[512];
     int nb = 0;
     wr_error err = {0};
@@ -62,16 +65,28 @@ int wr_cli_sweep(int argc, char **argv)
     }
     double f[512];
     for (int i = 0; i < nb; i++) f[i] = bands[i].centre_Hz;
-    wr_sweep_row *rows = calloc((size_t)nb, sizeof *rows);
-    hp.sim = m.sim;
-    rc = rows ? wr_harmonic_sweep(&hp, f, nb, scale, &m.law_nl, &m.law_lin, &m.ops, alpha_R, &m,
-                                  rows, &err)
-              : WR_ENOMEM;
+    const int nl = loads.n;
+    wr_sweep_row *rows = calloc((size_t)nb * (size_t)nl, sizeof *rows);
+    if (!rows) {
+        wr_cli_error(cmd.name, "out of memory");
+        wr_cli_model_free(&m);
+        return WR_EXIT_FAIL;
+    }
+    for (int l = 0; l < nl; l++) {
+        if ((rc = wr_cli_model_set_load(&m, loads.v[l], "load", cmd.name))) break;
+        hp.sim = m.sim;
+        int st = wr_harmonic_sweep(&hp, f, nb, scale, &m.law_nl, &m.law_lin, &m.ops, alpha_R, &m,
+                                   rows + (size_t)l * (size_t)nb, &err);
+        if (st) {
+            wr_cli_error(cmd.name, "--load %g N: %s", loads.v[l], err.msg);
+            rc = wr_cli_exit_code(st);
+            break;
+        }
+    }
     if (rc) {
-        wr_cli_error(cmd.name, "%s", rows ? err.msg : "out of memory");
         free(rows);
         wr_cli_model_free(&m);
-        return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+        return rc;
     }
     wr_out o;
     if (wr_out_open(&o, out, cmd.name)) {
@@ -79,25 +94,36 @@ int wr_cli_sweep(int argc, char **argv)
         wr_cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
-    fprintf(o.fp, "f_Hz,roughness_amplitude_m,max_force_nl_N,max_force_lin_N,max_force_eq1_N,"
+    fprintf(o.fp, "%sf_Hz,roughness_amplitude_m,max_force_nl_N,max_force_lin_N,max_force_eq1_N,"
                   "ratio_nl_lin,loss_of_contact_fraction,deflection_ratio_lin,deflection_ratio_nl,"
-                  "h2_over_h1_nl,period_multiple_nl,converged\n");
-    int unconverged = 0;
-    for (int i = 0; i < nb; i++) {
-        const wr_sweep_row *r = &rows[i];
-        int conv = r->nl.converged && r->lin.converged;
-        unconverged += !conv;
-        double h21 = r->nl.harmonic_N[0] > 0 ? r->nl.harmonic_N[1] / r->nl.harmonic_N[0] : (double)NAN;
-        fprintf(o.fp, "%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%.6f,%.6f,", r->f_Hz, r->amplitude_m,
-                r->nl.max_dynamic_force_N, r->lin.max_dynamic_force_N, r->max_force_eq1_N,
-                r->nl.max_dynamic_force_N / r->lin.max_dynamic_force_N,
-                r->nl.loss_of_contact_fraction, r->lin.deflection_over_roughness,
-                r->nl.deflection_over_roughness);
-        if (isfinite(h21)) fprintf(o.fp, "%.6f", h21); /* empty when undefined */
-        fprintf(o.fp, ",%d,%d\n", r->nl.period_multiple, conv);
-    }
+                  "h2_over_h1_nl,period_multiple_nl,converged\n", nl > 1 ? "load_N," : "");
+    int unconverged = 0, nonfinite = 0;
+    for (int l = 0; l < nl; l++)
+        for (int i = 0; i < nb; i++) {
+            const wr_sweep_row *r = &rows[(size_t)l * (size_t)nb + (size_t)i];
+            int conv = r->nl.converged && r->lin.converged;
+            unconverged += !conv;
+            double h21 = r->nl.harmonic_N[0] > 0 ? r->nl.harmonic_N[1] / r->nl.harmonic_N[0] : (double)NAN;
+            double ratio = r->nl.max_dynamic_force_N / r->lin.max_dynamic_force_N;
+            nonfinite += conv && !(isfinite(r->nl.max_dynamic_force_N) &&
+                                   isfinite(r->lin.max_dynamic_force_N) &&
+                                   isfinite(r->max_force_eq1_N));
+            if (nl > 1) fprintf(o.fp, "%.6g,", loads.v[l]);
+            fprintf(o.fp, "%.6f,%.6e,%.6e,%.6e,%.6e,", r->f_Hz, r->amplitude_m,
+                    r->nl.max_dynamic_force_N, r->lin.max_dynamic_force_N, r->max_force_eq1_N);
+            if (isfinite(ratio)) fprintf(o.fp, "%.6f", ratio); /* empty when undefined */
+            fprintf(o.fp, ",%.6f,%.6f,%.6f,", r->nl.loss_of_contact_fraction,
+                    r->lin.deflection_over_roughness, r->nl.deflection_over_roughness);
+            if (isfinite(h21)) fprintf(o.fp, "%.6f", h21);
+            fprintf(o.fp, ",%d,%d\n", r->nl.period_multiple, conv);
+        }
     free(rows);
     wr_cli_model_free(&m);
+    if (nonfinite) {
+        wr_cli_error(cmd.name, "%d case(s) gave a non-finite force: nothing written", nonfinite);
+        wr_out_abort(&o);
+        return WR_EXIT_FAIL;
+    }
     if (wr_out_commit(&o, cmd.name)) return WR_EXIT_FAIL;
     if (unconverged) {
         wr_cli_error(cmd.name, "%d case(s) did not reach a periodic steady state within --t-max "

@@ -8,11 +8,15 @@
 #include "cli.h"
 
 /* Band CSV of one case: f_Hz,f_centre_Hz,level_nl_dB,level_lin_dB,level_eq1_dB,diff_dB,
- * roughness_level_dB_re_1um, plus the spread of diff_dB and level_nl_dB when st != NULL. */
-void wr_cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_random_stats *st);
+ * roughness_level_dB_re_1um (levels of f - W in dB re 1 N; f_Hz nominal, f_centre_Hz exact),
+ * plus the spread of diff_dB and level_nl_dB when st != NULL. The header row first (when
+ * header), no comment lines; a leading load_N column unless load_N is NaN. */
+void wr_cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_random_stats *st,
+                             int header, double load_N);
 
 /* The spectrum argument to bands fmin..fmax (nominal), printing the error (naming --speed when a
- * wavelength-domain spectrum has no speed). Returns 0 or WR_EXIT_USAGE. */
+ * wavelength-domain spectrum has no speed; refusing levels beyond +-200 dB). Returns 0 or a
+ * WR_EXIT_* code (2 for a file that cannot be read). */
 int wr_cli_random_spectrum(const char *cmd, const char *spec, double speed_m_s, double fmin_Hz,
                            double fmax_Hz, wr_band_spectrum *bs, wr_random_spectrum_info *info);
 

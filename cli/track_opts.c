@@ -128,6 +128,11 @@ int wr_cli_track_fit(const wr_cli_track_opts *t, int discrete, int npts, const d
         wr_cli_error(cmd, "--fit-method %s: unknown (invfreqs or vf)", method);
         return WR_EXIT_USAGE;
     }
+    if (t->fit_den == 0 || t->fit_den < -1 || t->fit_num < -1) { /* -1: not given (default) */
+        wr_cli_error(cmd, "--fit-den %d / --fit-num %d: the orders must be >= 1 and >= 0",
+                     t->fit_den, t->fit_num);
+        return WR_EXIT_USAGE;
+    }
     fp.n = t->fit_den > 0 ? t->fit_den : (discrete ? 16 : 4);
     fp.m = t->fit_num >= 0 ? t->fit_num : fp.n - 1;
     wr_error err = {0};

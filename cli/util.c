@@ -753,3 +753,80 @@ void wr_json_num(FILE *f, double v)
     else
         fputs("null", f);
 }
+
+/* ---- several static loads (harmonic, sweep, random) ----------------------------------- */
+
+void wr_cli_load_option(wr_optset *s, wr_dlist *loads)
+{
+    wr_opt_remove(s, "load");
+    wr_opt_add(s, (wr_opt){"load", OPT_DLIST, Q_FORCE, loads, "N[,N2,..]",
+                           "static wheel load W (default 25000 N); several (25kN,50kN) give a row "
+                           "per load with a load_N column", NULL});
+}
+
+/* The tangent stiffness K_t at W puts the wheel-on-contact-spring eigenvalue at
+ * |lambda| = sqrt(K_t/M_w); RK4 needs |lambda| dt <= 2.5 (src/sim/sim.c). Checked here so that
+ * the error names the load the user gave rather than the time step. */
+#define WR_CLI_RK4_Z 2.5
+
+int wr_cli_model_set_load(wr_cli_model *m, double W, const char *opt, const char *cmd)
+{
+    wr_error err = {0};
+    wr_sim_params sp = m->sim;
+    sp.load_N = W;
+    wr_contact lin;
+    if (wr_sim_params_check(&sp, &err) || wr_contact_linearise(&m->law_nl, W, &lin, &err)) {
+        wr_cli_error(cmd, "--%s %g N: %s", opt, W, err.msg);
+        return WR_EXIT_USAGE;
+    }
+    double K_t = lin.p[1], lam = sqrt(K_t / sp.wheel_mass_kg);
+    if (!isfinite(K_t) || !(lam * sp.dt_s <= WR_CLI_RK4_Z)) {
+        wr_cli_error(cmd,
+                     "--%s %g N: with C_H = %g N/m^1.5 the contact stiffness K_t = %.3g N/m "
+                     "and M_w = %g kg resonate at %.3g Hz, beyond what RK4 integrates at dt = %g s "
+                     "(needs dt <= %.3g s): the load is outside the model's range",
+                     opt, W, m->C_H, K_t, sp.wheel_mass_kg, lam / (2 * M_PI), sp.dt_s,
+                     WR_CLI_RK4_Z / lam);
+        return WR_EXIT_USAGE;
+    }
+    m->sim.load_N = W;
+    m->law_lin = lin;
+    m->u0 = lin.p[2];
+    m->K_t = K_t;
+    return WR_EXIT_OK;
+}
+
+/* ---- provenance sidecars ---------------------------------------------------------------- */
+
+int wr_cli_meta_open(const wr_out *data, wr_out *meta, const char *cmd)
+{
+    if (data->is_stdout || data->direct) return 0;
+    char path[4200];
+    size_t n = strlen(data->name);
+    int csv = n > 4 && !strcmp(data->name + n - 4, ".csv");
+    snprintf(path, sizeof path, "%.*s.meta.json", (int)(csv ? n - 4 : n), data->name);
+    return wr_out_open(meta, path, cmd) ? -1 : 1;
+}
+
+int wr_cli_dlist_unique(const wr_dlist *l, const char *opt, const char *cmd)
+{
+    for (int j = 0; j < l->n; j++)
+        for (int k = 0; k < j; k++)
+            if (l->v[j] == l->v[k]) {
+                wr_cli_error(cmd, "--%s: %g given twice", opt, l->v[j]);
+                return WR_EXIT_USAGE;
+            }
+    return WR_EXIT_OK;
+}
+
+int wr_cli_model_build_loads(wr_cli_model *m, const wr_dlist *loads, const char *opt,
+                             const char *cmd)
+{
+    int rc = wr_cli_dlist_unique(loads, opt, cmd);
+    if (rc) return rc;
+    m->sim.load_N = loads->v[0];
+    if ((rc = wr_cli_model_build(m, cmd))) return rc;
+    for (int l = 0; l < loads->n && !rc; l++) rc = wr_cli_model_set_load(m, loads->v[l], opt, cmd);
+    if (rc) wr_cli_model_free(m);
+    return rc;
+}

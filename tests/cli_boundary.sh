@@ -37,7 +37,7 @@ expect_fail 1 "did you mean '--wheel-mass'" "$W" params --case "$T/dym.ini"
 # --- output targets: - and /dev/stdout are stdout; FIFOs and symlinks written through
 "$W" contact --points 3 --out - >"$T/dash.csv" && [ "$(wc -l <"$T/dash.csv")" -eq 4 ] && ok || bad "--out - is not stdout"
 "$W" contact --points 3 --out /dev/stdout >"$T/ds.csv" && [ "$(wc -l <"$T/ds.csv")" -eq 4 ] && ok || bad "--out /dev/stdout"
-mkfifo "$T/fifo"; (cat "$T/fifo" >"$T/fifo.out") & cp=$!
+mkfifo "$T/fifo"; (timeout 20 cat "$T/fifo" >"$T/fifo.out") & cp=$!
 "$W" contact --points 3 --out "$T/fifo"; wait $cp
 [ -p "$T/fifo" ] && [ "$(wc -l <"$T/fifo.out")" -eq 4 ] && ok || bad "a FIFO target was replaced or not written"
 echo old >"$T/target.csv"; ln -s target.csv "$T/link.csv"
@@ -72,5 +72,87 @@ PY
 done
 "$W" harmonic --load 1kN --freq 180 >/dev/null 2>"$T/err" && ok || bad "harmonic --load 1kN --freq 180: $(cat "$T/err")"
 expect_fail 1 "maximum simulated time = 1e+18 s" "$W" harmonic --freq 180 --t-max 1e18
+
+# --- the paper's spectra follow --speed: at twice the speed every band moves up one octave
+"$W" roughness --spectrum corrugated --bands --out "$T/c140.csv" 2>/dev/null
+"$W" roughness --spectrum corrugated --bands --speed 280km/h --out "$T/c280.csv" 2>/dev/null
+"$W" roughness --spectrum corrugated --bands --speed 140km/h --out "$T/c140b.csv" 2>/dev/null
+python3 - "$T/c140.csv" "$T/c280.csv" <<'PY' && ok || bad "corrugated at 280 km/h is not the 140 km/h spectrum one octave up"
+import csv,sys
+a=[float(r["level_dB_re_1um"]) for r in csv.DictReader(open(sys.argv[1]))]
+b=[float(r["level_dB_re_1um"]) for r in csv.DictReader(open(sys.argv[2]))]
+assert len(a)==len(b)==21 and all(abs(b[k]-a[k-3])<1e-9 for k in range(3,21)), (a,b)
+PY
+cmp -s "$T/c140.csv" "$T/c140b.csv" && ok || bad "corrugated at its own speed (140 km/h) differs from the default"
+printf 'f_Hz,level_dB_re_1um\n50,10\n63,10\n' >"$T/fspec.csv"
+expect_fail 1 "states no speed: a train speed does not apply" "$W" roughness --spectrum "$T/fspec.csv" --speed 30 --bands
+"$W" roughness --help | grep -q "twice the speed every band level moves up one" && ok || bad "roughness --help does not say how --speed maps the paper's spectra"
+
+# --- every CSV starts with its header row (csv.DictReader reads it); provenance in JSON
+F="--df 10 --fs 40960"
+"$W" roughness --spectrum corrugated $F --out "$T/rs.csv" 2>/dev/null
+"$W" random --spectrum corrugated $F --out "$T/rd" >/dev/null 2>&1
+"$W" study --spectra corrugated --loads 25kN $F --out "$T/st" >/dev/null 2>&1
+"$W" contact --points 5 --out "$T/ct.csv"
+python3 - "$T" <<'PY' && ok || bad "a CSV that csv.DictReader cannot read, or missing provenance"
+import csv,json,sys,glob,os
+T=sys.argv[1]
+files=[T+"/rs.csv",T+"/c140.csv",T+"/rd/bands.csv",T+"/rd/history.csv",T+"/st/table.csv",T+"/ct.csv"]+glob.glob(T+"/st/bands_*.csv")
+for f in files:
+    first=open(f).readline()
+    assert not first.startswith("#"), f
+    rows=list(csv.DictReader(open(f)))
+    assert rows and all(k and k[0].isalpha() for k in rows[0]), (f, list(rows[0]))
+m=json.load(open(T+"/rs.meta.json")); assert m["seed"]==1 and m["spectrum"]=="corrugated" and m["reconstructed_tm852_spectrum"]
+m=json.load(open(T+"/c140.meta.json")); assert abs(m["rms_250Hz_up_m"]/24.95e-6-1)<1e-3
+m=json.load(open(T+"/rd/summary.json")); assert m["seed"]==1 and m["roughness"]=="corrugated"
+m=json.load(open(T+"/st/study.json")); assert "RECONSTRUCTED" in m["note"] and m["seed_first"]==1
+PY
+"$W" roughness --spectrum corrugated --bands --out /dev/stdout >"$T/cs.csv" 2>/dev/null && [ ! -e /dev/stdout.meta.json ] && head -1 "$T/cs.csv" | grep -qx 'f_Hz,level_dB_re_1um' && ok || bad "roughness --bands to stdout"
+
+# --- several loads: a row (or JSON object) per load with load_N; each as the single-load run
+"$W" harmonic --freq 180 --load 25kN,50kN --json >"$T/hl2.json"
+"$W" harmonic --freq 180 --load 50kN --json >"$T/hl1.json"
+python3 - "$T/hl2.json" "$T/hl1.json" <<'PY' && ok || bad "harmonic --load 25kN,50kN"
+import json,sys
+a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2]))
+assert [x["load_N"] for x in a]==[25000,50000] and a[1]==b, (a,b)
+PY
+"$W" sweep --fmin 200 --fmax 250 --load 25kN,50kN --out "$T/sw2.csv"
+"$W" sweep --fmin 200 --fmax 250 --load 50kN --out "$T/sw1.csv"
+python3 - "$T/sw2.csv" "$T/sw1.csv" <<'PY' && ok || bad "sweep --load 25kN,50kN"
+import csv,sys
+a=list(csv.DictReader(open(sys.argv[1]))); b=list(csv.DictReader(open(sys.argv[2])))
+assert len(a)==4 and [r["load_N"] for r in a]==["25000","25000","50000","50000"]
+for r,q in zip(a[2:],b):
+    del r["load_N"]; assert r==q, (r,q)
+PY
+"$W" random --spectrum corrugated $F --load 25kN,50kN --json >"$T/rl2.json" 2>/dev/null
+"$W" random --spectrum corrugated $F --load 50kN --json >"$T/rl1.json" 2>/dev/null
+python3 - "$T/rl2.json" "$T/rl1.json" <<'PY' && ok || bad "random --load 25kN,50kN"
+import json,sys
+a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2]))
+assert [x["load_N"] for x in a]==[25000,50000] and a[1]==b
+PY
+expect_fail 1 "given twice" "$W" harmonic --freq 180 --load 25kN,25kN
+
+# --- random: results validated, errors name the option given, contradictions refused
+expect_fail 2 "--load 100 N: no steady response" "$W" random --spectrum extreme --load 100N $F
+expect_fail 1 "--duration 10000 s: 50000 periods" "$W" random --spectrum corrugated --duration 1e4
+expect_fail 1 "seeds would pass 4294967295" "$W" random --spectrum corrugated --seed 4294967295 --realisations 2
+expect_fail 1 "--fs 204800 Hz / --df 0.001 Hz" "$W" roughness --spectrum corrugated --df 1e-3
+expect_fail 1 "--fs 1e+09 Hz / --df 5 Hz" "$W" roughness --spectrum corrugated --fs 1e9
+printf 'f_Hz,level_dB_re_1um\n50,1e300\n5000,1e300\n' >"$T/huge.csv"
+expect_fail 1 "outside +-200 dB" "$W" roughness --spectrum "$T/huge.csv" --bands
+expect_fail 2 "cannot open" "$W" random --spectrum "$T/missing.csv"
+expect_fail 2 "cannot open" "$W" random --roughness-file "$T/missing.csv"
+"$W" roughness --spectrum corrugated $F --out "$T/rs.csv" 2>/dev/null
+"$W" random --roughness-file "$T/rs.csv" --period 0.1 --json >"$T/rf.json" 2>/dev/null
+[ "$(jget "$T/rf.json" '["seed"]')" = None ] && ok || bad "a measured file reports a seed"
+"$W" random --roughness-file "$T/rs.csv" --period 0.1 2>/dev/null | head -1 | grep -q seed && bad "text output names a seed for a file" || ok
+expect_fail 1 "applies to a synthesised --spectrum" "$W" random --roughness-file "$T/rs.csv" --seed 3
+expect_fail 1 "not both" "$W" harmonic --freq 180 --amplitude 1e-5 --amp-scale 3
+expect_fail 1 "the orders must be" "$W" harmonic --freq 180 --track continuous --fit-den -3
+expect_fail 1 "needs dt <=" "$W" harmonic --freq 180 --load 1e300
 
 finish

@@ -12,7 +12,7 @@ py() { python3 - "$@"; }
 grep -q 'seed 3' "$T/err" && ok || bad "roughness does not print the seed on stderr"
 r=$(py "$T/r3.csv" <<'PY'
 import sys, math
-rows=[l.split(',') for l in open(sys.argv[1]) if not l.startswith('#')]
+rows=[l.split(',') for l in open(sys.argv[1])]
 assert rows[0]==['t_s','roughness_m\n'], rows[0]
 v=[float(x[1]) for x in rows[1:]]; t=[float(x[0]) for x in rows[1:]]
 n=len(v); std=math.sqrt(sum(x*x for x in v)/n)
@@ -30,9 +30,9 @@ cmp -s "$T/a" "$T/b" && bad "different seeds give the same series" || ok
 "$W" roughness --spectrum corrugated --bands --out "$T/b.csv" || bad "roughness --bands failed"
 r=$(py "$T/b.csv" <<'PY'
 import sys
-L=open(sys.argv[1]).read().splitlines()
-rms=float([l for l in L if l.startswith('# rms_250Hz_up_m:')][0].split(':')[1])
-rows=[l for l in L if not l.startswith('#')]
+import json
+rows=open(sys.argv[1]).read().splitlines()
+rms=json.load(open(sys.argv[1][:-4] + ".meta.json"))["rms_250Hz_up_m"]
 print("ok" if rows[0]=="f_Hz,level_dB_re_1um" and len(rows)==22 and abs(rms/24.946e-6-1)<1e-3 else "bad %s %g"%(len(rows),rms))
 PY
 )
@@ -106,7 +106,7 @@ printf 't_s,roughness_m\n0,1e-6\n1e-5,2e-6\n3e-5,1e-6\n4e-5,0\n' >"$T/nonuni.csv
 "$W" random --load 25kN --spectrum corrugated --out "$T/rd" >/dev/null 2>&1 || bad "random --out"
 head -1 "$T/rd/history.csv" | grep -qx 't_s,roughness_m,wheel_m,rail_m,deflection_m,force_N,force_lin_N' && ok || bad "history header"
 n=$(($(wc -l <"$T/rd/history.csv")-1)); [ "$n" -eq 20480 ] && ok || bad "history rows $n != 20480"
-n=$(grep -vc '^#' "$T/rd/bands.csv"); [ "$n" -eq 22 ] && ok || bad "bands.csv rows $n"
+n=$(wc -l <"$T/rd/bands.csv"); [ "$n" -eq 22 ] && ok || bad "bands.csv rows $n"
 ls -d "$T"/rd.tmp.* >/dev/null 2>&1 && bad "temporary directory left behind" || ok
 # an earlier result (marked) is replaced; a foreign non-empty directory is refused and left alone
 "$W" random --load 25kN --spectrum corrugated --seed 2 --out "$T/rd" >/dev/null 2>&1 && [ -f "$T/rd/.wrsim-output" ] && ok || bad "random --out over an earlier result"
@@ -120,12 +120,13 @@ OMP_NUM_THREADS=2 "$W" study --loads 25kN,50kN --spectra corrugated --realisatio
 diff -r "$T/s1" "$T/s2" >/dev/null && ok || bad "study output depends on the thread count"
 r=$(py "$T/s1/table.csv" <<'PY'
 import csv, sys
-rows=list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith('#')))
+rows=list(csv.DictReader(open(sys.argv[1])))
 a,b=rows
 ok = len(rows)==2 and a["spectrum"]=="corrugated" and float(a["load_N"])==25000
 ok = ok and float(a["mean_abs_diff_dB_mean"])>float(b["mean_abs_diff_dB_mean"])
 ok = ok and float(a["loss_of_contact_percent"])>0 and a["status"]=="ok"
-ok = ok and "RECONSTRUCTED" in open(sys.argv[1]).readline()
+import json, os
+ok = ok and "RECONSTRUCTED" in json.load(open(os.path.join(os.path.dirname(sys.argv[1]), "study.json")))["note"]
 print("ok" if ok else "bad %r"%rows)
 PY
 )
@@ -137,10 +138,10 @@ expect_fail 1 "realisations" "$W" study --realisations 0
 # spectrum expressions: wheel + rail by energy sum (CNOSSOS cast-iron wheel on the ISO 3095
 # rail at 100 km/h: 8.586 um over the bands >= 250 Hz, model.md 5.4 quotes 8.57), a filter term
 # lowers the level, terms stating different speeds need --speed
-"$W" roughness --spectrum cnossos-cast-iron+iso3095 --speed 100km/h --bands >"$T/sum.csv" 2>/dev/null || bad "energy-sum spectrum"
-r=$(awk -F': ' '/rms_250Hz_up_m/ {print $2}' "$T/sum.csv"); near "$r" 8.586e-6 0.005e-6 && ok || bad "cast-iron+iso3095 rms $r"
-"$W" roughness --spectrum cnossos-cast-iron+iso3095+cnossos-filter-25kN-920mm --speed 100km/h --bands >"$T/filt.csv" 2>/dev/null || bad "filtered spectrum"
-rf=$(awk -F': ' '/rms_250Hz_up_m/ {print $2}' "$T/filt.csv"); python3 -c "import sys; sys.exit(0 if float('$rf') < 0.9*float('$r') else 1)" && ok || bad "contact filter did not lower the rms ($rf vs $r)"
+"$W" roughness --spectrum cnossos-cast-iron+iso3095 --speed 100km/h --bands --out "$T/sum.csv" 2>/dev/null || bad "energy-sum spectrum"
+r=$(python3 -c "import json; print(json.load(open('$T/sum.meta.json'))['rms_250Hz_up_m'])"); near "$r" 8.586e-6 0.005e-6 && ok || bad "cast-iron+iso3095 rms $r"
+"$W" roughness --spectrum cnossos-cast-iron+iso3095+cnossos-filter-25kN-920mm --speed 100km/h --bands --out "$T/filt.csv" 2>/dev/null || bad "filtered spectrum"
+rf=$(python3 -c "import json; print(json.load(open('$T/filt.meta.json'))['rms_250Hz_up_m'])"); python3 -c "import sys; sys.exit(0 if float('$rf') < 0.9*float('$r') else 1)" && ok || bad "contact filter did not lower the rms ($rf vs $r)"
 expect_fail 1 "different speeds" "$W" roughness --spectrum tread-braked+corrugated --bands
 
 # steps that RK4 cannot integrate, or that sample the force too slowly for the top band

@@ -9,6 +9,11 @@
  * constant-percentage band, so the level carries over, L_f(f) = L_lambda(V/f). For each
  * frequency band the level is read at lambda_b = V / f_centre(b) with L linear in log lambda
  * between the tabulated (nominal) wavelengths, and the end level held outside the table.
+ * A frequency-domain spectrum that states the speed V0 it was given at (the paper's four, at
+ * 100 or 140 km/h) is the wavelength spectrum L_lambda(lambda) = L_f(V0/lambda): at speed V
+ * band f reads L_f(f V0/V), so doubling V moves every level up one octave (three bands; the
+ * base-10 centres are within 0.3 % of an octave apart and snap to the table). At V0 it is the
+ * table itself, unchanged.
  * (ISO 3095:2013 Annex C shares band energy by log-width instead; not implemented.)
  */
 #include "wrsim/roughness.h"
@@ -216,13 +221,18 @@ int wr_rough_to_bands(const wr_rough_spectrum *s, double speed_m_s, double fmin_
         if (s->domain == WR_ROUGH_WAVELENGTH) {
             out->level_dB[b] = level_at(s, speed_m_s / fc, &outside);
         } else {
+            /* a frequency spectrum stated at speed V0 is a wavelength spectrum in disguise: at
+             * speed V, band f holds the wavelength V/f, which lay at f V0/V (exactly f at V0) */
+            double f = fc;
+            if (isfinite(s->speed_m_s) && speed_m_s > 0.0 && speed_m_s != s->speed_m_s)
+                f = fc * s->speed_m_s / speed_m_s;
             int snapped = 0;
             for (size_t i = 0; i < s->n && !snapped; i++)
-                if (fabs(log(s->x[i] / fc)) < SNAP_LOG_TOL) {
+                if (fabs(log(s->x[i] / f)) < SNAP_LOG_TOL) {
                     out->level_dB[b] = s->level_dB_re_1um[i];
                     snapped = 1;
                 }
-            if (!snapped) out->level_dB[b] = level_at(s, fc, &outside);
+            if (!snapped) out->level_dB[b] = level_at(s, f, &outside);
         }
         next += outside;
     }

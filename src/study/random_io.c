@@ -86,6 +86,16 @@ int wr_random_spectrum_bands(const char *spec, const char *data_dir, double spee
             goto done;
         }
     in->speed_m_s = isfinite(V) ? V : (double)NAN;
+    int speed_used = 0; /* does any term map with the speed? */
+    for (int i = 0; i < nt; i++)
+        speed_used |= s[i]->domain == WR_ROUGH_WAVELENGTH || isfinite(s[i]->speed_m_s);
+    if (!isnan(speed_m_s) && !speed_used) {
+        rc = wr_error_set(err, WR_EINVAL, "spectrum '%s' is in the frequency domain and states no "
+                          "speed: a train speed does not apply to it (speed = %g m/s)",
+                          spec, speed_m_s);
+        goto done;
+    }
+    if (!speed_used) in->speed_m_s = NAN;
     int first = 1;
     for (int pass = 0; pass < 2; pass++) /* roughness terms, then filters */
         for (int i = 0; i < nt; i++) {
