@@ -28,6 +28,10 @@ int wr_cli_contact(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (!isnan(load) && wr_opt_given(&s, "loads")) {
+        wr_cli_error(cmd.name, "give --load W or --loads W1,W2,.., not both");
+        return WR_EXIT_USAGE;
+    }
     if (!isnan(load)) {
         loads.n = 1;
         loads.v[0] = load;
@@ -54,6 +58,14 @@ int wr_cli_contact(int argc, char **argv)
             wr_cli_error(cmd.name, "%s", err.msg);
             return WR_EXIT_USAGE;
         }
+    /* the largest force written must be a number: C_H umax^1.5 and the tangents at umax */
+    double fmax_N = wr_contact_force(&hz, umax, NULL);
+    for (int j = 0; j < loads.n; j++) fmax_N += fabs(wr_contact_force(&lin[j], umax, NULL));
+    if (!isfinite(fmax_N) || !isfinite(C_H * umax)) {
+        wr_cli_error(cmd.name, "--umax %g m: the Hertz force C_H u^1.5 at it overflows (C_H = %g "
+                     "N/m^1.5)", umax, C_H);
+        return WR_EXIT_USAGE;
+    }
     wr_out o;
     if (wr_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
     fprintf(o.fp, "deflection_m,force_hertz_N");

@@ -59,7 +59,10 @@ int wr_cli_fit(int argc, char **argv)
         wr_cli_error(cmd.name, "--track mdof is already rational: nothing to fit");
         return WR_EXIT_USAGE;
     }
-    if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
+    if ((rc = wr_cli_model_build(&m, cmd.name))) {
+        wr_cli_model_free(&m); /* a failed build may hold the state space */
+        return rc;
+    }
     const wr_fit_result *r = &m.fit;
     wr_error err = {0};
     int stable = wr_tf_check_stable(&r->tf, &err) == WR_OK;
@@ -71,7 +74,9 @@ int wr_cli_fit(int argc, char **argv)
     wr_tf t2;
     wr_tf_table2(&t2);
     if (json) {
-        printf("{\n  \"track\": \"%s\",\n  \"n\": %d,\n  \"m\": %d,\n  \"a\": [", track, r->tf.n, r->tf.m);
+        printf("{\n  \"track\": ");
+        wr_json_str(stdout, track);
+        printf(",\n  \"n\": %d,\n  \"m\": %d,\n  \"a\": [", r->tf.n, r->tf.m);
         for (int i = 0; i < r->tf.n; i++) printf("%s%.10g", i ? ", " : "", r->tf.a[i]);
         printf("],\n  \"b\": [");
         for (int i = 0; i <= r->tf.m; i++) printf("%s%.10g", i ? ", " : "", r->tf.b[i]);

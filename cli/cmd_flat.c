@@ -5,6 +5,9 @@
 
 #include "cli.h"
 
+/* wr_flat_run refuses a run of more RK4 steps than this. */
+#define WR_CLI_FLAT_MAX_STEPS 1e8
+
 const char wr_cli_flat_summary[] = "wheel-flat impact forces against speed (beyond TM 852)";
 
 int wr_cli_flat(int argc, char **argv)
@@ -42,7 +45,7 @@ int wr_cli_flat(int argc, char **argv)
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (isnan(speed) == (speeds.n == 0)) {
-        wr_cli_error(cmd.name, "give either --speed or --speeds");
+        wr_cli_error(cmd.name, "give either --speed or --speeds (not both)");
         return WR_EXIT_USAGE;
     }
     if (!rounded && f.depth_m != 0.0) {
@@ -66,7 +69,27 @@ int wr_cli_flat(int argc, char **argv)
             return WR_EXIT_USAGE;
         }
     }
-    if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
+    /* the run's RK4 steps (wr_flat_run: dt <= l/(200 V), at most 1e8 steps): name the option */
+    for (int i = 0; i < speeds.n; i++) {
+        double V = speeds.v[i], t_c = fmax(0.02, 2.0 * f.length_m / V);
+        double dt_flat = f.length_m / V / 200.0, dt = fmin(m.sim.dt_s, dt_flat);
+        double steps = (t_c + tail) / dt;
+        if (!(steps <= WR_CLI_FLAT_MAX_STEPS)) {
+            if ((t_c + tail) / m.sim.dt_s > WR_CLI_FLAT_MAX_STEPS)
+                wr_cli_error(cmd.name, "--tail %g s: %.3g RK4 steps of %g s, more than %.0e",
+                             tail, steps, dt, WR_CLI_FLAT_MAX_STEPS);
+            else
+                wr_cli_error(cmd.name, "%s %g m/s: the flat (--length %g m) passes in %.3g s; "
+                             "resolving it needs RK4 steps of %.3g s, %.3g of them, more than "
+                             "%.0e", isnan(speed) ? "--speeds" : "--speed", V, f.length_m,
+                             f.length_m / V, dt, steps, WR_CLI_FLAT_MAX_STEPS);
+            return WR_EXIT_USAGE;
+        }
+    }
+    if ((rc = wr_cli_model_build(&m, cmd.name))) {
+        wr_cli_model_free(&m); /* a failed build may hold the state space */
+        return rc;
+    }
     double Vc = wr_flat_critical_speed_m_s(f.wheel_radius_m, m.sim.load_N, m.sim.wheel_mass_kg);
     fprintf(stderr, "wrsim flat: %s flat, length %.4g m, depth %.4g mm; critical speed V_c = %.3g m/s (%.3g km/h)\n",
             rounded ? "rounded" : "new", f.length_m, 1e3 * wr_flat_effective_depth_m(&f), Vc, 3.6 * Vc);
@@ -93,6 +116,13 @@ int wr_cli_flat(int argc, char **argv)
             if (out || !history) wr_out_abort(&o);
             wr_cli_model_free(&m);
             return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+        }
+        if (!isfinite(r.max_force_N) || !isfinite(r.min_force_N) || !isfinite(r.depth_m)) {
+            wr_cli_error(cmd.name, "speed %g m/s: the result is not finite (peak force %g N, "
+                         "depth %g m): nothing written", f.speed_m_s, r.max_force_N, r.depth_m);
+            if (out || !history) wr_out_abort(&o);
+            wr_cli_model_free(&m);
+            return WR_EXIT_FAIL;
         }
         if (!history) {
             fprintf(o.fp, "%.4f,%.3f,%.6e,%.5f,%.6e,%.4f,%zu\n", r.speed_m_s, 3.6 * r.speed_m_s,

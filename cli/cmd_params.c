@@ -22,7 +22,10 @@ int wr_cli_params(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print JSON", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
+    if ((rc = wr_cli_model_build(&m, cmd.name))) {
+        wr_cli_model_free(&m); /* a failed build may hold the state space */
+        return rc;
+    }
     double complex p[WR_TF_MAX_ORDER];
     wr_error err = {0};
     wr_tf_poles(&m.tf, p, &err);
@@ -30,8 +33,11 @@ int wr_cli_params(int argc, char **argv)
     double f_wc = sqrt(m.K_t / m.sim.wheel_mass_kg) / (2 * M_PI);
     if (json) {
         printf("{\n  \"load_N\": %.17g,\n  \"wheel_mass_kg\": %.17g,\n  \"hertz_constant_N_m1.5\": %.17g,\n"
-               "  \"contact\": \"%s\",\n  \"dt_s\": %.17g,\n  \"track\": \"%s\",\n  \"track_a\": [",
-               m.sim.load_N, m.sim.wheel_mass_kg, m.C_H, m.contact, m.sim.dt_s, m.track);
+               "  \"contact\": ", m.sim.load_N, m.sim.wheel_mass_kg, m.C_H);
+        wr_json_str(stdout, m.contact);
+        printf(",\n  \"dt_s\": %.17g,\n  \"track\": ", m.sim.dt_s);
+        wr_json_str(stdout, m.track); /* a file name may hold quotes or backslashes */
+        printf(",\n  \"track_a\": [");
         for (int i = 0; i < m.tf.n; i++) printf("%s%.17g", i ? ", " : "", m.tf.a[i]);
         printf("],\n  \"track_b\": [");
         for (int i = 0; i <= m.tf.m; i++) printf("%s%.17g", i ? ", " : "", m.tf.b[i]);

@@ -163,7 +163,8 @@ int wr_cli_reproduce(int argc, char **argv)
                             NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (c->nreal == -1) c->nreal = c->quick ? REPRO_NREAL_QUICK : REPRO_NREAL_DEFAULT;
+    if (!wr_opt_given(&s, "realisations"))
+        c->nreal = c->quick ? REPRO_NREAL_QUICK : REPRO_NREAL_DEFAULT;
     if (c->nreal < 1 || c->nreal > 1000) {
         wr_cli_error(REPRO_CMD, "--realisations %d: must be 1..1000", c->nreal);
         return WR_EXIT_USAGE;

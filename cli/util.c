@@ -825,7 +825,10 @@ int wr_cli_model_build_loads(wr_cli_model *m, const wr_dlist *loads, const char 
     int rc = wr_cli_dlist_unique(loads, opt, cmd);
     if (rc) return rc;
     m->sim.load_N = loads->v[0];
-    if ((rc = wr_cli_model_build(m, cmd))) return rc;
+    if ((rc = wr_cli_model_build(m, cmd))) {
+        wr_cli_model_free(m); /* a failed build may hold the state space */
+        return rc;
+    }
     for (int l = 0; l < loads->n && !rc; l++) rc = wr_cli_model_set_load(m, loads->v[l], opt, cmd);
     if (rc) wr_cli_model_free(m);
     return rc;

@@ -155,4 +155,24 @@ expect_fail 1 "not both" "$W" harmonic --freq 180 --amplitude 1e-5 --amp-scale 3
 expect_fail 1 "the orders must be" "$W" harmonic --freq 180 --track continuous --fit-den -3
 expect_fail 1 "needs dt <=" "$W" harmonic --freq 180 --load 1e300
 
+# --- non-finite or impossible results refused, naming the option given
+expect_fail 1 "--umax 1e+300 m: the Hertz force" "$W" contact --umax 1e300
+expect_fail 1 "not both" "$W" contact --load 25kN --loads 25kN,50kN
+expect_fail 1 "--speeds 1e+300 m/s: the flat" "$W" flat --speeds 1e300
+expect_fail 1 "--tail 10000 s" "$W" flat --speed 20 --tail 1e4
+"$W" flat --speed 20 --wheel-radius 1e300 --json >"$T/fl.json" 2>/dev/null && python3 - "$T/fl.json" <<'PY' && ok || bad "flat --wheel-radius 1e300: a non-finite or non-zero depth"
+import json,sys
+d=json.load(open(sys.argv[1]))
+assert 0 <= d["depth_m"] < 1e-290 and abs(d["max_force_over_load"]-1) < 1e-6, d
+PY
+expect_fail 1 "--realisations -1: must be 1..1000" "$W" reproduce --realisations -1 --out "$T/rp"
+python3 -c "print(','.join(['25kN']*70))" >"$T/list"
+expect_fail 1 "more than 64 values" "$W" contact --loads "$(cat "$T/list")"
+python3 -c "print(','.join(['%.14e' % (1000+i) for i in range(60)]))" >"$T/list"
+"$W" contact --points 2 --loads "$(cat "$T/list")" >"$T/l60.csv" && [ "$(head -1 "$T/l60.csv" | tr ',' '\n' | wc -l)" -eq 122 ] \
+  && ok || bad "a list option of $(wc -c <"$T/list") characters lost values"
+# JSON strings escaped: a file name with a quote and a backslash
+"$W" fit --track continuous --save "$T/q\"b\\s.json" >/dev/null
+"$W" params --track "$T/q\"b\\s.json" --json | python3 -c "import json,sys; assert json.load(sys.stdin)['track'].endswith('q\"b\\\\s.json')" && ok || bad "params JSON string not escaped"
+
 finish

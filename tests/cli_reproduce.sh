@@ -90,6 +90,9 @@ body = rows[1:]
 if [r[0] for r in body] != [str(i) for i in range(1, 18)]: bad.append("ids %r" % [r[0] for r in body])
 for r in body:
     if r[5] not in ("agrees", "differs"): bad.append("claim %s verdict %r" % (r[0], r[5]))
+    # claims 1-11 do not depend on random phases: their reproduction must agree (claims 12-17
+    # depend on the realisations and the reconstructed spectra, README "Claims")
+    if int(r[0]) <= 11 and r[5] != "agrees": bad.append("claim %s: %r, expected agrees" % (r[0], r[5]))
     if not r[3] or r[3] == "-": bad.append("claim %s has no wrsim value" % r[0])
     if not r[4]: bad.append("claim %s has no tolerance" % r[0])
 md = open(os.path.join(d, "report.md"), encoding="utf-8").read().splitlines()
@@ -139,10 +142,15 @@ WRSIM_GNUPLOT=none "$W" reproduce --figures fig04 --out "$T/res" >/dev/null 2>&1
 [ -s "$T/res/fig04.csv" ] && [ ! -e "$T/res/fig05.csv" ] && [ ! -e "$T/res/fig04.png" ] && ok || bad "result set not replaced"
 [ -z "$(ls -a "$T" | grep -E 'res\.(tmp|old)\.')" ] && ok || bad "replacement left $(ls -a "$T")"
 # an interrupted run leaves neither the directory nor its temporary
-WRSIM_GNUPLOT=none "$W" reproduce --quick --realisations 30 --out "$T/int" >/dev/null 2>&1 &
-pid=$!; sleep 1; kill -INT $pid 2>/dev/null; wait $pid; rc=$?
-if [ "$rc" -eq 0 ]; then ok; echo "note: run finished before the signal; interruption not exercised"
+# (the signal is sent once the run is under way, its temporary directory present; a run that
+# finishes first fails the test rather than passing it unexercised)
+WRSIM_GNUPLOT=none "$W" reproduce --quick --realisations 200 --out "$T/int" >/dev/null 2>&1 &
+pid=$!
+for i in $(seq 100); do ls -d "$T"/int.tmp.* >/dev/null 2>&1 && break; sleep 0.1; done
+sleep 0.5; kill -INT $pid 2>/dev/null; wait $pid; rc=$?
+if [ "$rc" -eq 0 ]; then bad "the run finished before the interrupt: interruption not exercised"
 else
+  [ "$rc" -eq 130 ] && ok || bad "interrupted run exit $rc, expected 130 (SIGINT)"
   [ ! -e "$T/int" ] && [ -z "$(ls -a "$T" | grep 'int\.tmp\.')" ] && ok || bad "interrupted run (exit $rc) left $(ls -a "$T" | grep int)"
 fi
 

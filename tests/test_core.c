@@ -195,6 +195,14 @@ static void static_deflection_of_user_law_by_newton(void **state)
     double u0, K;
     assert_int_equal(wr_contact_static(&law, 25e3, &u0, &K, NULL), WR_OK);
     assert_true(fabs(user_law(&law, u0, NULL) - 25e3) < 1e-8 * 25e3);
+    /* K_t is the law's tangent at u0: its own derivative and a central difference */
+    double dfdu = 0.0;
+    user_law(&law, u0, &dfdu);
+    assert_true(fabs(K / dfdu - 1) < 1e-12);
+    const double e = 1e-4 * u0;
+    double num = (user_law(&law, u0 + e, NULL) - user_law(&law, u0 - e, NULL)) / (2 * e);
+    assert_true(fabs(K / num - 1) < 1e-7);
+    assert_true(K > 4e8); /* stiffer than the linear term alone: the cubic term counts */
 }
 
 static void contact_rejects_bad_parameters(void **state)

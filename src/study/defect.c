@@ -4,7 +4,7 @@
  * Symbols: R wheel radius (m), l flat chord (m), d depth (m), V speed (m/s), x rolling
  * distance from the flat centre (m), W static load (N), M_w wheel mass (kg).
  *
- *   d = R - sqrt(R^2 - l^2/4)
+ *   d = R - sqrt(R^2 - l^2/4)   (evaluated as (l/2)^2 / (R + sqrt(R^2 - l^2/4)))
  *   new flat:     z_c(x) = R - sqrt(R^2 - (l/2 - |x|)^2),  |x| <= l/2   (wheel-centre drop
  *                 while pivoting on the edges; cusp of depth d at x = 0)
  *   rounded flat: z(x) = (d/2)(1 + cos(2 pi x / l_r)),  |x| <= l_r/2    (same as
@@ -28,7 +28,11 @@ void wr_flat_default(wr_flat *f)
     f->t_centre_s = 0.05;
 }
 
-double wr_flat_depth_m(double l, double R) { return R - sqrt(R * R - 0.25 * l * l); }
+/* The sagitta R - sqrt(R^2 - s^2) of a chord of half-length s, written without cancellation
+ * or overflow as s^2 / (R + sqrt(R - s) sqrt(R + s)) (finite for R up to DBL_MAX). */
+static double sagitta(double R, double s) { return s * s / (R + sqrt(R - s) * sqrt(R + s)); }
+
+double wr_flat_depth_m(double l, double R) { return sagitta(R, 0.5 * l); }
 
 double wr_flat_effective_depth_m(const wr_flat *f)
 {
@@ -69,8 +73,7 @@ double wr_flat_profile_m(const wr_flat *f, double x)
     double ax = fabs(x);
     if (ax >= half) return 0.0;
     if (f->kind == WR_FLAT_NEW) {
-        double s = half - ax;
-        return R - sqrt(R * R - s * s);
+        return sagitta(R, half - ax);
     }
     double d = wr_flat_effective_depth_m(f);
     return 0.5 * d * (1.0 + cos(M_PI * x / half));
