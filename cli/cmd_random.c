@@ -248,6 +248,11 @@ static int check_result(const char *cmd, const wr_random_result *q, double W, in
         bad |= !isfinite(q->nl.level_dB[b]) || !isfinite(q->lin.level_dB[b]);
     /* a periodic steady state has mean force W (a measured record is judged on finiteness) */
     if (!bad && (!q->periodic || fabs(q->nl.mean_force_N - W) <= 0.01 * W)) return 0;
+    if (bad && !q->periodic) {
+        wr_cli_error(cmd, "a band level is not finite: a 1/3-octave band holds no line of the "
+                     "Welch spectrum (its resolution is 1/--welch-segment: lengthen it)");
+        return WR_EXIT_FAIL;
+    }
     wr_cli_error(cmd,
                  "--load %g N: no steady response to report (realisation %d: mean force %.4g N, "
                  "loss of contact %.1f %% of the time%s): the roughness is too large for this load "

@@ -168,7 +168,7 @@ PY
 expect_fail 1 "--realisations -1: must be 1..1000" "$W" reproduce --realisations -1 --out "$T/rp"
 python3 -c "print(','.join(['25kN']*70))" >"$T/list"
 expect_fail 1 "more than 64 values" "$W" contact --loads "$(cat "$T/list")"
-python3 -c "print(','.join(['%.14e' % (1000+i) for i in range(60)]))" >"$T/list"
+python3 -c "print(','.join(['%.70f' % (1000+i) for i in range(60)]))" >"$T/list"  # over 4096 characters
 "$W" contact --points 2 --loads "$(cat "$T/list")" >"$T/l60.csv" && [ "$(head -1 "$T/l60.csv" | tr ',' '\n' | wc -l)" -eq 122 ] \
   && ok || bad "a list option of $(wc -c <"$T/list") characters lost values"
 # JSON strings escaped: a file name with a quote and a backslash

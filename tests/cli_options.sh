@@ -1,0 +1,326 @@
+#!/usr/bin/env bash
+# Nothing a user gives is ignored (issue 8): every option of every command, given a
+# non-default value, changes the output or is refused; and the same option in a case file
+# means exactly what it means on the command line (identical output and exit code).
+#
+# The table below drives it, one row per (command, option):
+#   COMMAND  OPTION  VALUE  EXPECT  [BASE ARGS...]
+# VALUE "-" marks a flag (--json on the command line, "json = true" in the case file);
+# @T@ is the test directory. EXPECT is one of
+#   change   exit 0, and stdout + every file written differ from the same run without it
+#   stderr   exit 0, and the messages on stderr differ (e.g. receptance --peaks)
+#   usage    exit 1 (refused as a usage error)          fail   exit 2 (refused at run time)
+# BASE ARGS replace the command's base arguments (BASE_<command> below) for this row, in both
+# the run without the option and the run with it. Every run is in a fresh directory, so an
+# option that writes a file (--out, --save) changes what is captured. The coverage check at the
+# end fails if `wrsim COMMAND --help` lists an option that has no row: a new option must come
+# with its row. Shared model and track options are tested on params and harmonic (one code
+# path, cli/model.c, builds the model of every simulating command).
+set -u
+W=$(realpath "$1"); SRC="$2"
+. "$(dirname "$0")/clilib.sh"
+export WRSIM_GNUPLOT=none OMP_NUM_THREADS=1
+
+F="--df 10 --fs 40960"
+declare -A BASE=(
+  [params]=""
+  [harmonic]="--freq 180"
+  [sweep]="--fmin 200 --fmax 250"
+  [contact]="--points 5"
+  [receptance]="--track continuous --points 20"
+  [fit]="--points 50"
+  [roughness]="--spectrum corrugated $F"
+  [random]="--spectrum corrugated $F"
+  [study]="--spectra corrugated --loads 25kN $F"
+  [flat]="--speed 20"
+  [reproduce]="--figures fig12 --realisations 1 --quick --out r"
+)
+# options tested only through another command (see the header): command -> list
+SHARED_TRACK="rail beam rail-loss-factor supports pad-stiffness pad-loss-factor pad-damping sleeper-mass
+ballast-stiffness ballast-loss-factor ballast-damping sleeper-spacing position fit-method fit-num fit-den
+fit-fmin fit-fmax fit-points"
+
+# inputs some rows read
+"$W" roughness --spectrum corrugated $F --duration 0.5 --out "$T/rs.csv" 2>/dev/null
+"$W" fit --track continuous --save "$T/fit.json" >/dev/null
+
+TABLE=$(cat <<'EOF'
+params load 50kN change
+params wheel-mass 500 change
+params hertz-constant 1e11 change
+params contact linear change
+params dt 5e-6 change
+params track continuous change
+params track @T@/fit.json change
+params track-a 1800,1.26e7,7.87e9,3.93e12 change
+params track-b 3.3e-6,1.87e-2,23.6,3.97e4 change
+params json - change
+params rail UIC60 change --track continuous
+params beam euler change --track continuous
+params rail-loss-factor 0.05 change --track continuous
+params supports 1 change --track continuous
+params pad-stiffness 7e8 change --track continuous
+params pad-loss-factor 0.3 change --track continuous
+params pad-damping 1e4 change --track continuous
+params sleeper-mass 200 change --track continuous
+params ballast-stiffness 1e8 change --track continuous
+params ballast-loss-factor 1.5 change --track continuous
+params ballast-damping 1e4 change --track continuous
+params fit-method vf change --track continuous
+params fit-num 2 change --track continuous
+params fit-den 3 change --track continuous
+params fit-den -3 usage --track continuous
+params fit-fmin 30 change --track continuous
+params fit-fmax 4000 change --track continuous
+params fit-points 200 change --track continuous
+params sleeper-spacing 0.65 change --track discrete --fit-points 40 --fit-den 6 --fit-num 5
+params position sleeper change --track discrete --fit-points 40 --fit-den 6 --fit-num 5
+harmonic freq 250 change
+harmonic freq 0 usage
+harmonic amp-scale 3 change
+harmonic amplitude 1e-5 change
+harmonic amplitude 1e-5 usage --freq 180 --amp-scale 2
+harmonic load 50kN change
+harmonic load 25kN,50kN change
+harmonic wheel-mass 500 change
+harmonic hertz-constant 1e11 change
+harmonic contact linear change
+harmonic dt 5e-6 change
+harmonic track continuous change
+harmonic track-a 1800,1.26e7,7.87e9,3.93e12 change
+harmonic track-b 3.3e-6,1.87e-2,23.6,3.97e4 change
+harmonic steps-per-period 1024 change
+harmonic tol 1e-10 change
+harmonic t-max 0.05 fail
+harmonic periods 3 change --freq 180 --out h.csv
+harmonic periods 3 usage
+harmonic out h.csv change
+harmonic json - change
+harmonic rail UIC60 change --freq 180 --track continuous
+harmonic beam euler change --freq 180 --track continuous
+harmonic rail-loss-factor 0.05 change --freq 180 --track continuous
+harmonic supports 1 change --freq 180 --track continuous
+harmonic pad-stiffness 7e8 change --freq 180 --track continuous
+harmonic pad-loss-factor 0.3 change --freq 180 --track continuous
+harmonic pad-damping 1e4 change --freq 180 --track continuous
+harmonic sleeper-mass 200 change --freq 180 --track continuous
+harmonic ballast-stiffness 1e8 change --freq 180 --track continuous
+harmonic ballast-loss-factor 1.5 change --freq 180 --track continuous
+harmonic ballast-damping 1e4 change --freq 180 --track continuous
+harmonic fit-method vf change --freq 180 --track continuous
+harmonic fit-num 2 change --freq 180 --track continuous
+harmonic fit-den 3 change --freq 180 --track continuous
+harmonic fit-fmin 30 change --freq 180 --track continuous
+harmonic fit-fmax 4000 change --freq 180 --track continuous
+harmonic fit-points 200 change --freq 180 --track continuous
+harmonic sleeper-spacing 0.65 change --freq 180 --track discrete --fit-points 40 --fit-den 6 --fit-num 5
+harmonic position sleeper change --freq 180 --track discrete --fit-points 40 --fit-den 6 --fit-num 5
+sweep fmin 160 change
+sweep fmax 315 change
+sweep per-octave 6 change
+sweep amp-scale 3 change
+sweep load 50kN change
+sweep load 25kN,50kN change
+sweep wheel-mass 500 change
+sweep hertz-constant 1e11 change
+sweep dt 5e-6 change
+sweep track continuous change
+sweep track-a 1800,1.26e7,7.87e9,3.93e12 change
+sweep track-b 3.3e-6,1.87e-2,23.6,3.97e4 change
+sweep steps-per-period 1024 change
+sweep tol 1e-2 change
+sweep t-max 0.025 fail
+sweep out s.csv change
+contact loads 30kN,60kN change
+contact load 30kN change
+contact hertz-constant 1e11 change
+contact umax 1e-4 change
+contact points 7 change
+contact out c.csv change
+receptance track discrete change
+receptance track-a 1800,1.26e7,7.87e9,3.93e12 change --track mdof --points 20 --track-b 3.28e-6,1.87e-2,23.6,3.97e4
+receptance track-b 3.3e-6,1.87e-2,23.6,3.97e4 change --track mdof --points 20 --track-a 1770,1.26e7,7.87e9,3.93e12
+receptance fmin 30 change
+receptance fmax 3000 change
+receptance points 30 change
+receptance thirds - usage
+receptance thirds - change --track continuous
+receptance peaks - stderr --track continuous --points 20 --out r.csv
+receptance out r.csv change
+receptance rail UIC60 change
+receptance beam euler change
+receptance rail-loss-factor 0.05 change
+receptance supports 1 change
+receptance pad-stiffness 7e8 change
+receptance pad-loss-factor 0.3 change
+receptance pad-damping 1e4 change
+receptance sleeper-mass 200 change
+receptance ballast-stiffness 1e8 change
+receptance ballast-loss-factor 1.5 change
+receptance ballast-damping 1e4 change
+receptance sleeper-spacing 0.65 change --track discrete --points 20
+receptance position sleeper change --track discrete --points 20
+fit track discrete change --points 50 --den 6 --num 5
+fit method vf change
+fit num 2 change
+fit den 3 change
+fit fmin 30 change
+fit fmax 4000 change
+fit points 60 change
+fit json - change
+fit save f.json change
+fit rail UIC60 change
+fit beam euler change
+fit rail-loss-factor 0.05 change
+fit supports 1 change
+fit pad-stiffness 7e8 change
+fit pad-loss-factor 0.3 change
+fit pad-damping 1e4 change
+fit sleeper-mass 200 change
+fit ballast-stiffness 1e8 change
+fit ballast-loss-factor 1.5 change
+fit ballast-damping 1e4 change
+fit sleeper-spacing 0.65 change --track discrete --points 50 --den 6 --num 5
+fit position sleeper change --track discrete --points 50 --den 6 --num 5
+roughness spectrum extreme change --df 10 --fs 40960
+roughness speed 50 change
+roughness duration 0.05 change
+roughness seed 2 change
+roughness fs 81920 change
+roughness df 5 change
+roughness low-mode zero change --spectrum corrugated
+roughness fmin 100 change
+roughness fmax 4000 change
+roughness bands - change
+roughness out r.csv change
+random spectrum extreme change --df 10 --fs 40960
+random roughness-file @T@/rs.csv change --load 25kN
+random period 0.1 change --roughness-file @T@/rs.csv
+random speed 50 change
+random contact-filter hertz change
+random duration 0.2 change
+random seed 2 change
+random seed 2 usage --roughness-file @T@/rs.csv
+random realisations 2 change
+random fs 81920 change
+random df 5 change
+random tol-dB 1e-4 change
+random max-transient-periods 1 change
+random transient 0.05 change --roughness-file @T@/rs.csv
+random welch-segment 0.1 change --roughness-file @T@/rs.csv
+random welch-segment 0.1 usage
+random load 50kN change
+random load 25kN,50kN change
+random wheel-mass 500 change
+random hertz-constant 1e11 change
+random dt 5e-6 change
+random track continuous change
+random track-a 1800,1.26e7,7.87e9,3.93e12 change
+random track-b 3.3e-6,1.87e-2,23.6,3.97e4 change
+random json - change
+random out d change
+study loads 50kN change
+study spectra extreme change --loads 25kN --df 10 --fs 40960
+study seed 2 change
+study realisations 2 change
+study fs 81920 change
+study df 5 change
+study duration 0.2 change
+study speed 50 change
+study wheel-mass 500 change
+study hertz-constant 1e11 change
+study dt 5e-6 change
+study track continuous change
+study track-a 1800,1.26e7,7.87e9,3.93e12 change
+study track-b 3.3e-6,1.87e-2,23.6,3.97e4 change
+study out s change
+flat length 0.03 change
+flat rounded - change
+flat depth 1e-4 change --speed 20 --rounded
+flat depth 1e-4 usage
+flat wheel-radius 0.5 change
+flat speed 30 change
+flat speeds 10,20 change --load 25kN
+flat speeds 10,20 usage
+flat tail 0.02 change --speed 20 --out f.csv
+flat load 50kN change
+flat wheel-mass 500 change
+flat hertz-constant 1e11 change
+flat contact linear change
+flat dt 5e-6 change
+flat track continuous change
+flat track-a 1800,1.26e7,7.87e9,3.93e12 change
+flat track-b 3.3e-6,1.87e-2,23.6,3.97e4 change
+flat out f.csv change
+flat json - change
+reproduce out r2 change
+reproduce quick - change --figures fig05 --out r
+reproduce realisations 3 change --figures fig15 --quick --out r
+reproduce realisations -1 usage --figures fig12 --quick --out r
+reproduce seed 2 change
+reproduce figures fig09 change --realisations 1 --quick --out r
+EOF
+)
+
+# run NAME ARGS...: in a fresh directory; capture stdout and every file written (except the
+# report and figure images, and the wall time on reproduce's last line), and the exit code.
+run() {
+  local name="$1"; shift
+  rm -rf "$T/run"; mkdir "$T/run"
+  (cd "$T/run" && timeout 300 "$W" "$@" >"$T/stdout" 2>"$T/stderr"); local rc=$?
+  { echo "exit $rc"; sed -E 's/; [0-9.]+ s$//' "$T/stdout"
+    (cd "$T/run" && find . -type f ! -name 'report.*' ! -name figures.csv ! -name '*.png' \
+       ! -name '*.svg' | LC_ALL=C sort | while read -r f; do echo "== $f"; cat "$f"; done); } >"$T/cap.$name"
+  echo $rc >"$T/rc.$name"
+  cp "$T/stderr" "$T/err.$name"
+}
+
+# Under the sanitizers (build-san) every 5th row runs: memory errors, not the table's logic,
+# are what that pass adds, and the whole table takes too long there.
+stride=1; [[ "$W" == *-san/* ]] && stride=5
+rows=0
+declare -A seen
+while read -r cmd opt val expect rest; do
+  [ -z "$cmd" ] && continue
+  rows=$((rows+1)); seen["$cmd $opt"]=1
+  [ $((rows % stride)) -eq 0 ] || continue
+  val=${val//@T@/$T}; rest=${rest//@T@/$T}
+  if [ -n "$rest" ]; then base=$rest; else base=${BASE[$cmd]}; fi
+  if [ "$val" = - ]; then arg=(--"$opt"); ini="$opt = true"; else arg=(--"$opt" "$val"); ini="$opt = $val"; fi
+  # the run without the option (cached per base), then with it: from the base without any
+  # --OPT of its own, as the command line would override the case file
+  key=$(printf '%s' "$cmd $base" | md5sum | cut -c1-16)
+  if [ ! -e "$T/cap.ref.$key" ]; then run "ref.$key" "$cmd" $base; fi
+  cp "$T/cap.ref.$key" "$T/cap.ref"
+  b=($base); kept=()
+  for ((i = 0; i < ${#b[@]}; i++)); do
+    if [ "${b[i]}" = "--$opt" ]; then [ "$val" = - ] || i=$((i+1)); continue; fi
+    kept+=("${b[i]}")
+  done
+  run cli "$cmd" "${kept[@]}" "${arg[@]}"
+  printf '[%s]\n%s\n' "$cmd" "$ini" >"$T/case.ini"
+  run case "$cmd" "${kept[@]}" --case "$T/case.ini"
+  rc=$(cat "$T/rc.cli")
+  what="$cmd $base --$opt $val"
+  case "$expect" in
+    change) [ "$rc" -eq 0 ] && ! cmp -s "$T/cap.ref" "$T/cap.cli" && ok \
+              || bad "$what: exit $rc, output $(cmp -s "$T/cap.ref" "$T/cap.cli" && echo unchanged || echo changed): $(head -c 300 "$T/stderr")" ;;
+    stderr) [ "$rc" -eq 0 ] && ! cmp -s "$T/err.ref.$key" "$T/err.cli" && ok || bad "$what: exit $rc, stderr unchanged" ;;
+    usage)  [ "$rc" -eq 1 ] && ok || bad "$what: exit $rc, expected 1 (refused)" ;;
+    fail)   [ "$rc" -eq 2 ] && ok || bad "$what: exit $rc, expected 2" ;;
+    *)      bad "table row '$cmd $opt': unknown expectation '$expect'" ;;
+  esac
+  cmp -s "$T/cap.cli" "$T/cap.case" && ok || bad "$what: the case file ('$ini') gives another result than the option"
+done <<<"$TABLE"
+
+# coverage: every option of every command has a row (shared track options: see the header)
+for cmd in "${!BASE[@]}"; do
+  for opt in $("$W" "$cmd" --help | grep -oE '^  --[a-zA-Z0-9-]+' | sed 's/^  --//'); do
+    case "$opt" in case|help) continue ;; esac
+    [ -n "${seen["$cmd $opt"]:-}" ] && continue
+    if [[ " $(echo $SHARED_TRACK) " == *" $opt "* ]] && [ -n "${seen["params $opt"]:-}" ] && [ -n "${seen["harmonic $opt"]:-}" ]; then continue; fi
+    bad "wrsim $cmd --$opt has no row in the option table"
+  done
+done
+echo "$rows table rows"
+finish
