@@ -175,4 +175,8 @@ python3 -c "print(','.join(['%.70f' % (1000+i) for i in range(60)]))" >"$T/list"
 "$W" fit --track continuous --save "$T/q\"b\\s.json" >/dev/null
 "$W" params --track "$T/q\"b\\s.json" --json | python3 -c "import json,sys; assert json.load(sys.stdin)['track'].endswith('q\"b\\\\s.json')" && ok || bad "params JSON string not escaped"
 
+# --- a failed model build frees its state space (under LeakSanitizer a leak exits 86, not 1)
+expect_fail 1 "H(0) = -1.01018e-08 m/N must be positive" "$W" params --track-b 3.28e-6,1.87e-2,23.6,-3.97e4
+expect_fail 1 "must be positive" "$W" harmonic --freq 180 --track-b 3.28e-6,1.87e-2,23.6,-3.97e4
+
 finish

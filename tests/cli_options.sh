@@ -35,7 +35,7 @@ declare -A BASE=(
   [flat]="--speed 20"
   [reproduce]="--figures fig12 --realisations 1 --quick --out r"
 )
-# options tested only through another command (see the header): command -> list
+# options tested only through params and harmonic (see the header)
 SHARED_TRACK="rail beam rail-loss-factor supports pad-stiffness pad-loss-factor pad-damping sleeper-mass
 ballast-stiffness ballast-loss-factor ballast-damping sleeper-spacing position fit-method fit-num fit-den
 fit-fmin fit-fmax fit-points"
@@ -55,26 +55,7 @@ params track @T@/fit.json change
 params track-a 1800,1.26e7,7.87e9,3.93e12 change
 params track-b 3.3e-6,1.87e-2,23.6,3.97e4 change
 params json - change
-params rail UIC60 change --track continuous
-params beam euler change --track continuous
-params rail-loss-factor 0.05 change --track continuous
-params supports 1 change --track continuous
-params pad-stiffness 7e8 change --track continuous
-params pad-loss-factor 0.3 change --track continuous
-params pad-damping 1e4 change --track continuous
-params sleeper-mass 200 change --track continuous
-params ballast-stiffness 1e8 change --track continuous
-params ballast-loss-factor 1.5 change --track continuous
-params ballast-damping 1e4 change --track continuous
-params fit-method vf change --track continuous
-params fit-num 2 change --track continuous
-params fit-den 3 change --track continuous
 params fit-den -3 usage --track continuous
-params fit-fmin 30 change --track continuous
-params fit-fmax 4000 change --track continuous
-params fit-points 200 change --track continuous
-params sleeper-spacing 0.65 change --track discrete --fit-points 40 --fit-den 6 --fit-num 5
-params position sleeper change --track discrete --fit-points 40 --fit-den 6 --fit-num 5
 harmonic freq 250 change
 harmonic freq 0 usage
 harmonic amp-scale 3 change
@@ -96,25 +77,6 @@ harmonic periods 3 change --freq 180 --out h.csv
 harmonic periods 3 usage
 harmonic out h.csv change
 harmonic json - change
-harmonic rail UIC60 change --freq 180 --track continuous
-harmonic beam euler change --freq 180 --track continuous
-harmonic rail-loss-factor 0.05 change --freq 180 --track continuous
-harmonic supports 1 change --freq 180 --track continuous
-harmonic pad-stiffness 7e8 change --freq 180 --track continuous
-harmonic pad-loss-factor 0.3 change --freq 180 --track continuous
-harmonic pad-damping 1e4 change --freq 180 --track continuous
-harmonic sleeper-mass 200 change --freq 180 --track continuous
-harmonic ballast-stiffness 1e8 change --freq 180 --track continuous
-harmonic ballast-loss-factor 1.5 change --freq 180 --track continuous
-harmonic ballast-damping 1e4 change --freq 180 --track continuous
-harmonic fit-method vf change --freq 180 --track continuous
-harmonic fit-num 2 change --freq 180 --track continuous
-harmonic fit-den 3 change --freq 180 --track continuous
-harmonic fit-fmin 30 change --freq 180 --track continuous
-harmonic fit-fmax 4000 change --freq 180 --track continuous
-harmonic fit-points 200 change --freq 180 --track continuous
-harmonic sleeper-spacing 0.65 change --freq 180 --track discrete --fit-points 40 --fit-den 6 --fit-num 5
-harmonic position sleeper change --freq 180 --track discrete --fit-points 40 --fit-den 6 --fit-num 5
 sweep fmin 160 change
 sweep fmax 315 change
 sweep per-octave 6 change
@@ -147,19 +109,6 @@ receptance thirds - usage
 receptance thirds - change --track continuous
 receptance peaks - stderr --track continuous --points 20 --out r.csv
 receptance out r.csv change
-receptance rail UIC60 change
-receptance beam euler change
-receptance rail-loss-factor 0.05 change
-receptance supports 1 change
-receptance pad-stiffness 7e8 change
-receptance pad-loss-factor 0.3 change
-receptance pad-damping 1e4 change
-receptance sleeper-mass 200 change
-receptance ballast-stiffness 1e8 change
-receptance ballast-loss-factor 1.5 change
-receptance ballast-damping 1e4 change
-receptance sleeper-spacing 0.65 change --track discrete --points 20
-receptance position sleeper change --track discrete --points 20
 fit track discrete change --points 50 --den 6 --num 5
 fit method vf change
 fit num 2 change
@@ -169,19 +118,6 @@ fit fmax 4000 change
 fit points 60 change
 fit json - change
 fit save f.json change
-fit rail UIC60 change
-fit beam euler change
-fit rail-loss-factor 0.05 change
-fit supports 1 change
-fit pad-stiffness 7e8 change
-fit pad-loss-factor 0.3 change
-fit pad-damping 1e4 change
-fit sleeper-mass 200 change
-fit ballast-stiffness 1e8 change
-fit ballast-loss-factor 1.5 change
-fit ballast-damping 1e4 change
-fit sleeper-spacing 0.65 change --track discrete --points 50 --den 6 --num 5
-fit position sleeper change --track discrete --points 50 --den 6 --num 5
 roughness spectrum extreme change --df 10 --fs 40960
 roughness speed 50 change
 roughness duration 0.05 change
@@ -260,6 +196,28 @@ reproduce realisations -1 usage --figures fig12 --quick --out r
 reproduce seed 2 change
 reproduce figures fig09 change --realisations 1 --quick --out r
 EOF
+)
+
+# The track options, as rows for each command that takes them (rows: OPTION VALUE; each
+# command's base for the continuous and the discrete track).
+TRACK_CONT="rail UIC60|beam euler|rail-loss-factor 0.05|supports 1|pad-stiffness 7e8|pad-loss-factor 0.3
+pad-damping 1e4|sleeper-mass 200|ballast-stiffness 1e8|ballast-loss-factor 1.5|ballast-damping 1e4"
+TRACK_FIT="fit-method vf|fit-num 2|fit-den 3|fit-fmin 30|fit-fmax 4000|fit-points 200"
+TRACK_DISC="sleeper-spacing 0.65|position sleeper"
+DFIT="--fit-points 40 --fit-den 6 --fit-num 5"
+track_rows() { # COMMAND "OPTION VALUE|..." BASE...
+  local cmd="$1" list="$2"; shift 2
+  tr '|\n' '\n\n' <<<"$list" | while read -r o v; do [ -n "$o" ] && echo "$cmd $o $v change $*"; done
+}
+TABLE+=$'\n'$(
+  track_rows params "$TRACK_CONT|$TRACK_FIT" --track continuous
+  track_rows params "$TRACK_DISC" --track discrete $DFIT
+  track_rows harmonic "$TRACK_CONT|$TRACK_FIT" --freq 180 --track continuous
+  track_rows harmonic "$TRACK_DISC" --freq 180 --track discrete $DFIT
+  track_rows receptance "$TRACK_CONT" --track continuous --points 20
+  track_rows receptance "$TRACK_DISC" --track discrete --points 20
+  track_rows fit "$TRACK_CONT" --points 50
+  track_rows fit "$TRACK_DISC" --track discrete --points 50 --den 6 --num 5
 )
 
 # run NAME ARGS...: in a fresh directory; capture stdout and every file written (except the
