@@ -5,7 +5,7 @@
 
 #include "cli.h"
 
-/* wr_flat_run refuses a run of more RK4 steps than this. */
+/* wr_flat_run refuses a run of more RK4 steps than this (the messages say 1e8). */
 #define WR_CLI_FLAT_MAX_STEPS 1e8
 
 const char wr_cli_flat_summary[] = "wheel-flat impact forces against speed (beyond TM 852)";
@@ -76,13 +76,13 @@ int wr_cli_flat(int argc, char **argv)
         double steps = (t_c + tail) / dt;
         if (!(steps <= WR_CLI_FLAT_MAX_STEPS)) {
             if ((t_c + tail) / m.sim.dt_s > WR_CLI_FLAT_MAX_STEPS)
-                wr_cli_error(cmd.name, "--tail %g s: %.3g RK4 steps of %g s, more than %.0e",
-                             tail, steps, dt, WR_CLI_FLAT_MAX_STEPS);
+                wr_cli_error(cmd.name, "--tail %g s: %.3g RK4 steps of %g s, more than 1e8",
+                             tail, steps, dt);
             else
                 wr_cli_error(cmd.name, "%s %g m/s: the flat (--length %g m) passes in %.3g s; "
                              "resolving it needs RK4 steps of %.3g s, %.3g of them, more than "
-                             "%.0e", isnan(speed) ? "--speeds" : "--speed", V, f.length_m,
-                             f.length_m / V, dt, steps, WR_CLI_FLAT_MAX_STEPS);
+                             "1e8", isnan(speed) ? "--speeds" : "--speed", V, f.length_m,
+                             f.length_m / V, dt, steps);
             return WR_EXIT_USAGE;
         }
     }

@@ -85,7 +85,7 @@ int wr_cli_receptance(int argc, char **argv)
         wr_cli_error(cmd.name, "--position %s applies to the discrete track only", t.position);
         return WR_EXIT_USAGE;
     }
-    if (thirds && points != 400) {
+    if (thirds && wr_opt_given(&s, "points")) { /* even --points 400, the default */
         wr_cli_error(cmd.name, "give --points N or --thirds, not both");
         return WR_EXIT_USAGE;
     }

@@ -159,7 +159,7 @@ expect_fail 1 "needs dt <=" "$W" harmonic --freq 180 --load 1e300
 expect_fail 1 "--umax 1e+300 m: the Hertz force" "$W" contact --umax 1e300
 expect_fail 1 "not both" "$W" contact --load 25kN --loads 25kN,50kN
 expect_fail 1 "--speeds 1e+300 m/s: the flat" "$W" flat --speeds 1e300
-expect_fail 1 "--tail 10000 s" "$W" flat --speed 20 --tail 1e4
+expect_fail 1 "--tail 10000 s: .* more than 1e8" "$W" flat --speed 20 --tail 1e4
 "$W" flat --speed 20 --wheel-radius 1e300 --json >"$T/fl.json" 2>/dev/null && python3 - "$T/fl.json" <<'PY' && ok || bad "flat --wheel-radius 1e300: a non-finite or non-zero depth"
 import json,sys
 d=json.load(open(sys.argv[1]))

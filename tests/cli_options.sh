@@ -106,6 +106,7 @@ receptance fmin 30 change
 receptance fmax 3000 change
 receptance points 30 change
 receptance thirds - usage
+receptance thirds - usage --track continuous --points 400
 receptance thirds - change --track continuous
 receptance peaks - stderr --track continuous --points 20 --out r.csv
 receptance out r.csv change
