@@ -64,6 +64,7 @@ struct wr_opt {
 typedef struct wr_optset {
     wr_opt o[WR_MAX_OPTS];
     int n;
+    unsigned char given[WR_MAX_OPTS]; /* set by wr_cli_parse: the option was given (argv or case) */
 } wr_optset;
 
 void wr_opt_add(wr_optset *s, wr_opt o);
@@ -87,17 +88,30 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
 int wr_cli_validate_only(void);
 
 void wr_cli_help(const wr_cmd *cmd, const wr_optset *s, FILE *out);
+/* Was the option given on the command line or in the case file (after wr_cli_parse)? */
+int wr_opt_given(const wr_optset *s, const char *name);
+/* Is name a wrsim command (cli/main.c)? Case-file sections name commands. */
+int wr_cli_is_command(const char *name);
+/* The exit code for a library status: WR_EINVAL, WR_EFORMAT, WR_EUNSTABLE (the input is wrong)
+ * give WR_EXIT_USAGE; I/O, memory, convergence and numerical failures WR_EXIT_FAIL. */
+int wr_cli_exit_code(int status);
+/* Report a failed write to standard output (errno) and return WR_EXIT_FAIL. */
+int wr_cli_stdout_failed(const char *cmd);
 
 /* Error reporting: "wrsim NAME: error: msg". */
 void wr_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Atomic output: a temporary file next to path, renamed into place by wr_out_commit().
- * path NULL or "-" means stdout. wr_out_abort() removes the temporary file. */
+ * path NULL, "-" or /dev/stdout means stdout; a FIFO, a device or /dev/fd/N is written
+ * through (never replaced); a symlink is kept and its target replaced. wr_out_commit() checks
+ * every write and the final flush/close (message, -1). wr_out_abort() removes the temporary. */
 typedef struct wr_out {
     FILE *fp;
-    char path[4096];
+    char path[4096]; /* the file replaced (a symlink's target) */
     char tmp[4160];
+    char name[4096]; /* as given, for messages */
     int is_stdout;
+    int direct;      /* a FIFO, device or descriptor: written through, no rename */
 } wr_out;
 int wr_out_open(wr_out *o, const char *path, const char *cmd);
 /* Temporary paths removed if the process is interrupted (wr_out and wr_cli_outdir register
@@ -127,6 +141,9 @@ int wr_cli_outdir_commit(wr_cli_outdir *d, const char *cmd);
 /* Remove the temporary directory and everything in it. */
 void wr_cli_outdir_abort(wr_cli_outdir *d);
 int wr_cli_rmtree(const char *path);
+/* Remove temporaries FINAL.tmp.PID.* (and, for directories, FINAL.old.PID.*) left by killed
+ * runs: only ours, older than a minute, whose process is gone (cli/util.c). */
+void wr_cli_clean_stale(const char *final, int is_dir, const char *cmd);
 
 /* ---- the model shared by every simulating command ---------------------------------------- */
 
@@ -186,6 +203,17 @@ const wr_contact *wr_cli_model_law(const wr_cli_model *m);
 /* Rail receptance used by eq. (1): H(i omega) of the rational model. */
 double complex wr_cli_model_alpha_R(const wr_cli_model *m, double f_Hz);
 
+/* Several static loads: replace the model's --load by a list option (cli/util.c), and set one
+ * load on a built model (checks it, re-linearises the contact; errors name --opt; WR_EXIT_*). */
+void wr_cli_load_option(wr_optset *s, wr_dlist *loads);
+int wr_cli_model_set_load(wr_cli_model *m, double W, const char *opt, const char *cmd);
+/* Refuse a value given twice in a list option (prints; WR_EXIT_*). */
+int wr_cli_dlist_unique(const wr_dlist *l, const char *opt, const char *cmd);
+/* Build the model at the first of the loads and check every one (the model is freed on
+ * failure). */
+int wr_cli_model_build_loads(wr_cli_model *m, const wr_dlist *loads, const char *opt,
+                             const char *cmd);
+
 /* Track options alone (for receptance/fit, which do not simulate). */
 void wr_cli_track_defaults(wr_cli_track_opts *t);
 void wr_cli_track_options(wr_cli_track_opts *t, wr_optset *s, int with_fit);
@@ -221,5 +249,11 @@ int wr_cli_history_row(void *fp, const wr_sim_sample *s);
 
 /* JSON helpers: numbers with 17 significant digits, non-finite as null. */
 void wr_json_num(FILE *f, double v);
+/* The provenance sidecar of a CSV written to a file: FILE.meta.json beside FILE.csv (CSVs hold
+ * no comment lines). Returns 1 (meta opened with wr_out), 0 (data goes to stdout or a device:
+ * no sidecar) or -1 (error printed). */
+int wr_cli_meta_open(const wr_out *data, wr_out *meta, const char *cmd);
+/* A JSON string, quoted and escaped (cJSON). */
+void wr_json_str(FILE *f, const char *text);
 
 #endif
