@@ -152,7 +152,7 @@ expect_fail 2 "cannot open" "$W" random --roughness-file "$T/missing.csv"
 "$W" random --roughness-file "$T/rs.csv" --period 0.1 2>/dev/null | head -1 | grep -q seed && bad "text output names a seed for a file" || ok
 expect_fail 1 "applies to a synthesised --spectrum" "$W" random --roughness-file "$T/rs.csv" --seed 3
 expect_fail 1 "not both" "$W" harmonic --freq 180 --amplitude 1e-5 --amp-scale 3
-expect_fail 1 "the orders must be" "$W" harmonic --freq 180 --track continuous --fit-den -3
+expect_fail 1 "--fit-den -3: must be" "$W" harmonic --freq 180 --track continuous --fit-den -3
 expect_fail 1 "needs dt <=" "$W" harmonic --freq 180 --load 1e300
 
 # --- non-finite or impossible results refused, naming the option given

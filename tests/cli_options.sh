@@ -38,7 +38,9 @@ declare -A BASE=(
 # options tested only through params and harmonic (see the header)
 SHARED_TRACK="rail beam rail-loss-factor supports pad-stiffness pad-loss-factor pad-damping sleeper-mass
 ballast-stiffness ballast-loss-factor ballast-damping sleeper-spacing position fit-method fit-num fit-den
-fit-fmin fit-fmax fit-points"
+fit-fmin fit-fmax fit-points rail-E rail-G rail-density rail-area rail-I rail-shear-coefficient
+rail-mass rail-damping pad-stiffness-per-support pad-damping-per-support sleeper-mass-per-support
+ballast-stiffness-per-support ballast-damping-per-support n-supports"
 
 # inputs some rows read
 "$W" roughness --spectrum corrugated $F --duration 0.5 --out "$T/rs.csv" 2>/dev/null
@@ -202,9 +204,14 @@ EOF
 # The track options, as rows for each command that takes them (rows: OPTION VALUE; each
 # command's base for the continuous and the discrete track).
 TRACK_CONT="rail UIC60|beam euler|rail-loss-factor 0.05|supports 1|pad-stiffness 7e8|pad-loss-factor 0.3
-pad-damping 1e4|sleeper-mass 200|ballast-stiffness 1e8|ballast-loss-factor 1.5|ballast-damping 1e4"
+pad-damping 1e4|sleeper-mass 200|ballast-stiffness 1e8|ballast-loss-factor 1.5|ballast-damping 1e4
+rail-E 2.5e11|rail-G 9e10|rail-density 7000|rail-area 8e-3|rail-I 3.5e-5|rail-shear-coefficient 0.5
+rail-mass 70|rail-damping 100"
 TRACK_FIT="fit-method vf|fit-num 2|fit-den 3|fit-fmin 30|fit-fmax 4000|fit-points 200"
-TRACK_DISC="sleeper-spacing 0.65|position sleeper"
+TRACK_DISC="sleeper-spacing 0.65|position sleeper|pad-stiffness-per-support 2e8
+pad-damping-per-support 1e3|sleeper-mass-per-support 200|ballast-stiffness-per-support 5e7
+ballast-damping-per-support 6e4"
+TRACK_FINITE="n-supports 101"
 DFIT="--fit-points 40 --fit-den 6 --fit-num 5"
 track_rows() { # COMMAND "OPTION VALUE|..." BASE...
   local cmd="$1" list="$2"; shift 2
@@ -219,6 +226,12 @@ TABLE+=$'\n'$(
   track_rows receptance "$TRACK_DISC" --track discrete --points 20
   track_rows fit "$TRACK_CONT" --points 50
   track_rows fit "$TRACK_DISC" --track discrete --points 50 --den 6 --num 5
+  track_rows params "$TRACK_FINITE" --track finite $DFIT
+  track_rows harmonic "$TRACK_FINITE" --freq 180 --track finite $DFIT
+  track_rows receptance "$TRACK_FINITE" --track finite --points 20
+  track_rows fit "$TRACK_FINITE" --track finite --points 50 --den 6 --num 5
+  echo "receptance grid lin change --track continuous --points 20"
+  echo "receptance freqs 100,200 change --track continuous"
 )
 
 # run NAME ARGS...: in a fresh directory; capture stdout and every file written (except the

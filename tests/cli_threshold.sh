@@ -64,7 +64,10 @@ expect_fail 1 "give one roughness" "$W" threshold --quantity loss-of-contact --o
 expect_fail 1 "needs --wavelength" "$W" threshold --quantity loss-of-contact --over speed --freq 200
 expect_fail 1 "what --over amplitude varies" "$W" threshold --quantity loss-of-contact --over amplitude --freq 200 --amplitude 1e-5
 expect_fail 1 "nl-difference compares" "$W" threshold --quantity nl-difference --over load --freq 200 --contact linear
-expect_fail 1 "speed changes nothing" "$W" threshold --quantity nl-difference --over speed --spectrum corrugated
+# a frequency-domain spectrum stating no speed: a speed sweep is refused (the paper's spectra
+# are mapped with --speed, so they do change with it)
+printf 'f_Hz,level_dB_re_1um\n100,-5\n200,-8\n400,-12\n' >fq.csv
+expect_fail 1 "states no speed" "$W" threshold --quantity nl-difference --over speed --spectrum fq.csv
 # a batch of thresholds (one row per frequency)
 printf 'quantity,over,freq,load,from,to,scan-points\nloss-of-contact,amplitude,200,25kN,30e-6,60e-6,4\n' >th.csv
 "$W" batch th.csv --out tb --command threshold 2>err && python3 -c "
