@@ -432,6 +432,71 @@ static void sleeper_passing_extracts_harmonics(void **state)
     free(f);
 }
 
+/* Step 3, the second method on the continuous track, where the exact answer is eq. (1):
+ * the moving Green's function (closed-form transfer receptances, 1024-point inverse FFT at
+ * dt = 50 us, Catmull-Rom/linear table interpolation), linearised contact, 10 um at 413 Hz,
+ * 0.25 s. At V = 0 its steady amplitude equals eq. (1) within 4 % (measured 5.4, 2.9, 1.7 %
+ * at dt = 100, 50, 25 us: the method converges slowly, about as dt^0.8, from the explicit
+ * convolution that drops the current sample and the band limit 1/(2 dt)). At V = 40 m/s it sees the transfer
+ * receptance over the distance travelled during the impulse response, which the point-receptance
+ * LTV model omits (it gives exactly the fixed result on a uniform track): the difference is
+ * printed and must stay below 3 % (measured in docs/multibody.md). */
+static void green_function_on_continuous_track(void **state)
+{
+    (void)state;
+    const double fr = 413.0, amp = 10e-6;
+    wr_harmonic_roughness hr = {amp, fr, 0.0};
+    wr_roughness_input rin = {0};
+    rin.fn = wr_roughness_harmonic;
+    rin.ctx = &hr;
+    wr_moving_green_params gp;
+    wr_moving_green_params_default(&gp);
+    gp.n_positions = 4;
+    gp.dt_s = 5e-5;
+    gp.n_fft = 1024;
+    wr_moving_green *g = NULL;
+    assert_int_equal(wr_moving_green_create(&FX.cont, D_M, &gp, &g, NULL), WR_OK);
+    const size_t n = 5000;
+    double *f0 = malloc(sizeof(double) * n), *f1 = malloc(sizeof(double) * n);
+    assert_non_null(f0);
+    assert_non_null(f1);
+    assert_int_equal(wr_moving_green_run(g, &FX.lin, 600.0, 25e3, &rin, 0.0, 0.0, n, f0, NULL),
+                     WR_OK);
+    assert_int_equal(wr_moving_green_run(g, &FX.lin, 600.0, 25e3, &rin, 0.0, 40.0, n, f1, NULL),
+                     WR_OK);
+    /* amplitude at fr over the last 40 cycles (samples at (i + 1) 0.1 ms) */
+    double complex s0 = 0.0, s1 = 0.0;
+    const size_t m = (size_t)floor(40.0 / fr / 5e-5 + 0.5);
+    for (size_t i = n - m; i < n; i++) {
+        double complex e = cexp(-TWO_PI * fr * (double)(i + 1) * 5e-5 * CMPLX(0.0, 1.0));
+        s0 += (f0[i] - 25e3) * e;
+        s1 += (f1[i] - 25e3) * e;
+    }
+    double A0 = 2.0 * cabs(s0) / (double)m, A1 = 2.0 * cabs(s1) / (double)m;
+    wr_subsys ex[2];
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
+    const double x0 = 0.0;
+    assert_int_equal(wr_subsys_track_receptance(&FX.cont, 1, &x0, &ex[0], NULL), WR_OK);
+    assert_int_equal(wr_subsys_wheel(&wp, &ex[1], NULL), WR_OK);
+    wr_system_contact c = {1, 0, 0, 0, FX.lin, &rin};
+    wr_system *se = NULL;
+    double complex R = amp, Fe;
+    assert_int_equal(wr_system_create(2, ex, 1, &c, &se, NULL), WR_OK);
+    assert_int_equal(wr_system_eq1(se, fr, &R, &Fe, NULL, NULL, NULL, NULL), WR_OK);
+    printf("Green's function, continuous track: V = 0 %.2f N, eq. (1) %.2f N (%.2f %%); "
+           "V = 40 m/s %.2f N (%.2f %% from V = 0)\n", A0, cabs(Fe),
+           100 * (A0 / cabs(Fe) - 1), A1, 100 * (A1 / A0 - 1));
+    assert_true(fabs(A0 - cabs(Fe)) <= 0.04 * cabs(Fe));
+    assert_true(fabs(A1 - A0) <= 0.03 * A0);
+    wr_system_destroy(se);
+    wr_subsys_destroy(&ex[0]);
+    wr_subsys_destroy(&ex[1]);
+    wr_moving_green_destroy(g);
+    free(f0);
+    free(f1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -442,6 +507,7 @@ int main(void)
         cmocka_unit_test(sleeper_passing_force_grows_with_speed),
         cmocka_unit_test(continuous_track_moving_equals_fixed),
         cmocka_unit_test(sleeper_passing_extracts_harmonics),
+        cmocka_unit_test(green_function_on_continuous_track),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

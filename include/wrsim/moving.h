@@ -98,6 +98,38 @@ typedef enum wr_moving_split {
 int wr_subsys_track_moving(const wr_moving_track *mt, wr_moving_split split, double x0_m,
                            double speed_m_s, wr_subsys *out, wr_error *err);
 
+/* ---- 3. the moving Green's function (second method) ----------------------------------------- */
+
+typedef struct wr_moving_green_params {
+    int n_positions; /* Mg force positions xi_j = j delta over the bay, delta = period/Mg (8) */
+    int n_dist;      /* distances l delta, l = 0..n_dist-1, ahead of the force (16) */
+    double dt_s;     /* sample step of the impulse responses and of the run (1e-4 s) */
+    int n_fft;       /* inverse FFT length N (even); the first N/2 samples are kept (512) */
+} wr_moving_green_params;
+
+void wr_moving_green_params_default(wr_moving_green_params *p);
+
+typedef struct wr_moving_green wr_moving_green; /* opaque: the impulse-response table */
+
+/* Tabulate g(t; xi_j + l delta <- xi_j), the rail displacement at l delta ahead of a unit
+ * impulse at xi_j, by inverse FFT of the exact transfer receptance wr_track_transfer at
+ * f_k = k/(N dt), k = 1..N/2 (k = 0: the real part at f_1; the hysteretic model has no real
+ * static value). Cost: Mg n_dist (N/2) transfer receptances. */
+int wr_moving_green_create(const wr_track_model *tm, double period_m,
+                           const wr_moving_green_params *p, wr_moving_green **out,
+                           wr_error *err);
+void wr_moving_green_destroy(wr_moving_green *g);
+
+/* A rigid wheel (mass_kg, load_N) on the moving contact x(t) = x0_m + V t, by direct
+ * convolution: y(t_n) = dt sum_{i >= 1} g(i dt; x(t_n) <- x(t_{n-i})) f_{n-i} (g(0) = 0, so y_n
+ * needs the forces before t_n only), the distance V i dt and the force position interpolated
+ * in the table (linear in distance, periodic Catmull-Rom cubic in xi); f_n = law(x_w - y_n -
+ * r(t_n)); wheel by symplectic Euler. Before t = 0 the wheel is taken to have rolled at V with
+ * f = W. f_N[0..n) receives f at t = (i + 1) dt. Needs V (N/2) dt <= (n_dist - 1) delta. */
+int wr_moving_green_run(const wr_moving_green *g, const wr_contact *law, double mass_kg,
+                        double load_N, const wr_roughness_input *rough, double x0_m,
+                        double speed_m_s, size_t n, double *f_N, wr_error *err);
+
 /* ---- 4. sleeper-passing harmonics ------------------------------------------------------------- */
 
 typedef struct wr_harmonic_amplitude {

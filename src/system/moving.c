@@ -32,6 +32,7 @@
 #include "wrsim/track_transfer.h"
 #include "fit/fit_internal.h"
 
+#include <fftw3.h>
 #include <gsl/gsl_interp.h>
 #include <lapacke.h>
 #include <math.h>
@@ -563,5 +564,160 @@ int wr_sleeper_passing(const double *f_N, size_t n, double dt_s, double V, doubl
     if (!rc && sp_Hz) *sp_Hz = fsp;
     free(A);
     free(b);
+    return rc;
+}
+
+/* ---- 3. the moving Green's function --------------------------------------------------------
+ * g_n = (1/(N dt)) sum_{k=-N/2+1}^{N/2} alpha_k e^{2 pi i k n/N} (FFTW c2r, unnormalised), the
+ * sampled inverse Fourier transform of the receptance, alpha(-f) = conj alpha(f); the Nyquist
+ * term is taken real. Errors: band limit 1/(2 dt) (alpha ~ f^-1.5 above the pad resonance:
+ * Gibbs ripple near t = 0), truncation at N dt / 2 (the response must have decayed), the DC
+ * term, and the interpolation in xi and distance. */
+
+struct wr_moving_green {
+    double d, delta, dt;
+    int Mg, L, Nt;
+    double *g; /* [(j * L + l) * Nt + i] */
+};
+
+void wr_moving_green_params_default(wr_moving_green_params *p)
+{
+    p->n_positions = 8;
+    p->n_dist = 16;
+    p->dt_s = 1e-4;
+    p->n_fft = 512;
+}
+
+void wr_moving_green_destroy(wr_moving_green *g)
+{
+    if (!g) return;
+    free(g->g);
+    free(g);
+}
+
+int wr_moving_green_create(const wr_track_model *tm, double d, const wr_moving_green_params *p,
+                           wr_moving_green **out, wr_error *err)
+{
+    *out = NULL;
+    int rc;
+    if (!p) return wr_error_set(err, WR_EINVAL, "moving Green's function: no parameters");
+    if ((rc = wr_check_positive(err, "period_m", d, "m")) ||
+        (rc = wr_check_positive(err, "dt_s", p->dt_s, "s")))
+        return rc;
+    if (p->n_positions < 4 || p->n_positions > WR_MOV_MAX_M || p->n_dist < 2 ||
+        p->n_dist > 4096 || p->n_fft < 16 || p->n_fft % 2 || p->n_fft > (1 << 20))
+        return wr_error_set(err, WR_EINVAL, "moving Green's function: n_positions = %d (4..%d), "
+                            "n_dist = %d (2..4096), n_fft = %d (even, 16..2^20)",
+                            p->n_positions, WR_MOV_MAX_M, p->n_dist, p->n_fft);
+    const int N = p->n_fft, Nf = N / 2 + 1, Mg = p->n_positions, L = p->n_dist;
+    wr_moving_green *g = calloc(1, sizeof *g);
+    fftw_complex *X = fftw_alloc_complex((size_t)Nf);
+    double *y = fftw_alloc_real((size_t)N);
+    fftw_plan plan = NULL;
+    if (!g || !X || !y || !(g->g = malloc(sizeof(double) * (size_t)Mg * L * (N / 2)))) {
+        rc = wr_error_set(err, WR_ENOMEM, "out of memory");
+        goto done;
+    }
+    *g = (wr_moving_green){d, d / Mg, p->dt_s, Mg, L, N / 2, g->g};
+    plan = fftw_plan_dft_c2r_1d(N, X, y, FFTW_ESTIMATE);
+    if (!plan) {
+        rc = wr_error_set(err, WR_ENUMERIC, "moving Green's function: no FFTW plan");
+        goto done;
+    }
+    const double df = 1.0 / (N * p->dt_s);
+    for (int j = 0; j < Mg; j++)
+        for (int l = 0; l < L; l++) {
+            const double xF = j * g->delta, xR = xF + l * g->delta;
+            for (int k = 1; k < Nf; k++) {
+                double complex a;
+                if ((rc = wr_track_transfer(tm, xF, xR, k * df, &a, err))) goto done;
+                X[k] = k == Nf - 1 ? creal(a) : a; /* complex.h first: fftw_complex is C99 */
+            }
+            X[0] = creal(X[1]);
+            fftw_execute(plan);
+            double *gi = g->g + ((size_t)j * L + l) * g->Nt;
+            for (int i = 0; i < g->Nt; i++) gi[i] = y[i] * df;
+        }
+done:
+    if (plan) fftw_destroy_plan(plan);
+    fftw_free(X);
+    fftw_free(y);
+    if (rc)
+        wr_moving_green_destroy(g);
+    else
+        *out = g;
+    return rc;
+}
+
+/* g at lag i, force position xi (in [0, d)), distance dist (>= 0, within the table). */
+static double green_at(const wr_moving_green *g, int i, double xi, double dist)
+{
+    const double u = dist / g->delta;
+    int l = (int)floor(u);
+    if (l >= g->L - 1) l = g->L - 2;
+    const double wl = u - l, s = xi / g->delta;
+    int j = (int)floor(s);
+    const double t = s - j;
+    /* Catmull-Rom weights over j-1, j, j+1, j+2 (periodic) */
+    const double w[4] = {0.5 * (-t + 2 * t * t - t * t * t), 0.5 * (2 - 5 * t * t + 3 * t * t * t),
+                         0.5 * (t + 4 * t * t - 3 * t * t * t), 0.5 * (-t * t + t * t * t)};
+    double v = 0.0;
+    for (int a = 0; a < 4; a++) {
+        const int jj = ((j - 1 + a) % g->Mg + g->Mg) % g->Mg;
+        const double *g0 = g->g + ((size_t)jj * g->L + l) * g->Nt;
+        v += w[a] * ((1.0 - wl) * g0[i] + wl * g0[g->Nt + i]);
+    }
+    return v;
+}
+
+int wr_moving_green_run(const wr_moving_green *g, const wr_contact *law, double M_w, double W,
+                        const wr_roughness_input *rough, double x0, double V, size_t n,
+                        double *f_N, wr_error *err)
+{
+    int rc;
+    if (!g || !law || !law->force || !rough || !f_N)
+        return wr_error_set(err, WR_EINVAL, "moving Green's function run: missing argument");
+    if ((rc = wr_check_positive(err, "mass_kg", M_w, "kg")) ||
+        (rc = wr_check_positive(err, "load_N", W, "N")) ||
+        (rc = wr_check_finite(err, "speed_m_s", V, "m/s")))
+        return rc;
+    const int Nt = g->Nt;
+    const double h = g->dt;
+    if (fabs(V) * Nt * h > (g->L - 1) * g->delta || V < 0.0)
+        return wr_error_set(err, WR_EINVAL, "moving Green's function: V = %g m/s travels %g m "
+                            "in the impulse response; the table reaches %g m (V >= 0)",
+                            V, V * Nt * h, (g->L - 1) * g->delta);
+    /* ring buffer of the last Nt forces and their positions (mod d) */
+    double *fb = malloc(sizeof(double) * (size_t)(2 * Nt));
+    if (!fb) return wr_error_set(err, WR_ENOMEM, "out of memory");
+    double *xb = fb + Nt;
+    for (int i = 0; i < Nt; i++) {
+        fb[i] = W;
+        xb[i] = reduce(g->d, x0 - V * h * (Nt - i)); /* slot i holds step i - Nt */
+    }
+    double u0, yw = 0.0, vw = 0.0;
+    if ((rc = wr_contact_static(law, W, &u0, NULL, err))) goto done;
+    for (size_t nn = 0; nn <= n; nn++) {
+        /* y at t_n from forces at t_{n-1}, ..., t_{n-Nt+1} */
+        double y = 0.0;
+        for (int i = 1; i < Nt; i++) {
+            const long m = (long)nn - i;
+            const int slot = (int)(((m % Nt) + Nt) % Nt);
+            y += green_at(g, i, xb[slot], V * i * h) * fb[slot];
+        }
+        y *= h;
+        const double t = (double)nn * h;
+        if (nn == 0) yw = y + u0 + wr_roughness_eval(rough, t);
+        const double u = yw - y - wr_roughness_eval(rough, t);
+        const double f = u > 0.0 ? law->force(law, u, NULL) : 0.0;
+        if (nn > 0) f_N[nn - 1] = f;
+        const int slot = (int)(nn % (size_t)Nt);
+        fb[slot] = f;
+        xb[slot] = reduce(g->d, x0 + V * t);
+        vw += h * (W - f) / M_w;
+        yw += h * vw;
+    }
+done:
+    free(fb);
     return rc;
 }
