@@ -23,5 +23,6 @@
 #include "wrsim/track_transfer.h"
 #include "wrsim/system.h"
 #include "wrsim/fit_mimo.h"
+#include "wrsim/moving.h"
 
 #endif
