@@ -15,12 +15,11 @@
  *
  * Residues r_k(xi) are fitted at M grid points xi_i = i d/M with the common poles (linear
  * least squares, weight 1/|alpha|, scaled as src/fit: s = i omega/omega_ref, h/h_ref) and
- * interpolated by periodic cubic splines (GSL, cspline_periodic) of their real and imaginary
- * parts; the square-root split tabulates sqrt(r_k) on the grid with the branch chosen
+ * interpolated by periodic cubic splines on the uniform grid (second derivatives by GSL's
+ * cyclic tridiagonal solver, evaluation in place) of their real and imaginary parts; the square-root split tabulates sqrt(r_k) on the grid with the branch chosen
  * continuous from point to point and interpolates it likewise. The bay is symmetric about
  * mid-span (r(xi) = r(d - xi)), so r winds around 0 an even number of times and the branch is
- * periodic; create checks that it closes. Evaluation is always inside [0, d] (xi reduced),
- * so GSL's error handler is never reached.
+ * periodic; create checks that it closes. Evaluation is always inside [0, d] (xi reduced).
  *
  * Sleeper passing: least squares of f(t) = a_0 + sum_h a_h cos(h w t) + b_h sin(h w t),
  * w = 2 pi V/d, over whole passing periods (LAPACKE dgels).
@@ -33,7 +32,7 @@
 #include "fit/fit_internal.h"
 
 #include <fftw3.h>
-#include <gsl/gsl_interp.h>
+#include <gsl/gsl_linalg.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
@@ -80,9 +79,12 @@ int wr_track_bay_receptances(const wr_track_model *tm, double period_m, int M, i
 
 /* ---- 2. the fitted bay model ------------------------------------------------------------- */
 
+/* A periodic cubic spline on the uniform grid xi_i = i h, h = d/M: values y_i and second
+ * derivatives m_i from the cyclic system m_{i-1} + 4 m_i + m_{i+1} = 6 (y_{i+1} - 2 y_i +
+ * y_{i-1}) / h^2 (GSL gsl_linalg_solve_symm_cyc_tridiag, real and imaginary parts); evaluated in
+ * place (the index is floor(xi/h): no search). */
 typedef struct spline2 {
-    gsl_interp *re, *im;
-    double *y; /* (M + 1) re, then (M + 1) im */
+    double complex *y, *m; /* M each */
 } spline2;
 
 struct wr_moving_track {
@@ -90,7 +92,7 @@ struct wr_moving_track {
     int M, n, ns;                 /* grid, every pole, distinct poles */
     wr_vf_pole P[WR_MIMO_MAX_POLES]; /* distinct poles (rad/s, unscaled) */
     double complex *r;            /* ns x M residues on the grid */
-    double *xa;                   /* M + 1 grid abscissae, 0..d */
+    double h;                     /* grid step d/M */
     spline2 *sr, *sq;             /* ns each: residue and its square root */
     double rms_dB, max_dB;
 };
@@ -106,10 +108,7 @@ void wr_moving_fit_params_default(wr_moving_fit_params *p)
 
 static void spline_free(spline2 *s)
 {
-    if (!s) return;
-    gsl_interp_free(s->re);
-    gsl_interp_free(s->im);
-    free(s->y);
+    if (s) free(s->y);
 }
 
 void wr_moving_track_destroy(wr_moving_track *mt)
@@ -122,33 +121,48 @@ void wr_moving_track_destroy(wr_moving_track *mt)
     free(mt->sr);
     free(mt->sq);
     free(mt->r);
-    free(mt->xa);
     free(mt);
 }
 
-/* Periodic spline through v[0..M) (v[M] = v[0]). */
-static int spline_make(const double *xa, int M, const double complex *v, size_t stride,
-                       spline2 *s, wr_error *err)
+/* Periodic spline through v[0..M), grid step h. */
+static int spline_make(double h, int M, const double complex *v, spline2 *s, wr_error *err)
 {
-    s->y = malloc(sizeof(double) * (size_t)(2 * (M + 1)));
-    s->re = gsl_interp_alloc(gsl_interp_cspline_periodic, (size_t)(M + 1));
-    s->im = gsl_interp_alloc(gsl_interp_cspline_periodic, (size_t)(M + 1));
-    if (!s->y || !s->re || !s->im) return wr_error_set(err, WR_ENOMEM, "out of memory");
-    for (int i = 0; i <= M; i++) {
-        double complex z = v[(size_t)(i % M) * stride];
-        s->y[i] = creal(z);
-        s->y[M + 1 + i] = cimag(z);
+    s->y = malloc(sizeof *s->y * (size_t)(2 * M));
+    double *w = malloc(sizeof(double) * (size_t)(4 * M));
+    if (!s->y || !w) {
+        free(w);
+        return wr_error_set(err, WR_ENOMEM, "out of memory");
     }
-    if (gsl_interp_init(s->re, xa, s->y, (size_t)(M + 1)) ||
-        gsl_interp_init(s->im, xa, s->y + M + 1, (size_t)(M + 1)))
-        return wr_error_set(err, WR_ENUMERIC, "moving track: spline set-up failed");
-    return WR_OK;
+    s->m = s->y + M;
+    double *dg = w, *off = w + M, *rhs = w + 2 * M, *sol = w + 3 * M;
+    gsl_vector_view D = gsl_vector_view_array(dg, (size_t)M), E = gsl_vector_view_array(off, (size_t)M);
+    gsl_vector_view B = gsl_vector_view_array(rhs, (size_t)M), X = gsl_vector_view_array(sol, (size_t)M);
+    int bad = 0;
+    for (int i = 0; i < M; i++) s->y[i] = v[i];
+    for (int part = 0; part < 2 && !bad; part++) {
+        for (int i = 0; i < M; i++) {
+            double complex d2 = v[(i + 1) % M] - 2.0 * v[i] + v[(i + M - 1) % M];
+            dg[i] = 4.0;
+            off[i] = 1.0;
+            rhs[i] = 6.0 * (part ? cimag(d2) : creal(d2)) / (h * h);
+        }
+        bad = gsl_linalg_solve_symm_cyc_tridiag(&D.vector, &E.vector, &B.vector, &X.vector);
+        for (int i = 0; i < M && !bad; i++) s->m[i] = part ? s->m[i] + CMPLX(0.0, sol[i]) : sol[i];
+    }
+    free(w);
+    return bad ? wr_error_set(err, WR_ENUMERIC, "moving track: spline set-up failed") : WR_OK;
 }
 
-static double complex spline_eval(const spline2 *s, const double *xa, int M, double xi)
+/* The spline at xi in [0, d]. */
+static double complex spline_eval(const spline2 *s, double h, int M, double xi)
 {
-    return CMPLX(gsl_interp_eval(s->re, xa, s->y, xi, NULL),
-                 gsl_interp_eval(s->im, xa, s->y + M + 1, xi, NULL));
+    const double u = xi / h;
+    int i = (int)u;
+    if (i > M - 1) i = M - 1;
+    const int i1 = i + 1 == M ? 0 : i + 1;
+    const double t = u - i, c = 1.0 - t;
+    return c * s->y[i] + t * s->y[i1] +
+           h * h / 6.0 * ((c * c * c - c) * s->m[i] + (t * t * t - t) * s->m[i1]);
 }
 
 /* xi reduced into [0, d]. */
@@ -263,10 +277,10 @@ int wr_moving_track_create(const wr_track_model *tm, double d, const wr_moving_f
     x = malloc(sizeof(double) * (size_t)n);
     phi = malloc(sizeof *phi * (size_t)K * (size_t)n);
     mt->r = malloc(sizeof *mt->r * (size_t)ns * (size_t)M);
-    mt->xa = malloc(sizeof(double) * (size_t)(M + 1));
+    mt->h = d / M;
     mt->sr = calloc((size_t)ns, sizeof *mt->sr);
     mt->sq = calloc((size_t)ns, sizeof *mt->sq);
-    if (!fd.M || !fd.rhs || !fd.sv || !fd.colscale || !x || !phi || !mt->r || !mt->xa ||
+    if (!fd.M || !fd.rhs || !fd.sv || !fd.colscale || !x || !phi || !mt->r ||
         !mt->sr || !mt->sq) {
         rc = wr_error_set(err, WR_ENOMEM, "out of memory");
         goto done;
@@ -307,11 +321,9 @@ int wr_moving_track_create(const wr_track_model *tm, double d, const wr_moving_f
             c += mt->P[q].pair ? 2 : 1;
         }
     }
-    for (int i = 0; i <= M; i++) mt->xa[i] = d * i / M;
-    mt->xa[M] = d;
     for (int q = 0; q < ns; q++) {
         double complex *rq = mt->r + (size_t)q * M;
-        if ((rc = spline_make(mt->xa, M, rq, 1, &mt->sr[q], err))) goto done;
+        if ((rc = spline_make(mt->h, M, rq, &mt->sr[q], err))) goto done;
         /* square root with a continuous branch */
         double complex sq[WR_MOV_MAX_M];
         for (int i = 0; i < M; i++) {
@@ -324,7 +336,7 @@ int wr_moving_track_create(const wr_track_model *tm, double d, const wr_moving_f
                               "does not close over the bay (residues not symmetric?)", q);
             goto done;
         }
-        if ((rc = spline_make(mt->xa, M, sq, 1, &mt->sq[q], err))) goto done;
+        if ((rc = spline_make(mt->h, M, sq, &mt->sq[q], err))) goto done;
     }
     for (int i = 0; i < M; i++)
         for (int k = 0; k < K; k++) {
@@ -365,7 +377,7 @@ void wr_moving_track_fit_error(const wr_moving_track *mt, double *rms_dB, double
 
 static double complex residue_at(const wr_moving_track *mt, int q, double xi)
 {
-    double complex r = spline_eval(&mt->sr[q], mt->xa, mt->M, xi);
+    double complex r = spline_eval(&mt->sr[q], mt->h, mt->M, xi);
     return mt->P[q].pair ? r : creal(r);
 }
 
@@ -409,7 +421,7 @@ static void maps_at(const moving_sub *ms, int q, double xi, double complex *b, d
         *c = 1.0;
         break;
     default: {
-        double complex s = spline_eval(&mt->sq[q], mt->xa, mt->M, xi);
+        double complex s = spline_eval(&mt->sq[q], mt->h, mt->M, xi);
         if (!mt->P[q].pair) s = creal(s);
         *b = s;
         *c = r / s;
