@@ -25,5 +25,6 @@
 #include "wrsim/system.h"
 #include "wrsim/fit_mimo.h"
 #include "wrsim/threshold.h"
+#include "wrsim/moving.h"
 
 #endif
