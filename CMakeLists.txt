@@ -41,9 +41,12 @@ endif()
 add_library(wrsim STATIC ${WRSIM_SOURCES})
 # The RK4 step is latency-bound; -O3 lets GCC keep the 4-state step in registers (bench_core).
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/sim.c PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
-target_include_directories(wrsim PUBLIC ${CMAKE_SOURCE_DIR}/include
+target_include_directories(wrsim PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                                  PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_compile_definitions(wrsim PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+include(GNUInstallDirs)
+# Data: $WRSIM_DATA, else the installed share/wrsim, else the source tree's data/ (build tree).
+target_compile_definitions(wrsim PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+                           WRSIM_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/wrsim")
 target_link_libraries(wrsim PUBLIC PkgConfig::FFTW3 PkgConfig::LAPACKE PkgConfig::GSL PkgConfig::CJSON
                       ${BLAS_LIBRARIES} OpenMP::OpenMP_C m)
 
@@ -87,6 +90,12 @@ target_include_directories(wrsim_cli PRIVATE ${CMAKE_BINARY_DIR}/generated ${CMA
 target_compile_definitions(wrsim_cli PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 target_link_libraries(wrsim_cli PRIVATE wrsim PkgConfig::INIH PkgConfig::CJSON)
 
+# Shared library, visibility, install rules, pkg-config and CMake package (cmake/install.cmake).
+include(cmake/install.cmake)
+
+option(WRSIM_BUILD_TESTS "Build the tests and benchmarks" ON)
 enable_testing()
-add_subdirectory(tests)
-add_subdirectory(bench)
+if(WRSIM_BUILD_TESTS)
+  add_subdirectory(tests)
+  add_subdirectory(bench)
+endif()

@@ -3,11 +3,13 @@
 #   make test   install missing Debian packages, build, run every test (CTest + cmocka)
 #   make test-sanitize   the same tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench  build and run the benchmarks
+#   make install PREFIX=/usr/local   build with that prefix and install (cmake --install)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 BUILD ?= build
 RESULTS ?= results
+PREFIX ?= /usr/local
 
-.PHONY: all deps build run test test-sanitize bench clean
+.PHONY: all deps build run test test-sanitize bench clean install
 
 all: build
 
@@ -32,6 +34,12 @@ test-sanitize: deps
 bench: build
 	@cmake --build $(BUILD) -j $(JOBS) >/dev/null
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; "$$b" || exit 1; done
+
+# The prefix is compiled in (the installed data directory), hence the reconfigure.
+install: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=$(PREFIX) >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+	cmake --install $(BUILD)
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-san

@@ -13,6 +13,7 @@ foreach(t ${WRSIM_TESTS})
   add_executable(${n} ${t})
   target_include_directories(${n} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${n} PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+                             WRSIM_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/wrsim"
                              WRSIM_CLI="$<TARGET_FILE:wrsim_cli>" WRSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(${n} PRIVATE wrsim cmocka)
   add_dependencies(${n} wrsim_cli)
@@ -26,3 +27,31 @@ foreach(t ${WRSIM_CLI_TESTS})
   add_test(NAME ${n} COMMAND bash ${t} $<TARGET_FILE:wrsim_cli> ${CMAKE_SOURCE_DIR})
   set_tests_properties(${n} PROPERTIES TIMEOUT 900)
 endforeach()
+# Public headers as C++ (issue 10): every include/wrsim/*.h and wrsim.h compiled alone by the
+# C++ compiler with -Wall -Wextra -pedantic -Werror (part of the build, so a header that is not
+# C++-clean fails it), and a C++ program over the API run as a test.
+enable_language(CXX)
+file(GLOB WRSIM_PUBLIC_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/include/wrsim/*.h)
+list(APPEND WRSIM_PUBLIC_HEADERS ${CMAKE_SOURCE_DIR}/include/wrsim.h)
+set(_cxx_sources "")
+foreach(h ${WRSIM_PUBLIC_HEADERS})
+  get_filename_component(n ${h} NAME_WE)
+  set(_cpp ${CMAKE_CURRENT_BINARY_DIR}/cxx_headers/${n}_h.cpp)
+  file(CONFIGURE OUTPUT ${_cpp} CONTENT "#include \"${h}\"\n#include \"${h}\"\n")
+  list(APPEND _cxx_sources ${_cpp})
+endforeach()
+add_library(cxx_headers OBJECT ${_cxx_sources})
+target_compile_options(cxx_headers PRIVATE -std=c++11 -Wall -Wextra -pedantic -Werror)
+target_include_directories(cxx_headers PRIVATE ${CMAKE_SOURCE_DIR}/include)
+add_executable(test_cxx_api ${CMAKE_SOURCE_DIR}/examples/cxx_api.cpp)
+target_compile_options(test_cxx_api PRIVATE -Wall -Wextra -pedantic -Werror)
+target_link_libraries(test_cxx_api PRIVATE wrsim)
+add_test(NAME cxx_api COMMAND test_cxx_api)
+set_tests_properties(cxx_api PROPERTIES PASS_REGULAR_EXPRESSION "u0_m 4.14445")
+# Install into a scratch prefix and build/run examples/ against it (not under the sanitizers:
+# it builds its own Release tree).
+if(NOT WRSIM_SANITIZE)
+  add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install.sh ${CMAKE_SOURCE_DIR}
+                                     ${CMAKE_BINARY_DIR}/install-test)
+  set_tests_properties(install PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=2")
+endif()

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "wrsim.h"
@@ -179,7 +180,12 @@ static void builtin_lookup_uses_env_then_compile_time_dir(void **state)
     assert_string_equal(path, "/x/roughness/corrugated.csv");
     unsetenv("WRSIM_DATA");
     assert_int_equal(wr_rough_builtin_path("corrugated", NULL, path, sizeof path, &err), WR_OK);
-    assert_string_equal(path, WRSIM_DATA_DIR "/roughness/corrugated.csv");
+    /* the installed share/wrsim if there is one (an earlier make install), else data/ */
+    struct stat st;
+    if (stat(WRSIM_INSTALL_DATA_DIR "/roughness", &st) == 0)
+        assert_string_equal(path, WRSIM_INSTALL_DATA_DIR "/roughness/corrugated.csv");
+    else
+        assert_string_equal(path, WRSIM_DATA_DIR "/roughness/corrugated.csv");
     assert_int_equal(wr_rough_builtin_path("bumpy", NULL, path, sizeof path, &err), WR_EINVAL);
     assert_non_null(strstr(err.msg, "'bumpy'"));
 }

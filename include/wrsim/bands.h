@@ -27,16 +27,16 @@ typedef struct wr_band {
 } wr_band;
 
 /* The band (of N per octave) whose exact centre is nearest to f_Hz (in log frequency). */
-int wr_band_nearest(double f_Hz, int per_octave, wr_band *band, wr_error *err);
+WR_API int wr_band_nearest(double f_Hz, int per_octave, wr_band *band, wr_error *err);
 
 /* All bands from the one nearest fmin_Hz to the one nearest fmax_Hz (both included).
  * Writes at most max_bands; *count receives the number of bands in the range (an error if
  * it exceeds max_bands). fmin/fmax may be nominal values, e.g. 50 and 5000. */
-int wr_bands_range(double fmin_Hz, double fmax_Hz, int per_octave, wr_band *bands,
+WR_API int wr_bands_range(double fmin_Hz, double fmax_Hz, int per_octave, wr_band *bands,
                    int max_bands, int *count, wr_error *err);
 
 /* The 21 TM 852 1/3-octave bands, 50 Hz .. 5000 Hz. bands must hold 21 entries. */
-void wr_bands_tm852(wr_band *bands);
+WR_API void wr_bands_tm852(wr_band *bands);
 
 #define WR_TM852_NBANDS 21
 

@@ -17,6 +17,31 @@
 
 #include <stddef.h>
 
+/* WR_API marks the functions and objects libwrsim exports. The library is compiled with
+ * -fvisibility=hidden, so a function declared in a public header without WR_API is not
+ * reachable from the shared library (it still links from the static one). */
+#if defined(_WIN32) || defined(__CYGWIN__)
+#define WR_API
+#elif defined(__GNUC__) && __GNUC__ >= 4
+#define WR_API __attribute__((visibility("default")))
+#else
+#define WR_API
+#endif
+
+/* Complex numbers at the API: C99 double _Complex in C, std::complex<double> in C++.
+ * Both are two doubles, real part first (C11 6.2.5p13; C++11 [complex.numbers] p4), and on
+ * the ELF ABIs wrsim targets (x86-64 System V, AArch64 AAPCS64) they are passed and returned
+ * alike, so a C++ caller passes std::complex<double> where the C prototype has
+ * double _Complex (the approach of LAPACKE's lapack_complex_double). Arrays of wr_complex
+ * are interleaved re, im pairs; a caller holding separate re/im arrays must interleave them. */
+#ifdef __cplusplus
+#include <complex>
+typedef std::complex<double> wr_complex;
+#else
+#include <complex.h>
+typedef double _Complex wr_complex;
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -42,16 +67,16 @@ typedef struct wr_error {
 } wr_error;
 
 /* Static text for a status code; never NULL. */
-const char *wr_strerror(int status);
+WR_API const char *wr_strerror(int status);
 
 /* Record status and a printf-style message in err (if err is not NULL); returns status. */
-int wr_error_set(wr_error *err, int status, const char *fmt, ...)
+WR_API int wr_error_set(wr_error *err, int status, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
 /* Parameter checks: return WR_OK, or WR_EINVAL with a message naming name, value and unit. */
-int wr_check_finite(wr_error *err, const char *name, double value, const char *unit);
-int wr_check_positive(wr_error *err, const char *name, double value, const char *unit);
-int wr_check_nonnegative(wr_error *err, const char *name, double value, const char *unit);
+WR_API int wr_check_finite(wr_error *err, const char *name, double value, const char *unit);
+WR_API int wr_check_positive(wr_error *err, const char *name, double value, const char *unit);
+WR_API int wr_check_nonnegative(wr_error *err, const char *name, double value, const char *unit);
 
 #ifdef __cplusplus
 }

@@ -37,24 +37,24 @@ typedef struct wr_contact {
 } wr_contact;
 
 /* The built-in force function of the Hertz and power laws (f = p[0] u^p[1], u > 0). */
-double wr_contact_power_force(const wr_contact *law, double u_m, double *dfdu_N_m);
+WR_API double wr_contact_power_force(const wr_contact *law, double u_m, double *dfdu_N_m);
 
 /* TM 852 Table 1: C_H = 9.37e10 N/m^(3/2) (the table's "N/m^(2/3)" is a typo). */
 #define WR_TABLE1_C_H 9.37e10
 
 /* f = C_H u^1.5; p[0] = C_H (N/m^1.5), p[1] = 1.5. */
-int wr_contact_hertz(double C_H_N_m1p5, wr_contact *law, wr_error *err);
+WR_API int wr_contact_hertz(double C_H_N_m1p5, wr_contact *law, wr_error *err);
 /* f = C u^exponent, exponent >= 1; p[0] = C (N/m^exponent), p[1] = exponent. */
-int wr_contact_power(double C, double exponent, wr_contact *law, wr_error *err);
+WR_API int wr_contact_power(double C, double exponent, wr_contact *law, wr_error *err);
 /* f = W + K_t (u - u0); p[0] = W (N), p[1] = K_t (N/m), p[2] = u0 (m). */
-int wr_contact_linear(double load_N, double K_t_N_m, double u0_m, wr_contact *law,
+WR_API int wr_contact_linear(double load_N, double K_t_N_m, double u0_m, wr_contact *law,
                       wr_error *err);
 /* The linearisation of any separating law about its static deflection under load_N. */
-int wr_contact_linearise(const wr_contact *law, double load_N, wr_contact *lin, wr_error *err);
+WR_API int wr_contact_linearise(const wr_contact *law, double load_N, wr_contact *lin, wr_error *err);
 
 /* Static deflection u0 with f(u0) = load_N: closed form for Hertz and power laws, a
  * safeguarded Newton iteration otherwise. Also returns K_t = f'(u0) if K_t_N_m != NULL. */
-int wr_contact_static(const wr_contact *law, double load_N, double *u0_m, double *K_t_N_m,
+WR_API int wr_contact_static(const wr_contact *law, double load_N, double *u0_m, double *K_t_N_m,
                       wr_error *err);
 
 /* Convenience: f(u) and df/du. */

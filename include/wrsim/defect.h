@@ -35,20 +35,20 @@ typedef struct wr_flat {
     double t_centre_s;     /* time at which the flat centre passes the contact (first revolution) */
 } wr_flat;
 
-void wr_flat_default(wr_flat *f); /* new 50 mm flat, R = 0.46 m, 20 m/s, t_centre 0.05 s */
-int wr_flat_check(const wr_flat *f, wr_error *err);
+WR_API void wr_flat_default(wr_flat *f); /* new 50 mm flat, R = 0.46 m, 20 m/s, t_centre 0.05 s */
+WR_API int wr_flat_check(const wr_flat *f, wr_error *err);
 
 /* Exact depth of a new flat of chord l on a wheel of radius R. */
-double wr_flat_depth_m(double length_m, double wheel_radius_m);
+WR_API double wr_flat_depth_m(double length_m, double wheel_radius_m);
 /* The flat's depth as used: exact chord depth (new) or depth_m / the l_r/sqrt(2) rule. */
-double wr_flat_effective_depth_m(const wr_flat *f);
+WR_API double wr_flat_effective_depth_m(const wr_flat *f);
 /* Critical speed V_c = sqrt(R W/M_w) (m/s). */
-double wr_flat_critical_speed_m_s(double wheel_radius_m, double load_N, double wheel_mass_kg);
+WR_API double wr_flat_critical_speed_m_s(double wheel_radius_m, double load_N, double wheel_mass_kg);
 
 /* The input z at rolling distance x from the flat centre (one revolution; 0 outside). */
-double wr_flat_profile_m(const wr_flat *f, double x_m);
+WR_API double wr_flat_profile_m(const wr_flat *f, double x_m);
 /* As a roughness function of time (ctx: const wr_flat *); repeats every revolution. */
-double wr_flat_roughness(const void *ctx, double t_s);
+WR_API double wr_flat_roughness(const void *ctx, double t_s);
 
 typedef struct wr_flat_result {
     double speed_m_s, depth_m, critical_speed_m_s;
@@ -64,7 +64,7 @@ typedef struct wr_flat_result {
 /* Simulate one passage of the flat from static equilibrium: from t = 0 to t_centre + tail_s
  * (the impact and the decay after it). The step is the smaller of p->dt_s and the time the
  * contact takes to roll 1/200 of the flat length. obs (may be NULL) gets every step. */
-int wr_flat_run(const wr_sim_params *p, const wr_flat *flat, double tail_s,
+WR_API int wr_flat_run(const wr_sim_params *p, const wr_flat *flat, double tail_s,
                 const wr_contact *law, const wr_track_ops *track, wr_sim_observer obs,
                 void *obs_ctx, wr_flat_result *res, wr_error *err);
 

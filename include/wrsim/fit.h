@@ -24,8 +24,6 @@
 #ifndef WRSIM_FIT_H
 #define WRSIM_FIT_H
 
-#include <complex.h>
-
 #include "wrsim/bands.h"
 #include "wrsim/common.h"
 #include "wrsim/lti.h"
@@ -61,8 +59,8 @@ typedef struct wr_fit_band_error {
 typedef struct wr_fit_result {
     wr_tf tf;                               /* monic polynomial form */
     int n_poles;
-    double complex poles[WR_TF_MAX_ORDER];  /* rad/s, every pole (conjugates listed) */
-    double complex residues[WR_TF_MAX_ORDER]; /* m N^-1 s^-1: H = sum r_j / (s - p_j) */
+    wr_complex poles[WR_TF_MAX_ORDER];  /* rad/s, every pole (conjugates listed) */
+    wr_complex residues[WR_TF_MAX_ORDER]; /* m N^-1 s^-1: H = sum r_j / (s - p_j) */
     double rms_dB, max_dB, rms_deg, max_deg;
     double f_max_dB_Hz;                     /* where |e_dB| is largest */
     double tf_dev_dB;  /* max |20 log10| of (polynomial form / pole-residue form) */
@@ -73,24 +71,24 @@ typedef struct wr_fit_result {
 
 /* Defaults: invfreqs, n = 4, m = 3 (TM 852 Table 2), omega_ref = 2 pi 1000 rad/s,
  * relative weights, sk_iter 5, gn_iter 30, gn_tol 1e-10, vf_iter 30, vf_tol 1e-10. */
-void wr_fit_params_default(wr_fit_params *p);
-int wr_fit_params_check(const wr_fit_params *p, wr_error *err);
+WR_API void wr_fit_params_default(wr_fit_params *p);
+WR_API int wr_fit_params_check(const wr_fit_params *p, wr_error *err);
 
 /* Fit npts points (f_Hz > 0 strictly increasing, h finite and non-zero, npts large enough
  * for the unknowns). */
-int wr_fit(const wr_fit_params *p, int npts, const double *f_Hz, const double complex *h,
+WR_API int wr_fit(const wr_fit_params *p, int npts, const double *f_Hz, const wr_complex *h,
            wr_fit_result *out, wr_error *err);
 
 /* Error statistics of any model tf against the points (as in wr_fit_result; poles,
  * residues and iterations are left zero). */
-int wr_fit_assess(const wr_tf *tf, int npts, const double *f_Hz, const double complex *h,
+WR_API int wr_fit_assess(const wr_tf *tf, int npts, const double *f_Hz, const wr_complex *h,
                   wr_fit_result *out, wr_error *err);
 
 /* JSON save (atomic) and load of a wr_tf:
  *   {"format": "wrsim-tf", "version": 1, "n": 4, "m": 3, "a": [a1..an], "b": [b1..b(m+1)],
  *    "units": "H in m/N, s in rad/s"} */
-int wr_fit_save_tf_json(const char *path, const wr_tf *tf, wr_error *err);
-int wr_fit_load_tf_json(const char *path, wr_tf *tf, wr_error *err);
+WR_API int wr_fit_save_tf_json(const char *path, const wr_tf *tf, wr_error *err);
+WR_API int wr_fit_load_tf_json(const char *path, wr_tf *tf, wr_error *err);
 
 #ifdef __cplusplus
 }

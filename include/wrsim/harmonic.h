@@ -10,7 +10,6 @@
 #ifndef WRSIM_HARMONIC_H
 #define WRSIM_HARMONIC_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "wrsim/common.h"
@@ -22,18 +21,18 @@ extern "C" {
 #endif
 
 typedef struct wr_eq1 {
-    double complex alpha_W, alpha_C, alpha_R; /* receptances, m/N */
-    double complex F_over_R;                  /* contact force per roughness, N/m */
-    double complex U_over_R;                  /* contact deflection per roughness, - */
-    double complex Xw_over_R, Xr_over_R;      /* wheel and rail displacement per roughness */
+    wr_complex alpha_W, alpha_C, alpha_R; /* receptances, m/N */
+    wr_complex F_over_R;                  /* contact force per roughness, N/m */
+    wr_complex U_over_R;                  /* contact deflection per roughness, - */
+    wr_complex Xw_over_R, Xr_over_R;      /* wheel and rail displacement per roughness */
 } wr_eq1;
 
 /* Evaluate eq. (1) at f_Hz for a wheel mass, tangent stiffness and rail receptance. */
-int wr_eq1_eval(double f_Hz, double wheel_mass_kg, double K_t_N_m, double complex alpha_R_m_N,
+WR_API int wr_eq1_eval(double f_Hz, double wheel_mass_kg, double K_t_N_m, wr_complex alpha_R_m_N,
                 wr_eq1 *out, wr_error *err);
 
 /* TM 852 Fig. 4: roughness amplitude 10 um * (1000 Hz / f) * scale. */
-double wr_fig4_amplitude_m(double f_Hz, double scale);
+WR_API double wr_fig4_amplitude_m(double f_Hz, double scale);
 
 typedef struct wr_harmonic_params {
     wr_sim_params sim;       /* wheel mass, load; sim.dt_s is the largest step allowed */
@@ -48,7 +47,7 @@ typedef struct wr_harmonic_params {
     int history_periods;     /* periods of time history passed to the observer (default 2) */
 } wr_harmonic_params;
 
-void wr_harmonic_params_default(wr_harmonic_params *p);
+WR_API void wr_harmonic_params_default(wr_harmonic_params *p);
 
 #define WR_HARMONIC_NHARM 5
 
@@ -72,12 +71,12 @@ typedef struct wr_harmonic_result {
 /* Run one harmonic case to periodic steady state from static equilibrium. If obs is not
  * NULL it receives the last history_periods * q periods of time history. Thread-safe for
  * distinct results (law and track are read-only). */
-int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
+WR_API int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
                     const wr_track_ops *track, wr_harmonic_result *res, wr_sim_observer obs,
                     void *obs_ctx, wr_error *err);
 
 /* A rail receptance alpha_R(f) in m/N, for eq. (1). */
-typedef double complex (*wr_receptance_fn)(const void *ctx, double f_Hz);
+typedef wr_complex (*wr_receptance_fn)(const void *ctx, double f_Hz);
 
 typedef struct wr_sweep_row {
     double f_Hz, amplitude_m;
@@ -91,7 +90,7 @@ typedef struct wr_sweep_row {
  * wr_fig4_amplitude_m(f, amp_scale) for the law nl and its linearisation lin, and eq. (1)
  * with alpha_R. Rows run in parallel (OpenMP); results do not depend on the thread count.
  * Returns the first failing row's status (all rows are still attempted). */
-int wr_harmonic_sweep(const wr_harmonic_params *base, const double *f_Hz, int nf,
+WR_API int wr_harmonic_sweep(const wr_harmonic_params *base, const double *f_Hz, int nf,
                       double amp_scale, const wr_contact *nl, const wr_contact *lin,
                       const wr_track_ops *track, wr_receptance_fn alpha_R, const void *ctx,
                       wr_sweep_row *rows, wr_error *err);

@@ -17,8 +17,6 @@
 #ifndef WRSIM_LTI_H
 #define WRSIM_LTI_H
 
-#include <complex.h>
-
 #include "wrsim/common.h"
 
 #ifdef __cplusplus
@@ -35,29 +33,29 @@ typedef struct wr_tf {
 } wr_tf;
 
 /* TM 852 Table 2: the fitted 4th-order MDOF track model (m = 3, n = 4), H in m/N. */
-void wr_tf_table2(wr_tf *tf);
+WR_API void wr_tf_table2(wr_tf *tf);
 
 /* Orders in range, m < n, coefficients finite. Does not test stability. */
-int wr_tf_check(const wr_tf *tf, wr_error *err);
+WR_API int wr_tf_check(const wr_tf *tf, wr_error *err);
 
 /* H(i omega) at angular frequency omega_rad_s (Horner in complex arithmetic). */
-double complex wr_tf_eval(const wr_tf *tf, double omega_rad_s);
+WR_API wr_complex wr_tf_eval(const wr_tf *tf, double omega_rad_s);
 
 /* H(s) at a complex s. */
-double complex wr_tf_eval_s(const wr_tf *tf, double complex s);
+WR_API wr_complex wr_tf_eval_s(const wr_tf *tf, wr_complex s);
 
 /* Poles: the n roots of A(s), by LAPACK eigenvalues of the companion matrix (balanced).
  * poles must hold tf->n values. */
-int wr_tf_poles(const wr_tf *tf, double complex *poles, wr_error *err);
+WR_API int wr_tf_poles(const wr_tf *tf, wr_complex *poles, wr_error *err);
 
 /* Zeros: the m roots of B(s) (m >= 1), same method. zeros must hold tf->m values. */
-int wr_tf_zeros(const wr_tf *tf, double complex *zeros, wr_error *err);
+WR_API int wr_tf_zeros(const wr_tf *tf, wr_complex *zeros, wr_error *err);
 
 /* WR_OK if every pole has Re(p) < 0; WR_EUNSTABLE (message names the pole) otherwise. */
-int wr_tf_check_stable(const wr_tf *tf, wr_error *err);
+WR_API int wr_tf_check_stable(const wr_tf *tf, wr_error *err);
 
 /* Static gain H(0) = b_(m+1)/a_n (m/N for a receptance). a_n must be non-zero. */
-double wr_tf_static_gain(const wr_tf *tf);
+WR_API double wr_tf_static_gain(const wr_tf *tf);
 
 typedef enum wr_ss_form { WR_SS_OBSERVABLE = 0, WR_SS_MODAL = 1, WR_SS_AUTO = 2 } wr_ss_form;
 
@@ -74,14 +72,14 @@ typedef struct wr_ss {
 
 /* Realise tf in the requested form. WR_SS_AUTO picks observable for n <= 4, modal above.
  * Refuses unstable models (WR_EUNSTABLE). */
-int wr_ss_from_tf(const wr_tf *tf, wr_ss_form form, wr_ss **out, wr_error *err);
-void wr_ss_destroy(wr_ss *ss);
+WR_API int wr_ss_from_tf(const wr_tf *tf, wr_ss_form form, wr_ss **out, wr_error *err);
+WR_API void wr_ss_destroy(wr_ss *ss);
 
 /* C (i omega I - A)^-1 B + D, by a complex LU solve; for cross-checking realisations. */
-int wr_ss_eval(const wr_ss *ss, double omega_rad_s, double complex *H, wr_error *err);
+WR_API int wr_ss_eval(const wr_ss *ss, double omega_rad_s, wr_complex *H, wr_error *err);
 
 /* Static state under a constant input f: x = -A^-1 B f; x must hold n values. */
-int wr_ss_static_state(const wr_ss *ss, double f, double *x, wr_error *err);
+WR_API int wr_ss_static_state(const wr_ss *ss, double f, double *x, wr_error *err);
 
 #ifdef __cplusplus
 }

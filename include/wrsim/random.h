@@ -46,9 +46,9 @@ typedef struct wr_random_params {
 /* Defaults: wr_sim_params_default (600 kg, 25 kN, dt_max 0.2 s/20480), 1 analysed period,
  * at most 20 transient periods, 0.01 dB, Welch segments 0.2 s, record = series, 0.2 s
  * non-periodic transient, the 21 TM 852 bands. */
-void wr_random_params_default(wr_random_params *p);
+WR_API void wr_random_params_default(wr_random_params *p);
 /* WR_EINVAL naming the parameter if any field is out of range. */
-int wr_random_params_check(const wr_random_params *p, wr_error *err);
+WR_API int wr_random_params_check(const wr_random_params *p, wr_error *err);
 
 /* Per-model results of one run. */
 typedef struct wr_random_model_result {
@@ -109,7 +109,7 @@ typedef int (*wr_random_observer)(void *ctx, const wr_sim_sample *nl, const wr_s
  * otherwise). obs (may be NULL) receives the analysed part only, after the run; returning
  * non-zero stops it (WR_ESTOP). Allocates once; the stepping never allocates. Thread-safe for
  * distinct results (FFTW planning is serialised internally). */
-int wr_random_run(const wr_random_params *p, const wr_contact *law_nl,
+WR_API int wr_random_run(const wr_random_params *p, const wr_contact *law_nl,
                   const wr_track_ops *track, const wr_rough_series *rough,
                   wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_observer obs,
                   void *obs_ctx, wr_random_result *res, wr_error *err);
@@ -122,7 +122,7 @@ typedef struct wr_spread {
 
 /* Spread of n values (n >= 1; work holds n doubles, may be NULL for n <= 64). Non-finite
  * values make every field NAN. */
-void wr_spread_of(const double *v, int n, double *work, wr_spread *out);
+WR_API void wr_spread_of(const double *v, int n, double *work, wr_spread *out);
 
 typedef struct wr_random_stats {
     int nreal;
@@ -137,7 +137,7 @@ typedef struct wr_random_stats {
 /* N realisations with seeds seed0, seed0+1, ...: synthesise from spec with synth params
  * (seed replaced), run, collect. Realisations run in parallel (OpenMP); results do not
  * depend on the thread count. results (optional, nreal entries) receives each run. */
-int wr_random_realisations(const wr_random_params *p, const wr_contact *law_nl,
+WR_API int wr_random_realisations(const wr_random_params *p, const wr_contact *law_nl,
                            const wr_track_ops *track, const wr_band_spectrum *spec,
                            const wr_synth_params *synth, int nreal, wr_receptance_fn alpha_R,
                            const void *alpha_ctx, wr_random_result *results,
@@ -160,14 +160,14 @@ typedef struct wr_random_case {
 
 typedef void (*wr_random_progress)(void *ctx, int done, int total);
 
-int wr_random_study(const wr_random_params *p, const wr_contact *law_nl,
+WR_API int wr_random_study(const wr_random_params *p, const wr_contact *law_nl,
                     const wr_track_ops *track, const wr_band_spectrum *spectra, int nspectra,
                     const double *loads_N, int nloads, const wr_synth_params *synth, int nreal,
                     wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_progress progress,
                     void *progress_ctx, wr_random_case *cases, wr_error *err);
 
 /* Statistics of nreal results (as wr_random_realisations forms them). */
-int wr_random_stats_of(const wr_random_result *results, int nreal, wr_random_stats *stats,
+WR_API int wr_random_stats_of(const wr_random_result *results, int nreal, wr_random_stats *stats,
                        wr_error *err);
 
 /* ---- roughness inputs ------------------------------------------------------------------- */
@@ -177,7 +177,7 @@ int wr_random_stats_of(const wr_random_result *results, int nreal, wr_random_sta
  * k N_p + 1 with a closing sample); the repeats must agree with the first period within
  * rel_tol of the record's r.m.s. (e.g. 1e-6). On success s->n = N_p, s->periodic = 1,
  * s->period_s = N_p dt. WR_EINVAL with the reason otherwise (s unchanged). */
-int wr_random_series_set_period(wr_rough_series *s, double period_s, double rel_tol,
+WR_API int wr_random_series_set_period(wr_rough_series *s, double period_s, double rel_tol,
                                 wr_error *err);
 
 /* A band spectrum from a built-in name or a spectrum CSV path (a name containing '/' or
@@ -199,7 +199,7 @@ typedef struct wr_random_spectrum_info {
     int needs_speed;
 } wr_random_spectrum_info;
 
-int wr_random_spectrum_bands(const char *name_or_path, const char *data_dir, double speed_m_s,
+WR_API int wr_random_spectrum_bands(const char *name_or_path, const char *data_dir, double speed_m_s,
                              double fmin_Hz, double fmax_Hz, wr_band_spectrum *out,
                              wr_random_spectrum_info *info, wr_error *err);
 

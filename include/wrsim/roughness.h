@@ -51,24 +51,25 @@ typedef struct wr_rough_spectrum {
  * positive and strictly monotonic (ascending or descending; stored ascending). Errors:
  * WR_EIO (cannot open), WR_EFORMAT (bad header, non-numeric/non-finite value, unsorted or
  * duplicate abscissa, no data) with the line number and the offending text in err. */
-int wr_rough_spectrum_load(const char *path, wr_rough_spectrum **out, wr_error *err);
-void wr_rough_spectrum_destroy(wr_rough_spectrum *s);
+WR_API int wr_rough_spectrum_load(const char *path, wr_rough_spectrum **out, wr_error *err);
+WR_API void wr_rough_spectrum_destroy(wr_rough_spectrum *s);
 
 /* Built-in names: "tread-braked", "intermediate", "corrugated", "extreme" (TM 852 Fig. 11,
  * RECONSTRUCTED per model.md 5.4, frequency domain), "iso3095", "cnossos-cast-iron",
  * "cnossos-composite", "cnossos-disc", "cnossos-rail" (wavelength domain), and the CNOSSOS
  * Table G-3 contact filters "cnossos-filter-25kN-920mm", "cnossos-filter-50kN-920mm"
  * (wavelength domain, is_filter = 1). */
-extern const char *const wr_rough_builtin_names[];
+extern WR_API const char *const wr_rough_builtin_names[];
 #define WR_ROUGH_NBUILTIN 11
 
-/* The data directory: data_dir if not NULL/empty, else $WRSIM_DATA, else the compile-time
- * WRSIM_DATA_DIR. Spectrum files live in <dir>/roughness/<name>.csv. Writes the path of the
+/* The data directory: data_dir if not NULL/empty, else $WRSIM_DATA, else the installed
+ * share/wrsim (if it holds roughness/), else the source tree's data/ (compile-time
+ * WRSIM_DATA_DIR). Spectrum files live in <dir>/roughness/<name>.csv. Writes the path of the
  * built-in spectrum name into path (WR_EINVAL for an unknown name or a too-small buffer). */
-int wr_rough_builtin_path(const char *name, const char *data_dir, char *path, size_t path_size,
+WR_API int wr_rough_builtin_path(const char *name, const char *data_dir, char *path, size_t path_size,
                           wr_error *err);
 /* wr_rough_builtin_path + wr_rough_spectrum_load. */
-int wr_rough_spectrum_builtin(const char *name, const char *data_dir, wr_rough_spectrum **out,
+WR_API int wr_rough_spectrum_builtin(const char *name, const char *data_dir, wr_rough_spectrum **out,
                               wr_error *err);
 
 /* ---------------------------------------------------------------------------------------- */
@@ -92,22 +93,22 @@ typedef struct wr_band_spectrum {
  *   linearly in log f.
  * Outside the tabulated range the end level is held (constant extrapolation); the number of
  * bands that needed it goes to *n_extrapolated if not NULL. */
-int wr_rough_to_bands(const wr_rough_spectrum *s, double speed_m_s, double fmin_Hz,
+WR_API int wr_rough_to_bands(const wr_rough_spectrum *s, double speed_m_s, double fmin_Hz,
                       double fmax_Hz, wr_band_spectrum *out, int *n_extrapolated,
                       wr_error *err);
 
 /* Incoherent (energy) sum, band by band: L = 10 log10(10^(La/10) + 10^(Lb/10)) (model.md 5.1).
  * a and b must have the same bands; out may alias a or b. */
-int wr_band_spectrum_energy_sum(const wr_band_spectrum *a, const wr_band_spectrum *b,
+WR_API int wr_band_spectrum_energy_sum(const wr_band_spectrum *a, const wr_band_spectrum *b,
                                 wr_band_spectrum *out, wr_error *err);
 
 /* s->level_dB[b] += d->level_dB[b] (apply a filter converted with wr_rough_to_bands at the
  * same speed); the bands must match. */
-int wr_band_spectrum_add_dB(wr_band_spectrum *s, const wr_band_spectrum *d, wr_error *err);
+WR_API int wr_band_spectrum_add_dB(wr_band_spectrum *s, const wr_band_spectrum *d, wr_error *err);
 
 /* r.m.s. over the bands whose NOMINAL centre lies in [fmin_Hz, fmax_Hz]:
  * r_rms = 1e-6 m * sqrt(sum_b 10^(L_b/10)). WR_EINVAL if no band is selected. */
-int wr_band_spectrum_rms(const wr_band_spectrum *s, double fmin_Hz, double fmax_Hz,
+WR_API int wr_band_spectrum_rms(const wr_band_spectrum *s, double fmin_Hz, double fmax_Hz,
                          double *rms_m, wr_error *err);
 
 /* ---------------------------------------------------------------------------------------- */
@@ -129,8 +130,8 @@ typedef struct wr_synth_params {
     double low_cutoff_Hz; /* Default 50 Hz */
 } wr_synth_params;
 
-void wr_synth_params_default(wr_synth_params *p);
-int wr_synth_params_check(const wr_synth_params *p, wr_error *err);
+WR_API void wr_synth_params_default(wr_synth_params *p);
+WR_API int wr_synth_params_check(const wr_synth_params *p, wr_error *err);
 
 /* A uniformly sampled roughness series. Synthesised series are exactly periodic with period
  * period_s = n dt_s and also carry their lines; loaded series have nlines = 0. */
@@ -156,17 +157,17 @@ typedef struct wr_rough_series {
  *   with lower_b <= f_k < upper_b, phi_k ~ U(-pi, pi), r(t) = sum_k A_k cos(2 pi f_k t + phi_k),
  * evaluated by an inverse real FFT (FFTW c2r, FFTW_ESTIMATE). WR_EINVAL if
  * fs <= 2 f_upper(top band), or a band has no line. */
-int wr_rough_synth(const wr_band_spectrum *spec, const wr_synth_params *p,
+WR_API int wr_rough_synth(const wr_band_spectrum *spec, const wr_synth_params *p,
                    wr_rough_series **out, wr_error *err);
 
 /* Read a CSV "t_s,roughness_m" ('#' comments allowed). Sampling must be uniform: every
  * interval within rel_tol (e.g. 1e-6) of the mean interval; at least 2 samples. */
-int wr_rough_series_load(const char *path, double rel_tol, wr_rough_series **out,
+WR_API int wr_rough_series_load(const char *path, double rel_tol, wr_rough_series **out,
                          wr_error *err);
-void wr_rough_series_destroy(wr_rough_series *s);
+WR_API void wr_rough_series_destroy(wr_rough_series *s);
 
 /* Borrow the series as a simulation input (samples, linear interpolation; periodic flag). */
-void wr_rough_series_input(const wr_rough_series *s, wr_roughness_input *in);
+WR_API void wr_rough_series_input(const wr_rough_series *s, wr_roughness_input *in);
 
 /* ---------------------------------------------------------------------------------------- */
 /* Contact filter (model.md 6; optional, TM 852 applies none)                               */
@@ -180,20 +181,20 @@ typedef struct wr_hertz_patch_params {
     double R_y_m;       /* lateral radius (rail crown). Default 0.30 m */
 } wr_hertz_patch_params;
 
-void wr_hertz_patch_params_default(wr_hertz_patch_params *p);
+WR_API void wr_hertz_patch_params_default(wr_hertz_patch_params *p);
 
 /* Hertz contact patch: c = (3 W R_e / (4 E*))^(1/3), R_e = sqrt(R_x R_y), E* = E/(2(1-nu^2));
  * a = c (R_x/R_y)^(1/3) (longitudinal half-length), b = c^2/a. Any output may be NULL. */
-int wr_hertz_patch(const wr_hertz_patch_params *p, double *a_m, double *b_m, double *c_m,
+WR_API int wr_hertz_patch(const wr_hertz_patch_params *p, double *a_m, double *b_m, double *c_m,
                    wr_error *err);
 
 /* Band-averaged 1-D Hertz filter in dB for the band [lower_Hz, upper_Hz) at speed V:
  *   10 log10( (1/ln(k2/k1)) int_{k1}^{k2} |2 J1(k a)/(k a)|^2 d ln k ),  k = 2 pi f / V. */
-int wr_contact_filter_band_dB(double lower_Hz, double upper_Hz, double speed_m_s,
+WR_API int wr_contact_filter_band_dB(double lower_Hz, double upper_Hz, double speed_m_s,
                               double a_m, double *filter_dB, wr_error *err);
 
 /* Apply the band-averaged 1-D filter to every band of s (in place). */
-int wr_contact_filter_apply(wr_band_spectrum *s, double speed_m_s, double a_m, wr_error *err);
+WR_API int wr_contact_filter_apply(wr_band_spectrum *s, double speed_m_s, double a_m, wr_error *err);
 
 #ifdef __cplusplus
 }

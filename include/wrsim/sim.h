@@ -36,7 +36,7 @@ typedef struct wr_track_ops {
 } wr_track_ops;
 
 /* Track ops over a state-space model; ss must outlive the ops. */
-void wr_track_ops_from_ss(const wr_ss *ss, wr_track_ops *ops);
+WR_API void wr_track_ops_from_ss(const wr_ss *ss, wr_track_ops *ops);
 
 /* Roughness input r(t) in m (positive = dip). */
 typedef double (*wr_roughness_fn)(const void *ctx, double t_s);
@@ -52,7 +52,7 @@ typedef struct wr_roughness_input {
 } wr_roughness_input;
 
 /* r(t) for any input kind; outside a non-periodic series the end value is held. */
-double wr_roughness_eval(const wr_roughness_input *in, double t_s);
+WR_API double wr_roughness_eval(const wr_roughness_input *in, double t_s);
 
 /* Harmonic roughness r = amplitude sin(2 pi f t + phase): ctx for wr_roughness_harmonic. */
 typedef struct wr_harmonic_roughness {
@@ -60,7 +60,7 @@ typedef struct wr_harmonic_roughness {
     double freq_Hz;
     double phase_rad;
 } wr_harmonic_roughness;
-double wr_roughness_harmonic(const void *ctx, double t_s);
+WR_API double wr_roughness_harmonic(const void *ctx, double t_s);
 
 typedef struct wr_sim_params {
     double wheel_mass_kg; /* M_w, TM 852 Table 1: 600 kg */
@@ -68,8 +68,8 @@ typedef struct wr_sim_params {
     double dt_s;          /* fixed RK4 step */
 } wr_sim_params;
 
-void wr_sim_params_default(wr_sim_params *p); /* 600 kg, 25 kN, 0.2 s / 20480 */
-int wr_sim_params_check(const wr_sim_params *p, wr_error *err);
+WR_API void wr_sim_params_default(wr_sim_params *p); /* 600 kg, 25 kN, 0.2 s / 20480 */
+WR_API int wr_sim_params_check(const wr_sim_params *p, wr_error *err);
 
 /* One output sample (after each step, and once at t = 0 after wr_sim_reset()). */
 typedef struct wr_sim_sample {
@@ -98,28 +98,28 @@ typedef struct wr_sim wr_sim;
 
 /* law and track are copied/borrowed: law by value, track ops by value (its self pointer
  * must outlive the simulation); roughness is borrowed. */
-int wr_sim_create(const wr_sim_params *p, const wr_contact *law, const wr_track_ops *track,
+WR_API int wr_sim_create(const wr_sim_params *p, const wr_contact *law, const wr_track_ops *track,
                   const wr_roughness_input *roughness, wr_sim **out, wr_error *err);
-void wr_sim_destroy(wr_sim *sim);
+WR_API void wr_sim_destroy(wr_sim *sim);
 
 /* Set t = 0 and the exact static equilibrium: track state under W (from the track's
  * static solution), x_w = x_r + u0 + r(0), v_w = 0. Also resets the statistics. */
-int wr_sim_reset(wr_sim *sim, wr_error *err);
+WR_API int wr_sim_reset(wr_sim *sim, wr_error *err);
 
 /* Advance nsteps RK4 steps, calling obs (may be NULL) after each. Never allocates. */
-int wr_sim_run(wr_sim *sim, size_t nsteps, wr_sim_observer obs, void *ctx);
+WR_API int wr_sim_run(wr_sim *sim, size_t nsteps, wr_sim_observer obs, void *ctx);
 
 /* Current sample, statistics since the last reset or stats reset. */
-void wr_sim_current(const wr_sim *sim, wr_sim_sample *s);
-void wr_sim_get_stats(const wr_sim *sim, wr_sim_stats *st);
-void wr_sim_reset_stats(wr_sim *sim);
-double wr_sim_time(const wr_sim *sim);
-double wr_sim_static_deflection(const wr_sim *sim); /* u0 (m) */
+WR_API void wr_sim_current(const wr_sim *sim, wr_sim_sample *s);
+WR_API void wr_sim_get_stats(const wr_sim *sim, wr_sim_stats *st);
+WR_API void wr_sim_reset_stats(wr_sim *sim);
+WR_API double wr_sim_time(const wr_sim *sim);
+WR_API double wr_sim_static_deflection(const wr_sim *sim); /* u0 (m) */
 
 /* Full state access: the track state (nstate values) then x_w (m) and v_w (m/s). */
-int wr_sim_nstate(const wr_sim *sim);
-void wr_sim_get_state(const wr_sim *sim, double *x);
-void wr_sim_set_state(wr_sim *sim, double t_s, const double *x);
+WR_API int wr_sim_nstate(const wr_sim *sim);
+WR_API void wr_sim_get_state(const wr_sim *sim, double *x);
+WR_API void wr_sim_set_state(wr_sim *sim, double t_s, const double *x);
 
 #ifdef __cplusplus
 }

@@ -46,42 +46,42 @@ typedef struct wr_analysis_params {
 } wr_analysis_params;
 
 /* nfft and fs given; rectangular window, mean removed, the 21 TM 852 bands (50..5000 Hz). */
-void wr_analysis_params_default(wr_analysis_params *p, size_t nfft, double fs_Hz);
+WR_API void wr_analysis_params_default(wr_analysis_params *p, size_t nfft, double fs_Hz);
 
 typedef struct wr_analysis wr_analysis;
 
-int wr_analysis_create(const wr_analysis_params *p, wr_analysis **out, wr_error *err);
-void wr_analysis_destroy(wr_analysis *a);
+WR_API int wr_analysis_create(const wr_analysis_params *p, wr_analysis **out, wr_error *err);
+WR_API void wr_analysis_destroy(wr_analysis *a);
 
 /* Analyse x[0..n-1]: band_ms[b] receives the band mean-square (units of x squared) for each of
  * the p->nbands bands. Rect: n must equal nfft. Hann: n >= nfft. Never allocates. */
-int wr_analysis_execute(wr_analysis *a, const double *x, size_t n, double *band_ms,
+WR_API int wr_analysis_execute(wr_analysis *a, const double *x, size_t n, double *band_ms,
                         wr_error *err);
 
 /* After execute: the nfft/2 + 1 bin mean-squares (f_k = k fs/nfft), owned by a. */
-const double *wr_analysis_bins(const wr_analysis *a, size_t *nbins);
+WR_API const double *wr_analysis_bins(const wr_analysis *a, size_t *nbins);
 
 /* After execute: Parseval check. *bins_sum = sum of all bin mean-squares; *time_ms = the
  * time-domain mean-square of the analysed (mean-removed, windowed, S2-normalised) data,
  * averaged over segments. The two agree to rounding; for the rectangular window time_ms is
  * the variance of the record (mean removed) or its mean square. */
-void wr_analysis_parseval(const wr_analysis *a, double *bins_sum, double *time_ms);
+WR_API void wr_analysis_parseval(const wr_analysis *a, double *bins_sum, double *time_ms);
 
 /* Number of Welch segments used by the last execute (1 for rect). */
-size_t wr_analysis_segments(const wr_analysis *a);
+WR_API size_t wr_analysis_segments(const wr_analysis *a);
 
 /* Level in dB of a mean-square ms against a reference amplitude ref (e.g. 1 N, 1e-6 m):
  * 10 log10(ms / ref^2); -INFINITY for ms = 0. */
-double wr_level_dB(double ms, double ref);
+WR_API double wr_level_dB(double ms, double ref);
 
 /* A complex frequency response H(f) (e.g. F/R in N/m), called with the user context.
- * (Spelled double _Complex so that this header itself needs no <complex.h>.) */
-typedef double _Complex (*wr_freq_response)(const void *ctx, double f_Hz);
+ * (wr_complex: see wrsim/common.h.) */
+typedef wr_complex (*wr_freq_response)(const void *ctx, double f_Hz);
 
 /* Band mean-squares of a line spectrum passed through H (model.md 8.4, eq. (1) line sums):
  *   ms_b = sum_{k: lower_b <= f_k < upper_b} |H(f_k)|^2 A_k^2 / 2.
  * H may be NULL (H = 1). Lines outside every band are ignored. */
-int wr_lines_band_ms(const double *f_Hz, const double *amp, size_t nlines, wr_freq_response H,
+WR_API int wr_lines_band_ms(const double *f_Hz, const double *amp, size_t nlines, wr_freq_response H,
                      const void *ctx, const wr_band *bands, int nbands, double *band_ms,
                      wr_error *err);
 

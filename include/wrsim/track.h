@@ -26,8 +26,6 @@
 #ifndef WRSIM_TRACK_H
 #define WRSIM_TRACK_H
 
-#include <complex.h>
-
 #include "wrsim/common.h"
 #include "wrsim/lti.h"
 
@@ -50,18 +48,18 @@ typedef struct wr_rail {
 } wr_rail;
 
 /* TM 852 Table 1 rail (UIC60 section, Timoshenko, eta = 0.01). */
-void wr_rail_default(wr_rail *rail);
+WR_API void wr_rail_default(wr_rail *rail);
 
 /* A named section: "TM852" (Table 1), "UIC60", "60E1", "UIC54", "54E1" (case-insensitive).
  * Steel E = 2.1e11 Pa, G = 0.81e11 Pa, rho = 7850 kg/m^3, kappa = 0.4, eta = 0.01 except for
  * "TM852" which has Table 1's G = 0.77e11 Pa. Sources in docs/track.md. */
-int wr_rail_section(const char *name, wr_rail *rail, wr_error *err);
-int wr_rail_check(const wr_rail *rail, wr_error *err);
+WR_API int wr_rail_section(const char *name, wr_rail *rail, wr_error *err);
+WR_API int wr_rail_check(const wr_rail *rail, wr_error *err);
 
 /* Pinned-pinned frequency of the free rail for bay length d_m: the lowest root of
  * rhoA rhoI w^4 - [k^2 (kGA rhoI + EI rhoA) + rhoA kGA] w^2 + EI kGA k^4 = 0, k = pi/d
  * (model.md 3.4; Euler-Bernoulli: w = k^2 sqrt(EI/rhoA)). Lossless moduli. */
-int wr_rail_pinned_pinned_Hz(const wr_rail *rail, double d_m, double *f_Hz, wr_error *err);
+WR_API int wr_rail_pinned_pinned_Hz(const wr_rail *rail, double d_m, double *f_Hz, wr_error *err);
 
 /* Continuous foundation, per metre of rail. layers = 1: pad on a rigid base (only the pad
  * fields are used); layers = 2: pad, sleeper mass, ballast (model.md 2.1). */
@@ -80,17 +78,17 @@ typedef struct wr_support {
     double K_ballast_N_m, eta_ballast, C_ballast_N_s_m;
 } wr_support;
 
-void wr_foundation_default(wr_foundation *fdn); /* Table 1, per metre, two layers */
-void wr_support_default(wr_support *sup);       /* Table 1 x d = 0.6 m, per sleeper */
-int wr_foundation_check(const wr_foundation *fdn, wr_error *err);
-int wr_support_check(const wr_support *sup, wr_error *err);
+WR_API void wr_foundation_default(wr_foundation *fdn); /* Table 1, per metre, two layers */
+WR_API void wr_support_default(wr_support *sup);       /* Table 1 x d = 0.6 m, per sleeper */
+WR_API int wr_foundation_check(const wr_foundation *fdn, wr_error *err);
+WR_API int wr_support_check(const wr_support *sup, wr_error *err);
 /* Per-sleeper values of a per-metre foundation for sleeper spacing d_m (x d). */
-int wr_support_from_foundation(const wr_foundation *fdn, double d_m, wr_support *sup,
+WR_API int wr_support_from_foundation(const wr_foundation *fdn, double d_m, wr_support *sup,
                                wr_error *err);
 
 /* Foundation stiffness per metre s(omega) in N/m^2 and support stiffness K_s(omega) in N/m. */
-double complex wr_foundation_stiffness(const wr_foundation *fdn, double f_Hz);
-double complex wr_support_stiffness(const wr_support *sup, double f_Hz);
+WR_API wr_complex wr_foundation_stiffness(const wr_foundation *fdn, double f_Hz);
+WR_API wr_complex wr_support_stiffness(const wr_support *sup, double f_Hz);
 
 /* ---- continuous support (model.md 2) ---- */
 typedef struct wr_track_continuous {
@@ -98,11 +96,11 @@ typedef struct wr_track_continuous {
     wr_foundation foundation;
 } wr_track_continuous;
 
-void wr_track_continuous_default(wr_track_continuous *tc);
-int wr_track_continuous_check(const wr_track_continuous *tc, wr_error *err);
+WR_API void wr_track_continuous_default(wr_track_continuous *tc);
+WR_API int wr_track_continuous_check(const wr_track_continuous *tc, wr_error *err);
 /* alpha(x) = w(x)/F for a force at 0, response at x_m (point receptance for x_m = 0). */
-int wr_track_continuous_receptance(const wr_track_continuous *tc, double x_m, double f_Hz,
-                                   double complex *alpha_m_N, wr_error *err);
+WR_API int wr_track_continuous_receptance(const wr_track_continuous *tc, double x_m, double f_Hz,
+                                   wr_complex *alpha_m_N, wr_error *err);
 
 /* ---- discrete periodic support, method B (model.md 3.2) ---- */
 typedef struct wr_track_discrete {
@@ -113,12 +111,12 @@ typedef struct wr_track_discrete {
     int max_q_points;     /* cap on trapezoid points over [0, pi/d]; WR_ECONVERGE beyond */
 } wr_track_discrete;
 
-void wr_track_discrete_default(wr_track_discrete *td); /* Table 1, d = 0.6 m, tol 1e-9 */
-int wr_track_discrete_check(const wr_track_discrete *td, wr_error *err);
+WR_API void wr_track_discrete_default(wr_track_discrete *td); /* Table 1, d = 0.6 m, tol 1e-9 */
+WR_API int wr_track_discrete_check(const wr_track_discrete *td, wr_error *err);
 /* Point receptance for a force at x_m (reduced modulo d; 0 = above a sleeper, d/2 =
  * mid-span). q_points (may be NULL) receives the number of trapezoid points used. */
-int wr_track_discrete_receptance(const wr_track_discrete *td, double x_m, double f_Hz,
-                                 double complex *alpha_m_N, int *q_points, wr_error *err);
+WR_API int wr_track_discrete_receptance(const wr_track_discrete *td, double x_m, double f_Hz,
+                                 wr_complex *alpha_m_N, int *q_points, wr_error *err);
 
 /* ---- finite set of supports, method A (model.md 3.1) ---- */
 typedef struct wr_finite_track_params {
@@ -133,13 +131,13 @@ typedef struct wr_finite_track wr_finite_track; /* opaque; holds the work space 
 
 /* Regular layout helper: x_m[i] = (i - n_half) d_m for i = 0..2 n_half (x_m must hold
  * 2 n_half + 1 values). */
-int wr_finite_track_regular(int n_half, double d_m, double *x_m, wr_error *err);
-int wr_finite_track_create(const wr_finite_track_params *p, wr_finite_track **out,
+WR_API int wr_finite_track_regular(int n_half, double d_m, double *x_m, wr_error *err);
+WR_API int wr_finite_track_create(const wr_finite_track_params *p, wr_finite_track **out,
                            wr_error *err);
-void wr_finite_track_destroy(wr_finite_track *ft);
+WR_API void wr_finite_track_destroy(wr_finite_track *ft);
 /* Transfer receptance: response at x_resp_m for a force at x_force_m (equal: point). */
-int wr_finite_track_receptance(wr_finite_track *ft, double x_force_m, double x_resp_m,
-                               double f_Hz, double complex *alpha_m_N, wr_error *err);
+WR_API int wr_finite_track_receptance(wr_finite_track *ft, double x_force_m, double x_resp_m,
+                               double f_Hz, wr_complex *alpha_m_N, wr_error *err);
 
 /* ---- generic model ---- */
 typedef enum wr_track_kind {
@@ -160,35 +158,35 @@ typedef struct wr_track_model {
 
 /* Table 1 defaults for every sub-model, Table 2 for tf; x_m = 0 (discrete: d/2 is set
  * for WR_TRACK_DISCRETE, i.e. mid-span). */
-void wr_track_model_default(wr_track_model *tm, wr_track_kind kind);
-int wr_track_model_check(const wr_track_model *tm, wr_error *err);
-int wr_track_receptance(const wr_track_model *tm, double f_Hz, double complex *alpha_m_N,
+WR_API void wr_track_model_default(wr_track_model *tm, wr_track_kind kind);
+WR_API int wr_track_model_check(const wr_track_model *tm, wr_error *err);
+WR_API int wr_track_receptance(const wr_track_model *tm, double f_Hz, wr_complex *alpha_m_N,
                         wr_error *err);
 
 /* n log-spaced points fmin..fmax (both included, n >= 2) and the receptance there. */
-int wr_track_sample_log(const wr_track_model *tm, double fmin_Hz, double fmax_Hz, int n,
-                        double *f_Hz, double complex *alpha_m_N, wr_error *err);
+WR_API int wr_track_sample_log(const wr_track_model *tm, double fmin_Hz, double fmax_Hz, int n,
+                        double *f_Hz, wr_complex *alpha_m_N, wr_error *err);
 /* Exact 1/3-octave centres from the band nearest fmin to the band nearest fmax; *count
  * receives the number of bands (an error if > max_points). */
-int wr_track_sample_bands(const wr_track_model *tm, double fmin_Hz, double fmax_Hz,
-                          int max_points, double *f_Hz, double complex *alpha_m_N, int *count,
+WR_API int wr_track_sample_bands(const wr_track_model *tm, double fmin_Hz, double fmax_Hz,
+                          int max_points, double *f_Hz, wr_complex *alpha_m_N, int *count,
                           wr_error *err);
 
 /* ---- measured receptance ---- */
 typedef struct wr_receptance {
     int n;
     double *f_Hz;              /* strictly increasing, > 0 */
-    double complex *alpha_m_N;
+    wr_complex *alpha_m_N;
 } wr_receptance;
 
 /* CSV: one header line, then "f_Hz,re_m_N,im_m_N" per line. WR_EIO if unreadable,
  * WR_EFORMAT (with the line number) if empty, non-numeric, non-finite or not strictly
  * increasing in f. The result is owned by the caller: wr_receptance_destroy. */
-int wr_receptance_load_csv(const char *path, wr_receptance **out, wr_error *err);
+WR_API int wr_receptance_load_csv(const char *path, wr_receptance **out, wr_error *err);
 /* Atomic write (temporary file, then rename) of the same format. */
-int wr_receptance_save_csv(const char *path, int n, const double *f_Hz,
-                           const double complex *alpha_m_N, wr_error *err);
-void wr_receptance_destroy(wr_receptance *r);
+WR_API int wr_receptance_save_csv(const char *path, int n, const double *f_Hz,
+                           const wr_complex *alpha_m_N, wr_error *err);
+WR_API void wr_receptance_destroy(wr_receptance *r);
 
 #ifdef __cplusplus
 }

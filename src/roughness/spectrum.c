@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "roughness/csv2.h"
 
@@ -129,6 +130,22 @@ fail:
     return rc;
 }
 
+/* The compiled-in data directory: the installed share/wrsim when it holds roughness/ (an
+ * installed library), else the source tree's data/ (a library used from its build tree). */
+static const char *default_data_dir(void)
+{
+#ifdef WRSIM_INSTALL_DATA_DIR
+    struct stat st;
+    if (stat(WRSIM_INSTALL_DATA_DIR "/roughness", &st) == 0 && S_ISDIR(st.st_mode))
+        return WRSIM_INSTALL_DATA_DIR;
+#endif
+#ifdef WRSIM_DATA_DIR
+    return WRSIM_DATA_DIR;
+#else
+    return NULL;
+#endif
+}
+
 int wr_rough_builtin_path(const char *name, const char *data_dir, char *path, size_t path_size,
                           wr_error *err)
 {
@@ -146,9 +163,7 @@ int wr_rough_builtin_path(const char *name, const char *data_dir, char *path, si
                             name, list);
     }
     const char *dir = data_dir && *data_dir ? data_dir : getenv("WRSIM_DATA");
-#ifdef WRSIM_DATA_DIR
-    if (!dir || !*dir) dir = WRSIM_DATA_DIR;
-#endif
+    if (!dir || !*dir) dir = default_data_dir();
     if (!dir || !*dir)
         return wr_error_set(err, WR_EINVAL,
                             "no data directory for '%s': pass one or set WRSIM_DATA", name);

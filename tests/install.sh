@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# The installed package as a user sees it (issue 10 part 4): configure and build wrsim with an
+# install prefix in a scratch directory, `cmake --install` it, then, outside the source tree,
+# build the examples with pkg-config (shared and static) and with find_package(wrsim), a C++
+# program with g++ -Wall -Wextra -pedantic, and run them. Checks that the installed `wrsim`
+# and the installed library find the installed data without WRSIM_DATA, and that the examples
+# give the numbers the installed CLI gives (same library, two callers).
+# usage: install.sh SOURCE_DIR WORK_DIR
+set -euo pipefail
+src=$1
+work=$2
+prefix=$work/prefix
+mkdir -p "$work"
+unset WRSIM_DATA
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+cmake -S "$src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DWRSIM_BUILD_TESTS=OFF \
+      -DCMAKE_INSTALL_PREFIX="$prefix" >/dev/null
+cmake --build "$work/build" -j2 >/dev/null
+rm -rf "$prefix"
+cmake --install "$work/build" >/dev/null
+libdir=$(ls -d "$prefix"/lib*/pkgconfig | head -1 | xargs dirname)
+for f in bin/wrsim include/wrsim.h include/wrsim/common.h share/wrsim/roughness/iso3095.csv \
+         share/doc/wrsim/LICENSE; do
+  [ -e "$prefix/$f" ] || fail "not installed: $f"
+done
+for f in libwrsim.a libwrsim.so pkgconfig/wrsim.pc cmake/wrsim/wrsimConfig.cmake; do
+  [ -e "$libdir/$f" ] || fail "not installed: $libdir/$f"
+done
+soname=$(objdump -p "$libdir/libwrsim.so" | awk '/SONAME/ {print $2}')
+[ "$soname" = "libwrsim.so.0.1" ] || fail "SONAME '$soname'"
+# Only WR_API symbols are exported: no internal helper (wr_fit_lsq, wr_csv2_*) leaks.
+if nm -D --defined-only "$libdir/libwrsim.so" | awk '{print $3}' | grep -E '^wr_(fit_lsq|csv2_)'; then
+  fail "internal symbols exported"
+fi
+echo "installed into $prefix (SONAME $soname)"
+
+# Outside the source tree.
+ex=$(mktemp -d)
+trap 'rm -rf "$ex"' EXIT
+cp "$src"/examples/*.c "$src"/examples/*.cpp "$src"/examples/CMakeLists.txt "$ex"/
+cd "$ex"
+export PKG_CONFIG_PATH=$libdir/pkgconfig
+export LD_LIBRARY_PATH=$libdir
+[ "$(pkg-config --modversion wrsim)" = "$(sed -n 's/^#define WRSIM_VERSION "\(.*\)"/\1/p' "$prefix/include/wrsim/common.h")" ] \
+  || fail "pkg-config version"
+# shellcheck disable=SC2046
+cc -std=c11 -Wall -Wextra -pedantic -Werror harmonic.c $(pkg-config --cflags --libs wrsim) -lm -o harmonic_pc
+ldd harmonic_pc | grep -q "libwrsim.so.0.1 => $libdir" || fail "harmonic_pc does not use the installed libwrsim.so"
+# shellcheck disable=SC2046
+cc -std=c11 harmonic.c $(pkg-config --cflags wrsim) -Wl,-Bstatic -lwrsim -Wl,-Bdynamic \
+   $(pkg-config --static --libs wrsim) -o harmonic_pc_static
+if ldd harmonic_pc_static | grep -q libwrsim; then fail "harmonic_pc_static links libwrsim.so"; fi
+# shellcheck disable=SC2046
+g++ -std=c++11 -Wall -Wextra -pedantic -Werror cxx_api.cpp $(pkg-config --cflags --libs wrsim) -o cxx_pc
+cmake -S . -B cm -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build cm -j2 >/dev/null
+
+# Same numbers from the installed CLI and from each example build (shared, static, CMake).
+cli=$("$prefix/bin/wrsim" harmonic --freq 180 --json)
+want=$(python3 -c 'import json,sys; print(repr(json.load(sys.stdin)["max_dynamic_force_N"]))' <<<"$cli")
+for prog in ./harmonic_pc ./harmonic_pc_static cm/harmonic cm/harmonic_static; do
+  got=$($prog 180 | awk '$1 == "max_dynamic_force_N" {print $2}')
+  python3 -c "import sys; a, b = float(sys.argv[1]), float(sys.argv[2]); sys.exit(abs(a - b) > 1e-9 * abs(b))" "$got" "$want" \
+    || fail "$prog: max dynamic force $got N, installed wrsim harmonic --json: $want N"
+done
+echo "harmonic: max dynamic force $want N from the CLI and all four example builds"
+
+cm/receptance_fit > fit.txt
+clifit=$("$prefix/bin/wrsim" fit --track continuous --json)
+python3 - "$clifit" <<'PY' || fail "receptance_fit differs from wrsim fit --json"
+import json, sys
+cli = json.loads(sys.argv[1])
+ex = {l.split()[0]: l.split()[1:] for l in open("fit.txt")}
+rms = float(ex["rms_error_dB"][0])
+assert abs(rms - cli["rms_error_dB"]) <= 1e-5, (rms, cli["rms_error_dB"])
+print("receptance_fit: rms error %.6g dB (CLI %.6g dB)" % (rms, cli["rms_error_dB"]))
+PY
+
+# The installed CLI finds the installed data (a built-in spectrum) without WRSIM_DATA; the
+# random example reads an installed spectrum file as a user's measured one.
+"$prefix/bin/wrsim" roughness --spectrum iso3095 --speed 27.78 --bands >/dev/null \
+  || fail "installed wrsim does not find its data"
+spec=$prefix/share/wrsim/roughness/cnossos-disc.csv
+cm/random_measured "$spec" 27.78 > rnd.txt
+clirnd=$("$prefix/bin/wrsim" random --spectrum "$spec" --speed 27.78 --json 2>/dev/null)
+python3 - "$clirnd" <<'PY' || fail "random_measured differs from wrsim random --json"
+import json, sys
+cli = json.loads(sys.argv[1])
+ex = {l.split()[0]: l.split()[1:] for l in open("rnd.txt")}
+d = float(ex["mean_abs_diff_dB"][0])
+assert abs(d - cli["mean_abs_diff_dB"]) <= 1e-9, (d, cli["mean_abs_diff_dB"])
+print("random_measured: mean |diff| %.6g dB (CLI %.6g dB)" % (d, cli["mean_abs_diff_dB"]))
+PY
+for prog in ./cxx_pc cm/cxx_api; do
+  $prog > cxx.txt
+  grep -q "^u0_m 4.14445" cxx.txt || fail "$prog: static deflection"
+  grep -q "^iso3095_path $prefix/share/wrsim/roughness/iso3095.csv$" cxx.txt \
+    || fail "$prog: the installed library does not look in the installed data: $(grep path cxx.txt)"
+done
+echo "install: OK"
