@@ -7,6 +7,8 @@
  * bands f_m = 1000 * 10^(k/10) (model.md 8.1); nominal labels follow IEC 61260 (50, 63, 80,
  * ... 5000). Always compute with the exact values; the nominal value is only a label.
  * A line f belongs to a band when lower <= f < upper.
+ *
+ * Thread safety: every function is pure (no state); call from any thread.
  */
 #ifndef WRSIM_BANDS_H
 #define WRSIM_BANDS_H

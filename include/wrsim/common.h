@@ -11,6 +11,10 @@
  * Errors: every fallible call returns an int status, WR_OK (0) or a negative wr_status.
  * Details (which parameter, its value and unit) go into a caller-owned wr_error, which
  * may be NULL when the caller does not want them. The library never prints, exits or aborts.
+ *
+ * Thread safety: wr_strerror and wr_version return static text; wr_error_set and the checks
+ * write only to the caller's err; wr_set_num_threads/wr_get_num_threads are atomic. All are
+ * safe from any thread (for distinct err structs).
  */
 #ifndef WRSIM_COMMON_H
 #define WRSIM_COMMON_H
@@ -65,6 +69,18 @@ typedef struct wr_error {
     int status;
     char msg[512];
 } wr_error;
+
+/* The library's version at run time (WRSIM_VERSION is the header's); never NULL. */
+WR_API const char *wr_version(void);
+
+/* Threads. The parallel loops (wr_harmonic_sweep, wr_random_realisations, wr_random_study) run
+ * on wr_get_num_threads() OpenMP threads. wr_set_num_threads(n): n >= 1 uses n threads from
+ * the next parallel call on, in every thread of the process; n = 0 restores the default
+ * (OpenMP's: OMP_NUM_THREADS, else one per processor); n < 0 is WR_EINVAL. Results never
+ * depend on the count. Both are thread-safe (an atomic value, the only process-wide state of
+ * the library); the setting does not touch the application's own OpenMP regions. */
+WR_API int wr_set_num_threads(int n, wr_error *err);
+WR_API int wr_get_num_threads(void);
 
 /* Static text for a status code; never NULL. */
 WR_API const char *wr_strerror(int status);

@@ -7,6 +7,9 @@
  *   - Power law:                f = C u^p for u > 0, else 0 (Hertz is p = 3/2).
  *   - Linearised (TM 852 3.1):  f = W + K_t (u - u0), never separates, may go negative.
  * Static deflection u0 = (W/C_H)^(2/3), tangent stiffness K_t = 1.5 C_H u0^(1/2) (eq. 8).
+ *
+ * Thread safety: the constructors write only their output; a built law is read-only to the
+ * force function, so one law may be shared by any number of threads and simulations.
  */
 #ifndef WRSIM_CONTACT_H
 #define WRSIM_CONTACT_H

@@ -12,6 +12,9 @@
  *   rounded flat   z(x) = (d/2) (1 - cos(2 pi (x + l_r/2)/l_r)),  |x| <= l_r/2
  * Loss of contact: the wheel can follow z_c only while V^2/R < W/M_w, i.e. below the critical
  * speed V_c = sqrt(R W / M_w) (W the whole downward load on the wheel, as in eq. 7b).
+ *
+ * Thread safety: all pure except wr_flat_run, which is safe from several threads at once for
+ * distinct results (law, track ops and flat are read-only; obs runs on the calling thread).
  */
 #ifndef WRSIM_DEFECT_H
 #define WRSIM_DEFECT_H

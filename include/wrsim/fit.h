@@ -20,6 +20,9 @@
  * form: e_dB = 20 log10 |H/h|, e_deg = arg(H/h) in degrees; rms and max of |e|, and per
  * 1/3-octave band (the bands whose centres are nearest the first and last points, and every
  * band between; a band without points has npts = 0 and zero errors).
+ *
+ * Thread safety: wr_fit and wr_fit_assess keep no state (work space per call): safe from any
+ * thread for distinct outputs. The JSON save/load are safe for distinct paths.
  */
 #ifndef WRSIM_FIT_H
 #define WRSIM_FIT_H

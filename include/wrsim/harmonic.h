@@ -6,6 +6,11 @@
  *   alpha_W = -1/(M_w omega^2)  (rigid wheel mass), alpha_C = 1/K_t, alpha_R rail receptance.
  * With e^{+i omega t}, downward-positive displacements and R positive for a dip:
  *   X_w = -alpha_W F,  X_r = alpha_R F,  U = alpha_C F = X_w - X_r - R.
+ *
+ * Thread safety: wr_eq1_eval and wr_fig4_amplitude_m are pure. wr_harmonic_run is safe from
+ * several threads for distinct results. wr_harmonic_sweep runs its rows on wr_get_num_threads()
+ * OpenMP threads, so the track ops (deriv/output/equilibrium) and alpha_R it is given are called
+ * concurrently and must be reentrant (the built-in ones are: they only read their self/ctx).
  */
 #ifndef WRSIM_HARMONIC_H
 #define WRSIM_HARMONIC_H

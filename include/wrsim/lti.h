@@ -13,6 +13,9 @@
  *     of A holds -a_j, the superdiagonal ones, B = [b padded with leading zeros], C = e1.
  *   - WR_SS_MODAL: a real block-diagonal (modal) form built from the poles and residues,
  *     better conditioned for orders above 4. Requires distinct poles.
+ *
+ * Thread safety: every function keeps no state; a wr_ss is read-only after wr_ss_from_tf, so
+ * wr_ss_eval and wr_ss_static_state may share one from several threads (destroy it once).
  */
 #ifndef WRSIM_LTI_H
 #define WRSIM_LTI_H

@@ -6,6 +6,11 @@
  *
  * Levels: force band levels L = 10 log10(F_b^2 / (1 N)^2) dB re 1 N of the dynamic force
  * f - W; bands are the 21 TM 852 1/3-octave bands 50..5000 Hz unless stated otherwise.
+ *
+ * Thread safety: wr_random_run is safe from several threads for distinct results (FFTW
+ * planning serialised inside). wr_random_realisations and wr_random_study run on
+ * wr_get_num_threads() OpenMP threads: the track ops and alpha_R are called concurrently and
+ * must be reentrant; progress is called serialised. The other functions are pure.
  */
 #ifndef WRSIM_RANDOM_H
 #define WRSIM_RANDOM_H

@@ -9,6 +9,12 @@
  * Ownership: every object returned through an `out` pointer is owned by the caller and freed
  * by its _destroy function; destroy(NULL) is a no-op. Band spectra (wr_band_spectrum) are plain
  * values with a fixed capacity and need no freeing.
+ *
+ * Thread safety: loading, conversion and synthesis keep no state and are safe from any thread
+ * for distinct outputs. wr_rough_synth plans an FFT: the library serialises its own FFTW planner
+ * calls (OpenMP critical wr_fftw_planner), but an application planning FFTW itself on other
+ * threads at the same time must serialise with it or call fftw_make_planner_thread_safe().
+ * wr_rough_builtin_path reads $WRSIM_DATA: do not setenv() it while other threads call it.
  */
 #ifndef WRSIM_ROUGHNESS_H
 #define WRSIM_ROUGHNESS_H

@@ -9,6 +9,10 @@
  * function or a uniformly sampled series, linearly interpolated between samples. The track
  * is reached only through wr_track_ops, so the integrator does not know which track it drives.
  * Stepping never allocates: all work space is allocated by wr_sim_create().
+ *
+ * Thread safety: a wr_sim is not thread-safe: one simulation per thread. Distinct
+ * simulations may run in parallel and share one contact law and one track ops whose self is
+ * read-only (wr_track_ops_from_ss); the roughness input is borrowed read-only.
  */
 #ifndef WRSIM_SIM_H
 #define WRSIM_SIM_H

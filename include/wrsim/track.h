@@ -22,6 +22,10 @@
  *
  * Per-sleeper values from per-metre values (sleeper spacing d): K = k d, C = c d, M = m d;
  * loss factors are unchanged (wr_support_from_foundation).
+ *
+ * Thread safety: the continuous and discrete receptances, the defaults and checks are pure:
+ * safe from any thread. A wr_finite_track holds its work space: one handle per thread (and so
+ * for a wr_track_model of kind WR_TRACK_FINITE). CSV load/save are safe for distinct paths.
  */
 #ifndef WRSIM_TRACK_H
 #define WRSIM_TRACK_H

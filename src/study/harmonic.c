@@ -301,7 +301,7 @@ int wr_harmonic_sweep(const wr_harmonic_params *base, const double *f_Hz, int nf
         return wr_error_set(err, WR_EINVAL, "sweep: the comparison law must be linear");
     const double K_t = lin->p[1];
     int first_bad = -1;
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(wr_get_num_threads())
     for (int i = 0; i < nf; i++) {
         wr_sweep_row *r = &rows[i];
         wr_error e = {0};

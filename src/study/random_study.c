@@ -131,7 +131,7 @@ int wr_random_realisations(const wr_random_params *p, const wr_contact *law_nl,
         return wr_error_set(err, WR_ENOMEM, "out of memory for %d realisations", nreal);
     }
     int first_bad = -1;
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(wr_get_num_threads())
     for (int j = 0; j < nreal; j++) {
         wr_error e = {0};
         status[j] = one_realisation(p, law_nl, track, spec, synth, synth->seed + (uint32_t)j,
@@ -175,7 +175,7 @@ int wr_random_study(const wr_random_params *p, const wr_contact *law_nl,
         return wr_error_set(err, WR_ENOMEM, "out of memory for %d runs", ntask);
     }
     int first_bad = -1, done = 0;
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(wr_get_num_threads())
     for (int t = 0; t < ntask; t++) {
         int c = t / nreal, j = t % nreal;
         wr_random_params pc = *p;
