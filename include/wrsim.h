@@ -19,5 +19,6 @@
 #include "wrsim/spectrum.h"
 #include "wrsim/defect.h"
 #include "wrsim/random.h"
+#include "wrsim/api.h"
 
 #endif

@@ -3,7 +3,9 @@
 # Idempotent: does nothing when everything is present. Needs root (or sudo) to install.
 set -euo pipefail
 PKGS="build-essential cmake pkg-config libfftw3-dev liblapacke-dev libopenblas-dev \
-libcmocka-dev libinih-dev libcjson-dev libgsl-dev gnuplot-nox fonts-dejavu-core python3"
+libcmocka-dev libinih-dev libcjson-dev libgsl-dev gnuplot-nox fonts-dejavu-core python3 \
+python3-numpy python3-pytest python3-setuptools python3-pip python3-venv"
+# (the last line: the Python package in python/ and its tests, issue 10)
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -48,10 +48,21 @@ target_compile_options(test_cxx_api PRIVATE -Wall -Wextra -pedantic -Werror)
 target_link_libraries(test_cxx_api PRIVATE wrsim)
 add_test(NAME cxx_api COMMAND test_cxx_api)
 set_tests_properties(cxx_api PROPERTIES PASS_REGULAR_EXPRESSION "u0_m 4.14445")
-# Install into a scratch prefix and build/run examples/ against it (not under the sanitizers:
-# it builds its own Release tree).
+# The Python package needs Debian's python3 (python3-numpy, python3-pytest), which may not be
+# the first python3 on PATH.
+find_program(WRSIM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(WRSIM_PYTHON3 python3)
+# Not under the sanitizers: the install test builds its own Release tree, and python3 cannot
+# load an ASan-instrumented libwrsim.so without preloading the runtime.
 if(NOT WRSIM_SANITIZE)
+  # Install into a scratch prefix; build and run examples/ against it; pip-install python/
+  # into a scratch venv and run its tests against the installed library.
   add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install.sh ${CMAKE_SOURCE_DIR}
-                                     ${CMAKE_BINARY_DIR}/install-test)
+                                     ${CMAKE_BINARY_DIR}/install-test ${WRSIM_PYTHON3})
   set_tests_properties(install PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=2")
+  # python/ against the build tree's libwrsim.so and wrsim.
+  add_test(NAME python COMMAND ${WRSIM_PYTHON3} -m pytest -q -p no:cacheprovider
+                               ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(python PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "OMP_NUM_THREADS=2;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;WRSIM_LIBRARY=$<TARGET_FILE:wrsim_shared>;WRSIM_CLI=$<TARGET_FILE:wrsim_cli>;WRSIM_DATA=${CMAKE_SOURCE_DIR}/data")
 endif()

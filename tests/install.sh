@@ -5,10 +5,13 @@
 # program with g++ -Wall -Wextra -pedantic, and run them. Checks that the installed `wrsim`
 # and the installed library find the installed data without WRSIM_DATA, and that the examples
 # give the numbers the installed CLI gives (same library, two callers).
-# usage: install.sh SOURCE_DIR WORK_DIR
+# Then pip-installs python/ offline into a scratch venv and runs its tests against the
+# installed library (found through the loader path) and the installed wrsim.
+# usage: install.sh SOURCE_DIR WORK_DIR [PYTHON3]
 set -euo pipefail
 src=$1
 work=$2
+py=${3:-/usr/bin/python3}
 prefix=$work/prefix
 mkdir -p "$work"
 unset WRSIM_DATA
@@ -98,4 +101,14 @@ for prog in ./cxx_pc cm/cxx_api; do
   grep -q "^iso3095_path $prefix/share/wrsim/roughness/iso3095.csv$" cxx.txt \
     || fail "$prog: the installed library does not look in the installed data: $(grep path cxx.txt)"
 done
+
+# Python: `pip install --no-build-isolation ./python` offline, into a venv that sees Debian's
+# numpy and pytest; the library through LD_LIBRARY_PATH (no WRSIM_LIBRARY).
+"$py" -m venv --system-site-packages --without-pip venv
+venv/bin/python -m pip install -q --no-build-isolation --no-index "$src/python" \
+  || fail "pip install --no-build-isolation ./python"
+cp -r "$src/python/tests" pytests
+(cd pytests && env -u PYTHONPATH -u WRSIM_LIBRARY WRSIM_CLI="$prefix/bin/wrsim" \
+   ../venv/bin/python -m pytest -q -p no:cacheprovider .) || fail "python tests against the installed package"
+venv/bin/python -c "import wrsim; print('python: wrsim', wrsim.library_version(), 'from', wrsim.__file__)"
 echo "install: OK"

@@ -1,0 +1,83 @@
+/*
+ * wrsim/api.h: a flat interface for language bindings (the Python package in python/ calls it
+ * through ctypes). One opaque handle holds a model and study settings given as name = value
+ * pairs, with the names of the CLI's options (`load`, `track`, `pad-stiffness`, `seed`, ...)
+ * and the same defaults (TM 852 Tables 1 and 2); studies return their results as numbers in
+ * the order of a key list and as plain double arrays. A binding therefore mirrors no struct
+ * layout but wr_error, and a field added to a result struct changes nothing here.
+ *
+ * The model is built on first use after a setting changes: the rational track H(s) (Table 2
+ * or track-a/-b for `mdof`; a saved fit FILE.json; the exact continuous or discrete track, or a
+ * measured receptance FILE.csv, fitted over fit-fmin..fit-fmax as the CLI does), its state
+ * space, the Hertz law and its linearisation about W. Eq. (1) uses H(i omega) of that same
+ * rational model, as the CLI does.
+ *
+ * Settings (numbers, SI): load, wheel-mass, hertz-constant, dt, rail-loss-factor, supports,
+ * pad-stiffness, pad-loss-factor, pad-damping, sleeper-mass, ballast-stiffness,
+ * ballast-loss-factor, ballast-damping, sleeper-spacing, fit-num, fit-den, fit-fmin, fit-fmax,
+ * fit-points; harmonic: steps-per-period, tol, t-max; random and roughness: seed, fs, df,
+ * realisations, tol-dB, max-transient-periods, duration.
+ * Text: contact (hertz|linear), track (mdof|continuous|discrete|FILE.json|FILE.csv), rail,
+ * beam (timoshenko|euler), position (midspan|sleeper|metres from a sleeper), fit-method
+ * (invfreqs|vf). Arrays: track-a, track-b. An unknown name or a bad value is WR_EINVAL naming it.
+ *
+ * Thread safety: a handle is not thread-safe (it caches the built model); use one per thread.
+ */
+#ifndef WRSIM_API_H
+#define WRSIM_API_H
+
+#include <stddef.h>
+
+#include "wrsim/common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct wr_api wr_api;
+
+WR_API int wr_api_create(wr_api **out, wr_error *err);
+WR_API void wr_api_destroy(wr_api *a);
+WR_API int wr_api_set(wr_api *a, const char *name, double value, wr_error *err);
+WR_API int wr_api_set_text(wr_api *a, const char *name, const char *value, wr_error *err);
+WR_API int wr_api_set_array(wr_api *a, const char *name, int n, const double *v, wr_error *err);
+
+/* Receptance (m/N) of the handle's track at n frequencies: the exact continuous or discrete
+ * model (at `position`), or H(i omega) of the rational model for mdof/FILE.json.
+ * alpha_re_im receives 2n doubles, re and im interleaved (the layout of wr_complex). */
+WR_API int wr_api_receptance(wr_api *a, int n, const double *f_Hz, double *alpha_re_im,
+                             wr_error *err);
+
+/* One harmonic case (wr_harmonic_run) with roughness amplitude amplitude_m (<= 0 or NAN: the
+ * Fig. 4 amplitude at freq_Hz times amp_scale). values receives wr_api_harmonic_nkeys()
+ * numbers named by wr_api_harmonic_key(i): the keys of `wrsim harmonic --json` (booleans as
+ * 0/1; the harmonics as harmonic_1_N .. harmonic_5_N). A run that reaches no steady state
+ * within t-max is WR_ECONVERGE. */
+WR_API int wr_api_harmonic(wr_api *a, double freq_Hz, double amplitude_m, double amp_scale,
+                           double *values, wr_error *err);
+WR_API int wr_api_harmonic_nkeys(void);
+WR_API const char *wr_api_harmonic_key(int i);
+
+/* A random roughness case (wr_random_run; with realisations N > 1 also the spread over seeds
+ * seed..seed+N-1, as `wrsim random`): spectrum is a built-in name, a CSV path or A+B; speed_m_s
+ * NAN = the file's. values receives wr_api_random_nkeys() numbers named by
+ * wr_api_random_key(i) (the summary keys of `wrsim random --json`; spreads as KEY_mean,
+ * KEY_min, KEY_max, KEY_p05, KEY_p95, NAN for one realisation). bands receives up to max_bands
+ * rows of wr_api_random_ncols() numbers named by wr_api_random_col(j) (f_Hz, f_centre_Hz,
+ * level_nl_dB, ...); *nbands the row count. */
+WR_API int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *values,
+                         double *bands, int max_bands, int *nbands, wr_error *err);
+WR_API int wr_api_random_nkeys(void);
+WR_API const char *wr_api_random_key(int i);
+WR_API int wr_api_random_ncols(void);
+WR_API const char *wr_api_random_col(int j);
+
+/* A synthesised roughness series (wr_rough_synth with the handle's seed, fs, df): n samples
+ * r(i/fs) in m, the periodic series repeated, as `wrsim roughness --duration n/fs`. */
+WR_API int wr_api_roughness(wr_api *a, const char *spectrum, double speed_m_s, size_t n,
+                            double *r_m, wr_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

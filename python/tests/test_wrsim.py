@@ -1,0 +1,135 @@
+"""The Python package against the CLI: the same settings through `wrsim ... --json` (or CSV)
+and through wrsim.* must give the same numbers (both call libwrsim; the CLI links it
+statically, the package loads libwrsim.so). Tolerances: 1e-12 relative where the CLI prints
+17 significant digits (JSON), the printed precision otherwise (CSV %.8e / %.10e).
+Environment: WRSIM_CLI (the wrsim executable; default `wrsim` on PATH) and WRSIM_LIBRARY."""
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import wrsim
+
+CLI = os.environ.get("WRSIM_CLI", "wrsim")
+
+
+def cli(*args):
+    return subprocess.run([CLI, *args], check=True, capture_output=True, text=True).stdout
+
+
+def cli_json(*args):
+    return json.loads(cli(*args, "--json"))
+
+
+def same(a, b, rel):
+    if isinstance(a, dict):
+        assert a.keys() == b.keys()
+        for k in a:
+            same(a[k], b[k], rel)
+    elif isinstance(a, list):
+        assert len(a) == len(b)
+        for x, y in zip(a, b):
+            same(x, y, rel)
+    elif isinstance(a, (bool, str)) or a is None:
+        assert a == b
+    else:
+        assert math.isclose(a, b, rel_tol=rel, abs_tol=1e-300), (a, b)
+
+
+def test_library_version_is_the_package_version():
+    assert wrsim.library_version() == wrsim.__version__
+
+
+def test_harmonic_matches_cli_json_for_table2_track():
+    got = wrsim.harmonic(180.0)
+    want = cli_json("harmonic", "--freq", "180")
+    same(got, want, 1e-12)
+    assert got["max_dynamic_force_N"] > 2.5e4  # Fig. 5 at 180 Hz: above eq. (1)'s 25.0 kN
+
+
+def test_harmonic_matches_cli_json_on_a_fitted_continuous_track_at_3x_roughness():
+    got = wrsim.harmonic(93.7, load_N=50e3, amp_scale=3, track="continuous",
+                         pad_stiffness_N_m2=7.21e8, steps_per_period=256)
+    want = cli_json("harmonic", "--freq", "93.7", "--load", "50000", "--amp-scale", "3",
+                    "--track", "continuous", "--pad-stiffness", "7.21e8",
+                    "--steps-per-period", "256")
+    same(got, want, 1e-12)
+
+
+def test_receptance_matches_cli_csv_continuous_and_discrete():
+    f = np.geomspace(50.0, 5000.0, 7)
+    for track, extra in (("continuous", {}), ("discrete", {"position": "sleeper"})):
+        got = wrsim.receptance(f, track=track, **extra)
+        args = ["receptance", "--track", track, "--fmin", "50", "--fmax", "5000", "--points", "7"]
+        if extra:
+            args += ["--position", "sleeper"]
+        rows = np.loadtxt(cli(*args).splitlines()[1:], delimiter=",")
+        np.testing.assert_allclose(got.real, rows[:, 1], rtol=2e-8, atol=0)
+        np.testing.assert_allclose(got.imag, rows[:, 2], rtol=2e-8, atol=0)
+
+
+def test_receptance_of_mdof_is_its_own_rational_function():
+    # H(s) = (b1 s + b2) / (s^2 + a1 s + a2) set through track_a/track_b, evaluated by numpy.
+    a, b = [412.7, 3.93e7], [2.31e-6, 0.517]
+    f = np.array([3.7, 287.0, 1913.0])
+    s_ = 2j * np.pi * f
+    want = (b[0] * s_ + b[1]) / (s_ ** 2 + a[0] * s_ + a[1])
+    got = wrsim.receptance(f, track="mdof", track_a=a, track_b=b)
+    np.testing.assert_allclose(got, want, rtol=1e-13)
+
+
+def test_random_matches_cli_json_two_realisations():
+    got = wrsim.random(load_N=50e3, spectrum="corrugated", seed=7, realisations=2)
+    want = cli_json("random", "--load", "50000", "--spectrum", "corrugated", "--seed", "7",
+                    "--realisations", "2")
+    bands = got.pop("bands")
+    wbands = want.pop("bands")
+    got["roughness"] = want["roughness"]
+    same(got, want, 1e-12)
+    for j, row in enumerate(wbands):
+        for k, v in row.items():
+            g = bands[k]
+            if isinstance(v, dict):
+                for s, x in v.items():
+                    assert math.isclose(g[s][j], x, rel_tol=1e-12)
+            else:
+                assert math.isclose(g[j], v, rel_tol=1e-12, abs_tol=1e-12)
+
+
+def test_roughness_matches_cli_series():
+    r = wrsim.roughness("iso3095", duration_s=0.01, fs_Hz=102400, seed=11, speed_m_s=30.0)
+    rows = np.loadtxt(cli("roughness", "--spectrum", "iso3095", "--duration", "0.01", "--fs",
+                          "102400", "--seed", "11", "--speed", "30").splitlines()[2:],
+                      delimiter=",")
+    assert r.shape == (1024,)
+    np.testing.assert_allclose(r, rows[:, 1], rtol=1e-9, atol=1e-9 * np.abs(r).max())
+
+
+def test_library_errors_become_exceptions_with_the_message():
+    with pytest.raises(wrsim.WrsimValueError, match="unknown setting 'no-such'"):
+        wrsim.harmonic(100.0, no_such=3)
+    with pytest.raises(wrsim.WrsimValueError, match="freq_Hz = -5"):
+        wrsim.harmonic(-5.0)
+    with pytest.raises(wrsim.WrsimError, match="bumpy"):
+        wrsim.random(spectrum="bumpy")
+    with pytest.raises(wrsim.WrsimValueError, match="-1"):
+        wrsim.set_num_threads(-1)
+
+
+def test_thread_setting_round_trips():
+    wrsim.set_num_threads(1)
+    assert wrsim.get_num_threads() == 1
+    wrsim.set_num_threads(0)
+    assert wrsim.get_num_threads() >= 1
+
+
+def test_missing_library_names_what_was_tried():
+    env = dict(os.environ, WRSIM_LIBRARY="/nonexistent/libwrsim.so")
+    p = subprocess.run([sys.executable, "-c", "import wrsim"], env=env, capture_output=True,
+                       text=True)
+    assert p.returncode != 0
+    assert "/nonexistent/libwrsim.so" in p.stderr and "WRSIM_LIBRARY" in p.stderr

@@ -1,0 +1,281 @@
+"""wrsim: wheel/rail vertical interaction (T.X. Wu and D.J. Thompson, ISVR TM 852, 2000).
+
+Python bindings of libwrsim through ctypes, over its flat binding interface (wrsim/api.h):
+settings by name (the ``wrsim`` CLI's option names; a keyword ``pad_stiffness`` or
+``pad_stiffness_N_m2`` sets ``--pad-stiffness``), results as dicts with the keys of the CLI's
+``--json`` output and numpy arrays. SI units throughout.
+
+The shared library is found through ``WRSIM_LIBRARY`` (the path of ``libwrsim.so``), else the
+standard loader path (an installed prefix known to ldconfig, ``LD_LIBRARY_PATH``).
+Library errors raise :class:`WrsimError` (:class:`WrsimValueError` for a bad parameter) with
+the library's message.
+"""
+import ctypes
+import ctypes.util
+import math
+import os
+import re
+
+import numpy as np
+
+__all__ = ["harmonic", "receptance", "random", "roughness", "set_num_threads",
+           "get_num_threads", "library_version", "WrsimError", "WrsimValueError"]
+__version__ = "0.1.0"
+
+_SONAME = "libwrsim.so.0.1"  # the ABI this package is written for (major.minor while 0.x)
+
+
+class WrsimError(RuntimeError):
+    """A libwrsim call failed; ``status`` is the wr_status code, the message the library's."""
+
+    def __init__(self, status, message):
+        super().__init__(message)
+        self.status = status
+
+
+class WrsimValueError(WrsimError, ValueError):
+    """A parameter was NaN, out of range or inconsistent (WR_EINVAL)."""
+
+
+class _Error(ctypes.Structure):
+    _fields_ = [("status", ctypes.c_int), ("msg", ctypes.c_char * 512)]
+
+
+def _load():
+    tried = []
+    env = os.environ.get("WRSIM_LIBRARY")
+    names = [env] if env else []
+    names += [_SONAME, "libwrsim.so"]
+    found = ctypes.util.find_library("wrsim")
+    if found and found not in names:
+        names.append(found)
+    for name in names:
+        try:
+            lib = ctypes.CDLL(name)
+        except OSError as e:
+            tried.append("%s (%s)" % (name, e))
+            if name == env:
+                break  # an explicit WRSIM_LIBRARY that fails is an error, not a fallback
+            continue
+        return lib
+    raise ImportError("wrsim: cannot load the shared library libwrsim; tried "
+                      + "; ".join(tried)
+                      + ". Install wrsim (make install PREFIX=...), then put PREFIX/lib on the "
+                        "loader path (ldconfig or LD_LIBRARY_PATH) or set WRSIM_LIBRARY to the "
+                        "libwrsim.so file.")
+
+
+_lib = _load()
+_P = ctypes.c_void_p
+_D = ctypes.c_double
+_DP = ctypes.POINTER(ctypes.c_double)
+_EP = ctypes.POINTER(_Error)
+_S = ctypes.c_char_p
+for _name, _res, _args in [
+    ("wr_version", _S, []),
+    ("wr_strerror", _S, [ctypes.c_int]),
+    ("wr_set_num_threads", ctypes.c_int, [ctypes.c_int, _EP]),
+    ("wr_get_num_threads", ctypes.c_int, []),
+    ("wr_api_create", ctypes.c_int, [ctypes.POINTER(_P), _EP]),
+    ("wr_api_destroy", None, [_P]),
+    ("wr_api_set", ctypes.c_int, [_P, _S, _D, _EP]),
+    ("wr_api_set_text", ctypes.c_int, [_P, _S, _S, _EP]),
+    ("wr_api_set_array", ctypes.c_int, [_P, _S, ctypes.c_int, _DP, _EP]),
+    ("wr_api_receptance", ctypes.c_int, [_P, ctypes.c_int, _DP, _DP, _EP]),
+    ("wr_api_harmonic", ctypes.c_int, [_P, _D, _D, _D, _DP, _EP]),
+    ("wr_api_harmonic_nkeys", ctypes.c_int, []),
+    ("wr_api_harmonic_key", _S, [ctypes.c_int]),
+    ("wr_api_random", ctypes.c_int, [_P, _S, _D, _DP, _DP, ctypes.c_int,
+                                     ctypes.POINTER(ctypes.c_int), _EP]),
+    ("wr_api_random_nkeys", ctypes.c_int, []),
+    ("wr_api_random_key", _S, [ctypes.c_int]),
+    ("wr_api_random_ncols", ctypes.c_int, []),
+    ("wr_api_random_col", _S, [ctypes.c_int]),
+    ("wr_api_roughness", ctypes.c_int, [_P, _S, _D, ctypes.c_size_t, _DP, _EP]),
+]:
+    _f = getattr(_lib, _name)
+    _f.restype = _res
+    _f.argtypes = _args
+
+_WR_EINVAL = -1
+
+
+def library_version():
+    """The loaded libwrsim's version (wr_version())."""
+    return _lib.wr_version().decode()
+
+
+def _check(rc, err):
+    if rc != 0:
+        msg = err.msg.decode(errors="replace") or _lib.wr_strerror(rc).decode()
+        raise (WrsimValueError if rc == _WR_EINVAL else WrsimError)(rc, msg)
+
+
+def set_num_threads(n):
+    """Threads of the library's parallel loops (0: OpenMP's default). Process-wide."""
+    err = _Error()
+    _check(_lib.wr_set_num_threads(int(n), ctypes.byref(err)), err)
+
+
+def get_num_threads():
+    return _lib.wr_get_num_threads()
+
+
+def _dptr(a):
+    return a.ctypes.data_as(_DP)
+
+
+_UNIT = re.compile(r"_(N|kg|s|m|Hz|N_m|N_m2|N_s_m2|kg_m|m_s|N_m1p5)$")
+
+
+class _Handle:
+    """A wr_api handle with the given settings (keyword names as the CLI's options)."""
+
+    def __init__(self, settings):
+        self.p = _P()
+        err = _Error()
+        _check(_lib.wr_api_create(ctypes.byref(self.p), ctypes.byref(err)), err)
+        for k, v in settings.items():
+            if v is not None:
+                self.set(k, v)
+
+    def __del__(self):
+        if getattr(self, "p", None):
+            _lib.wr_api_destroy(self.p)
+            self.p = None
+
+    def set(self, key, value):
+        err = _Error()
+        names = [key.replace("_", "-")]
+        bare = _UNIT.sub("", key)
+        if bare != key:
+            names.append(bare.replace("_", "-"))
+        for i, name in enumerate(names):
+            err = _Error()
+            b = name.encode()
+            if isinstance(value, str):
+                rc = _lib.wr_api_set_text(self.p, b, value.encode(), ctypes.byref(err))
+            elif np.ndim(value) == 1:
+                arr = np.ascontiguousarray(value, dtype=float)
+                rc = _lib.wr_api_set_array(self.p, b, len(arr), _dptr(arr), ctypes.byref(err))
+            else:
+                rc = _lib.wr_api_set(self.p, b, float(value), ctypes.byref(err))
+            if rc == 0 or "unknown setting" not in err.msg.decode() or i == len(names) - 1:
+                break
+        _check(rc, err)
+
+
+def _model(load_N, track, contact, kw):
+    s = {"load": load_N, "track": track, "contact": contact}
+    s.update(kw)
+    return _Handle(s)
+
+
+def harmonic(freq_Hz, load_N=25e3, amp_scale=1.0, contact="hertz", track="mdof",
+             amplitude_m=None, **params):
+    """One harmonic roughness case run to periodic steady state (TM 852 section 3).
+
+    Roughness r = R sin(2 pi f t), R = amplitude_m or the Fig. 4 amplitude
+    10 um (1000 Hz / f) x amp_scale. params: any model or harmonic setting (wheel_mass_kg,
+    hertz_constant, dt_s, pad_stiffness, steps_per_period, tol, t_max_s, ...).
+    Returns a dict with the keys of ``wrsim harmonic --json``.
+    """
+    h = _model(load_N, track, contact, params)
+    n = _lib.wr_api_harmonic_nkeys()
+    v = np.empty(n)
+    err = _Error()
+    amp = float(amplitude_m) if amplitude_m is not None else math.nan
+    _check(_lib.wr_api_harmonic(h.p, float(freq_Hz), amp, float(amp_scale), _dptr(v),
+                                ctypes.byref(err)), err)
+    raw = {_lib.wr_api_harmonic_key(i).decode(): float(v[i]) for i in range(n)}
+    out = {"freq_Hz": raw.pop("freq_Hz"), "load_N": raw.pop("load_N"), "contact": contact}
+    harm = [raw.pop("harmonic_%d_N" % k) for k in range(1, 6)]
+    for k in ("steps_per_period", "period_multiple"):
+        raw[k] = int(raw[k])
+    raw["converged"] = bool(raw["converged"])
+    out.update(raw)
+    out["harmonics"] = [{"f_Hz": (k + 1) * out["freq_Hz"], "amplitude_N": a}
+                        for k, a in enumerate(harm)]
+    return out
+
+
+def receptance(f_Hz, track="continuous", position="midspan", **track_params):
+    """Point receptance alpha = w/F (m/N, e^{+i omega t}) of the track at f_Hz.
+
+    track: continuous | discrete | mdof | FILE.json. position (discrete): midspan, sleeper or
+    metres from a sleeper. track_params: rail, beam, supports, pad_stiffness, pad_loss_factor,
+    sleeper_mass, ballast_stiffness, sleeper_spacing, track_a/track_b (mdof), ...
+    Returns a complex numpy array shaped like f_Hz.
+    """
+    f = np.ascontiguousarray(np.atleast_1d(f_Hz), dtype=float)
+    if not isinstance(position, str):
+        position = repr(float(position))
+    h = _Handle(dict(track_params, track=track, position=position))
+    out = np.empty(2 * f.size)
+    err = _Error()
+    _check(_lib.wr_api_receptance(h.p, f.size, _dptr(f), _dptr(out), ctypes.byref(err)), err)
+    alpha = out.view(np.complex128)
+    return alpha.reshape(np.shape(f_Hz)) if np.ndim(f_Hz) else alpha[0]
+
+
+_SPREAD = ("mean", "min", "max", "p05", "p95")
+_INT_KEYS = ("seed", "realisations", "transient_periods", "separations")
+_BOOL_KEYS = ("periodic", "transient_converged")
+
+
+def random(load_N=25e3, spectrum="corrugated", seed=1, realisations=1, speed_m_s=None,
+           track="mdof", **params):
+    """A broadband random roughness case, Hertz vs linearised contact (TM 852 section 4).
+
+    spectrum: a built-in name, a spectrum CSV path or A+B; speed_m_s for wavelength-domain
+    spectra (None: the file's). params: model settings and fs_Hz, df_Hz, duration_s, tol_dB,
+    max_transient_periods. Returns the summary keys of ``wrsim random --json`` (spreads over
+    the realisations as dicts mean/min/max/p05/p95 when realisations > 1) and ``bands``: a
+    dict of numpy arrays (f_Hz, f_centre_Hz, level_nl_dB, level_lin_dB, level_eq1_dB, diff_dB,
+    roughness_level_dB_re_1um and, for several realisations, their *_spread dicts).
+    """
+    h = _model(load_N, track, "hertz", dict(params, seed=seed, realisations=realisations))
+    nk, nc, maxb = _lib.wr_api_random_nkeys(), _lib.wr_api_random_ncols(), 64
+    v = np.empty(nk)
+    b = np.empty((maxb, nc))
+    nb = ctypes.c_int(0)
+    err = _Error()
+    speed = math.nan if speed_m_s is None else float(speed_m_s)
+    _check(_lib.wr_api_random(h.p, spectrum.encode(), speed, _dptr(v), _dptr(b), maxb,
+                              ctypes.byref(nb), ctypes.byref(err)), err)
+    out = {"roughness": spectrum}
+    keys = [_lib.wr_api_random_key(i).decode() for i in range(nk)]
+    for k, x in zip(keys, v):
+        if "_spread_" in k:
+            if realisations > 1:
+                base, stat = k.rsplit("_", 1)
+                out.setdefault(base, {})[stat] = float(x)
+            continue
+        out[k] = int(x) if k in _INT_KEYS else bool(x) if k in _BOOL_KEYS else float(x)
+    bands = {}
+    for j in range(nc):
+        col = _lib.wr_api_random_col(j).decode()
+        data = b[:nb.value, j].copy()
+        if "_spread_" in col:
+            if realisations > 1:
+                base, stat = col.rsplit("_", 1)
+                bands.setdefault(base, {})[stat] = data
+            continue
+        bands[col] = data
+    out["bands"] = bands
+    return out
+
+
+def roughness(spectrum, duration_s=None, fs_Hz=204800.0, seed=1, speed_m_s=None, df_Hz=5.0):
+    """A synthesised roughness series r(i/fs) in m (TM 852 4.1; model.md 8.2), as
+    ``wrsim roughness``: random phases from MT19937(seed), one period 1/df repeated to
+    duration_s (None: one period)."""
+    h = _Handle({"seed": seed, "fs": fs_Hz, "df": df_Hz})
+    # one period, or llround(duration fs) samples as the CLI
+    n = int(round(fs_Hz / df_Hz)) if duration_s is None else max(1, math.floor(duration_s * fs_Hz + 0.5))
+    r = np.empty(n)
+    err = _Error()
+    speed = math.nan if speed_m_s is None else float(speed_m_s)
+    _check(_lib.wr_api_roughness(h.p, spectrum.encode(), speed, n, _dptr(r), ctypes.byref(err)),
+           err)
+    return r
