@@ -77,3 +77,19 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/wrsimConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY ${_wr_compat})
 install(FILES ${CMAKE_BINARY_DIR}/wrsimConfig.cmake ${CMAKE_BINARY_DIR}/wrsimConfigVersion.cmake
         DESTINATION ${WRSIM_CMAKE_DIR})
+
+# Man pages wrsim(1) and wrsim-CMD(1), generated from the built program's --help by help2man
+# (scripts/man.sh), so they cannot drift from the option tables.
+find_program(WRSIM_HELP2MAN help2man)
+if(WRSIM_HELP2MAN)
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/man/wrsim.1
+                     COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/man.sh $<TARGET_FILE:wrsim_cli>
+                             ${CMAKE_BINARY_DIR}/man ${PROJECT_VERSION}
+                     DEPENDS wrsim_cli ${CMAKE_SOURCE_DIR}/scripts/man.sh
+                     COMMENT "Man pages from wrsim --help (help2man)")
+  add_custom_target(wrsim_man ALL DEPENDS ${CMAKE_BINARY_DIR}/man/wrsim.1)
+  install(DIRECTORY ${CMAKE_BINARY_DIR}/man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1
+          FILES_MATCHING PATTERN "*.1" PATTERN "bin" EXCLUDE)
+else()
+  message(WARNING "help2man not found (Debian help2man): no man pages")
+endif()

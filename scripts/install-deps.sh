@@ -4,8 +4,9 @@
 set -euo pipefail
 PKGS="build-essential cmake pkg-config libfftw3-dev liblapacke-dev libopenblas-dev \
 libcmocka-dev libinih-dev libcjson-dev libgsl-dev gnuplot-nox fonts-dejavu-core python3 \
-python3-numpy python3-pytest python3-setuptools python3-pip python3-venv"
-# (the last line: the Python package in python/ and its tests, issue 10)
+python3-numpy python3-pytest python3-setuptools python3-pip python3-venv \
+help2man"
+# (the last two lines, issue 10: the Python package in python/ and its tests; man pages)
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

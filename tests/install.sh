@@ -30,6 +30,14 @@ done
 for f in libwrsim.a libwrsim.so pkgconfig/wrsim.pc cmake/wrsim/wrsimConfig.cmake; do
   [ -e "$libdir/$f" ] || fail "not installed: $libdir/$f"
 done
+# Man pages: wrsim(1) and one per command that `wrsim --help` lists, rendering without errors.
+for c in $("$prefix/bin/wrsim" --help | awk '/^commands:/ {on = 1; next} on && /^$/ {exit} on {print $1}') ""; do
+  page=$prefix/share/man/man1/wrsim${c:+-$c}.1
+  [ -s "$page" ] || fail "no man page $page"
+  errs=$(groff -man -Tutf8 -z "$page" 2>&1 | grep -v "warning" || true)
+  [ -z "$errs" ] || fail "$page: $errs"
+done
+grep -qF 'pad\-stiffness' "$prefix/share/man/man1/wrsim-harmonic.1" || fail "wrsim-harmonic(1) lacks the track options"
 soname=$(objdump -p "$libdir/libwrsim.so" | awk '/SONAME/ {print $2}')
 [ "$soname" = "libwrsim.so.0.1" ] || fail "SONAME '$soname'"
 # Only WR_API symbols are exported: no internal helper (wr_fit_lsq, wr_csv2_*) leaks.
