@@ -130,8 +130,9 @@ int wr_cli_reproduce(int argc, char **argv)
         REPRO_CMD, "[--out DIR] [--quick] [--realisations N] [--seed N] [--figures LIST]",
         "Recomputes every figure and table of Wu & Thompson, ISVR TM 852 (2000) from first\n"
         "principles and writes them to DIR: for each figure its data (figNN*.csv, unit-bearing\n"
-        "headers), an editable gnuplot script (figNN.gp) and the rendered figNN.png and\n"
-        "figNN.svg; table2.csv/.md; report.md and a self-contained report.html with a verdict\n"
+        "headers), an editable gnuplot script (figNN.gp) and the rendered figNN.png,\n"
+        "figNN.svg and figNN.pdf (with gnuplot's pdfcairo); table2.csv/.md; report.md and a\n"
+        "self-contained report.html with a verdict\n"
         "on each of the paper's 17 quantitative claims (model.md section 11); claims.csv and\n"
         "figures.csv. DIR is built as DIR.tmp.XXXXXX and renamed into place only when complete;\n"
         "an existing DIR is replaced only if it is an earlier result set.\n"

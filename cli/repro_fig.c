@@ -2,10 +2,11 @@
  * Figures of `wrsim reproduce`: the registry, the gnuplot scripts and their rendering.
  *
  * Every figure is data (CSV, unit-bearing headers) plus an editable gnuplot script <id>.gp
- * that reads the CSV by a relative name and writes <id>.png and <id>.svg when run in the
- * result directory (`gnuplot <id>.gp`). The script loops over the two formats, so the plot
- * commands are written once; it uses the pngcairo terminal when gnuplot has it and the libgd
- * png terminal otherwise.
+ * that reads the CSV by a relative name and writes <id>.png, <id>.svg and, when gnuplot has
+ * the pdfcairo terminal (Debian's gnuplot-nox does), <id>.pdf when run in the result directory
+ * (`gnuplot <id>.gp`). The script loops over the formats, so the plot commands are written
+ * once; it uses the pngcairo terminal when gnuplot has it and the libgd png terminal otherwise.
+ * The PDF page is the PNG's size at 72 px per inch, so fonts and proportions match.
  *
  * Rendering runs the scripts with the gnuplot found by repro_gp_find() (WRSIM_GNUPLOT, else
  * "gnuplot" on PATH; WRSIM_GNUPLOT=none disables it), a few at a time, each in a child
@@ -76,20 +77,24 @@ FILE *repro_gp_begin(repro_ctx *c, repro_fig *fig)
             "# %s.gp: %s\n"
             "# Written by wrsim %s (`wrsim reproduce`). Edit freely, then render it in this\n"
             "# directory with:   gnuplot %s.gp      (reads the CSV data beside it, writes\n"
-            "# %s.png and %s.svg).\n",
-            fig->id, fig->title, WRSIM_VERSION, fig->id, fig->id, fig->id);
+            "# %s.png, %s.svg and, with the pdfcairo terminal, %s.pdf).\n",
+            fig->id, fig->title, WRSIM_VERSION, fig->id, fig->id, fig->id, fig->id);
     for (int i = 0; i < fig->ncsv; i++) fprintf(gp, "# data: %s\n", fig->csv[i]);
     fprintf(gp,
             "W = %d; H = %d\n"
             "png_term = strstrt(GPVAL_TERMINALS, \"pngcairo\") > 0 ? \"pngcairo\" : \"png\"\n"
-            "do for [fmt in \"png svg\"] {\n"
+            "formats = strstrt(GPVAL_TERMINALS, \"pdfcairo\") > 0 ? \"png svg pdf\" : \"png svg\"\n"
+            "do for [fmt in formats] {\n"
             "if (fmt eq \"png\") {\n"
             "  eval sprintf(\"set terminal %%s size %%d,%%d enhanced font 'DejaVu Sans,10'\", "
             "png_term, W, H)\n"
+            "} else { if (fmt eq \"pdf\") {\n"
+            "  eval sprintf(\"set terminal pdfcairo size %%.4fin,%%.4fin enhanced font "
+            "'DejaVu Sans,10'\", W / 72.0, H / 72.0)\n"
             "} else {\n"
             "  eval sprintf(\"set terminal svg size %%d,%%d enhanced font 'DejaVu Sans,10' "
             "background rgb 'white'\", W, H)\n"
-            "}\n"
+            "} }\n"
             "set output '%s.'.fmt\n"
             "reset\n"
             "set datafile separator ','\n"
@@ -198,6 +203,9 @@ static void check_rendered(repro_ctx *c, repro_fig *f, int status)
     snprintf(name, sizeof name, "%s.svg", f->id);
     size_t slen = 0;
     unsigned char *svg = repro_slurp(c, name, &slen);
+    snprintf(name, sizeof name, "%s.pdf", f->id); /* optional: only with pdfcairo */
+    size_t plen = 0;
+    unsigned char *pdf = repro_slurp(c, name, &plen);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
         snprintf(f->render_msg, sizeof f->render_msg, "gnuplot failed (exit %d): see %s.log",
                  WIFEXITED(status) ? WEXITSTATUS(status) : -1, f->id);
@@ -208,19 +216,23 @@ static void check_rendered(repro_ctx *c, repro_fig *f, int status)
                  w, h, f->width, f->height);
     else if (!svg || slen < 100)
         snprintf(f->render_msg, sizeof f->render_msg, "%s.svg missing or empty", f->id);
+    else if (pdf && (plen < 5 || memcmp(pdf, "%PDF-", 5) != 0))
+        snprintf(f->render_msg, sizeof f->render_msg, "%s.pdf is not a PDF", f->id);
     else
         f->rendered = 1;
     free(png);
     free(svg);
+    free(pdf);
     char log[4200];
     snprintf(log, sizeof log, "%s/%s.log", c->dir, f->id);
     if (f->rendered) {
         unlink(log);
     } else {
         /* a half-rendered figure must not look rendered */
-        for (int k = 0; k < 2; k++) {
+        static const char *const ext[] = {"png", "svg", "pdf"};
+        for (int k = 0; k < 3; k++) {
             char p[4200];
-            snprintf(p, sizeof p, "%s/%s.%s", c->dir, f->id, k ? "svg" : "png");
+            snprintf(p, sizeof p, "%s/%s.%s", c->dir, f->id, ext[k]);
             unlink(p);
         }
     }

@@ -432,8 +432,21 @@ static void fig14(repro_ctx *c, rand_env *e)
         fputc('\n', fp);
     }
     if (repro_close(c, fp)) return;
+    /* one y range for the four panels, so that the spectra compare: the extremes of every
+     * plotted curve, out to whole dB */
+    double lo = 0.0, hi = 0.0;
+    for (int s = 0; s < REPRO_NSPEC; s++)
+        for (int l = 0; l < REPRO_NLOADS; l++)
+            for (int b = 0; b < k0->st.nbands; b++) {
+                double d = e->cases[s][l].st.diff_dB[b].mean;
+                if (isfinite(d)) {
+                    lo = fmin(lo, d);
+                    hi = fmax(hi, d);
+                }
+            }
     FILE *gp = repro_gp_begin(c, fig);
     if (!gp) return;
+    fprintf(gp, "set yrange [%g:%g]\n", floor(lo) - 0.5, ceil(hi) + 0.5);
     fprintf(gp,
             "set multiplot layout 2,2 title 'TM 852 Fig. 14 (wrsim): L_{NL} − L_{L} per band "
             "(RECONSTRUCTED spectra)'\n"
@@ -491,7 +504,15 @@ static void fig15(repro_ctx *c, rand_env *e)
             "set multiplot layout 2,1 title 'TM 852 Fig. 15 (wrsim): RECONSTRUCTED spectra, "
             "W = 10-100 kN'\n"
             "set xlabel 'r.m.s. roughness (≥ 250 Hz) / static contact deflection u_0'\n"
-            "set xrange [0:*]\nset key top left\n"
+            "set xrange [0:*]\nset key top center\n"
+            "# the paper's thresholds: mean |dL| negligible below about 0.35 u0 (15a), loss of\n"
+            "# contact significant only above about 0.5 u0 (15b); TM 852 section 4.2\n"
+            "set arrow 1 from 0.35, graph 0 to 0.35, graph 1 nohead lc rgb '#444444' dt 2 lw 1\n"
+            "set arrow 2 from 0.5, graph 0 to 0.5, graph 1 nohead lc rgb '#444444' dt 4 lw 1\n"
+            "set label 1 '0.35 u_0' at 0.35, graph 0.95 offset 0.5,0 font ',9'\n"
+            "set label 2 '0.5 u_0' at 0.5, graph 0.88 offset 0.5,0 font ',9'\n"
+            "set label 3 'points: mean over %d realisation(s); error bars: min to max' "
+            "at graph 0.99, graph 0.04 right font ',9'\n"
             "names = 'tread-braked intermediate corrugated extreme'\n"
             "pts = '2 1 3 6'\n"
             "set title '(a) mean over the bands of |L_{NL} − L_{L}|'\n"
@@ -506,7 +527,8 @@ static void fig15(repro_ctx *c, rand_env *e)
             "'loss_of_contact_percent')):(sel(s, 'loss_of_contact_min_percent')):(sel(s, "
             "'loss_of_contact_max_percent')) with yerrorbars lt s dt 1 pt (word(pts, s)+0) "
             "ps 1.5 title word(names, s)\n"
-            "unset multiplot\n");
+            "unset multiplot\n",
+            e->nreal);
     repro_gp_end(c, fig, gp);
 }
 

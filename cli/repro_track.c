@@ -151,14 +151,14 @@ static void fig02(repro_ctx *c, track_env *e)
             "set ylabel 'receptance (m/N)'\nset key bottom left\n"
             "plot 'fig02.csv' using 'f_Hz':'continuous_mag_m_N' with lines lt 1 "
             "title 'continuously supported track', \\\n"
-            "     '' using 'f_Hz':'discrete_midspan_mag_m_N' with lines lt 2 "
+            "     '' using 'f_Hz':'discrete_midspan_mag_m_N' with lines lt 2 dt 1 lw 1 "
             "title 'discretely supported, force at mid-span'\n"
             "set title '(b) phase'\nunset logscale y\nset format y '%%g'\n"
             "set ylabel 'phase (degrees)'\nset yrange [-180:0]\nset ytics 45\n"
             "set key bottom left\n"
             "plot 'fig02.csv' using 'f_Hz':'continuous_phase_deg' with lines lt 1 "
             "title 'continuously supported track', \\\n"
-            "     '' using 'f_Hz':'discrete_midspan_phase_deg' with lines lt 2 "
+            "     '' using 'f_Hz':'discrete_midspan_phase_deg' with lines lt 2 dt 1 lw 1 "
             "title 'discretely supported, force at mid-span'\n"
             "unset multiplot\n");
     repro_gp_end(c, fig, gp);

@@ -29,6 +29,12 @@ missing=""
 for f in $FIGS; do for x in csv gp png svg; do [ -s "$T/res/$f.$x" ] || missing="$missing $f.$x"; done; done
 for f in $EXTRA; do [ -s "$T/res/$f" ] || missing="$missing $f"; done
 [ -z "$missing" ] && ok || bad "missing or empty:$missing"
+# PDF beside PNG and SVG when gnuplot has pdfcairo (Debian gnuplot-nox does)
+if gnuplot -e 'print GPVAL_TERMINALS' 2>&1 | grep -qw pdfcairo; then
+  nopdf=""
+  for f in $FIGS; do [ "$(head -c 5 "$T/res/$f.pdf" 2>/dev/null)" = "%PDF-" ] || nopdf="$nopdf $f.pdf"; done
+  [ -z "$nopdf" ] && ok || bad "not a PDF:$nopdf"
+fi
 left=$(ls -a "$T" | grep -E '\.(tmp|old)\.' ; ls "$T/res" | grep -E '\.log$')
 [ -z "$left" ] && ok || bad "left behind: $left"
 
