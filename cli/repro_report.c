@@ -122,6 +122,37 @@ const char *repro_verdict_str(int v)
     return v == REPRO_AGREES ? "agrees" : v == REPRO_DIFFERS ? "differs" : "not computed";
 }
 
+/* The verdict as the reports show it: a verdict resting on the reconstructed Fig. 11 spectra
+ * says so ("differs — reconstructed input"); claims.csv keeps the bare verdict. */
+static void verdict_label(const repro_claim *k, char *buf, size_t n)
+{
+    int judged = k->verdict == REPRO_AGREES || k->verdict == REPRO_DIFFERS;
+    snprintf(buf, n, "%s%s", repro_verdict_str(k->verdict),
+             judged && k->reconstructed ? " — reconstructed input" : "");
+}
+
+/* Links from a claim's place in the paper (e.g. "§3.2, Figs 6-8", "§4.2, Fig. 15a") to the
+ * figures of this run: each number after "Fig" (a range a-b counts every figure in it) whose
+ * figure figNN was made. */
+static void html_fig_links(const repro_ctx *c, FILE *fp, const char *where)
+{
+    const char *p = strstr(where, "Fig");
+    if (!p) return;
+    p += 3;
+    while (*p == 's' || *p == '.' || *p == ' ') p++;
+    char *end = NULL;
+    long a = strtol(p, &end, 10), b = a;
+    if (end == p) return;
+    if (*end == '-') b = strtol(end + 1, NULL, 10);
+    for (long n = a; n <= b && n < a + 20; n++) {
+        char id[16];
+        snprintf(id, sizeof id, "fig%02ld", n);
+        for (int i = 0; i < c->nfigs; i++)
+            if (!strcmp(c->figs[i].id, id) && c->figs[i].computed)
+                fprintf(fp, " <a href=\"#%s\">Fig. %ld</a>", id, n);
+    }
+}
+
 /* The notes cell: the reason plus what the value depends on. */
 static void notes(const repro_claim *k, char *buf, size_t n)
 {
@@ -224,7 +255,9 @@ static void write_md(repro_ctx *c, FILE *fp, const char *when)
         md_cell(fp, k->wrsim[0] ? k->wrsim : "-");
         fputs(" | ", fp);
         md_cell(fp, k->tolerance[0] ? k->tolerance : "-");
-        fprintf(fp, " | %s | ", repro_verdict_str(k->verdict));
+        char vl[96];
+        verdict_label(k, vl, sizeof vl);
+        fprintf(fp, " | %s | ", vl);
         md_cell(fp, nb[0] ? nb : "-");
         fputs(" |\n", fp);
     }
@@ -297,7 +330,15 @@ static void write_html(repro_ctx *c, FILE *fp, const char *when)
               "directory.</p>\n",
               fp);
     }
-    fputs("<h2>Claims (model.md §11)</h2>\n<table>\n<tr><th>id</th><th>claim</th><th>paper</th>"
+    fputs("<nav><h2>Contents</h2>\n<ul>\n<li><a href=\"#claims\">Claims</a></li>\n"
+          "<li><a href=\"#figures\">Figures</a><ul>\n", fp);
+    for (int i = 0; i < c->nfigs; i++) {
+        fprintf(fp, "<li><a href=\"#%s\">", c->figs[i].id);
+        html_text(fp, c->figs[i].title);
+        fputs("</a></li>\n", fp);
+    }
+    fputs("</ul></li>\n<li><a href=\"#run\">Run</a></li>\n</ul></nav>\n", fp);
+    fputs("<h2 id=\"claims\">Claims (model.md §11)</h2>\n<table>\n<tr><th>id</th><th>claim</th><th>paper</th>"
           "<th>wrsim</th><th>tolerance</th><th>verdict</th><th>notes</th></tr>\n",
           fp);
     for (int i = 0; i < REPRO_NCLAIMS; i++) {
@@ -307,24 +348,30 @@ static void write_html(repro_ctx *c, FILE *fp, const char *when)
         const char *cls = k->verdict == REPRO_AGREES    ? "agrees"
                           : k->verdict == REPRO_DIFFERS ? "differs"
                                                         : "none";
-        fprintf(fp, "<tr class=\"%s\"><td>%d</td><td>", cls, k->id);
+        fprintf(fp, "<tr class=\"%s\" id=\"claim%d\"><td>%d</td><td>", cls, k->id, k->id);
         html_text(fp, k->claim);
         fputs(" (", fp);
         html_text(fp, k->where);
-        fputs(")</td><td>", fp);
+        fputs(")", fp);
+        html_fig_links(c, fp, k->where);
+        fputs("</td><td>", fp);
         html_text(fp, k->paper);
         fputs("</td><td>", fp);
         html_text(fp, k->wrsim[0] ? k->wrsim : "-");
         fputs("</td><td>", fp);
         html_text(fp, k->tolerance);
-        fprintf(fp, "</td><td><b>%s</b></td><td>", repro_verdict_str(k->verdict));
+        char vl[96];
+        verdict_label(k, vl, sizeof vl);
+        fputs("</td><td><b>", fp);
+        html_text(fp, vl);
+        fputs("</b></td><td>", fp);
         html_text(fp, nb);
         fputs("</td></tr>\n", fp);
     }
-    fputs("</table>\n<h2>Figures</h2>\n", fp);
+    fputs("</table>\n<h2 id=\"figures\">Figures</h2>\n", fp);
     for (int i = 0; i < c->nfigs; i++) {
         const repro_fig *f = &c->figs[i];
-        fputs("<figure><h3>", fp);
+        fprintf(fp, "<figure id=\"%s\"><h3>", f->id);
         html_text(fp, f->title);
         fputs("</h3>\n", fp);
         if (!f->computed) {
@@ -354,7 +401,7 @@ static void write_html(repro_ctx *c, FILE *fp, const char *when)
         for (int j = 0; j < f->ncsv; j++) fprintf(fp, " <code>%s</code>", f->csv[j]);
         fputs(".</figcaption></figure>\n", fp);
     }
-    fprintf(fp, "<h2>Run</h2>\n<ul>\n<li>wrsim %s; <code>wrsim reproduce --out ", WRSIM_VERSION);
+    fprintf(fp, "<h2 id=\"run\">Run</h2>\n<ul>\n<li>wrsim %s; <code>wrsim reproduce --out ", WRSIM_VERSION);
     html_text(fp, c->out_dir);
     fprintf(fp, "%s --realisations %d --seed %u</code></li>\n<li>random study seeds %u to %u; "
                 "threads %d; wall time %.2f s</li>\n",
