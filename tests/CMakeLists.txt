@@ -48,6 +48,11 @@ target_compile_options(test_cxx_api PRIVATE -Wall -Wextra -pedantic -Werror)
 target_link_libraries(test_cxx_api PRIVATE wrsim)
 add_test(NAME cxx_api COMMAND test_cxx_api)
 set_tests_properties(cxx_api PROPERTIES PASS_REGULAR_EXPRESSION "u0_m 4.14445")
+# Every WR_API declaration exported from libwrsim.so, every public function marked WR_API.
+if(TARGET wrsim_shared)
+  add_test(NAME exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports.sh ${CMAKE_SOURCE_DIR}
+                                     $<TARGET_FILE:wrsim_shared>)
+endif()
 # The Python package needs Debian's python3 (python3-numpy, python3-pytest), which may not be
 # the first python3 on PATH.
 find_program(WRSIM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
