@@ -109,7 +109,12 @@ else:
         cells.append([c.strip().replace("\x00", "|") for c in line.strip("|").split("|")]); i += 1
     if len(cells) != 17: bad.append("report.md table has %d rows" % len(cells))
     for c, r in zip(cells, body):
-        if len(c) != 7 or c[0] != r[0] or c[5] != r[5]: bad.append("md row %s != csv" % c[:1])
+        # report.md adds " — reconstructed input" to a verdict resting on the Fig. 11 spectra
+        v, _, rec = c[5].partition(" — ") if len(c) == 7 else ("", "", "")
+        if len(c) != 7 or c[0] != r[0] or v != r[5] or rec not in ("", "reconstructed input"):
+            bad.append("md row %s != csv" % c[:1])
+        if (int(r[0]) >= 11) != (rec == "reconstructed input"):
+            bad.append("claim %s: reconstructed-input mark %r (claims 11-17 rest on Fig. 11)" % (r[0], rec))
 rep = open(os.path.join(d, "report.md"), encoding="utf-8").read()
 for need in ("wall time", "seeds 1 to 2", "RECONSTRUCTED", "wrsim version"):
     if need not in rep: bad.append("report.md lacks %r" % need)
