@@ -27,9 +27,10 @@ foreach(t ${WRSIM_CLI_TESTS})
   add_test(NAME ${n} COMMAND bash ${t} $<TARGET_FILE:wrsim_cli> ${CMAKE_SOURCE_DIR})
   set_tests_properties(${n} PROPERTIES TIMEOUT 900)
 endforeach()
-# Public headers as C++ (issue 10): every include/wrsim/*.h and wrsim.h compiled alone by the
-# C++ compiler with -Wall -Wextra -pedantic -Werror (part of the build, so a header that is not
-# C++-clean fails it), and a C++ program over the API run as a test.
+# Public headers as C++ (issue 10): the test cxx_headers compiles every include/wrsim/*.h and
+# wrsim.h alone (twice, for the include guard) with the C++ compiler, -Wall -Wextra -pedantic
+# -Werror; it is a test rather than part of the build so that a header that is not yet
+# C++-clean fails a test and not everybody's build. cxx_api runs a C++ program over the API.
 enable_language(CXX)
 file(GLOB WRSIM_PUBLIC_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/include/wrsim/*.h)
 list(APPEND WRSIM_PUBLIC_HEADERS ${CMAKE_SOURCE_DIR}/include/wrsim.h)
@@ -40,12 +41,13 @@ foreach(h ${WRSIM_PUBLIC_HEADERS})
   file(CONFIGURE OUTPUT ${_cpp} CONTENT "#include \"${h}\"\n#include \"${h}\"\n")
   list(APPEND _cxx_sources ${_cpp})
 endforeach()
-add_library(cxx_headers OBJECT ${_cxx_sources})
+add_library(cxx_headers OBJECT EXCLUDE_FROM_ALL ${_cxx_sources})
 target_compile_options(cxx_headers PRIVATE -std=c++11 -Wall -Wextra -pedantic -Werror)
 target_include_directories(cxx_headers PRIVATE ${CMAKE_SOURCE_DIR}/include)
 add_executable(test_cxx_api ${CMAKE_SOURCE_DIR}/examples/cxx_api.cpp)
 target_compile_options(test_cxx_api PRIVATE -Wall -Wextra -pedantic -Werror)
 target_link_libraries(test_cxx_api PRIVATE wrsim)
+add_test(NAME cxx_headers COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target cxx_headers)
 add_test(NAME cxx_api COMMAND test_cxx_api)
 set_tests_properties(cxx_api PROPERTIES PASS_REGULAR_EXPRESSION "u0_m 4.14445")
 # Every WR_API declaration exported from libwrsim.so, every public function marked WR_API.
