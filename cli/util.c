@@ -351,6 +351,17 @@ int wr_out_open(wr_out *o, const char *path, const char *cmd)
         return 0;
     }
     snprintf(o->path, sizeof o->path, "%s", path);
+    /* An existing non-regular file (/dev/null, a FIFO, a terminal) is written directly: renaming
+     * a temporary file over it would replace the device with a regular file (as root, /dev/null
+     * itself). o->tmp = "" marks such a direct write for commit and abort. */
+    struct stat st;
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        if (!(o->fp = fopen(path, "w"))) {
+            wr_cli_error(cmd, "cannot write '%s': %s", path, strerror(errno));
+            return -1;
+        }
+        return 0;
+    }
     snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", path);
     int fd = mkstemp(o->tmp);
     if (fd >= 0) fchmod(fd, 0644);
@@ -369,10 +380,14 @@ int wr_out_open(wr_out *o, const char *path, const char *cmd)
 int wr_out_commit(wr_out *o, const char *cmd)
 {
     if (o->is_stdout) return fflush(stdout) == 0 ? 0 : -1;
-    wr_cli_temp_forget(o->tmp);
+    if (o->tmp[0]) wr_cli_temp_forget(o->tmp);
     int bad = ferror(o->fp);
     if (fclose(o->fp) != 0) bad = 1;
     o->fp = NULL;
+    if (!o->tmp[0]) { /* direct write to a device or FIFO */
+        if (bad) wr_cli_error(cmd, "cannot write '%s': %s", o->path, strerror(errno));
+        return bad ? -1 : 0;
+    }
     if (bad || rename(o->tmp, o->path) != 0) {
         wr_cli_error(cmd, "cannot write '%s': %s", o->path, strerror(errno));
         unlink(o->tmp);
@@ -384,9 +399,10 @@ int wr_out_commit(wr_out *o, const char *cmd)
 void wr_out_abort(wr_out *o)
 {
     if (o->is_stdout || !o->fp) return;
-    wr_cli_temp_forget(o->tmp);
     fclose(o->fp);
     o->fp = NULL;
+    if (!o->tmp[0]) return;
+    wr_cli_temp_forget(o->tmp);
     unlink(o->tmp);
 }
 
