@@ -21,7 +21,12 @@ peak_near "$T/cp" peak 548.8 2 && ok || bad "continuous 549 Hz peak"
 peak_near "$T/dp" peak 525 5 && ok || bad "discrete 525 Hz peak: $(cat "$T/dp")"
 peak_near "$T/dp" peak 1058 10 && ok || bad "discrete pinned-pinned peak"
 "$W" receptance --track discrete --position sleeper --fmin 800 --fmax 1500 --points 300 --peaks --out /dev/null 2>"$T/sp"
-[ -c /dev/null ] && ok || bad "--out /dev/null replaced the device /dev/null with a regular file"
+# an existing FIFO or device (e.g. /dev/null) is written directly, not replaced by a renamed file
+mkfifo "$T/fifo"
+cat "$T/fifo" > "$T/fifo.out" &
+"$W" receptance --track mdof --fmin 100 --fmax 200 --points 3 --out "$T/fifo"
+wait
+[ -p "$T/fifo" ] && [ "$(wc -l < "$T/fifo.out")" -eq 4 ] && ok || bad "--out FIFO: replaced, or not 4 lines written"
 peak_near "$T/sp" minimum 1095 10 && ok || bad "above-sleeper anti-resonance: $(cat "$T/sp")"
 head -1 "$T/c.csv" | grep -qx 'f_Hz,re_m_N,im_m_N,mag_m_N,phase_deg' && ok || bad "receptance header"
 n=$("$W" receptance --track mdof --thirds --fmin 50 --fmax 5000 | wc -l); [ "$n" -eq 22 ] && ok || bad "--thirds rows $n"
