@@ -5,11 +5,13 @@
 #   make bench  build and run the benchmarks
 #   make fuzz   build the libFuzzer targets (clang, ASan+UBSan) and run each FUZZ_SECONDS
 #               (default 60); make fuzz-short runs each 5 s (CI). See fuzz/README.md.
+#   make install PREFIX=/usr/local   build with that prefix and install (cmake --install)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 BUILD ?= build
 RESULTS ?= results
+PREFIX ?= /usr/local
 
-.PHONY: all deps build run test test-sanitize bench clean fuzz fuzz-short fuzz-build
+.PHONY: all deps build run test test-sanitize bench clean install fuzz fuzz-short fuzz-build
 
 all: build
 
@@ -46,6 +48,12 @@ fuzz: fuzz-build
 
 fuzz-short:
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=5
+
+# The prefix is compiled in (the installed data directory), hence the reconfigure.
+install: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=$(PREFIX) >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+	cmake --install $(BUILD)
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-san $(BUILD)-fuzz

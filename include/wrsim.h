@@ -26,5 +26,6 @@
 #include "wrsim/fit_mimo.h"
 #include "wrsim/threshold.h"
 #include "wrsim/moving.h"
+#include "wrsim/api.h"
 
 #endif

@@ -13,6 +13,7 @@ foreach(t ${WRSIM_TESTS})
   add_executable(${n} ${t})
   target_include_directories(${n} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${n} PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+                             WRSIM_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/wrsim"
                              WRSIM_CLI="$<TARGET_FILE:wrsim_cli>" WRSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(${n} PRIVATE wrsim cmocka)
   add_dependencies(${n} wrsim_cli)
@@ -33,4 +34,50 @@ if(WRSIM_MPIEXEC)
   # Open MPI's own allocations live until exit: no leak report for this test's processes
   set_tests_properties(mpi_batch PROPERTIES TIMEOUT 300
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:exitcode=86")
+endif()
+# Public headers as C++ (issue 10): the test cxx_headers compiles every include/wrsim/*.h and
+# wrsim.h alone (twice, for the include guard) with the C++ compiler, -Wall -Wextra -pedantic
+# -Werror; it is a test rather than part of the build so that a header that is not yet
+# C++-clean fails a test and not everybody's build. cxx_api runs a C++ program over the API.
+enable_language(CXX)
+file(GLOB WRSIM_PUBLIC_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/include/wrsim/*.h)
+list(APPEND WRSIM_PUBLIC_HEADERS ${CMAKE_SOURCE_DIR}/include/wrsim.h)
+set(_cxx_sources "")
+foreach(h ${WRSIM_PUBLIC_HEADERS})
+  get_filename_component(n ${h} NAME_WE)
+  set(_cpp ${CMAKE_CURRENT_BINARY_DIR}/cxx_headers/${n}_h.cpp)
+  file(CONFIGURE OUTPUT ${_cpp} CONTENT "#include \"${h}\"\n#include \"${h}\"\n")
+  list(APPEND _cxx_sources ${_cpp})
+endforeach()
+add_library(cxx_headers OBJECT EXCLUDE_FROM_ALL ${_cxx_sources})
+target_compile_options(cxx_headers PRIVATE -std=c++11 -Wall -Wextra -pedantic -Werror)
+target_include_directories(cxx_headers PRIVATE ${CMAKE_SOURCE_DIR}/include)
+add_executable(test_cxx_api ${CMAKE_SOURCE_DIR}/examples/cxx_api.cpp)
+target_compile_options(test_cxx_api PRIVATE -Wall -Wextra -pedantic -Werror)
+target_link_libraries(test_cxx_api PRIVATE wrsim)
+add_test(NAME cxx_headers COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target cxx_headers)
+add_test(NAME cxx_api COMMAND test_cxx_api)
+set_tests_properties(cxx_api PROPERTIES PASS_REGULAR_EXPRESSION "u0_m 4.14445")
+# Every WR_API declaration exported from libwrsim.so, every public function marked WR_API.
+if(TARGET wrsim_shared)
+  add_test(NAME exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports.sh ${CMAKE_SOURCE_DIR}
+                                     $<TARGET_FILE:wrsim_shared>)
+endif()
+# The Python package needs Debian's python3 (python3-numpy, python3-pytest), which may not be
+# the first python3 on PATH.
+find_program(WRSIM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(WRSIM_PYTHON3 python3)
+# Not under the sanitizers: the install test builds its own Release tree, and python3 cannot
+# load an ASan-instrumented libwrsim.so without preloading the runtime.
+if(NOT WRSIM_SANITIZE)
+  # Install into a scratch prefix; build and run examples/ against it; pip-install python/
+  # into a scratch venv and run its tests against the installed library.
+  add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install.sh ${CMAKE_SOURCE_DIR}
+                                     ${CMAKE_BINARY_DIR}/install-test ${WRSIM_PYTHON3})
+  set_tests_properties(install PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=2")
+  # python/ against the build tree's libwrsim.so and wrsim.
+  add_test(NAME python COMMAND ${WRSIM_PYTHON3} -m pytest -q -p no:cacheprovider
+                               ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(python PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "OMP_NUM_THREADS=2;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;WRSIM_LIBRARY=$<TARGET_FILE:wrsim_shared>;WRSIM_CLI=$<TARGET_FILE:wrsim_cli>;WRSIM_DATA=${CMAKE_SOURCE_DIR}/data")
 endif()

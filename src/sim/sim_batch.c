@@ -592,7 +592,7 @@ int wr_sim_batch_run(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observe
     int active = 0;
     for (int b = 0; b < B->nblk; b++)
         if (B->blk[b].smax) B->order[active++] = &B->blk[b];
-    int nthreads = omp_in_parallel() ? 1 : omp_get_max_threads();
+    int nthreads = omp_in_parallel() ? 1 : wr_get_num_threads();
     if (work < MIN_PARALLEL_WORK) nthreads = 1;
     int per = nthreads > 1 ? (active + nthreads - 1) / nthreads : MAX_CHUNK_BLOCKS;
     if (per > MAX_CHUNK_BLOCKS) per = MAX_CHUNK_BLOCKS;

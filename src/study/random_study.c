@@ -178,11 +178,11 @@ int wr_random_realisations(const wr_random_params *p, const wr_contact *law_nl,
      * there are enough realisations (synthesis and analysis run per group); one group: the
      * batch itself spreads its blocks over the threads */
     int first_bad = -1;
-    const int nth = omp_in_parallel() ? 1 : omp_get_max_threads();
+    const int nth = omp_in_parallel() ? 1 : wr_get_num_threads();
     int G = group_size();
     if (nth > 1 && (nreal + nth - 1) / nth < G) G = (nreal + nth - 1) / nth;
     const int ngroup = (nreal + G - 1) / G;
-#pragma omp parallel for schedule(dynamic, 1) if (ngroup > 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nth) if (ngroup > 1)
     for (int g = 0; g < ngroup; g++) {
         wr_error e = {0};
         const int j0 = g * G, m = nreal - j0 < G ? nreal - j0 : G;
@@ -230,7 +230,7 @@ int wr_random_study(const wr_random_params *p, const wr_contact *law_nl,
     /* tasks: groups of up to G realisations of one case, side by side in SIMD lanes */
     int first_bad = -1, done = 0;
     const int G = group_size(), gpc = (nreal + G - 1) / G, ngroup = ncase * gpc;
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(wr_get_num_threads())
     for (int g = 0; g < ngroup; g++) {
         int c = g / gpc, j0 = (g % gpc) * G, m = nreal - j0 < G ? nreal - j0 : G;
         int t0 = c * nreal + j0;
