@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Install the Debian packages wrsim needs to build, test and plot, if any is missing.
 # Idempotent: does nothing when everything is present. Needs root (or sudo) to install.
+# With arguments, installs those packages instead (scripts/install-fuzz-deps.sh uses this).
 set -euo pipefail
 PKGS="build-essential cmake pkg-config libfftw3-dev liblapacke-dev libopenblas-dev \
 libcmocka-dev libinih-dev libcjson-dev libgsl-dev gnuplot-nox fonts-dejavu-core python3 \
@@ -9,6 +10,7 @@ python3-numpy python3-pytest python3-setuptools python3-pip python3-venv \
 help2man"
 # (libcsv .. openmpi-bin: wrsim batch, its case tables, journal CRC and MPI ranks;
 #  python3-* and help2man: the Python package in python/ and its tests; man pages)
+[ $# -gt 0 ] && PKGS="$*"
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -44,13 +44,13 @@ typedef struct wr_mimo_fit_params {
     double vf_tol;/* stop when no pole moves more than this, relative (1e-10) */
 } wr_mimo_fit_params;
 
-void wr_mimo_fit_params_default(wr_mimo_fit_params *p);
+WR_API void wr_mimo_fit_params_default(wr_mimo_fit_params *p);
 
 /* A fitted N-port model; residues r[(p * N + q) * n + j] (m N^-1 s^-1), symmetric in p, q. */
 typedef struct wr_mimo_fit {
     int N, n;
-    double complex poles[WR_MIMO_MAX_POLES]; /* rad/s, every pole (conjugates listed) */
-    double complex *r;                     /* N * N * n */
+    wr_complex poles[WR_MIMO_MAX_POLES]; /* rad/s, every pole (conjugates listed) */
+    wr_complex *r;                     /* N * N * n */
     double rms_dB, max_dB;                 /* over every entry and fit point: 20 log10|H/h| */
     double rms_deg, max_deg;               /* arg(H/h) */
     int iterations;
@@ -58,19 +58,19 @@ typedef struct wr_mimo_fit {
 
 /* Fit K points (f_Hz strictly increasing, > 0) of the N x N matrix h[k * N * N + p * N + q]
  * (entries non-zero and finite; only p <= q is read). The result is owned by the caller. */
-int wr_mimo_fit_create(const wr_mimo_fit_params *prm, int N, int K, const double *f_Hz,
-                       const double complex *h, wr_mimo_fit **out, wr_error *err);
-void wr_mimo_fit_destroy(wr_mimo_fit *m);
+WR_API int wr_mimo_fit_create(const wr_mimo_fit_params *prm, int N, int K, const double *f_Hz,
+                       const wr_complex *h, wr_mimo_fit **out, wr_error *err);
+WR_API void wr_mimo_fit_destroy(wr_mimo_fit *m);
 /* H(i omega), N x N row-major. */
-void wr_mimo_fit_eval(const wr_mimo_fit *m, double omega_rad_s, double complex *H);
+WR_API void wr_mimo_fit_eval(const wr_mimo_fit *m, double omega_rad_s, wr_complex *H);
 /* Error statistics of the model against the points (fills rms/max fields of m). */
-int wr_mimo_fit_assess(wr_mimo_fit *m, int K, const double *f_Hz, const double complex *h,
+WR_API int wr_mimo_fit_assess(wr_mimo_fit *m, int K, const double *f_Hz, const wr_complex *h,
                        wr_error *err);
 
 /* One real state space, n * N states, N inputs, N outputs: for every input port a copy of the
  * real modal blocks of the poles (a pair: [[s, w], [-w, s]], B = [1, 0]), C from the residues
  * (a pair: [2 Re r, 2 Im r]; a real pole: r). Owned by the caller (wr_lss_destroy). */
-int wr_mimo_fit_realise(const wr_mimo_fit *m, wr_lss **out, wr_error *err);
+WR_API int wr_mimo_fit_realise(const wr_mimo_fit *m, wr_lss **out, wr_error *err);
 
 typedef struct wr_passivity_report {
     int passive;          /* 1: G >= 0 at every checked frequency (after enforcement, if any) */
@@ -87,14 +87,14 @@ typedef struct wr_passivity_report {
 
 /* Check G(omega) >= 0 on npts log-spaced frequencies fmin..fmax. Fills passive, n_checked,
  * n_violations, min_eig, f_worst_Hz. */
-int wr_mimo_fit_check_passivity(const wr_mimo_fit *m, double fmin_Hz, double fmax_Hz,
+WR_API int wr_mimo_fit_check_passivity(const wr_mimo_fit *m, double fmin_Hz, double fmax_Hz,
                                 int npts, wr_passivity_report *rep, wr_error *err);
 
 /* Check, and if not passive perturb the residues (the fit points K, f_Hz, h weight the change
  * and give the error report). WR_OK if the model is passive on return, WR_ECONVERGE (refused,
  * model left at its last iterate) otherwise. */
-int wr_mimo_fit_enforce_passivity(wr_mimo_fit *m, int K, const double *f_Hz,
-                                  const double complex *h, double fmin_Hz, double fmax_Hz,
+WR_API int wr_mimo_fit_enforce_passivity(wr_mimo_fit *m, int K, const double *f_Hz,
+                                  const wr_complex *h, double fmin_Hz, double fmax_Hz,
                                   int npts, int max_iter, wr_passivity_report *rep,
                                   wr_error *err);
 

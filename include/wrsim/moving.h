@@ -41,8 +41,8 @@ extern "C" {
  * transfers = 1: h[k * M * M + i * M + j] = alpha(xi_i <- xi_j) (response at xi_i, force at
  * xi_j, both in the same bay; symmetric). Any track model with transfer receptances
  * (continuous: period_m is any length; discrete: period_m should be tm->discrete.d_m). */
-int wr_track_bay_receptances(const wr_track_model *tm, double period_m, int M, int K,
-                             const double *f_Hz, int transfers, double complex *h,
+WR_API int wr_track_bay_receptances(const wr_track_model *tm, double period_m, int M, int K,
+                             const double *f_Hz, int transfers, wr_complex *h,
                              wr_error *err);
 
 /* ---- 2. the linear time-varying track -------------------------------------------------------- */
@@ -55,7 +55,7 @@ typedef struct wr_moving_fit_params {
     int n_freq;      /* fit frequencies including the static anchor (default 60) */
 } wr_moving_fit_params;
 
-void wr_moving_fit_params_default(wr_moving_fit_params *p);
+WR_API void wr_moving_fit_params_default(wr_moving_fit_params *p);
 
 typedef struct wr_moving_track wr_moving_track; /* opaque: poles and residue splines */
 
@@ -66,17 +66,17 @@ typedef struct wr_moving_track wr_moving_track; /* opaque: poles and residue spl
  * xi = period/2 (above and between the sleepers), then the residues at each of the M positions
  * by linear least squares with those poles. The model must be stable (every pole in the open
  * left half-plane, enforced by vector fitting). */
-int wr_moving_track_create(const wr_track_model *tm, double period_m,
+WR_API int wr_moving_track_create(const wr_track_model *tm, double period_m,
                            const wr_moving_fit_params *p, wr_moving_track **out,
                            wr_error *err);
-void wr_moving_track_destroy(wr_moving_track *mt);
-double wr_moving_track_period(const wr_moving_track *mt);
-int wr_moving_track_n_poles(const wr_moving_track *mt); /* every pole (conjugates counted) */
+WR_API void wr_moving_track_destroy(wr_moving_track *mt);
+WR_API double wr_moving_track_period(const wr_moving_track *mt);
+WR_API int wr_moving_track_n_poles(const wr_moving_track *mt); /* every pole (conjugates counted) */
 /* Fit error over the M grid positions and the fit frequencies: rms and max of
  * 20 log10 |alpha_fit / alpha| (dB). */
-void wr_moving_track_fit_error(const wr_moving_track *mt, double *rms_dB, double *max_dB);
+WR_API void wr_moving_track_fit_error(const wr_moving_track *mt, double *rms_dB, double *max_dB);
 /* The fitted (frozen) receptance at position xi_m (any real, reduced mod the period). */
-double complex wr_moving_track_receptance(const wr_moving_track *mt, double xi_m,
+WR_API wr_complex wr_moving_track_receptance(const wr_moving_track *mt, double xi_m,
                                           double omega_rad_s);
 /* Its static value, alpha(xi; 0) = -sum_k r_k(xi) / p_k (m/N). */
 double wr_moving_track_static(const wr_moving_track *mt, double xi_m);
@@ -95,7 +95,7 @@ typedef enum wr_moving_split {
  * x(t) = x0_m + speed_m_s t, xi = x mod period. mt is borrowed (must outlive it). Its static
  * equilibrium and freqresp are those at xi(0) = x0_m: start runs at t0 = 0. */
 #define WR_SUBSYS_TRACK_MOVING 5
-int wr_subsys_track_moving(const wr_moving_track *mt, wr_moving_split split, double x0_m,
+WR_API int wr_subsys_track_moving(const wr_moving_track *mt, wr_moving_split split, double x0_m,
                            double speed_m_s, wr_subsys *out, wr_error *err);
 
 /* ---- 3. the moving Green's function (second method) ----------------------------------------- */
@@ -107,7 +107,7 @@ typedef struct wr_moving_green_params {
     int n_fft;       /* inverse FFT length N (even); the first N/2 samples are kept (512) */
 } wr_moving_green_params;
 
-void wr_moving_green_params_default(wr_moving_green_params *p);
+WR_API void wr_moving_green_params_default(wr_moving_green_params *p);
 
 typedef struct wr_moving_green wr_moving_green; /* opaque: the impulse-response table */
 
@@ -115,10 +115,10 @@ typedef struct wr_moving_green wr_moving_green; /* opaque: the impulse-response 
  * impulse at xi_j, by inverse FFT of the exact transfer receptance wr_track_transfer at
  * f_k = k/(N dt), k = 1..N/2 (k = 0: the real part at f_1; the hysteretic model has no real
  * static value). Cost: Mg n_dist (N/2) transfer receptances. */
-int wr_moving_green_create(const wr_track_model *tm, double period_m,
+WR_API int wr_moving_green_create(const wr_track_model *tm, double period_m,
                            const wr_moving_green_params *p, wr_moving_green **out,
                            wr_error *err);
-void wr_moving_green_destroy(wr_moving_green *g);
+WR_API void wr_moving_green_destroy(wr_moving_green *g);
 
 /* A rigid wheel (mass_kg, load_N) on the moving contact x(t) = x0_m + V t, by direct
  * convolution: y(t_n) = dt sum_{i >= 1} g(i dt; x(t_n) <- x(t_{n-i})) f_{n-i} (g(0) = 0, so y_n
@@ -126,7 +126,7 @@ void wr_moving_green_destroy(wr_moving_green *g);
  * in the table (linear in distance, periodic Catmull-Rom cubic in xi); f_n = law(x_w - y_n -
  * r(t_n)); wheel by symplectic Euler. Before t = 0 the wheel is taken to have rolled at V with
  * f = W. f_N[0..n) receives f at t = (i + 1) dt. Needs V (N/2) dt <= (n_dist - 1) delta. */
-int wr_moving_green_run(const wr_moving_green *g, const wr_contact *law, double mass_kg,
+WR_API int wr_moving_green_run(const wr_moving_green *g, const wr_contact *law, double mass_kg,
                         double load_N, const wr_roughness_input *rough, double x0_m,
                         double speed_m_s, size_t n, double *f_N, wr_error *err);
 
@@ -143,7 +143,7 @@ typedef struct wr_harmonic_amplitude {
  * over the largest whole number of passing periods that ends at the last sample and starts
  * after t_skip_s (the start-up transient); amplitude_N = sqrt(a_h^2 + b_h^2). Needs at least one
  * whole period after t_skip_s. */
-int wr_sleeper_passing(const double *f_N, size_t n, double dt_s, double speed_m_s, double d_m,
+WR_API int wr_sleeper_passing(const double *f_N, size_t n, double dt_s, double speed_m_s, double d_m,
                        double t_skip_s, int n_harm, double *sleeper_passing_Hz,
                        wr_harmonic_amplitude *harm, wr_error *err);
 

@@ -85,18 +85,18 @@ typedef struct wr_cnossos_row {
 } wr_cnossos_row;
 
 /* The file name of a table (e.g. "wheel_roughness.csv"); NULL for an invalid table. */
-const char *wr_cnossos_table_file(int table);
+WR_API const char *wr_cnossos_table_file(int table);
 /* Is the table indexed by wavelength (1) or frequency (0)? */
-int wr_cnossos_table_is_wavelength(int table);
+WR_API int wr_cnossos_table_is_wavelength(int table);
 
 /* Exact band centres: lambda_i = 10^((33 - i)/10) mm (i = 0 .. 34; label 2000 mm .. 0.8 mm) and
  * f_j = 10^((17 + j)/10) Hz (j = 0 .. 23; label 50 Hz .. 10 kHz). Nominal labels alongside. */
-double wr_cnossos_lambda_m(int i);
-double wr_cnossos_lambda_nominal_mm(int i);
-double wr_cnossos_freq_Hz(int j);
-double wr_cnossos_freq_nominal_Hz(int j);
+WR_API double wr_cnossos_lambda_m(int i);
+WR_API double wr_cnossos_lambda_nominal_mm(int i);
+WR_API double wr_cnossos_freq_Hz(int j);
+WR_API double wr_cnossos_freq_nominal_Hz(int j);
 /* The 24 frequency bands as wr_band (k = -13 .. 10, 3 per octave). */
-void wr_cnossos_bands(wr_band bands[WR_CNOSSOS_NFREQ]);
+WR_API void wr_cnossos_bands(wr_band bands[WR_CNOSSOS_NFREQ]);
 
 /* Load one row. spec: "cnossos:<id>" (the shipped table in <data_dir>/cnossos-eu/, data_dir as
  * wr_rough_builtin_path: explicit, else $WRSIM_DATA, else the compile-time directory), or a
@@ -105,13 +105,13 @@ void wr_cnossos_bands(wr_band bands[WR_CNOSSOS_NFREQ]);
  * in order. A row with fewer values than the table has (e.g. the shipped "empty" rows 0 of the
  * rail and impact tables) is refused, as is a non-numeric value. Errors: WR_EINVAL (bad spec,
  * unknown id), WR_EIO (cannot open), WR_EFORMAT (header or value), with the file and line. */
-int wr_cnossos_row_load(int table, const char *spec, const char *data_dir, wr_cnossos_row *row,
+WR_API int wr_cnossos_row_load(int table, const char *spec, const char *data_dir, wr_cnossos_row *row,
                         wr_error *err);
 
 /* Write a header and one row in the layout of the row's table (impact rows: id, Description,
  * JoinDensity, JoinDensityDescription, Reference, RoughnessCode, lambda_...). Values with %.2f.
  * WR_EIO if a write fails. */
-int wr_cnossos_row_write(FILE *fp, const wr_cnossos_row *row, const char *reference,
+WR_API int wr_cnossos_row_write(FILE *fp, const wr_cnossos_row *row, const char *reference,
                          wr_error *err);
 
 /* ---- wavelength -> frequency, A-weighting ------------------------------------------------ */
@@ -128,19 +128,19 @@ typedef enum wr_cnossos_interp {
 /* Levels per wavelength band (35, dB) to the 24 frequency bands at speed_m_s. Frequencies beyond
  * the images of the table (f < v/2 m or f > v/0.8 mm) take the end value (held); their count
  * goes to *n_held (may be NULL). */
-int wr_cnossos_lambda_to_freq(const double level_lambda_dB[WR_CNOSSOS_NLAMBDA], double speed_m_s,
+WR_API int wr_cnossos_lambda_to_freq(const double level_lambda_dB[WR_CNOSSOS_NLAMBDA], double speed_m_s,
                               int interp, double level_f_dB[WR_CNOSSOS_NFREQ], int *n_held,
                               wr_error *err);
 
 /* IEC 61672-1:2013 A-weighting at the nominal 1/3-octave centre, rounded to 0.1 dB as tabulated
  * (the values the Directive uses), for nominal_Hz in 10 Hz .. 20 kHz; NAN otherwise. */
-double wr_noise_a_weighting_dB(double nominal_Hz);
+WR_API double wr_noise_a_weighting_dB(double nominal_Hz);
 /* The analytic IEC 61672-1 A-weighting A(f) (normalised to 0 dB at 1 kHz), unrounded. */
-double wr_noise_a_weighting_exact_dB(double f_Hz);
+WR_API double wr_noise_a_weighting_exact_dB(double f_Hz);
 /* 10 lg sum_j 10^((L_j + A_j)/10) over the n bands with nominal centres nominal_Hz. */
-double wr_noise_total_dBA(const double *level_dB, const double *nominal_Hz, int n);
+WR_API double wr_noise_total_dBA(const double *level_dB, const double *nominal_Hz, int n);
 /* 10 lg sum 10^(L/10) (energy sum of n levels; -INFINITY for n = 0). */
-double wr_noise_energy_sum_dB(const double *level_dB, int n);
+WR_API double wr_noise_energy_sum_dB(const double *level_dB, int n);
 
 /* ---- CNOSSOS-EU emission ----------------------------------------------------------------- */
 
@@ -165,7 +165,7 @@ typedef struct wr_cnossos_input {
 } wr_cnossos_input;
 
 /* speed 80 km/h, 4 axles, every table NULL, no flow, energy interpolation. */
-void wr_cnossos_input_default(wr_cnossos_input *in);
+WR_API void wr_cnossos_input_default(wr_cnossos_input *in);
 
 typedef struct wr_cnossos_result {
     double speed_m_s;
@@ -187,7 +187,7 @@ typedef struct wr_cnossos_result {
 
 /* The Directive's rolling (and impact, superstructure, bridge) noise source, per vehicle
  * (formulas at the top of this header). WR_EINVAL naming the missing or wrong input. */
-int wr_cnossos_emission(const wr_cnossos_input *in, wr_cnossos_result *res, wr_error *err);
+WR_API int wr_cnossos_emission(const wr_cnossos_input *in, wr_cnossos_result *res, wr_error *err);
 
 /* ---- wrsim's non-linear correction -------------------------------------------------------- */
 
@@ -204,7 +204,7 @@ typedef struct wr_noise_nl_params {
                                  this means nearly linear (0.35) */
 } wr_noise_nl_params;
 
-void wr_noise_nl_params_default(wr_noise_nl_params *p);
+WR_API void wr_noise_nl_params_default(wr_noise_nl_params *p);
 
 typedef struct wr_noise_nl_result {
     double f_nominal_Hz[WR_CNOSSOS_NFREQ];
@@ -230,7 +230,7 @@ typedef struct wr_noise_nl_result {
 /* roughness_dB: L_R,j in the 24 CNOSSOS bands (e.g. wr_cnossos_result.roughness_total_dB).
  * law_nl: the separating contact law; track: the time-domain track; alpha_R: its receptance for
  * eq. (1) (may be NULL). Runs wr_random_realisations (parallel, deterministic). */
-int wr_noise_nl_correction(const wr_noise_nl_params *p, const wr_contact *law_nl,
+WR_API int wr_noise_nl_correction(const wr_noise_nl_params *p, const wr_contact *law_nl,
                            const wr_track_ops *track, const double roughness_dB[WR_CNOSSOS_NFREQ],
                            wr_receptance_fn alpha_R, const void *alpha_ctx,
                            wr_noise_nl_result *res, wr_error *err);
@@ -271,14 +271,14 @@ typedef struct wr_impact {
 
 /* new 50 mm flat, R = 0.46 m, 2 mm step down with 5 mm gap, 1 mm x 0.6 m dip, 20 m/s, 1 per
  * 100 m. */
-void wr_impact_default(wr_impact *imp);
-int wr_impact_check(const wr_impact *imp, wr_error *err);
+WR_API void wr_impact_default(wr_impact *imp);
+WR_API int wr_impact_check(const wr_impact *imp, wr_error *err);
 
-double wr_joint_profile_m(const wr_joint *j, double x_m);
-double wr_dip_profile_m(const wr_dip *d, double x_m);
+WR_API double wr_joint_profile_m(const wr_joint *j, double x_m);
+WR_API double wr_dip_profile_m(const wr_dip *d, double x_m);
 /* The input z(x) of the impact at rolling distance x from its start (flats: from the flat's
  * centre), one passage (no repetition). */
-double wr_impact_profile_m(const wr_impact *imp, double x_m);
+WR_API double wr_impact_profile_m(const wr_impact *imp, double x_m);
 
 typedef struct wr_impact_params {
     wr_sim_params sim;   /* wheel mass, load; sim.dt_s is the largest step */
@@ -290,7 +290,7 @@ typedef struct wr_impact_params {
     double fmax_Hz;      /* top frequency band computed (nominal, default 10 kHz) */
 } wr_impact_params;
 
-void wr_impact_params_default(wr_impact_params *p); /* 600 kg, 25 kN, dt 0.2 s/20480 */
+WR_API void wr_impact_params_default(wr_impact_params *p); /* 600 kg, 25 kN, dt 0.2 s/20480 */
 
 typedef struct wr_impact_result {
     double speed_m_s, load_N;
@@ -321,13 +321,13 @@ typedef struct wr_impact_result {
  * gets the simulated (point-contact) force back. The step is the smaller of p->sim.dt_s and the
  * time to roll 1/200 of the impact's length scale (flat length, sqrt(2 R |h|) + g, dip length).
  * Allocates its buffers; WR_ENOMEM if that fails. */
-int wr_impact_run(const wr_impact_params *p, const wr_impact *imp, const wr_contact *law,
+WR_API int wr_impact_run(const wr_impact_params *p, const wr_impact *imp, const wr_contact *law,
                   const wr_track_ops *track, wr_receptance_fn alpha_R, const void *alpha_ctx,
                   const double *contact_filter_dB, wr_impact_result *res, wr_error *err);
 
 /* The result as an impact-roughness row (table WR_CNOSSOS_IMPACT_ROUGHNESS): the wavelength
  * values, JoinDensity = density_per_100m, the description given. */
-void wr_impact_to_cnossos_row(const wr_impact_result *r, int id, const char *description,
+WR_API void wr_impact_to_cnossos_row(const wr_impact_result *r, int id, const char *description,
                               wr_cnossos_row *row);
 
 #ifdef __cplusplus

@@ -124,7 +124,7 @@ WR_API int wr_random_run(const wr_random_params *p, const wr_contact *law_nl,
  * by the batched SIMD kernel (wrsim/sim_batch.h). res[i] and status[i] are exactly what
  * wr_random_run(p[i], ...) returns (bit for bit: tested). Returns WR_OK or the status of the
  * first failing run (its details in err); every run is attempted. */
-int wr_random_run_many(const wr_random_params *const *p, const wr_contact *law_nl,
+WR_API int wr_random_run_many(const wr_random_params *const *p, const wr_contact *law_nl,
                        const wr_track_ops *track, const wr_rough_series *const *rough, int m,
                        wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_result *res,
                        int *status, wr_error *err);

@@ -120,7 +120,7 @@ WR_API int wr_sim_run(wr_sim *sim, size_t nsteps, wr_sim_observer obs, void *ctx
 
 /* Details of the failure of the last wr_sim_run() (copied into err, which may be NULL);
  * returns its status, WR_OK if the runs since the last reset succeeded. */
-int wr_sim_error(const wr_sim *sim, wr_error *err);
+WR_API int wr_sim_error(const wr_sim *sim, wr_error *err);
 
 /* Current sample, statistics since the last reset or stats reset. */
 WR_API void wr_sim_current(const wr_sim *sim, wr_sim_sample *s);

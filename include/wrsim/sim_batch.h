@@ -59,21 +59,21 @@ typedef enum wr_simd_isa {
 } wr_simd_isa;
 
 /* The widest instruction set the CPU has (wr_sim_batch_create() may use a narrower one). */
-wr_simd_isa wr_simd_isa_best(void);
+WR_API wr_simd_isa wr_simd_isa_best(void);
 /* "avx512", "avx2" or "generic". */
-const char *wr_simd_isa_name(wr_simd_isa isa);
+WR_API const char *wr_simd_isa_name(wr_simd_isa isa);
 
 /* Borrow sims[0..n-1] (n >= 1, distinct handles; they must outlive the batch and must not be
  * run elsewhere while a batch run is in progress). Allocates all work space. */
-int wr_sim_batch_create(wr_sim *const *sims, int n, wr_sim_batch **out, wr_error *err);
-void wr_sim_batch_destroy(wr_sim_batch *b); /* NULL: no-op; the sims are not destroyed */
+WR_API int wr_sim_batch_create(wr_sim *const *sims, int n, wr_sim_batch **out, wr_error *err);
+WR_API void wr_sim_batch_destroy(wr_sim_batch *b); /* NULL: no-op; the sims are not destroyed */
 
 /* Advance lane i by nsteps[i] RK4 steps (0: leave it alone). obs and obs_ctx may be NULL (no
  * observers) or arrays of n entries (a NULL entry: that lane is not observed). A lane whose
  * observer returns non-zero stops after that step; the others go on. lane_status (may be
  * NULL): n statuses, WR_OK or WR_ESTOP. Returns WR_OK, or WR_ESTOP if any lane stopped.
  * Never allocates. */
-int wr_sim_batch_run(wr_sim_batch *b, const size_t *nsteps, const wr_sim_observer *obs,
+WR_API int wr_sim_batch_run(wr_sim_batch *b, const size_t *nsteps, const wr_sim_observer *obs,
                      void *const *obs_ctx, int *lane_status);
 
 /* Record lane's force (N) and roughness (m) at every step end of the following runs into
@@ -81,14 +81,14 @@ int wr_sim_batch_run(wr_sim_batch *b, const size_t *nsteps, const wr_sim_observe
  * call per step (the buffers are borrowed; both NULL: stop recording). A lane whose record
  * holds n values stops at its next step, as if its observer had returned non-zero (WR_ESTOP).
  * A lane may have a record and an observer. */
-int wr_sim_batch_record(wr_sim_batch *b, int lane, double *force_N, double *roughness_m,
+WR_API int wr_sim_batch_record(wr_sim_batch *b, int lane, double *force_N, double *roughness_m,
                         size_t n, wr_error *err);
 /* Values recorded for lane since its wr_sim_batch_record() call. */
-size_t wr_sim_batch_recorded(const wr_sim_batch *b, int lane);
+WR_API size_t wr_sim_batch_recorded(const wr_sim_batch *b, int lane);
 
 /* Lanes: total, and how many run in vector blocks (the rest use the scalar kernel). */
-int wr_sim_batch_lanes(const wr_sim_batch *b, int *vector_lanes);
-wr_simd_isa wr_sim_batch_isa(const wr_sim_batch *b);
+WR_API int wr_sim_batch_lanes(const wr_sim_batch *b, int *vector_lanes);
+WR_API wr_simd_isa wr_sim_batch_isa(const wr_sim_batch *b);
 
 #ifdef __cplusplus
 }

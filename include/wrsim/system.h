@@ -58,7 +58,7 @@ typedef struct wr_subsys_ops {
     /* grounded: static state under u (y_target ignored); floating: also outputs = y_target */
     int (*equilibrium)(const void *self, const double *u, const double *y_target, double *x,
                        wr_error *err);
-    int (*freqresp)(const void *self, double omega_rad_s, double complex *H, wr_error *err);
+    int (*freqresp)(const void *self, double omega_rad_s, wr_complex *H, wr_error *err);
     /* floating only: the port forces holding the constant loads (a wheel carrying W: -W) */
     void (*static_port_forces)(const void *self, double *u);
     void (*destroy)(void *self);
@@ -79,11 +79,11 @@ typedef struct wr_subsys {
 } wr_subsys;
 
 /* Frees s->self (through ops->destroy) and clears *s; NULL or an empty subsystem: no-op. */
-void wr_subsys_destroy(wr_subsys *s);
+WR_API void wr_subsys_destroy(wr_subsys *s);
 
 /* SISO track over a wr_ss (borrowed, must outlive the subsystem). Its derivative is the one
  * wr_track_ops_from_ss gives wr_sim, so the arithmetic is the same. */
-int wr_subsys_track_ss(const wr_ss *ss, wr_subsys *out, wr_error *err);
+WR_API int wr_subsys_track_ss(const wr_ss *ss, wr_subsys *out, wr_error *err);
 
 /* Dense real MIMO state space x' = A x + B u, y = C x: n states, p ports. Row-major, owned. */
 typedef struct wr_lss {
@@ -94,19 +94,19 @@ typedef struct wr_lss {
 } wr_lss;
 
 /* Allocate a zeroed n-state, p-port model (n, p >= 1). */
-int wr_lss_create(int n, int p, wr_lss **out, wr_error *err);
-void wr_lss_destroy(wr_lss *m);
+WR_API int wr_lss_create(int n, int p, wr_lss **out, wr_error *err);
+WR_API void wr_lss_destroy(wr_lss *m);
 /* C (i omega I - A)^-1 B, p x p row-major (one complex LU). */
-int wr_lss_freqresp(const wr_lss *m, double omega_rad_s, double complex *H, wr_error *err);
+WR_API int wr_lss_freqresp(const wr_lss *m, double omega_rad_s, wr_complex *H, wr_error *err);
 /* Block-diagonal model of k SISO state spaces: port i is ss[i]'s input and output. */
-int wr_lss_from_ss_blocks(int k, const wr_ss *const *ss, wr_lss **out, wr_error *err);
+WR_API int wr_lss_from_ss_blocks(int k, const wr_ss *const *ss, wr_lss **out, wr_error *err);
 
 /* MIMO track over a wr_lss (copied: the subsystem owns its copy). Must be stable. */
-int wr_subsys_track_lss(const wr_lss *m, wr_subsys *out, wr_error *err);
+WR_API int wr_subsys_track_lss(const wr_lss *m, wr_subsys *out, wr_error *err);
 
 /* Frequency-domain-only track: alpha(x_i <- x_j) of tm at the n positions x_m (copied) along
  * the rail, through wr_track_transfer. tm is copied (a WR_TRACK_FINITE handle is borrowed). */
-int wr_subsys_track_receptance(const wr_track_model *tm, int n, const double *x_m,
+WR_API int wr_subsys_track_receptance(const wr_track_model *tm, int n, const double *x_m,
                                wr_subsys *out, wr_error *err);
 
 /* A radial wheel mode at the contact: alpha_n = 1/(m_n (w_n^2 - w^2 + 2 i zeta_n w_n w)). */
@@ -128,12 +128,12 @@ typedef struct wr_wheel_params {
     double bogie_mass_kg;      /* M_b; > 0 requires k_susp_N_m > 0 */
 } wr_wheel_params;
 
-void wr_wheel_params_default(wr_wheel_params *p); /* rigid 600 kg, 25 kN, no modes, no bogie */
-int wr_wheel_params_check(const wr_wheel_params *p, wr_error *err);
+WR_API void wr_wheel_params_default(wr_wheel_params *p); /* rigid 600 kg, 25 kN, no modes, no bogie */
+WR_API int wr_wheel_params_check(const wr_wheel_params *p, wr_error *err);
 /* alpha_W(omega) in closed form (docs/multibody.md), m/N; omega > 0. */
-double complex wr_wheel_receptance(const wr_wheel_params *p, double omega_rad_s);
+WR_API wr_complex wr_wheel_receptance(const wr_wheel_params *p, double omega_rad_s);
 /* Wheel assembly: states [x_w, v_w, (q_n, qdot_n)..., (x_b, v_b)], one port y = x_w + sum q_n. */
-int wr_subsys_wheel(const wr_wheel_params *p, wr_subsys *out, wr_error *err);
+WR_API int wr_subsys_wheel(const wr_wheel_params *p, wr_subsys *out, wr_error *err);
 
 /* ---- roughness at several wheels --------------------------------------------------------------- */
 
@@ -147,8 +147,8 @@ typedef struct wr_delayed_roughness {
     double delay_s;
 } wr_delayed_roughness;
 
-double wr_roughness_delayed(const void *ctx, double t_s); /* ctx: wr_delayed_roughness */
-int wr_roughness_delay(const wr_roughness_input *src, double delay_s, wr_delayed_roughness *ctx,
+WR_API double wr_roughness_delayed(const void *ctx, double t_s); /* ctx: wr_delayed_roughness */
+WR_API int wr_roughness_delay(const wr_roughness_input *src, double delay_s, wr_delayed_roughness *ctx,
                        wr_roughness_input *out, wr_error *err);
 
 /* ---- the system ---------------------------------------------------------------------------- */
@@ -164,50 +164,50 @@ typedef struct wr_system wr_system;
 
 /* Check the wiring (indices, ports, every contact floating-to-grounded, each floating port on
  * exactly one contact) and allocate the work space. Subsystems are borrowed. */
-int wr_system_create(int nsub, const wr_subsys *subs, int ncontact,
+WR_API int wr_system_create(int nsub, const wr_subsys *subs, int ncontact,
                      const wr_system_contact *contacts, wr_system **out, wr_error *err);
-void wr_system_destroy(wr_system *sys);
+WR_API void wr_system_destroy(wr_system *sys);
 
-int wr_system_nstate(const wr_system *sys);
-int wr_system_ncontact(const wr_system *sys);
-int wr_system_offset(const wr_system *sys, int sub); /* first state of subsystem sub */
-const wr_subsys *wr_system_subsys(const wr_system *sys, int sub);
-const wr_system_contact *wr_system_get_contact(const wr_system *sys, int j);
+WR_API int wr_system_nstate(const wr_system *sys);
+WR_API int wr_system_ncontact(const wr_system *sys);
+WR_API int wr_system_offset(const wr_system *sys, int sub); /* first state of subsystem sub */
+WR_API const wr_subsys *wr_system_subsys(const wr_system *sys, int sub);
+WR_API const wr_system_contact *wr_system_get_contact(const wr_system *sys, int j);
 /* 1 if every subsystem has a time-domain realisation (no frequency-domain-only track). */
-int wr_system_has_states(const wr_system *sys);
+WR_API int wr_system_has_states(const wr_system *sys);
 
 /* dx/dt at (t, x); f (ncontact, may be NULL) receives the contact forces there. Uses the
  * system's work space: not for concurrent calls on one system. Never allocates. */
-void wr_system_rhs(wr_system *sys, double t_s, const double *x, double *dxdt, double *f);
+WR_API void wr_system_rhs(wr_system *sys, double t_s, const double *x, double *dxdt, double *f);
 /* Contact forces f and deflections u (either may be NULL) at (t, x). */
-void wr_system_contact_state(wr_system *sys, double t_s, const double *x, double *f,
+WR_API void wr_system_contact_state(wr_system *sys, double t_s, const double *x, double *f,
                              double *u);
 /* Port outputs: y_wheel and y_track of contact j at (t, x). */
-void wr_system_contact_outputs(wr_system *sys, double t_s, const double *x, int j,
+WR_API void wr_system_contact_outputs(wr_system *sys, double t_s, const double *x, int j,
                                double *y_wheel_m, double *y_track_m);
 
 /* Static equilibrium (docs/multibody.md) with the roughness at t_s: x (nstate), the static
  * contact forces f0_N and deflections u0_m (ncontact each, may be NULL). */
-int wr_system_equilibrium(wr_system *sys, double t_s, double *x, double *f0_N, double *u0_m,
+WR_API int wr_system_equilibrium(wr_system *sys, double t_s, double *x, double *f0_N, double *u0_m,
                           wr_error *err);
 /* Jacobian J (nstate x nstate, row-major) of the system linearised about the static
  * equilibrium, contact stiffness K_j = f_j'(u0_j). */
-int wr_system_linearise(wr_system *sys, double *J, wr_error *err);
+WR_API int wr_system_linearise(wr_system *sys, double *J, wr_error *err);
 /* WR_OK if max |lambda(J)| dt <= 2.5 (RK4 stability region), else WR_EINVAL naming dt and
  * the largest step allowed. lambda_max (may be NULL) receives max |lambda| in 1/s. */
-int wr_system_check_step(wr_system *sys, double dt_s, double *lambda_max, wr_error *err);
+WR_API int wr_system_check_step(wr_system *sys, double dt_s, double *lambda_max, wr_error *err);
 
 /* The receptance matrices of eq. (1) at f_Hz, each ncontact x ncontact row-major (any may be
  * NULL): A_W (wheel side), A_C = diag(1/K_j) at the static loads, A_R (track side). */
-int wr_system_receptances(wr_system *sys, double f_Hz, double complex *A_W,
-                          double complex *A_C, double complex *A_R, wr_error *err);
+WR_API int wr_system_receptances(wr_system *sys, double f_Hz, wr_complex *A_W,
+                          wr_complex *A_C, wr_complex *A_R, wr_error *err);
 /* Eq. (1) for N contacts: F = -(A_W + A_C + A_R)^-1 R for the complex roughness amplitudes R
  * (m, ncontact). U, Xw, Xr (may be NULL): contact deflection, wheel and rail displacement. */
-int wr_system_eq1(wr_system *sys, double f_Hz, const double complex *R, double complex *F,
-                  double complex *U, double complex *Xw, double complex *Xr, wr_error *err);
+WR_API int wr_system_eq1(wr_system *sys, double f_Hz, const wr_complex *R, wr_complex *F,
+                  wr_complex *U, wr_complex *Xw, wr_complex *Xr, wr_error *err);
 /* Effective rail receptance at contact j with every other contact present but unexcited:
  * X_r,j / F_j (m/N). */
-int wr_system_effective_receptance(wr_system *sys, double f_Hz, int j, double complex *alpha,
+WR_API int wr_system_effective_receptance(wr_system *sys, double f_Hz, int j, wr_complex *alpha,
                                    wr_error *err);
 
 /* ---- integrator layer ----------------------------------------------------------------------- */
@@ -221,7 +221,7 @@ typedef struct wr_ode {
 } wr_ode;
 
 /* The system as an ODE (ctx = sys). */
-void wr_system_ode(wr_system *sys, wr_ode *ode);
+WR_API void wr_system_ode(wr_system *sys, wr_ode *ode);
 
 typedef enum wr_step_id { WR_STEP_ID_RK4 = 1 } wr_step_id;
 
@@ -248,7 +248,7 @@ typedef struct wr_driver_params {
     wr_kernel_policy kernel;    /* AUTO: first registered kernel that matches */
 } wr_driver_params;
 
-void wr_driver_params_default(wr_driver_params *p);
+WR_API void wr_driver_params_default(wr_driver_params *p);
 
 /* Statistics of one contact, integrated in time since the last reset (docs/multibody.md). */
 typedef struct wr_contact_stats {
@@ -269,19 +269,19 @@ typedef int (*wr_driver_observer)(void *ctx, double t_s, const double *x, const 
 typedef struct wr_driver wr_driver;
 
 /* Allocates the work space and picks the kernel. The system is borrowed. */
-int wr_driver_create(wr_system *sys, const wr_driver_params *p, wr_driver **out,
+WR_API int wr_driver_create(wr_system *sys, const wr_driver_params *p, wr_driver **out,
                      wr_error *err);
-void wr_driver_destroy(wr_driver *d);
+WR_API void wr_driver_destroy(wr_driver *d);
 /* Static equilibrium at t0_s, the step checked against RK4 stability, statistics reset. */
-int wr_driver_reset(wr_driver *d, double t0_s, wr_error *err);
+WR_API int wr_driver_reset(wr_driver *d, double t0_s, wr_error *err);
 /* Start from a given state at t_s (statistics reset). */
-int wr_driver_set_state(wr_driver *d, double t_s, const double *x, wr_error *err);
-int wr_driver_run(wr_driver *d, size_t nsteps, wr_driver_observer obs, void *ctx);
-const double *wr_driver_state(const wr_driver *d);
-double wr_driver_time(const wr_driver *d);
-const char *wr_driver_kernel_name(const wr_driver *d);
-void wr_driver_reset_stats(wr_driver *d);
-int wr_driver_get_stats(const wr_driver *d, int contact, wr_contact_stats *st);
+WR_API int wr_driver_set_state(wr_driver *d, double t_s, const double *x, wr_error *err);
+WR_API int wr_driver_run(wr_driver *d, size_t nsteps, wr_driver_observer obs, void *ctx);
+WR_API const double *wr_driver_state(const wr_driver *d);
+WR_API double wr_driver_time(const wr_driver *d);
+WR_API const char *wr_driver_kernel_name(const wr_driver *d);
+WR_API void wr_driver_reset_stats(wr_driver *d);
+WR_API int wr_driver_get_stats(const wr_driver *d, int contact, wr_contact_stats *st);
 
 #ifdef __cplusplus
 }

@@ -32,8 +32,8 @@ typedef struct wr_threshold_params {
     int max_runs;        /* at most this many evaluations of g (default 100) */
 } wr_threshold_params;
 
-void wr_threshold_params_default(wr_threshold_params *p);
-int wr_threshold_params_check(const wr_threshold_params *p, wr_error *err);
+WR_API void wr_threshold_params_default(wr_threshold_params *p);
+WR_API int wr_threshold_params_check(const wr_threshold_params *p, wr_error *err);
 
 #define WR_THRESHOLD_MAX_RUNS 1000
 
@@ -53,7 +53,7 @@ typedef struct wr_threshold_result {
  * g(from) over the whole grid: then lo/hi are the range and value is NAN. WR_ECONVERGE when
  * max_runs is reached before rel_tol (the bracket so far is in res). A failure of g is
  * returned as is. */
-int wr_threshold_find(const wr_threshold_params *p, wr_threshold_fn g, void *ctx,
+WR_API int wr_threshold_find(const wr_threshold_params *p, wr_threshold_fn g, void *ctx,
                       wr_threshold_result *res, wr_error *err);
 
 #ifdef __cplusplus

@@ -171,8 +171,8 @@ WR_API int wr_track_receptance(const wr_track_model *tm, double f_Hz, wr_complex
                         wr_error *err);
 
 /* The receptance at n given frequencies f_Hz (n >= 1, any order). */
-int wr_track_sample(const wr_track_model *tm, int n, const double *f_Hz,
-                    double complex *alpha_m_N, wr_error *err);
+WR_API int wr_track_sample(const wr_track_model *tm, int n, const double *f_Hz,
+                    wr_complex *alpha_m_N, wr_error *err);
 /* n log-spaced points fmin..fmax (both included, n >= 2) and the receptance there. */
 WR_API int wr_track_sample_log(const wr_track_model *tm, double fmin_Hz, double fmax_Hz, int n,
                         double *f_Hz, wr_complex *alpha_m_N, wr_error *err);
@@ -189,7 +189,7 @@ WR_API int wr_track_sample_bands(const wr_track_model *tm, double fmin_Hz, doubl
  * Hz, finite, > 0, strictly increasing. *f_Hz is allocated (the caller frees it), *n >= 1.
  * WR_EIO if unreadable; WR_EFORMAT naming path:line otherwise (also for a line over
  * WR_FREQ_LIST_LINE_MAX bytes or more than WR_FREQ_LIST_MAX rows). */
-int wr_freq_list_load_csv(const char *path, double **f_Hz, int *n, wr_error *err);
+WR_API int wr_freq_list_load_csv(const char *path, double **f_Hz, int *n, wr_error *err);
 
 /* ---- measured receptance ---- */
 typedef struct wr_receptance {

@@ -25,13 +25,13 @@ extern "C" {
 /* Method B transfer receptance: force at x_force_m, response at x_resp_m (any positions on
  * the periodically supported rail, supports at n d). q_points (may be NULL) receives the
  * number of trapezoid points used. */
-int wr_track_discrete_transfer(const wr_track_discrete *td, double x_force_m, double x_resp_m,
-                               double f_Hz, double complex *alpha_m_N, int *q_points,
+WR_API int wr_track_discrete_transfer(const wr_track_discrete *td, double x_force_m, double x_resp_m,
+                               double f_Hz, wr_complex *alpha_m_N, int *q_points,
                                wr_error *err);
 
 /* Transfer receptance of any track model (tm->x_m is ignored: the positions are given). */
-int wr_track_transfer(const wr_track_model *tm, double x_force_m, double x_resp_m, double f_Hz,
-                      double complex *alpha_m_N, wr_error *err);
+WR_API int wr_track_transfer(const wr_track_model *tm, double x_force_m, double x_resp_m, double f_Hz,
+                      wr_complex *alpha_m_N, wr_error *err);
 
 #ifdef __cplusplus
 }

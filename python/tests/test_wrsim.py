@@ -21,8 +21,16 @@ def cli(*args):
     return subprocess.run([CLI, *args], check=True, capture_output=True, text=True).stdout
 
 
+# Keys the CLI summary has and the Python one does not yet: the track model's description and
+# the spectrum's provenance (they come with the library's model object, issue 10 part 1).
+CLI_ONLY_KEYS = ("track_model", "speed_m_s", "reconstructed_tm852_spectrum")
+
+
 def cli_json(*args):
-    return json.loads(cli(*args, "--json"))
+    d = json.loads(cli(*args, "--json"))
+    for k in CLI_ONLY_KEYS:
+        d.pop(k, None)
+    return d
 
 
 def same(a, b, rel):
@@ -103,7 +111,7 @@ def test_random_matches_cli_json_two_realisations():
 def test_roughness_matches_cli_series():
     r = wrsim.roughness("iso3095", duration_s=0.01, fs_Hz=102400, seed=11, speed_m_s=30.0)
     rows = np.loadtxt(cli("roughness", "--spectrum", "iso3095", "--duration", "0.01", "--fs",
-                          "102400", "--seed", "11", "--speed", "30").splitlines()[2:],
+                          "102400", "--seed", "11", "--speed", "30").splitlines()[1:],
                       delimiter=",")
     assert r.shape == (1024,)
     np.testing.assert_allclose(r, rows[:, 1], rtol=1e-9, atol=1e-9 * np.abs(r).max())

@@ -81,7 +81,8 @@ enum {
     R_SEP = 34,
     R_INC = 35,
     R_CHK = 36,  /* sum of the step's state, deflection and force: finite iff all of them are */
-    NROWS = 37
+    R_PAD = 37,  /* rows 37..39: padding, so that a block of W >= 2 lanes is a multiple of 64 bytes */
+    NROWS = 40
 };
 
 typedef struct batch_block {
