@@ -84,9 +84,10 @@ static int build_tf(wr_cli_model *m, const char *cmd)
     }
     size_t len = strlen(m->track);
     if (len > 5 && !strcmp(m->track + len - 5, ".json")) {
-        if (wr_fit_load_tf_json(m->track, &m->tf, &err)) {
+        int st = wr_fit_load_tf_json(m->track, &m->tf, &err);
+        if (st) { /* unreadable (a directory, missing): 2; malformed or unstable: 1 */
             wr_cli_error(cmd, "--track %s: %s", m->track, err.msg);
-            return access(m->track, R_OK) != 0 ? WR_EXIT_FAIL : WR_EXIT_USAGE;
+            return wr_cli_exit_code(st);
         }
         return WR_EXIT_OK;
     }

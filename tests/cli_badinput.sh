@@ -12,7 +12,7 @@
 #
 # PENDING rows need fixes from the CLI branch (i8-cli: --out targets, /dev/full, case files,
 # exit codes, did-you-mean) or the track branch (i8-track); they run only with
-# WRSIM_BADINPUT_PENDING=1 (enable by default once those branches are merged).
+# WRSIM_BADINPUT_PENDING=1, the default now that both have landed (=0 skips them).
 set -u
 W=$(cd "$(dirname "$1")" && pwd)/$(basename "$1"); SRC="$2"
 . "$(dirname "$0")/clilib.sh"
@@ -157,7 +157,7 @@ run_rows() {
 }
 
 run_rows "$ROWS"
-if [ "${WRSIM_BADINPUT_PENDING:-0}" = 1 ]; then
+if [ "${WRSIM_BADINPUT_PENDING:-1}" = 1 ]; then
   run_rows "$PENDING"
 else
   echo "cli_badinput: $(grep -c . <<<"$PENDING") pending rows skipped (WRSIM_BADINPUT_PENDING=1 runs them)"

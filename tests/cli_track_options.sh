@@ -76,7 +76,9 @@ expect_fail 1 "nocol.csv:1: the header has no column f_Hz" "$W" receptance --fre
 printf 'f_Hz\n100\nabc\n' >"$T/badrow.csv"
 expect_fail 1 "badrow.csv:3:" "$W" receptance --freqs "$T/badrow.csv"
 expect_fail 2 "cannot open" "$W" receptance --freqs "$T/missing.csv"
-expect_fail 1 "line longer than 4096 bytes" "$W" receptance --freqs /dev/zero
+expect_fail 1 "NUL byte" "$W" receptance --freqs /dev/zero
+yes "" | head -c 12000000 >"$T/blank.csv"; sed -i "1i f_Hz" "$T/blank.csv"
+expect_fail 1 "more than 10000000 lines" "$W" receptance --freqs "$T/blank.csv"
 expect_fail 2 "cannot read" "$W" receptance --freqs "$T/"
 expect_fail 1 "--n-supports 2002: must be 1..2001" "$W" receptance --track finite --n-supports 2002
 expect_fail 1 "--n-supports 0: must be 1..2001" "$W" receptance --track finite --n-supports 0

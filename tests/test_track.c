@@ -494,7 +494,7 @@ static void frequency_list_csv_reads_its_column_and_rejects_bad_rows(void **st)
         unlink(p);
     }
     assert_int_equal(wr_freq_list_load_csv("/dev/zero", &f, &n, &e), WR_EFORMAT);
-    assert_non_null(strstr(e.msg, "line longer than 4096 bytes"));
+    assert_non_null(strstr(e.msg, "NUL byte"));
     assert_int_equal(wr_freq_list_load_csv("/nonexistent/f.csv", &f, &n, &e), WR_EIO);
     assert_int_equal(wr_freq_list_load_csv("/tmp", &f, &n, &e), WR_EIO);
     assert_int_equal(wr_freq_list_load_csv(NULL, &f, &n, &e), WR_EINVAL);

@@ -184,11 +184,11 @@ WR_API int wr_track_sample_bands(const wr_track_model *tm, double fmin_Hz, doubl
 
 /* ---- frequency lists ---- */
 #define WR_FREQ_LIST_MAX 1000000    /* rows */
-#define WR_FREQ_LIST_LINE_MAX 4096  /* bytes per line */
 /* CSV with a header row holding a column f_Hz (other columns ignored), then frequencies in
  * Hz, finite, > 0, strictly increasing. *f_Hz is allocated (the caller frees it), *n >= 1.
- * WR_EIO if unreadable; WR_EFORMAT naming path:line otherwise (also for a line over
- * WR_FREQ_LIST_LINE_MAX bytes or more than WR_FREQ_LIST_MAX rows). */
+ * WR_EIO if unreadable; WR_EFORMAT naming path:line otherwise (also for more than
+ * WR_FREQ_LIST_MAX rows and the limits of wrsim's text readers: 4095 characters per line,
+ * 10 million lines, 1 GiB, no NUL bytes; docs/bad-input.md). */
 WR_API int wr_freq_list_load_csv(const char *path, double **f_Hz, int *n, wr_error *err);
 
 /* ---- measured receptance ---- */

@@ -4,10 +4,11 @@
  * Format: a header row naming the columns, one of which is exactly f_Hz (others, e.g. the
  * re_m_N,im_m_N of a measured receptance, are ignored), then one row per frequency in Hz:
  * finite, > 0, strictly increasing. Blank lines are skipped; CRLF line ends and a UTF-8
- * byte-order mark are accepted. The reader is bounded: a line longer than
- * WR_FREQ_LIST_LINE_MAX bytes or more than WR_FREQ_LIST_MAX rows is an error naming the
- * limit, so that an endless input (/dev/zero, a FIFO) cannot grow memory or loop for ever
- * (a line of NUL bytes counts towards the line limit). Every rejection names path:line.
+ * byte-order mark are accepted. The reader is bounded by the shared text reader
+ * (src/common/textio.h: line length, lines, bytes, NUL bytes), and more than
+ * WR_FREQ_LIST_MAX frequencies is an error, so that an endless input (/dev/zero, a FIFO, an
+ * endless stream of blank lines) cannot grow memory or loop for ever. Every rejection names
+ * path:line.
  */
 #include <errno.h>
 #include <math.h>
@@ -15,30 +16,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/textio.h"
 #include "wrsim/track.h"
-
-/* Read one line into buf (at most cap - 1 bytes, NUL-terminated, end of line removed).
- * Returns 1 for a line, 0 at end of file, -1 if too long, -2 on a read error. */
-static int read_line(FILE *fp, char *buf, size_t cap)
-{
-    size_t n = 0;
-    int c;
-    while ((c = fgetc(fp)) != EOF) {
-        if (c == '\n')
-            break;
-        if (n + 1 >= cap)
-            return -1;
-        buf[n++] = (char)c;
-    }
-    if (c == EOF && ferror(fp))
-        return -2;
-    if (c == EOF && n == 0)
-        return 0;
-    if (n > 0 && buf[n - 1] == '\r')
-        n--;
-    buf[n] = '\0';
-    return 1;
-}
 
 static int is_blank(const char *s)
 {
@@ -67,41 +46,31 @@ static int header_column(char *hdr)
 
 int wr_freq_list_load_csv(const char *path, double **f_Hz, int *n, wr_error *err)
 {
-    int rc = WR_OK, col = 0, count = 0, cap = 0;
+    int rc = WR_OK, col = 0, count = 0, cap = 0, open = 0;
     long lineno = 0;
     double *f = NULL;
-    char *line = NULL;
-    FILE *fp = NULL;
+    wr_lines *rd = NULL;
     if (!path || !f_Hz || !n)
         return wr_error_set(err, WR_EINVAL, "frequency list: path, f_Hz and n must not be NULL");
     *f_Hz = NULL;
     *n = 0;
-    line = malloc(WR_FREQ_LIST_LINE_MAX + 1);
-    if (!line)
+    rd = malloc(sizeof *rd);
+    if (!rd)
         return wr_error_set(err, WR_ENOMEM, "frequency list: out of memory");
-    fp = fopen(path, "r");
-    if (!fp) {
-        rc = wr_error_set(err, WR_EIO, "cannot open '%s': %s", path, strerror(errno));
+    if ((rc = wr_lines_open(rd, path, NULL, err)))
         goto fail;
-    }
+    open = 1;
     int have_header = 0; /* the header is the first line that is not blank */
     for (;;) {
-        int r = read_line(fp, line, WR_FREQ_LIST_LINE_MAX + 1);
-        lineno++;
+        char *p = NULL;
+        int r = wr_lines_next(rd, &p, err);
+        if (r < 0) {
+            rc = r;
+            goto fail;
+        }
         if (r == 0)
             break;
-        if (r == -2) {
-            rc = wr_error_set(err, WR_EIO, "cannot read '%s': %s", path, strerror(errno));
-            goto fail;
-        }
-        if (r == -1) {
-            rc = wr_error_set(err, WR_EFORMAT, "%s:%ld: line longer than %d bytes", path, lineno,
-                              WR_FREQ_LIST_LINE_MAX);
-            goto fail;
-        }
-        char *p = line;
-        if (lineno == 1 && !strncmp(p, "\xEF\xBB\xBF", 3))
-            p += 3;
+        lineno = (long)rd->lineno;
         if (is_blank(p))
             continue;
         if (!have_header) {
@@ -164,13 +133,13 @@ int wr_freq_list_load_csv(const char *path, double **f_Hz, int *n, wr_error *err
     }
     *f_Hz = f;
     *n = count;
-    fclose(fp);
-    free(line);
+    wr_lines_close(rd);
+    free(rd);
     return WR_OK;
 fail:
-    if (fp)
-        fclose(fp);
-    free(line);
+    if (open)
+        wr_lines_close(rd);
+    free(rd);
     free(f);
     return rc;
 }
