@@ -37,6 +37,8 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
   pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
   find_package(BLAS REQUIRED)
+  find_package(ZLIB REQUIRED)             # the CLI archive: wrsim batch's journal CRC
+  find_library(CSV_LIBRARY csv REQUIRED)  # and its case tables
   # The library's OpenMP pragmas are ignored here (one thread per fuzz process).
   set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_compile_options(-g -O1 -Wall -Wno-unknown-pragmas ${SAN}
