@@ -237,16 +237,24 @@ int wr_cli_emission(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"flow", OPT_DOUBLE, Q_NUMBER, &in.flow_veh_h, "Q", "traffic flow, vehicles per hour: per-metre levels", NULL});
     wr_opt_add(&s, (wr_opt){"interp", OPT_STRING, Q_NUMBER, &interp, "energy|level", "wavelength-to-frequency interpolation (default energy)", NULL});
     wr_opt_add(&s, (wr_opt){"nonlinear", OPT_FLAG, Q_NUMBER, &nonlinear, NULL, "apply wrsim's non-linear correction (needs --load)", NULL});
+    int nl_first = s.n; /* --threshold .. the synthesis options: only with --nonlinear */
     wr_opt_add(&s, (wr_opt){"threshold", OPT_DOUBLE, Q_NUMBER, &threshold, "DB", "verdict threshold on max |dL_F| (default 1 dB)", NULL});
     wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "top band of the non-linear simulation (default 5000 Hz)", NULL});
     wr_cli_model_options(&m, &s);
     wr_opt_remove(&s, "contact"); /* both contact models run */
     wr_cli_synth_options(&so, &s, 1);
     so.nreal = 5;
+    int nl_end = s.n;
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the band table here", NULL});
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    for (int i = nl_first; i < nl_end && !nonlinear; i++)
+        if (s.given[i]) {
+            wr_cli_error(cmd.name, "--%s applies to the non-linear correction: give --nonlinear "
+                                   "(without it the CNOSSOS tables alone are used)", s.o[i].name);
+            return WR_EXIT_USAGE;
+        }
     if (isnan(in.speed_m_s)) {
         wr_cli_error(cmd.name, "--speed is required (e.g. --speed 80km/h)");
         return WR_EXIT_USAGE;

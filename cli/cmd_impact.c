@@ -82,6 +82,17 @@ int wr_cli_impact(int argc, char **argv)
                                "joint with a step)");
         return WR_EXIT_USAGE;
     }
+    if (!isnan(flat_len) && wr_opt_given(&s, "joint-density")) {
+        wr_cli_error(cmd.name, "--joint-density applies to --joint and --dip (a flat impacts once "
+                               "per wheel revolution, V/(2 pi R))");
+        return WR_EXIT_USAGE;
+    }
+    if (cf && !out && !json) {
+        wr_cli_error(cmd.name, "--contact-filter %s changes only the wavelength-band values, which "
+                               "--out and --json give (the text table is per frequency band): "
+                               "give one of them", cf);
+        return WR_EXIT_USAGE;
+    }
     if (isnan(speed)) {
         wr_cli_error(cmd.name, "--speed is required");
         return WR_EXIT_USAGE;

@@ -210,6 +210,13 @@ int wr_cli_threshold(int argc, char **argv)
         wr_cli_error(cmd.name, "--amplitude and --amp-scale apply to harmonic roughness");
         return WR_EXIT_USAGE;
     }
+    static const char *const SYNTH[] = {"seed", "fs", "df"};
+    for (int i = 0; i < 3; i++)
+        if (!c.random && wr_opt_given(&s, SYNTH[i])) {
+            wr_cli_error(cmd.name, "--%s applies to random roughness (--spectrum); harmonic "
+                                   "roughness (--freq, --wavelength) synthesises nothing", SYNTH[i]);
+            return WR_EXIT_USAGE;
+        }
     if (!c.random && (!isnan(speed))) {
         wr_cli_error(cmd.name, "--speed applies to --spectrum (harmonic roughness: --freq, or "
                                "--wavelength with --over speed)");

@@ -10,6 +10,8 @@
 #   change   exit 0, and stdout + every file written differ from the same run without it
 #   stderr   exit 0, and the messages on stderr differ (e.g. receptance --peaks)
 #   usage    exit 1 (refused as a usage error)          fail   exit 2 (refused at run time)
+#   same     exit 0 and the output unchanged: only for options documented not to change any
+#            result, only how it is computed (batch --jobs, --threads: results bit-identical)
 # BASE ARGS replace the command's base arguments (BASE_<command> below) for this row, in both
 # the run without the option and the run with it. Every run is in a fresh directory, so an
 # option that writes a file (--out, --save) changes what is captured. The coverage check at the
@@ -34,6 +36,10 @@ declare -A BASE=(
   [study]="--spectra corrugated --loads 25kN $F"
   [flat]="--speed 20"
   [reproduce]="--figures fig12 --realisations 1 --quick --out r"
+  [emission]="--speed 80km/h"
+  [impact]="--flat 50mm --speed 20 --tail 0.02"
+  [threshold]="--quantity loss-of-contact --over amplitude --freq 200 --tol 1e-3 --scan-points 3"
+  [batch]="$T/cases.csv --out b --command harmonic"
 )
 # options tested only through params and harmonic (see the header)
 SHARED_TRACK="rail beam rail-loss-factor supports pad-stiffness pad-loss-factor pad-damping sleeper-mass
@@ -45,6 +51,7 @@ ballast-stiffness-per-support ballast-damping-per-support n-supports"
 # inputs some rows read
 "$W" roughness --spectrum corrugated $F --duration 0.5 --out "$T/rs.csv" 2>/dev/null
 "$W" fit --track continuous --save "$T/fit.json" >/dev/null
+printf 'freq\n180\n' >"$T/cases.csv"
 
 TABLE=$(cat <<'EOF'
 params load 50kN change
@@ -198,6 +205,103 @@ reproduce realisations 3 change --figures fig15 --quick --out r
 reproduce realisations -1 usage --figures fig12 --quick --out r
 reproduce seed 2 change
 reproduce figures fig09 change --realisations 1 --quick --out r
+emission speed 100km/h change
+emission axles 2 change
+emission wheel-roughness cnossos:1 change
+emission rail-roughness cnossos:1 change
+emission contact-filter cnossos:1 change
+emission vehicle-transfer cnossos:1 change
+emission track-transfer cnossos:1 change
+emission impact cnossos:2 change
+emission joint-density 2 change --speed 80km/h --impact cnossos:2
+emission joint-density 2 usage
+emission superstructure-transfer cnossos:1 change
+emission bridge cnossos:1 change
+emission flow 100 change
+emission interp level change
+emission nonlinear - change --speed 80km/h --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission threshold 0.01 change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission threshold 0.01 usage
+emission fmax 2000 change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission fmax 2000 usage
+emission load 50kN change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission load 50kN usage
+emission wheel-mass 500 change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission hertz-constant 1e11 change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission dt 5e-6 change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission track continuous change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission track continuous usage
+emission track-a 1800,1.26e7,7.87e9,3.93e12 change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission track-b 3.3e-6,1.87e-2,23.6,3.97e4 change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission seed 2 change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission seed 2 usage
+emission realisations 2 change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission fs 40960 change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission df 2.5 change --speed 80km/h --nonlinear --realisations 1 --fs 20480 --df 5 --fmax 1000 --json
+emission out e.csv change
+emission json - change
+impact flat 30mm change
+impact rounded - change
+impact depth 1e-4 change --flat 50mm --speed 20 --tail 0.02 --rounded
+impact depth 1e-4 usage
+impact joint step:1mm change --joint step:2mm --speed 20 --tail 0.02
+impact dip 1mm:0.6m change --joint step:2mm --speed 20 --tail 0.02
+impact joint-density 2 change --joint step:2mm --speed 20 --tail 0.02
+impact joint-density 2 usage
+impact wheel-radius 0.5 change
+impact wheel-radius 0.5 change --joint step:2mm --speed 20 --tail 0.02
+impact speed 30 change
+impact tail 0.05 change
+impact contact-filter cnossos:6 change --flat 50mm --speed 20 --tail 0.02 --json
+impact contact-filter cnossos:6 usage
+impact load 50kN change
+impact wheel-mass 500 change
+impact hertz-constant 1e11 change
+impact contact linear change
+impact dt 5e-6 change
+impact track continuous change
+impact track-a 1800,1.26e7,7.87e9,3.93e12 change
+impact track-b 3.3e-6,1.87e-2,23.6,3.97e4 change
+impact out i.csv change
+impact json - change
+threshold quantity nl-difference change
+threshold over load change
+threshold level 5 change
+threshold from 1e-5 change
+threshold to 5e-4 change
+threshold scan-points 5 change
+threshold tol 0.05 change
+threshold max-runs 4 fail
+threshold freq 250 change
+threshold wavelength 0.1 change --quantity loss-of-contact --over speed --wavelength 0.05 --amplitude 1e-4 --tol 1e-3 --scan-points 3
+threshold amplitude 2e-4 change --quantity loss-of-contact --over speed --wavelength 0.05 --amplitude 1e-4 --tol 1e-3 --scan-points 3
+threshold amplitude 1e-5 usage
+threshold amp-scale 2 change --quantity loss-of-contact --over load --freq 200 --tol 1e-3 --scan-points 3
+threshold spectrum extreme change --quantity loss-of-contact --over amplitude --spectrum corrugated --df 10 --fs 40960 --tol 1e-3 --scan-points 3
+threshold speed 50 change --quantity loss-of-contact --over amplitude --spectrum corrugated --df 10 --fs 40960 --tol 1e-3 --scan-points 3
+threshold speed 50 usage
+threshold seed 2 change --quantity loss-of-contact --over amplitude --spectrum corrugated --df 10 --fs 40960 --tol 1e-3 --scan-points 3
+threshold seed 2 usage
+threshold fs 81920 change --quantity loss-of-contact --over amplitude --spectrum corrugated --df 10 --fs 40960 --tol 1e-3 --scan-points 3
+threshold fs 81920 usage
+threshold df 5 change --quantity loss-of-contact --over amplitude --spectrum corrugated --df 10 --fs 40960 --tol 1e-3 --scan-points 3
+threshold df 5 usage
+threshold load 50kN change
+threshold wheel-mass 500 change
+threshold hertz-constant 1e11 change
+threshold contact linear change
+threshold dt 3e-5 change --quantity loss-of-contact --over amplitude --freq 200 --tol 1e-6 --scan-points 3
+threshold track continuous change
+threshold track-a 1800,1.26e7,7.87e9,3.93e12 change
+threshold track-b 3.3e-6,1.87e-2,23.6,3.97e4 change
+threshold t-max 0.001 usage
+threshold json - change
+batch out b2 change
+batch command harmonic change @T@/cases.csv --out b
+batch jobs 2 same
+batch threads 2 same
+batch resume - usage
+batch check - change
 EOF
 )
 
@@ -255,6 +359,8 @@ declare -A seen
 while read -r cmd opt val expect rest; do
   [ -z "$cmd" ] && continue
   rows=$((rows+1)); seen["$cmd $opt"]=1
+  # CLI_OPTIONS_ONLY="CMD ...": run only these commands' rows (while adding rows)
+  [ -n "${CLI_OPTIONS_ONLY:-}" ] && [[ " $CLI_OPTIONS_ONLY " != *" $cmd "* ]] && continue
   [ $((rows % stride)) -eq 0 ] || continue
   val=${val//@T@/$T}; rest=${rest//@T@/$T}
   if [ -n "$rest" ]; then base=$rest; else base=${BASE[$cmd]}; fi
@@ -278,6 +384,7 @@ while read -r cmd opt val expect rest; do
     change) [ "$rc" -eq 0 ] && ! cmp -s "$T/cap.ref" "$T/cap.cli" && ok \
               || bad "$what: exit $rc, output $(cmp -s "$T/cap.ref" "$T/cap.cli" && echo unchanged || echo changed): $(head -c 300 "$T/stderr")" ;;
     stderr) [ "$rc" -eq 0 ] && ! cmp -s "$T/err.ref.$key" "$T/err.cli" && ok || bad "$what: exit $rc, stderr unchanged" ;;
+    same)   [ "$rc" -eq 0 ] && cmp -s "$T/cap.ref" "$T/cap.cli" && ok || bad "$what: exit $rc, output changed" ;;
     usage)  [ "$rc" -eq 1 ] && ok || bad "$what: exit $rc, expected 1 (refused)" ;;
     fail)   [ "$rc" -eq 2 ] && ok || bad "$what: exit $rc, expected 2" ;;
     *)      bad "table row '$cmd $opt': unknown expectation '$expect'" ;;
