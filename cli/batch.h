@@ -173,4 +173,7 @@ int wr_batch_start_row(const wr_batch *b, wr_batch_pool *pool, int r, int valida
 /* After a case finished in run mode: sync its case directory (before it is committed). */
 int wr_batch_finish_row(const wr_batch *b, int r);
 
+/* Write all n bytes of p to fd, retrying short writes and EINTR; -1 on error (errno set). */
+int wr_batch_write_all(int fd, const char *p, size_t n);
+
 #endif

@@ -39,20 +39,6 @@ static uint32_t record_crc(const char *head, const char *out, size_t nout, const
     return (uint32_t)c;
 }
 
-static int write_all(int fd, const char *p, size_t n)
-{
-    while (n) {
-        ssize_t k = write(fd, p, n);
-        if (k < 0) {
-            if (errno == EINTR) continue;
-            return -1;
-        }
-        p += k;
-        n -= (size_t)k;
-    }
-    return 0;
-}
-
 static int fsync_dir(const char *dir)
 {
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -133,7 +119,7 @@ int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, 
         j->fd = open(j->path, O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0644);
         char head[512];
         snprintf(head, sizeof head, MAGIC "%s\n", id);
-        if (j->fd < 0 || write_all(j->fd, head, strlen(head)) || fdatasync(j->fd) ||
+        if (j->fd < 0 || wr_batch_write_all(j->fd, head, strlen(head)) || fdatasync(j->fd) ||
             fsync_dir(dir)) {
             wr_cli_error(cmd, "cannot write '%s': %s", j->path, strerror(errno));
             if (j->fd >= 0) close(j->fd);
@@ -207,7 +193,7 @@ int wr_batch_journal_append(wr_batch_journal *j, int row, int exit_code, const c
     if (nout) memcpy(rec + hl, out, nout);
     if (nerr) memcpy(rec + hl + nout, err, nerr);
     rec[n - 1] = '\n';
-    int rc = write_all(j->fd, rec, n) || fdatasync(j->fd) ? -1 : 0;
+    int rc = wr_batch_write_all(j->fd, rec, n) || fdatasync(j->fd) ? -1 : 0;
     free(rec);
     if (rc) wr_cli_error("batch", "cannot write '%s': %s", j->path, strerror(errno));
     return rc;

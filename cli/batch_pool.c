@@ -73,7 +73,8 @@ static int buf_add(buf *b, const char *data, size_t n)
     return 0;
 }
 
-static int write_all(int fd, const char *p, size_t n)
+/* Write all n bytes of p to fd (retrying short writes and EINTR); -1 on error (errno set). */
+int wr_batch_write_all(int fd, const char *p, size_t n)
 {
     while (n) {
         ssize_t k = write(fd, p, n);
@@ -229,10 +230,10 @@ int wr_batch_pool_start(wr_batch_pool *p, long tag, char *const argv[])
     int hl = snprintf(head, sizeof head, "%zu\n", len);
     int rc = buf_add(&f, head, (size_t)hl);
     for (char *const *a = argv; *a && !rc; a++) rc = buf_add(&f, *a, strlen(*a) + 1);
-    if (!rc && write_all(s->to, f.p, f.n)) {
+    if (!rc && wr_batch_write_all(s->to, f.p, f.n)) {
         /* the worker is gone: start another and try once more */
         stop_worker(s);
-        rc = start_worker(p, s) || write_all(s->to, f.p, f.n) ? -1 : 0;
+        rc = start_worker(p, s) || wr_batch_write_all(s->to, f.p, f.n) ? -1 : 0;
     }
     free(f.p);
     if (rc) return -1;
@@ -468,8 +469,8 @@ int wr_batch_worker_main(void)
         }
         char fh[96];
         int hl = snprintf(fh, sizeof fh, "@ %d %d %zu %zu\n", ex, sig, b[0].n, b[1].n);
-        int bad = write_all(1, fh, (size_t)hl) || write_all(1, b[0].p ? b[0].p : "", b[0].n) ||
-                  write_all(1, b[1].p ? b[1].p : "", b[1].n);
+        int bad = wr_batch_write_all(1, fh, (size_t)hl) || wr_batch_write_all(1, b[0].p ? b[0].p : "", b[0].n) ||
+                  wr_batch_write_all(1, b[1].p ? b[1].p : "", b[1].n);
         free(b[0].p);
         free(b[1].p);
         free(argv);
