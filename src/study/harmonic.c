@@ -23,6 +23,7 @@
  * |c_h| = (2/(qN)) |sum_j f_j exp(-2 pi i h q j/(qN))|.
  */
 #include "wrsim/harmonic.h"
+#include "study/harmonic_internal.h"
 
 #include <float.h>
 #include <math.h>
@@ -70,11 +71,7 @@ void wr_harmonic_params_default(wr_harmonic_params *p)
     p->history_periods = 2;
 }
 
-typedef struct ring {
-    wr_sim_sample *s;
-    size_t len; /* samples */
-    size_t pos; /* samples written in total */
-} ring;
+typedef wr_hring ring;
 
 static int ring_obs(void *ctx, const wr_sim_sample *s)
 {
@@ -84,13 +81,9 @@ static int ring_obs(void *ctx, const wr_sim_sample *s)
     return 0;
 }
 
-/* Sample i counted back from the newest (i = 0 is the newest). */
-static const wr_sim_sample *ring_back(const ring *r, size_t i)
-{
-    return &r->s[(r->pos - 1 - i) % r->len];
-}
+#define ring_back wr_hring_back
 
-static int check_params(const wr_harmonic_params *p, wr_error *err)
+int wr_harmonic_check_params(const wr_harmonic_params *p, wr_error *err)
 {
     int rc;
     if ((rc = wr_sim_params_check(&p->sim, err))) return rc;
@@ -130,7 +123,8 @@ static int check_params(const wr_harmonic_params *p, wr_error *err)
     return WR_OK;
 }
 
-static void analyse(const ring *rg, size_t nb, int q, double W, double R, wr_harmonic_result *res)
+void wr_harmonic_analyse(const ring *rg, size_t nb, int q, double W, double R,
+                         wr_harmonic_result *res)
 {
     double fhi = -HUGE_VAL, flo = HUGE_VAL, sum = 0.0;
     double umax = -HUGE_VAL, umin = HUGE_VAL, wmax = -HUGE_VAL, wmin = HUGE_VAL;
@@ -181,93 +175,69 @@ static void analyse(const ring *rg, size_t nb, int q, double W, double R, wr_har
     res->rail_amplitude_m = 0.5 * (rmax - rmin);
 }
 
-int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
-                    const wr_track_ops *track, wr_harmonic_result *res, wr_sim_observer obs,
-                    void *obs_ctx, wr_error *err)
+void wr_hsteady_init(wr_hsteady *s)
 {
-    int rc = check_params(p, err);
-    if (rc) return rc;
-    memset(res, 0, sizeof *res);
-    const double T = 1.0 / p->freq_Hz;
-    int N = (int)ceil(T / p->sim.dt_s - 1e-9);
-    if (N < p->min_steps_per_period) N = p->min_steps_per_period;
-    const double dt = T / N;
-    const int qmax = p->max_multiple;
-    int ring_periods = 2 * qmax;
-    if (p->history_periods * qmax > ring_periods) ring_periods = p->history_periods * qmax;
-
-    double *rtab = malloc(sizeof(double) * (size_t)(2 * N));
-    ring rg = {calloc((size_t)ring_periods * (size_t)N, sizeof(wr_sim_sample)),
-               (size_t)ring_periods * (size_t)N, 0};
-    wr_sim *sim = NULL;
-    if (!rtab || !rg.s) {
-        rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d steps per period", N);
-        goto done;
-    }
-    for (int k = 0; k < 2 * N; k++) rtab[k] = p->amplitude_m * sin(M_PI * k / N);
-    wr_roughness_input rin = {0};
-    rin.samples_m = rtab;
-    rin.n_samples = (size_t)(2 * N);
-    rin.sample_dt_s = 0.5 * dt;
-    rin.periodic = 1;
-    wr_sim_params sp = p->sim;
-    sp.dt_s = dt;
-    if ((rc = wr_sim_create(&sp, law, track, &rin, &sim, err))) goto done;
-
-    double last_d[17];
-    int agree[17];
     for (int q = 0; q <= 16; q++) {
-        last_d[q] = HUGE_VAL;
-        agree[q] = 0;
+        s->last_d[q] = HUGE_VAL;
+        s->agree[q] = 0;
     }
-    long max_periods = (long)ceil(p->t_max_s / T); /* <= WR_HARMONIC_MAX_PERIODS (checked) */
-    int q_found = 0;
-    double resid = HUGE_VAL;
-    long period;
-    for (period = 1; period <= max_periods; period++) {
-        if ((rc = wr_sim_run(sim, (size_t)N, ring_obs, &rg))) {
-            if (rc == WR_ENUMERIC) wr_sim_error(sim, err);
-            goto done;
+    s->q_found = 0;
+    s->resid = HUGE_VAL;
+}
+
+int wr_hsteady_period(wr_hsteady *s, const ring *rgp, size_t N, const wr_harmonic_params *p)
+{
+    const ring rg = *rgp;
+    const int qmax = p->max_multiple;
+    double *last_d = s->last_d;
+    int *agree = s->agree;
+    int q_found = s->q_found;
+    double resid = s->resid;
+    for (int q = 1; q <= qmax && !q_found; q++) {
+        size_t nq = (size_t)q * (size_t)N;
+        if (rg.pos < 2 * nq) continue;
+        double dmax = 0.0, fmx = -HUGE_VAL, fmn = HUGE_VAL, fsum = 0.0;
+        for (size_t i = 0; i < nq; i++) {
+            double a = ring_back(&rg, i)->force_N, b = ring_back(&rg, i + nq)->force_N;
+            double d = fabs(a - b);
+            if (d > dmax) dmax = d;
+            if (a > fmx) fmx = a;
+            if (a < fmn) fmn = a;
+            fsum += a;
         }
-        for (int q = 1; q <= qmax && !q_found; q++) {
-            size_t nq = (size_t)q * (size_t)N;
-            if (rg.pos < 2 * nq) continue;
-            double dmax = 0.0, fmx = -HUGE_VAL, fmn = HUGE_VAL, fsum = 0.0;
-            for (size_t i = 0; i < nq; i++) {
-                double a = ring_back(&rg, i)->force_N, b = ring_back(&rg, i + nq)->force_N;
-                double d = fabs(a - b);
-                if (d > dmax) dmax = d;
-                if (a > fmx) fmx = a;
-                if (a < fmn) fmn = a;
-                fsum += a;
-            }
-            double range = fmx - fmn;
-            if (range < 1e-9 * p->sim.load_N) range = 1e-9 * p->sim.load_N;
-            double d = dmax / range;
-            /* In periodic steady state the mean force is W (the wheel's mean acceleration is
-             * zero): a repeating block with another mean is not steady (e.g. a wheel in free
-             * flight, f = 0 throughout), nor is a non-finite one. */
-            double mean_err = fabs(fsum / (double)nq - p->sim.load_N);
-            if (!(mean_err <= 1e-3 * fmax(range, 1e-6 * p->sim.load_N))) d = HUGE_VAL;
-            double rho = last_d[q] > 0 && isfinite(last_d[q]) ? d / last_d[q] : 1.0;
-            double bound = rho < 0.99 ? d / (1.0 - rho) : (d == 0.0 ? 0.0 : HUGE_VAL);
-            /* At round-off the change no longer decays (rho ~ 1 or above, noise): there is no
-             * transient left to extrapolate, and d itself is the residual. The floor is the
-             * rounding accumulated over one period, ROUNDOFF_ULPS ulps of |f| per step. */
-            double fabs_max = fmax(fabs(fmx), fabs(fmn));
-            double floor_d = ROUNDOFF_ULPS * (double)N * DBL_EPSILON * fabs_max / range;
-            if (d <= floor_d) bound = d;
-            last_d[q] = d;
-            if (q == 1) resid = d;
-            if (bound < p->tol) {
-                if (++agree[q] >= p->confirm_periods) q_found = q;
-            } else {
-                agree[q] = 0;
-            }
-            if (q_found) resid = d;
+        double range = fmx - fmn;
+        if (range < 1e-9 * p->sim.load_N) range = 1e-9 * p->sim.load_N;
+        double d = dmax / range;
+        /* In periodic steady state the mean force is W (the wheel's mean acceleration is
+         * zero): a repeating block with another mean is not steady (e.g. a wheel in free
+         * flight, f = 0 throughout), nor is a non-finite one. */
+        double mean_err = fabs(fsum / (double)nq - p->sim.load_N);
+        if (!(mean_err <= 1e-3 * fmax(range, 1e-6 * p->sim.load_N))) d = HUGE_VAL;
+        double rho = last_d[q] > 0 && isfinite(last_d[q]) ? d / last_d[q] : 1.0;
+        double bound = rho < 0.99 ? d / (1.0 - rho) : (d == 0.0 ? 0.0 : HUGE_VAL);
+        /* At round-off the change no longer decays (rho ~ 1 or above, noise): there is no
+         * transient left to extrapolate, and d itself is the residual. The floor is the
+         * rounding accumulated over one period, ROUNDOFF_ULPS ulps of |f| per step. */
+        double fabs_max = fmax(fabs(fmx), fabs(fmn));
+        double floor_d = ROUNDOFF_ULPS * (double)N * DBL_EPSILON * fabs_max / range;
+        if (d <= floor_d) bound = d;
+        last_d[q] = d;
+        if (q == 1) resid = d;
+        if (bound < p->tol) {
+            if (++agree[q] >= p->confirm_periods) q_found = q;
+        } else {
+            agree[q] = 0;
         }
-        if (q_found) break;
+        if (q_found) resid = d;
     }
+    s->q_found = q_found;
+    s->resid = resid;
+    return q_found;
+}
+
+int wr_hsteady_refine(const ring *rgp, int q_found, size_t N, const wr_harmonic_params *p)
+{
+    const ring rg = *rgp;
     /* A slowly decaying transient can satisfy the test for a multiple q before q = 1 (its
      * per-block decay is rho^q); report the smallest divisor of q over which the found
      * block is itself periodic to within 10 tol. */
@@ -287,6 +257,54 @@ int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
             break;
         }
     }
+    return q_found;
+}
+
+int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
+                    const wr_track_ops *track, wr_harmonic_result *res, wr_sim_observer obs,
+                    void *obs_ctx, wr_error *err)
+{
+    int rc = wr_harmonic_check_params(p, err);
+    if (rc) return rc;
+    memset(res, 0, sizeof *res);
+    const double T = 1.0 / p->freq_Hz;
+    int N = (int)ceil(T / p->sim.dt_s - 1e-9);
+    if (N < p->min_steps_per_period) N = p->min_steps_per_period;
+    const double dt = T / N;
+    const int qmax = p->max_multiple;
+    int ring_periods = 2 * qmax;
+    if (p->history_periods * qmax > ring_periods) ring_periods = p->history_periods * qmax;
+
+    double *rtab = malloc(sizeof(double) * (size_t)(2 * N));
+    ring rg = {calloc((size_t)ring_periods * (size_t)N, sizeof(wr_sim_sample)),
+               (size_t)ring_periods * (size_t)N, 0, 1, 0};
+    wr_sim *sim = NULL;
+    if (!rtab || !rg.s) {
+        rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d steps per period", N);
+        goto done;
+    }
+    for (int k = 0; k < 2 * N; k++) rtab[k] = p->amplitude_m * sin(M_PI * k / N);
+    wr_roughness_input rin = {0};
+    rin.samples_m = rtab;
+    rin.n_samples = (size_t)(2 * N);
+    rin.sample_dt_s = 0.5 * dt;
+    rin.periodic = 1;
+    wr_sim_params sp = p->sim;
+    sp.dt_s = dt;
+    if ((rc = wr_sim_create(&sp, law, track, &rin, &sim, err))) goto done;
+
+    wr_hsteady hs;
+    wr_hsteady_init(&hs);
+    long max_periods = (long)ceil(p->t_max_s / T); /* <= WR_HARMONIC_MAX_PERIODS (checked) */
+    for (long period = 1; period <= max_periods; period++) {
+        if ((rc = wr_sim_run(sim, (size_t)N, ring_obs, &rg))) {
+            if (rc == WR_ENUMERIC) wr_sim_error(sim, err);
+            goto done;
+        }
+        if (wr_hsteady_period(&hs, &rg, (size_t)N, p)) break;
+    }
+    int q_found = wr_hsteady_refine(&rg, hs.q_found, (size_t)N, p);
+    double resid = hs.resid;
     res->freq_Hz = p->freq_Hz;
     res->amplitude_m = p->amplitude_m;
     res->dt_s = dt;
@@ -295,7 +313,7 @@ int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
     res->period_multiple = q_found > 0 ? q_found : 1;
     res->t_steady_s = wr_sim_time(sim);
     res->residual = resid;
-    analyse(&rg, (size_t)res->period_multiple * (size_t)N, res->period_multiple,
+    wr_harmonic_analyse(&rg, (size_t)res->period_multiple * (size_t)N, res->period_multiple,
             p->sim.load_N, p->amplitude_m, res);
     if (obs && p->history_periods > 0) {
         size_t nh = (size_t)p->history_periods * (size_t)res->period_multiple * (size_t)N;
