@@ -1,0 +1,137 @@
+/*
+ * wrsim/model.h: the vehicle-track model the studies run on (issue #9 sections 2-4; the
+ * nucleus of issue #10's wr_model): N wheels on one rail, each a wheel assembly (rigid mass,
+ * radial modes, primary suspension and bogie; wrsim/system.h), joined to one track through a
+ * contact law, optionally moving over the sleepers. docs/multibody.md "The model layer".
+ *
+ * The track subsystem is chosen from the spec:
+ *   - one wheel, not moving: the SISO rational track ss (the paper's path: with a rigid wheel
+ *     and the Hertz law the driver runs wr_sim's fused kernel, bit for bit today's results);
+ *   - N > 1 wheels: the exact point and transfer receptances alpha(x_i <- x_j) of the track
+ *     model at the wheel positions (wrsim/track_transfer.h), fitted as ONE N x N model with
+ *     common poles (wrsim/fit_mimo.h, fit band fit_fmin..fit_fmax, log-spaced), realised as one
+ *     real state space with N inputs and N outputs; its passivity (Hermitian part of
+ *     i omega A_R >= 0) checked on pass_fmin..pass_fmax and enforced by residue perturbation,
+ *     or the order refused (WR_ECONVERGE): wr_model_fit_report says which;
+ *   - moving (one wheel): the linear time-varying bay model of wrsim/moving.h (split B),
+ *     contact at x(t) = x_1 + V t.
+ * Eq. (1) and every frequency response use the fitted (time-domain) model, as the one-wheel
+ * studies use the rational H(s).
+ *
+ * Roughness of a harmonic run: r_j(t) = R sin(2 pi f (t - tau_j)), tau_j = (x_j - x_1)/V (rail
+ * roughness reaching wheel j later), or under one wheel only (excite = j). Random runs take a
+ * rail series (delayed by tau_j, rounded to whole samples, the delay used reported) and/or one
+ * independent wheel series per wheel; the roughness at wheel j is their sum.
+ *
+ * Ownership: the model borrows spec->ss and spec->exact (they must outlive it); systems made
+ * by wr_model_system_create borrow the model's subsystems and the roughness inputs.
+ */
+#ifndef WRSIM_MODEL_H
+#define WRSIM_MODEL_H
+
+#include <stddef.h>
+
+#include "wrsim/common.h"
+#include "wrsim/contact.h"
+#include "wrsim/defect.h"
+#include "wrsim/fit_mimo.h"
+#include "wrsim/harmonic.h"
+#include "wrsim/random.h"
+#include "wrsim/system.h"
+#include "wrsim/track.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define WR_MODEL_MAX_WHEELS 16
+
+typedef struct wr_model_spec {
+    wr_wheel_params wheel;                  /* mass, modes, suspension, bogie (load_N unused) */
+    int n_wheels;                           /* 1..WR_MODEL_MAX_WHEELS */
+    double position_m[WR_MODEL_MAX_WHEELS]; /* along the rail, wheel 1 first (relative) */
+    double load_N[WR_MODEL_MAX_WHEELS];     /* static load of each wheel */
+    wr_contact law;                         /* non-linear law; "linear" runs use its tangent
+                                               about each wheel's load */
+    const wr_ss *ss;                        /* SISO rational track (one fixed wheel) */
+    const wr_track_model *exact;            /* exact track (N > 1, moving); x_m = wheel 1 */
+    int fit_poles;                          /* common poles of the N x N fit (default 20) */
+    double fit_fmin_Hz, fit_fmax_Hz;        /* fit band (default 20 Hz .. 5 kHz) */
+    int fit_points;                         /* log-spaced fit frequencies (default 80) */
+    double pass_fmin_Hz, pass_fmax_Hz;      /* passivity check band (20 Hz .. 20 kHz) */
+    int pass_points;                        /* frequencies checked (default 400) */
+    int moving;                             /* 1: the contact travels at speed_m_s */
+    double speed_m_s;                       /* train speed (delays; moving); NAN if none */
+} wr_model_spec;
+
+/* One rigid 600 kg wheel at 25 kN at x = 0, no track (set ss or exact), Hertz C_H of Table 1,
+ * fit and passivity defaults as above, not moving, no speed. */
+WR_API void wr_model_spec_default(wr_model_spec *s);
+
+typedef struct wr_model wr_model;
+
+/* The fit that turned the exact receptances into the time-domain track (N > 1, moving). */
+typedef struct wr_model_fit_report {
+    int fitted;          /* 0: the SISO rational track was used as given */
+    int n_poles, n_states;
+    double rms_dB, max_dB;         /* against the exact matrix at the fit points */
+    wr_passivity_report passivity; /* N > 1 */
+} wr_model_fit_report;
+
+WR_API int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err);
+WR_API void wr_model_destroy(wr_model *m);
+WR_API const wr_model_spec *wr_model_get_spec(const wr_model *m);
+WR_API void wr_model_fit_report_get(const wr_model *m, wr_model_fit_report *rep);
+/* The contact law at wheel j: the spec's, or its tangent about load_N[j] (linear = 1). */
+WR_API int wr_model_law(const wr_model *m, int j, int linear, wr_contact *law, wr_error *err);
+/* Static deflection u0 and tangent stiffness K_t at wheel j. */
+WR_API void wr_model_contact_static(const wr_model *m, int j, double *u0_m, double *K_t_N_m);
+
+/* A system over the model's subsystems with roughness rough[j] at wheel j (borrowed). */
+WR_API int wr_model_system_create(const wr_model *m, int linear,
+                                  const wr_roughness_input *const *rough, wr_system **out,
+                                  wr_error *err);
+/* Eq. (1) for the N contacts: F = -(A_W + A_C + A_R)^-1 R (tangent contact stiffness). */
+WR_API int wr_model_eq1(wr_model *m, double f_Hz, const wr_complex *R, wr_complex *F,
+                        wr_error *err);
+/* The wheel receptance alpha_W(omega) of wheel j (m/N). */
+WR_API wr_complex wr_model_wheel_receptance(const wr_model *m, int j, double f_Hz);
+
+/* Observer of a run: time and one sample per wheel (wheel 1 first). Non-zero stops. */
+typedef int (*wr_model_observer)(void *ctx, int n_wheels, const wr_sim_sample *s);
+
+/* Harmonic roughness run to periodic steady state (the criterion of wr_harmonic_run, every
+ * wheel steady; p->sim.dt_s is the largest step, p->sim's mass and load are ignored: the
+ * model's). excite = 0: rail roughness at every wheel, delayed by tau_j (needs a speed for
+ * N > 1); excite = j (1..N): under wheel j only. res[j] and f_eq1_N[j] (|F_j| of eq. 1; may
+ * be NULL) per wheel. obs receives the last history_periods periods. */
+WR_API int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear,
+                                 int excite, wr_harmonic_result *res, double *f_eq1_N,
+                                 wr_model_observer obs, void *ctx, wr_error *err);
+
+/* Random roughness: both contact models on the same roughness, per wheel. rail (may be NULL)
+ * is delayed by tau_j; wheel[j] (the array and entries may be NULL) adds at wheel j; every
+ * series periodic (synthesised) with the same fs and period. res[j] as wr_random_run's
+ * result for wheel j (eq. 1 line sums of the coupled system, per wheel). delay_s[j] (may be
+ * NULL) receives the delay used. obs receives the analysed part, non-linear model, one
+ * sample per wheel (the linear forces in lin_f_N of wr_model_random_sample). */
+typedef struct wr_model_random_obs {
+    wr_model_observer fn; /* non-linear samples */
+    void *ctx;
+    double *lin_force_N;  /* set before each call: the linear model's forces, N wheels */
+} wr_model_random_obs;
+WR_API int wr_model_random_run(wr_model *m, const wr_random_params *p,
+                               const wr_rough_series *rail, const wr_rough_series *const *wheel,
+                               wr_random_result *res, double *delay_s,
+                               wr_model_random_obs *obs, wr_error *err);
+
+/* A wheel flat on wheel 1 (the others run on a smooth rail): one passage as wr_flat_run (the
+ * same step and length), res[j] per wheel. */
+WR_API int wr_model_flat_run(wr_model *m, double dt_max_s, const wr_flat *flat, double tail_s,
+                             int linear, wr_flat_result *res, wr_model_observer obs, void *ctx,
+                             wr_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

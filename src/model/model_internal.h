@@ -1,0 +1,27 @@
+/* model_internal.h: the wr_model structure and helpers shared by src/model/ (not public). */
+#ifndef WRSIM_MODEL_INTERNAL_H
+#define WRSIM_MODEL_INTERNAL_H
+
+#include "wrsim/model.h"
+#include "wrsim/moving.h"
+
+struct wr_model {
+    wr_model_spec spec;
+    wr_subsys track;
+    wr_subsys wheel[WR_MODEL_MAX_WHEELS];
+    wr_mimo_fit *fit;      /* N > 1 */
+    wr_lss *lss;           /* its realisation */
+    wr_moving_track *mt;   /* moving */
+    wr_model_fit_report rep;
+    double u0[WR_MODEL_MAX_WHEELS], K_t[WR_MODEL_MAX_WHEELS];
+    wr_roughness_input zero; /* r = 0 */
+    wr_system *sys_eq1;    /* tangent laws, no roughness: eq. (1) */
+};
+
+/* tau_j = (x_j - x_1)/V (0 without a speed). */
+double wr_model_delay_s(const wr_model *m, int j);
+/* One sample per wheel at (t, x) with contact forces f. */
+int wr_model_samples(wr_system *sys, const wr_roughness_input *const *rough, int N, double t,
+                     const double *x, const double *f, wr_sim_sample *s);
+
+#endif
