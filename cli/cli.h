@@ -243,6 +243,42 @@ void wr_cli_track_print(FILE *f, const wr_cli_model *m);
 /* Does name denote a file (contains '.' or '/')? */
 int wr_cli_is_path(const char *name);
 
+/* ---- several wheels, moving contact, wheel modes, suspension (cli/multibody.c) -------------- */
+
+enum { WR_CLI_MB_SPECTRA = 1, WR_CLI_MB_EXCITE = 2, WR_CLI_MB_MOVING = 4 };
+
+typedef struct wr_cli_mb {
+    unsigned what;            /* which optional groups the command took */
+    int wheels;
+    double axle_spacing;
+    wr_dlist positions, loads;
+    const char *rail_spectrum, *wheel_spectrum;
+    int excite, moving;
+    const char *wheel_modes;
+    double k_s, c_s, M_b;
+    double pos[WR_MODEL_MAX_WHEELS]; /* resolved positions (m) */
+    int has_exact;
+    wr_track_model exact;     /* the exact track (N > 1, moving; finite: handle owned) */
+    wr_model *model;
+} wr_cli_mb;
+
+/* Add --wheels .. --bogie-mass to s (what: the optional groups). */
+void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what);
+/* Was any of them given? (Otherwise a command runs today's one-wheel path.) */
+int wr_cli_mb_active(const wr_optset *s);
+/* Check the combinations (speed: the command's --speed or NAN); prints; WR_EXIT_*. */
+int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *cmd);
+/* Build the library model for load W on every wheel (unless --loads) on the built m. */
+int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed, const char *cmd);
+void wr_cli_mb_free(wr_cli_mb *o);
+/* JSON members ",n_wheels, moving, wheel {...}, track_fit {...}" (leading comma). */
+void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind);
+/* {"index", "position_m", "load_N" of wheel j (the caller adds members and the brace). */
+void wr_cli_mb_json_wheel_head(FILE *f, const wr_cli_mb *o, int j);
+/* History CSV of N wheels: t_s, then roughness/wheel/rail/deflection/force of each wheel. */
+void wr_cli_mb_history_header(FILE *f, int N);
+void wr_cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s);
+
 /* Time-history CSV of simulation samples: the header line, and an observer (ctx: FILE *). */
 #define WR_CLI_HISTORY_HEADER "t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N"
 int wr_cli_history_row(void *fp, const wr_sim_sample *s);

@@ -19,20 +19,25 @@ static int history_row(void *ctx, const wr_sim_sample *x)
     return wr_cli_history_row(h->fp, x);
 }
 
-static void json_case(FILE *f, const wr_cli_model *m, const wr_harmonic_result *r, double W,
-                      double freq, double R, const char *contact, double f_eq1, double u_eq1,
-                      double u0, double K_t, const char *ind)
+static int mb_history_row(void *ctx, int N, const wr_sim_sample *x)
 {
-    fprintf(f, "%s{\n%s  ", ind, ind);
-    wr_cli_track_json(f, m);
-    fprintf(f, ",\n%s  \"freq_Hz\": ", ind);
-    wr_json_num(f, freq);
-    fprintf(f, ",\n%s  \"load_N\": ", ind);
-    wr_json_num(f, W);
-    fprintf(f, ",\n%s  \"contact\": ", ind);
-    wr_json_str(f, contact);
-    fprintf(f, ",\n%s  \"roughness_amplitude_m\": ", ind);
-    wr_json_num(f, R);
+    const hist *h = ctx;
+    if (!isnan(h->load_N)) fprintf(h->fp, "%.6g,", h->load_N);
+    wr_cli_mb_history_row(h->fp, N, x);
+    fputc('\n', h->fp);
+    return 0;
+}
+
+/* The per-wheel results of a multibody run (mb NULL: one wheel, today's path). */
+typedef struct mb_case {
+    const wr_cli_mb *mb;
+    const wr_harmonic_result *r; /* n_wheels */
+    const double *f_eq1;         /* n_wheels */
+} mb_case;
+
+static void json_result(FILE *f, const wr_harmonic_result *r, double f_eq1, double u_eq1,
+                        double u0, double K_t, const char *ind, const char *sep)
+{
     const struct { const char *k; double v; } v[] = {
         {"max_dynamic_force_N", r->max_dynamic_force_N}, {"max_force_N", r->max_force_N},
         {"min_force_N", r->min_force_N}, {"mean_force_N", r->mean_force_N},
@@ -44,12 +49,14 @@ static void json_case(FILE *f, const wr_cli_model *m, const wr_harmonic_result *
         {"u0_m", u0}, {"K_t_N_m", K_t}, {"dt_s", r->dt_s},
         {"t_steady_s", r->t_steady_s}, {"steady_state_residual", r->residual}};
     for (size_t i = 0; i < sizeof v / sizeof *v; i++) {
-        fprintf(f, ",\n%s  \"%s\": ", ind, v[i].k);
+        fprintf(f, ",%s%s\"%s\": ", sep, ind, v[i].k);
         wr_json_num(f, v[i].v);
     }
-    fprintf(f, ",\n%s  \"steps_per_period\": %d,\n%s  \"converged\": %s,\n%s  \"period_multiple\": %d,\n"
-               "%s  \"harmonics\": [", ind, r->steps_per_period, ind, r->converged ? "true" : "false",
-            ind, r->period_multiple, ind);
+}
+
+static void json_harmonics(FILE *f, const wr_harmonic_result *r, double freq)
+{
+    fprintf(f, "[");
     for (int k = 0; k < WR_HARMONIC_NHARM; k++) {
         fprintf(f, "%s{\"f_Hz\": ", k ? ", " : "");
         wr_json_num(f, (k + 1) * freq);
@@ -57,7 +64,57 @@ static void json_case(FILE *f, const wr_cli_model *m, const wr_harmonic_result *
         wr_json_num(f, r->harmonic_N[k]);
         fprintf(f, "}");
     }
-    fprintf(f, "]\n%s}", ind);
+    fprintf(f, "]");
+}
+
+static void json_wheels(FILE *f, const mb_case *mc, double freq, const char *ind)
+{
+    const wr_model_spec *sp = wr_model_get_spec(mc->mb->model);
+    char in2[16];
+    snprintf(in2, sizeof in2, "%s  ", ind);
+    wr_cli_mb_json_model(f, mc->mb, in2);
+    fprintf(f, ",\n%s  \"wheels\": [", ind);
+    for (int j = 0; j < sp->n_wheels; j++) {
+        const wr_harmonic_result *r = &mc->r[j];
+        double u0, Kt;
+        wr_model_contact_static(mc->mb->model, j, &u0, &Kt);
+        fprintf(f, "%s\n%s    ", j ? "," : "", ind);
+        wr_cli_mb_json_wheel_head(f, mc->mb, j);
+        fprintf(f, ", \"roughness_amplitude_m\": ");
+        wr_json_num(f, r->amplitude_m);
+        json_result(f, r, mc->f_eq1[j],
+                    r->amplitude_m > 0 ? mc->f_eq1[j] / (Kt * r->amplitude_m) : (double)NAN, u0,
+                    Kt, "", " ");
+        fprintf(f, ", \"period_multiple\": %d, \"harmonics\": ", r->period_multiple);
+        json_harmonics(f, r, freq);
+        fprintf(f, "}");
+    }
+    fprintf(f, "\n%s  ]", ind);
+}
+
+static void json_case(FILE *f, const wr_cli_model *m, const wr_harmonic_result *r, double W,
+                      double freq, double R, const char *contact, double f_eq1, double u_eq1,
+                      double u0, double K_t, const char *ind, const mb_case *mc)
+{
+    fprintf(f, "%s{\n%s  ", ind, ind);
+    wr_cli_track_json(f, m);
+    fprintf(f, ",\n%s  \"freq_Hz\": ", ind);
+    wr_json_num(f, freq);
+    fprintf(f, ",\n%s  \"load_N\": ", ind);
+    wr_json_num(f, W);
+    fprintf(f, ",\n%s  \"contact\": ", ind);
+    wr_json_str(f, contact);
+    fprintf(f, ",\n%s  \"roughness_amplitude_m\": ", ind);
+    wr_json_num(f, R);
+    char in2[16];
+    snprintf(in2, sizeof in2, "%s  ", ind);
+    json_result(f, r, f_eq1, u_eq1, u0, K_t, in2, "\n");
+    fprintf(f, ",\n%s  \"steps_per_period\": %d,\n%s  \"converged\": %s,\n%s  \"period_multiple\": %d,\n"
+               "%s  \"harmonics\": ", ind, r->steps_per_period, ind, r->converged ? "true" : "false",
+            ind, r->period_multiple, ind);
+    json_harmonics(f, r, freq);
+    if (mc && mc->mb) json_wheels(f, mc, freq, ind);
+    fprintf(f, "\n%s}", ind);
 }
 
 int wr_cli_harmonic(int argc, char **argv)
@@ -92,8 +149,24 @@ int wr_cli_harmonic(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"periods", OPT_INT, Q_NUMBER, &hp.history_periods, "N", "periods of steady-state history written by --out (default 2)", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the time history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N; load_N first for several loads)", NULL});
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout (an array for several loads)", NULL});
+    double speed = NAN;
+    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1)", NULL});
+    wr_cli_mb mb;
+    wr_cli_mb_options(&mb, &s, WR_CLI_MB_EXCITE);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    const int use_mb = wr_cli_mb_active(&s);
+    if (use_mb && (rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
+    if (use_mb && mb.loads.n) loads.v[0] = mb.loads.v[0]; /* wheel 1's, at the top level */
+    if (!use_mb && !isnan(speed)) {
+        wr_cli_error(cmd.name, "--speed applies to several wheels (--wheels N): one wheel "
+                               "stands on a fixed point of the track");
+        return WR_EXIT_USAGE;
+    }
+    if (!isnan(speed) && !(speed > 0 && isfinite(speed))) {
+        wr_cli_error(cmd.name, "--speed %g m/s: must be positive", speed);
+        return WR_EXIT_USAGE;
+    }
     if (isnan(freq)) {
         wr_cli_error(cmd.name, "--freq is required (roughness frequency in Hz)");
         return WR_EXIT_USAGE;
@@ -132,14 +205,17 @@ int wr_cli_harmonic(int argc, char **argv)
         return WR_EXIT_OK;
     }
     const int nl = loads.n;
+    const int NW = use_mb ? mb.wheels : 1;
     wr_harmonic_result *res = calloc((size_t)nl, sizeof *res);
+    wr_harmonic_result *wres = calloc((size_t)nl * (size_t)NW, sizeof *wres);
+    double *wfeq = calloc((size_t)nl * (size_t)NW, sizeof *wfeq);
     double *f_eq1 = calloc((size_t)nl, sizeof *f_eq1), *u_eq1 = calloc((size_t)nl, sizeof *u_eq1);
     double *u0 = calloc((size_t)nl, sizeof *u0), *Kt = calloc((size_t)nl, sizeof *Kt);
     wr_out o;
     hist h = {NULL, NAN};
     int have_out = 0;
     rc = WR_EXIT_FAIL;
-    if (!res || !f_eq1 || !u_eq1 || !u0 || !Kt) {
+    if (!res || !f_eq1 || !u_eq1 || !u0 || !Kt || !wres || !wfeq) {
         wr_cli_error(cmd.name, "out of memory");
         goto done;
     }
@@ -147,7 +223,13 @@ int wr_cli_harmonic(int argc, char **argv)
         if (wr_out_open(&o, out, cmd.name)) goto done;
         have_out = 1;
         h.fp = o.fp;
-        fprintf(h.fp, "%s" WR_CLI_HISTORY_HEADER "\n", nl > 1 ? "load_N," : "");
+        if (use_mb) {
+            fprintf(h.fp, "%s", nl > 1 ? "load_N," : "");
+            wr_cli_mb_history_header(h.fp, NW);
+            fputc('\n', h.fp);
+        } else {
+            fprintf(h.fp, "%s" WR_CLI_HISTORY_HEADER "\n", nl > 1 ? "load_N," : "");
+        }
     }
     for (int l = 0; l < nl; l++) {
         if ((rc = wr_cli_model_set_load(&m, loads.v[l], "load", cmd.name))) goto done;
@@ -155,8 +237,19 @@ int wr_cli_harmonic(int argc, char **argv)
         h.load_N = nl > 1 ? loads.v[l] : (double)NAN;
         wr_harmonic_result *r = &res[l];
         wr_error err = {0};
-        int st = wr_harmonic_run(&hp, wr_cli_model_law(&m), &m.ops, r, h.fp ? history_row : NULL,
+        int st;
+        if (use_mb) {
+            if ((rc = wr_cli_mb_build(&mb, &m, loads.v[l], speed, cmd.name))) goto done;
+            m.quiet = 1; /* the track fit is reported once */
+            st = wr_model_harmonic_run(mb.model, &hp, !strcmp(m.contact, "linear"),
+                                       wr_opt_given(&s, "excite") ? mb.excite : 0,
+                                       wres + (size_t)l * NW, wfeq + (size_t)l * NW,
+                                       h.fp ? mb_history_row : NULL, &h, &err);
+            *r = wres[(size_t)l * NW];
+        } else {
+            st = wr_harmonic_run(&hp, wr_cli_model_law(&m), &m.ops, r, h.fp ? history_row : NULL,
                                  &h, &err);
+        }
         if (st) {
             wr_cli_error(cmd.name, "%s", err.msg);
             rc = wr_cli_exit_code(st);
@@ -175,6 +268,10 @@ int wr_cli_harmonic(int argc, char **argv)
         wr_eq1_eval(freq, m.sim.wheel_mass_kg, m.K_t, wr_cli_model_alpha_R(&m, freq), &q, &err);
         f_eq1[l] = cabs(q.F_over_R) * hp.amplitude_m;
         u_eq1[l] = cabs(q.U_over_R);
+        if (use_mb) { /* eq. (1) of the coupled system, wheel 1 */
+            f_eq1[l] = wfeq[(size_t)l * NW];
+            u_eq1[l] = f_eq1[l] / (m.K_t * hp.amplitude_m);
+        }
         u0[l] = m.u0;
         Kt[l] = m.K_t;
         if (!isfinite(r->max_force_N) || !isfinite(r->min_force_N) || !isfinite(f_eq1[l])) {
@@ -194,8 +291,9 @@ int wr_cli_harmonic(int argc, char **argv)
     if (json) {
         if (nl > 1) printf("[\n");
         for (int l = 0; l < nl; l++) {
+            mb_case mc = {use_mb ? &mb : NULL, wres + (size_t)l * NW, wfeq + (size_t)l * NW};
             json_case(stdout, &m, &res[l], loads.v[l], freq, hp.amplitude_m, m.contact, f_eq1[l],
-                      u_eq1[l], u0[l], Kt[l], nl > 1 ? "  " : "");
+                      u_eq1[l], u0[l], Kt[l], nl > 1 ? "  " : "", &mc);
             printf("%s\n", nl > 1 && l + 1 < nl ? "," : "");
         }
         if (nl > 1) printf("]\n");
@@ -216,11 +314,21 @@ int wr_cli_harmonic(int argc, char **argv)
             printf("  harmonics (N)         ");
             for (int k = 0; k < WR_HARMONIC_NHARM; k++) printf(" %df: %.4g", k + 1, r->harmonic_N[k]);
             printf("\n");
+            for (int j = 0; use_mb && j < NW; j++) {
+                const wr_harmonic_result *w = &wres[(size_t)l * NW + j];
+                printf("  wheel %d at %g m, %g N: max dynamic force %.6g N (eq. 1: %.6g N), min "
+                       "%.6g N, loss of contact %.4g %%\n", j + 1, mb.pos[j] - mb.pos[0],
+                       wr_model_get_spec(mb.model)->load_N[j], w->max_dynamic_force_N,
+                       wfeq[(size_t)l * NW + j], w->min_force_N, 100 * w->loss_of_contact_fraction);
+            }
         }
     }
     rc = WR_EXIT_OK;
 done:
     if (have_out) wr_out_abort(&o);
+    wr_cli_mb_free(&mb);
+    free(wres);
+    free(wfeq);
     free(res);
     free(f_eq1);
     free(u_eq1);

@@ -131,6 +131,11 @@ WR_API int wr_model_flat_run(wr_model *m, double dt_max_s, const wr_flat *flat, 
                              int linear, wr_flat_result *res, wr_model_observer obs, void *ctx,
                              wr_error *err);
 
+/* Radial modes of the wheel from a CSV file with the header f_Hz,modal_mass_kg,damping_ratio
+ * (at most WR_WHEEL_MAX_MODES lines; bounded reading): fills p->modes, p->n_modes. WR_EIO if
+ * unreadable, WR_EFORMAT naming the line otherwise. */
+WR_API int wr_wheel_modes_load_csv(const char *path, wr_wheel_params *p, wr_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -282,6 +282,11 @@ WR_API double wr_driver_time(const wr_driver *d);
 WR_API const char *wr_driver_kernel_name(const wr_driver *d);
 WR_API void wr_driver_reset_stats(wr_driver *d);
 WR_API int wr_driver_get_stats(const wr_driver *d, int contact, wr_contact_stats *st);
+/* Wheel and track port outputs of contact j after the last step (valid in an observer; the
+ * fused kernel keeps its state inside wr_sim during a run, so x given to an observer is only
+ * current at the end of wr_driver_run: use this for displacements). */
+WR_API void wr_driver_contact_outputs(const wr_driver *d, int j, double *y_wheel_m,
+                                      double *y_track_m);
 
 #ifdef __cplusplus
 }

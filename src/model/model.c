@@ -276,12 +276,12 @@ double wr_model_delay_s(const wr_model *m, int j)
 
 /* ---- driving a system and recording one sample per wheel ------------------------------------ */
 
-int wr_model_samples(wr_system *sys, const wr_roughness_input *const *rough, int N, double t,
-                     const double *x, const double *f, wr_sim_sample *s)
+int wr_model_samples(const wr_driver *drv, const wr_roughness_input *const *rough, int N,
+                     double t, const double *f, wr_sim_sample *s)
 {
     for (int j = 0; j < N; j++) {
         double yw, yt;
-        wr_system_contact_outputs(sys, t, x, j, &yw, &yt);
+        wr_driver_contact_outputs(drv, j, &yw, &yt);
         s[j].t_s = t;
         s[j].roughness_m = wr_roughness_eval(rough[j], t);
         s[j].wheel_m = yw;

@@ -27,6 +27,7 @@ static int gcd(int a, int b) { return b ? gcd(b, a % b) : a; }
 
 typedef struct hrun {
     wr_system *sys;
+    wr_driver *drv;
     const wr_roughness_input *const *rough;
     int N;
     wr_hring rg;       /* stride N */
@@ -37,7 +38,8 @@ static int hobs(void *ctx, double t, const double *x, const double *f)
 {
     hrun *h = ctx;
     wr_sim_sample *s = &h->rg.s[(h->rg.pos % h->rg.len) * (size_t)h->N];
-    wr_model_samples(h->sys, h->rough, h->N, t, x, f, s);
+    (void)x;
+    wr_model_samples(h->drv, h->rough, h->N, t, f, s);
     h->rg.pos++;
     return 0;
 }
@@ -68,7 +70,7 @@ int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, 
     double *rtab = malloc(sizeof(double) * (size_t)(2 * NS) * (size_t)N);
     wr_roughness_input in[WR_MODEL_MAX_WHEELS];
     const wr_roughness_input *rin[WR_MODEL_MAX_WHEELS];
-    hrun h = {NULL, rin, N, {NULL, (size_t)ring_periods * (size_t)NS, 0, (size_t)N, 0}, NULL};
+    hrun h = {NULL, NULL, rin, N, {NULL, (size_t)ring_periods * (size_t)NS, 0, (size_t)N, 0}, NULL};
     h.rg.s = calloc(h.rg.len * (size_t)N, sizeof(wr_sim_sample));
     wr_driver *drv = NULL;
     if (!rtab || !h.rg.s) {
@@ -95,6 +97,7 @@ int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, 
     wr_driver_params_default(&dp);
     dp.h_s = dt;
     if ((rc = wr_driver_create(h.sys, &dp, &drv, err))) goto done;
+    h.drv = drv;
     wr_hsteady hs[WR_MODEL_MAX_WHEELS];
     wr_harmonic_params pw[WR_MODEL_MAX_WHEELS];
     for (int j = 0; j < N; j++) {
@@ -174,6 +177,7 @@ done:
 
 typedef struct frun {
     wr_system *sys;
+    wr_driver *drv;
     const wr_roughness_input *const *rough;
     int N;
     double dt;
@@ -204,7 +208,8 @@ static int fobs(void *ctx, double t, const double *x, const double *f)
         r->in[j] = c;
     }
     if (!r->obs) return 0;
-    wr_model_samples(r->sys, r->rough, r->N, t, x, f, r->s);
+    (void)x;
+    wr_model_samples(r->drv, r->rough, r->N, t, f, r->s);
     return r->obs(r->ctx, r->N, r->s);
 }
 
@@ -246,6 +251,7 @@ int wr_model_flat_run(wr_model *m, double dt_max_s, const wr_flat *flat, double 
     wr_driver_params_default(&dp);
     dp.h_s = dt;
     if ((rc = wr_driver_create(fr.sys, &dp, &drv, err))) goto done;
+    fr.drv = drv;
     for (int j = 0; j < N; j++) {
         memset(&res[j], 0, sizeof res[j]);
         res[j].max_force_N = -INFINITY;

@@ -20,8 +20,8 @@ struct wr_model {
 
 /* tau_j = (x_j - x_1)/V (0 without a speed). */
 double wr_model_delay_s(const wr_model *m, int j);
-/* One sample per wheel at (t, x) with contact forces f. */
-int wr_model_samples(wr_system *sys, const wr_roughness_input *const *rough, int N, double t,
-                     const double *x, const double *f, wr_sim_sample *s);
+/* One sample per wheel after the driver's last step (time t, contact forces f). */
+int wr_model_samples(const wr_driver *drv, const wr_roughness_input *const *rough, int N,
+                     double t, const double *f, wr_sim_sample *s);
 
 #endif

@@ -625,3 +625,28 @@ int wr_random_run_many(const wr_random_params *const *p, const wr_contact *law_n
     free(R);
     return first_bad < 0 ? WR_OK : status[first_bad];
 }
+
+/* ---- shared with the N-wheel random run (study/random_internal.h) ---------------------------- */
+
+#include "study/random_internal.h"
+
+void wr_random_force_stats(const double *f, size_t n, double W, int initially_in_contact,
+                           wr_random_model_result *m)
+{
+    force_stats(f, n, W, initially_in_contact, m);
+}
+
+void wr_random_levels(const double *ms, int nb, double ref, double *L) { levels(ms, nb, ref, L); }
+
+int wr_random_levels_agree(const double *a, const double *b, int nb, double tol)
+{
+    return levels_agree(a, b, nb, tol);
+}
+
+int wr_random_mean_ok(const wr_random_model_result *m, double W) { return mean_ok(m, W); }
+
+int wr_random_choose_step(double dt_max, const wr_rough_series *s, double *dt,
+                          size_t *steps_per_T, wr_error *err)
+{
+    return choose_step(dt_max, s, dt, steps_per_T, err);
+}

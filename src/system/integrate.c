@@ -81,6 +81,10 @@ struct wr_driver {
     wr_sim_observer sim_obs;
     wr_driver_observer user_obs;
     void *user_ctx;
+    int fused_fresh;    /* reset at t0 = 0: the fused kernel starts by wr_sim_reset (wr_sim's own
+                           equilibrium, so the run is wr_sim's bit for bit) */
+    int fused_synced;   /* the sim holds d->x at the driver's time: no re-synchronisation */
+    wr_sim_sample last; /* fused kernel: the sample of the last step */
 };
 
 void wr_driver_params_default(wr_driver_params *p)
@@ -212,6 +216,7 @@ static int fused_obs(void *ctx, const wr_sim_sample *s)
 {
     wr_driver *d = ctx;
     d->nstep++;
+    d->last = *s;
     d->f[0] = s->force_N;
     d->u[0] = s->deflection_m;
     accumulate(d, s->t_s);
@@ -222,7 +227,14 @@ static int fused_obs(void *ctx, const wr_sim_sample *s)
 
 static int run_fused(wr_driver *d, size_t nsteps, wr_driver_observer obs, void *ctx)
 {
-    wr_sim_set_state(d->sim, wr_driver_time(d), d->x);
+    if (d->fused_fresh) {
+        wr_error e = {0};
+        if (wr_sim_reset(d->sim, &e)) wr_sim_set_state(d->sim, wr_driver_time(d), d->x);
+    } else if (!d->fused_synced) {
+        wr_sim_set_state(d->sim, wr_driver_time(d), d->x);
+    }
+    d->fused_fresh = 0;
+    d->fused_synced = 1;
     d->user_obs = obs;
     d->user_ctx = ctx;
     int rc = wr_sim_run(d->sim, nsteps, fused_obs, d);
@@ -307,6 +319,8 @@ int wr_driver_reset(wr_driver *d, double t0, wr_error *err)
     if ((rc = wr_system_check_step(d->sys, d->p.h_s, NULL, err))) return rc;
     d->t0 = t0;
     d->nstep = 0;
+    d->fused_fresh = t0 == 0.0;
+    d->fused_synced = 0;
     wr_driver_reset_stats(d);
     return WR_OK;
 }
@@ -318,6 +332,8 @@ int wr_driver_set_state(wr_driver *d, double t, const double *x, wr_error *err)
     memcpy(d->x, x, sizeof(double) * (size_t)d->n);
     d->t0 = t;
     d->nstep = 0;
+    d->fused_fresh = 0;
+    d->fused_synced = 0;
     wr_driver_reset_stats(d);
     return WR_OK;
 }
@@ -330,3 +346,13 @@ int wr_driver_run(wr_driver *d, size_t nsteps, wr_driver_observer obs, void *ctx
 const double *wr_driver_state(const wr_driver *d) { return d->x; }
 double wr_driver_time(const wr_driver *d) { return d->t0 + (double)d->nstep * d->p.h_s; }
 const char *wr_driver_kernel_name(const wr_driver *d) { return d->k->name; }
+
+void wr_driver_contact_outputs(const wr_driver *d, int j, double *y_wheel_m, double *y_track_m)
+{
+    if (d->sim) { /* fused kernel (one contact): the state lives in the kernel during a run */
+        *y_wheel_m = d->last.wheel_m;
+        *y_track_m = d->last.rail_m;
+        return;
+    }
+    wr_system_contact_outputs(d->sys, wr_driver_time(d), d->x, j, y_wheel_m, y_track_m);
+}

@@ -1,0 +1,325 @@
+/*
+ * The multibody options of every simulating command (issue #9): several wheels, a moving
+ * contact, wheel modes, suspension and bogie. This file only reads options, checks their
+ * combinations and fills a wr_model_spec; the model and the studies are the library's
+ * (wrsim/model.h). Without any of these options a command runs today's one-wheel path.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char *const mb_names[] = {
+    "wheels", "axle-spacing", "wheel-positions", "loads", "rail-spectrum", "wheel-spectrum",
+    "excite", "moving", "wheel-modes", "suspension-stiffness", "suspension-damping",
+    "bogie-mass"};
+
+void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
+{
+    memset(o, 0, sizeof *o);
+    o->wheels = 1;
+    o->axle_spacing = NAN;
+    o->excite = 0;
+    o->what = what;
+    wr_opt_add(s, (wr_opt){"wheels", OPT_INT, Q_NUMBER, &o->wheels, "N",
+                           "wheels on the rail (default 1); N > 1 needs --track continuous, "
+                           "discrete or finite (transfer receptances, fitted with common poles) "
+                           "and --axle-spacing or --wheel-positions. Results of wheel 1 stay at "
+                           "the top level; the JSON adds wheels: [...]", NULL});
+    wr_opt_add(s, (wr_opt){"axle-spacing", OPT_DOUBLE, Q_LENGTH, &o->axle_spacing, "L",
+                           "equal spacing of the --wheels (m)", NULL});
+    wr_opt_add(s, (wr_opt){"wheel-positions", OPT_DLIST, Q_LENGTH, &o->positions, "X1,X2,..",
+                           "wheel positions along the rail (m), wheel 1 first", NULL});
+    wr_opt_add(s, (wr_opt){"loads", OPT_DLIST, Q_FORCE, &o->loads, "W1,W2,..",
+                           "static load of each wheel (default --load for every wheel)", NULL});
+    if (what & WR_CLI_MB_SPECTRA) {
+        wr_opt_add(s, (wr_opt){"rail-spectrum", OPT_STRING, Q_NUMBER, &o->rail_spectrum, "S",
+                               "rail roughness: one profile reaching wheel j delayed by "
+                               "(x_j - x_1)/V (needs --speed with several wheels)", NULL});
+        wr_opt_add(s, (wr_opt){"wheel-spectrum", OPT_STRING, Q_NUMBER, &o->wheel_spectrum, "S",
+                               "wheel roughness: independent at each wheel (seed + j - 1 at "
+                               "wheel j); --spectrum alone means the same", NULL});
+    }
+    if (what & WR_CLI_MB_EXCITE)
+        wr_opt_add(s, (wr_opt){"excite", OPT_INT, Q_NUMBER, &o->excite, "J",
+                               "harmonic roughness under wheel J only (default: every wheel, "
+                               "through the rail, delayed: needs --speed)", NULL});
+    if (what & WR_CLI_MB_MOVING)
+        wr_opt_add(s, (wr_opt){"moving", OPT_FLAG, Q_NUMBER, &o->moving, NULL,
+                               "the contact travels along the rail at --speed from --position "
+                               "(exact continuous or discrete track, one wheel); reports "
+                               "sleeper_passing_Hz and its harmonics", NULL});
+    wr_opt_add(s, (wr_opt){"wheel-modes", OPT_STRING, Q_NUMBER, &o->wheel_modes, "FILE.csv",
+                           "radial wheel modes at the contact: f_Hz,modal_mass_kg,damping_ratio "
+                           "(two states each)", NULL});
+    wr_opt_add(s, (wr_opt){"suspension-stiffness", OPT_DOUBLE, Q_STIFFNESS, &o->k_s, "N/M",
+                           "primary suspension between wheel and bogie (needs --bogie-mass)", NULL});
+    wr_opt_add(s, (wr_opt){"suspension-damping", OPT_DOUBLE, Q_DAMPING, &o->c_s, "NS/M",
+                           "primary suspension damping (default 0)", NULL});
+    wr_opt_add(s, (wr_opt){"bogie-mass", OPT_DOUBLE, Q_MASS, &o->M_b, "KG",
+                           "bogie mass carried by the suspension (the static load still reaches "
+                           "the contact)", NULL});
+}
+
+int wr_cli_mb_active(const wr_optset *s)
+{
+    for (size_t i = 0; i < sizeof mb_names / sizeof *mb_names; i++)
+        if (wr_opt_given(s, mb_names[i])) return 1;
+    return 0;
+}
+
+/* Checks every combination that does not need the built track model. */
+int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *cmd)
+{
+    if (o->wheels < 1 || o->wheels > WR_MODEL_MAX_WHEELS) {
+        wr_cli_error(cmd, "--wheels %d: must be 1..%d", o->wheels, WR_MODEL_MAX_WHEELS);
+        return WR_EXIT_USAGE;
+    }
+    int N = o->wheels;
+    if (!isnan(o->axle_spacing) && o->positions.n) {
+        wr_cli_error(cmd, "give --axle-spacing (equal spacing) or --wheel-positions, not both");
+        return WR_EXIT_USAGE;
+    }
+    if (o->positions.n && !wr_opt_given(s, "wheels")) N = o->wheels = o->positions.n;
+    if (o->positions.n && o->positions.n != N) {
+        wr_cli_error(cmd, "--wheel-positions holds %d positions for --wheels %d", o->positions.n,
+                     N);
+        return WR_EXIT_USAGE;
+    }
+    if (o->loads.n && o->loads.n != N) {
+        wr_cli_error(cmd, "--loads holds %d loads for --wheels %d (one per wheel)", o->loads.n, N);
+        return WR_EXIT_USAGE;
+    }
+    if (o->loads.n && wr_opt_given(s, "load")) {
+        wr_cli_error(cmd, "give --load (every wheel) or --loads W1,W2,.. (one per wheel), not both");
+        return WR_EXIT_USAGE;
+    }
+    if (N > 1 && isnan(o->axle_spacing) && !o->positions.n) {
+        wr_cli_error(cmd, "--wheels %d: give --axle-spacing L or --wheel-positions X1,X2,..", N);
+        return WR_EXIT_USAGE;
+    }
+    if (N == 1 && !isnan(o->axle_spacing)) {
+        wr_cli_error(cmd, "--axle-spacing needs --wheels N > 1");
+        return WR_EXIT_USAGE;
+    }
+    if (!isnan(o->axle_spacing) && !(o->axle_spacing > 0 && isfinite(o->axle_spacing))) {
+        wr_cli_error(cmd, "--axle-spacing %g m: must be positive", o->axle_spacing);
+        return WR_EXIT_USAGE;
+    }
+    for (int j = 0; j < N; j++) {
+        o->pos[j] = o->positions.n ? o->positions.v[j] : j * (isnan(o->axle_spacing) ? 0.0 : o->axle_spacing);
+        if (!isfinite(o->pos[j])) {
+            wr_cli_error(cmd, "--wheel-positions: position %d is not finite", j + 1);
+            return WR_EXIT_USAGE;
+        }
+        for (int i = 0; i < j; i++)
+            if (o->pos[i] == o->pos[j]) {
+                wr_cli_error(cmd, "--wheel-positions: wheels %d and %d both at %g m", i + 1, j + 1,
+                             o->pos[j]);
+                return WR_EXIT_USAGE;
+            }
+        if (o->loads.n && !(o->loads.v[j] > 0 && isfinite(o->loads.v[j]))) {
+            wr_cli_error(cmd, "--loads: load %d = %g N must be positive", j + 1, o->loads.v[j]);
+            return WR_EXIT_USAGE;
+        }
+    }
+    if ((o->what & WR_CLI_MB_EXCITE) && wr_opt_given(s, "excite") &&
+        (o->excite < 1 || o->excite > N)) {
+        wr_cli_error(cmd, "--excite %d: must name a wheel 1..%d", o->excite, N);
+        return WR_EXIT_USAGE;
+    }
+    if ((o->what & WR_CLI_MB_EXCITE) && N > 1 && !wr_opt_given(s, "excite") && isnan(speed)) {
+        wr_cli_error(cmd, "--wheels %d: the roughness reaches the wheels through the rail, one "
+                     "after the other: give --speed V, or --excite 1 (under wheel 1 only)", N);
+        return WR_EXIT_USAGE;
+    }
+    if (o->moving && isnan(speed)) {
+        wr_cli_error(cmd, "--moving needs --speed V (the contact travels at V)");
+        return WR_EXIT_USAGE;
+    }
+    if (o->moving && N > 1) {
+        wr_cli_error(cmd, "--moving with --wheels %d: the moving track model carries one wheel",
+                     N);
+        return WR_EXIT_USAGE;
+    }
+    if (o->rail_spectrum && N > 1 && isnan(speed)) {
+        wr_cli_error(cmd, "--rail-spectrum with --wheels %d: the profile reaches wheel j after "
+                     "(x_j - x_1)/V: give --speed", N);
+        return WR_EXIT_USAGE;
+    }
+    if (!(o->k_s >= 0 && isfinite(o->k_s)) || !(o->c_s >= 0 && isfinite(o->c_s)) ||
+        !(o->M_b >= 0 && isfinite(o->M_b))) {
+        wr_cli_error(cmd, "--suspension-stiffness %g N/m, --suspension-damping %g N s/m, "
+                     "--bogie-mass %g kg: must be non-negative", o->k_s, o->c_s, o->M_b);
+        return WR_EXIT_USAGE;
+    }
+    if ((o->k_s > 0 || o->c_s > 0) != (o->M_b > 0)) {
+        wr_cli_error(cmd, "%s: the primary suspension joins the wheel to a bogie: give "
+                     "--suspension-stiffness and --bogie-mass together",
+                     o->M_b > 0 ? "--bogie-mass" : "--suspension-stiffness/-damping");
+        return WR_EXIT_USAGE;
+    }
+    if (o->M_b > 0 && !(o->k_s > 0)) {
+        wr_cli_error(cmd, "--bogie-mass %g kg needs --suspension-stiffness > 0", o->M_b);
+        return WR_EXIT_USAGE;
+    }
+    return WR_EXIT_OK;
+}
+
+static int mb_exact(wr_cli_mb *o, const wr_cli_model *m, const char *cmd)
+{
+    const char *t = m->track;
+    if (strcmp(t, "continuous") && strcmp(t, "discrete") && strcmp(t, "finite")) {
+        wr_cli_error(cmd, "%s needs the exact track (--track continuous, discrete%s): --track "
+                     "%s has no %s", o->moving ? "--moving" : "--wheels N > 1",
+                     o->moving ? "" : " or finite", t,
+                     o->moving ? "position along the rail" : "transfer receptances");
+        return WR_EXIT_USAGE;
+    }
+    if (o->moving && !strcmp(t, "finite")) {
+        wr_cli_error(cmd, "--moving: --track finite is not supported (continuous or discrete)");
+        return WR_EXIT_USAGE;
+    }
+    int rc = wr_cli_track_exact(&m->tk, t, NULL, &o->exact, NULL, cmd);
+    if (rc) return rc;
+    o->has_exact = 1;
+    if (o->exact.kind == WR_TRACK_CONTINUOUS) o->exact.x_m = 0.0;
+    return WR_EXIT_OK;
+}
+
+int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
+                    const char *cmd)
+{
+    wr_error err = {0};
+    wr_model_spec sp;
+    wr_model_spec_default(&sp);
+    int rc;
+    sp.wheel.mass_kg = m->sim.wheel_mass_kg;
+    sp.wheel.k_susp_N_m = o->k_s;
+    sp.wheel.c_susp_N_s_m = o->c_s;
+    sp.wheel.bogie_mass_kg = o->M_b;
+    if (o->wheel_modes && wr_wheel_modes_load_csv(o->wheel_modes, &sp.wheel, &err)) {
+        wr_cli_error(cmd, "--wheel-modes %s", err.msg);
+        return wr_cli_exit_code(err.status);
+    }
+    sp.n_wheels = o->wheels;
+    for (int j = 0; j < o->wheels; j++) {
+        sp.position_m[j] = o->pos[j];
+        sp.load_N[j] = o->loads.n ? o->loads.v[j] : W;
+    }
+    sp.law = m->law_nl;
+    sp.ss = m->ss;
+    sp.moving = o->moving;
+    sp.speed_m_s = speed;
+    if ((o->wheels > 1 || o->moving) && !o->has_exact && (rc = mb_exact(o, m, cmd))) return rc;
+    if (o->has_exact) sp.exact = &o->exact;
+    if (o->wheels > 1) {
+        sp.fit_fmin_Hz = fmin(sp.fit_fmin_Hz, m->tk.fit_fmin_Hz); /* below the lowest band */
+        sp.fit_fmax_Hz = m->tk.fit_fmax_Hz;
+        if (m->tk.fit_den > 0) sp.fit_poles = m->tk.fit_den;
+        if (!m->quiet)
+            fprintf(stderr, "wrsim %s: fitting the %d x %d track receptance (%d common poles, "
+                    "%g-%g Hz) ...\n", cmd, o->wheels, o->wheels, sp.fit_poles, sp.fit_fmin_Hz,
+                    sp.fit_fmax_Hz);
+    }
+    wr_model_destroy(o->model);
+    o->model = NULL;
+    if ((rc = wr_model_create(&sp, &o->model, &err))) {
+        wr_cli_error(cmd, "%s", err.msg);
+        return wr_cli_exit_code(rc);
+    }
+    wr_model_fit_report rep;
+    wr_model_fit_report_get(o->model, &rep);
+    if (rep.fitted && !m->quiet)
+        fprintf(stderr, "wrsim %s: track fitted: %d poles, %d states, rms %.3g dB, max %.3g dB%s\n",
+                cmd, rep.n_poles, rep.n_states, rep.rms_dB, rep.max_dB,
+                o->moving ? "" : rep.passivity.enforced ? ", passivity enforced" : ", passive");
+    return WR_EXIT_OK;
+}
+
+void wr_cli_mb_free(wr_cli_mb *o)
+{
+    wr_model_destroy(o->model);
+    o->model = NULL;
+    if (o->has_exact) wr_finite_track_destroy(o->exact.finite);
+    o->has_exact = 0;
+}
+
+void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind)
+{
+    const wr_model_spec *sp = wr_model_get_spec(o->model);
+    wr_model_fit_report rep;
+    wr_model_fit_report_get(o->model, &rep);
+    fprintf(f, ",\n%s\"n_wheels\": %d,\n%s\"moving\": %s,\n%s\"wheel\": {\"mass_kg\": ", ind,
+            sp->n_wheels, ind, sp->moving ? "true" : "false", ind);
+    wr_json_num(f, sp->wheel.mass_kg);
+    fprintf(f, ", \"modes\": [");
+    for (int k = 0; k < sp->wheel.n_modes; k++) {
+        fprintf(f, "%s{\"f_Hz\": ", k ? ", " : "");
+        wr_json_num(f, sp->wheel.modes[k].f_Hz);
+        fprintf(f, ", \"modal_mass_kg\": ");
+        wr_json_num(f, sp->wheel.modes[k].modal_mass_kg);
+        fprintf(f, ", \"damping_ratio\": ");
+        wr_json_num(f, sp->wheel.modes[k].damping_ratio);
+        fprintf(f, "}");
+    }
+    fprintf(f, "], \"suspension_stiffness_N_m\": ");
+    wr_json_num(f, sp->wheel.k_susp_N_m);
+    fprintf(f, ", \"suspension_damping_N_s_m\": ");
+    wr_json_num(f, sp->wheel.c_susp_N_s_m);
+    fprintf(f, ", \"bogie_mass_kg\": ");
+    wr_json_num(f, sp->wheel.bogie_mass_kg);
+    fprintf(f, "}");
+    if (rep.fitted) {
+        fprintf(f, ",\n%s\"track_fit\": {\"kind\": \"%s\", \"n_poles\": %d, \"n_states\": %d, "
+                "\"rms_dB\": ", ind, sp->moving ? "moving-bay" : "mimo-common-poles",
+                rep.n_poles, rep.n_states);
+        wr_json_num(f, rep.rms_dB);
+        fprintf(f, ", \"max_dB\": ");
+        wr_json_num(f, rep.max_dB);
+        if (!sp->moving) {
+            const wr_passivity_report *p = &rep.passivity;
+            fprintf(f, ", \"passivity\": {\"fmin_Hz\": ");
+            wr_json_num(f, sp->pass_fmin_Hz);
+            fprintf(f, ", \"fmax_Hz\": ");
+            wr_json_num(f, sp->pass_fmax_Hz);
+            fprintf(f, ", \"checked\": %d, \"violations_before\": %d, \"passive\": %s, "
+                    "\"enforced\": %s, \"refused\": %s, \"min_eig_before\": ", p->n_checked,
+                    p->n_violations, p->passive ? "true" : "false",
+                    p->enforced ? "true" : "false", p->refused ? "true" : "false");
+            wr_json_num(f, p->min_eig);
+            fprintf(f, ", \"min_eig_after\": ");
+            wr_json_num(f, p->enforced ? p->min_eig_after : p->min_eig);
+            fprintf(f, ", \"f_worst_Hz\": ");
+            wr_json_num(f, p->f_worst_Hz);
+            fprintf(f, "}");
+        }
+        fprintf(f, "}");
+    }
+}
+
+/* {"index": j+1, "position_m": .., "load_N": .. (no closing brace) */
+void wr_cli_mb_json_wheel_head(FILE *f, const wr_cli_mb *o, int j)
+{
+    const wr_model_spec *sp = wr_model_get_spec(o->model);
+    fprintf(f, "{\"index\": %d, \"position_m\": ", j + 1);
+    wr_json_num(f, sp->position_m[j] - sp->position_m[0]);
+    fprintf(f, ", \"load_N\": ");
+    wr_json_num(f, sp->load_N[j]);
+}
+
+void wr_cli_mb_history_header(FILE *f, int N)
+{
+    fprintf(f, "t_s");
+    for (int j = 1; j <= N; j++)
+        fprintf(f, ",roughness_%d_m,wheel_%d_m,rail_%d_m,deflection_%d_m,force_%d_N", j, j, j, j, j);
+}
+
+void wr_cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s)
+{
+    fprintf(f, "%.10e", s[0].t_s);
+    for (int j = 0; j < N; j++)
+        fprintf(f, ",%.10e,%.10e,%.10e,%.10e,%.10e", s[j].roughness_m, s[j].wheel_m, s[j].rail_m,
+                s[j].deflection_m, s[j].force_N);
+}

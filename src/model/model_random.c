@@ -1,0 +1,300 @@
+/*
+ * Random roughness on the N-wheel model (wrsim/model.h): the non-linear contacts and their
+ * tangent linearisations driven by the same roughness, per wheel, as wr_random_run does for
+ * one wheel (src/study/random.c states the method; its helpers are shared).
+ *
+ * Roughness at wheel j: r_j[i] = rail[(i - s_j) mod n] + wheel_j[i], s_j = round(tau_j / dt_r)
+ * (tau_j = (x_j - x_1)/V, dt_r the sample interval: the delay is rounded to whole samples so
+ * that every RK4 stage still falls on a sample; the delay used is returned). Periodic series
+ * only (synthesised, same fs and period).
+ * Transient: whole periods until, for every wheel and both models, the band levels of two
+ * successive periods agree within transient_tol_dB and the mean force is W_j (the single-wheel
+ * criterion applied at every wheel); then analysis_periods periods by one rectangular DFT.
+ * Eq. (1) line sums of the coupled system: at each line f_k the complex roughness amplitudes
+ * R_jk = A e^{i(phi - omega s_j dt_r)} (rail) + A_j e^{i phi_j} (wheel) give
+ * F_k = -(A_W + A_C + A_R)^-1 R_k, and ms_b,j = sum_{f_k in b} |F_jk|^2 / 2.
+ */
+#include "model/model_internal.h"
+#include "study/random_internal.h"
+#include "wrsim/spectrum.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct rec {
+    wr_system *sys;
+    wr_driver *drv;
+    const wr_roughness_input *const *rough;
+    int N;
+    size_t L, pos;
+    double *f, *r;       /* [j * L + i] */
+    wr_sim_sample *s;    /* [i * N + j], may be NULL */
+} rec;
+
+static int robs(void *ctx, double t, const double *x, const double *f)
+{
+    rec *R = ctx;
+    if (R->pos >= R->L) return 1;
+    for (int j = 0; j < R->N; j++) {
+        R->f[(size_t)j * R->L + R->pos] = f[j];
+        R->r[(size_t)j * R->L + R->pos] = wr_roughness_eval(R->rough[j], t);
+    }
+    (void)x;
+    if (R->s) wr_model_samples(R->drv, R->rough, R->N, t, f, &R->s[R->pos * (size_t)R->N]);
+    R->pos++;
+    return 0;
+}
+
+/* Add the phasors of series s (delayed by `shift` samples) into Z[bin]. */
+static void add_lines(const wr_rough_series *s, size_t shift, double complex *Z, size_t nbins)
+{
+    for (size_t k = 0; k < s->nlines; k++) {
+        size_t b = s->bin[k];
+        if (b >= nbins) continue;
+        double ph = s->phase_rad[k] - 2.0 * M_PI * (double)b * (double)shift / (double)s->n;
+        Z[b] += s->amp_m[k] * CMPLX(cos(ph), sin(ph));
+    }
+}
+
+int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_series *rail,
+                        const wr_rough_series *const *wheel, wr_random_result *res,
+                        double *delay_s, wr_model_random_obs *obs, wr_error *err)
+{
+    const int N = m->spec.n_wheels;
+    int rc = wr_random_params_check(p, err);
+    if (rc) return rc;
+    const wr_rough_series *ref = rail;
+    for (int j = 0; !ref && wheel && j < N; j++) ref = wheel[j];
+    if (!ref) return wr_error_set(err, WR_EINVAL, "random run: no roughness series");
+    for (int j = -1; j < N; j++) {
+        const wr_rough_series *s = j < 0 ? rail : (wheel ? wheel[j] : NULL);
+        if (!s) continue;
+        if (!s->periodic || s->n != ref->n || s->dt_s != ref->dt_s || !s->bin)
+            return wr_error_set(err, WR_EINVAL,
+                                "random run with %d wheels: every roughness series must be "
+                                "synthesised (periodic) with the same fs and period", N);
+    }
+    if (rail && N > 1 && isnan(m->spec.speed_m_s))
+        return wr_error_set(err, WR_EINVAL, "rail roughness reaches the %d wheels one after the "
+                                            "other: it needs a speed", N);
+    const size_t n = ref->n, nbins = n / 2 + 1;
+    double dt;
+    size_t NT;
+    if ((rc = wr_random_choose_step(p->sim.dt_s, ref, &dt, &NT, err))) return rc;
+    if (!(0.5 / dt > p->bands[p->nbands - 1].upper_Hz))
+        return wr_error_set(err, WR_EINVAL, "time step dt = %g s: too slow for the top band %g Hz",
+                            dt, p->bands[p->nbands - 1].nominal_Hz);
+    const size_t L = NT * (size_t)p->analysis_periods;
+    const int nb = p->nbands;
+    size_t shift[WR_MODEL_MAX_WHEELS];
+    double *rtab = calloc(n * (size_t)N, sizeof(double));
+    double complex *Z = calloc(nbins * (size_t)N, sizeof(double complex));
+    rec rn = {NULL, NULL, NULL, N, L, 0, NULL, NULL, NULL}, rl = rn;
+    double *buf = malloc(sizeof(double) * 4 * L * (size_t)N);
+    wr_analysis *a1 = NULL, *aA = NULL;
+    wr_driver *dn = NULL, *dl = NULL;
+    wr_roughness_input in[WR_MODEL_MAX_WHEELS];
+    const wr_roughness_input *rin[WR_MODEL_MAX_WHEELS];
+    if (!rtab || !Z || !buf) goto nomem;
+    rn.f = buf;
+    rn.r = buf + L * (size_t)N;
+    rl.f = buf + 2 * L * (size_t)N;
+    rl.r = buf + 3 * L * (size_t)N;
+    if (obs && obs->fn && !(rn.s = malloc(sizeof(wr_sim_sample) * L * (size_t)N))) goto nomem;
+    for (int j = 0; j < N; j++) {
+        double tau = rail ? wr_model_delay_s(m, j) : 0.0;
+        long sh = lround(tau / ref->dt_s);
+        shift[j] = (size_t)(((sh % (long)n) + (long)n) % (long)n);
+        if (delay_s) delay_s[j] = (double)sh * ref->dt_s;
+        double *t = rtab + (size_t)j * n;
+        if (rail) {
+            for (size_t i = 0; i < n; i++) t[i] = rail->r_m[(i + n - shift[j]) % n];
+            add_lines(rail, shift[j], Z + (size_t)j * nbins, nbins);
+        }
+        if (wheel && wheel[j]) {
+            for (size_t i = 0; i < n; i++) t[i] += wheel[j]->r_m[i];
+            add_lines(wheel[j], 0, Z + (size_t)j * nbins, nbins);
+        }
+        memset(&in[j], 0, sizeof in[j]);
+        in[j].samples_m = t;
+        in[j].n_samples = n;
+        in[j].sample_dt_s = ref->dt_s;
+        in[j].periodic = 1;
+        rin[j] = &in[j];
+    }
+    rn.rough = rl.rough = rin;
+    if ((rc = wr_model_system_create(m, 0, rin, &rn.sys, err)) ||
+        (rc = wr_model_system_create(m, 1, rin, &rl.sys, err)))
+        goto done;
+    wr_driver_params dp;
+    wr_driver_params_default(&dp);
+    dp.h_s = dt;
+    if ((rc = wr_driver_create(rn.sys, &dp, &dn, err)) ||
+        (rc = wr_driver_create(rl.sys, &dp, &dl, err)))
+        goto done;
+    rn.drv = dn;
+    rl.drv = dl;
+    wr_analysis_params ap;
+    wr_analysis_params_default(&ap, NT, 1.0 / dt);
+    ap.nbands = nb;
+    memcpy(ap.bands, p->bands, sizeof(wr_band) * (size_t)nb);
+    if ((rc = wr_analysis_create(&ap, &a1, err))) goto done;
+    wr_analysis *a = a1;
+    if (L != NT) {
+        ap.nfft = L;
+        if ((rc = wr_analysis_create(&ap, &aA, err))) goto done;
+        a = aA;
+    }
+
+    /* transient: whole periods until every wheel of both models is steady */
+    double L0[2][WR_MODEL_MAX_WHEELS][WR_RANDOM_MAXBANDS];
+    int in_n[WR_MODEL_MAX_WHEELS], in_l[WR_MODEL_MAX_WHEELS];
+    int pcount = 0, conv_n = 0, conv_l = 0;
+    for (;;) {
+        double f0n[WR_MODEL_MAX_WHEELS], f0l[WR_MODEL_MAX_WHEELS];
+        wr_system_contact_state(rn.sys, wr_driver_time(dn), wr_driver_state(dn), f0n, NULL);
+        wr_system_contact_state(rl.sys, wr_driver_time(dl), wr_driver_state(dl), f0l, NULL);
+        for (int j = 0; j < N; j++) { /* contact state entering the period */
+            in_n[j] = f0n[j] > 0.0;
+            in_l[j] = f0l[j] > 0.0;
+        }
+        rn.pos = rl.pos = 0; /* each period recorded at the front of the wheel's buffer */
+        if ((rc = wr_driver_run(dn, NT, robs, &rn)) || (rc = wr_driver_run(dl, NT, robs, &rl))) {
+            rc = wr_error_set(err, rc, "random run: the integration stopped at t = %g s",
+                              wr_driver_time(dn));
+            goto done;
+        }
+        pcount++;
+        int cn = 1, cl = 1;
+        for (int j = 0; j < N; j++) {
+            double ms[WR_RANDOM_MAXBANDS], Ln[WR_RANDOM_MAXBANDS], Ll[WR_RANDOM_MAXBANDS];
+            wr_random_model_result qn, ql;
+            const double W = m->spec.load_N[j];
+            wr_random_force_stats(rn.f + (size_t)j * L, NT, W, in_n[j], &qn);
+            wr_random_force_stats(rl.f + (size_t)j * L, NT, W, in_l[j], &ql);
+            if ((rc = wr_analysis_execute(a1, rn.f + (size_t)j * L, NT, ms, err))) goto done;
+            wr_random_levels(ms, nb, 1.0, Ln);
+            if ((rc = wr_analysis_execute(a1, rl.f + (size_t)j * L, NT, ms, err))) goto done;
+            wr_random_levels(ms, nb, 1.0, Ll);
+            if (pcount >= 2) {
+                cn &= wr_random_levels_agree(Ln, L0[0][j], nb, p->transient_tol_dB) &&
+                      wr_random_mean_ok(&qn, W);
+                cl &= wr_random_levels_agree(Ll, L0[1][j], nb, p->transient_tol_dB) &&
+                      wr_random_mean_ok(&ql, W);
+            }
+            memcpy(L0[0][j], Ln, sizeof(double) * (size_t)nb);
+            memcpy(L0[1][j], Ll, sizeof(double) * (size_t)nb);
+        }
+        if (pcount >= 2 && ((cn && cl) || pcount - 1 >= p->max_transient_periods)) {
+            conv_n = cn;
+            conv_l = cl;
+            break;
+        }
+    }
+    for (size_t k = 1; k < (size_t)p->analysis_periods; k++) {
+        rn.pos = rl.pos = k * NT;
+        if ((rc = wr_driver_run(dn, NT, robs, &rn)) || (rc = wr_driver_run(dl, NT, robs, &rl))) {
+            rc = wr_error_set(err, rc, "random run: the integration stopped at t = %g s",
+                              wr_driver_time(dn));
+            goto done;
+        }
+    }
+
+    /* results per wheel */
+    for (int j = 0; j < N; j++) {
+        wr_random_result *q = &res[j];
+        const double W = m->spec.load_N[j];
+        double ms[WR_RANDOM_MAXBANDS];
+        memset(q, 0, sizeof *q);
+        q->transient_periods = pcount - 1;
+        q->nl.transient_converged = conv_n;
+        q->lin.transient_converged = conv_l;
+        q->nl.transient_s = q->lin.transient_s = (double)(pcount - 1) * (double)NT * dt;
+        wr_random_force_stats(rn.f + (size_t)j * L, L, W, in_n[j], &q->nl);
+        wr_random_force_stats(rl.f + (size_t)j * L, L, W, in_l[j], &q->lin);
+        if ((rc = wr_analysis_execute(a, rn.f + (size_t)j * L, L, ms, err))) goto done;
+        wr_random_levels(ms, nb, 1.0, q->nl.level_dB);
+        q->welch_segments = wr_analysis_segments(a);
+        if ((rc = wr_analysis_execute(a, rl.f + (size_t)j * L, L, ms, err))) goto done;
+        wr_random_levels(ms, nb, 1.0, q->lin.level_dB);
+        if ((rc = wr_analysis_execute(a, rn.r + (size_t)j * L, L, ms, err))) goto done;
+        wr_random_levels(ms, nb, 1e-6, q->roughness_level_dB);
+        double ms250 = 0.0;
+        int n250 = 0;
+        for (int b = 0; b < nb; b++)
+            if (p->bands[b].nominal_Hz >= 250.0 * (1.0 - 1e-9)) {
+                ms250 += ms[b];
+                n250++;
+            }
+        q->rms_roughness_m = n250 ? sqrt(ms250) : (double)NAN;
+        double sad = 0.0;
+        for (int b = 0; b < nb; b++) {
+            q->diff_dB[b] = q->nl.level_dB[b] - q->lin.level_dB[b];
+            sad += fabs(q->diff_dB[b]);
+        }
+        q->nbands = nb;
+        memcpy(q->bands, p->bands, sizeof(wr_band) * (size_t)nb);
+        q->mean_abs_diff_dB = sad / nb;
+        q->u0_m = m->u0[j];
+        q->K_t_N_m = m->K_t[j];
+        q->rms_over_u0 = q->rms_roughness_m / m->u0[j];
+        q->max_force_over_load = q->nl.max_force_N / W;
+        q->dt_s = dt;
+        q->analysed_s = (double)L * dt;
+        q->periodic = 1;
+        q->seed = wheel && wheel[j] ? wheel[j]->seed : ref->seed;
+    }
+    /* eq. (1) line sums of the coupled system */
+    {
+        double ms[WR_MODEL_MAX_WHEELS][WR_RANDOM_MAXBANDS];
+        memset(ms, 0, sizeof ms);
+        const double df = ref->df_Hz > 0 ? ref->df_Hz : 1.0 / ((double)n * ref->dt_s);
+        for (size_t b = 1; b < nbins; b++) {
+            double complex R[WR_MODEL_MAX_WHEELS], F[WR_MODEL_MAX_WHEELS];
+            int any = 0;
+            for (int j = 0; j < N; j++) {
+                R[j] = Z[(size_t)j * nbins + b];
+                any |= R[j] != 0.0;
+            }
+            if (!any) continue;
+            double f = (double)b * df;
+            int band = -1;
+            for (int k = 0; k < nb; k++)
+                if (f >= p->bands[k].lower_Hz && f < p->bands[k].upper_Hz) band = k;
+            if (band < 0) continue;
+            if ((rc = wr_model_eq1(m, f, R, F, err))) goto done;
+            for (int j = 0; j < N; j++) {
+                double aF = cabs(F[j]);
+                ms[j][band] += 0.5 * aF * aF;
+            }
+        }
+        for (int j = 0; j < N; j++) wr_random_levels(ms[j], nb, 1.0, res[j].level_eq1_dB);
+    }
+    if (obs && obs->fn)
+        for (size_t i = 0; i < L; i++) {
+            double lf[WR_MODEL_MAX_WHEELS];
+            for (int j = 0; j < N; j++) lf[j] = rl.f[(size_t)j * L + i];
+            obs->lin_force_N = lf;
+            if (obs->fn(obs->ctx, N, &rn.s[i * (size_t)N])) {
+                rc = wr_error_set(err, WR_ESTOP, "random run: the observer stopped the run");
+                break;
+            }
+        }
+    goto done;
+nomem:
+    rc = wr_error_set(err, WR_ENOMEM, "random run: out of memory");
+done:
+    wr_analysis_destroy(a1);
+    wr_analysis_destroy(aA);
+    wr_driver_destroy(dn);
+    wr_driver_destroy(dl);
+    wr_system_destroy(rn.sys);
+    wr_system_destroy(rl.sys);
+    free(rn.s);
+    free(buf);
+    free(rtab);
+    free(Z);
+    return rc;
+}
