@@ -121,7 +121,62 @@ typedef struct run_info {
     const char *sampled;       /* roughness file: "distance" or "time"; NULL for a spectrum */
 } run_info;
 
-static void json_case(FILE *f, const run_info *ri, const load_run *lr, const char *ind)
+/* Several wheels: the model and the per-wheel results (NULL mb: today's one wheel). */
+typedef struct mb_case {
+    const wr_cli_mb *mb;
+    const wr_random_result *w; /* n_wheels */
+    const double *delay_s;     /* n_wheels */
+} mb_case;
+
+static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
+{
+    const int N = wr_model_get_spec(mc->mb->model)->n_wheels;
+    char in2[16];
+    snprintf(in2, sizeof in2, "%s  ", ind);
+    wr_cli_mb_json_model(f, mc->mb, in2);
+    fprintf(f, ",\n%s  \"wheels\": [", ind);
+    for (int j = 0; j < N; j++) {
+        const wr_random_result *q = &mc->w[j];
+        const double W = wr_model_get_spec(mc->mb->model)->load_N[j];
+        fprintf(f, "%s\n%s    ", j ? "," : "", ind);
+        wr_cli_mb_json_wheel_head(f, mc->mb, j);
+        const struct { const char *k; double v; } v[] = {
+            {"roughness_delay_s", mc->delay_s[j]},
+            {"max_dynamic_force_N", q->nl.max_force_N - W}, {"max_force_N", q->nl.max_force_N},
+            {"min_force_N", q->nl.min_force_N}, {"mean_force_N", q->nl.mean_force_N},
+            {"loss_of_contact_fraction", q->nl.loss_of_contact_fraction},
+            {"loss_of_contact_percent", 100 * q->nl.loss_of_contact_fraction},
+            {"max_force_over_load", q->max_force_over_load},
+            {"mean_abs_diff_dB", q->mean_abs_diff_dB},
+            {"rms_dynamic_force_N", q->nl.rms_dynamic_force_N},
+            {"rms_dynamic_force_lin_N", q->lin.rms_dynamic_force_N},
+            {"rms_roughness_m", q->rms_roughness_m}, {"u0_m", q->u0_m},
+            {"rms_over_u0", q->rms_over_u0}, {"K_t_N_m", q->K_t_N_m}};
+        for (size_t i = 0; i < sizeof v / sizeof *v; i++) {
+            fprintf(f, ", \"%s\": ", v[i].k);
+            wr_json_num(f, v[i].v);
+        }
+        fprintf(f, ", \"separations\": %zu, \"bands\": [", q->nl.separations);
+        for (int b = 0; b < q->nbands; b++) {
+            const struct { const char *k; double v; } g[] = {
+                {"f_Hz", q->bands[b].nominal_Hz}, {"level_nl_dB", q->nl.level_dB[b]},
+                {"level_lin_dB", q->lin.level_dB[b]}, {"level_eq1_dB", q->level_eq1_dB[b]},
+                {"diff_dB", q->diff_dB[b]},
+                {"roughness_level_dB_re_1um", q->roughness_level_dB[b]}};
+            fprintf(f, "%s{", b ? ", " : "");
+            for (size_t i = 0; i < sizeof g / sizeof *g; i++) {
+                fprintf(f, "%s\"%s\": ", i ? ", " : "", g[i].k);
+                wr_json_num(f, g[i].v);
+            }
+            fprintf(f, "}");
+        }
+        fprintf(f, "]}");
+    }
+    fprintf(f, "\n%s  ]", ind);
+}
+
+static void json_case(FILE *f, const run_info *ri, const load_run *lr, const char *ind,
+                      const mb_case *mc)
 {
     const wr_random_result *q = &lr->res[0];
     const int nreal = ri->nreal;
@@ -194,19 +249,22 @@ static void json_case(FILE *f, const run_info *ri, const load_run *lr, const cha
         }
         fprintf(f, "}");
     }
-    fprintf(f, "\n%s  ]\n%s}", ind, ind);
+    fprintf(f, "\n%s  ]", ind);
+    if (mc && mc->mb) json_wheels(f, mc, ind);
+    fprintf(f, "\n%s}", ind);
 }
 
 /* The JSON summary: one object, or an array of them for several loads. */
-static void json_summary(FILE *f, const run_info *ri, const load_run *lr, int nloads)
+static void json_summary(FILE *f, const run_info *ri, const load_run *lr, int nloads,
+                         const mb_case *mc)
 {
     if (nloads == 1) {
-        json_case(f, ri, &lr[0], "");
+        json_case(f, ri, &lr[0], "", mc);
     } else {
         fprintf(f, "[\n");
         for (int l = 0; l < nloads; l++) {
             fprintf(f, "  ");
-            json_case(f, ri, &lr[l], "  ");
+            json_case(f, ri, &lr[l], "  ", mc ? &mc[l] : NULL);
             fprintf(f, "%s\n", l + 1 < nloads ? "," : "");
         }
         fprintf(f, "]");
@@ -315,6 +373,81 @@ void wr_cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_rando
     }
 }
 
+/* History rows of several wheels: the non-linear samples, then the linear forces. */
+typedef struct mb_hist {
+    wr_model_observer fn;
+    void *ctx;
+    double *lin_force_N;
+    FILE *ctx2;
+    double load_N;
+} mb_hist;
+
+static int mb_hist_row(void *ctx, int N, const wr_sim_sample *x)
+{
+    const mb_hist *o = ctx;
+    if (!isnan(o->load_N)) fprintf(o->ctx2, "%.6g,", o->load_N);
+    wr_cli_mb_history_row(o->ctx2, N, x);
+    for (int j = 0; j < N; j++) fprintf(o->ctx2, ",%.10e", o->lin_force_N[j]);
+    fputc('\n', o->ctx2);
+    return 0;
+}
+
+/* One load of a multibody random run: the model, the rail and wheel series, the run. */
+static int mb_random(wr_cli_mb *mb, const wr_cli_model *m, double W, double V,
+                     const wr_random_params *rp, const wr_synth_params *sp, const char *spec,
+                     const wr_band_spectrum *bs, wr_rough_series **rail, wr_rough_series **wser,
+                     wr_random_result *w, double *delay, mb_hist *obs, const char *cmd)
+{
+    wr_error err = {0};
+    int rc;
+    if ((rc = wr_cli_mb_build(mb, m, W, V, cmd))) return rc;
+    const int N = mb->wheels;
+    const char *rs = mb->rail_spectrum, *ws = mb->wheel_spectrum;
+    if (!rs && !ws) ws = spec; /* --spectrum alone: independent at every wheel */
+    wr_band_spectrum b2;
+    wr_random_spectrum_info info;
+    memset(&info, 0, sizeof info);
+    if (!*rail && rs) {
+        const wr_band_spectrum *use = bs;
+        if (ws && (rc = wr_cli_random_spectrum(cmd, rs, V, 50, 5000, &b2, &info))) return rc;
+        if (ws) use = &b2;
+        wr_synth_params s1 = *sp;
+        if (wr_rough_synth(use, &s1, rail, &err)) goto synth;
+    }
+    for (int j = 0; ws && j < N; j++) {
+        if (wser[j]) continue;
+        wr_synth_params s1 = *sp;
+        s1.seed = sp->seed + (uint32_t)j + (rs ? 1u : 0u); /* wheel j: seed + j - 1 */
+        if (wr_rough_synth(bs, &s1, &wser[j], &err)) goto synth;
+    }
+    wr_random_params p = *rp;
+    rc = wr_model_random_run(mb->model, &p, *rail, ws ? (const wr_rough_series *const *)wser : NULL,
+                             w, delay, (wr_model_random_obs *)obs, &err);
+    if (rc) {
+        wr_cli_error(cmd, "%s", err.msg);
+        return wr_cli_exit_code(rc);
+    }
+    return WR_EXIT_OK;
+synth:
+    wr_cli_error(cmd, "%s", err.msg);
+    return WR_EXIT_USAGE;
+}
+
+static void mb_random_free(wr_cli_mb *mb, wr_rough_series **rail, wr_rough_series **wser,
+                           wr_random_result *w, double *delay, void *mcs)
+{
+    wr_rough_series_destroy(*rail);
+    *rail = NULL;
+    for (int j = 0; j < WR_MODEL_MAX_WHEELS; j++) {
+        wr_rough_series_destroy(wser[j]);
+        wser[j] = NULL;
+    }
+    free(w);
+    free(delay);
+    free(mcs);
+    wr_cli_mb_free(mb);
+}
+
 int wr_cli_random(int argc, char **argv)
 {
     static const wr_cmd cmd = {
@@ -365,8 +498,28 @@ int wr_cli_random(int argc, char **argv)
     wr_opt_remove(&s, "contact"); /* both models always run */
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "write bands.csv, history.csv and summary.json into DIR (atomically)", NULL});
+    wr_cli_mb mb;
+    wr_cli_mb_options(&mb, &s, WR_CLI_MB_SPECTRA);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    const int use_mb = wr_cli_mb_active(&s);
+    if (use_mb) {
+        if ((rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
+        if (file || wr_opt_given(&s, "realisations") || wr_opt_given(&s, "contact-filter")) {
+            wr_cli_error(cmd.name, "--%s: with the multibody options (--wheels, --rail-spectrum, "
+                         "--wheel-modes, ...) random synthesises one realisation per wheel from a "
+                         "spectrum", file ? "roughness-file" : wr_opt_given(&s, "realisations")
+                         ? "realisations" : "contact-filter");
+            return WR_EXIT_USAGE;
+        }
+        if (spec && (mb.rail_spectrum || mb.wheel_spectrum)) {
+            wr_cli_error(cmd.name, "--spectrum means independent roughness at each wheel: give it, "
+                         "or --rail-spectrum and/or --wheel-spectrum, not both");
+            return WR_EXIT_USAGE;
+        }
+        if (!spec) spec = mb.wheel_spectrum ? mb.wheel_spectrum : mb.rail_spectrum;
+        if (mb.loads.n) loads.v[0] = mb.loads.v[0];
+    }
     if (!!spec == !!file) {
         wr_cli_error(cmd.name, "give exactly one of --spectrum NAME and --roughness-file FILE");
         return WR_EXIT_USAGE;
@@ -474,6 +627,16 @@ int wr_cli_random(int argc, char **argv)
     if (spec) fprintf(stderr, "wrsim random: spectrum %s, seed %u\n", info.name, sp.seed);
     const int nl = loads.n;
     load_run *lr = calloc((size_t)nl, sizeof *lr);
+    const int NW = use_mb ? mb.wheels : 1;
+    wr_random_result *wres = calloc((size_t)nl * (size_t)NW, sizeof *wres);
+    double *wdelay = calloc((size_t)nl * (size_t)NW, sizeof *wdelay);
+    mb_case *mcs = calloc((size_t)nl, sizeof *mcs);
+    wr_rough_series *rail = NULL, *wser[WR_MODEL_MAX_WHEELS] = {0};
+    mb_hist mobs = {mb_hist_row, NULL, NULL, NULL, NAN};
+    if (!wres || !wdelay || !mcs) { /* reported as out of memory just below */
+        free(lr);
+        lr = NULL;
+    }
     wr_cli_outdir od;
     wr_out oh, ob, oj;
     int have_dir = 0, have_hist = 0;
@@ -497,8 +660,15 @@ int wr_cli_random(int argc, char **argv)
         if (wr_cli_outdir_file(&od, "history.csv", &oh, cmd.name)) goto fail_io;
         have_hist = 1;
         h.fp = oh.fp;
-        fprintf(h.fp, "%st_s,roughness_m,wheel_m,rail_m,deflection_m,force_N,force_lin_N\n",
-                nl > 1 ? "load_N," : "");
+        if (use_mb) {
+            fprintf(h.fp, "%s", nl > 1 ? "load_N," : "");
+            wr_cli_mb_history_header(h.fp, NW);
+            for (int j = 1; j <= NW; j++) fprintf(h.fp, ",force_lin_%d_N", j);
+            fputc('\n', h.fp);
+        } else {
+            fprintf(h.fp, "%st_s,roughness_m,wheel_m,rail_m,deflection_m,force_N,force_lin_N\n",
+                    nl > 1 ? "load_N," : "");
+        }
     }
     for (int l = 0; l < nl; l++) {
         const double W = loads.v[l];
@@ -521,6 +691,24 @@ int wr_cli_random(int argc, char **argv)
             }
             fprintf(stderr, "wrsim random: Hertz contact filter, half-length a = %.3g mm at %g N, %.4g m/s\n",
                     1e3 * a_m, W, V);
+        }
+        if (use_mb) {
+            mobs.ctx = &mobs;
+            mobs.ctx2 = h.fp;
+            mobs.load_N = h.load_N;
+            if ((rc = mb_random(&mb, &m, W, isnan(speed) ? info.speed_m_s : speed, &rp, &sp, spec,
+                                &bs, &rail, wser, wres + (size_t)l * NW, wdelay + (size_t)l * NW,
+                                outdir ? &mobs : NULL, cmd.name))) {
+                rc = rc == WR_EXIT_USAGE ? WR_EINVAL : WR_EIO;
+                goto fail;
+            }
+            lr[l].res[0] = wres[(size_t)l * NW];
+            mcs[l] = (mb_case){&mb, wres + (size_t)l * NW, wdelay + (size_t)l * NW};
+            if ((rc = check_result(cmd.name, &lr[l].res[0], W, 0))) {
+                rc = WR_ENUMERIC;
+                goto fail;
+            }
+            continue;
         }
         if (spec) {
             wr_rough_series_destroy(r);
@@ -562,7 +750,7 @@ int wr_cli_random(int argc, char **argv)
                                     nl > 1 ? lr[l].load_N : (double)NAN);
         if (wr_out_commit(&ob, cmd.name)) goto fail_io;
         if (wr_cli_outdir_file(&od, "summary.json", &oj, cmd.name)) goto fail_io;
-        json_summary(oj.fp, &ri, lr, nl);
+        json_summary(oj.fp, &ri, lr, nl, use_mb ? mcs : NULL);
         if (wr_out_commit(&oj, cmd.name) || wr_cli_outdir_commit(&od, cmd.name)) {
             have_dir = 0;
             goto fail_io;
@@ -570,13 +758,14 @@ int wr_cli_random(int argc, char **argv)
         have_dir = 0;
     }
     if (json) {
-        json_summary(stdout, &ri, lr, nl);
+        json_summary(stdout, &ri, lr, nl, use_mb ? mcs : NULL);
     } else {
         for (int l = 0; l < nl; l++) text_summary(&ri, &lr[l]);
     }
     for (int l = 0; l < nl; l++) free(lr[l].res);
     free(lr);
     wr_rough_series_destroy(r);
+    mb_random_free(&mb, &rail, wser, wres, wdelay, mcs);
     wr_cli_model_free(&m);
     return WR_EXIT_OK;
 fail_io:
@@ -587,6 +776,7 @@ fail:
     for (int l = 0; lr && l < nl; l++) free(lr[l].res);
     free(lr);
     wr_rough_series_destroy(r);
+    mb_random_free(&mb, &rail, wser, wres, wdelay, mcs);
     wr_cli_model_free(&m);
     return wr_cli_exit_code(rc);
 }
