@@ -70,6 +70,29 @@ harmonic freq 0 usage
 harmonic amp-scale 3 change
 harmonic amplitude 1e-5 change
 harmonic amplitude 1e-5 usage --freq 180 --amp-scale 2
+harmonic wheels 2 usage
+harmonic wheels 1 change
+harmonic axle-spacing 2.5 usage
+harmonic wheel-positions 0,2.5 usage
+harmonic loads 30kN change
+harmonic excite 1 change
+harmonic excite 2 usage
+harmonic speed 20 usage
+harmonic wheel-modes @T@/no-such-modes.csv fail
+harmonic suspension-stiffness 1e6 usage
+harmonic suspension-damping 1e3 usage
+harmonic bogie-mass 5000 usage
+harmonic bogie-mass 5000 change --suspension-stiffness 1e6
+random wheels 1 change --spectrum extreme --df 10 --fs 40960
+random loads 30kN change --spectrum extreme --df 10 --fs 40960
+random rail-spectrum extreme usage --spectrum extreme --df 10 --fs 40960
+random wheel-spectrum extreme usage --spectrum extreme --df 10 --fs 40960
+random axle-spacing 2.5 usage --spectrum extreme --df 10 --fs 40960
+random wheel-positions 0,2.5 usage --spectrum extreme --df 10 --fs 40960
+random wheel-modes @T@/no-such-modes.csv fail --spectrum extreme --df 10 --fs 40960
+random suspension-stiffness 1e6 usage --spectrum extreme --df 10 --fs 40960
+random suspension-damping 1e3 usage --spectrum extreme --df 10 --fs 40960
+random bogie-mass 5000 usage --spectrum extreme --df 10 --fs 40960
 harmonic load 50kN change
 harmonic load 25kN,50kN change
 harmonic wheel-mass 500 change
