@@ -82,7 +82,7 @@ harmonic wheel-modes @T@/no-such-modes.csv fail
 harmonic suspension-stiffness 1e6 usage
 harmonic suspension-damping 1e3 usage
 harmonic bogie-mass 5000 usage
-harmonic bogie-mass 5000 change --freq 180 --suspension-stiffness 1e6
+harmonic bogie-mass 5000 change --freq 180 --suspension-stiffness 1e6 --suspension-damping 1e4
 random wheels 1 change --spectrum extreme --df 10 --fs 40960 --json
 random loads 30kN change --spectrum extreme --df 10 --fs 40960
 random rail-spectrum extreme usage --spectrum extreme --df 10 --fs 40960
