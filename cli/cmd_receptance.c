@@ -9,25 +9,25 @@
 
 const char wr_cli_receptance_summary[] = "track point receptance: continuous, discrete, MDOF (Figs 2-3)";
 
-/* Local extrema of |alpha| on the sampled grid, refined by a parabola in (log f, dB). */
+/* Local extrema of |alpha| on the sampled grid, refined by a parabola in (log f, dB)
+ * (wr_local_extrema). */
 static void print_extrema(const double *f, const double complex *a, int n, FILE *out)
 {
-    for (int i = 1; i + 1 < n; i++) {
-        double y0 = 20 * log10(cabs(a[i - 1])), y1 = 20 * log10(cabs(a[i])),
-               y2 = 20 * log10(cabs(a[i + 1]));
-        int peak = y1 > y0 && y1 >= y2, dip = y1 < y0 && y1 <= y2;
-        if (!peak && !dip) continue;
-        double x0 = log(f[i - 1]), x1 = log(f[i]), x2 = log(f[i + 1]);
-        double den = (x0 - x1) * (x0 - x2) * (x1 - x2);
-        double A = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den;
-        double B = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / den;
-        double xv = A != 0 ? -B / (2 * A) : x1;
-        if (xv < x0 || xv > x2) xv = x1;
-        double C = y1 - A * x1 * x1 - B * x1;
-        double yv = A * xv * xv + B * xv + C;
-        fprintf(out, "%s at %.1f Hz: |alpha| = %.4g m/N\n", peak ? "peak   " : "minimum", exp(xv),
-                pow(10, yv / 20));
+    double *y = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    int m = n > 2 ? n - 2 : 0;
+    wr_extremum *x = malloc(sizeof *x * (size_t)(m > 0 ? m : 1));
+    if (!y || !x) {
+        free(y);
+        free(x);
+        return;
     }
+    for (int i = 0; i < n; i++) y[i] = 20 * log10(cabs(a[i]));
+    int k = wr_local_extrema(f, y, n, x, m);
+    for (int i = 0; i < k && i < m; i++)
+        fprintf(out, "%s at %.1f Hz: |alpha| = %.4g m/N\n", x[i].is_peak ? "peak   " : "minimum",
+                x[i].x_fit, pow(10, x[i].y_fit / 20));
+    free(y);
+    free(x);
 }
 
 /* --freqs: a list F1,F2,... (unit suffixes allowed) or a CSV file with a column f_Hz (a value

@@ -1,12 +1,13 @@
 /*
- * wrsim reproduce: the whole of TM 852, end to end. Every figure and table is recomputed
- * from first principles and written, with a claims report, to a result directory that
- * appears only when complete (see repro_out.c). `make run` runs this.
+ * wrsim reproduce: the whole of TM 852, end to end. The library's wr_repro_run recomputes
+ * every figure and table from first principles and judges the claims; this command writes
+ * the result, with a claims report, to a result directory that appears only when complete
+ * (see repro_out.c). `make run` runs this.
  *
- * Stages: track receptances and fits (Figs 2, 3, Table 2), the harmonic study (Figs 4-10),
- * the roughness spectra and the random-roughness study (Figs 11-15), rendering (gnuplot),
- * the report. A library failure fails the run (exit 2, nothing left behind); a module or
- * tool that is not available makes its figures "not computed: <reason>" in the report.
+ * Steps: the study (wr_repro_run: track, harmonic and random stages), the result set
+ * (repro_write.c: CSV and gnuplot scripts), rendering (gnuplot), the report. A library
+ * failure fails the run (exit 2, nothing left behind); a tool that is not available makes
+ * its figures "not rendered" in the report.
  */
 #include <errno.h>
 #include <omp.h>
@@ -22,15 +23,10 @@
 const char wr_cli_reproduce_summary[] =
     "recompute every figure and table of TM 852, with a claims report";
 
-/* Default and --quick number of random-roughness realisations. */
-#define REPRO_NREAL_DEFAULT 5
-#define REPRO_NREAL_QUICK 2
-
 static volatile sig_atomic_t interrupted = 0;
 
 static void on_signal(int sig) { interrupted = sig; }
 
-int repro_interrupted(void) { return interrupted != 0; }
 
 double repro_now(void)
 {
@@ -59,20 +55,6 @@ void repro_param(repro_ctx *c, const char *fmt, ...)
     va_end(ap);
 }
 
-int repro_wanted(const repro_ctx *c, const char *fig_id)
-{
-    if (!c->only) return 1;
-    size_t n = strlen(fig_id);
-    for (const char *p = c->only; *p;) {
-        const char *e = strchr(p, ',');
-        size_t len = e ? (size_t)(e - p) : strlen(p);
-        if (len == n && !strncmp(p, fig_id, n)) return 1;
-        if (!e) break;
-        p = e + 1;
-    }
-    return 0;
-}
-
 static int parse_seed(const wr_opt *o, const char *v, char *msg, size_t n)
 {
     char *end;
@@ -86,42 +68,12 @@ static int parse_seed(const wr_opt *o, const char *v, char *msg, size_t n)
     return 0;
 }
 
-static const char *const FIG_IDS[] = {"fig02", "fig03", "fig04", "fig05", "fig06",
-                                      "fig07", "fig08", "fig09", "fig10", "fig11",
-                                      "fig12", "fig13", "fig14", "fig15"};
-
-static int check_only(const char *only)
+/* wr_repro_run's progress: on a terminal, the message after the elapsed time; a received
+ * SIGINT/SIGTERM stops the run. */
+static int on_progress(void *ctx, const char *msg)
 {
-    if (!*only) {
-        wr_cli_error(REPRO_CMD, "--figures: empty list (fig02 .. fig15)");
-        return -1;
-    }
-    for (const char *p = only; *p;) {
-        const char *e = strchr(p, ',');
-        size_t len = e ? (size_t)(e - p) : strlen(p);
-        int ok = 0;
-        for (size_t i = 0; i < sizeof FIG_IDS / sizeof *FIG_IDS; i++)
-            if (len == strlen(FIG_IDS[i]) && !strncmp(p, FIG_IDS[i], len)) ok = 1;
-        if (!ok) {
-            wr_cli_error(REPRO_CMD, "--figures %s: unknown figure '%.*s' (fig02 .. fig15)", only,
-                         (int)len, p);
-            return -1;
-        }
-        if (!e) break;
-        p = e + 1;
-    }
-    return 0;
-}
-
-static int stage(repro_ctx *c, int (*fn)(repro_ctx *), const char *name)
-{
-    if (interrupted) return -1;
-    double t = repro_now();
-    int rc = fn(c);
-    repro_param(c, "stage %s: %.2f s", name, repro_now() - t);
-    if (rc) return -1;
-    if (c->io_failed) return -1;
-    return interrupted ? -1 : 0;
+    repro_progress(ctx, "%s", msg);
+    return interrupted != 0;
 }
 
 int wr_cli_reproduce(int argc, char **argv)
@@ -145,7 +97,7 @@ int wr_cli_reproduce(int argc, char **argv)
     repro_ctx *c = &ctx;
     memset(c, 0, sizeof *c);
     c->out_dir = "results";
-    c->nreal = -1;
+    c->nreal = 0;
     c->seed = 1;
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &c->out_dir, "DIR",
@@ -164,21 +116,24 @@ int wr_cli_reproduce(int argc, char **argv)
                             NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (!wr_opt_given(&s, "realisations"))
-        c->nreal = c->quick ? REPRO_NREAL_QUICK : REPRO_NREAL_DEFAULT;
-    if (c->nreal < 1 || c->nreal > 1000) {
+    wr_repro_options o;
+    wr_repro_options_default(&o);
+    o.quick = c->quick;
+    o.realisations = c->nreal;
+    o.seed = c->seed;
+    o.figures = c->only;
+    wr_error err = {0};
+    if (wr_opt_given(&s, "realisations") && c->nreal < 1) { /* 0 is the library's default */
         wr_cli_error(REPRO_CMD, "--realisations %d: must be 1..1000", c->nreal);
         return WR_EXIT_USAGE;
     }
-    if (c->only && check_only(c->only)) return WR_EXIT_USAGE;
-    if (c->seed > UINT32_MAX - (uint32_t)c->nreal) {
-        wr_cli_error(REPRO_CMD, "--seed %u: seed + realisations exceeds 4294967295", c->seed);
+    if (wr_repro_options_check(&o, &err)) {
+        wr_cli_error(REPRO_CMD, "--%s", err.msg);
         return WR_EXIT_USAGE;
     }
     c->t_start = repro_now();
     c->progress = isatty(2);
     c->nthreads = omp_get_max_threads();
-    repro_claims_init(c);
     repro_gp_find(c);
     if (repro_dir_begin(c)) return WR_EXIT_FAIL;
 
@@ -191,9 +146,14 @@ int wr_cli_reproduce(int argc, char **argv)
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
 
-    int failed = stage(c, repro_track, "track (Figs 2, 3, Table 2)") ||
-                 stage(c, repro_harm, "harmonic (Figs 4-10)") ||
-                 stage(c, repro_random, "random (Figs 11-15)");
+    int failed = wr_repro_run(&o, on_progress, c, &c->res, &err) != WR_OK;
+    if (failed && !interrupted) wr_cli_error(REPRO_CMD, "%s", err.msg);
+    if (!failed) {
+        c->claims = c->res->claims;
+        c->nreal = c->res->options.realisations;
+        for (int i = 0; i < c->res->nparams; i++) repro_param(c, "%s", c->res->params[i]);
+        failed = interrupted || repro_write_figures(c) != 0;
+    }
     if (!failed && !interrupted) {
         double t = repro_now();
         repro_progress(c, "rendering figures with gnuplot");
@@ -207,6 +167,7 @@ int wr_cli_reproduce(int argc, char **argv)
     if (failed || interrupted) {
         if (interrupted) wr_cli_error(REPRO_CMD, "interrupted: %s was not written", c->out_dir);
         repro_dir_abort(c);
+        wr_repro_result_destroy(c->res);
         sigaction(SIGINT, &old_int, NULL);
         sigaction(SIGTERM, &old_term, NULL);
         if (interrupted) raise((int)interrupted);
@@ -216,8 +177,8 @@ int wr_cli_reproduce(int argc, char **argv)
     sigaction(SIGTERM, &old_term, NULL);
     int na = 0, nd = 0, nr = 0, nc = 0;
     for (int i = 0; i < REPRO_NCLAIMS; i++) {
-        na += c->claims[i].verdict == REPRO_AGREES;
-        nd += c->claims[i].verdict == REPRO_DIFFERS;
+        na += c->claims[i].verdict == WR_REPRO_AGREES;
+        nd += c->claims[i].verdict == WR_REPRO_DIFFERS;
     }
     for (int i = 0; i < c->nfigs; i++) {
         nc += c->figs[i].computed;
@@ -229,5 +190,6 @@ int wr_cli_reproduce(int argc, char **argv)
     if (!c->gnuplot[0])
         printf("wrsim reproduce: figures not rendered (%s): run 'gnuplot figNN.gp' in %s\n",
                c->gnuplot_why, c->out_dir);
+    wr_repro_result_destroy(c->res);
     return WR_EXIT_OK;
 }

@@ -1,20 +1,19 @@
 /*
- * repro.h: the internals of `wrsim reproduce` (cmd_reproduce.c and cli/repro_*.c), which
- * recomputes every figure and table of TM 852 and writes them, with a claims report, to a
- * result directory.
+ * repro.h: the writers of `wrsim reproduce` (cmd_reproduce.c and cli/repro_*.c). The study
+ * itself - every figure's data and the verdicts on the paper's claims - is the library's
+ * wr_repro_run (wrsim/repro.h, src/repro/); the CLI writes its result to a result directory.
  *
  * A run builds everything in a temporary directory DIR.tmp.XXXXXX next to DIR; only a
- * complete result set is renamed into place (repro_dir_*). Each figure is a CSV (unit-bearing
- * headers), an editable gnuplot script that reads it and, when gnuplot is available, the
- * rendered PNG and SVG (repro_gp_*). The figure modules (repro_track.c, repro_harm.c,
- * repro_random.c) fill in figures and the claims of model.md section 11; repro_report.c
- * writes report.md, report.html (PNGs embedded as base64 data URIs), claims.csv and
- * figures.csv from them.
+ * complete result set is renamed into place (repro_dir_*). Each figure is a CSV per table of
+ * the library's figure (unit-bearing headers; repro_write.c), an editable gnuplot script that
+ * reads it and, when gnuplot is available, the rendered PNG and SVG (repro_gp_*);
+ * repro_report.c writes report.md, report.html (PNGs embedded as base64 data URIs),
+ * claims.csv and figures.csv.
  *
  * Nothing here is library API: it is the CLI's, and it prints through wr_cli_error.
  */
-#ifndef WRSIM_REPRO_H
-#define WRSIM_REPRO_H
+#ifndef WRSIM_CLI_REPRO_H
+#define WRSIM_CLI_REPRO_H
 
 #include <stdint.h>
 #include <stdio.h>
@@ -22,29 +21,9 @@
 #include "cli.h"
 
 #define REPRO_CMD "reproduce"
-#define REPRO_NCLAIMS 17
+#define REPRO_NCLAIMS WR_REPRO_NCLAIMS
 #define REPRO_MAXFIGS 32
 #define REPRO_MARKER ".wrsim-reproduce"
-
-typedef enum repro_verdict {
-    REPRO_PENDING = 0, /* never computed: reported as "not computed" */
-    REPRO_AGREES = 1,
-    REPRO_DIFFERS = 2,
-    REPRO_NOT_COMPUTED = 3
-} repro_verdict;
-
-typedef struct repro_claim {
-    int id;                /* 1..17, model.md section 11 */
-    const char *claim;     /* the paper's statement, short */
-    const char *where;     /* section / figure of TM 852 */
-    char paper[256];       /* the paper's value(s) */
-    char wrsim[768];       /* wrsim's value(s), computed in this run */
-    char tolerance[256];   /* what "agrees" means here */
-    int verdict;           /* repro_verdict */
-    char why[768];         /* reason for "differs", caveats, provenance */
-    int random;            /* depends on random phases: spread over realisations reported */
-    int reconstructed;     /* depends on the reconstructed Fig. 11 spectra */
-} repro_claim;
 
 typedef struct repro_fig {
     char id[16];          /* file stem, e.g. "fig05" */
@@ -78,7 +57,8 @@ typedef struct repro_ctx {
     int nthreads;
     repro_fig figs[REPRO_MAXFIGS];
     int nfigs;
-    repro_claim claims[REPRO_NCLAIMS];
+    wr_repro_result *res;          /* the library's result (wr_repro_run) */
+    const wr_repro_claim *claims;  /* res->claims */
     /* run parameters reported in the report (free text lines) */
     char params[24][256];
     int nparams;
@@ -88,8 +68,6 @@ typedef struct repro_ctx {
 double repro_now(void); /* monotonic seconds */
 void repro_progress(repro_ctx *c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 void repro_param(repro_ctx *c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-int repro_wanted(const repro_ctx *c, const char *fig_id); /* --figures filter */
-int repro_interrupted(void); /* SIGINT/SIGTERM received: long loops stop early */
 
 /* ---- output directory and files: repro_out.c ---- */
 /* Create DIR.tmp.XXXXXX next to c->out_dir (checks that out_dir, if it exists, is an earlier
@@ -115,8 +93,6 @@ void repro_csv_field(FILE *fp, const char *s);
 repro_fig *repro_fig_new(repro_ctx *c, const char *id, int width, int height, const char *title);
 /* Open a data file "<name>" of fig (header line written by the caller). */
 FILE *repro_fig_csv(repro_ctx *c, repro_fig *fig, const char *name);
-/* Mark a figure as not computed, with a reason. */
-void repro_fig_skip(repro_fig *fig, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Begin the gnuplot script <id>.gp: writes the header (datafile separator, the terminal
  * loop over PNG and SVG, output names); the caller writes the plot commands and then calls
  * repro_gp_end. */
@@ -131,19 +107,13 @@ int repro_png_size(const unsigned char *buf, size_t len, int *w, int *h);
 /* A gnuplot string literal of s (single-quoted, quotes doubled). */
 void repro_gp_str(FILE *gp, const char *s);
 
-/* ---- claims ---- */
-repro_claim *repro_claim_get(repro_ctx *c, int id);
-void repro_claims_init(repro_ctx *c);
-/* Set the computed value, tolerance and verdict of claim id (printf-style wrsim text). */
-void repro_claim_set(repro_ctx *c, int id, int verdict, const char *tolerance, const char *why,
-                     const char *fmt, ...) __attribute__((format(printf, 6, 7)));
-void repro_claim_skip(repro_ctx *c, int id, const char *reason);
-const char *repro_verdict_str(int verdict);
-
-/* ---- the studies ---- */
-int repro_track(repro_ctx *c);  /* Figs 2, 3, Table 2; claims 1, 2 */
-int repro_harm(repro_ctx *c);   /* Figs 4-10; claims 3-10 */
-int repro_random(repro_ctx *c); /* Figs 11-15; claims 11-17 */
+/* ---- the result set: repro_write.c ---- */
+/* Write every figure of c->res (its tables as CSV, its gnuplot script) and table2.csv/.md;
+ * 0 or -1 (c->io_failed). */
+int repro_write_figures(repro_ctx *c);
+/* A table as CSV: the header row of column names, one line per row; a value is written with
+ * its column's conversion, NAN as an empty cell, text as a CSV field. */
+void repro_table_csv(FILE *fp, const wr_table *t);
 
 /* ---- the report: repro_report.c ---- */
 int repro_report(repro_ctx *c);

@@ -48,15 +48,6 @@ FILE *repro_fig_csv(repro_ctx *c, repro_fig *fig, const char *name)
     return repro_open(c, name);
 }
 
-void repro_fig_skip(repro_fig *fig, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(fig->reason, sizeof fig->reason, fmt, ap);
-    va_end(ap);
-    fig->computed = 0;
-}
-
 void repro_gp_str(FILE *gp, const char *s)
 {
     fputc('\'', gp);

@@ -1,7 +1,6 @@
 /*
- * The claims of TM 852 (model.md section 11) and the report of `wrsim reproduce`:
- * report.md, report.html (self-contained: PNGs as base64 data URIs), claims.csv and
- * figures.csv.
+ * The report of `wrsim reproduce`: report.md, report.html (self-contained: PNGs as base64
+ * data URIs), claims.csv and figures.csv, from the claims the library judged (wr_repro_run).
  *
  * The claims table has a fixed column order, in both report.md and claims.csv:
  *     id | claim | paper | wrsim | tolerance | verdict | notes
@@ -16,118 +15,12 @@
 
 #include "repro.h"
 
-static const struct {
-    const char *claim, *where, *paper;
-    int random, reconstructed;
-} CLAIMS[REPRO_NCLAIMS] = {
-    {"Track point receptance peaks at about 80 Hz (track on ballast), 520 Hz (rail on pads) and "
-     "1050 Hz (pinned-pinned: discrete model, force at mid-span)",
-     "§2.2, Fig. 2", "peaks at about 80, 520 and 1050 Hz", 0, 0},
-    {"The 4th-order MDOF model (m = 3, n = 4, Table 2) is in good agreement with the continuous "
-     "track receptance over 50-5000 Hz; higher orders do not do better",
-     "§2.3, Fig. 3, Table 2", "good agreement 50-5000 Hz; higher orders no better", 0, 0},
-    {"With the Fig. 4 harmonic roughness the interaction force follows the inverse of the track "
-     "receptance up to about 900 Hz",
-     "§3.2, Fig. 5a", "follows 1/receptance up to about 900 Hz", 0, 0},
-    {"Non-linear effects are noticeable only around 200 Hz and 900 Hz and only for the lighter "
-     "load; the greatest NL/L difference is about 5 %",
-     "§3.2, Fig. 5b", "about 5 % (25 kN), around 200 Hz and 900 Hz", 0, 0},
-    {"Slight loss of contact occurs at about 200-250 Hz (25 kN) without greatly affecting the "
-     "force",
-     "§3.2, Fig. 5", "loss of contact at about 200-250 Hz, slight", 0, 0},
-    {"With 3x roughness the differences are significant; loss of contact occurs up to 70 Hz and "
-     "from 150 to 300 Hz",
-     "§3.2, Fig. 5b", "loss of contact at <= 70 Hz and 150-300 Hz", 0, 0},
-    {"At 180 Hz (25 kN) the half-period above the static load is shorter than the other; the "
-     "360 Hz component is about 5 % of the 180 Hz one",
-     "§3.2, Fig. 6", "2f/1f about 5 %; half-period above W shorter", 0, 0},
-    {"Wheel and rail responses are both large at 180 Hz; the wheel response is very small at "
-     "1 kHz; the rail response is small at 3 kHz and the wheel almost stationary",
-     "§3.2, Figs 6-8", "qualitative (large / very small / almost stationary)", 0, 0},
-    {"The non-linear contact is closer to linear for a greater static load", "§3.3, Fig. 9",
-     "closer to linear at 50 kN than at 25 kN", 0, 0},
-    {"Contact deflection / roughness rises to about 0.6 around 200 Hz, is close to 1 around "
-     "900 Hz and slightly above 1 (and stable) above 1 kHz",
-     "§3.3, Fig. 10b", "about 0.6 (200 Hz), about 1 (900 Hz), slightly above 1 above 1 kHz", 0,
-     0},
-    {"The four roughness spectra have r.m.s. amplitudes (bands >= 250 Hz) of 7.6, 13.2, 25 and "
-     "50 um",
-     "§4.1, Fig. 11", "7.6, 13.2, 25, 50 um", 0, 1},
-    {"Corrugated roughness, 25 kN: some force peaks reach three times the static load; complete "
-     "unloading is rare; the dynamic contact deflection is much smaller than the roughness",
-     "§4.2, Fig. 12", "peaks about 3 W; unloading rare; deflection << roughness", 1, 1},
-    {"Corrugated roughness: NL modifies the force spectrum by at most about 2 dB at 50 kN (2 kHz "
-     "band) and about 4 dB at 25 kN; NL decreases more than L around 250 and 800 Hz",
-     "§4.2, Fig. 13", "max |dL| about 2 dB (50 kN, 2 kHz band), about 4 dB (25 kN)", 1, 1},
-    {"Smoothest roughness: all differences below 0.5 dB; intermediate: significant only at "
-     "10 kN; the non-linear model is needed up to 35 kN (corrugated) and 70 kN (extreme)",
-     "§4.2, Fig. 14", "< 0.5 dB; only 10 kN; up to 35 kN; up to 70 kN", 1, 1},
-    {"Mean |dL| over the bands is negligible where the r.m.s. roughness is below about 0.35 u0 "
-     "and rises rapidly above",
-     "§4.2, Fig. 15a", "threshold about 0.35 u0", 1, 1},
-    {"Loss of contact reaches about 60 % of the time (extreme roughness, 10 kN); it is "
-     "significant only above about 0.5 u0; non-linear effects appear slightly before loss of "
-     "contact",
-     "§4.2, Fig. 15b", "max about 60 %; threshold about 0.5 u0; NL threshold below it", 1, 1},
-    {"Abstract: for r.m.s. roughness below 15 um the linear model is adequate down to 25 kN; for "
-     "25 um good agreement holds at 50 kN and above, with up to 4 dB difference at 25 kN",
-     "Abstract, §5", "< 15 um: adequate >= 25 kN; 25 um: good >= 50 kN, 4 dB at 25 kN", 1, 1},
-};
-
-void repro_claims_init(repro_ctx *c)
-{
-    for (int i = 0; i < REPRO_NCLAIMS; i++) {
-        repro_claim *k = &c->claims[i];
-        memset(k, 0, sizeof *k);
-        k->id = i + 1;
-        k->claim = CLAIMS[i].claim;
-        k->where = CLAIMS[i].where;
-        snprintf(k->paper, sizeof k->paper, "%s", CLAIMS[i].paper);
-        k->random = CLAIMS[i].random;
-        k->reconstructed = CLAIMS[i].reconstructed;
-        k->verdict = REPRO_PENDING;
-    }
-}
-
-repro_claim *repro_claim_get(repro_ctx *c, int id)
-{
-    return id >= 1 && id <= REPRO_NCLAIMS ? &c->claims[id - 1] : NULL;
-}
-
-void repro_claim_set(repro_ctx *c, int id, int verdict, const char *tolerance, const char *why,
-                     const char *fmt, ...)
-{
-    repro_claim *k = repro_claim_get(c, id);
-    if (!k) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(k->wrsim, sizeof k->wrsim, fmt, ap);
-    va_end(ap);
-    snprintf(k->tolerance, sizeof k->tolerance, "%s", tolerance ? tolerance : "");
-    snprintf(k->why, sizeof k->why, "%s", why ? why : "");
-    k->verdict = verdict;
-}
-
-void repro_claim_skip(repro_ctx *c, int id, const char *reason)
-{
-    repro_claim *k = repro_claim_get(c, id);
-    if (!k) return;
-    snprintf(k->wrsim, sizeof k->wrsim, "-");
-    snprintf(k->why, sizeof k->why, "not computed: %s", reason);
-    k->verdict = REPRO_NOT_COMPUTED;
-}
-
-const char *repro_verdict_str(int v)
-{
-    return v == REPRO_AGREES ? "agrees" : v == REPRO_DIFFERS ? "differs" : "not computed";
-}
-
 /* The verdict as the reports show it: a verdict resting on the reconstructed Fig. 11 spectra
  * says so ("differs — reconstructed input"); claims.csv keeps the bare verdict. */
-static void verdict_label(const repro_claim *k, char *buf, size_t n)
+static void verdict_label(const wr_repro_claim *k, char *buf, size_t n)
 {
-    int judged = k->verdict == REPRO_AGREES || k->verdict == REPRO_DIFFERS;
-    snprintf(buf, n, "%s%s", repro_verdict_str(k->verdict),
+    int judged = k->verdict == WR_REPRO_AGREES || k->verdict == WR_REPRO_DIFFERS;
+    snprintf(buf, n, "%s%s", wr_repro_verdict_str(k->verdict),
              judged && k->reconstructed ? " — reconstructed input" : "");
 }
 
@@ -154,10 +47,10 @@ static void html_fig_links(const repro_ctx *c, FILE *fp, const char *where)
 }
 
 /* The notes cell: the reason plus what the value depends on. */
-static void notes(const repro_claim *k, char *buf, size_t n)
+static void notes(const wr_repro_claim *k, char *buf, size_t n)
 {
     const char *why = k->why[0] ? k->why
-                      : k->verdict == REPRO_PENDING ? "not computed: its figure was not selected"
+                      : k->verdict == WR_REPRO_PENDING ? "not computed: its figure was not selected"
                                                      : "";
     snprintf(buf, n, "%s%s%s%s%s", why,
              k->random ? (why[0] ? "; " : "") : "",
@@ -198,9 +91,9 @@ static void count_verdicts(const repro_ctx *c, int *agree, int *differ, int *non
     *agree = *differ = *none = 0;
     for (int i = 0; i < REPRO_NCLAIMS; i++) {
         int v = c->claims[i].verdict;
-        if (v == REPRO_AGREES)
+        if (v == WR_REPRO_AGREES)
             (*agree)++;
-        else if (v == REPRO_DIFFERS)
+        else if (v == WR_REPRO_DIFFERS)
             (*differ)++;
         else
             (*none)++;
@@ -244,7 +137,7 @@ static void write_md(repro_ctx *c, FILE *fp, const char *when)
                 "| id | claim | paper | wrsim | tolerance | verdict | notes |\n"
                 "|---|---|---|---|---|---|---|\n");
     for (int i = 0; i < REPRO_NCLAIMS; i++) {
-        const repro_claim *k = &c->claims[i];
+        const wr_repro_claim *k = &c->claims[i];
         char nb[1200];
         notes(k, nb, sizeof nb);
         fprintf(fp, "| %d | ", k->id);
@@ -342,11 +235,11 @@ static void write_html(repro_ctx *c, FILE *fp, const char *when)
           "<th>wrsim</th><th>tolerance</th><th>verdict</th><th>notes</th></tr>\n",
           fp);
     for (int i = 0; i < REPRO_NCLAIMS; i++) {
-        const repro_claim *k = &c->claims[i];
+        const wr_repro_claim *k = &c->claims[i];
         char nb[1200];
         notes(k, nb, sizeof nb);
-        const char *cls = k->verdict == REPRO_AGREES    ? "agrees"
-                          : k->verdict == REPRO_DIFFERS ? "differs"
+        const char *cls = k->verdict == WR_REPRO_AGREES    ? "agrees"
+                          : k->verdict == WR_REPRO_DIFFERS ? "differs"
                                                         : "none";
         fprintf(fp, "<tr class=\"%s\" id=\"claim%d\"><td>%d</td><td>", cls, k->id, k->id);
         html_text(fp, k->claim);
@@ -422,7 +315,7 @@ static void write_claims_csv(repro_ctx *c, FILE *fp)
 {
     fputs("id,claim,paper,wrsim,tolerance,verdict,notes\n", fp);
     for (int i = 0; i < REPRO_NCLAIMS; i++) {
-        const repro_claim *k = &c->claims[i];
+        const wr_repro_claim *k = &c->claims[i];
         char nb[1200];
         notes(k, nb, sizeof nb);
         fprintf(fp, "%d,", k->id);
@@ -434,7 +327,7 @@ static void write_claims_csv(repro_ctx *c, FILE *fp)
         fputc(',', fp);
         repro_csv_field(fp, k->tolerance);
         fputc(',', fp);
-        repro_csv_field(fp, repro_verdict_str(k->verdict));
+        repro_csv_field(fp, wr_repro_verdict_str(k->verdict));
         fputc(',', fp);
         repro_csv_field(fp, nb);
         fputc('\n', fp);

@@ -27,5 +27,6 @@
 #include "wrsim/threshold.h"
 #include "wrsim/moving.h"
 #include "wrsim/api.h"
+#include "wrsim/repro.h"
 
 #endif

@@ -163,14 +163,18 @@ WR_API int wr_random_realisations(const wr_random_params *p, const wr_contact *l
  * replace p->sim.load_N. All cases x realisations run in one parallel loop (OpenMP, dynamic
  * schedule); each writes its own slot and the statistics are formed afterwards, so results do
  * not depend on the thread count. progress (may be NULL) is called after each run, serialised,
- * with the number done and the total (the caller decides whether to print). Returns the first
- * failing case's status (every case is attempted). */
+ * with the number done and the total (the caller decides whether to print). A case whose runs
+ * is set on entry also receives each realisation. Returns the first failing case's status
+ * (every case is attempted). */
 typedef struct wr_random_case {
     int spectrum;             /* index into spectra */
     double load_N;
     wr_random_result first;   /* the realisation with seed synth->seed */
     wr_random_stats stats;    /* over the nreal realisations */
     int status;               /* WR_OK or the failure of this case */
+    wr_random_result *runs;   /* in: NULL, or a caller-owned array of nreal results that
+                                 receives every realisation of the case (seed order); kept
+                                 across the call */
 } wr_random_case;
 
 typedef void (*wr_random_progress)(void *ctx, int done, int total);

@@ -259,7 +259,9 @@ int wr_random_study(const wr_random_params *p, const wr_contact *law_nl,
     rc = WR_OK;
     for (int c = 0; c < ncase; c++) {
         wr_random_case *k = &cases[c];
+        wr_random_result *runs = k->runs;
         memset(k, 0, sizeof *k);
+        k->runs = runs;
         k->spectrum = c / nloads;
         k->load_N = loads_N[c % nloads];
         k->status = WR_OK;
@@ -267,6 +269,7 @@ int wr_random_study(const wr_random_params *p, const wr_contact *law_nl,
             if (status[c * nreal + j]) k->status = status[c * nreal + j];
         if (k->status) continue;
         k->first = r[c * nreal];
+        if (runs) memcpy(runs, &r[c * nreal], (size_t)nreal * sizeof *runs);
         int s = wr_random_stats_of(&r[c * nreal], nreal, &k->stats, first_bad >= 0 ? NULL : err);
         if (s) k->status = s;
         if (s && !rc) rc = s;

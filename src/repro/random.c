@@ -1,18 +1,18 @@
 /*
- * `wrsim reproduce`, the random-roughness study of TM 852 section 4: Fig. 11 (the four
- * roughness spectra, RECONSTRUCTED per model.md 5.4), Fig. 12 (time histories, corrugated,
- * 25 kN), Fig. 13 (force spectra, corrugated, seven loads), Fig. 14 (NL - L per band, four
- * spectra x seven loads), Fig. 15 (mean |dL| and loss of contact against rms/u0); claims
- * 11-17.
+ * The random-roughness study of TM 852 section 4: Fig. 11 (the four roughness spectra,
+ * RECONSTRUCTED per model.md 5.4), Fig. 12 (time histories, corrugated, 25 kN), Fig. 13
+ * (force spectra, corrugated, seven loads), Fig. 14 (NL - L per band, four spectra x seven
+ * loads), Fig. 15 (mean |dL| and loss of contact against rms/u0); claims 11-17.
  *
- * Every (spectrum, load) case is run for nreal random-phase realisations (seeds seed ..
- * seed + nreal - 1, the same seeds for every case) with wr_random_realisations: synthesis at
- * 5 Hz line spacing (period 0.2 s), both contact models from static equilibrium in lockstep,
- * the transient discarded by the library's criterion, one whole period analysed with a
- * rectangular DFT. Plotted levels are the mean over realisations (of the dB values); claims
- * give the spread (min..max over realisations). Fig. 12 and claim 12 come from separate
- * runs of the corrugated 25 kN case with a time-history observer (same seeds, so the same
- * realisations).
+ * The grid of Figs 13-15 is the library's random study, wr_random_study (one call per
+ * spectrum, so that a stop request is honoured between spectra): every (spectrum, load) case
+ * run for nreal random-phase realisations (seeds seed .. seed + nreal - 1, the same seeds for
+ * every case), synthesis at 5 Hz line spacing (period 0.2 s), both contact models from
+ * static equilibrium in lockstep, the transient discarded by the library's criterion, one
+ * whole period analysed with a rectangular DFT. Plotted levels are the mean over
+ * realisations (of the dB values); claims give the spread (min..max over realisations).
+ * Fig. 12 and claim 12 come from separate runs of the corrugated 25 kN case with a
+ * time-history observer (wr_random_run; same seeds, so the same realisations).
  *
  * Thresholds used by the claims (wrsim's reading of the paper's words, stated in the
  * report): a band difference |dL| >= REPRO_SIG_DB is "significant"; mean |dL| >=
@@ -23,21 +23,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "repro.h"
+#include "repro/repro_internal.h"
 
-#define REPRO_NSPEC 4
-#define REPRO_NLOADS 7
+#define REPRO_NSPEC WR_TM852_NSPECTRA
+#define REPRO_NLOADS WR_TM852_NLOADS
 #define REPRO_SIG_DB 1.0
 #define REPRO_NL_THR_DB 0.25
 #define REPRO_LOC_THR_PCT 1.0
-#define REPRO_FIG12_S 0.1 /* time history written for Fig. 12 */
-
-static const char *const SPEC_NAMES[REPRO_NSPEC] = {"tread-braked", "intermediate", "corrugated",
-                                                    "extreme"};
-static const char *const SPEC_LABELS[REPRO_NSPEC] = {
-    "cast-iron block braked wheel on good track, 100 km/h", "intermediate roughness",
-    "corrugated rail, 140 km/h", "extreme roughness (2 x corrugated)"};
-static const double LOADS_N[REPRO_NLOADS] = {10e3, 15e3, 25e3, 35e3, 50e3, 70e3, 100e3};
+#define REPRO_FIG12_S 0.1 /* time history kept for Fig. 12 */
 
 typedef struct rcase {
     wr_random_result *res; /* nreal */
@@ -64,17 +57,14 @@ typedef struct rand_env {
     wr_band_spectrum spec[REPRO_NSPEC];
     double rms250[REPRO_NSPEC], rms_all[REPRO_NSPEC];
     rcase cases[REPRO_NSPEC][REPRO_NLOADS];
+    const double *loads_N;
     int nreal;
+    uint32_t seed;
     /* Fig. 12 / claim 12 */
     double *peak_over_W, *loc_pct, *defl_ratio; /* nreal each */
     fig12_acc first;
     double max_eq1_dev_dB;
 } rand_env;
-
-static double complex tf_alpha(const void *ctx, double f_Hz)
-{
-    return wr_tf_eval(ctx, 2.0 * M_PI * f_Hz);
-}
 
 static int obs12(void *ctx, const wr_sim_sample *nl, const wr_sim_sample *lin)
 {
@@ -106,7 +96,7 @@ static double acc_rms(double s2, double s, size_t n)
 }
 
 /* Corrugated, 25 kN, every realisation with the observer (Fig. 12, claim 12). */
-static int run_fig12(repro_ctx *c, rand_env *e, wr_error *err)
+static int run_fig12(repro_run *run, rand_env *e, wr_error *err)
 {
     wr_random_params rp = e->rp;
     rp.sim.load_N = 25e3;
@@ -114,11 +104,11 @@ static int run_fig12(repro_ctx *c, rand_env *e, wr_error *err)
     int rc = wr_contact_static(&e->hertz, rp.sim.load_N, &u0, &K_t, err);
     if (rc) return rc;
     for (int k = 0; k < e->nreal; k++) {
-        if (repro_interrupted()) return wr_error_set(err, WR_ESTOP, "interrupted");
-        repro_progress(c, "random roughness: Fig. 12 time histories, realisation %d/%d", k + 1,
-                       e->nreal);
+        if (wr_rp_progress(run, "random roughness: Fig. 12 time histories, realisation %d/%d",
+                           k + 1, e->nreal))
+            return WR_ESTOP;
         wr_synth_params sp = e->sp;
-        sp.seed = c->seed + (uint32_t)k;
+        sp.seed = e->seed + (uint32_t)k;
         wr_rough_series *rs = NULL;
         if ((rc = wr_rough_synth(&e->spec[2], &sp, &rs, err))) return rc;
         fig12_acc a0 = {0}, *a = k == 0 ? &e->first : &a0;
@@ -139,57 +129,48 @@ static int run_fig12(repro_ctx *c, rand_env *e, wr_error *err)
     return WR_OK;
 }
 
-static int compute(repro_ctx *c, rand_env *e, wr_error *err)
+typedef struct grid_progress {
+    repro_run *run;
+    const char *spectrum;
+    int s;
+} grid_progress;
+
+/* wr_random_study's progress (serialised): one message per finished run. */
+static void grid_cb(void *ctx, int done, int total)
+{
+    grid_progress *g = ctx;
+    wr_rp_progress(g->run, "random roughness: %s (spectrum %d/%d), %d/%d runs", g->spectrum,
+                   g->s + 1, REPRO_NSPEC, done, total);
+}
+
+/* The grid of Figs 13-15: wr_random_study per spectrum, every realisation kept. */
+static int run_grid(repro_run *run, rand_env *e, wr_error *err)
 {
     int rc;
-    wr_tf_table2(&e->tf);
-    if ((rc = wr_ss_from_tf(&e->tf, WR_SS_OBSERVABLE, &e->ss, err)) ||
-        (rc = wr_contact_hertz(WR_TABLE1_C_H, &e->hertz, err)))
-        return rc;
-    wr_track_ops_from_ss(e->ss, &e->ops);
-    wr_random_params_default(&e->rp);
-    wr_synth_params_default(&e->sp);
-    e->nreal = c->nreal;
-    for (int s = 0; s < REPRO_NSPEC; s++) {
-        wr_random_spectrum_info info;
-        if ((rc = wr_random_spectrum_bands(SPEC_NAMES[s], NULL, NAN, 50, 5000, &e->spec[s],
-                                           &info, err)) ||
-            (rc = wr_band_spectrum_rms(&e->spec[s], 250, 5000, &e->rms250[s], err)) ||
-            (rc = wr_band_spectrum_rms(&e->spec[s], 50, 5000, &e->rms_all[s], err)))
-            return rc;
-    }
-    repro_param(c, "random study: %d spectra x %d loads x %d realisation(s), lines every %g Hz "
-                   "(period %g s), fs %g Hz, %s below %g Hz; RK4 dt <= %.6g s; transient "
-                   "criterion %.2g dB (at most %d periods); %g analysed period(s), rectangular "
-                   "DFT",
-                REPRO_NSPEC, REPRO_NLOADS, e->nreal, e->sp.df_Hz, 1.0 / e->sp.df_Hz, e->sp.fs_Hz,
-                e->sp.low_mode == WR_SYNTH_LOW_KEEP ? "lines kept" : "lines changed",
-                e->sp.low_cutoff_Hz, e->rp.sim.dt_s, e->rp.transient_tol_dB,
-                e->rp.max_transient_periods, e->rp.analysis_periods);
-    e->peak_over_W = calloc((size_t)e->nreal * 3, sizeof(double));
-    if (!e->peak_over_W) return wr_error_set(err, WR_ENOMEM, "out of memory (random study)");
-    e->loc_pct = e->peak_over_W + e->nreal;
-    e->defl_ratio = e->loc_pct + e->nreal;
-    if (repro_wanted(c, "fig12") && (rc = run_fig12(c, e, err))) return rc;
-    int need_grid = repro_wanted(c, "fig13") || repro_wanted(c, "fig14") ||
-                    repro_wanted(c, "fig15");
-    if (!need_grid) return WR_OK;
     wr_synth_params sp = e->sp;
-    sp.seed = c->seed;
-    for (int s = 0; s < REPRO_NSPEC; s++)
+    sp.seed = e->seed;
+    for (int s = 0; s < REPRO_NSPEC; s++) {
+        wr_random_case cs[REPRO_NLOADS];
+        memset(cs, 0, sizeof cs);
         for (int l = 0; l < REPRO_NLOADS; l++) {
             rcase *k = &e->cases[s][l];
-            if (repro_interrupted()) return wr_error_set(err, WR_ESTOP, "interrupted");
-            repro_progress(c, "random roughness: %s, %g kN (%d/%d cases, %d realisation(s) each)",
-                           SPEC_NAMES[s], 1e-3 * LOADS_N[l], s * REPRO_NLOADS + l + 1,
-                           REPRO_NSPEC * REPRO_NLOADS, e->nreal);
             k->res = calloc((size_t)e->nreal, sizeof *k->res);
             if (!k->res) return wr_error_set(err, WR_ENOMEM, "out of memory (random study)");
-            wr_random_params rp = e->rp;
-            rp.sim.load_N = LOADS_N[l];
-            if ((rc = wr_random_realisations(&rp, &e->hertz, &e->ops, &e->spec[s], &sp, e->nreal,
-                                             tf_alpha, &e->tf, k->res, &k->st, err)))
-                return rc;
+            cs[l].runs = k->res;
+        }
+        grid_progress g = {run, wr_tm852_spectrum_name(s), s};
+        if (wr_rp_progress(run, "random roughness: %s (spectrum %d/%d, %d loads, %d "
+                                "realisation(s) each)",
+                           g.spectrum, s + 1, REPRO_NSPEC, REPRO_NLOADS, e->nreal))
+            return WR_ESTOP;
+        if ((rc = wr_random_study(&e->rp, &e->hertz, &e->ops, &e->spec[s], 1, e->loads_N,
+                                  REPRO_NLOADS, &sp, e->nreal, wr_rp_tf_alpha, &e->tf, grid_cb,
+                                  &g, cs, err)))
+            return rc;
+        if (run->stopped) return WR_ESTOP;
+        for (int l = 0; l < REPRO_NLOADS; l++) {
+            rcase *k = &e->cases[s][l];
+            k->st = cs[l].stats;
             k->maxabs_mean = 0;
             for (int b = 0; b < k->st.nbands; b++)
                 if (fabs(k->st.diff_dB[b].mean) > k->maxabs_mean) {
@@ -202,19 +183,60 @@ static int compute(repro_ctx *c, rand_env *e, wr_error *err)
                     if (isfinite(d) && d > e->max_eq1_dev_dB) e->max_eq1_dev_dB = d;
                 }
         }
+    }
     int nconv = 0;
     for (int s = 0; s < REPRO_NSPEC; s++)
         for (int l = 0; l < REPRO_NLOADS; l++)
             for (int j = 0; j < e->nreal; j++)
                 nconv += e->cases[s][l].res[j].nl.transient_converged &&
                          e->cases[s][l].res[j].lin.transient_converged;
-    repro_param(c, "random study check: linear time domain vs eq. (1) line sums, largest band "
-                   "difference %.3g dB over all cases; transient criterion met in %d of %d runs",
+    wr_rp_param(run, "random study check: linear time domain vs eq. (1) line sums, largest band "
+                     "difference %.3g dB over all cases; transient criterion met in %d of %d runs",
                 e->max_eq1_dev_dB, nconv, REPRO_NSPEC * REPRO_NLOADS * e->nreal);
     return WR_OK;
 }
 
-/* max over bands of |dL| of realisation j (all bands if b_only < 0) */
+static int compute(repro_run *run, rand_env *e, wr_error *err)
+{
+    int rc;
+    wr_tf_table2(&e->tf);
+    if ((rc = wr_ss_from_tf(&e->tf, WR_SS_OBSERVABLE, &e->ss, err)) ||
+        (rc = wr_contact_hertz(WR_TABLE1_C_H, &e->hertz, err)))
+        return rc;
+    wr_track_ops_from_ss(e->ss, &e->ops);
+    wr_random_params_default(&e->rp);
+    wr_synth_params_default(&e->sp);
+    e->nreal = run->o.realisations;
+    e->seed = run->o.seed;
+    e->loads_N = wr_tm852_loads_N();
+    for (int s = 0; s < REPRO_NSPEC; s++) {
+        wr_random_spectrum_info info;
+        if ((rc = wr_random_spectrum_bands(wr_tm852_spectrum_name(s), NULL, NAN, 50, 5000,
+                                           &e->spec[s], &info, err)) ||
+            (rc = wr_band_spectrum_rms(&e->spec[s], 250, 5000, &e->rms250[s], err)) ||
+            (rc = wr_band_spectrum_rms(&e->spec[s], 50, 5000, &e->rms_all[s], err)))
+            return rc;
+    }
+    wr_rp_param(run, "random study: %d spectra x %d loads x %d realisation(s), lines every %g Hz "
+                     "(period %g s), fs %g Hz, %s below %g Hz; RK4 dt <= %.6g s; transient "
+                     "criterion %.2g dB (at most %d periods); %g analysed period(s), rectangular "
+                     "DFT",
+                REPRO_NSPEC, REPRO_NLOADS, e->nreal, e->sp.df_Hz, 1.0 / e->sp.df_Hz, e->sp.fs_Hz,
+                e->sp.low_mode == WR_SYNTH_LOW_KEEP ? "lines kept" : "lines changed",
+                e->sp.low_cutoff_Hz, e->rp.sim.dt_s, e->rp.transient_tol_dB,
+                e->rp.max_transient_periods, e->rp.analysis_periods);
+    e->peak_over_W = calloc((size_t)e->nreal * 3, sizeof(double));
+    if (!e->peak_over_W) return wr_error_set(err, WR_ENOMEM, "out of memory (random study)");
+    e->loc_pct = e->peak_over_W + e->nreal;
+    e->defl_ratio = e->loc_pct + e->nreal;
+    if (wr_rp_wanted(run, "fig12") && (rc = run_fig12(run, e, err))) return rc;
+    int need_grid = wr_rp_wanted(run, "fig13") || wr_rp_wanted(run, "fig14") ||
+                    wr_rp_wanted(run, "fig15");
+    if (!need_grid) return WR_OK;
+    return run_grid(run, e, err);
+}
+
+/* max over bands of |dL| of realisation j */
 static double real_maxabs(const rcase *k, int j)
 {
     double m = 0;
@@ -244,12 +266,20 @@ static const char *nominal(const wr_band *b, char *buf, size_t n)
     return buf;
 }
 
+/* "tread-braked" -> "tread_braked" (column names). */
+static void col_name(const char *s, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s", s);
+    for (char *p = buf; *p; p++)
+        if (*p == '-') *p = '_';
+}
+
 /* ---------------------------------------------------------------------------------------- */
 
-static void fig11(repro_ctx *c, rand_env *e)
+static void fig11(repro_run *run, rand_env *e)
 {
-    repro_fig *fig = repro_fig_new(c, "fig11", 900, 650,
-                                   "TM 852 Fig. 11 (RECONSTRUCTED): the four one-third octave band roughness spectra");
+    wr_repro_figure *fig = wr_rp_fig_new(run, "fig11",
+                                         "TM 852 Fig. 11 (RECONSTRUCTED): the four one-third octave band roughness spectra");
     if (!fig) return;
     snprintf(fig->caption, sizeof fig->caption,
              "RECONSTRUCTED spectra, not digitised from the paper (its Fig. 11 image is not "
@@ -259,44 +289,29 @@ static void fig11(repro_ctx *c, rand_env *e)
              "%.2f / %.1f um, extreme %.2f / %.1f um. Data: data/roughness/*.csv.",
              1e6 * e->rms250[0], 1e6 * e->rms_all[0], 1e6 * e->rms250[1], 1e6 * e->rms_all[1],
              1e6 * e->rms250[2], 1e6 * e->rms_all[2], 1e6 * e->rms250[3], 1e6 * e->rms_all[3]);
-    FILE *fp = repro_fig_csv(c, fig, "fig11.csv");
-    if (!fp) return;
-    fprintf(fp, "f_nominal_Hz,f_centre_Hz,tread_braked_dB_re_1um,intermediate_dB_re_1um,"
-                "corrugated_dB_re_1um,extreme_dB_re_1um\n");
-    for (int b = 0; b < e->spec[0].nbands; b++)
-        fprintf(fp, "%g,%.4f,%.2f,%.2f,%.2f,%.2f\n", e->spec[0].bands[b].nominal_Hz,
-                e->spec[0].bands[b].centre_Hz, e->spec[0].level_dB[b], e->spec[1].level_dB[b],
-                e->spec[2].level_dB[b], e->spec[3].level_dB[b]);
-    if (repro_close(c, fp)) return;
-    FILE *gp = repro_gp_begin(c, fig);
-    if (!gp) return;
-    fprintf(gp,
-            "set title \"TM 852 Fig. 11 — RECONSTRUCTED roughness spectra (model.md §5.4), not "
-            "the paper's data\"\n"
-            "set logscale x\nset xrange [40:6300]\nset format x '%%g'\n"
-            "set xtics ('50' 50, '100' 100, '200' 200, '500' 500, '1000' 1000, '2000' 2000, "
-            "'5000' 5000)\n"
-            "set xlabel 'one-third octave band centre frequency (Hz)'\n"
-            "set ylabel 'roughness level (dB re 1 µm)'\nset key bottom left\n"
-            "plot 'fig11.csv' using 'f_centre_Hz':'tread_braked_dB_re_1um' with linespoints lt 1 "
-            "pt 2 title 'cast-iron block braked wheel, good track, 100 km/h', \\\n"
-            "     '' using 'f_centre_Hz':'intermediate_dB_re_1um' with linespoints lt 3 pt 1 "
-            "title 'intermediate', \\\n"
-            "     '' using 'f_centre_Hz':'corrugated_dB_re_1um' with linespoints lt 2 pt 3 "
-            "title 'corrugated rail, 140 km/h', \\\n"
-            "     '' using 'f_centre_Hz':'extreme_dB_re_1um' with linespoints lt 4 pt 6 "
-            "title 'extreme (2 × corrugated)'\n");
-    repro_gp_end(c, fig, gp);
+    char header[512];
+    size_t u = (size_t)snprintf(header, sizeof header, "f_nominal_Hz,f_centre_Hz");
+    for (int s = 0; s < REPRO_NSPEC; s++) {
+        char c[32];
+        col_name(wr_tm852_spectrum_name(s), c, sizeof c);
+        u += (size_t)snprintf(header + u, sizeof header - u, ",%s_dB_re_1um", c);
+    }
+    wr_table *t = wr_rp_table(run, fig, "fig11.csv", NULL, header, "%g,%.4f,%.2f,%.2f,%.2f,%.2f");
+    for (int b = 0; t && b < e->spec[0].nbands; b++)
+        wr_rp_row(run, t,
+                  (double[]){e->spec[0].bands[b].nominal_Hz, e->spec[0].bands[b].centre_Hz,
+                             e->spec[0].level_dB[b], e->spec[1].level_dB[b],
+                             e->spec[2].level_dB[b], e->spec[3].level_dB[b]});
 }
 
-static void fig12(repro_ctx *c, rand_env *e)
+static void fig12(repro_run *run, rand_env *e)
 {
-    repro_fig *fig = repro_fig_new(c, "fig12", 900, 1000,
-                                   "TM 852 Fig. 12: contact force and displacements, random corrugated roughness, W = 25 kN");
+    wr_repro_figure *fig = wr_rp_fig_new(run, "fig12",
+                                         "TM 852 Fig. 12: contact force and displacements, random corrugated roughness, W = 25 kN");
     if (!fig) return;
     const fig12_acc *a = &e->first;
     if (a->nh < 2) {
-        repro_fig_skip(fig, "no time history was recorded");
+        wr_rp_fig_skip(fig, "no time history was recorded");
         return;
     }
     snprintf(fig->caption, sizeof fig->caption,
@@ -305,46 +320,24 @@ static void fig12(repro_ctx *c, rand_env *e)
              "period. (a) contact force; (b) roughness input (positive = dip) and dynamic "
              "contact deflection u - u0; (c) dynamic wheel and rail displacements (static "
              "values removed). Peak force %.2f W; loss of contact %.2f %% of the time.",
-             c->seed, REPRO_FIG12_S, e->peak_over_W[0], e->loc_pct[0]);
-    FILE *fp = repro_fig_csv(c, fig, "fig12.csv");
-    if (!fp) return;
+             e->seed, REPRO_FIG12_S, e->peak_over_W[0], e->loc_pct[0]);
+    wr_table *t = wr_rp_table(run, fig, "fig12.csv", NULL,
+                              "t_ms,force_kN,roughness_um,deflection_dyn_um,wheel_dyn_um,rail_dyn_um",
+                              "%.5f,%.6e,%.6e,%.6e,%.6e,%.6e");
     double xr0 = wr_tf_static_gain(&e->tf) * 25e3;
-    fprintf(fp, "t_ms,force_kN,roughness_um,deflection_dyn_um,wheel_dyn_um,rail_dyn_um\n");
-    for (size_t i = 0; i < a->nh; i++) {
+    for (size_t i = 0; t && i < a->nh; i++) {
         const wr_sim_sample *s = &a->hist[i];
-        fprintf(fp, "%.5f,%.6e,%.6e,%.6e,%.6e,%.6e\n", 1e3 * (s->t_s - a->hist[0].t_s),
-                1e-3 * s->force_N, 1e6 * s->roughness_m, 1e6 * (s->deflection_m - a->u0),
-                1e6 * (s->wheel_m - xr0 - a->u0), 1e6 * (s->rail_m - xr0));
+        wr_rp_row(run, t,
+                  (double[]){1e3 * (s->t_s - a->hist[0].t_s), 1e-3 * s->force_N,
+                             1e6 * s->roughness_m, 1e6 * (s->deflection_m - a->u0),
+                             1e6 * (s->wheel_m - xr0 - a->u0), 1e6 * (s->rail_m - xr0)});
     }
-    if (repro_close(c, fp)) return;
-    FILE *gp = repro_gp_begin(c, fig);
-    if (!gp) return;
-    fprintf(gp,
-            "set multiplot layout 3,1 title 'TM 852 Fig. 12 (wrsim): random roughness "
-            "(RECONSTRUCTED corrugated spectrum), W = 25 kN, non-linear contact'\n"
-            "set xlabel 'time (ms)'\nset autoscale xfix\nset key top right horizontal\n"
-            "set offsets 0, 0, graph 0.2, 0\n"
-            "set title '(a) contact force'\nset ylabel 'contact force (kN)'\n"
-            "plot 'fig12.csv' using 't_ms':'force_kN' with lines lt 1 lw 1 title 'non-linear "
-            "contact force', \\\n"
-            "     25 with lines lt 7 lw 1 dt 2 title 'static load W'\n"
-            "set title '(b) roughness input and dynamic contact deflection'\n"
-            "set ylabel 'displacement (µm)'\n"
-            "plot 'fig12.csv' using 't_ms':'roughness_um' with lines lt 1 lw 1 "
-            "title 'roughness input', \\\n"
-            "     '' using 't_ms':'deflection_dyn_um' with lines lt 5 lw 1 "
-            "title 'contact deflection u − u_0'\n"
-            "set title '(c) wheel and rail displacements (dynamic part)'\n"
-            "plot 'fig12.csv' using 't_ms':'wheel_dyn_um' with lines lt 1 lw 1 title 'wheel', \\\n"
-            "     '' using 't_ms':'rail_dyn_um' with lines lt 3 lw 1 dt 1 title 'rail'\n"
-            "unset multiplot\n");
-    repro_gp_end(c, fig, gp);
 }
 
-static void fig13(repro_ctx *c, rand_env *e)
+static void fig13(repro_run *run, rand_env *e)
 {
-    repro_fig *fig = repro_fig_new(c, "fig13", 900, 1000,
-                                   "TM 852 Fig. 13: one-third octave contact force spectra, corrugated roughness, W = 10-100 kN");
+    wr_repro_figure *fig = wr_rp_fig_new(run, "fig13",
+                                         "TM 852 Fig. 13: one-third octave contact force spectra, corrugated roughness, W = 10-100 kN");
     if (!fig) return;
     snprintf(fig->caption, sizeof fig->caption,
              "One-third octave band spectra of the dynamic contact force (dB re 1 N) for the "
@@ -352,55 +345,43 @@ static void fig13(repro_ctx *c, rand_env *e)
              "from bottom to top W = 10, 15, 25, 35, 50, 70, 100 kN. Mean over %d realisation(s) "
              "(seeds %u..%u) of the band levels in dB; fig13.csv also has the min and max over "
              "realisations.",
-             e->nreal, c->seed, c->seed + (uint32_t)(e->nreal - 1));
-    FILE *fp = repro_fig_csv(c, fig, "fig13.csv");
-    if (!fp) return;
-    fprintf(fp, "f_nominal_Hz,f_centre_Hz");
-    for (int l = 0; l < REPRO_NLOADS; l++)
-        fprintf(fp, ",L_lin_%gkN_dB_re_1N,L_nl_%gkN_dB_re_1N", 1e-3 * LOADS_N[l], 1e-3 * LOADS_N[l]);
-    for (int l = 0; l < REPRO_NLOADS; l++)
-        fprintf(fp, ",L_nl_%gkN_min_dB,L_nl_%gkN_max_dB", 1e-3 * LOADS_N[l], 1e-3 * LOADS_N[l]);
-    fputc('\n', fp);
-    const rcase *k0 = &e->cases[2][0];
-    for (int b = 0; b < k0->st.nbands; b++) {
-        fprintf(fp, "%g,%.4f", k0->st.bands[b].nominal_Hz, k0->st.bands[b].centre_Hz);
-        for (int l = 0; l < REPRO_NLOADS; l++)
-            fprintf(fp, ",%.3f,%.3f", e->cases[2][l].st.level_lin_dB[b].mean,
-                    e->cases[2][l].st.level_nl_dB[b].mean);
-        for (int l = 0; l < REPRO_NLOADS; l++)
-            fprintf(fp, ",%.3f,%.3f", e->cases[2][l].st.level_nl_dB[b].min,
-                    e->cases[2][l].st.level_nl_dB[b].max);
-        fputc('\n', fp);
+             e->nreal, e->seed, e->seed + (uint32_t)(e->nreal - 1));
+    char header[2048], formats[512];
+    size_t u = (size_t)snprintf(header, sizeof header, "f_nominal_Hz,f_centre_Hz");
+    size_t v = (size_t)snprintf(formats, sizeof formats, "%%g,%%.4f");
+    for (int l = 0; l < REPRO_NLOADS; l++) {
+        u += (size_t)snprintf(header + u, sizeof header - u, ",L_lin_%gkN_dB_re_1N,L_nl_%gkN_dB_re_1N",
+                              1e-3 * e->loads_N[l], 1e-3 * e->loads_N[l]);
+        v += (size_t)snprintf(formats + v, sizeof formats - v, ",%%.3f,%%.3f");
     }
-    if (repro_close(c, fp)) return;
-    FILE *gp = repro_gp_begin(c, fig);
-    if (!gp) return;
-    fprintf(gp,
-            "set multiplot layout 2,1 title 'TM 852 Fig. 13 (wrsim): contact force spectra, "
-            "RECONSTRUCTED corrugated roughness'\n"
-            "set logscale x\nset xrange [40:6300]\nset format x '%%g'\n"
-            "set xtics ('50' 50, '100' 100, '200' 200, '500' 500, '1000' 1000, '2000' 2000, "
-            "'5000' 5000)\n"
-            "set xlabel 'one-third octave band centre frequency (Hz)'\n"
-            "set ylabel 'force level (dB re 1 N)'\nset key outside right top vertical\n"
-            "loads = '10 15 25 35 50 70 100'\n");
-    const char *model[2] = {"lin", "nl"}, *mtitle[2] = {"(a) linear contact model",
-                                                        "(b) non-linear contact model"};
-    for (int m = 0; m < 2; m++)
-        fprintf(gp,
-                "set title '%s'\n"
-                "plot for [i=1:7] 'fig13.csv' using 'f_centre_Hz':sprintf('L_%s_%%skN_dB_re_1N', "
-                "word(loads, i)) with linespoints lt i pt 7 ps 0.5 dt 1 "
-                "title sprintf('W = %%s kN', word(loads, i))\n",
-                mtitle[m], model[m]);
-    fprintf(gp, "unset multiplot\n");
-    repro_gp_end(c, fig, gp);
+    for (int l = 0; l < REPRO_NLOADS; l++) {
+        u += (size_t)snprintf(header + u, sizeof header - u, ",L_nl_%gkN_min_dB,L_nl_%gkN_max_dB",
+                              1e-3 * e->loads_N[l], 1e-3 * e->loads_N[l]);
+        v += (size_t)snprintf(formats + v, sizeof formats - v, ",%%.3f,%%.3f");
+    }
+    wr_table *t = wr_rp_table(run, fig, "fig13.csv", NULL, header, formats);
+    const rcase *k0 = &e->cases[2][0];
+    double row[2 + 4 * REPRO_NLOADS];
+    for (int b = 0; t && b < k0->st.nbands; b++) {
+        int c = 0;
+        row[c++] = k0->st.bands[b].nominal_Hz;
+        row[c++] = k0->st.bands[b].centre_Hz;
+        for (int l = 0; l < REPRO_NLOADS; l++) {
+            row[c++] = e->cases[2][l].st.level_lin_dB[b].mean;
+            row[c++] = e->cases[2][l].st.level_nl_dB[b].mean;
+        }
+        for (int l = 0; l < REPRO_NLOADS; l++) {
+            row[c++] = e->cases[2][l].st.level_nl_dB[b].min;
+            row[c++] = e->cases[2][l].st.level_nl_dB[b].max;
+        }
+        wr_rp_row(run, t, row);
+    }
 }
 
-static void fig14(repro_ctx *c, rand_env *e)
+static void fig14(repro_run *run, rand_env *e)
 {
-    repro_fig *fig = repro_fig_new(c, "fig14", 1100, 900,
-                                   "TM 852 Fig. 14: non-linear minus linear force level per band, four spectra x seven loads");
+    wr_repro_figure *fig = wr_rp_fig_new(run, "fig14",
+                                         "TM 852 Fig. 14: non-linear minus linear force level per band, four spectra x seven loads");
     if (!fig) return;
     snprintf(fig->caption, sizeof fig->caption,
              "Difference dL = L_NL - L_L of the one-third octave band contact force levels, "
@@ -408,32 +389,39 @@ static void fig14(repro_ctx *c, rand_env *e)
              "100 km/h, (b) intermediate, (c) corrugated rail, 140 km/h, (d) extreme. Mean over "
              "%d realisation(s); fig14.csv also has the min and max over realisations.",
              e->nreal);
-    FILE *fp = repro_fig_csv(c, fig, "fig14.csv");
-    if (!fp) return;
-    fprintf(fp, "f_nominal_Hz,f_centre_Hz");
+    char header[8192], formats[2048];
+    size_t u = (size_t)snprintf(header, sizeof header, "f_nominal_Hz,f_centre_Hz");
+    size_t v = (size_t)snprintf(formats, sizeof formats, "%%g,%%.4f");
     for (int s = 0; s < REPRO_NSPEC; s++)
-        for (int l = 0; l < REPRO_NLOADS; l++)
-            fprintf(fp, ",dL_%s_%gkN_dB", SPEC_NAMES[s], 1e-3 * LOADS_N[l]);
+        for (int l = 0; l < REPRO_NLOADS; l++) {
+            u += (size_t)snprintf(header + u, sizeof header - u, ",dL_%s_%gkN_dB",
+                                  wr_tm852_spectrum_name(s), 1e-3 * e->loads_N[l]);
+            v += (size_t)snprintf(formats + v, sizeof formats - v, ",%%.4f");
+        }
     for (int s = 0; s < REPRO_NSPEC; s++)
-        for (int l = 0; l < REPRO_NLOADS; l++)
-            fprintf(fp, ",dL_%s_%gkN_min_dB,dL_%s_%gkN_max_dB", SPEC_NAMES[s], 1e-3 * LOADS_N[l],
-                    SPEC_NAMES[s], 1e-3 * LOADS_N[l]);
-    fputc('\n', fp);
+        for (int l = 0; l < REPRO_NLOADS; l++) {
+            u += (size_t)snprintf(header + u, sizeof header - u, ",dL_%s_%gkN_min_dB,dL_%s_%gkN_max_dB",
+                                  wr_tm852_spectrum_name(s), 1e-3 * e->loads_N[l],
+                                  wr_tm852_spectrum_name(s), 1e-3 * e->loads_N[l]);
+            v += (size_t)snprintf(formats + v, sizeof formats - v, ",%%.4f,%%.4f");
+        }
+    wr_table *t = wr_rp_table(run, fig, "fig14.csv", NULL, header, formats);
     const rcase *k0 = &e->cases[0][0];
-    for (int b = 0; b < k0->st.nbands; b++) {
-        fprintf(fp, "%g,%.4f", k0->st.bands[b].nominal_Hz, k0->st.bands[b].centre_Hz);
+    double row[2 + 3 * REPRO_NSPEC * REPRO_NLOADS];
+    for (int b = 0; t && b < k0->st.nbands; b++) {
+        int c = 0;
+        row[c++] = k0->st.bands[b].nominal_Hz;
+        row[c++] = k0->st.bands[b].centre_Hz;
         for (int s = 0; s < REPRO_NSPEC; s++)
-            for (int l = 0; l < REPRO_NLOADS; l++)
-                fprintf(fp, ",%.4f", e->cases[s][l].st.diff_dB[b].mean);
+            for (int l = 0; l < REPRO_NLOADS; l++) row[c++] = e->cases[s][l].st.diff_dB[b].mean;
         for (int s = 0; s < REPRO_NSPEC; s++)
-            for (int l = 0; l < REPRO_NLOADS; l++)
-                fprintf(fp, ",%.4f,%.4f", e->cases[s][l].st.diff_dB[b].min,
-                        e->cases[s][l].st.diff_dB[b].max);
-        fputc('\n', fp);
+            for (int l = 0; l < REPRO_NLOADS; l++) {
+                row[c++] = e->cases[s][l].st.diff_dB[b].min;
+                row[c++] = e->cases[s][l].st.diff_dB[b].max;
+            }
+        wr_rp_row(run, t, row);
     }
-    if (repro_close(c, fp)) return;
-    /* one y range for the four panels, so that the spectra compare: the extremes of every
-     * plotted curve, out to whole dB */
+    /* the extremes of every plotted (mean) curve, for one y range over the four panels */
     double lo = 0.0, hi = 0.0;
     for (int s = 0; s < REPRO_NSPEC; s++)
         for (int l = 0; l < REPRO_NLOADS; l++)
@@ -444,34 +432,14 @@ static void fig14(repro_ctx *c, rand_env *e)
                     hi = fmax(hi, d);
                 }
             }
-    FILE *gp = repro_gp_begin(c, fig);
-    if (!gp) return;
-    fprintf(gp, "set yrange [%g:%g]\n", floor(lo) - 0.5, ceil(hi) + 0.5);
-    fprintf(gp,
-            "set multiplot layout 2,2 title 'TM 852 Fig. 14 (wrsim): L_{NL} − L_{L} per band "
-            "(RECONSTRUCTED spectra)'\n"
-            "set logscale x\nset xrange [40:6300]\nset format x '%%g'\n"
-            "set xtics ('50' 50, '100' 100, '200' 200, '500' 500, '1000' 1000, '2000' 2000, "
-            "'5000' 5000)\n"
-            "set xlabel 'band centre frequency (Hz)'\nset ylabel 'L_{NL} − L_{L} (dB)'\n"
-            "set key bottom left font ',8' samplen 2\n"
-            "loads = '10 15 25 35 50 70 100'\n");
-    static const char *letters = "abcd";
-    for (int s = 0; s < REPRO_NSPEC; s++)
-        fprintf(gp,
-                "set title '(%c) %s'\n"
-                "plot for [i=1:7] 'fig14.csv' using 'f_centre_Hz':sprintf('dL_%s_%%skN_dB', "
-                "word(loads, i)) with linespoints lt i pt 7 ps 0.4 dt 1 "
-                "title sprintf('%%s kN', word(loads, i)), 0 with lines lt 7 lw 1 notitle\n",
-                letters[s], SPEC_LABELS[s], SPEC_NAMES[s]);
-    fprintf(gp, "unset multiplot\n");
-    repro_gp_end(c, fig, gp);
+    wr_rp_fig_value(fig, "dL_mean_min_dB", lo);
+    wr_rp_fig_value(fig, "dL_mean_max_dB", hi);
 }
 
-static void fig15(repro_ctx *c, rand_env *e)
+static void fig15(repro_run *run, rand_env *e)
 {
-    repro_fig *fig = repro_fig_new(c, "fig15", 900, 1000,
-                                   "TM 852 Fig. 15: mean |L_NL - L_L| and loss of contact against rms roughness / u0");
+    wr_repro_figure *fig = wr_rp_fig_new(run, "fig15",
+                                         "TM 852 Fig. 15: mean |L_NL - L_L| and loss of contact against rms roughness / u0");
     if (!fig) return;
     snprintf(fig->caption, sizeof fig->caption,
              "(a) Mean over the 21 bands (50-5000 Hz) of |L_NL - L_L|, (b) percentage of the "
@@ -480,68 +448,53 @@ static void fig15(repro_ctx *c, rand_env *e)
              "RECONSTRUCTED spectra (x tread-braked, + intermediate, * corrugated, o extreme) "
              "and W = 10 ... 100 kN. Points: mean over %d realisation(s); bars: min to max.",
              e->nreal);
-    FILE *fp = repro_fig_csv(c, fig, "fig15.csv");
-    if (!fp) return;
-    fprintf(fp, "spectrum,load_kN,rms_roughness_um,u0_um,rms_over_u0,mean_abs_dL_dB,"
-                "mean_abs_dL_min_dB,mean_abs_dL_max_dB,loss_of_contact_percent,"
-                "loss_of_contact_min_percent,loss_of_contact_max_percent,peak_force_over_W\n");
-    for (int s = 0; s < REPRO_NSPEC; s++) {
+    wr_table *t = wr_rp_table(run, fig, "fig15.csv", NULL,
+                              "spectrum,load_kN,rms_roughness_um,u0_um,rms_over_u0,mean_abs_dL_dB,"
+                              "mean_abs_dL_min_dB,mean_abs_dL_max_dB,loss_of_contact_percent,"
+                              "loss_of_contact_min_percent,loss_of_contact_max_percent,peak_force_over_W",
+                              "%s,%g,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f");
+    for (int s = 0; t && s < REPRO_NSPEC; s++)
         for (int l = 0; l < REPRO_NLOADS; l++) {
             const rcase *k = &e->cases[s][l];
             const wr_random_result *r = &k->res[0];
-            fprintf(fp, "%s,%g,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f\n", SPEC_NAMES[s],
-                    1e-3 * LOADS_N[l], 1e6 * r->rms_roughness_m, 1e6 * r->u0_m, r->rms_over_u0,
-                    k->st.mean_abs_diff_dB.mean, k->st.mean_abs_diff_dB.min,
-                    k->st.mean_abs_diff_dB.max, k->st.loss_of_contact_percent.mean,
-                    k->st.loss_of_contact_percent.min, k->st.loss_of_contact_percent.max,
-                    k->st.max_force_over_load.mean);
+            int row = wr_rp_row(run, t,
+                                (double[]){0, 1e-3 * e->loads_N[l], 1e6 * r->rms_roughness_m,
+                                           1e6 * r->u0_m, r->rms_over_u0,
+                                           k->st.mean_abs_diff_dB.mean, k->st.mean_abs_diff_dB.min,
+                                           k->st.mean_abs_diff_dB.max,
+                                           k->st.loss_of_contact_percent.mean,
+                                           k->st.loss_of_contact_percent.min,
+                                           k->st.loss_of_contact_percent.max,
+                                           k->st.max_force_over_load.mean});
+            wr_rp_text(run, t, row, 0, wr_tm852_spectrum_name(s));
         }
-    }
-    if (repro_close(c, fp)) return;
-    FILE *gp = repro_gp_begin(c, fig);
-    if (!gp) return;
-    fprintf(gp,
-            "set multiplot layout 2,1 title 'TM 852 Fig. 15 (wrsim): RECONSTRUCTED spectra, "
-            "W = 10-100 kN'\n"
-            "set xlabel 'r.m.s. roughness (≥ 250 Hz) / static contact deflection u_0'\n"
-            "set xrange [0:*]\nset key top center\n"
-            "# the paper's thresholds: mean |dL| negligible below about 0.35 u0 (15a), loss of\n"
-            "# contact significant only above about 0.5 u0 (15b); TM 852 section 4.2\n"
-            "set arrow 1 from 0.35, graph 0 to 0.35, graph 1 nohead lc rgb '#444444' dt 2 lw 1\n"
-            "set arrow 2 from 0.5, graph 0 to 0.5, graph 1 nohead lc rgb '#444444' dt 4 lw 1\n"
-            "set label 1 '0.35 u_0' at 0.35, graph 0.95 offset 0.5,0 font ',9'\n"
-            "set label 2 '0.5 u_0' at 0.5, graph 0.88 offset 0.5,0 font ',9'\n"
-            "set label 3 'points: mean over %d realisation(s); error bars: min to max' "
-            "at graph 0.99, graph 0.04 right font ',9'\n"
-            "names = 'tread-braked intermediate corrugated extreme'\n"
-            "pts = '2 1 3 6'\n"
-            "set title '(a) mean over the bands of |L_{NL} − L_{L}|'\n"
-            "set ylabel 'mean |L_{NL} − L_{L}| (dB)'\n"
-            "sel(s, col) = strcol('spectrum') eq word(names, s) ? column(col) : NaN\n"
-            "plot for [s=1:4] 'fig15.csv' using 'rms_over_u0':(sel(s, 'mean_abs_dL_dB')):"
-            "(sel(s, 'mean_abs_dL_min_dB')):(sel(s, 'mean_abs_dL_max_dB')) with yerrorbars "
-            "lt s dt 1 pt (word(pts, s)+0) ps 1.5 title word(names, s)\n"
-            "set title '(b) percentage of the time with the contact fully unloaded'\n"
-            "set ylabel 'loss of contact (%% of time)'\n"
-            "plot for [s=1:4] 'fig15.csv' using 'rms_over_u0':(sel(s, "
-            "'loss_of_contact_percent')):(sel(s, 'loss_of_contact_min_percent')):(sel(s, "
-            "'loss_of_contact_max_percent')) with yerrorbars lt s dt 1 pt (word(pts, s)+0) "
-            "ps 1.5 title word(names, s)\n"
-            "unset multiplot\n",
-            e->nreal);
-    repro_gp_end(c, fig, gp);
 }
 
 /* ---- claims ---- */
 
-static void claims12(repro_ctx *c, rand_env *e)
+static void claim11(repro_run *run, rand_env *e)
+{
+    static const double paper_um[REPRO_NSPEC] = {7.6, 13.2, 25, 50};
+    static const char *const names[REPRO_NSPEC] = {"rms_tread_braked_um", "rms_intermediate_um",
+                                                   "rms_corrugated_um", "rms_extreme_um"};
+    int ok = 1;
+    for (int s = 0; s < REPRO_NSPEC; s++) ok &= fabs(e->rms250[s] / (1e-6 * paper_um[s]) - 1) <= 0.02;
+    wr_rp_claim_set(run, 11, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS, "each within 2 %",
+                    "the spectra were CONSTRUCTED to meet these values (model.md 5.4), so "
+                    "the agreement checks the data files and the band r.m.s., not the paper",
+                    "%.2f, %.2f, %.2f, %.2f um", 1e6 * e->rms250[0], 1e6 * e->rms250[1],
+                    1e6 * e->rms250[2], 1e6 * e->rms250[3]);
+    for (int s = 0; s < REPRO_NSPEC; s++) wr_rp_claim_value(run, 11, names[s], 1e6 * e->rms250[s]);
+}
+
+static void claims12(repro_run *run, rand_env *e)
 {
     wr_spread pk, loc, dr;
     wr_spread_of(e->peak_over_W, e->nreal, NULL, &pk);
     wr_spread_of(e->loc_pct, e->nreal, NULL, &loc);
     wr_spread_of(e->defl_ratio, e->nreal, NULL, &dr);
     int ok = pk.mean >= 2.4 && pk.mean <= 3.6 && loc.mean < 2.0 && dr.mean < 0.3;
-    repro_claim_set(c, 12, ok ? REPRO_AGREES : REPRO_DIFFERS,
+    wr_rp_claim_set(run, 12, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS,
                     "mean peak force 2.4-3.6 W; loss of contact < 2 % of the time ('rare'); "
                     "rms(u - u0) / rms(r) < 0.3 ('much smaller')",
                     "with the RECONSTRUCTED corrugated spectrum most of the roughness above "
@@ -553,13 +506,17 @@ static void claims12(repro_ctx *c, rand_env *e)
                     "realisation(s)",
                     pk.mean, pk.min, pk.max, loc.mean, loc.min, loc.max, dr.mean, dr.min, dr.max,
                     e->nreal);
+    wr_rp_claim_values(run, 12, 3,
+                       (const char *const[]){"peak_force_over_W_mean",
+                         "loss_of_contact_percent_mean", "deflection_over_roughness_rms_mean"},
+                       (const double[]){pk.mean, loc.mean, dr.mean});
 }
 
-/* Index of the load in LOADS_N. */
-static int load_ix(double kN)
+/* Index of the load in e->loads_N. */
+static int load_ix(const rand_env *e, double kN)
 {
     for (int l = 0; l < REPRO_NLOADS; l++)
-        if (fabs(LOADS_N[l] - 1e3 * kN) < 1) return l;
+        if (fabs(e->loads_N[l] - 1e3 * kN) < 1) return l;
     return 0;
 }
 
@@ -578,7 +535,7 @@ static double highest_significant(const rand_env *e, int s, int j)
     for (int l = 0; l < REPRO_NLOADS; l++) {
         const rcase *k = &e->cases[s][l];
         double m = j < 0 ? k->maxabs_mean : real_maxabs(k, j);
-        if (m >= REPRO_SIG_DB) h = 1e-3 * LOADS_N[l];
+        if (m >= REPRO_SIG_DB) h = 1e-3 * e->loads_N[l];
     }
     return h;
 }
@@ -609,12 +566,12 @@ static double max_below(const rand_env *e, int loc, double x)
     return m;
 }
 
-static void claims_grid(repro_ctx *c, rand_env *e)
+static void claims_grid(repro_run *run, rand_env *e)
 {
     char b1[32], b2[32], why[768];
     /* 13: corrugated, max |dL| at 50 and 25 kN; NL below L near 250 and 800 Hz */
     {
-        const rcase *k50 = &e->cases[2][load_ix(50)], *k25 = &e->cases[2][load_ix(25)];
+        const rcase *k50 = &e->cases[2][load_ix(e, 50)], *k25 = &e->cases[2][load_ix(e, 25)];
         double lo50, hi50, lo25, hi25;
         real_maxabs_range(e, k50, &lo50, &hi50);
         real_maxabs_range(e, k25, &lo25, &hi25);
@@ -622,12 +579,12 @@ static void claims_grid(repro_ctx *c, rand_env *e)
         int neg = 1, i250 = band_ix(&k25->st, 250), i800 = band_ix(&k25->st, 800);
         char lows[256] = "";
         size_t u = 0;
-        for (int l = 0; l < load_ix(25) + 1; l++) {
+        for (int l = 0; l < load_ix(e, 25) + 1; l++) {
             const rcase *k = &e->cases[2][l];
             double d250 = k->st.diff_dB[i250].mean, d800 = k->st.diff_dB[i800].mean;
             neg &= d250 < 0 && d800 < 0;
             u += (size_t)snprintf(lows + u, sizeof lows - u, "%s%g kN %+.2f/%+.2f", l ? ", " : "",
-                                  1e-3 * LOADS_N[l], d250, d800);
+                                  1e-3 * e->loads_N[l], d250, d800);
         }
         int ok = k50->maxabs_mean >= 1.0 && k50->maxabs_mean <= 3.0 && bb50->nominal_Hz >= 1600 &&
                  bb50->nominal_Hz <= 2500 && k25->maxabs_mean >= 3.0 &&
@@ -639,7 +596,7 @@ static void claims_grid(repro_ctx *c, rand_env *e)
                          "value are as in the paper; the level of the RECONSTRUCTED spectrum "
                          "near 2 kHz sets it. ",
                  lows);
-        repro_claim_set(c, 13, ok ? REPRO_AGREES : REPRO_DIFFERS,
+        wr_rp_claim_set(run, 13, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS,
                         "max |dL| 1-3 dB at 50 kN in the 1.6-2.5 kHz bands; 3-5 dB at 25 kN; "
                         "dL < 0 in the 250 and 800 Hz bands for W <= 25 kN (mean over "
                         "realisations)",
@@ -649,6 +606,11 @@ static void claims_grid(repro_ctx *c, rand_env *e)
                         k50->maxabs_mean, nominal(bb50, b1, sizeof b1), lo50, hi50,
                         k25->maxabs_mean, nominal(&k25->st.bands[k25->band_maxabs], b2, sizeof b2),
                         lo25, hi25);
+        wr_rp_claim_values(run, 13, 4,
+                           (const char *const[]){"max_abs_dL_50kN_dB", "band_max_abs_dL_50kN_Hz",
+                             "max_abs_dL_25kN_dB", "band_max_abs_dL_25kN_Hz"},
+                           (const double[]){k50->maxabs_mean, bb50->nominal_Hz, k25->maxabs_mean,
+                             k25->st.bands[k25->band_maxabs].nominal_Hz});
     }
     /* 14: smoothest < 0.5 dB; intermediate significant only at 10 kN; corrugated up to 35 kN,
      * extreme up to 70 kN */
@@ -679,7 +641,7 @@ static void claims_grid(repro_ctx *c, rand_env *e)
                  "per realisation: intermediate %g-%g kN, corrugated %g-%g kN, extreme %g-%g kN "
                  "(0 = none); tread-braked, largest |dL| in any single realisation %.2f dB",
                  REPRO_SIG_DB, hlo[1], hhi[1], hlo[2], hhi[2], hlo[3], hhi[3], shi);
-        repro_claim_set(c, 14, ok ? REPRO_AGREES : REPRO_DIFFERS,
+        wr_rp_claim_set(run, 14, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS,
                         "mean over realisations: tread-braked every |dL| < 0.5 dB; highest load "
                         "with a significant difference: intermediate 10 kN, corrugated 35 kN, "
                         "extreme 70 kN",
@@ -687,6 +649,12 @@ static void claims_grid(repro_ctx *c, rand_env *e)
                         "tread-braked: max |dL| %.2f dB; highest load with |dL| >= %.0f dB: "
                         "intermediate %g kN, corrugated %g kN, extreme %g kN",
                         smooth, REPRO_SIG_DB, hs[1], hs[2], hs[3]);
+        wr_rp_claim_values(run, 14, 4,
+                           (const char *const[]){"max_abs_dL_tread_braked_dB",
+                             "highest_significant_intermediate_kN",
+                             "highest_significant_corrugated_kN",
+                             "highest_significant_extreme_kN"},
+                           (const double[]){smooth, hs[1], hs[2], hs[3]});
     }
     /* 15 and 16: thresholds in rms/u0 */
     double xnl = threshold_x(e, 0, REPRO_NL_THR_DB), xloc = threshold_x(e, 1, REPRO_LOC_THR_PCT);
@@ -709,13 +677,18 @@ static void claims_grid(repro_ctx *c, rand_env *e)
                  "%.2f, 0.2 dB %.2f, 0.3 dB %.2f",
                  REPRO_NL_THR_DB, threshold_x(e, 0, 0.1), threshold_x(e, 0, 0.2),
                  threshold_x(e, 0, 0.3));
-        repro_claim_set(c, 15, ok ? REPRO_AGREES : REPRO_DIFFERS,
+        wr_rp_claim_set(run, 15, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS,
                         "threshold 0.25-0.45; mean |dL| < 0.25 dB for every case below 0.3; "
                         "> 1 dB at the largest rms/u0",
                         why,
                         "threshold rms/u0 = %.2f; largest mean |dL| below 0.3: %.3f dB; %.2f dB "
                         "at rms/u0 = %.2f",
                         xnl, below, vmax, xmax);
+        wr_rp_claim_values(run, 15, 4,
+                           (const char *const[]){"nl_threshold_rms_over_u0",
+                             "max_mean_abs_dL_below_0.3_dB", "mean_abs_dL_at_largest_dB",
+                             "largest_rms_over_u0"},
+                           (const double[]){xnl, below, vmax, xmax});
     }
     {
         const rcase *k = &e->cases[3][0];
@@ -732,7 +705,7 @@ static void claims_grid(repro_ctx *c, rand_env *e)
                  "%.2f, 2 %% gives %.2f); largest over all cases %.1f %%; the order of the two "
                  "thresholds depends on both criteria (claim 15)",
                  REPRO_LOC_THR_PCT, threshold_x(e, 1, 0.5), threshold_x(e, 1, 2.0), mx);
-        repro_claim_set(c, 16, ok ? REPRO_AGREES : REPRO_DIFFERS,
+        wr_rp_claim_set(run, 16, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS,
                         "extreme/10 kN 45-75 %; loss-of-contact threshold rms/u0 0.4-0.65; "
                         "non-linear threshold (claim 15) below it",
                         why,
@@ -740,64 +713,61 @@ static void claims_grid(repro_ctx *c, rand_env *e)
                         "%.0f %% from rms/u0 = %.2f; non-linear effects from %.2f",
                         k->st.loss_of_contact_percent.mean, k->st.loss_of_contact_percent.min,
                         k->st.loss_of_contact_percent.max, REPRO_LOC_THR_PCT, xloc, xnl);
+        wr_rp_claim_values(run, 16, 4,
+                           (const char *const[]){"loss_of_contact_extreme_10kN_percent",
+                             "loc_threshold_rms_over_u0", "nl_threshold_rms_over_u0",
+                             "loss_of_contact_max_percent"},
+                           (const double[]){k->st.loss_of_contact_percent.mean, xloc, xnl, mx});
     }
     /* 17: abstract */
     {
         double good = 0; /* tread-braked and intermediate, W >= 25 kN */
         for (int s = 0; s < 2; s++)
-            for (int l = load_ix(25); l < REPRO_NLOADS; l++)
+            for (int l = load_ix(e, 25); l < REPRO_NLOADS; l++)
                 if (e->cases[s][l].maxabs_mean > good) good = e->cases[s][l].maxabs_mean;
         double corr50 = 0;
-        for (int l = load_ix(50); l < REPRO_NLOADS; l++)
+        for (int l = load_ix(e, 50); l < REPRO_NLOADS; l++)
             if (e->cases[2][l].maxabs_mean > corr50) corr50 = e->cases[2][l].maxabs_mean;
-        double corr25 = e->cases[2][load_ix(25)].maxabs_mean;
+        double corr25 = e->cases[2][load_ix(e, 25)].maxabs_mean;
         int ok = good < REPRO_SIG_DB && corr50 <= 2.0 && corr25 >= 3.0 && corr25 <= 5.0;
         snprintf(why, sizeof why,
                  "r.m.s. (>= 250 Hz) of the RECONSTRUCTED spectra: %.1f, %.1f, %.1f, %.1f um",
                  1e6 * e->rms250[0], 1e6 * e->rms250[1], 1e6 * e->rms250[2], 1e6 * e->rms250[3]);
-        repro_claim_set(c, 17, ok ? REPRO_AGREES : REPRO_DIFFERS,
+        wr_rp_claim_set(run, 17, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS,
                         "spectra < 15 um at W >= 25 kN: every |dL| < 1 dB; corrugated: |dL| <= "
                         "2 dB at W >= 50 kN and 3-5 dB at 25 kN (mean over realisations)",
                         why,
                         "tread-braked and intermediate, W >= 25 kN: max |dL| %.2f dB; corrugated: "
                         "max |dL| %.2f dB at W >= 50 kN, %.2f dB at 25 kN",
                         good, corr50, corr25);
+        wr_rp_claim_values(run, 17, 3,
+                           (const char *const[]){"max_abs_dL_smooth_25kN_up_dB",
+                             "max_abs_dL_corrugated_50kN_up_dB", "max_abs_dL_corrugated_25kN_dB"},
+                           (const double[]){good, corr50, corr25});
     }
 }
 
-int repro_random(repro_ctx *c)
+int wr_rp_random(repro_run *run, wr_error *err)
 {
-    int want11 = repro_wanted(c, "fig11"), want12 = repro_wanted(c, "fig12");
-    int wantg = repro_wanted(c, "fig13") || repro_wanted(c, "fig14") || repro_wanted(c, "fig15");
-    if (!want11 && !want12 && !wantg) return 0;
+    int want11 = wr_rp_wanted(run, "fig11"), want12 = wr_rp_wanted(run, "fig12");
+    int wantg = wr_rp_wanted(run, "fig13") || wr_rp_wanted(run, "fig14") ||
+                wr_rp_wanted(run, "fig15");
+    if (!want11 && !want12 && !wantg) return WR_OK;
     rand_env *e = calloc(1, sizeof *e);
-    if (!e) {
-        wr_cli_error(REPRO_CMD, "random study: out of memory");
-        return -1;
-    }
-    wr_error err = {0};
-    int rc = compute(c, e, &err);
-    if (rc) {
-        wr_cli_error(REPRO_CMD, "random study: %s", err.msg);
-    } else {
-        int ok11 = 1;
-        for (int s = 0; s < REPRO_NSPEC; s++)
-            ok11 &= fabs(e->rms250[s] / (1e-6 * (double[]){7.6, 13.2, 25, 50}[s]) - 1) <= 0.02;
-        repro_claim_set(c, 11, ok11 ? REPRO_AGREES : REPRO_DIFFERS, "each within 2 %",
-                        "the spectra were CONSTRUCTED to meet these values (model.md 5.4), so "
-                        "the agreement checks the data files and the band r.m.s., not the paper",
-                        "%.2f, %.2f, %.2f, %.2f um", 1e6 * e->rms250[0], 1e6 * e->rms250[1],
-                        1e6 * e->rms250[2], 1e6 * e->rms250[3]);
-        if (want11) fig11(c, e);
+    if (!e) return wr_error_set(err, WR_ENOMEM, "out of memory");
+    int rc = compute(run, e, err);
+    if (!rc) {
+        claim11(run, e);
+        if (want11) fig11(run, e);
         if (want12) {
-            fig12(c, e);
-            claims12(c, e);
+            fig12(run, e);
+            claims12(run, e);
         }
         if (wantg) {
-            if (repro_wanted(c, "fig13")) fig13(c, e);
-            if (repro_wanted(c, "fig14")) fig14(c, e);
-            if (repro_wanted(c, "fig15")) fig15(c, e);
-            claims_grid(c, e);
+            if (wr_rp_wanted(run, "fig13")) fig13(run, e);
+            if (wr_rp_wanted(run, "fig14")) fig14(run, e);
+            if (wr_rp_wanted(run, "fig15")) fig15(run, e);
+            claims_grid(run, e);
         }
     }
     for (int s = 0; s < REPRO_NSPEC; s++)

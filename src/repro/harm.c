@@ -1,5 +1,5 @@
 /*
- * `wrsim reproduce`, the harmonic study of TM 852 section 3: Figs 4-10 and claims 3-10.
+ * The harmonic study of TM 852 section 3: Figs 4-10 and claims 3-10.
  *
  * Model: Table 1 wheel and contact, Table 2 track realised in the paper's observable form
  * (eq. 5), the Hertz law and its tangent linearisation about W (eq. 8). Fig. 4 amplitudes
@@ -8,14 +8,14 @@
  * wr_eq1_eval with alpha_R = H(i omega) of Table 2, the model the time domain integrates.
  *
  * The sweep frequencies are exact base-10 fractional-octave centres, 50..5000 Hz:
- * REPRO_HARM_PER_OCT per octave (the paper's curves look continuous), 3 with --quick.
+ * REPRO_HARM_PER_OCT per octave (the paper's curves look continuous), 3 with quick.
  * Curves of eq. (1) alone use REPRO_HARM_FINE log-spaced points.
  */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "repro.h"
+#include "repro/repro_internal.h"
 
 #define REPRO_HARM_PER_OCT 12
 #define REPRO_HARM_PER_OCT_QUICK 3
@@ -41,11 +41,6 @@ typedef struct harm_env {
     wr_sweep_row *s25, *s50, *s50x3, *s25x3; /* the Fig. 5 sweeps */
 } harm_env;
 
-static double complex tf_alpha(const void *ctx, double f_Hz)
-{
-    return wr_tf_eval(ctx, 2.0 * M_PI * f_Hz);
-}
-
 static int load_init(harm_env *e, double W, harm_load *l, wr_error *err)
 {
     l->W = W;
@@ -63,7 +58,7 @@ static int sweep(harm_env *e, const harm_load *l, double scale, wr_sweep_row **r
     if (!*rows) return wr_error_set(err, WR_ENOMEM, "out of memory (sweep)");
     wr_harmonic_params hp = e->hp;
     hp.sim.load_N = l->W;
-    return wr_harmonic_sweep(&hp, e->f, e->nf, scale, &l->nl, &l->lin, &e->ops, tf_alpha,
+    return wr_harmonic_sweep(&hp, e->f, e->nf, scale, &l->nl, &l->lin, &e->ops, wr_rp_tf_alpha,
                              &e->tf, *rows, err);
 }
 
@@ -127,40 +122,28 @@ static int unconverged(const harm_env *e, const wr_sweep_row *rows)
 
 /* ---------------------------------------------------------------------------------------- */
 
-static void fig04(repro_ctx *c, harm_env *e)
+static void fig04(repro_run *run)
 {
-    (void)e;
-    repro_fig *fig = repro_fig_new(c, "fig04", 800, 560,
-                                   "TM 852 Fig. 4: assumed roughness amplitude for single-frequency excitation");
+    wr_repro_figure *fig = wr_rp_fig_new(run, "fig04",
+                                         "TM 852 Fig. 4: assumed roughness amplitude for single-frequency excitation");
     if (!fig) return;
     snprintf(fig->caption, sizeof fig->caption,
              "Harmonic roughness amplitude R = 10 um x (1000 Hz / f) (TM 852 section 3.1), "
              "and three times that (the paper's larger input, Fig. 5b).");
-    FILE *fp = repro_fig_csv(c, fig, "fig04.csv");
-    if (!fp) return;
-    fprintf(fp, "f_Hz,amplitude_um,amplitude_3x_um\n");
-    for (int i = 0; i < REPRO_HARM_FINE; i++) {
+    wr_table *t = wr_rp_table(run, fig, "fig04.csv", NULL, "f_Hz,amplitude_um,amplitude_3x_um",
+                              "%.6f,%.6e,%.6e");
+    for (int i = 0; t && i < REPRO_HARM_FINE; i++) {
         double f = 50.0 * pow(100.0, (double)i / (REPRO_HARM_FINE - 1));
-        fprintf(fp, "%.6f,%.6e,%.6e\n", f, 1e6 * wr_fig4_amplitude_m(f, 1.0),
-                1e6 * wr_fig4_amplitude_m(f, 3.0));
+        wr_rp_row(run, t,
+                  (double[]){f, 1e6 * wr_fig4_amplitude_m(f, 1.0),
+                             1e6 * wr_fig4_amplitude_m(f, 3.0)});
     }
-    if (repro_close(c, fp)) return;
-    FILE *gp = repro_gp_begin(c, fig);
-    if (!gp) return;
-    fprintf(gp,
-            "set title 'Fig. 4: assumed roughness amplitude (harmonic excitation)'\n"
-            "set logscale xy\nset xrange [50:5000]\nset format x '%%g'\nset format y '%%g'\n"
-            "set xlabel 'frequency (Hz)'\nset ylabel 'roughness amplitude (µm)'\n"
-            "plot 'fig04.csv' using 'f_Hz':'amplitude_um' with lines lt 1 "
-            "title 'R = 10 µm × (1000 Hz / f)', \\\n"
-            "     '' using 'f_Hz':'amplitude_3x_um' with lines lt 3 title '3 × (Fig. 5b)'\n");
-    repro_gp_end(c, fig, gp);
 }
 
-static void fig05(repro_ctx *c, harm_env *e)
+static void fig05(repro_run *run, harm_env *e)
 {
-    repro_fig *fig = repro_fig_new(c, "fig05", 900, 1000,
-                                   "TM 852 Fig. 5: maximum dynamic force and non-linear/linear ratio");
+    wr_repro_figure *fig = wr_rp_fig_new(run, "fig05",
+                                         "TM 852 Fig. 5: maximum dynamic force and non-linear/linear ratio");
     if (!fig) return;
     snprintf(fig->caption, sizeof fig->caption,
              "(a) Maximum dynamic contact force (peak force - W) for harmonic roughness of the "
@@ -169,67 +152,26 @@ static void fig05(repro_ctx *c, harm_env *e)
              "non-linear to the linear force (time domain, tangent stiffness), W = 25 and "
              "50 kN, and W = 50 kN with three times the roughness. %d frequencies, exact "
              "1/%d-octave centres 50 Hz - 5 kHz; track = Table 2 H(s).",
-             e->nf, c->quick ? REPRO_HARM_PER_OCT_QUICK : REPRO_HARM_PER_OCT);
-    FILE *fp = repro_fig_csv(c, fig, "fig05.csv");
-    if (!fp) return;
-    fprintf(fp, "f_Hz,roughness_amplitude_m,F_lin_eq1_50kN_N,F_nl_50kN_N,F_lin_eq1_25kN_N,"
-                "F_nl_25kN_N,ratio_nl_lin_50kN,ratio_nl_lin_25kN,ratio_nl_lin_50kN_3x,"
-                "ratio_nl_lin_25kN_3x,loss_of_contact_25kN_percent,"
-                "loss_of_contact_50kN_3x_percent,loss_of_contact_25kN_3x_percent,converged\n");
-    for (int i = 0; i < e->nf; i++) {
+             e->nf, run->o.quick ? REPRO_HARM_PER_OCT_QUICK : REPRO_HARM_PER_OCT);
+    wr_table *t = wr_rp_table(run, fig, "fig05.csv", NULL,
+                              "f_Hz,roughness_amplitude_m,F_lin_eq1_50kN_N,F_nl_50kN_N,F_lin_eq1_25kN_N,"
+                              "F_nl_25kN_N,ratio_nl_lin_50kN,ratio_nl_lin_25kN,ratio_nl_lin_50kN_3x,"
+                              "ratio_nl_lin_25kN_3x,loss_of_contact_25kN_percent,"
+                              "loss_of_contact_50kN_3x_percent,loss_of_contact_25kN_3x_percent,converged",
+                              "%.6f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.0f");
+    for (int i = 0; t && i < e->nf; i++) {
         const wr_sweep_row *a = &e->s50[i], *b = &e->s25[i], *x = &e->s50x3[i],
                            *y = &e->s25x3[i];
         int conv = a->nl.converged && a->lin.converged && b->nl.converged && b->lin.converged &&
                    x->nl.converged && x->lin.converged && y->nl.converged && y->lin.converged;
-        fprintf(fp, "%.6f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%d\n",
-                e->f[i], a->amplitude_m, a->max_force_eq1_N, a->nl.max_dynamic_force_N,
-                b->max_force_eq1_N, b->nl.max_dynamic_force_N, ratio(a), ratio(b), ratio(x),
-                ratio(y), 100 * b->nl.loss_of_contact_fraction,
-                100 * x->nl.loss_of_contact_fraction, 100 * y->nl.loss_of_contact_fraction, conv);
+        wr_rp_row(run, t,
+                  (double[]){e->f[i], a->amplitude_m, a->max_force_eq1_N,
+                             a->nl.max_dynamic_force_N, b->max_force_eq1_N,
+                             b->nl.max_dynamic_force_N, ratio(a), ratio(b), ratio(x), ratio(y),
+                             100 * b->nl.loss_of_contact_fraction,
+                             100 * x->nl.loss_of_contact_fraction,
+                             100 * y->nl.loss_of_contact_fraction, conv});
     }
-    if (repro_close(c, fp)) return;
-    FILE *gp = repro_gp_begin(c, fig);
-    if (!gp) return;
-    fprintf(gp,
-            "# one style per case in both panels: colour = load (and 3x roughness), solid =\n"
-            "# non-linear (time domain), dashed = linear (eq. 1); filled circles mark the\n"
-            "# frequencies where the non-linear contact is lost for part of the period\n"
-            "set style line 11 lc rgb '#7d3c98' lw 2 dt 1\nset style line 12 lc rgb '#7d3c98' lw 2 dt 2\n"
-            "set style line 13 lc rgb '#0b3d91' lw 2 dt 1\nset style line 14 lc rgb '#0b3d91' lw 2 dt 2\n"
-            "set style line 15 lc rgb '#d68910' lw 2 dt 1\n"
-            "set style line 16 lc rgb '#000000' pt 7 ps 1.0\n"
-            "loc(c, y) = column(c) > 0 ? column(y) : NaN\n"
-            "set multiplot layout 2,1 title 'TM 852 Fig. 5 (wrsim): harmonic roughness of "
-            "Fig. 4 amplitude'\n"
-            "set lmargin at screen 0.11\nset rmargin at screen 0.97\n"
-            "set logscale x\nset xrange [50:5000]\nset format x '%%g'\n"
-            "set xlabel 'frequency (Hz)'\n"
-            "set title '(a) maximum dynamic contact force (peak − W)'\n"
-            "set logscale y\nset format y '%%g'\nset ylabel 'max dynamic force (kN)'\n"
-            "set key bottom left\n"
-            "plot 'fig05.csv' using 'f_Hz':(column('F_lin_eq1_50kN_N')/1e3) with lines ls 12 "
-            "title 'linear (eq. 1), W = 50 kN', \\\n"
-            "     '' using 'f_Hz':(column('F_nl_50kN_N')/1e3) with lines ls 11 "
-            "title 'non-linear, W = 50 kN', \\\n"
-            "     '' using 'f_Hz':(column('F_lin_eq1_25kN_N')/1e3) with lines ls 14 "
-            "title 'linear (eq. 1), W = 25 kN', \\\n"
-            "     '' using 'f_Hz':(column('F_nl_25kN_N')/1e3) with lines ls 13 "
-            "title 'non-linear, W = 25 kN', \\\n"
-            "     '' using 'f_Hz':(loc('loss_of_contact_25kN_percent', 'F_nl_25kN_N')/1e3) "
-            "with points ls 16 title 'loss of contact'\n"
-            "set title '(b) ratio of the non-linear to the linear force'\n"
-            "unset logscale y\nset ylabel 'NL / L'\nset key top right\n"
-            "plot 'fig05.csv' using 'f_Hz':'ratio_nl_lin_50kN' with lines ls 11 "
-            "title 'W = 50 kN', \\\n"
-            "     '' using 'f_Hz':'ratio_nl_lin_25kN' with lines ls 13 title 'W = 25 kN', \\\n"
-            "     '' using 'f_Hz':'ratio_nl_lin_50kN_3x' with lines ls 15 "
-            "title 'W = 50 kN, 3 × roughness', \\\n"
-            "     '' using 'f_Hz':(loc('loss_of_contact_25kN_percent', 'ratio_nl_lin_25kN')) "
-            "with points ls 16 title 'loss of contact', \\\n"
-            "     '' using 'f_Hz':(loc('loss_of_contact_50kN_3x_percent', 'ratio_nl_lin_50kN_3x')) "
-            "with points ls 16 notitle\n"
-            "unset multiplot\n");
-    repro_gp_end(c, fig, gp);
 }
 
 /* ---- time histories (Figs 6-8) ---- */
@@ -273,15 +215,16 @@ static int run_history(harm_env *e, th_case *t, wr_error *err)
     return rc;
 }
 
-static void fig_history(repro_ctx *c, harm_env *e, th_case *t, const char *id, int with_harm)
+static void fig_history(repro_run *run, harm_env *e, th_case *t, const char *id, int with_harm)
 {
     int fignum = id[4] - '0';
     char title[192];
     snprintf(title, sizeof title,
              "TM 852 Fig. %d: time histories at %g Hz, W = 25 kN (non-linear vs linear)", fignum,
              t->f_Hz);
-    repro_fig *fig = repro_fig_new(c, id, 900, with_harm ? 1200 : 1000, title);
+    wr_repro_figure *fig = wr_rp_fig_new(run, id, title);
     if (!fig) return;
+    wr_rp_fig_value(fig, "f_Hz", t->f_Hz);
     snprintf(fig->caption, sizeof fig->caption,
              "Steady-state response to harmonic roughness at %g Hz (amplitude %.3g um, Fig. 4), "
              "W = 25 kN, %d roughness periods after steady state. (a) contact force, non-linear "
@@ -292,73 +235,36 @@ static void fig_history(repro_ctx *c, harm_env *e, th_case *t, const char *id, i
              t->f_Hz, 1e6 * wr_fig4_amplitude_m(t->f_Hz, 1.0), REPRO_HIST_PERIODS,
              with_harm ? "(b) amplitudes of the 1f..5f components of the non-linear force; " : "",
              with_harm ? 'c' : 'b', with_harm ? 'd' : 'c');
-    char name[64];
+    char name[48];
     snprintf(name, sizeof name, "%s.csv", id);
-    FILE *fp = repro_fig_csv(c, fig, name);
-    if (!fp) return;
+    wr_table *tb = wr_rp_table(run, fig, name, NULL,
+                               "t_ms,roughness_um,force_nl_kN,force_lin_kN,deflection_dyn_nl_um,"
+                               "deflection_dyn_lin_um,wheel_dyn_nl_um,rail_dyn_nl_um,wheel_dyn_lin_um,"
+                               "rail_dyn_lin_um",
+                               "%.6f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e");
     double xr0 = wr_tf_static_gain(&e->tf) * e->l25.W, u0 = e->l25.u0;
-    fprintf(fp, "t_ms,roughness_um,force_nl_kN,force_lin_kN,deflection_dyn_nl_um,"
-                "deflection_dyn_lin_um,wheel_dyn_nl_um,rail_dyn_nl_um,wheel_dyn_lin_um,"
-                "rail_dyn_lin_um\n");
     size_t n = t->hnl.n < t->hlin.n ? t->hnl.n : t->hlin.n;
     double t0 = t->hnl.s[0].t_s;
-    for (size_t i = 0; i < n; i++) {
+    for (size_t i = 0; tb && i < n; i++) {
         const wr_sim_sample *a = &t->hnl.s[i], *b = &t->hlin.s[i];
-        fprintf(fp, "%.6f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e\n", 1e3 * (a->t_s - t0),
-                1e6 * a->roughness_m, 1e-3 * a->force_N, 1e-3 * b->force_N,
-                1e6 * (a->deflection_m - u0), 1e6 * (b->deflection_m - u0),
-                1e6 * (a->wheel_m - xr0 - u0), 1e6 * (a->rail_m - xr0),
-                1e6 * (b->wheel_m - xr0 - u0), 1e6 * (b->rail_m - xr0));
+        wr_rp_row(run, tb,
+                  (double[]){1e3 * (a->t_s - t0), 1e6 * a->roughness_m, 1e-3 * a->force_N,
+                             1e-3 * b->force_N, 1e6 * (a->deflection_m - u0),
+                             1e6 * (b->deflection_m - u0), 1e6 * (a->wheel_m - xr0 - u0),
+                             1e6 * (a->rail_m - xr0), 1e6 * (b->wheel_m - xr0 - u0),
+                             1e6 * (b->rail_m - xr0)});
     }
-    if (repro_close(c, fp)) return;
     if (with_harm) {
         snprintf(name, sizeof name, "%s_harmonics.csv", id);
-        fp = repro_fig_csv(c, fig, name);
-        if (!fp) return;
-        fprintf(fp, "harmonic,f_Hz,amplitude_nl_N,percent_of_1f_nl,amplitude_lin_N\n");
-        for (int k = 0; k < WR_HARMONIC_NHARM; k++)
-            fprintf(fp, "%d,%.6f,%.6e,%.4f,%.6e\n", k + 1, (k + 1) * t->f_Hz, t->nl.harmonic_N[k],
-                    100 * t->nl.harmonic_N[k] / t->nl.harmonic_N[0], t->lin.harmonic_N[k]);
-        if (repro_close(c, fp)) return;
+        wr_table *th = wr_rp_table(run, fig, name, NULL,
+                                   "harmonic,f_Hz,amplitude_nl_N,percent_of_1f_nl,amplitude_lin_N",
+                                   "%.0f,%.6f,%.6e,%.4f,%.6e");
+        for (int k = 0; th && k < WR_HARMONIC_NHARM; k++)
+            wr_rp_row(run, th,
+                      (double[]){k + 1, (k + 1) * t->f_Hz, t->nl.harmonic_N[k],
+                                 100 * t->nl.harmonic_N[k] / t->nl.harmonic_N[0],
+                                 t->lin.harmonic_N[k]});
     }
-    FILE *gp = repro_gp_begin(c, fig);
-    if (!gp) return;
-    fprintf(gp,
-            "set multiplot layout %d,1 title 'TM 852 Fig. %d (wrsim): W = 25 kN, "
-            "harmonic roughness at %g Hz'\n"
-            "set xlabel 'time (ms)'\nset key top right horizontal\n"
-            "set autoscale xfix\nset offsets 0, 0, graph 0.25, 0\n"
-            "set title '(a) contact force'\nset ylabel 'contact force (kN)'\n"
-            "plot '%s.csv' using 't_ms':'force_nl_kN' with lines lt 1 title 'non-linear contact', \\\n"
-            "     '' using 't_ms':'force_lin_kN' with lines lt 2 title 'linear contact', \\\n"
-            "     25 with lines lt 7 lw 1 dt 2 title 'static load W'\n",
-            with_harm ? 4 : 3, fignum, t->f_Hz, id);
-    if (with_harm)
-        fprintf(gp,
-                "set title '(b) frequency components of the non-linear contact force'\n"
-                "set xlabel 'frequency (Hz)'\nset ylabel 'amplitude (N)'\nset logscale y\n"
-                "set format y '10^{%%L}'\nset boxwidth %g\nset style fill solid 0.6\n"
-                "unset key\nset offsets 0, 0, 0, 0\nset xrange [0:%g]\nset xtics %g\n"
-                "plot '%s_harmonics.csv' using 'f_Hz':'amplitude_nl_N' with boxes lt 1 "
-                "notitle, \\\n"
-                "     '' using 'f_Hz':'amplitude_nl_N':(sprintf('%%.1f %%%%', "
-                "column('percent_of_1f_nl'))) with labels offset 0,1 notitle\n"
-                "unset logscale y\nset format y '%%g'\nset xrange [*:*]\nset xtics autofreq\n"
-                "set autoscale xfix\nset offsets 0, 0, graph 0.25, 0\nset key\n"
-                "set xlabel 'time (ms)'\n",
-                0.35 * t->f_Hz, (WR_HARMONIC_NHARM + 0.7) * t->f_Hz, t->f_Hz, id);
-    fprintf(gp,
-            "set title '(%c) roughness input and dynamic contact deflection'\n"
-            "set ylabel 'displacement (µm)'\n"
-            "plot '%s.csv' using 't_ms':'roughness_um' with lines lt 1 title 'roughness input', \\\n"
-            "     '' using 't_ms':'deflection_dyn_nl_um' with lines lt 2 "
-            "title 'contact deflection u − u_0'\n"
-            "set title '(%c) wheel and rail displacements (dynamic part)'\n"
-            "plot '%s.csv' using 't_ms':'wheel_dyn_nl_um' with lines lt 1 title 'wheel', \\\n"
-            "     '' using 't_ms':'rail_dyn_nl_um' with lines lt 3 title 'rail'\n"
-            "unset multiplot\n",
-            with_harm ? 'c' : 'b', id, with_harm ? 'd' : 'c', id);
-    repro_gp_end(c, fig, gp);
 }
 
 /* Fraction of the recorded (whole-period) time with f > W. */
@@ -371,10 +277,10 @@ static double frac_above(const hist *h, double W)
 
 /* ---- Fig. 9 ---- */
 
-static void fig09(repro_ctx *c, harm_env *e)
+static void fig09(repro_run *run, harm_env *e)
 {
-    repro_fig *fig = repro_fig_new(c, "fig09", 900, 1000,
-                                   "TM 852 Fig. 9: contact force-deflection, tangents and NL/L ratio");
+    wr_repro_figure *fig = wr_rp_fig_new(run, "fig09",
+                                         "TM 852 Fig. 9: contact force-deflection, tangents and NL/L ratio");
     if (!fig) return;
     snprintf(fig->caption, sizeof fig->caption,
              "(a) Hertz law f = C_H u^(3/2), C_H = %.3g N/m^1.5, with the tangents "
@@ -382,52 +288,28 @@ static void fig09(repro_ctx *c, harm_env *e)
              "(u0 = %.2f um, K_t = %.4g N/m) (eq. 8). (b) Ratio of the non-linear to the "
              "linear contact force (shown where the linear force is positive).",
              e->hertz.p[0], 1e6 * e->l25.u0, e->l25.K_t, 1e6 * e->l50.u0, e->l50.K_t);
-    FILE *fp = repro_fig_csv(c, fig, "fig09.csv");
-    if (!fp) return;
-    fprintf(fp, "deflection_um,force_hertz_kN,force_lin_25kN_kN,force_lin_50kN_kN,"
-                "ratio_nl_lin_25kN,ratio_nl_lin_50kN\n");
+    wr_table *t = wr_rp_table(run, fig, "fig09.csv", NULL,
+                              "deflection_um,force_hertz_kN,force_lin_25kN_kN,force_lin_50kN_kN,"
+                              "ratio_nl_lin_25kN,ratio_nl_lin_50kN",
+                              "%.4f,%.6e,%.6e,%.6e,%.6f,%.6f");
     const int np = 301;
     const double umax = 150e-6;
-    for (int i = 0; i < np; i++) {
+    for (int i = 0; t && i < np; i++) {
         double u = umax * i / (np - 1);
         double f = wr_contact_force(&e->hertz, u, NULL);
         double f25 = wr_contact_force(&e->l25.lin, u, NULL);
         double f50 = wr_contact_force(&e->l50.lin, u, NULL);
-        fprintf(fp, "%.4f,%.6e,%.6e,%.6e,", 1e6 * u, 1e-3 * f, 1e-3 * f25, 1e-3 * f50);
-        if (f25 > 0) fprintf(fp, "%.6f", f / f25);
-        fputc(',', fp);
-        if (f50 > 0) fprintf(fp, "%.6f", f / f50);
-        fputc('\n', fp);
+        /* the ratio only where the linear force is positive (NAN: an empty cell) */
+        wr_rp_row(run, t,
+                  (double[]){1e6 * u, 1e-3 * f, 1e-3 * f25, 1e-3 * f50, f25 > 0 ? f / f25 : (double)NAN,
+                             f50 > 0 ? f / f50 : (double)NAN});
     }
-    if (repro_close(c, fp)) return;
-    fp = repro_fig_csv(c, fig, "fig09_static.csv");
-    if (!fp) return;
-    fprintf(fp, "load_kN,u0_um,K_t_N_m\n%.6g,%.6f,%.6e\n%.6g,%.6f,%.6e\n", 1e-3 * e->l25.W,
-            1e6 * e->l25.u0, e->l25.K_t, 1e-3 * e->l50.W, 1e6 * e->l50.u0, e->l50.K_t);
-    if (repro_close(c, fp)) return;
-    FILE *gp = repro_gp_begin(c, fig);
-    if (!gp) return;
-    fprintf(gp,
-            "set multiplot layout 2,1 title 'TM 852 Fig. 9 (wrsim): non-linear Hertz contact "
-            "and its tangent linearisations'\n"
-            "set xlabel 'contact deflection u (µm)'\nset xrange [0:150]\nset key top left\n"
-            "set title '(a) contact force-deflection relation'\n"
-            "set ylabel 'contact force (kN)'\nset yrange [0:*]\n"
-            "plot 'fig09.csv' using 'deflection_um':'force_hertz_kN' with lines lt 1 "
-            "title 'Hertz f = C_H u^{3/2}', \\\n"
-            "     '' using 'deflection_um':'force_lin_25kN_kN' with lines lt 4 "
-            "title 'tangent at W = 25 kN', \\\n"
-            "     '' using 'deflection_um':'force_lin_50kN_kN' with lines lt 2 "
-            "title 'tangent at W = 50 kN', \\\n"
-            "     'fig09_static.csv' using 'u0_um':'load_kN' with points pt 7 ps 1.2 "
-            "lc rgb 'black' title 'static points (u_0, W)'\n"
-            "set title '(b) ratio of the non-linear to the linear contact force'\n"
-            "set ylabel 'f_{Hertz} / f_{linear}'\nset yrange [0.8:2]\nset key top right\n"
-            "plot 'fig09.csv' using 'deflection_um':'ratio_nl_lin_25kN' with lines lt 4 "
-            "title 'W = 25 kN', \\\n"
-            "     '' using 'deflection_um':'ratio_nl_lin_50kN' with lines lt 2 title 'W = 50 kN'\n"
-            "unset multiplot\n");
-    repro_gp_end(c, fig, gp);
+    wr_table *s = wr_rp_table(run, fig, "fig09_static.csv", NULL, "load_kN,u0_um,K_t_N_m",
+                              "%.6g,%.6f,%.6e");
+    if (s) {
+        wr_rp_row(run, s, (double[]){1e-3 * e->l25.W, 1e6 * e->l25.u0, e->l25.K_t});
+        wr_rp_row(run, s, (double[]){1e-3 * e->l50.W, 1e6 * e->l50.u0, e->l50.K_t});
+    }
 }
 
 /* max |f_hertz/f_lin - 1| for u in [u0 - du, u0 + du] */
@@ -446,10 +328,10 @@ static double contact_dev(const wr_contact *hz, const harm_load *l, double du)
 
 /* ---- Fig. 10 ---- */
 
-static void fig10(repro_ctx *c, harm_env *e)
+static void fig10(repro_run *run, harm_env *e)
 {
-    repro_fig *fig = repro_fig_new(c, "fig10", 900, 1000,
-                                   "TM 852 Fig. 10: receptances and contact deflection / roughness");
+    wr_repro_figure *fig = wr_rp_fig_new(run, "fig10",
+                                         "TM 852 Fig. 10: receptances and contact deflection / roughness");
     if (!fig) return;
     snprintf(fig->caption, sizeof fig->caption,
              "(a) Receptance magnitudes: rail (Table 2 H(i omega)), wheel 1/(M_w omega^2), and the "
@@ -458,77 +340,35 @@ static void fig10(repro_ctx *c, harm_env *e)
              "(eq. 1, |alpha_C/(alpha_W + alpha_C + alpha_R)|) and non-linear contact (time "
              "domain, (max u - min u)/(2R), Fig. 4 amplitudes); the linear curve at 25 kN is "
              "added for reference (not in the paper).");
-    FILE *fp = repro_fig_csv(c, fig, "fig10.csv");
-    if (!fp) return;
-    fprintf(fp, "f_Hz,rail_receptance_m_N,wheel_receptance_m_N,contact_25kN_m_N,"
-                "contact_50kN_m_N,deflection_ratio_lin_50kN,deflection_ratio_lin_25kN\n");
+    wr_table *t = wr_rp_table(run, fig, "fig10.csv", NULL,
+                              "f_Hz,rail_receptance_m_N,wheel_receptance_m_N,contact_25kN_m_N,"
+                              "contact_50kN_m_N,deflection_ratio_lin_50kN,deflection_ratio_lin_25kN",
+                              "%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f");
     wr_error err = {0};
-    for (int i = 0; i < REPRO_HARM_FINE; i++) {
+    for (int i = 0; t && i < REPRO_HARM_FINE; i++) {
         double f = 50.0 * pow(100.0, (double)i / (REPRO_HARM_FINE - 1));
-        double complex aR = tf_alpha(&e->tf, f);
+        wr_complex aR = wr_rp_tf_alpha(&e->tf, f);
         wr_eq1 q50, q25;
         wr_eq1_eval(f, e->hp.sim.wheel_mass_kg, e->l50.K_t, aR, &q50, &err);
         wr_eq1_eval(f, e->hp.sim.wheel_mass_kg, e->l25.K_t, aR, &q25, &err);
-        fprintf(fp, "%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f\n", f, cabs(aR), cabs(q50.alpha_W),
-                1.0 / e->l25.K_t, 1.0 / e->l50.K_t, cabs(q50.U_over_R), cabs(q25.U_over_R));
+        wr_rp_row(run, t,
+                  (double[]){f, cabs(aR), cabs(q50.alpha_W), 1.0 / e->l25.K_t, 1.0 / e->l50.K_t,
+                             cabs(q50.U_over_R), cabs(q25.U_over_R)});
     }
-    if (repro_close(c, fp)) return;
-    fp = repro_fig_csv(c, fig, "fig10_td.csv");
-    if (!fp) return;
-    fprintf(fp, "f_Hz,deflection_ratio_nl_50kN,deflection_ratio_lin_td_50kN,"
-                "deflection_ratio_nl_25kN\n");
-    for (int i = 0; i < e->nf; i++)
-        fprintf(fp, "%.6f,%.6f,%.6f,%.6f\n", e->f[i], e->s50[i].nl.deflection_over_roughness,
-                e->s50[i].lin.deflection_over_roughness, e->s25[i].nl.deflection_over_roughness);
-    if (repro_close(c, fp)) return;
-    FILE *gp = repro_gp_begin(c, fig);
-    if (!gp) return;
-    fprintf(gp,
-            "set multiplot layout 2,1 title 'TM 852 Fig. 10 (wrsim)'\n"
-            "set logscale x\nset xrange [50:5000]\nset format x '%%g'\n"
-            "set xlabel 'frequency (Hz)'\n"
-            "set title '(a) receptances of the wheel, the track and the contact (1/K_t)'\n"
-            "set logscale y\nset format y '10^{%%L}'\nset ylabel 'receptance magnitude (m/N)'\n"
-            "set key top right\n"
-            "plot 'fig10.csv' using 'f_Hz':'rail_receptance_m_N' with lines lt 1 "
-            "title 'rail (Table 2 H)', \\\n"
-            "     '' using 'f_Hz':'wheel_receptance_m_N' with lines lt 2 title 'wheel', \\\n"
-            "     '' using 'f_Hz':'contact_50kN_m_N' with lines lt 3 "
-            "title 'contact 1/K_t, W = 50 kN', \\\n"
-            "     '' using 'f_Hz':'contact_25kN_m_N' with lines lt 4 "
-            "title 'contact 1/K_t, W = 25 kN'\n"
-            "set title '(b) dynamic contact deflection / roughness, W = 50 kN'\n"
-            "unset logscale y\nset format y '%%g'\nset ylabel 'deflection / roughness'\n"
-            "set key bottom right\nset yrange [0:1.4]\n"
-            "plot 'fig10.csv' using 'f_Hz':'deflection_ratio_lin_50kN' with lines lt 1 "
-            "title 'linear contact (eq. 1)', \\\n"
-            "     'fig10_td.csv' using 'f_Hz':'deflection_ratio_nl_50kN' with linespoints lt 2 "
-            "pt 6 ps 0.6 title 'non-linear contact', \\\n"
-            "     'fig10.csv' using 'f_Hz':'deflection_ratio_lin_25kN' with lines lt 7 lw 1 "
-            "dt 2 title 'linear, W = 25 kN (not in paper)'\n"
-            "unset multiplot\n");
-    repro_gp_end(c, fig, gp);
+    wr_table *td = wr_rp_table(run, fig, "fig10_td.csv", NULL,
+                               "f_Hz,deflection_ratio_nl_50kN,deflection_ratio_lin_td_50kN,"
+                               "deflection_ratio_nl_25kN",
+                               "%.6f,%.6f,%.6f,%.6f");
+    for (int i = 0; td && i < e->nf; i++)
+        wr_rp_row(run, td,
+                  (double[]){e->f[i], e->s50[i].nl.deflection_over_roughness,
+                             e->s50[i].lin.deflection_over_roughness,
+                             e->s25[i].nl.deflection_over_roughness});
 }
 
 /* ---- claims ---- */
 
-/* Local extrema of y over the log-frequency grid x (ymax if want_max). */
-static double extremum_f(const double *x, const double *y, int n, double f1, double f2,
-                         int want_max, double *yext)
-{
-    double best = want_max ? -INFINITY : INFINITY, fb = NAN;
-    for (int i = 0; i < n; i++) {
-        if (x[i] < f1 || x[i] > f2) continue;
-        if (want_max ? y[i] > best : y[i] < best) {
-            best = y[i];
-            fb = x[i];
-        }
-    }
-    if (yext) *yext = best;
-    return fb;
-}
-
-static void claims(repro_ctx *c, harm_env *e, th_case th[3])
+static void claims(repro_run *run, harm_env *e, th_case th[3])
 {
     char buf[512], tol[256], why[768];
     wr_error err = {0};
@@ -541,7 +381,7 @@ static void claims(repro_ctx *c, harm_env *e, th_case th[3])
             double fx25 = NAN, fx50 = NAN;
             for (int i = 0; i < NF; i++) {
                 x[i] = 50.0 * pow(100.0, (double)i / (NF - 1));
-                double complex aR = tf_alpha(&e->tf, x[i]);
+                wr_complex aR = wr_rp_tf_alpha(&e->tf, x[i]);
                 wr_eq1 q;
                 wr_eq1_eval(x[i], e->hp.sim.wheel_mass_kg, e->l25.K_t, aR, &q, &err);
                 F[i] = cabs(q.F_over_R) * wr_fig4_amplitude_m(x[i], 1.0);
@@ -550,10 +390,10 @@ static void claims(repro_ctx *c, harm_env *e, th_case th[3])
                 if (isnan(fx50) && x[i] > 300 && H[i] < 1.0 / e->l50.K_t) fx50 = x[i];
             }
             double Fmx, Fmn, Hmn, Hmx;
-            double fFmax = extremum_f(x, F, NF, 100, 400, 1, &Fmx);
-            double fHmin = extremum_f(x, H, NF, 100, 400, 0, &Hmn);
-            double fFmin = extremum_f(x, F, NF, 350, 900, 0, &Fmn);
-            double fHmax = extremum_f(x, H, NF, 350, 900, 1, &Hmx);
+            double fFmax = wr_extreme_in(x, F, NF, 100, 400, 1, &Fmx);
+            double fHmin = wr_extreme_in(x, H, NF, 100, 400, 0, &Hmn);
+            double fFmin = wr_extreme_in(x, F, NF, 350, 900, 0, &Fmn);
+            double fHmax = wr_extreme_in(x, H, NF, 350, 900, 1, &Hmx);
             int ok = fabs(fFmax / fHmin - 1) < 0.25 && fabs(fFmin / fHmax - 1) < 0.25 &&
                      fx25 > 600 && fx25 < 1500;
             snprintf(tol, sizeof tol,
@@ -563,11 +403,16 @@ static void claims(repro_ctx *c, harm_env *e, th_case th[3])
                      "Shape test on eq. (1), 25 kN, Fig. 4 amplitudes. Above the crossover the "
                      "contact spring, not the track, sets the force.%s",
                      ok ? "" : " The shape criterion failed.");
-            repro_claim_set(c, 3, ok ? REPRO_AGREES : REPRO_DIFFERS, tol, why,
+            wr_rp_claim_set(run, 3, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS, tol, why,
                             "force max at %.0f Hz vs |H| min at %.0f Hz; force min at %.0f Hz vs "
                             "|H| max at %.0f Hz; |alpha_R| < 1/K_t above %.0f Hz (25 kN), %.0f Hz "
                             "(50 kN)",
                             fFmax, fHmin, fFmin, fHmax, fx25, fx50);
+            wr_rp_claim_values(run, 3, 6,
+                               (const char *const[]){"force_max_Hz", "receptance_min_Hz",
+                                 "force_min_Hz", "receptance_max_Hz", "crossover_25kN_Hz",
+                                 "crossover_50kN_Hz"},
+                               (const double[]){fFmax, fHmin, fFmin, fHmax, fx25, fx50});
             free(x);
         }
     }
@@ -588,11 +433,15 @@ static void claims(repro_ctx *c, harm_env *e, th_case th[3])
         snprintf(tol, sizeof tol,
                  "greatest |NL/L - 1| at 25 kN in 3-7 %% at 150-260 Hz, second maximum (above "
                  "500 Hz) at 600-1300 Hz, 50 kN smaller");
-        repro_claim_set(c, 4, ok ? REPRO_AGREES : REPRO_DIFFERS, tol,
+        wr_rp_claim_set(run, 4, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS, tol,
                         ok ? "" : "see Fig. 5b",
                         "25 kN: NL/L = %.3f (%+.1f %%) at %.1f Hz; above 500 Hz greatest %.1f %% "
                         "at %.0f Hz; 50 kN: greatest %.1f %% at %.0f Hz",
                         r25, 100 * (r25 - 1), f25, 100 * m25hi, f25hi, 100 * m50, f50);
+        wr_rp_claim_values(run, 4, 5,
+                           (const char *const[]){"ratio_nl_lin_25kN_max", "f_max_25kN_Hz",
+                             "dev_above_500Hz_25kN", "f_max_above_500Hz_25kN_Hz", "dev_max_50kN"},
+                           (const double[]){r25, f25, m25hi, f25hi, m50});
     }
     /* --- claim 5: slight loss of contact at ~200-250 Hz, 25 kN --- */
     {
@@ -610,12 +459,16 @@ static void claims(repro_ctx *c, harm_env *e, th_case th[3])
         snprintf(tol, sizeof tol,
                  "loss of contact only within 160-320 Hz, and |NL/L - 1| < 10 %% where it "
                  "occurs");
-        repro_claim_set(c, 5, ok ? REPRO_AGREES : REPRO_DIFFERS, tol,
+        wr_rp_claim_set(run, 5, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS, tol,
                         "\"slight\" is qualitative: wrsim loses contact for up to this fraction of "
                         "the period",
                         "loss of contact at %s (at most %.1f %% of the time); |NL/L - 1| <= %.1f %% "
                         "there",
                         buf, 100 * mx, 100 * dmax);
+        wr_rp_claim_values(run, 5, 3,
+                           (const char *const[]){"loss_of_contact_max_percent",
+                             "loss_of_contact_highest_Hz", "dev_max_where_lost"},
+                           (const double[]){100 * mx, fl, dmax});
     }
     /* --- claim 6: 3x roughness: significant; loss of contact <= 70 Hz and 150-300 Hz --- */
     {
@@ -640,10 +493,15 @@ static void claims(repro_ctx *c, harm_env *e, th_case th[3])
                  "wrsim loses contact at %s (up to %.0f %% of the time): there eq. (1)'s linear "
                  "force amplitude exceeds W.",
                  b25, 100 * mx25);
-        repro_claim_set(c, 6, ok ? REPRO_AGREES : REPRO_DIFFERS, tol, why,
+        wr_rp_claim_set(run, 6, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS, tol, why,
                         "50 kN, 3x: loss of contact at %s (up to %.0f %% of the time); NL/L from "
                         "%.2f to %.2f",
                         buf, 100 * mx, rmin, rmax);
+        wr_rp_claim_values(run, 6, 4,
+                           (const char *const[]){"loss_of_contact_max_50kN_3x_percent",
+                             "ratio_min_50kN_3x", "ratio_max_50kN_3x",
+                             "loss_of_contact_max_25kN_3x_percent"},
+                           (const double[]){100 * mx, rmin, rmax, 100 * mx25});
     }
     /* --- claim 7: 180 Hz: half-period above W shorter; 2f ~ 5 % of 1f --- */
     {
@@ -652,10 +510,14 @@ static void claims(repro_ctx *c, harm_env *e, th_case th[3])
         double fa = frac_above(&t->hnl, e->l25.W);
         int ok = h21 > 0.03 && h21 < 0.07 && fa < 0.5;
         snprintf(tol, sizeof tol, "2f/1f in 3-7 %% and time above W < 50 %% of the period");
-        repro_claim_set(c, 7, ok ? REPRO_AGREES : REPRO_DIFFERS, tol, "",
+        wr_rp_claim_set(run, 7, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS, tol, "",
                         "f > W for %.1f %% of the period; 360 Hz component = %.1f %% of the 180 Hz "
                         "one (%.0f N of %.0f N)",
                         100 * fa, 100 * h21, t->nl.harmonic_N[1], t->nl.harmonic_N[0]);
+        wr_rp_claim_values(run, 7, 3,
+                           (const char *const[]){"time_above_W_percent",
+                             "harmonic2_over_1_percent", "harmonic1_N"},
+                           (const double[]){100 * fa, 100 * h21, t->nl.harmonic_N[0]});
     }
     /* --- claim 8: wheel/rail amplitudes at 180 Hz, 1 kHz, 3 kHz --- */
     {
@@ -669,11 +531,17 @@ static void claims(repro_ctx *c, harm_env *e, th_case th[3])
         snprintf(tol, sizeof tol,
                  "amplitude / roughness amplitude: 'large' >= 0.5, 'small' <= 0.2, 'very small' "
                  "<= 0.05, 'almost stationary' <= 0.01");
-        repro_claim_set(c, 8, ok ? REPRO_AGREES : REPRO_DIFFERS, tol,
+        wr_rp_claim_set(run, 8, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS, tol,
                         "non-linear contact, 25 kN; the thresholds are wrsim's reading of the "
                         "paper's qualitative words",
                         "wheel/R, rail/R: 180 Hz %.2f, %.2f; 1 kHz %.3f, %.2f; 3 kHz %.4f, %.3f",
                         w[0], r[0], w[1], r[1], w[2], r[2]);
+        static const char *wn[3] = {"wheel_over_R_180Hz", "wheel_over_R_1kHz", "wheel_over_R_3kHz"};
+        static const char *rn[3] = {"rail_over_R_180Hz", "rail_over_R_1kHz", "rail_over_R_3kHz"};
+        for (int k = 0; k < 3; k++) {
+            wr_rp_claim_value(run, 8, wn[k], w[k]);
+            wr_rp_claim_value(run, 8, rn[k], r[k]);
+        }
     }
     /* --- claim 9: closer to linear at greater static load --- */
     {
@@ -687,24 +555,32 @@ static void claims(repro_ctx *c, harm_env *e, th_case th[3])
         }
         int ok = d50 < d25 && m50 < m25;
         snprintf(tol, sizeof tol, "both measures smaller at 50 kN than at 25 kN");
-        repro_claim_set(c, 9, ok ? REPRO_AGREES : REPRO_DIFFERS, tol, "",
+        wr_rp_claim_set(run, 9, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS, tol, "",
                         "max |f_Hertz/f_lin - 1| for |u - u0| <= %.1f um: %.1f %% (25 kN), %.1f %% "
                         "(50 kN); Fig. 5b max |NL/L - 1|: %.1f %% (25 kN), %.1f %% (50 kN)",
                         1e6 * du, 100 * d25, 100 * d50, 100 * m25, 100 * m50);
+        wr_rp_claim_values(run, 9, 4,
+                           (const char *const[]){"contact_dev_25kN", "contact_dev_50kN",
+                             "sweep_dev_25kN", "sweep_dev_50kN"},
+                           (const double[]){d25, d50, m25, m50});
     }
     /* --- claim 10: deflection/roughness ~0.6 at 200 Hz, ~1 at 900 Hz, >1 stable above 1 kHz --- */
     {
         wr_eq1 q;
         double r200, r900, r200_25, lo = INFINITY, hi = -INFINITY;
-        wr_eq1_eval(200, e->hp.sim.wheel_mass_kg, e->l50.K_t, tf_alpha(&e->tf, 200), &q, &err);
+        wr_eq1_eval(200, e->hp.sim.wheel_mass_kg, e->l50.K_t, wr_rp_tf_alpha(&e->tf, 200), &q,
+                    &err);
         r200 = cabs(q.U_over_R);
-        wr_eq1_eval(900, e->hp.sim.wheel_mass_kg, e->l50.K_t, tf_alpha(&e->tf, 900), &q, &err);
+        wr_eq1_eval(900, e->hp.sim.wheel_mass_kg, e->l50.K_t, wr_rp_tf_alpha(&e->tf, 900), &q,
+                    &err);
         r900 = cabs(q.U_over_R);
-        wr_eq1_eval(200, e->hp.sim.wheel_mass_kg, e->l25.K_t, tf_alpha(&e->tf, 200), &q, &err);
+        wr_eq1_eval(200, e->hp.sim.wheel_mass_kg, e->l25.K_t, wr_rp_tf_alpha(&e->tf, 200), &q,
+                    &err);
         r200_25 = cabs(q.U_over_R);
         for (int i = 0; i <= 200; i++) {
             double f = 1000.0 * pow(5.0, i / 200.0);
-            wr_eq1_eval(f, e->hp.sim.wheel_mass_kg, e->l50.K_t, tf_alpha(&e->tf, f), &q, &err);
+            wr_eq1_eval(f, e->hp.sim.wheel_mass_kg, e->l50.K_t, wr_rp_tf_alpha(&e->tf, f), &q,
+                        &err);
             double v = cabs(q.U_over_R);
             if (v < lo) lo = v;
             if (v > hi) hi = v;
@@ -715,7 +591,8 @@ static void claims(repro_ctx *c, harm_env *e, th_case th[3])
                 nlpk = e->s50[i].nl.deflection_over_roughness;
         for (int i = 0; i <= 300; i++) {
             double f = 150.0 * pow(2.0, i / 300.0);
-            wr_eq1_eval(f, e->hp.sim.wheel_mass_kg, e->l50.K_t, tf_alpha(&e->tf, f), &q, &err);
+            wr_eq1_eval(f, e->hp.sim.wheel_mass_kg, e->l50.K_t, wr_rp_tf_alpha(&e->tf, f), &q,
+                        &err);
             if (cabs(q.U_over_R) > pk) pk = cabs(q.U_over_R), fpk = f;
         }
         int ok = fabs(pk - 0.6) <= 0.15 && fabs(r900 - 1) <= 0.2 && lo >= 0.98 && hi <= 1.25 &&
@@ -727,23 +604,28 @@ static void claims(repro_ctx *c, harm_env *e, th_case th[3])
                  "W = 50 kN as in the Fig. 10b caption, linear contact (eq. 1); non-linear time "
                  "domain peak at 150-300 Hz: %.2f; linear at 25 kN, 200 Hz: %.2f",
                  nlpk, r200_25);
-        repro_claim_set(c, 10, ok ? REPRO_AGREES : REPRO_DIFFERS, tol, why,
+        wr_rp_claim_set(run, 10, ok ? WR_REPRO_AGREES : WR_REPRO_DIFFERS, tol, why,
                         "peak %.2f at %.0f Hz (%.2f at 200 Hz), %.2f at 900 Hz, %.3f-%.3f over "
                         "1-5 kHz",
                         pk, fpk, r200, r900, lo, hi);
+        wr_rp_claim_values(run, 10, 7,
+                           (const char *const[]){"peak_ratio", "peak_Hz", "ratio_200Hz",
+                             "ratio_900Hz", "ratio_min_1_5kHz", "ratio_max_1_5kHz",
+                             "peak_ratio_nl_td"},
+                           (const double[]){pk, fpk, r200, r900, lo, hi, nlpk});
     }
 }
 
-int repro_harm(repro_ctx *c)
+int wr_rp_harm(repro_run *run, wr_error *err)
 {
     static const int ids[] = {4, 5, 6, 7, 8, 9, 10};
     int any = 0;
     char id[16];
     for (size_t k = 0; k < sizeof ids / sizeof *ids; k++) {
         snprintf(id, sizeof id, "fig%02d", ids[k]);
-        any |= repro_wanted(c, id);
+        any |= wr_rp_wanted(run, id);
     }
-    if (!any) return 0;
+    if (!any) return WR_OK;
     harm_env e;
     memset(&e, 0, sizeof e);
     th_case th[3];
@@ -751,50 +633,54 @@ int repro_harm(repro_ctx *c)
     th[0].f_Hz = 180;
     th[1].f_Hz = 1000;
     th[2].f_Hz = 3000;
-    wr_error err = {0};
     int rc = 0;
+    const int per_oct = run->o.quick ? REPRO_HARM_PER_OCT_QUICK : REPRO_HARM_PER_OCT;
     wr_tf_table2(&e.tf);
     wr_harmonic_params_default(&e.hp);
     wr_band bands[REPRO_HARM_MAXF];
-    if ((rc = wr_ss_from_tf(&e.tf, WR_SS_OBSERVABLE, &e.ss, &err)) ||
-        (rc = wr_contact_hertz(WR_TABLE1_C_H, &e.hertz, &err)) ||
-        (rc = load_init(&e, 25e3, &e.l25, &err)) || (rc = load_init(&e, 50e3, &e.l50, &err)) ||
-        (rc = wr_bands_range(50, 5000, c->quick ? REPRO_HARM_PER_OCT_QUICK : REPRO_HARM_PER_OCT,
-                             bands, REPRO_HARM_MAXF, &e.nf, &err)))
-        goto fail;
+    if ((rc = wr_ss_from_tf(&e.tf, WR_SS_OBSERVABLE, &e.ss, err)) ||
+        (rc = wr_contact_hertz(WR_TABLE1_C_H, &e.hertz, err)) ||
+        (rc = load_init(&e, 25e3, &e.l25, err)) || (rc = load_init(&e, 50e3, &e.l50, err)) ||
+        (rc = wr_bands_range(50, 5000, per_oct, bands, REPRO_HARM_MAXF, &e.nf, err)))
+        goto done;
     wr_track_ops_from_ss(e.ss, &e.ops);
     for (int i = 0; i < e.nf; i++) e.f[i] = bands[i].centre_Hz;
-    repro_param(c, "harmonic study: %d frequencies (1/%d octave) 50 Hz - 5 kHz, RK4 dt <= %.6g s, "
-                   ">= %d steps/period, steady-state tol %.0e",
-                e.nf, c->quick ? REPRO_HARM_PER_OCT_QUICK : REPRO_HARM_PER_OCT, e.hp.sim.dt_s,
-                e.hp.min_steps_per_period, e.hp.tol);
+    wr_rp_param(run, "harmonic study: %d frequencies (1/%d octave) 50 Hz - 5 kHz, RK4 dt <= %.6g s, "
+                     ">= %d steps/period, steady-state tol %.0e",
+                e.nf, per_oct, e.hp.sim.dt_s, e.hp.min_steps_per_period, e.hp.tol);
 
-    repro_progress(c, "harmonic sweeps (Fig. 5): 25 kN");
-    if ((rc = sweep(&e, &e.l25, 1.0, &e.s25, &err))) goto fail;
-    repro_progress(c, "harmonic sweeps (Fig. 5): 50 kN");
-    if ((rc = sweep(&e, &e.l50, 1.0, &e.s50, &err))) goto fail;
-    repro_progress(c, "harmonic sweeps (Fig. 5): 50 kN, 3x roughness");
-    if ((rc = sweep(&e, &e.l50, 3.0, &e.s50x3, &err))) goto fail;
-    repro_progress(c, "harmonic sweeps (Fig. 5): 25 kN, 3x roughness");
-    if ((rc = sweep(&e, &e.l25, 3.0, &e.s25x3, &err))) goto fail;
+    static const char *const what[4] = {"25 kN", "50 kN", "50 kN, 3x roughness",
+                                        "25 kN, 3x roughness"};
+    const harm_load *loads[4] = {&e.l25, &e.l50, &e.l50, &e.l25};
+    const double scales[4] = {1.0, 1.0, 3.0, 3.0};
+    wr_sweep_row **rows[4] = {&e.s25, &e.s50, &e.s50x3, &e.s25x3};
+    for (int k = 0; k < 4; k++) {
+        if (wr_rp_progress(run, "harmonic sweeps (Fig. 5): %s", what[k])) {
+            rc = WR_ESTOP;
+            goto done;
+        }
+        if ((rc = sweep(&e, loads[k], scales[k], rows[k], err))) goto done;
+    }
     int nu = unconverged(&e, e.s25) + unconverged(&e, e.s50) + unconverged(&e, e.s50x3) +
              unconverged(&e, e.s25x3);
-    repro_param(c, "harmonic sweeps: %d of %d cases reached periodic steady state", 8 * e.nf - nu,
-                8 * e.nf);
-    repro_progress(c, "time histories (Figs 6-8)");
+    wr_rp_param(run, "harmonic sweeps: %d of %d cases reached periodic steady state",
+                8 * e.nf - nu, 8 * e.nf);
+    if (wr_rp_progress(run, "time histories (Figs 6-8)")) {
+        rc = WR_ESTOP;
+        goto done;
+    }
     for (int k = 0; k < 3; k++)
-        if ((rc = run_history(&e, &th[k], &err))) goto fail;
+        if ((rc = run_history(&e, &th[k], err))) goto done;
 
-    if (repro_wanted(c, "fig04")) fig04(c, &e);
-    if (repro_wanted(c, "fig05")) fig05(c, &e);
-    if (repro_wanted(c, "fig06")) fig_history(c, &e, &th[0], "fig06", 1);
-    if (repro_wanted(c, "fig07")) fig_history(c, &e, &th[1], "fig07", 0);
-    if (repro_wanted(c, "fig08")) fig_history(c, &e, &th[2], "fig08", 0);
-    if (repro_wanted(c, "fig09")) fig09(c, &e);
-    if (repro_wanted(c, "fig10")) fig10(c, &e);
-    claims(c, &e, th);
-fail:
-    if (rc) wr_cli_error(REPRO_CMD, "harmonic study: %s", err.msg);
+    if (wr_rp_wanted(run, "fig04")) fig04(run);
+    if (wr_rp_wanted(run, "fig05")) fig05(run, &e);
+    if (wr_rp_wanted(run, "fig06")) fig_history(run, &e, &th[0], "fig06", 1);
+    if (wr_rp_wanted(run, "fig07")) fig_history(run, &e, &th[1], "fig07", 0);
+    if (wr_rp_wanted(run, "fig08")) fig_history(run, &e, &th[2], "fig08", 0);
+    if (wr_rp_wanted(run, "fig09")) fig09(run, &e);
+    if (wr_rp_wanted(run, "fig10")) fig10(run, &e);
+    claims(run, &e, th);
+done:
     for (int k = 0; k < 3; k++) {
         free(th[k].hnl.s);
         free(th[k].hlin.s);
