@@ -25,12 +25,11 @@ int main(int argc, char **argv)
 {
     int nreal = argc > 1 ? atoi(argv[1]) : 1;
     if (nreal < 1) nreal = 1;
-    static const char *names[4] = {"tread-braked", "intermediate", "corrugated", "extreme"};
-    const double loads[7] = {10e3, 15e3, 25e3, 35e3, 50e3, 70e3, 100e3};
+    const double *loads = wr_tm852_loads_N(); /* the paper's 7 loads */
     wr_band_spectrum bs[4];
     wr_error err = {0};
     for (int i = 0; i < 4; i++)
-        if (wr_random_spectrum_bands(names[i], NULL, NAN, 50, 5000, &bs[i], NULL, &err)) {
+        if (wr_random_spectrum_bands(wr_tm852_spectrum_name(i), NULL, NAN, 50, 5000, &bs[i], NULL, &err)) {
             fprintf(stderr, "%s\n", err.msg);
             return 1;
         }

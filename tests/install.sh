@@ -103,6 +103,14 @@ d = float(ex["mean_abs_diff_dB"][0])
 assert abs(d - cli["mean_abs_diff_dB"]) <= 1e-9, (d, cli["mean_abs_diff_dB"])
 print("random_measured: mean |diff| %.6g dB (CLI %.6g dB)" % (d, cli["mean_abs_diff_dB"]))
 PY
+# The paper's study through the library: the example's verdict on claim 4 and the CLI's.
+cm/repro fig05 > repro.txt 2>/dev/null || fail "examples/repro failed"
+"$prefix/bin/wrsim" reproduce --quick --figures fig05 --out repro_cli >/dev/null 2>&1 \
+  || fail "installed wrsim reproduce failed"
+want=$(python3 -c 'import csv,sys; print([r["verdict"] for r in csv.DictReader(open(sys.argv[1])) if r["id"] == "4"][0])' repro_cli/claims.csv)
+grep -q "^claim 4 $want: " repro.txt || fail "examples/repro: claim 4 is not '$want' as in wrsim reproduce"
+grep -q "^table fig05.csv: " repro.txt || fail "examples/repro: no fig05.csv table"
+echo "repro: claim 4 $want from the library example and the installed CLI"
 for prog in ./cxx_pc cm/cxx_api; do
   $prog > cxx.txt
   grep -q "^u0_m 4.14445" cxx.txt || fail "$prog: static deflection"

@@ -11,8 +11,9 @@
  * seven static loads and four roughness spectra, and the one peak / minimum finder on a
  * sampled curve.
  *
- * Thread safety: wr_repro_run uses wr_get_num_threads() OpenMP threads internally and may be
- * called from one thread at a time per result; progress is called from the calling thread.
+ * Thread safety: wr_repro_run uses wr_get_num_threads() OpenMP threads internally; distinct
+ * runs may go on in distinct threads. progress calls are serialised, but during the random
+ * grid they come from the study's worker threads.
  * The table and extremum functions are pure (distinct outputs per thread).
  */
 #ifndef WRSIM_REPRO_H
@@ -170,8 +171,9 @@ typedef struct wr_repro_result {
     double compute_s;         /* wall time of the computation */
 } wr_repro_result;
 
-/* Progress: a short message per step, from the calling thread; return non-zero to stop the
- * run (wr_repro_run then returns WR_ESTOP; a running random-study block finishes first). */
+/* Progress: a short message per step (serialised; from a worker thread during the random
+ * grid); return non-zero to stop the run (wr_repro_run then returns WR_ESTOP; the random grid
+ * stops after the spectrum under way). */
 typedef int (*wr_repro_progress)(void *ctx, const char *message);
 
 /* Recompute the selected figures and judge the claims. *out (freed with
