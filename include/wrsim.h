@@ -28,5 +28,6 @@
 #include "wrsim/moving.h"
 #include "wrsim/model.h"
 #include "wrsim/api.h"
+#include "wrsim/repro.h"
 
 #endif
