@@ -134,7 +134,8 @@ int wr_cli_study(int argc, char **argv)
     wr_random_params rp;
     wr_random_params_default(&rp);
     wr_cli_synth so;
-    wr_dlist loads = {7, {10e3, 15e3, 25e3, 35e3, 50e3, 70e3, 100e3}};
+    wr_dlist loads = {0};
+    for (int i = 0; i < WR_TM852_NLOADS; i++) loads.v[loads.n++] = wr_tm852_loads_N()[i];
     const char *spectra = "tread-braked,intermediate,corrugated,extreme", *outdir = NULL;
     double duration = NAN, speed = NAN;
     wr_optset s = {0};
