@@ -6,6 +6,8 @@
 #include <strings.h>
 
 #include "cli.h"
+#include "wrsim/bands.h"
+#include "wrsim/track_transfer.h"
 
 const char wr_cli_receptance_summary[] = "track point receptance: continuous, discrete, MDOF (Figs 2-3)";
 
@@ -83,6 +85,32 @@ done:
     return rc;
 }
 
+/* The transfer receptance alpha(x0 + X <- x0) on the grid the point path uses: f given
+ * (--freqs), the exact 1/3-octave centres in fmin..fmax (--thirds, at most *n bands), or n
+ * points spaced lin or log (both ends included; the formulas of wr_track_sample_log). The
+ * force stands at x0 = tm->x_m (continuous: 0; discrete/finite: --position). */
+static int sample_transfer(const wr_track_model *tm, double X_m, int thirds, int given, int lin,
+                           double fmin, double fmax, double *f, double complex *a, int *n,
+                           wr_error *err)
+{
+    if (thirds) {
+        wr_band *b = malloc(sizeof *b * (size_t)*n);
+        if (!b) return wr_error_set(err, WR_ENOMEM, "out of memory for %d bands", *n);
+        int rc = wr_bands_range(fmin, fmax, 3, b, *n, n, err);
+        for (int i = 0; !rc && i < *n; i++) f[i] = b[i].centre_Hz;
+        free(b);
+        if (rc) return rc;
+    } else if (!given) {
+        double r = log(fmax / fmin);
+        for (int i = 0; i < *n; i++)
+            f[i] = i == *n - 1 ? fmax
+                   : lin       ? fmin + (fmax - fmin) * (double)i / (double)(*n - 1)
+                               : fmin * exp(r * (double)i / (double)(*n - 1));
+    }
+    double x0 = tm->kind == WR_TRACK_CONTINUOUS ? 0.0 : tm->x_m;
+    return wr_track_transfer_sample(tm, x0, x0 + X_m, *n, f, a, err);
+}
+
 int wr_cli_receptance(int argc, char **argv)
 {
     static const wr_cmd cmd = {
@@ -95,15 +123,21 @@ int wr_cli_receptance(int argc, char **argv)
         "Frequencies: --points on a log (default) or --grid lin grid over --fmin..--fmax,\n"
         "--thirds (exact 1/3-octave centres), or --freqs (a list, or a CSV with a column f_Hz).\n"
         "CSV columns f_Hz,re_m_N,im_m_N,mag_m_N,phase_deg. --peaks lists the resonances and\n"
-        "anti-resonances of |alpha| on stderr. A track option the model does not use is an error.",
+        "anti-resonances of |alpha| on stderr. A track option the model does not use is an error.\n"
+        "--transfer X: the transfer receptance alpha(x0 + X <- x0) = w(x0 + X)/F instead, the\n"
+        "response X m from the force (same columns; continuous: closed form; discrete:\n"
+        "method B across bays, force at --position; finite: method A). Reciprocal:\n"
+        "alpha(x0 + X <- x0) = alpha(x0 <- x0 + X). The mdof and fitted (FILE.json) tracks are\n"
+        "point models and refuse it.",
         "  wrsim receptance --track discrete --position midspan --peaks --out fig2_discrete.csv\n"
         "  wrsim receptance --track continuous --thirds\n"
         "  wrsim receptance --track discrete --rail UIC60 --pad-stiffness-per-support 1e8 --freqs 100,500,1kHz\n"
-        "  wrsim receptance --track finite --n-supports 101 --grid lin --fmin 100 --fmax 2000 --points 20"};
+        "  wrsim receptance --track finite --n-supports 101 --grid lin --fmin 100 --fmax 2000 --points 20\n"
+        "  wrsim receptance --track discrete --position sleeper --transfer 2.5 --thirds"};
     wr_cli_track_opts t;
     wr_cli_track_defaults(&t);
     const char *track = "continuous", *out = NULL, *grid = NULL, *freqs = NULL;
-    double fmin = NAN, fmax = NAN; /* NAN, INT_MIN, NULL: not given */
+    double fmin = NAN, fmax = NAN, transfer = NAN; /* NAN, INT_MIN, NULL: not given */
     int points = INT_MIN, thirds = 0, peaks = 0;
     wr_dlist ta = {0}, tb = {0};
     wr_optset s = {0};
@@ -117,6 +151,7 @@ int wr_cli_receptance(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"grid", OPT_STRING, Q_NUMBER, &grid, "log|lin", "spacing of the --points grid: log (default) or lin", NULL});
     wr_opt_add(&s, (wr_opt){"thirds", OPT_FLAG, Q_NUMBER, &thirds, NULL, "exact 1/3-octave centres in fmin..fmax instead of a grid", NULL});
     wr_opt_add(&s, (wr_opt){"freqs", OPT_STRING, Q_NUMBER, &freqs, "F1,F2,..|FILE.csv", "these frequencies (increasing; a list with units, or a CSV, path ending .csv or containing '/', with a column f_Hz) instead of a grid", NULL});
+    wr_opt_add(&s, (wr_opt){"transfer", OPT_DOUBLE, Q_LENGTH, &transfer, "X", "transfer receptance to a point X m from the force (continuous, discrete, finite)", NULL});
     wr_opt_add(&s, (wr_opt){"peaks", OPT_FLAG, Q_NUMBER, &peaks, NULL, "list the peaks and minima of |alpha| on stderr", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
@@ -153,6 +188,19 @@ int wr_cli_receptance(int argc, char **argv)
         tf.m = tb.n - 1;
         memcpy(tf.a, ta.v, sizeof(double) * (size_t)tf.n);
         memcpy(tf.b, tb.v, sizeof(double) * (size_t)tb.n);
+    }
+    if (!isnan(transfer) && !isfinite(transfer)) {
+        wr_cli_error(cmd.name, "--transfer %g m: must be finite", transfer);
+        return WR_EXIT_USAGE;
+    }
+    if (!isnan(transfer) && (!strcmp(kind, "mdof") || (len > 4 && !strcasecmp(track + len - 4, ".csv")))) {
+        wr_cli_error(cmd.name, "--transfer %g m: --track %s is a point model (%s); the transfer "
+                     "receptance is defined for --track continuous, discrete and finite",
+                     transfer, track,
+                     strcmp(kind, "mdof") ? "a measured point receptance"
+                     : kind != track      ? "a fitted rational receptance"
+                                          : "the rational MDOF receptance H(i omega)");
+        return WR_EXIT_USAGE;
     }
     const char *grid_opts[] = {!isnan(fmin) ? "--fmin" : NULL, !isnan(fmax) ? "--fmax" : NULL,
                                points != INT_MIN ? "--points" : NULL,
@@ -199,7 +247,9 @@ int wr_cli_receptance(int argc, char **argv)
         rc = WR_EXIT_FAIL;
         goto done;
     }
-    if (thirds) {
+    if (!isnan(transfer)) {
+        rc = sample_transfer(&tm, transfer, thirds, freqs != NULL, lin, fmin, fmax, f, a, &n, &err);
+    } else if (thirds) {
         rc = wr_track_sample_bands(&tm, fmin, fmax, n, f, a, &n, &err);
     } else if (freqs) {
         rc = wr_track_sample(&tm, n, f, a, &err);

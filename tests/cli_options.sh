@@ -119,6 +119,8 @@ receptance thirds - usage --track continuous --points 400
 receptance thirds - change --track continuous
 receptance peaks - stderr --track continuous --points 20 --out r.csv
 receptance out r.csv change
+receptance transfer 2.5 change
+receptance transfer 2.5 usage --track mdof --points 20
 fit track discrete change --points 50 --den 6 --num 5
 fit method vf change
 fit num 2 change

@@ -33,6 +33,12 @@ WR_API int wr_track_discrete_transfer(const wr_track_discrete *td, double x_forc
 WR_API int wr_track_transfer(const wr_track_model *tm, double x_force_m, double x_resp_m, double f_Hz,
                       wr_complex *alpha_m_N, wr_error *err);
 
+/* The transfer receptance at n given frequencies f_Hz (n >= 1, any order); x_force_m ==
+ * x_resp_m gives the point receptance exactly (the point formula of every model). */
+WR_API int wr_track_transfer_sample(const wr_track_model *tm, double x_force_m, double x_resp_m,
+                                    int n, const double *f_Hz, wr_complex *alpha_m_N,
+                                    wr_error *err);
+
 #ifdef __cplusplus
 }
 #endif

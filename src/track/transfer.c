@@ -162,6 +162,11 @@ int wr_track_transfer(const wr_track_model *tm, double x_force_m, double x_resp_
         return wr_track_continuous_receptance(&tm->continuous, x_resp_m - x_force_m, f_Hz,
                                               alpha_m_N, err);
     case WR_TRACK_DISCRETE:
+        /* zero distance: the point formula itself (the transfer integrand equals it there,
+         * so the value agrees to rounding; this makes the limit exact) */
+        if (x_force_m == x_resp_m)
+            return wr_track_discrete_receptance(&tm->discrete, x_force_m, f_Hz, alpha_m_N, NULL,
+                                                err);
         return wr_track_discrete_transfer(&tm->discrete, x_force_m, x_resp_m, f_Hz, alpha_m_N,
                                           NULL, err);
     case WR_TRACK_FINITE:
@@ -176,4 +181,16 @@ int wr_track_transfer(const wr_track_model *tm, double x_force_m, double x_resp_
         return wr_track_receptance(tm, f_Hz, alpha_m_N, err);
     }
     return wr_error_set(err, WR_EINVAL, "track kind = %d: unknown", (int)tm->kind);
+}
+
+int wr_track_transfer_sample(const wr_track_model *tm, double x_force_m, double x_resp_m, int n,
+                             const double *f_Hz, double complex *alpha_m_N, wr_error *err)
+{
+    int rc;
+    if (n < 1 || !f_Hz || !alpha_m_N)
+        return wr_error_set(err, WR_EINVAL, "n = %d frequencies: must be >= 1, with arrays", n);
+    for (int i = 0; i < n; i++)
+        if ((rc = wr_track_transfer(tm, x_force_m, x_resp_m, f_Hz[i], &alpha_m_N[i], err)))
+            return rc;
+    return WR_OK;
 }

@@ -1,0 +1,139 @@
+/*
+ * `wrsim receptance --transfer X` on the continuous Timoshenko track (TM 852 Table 1, two-layer
+ * foundation) against a closed form derived here independently of src/track/rail.c.
+ *
+ * Second method: the Timoshenko rail on a foundation of stiffness s(omega) per metre,
+ *   -rhoA w omega^2 - kGA (w'' - phi') + s w = F delta(x),
+ *   -rhoI phi omega^2 - EI phi'' - kGA (w' - phi) = 0,
+ * EI = E(1 + i eta_r) I, kGA = kappa G(1 + i eta_r) A, e^{+i omega t}, w downward. For x > 0,
+ * w = sum_j A_j e^{-i k_j x} with Im k_j < 0 and phi = P_j w, P_j = i kGA k_j / (rhoI omega^2 -
+ * EI k_j^2 - kGA); the wavenumbers solve, in K = k^2,
+ *   -kGA EI K^2 + (kGA rhoI omega^2 - EI D) K + D (rhoI omega^2 - kGA) = 0,  D = s - rhoA omega^2.
+ * w is even and phi odd, so the force enters as two conditions at x = 0+:
+ *   phi(0) = sum_j A_j P_j = 0,   kGA w'(0+) = -F/2  ->  sum_j A_j (-i k_j) = -F / (2 kGA),
+ * a 2x2 linear system for A_1, A_2 (rail.c instead evaluates the contour-integral formula of
+ * model.md 2.4). The foundation: a pad k_p(1 + i eta_p) in series with (a ballast spring
+ * k_b(1 + i eta_b) minus the sleeper mass m_s omega^2), per metre (model.md 2.1), from the
+ * Table 1 values of wr_track_continuous_default.
+ *
+ * Tolerance: relative 1e-6 of |alpha| (the CLI prints 9 significant digits; the two closed forms
+ * differ only in rounding).
+ */
+#include <complex.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "wrsim/track.h"
+
+#define J CMPLX(0.0, 1.0)
+
+static double complex closed_form(const wr_track_continuous *tc, double x_m, double f_Hz)
+{
+    const wr_rail *r = &tc->rail;
+    const wr_foundation *fd = &tc->foundation;
+    double w = 2 * M_PI * f_Hz;
+    double complex EI = r->E_Pa * (1 + J * r->eta) * r->I_m4;
+    double complex kGA = r->kappa * r->G_Pa * (1 + J * r->eta) * r->A_m2;
+    double rhoA = r->rho_kg_m3 * r->A_m2, rhoI = r->rho_kg_m3 * r->I_m4;
+    double complex kp = fd->k_pad_N_m2 * (1 + J * fd->eta_pad);
+    double complex kb = fd->k_ballast_N_m2 * (1 + J * fd->eta_ballast) - fd->m_sleeper_kg_m * w * w;
+    double complex s = kp * kb / (kp + kb);
+    double complex D = s - rhoA * w * w;
+    double complex a = -kGA * EI, b = kGA * rhoI * w * w - EI * D, c = D * (rhoI * w * w - kGA);
+    double complex disc = csqrt(b * b - 4 * a * c), K[2] = {(-b + disc) / (2 * a), (-b - disc) / (2 * a)};
+    double complex k[2], P[2];
+    for (int j = 0; j < 2; j++) {
+        k[j] = csqrt(K[j]);
+        if (cimag(k[j]) > 0) k[j] = -k[j];
+        P[j] = J * kGA * k[j] / (rhoI * w * w - EI * K[j] - kGA);
+    }
+    /* [P1 P2; -i k1 -i k2] [A1; A2] = [0; -1/(2 kGA)] for F = 1 N (Cramer) */
+    double complex det = P[0] * (-J * k[1]) - P[1] * (-J * k[0]);
+    double complex rhs = -1.0 / (2 * kGA);
+    double complex A1 = -P[1] * rhs / det, A2 = P[0] * rhs / det;
+    double ax = fabs(x_m);
+    return A1 * cexp(-J * k[0] * ax) + A2 * cexp(-J * k[1] * ax);
+}
+
+/* Runs the CLI; reads the rows f_Hz,re,im,... into f[], a[] (at most max). */
+static int run_cli(const char *args, double *f, double complex *a, int max)
+{
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "%s receptance --track continuous %s", WRSIM_CLI, args);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    char line[512];
+    int n = 0;
+    assert_non_null(fgets(line, sizeof line, p));
+    assert_string_equal(line, "f_Hz,re_m_N,im_m_N,mag_m_N,phase_deg\n");
+    while (n < max && fgets(line, sizeof line, p)) {
+        double re, im;
+        assert_int_equal(sscanf(line, "%lf,%lf,%lf", &f[n], &re, &im), 3);
+        a[n++] = re + J * im;
+    }
+    assert_int_equal(pclose(p), 0);
+    return n;
+}
+
+static void transfer_matches_independent_closed_form(void **state)
+{
+    (void)state;
+    wr_track_continuous tc;
+    wr_track_continuous_default(&tc);
+    const double X[] = {0.0, 0.6, 2.5, -2.5, 10.0};
+    const char *freqs = "30,100,300,1000,3000,8000";
+    double worst = 0;
+    for (size_t i = 0; i < sizeof X / sizeof X[0]; i++) {
+        char args[256];
+        snprintf(args, sizeof args, "--freqs %s --transfer %g", freqs, X[i]);
+        double f[16];
+        double complex a[16];
+        int n = run_cli(args, f, a, 16);
+        assert_int_equal(n, 6);
+        for (int j = 0; j < n; j++) {
+            double complex ref = closed_form(&tc, X[i], f[j]);
+            double rel = cabs(a[j] - ref) / cabs(ref);
+            if (rel > worst) worst = rel;
+            if (rel > 1e-6)
+                fail_msg("X = %g m, f = %g Hz: CLI %.8e%+.8ei, closed form %.8e%+.8ei (rel %.2e)",
+                         X[i], f[j], creal(a[j]), cimag(a[j]), creal(ref), cimag(ref), rel);
+        }
+    }
+    print_message("continuous transfer, CLI vs independent closed form: worst rel %.2e\n", worst);
+}
+
+/* The same closed form with the Table 1 values changed through the CLI (a one-layer pad, a
+ * stiffer pad): the option reaches the transfer path. */
+static void transfer_follows_track_options(void **state)
+{
+    (void)state;
+    wr_track_continuous tc;
+    wr_track_continuous_default(&tc);
+    tc.foundation.k_pad_N_m2 = 7e8;
+    tc.foundation.m_sleeper_kg_m = 200;
+    double f[8];
+    double complex a[8];
+    int n = run_cli("--freqs 200,1500 --transfer 1.8 --pad-stiffness 7e8 --sleeper-mass 200", f,
+                    a, 8);
+    assert_int_equal(n, 2);
+    for (int j = 0; j < n; j++) {
+        double complex ref = closed_form(&tc, 1.8, f[j]);
+        assert_true(cabs(a[j] - ref) <= 1e-6 * cabs(ref));
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(transfer_matches_independent_closed_form),
+        cmocka_unit_test(transfer_follows_track_options),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
