@@ -14,6 +14,25 @@ static inline double bench_now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* CPU time of the calling thread in seconds (not of library helper threads that may spin). */
+static inline double bench_cpu_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The 1-, 5- and 15-minute load averages from /proc/loadavg ("?" elsewhere). */
+static inline void bench_loadavg(char *buf, size_t n)
+{
+    snprintf(buf, n, "?");
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (!f) return;
+    double a, b, c;
+    if (fscanf(f, "%lf %lf %lf", &a, &b, &c) == 3) snprintf(buf, n, "%.2f %.2f %.2f", a, b, c);
+    fclose(f);
+}
+
 /* The CPU model from /proc/cpuinfo ("unknown CPU" elsewhere). */
 static inline void bench_cpu_model(char *buf, size_t n)
 {
