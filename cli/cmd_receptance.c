@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "wrsim/bands.h"
+#include "wrsim/system.h"
 #include "wrsim/track_transfer.h"
 
 const char wr_cli_receptance_summary[] = "track point receptance: continuous, discrete, MDOF (Figs 2-3)";
@@ -85,13 +86,11 @@ done:
     return rc;
 }
 
-/* The transfer receptance alpha(x0 + X <- x0) on the grid the point path uses: f given
- * (--freqs), the exact 1/3-octave centres in fmin..fmax (--thirds, at most *n bands), or n
- * points spaced lin or log (both ends included; the formulas of wr_track_sample_log). The
- * force stands at x0 = tm->x_m (continuous: 0; discrete/finite: --position). */
-static int sample_transfer(const wr_track_model *tm, double X_m, int thirds, int given, int lin,
-                           double fmin, double fmax, double *f, double complex *a, int *n,
-                           wr_error *err)
+/* The grid of the point path for the transfer and wheel receptances: f given (--freqs), the
+ * exact 1/3-octave centres in fmin..fmax (--thirds, at most *n bands), or n points spaced lin
+ * or log (both ends included; the formulas of wr_track_sample_log). */
+static int make_grid(int thirds, int given, int lin, double fmin, double fmax, double *f, int *n,
+                     wr_error *err)
 {
     if (thirds) {
         wr_band *b = malloc(sizeof *b * (size_t)*n);
@@ -99,16 +98,49 @@ static int sample_transfer(const wr_track_model *tm, double X_m, int thirds, int
         int rc = wr_bands_range(fmin, fmax, 3, b, *n, n, err);
         for (int i = 0; !rc && i < *n; i++) f[i] = b[i].centre_Hz;
         free(b);
-        if (rc) return rc;
-    } else if (!given) {
-        double r = log(fmax / fmin);
-        for (int i = 0; i < *n; i++)
-            f[i] = i == *n - 1 ? fmax
-                   : lin       ? fmin + (fmax - fmin) * (double)i / (double)(*n - 1)
-                               : fmin * exp(r * (double)i / (double)(*n - 1));
+        return rc;
     }
-    double x0 = tm->kind == WR_TRACK_CONTINUOUS ? 0.0 : tm->x_m;
-    return wr_track_transfer_sample(tm, x0, x0 + X_m, *n, f, a, err);
+    if (given) return WR_OK;
+    double r = log(fmax / fmin);
+    for (int i = 0; i < *n; i++)
+        f[i] = i == *n - 1 ? fmax
+               : lin       ? fmin + (fmax - fmin) * (double)i / (double)(*n - 1)
+                           : fmin * exp(r * (double)i / (double)(*n - 1));
+    return WR_OK;
+}
+
+/* --wheel: no track option may be given (options tk0..tk1-1 of s, --transfer), the wheel
+ * options only with --wheel; the wheel described is checked. */
+static int check_wheel(const wr_optset *s, int wheel, int tk0, int tk1, const wr_wheel_params *wp,
+                       const char *cmd)
+{
+    static const char *const wheel_opts[] = {"wheel-mass"};
+    if (!wheel) {
+        for (size_t i = 0; i < sizeof wheel_opts / sizeof *wheel_opts; i++)
+            if (wr_opt_given(s, wheel_opts[i])) {
+                wr_cli_error(cmd, "--%s describes the wheel of --wheel; give --wheel to print "
+                             "its receptance", wheel_opts[i]);
+                return WR_EXIT_USAGE;
+            }
+        return WR_EXIT_OK;
+    }
+    for (int i = tk0; i < tk1; i++)
+        if (s->given[i]) {
+            wr_cli_error(cmd, "--wheel prints the wheel's receptance alone: --%s (a track "
+                         "option) is not used", s->o[i].name);
+            return WR_EXIT_USAGE;
+        }
+    if (wr_opt_given(s, "transfer")) {
+        wr_cli_error(cmd, "--wheel prints the wheel's receptance: --transfer (a track transfer "
+                     "receptance) is not used");
+        return WR_EXIT_USAGE;
+    }
+    wr_error err = {0};
+    if (wr_wheel_params_check(wp, &err)) {
+        wr_cli_error(cmd, "wheel: %s", err.msg);
+        return WR_EXIT_USAGE;
+    }
+    return WR_EXIT_OK;
 }
 
 int wr_cli_receptance(int argc, char **argv)
@@ -128,23 +160,30 @@ int wr_cli_receptance(int argc, char **argv)
         "response X m from the force (same columns; continuous: closed form; discrete:\n"
         "method B across bays, force at --position; finite: method A). Reciprocal:\n"
         "alpha(x0 + X <- x0) = alpha(x0 <- x0 + X). The mdof and fitted (FILE.json) tracks are\n"
-        "point models and refuse it.",
+        "point models and refuse it.\n"
+        "--wheel: the wheel receptance alpha_W(omega) = x_W/F (m/N) of the wheel described by\n"
+        "--wheel-mass instead (rigid: -1/(M_w omega^2)); no track option is used.",
         "  wrsim receptance --track discrete --position midspan --peaks --out fig2_discrete.csv\n"
         "  wrsim receptance --track continuous --thirds\n"
         "  wrsim receptance --track discrete --rail UIC60 --pad-stiffness-per-support 1e8 --freqs 100,500,1kHz\n"
         "  wrsim receptance --track finite --n-supports 101 --grid lin --fmin 100 --fmax 2000 --points 20\n"
-        "  wrsim receptance --track discrete --position sleeper --transfer 2.5 --thirds"};
+        "  wrsim receptance --track discrete --position sleeper --transfer 2.5 --thirds\n"
+        "  wrsim receptance --wheel --wheel-mass 500 --freqs 100,1kHz"};
     wr_cli_track_opts t;
     wr_cli_track_defaults(&t);
     const char *track = "continuous", *out = NULL, *grid = NULL, *freqs = NULL;
     double fmin = NAN, fmax = NAN, transfer = NAN; /* NAN, INT_MIN, NULL: not given */
-    int points = INT_MIN, thirds = 0, peaks = 0;
+    int points = INT_MIN, thirds = 0, peaks = 0, wheel = 0;
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
     wr_dlist ta = {0}, tb = {0};
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &track, "MODEL", "continuous (default), discrete, finite, mdof, or FILE.json (saved fit)", NULL});
+    int tk0 = s.n - 1; /* --track and the track options, through --track-b */
     wr_cli_track_options(&t, &s, 0);
     wr_opt_add(&s, (wr_opt){"track-a", OPT_DLIST, Q_NUMBER, &ta, "a1,..,an", "mdof: denominator coefficients (default Table 2)", NULL});
     wr_opt_add(&s, (wr_opt){"track-b", OPT_DLIST, Q_NUMBER, &tb, "b1,..,bm+1", "mdof: numerator coefficients (default Table 2)", NULL});
+    int tk1 = s.n;
     wr_opt_add(&s, (wr_opt){"fmin", OPT_DOUBLE, Q_FREQ, &fmin, "HZ", "lowest frequency (default 10 Hz)", NULL});
     wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "highest frequency (default 10000 Hz)", NULL});
     wr_opt_add(&s, (wr_opt){"points", OPT_INT, Q_NUMBER, &points, "N", "points of the grid, fmin and fmax included (default 400)", NULL});
@@ -152,16 +191,19 @@ int wr_cli_receptance(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"thirds", OPT_FLAG, Q_NUMBER, &thirds, NULL, "exact 1/3-octave centres in fmin..fmax instead of a grid", NULL});
     wr_opt_add(&s, (wr_opt){"freqs", OPT_STRING, Q_NUMBER, &freqs, "F1,F2,..|FILE.csv", "these frequencies (increasing; a list with units, or a CSV, path ending .csv or containing '/', with a column f_Hz) instead of a grid", NULL});
     wr_opt_add(&s, (wr_opt){"transfer", OPT_DOUBLE, Q_LENGTH, &transfer, "X", "transfer receptance to a point X m from the force (continuous, discrete, finite)", NULL});
+    wr_opt_add(&s, (wr_opt){"wheel", OPT_FLAG, Q_NUMBER, &wheel, NULL, "print the wheel receptance alpha_W instead (no track)", NULL});
+    wr_opt_add(&s, (wr_opt){"wheel-mass", OPT_DOUBLE, Q_MASS, &wp.mass_kg, "KG", "--wheel: wheel (unsprung) mass M_w (default 600 kg, Table 1)", NULL});
     wr_opt_add(&s, (wr_opt){"peaks", OPT_FLAG, Q_NUMBER, &peaks, NULL, "list the peaks and minima of |alpha| on stderr", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if ((rc = check_wheel(&s, wheel, tk0, tk1, &wp, cmd.name))) return rc;
     wr_tf tf;
     wr_tf_table2(&tf);
     wr_error err = {0};
     const char *kind = track;
     size_t len = strlen(track);
-    if ((rc = wr_cli_track_refuse_unused(&t, track, cmd.name))) return rc;
+    if (!wheel && (rc = wr_cli_track_refuse_unused(&t, track, cmd.name))) return rc;
     if ((ta.n || tb.n) && strcmp(track, "mdof") != 0) {
         wr_cli_error(cmd.name, "--%s is a parameter of --track mdof; --track %s does not use it",
                      ta.n ? "track-a" : "track-b", track);
@@ -236,7 +278,8 @@ int wr_cli_receptance(int argc, char **argv)
     int n = thirds ? 200 : points;
     if (freqs && (rc = parse_freqs(freqs, &f, &n, cmd.name))) return rc;
     wr_track_model tm;
-    if ((rc = wr_cli_track_exact(&t, kind, &tf, &tm, NULL, cmd.name))) {
+    tm.finite = NULL;
+    if (!wheel && (rc = wr_cli_track_exact(&t, kind, &tf, &tm, NULL, cmd.name))) {
         free(f);
         return rc;
     }
@@ -247,8 +290,14 @@ int wr_cli_receptance(int argc, char **argv)
         rc = WR_EXIT_FAIL;
         goto done;
     }
-    if (!isnan(transfer)) {
-        rc = sample_transfer(&tm, transfer, thirds, freqs != NULL, lin, fmin, fmax, f, a, &n, &err);
+    if (wheel) {
+        if (!(rc = make_grid(thirds, freqs != NULL, lin, fmin, fmax, f, &n, &err)))
+            for (int i = 0; i < n; i++) a[i] = wr_wheel_receptance(&wp, 2 * M_PI * f[i]);
+    } else if (!isnan(transfer)) {
+        /* alpha(x0 + X <- x0), force at x0 = tm.x_m (continuous: 0; discrete/finite: --position) */
+        double x0 = tm.kind == WR_TRACK_CONTINUOUS ? 0.0 : tm.x_m;
+        if (!(rc = make_grid(thirds, freqs != NULL, lin, fmin, fmax, f, &n, &err)))
+            rc = wr_track_transfer_sample(&tm, x0, x0 + transfer, n, f, a, &err);
     } else if (thirds) {
         rc = wr_track_sample_bands(&tm, fmin, fmax, n, f, a, &n, &err);
     } else if (freqs) {

@@ -121,6 +121,9 @@ receptance peaks - stderr --track continuous --points 20 --out r.csv
 receptance out r.csv change
 receptance transfer 2.5 change
 receptance transfer 2.5 usage --track mdof --points 20
+receptance wheel - change --points 20
+receptance wheel-mass 500 change --wheel --points 20
+receptance wheel-mass 500 usage
 fit track discrete change --points 50 --den 6 --num 5
 fit method vf change
 fit num 2 change

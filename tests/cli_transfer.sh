@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# wrsim receptance --transfer X (issue 9): the transfer receptance between two points X m apart.
-# Limits and identities that the CLI must honour exactly or to a stated tolerance; the closed
-# form of the continuous Timoshenko track is checked by tests/test_transfer_cli.c.
+# wrsim receptance --transfer X (issue 9): the transfer receptance between two points X m apart,
+# and --wheel (the wheel receptance). Limits and identities that the CLI must honour exactly or
+# to a stated tolerance; the closed forms (continuous Timoshenko track, rigid and modal wheel)
+# are checked by tests/test_receptance_cli.c.
 set -u
 W="$1"; SRC="$2"
 . "$(dirname "$0")/clilib.sh"
@@ -89,4 +90,10 @@ expect_fail 1 "--transfer" "$W" receptance --track continuous --transfer
 rec --track continuous --freqs $F --transfer 250cm >"$T/b.csv" 2>"$T/err"
 rec --track continuous --freqs $F --transfer 2.5 >"$T/a.csv"
 cmp -s "$T/a.csv" "$T/b.csv" && ok || bad "--transfer 250cm != 2.5: $(cat "$T/err")"
+# --wheel takes no track option; the wheel options need --wheel
+expect_fail 1 "--track (a track option) is not used" "$W" receptance --wheel --track discrete
+expect_fail 1 "--pad-stiffness (a track option) is not used" "$W" receptance --wheel --pad-stiffness 1e8
+expect_fail 1 "--transfer (a track transfer receptance) is not used" "$W" receptance --wheel --transfer 1
+expect_fail 1 "give --wheel to print" "$W" receptance --wheel-mass 500
+expect_fail 1 "wheel mass M_w = -1 kg" "$W" receptance --wheel --wheel-mass -1
 finish

@@ -1,5 +1,10 @@
 /*
- * `wrsim receptance --transfer X` on the continuous Timoshenko track (TM 852 Table 1, two-layer
+ * `wrsim receptance` against closed forms derived here (issue 9).
+ *
+ * 1. `--wheel`: the wheel receptance alpha_W = -1/(M_w omega^2) of a rigid wheel, to the 9
+ *    digits printed.
+ *
+ * 2. `--transfer X` on the continuous Timoshenko track (TM 852 Table 1, two-layer
  * foundation) against a closed form derived here independently of src/track/rail.c.
  *
  * Second method: the Timoshenko rail on a foundation of stiffness s(omega) per metre,
@@ -62,11 +67,11 @@ static double complex closed_form(const wr_track_continuous *tc, double x_m, dou
     return A1 * cexp(-J * k[0] * ax) + A2 * cexp(-J * k[1] * ax);
 }
 
-/* Runs the CLI; reads the rows f_Hz,re,im,... into f[], a[] (at most max). */
+/* Runs `wrsim receptance ARGS`; reads the rows f_Hz,re,im,... into f[], a[] (at most max). */
 static int run_cli(const char *args, double *f, double complex *a, int max)
 {
     char cmd[1024];
-    snprintf(cmd, sizeof cmd, "%s receptance --track continuous %s", WRSIM_CLI, args);
+    snprintf(cmd, sizeof cmd, "%s receptance %s", WRSIM_CLI, args);
     FILE *p = popen(cmd, "r");
     assert_non_null(p);
     char line[512];
@@ -92,7 +97,7 @@ static void transfer_matches_independent_closed_form(void **state)
     double worst = 0;
     for (size_t i = 0; i < sizeof X / sizeof X[0]; i++) {
         char args[256];
-        snprintf(args, sizeof args, "--freqs %s --transfer %g", freqs, X[i]);
+        snprintf(args, sizeof args, "--track continuous --freqs %s --transfer %g", freqs, X[i]);
         double f[16];
         double complex a[16];
         int n = run_cli(args, f, a, 16);
@@ -120,7 +125,7 @@ static void transfer_follows_track_options(void **state)
     tc.foundation.m_sleeper_kg_m = 200;
     double f[8];
     double complex a[8];
-    int n = run_cli("--freqs 200,1500 --transfer 1.8 --pad-stiffness 7e8 --sleeper-mass 200", f,
+    int n = run_cli("--track continuous --freqs 200,1500 --transfer 1.8 --pad-stiffness 7e8 --sleeper-mass 200", f,
                     a, 8);
     assert_int_equal(n, 2);
     for (int j = 0; j < n; j++) {
@@ -129,9 +134,35 @@ static void transfer_follows_track_options(void **state)
     }
 }
 
+/* A rigid wheel: alpha_W = -1/(M_w omega^2), real and negative (mass-like), for the default
+ * 600 kg and a given mass, on a list and on the log grid. */
+static void rigid_wheel_is_a_mass(void **state)
+{
+    (void)state;
+    const struct {
+        const char *args;
+        double M;
+        int n;
+    } cases[] = {{"--wheel --freqs 10,100,1kHz,5000", 600.0, 4},
+                 {"--wheel --wheel-mass 437.5 --points 7 --fmin 20 --fmax 20000", 437.5, 7}};
+    for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
+        double f[16];
+        double complex a[16];
+        int n = run_cli(cases[c].args, f, a, 16);
+        assert_int_equal(n, cases[c].n);
+        for (int j = 0; j < n; j++) {
+            double w = 2 * M_PI * f[j], ref = -1.0 / (cases[c].M * w * w);
+            if (fabs(creal(a[j]) - ref) > 1e-8 * fabs(ref) || cimag(a[j]) != 0.0)
+                fail_msg("%s: f = %g Hz: %.8e%+.8ei, expected %.8e", cases[c].args, f[j],
+                         creal(a[j]), cimag(a[j]), ref);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(rigid_wheel_is_a_mass),
         cmocka_unit_test(transfer_matches_independent_closed_form),
         cmocka_unit_test(transfer_follows_track_options),
     };
