@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "wrsim/bands.h"
+#include "wrsim/model.h"
 #include "wrsim/system.h"
 #include "wrsim/track_transfer.h"
 
@@ -109,12 +110,17 @@ static int make_grid(int thirds, int given, int lin, double fmin, double fmax, d
     return WR_OK;
 }
 
+/* The options of wr_cli_mb_options that describe the vehicle, not the wheel: not taken. */
+static const char *const mb_unused[] = {"wheels", "axle-spacing", "wheel-positions", "loads"};
+
 /* --wheel: no track option may be given (options tk0..tk1-1 of s, --transfer), the wheel
- * options only with --wheel; the wheel described is checked. */
-static int check_wheel(const wr_optset *s, int wheel, int tk0, int tk1, const wr_wheel_params *wp,
-                       const char *cmd)
+ * options only with --wheel; the wheel described (mass wp->mass_kg, modes, suspension and
+ * bogie from mb) is checked and completed in wp. */
+static int check_wheel(const wr_optset *s, int wheel, int tk0, int tk1, wr_cli_mb *mb,
+                       wr_wheel_params *wp, const char *cmd)
 {
-    static const char *const wheel_opts[] = {"wheel-mass"};
+    static const char *const wheel_opts[] = {"wheel-mass", "wheel-modes", "suspension-stiffness",
+                                             "suspension-damping", "bogie-mass"};
     if (!wheel) {
         for (size_t i = 0; i < sizeof wheel_opts / sizeof *wheel_opts; i++)
             if (wr_opt_given(s, wheel_opts[i])) {
@@ -135,7 +141,16 @@ static int check_wheel(const wr_optset *s, int wheel, int tk0, int tk1, const wr
                      "receptance) is not used");
         return WR_EXIT_USAGE;
     }
+    int rc = wr_cli_mb_check(mb, s, NAN, cmd);
+    if (rc) return rc;
     wr_error err = {0};
+    wp->k_susp_N_m = mb->k_s;
+    wp->c_susp_N_s_m = mb->c_s;
+    wp->bogie_mass_kg = mb->M_b;
+    if (mb->wheel_modes && (rc = wr_wheel_modes_load_csv(mb->wheel_modes, wp, &err))) {
+        wr_cli_error(cmd, "--wheel-modes %s: %s", mb->wheel_modes, err.msg);
+        return wr_cli_exit_code(rc);
+    }
     if (wr_wheel_params_check(wp, &err)) {
         wr_cli_error(cmd, "wheel: %s", err.msg);
         return WR_EXIT_USAGE;
@@ -161,14 +176,18 @@ int wr_cli_receptance(int argc, char **argv)
         "method B across bays, force at --position; finite: method A). Reciprocal:\n"
         "alpha(x0 + X <- x0) = alpha(x0 <- x0 + X). The mdof and fitted (FILE.json) tracks are\n"
         "point models and refuse it.\n"
-        "--wheel: the wheel receptance alpha_W(omega) = x_W/F (m/N) of the wheel described by\n"
-        "--wheel-mass instead (rigid: -1/(M_w omega^2)); no track option is used.",
+        "--wheel: the wheel receptance alpha_W(omega) = x_W/F (m/N) at the contact instead, of\n"
+        "the wheel described by --wheel-mass, --wheel-modes, --suspension-stiffness,\n"
+        "--suspension-damping and --bogie-mass (the wheel of harmonic, sweep, random, ...):\n"
+        "alpha_W = 1/D + sum_n 1/(m_n (w_n^2 - w^2 + 2 i zeta_n w_n w)), D = -M_w w^2 (rigid)\n"
+        "or -M_w w^2 + Z_s (-M_b w^2)/(Z_s - M_b w^2), Z_s = k_s + i w c_s (docs/multibody.md).\n"
+        "No track option is used with it.",
         "  wrsim receptance --track discrete --position midspan --peaks --out fig2_discrete.csv\n"
         "  wrsim receptance --track continuous --thirds\n"
         "  wrsim receptance --track discrete --rail UIC60 --pad-stiffness-per-support 1e8 --freqs 100,500,1kHz\n"
         "  wrsim receptance --track finite --n-supports 101 --grid lin --fmin 100 --fmax 2000 --points 20\n"
         "  wrsim receptance --track discrete --position sleeper --transfer 2.5 --thirds\n"
-        "  wrsim receptance --wheel --wheel-mass 500 --freqs 100,1kHz"};
+        "  wrsim receptance --wheel --wheel-modes modes.csv --suspension-stiffness 1.2MN/m --bogie-mass 1200 --thirds"};
     wr_cli_track_opts t;
     wr_cli_track_defaults(&t);
     const char *track = "continuous", *out = NULL, *grid = NULL, *freqs = NULL;
@@ -193,11 +212,14 @@ int wr_cli_receptance(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"transfer", OPT_DOUBLE, Q_LENGTH, &transfer, "X", "transfer receptance to a point X m from the force (continuous, discrete, finite)", NULL});
     wr_opt_add(&s, (wr_opt){"wheel", OPT_FLAG, Q_NUMBER, &wheel, NULL, "print the wheel receptance alpha_W instead (no track)", NULL});
     wr_opt_add(&s, (wr_opt){"wheel-mass", OPT_DOUBLE, Q_MASS, &wp.mass_kg, "KG", "--wheel: wheel (unsprung) mass M_w (default 600 kg, Table 1)", NULL});
+    wr_cli_mb mb; /* the wheel options of the simulating commands: modes, suspension, bogie */
+    wr_cli_mb_options(&mb, &s, 0);
+    for (size_t i = 0; i < sizeof mb_unused / sizeof *mb_unused; i++) wr_opt_remove(&s, mb_unused[i]);
     wr_opt_add(&s, (wr_opt){"peaks", OPT_FLAG, Q_NUMBER, &peaks, NULL, "list the peaks and minima of |alpha| on stderr", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if ((rc = check_wheel(&s, wheel, tk0, tk1, &wp, cmd.name))) return rc;
+    if ((rc = check_wheel(&s, wheel, tk0, tk1, &mb, &wp, cmd.name))) return rc;
     wr_tf tf;
     wr_tf_table2(&tf);
     wr_error err = {0};

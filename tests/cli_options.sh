@@ -52,6 +52,7 @@ ballast-stiffness-per-support ballast-damping-per-support n-supports"
 "$W" roughness --spectrum corrugated $F --duration 0.5 --out "$T/rs.csv" 2>/dev/null
 "$W" fit --track continuous --save "$T/fit.json" >/dev/null
 printf 'freq\n180\n' >"$T/cases.csv"
+printf 'f_Hz,modal_mass_kg,damping_ratio\n1000,100,0.01\n' >"$T/wheel_modes.csv"
 
 TABLE=$(cat <<'EOF'
 params load 50kN change
@@ -124,6 +125,12 @@ receptance transfer 2.5 usage --track mdof --points 20
 receptance wheel - change --points 20
 receptance wheel-mass 500 change --wheel --points 20
 receptance wheel-mass 500 usage
+receptance wheel-modes @T@/wheel_modes.csv change --wheel --points 20
+receptance wheel-modes @T@/wheel_modes.csv usage
+receptance suspension-stiffness 1.2e6 change --wheel --points 20 --bogie-mass 1200
+receptance suspension-damping 1e4 change --wheel --points 20 --suspension-stiffness 1.2e6 --bogie-mass 1200
+receptance bogie-mass 1200 change --wheel --points 20 --suspension-stiffness 1.2e6
+receptance bogie-mass 1200 usage --wheel --points 20
 fit track discrete change --points 50 --den 6 --num 5
 fit method vf change
 fit num 2 change

@@ -2,7 +2,10 @@
  * `wrsim receptance` against closed forms derived here (issue 9).
  *
  * 1. `--wheel`: the wheel receptance alpha_W = -1/(M_w omega^2) of a rigid wheel, to the 9
- *    digits printed.
+ *    digits printed; with radial modes (--wheel-modes) each adds 1/(m_n (w_n^2 - w^2 +
+ *    2 i zeta_n w_n w)); with a primary suspension (k_s, c_s) and a bogie M_b the rigid part is
+ *    1/D, D = -M_w w^2 + Z_s (-M_b w^2)/(Z_s - M_b w^2), Z_s = k_s + i w c_s (issue 9, sec. 4).
+ *    Tolerance 1e-7 relative to |alpha_W| (9 printed digits, cancellation near a mode).
  *
  * 2. `--transfer X` on the continuous Timoshenko track (TM 852 Table 1, two-layer
  * foundation) against a closed form derived here independently of src/track/rail.c.
@@ -32,6 +35,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -159,10 +163,65 @@ static void rigid_wheel_is_a_mass(void **state)
     }
 }
 
+/* Two radial modes (one near 1 kHz) and a suspension with a bogie, against the closed form. */
+static void modal_wheel_on_a_suspension_matches_closed_form(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/wrsim_modes_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *fp = fdopen(fd, "w");
+    assert_non_null(fp);
+    fprintf(fp, "f_Hz,modal_mass_kg,damping_ratio\n1000,100,0.01\n2500,60,0.002\n");
+    fclose(fp);
+    const double fm[2] = {1000, 2500}, mm[2] = {100, 60}, zm[2] = {0.01, 0.002};
+    const struct {
+        const char *extra;
+        int modes;
+        double k, c, Mb;
+    } cases[] = {{"", 1, 0, 0, 0},
+                 {"--suspension-stiffness 1.2e6 --suspension-damping 1e4 --bogie-mass 1200", 1,
+                  1.2e6, 1e4, 1200},
+                 {"--wheel-mass 450 --suspension-stiffness 2e6 --bogie-mass 800", 0, 2e6, 0, 800}};
+    double worst = 0;
+    for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
+        char args[512];
+        snprintf(args, sizeof args, "--wheel %s%s --freqs 5,20,400,990,1000,1010,2500,8000 %s",
+                 cases[c].modes ? "--wheel-modes " : "", cases[c].modes ? path : "",
+                 cases[c].extra);
+        double M = strstr(cases[c].extra, "--wheel-mass 450") ? 450.0 : 600.0;
+        double f[16];
+        double complex a[16];
+        int n = run_cli(args, f, a, 16);
+        assert_int_equal(n, 8);
+        for (int j = 0; j < n; j++) {
+            double w = 2 * M_PI * f[j];
+            double complex D = -M * w * w;
+            if (cases[c].Mb > 0) {
+                double complex Zs = cases[c].k + J * w * cases[c].c, Zb = -cases[c].Mb * w * w;
+                D += Zs * Zb / (Zs + Zb);
+            }
+            double complex ref = 1.0 / D;
+            for (int k = 0; cases[c].modes && k < 2; k++) {
+                double wn = 2 * M_PI * fm[k];
+                ref += 1.0 / (mm[k] * (wn * wn - w * w + 2 * J * zm[k] * wn * w));
+            }
+            double rel = cabs(a[j] - ref) / cabs(ref);
+            worst = fmax(worst, rel);
+            if (rel > 1e-7)
+                fail_msg("%s: f = %g Hz: %.8e%+.8ei, closed form %.8e%+.8ei (rel %.2e)", args,
+                         f[j], creal(a[j]), cimag(a[j]), creal(ref), cimag(ref), rel);
+        }
+    }
+    unlink(path);
+    print_message("wheel receptance, CLI vs closed form: worst rel %.2e\n", worst);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(rigid_wheel_is_a_mass),
+        cmocka_unit_test(modal_wheel_on_a_suspension_matches_closed_form),
         cmocka_unit_test(transfer_matches_independent_closed_form),
         cmocka_unit_test(transfer_follows_track_options),
     };
