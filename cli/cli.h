@@ -254,6 +254,8 @@ typedef struct wr_cli_mb {
     wr_dlist positions, loads;
     const char *rail_spectrum, *wheel_spectrum;
     int excite, moving;
+    const char *split;        /* --moving-split */
+    int split_id;             /* wr_moving_split */
     const char *wheel_modes;
     double k_s, c_s, M_b;
     double pos[WR_MODEL_MAX_WHEELS]; /* resolved positions (m) */
@@ -275,6 +277,10 @@ void wr_cli_mb_free(wr_cli_mb *o);
 void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind);
 /* {"index", "position_m", "load_N" of wheel j (the caller adds members and the brace). */
 void wr_cli_mb_json_wheel_head(FILE *f, const wr_cli_mb *o, int j);
+/* Moving runs: ",<sep>sleeper_passing_Hz: .., sleeper_passing_harmonics: [..]" of wheel j
+ * (nothing if not moving; null and [] on a track without sleepers), and the same as a line. */
+void wr_cli_mb_json_sleeper(FILE *f, const wr_cli_mb *o, int j, const char *sep);
+void wr_cli_mb_print_sleeper(FILE *f, const wr_cli_mb *o, int j);
 /* History CSV of N wheels: t_s, then roughness/wheel/rail/deflection/force of each wheel. */
 void wr_cli_mb_history_header(FILE *f, int N);
 void wr_cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s);

@@ -87,6 +87,7 @@ static void json_wheels(FILE *f, const mb_case *mc, double freq, const char *ind
                     Kt, "", " ");
         fprintf(f, ", \"period_multiple\": %d, \"harmonics\": ", r->period_multiple);
         json_harmonics(f, r, freq);
+        wr_cli_mb_json_sleeper(f, mc->mb, j, " ");
         fprintf(f, "}");
     }
     fprintf(f, "\n%s  ]", ind);
@@ -113,7 +114,12 @@ static void json_case(FILE *f, const wr_cli_model *m, const wr_harmonic_result *
                "%s  \"harmonics\": ", ind, r->steps_per_period, ind, r->converged ? "true" : "false",
             ind, r->period_multiple, ind);
     json_harmonics(f, r, freq);
-    if (mc && mc->mb) json_wheels(f, mc, freq, ind);
+    if (mc && mc->mb) {
+        char sep[24];
+        snprintf(sep, sizeof sep, "\n%s  ", ind);
+        wr_cli_mb_json_sleeper(f, mc->mb, 0, sep);
+        json_wheels(f, mc, freq, ind);
+    }
     fprintf(f, "\n%s}", ind);
 }
 
@@ -150,17 +156,17 @@ int wr_cli_harmonic(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the time history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N; load_N first for several loads)", NULL});
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout (an array for several loads)", NULL});
     double speed = NAN;
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1)", NULL});
+    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1); the speed of a --moving contact", NULL});
     wr_cli_mb mb;
-    wr_cli_mb_options(&mb, &s, WR_CLI_MB_EXCITE);
+    wr_cli_mb_options(&mb, &s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     const int use_mb = wr_cli_mb_active(&s);
     if (use_mb && (rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
     if (use_mb && mb.loads.n) loads.v[0] = mb.loads.v[0]; /* wheel 1's, at the top level */
     if (!use_mb && !isnan(speed)) {
-        wr_cli_error(cmd.name, "--speed applies to several wheels (--wheels N): one wheel "
-                               "stands on a fixed point of the track");
+        wr_cli_error(cmd.name, "--speed applies to several wheels (--wheels N) or a --moving "
+                               "contact: one wheel stands on a fixed point of the track");
         return WR_EXIT_USAGE;
     }
     if (!isnan(speed) && !(speed > 0 && isfinite(speed))) {
@@ -187,10 +193,12 @@ int wr_cli_harmonic(int argc, char **argv)
     if ((rc = wr_cli_model_build_loads(&m, &loads, "load", cmd.name))) return rc;
     hp.freq_Hz = freq;
     hp.amplitude_m = isnan(amp) ? wr_fig4_amplitude_m(freq, scale) : amp;
-    if (!(scale > 0) || !isfinite(scale) || !(hp.amplitude_m > 0) || !isfinite(hp.amplitude_m)) {
-        wr_cli_error(cmd.name, "roughness amplitude %g m (%s %g): must be positive and finite",
+    const int zero_ok = use_mb && mb.moving; /* the force still varies at V/d */
+    if (!(scale > 0) || !isfinite(scale) || !isfinite(hp.amplitude_m) ||
+        !(hp.amplitude_m > 0 || (zero_ok && hp.amplitude_m == 0.0))) {
+        wr_cli_error(cmd.name, "roughness amplitude %g m (%s %g): must be %s and finite",
                      hp.amplitude_m, isnan(amp) ? "--amp-scale" : "--amplitude",
-                     isnan(amp) ? scale : amp);
+                     isnan(amp) ? scale : amp, zero_ok ? "non-negative" : "positive");
         wr_cli_model_free(&m);
         return WR_EXIT_USAGE;
     }
@@ -270,7 +278,7 @@ int wr_cli_harmonic(int argc, char **argv)
         u_eq1[l] = cabs(q.U_over_R);
         if (use_mb) { /* eq. (1) of the coupled system, wheel 1 */
             f_eq1[l] = wfeq[(size_t)l * NW];
-            u_eq1[l] = f_eq1[l] / (m.K_t * hp.amplitude_m);
+            u_eq1[l] = hp.amplitude_m > 0 ? f_eq1[l] / (m.K_t * hp.amplitude_m) : (double)NAN;
         }
         u0[l] = m.u0;
         Kt[l] = m.K_t;
@@ -314,6 +322,12 @@ int wr_cli_harmonic(int argc, char **argv)
             printf("  harmonics (N)         ");
             for (int k = 0; k < WR_HARMONIC_NHARM; k++) printf(" %df: %.4g", k + 1, r->harmonic_N[k]);
             printf("\n");
+            if (use_mb && mb.moving) {
+                printf("  moving at %g m/s from %g m (no periodic steady state: %.4g s skipped, "
+                       "%d periods analysed)\n", speed, mb.exact.x_m, r->t_steady_s,
+                       r->period_multiple);
+                wr_cli_mb_print_sleeper(stdout, &mb, 0);
+            }
             for (int j = 0; use_mb && j < NW; j++) {
                 const wr_harmonic_result *w = &wres[(size_t)l * NW + j];
                 printf("  wheel %d at %g m, %g N: max dynamic force %.6g N (eq. 1: %.6g N), min "

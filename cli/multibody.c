@@ -12,7 +12,7 @@
 
 static const char *const mb_names[] = {
     "wheels", "axle-spacing", "wheel-positions", "loads", "rail-spectrum", "wheel-spectrum",
-    "excite", "moving", "wheel-modes", "suspension-stiffness", "suspension-damping",
+    "excite", "moving", "moving-split", "wheel-modes", "suspension-stiffness", "suspension-damping",
     "bogie-mass"};
 
 void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
@@ -48,8 +48,16 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
     if (what & WR_CLI_MB_MOVING)
         wr_opt_add(s, (wr_opt){"moving", OPT_FLAG, Q_NUMBER, &o->moving, NULL,
                                "the contact travels along the rail at --speed from --position "
-                               "(exact continuous or discrete track, one wheel); reports "
-                               "sleeper_passing_Hz and its harmonics", NULL});
+                               "(exact continuous or discrete track, one wheel: several "
+                               "moving wheels are not supported); reports sleeper_passing_Hz "
+                               "and its harmonics (none on the continuous track, which has no "
+                               "sleepers)", NULL});
+    if (what & WR_CLI_MB_MOVING)
+        wr_opt_add(s, (wr_opt){"moving-split", OPT_STRING, Q_NUMBER, &o->split, "B|C|SQRT",
+                               "--moving: the split of each residue between the input map (B, "
+                               "default) and the output map (C) of the time-varying track, or "
+                               "SQRT (modal); frozen they agree, moving they bracket the exact "
+                               "answer (docs/multibody.md gives the difference)", NULL});
     wr_opt_add(s, (wr_opt){"wheel-modes", OPT_STRING, Q_NUMBER, &o->wheel_modes, "FILE.csv",
                            "radial wheel modes at the contact: f_Hz,modal_mass_kg,damping_ratio "
                            "(two states each)", NULL});
@@ -139,9 +147,25 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
         return WR_EXIT_USAGE;
     }
     if (o->moving && N > 1) {
-        wr_cli_error(cmd, "--moving with --wheels %d: the moving track model carries one wheel",
-                     N);
+        wr_cli_error(cmd, "--moving with --wheels %d: not supported (the moving track model "
+                     "carries one wheel)", N);
         return WR_EXIT_USAGE;
+    }
+    o->split_id = WR_MOVING_SPLIT_B;
+    if (o->split) {
+        static const char *const sn[] = {"C", "B", "SQRT"};
+        int k = -1;
+        for (int i = 0; i < 3; i++)
+            if (!strcmp(o->split, sn[i])) k = i;
+        if (!o->moving) {
+            wr_cli_error(cmd, "--moving-split applies to a moving contact: give --moving");
+            return WR_EXIT_USAGE;
+        }
+        if (k < 0) {
+            wr_cli_error(cmd, "--moving-split %s: must be B, C or SQRT", o->split);
+            return WR_EXIT_USAGE;
+        }
+        o->split_id = k;
     }
     if (o->rail_spectrum && N > 1 && isnan(speed)) {
         wr_cli_error(cmd, "--rail-spectrum with --wheels %d: the profile reaches wheel j after "
@@ -211,6 +235,7 @@ int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
     sp.law = m->law_nl;
     sp.ss = m->ss;
     sp.moving = o->moving;
+    sp.moving_split = o->split_id;
     sp.speed_m_s = speed;
     if ((o->wheels > 1 || o->moving) && !o->has_exact && (rc = mb_exact(o, m, cmd))) return rc;
     if (o->has_exact) sp.exact = &o->exact;
@@ -271,6 +296,14 @@ void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind)
     fprintf(f, ", \"bogie_mass_kg\": ");
     wr_json_num(f, sp->wheel.bogie_mass_kg);
     fprintf(f, "}");
+    if (sp->moving) {
+        static const char *const sn[] = {"C", "B", "SQRT"};
+        fprintf(f, ",\n%s\"speed_m_s\": ", ind);
+        wr_json_num(f, sp->speed_m_s);
+        fprintf(f, ",\n%s\"start_position_m\": ", ind);
+        wr_json_num(f, sp->exact->x_m);
+        fprintf(f, ",\n%s\"moving_split\": \"%s\"", ind, sn[sp->moving_split]);
+    }
     if (rep.fitted) {
         fprintf(f, ",\n%s\"track_fit\": {\"kind\": \"%s\", \"n_poles\": %d, \"n_states\": %d, "
                 "\"rms_dB\": ", ind, sp->moving ? "moving-bay" : "mimo-common-poles",
@@ -322,4 +355,40 @@ void wr_cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s)
     for (int j = 0; j < N; j++)
         fprintf(f, ",%.10e,%.10e,%.10e,%.10e,%.10e", s[j].roughness_m, s[j].wheel_m, s[j].rail_m,
                 s[j].deflection_m, s[j].force_N);
+}
+
+void wr_cli_mb_json_sleeper(FILE *f, const wr_cli_mb *o, int j, const char *sep)
+{
+    if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
+    wr_model_sleeper_passing sp;
+    wr_model_sleeper_passing_get(o->model, j, &sp);
+    fprintf(f, ",%s\"sleeper_passing_Hz\": ", sep);
+    wr_json_num(f, sp.valid ? sp.sleeper_passing_Hz : (double)NAN);
+    fprintf(f, ",%s\"sleeper_passing_harmonics\": [", sep);
+    for (int h = 0; sp.valid && h < sp.n_harm; h++) {
+        fprintf(f, "%s{\"f_Hz\": ", h ? ", " : "");
+        wr_json_num(f, sp.harm[h].f_Hz);
+        fprintf(f, ", \"amplitude_N\": ");
+        wr_json_num(f, sp.harm[h].amplitude_N);
+        fprintf(f, "}");
+    }
+    fprintf(f, "]");
+}
+
+void wr_cli_mb_print_sleeper(FILE *f, const wr_cli_mb *o, int j)
+{
+    if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
+    wr_model_sleeper_passing sp;
+    wr_model_sleeper_passing_get(o->model, j, &sp);
+    if (!sp.valid) {
+        fprintf(f, "  sleeper passing        none (%s)\n",
+                wr_model_get_spec(o->model)->exact->kind == WR_TRACK_DISCRETE
+                    ? "no whole passing period analysed" : "the track has no sleepers");
+        return;
+    }
+    fprintf(f, "  sleeper passing        %.4g Hz:", sp.sleeper_passing_Hz);
+    for (int h = 0; h < sp.n_harm; h++)
+        fprintf(f, " %.4g Hz %.4g N%s", sp.harm[h].f_Hz, sp.harm[h].amplitude_N,
+                h + 1 < sp.n_harm ? "," : "");
+    fprintf(f, "\n");
 }

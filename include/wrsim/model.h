@@ -36,6 +36,7 @@
 #include "wrsim/defect.h"
 #include "wrsim/fit_mimo.h"
 #include "wrsim/harmonic.h"
+#include "wrsim/moving.h"
 #include "wrsim/random.h"
 #include "wrsim/system.h"
 #include "wrsim/track.h"
@@ -62,10 +63,16 @@ typedef struct wr_model_spec {
     int pass_points;                        /* frequencies checked (default 400) */
     int moving;                             /* 1: the contact travels at speed_m_s */
     double speed_m_s;                       /* train speed (delays; moving); NAN if none */
+    /* moving runs (docs/multibody.md "Moving wheel"): */
+    int moving_split;                       /* wr_moving_split of the residues (default B) */
+    double moving_t_skip_s;                 /* start-up transient skipped (default 0.1 s) */
+    double moving_t_analyse_s;              /* harmonic run: time analysed after the skip
+                                               (0, default: max(0.25 s, 4 d/V)) */
+    int sleeper_harmonics;                  /* harmonics of V/d reported (1..8, default 3) */
 } wr_model_spec;
 
 /* One rigid 600 kg wheel at 25 kN at x = 0, no track (set ss or exact), Hertz C_H of Table 1,
- * fit and passivity defaults as above, not moving, no speed. */
+ * fit and passivity defaults as above, not moving, no speed; moving defaults as above. */
 WR_API void wr_model_spec_default(wr_model_spec *s);
 
 typedef struct wr_model wr_model;
@@ -97,11 +104,30 @@ WR_API int wr_model_eq1(wr_model *m, double f_Hz, const wr_complex *R, wr_comple
 /* The wheel receptance alpha_W(omega) of wheel j (m/N). */
 WR_API wr_complex wr_model_wheel_receptance(const wr_model *m, int j, double f_Hz);
 
+/* The sleeper-passing force of the last run on a moving model (harmonic, random or flat), at
+ * wheel j: sleeper_passing_Hz = V/d and the amplitudes of h V/d, h = 1..n_harm, by
+ * wr_sleeper_passing over the analysed force history (harmonic: the window after
+ * moving_t_skip_s; random: the analysed periods; flat: the whole passage after
+ * moving_t_skip_s). valid = 0 before a moving run, on a track without supports (continuous:
+ * no sleepers) or when the history holds no whole passing period. */
+#define WR_MODEL_SP_MAX_HARM 8
+typedef struct wr_model_sleeper_passing {
+    int valid;
+    double sleeper_passing_Hz;
+    int n_harm;
+    wr_harmonic_amplitude harm[WR_MODEL_SP_MAX_HARM];
+    double window_s; /* length of the force history fitted */
+} wr_model_sleeper_passing;
+WR_API void wr_model_sleeper_passing_get(const wr_model *m, int j, wr_model_sleeper_passing *sp);
+
 /* Observer of a run: time and one sample per wheel (wheel 1 first). Non-zero stops. */
 typedef int (*wr_model_observer)(void *ctx, int n_wheels, const wr_sim_sample *s);
 
 /* Harmonic roughness run to periodic steady state (the criterion of wr_harmonic_run, every
- * wheel steady; p->sim.dt_s is the largest step, p->sim's mass and load are ignored: the
+ * wheel steady. A moving model has no periodic steady state (the track varies at V/d): it runs
+ * ceil(moving_t_skip_s / T) periods, then Q = ceil(t_analyse / T) periods that are analysed
+ * (period_multiple = Q, converged = 1, residual NaN; amplitude_m = 0 is allowed), obs receives
+ * the analysed window, and the sleeper-passing force is fitted over it; p->sim.dt_s is the largest step, p->sim's mass and load are ignored: the
  * model's). excite = 0: rail roughness at every wheel, delayed by tau_j (needs a speed for
  * N > 1); excite = j (1..N): under wheel j only. res[j] and f_eq1_N[j] (|F_j| of eq. 1; may
  * be NULL) per wheel. obs receives the last history_periods periods. */

@@ -9,8 +9,10 @@
  * WR_ECONVERGE: the order is refused) and realised as one real state space (N inputs, N
  * outputs; wr_mimo_fit_realise -> wr_subsys_track_lss).
  * Moving (N = 1): wr_moving_track_create over one bay (period d for the discrete track, 1 m for
- * the continuous one, where every position is alike), split B (docs/multibody.md: closest to
- * the moving Green's function on the Table 1 track), x(t) = x_1 + V t.
+ * the continuous one, where every position is alike), split spec->moving_split (default B,
+ * docs/multibody.md: closest to the moving Green's function on the Table 1 track),
+ * x(t) = x_1 + V t. Sleeper passing: wr_sleeper_passing of each wheel's force history
+ * (wr_model_sp_update), V/d with d the support spacing (none on the continuous track).
  * Eq. (1): wr_system_eq1 of a system with the tangent contact laws and no roughness.
  */
 #include "wrsim/model.h"
@@ -44,6 +46,10 @@ void wr_model_spec_default(wr_model_spec *s)
     s->pass_fmax_Hz = 20000.0;
     s->pass_points = 400;
     s->speed_m_s = NAN;
+    s->moving_split = WR_MOVING_SPLIT_B;
+    s->moving_t_skip_s = 0.1;
+    s->moving_t_analyse_s = 0.0;
+    s->sleeper_harmonics = 3;
 }
 
 static int check_spec(const wr_model_spec *s, wr_error *err)
@@ -70,6 +76,17 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
             return wr_error_set(err, WR_EINVAL,
                                 "a moving contact with %d wheels: the moving track model carries "
                                 "one wheel", s->n_wheels);
+        if (s->moving_split < WR_MOVING_SPLIT_C || s->moving_split > WR_MOVING_SPLIT_SQRT)
+            return wr_error_set(err, WR_EINVAL, "moving split = %d: must be 0 (C), 1 (B) or 2 "
+                                "(SQRT)", s->moving_split);
+        if (!(s->moving_t_skip_s >= 0 && isfinite(s->moving_t_skip_s)) ||
+            !(s->moving_t_analyse_s >= 0 && isfinite(s->moving_t_analyse_s)))
+            return wr_error_set(err, WR_EINVAL, "moving run: skipped time %g s and analysed time "
+                                "%g s must be non-negative", s->moving_t_skip_s,
+                                s->moving_t_analyse_s);
+        if (s->sleeper_harmonics < 1 || s->sleeper_harmonics > WR_MODEL_SP_MAX_HARM)
+            return wr_error_set(err, WR_EINVAL, "sleeper-passing harmonics = %d: must be 1..%d",
+                                s->sleeper_harmonics, WR_MODEL_SP_MAX_HARM);
         if (!s->exact || (s->exact->kind != WR_TRACK_DISCRETE &&
                           s->exact->kind != WR_TRACK_CONTINUOUS))
             return wr_error_set(err, WR_EINVAL, "a moving contact needs the exact continuous or "
@@ -169,7 +186,7 @@ static int make_moving(wr_model *m, wr_error *err)
     m->rep.rms_dB = rms;
     m->rep.max_dB = mx;
     m->rep.passivity.passive = -1; /* not checked for the time-varying model */
-    return wr_subsys_track_moving(m->mt, WR_MOVING_SPLIT_B, s->exact->x_m, s->speed_m_s,
+    return wr_subsys_track_moving(m->mt, (wr_moving_split)s->moving_split, s->exact->x_m, s->speed_m_s,
                                   &m->track, err);
 }
 
@@ -290,4 +307,38 @@ int wr_model_samples(const wr_driver *drv, const wr_roughness_input *const *roug
         s[j].force_N = f[j];
     }
     return 0;
+}
+
+/* ---- sleeper passing of a moving run ------------------------------------------------------ */
+
+void wr_model_sp_reset(wr_model *m)
+{
+    memset(m->sp, 0, sizeof m->sp);
+}
+
+int wr_model_sp_update(wr_model *m, int j, const double *f_N, size_t n, size_t stride, double dt_s,
+                       double t_skip_s, wr_error *err)
+{
+    const wr_model_spec *s = &m->spec;
+    wr_model_sleeper_passing *sp = &m->sp[j];
+    memset(sp, 0, sizeof *sp);
+    if (!s->moving || s->exact->kind != WR_TRACK_DISCRETE) return WR_OK;
+    const double d = s->exact->discrete.d_m, V = s->speed_m_s;
+    if (((double)n * dt_s - t_skip_s) * V / d < 1.0) return WR_OK; /* no whole period: invalid */
+    double *f = malloc(sizeof(double) * (n ? n : 1));
+    if (!f) return wr_error_set(err, WR_ENOMEM, "sleeper passing: out of memory");
+    for (size_t i = 0; i < n; i++) f[i] = f_N[i * stride];
+    int rc = wr_sleeper_passing(f, n, dt_s, V, d, t_skip_s, s->sleeper_harmonics,
+                                &sp->sleeper_passing_Hz, sp->harm, err);
+    free(f);
+    if (rc) return rc;
+    sp->valid = 1;
+    sp->n_harm = s->sleeper_harmonics;
+    sp->window_s = floor(((double)n * dt_s - t_skip_s) * V / d) * d / V;
+    return WR_OK;
+}
+
+void wr_model_sleeper_passing_get(const wr_model *m, int j, wr_model_sleeper_passing *sp)
+{
+    *sp = m->sp[j];
 }

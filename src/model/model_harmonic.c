@@ -13,7 +13,8 @@
  *
  * Flat: the roughness wr_flat_roughness under wheel 1, none elsewhere; the step and length of
  * wr_flat_run; per wheel the peak (step ends), its time, the minimum, the time with f <= 0
- * (steps x dt, as wr_sim's statistics) and the separations.
+ * (steps x dt, as wr_sim's statistics) and the separations. Moving: the force history is kept
+ * and the sleeper passing fitted over the passage after moving_t_skip_s.
  */
 #include "model/model_internal.h"
 #include "study/harmonic_internal.h"
@@ -67,6 +68,23 @@ int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, 
     int ring_periods = 2 * p->max_multiple;
     if (ring_periods < 24) ring_periods = 24; /* lcm of multiples up to 4 is at most 12 */
     if (p->history_periods * 12 > ring_periods) ring_periods = p->history_periods * 12;
+    /* moving: skipped and analysed periods (no steady state: the track varies at V/d) */
+    const int moving = m->spec.moving;
+    long mv_skip = 0, mv_Q = 0;
+    if (moving) {
+        double V = m->spec.speed_m_s, d = wr_moving_track_period(m->mt);
+        double t_an = m->spec.moving_t_analyse_s > 0 ? m->spec.moving_t_analyse_s
+                                                     : fmax(0.25, 4.0 * d / V);
+        mv_skip = (long)ceil(m->spec.moving_t_skip_s / T - 1e-9);
+        mv_Q = (long)ceil(t_an / T - 1e-9);
+        if (mv_Q < 1) mv_Q = 1;
+        if ((double)(mv_skip + mv_Q) * NS > 1e8)
+            return wr_error_set(err, WR_EINVAL, "moving harmonic run: %.3g s skipped and %.3g s "
+                                "analysed at %d steps per %g s period: more than 1e8 steps",
+                                m->spec.moving_t_skip_s, t_an, NS, T);
+        if (mv_Q > ring_periods) ring_periods = (int)mv_Q;
+    }
+    wr_model_sp_reset(m);
     double *rtab = malloc(sizeof(double) * (size_t)(2 * NS) * (size_t)N);
     wr_roughness_input in[WR_MODEL_MAX_WHEELS];
     const wr_roughness_input *rin[WR_MODEL_MAX_WHEELS];
@@ -105,7 +123,7 @@ int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, 
         pw[j] = pj;
         pw[j].sim.load_N = m->spec.load_N[j];
     }
-    long max_periods = (long)ceil(p->t_max_s / T);
+    long max_periods = moving ? mv_skip + mv_Q : (long)ceil(p->t_max_s / T);
     int all = 0;
     for (long period = 1; period <= max_periods && !all; period++) {
         if ((rc = wr_driver_run(drv, (size_t)NS, hobs, &h))) {
@@ -113,6 +131,7 @@ int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, 
                               "%d): non-finite state?", wr_driver_time(drv), rc);
             goto done;
         }
+        if (moving) continue;
         all = 1;
         for (int j = 0; j < N; j++) {
             h.rg.off = (size_t)j;
@@ -121,7 +140,12 @@ int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, 
         }
     }
     int q = 1;
-    for (int j = 0; j < N; j++) {
+    if (moving) {
+        all = 1;
+        q = (int)mv_Q;
+        for (int j = 0; j < N; j++) hs[j].q_found = q;
+    }
+    for (int j = 0; j < N && !moving; j++) {
         h.rg.off = (size_t)j;
         int qj = wr_hsteady_refine(&h.rg, hs[j].q_found, (size_t)NS, &pw[j]);
         if (qj > 0) q = q / gcd(q, qj) * qj;
@@ -137,11 +161,25 @@ int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, 
         r->converged = all;
         r->period_multiple = all ? (N == 1 ? hs[0].q_found : q) : 1;
         r->t_steady_s = wr_driver_time(drv);
-        r->residual = hs[j].resid;
+        r->residual = moving ? (double)NAN : hs[j].resid;
         h.rg.off = (size_t)j;
         wr_harmonic_analyse(&h.rg, (size_t)r->period_multiple * (size_t)NS, r->period_multiple,
                             m->spec.load_N[j], p->amplitude_m, r);
         if (r->amplitude_m == 0.0) r->deflection_over_roughness = NAN;
+        if (moving) {
+            r->t_steady_s = (double)mv_skip * T;
+            size_t nb = (size_t)mv_Q * (size_t)NS, k0 = h.rg.pos - nb;
+            double *fw = malloc(sizeof(double) * nb);
+            if (!fw) {
+                rc = wr_error_set(err, WR_ENOMEM, "out of memory for the sleeper passing");
+                goto done;
+            }
+            for (size_t i = 0; i < nb; i++)
+                fw[i] = h.rg.s[((k0 + i) % h.rg.len) * (size_t)N + (size_t)j].force_N;
+            rc = wr_model_sp_update(m, j, fw, nb, 1, dt, 0.0, err);
+            free(fw);
+            if (rc) goto done;
+        }
     }
     if (f_eq1_N) {
         wr_complex R[WR_MODEL_MAX_WHEELS], F[WR_MODEL_MAX_WHEELS];
@@ -155,7 +193,8 @@ int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, 
         for (int j = 0; j < N; j++) f_eq1_N[j] = cabs(F[j]);
     }
     if (obs && p->history_periods > 0) {
-        size_t nh = (size_t)p->history_periods * (size_t)res[0].period_multiple * (size_t)NS;
+        size_t nh = (size_t)(moving ? 1 : p->history_periods) * (size_t)res[0].period_multiple *
+                    (size_t)NS;
         if (nh > h.rg.pos) nh = h.rg.pos;
         for (size_t i = 0; i < nh; i++) {
             size_t k = h.rg.pos - nh + i;
@@ -185,6 +224,8 @@ typedef struct frun {
     int in[WR_MODEL_MAX_WHEELS];
     size_t out[WR_MODEL_MAX_WHEELS]; /* steps with f <= 0 */
     wr_sim_sample s[WR_MODEL_MAX_WHEELS];
+    double *fh;      /* moving: force history [step * N + j] */
+    size_t nfh;
     wr_model_observer obs;
     void *ctx;
 } frun;
@@ -206,7 +247,9 @@ static int fobs(void *ctx, double t, const double *x, const double *f)
             if (r->in[j]) q->separations++;
         }
         r->in[j] = c;
+        if (r->fh) r->fh[r->nfh * (size_t)r->N + (size_t)j] = f[j];
     }
+    if (r->fh) r->nfh++;
     if (!r->obs) return 0;
     (void)x;
     wr_model_samples(r->drv, r->rough, r->N, t, f, r->s);
@@ -246,7 +289,11 @@ int wr_model_flat_run(wr_model *m, double dt_max_s, const wr_flat *flat, double 
     fr.obs = obs;
     fr.ctx = ctx;
     wr_driver *drv = NULL;
-    if ((rc = wr_model_system_create(m, linear, rin, &fr.sys, err))) return rc;
+    wr_model_sp_reset(m);
+    if (m->spec.moving && !(fr.fh = malloc(sizeof(double) * n * (size_t)N)))
+        return wr_error_set(err, WR_ENOMEM, "flat run: out of memory for the %zu-step force "
+                            "history of the sleeper passing", n);
+    if ((rc = wr_model_system_create(m, linear, rin, &fr.sys, err))) goto done;
     wr_driver_params dp;
     wr_driver_params_default(&dp);
     dp.h_s = dt;
@@ -270,8 +317,12 @@ int wr_model_flat_run(wr_model *m, double dt_max_s, const wr_flat *flat, double 
         res[j].max_force_over_load = res[j].max_force_N / m->spec.load_N[j];
         res[j].dt_s = dt;
         res[j].loss_of_contact_s = (double)fr.out[j] * dt;
+        if (!rc && fr.fh)
+            rc = wr_model_sp_update(m, j, fr.fh + j, fr.nfh, (size_t)N, dt,
+                                    m->spec.moving_t_skip_s, err);
     }
 done:
+    free(fr.fh);
     wr_driver_destroy(drv);
     wr_system_destroy(fr.sys);
     return rc;

@@ -13,6 +13,7 @@
  * Eq. (1) line sums of the coupled system: at each line f_k the complex roughness amplitudes
  * R_jk = A e^{i(phi - omega s_j dt_r)} (rail) + A_j e^{i phi_j} (wheel) give
  * F_k = -(A_W + A_C + A_R)^-1 R_k, and ms_b,j = sum_{f_k in b} |F_jk|^2 / 2.
+ * Moving: the sleeper passing of the non-linear force over the analysed periods.
  */
 #include "model/model_internal.h"
 #include "study/random_internal.h"
@@ -272,6 +273,9 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
         }
         for (int j = 0; j < N; j++) wr_random_levels(ms[j], nb, 1.0, res[j].level_eq1_dB);
     }
+    wr_model_sp_reset(m);
+    for (int j = 0; j < N && m->spec.moving; j++)
+        if ((rc = wr_model_sp_update(m, j, rn.f + (size_t)j * L, L, 1, dt, 0.0, err))) goto done;
     if (obs && obs->fn)
         for (size_t i = 0; i < L; i++) {
             double lf[WR_MODEL_MAX_WHEELS];
