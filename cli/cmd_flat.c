@@ -8,6 +8,38 @@
 /* wr_flat_run refuses a run of more RK4 steps than this (the messages say 1e8). */
 #define WR_CLI_FLAT_MAX_STEPS 1e8
 
+static int flat_mb_row(void *ctx, int N, const wr_sim_sample *x)
+{
+    wr_cli_mb_history_row(ctx, N, x);
+    fputc('\n', (FILE *)ctx);
+    return 0;
+}
+
+/* The JSON members of a multibody flat run: the model, sleeper passing, wheels: [...]. */
+static void flat_json_wheels(FILE *f, const wr_cli_mb *mb, const wr_flat_result *w)
+{
+    wr_cli_mb_json_model(f, mb, "  ");
+    wr_cli_mb_json_sleeper(f, mb, 0, "\n  ");
+    fprintf(f, ",\n  \"wheels\": [");
+    for (int j = 0; j < mb->wheels; j++) {
+        fprintf(f, "%s\n    ", j ? "," : "");
+        wr_cli_mb_json_wheel_head(f, mb, j);
+        const struct { const char *k; double v; } v[] = {
+            {"depth_m", w[j].depth_m}, {"critical_speed_m_s", w[j].critical_speed_m_s},
+            {"max_force_N", w[j].max_force_N}, {"max_force_over_load", w[j].max_force_over_load},
+            {"t_max_force_s", w[j].t_max_force_s}, {"min_force_N", w[j].min_force_N},
+            {"loss_of_contact_s", w[j].loss_of_contact_s}};
+        for (size_t i = 0; i < sizeof v / sizeof *v; i++) {
+            fprintf(f, ", \"%s\": ", v[i].k);
+            wr_json_num(f, v[i].v);
+        }
+        fprintf(f, ", \"separations\": %zu", w[j].separations);
+        wr_cli_mb_json_sleeper(f, mb, j, " ");
+        fprintf(f, "}");
+    }
+    fprintf(f, "\n  ]");
+}
+
 const char wr_cli_flat_summary[] = "wheel-flat impact forces against speed (beyond TM 852)";
 
 int wr_cli_flat(int argc, char **argv)
@@ -20,7 +52,14 @@ int wr_cli_flat(int argc, char **argv)
         "non-linear Hertz contact (loss of contact allowed). With --speed, --out writes the time\n"
         "history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N); with --speeds, the table\n"
         "speed_m_s,speed_km_h,max_force_N,max_force_over_load,min_force_N,loss_of_contact_ms,\n"
-        "separations. The wheel loses contact above V_c = sqrt(R W/M_w) (printed).",
+        "separations. The wheel loses contact above V_c = sqrt(R W/M_w) (printed).\n"
+        "Several wheels (--wheels N ...): the flat is on wheel 1, the others roll on a smooth\n"
+        "rail coupled through the track; the table and the top-level JSON are wheel 1's, the\n"
+        "JSON adds wheels: [...], the history one column set per wheel. --moving: the contact\n"
+        "travels at the speed over the sleepers (one wheel); the JSON adds sleeper_passing_Hz\n"
+        "and sleeper_passing_harmonics: the V/d content of the whole passage, impacts included\n"
+        "(null if it holds no whole passing period: raise --tail; the flat recurs every 2 pi R/V),\n"
+        "and the table the first harmonic.",
         "  wrsim flat --length 50mm --speeds 2,5,10,20,30,40 --load 50kN\n"
         "  wrsim flat --length 50mm --speed 20 --out flat20.csv"};
     wr_cli_model m;
@@ -42,12 +81,18 @@ int wr_cli_flat(int argc, char **argv)
     wr_cli_model_options(&m, &s);
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the history or table here (table default: stdout)", NULL});
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "one speed: print a JSON summary", NULL});
+    wr_cli_mb mb;
+    wr_cli_mb_options(&mb, &s, WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (isnan(speed) == (speeds.n == 0)) {
         wr_cli_error(cmd.name, "give either --speed or --speeds (not both)");
         return WR_EXIT_USAGE;
     }
+    const int use_mb = wr_cli_mb_active(&s);
+    if (use_mb && (rc = wr_cli_mb_check(&mb, &s, isnan(speed) ? speeds.v[0] : speed, cmd.name)))
+        return rc;
+    if (use_mb && mb.loads.n) m.sim.load_N = mb.loads.v[0]; /* wheel 1's, at the top level */
     if (!rounded && f.depth_m != 0.0) {
         wr_cli_error(cmd.name, "--depth %g m applies to a --rounded flat (a new flat's depth follows from its length)", f.depth_m);
         return WR_EXIT_USAGE;
@@ -103,21 +148,46 @@ int wr_cli_flat(int argc, char **argv)
         wr_cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
-    if (history && out) fprintf(o.fp, WR_CLI_HISTORY_HEADER "\n");
+    if (history && out) {
+        if (use_mb) {
+            wr_cli_mb_history_header(o.fp, mb.wheels);
+            fputc('\n', o.fp);
+        } else {
+            fprintf(o.fp, WR_CLI_HISTORY_HEADER "\n");
+        }
+    }
     if (!history)
         fprintf(o.fp, "speed_m_s,speed_km_h,max_force_N,max_force_over_load,min_force_N,"
-                      "loss_of_contact_ms,separations\n");
+                      "loss_of_contact_ms,separations%s\n",
+                use_mb && mb.moving ? ",sleeper_passing_Hz,sleeper_passing_1_N" : "");
+    wr_flat_result wr[WR_MODEL_MAX_WHEELS];
     for (int i = 0; i < speeds.n; i++) {
         f.speed_m_s = speeds.v[i];
         /* start with two flat-lengths of lead-in, at least 20 ms for the start to settle */
         f.t_centre_s = fmax(0.02, 2.0 * f.length_m / f.speed_m_s);
         wr_flat_result r;
         FILE *hf = history && out ? o.fp : NULL;
-        rc = wr_flat_run(&m.sim, &f, tail, wr_cli_model_law(&m), &m.ops,
-                         hf ? wr_cli_history_row : NULL, hf, &r, &err);
+        if (use_mb) {
+            /* the moving model follows the speed; a fixed one is built once */
+            if ((i == 0 || mb.moving) &&
+                (rc = wr_cli_mb_build(&mb, &m, m.sim.load_N, f.speed_m_s, cmd.name))) {
+                if (out || !history) wr_out_abort(&o);
+                wr_cli_mb_free(&mb);
+                wr_cli_model_free(&m);
+                return rc;
+            }
+            m.quiet = 1; /* the track fit is reported once */
+            rc = wr_model_flat_run(mb.model, m.sim.dt_s, &f, tail, !strcmp(m.contact, "linear"),
+                                   wr, hf ? flat_mb_row : NULL, hf, &err);
+            r = wr[0];
+        } else {
+            rc = wr_flat_run(&m.sim, &f, tail, wr_cli_model_law(&m), &m.ops,
+                             hf ? wr_cli_history_row : NULL, hf, &r, &err);
+        }
         if (rc) {
             wr_cli_error(cmd.name, "%s", err.msg);
             if (out || !history) wr_out_abort(&o);
+            wr_cli_mb_free(&mb);
             wr_cli_model_free(&m);
             return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
         }
@@ -125,29 +195,46 @@ int wr_cli_flat(int argc, char **argv)
             wr_cli_error(cmd.name, "speed %g m/s: the result is not finite (peak force %g N, "
                          "depth %g m): nothing written", f.speed_m_s, r.max_force_N, r.depth_m);
             if (out || !history) wr_out_abort(&o);
+            wr_cli_mb_free(&mb);
             wr_cli_model_free(&m);
             return WR_EXIT_FAIL;
         }
         if (!history) {
-            fprintf(o.fp, "%.4f,%.3f,%.6e,%.5f,%.6e,%.4f,%zu\n", r.speed_m_s, 3.6 * r.speed_m_s,
+            fprintf(o.fp, "%.4f,%.3f,%.6e,%.5f,%.6e,%.4f,%zu", r.speed_m_s, 3.6 * r.speed_m_s,
                     r.max_force_N, r.max_force_over_load, r.min_force_N, 1e3 * r.loss_of_contact_s,
                     r.separations);
+            if (use_mb && mb.moving) {
+                wr_model_sleeper_passing sp;
+                wr_model_sleeper_passing_get(mb.model, 0, &sp);
+                if (sp.valid) fprintf(o.fp, ",%.6g,%.6e", sp.sleeper_passing_Hz, sp.harm[0].amplitude_N);
+                else fprintf(o.fp, ",,");
+            }
+            fputc('\n', o.fp);
         } else if (json) {
             printf("{\n  ");
             wr_cli_track_json(stdout, &m);
             printf(",\n  \"speed_m_s\": %.17g,\n  \"depth_m\": %.17g,\n  \"critical_speed_m_s\": %.17g,\n"
                    "  \"max_force_N\": %.17g,\n  \"max_force_over_load\": %.17g,\n  \"t_max_force_s\": %.17g,\n"
                    "  \"min_force_N\": %.17g,\n  \"loss_of_contact_s\": %.17g,\n  \"separations\": %zu,\n"
-                   "  \"dt_s\": %.17g\n}\n",
+                   "  \"dt_s\": %.17g",
                    r.speed_m_s, r.depth_m, r.critical_speed_m_s, r.max_force_N, r.max_force_over_load,
                    r.t_max_force_s, r.min_force_N, r.loss_of_contact_s, r.separations, r.dt_s);
+            if (use_mb) flat_json_wheels(stdout, &mb, wr);
+            printf("\n}\n");
         } else {
             printf("flat at %.4g m/s (%.4g km/h): peak force %.6g N (%.3f W) at t = %.5f s, min %.6g N, "
                    "loss of contact %.4g ms in %zu separation(s)\n",
                    r.speed_m_s, 3.6 * r.speed_m_s, r.max_force_N, r.max_force_over_load,
                    r.t_max_force_s, r.min_force_N, 1e3 * r.loss_of_contact_s, r.separations);
+            for (int j = 1; use_mb && j < mb.wheels; j++)
+                printf("  wheel %d at %g m, %g N: peak force %.6g N, min %.6g N, loss of contact "
+                       "%.4g ms\n", j + 1, mb.pos[j] - mb.pos[0],
+                       wr_model_get_spec(mb.model)->load_N[j], wr[j].max_force_N,
+                       wr[j].min_force_N, 1e3 * wr[j].loss_of_contact_s);
+            if (use_mb) wr_cli_mb_print_sleeper(stdout, &mb, 0);
         }
     }
+    wr_cli_mb_free(&mb);
     wr_cli_model_free(&m);
     if (out || !history) return wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
     return WR_EXIT_OK;

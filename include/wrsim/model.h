@@ -107,8 +107,8 @@ WR_API wr_complex wr_model_wheel_receptance(const wr_model *m, int j, double f_H
 /* The sleeper-passing force of the last run on a moving model (harmonic, random or flat), at
  * wheel j: sleeper_passing_Hz = V/d and the amplitudes of h V/d, h = 1..n_harm, by
  * wr_sleeper_passing over the analysed force history (harmonic: the window after
- * moving_t_skip_s; random: the analysed periods; flat: the whole passage after
- * moving_t_skip_s). valid = 0 before a moving run, on a track without supports (continuous:
+ * moving_t_skip_s; random: the analysed periods; flat: the whole passage, impacts
+ * included). valid = 0 before a moving run, on a track without supports (continuous:
  * no sleepers) or when the history holds no whole passing period. */
 #define WR_MODEL_SP_MAX_HARM 8
 typedef struct wr_model_sleeper_passing {

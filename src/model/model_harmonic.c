@@ -14,7 +14,7 @@
  * Flat: the roughness wr_flat_roughness under wheel 1, none elsewhere; the step and length of
  * wr_flat_run; per wheel the peak (step ends), its time, the minimum, the time with f <= 0
  * (steps x dt, as wr_sim's statistics) and the separations. Moving: the force history is kept
- * and the sleeper passing fitted over the passage after moving_t_skip_s.
+ * and the sleeper passing fitted over the whole passage (the V/d content, impacts included).
  */
 #include "model/model_internal.h"
 #include "study/harmonic_internal.h"
@@ -318,8 +318,7 @@ int wr_model_flat_run(wr_model *m, double dt_max_s, const wr_flat *flat, double 
         res[j].dt_s = dt;
         res[j].loss_of_contact_s = (double)fr.out[j] * dt;
         if (!rc && fr.fh)
-            rc = wr_model_sp_update(m, j, fr.fh + j, fr.nfh, (size_t)N, dt,
-                                    m->spec.moving_t_skip_s, err);
+            rc = wr_model_sp_update(m, j, fr.fh + j, fr.nfh, (size_t)N, dt, 0.0, err);
     }
 done:
     free(fr.fh);
