@@ -281,6 +281,11 @@ void wr_cli_mb_json_wheel_head(FILE *f, const wr_cli_mb *o, int j);
  * (nothing if not moving; null and [] on a track without sleepers), and the same as a line. */
 void wr_cli_mb_json_sleeper(FILE *f, const wr_cli_mb *o, int j, const char *sep);
 void wr_cli_mb_print_sleeper(FILE *f, const wr_cli_mb *o, int j);
+/* The same from a saved result (discrete: the track has sleepers), and the saving of every
+ * wheel's (sp: o->wheels entries). */
+void wr_cli_sleeper_json(FILE *f, const wr_model_sleeper_passing *sp, const char *sep);
+void wr_cli_sleeper_print(FILE *f, const wr_model_sleeper_passing *sp, int discrete);
+void wr_cli_mb_sleeper_save(const wr_cli_mb *o, wr_model_sleeper_passing *sp);
 /* History CSV of N wheels: t_s, then roughness/wheel/rail/deflection/force of each wheel. */
 void wr_cli_mb_history_header(FILE *f, int N);
 void wr_cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s);

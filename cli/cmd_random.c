@@ -124,8 +124,10 @@ typedef struct run_info {
 /* Several wheels: the model and the per-wheel results (NULL mb: today's one wheel). */
 typedef struct mb_case {
     const wr_cli_mb *mb;
-    const wr_random_result *w; /* n_wheels */
+    const wr_random_result *w; /* n_wheels (the seed's realisation) */
     const double *delay_s;     /* n_wheels */
+    const wr_random_stats *st; /* n_wheels, NULL with one realisation */
+    const wr_model_sleeper_passing *sp; /* n_wheels (moving) */
 } mb_case;
 
 static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
@@ -156,7 +158,17 @@ static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
             fprintf(f, ", \"%s\": ", v[i].k);
             wr_json_num(f, v[i].v);
         }
-        fprintf(f, ", \"separations\": %zu, \"bands\": [", q->nl.separations);
+        fprintf(f, ", \"separations\": %zu", q->nl.separations);
+        if (mc->st) {
+            fprintf(f, ", ");
+            json_spread(f, "mean_abs_diff_dB_spread", &mc->st[j].mean_abs_diff_dB);
+            fprintf(f, ", ");
+            json_spread(f, "loss_of_contact_percent_spread", &mc->st[j].loss_of_contact_percent);
+            fprintf(f, ", ");
+            json_spread(f, "max_force_over_load_spread", &mc->st[j].max_force_over_load);
+        }
+        if (wr_model_get_spec(mc->mb->model)->moving) wr_cli_sleeper_json(f, &mc->sp[j], " ");
+        fprintf(f, ", \"bands\": [");
         for (int b = 0; b < q->nbands; b++) {
             const struct { const char *k; double v; } g[] = {
                 {"f_Hz", q->bands[b].nominal_Hz}, {"level_nl_dB", q->nl.level_dB[b]},
@@ -250,6 +262,11 @@ static void json_case(FILE *f, const run_info *ri, const load_run *lr, const cha
         fprintf(f, "}");
     }
     fprintf(f, "\n%s  ]", ind);
+    if (mc && mc->mb && wr_model_get_spec(mc->mb->model)->moving) {
+        char sep[24];
+        snprintf(sep, sizeof sep, "\n%s  ", ind);
+        wr_cli_sleeper_json(f, &mc->sp[0], sep);
+    }
     if (mc && mc->mb) json_wheels(f, mc, ind);
     fprintf(f, "\n%s}", ind);
 }
@@ -393,32 +410,52 @@ static int mb_hist_row(void *ctx, int N, const wr_sim_sample *x)
 }
 
 /* One load of a multibody random run: the model, the rail and wheel series, the run. */
+/* A synthesised series made zero (--spectrum none: the same fs and period, no roughness). */
+static void series_zero(wr_rough_series *r)
+{
+    for (size_t i = 0; i < r->n; i++) r->r_m[i] = 0.0;
+    for (size_t k = 0; k < r->nlines; k++) r->amp_m[k] = 0.0;
+}
+
+/* One load and realisation k of a multibody random run: the model (built when k = 0), the
+ * rail and wheel series (realisation k: base seed + k (S), S = the series of one realisation:
+ * one per wheel and one for the rail; wheel j takes base + j - 1, after the rail's), the run.
+ * none: every series zero (--spectrum none with --moving). */
 static int mb_random(wr_cli_mb *mb, const wr_cli_model *m, double W, double V,
                      const wr_random_params *rp, const wr_synth_params *sp, const char *spec,
-                     const wr_band_spectrum *bs, wr_rough_series **rail, wr_rough_series **wser,
-                     wr_random_result *w, double *delay, mb_hist *obs, const char *cmd)
+                     const wr_band_spectrum *bs, int k, int none, wr_rough_series **rail,
+                     wr_rough_series **wser, wr_random_result *w, double *delay, mb_hist *obs,
+                     const char *cmd)
 {
     wr_error err = {0};
     int rc;
-    if ((rc = wr_cli_mb_build(mb, m, W, V, cmd))) return rc;
+    if (k == 0 && (rc = wr_cli_mb_build(mb, m, W, V, cmd))) return rc;
     const int N = mb->wheels;
     const char *rs = mb->rail_spectrum, *ws = mb->wheel_spectrum;
     if (!rs && !ws) ws = spec; /* --spectrum alone: independent at every wheel */
+    const uint32_t S = (uint32_t)((ws ? N : 0) + (rs ? 1 : 0));
+    const uint32_t base = sp->seed + (uint32_t)k * S;
     wr_band_spectrum b2;
     wr_random_spectrum_info info;
     memset(&info, 0, sizeof info);
-    if (!*rail && rs) {
+    wr_rough_series_destroy(*rail); /* cheap next to the run: each realisation afresh */
+    *rail = NULL;
+    if (rs) {
         const wr_band_spectrum *use = bs;
         if (ws && (rc = wr_cli_random_spectrum(cmd, rs, V, 50, 5000, &b2, &info))) return rc;
         if (ws) use = &b2;
         wr_synth_params s1 = *sp;
+        s1.seed = base;
         if (wr_rough_synth(use, &s1, rail, &err)) goto synth;
+        if (none) series_zero(*rail);
     }
     for (int j = 0; ws && j < N; j++) {
-        if (wser[j]) continue;
+        wr_rough_series_destroy(wser[j]);
+        wser[j] = NULL;
         wr_synth_params s1 = *sp;
-        s1.seed = sp->seed + (uint32_t)j + (rs ? 1u : 0u); /* wheel j: seed + j - 1 */
+        s1.seed = base + (uint32_t)j + (rs ? 1u : 0u); /* wheel j: base + j - 1 */
         if (wr_rough_synth(bs, &s1, &wser[j], &err)) goto synth;
+        if (none) series_zero(wser[j]);
     }
     wr_random_params p = *rp;
     rc = wr_model_random_run(mb->model, &p, *rail, ws ? (const wr_rough_series *const *)wser : NULL,
@@ -499,17 +536,17 @@ int wr_cli_random(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "write bands.csv, history.csv and summary.json into DIR (atomically)", NULL});
     wr_cli_mb mb;
-    wr_cli_mb_options(&mb, &s, WR_CLI_MB_SPECTRA);
+    wr_cli_mb_options(&mb, &s, WR_CLI_MB_SPECTRA | WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     const int use_mb = wr_cli_mb_active(&s);
+    int none = 0; /* --spectrum none (moving): zero roughness, the force varies at V/d */
     if (use_mb) {
         if ((rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
-        if (file || wr_opt_given(&s, "realisations") || wr_opt_given(&s, "contact-filter")) {
+        if (file || wr_opt_given(&s, "contact-filter")) {
             wr_cli_error(cmd.name, "--%s: with the multibody options (--wheels, --rail-spectrum, "
-                         "--wheel-modes, ...) random synthesises one realisation per wheel from a "
-                         "spectrum", file ? "roughness-file" : wr_opt_given(&s, "realisations")
-                         ? "realisations" : "contact-filter");
+                         "--wheel-modes, --moving, ...) random synthesises the roughness of each "
+                         "wheel from a spectrum", file ? "roughness-file" : "contact-filter");
             return WR_EXIT_USAGE;
         }
         if (spec && (mb.rail_spectrum || mb.wheel_spectrum)) {
@@ -519,6 +556,21 @@ int wr_cli_random(int argc, char **argv)
         }
         if (!spec) spec = mb.wheel_spectrum ? mb.wheel_spectrum : mb.rail_spectrum;
         if (mb.loads.n) loads.v[0] = mb.loads.v[0];
+    }
+    for (int i = 0; i < 3; i++) {
+        const char *v = i == 0 ? spec : i == 1 ? mb.rail_spectrum : mb.wheel_spectrum;
+        if (v && !strcmp(v, "none")) none = 1;
+    }
+    if (none && !(use_mb && mb.moving)) {
+        wr_cli_error(cmd.name, "--spectrum none: no roughness, nothing to simulate (with --moving "
+                     "the force still varies at the sleeper-passing frequency V/d)");
+        return WR_EXIT_USAGE;
+    }
+    if (none && ((mb.rail_spectrum && strcmp(mb.rail_spectrum, "none")) ||
+                 (mb.wheel_spectrum && strcmp(mb.wheel_spectrum, "none")))) {
+        wr_cli_error(cmd.name, "--rail-spectrum/--wheel-spectrum: none with a spectrum: give none "
+                     "alone (no roughness at all)");
+        return WR_EXIT_USAGE;
     }
     if (!!spec == !!file) {
         wr_cli_error(cmd.name, "give exactly one of --spectrum NAME and --roughness-file FILE");
@@ -553,6 +605,16 @@ int wr_cli_random(int argc, char **argv)
     if ((rc = wr_cli_synth_check(&so, cmd.name))) return rc;
     wr_synth_params sp = so.sp;
     const int nreal = so.nreal;
+    if (use_mb) { /* realisation k, series i: seed + k S + i (mb_random) */
+        int S = (mb.rail_spectrum ? 1 : 0) +
+                (mb.wheel_spectrum || !mb.rail_spectrum ? mb.wheels : 0);
+        if ((double)sp.seed + (double)nreal * S - 1.0 > 4294967295.0) {
+            wr_cli_error(cmd.name, "--seed %u with --realisations %d: %d series per realisation "
+                         "need seeds up to %.0f, beyond 4294967295", sp.seed, nreal, S,
+                         (double)sp.seed + (double)nreal * S - 1.0);
+            return WR_EXIT_USAGE;
+        }
+    }
     if (!isnan(duration) && !(duration > 0 && isfinite(duration))) {
         wr_cli_error(cmd.name, "--duration %g s: must be positive", duration);
         return WR_EXIT_USAGE;
@@ -574,7 +636,9 @@ int wr_cli_random(int argc, char **argv)
     wr_random_spectrum_info info;
     memset(&info, 0, sizeof info);
     if (spec) {
-        if ((rc = wr_cli_random_spectrum(cmd.name, spec, speed, 50, 5000, &bs, &info))) {
+        /* none: any spectrum gives the series' fs and period; its samples are then zeroed */
+        if ((rc = wr_cli_random_spectrum(cmd.name, none ? "iso3095" : spec, speed, 50, 5000, &bs,
+                                         &info))) {
             wr_cli_model_free(&m);
             return rc;
         }
@@ -628,12 +692,14 @@ int wr_cli_random(int argc, char **argv)
     const int nl = loads.n;
     load_run *lr = calloc((size_t)nl, sizeof *lr);
     const int NW = use_mb ? mb.wheels : 1;
-    wr_random_result *wres = calloc((size_t)nl * (size_t)NW, sizeof *wres);
+    wr_random_result *wres = calloc((size_t)nl * (size_t)nreal * (size_t)NW, sizeof *wres);
+    wr_random_stats *wst = calloc((size_t)nl * (size_t)NW, sizeof *wst);
+    wr_model_sleeper_passing *sleep = calloc((size_t)nl * (size_t)NW, sizeof *sleep);
     double *wdelay = calloc((size_t)nl * (size_t)NW, sizeof *wdelay);
     mb_case *mcs = calloc((size_t)nl, sizeof *mcs);
     wr_rough_series *rail = NULL, *wser[WR_MODEL_MAX_WHEELS] = {0};
     mb_hist mobs = {mb_hist_row, NULL, NULL, NULL, NAN};
-    if (!wres || !wdelay || !mcs) { /* reported as out of memory just below */
+    if (!wres || !wdelay || !mcs || !wst || !sleep) { /* reported as out of memory below */
         free(lr);
         lr = NULL;
     }
@@ -696,18 +762,37 @@ int wr_cli_random(int argc, char **argv)
             mobs.ctx = &mobs;
             mobs.ctx2 = h.fp;
             mobs.load_N = h.load_N;
-            if ((rc = mb_random(&mb, &m, W, isnan(speed) ? info.speed_m_s : speed, &rp, &sp, spec,
-                                &bs, &rail, wser, wres + (size_t)l * NW, wdelay + (size_t)l * NW,
-                                outdir ? &mobs : NULL, cmd.name))) {
-                rc = rc == WR_EXIT_USAGE ? WR_EINVAL : WR_EIO;
-                goto fail;
+            for (int k = 0; k < nreal; k++) {
+                wr_random_result *wk = wres + ((size_t)l * nreal + k) * NW;
+                if ((rc = mb_random(&mb, &m, W, isnan(speed) ? info.speed_m_s : speed, &rp, &sp,
+                                    spec, &bs, k, none, &rail, wser, wk,
+                                    wdelay + (size_t)l * NW, outdir && k == 0 ? &mobs : NULL,
+                                    cmd.name))) {
+                    rc = rc == WR_EXIT_USAGE ? WR_EINVAL : WR_EIO;
+                    goto fail;
+                }
+                if (k == 0) wr_cli_mb_sleeper_save(&mb, sleep + (size_t)l * NW);
+                lr[l].res[k] = wk[0];
+                /* no roughness: no band need hold any force, only the mean is checked */
+                if (!none && (rc = check_result(cmd.name, &lr[l].res[k], W, k))) {
+                    rc = WR_ENUMERIC;
+                    goto fail;
+                }
             }
-            lr[l].res[0] = wres[(size_t)l * NW];
-            mcs[l] = (mb_case){&mb, wres + (size_t)l * NW, wdelay + (size_t)l * NW};
-            if ((rc = check_result(cmd.name, &lr[l].res[0], W, 0))) {
-                rc = WR_ENUMERIC;
-                goto fail;
+            if (nreal > 1) {
+                for (int j = 0; j < NW; j++) {
+                    /* wheel j of every realisation, contiguous (lr[l].res has room: nreal) */
+                    for (int k = 0; k < nreal; k++) lr[l].res[k] = wres[((size_t)l * nreal + k) * NW + j];
+                    if ((rc = wr_random_stats_of(lr[l].res, nreal, &wst[(size_t)l * NW + j], &err))) {
+                        wr_cli_error(cmd.name, "%s", err.msg);
+                        goto fail;
+                    }
+                }
+                for (int k = 0; k < nreal; k++) lr[l].res[k] = wres[((size_t)l * nreal + k) * NW];
+                lr[l].st = wst[(size_t)l * NW];
             }
+            mcs[l] = (mb_case){&mb, wres + (size_t)l * nreal * NW, wdelay + (size_t)l * NW,
+                               nreal > 1 ? wst + (size_t)l * NW : NULL, sleep + (size_t)l * NW};
             continue;
         }
         if (spec) {
@@ -760,12 +845,28 @@ int wr_cli_random(int argc, char **argv)
     if (json) {
         json_summary(stdout, &ri, lr, nl, use_mb ? mcs : NULL);
     } else {
-        for (int l = 0; l < nl; l++) text_summary(&ri, &lr[l]);
+        for (int l = 0; l < nl; l++) {
+            text_summary(&ri, &lr[l]);
+            for (int j = 0; use_mb && j < NW; j++) {
+                const wr_random_result *q = &wres[(size_t)l * nreal * NW + j];
+                const double Wj = wr_model_get_spec(mb.model)->load_N[j];
+                if (NW > 1)
+                    printf("  wheel %d at %g m, %g N: mean |diff| %.3f dB, loss of contact %.3f "
+                           "%%, peak force / W %.3f\n", j + 1, mb.pos[j] - mb.pos[0], Wj,
+                           q->mean_abs_diff_dB, 100 * q->nl.loss_of_contact_fraction,
+                           q->max_force_over_load);
+                if (mb.moving)
+                    wr_cli_sleeper_print(stdout, &sleep[(size_t)l * NW + j],
+                                         mb.exact.kind == WR_TRACK_DISCRETE);
+            }
+        }
     }
     for (int l = 0; l < nl; l++) free(lr[l].res);
     free(lr);
     wr_rough_series_destroy(r);
     mb_random_free(&mb, &rail, wser, wres, wdelay, mcs);
+    free(wst);
+    free(sleep);
     wr_cli_model_free(&m);
     return WR_EXIT_OK;
 fail_io:
@@ -777,6 +878,8 @@ fail:
     free(lr);
     wr_rough_series_destroy(r);
     mb_random_free(&mb, &rail, wser, wres, wdelay, mcs);
+    free(wst);
+    free(sleep);
     wr_cli_model_free(&m);
     return wr_cli_exit_code(rc);
 }

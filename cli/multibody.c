@@ -357,22 +357,32 @@ void wr_cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s)
                 s[j].deflection_m, s[j].force_N);
 }
 
+void wr_cli_sleeper_json(FILE *f, const wr_model_sleeper_passing *sp, const char *sep)
+{
+    fprintf(f, ",%s\"sleeper_passing_Hz\": ", sep);
+    wr_json_num(f, sp->valid ? sp->sleeper_passing_Hz : (double)NAN);
+    fprintf(f, ",%s\"sleeper_passing_harmonics\": [", sep);
+    for (int h = 0; sp->valid && h < sp->n_harm; h++) {
+        fprintf(f, "%s{\"f_Hz\": ", h ? ", " : "");
+        wr_json_num(f, sp->harm[h].f_Hz);
+        fprintf(f, ", \"amplitude_N\": ");
+        wr_json_num(f, sp->harm[h].amplitude_N);
+        fprintf(f, "}");
+    }
+    fprintf(f, "]");
+}
+
 void wr_cli_mb_json_sleeper(FILE *f, const wr_cli_mb *o, int j, const char *sep)
 {
     if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
     wr_model_sleeper_passing sp;
     wr_model_sleeper_passing_get(o->model, j, &sp);
-    fprintf(f, ",%s\"sleeper_passing_Hz\": ", sep);
-    wr_json_num(f, sp.valid ? sp.sleeper_passing_Hz : (double)NAN);
-    fprintf(f, ",%s\"sleeper_passing_harmonics\": [", sep);
-    for (int h = 0; sp.valid && h < sp.n_harm; h++) {
-        fprintf(f, "%s{\"f_Hz\": ", h ? ", " : "");
-        wr_json_num(f, sp.harm[h].f_Hz);
-        fprintf(f, ", \"amplitude_N\": ");
-        wr_json_num(f, sp.harm[h].amplitude_N);
-        fprintf(f, "}");
-    }
-    fprintf(f, "]");
+    wr_cli_sleeper_json(f, &sp, sep);
+}
+
+void wr_cli_mb_sleeper_save(const wr_cli_mb *o, wr_model_sleeper_passing *sp)
+{
+    for (int j = 0; j < o->wheels; j++) wr_model_sleeper_passing_get(o->model, j, &sp[j]);
 }
 
 void wr_cli_mb_print_sleeper(FILE *f, const wr_cli_mb *o, int j)
@@ -380,10 +390,15 @@ void wr_cli_mb_print_sleeper(FILE *f, const wr_cli_mb *o, int j)
     if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
     wr_model_sleeper_passing sp;
     wr_model_sleeper_passing_get(o->model, j, &sp);
+    wr_cli_sleeper_print(f, &sp, wr_model_get_spec(o->model)->exact->kind == WR_TRACK_DISCRETE);
+}
+
+void wr_cli_sleeper_print(FILE *f, const wr_model_sleeper_passing *psp, int discrete)
+{
+    const wr_model_sleeper_passing sp = *psp;
     if (!sp.valid) {
         fprintf(f, "  sleeper passing        none (%s)\n",
-                wr_model_get_spec(o->model)->exact->kind == WR_TRACK_DISCRETE
-                    ? "no whole passing period analysed" : "the track has no sleepers");
+                discrete ? "no whole passing period analysed" : "the track has no sleepers");
         return;
     }
     fprintf(f, "  sleeper passing        %.4g Hz:", sp.sleeper_passing_Hz);

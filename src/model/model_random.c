@@ -9,7 +9,7 @@
  * only (synthesised, same fs and period).
  * Transient: whole periods until, for every wheel and both models, the band levels of two
  * successive periods agree within transient_tol_dB and the mean force is W_j (the single-wheel
- * criterion applied at every wheel); then analysis_periods periods by one rectangular DFT.
+ * criterion applied at every wheel; a band 150 dB below the strongest counts as agreeing); then analysis_periods periods by one rectangular DFT.
  * Eq. (1) line sums of the coupled system: at each line f_k the complex roughness amplitudes
  * R_jk = A e^{i(phi - omega s_j dt_r)} (rail) + A_j e^{i phi_j} (wheel) give
  * F_k = -(A_W + A_C + A_R)^-1 R_k, and ms_b,j = sum_{f_k in b} |F_jk|^2 / 2.
@@ -46,6 +46,22 @@ static int robs(void *ctx, double t, const double *x, const double *f)
     if (R->s) wr_model_samples(R->drv, R->rough, R->N, t, f, &R->s[R->pos * (size_t)R->N]);
     R->pos++;
     return 0;
+}
+
+/* The transient criterion of successive band levels (wr_random_levels_agree), except that a
+ * band more than 150 dB below the strongest band of both periods counts as agreeing: it holds
+ * rounding only (no roughness, e.g. a moving wheel on a smooth rail, whose force is at the
+ * harmonics of V/d; otherwise no band is that far down and this is wr_random_levels_agree). */
+static int levels_agree_floor(const double *a, const double *b, int nb, double tol)
+{
+    double top = -HUGE_VAL, x[WR_RANDOM_MAXBANDS], y[WR_RANDOM_MAXBANDS];
+    for (int k = 0; k < nb; k++) top = fmax(top, fmax(a[k], b[k]));
+    for (int k = 0; k < nb; k++) {
+        int quiet = a[k] < top - 150.0 && b[k] < top - 150.0;
+        x[k] = quiet ? 0.0 : a[k];
+        y[k] = quiet ? 0.0 : b[k];
+    }
+    return wr_random_levels_agree(x, y, nb, tol);
 }
 
 /* Add the phasors of series s (delayed by `shift` samples) into Z[bin]. */
@@ -180,9 +196,9 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
             if ((rc = wr_analysis_execute(a1, rl.f + (size_t)j * L, NT, ms, err))) goto done;
             wr_random_levels(ms, nb, 1.0, Ll);
             if (pcount >= 2) {
-                cn &= wr_random_levels_agree(Ln, L0[0][j], nb, p->transient_tol_dB) &&
+                cn &= levels_agree_floor(Ln, L0[0][j], nb, p->transient_tol_dB) &&
                       wr_random_mean_ok(&qn, W);
-                cl &= wr_random_levels_agree(Ll, L0[1][j], nb, p->transient_tol_dB) &&
+                cl &= levels_agree_floor(Ll, L0[1][j], nb, p->transient_tol_dB) &&
                       wr_random_mean_ok(&ql, W);
             }
             memcpy(L0[0][j], Ln, sizeof(double) * (size_t)nb);
