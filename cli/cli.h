@@ -245,7 +245,8 @@ int wr_cli_is_path(const char *name);
 
 /* ---- several wheels, moving contact, wheel modes, suspension (cli/multibody.c) -------------- */
 
-enum { WR_CLI_MB_SPECTRA = 1, WR_CLI_MB_EXCITE = 2, WR_CLI_MB_MOVING = 4 };
+/* NO_LOADS: the command has its own --loads (study): every wheel carries the case's load. */
+enum { WR_CLI_MB_SPECTRA = 1, WR_CLI_MB_EXCITE = 2, WR_CLI_MB_MOVING = 4, WR_CLI_MB_NO_LOADS = 8 };
 
 typedef struct wr_cli_mb {
     unsigned what;            /* which optional groups the command took */
@@ -267,7 +268,7 @@ typedef struct wr_cli_mb {
 /* Add --wheels .. --bogie-mass to s (what: the optional groups). */
 void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what);
 /* Was any of them given? (Otherwise a command runs today's one-wheel path.) */
-int wr_cli_mb_active(const wr_optset *s);
+int wr_cli_mb_active(const wr_cli_mb *o, const wr_optset *s);
 /* Check the combinations (speed: the command's --speed or NAN); prints; WR_EXIT_*. */
 int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *cmd);
 /* Build the library model for load W on every wheel (unless --loads) on the built m. */

@@ -89,7 +89,7 @@ int wr_cli_flat(int argc, char **argv)
         wr_cli_error(cmd.name, "give either --speed or --speeds (not both)");
         return WR_EXIT_USAGE;
     }
-    const int use_mb = wr_cli_mb_active(&s);
+    const int use_mb = wr_cli_mb_active(&mb, &s);
     if (use_mb && (rc = wr_cli_mb_check(&mb, &s, isnan(speed) ? speeds.v[0] : speed, cmd.name)))
         return rc;
     if (use_mb && mb.loads.n) m.sim.load_N = mb.loads.v[0]; /* wheel 1's, at the top level */

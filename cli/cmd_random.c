@@ -539,7 +539,7 @@ int wr_cli_random(int argc, char **argv)
     wr_cli_mb_options(&mb, &s, WR_CLI_MB_SPECTRA | WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    const int use_mb = wr_cli_mb_active(&s);
+    const int use_mb = wr_cli_mb_active(&mb, &s);
     int none = 0; /* --spectrum none (moving): zero roughness, the force varies at V/d */
     if (use_mb) {
         if ((rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;

@@ -12,6 +12,41 @@ static double complex alpha_R(const void *ctx, double f_Hz)
     return wr_cli_model_alpha_R(ctx, f_Hz);
 }
 
+/* The rows of one load on the model: wr_model_harmonic_run with the non-linear and the linear
+ * contact at each frequency (amplitude of Fig. 4 x scale), wheel 1 into rows, every wheel's
+ * peak dynamic forces (nl, lin, eq. 1) into w[(i NW + j) 3 + 0..2], the sleeper passing of
+ * the non-linear run into sp[i]. */
+static int sweep_mb(wr_cli_mb *mb, const wr_harmonic_params *hp0, const double *f, int nb,
+                    double scale, int excite, wr_sweep_row *rows, double *w,
+                    wr_model_sleeper_passing *sp, wr_error *err)
+{
+    const int NW = mb->wheels;
+    wr_harmonic_result nl[WR_MODEL_MAX_WHEELS], lin[WR_MODEL_MAX_WHEELS];
+    double feq[WR_MODEL_MAX_WHEELS];
+    for (int i = 0; i < nb; i++) {
+        wr_harmonic_params hp = *hp0;
+        hp.freq_Hz = f[i];
+        hp.amplitude_m = wr_fig4_amplitude_m(f[i], scale);
+        hp.history_periods = 0;
+        int rc = wr_model_harmonic_run(mb->model, &hp, 0, excite, nl, feq, NULL, NULL, err);
+        if (!rc) wr_model_sleeper_passing_get(mb->model, 0, &sp[i]);
+        if (!rc) rc = wr_model_harmonic_run(mb->model, &hp, 1, excite, lin, NULL, NULL, NULL, err);
+        if (rc) return rc;
+        wr_sweep_row *r = &rows[i];
+        r->f_Hz = f[i];
+        r->amplitude_m = hp.amplitude_m;
+        r->nl = nl[0];
+        r->lin = lin[0];
+        r->max_force_eq1_N = feq[0];
+        for (int j = 0; j < NW; j++) {
+            w[((size_t)i * NW + j) * 3] = nl[j].max_dynamic_force_N;
+            w[((size_t)i * NW + j) * 3 + 1] = lin[j].max_dynamic_force_N;
+            w[((size_t)i * NW + j) * 3 + 2] = feq[j];
+        }
+    }
+    return WR_OK;
+}
+
 int wr_cli_sweep(int argc, char **argv)
 {
     static const wr_cmd cmd = {
@@ -26,7 +61,12 @@ int wr_cli_sweep(int argc, char **argv)
         "A case that does not settle within --t-max is flagged converged = 0 and the command\n"
         "exits 2 (the table is still written).\n"
         "(max force = peak - W; loss of contact and h2/h1 of the non-linear model; deflection\n"
-        "ratio = (max u - min u)/(2R), u = x_w - x_r - r, the gap counting while contact is lost).",
+        "ratio = (max u - min u)/(2R), u = x_w - x_r - r, the gap counting while contact is lost).\n"
+        "Several wheels (--wheels N ...): the rows are wheel 1's; the table adds\n"
+        "max_force_nl_J_N,max_force_lin_J_N,max_force_eq1_J_N for J = 2..N (eq. 1 of the coupled\n"
+        "system). --moving (one wheel, --speed): each row runs 0.1 s and analyses the next\n"
+        "max(0.25 s, 4 d/V) (no periodic steady state) and adds sleeper_passing_Hz,\n"
+        "sleeper_passing_1_N (non-linear model).",
         "  wrsim sweep --load 25000 --out sweep25.csv\n  wrsim sweep --load 25kN --amp-scale 3"};
     wr_cli_model m;
     wr_cli_model_defaults(&m);
@@ -48,8 +88,24 @@ int wr_cli_sweep(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"tol", OPT_DOUBLE, Q_NUMBER, &hp.tol, "X", "steady-state tolerance (default 1e-7)", NULL});
     wr_opt_add(&s, (wr_opt){"t-max", OPT_DOUBLE, Q_TIME, &hp.t_max_s, "S", "give up after this simulated time (default 10 s)", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the table here (default stdout)", NULL});
+    double speed = NAN;
+    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1); the speed of a --moving contact", NULL});
+    wr_cli_mb mb;
+    wr_cli_mb_options(&mb, &s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    const int use_mb = wr_cli_mb_active(&mb, &s);
+    if (use_mb && (rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
+    if (use_mb && mb.loads.n) loads.v[0] = mb.loads.v[0]; /* wheel 1's */
+    if (!use_mb && !isnan(speed)) {
+        wr_cli_error(cmd.name, "--speed applies to several wheels (--wheels N) or a --moving "
+                               "contact: one wheel stands on a fixed point of the track");
+        return WR_EXIT_USAGE;
+    }
+    if (!isnan(speed) && !(speed > 0 && isfinite(speed))) {
+        wr_cli_error(cmd.name, "--speed %g m/s: must be positive", speed);
+        return WR_EXIT_USAGE;
+    }
     if (!(scale > 0) || !isfinite(scale)) {
         wr_cli_error(cmd.name, "--amp-scale %g: must be a positive factor", scale);
         return WR_EXIT_USAGE;
@@ -70,8 +126,14 @@ int wr_cli_sweep(int argc, char **argv)
     double f[512];
     for (int i = 0; i < nb; i++) f[i] = bands[i].centre_Hz;
     const int nl = loads.n;
+    const int NW = use_mb ? mb.wheels : 1;
     wr_sweep_row *rows = calloc((size_t)nb * (size_t)nl, sizeof *rows);
-    if (!rows) {
+    /* per row: wheel j's nl, lin and eq. (1) peak forces; the sleeper passing (moving) */
+    double *wf = calloc((size_t)nb * (size_t)nl * (size_t)NW * 3, sizeof *wf);
+    wr_model_sleeper_passing *wsp = calloc((size_t)nb * (size_t)nl, sizeof *wsp);
+    if (!rows || !wf || !wsp) {
+        free(wf);
+        free(wsp);
         wr_cli_error(cmd.name, "out of memory");
         wr_cli_model_free(&m);
         return WR_EXIT_FAIL;
@@ -79,28 +141,46 @@ int wr_cli_sweep(int argc, char **argv)
     for (int l = 0; l < nl; l++) {
         if ((rc = wr_cli_model_set_load(&m, loads.v[l], "load", cmd.name))) break;
         hp.sim = m.sim;
-        int st = wr_harmonic_sweep(&hp, f, nb, scale, &m.law_nl, &m.law_lin, &m.ops, alpha_R, &m,
+        int st;
+        if (use_mb) {
+            if ((rc = wr_cli_mb_build(&mb, &m, loads.v[l], speed, cmd.name))) break;
+            m.quiet = 1;
+            st = sweep_mb(&mb, &hp, f, nb, scale, wr_opt_given(&s, "excite") ? mb.excite : 0,
+                          rows + (size_t)l * (size_t)nb, wf + (size_t)l * nb * NW * 3,
+                          wsp + (size_t)l * nb, &err);
+        } else {
+            st = wr_harmonic_sweep(&hp, f, nb, scale, &m.law_nl, &m.law_lin, &m.ops, alpha_R, &m,
                                    rows + (size_t)l * (size_t)nb, &err);
+        }
         if (st) {
             wr_cli_error(cmd.name, "--load %g N: %s", loads.v[l], err.msg);
             rc = wr_cli_exit_code(st);
             break;
         }
     }
+    const int moving = use_mb && mb.moving;
+    wr_cli_mb_free(&mb);
     if (rc) {
         free(rows);
+        free(wf);
+        free(wsp);
         wr_cli_model_free(&m);
         return rc;
     }
     wr_out o;
     if (wr_out_open(&o, out, cmd.name)) {
         free(rows);
+        free(wf);
+        free(wsp);
         wr_cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
     fprintf(o.fp, "%sf_Hz,roughness_amplitude_m,max_force_nl_N,max_force_lin_N,max_force_eq1_N,"
                   "ratio_nl_lin,loss_of_contact_fraction,deflection_ratio_lin,deflection_ratio_nl,"
-                  "h2_over_h1_nl,period_multiple_nl,converged\n", nl > 1 ? "load_N," : "");
+                  "h2_over_h1_nl,period_multiple_nl,converged", nl > 1 ? "load_N," : "");
+    for (int j = 2; j <= NW; j++)
+        fprintf(o.fp, ",max_force_nl_%d_N,max_force_lin_%d_N,max_force_eq1_%d_N", j, j, j);
+    fprintf(o.fp, "%s\n", moving ? ",sleeper_passing_Hz,sleeper_passing_1_N" : "");
     int unconverged = 0, nonfinite = 0;
     for (int l = 0; l < nl; l++)
         for (int i = 0; i < nb; i++) {
@@ -119,9 +199,20 @@ int wr_cli_sweep(int argc, char **argv)
             fprintf(o.fp, ",%.6f,%.6f,%.6f,", r->nl.loss_of_contact_fraction,
                     r->lin.deflection_over_roughness, r->nl.deflection_over_roughness);
             if (isfinite(h21)) fprintf(o.fp, "%.6f", h21);
-            fprintf(o.fp, ",%d,%d\n", r->nl.period_multiple, conv);
+            fprintf(o.fp, ",%d,%d", r->nl.period_multiple, conv);
+            const double *w = wf + ((size_t)l * nb + (size_t)i) * NW * 3;
+            for (int j = 1; j < NW; j++)
+                fprintf(o.fp, ",%.6e,%.6e,%.6e", w[3 * j], w[3 * j + 1], w[3 * j + 2]);
+            if (moving) {
+                const wr_model_sleeper_passing *q = &wsp[(size_t)l * nb + (size_t)i];
+                if (q->valid) fprintf(o.fp, ",%.6g,%.6e", q->sleeper_passing_Hz, q->harm[0].amplitude_N);
+                else fprintf(o.fp, ",,");
+            }
+            fputc('\n', o.fp);
         }
     free(rows);
+    free(wf);
+    free(wsp);
     wr_cli_model_free(&m);
     if (nonfinite) {
         wr_cli_error(cmd.name, "%d case(s) gave a non-finite force: nothing written", nonfinite);

@@ -31,8 +31,9 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
                            "equal spacing of the --wheels (m)", NULL});
     wr_opt_add(s, (wr_opt){"wheel-positions", OPT_DLIST, Q_LENGTH, &o->positions, "X1,X2,..",
                            "wheel positions along the rail (m), wheel 1 first", NULL});
-    wr_opt_add(s, (wr_opt){"loads", OPT_DLIST, Q_FORCE, &o->loads, "W1,W2,..",
-                           "static load of each wheel (default --load for every wheel)", NULL});
+    if (!(what & WR_CLI_MB_NO_LOADS))
+        wr_opt_add(s, (wr_opt){"loads", OPT_DLIST, Q_FORCE, &o->loads, "W1,W2,..",
+                               "static load of each wheel (default --load for every wheel)", NULL});
     if (what & WR_CLI_MB_SPECTRA) {
         wr_opt_add(s, (wr_opt){"rail-spectrum", OPT_STRING, Q_NUMBER, &o->rail_spectrum, "S",
                                "rail roughness: one profile reaching wheel j delayed by "
@@ -70,10 +71,12 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
                            "the contact)", NULL});
 }
 
-int wr_cli_mb_active(const wr_optset *s)
+int wr_cli_mb_active(const wr_cli_mb *o, const wr_optset *s)
 {
     for (size_t i = 0; i < sizeof mb_names / sizeof *mb_names; i++)
-        if (wr_opt_given(s, mb_names[i])) return 1;
+        if (!((o->what & WR_CLI_MB_NO_LOADS) && !strcmp(mb_names[i], "loads")) &&
+            wr_opt_given(s, mb_names[i]))
+            return 1;
     return 0;
 }
 
@@ -99,6 +102,7 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
         wr_cli_error(cmd, "--loads holds %d loads for --wheels %d (one per wheel)", o->loads.n, N);
         return WR_EXIT_USAGE;
     }
+    if (o->what & WR_CLI_MB_NO_LOADS) o->loads.n = 0; /* the command's --loads are its own */
     if (o->loads.n && wr_opt_given(s, "load")) {
         wr_cli_error(cmd, "give --load (every wheel) or --loads W1,W2,.. (one per wheel), not both");
         return WR_EXIT_USAGE;
