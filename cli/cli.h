@@ -271,6 +271,9 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what);
 int wr_cli_mb_active(const wr_cli_mb *o, const wr_optset *s);
 /* Check the combinations (speed: the command's --speed or NAN); prints; WR_EXIT_*. */
 int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *cmd);
+/* The wheel assembly of the options (mass and load from m, modes read from the CSV). */
+int wr_cli_mb_wheel(const wr_cli_mb *o, const wr_cli_model *m, wr_wheel_params *wp,
+                    const char *cmd);
 /* Build the library model for load W on every wheel (unless --loads) on the built m. */
 int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed, const char *cmd);
 void wr_cli_mb_free(wr_cli_mb *o);

@@ -6,6 +6,68 @@
 
 const char wr_cli_params_summary[] = "print the effective model parameters with units";
 
+static double wheel_load(const wr_cli_mb *mb, const wr_wheel_params *wp, int j)
+{
+    return mb->loads.n ? mb->loads.v[j] : wp->load_N;
+}
+
+static void params_mb_text(const wr_cli_mb *mb, const wr_wheel_params *wp)
+{
+    printf("wheel assembly:\n");
+    printf("  unsprung mass M_w              %.6g kg\n", wp->mass_kg);
+    for (int k = 0; k < wp->n_modes; k++)
+        printf("  radial mode %-2d                 %.6g Hz, modal mass %.6g kg, damping ratio %.4g\n",
+               k + 1, wp->modes[k].f_Hz, wp->modes[k].modal_mass_kg, wp->modes[k].damping_ratio);
+    if (wp->bogie_mass_kg > 0) {
+        printf("  primary suspension k_s, c_s    %.6g N/m, %.6g N s/m\n", wp->k_susp_N_m,
+               wp->c_susp_N_s_m);
+        printf("  bogie mass M_b                 %.6g kg (carries the static load)\n",
+               wp->bogie_mass_kg);
+        printf("  bogie on suspension            %.6g Hz  (sqrt(k_s (1/M_b + 1/M_w))/2pi)\n",
+               sqrt(wp->k_susp_N_m * (1 / wp->bogie_mass_kg + 1 / wp->mass_kg)) / (2 * M_PI));
+    } else {
+        printf("  primary suspension, bogie      none\n");
+    }
+    printf("  |alpha_W| at 100 Hz, 1 kHz     %.6g, %.6g m/N\n",
+           cabs(wr_wheel_receptance(wp, 2 * M_PI * 100.0)),
+           cabs(wr_wheel_receptance(wp, 2 * M_PI * 1000.0)));
+    printf("wheels                    %d\n", mb->wheels);
+    for (int j = 0; j < mb->wheels; j++)
+        printf("  wheel %-2d at %10.6g m   load %.6g N\n", j + 1, mb->pos[j] - mb->pos[0],
+               wheel_load(mb, wp, j));
+}
+
+static void params_mb_json(const wr_cli_mb *mb, const wr_wheel_params *wp)
+{
+    printf(",\n  \"wheel\": {\"mass_kg\": ");
+    wr_json_num(stdout, wp->mass_kg);
+    printf(", \"modes\": [");
+    for (int k = 0; k < wp->n_modes; k++) {
+        printf("%s{\"f_Hz\": ", k ? ", " : "");
+        wr_json_num(stdout, wp->modes[k].f_Hz);
+        printf(", \"modal_mass_kg\": ");
+        wr_json_num(stdout, wp->modes[k].modal_mass_kg);
+        printf(", \"damping_ratio\": ");
+        wr_json_num(stdout, wp->modes[k].damping_ratio);
+        printf("}");
+    }
+    printf("], \"suspension_stiffness_N_m\": ");
+    wr_json_num(stdout, wp->k_susp_N_m);
+    printf(", \"suspension_damping_N_s_m\": ");
+    wr_json_num(stdout, wp->c_susp_N_s_m);
+    printf(", \"bogie_mass_kg\": ");
+    wr_json_num(stdout, wp->bogie_mass_kg);
+    printf("},\n  \"n_wheels\": %d,\n  \"wheels\": [", mb->wheels);
+    for (int j = 0; j < mb->wheels; j++) {
+        printf("%s{\"index\": %d, \"position_m\": ", j ? ", " : "", j + 1);
+        wr_json_num(stdout, mb->pos[j] - mb->pos[0]);
+        printf(", \"load_N\": ");
+        wr_json_num(stdout, wheel_load(mb, wp, j));
+        printf("}");
+    }
+    printf("]");
+}
+
 int wr_cli_params(int argc, char **argv)
 {
     static const wr_cmd cmd = {
@@ -14,7 +76,10 @@ int wr_cli_params(int argc, char **argv)
         "and 2), after applying a case file and options, with derived quantities: static\n"
         "deflection u0, tangent stiffness K_t, track static receptance H(0) and the poles of H.\n"
         "For an exact --track it prints the rail section (with any --rail-* values), the\n"
-        "supports (per metre, or per support for the discrete and finite tracks) and the fit.",
+        "supports (per metre, or per support for the discrete and finite tracks) and the fit.\n"
+        "With the wheel options (--wheel-modes, --suspension-*, --bogie-mass) it prints the\n"
+        "wheel so described (modes, suspension and bogie, |alpha_W| at 100 Hz and 1 kHz), and\n"
+        "with --wheels N the position and load of every wheel.",
         "  wrsim params --load 50kN\n  wrsim params --case mycase.ini --json"};
     wr_cli_model m;
     wr_cli_model_defaults(&m);
@@ -22,8 +87,20 @@ int wr_cli_params(int argc, char **argv)
     wr_optset s = {0};
     wr_cli_model_options(&m, &s);
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print JSON", NULL});
+    wr_cli_mb mb;
+    wr_cli_mb_options(&mb, &s, 0);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    const int use_mb = wr_cli_mb_active(&mb, &s);
+    if (use_mb && (rc = wr_cli_mb_check(&mb, &s, NAN, cmd.name))) return rc;
+    if (use_mb && mb.loads.n) m.sim.load_N = mb.loads.v[0];
+    wr_wheel_params wp;
+    if (use_mb && (rc = wr_cli_mb_wheel(&mb, &m, &wp, cmd.name))) return rc;
+    wr_error werr = {0};
+    if (use_mb && wr_wheel_params_check(&wp, &werr)) {
+        wr_cli_error(cmd.name, "%s", werr.msg);
+        return WR_EXIT_USAGE;
+    }
     if ((rc = wr_cli_model_build(&m, cmd.name))) {
         wr_cli_model_free(&m); /* a failed build may hold the state space */
         return rc;
@@ -49,6 +126,7 @@ int wr_cli_params(int argc, char **argv)
         for (int i = 0; i < m.tf.n; i++) printf("%s[%.17g, %.17g]", i ? ", " : "", creal(p[i]), cimag(p[i]));
         printf("],\n  ");
         wr_cli_track_json(stdout, &m);
+        if (use_mb) params_mb_json(&mb, &wp);
         printf("\n}\n");
     } else {
         printf("wheel mass M_w            %.6g kg\n", m.sim.wheel_mass_kg);
@@ -68,6 +146,7 @@ int wr_cli_params(int argc, char **argv)
         for (int i = 0; i < m.tf.n; i++)
             printf("  pole %d  %+.6g %+.6gi rad/s  (|p|/2pi = %.5g Hz, zeta = %.3f)\n", i + 1,
                    creal(p[i]), cimag(p[i]), cabs(p[i]) / (2 * M_PI), -creal(p[i]) / cabs(p[i]));
+        if (use_mb) params_mb_text(&mb, &wp);
     }
     wr_cli_model_free(&m);
     return WR_EXIT_OK;

@@ -417,15 +417,15 @@ static void series_zero(wr_rough_series *r)
     for (size_t k = 0; k < r->nlines; k++) r->amp_m[k] = 0.0;
 }
 
-/* One load and realisation k of a multibody random run: the model (built when k = 0), the
+/* (random_cli.h) One load and realisation k of a multibody random run: the model (built when k = 0), the
  * rail and wheel series (realisation k: base seed + k (S), S = the series of one realisation:
  * one per wheel and one for the rail; wheel j takes base + j - 1, after the rail's), the run.
  * none: every series zero (--spectrum none with --moving). */
-static int mb_random(wr_cli_mb *mb, const wr_cli_model *m, double W, double V,
+int wr_cli_mb_random(wr_cli_mb *mb, const wr_cli_model *m, double W, double V,
                      const wr_random_params *rp, const wr_synth_params *sp, const char *spec,
                      const wr_band_spectrum *bs, int k, int none, wr_rough_series **rail,
-                     wr_rough_series **wser, wr_random_result *w, double *delay, mb_hist *obs,
-                     const char *cmd)
+                     wr_rough_series **wser, wr_random_result *w, double *delay,
+                     wr_model_random_obs *obs, const char *cmd)
 {
     wr_error err = {0};
     int rc;
@@ -459,7 +459,7 @@ static int mb_random(wr_cli_mb *mb, const wr_cli_model *m, double W, double V,
     }
     wr_random_params p = *rp;
     rc = wr_model_random_run(mb->model, &p, *rail, ws ? (const wr_rough_series *const *)wser : NULL,
-                             w, delay, (wr_model_random_obs *)obs, &err);
+                             w, delay, obs, &err);
     if (rc) {
         wr_cli_error(cmd, "%s", err.msg);
         return wr_cli_exit_code(rc);
@@ -470,8 +470,7 @@ synth:
     return WR_EXIT_USAGE;
 }
 
-static void mb_random_free(wr_cli_mb *mb, wr_rough_series **rail, wr_rough_series **wser,
-                           wr_random_result *w, double *delay, void *mcs)
+void wr_cli_mb_series_free(wr_rough_series **rail, wr_rough_series **wser)
 {
     wr_rough_series_destroy(*rail);
     *rail = NULL;
@@ -479,6 +478,12 @@ static void mb_random_free(wr_cli_mb *mb, wr_rough_series **rail, wr_rough_serie
         wr_rough_series_destroy(wser[j]);
         wser[j] = NULL;
     }
+}
+
+static void mb_random_free(wr_cli_mb *mb, wr_rough_series **rail, wr_rough_series **wser,
+                           wr_random_result *w, double *delay, void *mcs)
+{
+    wr_cli_mb_series_free(rail, wser);
     free(w);
     free(delay);
     free(mcs);
@@ -764,9 +769,10 @@ int wr_cli_random(int argc, char **argv)
             mobs.load_N = h.load_N;
             for (int k = 0; k < nreal; k++) {
                 wr_random_result *wk = wres + ((size_t)l * nreal + k) * NW;
-                if ((rc = mb_random(&mb, &m, W, isnan(speed) ? info.speed_m_s : speed, &rp, &sp,
+                if ((rc = wr_cli_mb_random(&mb, &m, W, isnan(speed) ? info.speed_m_s : speed, &rp, &sp,
                                     spec, &bs, k, none, &rail, wser, wk,
-                                    wdelay + (size_t)l * NW, outdir && k == 0 ? &mobs : NULL,
+                                    wdelay + (size_t)l * NW,
+                                    outdir && k == 0 ? (wr_model_random_obs *)&mobs : NULL,
                                     cmd.name))) {
                     rc = rc == WR_EXIT_USAGE ? WR_EINVAL : WR_EIO;
                     goto fail;

@@ -115,6 +115,79 @@ static void write_meta(FILE *fp, const wr_random_case *cases, int ncase,
                 "not digitised\"\n}\n");
 }
 
+/* One wheel of one case (the seed's realisation) for wheels.csv. */
+typedef struct mb_row {
+    double position_m;
+    wr_random_result r;
+    wr_model_sleeper_passing sp;
+} mb_row;
+
+/* The cases on the multibody model, one after the other: realisation k of every case with the
+ * seeds of wr_cli_mb_random; wheel 1 into cases[c] (first, stats), every wheel into rows. */
+static int study_mb(wr_cli_mb *mb, const wr_cli_model *m, const wr_random_params *rp0,
+                    const wr_synth_params *sp, int nreal, const wr_band_spectrum *bs,
+                    const wr_random_spectrum_info *info, int ns, const wr_dlist *loads,
+                    double speed, wr_random_case *cases, mb_row *rows, const char *cmd)
+{
+    const int NW = mb->wheels;
+    wr_rough_series *rail = NULL, *wser[WR_MODEL_MAX_WHEELS] = {0};
+    wr_random_result *runs = calloc((size_t)nreal * (size_t)NW, sizeof *runs);
+    wr_random_result *w1 = calloc((size_t)nreal, sizeof *w1);
+    double delay[WR_MODEL_MAX_WHEELS];
+    int rc = runs && w1 ? WR_EXIT_OK : WR_EXIT_FAIL;
+    if (rc) wr_cli_error(cmd, "out of memory");
+    for (int si = 0; !rc && si < ns; si++)
+        for (int l = 0; !rc && l < loads->n; l++) {
+            const int c = si * loads->n + l;
+            wr_random_case *k = &cases[c];
+            wr_random_params rp = *rp0;
+            rp.sim.load_N = loads->v[l];
+            k->spectrum = si;
+            k->load_N = loads->v[l];
+            double V = isnan(speed) ? info[si].speed_m_s : speed;
+            for (int q = 0; !rc && q < nreal; q++) {
+                rc = wr_cli_mb_random(mb, m, loads->v[l], V, &rp, sp, info[si].name, &bs[si], q,
+                                      0, &rail, wser, runs + (size_t)q * NW, delay, NULL, cmd);
+                if (!rc && q == 0)
+                    for (int j = 0; j < NW; j++) {
+                        rows[(size_t)c * NW + j].position_m = mb->pos[j] - mb->pos[0];
+                        rows[(size_t)c * NW + j].r = runs[j];
+                        wr_model_sleeper_passing_get(mb->model, j, &rows[(size_t)c * NW + j].sp);
+                    }
+                w1[q] = runs[(size_t)q * NW];
+            }
+            if (rc) break;
+            k->first = w1[0];
+            wr_error err = {0};
+            if (nreal > 1 && wr_random_stats_of(w1, nreal, &k->stats, &err)) {
+                wr_cli_error(cmd, "%s", err.msg);
+                rc = WR_EXIT_FAIL;
+            }
+            fprintf(stderr, "  case %d/%d done\n", c + 1, ns * loads->n);
+        }
+    wr_cli_mb_series_free(&rail, wser);
+    free(runs);
+    free(w1);
+    return rc;
+}
+
+static void write_wheels(FILE *fp, const mb_row *rows, int ncase, int NW,
+                         const wr_random_case *cases, const wr_random_spectrum_info *info)
+{
+    fprintf(fp, "spectrum,load_N,wheel,position_m,mean_abs_diff_dB,loss_of_contact_percent,"
+                "max_force_over_load,rms_dynamic_force_N,sleeper_passing_Hz,sleeper_passing_1_N\n");
+    for (int c = 0; c < ncase; c++)
+        for (int j = 0; j < NW; j++) {
+            const mb_row *w = &rows[(size_t)c * NW + j];
+            fprintf(fp, "%s,%.6g,%d,%.6g,%.6f,%.6f,%.6f,%.6e,", info[cases[c].spectrum].name,
+                    cases[c].load_N, j + 1, w->position_m, w->r.mean_abs_diff_dB,
+                    100 * w->r.nl.loss_of_contact_fraction, w->r.max_force_over_load,
+                    w->r.nl.rms_dynamic_force_N);
+            if (w->sp.valid) fprintf(fp, "%.6g,%.6e\n", w->sp.sleeper_passing_Hz, w->sp.harm[0].amplitude_N);
+            else fprintf(fp, ",\n");
+        }
+}
+
 int wr_cli_study(int argc, char **argv)
 {
     static const wr_cmd cmd = {
@@ -126,7 +199,14 @@ int wr_cli_study(int argc, char **argv)
         "bands_<spectrum>_<load>N.csv per case, into --out DIR atomically (DIR.tmp.XXXXXX\n"
         "renamed when complete); without --out the table goes to stdout. Spectra at their own\n"
         "speeds (tread-braked 100 km/h, corrugated 140 km/h). The four TM 852 Fig. 11 spectra\n"
-        "are RECONSTRUCTED (model.md 5.4), not digitised. Progress on stderr when a terminal.",
+        "are RECONSTRUCTED (model.md 5.4), not digitised. Progress on stderr when a terminal.\n"
+        "Several wheels (--wheels N --axle-spacing L | --wheel-positions ..; every wheel carries\n"
+        "the case's load), wheel modes, suspension, bogie or --moving (one wheel, --speed): the\n"
+        "cases run one after the other on the model (random's multibody path: --spectrum means\n"
+        "independent roughness at each wheel, --rail-spectrum is not available here); table.csv\n"
+        "holds wheel 1, and --out adds wheels.csv (spectrum,load_N,wheel,position_m,\n"
+        "mean_abs_diff_dB,loss_of_contact_percent,max_force_over_load,rms_dynamic_force_N,\n"
+        "sleeper_passing_Hz,sleeper_passing_1_N) of the seed's realisation.",
         "  wrsim study --out fig15\n"
         "  wrsim study --loads 25kN,50kN --spectra corrugated --realisations 5 --out c"};
     wr_cli_model m;
@@ -147,8 +227,12 @@ int wr_cli_study(int argc, char **argv)
     wr_opt_remove(&s, "load");    /* the loads are --loads */
     wr_opt_remove(&s, "contact"); /* both models always run */
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "output directory (default: table on stdout)", NULL});
+    wr_cli_mb mb;
+    wr_cli_mb_options(&mb, &s, WR_CLI_MB_MOVING | WR_CLI_MB_NO_LOADS);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    const int use_mb = wr_cli_mb_active(&mb, &s);
+    if (use_mb && (rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
     if ((rc = wr_cli_synth_check(&so, cmd.name))) return rc;
     wr_synth_params sp = so.sp;
     const int nreal = so.nreal;
@@ -207,13 +291,26 @@ int wr_cli_study(int argc, char **argv)
             any_tm852(info, ns) ? "; the paper's Fig. 11 spectra are RECONSTRUCTED (model.md 5.4)"
                                 : "");
     wr_error err = {0};
-    rc = wr_random_study(&rp, &m.law_nl, &m.ops, bs, ns, loads.v, loads.n, &sp, nreal, alpha_R, &m,
-                         isatty(2) ? progress_bar : NULL, NULL, cases, &err);
+    const int NW = use_mb ? mb.wheels : 1;
+    mb_row *mrows = use_mb ? calloc((size_t)ncase * (size_t)NW, sizeof *mrows) : NULL;
+    if (use_mb && !mrows) {
+        wr_cli_error(cmd.name, "out of memory");
+        rc = WR_EXIT_FAIL;
+    } else if (use_mb) {
+        rc = study_mb(&mb, &m, &rp, &sp, nreal, bs, info, ns, &loads, speed, cases, mrows,
+                      cmd.name);
+    } else {
+        rc = wr_random_study(&rp, &m.law_nl, &m.ops, bs, ns, loads.v, loads.n, &sp, nreal,
+                             alpha_R, &m, isatty(2) ? progress_bar : NULL, NULL, cases, &err);
+        if (rc) wr_cli_error(cmd.name, "%s", err.msg);
+        rc = rc == WR_EINVAL ? WR_EXIT_USAGE : rc ? WR_EXIT_FAIL : WR_EXIT_OK;
+    }
+    wr_cli_mb_free(&mb);
     if (rc) {
-        wr_cli_error(cmd.name, "%s", err.msg);
         free(cases);
+        free(mrows);
         wr_cli_model_free(&m);
-        return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+        return rc;
     }
     int unconverged = 0;
     for (int c = 0; c < ncase; c++)
@@ -247,6 +344,11 @@ int wr_cli_study(int argc, char **argv)
             wr_cli_random_bands_csv(o.fp, &k->first, nreal > 1 ? &k->stats : NULL, 1, (double)NAN);
             if (wr_out_commit(&o, cmd.name)) rc = WR_EIO;
         }
+        if (!rc && use_mb && wr_cli_outdir_file(&od, "wheels.csv", &o, cmd.name)) rc = WR_EIO;
+        else if (!rc && use_mb) {
+            write_wheels(o.fp, mrows, ncase, NW, cases, info);
+            if (wr_out_commit(&o, cmd.name)) rc = WR_EIO;
+        }
         if (!rc && wr_cli_outdir_file(&od, "study.json", &o, cmd.name)) rc = WR_EIO;
         if (!rc) {
             write_meta(o.fp, cases, ncase, info, ns, nreal, sp.seed, &so);
@@ -256,6 +358,7 @@ int wr_cli_study(int argc, char **argv)
         else if (rc) wr_cli_outdir_abort(&od);
     }
     free(cases);
+    free(mrows);
     wr_cli_model_free(&m);
     return rc ? WR_EXIT_FAIL : WR_EXIT_OK;
 }

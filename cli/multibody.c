@@ -216,6 +216,23 @@ static int mb_exact(wr_cli_mb *o, const wr_cli_model *m, const char *cmd)
     return WR_EXIT_OK;
 }
 
+int wr_cli_mb_wheel(const wr_cli_mb *o, const wr_cli_model *m, wr_wheel_params *wp,
+                    const char *cmd)
+{
+    wr_error err = {0};
+    wr_wheel_params_default(wp);
+    wp->mass_kg = m->sim.wheel_mass_kg;
+    wp->load_N = m->sim.load_N;
+    wp->k_susp_N_m = o->k_s;
+    wp->c_susp_N_s_m = o->c_s;
+    wp->bogie_mass_kg = o->M_b;
+    if (o->wheel_modes && wr_wheel_modes_load_csv(o->wheel_modes, wp, &err)) {
+        wr_cli_error(cmd, "--wheel-modes %s", err.msg);
+        return wr_cli_exit_code(err.status);
+    }
+    return WR_EXIT_OK;
+}
+
 int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
                     const char *cmd)
 {
@@ -223,14 +240,7 @@ int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
     wr_model_spec sp;
     wr_model_spec_default(&sp);
     int rc;
-    sp.wheel.mass_kg = m->sim.wheel_mass_kg;
-    sp.wheel.k_susp_N_m = o->k_s;
-    sp.wheel.c_susp_N_s_m = o->c_s;
-    sp.wheel.bogie_mass_kg = o->M_b;
-    if (o->wheel_modes && wr_wheel_modes_load_csv(o->wheel_modes, &sp.wheel, &err)) {
-        wr_cli_error(cmd, "--wheel-modes %s", err.msg);
-        return wr_cli_exit_code(err.status);
-    }
+    if ((rc = wr_cli_mb_wheel(o, m, &sp.wheel, cmd))) return rc;
     sp.n_wheels = o->wheels;
     for (int j = 0; j < o->wheels; j++) {
         sp.position_m[j] = o->pos[j];
