@@ -274,6 +274,10 @@ int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
         fprintf(stderr, "wrsim %s: track fitted: %d poles, %d states, rms %.3g dB, max %.3g dB%s\n",
                 cmd, rep.n_poles, rep.n_states, rep.rms_dB, rep.max_dB,
                 o->moving ? "" : rep.passivity.enforced ? ", passivity enforced" : ", passive");
+    if (rep.fitted && !o->moving && rep.n_blocks > 1 && !m->quiet)
+        fprintf(stderr, "wrsim %s: the wheels form %d uncoupled groups (largest transfer "
+                "neglected %.3g of the diagonal of eq. 1): fitted as separate blocks\n", cmd,
+                rep.n_blocks, rep.decoupled_max_ratio);
     return WR_EXIT_OK;
 }
 
@@ -326,6 +330,10 @@ void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind)
         fprintf(f, ", \"max_dB\": ");
         wr_json_num(f, rep.max_dB);
         if (!sp->moving) {
+            fprintf(f, ", \"n_blocks\": %d, \"decouple_tol\": ", rep.n_blocks);
+            wr_json_num(f, sp->decouple_tol);
+            fprintf(f, ", \"decoupled_max_ratio\": ");
+            wr_json_num(f, rep.decoupled_max_ratio);
             const wr_passivity_report *p = &rep.passivity;
             fprintf(f, ", \"passivity\": {\"fmin_Hz\": ");
             wr_json_num(f, sp->pass_fmin_Hz);

@@ -10,7 +10,9 @@
  *   - N > 1 wheels: the exact point and transfer receptances alpha(x_i <- x_j) of the track
  *     model at the wheel positions (wrsim/track_transfer.h), fitted as ONE N x N model with
  *     common poles (wrsim/fit_mimo.h, fit band fit_fmin..fit_fmax, log-spaced), realised as one
- *     real state space with N inputs and N outputs; its passivity (Hermitian part of
+ *     real state space with N inputs and N outputs. Groups of wheels whose transfer
+ *     receptances are negligible (decouple_tol) are fitted each on its own and realised
+ *     block-diagonally (a transfer over ~100 m is a long delay no rational fit follows); its passivity (Hermitian part of
  *     i omega A_R >= 0) checked on pass_fmin..pass_fmax and enforced by residue perturbation,
  *     or the order refused (WR_ECONVERGE): wr_model_fit_report says which;
  *   - moving (one wheel): the linear time-varying bay model of wrsim/moving.h (split B),
@@ -61,6 +63,10 @@ typedef struct wr_model_spec {
     int fit_points;                         /* log-spaced fit frequencies (default 80) */
     double pass_fmin_Hz, pass_fmax_Hz;      /* passivity check band (20 Hz .. 20 kHz) */
     int pass_points;                        /* frequencies checked (default 400) */
+    double decouple_tol;                    /* wheels i, j are fitted as separate blocks when
+                                               |alpha_ij| < tol sqrt(|D_i D_j|) at every fit
+                                               frequency, D_i = alpha_W + 1/K_t + alpha_ii
+                                               (default 1e-2; 0: one block always) */
     int moving;                             /* 1: the contact travels at speed_m_s */
     double speed_m_s;                       /* train speed (delays; moving); NAN if none */
     /* moving runs (docs/multibody.md "Moving wheel"): */
@@ -82,7 +88,9 @@ typedef struct wr_model_fit_report {
     int fitted;          /* 0: the SISO rational track was used as given */
     int n_poles, n_states;
     double rms_dB, max_dB;         /* against the exact matrix at the fit points */
-    wr_passivity_report passivity; /* N > 1 */
+    wr_passivity_report passivity; /* N > 1: the worst block's (violations summed) */
+    int n_blocks;                  /* N > 1: uncoupled groups fitted on their own */
+    double decoupled_max_ratio;    /* the largest |alpha_ij| / sqrt(|D_i D_j|) neglected */
 } wr_model_fit_report;
 
 WR_API int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err);

@@ -21,6 +21,7 @@
 #include "model/model_internal.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -45,6 +46,7 @@ void wr_model_spec_default(wr_model_spec *s)
     s->pass_fmin_Hz = 20.0;
     s->pass_fmax_Hz = 20000.0;
     s->pass_points = 400;
+    s->decouple_tol = 1e-2;
     s->speed_m_s = NAN;
     s->moving_split = WR_MOVING_SPLIT_B;
     s->moving_t_skip_s = 0.1;
@@ -108,12 +110,110 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
                             "points): need 0 < fmin < fmax and >= 8 / 2 points", s->fit_fmin_Hz,
                             s->fit_fmax_Hz, s->fit_points, s->pass_fmin_Hz, s->pass_fmax_Hz,
                             s->pass_points);
+    if (!(s->decouple_tol >= 0 && s->decouple_tol < 1))
+        return wr_error_set(err, WR_EINVAL, "decoupling tolerance = %g: must be in [0, 1)",
+                            s->decouple_tol);
     if (s->fit_poles < 2 || s->fit_poles > WR_MIMO_MAX_POLES)
         return wr_error_set(err, WR_EINVAL, "common poles = %d: must be 2..%d", s->fit_poles,
                             WR_MIMO_MAX_POLES);
     wr_wheel_params wp = s->wheel;
     wp.load_N = s->load_N[0];
     return wr_wheel_params_check(&wp, err);
+}
+
+/* Fit, make passive and realise the n x n sub-matrix of wheels idx[0..n) (the block `blk` of
+ * nblk): h holds the full K x N x N data. The fit is destroyed after its realisation. */
+static int fit_block(wr_model *m, int n, const int *idx, int blk, int nblk, int K,
+                     const double *f, const wr_complex *h, wr_lss **lss,
+                     wr_passivity_report *pr, double *rms, double *mx, int *npoles, wr_error *err)
+{
+    const wr_model_spec *s = &m->spec;
+    const int N = s->n_wheels;
+    wr_complex *hb = malloc(sizeof(wr_complex) * (size_t)K * (size_t)(n * n));
+    wr_mimo_fit *fit = NULL;
+    char which[64] = "";
+    if (nblk > 1) snprintf(which, sizeof which, " (block %d of %d, %d wheel%s)", blk + 1, nblk, n,
+                           n > 1 ? "s" : "");
+    if (!hb) return wr_error_set(err, WR_ENOMEM, "out of memory for the %d x %d track fit", n, n);
+    for (int k = 0; k < K; k++)
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++)
+                hb[(size_t)k * n * n + (size_t)i * n + j] =
+                    h[(size_t)k * N * N + (size_t)idx[i] * N + idx[j]];
+    wr_mimo_fit_params fp;
+    wr_mimo_fit_params_default(&fp);
+    fp.n_poles = s->fit_poles;
+    int rc = wr_mimo_fit_create(&fp, n, K, f, hb, &fit, err);
+    if (rc) goto done;
+    *npoles = fit->n;
+    rc = wr_mimo_fit_enforce_passivity(fit, K, f, hb, s->pass_fmin_Hz, s->pass_fmax_Hz,
+                                       s->pass_points, 20, pr, err);
+    if (rc == WR_ECONVERGE) {
+        rc = wr_error_set(err, WR_ECONVERGE,
+                          "the %d x %d track fit%s with %d common poles is not passive on %g..%g "
+                          "Hz (smallest eigenvalue %.3g at %g Hz) and residue perturbation did not "
+                          "make it passive: the order is refused (change the number of poles or "
+                          "the fit band)", N, N, which, fit->n, s->pass_fmin_Hz, s->pass_fmax_Hz,
+                          pr->min_eig, pr->f_worst_Hz);
+        goto done;
+    }
+    if (rc) goto done;
+    if ((rc = wr_mimo_fit_assess(fit, K, f, hb, err))) goto done;
+    *rms = fit->rms_dB;
+    *mx = fit->max_dB;
+    rc = wr_mimo_fit_realise(fit, lss, err);
+done:
+    wr_mimo_fit_destroy(fit);
+    free(hb);
+    return rc;
+}
+
+/* Groups of coupled wheels: i and j are coupled when at some fit frequency
+ *   |alpha_ij| >= decouple_tol sqrt(|D_i D_j|),  D_i = alpha_W,i + 1/K_t,i + alpha_ii,
+ * the diagonal of A_W + A_C + A_R that eq. (1) inverts (then the neglected transfer would move
+ * F_i by about that fraction of F_j); groups are the connected components. grp[i] = group,
+ * returns the number of groups; *worst = the largest ratio between different groups. */
+static int coupling_groups(const wr_model *m, int K, const double *f, const wr_complex *h,
+                           int *grp, double *worst, wr_error *err)
+{
+    const wr_model_spec *s = &m->spec;
+    const int N = s->n_wheels;
+    double Kt[WR_MODEL_MAX_WHEELS], ratio[WR_MODEL_MAX_WHEELS][WR_MODEL_MAX_WHEELS];
+    for (int j = 0; j < N; j++) {
+        double u0;
+        int rc = wr_contact_static(&s->law, s->load_N[j], &u0, &Kt[j], err);
+        if (rc) return -rc;
+        grp[j] = j;
+    }
+    memset(ratio, 0, sizeof ratio);
+    for (int k = 0; k < K; k++) {
+        wr_complex D[WR_MODEL_MAX_WHEELS];
+        for (int j = 0; j < N; j++)
+            D[j] = wr_model_wheel_receptance(m, j, f[k]) + 1.0 / Kt[j] +
+                   h[(size_t)k * N * N + (size_t)j * N + j];
+        for (int i = 0; i < N; i++)
+            for (int j = i + 1; j < N; j++)
+                ratio[i][j] = fmax(ratio[i][j], cabs(h[(size_t)k * N * N + (size_t)i * N + j]) /
+                                                    sqrt(cabs(D[i]) * cabs(D[j])));
+    }
+    for (int pass = 0; pass < N; pass++) /* label propagation: smallest index of the component */
+        for (int i = 0; i < N; i++)
+            for (int j = i + 1; j < N; j++)
+                if (ratio[i][j] >= s->decouple_tol) {
+                    int g = grp[i] < grp[j] ? grp[i] : grp[j];
+                    grp[i] = grp[j] = g;
+                }
+    int ng = 0, map[WR_MODEL_MAX_WHEELS];
+    for (int j = 0; j < N; j++) map[j] = -1;
+    for (int j = 0; j < N; j++) {
+        if (map[grp[j]] < 0) map[grp[j]] = ng++;
+        grp[j] = map[grp[j]];
+    }
+    *worst = 0.0;
+    for (int i = 0; i < N; i++)
+        for (int j = i + 1; j < N; j++)
+            if (grp[i] != grp[j]) *worst = fmax(*worst, ratio[i][j]);
+    return ng;
 }
 
 static int fit_mimo(wr_model *m, wr_error *err)
@@ -123,7 +223,8 @@ static int fit_mimo(wr_model *m, wr_error *err)
     double *f = malloc(sizeof(double) * (size_t)K);
     wr_complex *h = malloc(sizeof(wr_complex) * (size_t)K * (size_t)(N * N));
     double x[WR_MODEL_MAX_WHEELS];
-    int rc = WR_OK;
+    wr_lss *blk[WR_MODEL_MAX_WHEELS] = {0};
+    int grp[WR_MODEL_MAX_WHEELS], ng = 0, rc = WR_OK;
     if (!f || !h) {
         rc = wr_error_set(err, WR_ENOMEM, "out of memory for the %d x %d track fit", N, N);
         goto done;
@@ -140,31 +241,73 @@ static int fit_mimo(wr_model *m, wr_error *err)
                 h[(size_t)k * N * N + (size_t)j * N + i] = a;
             }
     if (rc) goto done;
-    wr_mimo_fit_params fp;
-    wr_mimo_fit_params_default(&fp);
-    fp.n_poles = s->fit_poles;
-    if ((rc = wr_mimo_fit_create(&fp, N, K, f, h, &m->fit, err))) goto done;
-    m->rep.fitted = 1;
-    m->rep.n_poles = m->fit->n;
-    rc = wr_mimo_fit_enforce_passivity(m->fit, K, f, h, s->pass_fmin_Hz, s->pass_fmax_Hz,
-                                       s->pass_points, 20, &m->rep.passivity, err);
-    if (rc == WR_ECONVERGE) {
-        rc = wr_error_set(err, WR_ECONVERGE,
-                          "the %d x %d track fit with %d common poles is not passive on %g..%g Hz "
-                          "(smallest eigenvalue %.3g at %g Hz) and residue perturbation did not "
-                          "make it passive: the order is refused (change the number of poles or "
-                          "the fit band)", N, N, m->fit->n, s->pass_fmin_Hz, s->pass_fmax_Hz,
-                          m->rep.passivity.min_eig, m->rep.passivity.f_worst_Hz);
+    ng = coupling_groups(m, K, f, h, grp, &m->rep.decoupled_max_ratio, err);
+    if (ng < 0) {
+        rc = -ng;
         goto done;
     }
+    m->rep.fitted = 1;
+    m->rep.n_blocks = ng;
+    int nst = 0, off[WR_MODEL_MAX_WHEELS + 1], bn[WR_MODEL_MAX_WHEELS],
+        bidx[WR_MODEL_MAX_WHEELS][WR_MODEL_MAX_WHEELS];
+    double ss2 = 0.0, wsum = 0.0;
+    for (int g = 0; g < ng && !rc; g++) {
+        bn[g] = 0;
+        for (int j = 0; j < N; j++)
+            if (grp[j] == g) bidx[g][bn[g]++] = j;
+        wr_passivity_report pr;
+        double rms = 0.0, mx = 0.0;
+        int np = 0;
+        rc = fit_block(m, bn[g], bidx[g], g, ng, K, f, h, &blk[g], &pr, &rms, &mx, &np, err);
+        if (rc) break;
+        /* the report: every block's worst, the rms over every fitted entry */
+        wr_passivity_report *P = &m->rep.passivity;
+        if (g == 0) {
+            *P = pr;
+            m->rep.max_dB = mx;
+            m->rep.n_poles = np;
+        } else {
+            if (pr.min_eig < P->min_eig) {
+                P->min_eig = pr.min_eig;
+                P->f_worst_Hz = pr.f_worst_Hz;
+            }
+            P->min_eig_after = fmin(P->min_eig_after, pr.min_eig_after);
+            P->passive &= pr.passive;
+            P->enforced |= pr.enforced;
+            P->refused |= pr.refused;
+            P->n_violations += pr.n_violations;
+            P->iterations += pr.iterations;
+            m->rep.max_dB = fmax(m->rep.max_dB, mx);
+            m->rep.n_poles = np > m->rep.n_poles ? np : m->rep.n_poles;
+        }
+        ss2 += rms * rms * bn[g] * bn[g];
+        wsum += bn[g] * bn[g];
+        off[g] = nst;
+        nst += blk[g]->n;
+    }
     if (rc) goto done;
-    if ((rc = wr_mimo_fit_assess(m->fit, K, f, h, err))) goto done;
-    m->rep.rms_dB = m->fit->rms_dB;
-    m->rep.max_dB = m->fit->max_dB;
-    if ((rc = wr_mimo_fit_realise(m->fit, &m->lss, err))) goto done;
+    m->rep.rms_dB = sqrt(ss2 / wsum);
+    if (ng == 1) {
+        m->lss = blk[0];
+        blk[0] = NULL;
+    } else { /* block-diagonal: block g's states, its wheels' ports */
+        if ((rc = wr_lss_create(nst, N, &m->lss, err))) goto done;
+        for (int g = 0; g < ng; g++) {
+            const wr_lss *b = blk[g];
+            for (int r = 0; r < b->n; r++) {
+                for (int c = 0; c < b->n; c++)
+                    m->lss->A[(size_t)(off[g] + r) * nst + off[g] + c] = b->A[(size_t)r * b->n + c];
+                for (int q = 0; q < bn[g]; q++) {
+                    m->lss->B[(size_t)(off[g] + r) * N + bidx[g][q]] = b->B[(size_t)r * b->p + q];
+                    m->lss->C[(size_t)bidx[g][q] * nst + off[g] + r] = b->C[(size_t)q * b->n + r];
+                }
+            }
+        }
+    }
     m->rep.n_states = m->lss->n;
     rc = wr_subsys_track_lss(m->lss, &m->track, err);
 done:
+    for (int g = 0; g < WR_MODEL_MAX_WHEELS; g++) wr_lss_destroy(blk[g]);
     free(f);
     free(h);
     return rc;
@@ -227,7 +370,6 @@ void wr_model_destroy(wr_model *m)
     for (int j = 0; j < m->spec.n_wheels; j++) wr_subsys_destroy(&m->wheel[j]);
     wr_subsys_destroy(&m->track);
     wr_lss_destroy(m->lss);
-    wr_mimo_fit_destroy(m->fit);
     wr_moving_track_destroy(m->mt);
     free(m);
 }

@@ -9,8 +9,7 @@ struct wr_model {
     wr_model_spec spec;
     wr_subsys track;
     wr_subsys wheel[WR_MODEL_MAX_WHEELS];
-    wr_mimo_fit *fit;      /* N > 1 */
-    wr_lss *lss;           /* its realisation */
+    wr_lss *lss;           /* N > 1: the realisation of the fit (block-diagonal if decoupled) */
     wr_moving_track *mt;   /* moving */
     wr_model_fit_report rep;
     double u0[WR_MODEL_MAX_WHEELS], K_t[WR_MODEL_MAX_WHEELS];
