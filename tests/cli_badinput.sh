@@ -55,6 +55,7 @@ ln -s /dev/zero zero.csv; ln -s /dev/zero zero.json; ln -s /dev/zero zero.ini
 # full.dev is a /dev/full device node (mknod: root only), stdout.lnk a link like /dev/stdout.
 mknod full.dev c 1 7 2>/dev/null || true
 ln -s /proc/self/fd/1 stdout.lnk
+printf 'f_Hz,modal_mass_kg\n1000,40\n' > modes_bad.csv # the damping_ratio column missing
 printf '\x1f\x8b\x08\x00\x00\x00\x00\x00\x00\x03t_s' > binary.csv # a gzip header
 B41=$(seq -s, 1 41)
 
@@ -106,6 +107,33 @@ endless input | wrsim random --roughness-file /dev/zero | 1 | /dev/zero:1: NUL b
 endless input | wrsim random --spectrum /dev/zero | 1 | /dev/zero:1: NUL byte
 endless input | wrsim harmonic --freq 180 --track zero.csv | 1 | zero.csv:1: NUL byte
 endless input | yes 1 | tr -d '\n' | wrsim random --roughness-file /dev/stdin | 1 | /dev/stdin:1: line longer than 4095 characters
+multibody | wrsim harmonic --freq 180 --wheels 17 | 1 | --wheels 17: must be 1..16
+multibody | wrsim harmonic --freq 180 --wheels 2 | 1 | give --axle-spacing L or --wheel-positions
+multibody | wrsim harmonic --freq 180 --wheels 2 --axle-spacing -1 --excite 1 | 1 | --axle-spacing -1 m: must be positive
+multibody | wrsim harmonic --freq 180 --wheel-positions 0,0 --excite 1 | 1 | wheels 1 and 2 both at 0 m
+multibody | wrsim harmonic --freq 180 --wheels 2 --wheel-positions 0,2,4 | 1 | --wheel-positions holds 3 positions for --wheels 2
+multibody | wrsim harmonic --freq 180 --wheels 2 --axle-spacing 2 --loads 1e4,-5 --excite 1 | 1 | --loads: load 2 = -5 N must be positive
+multibody | wrsim harmonic --freq 180 --loads 1e4 --load 2e4 | 1 | give --load (every wheel) or --loads W1,W2,.. (one per wheel), not both
+multibody | wrsim params --wheels 2 --axle-spacing 2 --loads 1e4 | 1 | --loads holds 1 loads for --wheels 2 (one per wheel)
+multibody | wrsim harmonic --freq 180 --wheels 2 --axle-spacing 2 --excite 3 | 1 | --excite 3: must name a wheel 1..2
+multibody | wrsim harmonic --freq 180 --wheels 2 --axle-spacing 2 --speed 20 | 1 | --track mdof has no transfer receptances
+multibody | wrsim random --rail-spectrum corrugated --wheels 2 --axle-spacing 2 --track continuous | 1 | give --speed
+multibody | wrsim random --roughness-file t.csv --wheels 2 --axle-spacing 2 | 1 | random synthesises the roughness of each wheel from a spectrum
+multibody | wrsim random --spectrum corrugated --wheels 2 --axle-spacing 2 --speed 30 --realisations 4 --seed 4294967290 | 1 | need seeds up to 4294967297, beyond 4294967295
+multibody | wrsim sweep --speed 30 | 1 | --speed applies to several wheels (--wheels N) or a --moving contact
+multibody | wrsim study --wheels 2 | 1 | give --axle-spacing L or --wheel-positions
+moving | wrsim harmonic --freq 180 --moving | 1 | --moving needs --speed V
+moving | wrsim harmonic --freq 180 --moving --speed 30 | 1 | --track mdof has no position along the rail
+moving | wrsim harmonic --freq 180 --moving --speed 30 --wheels 2 --axle-spacing 2 | 1 | --moving with --wheels 2: not supported
+moving | wrsim harmonic --freq 180 --moving-split B | 1 | --moving-split applies to a moving contact: give --moving
+moving | wrsim flat --speed 20 --moving --moving-split Q | 1 | --moving-split Q: must be B, C or SQRT
+moving | wrsim harmonic --freq 180 --amplitude 0 | 1 | roughness amplitude 0 m (--amplitude 0): must be positive and finite
+moving | wrsim random --spectrum none | 1 | --spectrum none: no roughness, nothing to simulate
+wheel | wrsim harmonic --freq 180 --suspension-stiffness -1 --bogie-mass 10 | 1 | must be non-negative
+wheel | wrsim harmonic --freq 180 --bogie-mass 5000 | 1 | give --suspension-stiffness and --bogie-mass together
+wheel | wrsim harmonic --freq 180 --wheel-modes nodir/m.csv | 2 | --wheel-modes cannot open 'nodir/m.csv'
+wheel | wrsim harmonic --freq 180 --wheel-modes empty.csv | 1 | --wheel-modes empty.csv: no modes
+wheel | wrsim harmonic --freq 180 --wheel-modes modes_bad.csv | 1 | modes_bad.csv line 1: the header must be f_Hz,modal_mass_kg,damping_ratio
 TABLE
 )
 
