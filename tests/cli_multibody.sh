@@ -91,6 +91,106 @@ sys.exit(0 if abs(d)<0.1 and b['mean_force_N']>0.99*25000 else 1)" && ok || bad 
 head -1 "$T/h.csv" | grep -q '^t_s,roughness_1_m,wheel_1_m,rail_1_m,deflection_1_m,force_1_N,roughness_2_m' \
   && ok || bad "history header: $(head -1 "$T/h.csv")"
 
+# 5. a wheel moving over the sleepers (--moving, docs/multibody.md "Moving wheel")
+# 5a. the continuous track has no parametric excitation: moving at 30 m/s equals moving at
+#     1 m/s (the same fitted bay model, every residue alike over the bay) within 1e-9, the
+#     fixed one-wheel run within 0.5 dB (a different fit of the same receptance), no
+#     sleeper passing (null, []), and with --amplitude 0 no dynamic force at all (< 1e-6 N)
+"$W" harmonic --freq 300 --track continuous --moving --speed 30 --json >"$T/mc30.json" 2>/dev/null
+"$W" harmonic --freq 300 --track continuous --moving --speed 1 --json >"$T/mc1.json" 2>/dev/null
+"$W" harmonic --freq 300 --track continuous --json >"$T/fc.json" 2>/dev/null
+"$W" harmonic --freq 300 --track continuous --moving --speed 30 --amplitude 0 --json \
+  >"$T/mc0.json" 2>/dev/null
+python3 -c "
+import json,sys,math; a,b,c,z=[json.load(open('$T/'+n)) for n in ('mc30.json','mc1.json','fc.json','mc0.json')]
+d=abs(a['max_dynamic_force_N']/b['max_dynamic_force_N']-1); e=20*math.log10(a['max_dynamic_force_N']/c['max_dynamic_force_N'])
+print('continuous moving vs slow:',d,' vs fixed:',e,'dB  no roughness:',z['max_dynamic_force_N'],'N')
+sys.exit(0 if d<1e-9 and abs(e)<0.5 and a['sleeper_passing_Hz'] is None and a['sleeper_passing_harmonics']==[] and a['moving'] and abs(z['max_dynamic_force_N'])<1e-6 else 1)" \
+  && ok || bad "moving on the continuous track differs from the fixed one"
+# 5b. the sleeper-passing force at 50 kN with no roughness grows with speed (first harmonic
+#     at V/d; measured 42, 197, 1160 N at 10, 20, 40 m/s) and is reported at V/d = V/0.6 m
+for V in 10 20 40; do
+  "$W" harmonic --freq 400 --amplitude 0 --track discrete --moving --speed $V --load 50kN --json \
+    >"$T/sp$V.json" 2>/dev/null
+done
+python3 -c "
+import json,sys; r=[json.load(open('$T/sp%d.json'%V)) for V in (10,20,40)]
+a=[x['sleeper_passing_harmonics'][0]['amplitude_N'] for x in r]; f=[x['sleeper_passing_Hz'] for x in r]
+print('sleeper passing at 10, 20, 40 m/s:',a,'N at',f,'Hz')
+sys.exit(0 if a[0]<a[1]<a[2] and a[0]>1 and all(abs(fi-V/0.6)<1e-9 for fi,V in zip(f,(10,20,40))) and all(len(x['wheels'][0]['sleeper_passing_harmonics'])==3 for x in r) else 1)" \
+  && ok || bad "the sleeper-passing force does not grow with speed"
+# 5c. random with no roughness: the same steady sleeper passing (within 2 %), every summary
+#     carries it; flat and sweep report it too
+"$W" random --spectrum none --track discrete --moving --speed 40 --load 50kN --json \
+  >"$T/rn.json" 2>/dev/null
+python3 -c "
+import json,sys; a=json.load(open('$T/rn.json')); b=json.load(open('$T/sp40.json'))
+x=a['sleeper_passing_harmonics'][0]['amplitude_N']; y=b['sleeper_passing_harmonics'][0]['amplitude_N']
+print('random none vs harmonic amplitude 0:',x,y); sys.exit(0 if abs(x/y-1)<0.02 and a['rms_roughness_m']==0 else 1)" \
+  && ok || bad "random --spectrum none: sleeper passing differs from the harmonic run"
+"$W" flat --speed 20 --track discrete --moving --json >"$T/fm.json" 2>/dev/null
+python3 -c "
+import json,sys; a=json.load(open('$T/fm.json')); sys.exit(0 if a['sleeper_passing_Hz']>33 and a['max_force_N']>25000 else 1)" \
+  && ok || bad "flat --moving: no sleeper passing"
+"$W" sweep --fmin 200 --fmax 200 --track discrete --moving --speed 30 2>/dev/null >"$T/sw.csv"
+head -1 "$T/sw.csv" | grep -q ',sleeper_passing_Hz,sleeper_passing_1_N$' && ok || bad "sweep --moving columns"
+# 5d. a saved or MDOF track has no position along the rail
+"$W" fit --track continuous --save "$T/fit.json" >/dev/null 2>&1
+expect_fail 1 "has no position along the rail" "$W" harmonic --freq 300 --moving --speed 30 --track "$T/fit.json"
+
+# 6. two wheels 100 m apart behave as two single wheels: the transfer is negligible
+#    (decoupled_max_ratio < 1e-2), the track is fitted as two blocks; wheel 2 excited alone
+#    equals wheel 1 excited alone (the same block fit; discrete: 99.6 m, 166 bays, so that both
+#    stand at midspan) to 1e-12 (discrete 1e-6: the bay position 99.9 mod 0.6 m is 0.3 m only to
+#    rounding, which the quadrature of method B sees; measured 5e-9), the unexcited wheel has no
+#    dynamic force (< 1e-6 N), and wheel 1 is within 0.5 dB of the one-wheel run (a different
+#    fit of the same point receptance; measured -0.36 dB continuous, +0.06 dB discrete)
+for t in continuous discrete; do
+  X=100; [ $t = discrete ] && X=99.6
+  "$W" harmonic --freq 300 --track $t --wheels 2 --wheel-positions 0,$X --excite 1 --json \
+    >"$T/f1$t.json" 2>/dev/null
+  "$W" harmonic --freq 300 --track $t --wheels 2 --wheel-positions 0,$X --excite 2 --json \
+    >"$T/f2$t.json" 2>/dev/null
+  "$W" harmonic --freq 300 --track $t --json >"$T/f0$t.json" 2>/dev/null
+  python3 -c "
+import json,sys,math; a,b,c=[json.load(open('$T/f%s$t.json'%k)) for k in '120']
+w1,w2=a['wheels'][0]['max_dynamic_force_N'],b['wheels'][1]['max_dynamic_force_N']
+e=20*math.log10(w1/c['max_dynamic_force_N']); tf=a['track_fit']
+print('$t, 100 m: blocks',tf['n_blocks'],'ratio',tf['decoupled_max_ratio'],'wheel 2 vs 1',abs(w2/w1-1),'vs one wheel',e,'dB')
+ok=tf['n_blocks']==2 and tf['decoupled_max_ratio']<1e-2 and abs(w2/w1-1)<(1e-12 if '$t'=='continuous' else 1e-6) and abs(a['wheels'][1]['max_dynamic_force_N'])<1e-6 and abs(e)<0.5
+sys.exit(0 if ok else 1)" && ok || bad "$t: two wheels 100 m apart do not behave as two single wheels"
+done
+
+# 7. the other commands: flat, sweep (--wheels 1 = today's, bit for bit), study, params,
+#    random --realisations with several wheels
+"$W" flat --speed 20 --json >"$T/fl0.json" 2>/dev/null
+"$W" flat --speed 20 --wheels 1 --json >"$T/fl1.json" 2>/dev/null
+cmp_json "$T/fl0.json" "$T/fl1.json" max_force_N min_force_N loss_of_contact_s t_max_force_s \
+  && ok || bad "flat --wheels 1 differs"
+"$W" flat --speed 20 --track continuous --wheels 2 --axle-spacing 2.5 --json >"$T/fl2.json" 2>/dev/null
+python3 -c "
+import json,sys; a=json.load(open('$T/fl2.json')); w=a['wheels']
+sys.exit(0 if len(w)==2 and w[0]['max_force_N']==a['max_force_N'] and 25000<w[1]['max_force_N']<w[0]['max_force_N'] else 1)" \
+  && ok || bad "flat with two wheels"
+cmp <("$W" sweep --fmin 100 --fmax 200 2>/dev/null) <("$W" sweep --fmin 100 --fmax 200 --wheels 1 2>/dev/null) \
+  && ok || bad "sweep --wheels 1 differs from today's sweep"
+"$W" sweep --fmin 250 --fmax 250 --track continuous --wheels 2 --axle-spacing 2.5 --excite 1 \
+  2>/dev/null >"$T/sw2.csv"
+head -1 "$T/sw2.csv" | grep -q ',max_force_nl_2_N,max_force_lin_2_N,max_force_eq1_2_N$' && ok || bad "sweep wheel columns"
+"$W" study --loads 50kN --spectra corrugated --track continuous --wheels 2 --axle-spacing 2.5 \
+  --out "$T/st" >/dev/null 2>&1
+[ "$(wc -l <"$T/st/wheels.csv")" = 3 ] && ok || bad "study wheels.csv"
+"$W" params --wheels 2 --axle-spacing 2.5 --loads 50kN,60kN --bogie-mass 5000 \
+  --suspension-stiffness 1e6 | grep -q 'wheel 2  at        2.5 m   load 60000 N' && ok || bad "params wheels"
+"$W" random --spectrum corrugated --track continuous --wheels 2 --axle-spacing 2.5 \
+  --realisations 2 --json >"$T/rr.json" 2>/dev/null
+python3 -c "
+import json,sys; a=json.load(open('$T/rr.json')); w=a['wheels']
+sys.exit(0 if a['realisations']==2 and 'mean_abs_diff_dB_spread' in a and all('max_force_over_load_spread' in x for x in w) else 1)" \
+  && ok || bad "random --realisations with two wheels"
+# The pinned-pinned peak of the effective receptance at wheel 1 dropping with a second wheel
+# 1.8-2.5 m away is not printed by the CLI: tests/test_system.c covers it.
+
 # 4. bad combinations
 expect_fail 1 "not both" "$W" harmonic --freq 180 --wheels 2 --axle-spacing 2 --wheel-positions 0,2
 expect_fail 1 "one per wheel" "$W" harmonic --freq 180 --wheels 2 --axle-spacing 2 --loads 1e4
