@@ -132,7 +132,12 @@ int wr_cli_harmonic(int argc, char **argv)
         "periodic (period-to-period change, extrapolated geometrically, below --tol), then\n"
         "reports the steady-state force statistics; the non-linear Hertz contact by default.\n"
         "Several loads (--load 25kN,50kN) run one after the other: a block each, a JSON array.\n"
-        "A case that does not settle within --t-max is an error (exit 2, nothing written).",
+        "A case that does not settle within --t-max is an error (exit 2, nothing written).\n"
+        "Several wheels (--wheels N ...): wheel 1 at the top level, wheels: [...] in the JSON.\n"
+        "--moving (--speed V, exact continuous or discrete track, one wheel): the contact rolls\n"
+        "from --position over the sleepers; no periodic steady state: 0.1 s is skipped and the\n"
+        "next max(0.25 s, 4 d/V) analysed; --amplitude 0 is allowed; the JSON adds\n"
+        "sleeper_passing_Hz and sleeper_passing_harmonics (V/d and its first 3 harmonics).",
         "  wrsim harmonic --load 25000 --freq 180 --json\n"
         "  wrsim harmonic --load 25kN --freq 80 --amp-scale 3 --out bounce.csv"};
     wr_cli_model m;

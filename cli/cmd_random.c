@@ -510,7 +510,11 @@ int wr_cli_random(int argc, char **argv)
         "returns to the rail (no steady response) is an error (exit 2). The paper's spectra are\n"
         "RECONSTRUCTED (model.md 5.4). --out DIR writes bands.csv, history.csv\n"
         "(t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N,force_lin_N; the analysed part,\n"
-        "seed's realisation) and summary.json (the --json summary: provenance and results).",
+        "seed's realisation) and summary.json (the --json summary: provenance and results).\n"
+        "Several wheels (--wheels N ...): --spectrum is independent roughness at each wheel,\n"
+        "--rail-spectrum one delayed profile; realisation k uses seeds seed + k S + i (S series\n"
+        "each). --moving (--speed V, one wheel): the contact rolls over the sleepers; --spectrum\n"
+        "none is allowed; the JSON adds sleeper_passing_Hz and sleeper_passing_harmonics.",
         "  wrsim random --load 25kN --spectrum corrugated --json\n"
         "  wrsim random --load 50kN --spectrum extreme --realisations 5 --out ex50"};
     wr_cli_model m;

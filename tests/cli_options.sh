@@ -93,6 +93,50 @@ random wheel-modes @T@/no-such-modes.csv fail --spectrum extreme --df 10 --fs 40
 random suspension-stiffness 1e6 usage --spectrum extreme --df 10 --fs 40960
 random suspension-damping 1e3 usage --spectrum extreme --df 10 --fs 40960
 random bogie-mass 5000 usage --spectrum extreme --df 10 --fs 40960
+harmonic moving - usage
+harmonic moving-split B usage
+random moving - usage --spectrum extreme --df 10 --fs 40960
+random moving-split B usage --spectrum extreme --df 10 --fs 40960
+random realisations 2 change --spectrum extreme --df 10 --fs 40960 --wheels 1 --json
+sweep wheels 2 usage
+sweep axle-spacing 2.5 usage
+sweep wheel-positions 0,2.5 usage
+sweep loads 30kN change
+sweep excite 2 usage
+sweep speed 20 usage
+sweep moving - usage
+sweep moving-split B usage
+sweep wheel-modes @T@/no-such-modes.csv fail
+sweep suspension-stiffness 1e6 usage
+sweep suspension-damping 1e3 usage
+sweep bogie-mass 5000 usage
+flat wheels 2 usage
+flat axle-spacing 2.5 usage
+flat wheel-positions 0,2.5 usage
+flat loads 30kN change
+flat moving - usage
+flat moving-split B usage
+flat wheel-modes @T@/no-such-modes.csv fail
+flat suspension-stiffness 1e6 usage
+flat suspension-damping 1e3 usage
+flat bogie-mass 5000 usage
+study wheels 2 usage
+study axle-spacing 2.5 usage
+study wheel-positions 0,2.5 usage
+study moving - usage
+study moving-split B usage
+study wheel-modes @T@/no-such-modes.csv fail
+study suspension-stiffness 1e6 usage
+study suspension-damping 1e3 usage
+study bogie-mass 5000 usage
+params wheels 2 usage
+params axle-spacing 2.5 usage
+params wheel-positions 0,2.5 change
+params loads 30kN change
+params wheel-modes @T@/no-such-modes.csv fail
+params suspension-stiffness 1e6 usage
+params suspension-damping 1e3 usage
+params bogie-mass 5000 change --suspension-stiffness 1e6 --suspension-damping 1e4
 harmonic load 50kN change
 harmonic load 25kN,50kN change
 harmonic wheel-mass 500 change
