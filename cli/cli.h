@@ -245,7 +245,8 @@ int wr_cli_is_path(const char *name);
 
 /* ---- several wheels, moving contact, wheel modes, suspension (cli/multibody.c) -------------- */
 
-enum { WR_CLI_MB_SPECTRA = 1, WR_CLI_MB_EXCITE = 2, WR_CLI_MB_MOVING = 4 };
+/* NO_LOADS: the command has its own --loads (study): every wheel carries the case's load. */
+enum { WR_CLI_MB_SPECTRA = 1, WR_CLI_MB_EXCITE = 2, WR_CLI_MB_MOVING = 4, WR_CLI_MB_NO_LOADS = 8 };
 
 typedef struct wr_cli_mb {
     unsigned what;            /* which optional groups the command took */
@@ -254,6 +255,8 @@ typedef struct wr_cli_mb {
     wr_dlist positions, loads;
     const char *rail_spectrum, *wheel_spectrum;
     int excite, moving;
+    const char *split;        /* --moving-split */
+    int split_id;             /* wr_moving_split */
     const char *wheel_modes;
     double k_s, c_s, M_b;
     double pos[WR_MODEL_MAX_WHEELS]; /* resolved positions (m) */
@@ -265,9 +268,12 @@ typedef struct wr_cli_mb {
 /* Add --wheels .. --bogie-mass to s (what: the optional groups). */
 void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what);
 /* Was any of them given? (Otherwise a command runs today's one-wheel path.) */
-int wr_cli_mb_active(const wr_optset *s);
+int wr_cli_mb_active(const wr_cli_mb *o, const wr_optset *s);
 /* Check the combinations (speed: the command's --speed or NAN); prints; WR_EXIT_*. */
 int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *cmd);
+/* The wheel assembly of the options (mass and load from m, modes read from the CSV). */
+int wr_cli_mb_wheel(const wr_cli_mb *o, const wr_cli_model *m, wr_wheel_params *wp,
+                    const char *cmd);
 /* Build the library model for load W on every wheel (unless --loads) on the built m. */
 int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed, const char *cmd);
 void wr_cli_mb_free(wr_cli_mb *o);
@@ -275,6 +281,15 @@ void wr_cli_mb_free(wr_cli_mb *o);
 void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind);
 /* {"index", "position_m", "load_N" of wheel j (the caller adds members and the brace). */
 void wr_cli_mb_json_wheel_head(FILE *f, const wr_cli_mb *o, int j);
+/* Moving runs: ",<sep>sleeper_passing_Hz: .., sleeper_passing_harmonics: [..]" of wheel j
+ * (nothing if not moving; null and [] on a track without sleepers), and the same as a line. */
+void wr_cli_mb_json_sleeper(FILE *f, const wr_cli_mb *o, int j, const char *sep);
+void wr_cli_mb_print_sleeper(FILE *f, const wr_cli_mb *o, int j);
+/* The same from a saved result (discrete: the track has sleepers), and the saving of every
+ * wheel's (sp: o->wheels entries). */
+void wr_cli_sleeper_json(FILE *f, const wr_model_sleeper_passing *sp, const char *sep);
+void wr_cli_sleeper_print(FILE *f, const wr_model_sleeper_passing *sp, int discrete);
+void wr_cli_mb_sleeper_save(const wr_cli_mb *o, wr_model_sleeper_passing *sp);
 /* History CSV of N wheels: t_s, then roughness/wheel/rail/deflection/force of each wheel. */
 void wr_cli_mb_history_header(FILE *f, int N);
 void wr_cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s);

@@ -12,7 +12,7 @@
 
 static const char *const mb_names[] = {
     "wheels", "axle-spacing", "wheel-positions", "loads", "rail-spectrum", "wheel-spectrum",
-    "excite", "moving", "wheel-modes", "suspension-stiffness", "suspension-damping",
+    "excite", "moving", "moving-split", "wheel-modes", "suspension-stiffness", "suspension-damping",
     "bogie-mass"};
 
 void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
@@ -31,8 +31,9 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
                            "equal spacing of the --wheels (m)", NULL});
     wr_opt_add(s, (wr_opt){"wheel-positions", OPT_DLIST, Q_LENGTH, &o->positions, "X1,X2,..",
                            "wheel positions along the rail (m), wheel 1 first", NULL});
-    wr_opt_add(s, (wr_opt){"loads", OPT_DLIST, Q_FORCE, &o->loads, "W1,W2,..",
-                           "static load of each wheel (default --load for every wheel)", NULL});
+    if (!(what & WR_CLI_MB_NO_LOADS))
+        wr_opt_add(s, (wr_opt){"loads", OPT_DLIST, Q_FORCE, &o->loads, "W1,W2,..",
+                               "static load of each wheel (default --load for every wheel)", NULL});
     if (what & WR_CLI_MB_SPECTRA) {
         wr_opt_add(s, (wr_opt){"rail-spectrum", OPT_STRING, Q_NUMBER, &o->rail_spectrum, "S",
                                "rail roughness: one profile reaching wheel j delayed by "
@@ -48,8 +49,16 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
     if (what & WR_CLI_MB_MOVING)
         wr_opt_add(s, (wr_opt){"moving", OPT_FLAG, Q_NUMBER, &o->moving, NULL,
                                "the contact travels along the rail at --speed from --position "
-                               "(exact continuous or discrete track, one wheel); reports "
-                               "sleeper_passing_Hz and its harmonics", NULL});
+                               "(exact continuous or discrete track, one wheel: several "
+                               "moving wheels are not supported); reports sleeper_passing_Hz "
+                               "and its harmonics (none on the continuous track, which has no "
+                               "sleepers)", NULL});
+    if (what & WR_CLI_MB_MOVING)
+        wr_opt_add(s, (wr_opt){"moving-split", OPT_STRING, Q_NUMBER, &o->split, "B|C|SQRT",
+                               "--moving: the split of each residue between the input map (B, "
+                               "default) and the output map (C) of the time-varying track, or "
+                               "SQRT (modal); frozen they agree, moving they bracket the exact "
+                               "answer (docs/multibody.md gives the difference)", NULL});
     wr_opt_add(s, (wr_opt){"wheel-modes", OPT_STRING, Q_NUMBER, &o->wheel_modes, "FILE.csv",
                            "radial wheel modes at the contact: f_Hz,modal_mass_kg,damping_ratio "
                            "(two states each)", NULL});
@@ -62,10 +71,12 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
                            "the contact)", NULL});
 }
 
-int wr_cli_mb_active(const wr_optset *s)
+int wr_cli_mb_active(const wr_cli_mb *o, const wr_optset *s)
 {
     for (size_t i = 0; i < sizeof mb_names / sizeof *mb_names; i++)
-        if (wr_opt_given(s, mb_names[i])) return 1;
+        if (!((o->what & WR_CLI_MB_NO_LOADS) && !strcmp(mb_names[i], "loads")) &&
+            wr_opt_given(s, mb_names[i]))
+            return 1;
     return 0;
 }
 
@@ -91,6 +102,7 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
         wr_cli_error(cmd, "--loads holds %d loads for --wheels %d (one per wheel)", o->loads.n, N);
         return WR_EXIT_USAGE;
     }
+    if (o->what & WR_CLI_MB_NO_LOADS) o->loads.n = 0; /* the command's --loads are its own */
     if (o->loads.n && wr_opt_given(s, "load")) {
         wr_cli_error(cmd, "give --load (every wheel) or --loads W1,W2,.. (one per wheel), not both");
         return WR_EXIT_USAGE;
@@ -139,9 +151,25 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
         return WR_EXIT_USAGE;
     }
     if (o->moving && N > 1) {
-        wr_cli_error(cmd, "--moving with --wheels %d: the moving track model carries one wheel",
-                     N);
+        wr_cli_error(cmd, "--moving with --wheels %d: not supported (the moving track model "
+                     "carries one wheel)", N);
         return WR_EXIT_USAGE;
+    }
+    o->split_id = WR_MOVING_SPLIT_B;
+    if (o->split) {
+        static const char *const sn[] = {"C", "B", "SQRT"};
+        int k = -1;
+        for (int i = 0; i < 3; i++)
+            if (!strcmp(o->split, sn[i])) k = i;
+        if (!o->moving) {
+            wr_cli_error(cmd, "--moving-split applies to a moving contact: give --moving");
+            return WR_EXIT_USAGE;
+        }
+        if (k < 0) {
+            wr_cli_error(cmd, "--moving-split %s: must be B, C or SQRT", o->split);
+            return WR_EXIT_USAGE;
+        }
+        o->split_id = k;
     }
     if (o->rail_spectrum && N > 1 && isnan(speed)) {
         wr_cli_error(cmd, "--rail-spectrum with --wheels %d: the profile reaches wheel j after "
@@ -188,6 +216,23 @@ static int mb_exact(wr_cli_mb *o, const wr_cli_model *m, const char *cmd)
     return WR_EXIT_OK;
 }
 
+int wr_cli_mb_wheel(const wr_cli_mb *o, const wr_cli_model *m, wr_wheel_params *wp,
+                    const char *cmd)
+{
+    wr_error err = {0};
+    wr_wheel_params_default(wp);
+    wp->mass_kg = m->sim.wheel_mass_kg;
+    wp->load_N = m->sim.load_N;
+    wp->k_susp_N_m = o->k_s;
+    wp->c_susp_N_s_m = o->c_s;
+    wp->bogie_mass_kg = o->M_b;
+    if (o->wheel_modes && wr_wheel_modes_load_csv(o->wheel_modes, wp, &err)) {
+        wr_cli_error(cmd, "--wheel-modes %s", err.msg);
+        return wr_cli_exit_code(err.status);
+    }
+    return WR_EXIT_OK;
+}
+
 int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
                     const char *cmd)
 {
@@ -195,14 +240,7 @@ int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
     wr_model_spec sp;
     wr_model_spec_default(&sp);
     int rc;
-    sp.wheel.mass_kg = m->sim.wheel_mass_kg;
-    sp.wheel.k_susp_N_m = o->k_s;
-    sp.wheel.c_susp_N_s_m = o->c_s;
-    sp.wheel.bogie_mass_kg = o->M_b;
-    if (o->wheel_modes && wr_wheel_modes_load_csv(o->wheel_modes, &sp.wheel, &err)) {
-        wr_cli_error(cmd, "--wheel-modes %s", err.msg);
-        return wr_cli_exit_code(err.status);
-    }
+    if ((rc = wr_cli_mb_wheel(o, m, &sp.wheel, cmd))) return rc;
     sp.n_wheels = o->wheels;
     for (int j = 0; j < o->wheels; j++) {
         sp.position_m[j] = o->pos[j];
@@ -211,6 +249,7 @@ int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
     sp.law = m->law_nl;
     sp.ss = m->ss;
     sp.moving = o->moving;
+    sp.moving_split = o->split_id;
     sp.speed_m_s = speed;
     if ((o->wheels > 1 || o->moving) && !o->has_exact && (rc = mb_exact(o, m, cmd))) return rc;
     if (o->has_exact) sp.exact = &o->exact;
@@ -235,6 +274,10 @@ int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
         fprintf(stderr, "wrsim %s: track fitted: %d poles, %d states, rms %.3g dB, max %.3g dB%s\n",
                 cmd, rep.n_poles, rep.n_states, rep.rms_dB, rep.max_dB,
                 o->moving ? "" : rep.passivity.enforced ? ", passivity enforced" : ", passive");
+    if (rep.fitted && !o->moving && rep.n_blocks > 1 && !m->quiet)
+        fprintf(stderr, "wrsim %s: the wheels form %d uncoupled groups (largest transfer "
+                "neglected %.3g of the diagonal of eq. 1): fitted as separate blocks\n", cmd,
+                rep.n_blocks, rep.decoupled_max_ratio);
     return WR_EXIT_OK;
 }
 
@@ -271,6 +314,14 @@ void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind)
     fprintf(f, ", \"bogie_mass_kg\": ");
     wr_json_num(f, sp->wheel.bogie_mass_kg);
     fprintf(f, "}");
+    if (sp->moving) {
+        static const char *const sn[] = {"C", "B", "SQRT"};
+        fprintf(f, ",\n%s\"speed_m_s\": ", ind);
+        wr_json_num(f, sp->speed_m_s);
+        fprintf(f, ",\n%s\"start_position_m\": ", ind);
+        wr_json_num(f, sp->exact->x_m);
+        fprintf(f, ",\n%s\"moving_split\": \"%s\"", ind, sn[sp->moving_split]);
+    }
     if (rep.fitted) {
         fprintf(f, ",\n%s\"track_fit\": {\"kind\": \"%s\", \"n_poles\": %d, \"n_states\": %d, "
                 "\"rms_dB\": ", ind, sp->moving ? "moving-bay" : "mimo-common-poles",
@@ -279,6 +330,10 @@ void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind)
         fprintf(f, ", \"max_dB\": ");
         wr_json_num(f, rep.max_dB);
         if (!sp->moving) {
+            fprintf(f, ", \"n_blocks\": %d, \"decouple_tol\": ", rep.n_blocks);
+            wr_json_num(f, sp->decouple_tol);
+            fprintf(f, ", \"decoupled_max_ratio\": ");
+            wr_json_num(f, rep.decoupled_max_ratio);
             const wr_passivity_report *p = &rep.passivity;
             fprintf(f, ", \"passivity\": {\"fmin_Hz\": ");
             wr_json_num(f, sp->pass_fmin_Hz);
@@ -322,4 +377,55 @@ void wr_cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s)
     for (int j = 0; j < N; j++)
         fprintf(f, ",%.10e,%.10e,%.10e,%.10e,%.10e", s[j].roughness_m, s[j].wheel_m, s[j].rail_m,
                 s[j].deflection_m, s[j].force_N);
+}
+
+void wr_cli_sleeper_json(FILE *f, const wr_model_sleeper_passing *sp, const char *sep)
+{
+    fprintf(f, ",%s\"sleeper_passing_Hz\": ", sep);
+    wr_json_num(f, sp->valid ? sp->sleeper_passing_Hz : (double)NAN);
+    fprintf(f, ",%s\"sleeper_passing_harmonics\": [", sep);
+    for (int h = 0; sp->valid && h < sp->n_harm; h++) {
+        fprintf(f, "%s{\"f_Hz\": ", h ? ", " : "");
+        wr_json_num(f, sp->harm[h].f_Hz);
+        fprintf(f, ", \"amplitude_N\": ");
+        wr_json_num(f, sp->harm[h].amplitude_N);
+        fprintf(f, "}");
+    }
+    fprintf(f, "]");
+}
+
+void wr_cli_mb_json_sleeper(FILE *f, const wr_cli_mb *o, int j, const char *sep)
+{
+    if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
+    wr_model_sleeper_passing sp;
+    wr_model_sleeper_passing_get(o->model, j, &sp);
+    wr_cli_sleeper_json(f, &sp, sep);
+}
+
+void wr_cli_mb_sleeper_save(const wr_cli_mb *o, wr_model_sleeper_passing *sp)
+{
+    for (int j = 0; j < o->wheels; j++) wr_model_sleeper_passing_get(o->model, j, &sp[j]);
+}
+
+void wr_cli_mb_print_sleeper(FILE *f, const wr_cli_mb *o, int j)
+{
+    if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
+    wr_model_sleeper_passing sp;
+    wr_model_sleeper_passing_get(o->model, j, &sp);
+    wr_cli_sleeper_print(f, &sp, wr_model_get_spec(o->model)->exact->kind == WR_TRACK_DISCRETE);
+}
+
+void wr_cli_sleeper_print(FILE *f, const wr_model_sleeper_passing *psp, int discrete)
+{
+    const wr_model_sleeper_passing sp = *psp;
+    if (!sp.valid) {
+        fprintf(f, "  sleeper passing        none (%s)\n",
+                discrete ? "no whole passing period analysed" : "the track has no sleepers");
+        return;
+    }
+    fprintf(f, "  sleeper passing        %.4g Hz:", sp.sleeper_passing_Hz);
+    for (int h = 0; h < sp.n_harm; h++)
+        fprintf(f, " %.4g Hz %.4g N%s", sp.harm[h].f_Hz, sp.harm[h].amplitude_N,
+                h + 1 < sp.n_harm ? "," : "");
+    fprintf(f, "\n");
 }

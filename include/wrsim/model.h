@@ -10,7 +10,9 @@
  *   - N > 1 wheels: the exact point and transfer receptances alpha(x_i <- x_j) of the track
  *     model at the wheel positions (wrsim/track_transfer.h), fitted as ONE N x N model with
  *     common poles (wrsim/fit_mimo.h, fit band fit_fmin..fit_fmax, log-spaced), realised as one
- *     real state space with N inputs and N outputs; its passivity (Hermitian part of
+ *     real state space with N inputs and N outputs. Groups of wheels whose transfer
+ *     receptances are negligible (decouple_tol) are fitted each on its own and realised
+ *     block-diagonally (a transfer over ~100 m is a long delay no rational fit follows); its passivity (Hermitian part of
  *     i omega A_R >= 0) checked on pass_fmin..pass_fmax and enforced by residue perturbation,
  *     or the order refused (WR_ECONVERGE): wr_model_fit_report says which;
  *   - moving (one wheel): the linear time-varying bay model of wrsim/moving.h (split B),
@@ -36,6 +38,7 @@
 #include "wrsim/defect.h"
 #include "wrsim/fit_mimo.h"
 #include "wrsim/harmonic.h"
+#include "wrsim/moving.h"
 #include "wrsim/random.h"
 #include "wrsim/system.h"
 #include "wrsim/track.h"
@@ -60,12 +63,22 @@ typedef struct wr_model_spec {
     int fit_points;                         /* log-spaced fit frequencies (default 80) */
     double pass_fmin_Hz, pass_fmax_Hz;      /* passivity check band (20 Hz .. 20 kHz) */
     int pass_points;                        /* frequencies checked (default 400) */
+    double decouple_tol;                    /* wheels i, j are fitted as separate blocks when
+                                               |alpha_ij| < tol sqrt(|D_i D_j|) at every fit
+                                               frequency, D_i = alpha_W + 1/K_t + alpha_ii
+                                               (default 1e-2; 0: one block always) */
     int moving;                             /* 1: the contact travels at speed_m_s */
     double speed_m_s;                       /* train speed (delays; moving); NAN if none */
+    /* moving runs (docs/multibody.md "Moving wheel"): */
+    int moving_split;                       /* wr_moving_split of the residues (default B) */
+    double moving_t_skip_s;                 /* start-up transient skipped (default 0.1 s) */
+    double moving_t_analyse_s;              /* harmonic run: time analysed after the skip
+                                               (0, default: max(0.25 s, 4 d/V)) */
+    int sleeper_harmonics;                  /* harmonics of V/d reported (1..8, default 3) */
 } wr_model_spec;
 
 /* One rigid 600 kg wheel at 25 kN at x = 0, no track (set ss or exact), Hertz C_H of Table 1,
- * fit and passivity defaults as above, not moving, no speed. */
+ * fit and passivity defaults as above, not moving, no speed; moving defaults as above. */
 WR_API void wr_model_spec_default(wr_model_spec *s);
 
 typedef struct wr_model wr_model;
@@ -75,7 +88,9 @@ typedef struct wr_model_fit_report {
     int fitted;          /* 0: the SISO rational track was used as given */
     int n_poles, n_states;
     double rms_dB, max_dB;         /* against the exact matrix at the fit points */
-    wr_passivity_report passivity; /* N > 1 */
+    wr_passivity_report passivity; /* N > 1: the worst block's (violations summed) */
+    int n_blocks;                  /* N > 1: uncoupled groups fitted on their own */
+    double decoupled_max_ratio;    /* the largest |alpha_ij| / sqrt(|D_i D_j|) neglected */
 } wr_model_fit_report;
 
 WR_API int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err);
@@ -97,11 +112,30 @@ WR_API int wr_model_eq1(wr_model *m, double f_Hz, const wr_complex *R, wr_comple
 /* The wheel receptance alpha_W(omega) of wheel j (m/N). */
 WR_API wr_complex wr_model_wheel_receptance(const wr_model *m, int j, double f_Hz);
 
+/* The sleeper-passing force of the last run on a moving model (harmonic, random or flat), at
+ * wheel j: sleeper_passing_Hz = V/d and the amplitudes of h V/d, h = 1..n_harm, by
+ * wr_sleeper_passing over the analysed force history (harmonic: the window after
+ * moving_t_skip_s; random: the analysed periods; flat: the whole passage, impacts
+ * included). valid = 0 before a moving run, on a track without supports (continuous:
+ * no sleepers) or when the history holds no whole passing period. */
+#define WR_MODEL_SP_MAX_HARM 8
+typedef struct wr_model_sleeper_passing {
+    int valid;
+    double sleeper_passing_Hz;
+    int n_harm;
+    wr_harmonic_amplitude harm[WR_MODEL_SP_MAX_HARM];
+    double window_s; /* length of the force history fitted */
+} wr_model_sleeper_passing;
+WR_API void wr_model_sleeper_passing_get(const wr_model *m, int j, wr_model_sleeper_passing *sp);
+
 /* Observer of a run: time and one sample per wheel (wheel 1 first). Non-zero stops. */
 typedef int (*wr_model_observer)(void *ctx, int n_wheels, const wr_sim_sample *s);
 
 /* Harmonic roughness run to periodic steady state (the criterion of wr_harmonic_run, every
- * wheel steady; p->sim.dt_s is the largest step, p->sim's mass and load are ignored: the
+ * wheel steady. A moving model has no periodic steady state (the track varies at V/d): it runs
+ * ceil(moving_t_skip_s / T) periods, then Q = ceil(t_analyse / T) periods that are analysed
+ * (period_multiple = Q, converged = 1, residual NaN; amplitude_m = 0 is allowed), obs receives
+ * the analysed window, and the sleeper-passing force is fitted over it; p->sim.dt_s is the largest step, p->sim's mass and load are ignored: the
  * model's). excite = 0: rail roughness at every wheel, delayed by tau_j (needs a speed for
  * N > 1); excite = j (1..N): under wheel j only. res[j] and f_eq1_N[j] (|F_j| of eq. 1; may
  * be NULL) per wheel. obs receives the last history_periods periods. */
