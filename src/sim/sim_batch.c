@@ -581,8 +581,35 @@ static void scatter(wr_sim_batch *B)
     }
 }
 
+/* Task t of a run: chunk t of the active blocks, or (t >= nchunks) a scalar lane. */
+static void run_task(wr_sim_batch *B, int t, int nchunks, int per, int active,
+                     const size_t *nsteps, const wr_sim_observer *obs, void *const *obs_ctx)
+{
+    if (t < nchunks) {
+        int c0 = t * per, c1 = c0 + per < active ? c0 + per : active;
+        size_t smax = 0;
+        for (int c = c0; c < c1; c++)
+            if (B->order[c]->smax > smax) smax = B->order[c]->smax;
+        B->kernel(B, B->order + c0, c1 - c0, smax, obs, obs_ctx);
+    } else {
+        int ln = B->scalar[t - nchunks];
+        lane_record *rc = &B->rec[ln];
+        rc->obs = obs ? obs[ln] : NULL;
+        rc->ctx = obs_ctx ? obs_ctx[ln] : NULL;
+        if (nsteps[ln])
+            B->status[ln] = rc->f ? wr_sim_run(B->sim[ln], nsteps[ln], scalar_lane_observer, rc)
+                                  : wr_sim_run(B->sim[ln], nsteps[ln], rc->obs, rc->ctx);
+    }
+}
+
 int wr_sim_batch_run(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observer *obs,
                      void *const *obs_ctx, int *lane_status)
+{
+    return wr_sim_batch_run_on_(B, 0, nsteps, obs, obs_ctx, lane_status);
+}
+
+int wr_sim_batch_run_on_(wr_sim_batch *B, int threads, const size_t *nsteps,
+                         const wr_sim_observer *obs, void *const *obs_ctx, int *lane_status)
 {
     size_t work = 0;
     for (int i = 0; i < B->n; i++) {
@@ -593,30 +620,19 @@ int wr_sim_batch_run(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observe
     int active = 0;
     for (int b = 0; b < B->nblk; b++)
         if (B->blk[b].smax) B->order[active++] = &B->blk[b];
-    int nthreads = omp_in_parallel() ? 1 : wr_get_num_threads();
+    int nthreads = threads > 0 ? threads : omp_in_parallel() ? 1 : wr_get_num_threads();
     if (work < MIN_PARALLEL_WORK) nthreads = 1;
     int per = nthreads > 1 ? (active + nthreads - 1) / nthreads : MAX_CHUNK_BLOCKS;
     if (per > MAX_CHUNK_BLOCKS) per = MAX_CHUNK_BLOCKS;
     if (per < 1) per = 1;
     const int nchunks = (active + per - 1) / per;
     const int ntasks = nchunks + B->nscalar;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads) if (nthreads > 1 && ntasks > 1)
-    for (int t = 0; t < ntasks; t++) {
-        if (t < nchunks) {
-            int c0 = t * per, c1 = c0 + per < active ? c0 + per : active;
-            size_t smax = 0;
-            for (int c = c0; c < c1; c++)
-                if (B->order[c]->smax > smax) smax = B->order[c]->smax;
-            B->kernel(B, B->order + c0, c1 - c0, smax, obs, obs_ctx);
-        } else {
-            int ln = B->scalar[t - nchunks];
-            lane_record *rc = &B->rec[ln];
-            rc->obs = obs ? obs[ln] : NULL;
-            rc->ctx = obs_ctx ? obs_ctx[ln] : NULL;
-            if (nsteps[ln])
-                B->status[ln] = rc->f ? wr_sim_run(B->sim[ln], nsteps[ln], scalar_lane_observer, rc)
-                                      : wr_sim_run(B->sim[ln], nsteps[ln], rc->obs, rc->ctx);
-        }
+    if (nthreads > 1 && ntasks > 1) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads)
+        for (int t = 0; t < ntasks; t++) run_task(B, t, nchunks, per, active, nsteps, obs, obs_ctx);
+    } else {
+        /* no parallel construct: a scalar lane's callbacks see the caller's team */
+        for (int t = 0; t < ntasks; t++) run_task(B, t, nchunks, per, active, nsteps, obs, obs_ctx);
     }
     scatter(B);
     int rc = WR_OK;

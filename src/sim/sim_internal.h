@@ -16,6 +16,11 @@ void wr_sim_use_generic_kernel(wr_sim *sim, int on);
 int wr_sim_batch_create_isa(wr_sim *const *sims, int n, wr_simd_isa isa, wr_sim_batch **out,
                             wr_error *err);
 
+/* wr_sim_batch_run() on at most `threads` OpenMP threads (0: as wr_sim_batch_run(); 1: on the
+ * calling thread only, for drivers that own one batch per thread). */
+int wr_sim_batch_run_on_(wr_sim_batch *b, int threads, const size_t *nsteps,
+                         const wr_sim_observer *obs, void *const *obs_ctx, int *lane_status);
+
 /* The simulation handle (shared with the batched kernel, sim_batch.c). */
 struct wr_sim {
     wr_sim_params p;

@@ -23,6 +23,7 @@
  * |c_h| = (2/(qN)) |sum_j f_j exp(-2 pi i h q j/(qN))|.
  */
 #include "wrsim/harmonic.h"
+#include "study/harmonic_internal.h"
 
 #include <float.h>
 #include <math.h>
@@ -70,13 +71,9 @@ void wr_harmonic_params_default(wr_harmonic_params *p)
     p->history_periods = 2;
 }
 
-typedef struct ring {
-    wr_sim_sample *s;
-    size_t len; /* samples */
-    size_t pos; /* samples written in total */
-} ring;
+typedef wr_harmonic_ring ring;
 
-static int ring_obs(void *ctx, const wr_sim_sample *s)
+int wr_harmonic_ring_obs_(void *ctx, const wr_sim_sample *s)
 {
     ring *r = ctx;
     r->s[r->pos % r->len] = *s;
@@ -181,92 +178,109 @@ static void analyse(const ring *rg, size_t nb, int q, double W, double R, wr_har
     res->rail_amplitude_m = 0.5 * (rmax - rmin);
 }
 
-int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
-                    const wr_track_ops *track, wr_harmonic_result *res, wr_sim_observer obs,
-                    void *obs_ctx, wr_error *err)
+int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const wr_contact *law,
+                       const wr_track_ops *track, wr_harmonic_result *res, wr_error *err)
 {
+    memset(h, 0, sizeof *h);
     int rc = check_params(p, err);
     if (rc) return rc;
     memset(res, 0, sizeof *res);
+    h->p = *p;
     const double T = 1.0 / p->freq_Hz;
     int N = (int)ceil(T / p->sim.dt_s - 1e-9);
     if (N < p->min_steps_per_period) N = p->min_steps_per_period;
-    const double dt = T / N;
+    h->N = N;
+    h->dt = T / N;
     const int qmax = p->max_multiple;
     int ring_periods = 2 * qmax;
     if (p->history_periods * qmax > ring_periods) ring_periods = p->history_periods * qmax;
 
-    double *rtab = malloc(sizeof(double) * (size_t)(2 * N));
-    ring rg = {calloc((size_t)ring_periods * (size_t)N, sizeof(wr_sim_sample)),
-               (size_t)ring_periods * (size_t)N, 0};
-    wr_sim *sim = NULL;
-    if (!rtab || !rg.s) {
+    h->rtab = malloc(sizeof(double) * (size_t)(2 * N));
+    h->rg = (ring){calloc((size_t)ring_periods * (size_t)N, sizeof(wr_sim_sample)),
+                   (size_t)ring_periods * (size_t)N, 0};
+    if (!h->rtab || !h->rg.s) {
         rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d steps per period", N);
-        goto done;
+        goto fail;
     }
-    for (int k = 0; k < 2 * N; k++) rtab[k] = p->amplitude_m * sin(M_PI * k / N);
-    wr_roughness_input rin = {0};
-    rin.samples_m = rtab;
-    rin.n_samples = (size_t)(2 * N);
-    rin.sample_dt_s = 0.5 * dt;
-    rin.periodic = 1;
+    for (int k = 0; k < 2 * N; k++) h->rtab[k] = p->amplitude_m * sin(M_PI * k / N);
+    h->rin.samples_m = h->rtab;
+    h->rin.n_samples = (size_t)(2 * N);
+    h->rin.sample_dt_s = 0.5 * h->dt;
+    h->rin.periodic = 1;
     wr_sim_params sp = p->sim;
-    sp.dt_s = dt;
-    if ((rc = wr_sim_create(&sp, law, track, &rin, &sim, err))) goto done;
-
-    double last_d[17];
-    int agree[17];
+    sp.dt_s = h->dt;
+    if ((rc = wr_sim_create(&sp, law, track, &h->rin, &h->sim, err))) goto fail;
     for (int q = 0; q <= 16; q++) {
-        last_d[q] = HUGE_VAL;
-        agree[q] = 0;
+        h->last_d[q] = HUGE_VAL;
+        h->agree[q] = 0;
     }
-    long max_periods = (long)ceil(p->t_max_s / T); /* <= WR_HARMONIC_MAX_PERIODS (checked) */
-    int q_found = 0;
-    double resid = HUGE_VAL;
-    long period;
-    for (period = 1; period <= max_periods; period++) {
-        if ((rc = wr_sim_run(sim, (size_t)N, ring_obs, &rg))) {
-            if (rc == WR_ENUMERIC) wr_sim_error(sim, err);
-            goto done;
+    h->max_periods = (long)ceil(p->t_max_s / T); /* <= WR_HARMONIC_MAX_PERIODS (checked) */
+    h->resid = HUGE_VAL;
+    return WR_OK;
+fail:
+    free(h->rtab);
+    free(h->rg.s);
+    h->rtab = NULL;
+    h->rg.s = NULL;
+    return rc;
+}
+
+int wr_harmonic_period_done_(wr_harmonic_state *h)
+{
+    const wr_harmonic_params *p = &h->p;
+    const int N = h->N, qmax = p->max_multiple;
+    const ring *rg = &h->rg;
+    h->period++;
+    for (int q = 1; q <= qmax && !h->q_found; q++) {
+        size_t nq = (size_t)q * (size_t)N;
+        if (rg->pos < 2 * nq) continue;
+        double dmax = 0.0, fmx = -HUGE_VAL, fmn = HUGE_VAL, fsum = 0.0;
+        for (size_t i = 0; i < nq; i++) {
+            double a = ring_back(rg, i)->force_N, b = ring_back(rg, i + nq)->force_N;
+            double d = fabs(a - b);
+            if (d > dmax) dmax = d;
+            if (a > fmx) fmx = a;
+            if (a < fmn) fmn = a;
+            fsum += a;
         }
-        for (int q = 1; q <= qmax && !q_found; q++) {
-            size_t nq = (size_t)q * (size_t)N;
-            if (rg.pos < 2 * nq) continue;
-            double dmax = 0.0, fmx = -HUGE_VAL, fmn = HUGE_VAL, fsum = 0.0;
-            for (size_t i = 0; i < nq; i++) {
-                double a = ring_back(&rg, i)->force_N, b = ring_back(&rg, i + nq)->force_N;
-                double d = fabs(a - b);
-                if (d > dmax) dmax = d;
-                if (a > fmx) fmx = a;
-                if (a < fmn) fmn = a;
-                fsum += a;
-            }
-            double range = fmx - fmn;
-            if (range < 1e-9 * p->sim.load_N) range = 1e-9 * p->sim.load_N;
-            double d = dmax / range;
-            /* In periodic steady state the mean force is W (the wheel's mean acceleration is
-             * zero): a repeating block with another mean is not steady (e.g. a wheel in free
-             * flight, f = 0 throughout), nor is a non-finite one. */
-            double mean_err = fabs(fsum / (double)nq - p->sim.load_N);
-            if (!(mean_err <= 1e-3 * fmax(range, 1e-6 * p->sim.load_N))) d = HUGE_VAL;
-            double rho = last_d[q] > 0 && isfinite(last_d[q]) ? d / last_d[q] : 1.0;
-            double bound = rho < 0.99 ? d / (1.0 - rho) : (d == 0.0 ? 0.0 : HUGE_VAL);
-            /* At round-off the change no longer decays (rho ~ 1 or above, noise): there is no
-             * transient left to extrapolate, and d itself is the residual. The floor is the
-             * rounding accumulated over one period, ROUNDOFF_ULPS ulps of |f| per step. */
-            double fabs_max = fmax(fabs(fmx), fabs(fmn));
-            double floor_d = ROUNDOFF_ULPS * (double)N * DBL_EPSILON * fabs_max / range;
-            if (d <= floor_d) bound = d;
-            last_d[q] = d;
-            if (q == 1) resid = d;
-            if (bound < p->tol) {
-                if (++agree[q] >= p->confirm_periods) q_found = q;
-            } else {
-                agree[q] = 0;
-            }
-            if (q_found) resid = d;
+        double range = fmx - fmn;
+        if (range < 1e-9 * p->sim.load_N) range = 1e-9 * p->sim.load_N;
+        double d = dmax / range;
+        /* In periodic steady state the mean force is W (the wheel's mean acceleration is
+         * zero): a repeating block with another mean is not steady (e.g. a wheel in free
+         * flight, f = 0 throughout), nor is a non-finite one. */
+        double mean_err = fabs(fsum / (double)nq - p->sim.load_N);
+        if (!(mean_err <= 1e-3 * fmax(range, 1e-6 * p->sim.load_N))) d = HUGE_VAL;
+        double rho = h->last_d[q] > 0 && isfinite(h->last_d[q]) ? d / h->last_d[q] : 1.0;
+        double bound = rho < 0.99 ? d / (1.0 - rho) : (d == 0.0 ? 0.0 : HUGE_VAL);
+        /* At round-off the change no longer decays (rho ~ 1 or above, noise): there is no
+         * transient left to extrapolate, and d itself is the residual. The floor is the
+         * rounding accumulated over one period, ROUNDOFF_ULPS ulps of |f| per step. */
+        double fabs_max = fmax(fabs(fmx), fabs(fmn));
+        double floor_d = ROUNDOFF_ULPS * (double)N * DBL_EPSILON * fabs_max / range;
+        if (d <= floor_d) bound = d;
+        h->last_d[q] = d;
+        if (q == 1) h->resid = d;
+        if (bound < p->tol) {
+            if (++h->agree[q] >= p->confirm_periods) h->q_found = q;
+        } else {
+            h->agree[q] = 0;
         }
-        if (q_found) break;
+        if (h->q_found) h->resid = d;
+    }
+    return h->q_found || h->period >= h->max_periods;
+}
+
+int wr_harmonic_finish_(wr_harmonic_state *h, int rc, wr_harmonic_result *res,
+                        wr_sim_observer obs, void *obs_ctx, wr_error *err)
+{
+    const wr_harmonic_params *p = &h->p;
+    const int N = h->N;
+    const ring *rg = &h->rg;
+    int q_found = h->q_found;
+    if (rc) {
+        if (rc == WR_ENUMERIC) wr_sim_error(h->sim, err);
+        goto done;
     }
     /* A slowly decaying transient can satisfy the test for a multiple q before q = 1 (its
      * per-block decay is rho^q); report the smallest divisor of q over which the found
@@ -276,7 +290,7 @@ int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
         size_t nq = (size_t)q * (size_t)N, nb = (size_t)q_found * (size_t)N;
         double dmax = 0.0, fmx = -HUGE_VAL, fmn = HUGE_VAL;
         for (size_t i = 0; i + nq < nb; i++) {
-            double a = ring_back(&rg, i)->force_N, b = ring_back(&rg, i + nq)->force_N;
+            double a = ring_back(rg, i)->force_N, b = ring_back(rg, i + nq)->force_N;
             dmax = fmax(dmax, fabs(a - b));
             fmx = fmax(fmx, a);
             fmn = fmin(fmn, a);
@@ -289,28 +303,44 @@ int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
     }
     res->freq_Hz = p->freq_Hz;
     res->amplitude_m = p->amplitude_m;
-    res->dt_s = dt;
+    res->dt_s = h->dt;
     res->steps_per_period = N;
     res->converged = q_found > 0;
     res->period_multiple = q_found > 0 ? q_found : 1;
-    res->t_steady_s = wr_sim_time(sim);
-    res->residual = resid;
-    analyse(&rg, (size_t)res->period_multiple * (size_t)N, res->period_multiple,
+    res->t_steady_s = wr_sim_time(h->sim);
+    res->residual = h->resid;
+    analyse(rg, (size_t)res->period_multiple * (size_t)N, res->period_multiple,
             p->sim.load_N, p->amplitude_m, res);
     if (obs && p->history_periods > 0) {
         size_t nh = (size_t)p->history_periods * (size_t)res->period_multiple * (size_t)N;
-        if (nh > rg.pos) nh = rg.pos;
+        if (nh > rg->pos) nh = rg->pos;
         for (size_t i = 0; i < nh; i++)
-            if (obs(obs_ctx, ring_back(&rg, nh - 1 - i))) {
+            if (obs(obs_ctx, ring_back(rg, nh - 1 - i))) {
                 rc = WR_ESTOP;
                 break;
             }
     }
 done:
-    wr_sim_destroy(sim);
-    free(rtab);
-    free(rg.s);
+    wr_sim_destroy(h->sim);
+    free(h->rtab);
+    free(h->rg.s);
+    h->sim = NULL;
+    h->rtab = NULL;
+    h->rg.s = NULL;
     return rc;
+}
+
+int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
+                    const wr_track_ops *track, wr_harmonic_result *res, wr_sim_observer obs,
+                    void *obs_ctx, wr_error *err)
+{
+    wr_harmonic_state h;
+    int rc = wr_harmonic_begin_(&h, p, law, track, res, err);
+    if (rc) return rc;
+    do
+        rc = wr_sim_run(h.sim, (size_t)h.N, wr_harmonic_ring_obs_, &h.rg);
+    while (!rc && !wr_harmonic_period_done_(&h));
+    return wr_harmonic_finish_(&h, rc, res, obs, obs_ctx, err);
 }
 
 int wr_harmonic_sweep(const wr_harmonic_params *base, const double *f_Hz, int nf,
@@ -322,34 +352,6 @@ int wr_harmonic_sweep(const wr_harmonic_params *base, const double *f_Hz, int nf
     if (rc) return rc;
     if (lin->kind != WR_CONTACT_LINEAR)
         return wr_error_set(err, WR_EINVAL, "sweep: the comparison law must be linear");
-    const double K_t = lin->p[1];
-    int first_bad = -1;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(wr_get_num_threads())
-    for (int i = 0; i < nf; i++) {
-        wr_sweep_row *r = &rows[i];
-        wr_error e = {0};
-        memset(r, 0, sizeof *r);
-        r->f_Hz = f_Hz[i];
-        r->amplitude_m = wr_fig4_amplitude_m(f_Hz[i], amp_scale);
-        wr_harmonic_params hp = *base;
-        hp.freq_Hz = f_Hz[i];
-        hp.amplitude_m = r->amplitude_m;
-        int s = wr_harmonic_run(&hp, nl, track, &r->nl, NULL, NULL, &e);
-        if (!s) s = wr_harmonic_run(&hp, lin, track, &r->lin, NULL, NULL, &e);
-        wr_eq1 q;
-        if (!s) s = wr_eq1_eval(f_Hz[i], base->sim.wheel_mass_kg, K_t, alpha_R(ctx, f_Hz[i]), &q, &e);
-        if (!s) {
-            r->max_force_eq1_N = cabs(q.F_over_R) * r->amplitude_m;
-            r->deflection_ratio_eq1 = cabs(q.U_over_R);
-        }
-        r->status = s;
-        if (s) {
-#pragma omp critical
-            if (first_bad < 0 || i < first_bad) {
-                first_bad = i;
-                if (err) *err = e;
-            }
-        }
-    }
-    return first_bad < 0 ? WR_OK : rows[first_bad].status;
+    return wr_harmonic_sweep_lanes_(base, f_Hz, nf, amp_scale, nl, lin, track, alpha_R, ctx, rows,
+                                    WR_HARMONIC_SWEEP_LANES, err);
 }

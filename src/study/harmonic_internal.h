@@ -1,0 +1,67 @@
+/* harmonic_internal.h: wr_harmonic_run() in steps, for drivers that advance several harmonic
+ * runs side by side (the sweep in SIMD lanes, harmonic_lanes.c). Not public API.
+ *
+ * A run is begin, then "advance the simulation h->N steps with the observer
+ * wr_harmonic_ring_obs_ (context &h->rg)" and wr_harmonic_period_done_() until it returns
+ * non-zero, then finish. The N steps may be split over several wr_sim_run() or
+ * wr_sim_batch_run() calls (the simulation does not depend on how its steps are split), so a
+ * driver gives exactly wr_harmonic_run()'s result. */
+#ifndef WRSIM_HARMONIC_INTERNAL_H
+#define WRSIM_HARMONIC_INTERNAL_H
+
+#include "wrsim/harmonic.h"
+
+/* The last ring_periods * N samples of a run. */
+typedef struct wr_harmonic_ring {
+    wr_sim_sample *s;
+    size_t len; /* samples */
+    size_t pos; /* samples written in total */
+} wr_harmonic_ring;
+
+/* One harmonic run in progress. Must not move in memory between begin and finish (the
+ * simulation borrows rin). */
+typedef struct wr_harmonic_state {
+    wr_harmonic_params p;
+    int N;         /* steps per period */
+    double dt;     /* T / N (s) */
+    double *rtab;  /* roughness over one period at dt/2 (m) */
+    wr_roughness_input rin;
+    wr_harmonic_ring rg;
+    wr_sim *sim;
+    double last_d[17];
+    int agree[17];
+    long max_periods, period;
+    int q_found;
+    double resid;
+} wr_harmonic_state;
+
+/* Observer filling the ring (context: &h->rg). */
+int wr_harmonic_ring_obs_(void *ctx, const wr_sim_sample *s);
+
+/* Check p, zero *res, allocate and create the simulation at static equilibrium. On failure
+ * nothing is left allocated (res is zeroed unless the parameters were rejected). */
+int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const wr_contact *law,
+                       const wr_track_ops *track, wr_harmonic_result *res, wr_error *err);
+
+/* After each N steps: the steady-state test. Non-zero when the run is over (steady state
+ * found, or the largest number of periods run). */
+int wr_harmonic_period_done_(wr_harmonic_state *h);
+
+/* End a run. rc: WR_OK, or the failure of the simulation's last run (WR_ENUMERIC: its message
+ * goes to err). On WR_OK fill res (and pass the history to obs, if given). Frees everything;
+ * returns the run's status. */
+int wr_harmonic_finish_(wr_harmonic_state *h, int rc, wr_harmonic_result *res,
+                        wr_sim_observer obs, void *obs_ctx, wr_error *err);
+
+/* wr_harmonic_sweep with up to lanes_per_thread harmonic runs per thread advanced together
+ * in SIMD lanes (harmonic_lanes.c; 1: one run at a time per thread, the scalar kernel).
+ * Arguments checked by the caller. */
+int wr_harmonic_sweep_lanes_(const wr_harmonic_params *base, const double *f_Hz, int nf,
+                             double amp_scale, const wr_contact *nl, const wr_contact *lin,
+                             const wr_track_ops *track, wr_receptance_fn alpha_R, const void *ctx,
+                             wr_sweep_row *rows, int lanes_per_thread, wr_error *err);
+
+/* Harmonic runs per thread in the sweep's lanes (the default of wr_harmonic_sweep). */
+#define WR_HARMONIC_SWEEP_LANES 16
+
+#endif
