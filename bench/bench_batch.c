@@ -22,6 +22,7 @@
 
 #include "wrsim.h"
 #include "sim/sim_internal.h"
+#include "study/harmonic_internal.h"
 
 #include "bench_util.h"
 
@@ -201,6 +202,62 @@ static int random_study(void)
     return 0;
 }
 
+/* The Fig. 5 sweep (21 TM 852 bands, 25 and 50 kN, roughness scales 1 and 3: 84 rows, 168
+ * harmonic runs to steady state) with its runs one at a time per thread (1 lane: the scalar
+ * kernel) and in lane groups of 16 per thread; rows compared bit for bit. Times: thread CPU
+ * time on 1 thread, wall on 2; the best of 3. Case-steps: the RK4 steps of every run. */
+static int sweep_study(void)
+{
+    wr_band b[WR_TM852_NBANDS];
+    wr_bands_tm852(b);
+    double f[WR_TM852_NBANDS];
+    for (int i = 0; i < WR_TM852_NBANDS; i++) f[i] = b[i].centre_Hz;
+    wr_tf tf;
+    wr_tf_table2(&tf);
+    wr_contact hz, lin;
+    wr_contact_hertz(WR_TABLE1_C_H, &hz, NULL);
+    wr_harmonic_params hp;
+    wr_harmonic_params_default(&hp);
+    static wr_sweep_row rows[2][4][WR_TM852_NBANDS];
+    const int lanes[2] = {1, WR_HARMONIC_SWEEP_LANES};
+    double base1 = 0.0;
+    for (int th = 1; th <= 2; th++) {
+        wr_set_num_threads(th, NULL);
+        double (*clk)(void) = th == 1 ? thread_cpu_s : bench_now_s;
+        double t[2];
+        size_t nsteps = 0;
+        for (int k = 0; k < 2; k++) {
+            t[k] = HUGE_VAL;
+            for (int rep = 0; rep < 3; rep++) {
+                double t0 = clk();
+                nsteps = 0;
+                for (int c = 0; c < 4; c++) {
+                    hp.sim.load_N = c & 1 ? 50e3 : 25e3;
+                    wr_contact_linearise(&hz, hp.sim.load_N, &lin, NULL);
+                    wr_sweep_row *r = rows[k][c];
+                    if (wr_harmonic_sweep_lanes_(&hp, f, WR_TM852_NBANDS, c & 2 ? 3.0 : 1.0, &hz,
+                                                 &lin, &g_ops, alpha_tf, &tf, r, lanes[k], NULL))
+                        return 1;
+                    for (int i = 0; i < WR_TM852_NBANDS; i++)
+                        nsteps += (size_t)llround(r[i].nl.t_steady_s / r[i].nl.dt_s) +
+                                  (size_t)llround(r[i].lin.t_steady_s / r[i].lin.dt_s);
+                }
+                t[k] = fmin(t[k], clk() - t0);
+            }
+        }
+        int same = !memcmp(rows[0], rows[1], sizeof rows[0]);
+        if (th == 1) base1 = t[0];
+        printf("Fig. 5 sweep, 84 rows (168 runs, %.1f M case-steps), %d thread(s) (%s): one run "
+               "at a time %.3f s (%.1f M case-steps/s), %d lanes per thread %.3f s (%.1f M "
+               "case-steps/s): %.2fx; %.2fx the one-at-a-time sweep on 1 thread; rows %s\n",
+               1e-6 * (double)nsteps, th, th == 1 ? "CPU time" : "wall", t[0],
+               1e-6 * (double)nsteps / t[0], lanes[1], t[1], 1e-6 * (double)nsteps / t[1],
+               t[0] / t[1], base1 / t[1], same ? "bit-identical" : "DIFFER");
+    }
+    wr_set_num_threads(0, NULL);
+    return 0;
+}
+
 int main(void)
 {
     char cpu[256];
@@ -245,6 +302,7 @@ int main(void)
                wr_simd_isa_name(is), r * 1e-6, q);
     }
     if (random_study() != 0) return 1;
+    if (sweep_study() != 0) return 1;
     wr_ss_destroy(g_ss);
     return 0;
 }

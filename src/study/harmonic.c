@@ -76,8 +76,10 @@ typedef wr_harmonic_ring ring;
 int wr_harmonic_ring_obs_(void *ctx, const wr_sim_sample *s)
 {
     ring *r = ctx;
-    r->s[r->pos % r->len] = *s;
+    r->s[r->head] = *s;
+    r->f2[r->head] = r->f2[r->head + r->len] = s->force_N;
     r->pos++;
+    if (++r->head == r->len) r->head = 0;
     return 0;
 }
 
@@ -196,9 +198,9 @@ int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const 
     if (p->history_periods * qmax > ring_periods) ring_periods = p->history_periods * qmax;
 
     h->rtab = malloc(sizeof(double) * (size_t)(2 * N));
-    h->rg = (ring){calloc((size_t)ring_periods * (size_t)N, sizeof(wr_sim_sample)),
-                   (size_t)ring_periods * (size_t)N, 0};
-    if (!h->rtab || !h->rg.s) {
+    const size_t len = (size_t)ring_periods * (size_t)N;
+    h->rg = (ring){calloc(len, sizeof(wr_sim_sample)), calloc(2 * len, sizeof(double)), len, 0, 0};
+    if (!h->rtab || !h->rg.s || !h->rg.f2) {
         rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d steps per period", N);
         goto fail;
     }
@@ -220,9 +222,21 @@ int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const 
 fail:
     free(h->rtab);
     free(h->rg.s);
-    h->rtab = NULL;
-    h->rg.s = NULL;
+    free(h->rg.f2);
+    memset(h, 0, sizeof *h);
     return rc;
+}
+
+/* max_i |a_i - a_(i+n)| over i < n of the forces a_i = P[-i] counted back from the newest
+ * (order-free: finite values; a NaN never gets here, the run stops on it). */
+static double max_change(const double *P, size_t n)
+{
+    double dmax = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double d = fabs(P[-(ptrdiff_t)i] - P[-(ptrdiff_t)(i + n)]);
+        dmax = d > dmax ? d : dmax;
+    }
+    return dmax;
 }
 
 int wr_harmonic_period_done_(wr_harmonic_state *h)
@@ -231,18 +245,31 @@ int wr_harmonic_period_done_(wr_harmonic_state *h)
     const int N = h->N, qmax = p->max_multiple;
     const ring *rg = &h->rg;
     h->period++;
-    for (int q = 1; q <= qmax && !h->q_found; q++) {
-        size_t nq = (size_t)q * (size_t)N;
-        if (rg->pos < 2 * nq) continue;
-        double dmax = 0.0, fmx = -HUGE_VAL, fmn = HUGE_VAL, fsum = 0.0;
-        for (size_t i = 0; i < nq; i++) {
-            double a = ring_back(rg, i)->force_N, b = ring_back(rg, i + nq)->force_N;
-            double d = fabs(a - b);
-            if (d > dmax) dmax = d;
-            if (a > fmx) fmx = a;
-            if (a < fmn) fmn = a;
-            fsum += a;
+    /* The forces newest first: a_i = P[-i], i < len. The sum, largest and smallest over the
+     * last q periods are running values over i (the sum in the order i = 0, 1, ...), taken at
+     * i = q N. */
+    const double *P = rg->f2 + rg->len + (rg->head ? rg->head - 1 : rg->len - 1);
+    double fsum_q[17], fmx_q[17], fmn_q[17];
+    int qtop = 0;
+    while (qtop < qmax && rg->pos >= 2 * (size_t)(qtop + 1) * (size_t)N) qtop++;
+    {
+        double fmx = -HUGE_VAL, fmn = HUGE_VAL, fsum = 0.0;
+        size_t i = 0;
+        for (int q = 1; q <= qtop; q++) {
+            for (const size_t nq = (size_t)q * (size_t)N; i < nq; i++) {
+                double a = P[-(ptrdiff_t)i];
+                if (a > fmx) fmx = a;
+                if (a < fmn) fmn = a;
+                fsum += a;
+            }
+            fsum_q[q] = fsum;
+            fmx_q[q] = fmx;
+            fmn_q[q] = fmn;
         }
+    }
+    for (int q = 1; q <= qtop && !h->q_found; q++) {
+        size_t nq = (size_t)q * (size_t)N;
+        double dmax = max_change(P, nq), fmx = fmx_q[q], fmn = fmn_q[q], fsum = fsum_q[q];
         double range = fmx - fmn;
         if (range < 1e-9 * p->sim.load_N) range = 1e-9 * p->sim.load_N;
         double d = dmax / range;
@@ -324,9 +351,11 @@ done:
     wr_sim_destroy(h->sim);
     free(h->rtab);
     free(h->rg.s);
+    free(h->rg.f2);
     h->sim = NULL;
     h->rtab = NULL;
     h->rg.s = NULL;
+    h->rg.f2 = NULL;
     return rc;
 }
 

@@ -11,11 +11,14 @@
 
 #include "wrsim/harmonic.h"
 
-/* The last ring_periods * N samples of a run. */
+/* The last ring_periods * N samples of a run, and their forces twice over (f2[j] =
+ * f2[j + len]: any len consecutive forces are contiguous, for the steady-state test). */
 typedef struct wr_harmonic_ring {
     wr_sim_sample *s;
-    size_t len; /* samples */
-    size_t pos; /* samples written in total */
+    double *f2;  /* 2 len forces (N) */
+    size_t len;  /* samples */
+    size_t pos;  /* samples written in total */
+    size_t head; /* pos % len: where the next sample goes */
 } wr_harmonic_ring;
 
 /* One harmonic run in progress. Must not move in memory between begin and finish (the
