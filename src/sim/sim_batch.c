@@ -98,7 +98,8 @@ typedef struct batch_block {
 } batch_block;
 /* A lane's record (wr_sim_batch_record) and, for scalar lanes, the observer it wraps. */
 typedef struct lane_record {
-    double *f, *r;
+    double *f, *r;       /* force and roughness (r may be NULL), or NULL */
+    wr_sim_sample *smp;  /* whole samples (wr_sim_batch_record_samples_), or NULL */
     size_t n, pos;
     wr_sim_observer obs;
     void *ctx;
@@ -157,14 +158,17 @@ static inline __attribute__((always_inline)) void block_roughness(wr_sim_batch *
 }
 
 /* Append a sample to a lane's record; non-zero when the record is full (the lane stops). */
-static inline int record_put(lane_record *rc, double f, double r)
+static inline int record_put(lane_record *rc, const wr_sim_sample *smp)
 {
     if (rc->pos >= rc->n) return 1;
-    rc->f[rc->pos] = f;
-    rc->r[rc->pos] = r;
+    if (rc->f) rc->f[rc->pos] = smp->force_N;
+    if (rc->r) rc->r[rc->pos] = smp->roughness_m;
+    if (rc->smp) rc->smp[rc->pos] = *smp;
     rc->pos++;
     return 0;
 }
+
+static inline int recorded(const lane_record *rc) { return rc->f || rc->smp; }
 
 /* The records and observers of the active lanes (after the statistics, as in end_step()); a
  * lane whose observer stops, or whose record is full, becomes inactive from the next step. */
@@ -176,18 +180,24 @@ static void block_observe(wr_sim_batch *B, batch_block *K, const int W, double s
         int ln = K->lane[l];
         wr_sim_observer o = obs ? obs[ln] : NULL;
         lane_record *rc = &B->rec[ln];
-        if ((!o && !rc->f) || !lane_active(d, W, l, step)) continue;
-        int stop = rc->f && record_put(rc, d[R_F * W + l], d[R_R1 * W + l]);
-        if (o) {
-            wr_sim_sample smp;
-            smp.t_s = d[R_T1 * W + l];
-            smp.roughness_m = d[R_R1 * W + l];
-            smp.wheel_m = d[(R_X0 + 4) * W + l];
-            smp.rail_m = d[R_X0 * W + l];
-            smp.deflection_m = smp.wheel_m - smp.rail_m - smp.roughness_m;
-            smp.force_N = d[R_F * W + l];
-            if (o(ctx ? ctx[ln] : NULL, &smp)) stop = 1;
+        if ((!o && !recorded(rc)) || !lane_active(d, W, l, step)) continue;
+        /* the sample as end_step() of sim.c builds it, written field by field where it is
+         * kept (a whole-struct copy from the stack would stall on store forwarding) */
+        wr_sim_sample tmp, *smp = &tmp;
+        int stop = recorded(rc) && rc->pos >= rc->n;
+        if (recorded(rc) && !stop && rc->smp) smp = &rc->smp[rc->pos];
+        smp->t_s = d[R_T1 * W + l];
+        smp->roughness_m = d[R_R1 * W + l];
+        smp->wheel_m = d[(R_X0 + 4) * W + l];
+        smp->rail_m = d[R_X0 * W + l];
+        smp->deflection_m = smp->wheel_m - smp->rail_m - smp->roughness_m;
+        smp->force_N = d[R_F * W + l];
+        if (recorded(rc) && !stop) {
+            if (rc->f) rc->f[rc->pos] = smp->force_N;
+            if (rc->r) rc->r[rc->pos] = smp->roughness_m;
+            rc->pos++;
         }
+        if (o && o(ctx ? ctx[ln] : NULL, smp)) stop = 1;
         if (stop) {
             B->status[ln] = WR_ESTOP;
             d[R_END * W + l] = step + 1.0;
@@ -218,7 +228,7 @@ static __attribute__((noinline, cold)) void block_nonfinite(wr_sim_batch *B, bat
 static int scalar_lane_observer(void *ctx, const wr_sim_sample *smp)
 {
     lane_record *rc = ctx;
-    int stop = rc->f && record_put(rc, smp->force_N, smp->roughness_m);
+    int stop = recorded(rc) && record_put(rc, smp);
     if (rc->obs && rc->obs(rc->ctx, smp)) stop = 1;
     return stop;
 }
@@ -497,7 +507,22 @@ int wr_sim_batch_record(wr_sim_batch *b, int lane, double *force_N, double *roug
     lane_record *rc = &b->rec[lane];
     rc->f = force_N;
     rc->r = roughness_m;
+    rc->smp = NULL;
     rc->n = force_N ? n : 0;
+    rc->pos = 0;
+    return WR_OK;
+}
+
+int wr_sim_batch_record_samples_(wr_sim_batch *b, int lane, wr_sim_sample *samples,
+                                 double *force_N, size_t n, wr_error *err)
+{
+    if (lane < 0 || lane >= b->n)
+        return wr_error_set(err, WR_EINVAL, "batch record: lane %d of %d lanes", lane, b->n);
+    lane_record *rc = &b->rec[lane];
+    rc->smp = samples;
+    rc->f = samples ? force_N : NULL;
+    rc->r = NULL;
+    rc->n = samples ? n : 0;
     rc->pos = 0;
     return WR_OK;
 }
@@ -546,7 +571,7 @@ static void gather(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observer 
             K->n0[l] = s->n;
             K->k[l] = s->k_now;
             if (!s->aligned) K->all_aligned = 0;
-            if ((obs && obs[ln]) || B->rec[ln].f) K->observed = 1;
+            if ((obs && obs[ln]) || recorded(&B->rec[ln])) K->observed = 1;
             if (m > K->smax) K->smax = m;
         }
     }
@@ -597,7 +622,7 @@ static void run_task(wr_sim_batch *B, int t, int nchunks, int per, int active,
         rc->obs = obs ? obs[ln] : NULL;
         rc->ctx = obs_ctx ? obs_ctx[ln] : NULL;
         if (nsteps[ln])
-            B->status[ln] = rc->f ? wr_sim_run(B->sim[ln], nsteps[ln], scalar_lane_observer, rc)
+            B->status[ln] = recorded(rc) ? wr_sim_run(B->sim[ln], nsteps[ln], scalar_lane_observer, rc)
                                   : wr_sim_run(B->sim[ln], nsteps[ln], rc->obs, rc->ctx);
     }
 }

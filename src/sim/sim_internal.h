@@ -21,6 +21,12 @@ int wr_sim_batch_create_isa(wr_sim *const *sims, int n, wr_simd_isa isa, wr_sim_
 int wr_sim_batch_run_on_(wr_sim_batch *b, int threads, const size_t *nsteps,
                          const wr_sim_observer *obs, void *const *obs_ctx, int *lane_status);
 
+/* Record lane's samples (as its observer would see them) into samples[k] and, if force_N is
+ * not NULL, their forces into force_N[k], k = 0, 1, ... (at most n; then the lane stops, as
+ * with wr_sim_batch_record). samples NULL: stop recording. */
+int wr_sim_batch_record_samples_(wr_sim_batch *b, int lane, wr_sim_sample *samples,
+                                 double *force_N, size_t n, wr_error *err);
+
 /* The simulation handle (shared with the batched kernel, sim_batch.c). */
 struct wr_sim {
     wr_sim_params p;

@@ -199,7 +199,8 @@ int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const 
 
     h->rtab = malloc(sizeof(double) * (size_t)(2 * N));
     const size_t len = (size_t)ring_periods * (size_t)N;
-    h->rg = (ring){calloc(len, sizeof(wr_sim_sample)), calloc(2 * len, sizeof(double)), len, 0, 0};
+    /* not zeroed: only written samples are read (the newest pos of them) */
+    h->rg = (ring){malloc(len * sizeof(wr_sim_sample)), malloc(2 * len * sizeof(double)), len, 0, 0};
     if (!h->rtab || !h->rg.s || !h->rg.f2) {
         rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d steps per period", N);
         goto fail;

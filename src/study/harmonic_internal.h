@@ -11,6 +11,8 @@
 
 #include "wrsim/harmonic.h"
 
+#include <string.h>
+
 /* The last ring_periods * N samples of a run, and their forces twice over (f2[j] =
  * f2[j + len]: any len consecutive forces are contiguous, for the steady-state test). */
 typedef struct wr_harmonic_ring {
@@ -37,6 +39,18 @@ typedef struct wr_harmonic_state {
     int q_found;
     double resid;
 } wr_harmonic_state;
+
+/* The ring's next n <= N free slots from rg->head on: a period starts at a multiple of N and
+ * the ring holds a whole number of periods, so the slots of (part of) one period never wrap.
+ * A driver that writes n samples there, and their forces at rg->f2 + rg->head, then calls
+ * wr_harmonic_ring_advance_(rg, n), fills the ring as the observer does. */
+static inline void wr_harmonic_ring_advance_(wr_harmonic_ring *rg, size_t n)
+{
+    memcpy(rg->f2 + rg->len + rg->head, rg->f2 + rg->head, n * sizeof(double));
+    rg->pos += n;
+    rg->head += n;
+    if (rg->head == rg->len) rg->head = 0;
+}
 
 /* Observer filling the ring (context: &h->rg). */
 int wr_harmonic_ring_obs_(void *ctx, const wr_sim_sample *s);

@@ -146,7 +146,15 @@ static void lane_group(sweep_job *J, int L)
         const size_t S = call_length(left, n);
         for (int i = 0; i < n; i++) ns[i] = left[i] < S ? left[i] : S;
         if (b) {
-            wr_sim_batch_run_on_(b, 1, ns, obs, octx, st);
+            /* the lanes write their samples straight into their rings (no observer call) */
+            for (int i = 0; i < n; i++) {
+                wr_harmonic_ring *rg = &lane[i]->h.rg;
+                wr_sim_batch_record_samples_(b, i, rg->s + rg->head, rg->f2 + rg->head, ns[i],
+                                             NULL);
+            }
+            wr_sim_batch_run_on_(b, 1, ns, NULL, NULL, st);
+            for (int i = 0; i < n; i++)
+                wr_harmonic_ring_advance_(&lane[i]->h.rg, wr_sim_batch_recorded(b, i));
         } else {
             for (int i = 0; i < n; i++) st[i] = wr_sim_run(sim[i], ns[i], obs[i], octx[i]);
         }
