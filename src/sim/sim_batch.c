@@ -81,8 +81,11 @@ enum {
     R_SEP = 34,
     R_INC = 35,
     R_CHK = 36,  /* sum of the step's state, deflection and force: finite iff all of them are */
-    R_PAD = 37,  /* rows 37..39: padding, so that a block of W >= 2 lanes is a multiple of 64 bytes */
-    NROWS = 40
+    /* blocks whose lanes all read aligned samples: the roughness by vector gather (int64 rows) */
+    R_KIX = 37,  /* sample index of t_n (wr_sim.k_now) */
+    R_RSA = 38,  /* address of the lane's samples */
+    R_NRS = 39,  /* number of samples */
+    NROWS = 40   /* a block of W >= 2 lanes is a multiple of 64 bytes */
 };
 
 typedef struct batch_block {
@@ -119,6 +122,7 @@ struct wr_sim_batch {
     wr_simd_isa isa;
     int W;
     batch_kernel kernel;
+    int gather;        /* the kernel reads aligned blocks' roughness by vector gather */
     int nblk;
     batch_block *blk;
     batch_block **order; /* blocks by chunk, filled per run */
@@ -126,6 +130,18 @@ struct wr_sim_batch {
 };
 
 /* ---- per-lane work, shared by every instance ---------------------------------------------- */
+
+/* Integer rows (R_KIX, R_RSA, R_NRS): int64 values in the bits of a double row. */
+static inline void row_set_i(double *d, int row, int W, int l, int64_t v)
+{
+    memcpy(&d[row * W + l], &v, sizeof v);
+}
+static inline int64_t row_get_i(const double *d, int row, int W, int l)
+{
+    int64_t v;
+    memcpy(&v, &d[row * W + l], sizeof v);
+    return v;
+}
 
 static inline int lane_active(const double *d, int W, int l, double step)
 {
@@ -270,6 +286,7 @@ typedef long long wrb_v8i __attribute__((vector_size(64)));
 #define WRB_FNMA(a, b, c) ((wrb_v8d)_mm512_fnmadd_pd((__m512d)(a), (__m512d)(b), (__m512d)(c)))
 #endif
 #define WRB_BARRIER 1
+#define WRB_GATHER(a) ((wrb_v8d)_mm512_i64gather_pd((__m512i)(a), (const void *)0, 1))
 #include "sim/sim_batch_kernel.h"
 
 #define WRB_NAME kernel_avx2
@@ -283,6 +300,7 @@ typedef long long wrb_v8i __attribute__((vector_size(64)));
 #define WRB_FNMA(a, b, c) ((wrb_v4d)_mm256_fnmadd_pd((__m256d)(a), (__m256d)(b), (__m256d)(c)))
 #endif
 #define WRB_BARRIER 1
+#define WRB_GATHER(a) ((wrb_v4d)_mm256_i64gather_pd((const double *)0, (__m256i)(a), 1))
 #include "sim/sim_batch_kernel.h"
 #endif
 
@@ -414,6 +432,7 @@ static int batch_create(wr_sim *const *sims, int n, int isa, wr_sim_batch **out,
 #if WRB_X86
     B->kernel = isa == WR_SIMD_AVX512 ? kernel_avx512 : isa == WR_SIMD_AVX2 ? kernel_avx2
                                                                              : kernel_generic;
+    B->gather = isa != WR_SIMD_GENERIC;
 #else
     B->kernel = kernel_generic;
 #endif
@@ -567,6 +586,11 @@ static void gather(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observer 
             d[R_INC * W + l] = s->in_contact ? 1.0 : 0.0;
             const size_t m = l < K->real && !s->err.status ? nsteps[ln] : 0;
             d[R_END * W + l] = (double)m;
+            if (s->aligned) {
+                row_set_i(d, R_KIX, W, l, (int64_t)s->k_now);
+                row_set_i(d, R_RSA, W, l, (int64_t)(intptr_t)s->rough->samples_m);
+                row_set_i(d, R_NRS, W, l, (int64_t)s->rough->n_samples);
+            }
             if (l >= K->real) continue;
             K->n0[l] = s->n;
             K->k[l] = s->k_now;
@@ -590,7 +614,7 @@ static void scatter(wr_sim_batch *B)
             s->f_now = d[R_F * W + l];
             s->r_now = d[R_R1 * W + l];
             s->n = (size_t)d[R_NS * W + l];
-            s->k_now = K->k[l];
+            s->k_now = K->all_aligned && B->gather ? (size_t)row_get_i(d, R_KIX, W, l) : K->k[l];
             s->st.steps += s->n - K->n0[l];
             s->st.max_force_N = d[R_MAX * W + l];
             s->st.min_force_N = d[R_MIN * W + l];

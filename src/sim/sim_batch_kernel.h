@@ -160,6 +160,27 @@ WRB_CAT(times_, WRB_NAME)(double *d, int linear, int all_aligned)
     if (!all_aligned) WRB_ST(R_T0, linear ? WRB_ROUND(n * dt) + ts : WRB_FMA(n, dt, ts));
 }
 
+#ifdef WRB_GATHER
+/* block_roughness() for a block whose lanes all read aligned samples, in vector registers:
+ * k1 = k + 1 (mod n), k2 = k1 + 1 (0 at n), r_m = samples[k1], r_1 = samples[k2] (gathered
+ * from each lane's own table), k = k2 in the active lanes (step_roughness() of sim.c). Every
+ * lane's table address is gathered, padding lanes included (copies of a real lane). */
+static inline __attribute__((always_inline)) WRB_TARGET void
+WRB_CAT(aligned_roughness_, WRB_NAME)(double *d, WRB_VI act)
+{
+    const WRB_VI k = (WRB_VI)WRB_LD(R_KIX), nr = (WRB_VI)WRB_LD(R_NRS);
+    const WRB_VI base = (WRB_VI)WRB_LD(R_RSA);
+    WRB_VI k1 = k + 1;
+    k1 -= nr & (k1 >= nr);
+    WRB_VI k2 = k1 + 1;
+    k2 &= k2 < nr;
+    /* active lanes only: a finished lane keeps its roughness (wr_sim.r_now) and index */
+    WRB_STA(R_RM, WRB_GATHER(base + 8 * k1));
+    WRB_STA(R_R1, WRB_GATHER(base + 8 * k2));
+    WRB_ST(R_KIX, (WRB_VT)((k2 & act) | (k & ~act)));
+}
+#endif
+
 /* end_step() of sim.c for the active lanes, lane-wise: step count, force extremes and the
  * time of the peak, steps out of contact and separations. */
 static inline __attribute__((always_inline)) WRB_TARGET void WRB_CAT(stats_, WRB_NAME)(double *d,
@@ -194,7 +215,12 @@ WRB_TARGET static void WRB_NAME(wr_sim_batch *B, batch_block *const *blk, int nb
             double *d = K->d;
             const WRB_VI act = sd < WRB_LD(R_END);
             WRB_CAT(times_, WRB_NAME)(d, K->linear, K->all_aligned);
-            block_roughness(B, K, WRB_W, (double)step);
+#ifdef WRB_GATHER
+            if (K->all_aligned)
+                WRB_CAT(aligned_roughness_, WRB_NAME)(d, act);
+            else
+#endif
+                block_roughness(B, K, WRB_W, (double)step);
             if (K->linear)
                 WRB_CAT(lin_step_, WRB_NAME)(d, act);
             else
@@ -232,3 +258,4 @@ WRB_TARGET static void WRB_NAME(wr_sim_batch *B, batch_block *const *blk, int nb
 #undef WRB_FMA
 #undef WRB_FNMA
 #undef WRB_BARRIER
+#undef WRB_GATHER
