@@ -54,54 +54,83 @@ static inline __attribute__((always_inline)) WRB_TARGET WRB_VT WRB_CAT(hertz_, W
     return WRB_ROUND(WRB_ROUND(C * up) * WRB_SQRT(up));
 }
 
-/* One step of a Hertz block: run_obs4_hertz() lane-wise, with its multiply-adds fused where
+/* One step of nb Hertz blocks: run_obs4_hertz() lane-wise, with its multiply-adds fused where
  * the scalar FMA clone fuses them (fma(a, b, c) = a b + c rounded once; fnma = c - a b) and
- * rounded separately in the generic instance, like the scalar default clone. */
+ * rounded separately in the generic instance, like the scalar default clone. The blocks'
+ * stages alternate in program order (stage i of block 0, of block 1, ...): each block's step
+ * is a latency-bound chain (four sqrt), and the core overlaps the chains only when their
+ * instructions are close together (a whole block step fills the scheduler). Each block's
+ * operations, and so its results, are those of a step on its own. */
+#define WRB_NBMAX 2
 static inline __attribute__((always_inline)) WRB_TARGET void
-WRB_CAT(hertz_step_, WRB_NAME)(double *d, WRB_VI act)
+WRB_CAT(hertz_steps_, WRB_NAME)(double *const *dd, const WRB_VI *actv, const int nb)
 {
-    const WRB_VT a[4] = {WRB_LD(R_A0), WRB_LD(R_A0 + 1), WRB_LD(R_A0 + 2), WRB_LD(R_A0 + 3)};
-    const WRB_VT b[4] = {WRB_LD(R_B0), WRB_LD(R_B0 + 1), WRB_LD(R_B0 + 2), WRB_LD(R_B0 + 3)};
-    const WRB_VT C = WRB_LD(R_C), W = WRB_LD(R_W), iM = WRB_LD(R_IM);
-    const WRB_VT dt = WRB_LD(R_DT), h2 = WRB_LD(R_H2), h6 = WRB_LD(R_H6);
-    const WRB_VT rm = WRB_LD(R_RM), r1 = WRB_LD(R_R1);
     const WRB_VT zero = {0.0}, two = zero + 2.0;
-    WRB_VT x[6], k[4][6], xs[6], P[4];
-    for (int j = 0; j < 6; j++) x[j] = WRB_LD(R_X0 + j);
-    const WRB_VT cst[4] = {zero, h2, h2, dt};
-    const WRB_VT base_m = x[4] - x[0] - rm, base_1 = x[4] - x[0] - r1;
-    WRB_VT f = WRB_LD(R_F);
-    for (int i = 0; i < 4; i++) {
-        const WRB_VT *y = x;
-        if (i > 0) {
-            const WRB_VT c = cst[i];
-            for (int j = 0; j < 6; j++) xs[j] = WRB_FMA(c, k[i - 1][j], x[j]);
-            y = xs;
-            WRB_VT base = i < 3 ? base_m : base_1;
-            WRB_VT u = WRB_FNMA(WRB_ROUND(c * b[0]), f, WRB_FMA(c, k[i - 1][4] - P[i - 1], base));
-            f = WRB_CAT(hertz_, WRB_NAME)(C, u);
+    WRB_VT a[WRB_NBMAX][4], b[WRB_NBMAX][4], C[WRB_NBMAX], W[WRB_NBMAX], iM[WRB_NBMAX];
+    WRB_VT h2[WRB_NBMAX], h6[WRB_NBMAX], r1[WRB_NBMAX], f[WRB_NBMAX];
+    WRB_VT cst[WRB_NBMAX][4], base_m[WRB_NBMAX], base_1[WRB_NBMAX];
+    WRB_VT x[WRB_NBMAX][6], k[WRB_NBMAX][4][6], xs[WRB_NBMAX][6], P[WRB_NBMAX][4];
+    for (int q = 0; q < nb; q++) {
+        const double *d = dd[q];
+        for (int i = 0; i < 4; i++) {
+            a[q][i] = WRB_LD(R_A0 + i);
+            b[q][i] = WRB_LD(R_B0 + i);
         }
-        P[i] = WRB_FMA(a[0], y[0], y[1]);
-        k[i][0] = WRB_FMA(b[0], f, P[i]);
-        k[i][1] = WRB_FMA(b[1], f, WRB_FMA(a[1], y[0], y[2]));
-        k[i][2] = WRB_FMA(b[2], f, WRB_FMA(a[2], y[0], y[3]));
-        k[i][3] = WRB_FMA(a[3], y[0], WRB_ROUND(b[3] * f));
-        k[i][4] = y[5];
-        k[i][5] = WRB_ROUND((W - f) * iM);
+        C[q] = WRB_LD(R_C);
+        W[q] = WRB_LD(R_W);
+        iM[q] = WRB_LD(R_IM);
+        h2[q] = WRB_LD(R_H2);
+        h6[q] = WRB_LD(R_H6);
+        const WRB_VT rm = WRB_LD(R_RM);
+        r1[q] = WRB_LD(R_R1);
+        for (int j = 0; j < 6; j++) x[q][j] = WRB_LD(R_X0 + j);
+        cst[q][0] = zero;
+        cst[q][1] = cst[q][2] = h2[q];
+        cst[q][3] = WRB_LD(R_DT);
+        base_m[q] = x[q][4] - x[q][0] - rm;
+        base_1[q] = x[q][4] - x[q][0] - r1[q];
+        f[q] = WRB_LD(R_F);
     }
-    /* x_0 at the step end without its b_1 f_4 term, then u_end (see run_obs4_hertz) */
-    WRB_VT sum0 = WRB_FMA(two, k[1][0] + k[2][0], k[0][0]);
-    WRB_VT x0p = WRB_FMA(h6, sum0 + P[3], x[0]);
-    for (int j = 1; j < 6; j++)
-        x[j] = WRB_FMA(h6, WRB_FMA(two, k[1][j] + k[2][j], k[0][j]) + k[3][j], x[j]);
-    x[0] = WRB_FMA(h6, sum0 + k[3][0], x[0]);
-    WRB_VT u = WRB_FNMA(WRB_ROUND(h6 * b[0]), f, (x[4] - x0p) - r1);
-    for (int j = 0; j < 6; j++) WRB_STA(R_X0 + j, x[j]);
-    const WRB_VT fe = WRB_CAT(hertz_, WRB_NAME)(C, u);
-    WRB_STA(R_F, fe);
-    /* the check of run_obs4_hertz(): u carries r1 (a NaN deflection gives f = 0) */
-    WRB_ST(R_CHK, (u + fe) + ((x[0] + x[1]) + (x[2] + x[3])) + (x[4] + x[5]));
+    for (int i = 0; i < 4; i++)
+        for (int q = 0; q < nb; q++) {
+            const WRB_VT *y = x[q];
+            if (i > 0) {
+                const WRB_VT c = cst[q][i];
+                for (int j = 0; j < 6; j++) xs[q][j] = WRB_FMA(c, k[q][i - 1][j], x[q][j]);
+                y = xs[q];
+                WRB_VT base = i < 3 ? base_m[q] : base_1[q];
+                WRB_VT u = WRB_FNMA(WRB_ROUND(c * b[q][0]), f[q],
+                                    WRB_FMA(c, k[q][i - 1][4] - P[q][i - 1], base));
+                f[q] = WRB_CAT(hertz_, WRB_NAME)(C[q], u);
+            }
+            P[q][i] = WRB_FMA(a[q][0], y[0], y[1]);
+            k[q][i][0] = WRB_FMA(b[q][0], f[q], P[q][i]);
+            k[q][i][1] = WRB_FMA(b[q][1], f[q], WRB_FMA(a[q][1], y[0], y[2]));
+            k[q][i][2] = WRB_FMA(b[q][2], f[q], WRB_FMA(a[q][2], y[0], y[3]));
+            k[q][i][3] = WRB_FMA(a[q][3], y[0], WRB_ROUND(b[q][3] * f[q]));
+            k[q][i][4] = y[5];
+            k[q][i][5] = WRB_ROUND((W[q] - f[q]) * iM[q]);
+        }
+    for (int q = 0; q < nb; q++) {
+        double *d = dd[q];
+        const WRB_VI act = actv[q];
+        WRB_VT *xq = x[q];
+        /* x_0 at the step end without its b_1 f_4 term, then u_end (see run_obs4_hertz) */
+        WRB_VT sum0 = WRB_FMA(two, k[q][1][0] + k[q][2][0], k[q][0][0]);
+        WRB_VT x0p = WRB_FMA(h6[q], sum0 + P[q][3], xq[0]);
+        for (int j = 1; j < 6; j++)
+            xq[j] = WRB_FMA(h6[q], WRB_FMA(two, k[q][1][j] + k[q][2][j], k[q][0][j]) + k[q][3][j],
+                            xq[j]);
+        xq[0] = WRB_FMA(h6[q], sum0 + k[q][3][0], xq[0]);
+        WRB_VT u = WRB_FNMA(WRB_ROUND(h6[q] * b[q][0]), f[q], (xq[4] - x0p) - r1[q]);
+        for (int j = 0; j < 6; j++) WRB_STA(R_X0 + j, xq[j]);
+        const WRB_VT fe = WRB_CAT(hertz_, WRB_NAME)(C[q], u);
+        WRB_STA(R_F, fe);
+        /* the check of run_obs4_hertz(): u carries r1 (a NaN deflection gives f = 0) */
+        WRB_ST(R_CHK, (u + fe) + ((xq[0] + xq[1]) + (xq[2] + xq[3])) + (xq[4] + xq[5]));
+    }
 }
+#undef WRB_NBMAX
 
 /* Right-hand side of a linearised lane (rhs_f() of sim.c), products rounded (no FMA). */
 static inline __attribute__((always_inline)) WRB_TARGET void
@@ -209,6 +238,9 @@ WRB_TARGET static void WRB_NAME(wr_sim_batch *B, batch_block *const *blk, int nb
     for (size_t step = 0; step < smax; step++) {
         const WRB_VT sv = {0.0};
         const WRB_VT sd = sv + (double)step;
+        double *hd[MAX_CHUNK_BLOCKS];
+        WRB_VI ha[MAX_CHUNK_BLOCKS];
+        int nh = 0;
         for (int q = 0; q < nblk; q++) {
             batch_block *K = blk[q];
             if (step >= K->smax) continue;
@@ -221,10 +253,22 @@ WRB_TARGET static void WRB_NAME(wr_sim_batch *B, batch_block *const *blk, int nb
             else
 #endif
                 block_roughness(B, K, WRB_W, (double)step);
-            if (K->linear)
+            if (K->linear) {
                 WRB_CAT(lin_step_, WRB_NAME)(d, act);
-            else
-                WRB_CAT(hertz_step_, WRB_NAME)(d, act);
+            } else {
+                hd[nh] = d;
+                ha[nh++] = act;
+            }
+        }
+        /* the Hertz blocks two by two (stages interleaved) */
+        int h = 0;
+        for (; h + 1 < nh; h += 2) WRB_CAT(hertz_steps_, WRB_NAME)(hd + h, ha + h, 2);
+        if (h < nh) WRB_CAT(hertz_steps_, WRB_NAME)(hd + h, ha + h, 1);
+        for (int q = 0; q < nblk; q++) {
+            batch_block *K = blk[q];
+            if (step >= K->smax) continue;
+            double *d = K->d;
+            const WRB_VI act = sd < WRB_LD(R_END);
             {
                 /* a non-finite check sum (x - x != 0 for NaN and inf) stops its lane there */
                 const WRB_VT c = WRB_LD(R_CHK);
