@@ -180,8 +180,16 @@ static void analyse(const ring *rg, size_t nb, int q, double W, double R, wr_har
     res->rail_amplitude_m = 0.5 * (rmax - rmin);
 }
 
+void wr_harmonic_buf_free_(wr_harmonic_buf *b)
+{
+    free(b->s);
+    free(b->f2);
+    memset(b, 0, sizeof *b);
+}
+
 int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const wr_contact *law,
-                       const wr_track_ops *track, wr_harmonic_result *res, wr_error *err)
+                       const wr_track_ops *track, wr_harmonic_result *res, wr_harmonic_buf *buf,
+                       wr_error *err)
 {
     memset(h, 0, sizeof *h);
     int rc = check_params(p, err);
@@ -200,7 +208,18 @@ int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const 
     h->rtab = malloc(sizeof(double) * (size_t)(2 * N));
     const size_t len = (size_t)ring_periods * (size_t)N;
     /* not zeroed: only written samples are read (the newest pos of them) */
-    h->rg = (ring){malloc(len * sizeof(wr_sim_sample)), malloc(2 * len * sizeof(double)), len, 0, 0};
+    if (buf && buf->cap < len) {
+        wr_harmonic_buf_free_(buf);
+        buf->s = malloc(len * sizeof(wr_sim_sample));
+        buf->f2 = malloc(2 * len * sizeof(double));
+        buf->cap = buf->s && buf->f2 ? len : 0;
+    }
+    h->ring_lent = buf != NULL;
+    if (buf)
+        h->rg = (ring){buf->s, buf->f2, len, 0, 0};
+    else
+        h->rg = (ring){malloc(len * sizeof(wr_sim_sample)), malloc(2 * len * sizeof(double)), len,
+                       0, 0};
     if (!h->rtab || !h->rg.s || !h->rg.f2) {
         rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d steps per period", N);
         goto fail;
@@ -222,22 +241,36 @@ int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const 
     return WR_OK;
 fail:
     free(h->rtab);
-    free(h->rg.s);
-    free(h->rg.f2);
+    if (!h->ring_lent) {
+        free(h->rg.s);
+        free(h->rg.f2);
+    }
     memset(h, 0, sizeof *h);
     return rc;
 }
 
-/* max_i |a_i - a_(i+n)| over i < n of the forces a_i = P[-i] counted back from the newest
- * (order-free: finite values; a NaN never gets here, the run stops on it). */
+/* max_i |a_i - a_(i+n)| over i < n of the forces a_i = P[-i] counted back from the newest.
+ * The maximum of finite values does not depend on the order (a NaN never gets here: the run
+ * stops on it), so four running maxima break the dependency chain. */
 static double max_change(const double *P, size_t n)
 {
-    double dmax = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        double d = fabs(P[-(ptrdiff_t)i] - P[-(ptrdiff_t)(i + n)]);
-        dmax = d > dmax ? d : dmax;
+    double m0 = 0.0, m1 = 0.0, m2 = 0.0, m3 = 0.0;
+    const double *A = P, *B = P - n;
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4, A -= 4, B -= 4) {
+        double d0 = fabs(A[0] - B[0]), d1 = fabs(A[-1] - B[-1]);
+        double d2 = fabs(A[-2] - B[-2]), d3 = fabs(A[-3] - B[-3]);
+        m0 = d0 > m0 ? d0 : m0;
+        m1 = d1 > m1 ? d1 : m1;
+        m2 = d2 > m2 ? d2 : m2;
+        m3 = d3 > m3 ? d3 : m3;
     }
-    return dmax;
+    for (; i < n; i++, A--, B--) {
+        double d = fabs(A[0] - B[0]);
+        m0 = d > m0 ? d : m0;
+    }
+    double a = m0 > m1 ? m0 : m1, b = m2 > m3 ? m2 : m3;
+    return a > b ? a : b;
 }
 
 int wr_harmonic_period_done_(wr_harmonic_state *h)
@@ -351,8 +384,10 @@ int wr_harmonic_finish_(wr_harmonic_state *h, int rc, wr_harmonic_result *res,
 done:
     wr_sim_destroy(h->sim);
     free(h->rtab);
-    free(h->rg.s);
-    free(h->rg.f2);
+    if (!h->ring_lent) {
+        free(h->rg.s);
+        free(h->rg.f2);
+    }
     h->sim = NULL;
     h->rtab = NULL;
     h->rg.s = NULL;
@@ -365,7 +400,7 @@ int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
                     void *obs_ctx, wr_error *err)
 {
     wr_harmonic_state h;
-    int rc = wr_harmonic_begin_(&h, p, law, track, res, err);
+    int rc = wr_harmonic_begin_(&h, p, law, track, res, NULL, err);
     if (rc) return rc;
     do
         rc = wr_sim_run(h.sim, (size_t)h.N, wr_harmonic_ring_obs_, &h.rg);

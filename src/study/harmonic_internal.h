@@ -23,6 +23,16 @@ typedef struct wr_harmonic_ring {
     size_t head; /* pos % len: where the next sample goes */
 } wr_harmonic_ring;
 
+/* Ring storage a driver lends to successive runs (no fresh pages, no page faults, per run):
+ * grown as needed by wr_harmonic_begin_, freed by wr_harmonic_buf_free_. */
+typedef struct wr_harmonic_buf {
+    wr_sim_sample *s;
+    double *f2;
+    size_t cap; /* samples */
+} wr_harmonic_buf;
+
+void wr_harmonic_buf_free_(wr_harmonic_buf *b);
+
 /* One harmonic run in progress. Must not move in memory between begin and finish (the
  * simulation borrows rin). */
 typedef struct wr_harmonic_state {
@@ -32,6 +42,7 @@ typedef struct wr_harmonic_state {
     double *rtab;  /* roughness over one period at dt/2 (m) */
     wr_roughness_input rin;
     wr_harmonic_ring rg;
+    int ring_lent; /* rg's storage belongs to a wr_harmonic_buf */
     wr_sim *sim;
     double last_d[17];
     int agree[17];
@@ -55,10 +66,12 @@ static inline void wr_harmonic_ring_advance_(wr_harmonic_ring *rg, size_t n)
 /* Observer filling the ring (context: &h->rg). */
 int wr_harmonic_ring_obs_(void *ctx, const wr_sim_sample *s);
 
-/* Check p, zero *res, allocate and create the simulation at static equilibrium. On failure
- * nothing is left allocated (res is zeroed unless the parameters were rejected). */
+/* Check p, zero *res, allocate and create the simulation at static equilibrium; the ring in
+ * buf's storage if buf is not NULL (else its own). On failure nothing is left allocated but
+ * buf's storage (res is zeroed unless the parameters were rejected). */
 int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const wr_contact *law,
-                       const wr_track_ops *track, wr_harmonic_result *res, wr_error *err);
+                       const wr_track_ops *track, wr_harmonic_result *res, wr_harmonic_buf *buf,
+                       wr_error *err);
 
 /* After each N steps: the steady-state test. Non-zero when the run is over (steady state
  * found, or the largest number of periods run). */

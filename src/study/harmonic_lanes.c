@@ -66,7 +66,7 @@ static int row_steps(const wr_harmonic_params *base, double f_Hz)
 
 /* Hand out the next run and begin it; NULL when none are left. A run that cannot begin is
  * over at once (its status set). */
-static sweep_run *claim(sweep_job *J)
+static sweep_run *claim(sweep_job *J, wr_harmonic_buf *buf)
 {
     for (;;) {
         int k;
@@ -79,7 +79,7 @@ static sweep_run *claim(sweep_job *J)
         hp.freq_Hz = row->f_Hz;
         hp.amplitude_m = row->amplitude_m;
         r->status = wr_harmonic_begin_(&r->h, &hp, r->linear ? J->lin : J->nl, J->track,
-                                       r->linear ? &row->lin : &row->nl, &r->err);
+                                       r->linear ? &row->lin : &row->nl, buf, &r->err);
         if (!r->status) return r;
     }
 }
@@ -119,12 +119,22 @@ static void lane_group(sweep_job *J, int L)
     wr_sim_observer obs[MAX_LANES];
     void *octx[MAX_LANES];
     int st[MAX_LANES];
+    /* ring storage per lane, lent to the runs the lane takes in turn (the first, longest
+     * periods first, sets its size) */
+    wr_harmonic_buf buf[MAX_LANES];
+    memset(buf, 0, sizeof buf);
+    int bufof[MAX_LANES]; /* lane i's run uses buf[bufof[i]] */
+    int freebuf[MAX_LANES], nfree = L;
+    for (int i = 0; i < L; i++) freebuf[i] = L - 1 - i;
     int n = 0, changed = 1;
     wr_sim_batch *b = NULL;
     for (;;) {
         while (n < L) {
-            sweep_run *r = claim(J);
+            int bi = freebuf[nfree - 1];
+            sweep_run *r = claim(J, &buf[bi]);
             if (!r) break;
+            nfree--;
+            bufof[n] = bi;
             lane[n] = r;
             left[n] = (size_t)r->h.N;
             n++;
@@ -174,16 +184,19 @@ static void lane_group(sweep_job *J, int L)
                 }
             }
             if (over) {
+                freebuf[nfree++] = bufof[i];
                 changed = 1;
                 continue;
             }
             lane[m] = r;
             left[m] = left[i];
+            bufof[m] = bufof[i];
             m++;
         }
         n = m;
     }
     wr_sim_batch_destroy(b);
+    for (int i = 0; i < L; i++) wr_harmonic_buf_free_(&buf[i]);
 }
 
 /* Longest periods first; ties in row order, the non-linear run first. */
