@@ -7,11 +7,16 @@
  * harmonic study's input), 0.5 s simulated per repetition. Median of 7 repetitions (the
  * machine is shared: medians are robust to another process taking a core for a while);
  * one-thread runs are timed in thread CPU time (what a free core would give), two-thread
- * runs by the wall clock (they suffer from any other load).
+ * runs by the wall clock (they suffer from any other load) and by process CPU time (2 x work
+ * / CPU time: what two free cores would give; a spinning thread counts). The 2-thread ratios
+ * are to 2 x the 1-thread scalar rate (two free cores of scalar runs; the scalar 2-thread line
+ * shows how close two scalar threads come to it: 2x by CPU time means two real cores, not two
+ * hyperthreads of one).
  * Target: >= 4x the scalar throughput on two cores.
  * Then the random study that uses the batch: 32 realisations of the corrugated spectrum at
  * 25 kN (wr_random_realisations: groups of realisations in lanes) against the same 32 runs one
- * at a time (wr_random_run: the scalar kernel), 1 and 2 threads, results compared bit for bit.
+ * at a time (wr_random_run: the scalar kernel), 1 and 2 threads, results compared bit for bit;
+ * and the Fig. 5 sweep with its runs in lanes (harmonic_lanes.c) against one run at a time.
  */
 #include <complex.h>
 #include <math.h>
@@ -68,6 +73,16 @@ static double thread_cpu_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* CPU time of the whole process (s): on 2 threads, nthreads x work / (this time) is the rate
+ * two free cores would give (what other processes take from the cores does not count; a
+ * thread waiting at a barrier spins, which does). */
+static double process_cpu_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static double median(double *v, int n)
 {
     for (int i = 1; i < n; i++)
@@ -79,21 +94,24 @@ static double median(double *v, int n)
     return v[n / 2];
 }
 
-/* Scalar: nthreads independent cases, one per thread; case-steps per second (median). */
-static double scalar_rate(int nthreads, size_t steps)
+/* Scalar: nthreads independent cases, one per thread; case-steps per second (median); *cpu:
+ * the rate by process CPU time (2 threads). */
+static double scalar_rate(int nthreads, size_t steps, double *cpu)
 {
     wr_sim *s[2] = {NULL, NULL};
     for (int t = 0; t < nthreads; t++)
         if (wr_sim_create(&g_c[t].p, &g_c[t].law, &g_ops, &g_c[t].in, &s[t], NULL)) return NAN;
-    double r[NREP];
+    double r[NREP], c[NREP];
     double (*clk)(void) = nthreads == 1 ? thread_cpu_s : bench_now_s;
     for (int rep = 0; rep < NREP; rep++) {
-        double t0 = clk();
+        double t0 = clk(), c0 = process_cpu_s();
 #pragma omp parallel for num_threads(nthreads) schedule(static, 1)
         for (int t = 0; t < nthreads; t++) wr_sim_run(s[t], steps, NULL, NULL);
         r[rep] = (double)nthreads * (double)steps / (clk() - t0);
+        c[rep] = (double)nthreads * (double)nthreads * (double)steps / (process_cpu_s() - c0);
     }
     for (int t = 0; t < nthreads; t++) wr_sim_destroy(s[t]);
+    *cpu = median(c, NREP);
     return median(r, NREP);
 }
 
@@ -102,7 +120,7 @@ static double scalar_rate(int nthreads, size_t steps)
  * case on one thread just before the batch (so both see the same load on the shared machine).
  * *isa in: an instruction set to force, or -1; out: the one used. */
 static double batch_rate(int n, int nlin, int nthreads, size_t steps, wr_simd_isa *isa,
-                         double *ratio)
+                         double *ratio, double *cpu)
 {
     int force = (int)*isa >= 0 && *isa <= WR_SIMD_GENERIC;
     wr_sim *s[MAXC], *ref = NULL;
@@ -122,17 +140,20 @@ static double batch_rate(int n, int nlin, int nthreads, size_t steps, wr_simd_is
     *isa = wr_sim_batch_isa(b);
     omp_set_num_threads(nthreads);
     wr_sim_batch_run(b, ns, NULL, NULL, NULL); /* warm up */
-    double r[NREP], q[NREP];
+    double r[NREP], q[NREP], c[NREP];
     double (*clk)(void) = nthreads == 1 ? thread_cpu_s : bench_now_s;
     for (int rep = 0; rep < NREP; rep++) {
         double t0 = thread_cpu_s();
         wr_sim_run(ref, steps, NULL, NULL);
         double scalar = (double)steps / (thread_cpu_s() - t0);
         t0 = clk();
+        double c0 = process_cpu_s();
         wr_sim_batch_run(b, ns, NULL, NULL, NULL);
         r[rep] = (double)n * (double)steps / (clk() - t0);
+        c[rep] = (double)nthreads * (double)n * (double)steps / (process_cpu_s() - c0);
         q[rep] = r[rep] / scalar;
     }
+    *cpu = median(c, NREP);
     wr_sim_batch_destroy(b);
     wr_sim_destroy(ref);
     for (int i = 0; i < n; i++) wr_sim_destroy(s[i]);
@@ -276,28 +297,41 @@ int main(void)
     wr_track_ops_from_ss(g_ss, &g_ops);
     for (int i = 0; i < 2; i++) make_case(i, 0);
     const size_t steps = 51200; /* 0.5 s */
-    double s1 = scalar_rate(1, steps), s2 = scalar_rate(2, steps);
+    double c1, c2, s1 = scalar_rate(1, steps, &c1), s2 = scalar_rate(2, steps, &c2);
     printf("scalar fused kernel, 1 thread : %7.2f M case-steps/s (%.1f ns/step, thread CPU time)\n",
            s1 * 1e-6, 1e9 / s1);
-    printf("scalar fused kernel, 2 threads: %7.2f M case-steps/s (%.2fx)\n", s2 * 1e-6, s2 / s1);
+    printf("scalar fused kernel, 2 threads: %7.2f M case-steps/s wall (%.2fx 1 thread); by CPU "
+           "time %7.2f M case-steps/s (%.2fx)\n",
+           s2 * 1e-6, s2 / s1, c2 * 1e-6, c2 / s1);
+    printf("(ratios: to the scalar kernel on 1 thread timed beside each repetition, and on 2 "
+           "threads to 2 x that, the scalar rate of two free cores)\n");
     const int sizes[5][2] = {{4, 0}, {8, 0}, {16, 0}, {32, 0}, {16, 8}};
+    double best2 = 0.0;
     for (int th = 1; th <= 2; th++)
         for (int k = 0; k < 5; k++) {
             wr_simd_isa isa = (wr_simd_isa)-1;
-            double q, r = batch_rate(sizes[k][0], sizes[k][1], th, steps, &isa, &q);
+            double q, c, r = batch_rate(sizes[k][0], sizes[k][1], th, steps, &isa, &q, &c);
             char label[64];
             snprintf(label, sizeof label, "%d cases%s", sizes[k][0],
                      sizes[k][1] ? " (8 NL + 8 lin)" : "");
-            printf("batch %-6s %-20s %d thread(s): %7.2f M case-steps/s = %5.2fx scalar "
-                   "(1 thread)%s\n",
-                   wr_simd_isa_name(isa), label, th, r * 1e-6, q,
-                   th == 2 && k == 2 ? (q >= 4.0 ? "  [target >= 4x: met]"
-                                                 : "  [target >= 4x: NOT met]")
-                                     : "");
+            if (th == 1) {
+                printf("batch %-6s %-20s 1 thread : %7.2f M case-steps/s = %5.2fx scalar\n",
+                       wr_simd_isa_name(isa), label, r * 1e-6, q);
+            } else {
+                /* q: to one scalar thread; two free cores of scalar runs give at most 2x that */
+                printf("batch %-6s %-20s 2 threads: %7.2f M case-steps/s wall = %5.2fx scalar "
+                       "(1 thread), %5.2fx scalar (2 threads); by CPU time %7.2f M = %5.2fx "
+                       "scalar (2 threads)\n",
+                       wr_simd_isa_name(isa), label, r * 1e-6, q, q / 2.0, c * 1e-6,
+                       c / (2.0 * s1));
+                if (sizes[k][0] == 16 && !sizes[k][1]) best2 = q / 2.0;
+            }
         }
+    printf("target >= 4x the scalar throughput on two cores (16 cases, 2 threads against 2 scalar "
+           "threads, wall): %.2fx: %s\n", best2, best2 >= 4.0 ? "met" : "NOT met");
     for (int isa = wr_simd_isa_best(); isa <= WR_SIMD_GENERIC; isa++) {
         wr_simd_isa is = (wr_simd_isa)isa;
-        double q, r = batch_rate(16, 0, 1, steps, &is, &q);
+        double q, c, r = batch_rate(16, 0, 1, steps, &is, &q, &c);
         printf("batch %-6s (forced) 16 cases, 1 thread: %7.2f M case-steps/s = %5.2fx scalar\n",
                wr_simd_isa_name(is), r * 1e-6, q);
     }
