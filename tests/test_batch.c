@@ -488,6 +488,73 @@ static void record_holds_the_scalar_samples_and_a_full_record_stops_the_lane(voi
     free_cases(fx);
 }
 
+/* Whole-sample records (wr_sim_batch_record_samples_, used by the sweep in lanes): every field
+ * of every sample equals what the scalar kernel's observer sees, for Hertz, linearised and
+ * scalar (power-law) lanes; a full record stops its lane. */
+typedef struct sample_trace {
+    wr_sim_sample s[4000];
+    size_t n;
+} sample_trace;
+
+static int sample_obs(void *ctx, const wr_sim_sample *s)
+{
+    sample_trace *tr = ctx;
+    if (tr->n < 4000) tr->s[tr->n] = *s;
+    tr->n++;
+    return 0;
+}
+
+static void sample_records_hold_the_observed_samples(void **state)
+{
+    fixture *fx = *state;
+    enum { NL = 5 };
+    for (int i = 0; i < NL; i++) make_case(fx, i, R_TABLE, i >= 3, i == 0);
+    assert_int_equal(wr_contact_power(WR_TABLE1_C_H * 7e2, 2.0, &fx->c[4].law, NULL), WR_OK);
+    static sample_trace tr[NL];
+    static wr_sim_sample rec[NL][4000];
+    static double f[NL][4000];
+    memset(tr, 0, sizeof tr);
+    wr_sim *ref[NL], *bat[NL];
+    size_t ns[NL];
+    for (int i = 0; i < NL; i++) {
+        ref[i] = sim_of(fx, i);
+        bat[i] = sim_of(fx, i);
+        ns[i] = fx->c[i].nsteps < 4000 ? fx->c[i].nsteps : 4000;
+        wr_sim_run(ref[i], ns[i], sample_obs, &tr[i]);
+    }
+    const size_t cap[NL] = {4000, 4000, 50, 4000, 4000};
+    wr_sim_batch *b = NULL;
+    wr_error err = {0};
+    assert_int_equal(wr_sim_batch_create_isa(bat, NL, wr_simd_isa_best(), &b, &err), WR_OK);
+    for (int i = 0; i < NL; i++)
+        assert_int_equal(wr_sim_batch_record_samples_(b, i, rec[i], i % 2 ? f[i] : NULL, cap[i],
+                                                      &err),
+                         WR_OK);
+    int st[NL];
+    assert_int_equal(wr_sim_batch_run(b, ns, NULL, NULL, st), WR_ESTOP);
+    const int exact = exact_for(wr_simd_isa_best());
+    for (int i = 0; i < NL; i++) {
+        size_t n = wr_sim_batch_recorded(b, i);
+        assert_int_equal(st[i], i == 2 ? WR_ESTOP : WR_OK);
+        assert_int_equal(n, i == 2 ? cap[2] : ns[i]);
+        double worst = 0.0;
+        for (size_t k = 0; k < n; k++) {
+            const wr_sim_sample *a = &rec[i][k], *e = &tr[i].s[k];
+            assert_true(a->t_s == e->t_s && a->roughness_m == e->roughness_m);
+            worst = fmax(worst, fabs(a->force_N - e->force_N) / fx->c[i].p.load_N);
+            worst = fmax(worst, fabs(a->deflection_m - e->deflection_m) / 1e-4);
+            if (exact) assert_memory_equal(a, e, sizeof *a);
+            if (i % 2) assert_true(f[i][k] == a->force_N);
+        }
+        print_message("  lane %d: %zu samples, largest relative difference %.3g\n", i, n, worst);
+        assert_true(worst <= REL_TOL * 10.0);
+        wr_sim_destroy(ref[i]);
+        wr_sim_destroy(bat[i]);
+    }
+    wr_sim_batch_destroy(b);
+    free_cases(fx);
+}
+
 static double complex alpha_tf(const void *ctx, double f_Hz)
 {
     return wr_tf_eval(ctx, 2 * M_PI * f_Hz);
@@ -590,6 +657,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(batch_agrees_with_the_generic_loop, setup, teardown),
         cmocka_unit_test_setup_teardown(observers_see_the_scalar_samples_and_a_stop_stops_one_lane, setup, teardown),
         cmocka_unit_test_setup_teardown(record_holds_the_scalar_samples_and_a_full_record_stops_the_lane, setup, teardown),
+        cmocka_unit_test_setup_teardown(sample_records_hold_the_observed_samples, setup, teardown),
         cmocka_unit_test_setup_teardown(random_runs_side_by_side_equal_single_runs, setup, teardown),
         cmocka_unit_test_setup_teardown(batch_rejects_bad_input, setup, teardown),
     };
