@@ -201,6 +201,15 @@ done:
     return rc;
 }
 
+/* n bytes, zeroed, on whole 64-byte cache lines (free() releases them). */
+static void *zalloc_lines(size_t n)
+{
+    size_t m = (n + 63) / 64 * 64;
+    void *p = aligned_alloc(64, m);
+    if (p) memset(p, 0, m);
+    return p;
+}
+
 int wr_sim_create(const wr_sim_params *p, const wr_contact *law, const wr_track_ops *track,
                   const wr_roughness_input *roughness, wr_sim **out, wr_error *err)
 {
@@ -219,7 +228,10 @@ int wr_sim_create(const wr_sim_params *p, const wr_contact *law, const wr_track_
                                     "s")))
             return rc;
     }
-    wr_sim *s = calloc(1, sizeof *s);
+    /* Handle and state on cache lines of their own: every step writes them, and two handles
+     * run by two threads must not share a line (measured: two scalar runs on 2 threads went at
+     * 0.58x the speed of one, a cache line passed back and forth at every step). */
+    wr_sim *s = zalloc_lines(sizeof *s);
     if (!s) return wr_error_set(err, WR_ENOMEM, "out of memory");
     s->p = *p;
     s->inv_M = 1.0 / p->wheel_mass_kg;
@@ -228,7 +240,7 @@ int wr_sim_create(const wr_sim_params *p, const wr_contact *law, const wr_track_
     s->rough = roughness;
     s->nt = track->nstate;
     s->ns = s->nt + 2;
-    s->x = calloc((size_t)(6 * s->ns), sizeof(double));
+    s->x = zalloc_lines(sizeof(double) * (size_t)(6 * s->ns));
     if (!s->x) {
         free(s);
         return wr_error_set(err, WR_ENOMEM, "out of memory");
