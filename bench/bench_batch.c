@@ -340,7 +340,7 @@ int main(int argc, char **argv)
     printf("(ratios: to the scalar kernel on 1 thread timed beside each repetition, and on 2 "
            "threads to 2 x that, the scalar rate of two free cores)\n");
     const int sizes[5][2] = {{4, 0}, {8, 0}, {16, 0}, {32, 0}, {16, 8}};
-    double best2 = 0.0;
+    double best2 = 0.0, cpu2 = 0.0;
     for (int th = 1; th <= 2; th++)
         for (int k = 0; k < 5; k++) {
             wr_simd_isa isa = (wr_simd_isa)-1;
@@ -358,11 +358,15 @@ int main(int argc, char **argv)
                        "= %5.2fx scalar (2 threads)\n",
                        wr_simd_isa_name(isa), label, r * 1e-6, med * 1e-6, q, q / 2.0, c * 1e-6,
                        c / (2.0 * s1));
-                if (sizes[k][0] == 16 && !sizes[k][1]) best2 = q / 2.0;
+                if (sizes[k][0] == 16 && !sizes[k][1]) {
+                    best2 = q / 2.0;
+                    cpu2 = c / (2.0 * s1);
+                }
             }
         }
     printf("target >= 4x the scalar throughput on two cores (16 cases, 2 threads against 2 scalar "
-           "threads, wall): %.2fx: %s\n", best2, best2 >= 4.0 ? "met" : "NOT met");
+           "threads): wall %.2fx (%s), by CPU time %.2fx (%s)\n",
+           best2, best2 >= 4.0 ? "met" : "NOT met", cpu2, cpu2 >= 4.0 ? "met" : "NOT met");
     for (int isa = wr_simd_isa_best(); isa <= WR_SIMD_GENERIC; isa++) {
         wr_simd_isa is = (wr_simd_isa)isa;
         double q, c, med, r = batch_rate(16, 0, 1, steps, &is, &q, &c, &med);
