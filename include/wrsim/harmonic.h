@@ -93,7 +93,9 @@ typedef struct wr_sweep_row {
 
 /* The Fig. 5 sweep: for each f_Hz[i] run the harmonic case with amplitude
  * wr_fig4_amplitude_m(f, amp_scale) for the law nl and its linearisation lin, and eq. (1)
- * with alpha_R. Rows run in parallel (OpenMP); results do not depend on the thread count.
+ * with alpha_R. Rows run in parallel (OpenMP), their runs side by side in SIMD lanes
+ * (wr_sim_batch; docs/simd.md); every row is bit-identical to running its two cases one by one
+ * with wr_harmonic_run, whatever the thread count.
  * Returns the first failing row's status (all rows are still attempted). */
 WR_API int wr_harmonic_sweep(const wr_harmonic_params *base, const double *f_Hz, int nf,
                       double amp_scale, const wr_contact *nl, const wr_contact *lin,
