@@ -6,28 +6,32 @@
 #include <strings.h>
 
 #include "cli.h"
+#include "wrsim/bands.h"
+#include "wrsim/model.h"
+#include "wrsim/system.h"
+#include "wrsim/track_transfer.h"
 
 const char wr_cli_receptance_summary[] = "track point receptance: continuous, discrete, MDOF (Figs 2-3)";
 
-/* Local extrema of |alpha| on the sampled grid, refined by a parabola in (log f, dB). */
+/* Local extrema of |alpha| on the sampled grid, refined by a parabola in (log f, dB)
+ * (wr_local_extrema). */
 static void print_extrema(const double *f, const double complex *a, int n, FILE *out)
 {
-    for (int i = 1; i + 1 < n; i++) {
-        double y0 = 20 * log10(cabs(a[i - 1])), y1 = 20 * log10(cabs(a[i])),
-               y2 = 20 * log10(cabs(a[i + 1]));
-        int peak = y1 > y0 && y1 >= y2, dip = y1 < y0 && y1 <= y2;
-        if (!peak && !dip) continue;
-        double x0 = log(f[i - 1]), x1 = log(f[i]), x2 = log(f[i + 1]);
-        double den = (x0 - x1) * (x0 - x2) * (x1 - x2);
-        double A = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den;
-        double B = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / den;
-        double xv = A != 0 ? -B / (2 * A) : x1;
-        if (xv < x0 || xv > x2) xv = x1;
-        double C = y1 - A * x1 * x1 - B * x1;
-        double yv = A * xv * xv + B * xv + C;
-        fprintf(out, "%s at %.1f Hz: |alpha| = %.4g m/N\n", peak ? "peak   " : "minimum", exp(xv),
-                pow(10, yv / 20));
+    double *y = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    int m = n > 2 ? n - 2 : 0;
+    wr_extremum *x = malloc(sizeof *x * (size_t)(m > 0 ? m : 1));
+    if (!y || !x) {
+        free(y);
+        free(x);
+        return;
     }
+    for (int i = 0; i < n; i++) y[i] = 20 * log10(cabs(a[i]));
+    int k = wr_local_extrema(f, y, n, x, m);
+    for (int i = 0; i < k && i < m; i++)
+        fprintf(out, "%s at %.1f Hz: |alpha| = %.4g m/N\n", x[i].is_peak ? "peak   " : "minimum",
+                x[i].x_fit, pow(10, x[i].y_fit / 20));
+    free(y);
+    free(x);
 }
 
 /* --freqs: a list F1,F2,... (unit suffixes allowed) or a CSV file with a column f_Hz (a value
@@ -83,6 +87,77 @@ done:
     return rc;
 }
 
+/* The grid of the point path for the transfer and wheel receptances: f given (--freqs), the
+ * exact 1/3-octave centres in fmin..fmax (--thirds, at most *n bands), or n points spaced lin
+ * or log (both ends included; the formulas of wr_track_sample_log). */
+static int make_grid(int thirds, int given, int lin, double fmin, double fmax, double *f, int *n,
+                     wr_error *err)
+{
+    if (thirds) {
+        wr_band *b = malloc(sizeof *b * (size_t)*n);
+        if (!b) return wr_error_set(err, WR_ENOMEM, "out of memory for %d bands", *n);
+        int rc = wr_bands_range(fmin, fmax, 3, b, *n, n, err);
+        for (int i = 0; !rc && i < *n; i++) f[i] = b[i].centre_Hz;
+        free(b);
+        return rc;
+    }
+    if (given) return WR_OK;
+    double r = log(fmax / fmin);
+    for (int i = 0; i < *n; i++)
+        f[i] = i == *n - 1 ? fmax
+               : lin       ? fmin + (fmax - fmin) * (double)i / (double)(*n - 1)
+                           : fmin * exp(r * (double)i / (double)(*n - 1));
+    return WR_OK;
+}
+
+/* The options of wr_cli_mb_options that describe the vehicle, not the wheel: not taken. */
+static const char *const mb_unused[] = {"wheels", "axle-spacing", "wheel-positions", "loads"};
+
+/* --wheel: no track option may be given (options tk0..tk1-1 of s, --transfer), the wheel
+ * options only with --wheel; the wheel described (mass wp->mass_kg, modes, suspension and
+ * bogie from mb) is checked and completed in wp. */
+static int check_wheel(const wr_optset *s, int wheel, int tk0, int tk1, wr_cli_mb *mb,
+                       wr_wheel_params *wp, const char *cmd)
+{
+    static const char *const wheel_opts[] = {"wheel-mass", "wheel-modes", "suspension-stiffness",
+                                             "suspension-damping", "bogie-mass"};
+    if (!wheel) {
+        for (size_t i = 0; i < sizeof wheel_opts / sizeof *wheel_opts; i++)
+            if (wr_opt_given(s, wheel_opts[i])) {
+                wr_cli_error(cmd, "--%s describes the wheel of --wheel; give --wheel to print "
+                             "its receptance", wheel_opts[i]);
+                return WR_EXIT_USAGE;
+            }
+        return WR_EXIT_OK;
+    }
+    for (int i = tk0; i < tk1; i++)
+        if (s->given[i]) {
+            wr_cli_error(cmd, "--wheel prints the wheel's receptance alone: --%s (a track "
+                         "option) is not used", s->o[i].name);
+            return WR_EXIT_USAGE;
+        }
+    if (wr_opt_given(s, "transfer")) {
+        wr_cli_error(cmd, "--wheel prints the wheel's receptance: --transfer (a track transfer "
+                     "receptance) is not used");
+        return WR_EXIT_USAGE;
+    }
+    int rc = wr_cli_mb_check(mb, s, NAN, cmd);
+    if (rc) return rc;
+    wr_error err = {0};
+    wp->k_susp_N_m = mb->k_s;
+    wp->c_susp_N_s_m = mb->c_s;
+    wp->bogie_mass_kg = mb->M_b;
+    if (mb->wheel_modes && (rc = wr_wheel_modes_load_csv(mb->wheel_modes, wp, &err))) {
+        wr_cli_error(cmd, "--wheel-modes %s: %s", mb->wheel_modes, err.msg);
+        return wr_cli_exit_code(rc);
+    }
+    if (wr_wheel_params_check(wp, &err)) {
+        wr_cli_error(cmd, "wheel: %s", err.msg);
+        return WR_EXIT_USAGE;
+    }
+    return WR_EXIT_OK;
+}
+
 int wr_cli_receptance(int argc, char **argv)
 {
     static const wr_cmd cmd = {
@@ -95,38 +170,62 @@ int wr_cli_receptance(int argc, char **argv)
         "Frequencies: --points on a log (default) or --grid lin grid over --fmin..--fmax,\n"
         "--thirds (exact 1/3-octave centres), or --freqs (a list, or a CSV with a column f_Hz).\n"
         "CSV columns f_Hz,re_m_N,im_m_N,mag_m_N,phase_deg. --peaks lists the resonances and\n"
-        "anti-resonances of |alpha| on stderr. A track option the model does not use is an error.",
+        "anti-resonances of |alpha| on stderr. A track option the model does not use is an error.\n"
+        "--transfer X: the transfer receptance alpha(x0 + X <- x0) = w(x0 + X)/F instead, the\n"
+        "response X m from the force (same columns; continuous: closed form; discrete:\n"
+        "method B across bays, force at --position; finite: method A). Reciprocal:\n"
+        "alpha(x0 + X <- x0) = alpha(x0 <- x0 + X). The mdof and fitted (FILE.json) tracks are\n"
+        "point models and refuse it.\n"
+        "--wheel: the wheel receptance alpha_W(omega) = x_W/F (m/N) at the contact instead, of\n"
+        "the wheel described by --wheel-mass, --wheel-modes, --suspension-stiffness,\n"
+        "--suspension-damping and --bogie-mass (the wheel of harmonic, sweep, random, ...):\n"
+        "alpha_W = 1/D + sum_n 1/(m_n (w_n^2 - w^2 + 2 i zeta_n w_n w)), D = -M_w w^2 (rigid)\n"
+        "or -M_w w^2 + Z_s (-M_b w^2)/(Z_s - M_b w^2), Z_s = k_s + i w c_s (docs/multibody.md).\n"
+        "No track option is used with it.",
         "  wrsim receptance --track discrete --position midspan --peaks --out fig2_discrete.csv\n"
         "  wrsim receptance --track continuous --thirds\n"
         "  wrsim receptance --track discrete --rail UIC60 --pad-stiffness-per-support 1e8 --freqs 100,500,1kHz\n"
-        "  wrsim receptance --track finite --n-supports 101 --grid lin --fmin 100 --fmax 2000 --points 20"};
+        "  wrsim receptance --track finite --n-supports 101 --grid lin --fmin 100 --fmax 2000 --points 20\n"
+        "  wrsim receptance --track discrete --position sleeper --transfer 2.5 --thirds\n"
+        "  wrsim receptance --wheel --wheel-modes modes.csv --suspension-stiffness 1.2MN/m --bogie-mass 1200 --thirds"};
     wr_cli_track_opts t;
     wr_cli_track_defaults(&t);
     const char *track = "continuous", *out = NULL, *grid = NULL, *freqs = NULL;
-    double fmin = NAN, fmax = NAN; /* NAN, INT_MIN, NULL: not given */
-    int points = INT_MIN, thirds = 0, peaks = 0;
+    double fmin = NAN, fmax = NAN, transfer = NAN; /* NAN, INT_MIN, NULL: not given */
+    int points = INT_MIN, thirds = 0, peaks = 0, wheel = 0;
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
     wr_dlist ta = {0}, tb = {0};
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &track, "MODEL", "continuous (default), discrete, finite, mdof, or FILE.json (saved fit)", NULL});
+    int tk0 = s.n - 1; /* --track and the track options, through --track-b */
     wr_cli_track_options(&t, &s, 0);
     wr_opt_add(&s, (wr_opt){"track-a", OPT_DLIST, Q_NUMBER, &ta, "a1,..,an", "mdof: denominator coefficients (default Table 2)", NULL});
     wr_opt_add(&s, (wr_opt){"track-b", OPT_DLIST, Q_NUMBER, &tb, "b1,..,bm+1", "mdof: numerator coefficients (default Table 2)", NULL});
+    int tk1 = s.n;
     wr_opt_add(&s, (wr_opt){"fmin", OPT_DOUBLE, Q_FREQ, &fmin, "HZ", "lowest frequency (default 10 Hz)", NULL});
     wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "highest frequency (default 10000 Hz)", NULL});
     wr_opt_add(&s, (wr_opt){"points", OPT_INT, Q_NUMBER, &points, "N", "points of the grid, fmin and fmax included (default 400)", NULL});
     wr_opt_add(&s, (wr_opt){"grid", OPT_STRING, Q_NUMBER, &grid, "log|lin", "spacing of the --points grid: log (default) or lin", NULL});
     wr_opt_add(&s, (wr_opt){"thirds", OPT_FLAG, Q_NUMBER, &thirds, NULL, "exact 1/3-octave centres in fmin..fmax instead of a grid", NULL});
     wr_opt_add(&s, (wr_opt){"freqs", OPT_STRING, Q_NUMBER, &freqs, "F1,F2,..|FILE.csv", "these frequencies (increasing; a list with units, or a CSV, path ending .csv or containing '/', with a column f_Hz) instead of a grid", NULL});
+    wr_opt_add(&s, (wr_opt){"transfer", OPT_DOUBLE, Q_LENGTH, &transfer, "X", "transfer receptance to a point X m from the force (continuous, discrete, finite)", NULL});
+    wr_opt_add(&s, (wr_opt){"wheel", OPT_FLAG, Q_NUMBER, &wheel, NULL, "print the wheel receptance alpha_W instead (no track)", NULL});
+    wr_opt_add(&s, (wr_opt){"wheel-mass", OPT_DOUBLE, Q_MASS, &wp.mass_kg, "KG", "--wheel: wheel (unsprung) mass M_w (default 600 kg, Table 1)", NULL});
+    wr_cli_mb mb; /* the wheel options of the simulating commands: modes, suspension, bogie */
+    wr_cli_mb_options(&mb, &s, 0);
+    for (size_t i = 0; i < sizeof mb_unused / sizeof *mb_unused; i++) wr_opt_remove(&s, mb_unused[i]);
     wr_opt_add(&s, (wr_opt){"peaks", OPT_FLAG, Q_NUMBER, &peaks, NULL, "list the peaks and minima of |alpha| on stderr", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if ((rc = check_wheel(&s, wheel, tk0, tk1, &mb, &wp, cmd.name))) return rc;
     wr_tf tf;
     wr_tf_table2(&tf);
     wr_error err = {0};
     const char *kind = track;
     size_t len = strlen(track);
-    if ((rc = wr_cli_track_refuse_unused(&t, track, cmd.name))) return rc;
+    if (!wheel && (rc = wr_cli_track_refuse_unused(&t, track, cmd.name))) return rc;
     if ((ta.n || tb.n) && strcmp(track, "mdof") != 0) {
         wr_cli_error(cmd.name, "--%s is a parameter of --track mdof; --track %s does not use it",
                      ta.n ? "track-a" : "track-b", track);
@@ -153,6 +252,19 @@ int wr_cli_receptance(int argc, char **argv)
         tf.m = tb.n - 1;
         memcpy(tf.a, ta.v, sizeof(double) * (size_t)tf.n);
         memcpy(tf.b, tb.v, sizeof(double) * (size_t)tb.n);
+    }
+    if (!isnan(transfer) && !isfinite(transfer)) {
+        wr_cli_error(cmd.name, "--transfer %g m: must be finite", transfer);
+        return WR_EXIT_USAGE;
+    }
+    if (!isnan(transfer) && (!strcmp(kind, "mdof") || (len > 4 && !strcasecmp(track + len - 4, ".csv")))) {
+        wr_cli_error(cmd.name, "--transfer %g m: --track %s is a point model (%s); the transfer "
+                     "receptance is defined for --track continuous, discrete and finite",
+                     transfer, track,
+                     strcmp(kind, "mdof") ? "a measured point receptance"
+                     : kind != track      ? "a fitted rational receptance"
+                                          : "the rational MDOF receptance H(i omega)");
+        return WR_EXIT_USAGE;
     }
     const char *grid_opts[] = {!isnan(fmin) ? "--fmin" : NULL, !isnan(fmax) ? "--fmax" : NULL,
                                points != INT_MIN ? "--points" : NULL,
@@ -188,7 +300,8 @@ int wr_cli_receptance(int argc, char **argv)
     int n = thirds ? 200 : points;
     if (freqs && (rc = parse_freqs(freqs, &f, &n, cmd.name))) return rc;
     wr_track_model tm;
-    if ((rc = wr_cli_track_exact(&t, kind, &tf, &tm, NULL, cmd.name))) {
+    tm.finite = NULL;
+    if (!wheel && (rc = wr_cli_track_exact(&t, kind, &tf, &tm, NULL, cmd.name))) {
         free(f);
         return rc;
     }
@@ -199,7 +312,15 @@ int wr_cli_receptance(int argc, char **argv)
         rc = WR_EXIT_FAIL;
         goto done;
     }
-    if (thirds) {
+    if (wheel) {
+        if (!(rc = make_grid(thirds, freqs != NULL, lin, fmin, fmax, f, &n, &err)))
+            for (int i = 0; i < n; i++) a[i] = wr_wheel_receptance(&wp, 2 * M_PI * f[i]);
+    } else if (!isnan(transfer)) {
+        /* alpha(x0 + X <- x0), force at x0 = tm.x_m (continuous: 0; discrete/finite: --position) */
+        double x0 = tm.kind == WR_TRACK_CONTINUOUS ? 0.0 : tm.x_m;
+        if (!(rc = make_grid(thirds, freqs != NULL, lin, fmin, fmax, f, &n, &err)))
+            rc = wr_track_transfer_sample(&tm, x0, x0 + transfer, n, f, a, &err);
+    } else if (thirds) {
         rc = wr_track_sample_bands(&tm, fmin, fmax, n, f, a, &n, &err);
     } else if (freqs) {
         rc = wr_track_sample(&tm, n, f, a, &err);

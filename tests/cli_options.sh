@@ -52,6 +52,7 @@ ballast-stiffness-per-support ballast-damping-per-support n-supports"
 "$W" roughness --spectrum corrugated $F --duration 0.5 --out "$T/rs.csv" 2>/dev/null
 "$W" fit --track continuous --save "$T/fit.json" >/dev/null
 printf 'freq\n180\n' >"$T/cases.csv"
+printf 'f_Hz,modal_mass_kg,damping_ratio\n1000,100,0.01\n' >"$T/wheel_modes.csv"
 
 TABLE=$(cat <<'EOF'
 params load 50kN change
@@ -70,6 +71,29 @@ harmonic freq 0 usage
 harmonic amp-scale 3 change
 harmonic amplitude 1e-5 change
 harmonic amplitude 1e-5 usage --freq 180 --amp-scale 2
+harmonic wheels 2 usage
+harmonic wheels 1 change
+harmonic axle-spacing 2.5 usage
+harmonic wheel-positions 0,2.5 usage
+harmonic loads 30kN change
+harmonic excite 1 change
+harmonic excite 2 usage
+harmonic speed 20 usage
+harmonic wheel-modes @T@/no-such-modes.csv fail
+harmonic suspension-stiffness 1e6 usage
+harmonic suspension-damping 1e3 usage
+harmonic bogie-mass 5000 usage
+harmonic bogie-mass 5000 change --freq 180 --suspension-stiffness 1e6 --suspension-damping 1e4
+random wheels 1 change --spectrum extreme --df 10 --fs 40960 --json
+random loads 30kN change --spectrum extreme --df 10 --fs 40960
+random rail-spectrum extreme usage --spectrum extreme --df 10 --fs 40960
+random wheel-spectrum extreme usage --spectrum extreme --df 10 --fs 40960
+random axle-spacing 2.5 usage --spectrum extreme --df 10 --fs 40960
+random wheel-positions 0,2.5 usage --spectrum extreme --df 10 --fs 40960
+random wheel-modes @T@/no-such-modes.csv fail --spectrum extreme --df 10 --fs 40960
+random suspension-stiffness 1e6 usage --spectrum extreme --df 10 --fs 40960
+random suspension-damping 1e3 usage --spectrum extreme --df 10 --fs 40960
+random bogie-mass 5000 usage --spectrum extreme --df 10 --fs 40960
 harmonic load 50kN change
 harmonic load 25kN,50kN change
 harmonic wheel-mass 500 change
@@ -119,6 +143,17 @@ receptance thirds - usage --track continuous --points 400
 receptance thirds - change --track continuous
 receptance peaks - stderr --track continuous --points 20 --out r.csv
 receptance out r.csv change
+receptance transfer 2.5 change
+receptance transfer 2.5 usage --track mdof --points 20
+receptance wheel - change --points 20
+receptance wheel-mass 500 change --wheel --points 20
+receptance wheel-mass 500 usage
+receptance wheel-modes @T@/wheel_modes.csv change --wheel --points 20
+receptance wheel-modes @T@/wheel_modes.csv usage
+receptance suspension-stiffness 1.2e6 change --wheel --points 20 --bogie-mass 1200
+receptance suspension-damping 1e4 change --wheel --points 20 --suspension-stiffness 1.2e6 --bogie-mass 1200
+receptance bogie-mass 1200 change --wheel --points 20 --suspension-stiffness 1.2e6
+receptance bogie-mass 1200 usage --wheel --points 20
 fit track discrete change --points 50 --den 6 --num 5
 fit method vf change
 fit num 2 change

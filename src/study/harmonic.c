@@ -71,7 +71,7 @@ void wr_harmonic_params_default(wr_harmonic_params *p)
     p->history_periods = 2;
 }
 
-typedef wr_harmonic_ring ring;
+typedef wr_hring ring;
 
 int wr_harmonic_ring_obs_(void *ctx, const wr_sim_sample *s)
 {
@@ -83,13 +83,9 @@ int wr_harmonic_ring_obs_(void *ctx, const wr_sim_sample *s)
     return 0;
 }
 
-/* Sample i counted back from the newest (i = 0 is the newest). */
-static const wr_sim_sample *ring_back(const ring *r, size_t i)
-{
-    return &r->s[(r->pos - 1 - i) % r->len];
-}
+#define ring_back wr_hring_back
 
-static int check_params(const wr_harmonic_params *p, wr_error *err)
+int wr_harmonic_check_params(const wr_harmonic_params *p, wr_error *err)
 {
     int rc;
     if ((rc = wr_sim_params_check(&p->sim, err))) return rc;
@@ -129,7 +125,8 @@ static int check_params(const wr_harmonic_params *p, wr_error *err)
     return WR_OK;
 }
 
-static void analyse(const ring *rg, size_t nb, int q, double W, double R, wr_harmonic_result *res)
+void wr_harmonic_analyse(const ring *rg, size_t nb, int q, double W, double R,
+                         wr_harmonic_result *res)
 {
     double fhi = -HUGE_VAL, flo = HUGE_VAL, sum = 0.0;
     double umax = -HUGE_VAL, umin = HUGE_VAL, wmax = -HUGE_VAL, wmin = HUGE_VAL;
@@ -180,73 +177,14 @@ static void analyse(const ring *rg, size_t nb, int q, double W, double R, wr_har
     res->rail_amplitude_m = 0.5 * (rmax - rmin);
 }
 
-void wr_harmonic_buf_free_(wr_harmonic_buf *b)
+void wr_hsteady_init(wr_hsteady *s)
 {
-    free(b->s);
-    free(b->f2);
-    memset(b, 0, sizeof *b);
-}
-
-int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const wr_contact *law,
-                       const wr_track_ops *track, wr_harmonic_result *res, wr_harmonic_buf *buf,
-                       wr_error *err)
-{
-    memset(h, 0, sizeof *h);
-    int rc = check_params(p, err);
-    if (rc) return rc;
-    memset(res, 0, sizeof *res);
-    h->p = *p;
-    const double T = 1.0 / p->freq_Hz;
-    int N = (int)ceil(T / p->sim.dt_s - 1e-9);
-    if (N < p->min_steps_per_period) N = p->min_steps_per_period;
-    h->N = N;
-    h->dt = T / N;
-    const int qmax = p->max_multiple;
-    int ring_periods = 2 * qmax;
-    if (p->history_periods * qmax > ring_periods) ring_periods = p->history_periods * qmax;
-
-    h->rtab = malloc(sizeof(double) * (size_t)(2 * N));
-    const size_t len = (size_t)ring_periods * (size_t)N;
-    /* not zeroed: only written samples are read (the newest pos of them) */
-    if (buf && buf->cap < len) {
-        wr_harmonic_buf_free_(buf);
-        buf->s = malloc(len * sizeof(wr_sim_sample));
-        buf->f2 = malloc(2 * len * sizeof(double));
-        buf->cap = buf->s && buf->f2 ? len : 0;
-    }
-    h->ring_lent = buf != NULL;
-    if (buf)
-        h->rg = (ring){buf->s, buf->f2, len, 0, 0};
-    else
-        h->rg = (ring){malloc(len * sizeof(wr_sim_sample)), malloc(2 * len * sizeof(double)), len,
-                       0, 0};
-    if (!h->rtab || !h->rg.s || !h->rg.f2) {
-        rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d steps per period", N);
-        goto fail;
-    }
-    for (int k = 0; k < 2 * N; k++) h->rtab[k] = p->amplitude_m * sin(M_PI * k / N);
-    h->rin.samples_m = h->rtab;
-    h->rin.n_samples = (size_t)(2 * N);
-    h->rin.sample_dt_s = 0.5 * h->dt;
-    h->rin.periodic = 1;
-    wr_sim_params sp = p->sim;
-    sp.dt_s = h->dt;
-    if ((rc = wr_sim_create(&sp, law, track, &h->rin, &h->sim, err))) goto fail;
     for (int q = 0; q <= 16; q++) {
-        h->last_d[q] = HUGE_VAL;
-        h->agree[q] = 0;
+        s->last_d[q] = HUGE_VAL;
+        s->agree[q] = 0;
     }
-    h->max_periods = (long)ceil(p->t_max_s / T); /* <= WR_HARMONIC_MAX_PERIODS (checked) */
-    h->resid = HUGE_VAL;
-    return WR_OK;
-fail:
-    free(h->rtab);
-    if (!h->ring_lent) {
-        free(h->rg.s);
-        free(h->rg.f2);
-    }
-    memset(h, 0, sizeof *h);
-    return rc;
+    s->q_found = 0;
+    s->resid = HUGE_VAL;
 }
 
 /* max_i |a_i - a_(i+n)| over i < n of the forces a_i = P[-i] counted back from the newest.
@@ -273,24 +211,59 @@ static double max_change(const double *P, size_t n)
     return a > b ? a : b;
 }
 
-int wr_harmonic_period_done_(wr_harmonic_state *h)
+/* The criterion for period multiple q from the block's largest change dmax, largest and
+ * smallest force and force sum over the last nq = q N steps. */
+static void hsteady_update(wr_hsteady *s, int q, double dmax, double fmx, double fmn, double fsum,
+                           size_t nq, size_t N, const wr_harmonic_params *p)
 {
-    const wr_harmonic_params *p = &h->p;
-    const int N = h->N, qmax = p->max_multiple;
-    const ring *rg = &h->rg;
-    h->period++;
-    /* The forces newest first: a_i = P[-i], i < len. The sum, largest and smallest over the
-     * last q periods are running values over i (the sum in the order i = 0, 1, ...), taken at
-     * i = q N. */
-    const double *P = rg->f2 + rg->len + (rg->head ? rg->head - 1 : rg->len - 1);
-    double fsum_q[17], fmx_q[17], fmn_q[17];
-    int qtop = 0;
-    while (qtop < qmax && rg->pos >= 2 * (size_t)(qtop + 1) * (size_t)N) qtop++;
-    {
+    double *last_d = s->last_d;
+    int *agree = s->agree;
+    int q_found = s->q_found;
+    double resid = s->resid;
+    double range = fmx - fmn;
+    if (range < 1e-9 * p->sim.load_N) range = 1e-9 * p->sim.load_N;
+    double d = dmax / range;
+    /* In periodic steady state the mean force is W (the wheel's mean acceleration is
+     * zero): a repeating block with another mean is not steady (e.g. a wheel in free
+     * flight, f = 0 throughout), nor is a non-finite one. */
+    double mean_err = fabs(fsum / (double)nq - p->sim.load_N);
+    if (!(mean_err <= 1e-3 * fmax(range, 1e-6 * p->sim.load_N))) d = HUGE_VAL;
+    double rho = last_d[q] > 0 && isfinite(last_d[q]) ? d / last_d[q] : 1.0;
+    double bound = rho < 0.99 ? d / (1.0 - rho) : (d == 0.0 ? 0.0 : HUGE_VAL);
+    /* At round-off the change no longer decays (rho ~ 1 or above, noise): there is no
+     * transient left to extrapolate, and d itself is the residual. The floor is the
+     * rounding accumulated over one period, ROUNDOFF_ULPS ulps of |f| per step. */
+    double fabs_max = fmax(fabs(fmx), fabs(fmn));
+    double floor_d = ROUNDOFF_ULPS * (double)N * DBL_EPSILON * fabs_max / range;
+    if (d <= floor_d) bound = d;
+    last_d[q] = d;
+    if (q == 1) resid = d;
+    if (bound < p->tol) {
+        if (++agree[q] >= p->confirm_periods) q_found = q;
+    } else {
+        agree[q] = 0;
+    }
+    if (q_found) resid = d;
+    s->q_found = q_found;
+    s->resid = resid;
+}
+
+int wr_hsteady_period(wr_hsteady *s, const ring *rgp, size_t N, const wr_harmonic_params *p)
+{
+    const ring rg = *rgp;
+    const int qmax = p->max_multiple;
+    int qtop = 0; /* the multiples with two blocks of history */
+    while (qtop < qmax && rg.pos >= 2 * (size_t)(qtop + 1) * N) qtop++;
+    if (rg.f2 && rg.stride == 1) {
+        /* The forces newest first: a_i = P[-i], i < len. The sum, largest and smallest over
+         * the last q periods are running values over i (the sum in the order i = 0, 1, ...,
+         * as below), taken at i = q N; the largest change is order-free (max_change). */
+        const double *P = rg.f2 + rg.len + (rg.head ? rg.head - 1 : rg.len - 1);
+        double fsum_q[17], fmx_q[17], fmn_q[17];
         double fmx = -HUGE_VAL, fmn = HUGE_VAL, fsum = 0.0;
         size_t i = 0;
         for (int q = 1; q <= qtop; q++) {
-            for (const size_t nq = (size_t)q * (size_t)N; i < nq; i++) {
+            for (const size_t nq = (size_t)q * N; i < nq; i++) {
                 double a = P[-(ptrdiff_t)i];
                 if (a > fmx) fmx = a;
                 if (a < fmn) fmn = a;
@@ -300,49 +273,30 @@ int wr_harmonic_period_done_(wr_harmonic_state *h)
             fmx_q[q] = fmx;
             fmn_q[q] = fmn;
         }
+        for (int q = 1; q <= qtop && !s->q_found; q++)
+            hsteady_update(s, q, max_change(P, (size_t)q * N), fmx_q[q], fmn_q[q], fsum_q[q],
+                           (size_t)q * N, N, p);
+        return s->q_found;
     }
-    for (int q = 1; q <= qtop && !h->q_found; q++) {
+    for (int q = 1; q <= qtop && !s->q_found; q++) {
         size_t nq = (size_t)q * (size_t)N;
-        double dmax = max_change(P, nq), fmx = fmx_q[q], fmn = fmn_q[q], fsum = fsum_q[q];
-        double range = fmx - fmn;
-        if (range < 1e-9 * p->sim.load_N) range = 1e-9 * p->sim.load_N;
-        double d = dmax / range;
-        /* In periodic steady state the mean force is W (the wheel's mean acceleration is
-         * zero): a repeating block with another mean is not steady (e.g. a wheel in free
-         * flight, f = 0 throughout), nor is a non-finite one. */
-        double mean_err = fabs(fsum / (double)nq - p->sim.load_N);
-        if (!(mean_err <= 1e-3 * fmax(range, 1e-6 * p->sim.load_N))) d = HUGE_VAL;
-        double rho = h->last_d[q] > 0 && isfinite(h->last_d[q]) ? d / h->last_d[q] : 1.0;
-        double bound = rho < 0.99 ? d / (1.0 - rho) : (d == 0.0 ? 0.0 : HUGE_VAL);
-        /* At round-off the change no longer decays (rho ~ 1 or above, noise): there is no
-         * transient left to extrapolate, and d itself is the residual. The floor is the
-         * rounding accumulated over one period, ROUNDOFF_ULPS ulps of |f| per step. */
-        double fabs_max = fmax(fabs(fmx), fabs(fmn));
-        double floor_d = ROUNDOFF_ULPS * (double)N * DBL_EPSILON * fabs_max / range;
-        if (d <= floor_d) bound = d;
-        h->last_d[q] = d;
-        if (q == 1) h->resid = d;
-        if (bound < p->tol) {
-            if (++h->agree[q] >= p->confirm_periods) h->q_found = q;
-        } else {
-            h->agree[q] = 0;
+        double dmax = 0.0, fmx = -HUGE_VAL, fmn = HUGE_VAL, fsum = 0.0;
+        for (size_t i = 0; i < nq; i++) {
+            double a = ring_back(&rg, i)->force_N, b = ring_back(&rg, i + nq)->force_N;
+            double d = fabs(a - b);
+            if (d > dmax) dmax = d;
+            if (a > fmx) fmx = a;
+            if (a < fmn) fmn = a;
+            fsum += a;
         }
-        if (h->q_found) h->resid = d;
+        hsteady_update(s, q, dmax, fmx, fmn, fsum, nq, N, p);
     }
-    return h->q_found || h->period >= h->max_periods;
+    return s->q_found;
 }
 
-int wr_harmonic_finish_(wr_harmonic_state *h, int rc, wr_harmonic_result *res,
-                        wr_sim_observer obs, void *obs_ctx, wr_error *err)
+int wr_hsteady_refine(const ring *rgp, int q_found, size_t N, const wr_harmonic_params *p)
 {
-    const wr_harmonic_params *p = &h->p;
-    const int N = h->N;
-    const ring *rg = &h->rg;
-    int q_found = h->q_found;
-    if (rc) {
-        if (rc == WR_ENUMERIC) wr_sim_error(h->sim, err);
-        goto done;
-    }
+    const ring rg = *rgp;
     /* A slowly decaying transient can satisfy the test for a multiple q before q = 1 (its
      * per-block decay is rho^q); report the smallest divisor of q over which the found
      * block is itself periodic to within 10 tol. */
@@ -351,7 +305,7 @@ int wr_harmonic_finish_(wr_harmonic_state *h, int rc, wr_harmonic_result *res,
         size_t nq = (size_t)q * (size_t)N, nb = (size_t)q_found * (size_t)N;
         double dmax = 0.0, fmx = -HUGE_VAL, fmn = HUGE_VAL;
         for (size_t i = 0; i + nq < nb; i++) {
-            double a = ring_back(rg, i)->force_N, b = ring_back(rg, i + nq)->force_N;
+            double a = ring_back(&rg, i)->force_N, b = ring_back(&rg, i + nq)->force_N;
             dmax = fmax(dmax, fabs(a - b));
             fmx = fmax(fmx, a);
             fmn = fmin(fmn, a);
@@ -362,6 +316,89 @@ int wr_harmonic_finish_(wr_harmonic_state *h, int rc, wr_harmonic_result *res,
             break;
         }
     }
+    return q_found;
+}
+
+void wr_harmonic_buf_free_(wr_harmonic_buf *b)
+{
+    free(b->s);
+    free(b->f2);
+    memset(b, 0, sizeof *b);
+}
+
+int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const wr_contact *law,
+                       const wr_track_ops *track, wr_harmonic_result *res, wr_harmonic_buf *buf,
+                       wr_error *err)
+{
+    memset(h, 0, sizeof *h);
+    int rc = wr_harmonic_check_params(p, err);
+    if (rc) return rc;
+    memset(res, 0, sizeof *res);
+    h->p = *p;
+    const double T = 1.0 / p->freq_Hz;
+    int N = (int)ceil(T / p->sim.dt_s - 1e-9);
+    if (N < p->min_steps_per_period) N = p->min_steps_per_period;
+    h->N = N;
+    h->dt = T / N;
+    const int qmax = p->max_multiple;
+    int ring_periods = 2 * qmax;
+    if (p->history_periods * qmax > ring_periods) ring_periods = p->history_periods * qmax;
+
+    h->rtab = malloc(sizeof(double) * (size_t)(2 * N));
+    const size_t len = (size_t)ring_periods * (size_t)N;
+    /* not zeroed: only written samples are read (the newest pos of them) */
+    if (buf && buf->cap < len) {
+        wr_harmonic_buf_free_(buf);
+        buf->s = malloc(len * sizeof(wr_sim_sample));
+        buf->f2 = malloc(2 * len * sizeof(double));
+        buf->cap = buf->s && buf->f2 ? len : 0;
+    }
+    h->ring_lent = buf != NULL;
+    h->rg = (ring){NULL, len, 0, 1, 0, NULL, 0};
+    h->rg.s = buf ? buf->s : malloc(len * sizeof(wr_sim_sample));
+    h->rg.f2 = buf ? buf->f2 : malloc(2 * len * sizeof(double));
+    if (!h->rtab || !h->rg.s || !h->rg.f2) {
+        rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d steps per period", N);
+        goto fail;
+    }
+    for (int k = 0; k < 2 * N; k++) h->rtab[k] = p->amplitude_m * sin(M_PI * k / N);
+    h->rin.samples_m = h->rtab;
+    h->rin.n_samples = (size_t)(2 * N);
+    h->rin.sample_dt_s = 0.5 * h->dt;
+    h->rin.periodic = 1;
+    wr_sim_params sp = p->sim;
+    sp.dt_s = h->dt;
+    if ((rc = wr_sim_create(&sp, law, track, &h->rin, &h->sim, err))) goto fail;
+    wr_hsteady_init(&h->hs);
+    h->max_periods = (long)ceil(p->t_max_s / T); /* <= WR_HARMONIC_MAX_PERIODS (checked) */
+    return WR_OK;
+fail:
+    free(h->rtab);
+    if (!h->ring_lent) {
+        free(h->rg.s);
+        free(h->rg.f2);
+    }
+    memset(h, 0, sizeof *h);
+    return rc;
+}
+
+int wr_harmonic_period_done_(wr_harmonic_state *h)
+{
+    h->period++;
+    return wr_hsteady_period(&h->hs, &h->rg, (size_t)h->N, &h->p) || h->period >= h->max_periods;
+}
+
+int wr_harmonic_finish_(wr_harmonic_state *h, int rc, wr_harmonic_result *res,
+                        wr_sim_observer obs, void *obs_ctx, wr_error *err)
+{
+    const wr_harmonic_params *p = &h->p;
+    const int N = h->N;
+    const ring *rg = &h->rg;
+    if (rc) {
+        if (rc == WR_ENUMERIC) wr_sim_error(h->sim, err);
+        goto done;
+    }
+    int q_found = wr_hsteady_refine(rg, h->hs.q_found, (size_t)N, p);
     res->freq_Hz = p->freq_Hz;
     res->amplitude_m = p->amplitude_m;
     res->dt_s = h->dt;
@@ -369,9 +406,9 @@ int wr_harmonic_finish_(wr_harmonic_state *h, int rc, wr_harmonic_result *res,
     res->converged = q_found > 0;
     res->period_multiple = q_found > 0 ? q_found : 1;
     res->t_steady_s = wr_sim_time(h->sim);
-    res->residual = h->resid;
-    analyse(rg, (size_t)res->period_multiple * (size_t)N, res->period_multiple,
-            p->sim.load_N, p->amplitude_m, res);
+    res->residual = h->hs.resid;
+    wr_harmonic_analyse(rg, (size_t)res->period_multiple * (size_t)N, res->period_multiple,
+                        p->sim.load_N, p->amplitude_m, res);
     if (obs && p->history_periods > 0) {
         size_t nh = (size_t)p->history_periods * (size_t)res->period_multiple * (size_t)N;
         if (nh > rg->pos) nh = rg->pos;

@@ -158,7 +158,7 @@ static void lane_group(sweep_job *J, int L)
         if (b) {
             /* the lanes write their samples straight into their rings (no observer call) */
             for (int i = 0; i < n; i++) {
-                wr_harmonic_ring *rg = &lane[i]->h.rg;
+                wr_hring *rg = &lane[i]->h.rg;
                 wr_sim_batch_record_samples_(b, i, rg->s + rg->head, rg->f2 + rg->head, ns[i],
                                              NULL);
             }
