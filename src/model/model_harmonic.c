@@ -88,7 +88,7 @@ int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, 
     double *rtab = malloc(sizeof(double) * (size_t)(2 * NS) * (size_t)N);
     wr_roughness_input in[WR_MODEL_MAX_WHEELS];
     const wr_roughness_input *rin[WR_MODEL_MAX_WHEELS];
-    hrun h = {NULL, NULL, rin, N, {NULL, (size_t)ring_periods * (size_t)NS, 0, (size_t)N, 0}, NULL};
+    hrun h = {NULL, NULL, rin, N, {NULL, (size_t)ring_periods * (size_t)NS, 0, (size_t)N, 0, NULL, 0}, NULL};
     h.rg.s = calloc(h.rg.len * (size_t)N, sizeof(wr_sim_sample));
     wr_driver *drv = NULL;
     if (!rtab || !h.rg.s) {

@@ -81,8 +81,11 @@ enum {
     R_SEP = 34,
     R_INC = 35,
     R_CHK = 36,  /* sum of the step's state, deflection and force: finite iff all of them are */
-    R_PAD = 37,  /* rows 37..39: padding, so that a block of W >= 2 lanes is a multiple of 64 bytes */
-    NROWS = 40
+    /* blocks whose lanes all read aligned samples: the roughness by vector gather (int64 rows) */
+    R_KIX = 37,  /* sample index of t_n (wr_sim.k_now) */
+    R_RSA = 38,  /* address of the lane's samples */
+    R_NRS = 39,  /* number of samples */
+    NROWS = 40   /* a block of W >= 2 lanes is a multiple of 64 bytes */
 };
 
 typedef struct batch_block {
@@ -98,7 +101,8 @@ typedef struct batch_block {
 } batch_block;
 /* A lane's record (wr_sim_batch_record) and, for scalar lanes, the observer it wraps. */
 typedef struct lane_record {
-    double *f, *r;
+    double *f, *r;       /* force and roughness (r may be NULL), or NULL */
+    wr_sim_sample *smp;  /* whole samples (wr_sim_batch_record_samples_), or NULL */
     size_t n, pos;
     wr_sim_observer obs;
     void *ctx;
@@ -118,6 +122,7 @@ struct wr_sim_batch {
     wr_simd_isa isa;
     int W;
     batch_kernel kernel;
+    int gather;        /* the kernel reads aligned blocks' roughness by vector gather */
     int nblk;
     batch_block *blk;
     batch_block **order; /* blocks by chunk, filled per run */
@@ -125,6 +130,18 @@ struct wr_sim_batch {
 };
 
 /* ---- per-lane work, shared by every instance ---------------------------------------------- */
+
+/* Integer rows (R_KIX, R_RSA, R_NRS): int64 values in the bits of a double row. */
+static inline void row_set_i(double *d, int row, int W, int l, int64_t v)
+{
+    memcpy(&d[row * W + l], &v, sizeof v);
+}
+static inline int64_t row_get_i(const double *d, int row, int W, int l)
+{
+    int64_t v;
+    memcpy(&v, &d[row * W + l], sizeof v);
+    return v;
+}
 
 static inline int lane_active(const double *d, int W, int l, double step)
 {
@@ -157,14 +174,17 @@ static inline __attribute__((always_inline)) void block_roughness(wr_sim_batch *
 }
 
 /* Append a sample to a lane's record; non-zero when the record is full (the lane stops). */
-static inline int record_put(lane_record *rc, double f, double r)
+static inline int record_put(lane_record *rc, const wr_sim_sample *smp)
 {
     if (rc->pos >= rc->n) return 1;
-    rc->f[rc->pos] = f;
-    rc->r[rc->pos] = r;
+    if (rc->f) rc->f[rc->pos] = smp->force_N;
+    if (rc->r) rc->r[rc->pos] = smp->roughness_m;
+    if (rc->smp) rc->smp[rc->pos] = *smp;
     rc->pos++;
     return 0;
 }
+
+static inline int recorded(const lane_record *rc) { return rc->f || rc->smp; }
 
 /* The records and observers of the active lanes (after the statistics, as in end_step()); a
  * lane whose observer stops, or whose record is full, becomes inactive from the next step. */
@@ -176,18 +196,24 @@ static void block_observe(wr_sim_batch *B, batch_block *K, const int W, double s
         int ln = K->lane[l];
         wr_sim_observer o = obs ? obs[ln] : NULL;
         lane_record *rc = &B->rec[ln];
-        if ((!o && !rc->f) || !lane_active(d, W, l, step)) continue;
-        int stop = rc->f && record_put(rc, d[R_F * W + l], d[R_R1 * W + l]);
-        if (o) {
-            wr_sim_sample smp;
-            smp.t_s = d[R_T1 * W + l];
-            smp.roughness_m = d[R_R1 * W + l];
-            smp.wheel_m = d[(R_X0 + 4) * W + l];
-            smp.rail_m = d[R_X0 * W + l];
-            smp.deflection_m = smp.wheel_m - smp.rail_m - smp.roughness_m;
-            smp.force_N = d[R_F * W + l];
-            if (o(ctx ? ctx[ln] : NULL, &smp)) stop = 1;
+        if ((!o && !recorded(rc)) || !lane_active(d, W, l, step)) continue;
+        /* the sample as end_step() of sim.c builds it, written field by field where it is
+         * kept (a whole-struct copy from the stack would stall on store forwarding) */
+        wr_sim_sample tmp, *smp = &tmp;
+        int stop = recorded(rc) && rc->pos >= rc->n;
+        if (recorded(rc) && !stop && rc->smp) smp = &rc->smp[rc->pos];
+        smp->t_s = d[R_T1 * W + l];
+        smp->roughness_m = d[R_R1 * W + l];
+        smp->wheel_m = d[(R_X0 + 4) * W + l];
+        smp->rail_m = d[R_X0 * W + l];
+        smp->deflection_m = smp->wheel_m - smp->rail_m - smp->roughness_m;
+        smp->force_N = d[R_F * W + l];
+        if (recorded(rc) && !stop) {
+            if (rc->f) rc->f[rc->pos] = smp->force_N;
+            if (rc->r) rc->r[rc->pos] = smp->roughness_m;
+            rc->pos++;
         }
+        if (o && o(ctx ? ctx[ln] : NULL, smp)) stop = 1;
         if (stop) {
             B->status[ln] = WR_ESTOP;
             d[R_END * W + l] = step + 1.0;
@@ -218,7 +244,7 @@ static __attribute__((noinline, cold)) void block_nonfinite(wr_sim_batch *B, bat
 static int scalar_lane_observer(void *ctx, const wr_sim_sample *smp)
 {
     lane_record *rc = ctx;
-    int stop = rc->f && record_put(rc, smp->force_N, smp->roughness_m);
+    int stop = recorded(rc) && record_put(rc, smp);
     if (rc->obs && rc->obs(rc->ctx, smp)) stop = 1;
     return stop;
 }
@@ -260,6 +286,7 @@ typedef long long wrb_v8i __attribute__((vector_size(64)));
 #define WRB_FNMA(a, b, c) ((wrb_v8d)_mm512_fnmadd_pd((__m512d)(a), (__m512d)(b), (__m512d)(c)))
 #endif
 #define WRB_BARRIER 1
+#define WRB_GATHER(a) ((wrb_v8d)_mm512_i64gather_pd((__m512i)(a), (const void *)0, 1))
 #include "sim/sim_batch_kernel.h"
 
 #define WRB_NAME kernel_avx2
@@ -273,6 +300,7 @@ typedef long long wrb_v8i __attribute__((vector_size(64)));
 #define WRB_FNMA(a, b, c) ((wrb_v4d)_mm256_fnmadd_pd((__m256d)(a), (__m256d)(b), (__m256d)(c)))
 #endif
 #define WRB_BARRIER 1
+#define WRB_GATHER(a) ((wrb_v4d)_mm256_i64gather_pd((const double *)0, (__m256i)(a), 1))
 #include "sim/sim_batch_kernel.h"
 #endif
 
@@ -404,6 +432,7 @@ static int batch_create(wr_sim *const *sims, int n, int isa, wr_sim_batch **out,
 #if WRB_X86
     B->kernel = isa == WR_SIMD_AVX512 ? kernel_avx512 : isa == WR_SIMD_AVX2 ? kernel_avx2
                                                                              : kernel_generic;
+    B->gather = isa != WR_SIMD_GENERIC;
 #else
     B->kernel = kernel_generic;
 #endif
@@ -497,7 +526,22 @@ int wr_sim_batch_record(wr_sim_batch *b, int lane, double *force_N, double *roug
     lane_record *rc = &b->rec[lane];
     rc->f = force_N;
     rc->r = roughness_m;
+    rc->smp = NULL;
     rc->n = force_N ? n : 0;
+    rc->pos = 0;
+    return WR_OK;
+}
+
+int wr_sim_batch_record_samples_(wr_sim_batch *b, int lane, wr_sim_sample *samples,
+                                 double *force_N, size_t n, wr_error *err)
+{
+    if (lane < 0 || lane >= b->n)
+        return wr_error_set(err, WR_EINVAL, "batch record: lane %d of %d lanes", lane, b->n);
+    lane_record *rc = &b->rec[lane];
+    rc->smp = samples;
+    rc->f = samples ? force_N : NULL;
+    rc->r = NULL;
+    rc->n = samples ? n : 0;
     rc->pos = 0;
     return WR_OK;
 }
@@ -542,11 +586,16 @@ static void gather(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observer 
             d[R_INC * W + l] = s->in_contact ? 1.0 : 0.0;
             const size_t m = l < K->real && !s->err.status ? nsteps[ln] : 0;
             d[R_END * W + l] = (double)m;
+            if (s->aligned) {
+                row_set_i(d, R_KIX, W, l, (int64_t)s->k_now);
+                row_set_i(d, R_RSA, W, l, (int64_t)(intptr_t)s->rough->samples_m);
+                row_set_i(d, R_NRS, W, l, (int64_t)s->rough->n_samples);
+            }
             if (l >= K->real) continue;
             K->n0[l] = s->n;
             K->k[l] = s->k_now;
             if (!s->aligned) K->all_aligned = 0;
-            if ((obs && obs[ln]) || B->rec[ln].f) K->observed = 1;
+            if ((obs && obs[ln]) || recorded(&B->rec[ln])) K->observed = 1;
             if (m > K->smax) K->smax = m;
         }
     }
@@ -565,7 +614,7 @@ static void scatter(wr_sim_batch *B)
             s->f_now = d[R_F * W + l];
             s->r_now = d[R_R1 * W + l];
             s->n = (size_t)d[R_NS * W + l];
-            s->k_now = K->k[l];
+            s->k_now = K->all_aligned && B->gather ? (size_t)row_get_i(d, R_KIX, W, l) : K->k[l];
             s->st.steps += s->n - K->n0[l];
             s->st.max_force_N = d[R_MAX * W + l];
             s->st.min_force_N = d[R_MIN * W + l];
@@ -581,8 +630,35 @@ static void scatter(wr_sim_batch *B)
     }
 }
 
+/* Task t of a run: chunk t of the active blocks, or (t >= nchunks) a scalar lane. */
+static void run_task(wr_sim_batch *B, int t, int nchunks, int per, int active,
+                     const size_t *nsteps, const wr_sim_observer *obs, void *const *obs_ctx)
+{
+    if (t < nchunks) {
+        int c0 = t * per, c1 = c0 + per < active ? c0 + per : active;
+        size_t smax = 0;
+        for (int c = c0; c < c1; c++)
+            if (B->order[c]->smax > smax) smax = B->order[c]->smax;
+        B->kernel(B, B->order + c0, c1 - c0, smax, obs, obs_ctx);
+    } else {
+        int ln = B->scalar[t - nchunks];
+        lane_record *rc = &B->rec[ln];
+        rc->obs = obs ? obs[ln] : NULL;
+        rc->ctx = obs_ctx ? obs_ctx[ln] : NULL;
+        if (nsteps[ln])
+            B->status[ln] = recorded(rc) ? wr_sim_run(B->sim[ln], nsteps[ln], scalar_lane_observer, rc)
+                                  : wr_sim_run(B->sim[ln], nsteps[ln], rc->obs, rc->ctx);
+    }
+}
+
 int wr_sim_batch_run(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observer *obs,
                      void *const *obs_ctx, int *lane_status)
+{
+    return wr_sim_batch_run_on_(B, 0, nsteps, obs, obs_ctx, lane_status);
+}
+
+int wr_sim_batch_run_on_(wr_sim_batch *B, int threads, const size_t *nsteps,
+                         const wr_sim_observer *obs, void *const *obs_ctx, int *lane_status)
 {
     size_t work = 0;
     for (int i = 0; i < B->n; i++) {
@@ -593,30 +669,19 @@ int wr_sim_batch_run(wr_sim_batch *B, const size_t *nsteps, const wr_sim_observe
     int active = 0;
     for (int b = 0; b < B->nblk; b++)
         if (B->blk[b].smax) B->order[active++] = &B->blk[b];
-    int nthreads = omp_in_parallel() ? 1 : wr_get_num_threads();
+    int nthreads = threads > 0 ? threads : omp_in_parallel() ? 1 : wr_get_num_threads();
     if (work < MIN_PARALLEL_WORK) nthreads = 1;
     int per = nthreads > 1 ? (active + nthreads - 1) / nthreads : MAX_CHUNK_BLOCKS;
     if (per > MAX_CHUNK_BLOCKS) per = MAX_CHUNK_BLOCKS;
     if (per < 1) per = 1;
     const int nchunks = (active + per - 1) / per;
     const int ntasks = nchunks + B->nscalar;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads) if (nthreads > 1 && ntasks > 1)
-    for (int t = 0; t < ntasks; t++) {
-        if (t < nchunks) {
-            int c0 = t * per, c1 = c0 + per < active ? c0 + per : active;
-            size_t smax = 0;
-            for (int c = c0; c < c1; c++)
-                if (B->order[c]->smax > smax) smax = B->order[c]->smax;
-            B->kernel(B, B->order + c0, c1 - c0, smax, obs, obs_ctx);
-        } else {
-            int ln = B->scalar[t - nchunks];
-            lane_record *rc = &B->rec[ln];
-            rc->obs = obs ? obs[ln] : NULL;
-            rc->ctx = obs_ctx ? obs_ctx[ln] : NULL;
-            if (nsteps[ln])
-                B->status[ln] = rc->f ? wr_sim_run(B->sim[ln], nsteps[ln], scalar_lane_observer, rc)
-                                      : wr_sim_run(B->sim[ln], nsteps[ln], rc->obs, rc->ctx);
-        }
+    if (nthreads > 1 && ntasks > 1) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads)
+        for (int t = 0; t < ntasks; t++) run_task(B, t, nchunks, per, active, nsteps, obs, obs_ctx);
+    } else {
+        /* no parallel construct: a scalar lane's callbacks see the caller's team */
+        for (int t = 0; t < ntasks; t++) run_task(B, t, nchunks, per, active, nsteps, obs, obs_ctx);
     }
     scatter(B);
     int rc = WR_OK;

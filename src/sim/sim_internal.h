@@ -16,6 +16,17 @@ void wr_sim_use_generic_kernel(wr_sim *sim, int on);
 int wr_sim_batch_create_isa(wr_sim *const *sims, int n, wr_simd_isa isa, wr_sim_batch **out,
                             wr_error *err);
 
+/* wr_sim_batch_run() on at most `threads` OpenMP threads (0: as wr_sim_batch_run(); 1: on the
+ * calling thread only, for drivers that own one batch per thread). */
+int wr_sim_batch_run_on_(wr_sim_batch *b, int threads, const size_t *nsteps,
+                         const wr_sim_observer *obs, void *const *obs_ctx, int *lane_status);
+
+/* Record lane's samples (as its observer would see them) into samples[k] and, if force_N is
+ * not NULL, their forces into force_N[k], k = 0, 1, ... (at most n; then the lane stops, as
+ * with wr_sim_batch_record). samples NULL: stop recording. */
+int wr_sim_batch_record_samples_(wr_sim_batch *b, int lane, wr_sim_sample *samples,
+                                 double *force_N, size_t n, wr_error *err);
+
 /* The simulation handle (shared with the batched kernel, sim_batch.c). */
 struct wr_sim {
     wr_sim_params p;

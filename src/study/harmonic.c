@@ -73,11 +73,13 @@ void wr_harmonic_params_default(wr_harmonic_params *p)
 
 typedef wr_hring ring;
 
-static int ring_obs(void *ctx, const wr_sim_sample *s)
+int wr_harmonic_ring_obs_(void *ctx, const wr_sim_sample *s)
 {
     ring *r = ctx;
-    r->s[r->pos % r->len] = *s;
+    r->s[r->head] = *s;
+    r->f2[r->head] = r->f2[r->head + r->len] = s->force_N;
     r->pos++;
+    if (++r->head == r->len) r->head = 0;
     return 0;
 }
 
@@ -185,17 +187,99 @@ void wr_hsteady_init(wr_hsteady *s)
     s->resid = HUGE_VAL;
 }
 
-int wr_hsteady_period(wr_hsteady *s, const ring *rgp, size_t N, const wr_harmonic_params *p)
+/* max_i |a_i - a_(i+n)| over i < n of the forces a_i = P[-i] counted back from the newest.
+ * The maximum of finite values does not depend on the order (a NaN never gets here: the run
+ * stops on it), so four running maxima break the dependency chain. */
+static double max_change(const double *P, size_t n)
 {
-    const ring rg = *rgp;
-    const int qmax = p->max_multiple;
+    double m0 = 0.0, m1 = 0.0, m2 = 0.0, m3 = 0.0;
+    const double *A = P, *B = P - n;
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4, A -= 4, B -= 4) {
+        double d0 = fabs(A[0] - B[0]), d1 = fabs(A[-1] - B[-1]);
+        double d2 = fabs(A[-2] - B[-2]), d3 = fabs(A[-3] - B[-3]);
+        m0 = d0 > m0 ? d0 : m0;
+        m1 = d1 > m1 ? d1 : m1;
+        m2 = d2 > m2 ? d2 : m2;
+        m3 = d3 > m3 ? d3 : m3;
+    }
+    for (; i < n; i++, A--, B--) {
+        double d = fabs(A[0] - B[0]);
+        m0 = d > m0 ? d : m0;
+    }
+    double a = m0 > m1 ? m0 : m1, b = m2 > m3 ? m2 : m3;
+    return a > b ? a : b;
+}
+
+/* The criterion for period multiple q from the block's largest change dmax, largest and
+ * smallest force and force sum over the last nq = q N steps. */
+static void hsteady_update(wr_hsteady *s, int q, double dmax, double fmx, double fmn, double fsum,
+                           size_t nq, size_t N, const wr_harmonic_params *p)
+{
     double *last_d = s->last_d;
     int *agree = s->agree;
     int q_found = s->q_found;
     double resid = s->resid;
-    for (int q = 1; q <= qmax && !q_found; q++) {
+    double range = fmx - fmn;
+    if (range < 1e-9 * p->sim.load_N) range = 1e-9 * p->sim.load_N;
+    double d = dmax / range;
+    /* In periodic steady state the mean force is W (the wheel's mean acceleration is
+     * zero): a repeating block with another mean is not steady (e.g. a wheel in free
+     * flight, f = 0 throughout), nor is a non-finite one. */
+    double mean_err = fabs(fsum / (double)nq - p->sim.load_N);
+    if (!(mean_err <= 1e-3 * fmax(range, 1e-6 * p->sim.load_N))) d = HUGE_VAL;
+    double rho = last_d[q] > 0 && isfinite(last_d[q]) ? d / last_d[q] : 1.0;
+    double bound = rho < 0.99 ? d / (1.0 - rho) : (d == 0.0 ? 0.0 : HUGE_VAL);
+    /* At round-off the change no longer decays (rho ~ 1 or above, noise): there is no
+     * transient left to extrapolate, and d itself is the residual. The floor is the
+     * rounding accumulated over one period, ROUNDOFF_ULPS ulps of |f| per step. */
+    double fabs_max = fmax(fabs(fmx), fabs(fmn));
+    double floor_d = ROUNDOFF_ULPS * (double)N * DBL_EPSILON * fabs_max / range;
+    if (d <= floor_d) bound = d;
+    last_d[q] = d;
+    if (q == 1) resid = d;
+    if (bound < p->tol) {
+        if (++agree[q] >= p->confirm_periods) q_found = q;
+    } else {
+        agree[q] = 0;
+    }
+    if (q_found) resid = d;
+    s->q_found = q_found;
+    s->resid = resid;
+}
+
+int wr_hsteady_period(wr_hsteady *s, const ring *rgp, size_t N, const wr_harmonic_params *p)
+{
+    const ring rg = *rgp;
+    const int qmax = p->max_multiple;
+    int qtop = 0; /* the multiples with two blocks of history */
+    while (qtop < qmax && rg.pos >= 2 * (size_t)(qtop + 1) * N) qtop++;
+    if (rg.f2 && rg.stride == 1) {
+        /* The forces newest first: a_i = P[-i], i < len. The sum, largest and smallest over
+         * the last q periods are running values over i (the sum in the order i = 0, 1, ...,
+         * as below), taken at i = q N; the largest change is order-free (max_change). */
+        const double *P = rg.f2 + rg.len + (rg.head ? rg.head - 1 : rg.len - 1);
+        double fsum_q[17], fmx_q[17], fmn_q[17];
+        double fmx = -HUGE_VAL, fmn = HUGE_VAL, fsum = 0.0;
+        size_t i = 0;
+        for (int q = 1; q <= qtop; q++) {
+            for (const size_t nq = (size_t)q * N; i < nq; i++) {
+                double a = P[-(ptrdiff_t)i];
+                if (a > fmx) fmx = a;
+                if (a < fmn) fmn = a;
+                fsum += a;
+            }
+            fsum_q[q] = fsum;
+            fmx_q[q] = fmx;
+            fmn_q[q] = fmn;
+        }
+        for (int q = 1; q <= qtop && !s->q_found; q++)
+            hsteady_update(s, q, max_change(P, (size_t)q * N), fmx_q[q], fmn_q[q], fsum_q[q],
+                           (size_t)q * N, N, p);
+        return s->q_found;
+    }
+    for (int q = 1; q <= qtop && !s->q_found; q++) {
         size_t nq = (size_t)q * (size_t)N;
-        if (rg.pos < 2 * nq) continue;
         double dmax = 0.0, fmx = -HUGE_VAL, fmn = HUGE_VAL, fsum = 0.0;
         for (size_t i = 0; i < nq; i++) {
             double a = ring_back(&rg, i)->force_N, b = ring_back(&rg, i + nq)->force_N;
@@ -205,34 +289,9 @@ int wr_hsteady_period(wr_hsteady *s, const ring *rgp, size_t N, const wr_harmoni
             if (a < fmn) fmn = a;
             fsum += a;
         }
-        double range = fmx - fmn;
-        if (range < 1e-9 * p->sim.load_N) range = 1e-9 * p->sim.load_N;
-        double d = dmax / range;
-        /* In periodic steady state the mean force is W (the wheel's mean acceleration is
-         * zero): a repeating block with another mean is not steady (e.g. a wheel in free
-         * flight, f = 0 throughout), nor is a non-finite one. */
-        double mean_err = fabs(fsum / (double)nq - p->sim.load_N);
-        if (!(mean_err <= 1e-3 * fmax(range, 1e-6 * p->sim.load_N))) d = HUGE_VAL;
-        double rho = last_d[q] > 0 && isfinite(last_d[q]) ? d / last_d[q] : 1.0;
-        double bound = rho < 0.99 ? d / (1.0 - rho) : (d == 0.0 ? 0.0 : HUGE_VAL);
-        /* At round-off the change no longer decays (rho ~ 1 or above, noise): there is no
-         * transient left to extrapolate, and d itself is the residual. The floor is the
-         * rounding accumulated over one period, ROUNDOFF_ULPS ulps of |f| per step. */
-        double fabs_max = fmax(fabs(fmx), fabs(fmn));
-        double floor_d = ROUNDOFF_ULPS * (double)N * DBL_EPSILON * fabs_max / range;
-        if (d <= floor_d) bound = d;
-        last_d[q] = d;
-        if (q == 1) resid = d;
-        if (bound < p->tol) {
-            if (++agree[q] >= p->confirm_periods) q_found = q;
-        } else {
-            agree[q] = 0;
-        }
-        if (q_found) resid = d;
+        hsteady_update(s, q, dmax, fmx, fmn, fsum, nq, N, p);
     }
-    s->q_found = q_found;
-    s->resid = resid;
-    return q_found;
+    return s->q_found;
 }
 
 int wr_hsteady_refine(const ring *rgp, int q_found, size_t N, const wr_harmonic_params *p)
@@ -260,75 +319,130 @@ int wr_hsteady_refine(const ring *rgp, int q_found, size_t N, const wr_harmonic_
     return q_found;
 }
 
-int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
-                    const wr_track_ops *track, wr_harmonic_result *res, wr_sim_observer obs,
-                    void *obs_ctx, wr_error *err)
+void wr_harmonic_buf_free_(wr_harmonic_buf *b)
 {
+    free(b->s);
+    free(b->f2);
+    memset(b, 0, sizeof *b);
+}
+
+int wr_harmonic_begin_(wr_harmonic_state *h, const wr_harmonic_params *p, const wr_contact *law,
+                       const wr_track_ops *track, wr_harmonic_result *res, wr_harmonic_buf *buf,
+                       wr_error *err)
+{
+    memset(h, 0, sizeof *h);
     int rc = wr_harmonic_check_params(p, err);
     if (rc) return rc;
     memset(res, 0, sizeof *res);
+    h->p = *p;
     const double T = 1.0 / p->freq_Hz;
     int N = (int)ceil(T / p->sim.dt_s - 1e-9);
     if (N < p->min_steps_per_period) N = p->min_steps_per_period;
-    const double dt = T / N;
+    h->N = N;
+    h->dt = T / N;
     const int qmax = p->max_multiple;
     int ring_periods = 2 * qmax;
     if (p->history_periods * qmax > ring_periods) ring_periods = p->history_periods * qmax;
 
-    double *rtab = malloc(sizeof(double) * (size_t)(2 * N));
-    ring rg = {calloc((size_t)ring_periods * (size_t)N, sizeof(wr_sim_sample)),
-               (size_t)ring_periods * (size_t)N, 0, 1, 0};
-    wr_sim *sim = NULL;
-    if (!rtab || !rg.s) {
+    h->rtab = malloc(sizeof(double) * (size_t)(2 * N));
+    const size_t len = (size_t)ring_periods * (size_t)N;
+    /* not zeroed: only written samples are read (the newest pos of them) */
+    if (buf && buf->cap < len) {
+        wr_harmonic_buf_free_(buf);
+        buf->s = malloc(len * sizeof(wr_sim_sample));
+        buf->f2 = malloc(2 * len * sizeof(double));
+        buf->cap = buf->s && buf->f2 ? len : 0;
+    }
+    h->ring_lent = buf != NULL;
+    h->rg = (ring){NULL, len, 0, 1, 0, NULL, 0};
+    h->rg.s = buf ? buf->s : malloc(len * sizeof(wr_sim_sample));
+    h->rg.f2 = buf ? buf->f2 : malloc(2 * len * sizeof(double));
+    if (!h->rtab || !h->rg.s || !h->rg.f2) {
         rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d steps per period", N);
+        goto fail;
+    }
+    for (int k = 0; k < 2 * N; k++) h->rtab[k] = p->amplitude_m * sin(M_PI * k / N);
+    h->rin.samples_m = h->rtab;
+    h->rin.n_samples = (size_t)(2 * N);
+    h->rin.sample_dt_s = 0.5 * h->dt;
+    h->rin.periodic = 1;
+    wr_sim_params sp = p->sim;
+    sp.dt_s = h->dt;
+    if ((rc = wr_sim_create(&sp, law, track, &h->rin, &h->sim, err))) goto fail;
+    wr_hsteady_init(&h->hs);
+    h->max_periods = (long)ceil(p->t_max_s / T); /* <= WR_HARMONIC_MAX_PERIODS (checked) */
+    return WR_OK;
+fail:
+    free(h->rtab);
+    if (!h->ring_lent) {
+        free(h->rg.s);
+        free(h->rg.f2);
+    }
+    memset(h, 0, sizeof *h);
+    return rc;
+}
+
+int wr_harmonic_period_done_(wr_harmonic_state *h)
+{
+    h->period++;
+    return wr_hsteady_period(&h->hs, &h->rg, (size_t)h->N, &h->p) || h->period >= h->max_periods;
+}
+
+int wr_harmonic_finish_(wr_harmonic_state *h, int rc, wr_harmonic_result *res,
+                        wr_sim_observer obs, void *obs_ctx, wr_error *err)
+{
+    const wr_harmonic_params *p = &h->p;
+    const int N = h->N;
+    const ring *rg = &h->rg;
+    if (rc) {
+        if (rc == WR_ENUMERIC) wr_sim_error(h->sim, err);
         goto done;
     }
-    for (int k = 0; k < 2 * N; k++) rtab[k] = p->amplitude_m * sin(M_PI * k / N);
-    wr_roughness_input rin = {0};
-    rin.samples_m = rtab;
-    rin.n_samples = (size_t)(2 * N);
-    rin.sample_dt_s = 0.5 * dt;
-    rin.periodic = 1;
-    wr_sim_params sp = p->sim;
-    sp.dt_s = dt;
-    if ((rc = wr_sim_create(&sp, law, track, &rin, &sim, err))) goto done;
-
-    wr_hsteady hs;
-    wr_hsteady_init(&hs);
-    long max_periods = (long)ceil(p->t_max_s / T); /* <= WR_HARMONIC_MAX_PERIODS (checked) */
-    for (long period = 1; period <= max_periods; period++) {
-        if ((rc = wr_sim_run(sim, (size_t)N, ring_obs, &rg))) {
-            if (rc == WR_ENUMERIC) wr_sim_error(sim, err);
-            goto done;
-        }
-        if (wr_hsteady_period(&hs, &rg, (size_t)N, p)) break;
-    }
-    int q_found = wr_hsteady_refine(&rg, hs.q_found, (size_t)N, p);
-    double resid = hs.resid;
+    int q_found = wr_hsteady_refine(rg, h->hs.q_found, (size_t)N, p);
     res->freq_Hz = p->freq_Hz;
     res->amplitude_m = p->amplitude_m;
-    res->dt_s = dt;
+    res->dt_s = h->dt;
     res->steps_per_period = N;
     res->converged = q_found > 0;
     res->period_multiple = q_found > 0 ? q_found : 1;
-    res->t_steady_s = wr_sim_time(sim);
-    res->residual = resid;
-    wr_harmonic_analyse(&rg, (size_t)res->period_multiple * (size_t)N, res->period_multiple,
-            p->sim.load_N, p->amplitude_m, res);
+    res->t_steady_s = wr_sim_time(h->sim);
+    res->residual = h->hs.resid;
+    wr_harmonic_analyse(rg, (size_t)res->period_multiple * (size_t)N, res->period_multiple,
+                        p->sim.load_N, p->amplitude_m, res);
     if (obs && p->history_periods > 0) {
         size_t nh = (size_t)p->history_periods * (size_t)res->period_multiple * (size_t)N;
-        if (nh > rg.pos) nh = rg.pos;
+        if (nh > rg->pos) nh = rg->pos;
         for (size_t i = 0; i < nh; i++)
-            if (obs(obs_ctx, ring_back(&rg, nh - 1 - i))) {
+            if (obs(obs_ctx, ring_back(rg, nh - 1 - i))) {
                 rc = WR_ESTOP;
                 break;
             }
     }
 done:
-    wr_sim_destroy(sim);
-    free(rtab);
-    free(rg.s);
+    wr_sim_destroy(h->sim);
+    free(h->rtab);
+    if (!h->ring_lent) {
+        free(h->rg.s);
+        free(h->rg.f2);
+    }
+    h->sim = NULL;
+    h->rtab = NULL;
+    h->rg.s = NULL;
+    h->rg.f2 = NULL;
     return rc;
+}
+
+int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
+                    const wr_track_ops *track, wr_harmonic_result *res, wr_sim_observer obs,
+                    void *obs_ctx, wr_error *err)
+{
+    wr_harmonic_state h;
+    int rc = wr_harmonic_begin_(&h, p, law, track, res, NULL, err);
+    if (rc) return rc;
+    do
+        rc = wr_sim_run(h.sim, (size_t)h.N, wr_harmonic_ring_obs_, &h.rg);
+    while (!rc && !wr_harmonic_period_done_(&h));
+    return wr_harmonic_finish_(&h, rc, res, obs, obs_ctx, err);
 }
 
 int wr_harmonic_sweep(const wr_harmonic_params *base, const double *f_Hz, int nf,
@@ -340,34 +454,6 @@ int wr_harmonic_sweep(const wr_harmonic_params *base, const double *f_Hz, int nf
     if (rc) return rc;
     if (lin->kind != WR_CONTACT_LINEAR)
         return wr_error_set(err, WR_EINVAL, "sweep: the comparison law must be linear");
-    const double K_t = lin->p[1];
-    int first_bad = -1;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(wr_get_num_threads())
-    for (int i = 0; i < nf; i++) {
-        wr_sweep_row *r = &rows[i];
-        wr_error e = {0};
-        memset(r, 0, sizeof *r);
-        r->f_Hz = f_Hz[i];
-        r->amplitude_m = wr_fig4_amplitude_m(f_Hz[i], amp_scale);
-        wr_harmonic_params hp = *base;
-        hp.freq_Hz = f_Hz[i];
-        hp.amplitude_m = r->amplitude_m;
-        int s = wr_harmonic_run(&hp, nl, track, &r->nl, NULL, NULL, &e);
-        if (!s) s = wr_harmonic_run(&hp, lin, track, &r->lin, NULL, NULL, &e);
-        wr_eq1 q;
-        if (!s) s = wr_eq1_eval(f_Hz[i], base->sim.wheel_mass_kg, K_t, alpha_R(ctx, f_Hz[i]), &q, &e);
-        if (!s) {
-            r->max_force_eq1_N = cabs(q.F_over_R) * r->amplitude_m;
-            r->deflection_ratio_eq1 = cabs(q.U_over_R);
-        }
-        r->status = s;
-        if (s) {
-#pragma omp critical
-            if (first_bad < 0 || i < first_bad) {
-                first_bad = i;
-                if (err) *err = e;
-            }
-        }
-    }
-    return first_bad < 0 ? WR_OK : rows[first_bad].status;
+    return wr_harmonic_sweep_lanes_(base, f_Hz, nf, amp_scale, nl, lin, track, alpha_R, ctx, rows,
+                                    WR_HARMONIC_SWEEP_LANES, err);
 }
