@@ -147,28 +147,12 @@ void wr_cli_clean_stale(const char *final, int is_dir, const char *cmd);
 
 /* ---- the model shared by every simulating command ---------------------------------------- */
 
-/* Track options: rail, supports, position, and how an exact or measured receptance is fitted
- * to the rational model that drives the time-domain simulation (cli/track_opts.c). Every
- * field holds its default (TM 852 Table 1) until an option sets it; `given` records which
- * options were given, so that one a --track model does not use is refused, never ignored.
- * Per-metre support values (fdn) are used x sleeper spacing by the discrete and finite
- * tracks, unless the per-support value (sup) of the same quantity is given. */
-typedef struct wr_cli_track_opts {
-    char position[48];    /* midspan | sleeper | X (m from a sleeper) */
-    const char *beam;     /* "timoshenko" | "euler" */
-    char rail[32];        /* section name, default TM852 (Table 1) */
-    wr_rail rail_set;     /* values of the --rail-* options given (others unused) */
-    int layers;           /* 1 or 2 */
-    wr_foundation fdn;    /* per metre */
-    wr_support sup;       /* per support: only the fields whose option was given */
-    double d_m;           /* sleeper spacing */
-    int n_supports;       /* finite track */
-    const char *fit_method; /* NULL: invfreqs for continuous and CSV, vf for discrete */
-    int fit_num, fit_den;   /* -1: defaults (3/4 continuous, CSV; 15/16 discrete) */
-    double fit_fmin_Hz, fit_fmax_Hz;
-    int fit_points;
-    unsigned long long given; /* bit i: entry i of the track option table was given */
-} wr_cli_track_opts;
+/* Track options: the library's track specification (wrsim/track_spec.h: rail, supports,
+ * position, and how an exact or measured receptance is fitted to the rational model that
+ * drives the time-domain simulation). cli/track_opts.c adds one option per parameter (with
+ * its unit) and sets it through wr_track_spec_set*, which records it as given, so that one a
+ * --track model does not use is refused by the library, never ignored. */
+typedef wr_track_spec wr_cli_track_opts;
 
 typedef struct wr_cli_model {
     wr_sim_params sim;   /* wheel mass, load, dt */
@@ -178,7 +162,9 @@ typedef struct wr_cli_model {
     wr_dlist track_b;    /* b1..b(m+1) */
     const char *track;   /* mdof | continuous | discrete | finite | FILE.json | FILE.csv */
     wr_cli_track_opts tk; /* exact-track and fitting options (cli/track_opts.c) */
-    wr_tf tf;            /* filled by wr_cli_model_build() */
+    wr_model *model;     /* built by wr_cli_model_build(): owns the track; the fields below
+                            are copies of (or point into) what it built */
+    wr_tf tf;            /* the rational H(s) integrated and used by eq. (1) */
     int fitted;          /* tf was fitted on the fly to the exact or measured receptance */
     int quiet;           /* do not report an on-the-fly fit on stderr */
     wr_fit_result fit;   /* that fit's result */
@@ -186,7 +172,7 @@ typedef struct wr_cli_model {
     int fit_npts;        /* points it was fitted to */
     int has_exact;       /* exact holds the continuous/discrete/finite model fitted */
     wr_track_model exact; /* (finite: exact.discrete holds rail, support, spacing; no handle) */
-    wr_ss *ss;
+    const wr_ss *ss;     /* the model's */
     wr_track_ops ops;
     wr_contact law_nl, law_lin; /* Hertz and its linearisation about W */
     double u0, K_t;
@@ -218,21 +204,15 @@ int wr_cli_model_build_loads(wr_cli_model *m, const wr_dlist *loads, const char 
 void wr_cli_track_defaults(wr_cli_track_opts *t);
 void wr_cli_track_options(wr_cli_track_opts *t, wr_optset *s, int with_fit);
 /* Refuse every track option given that the model `track` names (mdof, continuous, discrete,
- * finite, FILE.json, FILE.csv) does not use, naming the option and the --track models that
- * use it; also refuses contradictory pairs (a quantity given per metre and per support).
- * Prints the error and returns a WR_EXIT_* code. */
+ * finite, FILE.json, FILE.csv) does not use (wr_track_spec_check_unused). Prints the error
+ * and returns a WR_EXIT_* code. */
 int wr_cli_track_refuse_unused(const wr_cli_track_opts *t, const char *track, const char *cmd);
-/* Build the exact model named by name (continuous | discrete | finite | mdof); prints errors
- * and returns a WR_EXIT_* code. mdof gives a WR_TRACK_RATIONAL model of tf. finite creates
+/* Build the exact model named by name (continuous | discrete | finite | mdof;
+ * wr_track_spec_exact); prints errors and returns a WR_EXIT_* code. mdof gives a WR_TRACK_RATIONAL model of tf. finite creates
  * tm->finite, owned by the caller: wr_finite_track_destroy(tm->finite). *n_supports (may be
  * NULL) receives the finite track's number of supports. */
 int wr_cli_track_exact(const wr_cli_track_opts *t, const char *name, const wr_tf *tf,
                        wr_track_model *tm, int *n_supports, const char *cmd);
-/* Fit a sampled receptance with the options' method and orders (kind chooses defaults);
- * *method receives the method's name. */
-int wr_cli_track_fit(const wr_cli_track_opts *t, int discrete, int npts, const double *f_Hz,
-                     const double complex *h, wr_fit_result *fit, const char **method,
-                     const char *cmd);
 /* The track model a command used, as the JSON member "track_model": {...} (no leading
  * comma): the --track name, its kind, the rail and supports of an exact model, the fit that
  * turned it into the rational H(s), and H(s)'s coefficients. Every JSON summary of a

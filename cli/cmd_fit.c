@@ -46,7 +46,6 @@ int wr_cli_fit(int argc, char **argv)
         wr_cli_error(cmd.name, "--num %d: the numerator order must be >= 0", num);
         return WR_EXIT_USAGE;
     }
-    t.fit_method = method;
     t.fit_num = num == INT_MIN ? -1 : num;
     t.fit_den = den == INT_MIN ? -1 : den;
     /* build the model through the shared path: same sampling, same defaults as --track */
@@ -59,6 +58,12 @@ int wr_cli_fit(int argc, char **argv)
         wr_cli_error(cmd.name, "--track mdof is already rational: nothing to fit");
         return WR_EXIT_USAGE;
     }
+    if (method && !strcmp(method, "vector")) method = "vf";
+    if (method && strcmp(method, "vf") && strcmp(method, "invfreqs")) {
+        wr_cli_error(cmd.name, "--method %s: unknown (invfreqs or vf)", method);
+        return WR_EXIT_USAGE;
+    }
+    if (method) m.tk.fit_method = !strcmp(method, "vf") ? WR_FIT_VECTOR : WR_FIT_INVFREQS;
     if ((rc = wr_cli_model_build(&m, cmd.name))) {
         wr_cli_model_free(&m); /* a failed build may hold the state space */
         return rc;

@@ -46,123 +46,13 @@ void wr_cli_model_options(wr_cli_model *m, wr_optset *s)
     wr_cli_track_options(&m->tk, s, 1);
 }
 
-/* The rational model for --track: given, loaded, or fitted to an exact or measured
- * receptance over fit_fmin..fit_fmax (fit_points log-spaced points). */
-static int build_tf(wr_cli_model *m, const char *cmd)
-{
-    wr_error err = {0};
-    int rc;
-    m->fitted = 0;
-    m->has_exact = 0;
-    memset(&m->tf, 0, sizeof m->tf);
-    if ((rc = wr_cli_track_refuse_unused(&m->tk, m->track, cmd))) return rc;
-    if (strcmp(m->track, "mdof") != 0 && (m->track_a.n || m->track_b.n)) {
-        wr_cli_error(cmd, "--%s is a parameter of --track mdof; --track %s does not use it",
-                     m->track_a.n ? "track-a" : "track-b", m->track);
-        return WR_EXIT_USAGE;
-    }
-    if (!strcmp(m->track, "mdof")) {
-        wr_tf t2;
-        wr_tf_table2(&t2);
-        m->tf = t2;
-        if (m->track_a.n > WR_TF_MAX_ORDER || m->track_b.n > WR_TF_MAX_ORDER) {
-            int a = m->track_a.n > WR_TF_MAX_ORDER;
-            wr_cli_error(cmd, "--track-%s: %d coefficients, at most %d", a ? "a" : "b",
-                         a ? m->track_a.n : m->track_b.n, WR_TF_MAX_ORDER);
-            return WR_EXIT_USAGE;
-        }
-        if (m->track_a.n) {
-            m->tf.n = m->track_a.n;
-            memcpy(m->tf.a, m->track_a.v, sizeof(double) * (size_t)m->tf.n);
-        }
-        if (m->track_b.n) {
-            m->tf.m = m->track_b.n - 1;
-            memset(m->tf.b, 0, sizeof m->tf.b);
-            memcpy(m->tf.b, m->track_b.v, sizeof(double) * (size_t)m->track_b.n);
-        }
-        return WR_EXIT_OK;
-    }
-    size_t len = strlen(m->track);
-    if (len > 5 && !strcmp(m->track + len - 5, ".json")) {
-        int st = wr_fit_load_tf_json(m->track, &m->tf, &err);
-        if (st) { /* unreadable (a directory, missing): 2; malformed or unstable: 1 */
-            wr_cli_error(cmd, "--track %s: %s", m->track, err.msg);
-            return wr_cli_exit_code(st);
-        }
-        return WR_EXIT_OK;
-    }
-    const wr_cli_track_opts *t = &m->tk;
-    if (!(t->fit_fmin_Hz > 0 && t->fit_fmax_Hz > t->fit_fmin_Hz && isfinite(t->fit_fmax_Hz))) {
-        wr_cli_error(cmd, "fit range fmin = %g Hz, fmax = %g Hz: need 0 < fmin < fmax",
-                     t->fit_fmin_Hz, t->fit_fmax_Hz);
-        return WR_EXIT_USAGE;
-    }
-    int n = 0, discrete = 0;
-    double *f = NULL;
-    double complex *h = NULL;
-    wr_receptance *meas = NULL;
-    if (len > 4 && !strcmp(m->track + len - 4, ".csv")) {
-        if (wr_receptance_load_csv(m->track, &meas, &err)) {
-            wr_cli_error(cmd, "--track %s: %s", m->track, err.msg);
-            return err.status == WR_EIO ? WR_EXIT_FAIL : WR_EXIT_USAGE;
-        }
-        f = malloc(sizeof(double) * (size_t)meas->n);
-        h = malloc(sizeof(double complex) * (size_t)meas->n);
-        for (int i = 0; f && h && i < meas->n; i++)
-            if (meas->f_Hz[i] >= t->fit_fmin_Hz && meas->f_Hz[i] <= t->fit_fmax_Hz) {
-                f[n] = meas->f_Hz[i];
-                h[n++] = meas->alpha_m_N[i];
-            }
-    } else {
-        if (t->fit_points < 8 || t->fit_points > 100000) {
-            wr_cli_error(cmd, "fit points = %d: must be 8..100000", t->fit_points);
-            return WR_EXIT_USAGE;
-        }
-        wr_track_model tm;
-        if ((rc = wr_cli_track_exact(t, m->track, NULL, &tm, NULL, cmd))) return rc;
-        discrete = tm.kind == WR_TRACK_DISCRETE || tm.kind == WR_TRACK_FINITE;
-        n = t->fit_points;
-        f = malloc(sizeof(double) * (size_t)n);
-        h = malloc(sizeof(double complex) * (size_t)n);
-        rc = f && h ? wr_track_sample_log(&tm, t->fit_fmin_Hz, t->fit_fmax_Hz, n, f, h, &err) : 0;
-        wr_finite_track_destroy(tm.finite);
-        tm.finite = NULL;
-        m->exact = tm;
-        m->has_exact = 1;
-        if (rc) {
-            wr_cli_error(cmd, "track receptance: %s", err.msg);
-            free(f);
-            free(h);
-            return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
-        }
-    }
-    rc = WR_EXIT_FAIL;
-    if (!f || !h) {
-        wr_cli_error(cmd, "out of memory");
-    } else if (n < 8) {
-        wr_cli_error(cmd, "--track %s: %d receptance points within %g..%g Hz: need >= 8",
-                     m->track, n, t->fit_fmin_Hz, t->fit_fmax_Hz);
-        rc = WR_EXIT_USAGE;
-    } else if (!(rc = wr_cli_track_fit(t, discrete, n, f, h, &m->fit, &m->fit_method, cmd))) {
-        m->tf = m->fit.tf;
-        m->fitted = 1;
-        m->fit_npts = n;
-        if (!m->quiet)
-        fprintf(stderr,
-                "wrsim %s: track '%s' fitted with m = %d, n = %d over %g-%g Hz: rms error %.3g dB, "
-                "max %.3g dB\n",
-                cmd, m->track, m->tf.m, m->tf.n, t->fit_fmin_Hz, t->fit_fmax_Hz, m->fit.rms_dB,
-                m->fit.max_dB);
-    }
-    free(f);
-    free(h);
-    wr_receptance_destroy(meas);
-    return rc;
-}
-
+/* The library model for the options: one wheel on the track --track names (wr_model with a
+ * wr_track_spec: receptance, fit, state space, track ops and eq. (1) in the library). The
+ * CLI only turns wr_error into messages and fills the fields other commands read. */
 int wr_cli_model_build(wr_cli_model *m, const char *cmd)
 {
     wr_error err = {0};
+    m->model = NULL;
     if (wr_sim_params_check(&m->sim, &err) ||
         wr_contact_hertz(m->C_H, &m->law_nl, &err)) {
         wr_cli_error(cmd, "%s", err.msg);
@@ -172,37 +62,70 @@ int wr_cli_model_build(wr_cli_model *m, const char *cmd)
         wr_cli_error(cmd, "--contact %s: unknown contact law (hertz or linear)", m->contact);
         return WR_EXIT_USAGE;
     }
-    int rc;
-    if ((rc = build_tf(m, cmd))) return rc;
-    /* Every check that can fail comes before the state space is allocated, so that a
-     * failed build owns nothing (the caller frees only after success). */
-    if (wr_tf_check(&m->tf, &err)) {
-        wr_cli_error(cmd, "track model: %s", err.msg);
-        return WR_EXIT_USAGE;
-    }
-    if (!(wr_tf_static_gain(&m->tf) > 0.0)) {
-        wr_cli_error(cmd, "track model: static receptance H(0) = %g m/N must be positive",
-                     wr_tf_static_gain(&m->tf));
-        return WR_EXIT_USAGE;
-    }
-    if (wr_contact_linearise(&m->law_nl, m->sim.load_N, &m->law_lin, &err)) {
+    wr_track_spec ts = m->tk;
+    ts.model = m->track;
+    if (m->track_a.n) ts.given |= 1ULL << WR_TRACK_P_TRACK_A;
+    if (m->track_b.n) ts.given |= 1ULL << WR_TRACK_P_TRACK_B;
+    if (wr_track_spec_check_unused(&ts, &err)) {
         wr_cli_error(cmd, "%s", err.msg);
         return WR_EXIT_USAGE;
     }
-    if ((rc = wr_ss_from_tf(&m->tf, WR_SS_AUTO, &m->ss, &err))) {
-        wr_cli_error(cmd, "track model: %s", err.msg);
-        m->ss = NULL;
-        return rc == WR_ENOMEM ? WR_EXIT_FAIL : WR_EXIT_USAGE;
+    const wr_dlist *ab[2] = {&m->track_a, &m->track_b};
+    for (int k = 0; k < 2; k++) {
+        if (ab[k]->n > WR_TF_MAX_ORDER) {
+            wr_cli_error(cmd, "--track-%s: %d coefficients, at most %d", k ? "b" : "a",
+                         ab[k]->n, WR_TF_MAX_ORDER);
+            return WR_EXIT_USAGE;
+        }
     }
-    wr_track_ops_from_ss(m->ss, &m->ops);
-    m->u0 = m->law_lin.p[2];
-    m->K_t = m->law_lin.p[1];
+    for (int k = 0; k < 2; k++)
+        if (ab[k]->n && wr_track_spec_set_array(&ts, k ? "track-b" : "track-a", ab[k]->n,
+                                                ab[k]->v, &err)) {
+            wr_cli_error(cmd, "%s", err.msg);
+            return WR_EXIT_USAGE;
+        }
+    wr_model_spec ms;
+    wr_model_spec_default(&ms);
+    ms.wheel.mass_kg = m->sim.wheel_mass_kg;
+    ms.load_N[0] = m->sim.load_N;
+    ms.law = m->law_nl;
+    ms.track_spec = &ts;
+    int rc = wr_model_create(&ms, &m->model, &err);
+    if (!rc) rc = wr_model_law(m->model, 0, 1, &m->law_lin, &err);
+    if (rc) {
+        wr_cli_error(cmd, "%s", err.msg);
+        wr_cli_model_free(m);
+        return wr_cli_exit_code(rc);
+    }
+    const wr_track *t = wr_model_track(m->model);
+    const wr_track_fit_report *rep = wr_track_fit_get(t);
+    const wr_track_model *ex = wr_track_exact(t);
+    m->tf = *wr_track_tf(t);
+    m->ss = wr_track_ss(t);
+    m->ops = *wr_track_get_ops(t);
+    m->has_exact = ex != NULL;
+    if (ex) m->exact = *ex;
+    m->fitted = rep->fitted;
+    if (rep->fitted) {
+        m->fit = rep->fit;
+        m->fit_method = rep->method == WR_FIT_VECTOR ? "vf" : "invfreqs";
+        m->fit_npts = rep->points;
+        if (!m->quiet)
+            fprintf(stderr,
+                    "wrsim %s: track '%s' fitted with m = %d, n = %d over %g-%g Hz: rms error "
+                    "%.3g dB, max %.3g dB\n",
+                    cmd, m->track, m->tf.m, m->tf.n, rep->fmin_Hz, rep->fmax_Hz, m->fit.rms_dB,
+                    m->fit.max_dB);
+    }
+    m->u0 = wr_contact_linear_deflection(&m->law_lin);
+    m->K_t = wr_contact_linear_stiffness(&m->law_lin);
     return WR_EXIT_OK;
 }
 
 void wr_cli_model_free(wr_cli_model *m)
 {
-    wr_ss_destroy(m->ss);
+    wr_model_destroy(m->model);
+    m->model = NULL;
     m->ss = NULL;
 }
 
@@ -213,5 +136,5 @@ const wr_contact *wr_cli_model_law(const wr_cli_model *m)
 
 double complex wr_cli_model_alpha_R(const wr_cli_model *m, double f_Hz)
 {
-    return wr_tf_eval(&m->tf, 2.0 * M_PI * f_Hz);
+    return wr_track_receptance_eq1(wr_model_track(m->model), f_Hz);
 }

@@ -794,7 +794,7 @@ int wr_cli_model_set_load(wr_cli_model *m, double W, const char *opt, const char
         wr_cli_error(cmd, "--%s %g N: %s", opt, W, err.msg);
         return WR_EXIT_USAGE;
     }
-    double K_t = lin.p[1], lam = sqrt(K_t / sp.wheel_mass_kg);
+    double K_t = wr_contact_linear_stiffness(&lin), lam = sqrt(K_t / sp.wheel_mass_kg);
     if (!isfinite(K_t) || !(lam * sp.dt_s <= WR_CLI_RK4_Z)) {
         wr_cli_error(cmd,
                      "--%s %g N: with C_H = %g N/m^1.5 the contact stiffness K_t = %.3g N/m "
@@ -806,7 +806,7 @@ int wr_cli_model_set_load(wr_cli_model *m, double W, const char *opt, const char
     }
     m->sim.load_N = W;
     m->law_lin = lin;
-    m->u0 = lin.p[2];
+    m->u0 = wr_contact_linear_deflection(&lin);
     m->K_t = K_t;
     return WR_EXIT_OK;
 }

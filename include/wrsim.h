@@ -26,6 +26,7 @@
 #include "wrsim/fit_mimo.h"
 #include "wrsim/threshold.h"
 #include "wrsim/moving.h"
+#include "wrsim/track_spec.h"
 #include "wrsim/model.h"
 #include "wrsim/api.h"
 #include "wrsim/repro.h"

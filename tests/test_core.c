@@ -191,7 +191,8 @@ static double user_law(const wr_contact *law, double u, double *dfdu)
 static void static_deflection_of_user_law_by_newton(void **state)
 {
     (void)state;
-    wr_contact law = {user_law, WR_CONTACT_USER, {0}, NULL};
+    wr_contact law;
+    assert_int_equal(wr_contact_user(user_law, NULL, &law, NULL), WR_OK);
     double u0, K;
     assert_int_equal(wr_contact_static(&law, 25e3, &u0, &K, NULL), WR_OK);
     assert_true(fabs(user_law(&law, u0, NULL) - 25e3) < 1e-8 * 25e3);
@@ -320,7 +321,7 @@ static void rk4_error_falls_16x_per_halving(void **state)
  * The global error after 0.01 s must fall about 16x per halving of dt (4th order). */
 static double exact_error(fixture *fx, double dt)
 {
-    const double M = 600.0, K = fx->lin.p[1], R = 40e-6, f = 613.0, phi = 0.4;
+    const double M = 600.0, K = wr_contact_linear_stiffness(&fx->lin), R = 40e-6, f = 613.0, phi = 0.4;
     const double w = 2 * M_PI * f;
     const wr_ss *ss = fx->ss;
     lapack_complex_double Mx[36], Z[6];
@@ -389,7 +390,7 @@ static void linear_time_domain_equals_eq1_within_0p1_percent(void **state)
         assert_int_equal(wr_harmonic_run(&hp, &fx->lin, &fx->ops, &r, NULL, NULL, NULL), WR_OK);
         assert_true(r.converged);
         wr_eq1 q;
-        wr_eq1_eval(f, 600, fx->lin.p[1], wr_tf_eval(&fx->tf, 2 * M_PI * f), &q, NULL);
+        wr_eq1_eval(f, 600, wr_contact_linear_stiffness(&fx->lin), wr_tf_eval(&fx->tf, 2 * M_PI * f), &q, NULL);
         double F1 = cabs(q.F_over_R) * hp.amplitude_m;
         double e = fabs(r.max_dynamic_force_N / F1 - 1);
         double e2 = fabs(r.harmonic_N[0] / F1 - 1);

@@ -25,6 +25,11 @@
  *
  * Ownership: the model borrows spec->ss and spec->exact (they must outlive it); systems made
  * by wr_model_system_create borrow the model's subsystems and the roughness inputs.
+ * With spec->track_spec (wrsim/track_spec.h) the model builds the track itself and owns it
+ * (wr_model_track): the fitted H(s), its state space (used as spec->ss unless one is given),
+ * the track ops and eq. (1)'s receptance, and for N > 1 or moving the exact model (used as
+ * spec->exact unless one is given). wr_model_get_spec then shows ss and exact pointing into
+ * the model and track_spec NULL.
  */
 #ifndef WRSIM_MODEL_H
 #define WRSIM_MODEL_H
@@ -39,6 +44,7 @@
 #include "wrsim/random.h"
 #include "wrsim/system.h"
 #include "wrsim/track.h"
+#include "wrsim/track_spec.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -62,6 +68,8 @@ typedef struct wr_model_spec {
     int pass_points;                        /* frequencies checked (default 400) */
     int moving;                             /* 1: the contact travels at speed_m_s */
     double speed_m_s;                       /* train speed (delays; moving); NAN if none */
+    const wr_track_spec *track_spec;        /* NULL, or the track to build and own (read by
+                                               wr_model_create only) */
 } wr_model_spec;
 
 /* One rigid 600 kg wheel at 25 kN at x = 0, no track (set ss or exact), Hertz C_H of Table 1,
@@ -82,6 +90,8 @@ WR_API int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *
 WR_API void wr_model_destroy(wr_model *m);
 WR_API const wr_model_spec *wr_model_get_spec(const wr_model *m);
 WR_API void wr_model_fit_report_get(const wr_model *m, wr_model_fit_report *rep);
+/* The track the model built from spec->track_spec and owns (NULL if it borrowed one). */
+WR_API const wr_track *wr_model_track(const wr_model *m);
 /* The contact law at wheel j: the spec's, or its tangent about load_N[j] (linear = 1). */
 WR_API int wr_model_law(const wr_model *m, int j, int linear, wr_contact *law, wr_error *err);
 /* Static deflection u0 and tangent stiffness K_t at wheel j. */

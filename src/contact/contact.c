@@ -120,3 +120,30 @@ int wr_contact_linearise(const wr_contact *law, double load_N, wr_contact *lin, 
     if (rc) return rc;
     return wr_contact_linear(load_N, K, u0, lin, err);
 }
+
+int wr_contact_user(wr_contact_force_fn force, const void *ctx, wr_contact *law, wr_error *err)
+{
+    if (!force) return wr_error_set(err, WR_EINVAL, "user contact law: the force function is NULL");
+    memset(law, 0, sizeof *law);
+    law->force = force;
+    law->kind = WR_CONTACT_USER;
+    law->ctx = ctx;
+    return WR_OK;
+}
+
+const void *wr_contact_user_ctx(const wr_contact *law) { return law->ctx; }
+wr_contact_kind wr_contact_get_kind(const wr_contact *law) { return law->kind; }
+
+int wr_contact_is_hertz(const wr_contact *law)
+{
+    return law->force == wr_contact_power_force && law->p[1] == 1.5;
+}
+
+static int is_power(const wr_contact *law) { return law->force == wr_contact_power_force; }
+double wr_contact_hertz_constant(const wr_contact *law) { return is_power(law) ? law->p[0] : (double)NAN; }
+double wr_contact_exponent(const wr_contact *law) { return is_power(law) ? law->p[1] : (double)NAN; }
+
+static int is_linear(const wr_contact *law) { return law->kind == WR_CONTACT_LINEAR; }
+double wr_contact_linear_load(const wr_contact *law) { return is_linear(law) ? law->p[0] : (double)NAN; }
+double wr_contact_linear_stiffness(const wr_contact *law) { return is_linear(law) ? law->p[1] : (double)NAN; }
+double wr_contact_linear_deflection(const wr_contact *law) { return is_linear(law) ? law->p[2] : (double)NAN; }

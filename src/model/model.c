@@ -176,10 +176,21 @@ static int make_moving(wr_model *m, wr_error *err)
 int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
 {
     *out = NULL;
-    int rc = check_spec(spec, err);
+    wr_model_spec resolved;
+    wr_track *own = NULL;
+    int rc = wr_model_resolve_track(spec, &resolved, &own, err);
     if (rc) return rc;
+    spec = &resolved;
+    if ((rc = check_spec(spec, err))) {
+        wr_track_destroy(own);
+        return rc;
+    }
     wr_model *m = calloc(1, sizeof *m);
-    if (!m) return wr_error_set(err, WR_ENOMEM, "out of memory");
+    if (!m) {
+        wr_track_destroy(own);
+        return wr_error_set(err, WR_ENOMEM, "out of memory");
+    }
+    m->own_track = own;
     m->spec = *spec;
     m->zero.fn = zero_roughness;
     const int N = spec->n_wheels;
@@ -212,6 +223,7 @@ void wr_model_destroy(wr_model *m)
     wr_lss_destroy(m->lss);
     wr_mimo_fit_destroy(m->fit);
     wr_moving_track_destroy(m->mt);
+    wr_track_destroy(m->own_track);
     free(m);
 }
 

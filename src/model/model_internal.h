@@ -16,7 +16,13 @@ struct wr_model {
     double u0[WR_MODEL_MAX_WHEELS], K_t[WR_MODEL_MAX_WHEELS];
     wr_roughness_input zero; /* r = 0 */
     wr_system *sys_eq1;    /* tangent laws, no roughness: eq. (1) */
+    wr_track *own_track;   /* built from spec.track_spec (src/model/track_build.c) */
 };
+
+/* The spec the model is made of: *in, with ss and exact from the track built from
+ * in->track_spec (owned by *own; NULL without one) and track_spec NULL. */
+int wr_model_resolve_track(const wr_model_spec *in, wr_model_spec *out, wr_track **own,
+                           wr_error *err);
 
 /* tau_j = (x_j - x_1)/V (0 without a speed). */
 double wr_model_delay_s(const wr_model *m, int j);

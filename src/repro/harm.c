@@ -46,8 +46,8 @@ static int load_init(harm_env *e, double W, harm_load *l, wr_error *err)
     l->W = W;
     l->nl = e->hertz;
     int rc = wr_contact_linearise(&e->hertz, W, &l->lin, err);
-    l->K_t = l->lin.p[1];
-    l->u0 = l->lin.p[2];
+    l->K_t = wr_contact_linear_stiffness(&l->lin);
+    l->u0 = wr_contact_linear_deflection(&l->lin);
     return rc;
 }
 
@@ -287,7 +287,7 @@ static void fig09(repro_run *run, harm_env *e)
              "f = W + K_t (u - u0) at W = 25 kN (u0 = %.2f um, K_t = %.4g N/m) and 50 kN "
              "(u0 = %.2f um, K_t = %.4g N/m) (eq. 8). (b) Ratio of the non-linear to the "
              "linear contact force (shown where the linear force is positive).",
-             e->hertz.p[0], 1e6 * e->l25.u0, e->l25.K_t, 1e6 * e->l50.u0, e->l50.K_t);
+             wr_contact_hertz_constant(&e->hertz), 1e6 * e->l25.u0, e->l25.K_t, 1e6 * e->l50.u0, e->l50.K_t);
     wr_table *t = wr_rp_table(run, fig, "fig09.csv", NULL,
                               "deflection_um,force_hertz_kN,force_lin_25kN_kN,force_lin_50kN_kN,"
                               "ratio_nl_lin_25kN,ratio_nl_lin_50kN",

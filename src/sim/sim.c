@@ -239,7 +239,7 @@ int wr_sim_create(const wr_sim_params *p, const wr_contact *law, const wr_track_
     s->k4 = s->k3 + s->ns;
     s->xs = s->k4 + s->ns;
     if (track->deriv == ss_deriv_observable) s->obs_ss = track->self;
-    if (law->force == wr_contact_power_force && law->p[1] == 1.5) s->C_H = law->p[0];
+    if (wr_contact_is_hertz(law)) s->C_H = wr_contact_hertz_constant(law);
     if ((rc = wr_sim_reset(s, err)) || (rc = check_step_stability(s, err))) {
         wr_sim_destroy(s);
         return rc;

@@ -330,8 +330,8 @@ static int lane_kind(const wr_sim *s)
 {
     if (s->nt != 4 || !s->obs_ss || s->generic_only) return 0;
     if (s->C_H > 0.0) return 1;
-    if (s->law.kind != WR_CONTACT_LINEAR) return 0;
-    const double *p = s->law.p;
+    if (wr_contact_get_kind(&s->law) != WR_CONTACT_LINEAR) return 0;
+    const double p[3] = {wr_contact_linear_load(&s->law), wr_contact_linear_stiffness(&s->law), wr_contact_linear_deflection(&s->law)};
     for (int i = 0; i < 2; i++) {
         double u = p[2] * (i ? 0.613 : 1.385);
         if (s->law.force(&s->law, u, NULL) != p[0] + p[1] * (u - p[2])) return 0;
@@ -356,9 +356,9 @@ static void fill_params(batch_block *K, const wr_sim_batch *B)
             d[(R_A0 + i) * W + l] = ss->A[i * 4];
             d[(R_B0 + i) * W + l] = ss->B[i];
         }
-        d[R_C * W + l] = K->linear ? s->law.p[0] : s->C_H;
-        d[R_K * W + l] = K->linear ? s->law.p[1] : 0.0;
-        d[R_U0 * W + l] = K->linear ? s->law.p[2] : 0.0;
+        d[R_C * W + l] = K->linear ? wr_contact_linear_load(&s->law) : s->C_H;
+        d[R_K * W + l] = K->linear ? wr_contact_linear_stiffness(&s->law) : 0.0;
+        d[R_U0 * W + l] = K->linear ? wr_contact_linear_deflection(&s->law) : 0.0;
         d[R_W * W + l] = s->p.load_N;
         d[R_IM * W + l] = s->inv_M;
         const double dt = s->p.dt_s;

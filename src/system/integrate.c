@@ -199,7 +199,7 @@ static int match_fused(const wr_system *sys, const wr_step_type *m)
     const wr_subsys *t = wr_system_subsys(sys, c->track), *w = wr_system_subsys(sys, c->wheel);
     return c->track == 0 && c->wheel == 1 && wr_system_offset(sys, 1) == 4 &&
            wr_system_nstate(sys) == 6 && t->kind == WR_SUBSYS_TRACK_SS && t->siso_obs4 &&
-           w->kind == WR_SUBSYS_WHEEL && w->rigid && c->law.kind == WR_CONTACT_HERTZ;
+           w->kind == WR_SUBSYS_WHEEL && w->rigid && wr_contact_get_kind(&c->law) == WR_CONTACT_HERTZ;
 }
 
 static int setup_fused(wr_driver *d, wr_error *err)
@@ -282,7 +282,7 @@ int wr_driver_create(wr_system *sys, const wr_driver_params *p, wr_driver **out,
     d->u = d->f + d->nc;
     d->W = d->u + d->nc;
     for (int j = 0; j < d->nc; j++) {
-        wr_contact_kind k = wr_system_get_contact(sys, j)->law.kind;
+        wr_contact_kind k = wr_contact_get_kind(&wr_system_get_contact(sys, j)->law);
         d->separating[j] = k == WR_CONTACT_HERTZ || k == WR_CONTACT_POWER;
     }
     d->k = &kernels[NKERNELS - 1];

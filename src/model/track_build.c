@@ -1,0 +1,204 @@
+/*
+ * The built track (wrsim/track_spec.h): receptance -> rational fit -> state space -> track
+ * operations, the chain TM 852 section 2.3 uses to put an exact (or measured) track into the
+ * time domain:
+ *   alpha(f_k), k = 1..K   exact model at K log-spaced f_k in fit_fmin..fit_fmax (or a
+ *                          measured CSV's points in the band), m/N;
+ *   H(s) = B(s)/A(s)       fitted (wr_fit: invfreqs, or vector fitting), A monic (eq. 3);
+ *   x' = A x + B F, y = C x  its state space (wr_ss_from_tf), y the rail displacement (m)
+ *                          under the contact force F (N), driven through wr_track_ops;
+ *   alpha_R(f) = H(i 2 pi f)  the rail receptance of eq. (1), of the same H(s).
+ * H(s) must be stable with a positive static receptance H(0) (m/N): otherwise the static
+ * equilibrium under the wheel load is not a compression.
+ */
+#include "wrsim/track_spec.h"
+#include "model/model_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct wr_track {
+    wr_tf tf;
+    wr_ss *ss;
+    wr_track_ops ops;
+    int has_exact;
+    wr_track_model exact;      /* fitted (finite: no handle) */
+    int has_live;
+    wr_track_model live;       /* the exact model with its finite handle, for a model's MIMO
+                                  or moving track (wr_model_resolve_track) */
+    wr_track_fit_report rep;
+};
+
+/* A failure of a computation on valid input keeps its message, status WR_ENUMERIC. */
+static int numeric_status(int rc) { return rc == WR_EINVAL || rc == WR_ENOMEM ? rc : WR_ENUMERIC; }
+
+/* Fit n points with the spec's method and orders (defaults by kind: discrete and finite need
+ * the pinned-pinned resonance: vector fitting, 16 poles; otherwise invfreqs 3/4). */
+static int fit_points(const wr_track_spec *s, int discrete, int n, const double *f,
+                      const wr_complex *h, wr_track_fit_report *rep, wr_error *err)
+{
+    wr_fit_params fp;
+    wr_fit_params_default(&fp);
+    int method = s->fit_method >= 0 ? s->fit_method : (discrete ? WR_FIT_VECTOR : WR_FIT_INVFREQS);
+    if (method != WR_FIT_VECTOR && method != WR_FIT_INVFREQS)
+        return wr_error_set(err, WR_EINVAL, "fit-method %d: unknown (invfreqs or vf)", method);
+    fp.method = (wr_fit_method)method;
+    if (s->fit_den == 0 || s->fit_den < -1 || s->fit_num < -1) /* -1: not given (default) */
+        return wr_error_set(err, WR_EINVAL, "--fit-den %d / --fit-num %d: the orders must be >= 1 "
+                            "and >= 0", s->fit_den, s->fit_num);
+    fp.n = s->fit_den > 0 ? s->fit_den : (discrete ? 16 : 4);
+    fp.m = s->fit_num >= 0 ? s->fit_num : fp.n - 1;
+    rep->method = fp.method;
+    wr_error e = {0};
+    int rc = wr_fit(&fp, n, f, h, &rep->fit, &e);
+    if (rc)
+        return wr_error_set(err, numeric_status(rc), "fit (%s, m = %d, n = %d): %s",
+                            fp.method == WR_FIT_VECTOR ? "vf" : "invfreqs", fp.m, fp.n, e.msg);
+    return WR_OK;
+}
+
+/* The rational model of an exact or measured track: sampled and fitted. */
+static int fitted_tf(const wr_track_spec *s, wr_track *t, wr_error *err)
+{
+    wr_error e = {0};
+    int n = 0, discrete = 0, rc;
+    double *f = NULL;
+    wr_complex *h = NULL;
+    wr_receptance *meas = NULL;
+    const char *model = s->model;
+    if (!(s->fit_fmin_Hz > 0 && s->fit_fmax_Hz > s->fit_fmin_Hz && isfinite(s->fit_fmax_Hz)))
+        return wr_error_set(err, WR_EINVAL, "fit range fmin = %g Hz, fmax = %g Hz: need 0 < fmin "
+                            "< fmax", s->fit_fmin_Hz, s->fit_fmax_Hz);
+    if (wr_track_model_uses(model) == WR_TRACK_USE_MEASURED) {
+        if ((rc = wr_receptance_load_csv(model, &meas, &e)))
+            return wr_error_set(err, rc, "--track %s: %s", model, e.msg);
+        f = malloc(sizeof(double) * (size_t)meas->n);
+        h = malloc(sizeof(wr_complex) * (size_t)meas->n);
+        for (int i = 0; f && h && i < meas->n; i++)
+            if (meas->f_Hz[i] >= s->fit_fmin_Hz && meas->f_Hz[i] <= s->fit_fmax_Hz) {
+                f[n] = meas->f_Hz[i];
+                h[n++] = meas->alpha_m_N[i];
+            }
+    } else {
+        if (s->fit_points < 8 || s->fit_points > 100000)
+            return wr_error_set(err, WR_EINVAL, "fit points = %d: must be 8..100000", s->fit_points);
+        wr_track_model tm;
+        if ((rc = wr_track_spec_exact(s, &tm, err))) return rc;
+        discrete = tm.kind == WR_TRACK_DISCRETE || tm.kind == WR_TRACK_FINITE;
+        n = s->fit_points;
+        f = malloc(sizeof(double) * (size_t)n);
+        h = malloc(sizeof(wr_complex) * (size_t)n);
+        rc = f && h ? wr_track_sample_log(&tm, s->fit_fmin_Hz, s->fit_fmax_Hz, n, f, h, &e) : 0;
+        wr_finite_track_destroy(tm.finite); /* N x N work space: not kept */
+        tm.finite = NULL;
+        t->exact = tm;
+        t->has_exact = 1;
+        if (rc) {
+            free(f);
+            free(h);
+            return wr_error_set(err, rc == WR_EINVAL || rc == WR_ENOMEM ? rc : WR_ENUMERIC,
+                                "track receptance: %s", e.msg);
+        }
+    }
+    if (!f || !h) {
+        rc = wr_error_set(err, WR_ENOMEM, "out of memory");
+    } else if (n < 8) {
+        rc = wr_error_set(err, WR_EINVAL, "--track %s: %d receptance points within %g..%g Hz: "
+                          "need >= 8", model, n, s->fit_fmin_Hz, s->fit_fmax_Hz);
+    } else if (!(rc = fit_points(s, discrete, n, f, h, &t->rep, err))) {
+        t->tf = t->rep.fit.tf;
+        t->rep.fitted = 1;
+        t->rep.points = n;
+        t->rep.fmin_Hz = s->fit_fmin_Hz;
+        t->rep.fmax_Hz = s->fit_fmax_Hz;
+    }
+    free(f);
+    free(h);
+    wr_receptance_destroy(meas);
+    return rc;
+}
+
+int wr_track_create(const wr_track_spec *s, wr_track **out, wr_error *err)
+{
+    *out = NULL;
+    int rc = wr_track_spec_check_unused(s, err);
+    if (rc) return rc;
+    wr_track *t = calloc(1, sizeof *t);
+    if (!t) return wr_error_set(err, WR_ENOMEM, "out of memory for the track");
+    wr_error e = {0};
+    int use = wr_track_model_uses(s->model);
+    if (use == WR_TRACK_USE_MDOF) {
+        t->tf = s->tf;
+    } else if (use == WR_TRACK_USE_SAVED) {
+        if ((rc = wr_fit_load_tf_json(s->model, &t->tf, &e)))
+            rc = wr_error_set(err, rc, "--track %s: %s", s->model, e.msg);
+    } else {
+        rc = fitted_tf(s, t, err);
+    }
+    /* Every check that can fail comes before the state space is allocated. */
+    if (!rc && wr_tf_check(&t->tf, &e))
+        rc = wr_error_set(err, WR_EINVAL, "track model: %s", e.msg);
+    if (!rc && !(wr_tf_static_gain(&t->tf) > 0.0))
+        rc = wr_error_set(err, WR_EINVAL, "track model: static receptance H(0) = %g m/N must be "
+                          "positive", wr_tf_static_gain(&t->tf));
+    if (!rc && (rc = wr_ss_from_tf(&t->tf, WR_SS_AUTO, &t->ss, &e))) {
+        t->ss = NULL;
+        rc = wr_error_set(err, rc == WR_ENOMEM ? WR_ENOMEM : WR_EINVAL, "track model: %s", e.msg);
+    }
+    if (rc) {
+        wr_track_destroy(t);
+        return rc;
+    }
+    wr_track_ops_from_ss(t->ss, &t->ops);
+    *out = t;
+    return WR_OK;
+}
+
+void wr_track_destroy(wr_track *t)
+{
+    if (!t) return;
+    wr_ss_destroy(t->ss);
+    if (t->has_live) wr_finite_track_destroy(t->live.finite);
+    free(t);
+}
+
+const wr_tf *wr_track_tf(const wr_track *t) { return &t->tf; }
+const wr_ss *wr_track_ss(const wr_track *t) { return t->ss; }
+const wr_track_ops *wr_track_get_ops(const wr_track *t) { return &t->ops; }
+const wr_track_model *wr_track_exact(const wr_track *t) { return t->has_exact ? &t->exact : NULL; }
+const wr_track_fit_report *wr_track_fit_get(const wr_track *t) { return &t->rep; }
+
+wr_complex wr_track_receptance_eq1(const wr_track *t, double f_Hz)
+{
+    return wr_tf_eval(&t->tf, 2.0 * M_PI * f_Hz);
+}
+
+/* ---- the model's track -------------------------------------------------------------------- */
+
+int wr_model_resolve_track(const wr_model_spec *in, wr_model_spec *out, wr_track **own,
+                           wr_error *err)
+{
+    *out = *in;
+    *own = NULL;
+    out->track_spec = NULL;
+    if (!in->track_spec) return WR_OK;
+    int rc = wr_track_create(in->track_spec, own, err);
+    if (rc) return rc;
+    wr_track *t = *own;
+    if (!out->ss) out->ss = t->ss;
+    if (!out->exact && (in->n_wheels > 1 || in->moving) &&
+        wr_track_model_uses(in->track_spec->model) & (WR_TRACK_USE_CONTINUOUS |
+                                                      WR_TRACK_USE_DISCRETE | WR_TRACK_USE_FINITE)) {
+        if ((rc = wr_track_spec_exact(in->track_spec, &t->live, err))) {
+            wr_track_destroy(t);
+            *own = NULL;
+            return rc;
+        }
+        t->has_live = 1;
+        out->exact = &t->live;
+    }
+    return WR_OK;
+}
+
+const wr_track *wr_model_track(const wr_model *m) { return m->own_track; }
