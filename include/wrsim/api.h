@@ -6,19 +6,21 @@
  * the order of a key list and as plain double arrays. A binding therefore mirrors no struct
  * layout but wr_error, and a field added to a result struct changes nothing here.
  *
- * The model is built on first use after a setting changes: the rational track H(s) (Table 2
- * or track-a/-b for `mdof`; a saved fit FILE.json; the exact continuous or discrete track, or a
- * measured receptance FILE.csv, fitted over fit-fmin..fit-fmax as the CLI does), its state
+ * The model is built on first use after a setting changes, by the library routine the CLI
+ * uses (wr_model_create over a wr_track_spec, wrsim/track_spec.h): the rational track H(s)
+ * (Table 2 or track-a/-b for `mdof`; a saved fit FILE.json; the exact continuous, discrete or
+ * finite track, or a measured receptance FILE.csv, fitted over fit-fmin..fit-fmax), its state
  * space, the Hertz law and its linearisation about W. Eq. (1) uses H(i omega) of that same
- * rational model, as the CLI does.
+ * rational model. A track parameter set that the track model does not use is refused when the
+ * model is built (WR_EINVAL naming it), as the CLI refuses the option.
  *
- * Settings (numbers, SI): load, wheel-mass, hertz-constant, dt, rail-loss-factor, supports,
- * pad-stiffness, pad-loss-factor, pad-damping, sleeper-mass, ballast-stiffness,
- * ballast-loss-factor, ballast-damping, sleeper-spacing, fit-num, fit-den, fit-fmin, fit-fmax,
- * fit-points; harmonic: steps-per-period, tol, t-max; random and roughness: seed, fs, df,
- * realisations, tol-dB, max-transient-periods, duration.
- * Text: contact (hertz|linear), track (mdof|continuous|discrete|FILE.json|FILE.csv), rail,
- * beam (timoshenko|euler), position (midspan|sleeper|metres from a sleeper), fit-method
+ * Settings (numbers, SI): load, wheel-mass, hertz-constant, dt; every numeric track parameter
+ * of wrsim/track_spec.h (rail-E .. rail-damping, supports, pad-stiffness .. ballast-damping,
+ * the *-per-support values, sleeper-spacing, n-supports, fit-num, fit-den, fit-fmin,
+ * fit-fmax, fit-points); harmonic: steps-per-period, tol, t-max; random and roughness: seed,
+ * fs, df, realisations, tol-dB, max-transient-periods, duration.
+ * Text: contact (hertz|linear), track (mdof|continuous|discrete|finite|FILE.json|FILE.csv),
+ * rail, beam (timoshenko|euler), position (midspan|sleeper|metres from a sleeper), fit-method
  * (invfreqs|vf). Arrays: track-a, track-b. An unknown name or a bad value is WR_EINVAL naming it.
  *
  * Thread safety: a handle is not thread-safe (it caches the built model); use one per thread.

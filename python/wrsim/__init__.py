@@ -199,16 +199,17 @@ def harmonic(freq_Hz, load_N=25e3, amp_scale=1.0, contact="hertz", track="mdof",
     return out
 
 
-def receptance(f_Hz, track="continuous", position="midspan", **track_params):
+def receptance(f_Hz, track="continuous", position=None, **track_params):
     """Point receptance alpha = w/F (m/N, e^{+i omega t}) of the track at f_Hz.
 
-    track: continuous | discrete | mdof | FILE.json. position (discrete): midspan, sleeper or
-    metres from a sleeper. track_params: rail, beam, supports, pad_stiffness, pad_loss_factor,
+    track: continuous | discrete | finite | mdof | FILE.json. position (discrete, finite):
+    midspan (None: the default), sleeper or metres from a sleeper; a parameter the track does
+    not use is an error, as in the CLI. track_params: rail, beam, supports, pad_stiffness, pad_loss_factor,
     sleeper_mass, ballast_stiffness, sleeper_spacing, track_a/track_b (mdof), ...
     Returns a complex numpy array shaped like f_Hz.
     """
     f = np.ascontiguousarray(np.atleast_1d(f_Hz), dtype=float)
-    if not isinstance(position, str):
+    if position is not None and not isinstance(position, str):
         position = repr(float(position))
     h = _Handle(dict(track_params, track=track, position=position))
     out = np.empty(2 * f.size)

@@ -1,13 +1,10 @@
 /*
- * The flat binding interface (wrsim/api.h): settings by name, the model chain of the CLI
- * (track receptance -> rational fit -> state space -> track ops; Hertz law and its tangent
- * linearisation about W, eq. 8), and the harmonic, random and roughness studies returning
- * numbers in the order of fixed key lists.
- *
- * The chain mirrors cli/model.c and cli/track_opts.c (same defaults, same fit orders: invfreqs
- * m = 3, n = 4 for the continuous track and measured CSV, vector fitting with 16 poles for the
- * discrete track) so that a binding and `wrsim` give the same numbers for the same settings;
- * issue 10 part 1 (wr_model) is to make the CLI build its model through one library routine.
+ * The flat binding interface (wrsim/api.h): settings by name, the model of the CLI (a
+ * wr_model over a wr_track_spec: track receptance -> rational fit -> state space -> track
+ * ops, in the library, src/model/track_build.c; Hertz law and its tangent linearisation
+ * about W, eq. 8), and the harmonic, random and roughness studies returning numbers in the
+ * order of fixed key lists. The CLI builds its model through the same wr_model_create, so a
+ * binding and `wrsim` give the same numbers for the same settings.
  */
 #include "wrsim/api.h"
 
@@ -24,14 +21,10 @@ struct wr_api {
     /* model settings (CLI names in the table below) */
     wr_sim_params sim;
     double C_H;
-    char contact[16], track[TEXT_MAX], rail[64], beam[32], position[64], fit_method[16];
-    double rail_eta;
-    int layers;
-    wr_foundation fdn;
-    double d_m;
-    int fit_num, fit_den, fit_points;
-    double fit_fmin_Hz, fit_fmax_Hz;
-    wr_tf tf_given;
+    char contact[16], track[TEXT_MAX];
+    /* text track parameters, applied when the model is built ("" = not given) */
+    char rail[64], beam[32], position[64], fit_method[16];
+    wr_track_spec ts; /* numbers and arrays of the track (wr_track_spec_set*) */
     /* study settings */
     wr_harmonic_params hp;
     wr_random_params rp;
@@ -40,8 +33,7 @@ struct wr_api {
     int nreal;
     /* the built model (valid while built = 1) */
     int built;
-    wr_tf tf;
-    wr_ss *ss;
+    wr_model *model;
     wr_track_ops ops;
     wr_contact nl, lin;
     double u0_m, K_t_N_m;
@@ -60,13 +52,7 @@ typedef struct setting {
 #define ST(n, f) {n, S_TEXT, offsetof(wr_api, f), sizeof(((wr_api *)0)->f)}
 static const setting SETTINGS[] = {
     SD("load", sim.load_N), SD("wheel-mass", sim.wheel_mass_kg), SD("hertz-constant", C_H),
-    SD("dt", sim.dt_s), SD("rail-loss-factor", rail_eta), SI("supports", layers),
-    SD("pad-stiffness", fdn.k_pad_N_m2), SD("pad-loss-factor", fdn.eta_pad),
-    SD("pad-damping", fdn.c_pad_N_s_m2), SD("sleeper-mass", fdn.m_sleeper_kg_m),
-    SD("ballast-stiffness", fdn.k_ballast_N_m2), SD("ballast-loss-factor", fdn.eta_ballast),
-    SD("ballast-damping", fdn.c_ballast_N_s_m2), SD("sleeper-spacing", d_m),
-    SI("fit-num", fit_num), SI("fit-den", fit_den), SD("fit-fmin", fit_fmin_Hz),
-    SD("fit-fmax", fit_fmax_Hz), SI("fit-points", fit_points),
+    SD("dt", sim.dt_s),
     SI("steps-per-period", hp.min_steps_per_period), SD("tol", hp.tol), SD("t-max", hp.t_max_s),
     SD("seed", seed), SD("fs", sp.fs_Hz), SD("df", sp.df_Hz), SI("realisations", nreal),
     SD("tol-dB", rp.transient_tol_dB), SI("max-transient-periods", rp.max_transient_periods),
@@ -86,6 +72,7 @@ static const setting *find_setting(const char *name)
     return NULL;
 }
 
+/* The other numbers and arrays are the track's (wr_track_param_find). */
 static int unknown(const char *name, wr_error *err)
 {
     return wr_error_set(err, WR_EINVAL, "unknown setting '%s' (names are the wrsim CLI's options)",
@@ -101,18 +88,7 @@ int wr_api_create(wr_api **out, wr_error *err)
     a->C_H = WR_TABLE1_C_H;
     strcpy(a->contact, "hertz");
     strcpy(a->track, "mdof");
-    strcpy(a->rail, "TM852");
-    strcpy(a->beam, "timoshenko");
-    strcpy(a->position, "midspan");
-    a->rail_eta = NAN;
-    wr_foundation_default(&a->fdn);
-    a->layers = a->fdn.layers;
-    a->d_m = 0.6;
-    a->fit_num = a->fit_den = -1;
-    a->fit_points = 300;
-    a->fit_fmin_Hz = 50.0;
-    a->fit_fmax_Hz = 5000.0;
-    wr_tf_table2(&a->tf_given);
+    wr_track_spec_default(&a->ts);
     wr_harmonic_params_default(&a->hp);
     wr_random_params_default(&a->rp);
     wr_synth_params_default(&a->sp);
@@ -125,13 +101,17 @@ int wr_api_create(wr_api **out, wr_error *err)
 void wr_api_destroy(wr_api *a)
 {
     if (!a) return;
-    wr_ss_destroy(a->ss);
+    wr_model_destroy(a->model);
     free(a);
 }
 
 int wr_api_set(wr_api *a, const char *name, double value, wr_error *err)
 {
     const setting *s = find_setting(name);
+    if (!s && wr_track_param_find(name) >= 0) {
+        a->built = 0;
+        return wr_track_spec_set(&a->ts, name, value, err);
+    }
     if (!s) return unknown(name, err);
     char *p = (char *)a + s->off;
     if (s->type == S_TEXT)
@@ -141,7 +121,7 @@ int wr_api_set(wr_api *a, const char *name, double value, wr_error *err)
             return wr_error_set(err, WR_EINVAL, "setting '%s' = %g: must be an integer", name, value);
         *(int *)(void *)p = (int)value;
     } else {
-        if (isnan(value) && strcmp(name, "rail-loss-factor") && strcmp(name, "duration"))
+        if (isnan(value) && strcmp(name, "duration"))
             return wr_error_set(err, WR_EINVAL, "setting '%s' is NaN", name);
         *(double *)(void *)p = value;
     }
@@ -152,6 +132,8 @@ int wr_api_set(wr_api *a, const char *name, double value, wr_error *err)
 int wr_api_set_text(wr_api *a, const char *name, const char *value, wr_error *err)
 {
     const setting *s = find_setting(name);
+    if (!s && wr_track_param_find(name) >= 0)
+        return wr_error_set(err, WR_EINVAL, "setting '%s' takes a number, not text", name);
     if (!s) return unknown(name, err);
     if (s->type != S_TEXT)
         return wr_error_set(err, WR_EINVAL, "setting '%s' takes a number, not text", name);
@@ -167,181 +149,84 @@ int wr_api_set_array(wr_api *a, const char *name, int n, const double *v, wr_err
 {
     int is_a = name && !strcmp(name, "track-a"), is_b = name && !strcmp(name, "track-b");
     if (!is_a && !is_b) return unknown(name, err);
-    if (n < 1 || n > WR_TF_MAX_ORDER)
-        return wr_error_set(err, WR_EINVAL, "%s: %d coefficients, need 1..%d", name, n,
-                            WR_TF_MAX_ORDER);
-    memcpy(is_a ? a->tf_given.a : a->tf_given.b, v, sizeof(double) * (size_t)n);
-    if (is_a) a->tf_given.n = n;
-    else a->tf_given.m = n - 1;
     a->built = 0;
-    return WR_OK;
+    return wr_track_spec_set_array(&a->ts, name, n, v, err);
 }
 
-/* ---- the model chain --------------------------------------------------------------------- */
+/* ---- the model: the library's (wr_model over a wr_track_spec) ---------------------------- */
 
-static int ends_with(const char *s, const char *tail)
+/* The track spec of the settings: the numbers set, the text ones given, the model named. */
+static int track_spec(const wr_api *a, wr_track_spec *ts, wr_error *err)
 {
-    size_t n = strlen(s), k = strlen(tail);
-    return n > k && !strcmp(s + n - k, tail);
-}
-
-/* The exact model named by a->track (continuous | discrete | mdof). */
-static int exact_track(const wr_api *a, wr_track_model *tm, wr_error *err)
-{
-    wr_track_kind kind;
-    if (!strcmp(a->track, "continuous")) kind = WR_TRACK_CONTINUOUS;
-    else if (!strcmp(a->track, "discrete")) kind = WR_TRACK_DISCRETE;
-    else if (!strcmp(a->track, "mdof")) kind = WR_TRACK_RATIONAL;
-    else
+    *ts = a->ts;
+    ts->model = a->track;
+    if (!wr_track_model_uses(a->track))
         return wr_error_set(err, WR_EINVAL, "track '%s': unknown (mdof, continuous, discrete, "
-                            "FILE.json or FILE.csv)", a->track);
-    wr_track_model_default(tm, kind);
-    tm->tf = a->tf_given;
-    wr_rail rail;
-    int rc = wr_rail_section(a->rail, &rail, err);
-    if (rc) return rc;
-    if (!strcasecmp(a->beam, "euler") || !strcasecmp(a->beam, "euler-bernoulli"))
-        rail.beam = WR_BEAM_EULER_BERNOULLI;
-    else if (!strcasecmp(a->beam, "timoshenko"))
-        rail.beam = WR_BEAM_TIMOSHENKO;
-    else
-        return wr_error_set(err, WR_EINVAL, "beam '%s': unknown (timoshenko or euler)", a->beam);
-    if (!isnan(a->rail_eta)) rail.eta = a->rail_eta;
-    wr_foundation fdn = a->fdn;
-    fdn.layers = a->layers;
-    if (kind == WR_TRACK_CONTINUOUS) {
-        tm->continuous.rail = rail;
-        tm->continuous.foundation = fdn;
-    } else if (kind == WR_TRACK_DISCRETE) {
-        tm->discrete.rail = rail;
-        tm->discrete.d_m = a->d_m;
-        if ((rc = wr_check_positive(err, "sleeper spacing d", a->d_m, "m")) ||
-            (rc = wr_support_from_foundation(&fdn, a->d_m, &tm->discrete.support, err)))
-            return rc;
-        char *end = NULL;
-        if (!strcmp(a->position, "midspan")) tm->x_m = 0.5 * a->d_m;
-        else if (!strcmp(a->position, "sleeper")) tm->x_m = 0.0;
-        else if ((tm->x_m = strtod(a->position, &end)), end == a->position || *end)
-            return wr_error_set(err, WR_EINVAL, "position '%s': midspan, sleeper or a distance "
-                                "in m from a sleeper", a->position);
+                            "finite, FILE.json or FILE.csv)", a->track);
+    const struct { const char *name, *value; } text[] = {
+        {"rail", a->rail}, {"beam", a->beam}, {"position", a->position},
+        {"fit-method", a->fit_method}};
+    for (size_t i = 0; i < sizeof text / sizeof *text; i++) {
+        wr_error e = {0};
+        if (text[i].value[0] && wr_track_spec_set_text(ts, text[i].name, text[i].value, &e))
+            return wr_error_set(err, WR_EINVAL, "%s '%s': %s", text[i].name, text[i].value, e.msg);
     }
-    return wr_track_model_check(tm, err);
-}
-
-/* The rational model: given (mdof), loaded (FILE.json) or fitted (exact track, FILE.csv). */
-static int rational_track(wr_api *a, wr_error *err)
-{
-    if (!strcmp(a->track, "mdof")) {
-        a->tf = a->tf_given;
-        return WR_OK;
-    }
-    if (ends_with(a->track, ".json")) return wr_fit_load_tf_json(a->track, &a->tf, err);
-    if (!(a->fit_fmin_Hz > 0 && a->fit_fmax_Hz > a->fit_fmin_Hz && isfinite(a->fit_fmax_Hz)))
-        return wr_error_set(err, WR_EINVAL, "fit range fmin = %g Hz, fmax = %g Hz: need 0 < fmin "
-                            "< fmax", a->fit_fmin_Hz, a->fit_fmax_Hz);
-    int rc, n = 0, discrete = 0;
-    double *f = NULL;
-    wr_complex *h = NULL;
-    wr_receptance *meas = NULL;
-    wr_fit_result *fit = malloc(sizeof *fit);
-    if (ends_with(a->track, ".csv")) {
-        if ((rc = wr_receptance_load_csv(a->track, &meas, err))) goto done;
-        f = malloc(sizeof(double) * (size_t)meas->n);
-        h = malloc(sizeof(wr_complex) * (size_t)meas->n);
-        for (int i = 0; f && h && i < meas->n; i++)
-            if (meas->f_Hz[i] >= a->fit_fmin_Hz && meas->f_Hz[i] <= a->fit_fmax_Hz) {
-                f[n] = meas->f_Hz[i];
-                h[n++] = meas->alpha_m_N[i];
-            }
-    } else {
-        wr_track_model tm;
-        if ((rc = exact_track(a, &tm, err))) goto done;
-        discrete = tm.kind == WR_TRACK_DISCRETE;
-        if (a->fit_points < 8 || a->fit_points > 100000) {
-            rc = wr_error_set(err, WR_EINVAL, "fit-points = %d: must be 8..100000", a->fit_points);
-            goto done;
-        }
-        n = a->fit_points;
-        f = malloc(sizeof(double) * (size_t)n);
-        h = malloc(sizeof(wr_complex) * (size_t)n);
-        if (f && h && (rc = wr_track_sample_log(&tm, a->fit_fmin_Hz, a->fit_fmax_Hz, n, f, h, err)))
-            goto done;
-    }
-    if (!f || !h || !fit) {
-        rc = wr_error_set(err, WR_ENOMEM, "out of memory for the track fit");
-        goto done;
-    }
-    if (n < 8) {
-        rc = wr_error_set(err, WR_EINVAL, "track %s: %d receptance points within %g..%g Hz: need "
-                          ">= 8", a->track, n, a->fit_fmin_Hz, a->fit_fmax_Hz);
-        goto done;
-    }
-    wr_fit_params fp;
-    wr_fit_params_default(&fp);
-    const char *method = a->fit_method[0] ? a->fit_method : (discrete ? "vf" : "invfreqs");
-    if (!strcmp(method, "vf") || !strcmp(method, "vector")) fp.method = WR_FIT_VECTOR;
-    else if (!strcmp(method, "invfreqs")) fp.method = WR_FIT_INVFREQS;
-    else {
-        rc = wr_error_set(err, WR_EINVAL, "fit-method '%s': unknown (invfreqs or vf)", method);
-        goto done;
-    }
-    fp.n = a->fit_den > 0 ? a->fit_den : (discrete ? 16 : 4);
-    fp.m = a->fit_num >= 0 ? a->fit_num : fp.n - 1;
-    if (!(rc = wr_fit(&fp, n, f, h, fit, err))) a->tf = fit->tf;
-done:
-    free(f);
-    free(h);
-    free(fit);
-    wr_receptance_destroy(meas);
-    return rc;
+    return WR_OK;
 }
 
 static int build(wr_api *a, wr_error *err)
 {
     if (a->built) return WR_OK;
-    wr_ss_destroy(a->ss);
-    a->ss = NULL;
+    wr_model_destroy(a->model);
+    a->model = NULL;
     int rc;
     if ((rc = wr_sim_params_check(&a->sim, err)) || (rc = wr_contact_hertz(a->C_H, &a->nl, err)))
         return rc;
     if (strcmp(a->contact, "hertz") && strcmp(a->contact, "linear"))
         return wr_error_set(err, WR_EINVAL, "contact '%s': unknown (hertz or linear)", a->contact);
-    if ((rc = rational_track(a, err)) || (rc = wr_tf_check(&a->tf, err)) ||
-        (rc = wr_ss_from_tf(&a->tf, WR_SS_AUTO, &a->ss, err)))
+    wr_track_spec ts;
+    if ((rc = track_spec(a, &ts, err))) return rc;
+    wr_model_spec ms;
+    wr_model_spec_default(&ms);
+    ms.wheel.mass_kg = a->sim.wheel_mass_kg;
+    ms.load_N[0] = a->sim.load_N;
+    ms.law = a->nl;
+    ms.track_spec = &ts;
+    if ((rc = wr_model_create(&ms, &a->model, err)) ||
+        (rc = wr_model_law(a->model, 0, 1, &a->lin, err)))
         return rc;
-    if (!(wr_tf_static_gain(&a->tf) > 0.0))
-        return wr_error_set(err, WR_EINVAL, "track model: static receptance H(0) = %g m/N must be "
-                            "positive", wr_tf_static_gain(&a->tf));
-    wr_track_ops_from_ss(a->ss, &a->ops);
-    if ((rc = wr_contact_linearise(&a->nl, a->sim.load_N, &a->lin, err))) return rc;
-    if ((rc = wr_contact_static(&a->nl, a->sim.load_N, &a->u0_m, &a->K_t_N_m, err))) return rc;
+    a->ops = *wr_track_get_ops(wr_model_track(a->model));
+    wr_model_contact_static(a->model, 0, &a->u0_m, &a->K_t_N_m);
     a->built = 1;
     return WR_OK;
 }
 
 static wr_complex alpha_R(const void *ctx, double f_Hz)
 {
-    return wr_tf_eval(&((const wr_api *)ctx)->tf, 2.0 * M_PI * f_Hz);
+    return wr_track_receptance_eq1(wr_model_track(((const wr_api *)ctx)->model), f_Hz);
 }
 
 int wr_api_receptance(wr_api *a, int n, const double *f_Hz, double *alpha_re_im, wr_error *err)
 {
     int rc;
     wr_track_model tm;
-    if (ends_with(a->track, ".json") || ends_with(a->track, ".csv")) {
+    int use = wr_track_model_uses(a->track);
+    if (use == WR_TRACK_USE_SAVED || use == WR_TRACK_USE_MEASURED) {
         if ((rc = build(a, err))) return rc;
         wr_track_model_default(&tm, WR_TRACK_RATIONAL);
-        tm.tf = a->tf;
-    } else if ((rc = exact_track(a, &tm, err))) {
-        return rc;
+        tm.tf = *wr_track_tf(wr_model_track(a->model));
+    } else {
+        wr_track_spec ts;
+        if ((rc = track_spec(a, &ts, err)) || (rc = wr_track_spec_exact(&ts, &tm, err))) return rc;
     }
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n && !rc; i++) {
         wr_complex h;
-        if ((rc = wr_track_receptance(&tm, f_Hz[i], &h, err))) return rc;
+        if ((rc = wr_track_receptance(&tm, f_Hz[i], &h, err))) break;
         alpha_re_im[2 * i] = creal(h);
         alpha_re_im[2 * i + 1] = cimag(h);
     }
-    return WR_OK;
+    wr_finite_track_destroy(tm.finite);
+    return rc;
 }
 
 /* ---- harmonic ------------------------------------------------------------------------------ */
