@@ -85,11 +85,7 @@ int wr_cli_model_build(wr_cli_model *m, const char *cmd)
             return WR_EXIT_USAGE;
         }
     wr_model_spec ms;
-    wr_model_spec_default(&ms);
-    ms.wheel.mass_kg = m->sim.wheel_mass_kg;
-    ms.load_N[0] = m->sim.load_N;
-    ms.law = m->law_nl;
-    ms.track_spec = &ts;
+    wr_model_spec_one_wheel(&ms, m->sim.wheel_mass_kg, m->sim.load_N, &m->law_nl, &ts);
     int rc = wr_model_create(&ms, &m->model, &err);
     if (!rc) rc = wr_model_law(m->model, 0, 1, &m->law_lin, &err);
     if (rc) {

@@ -58,6 +58,8 @@ target_link_libraries(test_cxx_api PRIVATE wrsim)
 add_test(NAME cxx_headers COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target cxx_headers)
 add_test(NAME cxx_api COMMAND test_cxx_api)
 set_tests_properties(cxx_api PROPERTIES PASS_REGULAR_EXPRESSION "u0_m 4.14445")
+# The contact law's fields are read only in src/contact/ (getters elsewhere).
+add_test(NAME contact_opaque COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/contact_opaque.sh ${CMAKE_SOURCE_DIR})
 # Every WR_API declaration exported from libwrsim.so, every public function marked WR_API.
 if(TARGET wrsim_shared)
   add_test(NAME exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports.sh ${CMAKE_SOURCE_DIR}

@@ -75,6 +75,10 @@ typedef struct wr_model_spec {
 /* One rigid 600 kg wheel at 25 kN at x = 0, no track (set ss or exact), Hertz C_H of Table 1,
  * fit and passivity defaults as above, not moving, no speed. */
 WR_API void wr_model_spec_default(wr_model_spec *s);
+/* The defaults with one rigid wheel of mass_kg under load_N, the law, and the track the model
+ * builds from ts (the CLI's and the binding's one-wheel model). */
+WR_API void wr_model_spec_one_wheel(wr_model_spec *s, double mass_kg, double load_N,
+                                    const wr_contact *law, const wr_track_spec *ts);
 
 typedef struct wr_model wr_model;
 

@@ -187,11 +187,7 @@ static int build(wr_api *a, wr_error *err)
     wr_track_spec ts;
     if ((rc = track_spec(a, &ts, err))) return rc;
     wr_model_spec ms;
-    wr_model_spec_default(&ms);
-    ms.wheel.mass_kg = a->sim.wheel_mass_kg;
-    ms.load_N[0] = a->sim.load_N;
-    ms.law = a->nl;
-    ms.track_spec = &ts;
+    wr_model_spec_one_wheel(&ms, a->sim.wheel_mass_kg, a->sim.load_N, &a->nl, &ts);
     if ((rc = wr_model_create(&ms, &a->model, err)) ||
         (rc = wr_model_law(a->model, 0, 1, &a->lin, err)))
         return rc;

@@ -202,3 +202,13 @@ int wr_model_resolve_track(const wr_model_spec *in, wr_model_spec *out, wr_track
 }
 
 const wr_track *wr_model_track(const wr_model *m) { return m->own_track; }
+
+void wr_model_spec_one_wheel(wr_model_spec *s, double mass_kg, double load_N,
+                             const wr_contact *law, const wr_track_spec *ts)
+{
+    wr_model_spec_default(s);
+    s->wheel.mass_kg = mass_kg;
+    s->load_N[0] = load_N;
+    s->law = *law;
+    s->track_spec = ts;
+}
