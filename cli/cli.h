@@ -180,8 +180,10 @@ typedef struct wr_cli_model {
 
 void wr_cli_model_defaults(wr_cli_model *m);
 void wr_cli_model_options(wr_cli_model *m, wr_optset *s);
-/* Validate and build the track, state space and contact laws; prints errors itself and
- * returns a WR_EXIT_* code. */
+/* Validate and build the model (m->model: a wr_model over the --track spec, which owns the
+ * track, state space and fit) and the contact laws, and fill the fields above from it; prints
+ * errors itself and returns a WR_EXIT_* code. wr_cli_model_set_load changes the load of the
+ * contact laws (law_lin, u0, K_t), not m->model's (its first). */
 int wr_cli_model_build(wr_cli_model *m, const char *cmd);
 void wr_cli_model_free(wr_cli_model *m);
 /* The contact law named by m->contact. */

@@ -1,9 +1,10 @@
 /*
  * The model options shared by every simulating command: wheel, load, contact, time step and
- * track. Defaults are TM 852 Tables 1 and 2.
+ * track (TM 852 Tables 1 and 2), and the one-wheel wr_model they make. The chain receptance
+ * -> fit -> state space -> track ops is the library's (wr_track_spec, wr_model_create); this
+ * file holds the option table, the CLI's capacity check of --track-a/-b and the messages.
  */
 #include <math.h>
-#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 

@@ -109,11 +109,11 @@ static int apply_track_opt(const wr_opt *o, const char *val, char *msg, size_t n
         }
         rc = wr_track_spec_set(t, o->name, v, &err);
     } else if (d->param == WR_TRACK_P_POSITION && strcmp(val, "midspan") && strcmp(val, "sleeper")) {
-        double x = NAN; /* X with a unit: m from a sleeper */
+        double x; /* X with a unit: m from a sleeper */
         char qmsg[256];
-        if (wr_cli_quantity(val, Q_LENGTH, &x, qmsg, sizeof qmsg) || !isfinite(x)) {
-            snprintf(msg, n, "%s (midspan, sleeper or a distance in m)",
-                     isfinite(x) ? qmsg : "not finite");
+        int bad = wr_cli_quantity(val, Q_LENGTH, &x, qmsg, sizeof qmsg);
+        if (bad || !isfinite(x)) {
+            snprintf(msg, n, "%s (midspan, sleeper or a distance in m)", bad ? qmsg : "not finite");
             return -1;
         }
         rc = wr_track_spec_set(t, o->name, x, &err);
