@@ -68,7 +68,7 @@ static int reference_row(const wr_harmonic_params *base, double f, double scale,
     int s = wr_harmonic_run(&hp, nl, &fx->ops, &r->nl, NULL, NULL, e);
     if (!s) s = wr_harmonic_run(&hp, lin, &fx->ops, &r->lin, NULL, NULL, e);
     wr_eq1 q;
-    if (!s) s = wr_eq1_eval(f, base->sim.wheel_mass_kg, lin->p[1], alpha_table2(&fx->tf, f), &q, e);
+    if (!s) s = wr_eq1_eval(f, base->sim.wheel_mass_kg, wr_contact_linear_stiffness(lin), alpha_table2(&fx->tf, f), &q, e);
     if (!s) {
         r->max_force_eq1_N = cabs(q.F_over_R) * r->amplitude_m;
         r->deflection_ratio_eq1 = cabs(q.U_over_R);

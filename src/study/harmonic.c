@@ -452,7 +452,7 @@ int wr_harmonic_sweep(const wr_harmonic_params *base, const double *f_Hz, int nf
 {
     int rc = wr_check_nonnegative(err, "roughness scale factor", amp_scale, "-");
     if (rc) return rc;
-    if (lin->kind != WR_CONTACT_LINEAR)
+    if (wr_contact_get_kind(lin) != WR_CONTACT_LINEAR)
         return wr_error_set(err, WR_EINVAL, "sweep: the comparison law must be linear");
     return wr_harmonic_sweep_lanes_(base, f_Hz, nf, amp_scale, nl, lin, track, alpha_R, ctx, rows,
                                     WR_HARMONIC_SWEEP_LANES, err);

@@ -214,7 +214,7 @@ int wr_harmonic_sweep_lanes_(const wr_harmonic_params *base, const double *f_Hz,
                              wr_sweep_row *rows, int lanes_per_thread, wr_error *err)
 {
     if (nf <= 0) return WR_OK;
-    const double K_t = lin->p[1];
+    const double K_t = wr_contact_linear_stiffness(lin);
     sweep_run *run = calloc(2 * (size_t)nf, sizeof *run);
     if (!run) return wr_error_set(err, WR_ENOMEM, "out of memory for a sweep of %d rows", nf);
     for (int i = 0; i < nf; i++) {
