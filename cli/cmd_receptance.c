@@ -110,27 +110,96 @@ static int make_grid(int thirds, int given, int lin, double fmin, double fmax, d
     return WR_OK;
 }
 
-/* The options of wr_cli_mb_options that describe the vehicle, not the wheel: not taken. */
-static const char *const mb_unused[] = {"wheels", "axle-spacing", "wheel-positions", "loads"};
+/* The options of wr_cli_mb_options that place the wheels: only with --effective. */
+static const char *const mb_vehicle[] = {"wheels", "axle-spacing", "wheel-positions", "loads"};
+
+/*
+ * --effective: the rail receptance seen at wheel 1 with the other wheels present but
+ * unexcited (Wu & Thompson, JSV 239 (2001)). From eq. (1) for N contacts with R_k = 0 for
+ * k != 1 (docs/multibody.md "Eq. (1) for N contacts"):
+ *     alpha_eff = X_r,1 / F_1 = alpha_11 + sum_{k != 1} alpha_1k F_k / F_1,
+ * the F_k / F_1 from rows k != 1 of (A_W + A_C + A_R) F = 0, i.e.
+ *     alpha_eff = alpha_11 - a_1^T (A_W + A_C + A_R)_rest^-1 a_1.
+ * A_R[i][j] = alpha(x_i <- x_j) of the exact track (m/N; wr_subsys_track_receptance: closed
+ * form or method B), A_W = diag(alpha_W) of the wheel wp (m/N), A_C = diag(1/K_j), K_j the
+ * Hertz stiffness (N/m) at the static load of wheel j. Wheel 1 at x0 (continuous: 0; discrete,
+ * finite: --position), wheel j at x0 + pos[j] - pos[0] (m). One wheel: alpha_eff = alpha_11.
+ * Computed by wr_system_effective_receptance at each f[i] (Hz) into a[i].
+ */
+static int effective_receptance(const wr_track_model *tm, const wr_cli_mb *mb,
+                                const wr_wheel_params *wp, double C_H, int n, const double *f,
+                                double complex *a, wr_error *err)
+{
+    const int N = mb->wheels;
+    double x[WR_MODEL_MAX_WHEELS];
+    const double x0 = tm->kind == WR_TRACK_CONTINUOUS ? 0.0 : tm->x_m;
+    for (int j = 0; j < N; j++) x[j] = x0 + mb->pos[j] - mb->pos[0];
+    wr_subsys sub[1 + WR_MODEL_MAX_WHEELS];
+    wr_system_contact c[WR_MODEL_MAX_WHEELS];
+    wr_roughness_input rin = {0}; /* unused: eq. (1) takes its own roughness */
+    wr_system *sys = NULL;
+    int ns = 0, rc = wr_subsys_track_receptance(tm, N, x, &sub[0], err);
+    if (!rc) ns = 1;
+    wr_contact hz;
+    if (!rc) rc = wr_contact_hertz(C_H, &hz, err);
+    for (int j = 0; !rc && j < N; j++) {
+        wr_wheel_params w = *wp;
+        w.load_N = mb->loads.n ? mb->loads.v[j] : wp->load_N;
+        if (!(rc = wr_subsys_wheel(&w, &sub[1 + j], err))) ns++;
+        c[j] = (wr_system_contact){1 + j, 0, 0, j, hz, &rin};
+    }
+    if (!rc) rc = wr_system_create(ns, sub, N, c, &sys, err);
+    for (int i = 0; !rc && i < n; i++) {
+        wr_complex v;
+        rc = wr_system_effective_receptance(sys, f[i], 0, &v, err);
+        a[i] = v;
+    }
+    wr_system_destroy(sys);
+    for (int i = 0; i < ns; i++) wr_subsys_destroy(&sub[i]);
+    return rc;
+}
 
 /* --wheel: no track option may be given (options tk0..tk1-1 of s, --transfer), the wheel
  * options only with --wheel; the wheel described (mass wp->mass_kg, modes, suspension and
  * bogie from mb) is checked and completed in wp. */
-static int check_wheel(const wr_optset *s, int wheel, int tk0, int tk1, wr_cli_mb *mb,
-                       wr_wheel_params *wp, const char *cmd)
+static int check_wheel(const wr_optset *s, int wheel, int effective, int tk0, int tk1,
+                       wr_cli_mb *mb, wr_wheel_params *wp, const char *cmd)
 {
     static const char *const wheel_opts[] = {"wheel-mass", "wheel-modes", "suspension-stiffness",
                                              "suspension-damping", "bogie-mass"};
-    if (!wheel) {
+    static const char *const contact_opts[] = {"load", "hertz-constant"};
+    for (size_t i = 0; !effective && i < sizeof mb_vehicle / sizeof *mb_vehicle; i++)
+        if (wr_opt_given(s, mb_vehicle[i])) {
+            wr_cli_error(cmd, "--%s places the wheels of --effective; give --effective to print "
+                         "the receptance at wheel 1 with the others present", mb_vehicle[i]);
+            return WR_EXIT_USAGE;
+        }
+    for (size_t i = 0; !effective && i < sizeof contact_opts / sizeof *contact_opts; i++)
+        if (wr_opt_given(s, contact_opts[i])) {
+            wr_cli_error(cmd, "--%s sets the contact stiffness of the wheels of --effective; "
+                         "give --effective", contact_opts[i]);
+            return WR_EXIT_USAGE;
+        }
+    if (effective && wheel) {
+        wr_cli_error(cmd, "give --wheel (the wheel's receptance) or --effective (the rail's at "
+                     "wheel 1 with the other wheels present), not both");
+        return WR_EXIT_USAGE;
+    }
+    if (effective && wr_opt_given(s, "transfer")) {
+        wr_cli_error(cmd, "give --transfer X or --effective, not both (--effective: the point "
+                     "receptance at wheel 1 with the other wheels present)");
+        return WR_EXIT_USAGE;
+    }
+    if (!wheel && !effective) {
         for (size_t i = 0; i < sizeof wheel_opts / sizeof *wheel_opts; i++)
             if (wr_opt_given(s, wheel_opts[i])) {
-                wr_cli_error(cmd, "--%s describes the wheel of --wheel; give --wheel to print "
-                             "its receptance", wheel_opts[i]);
+                wr_cli_error(cmd, "--%s describes the wheel of --wheel or --effective; give one "
+                             "of them", wheel_opts[i]);
                 return WR_EXIT_USAGE;
             }
         return WR_EXIT_OK;
     }
-    for (int i = tk0; i < tk1; i++)
+    for (int i = tk0; !effective && i < tk1; i++)
         if (s->given[i]) {
             wr_cli_error(cmd, "--wheel prints the wheel's receptance alone: --%s (a track "
                          "option) is not used", s->o[i].name);
@@ -143,6 +212,10 @@ static int check_wheel(const wr_optset *s, int wheel, int tk0, int tk1, wr_cli_m
     }
     int rc = wr_cli_mb_check(mb, s, NAN, cmd);
     if (rc) return rc;
+    if (effective && !(wp->load_N > 0 && isfinite(wp->load_N))) {
+        wr_cli_error(cmd, "--load %g N: must be positive", wp->load_N);
+        return WR_EXIT_USAGE;
+    }
     wr_error err = {0};
     wp->k_susp_N_m = mb->k_s;
     wp->c_susp_N_s_m = mb->c_s;
@@ -181,18 +254,27 @@ int wr_cli_receptance(int argc, char **argv)
         "--suspension-damping and --bogie-mass (the wheel of harmonic, sweep, random, ...):\n"
         "alpha_W = 1/D + sum_n 1/(m_n (w_n^2 - w^2 + 2 i zeta_n w_n w)), D = -M_w w^2 (rigid)\n"
         "or -M_w w^2 + Z_s (-M_b w^2)/(Z_s - M_b w^2), Z_s = k_s + i w c_s (docs/multibody.md).\n"
-        "No track option is used with it.",
+        "No track option is used with it.\n"
+        "--effective: the rail receptance X_r,1/F_1 at wheel 1 with the other wheels of\n"
+        "--wheels N (--axle-spacing L or --wheel-positions, wheel 1 at --position) standing on\n"
+        "the rail, unexcited: alpha_11 - a_1^T (A_W + A_C + A_R)_rest^-1 a_1 of eq. (1) for N\n"
+        "contacts, exact transfer receptances (continuous, discrete, finite), the wheels of\n"
+        "--wheel-mass/--wheel-modes/--suspension-*/--bogie-mass, Hertz contacts (--hertz-constant)\n"
+        "at --load (or --loads). The neighbouring wheels lower the pinned-pinned peak (Wu &\n"
+        "Thompson, JSV 239 (2001)). --wheels 1 gives the point receptance.",
         "  wrsim receptance --track discrete --position midspan --peaks --out fig2_discrete.csv\n"
         "  wrsim receptance --track continuous --thirds\n"
         "  wrsim receptance --track discrete --rail UIC60 --pad-stiffness-per-support 1e8 --freqs 100,500,1kHz\n"
         "  wrsim receptance --track finite --n-supports 101 --grid lin --fmin 100 --fmax 2000 --points 20\n"
         "  wrsim receptance --track discrete --position sleeper --transfer 2.5 --thirds\n"
-        "  wrsim receptance --wheel --wheel-modes modes.csv --suspension-stiffness 1.2MN/m --bogie-mass 1200 --thirds"};
+        "  wrsim receptance --wheel --wheel-modes modes.csv --suspension-stiffness 1.2MN/m --bogie-mass 1200 --thirds\n"
+        "  wrsim receptance --track discrete --wheels 2 --axle-spacing 2.5 --effective --peaks"};
     wr_cli_track_opts t;
     wr_cli_track_defaults(&t);
     const char *track = "continuous", *out = NULL, *grid = NULL, *freqs = NULL;
     double fmin = NAN, fmax = NAN, transfer = NAN; /* NAN, INT_MIN, NULL: not given */
-    int points = INT_MIN, thirds = 0, peaks = 0, wheel = 0;
+    int points = INT_MIN, thirds = 0, peaks = 0, wheel = 0, effective = 0;
+    double C_H = WR_TABLE1_C_H;
     wr_wheel_params wp;
     wr_wheel_params_default(&wp);
     wr_dlist ta = {0}, tb = {0};
@@ -211,15 +293,21 @@ int wr_cli_receptance(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"freqs", OPT_STRING, Q_NUMBER, &freqs, "F1,F2,..|FILE.csv", "these frequencies (increasing; a list with units, or a CSV, path ending .csv or containing '/', with a column f_Hz) instead of a grid", NULL});
     wr_opt_add(&s, (wr_opt){"transfer", OPT_DOUBLE, Q_LENGTH, &transfer, "X", "transfer receptance to a point X m from the force (continuous, discrete, finite)", NULL});
     wr_opt_add(&s, (wr_opt){"wheel", OPT_FLAG, Q_NUMBER, &wheel, NULL, "print the wheel receptance alpha_W instead (no track)", NULL});
-    wr_opt_add(&s, (wr_opt){"wheel-mass", OPT_DOUBLE, Q_MASS, &wp.mass_kg, "KG", "--wheel: wheel (unsprung) mass M_w (default 600 kg, Table 1)", NULL});
-    wr_cli_mb mb; /* the wheel options of the simulating commands: modes, suspension, bogie */
+    wr_opt_add(&s, (wr_opt){"effective", OPT_FLAG, Q_NUMBER, &effective, NULL, "the rail receptance at wheel 1 with the other --wheels present, unexcited (continuous, discrete, finite)", NULL});
+    wr_opt_add(&s, (wr_opt){"wheel-mass", OPT_DOUBLE, Q_MASS, &wp.mass_kg, "KG", "--wheel, --effective: wheel (unsprung) mass M_w (default 600 kg, Table 1)", NULL});
+    wr_opt_add(&s, (wr_opt){"load", OPT_DOUBLE, Q_FORCE, &wp.load_N, "N", "--effective: static load of every wheel (default 25000 N)", NULL});
+    wr_opt_add(&s, (wr_opt){"hertz-constant", OPT_DOUBLE, Q_HERTZ, &C_H, "N/m^1.5", "--effective: Hertz constant C_H (default 9.37e10 N/m^1.5, Table 1)", NULL});
+    wr_cli_mb mb; /* the wheel options of the simulating commands: wheels, modes, suspension, bogie */
     wr_cli_mb_options(&mb, &s, 0);
-    for (size_t i = 0; i < sizeof mb_unused / sizeof *mb_unused; i++) wr_opt_remove(&s, mb_unused[i]);
     wr_opt_add(&s, (wr_opt){"peaks", OPT_FLAG, Q_NUMBER, &peaks, NULL, "list the peaks and minima of |alpha| on stderr", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if ((rc = check_wheel(&s, wheel, tk0, tk1, &mb, &wp, cmd.name))) return rc;
+    if ((rc = check_wheel(&s, wheel, effective, tk0, tk1, &mb, &wp, cmd.name))) return rc;
+    if (effective && !(C_H > 0 && isfinite(C_H))) {
+        wr_cli_error(cmd.name, "--hertz-constant %g N/m^1.5: must be positive", C_H);
+        return WR_EXIT_USAGE;
+    }
     wr_tf tf;
     wr_tf_table2(&tf);
     wr_error err = {0};
@@ -255,6 +343,11 @@ int wr_cli_receptance(int argc, char **argv)
     }
     if (!isnan(transfer) && !isfinite(transfer)) {
         wr_cli_error(cmd.name, "--transfer %g m: must be finite", transfer);
+        return WR_EXIT_USAGE;
+    }
+    if (effective && (!strcmp(kind, "mdof") || (len > 4 && !strcasecmp(track + len - 4, ".csv")))) {
+        wr_cli_error(cmd.name, "--effective: --track %s is a point model; the wheels' transfer "
+                     "receptances are defined for --track continuous, discrete and finite", track);
         return WR_EXIT_USAGE;
     }
     if (!isnan(transfer) && (!strcmp(kind, "mdof") || (len > 4 && !strcasecmp(track + len - 4, ".csv")))) {
@@ -315,6 +408,9 @@ int wr_cli_receptance(int argc, char **argv)
     if (wheel) {
         if (!(rc = make_grid(thirds, freqs != NULL, lin, fmin, fmax, f, &n, &err)))
             for (int i = 0; i < n; i++) a[i] = wr_wheel_receptance(&wp, 2 * M_PI * f[i]);
+    } else if (effective) {
+        if (!(rc = make_grid(thirds, freqs != NULL, lin, fmin, fmax, f, &n, &err)))
+            rc = effective_receptance(&tm, &mb, &wp, C_H, n, f, a, &err);
     } else if (!isnan(transfer)) {
         /* alpha(x0 + X <- x0), force at x0 = tm.x_m (continuous: 0; discrete/finite: --position) */
         double x0 = tm.kind == WR_TRACK_CONTINUOUS ? 0.0 : tm.x_m;
