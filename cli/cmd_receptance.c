@@ -193,8 +193,8 @@ static int check_wheel(const wr_optset *s, int wheel, int effective, int tk0, in
     if (!wheel && !effective) {
         for (size_t i = 0; i < sizeof wheel_opts / sizeof *wheel_opts; i++)
             if (wr_opt_given(s, wheel_opts[i])) {
-                wr_cli_error(cmd, "--%s describes the wheel of --wheel or --effective; give one "
-                             "of them", wheel_opts[i]);
+                wr_cli_error(cmd, "--%s describes the wheel of --wheel or --effective: give --wheel "
+                             "to print its receptance", wheel_opts[i]);
                 return WR_EXIT_USAGE;
             }
         return WR_EXIT_OK;

@@ -122,6 +122,13 @@ multibody | wrsim random --roughness-file t.csv --wheels 2 --axle-spacing 2 | 1 
 multibody | wrsim random --spectrum corrugated --wheels 2 --axle-spacing 2 --speed 30 --realisations 4 --seed 4294967290 | 1 | need seeds up to 4294967297, beyond 4294967295
 multibody | wrsim sweep --speed 30 | 1 | --speed applies to several wheels (--wheels N) or a --moving contact
 multibody | wrsim study --wheels 2 | 1 | give --axle-spacing L or --wheel-positions
+multibody | wrsim receptance --track mdof --wheels 2 --axle-spacing 2.5 --effective | 1 | --effective: --track mdof is a point model
+multibody | wrsim receptance --track discrete --wheels 2 --axle-spacing 2.5 | 1 | --wheels places the wheels of --effective
+multibody | wrsim receptance --track discrete --wheels 2 --effective | 1 | --wheels 2: give --axle-spacing L or --wheel-positions
+multibody | wrsim receptance --track discrete --effective --transfer 1 | 1 | give --transfer X or --effective, not both
+multibody | wrsim receptance --wheel --effective | 1 | give --wheel (the wheel's receptance) or --effective
+multibody | wrsim receptance --track discrete --effective --load -1 | 1 | --load -1 N: must be positive
+multibody | wrsim receptance --track discrete --effective --hertz-constant 0 | 1 | --hertz-constant 0 N/m^1.5: must be positive
 moving | wrsim harmonic --freq 180 --moving | 1 | --moving needs --speed V
 moving | wrsim harmonic --freq 180 --moving --speed 30 | 1 | --track mdof has no position along the rail
 moving | wrsim harmonic --freq 180 --moving --speed 30 --wheels 2 --axle-spacing 2 | 1 | --moving with --wheels 2: not supported

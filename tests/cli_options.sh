@@ -198,6 +198,21 @@ receptance suspension-stiffness 1.2e6 change --wheel --points 20 --bogie-mass 12
 receptance suspension-damping 1e4 change --wheel --points 20 --suspension-stiffness 1.2e6 --bogie-mass 1200
 receptance bogie-mass 1200 change --wheel --points 20 --suspension-stiffness 1.2e6
 receptance bogie-mass 1200 usage --wheel --points 20
+receptance effective - change --track discrete --points 20 --wheels 2 --axle-spacing 2.5
+receptance effective - usage --track mdof --points 20 --wheels 2 --axle-spacing 2.5
+receptance wheels 2 change --track discrete --points 20 --effective --axle-spacing 2.5
+receptance wheels 2 usage --track discrete --points 20 --axle-spacing 2.5
+receptance axle-spacing 1.8 change --track discrete --points 20 --effective --wheels 2
+receptance axle-spacing 1.8 usage --track discrete --points 20 --wheels 2
+receptance wheel-positions 0,1.8 change --track discrete --points 20 --effective
+receptance wheel-positions 0,1.8 usage
+receptance loads 1e4,5e4 change --track discrete --points 20 --effective --wheels 2 --axle-spacing 2.5
+receptance loads 1e4,5e4 usage --track discrete --points 20 --wheels 2 --axle-spacing 2.5
+receptance load 50kN change --track discrete --points 20 --effective --wheels 2 --axle-spacing 2.5
+receptance load 50kN usage
+receptance hertz-constant 5e10 change --track discrete --points 20 --effective --wheels 2 --axle-spacing 2.5
+receptance hertz-constant 5e10 usage
+receptance wheel-mass 500 change --track discrete --points 20 --effective --wheels 2 --axle-spacing 2.5
 fit track discrete change --points 50 --den 6 --num 5
 fit method vf change
 fit num 2 change

@@ -96,4 +96,53 @@ expect_fail 1 "--pad-stiffness (a track option) is not used" "$W" receptance --w
 expect_fail 1 "--transfer (a track transfer receptance) is not used" "$W" receptance --wheel --transfer 1
 expect_fail 1 "give --wheel to print" "$W" receptance --wheel-mass 500
 expect_fail 1 "wheel mass M_w = -1 kg" "$W" receptance --wheel --wheel-mass -1
+# 6. --effective: the rail receptance at wheel 1 with the other wheels present, unexcited
+#    (wr_system_effective_receptance). One wheel: the point receptance byte for byte.
+for args in "--track continuous" "--track discrete" "--track discrete --position sleeper"; do
+  rec $args --freqs $F >"$T/p.csv"
+  rec $args --freqs $F --wheels 1 --effective >"$T/e.csv" 2>"$T/err" || bad "$args --effective: $(cat "$T/err")"
+  cmp -s "$T/p.csv" "$T/e.csv" && ok || bad "$args: --wheels 1 --effective differs from the point receptance"
+done
+# Two wheels against the closed form from the CLI's own outputs: alpha_11 - alpha_12^2 /
+# (alpha_22 + alpha_W + 1/K), K = 1.5 C_H^(2/3) W^(1/3) (Hertz at 25 kN); wheel 1 at mid-span
+# (0.3 m), wheel 2 at 2.8 m (0.4 m into its bay): alpha_22 = point receptance at --position 0.4.
+rec --track discrete --freqs $F --wheels 2 --axle-spacing 2.5 --effective >"$T/e.csv"
+rec --track discrete --freqs $F >"$T/a11.csv"; rec --track discrete --freqs $F --position 0.4 >"$T/a22.csv"
+rec --track discrete --freqs $F --transfer 2.5 >"$T/a12.csv"; rec --wheel --freqs $F >"$T/aw.csv"
+python3 - "$T" <<'EOF2' && ok || bad "--effective two wheels: against alpha_11 - alpha_12^2/(alpha_22 + alpha_W + 1/K)"
+import sys
+T = sys.argv[1]
+rd = lambda n: [complex(float(l.split(',')[1]), float(l.split(',')[2])) for l in open(T + '/' + n).read().split('\n')[1:] if l]
+e, a11, a22, a12, aw = (rd(n) for n in ('e.csv', 'a11.csv', 'a22.csv', 'a12.csv', 'aw.csv'))
+K = 1.5 * 9.37e10 ** (2 / 3) * 25e3 ** (1 / 3)
+worst = max(abs(x - (p - q * q / (r + w + 1 / K))) / abs(x) for x, p, q, r, w in zip(e, a11, a12, a22, aw))
+print("effective receptance against the closed form: %.2e" % worst)
+sys.exit(0 if worst < 1e-6 else 1)
+EOF2
+# The pinned-pinned peak at wheel 1 (mid-span, Table 1 discrete track; 1058 Hz) drops when a
+# second wheel stands 1.8-2.5 m away (Wu & Thompson, JSV 239 (2001)). Peak of |alpha| over
+# 800-1300 Hz (201 log points): one wheel 4.489e-9 m/N (1058 Hz); measured with a second
+# wheel at 1.8 / 2.2 / 2.5 m: -6.0 / -3.9 / -5.9 dB (the peak splits into two lower ones,
+# 907 and 1144 Hz at 1.8 m). Required: at least 3 dB lower.
+peak() { python3 -c "import sys; print(max(float(l.split(',')[3]) for l in open(sys.argv[1]).read().split('\n')[1:] if l))" "$1"; }
+G="--track discrete --fmin 800 --fmax 1300 --points 201"
+rec $G >"$T/p.csv"; p1=$(peak "$T/p.csv")
+for L in 1.8 2.2 2.5; do
+  rec $G --wheels 2 --axle-spacing $L --effective >"$T/e.csv" 2>"$T/err" || bad "--effective $L: $(cat "$T/err")"
+  p2=$(peak "$T/e.csv")
+  python3 -c "import math,sys; d=20*math.log10($p1/$p2); print('second wheel at $L m: pinned-pinned peak %.3e -> %.3e m/N (%.1f dB lower)' % ($p1, $p2, d)); sys.exit(0 if d >= 3 else 1)" && ok || bad "second wheel at $L m: pinned-pinned peak not 3 dB lower"
+done
+# and a wheel 100 m away changes it by < 1 % below 1 kHz (the waves have decayed)
+rec --track discrete --freqs 30,100,300,600 >"$T/p.csv"
+rec --track discrete --freqs 30,100,300,600 --wheels 2 --axle-spacing 100 --effective >"$T/e.csv"
+r=$(relcmp "$T/e.csv" "$T/p.csv" 1e-2) && ok || bad "--effective, wheel 2 100 m away: $r from the point receptance"
+# bad input
+expect_fail 1 "--effective: --track mdof is a point model" "$W" receptance --track mdof --wheels 2 --axle-spacing 2.5 --effective
+expect_fail 1 "give --wheel (the wheel's receptance) or --effective" "$W" receptance --wheel --effective
+expect_fail 1 "give --transfer X or --effective, not both" "$W" receptance --track discrete --effective --transfer 1
+expect_fail 1 "--wheels places the wheels of --effective" "$W" receptance --track discrete --wheels 2 --axle-spacing 2.5
+expect_fail 1 "--load sets the contact stiffness" "$W" receptance --track discrete --load 50kN
+expect_fail 1 "--wheels 2: give --axle-spacing L or --wheel-positions" "$W" receptance --track discrete --wheels 2 --effective
+expect_fail 1 "--load -1 N: must be positive" "$W" receptance --track discrete --effective --load -1
+expect_fail 1 "--hertz-constant 0 N/m^1.5: must be positive" "$W" receptance --track discrete --effective --hertz-constant 0
 finish
