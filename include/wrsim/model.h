@@ -179,6 +179,86 @@ WR_API int wr_model_flat_run(wr_model *m, double dt_max_s, const wr_flat *flat, 
                              int linear, wr_flat_result *res, wr_model_observer obs, void *ctx,
                              wr_error *err);
 
+/* Change the static load of wheel j (0-based) to load_N: the wheel subsystem, u0, K_t, the
+ * tangent law of "linear" runs and eq. (1) follow (the studies below read the load from the
+ * model). The track and its fit are kept (N > 1: the decoupling chosen at creation loads).
+ * WR_EINVAL naming the load if it is not positive or the law cannot be linearised there; on
+ * failure the model is unchanged. Not thread-safe against runs on the same model. */
+WR_API int wr_model_set_load(wr_model *m, int j, double load_N, wr_error *err);
+
+/* ---- studies on a one-wheel model (issue #10 section 1) ----------------------------------
+ * The harmonic, sweep, random and flat studies on a model: the contact law, the track ops, the
+ * eq. (1) receptance, the wheel mass and the load all come from the model, so the model
+ * integrated and the model of eq. (1) cannot differ. They need one rigid wheel (no modes, no
+ * suspension) that does not move, and run the one-wheel fast paths (wr_sim's fused kernel, the
+ * SIMD lanes; results bit for bit those of the low-level functions of wrsim/harmonic.h,
+ * random.h and defect.h with the same law, ops and receptance); any other model is refused
+ * (WR_EINVAL) in favour of wr_model_harmonic_run / wr_model_random_run / wr_model_flat_run.
+ * In the parameter structs only the time step and the study's own settings are read: sim's
+ * wheel_mass_kg and load_N are replaced by the model's. The model is read-only (the calls are
+ * thread-safe on one model, as the low-level functions they run). */
+
+/* The one-wheel model as the low-level functions take it: sim (mass, load of the model; dt_s
+ * as given), the law and its tangent about the load, the track ops over the rational track
+ * and its eq. (1) receptance alpha_R(alpha_ctx, f). Valid while m lives and its load is not
+ * changed. WR_EINVAL if the model is not one rigid fixed wheel. */
+typedef struct wr_model_siso {
+    wr_sim_params sim;
+    wr_contact law_nl, law_lin;
+    double u0_m, K_t_N_m;
+    wr_track_ops ops;
+    wr_receptance_fn alpha_R;
+    const void *alpha_ctx;
+} wr_model_siso;
+WR_API int wr_model_siso_get(const wr_model *m, double dt_s, wr_model_siso *o, wr_error *err);
+/* The rail receptance of eq. (1) at f_Hz for a one-wheel model: H(i 2 pi f) of the rational
+ * track integrated (m/N; NAN if the model has no SISO track). */
+WR_API wr_complex wr_model_receptance_eq1(const wr_model *m, double f_Hz);
+/* Eq. (1) of a one-wheel model at f_Hz (wr_eq1_eval with its mass, K_t and receptance). */
+WR_API int wr_model_eq1_eval(const wr_model *m, double f_Hz, wr_eq1 *out, wr_error *err);
+
+/* One harmonic case (wr_harmonic_run): the model's law (linear = 1: its tangent). */
+WR_API int wr_harmonic_run_model(const wr_model *m, const wr_harmonic_params *p, int linear,
+                                 wr_harmonic_result *res, wr_sim_observer obs, void *obs_ctx,
+                                 wr_error *err);
+
+/* A roughness amplitude R(f) in m (e.g. wr_fig4_amplitude_fn). */
+typedef double (*wr_amplitude_fn)(void *ctx, double f_Hz);
+/* TM 852 Fig. 4 as a wr_amplitude_fn: ctx points to the scale factor (a double; NULL: 1). */
+WR_API double wr_fig4_amplitude_fn(void *ctx, double f_Hz);
+
+/* The Fig. 5 sweep (wr_harmonic_sweep) with amplitude_m(amp_ctx, f_Hz[i]) at row i (called
+ * once per row, on the calling thread; each must be finite and >= 0): the model's law and its
+ * tangent, its track and eq. (1). */
+WR_API int wr_harmonic_sweep_model(const wr_model *m, const wr_harmonic_params *base,
+                                   const double *f_Hz, int nf, wr_amplitude_fn amplitude_m,
+                                   void *amp_ctx, wr_sweep_row *rows, wr_error *err);
+
+/* One random case (wr_random_run), n side by side (wr_random_run_many: p[i], rough[i]), the
+ * realisations of a spectrum (wr_random_realisations) and the section 4 study grid
+ * (wr_random_study: loads_N replace the model's load, case by case). */
+WR_API int wr_random_run_model(const wr_model *m, const wr_random_params *p,
+                               const wr_rough_series *rough, wr_random_observer obs,
+                               void *obs_ctx, wr_random_result *res, wr_error *err);
+WR_API int wr_random_run_many_model(const wr_model *m, const wr_random_params *const *p,
+                                    const wr_rough_series *const *rough, int n,
+                                    wr_random_result *res, int *status, wr_error *err);
+WR_API int wr_random_realisations_model(const wr_model *m, const wr_random_params *p,
+                                        const wr_band_spectrum *spec,
+                                        const wr_synth_params *synth, int nreal,
+                                        wr_random_result *results, wr_random_stats *stats,
+                                        wr_error *err);
+WR_API int wr_random_study_model(const wr_model *m, const wr_random_params *p,
+                                 const wr_band_spectrum *spectra, int nspectra,
+                                 const double *loads_N, int nloads, const wr_synth_params *synth,
+                                 int nreal, wr_random_progress progress, void *progress_ctx,
+                                 wr_random_case *cases, wr_error *err);
+
+/* One passage of a wheel flat (wr_flat_run) with the step dt_max_s or finer. */
+WR_API int wr_flat_run_model(const wr_model *m, double dt_max_s, const wr_flat *flat,
+                             double tail_s, int linear, wr_sim_observer obs, void *obs_ctx,
+                             wr_flat_result *res, wr_error *err);
+
 /* Radial modes of the wheel from a CSV file with the header f_Hz,modal_mass_kg,damping_ratio
  * (at most WR_WHEEL_MAX_MODES lines; bounded reading): fills p->modes, p->n_modes. WR_EIO if
  * unreadable, WR_EFORMAT naming the line otherwise. */

@@ -405,6 +405,44 @@ void wr_model_contact_static(const wr_model *m, int j, double *u0_m, double *K_t
     if (K_t_N_m) *K_t_N_m = m->K_t[j];
 }
 
+/* A new static load W_j: the wheel subsystem (its static preload), u0_j and K_t_j of the law
+ * at W_j (wr_contact_static), and the eq. (1) system over the tangent laws, built before the
+ * old ones are released so that a failure leaves the model as it was. */
+int wr_model_set_load(wr_model *m, int j, double load_N, wr_error *err)
+{
+    if (j < 0 || j >= m->spec.n_wheels)
+        return wr_error_set(err, WR_EINVAL, "wheel %d: the model has wheels 0..%d", j,
+                            m->spec.n_wheels - 1);
+    double u0, K_t;
+    int rc = wr_check_positive(err, "wheel load", load_N, "N");
+    if (!rc) rc = wr_contact_static(&m->spec.law, load_N, &u0, &K_t, err);
+    if (rc) return rc;
+    wr_wheel_params wp = m->spec.wheel;
+    wp.load_N = load_N;
+    wr_subsys wheel;
+    if ((rc = wr_subsys_wheel(&wp, &wheel, err))) return rc;
+    const double old_load = m->spec.load_N[j];
+    const wr_subsys old_wheel = m->wheel[j];
+    m->spec.load_N[j] = load_N;
+    m->wheel[j] = wheel;
+    const wr_roughness_input *zero[WR_MODEL_MAX_WHEELS];
+    for (int i = 0; i < m->spec.n_wheels; i++) zero[i] = &m->zero;
+    wr_system *sys = NULL;
+    if ((rc = wr_model_system_create(m, 1, zero, &sys, err))) {
+        m->spec.load_N[j] = old_load;
+        m->wheel[j] = old_wheel;
+        wr_subsys_destroy(&wheel);
+        return rc;
+    }
+    wr_system_destroy(m->sys_eq1);
+    m->sys_eq1 = sys;
+    wr_subsys old = old_wheel;
+    wr_subsys_destroy(&old);
+    m->u0[j] = u0;
+    m->K_t[j] = K_t;
+    return WR_OK;
+}
+
 /* Subsystems: 0 the track, 1..N the wheels; contact j joins wheel j+1 port 0 to track port j. */
 int wr_model_system_create(const wr_model *m, int linear, const wr_roughness_input *const *rough,
                            wr_system **out, wr_error *err)

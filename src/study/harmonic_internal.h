@@ -127,6 +127,13 @@ int wr_harmonic_sweep_lanes_(const wr_harmonic_params *base, const double *f_Hz,
                              const wr_track_ops *track, wr_receptance_fn alpha_R, const void *ctx,
                              wr_sweep_row *rows, int lanes_per_thread, wr_error *err);
 
+/* The same with the amplitude of row i given (amplitude_m[i], m) instead of Fig. 4's law. */
+int wr_harmonic_sweep_rows_(const wr_harmonic_params *base, const double *f_Hz,
+                            const double *amplitude_m, int nf, const wr_contact *nl,
+                            const wr_contact *lin, const wr_track_ops *track,
+                            wr_receptance_fn alpha_R, const void *ctx, wr_sweep_row *rows,
+                            int lanes_per_thread, wr_error *err);
+
 /* Harmonic runs per thread in the sweep's lanes (the default of wr_harmonic_sweep). */
 #define WR_HARMONIC_SWEEP_LANES 16
 

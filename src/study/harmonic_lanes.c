@@ -214,13 +214,29 @@ int wr_harmonic_sweep_lanes_(const wr_harmonic_params *base, const double *f_Hz,
                              wr_sweep_row *rows, int lanes_per_thread, wr_error *err)
 {
     if (nf <= 0) return WR_OK;
+    double *amp = malloc(sizeof(double) * (size_t)nf);
+    if (!amp) return wr_error_set(err, WR_ENOMEM, "out of memory for a sweep of %d rows", nf);
+    for (int i = 0; i < nf; i++) amp[i] = wr_fig4_amplitude_m(f_Hz[i], amp_scale);
+    int rc = wr_harmonic_sweep_rows_(base, f_Hz, amp, nf, nl, lin, track, alpha_R, ctx, rows,
+                                     lanes_per_thread, err);
+    free(amp);
+    return rc;
+}
+
+int wr_harmonic_sweep_rows_(const wr_harmonic_params *base, const double *f_Hz,
+                            const double *amplitude_m, int nf, const wr_contact *nl,
+                            const wr_contact *lin, const wr_track_ops *track,
+                            wr_receptance_fn alpha_R, const void *ctx, wr_sweep_row *rows,
+                            int lanes_per_thread, wr_error *err)
+{
+    if (nf <= 0) return WR_OK;
     const double K_t = wr_contact_linear_stiffness(lin);
     sweep_run *run = calloc(2 * (size_t)nf, sizeof *run);
     if (!run) return wr_error_set(err, WR_ENOMEM, "out of memory for a sweep of %d rows", nf);
     for (int i = 0; i < nf; i++) {
         memset(&rows[i], 0, sizeof rows[i]);
         rows[i].f_Hz = f_Hz[i];
-        rows[i].amplitude_m = wr_fig4_amplitude_m(f_Hz[i], amp_scale);
+        rows[i].amplitude_m = amplitude_m[i];
         for (int k = 0; k < 2; k++) {
             sweep_run *r = &run[2 * i + k];
             r->row = i;

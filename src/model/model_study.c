@@ -1,0 +1,199 @@
+/*
+ * The studies on a one-wheel model (wrsim/model.h "studies on a one-wheel model"): the
+ * harmonic case, the Fig. 5 sweep, the random case, its realisations and the section 4 grid,
+ * and the wheel flat, each run by the one-wheel fast path (src/study/: wr_sim's fused kernel
+ * and the SIMD lanes) with everything the model fixes taken from the model:
+ *   M_w   wheel mass (kg)          spec.wheel.mass_kg
+ *   W     static load (N)          spec.load_N[0]
+ *   f(u)  contact law              spec.law; linear runs its tangent about W (K_t, u0)
+ *   track x' = A x + B F, y = C x  spec.ss (the rational track the model built or borrowed)
+ *   alpha_R(f) of eq. (1), m/N     H(i 2 pi f) of the built track's H(s) (wr_track_tf), or
+ *                                  C (i omega I - A)^-1 B + D of a borrowed state space
+ * so the model integrated and the model of eq. (1) are the same H(s).
+ */
+#include "model/model_internal.h"
+#include "study/harmonic_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+static wr_complex track_alpha(const void *ctx, double f_Hz)
+{
+    return wr_track_receptance_eq1(ctx, f_Hz);
+}
+
+static wr_complex ss_alpha(const void *ctx, double f_Hz)
+{
+    wr_complex H;
+    if (wr_ss_eval(ctx, 2.0 * M_PI * f_Hz, &H, NULL)) return (wr_complex)NAN;
+    return H;
+}
+
+wr_complex wr_model_receptance_eq1(const wr_model *m, double f_Hz)
+{
+    if (m->own_track) return wr_track_receptance_eq1(m->own_track, f_Hz);
+    if (m->spec.n_wheels == 1 && !m->spec.moving && m->spec.ss) return ss_alpha(m->spec.ss, f_Hz);
+    return (wr_complex)NAN;
+}
+
+int wr_model_siso_get(const wr_model *m, double dt_s, wr_model_siso *o, wr_error *err)
+{
+    const wr_model_spec *s = &m->spec;
+    if (s->n_wheels != 1 || s->moving || !s->ss)
+        return wr_error_set(err, WR_EINVAL,
+                            "a one-wheel study on a model of %d wheel%s%s: it needs one wheel that "
+                            "does not move (wr_model_harmonic_run, wr_model_random_run and "
+                            "wr_model_flat_run run the others)", s->n_wheels,
+                            s->n_wheels > 1 ? "s" : "", s->moving ? ", moving" : "");
+    if (s->wheel.n_modes > 0 || s->wheel.bogie_mass_kg > 0 || s->wheel.k_susp_N_m > 0)
+        return wr_error_set(err, WR_EINVAL,
+                            "a one-wheel study on a wheel with %d radial modes, primary suspension "
+                            "%g N/m and bogie %g kg: it needs a rigid wheel (wr_model_harmonic_run, "
+                            "wr_model_random_run and wr_model_flat_run run flexible wheels)",
+                            s->wheel.n_modes, s->wheel.k_susp_N_m, s->wheel.bogie_mass_kg);
+    o->sim.wheel_mass_kg = s->wheel.mass_kg;
+    o->sim.load_N = s->load_N[0];
+    o->sim.dt_s = dt_s;
+    o->law_nl = s->law;
+    int rc = wr_model_law(m, 0, 1, &o->law_lin, err);
+    if (rc) return rc;
+    o->u0_m = wr_contact_linear_deflection(&o->law_lin);
+    o->K_t_N_m = wr_contact_linear_stiffness(&o->law_lin);
+    wr_track_ops_from_ss(s->ss, &o->ops);
+    o->alpha_R = m->own_track ? track_alpha : ss_alpha;
+    o->alpha_ctx = m->own_track ? (const void *)m->own_track : (const void *)s->ss;
+    return WR_OK;
+}
+
+int wr_model_eq1_eval(const wr_model *m, double f_Hz, wr_eq1 *out, wr_error *err)
+{
+    wr_model_siso o;
+    int rc = wr_model_siso_get(m, 0.0, &o, err);
+    if (rc) return rc;
+    return wr_eq1_eval(f_Hz, o.sim.wheel_mass_kg, o.K_t_N_m, o.alpha_R(o.alpha_ctx, f_Hz), out,
+                       err);
+}
+
+int wr_harmonic_run_model(const wr_model *m, const wr_harmonic_params *p, int linear,
+                          wr_harmonic_result *res, wr_sim_observer obs, void *obs_ctx,
+                          wr_error *err)
+{
+    wr_model_siso o;
+    int rc = wr_model_siso_get(m, p->sim.dt_s, &o, err);
+    if (rc) return rc;
+    wr_harmonic_params hp = *p;
+    hp.sim = o.sim;
+    return wr_harmonic_run(&hp, linear ? &o.law_lin : &o.law_nl, &o.ops, res, obs, obs_ctx, err);
+}
+
+double wr_fig4_amplitude_fn(void *ctx, double f_Hz)
+{
+    return wr_fig4_amplitude_m(f_Hz, ctx ? *(const double *)ctx : 1.0);
+}
+
+int wr_harmonic_sweep_model(const wr_model *m, const wr_harmonic_params *base,
+                            const double *f_Hz, int nf, wr_amplitude_fn amplitude_m,
+                            void *amp_ctx, wr_sweep_row *rows, wr_error *err)
+{
+    wr_model_siso o;
+    int rc = wr_model_siso_get(m, base->sim.dt_s, &o, err);
+    if (rc) return rc;
+    if (!amplitude_m) return wr_error_set(err, WR_EINVAL, "sweep: the amplitude function is NULL");
+    if (nf <= 0) return WR_OK;
+    double *amp = malloc(sizeof(double) * (size_t)nf);
+    if (!amp) return wr_error_set(err, WR_ENOMEM, "out of memory for a sweep of %d rows", nf);
+    for (int i = 0; i < nf && !rc; i++) {
+        amp[i] = amplitude_m(amp_ctx, f_Hz[i]);
+        if (!(amp[i] >= 0 && isfinite(amp[i])))
+            rc = wr_error_set(err, WR_EINVAL, "sweep: roughness amplitude %g m at %g Hz: must be "
+                              "finite and >= 0", amp[i], f_Hz[i]);
+    }
+    wr_harmonic_params hp = *base;
+    hp.sim = o.sim;
+    if (!rc)
+        rc = wr_harmonic_sweep_rows_(&hp, f_Hz, amp, nf, &o.law_nl, &o.law_lin, &o.ops, o.alpha_R,
+                                     o.alpha_ctx, rows, WR_HARMONIC_SWEEP_LANES, err);
+    free(amp);
+    return rc;
+}
+
+int wr_random_run_model(const wr_model *m, const wr_random_params *p,
+                        const wr_rough_series *rough, wr_random_observer obs, void *obs_ctx,
+                        wr_random_result *res, wr_error *err)
+{
+    wr_model_siso o;
+    int rc = wr_model_siso_get(m, p->sim.dt_s, &o, err);
+    if (rc) return rc;
+    wr_random_params rp = *p;
+    rp.sim = o.sim;
+    return wr_random_run(&rp, &o.law_nl, &o.ops, rough, o.alpha_R, o.alpha_ctx, obs, obs_ctx, res,
+                         err);
+}
+
+int wr_random_run_many_model(const wr_model *m, const wr_random_params *const *p,
+                             const wr_rough_series *const *rough, int n, wr_random_result *res,
+                             int *status, wr_error *err)
+{
+    if (n <= 0) return WR_OK;
+    wr_model_siso o;
+    int rc = wr_model_siso_get(m, p[0]->sim.dt_s, &o, err);
+    if (rc) return rc;
+    wr_random_params *rp = malloc(sizeof *rp * (size_t)n);
+    const wr_random_params **pp = malloc(sizeof *pp * (size_t)n);
+    if (!rp || !pp) {
+        free(rp);
+        free(pp);
+        return wr_error_set(err, WR_ENOMEM, "out of memory for %d random runs", n);
+    }
+    for (int i = 0; i < n; i++) {
+        rp[i] = *p[i];
+        rp[i].sim.wheel_mass_kg = o.sim.wheel_mass_kg;
+        rp[i].sim.load_N = o.sim.load_N;
+        pp[i] = &rp[i];
+    }
+    rc = wr_random_run_many(pp, &o.law_nl, &o.ops, rough, n, o.alpha_R, o.alpha_ctx, res, status,
+                            err);
+    free(rp);
+    free(pp);
+    return rc;
+}
+
+int wr_random_realisations_model(const wr_model *m, const wr_random_params *p,
+                                 const wr_band_spectrum *spec, const wr_synth_params *synth,
+                                 int nreal, wr_random_result *results, wr_random_stats *stats,
+                                 wr_error *err)
+{
+    wr_model_siso o;
+    int rc = wr_model_siso_get(m, p->sim.dt_s, &o, err);
+    if (rc) return rc;
+    wr_random_params rp = *p;
+    rp.sim = o.sim;
+    return wr_random_realisations(&rp, &o.law_nl, &o.ops, spec, synth, nreal, o.alpha_R,
+                                  o.alpha_ctx, results, stats, err);
+}
+
+int wr_random_study_model(const wr_model *m, const wr_random_params *p,
+                          const wr_band_spectrum *spectra, int nspectra, const double *loads_N,
+                          int nloads, const wr_synth_params *synth, int nreal,
+                          wr_random_progress progress, void *progress_ctx, wr_random_case *cases,
+                          wr_error *err)
+{
+    wr_model_siso o;
+    int rc = wr_model_siso_get(m, p->sim.dt_s, &o, err);
+    if (rc) return rc;
+    wr_random_params rp = *p;
+    rp.sim = o.sim;
+    return wr_random_study(&rp, &o.law_nl, &o.ops, spectra, nspectra, loads_N, nloads, synth,
+                           nreal, o.alpha_R, o.alpha_ctx, progress, progress_ctx, cases, err);
+}
+
+int wr_flat_run_model(const wr_model *m, double dt_max_s, const wr_flat *flat, double tail_s,
+                      int linear, wr_sim_observer obs, void *obs_ctx, wr_flat_result *res,
+                      wr_error *err)
+{
+    wr_model_siso o;
+    int rc = wr_model_siso_get(m, dt_max_s, &o, err);
+    if (rc) return rc;
+    return wr_flat_run(&o.sim, flat, tail_s, linear ? &o.law_lin : &o.law_nl, &o.ops, obs,
+                       obs_ctx, res, err);
+}
