@@ -182,8 +182,8 @@ void wr_cli_model_defaults(wr_cli_model *m);
 void wr_cli_model_options(wr_cli_model *m, wr_optset *s);
 /* Validate and build the model (m->model: a wr_model over the --track spec, which owns the
  * track, state space and fit) and the contact laws, and fill the fields above from it; prints
- * errors itself and returns a WR_EXIT_* code. wr_cli_model_set_load changes the load of the
- * contact laws (law_lin, u0, K_t), not m->model's (its first). */
+ * errors itself and returns a WR_EXIT_* code. wr_cli_model_set_load changes the model's load
+ * (wr_model_set_load) and the copies (sim.load_N, law_lin, u0, K_t). The studies take m->model. */
 int wr_cli_model_build(wr_cli_model *m, const char *cmd);
 void wr_cli_model_free(wr_cli_model *m);
 /* The contact law named by m->contact. */

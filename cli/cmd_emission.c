@@ -9,7 +9,6 @@
 const char wr_cli_emission_summary[] =
     "CNOSSOS-EU rolling/impact noise sound power, optionally corrected by the non-linear contact";
 
-static double complex alpha_R(const void *ctx, double f_Hz) { return wr_cli_model_alpha_R(ctx, f_Hz); }
 
 typedef struct spec_opt {
     const char *opt;  /* option name */
@@ -308,13 +307,19 @@ int wr_cli_emission(int argc, char **argv)
         if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
         wr_noise_nl_params np;
         wr_noise_nl_params_default(&np);
-        np.random.sim = m.sim;
+        wr_model_siso v; /* the model as the noise module takes it: law, track, eq. (1) */
+        if ((rc = wr_model_siso_get(m.model, m.sim.dt_s, &v, &err))) {
+            wr_cli_error(cmd.name, "%s", err.msg);
+            wr_cli_model_free(&m);
+            return wr_cli_exit_code(rc);
+        }
+        np.random.sim = v.sim;
         np.synth = so.sp;
         np.nreal = so.nreal;
         np.threshold_dB = threshold;
         np.fmax_Hz = fmax;
-        rc = wr_noise_nl_correction(&np, &m.law_nl, &m.ops, lin.roughness_total_dB, alpha_R, &m,
-                                    &nl, &err);
+        rc = wr_noise_nl_correction(&np, &v.law_nl, &v.ops, lin.roughness_total_dB, v.alpha_R,
+                                    v.alpha_ctx, &nl, &err);
         if (!rc) {
             in.roughness_correction_dB = nl.delta_dB;
             rc = wr_cnossos_emission(&in, &res, &err);

@@ -181,8 +181,8 @@ int wr_cli_flat(int argc, char **argv)
                                    wr, hf ? flat_mb_row : NULL, hf, &err);
             r = wr[0];
         } else {
-            rc = wr_flat_run(&m.sim, &f, tail, wr_cli_model_law(&m), &m.ops,
-                             hf ? wr_cli_history_row : NULL, hf, &r, &err);
+            rc = wr_flat_run_model(m.model, m.sim.dt_s, &f, tail, !strcmp(m.contact, "linear"),
+                                   hf ? wr_cli_history_row : NULL, hf, &r, &err);
         }
         if (rc) {
             wr_cli_error(cmd.name, "%s", err.msg);

@@ -260,8 +260,8 @@ int wr_cli_harmonic(int argc, char **argv)
                                        h.fp ? mb_history_row : NULL, &h, &err);
             *r = wres[(size_t)l * NW];
         } else {
-            st = wr_harmonic_run(&hp, wr_cli_model_law(&m), &m.ops, r, h.fp ? history_row : NULL,
-                                 &h, &err);
+            st = wr_harmonic_run_model(m.model, &hp, !strcmp(m.contact, "linear"), r,
+                                       h.fp ? history_row : NULL, &h, &err);
         }
         if (st) {
             wr_cli_error(cmd.name, "%s", err.msg);
@@ -278,15 +278,14 @@ int wr_cli_harmonic(int argc, char **argv)
             goto done;
         }
         wr_eq1 q;
-        wr_eq1_eval(freq, m.sim.wheel_mass_kg, m.K_t, wr_cli_model_alpha_R(&m, freq), &q, &err);
+        wr_model_contact_static(m.model, 0, &u0[l], &Kt[l]);
+        wr_model_eq1_eval(m.model, freq, &q, &err);
         f_eq1[l] = cabs(q.F_over_R) * hp.amplitude_m;
         u_eq1[l] = cabs(q.U_over_R);
         if (use_mb) { /* eq. (1) of the coupled system, wheel 1 */
             f_eq1[l] = wfeq[(size_t)l * NW];
-            u_eq1[l] = hp.amplitude_m > 0 ? f_eq1[l] / (m.K_t * hp.amplitude_m) : (double)NAN;
+            u_eq1[l] = hp.amplitude_m > 0 ? f_eq1[l] / (Kt[l] * hp.amplitude_m) : (double)NAN;
         }
-        u0[l] = m.u0;
-        Kt[l] = m.K_t;
         if (!isfinite(r->max_force_N) || !isfinite(r->min_force_N) || !isfinite(f_eq1[l])) {
             wr_cli_error(cmd.name, "--load %g N: the force is not finite (max %g N): nothing "
                          "written", m.sim.load_N, r->max_force_N);

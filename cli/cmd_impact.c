@@ -10,7 +10,6 @@
 const char wr_cli_impact_summary[] =
     "impact force of a flat or rail joint, as equivalent roughness for CNOSSOS (beyond TM 852)";
 
-static double complex alpha_R(const void *ctx, double f_Hz) { return wr_cli_model_alpha_R(ctx, f_Hz); }
 
 /* "A[:B]" with both quantities in metres (suffixes allowed); B optional (NAN). */
 static int two_lengths(const char *text, double *a, double *b, char *msg, size_t n)
@@ -156,10 +155,13 @@ int wr_cli_impact(int argc, char **argv)
         return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
     }
     if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
-    ip.sim = m.sim;
+    wr_model_siso v; /* the model as the impact run takes it: law, track, eq. (1) */
     wr_impact_result r;
-    rc = wr_impact_run(&ip, &imp, wr_cli_model_law(&m), &m.ops, alpha_R, &m, cf ? A3.value_dB : NULL,
-                       &r, &err);
+    rc = wr_model_siso_get(m.model, m.sim.dt_s, &v, &err);
+    ip.sim = v.sim;
+    if (!rc)
+        rc = wr_impact_run(&ip, &imp, strcmp(m.contact, "linear") ? &v.law_nl : &v.law_lin,
+                           &v.ops, v.alpha_R, v.alpha_ctx, cf ? A3.value_dB : NULL, &r, &err);
     wr_cli_model_free(&m);
     if (rc) {
         wr_cli_error(cmd.name, "%s", err.msg);

@@ -74,7 +74,6 @@ int wr_cli_synth_check(wr_cli_synth *o, const char *cmd)
 
 /* ---- the command ------------------------------------------------------------------------ */
 
-static double complex alpha_R(const void *ctx, double f_Hz) { return wr_cli_model_alpha_R(ctx, f_Hz); }
 
 typedef struct hist {
     FILE *fp;
@@ -747,8 +746,11 @@ int wr_cli_random(int argc, char **argv)
     }
     for (int l = 0; l < nl; l++) {
         const double W = loads.v[l];
+        if (wr_cli_model_set_load(&m, W, "load", cmd.name)) { /* checked: cannot fail here */
+            rc = WR_EINVAL;
+            goto fail;
+        }
         rp.sim = m.sim;
-        rp.sim.load_N = W;
         h.load_N = nl > 1 ? W : (double)NAN;
         wr_band_spectrum bl = bs;
         if (spec && !strcmp(cfilter, "hertz")) {
@@ -813,13 +815,13 @@ int wr_cli_random(int argc, char **argv)
                 goto fail;
             }
         }
-        rc = wr_random_run(&rp, &m.law_nl, &m.ops, r, alpha_R, &m, outdir ? write_pair : NULL,
-                           &h, &lr[l].res[0], &err);
+        rc = wr_random_run_model(m.model, &rp, r, outdir ? write_pair : NULL, &h,
+                                 &lr[l].res[0], &err);
         if (!rc && nreal > 1) {
             wr_synth_params s2 = sp;
             s2.seed = sp.seed + 1;
-            rc = wr_random_realisations(&rp, &m.law_nl, &m.ops, &bl, &s2, nreal - 1, alpha_R,
-                                        &m, lr[l].res + 1, NULL, &err);
+            rc = wr_random_realisations_model(m.model, &rp, &bl, &s2, nreal - 1, lr[l].res + 1,
+                                              NULL, &err);
         }
         if (!rc && nreal > 1) rc = wr_random_stats_of(lr[l].res, nreal, &lr[l].st, &err);
         if (rc) {

@@ -11,7 +11,6 @@ const char wr_cli_study_summary[] =
 
 #define MAX_SPECTRA 16
 
-static double complex alpha_R(const void *ctx, double f_Hz) { return wr_cli_model_alpha_R(ctx, f_Hz); }
 
 static void progress_bar(void *ctx, int done, int total)
 {
@@ -301,8 +300,8 @@ int wr_cli_study(int argc, char **argv)
         rc = study_mb(&mb, &m, &rp, &sp, nreal, bs, info, ns, &loads, speed, cases, mrows,
                       cmd.name);
     } else {
-        rc = wr_random_study(&rp, &m.law_nl, &m.ops, bs, ns, loads.v, loads.n, &sp, nreal,
-                             alpha_R, &m, isatty(2) ? progress_bar : NULL, NULL, cases, &err);
+        rc = wr_random_study_model(m.model, &rp, bs, ns, loads.v, loads.n, &sp, nreal,
+                                   isatty(2) ? progress_bar : NULL, NULL, cases, &err);
         if (rc) wr_cli_error(cmd.name, "%s", err.msg);
         rc = rc == WR_EINVAL ? WR_EXIT_USAGE : rc ? WR_EXIT_FAIL : WR_EXIT_OK;
     }

@@ -7,11 +7,6 @@
 
 const char wr_cli_sweep_summary[] = "harmonic sweep over fractional-octave centres (TM 852 Fig. 5)";
 
-static double complex alpha_R(const void *ctx, double f_Hz)
-{
-    return wr_cli_model_alpha_R(ctx, f_Hz);
-}
-
 /* The rows of one load on the model: wr_model_harmonic_run with the non-linear and the linear
  * contact at each frequency (amplitude of Fig. 4 x scale), wheel 1 into rows, every wheel's
  * peak dynamic forces (nl, lin, eq. 1) into w[(i NW + j) 3 + 0..2], the sleeper passing of
@@ -149,8 +144,8 @@ int wr_cli_sweep(int argc, char **argv)
                           rows + (size_t)l * (size_t)nb, wf + (size_t)l * nb * NW * 3,
                           wsp + (size_t)l * nb, &err);
         } else {
-            st = wr_harmonic_sweep(&hp, f, nb, scale, &m.law_nl, &m.law_lin, &m.ops, alpha_R, &m,
-                                   rows + (size_t)l * (size_t)nb, &err);
+            st = wr_harmonic_sweep_model(m.model, &hp, f, nb, wr_fig4_amplitude_fn, &scale,
+                                         rows + (size_t)l * (size_t)nb, &err);
         }
         if (st) {
             wr_cli_error(cmd.name, "--load %g N: %s", loads.v[l], err.msg);

@@ -29,7 +29,6 @@ typedef struct tctx {
     int sim_runs;          /* simulations (a harmonic nl-difference evaluation runs two) */
 } tctx;
 
-static double complex alpha_R(const void *ctx, double f_Hz) { return wr_cli_model_alpha_R(ctx, f_Hz); }
 
 /* g > 0 where the condition does not hold (wrsim/threshold.h). */
 static double measure(const tctx *c, double min_force_N, double loc_fraction, double nl_diff_dB,
@@ -48,9 +47,9 @@ static int eval(void *vctx, double x, double *g, wr_error *err)
     double W = m->sim.load_N;
     if (c->over == OVER_LOAD) {
         W = x;
-        m->sim.load_N = x;
-        int rc = wr_contact_linearise(&m->law_nl, x, &m->law_lin, err);
+        int rc = wr_model_set_load(m->model, 0, x, err);
         if (rc) return rc;
+        m->sim.load_N = x;
     }
     if (!c->random) {
         wr_harmonic_params hp = c->hp;
@@ -60,11 +59,11 @@ static int eval(void *vctx, double x, double *g, wr_error *err)
                          : isnan(c->amplitude_m) ? wr_fig4_amplitude_m(hp.freq_Hz, c->scale)
                                                  : c->amplitude_m;
         wr_harmonic_result nl, lin;
-        const wr_contact *law = c->quantity == Q_LOSS ? wr_cli_model_law(m) : &m->law_nl;
-        int rc = wr_harmonic_run(&hp, law, &m->ops, &nl, NULL, NULL, err);
+        int linear = c->quantity == Q_LOSS && !strcmp(m->contact, "linear");
+        int rc = wr_harmonic_run_model(m->model, &hp, linear, &nl, NULL, NULL, err);
         c->sim_runs++;
         if (!rc && c->quantity == Q_NLDIFF) {
-            rc = wr_harmonic_run(&hp, &m->law_lin, &m->ops, &lin, NULL, NULL, err);
+            rc = wr_harmonic_run_model(m->model, &hp, 1, &lin, NULL, NULL, err);
             c->sim_runs++;
         }
         if (rc) return rc;
@@ -94,7 +93,7 @@ static int eval(void *vctx, double x, double *g, wr_error *err)
         wr_rough_series_destroy(r);
         return wr_error_set(err, WR_ENOMEM, "out of memory");
     }
-    rc = wr_random_run(&rp, &m->law_nl, &m->ops, r, alpha_R, m, NULL, NULL, res, err);
+    rc = wr_random_run_model(m->model, &rp, r, NULL, NULL, res, err);
     c->sim_runs++;
     wr_rough_series_destroy(r);
     if (!rc)

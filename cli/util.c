@@ -804,6 +804,11 @@ int wr_cli_model_set_load(wr_cli_model *m, double W, const char *opt, const char
                      WR_CLI_RK4_Z / lam);
         return WR_EXIT_USAGE;
     }
+    /* the model is the one truth: its load, then the copies read from it */
+    if (m->model && wr_model_set_load(m->model, 0, W, &err)) {
+        wr_cli_error(cmd, "--%s %g N: %s", opt, W, err.msg);
+        return WR_EXIT_USAGE;
+    }
     m->sim.load_N = W;
     m->law_lin = lin;
     m->u0 = wr_contact_linear_deflection(&lin);
