@@ -2,8 +2,9 @@
  * The flat binding interface (wrsim/api.h): settings by name, the model of the CLI (a
  * wr_model over a wr_track_spec: track receptance -> rational fit -> state space -> track
  * ops, in the library, src/model/track_build.c; Hertz law and its tangent linearisation
- * about W, eq. 8), and the harmonic, random and roughness studies returning numbers in the
- * order of fixed key lists. The CLI builds its model through the same wr_model_create, so a
+ * about W, eq. 8), and the harmonic, random and roughness studies on that model
+ * (wr_harmonic_run_model, wr_random_run_model, ...) returning numbers in the order of fixed
+ * key lists. The CLI builds its model through the same wr_model_create, so a
  * binding and `wrsim` give the same numbers for the same settings.
  */
 #include "wrsim/api.h"
@@ -34,8 +35,7 @@ struct wr_api {
     /* the built model (valid while built = 1) */
     int built;
     wr_model *model;
-    wr_track_ops ops;
-    wr_contact nl, lin;
+    wr_contact nl;       /* the Hertz law the model is made of */
     double u0_m, K_t_N_m;
 };
 
@@ -188,18 +188,10 @@ static int build(wr_api *a, wr_error *err)
     if ((rc = track_spec(a, &ts, err))) return rc;
     wr_model_spec ms;
     wr_model_spec_one_wheel(&ms, a->sim.wheel_mass_kg, a->sim.load_N, &a->nl, &ts);
-    if ((rc = wr_model_create(&ms, &a->model, err)) ||
-        (rc = wr_model_law(a->model, 0, 1, &a->lin, err)))
-        return rc;
-    a->ops = *wr_track_get_ops(wr_model_track(a->model));
+    if ((rc = wr_model_create(&ms, &a->model, err))) return rc;
     wr_model_contact_static(a->model, 0, &a->u0_m, &a->K_t_N_m);
     a->built = 1;
     return WR_OK;
-}
-
-static wr_complex alpha_R(const void *ctx, double f_Hz)
-{
-    return wr_track_receptance_eq1(wr_model_track(((const wr_api *)ctx)->model), f_Hz);
 }
 
 int wr_api_receptance(wr_api *a, int n, const double *f_Hz, double *alpha_re_im, wr_error *err)
@@ -254,14 +246,14 @@ int wr_api_harmonic(wr_api *a, double freq_Hz, double amplitude_m, double amp_sc
         return wr_error_set(err, WR_EINVAL, "roughness amplitude %g m (amp_scale %g): must be "
                             "positive", hp.amplitude_m, amp_scale);
     wr_harmonic_result r;
-    const wr_contact *law = strcmp(a->contact, "linear") ? &a->nl : &a->lin;
-    if ((rc = wr_harmonic_run(&hp, law, &a->ops, &r, NULL, NULL, err))) return rc;
+    if ((rc = wr_harmonic_run_model(a->model, &hp, !strcmp(a->contact, "linear"), &r, NULL, NULL,
+                                    err)))
+        return rc;
     if (!r.converged)
         return wr_error_set(err, WR_ECONVERGE, "no periodic steady state within t-max %g s "
                             "(period-to-period residual %.3g)", hp.t_max_s, r.residual);
     wr_eq1 q;
-    if ((rc = wr_eq1_eval(freq_Hz, a->sim.wheel_mass_kg, a->K_t_N_m, alpha_R(a, freq_Hz), &q, err)))
-        return rc;
+    if ((rc = wr_model_eq1_eval(a->model, freq_Hz, &q, err))) return rc;
     const double v[NHARMKEYS] = {
         freq_Hz, a->sim.load_N, hp.amplitude_m, r.max_dynamic_force_N, r.max_force_N,
         r.min_force_N, r.mean_force_N, r.loss_of_contact_fraction, r.separations_per_period,
@@ -357,13 +349,12 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
         rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d realisations", nreal);
         goto done;
     }
-    if ((rc = wr_random_run(&rp, &a->nl, &a->ops, r, alpha_R, a, NULL, NULL, &res[0], err)))
-        goto done;
+    if ((rc = wr_random_run_model(a->model, &rp, r, NULL, NULL, &res[0], err))) goto done;
     if (nreal > 1) {
         wr_synth_params s2 = sp;
         s2.seed = sp.seed + 1;
-        if ((rc = wr_random_realisations(&rp, &a->nl, &a->ops, &bs, &s2, nreal - 1, alpha_R, a,
-                                         res + 1, NULL, err)) ||
+        if ((rc = wr_random_realisations_model(a->model, &rp, &bs, &s2, nreal - 1, res + 1, NULL,
+                                               err)) ||
             (rc = wr_random_stats_of(res, nreal, st, err)))
             goto done;
     }
