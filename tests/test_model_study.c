@@ -1,0 +1,253 @@
+/*
+ * The studies on a model (wrsim/model.h "studies on a one-wheel model"):
+ *   - wr_harmonic_run_model, wr_harmonic_sweep_model, wr_random_run_model and
+ *     wr_flat_run_model give, bit for bit, what the low-level functions give with the law,
+ *     track ops, eq. (1) receptance, mass and load the model holds (Table 2 track, Hertz);
+ *   - the sweep's amplitude callback: Fig. 4 x 3 through wr_fig4_amplitude_fn equals the
+ *     low-level sweep with amp_scale 3; a constant 5 um callback sets every row's amplitude
+ *     and row 0 equals a single harmonic run at 5 um;
+ *   - wr_model_set_load: the model at 25 kN moved to 50 kN runs and reports (u0, K_t, eq. 1)
+ *     exactly as a model created at 50 kN; eq. (1) of the coupled system agrees with
+ *     wr_model_eq1_eval within 1e-9; a negative load is refused and changes nothing;
+ *   - a flexible wheel is refused by the one-wheel studies (WR_EINVAL, naming the modes).
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "wrsim.h"
+
+typedef struct fixture {
+    wr_track_spec ts;
+    wr_contact hertz, lin;
+    wr_model *m;
+    wr_tf tf;
+    wr_ss *ss;
+    wr_track_ops ops;
+} fixture;
+
+static wr_complex alpha_tf(const void *ctx, double f_Hz) { return wr_tf_eval(ctx, 2 * M_PI * f_Hz); }
+
+static wr_model *model_at(fixture *fx, double W)
+{
+    wr_model_spec ms;
+    wr_model_spec_one_wheel(&ms, 600.0, W, &fx->hertz, &fx->ts);
+    wr_model *m = NULL;
+    wr_error err = {0};
+    assert_int_equal(wr_model_create(&ms, &m, &err), WR_OK);
+    return m;
+}
+
+static int setup(void **state)
+{
+    fixture *fx = calloc(1, sizeof *fx);
+    wr_error err = {0};
+    wr_track_spec_default(&fx->ts);
+    fx->ts.model = "mdof";
+    assert_int_equal(wr_contact_hertz(WR_TABLE1_C_H, &fx->hertz, &err), WR_OK);
+    assert_int_equal(wr_contact_linearise(&fx->hertz, 25e3, &fx->lin, &err), WR_OK);
+    fx->m = model_at(fx, 25e3);
+    /* the low-level side built by hand: Table 2 H(s), its state space as the track builds it */
+    wr_tf_table2(&fx->tf);
+    assert_int_equal(wr_ss_from_tf(&fx->tf, WR_SS_AUTO, &fx->ss, &err), WR_OK);
+    wr_track_ops_from_ss(fx->ss, &fx->ops);
+    *state = fx;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    fixture *fx = *state;
+    wr_model_destroy(fx->m);
+    wr_ss_destroy(fx->ss);
+    free(fx);
+    return 0;
+}
+
+static void harmonic_same(const wr_harmonic_result *a, const wr_harmonic_result *b)
+{
+    assert_true(a->max_dynamic_force_N == b->max_dynamic_force_N);
+    assert_true(a->min_force_N == b->min_force_N);
+    assert_true(a->loss_of_contact_fraction == b->loss_of_contact_fraction);
+    assert_true(a->deflection_over_roughness == b->deflection_over_roughness);
+    assert_true(a->t_steady_s == b->t_steady_s);
+    for (int k = 0; k < WR_HARMONIC_NHARM; k++) assert_true(a->harmonic_N[k] == b->harmonic_N[k]);
+}
+
+static void harmonic_and_flat_equal_the_low_level_runs(void **state)
+{
+    fixture *fx = *state;
+    wr_error err = {0};
+    wr_harmonic_params hp;
+    wr_harmonic_params_default(&hp);
+    hp.freq_Hz = 310.0;
+    hp.amplitude_m = wr_fig4_amplitude_m(310.0, 3.0); /* loses contact */
+    hp.sim.load_N = 1.0;  /* ignored: the model's 25 kN */
+    hp.sim.wheel_mass_kg = 1.0;
+    for (int linear = 0; linear < 2; linear++) {
+        wr_harmonic_result a, b;
+        assert_int_equal(wr_harmonic_run_model(fx->m, &hp, linear, &a, NULL, NULL, &err), WR_OK);
+        wr_harmonic_params lp = hp;
+        wr_sim_params_default(&lp.sim);
+        lp.sim.dt_s = hp.sim.dt_s;
+        assert_int_equal(wr_harmonic_run(&lp, linear ? &fx->lin : &fx->hertz, &fx->ops, &b, NULL,
+                                         NULL, &err), WR_OK);
+        harmonic_same(&a, &b);
+        if (!linear) assert_true(a.loss_of_contact_fraction > 0);
+    }
+    wr_flat f;
+    wr_flat_default(&f);
+    wr_flat_result fa, fb;
+    wr_sim_params sp;
+    wr_sim_params_default(&sp);
+    assert_int_equal(wr_flat_run_model(fx->m, sp.dt_s, &f, 0.02, 0, NULL, NULL, &fa, &err), WR_OK);
+    assert_int_equal(wr_flat_run(&sp, &f, 0.02, &fx->hertz, &fx->ops, NULL, NULL, &fb, &err), WR_OK);
+    assert_true(fa.max_force_N == fb.max_force_N && fa.t_max_force_s == fb.t_max_force_s);
+    assert_true(fa.loss_of_contact_s == fb.loss_of_contact_s && fa.steps == fb.steps);
+}
+
+static double const_5um(void *ctx, double f_Hz)
+{
+    (void)ctx;
+    (void)f_Hz;
+    return 5e-6;
+}
+
+static void sweep_takes_the_amplitude_as_a_callback(void **state)
+{
+    fixture *fx = *state;
+    wr_error err = {0};
+    wr_harmonic_params hp;
+    wr_harmonic_params_default(&hp);
+    const double f[3] = {125.0, 400.0, 1000.0};
+    wr_sweep_row a[3], b[3];
+    double scale = 3.0;
+    assert_int_equal(wr_harmonic_sweep_model(fx->m, &hp, f, 3, wr_fig4_amplitude_fn, &scale, a,
+                                             &err), WR_OK);
+    assert_int_equal(wr_harmonic_sweep(&hp, f, 3, 3.0, &fx->hertz, &fx->lin, &fx->ops, alpha_tf,
+                                       &fx->tf, b, &err), WR_OK);
+    for (int i = 0; i < 3; i++) {
+        assert_true(a[i].amplitude_m == wr_fig4_amplitude_m(f[i], 3.0));
+        harmonic_same(&a[i].nl, &b[i].nl);
+        harmonic_same(&a[i].lin, &b[i].lin);
+        assert_true(a[i].max_force_eq1_N == b[i].max_force_eq1_N);
+    }
+    assert_int_equal(wr_harmonic_sweep_model(fx->m, &hp, f, 3, const_5um, NULL, a, &err), WR_OK);
+    for (int i = 0; i < 3; i++) assert_true(a[i].amplitude_m == 5e-6);
+    wr_harmonic_result r;
+    hp.freq_Hz = f[0];
+    hp.amplitude_m = 5e-6;
+    assert_int_equal(wr_harmonic_run_model(fx->m, &hp, 0, &r, NULL, NULL, &err), WR_OK);
+    harmonic_same(&a[0].nl, &r);
+    /* eq. (1) of row 0 is |F/R| R at the model's K_t and receptance */
+    wr_eq1 q;
+    assert_int_equal(wr_model_eq1_eval(fx->m, f[0], &q, &err), WR_OK);
+    assert_true(fabs(a[0].max_force_eq1_N - cabs(q.F_over_R) * 5e-6) <=
+                1e-12 * a[0].max_force_eq1_N);
+}
+
+static void random_run_equals_the_low_level_run(void **state)
+{
+    fixture *fx = *state;
+    wr_error err = {0};
+    wr_band_spectrum bs;
+    assert_int_equal(wr_random_spectrum_bands("corrugated", WRSIM_DATA_DIR, NAN, 50, 5000, &bs, NULL, &err),
+                     WR_OK);
+    wr_synth_params sp;
+    wr_synth_params_default(&sp);
+    wr_rough_series *r = NULL;
+    assert_int_equal(wr_rough_synth(&bs, &sp, &r, &err), WR_OK);
+    wr_random_params rp;
+    wr_random_params_default(&rp);
+    wr_random_result *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    assert_int_equal(wr_random_run_model(fx->m, &rp, r, NULL, NULL, a, &err), WR_OK);
+    assert_int_equal(wr_random_run(&rp, &fx->hertz, &fx->ops, r, alpha_tf, &fx->tf, NULL, NULL, b,
+                                   &err), WR_OK);
+    assert_true(a->nbands == b->nbands && a->nbands > 0);
+    for (int k = 0; k < a->nbands; k++) {
+        assert_true(a->nl.level_dB[k] == b->nl.level_dB[k]);
+        assert_true(a->lin.level_dB[k] == b->lin.level_dB[k]);
+        assert_true(a->level_eq1_dB[k] == b->level_eq1_dB[k]);
+    }
+    assert_true(a->u0_m == b->u0_m && a->K_t_N_m == b->K_t_N_m);
+    free(a);
+    free(b);
+    wr_rough_series_destroy(r);
+}
+
+static void set_load_moves_the_whole_model(void **state)
+{
+    fixture *fx = *state;
+    wr_error err = {0};
+    wr_model *m = model_at(fx, 25e3), *m50 = model_at(fx, 50e3);
+    assert_int_equal(wr_model_set_load(m, 0, 50e3, &err), WR_OK);
+    double u0, Kt, u0b, Ktb, u0c, Ktc;
+    wr_model_contact_static(m, 0, &u0, &Kt);
+    wr_model_contact_static(m50, 0, &u0b, &Ktb);
+    assert_int_equal(wr_contact_static(&fx->hertz, 50e3, &u0c, &Ktc, &err), WR_OK);
+    assert_true(u0 == u0b && Kt == Ktb && u0 == u0c && Kt == Ktc);
+    assert_true(wr_model_get_spec(m)->load_N[0] == 50e3);
+    wr_harmonic_params hp;
+    wr_harmonic_params_default(&hp);
+    hp.freq_Hz = 500.0;
+    hp.amplitude_m = 20e-6;
+    wr_harmonic_result a, b;
+    assert_int_equal(wr_harmonic_run_model(m, &hp, 0, &a, NULL, NULL, &err), WR_OK);
+    assert_int_equal(wr_harmonic_run_model(m50, &hp, 0, &b, NULL, NULL, &err), WR_OK);
+    harmonic_same(&a, &b);
+    assert_true(fabs(a.mean_force_N - 50e3) < 1e-6 * 50e3);
+    /* eq. (1): the coupled system's (re-made at 50 kN) and the SISO formula's */
+    wr_eq1 q;
+    wr_complex R = 1e-6, F;
+    assert_int_equal(wr_model_eq1_eval(m, 700.0, &q, &err), WR_OK);
+    assert_int_equal(wr_model_eq1(m, 700.0, &R, &F, &err), WR_OK);
+    assert_true(cabs(F - q.F_over_R * R) <= 1e-9 * cabs(F));
+    /* refused loads leave the model as it was */
+    assert_int_equal(wr_model_set_load(m, 0, -1.0, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "load"));
+    assert_int_equal(wr_model_set_load(m, 1, 30e3, &err), WR_EINVAL);
+    assert_true(wr_model_get_spec(m)->load_N[0] == 50e3);
+    wr_model_contact_static(m, 0, &u0c, &Ktc);
+    assert_true(u0c == u0 && Ktc == Kt);
+    wr_model_destroy(m);
+    wr_model_destroy(m50);
+}
+
+static void flexible_wheel_is_refused(void **state)
+{
+    fixture *fx = *state;
+    wr_error err = {0};
+    wr_model_spec ms;
+    wr_model_spec_one_wheel(&ms, 600.0, 25e3, &fx->hertz, &fx->ts);
+    ms.wheel.n_modes = 1;
+    ms.wheel.modes[0] = (wr_wheel_mode){2000.0, 100.0, 0.01};
+    wr_model *m = NULL;
+    assert_int_equal(wr_model_create(&ms, &m, &err), WR_OK);
+    wr_harmonic_params hp;
+    wr_harmonic_params_default(&hp);
+    wr_harmonic_result r;
+    assert_int_equal(wr_harmonic_run_model(m, &hp, 0, &r, NULL, NULL, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "1 radial modes"));
+    wr_flat f;
+    wr_flat_default(&f);
+    wr_flat_result fr;
+    assert_int_equal(wr_flat_run_model(m, 1e-5, &f, 0.01, 0, NULL, NULL, &fr, &err), WR_EINVAL);
+    wr_model_destroy(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(harmonic_and_flat_equal_the_low_level_runs),
+        cmocka_unit_test(sweep_takes_the_amplitude_as_a_callback),
+        cmocka_unit_test(random_run_equals_the_low_level_run),
+        cmocka_unit_test(set_load_moves_the_whole_model),
+        cmocka_unit_test(flexible_wheel_is_refused),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
