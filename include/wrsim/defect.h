@@ -64,7 +64,8 @@ typedef struct wr_flat_result {
     size_t steps;
 } wr_flat_result;
 
-/* Simulate one passage of the flat from static equilibrium: from t = 0 to t_centre + tail_s
+/* Low-level (a model user calls wr_flat_run_model, wrsim/model.h).
+ * Simulate one passage of the flat from static equilibrium: from t = 0 to t_centre + tail_s
  * (the impact and the decay after it). The step is the smaller of p->dt_s and the time the
  * contact takes to roll 1/200 of the flat length. obs (may be NULL) gets every step. */
 WR_API int wr_flat_run(const wr_sim_params *p, const wr_flat *flat, double tail_s,

@@ -95,7 +95,11 @@ typedef struct wr_random_result {
  * linear sample at the same time (either may be NULL if only one model is run). */
 typedef int (*wr_random_observer)(void *ctx, const wr_sim_sample *nl, const wr_sim_sample *lin);
 
-/* Run both models on one roughness series. law_nl is the separating law; its tangent
+/* Low-level entry points (wr_random_run, _run_many, _realisations, _study): the fast paths
+ * the model studies of wrsim/model.h run (wr_random_run_model, ..., wr_random_study_model,
+ * which take the law, track, receptance, mass and load from a wr_model); src/repro and the
+ * SIMD tests call them with their own law and track.
+ * Run both models on one roughness series. law_nl is the separating law; its tangent
  * linearisation about W is built inside. Time step: dt = 2 m sample_dt with the largest
  * integer m >= 1 such that dt <= sim.dt_s (and, periodic, 2m divides the samples per
  * period), so every RK4 stage falls on a sample (dt = 2/fs for fs = 204.8 kHz); if even
