@@ -172,10 +172,11 @@ typedef struct wr_cli_model {
     int fit_npts;        /* points it was fitted to */
     int has_exact;       /* exact holds the continuous/discrete/finite model fitted */
     wr_track_model exact; /* (finite: exact.discrete holds rail, support, spacing; no handle) */
-    const wr_ss *ss;     /* the model's */
-    wr_track_ops ops;
-    wr_contact law_nl, law_lin; /* Hertz and its linearisation about W */
-    double u0, K_t;
+    const wr_ss *ss;     /* the model's (cli/multibody.c borrows it for its N-wheel model) */
+    wr_track_ops ops;    /* the model's; no command reads it (the studies take m->model) */
+    wr_contact law_nl, law_lin; /* Hertz and its linearisation about W (law_nl: the spec of
+                                   the model and of cli/multibody.c's) */
+    double u0, K_t;      /* copies; the commands read wr_model_contact_static */
 } wr_cli_model;
 
 void wr_cli_model_defaults(wr_cli_model *m);
@@ -186,10 +187,6 @@ void wr_cli_model_options(wr_cli_model *m, wr_optset *s);
  * (wr_model_set_load) and the copies (sim.load_N, law_lin, u0, K_t). The studies take m->model. */
 int wr_cli_model_build(wr_cli_model *m, const char *cmd);
 void wr_cli_model_free(wr_cli_model *m);
-/* The contact law named by m->contact. */
-const wr_contact *wr_cli_model_law(const wr_cli_model *m);
-/* Rail receptance used by eq. (1): H(i omega) of the rational model. */
-double complex wr_cli_model_alpha_R(const wr_cli_model *m, double f_Hz);
 
 /* Several static loads: replace the model's --load by a list option (cli/util.c), and set one
  * load on a built model (checks it, re-linearises the contact; errors name --opt; WR_EXIT_*). */

@@ -109,7 +109,9 @@ int wr_cli_params(int argc, char **argv)
     wr_error err = {0};
     wr_tf_poles(&m.tf, p, &err);
     double H0 = wr_tf_static_gain(&m.tf);
-    double f_wc = sqrt(m.K_t / m.sim.wheel_mass_kg) / (2 * M_PI);
+    double u0, K_t; /* the model's, at its load */
+    wr_model_contact_static(m.model, 0, &u0, &K_t);
+    double f_wc = sqrt(K_t / m.sim.wheel_mass_kg) / (2 * M_PI);
     if (json) {
         printf("{\n  \"load_N\": %.17g,\n  \"wheel_mass_kg\": %.17g,\n  \"hertz_constant_N_m1.5\": %.17g,\n"
                "  \"contact\": ", m.sim.load_N, m.sim.wheel_mass_kg, m.C_H);
@@ -122,7 +124,7 @@ int wr_cli_params(int argc, char **argv)
         for (int i = 0; i <= m.tf.m; i++) printf("%s%.17g", i ? ", " : "", m.tf.b[i]);
         printf("],\n  \"u0_m\": %.17g,\n  \"K_t_N_m\": %.17g,\n  \"track_static_receptance_m_N\": %.17g,\n"
                "  \"wheel_contact_resonance_Hz\": %.17g,\n  \"poles\": [",
-               m.u0, m.K_t, H0, f_wc);
+               u0, K_t, H0, f_wc);
         for (int i = 0; i < m.tf.n; i++) printf("%s[%.17g, %.17g]", i ? ", " : "", creal(p[i]), cimag(p[i]));
         printf("],\n  ");
         wr_cli_track_json(stdout, &m);
@@ -139,8 +141,8 @@ int wr_cli_params(int argc, char **argv)
         for (int i = 0; i < m.tf.n; i++) printf("  a%-2d = %-14.6g s^-%d\n", i + 1, m.tf.a[i], i + 1);
         for (int i = 0; i <= m.tf.m; i++) printf("  b%-2d = %-14.6g m/N s^-%d\n", i + 1, m.tf.b[i], i + 1 + m.tf.n - m.tf.m - 1);
         printf("derived:\n");
-        printf("  static contact deflection u0   %.6g m\n", m.u0);
-        printf("  tangent contact stiffness K_t  %.6g N/m\n", m.K_t);
+        printf("  static contact deflection u0   %.6g m\n", u0);
+        printf("  tangent contact stiffness K_t  %.6g N/m\n", K_t);
         printf("  track static receptance H(0)   %.6g m/N (stiffness %.6g N/m)\n", H0, 1 / H0);
         printf("  wheel on contact spring        %.6g Hz  (sqrt(K_t/M_w)/2pi)\n", f_wc);
         for (int i = 0; i < m.tf.n; i++)

@@ -125,13 +125,3 @@ void wr_cli_model_free(wr_cli_model *m)
     m->model = NULL;
     m->ss = NULL;
 }
-
-const wr_contact *wr_cli_model_law(const wr_cli_model *m)
-{
-    return strcmp(m->contact, "linear") == 0 ? &m->law_lin : &m->law_nl;
-}
-
-double complex wr_cli_model_alpha_R(const wr_cli_model *m, double f_Hz)
-{
-    return wr_track_receptance_eq1(wr_model_track(m->model), f_Hz);
-}
