@@ -103,6 +103,7 @@ set xrange [45:5500]
 set xlabel 'frequency (Hz)'
 set ylabel 'L_F at wheel 1 (dB re 1 N, 1/3 oct)'
 set title \"Table 1 track, 600 kg rigid wheels, 25 kN, Hertz; corrugated rail (TM 852 Fig. 11, reconstructed), 100 km/h\\nbogie: 2 wheels 2.5 m apart, the rail profile reaching wheel 2 0.09 s later (seed 1 of 4; min, max in eng1r.csv)\"
+set yrange [44:76]
 set key left bottom
 plot 'eng1r.csv' skip 1 u 1:2 w l lt 1 t 'continuous, one wheel', \\
      '' skip 1 u 1:6 w l lt 2 t 'continuous, bogie', \\
