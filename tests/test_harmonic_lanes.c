@@ -171,11 +171,62 @@ static void failing_rows_report_as_single_runs(void **state)
     assert_int_equal(wr_set_num_threads(0, NULL), WR_OK);
 }
 
+/* wr_harmonic_run_many: runs with their own frequency, amplitude, load, law (Hertz or
+ * linearised at its own load) and track (the 4-state Table 2 track in vector lanes, and a
+ * second copy of it given as a different track object), some losing contact (large
+ * amplitude), one failing its parameter check (0.005 Hz: too many steps per period): every
+ * result, status and message equals wr_harmonic_run's bit for bit, on 1 and 2 threads. */
+static void run_many_equals_single_runs_bit_for_bit(void **state)
+{
+    fixture *fx = *state;
+    enum { M = 23 };
+    static wr_harmonic_params hp[M];
+    static wr_contact law[M];
+    static wr_harmonic_result ref[M], got[M];
+    const wr_harmonic_params *pp[M];
+    const wr_contact *lp[M];
+    const wr_track_ops *tp[M];
+    wr_track_ops ops2 = fx->ops;
+    int sref[M], sgot[M], lossy = 0;
+    wr_error eref[M], egot[M];
+    memset(eref, 0, sizeof eref);
+    for (int i = 0; i < M; i++) {
+        wr_harmonic_params_default(&hp[i]);
+        hp[i].t_max_s = 1.0;
+        hp[i].freq_Hz = i == 7 ? 0.005 : 60.0 * pow(1.17, i);
+        hp[i].sim.load_N = (i % 3 + 1) * 20e3;
+        hp[i].amplitude_m = wr_fig4_amplitude_m(hp[i].freq_Hz, i % 4 == 1 ? 5.0 : 1.0);
+        law[i] = fx->hz;
+        if (i % 5 == 2)
+            assert_int_equal(wr_contact_linearise(&fx->hz, hp[i].sim.load_N, &law[i], NULL), WR_OK);
+        pp[i] = &hp[i];
+        lp[i] = &law[i];
+        tp[i] = i % 2 ? &ops2 : &fx->ops;
+        sref[i] = wr_harmonic_run(pp[i], lp[i], tp[i], &ref[i], NULL, NULL, &eref[i]);
+        lossy += !sref[i] && ref[i].loss_of_contact_fraction > 0;
+    }
+    assert_int_equal(sref[7], WR_EINVAL);
+    assert_true(lossy >= 2);
+    for (int t = 1; t <= 2; t++) {
+        assert_int_equal(wr_set_num_threads(t, NULL), WR_OK);
+        memset(got, 0, sizeof got);
+        memset(egot, 0, sizeof egot);
+        assert_int_equal(wr_harmonic_run_many(pp, lp, tp, M, got, sgot, egot), WR_EINVAL);
+        for (int i = 0; i < M; i++) {
+            assert_int_equal(sgot[i], sref[i]);
+            if (sref[i]) assert_string_equal(egot[i].msg, eref[i].msg);
+            else assert_memory_equal(&got[i], &ref[i], sizeof ref[i]);
+        }
+    }
+    assert_int_equal(wr_set_num_threads(0, NULL), WR_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(sweep_rows_in_lanes_equal_single_runs_bit_for_bit),
         cmocka_unit_test(failing_rows_report_as_single_runs),
+        cmocka_unit_test(run_many_equals_single_runs_bit_for_bit),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

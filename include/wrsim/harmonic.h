@@ -102,6 +102,17 @@ WR_API int wr_harmonic_sweep(const wr_harmonic_params *base, const double *f_Hz,
                       const wr_track_ops *track, wr_receptance_fn alpha_R, const void *ctx,
                       wr_sweep_row *rows, wr_error *err);
 
+/* n independent harmonic runs, run i with its own parameters p[i] (frequency, amplitude,
+ * load, time step, ...), contact law law[i] and track track[i], advanced side by side in SIMD
+ * lanes (wr_sim_batch; the sweep's lane driver, on wr_get_num_threads() threads). res[i],
+ * status[i] and err[i] (status and err may be NULL; else n entries) are exactly what
+ * wr_harmonic_run(p[i], law[i], track[i], &res[i], NULL, NULL, &err[i]) gives, bit for bit,
+ * whatever n, the thread count or the order in which runs end. Every run is attempted;
+ * returns WR_OK or the status of the first failing run (lowest i). */
+WR_API int wr_harmonic_run_many(const wr_harmonic_params *const *p, const wr_contact *const *law,
+                                const wr_track_ops *const *track, int n, wr_harmonic_result *res,
+                                int *status, wr_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -127,6 +127,12 @@ int wr_harmonic_sweep_lanes_(const wr_harmonic_params *base, const double *f_Hz,
                              const wr_track_ops *track, wr_receptance_fn alpha_R, const void *ctx,
                              wr_sweep_row *rows, int lanes_per_thread, wr_error *err);
 
+/* wr_harmonic_run_many with up to lanes_per_thread runs per thread in SIMD lanes (1: one at
+ * a time per thread, the scalar kernel). Arguments checked by the caller. */
+int wr_harmonic_run_many_lanes_(const wr_harmonic_params *const *p, const wr_contact *const *law,
+                                const wr_track_ops *const *track, int n, wr_harmonic_result *res,
+                                int *status, wr_error *err, int lanes_per_thread);
+
 /* Harmonic runs per thread in the sweep's lanes (the default of wr_harmonic_sweep). */
 #define WR_HARMONIC_SWEEP_LANES 16
 

@@ -39,6 +39,11 @@
 
 typedef struct sweep_run {
     int row, linear; /* which run of which row */
+    /* wr_harmonic_run_many: this run's own inputs and result (p NULL: a sweep row's run) */
+    const wr_harmonic_params *p;
+    const wr_contact *law;
+    const wr_track_ops *track;
+    wr_harmonic_result *res;
     wr_harmonic_state h;
     int status;
     wr_error err;
@@ -74,6 +79,11 @@ static sweep_run *claim(sweep_job *J, wr_harmonic_buf *buf)
         k = J->next++;
         if (k >= J->nrun) return NULL;
         sweep_run *r = &J->run[k];
+        if (r->p) { /* wr_harmonic_run_many */
+            r->status = wr_harmonic_begin_(&r->h, r->p, r->law, r->track, r->res, buf, &r->err);
+            if (!r->status) return r;
+            continue;
+        }
         wr_sweep_row *row = &J->rows[r->row];
         wr_harmonic_params hp = *J->base;
         hp.freq_Hz = row->f_Hz;
@@ -86,6 +96,10 @@ static sweep_run *claim(sweep_job *J, wr_harmonic_buf *buf)
 
 static void finish(sweep_job *J, sweep_run *r, int rc)
 {
+    if (r->p) { /* wr_harmonic_run_many */
+        r->status = wr_harmonic_finish_(&r->h, rc, r->res, NULL, NULL, &r->err);
+        return;
+    }
     wr_sweep_row *row = &J->rows[r->row];
     r->status = wr_harmonic_finish_(&r->h, rc, r->linear ? &row->lin : &row->nl, NULL, NULL,
                                     &r->err);
@@ -276,4 +290,89 @@ int wr_harmonic_sweep_lanes_(const wr_harmonic_params *base, const double *f_Hz,
     free(by_row);
     free(run);
     return first_bad < 0 ? WR_OK : rows[first_bad].status;
+}
+
+/* Steps per period of the run p (as wr_harmonic_begin_ computes it). */
+static int run_steps(const wr_harmonic_params *p)
+{
+    return p->freq_Hz > 0 ? row_steps(p, p->freq_Hz) : p->min_steps_per_period;
+}
+
+/* Longest periods first; ties in input order. */
+static int many_cmp(const void *pa, const void *pb)
+{
+    const sweep_run *a = pa, *b = pb;
+    if (a->h.N != b->h.N) return a->h.N > b->h.N ? -1 : 1;
+    return a->row < b->row ? -1 : a->row > b->row;
+}
+
+/*
+ * wr_harmonic_run_many: n independent harmonic runs (TM 852 eq. (7) under R sin(2 pi f t) to
+ * periodic steady state, as wr_harmonic_run), run i with its own parameters p[i] (frequency,
+ * amplitude, load, time step, tolerances, ...), law[i] and track[i], advanced side by side in
+ * SIMD lanes by the sweep's lane driver above (up to lanes_per_thread lanes per thread, runs
+ * ordered by steps per period, each lane refilled as its run ends). Each res[i]/status[i]/
+ * err[i] is exactly wr_harmonic_run(p[i], law[i], track[i], &res[i], NULL, NULL, &err[i])'s
+ * (bit for bit: the lanes repeat the scalar kernel, sim_batch.h).
+ */
+int wr_harmonic_run_many_lanes_(const wr_harmonic_params *const *p, const wr_contact *const *law,
+                                const wr_track_ops *const *track, int n, wr_harmonic_result *res,
+                                int *status, wr_error *err, int lanes_per_thread)
+{
+    if (n <= 0) return WR_OK;
+    sweep_run *run = calloc((size_t)n, sizeof *run);
+    if (!run) {
+        for (int i = 0; i < n; i++) {
+            if (status) status[i] = WR_ENOMEM;
+            if (err) wr_error_set(&err[i], WR_ENOMEM, "out of memory for %d harmonic runs", n);
+        }
+        return WR_ENOMEM;
+    }
+    for (int i = 0; i < n; i++) {
+        sweep_run *r = &run[i];
+        r->row = i;
+        r->p = p[i];
+        r->law = law[i];
+        r->track = track[i];
+        r->res = &res[i];
+        r->h.N = run_steps(p[i]); /* sort key; begin sets it again */
+    }
+    qsort(run, (size_t)n, sizeof *run, many_cmp);
+    sweep_job J = {NULL, NULL, NULL, NULL, NULL, run, n, 0};
+    int L = lanes_per_thread < 1 ? 1 : lanes_per_thread > MAX_LANES ? MAX_LANES : lanes_per_thread;
+    int nth = wr_get_num_threads();
+    if (nth > n) nth = n;
+#pragma omp parallel num_threads(nth)
+    {
+        const int team = omp_get_num_threads();
+        int per = (n + team - 1) / team;
+        lane_group(&J, per < L ? per : L);
+    }
+    int first = WR_OK, first_i = n;
+    for (int k = 0; k < n; k++) {
+        const sweep_run *r = &run[k];
+        if (status) status[r->row] = r->status;
+        if (err) err[r->row] = r->err;
+        if (r->status && r->row < first_i) {
+            first_i = r->row;
+            first = r->status;
+        }
+    }
+    free(run);
+    return first;
+}
+
+int wr_harmonic_run_many(const wr_harmonic_params *const *p, const wr_contact *const *law,
+                         const wr_track_ops *const *track, int n, wr_harmonic_result *res,
+                         int *status, wr_error *err)
+{
+    if (n < 0 || (n > 0 && (!p || !law || !track || !res)))
+        return wr_error_set(err, WR_EINVAL, "harmonic runs: n = %d with missing arrays", n);
+    for (int i = 0; i < n; i++)
+        if (!p[i] || !law[i] || !track[i]) {
+            if (err) wr_error_set(&err[i], WR_EINVAL, "harmonic run %d: parameters, law or "
+                                                      "track not given", i);
+            return WR_EINVAL;
+        }
+    return wr_harmonic_run_many_lanes_(p, law, track, n, res, status, err, WR_HARMONIC_SWEEP_LANES);
 }
