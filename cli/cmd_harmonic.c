@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "harmonic_cli.h"
 
 const char wr_cli_harmonic_summary[] = "one harmonic-roughness run to steady state (TM 852 §3)";
 
@@ -123,117 +124,226 @@ static void json_case(FILE *f, const wr_cli_model *m, const wr_harmonic_result *
     fprintf(f, "\n%s}", ind);
 }
 
-int wr_cli_harmonic(int argc, char **argv)
-{
-    static const wr_cmd cmd = {
-        "harmonic", "--freq HZ [options]",
-        "Roughness r = R sin(2 pi f t) with R = 10 um x (1000 Hz/f) x scale (TM 852 Fig. 4), or\n"
-        "--amplitude R. Runs eq. (7) by RK4 from static equilibrium until the response is\n"
-        "periodic (period-to-period change, extrapolated geometrically, below --tol), then\n"
-        "reports the steady-state force statistics; the non-linear Hertz contact by default.\n"
-        "Several loads (--load 25kN,50kN) run one after the other: a block each, a JSON array.\n"
-        "A case that does not settle within --t-max is an error (exit 2, nothing written).\n"
-        "Several wheels (--wheels N ...): wheel 1 at the top level, wheels: [...] in the JSON.\n"
-        "--moving (--speed V, exact continuous or discrete track, one wheel): the contact rolls\n"
-        "from --position over the sleepers; no periodic steady state: 0.1 s is skipped and the\n"
-        "next max(0.25 s, 4 d/V) analysed; --amplitude 0 is allowed; the JSON adds\n"
-        "sleeper_passing_Hz and sleeper_passing_harmonics (V/d and its first 3 harmonics).",
-        "  wrsim harmonic --load 25000 --freq 180 --json\n"
-        "  wrsim harmonic --load 25kN --freq 80 --amp-scale 3 --out bounce.csv"};
+/* One harmonic case: its options, model and results (harmonic_cli.h). The option table holds
+ * pointers into this struct: it lives on the heap and does not move. */
+struct wr_cli_hcase {
     wr_cli_model m;
-    wr_cli_model_defaults(&m);
     wr_harmonic_params hp;
-    wr_harmonic_params_default(&hp);
-    double freq = NAN, amp = NAN, scale = 1.0;
-    const char *out = NULL;
-    int json = 0;
-    wr_dlist loads = {1, {m.sim.load_N}};
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"freq", OPT_DOUBLE, Q_FREQ, &freq, "HZ", "roughness frequency (required)", NULL});
-    wr_opt_add(&s, (wr_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &scale, "X", "factor on the Fig. 4 amplitude (default 1; the paper also uses 3)", NULL});
-    wr_opt_add(&s, (wr_opt){"amplitude", OPT_DOUBLE, Q_LENGTH, &amp, "M", "roughness amplitude R, instead of Fig. 4 (not with --amp-scale)", NULL});
-    wr_cli_model_options(&m, &s);
-    wr_cli_load_option(&s, &loads);
-    wr_opt_add(&s, (wr_opt){"steps-per-period", OPT_INT, Q_NUMBER, &hp.min_steps_per_period, "N", "at least N RK4 steps per period (default 128)", NULL});
-    wr_opt_add(&s, (wr_opt){"tol", OPT_DOUBLE, Q_NUMBER, &hp.tol, "X", "steady-state tolerance, relative to the force range (default 1e-7)", NULL});
-    wr_opt_add(&s, (wr_opt){"t-max", OPT_DOUBLE, Q_TIME, &hp.t_max_s, "S", "give up after this simulated time (default 10 s)", NULL});
-    wr_opt_add(&s, (wr_opt){"periods", OPT_INT, Q_NUMBER, &hp.history_periods, "N", "periods of steady-state history written by --out (default 2)", NULL});
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the time history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N; load_N first for several loads)", NULL});
-    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout (an array for several loads)", NULL});
-    double speed = NAN;
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1); the speed of a --moving contact", NULL});
+    double freq, amp, scale, speed;
+    const char *out;
+    int json;
+    wr_dlist loads;
+    wr_optset s;
     wr_cli_mb mb;
-    wr_cli_mb_options(&mb, &s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
-    if (rc || ex) return rc;
-    const int use_mb = wr_cli_mb_active(&mb, &s);
-    if (use_mb && (rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
-    if (use_mb && mb.loads.n) loads.v[0] = mb.loads.v[0]; /* wheel 1's, at the top level */
-    if (!use_mb && !isnan(speed)) {
+    int use_mb, nl, NW;
+    wr_harmonic_result *res, *wres;
+    double *wfeq, *f_eq1, *u_eq1, *u0, *Kt;
+};
+
+static const wr_cmd cmd = {
+    "harmonic", "--freq HZ [options]",
+    "Roughness r = R sin(2 pi f t) with R = 10 um x (1000 Hz/f) x scale (TM 852 Fig. 4), or\n"
+    "--amplitude R. Runs eq. (7) by RK4 from static equilibrium until the response is\n"
+    "periodic (period-to-period change, extrapolated geometrically, below --tol), then\n"
+    "reports the steady-state force statistics; the non-linear Hertz contact by default.\n"
+    "Several loads (--load 25kN,50kN) run one after the other: a block each, a JSON array.\n"
+    "A case that does not settle within --t-max is an error (exit 2, nothing written).\n"
+    "Several wheels (--wheels N ...): wheel 1 at the top level, wheels: [...] in the JSON.\n"
+    "--moving (--speed V, exact continuous or discrete track, one wheel): the contact rolls\n"
+    "from --position over the sleepers; no periodic steady state: 0.1 s is skipped and the\n"
+    "next max(0.25 s, 4 d/V) analysed; --amplitude 0 is allowed; the JSON adds\n"
+    "sleeper_passing_Hz and sleeper_passing_harmonics (V/d and its first 3 harmonics).",
+    "  wrsim harmonic --load 25000 --freq 180 --json\n"
+    "  wrsim harmonic --load 25kN --freq 80 --amp-scale 3 --out bounce.csv"};
+
+void wr_cli_harmonic_free(wr_cli_hcase *c)
+{
+    if (!c) return;
+    wr_cli_mb_free(&c->mb);
+    free(c->wres);
+    free(c->wfeq);
+    free(c->res);
+    free(c->f_eq1);
+    free(c->u_eq1);
+    free(c->u0);
+    free(c->Kt);
+    wr_cli_model_free(&c->m);
+    free(c);
+}
+
+int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
+{
+    *outp = NULL;
+    wr_cli_hcase *c = calloc(1, sizeof *c);
+    if (!c) {
+        wr_cli_error(cmd.name, "out of memory");
+        return WR_EXIT_FAIL;
+    }
+    wr_cli_model_defaults(&c->m);
+    wr_harmonic_params_default(&c->hp);
+    c->freq = NAN, c->amp = NAN, c->scale = 1.0;
+    c->out = NULL;
+    c->json = 0;
+    c->loads = (wr_dlist){1, {c->m.sim.load_N}};
+    wr_opt_add(&c->s, (wr_opt){"freq", OPT_DOUBLE, Q_FREQ, &c->freq, "HZ", "roughness frequency (required)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &c->scale, "X", "factor on the Fig. 4 amplitude (default 1; the paper also uses 3)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"amplitude", OPT_DOUBLE, Q_LENGTH, &c->amp, "M", "roughness amplitude R, instead of Fig. 4 (not with --amp-scale)", NULL});
+    wr_cli_model_options(&c->m, &c->s);
+    wr_cli_load_option(&c->s, &c->loads);
+    wr_opt_add(&c->s, (wr_opt){"steps-per-period", OPT_INT, Q_NUMBER, &c->hp.min_steps_per_period, "N", "at least N RK4 steps per period (default 128)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"tol", OPT_DOUBLE, Q_NUMBER, &c->hp.tol, "X", "steady-state tolerance, relative to the force range (default 1e-7)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"t-max", OPT_DOUBLE, Q_TIME, &c->hp.t_max_s, "S", "give up after this simulated time (default 10 s)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"periods", OPT_INT, Q_NUMBER, &c->hp.history_periods, "N", "periods of steady-state history written by --out (default 2)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &c->out, "FILE.csv", "write the time history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N; load_N first for several loads)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &c->json, NULL, "print a JSON summary on stdout (an array for several loads)", NULL});
+    c->speed = NAN;
+    wr_opt_add(&c->s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &c->speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1); the speed of a --moving contact", NULL});
+    wr_cli_mb_options(&c->mb, &c->s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
+    int ex, rc = wr_cli_parse(&cmd, &c->s, argc, argv, &ex);
+    if (rc || ex) goto fail;
+    const int use_mb = c->use_mb = wr_cli_mb_active(&c->mb, &c->s);
+    rc = WR_EXIT_USAGE;
+    if (use_mb && (rc = wr_cli_mb_check(&c->mb, &c->s, c->speed, cmd.name))) goto fail;
+    rc = WR_EXIT_USAGE;
+    if (use_mb && c->mb.loads.n) c->loads.v[0] = c->mb.loads.v[0]; /* wheel 1's, at the top level */
+    if (!use_mb && !isnan(c->speed)) {
         wr_cli_error(cmd.name, "--speed applies to several wheels (--wheels N) or a --moving "
                                "contact: one wheel stands on a fixed point of the track");
-        return WR_EXIT_USAGE;
+        goto fail;
     }
-    if (!isnan(speed) && !(speed > 0 && isfinite(speed))) {
-        wr_cli_error(cmd.name, "--speed %g m/s: must be positive", speed);
-        return WR_EXIT_USAGE;
+    if (!isnan(c->speed) && !(c->speed > 0 && isfinite(c->speed))) {
+        wr_cli_error(cmd.name, "--speed %g m/s: must be positive", c->speed);
+        goto fail;
     }
-    if (isnan(freq)) {
+    if (isnan(c->freq)) {
         wr_cli_error(cmd.name, "--freq is required (roughness frequency in Hz)");
-        return WR_EXIT_USAGE;
+        goto fail;
     }
-    if (!(freq > 0) || !isfinite(freq)) {
-        wr_cli_error(cmd.name, "--freq %g Hz: must be a positive frequency", freq);
-        return WR_EXIT_USAGE;
+    if (!(c->freq > 0) || !isfinite(c->freq)) {
+        wr_cli_error(cmd.name, "--freq %g Hz: must be a positive frequency", c->freq);
+        goto fail;
     }
-    if (!isnan(amp) && wr_opt_given(&s, "amp-scale")) {
+    if (!isnan(c->amp) && wr_opt_given(&c->s, "amp-scale")) {
         wr_cli_error(cmd.name, "give --amplitude R or --amp-scale X (a factor on the Fig. 4 "
                                "amplitude), not both");
-        return WR_EXIT_USAGE;
+        goto fail;
     }
-    if (!wr_opt_given(&s, "out") && wr_opt_given(&s, "periods")) {
+    if (!wr_opt_given(&c->s, "out") && wr_opt_given(&c->s, "periods")) {
         wr_cli_error(cmd.name, "--periods sets the history written by --out: give --out FILE");
-        return WR_EXIT_USAGE;
+        goto fail;
     }
-    if ((rc = wr_cli_model_build_loads(&m, &loads, "load", cmd.name))) return rc;
-    hp.freq_Hz = freq;
-    hp.amplitude_m = isnan(amp) ? wr_fig4_amplitude_m(freq, scale) : amp;
-    const int zero_ok = use_mb && mb.moving; /* the force still varies at V/d */
-    if (!(scale > 0) || !isfinite(scale) || !isfinite(hp.amplitude_m) ||
-        !(hp.amplitude_m > 0 || (zero_ok && hp.amplitude_m == 0.0))) {
+    if ((rc = wr_cli_model_build_loads(&c->m, &c->loads, "load", cmd.name))) goto fail;
+    rc = WR_EXIT_USAGE;
+    c->hp.freq_Hz = c->freq;
+    c->hp.amplitude_m = isnan(c->amp) ? wr_fig4_amplitude_m(c->freq, c->scale) : c->amp;
+    const int zero_ok = use_mb && c->mb.moving; /* the force still varies at V/d */
+    if (!(c->scale > 0) || !isfinite(c->scale) || !isfinite(c->hp.amplitude_m) ||
+        !(c->hp.amplitude_m > 0 || (zero_ok && c->hp.amplitude_m == 0.0))) {
         wr_cli_error(cmd.name, "roughness amplitude %g m (%s %g): must be %s and finite",
-                     hp.amplitude_m, isnan(amp) ? "--amp-scale" : "--amplitude",
-                     isnan(amp) ? scale : amp, zero_ok ? "non-negative" : "positive");
-        wr_cli_model_free(&m);
-        return WR_EXIT_USAGE;
+                     c->hp.amplitude_m, isnan(c->amp) ? "--amp-scale" : "--amplitude",
+                     isnan(c->amp) ? c->scale : c->amp, zero_ok ? "non-negative" : "positive");
+        goto fail;
     }
-    if (out && hp.history_periods < 1) {
+    if (c->out && c->hp.history_periods < 1) {
         wr_cli_error(cmd.name, "--periods %d: --out needs at least 1 period of history",
-                     hp.history_periods);
-        wr_cli_model_free(&m);
-        return WR_EXIT_USAGE;
+                     c->hp.history_periods);
+        goto fail;
     }
-    if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
-        wr_cli_model_free(&m);
-        return WR_EXIT_OK;
+    const int nl = c->nl = c->loads.n;
+    const int NW = c->NW = use_mb ? c->mb.wheels : 1;
+    c->res = calloc((size_t)nl, sizeof *c->res);
+    c->wres = calloc((size_t)nl * (size_t)NW, sizeof *c->wres);
+    c->wfeq = calloc((size_t)nl * (size_t)NW, sizeof *c->wfeq);
+    c->f_eq1 = calloc((size_t)nl, sizeof *c->f_eq1);
+    c->u_eq1 = calloc((size_t)nl, sizeof *c->u_eq1);
+    c->u0 = calloc((size_t)nl, sizeof *c->u0);
+    c->Kt = calloc((size_t)nl, sizeof *c->Kt);
+    if (!c->res || !c->f_eq1 || !c->u_eq1 || !c->u0 || !c->Kt || !c->wres || !c->wfeq) {
+        wr_cli_error(cmd.name, "out of memory");
+        rc = WR_EXIT_FAIL;
+        goto fail;
     }
-    const int nl = loads.n;
-    const int NW = use_mb ? mb.wheels : 1;
-    wr_harmonic_result *res = calloc((size_t)nl, sizeof *res);
-    wr_harmonic_result *wres = calloc((size_t)nl * (size_t)NW, sizeof *wres);
-    double *wfeq = calloc((size_t)nl * (size_t)NW, sizeof *wfeq);
-    double *f_eq1 = calloc((size_t)nl, sizeof *f_eq1), *u_eq1 = calloc((size_t)nl, sizeof *u_eq1);
-    double *u0 = calloc((size_t)nl, sizeof *u0), *Kt = calloc((size_t)nl, sizeof *Kt);
+    *outp = c;
+    return WR_EXIT_OK;
+fail:
+    wr_cli_harmonic_free(c);
+    return rc;
+}
+
+/* Load l: the model at that load and the run's parameters. */
+static int set_load(wr_cli_hcase *c, int l)
+{
+    int rc = wr_cli_model_set_load(&c->m, c->loads.v[l], "load", cmd.name);
+    c->hp.sim = c->m.sim;
+    return rc;
+}
+
+/* After load l's run (status st): the checks, eq. (1) and the static contact. */
+static int load_done(wr_cli_hcase *c, int l, int st, const wr_error *e)
+{
+    const int NW = c->NW;
+    wr_harmonic_result *r = &c->res[l];
+    if (c->use_mb) *r = c->wres[(size_t)l * NW];
+    if (st) {
+        wr_cli_error(cmd.name, "%s", e->msg);
+        return wr_cli_exit_code(st);
+    }
+    if (!r->converged) {
+        wr_cli_error(cmd.name,
+                     "no periodic steady state within --t-max %g s at %g N (period-to-period "
+                     "residual %.3g, mean force %.6g N): nothing written; raise --t-max or "
+                     "check the case",
+                     c->hp.t_max_s, c->m.sim.load_N, r->residual, r->mean_force_N);
+        return WR_EXIT_FAIL;
+    }
+    wr_eq1 q;
+    wr_error err = {0};
+    wr_eq1_eval(c->freq, c->m.sim.wheel_mass_kg, c->m.K_t, wr_cli_model_alpha_R(&c->m, c->freq), &q, &err);
+    c->f_eq1[l] = cabs(q.F_over_R) * c->hp.amplitude_m;
+    c->u_eq1[l] = cabs(q.U_over_R);
+    if (c->use_mb) { /* eq. (1) of the coupled system, wheel 1 */
+        c->f_eq1[l] = c->wfeq[(size_t)l * NW];
+        c->u_eq1[l] = c->hp.amplitude_m > 0 ? c->f_eq1[l] / (c->m.K_t * c->hp.amplitude_m) : (double)NAN;
+    }
+    c->u0[l] = c->m.u0;
+    c->Kt[l] = c->m.K_t;
+    if (!isfinite(r->max_force_N) || !isfinite(r->min_force_N) || !isfinite(c->f_eq1[l])) {
+        wr_cli_error(cmd.name, "--load %g N: the force is not finite (max %g N): nothing "
+                     "written", c->m.sim.load_N, r->max_force_N);
+        return WR_EXIT_FAIL;
+    }
+    return WR_EXIT_OK;
+}
+
+int wr_cli_harmonic_single_run(const wr_cli_hcase *c)
+{
+    return !c->use_mb && c->nl == 1 && !c->out;
+}
+
+int wr_cli_harmonic_prepare(wr_cli_hcase *c, const wr_harmonic_params **p, const wr_contact **law,
+                            const wr_track_ops **track, wr_harmonic_result **res)
+{
+    int rc = set_load(c, 0);
+    *p = &c->hp;
+    *law = wr_cli_model_law(&c->m);
+    *track = &c->m.ops;
+    *res = &c->res[0];
+    return rc;
+}
+
+int wr_cli_harmonic_done(wr_cli_hcase *c, int st, const wr_error *err)
+{
+    return load_done(c, 0, st, err);
+}
+
+int wr_cli_harmonic_compute(wr_cli_hcase *c)
+{
+    const int nl = c->nl, NW = c->NW, use_mb = c->use_mb;
     wr_out o;
     hist h = {NULL, NAN};
-    int have_out = 0;
-    rc = WR_EXIT_FAIL;
-    if (!res || !f_eq1 || !u_eq1 || !u0 || !Kt || !wres || !wfeq) {
-        wr_cli_error(cmd.name, "out of memory");
-        goto done;
-    }
-    if (out) {
-        if (wr_out_open(&o, out, cmd.name)) goto done;
+    int have_out = 0, rc = WR_EXIT_FAIL;
+    if (c->out) {
+        if (wr_out_open(&o, c->out, cmd.name)) return WR_EXIT_FAIL;
         have_out = 1;
         h.fp = o.fp;
         if (use_mb) {
@@ -245,114 +355,94 @@ int wr_cli_harmonic(int argc, char **argv)
         }
     }
     for (int l = 0; l < nl; l++) {
-        if ((rc = wr_cli_model_set_load(&m, loads.v[l], "load", cmd.name))) goto done;
-        hp.sim = m.sim;
-        h.load_N = nl > 1 ? loads.v[l] : (double)NAN;
-        wr_harmonic_result *r = &res[l];
+        if ((rc = set_load(c, l))) goto done;
+        h.load_N = nl > 1 ? c->loads.v[l] : (double)NAN;
         wr_error err = {0};
         int st;
         if (use_mb) {
-            if ((rc = wr_cli_mb_build(&mb, &m, loads.v[l], speed, cmd.name))) goto done;
-            m.quiet = 1; /* the track fit is reported once */
-            st = wr_model_harmonic_run(mb.model, &hp, !strcmp(m.contact, "linear"),
-                                       wr_opt_given(&s, "excite") ? mb.excite : 0,
-                                       wres + (size_t)l * NW, wfeq + (size_t)l * NW,
+            if ((rc = wr_cli_mb_build(&c->mb, &c->m, c->loads.v[l], c->speed, cmd.name))) goto done;
+            c->m.quiet = 1; /* the track fit is reported once */
+            st = wr_model_harmonic_run(c->mb.model, &c->hp, !strcmp(c->m.contact, "linear"),
+                                       wr_opt_given(&c->s, "excite") ? c->mb.excite : 0,
+                                       c->wres + (size_t)l * NW, c->wfeq + (size_t)l * NW,
                                        h.fp ? mb_history_row : NULL, &h, &err);
-            *r = wres[(size_t)l * NW];
         } else {
-            st = wr_harmonic_run(&hp, wr_cli_model_law(&m), &m.ops, r, h.fp ? history_row : NULL,
-                                 &h, &err);
+            st = wr_harmonic_run(&c->hp, wr_cli_model_law(&c->m), &c->m.ops, &c->res[l],
+                                 h.fp ? history_row : NULL, &h, &err);
         }
-        if (st) {
-            wr_cli_error(cmd.name, "%s", err.msg);
-            rc = wr_cli_exit_code(st);
-            goto done;
-        }
-        if (!r->converged) {
-            wr_cli_error(cmd.name,
-                         "no periodic steady state within --t-max %g s at %g N (period-to-period "
-                         "residual %.3g, mean force %.6g N): nothing written; raise --t-max or "
-                         "check the case",
-                         hp.t_max_s, m.sim.load_N, r->residual, r->mean_force_N);
-            rc = WR_EXIT_FAIL;
-            goto done;
-        }
-        wr_eq1 q;
-        wr_eq1_eval(freq, m.sim.wheel_mass_kg, m.K_t, wr_cli_model_alpha_R(&m, freq), &q, &err);
-        f_eq1[l] = cabs(q.F_over_R) * hp.amplitude_m;
-        u_eq1[l] = cabs(q.U_over_R);
-        if (use_mb) { /* eq. (1) of the coupled system, wheel 1 */
-            f_eq1[l] = wfeq[(size_t)l * NW];
-            u_eq1[l] = hp.amplitude_m > 0 ? f_eq1[l] / (m.K_t * hp.amplitude_m) : (double)NAN;
-        }
-        u0[l] = m.u0;
-        Kt[l] = m.K_t;
-        if (!isfinite(r->max_force_N) || !isfinite(r->min_force_N) || !isfinite(f_eq1[l])) {
-            wr_cli_error(cmd.name, "--load %g N: the force is not finite (max %g N): nothing "
-                         "written", m.sim.load_N, r->max_force_N);
-            rc = WR_EXIT_FAIL;
-            goto done;
-        }
+        if ((rc = load_done(c, l, st, &err))) goto done;
     }
-    if (out) {
+    rc = WR_EXIT_OK;
+    if (c->out) {
         have_out = 0;
-        if (wr_out_commit(&o, cmd.name)) {
-            rc = WR_EXIT_FAIL;
-            goto done;
-        }
+        if (wr_out_commit(&o, cmd.name)) rc = WR_EXIT_FAIL;
     }
-    if (json) {
+done:
+    if (have_out) wr_out_abort(&o);
+    return rc;
+}
+
+int wr_cli_harmonic_write(wr_cli_hcase *c)
+{
+    const int nl = c->nl, NW = c->NW, use_mb = c->use_mb;
+    const wr_harmonic_result *res = c->res, *wres = c->wres;
+    const double *f_eq1 = c->f_eq1, *u_eq1 = c->u_eq1, *wfeq = c->wfeq;
+    if (c->json) {
         if (nl > 1) printf("[\n");
         for (int l = 0; l < nl; l++) {
-            mb_case mc = {use_mb ? &mb : NULL, wres + (size_t)l * NW, wfeq + (size_t)l * NW};
-            json_case(stdout, &m, &res[l], loads.v[l], freq, hp.amplitude_m, m.contact, f_eq1[l],
-                      u_eq1[l], u0[l], Kt[l], nl > 1 ? "  " : "", &mc);
+            mb_case mc = {use_mb ? &c->mb : NULL, wres + (size_t)l * NW, wfeq + (size_t)l * NW};
+            json_case(stdout, &c->m, &res[l], c->loads.v[l], c->freq, c->hp.amplitude_m, c->m.contact, f_eq1[l],
+                      u_eq1[l], c->u0[l], c->Kt[l], nl > 1 ? "  " : "", &mc);
             printf("%s\n", nl > 1 && l + 1 < nl ? "," : "");
         }
         if (nl > 1) printf("]\n");
-    } else {
-        for (int l = 0; l < nl; l++) {
-            const wr_harmonic_result *r = &res[l];
-            printf("harmonic roughness %.4g Hz, amplitude %.4g um, load %.6g N, %s contact\n", freq,
-                   hp.amplitude_m * 1e6, loads.v[l], m.contact);
-            printf("  steady state %s after %.4g s (%d steps/period, dt %.4g s, response period %d T)\n",
-                   r->converged ? "reached" : "NOT reached", r->t_steady_s, r->steps_per_period,
-                   r->dt_s, r->period_multiple);
-            printf("  max dynamic force      %.6g N   (eq. 1, linear: %.6g N)\n",
-                   r->max_dynamic_force_N, f_eq1[l]);
-            printf("  min force              %.6g N\n", r->min_force_N);
-            printf("  loss of contact        %.4g %% of the time\n", 100 * r->loss_of_contact_fraction);
-            printf("  deflection/roughness   %.4g    (eq. 1: %.4g)\n", r->deflection_over_roughness,
-                   u_eq1[l]);
-            printf("  harmonics (N)         ");
-            for (int k = 0; k < WR_HARMONIC_NHARM; k++) printf(" %df: %.4g", k + 1, r->harmonic_N[k]);
-            printf("\n");
-            if (use_mb && mb.moving) {
-                printf("  moving at %g m/s from %g m (no periodic steady state: %.4g s skipped, "
-                       "%d periods analysed)\n", speed, mb.exact.x_m, r->t_steady_s,
-                       r->period_multiple);
-                wr_cli_mb_print_sleeper(stdout, &mb, 0);
-            }
-            for (int j = 0; use_mb && j < NW; j++) {
-                const wr_harmonic_result *w = &wres[(size_t)l * NW + j];
-                printf("  wheel %d at %g m, %g N: max dynamic force %.6g N (eq. 1: %.6g N), min "
-                       "%.6g N, loss of contact %.4g %%\n", j + 1, mb.pos[j] - mb.pos[0],
-                       wr_model_get_spec(mb.model)->load_N[j], w->max_dynamic_force_N,
-                       wfeq[(size_t)l * NW + j], w->min_force_N, 100 * w->loss_of_contact_fraction);
-            }
+        return WR_EXIT_OK;
+    }
+    for (int l = 0; l < nl; l++) {
+        const wr_harmonic_result *r = &res[l];
+        printf("harmonic roughness %.4g Hz, amplitude %.4g um, load %.6g N, %s contact\n", c->freq,
+               c->hp.amplitude_m * 1e6, c->loads.v[l], c->m.contact);
+        printf("  steady state %s after %.4g s (%d steps/period, dt %.4g s, response period %d T)\n",
+               r->converged ? "reached" : "NOT reached", r->t_steady_s, r->steps_per_period,
+               r->dt_s, r->period_multiple);
+        printf("  max dynamic force      %.6g N   (eq. 1, linear: %.6g N)\n",
+               r->max_dynamic_force_N, f_eq1[l]);
+        printf("  min force              %.6g N\n", r->min_force_N);
+        printf("  loss of contact        %.4g %% of the time\n", 100 * r->loss_of_contact_fraction);
+        printf("  deflection/roughness   %.4g    (eq. 1: %.4g)\n", r->deflection_over_roughness,
+               u_eq1[l]);
+        printf("  harmonics (N)         ");
+        for (int k = 0; k < WR_HARMONIC_NHARM; k++) printf(" %df: %.4g", k + 1, r->harmonic_N[k]);
+        printf("\n");
+        if (use_mb && c->mb.moving) {
+            printf("  moving at %g m/s from %g m (no periodic steady state: %.4g s skipped, "
+                   "%d periods analysed)\n", c->speed, c->mb.exact.x_m, r->t_steady_s,
+                   r->period_multiple);
+            wr_cli_mb_print_sleeper(stdout, &c->mb, 0);
+        }
+        for (int j = 0; use_mb && j < NW; j++) {
+            const wr_harmonic_result *w = &wres[(size_t)l * NW + j];
+            printf("  wheel %d at %g m, %g N: max dynamic force %.6g N (eq. 1: %.6g N), min "
+                   "%.6g N, loss of contact %.4g %%\n", j + 1, c->mb.pos[j] - c->mb.pos[0],
+                   wr_model_get_spec(c->mb.model)->load_N[j], w->max_dynamic_force_N,
+                   wfeq[(size_t)l * NW + j], w->min_force_N, 100 * w->loss_of_contact_fraction);
         }
     }
-    rc = WR_EXIT_OK;
-done:
-    if (have_out) wr_out_abort(&o);
-    wr_cli_mb_free(&mb);
-    free(wres);
-    free(wfeq);
-    free(res);
-    free(f_eq1);
-    free(u_eq1);
-    free(u0);
-    free(Kt);
-    wr_cli_model_free(&m);
+    return WR_EXIT_OK;
+}
+
+
+int wr_cli_harmonic(int argc, char **argv)
+{
+    wr_cli_hcase *c;
+    int rc = wr_cli_harmonic_parse(argc, argv, &c);
+    if (rc || !c) return rc;
+    if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
+        wr_cli_harmonic_free(c);
+        return WR_EXIT_OK;
+    }
+    rc = wr_cli_harmonic_compute(c);
+    if (!rc) rc = wr_cli_harmonic_write(c);
+    wr_cli_harmonic_free(c);
     return rc;
 }
