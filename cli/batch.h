@@ -41,6 +41,10 @@ int wr_batch_table_col(const wr_batch_table *t, const char *name);
 
 typedef struct wr_batch_pool wr_batch_pool;
 
+/* The most cases one job (one forked child) runs together: a group of harmonic cases in SIMD
+ * lanes (cli/batch_group.c). */
+#define WR_BATCH_GROUP_MAX 16
+
 typedef struct wr_batch_done {
     long tag;        /* as given to wr_batch_pool_start */
     int exit_code;   /* the child's exit status, or 128 + signal number if it was killed */
@@ -59,6 +63,16 @@ int wr_batch_pool_running(const wr_batch_pool *p);
 /* Run argv (argv[0] is ignored: the case is this executable's argv[1] command). -1 on
  * failure (errno). */
 int wr_batch_pool_start(wr_batch_pool *p, long tag, char *const argv[]);
+/* Run n (2..WR_BATCH_GROUP_MAX) cases as one job in one slot: one child parses and checks
+ * every case as its command does, computes them together (harmonic: in SIMD lanes) and
+ * reports each case on its own, in this order (one wr_batch_done per case, tagged tags[k]).
+ * -1 on failure (errno). */
+int wr_batch_pool_start_group(wr_batch_pool *p, const long *tags, char *const *const *argvs, int n);
+/* The child of a group job (cli/batch_group.c): cases c = 0..n-1 with argv[c] (argv[c][0] the
+ * program, argv[c][1] the command), each one's stdout and stderr captured and written as one
+ * frame "@ <exit> 0 <nout> <nerr>\n" + stdout + stderr on frame_fd, in case order. Exits. */
+_Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, int frame_fd,
+                                    int err_fd);
 /* Wait up to timeout_ms (-1: until one finishes) for a child to finish: 1 and *done filled,
  * 0 on timeout or when nothing runs, -1 on error. */
 int wr_batch_pool_wait(wr_batch_pool *p, int timeout_ms, wr_batch_done *done);
@@ -128,6 +142,7 @@ typedef struct wr_batch {
     int ncmd;
     wr_batch_cmdinfo cmd[8];
     int progress;               /* print progress on stderr (a terminal) */
+    int lanes;                  /* group lane-compatible rows into one job (--lanes on) */
     int ncommon;                /* options after "--" on the batch's command line, given to */
     char **common;              /* every case before its row's (so a cell overrides them) */
 } wr_batch;
@@ -170,6 +185,15 @@ int wr_batch_local_run(const wr_batch *b, int validate, const int *todo, int nto
 /* Start row r in pool (argv built, case directory made in run mode); -1 with the error
  * printed. */
 int wr_batch_start_row(const wr_batch *b, wr_batch_pool *pool, int r, int validate);
+/* Start the next job from rows q[*next..nq): row q[*next] alone, or with b->lanes, when it
+ * is a harmonic row without an out cell, it and the following such rows, at most gmax (a
+ * group: one child computes them together). Advances *next past the rows started (or
+ * attempted: -1 with the error printed). */
+int wr_batch_start_next(const wr_batch *b, wr_batch_pool *pool, const int *q, int nq, int *next,
+                        int validate, int gmax);
+/* The group size for rows left rows on slots slots: about a quarter of the rows per slot,
+ * 4..WR_BATCH_GROUP_MAX (1 without b->lanes). */
+int wr_batch_group_size(const wr_batch *b, int left, int slots);
 /* After a case finished in run mode: sync its case directory (before it is committed). */
 int wr_batch_finish_row(const wr_batch *b, int r);
 

@@ -208,6 +208,49 @@ int wr_batch_start_row(const wr_batch *b, wr_batch_pool *pool, int r, int valida
     return rc;
 }
 
+/* May row r share a group job: a harmonic row that writes no --out files. */
+static int groupable(const wr_batch *b, int r)
+{
+    char msg[512], dir[4300];
+    return !strcmp(command_of(b, r) ? command_of(b, r) : "", "harmonic") &&
+           wr_batch_case_dir(b, r, dir, sizeof dir, msg, sizeof msg) == 0;
+}
+
+int wr_batch_group_size(const wr_batch *b, int left, int slots)
+{
+    if (!b->lanes) return 1;
+    int g = (left + 4 * slots - 1) / (4 * (slots > 0 ? slots : 1));
+    return g < 4 ? 4 : g > WR_BATCH_GROUP_MAX ? WR_BATCH_GROUP_MAX : g;
+}
+
+int wr_batch_start_next(const wr_batch *b, wr_batch_pool *pool, const int *q, int nq, int *next,
+                        int validate, int gmax)
+{
+    int k = *next, n = 1;
+    if (gmax > WR_BATCH_GROUP_MAX) gmax = WR_BATCH_GROUP_MAX;
+    if (b->lanes && gmax > 1 && groupable(b, q[k]))
+        while (n < gmax && k + n < nq && groupable(b, q[k + n])) n++;
+    *next = k + n;
+    if (n == 1) return wr_batch_start_row(b, pool, q[k], validate);
+    char **argv[WR_BATCH_GROUP_MAX];
+    long tags[WR_BATCH_GROUP_MAX];
+    char msg[512];
+    int rc = 0, made = 0;
+    for (; made < n; made++) {
+        tags[made] = q[k + made];
+        if (!(argv[made] = wr_batch_argv(b, q[k + made], validate, msg, sizeof msg))) {
+            wr_cli_error("batch", "line %d: %s", b->table.line[q[k + made]], msg);
+            rc = -1;
+            break;
+        }
+    }
+    if (!rc && (rc = wr_batch_pool_start_group(pool, tags, (char *const *const *)argv, n)))
+        wr_cli_error("batch", "cannot start the cases of lines %d to %d: %s", b->table.line[q[k]],
+                     b->table.line[q[k + n - 1]], strerror(errno));
+    for (int i = 0; i < made; i++) wr_batch_argv_free(argv[i]);
+    return rc;
+}
+
 static int sync_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
 {
     (void)ftw;
@@ -270,7 +313,9 @@ int wr_batch_local_run(const wr_batch *b, int validate, const int *todo, int nto
     int next = 0, done = 0, rc = 0;
     while (done < ntodo) {
         while (!rc && next < ntodo && wr_batch_pool_free_slots(pool) > 0)
-            if (wr_batch_start_row(b, pool, todo[next++], validate)) rc = -1;
+            if (wr_batch_start_next(b, pool, todo, ntodo, &next, validate,
+                                    wr_batch_group_size(b, ntodo - next, b->jobs)))
+                rc = -1;
         if (rc && wr_batch_pool_running(pool) == 0) break;
         wr_batch_done d;
         int w = wr_batch_pool_wait(pool, b->progress ? 250 : -1, &d);

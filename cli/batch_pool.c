@@ -44,7 +44,10 @@ typedef struct slot {
     pid_t pid;  /* worker, 0: none (spawned on demand) */
     int to, from; /* its stdin (write end), its stdout (read end) */
     int busy;
-    long tag;
+    long tag[WR_BATCH_GROUP_MAX]; /* the job's cases, in the order their frames come */
+    int ntag, nrecv; /* cases in the job, frames received */
+    int dead;   /* the worker died: the job's remaining cases are reported as killed */
+    int dead_code;
     buf in;     /* bytes of the frame being received */
 } slot;
 
@@ -132,7 +135,7 @@ static void stop_worker(slot *s)
         }
     s->pid = 0;
     s->to = s->from = -1;
-    s->busy = 0;
+    s->busy = s->dead = 0;
     s->in.n = 0;
 }
 
@@ -213,23 +216,32 @@ int wr_batch_pool_running(const wr_batch_pool *p)
 
 int wr_batch_pool_free_slots(const wr_batch_pool *p) { return p->nslots - wr_batch_pool_running(p); }
 
-int wr_batch_pool_start(wr_batch_pool *p, long tag, char *const argv[])
+/* Send one job to a free slot's worker: a case as "<bytes>\n" + its argv strings, or a group
+ * as "g<n> <bytes>\n" + each case's argv strings followed by an empty string. */
+static int start_job(wr_batch_pool *p, const long *tags, char *const *const *argvs, int n)
 {
     slot *s = NULL;
     for (int i = 0; i < p->nslots && !s; i++)
         if (!p->s[i].busy) s = &p->s[i];
-    if (!s) {
-        errno = EBUSY;
+    if (!s || n < 1 || n > WR_BATCH_GROUP_MAX) {
+        errno = s ? EINVAL : EBUSY;
         return -1;
     }
     if (s->pid == 0 && start_worker(p, s)) return -1;
     buf f = {0};
     size_t len = 0;
-    for (char *const *a = argv; *a; a++) len += strlen(*a) + 1;
-    char head[32];
-    int hl = snprintf(head, sizeof head, "%zu\n", len);
+    for (int k = 0; k < n; k++) {
+        for (char *const *a = argvs[k]; *a; a++) len += strlen(*a) + 1;
+        len += n > 1; /* the empty string ending a case of a group */
+    }
+    char head[48];
+    int hl = n > 1 ? snprintf(head, sizeof head, "g%d %zu\n", n, len)
+                   : snprintf(head, sizeof head, "%zu\n", len);
     int rc = buf_add(&f, head, (size_t)hl);
-    for (char *const *a = argv; *a && !rc; a++) rc = buf_add(&f, *a, strlen(*a) + 1);
+    for (int k = 0; k < n && !rc; k++) {
+        for (char *const *a = argvs[k]; *a && !rc; a++) rc = buf_add(&f, *a, strlen(*a) + 1);
+        if (n > 1 && !rc) rc = buf_add(&f, "", 1);
+    }
     if (!rc && wr_batch_write_all(s->to, f.p, f.n)) {
         /* the worker is gone: start another and try once more */
         stop_worker(s);
@@ -238,12 +250,27 @@ int wr_batch_pool_start(wr_batch_pool *p, long tag, char *const argv[])
     free(f.p);
     if (rc) return -1;
     s->busy = 1;
-    s->tag = tag;
+    s->dead = 0;
+    memcpy(s->tag, tags, sizeof *tags * (size_t)n);
+    s->ntag = n;
+    s->nrecv = 0;
     s->in.n = 0;
     return 0;
 }
 
-/* A complete frame in s->in? Fill done (pointers into the buffer, handed to the pool). */
+int wr_batch_pool_start(wr_batch_pool *p, long tag, char *const argv[])
+{
+    char *const *a[1] = {argv};
+    return start_job(p, &tag, a, 1);
+}
+
+int wr_batch_pool_start_group(wr_batch_pool *p, const long *tags, char *const *const *argvs, int n)
+{
+    return start_job(p, tags, argvs, n);
+}
+
+/* A complete frame in s->in? Fill done with a copy of it (owned by the pool until the next
+ * wait) and keep the bytes after it (the next case of a group). */
 static int frame(wr_batch_pool *p, slot *s, wr_batch_done *done)
 {
     char *nl = s->in.n ? memchr(s->in.p, '\n', s->in.n) : NULL;
@@ -253,50 +280,64 @@ static int frame(wr_batch_pool *p, slot *s, wr_batch_done *done)
     if (sscanf(s->in.p, "@ %d %d %zu %zu", &ex, &sig, &nout, &nerr) != 4) return -1;
     size_t body = (size_t)(nl - s->in.p) + 1;
     if (s->in.n < body + nout + nerr) return 0;
+    char *b = malloc(nout + nerr + 2);
+    if (!b) return -1;
+    /* stdout and stderr, each NUL-terminated */
+    memcpy(b, s->in.p + body, nout);
+    b[nout] = 0;
+    memcpy(b + nout + 1, s->in.p + body + nout, nerr);
+    b[nout + 1 + nerr] = 0;
+    size_t used = body + nout + nerr;
+    memmove(s->in.p, s->in.p + used, s->in.n - used);
+    s->in.n -= used;
     memset(done, 0, sizeof *done);
-    done->tag = s->tag;
+    done->tag = s->tag[s->nrecv++];
     done->exit_code = ex;
     done->signaled = sig;
-    /* hand the buffer over: stdout NUL-terminated in place by moving stderr up one byte */
-    char *b = s->in.p;
-    memmove(b, b + body, nout + nerr);
-    memmove(b + nout + 1, b + nout, nerr);
-    b[nout] = 0;
-    b[nout + 1 + nerr] = 0;
     done->out = b;
     done->nout = nout;
     done->err = b + nout + 1;
     done->nerr = nerr;
     free(p->last);
     p->last = b;
-    memset(&s->in, 0, sizeof s->in);
-    s->busy = 0;
+    if (s->nrecv == s->ntag) {
+        s->busy = 0;
+        s->in.n = 0;
+    }
     return 1;
 }
 
-/* The worker of a busy slot died: report its case as killed and drop the worker. */
+/* The next case of a dead worker's job, reported as killed. */
+static int dead_case(wr_batch_pool *p, slot *s, wr_batch_done *done)
+{
+    free(p->last);
+    p->last = NULL;
+    memset(done, 0, sizeof *done);
+    done->tag = s->tag[s->nrecv++];
+    done->signaled = 1;
+    done->exit_code = s->dead_code;
+    static const char msg[] = "wrsim batch: error: the worker running this case died\n";
+    done->out = "";
+    done->err = (char *)msg;
+    done->nerr = sizeof msg - 1;
+    if (s->nrecv == s->ntag) s->busy = s->dead = 0;
+    return 1;
+}
+
+/* The worker of a busy slot died: drop the worker; its job's remaining cases are reported as
+ * killed (not committed). */
 static int died(wr_batch_pool *p, slot *s, wr_batch_done *done)
 {
-    long tag = s->tag;
     int st = 0;
     if (s->pid > 0) waitpid(s->pid, &st, 0);
     s->pid = 0;
     close(s->to);
     close(s->from);
     s->to = s->from = -1;
-    s->busy = 0;
     s->in.n = 0;
-    free(p->last);
-    p->last = NULL;
-    memset(done, 0, sizeof *done);
-    done->tag = tag;
-    done->signaled = 1;
-    done->exit_code = 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
-    static const char msg[] = "wrsim batch: error: the worker running this case died\n";
-    done->out = "";
-    done->err = (char *)msg;
-    done->nerr = sizeof msg - 1;
-    return 1;
+    s->dead = 1;
+    s->dead_code = 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+    return dead_case(p, s, done);
 }
 
 int wr_batch_pool_wait(wr_batch_pool *p, int timeout_ms, wr_batch_done *done)
@@ -306,6 +347,7 @@ int wr_batch_pool_wait(wr_batch_pool *p, int timeout_ms, wr_batch_done *done)
         int map[p->nslots], n = 0;
         for (int i = 0; i < p->nslots; i++) {
             if (!p->s[i].busy) continue;
+            if (p->s[i].dead) return dead_case(p, &p->s[i], done);
             int f = frame(p, &p->s[i], done);
             if (f) return f;
             pf[n] = (struct pollfd){.fd = p->s[i].from, .events = POLLIN};
@@ -391,20 +433,56 @@ static void run_case(int argc, char **argv, int out_fd, int err_fd)
     exit(WR_EXIT_USAGE);
 }
 
+/* A group's child wrote its cases' frames on its stdout (b): forward the complete ones, then
+ * report each case it did not answer as killed (termsig: the signal that ended the child, or
+ * 0; not committed, so --resume runs it again). */
+static int forward_group(int n, const buf *b, const buf *err, int termsig)
+{
+    size_t at = 0;
+    int k = 0;
+    while (k < n && at < b->n) {
+        const char *nl = memchr(b->p + at, '\n', b->n - at);
+        int e, g;
+        size_t no, ne;
+        if (!nl || sscanf(b->p + at, "@ %d %d %zu %zu", &e, &g, &no, &ne) != 4) break;
+        size_t len = (size_t)(nl - (b->p + at)) + 1 + no + ne;
+        if (at + len > b->n) break;
+        at += len;
+        k++;
+    }
+    if (at && wr_batch_write_all(1, b->p, at)) return -1;
+    static const char msg[] = "wrsim batch: error: the process running this case's group ended "
+                              "without its result\n";
+    for (; k < n; k++) {
+        const char *m = err->n ? err->p : msg;
+        size_t nm = err->n ? err->n : sizeof msg - 1;
+        char fh[96];
+        int hl = snprintf(fh, sizeof fh, "@ %d 1 0 %zu\n", termsig ? 128 + termsig : WR_EXIT_FAIL, nm);
+        if (wr_batch_write_all(1, fh, (size_t)hl) || wr_batch_write_all(1, m, nm)) return -1;
+    }
+    return 0;
+}
+
 int wr_batch_worker_main(void)
 {
     signal(SIGPIPE, SIG_IGN);
     for (;;) {
-        char head[32];
+        char head[48];
         size_t k = 0;
-        while (k < sizeof head - 1) { /* "<bytes>\n" */
+        while (k < sizeof head - 1) { /* "<bytes>\n" or "g<cases> <bytes>\n" */
             ssize_t g = read(0, head + k, 1);
             if (g < 0 && errno == EINTR) continue;
             if (g <= 0) return 0; /* the batch closed our stdin: done */
             if (head[k++] == '\n') break;
         }
         head[k] = 0;
-        size_t len = strtoul(head, NULL, 10);
+        int ncase = 1;
+        char *lp = head;
+        if (head[0] == 'g') {
+            ncase = (int)strtol(head + 1, &lp, 10);
+            if (ncase < 2 || ncase > WR_BATCH_GROUP_MAX) return WR_EXIT_FAIL;
+        }
+        size_t len = strtoul(lp, NULL, 10);
         if (len == 0 || len > (1u << 24)) return WR_EXIT_FAIL;
         char *a = malloc(len + 1);
         if (!a || read_all(0, a, len)) return WR_EXIT_FAIL;
@@ -414,11 +492,29 @@ int wr_batch_worker_main(void)
         char **argv = calloc((size_t)argc + 1, sizeof *argv);
         if (!argv) return WR_EXIT_FAIL;
         for (size_t i = 0, j = 0; i < len; i += strlen(a + i) + 1) argv[j++] = a + i;
+        /* a group: case c's argv starts at cargv[c], ends at an empty string (made NULL) */
+        char **cargv[WR_BATCH_GROUP_MAX];
+        int cargc[WR_BATCH_GROUP_MAX];
+        if (ncase > 1) {
+            int c = 0, start = 0;
+            for (int i = 0; i < argc; i++)
+                if (!*argv[i]) {
+                    if (c == ncase) return WR_EXIT_FAIL;
+                    argv[i] = NULL;
+                    cargv[c] = argv + start;
+                    cargc[c++] = i - start;
+                    start = i + 1;
+                }
+            if (c != ncase) return WR_EXIT_FAIL;
+        }
         int po[2], pe[2];
         if (pipe2(po, O_CLOEXEC) || pipe2(pe, O_CLOEXEC)) return WR_EXIT_FAIL;
         fflush(NULL);
         pid_t pid = fork();
-        if (pid == 0) run_case(argc, argv, po[1], pe[1]);
+        if (pid == 0) {
+            if (ncase > 1) wr_batch_group_child(ncase, cargc, cargv, po[1], pe[1]);
+            run_case(argc, argv, po[1], pe[1]);
+        }
         close(po[1]);
         close(pe[1]);
         buf b[2] = {{0}};
@@ -453,24 +549,31 @@ int wr_batch_worker_main(void)
         }
         for (int s = 0; s < 2; s++)
             if (fds[s] >= 0) close(fds[s]);
-        int st = 0, ex = WR_EXIT_FAIL, sig = 0;
+        int st = 0, ex = WR_EXIT_FAIL, sig = 0, termsig = 0;
         if (pid > 0) {
             while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
             }
             if (WIFEXITED(st)) ex = WEXITSTATUS(st);
             else {
                 sig = !big; /* killed from outside: not committed, run again on --resume */
-                ex = 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+                termsig = WIFSIGNALED(st) ? WTERMSIG(st) : 0;
+                ex = 128 + termsig;
             }
         }
         if (big) {
             b[1].n = 0;
             buf_add(&b[1], "wrsim batch: error: the case wrote more than 256 MiB\n", 53);
         }
-        char fh[96];
-        int hl = snprintf(fh, sizeof fh, "@ %d %d %zu %zu\n", ex, sig, b[0].n, b[1].n);
-        int bad = wr_batch_write_all(1, fh, (size_t)hl) || wr_batch_write_all(1, b[0].p ? b[0].p : "", b[0].n) ||
+        int bad;
+        if (ncase > 1) {
+            bad = forward_group(ncase, &b[0], &b[1], termsig);
+        } else {
+            char fh[96];
+            int hl = snprintf(fh, sizeof fh, "@ %d %d %zu %zu\n", ex, sig, b[0].n, b[1].n);
+            bad = wr_batch_write_all(1, fh, (size_t)hl) ||
+                  wr_batch_write_all(1, b[0].p ? b[0].p : "", b[0].n) ||
                   wr_batch_write_all(1, b[1].p ? b[1].p : "", b[1].n);
+        }
         free(b[0].p);
         free(b[1].p);
         free(argv);

@@ -288,6 +288,8 @@ int wr_cli_batch(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"threads", OPT_INT, Q_NUMBER, &threads, "N", "OpenMP threads of each case (default 1)", NULL});
     wr_opt_add(&s, (wr_opt){"resume", OPT_FLAG, Q_NUMBER, &resume, NULL, "continue an interrupted batch in DIR: run only the rows not committed", NULL});
     wr_opt_add(&s, (wr_opt){"check", OPT_FLAG, Q_NUMBER, &check_only, NULL, "check every row, run none", NULL});
+    const char *lanes = "on";
+    wr_opt_add(&s, (wr_opt){"lanes", OPT_STRING, Q_NUMBER, &lanes, "on|off", "on (default): consecutive harmonic rows without an out cell run in groups of up to 16, their runs side by side in SIMD lanes, one process per group (the same results); off: one process per row", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (!table_path) {
@@ -304,6 +306,10 @@ int wr_cli_batch(int argc, char **argv)
     }
     if (jobs < 0 || jobs > 4096) {
         wr_cli_error(cmd.name, "--jobs %d: must be 1..4096 (0 or none: one per core)", jobs);
+        return WR_EXIT_USAGE;
+    }
+    if (strcmp(lanes, "on") && strcmp(lanes, "off")) {
+        wr_cli_error(cmd.name, "--lanes %s: give on or off", lanes);
         return WR_EXIT_USAGE;
     }
     if (command && !wr_batch_command_allowed(command)) {
@@ -325,6 +331,7 @@ int wr_cli_batch(int argc, char **argv)
     b.threads = threads;
     b.jobs = jobs ? jobs : default_jobs(threads);
     b.progress = rank == 0 && isatty(2);
+    b.lanes = !strcmp(lanes, "on");
     b.common = common;
     b.ncommon = ncommon;
     wr_batch_record *rec = NULL;

@@ -1,0 +1,145 @@
+/*
+ * A group job of `wrsim batch`: several harmonic cases computed together in SIMD lanes, in one
+ * forked child of a worker (cli/batch_pool.c), each case still parsed, checked and printed by
+ * the harmonic command's own code (harmonic_cli.h) and reported on its own.
+ *
+ * The child takes the cases in order. Each case's stdout and stderr are redirected (dup2) to a
+ * memory file of its own for everything done on its behalf: parsing and checking (its errors),
+ * and later its result. A case that is one harmonic run (one wheel at a fixed point, one load,
+ * no --out) gives its run's parameters, law and track to the group; any other case (several
+ * loads, wheels, --moving, ...) is computed on its own right away, exactly as the command.
+ * The group's runs then advance together through wr_harmonic_run_many (the sweep's lane
+ * driver; every result bit for bit wr_harmonic_run's), after which each case completes and
+ * prints its result as the command does. Finally every case's captured streams go out as one
+ * frame (exit code, stdout, stderr), in case order, so the batch commits each case on its own
+ * and results.csv is byte for byte that of one child per case (tests/cli_batch_lanes.sh).
+ *
+ * In validation mode (--batch-probe=validate in the argv) the cases are only parsed and
+ * checked, which saves a fork per row.
+ */
+#define _GNU_SOURCE
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include "batch.h"
+#include "harmonic_cli.h"
+
+typedef struct gcase {
+    int out, err; /* memory files of its stdout and stderr, -1: none */
+    int rc;       /* its exit code so far */
+    int lane;     /* its run in the group's runs, or -1 */
+    wr_cli_hcase *h;
+} gcase;
+
+static int memfile(void)
+{
+    int fd = memfd_create("wrsim-case", MFD_CLOEXEC);
+    if (fd < 0) {
+        FILE *f = tmpfile();
+        fd = f ? dup(fileno(f)) : -1;
+        if (f) fclose(f);
+    }
+    return fd;
+}
+
+/* Streams to case g's memory files (fflush first: nothing of one case goes to another). */
+static void to_case(const gcase *g)
+{
+    fflush(stdout);
+    fflush(stderr);
+    dup2(g->out, 1);
+    dup2(g->err, 2);
+}
+
+/* Append memory file fd's bytes to *p (size *n). */
+static int slurp(int fd, char **p, size_t *n)
+{
+    off_t len = lseek(fd, 0, SEEK_END);
+    if (len < 0) return -1;
+    char *q = realloc(*p, *n + (size_t)len + 1);
+    if (!q) return -1;
+    *p = q;
+    size_t got = 0;
+    while (got < (size_t)len) {
+        ssize_t k = pread(fd, q + *n + got, (size_t)len - got, (off_t)got);
+        if (k <= 0) return -1;
+        got += (size_t)k;
+    }
+    *n += got;
+    return 0;
+}
+
+_Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, int frame_fd,
+                                    int err_fd)
+{
+    gcase g[WR_BATCH_GROUP_MAX];
+    const wr_harmonic_params *p[WR_BATCH_GROUP_MAX];
+    const wr_contact *law[WR_BATCH_GROUP_MAX];
+    const wr_track_ops *track[WR_BATCH_GROUP_MAX];
+    wr_harmonic_result res[WR_BATCH_GROUP_MAX], *dst[WR_BATCH_GROUP_MAX];
+    int status[WR_BATCH_GROUP_MAX], nrun = 0;
+    wr_error err[WR_BATCH_GROUP_MAX];
+    memset(err, 0, sizeof err);
+    memset(res, 0, sizeof res);
+    int null = open("/dev/null", O_RDWR);
+    if (null >= 0) { /* nothing reaches the worker's own stdout, the batch's frame stream */
+        dup2(null, 0);
+        dup2(null, 1);
+    }
+    dup2(err_fd, 2);
+    signal(SIGPIPE, SIG_DFL);
+    for (int c = 0; c < n; c++) {
+        g[c] = (gcase){.out = memfile(), .err = memfile(), .rc = WR_EXIT_FAIL, .lane = -1};
+        if (g[c].out < 0 || g[c].err < 0) {
+            fprintf(stderr, "wrsim batch: error: no memory file for a case's output\n");
+            exit(WR_EXIT_FAIL);
+        }
+        to_case(&g[c]);
+        if (argc[c] < 2 || strcmp(argv[c][1], "harmonic")) {
+            fprintf(stderr, "wrsim batch: error: a group runs harmonic cases only\n");
+            continue;
+        }
+        g[c].rc = wr_cli_harmonic_parse(argc[c] - 1, argv[c] + 1, &g[c].h);
+        if (g[c].rc || !g[c].h || wr_cli_validate_only()) continue;
+        if (!wr_cli_harmonic_single_run(g[c].h)) { /* not one run: the command's own way */
+            g[c].rc = wr_cli_harmonic_compute(g[c].h);
+            if (!g[c].rc) g[c].rc = wr_cli_harmonic_write(g[c].h);
+            continue;
+        }
+        if ((g[c].rc = wr_cli_harmonic_prepare(g[c].h, &p[nrun], &law[nrun], &track[nrun],
+                                               &dst[nrun])))
+            continue;
+        g[c].lane = nrun++;
+    }
+    wr_harmonic_run_many(p, law, track, nrun, res, status, err);
+    for (int c = 0; c < n; c++) {
+        if (g[c].lane < 0) continue;
+        const int k = g[c].lane;
+        to_case(&g[c]);
+        *dst[k] = res[k];
+        g[c].rc = wr_cli_harmonic_done(g[c].h, status[k], &err[k]);
+        if (!g[c].rc) g[c].rc = wr_cli_harmonic_write(g[c].h);
+    }
+    fflush(stdout);
+    fflush(stderr);
+    dup2(err_fd, 2);
+    for (int c = 0; c < n; c++) {
+        char *b = NULL;
+        size_t nb = 0, nout;
+        if (slurp(g[c].out, &b, &nb)) exit(WR_EXIT_FAIL); /* the worker reports the rest */
+        nout = nb;
+        if (slurp(g[c].err, &b, &nb)) exit(WR_EXIT_FAIL);
+        char fh[96];
+        int hl = snprintf(fh, sizeof fh, "@ %d 0 %zu %zu\n", g[c].rc, nout, nb - nout);
+        if (wr_batch_write_all(frame_fd, fh, (size_t)hl) ||
+            wr_batch_write_all(frame_fd, b ? b : "", nb))
+            exit(WR_EXIT_FAIL);
+        free(b);
+    }
+    exit(WR_EXIT_OK);
+}
