@@ -119,13 +119,15 @@ static int master(const wr_batch *b, int validate, const int *todo, int ntodo, i
     int next = 0, handed = 0, received = 0, finished_workers = 0, rc = 0, stop = 0;
     while (received < handed || (!stop && next < ntodo) || finished_workers < size - 1) {
         while (!stop && next < ntodo && wr_batch_pool_free_slots(pool) > 0) {
-            if (wr_batch_start_row(b, pool, todo[next], validate)) {
+            int was = next;
+            if (wr_batch_start_next(b, pool, todo, ntodo, &next, validate,
+                                    wr_batch_group_size(b, ntodo - next, size * b->jobs))) {
+                handed += next - was;
                 stop = 1; /* hand out nothing more; collect what runs */
                 rc = -1;
                 break;
             }
-            next++;
-            handed++;
+            handed += next - was;
         }
         for (;;) {
             int flag;
@@ -133,8 +135,10 @@ static int master(const wr_batch *b, int validate, const int *todo, int ntodo, i
             MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
             if (!flag) break;
             if (st.MPI_TAG == TAG_REQ) {
-                int want;
+                int want; /* free slots */
                 MPI_Recv(&want, 1, MPI_INT, st.MPI_SOURCE, TAG_REQ, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+                /* a group of rows per slot with --lanes (the rank groups them) */
+                want *= wr_batch_group_size(b, ntodo - next, size * b->jobs);
                 int k = stop ? 0 : ntodo - next < want ? ntodo - next : want;
                 MPI_Send(todo + next, k, MPI_INT, st.MPI_SOURCE, TAG_WORK, MPI_COMM_WORLD);
                 next += k;
@@ -168,11 +172,26 @@ static int worker(const wr_batch *b, int validate)
     wr_batch_pool *pool;
     if (wr_batch_pool_create(b->jobs, b->threads, &pool)) return -1;
     int nomore = 0, asked = 0, rc = 0;
-    int *rows = malloc(sizeof *rows * (size_t)b->jobs);
+    /* rows given and not yet started: rows[qnext..nrows) */
+    int *rows = malloc(sizeof *rows * (size_t)b->jobs * WR_BATCH_GROUP_MAX);
+    int nrows = 0, qnext = 0;
     if (!rows) return -1;
     for (;;) {
+        while (qnext < nrows && wr_batch_pool_free_slots(pool) > 0) {
+            int was = qnext;
+            if (wr_batch_start_next(b, pool, rows, nrows, &qnext, validate,
+                                    (nrows - qnext + wr_batch_pool_free_slots(pool) - 1) /
+                                        wr_batch_pool_free_slots(pool))) {
+                /* report them as failed so that rank 0 still counts every row */
+                for (int i = was; i < qnext; i++) {
+                    wr_batch_done d = {.tag = rows[i], .exit_code = 2, .out = "", .err = "wrsim batch: error: cannot start the case\n", .nerr = 42};
+                    send_result(rows[i], &d);
+                }
+                rc = -1;
+            }
+        }
         int free_slots = wr_batch_pool_free_slots(pool);
-        if (!nomore && !asked && free_slots > 0) {
+        if (!nomore && !asked && free_slots > 0 && qnext == nrows) {
             MPI_Send(&free_slots, 1, MPI_INT, 0, TAG_REQ, MPI_COMM_WORLD);
             asked = 1;
         }
@@ -188,14 +207,10 @@ static int worker(const wr_batch *b, int validate)
                 MPI_Get_count(&st, MPI_INT, &k);
                 MPI_Recv(rows, k, MPI_INT, 0, TAG_WORK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
                 asked = 0;
+                nrows = k;
+                qnext = 0;
                 if (k == 0) nomore = 1;
-                for (int i = 0; i < k; i++)
-                    if (wr_batch_start_row(b, pool, rows[i], validate)) {
-                        /* report it as failed so that rank 0 still counts every row */
-                        wr_batch_done d = {.tag = rows[i], .exit_code = 2, .out = "", .err = "wrsim batch: error: cannot start the case\n", .nerr = 42};
-                        send_result(rows[i], &d);
-                        rc = -1;
-                    }
+                continue; /* start them */
             }
         }
         if (nomore && wr_batch_pool_running(pool) == 0) break;
