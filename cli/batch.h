@@ -5,7 +5,8 @@
  *
  * A case is the wrsim binary itself (/proc/self/exe) run with the row's options plus --json,
  * its stdout and stderr captured (docs/batch.md says why a child process and not a function
- * call). Rows are numbered from 1 in file order; that number, not the order in which cases
+ * call); consecutive harmonic rows may share one child as a group job, their runs in SIMD
+ * lanes (cli/batch_group.c), each row still reported on its own. Rows are numbered from 1 in file order; that number, not the order in which cases
  * finish, orders the journal's replay and the results, so results do not depend on the number
  * of processes, ranks or threads.
  */
