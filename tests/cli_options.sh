@@ -379,6 +379,7 @@ batch out b2 change
 batch command harmonic change @T@/cases.csv --out b
 batch jobs 2 same
 batch threads 2 same
+batch lanes off same
 batch resume - usage
 batch check - change
 EOF
