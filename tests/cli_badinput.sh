@@ -10,9 +10,8 @@
 # Never point an --out row at /dev/...: an unfixed wrsim running as root replaces the device
 # (see the fixtures). Redirections (> /dev/full) are safe.
 #
-# PENDING rows need fixes from the CLI branch (i8-cli: --out targets, /dev/full, case files,
-# exit codes, did-you-mean) or the track branch (i8-track); they run only with
-# WRSIM_BADINPUT_PENDING=1, the default now that both have landed (=0 skips them).
+# PENDING rows (a name kept from when their fixes were on a branch): output targets, /dev/full,
+# case files, exit codes, did-you-mean; they run by default (WRSIM_BADINPUT_PENDING=0 skips them).
 set -u
 W=$(cd "$(dirname "$1")" && pwd)/$(basename "$1"); SRC="$2"
 . "$(dirname "$0")/clilib.sh"
