@@ -57,11 +57,14 @@ export LD_LIBRARY_PATH=$libdir
   || fail "pkg-config version"
 # shellcheck disable=SC2046
 cc -std=c11 -Wall -Wextra -pedantic -Werror harmonic.c $(pkg-config --cflags --libs wrsim) -lm -o harmonic_pc
-ldd harmonic_pc | grep -q "libwrsim.so.0.1 => $libdir" || fail "harmonic_pc does not use the installed libwrsim.so"
+# (ldd's output captured first: under pipefail, grep -q closing the pipe early can SIGPIPE ldd)
+deps=$(ldd harmonic_pc)
+grep -qF "libwrsim.so.0.1 => $libdir" <<<"$deps" || fail "harmonic_pc does not use the installed libwrsim.so: $deps"
 # shellcheck disable=SC2046
 cc -std=c11 harmonic.c $(pkg-config --cflags wrsim) -Wl,-Bstatic -lwrsim -Wl,-Bdynamic \
    $(pkg-config --static --libs wrsim) -o harmonic_pc_static
-if ldd harmonic_pc_static | grep -q libwrsim; then fail "harmonic_pc_static links libwrsim.so"; fi
+deps=$(ldd harmonic_pc_static)
+if grep -q libwrsim <<<"$deps"; then fail "harmonic_pc_static links libwrsim.so"; fi
 # shellcheck disable=SC2046
 g++ -std=c++11 -Wall -Wextra -pedantic -Werror cxx_api.cpp $(pkg-config --cflags --libs wrsim) -o cxx_pc
 cmake -S . -B cm -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
