@@ -489,9 +489,7 @@ static void mb_random_free(wr_cli_mb *mb, wr_rough_series **rail, wr_rough_serie
     wr_cli_mb_free(mb);
 }
 
-int wr_cli_random(int argc, char **argv)
-{
-    static const wr_cmd cmd = {
+static const wr_cmd cmd = {
         "random", "(--spectrum NAME | --roughness-file FILE.csv [--period S]) [options]",
         "Drives the non-linear Hertz contact and its tangent linearisation about W with the SAME\n"
         "roughness, from static equilibrium. Synthesised roughness (--spectrum; see 'wrsim\n"
@@ -516,382 +514,498 @@ int wr_cli_random(int argc, char **argv)
         "none is allowed; the JSON adds sleeper_passing_Hz and sleeper_passing_harmonics.",
         "  wrsim random --load 25kN --spectrum corrugated --json\n"
         "  wrsim random --load 50kN --spectrum extreme --realisations 5 --out ex50"};
+
+/* One `wrsim random` case (random_cli.h): the options, the model, the roughness, the results. */
+struct wr_cli_rcase {
+    wr_optset s;
     wr_cli_model m;
-    wr_cli_model_defaults(&m);
     wr_random_params rp;
-    wr_random_params_default(&rp);
     wr_cli_synth so;
-    const char *spec = NULL, *file = NULL, *outdir = NULL;
-    double speed = NAN, duration = NAN, period = NAN;
-    int json = 0;
-    const char *cfilter = "none";
-    wr_dlist loads = {1, {m.sim.load_N}};
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"spectrum", OPT_STRING, Q_NUMBER, &spec, "NAME|FILE.csv", "roughness spectrum to synthesise: a built-in name or a spectrum CSV, or A+B+.. (roughness terms energy-summed, filter terms added in dB)", NULL});
-    wr_opt_add(&s, (wr_opt){"roughness-file", OPT_STRING, Q_NUMBER, &file, "FILE.csv", "roughness series instead of a spectrum: time-sampled t_s,roughness_m, or distance-sampled x_m,roughness_m (converted to time at --speed, then required; x uniform within 1e-6, a non-uniform file is refused naming its line); roughness_um for micrometres", NULL});
-    wr_opt_add(&s, (wr_opt){"period", OPT_DOUBLE, Q_TIME, &period, "S", "the roughness file is periodic with this period (it must hold whole periods)", NULL});
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed: maps wavelength spectra and the paper's spectra (stated at their own speed; twice the speed moves every band up an octave; default: the file's); converts distance-sampled roughness files (x_m) to time (required for them, refused for t_s files)", NULL});
-    wr_opt_add(&s, (wr_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cfilter, "none|hertz", "average the roughness over the Hertz contact patch at this load (band-averaged 1-D filter |2 J1(ka)/ka|^2; default none, as TM 852)", NULL});
-    wr_opt_add(&s, (wr_opt){"duration", OPT_DOUBLE, Q_TIME, &duration, "S", "analysed time (periodic: rounded up to whole periods, default 1) or record length (file, default all)", NULL});
-    wr_cli_synth_options(&so, &s, 1);
-    wr_opt_add(&s, (wr_opt){"tol-dB", OPT_DOUBLE, Q_NUMBER, &rp.transient_tol_dB, "DB", "transient over when successive periods agree within this (default 0.01 dB)", NULL});
-    wr_opt_add(&s, (wr_opt){"max-transient-periods", OPT_INT, Q_NUMBER, &rp.max_transient_periods, "N", "give up the transient criterion after N periods (default 20)", NULL});
-    wr_opt_add(&s, (wr_opt){"transient", OPT_DOUBLE, Q_TIME, &rp.nonperiodic_transient_s, "S", "non-periodic file: time discarded (default 0.2 s)", NULL});
-    wr_opt_add(&s, (wr_opt){"welch-segment", OPT_DOUBLE, Q_TIME, &rp.welch_segment_s, "S", "non-periodic file: Hann segment length (default 0.2 s)", NULL});
-    wr_cli_model_options(&m, &s);
-    wr_cli_load_option(&s, &loads);
-    wr_opt_remove(&s, "contact"); /* both models always run */
-    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout", NULL});
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "write bands.csv, history.csv and summary.json into DIR (atomically)", NULL});
     wr_cli_mb mb;
-    wr_cli_mb_options(&mb, &s, WR_CLI_MB_SPECTRA | WR_CLI_MB_MOVING);
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    const char *spec, *file, *outdir, *cfilter;
+    double speed, duration, period;
+    int json, use_mb, none, nreal, go;
+    wr_dlist loads;
+    wr_synth_params sp;
+    wr_rough_series *r;            /* the file's series, or the seed's synthesised one */
+    wr_band_spectrum bs, bl;       /* the spectrum; at the load set up (contact filter) */
+    wr_random_spectrum_info info;
+    run_info ri;
+    int nl, NW;
+    load_run *lr;
+    wr_random_result *wres;
+    wr_random_stats *wst;
+    wr_model_sleeper_passing *sleep;
+    double *wdelay;
+    mb_case *mcs;
+    wr_rough_series *rail, *wser[WR_MODEL_MAX_WHEELS];
+    mb_hist mobs;
+    hist h;
+    wr_random_params lane_p;       /* wr_cli_random_prepare: the run's parameters */
+    wr_model_siso siso;
+};
+
+/* Parse and check into c (zeroed); c->go = 1 when there is something to compute. */
+static int parse_into(wr_cli_rcase *c, int argc, char **argv)
+{
+    wr_cli_model_defaults(&c->m);
+    wr_random_params_default(&c->rp);
+    c->file = c->outdir = c->spec = NULL;
+    c->speed = c->duration = c->period = NAN;
+    c->cfilter = "none";
+    c->loads = (wr_dlist){1, {c->m.sim.load_N}};
+    wr_opt_add(&c->s, (wr_opt){"spectrum", OPT_STRING, Q_NUMBER, &c->spec, "NAME|FILE.csv", "roughness spectrum to synthesise: a built-in name or a spectrum CSV, or A+B+.. (roughness terms energy-summed, filter terms added in dB)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"roughness-file", OPT_STRING, Q_NUMBER, &c->file, "FILE.csv", "roughness series instead of a spectrum: time-sampled t_s,roughness_m, or distance-sampled x_m,roughness_m (converted to time at --speed, then required; x uniform within 1e-6, a non-uniform file is refused naming its line); roughness_um for micrometres", NULL});
+    wr_opt_add(&c->s, (wr_opt){"period", OPT_DOUBLE, Q_TIME, &c->period, "S", "the roughness file is periodic with this period (it must hold whole periods)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &c->speed, "M/S", "train speed: maps wavelength spectra and the paper's spectra (stated at their own speed; twice the speed moves every band up an octave; default: the file's); converts distance-sampled roughness files (x_m) to time (required for them, refused for t_s files)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"contact-filter", OPT_STRING, Q_NUMBER, &c->cfilter, "none|hertz", "average the roughness over the Hertz contact patch at this load (band-averaged 1-D filter |2 J1(ka)/ka|^2; default none, as TM 852)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"duration", OPT_DOUBLE, Q_TIME, &c->duration, "S", "analysed time (periodic: rounded up to whole periods, default 1) or record length (file, default all)", NULL});
+    wr_cli_synth_options(&c->so, &c->s, 1);
+    wr_opt_add(&c->s, (wr_opt){"tol-dB", OPT_DOUBLE, Q_NUMBER, &c->rp.transient_tol_dB, "DB", "transient over when successive periods agree within this (default 0.01 dB)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"max-transient-periods", OPT_INT, Q_NUMBER, &c->rp.max_transient_periods, "N", "give up the transient criterion after N periods (default 20)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"transient", OPT_DOUBLE, Q_TIME, &c->rp.nonperiodic_transient_s, "S", "non-periodic file: time discarded (default 0.2 s)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"welch-segment", OPT_DOUBLE, Q_TIME, &c->rp.welch_segment_s, "S", "non-periodic file: Hann segment length (default 0.2 s)", NULL});
+    wr_cli_model_options(&c->m, &c->s);
+    wr_cli_load_option(&c->s, &c->loads);
+    wr_opt_remove(&c->s, "contact"); /* both models always run */
+    wr_opt_add(&c->s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &c->json, NULL, "print a JSON summary on stdout", NULL});
+    wr_opt_add(&c->s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &c->outdir, "DIR", "write bands.csv, history.csv and summary.json into DIR (atomically)", NULL});
+    wr_cli_mb_options(&c->mb, &c->s, WR_CLI_MB_SPECTRA | WR_CLI_MB_MOVING);
+    int ex, rc = wr_cli_parse(&cmd, &c->s, argc, argv, &ex);
     if (rc || ex) return rc;
-    const int use_mb = wr_cli_mb_active(&mb, &s);
-    int none = 0; /* --spectrum none (moving): zero roughness, the force varies at V/d */
-    if (use_mb) {
-        if ((rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
-        if (file || wr_opt_given(&s, "contact-filter")) {
+    c->use_mb = wr_cli_mb_active(&c->mb, &c->s);
+    c->none = 0; /* --spectrum none (moving): zero roughness, the force varies at V/d */
+    if (c->use_mb) {
+        if ((rc = wr_cli_mb_check(&c->mb, &c->s, c->speed, cmd.name))) return rc;
+        if (c->file || wr_opt_given(&c->s, "contact-filter")) {
             wr_cli_error(cmd.name, "--%s: with the multibody options (--wheels, --rail-spectrum, "
                          "--wheel-modes, --moving, ...) random synthesises the roughness of each "
-                         "wheel from a spectrum", file ? "roughness-file" : "contact-filter");
+                         "wheel from a spectrum", c->file ? "roughness-file" : "contact-filter");
             return WR_EXIT_USAGE;
         }
-        if (spec && (mb.rail_spectrum || mb.wheel_spectrum)) {
+        if (c->spec && (c->mb.rail_spectrum || c->mb.wheel_spectrum)) {
             wr_cli_error(cmd.name, "--spectrum means independent roughness at each wheel: give it, "
                          "or --rail-spectrum and/or --wheel-spectrum, not both");
             return WR_EXIT_USAGE;
         }
-        if (!spec) spec = mb.wheel_spectrum ? mb.wheel_spectrum : mb.rail_spectrum;
-        if (mb.loads.n) loads.v[0] = mb.loads.v[0];
+        if (!c->spec) c->spec = c->mb.wheel_spectrum ? c->mb.wheel_spectrum : c->mb.rail_spectrum;
+        if (c->mb.loads.n) c->loads.v[0] = c->mb.loads.v[0];
     }
     for (int i = 0; i < 3; i++) {
-        const char *v = i == 0 ? spec : i == 1 ? mb.rail_spectrum : mb.wheel_spectrum;
-        if (v && !strcmp(v, "none")) none = 1;
+        const char *v = i == 0 ? c->spec : i == 1 ? c->mb.rail_spectrum : c->mb.wheel_spectrum;
+        if (v && !strcmp(v, "none")) c->none = 1;
     }
-    if (none && !(use_mb && mb.moving)) {
+    if (c->none && !(c->use_mb && c->mb.moving)) {
         wr_cli_error(cmd.name, "--spectrum none: no roughness, nothing to simulate (with --moving "
                      "the force still varies at the sleeper-passing frequency V/d)");
         return WR_EXIT_USAGE;
     }
-    if (none && ((mb.rail_spectrum && strcmp(mb.rail_spectrum, "none")) ||
-                 (mb.wheel_spectrum && strcmp(mb.wheel_spectrum, "none")))) {
+    if (c->none && ((c->mb.rail_spectrum && strcmp(c->mb.rail_spectrum, "none")) ||
+                 (c->mb.wheel_spectrum && strcmp(c->mb.wheel_spectrum, "none")))) {
         wr_cli_error(cmd.name, "--rail-spectrum/--wheel-spectrum: none with a spectrum: give none "
                      "alone (no roughness at all)");
         return WR_EXIT_USAGE;
     }
-    if (!!spec == !!file) {
+    if (!!c->spec == !!c->file) {
         wr_cli_error(cmd.name, "give exactly one of --spectrum NAME and --roughness-file FILE");
         return WR_EXIT_USAGE;
     }
-    if (spec && (wr_opt_given(&s, "welch-segment") || wr_opt_given(&s, "transient"))) {
+    if (c->spec && (wr_opt_given(&c->s, "welch-segment") || wr_opt_given(&c->s, "transient"))) {
         wr_cli_error(cmd.name, "--welch-segment and --transient apply to a non-periodic "
                                "--roughness-file only (a synthesised series is periodic)");
         return WR_EXIT_USAGE;
     }
-    if (file && !isnan(period) &&
-        (wr_opt_given(&s, "welch-segment") || wr_opt_given(&s, "transient"))) {
+    if (c->file && !isnan(c->period) &&
+        (wr_opt_given(&c->s, "welch-segment") || wr_opt_given(&c->s, "transient"))) {
         wr_cli_error(cmd.name, "--welch-segment and --transient apply to a non-periodic file; "
                                "with --period it is analysed in whole periods");
         return WR_EXIT_USAGE;
     }
-    if (file) {
+    if (c->file) {
         static const char *synth_only[] = {"seed", "fs", "df", "realisations", "contact-filter"};
         for (size_t i = 0; i < sizeof synth_only / sizeof *synth_only; i++)
-            if (wr_opt_given(&s, synth_only[i])) {
+            if (wr_opt_given(&c->s, synth_only[i])) {
                 wr_cli_error(cmd.name, "--%s applies to a synthesised --spectrum, not to a "
                              "--roughness-file (a measured time series)", synth_only[i]);
                 return WR_EXIT_USAGE;
             }
     }
-    if (file && (wr_opt_given(&s, "tol-dB") || wr_opt_given(&s, "max-transient-periods")) &&
-        isnan(period)) {
+    if (c->file && (wr_opt_given(&c->s, "tol-dB") || wr_opt_given(&c->s, "max-transient-periods")) &&
+        isnan(c->period)) {
         wr_cli_error(cmd.name, "--tol-dB and --max-transient-periods apply to periodic roughness "
                                "(a --spectrum, or a file with --period)");
         return WR_EXIT_USAGE;
     }
-    if ((rc = wr_cli_synth_check(&so, cmd.name))) return rc;
-    wr_synth_params sp = so.sp;
-    const int nreal = so.nreal;
-    if (use_mb) { /* realisation k, series i: seed + k S + i (mb_random) */
-        int S = (mb.rail_spectrum ? 1 : 0) +
-                (mb.wheel_spectrum || !mb.rail_spectrum ? mb.wheels : 0);
-        if ((double)sp.seed + (double)nreal * S - 1.0 > 4294967295.0) {
+    if ((rc = wr_cli_synth_check(&c->so, cmd.name))) return rc;
+    c->sp = c->so.sp;
+    c->nreal = c->so.nreal;
+    if (c->use_mb) { /* realisation k, series i: seed + k S + i (mb_random) */
+        int S = (c->mb.rail_spectrum ? 1 : 0) +
+                (c->mb.wheel_spectrum || !c->mb.rail_spectrum ? c->mb.wheels : 0);
+        if ((double)c->sp.seed + (double)c->nreal * S - 1.0 > 4294967295.0) {
             wr_cli_error(cmd.name, "--seed %u with --realisations %d: %d series per realisation "
-                         "need seeds up to %.0f, beyond 4294967295", sp.seed, nreal, S,
-                         (double)sp.seed + (double)nreal * S - 1.0);
+                         "need seeds up to %.0f, beyond 4294967295", c->sp.seed, c->nreal, S,
+                         (double)c->sp.seed + (double)c->nreal * S - 1.0);
             return WR_EXIT_USAGE;
         }
     }
-    if (!isnan(duration) && !(duration > 0 && isfinite(duration))) {
-        wr_cli_error(cmd.name, "--duration %g s: must be positive", duration);
+    if (!isnan(c->duration) && !(c->duration > 0 && isfinite(c->duration))) {
+        wr_cli_error(cmd.name, "--duration %g s: must be positive", c->duration);
         return WR_EXIT_USAGE;
     }
-    if (!isnan(period) && !file) {
+    if (!isnan(c->period) && !c->file) {
         wr_cli_error(cmd.name, "--period applies to --roughness-file only");
         return WR_EXIT_USAGE;
     }
-    if (outdir && !strcmp(outdir, "-")) {
+    if (c->outdir && !strcmp(c->outdir, "-")) {
         wr_cli_error(cmd.name, "--out -: random writes a directory of files; --json prints the "
                                "summary on stdout");
         return WR_EXIT_USAGE;
     }
-    if (outdir && wr_cli_outdir_check(outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
-    if ((rc = wr_cli_model_build_loads(&m, &loads, "load", cmd.name))) return rc;
+    if (c->outdir && wr_cli_outdir_check(c->outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
+    if ((rc = wr_cli_model_build_loads(&c->m, &c->loads, "load", cmd.name))) return rc;
     wr_error err = {0};
-    wr_rough_series *r = NULL;
-    wr_band_spectrum bs;
-    wr_random_spectrum_info info;
-    memset(&info, 0, sizeof info);
-    if (spec) {
+    c->r = NULL;
+    memset(&c->info, 0, sizeof c->info);
+    if (c->spec) {
         /* none: any spectrum gives the series' fs and period; its samples are then zeroed */
-        if ((rc = wr_cli_random_spectrum(cmd.name, none ? "iso3095" : spec, speed, 50, 5000, &bs,
-                                         &info))) {
-            wr_cli_model_free(&m);
+        if ((rc = wr_cli_random_spectrum(cmd.name, c->none ? "iso3095" : c->spec, c->speed, 50, 5000, &c->bs,
+                                         &c->info))) {
+            wr_cli_model_free(&c->m);
             return rc;
         }
-        if (strcmp(cfilter, "none") != 0 && strcmp(cfilter, "hertz") != 0) {
-            wr_cli_error(cmd.name, "--contact-filter %s: unknown (none or hertz)", cfilter);
-            wr_cli_model_free(&m);
+        if (strcmp(c->cfilter, "none") != 0 && strcmp(c->cfilter, "hertz") != 0) {
+            wr_cli_error(cmd.name, "--contact-filter %s: unknown (none or hertz)", c->cfilter);
+            wr_cli_model_free(&c->m);
             return WR_EXIT_USAGE;
         }
     } else {
-        rc = wr_rough_series_load_speed(file, speed, 1e-6, &r, &err);
-        if (!rc && !isnan(period)) rc = wr_random_series_set_period(r, period, 1e-6, &err);
-        snprintf(info.name, sizeof info.name, "%s", file);
+        rc = wr_rough_series_load_speed(c->file, c->speed, 1e-6, &c->r, &err);
+        if (!rc && !isnan(c->period)) rc = wr_random_series_set_period(c->r, c->period, 1e-6, &err);
+        snprintf(c->info.name, sizeof c->info.name, "%s", c->file);
         if (rc) {
-            wr_cli_error(cmd.name, "--roughness-file %s: %s", file, err.msg);
-            wr_rough_series_destroy(r);
-            wr_cli_model_free(&m);
+            wr_cli_error(cmd.name, "--roughness-file %s: %s", c->file, err.msg);
+            wr_rough_series_destroy(c->r);
+            wr_cli_model_free(&c->m);
             return wr_cli_exit_code(rc);
         }
     }
     /* the analysed length: whole periods of a periodic series (1/df when synthesised) */
-    double T_per = spec ? 1.0 / sp.df_Hz : (r->periodic ? r->period_s : (double)NAN);
-    if (!isnan(duration)) {
+    double T_per = c->spec ? 1.0 / c->sp.df_Hz : (c->r->periodic ? c->r->period_s : (double)NAN);
+    if (!isnan(c->duration)) {
         if (!isnan(T_per)) {
-            double np = fmax(1.0, ceil(duration / T_per - 1e-9));
+            double np = fmax(1.0, ceil(c->duration / T_per - 1e-9));
             if (np > WR_CLI_MAX_ANALYSIS_PERIODS) {
                 wr_cli_error(cmd.name, "--duration %g s: %.0f periods of %g s, more than the %.0f "
-                             "analysed in one run", duration, np, T_per,
+                             "analysed in one run", c->duration, np, T_per,
                              WR_CLI_MAX_ANALYSIS_PERIODS);
-                wr_rough_series_destroy(r);
-                wr_cli_model_free(&m);
+                wr_rough_series_destroy(c->r);
+                wr_cli_model_free(&c->m);
                 return WR_EXIT_USAGE;
             }
-            rp.analysis_periods = np;
+            c->rp.analysis_periods = np;
         } else {
-            rp.record_s = duration;
+            c->rp.record_s = c->duration;
         }
     }
     if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
-        wr_rough_series_destroy(r);
-        wr_cli_model_free(&m);
+        wr_rough_series_destroy(c->r);
+        wr_cli_model_free(&c->m);
         return WR_EXIT_OK;
     }
-    run_info ri = {info.name, file != NULL, nreal, spec && uses_tm852(spec), sp.seed,
-                   spec ? info.speed_m_s : (double)NAN, &m, NULL};
-    if (spec && !isnan(speed)) ri.speed_m_s = speed;
-    if (file) { /* a distance-sampled file: the speed its x_m was converted to time at */
-        ri.sampled = isfinite(r->speed_m_s) ? "distance" : "time";
-        ri.speed_m_s = r->speed_m_s;
+    c->ri = (run_info){c->info.name, c->file != NULL, c->nreal, c->spec && uses_tm852(c->spec), c->sp.seed,
+                   c->spec ? c->info.speed_m_s : (double)NAN, &c->m, NULL};
+    if (c->spec && !isnan(c->speed)) c->ri.speed_m_s = c->speed;
+    if (c->file) { /* a distance-sampled file: the speed its x_m was converted to time at */
+        c->ri.sampled = isfinite(c->r->speed_m_s) ? "distance" : "time";
+        c->ri.speed_m_s = c->r->speed_m_s;
     }
-    if (spec) fprintf(stderr, "wrsim random: spectrum %s, seed %u\n", info.name, sp.seed);
-    const int nl = loads.n;
-    load_run *lr = calloc((size_t)nl, sizeof *lr);
-    const int NW = use_mb ? mb.wheels : 1;
-    wr_random_result *wres = calloc((size_t)nl * (size_t)nreal * (size_t)NW, sizeof *wres);
-    wr_random_stats *wst = calloc((size_t)nl * (size_t)NW, sizeof *wst);
-    wr_model_sleeper_passing *sleep = calloc((size_t)nl * (size_t)NW, sizeof *sleep);
-    double *wdelay = calloc((size_t)nl * (size_t)NW, sizeof *wdelay);
-    mb_case *mcs = calloc((size_t)nl, sizeof *mcs);
-    wr_rough_series *rail = NULL, *wser[WR_MODEL_MAX_WHEELS] = {0};
-    mb_hist mobs = {mb_hist_row, NULL, NULL, NULL, NAN};
-    if (!wres || !wdelay || !mcs || !wst || !sleep) { /* reported as out of memory below */
-        free(lr);
-        lr = NULL;
+    if (c->spec) fprintf(stderr, "wrsim random: spectrum %s, seed %u\n", c->info.name, c->sp.seed);
+    c->go = 1;
+    return WR_EXIT_OK;
+}
+/* Load l's setup: the model's load and rp.sim, the history's load column, and c->bl, the
+ * spectrum at that load (--contact-filter hertz). Prints; returns a WR_* status. */
+static int load_setup(wr_cli_rcase *c, int l)
+{
+    wr_error err = {0};
+    const double W = c->loads.v[l];
+    if (wr_cli_model_set_load(&c->m, W, "load", cmd.name)) /* checked: cannot fail here */
+        return WR_EINVAL;
+    c->rp.sim = c->m.sim;
+    c->h.load_N = c->nl > 1 ? W : (double)NAN;
+    c->bl = c->bs;
+    if (c->spec && !strcmp(c->cfilter, "hertz")) {
+        /* the patch half-length a follows from the load (Hertz; model.md 6) */
+        wr_hertz_patch_params hpp;
+        wr_hertz_patch_params_default(&hpp);
+        hpp.load_N = W;
+        double a_m, V = isnan(c->speed) ? c->info.speed_m_s : c->speed;
+        if (!(V > 0) || wr_hertz_patch(&hpp, &a_m, NULL, NULL, &err) ||
+            wr_contact_filter_apply(&c->bl, V, a_m, &err)) {
+            wr_cli_error(cmd.name, "--contact-filter hertz: %s",
+                         V > 0 ? err.msg : "needs a train speed (--speed)");
+            return WR_EINVAL;
+        }
+        fprintf(stderr, "wrsim random: Hertz contact filter, half-length a = %.3g mm at %g N, %.4g m/s\n",
+                1e3 * a_m, W, V);
     }
+    return WR_OK;
+}
+
+/* The seed's series of the load set up (synthesised from c->bl; a file's is kept). */
+static int load_series(wr_cli_rcase *c)
+{
+    wr_error err = {0};
+    int rc;
+    if (!c->spec) return WR_OK;
+    wr_rough_series_destroy(c->r);
+    c->r = NULL;
+    if ((rc = wr_rough_synth(&c->bl, &c->sp, &c->r, &err))) wr_cli_error(cmd.name, "%s", err.msg);
+    return rc;
+}
+
+/* Load l once its seed's run (res[0]) returned rc (details in err): the other realisations,
+ * their statistics, the checks of every result, the transient warning. WR_* status. */
+static int load_finish(wr_cli_rcase *c, int l, int rc, wr_error *err)
+{
+    const double W = c->loads.v[l];
+    if (!rc && c->nreal > 1) {
+        wr_synth_params s2 = c->sp;
+        s2.seed = c->sp.seed + 1;
+        rc = wr_random_realisations_model(c->m.model, &c->rp, &c->bl, &s2, c->nreal - 1,
+                                          c->lr[l].res + 1, NULL, err);
+    }
+    if (!rc && c->nreal > 1) rc = wr_random_stats_of(c->lr[l].res, c->nreal, &c->lr[l].st, err);
+    if (rc) {
+        wr_cli_error(cmd.name, "%s", err->msg);
+        return rc;
+    }
+    for (int k = 0; k < c->nreal; k++)
+        if (check_result(cmd.name, &c->lr[l].res[k], W, k)) return WR_ENUMERIC;
+    const wr_random_result *q = &c->lr[l].res[0];
+    if (!q->nl.transient_converged || !q->lin.transient_converged)
+        fprintf(stderr, "wrsim random: warning: %g N: the transient criterion was not met "
+                        "after %d periods (analysed anyway)\n", W, q->transient_periods);
+    return WR_OK;
+}
+
+/* The result arrays of every load and realisation (prints; WR_OK or WR_ENOMEM). */
+static int alloc_results(wr_cli_rcase *c)
+{
+    c->nl = c->loads.n;
+    c->lr = calloc((size_t)c->nl, sizeof *c->lr);
+    c->NW = c->use_mb ? c->mb.wheels : 1;
+    c->wres = calloc((size_t)c->nl * (size_t)c->nreal * (size_t)c->NW, sizeof *c->wres);
+    c->wst = calloc((size_t)c->nl * (size_t)c->NW, sizeof *c->wst);
+    c->sleep = calloc((size_t)c->nl * (size_t)c->NW, sizeof *c->sleep);
+    c->wdelay = calloc((size_t)c->nl * (size_t)c->NW, sizeof *c->wdelay);
+    c->mcs = calloc((size_t)c->nl, sizeof *c->mcs);
+    c->mobs = (mb_hist){mb_hist_row, NULL, NULL, NULL, NAN};
+    c->h = (hist){NULL, c->nl > 1 ? 0.0 : (double)NAN};
+    if (!c->wres || !c->wdelay || !c->mcs || !c->wst || !c->sleep) {
+        free(c->lr);
+        c->lr = NULL;
+    }
+    for (int l = 0; c->lr && l < c->nl; l++) {
+        c->lr[l].load_N = c->loads.v[l];
+        if (!(c->lr[l].res = calloc((size_t)c->nreal, sizeof *c->lr[l].res))) break;
+    }
+    if (!c->lr || !c->lr[c->nl - 1].res) {
+        wr_cli_error(cmd.name, "out of memory");
+        return WR_ENOMEM;
+    }
+    return WR_OK;
+}
+
+int wr_cli_random_compute(wr_cli_rcase *c)
+{
+    wr_error err = {0};
     wr_cli_outdir od;
     wr_out oh, ob, oj;
-    int have_dir = 0, have_hist = 0;
-    if (!lr) {
-        wr_cli_error(cmd.name, "out of memory");
-        rc = WR_ENOMEM;
-        goto fail;
-    }
-    for (int l = 0; l < nl; l++) {
-        lr[l].load_N = loads.v[l];
-        if (!(lr[l].res = calloc((size_t)nreal, sizeof *lr[l].res))) {
-            wr_cli_error(cmd.name, "out of memory");
-            rc = WR_ENOMEM;
-            goto fail;
-        }
-    }
-    hist h = {NULL, nl > 1 ? 0.0 : (double)NAN};
-    if (outdir) {
-        if (wr_cli_outdir_open(&od, outdir, WR_OUTDIR_MARKER, cmd.name)) goto fail_io;
+    int rc, have_dir = 0, have_hist = 0;
+    if ((rc = alloc_results(c))) goto fail;
+    if (c->outdir) {
+        if (wr_cli_outdir_open(&od, c->outdir, WR_OUTDIR_MARKER, cmd.name)) goto fail_io;
         have_dir = 1;
         if (wr_cli_outdir_file(&od, "history.csv", &oh, cmd.name)) goto fail_io;
         have_hist = 1;
-        h.fp = oh.fp;
-        if (use_mb) {
-            fprintf(h.fp, "%s", nl > 1 ? "load_N," : "");
-            wr_cli_mb_history_header(h.fp, NW);
-            for (int j = 1; j <= NW; j++) fprintf(h.fp, ",force_lin_%d_N", j);
-            fputc('\n', h.fp);
+        c->h.fp = oh.fp;
+        if (c->use_mb) {
+            fprintf(c->h.fp, "%s", c->nl > 1 ? "load_N," : "");
+            wr_cli_mb_history_header(c->h.fp, c->NW);
+            for (int j = 1; j <= c->NW; j++) fprintf(c->h.fp, ",force_lin_%d_N", j);
+            fputc('\n', c->h.fp);
         } else {
-            fprintf(h.fp, "%st_s,roughness_m,wheel_m,rail_m,deflection_m,force_N,force_lin_N\n",
-                    nl > 1 ? "load_N," : "");
+            fprintf(c->h.fp, "%st_s,roughness_m,wheel_m,rail_m,deflection_m,force_N,force_lin_N\n",
+                    c->nl > 1 ? "load_N," : "");
         }
     }
-    for (int l = 0; l < nl; l++) {
-        const double W = loads.v[l];
-        if (wr_cli_model_set_load(&m, W, "load", cmd.name)) { /* checked: cannot fail here */
-            rc = WR_EINVAL;
-            goto fail;
-        }
-        rp.sim = m.sim;
-        h.load_N = nl > 1 ? W : (double)NAN;
-        wr_band_spectrum bl = bs;
-        if (spec && !strcmp(cfilter, "hertz")) {
-            /* the patch half-length a follows from the load (Hertz; model.md 6) */
-            wr_hertz_patch_params hpp;
-            wr_hertz_patch_params_default(&hpp);
-            hpp.load_N = W;
-            double a_m, V = isnan(speed) ? info.speed_m_s : speed;
-            if (!(V > 0) || wr_hertz_patch(&hpp, &a_m, NULL, NULL, &err) ||
-                wr_contact_filter_apply(&bl, V, a_m, &err)) {
-                wr_cli_error(cmd.name, "--contact-filter hertz: %s",
-                             V > 0 ? err.msg : "needs a train speed (--speed)");
-                rc = WR_EINVAL;
-                goto fail;
-            }
-            fprintf(stderr, "wrsim random: Hertz contact filter, half-length a = %.3g mm at %g N, %.4g m/s\n",
-                    1e3 * a_m, W, V);
-        }
-        if (use_mb) {
-            mobs.ctx = &mobs;
-            mobs.ctx2 = h.fp;
-            mobs.load_N = h.load_N;
-            for (int k = 0; k < nreal; k++) {
-                wr_random_result *wk = wres + ((size_t)l * nreal + k) * NW;
-                if ((rc = wr_cli_mb_random(&mb, &m, W, isnan(speed) ? info.speed_m_s : speed, &rp, &sp,
-                                    spec, &bs, k, none, &rail, wser, wk,
-                                    wdelay + (size_t)l * NW,
-                                    outdir && k == 0 ? (wr_model_random_obs *)&mobs : NULL,
+    for (int l = 0; l < c->nl; l++) {
+        const double W = c->loads.v[l];
+        if ((rc = load_setup(c, l))) goto fail;
+        if (c->use_mb) {
+            c->mobs.ctx = &c->mobs;
+            c->mobs.ctx2 = c->h.fp;
+            c->mobs.load_N = c->h.load_N;
+            for (int k = 0; k < c->nreal; k++) {
+                wr_random_result *wk = c->wres + ((size_t)l * c->nreal + k) * c->NW;
+                if ((rc = wr_cli_mb_random(&c->mb, &c->m, W, isnan(c->speed) ? c->info.speed_m_s : c->speed, &c->rp, &c->sp,
+                                    c->spec, &c->bs, k, c->none, &c->rail, c->wser, wk,
+                                    c->wdelay + (size_t)l * c->NW,
+                                    c->outdir && k == 0 ? (wr_model_random_obs *)&c->mobs : NULL,
                                     cmd.name))) {
                     rc = rc == WR_EXIT_USAGE ? WR_EINVAL : WR_EIO;
                     goto fail;
                 }
-                if (k == 0) wr_cli_mb_sleeper_save(&mb, sleep + (size_t)l * NW);
-                lr[l].res[k] = wk[0];
+                if (k == 0) wr_cli_mb_sleeper_save(&c->mb, c->sleep + (size_t)l * c->NW);
+                c->lr[l].res[k] = wk[0];
                 /* no roughness: no band need hold any force, only the mean is checked */
-                if (!none && (rc = check_result(cmd.name, &lr[l].res[k], W, k))) {
+                if (!c->none && (rc = check_result(cmd.name, &c->lr[l].res[k], W, k))) {
                     rc = WR_ENUMERIC;
                     goto fail;
                 }
             }
-            if (nreal > 1) {
-                for (int j = 0; j < NW; j++) {
+            if (c->nreal > 1) {
+                for (int j = 0; j < c->NW; j++) {
                     /* wheel j of every realisation, contiguous (lr[l].res has room: nreal) */
-                    for (int k = 0; k < nreal; k++) lr[l].res[k] = wres[((size_t)l * nreal + k) * NW + j];
-                    if ((rc = wr_random_stats_of(lr[l].res, nreal, &wst[(size_t)l * NW + j], &err))) {
+                    for (int k = 0; k < c->nreal; k++) c->lr[l].res[k] = c->wres[((size_t)l * c->nreal + k) * c->NW + j];
+                    if ((rc = wr_random_stats_of(c->lr[l].res, c->nreal, &c->wst[(size_t)l * c->NW + j], &err))) {
                         wr_cli_error(cmd.name, "%s", err.msg);
                         goto fail;
                     }
                 }
-                for (int k = 0; k < nreal; k++) lr[l].res[k] = wres[((size_t)l * nreal + k) * NW];
-                lr[l].st = wst[(size_t)l * NW];
+                for (int k = 0; k < c->nreal; k++) c->lr[l].res[k] = c->wres[((size_t)l * c->nreal + k) * c->NW];
+                c->lr[l].st = c->wst[(size_t)l * c->NW];
             }
-            mcs[l] = (mb_case){&mb, wres + (size_t)l * nreal * NW, wdelay + (size_t)l * NW,
-                               nreal > 1 ? wst + (size_t)l * NW : NULL, sleep + (size_t)l * NW};
+            c->mcs[l] = (mb_case){&c->mb, c->wres + (size_t)l * c->nreal * c->NW, c->wdelay + (size_t)l * c->NW,
+                               c->nreal > 1 ? c->wst + (size_t)l * c->NW : NULL, c->sleep + (size_t)l * c->NW};
             continue;
         }
-        if (spec) {
-            wr_rough_series_destroy(r);
-            r = NULL;
-            if ((rc = wr_rough_synth(&bl, &sp, &r, &err))) {
-                wr_cli_error(cmd.name, "%s", err.msg);
-                goto fail;
-            }
-        }
-        rc = wr_random_run_model(m.model, &rp, r, outdir ? write_pair : NULL, &h,
-                                 &lr[l].res[0], &err);
-        if (!rc && nreal > 1) {
-            wr_synth_params s2 = sp;
-            s2.seed = sp.seed + 1;
-            rc = wr_random_realisations_model(m.model, &rp, &bl, &s2, nreal - 1, lr[l].res + 1,
-                                              NULL, &err);
-        }
-        if (!rc && nreal > 1) rc = wr_random_stats_of(lr[l].res, nreal, &lr[l].st, &err);
-        if (rc) {
-            wr_cli_error(cmd.name, "%s", err.msg);
-            goto fail;
-        }
-        for (int k = 0; k < nreal; k++)
-            if ((rc = check_result(cmd.name, &lr[l].res[k], W, k))) {
-                rc = WR_ENUMERIC;
-                goto fail;
-            }
-        const wr_random_result *q = &lr[l].res[0];
-        if (!q->nl.transient_converged || !q->lin.transient_converged)
-            fprintf(stderr, "wrsim random: warning: %g N: the transient criterion was not met "
-                            "after %d periods (analysed anyway)\n", W, q->transient_periods);
+        if ((rc = load_series(c))) goto fail;
+        rc = wr_random_run_model(c->m.model, &c->rp, c->r, c->outdir ? write_pair : NULL, &c->h,
+                                 &c->lr[l].res[0], &err);
+        if ((rc = load_finish(c, l, rc, &err))) goto fail;
     }
-    if (outdir) {
+    if (c->outdir) {
         have_hist = 0;
         if (wr_out_commit(&oh, cmd.name)) goto fail_io;
         if (wr_cli_outdir_file(&od, "bands.csv", &ob, cmd.name)) goto fail_io;
-        for (int l = 0; l < nl; l++)
-            wr_cli_random_bands_csv(ob.fp, &lr[l].res[0], nreal > 1 ? &lr[l].st : NULL, l == 0,
-                                    nl > 1 ? lr[l].load_N : (double)NAN);
+        for (int l = 0; l < c->nl; l++)
+            wr_cli_random_bands_csv(ob.fp, &c->lr[l].res[0], c->nreal > 1 ? &c->lr[l].st : NULL, l == 0,
+                                    c->nl > 1 ? c->lr[l].load_N : (double)NAN);
         if (wr_out_commit(&ob, cmd.name)) goto fail_io;
         if (wr_cli_outdir_file(&od, "summary.json", &oj, cmd.name)) goto fail_io;
-        json_summary(oj.fp, &ri, lr, nl, use_mb ? mcs : NULL);
+        json_summary(oj.fp, &c->ri, c->lr, c->nl, c->use_mb ? c->mcs : NULL);
         if (wr_out_commit(&oj, cmd.name) || wr_cli_outdir_commit(&od, cmd.name)) {
             have_dir = 0;
             goto fail_io;
         }
         have_dir = 0;
     }
-    if (json) {
-        json_summary(stdout, &ri, lr, nl, use_mb ? mcs : NULL);
-    } else {
-        for (int l = 0; l < nl; l++) {
-            text_summary(&ri, &lr[l]);
-            for (int j = 0; use_mb && j < NW; j++) {
-                const wr_random_result *q = &wres[(size_t)l * nreal * NW + j];
-                const double Wj = wr_model_get_spec(mb.model)->load_N[j];
-                if (NW > 1)
-                    printf("  wheel %d at %g m, %g N: mean |diff| %.3f dB, loss of contact %.3f "
-                           "%%, peak force / W %.3f\n", j + 1, mb.pos[j] - mb.pos[0], Wj,
-                           q->mean_abs_diff_dB, 100 * q->nl.loss_of_contact_fraction,
-                           q->max_force_over_load);
-                if (mb.moving)
-                    wr_cli_sleeper_print(stdout, &sleep[(size_t)l * NW + j],
-                                         mb.exact.kind == WR_TRACK_DISCRETE);
-            }
-        }
-    }
-    for (int l = 0; l < nl; l++) free(lr[l].res);
-    free(lr);
-    wr_rough_series_destroy(r);
-    mb_random_free(&mb, &rail, wser, wres, wdelay, mcs);
-    free(wst);
-    free(sleep);
-    wr_cli_model_free(&m);
     return WR_EXIT_OK;
 fail_io:
     rc = WR_EIO;
 fail:
     if (have_hist) wr_out_abort(&oh);
     if (have_dir) wr_cli_outdir_abort(&od);
-    for (int l = 0; lr && l < nl; l++) free(lr[l].res);
-    free(lr);
-    wr_rough_series_destroy(r);
-    mb_random_free(&mb, &rail, wser, wres, wdelay, mcs);
-    free(wst);
-    free(sleep);
-    wr_cli_model_free(&m);
     return wr_cli_exit_code(rc);
+}
+
+int wr_cli_random_write(wr_cli_rcase *c)
+{
+    if (c->json) {
+        json_summary(stdout, &c->ri, c->lr, c->nl, c->use_mb ? c->mcs : NULL);
+    } else {
+        for (int l = 0; l < c->nl; l++) {
+            text_summary(&c->ri, &c->lr[l]);
+            for (int j = 0; c->use_mb && j < c->NW; j++) {
+                const wr_random_result *q = &c->wres[(size_t)l * c->nreal * c->NW + j];
+                const double Wj = wr_model_get_spec(c->mb.model)->load_N[j];
+                if (c->NW > 1)
+                    printf("  wheel %d at %g m, %g N: mean |diff| %.3f dB, loss of contact %.3f "
+                           "%%, peak force / W %.3f\n", j + 1, c->mb.pos[j] - c->mb.pos[0], Wj,
+                           q->mean_abs_diff_dB, 100 * q->nl.loss_of_contact_fraction,
+                           q->max_force_over_load);
+                if (c->mb.moving)
+                    wr_cli_sleeper_print(stdout, &c->sleep[(size_t)l * c->NW + j],
+                                         c->mb.exact.kind == WR_TRACK_DISCRETE);
+            }
+        }
+    }
+    return WR_EXIT_OK;
+}
+
+void wr_cli_random_free(wr_cli_rcase *c)
+{
+    if (!c) return;
+    for (int l = 0; c->lr && l < c->nl; l++) free(c->lr[l].res);
+    free(c->lr);
+    wr_rough_series_destroy(c->r);
+    mb_random_free(&c->mb, &c->rail, c->wser, c->wres, c->wdelay, c->mcs);
+    free(c->wst);
+    free(c->sleep);
+    wr_cli_model_free(&c->m);
+    free(c);
+}
+
+int wr_cli_random_parse(int argc, char **argv, wr_cli_rcase **out)
+{
+    *out = NULL;
+    wr_cli_rcase *c = calloc(1, sizeof *c);
+    if (!c) {
+        wr_cli_error(cmd.name, "out of memory");
+        return WR_EXIT_FAIL;
+    }
+    int rc = parse_into(c, argc, argv);
+    if (rc || !c->go) {
+        free(c); /* parse_into freed what it built */
+        return rc;
+    }
+    *out = c;
+    return WR_EXIT_OK;
+}
+
+int wr_cli_random_single_run(const wr_cli_rcase *c)
+{
+    return !c->use_mb && c->spec && !c->file && c->loads.n == 1 && !c->outdir;
+}
+
+int wr_cli_random_prepare(wr_cli_rcase *c, const wr_random_params **p, const wr_model_siso **siso,
+                          const wr_rough_series **rough, wr_random_result **res)
+{
+    wr_error err = {0};
+    int rc;
+    if ((rc = alloc_results(c)) || (rc = load_setup(c, 0)) || (rc = load_series(c)))
+        return wr_cli_exit_code(rc);
+    /* what wr_random_run_model runs: the model's mass and load, the step asked for */
+    if ((rc = wr_model_siso_get(c->m.model, c->rp.sim.dt_s, &c->siso, &err))) {
+        wr_cli_error(cmd.name, "%s", err.msg);
+        return wr_cli_exit_code(rc);
+    }
+    c->lane_p = c->rp;
+    c->lane_p.sim = c->siso.sim;
+    *p = &c->lane_p;
+    *siso = &c->siso;
+    *rough = c->r;
+    *res = &c->lr[0].res[0];
+    return WR_EXIT_OK;
+}
+
+int wr_cli_random_done(wr_cli_rcase *c, int st, const wr_error *err)
+{
+    wr_error e = *err;
+    int rc = load_finish(c, 0, st, &e);
+    return rc ? wr_cli_exit_code(rc) : WR_EXIT_OK;
+}
+
+int wr_cli_random(int argc, char **argv)
+{
+    wr_cli_rcase *c;
+    int rc = wr_cli_random_parse(argc, argv, &c);
+    if (rc || !c) return rc;
+    rc = wr_cli_random_compute(c);
+    if (!rc) rc = wr_cli_random_write(c);
+    wr_cli_random_free(c);
+    return rc;
 }

@@ -43,4 +43,30 @@ int wr_cli_mb_random(wr_cli_mb *mb, const wr_cli_model *m, double W, double V,
                      wr_model_random_obs *obs, const char *cmd);
 void wr_cli_mb_series_free(wr_rough_series **rail, wr_rough_series **wser);
 
+/* `wrsim random` in three steps, so that `wrsim batch` can run several random cases together in
+ * SIMD lanes (cli/batch_group.c) while every case is parsed, checked and printed by the
+ * command's own code: wr_cli_random() is parse, compute, write, free in sequence. */
+typedef struct wr_cli_rcase wr_cli_rcase;
+/* Parse and check argv (argv[0] the command name) exactly as `wrsim random` does, building the
+ * track model (and reading a roughness file or resolving the spectrum); prints the error.
+ * Returns a WR_EXIT_* code; *out is the case when WR_EXIT_OK and there is more to do (NULL
+ * after --help or in validation mode). */
+int wr_cli_random_parse(int argc, char **argv, wr_cli_rcase **out);
+/* Every load and realisation (and the --out files); prints errors, returns WR_EXIT_*. */
+int wr_cli_random_compute(wr_cli_rcase *c);
+/* Print the result (--json or text) on stdout; WR_EXIT_OK. */
+int wr_cli_random_write(wr_cli_rcase *c);
+void wr_cli_random_free(wr_cli_rcase *c);
+/* The seed's run from outside, for a case of one wheel, not moving, one load, a --spectrum and
+ * no --out (1 if c is one): wr_cli_random_prepare sets the load, synthesises the seed's series
+ * and gives what wr_random_run_model would run: parameters *p (mass, load of the model), the
+ * model's law, track and receptance (*siso), the series and the result slot (owned by c); the
+ * caller runs wr_random_run(*p, &siso->law_nl, &siso->ops, rough, siso->alpha_R, ...) or its
+ * lanes into *res with status st, error err, and wr_cli_random_done completes the case as
+ * wr_cli_random_compute would (the other realisations, statistics, checks; prints; WR_EXIT_*). */
+int wr_cli_random_single_run(const wr_cli_rcase *c);
+int wr_cli_random_prepare(wr_cli_rcase *c, const wr_random_params **p, const wr_model_siso **siso,
+                          const wr_rough_series **rough, wr_random_result **res);
+int wr_cli_random_done(wr_cli_rcase *c, int st, const wr_error *err);
+
 #endif
