@@ -208,11 +208,12 @@ int wr_batch_start_row(const wr_batch *b, wr_batch_pool *pool, int r, int valida
     return rc;
 }
 
-/* May row r share a group job: a harmonic row that writes no --out files. */
+/* May row r share a group job: a harmonic or random row that writes no --out files. */
 static int groupable(const wr_batch *b, int r)
 {
     char msg[512], dir[4300];
-    return !strcmp(command_of(b, r) ? command_of(b, r) : "", "harmonic") &&
+    const char *cmd = command_of(b, r) ? command_of(b, r) : "";
+    return (!strcmp(cmd, "harmonic") || !strcmp(cmd, "random")) &&
            wr_batch_case_dir(b, r, dir, sizeof dir, msg, sizeof msg) == 0;
 }
 

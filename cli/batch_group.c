@@ -28,12 +28,15 @@
 
 #include "batch.h"
 #include "harmonic_cli.h"
+#include "random_cli.h"
 
 typedef struct gcase {
     int out, err; /* memory files of its stdout and stderr, -1: none */
     int rc;       /* its exit code so far */
-    int lane;     /* its run in the group's runs, or -1 */
+    int lane;     /* its run in the group's harmonic runs, or -1 */
+    int rlane;    /* its seed's run in the group's random runs, or -1 */
     wr_cli_hcase *h;
+    wr_cli_rcase *r;
 } gcase;
 
 static int memfile(void)
@@ -74,6 +77,46 @@ static int slurp(int fd, char **p, size_t *n)
     return 0;
 }
 
+static wr_error rerr[WR_BATCH_GROUP_MAX];
+
+/* The seed's runs of the random cases, those on the same model (law, track, receptance bit for
+ * bit) together through one wr_random_run_many (each result wr_random_run's, bit for bit):
+ * results into rdst[k], the status into g[case].rc, the error into rerr[k]. */
+static void run_random(gcase *g, int n, const wr_random_params **rp,
+                       const wr_model_siso *const *siso, const wr_rough_series **rough,
+                       wr_random_result **rdst, const int *rcase)
+{
+    int done[WR_BATCH_GROUP_MAX] = {0};
+    for (int k = 0; k < n; k++) {
+        if (done[k]) continue;
+        const wr_random_params *p[WR_BATCH_GROUP_MAX];
+        const wr_rough_series *r[WR_BATCH_GROUP_MAX];
+        wr_random_result res[WR_BATCH_GROUP_MAX];
+        int idx[WR_BATCH_GROUP_MAX], st[WR_BATCH_GROUP_MAX], m = 0;
+        for (int j = k; j < n; j++)
+            if (!done[j] && (j == k || wr_cli_random_same_model(g[rcase[k]].r, g[rcase[j]].r))) {
+                done[j] = 1;
+                idx[m] = j;
+                p[m] = rp[j];
+                r[m++] = rough[j];
+            }
+        wr_error e = {0};
+        const wr_model_siso *o = siso[k];
+        wr_random_run_many(p, &o->law_nl, &o->ops, r, m, o->alpha_R, o->alpha_ctx, res, st, &e);
+        for (int i = 0, first = 1; i < m; i++) {
+            /* the first failing run's error is e; a later one's is its own single run's */
+            if (st[i] && !first)
+                wr_random_run(p[i], &o->law_nl, &o->ops, r[i], o->alpha_R, o->alpha_ctx, NULL,
+                              NULL, &res[i], &rerr[idx[i]]);
+            else if (st[i])
+                rerr[idx[i]] = e;
+            first &= !st[i];
+            *rdst[idx[i]] = res[i];
+            g[rcase[idx[i]]].rc = st[i];
+        }
+    }
+}
+
 _Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, int frame_fd,
                                     int err_fd)
 {
@@ -84,6 +127,12 @@ _Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, 
     wr_harmonic_result res[WR_BATCH_GROUP_MAX], *dst[WR_BATCH_GROUP_MAX];
     int status[WR_BATCH_GROUP_MAX], nrun = 0;
     wr_error err[WR_BATCH_GROUP_MAX];
+    /* random: the seed's runs (rp, rough, into rdst), rsiso their model's law and track */
+    const wr_random_params *rp[WR_BATCH_GROUP_MAX];
+    const wr_model_siso *rsiso[WR_BATCH_GROUP_MAX];
+    const wr_rough_series *rough[WR_BATCH_GROUP_MAX];
+    wr_random_result *rdst[WR_BATCH_GROUP_MAX];
+    int rcase[WR_BATCH_GROUP_MAX], nrr = 0;
     memset(err, 0, sizeof err);
     memset(res, 0, sizeof res);
     int null = open("/dev/null", O_RDWR);
@@ -94,14 +143,30 @@ _Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, 
     dup2(err_fd, 2);
     signal(SIGPIPE, SIG_DFL);
     for (int c = 0; c < n; c++) {
-        g[c] = (gcase){.out = memfile(), .err = memfile(), .rc = WR_EXIT_FAIL, .lane = -1};
+        g[c] = (gcase){.out = memfile(), .err = memfile(), .rc = WR_EXIT_FAIL, .lane = -1,
+                       .rlane = -1};
         if (g[c].out < 0 || g[c].err < 0) {
             fprintf(stderr, "wrsim batch: error: no memory file for a case's output\n");
             exit(WR_EXIT_FAIL);
         }
         to_case(&g[c]);
+        if (argc[c] >= 2 && !strcmp(argv[c][1], "random")) {
+            g[c].rc = wr_cli_random_parse(argc[c] - 1, argv[c] + 1, &g[c].r);
+            if (g[c].rc || !g[c].r || wr_cli_validate_only()) continue;
+            if (!wr_cli_random_single_run(g[c].r)) { /* not one run: the command's own way */
+                g[c].rc = wr_cli_random_compute(g[c].r);
+                if (!g[c].rc) g[c].rc = wr_cli_random_write(g[c].r);
+                continue;
+            }
+            if ((g[c].rc = wr_cli_random_prepare(g[c].r, &rp[nrr], &rsiso[nrr], &rough[nrr],
+                                                 &rdst[nrr])))
+                continue;
+            rcase[nrr] = c;
+            g[c].rlane = nrr++;
+            continue;
+        }
         if (argc[c] < 2 || strcmp(argv[c][1], "harmonic")) {
-            fprintf(stderr, "wrsim batch: error: a group runs harmonic cases only\n");
+            fprintf(stderr, "wrsim batch: error: a group runs harmonic and random cases only\n");
             continue;
         }
         g[c].rc = wr_cli_harmonic_parse(argc[c] - 1, argv[c] + 1, &g[c].h);
@@ -117,6 +182,7 @@ _Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, 
         g[c].lane = nrun++;
     }
     wr_harmonic_run_many(p, law, track, nrun, res, status, err);
+    run_random(g, nrr, rp, rsiso, rough, rdst, rcase);
     for (int c = 0; c < n; c++) {
         if (g[c].lane < 0) continue;
         const int k = g[c].lane;
@@ -124,6 +190,12 @@ _Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, 
         *dst[k] = res[k];
         g[c].rc = wr_cli_harmonic_done(g[c].h, status[k], &err[k]);
         if (!g[c].rc) g[c].rc = wr_cli_harmonic_write(g[c].h);
+    }
+    for (int c = 0; c < n; c++) {
+        if (g[c].rlane < 0) continue;
+        to_case(&g[c]);
+        g[c].rc = wr_cli_random_done(g[c].r, g[c].rc, &rerr[g[c].rlane]);
+        if (!g[c].rc) g[c].rc = wr_cli_random_write(g[c].r);
     }
     fflush(stdout);
     fflush(stderr);

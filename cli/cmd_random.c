@@ -992,6 +992,27 @@ int wr_cli_random_prepare(wr_cli_rcase *c, const wr_random_params **p, const wr_
     return WR_EXIT_OK;
 }
 
+static int same_doubles(const double *x, const double *y, int n)
+{
+    return n <= 0 || !memcmp(x, y, sizeof *x * (size_t)n);
+}
+
+int wr_cli_random_same_model(const wr_cli_rcase *a, const wr_cli_rcase *b)
+{
+    const wr_ss *s = a->m.ss, *u = b->m.ss;
+    const wr_contact *l = &a->siso.law_nl, *k = &b->siso.law_nl;
+    const wr_tf *f = &a->m.tf, *g = &b->m.tf;
+    return s && u && s->n == u->n && s->form == u->form && same_doubles(s->A, u->A, s->n * s->n) &&
+           same_doubles(s->B, u->B, s->n) && same_doubles(s->C, u->C, s->n) &&
+           same_doubles(&s->D, &u->D, 1) && l->force == k->force && l->kind == k->kind &&
+           l->ctx == k->ctx && same_doubles(l->p, k->p, 4) &&
+           a->siso.alpha_R == b->siso.alpha_R && f->n == g->n && f->m == g->m &&
+           same_doubles(f->a, g->a, f->n) && same_doubles(f->b, g->b, f->m + 1) &&
+           a->siso.ops.nstate == b->siso.ops.nstate && a->siso.ops.deriv == b->siso.ops.deriv &&
+           a->siso.ops.output == b->siso.ops.output &&
+           a->siso.ops.equilibrium == b->siso.ops.equilibrium;
+}
+
 int wr_cli_random_done(wr_cli_rcase *c, int st, const wr_error *err)
 {
     wr_error e = *err;

@@ -68,5 +68,9 @@ int wr_cli_random_single_run(const wr_cli_rcase *c);
 int wr_cli_random_prepare(wr_cli_rcase *c, const wr_random_params **p, const wr_model_siso **siso,
                           const wr_rough_series **rough, wr_random_result **res);
 int wr_cli_random_done(wr_cli_rcase *c, int st, const wr_error *err);
+/* After wr_cli_random_prepare of both: 1 if the two cases' runs may share one
+ * wr_random_run_many (law, track state space and eq. (1) receptance bit for bit the same, so
+ * either case's siso computes the other's run exactly as its own). */
+int wr_cli_random_same_model(const wr_cli_rcase *a, const wr_cli_rcase *b);
 
 #endif

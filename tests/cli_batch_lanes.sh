@@ -4,11 +4,32 @@
 # every number the command's own --json value (rows run by hand), with rows that lose contact,
 # a row that fails in the computation, a row that is not one run (2 wheels: computed on its
 # own inside the group) and a row with an out file (not grouped); a group killed half-way
-# resumes to the same bytes; a bad row in a group is reported as before.
+# resumes to the same bytes; a bad row in a group is reported as before. The same for a
+# table of random rows (their seed runs in wr_random_run_many lanes).
 set -u
 W="$1"; SRC="$2"
 . "$(dirname "$0")/clilib.sh"
 cd "$T"
+
+# by_hand CMD CSV PREFIX ROW..: the command's --json of those rows of CSV (PREFIX<row>.json);
+# flat.py: a JSON summary flattened to results.csv's column names
+by_hand() {
+  local cmd=$1 csv=$2 pre=$3 i args; shift 3
+  for i in "$@"; do
+    args=$(python3 -c "
+import csv; r=list(csv.DictReader(open('$csv')))[$i-1]
+print(' '.join(f'--{k}={v}' for k,v in r.items() if v))")
+    OPENBLAS_NUM_THREADS=1 "$W" "$cmd" $args --json >"$pre$i.json" 2>/dev/null || bad "$cmd row $i by hand"
+  done
+}
+cat >flat.py <<'PY'
+def flat(o, p=""):
+    if isinstance(o, dict):
+        for k, v in o.items(): yield from flat(v, p + k + "_")
+    elif isinstance(o, list):
+        for i, v in enumerate(o): yield from flat(v, p + str(i + 1) + "_")
+    else: yield p[:-1], o
+PY
 
 python3 - <<'PY'
 import math
@@ -33,22 +54,12 @@ cmp -s on/results.csv on1/results.csv && ok || bad "results.csv depends on --job
 # rows by hand: every summary number equal (same double) to the command's --json. With one
 # OpenBLAS thread, as the batch runs its cases: the 2-wheel track fit (row 23) changes in its
 # last digits with OpenBLAS's thread count (so does main's one-process-per-row batch).
-for i in 2 4 12 23 40; do
-  args=$(python3 -c "
-import csv; r=list(csv.DictReader(open('h40.csv')))[$i-1]
-print(' '.join(f'--{k}={v}' for k,v in r.items() if v))")
-  OPENBLAS_NUM_THREADS=1 "$W" harmonic $args --json >hand$i.json 2>/dev/null || bad "row $i by hand"
-done
+by_hand harmonic h40.csv hand 2 4 12 23 40
 r=$(python3 - <<'PY'
 import csv, json
 rows = list(csv.DictReader(open("on/results.csv")))
 bad = []
-def flat(o, p=""):
-    if isinstance(o, dict):
-        for k, v in o.items(): yield from flat(v, p + k + "_")
-    elif isinstance(o, list):
-        for i, v in enumerate(o): yield from flat(v, p + str(i + 1) + "_")
-    else: yield p[:-1], o
+from flat import flat
 for i in (2, 4, 12, 23, 40):
     h = dict(flat(json.load(open(f"hand{i}.json"))))
     r = rows[i - 1]
@@ -86,5 +97,51 @@ n=$(grep -c '^@' kpart/journal)
 "$W" batch k.csv --out kpart --command harmonic --resume 2>err || bad "resume failed: $(cat err)"
 grep -q "resuming: $n of 120 cases committed" err && ok || bad "resume message: $(cat err)"
 cmp -s kfull/results.csv kpart/results.csv && ok || bad "resumed results.csv differs from the uninterrupted run"
+# random rows in group jobs: the seed's runs of one-wheel, one-load rows side by side through
+# wr_random_run_many (rows on the same model together), the rest on their own in the group:
+# seeds, loads, spectra, a contact filter, 3 realisations, another track (its own lanes), two
+# wheels (computed on its own), a row that loses contact until no steady response (exit 2).
+python3 - <<'PY'
+specs = ["corrugated", "intermediate", "tread-braked", "extreme", "iso3095"]
+rows = []
+for i in range(12):
+    spec, load = specs[i % 5], ["25kN", "50kN", "75kN", "100kN"][i % 4]
+    if i == 9: spec, load = "extreme", "1kN"
+    rows.append([spec, str(1 + 3 * i), load, "3" if i == 5 else "",
+                 "continuous" if i in (7, 10) else "", "30" if spec == "iso3095" else "",
+                 "hertz" if i == 4 else "", "10", "2" if i == 10 else "", "2.5" if i == 10 else ""])
+open("r12.csv", "w").write("spectrum,seed,load,realisations,track,speed,contact-filter,df,wheels,"
+                           "axle-spacing\n" + "".join(",".join(r) + "\n" for r in rows))
+PY
+"$W" batch r12.csv --out ron --command random --jobs 2 2>err; rc=$?
+[ $rc -eq 2 ] && grep -q "1 of 12 cases failed" err && ok || bad "random lanes on (exit $rc): $(cat err)"
+"$W" batch r12.csv --out roff --command random --jobs 2 --lanes off 2>/dev/null
+cmp -s ron/results.csv roff/results.csv && ok || bad "random results.csv differs between --lanes on and off"
+by_hand random r12.csv rhand 3 6
+r=$(python3 - <<'PY'
+import csv, json
+rows = list(csv.DictReader(open("ron/results.csv")))
+bad, n = [], 0
+from flat import flat
+for i in (3, 6):
+    r = rows[i - 1]
+    for k, v in flat(json.load(open(f"rhand{i}.json"))):
+        col = "summary_" + k if "summary_" + k in r else k
+        if isinstance(v, bool): v = int(v)
+        if isinstance(v, (int, float)) and col in r:
+            n += 1
+            if float(r[col]) != v: bad.append(f"row {i} {k}")
+if n < 300: bad.append(f"only {n} numbers compared")
+if rows[9]["exit_code"] != "2" or "no steady response" not in rows[9]["error"]: bad.append("row 10")
+if rows[10]["wheels_2_max_dynamic_force_N"] == "": bad.append("row 11 two wheels")
+print("ok" if not bad else "bad " + ",".join(bad[:8]))
+PY
+)
+[ "$r" = ok ] && ok || bad "grouped random rows against the command by hand: $r"
+printf 'spectrum,load\ncorrugated,25kN\ncorrugated,25kg\nnosuch,50kN\nextreme,50kN\n' >rbad.csv
+"$W" batch rbad.csv --out rnb --command random 2>err; rc=$?
+[ $rc -eq 1 ] && grep -q "line 3 (row 2): random: --load 25kg" err && grep -q "line 4 (row 3): random" err &&
+  grep -q "2 of 4 rows are bad" err && [ ! -e rnb ] && ok || bad "bad random rows (exit $rc): $(cat err)"
+
 expect_fail 1 "--lanes maybe: give on or off" "$W" batch k.csv --out x --command harmonic --lanes maybe
 finish
