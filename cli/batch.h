@@ -5,7 +5,7 @@
  *
  * A case is the wrsim binary itself (/proc/self/exe) run with the row's options plus --json,
  * its stdout and stderr captured (docs/batch.md says why a child process and not a function
- * call); consecutive harmonic rows may share one child as a group job, their runs in SIMD
+ * call); consecutive harmonic and random rows may share one child as a group job, their runs in SIMD
  * lanes (cli/batch_group.c), each row still reported on its own. Rows are numbered from 1 in file order; that number, not the order in which cases
  * finish, orders the journal's replay and the results, so results do not depend on the number
  * of processes, ranks or threads.
@@ -42,7 +42,7 @@ int wr_batch_table_col(const wr_batch_table *t, const char *name);
 
 typedef struct wr_batch_pool wr_batch_pool;
 
-/* The most cases one job (one forked child) runs together: a group of harmonic cases in SIMD
+/* The most cases one job (one forked child) runs together: a group of harmonic and random cases in SIMD
  * lanes (cli/batch_group.c). */
 #define WR_BATCH_GROUP_MAX 16
 
@@ -65,7 +65,7 @@ int wr_batch_pool_running(const wr_batch_pool *p);
  * failure (errno). */
 int wr_batch_pool_start(wr_batch_pool *p, long tag, char *const argv[]);
 /* Run n (2..WR_BATCH_GROUP_MAX) cases as one job in one slot: one child parses and checks
- * every case as its command does, computes them together (harmonic: in SIMD lanes) and
+ * every case as its command does, computes them together (in SIMD lanes) and
  * reports each case on its own, in this order (one wr_batch_done per case, tagged tags[k]).
  * -1 on failure (errno). */
 int wr_batch_pool_start_group(wr_batch_pool *p, const long *tags, char *const *const *argvs, int n);
@@ -187,7 +187,7 @@ int wr_batch_local_run(const wr_batch *b, int validate, const int *todo, int nto
  * printed. */
 int wr_batch_start_row(const wr_batch *b, wr_batch_pool *pool, int r, int validate);
 /* Start the next job from rows q[*next..nq): row q[*next] alone, or with b->lanes, when it
- * is a harmonic row without an out cell, it and the following such rows, at most gmax (a
+ * is a harmonic or random row without an out cell, it and the following such rows, at most gmax (a
  * group: one child computes them together). Advances *next past the rows started (or
  * attempted: -1 with the error printed). */
 int wr_batch_start_next(const wr_batch *b, wr_batch_pool *pool, const int *q, int nq, int *next,

@@ -1,5 +1,6 @@
 /*
- * A group job of `wrsim batch`: several harmonic cases computed together in SIMD lanes, in one
+ * A group job of `wrsim batch`: several harmonic and random cases computed together in SIMD
+ * lanes (random: as below, with wr_cli_random_* of random_cli.h and wr_random_run_many), in one
  * forked child of a worker (cli/batch_pool.c), each case still parsed, checked and printed by
  * the harmonic command's own code (harmonic_cli.h) and reported on its own.
  *

@@ -251,8 +251,9 @@ int wr_cli_batch(int argc, char **argv)
         "true/false. Every row is checked before any is computed; a bad row is reported with its\n"
         "line and nothing runs (exit 1). Each case is the wrsim command itself with --json,\n"
         "run as a child process; --jobs of them at once (default: one per core), each with\n"
-        "--threads OpenMP threads (--lanes on: consecutive harmonic rows without an out cell\n"
-        "share a child, up to 16, their runs side by side in SIMD lanes, each row parsed and\n"
+        "--threads OpenMP threads (--lanes on: consecutive harmonic and random rows without an\n"
+        "out cell share a child, up to 16, their runs side by side in SIMD lanes, each row\n"
+        "parsed and "
         "printed by the command's code: the same results). Finished cases are committed to\n"
         "DIR/journal (fsync'd); --resume after a kill runs only the others. DIR/results.csv: row, the table's columns,\n"
         "exit_code, error, then the flattened --json summary (harmonics_1_amplitude_N, ...; a\n"
@@ -291,7 +292,7 @@ int wr_cli_batch(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"resume", OPT_FLAG, Q_NUMBER, &resume, NULL, "continue an interrupted batch in DIR: run only the rows not committed", NULL});
     wr_opt_add(&s, (wr_opt){"check", OPT_FLAG, Q_NUMBER, &check_only, NULL, "check every row, run none", NULL});
     const char *lanes = "on";
-    wr_opt_add(&s, (wr_opt){"lanes", OPT_STRING, Q_NUMBER, &lanes, "on|off", "on (default): consecutive harmonic rows without an out cell run in groups of up to 16, their runs side by side in SIMD lanes, one process per group (the same results); off: one process per row", NULL});
+    wr_opt_add(&s, (wr_opt){"lanes", OPT_STRING, Q_NUMBER, &lanes, "on|off", "on (default): consecutive harmonic and random rows without an out cell run in groups of up to 16, their runs (a random row's seed run: one wheel, one load, a spectrum) side by side in SIMD lanes, one process per group (the same results); off: one process per row", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (!table_path) {
