@@ -103,15 +103,19 @@ static void run_random(gcase *g, int n, const wr_random_params **rp,
             }
         wr_error e = {0};
         const wr_model_siso *o = siso[k];
-        wr_random_run_many(p, &o->law_nl, &o->ops, r, m, o->alpha_R, o->alpha_ctx, res, st, &e);
+        for (int i = 0; i < m; i++) st[i] = WR_EINVAL; /* a status the call did not set fails */
+        int rc = wr_random_run_many(p, &o->law_nl, &o->ops, r, m, o->alpha_R, o->alpha_ctx, res,
+                                    st, &e);
         for (int i = 0, first = 1; i < m; i++) {
             /* the first failing run's error is e; a later one's is its own single run's */
             if (st[i] && !first)
-                wr_random_run(p[i], &o->law_nl, &o->ops, r[i], o->alpha_R, o->alpha_ctx, NULL,
-                              NULL, &res[i], &rerr[idx[i]]);
-            else if (st[i])
+                st[i] = wr_random_run(p[i], &o->law_nl, &o->ops, r[i], o->alpha_R, o->alpha_ctx,
+                                      NULL, NULL, &res[i], &rerr[idx[i]]);
+            else if (st[i]) {
                 rerr[idx[i]] = e;
-            first &= !st[i];
+                st[i] = rc ? rc : st[i];
+                first = 0;
+            }
             *rdst[idx[i]] = res[i];
             g[rcase[idx[i]]].rc = st[i];
         }
