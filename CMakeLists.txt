@@ -26,27 +26,23 @@ pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 find_package(BLAS REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C)
 
-# Library: every .c under src/ (one folder per module).
+# Library: one OBJECT library per src/<module>/ with its dependencies declared
+# (cmake/modules.cmake), all combined into the static libwrsim.a.
 set(WRSIM_MODULES "" CACHE STRING "Build only these src/ modules (developer use; empty = all)")
-if(WRSIM_MODULES)
-  set(WRSIM_SOURCES "")
-  foreach(mod ${WRSIM_MODULES})
-    file(GLOB _m CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${mod}/*.c ${CMAKE_SOURCE_DIR}/src/${mod})
-    list(FILTER _m INCLUDE REGEX "\\.c$")
-    list(APPEND WRSIM_SOURCES ${_m})
-  endforeach()
-else()
-  file(GLOB_RECURSE WRSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
-endif()
-add_library(wrsim STATIC ${WRSIM_SOURCES})
+include(GNUInstallDirs)
+include(cmake/modules.cmake)
 # The RK4 step is latency-bound; -O3 lets GCC keep the 4-state step in registers (bench_core).
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/sim.c ${CMAKE_SOURCE_DIR}/src/sim/sim_batch.c PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
-target_include_directories(wrsim PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
-                                 PRIVATE ${CMAKE_SOURCE_DIR}/src)
-include(GNUInstallDirs)
 # Data: $WRSIM_DATA, else the installed share/wrsim, else the source tree's data/ (build tree).
-target_compile_definitions(wrsim PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
-                           WRSIM_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/wrsim")
+foreach(_m roughness noise)
+  if(TARGET wrsim_${_m})
+    target_compile_definitions(wrsim_${_m} PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+                               WRSIM_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/wrsim")
+  endif()
+endforeach()
+add_library(wrsim STATIC ${WRSIM_MODULE_OBJECTS})
+set_target_properties(wrsim PROPERTIES LINKER_LANGUAGE C)
+target_include_directories(wrsim PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>)
 target_link_libraries(wrsim PUBLIC PkgConfig::FFTW3 PkgConfig::LAPACKE PkgConfig::GSL PkgConfig::CJSON
                       ${BLAS_LIBRARIES} OpenMP::OpenMP_C m)
 

@@ -1,6 +1,6 @@
 # libwrsim as an installable C library (issue 10, part 4).
 #
-# Two libraries from one set of objects: the static libwrsim.a (target `wrsim`, which the CLI,
+# Two libraries from one set of objects (the module OBJECT libraries, cmake/modules.cmake): the static libwrsim.a (target `wrsim`, which the CLI,
 # the tests and the benchmarks link, so they see every symbol) and the shared libwrsim.so
 # (target `wrsim_shared`). Both are compiled with -fvisibility=hidden: only what a public
 # header marks WR_API is exported from the shared library.
@@ -31,7 +31,7 @@ set_target_properties(wrsim PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY
 option(WRSIM_BUILD_SHARED "Build the shared library libwrsim.so beside libwrsim.a" ON)
 set(_wr_install_targets wrsim wrsim_cli)
 if(WRSIM_BUILD_SHARED)
-  add_library(wrsim_shared SHARED $<TARGET_OBJECTS:wrsim>)
+  add_library(wrsim_shared SHARED ${WRSIM_MODULE_OBJECTS})
   get_target_property(_wr_libs wrsim LINK_LIBRARIES)
   target_link_libraries(wrsim_shared PRIVATE ${_wr_libs})
   target_include_directories(wrsim_shared PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>

@@ -60,6 +60,15 @@ add_test(NAME cxx_api COMMAND test_cxx_api)
 set_tests_properties(cxx_api PROPERTIES PASS_REGULAR_EXPRESSION "u0_m 4.14445")
 # The contact law's fields are read only in src/contact/ (getters elsewhere).
 add_test(NAME contact_opaque COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/contact_opaque.sh ${CMAKE_SOURCE_DIR})
+# Module boundaries (cmake/modules.cmake): src/ includes match the declared graph; each check
+# fails on a broken copy; the build's include roots reject an undeclared internal header.
+add_test(NAME module_graph COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME module_graph_selftest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules.sh --selftest
+                                            ${CMAKE_SOURCE_DIR})
+if(TARGET wrsim_fit AND TARGET wrsim_track AND TARGET wrsim_model)
+  add_test(NAME module_include_enforced COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules.sh --compile
+           ${CMAKE_C_COMPILER} "$<TARGET_PROPERTY:wrsim_fit,INCLUDE_DIRECTORIES>" ${CMAKE_SOURCE_DIR})
+endif()
 # Every WR_API declaration exported from libwrsim.so, every public function marked WR_API.
 if(TARGET wrsim_shared)
   add_test(NAME exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports.sh ${CMAKE_SOURCE_DIR}
