@@ -69,6 +69,10 @@ if(TARGET wrsim_fit AND TARGET wrsim_track AND TARGET wrsim_model)
   add_test(NAME module_include_enforced COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules.sh --compile
            ${CMAKE_C_COMPILER} "$<TARGET_PROPERTY:wrsim_fit,INCLUDE_DIRECTORIES>" ${CMAKE_SOURCE_DIR})
 endif()
+if(NOT WRSIM_MODULES) # docs/architecture.md's "calls into" column against the objects (nm)
+  add_test(NAME module_calls_doc COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules.sh --calls
+           ${CMAKE_BINARY_DIR}/CMakeFiles ${CMAKE_SOURCE_DIR})
+endif()
 # Every WR_API declaration exported from libwrsim.so, every public function marked WR_API.
 if(TARGET wrsim_shared)
   add_test(NAME exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports.sh ${CMAKE_SOURCE_DIR}

@@ -13,7 +13,11 @@
 #        modules.sh --compile CC DIRS SOURCE_DIR
 #            DIRS: ';'-separated include directories of the wrsim_fit target; a file including
 #            "track/track_internal.h" (declared) must compile, "model/model_internal.h" must not.
+#        modules.sh --calls OBJ_DIR SOURCE_DIR
+#            OBJ_DIR: the build's CMakeFiles/. The modules whose functions each module's objects
+#            call (nm), which must equal the "calls into" column of docs/architecture.md.
 set -euo pipefail
+export LC_ALL=C
 
 check() { # SOURCE_DIR -> prints failures, returns 1 on any
   local root=$1 fail=0 m d f inc x ok w mode
@@ -96,6 +100,25 @@ case "${1:-}" in
   fi
   grep -q 'model/model_internal.h' "$tmp/err" || { cat "$tmp/err"; echo "FAIL: unexpected error"; exit 1; }
   echo "ok: declared include compiles; undeclared one fails: $(head -1 "$tmp/err")"
+  ;;
+--calls)
+  obj=$2 root=$3 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+  mods=$(ls "$root/src")
+  for m in $mods; do
+    nm --defined-only -g "$obj"/wrsim_$m.dir/src/$m/*.o | awk -v m=$m 'NF==3{print $3, m}'
+  done | sort >"$tmp/defs"
+  for m in $mods; do
+    calls=$(nm -u "$obj"/wrsim_$m.dir/src/$m/*.o | awk '$2 ~ /^wr_/{print $2}' | sort -u |
+            join - "$tmp/defs" | awk -v m=$m '$2!=m{print $2}' | sort -u | tr '\n' ' ')
+    echo "$m: ${calls% }"
+  done >"$tmp/nm"
+  sed -nE 's/^\| `([a-z]+)` \|[^|]*\|[^|]*\| ([a-z ]*[a-z]|—) *\|$/\1: \2/p' "$root/docs/architecture.md" |
+    sed 's/: —$/: /' | sort >"$tmp/doc"
+  sort "$tmp/nm" >"$tmp/nm.s"
+  if ! diff "$tmp/doc" "$tmp/nm.s" >"$tmp/d"; then
+    echo "FAIL: docs/architecture.md 'calls into' (<) differs from the objects (>):"; cat "$tmp/d"; exit 1
+  fi
+  echo "ok: docs/architecture.md lists the calls of all $(wc -l <"$tmp/nm.s") modules"
   ;;
 *)
   check "$1" && echo "ok: src/ includes match the graph of cmake/modules.cmake"
