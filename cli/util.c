@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "common/atomic.h"
 
 const char *wr_cli_unit(wr_qty q)
 {
@@ -695,18 +696,20 @@ int wr_out_open(wr_out *o, const char *path, const char *cmd)
         }
         if (!o->direct) {
             wr_cli_clean_stale(o->path, 0, cmd);
-            snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld.XXXXXX", o->path, (long)getpid());
-            fd = mkstemp(o->tmp);
-            if (fd >= 0) fchmod(fd, exists ? (st.st_mode & 07777) : 0644);
+            int e = wr_atomic_open(o->path, o->tmp, sizeof o->tmp, &o->fp);
+            if (e) {
+                wr_cli_error(cmd, "cannot write '%s': %s", path, strerror(e));
+                return -1;
+            }
+            wr_cli_temp_register(o->tmp, 0);
+            return 0;
         }
     }
     if (fd < 0 || !(o->fp = fdopen(fd, "w"))) {
         wr_cli_error(cmd, "cannot write '%s': %s", path, strerror(errno));
         if (fd >= 0) close(fd);
-        if (fd >= 0 && !o->direct) unlink(o->tmp);
         return -1;
     }
-    if (!o->direct) wr_cli_temp_register(o->tmp, 0);
     return 0;
 }
 
@@ -716,21 +719,11 @@ int wr_out_commit(wr_out *o, const char *cmd)
     if (o->is_stdout)
         return fflush(stdout) == 0 && !ferror(stdout) ? 0 : (wr_cli_stdout_failed(cmd), -1);
     if (!o->direct) wr_cli_temp_forget(o->tmp);
-    int bad = fflush(o->fp) != 0 || ferror(o->fp); /* the flush gives the write's errno */
-    int e = bad ? (errno ? errno : EIO) : 0;
-    if (fclose(o->fp) != 0 && !bad) {
-        bad = 1;
-        e = errno;
-    }
+    int e = wr_atomic_commit(o->fp, o->direct ? NULL : o->tmp, o->path);
     o->fp = NULL;
-    if (!bad && !o->direct && rename(o->tmp, o->path) != 0) {
-        bad = 1;
-        e = errno;
-    }
-    if (bad) {
+    if (e) {
         wr_cli_error(cmd, "cannot write '%s': %s%s", o->name, strerror(e),
                      o->direct ? "" : " (nothing written)");
-        if (!o->direct) unlink(o->tmp);
         return -1;
     }
     return 0;
@@ -740,9 +733,8 @@ void wr_out_abort(wr_out *o)
 {
     if (o->is_stdout || !o->fp) return;
     if (!o->direct) wr_cli_temp_forget(o->tmp);
-    fclose(o->fp);
+    wr_atomic_abort(o->fp, o->direct ? NULL : o->tmp);
     o->fp = NULL;
-    if (!o->direct) unlink(o->tmp);
 }
 
 void wr_json_str(FILE *f, const char *text)

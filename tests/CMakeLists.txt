@@ -65,9 +65,9 @@ add_test(NAME contact_opaque COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/contact_op
 add_test(NAME module_graph COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME module_graph_selftest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules.sh --selftest
                                             ${CMAKE_SOURCE_DIR})
-if(TARGET wrsim_fit AND TARGET wrsim_track AND TARGET wrsim_model)
+if(TARGET wrsim_system AND TARGET wrsim_fit AND TARGET wrsim_model)
   add_test(NAME module_include_enforced COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules.sh --compile
-           ${CMAKE_C_COMPILER} "$<TARGET_PROPERTY:wrsim_fit,INCLUDE_DIRECTORIES>" ${CMAKE_SOURCE_DIR})
+           ${CMAKE_C_COMPILER} "$<TARGET_PROPERTY:wrsim_system,INCLUDE_DIRECTORIES>" ${CMAKE_SOURCE_DIR})
 endif()
 if(NOT WRSIM_MODULES) # docs/architecture.md's "calls into" column against the objects (nm)
   add_test(NAME module_calls_doc COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules.sh --calls

@@ -11,8 +11,8 @@
 # usage: modules.sh SOURCE_DIR                 check the tree
 #        modules.sh --selftest SOURCE_DIR      show that each check fails on a broken copy
 #        modules.sh --compile CC DIRS SOURCE_DIR
-#            DIRS: ';'-separated include directories of the wrsim_fit target; a file including
-#            "track/track_internal.h" (declared) must compile, "model/model_internal.h" must not.
+#            DIRS: ';'-separated include directories of the wrsim_system target; a file including
+#            "fit/fit_internal.h" (declared) must compile, "model/model_internal.h" must not.
 #        modules.sh --calls OBJ_DIR SOURCE_DIR
 #            OBJ_DIR: the build's CMakeFiles/. The modules whose functions each module's objects
 #            call (nm), which must equal the "calls into" column of docs/architecture.md.
@@ -92,11 +92,11 @@ case "${1:-}" in
   flags=()
   IFS=';' read -ra ds <<<"$dirs"
   for d in "${ds[@]}"; do flags+=("-I$d"); done
-  printf '#include "track/track_internal.h"\nint wr_modules_probe;\n' >"$tmp/ok.c"
+  printf '#include "fit/fit_internal.h"\nint wr_modules_probe;\n' >"$tmp/ok.c"
   printf '#include "model/model_internal.h"\nint wr_modules_probe;\n' >"$tmp/bad.c"
-  "$cc" -fsyntax-only "${flags[@]}" "$tmp/ok.c" || { echo "FAIL: a declared include (fit -> track) does not compile"; exit 1; }
+  "$cc" -fsyntax-only "${flags[@]}" "$tmp/ok.c" || { echo "FAIL: a declared include (system -> fit) does not compile"; exit 1; }
   if "$cc" -fsyntax-only "${flags[@]}" "$tmp/bad.c" 2>"$tmp/err"; then
-    echo "FAIL: fit includes model's internal header without declaring it, and it compiles"; exit 1
+    echo "FAIL: system includes model's internal header without declaring it, and it compiles"; exit 1
   fi
   grep -q 'model/model_internal.h' "$tmp/err" || { cat "$tmp/err"; echo "FAIL: unexpected error"; exit 1; }
   echo "ok: declared include compiles; undeclared one fails: $(head -1 "$tmp/err")"

@@ -9,9 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/atomic.h"
 #include "common/textio.h"
 #include "fit/fit_internal.h"
-#include "track/track_internal.h"
 
 static int emit_text(FILE *fp, const void *ctx)
 {

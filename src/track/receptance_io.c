@@ -1,5 +1,5 @@
 /*
- * Measured receptance files and atomic writes.
+ * Measured receptance files (written by the atomic writer of common/atomic.h).
  *
  * CSV format: one header line (any text), then one line per frequency
  *     f_Hz,re_m_N,im_m_N
@@ -17,55 +17,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "common/atomic.h"
 #include "common/textio.h"
 #include "track/track_internal.h"
-
-int wr_atomic_write(const char *path, int (*emit)(FILE *fp, const void *ctx), const void *ctx,
-                    wr_error *err)
-{
-    int rc = WR_OK, fd = -1;
-    FILE *fp = NULL;
-    char *tmp = NULL;
-    if (!path || !*path)
-        return wr_error_set(err, WR_EINVAL, "output path must not be empty");
-    size_t len = strlen(path);
-    tmp = malloc(len + 8);
-    if (!tmp)
-        return wr_error_set(err, WR_ENOMEM, "out of memory for the name of '%s'", path);
-    memcpy(tmp, path, len);
-    memcpy(tmp + len, ".XXXXXX", 8);
-    fd = mkstemp(tmp);
-    if (fd < 0) {
-        rc = wr_error_set(err, WR_EIO, "cannot create a temporary file for '%s': %s", path,
-                          strerror(errno));
-        goto fail;
-    }
-    fp = fdopen(fd, "w");
-    if (!fp) {
-        rc = wr_error_set(err, WR_EIO, "cannot open '%s': %s", tmp, strerror(errno));
-        close(fd);
-        goto fail_unlink;
-    }
-    int bad = emit(fp, ctx) != 0;
-    bad |= fflush(fp) != 0;
-    bad |= fclose(fp) != 0;
-    if (bad) {
-        rc = wr_error_set(err, WR_EIO, "cannot write '%s'", path);
-        goto fail_unlink;
-    }
-    if (rename(tmp, path) != 0) {
-        rc = wr_error_set(err, WR_EIO, "cannot rename '%s' to '%s': %s", tmp, path,
-                          strerror(errno));
-        goto fail_unlink;
-    }
-    free(tmp);
-    return WR_OK;
-fail_unlink:
-    unlink(tmp);
-fail:
-    free(tmp);
-    return rc;
-}
 
 void wr_receptance_destroy(wr_receptance *r)
 {

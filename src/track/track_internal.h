@@ -44,11 +44,4 @@ double complex wr_track_two_layer(double complex kp, double complex kb, double m
 
 #include <stdio.h>
 
-/* Atomic file write: emit(fp, ctx) writes the content to a temporary file in the same
- * directory (path.XXXXXX), which is then flushed, closed and renamed over path. emit returns
- * 0 on success. On any failure the temporary file is removed and WR_EIO is returned with a
- * message naming path. Used by src/track and src/fit. */
-int wr_atomic_write(const char *path, int (*emit)(FILE *fp, const void *ctx), const void *ctx,
-                    wr_error *err);
-
 #endif
