@@ -10,6 +10,7 @@
 #include "wrsim/lti.h"
 #include "wrsim/contact.h"
 #include "wrsim/bands.h"
+#include "wrsim/roughness_input.h"
 #include "wrsim/sim.h"
 #include "wrsim/sim_batch.h"
 #include "wrsim/harmonic.h"

@@ -24,7 +24,7 @@
 
 #include "wrsim/bands.h"
 #include "wrsim/common.h"
-#include "wrsim/sim.h"
+#include "wrsim/roughness_input.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -22,6 +22,7 @@
 #include "wrsim/common.h"
 #include "wrsim/contact.h"
 #include "wrsim/lti.h"
+#include "wrsim/roughness_input.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -41,30 +42,6 @@ typedef struct wr_track_ops {
 
 /* Track ops over a state-space model; ss must outlive the ops. */
 WR_API void wr_track_ops_from_ss(const wr_ss *ss, wr_track_ops *ops);
-
-/* Roughness input r(t) in m (positive = dip). */
-typedef double (*wr_roughness_fn)(const void *ctx, double t_s);
-
-typedef struct wr_roughness_input {
-    wr_roughness_fn fn;    /* if not NULL, r = fn(ctx, t) */
-    const void *ctx;
-    const double *samples_m; /* else: r(t0 + k dt) = samples_m[k], linear in between */
-    size_t n_samples;
-    double t0_s;
-    double sample_dt_s;
-    int periodic;          /* samples repeat with period n_samples * sample_dt_s */
-} wr_roughness_input;
-
-/* r(t) for any input kind; outside a non-periodic series the end value is held. */
-WR_API double wr_roughness_eval(const wr_roughness_input *in, double t_s);
-
-/* Harmonic roughness r = amplitude sin(2 pi f t + phase): ctx for wr_roughness_harmonic. */
-typedef struct wr_harmonic_roughness {
-    double amplitude_m;
-    double freq_Hz;
-    double phase_rad;
-} wr_harmonic_roughness;
-WR_API double wr_roughness_harmonic(const void *ctx, double t_s);
 
 typedef struct wr_sim_params {
     double wheel_mass_kg; /* M_w, TM 852 Table 1: 600 kg */

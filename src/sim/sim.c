@@ -29,35 +29,6 @@
 #include <string.h>
 
 
-/* ---- roughness ---------------------------------------------------------------------- */
-
-double wr_roughness_harmonic(const void *ctx, double t_s)
-{
-    const wr_harmonic_roughness *h = ctx;
-    return h->amplitude_m * sin(2.0 * M_PI * h->freq_Hz * t_s + h->phase_rad);
-}
-
-double wr_roughness_eval(const wr_roughness_input *in, double t_s)
-{
-    if (in->fn) return in->fn(in->ctx, t_s);
-    if (!in->samples_m || in->n_samples == 0) return 0.0;
-    double q = (t_s - in->t0_s) / in->sample_dt_s;
-    size_t n = in->n_samples;
-    if (in->periodic) {
-        double N = (double)n;
-        if (q < 0.0 || q >= N) q -= N * floor(q / N);
-        size_t i = (size_t)q;
-        if (i >= n) i = n - 1;
-        double a = q - (double)i;
-        size_t j = i + 1 == n ? 0 : i + 1;
-        return in->samples_m[i] + a * (in->samples_m[j] - in->samples_m[i]);
-    }
-    if (q <= 0.0) return in->samples_m[0];
-    if (q >= (double)(n - 1)) return in->samples_m[n - 1];
-    size_t i = (size_t)q;
-    double a = q - (double)i;
-    return in->samples_m[i] + a * (in->samples_m[i + 1] - in->samples_m[i]);
-}
 
 /* ---- state-space track ------------------------------------------------------------------ */
 
