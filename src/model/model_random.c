@@ -238,14 +238,7 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
         wr_random_levels(ms, nb, 1.0, q->lin.level_dB);
         if ((rc = wr_analysis_execute(a, rn.r + (size_t)j * L, L, ms, err))) goto done;
         wr_random_levels(ms, nb, 1e-6, q->roughness_level_dB);
-        double ms250 = 0.0;
-        int n250 = 0;
-        for (int b = 0; b < nb; b++)
-            if (p->bands[b].nominal_Hz >= 250.0 * (1.0 - 1e-9)) {
-                ms250 += ms[b];
-                n250++;
-            }
-        q->rms_roughness_m = n250 ? sqrt(ms250) : (double)NAN;
+        q->rms_roughness_m = wr_random_rms_roughness_250(p, ms, nb);
         double sad = 0.0;
         for (int b = 0; b < nb; b++) {
             q->diff_dB[b] = q->nl.level_dB[b] - q->lin.level_dB[b];

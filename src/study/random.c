@@ -116,6 +116,20 @@ static double _Complex eq1_F_over_R(const void *vctx, double f_Hz)
 
 /* ---- helpers --------------------------------------------------------------------------- */
 
+/* rms roughness in the bands of nominal centre >= 250 Hz (TM 852 section 4: the roughness
+ * that matters for the contact), m, from the band mean squares ms (m^2); NAN if none. */
+static double rms_roughness_250(const wr_random_params *p, const double *ms, int nb)
+{
+    double ms250 = 0.0;
+    int n250 = 0;
+    for (int b = 0; b < nb; b++)
+        if (p->bands[b].nominal_Hz >= 250.0 * (1.0 - 1e-9)) {
+            ms250 += ms[b];
+            n250++;
+        }
+    return n250 ? sqrt(ms250) : (double)NAN;
+}
+
 static void levels(const double *ms, int nb, double ref, double *L)
 {
     for (int b = 0; b < nb; b++) L[b] = wr_level_dB(ms[b], ref);
@@ -526,14 +540,7 @@ static int rrun_finish(rrun *R, wr_receptance_fn alpha_R, const void *alpha_ctx,
     levels(ms, nb, 1.0, res->lin.level_dB);
     if ((rc = wr_analysis_execute(R->a, R->rn.r, L, ms, err))) return rc;
     levels(ms, nb, 1e-6, res->roughness_level_dB);
-    double ms250 = 0.0;
-    int n250 = 0;
-    for (int b = 0; b < nb; b++)
-        if (p->bands[b].nominal_Hz >= 250.0 * (1.0 - 1e-9)) {
-            ms250 += ms[b];
-            n250++;
-        }
-    res->rms_roughness_m = n250 ? sqrt(ms250) : (double)NAN;
+    res->rms_roughness_m = rms_roughness_250(p, ms, nb);
 
     for (int b = 0; b < nb; b++) res->level_eq1_dB[b] = NAN;
     if (alpha_R && rough->nlines > 0) {
@@ -637,6 +644,11 @@ void wr_random_force_stats(const double *f, size_t n, double W, int initially_in
 }
 
 void wr_random_levels(const double *ms, int nb, double ref, double *L) { levels(ms, nb, ref, L); }
+
+double wr_random_rms_roughness_250(const wr_random_params *p, const double *ms, int nb)
+{
+    return rms_roughness_250(p, ms, nb);
+}
 
 int wr_random_levels_agree(const double *a, const double *b, int nb, double tol)
 {

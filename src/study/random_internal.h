@@ -10,6 +10,8 @@ void wr_random_force_stats(const double *f, size_t n, double W, int initially_in
                            wr_random_model_result *m);
 /* L[b] = 10 log10(ms[b]/ref^2). */
 void wr_random_levels(const double *ms, int nb, double ref, double *L);
+/* rms roughness of the bands >= 250 Hz from their mean squares (m); NAN if none. */
+double wr_random_rms_roughness_250(const wr_random_params *p, const double *ms, int nb);
 /* Every band within tol dB (bands below -300 dB in both count as equal). */
 int wr_random_levels_agree(const double *a, const double *b, int nb, double tol);
 /* The transient's mean-force test: |mean - W| <= 1e-3 rms(f - W) + 1e-12 W. */
