@@ -34,7 +34,7 @@ include(cmake/modules.cmake)
 # The RK4 step is latency-bound; -O3 lets GCC keep the 4-state step in registers (bench_core).
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/sim.c ${CMAKE_SOURCE_DIR}/src/sim/sim_batch.c PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
 # Data: $WRSIM_DATA, else the installed share/wrsim, else the source tree's data/ (build tree).
-foreach(_m roughness noise)
+foreach(_m spectra noise)
   if(TARGET wrsim_${_m})
     target_compile_definitions(wrsim_${_m} PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
                                WRSIM_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/wrsim")

@@ -168,9 +168,9 @@ static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
         }
         if (wr_model_get_spec(mc->mb->model)->moving) wr_cli_sleeper_json(f, &mc->sp[j], " ");
         fprintf(f, ", \"bands\": [");
-        for (int b = 0; b < q->nbands; b++) {
+        for (int b = 0; b < q->bands.n; b++) {
             const struct { const char *k; double v; } g[] = {
-                {"f_Hz", q->bands[b].nominal_Hz}, {"level_nl_dB", q->nl.level_dB[b]},
+                {"f_Hz", q->bands.band[b].nominal_Hz}, {"level_nl_dB", q->nl.level_dB[b]},
                 {"level_lin_dB", q->lin.level_dB[b]}, {"level_eq1_dB", q->level_eq1_dB[b]},
                 {"diff_dB", q->diff_dB[b]},
                 {"roughness_level_dB_re_1um", q->roughness_level_dB[b]}};
@@ -239,9 +239,9 @@ static void json_case(FILE *f, const run_info *ri, const load_run *lr, const cha
         fprintf(f, ",\n");
     }
     fprintf(f, "%s  \"bands\": [", ind);
-    for (int b = 0; b < q->nbands; b++) {
+    for (int b = 0; b < q->bands.n; b++) {
         const struct { const char *k; double v; } g[] = {
-            {"f_Hz", q->bands[b].nominal_Hz}, {"f_centre_Hz", q->bands[b].centre_Hz},
+            {"f_Hz", q->bands.band[b].nominal_Hz}, {"f_centre_Hz", q->bands.band[b].centre_Hz},
             {"level_nl_dB", q->nl.level_dB[b]}, {"level_lin_dB", q->lin.level_dB[b]},
             {"level_eq1_dB", q->level_eq1_dB[b]}, {"diff_dB", q->diff_dB[b]},
             {"roughness_level_dB_re_1um", q->roughness_level_dB[b]}};
@@ -315,9 +315,9 @@ static void text_summary(const run_info *ri, const load_run *lr)
                st->max_force_over_load.mean, st->max_force_over_load.min,
                st->max_force_over_load.max);
     printf("  %8s %10s %10s %10s %8s\n", "f_Hz", "NL_dB", "L_dB", "eq1_dB", "diff_dB");
-    for (int b = 0; b < q->nbands; b++)
-        printf("  %8g %10.2f %10.2f %10.2f %8.3f\n", q->bands[b].nominal_Hz, q->nl.level_dB[b],
-               q->lin.level_dB[b], q->level_eq1_dB[b], q->diff_dB[b]);
+    for (int b = 0; b < q->bands.n; b++)
+        printf("  %8g %10.2f %10.2f %10.2f %8.3f\n", q->bands.band[b].nominal_Hz,
+               q->nl.level_dB[b], q->lin.level_dB[b], q->level_eq1_dB[b], q->diff_dB[b]);
 }
 
 /* A result is reported only if it is a physical steady response: every band level finite
@@ -326,7 +326,7 @@ static void text_summary(const run_info *ri, const load_run *lr)
 static int check_result(const char *cmd, const wr_random_result *q, double W, int realisation)
 {
     int bad = !isfinite(q->mean_abs_diff_dB) || !isfinite(q->max_force_over_load);
-    for (int b = 0; b < q->nbands; b++)
+    for (int b = 0; b < q->bands.n; b++)
         bad |= !isfinite(q->nl.level_dB[b]) || !isfinite(q->lin.level_dB[b]);
     /* a periodic steady state has mean force W (a measured record is judged on finiteness) */
     if (!bad && (!q->periodic || fabs(q->nl.mean_force_N - W) <= 0.01 * W)) return 0;
@@ -353,11 +353,11 @@ int wr_cli_random_spectrum(const char *cmd, const char *spec, double speed_m_s, 
         wr_cli_error(cmd, "%s%s", err.msg, info->needs_speed ? " (give --speed M/S)" : "");
         return wr_cli_exit_code(err.status);
     }
-    for (int b = 0; b < bs->nbands; b++)
+    for (int b = 0; b < bs->bands.n; b++)
         if (!isfinite(bs->level_dB[b]) || fabs(bs->level_dB[b]) > WR_CLI_MAX_LEVEL_DB) {
             wr_cli_error(cmd, "spectrum '%s': band %g Hz level %g dB re 1 um is outside +-%g dB "
-                         "(a roughness of %s)", spec, bs->bands[b].nominal_Hz, bs->level_dB[b],
-                         WR_CLI_MAX_LEVEL_DB, bs->level_dB[b] > 0 ? "kilometres" : "nothing");
+                         "(a roughness of %s)", spec, bs->bands.band[b].nominal_Hz,
+                         bs->level_dB[b], WR_CLI_MAX_LEVEL_DB, bs->level_dB[b] > 0 ? "kilometres" : "nothing");
             return WR_EXIT_USAGE;
         }
     return 0;
@@ -374,10 +374,10 @@ void wr_cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_rando
                         "level_nl_mean_dB,level_lin_mean_dB,level_nl_p05_dB,level_nl_p95_dB");
         fprintf(fp, "\n");
     }
-    for (int b = 0; b < r->nbands; b++) {
+    for (int b = 0; b < r->bands.n; b++) {
         if (!isnan(load_N)) fprintf(fp, "%.6g,", load_N);
-        fprintf(fp, "%g,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r->bands[b].nominal_Hz,
-                r->bands[b].centre_Hz, r->nl.level_dB[b], r->lin.level_dB[b],
+        fprintf(fp, "%g,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r->bands.band[b].nominal_Hz,
+                r->bands.band[b].centre_Hz, r->nl.level_dB[b], r->lin.level_dB[b],
                 r->level_eq1_dB[b], r->diff_dB[b], r->roughness_level_dB[b]);
         if (st) {
             const wr_spread *d = &st->diff_dB[b];

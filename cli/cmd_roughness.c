@@ -118,8 +118,8 @@ int wr_cli_roughness(int argc, char **argv)
             return WR_EXIT_FAIL;
         }
         fprintf(o.fp, "f_Hz,level_dB_re_1um\n");
-        for (int b = 0; b < bs.nbands; b++)
-            fprintf(o.fp, "%g,%.4f\n", bs.bands[b].nominal_Hz, bs.level_dB[b]);
+        for (int b = 0; b < bs.bands.n; b++)
+            fprintf(o.fp, "%g,%.4f\n", bs.bands.band[b].nominal_Hz, bs.level_dB[b]);
         if (meta) {
             meta_head(om.fp, "roughness --bands", &info, reconstructed);
             fprintf(om.fp, ",\n  \"rms_250Hz_up_m\": ");

@@ -47,10 +47,10 @@ static void write_table(FILE *fp, const wr_random_case *cases, int ncase,
         const wr_random_case *k = &cases[c];
         const wr_random_result *r = &k->first;
         double worst = 0.0, fw = NAN;
-        for (int b = 0; b < r->nbands; b++)
+        for (int b = 0; b < r->bands.n; b++)
             if (fabs(r->diff_dB[b]) > worst) {
                 worst = fabs(r->diff_dB[b]);
-                fw = r->bands[b].nominal_Hz;
+                fw = r->bands.band[b].nominal_Hz;
             }
         fprintf(fp, "%s,%.6g,%.6g,%.6e,%.6e,%.6f,%.6f", info[k->spectrum].name,
                 info[k->spectrum].speed_m_s, k->load_N, r->rms_roughness_m, r->u0_m,

@@ -83,7 +83,7 @@ static int eval(void *vctx, double x, double *g, wr_error *err)
     int rc = wr_random_spectrum_bands(c->spec, NULL, V, 50, 5000, &bs, &info, err);
     if (rc) return rc;
     if (c->over == OVER_AMPLITUDE) /* every line scaled by x: the phases stay those of the seed */
-        for (int b = 0; b < bs.nbands; b++) bs.level_dB[b] += 20 * log10(x);
+        for (int b = 0; b < bs.bands.n; b++) bs.level_dB[b] += 20 * log10(x);
     wr_rough_series *r = NULL;
     if ((rc = wr_rough_synth(&bs, &c->sp, &r, err))) return rc;
     wr_random_params rp = c->rp;

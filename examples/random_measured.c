@@ -52,8 +52,8 @@ int main(int argc, char **argv)
     if (wr_random_run(&rp, &hertz, &track, rough, alpha_R, &tf, NULL, NULL, &res, &err))
         goto fail;
     printf("band_Hz level_nl_dB level_lin_dB diff_dB\n");
-    for (int b = 0; b < res.nbands; b++)
-        printf("%g %.4f %.4f %.4f\n", res.bands[b].nominal_Hz, res.nl.level_dB[b],
+    for (int b = 0; b < res.bands.n; b++)
+        printf("%g %.4f %.4f %.4f\n", res.bands.band[b].nominal_Hz, res.nl.level_dB[b],
                res.lin.level_dB[b], res.diff_dB[b]);
     printf("mean_abs_diff_dB %.17g\n", res.mean_abs_diff_dB);
     printf("loss_of_contact_percent %.17g\n", 100.0 * res.nl.loss_of_contact_fraction);

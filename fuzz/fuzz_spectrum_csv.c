@@ -24,7 +24,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int next = 0;
     if (wr_rough_to_bands(s, 30.0, 50.0, 5000.0, &b, &next, &err) == WR_OK) {
         double rms;
-        FUZZ_CHECK(b.nbands >= 1 && next >= 0 && next <= b.nbands);
+        FUZZ_CHECK(b.bands.n >= 1 && next >= 0 && next <= b.bands.n);
         (void)wr_band_spectrum_rms(&b, 250.0, 1e9, &rms, &err);
     }
     wr_rough_spectrum_destroy(s);

@@ -22,7 +22,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     wr_error err = {0};
     int rc = wr_random_spectrum_bands(spec, WRSIM_DATA_DIR, speeds[data[0] & 3], 50.0, 5000.0,
                                       &b, &info, &err);
-    if (rc == WR_OK) FUZZ_CHECK(b.nbands >= 1 && b.nbands <= WR_BANDSPEC_MAX);
+    if (rc == WR_OK) FUZZ_CHECK(b.bands.n >= 1 && b.bands.n <= WR_MAX_BANDS);
     else FUZZ_CHECK(err.msg[0] != '\0');
     free(spec);
     return 0;

@@ -17,6 +17,7 @@
 /* module headers added by later modules go below this line */
 #include "wrsim/track.h"
 #include "wrsim/fit.h"
+#include "wrsim/roughness_spectrum.h"
 #include "wrsim/roughness.h"
 #include "wrsim/spectrum.h"
 #include "wrsim/defect.h"

@@ -565,11 +565,57 @@ static void bands_are_exact_base10_thirds(void **state)
     assert_true(b[0].nominal_Hz == 50.0 && b[20].nominal_Hz == 5000.0);
     assert_true(fabs(b[13].lower_Hz - 891.251) < 1e-3 && fabs(b[13].upper_Hz - 1122.018) < 1e-3);
     assert_true(b[6].nominal_Hz == 200.0 && b[18].nominal_Hz == 3150.0);
-    wr_band r[64];
+    wr_band r[WR_MAX_BANDS];
     int n;
-    assert_int_equal(wr_bands_range(50, 5000, 3, r, 64, &n, NULL), WR_OK);
+    assert_int_equal(wr_bands_range(50, 5000, 3, r, WR_MAX_BANDS, &n, NULL), WR_OK);
     assert_int_equal(n, 21);
-    assert_int_equal(wr_bands_range(5000, 50, 3, r, 64, &n, NULL), WR_EINVAL);
+    assert_int_equal(wr_bands_range(5000, 50, 3, r, WR_MAX_BANDS, &n, NULL), WR_EINVAL);
+}
+
+/* wr_band_set_thirds: 50..5000 Hz is the 21 TM 852 bands, k = -13..7, with the base-10 values of
+ * IEC 61260-1 (f_m = 1000 * 10^(k/10) Hz, edges f_m * 10^(-+1/20)) to 1e-13 relative, contiguous,
+ * and the same as wr_bands_tm852 bit for bit. WR_MAX_BANDS = 64 bands are accepted (0.5 Hz ..
+ * 1 MHz: k = -33..30), 65 are refused with a message naming fmin and fmax in Hz. */
+static void band_set_thirds_counts_and_edges(void **state)
+{
+    (void)state;
+    static const double nominal[21] = {50,  63,  80,  100,  125,  160,  200,  250,  315,  400, 500,
+                                       630, 800, 1000, 1250, 1600, 2000, 2500, 3150, 4000, 5000};
+    wr_band_set s, t;
+    wr_error err = {0};
+    assert_int_equal(wr_band_set_thirds(&s, 50, 5000, &err), WR_OK);
+    assert_int_equal(s.n, 21);
+    for (int i = 0; i < s.n; i++) {
+        const wr_band *b = &s.band[i];
+        double fm = 1000.0 * pow(10.0, (i - 13) / 10.0);
+        assert_int_equal(b->k, i - 13);
+        assert_int_equal(b->per_octave, 3);
+        assert_true(b->nominal_Hz == nominal[i]);
+        assert_true(fabs(b->centre_Hz / fm - 1.0) < 1e-13);
+        assert_true(fabs(b->lower_Hz / (fm * pow(10.0, -0.05)) - 1.0) < 1e-13);
+        assert_true(fabs(b->upper_Hz / (fm * pow(10.0, 0.05)) - 1.0) < 1e-13);
+        if (i > 0) assert_true(fabs(b->lower_Hz / s.band[i - 1].upper_Hz - 1.0) < 1e-13);
+    }
+    assert_true(fabs(s.band[0].lower_Hz - 44.668359215096) < 1e-9);  /* 10^1.65 */
+    assert_true(fabs(s.band[20].upper_Hz - 5623.413251903491) < 1e-8); /* 10^3.75 */
+    wr_band tm[WR_TM852_NBANDS];
+    wr_bands_tm852(tm);
+    assert_memory_equal(s.band, tm, sizeof tm);
+    wr_band_set_tm852(&t);
+    assert_int_equal(t.n, 21);
+    assert_memory_equal(t.band, tm, sizeof tm);
+
+    assert_int_equal(wr_band_set_thirds(&s, 0.5, 1e6, &err), WR_OK);
+    assert_int_equal(s.n, WR_MAX_BANDS);
+    assert_int_equal(s.band[0].k, -33);
+    assert_int_equal(s.band[WR_MAX_BANDS - 1].k, 30);
+    assert_int_equal(wr_band_set_thirds(&s, 0.4, 1e6, &err), WR_EINVAL);
+    assert_int_equal(s.n, 0);
+    assert_non_null(strstr(err.msg, "fmin = 0.4 Hz"));
+    assert_non_null(strstr(err.msg, "fmax = 1e+06 Hz"));
+    assert_non_null(strstr(err.msg, "65 1/3-octave bands: at most 64"));
+    assert_int_equal(wr_band_set_thirds(&s, 5000, 50, &err), WR_EINVAL);
+    assert_int_equal(s.n, 0);
 }
 
 int main(void)
@@ -586,6 +632,7 @@ int main(void)
         cmocka_unit_test(contact_rejects_bad_parameters),
         cmocka_unit_test(sampled_roughness_interpolates_linearly),
         cmocka_unit_test(bands_are_exact_base10_thirds),
+        cmocka_unit_test(band_set_thirds_counts_and_edges),
         cmocka_unit_test_setup_teardown(static_equilibrium_stays_put_with_zero_roughness, setup, teardown),
         cmocka_unit_test_setup_teardown(rk4_error_falls_16x_per_halving, setup, teardown),
         cmocka_unit_test_setup_teardown(rk4_error_against_exact_solution_falls_16x_per_halving, setup, teardown),

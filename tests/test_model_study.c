@@ -168,8 +168,8 @@ static void random_run_equals_the_low_level_run(void **state)
     assert_int_equal(wr_random_run_model(fx->m, &rp, r, NULL, NULL, a, &err), WR_OK);
     assert_int_equal(wr_random_run(&rp, &fx->hertz, &fx->ops, r, alpha_tf, &fx->tf, NULL, NULL, b,
                                    &err), WR_OK);
-    assert_true(a->nbands == b->nbands && a->nbands > 0);
-    for (int k = 0; k < a->nbands; k++) {
+    assert_true(a->bands.n == b->bands.n && a->bands.n > 0);
+    for (int k = 0; k < a->bands.n; k++) {
         assert_true(a->nl.level_dB[k] == b->nl.level_dB[k]);
         assert_true(a->lin.level_dB[k] == b->lin.level_dB[k]);
         assert_true(a->level_eq1_dB[k] == b->level_eq1_dB[k]);

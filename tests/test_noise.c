@@ -401,15 +401,15 @@ static void equivalent_roughness_is_the_input_in_the_linear_limit(void **state)
     wr_analysis_params ap;
     wr_analysis_params_default(&ap, N, 1.0 / r.dt_s);
     ap.remove_mean = 0;
-    wr_cnossos_bands(ap.bands);
-    ap.nbands = 17; /* 50 .. 2000 Hz */
+    wr_cnossos_bands(ap.bands.band);
+    ap.bands.n = 17; /* 50 .. 2000 Hz */
     static double buf[1 << 20];
     assert_true(N <= sizeof buf / sizeof buf[0]);
     memset(buf, 0, sizeof buf);
     for (size_t n = 0; n < N; n++) buf[n] = wr_joint_profile_m(&imp.joint, -0.05 + imp.speed_m_s * (double)n * r.dt_s);
     wr_analysis *a;
     assert_int_equal(wr_analysis_create(&ap, &a, &err), WR_OK);
-    double ms[WR_ANALYSIS_MAXBANDS];
+    double ms[WR_MAX_BANDS];
     assert_int_equal(wr_analysis_execute(a, buf, N, ms, &err), WR_OK);
     wr_analysis_destroy(a);
     for (int j = 0; j < 13; j++) { /* 50 .. 800 Hz */

@@ -88,7 +88,7 @@ static void linear_time_domain_matches_eq1_line_sum_within_0_05_dB_every_band(vo
     (void)state;
     double worst = 0.0;
     int wb = 0;
-    for (int b = 0; b < corr25.nbands; b++) {
+    for (int b = 0; b < corr25.bands.n; b++) {
         double d = fabs(corr25.lin.level_dB[b] - corr25.level_eq1_dB[b]);
         if (d > worst) {
             worst = d;
@@ -96,7 +96,7 @@ static void linear_time_domain_matches_eq1_line_sum_within_0_05_dB_every_band(vo
         }
     }
     print_message("  corrugated 25 kN: worst |L_lin - L_eq1| = %.2e dB (%g Hz band)\n", worst,
-                  corr25.bands[wb].nominal_Hz);
+                  corr25.bands.band[wb].nominal_Hz);
     assert_true(worst < 0.05);
     assert_true(corr25.periodic && corr25.lin.transient_converged);
     assert_true(corr25.transient_periods >= 1);
@@ -137,7 +137,7 @@ static void tread_braked_at_50kN_differs_less_than_0_5_dB_every_band(void **stat
     wr_random_result r;
     run_case("tread-braked", 50000.0, 1, &r, NULL);
     double worst = 0.0;
-    for (int b = 0; b < r.nbands; b++)
+    for (int b = 0; b < r.bands.n; b++)
         if (fabs(r.diff_dB[b]) > worst) worst = fabs(r.diff_dB[b]);
     print_message("  tread-braked 50 kN: max |dL| = %.4f dB, loss %.3f %%\n", worst,
                   100 * r.nl.loss_of_contact_fraction);
@@ -159,7 +159,7 @@ static void same_seed_same_bytes_different_seed_different_series_same_bands(void
     double dmax = 0.0;
     for (size_t i = 0; i < sa->n; i++) dmax = fmax(dmax, fabs(sa->r_m[i] - sc->r_m[i]));
     double lmax = 0.0;
-    for (int k = 0; k < a.nbands; k++)
+    for (int k = 0; k < a.bands.n; k++)
         lmax = fmax(lmax, fabs(a.roughness_level_dB[k] - c.roughness_level_dB[k]));
     print_message("  seeds 7 vs 8: max |r7 - r8| = %.3g um, max input band level diff %.2e dB\n",
                   dmax * 1e6, lmax);
@@ -212,13 +212,13 @@ static void realisations_spread_nondegenerate_and_independent_of_thread_count(vo
     assert_true(m->max > m->min);
     assert_true(m->min <= m->p05 && m->p05 <= m->mean && m->mean <= m->p95 && m->p95 <= m->max);
     int nondeg = 0;
-    for (int b = 0; b < s1.nbands; b++) {
+    for (int b = 0; b < s1.bands.n; b++) {
         const wr_spread *d = &s1.level_nl_dB[b];
         assert_true(d->min <= d->mean && d->mean <= d->max);
         assert_true(d->min <= d->p05 && d->p95 <= d->max);
         nondeg += d->max > d->min;
     }
-    assert_int_equal(nondeg, s1.nbands);
+    assert_int_equal(nondeg, s1.bands.n);
 }
 
 static void spread_percentiles_follow_type7_interpolation(void **state)
@@ -279,7 +279,7 @@ static void loaded_record_with_period_is_periodic_and_welch_leaks(void **state)
                      WR_OK);
     double dp = 0.0, dw = 0.0;
     int bw = 0;
-    for (int b = 0; b < rp.nbands; b++) {
+    for (int b = 0; b < rp.bands.n; b++) {
         dp = fmax(dp, fabs(rp.nl.level_dB[b] - rs.nl.level_dB[b]));
         double d = fabs(rw.lin.level_dB[b] - rs.lin.level_dB[b]);
         if (d > dw) {
@@ -289,7 +289,7 @@ static void loaded_record_with_period_is_periodic_and_welch_leaks(void **state)
     }
     print_message("  loaded + period vs synthesised: max %.2e dB; Welch (%zu segments) vs exact: "
                   "max %.3f dB (%g Hz band)\n",
-                  dp, rw.welch_segments, dw, rs.bands[bw].nominal_Hz);
+                  dp, rw.welch_segments, dw, rs.bands.band[bw].nominal_Hz);
     assert_true(rp.periodic == 1 && dp < 1e-6);
     assert_true(dw < 3.0);
     remove(path);

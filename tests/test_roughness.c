@@ -30,7 +30,7 @@ static void load_bands(const char *name, double speed, wr_band_spectrum *bs)
     rc = wr_rough_to_bands(s, speed, 50.0, 5000.0, bs, NULL, &err);
     if (rc) print_error("%s: %s\n", name, err.msg);
     assert_int_equal(rc, WR_OK);
-    assert_int_equal(bs->nbands, 21);
+    assert_int_equal(bs->bands.n, 21);
     wr_rough_spectrum_destroy(s);
 }
 
@@ -101,7 +101,7 @@ static void iso3095_at_100_kmh_1000_Hz_band_is_log_lambda_interpolated(void **st
     /* 1000 Hz band, exact centre 1000 Hz: lambda = 27.778 mm, between 31.5 mm (-5.0 dB) and
      * 25 mm (-5.6 dB): -5.6 + 0.6 ln(27.778/25)/ln(31.5/25) = -5.6 + 0.6 * 0.45588 */
     int b = 13;
-    assert_true(fabs(bs.bands[b].nominal_Hz - 1000.0) < 1e-9);
+    assert_true(fabs(bs.bands.band[b].nominal_Hz - 1000.0) < 1e-9);
     printf("  iso3095 @100 km/h, 1000 Hz band: %.4f dB (hand: -5.3265)\n", bs.level_dB[b]);
     assert_true(fabs(bs.level_dB[b] - (-5.3265)) < 5e-4);
     /* 50 Hz band: lambda = 0.554 m > 0.4 m, the CNOSSOS 17.1 dB plateau */

@@ -42,6 +42,26 @@ WR_API void wr_bands_tm852(wr_band *bands);
 
 #define WR_TM852_NBANDS 21
 
+/* The most bands any band set, band spectrum, analysis, fit or random study holds: 64 bands,
+ * 21 1/3 octaves (about 1 Hz .. 100 kHz for 1/3-octave bands). Per-band value arrays
+ * (level_dB[...]) have this size too. */
+#define WR_MAX_BANDS 64
+
+/* A set of consecutive fractional-octave bands, band[0..n-1] (a plain value, no freeing). */
+typedef struct wr_band_set {
+    int n;                     /* number of bands, 0..WR_MAX_BANDS */
+    wr_band band[WR_MAX_BANDS];
+} wr_band_set;
+
+/* The 1/3-octave bands from the one nearest fmin_Hz to the one nearest fmax_Hz (both included;
+ * nominal values such as 50 and 5000 may be given), as wr_bands_range with N = 3. WR_EINVAL
+ * naming fmin and fmax in Hz if the range needs more than WR_MAX_BANDS bands (set->n is then
+ * 0); the checks of wr_bands_range otherwise. */
+WR_API int wr_band_set_thirds(wr_band_set *set, double fmin_Hz, double fmax_Hz, wr_error *err);
+
+/* The 21 TM 852 1/3-octave bands, 50 Hz .. 5000 Hz (wr_bands_tm852). */
+WR_API void wr_band_set_tm852(wr_band_set *set);
+
 #ifdef __cplusplus
 }
 #endif

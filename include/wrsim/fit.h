@@ -35,7 +35,6 @@
 extern "C" {
 #endif
 
-#define WR_FIT_MAX_BANDS 64
 #define WR_FIT_RCOND 1e-13
 
 typedef enum wr_fit_method { WR_FIT_INVFREQS = 0, WR_FIT_VECTOR = 1 } wr_fit_method;
@@ -69,7 +68,7 @@ typedef struct wr_fit_result {
     double tf_dev_dB;  /* max |20 log10| of (polynomial form / pole-residue form) */
     int iterations;    /* SK + GN (invfreqs) or VF iterations */
     int n_bands;
-    wr_fit_band_error bands[WR_FIT_MAX_BANDS];
+    wr_fit_band_error bands[WR_MAX_BANDS];
 } wr_fit_result;
 
 /* Defaults: invfreqs, n = 4, m = 3 (TM 852 Table 2), omega_ref = 2 pi 1000 rad/s,

@@ -18,6 +18,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "wrsim/bands.h"
 #include "wrsim/common.h"
 #include "wrsim/contact.h"
 #include "wrsim/harmonic.h"
@@ -28,8 +29,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-#define WR_RANDOM_MAXBANDS 64
 
 typedef struct wr_random_params {
     wr_sim_params sim;         /* wheel mass, load; sim.dt_s is the largest step allowed */
@@ -44,8 +43,7 @@ typedef struct wr_random_params {
     double nonperiodic_transient_s; /* for non-periodic roughness: simulated time discarded
                                        before the Welch analysis (default 0.2 s, about 18
                                        e-folds of the slowest coupled mode, ~90 1/s) */
-    int nbands;                /* bands reported (default the 21 TM 852 bands) */
-    wr_band bands[WR_RANDOM_MAXBANDS];
+    wr_band_set bands;         /* bands reported (default the 21 TM 852 bands) */
 } wr_random_params;
 
 /* Defaults: wr_sim_params_default (600 kg, 25 kN, dt_max 0.2 s/20480), 1 analysed period,
@@ -57,7 +55,7 @@ WR_API int wr_random_params_check(const wr_random_params *p, wr_error *err);
 
 /* Per-model results of one run. */
 typedef struct wr_random_model_result {
-    double level_dB[WR_RANDOM_MAXBANDS]; /* dynamic force band levels, dB re 1 N */
+    double level_dB[WR_MAX_BANDS];       /* dynamic force band levels, dB re 1 N */
     double max_force_N, min_force_N, mean_force_N, rms_dynamic_force_N;
     double loss_of_contact_fraction;     /* fraction of analysed steps with f <= 0 (for the
                                             linear model: the fraction with f <= 0, i.e. where
@@ -69,17 +67,16 @@ typedef struct wr_random_model_result {
 } wr_random_model_result;
 
 typedef struct wr_random_result {
-    int nbands;
-    wr_band bands[WR_RANDOM_MAXBANDS];
+    wr_band_set bands;                       /* level_*[b] are in band bands.band[b] */
     wr_random_model_result nl, lin;
-    double level_eq1_dB[WR_RANDOM_MAXBANDS]; /* eq. (1) line sum (synthesised roughness only) */
-    double diff_dB[WR_RANDOM_MAXBANDS];      /* nl - lin */
+    double level_eq1_dB[WR_MAX_BANDS];       /* eq. (1) line sum (synthesised roughness only) */
+    double diff_dB[WR_MAX_BANDS];            /* nl - lin */
     double mean_abs_diff_dB;                 /* mean |diff| over the bands (Fig. 15a) */
     double rms_roughness_m;                  /* over nominal bands >= 250 Hz */
     double u0_m, K_t_N_m;
     double rms_over_u0;
     double max_force_over_load;              /* NL peak / W */
-    double roughness_level_dB[WR_RANDOM_MAXBANDS]; /* input band levels, dB re 1 um */
+    double roughness_level_dB[WR_MAX_BANDS]; /* input band levels, dB re 1 um */
     double dt_s, analysed_s;
     int periodic;                            /* 1: rectangular window over whole periods,
                                                 0: Welch/Hann segments */
@@ -145,10 +142,9 @@ WR_API void wr_spread_of(const double *v, int n, double *work, wr_spread *out);
 
 typedef struct wr_random_stats {
     int nreal;
-    int nbands;
-    wr_band bands[WR_RANDOM_MAXBANDS];
-    wr_spread level_nl_dB[WR_RANDOM_MAXBANDS], level_lin_dB[WR_RANDOM_MAXBANDS];
-    wr_spread level_eq1_dB[WR_RANDOM_MAXBANDS], diff_dB[WR_RANDOM_MAXBANDS];
+    wr_band_set bands;
+    wr_spread level_nl_dB[WR_MAX_BANDS], level_lin_dB[WR_MAX_BANDS];
+    wr_spread level_eq1_dB[WR_MAX_BANDS], diff_dB[WR_MAX_BANDS];
     wr_spread mean_abs_diff_dB, loss_of_contact_percent, max_force_over_load;
     uint32_t first_seed;
 } wr_random_stats;
@@ -202,29 +198,6 @@ WR_API int wr_random_stats_of(const wr_random_result *results, int nreal, wr_ran
  * s->period_s = N_p dt. WR_EINVAL with the reason otherwise (s unchanged). */
 WR_API int wr_random_series_set_period(wr_rough_series *s, double period_s, double rel_tol,
                                 wr_error *err);
-
-/* A band spectrum from a built-in name or a spectrum CSV path (a name containing '/' or
- * ending in ".csv" is a path), in the 1/3-octave bands fmin_Hz..fmax_Hz (nominal).
- * speed_m_s: NAN = the file's "# speed_m_s" (wavelength-domain spectra need one; frequency-
- * domain spectra ignore it); a given speed must be positive. info (may be NULL) gets the
- * name, the speed used (NAN if none), the domain, the extrapolated-band count and, on a missing
- * speed, needs_speed = 1. Filters (is_filter) are rejected. */
-/* Resolve a spectrum expression to 1/3-octave frequency bands fmin..fmax (nominal): a built-in
- * name or a CSV file, or several joined by '+': roughness terms (e.g. a wheel and a rail
- * spectrum, "cnossos-disc+iso3095") combine by energy sum, filter terms (filter_dB files such
- * as "cnossos-filter-50kN-920mm") are then added in dB. Wavelength-domain terms are mapped at
- * speed_m_s, or (NAN) at the speed their files state. */
-typedef struct wr_random_spectrum_info {
-    char name[64];
-    double speed_m_s;
-    int domain;
-    int n_extrapolated;
-    int needs_speed;
-} wr_random_spectrum_info;
-
-WR_API int wr_random_spectrum_bands(const char *name_or_path, const char *data_dir, double speed_m_s,
-                             double fmin_Hz, double fmax_Hz, wr_band_spectrum *out,
-                             wr_random_spectrum_info *info, wr_error *err);
 
 #ifdef __cplusplus
 }

@@ -34,15 +34,12 @@ typedef enum wr_window {
     WR_WINDOW_HANN = 1  /* Welch, periodic Hann w_n = 0.5 - 0.5 cos(2 pi n / N), 50 % overlap */
 } wr_window;
 
-#define WR_ANALYSIS_MAXBANDS 64
-
 typedef struct wr_analysis_params {
     size_t nfft;      /* DFT / segment length N, >= 2 */
     double fs_Hz;     /* sampling rate */
     int window;       /* wr_window. Default WR_WINDOW_RECT */
     int remove_mean;  /* subtract the record (rect) or segment (Hann) mean first. Default 1 */
-    int nbands;       /* bands to report, at most WR_ANALYSIS_MAXBANDS */
-    wr_band bands[WR_ANALYSIS_MAXBANDS];
+    wr_band_set bands; /* bands to report, 0..WR_MAX_BANDS of them */
 } wr_analysis_params;
 
 /* nfft and fs given; rectangular window, mean removed, the 21 TM 852 bands (50..5000 Hz). */

@@ -236,6 +236,7 @@ def random(load_N=25e3, spectrum="corrugated", seed=1, realisations=1, speed_m_s
     roughness_level_dB_re_1um and, for several realisations, their *_spread dicts).
     """
     h = _model(load_N, track, "hertz", dict(params, seed=seed, realisations=realisations))
+    # maxb: room for WR_MAX_BANDS (wrsim/bands.h), the most bands a random result holds
     nk, nc, maxb = _lib.wr_api_random_nkeys(), _lib.wr_api_random_ncols(), 64
     v = np.empty(nk)
     b = np.empty((maxb, nc))

@@ -359,8 +359,8 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
             goto done;
     }
     const wr_random_result *q = &res[0];
-    if (q->nbands > max_bands) {
-        rc = wr_error_set(err, WR_EINVAL, "%d bands, room for %d", q->nbands, max_bands);
+    if (q->bands.n > max_bands) {
+        rc = wr_error_set(err, WR_EINVAL, "%d bands, room for %d", q->bands.n, max_bands);
         goto done;
     }
     const double v[] = {
@@ -376,17 +376,18 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
     put_spread(values + k, &st->mean_abs_diff_dB, nreal > 1);
     put_spread(values + k + 5, &st->loss_of_contact_percent, nreal > 1);
     put_spread(values + k + 10, &st->max_force_over_load, nreal > 1);
-    for (int b = 0; b < q->nbands; b++) {
+    for (int b = 0; b < q->bands.n; b++) {
         double *row = bands + (size_t)b * NRANDCOLS;
-        const double c[] = {q->bands[b].nominal_Hz, q->bands[b].centre_Hz, q->nl.level_dB[b],
-                            q->lin.level_dB[b], q->level_eq1_dB[b], q->diff_dB[b],
+        const double c[] = {q->bands.band[b].nominal_Hz, q->bands.band[b].centre_Hz,
+                            q->nl.level_dB[b],           q->lin.level_dB[b],
+                            q->level_eq1_dB[b],          q->diff_dB[b],
                             q->roughness_level_dB[b]};
         memcpy(row, c, sizeof c);
         put_spread(row + 7, &st->level_nl_dB[b], nreal > 1);
         put_spread(row + 12, &st->level_lin_dB[b], nreal > 1);
         put_spread(row + 17, &st->diff_dB[b], nreal > 1);
     }
-    *nbands = q->nbands;
+    *nbands = q->bands.n;
 done:
     free(res);
     free(st);

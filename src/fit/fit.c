@@ -143,18 +143,19 @@ int wr_fit_poly_roots(int n, const double *a, double complex *roots, wr_error *e
 static int fill_errors(int npts, const double *f_Hz, const double complex *h,
                        const double complex *H, wr_fit_result *out, wr_error *err)
 {
-    int rc, nb = 0;
-    wr_band bands[WR_FIT_MAX_BANDS];
-    if ((rc = wr_bands_range(f_Hz[0], f_Hz[npts - 1] > f_Hz[0] ? f_Hz[npts - 1] : f_Hz[0] * 1.01,
-                             3, bands, WR_FIT_MAX_BANDS, &nb, err)))
+    int rc;
+    wr_band_set bands;
+    double f_top = f_Hz[npts - 1] > f_Hz[0] ? f_Hz[npts - 1] : f_Hz[0] * 1.01;
+    if ((rc = wr_band_set_thirds(&bands, f_Hz[0], f_top, err)))
         return rc;
+    const int nb = bands.n;
     double s_dB = 0.0, s_deg = 0.0;
     out->max_dB = out->max_deg = 0.0;
     out->n_bands = nb;
-    double bs_dB[WR_FIT_MAX_BANDS] = {0}, bs_deg[WR_FIT_MAX_BANDS] = {0};
+    double bs_dB[WR_MAX_BANDS] = {0}, bs_deg[WR_MAX_BANDS] = {0};
     for (int b = 0; b < nb; b++) {
         memset(&out->bands[b], 0, sizeof out->bands[b]);
-        out->bands[b].band = bands[b];
+        out->bands[b].band = bands.band[b];
     }
     for (int k = 0; k < npts; k++) {
         double complex e = H[k] / h[k];
@@ -170,7 +171,7 @@ static int fill_errors(int npts, const double *f_Hz, const double complex *h,
         if (fabs(edeg) > out->max_deg)
             out->max_deg = fabs(edeg);
         for (int b = 0; b < nb; b++) {
-            if (f_Hz[k] >= bands[b].lower_Hz && f_Hz[k] < bands[b].upper_Hz) {
+            if (f_Hz[k] >= bands.band[b].lower_Hz && f_Hz[k] < bands.band[b].upper_Hz) {
                 wr_fit_band_error *be = &out->bands[b];
                 be->npts++;
                 bs_dB[b] += edB * edB;

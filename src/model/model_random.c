@@ -54,7 +54,7 @@ static int robs(void *ctx, double t, const double *x, const double *f)
  * harmonics of V/d; otherwise no band is that far down and this is wr_random_levels_agree). */
 static int levels_agree_floor(const double *a, const double *b, int nb, double tol)
 {
-    double top = -HUGE_VAL, x[WR_RANDOM_MAXBANDS], y[WR_RANDOM_MAXBANDS];
+    double top = -HUGE_VAL, x[WR_MAX_BANDS], y[WR_MAX_BANDS];
     for (int k = 0; k < nb; k++) top = fmax(top, fmax(a[k], b[k]));
     for (int k = 0; k < nb; k++) {
         int quiet = a[k] < top - 150.0 && b[k] < top - 150.0;
@@ -100,11 +100,11 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
     double dt;
     size_t NT;
     if ((rc = wr_random_choose_step(p->sim.dt_s, ref, &dt, &NT, err))) return rc;
-    if (!(0.5 / dt > p->bands[p->nbands - 1].upper_Hz))
+    if (!(0.5 / dt > p->bands.band[p->bands.n - 1].upper_Hz))
         return wr_error_set(err, WR_EINVAL, "time step dt = %g s: too slow for the top band %g Hz",
-                            dt, p->bands[p->nbands - 1].nominal_Hz);
+                            dt, p->bands.band[p->bands.n - 1].nominal_Hz);
     const size_t L = NT * (size_t)p->analysis_periods;
-    const int nb = p->nbands;
+    const int nb = p->bands.n;
     size_t shift[WR_MODEL_MAX_WHEELS];
     double *rtab = calloc(n * (size_t)N, sizeof(double));
     double complex *Z = calloc(nbins * (size_t)N, sizeof(double complex));
@@ -155,8 +155,8 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
     rl.drv = dl;
     wr_analysis_params ap;
     wr_analysis_params_default(&ap, NT, 1.0 / dt);
-    ap.nbands = nb;
-    memcpy(ap.bands, p->bands, sizeof(wr_band) * (size_t)nb);
+    ap.bands.n = nb;
+    memcpy(ap.bands.band, p->bands.band, sizeof(wr_band) * (size_t)nb);
     if ((rc = wr_analysis_create(&ap, &a1, err))) goto done;
     wr_analysis *a = a1;
     if (L != NT) {
@@ -166,7 +166,7 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
     }
 
     /* transient: whole periods until every wheel of both models is steady */
-    double L0[2][WR_MODEL_MAX_WHEELS][WR_RANDOM_MAXBANDS];
+    double L0[2][WR_MODEL_MAX_WHEELS][WR_MAX_BANDS];
     int in_n[WR_MODEL_MAX_WHEELS], in_l[WR_MODEL_MAX_WHEELS];
     int pcount = 0, conv_n = 0, conv_l = 0;
     for (;;) {
@@ -186,7 +186,7 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
         pcount++;
         int cn = 1, cl = 1;
         for (int j = 0; j < N; j++) {
-            double ms[WR_RANDOM_MAXBANDS], Ln[WR_RANDOM_MAXBANDS], Ll[WR_RANDOM_MAXBANDS];
+            double ms[WR_MAX_BANDS], Ln[WR_MAX_BANDS], Ll[WR_MAX_BANDS];
             wr_random_model_result qn, ql;
             const double W = m->spec.load_N[j];
             wr_random_force_stats(rn.f + (size_t)j * L, NT, W, in_n[j], &qn);
@@ -223,7 +223,7 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
     for (int j = 0; j < N; j++) {
         wr_random_result *q = &res[j];
         const double W = m->spec.load_N[j];
-        double ms[WR_RANDOM_MAXBANDS];
+        double ms[WR_MAX_BANDS];
         memset(q, 0, sizeof *q);
         q->transient_periods = pcount - 1;
         q->nl.transient_converged = conv_n;
@@ -244,8 +244,8 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
             q->diff_dB[b] = q->nl.level_dB[b] - q->lin.level_dB[b];
             sad += fabs(q->diff_dB[b]);
         }
-        q->nbands = nb;
-        memcpy(q->bands, p->bands, sizeof(wr_band) * (size_t)nb);
+        q->bands.n = nb;
+        memcpy(q->bands.band, p->bands.band, sizeof(wr_band) * (size_t)nb);
         q->mean_abs_diff_dB = sad / nb;
         q->u0_m = m->u0[j];
         q->K_t_N_m = m->K_t[j];
@@ -258,7 +258,7 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
     }
     /* eq. (1) line sums of the coupled system */
     {
-        double ms[WR_MODEL_MAX_WHEELS][WR_RANDOM_MAXBANDS];
+        double ms[WR_MODEL_MAX_WHEELS][WR_MAX_BANDS];
         memset(ms, 0, sizeof ms);
         const double df = ref->df_Hz > 0 ? ref->df_Hz : 1.0 / ((double)n * ref->dt_s);
         for (size_t b = 1; b < nbins; b++) {
@@ -272,7 +272,7 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
             double f = (double)b * df;
             int band = -1;
             for (int k = 0; k < nb; k++)
-                if (f >= p->bands[k].lower_Hz && f < p->bands[k].upper_Hz) band = k;
+                if (f >= p->bands.band[k].lower_Hz && f < p->bands.band[k].upper_Hz) band = k;
             if (band < 0) continue;
             if ((rc = wr_model_eq1(m, f, R, F, err))) goto done;
             for (int j = 0; j < N; j++) {

@@ -261,19 +261,19 @@ int wr_impact_run(const wr_impact_params *p, const wr_impact *imp, const wr_cont
     wr_analysis_params ap;
     wr_analysis_params_default(&ap, N, fs);
     ap.remove_mean = 0;
-    ap.nbands = nf;
-    memcpy(ap.bands, fb, sizeof(wr_band) * (size_t)nf);
+    ap.bands.n = nf;
+    memcpy(ap.bands.band, fb, sizeof(wr_band) * (size_t)nf);
     int img[WR_CNOSSOS_NLAMBDA];
     const double lo_lim = fb[0].lower_Hz * (1 - 1e-9), hi_lim = fb[nf - 1].upper_Hz * (1 + 1e-9);
     for (int i = 0; i < WR_CNOSSOS_NLAMBDA; i++) {
         double lam = wr_cnossos_lambda_m(i);
         double flo = V / (lam * pow(10.0, 0.05)), fhi = V / (lam * pow(10.0, -0.05));
         img[i] = -1;
-        if (flo >= lo_lim && fhi <= hi_lim && ap.nbands < WR_ANALYSIS_MAXBANDS) {
-            img[i] = ap.nbands;
-            ap.bands[ap.nbands++] = (wr_band){.k = 0, .per_octave = 3, .centre_Hz = V / lam,
-                                              .lower_Hz = flo, .upper_Hz = fhi,
-                                              .nominal_Hz = V / lam};
+        if (flo >= lo_lim && fhi <= hi_lim && ap.bands.n < WR_MAX_BANDS) {
+            img[i] = ap.bands.n;
+            ap.bands.band[ap.bands.n++] = (wr_band){.k = 0, .per_octave = 3,
+                                                    .centre_Hz = V / lam, .lower_Hz = flo,
+                                                    .upper_Hz = fhi, .nominal_Hz = V / lam};
         }
     }
     double *buf = calloc(N, sizeof *buf);
@@ -294,7 +294,7 @@ int wr_impact_run(const wr_impact_params *p, const wr_impact *imp, const wr_cont
     }
     wr_sim_stats st;
     wr_sim_get_stats(sim, &st);
-    double ms[WR_ANALYSIS_MAXBANDS];
+    double ms[WR_MAX_BANDS];
     if ((rc = wr_analysis_execute(an, buf, N, ms, err))) goto done;
 
     memset(res, 0, sizeof *res);
@@ -335,7 +335,7 @@ int wr_impact_run(const wr_impact_params *p, const wr_impact *imp, const wr_cont
     for (int i = 0; i < WR_CNOSSOS_NLAMBDA; i++) {
         res->lambda_computed[i] = img[i] >= 0;
         if (img[i] < 0) continue;
-        const wr_band *b = &ap.bands[img[i]];
+        const wr_band *b = &ap.bands.band[img[i]];
         double E = ms[img[i]] * Tn, H2 = transfer_ms(&lc, b->lower_Hz, b->upper_Hz);
         res->roughness_eq_lambda_dB[i] = 10.0 * log10(V / 100.0 * E / H2) + 120.0 - (A3 ? A3[i] : 0.0);
         if (first < 0) first = i;

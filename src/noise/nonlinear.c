@@ -63,12 +63,12 @@ int wr_noise_nl_correction(const wr_noise_nl_params *p, const wr_contact *law_nl
             return wr_error_set(err, WR_EINVAL, "roughness level in the %g Hz band = %g dB: not "
                                 "finite", all[j].nominal_Hz, L[j]);
     wr_random_params rp = p->random;
-    rp.nbands = nsim;
-    memcpy(rp.bands, all, sizeof(wr_band) * (size_t)nsim);
+    rp.bands.n = nsim;
+    memcpy(rp.bands.band, all, sizeof(wr_band) * (size_t)nsim);
     wr_band_spectrum spec;
     memset(&spec, 0, sizeof spec);
-    spec.nbands = nsim;
-    memcpy(spec.bands, all, sizeof(wr_band) * (size_t)nsim);
+    spec.bands.n = nsim;
+    memcpy(spec.bands.band, all, sizeof(wr_band) * (size_t)nsim);
     for (int j = 0; j < nsim; j++) spec.level_dB[j] = L[j];
     wr_random_stats st;
     if ((rc = wr_random_realisations(&rp, law_nl, track, &spec, &p->synth, p->nreal, alpha_R,

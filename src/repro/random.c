@@ -172,13 +172,13 @@ static int run_grid(repro_run *run, rand_env *e, wr_error *err)
             rcase *k = &e->cases[s][l];
             k->st = cs[l].stats;
             k->maxabs_mean = 0;
-            for (int b = 0; b < k->st.nbands; b++)
+            for (int b = 0; b < k->st.bands.n; b++)
                 if (fabs(k->st.diff_dB[b].mean) > k->maxabs_mean) {
                     k->maxabs_mean = fabs(k->st.diff_dB[b].mean);
                     k->band_maxabs = b;
                 }
             for (int j = 0; j < e->nreal; j++)
-                for (int b = 0; b < k->res[j].nbands; b++) {
+                for (int b = 0; b < k->res[j].bands.n; b++) {
                     double d = fabs(k->res[j].lin.level_dB[b] - k->res[j].level_eq1_dB[b]);
                     if (isfinite(d) && d > e->max_eq1_dev_dB) e->max_eq1_dev_dB = d;
                 }
@@ -240,7 +240,7 @@ static int compute(repro_run *run, rand_env *e, wr_error *err)
 static double real_maxabs(const rcase *k, int j)
 {
     double m = 0;
-    for (int b = 0; b < k->res[j].nbands; b++)
+    for (int b = 0; b < k->res[j].bands.n; b++)
         if (fabs(k->res[j].diff_dB[b]) > m) m = fabs(k->res[j].diff_dB[b]);
     return m;
 }
@@ -297,10 +297,10 @@ static void fig11(repro_run *run, rand_env *e)
         u += (size_t)snprintf(header + u, sizeof header - u, ",%s_dB_re_1um", c);
     }
     wr_table *t = wr_rp_table(run, fig, "fig11.csv", NULL, header, "%g,%.4f,%.2f,%.2f,%.2f,%.2f");
-    for (int b = 0; t && b < e->spec[0].nbands; b++)
+    for (int b = 0; t && b < e->spec[0].bands.n; b++)
         wr_rp_row(run, t,
-                  (double[]){e->spec[0].bands[b].nominal_Hz, e->spec[0].bands[b].centre_Hz,
-                             e->spec[0].level_dB[b], e->spec[1].level_dB[b],
+                  (double[]){e->spec[0].bands.band[b].nominal_Hz,
+                             e->spec[0].bands.band[b].centre_Hz, e->spec[0].level_dB[b], e->spec[1].level_dB[b],
                              e->spec[2].level_dB[b], e->spec[3].level_dB[b]});
 }
 
@@ -362,10 +362,10 @@ static void fig13(repro_run *run, rand_env *e)
     wr_table *t = wr_rp_table(run, fig, "fig13.csv", NULL, header, formats);
     const rcase *k0 = &e->cases[2][0];
     double row[2 + 4 * REPRO_NLOADS];
-    for (int b = 0; t && b < k0->st.nbands; b++) {
+    for (int b = 0; t && b < k0->st.bands.n; b++) {
         int c = 0;
-        row[c++] = k0->st.bands[b].nominal_Hz;
-        row[c++] = k0->st.bands[b].centre_Hz;
+        row[c++] = k0->st.bands.band[b].nominal_Hz;
+        row[c++] = k0->st.bands.band[b].centre_Hz;
         for (int l = 0; l < REPRO_NLOADS; l++) {
             row[c++] = e->cases[2][l].st.level_lin_dB[b].mean;
             row[c++] = e->cases[2][l].st.level_nl_dB[b].mean;
@@ -408,10 +408,10 @@ static void fig14(repro_run *run, rand_env *e)
     wr_table *t = wr_rp_table(run, fig, "fig14.csv", NULL, header, formats);
     const rcase *k0 = &e->cases[0][0];
     double row[2 + 3 * REPRO_NSPEC * REPRO_NLOADS];
-    for (int b = 0; t && b < k0->st.nbands; b++) {
+    for (int b = 0; t && b < k0->st.bands.n; b++) {
         int c = 0;
-        row[c++] = k0->st.bands[b].nominal_Hz;
-        row[c++] = k0->st.bands[b].centre_Hz;
+        row[c++] = k0->st.bands.band[b].nominal_Hz;
+        row[c++] = k0->st.bands.band[b].centre_Hz;
         for (int s = 0; s < REPRO_NSPEC; s++)
             for (int l = 0; l < REPRO_NLOADS; l++) row[c++] = e->cases[s][l].st.diff_dB[b].mean;
         for (int s = 0; s < REPRO_NSPEC; s++)
@@ -425,7 +425,7 @@ static void fig14(repro_run *run, rand_env *e)
     double lo = 0.0, hi = 0.0;
     for (int s = 0; s < REPRO_NSPEC; s++)
         for (int l = 0; l < REPRO_NLOADS; l++)
-            for (int b = 0; b < k0->st.nbands; b++) {
+            for (int b = 0; b < k0->st.bands.n; b++) {
                 double d = e->cases[s][l].st.diff_dB[b].mean;
                 if (isfinite(d)) {
                     lo = fmin(lo, d);
@@ -523,8 +523,8 @@ static int load_ix(const rand_env *e, double kN)
 /* Index of the band with this nominal centre (0 if absent). */
 static int band_ix(const wr_random_stats *st, double nominal_Hz)
 {
-    for (int b = 0; b < st->nbands; b++)
-        if (fabs(st->bands[b].nominal_Hz - nominal_Hz) < 1e-6) return b;
+    for (int b = 0; b < st->bands.n; b++)
+        if (fabs(st->bands.band[b].nominal_Hz - nominal_Hz) < 1e-6) return b;
     return 0;
 }
 
@@ -575,7 +575,7 @@ static void claims_grid(repro_run *run, rand_env *e)
         double lo50, hi50, lo25, hi25;
         real_maxabs_range(e, k50, &lo50, &hi50);
         real_maxabs_range(e, k25, &lo25, &hi25);
-        const wr_band *bb50 = &k50->st.bands[k50->band_maxabs];
+        const wr_band *bb50 = &k50->st.bands.band[k50->band_maxabs];
         int neg = 1, i250 = band_ix(&k25->st, 250), i800 = band_ix(&k25->st, 800);
         char lows[256] = "";
         size_t u = 0;
@@ -604,13 +604,13 @@ static void claims_grid(repro_run *run, rand_env *e)
                         "50 kN: max |dL| %.2f dB in the %s band (per realisation %.2f-%.2f dB); "
                         "25 kN: %.2f dB in the %s band (%.2f-%.2f dB)",
                         k50->maxabs_mean, nominal(bb50, b1, sizeof b1), lo50, hi50,
-                        k25->maxabs_mean, nominal(&k25->st.bands[k25->band_maxabs], b2, sizeof b2),
-                        lo25, hi25);
+                        k25->maxabs_mean,
+                        nominal(&k25->st.bands.band[k25->band_maxabs], b2, sizeof b2), lo25, hi25);
         wr_rp_claim_values(run, 13, 4,
                            (const char *const[]){"max_abs_dL_50kN_dB", "band_max_abs_dL_50kN_Hz",
                              "max_abs_dL_25kN_dB", "band_max_abs_dL_25kN_Hz"},
                            (const double[]){k50->maxabs_mean, bb50->nominal_Hz, k25->maxabs_mean,
-                             k25->st.bands[k25->band_maxabs].nominal_Hz});
+                             k25->st.bands.band[k25->band_maxabs].nominal_Hz});
     }
     /* 14: smoothest < 0.5 dB; intermediate significant only at 10 kN; corrugated up to 35 kN,
      * extreme up to 70 kN */

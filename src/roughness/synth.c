@@ -104,30 +104,31 @@ int wr_rough_synth(const wr_band_spectrum *spec, const wr_synth_params *p,
     fftw_plan plan = NULL;
     *out = NULL;
     if ((rc = wr_synth_params_check(p, err))) return rc;
-    if (!spec || spec->nbands < 1 || spec->nbands > WR_BANDSPEC_MAX)
+    if (!spec || spec->bands.n < 1 || spec->bands.n > WR_MAX_BANDS)
         return wr_error_set(err, WR_EINVAL, "band spectrum has %d bands: need 1..%d",
-                            spec ? spec->nbands : 0, WR_BANDSPEC_MAX);
+                            spec ? spec->bands.n : 0, WR_MAX_BANDS);
     const double df = p->df_Hz, fs = p->fs_Hz;
     const size_t N = (size_t)llround(fs / df);
-    const wr_band *top = &spec->bands[spec->nbands - 1];
+    const wr_band *top = &spec->bands.band[spec->bands.n - 1];
     if (!(fs > 2.0 * top->upper_Hz))
         return wr_error_set(err, WR_EINVAL,
                             "fs_Hz = %g Hz too low for the top band %g Hz (upper edge %.2f Hz): "
                             "need fs > %.2f Hz",
                             fs, top->nominal_Hz, top->upper_Hz, 2.0 * top->upper_Hz);
     size_t nlines = 0;
-    for (int b = 0; b < spec->nbands; b++) {
+    for (int b = 0; b < spec->bands.n; b++) {
         long k0, k1;
         if ((rc = wr_check_finite(err, "band level", spec->level_dB[b], "dB"))) return rc;
-        if (b > 0 && !(spec->bands[b].lower_Hz >= spec->bands[b - 1].upper_Hz * (1 - 1e-12)))
+        if (b > 0 &&
+            !(spec->bands.band[b].lower_Hz >= spec->bands.band[b - 1].upper_Hz * (1 - 1e-12)))
             return wr_error_set(err, WR_EINVAL, "bands must be ascending and disjoint (band %d, "
-                                "%g Hz)", b, spec->bands[b].nominal_Hz);
-        band_lines(&spec->bands[b], df, &k0, &k1);
+                                "%g Hz)", b, spec->bands.band[b].nominal_Hz);
+        band_lines(&spec->bands.band[b], df, &k0, &k1);
         if (k1 <= k0)
             return wr_error_set(err, WR_EINVAL,
                                 "band %g Hz [%.3f, %.3f) Hz holds no line at df_Hz = %g Hz",
-                                spec->bands[b].nominal_Hz, spec->bands[b].lower_Hz,
-                                spec->bands[b].upper_Hz, df);
+                                spec->bands.band[b].nominal_Hz, spec->bands.band[b].lower_Hz,
+                                spec->bands.band[b].upper_Hz, df);
         nlines += (size_t)(k1 - k0);
     }
     s = calloc(1, sizeof *s);
@@ -153,9 +154,9 @@ int wr_rough_synth(const wr_band_spectrum *spec, const wr_synth_params *p,
     gsl_rng_set(rng, (unsigned long)p->seed);
 
     size_t j = 0;
-    for (int b = 0; b < spec->nbands; b++) {
+    for (int b = 0; b < spec->bands.n; b++) {
         long k0, k1;
-        band_lines(&spec->bands[b], df, &k0, &k1);
+        band_lines(&spec->bands.band[b], df, &k0, &k1);
         double R = 1e-6 * pow(10.0, spec->level_dB[b] / 20.0);
         size_t nb = (size_t)(k1 - k0), nkeep = 0;
         for (long k = k0; k < k1; k++)

@@ -50,8 +50,7 @@ void wr_analysis_params_default(wr_analysis_params *p, size_t nfft, double fs_Hz
     p->fs_Hz = fs_Hz;
     p->window = WR_WINDOW_RECT;
     p->remove_mean = 1;
-    p->nbands = WR_TM852_NBANDS;
-    wr_bands_tm852(p->bands);
+    wr_band_set_tm852(&p->bands);
 }
 
 void wr_analysis_destroy(wr_analysis *a)
@@ -81,9 +80,9 @@ int wr_analysis_create(const wr_analysis_params *p, wr_analysis **out, wr_error 
     if (p->window != WR_WINDOW_RECT && p->window != WR_WINDOW_HANN)
         return wr_error_set(err, WR_EINVAL, "window = %d: must be 0 (rect) or 1 (Hann)",
                             p->window);
-    if (p->nbands < 0 || p->nbands > WR_ANALYSIS_MAXBANDS)
-        return wr_error_set(err, WR_EINVAL, "nbands = %d: must be 0..%d", p->nbands,
-                            WR_ANALYSIS_MAXBANDS);
+    if (p->bands.n < 0 || p->bands.n > WR_MAX_BANDS)
+        return wr_error_set(err, WR_EINVAL, "bands.n = %d: must be 0..%d", p->bands.n,
+                            WR_MAX_BANDS);
     wr_analysis *a = calloc(1, sizeof *a);
     if (!a) goto nomem;
     a->p = *p;
@@ -93,8 +92,8 @@ int wr_analysis_create(const wr_analysis_params *p, wr_analysis **out, wr_error 
     a->X = fftw_alloc_complex(a->nbins);
     a->w = malloc(N * sizeof *a->w);
     a->bins = calloc(a->nbins, sizeof *a->bins);
-    a->band_k0 = malloc((size_t)(p->nbands ? p->nbands : 1) * sizeof *a->band_k0);
-    a->band_k1 = malloc((size_t)(p->nbands ? p->nbands : 1) * sizeof *a->band_k1);
+    a->band_k0 = malloc((size_t)(p->bands.n ? p->bands.n : 1) * sizeof *a->band_k0);
+    a->band_k1 = malloc((size_t)(p->bands.n ? p->bands.n : 1) * sizeof *a->band_k1);
     if (!a->in || !a->X || !a->w || !a->bins || !a->band_k0 || !a->band_k1) goto nomem;
     a->S2 = 0.0;
     for (size_t n = 0; n < N; n++) {
@@ -104,8 +103,8 @@ int wr_analysis_create(const wr_analysis_params *p, wr_analysis **out, wr_error 
         a->S2 += a->w[n] * a->w[n];
     }
     const double df = p->fs_Hz / (double)N;
-    for (int b = 0; b < p->nbands; b++) {
-        const wr_band *bd = &p->bands[b];
+    for (int b = 0; b < p->bands.n; b++) {
+        const wr_band *bd = &p->bands.band[b];
         if (!(bd->lower_Hz > 0.0 && bd->upper_Hz > bd->lower_Hz)) {
             rc = wr_error_set(err, WR_EINVAL, "band %d: edges [%g, %g) Hz invalid", b,
                               bd->lower_Hz, bd->upper_Hz);
@@ -176,7 +175,7 @@ int wr_analysis_execute(wr_analysis *a, const double *x, size_t n, double *band_
     for (size_t k = 0; k < a->nbins; k++) a->bins[k] /= (double)K;
     a->time_ms /= (double)K;
     a->segments = K;
-    for (int b = 0; b < a->p.nbands; b++) {
+    for (int b = 0; b < a->p.bands.n; b++) {
         double sum = 0.0;
         for (size_t k = a->band_k0[b]; k < a->band_k1[b]; k++) sum += a->bins[k];
         band_ms[b] = sum;

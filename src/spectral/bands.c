@@ -82,3 +82,23 @@ void wr_bands_tm852(wr_band *bands)
 {
     for (int i = 0; i < WR_TM852_NBANDS; i++) fill_band(-13 + i, 3, &bands[i]);
 }
+
+int wr_band_set_thirds(wr_band_set *set, double fmin_Hz, double fmax_Hz, wr_error *err)
+{
+    int n = 0;
+    set->n = 0;
+    int rc = wr_bands_range(fmin_Hz, fmax_Hz, 3, set->band, WR_MAX_BANDS, &n, err);
+    if (rc && n > WR_MAX_BANDS)
+        return wr_error_set(err, WR_EINVAL,
+                            "fmin = %g Hz .. fmax = %g Hz spans %d 1/3-octave bands: at most %d",
+                            fmin_Hz, fmax_Hz, n, WR_MAX_BANDS);
+    if (rc) return rc;
+    set->n = n;
+    return WR_OK;
+}
+
+void wr_band_set_tm852(wr_band_set *set)
+{
+    set->n = WR_TM852_NBANDS;
+    wr_bands_tm852(set->band);
+}

@@ -51,8 +51,7 @@ void wr_random_params_default(wr_random_params *p)
     p->welch_segment_s = 0.2;
     p->record_s = 0.0;
     p->nonperiodic_transient_s = 0.2;
-    p->nbands = WR_TM852_NBANDS;
-    wr_bands_tm852(p->bands);
+    wr_band_set_tm852(&p->bands);
 }
 
 int wr_random_params_check(const wr_random_params *p, wr_error *err)
@@ -73,9 +72,9 @@ int wr_random_params_check(const wr_random_params *p, wr_error *err)
     if ((rc = wr_check_nonnegative(err, "nonperiodic_transient_s", p->nonperiodic_transient_s,
                                    "s")))
         return rc;
-    if (p->nbands < 1 || p->nbands > WR_RANDOM_MAXBANDS)
-        return wr_error_set(err, WR_EINVAL, "nbands = %d: must be 1..%d", p->nbands,
-                            WR_RANDOM_MAXBANDS);
+    if (p->bands.n < 1 || p->bands.n > WR_MAX_BANDS)
+        return wr_error_set(err, WR_EINVAL, "bands.n = %d: must be 1..%d", p->bands.n,
+                            WR_MAX_BANDS);
     return WR_OK;
 }
 
@@ -123,7 +122,7 @@ static double rms_roughness_250(const wr_random_params *p, const double *ms, int
     double ms250 = 0.0;
     int n250 = 0;
     for (int b = 0; b < nb; b++)
-        if (p->bands[b].nominal_Hz >= 250.0 * (1.0 - 1e-9)) {
+        if (p->bands.band[b].nominal_Hz >= 250.0 * (1.0 - 1e-9)) {
             ms250 += ms[b];
             n250++;
         }
@@ -236,7 +235,7 @@ typedef struct rrun {
     size_t extra_k;                  /* next extra analysed period */
     int pcount, conv_n, conv_l;
     int in_nl, in_lin;               /* contact state entering the analysed block */
-    double Ln0[WR_RANDOM_MAXBANDS], Ll0[WR_RANDOM_MAXBANDS];
+    double Ln0[WR_MAX_BANDS], Ll0[WR_MAX_BANDS];
 } rrun;
 
 static void rrun_free(rrun *R)
@@ -272,7 +271,7 @@ static int rrun_setup(rrun *R, const wr_random_params *p, const wr_contact *law_
     if ((rc = wr_check_positive(err, "roughness sample interval", rough->dt_s, "s"))) return rc;
     R->W = p->sim.load_N;
     R->M_w = p->sim.wheel_mass_kg;
-    R->nb = p->nbands;
+    R->nb = p->bands.n;
     if ((rc = wr_contact_static(law_nl, R->W, &R->u0, &R->K_t, err))) return rc;
     if ((rc = wr_contact_linearise(law_nl, R->W, &R->lin, err))) return rc;
 
@@ -281,12 +280,12 @@ static int rrun_setup(rrun *R, const wr_random_params *p, const wr_contact *law_
     if ((rc = choose_step(p->sim.dt_s, rough, &dt, &NT, err))) return rc;
     {
         /* the force is sampled every dt: its Nyquist frequency must clear the top band */
-        double fu = p->bands[p->nbands - 1].upper_Hz;
+        double fu = p->bands.band[p->bands.n - 1].upper_Hz;
         if (!(0.5 / dt > fu))
             return wr_error_set(err, WR_EINVAL,
                                 "time step dt = %g s samples the force at %g Hz: too slow for the "
                                 "top band %g Hz (upper edge %g Hz needs dt < %g s)",
-                                dt, 1.0 / dt, p->bands[p->nbands - 1].nominal_Hz, fu,
+                                dt, 1.0 / dt, p->bands.band[p->bands.n - 1].nominal_Hz, fu,
                                 0.5 / fu);
     }
     R->dt = dt;
@@ -337,8 +336,8 @@ static int rrun_setup(rrun *R, const wr_random_params *p, const wr_contact *law_
     wr_analysis_params ap;
     wr_analysis_params_default(&ap, nfft, 1.0 / dt);
     ap.window = R->periodic ? WR_WINDOW_RECT : WR_WINDOW_HANN;
-    ap.nbands = R->nb;
-    memcpy(ap.bands, p->bands, sizeof(wr_band) * (size_t)R->nb);
+    ap.bands.n = R->nb;
+    memcpy(ap.bands.band, p->bands.band, sizeof(wr_band) * (size_t)R->nb);
     if ((rc = wr_analysis_create(&ap, &R->a1, err))) goto fail;
     R->a = R->a1;
     if (R->periodic && L != nfft) {
@@ -399,7 +398,7 @@ static int rrun_after(rrun *R, wr_error *err)
     int rc;
     switch (R->leg) {
     case LEG_PERIOD: {
-        double ms[WR_RANDOM_MAXBANDS], Ln[WR_RANDOM_MAXBANDS], Ll[WR_RANDOM_MAXBANDS];
+        double ms[WR_MAX_BANDS], Ln[WR_MAX_BANDS], Ll[WR_MAX_BANDS];
         R->pcount++;
         wr_random_model_result mn, ml;
         force_stats(R->rn.f, R->NT, R->W, R->in_nl, &mn);
@@ -530,7 +529,7 @@ static int rrun_finish(rrun *R, wr_receptance_fn alpha_R, const void *alpha_ctx,
     const size_t L = R->L;
     const double W = R->W;
     int rc;
-    double ms[WR_RANDOM_MAXBANDS];
+    double ms[WR_MAX_BANDS];
     force_stats(R->rn.f, L, W, R->in_nl, &res->nl);
     force_stats(R->rl.f, L, W, R->in_lin, &res->lin);
     if ((rc = wr_analysis_execute(R->a, R->rn.f, L, ms, err))) return rc;
@@ -546,7 +545,7 @@ static int rrun_finish(rrun *R, wr_receptance_fn alpha_R, const void *alpha_ctx,
     if (alpha_R && rough->nlines > 0) {
         eq1_ctx ec = {R->M_w, R->K_t, alpha_R, alpha_ctx};
         if ((rc = wr_lines_band_ms(rough->f_Hz, rough->amp_m, rough->nlines, eq1_F_over_R, &ec,
-                                   p->bands, nb, ms, err)))
+                                   p->bands.band, nb, ms, err)))
             return rc;
         levels(ms, nb, 1.0, res->level_eq1_dB);
     }
@@ -555,8 +554,8 @@ static int rrun_finish(rrun *R, wr_receptance_fn alpha_R, const void *alpha_ctx,
         res->diff_dB[b] = res->nl.level_dB[b] - res->lin.level_dB[b];
         sad += fabs(res->diff_dB[b]);
     }
-    res->nbands = nb;
-    memcpy(res->bands, p->bands, sizeof(wr_band) * (size_t)nb);
+    res->bands.n = nb;
+    memcpy(res->bands.band, p->bands.band, sizeof(wr_band) * (size_t)nb);
     res->mean_abs_diff_dB = sad / nb;
     res->u0_m = R->u0;
     res->K_t_N_m = R->K_t;

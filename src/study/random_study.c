@@ -80,15 +80,15 @@ int wr_random_stats_of(const wr_random_result *r, int nreal, wr_random_stats *st
     double *w = v + nreal;
     memset(st, 0, sizeof *st);
     st->nreal = nreal;
-    st->nbands = r[0].nbands;
-    memcpy(st->bands, r[0].bands, sizeof(wr_band) * (size_t)r[0].nbands);
+    st->bands.n = r[0].bands.n;
+    memcpy(st->bands.band, r[0].bands.band, sizeof(wr_band) * (size_t)r[0].bands.n);
     st->first_seed = r[0].seed;
 #define SPREAD(dst, expr)                                                                       \
     do {                                                                                        \
         for (int j = 0; j < nreal; j++) v[j] = (expr);                                          \
         wr_spread_of(v, nreal, w, &(dst));                                                      \
     } while (0)
-    for (int b = 0; b < st->nbands; b++) {
+    for (int b = 0; b < st->bands.n; b++) {
         SPREAD(st->level_nl_dB[b], r[j].nl.level_dB[b]);
         SPREAD(st->level_lin_dB[b], r[j].lin.level_dB[b]);
         SPREAD(st->level_eq1_dB[b], r[j].level_eq1_dB[b]);

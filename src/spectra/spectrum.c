@@ -16,7 +16,7 @@
  * table itself, unchanged.
  * (ISO 3095:2013 Annex C shares band energy by log-width instead; not implemented.)
  */
-#include "wrsim/roughness.h"
+#include "wrsim/roughness_spectrum.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -222,16 +222,15 @@ int wr_rough_to_bands(const wr_rough_spectrum *s, double speed_m_s, double fmin_
                       double fmax_Hz, wr_band_spectrum *out, int *n_extrapolated,
                       wr_error *err)
 {
-    int rc, nb = 0, next = 0;
+    int rc, next = 0;
     if (!s || s->n == 0) return wr_error_set(err, WR_EINVAL, "empty roughness spectrum");
     if (s->domain == WR_ROUGH_WAVELENGTH &&
         (rc = wr_check_positive(err, "speed_m_s", speed_m_s, "m/s")))
         return rc;
-    if ((rc = wr_bands_range(fmin_Hz, fmax_Hz, 3, out->bands, WR_BANDSPEC_MAX, &nb, err)))
-        return rc;
-    out->nbands = nb;
+    if ((rc = wr_band_set_thirds(&out->bands, fmin_Hz, fmax_Hz, err))) return rc;
+    const int nb = out->bands.n;
     for (int b = 0; b < nb; b++) {
-        double fc = out->bands[b].centre_Hz;
+        double fc = out->bands.band[b].centre_Hz;
         int outside = 0;
         if (s->domain == WR_ROUGH_WAVELENGTH) {
             out->level_dB[b] = level_at(s, speed_m_s / fc, &outside);
@@ -259,13 +258,14 @@ int wr_rough_to_bands(const wr_rough_spectrum *s, double speed_m_s, double fmin_
 static int same_bands(const wr_band_spectrum *a, const wr_band_spectrum *b, const char *what,
                       wr_error *err)
 {
-    if (a->nbands != b->nbands || a->nbands < 1 || a->nbands > WR_BANDSPEC_MAX)
+    if (a->bands.n != b->bands.n || a->bands.n < 1 || a->bands.n > WR_MAX_BANDS)
         return wr_error_set(err, WR_EINVAL, "%s of spectra with %d and %d bands", what,
-                            a->nbands, b->nbands);
-    for (int i = 0; i < a->nbands; i++)
-        if (a->bands[i].k != b->bands[i].k || a->bands[i].per_octave != b->bands[i].per_octave)
+                            a->bands.n, b->bands.n);
+    for (int i = 0; i < a->bands.n; i++)
+        if (a->bands.band[i].k != b->bands.band[i].k ||
+            a->bands.band[i].per_octave != b->bands.band[i].per_octave)
             return wr_error_set(err, WR_EINVAL, "%s: band %d differs (%g Hz vs %g Hz)", what, i,
-                                a->bands[i].nominal_Hz, b->bands[i].nominal_Hz);
+                                a->bands.band[i].nominal_Hz, b->bands.band[i].nominal_Hz);
     return WR_OK;
 }
 
@@ -273,7 +273,7 @@ int wr_band_spectrum_add_dB(wr_band_spectrum *s, const wr_band_spectrum *d, wr_e
 {
     int rc = same_bands(s, d, "dB addition", err);
     if (rc) return rc;
-    for (int i = 0; i < s->nbands; i++) s->level_dB[i] += d->level_dB[i];
+    for (int i = 0; i < s->bands.n; i++) s->level_dB[i] += d->level_dB[i];
     return WR_OK;
 }
 
@@ -282,15 +282,15 @@ int wr_band_spectrum_energy_sum(const wr_band_spectrum *a, const wr_band_spectru
 {
     int rc = same_bands(a, b, "energy sum", err);
     if (rc) return rc;
-    int n = a->nbands;
+    int n = a->bands.n;
     for (int i = 0; i < n; i++) {
         double La = a->level_dB[i], Lb = b->level_dB[i];
         /* L = 10 log10(10^(La/10) + 10^(Lb/10)), written to avoid overflow */
         double hi = La > Lb ? La : Lb, lo = La > Lb ? Lb : La;
-        out->bands[i] = a->bands[i];
+        out->bands.band[i] = a->bands.band[i];
         out->level_dB[i] = hi + 10.0 * log10(1.0 + pow(10.0, (lo - hi) / 10.0));
     }
-    out->nbands = n;
+    out->bands.n = n;
     return WR_OK;
 }
 
@@ -299,8 +299,8 @@ int wr_band_spectrum_rms(const wr_band_spectrum *s, double fmin_Hz, double fmax_
 {
     double sum = 0.0;
     int used = 0;
-    for (int i = 0; i < s->nbands; i++) {
-        double fn = s->bands[i].nominal_Hz;
+    for (int i = 0; i < s->bands.n; i++) {
+        double fn = s->bands.band[i].nominal_Hz;
         if (fn >= fmin_Hz * (1.0 - 1e-9) && fn <= fmax_Hz * (1.0 + 1e-9)) {
             sum += pow(10.0, s->level_dB[i] / 10.0);
             used++;

@@ -19,7 +19,7 @@
 #include <gsl/gsl_sf_bessel.h>
 #include <math.h>
 
-#include "wrsim/roughness.h"
+#include "wrsim/roughness_spectrum.h"
 
 static const double TWO_PI = 6.283185307179586;
 
@@ -86,9 +86,9 @@ int wr_contact_filter_band_dB(double lower_Hz, double upper_Hz, double speed_m_s
 
 int wr_contact_filter_apply(wr_band_spectrum *s, double speed_m_s, double a_m, wr_error *err)
 {
-    for (int b = 0; b < s->nbands; b++) {
+    for (int b = 0; b < s->bands.n; b++) {
         double d;
-        int rc = wr_contact_filter_band_dB(s->bands[b].lower_Hz, s->bands[b].upper_Hz,
+        int rc = wr_contact_filter_band_dB(s->bands.band[b].lower_Hz, s->bands.band[b].upper_Hz,
                                            speed_m_s, a_m, &d, err);
         if (rc) return rc;
         s->level_dB[b] += d;
