@@ -5,7 +5,7 @@
  * Roughness terms combine by energy sum, L = 10 log10(sum_i 10^(L_i/10)) (incoherent wheel and
  * rail roughness); filter terms (filter_dB files, e.g. the CNOSSOS contact filters) are then
  * added in dB, L += D_j. Wavelength-domain terms are mapped to frequency at one speed V
- * (f = V / lambda): the given speed, else the speed the terms' files state.
+ * (f = V / lambda): the given speed, else the speed the terms' files state (they must agree).
  * Symbols: L band level (dB re 1 um), D filter level change (dB), V speed (m/s), lambda
  * wavelength (m), f frequency (Hz).
  */
@@ -25,13 +25,8 @@ static int load_term(const char *term, const char *data_dir, wr_rough_spectrum *
                    : wr_rough_spectrum_builtin(term, data_dir, s, err);
 }
 
-/*
- * A spectrum expression "A+B+...": each term a built-in name or a CSV file. Roughness terms
- * combine by energy sum, L = 10 log10(sum 10^(L_i/10)) (incoherent wheel and rail roughness,
- * model.md 5.1); filter terms (files with a filter_dB column, e.g. the CNOSSOS contact
- * filters) are then added in dB. Wavelength-domain terms are mapped to frequency at one
- * speed: speed_m_s if given, else the speed the terms' files state (they must agree).
- */
+/* Terms split at '+' (at most 8), loaded, checked for one speed, converted to bands at it and
+ * combined: roughness terms first (energy sum), then filters (dB). */
 int wr_random_spectrum_bands(const char *spec, const char *data_dir, double speed_m_s,
                              double fmin_Hz, double fmax_Hz, wr_band_spectrum *out,
                              wr_random_spectrum_info *info, wr_error *err)
