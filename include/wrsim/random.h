@@ -191,6 +191,9 @@ WR_API int wr_random_stats_of(const wr_random_result *results, int nreal, wr_ran
 
 /* ---- roughness inputs ------------------------------------------------------------------- */
 
+/* (Band spectra from spectrum expressions, wr_random_spectrum_bands: wrsim/roughness_spectrum.h,
+ * included through wrsim/roughness.h.) */
+
 /* Treat a loaded record as periodic with period_s: the period must be an integer number N_p of
  * samples (within 1e-6) and the record must hold k >= 1 whole periods (n = k N_p, or
  * k N_p + 1 with a closing sample); the repeats must agree with the first period within

@@ -92,7 +92,8 @@ typedef struct wr_band_spectrum {
  *   centre (i.e. a nominal label) gives the level directly; otherwise L is interpolated
  *   linearly in log f.
  * Outside the tabulated range the end level is held (constant extrapolation); the number of
- * bands that needed it goes to *n_extrapolated if not NULL. */
+ * bands that needed it goes to *n_extrapolated if not NULL. The bands are those of
+ * wr_band_set_thirds (WR_EINVAL for more than WR_MAX_BANDS). */
 WR_API int wr_rough_to_bands(const wr_rough_spectrum *s, double speed_m_s, double fmin_Hz,
                       double fmax_Hz, wr_band_spectrum *out, int *n_extrapolated,
                       wr_error *err);
