@@ -30,7 +30,7 @@
 #include <complex.h>
 
 #include "wrsim/common.h"
-#include "wrsim/system.h"
+#include "wrsim/lti.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -14,8 +14,13 @@
  *   - WR_SS_MODAL: a real block-diagonal (modal) form built from the poles and residues,
  *     better conditioned for orders above 4. Requires distinct poles.
  *
+ * MIMO state space (wr_lss): x' = A x + B u, y = C x with p inputs and p outputs (ports), dense
+ * and row-major; a fitted N x N receptance matrix (wrsim/fit_mimo.h) is realised as one, and
+ * the multibody core (wrsim/system.h) takes it as a track.
+ *
  * Thread safety: every function keeps no state; a wr_ss is read-only after wr_ss_from_tf, so
- * wr_ss_eval and wr_ss_static_state may share one from several threads (destroy it once).
+ * wr_ss_eval and wr_ss_static_state may share one from several threads (destroy it once); the
+ * same holds for a wr_lss and wr_lss_freqresp.
  */
 #ifndef WRSIM_LTI_H
 #define WRSIM_LTI_H
@@ -83,6 +88,22 @@ WR_API int wr_ss_eval(const wr_ss *ss, double omega_rad_s, wr_complex *H, wr_err
 
 /* Static state under a constant input f: x = -A^-1 B f; x must hold n values. */
 WR_API int wr_ss_static_state(const wr_ss *ss, double f, double *x, wr_error *err);
+
+/* Dense real MIMO state space x' = A x + B u, y = C x: n states, p ports. Row-major, owned. */
+typedef struct wr_lss {
+    int n, p;
+    double *A; /* n x n */
+    double *B; /* n x p */
+    double *C; /* p x n */
+} wr_lss;
+
+/* Allocate a zeroed n-state, p-port model (1 <= n <= 4096, 1 <= p <= 256). */
+WR_API int wr_lss_create(int n, int p, wr_lss **out, wr_error *err);
+WR_API void wr_lss_destroy(wr_lss *m);
+/* C (i omega I - A)^-1 B, p x p row-major (one complex LU). */
+WR_API int wr_lss_freqresp(const wr_lss *m, double omega_rad_s, wr_complex *H, wr_error *err);
+/* Block-diagonal model of k SISO state spaces: port i is ss[i]'s input and output. */
+WR_API int wr_lss_from_ss_blocks(int k, const wr_ss *const *ss, wr_lss **out, wr_error *err);
 
 #ifdef __cplusplus
 }

@@ -85,21 +85,7 @@ WR_API void wr_subsys_destroy(wr_subsys *s);
  * wr_track_ops_from_ss gives wr_sim, so the arithmetic is the same. */
 WR_API int wr_subsys_track_ss(const wr_ss *ss, wr_subsys *out, wr_error *err);
 
-/* Dense real MIMO state space x' = A x + B u, y = C x: n states, p ports. Row-major, owned. */
-typedef struct wr_lss {
-    int n, p;
-    double *A; /* n x n */
-    double *B; /* n x p */
-    double *C; /* p x n */
-} wr_lss;
-
-/* Allocate a zeroed n-state, p-port model (n, p >= 1). */
-WR_API int wr_lss_create(int n, int p, wr_lss **out, wr_error *err);
-WR_API void wr_lss_destroy(wr_lss *m);
-/* C (i omega I - A)^-1 B, p x p row-major (one complex LU). */
-WR_API int wr_lss_freqresp(const wr_lss *m, double omega_rad_s, wr_complex *H, wr_error *err);
-/* Block-diagonal model of k SISO state spaces: port i is ss[i]'s input and output. */
-WR_API int wr_lss_from_ss_blocks(int k, const wr_ss *const *ss, wr_lss **out, wr_error *err);
+/* The dense MIMO state space wr_lss (wr_lss_create, wr_lss_freqresp, ...) is in wrsim/lti.h. */
 
 /* MIMO track over a wr_lss (copied: the subsystem owns its copy). Must be stable. */
 WR_API int wr_subsys_track_lss(const wr_lss *m, wr_subsys *out, wr_error *err);
