@@ -97,9 +97,8 @@ if(WRSIM_MPI AND MPI_C_FOUND)
   set(WRSIM_MPIEXEC "${MPIEXEC_EXECUTABLE}") # tests/: the 2-rank test
 endif()
 set_target_properties(wrsim_cli PROPERTIES OUTPUT_NAME wrsim)
-# The CLI sees one module's internal headers: common's (the atomic writer, common/atomic.h).
-target_include_directories(wrsim_cli PRIVATE ${CMAKE_BINARY_DIR}/generated ${CMAKE_SOURCE_DIR}/cli
-                           ${CMAKE_BINARY_DIR}/modinc/common)
+# The CLI sees no internal header: it uses the public API only (wrsim.h; CTest cli_public_only).
+target_include_directories(wrsim_cli PRIVATE ${CMAKE_BINARY_DIR}/generated ${CMAKE_SOURCE_DIR}/cli)
 target_compile_definitions(wrsim_cli PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 target_link_libraries(wrsim_cli PRIVATE wrsim PkgConfig::INIH PkgConfig::CJSON)
 

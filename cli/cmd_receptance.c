@@ -6,10 +6,6 @@
 #include <strings.h>
 
 #include "cli.h"
-#include "wrsim/bands.h"
-#include "wrsim/model.h"
-#include "wrsim/system.h"
-#include "wrsim/track_transfer.h"
 
 const char wr_cli_receptance_summary[] = "track point receptance: continuous, discrete, MDOF (Figs 2-3)";
 

@@ -19,7 +19,6 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "common/atomic.h"
 
 const char *wr_cli_unit(wr_qty q)
 {

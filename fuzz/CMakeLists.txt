@@ -53,7 +53,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
                         PkgConfig::CJSON ${BLAS_LIBRARIES} m)
   add_library(wrsim_fuzzcli STATIC ${WRSIM_FUZZ_CLI_SOURCES})
   target_compile_options(wrsim_fuzzcli PRIVATE -fsanitize=fuzzer-no-link)
-  target_include_directories(wrsim_fuzzcli PRIVATE ${WRSIM_ROOT}/cli ${WRSIM_ROOT}/src) # common/atomic.h
+  target_include_directories(wrsim_fuzzcli PRIVATE ${WRSIM_ROOT}/cli)
   target_compile_definitions(wrsim_fuzzcli PRIVATE WRSIM_DATA_DIR="${WRSIM_ROOT}/data"
                              WRSIM_FUZZ_COMMANDS=${WRSIM_FUZZ_COMMANDS})
   target_link_libraries(wrsim_fuzzcli PUBLIC wrsim_fuzzlib PkgConfig::INIH PkgConfig::CJSON ${CSV_LIBRARY} ZLIB::ZLIB)
@@ -75,8 +75,7 @@ endif()
 
 # Replay build, inside the top-level project: links the library target `wrsim`.
 add_library(wrsim_replaycli STATIC ${WRSIM_FUZZ_CLI_SOURCES})
-target_include_directories(wrsim_replaycli PRIVATE ${CMAKE_SOURCE_DIR}/cli
-                           ${CMAKE_BINARY_DIR}/modinc/common) # common/atomic.h
+target_include_directories(wrsim_replaycli PRIVATE ${CMAKE_SOURCE_DIR}/cli)
 target_compile_definitions(wrsim_replaycli PRIVATE WRSIM_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
                            WRSIM_FUZZ_COMMANDS=${WRSIM_FUZZ_COMMANDS})
 target_link_libraries(wrsim_replaycli PUBLIC wrsim PkgConfig::INIH PkgConfig::CJSON ${CSV_LIBRARY} ZLIB::ZLIB)

@@ -7,6 +7,7 @@
 #define WRSIM_H
 
 #include "wrsim/common.h"
+#include "wrsim/atomic.h"
 #include "wrsim/lti.h"
 #include "wrsim/contact.h"
 #include "wrsim/bands.h"

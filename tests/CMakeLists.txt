@@ -73,6 +73,13 @@ if(NOT WRSIM_MODULES) # docs/architecture.md's "calls into" column against the o
   add_test(NAME module_calls_doc COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules.sh --calls
            ${CMAKE_BINARY_DIR}/CMakeFiles ${CMAKE_SOURCE_DIR})
 endif()
+# The CLI uses the public API only: its includes, and the symbols it takes from the library all
+# exported by libwrsim.so (docs/architecture.md "The CLI").
+if(TARGET wrsim_shared AND NOT WRSIM_MODULES)
+  add_test(NAME cli_public_only COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules.sh --cli
+           ${CMAKE_BINARY_DIR}/CMakeFiles $<TARGET_FILE:wrsim_shared> ${CMAKE_C_COMPILER}
+           ${CMAKE_SOURCE_DIR})
+endif()
 # Every WR_API declaration exported from libwrsim.so, every public function marked WR_API.
 if(TARGET wrsim_shared)
   add_test(NAME exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports.sh ${CMAKE_SOURCE_DIR}

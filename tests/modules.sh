@@ -7,7 +7,9 @@
 #   - no #include "../..." under src/ (a relative path bypasses the per-module include roots);
 #   - every #include "<other>/..." in src/<module>/*.c is declared in DEPS or PUBLIC_DEPS (or in
 #     PUBLIC_DEPS of a declared module), every one in src/<module>/*.h in PUBLIC_DEPS;
-#   - no declared dependency is unused (the table in docs/architecture.md stays true).
+#   - no declared dependency is unused (the table in docs/architecture.md stays true);
+#   - the declared graph and the link-level graph (the "calls into" column of
+#     docs/architecture.md, which --calls holds equal to nm) are acyclic.
 # usage: modules.sh SOURCE_DIR                 check the tree
 #        modules.sh --selftest SOURCE_DIR      show that each check fails on a broken copy
 #        modules.sh --compile CC DIRS SOURCE_DIR
@@ -15,9 +17,32 @@
 #            "fit/fit_internal.h" (declared) must compile, "model/model_internal.h" must not.
 #        modules.sh --calls OBJ_DIR SOURCE_DIR
 #            OBJ_DIR: the build's CMakeFiles/. The modules whose functions each module's objects
-#            call (nm), which must equal the "calls into" column of docs/architecture.md.
+#            call (nm), which must equal the "calls into" column of docs/architecture.md, and
+#            which must be acyclic.
+#        modules.sh --cli OBJ_DIR LIBWRSIM_SO CC SOURCE_DIR
+#            The CLI uses the library through its public API only: every #include "..." in
+#            cli/ is a cli/ header, the generated cli_commands.h, "wrsim.h" or a public
+#            "wrsim/<name>.h" (and no <module/...> form); include/wrsim.h includes every public
+#            header; every symbol the CLI's objects take from libwrsim's objects is exported by
+#            LIBWRSIM_SO. Then shows that both checks fail on an injected internal include and
+#            on an object calling an internal function (compiled with CC).
 set -euo pipefail
 export LC_ALL=C
+
+acyclic() { # WHAT < lines "module: dep dep ..." -> FAIL naming the modules on a cycle, returns 1
+  local what=$1 out
+  if ! out=$(awk -F': *' '{ print $1, $1; n = split($2, d, " ")
+                            for (i = 1; i <= n; i++) if (d[i] != $1) print $1, d[i] }' |
+             tsort 2>&1 >/dev/null); then
+    echo "FAIL: $what has a cycle through: $(sed -n 's/^tsort: //p' <<<"$out" | grep -v 'input contains a loop' | paste -sd ' ')"
+    return 1
+  fi
+}
+
+doc_calls() { # SOURCE_DIR -> "module: dep ..." from the "calls into" column of docs/architecture.md
+  sed -nE 's/^\| `([a-z]+)` \|[^|]*\|[^|]*\| ([a-z ]*[a-z]|—) *\|$/\1: \2/p' "$1/docs/architecture.md" |
+    sed 's/: —$/: /'
+}
 
 check() { # SOURCE_DIR -> prints failures, returns 1 on any
   local root=$1 fail=0 m d f inc x ok w mode
@@ -64,28 +89,102 @@ check() { # SOURCE_DIR -> prints failures, returns 1 on any
       [ -n "${used[$m:$d]+x}" ] || { echo "FAIL: wr_module($m) declares $d, which no file of src/$m/ includes"; fail=1; }
     done
   done
+  for m in "${!deps[@]}"; do echo "$m: ${deps[$m]} ${pub[$m]}"; done |
+    acyclic "the declared include graph (cmake/modules.cmake)" || fail=1
+  doc_calls "$root" | acyclic "the link graph (docs/architecture.md 'calls into')" || fail=1
   return $fail
+}
+
+cli_includes() { # SOURCE_DIR -> prints failures, returns 1 on any
+  local root=$1 fail=0 f inc h
+  for f in "$root"/cli/*.[ch]; do
+    while read -r inc; do
+      case $inc in
+        wrsim.h|cli_commands.h) continue ;;
+        wrsim/*.h) [ -f "$root/include/$inc" ] && continue ;;
+        */*) ;;
+        *) [ -f "$root/cli/$inc" ] && continue ;;
+      esac
+      echo "FAIL: cli/$(basename "$f") includes \"$inc\": the CLI includes only cli/ headers and the public \"wrsim.h\" (wrsim/*.h)"
+      fail=1
+    done < <(sed -nE 's/^\s*#\s*include\s*"([^"]+)".*/\1/p' "$f")
+    while read -r inc; do
+      [ -d "$root/src/${inc%%/*}" ] || continue
+      echo "FAIL: cli/$(basename "$f") includes <$inc>, an internal header of src/${inc%%/*}/"
+      fail=1
+    done < <(sed -nE 's/^\s*#\s*include\s*<([^>]+)>.*/\1/p' "$f")
+  done
+  for h in "$root"/include/wrsim/*.h; do
+    h=wrsim/$(basename "$h")
+    grep -q "^#include \"$h\"" "$root/include/wrsim.h" ||
+      { echo "FAIL: include/wrsim.h does not include \"$h\" (the CLI includes only wrsim.h)"; fail=1; }
+  done
+  return $fail
+}
+
+cli_symbols() { # OBJ_DIR SO -> FAIL naming each symbol the CLI takes from libwrsim unexported
+  local obj=$1 so=$2 x
+  x=$(comm -12 <(nm -u "$obj"/wrsim_cli.dir/cli/*.o | awk '{print $2}' | sort -u) \
+               <(nm --defined-only -g "$obj"/wrsim_*.dir/src/*/*.o | awk 'NF==3{print $3}' | sort -u) |
+      comm -23 - <(nm -D --defined-only "$so" | awk '{print $3}' | sort -u))
+  [ -z "$x" ] && return 0
+  echo "FAIL: the CLI calls libwrsim functions that are not exported (not public API):"
+  sed 's/^/  /' <<<"$x"
+  return 1
 }
 
 case "${1:-}" in
 --selftest)
   root=$2 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
   n=0
-  broken() { # NAME EDIT-COMMAND: a fresh copy, the edit, the check must fail naming it
-    rm -rf "$tmp/t"; mkdir -p "$tmp/t/cmake"; cp -r "$root/src" "$tmp/t/"
-    cp "$root/cmake/modules.cmake" "$tmp/t/cmake/"
+  broken() { # NAME EDIT-COMMAND [CHECK [PATTERN]]: a fresh copy, the edit, CHECK (default check)
+    # must fail with a FAIL message (matching PATTERN when given)
+    rm -rf "$tmp/t"; mkdir -p "$tmp/t/cmake" "$tmp/t/docs"; cp -r "$root/src" "$root/cli" "$root/include" "$tmp/t/"
+    cp "$root/cmake/modules.cmake" "$tmp/t/cmake/"; cp "$root/docs/architecture.md" "$tmp/t/docs/"
     (cd "$tmp/t" && eval "$2")
-    if out=$(check "$tmp/t"); then echo "FAIL: selftest '$1': the check passed"; exit 1; fi
-    grep -q FAIL <<<"$out" || { echo "FAIL: selftest '$1': no message"; exit 1; }
-    echo "ok: $1 -> $(head -1 <<<"$out")"; n=$((n+1))
+    if out=$(${3:-check} "$tmp/t"); then echo "FAIL: selftest '$1': the check passed"; exit 1; fi
+    grep -q "FAIL.*${4:-}" <<<"$out" || { echo "FAIL: selftest '$1': no message${4:+ matching '$4'}"; echo "$out"; exit 1; }
+    echo "ok: $1 -> $(grep "FAIL.*${4:-}" <<<"$out" | head -1)"; n=$((n+1))
   }
   check "$root" >/dev/null || { echo "FAIL: the tree itself fails"; exit 1; }
+  cli_includes "$root" >/dev/null || { echo "FAIL: the tree's cli/ fails"; exit 1; }
   broken "undeclared internal include" 'sed -i "1i #include \"model/model_internal.h\"" src/lti/tf.c'
   broken "relative include" 'sed -i "1i #include \"../model/model_internal.h\"" src/lti/tf.c'
   broken "header passes on undeclared" 'sed -i "1i #include \"sim/sim_internal.h\"" src/fit/fit_internal.h'
   broken "stale dependency" 'sed -i "s/^wr_module(lti)$/wr_module(lti DEPS sim)/" cmake/modules.cmake'
   broken "module not declared" 'mkdir src/newmod && touch src/newmod/a.c'
+  # common -> fit -> common, each include declared and used: only the cycle is wrong
+  broken "cyclic include graph" 'sed -i "1i #include \"fit/fit_internal.h\"" src/common/error.c &&
+    sed -i "s/^wr_module(common)$/wr_module(common DEPS fit)/" cmake/modules.cmake' check cycle
+  # the table with lti calling fit (fit calls lti): a link cycle
+  broken "cyclic link graph" "sed -i -E 's/^(\\| \`lti\` \\|.*\\| )common \\|\$/\\1common fit |/' docs/architecture.md" check cycle
+  broken "cli includes an internal header" 'sed -i "1i #include \"common/textio.h\"" cli/util.c' cli_includes common/textio.h
+  broken "cli includes <module/...>" 'sed -i "1i #include <sim/sim_internal.h>" cli/util.c' cli_includes sim/sim_internal.h
+  broken "wrsim.h misses a public header" 'touch include/wrsim/newpart.h' cli_includes newpart.h
   echo "selftest: $n broken trees caught"
+  ;;
+--cli)
+  obj=$2 so=$3 cc=$4 root=$5 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+  cli_includes "$root" || exit 1
+  cli_symbols "$obj" "$so" || exit 1
+  echo "ok: cli/ includes only cli/ headers and the public wrsim.h; wrsim.h includes all $(ls "$root"/include/wrsim/*.h | wc -l) public headers"
+  echo "ok: the $(ls "$obj"/wrsim_cli.dir/cli/*.o | wc -l) CLI objects take only exported symbols from libwrsim"
+  # each check fails on a broken CLI: an internal include; an object calling a hidden function
+  mkdir -p "$tmp/t" && cp -r "$root/cli" "$root/include" "$root/src" "$tmp/t/"
+  sed -i '1i #include "common/textio.h"' "$tmp/t/cli/util.c"
+  if out=$(cli_includes "$tmp/t"); then echo "FAIL: an internal include in cli/ passes"; exit 1; fi
+  echo "ok: injected internal include -> $(head -1 <<<"$out")"
+  hidden=$(comm -23 <(nm --defined-only -g "$obj"/wrsim_*.dir/src/*/*.o | awk 'NF==3 && $2=="T" && $3 ~ /^wr_/{print $3}' | sort -u) \
+                    <(nm -D --defined-only "$so" | awk '{print $3}' | sort -u) | head -1)
+  [ -n "$hidden" ] || { echo "FAIL: no hidden library function to probe with"; exit 1; }
+  mkdir -p "$tmp/o/wrsim_cli.dir/cli"
+  for d in "$obj"/wrsim_*.dir; do [ "${d##*/}" = wrsim_cli.dir ] || ln -s "$d" "$tmp/o/"; done
+  cp "$obj"/wrsim_cli.dir/cli/*.o "$tmp/o/wrsim_cli.dir/cli/"
+  printf 'void %s(void);\nvoid wr_cli_probe(void) { %s(); }\n' "$hidden" "$hidden" >"$tmp/probe.c"
+  "$cc" -c -o "$tmp/o/wrsim_cli.dir/cli/probe.o" "$tmp/probe.c"
+  if out=$(cli_symbols "$tmp/o" "$so"); then echo "FAIL: a CLI object calling hidden $hidden passes"; exit 1; fi
+  grep -q "$hidden" <<<"$out" || { echo "FAIL: the failure does not name $hidden"; echo "$out"; exit 1; }
+  echo "ok: an object calling the hidden $hidden -> $(head -1 <<<"$out") $hidden"
   ;;
 --compile)
   cc=$2 dirs=$3 root=$4 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -112,13 +211,13 @@ case "${1:-}" in
             join - "$tmp/defs" | awk -v m=$m '$2!=m{print $2}' | sort -u | tr '\n' ' ')
     echo "$m: ${calls% }"
   done >"$tmp/nm"
-  sed -nE 's/^\| `([a-z]+)` \|[^|]*\|[^|]*\| ([a-z ]*[a-z]|—) *\|$/\1: \2/p' "$root/docs/architecture.md" |
-    sed 's/: —$/: /' | sort >"$tmp/doc"
+  doc_calls "$root" | sort >"$tmp/doc"
   sort "$tmp/nm" >"$tmp/nm.s"
   if ! diff "$tmp/doc" "$tmp/nm.s" >"$tmp/d"; then
     echo "FAIL: docs/architecture.md 'calls into' (<) differs from the objects (>):"; cat "$tmp/d"; exit 1
   fi
-  echo "ok: docs/architecture.md lists the calls of all $(wc -l <"$tmp/nm.s") modules"
+  acyclic "the link graph of the objects (nm)" <"$tmp/nm.s" || exit 1
+  echo "ok: docs/architecture.md lists the calls of all $(wc -l <"$tmp/nm.s") modules; the graph is acyclic"
   ;;
 *)
   check "$1" && echo "ok: src/ includes match the graph of cmake/modules.cmake"

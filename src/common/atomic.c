@@ -1,5 +1,5 @@
 /*
- * The atomic file writer (common/atomic.h): temporary file + rename.
+ * The atomic file writer (wrsim/atomic.h): temporary file + rename.
  */
 #include <errno.h>
 #include <stdlib.h>
@@ -7,7 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "common/atomic.h"
+#include "wrsim/atomic.h"
 
 int wr_atomic_open(const char *path, char *tmp, size_t tmp_size, FILE **fp)
 {
@@ -55,8 +55,7 @@ void wr_atomic_abort(FILE *fp, const char *tmp)
         unlink(tmp);
 }
 
-int wr_atomic_write(const char *path, int (*emit)(FILE *fp, const void *ctx), const void *ctx,
-                    wr_error *err)
+int wr_atomic_write(const char *path, wr_atomic_emit_fn emit, const void *ctx, wr_error *err)
 {
     char tmp[4200];
     FILE *fp;

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "common/atomic.h"
+#include "wrsim/atomic.h"
 #include "common/textio.h"
 #include "fit/fit_internal.h"
 

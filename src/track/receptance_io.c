@@ -1,5 +1,5 @@
 /*
- * Measured receptance files (written by the atomic writer of common/atomic.h).
+ * Measured receptance files (written by the atomic writer of wrsim/atomic.h).
  *
  * CSV format: one header line (any text), then one line per frequency
  *     f_Hz,re_m_N,im_m_N
@@ -17,7 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "common/atomic.h"
+#include "wrsim/atomic.h"
 #include "common/textio.h"
 #include "track/track_internal.h"
 
