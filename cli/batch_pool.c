@@ -396,13 +396,7 @@ int wr_batch_run_one(char *const argv[], wr_batch_done *done, char **out_owned)
 
 /* ---- the worker ------------------------------------------------------------------------------ */
 
-typedef struct command {
-    const char *name;
-    int (*run)(int argc, char **argv);
-    const char *summary;
-} command;
-
-static const command COMMANDS[] = {WR_CLI_COMMAND_TABLE};
+static const wr_cli_command COMMANDS[] = {WR_CLI_COMMAND_TABLE};
 
 static int read_all(int fd, char *p, size_t n)
 {

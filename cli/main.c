@@ -9,13 +9,7 @@
 #include "cli.h"
 #include "cli_commands.h"
 
-typedef struct command {
-    const char *name;
-    int (*run)(int argc, char **argv);
-    const char *summary;
-} command;
-
-static const command COMMANDS[] = {WR_CLI_COMMAND_TABLE};
+static const wr_cli_command COMMANDS[] = {WR_CLI_COMMAND_TABLE};
 #define NCOMMANDS (sizeof COMMANDS / sizeof *COMMANDS)
 
 static void usage(FILE *out)

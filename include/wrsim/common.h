@@ -94,6 +94,14 @@ WR_API int wr_check_finite(wr_error *err, const char *name, double value, const 
 WR_API int wr_check_positive(wr_error *err, const char *name, double value, const char *unit);
 WR_API int wr_check_nonnegative(wr_error *err, const char *name, double value, const char *unit);
 
+/* The one callback type for a complex frequency response H(f) at f_Hz (Hz), called with the
+ * caller's context ctx (e^{+i omega t}). Where the API takes a receptance (alpha_R, the rail
+ * receptance of eq. (1): wr_harmonic_sweep, the random and noise studies, wr_model) H is a
+ * displacement per force in m/N; a function taking another response states its unit
+ * (wr_lines_band_ms: the contact force per roughness F/R in N/m). Called from the library's
+ * worker threads when the study runs in parallel, so it must be thread-safe for a shared ctx. */
+typedef wr_complex (*wr_receptance_fn)(const void *ctx, double f_Hz);
+
 #ifdef __cplusplus
 }
 #endif

@@ -82,9 +82,6 @@ WR_API int wr_harmonic_run(const wr_harmonic_params *p, const wr_contact *law,
                     const wr_track_ops *track, wr_harmonic_result *res, wr_sim_observer obs,
                     void *obs_ctx, wr_error *err);
 
-/* A rail receptance alpha_R(f) in m/N, for eq. (1). */
-typedef wr_complex (*wr_receptance_fn)(const void *ctx, double f_Hz);
-
 typedef struct wr_sweep_row {
     double f_Hz, amplitude_m;
     wr_harmonic_result nl, lin;  /* time domain, non-linear and linearised contact */

@@ -88,8 +88,8 @@ typedef struct wr_random_result {
     uint32_t seed;
 } wr_random_result;
 
-/* A rail receptance for eq. (1); ctx is passed through. */
-/* (wr_receptance_fn is declared in wrsim/harmonic.h) */
+/* The rail receptance alpha_R(f) of eq. (1) in m/N is a wr_receptance_fn (wrsim/common.h); its
+ * ctx is passed through. */
 
 /* Time-history observer of the analysed part: called per step with the non-linear and the
  * linear sample at the same time (either may be NULL if only one model is run). */

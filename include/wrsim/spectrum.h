@@ -74,14 +74,11 @@ WR_API size_t wr_analysis_segments(const wr_analysis *a);
  * 10 log10(ms / ref^2); -INFINITY for ms = 0. */
 WR_API double wr_level_dB(double ms, double ref);
 
-/* A complex frequency response H(f) (e.g. F/R in N/m), called with the user context.
- * (wr_complex: see wrsim/common.h.) */
-typedef wr_complex (*wr_freq_response)(const void *ctx, double f_Hz);
-
 /* Band mean-squares of a line spectrum passed through H (model.md 8.4, eq. (1) line sums):
  *   ms_b = sum_{k: lower_b <= f_k < upper_b} |H(f_k)|^2 A_k^2 / 2.
- * H may be NULL (H = 1). Lines outside every band are ignored. */
-WR_API int wr_lines_band_ms(const double *f_Hz, const double *amp, size_t nlines, wr_freq_response H,
+ * H (the callback type of wrsim/common.h; here any response, e.g. F/R in N/m) may be NULL
+ * (H = 1). Lines outside every band are ignored. */
+WR_API int wr_lines_band_ms(const double *f_Hz, const double *amp, size_t nlines, wr_receptance_fn H,
                      const void *ctx, const wr_band *bands, int nbands, double *band_ms,
                      wr_error *err);
 

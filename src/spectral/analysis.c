@@ -206,7 +206,7 @@ double wr_level_dB(double ms, double ref) { return 10.0 * log10(ms / (ref * ref)
  * Line-spectrum band mean-squares (model.md 8.4, TM 852 eq. (1) summed over lines):
  *   ms_b = sum_{k in b} |H(f_k)|^2 A_k^2 / 2.
  */
-int wr_lines_band_ms(const double *f_Hz, const double *amp, size_t nlines, wr_freq_response H,
+int wr_lines_band_ms(const double *f_Hz, const double *amp, size_t nlines, wr_receptance_fn H,
                      const void *ctx, const wr_band *bands, int nbands, double *band_ms,
                      wr_error *err)
 {
