@@ -29,6 +29,7 @@
 #include "wrsim/moving.h"
 #include "wrsim/track_spec.h"
 #include "wrsim/model.h"
+#include "wrsim/threshold_study.h"
 #include "wrsim/api.h"
 #include "wrsim/repro.h"
 
