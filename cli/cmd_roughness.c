@@ -7,14 +7,6 @@
 const char wr_cli_roughness_summary[] =
     "random-phase roughness time series from a 1/3-octave spectrum (TM 852 §4.1)";
 
-static int uses_tm852(const char *spec)
-{
-    static const char *names[] = {"tread-braked", "intermediate", "corrugated", "extreme"};
-    for (int i = 0; i < 4; i++)
-        if (strstr(spec, names[i])) return 1;
-    return 0;
-}
-
 /* The opening fields of a sidecar FILE.meta.json (the object is left open). */
 static void meta_head(FILE *f, const char *what, const wr_random_spectrum_info *info,
                       int reconstructed)
@@ -105,7 +97,7 @@ int wr_cli_roughness(int argc, char **argv)
     wr_random_spectrum_info info;
     wr_error err = {0};
     if ((rc = wr_cli_random_spectrum(cmd.name, spec, speed, fmin, fmax, &bs, &info))) return rc;
-    const int reconstructed = uses_tm852(spec);
+    const int reconstructed = wr_random_spectrum_tm852(spec);
     wr_out o, om;
     int meta = 0;
     if (bands) {

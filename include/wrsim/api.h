@@ -50,6 +50,11 @@ WR_API int wr_api_set_array(wr_api *a, const char *name, int n, const double *v,
 WR_API int wr_api_receptance(wr_api *a, int n, const double *f_Hz, double *alpha_re_im,
                              wr_error *err);
 
+/* The handle's track (the model built) as the JSON object `wrsim harmonic --json` prints under
+ * "track_model" (wr_track_json: into buf of cap bytes, *len the length needed; WR_EINVAL when
+ * cap is too small). */
+WR_API int wr_api_track_json(wr_api *a, char *buf, size_t cap, size_t *len, wr_error *err);
+
 /* One harmonic case (wr_harmonic_run) with roughness amplitude amplitude_m (<= 0 or NAN: the
  * Fig. 4 amplitude at freq_Hz times amp_scale). values receives wr_api_harmonic_nkeys()
  * numbers named by wr_api_harmonic_key(i): the keys of `wrsim harmonic --json` (booleans as
@@ -63,7 +68,8 @@ WR_API const char *wr_api_harmonic_key(int i);
 /* A random roughness case (wr_random_run; with realisations N > 1 also the spread over seeds
  * seed..seed+N-1, as `wrsim random`): spectrum is a built-in name, a CSV path or A+B; speed_m_s
  * NAN = the file's. values receives wr_api_random_nkeys() numbers named by
- * wr_api_random_key(i) (the summary keys of `wrsim random --json`; spreads as KEY_mean,
+ * wr_api_random_key(i) (the summary keys of `wrsim random --json`, booleans as 0/1, the
+ * spectrum's speed_m_s (speed_m_s, or the file's); spreads as KEY_mean,
  * KEY_min, KEY_max, KEY_p05, KEY_p95, NAN for one realisation). bands receives up to max_bands
  * rows of wr_api_random_ncols() numbers named by wr_api_random_col(j) (f_Hz, f_centre_Hz,
  * level_nl_dB, ...); *nbands the row count. */

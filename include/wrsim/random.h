@@ -222,6 +222,11 @@ typedef struct wr_random_spectrum_info {
     int needs_speed;
 } wr_random_spectrum_info;
 
+/* 1 if the spectrum expression names one of TM 852's Fig. 11 spectra (tread-braked,
+ * intermediate, corrugated, extreme), which wrsim holds as reconstructions of the paper's
+ * figure, not as the paper's data; 0 otherwise (other built-ins, files). */
+WR_API int wr_random_spectrum_tm852(const char *name_or_expr);
+
 WR_API int wr_random_spectrum_bands(const char *name_or_path, const char *data_dir, double speed_m_s,
                              double fmin_Hz, double fmax_Hz, wr_band_spectrum *out,
                              wr_random_spectrum_info *info, wr_error *err);

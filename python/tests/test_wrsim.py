@@ -21,16 +21,8 @@ def cli(*args):
     return subprocess.run([CLI, *args], check=True, capture_output=True, text=True).stdout
 
 
-# Keys the CLI summary has and the Python one does not yet: the track model's description and
-# the spectrum's provenance (they come with the library's model object, issue 10 part 1).
-CLI_ONLY_KEYS = ("track_model", "speed_m_s", "reconstructed_tm852_spectrum")
-
-
 def cli_json(*args):
-    d = json.loads(cli(*args, "--json"))
-    for k in CLI_ONLY_KEYS:
-        d.pop(k, None)
-    return d
+    return json.loads(cli(*args, "--json"))
 
 
 def same(a, b, rel):
@@ -141,3 +133,14 @@ def test_missing_library_names_what_was_tried():
                        text=True)
     assert p.returncode != 0
     assert "/nonexistent/libwrsim.so" in p.stderr and "WRSIM_LIBRARY" in p.stderr
+
+
+def test_random_provenance_and_speed_of_a_wavelength_spectrum():
+    # iso3095 is not one of the reconstructed TM 852 spectra; its speed is the one given
+    got = wrsim.random(load_N=25e3, spectrum="iso3095", speed_m_s=30.0, seed=3)
+    want = cli_json("random", "--spectrum", "iso3095", "--speed", "30", "--seed", "3")
+    assert got["reconstructed_tm852_spectrum"] is False and got["speed_m_s"] == 30.0
+    got.pop("bands")
+    want.pop("bands")
+    got["roughness"] = want["roughness"]
+    same(got, want, 1e-12)

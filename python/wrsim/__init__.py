@@ -12,6 +12,7 @@ the library's message.
 """
 import ctypes
 import ctypes.util
+import json
 import math
 import os
 import re
@@ -82,6 +83,8 @@ for _name, _res, _args in [
     ("wr_api_set_text", ctypes.c_int, [_P, _S, _S, _EP]),
     ("wr_api_set_array", ctypes.c_int, [_P, _S, ctypes.c_int, _DP, _EP]),
     ("wr_api_receptance", ctypes.c_int, [_P, ctypes.c_int, _DP, _DP, _EP]),
+    ("wr_api_track_json", ctypes.c_int, [_P, _S, ctypes.c_size_t,
+                                         ctypes.POINTER(ctypes.c_size_t), _EP]),
     ("wr_api_harmonic", ctypes.c_int, [_P, _D, _D, _D, _DP, _EP]),
     ("wr_api_harmonic_nkeys", ctypes.c_int, []),
     ("wr_api_harmonic_key", _S, [ctypes.c_int]),
@@ -164,6 +167,19 @@ class _Handle:
                 break
         _check(rc, err)
 
+    def track_model(self):
+        """The model's track as the CLI's "track_model" object (wr_api_track_json)."""
+        n = ctypes.c_size_t(0)
+        for cap in (4096, None):
+            cap = cap or n.value + 1
+            buf = ctypes.create_string_buffer(cap)
+            err = _Error()
+            rc = _lib.wr_api_track_json(self.p, buf, cap, ctypes.byref(n), ctypes.byref(err))
+            if rc == 0 or n.value < cap:
+                break
+        _check(rc, err)
+        return json.loads(buf.value.decode())
+
 
 def _model(load_N, track, contact, kw):
     s = {"load": load_N, "track": track, "contact": contact}
@@ -178,7 +194,8 @@ def harmonic(freq_Hz, load_N=25e3, amp_scale=1.0, contact="hertz", track="mdof",
     Roughness r = R sin(2 pi f t), R = amplitude_m or the Fig. 4 amplitude
     10 um (1000 Hz / f) x amp_scale. params: any model or harmonic setting (wheel_mass_kg,
     hertz_constant, dt_s, pad_stiffness, steps_per_period, tol, t_max_s, ...).
-    Returns a dict with the keys of ``wrsim harmonic --json``.
+    Returns a dict with the keys of ``wrsim harmonic --json`` (``track_model``: the track's
+    description, a dict as the CLI prints it).
     """
     h = _model(load_N, track, contact, params)
     n = _lib.wr_api_harmonic_nkeys()
@@ -188,7 +205,8 @@ def harmonic(freq_Hz, load_N=25e3, amp_scale=1.0, contact="hertz", track="mdof",
     _check(_lib.wr_api_harmonic(h.p, float(freq_Hz), amp, float(amp_scale), _dptr(v),
                                 ctypes.byref(err)), err)
     raw = {_lib.wr_api_harmonic_key(i).decode(): float(v[i]) for i in range(n)}
-    out = {"freq_Hz": raw.pop("freq_Hz"), "load_N": raw.pop("load_N"), "contact": contact}
+    out = {"track_model": h.track_model(), "freq_Hz": raw.pop("freq_Hz"),
+           "load_N": raw.pop("load_N"), "contact": contact}
     harm = [raw.pop("harmonic_%d_N" % k) for k in range(1, 6)]
     for k in ("steps_per_period", "period_multiple"):
         raw[k] = int(raw[k])
@@ -221,7 +239,7 @@ def receptance(f_Hz, track="continuous", position=None, **track_params):
 
 _SPREAD = ("mean", "min", "max", "p05", "p95")
 _INT_KEYS = ("seed", "realisations", "transient_periods", "separations")
-_BOOL_KEYS = ("periodic", "transient_converged")
+_BOOL_KEYS = ("periodic", "transient_converged", "reconstructed_tm852_spectrum")
 
 
 def random(load_N=25e3, spectrum="corrugated", seed=1, realisations=1, speed_m_s=None,
@@ -244,7 +262,7 @@ def random(load_N=25e3, spectrum="corrugated", seed=1, realisations=1, speed_m_s
     speed = math.nan if speed_m_s is None else float(speed_m_s)
     _check(_lib.wr_api_random(h.p, spectrum.encode(), speed, _dptr(v), _dptr(b), maxb,
                               ctypes.byref(nb), ctypes.byref(err)), err)
-    out = {"roughness": spectrum}
+    out = {"track_model": h.track_model(), "roughness": spectrum}
     keys = [_lib.wr_api_random_key(i).decode() for i in range(nk)]
     for k, x in zip(keys, v):
         if "_spread_" in k:

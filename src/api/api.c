@@ -217,6 +217,14 @@ int wr_api_receptance(wr_api *a, int n, const double *f_Hz, double *alpha_re_im,
     return rc;
 }
 
+int wr_api_track_json(wr_api *a, char *buf, size_t cap, size_t *len, wr_error *err)
+{
+    wr_track_spec ts;
+    int rc;
+    if ((rc = build(a, err)) || (rc = track_spec(a, &ts, err))) return rc;
+    return wr_track_json(&ts, wr_model_track(a->model), buf, cap, len, err);
+}
+
 /* ---- harmonic ------------------------------------------------------------------------------ */
 
 static const char *const HARMONIC_KEYS[] = {
@@ -273,7 +281,8 @@ static const char *const RANDOM_KEYS[] = {
     "mean_abs_diff_dB", "loss_of_contact_percent", "max_force_over_load", "max_force_N",
     "min_force_N", "mean_force_N", "mean_force_lin_N", "rms_dynamic_force_N",
     "rms_dynamic_force_lin_N", "rms_roughness_m", "u0_m", "rms_over_u0", "K_t_N_m", "dt_s",
-    "analysed_s", "transient_s", "separations", SPREAD("mean_abs_diff_dB"),
+    "analysed_s", "transient_s", "separations", "reconstructed_tm852_spectrum", "speed_m_s",
+    SPREAD("mean_abs_diff_dB"),
     SPREAD("loss_of_contact_percent"), SPREAD("max_force_over_load")};
 static const char *const RANDOM_COLS[] = {
     "f_Hz", "f_centre_Hz", "level_nl_dB", "level_lin_dB", "level_eq1_dB", "diff_dB",
@@ -324,6 +333,7 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
 {
     wr_synth_params sp;
     wr_band_spectrum bs;
+    wr_random_spectrum_info info;
     wr_rough_series *r = NULL;
     wr_random_result *res = NULL;
     wr_random_stats *st = NULL;
@@ -331,7 +341,7 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
     if (nreal < 1 || nreal > 10000)
         return wr_error_set(err, WR_EINVAL, "realisations %d: must be 1..10000", nreal);
     if ((rc = build(a, err)) || (rc = synth_params(a, &sp, err)) ||
-        (rc = wr_random_spectrum_bands(spectrum, NULL, speed_m_s, 50, 5000, &bs, NULL, err)) ||
+        (rc = wr_random_spectrum_bands(spectrum, NULL, speed_m_s, 50, 5000, &bs, &info, err)) ||
         (rc = wr_rough_synth(&bs, &sp, &r, err)))
         goto done;
     wr_random_params rp = a->rp;
@@ -370,7 +380,8 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
         q->nl.max_force_N, q->nl.min_force_N, q->nl.mean_force_N, q->lin.mean_force_N,
         q->nl.rms_dynamic_force_N, q->lin.rms_dynamic_force_N, q->rms_roughness_m, q->u0_m,
         q->rms_over_u0, q->K_t_N_m, q->dt_s, q->analysed_s, q->nl.transient_s,
-        (double)q->nl.separations};
+        (double)q->nl.separations, wr_random_spectrum_tm852(spectrum),
+        isnan(speed_m_s) ? info.speed_m_s : speed_m_s};
     memcpy(values, v, sizeof v);
     int k = (int)(sizeof v / sizeof *v);
     put_spread(values + k, &st->mean_abs_diff_dB, nreal > 1);
