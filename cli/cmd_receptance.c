@@ -87,77 +87,18 @@ done:
     return rc;
 }
 
-/* The grid of the point path for the transfer and wheel receptances: f given (--freqs), the
- * exact 1/3-octave centres in fmin..fmax (--thirds, at most *n bands), or n points spaced lin
- * or log (both ends included; the formulas of wr_track_sample_log). */
+/* The grid of the transfer, wheel and effective receptances: f given (--freqs), else the
+ * library's (--thirds: at most *n bands; --grid lin or log: *n points). */
 static int make_grid(int thirds, int given, int lin, double fmin, double fmax, double *f, int *n,
                      wr_error *err)
 {
-    if (thirds) {
-        wr_band *b = malloc(sizeof *b * (size_t)*n);
-        if (!b) return wr_error_set(err, WR_ENOMEM, "out of memory for %d bands", *n);
-        int rc = wr_bands_range(fmin, fmax, 3, b, *n, n, err);
-        for (int i = 0; !rc && i < *n; i++) f[i] = b[i].centre_Hz;
-        free(b);
-        return rc;
-    }
     if (given) return WR_OK;
-    double r = log(fmax / fmin);
-    for (int i = 0; i < *n; i++)
-        f[i] = i == *n - 1 ? fmax
-               : lin       ? fmin + (fmax - fmin) * (double)i / (double)(*n - 1)
-                           : fmin * exp(r * (double)i / (double)(*n - 1));
-    return WR_OK;
+    return wr_freq_grid(thirds ? WR_FREQ_THIRDS : lin ? WR_FREQ_LIN : WR_FREQ_LOG, fmin, fmax, *n,
+                        f, n, err);
 }
 
 /* The options of wr_cli_mb_options that place the wheels: only with --effective. */
 static const char *const mb_vehicle[] = {"wheels", "axle-spacing", "wheel-positions", "loads"};
-
-/*
- * --effective: the rail receptance seen at wheel 1 with the other wheels present but
- * unexcited (Wu & Thompson, JSV 239 (2001)). From eq. (1) for N contacts with R_k = 0 for
- * k != 1 (docs/multibody.md "Eq. (1) for N contacts"):
- *     alpha_eff = X_r,1 / F_1 = alpha_11 + sum_{k != 1} alpha_1k F_k / F_1,
- * the F_k / F_1 from rows k != 1 of (A_W + A_C + A_R) F = 0, i.e.
- *     alpha_eff = alpha_11 - a_1^T (A_W + A_C + A_R)_rest^-1 a_1.
- * A_R[i][j] = alpha(x_i <- x_j) of the exact track (m/N; wr_subsys_track_receptance: closed
- * form or method B), A_W = diag(alpha_W) of the wheel wp (m/N), A_C = diag(1/K_j), K_j the
- * Hertz stiffness (N/m) at the static load of wheel j. Wheel 1 at x0 (continuous: 0; discrete,
- * finite: --position), wheel j at x0 + pos[j] - pos[0] (m). One wheel: alpha_eff = alpha_11.
- * Computed by wr_system_effective_receptance at each f[i] (Hz) into a[i].
- */
-static int effective_receptance(const wr_track_model *tm, const wr_cli_mb *mb,
-                                const wr_wheel_params *wp, double C_H, int n, const double *f,
-                                double complex *a, wr_error *err)
-{
-    const int N = mb->wheels;
-    double x[WR_MODEL_MAX_WHEELS];
-    const double x0 = tm->kind == WR_TRACK_CONTINUOUS ? 0.0 : tm->x_m;
-    for (int j = 0; j < N; j++) x[j] = x0 + mb->pos[j] - mb->pos[0];
-    wr_subsys sub[1 + WR_MODEL_MAX_WHEELS];
-    wr_system_contact c[WR_MODEL_MAX_WHEELS];
-    wr_roughness_input rin = {0}; /* unused: eq. (1) takes its own roughness */
-    wr_system *sys = NULL;
-    int ns = 0, rc = wr_subsys_track_receptance(tm, N, x, &sub[0], err);
-    if (!rc) ns = 1;
-    wr_contact hz;
-    if (!rc) rc = wr_contact_hertz(C_H, &hz, err);
-    for (int j = 0; !rc && j < N; j++) {
-        wr_wheel_params w = *wp;
-        w.load_N = mb->loads.n ? mb->loads.v[j] : wp->load_N;
-        if (!(rc = wr_subsys_wheel(&w, &sub[1 + j], err))) ns++;
-        c[j] = (wr_system_contact){1 + j, 0, 0, j, hz, &rin};
-    }
-    if (!rc) rc = wr_system_create(ns, sub, N, c, &sys, err);
-    for (int i = 0; !rc && i < n; i++) {
-        wr_complex v;
-        rc = wr_system_effective_receptance(sys, f[i], 0, &v, err);
-        a[i] = v;
-    }
-    wr_system_destroy(sys);
-    for (int i = 0; i < ns; i++) wr_subsys_destroy(&sub[i]);
-    return rc;
-}
 
 /* --wheel: no track option may be given (options tk0..tk1-1 of s, --transfer), the wheel
  * options only with --wheel; the wheel described (mass wp->mass_kg, modes, suspension and
@@ -409,8 +350,11 @@ int wr_cli_receptance(int argc, char **argv)
         if (!(rc = make_grid(thirds, freqs != NULL, lin, fmin, fmax, f, &n, &err)))
             for (int i = 0; i < n; i++) a[i] = wr_wheel_receptance(&wp, 2 * M_PI * f[i]);
     } else if (effective) {
-        if (!(rc = make_grid(thirds, freqs != NULL, lin, fmin, fmax, f, &n, &err)))
-            rc = effective_receptance(&tm, &mb, &wp, C_H, n, f, a, &err);
+        wr_contact hz; /* the wheels of --wheels on Hertz contacts at their loads */
+        if (!(rc = make_grid(thirds, freqs != NULL, lin, fmin, fmax, f, &n, &err)) &&
+            !(rc = wr_contact_hertz(C_H, &hz, &err)))
+            rc = wr_track_effective_receptance(&tm, mb.wheels, mb.pos, &wp,
+                                               mb.loads.n ? mb.loads.v : NULL, &hz, n, f, a, &err);
     } else if (!isnan(transfer)) {
         /* alpha(x0 + X <- x0), force at x0 = tm.x_m (continuous: 0; discrete/finite: --position) */
         double x0 = tm.kind == WR_TRACK_CONTINUOUS ? 0.0 : tm.x_m;
@@ -421,9 +365,8 @@ int wr_cli_receptance(int argc, char **argv)
     } else if (freqs) {
         rc = wr_track_sample(&tm, n, f, a, &err);
     } else if (lin) {
-        for (int i = 0; i < n; i++)
-            f[i] = i == n - 1 ? fmax : fmin + (fmax - fmin) * (double)i / (double)(n - 1);
-        rc = wr_track_sample(&tm, n, f, a, &err);
+        if (!(rc = wr_freq_grid(WR_FREQ_LIN, fmin, fmax, n, f, &n, &err)))
+            rc = wr_track_sample(&tm, n, f, a, &err);
     } else {
         rc = wr_track_sample_log(&tm, fmin, fmax, n, f, a, &err);
     }

@@ -170,6 +170,12 @@ WR_API int wr_track_model_check(const wr_track_model *tm, wr_error *err);
 WR_API int wr_track_receptance(const wr_track_model *tm, double f_Hz, wr_complex *alpha_m_N,
                         wr_error *err);
 
+/* Frequency grids over fmin_Hz..fmax_Hz: n points log- or lin-spaced (both ends included,
+ * n >= 2, 0 < fmin < fmax), or the exact 1/3-octave centres from the band nearest fmin to the
+ * band nearest fmax (at most n). *count (may be NULL for log and lin) receives the number. */
+typedef enum wr_freq_spacing { WR_FREQ_LOG = 0, WR_FREQ_LIN = 1, WR_FREQ_THIRDS = 2 } wr_freq_spacing;
+WR_API int wr_freq_grid(wr_freq_spacing spacing, double fmin_Hz, double fmax_Hz, int n,
+                        double *f_Hz, int *count, wr_error *err);
 /* The receptance at n given frequencies f_Hz (n >= 1, any order). */
 WR_API int wr_track_sample(const wr_track_model *tm, int n, const double *f_Hz,
                     wr_complex *alpha_m_N, wr_error *err);

@@ -77,23 +77,56 @@ int wr_track_sample(const wr_track_model *tm, int n, const double *f_Hz,
     return WR_OK;
 }
 
-int wr_track_sample_log(const wr_track_model *tm, double fmin_Hz, double fmax_Hz, int n,
-                        double *f_Hz, double complex *alpha_m_N, wr_error *err)
+/* Frequency grids: log f_i = fmin (fmax/fmin)^(i/(n-1)), lin f_i = fmin + (fmax - fmin)
+ * i/(n-1), i = 0..n-1, the last set to fmax exactly; thirds: the exact 1/3-octave centres
+ * (base 10, wr_bands_range) from the band nearest fmin to the band nearest fmax. */
+int wr_freq_grid(wr_freq_spacing spacing, double fmin_Hz, double fmax_Hz, int n, double *f_Hz,
+                 int *count, wr_error *err)
 {
     int rc;
+    if (spacing == WR_FREQ_THIRDS) {
+        if (n < 1 || !f_Hz || !count)
+            return wr_error_set(err, WR_EINVAL, "max_points = %d: must be >= 1, with output arrays",
+                                n);
+        wr_band *bands = malloc((size_t)n * sizeof *bands);
+        if (!bands) return wr_error_set(err, WR_ENOMEM, "out of memory for %d bands", n);
+        int nb = 0;
+        if (!(rc = wr_bands_range(fmin_Hz, fmax_Hz, 3, bands, n, &nb, err))) {
+            for (int i = 0; i < nb; i++) f_Hz[i] = bands[i].centre_Hz;
+            *count = nb;
+        }
+        free(bands);
+        return rc;
+    }
+    if (spacing != WR_FREQ_LOG && spacing != WR_FREQ_LIN)
+        return wr_error_set(err, WR_EINVAL, "frequency spacing %d: unknown (log 0, lin 1, "
+                            "thirds 2)", (int)spacing);
     if ((rc = wr_check_positive(err, "fmin_Hz", fmin_Hz, "Hz")) ||
         (rc = wr_check_positive(err, "fmax_Hz", fmax_Hz, "Hz")))
         return rc;
     if (!(fmax_Hz > fmin_Hz))
         return wr_error_set(err, WR_EINVAL, "fmin_Hz = %g Hz, fmax_Hz = %g Hz: fmin must be "
                             "below fmax", fmin_Hz, fmax_Hz);
-    if (n < 2 || !f_Hz || !alpha_m_N)
+    if (n < 2 || !f_Hz)
         return wr_error_set(err, WR_EINVAL, "n = %d points: must be >= 2, with output arrays",
                             n);
     double r = log(fmax_Hz / fmin_Hz);
     for (int i = 0; i < n; i++)
-        f_Hz[i] = i == n - 1 ? fmax_Hz : fmin_Hz * exp(r * (double)i / (double)(n - 1));
-    return wr_track_sample(tm, n, f_Hz, alpha_m_N, err);
+        f_Hz[i] = i == n - 1              ? fmax_Hz
+                  : spacing == WR_FREQ_LIN ? fmin_Hz + (fmax_Hz - fmin_Hz) * (double)i / (double)(n - 1)
+                                           : fmin_Hz * exp(r * (double)i / (double)(n - 1));
+    if (count) *count = n;
+    return WR_OK;
+}
+
+int wr_track_sample_log(const wr_track_model *tm, double fmin_Hz, double fmax_Hz, int n,
+                        double *f_Hz, double complex *alpha_m_N, wr_error *err)
+{
+    if (!alpha_m_N)
+        return wr_error_set(err, WR_EINVAL, "n = %d points: must be >= 2, with output arrays",
+                            n);
+    int rc = wr_freq_grid(WR_FREQ_LOG, fmin_Hz, fmax_Hz, n, f_Hz, NULL, err);
+    return rc ? rc : wr_track_sample(tm, n, f_Hz, alpha_m_N, err);
 }
 
 int wr_track_sample_bands(const wr_track_model *tm, double fmin_Hz, double fmax_Hz,
@@ -101,22 +134,13 @@ int wr_track_sample_bands(const wr_track_model *tm, double fmin_Hz, double fmax_
                           wr_error *err)
 {
     int rc, nb = 0;
-    wr_band *bands = NULL;
-    if (max_points < 1 || !f_Hz || !alpha_m_N || !count)
+    if (!alpha_m_N)
         return wr_error_set(err, WR_EINVAL, "max_points = %d: must be >= 1, with output arrays",
                             max_points);
-    bands = malloc((size_t)max_points * sizeof *bands);
-    if (!bands)
-        return wr_error_set(err, WR_ENOMEM, "out of memory for %d bands", max_points);
-    if ((rc = wr_bands_range(fmin_Hz, fmax_Hz, 3, bands, max_points, &nb, err)))
-        goto fail;
-    for (int i = 0; i < nb; i++) {
-        f_Hz[i] = bands[i].centre_Hz;
-        if ((rc = wr_track_receptance(tm, f_Hz[i], &alpha_m_N[i], err)))
-            goto fail;
-    }
+    if ((rc = wr_freq_grid(WR_FREQ_THIRDS, fmin_Hz, fmax_Hz, max_points, f_Hz, &nb, err)))
+        return rc;
+    for (int i = 0; i < nb; i++)
+        if ((rc = wr_track_receptance(tm, f_Hz[i], &alpha_m_N[i], err))) return rc;
     *count = nb;
-fail:
-    free(bands);
-    return rc;
+    return WR_OK;
 }
