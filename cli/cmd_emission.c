@@ -318,12 +318,8 @@ int wr_cli_emission(int argc, char **argv)
         np.nreal = so.nreal;
         np.threshold_dB = threshold;
         np.fmax_Hz = fmax;
-        rc = wr_noise_nl_correction(&np, &v.law_nl, &v.ops, lin.roughness_total_dB, v.alpha_R,
-                                    v.alpha_ctx, &nl, &err);
-        if (!rc) {
-            in.roughness_correction_dB = nl.delta_dB;
-            rc = wr_cnossos_emission(&in, &res, &err);
-        }
+        rc = wr_cnossos_emission_corrected(&in, &lin, &np, &v.law_nl, &v.ops, v.alpha_R,
+                                           v.alpha_ctx, &res, &nl, &err);
         wr_cli_model_free(&m);
         if (rc) {
             wr_cli_error(cmd.name, "%s", err.msg);

@@ -122,10 +122,12 @@ int wr_cli_fit(int argc, char **argv)
             printf("\n");
         }
         for (int i = 0; i < r->n_poles; i++)
-            if (cimag(r->poles[i]) >= 0)
+            if (cimag(r->poles[i]) >= 0) {
+                double fn, zeta;
+                wr_pole_mode(r->poles[i], &fn, &zeta);
                 printf("  pole %+.6g %+.6gi rad/s (%.1f Hz, zeta %.3f)\n", creal(r->poles[i]),
-                       cimag(r->poles[i]), cabs(r->poles[i]) / (2 * M_PI),
-                       -creal(r->poles[i]) / cabs(r->poles[i]));
+                       cimag(r->poles[i]), fn, zeta);
+            }
     }
     wr_cli_model_free(&m);
     return WR_EXIT_OK;

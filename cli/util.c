@@ -771,11 +771,6 @@ void wr_cli_load_option(wr_optset *s, wr_dlist *loads)
                            "per load with a load_N column", NULL});
 }
 
-/* The tangent stiffness K_t at W puts the wheel-on-contact-spring eigenvalue at
- * |lambda| = sqrt(K_t/M_w); RK4 needs |lambda| dt <= 2.5 (src/sim/sim.c). Checked here so that
- * the error names the load the user gave rather than the time step. */
-#define WR_CLI_RK4_Z 2.5
-
 int wr_cli_model_set_load(wr_cli_model *m, double W, const char *opt, const char *cmd)
 {
     wr_error err = {0};
@@ -786,14 +781,10 @@ int wr_cli_model_set_load(wr_cli_model *m, double W, const char *opt, const char
         wr_cli_error(cmd, "--%s %g N: %s", opt, W, err.msg);
         return WR_EXIT_USAGE;
     }
-    double K_t = wr_contact_linear_stiffness(&lin), lam = sqrt(K_t / sp.wheel_mass_kg);
-    if (!isfinite(K_t) || !(lam * sp.dt_s <= WR_CLI_RK4_Z)) {
-        wr_cli_error(cmd,
-                     "--%s %g N: with C_H = %g N/m^1.5 the contact stiffness K_t = %.3g N/m "
-                     "and M_w = %g kg resonate at %.3g Hz, beyond what RK4 integrates at dt = %g s "
-                     "(needs dt <= %.3g s): the load is outside the model's range",
-                     opt, W, m->C_H, K_t, sp.wheel_mass_kg, lam / (2 * M_PI), sp.dt_s,
-                     WR_CLI_RK4_Z / lam);
+    double K_t = wr_contact_linear_stiffness(&lin);
+    if (wr_sim_check_contact_step(K_t, sp.wheel_mass_kg, sp.dt_s, &err)) {
+        /* the library checks the step; the error names the load the user gave */
+        wr_cli_error(cmd, "--%s %g N: with C_H = %g N/m^1.5 %s", opt, W, m->C_H, err.msg);
         return WR_EXIT_USAGE;
     }
     /* the model is the one truth: its load, then the copies read from it */

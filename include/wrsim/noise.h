@@ -235,6 +235,16 @@ WR_API int wr_noise_nl_correction(const wr_noise_nl_params *p, const wr_contact 
                            wr_receptance_fn alpha_R, const void *alpha_ctx,
                            wr_noise_nl_result *res, wr_error *err);
 
+/* The emission with the correction applied: dL_F from wr_noise_nl_correction over the total
+ * roughness of the linear emission lin (wr_cnossos_emission of in) into nl, then
+ * wr_cnossos_emission of in with roughness_correction_dB = dL_F into res (L_R,eff = L_R +
+ * dL_F). in->roughness_correction_dB is not read. */
+WR_API int wr_cnossos_emission_corrected(const wr_cnossos_input *in, const wr_cnossos_result *lin,
+                                         const wr_noise_nl_params *p, const wr_contact *law_nl,
+                                         const wr_track_ops *track, wr_receptance_fn alpha_R,
+                                         const void *alpha_ctx, wr_cnossos_result *res,
+                                         wr_noise_nl_result *nl, wr_error *err);
+
 /* ---- impacts ------------------------------------------------------------------------------ */
 
 /* A rail joint as the wheel-centre trajectory it imposes (positive = dip). The running surface

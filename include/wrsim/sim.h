@@ -51,6 +51,12 @@ typedef struct wr_sim_params {
 
 WR_API void wr_sim_params_default(wr_sim_params *p); /* 600 kg, 25 kN, 0.2 s / 20480 */
 WR_API int wr_sim_params_check(const wr_sim_params *p, wr_error *err);
+/* Can RK4 at step dt_s integrate a wheel of mass_kg on a contact of tangent stiffness K_t_N_m?
+ * The wheel-on-contact-spring eigenvalue |lambda| = sqrt(K_t/M_w) must satisfy |lambda| dt <=
+ * 2.5 (the stability margin of src/sim/sim.c). WR_OK, or WR_EINVAL whose message begins "the
+ * contact stiffness K_t = ..." and gives the resonance (Hz) and the largest step allowed (s);
+ * a K_t that is not finite is refused as well. */
+WR_API int wr_sim_check_contact_step(double K_t_N_m, double mass_kg, double dt_s, wr_error *err);
 
 /* One output sample (after each step, and once at t = 0 after wr_sim_reset()). */
 typedef struct wr_sim_sample {

@@ -105,6 +105,14 @@ int wr_tf_zeros(const wr_tf *tf, double complex *zeros, wr_error *err)
     return monic_roots(tf->m, c, zeros, err);
 }
 
+/* Mode of a pole p = -zeta omega_n +- i omega_n sqrt(1 - zeta^2): omega_n = |p| (rad/s),
+ * f = omega_n / (2 pi) (Hz), zeta = -Re(p) / |p|. */
+void wr_pole_mode(wr_complex p, double *f_Hz, double *zeta)
+{
+    if (f_Hz) *f_Hz = cabs(p) / (2 * M_PI);
+    if (zeta) *zeta = -creal(p) / cabs(p);
+}
+
 int wr_tf_check_stable(const wr_tf *tf, wr_error *err)
 {
     double complex p[WR_TF_MAX_ORDER];

@@ -114,3 +114,18 @@ int wr_noise_nl_correction(const wr_noise_nl_params *p, const wr_contact *law_nl
     res->rms_criterion_linear = res->rms_over_u0 < p->rms_u0_threshold;
     return WR_OK;
 }
+
+/* L_R,eff,j = L_R,j + dL_F,j through the CNOSSOS chain again (the formulas above). */
+int wr_cnossos_emission_corrected(const wr_cnossos_input *in, const wr_cnossos_result *lin,
+                                  const wr_noise_nl_params *p, const wr_contact *law_nl,
+                                  const wr_track_ops *track, wr_receptance_fn alpha_R,
+                                  const void *alpha_ctx, wr_cnossos_result *res,
+                                  wr_noise_nl_result *nl, wr_error *err)
+{
+    int rc = wr_noise_nl_correction(p, law_nl, track, lin->roughness_total_dB, alpha_R, alpha_ctx,
+                                    nl, err);
+    if (rc) return rc;
+    wr_cnossos_input c = *in;
+    c.roughness_correction_dB = nl->delta_dB;
+    return wr_cnossos_emission(&c, res, err);
+}

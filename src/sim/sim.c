@@ -119,6 +119,20 @@ int wr_sim_params_check(const wr_sim_params *p, wr_error *err)
  * 2.79 on the negative real axis; 2.5 keeps every direction inside with a margin. */
 #define WR_RK4_STABLE_Z 2.5
 
+/* The wheel on the contact spring alone: |lambda| = sqrt(K_t / M_w) (1/s; K_t in N/m, M_w in
+ * kg), stable for |lambda| dt <= WR_RK4_STABLE_Z (dt in s). */
+int wr_sim_check_contact_step(double K_t_N_m, double mass_kg, double dt_s, wr_error *err)
+{
+    double lam = sqrt(K_t_N_m / mass_kg);
+    if (!isfinite(K_t_N_m) || !(lam * dt_s <= WR_RK4_STABLE_Z))
+        return wr_error_set(err, WR_EINVAL,
+                            "the contact stiffness K_t = %.3g N/m and M_w = %g kg resonate at "
+                            "%.3g Hz, beyond what RK4 integrates at dt = %g s (needs dt <= %.3g "
+                            "s): the load is outside the model's range",
+                            K_t_N_m, mass_kg, lam / (2 * M_PI), dt_s, WR_RK4_STABLE_Z / lam);
+    return WR_OK;
+}
+
 /*
  * Refuse a step that RK4 cannot integrate stably. The coupled system linearised about the
  * static equilibrium (contact stiffness K = f'(u0)),
