@@ -1,0 +1,162 @@
+/*
+ * Library routines that the CLI used to compute itself (issue 10: "cli/ holds no domain
+ * logic"), each against an independent answer:
+ *   - wr_freq_grid: log and lin grids end exactly at fmin and fmax with the ratio / step of
+ *     the formula; thirds over 50 Hz .. 5 kHz are TM 852's 21 bands (wr_bands_tm852);
+ *   - wr_pole_mode: the pole -zeta w_n + i w_n sqrt(1 - zeta^2) of a 100 Hz, zeta 0.1 mode
+ *     gives back 100 Hz and 0.1 (1e-12);
+ *   - wr_sim_check_contact_step: sqrt(K_t/M) dt = 2.5 is the limit (just below passes, just
+ *     above fails, the message gives the resonance sqrt(K_t/M)/(2 pi));
+ *   - wr_track_effective_receptance with one wheel is the point receptance (the limiting case
+ *     of alpha_11 - a_1^T (...)^-1 a_1 with no other wheel), bit for bit; with a second wheel
+ *     2.5 m away it differs (the neighbour is felt) but by less than the point value;
+ *   - wr_cnossos_emission_corrected: with rolling noise only (no superstructure, bridge or
+ *     impact) every band's sound power moves by exactly the correction dL_F, because both
+ *     the track and the vehicle part pass the same L_R + dL_F (docs/noise.md).
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "wrsim.h"
+
+static void test_freq_grid(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    double f[64];
+    int n = 0;
+    assert_int_equal(wr_freq_grid(WR_FREQ_LOG, 10, 1e4, 4, f, &n, &err), WR_OK);
+    assert_int_equal(n, 4);
+    assert_true(f[0] == 10 && f[3] == 1e4);
+    assert_true(fabs(f[1] / 100 - 1) < 1e-14 && fabs(f[2] / 1000 - 1) < 1e-14);
+    assert_int_equal(wr_freq_grid(WR_FREQ_LIN, 100, 400, 4, f, NULL, &err), WR_OK);
+    assert_true(f[0] == 100 && f[1] == 200 && f[2] == 300 && f[3] == 400);
+    assert_int_equal(wr_freq_grid(WR_FREQ_THIRDS, 50, 5000, 64, f, &n, &err), WR_OK);
+    wr_band b[21];
+    wr_bands_tm852(b);
+    assert_int_equal(n, 21);
+    for (int i = 0; i < 21; i++) assert_true(f[i] == b[i].centre_Hz);
+    assert_int_equal(wr_freq_grid(WR_FREQ_LOG, 100, 10, 4, f, &n, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "fmin must be below fmax"));
+}
+
+static void test_pole_mode(void **state)
+{
+    (void)state;
+    const double wn = 2 * M_PI * 100, z = 0.1;
+    double f, zeta;
+    wr_pole_mode(CMPLX(-z * wn, wn * sqrt(1 - z * z)), &f, &zeta);
+    assert_true(fabs(f - 100) < 1e-12 * 100);
+    assert_true(fabs(zeta - 0.1) < 1e-12);
+}
+
+static void test_contact_step(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    const double K = 1e9, M = 600, lam = sqrt(K / M), dt = 2.5 / lam;
+    assert_int_equal(wr_sim_check_contact_step(K, M, dt * (1 - 1e-9), &err), WR_OK);
+    assert_int_equal(wr_sim_check_contact_step(K, M, dt * (1 + 1e-9), &err), WR_EINVAL);
+    char want[64];
+    snprintf(want, sizeof want, "resonate at %.3g Hz", lam / (2 * M_PI));
+    assert_non_null(strstr(err.msg, want));
+    assert_int_equal(wr_sim_check_contact_step(INFINITY, M, 1e-6, &err), WR_EINVAL);
+}
+
+static void test_effective_one_wheel_is_point(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_track_model tm;
+    wr_track_model_default(&tm, WR_TRACK_DISCRETE);
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
+    wr_contact hz;
+    assert_int_equal(wr_contact_hertz(WR_TABLE1_C_H, &hz, &err), WR_OK);
+    const double f[3] = {150, 1000, 3000}, pos[2] = {0, 2.5};
+    wr_complex eff[3], eff2[3], pt[3];
+    assert_int_equal(wr_track_effective_receptance(&tm, 1, pos, &wp, NULL, &hz, 3, f, eff, &err),
+                     WR_OK);
+    assert_int_equal(wr_track_sample(&tm, 3, f, pt, &err), WR_OK);
+    for (int i = 0; i < 3; i++) assert_true(fabs(cabs(eff[i] - pt[i])) <= 1e-12 * cabs(pt[i]));
+    assert_int_equal(wr_track_effective_receptance(&tm, 2, pos, &wp, NULL, &hz, 3, f, eff2, &err),
+                     WR_OK);
+    for (int i = 0; i < 3; i++) {
+        double d = cabs(eff2[i] - pt[i]);
+        assert_true(d > 1e-6 * cabs(pt[i]) && d < cabs(pt[i]));
+    }
+}
+
+static void test_emission_corrected_shifts_by_delta(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    static const struct { int table; const char *spec; } T[] = {
+        {WR_CNOSSOS_WHEEL_ROUGHNESS, "cnossos:3"}, {WR_CNOSSOS_RAIL_ROUGHNESS, "cnossos:3"},
+        {WR_CNOSSOS_CONTACT_FILTER, "cnossos:6"}, {WR_CNOSSOS_VEHICLE_TRANSFER, "cnossos:6"},
+        {WR_CNOSSOS_TRACK_TRANSFER, "cnossos:7"}};
+    wr_cnossos_row *rows = calloc(5, sizeof *rows);
+    for (int i = 0; i < 5; i++)
+        assert_int_equal(wr_cnossos_row_load(T[i].table, T[i].spec, WRSIM_DATA_DIR, &rows[i], &err),
+                         WR_OK);
+    wr_cnossos_input in;
+    wr_cnossos_input_default(&in);
+    in.wheel_roughness = &rows[0];
+    in.rail_roughness = &rows[1];
+    in.contact_filter = &rows[2];
+    in.vehicle_transfer = &rows[3];
+    in.track_transfer = &rows[4];
+    wr_cnossos_result lin, res;
+    assert_int_equal(wr_cnossos_emission(&in, &lin, &err), WR_OK);
+    wr_track_spec ts;
+    wr_track_spec_default(&ts);
+    ts.model = "mdof";
+    wr_contact hz;
+    assert_int_equal(wr_contact_hertz(WR_TABLE1_C_H, &hz, &err), WR_OK);
+    wr_model_spec ms;
+    wr_model_spec_one_wheel(&ms, 600, 25e3, &hz, &ts);
+    wr_model *m = NULL;
+    assert_int_equal(wr_model_create(&ms, &m, &err), WR_OK);
+    wr_model_siso v;
+    assert_int_equal(wr_model_siso_get(m, 0.2 / 20480, &v, &err), WR_OK);
+    wr_noise_nl_params np;
+    wr_noise_nl_params_default(&np);
+    np.random.sim = v.sim;
+    np.synth.df_Hz = 10;
+    np.nreal = 1;
+    wr_noise_nl_result *nl = malloc(sizeof *nl);
+    assert_int_equal(wr_cnossos_emission_corrected(&in, &lin, &np, &v.law_nl, &v.ops, v.alpha_R,
+                                                   v.alpha_ctx, &res, nl, &err),
+                     WR_OK);
+    assert_true(nl->nsim > 10);
+    int moved = 0;
+    for (int j = 0; j < nl->nsim; j++) {
+        double d = isnan(nl->delta_dB[j]) ? 0 : nl->delta_dB[j];
+        assert_true(fabs(res.lw_rolling_dB[j] - lin.lw_rolling_dB[j] - d) < 1e-9);
+        moved += fabs(d) > 1e-3;
+    }
+    for (int j = nl->nsim; j < WR_CNOSSOS_NFREQ; j++)
+        assert_true(res.lw_rolling_dB[j] == lin.lw_rolling_dB[j]);
+    assert_true(moved > 0);
+    free(nl);
+    wr_model_destroy(m);
+    free(rows);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_freq_grid),
+        cmocka_unit_test(test_pole_mode),
+        cmocka_unit_test(test_contact_step),
+        cmocka_unit_test(test_effective_one_wheel_is_point),
+        cmocka_unit_test(test_emission_corrected_shifts_by_delta),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
