@@ -51,7 +51,7 @@ WR_API int wr_analysis_create(const wr_analysis_params *p, wr_analysis **out, wr
 WR_API void wr_analysis_destroy(wr_analysis *a);
 
 /* Analyse x[0..n-1]: band_ms[b] receives the band mean-square (units of x squared) for each of
- * the p->nbands bands. Rect: n must equal nfft. Hann: n >= nfft. Never allocates. */
+ * the p->bands.n bands. Rect: n must equal nfft. Hann: n >= nfft. Never allocates. */
 WR_API int wr_analysis_execute(wr_analysis *a, const double *x, size_t n, double *band_ms,
                         wr_error *err);
 
