@@ -172,7 +172,7 @@ typedef struct wr_cli_model {
     int fit_npts;        /* points it was fitted to */
     int has_exact;       /* exact holds the continuous/discrete/finite model fitted */
     wr_track_model exact; /* (finite: exact.discrete holds rail, support, spacing; no handle) */
-    const wr_ss *ss;     /* the model's (cli/multibody.c borrows it for its N-wheel model) */
+    const wr_ss *ss;     /* the model's */
     wr_track_ops ops;    /* the model's; no command reads it (the studies take m->model) */
     wr_contact law_nl, law_lin; /* Hertz and its linearisation about W (law_nl: the spec of
                                    the model and of cli/multibody.c's) */
@@ -239,9 +239,8 @@ typedef struct wr_cli_mb {
     const char *wheel_modes;
     double k_s, c_s, M_b;
     double pos[WR_MODEL_MAX_WHEELS]; /* resolved positions (m) */
-    int has_exact;
-    wr_track_model exact;     /* the exact track (N > 1, moving; finite: handle owned) */
-    wr_model *model;
+    wr_model *model;          /* on the CLI model's track (wr_model_track, borrowed) */
+    wr_model_sleeper_passing sp[WR_MODEL_MAX_WHEELS]; /* of the last run on model */
 } wr_cli_mb;
 
 /* Add --wheels .. --bogie-mass to s (what: the optional groups). */
@@ -253,7 +252,8 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
 /* The wheel assembly of the options (mass and load from m, modes read from the CSV). */
 int wr_cli_mb_wheel(const wr_cli_mb *o, const wr_cli_model *m, wr_wheel_params *wp,
                     const char *cmd);
-/* Build the library model for load W on every wheel (unless --loads) on the built m. */
+/* Build the library model for load W on every wheel (unless --loads) on the built m's track
+ * (borrowed: m must outlive it; the library refuses a track that cannot carry the options). */
 int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed, const char *cmd);
 void wr_cli_mb_free(wr_cli_mb *o);
 /* JSON members ",n_wheels, moving, wheel {...}, track_fit {...}" (leading comma). */

@@ -178,7 +178,7 @@ int wr_cli_flat(int argc, char **argv)
             }
             m.quiet = 1; /* the track fit is reported once */
             rc = wr_model_flat_run(mb.model, m.sim.dt_s, &f, tail, !strcmp(m.contact, "linear"),
-                                   wr, hf ? flat_mb_row : NULL, hf, &err);
+                                   wr, mb.sp, hf ? flat_mb_row : NULL, hf, &err);
             r = wr[0];
         } else {
             rc = wr_flat_run_model(m.model, m.sim.dt_s, &f, tail, !strcmp(m.contact, "linear"),
@@ -204,8 +204,7 @@ int wr_cli_flat(int argc, char **argv)
                     r.max_force_N, r.max_force_over_load, r.min_force_N, 1e3 * r.loss_of_contact_s,
                     r.separations);
             if (use_mb && mb.moving) {
-                wr_model_sleeper_passing sp;
-                wr_model_sleeper_passing_get(mb.model, 0, &sp);
+                const wr_model_sleeper_passing sp = mb.sp[0];
                 if (sp.valid) fprintf(o.fp, ",%.6g,%.6e", sp.sleeper_passing_Hz, sp.harm[0].amplitude_N);
                 else fprintf(o.fp, ",,");
             }

@@ -376,7 +376,7 @@ int wr_cli_harmonic_compute(wr_cli_hcase *c)
             st = wr_model_harmonic_run(c->mb.model, &c->hp, !strcmp(c->m.contact, "linear"),
                                        wr_opt_given(&c->s, "excite") ? c->mb.excite : 0,
                                        c->wres + (size_t)l * NW, c->wfeq + (size_t)l * NW,
-                                       h.fp ? mb_history_row : NULL, &h, &err);
+                                       c->mb.sp, h.fp ? mb_history_row : NULL, &h, &err);
         } else {
             st = wr_harmonic_run_model(c->m.model, &c->hp, !strcmp(c->m.contact, "linear"),
                                        &c->res[l], h.fp ? history_row : NULL, &h, &err);
@@ -427,7 +427,7 @@ int wr_cli_harmonic_write(wr_cli_hcase *c)
         printf("\n");
         if (use_mb && c->mb.moving) {
             printf("  moving at %g m/s from %g m (no periodic steady state: %.4g s skipped, "
-                   "%d periods analysed)\n", c->speed, c->mb.exact.x_m, r->t_steady_s,
+                   "%d periods analysed)\n", c->speed, wr_model_get_spec(c->mb.model)->exact->x_m, r->t_steady_s,
                    r->period_multiple);
             wr_cli_mb_print_sleeper(stdout, &c->mb, 0);
         }

@@ -408,81 +408,39 @@ static int mb_hist_row(void *ctx, int N, const wr_sim_sample *x)
     return 0;
 }
 
-/* One load of a multibody random run: the model, the rail and wheel series, the run. */
-/* A synthesised series made zero (--spectrum none: the same fs and period, no roughness). */
-static void series_zero(wr_rough_series *r)
-{
-    for (size_t i = 0; i < r->n; i++) r->r_m[i] = 0.0;
-    for (size_t k = 0; k < r->nlines; k++) r->amp_m[k] = 0.0;
-}
-
-/* (random_cli.h) One load and realisation k of a multibody random run: the model (built when k = 0), the
- * rail and wheel series (realisation k: base seed + k (S), S = the series of one realisation:
- * one per wheel and one for the rail; wheel j takes base + j - 1, after the rail's), the run.
- * none: every series zero (--spectrum none with --moving). */
+/* (random_cli.h) One load and realisation k of a multibody random run: the model (built when
+ * k = 0), which spectrum is the rail's and which the wheels' (the seeds and the synthesis are
+ * the library's: wr_model_random_spectrum_run). */
 int wr_cli_mb_random(wr_cli_mb *mb, const wr_cli_model *m, double W, double V,
                      const wr_random_params *rp, const wr_synth_params *sp, const char *spec,
-                     const wr_band_spectrum *bs, int k, int none, wr_rough_series **rail,
-                     wr_rough_series **wser, wr_random_result *w, double *delay,
-                     wr_model_random_obs *obs, const char *cmd)
+                     const wr_band_spectrum *bs, int k, int none, wr_random_result *w,
+                     double *delay, wr_model_random_obs *obs, const char *cmd)
 {
     wr_error err = {0};
     int rc;
     if (k == 0 && (rc = wr_cli_mb_build(mb, m, W, V, cmd))) return rc;
-    const int N = mb->wheels;
     const char *rs = mb->rail_spectrum, *ws = mb->wheel_spectrum;
     if (!rs && !ws) ws = spec; /* --spectrum alone: independent at every wheel */
-    const uint32_t S = (uint32_t)((ws ? N : 0) + (rs ? 1 : 0));
-    const uint32_t base = sp->seed + (uint32_t)k * S;
     wr_band_spectrum b2;
     wr_random_spectrum_info info;
     memset(&info, 0, sizeof info);
-    wr_rough_series_destroy(*rail); /* cheap next to the run: each realisation afresh */
-    *rail = NULL;
+    const wr_band_spectrum *rail = NULL;
     if (rs) {
-        const wr_band_spectrum *use = bs;
+        rail = bs;
         if (ws && (rc = wr_cli_random_spectrum(cmd, rs, V, 50, 5000, &b2, &info))) return rc;
-        if (ws) use = &b2;
-        wr_synth_params s1 = *sp;
-        s1.seed = base;
-        if (wr_rough_synth(use, &s1, rail, &err)) goto synth;
-        if (none) series_zero(*rail);
+        if (ws) rail = &b2;
     }
-    for (int j = 0; ws && j < N; j++) {
-        wr_rough_series_destroy(wser[j]);
-        wser[j] = NULL;
-        wr_synth_params s1 = *sp;
-        s1.seed = base + (uint32_t)j + (rs ? 1u : 0u); /* wheel j: base + j - 1 */
-        if (wr_rough_synth(bs, &s1, &wser[j], &err)) goto synth;
-        if (none) series_zero(wser[j]);
-    }
-    wr_random_params p = *rp;
-    rc = wr_model_random_run(mb->model, &p, *rail, ws ? (const wr_rough_series *const *)wser : NULL,
-                             w, delay, obs, &err);
+    rc = wr_model_random_spectrum_run(mb->model, rp, rail, ws ? bs : NULL, sp, k, none, w, delay,
+                                      mb->sp, obs, &err);
     if (rc) {
         wr_cli_error(cmd, "%s", err.msg);
         return wr_cli_exit_code(rc);
     }
     return WR_EXIT_OK;
-synth:
-    wr_cli_error(cmd, "%s", err.msg);
-    return WR_EXIT_USAGE;
 }
 
-void wr_cli_mb_series_free(wr_rough_series **rail, wr_rough_series **wser)
+static void mb_random_free(wr_cli_mb *mb, wr_random_result *w, double *delay, void *mcs)
 {
-    wr_rough_series_destroy(*rail);
-    *rail = NULL;
-    for (int j = 0; j < WR_MODEL_MAX_WHEELS; j++) {
-        wr_rough_series_destroy(wser[j]);
-        wser[j] = NULL;
-    }
-}
-
-static void mb_random_free(wr_cli_mb *mb, wr_rough_series **rail, wr_rough_series **wser,
-                           wr_random_result *w, double *delay, void *mcs)
-{
-    wr_cli_mb_series_free(rail, wser);
     free(w);
     free(delay);
     free(mcs);
@@ -538,7 +496,6 @@ struct wr_cli_rcase {
     wr_model_sleeper_passing *sleep;
     double *wdelay;
     mb_case *mcs;
-    wr_rough_series *rail, *wser[WR_MODEL_MAX_WHEELS];
     mb_hist mobs;
     hist h;
     wr_random_params lane_p;       /* wr_cli_random_prepare: the run's parameters */
@@ -851,7 +808,7 @@ int wr_cli_random_compute(wr_cli_rcase *c)
             for (int k = 0; k < c->nreal; k++) {
                 wr_random_result *wk = c->wres + ((size_t)l * c->nreal + k) * c->NW;
                 if ((rc = wr_cli_mb_random(&c->mb, &c->m, W, isnan(c->speed) ? c->info.speed_m_s : c->speed, &c->rp, &c->sp,
-                                    c->spec, &c->bs, k, c->none, &c->rail, c->wser, wk,
+                                    c->spec, &c->bs, k, c->none, wk,
                                     c->wdelay + (size_t)l * c->NW,
                                     c->outdir && k == 0 ? (wr_model_random_obs *)&c->mobs : NULL,
                                     cmd.name))) {
@@ -929,7 +886,8 @@ int wr_cli_random_write(wr_cli_rcase *c)
                            q->max_force_over_load);
                 if (c->mb.moving)
                     wr_cli_sleeper_print(stdout, &c->sleep[(size_t)l * c->NW + j],
-                                         c->mb.exact.kind == WR_TRACK_DISCRETE);
+                                         wr_model_get_spec(c->mb.model)->exact->kind ==
+                                             WR_TRACK_DISCRETE);
             }
         }
     }
@@ -942,7 +900,7 @@ void wr_cli_random_free(wr_cli_rcase *c)
     for (int l = 0; c->lr && l < c->nl; l++) free(c->lr[l].res);
     free(c->lr);
     wr_rough_series_destroy(c->r);
-    mb_random_free(&c->mb, &c->rail, c->wser, c->wres, c->wdelay, c->mcs);
+    mb_random_free(&c->mb, c->wres, c->wdelay, c->mcs);
     free(c->wst);
     free(c->sleep);
     wr_cli_model_free(&c->m);

@@ -129,7 +129,6 @@ static int study_mb(wr_cli_mb *mb, const wr_cli_model *m, const wr_random_params
                     double speed, wr_random_case *cases, mb_row *rows, const char *cmd)
 {
     const int NW = mb->wheels;
-    wr_rough_series *rail = NULL, *wser[WR_MODEL_MAX_WHEELS] = {0};
     wr_random_result *runs = calloc((size_t)nreal * (size_t)NW, sizeof *runs);
     wr_random_result *w1 = calloc((size_t)nreal, sizeof *w1);
     double delay[WR_MODEL_MAX_WHEELS];
@@ -146,12 +145,12 @@ static int study_mb(wr_cli_mb *mb, const wr_cli_model *m, const wr_random_params
             double V = isnan(speed) ? info[si].speed_m_s : speed;
             for (int q = 0; !rc && q < nreal; q++) {
                 rc = wr_cli_mb_random(mb, m, loads->v[l], V, &rp, sp, info[si].name, &bs[si], q,
-                                      0, &rail, wser, runs + (size_t)q * NW, delay, NULL, cmd);
+                                      0, runs + (size_t)q * NW, delay, NULL, cmd);
                 if (!rc && q == 0)
                     for (int j = 0; j < NW; j++) {
                         rows[(size_t)c * NW + j].position_m = mb->pos[j] - mb->pos[0];
                         rows[(size_t)c * NW + j].r = runs[j];
-                        wr_model_sleeper_passing_get(mb->model, j, &rows[(size_t)c * NW + j].sp);
+                        rows[(size_t)c * NW + j].sp = mb->sp[j];
                     }
                 w1[q] = runs[(size_t)q * NW];
             }
@@ -164,7 +163,6 @@ static int study_mb(wr_cli_mb *mb, const wr_cli_model *m, const wr_random_params
             }
             fprintf(stderr, "  case %d/%d done\n", c + 1, ns * loads->n);
         }
-    wr_cli_mb_series_free(&rail, wser);
     free(runs);
     free(w1);
     return rc;

@@ -23,9 +23,11 @@ static int sweep_mb(wr_cli_mb *mb, const wr_harmonic_params *hp0, const double *
         hp.freq_Hz = f[i];
         hp.amplitude_m = wr_fig4_amplitude_m(f[i], scale);
         hp.history_periods = 0;
-        int rc = wr_model_harmonic_run(mb->model, &hp, 0, excite, nl, feq, NULL, NULL, err);
-        if (!rc) wr_model_sleeper_passing_get(mb->model, 0, &sp[i]);
-        if (!rc) rc = wr_model_harmonic_run(mb->model, &hp, 1, excite, lin, NULL, NULL, NULL, err);
+        int rc = wr_model_harmonic_run(mb->model, &hp, 0, excite, nl, feq, mb->sp, NULL, NULL,
+                                       err);
+        if (!rc) sp[i] = mb->sp[0];
+        if (!rc) rc = wr_model_harmonic_run(mb->model, &hp, 1, excite, lin, NULL, NULL, NULL, NULL,
+                                            err);
         if (rc) return rc;
         wr_sweep_row *r = &rows[i];
         r->f_Hz = f[i];

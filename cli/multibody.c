@@ -195,27 +195,6 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
     return WR_EXIT_OK;
 }
 
-static int mb_exact(wr_cli_mb *o, const wr_cli_model *m, const char *cmd)
-{
-    const char *t = m->track;
-    if (strcmp(t, "continuous") && strcmp(t, "discrete") && strcmp(t, "finite")) {
-        wr_cli_error(cmd, "%s needs the exact track (--track continuous, discrete%s): --track "
-                     "%s has no %s", o->moving ? "--moving" : "--wheels N > 1",
-                     o->moving ? "" : " or finite", t,
-                     o->moving ? "position along the rail" : "transfer receptances");
-        return WR_EXIT_USAGE;
-    }
-    if (o->moving && !strcmp(t, "finite")) {
-        wr_cli_error(cmd, "--moving: --track finite is not supported (continuous or discrete)");
-        return WR_EXIT_USAGE;
-    }
-    int rc = wr_cli_track_exact(&m->tk, t, NULL, &o->exact, NULL, cmd);
-    if (rc) return rc;
-    o->has_exact = 1;
-    if (o->exact.kind == WR_TRACK_CONTINUOUS) o->exact.x_m = 0.0;
-    return WR_EXIT_OK;
-}
-
 int wr_cli_mb_wheel(const wr_cli_mb *o, const wr_cli_model *m, wr_wheel_params *wp,
                     const char *cmd)
 {
@@ -247,20 +226,16 @@ int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
         sp.load_N[j] = o->loads.n ? o->loads.v[j] : W;
     }
     sp.law = m->law_nl;
-    sp.ss = m->ss;
+    sp.track = wr_model_track(m->model);
     sp.moving = o->moving;
     sp.moving_split = o->split_id;
     sp.speed_m_s = speed;
-    if ((o->wheels > 1 || o->moving) && !o->has_exact && (rc = mb_exact(o, m, cmd))) return rc;
-    if (o->has_exact) sp.exact = &o->exact;
-    if (o->wheels > 1) {
-        sp.fit_fmin_Hz = fmin(sp.fit_fmin_Hz, m->tk.fit_fmin_Hz); /* below the lowest band */
-        sp.fit_fmax_Hz = m->tk.fit_fmax_Hz;
-        if (m->tk.fit_den > 0) sp.fit_poles = m->tk.fit_den;
-        if (!m->quiet)
-            fprintf(stderr, "wrsim %s: fitting the %d x %d track receptance (%d common poles, "
-                    "%g-%g Hz) ...\n", cmd, o->wheels, o->wheels, sp.fit_poles, sp.fit_fmin_Hz,
-                    sp.fit_fmax_Hz);
+    if (o->wheels > 1 && wr_track_exact(sp.track) && !m->quiet) { /* else: the library refuses */
+        int np;
+        double f0, f1;
+        wr_model_fit_band(&sp, &np, &f0, &f1);
+        fprintf(stderr, "wrsim %s: fitting the %d x %d track receptance (%d common poles, "
+                "%g-%g Hz) ...\n", cmd, o->wheels, o->wheels, np, f0, f1);
     }
     wr_model_destroy(o->model);
     o->model = NULL;
@@ -285,8 +260,6 @@ void wr_cli_mb_free(wr_cli_mb *o)
 {
     wr_model_destroy(o->model);
     o->model = NULL;
-    if (o->has_exact) wr_finite_track_destroy(o->exact.finite);
-    o->has_exact = 0;
 }
 
 void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind)
@@ -397,22 +370,18 @@ void wr_cli_sleeper_json(FILE *f, const wr_model_sleeper_passing *sp, const char
 void wr_cli_mb_json_sleeper(FILE *f, const wr_cli_mb *o, int j, const char *sep)
 {
     if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
-    wr_model_sleeper_passing sp;
-    wr_model_sleeper_passing_get(o->model, j, &sp);
-    wr_cli_sleeper_json(f, &sp, sep);
+    wr_cli_sleeper_json(f, &o->sp[j], sep);
 }
 
 void wr_cli_mb_sleeper_save(const wr_cli_mb *o, wr_model_sleeper_passing *sp)
 {
-    for (int j = 0; j < o->wheels; j++) wr_model_sleeper_passing_get(o->model, j, &sp[j]);
+    for (int j = 0; j < o->wheels; j++) sp[j] = o->sp[j];
 }
 
 void wr_cli_mb_print_sleeper(FILE *f, const wr_cli_mb *o, int j)
 {
     if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
-    wr_model_sleeper_passing sp;
-    wr_model_sleeper_passing_get(o->model, j, &sp);
-    wr_cli_sleeper_print(f, &sp, wr_model_get_spec(o->model)->exact->kind == WR_TRACK_DISCRETE);
+    wr_cli_sleeper_print(f, &o->sp[j], wr_model_get_spec(o->model)->exact->kind == WR_TRACK_DISCRETE);
 }
 
 void wr_cli_sleeper_print(FILE *f, const wr_model_sleeper_passing *psp, int discrete)

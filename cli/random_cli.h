@@ -33,15 +33,13 @@ int wr_cli_synth_check(wr_cli_synth *o, const char *cmd);
 
 /* Several wheels (cmd_random.c): realisation k of one load on mb's model (built when k = 0 for
  * load W at speed V): spec alone is independent wheel roughness, --rail-spectrum /
- * --wheel-spectrum as given; realisation k takes seeds seed + k S + i (S series per
- * realisation); none: every series zero. w and delay: one entry per wheel. Prints; WR_EXIT_*.
- * The series are kept in *rail, wser[] until wr_cli_mb_series_free. */
+ * --wheel-spectrum as given; wr_model_random_spectrum_run synthesises the series (its seed
+ * scheme) and runs them; none: every series zero. w and delay: one entry per wheel, the
+ * sleeper passing in mb->sp. Prints; WR_EXIT_*. */
 int wr_cli_mb_random(wr_cli_mb *mb, const wr_cli_model *m, double W, double V,
                      const wr_random_params *rp, const wr_synth_params *sp, const char *spec,
-                     const wr_band_spectrum *bs, int k, int none, wr_rough_series **rail,
-                     wr_rough_series **wser, wr_random_result *w, double *delay,
-                     wr_model_random_obs *obs, const char *cmd);
-void wr_cli_mb_series_free(wr_rough_series **rail, wr_rough_series **wser);
+                     const wr_band_spectrum *bs, int k, int none, wr_random_result *w,
+                     double *delay, wr_model_random_obs *obs, const char *cmd);
 
 /* `wrsim random` in three steps, so that `wrsim batch` can run several random cases together in
  * SIMD lanes (cli/batch_group.c) while every case is parsed, checked and printed by the

@@ -25,13 +25,24 @@
  * rail series (delayed by tau_j, rounded to whole samples, the delay used reported) and/or one
  * independent wheel series per wheel; the roughness at wheel j is their sum.
  *
- * Ownership: the model borrows spec->ss and spec->exact (they must outlive it); systems made
- * by wr_model_system_create borrow the model's subsystems and the roughness inputs.
- * With spec->track_spec (wrsim/track_spec.h) the model builds the track itself and owns it
- * (wr_model_track): the fitted H(s), its state space (used as spec->ss unless one is given),
- * the track ops and eq. (1)'s receptance, and for N > 1 or moving the exact model (used as
- * spec->exact unless one is given). wr_model_get_spec then shows ss and exact pointing into
- * the model and track_spec NULL.
+ * The track, one of three ways (wrsim/track_spec.h):
+ *   - spec->track_spec: the model builds the track (wr_track_create) and owns it;
+ *   - spec->track: a track built by wr_track_create, borrowed (it must outlive the model; one
+ *     track may serve any number of models, which only read it);
+ *   - spec->ss and/or spec->exact directly (borrowed; they must outlive the model).
+ * From a track (built or borrowed) the model takes the fitted H(s), its state space (as
+ * spec->ss unless one is given), the track ops and eq. (1)'s receptance, and for N > 1 or
+ * moving the exact model the track was fitted to (as spec->exact unless one is given; the
+ * finite track's solver work space is the model's own); the N x N fit band and poles follow
+ * the track's fit settings (wr_model_fit_band). A track without an exact model (mdof,
+ * FILE.json, FILE.csv) is refused for N > 1 or moving, and the finite track for moving
+ * (WR_EINVAL naming --wheels / --moving and the --track value). wr_model_get_spec then shows
+ * ss, exact and track as used and track_spec NULL. Systems made by wr_model_system_create
+ * borrow the model's subsystems and the roughness inputs.
+ *
+ * Thread safety: a model is read-only after creation, except wr_model_set_load; every run
+ * below takes a const model and makes its own systems and drivers, so any number of runs
+ * may share one model (and one track) in parallel.
  */
 #ifndef WRSIM_MODEL_H
 #define WRSIM_MODEL_H
@@ -64,8 +75,8 @@ typedef struct wr_model_spec {
                                                about each wheel's load */
     const wr_ss *ss;                        /* SISO rational track (one fixed wheel) */
     const wr_track_model *exact;            /* exact track (N > 1, moving); x_m = wheel 1 */
-    int fit_poles;                          /* common poles of the N x N fit (default 20) */
-    double fit_fmin_Hz, fit_fmax_Hz;        /* fit band (default 20 Hz .. 5 kHz) */
+    int fit_poles;                          /* common poles of the N x N fit */
+    double fit_fmin_Hz, fit_fmax_Hz;        /* its band; 0 (default): wr_model_fit_band */
     int fit_points;                         /* log-spaced fit frequencies (default 80) */
     double pass_fmin_Hz, pass_fmax_Hz;      /* passivity check band (20 Hz .. 20 kHz) */
     int pass_points;                        /* frequencies checked (default 400) */
@@ -83,10 +94,13 @@ typedef struct wr_model_spec {
     int sleeper_harmonics;                  /* harmonics of V/d reported (1..8, default 3) */
     const wr_track_spec *track_spec;        /* NULL, or the track to build and own (read by
                                                wr_model_create only) */
+    const wr_track *track;                  /* NULL, or a built track to borrow (not with
+                                               track_spec) */
 } wr_model_spec;
 
-/* One rigid 600 kg wheel at 25 kN at x = 0, no track (set ss or exact), Hertz C_H of Table 1,
- * fit and passivity defaults as above, not moving, no speed; moving defaults as above. */
+/* One rigid 600 kg wheel at 25 kN at x = 0, no track (set track_spec, track, ss or exact),
+ * Hertz C_H of Table 1, fit band from the track (0), passivity defaults as above, not moving,
+ * no speed; moving defaults as above. */
 WR_API void wr_model_spec_default(wr_model_spec *s);
 /* The defaults with one rigid wheel of mass_kg under load_N, the law, and the track the model
  * builds from ts (the CLI's and the binding's one-wheel model). */
@@ -105,11 +119,19 @@ typedef struct wr_model_fit_report {
     double decoupled_max_ratio;    /* the largest |alpha_ij| / sqrt(|D_i D_j|) neglected */
 } wr_model_fit_report;
 
+/* The N x N fit settings wr_model_create uses for s: each of fit_poles, fit_fmin_Hz,
+ * fit_fmax_Hz as given if > 0; otherwise from the spec's track (track_spec or track): the
+ * poles its fit-den if given, else 20; the band from min(20 Hz, its fit fmin) to its fit fmax
+ * (the CLI's --fit-* options); without a track 20 poles over 20 Hz .. 5 kHz. */
+WR_API void wr_model_fit_band(const wr_model_spec *s, int *n_poles, double *fmin_Hz,
+                              double *fmax_Hz);
+
 WR_API int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err);
 WR_API void wr_model_destroy(wr_model *m);
 WR_API const wr_model_spec *wr_model_get_spec(const wr_model *m);
 WR_API void wr_model_fit_report_get(const wr_model *m, wr_model_fit_report *rep);
-/* The track the model built from spec->track_spec and owns (NULL if it borrowed one). */
+/* The track the model runs on: built from spec->track_spec (owned) or spec->track (borrowed);
+ * NULL if it was given ss / exact only. Another model may borrow it (spec->track). */
 WR_API const wr_track *wr_model_track(const wr_model *m);
 /* The contact law at wheel j: the spec's, or its tangent about load_N[j] (linear = 1). */
 WR_API int wr_model_law(const wr_model *m, int j, int linear, wr_contact *law, wr_error *err);
@@ -120,18 +142,19 @@ WR_API void wr_model_contact_static(const wr_model *m, int j, double *u0_m, doub
 WR_API int wr_model_system_create(const wr_model *m, int linear,
                                   const wr_roughness_input *const *rough, wr_system **out,
                                   wr_error *err);
-/* Eq. (1) for the N contacts: F = -(A_W + A_C + A_R)^-1 R (tangent contact stiffness). */
-WR_API int wr_model_eq1(wr_model *m, double f_Hz, const wr_complex *R, wr_complex *F,
+/* Eq. (1) for the N contacts: F = -(A_W + A_C + A_R)^-1 R (tangent contact stiffness). Each
+ * call builds its own system (thread-safe). */
+WR_API int wr_model_eq1(const wr_model *m, double f_Hz, const wr_complex *R, wr_complex *F,
                         wr_error *err);
 /* The wheel receptance alpha_W(omega) of wheel j (m/N). */
 WR_API wr_complex wr_model_wheel_receptance(const wr_model *m, int j, double f_Hz);
 
-/* The sleeper-passing force of the last run on a moving model (harmonic, random or flat), at
- * wheel j: sleeper_passing_Hz = V/d and the amplitudes of h V/d, h = 1..n_harm, by
- * wr_sleeper_passing over the analysed force history (harmonic: the window after
- * moving_t_skip_s; random: the analysed periods; flat: the whole passage, impacts
- * included). valid = 0 before a moving run, on a track without supports (continuous:
- * no sleepers) or when the history holds no whole passing period. */
+/* The sleeper-passing force of a run on a moving model (harmonic, random or flat: their sp
+ * argument, one entry per wheel, may be NULL), at wheel j: sleeper_passing_Hz = V/d and the
+ * amplitudes of h V/d, h = 1..n_harm, by wr_sleeper_passing over the analysed force history
+ * (harmonic: the window after moving_t_skip_s; random: the analysed periods; flat: the whole
+ * passage, impacts included). valid = 0 on a model that does not move, on a track without
+ * supports (continuous: no sleepers) or when the history holds no whole passing period. */
 #define WR_MODEL_SP_MAX_HARM 8
 typedef struct wr_model_sleeper_passing {
     int valid;
@@ -140,7 +163,6 @@ typedef struct wr_model_sleeper_passing {
     wr_harmonic_amplitude harm[WR_MODEL_SP_MAX_HARM];
     double window_s; /* length of the force history fitted */
 } wr_model_sleeper_passing;
-WR_API void wr_model_sleeper_passing_get(const wr_model *m, int j, wr_model_sleeper_passing *sp);
 
 /* Observer of a run: time and one sample per wheel (wheel 1 first). Non-zero stops. */
 typedef int (*wr_model_observer)(void *ctx, int n_wheels, const wr_sim_sample *s);
@@ -152,31 +174,51 @@ typedef int (*wr_model_observer)(void *ctx, int n_wheels, const wr_sim_sample *s
  * the analysed window, and the sleeper-passing force is fitted over it; p->sim.dt_s is the largest step, p->sim's mass and load are ignored: the
  * model's). excite = 0: rail roughness at every wheel, delayed by tau_j (needs a speed for
  * N > 1); excite = j (1..N): under wheel j only. res[j] and f_eq1_N[j] (|F_j| of eq. 1; may
- * be NULL) per wheel. obs receives the last history_periods periods. */
-WR_API int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear,
+ * be NULL) and sp[j] (may be NULL) per wheel. obs receives the last history_periods periods. */
+WR_API int wr_model_harmonic_run(const wr_model *m, const wr_harmonic_params *p, int linear,
                                  int excite, wr_harmonic_result *res, double *f_eq1_N,
-                                 wr_model_observer obs, void *ctx, wr_error *err);
+                                 wr_model_sleeper_passing *sp, wr_model_observer obs, void *ctx,
+                                 wr_error *err);
 
 /* Random roughness: both contact models on the same roughness, per wheel. rail (may be NULL)
  * is delayed by tau_j; wheel[j] (the array and entries may be NULL) adds at wheel j; every
  * series periodic (synthesised) with the same fs and period. res[j] as wr_random_run's
  * result for wheel j (eq. 1 line sums of the coupled system, per wheel). delay_s[j] (may be
- * NULL) receives the delay used. obs receives the analysed part, non-linear model, one
- * sample per wheel (the linear forces in lin_f_N of wr_model_random_sample). */
+ * NULL) receives the delay used, sp[j] (may be NULL) the sleeper passing. obs receives the
+ * analysed part, non-linear model, one sample per wheel (the linear forces in lin_force_N). */
 typedef struct wr_model_random_obs {
     wr_model_observer fn; /* non-linear samples */
     void *ctx;
     double *lin_force_N;  /* set before each call: the linear model's forces, N wheels */
 } wr_model_random_obs;
-WR_API int wr_model_random_run(wr_model *m, const wr_random_params *p,
+WR_API int wr_model_random_run(const wr_model *m, const wr_random_params *p,
                                const wr_rough_series *rail, const wr_rough_series *const *wheel,
                                wr_random_result *res, double *delay_s,
-                               wr_model_random_obs *obs, wr_error *err);
+                               wr_model_sleeper_passing *sp, wr_model_random_obs *obs,
+                               wr_error *err);
+
+/* Realisation k of a random run from band spectra (the CLI's `random` and `study` with
+ * several wheels, a moving contact or a flexible wheel): rail (may be NULL) synthesised once
+ * and delayed to every wheel, wheel (may be NULL) synthesised independently at each wheel
+ * (at least one of the two), by wr_rough_synth with synth, then wr_model_random_run. Seeds:
+ * with S = (wheel ? N : 0) + (rail ? 1 : 0) series per realisation, base = synth->seed + k S;
+ * the rail takes base, wheel j (0-based) base + j + (rail ? 1 : 0). zero = 1: every series
+ * made zero after synthesis (the same fs and period, no roughness: the CLI's --spectrum none).
+ * The series are made and freed by the call. Errors of wr_rough_synth (WR_EINVAL naming the
+ * spectrum's parameter) and of wr_model_random_run. */
+WR_API int wr_model_random_spectrum_run(const wr_model *m, const wr_random_params *p,
+                                        const wr_band_spectrum *rail,
+                                        const wr_band_spectrum *wheel,
+                                        const wr_synth_params *synth, int k, int zero,
+                                        wr_random_result *res, double *delay_s,
+                                        wr_model_sleeper_passing *sp, wr_model_random_obs *obs,
+                                        wr_error *err);
 
 /* A wheel flat on wheel 1 (the others run on a smooth rail): one passage as wr_flat_run (the
- * same step and length), res[j] per wheel. */
-WR_API int wr_model_flat_run(wr_model *m, double dt_max_s, const wr_flat *flat, double tail_s,
-                             int linear, wr_flat_result *res, wr_model_observer obs, void *ctx,
+ * same step and length), res[j] and sp[j] (may be NULL) per wheel. */
+WR_API int wr_model_flat_run(const wr_model *m, double dt_max_s, const wr_flat *flat,
+                             double tail_s, int linear, wr_flat_result *res,
+                             wr_model_sleeper_passing *sp, wr_model_observer obs, void *ctx,
                              wr_error *err);
 
 /* Change the static load of wheel j (0-based) to load_N: the wheel subsystem, u0, K_t, the
@@ -192,8 +234,12 @@ WR_API int wr_model_set_load(wr_model *m, int j, double load_N, wr_error *err);
  * integrated and the model of eq. (1) cannot differ. They need one rigid wheel (no modes, no
  * suspension) that does not move, and run the one-wheel fast paths (wr_sim's fused kernel, the
  * SIMD lanes; results bit for bit those of the low-level functions of wrsim/harmonic.h,
- * random.h and defect.h with the same law, ops and receptance); any other model is refused
- * (WR_EINVAL) in favour of wr_model_harmonic_run / wr_model_random_run / wr_model_flat_run.
+ * random.h and defect.h with the same law, ops and receptance). Any other model (N > 1
+ * wheels, radial modes, suspension, moving) is refused with WR_EINVAL naming the entry that
+ * runs it: wr_model_harmonic_run (harmonic, sweep row by row), wr_model_random_run or
+ * wr_model_random_spectrum_run (random cases), wr_model_flat_run; they give every wheel's
+ * result (wheel 1 first). The studies do not run them silently: their one-wheel arguments (one
+ * roughness series: rail or wheel? one observer sample) do not say what several wheels need.
  * In the parameter structs only the time step and the study's own settings are read: sim's
  * wheel_mass_kg and load_N are replaced by the model's. The model is read-only (the calls are
  * thread-safe on one model, as the low-level functions they run). */

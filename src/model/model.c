@@ -39,9 +39,9 @@ void wr_model_spec_default(wr_model_spec *s)
     s->n_wheels = 1;
     s->load_N[0] = s->wheel.load_N;
     wr_contact_hertz(WR_TABLE1_C_H, &s->law, NULL);
-    s->fit_poles = 20;
-    s->fit_fmin_Hz = 20.0;
-    s->fit_fmax_Hz = 5000.0;
+    s->fit_poles = 0; /* 0: wr_model_fit_band (from the track) */
+    s->fit_fmin_Hz = 0.0;
+    s->fit_fmax_Hz = 0.0;
     s->fit_points = 80;
     s->pass_fmin_Hz = 20.0;
     s->pass_fmax_Hz = 20000.0;
@@ -336,22 +336,15 @@ static int make_moving(wr_model *m, wr_error *err)
 int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
 {
     *out = NULL;
-    wr_model_spec resolved;
-    wr_track *own = NULL;
-    int rc = wr_model_resolve_track(spec, &resolved, &own, err);
-    if (rc) return rc;
-    spec = &resolved;
-    if ((rc = check_spec(spec, err))) {
-        wr_track_destroy(own);
+    wr_model *m = calloc(1, sizeof *m);
+    if (!m) return wr_error_set(err, WR_ENOMEM, "out of memory");
+    int rc = wr_model_resolve_track(m, spec, err);
+    if (!rc) rc = check_spec(&m->spec, err);
+    if (rc) {
+        wr_model_destroy(m);
         return rc;
     }
-    wr_model *m = calloc(1, sizeof *m);
-    if (!m) {
-        wr_track_destroy(own);
-        return wr_error_set(err, WR_ENOMEM, "out of memory");
-    }
-    m->own_track = own;
-    m->spec = *spec;
+    spec = &m->spec;
     m->zero.fn = zero_roughness;
     const int N = spec->n_wheels;
     if (spec->moving) rc = make_moving(m, err);
@@ -363,9 +356,9 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
         rc = wr_subsys_wheel(&wp, &m->wheel[j], err);
         if (!rc) rc = wr_contact_static(&spec->law, spec->load_N[j], &m->u0[j], &m->K_t[j], err);
     }
-    const wr_roughness_input *zero[WR_MODEL_MAX_WHEELS];
-    for (int j = 0; j < N; j++) zero[j] = &m->zero;
-    if (!rc) rc = wr_model_system_create(m, 1, zero, &m->sys_eq1, err);
+    wr_system *sys = NULL; /* the eq. (1) system must build (each run makes its own) */
+    if (!rc) rc = wr_model_eq1_system(m, &sys, err);
+    wr_system_destroy(sys);
     if (rc) {
         wr_model_destroy(m);
         return rc;
@@ -377,11 +370,11 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
 void wr_model_destroy(wr_model *m)
 {
     if (!m) return;
-    wr_system_destroy(m->sys_eq1);
-    for (int j = 0; j < m->spec.n_wheels; j++) wr_subsys_destroy(&m->wheel[j]);
+    for (int j = 0; j < WR_MODEL_MAX_WHEELS; j++) wr_subsys_destroy(&m->wheel[j]); /* zero: none */
     wr_subsys_destroy(&m->track);
     wr_lss_destroy(m->lss);
     wr_moving_track_destroy(m->mt);
+    wr_finite_track_destroy(m->live.finite);
     wr_track_destroy(m->own_track);
     free(m);
 }
@@ -425,17 +418,14 @@ int wr_model_set_load(wr_model *m, int j, double load_N, wr_error *err)
     const wr_subsys old_wheel = m->wheel[j];
     m->spec.load_N[j] = load_N;
     m->wheel[j] = wheel;
-    const wr_roughness_input *zero[WR_MODEL_MAX_WHEELS];
-    for (int i = 0; i < m->spec.n_wheels; i++) zero[i] = &m->zero;
     wr_system *sys = NULL;
-    if ((rc = wr_model_system_create(m, 1, zero, &sys, err))) {
+    if ((rc = wr_model_eq1_system(m, &sys, err))) {
         m->spec.load_N[j] = old_load;
         m->wheel[j] = old_wheel;
         wr_subsys_destroy(&wheel);
         return rc;
     }
-    wr_system_destroy(m->sys_eq1);
-    m->sys_eq1 = sys;
+    wr_system_destroy(sys);
     wr_subsys old = old_wheel;
     wr_subsys_destroy(&old);
     m->u0[j] = u0;
@@ -464,9 +454,21 @@ int wr_model_system_create(const wr_model *m, int linear, const wr_roughness_inp
     return wr_system_create(N + 1, subs, N, c, out, err);
 }
 
-int wr_model_eq1(wr_model *m, double f_Hz, const wr_complex *R, wr_complex *F, wr_error *err)
+int wr_model_eq1_system(const wr_model *m, wr_system **out, wr_error *err)
 {
-    return wr_system_eq1(m->sys_eq1, f_Hz, R, F, NULL, NULL, NULL, err);
+    const wr_roughness_input *zero[WR_MODEL_MAX_WHEELS];
+    for (int j = 0; j < m->spec.n_wheels; j++) zero[j] = &m->zero;
+    return wr_model_system_create(m, 1, zero, out, err);
+}
+
+int wr_model_eq1(const wr_model *m, double f_Hz, const wr_complex *R, wr_complex *F,
+                 wr_error *err)
+{
+    wr_system *sys = NULL;
+    int rc = wr_model_eq1_system(m, &sys, err);
+    if (!rc) rc = wr_system_eq1(sys, f_Hz, R, F, NULL, NULL, NULL, err);
+    wr_system_destroy(sys);
+    return rc;
 }
 
 wr_complex wr_model_wheel_receptance(const wr_model *m, int j, double f_Hz)
@@ -503,16 +505,16 @@ int wr_model_samples(const wr_driver *drv, const wr_roughness_input *const *roug
 
 /* ---- sleeper passing of a moving run ------------------------------------------------------ */
 
-void wr_model_sp_reset(wr_model *m)
+void wr_model_sp_reset(const wr_model *m, wr_model_sleeper_passing *sp)
 {
-    memset(m->sp, 0, sizeof m->sp);
+    if (sp) memset(sp, 0, sizeof *sp * (size_t)m->spec.n_wheels);
 }
 
-int wr_model_sp_update(wr_model *m, int j, const double *f_N, size_t n, size_t stride, double dt_s,
-                       double t_skip_s, wr_error *err)
+int wr_model_sp_update(const wr_model *m, const double *f_N, size_t n, size_t stride,
+                       double dt_s, double t_skip_s, wr_model_sleeper_passing *sp, wr_error *err)
 {
     const wr_model_spec *s = &m->spec;
-    wr_model_sleeper_passing *sp = &m->sp[j];
+    if (!sp) return WR_OK;
     memset(sp, 0, sizeof *sp);
     if (!s->moving || s->exact->kind != WR_TRACK_DISCRETE) return WR_OK;
     const double d = s->exact->discrete.d_m, V = s->speed_m_s;
@@ -528,9 +530,4 @@ int wr_model_sp_update(wr_model *m, int j, const double *f_N, size_t n, size_t s
     sp->n_harm = s->sleeper_harmonics;
     sp->window_s = floor(((double)n * dt_s - t_skip_s) * V / d) * d / V;
     return WR_OK;
-}
-
-void wr_model_sleeper_passing_get(const wr_model *m, int j, wr_model_sleeper_passing *sp)
-{
-    *sp = m->sp[j];
 }

@@ -45,9 +45,10 @@ static int hobs(void *ctx, double t, const double *x, const double *f)
     return 0;
 }
 
-int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, int excite,
-                          wr_harmonic_result *res, double *f_eq1_N, wr_model_observer obs,
-                          void *ctx, wr_error *err)
+int wr_model_harmonic_run(const wr_model *m, const wr_harmonic_params *p, int linear,
+                          int excite, wr_harmonic_result *res, double *f_eq1_N,
+                          wr_model_sleeper_passing *sp, wr_model_observer obs, void *ctx,
+                          wr_error *err)
 {
     const int N = m->spec.n_wheels;
     wr_harmonic_params pj = *p;
@@ -84,7 +85,7 @@ int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, 
                                 m->spec.moving_t_skip_s, t_an, NS, T);
         if (mv_Q > ring_periods) ring_periods = (int)mv_Q;
     }
-    wr_model_sp_reset(m);
+    wr_model_sp_reset(m, sp);
     double *rtab = malloc(sizeof(double) * (size_t)(2 * NS) * (size_t)N);
     wr_roughness_input in[WR_MODEL_MAX_WHEELS];
     const wr_roughness_input *rin[WR_MODEL_MAX_WHEELS];
@@ -176,7 +177,7 @@ int wr_model_harmonic_run(wr_model *m, const wr_harmonic_params *p, int linear, 
             }
             for (size_t i = 0; i < nb; i++)
                 fw[i] = h.rg.s[((k0 + i) % h.rg.len) * (size_t)N + (size_t)j].force_N;
-            rc = wr_model_sp_update(m, j, fw, nb, 1, dt, 0.0, err);
+            rc = wr_model_sp_update(m, fw, nb, 1, dt, 0.0, sp ? &sp[j] : NULL, err);
             free(fw);
             if (rc) goto done;
         }
@@ -256,9 +257,9 @@ static int fobs(void *ctx, double t, const double *x, const double *f)
     return r->obs(r->ctx, r->N, r->s);
 }
 
-int wr_model_flat_run(wr_model *m, double dt_max_s, const wr_flat *flat, double tail_s,
-                      int linear, wr_flat_result *res, wr_model_observer obs, void *ctx,
-                      wr_error *err)
+int wr_model_flat_run(const wr_model *m, double dt_max_s, const wr_flat *flat, double tail_s,
+                      int linear, wr_flat_result *res, wr_model_sleeper_passing *sp,
+                      wr_model_observer obs, void *ctx, wr_error *err)
 {
     const int N = m->spec.n_wheels;
     int rc = wr_flat_check(flat, err);
@@ -289,8 +290,8 @@ int wr_model_flat_run(wr_model *m, double dt_max_s, const wr_flat *flat, double 
     fr.obs = obs;
     fr.ctx = ctx;
     wr_driver *drv = NULL;
-    wr_model_sp_reset(m);
-    if (m->spec.moving && !(fr.fh = malloc(sizeof(double) * n * (size_t)N)))
+    wr_model_sp_reset(m, sp);
+    if (m->spec.moving && sp && !(fr.fh = malloc(sizeof(double) * n * (size_t)N)))
         return wr_error_set(err, WR_ENOMEM, "flat run: out of memory for the %zu-step force "
                             "history of the sleeper passing", n);
     if ((rc = wr_model_system_create(m, linear, rin, &fr.sys, err))) goto done;
@@ -318,7 +319,7 @@ int wr_model_flat_run(wr_model *m, double dt_max_s, const wr_flat *flat, double 
         res[j].dt_s = dt;
         res[j].loss_of_contact_s = (double)fr.out[j] * dt;
         if (!rc && fr.fh)
-            rc = wr_model_sp_update(m, j, fr.fh + j, fr.nfh, (size_t)N, dt, 0.0, err);
+            rc = wr_model_sp_update(m, fr.fh + j, fr.nfh, (size_t)N, dt, 0.0, &sp[j], err);
     }
 done:
     free(fr.fh);

@@ -6,7 +6,7 @@
 #include "wrsim/moving.h"
 
 struct wr_model {
-    wr_model_spec spec;
+    wr_model_spec spec;    /* resolved: ss, exact, track and the N x N fit band filled in */
     wr_subsys track;
     wr_subsys wheel[WR_MODEL_MAX_WHEELS];
     wr_lss *lss;           /* N > 1: the realisation of the fit (block-diagonal if decoupled) */
@@ -14,15 +14,20 @@ struct wr_model {
     wr_model_fit_report rep;
     double u0[WR_MODEL_MAX_WHEELS], K_t[WR_MODEL_MAX_WHEELS];
     wr_roughness_input zero; /* r = 0 */
-    wr_system *sys_eq1;    /* tangent laws, no roughness: eq. (1) */
-    wr_model_sleeper_passing sp[WR_MODEL_MAX_WHEELS]; /* of the last moving run */
-    wr_track *own_track;   /* built from spec.track_spec (src/model/track_build.c) */
+    wr_track_model live;   /* N > 1 or moving on spec.track: its exact model (finite: a work
+                              space of the model's own, live.finite) */
+    wr_track *own_track;   /* built from the caller's track_spec (src/model/track_build.c) */
 };
 
-/* The spec the model is made of: *in, with ss and exact from the track built from
- * in->track_spec (owned by *own; NULL without one) and track_spec NULL. */
-int wr_model_resolve_track(const wr_model_spec *in, wr_model_spec *out, wr_track **own,
-                           wr_error *err);
+/* m->spec from *in (src/model/track_build.c): the track built from in->track_spec (owned,
+ * m->own_track) or in->track (borrowed) as spec.track, ss and exact from it unless given
+ * (exact: m->live), the N x N fit band (wr_model_fit_band), track_spec NULL. WR_EINVAL naming
+ * the option when the track cannot carry several wheels or a moving contact. */
+int wr_model_resolve_track(wr_model *m, const wr_model_spec *in, wr_error *err);
+
+/* The eq. (1) system (tangent laws, no roughness), made by each call that needs it: the
+ * system's receptance scratch cannot be shared between threads. */
+int wr_model_eq1_system(const wr_model *m, wr_system **out, wr_error *err);
 
 /* tau_j = (x_j - x_1)/V (0 without a speed). */
 double wr_model_delay_s(const wr_model *m, int j);
@@ -30,10 +35,10 @@ double wr_model_delay_s(const wr_model *m, int j);
 int wr_model_samples(const wr_driver *drv, const wr_roughness_input *const *rough, int N,
                      double t, const double *f, wr_sim_sample *s);
 
-/* Sleeper passing of wheel j from f_N[i * stride], i < n, step dt (moving discrete track;
- * otherwise it stays invalid). wr_model_sp_reset clears every wheel's before a run. */
-void wr_model_sp_reset(wr_model *m);
-int wr_model_sp_update(wr_model *m, int j, const double *f_N, size_t n, size_t stride, double dt_s,
-                       double t_skip_s, wr_error *err);
+/* Sleeper passing *sp of wheel j from f_N[i * stride], i < n, step dt (moving discrete track;
+ * otherwise it stays invalid). wr_model_sp_reset clears the N entries of sp (NULL: nothing). */
+void wr_model_sp_reset(const wr_model *m, wr_model_sleeper_passing *sp);
+int wr_model_sp_update(const wr_model *m, const double *f_N, size_t n, size_t stride,
+                       double dt_s, double t_skip_s, wr_model_sleeper_passing *sp, wr_error *err);
 
 #endif

@@ -75,9 +75,10 @@ static void add_lines(const wr_rough_series *s, size_t shift, double complex *Z,
     }
 }
 
-int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_series *rail,
-                        const wr_rough_series *const *wheel, wr_random_result *res,
-                        double *delay_s, wr_model_random_obs *obs, wr_error *err)
+int wr_model_random_run(const wr_model *m, const wr_random_params *p,
+                        const wr_rough_series *rail, const wr_rough_series *const *wheel,
+                        wr_random_result *res, double *delay_s, wr_model_sleeper_passing *sp,
+                        wr_model_random_obs *obs, wr_error *err)
 {
     const int N = m->spec.n_wheels;
     int rc = wr_random_params_check(p, err);
@@ -260,6 +261,8 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
     {
         double ms[WR_MODEL_MAX_WHEELS][WR_RANDOM_MAXBANDS];
         memset(ms, 0, sizeof ms);
+        wr_system *s1 = NULL;
+        if ((rc = wr_model_eq1_system(m, &s1, err))) goto done;
         const double df = ref->df_Hz > 0 ? ref->df_Hz : 1.0 / ((double)n * ref->dt_s);
         for (size_t b = 1; b < nbins; b++) {
             double complex R[WR_MODEL_MAX_WHEELS], F[WR_MODEL_MAX_WHEELS];
@@ -274,17 +277,20 @@ int wr_model_random_run(wr_model *m, const wr_random_params *p, const wr_rough_s
             for (int k = 0; k < nb; k++)
                 if (f >= p->bands[k].lower_Hz && f < p->bands[k].upper_Hz) band = k;
             if (band < 0) continue;
-            if ((rc = wr_model_eq1(m, f, R, F, err))) goto done;
+            if ((rc = wr_system_eq1(s1, f, R, F, NULL, NULL, NULL, err))) break;
             for (int j = 0; j < N; j++) {
                 double aF = cabs(F[j]);
                 ms[j][band] += 0.5 * aF * aF;
             }
         }
+        wr_system_destroy(s1);
+        if (rc) goto done;
         for (int j = 0; j < N; j++) wr_random_levels(ms[j], nb, 1.0, res[j].level_eq1_dB);
     }
-    wr_model_sp_reset(m);
-    for (int j = 0; j < N && m->spec.moving; j++)
-        if ((rc = wr_model_sp_update(m, j, rn.f + (size_t)j * L, L, 1, dt, 0.0, err))) goto done;
+    wr_model_sp_reset(m, sp);
+    for (int j = 0; j < N && sp && m->spec.moving; j++)
+        if ((rc = wr_model_sp_update(m, rn.f + (size_t)j * L, L, 1, dt, 0.0, &sp[j], err)))
+            goto done;
     if (obs && obs->fn)
         for (size_t i = 0; i < L; i++) {
             double lf[WR_MODEL_MAX_WHEELS];
@@ -309,5 +315,50 @@ done:
     free(buf);
     free(rtab);
     free(Z);
+    return rc;
+}
+
+/* A synthesised series made zero: the same fs, period and lines, no roughness. */
+static void series_zero(wr_rough_series *r)
+{
+    for (size_t i = 0; i < r->n; i++) r->r_m[i] = 0.0;
+    for (size_t k = 0; k < r->nlines; k++) r->amp_m[k] = 0.0;
+}
+
+/* Seeds of realisation k (wrsim/model.h): S = (wheel ? N : 0) + (rail ? 1 : 0) series per
+ * realisation from base = seed + k S, the rail first (base), then wheel j at
+ * base + j + (rail ? 1 : 0); MT19937 seeds are uint32_t, so the arithmetic wraps as the
+ * CLI's always did. */
+int wr_model_random_spectrum_run(const wr_model *m, const wr_random_params *p,
+                                 const wr_band_spectrum *rail, const wr_band_spectrum *wheel,
+                                 const wr_synth_params *synth, int k, int zero,
+                                 wr_random_result *res, double *delay_s,
+                                 wr_model_sleeper_passing *sp, wr_model_random_obs *obs,
+                                 wr_error *err)
+{
+    const int N = m->spec.n_wheels;
+    if (!rail && !wheel)
+        return wr_error_set(err, WR_EINVAL, "random spectrum run: give a rail or a wheel "
+                                            "roughness spectrum (both NULL)");
+    if (k < 0) return wr_error_set(err, WR_EINVAL, "realisation k = %d: must be >= 0", k);
+    const uint32_t S = (uint32_t)((wheel ? N : 0) + (rail ? 1 : 0));
+    const uint32_t base = synth->seed + (uint32_t)k * S;
+    wr_rough_series *rs = NULL, *ws[WR_MODEL_MAX_WHEELS] = {0};
+    int rc = WR_OK;
+    if (rail) {
+        wr_synth_params s1 = *synth;
+        s1.seed = base;
+        if (!(rc = wr_rough_synth(rail, &s1, &rs, err)) && zero) series_zero(rs);
+    }
+    for (int j = 0; !rc && wheel && j < N; j++) {
+        wr_synth_params s1 = *synth;
+        s1.seed = base + (uint32_t)j + (rail ? 1u : 0u);
+        if (!(rc = wr_rough_synth(wheel, &s1, &ws[j], err)) && zero) series_zero(ws[j]);
+    }
+    if (!rc)
+        rc = wr_model_random_run(m, p, rs, wheel ? (const wr_rough_series *const *)ws : NULL, res,
+                                 delay_s, sp, obs, err);
+    wr_rough_series_destroy(rs);
+    for (int j = 0; j < N; j++) wr_rough_series_destroy(ws[j]);
     return rc;
 }

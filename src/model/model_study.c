@@ -29,28 +29,37 @@ static wr_complex ss_alpha(const void *ctx, double f_Hz)
     return H;
 }
 
+/* The model integrates the track's own state space: eq. (1) uses the track's H(s). */
+static const wr_track *ss_track(const wr_model *m)
+{
+    const wr_track *t = m->spec.track;
+    return t && m->spec.ss == wr_track_ss(t) ? t : NULL;
+}
+
 wr_complex wr_model_receptance_eq1(const wr_model *m, double f_Hz)
 {
-    if (m->own_track) return wr_track_receptance_eq1(m->own_track, f_Hz);
+    if (ss_track(m)) return wr_track_receptance_eq1(ss_track(m), f_Hz);
     if (m->spec.n_wheels == 1 && !m->spec.moving && m->spec.ss) return ss_alpha(m->spec.ss, f_Hz);
     return (wr_complex)NAN;
 }
 
-int wr_model_siso_get(const wr_model *m, double dt_s, wr_model_siso *o, wr_error *err)
+/* The one-wheel model for the study `entry`; any other model is refused naming `use`, the
+ * entry that runs it. */
+static int siso_for(const wr_model *m, double dt_s, wr_model_siso *o, const char *entry,
+                    const char *use, wr_error *err)
 {
     const wr_model_spec *s = &m->spec;
     if (s->n_wheels != 1 || s->moving || !s->ss)
         return wr_error_set(err, WR_EINVAL,
-                            "a one-wheel study on a model of %d wheel%s%s: it needs one wheel that "
-                            "does not move (wr_model_harmonic_run, wr_model_random_run and "
-                            "wr_model_flat_run run the others)", s->n_wheels,
-                            s->n_wheels > 1 ? "s" : "", s->moving ? ", moving" : "");
+                            "%s on a model of %d wheel%s%s: it runs one wheel that does not move; "
+                            "%s runs this model (every wheel's result, wheel 1 first)", entry,
+                            s->n_wheels, s->n_wheels > 1 ? "s" : "", s->moving ? ", moving" : "",
+                            use);
     if (s->wheel.n_modes > 0 || s->wheel.bogie_mass_kg > 0 || s->wheel.k_susp_N_m > 0)
         return wr_error_set(err, WR_EINVAL,
-                            "a one-wheel study on a wheel with %d radial modes, primary suspension "
-                            "%g N/m and bogie %g kg: it needs a rigid wheel (wr_model_harmonic_run, "
-                            "wr_model_random_run and wr_model_flat_run run flexible wheels)",
-                            s->wheel.n_modes, s->wheel.k_susp_N_m, s->wheel.bogie_mass_kg);
+                            "%s on a wheel with %d radial modes, primary suspension %g N/m and "
+                            "bogie %g kg: it runs a rigid wheel; %s runs flexible wheels", entry,
+                            s->wheel.n_modes, s->wheel.k_susp_N_m, s->wheel.bogie_mass_kg, use);
     o->sim.wheel_mass_kg = s->wheel.mass_kg;
     o->sim.load_N = s->load_N[0];
     o->sim.dt_s = dt_s;
@@ -60,15 +69,21 @@ int wr_model_siso_get(const wr_model *m, double dt_s, wr_model_siso *o, wr_error
     o->u0_m = wr_contact_linear_deflection(&o->law_lin);
     o->K_t_N_m = wr_contact_linear_stiffness(&o->law_lin);
     wr_track_ops_from_ss(s->ss, &o->ops);
-    o->alpha_R = m->own_track ? track_alpha : ss_alpha;
-    o->alpha_ctx = m->own_track ? (const void *)m->own_track : (const void *)s->ss;
+    o->alpha_R = ss_track(m) ? track_alpha : ss_alpha;
+    o->alpha_ctx = ss_track(m) ? (const void *)ss_track(m) : (const void *)s->ss;
     return WR_OK;
+}
+
+int wr_model_siso_get(const wr_model *m, double dt_s, wr_model_siso *o, wr_error *err)
+{
+    return siso_for(m, dt_s, o, "wr_model_siso_get", "wr_model_harmonic_run, "
+                    "wr_model_random_run or wr_model_flat_run", err);
 }
 
 int wr_model_eq1_eval(const wr_model *m, double f_Hz, wr_eq1 *out, wr_error *err)
 {
     wr_model_siso o;
-    int rc = wr_model_siso_get(m, 0.0, &o, err);
+    int rc = siso_for(m, 0.0, &o, "wr_model_eq1_eval", "wr_model_eq1", err);
     if (rc) return rc;
     return wr_eq1_eval(f_Hz, o.sim.wheel_mass_kg, o.K_t_N_m, o.alpha_R(o.alpha_ctx, f_Hz), out,
                        err);
@@ -79,7 +94,8 @@ int wr_harmonic_run_model(const wr_model *m, const wr_harmonic_params *p, int li
                           wr_error *err)
 {
     wr_model_siso o;
-    int rc = wr_model_siso_get(m, p->sim.dt_s, &o, err);
+    int rc = siso_for(m, p->sim.dt_s, &o, "wr_harmonic_run_model", "wr_model_harmonic_run",
+                      err);
     if (rc) return rc;
     wr_harmonic_params hp = *p;
     hp.sim = o.sim;
@@ -96,7 +112,8 @@ int wr_harmonic_sweep_model(const wr_model *m, const wr_harmonic_params *base,
                             void *amp_ctx, wr_sweep_row *rows, wr_error *err)
 {
     wr_model_siso o;
-    int rc = wr_model_siso_get(m, base->sim.dt_s, &o, err);
+    int rc = siso_for(m, base->sim.dt_s, &o, "wr_harmonic_sweep_model",
+                      "wr_model_harmonic_run (row by row)", err);
     if (rc) return rc;
     if (!amplitude_m) return wr_error_set(err, WR_EINVAL, "sweep: the amplitude function is NULL");
     if (nf <= 0) return WR_OK;
@@ -122,7 +139,8 @@ int wr_random_run_model(const wr_model *m, const wr_random_params *p,
                         wr_random_result *res, wr_error *err)
 {
     wr_model_siso o;
-    int rc = wr_model_siso_get(m, p->sim.dt_s, &o, err);
+    int rc = siso_for(m, p->sim.dt_s, &o, "wr_random_run_model",
+                      "wr_model_random_run (rail and wheel series)", err);
     if (rc) return rc;
     wr_random_params rp = *p;
     rp.sim = o.sim;
@@ -136,7 +154,8 @@ int wr_random_run_many_model(const wr_model *m, const wr_random_params *const *p
 {
     if (n <= 0) return WR_OK;
     wr_model_siso o;
-    int rc = wr_model_siso_get(m, p[0]->sim.dt_s, &o, err);
+    int rc = siso_for(m, p[0]->sim.dt_s, &o, "wr_random_run_many_model",
+                      "wr_model_random_run (case by case)", err);
     if (rc) return rc;
     wr_random_params *rp = malloc(sizeof *rp * (size_t)n);
     const wr_random_params **pp = malloc(sizeof *pp * (size_t)n);
@@ -164,7 +183,8 @@ int wr_random_realisations_model(const wr_model *m, const wr_random_params *p,
                                  wr_error *err)
 {
     wr_model_siso o;
-    int rc = wr_model_siso_get(m, p->sim.dt_s, &o, err);
+    int rc = siso_for(m, p->sim.dt_s, &o, "wr_random_realisations_model",
+                      "wr_model_random_spectrum_run (realisation k)", err);
     if (rc) return rc;
     wr_random_params rp = *p;
     rp.sim = o.sim;
@@ -179,7 +199,8 @@ int wr_random_study_model(const wr_model *m, const wr_random_params *p,
                           wr_error *err)
 {
     wr_model_siso o;
-    int rc = wr_model_siso_get(m, p->sim.dt_s, &o, err);
+    int rc = siso_for(m, p->sim.dt_s, &o, "wr_random_study_model",
+                      "wr_model_random_spectrum_run (case by case)", err);
     if (rc) return rc;
     wr_random_params rp = *p;
     rp.sim = o.sim;
@@ -192,7 +213,7 @@ int wr_flat_run_model(const wr_model *m, double dt_max_s, const wr_flat *flat, d
                       wr_error *err)
 {
     wr_model_siso o;
-    int rc = wr_model_siso_get(m, dt_max_s, &o, err);
+    int rc = siso_for(m, dt_max_s, &o, "wr_flat_run_model", "wr_model_flat_run", err);
     if (rc) return rc;
     return wr_flat_run(&o.sim, flat, tail_s, linear ? &o.law_lin : &o.law_nl, &o.ops, obs,
                        obs_ctx, res, err);

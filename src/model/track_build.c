@@ -24,9 +24,10 @@ struct wr_track {
     wr_track_ops ops;
     int has_exact;
     wr_track_model exact;      /* fitted (finite: no handle) */
-    int has_live;
-    wr_track_model live;       /* the exact model with its finite handle, for a model's MIMO
-                                  or moving track (wr_model_resolve_track) */
+    wr_track_spec spec;        /* the spec it was built from (model: name, owned), for the
+                                  finite track a model's N x N fit rebuilds with its own work
+                                  space (wr_model_resolve_track) and the N x N fit band */
+    char *name;
     wr_track_fit_report rep;
 };
 
@@ -125,7 +126,15 @@ int wr_track_create(const wr_track_spec *s, wr_track **out, wr_error *err)
     int rc = wr_track_spec_check_unused(s, err);
     if (rc) return rc;
     wr_track *t = calloc(1, sizeof *t);
-    if (!t) return wr_error_set(err, WR_ENOMEM, "out of memory for the track");
+    const char *name = s->model ? s->model : "";
+    if (t) t->name = malloc(strlen(name) + 1);
+    if (!t || !t->name) {
+        free(t);
+        return wr_error_set(err, WR_ENOMEM, "out of memory for the track");
+    }
+    strcpy(t->name, name);
+    t->spec = *s;
+    t->spec.model = t->name;
     wr_error e = {0};
     int use = wr_track_model_uses(s->model);
     if (use == WR_TRACK_USE_MDOF) {
@@ -159,7 +168,7 @@ void wr_track_destroy(wr_track *t)
 {
     if (!t) return;
     wr_ss_destroy(t->ss);
-    if (t->has_live) wr_finite_track_destroy(t->live.finite);
+    free(t->name);
     free(t);
 }
 
@@ -176,32 +185,59 @@ wr_complex wr_track_receptance_eq1(const wr_track *t, double f_Hz)
 
 /* ---- the model's track -------------------------------------------------------------------- */
 
-int wr_model_resolve_track(const wr_model_spec *in, wr_model_spec *out, wr_track **own,
-                           wr_error *err)
+/* The track a spec names: the one to build (track_spec) or the borrowed one; NULL if none. */
+static const wr_track_spec *spec_track(const wr_model_spec *s)
 {
+    return s->track_spec ? s->track_spec : s->track ? &s->track->spec : NULL;
+}
+
+/* The N x N fit settings: the spec's where set (> 0); otherwise from its track (the band from
+ * below 20 Hz or the track's fit fmin, whichever is lower, to the track's fit fmax; the track's
+ * fit-den as the number of common poles if given), or 20 Hz .. 5 kHz and 20 poles. */
+void wr_model_fit_band(const wr_model_spec *s, int *n_poles, double *fmin_Hz, double *fmax_Hz)
+{
+    const wr_track_spec *ts = spec_track(s);
+    *n_poles = s->fit_poles > 0 ? s->fit_poles : ts && ts->fit_den > 0 ? ts->fit_den : 20;
+    *fmin_Hz = s->fit_fmin_Hz > 0 ? s->fit_fmin_Hz : ts ? fmin(20.0, ts->fit_fmin_Hz) : 20.0;
+    *fmax_Hz = s->fit_fmax_Hz > 0 ? s->fit_fmax_Hz : ts ? ts->fit_fmax_Hz : 5000.0;
+}
+
+int wr_model_resolve_track(wr_model *m, const wr_model_spec *in, wr_error *err)
+{
+    wr_model_spec *out = &m->spec;
     *out = *in;
-    *own = NULL;
     out->track_spec = NULL;
-    if (!in->track_spec) return WR_OK;
-    int rc = wr_track_create(in->track_spec, own, err);
-    if (rc) return rc;
-    wr_track *t = *own;
+    wr_model_fit_band(in, &out->fit_poles, &out->fit_fmin_Hz, &out->fit_fmax_Hz);
+    if (in->track_spec && in->track)
+        return wr_error_set(err, WR_EINVAL, "the model's track: give track_spec (built and owned "
+                                            "by the model) or track (borrowed), not both");
+    int rc;
+    if (in->track_spec && (rc = wr_track_create(in->track_spec, &m->own_track, err))) return rc;
+    const wr_track *t = in->track_spec ? m->own_track : in->track;
+    out->track = t;
+    if (!t) return WR_OK;
     if (!out->ss) out->ss = t->ss;
-    if (!out->exact && (in->n_wheels > 1 || in->moving) &&
-        wr_track_model_uses(in->track_spec->model) & (WR_TRACK_USE_CONTINUOUS |
-                                                      WR_TRACK_USE_DISCRETE | WR_TRACK_USE_FINITE)) {
-        if ((rc = wr_track_spec_exact(in->track_spec, &t->live, err))) {
-            wr_track_destroy(t);
-            *own = NULL;
-            return rc;
-        }
-        t->has_live = 1;
-        out->exact = &t->live;
+    if (out->exact || !(in->n_wheels > 1 || in->moving)) return WR_OK;
+    if (!t->has_exact)
+        return wr_error_set(err, WR_EINVAL, "%s needs the exact track (--track continuous, "
+                            "discrete%s): --track %s has no %s",
+                            in->moving ? "--moving" : "--wheels N > 1",
+                            in->moving ? "" : " or finite", t->name,
+                            in->moving ? "position along the rail" : "transfer receptances");
+    if (in->moving && t->exact.kind == WR_TRACK_FINITE)
+        return wr_error_set(err, WR_EINVAL, "--moving: --track finite is not supported "
+                                            "(continuous or discrete)");
+    /* the finite track solves in a work space of its own: each model builds one */
+    if (t->exact.kind == WR_TRACK_FINITE) {
+        if ((rc = wr_track_spec_exact(&t->spec, &m->live, err))) return rc;
+    } else {
+        m->live = t->exact;
     }
+    out->exact = &m->live;
     return WR_OK;
 }
 
-const wr_track *wr_model_track(const wr_model *m) { return m->own_track; }
+const wr_track *wr_model_track(const wr_model *m) { return m->spec.track; }
 
 void wr_model_spec_one_wheel(wr_model_spec *s, double mass_kg, double load_N,
                              const wr_contact *law, const wr_track_spec *ts)

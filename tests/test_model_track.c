@@ -1,0 +1,367 @@
+/*
+ * One model, one spec (wrsim/model.h, issue 10 section 1): the track of an N-wheel model
+ * given three ways gives the same model, bit for bit:
+ *   - owned (spec.track_spec: the model builds the track),
+ *   - borrowed (spec.track: one wr_track shared by several models; the finite track's
+ *     solver work space is each model's own),
+ *   - the raw pointers (spec.ss, spec.exact of the same track, the old path),
+ * for two wheels 2.5 m apart on the continuous track at 30 m/s (harmonic run through the rail,
+ * random run from band spectra) and on the finite track (harmonic, wheel 1 excited);
+ * the N x N fit settings follow the track spec (wr_model_fit_band);
+ * the seeds of wr_model_random_spectrum_run are those it documents (realisation k = 1 with a
+ * rail and a wheel spectrum equals wr_model_random_run on series synthesised by hand);
+ * the library's multi-wheel random run reproduces `wrsim random --spectrum corrugated --track
+ * continuous --wheels 2 --axle-spacing 2.5 --json` (every printed number is 17 significant
+ * digits: equal after strtod);
+ * refusals name the option or the entry to use.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "wrsim.h"
+
+/* Two wheels at 0 and 2.5 m, 25 kN each, Hertz (Table 1), speed V. */
+static void spec_two(wr_model_spec *s, double V)
+{
+    wr_model_spec_default(s);
+    s->n_wheels = 2;
+    s->position_m[1] = 2.5;
+    s->load_N[0] = s->load_N[1] = 25e3;
+    s->speed_m_s = V;
+}
+
+static wr_model *make(const wr_model_spec *s)
+{
+    wr_model *m = NULL;
+    wr_error err = {0};
+    if (wr_model_create(s, &m, &err)) fail_msg("wr_model_create: %s", err.msg);
+    return m;
+}
+
+static void harmonic_same(const wr_harmonic_result *a, const wr_harmonic_result *b, int N)
+{
+    for (int j = 0; j < N; j++) {
+        assert_true(a[j].max_dynamic_force_N == b[j].max_dynamic_force_N);
+        assert_true(a[j].min_force_N == b[j].min_force_N);
+        assert_true(a[j].t_steady_s == b[j].t_steady_s);
+        for (int k = 0; k < WR_HARMONIC_NHARM; k++)
+            assert_true(a[j].harmonic_N[k] == b[j].harmonic_N[k]);
+    }
+}
+
+static void random_same(const wr_random_result *a, const wr_random_result *b, int N)
+{
+    for (int j = 0; j < N; j++) {
+        assert_true(a[j].mean_abs_diff_dB == b[j].mean_abs_diff_dB);
+        assert_true(a[j].nl.rms_dynamic_force_N == b[j].nl.rms_dynamic_force_N);
+        assert_true(a[j].lin.rms_dynamic_force_N == b[j].lin.rms_dynamic_force_N);
+        assert_true(a[j].nl.max_force_N == b[j].nl.max_force_N);
+        assert_int_equal(a[j].nbands, b[j].nbands);
+        for (int k = 0; k < a[j].nbands; k++)
+            assert_true(a[j].level_eq1_dB[k] == b[j].level_eq1_dB[k]);
+    }
+}
+
+static void harmonic_of(const wr_model *m, int excite, wr_harmonic_result *res, double *feq)
+{
+    wr_error err = {0};
+    wr_harmonic_params hp;
+    wr_harmonic_params_default(&hp);
+    hp.freq_Hz = 300.0;
+    hp.amplitude_m = 1e-6;
+    if (wr_model_harmonic_run(m, &hp, 0, excite, res, feq, NULL, NULL, NULL, &err))
+        fail_msg("harmonic: %s", err.msg);
+}
+
+static void owned_borrowed_and_raw_tracks_agree(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_track_spec ts;
+    wr_track_spec_default(&ts);
+    ts.model = "continuous";
+    wr_track *t = NULL;
+    assert_int_equal(wr_track_create(&ts, &t, &err), WR_OK);
+    const double V = 30.0;
+    wr_model_spec so, sb, sr;
+    spec_two(&so, V);
+    so.track_spec = &ts;
+    spec_two(&sb, V);
+    sb.track = t;
+    spec_two(&sr, V);
+    sr.ss = wr_track_ss(t);
+    sr.exact = wr_track_exact(t);
+    sr.fit_poles = 20; /* the old path's defaults, which the default track spec gives too */
+    sr.fit_fmin_Hz = 20.0;
+    sr.fit_fmax_Hz = 5000.0;
+    int np;
+    double f0, f1;
+    wr_model_fit_band(&sb, &np, &f0, &f1);
+    assert_int_equal(np, 20);
+    assert_true(f0 == 20.0 && f1 == 5000.0);
+    wr_model *mo = make(&so), *mb = make(&sb), *mr = make(&sr);
+    assert_ptr_equal(wr_model_track(mb), t);
+    assert_ptr_not_equal(wr_model_track(mo), t);
+    assert_null(wr_model_track(mr));
+    wr_model_fit_report ro, rb, rr;
+    wr_model_fit_report_get(mo, &ro);
+    wr_model_fit_report_get(mb, &rb);
+    wr_model_fit_report_get(mr, &rr);
+    assert_true(ro.fitted && ro.rms_dB == rb.rms_dB && rb.rms_dB == rr.rms_dB);
+    assert_int_equal(ro.n_states, rr.n_states);
+
+    wr_harmonic_result ho[2], hb[2], hr[2];
+    double fo[2], fb[2], fr[2];
+    harmonic_of(mo, 0, ho, fo);
+    harmonic_of(mb, 0, hb, fb);
+    harmonic_of(mr, 0, hr, fr);
+    harmonic_same(ho, hb, 2);
+    harmonic_same(hb, hr, 2);
+    assert_true(fo[1] == fb[1] && fb[1] == fr[1] && fo[0] > 0);
+    assert_true(ho[1].max_dynamic_force_N > 0);
+
+    /* random: wheel roughness (corrugated at its speed), a short period for the test */
+    wr_band_spectrum bs;
+    wr_random_spectrum_info info;
+    assert_int_equal(wr_random_spectrum_bands("corrugated", NULL, NAN, 50, 5000, &bs, &info, &err),
+                     WR_OK);
+    wr_random_params rp;
+    wr_random_params_default(&rp);
+    wr_synth_params sy;
+    wr_synth_params_default(&sy);
+    sy.df_Hz = 10.0;
+    wr_random_result qo[2], qb[2], qr[2];
+    assert_int_equal(wr_model_random_spectrum_run(mo, &rp, NULL, &bs, &sy, 0, 0, qo, NULL, NULL,
+                                                  NULL, &err), WR_OK);
+    assert_int_equal(wr_model_random_spectrum_run(mb, &rp, NULL, &bs, &sy, 0, 0, qb, NULL, NULL,
+                                                  NULL, &err), WR_OK);
+    assert_int_equal(wr_model_random_spectrum_run(mr, &rp, NULL, &bs, &sy, 0, 0, qr, NULL, NULL,
+                                                  NULL, &err), WR_OK);
+    random_same(qo, qb, 2);
+    random_same(qb, qr, 2);
+    assert_true(qo[0].mean_abs_diff_dB > 0 && qo[0].mean_abs_diff_dB != qo[1].mean_abs_diff_dB);
+
+    /* the seed scheme: k = 1 with a rail and a wheel spectrum, S = 3: the rail at seed + 3,
+     * wheel 1 at seed + 4, wheel 2 at seed + 5 */
+    wr_random_result qs[2], qh[2];
+    double ds[2], dh[2];
+    assert_int_equal(wr_model_random_spectrum_run(mb, &rp, &bs, &bs, &sy, 1, 0, qs, ds, NULL,
+                                                  NULL, &err), WR_OK);
+    wr_rough_series *rail = NULL, *wh[2] = {NULL, NULL};
+    wr_synth_params s1 = sy;
+    s1.seed = sy.seed + 3;
+    assert_int_equal(wr_rough_synth(&bs, &s1, &rail, &err), WR_OK);
+    for (int j = 0; j < 2; j++) {
+        s1.seed = sy.seed + 4 + (uint32_t)j;
+        assert_int_equal(wr_rough_synth(&bs, &s1, &wh[j], &err), WR_OK);
+    }
+    assert_int_equal(wr_model_random_run(mb, &rp, rail, (const wr_rough_series *const *)wh, qh,
+                                         dh, NULL, NULL, &err), WR_OK);
+    random_same(qs, qh, 2);
+    assert_true(ds[1] == dh[1] && fabs(ds[1] - 2.5 / V) < 1e-5); /* rounded to a sample */
+    wr_rough_series_destroy(rail);
+    for (int j = 0; j < 2; j++) wr_rough_series_destroy(wh[j]);
+
+    wr_model_destroy(mo);
+    wr_model_destroy(mb);
+    wr_model_destroy(mr);
+    wr_track_destroy(t);
+}
+
+static void finite_track_shared_by_two_models(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_track_spec ts;
+    wr_track_spec_default(&ts);
+    ts.model = "finite";
+    assert_int_equal(wr_track_spec_set(&ts, "n-supports", 51, &err), WR_OK);
+    wr_track *t = NULL;
+    assert_int_equal(wr_track_create(&ts, &t, &err), WR_OK);
+    wr_model_spec sb, so;
+    spec_two(&sb, NAN);
+    sb.track = t;
+    spec_two(&so, NAN);
+    so.track_spec = &ts;
+    wr_model *m1 = make(&sb), *m2 = make(&sb), *mo = make(&so);
+    assert_int_equal(wr_model_get_spec(m1)->exact->kind, WR_TRACK_FINITE);
+    assert_ptr_not_equal(wr_model_get_spec(m1)->exact->finite, wr_model_get_spec(m2)->exact->finite);
+    wr_harmonic_result h1[2], h2[2], ho[2];
+    double f1[2], f2[2], fo[2];
+    wr_model_destroy(m2); /* the other model's work space is its own */
+    harmonic_of(m1, 1, h1, f1);
+    m2 = make(&sb);
+    harmonic_of(m2, 1, h2, f2);
+    harmonic_of(mo, 1, ho, fo);
+    harmonic_same(h1, h2, 2);
+    harmonic_same(h1, ho, 2);
+    assert_true(f1[1] == fo[1] && h1[1].max_dynamic_force_N > 0); /* wheel 2 felt through the rail */
+    wr_model_destroy(m1);
+    wr_model_destroy(m2);
+    wr_model_destroy(mo);
+    wr_track_destroy(t);
+}
+
+/* The fit band from the track spec (the CLI's --fit-fmin/--fit-fmax/--fit-den). */
+static void fit_band_follows_the_track(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_track_spec ts;
+    wr_track_spec_default(&ts);
+    ts.model = "continuous";
+    assert_int_equal(wr_track_spec_set(&ts, "fit-fmax", 4000, &err), WR_OK);
+    assert_int_equal(wr_track_spec_set(&ts, "fit-fmin", 10, &err), WR_OK);
+    assert_int_equal(wr_track_spec_set(&ts, "fit-den", 18, &err), WR_OK);
+    wr_model_spec s;
+    spec_two(&s, 30.0);
+    s.track_spec = &ts;
+    int np;
+    double f0, f1;
+    wr_model_fit_band(&s, &np, &f0, &f1);
+    assert_int_equal(np, 18);
+    assert_true(f0 == 10.0 && f1 == 4000.0);
+    s.fit_poles = 12; /* given in the model spec: kept */
+    wr_model_fit_band(&s, &np, &f0, &f1);
+    assert_int_equal(np, 12);
+    wr_model_spec d;
+    wr_model_spec_default(&d); /* no track: 20 poles over 20 Hz .. 5 kHz */
+    wr_model_fit_band(&d, &np, &f0, &f1);
+    assert_true(np == 20 && f0 == 20.0 && f1 == 5000.0);
+}
+
+/* A number after "key": at or after p. */
+static double json_after(const char **p, const char *key)
+{
+    char k[64];
+    snprintf(k, sizeof k, "\"%s\": ", key);
+    const char *q = strstr(*p, k);
+    if (!q) fail_msg("%s not in the CLI's JSON", key);
+    *p = q + strlen(k);
+    return strtod(*p, NULL);
+}
+
+static void library_reproduces_the_cli(void **state)
+{
+    (void)state;
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "%s random --spectrum corrugated --track continuous --wheels 2 "
+             "--axle-spacing 2.5 --json 2>/dev/null", WRSIM_CLI);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t cap = 1 << 20, n = 0;
+    char *buf = malloc(cap);
+    assert_non_null(buf);
+    for (size_t r; (r = fread(buf + n, 1, cap - 1 - n, p)) > 0;) n += r;
+    buf[n] = 0;
+    assert_int_equal(pclose(p), 0);
+
+    wr_error err = {0};
+    wr_track_spec ts;
+    wr_track_spec_default(&ts);
+    ts.model = "continuous";
+    wr_band_spectrum bs;
+    wr_random_spectrum_info info;
+    assert_int_equal(wr_random_spectrum_bands("corrugated", NULL, NAN, 50, 5000, &bs, &info, &err),
+                     WR_OK);
+    wr_model_spec s;
+    spec_two(&s, info.speed_m_s);
+    s.track_spec = &ts;
+    wr_model *m = make(&s);
+    wr_random_params rp;
+    wr_random_params_default(&rp);
+    wr_synth_params sy;
+    wr_synth_params_default(&sy);
+    wr_random_result q[2];
+    assert_int_equal(wr_model_random_spectrum_run(m, &rp, NULL, &bs, &sy, 0, 0, q, NULL, NULL,
+                                                  NULL, &err), WR_OK);
+    const char *c = strstr(buf, "\"wheels\": [");
+    assert_non_null(c);
+    for (int j = 0; j < 2; j++) {
+        double mx = json_after(&c, "max_force_N");
+        double mad = json_after(&c, "mean_abs_diff_dB");
+        double rms = json_after(&c, "rms_dynamic_force_N");
+        double rlin = json_after(&c, "rms_dynamic_force_lin_N");
+        double eq1 = json_after(&c, "level_eq1_dB"); /* the 50 Hz band */
+        print_message("wheel %d: CLI mean |diff| %.17g dB, library %.17g dB\n", j + 1, mad,
+                      q[j].mean_abs_diff_dB);
+        assert_true(mx == q[j].nl.max_force_N);
+        assert_true(mad == q[j].mean_abs_diff_dB);
+        assert_true(rms == q[j].nl.rms_dynamic_force_N);
+        assert_true(rlin == q[j].lin.rms_dynamic_force_N);
+        assert_true(eq1 == q[j].level_eq1_dB[0]);
+    }
+    free(buf);
+    wr_model_destroy(m);
+}
+
+static void refusals_name_the_option_or_the_entry(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_track_spec ts;
+    wr_track_spec_default(&ts); /* mdof */
+    wr_track *t = NULL;
+    assert_int_equal(wr_track_create(&ts, &t, &err), WR_OK);
+    wr_model_spec s;
+    spec_two(&s, 30.0);
+    s.track = t;
+    wr_model *m = NULL;
+    assert_int_equal(wr_model_create(&s, &m, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "--track mdof has no transfer receptances"));
+    assert_null(m);
+    s.track_spec = &ts; /* both */
+    assert_int_equal(wr_model_create(&s, &m, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "not both"));
+    wr_track_destroy(t);
+
+    wr_track_spec tf;
+    wr_track_spec_default(&tf);
+    tf.model = "finite";
+    assert_int_equal(wr_track_spec_set(&tf, "n-supports", 51, &err), WR_OK);
+    wr_model_spec mv;
+    wr_model_spec_default(&mv);
+    mv.track_spec = &tf;
+    mv.moving = 1;
+    mv.speed_m_s = 30.0;
+    assert_int_equal(wr_model_create(&mv, &m, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "--moving: --track finite is not supported"));
+
+    /* a one-wheel study on two wheels names the N-wheel entry */
+    wr_track_spec tc;
+    wr_track_spec_default(&tc);
+    tc.model = "continuous";
+    spec_two(&s, 30.0);
+    s.track_spec = &tc;
+    m = make(&s);
+    wr_harmonic_params hp;
+    wr_harmonic_params_default(&hp);
+    wr_harmonic_result r;
+    assert_int_equal(wr_harmonic_run_model(m, &hp, 0, &r, NULL, NULL, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "wr_model_harmonic_run"));
+    wr_random_params rp;
+    wr_random_params_default(&rp);
+    wr_random_result rr;
+    assert_int_equal(wr_random_run_model(m, &rp, NULL, NULL, NULL, &rr, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "wr_model_random_run"));
+    wr_model_destroy(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(owned_borrowed_and_raw_tracks_agree),
+        cmocka_unit_test(finite_track_shared_by_two_models),
+        cmocka_unit_test(fit_band_follows_the_track),
+        cmocka_unit_test(library_reproduces_the_cli),
+        cmocka_unit_test(refusals_name_the_option_or_the_entry),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
