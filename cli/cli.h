@@ -255,6 +255,11 @@ int wr_cli_mb_wheel(const wr_cli_mb *o, const wr_cli_model *m, wr_wheel_params *
 /* Build the library model for load W on every wheel (unless --loads) on the built m's track
  * (borrowed: m must outlive it; the library refuses a track that cannot carry the options). */
 int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed, const char *cmd);
+/* The spec wr_cli_mb_build builds (the library's studies that build their own models take
+ * it), and the fit report of a built model on stderr (notice: with the "fitting" line first). */
+int wr_cli_mb_spec(const wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
+                   wr_model_spec *sp, const char *cmd);
+void wr_cli_mb_report(const wr_model *model, int notice, const char *cmd);
 void wr_cli_mb_free(wr_cli_mb *o);
 /* JSON members ",n_wheels, moving, wheel {...}, track_fit {...}" (leading comma). */
 void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind);

@@ -121,50 +121,49 @@ typedef struct mb_row {
     wr_model_sleeper_passing sp;
 } mb_row;
 
-/* The cases on the multibody model, one after the other: realisation k of every case with the
- * seeds of wr_cli_mb_random; wheel 1 into cases[c] (first, stats), every wheel into rows. */
+/* The library's progress of the multibody grid: the fit of each case's model, then "done". */
+static void mb_progress(void *ctx, const wr_model *m, int c, int done, int total)
+{
+    if (!done) wr_cli_mb_report(m, 1, ctx);
+    else fprintf(stderr, "  case %d/%d done\n", c + 1, total);
+}
+
+/* The cases on the multibody model (wr_model_random_study: one model per case, realisations
+ * with the seeds of wr_model_random_spectrum_run); wheel 1 into cases[c], every wheel's first
+ * realisation into rows. */
 static int study_mb(wr_cli_mb *mb, const wr_cli_model *m, const wr_random_params *rp0,
                     const wr_synth_params *sp, int nreal, const wr_band_spectrum *bs,
                     const wr_random_spectrum_info *info, int ns, const wr_dlist *loads,
                     double speed, wr_random_case *cases, mb_row *rows, const char *cmd)
 {
-    const int NW = mb->wheels;
-    wr_random_result *runs = calloc((size_t)nreal * (size_t)NW, sizeof *runs);
-    wr_random_result *w1 = calloc((size_t)nreal, sizeof *w1);
-    double delay[WR_MODEL_MAX_WHEELS];
-    int rc = runs && w1 ? WR_EXIT_OK : WR_EXIT_FAIL;
-    if (rc) wr_cli_error(cmd, "out of memory");
-    for (int si = 0; !rc && si < ns; si++)
-        for (int l = 0; !rc && l < loads->n; l++) {
-            const int c = si * loads->n + l;
-            wr_random_case *k = &cases[c];
-            wr_random_params rp = *rp0;
-            rp.sim.load_N = loads->v[l];
-            k->spectrum = si;
-            k->load_N = loads->v[l];
-            double V = isnan(speed) ? info[si].speed_m_s : speed;
-            for (int q = 0; !rc && q < nreal; q++) {
-                rc = wr_cli_mb_random(mb, m, loads->v[l], V, &rp, sp, info[si].name, &bs[si], q,
-                                      0, runs + (size_t)q * NW, delay, NULL, cmd);
-                if (!rc && q == 0)
-                    for (int j = 0; j < NW; j++) {
-                        rows[(size_t)c * NW + j].position_m = mb->pos[j] - mb->pos[0];
-                        rows[(size_t)c * NW + j].r = runs[j];
-                        rows[(size_t)c * NW + j].sp = mb->sp[j];
-                    }
-                w1[q] = runs[(size_t)q * NW];
-            }
-            if (rc) break;
-            k->first = w1[0];
-            wr_error err = {0};
-            if (nreal > 1 && wr_random_stats_of(w1, nreal, &k->stats, &err)) {
-                wr_cli_error(cmd, "%s", err.msg);
-                rc = WR_EXIT_FAIL;
-            }
-            fprintf(stderr, "  case %d/%d done\n", c + 1, ns * loads->n);
+    const int NW = mb->wheels, ncase = ns * loads->n;
+    wr_model_spec spec;
+    int rc = wr_cli_mb_spec(mb, m, loads->v[0], speed, &spec, cmd);
+    if (rc) return rc;
+    double *V = malloc(sizeof(double) * (size_t)ns);
+    wr_random_result *res = calloc((size_t)ncase * (size_t)NW, sizeof *res);
+    wr_model_sleeper_passing *spw = calloc((size_t)ncase * (size_t)NW, sizeof *spw);
+    if (!V || !res || !spw) {
+        wr_cli_error(cmd, "out of memory");
+        rc = WR_EXIT_FAIL;
+    } else {
+        for (int si = 0; si < ns; si++) V[si] = isnan(speed) ? info[si].speed_m_s : speed;
+        wr_error err = {0};
+        int st = wr_model_random_study(&spec, rp0, bs, V, ns, loads->v, loads->n, sp, nreal,
+                                       mb_progress, (void *)cmd, cases, res, spw, &err);
+        if (st) {
+            wr_cli_error(cmd, "%s", err.msg);
+            rc = wr_cli_exit_code(st);
         }
-    free(runs);
-    free(w1);
+        for (int c = 0; !st && c < ncase; c++)
+            for (int j = 0; j < NW; j++)
+                rows[(size_t)c * NW + j] = (mb_row){mb->pos[j] - mb->pos[0],
+                                                    res[(size_t)c * NW + j],
+                                                    spw[(size_t)c * NW + j]};
+    }
+    free(V);
+    free(res);
+    free(spw);
     return rc;
 }
 

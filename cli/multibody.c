@@ -212,47 +212,68 @@ int wr_cli_mb_wheel(const wr_cli_mb *o, const wr_cli_model *m, wr_wheel_params *
     return WR_EXIT_OK;
 }
 
+int wr_cli_mb_spec(const wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
+                   wr_model_spec *sp, const char *cmd)
+{
+    wr_model_spec_default(sp);
+    int rc;
+    if ((rc = wr_cli_mb_wheel(o, m, &sp->wheel, cmd))) return rc;
+    sp->n_wheels = o->wheels;
+    for (int j = 0; j < o->wheels; j++) {
+        sp->position_m[j] = o->pos[j];
+        sp->load_N[j] = o->loads.n ? o->loads.v[j] : W;
+    }
+    sp->law = m->law_nl;
+    sp->track = wr_model_track(m->model);
+    sp->moving = o->moving;
+    sp->moving_split = o->split_id;
+    sp->speed_m_s = speed;
+    return WR_EXIT_OK;
+}
+
+/* "fitting the N x N track receptance" (before the fit; only on a track that has the exact
+ * model: the library refuses the others). */
+static void fit_notice(const wr_model_spec *sp, const char *cmd)
+{
+    if (sp->n_wheels < 2 || !wr_track_exact(sp->track)) return;
+    int np;
+    double f0, f1;
+    wr_model_fit_band(sp, &np, &f0, &f1);
+    fprintf(stderr, "wrsim %s: fitting the %d x %d track receptance (%d common poles, %g-%g Hz) "
+            "...\n", cmd, sp->n_wheels, sp->n_wheels, np, f0, f1);
+}
+
+void wr_cli_mb_report(const wr_model *model, int notice, const char *cmd)
+{
+    const wr_model_spec *sp = wr_model_get_spec(model);
+    if (notice) fit_notice(sp, cmd);
+    wr_model_fit_report rep;
+    wr_model_fit_report_get(model, &rep);
+    if (rep.fitted)
+        fprintf(stderr, "wrsim %s: track fitted: %d poles, %d states, rms %.3g dB, max %.3g dB%s\n",
+                cmd, rep.n_poles, rep.n_states, rep.rms_dB, rep.max_dB,
+                sp->moving ? "" : rep.passivity.enforced ? ", passivity enforced" : ", passive");
+    if (rep.fitted && !sp->moving && rep.n_blocks > 1)
+        fprintf(stderr, "wrsim %s: the wheels form %d uncoupled groups (largest transfer "
+                "neglected %.3g of the diagonal of eq. 1): fitted as separate blocks\n", cmd,
+                rep.n_blocks, rep.decoupled_max_ratio);
+}
+
 int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
                     const char *cmd)
 {
     wr_error err = {0};
     wr_model_spec sp;
-    wr_model_spec_default(&sp);
     int rc;
-    if ((rc = wr_cli_mb_wheel(o, m, &sp.wheel, cmd))) return rc;
-    sp.n_wheels = o->wheels;
-    for (int j = 0; j < o->wheels; j++) {
-        sp.position_m[j] = o->pos[j];
-        sp.load_N[j] = o->loads.n ? o->loads.v[j] : W;
-    }
-    sp.law = m->law_nl;
-    sp.track = wr_model_track(m->model);
-    sp.moving = o->moving;
-    sp.moving_split = o->split_id;
-    sp.speed_m_s = speed;
-    if (o->wheels > 1 && wr_track_exact(sp.track) && !m->quiet) { /* else: the library refuses */
-        int np;
-        double f0, f1;
-        wr_model_fit_band(&sp, &np, &f0, &f1);
-        fprintf(stderr, "wrsim %s: fitting the %d x %d track receptance (%d common poles, "
-                "%g-%g Hz) ...\n", cmd, o->wheels, o->wheels, np, f0, f1);
-    }
+    if ((rc = wr_cli_mb_spec(o, m, W, speed, &sp, cmd))) return rc;
+    if (!m->quiet) fit_notice(&sp, cmd);
     wr_model_destroy(o->model);
     o->model = NULL;
     if ((rc = wr_model_create(&sp, &o->model, &err))) {
         wr_cli_error(cmd, "%s", err.msg);
         return wr_cli_exit_code(rc);
     }
-    wr_model_fit_report rep;
-    wr_model_fit_report_get(o->model, &rep);
-    if (rep.fitted && !m->quiet)
-        fprintf(stderr, "wrsim %s: track fitted: %d poles, %d states, rms %.3g dB, max %.3g dB%s\n",
-                cmd, rep.n_poles, rep.n_states, rep.rms_dB, rep.max_dB,
-                o->moving ? "" : rep.passivity.enforced ? ", passivity enforced" : ", passive");
-    if (rep.fitted && !o->moving && rep.n_blocks > 1 && !m->quiet)
-        fprintf(stderr, "wrsim %s: the wheels form %d uncoupled groups (largest transfer "
-                "neglected %.3g of the diagonal of eq. 1): fitted as separate blocks\n", cmd,
-                rep.n_blocks, rep.decoupled_max_ratio);
+    if (!m->quiet) wr_cli_mb_report(o->model, 0, cmd);
     return WR_EXIT_OK;
 }
 

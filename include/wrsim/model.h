@@ -214,6 +214,26 @@ WR_API int wr_model_random_spectrum_run(const wr_model *m, const wr_random_param
                                         wr_model_sleeper_passing *sp, wr_model_random_obs *obs,
                                         wr_error *err);
 
+/* The section 4 study grid on N-wheel models (the CLI's `study` with --wheels, --moving,
+ * --wheel-modes or a suspension): for spectrum s and load l, case c = s nloads + l, a model of
+ * *spec with every wheel at loads_N[l] and the speed speeds_m_s[s] (built and destroyed per
+ * case: the N x N fit's decoupling follows the load), and its realisations k = 0..nreal-1 by
+ * wr_model_random_spectrum_run with wheel roughness spectra[s] (independent at every wheel).
+ * cases[c]: wheel 1's first realisation and its statistics over the realisations (as
+ * wr_random_study); wheel_res[c N + j] and wheel_sp[c N + j] (each may be NULL): wheel j's
+ * first realisation and sleeper passing. The cases run one after the other; progress (may be
+ * NULL) is called with the case's model once it is built (done = 0) and with NULL when the
+ * case is done (done = 1). The first failure stops the study (its status returned). */
+typedef void (*wr_model_study_progress)(void *ctx, const wr_model *m, int case_index, int done,
+                                        int total);
+WR_API int wr_model_random_study(const wr_model_spec *spec, const wr_random_params *p,
+                                 const wr_band_spectrum *spectra, const double *speeds_m_s,
+                                 int nspectra, const double *loads_N, int nloads,
+                                 const wr_synth_params *synth, int nreal,
+                                 wr_model_study_progress progress, void *progress_ctx,
+                                 wr_random_case *cases, wr_random_result *wheel_res,
+                                 wr_model_sleeper_passing *wheel_sp, wr_error *err);
+
 /* A wheel flat on wheel 1 (the others run on a smooth rail): one passage as wr_flat_run (the
  * same step and length), res[j] and sp[j] (may be NULL) per wheel. */
 WR_API int wr_model_flat_run(const wr_model *m, double dt_max_s, const wr_flat *flat,

@@ -34,7 +34,9 @@
  * not converge; the underlying message is kept).
  *
  * Thread safety: a spec is plain data; a built wr_track is read-only after creation (its ops
- * may drive any number of simulations in parallel).
+ * may drive any number of simulations in parallel, and any number of models may borrow it:
+ * wr_model_spec.track in wrsim/model.h; a model of several wheels or a moving contact on it
+ * takes its exact model, the finite track's solver work space rebuilt for each model).
  */
 #ifndef WRSIM_TRACK_SPEC_H
 #define WRSIM_TRACK_SPEC_H
@@ -187,7 +189,8 @@ WR_API const wr_tf *wr_track_tf(const wr_track *t);
 WR_API const wr_ss *wr_track_ss(const wr_track *t);
 WR_API const wr_track_ops *wr_track_get_ops(const wr_track *t);
 /* The exact model that was fitted (continuous, discrete, finite; finite without its handle:
- * rail, support and spacing), or NULL (mdof, FILE.json, FILE.csv). */
+ * rail, support and spacing), or NULL (mdof, FILE.json, FILE.csv): what a model of several
+ * wheels or a moving contact on this track runs on. */
 WR_API const wr_track_model *wr_track_exact(const wr_track *t);
 WR_API const wr_track_fit_report *wr_track_fit_get(const wr_track *t);
 /* The rail receptance of eq. (1) at f_Hz: H(i 2 pi f) of wr_track_tf (m/N). */
