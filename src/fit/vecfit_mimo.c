@@ -455,6 +455,9 @@ int wr_mimo_fit_enforce_passivity(wr_mimo_fit *m, int K, const double *f_Hz,
         /* compact to nrow rows (column-major, leading dimension nrow) */
         for (int c = 1; c < nx; c++)
             memmove(A + (size_t)c * nrow, A + (size_t)c * maxc, sizeof(double) * nrow);
+        /* LAPACKE's NaN check reads max(nrow, nx) entries of b: the ones past nrow are only
+         * dgelsd's output space, but uninitialised memory there (a NaN) fails the call */
+        for (int i = nrow; i < nx; i++) b[i] = 0.0;
         lapack_int rank;
         if (LAPACKE_dgelsd(LAPACK_COL_MAJOR, nrow, nx, 1, A, nrow, b, nrow > nx ? nrow : nx, sv,
                            WR_VFM_RCOND, &rank) != 0) {
