@@ -10,6 +10,7 @@
  * the N x N fit settings follow the track spec (wr_model_fit_band);
  * the seeds of wr_model_random_spectrum_run are those it documents (realisation k = 1 with a
  * rail and a wheel spectrum equals wr_model_random_run on series synthesised by hand);
+ * wr_model_random_study's case equals a run on a model built at that case's load;
  * the library's multi-wheel random run reproduces `wrsim random --spectrum corrugated --track
  * continuous --wheels 2 --axle-spacing 2.5 --json` (every printed number is 17 significant
  * digits: equal after strtod);
@@ -302,6 +303,52 @@ static void library_reproduces_the_cli(void **state)
     wr_model_destroy(m);
 }
 
+/* The grid builds a model per case at the case's load and the spectrum's speed: case (0, 1)
+ * at 50 kN equals one realisation on a model made at 50 kN by hand. */
+static void study_grid_equals_a_run_per_case(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_track_spec ts;
+    wr_track_spec_default(&ts);
+    ts.model = "continuous";
+    wr_track *t = NULL;
+    assert_int_equal(wr_track_create(&ts, &t, &err), WR_OK);
+    wr_band_spectrum bs;
+    wr_random_spectrum_info info;
+    assert_int_equal(wr_random_spectrum_bands("corrugated", NULL, NAN, 50, 5000, &bs, &info, &err),
+                     WR_OK);
+    wr_random_params rp;
+    wr_random_params_default(&rp);
+    wr_synth_params sy;
+    wr_synth_params_default(&sy);
+    sy.df_Hz = 10.0;
+    wr_model_spec s;
+    spec_two(&s, NAN);
+    s.track = t;
+    const double loads[2] = {25e3, 50e3}, V = 30.0;
+    wr_random_case cases[2];
+    wr_random_result wr[4];
+    memset(cases, 0, sizeof cases);
+    assert_int_equal(wr_model_random_study(&s, &rp, &bs, &V, 1, loads, 2, &sy, 1, NULL, NULL,
+                                           cases, wr, NULL, &err), WR_OK);
+    spec_two(&s, V);
+    s.track = t;
+    s.load_N[0] = s.load_N[1] = 50e3;
+    wr_model *m = make(&s);
+    wr_random_params r2 = rp;
+    r2.sim.load_N = 50e3;
+    wr_random_result q[2];
+    assert_int_equal(wr_model_random_spectrum_run(m, &r2, NULL, &bs, &sy, 0, 0, q, NULL, NULL,
+                                                  NULL, &err), WR_OK);
+    random_same(wr + 2, q, 2);
+    random_same(&cases[1].first, q, 1);
+    assert_true(cases[1].load_N == 50e3 && cases[1].spectrum == 0);
+    assert_true(cases[0].first.mean_abs_diff_dB != cases[1].first.mean_abs_diff_dB);
+    wr_model_destroy(m);
+    wr_track_destroy(t);
+}
+
 static void refusals_name_the_option_or_the_entry(void **state)
 {
     (void)state;
@@ -361,6 +408,7 @@ int main(void)
         cmocka_unit_test(finite_track_shared_by_two_models),
         cmocka_unit_test(fit_band_follows_the_track),
         cmocka_unit_test(library_reproduces_the_cli),
+        cmocka_unit_test(study_grid_equals_a_run_per_case),
         cmocka_unit_test(refusals_name_the_option_or_the_entry),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
