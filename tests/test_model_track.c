@@ -64,8 +64,8 @@ static void random_same(const wr_random_result *a, const wr_random_result *b, in
         assert_true(a[j].nl.rms_dynamic_force_N == b[j].nl.rms_dynamic_force_N);
         assert_true(a[j].lin.rms_dynamic_force_N == b[j].lin.rms_dynamic_force_N);
         assert_true(a[j].nl.max_force_N == b[j].nl.max_force_N);
-        assert_int_equal(a[j].nbands, b[j].nbands);
-        for (int k = 0; k < a[j].nbands; k++)
+        assert_int_equal(a[j].bands.n, b[j].bands.n);
+        for (int k = 0; k < a[j].bands.n; k++)
             assert_true(a[j].level_eq1_dB[k] == b[j].level_eq1_dB[k]);
     }
 }
