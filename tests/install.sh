@@ -106,6 +106,25 @@ d = float(ex["mean_abs_diff_dB"][0])
 assert abs(d - cli["mean_abs_diff_dB"]) <= 1e-9, (d, cli["mean_abs_diff_dB"])
 print("random_measured: mean |diff| %.6g dB (CLI %.6g dB)" % (d, cli["mean_abs_diff_dB"]))
 PY
+# Several wheels on one borrowed track: the example's forces and the installed CLI's (wheel 1
+# alone; two wheels 2.5 m apart at 30 m/s). 1e-9 relative: the N x N fit's last digits follow
+# the BLAS thread count.
+cm/bogie > bogie.txt || fail "examples/bogie failed"
+one=$("$prefix/bin/wrsim" harmonic --track discrete --freq 500 --json 2>/dev/null)
+two=$("$prefix/bin/wrsim" harmonic --wheels 2 --axle-spacing 2.5 --track discrete --speed 30 \
+      --freq 500 --json 2>/dev/null)
+python3 - "$one" "$two" <<'PY' || fail "examples/bogie differs from wrsim harmonic --wheels 2 --json"
+import json, sys
+one, two = json.loads(sys.argv[1]), json.loads(sys.argv[2])
+ex = {l.split()[0]: float(l.split()[1]) for l in open("bogie.txt")}
+pairs = [("single", one["max_dynamic_force_N"])] + [
+    ("wheel%d" % w["index"], w["max_dynamic_force_N"]) for w in two["wheels"]]
+for k, want in pairs:
+    got = ex[k + "_max_dynamic_force_N"]
+    assert abs(got - want) <= 1e-9 * abs(want), (k, got, want)
+print("bogie: %s N from the library example and the installed CLI"
+      % ", ".join("%s %.6g" % (k, v) for k, v in pairs))
+PY
 # The paper's study through the library: the example's verdict on claim 4 and the CLI's.
 cm/repro fig05 > repro.txt 2>/dev/null || fail "examples/repro failed"
 "$prefix/bin/wrsim" reproduce --quick --figures fig05 --out repro_cli >/dev/null 2>&1 \
