@@ -100,6 +100,7 @@ cli_includes() { # SOURCE_DIR -> prints failures, returns 1 on any
   for f in "$root"/cli/*.[ch]; do
     while read -r inc; do
       case $inc in
+        *..*) ;; # "wrsim/../../src/..." would reach an internal header through -Iinclude
         wrsim.h|cli_commands.h) continue ;;
         wrsim/*.h) [ -f "$root/include/$inc" ] && continue ;;
         */*) ;;
@@ -160,6 +161,7 @@ case "${1:-}" in
   broken "cyclic link graph" "sed -i -E 's/^(\\| \`lti\` \\|.*\\| )common \\|\$/\\1common fit |/' docs/architecture.md" check cycle
   broken "cli includes an internal header" 'sed -i "1i #include \"common/textio.h\"" cli/util.c' cli_includes common/textio.h
   broken "cli includes <module/...>" 'sed -i "1i #include <sim/sim_internal.h>" cli/util.c' cli_includes sim/sim_internal.h
+  broken "cli includes through wrsim/../" 'sed -i "1i #include \"wrsim/../../src/common/textio.h\"" cli/util.c' cli_includes 'wrsim/\.\./'
   broken "wrsim.h misses a public header" 'touch include/wrsim/newpart.h' cli_includes newpart.h
   echo "selftest: $n broken trees caught"
   ;;

@@ -8,7 +8,7 @@
  *   - wr_sim_check_contact_step: sqrt(K_t/M) dt = 2.5 is the limit (just below passes, just
  *     above fails, the message gives the resonance sqrt(K_t/M)/(2 pi));
  *   - wr_track_effective_receptance with one wheel is the point receptance (the limiting case
- *     of alpha_11 - a_1^T (...)^-1 a_1 with no other wheel), bit for bit; with a second wheel
+ *     of alpha_11 - a_1^T (...)^-1 a_1 with no other wheel), to 1e-12; with a second wheel
  *     2.5 m away it differs (the neighbour is felt) but by less than the point value;
  *   - wr_cnossos_emission_corrected: with rolling noise only (no superstructure, bridge or
  *     impact) every band's sound power moves by exactly the correction dL_F, because both

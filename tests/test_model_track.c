@@ -193,10 +193,14 @@ static void finite_track_shared_by_two_models(void **state)
     so.track_spec = &ts;
     wr_model *m1 = make(&sb), *m2 = make(&sb), *mo = make(&so);
     assert_int_equal(wr_model_get_spec(m1)->exact->kind, WR_TRACK_FINITE);
-    assert_ptr_not_equal(wr_model_get_spec(m1)->exact->finite, wr_model_get_spec(m2)->exact->finite);
+    /* each model fitted in a work space of its own, freed after creation: the spec then shows
+     * the track's exact model (the borrowed one, or the one the model owns) */
+    assert_ptr_equal(wr_model_get_spec(m1)->exact, wr_track_exact(t));
+    assert_ptr_equal(wr_model_get_spec(m2)->exact, wr_track_exact(t));
+    assert_ptr_equal(wr_model_get_spec(mo)->exact, wr_track_exact(wr_model_track(mo)));
     wr_harmonic_result h1[2], h2[2], ho[2];
     double f1[2], f2[2], fo[2];
-    wr_model_destroy(m2); /* the other model's work space is its own */
+    wr_model_destroy(m2); /* m1 runs on after another model on the track is gone */
     harmonic_of(m1, 1, h1, f1);
     m2 = make(&sb);
     harmonic_of(m2, 1, h2, f2);

@@ -148,6 +148,14 @@ static void test_over_load(void **state)
     assert_int_equal(wr_model_set_load(fx->m, 0, 25e3, &err), WR_OK);
     assert_true(a.loss_of_contact_fraction > 0);
     assert_true(b.loss_of_contact_fraction == 0 && b.min_force_N > 0);
+    /* a search that fails after it has set a load (no periodic steady state within 25 ms,
+     * 5 periods at 200 Hz: a run needs ~70 ms) still leaves the load at W0 */
+    s.harmonic.t_max_s = 25e-3;
+    assert_int_equal(wr_threshold_study_run(fx->m, &s, r, &err), WR_ECONVERGE);
+    assert_non_null(strstr(err.msg, "t_max_s = 0.025 s"));
+    assert_false(r->converged);
+    assert_string_equal(r->unit, "N");
+    assert_true(wr_model_get_spec(fx->m)->load_N[0] == 25e3);
 }
 
 static void test_not_found_and_refused(void **state)

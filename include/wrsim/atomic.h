@@ -27,6 +27,10 @@
 extern "C" {
 #endif
 
+/* Unlike the rest of the library, wr_atomic_open and wr_atomic_commit return errno values
+ * (0 on success), not a wr_status, so that a caller can report strerror() of the failing
+ * system call; wr_atomic_write below returns a wr_status with a wr_error. */
+
 /* Create the temporary for path: its name in tmp (tmp_size bytes), the stream in *fp.
  * Returns 0, or an errno value (ENAMETOOLONG when the name does not fit). */
 WR_API int wr_atomic_open(const char *path, char *tmp, size_t tmp_size, FILE **fp);

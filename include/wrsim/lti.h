@@ -60,7 +60,8 @@ WR_API int wr_tf_poles(const wr_tf *tf, wr_complex *poles, wr_error *err);
 WR_API int wr_tf_zeros(const wr_tf *tf, wr_complex *zeros, wr_error *err);
 
 /* A pole p (rad/s) as a mode: natural frequency |p| / (2 pi) in Hz into *f_Hz, damping ratio
- * -Re(p) / |p| into *zeta (either may be NULL). */
+ * -Re(p) / |p| into *zeta (either may be NULL). A pole at p = 0 has f = 0 and an undefined
+ * damping ratio: zeta = NaN. */
 WR_API void wr_pole_mode(wr_complex p, double *f_Hz, double *zeta);
 
 /* WR_OK if every pole has Re(p) < 0; WR_EUNSTABLE (message names the pole) otherwise. */

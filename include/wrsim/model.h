@@ -33,7 +33,8 @@
  * From a track (built or borrowed) the model takes the fitted H(s), its state space (as
  * spec->ss unless one is given), the track ops and eq. (1)'s receptance, and for N > 1 or
  * moving the exact model the track was fitted to (as spec->exact unless one is given; the
- * finite track's solver work space is the model's own); the N x N fit band and poles follow
+ * finite track's N x N fit runs in a solver work space of the model's own, freed once the
+ * model is built, after which spec->exact shows the track's exact model); the N x N fit band and poles follow
  * the track's fit settings (wr_model_fit_band). A track without an exact model (mdof,
  * FILE.json, FILE.csv) is refused for N > 1 or moving, and the finite track for moving
  * (WR_EINVAL naming --wheels / --moving and the --track value). wr_model_get_spec then shows

@@ -165,9 +165,10 @@ WR_API int wr_random_spectrum_bands(const char *name_or_path, const char *data_d
                              double fmin_Hz, double fmax_Hz, wr_band_spectrum *out,
                              wr_random_spectrum_info *info, wr_error *err);
 
-/* 1 if the spectrum expression names one of TM 852's Fig. 11 spectra (tread-braked,
- * intermediate, corrugated, extreme), which wrsim holds as reconstructions of the paper's
- * figure, not as the paper's data; 0 otherwise (other built-ins, files). */
+/* 1 if a '+' term of the spectrum expression is one of TM 852's Fig. 11 spectra
+ * (tread-braked, intermediate, corrugated, extreme), by name or as a file of that name
+ * (directory and ".csv" dropped), which wrsim holds as reconstructions of the paper's figure,
+ * not as the paper's data; 0 otherwise (other built-ins, files, NULL). */
 WR_API int wr_random_spectrum_tm852(const char *name_or_expr);
 
 #ifdef __cplusplus

@@ -55,7 +55,8 @@ WR_API int wr_sim_params_check(const wr_sim_params *p, wr_error *err);
  * The wheel-on-contact-spring eigenvalue |lambda| = sqrt(K_t/M_w) must satisfy |lambda| dt <=
  * 2.5 (the stability margin of src/sim/sim.c). WR_OK, or WR_EINVAL whose message begins "the
  * contact stiffness K_t = ..." and gives the resonance (Hz) and the largest step allowed (s);
- * a K_t that is not finite is refused as well. */
+ * a K_t that is not finite is refused as well; dt_s <= 0, mass_kg <= 0 (or not finite) and
+ * K_t_N_m < 0 (or NaN) are refused naming the parameter. */
 WR_API int wr_sim_check_contact_step(double K_t_N_m, double mass_kg, double dt_s, wr_error *err);
 
 /* One output sample (after each step, and once at t = 0 after wr_sim_reset()). */

@@ -200,12 +200,12 @@ WR_API int wr_system_effective_receptance(wr_system *sys, double f_Hz, int j, wr
  * Thompson, JSV 239 (2001)): n_wheels wheels wp (load_N[j] if load_N is not NULL, else
  * wp->load_N) on Hertz-type contacts law, wheel 1 at the track's force point (continuous: x =
  * 0; discrete, finite: tm->x_m), wheel j at that point + pos_m[j] - pos_m[0] (m). At each of
- * the nf frequencies f_Hz, wr_system_effective_receptance of contact 1 into alpha (m/N):
+ * the nf frequencies f_Hz, wr_system_effective_receptance of contact 1 into alpha_m_N (m/N):
  * alpha_11 - a_1^T (A_W + A_C + A_R)_rest^-1 a_1 (one wheel: the point receptance). */
 WR_API int wr_track_effective_receptance(const wr_track_model *tm, int n_wheels,
                                          const double *pos_m, const wr_wheel_params *wp,
                                          const double *load_N, const wr_contact *law, int nf,
-                                         const double *f_Hz, wr_complex *alpha, wr_error *err);
+                                         const double *f_Hz, wr_complex *alpha_m_N, wr_error *err);
 
 /* ---- integrator layer ----------------------------------------------------------------------- */
 

@@ -113,7 +113,7 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
     if (!(s->decouple_tol >= 0 && s->decouple_tol < 1))
         return wr_error_set(err, WR_EINVAL, "decoupling tolerance = %g: must be in [0, 1)",
                             s->decouple_tol);
-    if (s->fit_poles < 2 || s->fit_poles > WR_MIMO_MAX_POLES)
+    if (s->n_wheels > 1 && (s->fit_poles < 2 || s->fit_poles > WR_MIMO_MAX_POLES))
         return wr_error_set(err, WR_EINVAL, "common poles = %d: must be 2..%d", s->fit_poles,
                             WR_MIMO_MAX_POLES);
     wr_wheel_params wp = s->wheel;
@@ -355,6 +355,13 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
         wp.load_N = spec->load_N[j];
         rc = wr_subsys_wheel(&wp, &m->wheel[j], err);
         if (!rc) rc = wr_contact_static(&spec->law, spec->load_N[j], &m->u0[j], &m->K_t[j], err);
+    }
+    /* The finite track's solver work space served the fit only (fit_mimo writes to it): free
+     * it, and show the track's own exact model, the same model, in the spec from now on. */
+    if (!rc && m->live.finite) {
+        wr_finite_track_destroy(m->live.finite);
+        memset(&m->live, 0, sizeof m->live);
+        m->spec.exact = wr_track_exact(m->spec.track);
     }
     wr_system *sys = NULL; /* the eq. (1) system must build (each run makes its own) */
     if (!rc) rc = wr_model_eq1_system(m, &sys, err);

@@ -15,7 +15,7 @@ struct wr_model {
     double u0[WR_MODEL_MAX_WHEELS], K_t[WR_MODEL_MAX_WHEELS];
     wr_roughness_input zero; /* r = 0 */
     wr_track_model live;   /* N > 1 or moving on spec.track: its exact model (finite: a work
-                              space of the model's own, live.finite) */
+                              space of the model's own, live.finite, freed after creation) */
     wr_track *own_track;   /* built from the caller's track_spec (src/model/track_build.c) */
 };
 

@@ -409,7 +409,7 @@ int wr_model_random_study(const wr_model_spec *spec, const wr_random_params *p,
         if (rc) break;
         for (int j = 0; wheel_res && j < N; j++) wheel_res[(size_t)c * N + j] = runs[j];
         k->first = w1[0];
-        if (nreal > 1 && (rc = wr_random_stats_of(w1, nreal, &k->stats, err))) break;
+        if ((rc = wr_random_stats_of(w1, nreal, &k->stats, err))) break; /* as wr_random_study */
         if (progress) progress(progress_ctx, NULL, c, 1, total);
     }
     free(runs);

@@ -237,11 +237,11 @@ int wr_threshold_study_run(wr_model *m, const wr_threshold_study *s,
 {
     memset(res, 0, sizeof *res);
     res->value = NAN;
+    res->unit = wr_threshold_study_unit(s->random, s->over); /* "" for an unknown parameter */
+    res->level_unit = wr_threshold_study_level_unit(s->quantity);
     int rc = wr_threshold_study_check(m, s, err);
     if (rc) return rc;
     resolve_search(s, &res->search);
-    res->unit = wr_threshold_study_unit(s->random, s->over);
-    res->level_unit = wr_threshold_study_level_unit(s->quantity);
     tctx c = {m, s, 0};
     const double W0 = wr_model_get_spec(m)->load_N[0];
     rc = wr_threshold_find(&res->search, eval, &c, &res->bracket, err);

@@ -123,6 +123,15 @@ int wr_sim_params_check(const wr_sim_params *p, wr_error *err)
  * kg), stable for |lambda| dt <= WR_RK4_STABLE_Z (dt in s). */
 int wr_sim_check_contact_step(double K_t_N_m, double mass_kg, double dt_s, wr_error *err)
 {
+    if (!(dt_s > 0) || !isfinite(dt_s))
+        return wr_error_set(err, WR_EINVAL, "time step dt = %g s: must be positive and finite",
+                            dt_s);
+    if (!(mass_kg > 0) || !isfinite(mass_kg))
+        return wr_error_set(err, WR_EINVAL, "wheel mass M_w = %g kg: must be positive and finite",
+                            mass_kg);
+    if (!(K_t_N_m >= 0))
+        return wr_error_set(err, WR_EINVAL, "contact stiffness K_t = %g N/m: must be non-negative",
+                            K_t_N_m);
     double lam = sqrt(K_t_N_m / mass_kg);
     if (!isfinite(K_t_N_m) || !(lam * dt_s <= WR_RK4_STABLE_Z))
         return wr_error_set(err, WR_EINVAL,
