@@ -12,20 +12,8 @@
 const char wr_cli_random_summary[] =
     "broadband random roughness: non-linear vs linear contact force spectra (TM 852 §4.2)";
 
-/* Band levels beyond this (dB re 1 um) are not a roughness: +200 dB is 1e4 m r.m.s. */
-#define WR_CLI_MAX_LEVEL_DB 200.0
-
 /* Whole periods analysed in one run at most (the library's limit, wr_random_params_check). */
 #define WR_CLI_MAX_ANALYSIS_PERIODS 1e4
-
-/* Does a spectrum expression use one of the paper's (reconstructed) Fig. 11 spectra? */
-static int uses_tm852(const char *spec)
-{
-    static const char *names[] = {"tread-braked", "intermediate", "corrugated", "extreme"};
-    for (int i = 0; i < 4; i++)
-        if (strstr(spec, names[i])) return 1;
-    return 0;
-}
 
 void wr_cli_synth_options(wr_cli_synth *o, wr_optset *s, int with_realisations)
 {
@@ -320,28 +308,18 @@ static void text_summary(const run_info *ri, const load_run *lr)
                q->nl.level_dB[b], q->lin.level_dB[b], q->level_eq1_dB[b], q->diff_dB[b]);
 }
 
-/* A result is reported only if it is a physical steady response: every band level finite
- * (a wheel that never touches again has f = 0, so f - W has no band content) and, periodic,
- * the mean force within 1 % of W. Prints why not; returns 0 or WR_EXIT_FAIL. */
-static int check_result(const char *cmd, const wr_random_result *q, double W, int realisation)
+/* wr_random_result_check on realisation k (of nreal) at load W: prints why not; returns 0 or
+ * WR_EXIT_FAIL. */
+static int check_result(const char *cmd, const wr_random_result *q, double W, int k, int nreal)
 {
-    int bad = !isfinite(q->mean_abs_diff_dB) || !isfinite(q->max_force_over_load);
-    for (int b = 0; b < q->bands.n; b++)
-        bad |= !isfinite(q->nl.level_dB[b]) || !isfinite(q->lin.level_dB[b]);
-    /* a periodic steady state has mean force W (a measured record is judged on finiteness) */
-    if (!bad && (!q->periodic || fabs(q->nl.mean_force_N - W) <= 0.01 * W)) return 0;
-    if (bad && !q->periodic) {
-        wr_cli_error(cmd, "a band level is not finite: a 1/3-octave band holds no line of the "
-                     "Welch spectrum (its resolution is 1/--welch-segment: lengthen it)");
-        return WR_EXIT_FAIL;
-    }
-    wr_cli_error(cmd,
-                 "--load %g N: no steady response to report (realisation %d: mean force %.4g N, "
-                 "loss of contact %.1f %% of the time%s): the roughness is too large for this load "
-                 "(rms %.3g um = %.3g u0)",
-                 W, realisation + 1, q->nl.mean_force_N, 100 * q->nl.loss_of_contact_fraction,
-                 bad ? ", band levels not finite: the wheel never returns to the rail" : "",
-                 1e6 * q->rms_roughness_m, q->rms_over_u0);
+    wr_error err = {0};
+    if (!wr_random_result_check(q, W, &err)) return 0;
+    if (!q->periodic)
+        wr_cli_error(cmd, "%s (--welch-segment)", err.msg);
+    else if (nreal > 1)
+        wr_cli_error(cmd, "--load %g N, realisation %d: %s", W, k + 1, err.msg);
+    else
+        wr_cli_error(cmd, "--load %g N: %s", W, err.msg);
     return WR_EXIT_FAIL;
 }
 
@@ -353,13 +331,10 @@ int wr_cli_random_spectrum(const char *cmd, const char *spec, double speed_m_s, 
         wr_cli_error(cmd, "%s%s", err.msg, info->needs_speed ? " (give --speed M/S)" : "");
         return wr_cli_exit_code(err.status);
     }
-    for (int b = 0; b < bs->bands.n; b++)
-        if (!isfinite(bs->level_dB[b]) || fabs(bs->level_dB[b]) > WR_CLI_MAX_LEVEL_DB) {
-            wr_cli_error(cmd, "spectrum '%s': band %g Hz level %g dB re 1 um is outside +-%g dB "
-                         "(a roughness of %s)", spec, bs->bands.band[b].nominal_Hz,
-                         bs->level_dB[b], WR_CLI_MAX_LEVEL_DB, bs->level_dB[b] > 0 ? "kilometres" : "nothing");
-            return WR_EXIT_USAGE;
-        }
+    if (wr_band_spectrum_check(bs, &err)) {
+        wr_cli_error(cmd, "spectrum '%s': %s", spec, err.msg);
+        return WR_EXIT_USAGE;
+    }
     return 0;
 }
 
@@ -670,7 +645,7 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
         wr_cli_model_free(&c->m);
         return WR_EXIT_OK;
     }
-    c->ri = (run_info){c->info.name, c->file != NULL, c->nreal, c->spec && uses_tm852(c->spec), c->sp.seed,
+    c->ri = (run_info){c->info.name, c->file != NULL, c->nreal, c->spec && wr_random_spectrum_tm852(c->spec), c->sp.seed,
                    c->spec ? c->info.speed_m_s : (double)NAN, &c->m, NULL};
     if (c->spec && !isnan(c->speed)) c->ri.speed_m_s = c->speed;
     if (c->file) { /* a distance-sampled file: the speed its x_m was converted to time at */
@@ -693,13 +668,8 @@ static int load_setup(wr_cli_rcase *c, int l)
     c->h.load_N = c->nl > 1 ? W : (double)NAN;
     c->bl = c->bs;
     if (c->spec && !strcmp(c->cfilter, "hertz")) {
-        /* the patch half-length a follows from the load (Hertz; model.md 6) */
-        wr_hertz_patch_params hpp;
-        wr_hertz_patch_params_default(&hpp);
-        hpp.load_N = W;
         double a_m, V = isnan(c->speed) ? c->info.speed_m_s : c->speed;
-        if (!(V > 0) || wr_hertz_patch(&hpp, &a_m, NULL, NULL, &err) ||
-            wr_contact_filter_apply(&c->bl, V, a_m, &err)) {
+        if (!(V > 0) || wr_contact_filter_hertz_load(&c->bl, W, V, &a_m, &err)) {
             wr_cli_error(cmd.name, "--contact-filter hertz: %s",
                          V > 0 ? err.msg : "needs a train speed (--speed)");
             return WR_EINVAL;
@@ -739,7 +709,7 @@ static int load_finish(wr_cli_rcase *c, int l, int rc, wr_error *err)
         return rc;
     }
     for (int k = 0; k < c->nreal; k++)
-        if (check_result(cmd.name, &c->lr[l].res[k], W, k)) return WR_ENUMERIC;
+        if (check_result(cmd.name, &c->lr[l].res[k], W, k, c->nreal)) return WR_ENUMERIC;
     const wr_random_result *q = &c->lr[l].res[0];
     if (!q->nl.transient_converged || !q->lin.transient_converged)
         fprintf(stderr, "wrsim random: warning: %g N: the transient criterion was not met "
@@ -818,7 +788,7 @@ int wr_cli_random_compute(wr_cli_rcase *c)
                 if (k == 0) wr_cli_mb_sleeper_save(&c->mb, c->sleep + (size_t)l * c->NW);
                 c->lr[l].res[k] = wk[0];
                 /* no roughness: no band need hold any force, only the mean is checked */
-                if (!c->none && (rc = check_result(cmd.name, &c->lr[l].res[k], W, k))) {
+                if (!c->none && (rc = check_result(cmd.name, &c->lr[l].res[k], W, k, c->nreal))) {
                     rc = WR_ENUMERIC;
                     goto fail;
                 }

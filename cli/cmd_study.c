@@ -66,18 +66,10 @@ static void write_table(FILE *fp, const wr_random_case *cases, int ncase,
     }
 }
 
-static int is_tm852(const char *name)
-{
-    static const char *names[] = {"tread-braked", "intermediate", "corrugated", "extreme"};
-    for (int i = 0; i < 4; i++)
-        if (strstr(name, names[i])) return 1;
-    return 0;
-}
-
 static int any_tm852(const wr_random_spectrum_info *info, int ns)
 {
     for (int i = 0; i < ns; i++)
-        if (is_tm852(info[i].name)) return 1;
+        if (wr_random_spectrum_tm852(info[i].name)) return 1;
     return 0;
 }
 
@@ -100,7 +92,7 @@ static void write_meta(FILE *fp, const wr_random_case *cases, int ncase,
         wr_json_str(fp, info[i].name);
         fprintf(fp, ", \"speed_m_s\": ");
         wr_json_num(fp, info[i].speed_m_s);
-        fprintf(fp, ", \"reconstructed_tm852_spectrum\": %s}", is_tm852(info[i].name) ? "true" : "false");
+        fprintf(fp, ", \"reconstructed_tm852_spectrum\": %s}", wr_random_spectrum_tm852(info[i].name) ? "true" : "false");
     }
     fprintf(fp, "\n  ],\n  \"files\": [\"table.csv\"");
     for (int c = 0; c < ncase; c++) {

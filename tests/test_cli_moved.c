@@ -12,7 +12,16 @@
  *     2.5 m away it differs (the neighbour is felt) but by less than the point value;
  *   - wr_cnossos_emission_corrected: with rolling noise only (no superstructure, bridge or
  *     impact) every band's sound power moves by exactly the correction dL_F, because both
- *     the track and the vehicle part pass the same L_R + dL_F (docs/noise.md).
+ *     the track and the vehicle part pass the same L_R + dL_F (docs/noise.md);
+ *   - wr_band_spectrum_check: +-200 dB re 1 um pass, 200.001 dB, -200.001 dB, NaN and -inf
+ *     fail naming the band;
+ *   - wr_contact_filter_hertz_load: a at 25 kN is c (R_x/R_y)^(1/3) with
+ *     c = (3 W sqrt(R_x R_y) / (4 E*))^(1/3), E* = E / (2 (1 - nu^2)), evaluated here (1e-12),
+ *     and the levels are those of wr_contact_filter_apply at that a, bit for bit; 0 m/s fails
+ *     and leaves the spectrum as it was;
+ *   - wr_random_result_check: a periodic mean force 0.99 % off the load passes, 1.01 % off
+ *     fails; a non-finite band fails either way; a non-periodic record is judged on
+ *     finiteness only.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -149,6 +158,81 @@ static void test_emission_corrected_shifts_by_delta(void **state)
     free(rows);
 }
 
+static void test_band_spectrum_check(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_band_spectrum s;
+    wr_band_set_tm852(&s.bands);
+    for (int b = 0; b < s.bands.n; b++) s.level_dB[b] = b % 2 ? 200.0 : -200.0;
+    assert_int_equal(wr_band_spectrum_check(&s, &err), WR_OK);
+    const double bad[4] = {200.001, -200.001, NAN, -INFINITY};
+    for (int i = 0; i < 4; i++) {
+        s.level_dB[5] = bad[i];
+        assert_int_equal(wr_band_spectrum_check(&s, &err), WR_EINVAL);
+        assert_non_null(strstr(err.msg, "band 160 Hz level"));
+    }
+}
+
+static void test_contact_filter_hertz_load(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_band_spectrum s, t;
+    wr_band_set_tm852(&s.bands);
+    for (int b = 0; b < s.bands.n; b++) s.level_dB[b] = 10.0 - b;
+    t = s;
+    const double W = 25e3, V = 30.0;
+    const double Es = 2.1e11 / (2 * (1 - 0.3 * 0.3)), c = cbrt(3 * W * sqrt(0.46 * 0.30) / (4 * Es));
+    const double a_want = c * cbrt(0.46 / 0.30);
+    double a = 0;
+    assert_int_equal(wr_contact_filter_hertz_load(&s, W, V, &a, &err), WR_OK);
+    assert_true(fabs(a / a_want - 1) < 1e-12);
+    assert_true(a > 4.4e-3 && a < 4.6e-3); /* 4.5 mm at 25 kN */
+    assert_int_equal(wr_contact_filter_apply(&t, V, a, &err), WR_OK);
+    assert_memory_equal(s.level_dB, t.level_dB, sizeof s.level_dB[0] * (size_t)s.bands.n);
+    /* 50 Hz: ka = 0.047, |2 J1(x)/x|^2 = 1 - x^2/4 + ..., -0.0024 dB */
+    const double x = 2 * M_PI * 50 / V * a;
+    assert_true(fabs(s.level_dB[0] - 10.0 - 10 * log10(1 - x * x / 4)) < 2e-4);
+    /* 5 kHz: ka = 4.7, near the first null of J1 (3.83): about -19 dB band-averaged */
+    assert_true(s.level_dB[20] - (10.0 - 20) < -15 && s.level_dB[20] - (10.0 - 20) > -25);
+    wr_band_spectrum u = t;
+    assert_int_equal(wr_contact_filter_hertz_load(&u, W, 0.0, NULL, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "speed_m_s"));
+    assert_memory_equal(u.level_dB, t.level_dB, sizeof u.level_dB);
+}
+
+static void test_random_result_check(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    const double W = 25e3;
+    wr_random_result *q = calloc(1, sizeof *q);
+    wr_band_set_tm852(&q->bands);
+    q->periodic = 1;
+    q->nl.mean_force_N = W * 1.0099;
+    assert_int_equal(wr_random_result_check(q, W, &err), WR_OK);
+    q->nl.mean_force_N = W * (1 - 0.0099);
+    assert_int_equal(wr_random_result_check(q, W, &err), WR_OK);
+    q->nl.mean_force_N = W * 1.0101;
+    assert_int_equal(wr_random_result_check(q, W, &err), WR_ENUMERIC);
+    assert_non_null(strstr(err.msg, "no steady response"));
+    assert_non_null(strstr(err.msg, "mean force 2.525e+04 N"));
+    q->nl.mean_force_N = W;
+    q->lin.level_dB[3] = -INFINITY;
+    assert_int_equal(wr_random_result_check(q, W, &err), WR_ENUMERIC);
+    assert_non_null(strstr(err.msg, "never returns to the rail"));
+    q->periodic = 0;
+    assert_int_equal(wr_random_result_check(q, W, &err), WR_ENUMERIC);
+    assert_non_null(strstr(err.msg, "welch_segment_s"));
+    q->lin.level_dB[3] = 80.0;
+    q->nl.mean_force_N = 0.5 * W; /* a record is not judged on its mean */
+    assert_int_equal(wr_random_result_check(q, W, &err), WR_OK);
+    q->max_force_over_load = NAN;
+    assert_int_equal(wr_random_result_check(q, W, &err), WR_ENUMERIC);
+    free(q);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -157,6 +241,9 @@ int main(void)
         cmocka_unit_test(test_contact_step),
         cmocka_unit_test(test_effective_one_wheel_is_point),
         cmocka_unit_test(test_emission_corrected_shifts_by_delta),
+        cmocka_unit_test(test_band_spectrum_check),
+        cmocka_unit_test(test_contact_filter_hertz_load),
+        cmocka_unit_test(test_random_result_check),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

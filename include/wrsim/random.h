@@ -130,6 +130,15 @@ WR_API int wr_random_run_many(const wr_random_params *const *p, const wr_contact
                        wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_result *res,
                        int *status, wr_error *err);
 
+/* Is a result a physical steady response to report (the rule wrsim random applies to every
+ * realisation)? Every non-linear and linear band level, mean_abs_diff_dB and
+ * max_force_over_load finite (a wheel that never touches again has f = 0, so f - W has no
+ * band content), and, for a periodic run, the non-linear mean force within 1 % of the load:
+ * |mean_force_N - load_N| <= 0.01 load_N (a steady state carries W on average; a measured,
+ * non-periodic record is judged on finiteness alone). WR_OK, or WR_ENUMERIC with the reason
+ * (mean force, loss of contact in %, rms roughness in um and in u0). */
+WR_API int wr_random_result_check(const wr_random_result *res, double load_N, wr_error *err);
+
 /* Spread over realisations, per band and for scalars. */
 typedef struct wr_spread {
     double mean, min, max, p05, p95; /* 90 % interval: empirical 5th and 95th percentiles,

@@ -112,6 +112,15 @@ WR_API int wr_band_spectrum_add_dB(wr_band_spectrum *s, const wr_band_spectrum *
 WR_API int wr_band_spectrum_rms(const wr_band_spectrum *s, double fmin_Hz, double fmax_Hz,
                          double *rms_m, wr_error *err);
 
+/* Band levels beyond +-WR_ROUGHNESS_MAX_LEVEL_DB (dB re 1 um) are not a roughness: +200 dB is
+ * an r.m.s. of 1e4 m, -200 dB one of 1e-16 m. */
+#define WR_ROUGHNESS_MAX_LEVEL_DB 200.0
+
+/* Validity of a roughness band spectrum: every level finite and within
+ * +-WR_ROUGHNESS_MAX_LEVEL_DB dB re 1 um. WR_EINVAL naming the first bad band (nominal Hz) and
+ * its level otherwise. */
+WR_API int wr_band_spectrum_check(const wr_band_spectrum *s, wr_error *err);
+
 /* ---------------------------------------------------------------------------------------- */
 /* Contact filter (model.md 6; optional, TM 852 applies none)                               */
 /* ---------------------------------------------------------------------------------------- */
@@ -138,6 +147,14 @@ WR_API int wr_contact_filter_band_dB(double lower_Hz, double upper_Hz, double sp
 
 /* Apply the band-averaged 1-D filter to every band of s (in place). */
 WR_API int wr_contact_filter_apply(wr_band_spectrum *s, double speed_m_s, double a_m, wr_error *err);
+
+/* The roughness a wheel under load W feels at speed V (model.md 6): the Hertz patch
+ * half-length a(W) of wr_hertz_patch with the default steel and radii
+ * (wr_hertz_patch_params_default: E 210 GPa, nu 0.3, R_x 0.46 m, R_y 0.30 m) and load_N, then
+ * wr_contact_filter_apply(s, speed_m_s, a) in place. a_m (may be NULL) gets a in m.
+ * WR_EINVAL for a load or speed that is not positive (s unchanged). */
+WR_API int wr_contact_filter_hertz_load(wr_band_spectrum *s, double load_N, double speed_m_s,
+                                        double *a_m, wr_error *err);
 
 /* ---------------------------------------------------------------------------------------- */
 /* Spectrum expressions                                                                      */

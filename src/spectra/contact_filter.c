@@ -95,3 +95,20 @@ int wr_contact_filter_apply(wr_band_spectrum *s, double speed_m_s, double a_m, w
     }
     return WR_OK;
 }
+
+/* Filter at the patch of load W (header: default patch, a = c (R_x/R_y)^(1/3) of the file
+ * comment), both checked before s is touched. */
+int wr_contact_filter_hertz_load(wr_band_spectrum *s, double load_N, double speed_m_s,
+                                 double *a_m, wr_error *err)
+{
+    wr_hertz_patch_params hpp;
+    double a;
+    int rc;
+    wr_hertz_patch_params_default(&hpp);
+    hpp.load_N = load_N;
+    if ((rc = wr_check_positive(err, "speed_m_s", speed_m_s, "m/s"))) return rc;
+    if ((rc = wr_hertz_patch(&hpp, &a, NULL, NULL, err))) return rc;
+    if ((rc = wr_contact_filter_apply(s, speed_m_s, a, err))) return rc;
+    if (a_m) *a_m = a;
+    return WR_OK;
+}

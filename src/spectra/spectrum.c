@@ -294,6 +294,19 @@ int wr_band_spectrum_energy_sum(const wr_band_spectrum *a, const wr_band_spectru
     return WR_OK;
 }
 
+/* |L_b| <= WR_ROUGHNESS_MAX_LEVEL_DB dB re 1 um and finite for every band b (header). */
+int wr_band_spectrum_check(const wr_band_spectrum *s, wr_error *err)
+{
+    for (int b = 0; b < s->bands.n; b++)
+        if (!isfinite(s->level_dB[b]) || fabs(s->level_dB[b]) > WR_ROUGHNESS_MAX_LEVEL_DB)
+            return wr_error_set(err, WR_EINVAL,
+                                "band %g Hz level %g dB re 1 um is outside +-%g dB (a roughness "
+                                "of %s)", s->bands.band[b].nominal_Hz, s->level_dB[b],
+                                WR_ROUGHNESS_MAX_LEVEL_DB,
+                                s->level_dB[b] > 0 ? "kilometres" : "nothing");
+    return WR_OK;
+}
+
 int wr_band_spectrum_rms(const wr_band_spectrum *s, double fmin_Hz, double fmax_Hz,
                          double *rms_m, wr_error *err)
 {

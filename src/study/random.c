@@ -78,6 +78,26 @@ int wr_random_params_check(const wr_random_params *p, wr_error *err)
     return WR_OK;
 }
 
+/* Finite levels; periodic: |mean f - W| <= 0.01 W (header). */
+int wr_random_result_check(const wr_random_result *q, double load_N, wr_error *err)
+{
+    int bad = !isfinite(q->mean_abs_diff_dB) || !isfinite(q->max_force_over_load);
+    for (int b = 0; b < q->bands.n; b++)
+        bad |= !isfinite(q->nl.level_dB[b]) || !isfinite(q->lin.level_dB[b]);
+    if (!bad && (!q->periodic || fabs(q->nl.mean_force_N - load_N) <= 0.01 * load_N)) return WR_OK;
+    if (bad && !q->periodic)
+        return wr_error_set(err, WR_ENUMERIC,
+                            "a band level is not finite: a 1/3-octave band holds no line of the "
+                            "Welch spectrum (its resolution is 1/welch_segment_s: lengthen it)");
+    return wr_error_set(err, WR_ENUMERIC,
+                        "no steady response to report (mean force %.4g N at a load of %g N, "
+                        "loss of contact %.1f %% of the time%s): the roughness is too large for "
+                        "this load (rms %.3g um = %.3g u0)",
+                        q->nl.mean_force_N, load_N, 100 * q->nl.loss_of_contact_fraction,
+                        bad ? ", band levels not finite: the wheel never returns to the rail" : "",
+                        1e6 * q->rms_roughness_m, q->rms_over_u0);
+}
+
 /* ---- recording ------------------------------------------------------------------------- */
 
 typedef struct recorder {
