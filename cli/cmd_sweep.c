@@ -7,43 +7,6 @@
 
 const char wr_cli_sweep_summary[] = "harmonic sweep over fractional-octave centres (TM 852 Fig. 5)";
 
-/* The rows of one load on the model: wr_model_harmonic_run with the non-linear and the linear
- * contact at each frequency (amplitude of Fig. 4 x scale), wheel 1 into rows, every wheel's
- * peak dynamic forces (nl, lin, eq. 1) into w[(i NW + j) 3 + 0..2], the sleeper passing of
- * the non-linear run into sp[i]. */
-static int sweep_mb(wr_cli_mb *mb, const wr_harmonic_params *hp0, const double *f, int nb,
-                    double scale, int excite, wr_sweep_row *rows, double *w,
-                    wr_model_sleeper_passing *sp, wr_error *err)
-{
-    const int NW = mb->wheels;
-    wr_harmonic_result nl[WR_MODEL_MAX_WHEELS], lin[WR_MODEL_MAX_WHEELS];
-    double feq[WR_MODEL_MAX_WHEELS];
-    for (int i = 0; i < nb; i++) {
-        wr_harmonic_params hp = *hp0;
-        hp.freq_Hz = f[i];
-        hp.amplitude_m = wr_fig4_amplitude_m(f[i], scale);
-        hp.history_periods = 0;
-        int rc = wr_model_harmonic_run(mb->model, &hp, 0, excite, nl, feq, mb->sp, NULL, NULL,
-                                       err);
-        if (!rc) sp[i] = mb->sp[0];
-        if (!rc) rc = wr_model_harmonic_run(mb->model, &hp, 1, excite, lin, NULL, NULL, NULL, NULL,
-                                            err);
-        if (rc) return rc;
-        wr_sweep_row *r = &rows[i];
-        r->f_Hz = f[i];
-        r->amplitude_m = hp.amplitude_m;
-        r->nl = nl[0];
-        r->lin = lin[0];
-        r->max_force_eq1_N = feq[0];
-        for (int j = 0; j < NW; j++) {
-            w[((size_t)i * NW + j) * 3] = nl[j].max_dynamic_force_N;
-            w[((size_t)i * NW + j) * 3 + 1] = lin[j].max_dynamic_force_N;
-            w[((size_t)i * NW + j) * 3 + 2] = feq[j];
-        }
-    }
-    return WR_OK;
-}
-
 int wr_cli_sweep(int argc, char **argv)
 {
     static const wr_cmd cmd = {
@@ -124,12 +87,12 @@ int wr_cli_sweep(int argc, char **argv)
     for (int i = 0; i < nb; i++) f[i] = bands[i].centre_Hz;
     const int nl = loads.n;
     const int NW = use_mb ? mb.wheels : 1;
-    wr_sweep_row *rows = calloc((size_t)nb * (size_t)nl, sizeof *rows);
-    /* per row: wheel j's nl, lin and eq. (1) peak forces; the sleeper passing (moving) */
-    double *wf = calloc((size_t)nb * (size_t)nl * (size_t)NW * 3, sizeof *wf);
-    wr_model_sleeper_passing *wsp = calloc((size_t)nb * (size_t)nl, sizeof *wsp);
-    if (!rows || !wf || !wsp) {
-        free(wf);
+    /* rows[(l nb + i) NW + j]: load l, band i, wheel j (one wheel: NW = 1); the sleeper
+     * passing of the non-linear run at the same index (moving) */
+    wr_sweep_row *rows = calloc((size_t)nb * (size_t)nl * (size_t)NW, sizeof *rows);
+    wr_model_sleeper_passing *wsp = calloc((size_t)nb * (size_t)nl * (size_t)NW, sizeof *wsp);
+    if (!rows || !wsp) {
+        free(rows);
         free(wsp);
         wr_cli_error(cmd.name, "out of memory");
         wr_cli_model_free(&m);
@@ -142,9 +105,10 @@ int wr_cli_sweep(int argc, char **argv)
         if (use_mb) {
             if ((rc = wr_cli_mb_build(&mb, &m, loads.v[l], speed, cmd.name))) break;
             m.quiet = 1;
-            st = sweep_mb(&mb, &hp, f, nb, scale, wr_opt_given(&s, "excite") ? mb.excite : 0,
-                          rows + (size_t)l * (size_t)nb, wf + (size_t)l * nb * NW * 3,
-                          wsp + (size_t)l * nb, &err);
+            st = wr_model_harmonic_sweep(mb.model, &hp, wr_opt_given(&s, "excite") ? mb.excite : 0,
+                                         f, nb, wr_fig4_amplitude_fn, &scale,
+                                         rows + (size_t)l * nb * NW, wsp + (size_t)l * nb * NW,
+                                         &err);
         } else {
             st = wr_harmonic_sweep_model(m.model, &hp, f, nb, wr_fig4_amplitude_fn, &scale,
                                          rows + (size_t)l * (size_t)nb, &err);
@@ -159,7 +123,6 @@ int wr_cli_sweep(int argc, char **argv)
     wr_cli_mb_free(&mb);
     if (rc) {
         free(rows);
-        free(wf);
         free(wsp);
         wr_cli_model_free(&m);
         return rc;
@@ -167,7 +130,6 @@ int wr_cli_sweep(int argc, char **argv)
     wr_out o;
     if (wr_out_open(&o, out, cmd.name)) {
         free(rows);
-        free(wf);
         free(wsp);
         wr_cli_model_free(&m);
         return WR_EXIT_FAIL;
@@ -181,7 +143,8 @@ int wr_cli_sweep(int argc, char **argv)
     int unconverged = 0, nonfinite = 0;
     for (int l = 0; l < nl; l++)
         for (int i = 0; i < nb; i++) {
-            const wr_sweep_row *r = &rows[(size_t)l * (size_t)nb + (size_t)i];
+            const size_t row = ((size_t)l * nb + (size_t)i) * NW;
+            const wr_sweep_row *r = &rows[row];
             int conv = r->nl.converged && r->lin.converged;
             unconverged += !conv;
             double h21 = r->nl.harmonic_N[0] > 0 ? r->nl.harmonic_N[1] / r->nl.harmonic_N[0] : (double)NAN;
@@ -197,18 +160,17 @@ int wr_cli_sweep(int argc, char **argv)
                     r->lin.deflection_over_roughness, r->nl.deflection_over_roughness);
             if (isfinite(h21)) fprintf(o.fp, "%.6f", h21);
             fprintf(o.fp, ",%d,%d", r->nl.period_multiple, conv);
-            const double *w = wf + ((size_t)l * nb + (size_t)i) * NW * 3;
             for (int j = 1; j < NW; j++)
-                fprintf(o.fp, ",%.6e,%.6e,%.6e", w[3 * j], w[3 * j + 1], w[3 * j + 2]);
+                fprintf(o.fp, ",%.6e,%.6e,%.6e", r[j].nl.max_dynamic_force_N,
+                        r[j].lin.max_dynamic_force_N, r[j].max_force_eq1_N);
             if (moving) {
-                const wr_model_sleeper_passing *q = &wsp[(size_t)l * nb + (size_t)i];
+                const wr_model_sleeper_passing *q = &wsp[row];
                 if (q->valid) fprintf(o.fp, ",%.6g,%.6e", q->sleeper_passing_Hz, q->harm[0].amplitude_N);
                 else fprintf(o.fp, ",,");
             }
             fputc('\n', o.fp);
         }
     free(rows);
-    free(wf);
     free(wsp);
     wr_cli_model_free(&m);
     if (nonfinite) {

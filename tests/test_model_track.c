@@ -401,6 +401,68 @@ static void refusals_name_the_option_or_the_entry(void **state)
     wr_model_destroy(m);
 }
 
+/* wr_model_harmonic_sweep on two wheels: every row is the pair of wr_model_harmonic_run calls
+ * (non-linear, linear) at R = Fig. 4 x 1.5, bit for bit, per wheel; the amplitude is
+ * 10 um (1000 Hz / f) 1.5; a NaN amplitude is refused naming the frequency. */
+static double amp_fig4_or_nan(void *ctx, double f_Hz)
+{
+    return f_Hz > 1000 ? (double)NAN : wr_fig4_amplitude_fn(ctx, f_Hz);
+}
+
+static void multiwheel_sweep_equals_single_runs(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_track_spec tc;
+    wr_track_spec_default(&tc);
+    tc.model = "continuous";
+    wr_model_spec s;
+    spec_two(&s, 30.0);
+    s.track_spec = &tc;
+    wr_model *m = make(&s);
+    wr_harmonic_params hp;
+    wr_harmonic_params_default(&hp);
+    hp.history_periods = 3; /* the sweep runs without a history */
+    const double f[2] = {125.0, 800.0};
+    double scale = 1.5;
+    for (int excite = 0; excite <= 2; excite += 2) {
+        wr_sweep_row rows[4];
+        wr_model_sleeper_passing sp[4];
+        assert_int_equal(wr_model_harmonic_sweep(m, &hp, excite, f, 2, wr_fig4_amplitude_fn,
+                                                 &scale, rows, sp, &err),
+                         WR_OK);
+        for (int i = 0; i < 2; i++) {
+            wr_harmonic_params h = hp;
+            h.freq_Hz = f[i];
+            h.amplitude_m = 10e-6 * 1000.0 / f[i] * 1.5;
+            h.history_periods = 0;
+            assert_true(fabs(rows[2 * i].amplitude_m / h.amplitude_m - 1) < 1e-15);
+            h.amplitude_m = rows[2 * i].amplitude_m;
+            wr_harmonic_result nl[2], lin[2];
+            double feq[2];
+            assert_int_equal(wr_model_harmonic_run(m, &h, 0, excite, nl, feq, NULL, NULL, NULL,
+                                                   &err), WR_OK);
+            assert_int_equal(wr_model_harmonic_run(m, &h, 1, excite, lin, NULL, NULL, NULL, NULL,
+                                                   &err), WR_OK);
+            for (int j = 0; j < 2; j++) {
+                const wr_sweep_row *r = &rows[2 * i + j];
+                assert_true(r->f_Hz == f[i] && r->amplitude_m == h.amplitude_m);
+                harmonic_same(&r->nl, &nl[j], 1);
+                harmonic_same(&r->lin, &lin[j], 1);
+                assert_true(r->max_force_eq1_N == feq[j]);
+                assert_true(r->nl.max_dynamic_force_N > 0 && r->lin.max_dynamic_force_N > 0);
+                assert_int_equal(sp[2 * i + j].valid, 0); /* the model does not move */
+            }
+        }
+    }
+    wr_sweep_row rows[4];
+    assert_int_equal(wr_model_harmonic_sweep(m, &hp, 0, (const double[]){500, 2000}, 2,
+                                             amp_fig4_or_nan, &scale, rows, NULL, &err),
+                     WR_EINVAL);
+    assert_non_null(strstr(err.msg, "at 2000 Hz"));
+    wr_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -410,6 +472,7 @@ int main(void)
         cmocka_unit_test(library_reproduces_the_cli),
         cmocka_unit_test(study_grid_equals_a_run_per_case),
         cmocka_unit_test(refusals_name_the_option_or_the_entry),
+        cmocka_unit_test(multiwheel_sweep_equals_single_runs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

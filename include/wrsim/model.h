@@ -300,6 +300,23 @@ WR_API int wr_harmonic_sweep_model(const wr_model *m, const wr_harmonic_params *
                                    const double *f_Hz, int nf, wr_amplitude_fn amplitude_m,
                                    void *amp_ctx, wr_sweep_row *rows, wr_error *err);
 
+/* The Fig. 5 sweep on a model of any number of wheels N (the rows of wrsim sweep --wheels):
+ * for each f_Hz[i], R_i = amplitude_m(amp_ctx, f_Hz[i]) (called once per row, on the calling
+ * thread; finite and >= 0), wr_model_harmonic_run with base at freq_Hz = f_Hz[i],
+ * amplitude_m = R_i, history_periods = 0, excite as there (0: the rail roughness at every
+ * wheel, delayed by tau_j = (x_j - x_1)/V; j: under wheel j only), once with the non-linear
+ * law and once with its tangent (linear = 1). rows[i N + j] (nf N entries) is wheel j's row:
+ * f_Hz, amplitude_m, nl and lin results, max_force_eq1_N = |F_j| of eq. (1) in N,
+ * deflection_ratio_eq1 NAN (not computed), status WR_OK; each equals
+ * the single wr_model_harmonic_run calls' bit for bit (tested). sp (nf N entries, may be NULL)
+ * gets the sleeper passing of the non-linear run, sp[i N + j] at wheel j (valid = 0 on a model
+ * that does not move). Rows run one after another on the calling thread; stops at the first
+ * failing row (its status and err). */
+WR_API int wr_model_harmonic_sweep(const wr_model *m, const wr_harmonic_params *base, int excite,
+                                   const double *f_Hz, int nf, wr_amplitude_fn amplitude_m,
+                                   void *amp_ctx, wr_sweep_row *rows,
+                                   wr_model_sleeper_passing *sp, wr_error *err);
+
 /* One random case (wr_random_run), n side by side (wr_random_run_many: p[i], rough[i]), the
  * realisations of a spectrum (wr_random_realisations) and the section 4 study grid
  * (wr_random_study: loads_N replace the model's load, case by case). */

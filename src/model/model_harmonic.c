@@ -213,6 +213,43 @@ done:
     return rc;
 }
 
+/* Row i: R_i = amplitude_m(f_i), the non-linear then the linear wr_model_harmonic_run at f_i
+ * (header). */
+int wr_model_harmonic_sweep(const wr_model *m, const wr_harmonic_params *base, int excite,
+                            const double *f_Hz, int nf, wr_amplitude_fn amplitude_m,
+                            void *amp_ctx, wr_sweep_row *rows, wr_model_sleeper_passing *sp,
+                            wr_error *err)
+{
+    if (!amplitude_m) return wr_error_set(err, WR_EINVAL, "sweep: the amplitude function is NULL");
+    const int N = m->spec.n_wheels;
+    wr_harmonic_result nl[WR_MODEL_MAX_WHEELS], lin[WR_MODEL_MAX_WHEELS];
+    double feq[WR_MODEL_MAX_WHEELS];
+    for (int i = 0; i < nf; i++) {
+        wr_harmonic_params hp = *base;
+        hp.freq_Hz = f_Hz[i];
+        hp.amplitude_m = amplitude_m(amp_ctx, f_Hz[i]);
+        hp.history_periods = 0;
+        if (!(hp.amplitude_m >= 0 && isfinite(hp.amplitude_m)))
+            return wr_error_set(err, WR_EINVAL, "sweep: roughness amplitude %g m at %g Hz: must "
+                                "be finite and >= 0", hp.amplitude_m, f_Hz[i]);
+        int rc = wr_model_harmonic_run(m, &hp, 0, excite, nl, feq, sp ? sp + (size_t)i * N : NULL,
+                                       NULL, NULL, err);
+        if (!rc) rc = wr_model_harmonic_run(m, &hp, 1, excite, lin, NULL, NULL, NULL, NULL, err);
+        if (rc) return rc;
+        for (int j = 0; j < N; j++) {
+            wr_sweep_row *r = &rows[(size_t)i * N + j];
+            r->f_Hz = f_Hz[i];
+            r->amplitude_m = hp.amplitude_m;
+            r->nl = nl[j];
+            r->lin = lin[j];
+            r->max_force_eq1_N = feq[j];
+            r->deflection_ratio_eq1 = NAN;
+            r->status = WR_OK;
+        }
+    }
+    return WR_OK;
+}
+
 /* ---- wheel flat ---------------------------------------------------------------------------- */
 
 typedef struct frun {
