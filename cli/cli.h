@@ -213,9 +213,9 @@ int wr_cli_track_refuse_unused(const wr_cli_track_opts *t, const char *track, co
 int wr_cli_track_exact(const wr_cli_track_opts *t, const char *name, const wr_tf *tf,
                        wr_track_model *tm, int *n_supports, const char *cmd);
 /* The track model a command used, as the JSON member "track_model": {...} (no leading
- * comma): the --track name, its kind, the rail and supports of an exact model, the fit that
- * turned it into the rational H(s), and H(s)'s coefficients. Every JSON summary of a
- * simulating command writes it. */
+ * comma): the library's wr_track_json of the model's track (the --track name, its kind, the
+ * rail and supports of an exact model, the fit that turned it into the rational H(s), and
+ * H(s)'s coefficients). Every JSON summary of a simulating command writes it. */
 void wr_cli_track_json(FILE *f, const wr_cli_model *m);
 /* The same as text lines for `params` (rail section, supports, fit). */
 void wr_cli_track_print(FILE *f, const wr_cli_model *m);

@@ -169,23 +169,6 @@ int wr_cli_track_exact(const wr_cli_track_opts *t, const char *name, const wr_tf
 
 /* ---- what was used: JSON and text ------------------------------------------------------- */
 
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
-        if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
-        else if (*c < 0x20) fprintf(f, "\\u%04x", *c);
-        else fputc(*c, f);
-    }
-    fputc('"', f);
-}
-
-static void json_kv(FILE *f, const char *sep, const char *key, double v)
-{
-    fprintf(f, "%s\"%s\": ", sep, key);
-    wr_json_num(f, v);
-}
-
 static const char *kind_name(const wr_cli_model *m)
 {
     int use = wr_track_model_uses(m->track);
@@ -195,79 +178,26 @@ static const char *kind_name(const wr_cli_model *m)
     return m->track;
 }
 
-static double rail_mass(const wr_rail *r) { return r->m_kg_m > 0 ? r->m_kg_m : r->rho_kg_m3 * r->A_m2; }
-
+/* The library's description of the model's track (wr_track_json) as the member
+ * "track_model". Out of memory: the member is null (and the message on stderr). */
 void wr_cli_track_json(FILE *f, const wr_cli_model *m)
 {
-    fprintf(f, "\"track_model\": {\"track\": ");
-    json_str(f, m->track);
-    fprintf(f, ", \"kind\": \"%s\"", kind_name(m));
-    if (m->has_exact) {
-        const wr_track_model *tm = &m->exact;
-        int cont = tm->kind == WR_TRACK_CONTINUOUS;
-        const wr_rail *r = cont ? &tm->continuous.rail : &tm->discrete.rail;
-        fprintf(f, ",\n    \"rail\": {\"section\": ");
-        json_str(f, m->tk.rail);
-        fprintf(f, ", \"beam\": \"%s\"", r->beam == WR_BEAM_EULER_BERNOULLI ? "euler" : "timoshenko");
-        json_kv(f, ", ", "E_Pa", r->E_Pa);
-        json_kv(f, ", ", "G_Pa", r->G_Pa);
-        json_kv(f, ", ", "density_kg_m3", r->rho_kg_m3);
-        json_kv(f, ", ", "area_m2", r->A_m2);
-        json_kv(f, ", ", "I_m4", r->I_m4);
-        json_kv(f, ", ", "shear_coefficient", r->kappa);
-        json_kv(f, ", ", "mass_kg_m", rail_mass(r));
-        json_kv(f, ", ", "loss_factor", r->eta);
-        json_kv(f, ", ", "damping_N_s_m2", r->c_N_s_m2);
-        fprintf(f, "}");
-        /* per metre (continuous) or per support: the same seven quantities, in the order
-         * pad stiffness, loss factor, damping, sleeper mass, ballast stiffness, loss factor,
-         * damping (the ballast and sleeper only with two layers) */
-        static const char *const keys[2][7] = {
-            {"pad_stiffness_N_m2", "pad_loss_factor", "pad_damping_N_s_m2", "sleeper_mass_kg_m",
-             "ballast_stiffness_N_m2", "ballast_loss_factor", "ballast_damping_N_s_m2"},
-            {"pad_stiffness_N_m", "pad_loss_factor", "pad_damping_N_s_m", "sleeper_mass_kg",
-             "ballast_stiffness_N_m", "ballast_loss_factor", "ballast_damping_N_s_m"}};
-        const wr_foundation *fd = &tm->continuous.foundation;
-        const wr_support *sp = &tm->discrete.support;
-        double v[7] = {fd->k_pad_N_m2, fd->eta_pad, fd->c_pad_N_s_m2, fd->m_sleeper_kg_m,
-                       fd->k_ballast_N_m2, fd->eta_ballast, fd->c_ballast_N_s_m2};
-        if (!cont) {
-            double w[7] = {sp->K_pad_N_m, sp->eta_pad, sp->C_pad_N_s_m, sp->M_sleeper_kg,
-                           sp->K_ballast_N_m, sp->eta_ballast, sp->C_ballast_N_s_m};
-            memcpy(v, w, sizeof v);
-        }
-        int layers = cont ? fd->layers : sp->layers;
-        fprintf(f, ",\n    \"%s\": {\"layers\": %d", cont ? "foundation_per_metre" : "support",
-                layers);
-        for (int i = 0; i < (layers == 2 ? 7 : 3); i++) json_kv(f, ", ", keys[!cont][i], v[i]);
-        fprintf(f, "}");
-        if (!cont) {
-            json_kv(f, ",\n    ", "sleeper_spacing_m", tm->discrete.d_m);
-            json_kv(f, ", ", "force_position_m", tm->x_m);
-            if (tm->kind == WR_TRACK_FINITE) fprintf(f, ", \"n_supports\": %d", m->tk.n_supports);
-        }
+    wr_track_spec ts = m->tk;
+    ts.model = m->track;
+    const wr_track *t = wr_model_track(m->model);
+    wr_error err = {0};
+    size_t n = 0;
+    char *buf = NULL;
+    int rc = wr_track_json(&ts, t, NULL, 0, &n, &err);
+    if (rc == WR_EINVAL && (buf = malloc(n + 1))) rc = wr_track_json(&ts, t, buf, n + 1, NULL, &err);
+    else if (rc == WR_EINVAL) rc = wr_error_set(&err, WR_ENOMEM, "out of memory for the track description");
+    if (rc) {
+        fprintf(stderr, "wrsim: %s\n", err.msg);
+        fprintf(f, "\"track_model\": null");
+    } else {
+        fprintf(f, "\"track_model\": %s", buf);
     }
-    if (m->fitted) {
-        fprintf(f, ",\n    \"fit\": {\"method\": \"%s\", \"m\": %d, \"n\": %d", m->fit_method,
-                m->tf.m, m->tf.n);
-        json_kv(f, ", ", "fmin_Hz", m->tk.fit_fmin_Hz);
-        json_kv(f, ", ", "fmax_Hz", m->tk.fit_fmax_Hz);
-        fprintf(f, ", \"points\": %d", m->fit_npts);
-        json_kv(f, ", ", "rms_error_dB", m->fit.rms_dB);
-        json_kv(f, ", ", "max_error_dB", m->fit.max_dB);
-        fprintf(f, "}");
-    }
-    fprintf(f, ",\n    \"a\": [");
-    for (int i = 0; i < m->tf.n; i++) {
-        fprintf(f, "%s", i ? ", " : "");
-        wr_json_num(f, m->tf.a[i]);
-    }
-    fprintf(f, "], \"b\": [");
-    for (int i = 0; i <= m->tf.m; i++) {
-        fprintf(f, "%s", i ? ", " : "");
-        wr_json_num(f, m->tf.b[i]);
-    }
-    fprintf(f, "]}");
+    free(buf);
 }
 
 void wr_cli_track_print(FILE *f, const wr_cli_model *m)
@@ -288,7 +218,7 @@ void wr_cli_track_print(FILE *f, const wr_cli_model *m)
                 r->beam == WR_BEAM_EULER_BERNOULLI ? "Euler-Bernoulli" : "Timoshenko");
         fprintf(f, "    E %.6g Pa, G %.6g Pa, density %.6g kg/m^3, kappa %.4g\n", r->E_Pa, r->G_Pa,
                 r->rho_kg_m3, r->kappa);
-        fprintf(f, "    A %.6g m^2, I %.6g m^4, mass %.6g kg/m%s\n", r->A_m2, r->I_m4, rail_mass(r),
+        fprintf(f, "    A %.6g m^2, I %.6g m^4, mass %.6g kg/m%s\n", r->A_m2, r->I_m4, wr_rail_mass_kg_m(r),
                 r->m_kg_m > 0 ? " (given)" : " (density x area)");
         fprintf(f, "    loss factor %.4g, viscous damping %.6g N s/m^2\n", r->eta, r->c_N_s_m2);
         if (cont) {

@@ -21,7 +21,9 @@
  *     and leaves the spectrum as it was;
  *   - wr_random_result_check: a periodic mean force 0.99 % off the load passes, 1.01 % off
  *     fails; a non-finite band fails either way; a non-periodic record is judged on
- *     finiteness only.
+ *     finiteness only;
+ *   - wr_rail_mass_kg_m: Table 1's rail is 7850 kg/m^3 x 7.69e-3 m^2 = 60.3665 kg/m; a given
+ *     mass per metre wins.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -233,6 +235,17 @@ static void test_random_result_check(void **state)
     free(q);
 }
 
+static void test_rail_mass(void **state)
+{
+    (void)state;
+    wr_rail r;
+    wr_rail_default(&r);
+    assert_true(fabs(wr_rail_mass_kg_m(&r) - 7850 * 7.69e-3) < 1e-12 * 60);
+    assert_true(fabs(wr_rail_mass_kg_m(&r) - 60.3665) < 1e-9);
+    r.m_kg_m = 55.0;
+    assert_true(wr_rail_mass_kg_m(&r) == 55.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -244,6 +257,7 @@ int main(void)
         cmocka_unit_test(test_band_spectrum_check),
         cmocka_unit_test(test_contact_filter_hertz_load),
         cmocka_unit_test(test_random_result_check),
+        cmocka_unit_test(test_rail_mass),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

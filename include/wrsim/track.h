@@ -62,6 +62,9 @@ WR_API void wr_rail_default(wr_rail *rail);
  * "TM852" which has Table 1's G = 0.77e11 Pa. Sources in docs/track.md. */
 WR_API int wr_rail_section(const char *name, wr_rail *rail, wr_error *err);
 WR_API int wr_rail_check(const wr_rail *rail, wr_error *err);
+/* The rail's mass per metre rho A in kg/m: m_kg_m when given (> 0), else rho_kg_m3 * A_m2
+ * (the rotary inertia stays rho I). */
+WR_API double wr_rail_mass_kg_m(const wr_rail *rail);
 
 /* Pinned-pinned frequency of the free rail for bay length d_m: the lowest root of
  * rhoA rhoI w^4 - [k^2 (kGA rhoI + EI rhoA) + rhoA kGA] w^2 + EI kGA k^4 = 0, k = pi/d

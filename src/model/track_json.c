@@ -43,8 +43,6 @@ static const char *kind_name(const char *model)
     return model;
 }
 
-static double rail_mass(const wr_rail *r) { return r->m_kg_m > 0 ? r->m_kg_m : r->rho_kg_m3 * r->A_m2; }
-
 static void exact_json(FILE *f, const wr_track_spec *s, const wr_track_model *tm)
 {
     int cont = tm->kind == WR_TRACK_CONTINUOUS;
@@ -55,7 +53,7 @@ static void exact_json(FILE *f, const wr_track_spec *s, const wr_track_model *tm
     const struct { const char *k; double v; } rv[] = {
         {"E_Pa", r->E_Pa}, {"G_Pa", r->G_Pa}, {"density_kg_m3", r->rho_kg_m3},
         {"area_m2", r->A_m2}, {"I_m4", r->I_m4}, {"shear_coefficient", r->kappa},
-        {"mass_kg_m", rail_mass(r)}, {"loss_factor", r->eta}, {"damping_N_s_m2", r->c_N_s_m2}};
+        {"mass_kg_m", wr_rail_mass_kg_m(r)}, {"loss_factor", r->eta}, {"damping_N_s_m2", r->c_N_s_m2}};
     for (size_t i = 0; i < sizeof rv / sizeof *rv; i++) json_kv(f, ", ", rv[i].k, rv[i].v);
     fprintf(f, "}");
     /* per metre (continuous) or per support: pad stiffness, loss factor, damping, sleeper

@@ -112,7 +112,7 @@ int wr_rail_pinned_pinned_Hz(const wr_rail *rail, double d_m, double *f_Hz, wr_e
     if (!f_Hz)
         return wr_error_set(err, WR_EINVAL, "f_Hz must not be NULL");
     double k = M_PI / d_m, EI = rail->E_Pa * rail->I_m4;
-    double rhoA = rail->m_kg_m > 0.0 ? rail->m_kg_m : rail->rho_kg_m3 * rail->A_m2;
+    double rhoA = wr_rail_mass_kg_m(rail);
     double w2;
     if (rail->beam == WR_BEAM_EULER_BERNOULLI) {
         w2 = k * k * k * k * EI / rhoA;
@@ -269,12 +269,15 @@ double complex wr_support_stiffness(const wr_support *s, double f_Hz)
 
 /* ---- the rail's two waves ---- */
 
+/* rho A = m_kg_m if given, else rho A_m2 (header). */
+double wr_rail_mass_kg_m(const wr_rail *r) { return r->m_kg_m > 0.0 ? r->m_kg_m : r->rho_kg_m3 * r->A_m2; }
+
 void wr_beam_coef_from_rail(const wr_rail *r, wr_beam_coef *bc)
 {
     bc->timoshenko = r->beam == WR_BEAM_TIMOSHENKO;
     bc->EI = r->E_Pa * (1.0 + WR_I * r->eta) * r->I_m4;
     bc->kGA = r->kappa * r->G_Pa * (1.0 + WR_I * r->eta) * r->A_m2;
-    bc->rhoA = r->m_kg_m > 0.0 ? r->m_kg_m : r->rho_kg_m3 * r->A_m2;
+    bc->rhoA = wr_rail_mass_kg_m(r);
     bc->rhoI = r->rho_kg_m3 * r->I_m4;
     bc->c = r->c_N_s_m2;
 }
