@@ -206,12 +206,6 @@ void wr_cli_track_options(wr_cli_track_opts *t, wr_optset *s, int with_fit);
  * finite, FILE.json, FILE.csv) does not use (wr_track_spec_check_unused). Prints the error
  * and returns a WR_EXIT_* code. */
 int wr_cli_track_refuse_unused(const wr_cli_track_opts *t, const char *track, const char *cmd);
-/* Build the exact model named by name (continuous | discrete | finite | mdof;
- * wr_track_spec_exact); prints errors and returns a WR_EXIT_* code. mdof gives a WR_TRACK_RATIONAL model of tf. finite creates
- * tm->finite, owned by the caller: wr_finite_track_destroy(tm->finite). *n_supports (may be
- * NULL) receives the finite track's number of supports. */
-int wr_cli_track_exact(const wr_cli_track_opts *t, const char *name, const wr_tf *tf,
-                       wr_track_model *tm, int *n_supports, const char *cmd);
 /* The track model a command used, as the JSON member "track_model": {...} (no leading
  * comma): the library's wr_track_json of the model's track (the --track name, its kind, the
  * rail and supports of an exact model, the fit that turned it into the rational H(s), and

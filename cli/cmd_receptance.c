@@ -331,9 +331,13 @@ int wr_cli_receptance(int argc, char **argv)
     if (freqs && (rc = parse_freqs(freqs, &f, &n, cmd.name))) return rc;
     wr_track_model tm;
     tm.finite = NULL;
-    if (!wheel && (rc = wr_cli_track_exact(&t, kind, &tf, &tm, NULL, cmd.name))) {
+    wr_track_spec ts = t; /* the exact model (or H(s) of mdof, a saved fit, --track-a/-b) */
+    ts.model = kind;
+    ts.tf = tf;
+    if (!wheel && (rc = wr_track_spec_exact(&ts, &tm, &err))) {
+        wr_cli_error(cmd.name, "%s", err.msg);
         free(f);
-        return rc;
+        return wr_cli_exit_code(rc);
     }
     if (!f) f = malloc(sizeof(double) * (size_t)n);
     a = malloc(sizeof(double complex) * (size_t)n);

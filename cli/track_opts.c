@@ -151,22 +151,6 @@ int wr_cli_track_refuse_unused(const wr_cli_track_opts *t, const char *track, co
     return WR_EXIT_OK;
 }
 
-int wr_cli_track_exact(const wr_cli_track_opts *t, const char *name, const wr_tf *tf,
-                       wr_track_model *tm, int *n_supports, const char *cmd)
-{
-    wr_track_spec s = *t;
-    s.model = name;
-    if (tf) s.tf = *tf;
-    wr_error err = {0};
-    int rc = wr_track_spec_exact(&s, tm, &err);
-    if (rc) {
-        wr_cli_error(cmd, "%s", err.msg);
-        return wr_cli_exit_code(rc);
-    }
-    if (n_supports) *n_supports = tm->kind == WR_TRACK_FINITE ? s.n_supports : 0;
-    return WR_EXIT_OK;
-}
-
 /* ---- what was used: JSON and text ------------------------------------------------------- */
 
 static const char *kind_name(const wr_cli_model *m)
