@@ -24,7 +24,7 @@ static void params_mb_text(const wr_cli_mb *mb, const wr_wheel_params *wp)
         printf("  bogie mass M_b                 %.6g kg (carries the static load)\n",
                wp->bogie_mass_kg);
         printf("  bogie on suspension            %.6g Hz  (sqrt(k_s (1/M_b + 1/M_w))/2pi)\n",
-               sqrt(wp->k_susp_N_m * (1 / wp->bogie_mass_kg + 1 / wp->mass_kg)) / (2 * M_PI));
+               wr_wheel_bogie_Hz(wp));
     } else {
         printf("  primary suspension, bogie      none\n");
     }
@@ -111,7 +111,7 @@ int wr_cli_params(int argc, char **argv)
     double H0 = wr_tf_static_gain(&m.tf);
     double u0, K_t; /* the model's, at its load */
     wr_model_contact_static(m.model, 0, &u0, &K_t);
-    double f_wc = sqrt(K_t / m.sim.wheel_mass_kg) / (2 * M_PI);
+    double f_wc = wr_contact_resonance_Hz(K_t, m.sim.wheel_mass_kg);
     if (json) {
         printf("{\n  \"load_N\": %.17g,\n  \"wheel_mass_kg\": %.17g,\n  \"hertz_constant_N_m1.5\": %.17g,\n"
                "  \"contact\": ", m.sim.load_N, m.sim.wheel_mass_kg, m.C_H);
@@ -145,9 +145,12 @@ int wr_cli_params(int argc, char **argv)
         printf("  tangent contact stiffness K_t  %.6g N/m\n", K_t);
         printf("  track static receptance H(0)   %.6g m/N (stiffness %.6g N/m)\n", H0, 1 / H0);
         printf("  wheel on contact spring        %.6g Hz  (sqrt(K_t/M_w)/2pi)\n", f_wc);
-        for (int i = 0; i < m.tf.n; i++)
+        for (int i = 0; i < m.tf.n; i++) {
+            double fp, zp;
+            wr_pole_mode(p[i], &fp, &zp);
             printf("  pole %d  %+.6g %+.6gi rad/s  (|p|/2pi = %.5g Hz, zeta = %.3f)\n", i + 1,
-                   creal(p[i]), cimag(p[i]), cabs(p[i]) / (2 * M_PI), -creal(p[i]) / cabs(p[i]));
+                   creal(p[i]), cimag(p[i]), fp, zp);
+        }
         if (use_mb) params_mb_text(&mb, &wp);
     }
     wr_cli_model_free(&m);

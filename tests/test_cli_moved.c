@@ -23,7 +23,12 @@
  *     fails; a non-finite band fails either way; a non-periodic record is judged on
  *     finiteness only;
  *   - wr_rail_mass_kg_m: Table 1's rail is 7850 kg/m^3 x 7.69e-3 m^2 = 60.3665 kg/m; a given
- *     mass per metre wins.
+ *     mass per metre wins;
+ *   - wr_contact_resonance_Hz: 1e9 N/m on 600 kg is 205.46 Hz, the resonance that
+ *     wr_sim_check_contact_step names;
+ *   - wr_wheel_bogie_Hz: 1 MN/m between 1000 kg and 600 kg is 8.21873 Hz; a bogie 1e9 times
+ *     the wheel's mass tends to the wheel alone on the spring, sqrt(k_s/M_w)/(2 pi); no bogie
+ *     gives NAN.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -246,6 +251,24 @@ static void test_rail_mass(void **state)
     assert_true(wr_rail_mass_kg_m(&r) == 55.0);
 }
 
+static void test_resonances(void **state)
+{
+    (void)state;
+    assert_true(fabs(wr_contact_resonance_Hz(1e9, 600) - 205.4681) < 1e-3);
+    assert_true(fabs(wr_contact_resonance_Hz(1e9, 600) - sqrt(1e9 / 600) / (2 * M_PI)) < 1e-12);
+    wr_error err = {0};
+    assert_int_equal(wr_sim_check_contact_step(1e9, 600, 1e-2, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "resonate at 205 Hz"));
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
+    assert_true(isnan(wr_wheel_bogie_Hz(&wp)));
+    wp.k_susp_N_m = 1e6;
+    wp.bogie_mass_kg = 1000;
+    assert_true(fabs(wr_wheel_bogie_Hz(&wp) - 8.2187259) < 1e-6);
+    wp.bogie_mass_kg = 600e9;
+    assert_true(fabs(wr_wheel_bogie_Hz(&wp) / (sqrt(1e6 / 600) / (2 * M_PI)) - 1) < 1e-9);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -258,6 +281,7 @@ int main(void)
         cmocka_unit_test(test_contact_filter_hertz_load),
         cmocka_unit_test(test_random_result_check),
         cmocka_unit_test(test_rail_mass),
+        cmocka_unit_test(test_resonances),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -51,6 +51,9 @@ typedef struct wr_sim_params {
 
 WR_API void wr_sim_params_default(wr_sim_params *p); /* 600 kg, 25 kN, 0.2 s / 20480 */
 WR_API int wr_sim_params_check(const wr_sim_params *p, wr_error *err);
+/* The wheel on the contact spring alone (TM 852 3.1): f = sqrt(K_t / M_w) / (2 pi) in Hz, K_t
+ * the tangent contact stiffness in N/m, M_w the wheel mass in kg. */
+WR_API double wr_contact_resonance_Hz(double K_t_N_m, double mass_kg);
 /* Can RK4 at step dt_s integrate a wheel of mass_kg on a contact of tangent stiffness K_t_N_m?
  * The wheel-on-contact-spring eigenvalue |lambda| = sqrt(K_t/M_w) must satisfy |lambda| dt <=
  * 2.5 (the stability margin of src/sim/sim.c). WR_OK, or WR_EINVAL whose message begins "the

@@ -118,6 +118,10 @@ WR_API void wr_wheel_params_default(wr_wheel_params *p); /* rigid 600 kg, 25 kN,
 WR_API int wr_wheel_params_check(const wr_wheel_params *p, wr_error *err);
 /* alpha_W(omega) in closed form (docs/multibody.md), m/N; omega > 0. */
 WR_API wr_complex wr_wheel_receptance(const wr_wheel_params *p, double omega_rad_s);
+/* The bogie bouncing on the primary suspension between the bogie and the wheel (both free, the
+ * contact ignored): f = sqrt(k_s (1/M_b + 1/M_w)) / (2 pi) in Hz (k_s in N/m, masses in kg);
+ * NAN without a bogie (bogie_mass_kg = 0). */
+WR_API double wr_wheel_bogie_Hz(const wr_wheel_params *p);
 /* Wheel assembly: states [x_w, v_w, (q_n, qdot_n)..., (x_b, v_b)], one port y = x_w + sum q_n. */
 WR_API int wr_subsys_wheel(const wr_wheel_params *p, wr_subsys *out, wr_error *err);
 

@@ -119,6 +119,12 @@ int wr_sim_params_check(const wr_sim_params *p, wr_error *err)
  * 2.79 on the negative real axis; 2.5 keeps every direction inside with a margin. */
 #define WR_RK4_STABLE_Z 2.5
 
+/* f = sqrt(K_t / M_w) / (2 pi) (header). */
+double wr_contact_resonance_Hz(double K_t_N_m, double mass_kg)
+{
+    return sqrt(K_t_N_m / mass_kg) / (2 * M_PI);
+}
+
 /* The wheel on the contact spring alone: |lambda| = sqrt(K_t / M_w) (1/s; K_t in N/m, M_w in
  * kg), stable for |lambda| dt <= WR_RK4_STABLE_Z (dt in s). */
 int wr_sim_check_contact_step(double K_t_N_m, double mass_kg, double dt_s, wr_error *err)
@@ -129,7 +135,8 @@ int wr_sim_check_contact_step(double K_t_N_m, double mass_kg, double dt_s, wr_er
                             "the contact stiffness K_t = %.3g N/m and M_w = %g kg resonate at "
                             "%.3g Hz, beyond what RK4 integrates at dt = %g s (needs dt <= %.3g "
                             "s): the load is outside the model's range",
-                            K_t_N_m, mass_kg, lam / (2 * M_PI), dt_s, WR_RK4_STABLE_Z / lam);
+                            K_t_N_m, mass_kg, wr_contact_resonance_Hz(K_t_N_m, mass_kg), dt_s,
+                            WR_RK4_STABLE_Z / lam);
     return WR_OK;
 }
 

@@ -85,6 +85,13 @@ double complex wr_wheel_receptance(const wr_wheel_params *p, double w)
     return a;
 }
 
+/* Two masses on one spring: omega^2 = k_s (1/M_b + 1/M_w) (header). */
+double wr_wheel_bogie_Hz(const wr_wheel_params *p)
+{
+    if (!(p->bogie_mass_kg > 0.0)) return NAN;
+    return sqrt(p->k_susp_N_m * (1 / p->bogie_mass_kg + 1 / p->mass_kg)) / (2 * M_PI);
+}
+
 static void wheel_deriv(const void *self, double t, const double *x, const double *u,
                         double *dx)
 {
