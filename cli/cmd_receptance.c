@@ -9,24 +9,19 @@
 
 const char wr_cli_receptance_summary[] = "track point receptance: continuous, discrete, MDOF (Figs 2-3)";
 
-/* Local extrema of |alpha| on the sampled grid, refined by a parabola in (log f, dB)
- * (wr_local_extrema). */
+/* wr_receptance_extrema of the sampled grid, printed in m/N. */
 static void print_extrema(const double *f, const double complex *a, int n, FILE *out)
 {
-    double *y = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
-    int m = n > 2 ? n - 2 : 0;
+    int m = n > 2 ? n - 2 : 0, k = 0;
     wr_extremum *x = malloc(sizeof *x * (size_t)(m > 0 ? m : 1));
-    if (!y || !x) {
-        free(y);
+    wr_error err = {0};
+    if (!x || wr_receptance_extrema(f, a, n, x, m, &k, &err)) {
         free(x);
         return;
     }
-    for (int i = 0; i < n; i++) y[i] = 20 * log10(cabs(a[i]));
-    int k = wr_local_extrema(f, y, n, x, m);
     for (int i = 0; i < k && i < m; i++)
         fprintf(out, "%s at %.1f Hz: |alpha| = %.4g m/N\n", x[i].is_peak ? "peak   " : "minimum",
                 x[i].x_fit, pow(10, x[i].y_fit / 20));
-    free(y);
     free(x);
 }
 

@@ -28,7 +28,10 @@
  *     wr_sim_check_contact_step names;
  *   - wr_wheel_bogie_Hz: 1 MN/m between 1000 kg and 600 kg is 8.21873 Hz; a bogie 1e9 times
  *     the wheel's mass tends to the wheel alone on the spring, sqrt(k_s/M_w)/(2 pi); no bogie
- *     gives NAN.
+ *     gives NAN;
+ *   - wr_receptance_extrema: one peak for a single mass-spring-damper (k 1e8 N/m, 100 kg,
+ *     zeta 0.05) on a 1.2 % log grid, refined to the analytic f_n sqrt(1 - 2 zeta^2) and
+ *     |alpha|max = 1/(2 zeta k sqrt(1 - zeta^2)).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -269,6 +272,30 @@ static void test_resonances(void **state)
     assert_true(fabs(wr_wheel_bogie_Hz(&wp) / (sqrt(1e6 / 600) / (2 * M_PI)) - 1) < 1e-9);
 }
 
+static void test_receptance_extrema(void **state)
+{
+    (void)state;
+    const double k = 1e8, M = 100, z = 0.05, c = 2 * z * sqrt(k * M);
+    enum { N = 200 };
+    double f[N];
+    wr_complex a[N];
+    for (int i = 0; i < N; i++) {
+        f[i] = 50 * pow(10.0, i / (N - 1.0));
+        double w = 2 * M_PI * f[i];
+        a[i] = 1.0 / CMPLX(k - M * w * w, c * w);
+    }
+    wr_extremum x[N];
+    int found = -1;
+    wr_error err = {0};
+    assert_int_equal(wr_receptance_extrema(f, a, N, x, N - 2, &found, &err), WR_OK);
+    assert_int_equal(found, 1);
+    assert_true(x[0].is_peak);
+    const double fp = sqrt(k / M) / (2 * M_PI) * sqrt(1 - 2 * z * z);
+    const double amax = 1 / (2 * z * k * sqrt(1 - z * z));
+    assert_true(fabs(x[0].x_fit / fp - 1) < 2e-4); /* the grid step is 1.2 % */
+    assert_true(fabs(x[0].y_fit - 20 * log10(amax)) < 0.005);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -282,6 +309,7 @@ int main(void)
         cmocka_unit_test(test_random_result_check),
         cmocka_unit_test(test_rail_mass),
         cmocka_unit_test(test_resonances),
+        cmocka_unit_test(test_receptance_extrema),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -57,6 +57,12 @@ typedef struct wr_extremum {
  * (may be NULL when max_out is 0). Returns the number found. */
 WR_API int wr_local_extrema(const double *x, const double *y, int n, wr_extremum *out,
                             int max_out);
+/* Resonances and anti-resonances of a sampled receptance alpha(f) (m/N; `wrsim receptance
+ * --peaks`): wr_local_extrema over f_Hz of L = 20 log10(|alpha| / (1 m/N)), so the parabola is
+ * fitted in (ln f, dB); y and y_fit in dB re 1 m/N (|alpha| = 10^(y/20) m/N). *found (may be
+ * NULL) gets the number of extrema (at most n - 2; max_out are stored). WR_ENOMEM. */
+WR_API int wr_receptance_extrema(const double *f_Hz, const wr_complex *alpha, int n,
+                                 wr_extremum *out, int max_out, int *found, wr_error *err);
 /* The largest local peak (as wr_local_extrema) with x1 <= x[i] <= x2: its x (NAN if none);
  * *y_peak (may be NULL) receives its y (NAN if none). */
 WR_API double wr_peak_in(const double *x, const double *y, int n, double x1, double x2,

@@ -8,7 +8,9 @@
  * symmetric), vertex X_v = -B / (2A), y_v = A X_v^2 + B X_v + C; the sample itself when A = 0
  * or X_v lies outside [X_{i-1}, X_{i+1}].
  */
+#include <complex.h>
 #include <math.h>
+#include <stdlib.h>
 
 #include "wrsim/repro.h"
 
@@ -54,6 +56,19 @@ int wr_local_extrema(const double *x, const double *y, int n, wr_extremum *out, 
         found++;
     }
     return found;
+}
+
+/* L_i = 20 log10 |alpha_i| (m/N), then wr_local_extrema (header). */
+int wr_receptance_extrema(const double *f_Hz, const wr_complex *alpha, int n, wr_extremum *out,
+                          int max_out, int *found, wr_error *err)
+{
+    double *y = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    if (!y) return wr_error_set(err, WR_ENOMEM, "out of memory for %d receptance levels", n);
+    for (int i = 0; i < n; i++) y[i] = 20 * log10(cabs(alpha[i]));
+    int k = wr_local_extrema(f_Hz, y, n, out, max_out);
+    free(y);
+    if (found) *found = k;
+    return WR_OK;
 }
 
 double wr_peak_in(const double *x, const double *y, int n, double x1, double x2, double *y_peak)
