@@ -84,8 +84,8 @@ static void json_wheels(FILE *f, const mb_case *mc, double freq, const char *ind
         fprintf(f, ", \"roughness_amplitude_m\": ");
         wr_json_num(f, r->amplitude_m);
         json_result(f, r, mc->f_eq1[j],
-                    r->amplitude_m > 0 ? mc->f_eq1[j] / (Kt * r->amplitude_m) : (double)NAN, u0,
-                    Kt, "", " ");
+                    wr_model_eq1_deflection_ratio(mc->mb->model, j, mc->f_eq1[j], r->amplitude_m),
+                    u0, Kt, "", " ");
         fprintf(f, ", \"period_multiple\": %d, \"harmonics\": ", r->period_multiple);
         json_harmonics(f, r, freq);
         wr_cli_mb_json_sleeper(f, mc->mb, j, " ");
@@ -306,7 +306,7 @@ static int load_done(wr_cli_hcase *c, int l, int st, const wr_error *e)
     c->u_eq1[l] = cabs(q.U_over_R);
     if (c->use_mb) { /* eq. (1) of the coupled system, wheel 1 */
         c->f_eq1[l] = c->wfeq[(size_t)l * NW];
-        c->u_eq1[l] = c->hp.amplitude_m > 0 ? c->f_eq1[l] / (c->Kt[l] * c->hp.amplitude_m) : (double)NAN;
+        c->u_eq1[l] = wr_model_eq1_deflection_ratio(c->mb.model, 0, c->f_eq1[l], c->hp.amplitude_m);
     }
     if (!isfinite(r->max_force_N) || !isfinite(r->min_force_N) || !isfinite(c->f_eq1[l])) {
         wr_cli_error(cmd.name, "--load %g N: the force is not finite (max %g N): nothing "

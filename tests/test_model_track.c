@@ -403,7 +403,8 @@ static void refusals_name_the_option_or_the_entry(void **state)
 
 /* wr_model_harmonic_sweep on two wheels: every row is the pair of wr_model_harmonic_run calls
  * (non-linear, linear) at R = Fig. 4 x 1.5, bit for bit, per wheel; the amplitude is
- * 10 um (1000 Hz / f) 1.5; a NaN amplitude is refused naming the frequency. */
+ * 10 um (1000 Hz / f) 1.5; a NaN amplitude is refused naming the frequency. The deflection
+ * ratio |F|/(K_t R) is, on one wheel, eq. (1)'s own |U/R| (1e-12). */
 static double amp_fig4_or_nan(void *ctx, double f_Hz)
 {
     return f_Hz > 1000 ? (double)NAN : wr_fig4_amplitude_fn(ctx, f_Hz);
@@ -450,6 +451,9 @@ static void multiwheel_sweep_equals_single_runs(void **state)
                 harmonic_same(&r->nl, &nl[j], 1);
                 harmonic_same(&r->lin, &lin[j], 1);
                 assert_true(r->max_force_eq1_N == feq[j]);
+                double u0, Kt;
+                wr_model_contact_static(m, j, &u0, &Kt);
+                assert_true(fabs(r->deflection_ratio_eq1 / (feq[j] / (Kt * h.amplitude_m)) - 1) < 1e-15);
                 assert_true(r->nl.max_dynamic_force_N > 0 && r->lin.max_dynamic_force_N > 0);
                 assert_int_equal(sp[2 * i + j].valid, 0); /* the model does not move */
             }
@@ -460,6 +464,21 @@ static void multiwheel_sweep_equals_single_runs(void **state)
                                              amp_fig4_or_nan, &scale, rows, NULL, &err),
                      WR_EINVAL);
     assert_non_null(strstr(err.msg, "at 2000 Hz"));
+    assert_true(isnan(wr_model_eq1_deflection_ratio(m, 0, 1e3, 0.0)));
+    wr_model_destroy(m);
+    /* one wheel: |F/R| R / (K_t R) is eq. (1)'s own |U/R| (the contact deflection of the
+     * linear contact, U = F/K_t) */
+    wr_model_spec s1;
+    wr_model_spec_default(&s1);
+    s1.track_spec = &tc;
+    m = make(&s1);
+    for (int i = 0; i < 3; i++) {
+        const double fi = 100.0 * (1 + 3 * i), R = 5e-6;
+        wr_eq1 q;
+        assert_int_equal(wr_model_eq1_eval(m, fi, &q, &err), WR_OK);
+        double u = wr_model_eq1_deflection_ratio(m, 0, cabs(q.F_over_R) * R, R);
+        assert_true(fabs(u / cabs(q.U_over_R) - 1) < 1e-12);
+    }
     wr_model_destroy(m);
 }
 

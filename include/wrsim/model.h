@@ -137,6 +137,11 @@ WR_API const wr_track *wr_model_track(const wr_model *m);
 WR_API int wr_model_law(const wr_model *m, int j, int linear, wr_contact *law, wr_error *err);
 /* Static deflection u0 and tangent stiffness K_t at wheel j. */
 WR_API void wr_model_contact_static(const wr_model *m, int j, double *u0_m, double *K_t_N_m);
+/* The deflection ratio of eq. (1) at wheel j: the linear contact carries F_j = K_t,j U_j, so
+ * |U_j / R| = |F_j| / (K_t,j R) with f_eq1_N = |F_j| in N (wr_model_harmonic_run's f_eq1_N[j])
+ * and R the roughness amplitude in m; NAN when R <= 0 (no roughness: the ratio is undefined). */
+WR_API double wr_model_eq1_deflection_ratio(const wr_model *m, int j, double f_eq1_N,
+                                            double amplitude_m);
 
 /* A system over the model's subsystems with roughness rough[j] at wheel j (borrowed). */
 WR_API int wr_model_system_create(const wr_model *m, int linear,
@@ -307,7 +312,7 @@ WR_API int wr_harmonic_sweep_model(const wr_model *m, const wr_harmonic_params *
  * wheel, delayed by tau_j = (x_j - x_1)/V; j: under wheel j only), once with the non-linear
  * law and once with its tangent (linear = 1). rows[i N + j] (nf N entries) is wheel j's row:
  * f_Hz, amplitude_m, nl and lin results, max_force_eq1_N = |F_j| of eq. (1) in N,
- * deflection_ratio_eq1 NAN (not computed), status WR_OK; each equals
+ * deflection_ratio_eq1 = wr_model_eq1_deflection_ratio(m, j, ...), status WR_OK; each equals
  * the single wr_model_harmonic_run calls' bit for bit (tested). sp (nf N entries, may be NULL)
  * gets the sleeper passing of the non-linear run, sp[i N + j] at wheel j (valid = 0 on a model
  * that does not move). Rows run one after another on the calling thread; stops at the first

@@ -398,6 +398,12 @@ void wr_model_contact_static(const wr_model *m, int j, double *u0_m, double *K_t
     if (K_t_N_m) *K_t_N_m = m->K_t[j];
 }
 
+/* |U_j/R| = |F_j| / (K_t,j R) (header). */
+double wr_model_eq1_deflection_ratio(const wr_model *m, int j, double f_eq1_N, double amplitude_m)
+{
+    return amplitude_m > 0 ? f_eq1_N / (m->K_t[j] * amplitude_m) : (double)NAN;
+}
+
 /* A new static load W_j: the wheel subsystem (its static preload), u0_j and K_t_j of the law
  * at W_j (wr_contact_static), and the eq. (1) system over the tangent laws, built before the
  * old ones are released so that a failure leaves the model as it was. */

@@ -243,7 +243,7 @@ int wr_model_harmonic_sweep(const wr_model *m, const wr_harmonic_params *base, i
             r->nl = nl[j];
             r->lin = lin[j];
             r->max_force_eq1_N = feq[j];
-            r->deflection_ratio_eq1 = NAN;
+            r->deflection_ratio_eq1 = wr_model_eq1_deflection_ratio(m, j, feq[j], hp.amplitude_m);
             r->status = WR_OK;
         }
     }
