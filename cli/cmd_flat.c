@@ -5,9 +5,6 @@
 
 #include "cli.h"
 
-/* wr_flat_run refuses a run of more RK4 steps than this (the messages say 1e8). */
-#define WR_CLI_FLAT_MAX_STEPS 1e8
-
 static int flat_mb_row(void *ctx, int N, const wr_sim_sample *x)
 {
     wr_cli_mb_history_row(ctx, N, x);
@@ -116,11 +113,12 @@ int wr_cli_flat(int argc, char **argv)
     }
     /* the run's RK4 steps (wr_flat_run: dt <= l/(200 V), at most 1e8 steps): name the option */
     for (int i = 0; i < speeds.n; i++) {
-        double V = speeds.v[i], t_c = fmax(0.02, 2.0 * f.length_m / V);
-        double dt_flat = f.length_m / V / 200.0, dt = fmin(m.sim.dt_s, dt_flat);
+        double V = speeds.v[i];
+        f.speed_m_s = V;
+        double t_c = wr_flat_lead_in_s(&f), dt = wr_flat_step_s(&f, m.sim.dt_s);
         double steps = (t_c + tail) / dt;
-        if (!(steps <= WR_CLI_FLAT_MAX_STEPS)) {
-            if ((t_c + tail) / m.sim.dt_s > WR_CLI_FLAT_MAX_STEPS)
+        if (!(steps <= WR_FLAT_MAX_STEPS)) {
+            if ((t_c + tail) / m.sim.dt_s > WR_FLAT_MAX_STEPS)
                 wr_cli_error(cmd.name, "--tail %g s: %.3g RK4 steps of %g s, more than 1e8",
                              tail, steps, dt);
             else
@@ -163,8 +161,7 @@ int wr_cli_flat(int argc, char **argv)
     wr_flat_result wr[WR_MODEL_MAX_WHEELS];
     for (int i = 0; i < speeds.n; i++) {
         f.speed_m_s = speeds.v[i];
-        /* start with two flat-lengths of lead-in, at least 20 ms for the start to settle */
-        f.t_centre_s = fmax(0.02, 2.0 * f.length_m / f.speed_m_s);
+        f.t_centre_s = wr_flat_lead_in_s(&f);
         wr_flat_result r;
         FILE *hf = history && out ? o.fp : NULL;
         if (use_mb) {

@@ -31,7 +31,11 @@
  *     gives NAN;
  *   - wr_receptance_extrema: one peak for a single mass-spring-damper (k 1e8 N/m, 100 kg,
  *     zeta 0.05) on a 1.2 % log grid, refined to the analytic f_n sqrt(1 - 2 zeta^2) and
- *     |alpha|max = 1/(2 zeta k sqrt(1 - zeta^2)).
+ *     |alpha|max = 1/(2 zeta k sqrt(1 - zeta^2));
+ *   - wr_flat_lead_in_s, wr_flat_step_s: a 50 mm flat starts 20 ms in at 20 m/s (2 l/V =
+ *     5 ms) and 0.1 s in at 1 m/s; its step is 6.25 us at 40 m/s (l/(200 V)) and the 9.77 us
+ *     default at 20 m/s, and wr_flat_run_model runs with that step and
+ *     ceil((t_centre + tail)/dt) steps.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -43,6 +47,22 @@
 #include <cmocka.h>
 
 #include "wrsim.h"
+
+/* One 600 kg wheel at 25 kN, Hertz (Table 1), on the Table 2 track (mdof). */
+static wr_model *table1_model(void)
+{
+    wr_error err = {0};
+    wr_track_spec ts;
+    wr_track_spec_default(&ts);
+    ts.model = "mdof";
+    wr_contact hz;
+    wr_model_spec ms;
+    wr_model *m = NULL;
+    if (wr_contact_hertz(WR_TABLE1_C_H, &hz, &err)) fail_msg("%s", err.msg);
+    wr_model_spec_one_wheel(&ms, 600, 25e3, &hz, &ts);
+    if (wr_model_create(&ms, &m, &err)) fail_msg("wr_model_create: %s", err.msg);
+    return m;
+}
 
 static void test_freq_grid(void **state)
 {
@@ -133,15 +153,7 @@ static void test_emission_corrected_shifts_by_delta(void **state)
     in.track_transfer = &rows[4];
     wr_cnossos_result lin, res;
     assert_int_equal(wr_cnossos_emission(&in, &lin, &err), WR_OK);
-    wr_track_spec ts;
-    wr_track_spec_default(&ts);
-    ts.model = "mdof";
-    wr_contact hz;
-    assert_int_equal(wr_contact_hertz(WR_TABLE1_C_H, &hz, &err), WR_OK);
-    wr_model_spec ms;
-    wr_model_spec_one_wheel(&ms, 600, 25e3, &hz, &ts);
-    wr_model *m = NULL;
-    assert_int_equal(wr_model_create(&ms, &m, &err), WR_OK);
+    wr_model *m = table1_model();
     wr_model_siso v;
     assert_int_equal(wr_model_siso_get(m, 0.2 / 20480, &v, &err), WR_OK);
     wr_noise_nl_params np;
@@ -296,6 +308,29 @@ static void test_receptance_extrema(void **state)
     assert_true(fabs(x[0].y_fit - 20 * log10(amax)) < 0.005);
 }
 
+static void test_flat_lead_in_and_step(void **state)
+{
+    (void)state;
+    wr_flat f;
+    wr_flat_default(&f);
+    f.length_m = 0.05;
+    f.speed_m_s = 20;
+    assert_true(wr_flat_lead_in_s(&f) == 0.02);
+    assert_true(wr_flat_step_s(&f, 0.2 / 20480) == 0.2 / 20480);
+    f.speed_m_s = 1;
+    assert_true(fabs(wr_flat_lead_in_s(&f) - 0.1) < 1e-15);
+    f.speed_m_s = 40;
+    assert_true(fabs(wr_flat_step_s(&f, 0.2 / 20480) - 6.25e-6) < 1e-18);
+    f.t_centre_s = wr_flat_lead_in_s(&f);
+    wr_error err = {0};
+    wr_model *m = table1_model();
+    wr_flat_result r;
+    assert_int_equal(wr_flat_run_model(m, 0.2 / 20480, &f, 0.01, 0, NULL, NULL, &r, &err), WR_OK);
+    assert_true(r.dt_s == wr_flat_step_s(&f, 0.2 / 20480));
+    assert_true(fabs((double)r.steps - ceil((f.t_centre_s + 0.01) / r.dt_s)) <= 1);
+    wr_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -310,6 +345,7 @@ int main(void)
         cmocka_unit_test(test_rail_mass),
         cmocka_unit_test(test_resonances),
         cmocka_unit_test(test_receptance_extrema),
+        cmocka_unit_test(test_flat_lead_in_and_step),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -53,6 +53,16 @@ WR_API double wr_flat_profile_m(const wr_flat *f, double x_m);
 /* As a roughness function of time (ctx: const wr_flat *); repeats every revolution. */
 WR_API double wr_flat_roughness(const void *ctx, double t_s);
 
+/* The lead-in of a passage from static equilibrium (what wrsim flat runs): the flat centre
+ * passes at t_centre = max(0.02 s, 2 l / V), two flat lengths l (m) at speed V (m/s) and at
+ * least 20 ms for the start to settle. */
+WR_API double wr_flat_lead_in_s(const wr_flat *f);
+/* The RK4 step of a passage (wr_flat_run, wr_flat_run_model): dt = min(dt_max_s, l / (200 V)),
+ * the time the contact takes to roll 1/200 of the flat length; a run of t_centre + tail_s
+ * takes (t_centre + tail_s) / dt steps, at most WR_FLAT_MAX_STEPS. */
+#define WR_FLAT_MAX_STEPS 1e8
+WR_API double wr_flat_step_s(const wr_flat *f, double dt_max_s);
+
 typedef struct wr_flat_result {
     double speed_m_s, depth_m, critical_speed_m_s;
     double max_force_N, t_max_force_s;

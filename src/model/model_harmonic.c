@@ -307,9 +307,8 @@ int wr_model_flat_run(const wr_model *m, double dt_max_s, const wr_flat *flat, d
     if (flat->t_centre_s - 0.5 * flat->length_m / flat->speed_m_s < 0.0)
         return wr_error_set(err, WR_EINVAL, "flat centre time = %g s: the flat must not already "
                             "be under the wheel at t = 0", flat->t_centre_s);
-    double dt = dt_max_s, dt_flat = flat->length_m / flat->speed_m_s / 200.0;
-    if (dt_flat < dt) dt = dt_flat;
-    if (t_end / dt > 1e8)
+    double dt = wr_flat_step_s(flat, dt_max_s);
+    if (t_end / dt > WR_FLAT_MAX_STEPS)
         return wr_error_set(err, WR_EINVAL, "time after the flat = %g s: %.3g RK4 steps of %g s, "
                             "more than 1e8", tail_s, t_end / dt, dt);
     size_t n = (size_t)ceil(t_end / dt);

@@ -88,6 +88,16 @@ double wr_flat_roughness(const void *ctx, double t_s)
     return wr_flat_profile_m(f, x);
 }
 
+/* max(0.02 s, 2 l/V) (header). */
+double wr_flat_lead_in_s(const wr_flat *f) { return fmax(0.02, 2.0 * f->length_m / f->speed_m_s); }
+
+/* min(dt_max, l/(200 V)) (header). */
+double wr_flat_step_s(const wr_flat *f, double dt_max_s)
+{
+    double dt_flat = f->length_m / f->speed_m_s / 200.0;
+    return dt_flat < dt_max_s ? dt_flat : dt_max_s;
+}
+
 int wr_flat_run(const wr_sim_params *p, const wr_flat *flat, double tail_s,
                 const wr_contact *law, const wr_track_ops *track, wr_sim_observer obs,
                 void *obs_ctx, wr_flat_result *res, wr_error *err)
@@ -104,9 +114,8 @@ int wr_flat_run(const wr_sim_params *p, const wr_flat *flat, double tail_s,
                             "wheel at t = 0 (need >= %g s)",
                             flat->t_centre_s, 0.5 * flat->length_m / flat->speed_m_s);
     wr_sim_params sp = *p;
-    double dt_flat = flat->length_m / flat->speed_m_s / 200.0;
-    if (dt_flat < sp.dt_s) sp.dt_s = dt_flat;
-    if (t_end / sp.dt_s > 1e8)
+    sp.dt_s = wr_flat_step_s(flat, sp.dt_s);
+    if (t_end / sp.dt_s > WR_FLAT_MAX_STEPS)
         return wr_error_set(err, WR_EINVAL,
                             "time after the flat = %g s: %.3g RK4 steps of %g s, more than 1e8",
                             tail_s, t_end / sp.dt_s, sp.dt_s);
