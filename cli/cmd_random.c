@@ -12,9 +12,6 @@
 const char wr_cli_random_summary[] =
     "broadband random roughness: non-linear vs linear contact force spectra (TM 852 §4.2)";
 
-/* Whole periods analysed in one run at most (the library's limit, wr_random_params_check). */
-#define WR_CLI_MAX_ANALYSIS_PERIODS 1e4
-
 void wr_cli_synth_options(wr_cli_synth *o, wr_optset *s, int with_realisations)
 {
     wr_synth_params_default(&o->sp);
@@ -626,11 +623,11 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
     double T_per = c->spec ? 1.0 / c->sp.df_Hz : (c->r->periodic ? c->r->period_s : (double)NAN);
     if (!isnan(c->duration)) {
         if (!isnan(T_per)) {
-            double np = fmax(1.0, ceil(c->duration / T_per - 1e-9));
-            if (np > WR_CLI_MAX_ANALYSIS_PERIODS) {
+            double np = wr_random_analysis_periods(c->duration, T_per);
+            if (np > WR_RANDOM_MAX_ANALYSIS_PERIODS) {
                 wr_cli_error(cmd.name, "--duration %g s: %.0f periods of %g s, more than the %.0f "
                              "analysed in one run", c->duration, np, T_per,
-                             WR_CLI_MAX_ANALYSIS_PERIODS);
+                             WR_RANDOM_MAX_ANALYSIS_PERIODS);
                 wr_rough_series_destroy(c->r);
                 wr_cli_model_free(&c->m);
                 return WR_EXIT_USAGE;

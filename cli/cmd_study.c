@@ -235,7 +235,7 @@ int wr_cli_study(int argc, char **argv)
             wr_cli_error(cmd.name, "--duration %g s: must be positive", duration);
             return WR_EXIT_USAGE;
         }
-        rp.analysis_periods = fmax(1.0, ceil(duration * sp.df_Hz - 1e-9));
+        rp.analysis_periods = wr_random_analysis_periods(duration, 1.0 / sp.df_Hz);
     }
     wr_band_spectrum bs[MAX_SPECTRA];
     wr_random_spectrum_info info[MAX_SPECTRA];

@@ -35,7 +35,9 @@
  *   - wr_flat_lead_in_s, wr_flat_step_s: a 50 mm flat starts 20 ms in at 20 m/s (2 l/V =
  *     5 ms) and 0.1 s in at 1 m/s; its step is 6.25 us at 40 m/s (l/(200 V)) and the 9.77 us
  *     default at 20 m/s, and wr_flat_run_model runs with that step and
- *     ceil((t_centre + tail)/dt) steps.
+ *     ceil((t_centre + tail)/dt) steps;
+ *   - wr_random_analysis_periods: 0.6 s of 0.2 s periods is 3 (0.6/0.2 = 2.9999999999999996),
+ *     0.61 s is 4, 0.05 s is 1.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -331,6 +333,17 @@ static void test_flat_lead_in_and_step(void **state)
     wr_model_destroy(m);
 }
 
+static void test_analysis_periods(void **state)
+{
+    (void)state;
+    assert_true(0.6 / 0.2 < 3.0); /* the rounding the 1e-9 absorbs */
+    assert_true(wr_random_analysis_periods(0.6, 0.2) == 3.0);
+    assert_true(wr_random_analysis_periods(0.6, 1.0 / 5.0) == 3.0);
+    assert_true(wr_random_analysis_periods(0.61, 0.2) == 4.0);
+    assert_true(wr_random_analysis_periods(0.05, 0.2) == 1.0);
+    assert_true(wr_random_analysis_periods(2000.01, 0.2) > WR_RANDOM_MAX_ANALYSIS_PERIODS);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -346,6 +359,7 @@ int main(void)
         cmocka_unit_test(test_resonances),
         cmocka_unit_test(test_receptance_extrema),
         cmocka_unit_test(test_flat_lead_in_and_step),
+        cmocka_unit_test(test_analysis_periods),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

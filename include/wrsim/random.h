@@ -52,6 +52,13 @@ typedef struct wr_random_params {
 WR_API void wr_random_params_default(wr_random_params *p);
 /* WR_EINVAL naming the parameter if any field is out of range. */
 WR_API int wr_random_params_check(const wr_random_params *p, wr_error *err);
+/* Whole periods analysed in one run at most (wr_random_params_check). */
+#define WR_RANDOM_MAX_ANALYSIS_PERIODS 1e4
+/* The analysis_periods of a periodic run that analyses at least duration_s (s): the duration
+ * rounded up to whole periods of period_s (s; 1/df_Hz for a synthesised series), at least one:
+ * max(1, ceil(duration_s / period_s - 1e-9)) (the 1e-9 keeps 0.6 s of 0.2 s periods at 3).
+ * May exceed WR_RANDOM_MAX_ANALYSIS_PERIODS (the caller refuses it). */
+WR_API double wr_random_analysis_periods(double duration_s, double period_s);
 
 /* Per-model results of one run. */
 typedef struct wr_random_model_result {

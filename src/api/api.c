@@ -351,7 +351,7 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
             rc = wr_error_set(err, WR_EINVAL, "duration %g s: must be positive", a->duration_s);
             goto done;
         }
-        rp.analysis_periods = fmax(1.0, ceil(a->duration_s / r->period_s - 1e-9));
+        rp.analysis_periods = wr_random_analysis_periods(a->duration_s, r->period_s);
     }
     res = calloc((size_t)nreal, sizeof *res);
     st = calloc(1, sizeof *st);

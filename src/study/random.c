@@ -59,7 +59,7 @@ int wr_random_params_check(const wr_random_params *p, wr_error *err)
     int rc;
     if ((rc = wr_sim_params_check(&p->sim, err))) return rc;
     if (!(p->analysis_periods >= 1.0) || p->analysis_periods != floor(p->analysis_periods) ||
-        p->analysis_periods > 1e4)
+        p->analysis_periods > WR_RANDOM_MAX_ANALYSIS_PERIODS)
         return wr_error_set(err, WR_EINVAL,
                             "analysis_periods = %g: must be a whole number of periods >= 1",
                             p->analysis_periods);
@@ -76,6 +76,12 @@ int wr_random_params_check(const wr_random_params *p, wr_error *err)
         return wr_error_set(err, WR_EINVAL, "bands.n = %d: must be 1..%d", p->bands.n,
                             WR_MAX_BANDS);
     return WR_OK;
+}
+
+/* max(1, ceil(T_a / T - 1e-9)) (header). */
+double wr_random_analysis_periods(double duration_s, double period_s)
+{
+    return fmax(1.0, ceil(duration_s / period_s - 1e-9));
 }
 
 /* Finite levels; periodic: |mean f - W| <= 0.01 W (header). */
