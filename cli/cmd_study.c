@@ -46,12 +46,7 @@ static void write_table(FILE *fp, const wr_random_case *cases, int ncase,
     for (int c = 0; c < ncase; c++) {
         const wr_random_case *k = &cases[c];
         const wr_random_result *r = &k->first;
-        double worst = 0.0, fw = NAN;
-        for (int b = 0; b < r->bands.n; b++)
-            if (fabs(r->diff_dB[b]) > worst) {
-                worst = fabs(r->diff_dB[b]);
-                fw = r->bands.band[b].nominal_Hz;
-            }
+        double fw, worst = wr_random_result_max_abs_diff(r, &fw);
         fprintf(fp, "%s,%.6g,%.6g,%.6e,%.6e,%.6f,%.6f", info[k->spectrum].name,
                 info[k->spectrum].speed_m_s, k->load_N, r->rms_roughness_m, r->u0_m,
                 r->rms_over_u0, r->mean_abs_diff_dB);

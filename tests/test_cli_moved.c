@@ -37,7 +37,9 @@
  *     default at 20 m/s, and wr_flat_run_model runs with that step and
  *     ceil((t_centre + tail)/dt) steps;
  *   - wr_random_analysis_periods: 0.6 s of 0.2 s periods is 3 (0.6/0.2 = 2.9999999999999996),
- *     0.61 s is 4, 0.05 s is 1.
+ *     0.61 s is 4, 0.05 s is 1;
+ *   - wr_random_result_max_abs_diff: diffs 0.5, -2.25, 2.25 (and a NaN) give 2.25 dB at the
+ *     250 Hz, the first band of the tie; all zero give 0 and NAN.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -344,6 +346,22 @@ static void test_analysis_periods(void **state)
     assert_true(wr_random_analysis_periods(2000.01, 0.2) > WR_RANDOM_MAX_ANALYSIS_PERIODS);
 }
 
+static void test_max_abs_diff(void **state)
+{
+    (void)state;
+    wr_random_result *q = calloc(1, sizeof *q);
+    wr_band_set_tm852(&q->bands);
+    double f;
+    assert_true(wr_random_result_max_abs_diff(q, &f) == 0.0 && isnan(f));
+    q->diff_dB[0] = NAN;
+    q->diff_dB[3] = 0.5;
+    q->diff_dB[7] = -2.25;
+    q->diff_dB[12] = 2.25;
+    assert_true(wr_random_result_max_abs_diff(q, &f) == 2.25);
+    assert_true(f == q->bands.band[7].nominal_Hz && f == 250);
+    free(q);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -360,6 +378,7 @@ int main(void)
         cmocka_unit_test(test_receptance_extrema),
         cmocka_unit_test(test_flat_lead_in_and_step),
         cmocka_unit_test(test_analysis_periods),
+        cmocka_unit_test(test_max_abs_diff),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -146,6 +146,12 @@ WR_API int wr_random_run_many(const wr_random_params *const *p, const wr_contact
  * (mean force, loss of contact in %, rms roughness in um and in u0). */
 WR_API int wr_random_result_check(const wr_random_result *res, double load_N, wr_error *err);
 
+/* The band where the two contact models differ most: max_b |diff_dB[b]| in dB (0 if no band
+ * differs; NaN bands are skipped), its nominal band centre in Hz into *f_nominal_Hz (may be
+ * NULL; NAN if no band differs; the first band on a tie). `wrsim study`'s max_abs_diff_dB and
+ * f_max_abs_diff_Hz. */
+WR_API double wr_random_result_max_abs_diff(const wr_random_result *res, double *f_nominal_Hz);
+
 /* Spread over realisations, per band and for scalars. */
 typedef struct wr_spread {
     double mean, min, max, p05, p95; /* 90 % interval: empirical 5th and 95th percentiles,

@@ -84,6 +84,19 @@ double wr_random_analysis_periods(double duration_s, double period_s)
     return fmax(1.0, ceil(duration_s / period_s - 1e-9));
 }
 
+/* max_b |diff_b| and its band (header). */
+double wr_random_result_max_abs_diff(const wr_random_result *q, double *f_nominal_Hz)
+{
+    double worst = 0.0, fw = NAN;
+    for (int b = 0; b < q->bands.n; b++)
+        if (fabs(q->diff_dB[b]) > worst) {
+            worst = fabs(q->diff_dB[b]);
+            fw = q->bands.band[b].nominal_Hz;
+        }
+    if (f_nominal_Hz) *f_nominal_Hz = fw;
+    return worst;
+}
+
 /* Finite levels; periodic: |mean f - W| <= 0.01 W (header). */
 int wr_random_result_check(const wr_random_result *q, double load_N, wr_error *err)
 {
