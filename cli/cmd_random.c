@@ -569,8 +569,8 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
     c->sp = c->so.sp;
     c->nreal = c->so.nreal;
     if (c->use_mb) { /* realisation k, series i: seed + k S + i (mb_random) */
-        int S = (c->mb.rail_spectrum ? 1 : 0) +
-                (c->mb.wheel_spectrum || !c->mb.rail_spectrum ? c->mb.wheels : 0);
+        int S = wr_model_random_series_per_realisation(c->mb.wheels, c->mb.rail_spectrum != NULL,
+                                                       c->mb.wheel_spectrum || !c->mb.rail_spectrum);
         if ((double)c->sp.seed + (double)c->nreal * S - 1.0 > 4294967295.0) {
             wr_cli_error(cmd.name, "--seed %u with --realisations %d: %d series per realisation "
                          "need seeds up to %.0f, beyond 4294967295", c->sp.seed, c->nreal, S,

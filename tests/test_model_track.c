@@ -283,6 +283,19 @@ static void library_reproduces_the_cli(void **state)
     wr_random_result q[2];
     assert_int_equal(wr_model_random_spectrum_run(m, &rp, NULL, &bs, &sy, 0, 0, q, NULL, NULL,
                                                   NULL, &err), WR_OK);
+    /* realisation 1 of rail + wheel roughness on 2 wheels starts S = 3 seeds further: it is
+     * realisation 0 at seed + 3, bit for bit */
+    assert_int_equal(wr_model_random_series_per_realisation(2, 1, 1), 3);
+    assert_int_equal(wr_model_random_series_per_realisation(2, 0, 1), 2);
+    assert_int_equal(wr_model_random_series_per_realisation(2, 1, 0), 1);
+    wr_random_result q1[2], q3[2];
+    wr_synth_params sy3 = sy;
+    sy3.seed = sy.seed + 3;
+    assert_int_equal(wr_model_random_spectrum_run(m, &rp, &bs, &bs, &sy, 1, 0, q1, NULL, NULL,
+                                                  NULL, &err), WR_OK);
+    assert_int_equal(wr_model_random_spectrum_run(m, &rp, &bs, &bs, &sy3, 0, 0, q3, NULL, NULL,
+                                                  NULL, &err), WR_OK);
+    random_same(q1, q3, 2);
     const char *c = strstr(buf, "\"wheels\": [");
     assert_non_null(c);
     for (int j = 0; j < 2; j++) {

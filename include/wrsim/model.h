@@ -211,6 +211,10 @@ WR_API int wr_model_random_run(const wr_model *m, const wr_random_params *p,
  * made zero after synthesis (the same fs and period, no roughness: the CLI's --spectrum none).
  * The series are made and freed by the call. Errors of wr_rough_synth (WR_EINVAL naming the
  * spectrum's parameter) and of wr_model_random_run. */
+/* S of wr_model_random_spectrum_run's seeds: the series synthesised per realisation on
+ * n_wheels wheels, (wheel ? n_wheels : 0) + (rail ? 1 : 0) (rail, wheel: is that spectrum
+ * given). nreal realisations use the seeds seed .. seed + nreal S - 1. */
+WR_API int wr_model_random_series_per_realisation(int n_wheels, int rail, int wheel);
 WR_API int wr_model_random_spectrum_run(const wr_model *m, const wr_random_params *p,
                                         const wr_band_spectrum *rail,
                                         const wr_band_spectrum *wheel,

@@ -325,6 +325,12 @@ static void series_zero(wr_rough_series *r)
     for (size_t k = 0; k < r->nlines; k++) r->amp_m[k] = 0.0;
 }
 
+/* (wheel ? N : 0) + (rail ? 1 : 0) (header). */
+int wr_model_random_series_per_realisation(int n_wheels, int rail, int wheel)
+{
+    return (wheel ? n_wheels : 0) + (rail ? 1 : 0);
+}
+
 /* Seeds of realisation k (wrsim/model.h): S = (wheel ? N : 0) + (rail ? 1 : 0) series per
  * realisation from base = seed + k S, the rail first (base), then wheel j at
  * base + j + (rail ? 1 : 0); MT19937 seeds are uint32_t, so the arithmetic wraps as the
@@ -341,7 +347,7 @@ int wr_model_random_spectrum_run(const wr_model *m, const wr_random_params *p,
         return wr_error_set(err, WR_EINVAL, "random spectrum run: give a rail or a wheel "
                                             "roughness spectrum (both NULL)");
     if (k < 0) return wr_error_set(err, WR_EINVAL, "realisation k = %d: must be >= 0", k);
-    const uint32_t S = (uint32_t)((wheel ? N : 0) + (rail ? 1 : 0));
+    const uint32_t S = (uint32_t)wr_model_random_series_per_realisation(N, rail != NULL, wheel != NULL);
     const uint32_t base = synth->seed + (uint32_t)k * S;
     wr_rough_series *rs = NULL, *ws[WR_MODEL_MAX_WHEELS] = {0};
     int rc = WR_OK;
