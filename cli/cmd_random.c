@@ -305,16 +305,20 @@ static void text_summary(const run_info *ri, const load_run *lr)
                q->nl.level_dB[b], q->lin.level_dB[b], q->level_eq1_dB[b], q->diff_dB[b]);
 }
 
-/* wr_random_result_check on realisation k (of nreal) at load W: prints why not; returns 0 or
- * WR_EXIT_FAIL. */
-static int check_result(const char *cmd, const wr_random_result *q, double W, int k, int nreal)
+/* wr_random_result_check on realisation k at load W: prints why not in the CLI's words (the
+ * option --welch-segment for the library's welch_segment_s, the load and the realisation
+ * before the details); returns 0 or WR_EXIT_FAIL. */
+static int check_result(const char *cmd, const wr_random_result *q, double W, int k)
 {
     wr_error err = {0};
     if (!wr_random_result_check(q, W, &err)) return 0;
-    if (!q->periodic)
-        wr_cli_error(cmd, "%s (--welch-segment)", err.msg);
-    else if (nreal > 1)
-        wr_cli_error(cmd, "--load %g N, realisation %d: %s", W, k + 1, err.msg);
+    const char *param = strstr(err.msg, "welch_segment_s"), *open = strchr(err.msg, '(');
+    if (!q->periodic && param)
+        wr_cli_error(cmd, "%.*s--welch-segment%s", (int)(param - err.msg), err.msg,
+                     param + strlen("welch_segment_s"));
+    else if (open)
+        wr_cli_error(cmd, "--load %g N: %.*s(realisation %d: %s", W, (int)(open - err.msg),
+                     err.msg, k + 1, open + 1);
     else
         wr_cli_error(cmd, "--load %g N: %s", W, err.msg);
     return WR_EXIT_FAIL;
@@ -706,7 +710,7 @@ static int load_finish(wr_cli_rcase *c, int l, int rc, wr_error *err)
         return rc;
     }
     for (int k = 0; k < c->nreal; k++)
-        if (check_result(cmd.name, &c->lr[l].res[k], W, k, c->nreal)) return WR_ENUMERIC;
+        if (check_result(cmd.name, &c->lr[l].res[k], W, k)) return WR_ENUMERIC;
     const wr_random_result *q = &c->lr[l].res[0];
     if (!q->nl.transient_converged || !q->lin.transient_converged)
         fprintf(stderr, "wrsim random: warning: %g N: the transient criterion was not met "
@@ -785,7 +789,7 @@ int wr_cli_random_compute(wr_cli_rcase *c)
                 if (k == 0) wr_cli_mb_sleeper_save(&c->mb, c->sleep + (size_t)l * c->NW);
                 c->lr[l].res[k] = wk[0];
                 /* no roughness: no band need hold any force, only the mean is checked */
-                if (!c->none && (rc = check_result(cmd.name, &c->lr[l].res[k], W, k, c->nreal))) {
+                if (!c->none && (rc = check_result(cmd.name, &c->lr[l].res[k], W, k))) {
                     rc = WR_ENUMERIC;
                     goto fail;
                 }

@@ -142,8 +142,10 @@ WR_API int wr_random_run_many(const wr_random_params *const *p, const wr_contact
  * max_force_over_load finite (a wheel that never touches again has f = 0, so f - W has no
  * band content), and, for a periodic run, the non-linear mean force within 1 % of the load:
  * |mean_force_N - load_N| <= 0.01 load_N (a steady state carries W on average; a measured,
- * non-periodic record is judged on finiteness alone). WR_OK, or WR_ENUMERIC with the reason
- * (mean force, loss of contact in %, rms roughness in um and in u0). */
+ * non-periodic record is judged on finiteness alone). WR_OK, or WR_ENUMERIC with the reason:
+ * "no steady response to report (mean force ... N, loss of contact ... %% of the time...): ..."
+ * with the rms roughness in um and in u0, or, non-periodic, "a band level is not finite: ...
+ * (its resolution is 1/welch_segment_s: lengthen it)". */
 WR_API int wr_random_result_check(const wr_random_result *res, double load_N, wr_error *err);
 
 /* The band where the two contact models differ most: max_b |diff_dB[b]| in dB (0 if no band

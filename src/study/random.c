@@ -109,10 +109,10 @@ int wr_random_result_check(const wr_random_result *q, double load_N, wr_error *e
                             "a band level is not finite: a 1/3-octave band holds no line of the "
                             "Welch spectrum (its resolution is 1/welch_segment_s: lengthen it)");
     return wr_error_set(err, WR_ENUMERIC,
-                        "no steady response to report (mean force %.4g N at a load of %g N, "
-                        "loss of contact %.1f %% of the time%s): the roughness is too large for "
-                        "this load (rms %.3g um = %.3g u0)",
-                        q->nl.mean_force_N, load_N, 100 * q->nl.loss_of_contact_fraction,
+                        "no steady response to report (mean force %.4g N, loss of contact "
+                        "%.1f %% of the time%s): the roughness is too large for this load "
+                        "(rms %.3g um = %.3g u0)",
+                        q->nl.mean_force_N, 100 * q->nl.loss_of_contact_fraction,
                         bad ? ", band levels not finite: the wheel never returns to the rail" : "",
                         1e6 * q->rms_roughness_m, q->rms_over_u0);
 }
