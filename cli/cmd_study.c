@@ -46,12 +46,7 @@ static void write_table(FILE *fp, const wr_random_case *cases, int ncase,
     for (int c = 0; c < ncase; c++) {
         const wr_random_case *k = &cases[c];
         const wr_random_result *r = &k->first;
-        double worst = 0.0, fw = NAN;
-        for (int b = 0; b < r->bands.n; b++)
-            if (fabs(r->diff_dB[b]) > worst) {
-                worst = fabs(r->diff_dB[b]);
-                fw = r->bands.band[b].nominal_Hz;
-            }
+        double fw, worst = wr_random_result_max_abs_diff(r, &fw);
         fprintf(fp, "%s,%.6g,%.6g,%.6e,%.6e,%.6f,%.6f", info[k->spectrum].name,
                 info[k->spectrum].speed_m_s, k->load_N, r->rms_roughness_m, r->u0_m,
                 r->rms_over_u0, r->mean_abs_diff_dB);
@@ -66,18 +61,10 @@ static void write_table(FILE *fp, const wr_random_case *cases, int ncase,
     }
 }
 
-static int is_tm852(const char *name)
-{
-    static const char *names[] = {"tread-braked", "intermediate", "corrugated", "extreme"};
-    for (int i = 0; i < 4; i++)
-        if (strstr(name, names[i])) return 1;
-    return 0;
-}
-
 static int any_tm852(const wr_random_spectrum_info *info, int ns)
 {
     for (int i = 0; i < ns; i++)
-        if (is_tm852(info[i].name)) return 1;
+        if (wr_random_spectrum_tm852(info[i].name)) return 1;
     return 0;
 }
 
@@ -100,7 +87,7 @@ static void write_meta(FILE *fp, const wr_random_case *cases, int ncase,
         wr_json_str(fp, info[i].name);
         fprintf(fp, ", \"speed_m_s\": ");
         wr_json_num(fp, info[i].speed_m_s);
-        fprintf(fp, ", \"reconstructed_tm852_spectrum\": %s}", is_tm852(info[i].name) ? "true" : "false");
+        fprintf(fp, ", \"reconstructed_tm852_spectrum\": %s}", wr_random_spectrum_tm852(info[i].name) ? "true" : "false");
     }
     fprintf(fp, "\n  ],\n  \"files\": [\"table.csv\"");
     for (int c = 0; c < ncase; c++) {
@@ -243,7 +230,7 @@ int wr_cli_study(int argc, char **argv)
             wr_cli_error(cmd.name, "--duration %g s: must be positive", duration);
             return WR_EXIT_USAGE;
         }
-        rp.analysis_periods = fmax(1.0, ceil(duration * sp.df_Hz - 1e-9));
+        rp.analysis_periods = wr_random_analysis_periods(duration, 1.0 / sp.df_Hz);
     }
     wr_band_spectrum bs[MAX_SPECTRA];
     wr_random_spectrum_info info[MAX_SPECTRA];

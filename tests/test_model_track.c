@@ -287,6 +287,19 @@ static void library_reproduces_the_cli(void **state)
     wr_random_result q[2];
     assert_int_equal(wr_model_random_spectrum_run(m, &rp, NULL, &bs, &sy, 0, 0, q, NULL, NULL,
                                                   NULL, &err), WR_OK);
+    /* realisation 1 of rail + wheel roughness on 2 wheels starts S = 3 seeds further: it is
+     * realisation 0 at seed + 3, bit for bit */
+    assert_int_equal(wr_model_random_series_per_realisation(2, 1, 1), 3);
+    assert_int_equal(wr_model_random_series_per_realisation(2, 0, 1), 2);
+    assert_int_equal(wr_model_random_series_per_realisation(2, 1, 0), 1);
+    wr_random_result q1[2], q3[2];
+    wr_synth_params sy3 = sy;
+    sy3.seed = sy.seed + 3;
+    assert_int_equal(wr_model_random_spectrum_run(m, &rp, &bs, &bs, &sy, 1, 0, q1, NULL, NULL,
+                                                  NULL, &err), WR_OK);
+    assert_int_equal(wr_model_random_spectrum_run(m, &rp, &bs, &bs, &sy3, 0, 0, q3, NULL, NULL,
+                                                  NULL, &err), WR_OK);
+    random_same(q1, q3, 2);
     const char *c = strstr(buf, "\"wheels\": [");
     assert_non_null(c);
     for (int j = 0; j < 2; j++) {
@@ -405,6 +418,87 @@ static void refusals_name_the_option_or_the_entry(void **state)
     wr_model_destroy(m);
 }
 
+/* wr_model_harmonic_sweep on two wheels: every row is the pair of wr_model_harmonic_run calls
+ * (non-linear, linear) at R = Fig. 4 x 1.5, bit for bit, per wheel; the amplitude is
+ * 10 um (1000 Hz / f) 1.5; a NaN amplitude is refused naming the frequency. The deflection
+ * ratio |F|/(K_t R) is, on one wheel, eq. (1)'s own |U/R| (1e-12). */
+static double amp_fig4_or_nan(void *ctx, double f_Hz)
+{
+    return f_Hz > 1000 ? (double)NAN : wr_fig4_amplitude_fn(ctx, f_Hz);
+}
+
+static void multiwheel_sweep_equals_single_runs(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_track_spec tc;
+    wr_track_spec_default(&tc);
+    tc.model = "continuous";
+    wr_model_spec s;
+    spec_two(&s, 30.0);
+    s.track_spec = &tc;
+    wr_model *m = make(&s);
+    wr_harmonic_params hp;
+    wr_harmonic_params_default(&hp);
+    hp.history_periods = 3; /* the sweep runs without a history */
+    const double f[2] = {125.0, 800.0};
+    double scale = 1.5;
+    for (int excite = 0; excite <= 2; excite += 2) {
+        wr_sweep_row rows[4];
+        wr_model_sleeper_passing sp[4];
+        assert_int_equal(wr_model_harmonic_sweep(m, &hp, excite, f, 2, wr_fig4_amplitude_fn,
+                                                 &scale, rows, sp, &err),
+                         WR_OK);
+        for (int i = 0; i < 2; i++) {
+            wr_harmonic_params h = hp;
+            h.freq_Hz = f[i];
+            h.amplitude_m = 10e-6 * 1000.0 / f[i] * 1.5;
+            h.history_periods = 0;
+            assert_true(fabs(rows[2 * i].amplitude_m / h.amplitude_m - 1) < 1e-15);
+            h.amplitude_m = rows[2 * i].amplitude_m;
+            wr_harmonic_result nl[2], lin[2];
+            double feq[2];
+            assert_int_equal(wr_model_harmonic_run(m, &h, 0, excite, nl, feq, NULL, NULL, NULL,
+                                                   &err), WR_OK);
+            assert_int_equal(wr_model_harmonic_run(m, &h, 1, excite, lin, NULL, NULL, NULL, NULL,
+                                                   &err), WR_OK);
+            for (int j = 0; j < 2; j++) {
+                const wr_sweep_row *r = &rows[2 * i + j];
+                assert_true(r->f_Hz == f[i] && r->amplitude_m == h.amplitude_m);
+                harmonic_same(&r->nl, &nl[j], 1);
+                harmonic_same(&r->lin, &lin[j], 1);
+                assert_true(r->max_force_eq1_N == feq[j]);
+                double u0, Kt;
+                wr_model_contact_static(m, j, &u0, &Kt);
+                assert_true(fabs(r->deflection_ratio_eq1 / (feq[j] / (Kt * h.amplitude_m)) - 1) < 1e-15);
+                assert_true(r->nl.max_dynamic_force_N > 0 && r->lin.max_dynamic_force_N > 0);
+                assert_int_equal(sp[2 * i + j].valid, 0); /* the model does not move */
+            }
+        }
+    }
+    wr_sweep_row rows[4];
+    assert_int_equal(wr_model_harmonic_sweep(m, &hp, 0, (const double[]){500, 2000}, 2,
+                                             amp_fig4_or_nan, &scale, rows, NULL, &err),
+                     WR_EINVAL);
+    assert_non_null(strstr(err.msg, "at 2000 Hz"));
+    assert_true(isnan(wr_model_eq1_deflection_ratio(m, 0, 1e3, 0.0)));
+    wr_model_destroy(m);
+    /* one wheel: |F/R| R / (K_t R) is eq. (1)'s own |U/R| (the contact deflection of the
+     * linear contact, U = F/K_t) */
+    wr_model_spec s1;
+    wr_model_spec_default(&s1);
+    s1.track_spec = &tc;
+    m = make(&s1);
+    for (int i = 0; i < 3; i++) {
+        const double fi = 100.0 * (1 + 3 * i), R = 5e-6;
+        wr_eq1 q;
+        assert_int_equal(wr_model_eq1_eval(m, fi, &q, &err), WR_OK);
+        double u = wr_model_eq1_deflection_ratio(m, 0, cabs(q.F_over_R) * R, R);
+        assert_true(fabs(u / cabs(q.U_over_R) - 1) < 1e-12);
+    }
+    wr_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -414,6 +508,7 @@ int main(void)
         cmocka_unit_test(library_reproduces_the_cli),
         cmocka_unit_test(study_grid_equals_a_run_per_case),
         cmocka_unit_test(refusals_name_the_option_or_the_entry),
+        cmocka_unit_test(multiwheel_sweep_equals_single_runs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -138,6 +138,11 @@ WR_API const wr_track *wr_model_track(const wr_model *m);
 WR_API int wr_model_law(const wr_model *m, int j, int linear, wr_contact *law, wr_error *err);
 /* Static deflection u0 and tangent stiffness K_t at wheel j. */
 WR_API void wr_model_contact_static(const wr_model *m, int j, double *u0_m, double *K_t_N_m);
+/* The deflection ratio of eq. (1) at wheel j: the linear contact carries F_j = K_t,j U_j, so
+ * |U_j / R| = |F_j| / (K_t,j R) with f_eq1_N = |F_j| in N (wr_model_harmonic_run's f_eq1_N[j])
+ * and R the roughness amplitude in m; NAN when R <= 0 (no roughness: the ratio is undefined). */
+WR_API double wr_model_eq1_deflection_ratio(const wr_model *m, int j, double f_eq1_N,
+                                            double amplitude_m);
 
 /* A system over the model's subsystems with roughness rough[j] at wheel j (borrowed). */
 WR_API int wr_model_system_create(const wr_model *m, int linear,
@@ -207,6 +212,10 @@ WR_API int wr_model_random_run(const wr_model *m, const wr_random_params *p,
  * made zero after synthesis (the same fs and period, no roughness: the CLI's --spectrum none).
  * The series are made and freed by the call. Errors of wr_rough_synth (WR_EINVAL naming the
  * spectrum's parameter) and of wr_model_random_run. */
+/* S of wr_model_random_spectrum_run's seeds: the series synthesised per realisation on
+ * n_wheels wheels, (wheel ? n_wheels : 0) + (rail ? 1 : 0) (rail, wheel: is that spectrum
+ * given). nreal realisations use the seeds seed .. seed + nreal S - 1. */
+WR_API int wr_model_random_series_per_realisation(int n_wheels, int rail, int wheel);
 WR_API int wr_model_random_spectrum_run(const wr_model *m, const wr_random_params *p,
                                         const wr_band_spectrum *rail,
                                         const wr_band_spectrum *wheel,
@@ -300,6 +309,23 @@ WR_API double wr_fig4_amplitude_fn(void *ctx, double f_Hz);
 WR_API int wr_harmonic_sweep_model(const wr_model *m, const wr_harmonic_params *base,
                                    const double *f_Hz, int nf, wr_amplitude_fn amplitude_m,
                                    void *amp_ctx, wr_sweep_row *rows, wr_error *err);
+
+/* The Fig. 5 sweep on a model of any number of wheels N (the rows of wrsim sweep --wheels):
+ * for each f_Hz[i], R_i = amplitude_m(amp_ctx, f_Hz[i]) (called once per row, on the calling
+ * thread; finite and >= 0), wr_model_harmonic_run with base at freq_Hz = f_Hz[i],
+ * amplitude_m = R_i, history_periods = 0, excite as there (0: the rail roughness at every
+ * wheel, delayed by tau_j = (x_j - x_1)/V; j: under wheel j only), once with the non-linear
+ * law and once with its tangent (linear = 1). rows[i N + j] (nf N entries) is wheel j's row:
+ * f_Hz, amplitude_m, nl and lin results, max_force_eq1_N = |F_j| of eq. (1) in N,
+ * deflection_ratio_eq1 = wr_model_eq1_deflection_ratio(m, j, ...), status WR_OK; each equals
+ * the single wr_model_harmonic_run calls' bit for bit (tested). sp (nf N entries, may be NULL)
+ * gets the sleeper passing of the non-linear run, sp[i N + j] at wheel j (valid = 0 on a model
+ * that does not move). Rows run one after another on the calling thread; stops at the first
+ * failing row (its status and err). */
+WR_API int wr_model_harmonic_sweep(const wr_model *m, const wr_harmonic_params *base, int excite,
+                                   const double *f_Hz, int nf, wr_amplitude_fn amplitude_m,
+                                   void *amp_ctx, wr_sweep_row *rows,
+                                   wr_model_sleeper_passing *sp, wr_error *err);
 
 /* One random case (wr_random_run), n side by side (wr_random_run_many: p[i], rough[i]), the
  * realisations of a spectrum (wr_random_realisations) and the section 4 study grid

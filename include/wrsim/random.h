@@ -52,6 +52,13 @@ typedef struct wr_random_params {
 WR_API void wr_random_params_default(wr_random_params *p);
 /* WR_EINVAL naming the parameter if any field is out of range. */
 WR_API int wr_random_params_check(const wr_random_params *p, wr_error *err);
+/* Whole periods analysed in one run at most (wr_random_params_check). */
+#define WR_RANDOM_MAX_ANALYSIS_PERIODS 1e4
+/* The analysis_periods of a periodic run that analyses at least duration_s (s): the duration
+ * rounded up to whole periods of period_s (s; 1/df_Hz for a synthesised series), at least one:
+ * max(1, ceil(duration_s / period_s - 1e-9)) (the 1e-9 keeps 0.6 s of 0.2 s periods at 3).
+ * May exceed WR_RANDOM_MAX_ANALYSIS_PERIODS (the caller refuses it). */
+WR_API double wr_random_analysis_periods(double duration_s, double period_s);
 
 /* Per-model results of one run. */
 typedef struct wr_random_model_result {
@@ -129,6 +136,23 @@ WR_API int wr_random_run_many(const wr_random_params *const *p, const wr_contact
                        const wr_track_ops *track, const wr_rough_series *const *rough, int m,
                        wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_result *res,
                        int *status, wr_error *err);
+
+/* Is a result a physical steady response to report (the rule wrsim random applies to every
+ * realisation)? Every non-linear and linear band level, mean_abs_diff_dB and
+ * max_force_over_load finite (a wheel that never touches again has f = 0, so f - W has no
+ * band content), and, for a periodic run, the non-linear mean force within 1 % of the load:
+ * |mean_force_N - load_N| <= 0.01 load_N (a steady state carries W on average; a measured,
+ * non-periodic record is judged on finiteness alone). WR_OK, or WR_ENUMERIC with the reason:
+ * "no steady response to report (mean force ... N, loss of contact ... %% of the time...): ..."
+ * with the rms roughness in um and in u0, or, non-periodic, "a band level is not finite: ...
+ * (its resolution is 1/welch_segment_s: lengthen it)". */
+WR_API int wr_random_result_check(const wr_random_result *res, double load_N, wr_error *err);
+
+/* The band where the two contact models differ most: max_b |diff_dB[b]| in dB (0 if no band
+ * differs; NaN bands are skipped), its nominal band centre in Hz into *f_nominal_Hz (may be
+ * NULL; NAN if no band differs; the first band on a tie). `wrsim study`'s max_abs_diff_dB and
+ * f_max_abs_diff_Hz. */
+WR_API double wr_random_result_max_abs_diff(const wr_random_result *res, double *f_nominal_Hz);
 
 /* Spread over realisations, per band and for scalars. */
 typedef struct wr_spread {

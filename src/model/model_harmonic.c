@@ -213,6 +213,43 @@ done:
     return rc;
 }
 
+/* Row i: R_i = amplitude_m(f_i), the non-linear then the linear wr_model_harmonic_run at f_i
+ * (header). */
+int wr_model_harmonic_sweep(const wr_model *m, const wr_harmonic_params *base, int excite,
+                            const double *f_Hz, int nf, wr_amplitude_fn amplitude_m,
+                            void *amp_ctx, wr_sweep_row *rows, wr_model_sleeper_passing *sp,
+                            wr_error *err)
+{
+    if (!amplitude_m) return wr_error_set(err, WR_EINVAL, "sweep: the amplitude function is NULL");
+    const int N = m->spec.n_wheels;
+    wr_harmonic_result nl[WR_MODEL_MAX_WHEELS], lin[WR_MODEL_MAX_WHEELS];
+    double feq[WR_MODEL_MAX_WHEELS];
+    for (int i = 0; i < nf; i++) {
+        wr_harmonic_params hp = *base;
+        hp.freq_Hz = f_Hz[i];
+        hp.amplitude_m = amplitude_m(amp_ctx, f_Hz[i]);
+        hp.history_periods = 0;
+        if (!(hp.amplitude_m >= 0 && isfinite(hp.amplitude_m)))
+            return wr_error_set(err, WR_EINVAL, "sweep: roughness amplitude %g m at %g Hz: must "
+                                "be finite and >= 0", hp.amplitude_m, f_Hz[i]);
+        int rc = wr_model_harmonic_run(m, &hp, 0, excite, nl, feq, sp ? sp + (size_t)i * N : NULL,
+                                       NULL, NULL, err);
+        if (!rc) rc = wr_model_harmonic_run(m, &hp, 1, excite, lin, NULL, NULL, NULL, NULL, err);
+        if (rc) return rc;
+        for (int j = 0; j < N; j++) {
+            wr_sweep_row *r = &rows[(size_t)i * N + j];
+            r->f_Hz = f_Hz[i];
+            r->amplitude_m = hp.amplitude_m;
+            r->nl = nl[j];
+            r->lin = lin[j];
+            r->max_force_eq1_N = feq[j];
+            r->deflection_ratio_eq1 = wr_model_eq1_deflection_ratio(m, j, feq[j], hp.amplitude_m);
+            r->status = WR_OK;
+        }
+    }
+    return WR_OK;
+}
+
 /* ---- wheel flat ---------------------------------------------------------------------------- */
 
 typedef struct frun {
@@ -270,9 +307,8 @@ int wr_model_flat_run(const wr_model *m, double dt_max_s, const wr_flat *flat, d
     if (flat->t_centre_s - 0.5 * flat->length_m / flat->speed_m_s < 0.0)
         return wr_error_set(err, WR_EINVAL, "flat centre time = %g s: the flat must not already "
                             "be under the wheel at t = 0", flat->t_centre_s);
-    double dt = dt_max_s, dt_flat = flat->length_m / flat->speed_m_s / 200.0;
-    if (dt_flat < dt) dt = dt_flat;
-    if (t_end / dt > 1e8)
+    double dt = wr_flat_step_s(flat, dt_max_s);
+    if (t_end / dt > WR_FLAT_MAX_STEPS)
         return wr_error_set(err, WR_EINVAL, "time after the flat = %g s: %.3g RK4 steps of %g s, "
                             "more than 1e8", tail_s, t_end / dt, dt);
     size_t n = (size_t)ceil(t_end / dt);

@@ -59,7 +59,7 @@ int wr_random_params_check(const wr_random_params *p, wr_error *err)
     int rc;
     if ((rc = wr_sim_params_check(&p->sim, err))) return rc;
     if (!(p->analysis_periods >= 1.0) || p->analysis_periods != floor(p->analysis_periods) ||
-        p->analysis_periods > 1e4)
+        p->analysis_periods > WR_RANDOM_MAX_ANALYSIS_PERIODS)
         return wr_error_set(err, WR_EINVAL,
                             "analysis_periods = %g: must be a whole number of periods >= 1",
                             p->analysis_periods);
@@ -76,6 +76,45 @@ int wr_random_params_check(const wr_random_params *p, wr_error *err)
         return wr_error_set(err, WR_EINVAL, "bands.n = %d: must be 1..%d", p->bands.n,
                             WR_MAX_BANDS);
     return WR_OK;
+}
+
+/* max(1, ceil(T_a / T - 1e-9)) (header). */
+double wr_random_analysis_periods(double duration_s, double period_s)
+{
+    return fmax(1.0, ceil(duration_s / period_s - 1e-9));
+}
+
+/* max_b |diff_b| and its band (header). */
+double wr_random_result_max_abs_diff(const wr_random_result *q, double *f_nominal_Hz)
+{
+    double worst = 0.0, fw = NAN;
+    for (int b = 0; b < q->bands.n; b++)
+        if (fabs(q->diff_dB[b]) > worst) {
+            worst = fabs(q->diff_dB[b]);
+            fw = q->bands.band[b].nominal_Hz;
+        }
+    if (f_nominal_Hz) *f_nominal_Hz = fw;
+    return worst;
+}
+
+/* Finite levels; periodic: |mean f - W| <= 0.01 W (header). */
+int wr_random_result_check(const wr_random_result *q, double load_N, wr_error *err)
+{
+    int bad = !isfinite(q->mean_abs_diff_dB) || !isfinite(q->max_force_over_load);
+    for (int b = 0; b < q->bands.n; b++)
+        bad |= !isfinite(q->nl.level_dB[b]) || !isfinite(q->lin.level_dB[b]);
+    if (!bad && (!q->periodic || fabs(q->nl.mean_force_N - load_N) <= 0.01 * load_N)) return WR_OK;
+    if (bad && !q->periodic)
+        return wr_error_set(err, WR_ENUMERIC,
+                            "a band level is not finite: a 1/3-octave band holds no line of the "
+                            "Welch spectrum (its resolution is 1/welch_segment_s: lengthen it)");
+    return wr_error_set(err, WR_ENUMERIC,
+                        "no steady response to report (mean force %.4g N, loss of contact "
+                        "%.1f %% of the time%s): the roughness is too large for this load "
+                        "(rms %.3g um = %.3g u0)",
+                        q->nl.mean_force_N, 100 * q->nl.loss_of_contact_fraction,
+                        bad ? ", band levels not finite: the wheel never returns to the rail" : "",
+                        1e6 * q->rms_roughness_m, q->rms_over_u0);
 }
 
 /* ---- recording ------------------------------------------------------------------------- */
