@@ -166,14 +166,12 @@ static const char *kind_name(const wr_cli_model *m)
  * "track_model". Out of memory: the member is null (and the message on stderr). */
 void wr_cli_track_json(FILE *f, const wr_cli_model *m)
 {
-    wr_track_spec ts = m->tk;
-    ts.model = m->track;
     const wr_track *t = wr_model_track(m->model);
     wr_error err = {0};
     size_t n = 0;
     char *buf = NULL;
-    int rc = wr_track_json(&ts, t, NULL, 0, &n, &err);
-    if (rc == WR_EINVAL && (buf = malloc(n + 1))) rc = wr_track_json(&ts, t, buf, n + 1, NULL, &err);
+    int rc = wr_track_json(t, NULL, 0, &n, &err);
+    if (rc == WR_EINVAL && (buf = malloc(n + 1))) rc = wr_track_json(t, buf, n + 1, NULL, &err);
     else if (rc == WR_EINVAL) rc = wr_error_set(&err, WR_ENOMEM, "out of memory for the track description");
     if (rc) {
         fprintf(stderr, "wrsim: %s\n", err.msg);

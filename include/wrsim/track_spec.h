@@ -195,14 +195,15 @@ WR_API const wr_track_model *wr_track_exact(const wr_track *t);
 WR_API const wr_track_fit_report *wr_track_fit_get(const wr_track *t);
 /* The rail receptance of eq. (1) at f_Hz: H(i 2 pi f) of wr_track_tf (m/N). */
 WR_API wr_complex wr_track_receptance_eq1(const wr_track *t, double f_Hz);
-/* The track t built from s, as the JSON object that `wrsim harmonic --json` and `wrsim random
+/* The spec t was built from (its model name owned by t; valid while t lives). */
+WR_API const wr_track_spec *wr_track_get_spec(const wr_track *t);
+/* The track t (as built from its spec, wr_track_get_spec), as the JSON object that `wrsim harmonic --json` and `wrsim random
  * --json` print under "track_model": the model named, its kind, the exact model's rail and
  * foundation or support values (SI, unit-named keys), the fit (method, orders, band, points,
  * errors) and the coefficients a, b of H(s). Into buf (cap bytes, NUL-terminated); *len (may
  * be NULL) receives the length of the whole text without the NUL. WR_EINVAL when cap is too
- * small (buf then holds as much as fits, NUL-terminated), WR_ENOMEM. */
-WR_API int wr_track_json(const wr_track_spec *s, const wr_track *t, char *buf, size_t cap,
-                         size_t *len, wr_error *err);
+ * small (buf then holds as much as fits, NUL-terminated), WR_EINVAL for t NULL, WR_ENOMEM. */
+WR_API int wr_track_json(const wr_track *t, char *buf, size_t cap, size_t *len, wr_error *err);
 
 #ifdef __cplusplus
 }

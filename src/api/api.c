@@ -219,10 +219,9 @@ int wr_api_receptance(wr_api *a, int n, const double *f_Hz, double *alpha_re_im,
 
 int wr_api_track_json(wr_api *a, char *buf, size_t cap, size_t *len, wr_error *err)
 {
-    wr_track_spec ts;
-    int rc;
-    if ((rc = build(a, err)) || (rc = track_spec(a, &ts, err))) return rc;
-    return wr_track_json(&ts, wr_model_track(a->model), buf, cap, len, err);
+    int rc = build(a, err);
+    if (rc) return rc;
+    return wr_track_json(wr_model_track(a->model), buf, cap, len, err);
 }
 
 /* ---- harmonic ------------------------------------------------------------------------------ */

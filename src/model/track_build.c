@@ -177,6 +177,7 @@ const wr_ss *wr_track_ss(const wr_track *t) { return t->ss; }
 const wr_track_ops *wr_track_get_ops(const wr_track *t) { return &t->ops; }
 const wr_track_model *wr_track_exact(const wr_track *t) { return t->has_exact ? &t->exact : NULL; }
 const wr_track_fit_report *wr_track_fit_get(const wr_track *t) { return &t->rep; }
+const wr_track_spec *wr_track_get_spec(const wr_track *t) { return &t->spec; }
 
 wr_complex wr_track_receptance_eq1(const wr_track *t, double f_Hz)
 {

@@ -81,9 +81,10 @@ static void exact_json(FILE *f, const wr_track_spec *s, const wr_track_model *tm
     }
 }
 
-int wr_track_json(const wr_track_spec *s, const wr_track *t, char *buf, size_t cap, size_t *len,
-                  wr_error *err)
+int wr_track_json(const wr_track *t, char *buf, size_t cap, size_t *len, wr_error *err)
 {
+    if (!t) return wr_error_set(err, WR_EINVAL, "track description: no track");
+    const wr_track_spec *s = wr_track_get_spec(t);
     char *text = NULL;
     size_t n = 0;
     FILE *f = open_memstream(&text, &n);
