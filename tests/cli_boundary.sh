@@ -138,6 +138,22 @@ expect_fail 1 "given twice" "$W" harmonic --freq 180 --load 25kN,25kN
 
 # --- random: results validated, errors name the option given, contradictions refused
 expect_fail 2 "--load 100 N: no steady response" "$W" random --spectrum extreme --load 100N $F
+# the whole messages: the CLI puts the option, the load and the realisation into the library's
+# reason (wr_random_result_check), so a change of the library's wording shows here
+expect_fail 2 "^wrsim random: error: --load 100 N: no steady response to report (realisation 1: mean force [0-9.]* N, loss of contact [0-9.]* % of the time[^)]*): the roughness is too large for this load (rms [0-9.]* um = [0-9.]* u0)$" \
+  "$W" random --spectrum extreme --load 100N $F --realisations 2 --seed 7
+"$W" roughness --spectrum corrugated $F --out "$T/rsw.csv" 2>/dev/null
+expect_fail 2 "^wrsim random: error: a band level is not finite: a 1/3-octave band holds no line of the Welch spectrum (its resolution is 1/--welch-segment: lengthen it)$" \
+  "$W" random --roughness-file "$T/rsw.csv" --transient 0.02 --welch-segment 0.02
+# provenance: a TM 852 spectrum by name or file name is flagged reconstructed, a file whose name
+# merely contains one is not (wr_random_spectrum_tm852; before 2026-12-23 a substring counted)
+cp "$SRC/data/roughness/extreme.csv" "$T/extreme.csv"
+cp "$SRC/data/roughness/extreme.csv" "$T/my-extreme_site.csv"
+for sp in extreme:True "$T/extreme.csv:True" corrugated+iso3095:True iso3095:False "$T/my-extreme_site.csv:False"; do
+  "$W" random --spectrum "${sp%:*}" --speed 30 $F --json >"$T/prov.json" 2>/dev/null
+  [ "$(jget "$T/prov.json" '["reconstructed_tm852_spectrum"]')" = "${sp##*:}" ] && ok ||
+    bad "${sp%:*}: reconstructed_tm852_spectrum is not ${sp##*:}"
+done
 expect_fail 1 "--duration 10000 s: 50000 periods" "$W" random --spectrum corrugated --duration 1e4
 expect_fail 1 "seeds would pass 4294967295" "$W" random --spectrum corrugated --seed 4294967295 --realisations 2
 expect_fail 1 "--fs 204800 Hz / --df 0.001 Hz" "$W" roughness --spectrum corrugated --df 1e-3

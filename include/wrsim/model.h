@@ -140,7 +140,8 @@ WR_API int wr_model_law(const wr_model *m, int j, int linear, wr_contact *law, w
 WR_API void wr_model_contact_static(const wr_model *m, int j, double *u0_m, double *K_t_N_m);
 /* The deflection ratio of eq. (1) at wheel j: the linear contact carries F_j = K_t,j U_j, so
  * |U_j / R| = |F_j| / (K_t,j R) with f_eq1_N = |F_j| in N (wr_model_harmonic_run's f_eq1_N[j])
- * and R the roughness amplitude in m; NAN when R <= 0 (no roughness: the ratio is undefined). */
+ * and R the roughness amplitude in m; NAN when R <= 0 (no roughness: the ratio is undefined)
+ * or j is not a wheel of the model (0..n_wheels-1). */
 WR_API double wr_model_eq1_deflection_ratio(const wr_model *m, int j, double f_eq1_N,
                                             double amplitude_m);
 

@@ -120,6 +120,16 @@ def test_library_errors_become_exceptions_with_the_message():
         wrsim.set_num_threads(-1)
 
 
+def test_random_refuses_what_the_cli_refuses():
+    # a wheel that never returns to the rail: the CLI exits 2, the package raises (same rule,
+    # wr_random_result_check), not band levels of -inf
+    r = subprocess.run([CLI, "random", "--spectrum", "extreme", "--load", "100N", "--fs", "40960",
+                        "--df", "10"], capture_output=True, text=True)
+    assert r.returncode == 2 and "no steady response to report" in r.stderr
+    with pytest.raises(wrsim.WrsimError, match="no steady response to report"):
+        wrsim.random(load_N=100.0, spectrum="extreme", fs_Hz=40960.0, df_Hz=10.0)
+
+
 def test_thread_setting_round_trips():
     wrsim.set_num_threads(1)
     assert wrsim.get_num_threads() == 1

@@ -320,7 +320,7 @@ int wr_api_roughness(wr_api *a, const char *spectrum, double speed_m_s, size_t n
     int rc;
     if ((rc = synth_params(a, &sp, err)) ||
         (rc = wr_random_spectrum_bands(spectrum, NULL, speed_m_s, 50, 5000, &bs, NULL, err)) ||
-        (rc = wr_rough_synth(&bs, &sp, &r, err)))
+        (rc = wr_band_spectrum_check(&bs, err)) || (rc = wr_rough_synth(&bs, &sp, &r, err)))
         return rc;
     for (size_t i = 0; i < n; i++) r_m[i] = r->r_m[i % r->n];
     wr_rough_series_destroy(r);
@@ -341,7 +341,7 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
         return wr_error_set(err, WR_EINVAL, "realisations %d: must be 1..10000", nreal);
     if ((rc = build(a, err)) || (rc = synth_params(a, &sp, err)) ||
         (rc = wr_random_spectrum_bands(spectrum, NULL, speed_m_s, 50, 5000, &bs, &info, err)) ||
-        (rc = wr_rough_synth(&bs, &sp, &r, err)))
+        (rc = wr_band_spectrum_check(&bs, err)) || (rc = wr_rough_synth(&bs, &sp, &r, err)))
         goto done;
     wr_random_params rp = a->rp;
     rp.sim = a->sim;
@@ -367,6 +367,9 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
             (rc = wr_random_stats_of(res, nreal, st, err)))
             goto done;
     }
+    /* the CLI's rule: no steady response (or a band without a line) is an error, not numbers */
+    for (int k = 0; k < nreal; k++)
+        if ((rc = wr_random_result_check(&res[k], a->sim.load_N, err))) goto done;
     const wr_random_result *q = &res[0];
     if (q->bands.n > max_bands) {
         rc = wr_error_set(err, WR_EINVAL, "%d bands, room for %d", q->bands.n, max_bands);

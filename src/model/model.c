@@ -408,6 +408,7 @@ void wr_model_contact_static(const wr_model *m, int j, double *u0_m, double *K_t
 /* |U_j/R| = |F_j| / (K_t,j R) (header). */
 double wr_model_eq1_deflection_ratio(const wr_model *m, int j, double f_eq1_N, double amplitude_m)
 {
+    if (j < 0 || j >= m->spec.n_wheels) return (double)NAN;
     return amplitude_m > 0 ? f_eq1_N / (m->K_t[j] * amplitude_m) : (double)NAN;
 }
 
