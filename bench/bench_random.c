@@ -44,16 +44,20 @@ int main(int argc, char **argv)
     wr_track_ops_from_ss(ss, &ops);
     wr_random_params p;
     wr_random_params_default(&p);
-    wr_synth_params sp;
-    wr_synth_params_default(&sp);
+    wr_random_grid grid;
+    wr_random_grid_default(&grid);
+    grid.spectra = bs;
+    grid.nspectra = 4;
+    grid.loads_N = loads;
+    grid.nloads = 7;
+    grid.nrealisations = nreal;
     wr_random_case *cases = calloc(28, sizeof *cases);
     if (!cases) return 1;
     printf("bench_random: study 4 spectra x 7 loads x %d realisation(s), both models\n", nreal);
     for (int threads = 1; threads <= 2; threads++) {
         omp_set_num_threads(threads);
         double t0 = bench_now_s();
-        int rc = wr_random_study(&p, &hz, &ops, bs, 4, loads, 7, &sp, nreal, alpha_R, NULL, NULL,
-                                 NULL, cases, &err);
+        int rc = wr_random_study(&p, &hz, &ops, alpha_R, NULL, &grid, NULL, NULL, cases, &err);
         double wall = bench_now_s() - t0;
         if (rc) {
             fprintf(stderr, "%s\n", err.msg);

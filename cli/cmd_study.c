@@ -119,13 +119,12 @@ static void mb_progress(void *ctx, const wr_model *m, int c, int done, int total
  * with the seeds of wr_model_random_spectrum_run); wheel 1 into cases[c], every wheel's first
  * realisation into rows. */
 static int study_mb(wr_cli_mb *mb, const wr_cli_model *m, const wr_random_params *rp0,
-                    const wr_synth_params *sp, int nreal, const wr_band_spectrum *bs,
-                    const wr_random_spectrum_info *info, int ns, const wr_dlist *loads,
+                    const wr_random_grid *grid0, const wr_random_spectrum_info *info,
                     double speed, wr_random_case *cases, mb_row *rows, const char *cmd)
 {
-    const int NW = mb->wheels, ncase = ns * loads->n;
+    const int NW = mb->wheels, ns = grid0->nspectra, ncase = ns * grid0->nloads;
     wr_model_spec spec;
-    int rc = wr_cli_mb_spec(mb, m, loads->v[0], speed, &spec, cmd);
+    int rc = wr_cli_mb_spec(mb, m, grid0->loads_N[0], speed, &spec, cmd);
     if (rc) return rc;
     double *V = malloc(sizeof(double) * (size_t)ns);
     wr_random_result *res = calloc((size_t)ncase * (size_t)NW, sizeof *res);
@@ -136,8 +135,10 @@ static int study_mb(wr_cli_mb *mb, const wr_cli_model *m, const wr_random_params
     } else {
         for (int si = 0; si < ns; si++) V[si] = isnan(speed) ? info[si].speed_m_s : speed;
         wr_error err = {0};
-        int st = wr_model_random_study(&spec, rp0, bs, V, ns, loads->v, loads->n, sp, nreal,
-                                       mb_progress, (void *)cmd, cases, res, spw, &err);
+        wr_random_grid grid = *grid0;
+        grid.speeds_m_s = V;
+        int st = wr_model_random_study(&spec, rp0, &grid, mb_progress, (void *)cmd, cases, res,
+                                       spw, &err);
         if (st) {
             wr_cli_error(cmd, "%s", err.msg);
             rc = wr_cli_exit_code(st);
@@ -277,15 +278,22 @@ int wr_cli_study(int argc, char **argv)
     wr_error err = {0};
     const int NW = use_mb ? mb.wheels : 1;
     mb_row *mrows = use_mb ? calloc((size_t)ncase * (size_t)NW, sizeof *mrows) : NULL;
+    wr_random_grid grid;
+    wr_random_grid_default(&grid);
+    grid.spectra = bs;
+    grid.nspectra = ns;
+    grid.loads_N = loads.v;
+    grid.nloads = loads.n;
+    grid.synth = sp;
+    grid.nrealisations = nreal;
     if (use_mb && !mrows) {
         wr_cli_error(cmd.name, "out of memory");
         rc = WR_EXIT_FAIL;
     } else if (use_mb) {
-        rc = study_mb(&mb, &m, &rp, &sp, nreal, bs, info, ns, &loads, speed, cases, mrows,
-                      cmd.name);
+        rc = study_mb(&mb, &m, &rp, &grid, info, speed, cases, mrows, cmd.name);
     } else {
-        rc = wr_random_study_model(m.model, &rp, bs, ns, loads.v, loads.n, &sp, nreal,
-                                   isatty(2) ? progress_bar : NULL, NULL, cases, &err);
+        rc = wr_random_study_model(m.model, &rp, &grid, isatty(2) ? progress_bar : NULL, NULL,
+                                   cases, &err);
         if (rc) wr_cli_error(cmd.name, "%s", err.msg);
         rc = rc == WR_EINVAL ? WR_EXIT_USAGE : rc ? WR_EXIT_FAIL : WR_EXIT_OK;
     }

@@ -9,7 +9,13 @@
  *   - wr_model_set_load: the model at 25 kN moved to 50 kN runs and reports (u0, K_t, eq. 1)
  *     exactly as a model created at 50 kN; eq. (1) of the coupled system agrees with
  *     wr_model_eq1_eval within 1e-9; a negative load is refused and changes nothing;
- *   - a flexible wheel is refused by the one-wheel studies (WR_EINVAL, naming the modes).
+ *   - a flexible wheel is refused by the one-wheel studies (WR_EINVAL, naming the modes);
+ *   - the study grid (wr_random_grid): wr_random_study_model on a grid of 1 spectrum x 2 loads
+ *     x 2 realisations equals wr_random_study with the model's law, track and receptance and,
+ *     case by case, wr_random_run at the case's load and seed (bit for bit); the statistics
+ *     of a case are wr_random_stats_of its realisations;
+ *   - wr_random_grid_check refuses each bad field with its name, value and unit, and the three
+ *     study entries refuse a bad grid before running.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -240,6 +246,154 @@ static void flexible_wheel_is_refused(void **state)
     wr_model_destroy(m);
 }
 
+static void random_same(const wr_random_result *a, const wr_random_result *b)
+{
+    assert_true(a->bands.n == b->bands.n && a->bands.n > 0);
+    for (int k = 0; k < a->bands.n; k++) {
+        assert_true(a->nl.level_dB[k] == b->nl.level_dB[k]);
+        assert_true(a->lin.level_dB[k] == b->lin.level_dB[k]);
+        assert_true(a->level_eq1_dB[k] == b->level_eq1_dB[k]);
+        assert_true(a->diff_dB[k] == b->diff_dB[k]);
+    }
+    assert_true(a->mean_abs_diff_dB == b->mean_abs_diff_dB && a->u0_m == b->u0_m);
+    assert_true(a->max_force_over_load == b->max_force_over_load && a->seed == b->seed);
+}
+
+/* A grid of 1 spectrum x 2 loads x 2 realisations at 10 Hz line spacing (0.1 s periods). */
+static void small_grid(wr_random_grid *g, const wr_band_spectrum *bs, const double *loads)
+{
+    wr_random_grid_default(g);
+    g->spectra = bs;
+    g->nspectra = 1;
+    g->loads_N = loads;
+    g->nloads = 2;
+    g->synth.df_Hz = 10.0;
+    g->synth.seed = 7u;
+    g->nrealisations = 2;
+}
+
+static void random_study_on_a_grid_equals_the_runs(void **state)
+{
+    fixture *fx = *state;
+    wr_error err = {0};
+    wr_band_spectrum bs;
+    assert_int_equal(wr_random_spectrum_bands("corrugated", WRSIM_DATA_DIR, NAN, 50, 5000, &bs, NULL, &err),
+                     WR_OK);
+    const double loads[2] = {25e3, 50e3};
+    wr_random_grid g;
+    small_grid(&g, &bs, loads);
+    wr_random_params rp;
+    wr_random_params_default(&rp);
+    wr_random_case *a = calloc(2, sizeof *a), *b = calloc(2, sizeof *b);
+    wr_random_result *runs = calloc(4, sizeof *runs), *one = calloc(1, sizeof *one);
+    a[1].runs = runs + 2;
+    assert_int_equal(wr_random_study_model(fx->m, &rp, &g, NULL, NULL, a, &err), WR_OK);
+    assert_int_equal(wr_random_study(&rp, &fx->hertz, &fx->ops, alpha_tf, &fx->tf, &g, NULL, NULL,
+                                     b, &err), WR_OK);
+    for (int c = 0; c < 2; c++) {
+        assert_true(a[c].status == WR_OK && a[c].spectrum == 0 && a[c].load_N == loads[c]);
+        random_same(&a[c].first, &b[c].first);
+        assert_true(a[c].stats.mean_abs_diff_dB.mean == b[c].stats.mean_abs_diff_dB.mean);
+    }
+    /* case 1 (50 kN), realisation k: wr_random_run at 50 kN on the series of seed 7 + k */
+    for (int k = 0; k < 2; k++) {
+        wr_synth_params sp = g.synth;
+        sp.seed = g.synth.seed + (uint32_t)k;
+        wr_rough_series *r = NULL;
+        assert_int_equal(wr_rough_synth(&bs, &sp, &r, &err), WR_OK);
+        wr_random_params r50 = rp;
+        r50.sim.load_N = 50e3;
+        assert_int_equal(wr_random_run(&r50, &fx->hertz, &fx->ops, r, alpha_tf, &fx->tf, NULL,
+                                       NULL, one, &err), WR_OK);
+        random_same(&runs[2 + k], one);
+        if (k == 0) random_same(&a[1].first, one);
+        wr_rough_series_destroy(r);
+    }
+    wr_random_stats st;
+    assert_int_equal(wr_random_stats_of(runs + 2, 2, &st, &err), WR_OK);
+    assert_true(st.mean_abs_diff_dB.mean == a[1].stats.mean_abs_diff_dB.mean);
+    assert_true(st.mean_abs_diff_dB.min < st.mean_abs_diff_dB.max); /* two different draws */
+    assert_true(a[0].first.mean_abs_diff_dB != a[1].first.mean_abs_diff_dB);
+    free(a);
+    free(b);
+    free(runs);
+    free(one);
+}
+
+/* err.msg holds a and (unless NULL) b. */
+static void msg_has(const wr_error *err, const char *a, const char *b)
+{
+    if (!strstr(err->msg, a) || (b && !strstr(err->msg, b))) fail_msg("'%s' lacks '%s'", err->msg, a);
+}
+
+static void random_grid_check_names_the_field(void **state)
+{
+    fixture *fx = *state;
+    wr_error err = {0};
+    wr_band_spectrum bs;
+    assert_int_equal(wr_random_spectrum_bands("corrugated", WRSIM_DATA_DIR, NAN, 50, 5000, &bs, NULL, &err),
+                     WR_OK);
+    double loads[2] = {25e3, 50e3}, speeds[1] = {NAN};
+    wr_random_grid g;
+    wr_random_grid_default(&g); /* no spectra, no loads yet */
+    assert_int_equal(wr_random_grid_check(&g, &err), WR_EINVAL);
+    msg_has(&err, "random grid: nspectra = 0", "must be >= 1");
+    small_grid(&g, &bs, loads);
+    assert_int_equal(wr_random_grid_check(&g, &err), WR_OK);
+    g.speeds_m_s = speeds; /* NAN: no speed */
+    assert_int_equal(wr_random_grid_check(&g, &err), WR_OK);
+    speeds[0] = 0.0;
+    assert_int_equal(wr_random_grid_check(&g, &err), WR_EINVAL);
+    msg_has(&err, "random grid: speeds_m_s[0] = 0 m/s", "positive");
+    g.speeds_m_s = NULL;
+    loads[1] = -5.0;
+    assert_int_equal(wr_random_grid_check(&g, &err), WR_EINVAL);
+    msg_has(&err, "random grid: loads_N[1] = -5 N", "positive");
+    loads[1] = NAN;
+    assert_int_equal(wr_random_grid_check(&g, &err), WR_EINVAL);
+    msg_has(&err, "loads_N[1] = nan N", NULL);
+    loads[1] = 50e3;
+    g.nloads = 0;
+    assert_int_equal(wr_random_grid_check(&g, &err), WR_EINVAL);
+    msg_has(&err, "random grid: nloads = 0", NULL);
+    g.nloads = 2;
+    g.nrealisations = 0;
+    assert_int_equal(wr_random_grid_check(&g, &err), WR_EINVAL);
+    msg_has(&err, "random grid: nrealisations = 0", "must be >= 1");
+    g.nrealisations = 1 << 20;
+    g.nloads = 1 << 11; /* 1 x 2048 x 2^20 runs > INT_MAX */
+    assert_int_equal(wr_random_grid_check(&g, &err), WR_EINVAL);
+    msg_has(&err, "nspectra x nloads x nrealisations = 1 x 2048 x 1048576", NULL);
+    small_grid(&g, &bs, loads);
+    g.spectra = NULL;
+    assert_int_equal(wr_random_grid_check(&g, &err), WR_EINVAL);
+    msg_has(&err, "random grid: spectra = NULL", NULL);
+    small_grid(&g, &bs, loads);
+    g.synth.df_Hz = 0.0;
+    assert_int_equal(wr_random_grid_check(&g, &err), WR_EINVAL);
+    msg_has(&err, "random grid: synth.df_Hz = 0 Hz", NULL);
+    assert_int_equal(wr_random_grid_check(NULL, &err), WR_EINVAL);
+    /* the studies refuse the bad grid before running: the cases are untouched */
+    wr_random_params rp;
+    wr_random_params_default(&rp);
+    wr_random_case c[2];
+    memset(c, 0, sizeof c);
+    c[0].status = 12345;
+    assert_int_equal(wr_random_study_model(fx->m, &rp, &g, NULL, NULL, c, &err), WR_EINVAL);
+    msg_has(&err, "synth.df_Hz = 0 Hz", NULL);
+    assert_int_equal(wr_random_study(&rp, &fx->hertz, &fx->ops, NULL, NULL, &g, NULL, NULL, c,
+                                     &err), WR_EINVAL);
+    msg_has(&err, "synth.df_Hz = 0 Hz", NULL);
+    wr_model_spec ms;
+    wr_model_spec_one_wheel(&ms, 600.0, 25e3, &fx->hertz, &fx->ts);
+    g.synth.df_Hz = 10.0;
+    g.nrealisations = -1;
+    assert_int_equal(wr_model_random_study(&ms, &rp, &g, NULL, NULL, c, NULL, NULL, &err),
+                     WR_EINVAL);
+    msg_has(&err, "nrealisations = -1", NULL);
+    assert_int_equal(c[0].status, 12345);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -248,6 +402,8 @@ int main(void)
         cmocka_unit_test(random_run_equals_the_low_level_run),
         cmocka_unit_test(set_load_moves_the_whole_model),
         cmocka_unit_test(flexible_wheel_is_refused),
+        cmocka_unit_test(random_study_on_a_grid_equals_the_runs),
+        cmocka_unit_test(random_grid_check_names_the_field),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -10,7 +10,8 @@
  * the N x N fit settings follow the track spec (wr_model_fit_band);
  * the seeds of wr_model_random_spectrum_run are those it documents (realisation k = 1 with a
  * rail and a wheel spectrum equals wr_model_random_run on series synthesised by hand);
- * wr_model_random_study's case equals a run on a model built at that case's load;
+ * wr_model_random_study's case equals a run on a model built at that case's load (with the
+ * grid's speed, or without speeds in the grid the spec's own);
  * the library's multi-wheel random run reproduces `wrsim random --spectrum corrugated --track
  * continuous --wheels 2 --axle-spacing 2.5 --json` (every printed number is 17 significant
  * digits: equal after strtod);
@@ -337,18 +338,30 @@ static void study_grid_equals_a_run_per_case(void **state)
                      WR_OK);
     wr_random_params rp;
     wr_random_params_default(&rp);
-    wr_synth_params sy;
-    wr_synth_params_default(&sy);
-    sy.df_Hz = 10.0;
+    const double loads[2] = {25e3, 50e3}, V = 30.0;
+    wr_random_grid g;
+    wr_random_grid_default(&g);
+    g.spectra = &bs;
+    g.speeds_m_s = &V;
+    g.nspectra = 1;
+    g.loads_N = loads;
+    g.nloads = 2;
+    g.synth.df_Hz = 10.0;
+    const wr_synth_params sy = g.synth;
     wr_model_spec s;
     spec_two(&s, NAN);
     s.track = t;
-    const double loads[2] = {25e3, 50e3}, V = 30.0;
-    wr_random_case cases[2];
+    wr_random_case cases[2], c2[2];
     wr_random_result wr[4];
     memset(cases, 0, sizeof cases);
-    assert_int_equal(wr_model_random_study(&s, &rp, &bs, &V, 1, loads, 2, &sy, 1, NULL, NULL,
-                                           cases, wr, NULL, &err), WR_OK);
+    assert_int_equal(wr_model_random_study(&s, &rp, &g, NULL, NULL, cases, wr, NULL, &err), WR_OK);
+    /* no speeds in the grid: the spec's own speed, V here (the same cases bit for bit) */
+    spec_two(&s, V);
+    s.track = t;
+    g.speeds_m_s = NULL;
+    memset(c2, 0, sizeof c2);
+    assert_int_equal(wr_model_random_study(&s, &rp, &g, NULL, NULL, c2, NULL, NULL, &err), WR_OK);
+    random_same(&c2[1].first, &cases[1].first, 1);
     spec_two(&s, V);
     s.track = t;
     s.load_N[0] = s.load_N[1] = 50e3;

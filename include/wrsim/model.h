@@ -225,9 +225,10 @@ WR_API int wr_model_random_spectrum_run(const wr_model *m, const wr_random_param
                                         wr_error *err);
 
 /* The section 4 study grid on N-wheel models (the CLI's `study` with --wheels, --moving,
- * --wheel-modes or a suspension): for spectrum s and load l, case c = s nloads + l, a model of
- * *spec with every wheel at loads_N[l] and the speed speeds_m_s[s] (built and destroyed per
- * case: the N x N fit's decoupling follows the load), and its realisations k = 0..nreal-1 by
+ * --wheel-modes or a suspension): for spectrum s and load l of *grid (wr_random_grid_check),
+ * case c = s nloads + l, a model of *spec with every wheel at loads_N[l] and the speed
+ * speeds_m_s[s] (spec->speed_m_s if grid->speeds_m_s is NULL; built and destroyed per case:
+ * the N x N fit's decoupling follows the load), and its realisations k = 0..nrealisations-1 by
  * wr_model_random_spectrum_run with wheel roughness spectra[s] (independent at every wheel).
  * cases[c]: wheel 1's first realisation and its statistics over the realisations (as
  * wr_random_study); wheel_res[c N + j] and wheel_sp[c N + j] (each may be NULL): wheel j's
@@ -237,12 +238,10 @@ WR_API int wr_model_random_spectrum_run(const wr_model *m, const wr_random_param
 typedef void (*wr_model_study_progress)(void *ctx, const wr_model *m, int case_index, int done,
                                         int total);
 WR_API int wr_model_random_study(const wr_model_spec *spec, const wr_random_params *p,
-                                 const wr_band_spectrum *spectra, const double *speeds_m_s,
-                                 int nspectra, const double *loads_N, int nloads,
-                                 const wr_synth_params *synth, int nreal,
-                                 wr_model_study_progress progress, void *progress_ctx,
-                                 wr_random_case *cases, wr_random_result *wheel_res,
-                                 wr_model_sleeper_passing *wheel_sp, wr_error *err);
+                                 const wr_random_grid *grid, wr_model_study_progress progress,
+                                 void *progress_ctx, wr_random_case *cases,
+                                 wr_random_result *wheel_res, wr_model_sleeper_passing *wheel_sp,
+                                 wr_error *err);
 
 /* A wheel flat on wheel 1 (the others run on a smooth rail): one passage as wr_flat_run (the
  * same step and length), res[j] and sp[j] (may be NULL) per wheel. */
@@ -329,7 +328,8 @@ WR_API int wr_model_harmonic_sweep(const wr_model *m, const wr_harmonic_params *
 
 /* One random case (wr_random_run), n side by side (wr_random_run_many: p[i], rough[i]), the
  * realisations of a spectrum (wr_random_realisations) and the section 4 study grid
- * (wr_random_study: loads_N replace the model's load, case by case). */
+ * (wr_random_study on a wr_random_grid: its loads replace the model's load, case by case;
+ * its speeds are not read, the model's track does not move). */
 WR_API int wr_random_run_model(const wr_model *m, const wr_random_params *p,
                                const wr_rough_series *rough, wr_random_observer obs,
                                void *obs_ctx, wr_random_result *res, wr_error *err);
@@ -342,10 +342,8 @@ WR_API int wr_random_realisations_model(const wr_model *m, const wr_random_param
                                         wr_random_result *results, wr_random_stats *stats,
                                         wr_error *err);
 WR_API int wr_random_study_model(const wr_model *m, const wr_random_params *p,
-                                 const wr_band_spectrum *spectra, int nspectra,
-                                 const double *loads_N, int nloads, const wr_synth_params *synth,
-                                 int nreal, wr_random_progress progress, void *progress_ctx,
-                                 wr_random_case *cases, wr_error *err);
+                                 const wr_random_grid *grid, wr_random_progress progress,
+                                 void *progress_ctx, wr_random_case *cases, wr_error *err);
 
 /* One passage of a wheel flat (wr_flat_run) with the step dt_max_s or finer. */
 WR_API int wr_flat_run_model(const wr_model *m, double dt_max_s, const wr_flat *flat,

@@ -182,31 +182,59 @@ WR_API int wr_random_realisations(const wr_random_params *p, const wr_contact *l
                            const void *alpha_ctx, wr_random_result *results,
                            wr_random_stats *stats, wr_error *err);
 
-/* The TM 852 section 4 study (Figs 13-15): every (spectrum, load) case with nreal
- * realisations, both models. cases[s * nloads + l] (spectrum-major) receives the case; loads
- * replace p->sim.load_N. All cases x realisations run in one parallel loop (OpenMP, dynamic
- * schedule); each writes its own slot and the statistics are formed afterwards, so results do
- * not depend on the thread count. progress (may be NULL) is called after each run, serialised,
- * with the number done and the total (the caller decides whether to print). A case whose runs
- * is set on entry also receives each realisation. Returns the first failing case's status
- * (every case is attempted). */
+/* The grid of the TM 852 section 4 study (Figs 13-15): every spectrum x every load, each case
+ * with nrealisations random-phase draws (seeds synth.seed, synth.seed + 1, ...). The arrays are
+ * the caller's (not copied, read during the study only). */
+typedef struct wr_random_grid {
+    const wr_band_spectrum *spectra; /* nspectra roughness band spectra (wheel and rail
+                                        combined; dB re 1 um per band) */
+    const double *speeds_m_s;        /* NULL, or nspectra train speeds (m/s; NAN: none): the
+                                        speed of spectrum s's models in wr_model_random_study
+                                        (NULL: the spec's own). The one-wheel studies
+                                        (wr_random_study, wr_random_study_model) do not read it:
+                                        their track does not move */
+    int nspectra;                    /* >= 1 */
+    const double *loads_N;           /* nloads static wheel loads (N), each positive; they
+                                        replace the params' (and the model's) load */
+    int nloads;                      /* >= 1 */
+    wr_synth_params synth;           /* roughness synthesis; synth.seed is realisation 0's */
+    int nrealisations;               /* realisations per case, >= 1 */
+} wr_random_grid;
+
+/* No spectra and no loads (NULL, 0: to be set), wr_synth_params_default, speeds NULL,
+ * 1 realisation. */
+WR_API void wr_random_grid_default(wr_random_grid *g);
+/* WR_EINVAL naming the field, its value and unit (e.g. "random grid: loads_N[2] = -5 N: must
+ * be a positive finite number") if: nspectra, nloads or nrealisations < 1; spectra or loads_N
+ * NULL; a load not positive and finite; a speed (when speeds_m_s is set) neither NAN nor
+ * positive and finite; more than INT_MAX runs in all; or synth fails wr_synth_params_check. */
+WR_API int wr_random_grid_check(const wr_random_grid *g, wr_error *err);
+
+/* One case of the study. */
 typedef struct wr_random_case {
-    int spectrum;             /* index into spectra */
+    int spectrum;             /* index into grid->spectra */
     double load_N;
-    wr_random_result first;   /* the realisation with seed synth->seed */
-    wr_random_stats stats;    /* over the nreal realisations */
+    wr_random_result first;   /* the realisation with seed grid->synth.seed */
+    wr_random_stats stats;    /* over the nrealisations realisations */
     int status;               /* WR_OK or the failure of this case */
-    wr_random_result *runs;   /* in: NULL, or a caller-owned array of nreal results that
-                                 receives every realisation of the case (seed order); kept
-                                 across the call */
+    wr_random_result *runs;   /* in: NULL, or a caller-owned array of nrealisations results
+                                 that receives every realisation of the case (seed order);
+                                 kept across the call */
 } wr_random_case;
 
 typedef void (*wr_random_progress)(void *ctx, int done, int total);
 
+/* The section 4 study on one law and track: every case of *grid (wr_random_grid_check),
+ * both models; cases (grid->nspectra x grid->nloads entries) receives case
+ * c = s nloads + l (spectrum-major); the loads replace p->sim.load_N. All cases x realisations
+ * run in one parallel loop (OpenMP, dynamic schedule); each writes its own slot and the
+ * statistics are formed afterwards, so results do not depend on the thread count. progress
+ * (may be NULL) is called after each run, serialised, with the number done and the total (the
+ * caller decides whether to print). A case whose runs is set on entry also receives each
+ * realisation. Returns the first failing case's status (every case is attempted). */
 WR_API int wr_random_study(const wr_random_params *p, const wr_contact *law_nl,
-                    const wr_track_ops *track, const wr_band_spectrum *spectra, int nspectra,
-                    const double *loads_N, int nloads, const wr_synth_params *synth, int nreal,
-                    wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_progress progress,
+                    const wr_track_ops *track, wr_receptance_fn alpha_R, const void *alpha_ctx,
+                    const wr_random_grid *grid, wr_random_progress progress,
                     void *progress_ctx, wr_random_case *cases, wr_error *err);
 
 /* Statistics of nreal results (as wr_random_realisations forms them). */

@@ -373,29 +373,30 @@ int wr_model_random_spectrum_run(const wr_model *m, const wr_random_params *p,
  * follow the load and the speed), realisation k by wr_model_random_spectrum_run (wheel
  * roughness), statistics of wheel 1 as wr_random_study forms them. */
 int wr_model_random_study(const wr_model_spec *spec, const wr_random_params *p,
-                          const wr_band_spectrum *spectra, const double *speeds_m_s,
-                          int nspectra, const double *loads_N, int nloads,
-                          const wr_synth_params *synth, int nreal,
-                          wr_model_study_progress progress, void *progress_ctx,
-                          wr_random_case *cases, wr_random_result *wheel_res,
+                          const wr_random_grid *grid, wr_model_study_progress progress,
+                          void *progress_ctx, wr_random_case *cases, wr_random_result *wheel_res,
                           wr_model_sleeper_passing *wheel_sp, wr_error *err)
 {
     const int N = spec->n_wheels;
     if (N < 1 || N > WR_MODEL_MAX_WHEELS)
         return wr_error_set(err, WR_EINVAL, "number of wheels = %d: must be 1..%d", N,
                             WR_MODEL_MAX_WHEELS);
-    if (nspectra < 1 || nloads < 1 || nreal < 1)
-        return wr_error_set(err, WR_EINVAL, "random study: %d spectra, %d loads, %d realisations: "
-                            "need at least one of each", nspectra, nloads, nreal);
+    int rc = wr_random_grid_check(grid, err);
+    if (rc) return rc;
+    if (!cases) return wr_error_set(err, WR_EINVAL, "random study: no cases array (NULL)");
+    const wr_band_spectrum *spectra = grid->spectra;
+    const double *loads_N = grid->loads_N;
+    const wr_synth_params *synth = &grid->synth;
+    const int nspectra = grid->nspectra, nloads = grid->nloads, nreal = grid->nrealisations;
     wr_random_result *runs = calloc((size_t)nreal * (size_t)N, sizeof *runs);
     wr_random_result *w1 = calloc((size_t)nreal, sizeof *w1);
-    int rc = runs && w1 ? WR_OK : wr_error_set(err, WR_ENOMEM, "random study: out of memory");
+    rc = runs && w1 ? WR_OK : wr_error_set(err, WR_ENOMEM, "random study: out of memory");
     const int total = nspectra * nloads;
     for (int c = 0; !rc && c < total; c++) {
         const int si = c / nloads, l = c % nloads;
         wr_model_spec s = *spec;
         for (int j = 0; j < N; j++) s.load_N[j] = loads_N[l];
-        s.speed_m_s = speeds_m_s[si];
+        if (grid->speeds_m_s) s.speed_m_s = grid->speeds_m_s[si];
         wr_model *m = NULL;
         if ((rc = wr_model_create(&s, &m, err))) break;
         if (progress) progress(progress_ctx, m, c, 0, total);

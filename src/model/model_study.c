@@ -193,10 +193,8 @@ int wr_random_realisations_model(const wr_model *m, const wr_random_params *p,
 }
 
 int wr_random_study_model(const wr_model *m, const wr_random_params *p,
-                          const wr_band_spectrum *spectra, int nspectra, const double *loads_N,
-                          int nloads, const wr_synth_params *synth, int nreal,
-                          wr_random_progress progress, void *progress_ctx, wr_random_case *cases,
-                          wr_error *err)
+                          const wr_random_grid *grid, wr_random_progress progress,
+                          void *progress_ctx, wr_random_case *cases, wr_error *err)
 {
     wr_model_siso o;
     int rc = siso_for(m, p->sim.dt_s, &o, "wr_random_study_model",
@@ -204,8 +202,8 @@ int wr_random_study_model(const wr_model *m, const wr_random_params *p,
     if (rc) return rc;
     wr_random_params rp = *p;
     rp.sim = o.sim;
-    return wr_random_study(&rp, &o.law_nl, &o.ops, spectra, nspectra, loads_N, nloads, synth,
-                           nreal, o.alpha_R, o.alpha_ctx, progress, progress_ctx, cases, err);
+    return wr_random_study(&rp, &o.law_nl, &o.ops, o.alpha_R, o.alpha_ctx, grid, progress,
+                           progress_ctx, cases, err);
 }
 
 int wr_flat_run_model(const wr_model *m, double dt_max_s, const wr_flat *flat, double tail_s,

@@ -147,8 +147,14 @@ static void grid_cb(void *ctx, int done, int total)
 static int run_grid(repro_run *run, rand_env *e, wr_error *err)
 {
     int rc;
-    wr_synth_params sp = e->sp;
-    sp.seed = e->seed;
+    wr_random_grid grid;
+    wr_random_grid_default(&grid);
+    grid.nspectra = 1;
+    grid.loads_N = e->loads_N;
+    grid.nloads = REPRO_NLOADS;
+    grid.synth = e->sp;
+    grid.synth.seed = e->seed;
+    grid.nrealisations = e->nreal;
     for (int s = 0; s < REPRO_NSPEC; s++) {
         wr_random_case cs[REPRO_NLOADS];
         memset(cs, 0, sizeof cs);
@@ -163,9 +169,9 @@ static int run_grid(repro_run *run, rand_env *e, wr_error *err)
                                 "realisation(s) each)",
                            g.spectrum, s + 1, REPRO_NSPEC, REPRO_NLOADS, e->nreal))
             return WR_ESTOP;
-        if ((rc = wr_random_study(&e->rp, &e->hertz, &e->ops, &e->spec[s], 1, e->loads_N,
-                                  REPRO_NLOADS, &sp, e->nreal, wr_rp_tf_alpha, &e->tf, grid_cb,
-                                  &g, cs, err)))
+        grid.spectra = &e->spec[s];
+        if ((rc = wr_random_study(&e->rp, &e->hertz, &e->ops, wr_rp_tf_alpha, &e->tf, &grid,
+                                  grid_cb, &g, cs, err)))
             return rc;
         if (run->stopped) return WR_ESTOP;
         for (int l = 0; l < REPRO_NLOADS; l++) {

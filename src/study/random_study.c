@@ -16,8 +16,10 @@
  * interpolation between order statistics, x_(h) with h = (n-1) q (Hyndman & Fan type 7, the
  * numpy default). Levels are averaged in dB (the mean of the per-realisation levels).
  */
+#include <limits.h>
 #include <math.h>
 #include <omp.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -204,21 +206,71 @@ int wr_random_realisations(const wr_random_params *p, const wr_contact *law_nl,
     return rc;
 }
 
+void wr_random_grid_default(wr_random_grid *g)
+{
+    memset(g, 0, sizeof *g);
+    g->spectra = NULL;
+    g->speeds_m_s = NULL;
+    g->loads_N = NULL;
+    wr_synth_params_default(&g->synth);
+    g->nrealisations = 1;
+}
+
+int wr_random_grid_check(const wr_random_grid *g, wr_error *err)
+{
+    char name[48];
+    int rc;
+    if (!g) return wr_error_set(err, WR_EINVAL, "random grid: no grid (NULL)");
+    if (g->nspectra < 1)
+        return wr_error_set(err, WR_EINVAL, "random grid: nspectra = %d: must be >= 1",
+                            g->nspectra);
+    if (g->nloads < 1)
+        return wr_error_set(err, WR_EINVAL, "random grid: nloads = %d: must be >= 1", g->nloads);
+    if (g->nrealisations < 1)
+        return wr_error_set(err, WR_EINVAL, "random grid: nrealisations = %d: must be >= 1",
+                            g->nrealisations);
+    if ((double)g->nspectra * g->nloads * g->nrealisations > INT_MAX)
+        return wr_error_set(err, WR_EINVAL, "random grid: nspectra x nloads x nrealisations = "
+                            "%d x %d x %d: more than %d runs", g->nspectra, g->nloads,
+                            g->nrealisations, INT_MAX);
+    if (!g->spectra)
+        return wr_error_set(err, WR_EINVAL, "random grid: spectra = NULL with nspectra = %d",
+                            g->nspectra);
+    if (!g->loads_N)
+        return wr_error_set(err, WR_EINVAL, "random grid: loads_N = NULL with nloads = %d",
+                            g->nloads);
+    for (int l = 0; l < g->nloads; l++) {
+        snprintf(name, sizeof name, "random grid: loads_N[%d]", l);
+        if ((rc = wr_check_positive(err, name, g->loads_N[l], "N"))) return rc;
+    }
+    for (int s = 0; g->speeds_m_s && s < g->nspectra; s++) {
+        snprintf(name, sizeof name, "random grid: speeds_m_s[%d]", s);
+        if (!isnan(g->speeds_m_s[s]) && (rc = wr_check_positive(err, name, g->speeds_m_s[s], "m/s")))
+            return rc;
+    }
+    if ((rc = wr_synth_params_check(&g->synth, err))) {
+        if (err) {
+            wr_error e = *err;
+            wr_error_set(err, rc, "random grid: synth.%s", e.msg);
+        }
+        return rc;
+    }
+    return WR_OK;
+}
+
 int wr_random_study(const wr_random_params *p, const wr_contact *law_nl,
-                    const wr_track_ops *track, const wr_band_spectrum *spectra, int nspectra,
-                    const double *loads_N, int nloads, const wr_synth_params *synth, int nreal,
-                    wr_receptance_fn alpha_R, const void *alpha_ctx, wr_random_progress progress,
+                    const wr_track_ops *track, wr_receptance_fn alpha_R, const void *alpha_ctx,
+                    const wr_random_grid *grid, wr_random_progress progress,
                     void *progress_ctx, wr_random_case *cases, wr_error *err)
 {
     int rc;
-    if (nreal < 1) return wr_error_set(err, WR_EINVAL, "realisations = %d: must be >= 1", nreal);
-    if (nspectra < 1 || nloads < 1 || !spectra || !loads_N || !cases)
-        return wr_error_set(err, WR_EINVAL, "study: %d spectra x %d loads: need >= 1 of each",
-                            nspectra, nloads);
-    if ((rc = wr_random_params_check(p, err)) || (rc = wr_synth_params_check(synth, err)))
-        return rc;
-    for (int l = 0; l < nloads; l++)
-        if ((rc = wr_check_positive(err, "load", loads_N[l], "N"))) return rc;
+    if ((rc = wr_random_grid_check(grid, err))) return rc;
+    if (!cases) return wr_error_set(err, WR_EINVAL, "study: no cases array (NULL)");
+    if ((rc = wr_random_params_check(p, err))) return rc;
+    const wr_band_spectrum *spectra = grid->spectra;
+    const double *loads_N = grid->loads_N;
+    const wr_synth_params *synth = &grid->synth;
+    const int nspectra = grid->nspectra, nloads = grid->nloads, nreal = grid->nrealisations;
     const int ncase = nspectra * nloads, ntask = ncase * nreal;
     wr_random_result *r = malloc((size_t)ntask * sizeof *r);
     int *status = malloc((size_t)ntask * sizeof *status);
