@@ -186,8 +186,8 @@ WR_API int wr_random_realisations(const wr_random_params *p, const wr_contact *l
  * with nrealisations random-phase draws (seeds synth.seed, synth.seed + 1, ...). The arrays are
  * the caller's (not copied, read during the study only). */
 typedef struct wr_random_grid {
-    const wr_band_spectrum *spectra; /* nspectra roughness band spectra (wheel and rail
-                                        combined; dB re 1 um per band) */
+    const wr_band_spectrum *spectra; /* nspectra roughness band spectra (dB re 1 um per
+                                        band; in wr_model_random_study each wheel's own) */
     const double *speeds_m_s;        /* NULL, or nspectra train speeds (m/s; NAN: none): the
                                         speed of spectrum s's models in wr_model_random_study
                                         (NULL: the spec's own). The one-wheel studies
