@@ -75,7 +75,9 @@ print('load,freq')
 for l in (20e3, 40e3):
     for f in (160, 250, 400, 630, 1000): print(f'{l:g},{f}')" >k.csv
 "$W" batch k.csv --out kfull --command harmonic --jobs 2 || bad "uninterrupted batch"
-"$W" batch k.csv --out kpart --command harmonic --jobs 1 & pid=$!
+# (--lanes off: rows one at a time, so the kill lands between commits; in lanes a group of
+# harmonic rows can commit all ten within one poll)
+"$W" batch k.csv --out kpart --command harmonic --jobs 1 --lanes off & pid=$!
 for _ in $(seq 1000); do
   n=$(grep -c '^@' kpart/journal 2>/dev/null); [ "${n:-0}" -ge 3 ] && break; sleep 0.01
 done
@@ -86,7 +88,7 @@ expect_fail 1 "holds an unfinished batch" "$W" batch k.csv --out kpart --command
 expect_fail 1 "differ from those of the interrupted batch" "$W" batch k.csv --out kpart --command random --resume
 # a record torn by the kill (or a power cut) is dropped and its case run again
 printf '@ 10 0 900 0 0badf00d\n{"truncated' >>kpart/journal
-"$W" batch k.csv --out kpart --command harmonic --resume 2>err || bad "resume failed: $(cat err)"
+"$W" batch k.csv --out kpart --command harmonic --lanes off --resume 2>err || bad "resume failed: $(cat err)"
 grep -q "resuming: $n of 10 cases committed" err && grep -q "dropped an incomplete last record" err && ok ||
   bad "resume messages: $(cat err)"
 cmp -s kfull/results.csv kpart/results.csv && ok || bad "resumed results.csv differs from the uninterrupted run"
