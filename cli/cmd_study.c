@@ -231,7 +231,8 @@ int wr_cli_study(int argc, char **argv)
             wr_cli_error(cmd.name, "--duration %g s: must be positive", duration);
             return WR_EXIT_USAGE;
         }
-        rp.analysis_periods = wr_random_analysis_periods(duration, 1.0 / sp.df_Hz);
+        /* the duration counted in periods of 1/df (d df, as wrsim study always rounded it) */
+        rp.analysis_periods = wr_random_analysis_periods(duration * sp.df_Hz, 1.0);
     }
     wr_band_spectrum bs[MAX_SPECTRA];
     wr_random_spectrum_info info[MAX_SPECTRA];

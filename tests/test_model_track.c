@@ -449,8 +449,13 @@ static void multiwheel_sweep_equals_single_runs(void **state)
     tc.model = "continuous";
     wr_model_spec s;
     spec_two(&s, 30.0);
+    s.load_N[1] = 40e3; /* unequal loads: each wheel's ratio must use its own K_t */
     s.track_spec = &tc;
     wr_model *m = make(&s);
+    double Kt1, Kt2;
+    wr_model_contact_static(m, 0, NULL, &Kt1);
+    wr_model_contact_static(m, 1, NULL, &Kt2);
+    assert_true(Kt2 > 1.1 * Kt1); /* K_t grows as W^(1/3) (Hertz) */
     wr_harmonic_params hp;
     wr_harmonic_params_default(&hp);
     hp.history_periods = 3; /* the sweep runs without a history */
@@ -495,6 +500,8 @@ static void multiwheel_sweep_equals_single_runs(void **state)
                      WR_EINVAL);
     assert_non_null(strstr(err.msg, "at 2000 Hz"));
     assert_true(isnan(wr_model_eq1_deflection_ratio(m, 0, 1e3, 0.0)));
+    assert_true(isnan(wr_model_eq1_deflection_ratio(m, 2, 1e3, 1e-5))); /* no third wheel */
+    assert_true(isnan(wr_model_eq1_deflection_ratio(m, -1, 1e3, 1e-5)));
     wr_model_destroy(m);
     /* one wheel: |F/R| R / (K_t R) is eq. (1)'s own |U/R| (the contact deflection of the
      * linear contact, U = F/K_t) */

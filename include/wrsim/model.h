@@ -204,6 +204,11 @@ WR_API int wr_model_random_run(const wr_model *m, const wr_random_params *p,
                                wr_model_sleeper_passing *sp, wr_model_random_obs *obs,
                                wr_error *err);
 
+/* S of wr_model_random_spectrum_run's seeds: the series synthesised per realisation on
+ * n_wheels wheels, (wheel ? n_wheels : 0) + (rail ? 1 : 0) (rail, wheel: is that spectrum
+ * given). nreal realisations use the seeds seed .. seed + nreal S - 1. */
+WR_API int wr_model_random_series_per_realisation(int n_wheels, int rail, int wheel);
+
 /* Realisation k of a random run from band spectra (the CLI's `random` and `study` with
  * several wheels, a moving contact or a flexible wheel): rail (may be NULL) synthesised once
  * and delayed to every wheel, wheel (may be NULL) synthesised independently at each wheel
@@ -213,10 +218,6 @@ WR_API int wr_model_random_run(const wr_model *m, const wr_random_params *p,
  * made zero after synthesis (the same fs and period, no roughness: the CLI's --spectrum none).
  * The series are made and freed by the call. Errors of wr_rough_synth (WR_EINVAL naming the
  * spectrum's parameter) and of wr_model_random_run. */
-/* S of wr_model_random_spectrum_run's seeds: the series synthesised per realisation on
- * n_wheels wheels, (wheel ? n_wheels : 0) + (rail ? 1 : 0) (rail, wheel: is that spectrum
- * given). nreal realisations use the seeds seed .. seed + nreal S - 1. */
-WR_API int wr_model_random_series_per_realisation(int n_wheels, int rail, int wheel);
 WR_API int wr_model_random_spectrum_run(const wr_model *m, const wr_random_params *p,
                                         const wr_band_spectrum *rail,
                                         const wr_band_spectrum *wheel,

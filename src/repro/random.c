@@ -245,10 +245,7 @@ static int compute(repro_run *run, rand_env *e, wr_error *err)
 /* max over bands of |dL| of realisation j */
 static double real_maxabs(const rcase *k, int j)
 {
-    double m = 0;
-    for (int b = 0; b < k->res[j].bands.n; b++)
-        if (fabs(k->res[j].diff_dB[b]) > m) m = fabs(k->res[j].diff_dB[b]);
-    return m;
+    return wr_random_result_max_abs_diff(&k->res[j], NULL);
 }
 
 /* min..max over realisations of real_maxabs */
