@@ -156,8 +156,7 @@ int wr_model_random_run(const wr_model *m, const wr_random_params *p,
     rl.drv = dl;
     wr_analysis_params ap;
     wr_analysis_params_default(&ap, NT, 1.0 / dt);
-    ap.bands.n = nb;
-    memcpy(ap.bands.band, p->bands.band, sizeof(wr_band) * (size_t)nb);
+    ap.bands = p->bands;
     if ((rc = wr_analysis_create(&ap, &a1, err))) goto done;
     wr_analysis *a = a1;
     if (L != NT) {
@@ -245,8 +244,7 @@ int wr_model_random_run(const wr_model *m, const wr_random_params *p,
             q->diff_dB[b] = q->nl.level_dB[b] - q->lin.level_dB[b];
             sad += fabs(q->diff_dB[b]);
         }
-        q->bands.n = nb;
-        memcpy(q->bands.band, p->bands.band, sizeof(wr_band) * (size_t)nb);
+        q->bands = p->bands;
         q->mean_abs_diff_dB = sad / nb;
         q->u0_m = m->u0[j];
         q->K_t_N_m = m->K_t[j];

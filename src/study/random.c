@@ -375,8 +375,7 @@ static int rrun_setup(rrun *R, const wr_random_params *p, const wr_contact *law_
     wr_analysis_params ap;
     wr_analysis_params_default(&ap, nfft, 1.0 / dt);
     ap.window = R->periodic ? WR_WINDOW_RECT : WR_WINDOW_HANN;
-    ap.bands.n = R->nb;
-    memcpy(ap.bands.band, p->bands.band, sizeof(wr_band) * (size_t)R->nb);
+    ap.bands = p->bands; /* R->nb = p->bands.n */
     if ((rc = wr_analysis_create(&ap, &R->a1, err))) goto fail;
     R->a = R->a1;
     if (R->periodic && L != nfft) {
@@ -593,8 +592,7 @@ static int rrun_finish(rrun *R, wr_receptance_fn alpha_R, const void *alpha_ctx,
         res->diff_dB[b] = res->nl.level_dB[b] - res->lin.level_dB[b];
         sad += fabs(res->diff_dB[b]);
     }
-    res->bands.n = nb;
-    memcpy(res->bands.band, p->bands.band, sizeof(wr_band) * (size_t)nb);
+    res->bands = p->bands;
     res->mean_abs_diff_dB = sad / nb;
     res->u0_m = R->u0;
     res->K_t_N_m = R->K_t;

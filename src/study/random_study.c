@@ -82,8 +82,7 @@ int wr_random_stats_of(const wr_random_result *r, int nreal, wr_random_stats *st
     double *w = v + nreal;
     memset(st, 0, sizeof *st);
     st->nreal = nreal;
-    st->bands.n = r[0].bands.n;
-    memcpy(st->bands.band, r[0].bands.band, sizeof(wr_band) * (size_t)r[0].bands.n);
+    st->bands = r[0].bands;
     st->first_seed = r[0].seed;
 #define SPREAD(dst, expr)                                                                       \
     do {                                                                                        \
