@@ -153,15 +153,6 @@ int wr_cli_track_refuse_unused(const wr_cli_track_opts *t, const char *track, co
 
 /* ---- what was used: JSON and text ------------------------------------------------------- */
 
-static const char *kind_name(const wr_cli_model *m)
-{
-    int use = wr_track_model_uses(m->track);
-    if (use == WR_TRACK_USE_MDOF) return "rational";
-    if (use == WR_TRACK_USE_SAVED) return "saved fit";
-    if (use == WR_TRACK_USE_MEASURED) return "measured";
-    return m->track;
-}
-
 /* The library's description of the model's track (wr_track_json) as the member
  * "track_model". Out of memory: the member is null (and the message on stderr). */
 void wr_cli_track_json(FILE *f, const wr_cli_model *m)
@@ -184,8 +175,8 @@ void wr_cli_track_json(FILE *f, const wr_cli_model *m)
 
 void wr_cli_track_print(FILE *f, const wr_cli_model *m)
 {
-    if (strcmp(m->track, kind_name(m)) != 0)
-        fprintf(f, "track model               %s (%s)\n", m->track, kind_name(m));
+    if (strcmp(m->track, wr_track_kind_name(m->track)) != 0)
+        fprintf(f, "track model               %s (%s)\n", m->track, wr_track_kind_name(m->track));
     else
         fprintf(f, "track model               %s\n", m->track);
     if (m->has_exact) {

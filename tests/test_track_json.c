@@ -2,7 +2,7 @@
  * wr_track_json describes the track from the track alone (the spec it was built from,
  * wr_track_get_spec): the model name and kind, the fit's orders equal to wr_track_tf's, the
  * length protocol (cap too small: WR_EINVAL with the whole length in *len, then the full text
- * in a buffer of len + 1), and a NULL track refused.
+ * in a buffer of len + 1), a NULL track refused, and wr_track_kind_name of each model class.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -37,6 +37,11 @@ static void json_of_a_continuous_track(void **state)
     assert_int_equal(len2, len);
     assert_int_equal(strlen(buf), len);
     assert_non_null(strstr(buf, "{\"track\": \"continuous\""));
+    assert_non_null(strstr(buf, "\"kind\": \"continuous\""));
+    assert_string_equal(wr_track_kind_name("mdof"), "rational");
+    assert_string_equal(wr_track_kind_name("my/fit.JSON"), "saved fit");
+    assert_string_equal(wr_track_kind_name("rail.csv"), "measured");
+    assert_string_equal(wr_track_kind_name("discrete"), "discrete");
     char orders[64];
     snprintf(orders, sizeof orders, "\"m\": %d, \"n\": %d", wr_track_tf(t)->m, wr_track_tf(t)->n);
     assert_non_null(strstr(buf, orders));

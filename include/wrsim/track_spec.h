@@ -144,6 +144,10 @@ WR_API int wr_track_param_uses(int p);
 WR_API int wr_track_spec_given(const wr_track_spec *s, int p);
 /* The WR_TRACK_USE_* class of a model name (0: unknown). */
 WR_API int wr_track_model_uses(const char *model);
+/* The kind a model name stands for, as the JSON "kind" and `wrsim params` print it:
+ * "rational" (mdof), "saved fit" (FILE.json), "measured" (FILE.csv), else the name itself
+ * (continuous, discrete, finite). */
+WR_API const char *wr_track_kind_name(const char *model);
 
 /* Set a parameter and mark it given. Numbers in SI (integers for supports, n-supports,
  * fit-num, fit-den, fit-points; position: m from a sleeper); text for rail, beam

@@ -34,15 +34,6 @@ static void json_kv(FILE *f, const char *sep, const char *key, double v)
     json_num(f, v);
 }
 
-static const char *kind_name(const char *model)
-{
-    int use = wr_track_model_uses(model);
-    if (use == WR_TRACK_USE_MDOF) return "rational";
-    if (use == WR_TRACK_USE_SAVED) return "saved fit";
-    if (use == WR_TRACK_USE_MEASURED) return "measured";
-    return model;
-}
-
 static void exact_json(FILE *f, const wr_track_spec *s, const wr_track_model *tm)
 {
     int cont = tm->kind == WR_TRACK_CONTINUOUS;
@@ -94,7 +85,7 @@ int wr_track_json(const wr_track *t, char *buf, size_t cap, size_t *len, wr_erro
     const wr_track_model *ex = wr_track_exact(t);
     fprintf(f, "{\"track\": ");
     json_str(f, s->model);
-    fprintf(f, ", \"kind\": \"%s\"", kind_name(s->model));
+    fprintf(f, ", \"kind\": \"%s\"", wr_track_kind_name(s->model));
     if (ex) exact_json(f, s, ex);
     if (rep->fitted) {
         fprintf(f, ",\n    \"fit\": {\"method\": \"%s\", \"m\": %d, \"n\": %d",

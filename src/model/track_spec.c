@@ -133,6 +133,15 @@ int wr_track_model_uses(const char *model)
     return 0;
 }
 
+const char *wr_track_kind_name(const char *model)
+{
+    int use = wr_track_model_uses(model);
+    if (use == U_MDOF) return "rational";
+    if (use == U_SAVED) return "saved fit";
+    if (use == U_MEASURED) return "measured";
+    return model;
+}
+
 static int lookup(const char *name, char type, wr_error *err)
 {
     int p = wr_track_param_find(name);
