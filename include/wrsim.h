@@ -29,6 +29,7 @@
 #include "wrsim/fit_mimo.h"
 #include "wrsim/threshold.h"
 #include "wrsim/moving.h"
+#include "wrsim/ring.h"
 #include "wrsim/track_spec.h"
 #include "wrsim/model.h"
 #include "wrsim/threshold_study.h"

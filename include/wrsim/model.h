@@ -56,6 +56,7 @@
 #include "wrsim/fit_mimo.h"
 #include "wrsim/harmonic.h"
 #include "wrsim/moving.h"
+#include "wrsim/ring.h"
 #include "wrsim/random.h"
 #include "wrsim/system.h"
 #include "wrsim/track.h"
@@ -66,6 +67,8 @@ extern "C" {
 #endif
 
 #define WR_MODEL_MAX_WHEELS 16
+
+enum { WR_TIME_TRACK_FIT = 0, WR_TIME_TRACK_RING = 1 };
 
 typedef struct wr_model_spec {
     wr_wheel_params wheel;                  /* mass, modes, suspension, bogie (load_N unused) */
@@ -93,6 +96,14 @@ typedef struct wr_model_spec {
     double moving_t_analyse_s;              /* harmonic run: time analysed after the skip
                                                (0, default: max(0.25 s, 4 d/V)) */
     int sleeper_harmonics;                  /* harmonics of V/d reported (1..8, default 3) */
+    /* the time-domain track of N > 1 wheels or a moving wheel (docs/multibody.md "The ring
+     * track"): WR_TIME_TRACK_FIT (default, unchanged) the rational fits (the N x N
+     * common-pole fit, the one-wheel LTV bay model with moving_split); WR_TIME_TRACK_RING the
+     * modal ring of wrsim/ring.h over the continuous or discrete track (any number of wheels,
+     * fixed or moving; not yet the default: its causal damping is 1-2 dB off the hysteretic
+     * receptance near the coupled resonance, docs/multibody.md "The ring track") */
+    int time_track;
+    wr_ring_track_params ring;              /* the ring's settings (wr_ring_track_params_default) */
     const wr_track_spec *track_spec;        /* NULL, or the track to build and own (read by
                                                wr_model_create only) */
     const wr_track *track;                  /* NULL, or a built track to borrow (not with
@@ -118,6 +129,11 @@ typedef struct wr_model_fit_report {
     wr_passivity_report passivity; /* N > 1: the worst block's (violations summed) */
     int n_blocks;                  /* N > 1: uncoupled groups fitted on their own */
     double decoupled_max_ratio;    /* the largest |alpha_ij| / sqrt(|D_i D_j|) neglected */
+    int ring;                      /* 1: the exact ring track (wrsim/ring.h), not a fit */
+    double ring_length_m;          /* its length; n_poles = its modes, n_states its states;
+                                      rms_dB / max_dB: its point receptance at wheel 1 (and,
+                                      moving, over the bay) against the exact one, 1/3-octave
+                                      centres 100 Hz - 3.15 kHz */
 } wr_model_fit_report;
 
 /* The N x N fit settings wr_model_create uses for s: each of fit_poles, fit_fmin_Hz,

@@ -72,6 +72,10 @@ typedef struct wr_subsys {
      * siso_obs4: a SISO track in observable canonical form with 4 states (y = x[0]);
      * rigid: a wheel that is one rigid mass carrying its load (states x_w, v_w). */
     int siso_obs4, rigid;
+    /* > 0: every eigenvalue of this subsystem's own dynamics has |lambda| <= lambda_bound
+     * (1/s), and its states are modal (a ring track): the RK4 check bounds it so instead of a
+     * dense eigenvalue problem over its states. 0: unknown. */
+    double lambda_bound;
     const wr_subsys_ops *ops;
     void *self;             /* owned by the subsystem: wr_subsys_destroy frees it */
     const void *borrowed;   /* kind-specific model: WR_SUBSYS_TRACK_SS the wr_ss (borrowed),

@@ -52,6 +52,8 @@ void wr_model_spec_default(wr_model_spec *s)
     s->moving_t_skip_s = 0.1;
     s->moving_t_analyse_s = 0.0;
     s->sleeper_harmonics = 3;
+    s->time_track = WR_TIME_TRACK_FIT;
+    wr_ring_track_params_default(&s->ring);
 }
 
 static int check_spec(const wr_model_spec *s, wr_error *err)
@@ -74,10 +76,11 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
     if (s->moving) {
         if (isnan(s->speed_m_s))
             return wr_error_set(err, WR_EINVAL, "a moving contact needs a speed (m/s)");
-        if (s->n_wheels > 1)
+        if (s->n_wheels > 1 && s->time_track == WR_TIME_TRACK_FIT)
             return wr_error_set(err, WR_EINVAL,
-                                "a moving contact with %d wheels: the moving track model carries "
-                                "one wheel", s->n_wheels);
+                                "a moving contact with %d wheels: the fitted moving track model "
+                                "carries one wheel (the ring track carries any number)",
+                                s->n_wheels);
         if (s->moving_split < WR_MOVING_SPLIT_C || s->moving_split > WR_MOVING_SPLIT_SQRT)
             return wr_error_set(err, WR_EINVAL, "moving split = %d: must be 0 (C), 1 (B) or 2 "
                                 "(SQRT)", s->moving_split);
@@ -94,6 +97,12 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
             return wr_error_set(err, WR_EINVAL, "a moving contact needs the exact continuous or "
                                                 "discrete track");
     }
+    if (s->time_track != WR_TIME_TRACK_RING && s->time_track != WR_TIME_TRACK_FIT)
+        return wr_error_set(err, WR_EINVAL, "time-domain track = %d: must be 0 (fit) or 1 "
+                            "(ring)", s->time_track);
+    if ((s->n_wheels > 1 || s->moving) && s->time_track == WR_TIME_TRACK_RING &&
+        (rc = wr_ring_track_params_check(&s->ring, err)))
+        return rc;
     if (s->n_wheels > 1 && !s->exact)
         return wr_error_set(err, WR_EINVAL,
                             "%d wheels need an exact track model with transfer receptances "
@@ -317,6 +326,7 @@ static int make_moving(wr_model *m, wr_error *err)
 {
     const wr_model_spec *s = &m->spec;
     double d = s->exact->kind == WR_TRACK_DISCRETE ? s->exact->discrete.d_m : 1.0;
+    m->sp_period_m = d;
     wr_moving_fit_params fp;
     wr_moving_fit_params_default(&fp);
     int rc = wr_moving_track_create(s->exact, d, &fp, &m->mt, err);
@@ -333,6 +343,63 @@ static int make_moving(wr_model *m, wr_error *err)
                                   &m->track, err);
 }
 
+/* The ring's point receptance at x against the exact one on the 1/3-octave centres
+ * 100 Hz - 3.15 kHz: the sum of squared dB errors, the largest, the count. */
+static int ring_error(const wr_model *m, double x, double *e2, double *emax, int *n,
+                      wr_error *err)
+{
+    for (int b = 20; b <= 35; b++) {
+        const double f = pow(10.0, b / 10.0);
+        wr_complex ex, rg;
+        int rc = wr_track_transfer(m->spec.exact, x, x, f, &ex, err);
+        if (!rc) rc = wr_ring_track_receptance(m->ring, x, x, 2.0 * M_PI * f, &rg, err);
+        if (rc) return rc;
+        const double e = 20.0 * log10(cabs(rg) / cabs(ex));
+        *e2 += e * e;
+        *emax = fmax(*emax, fabs(e));
+        (*n)++;
+    }
+    return WR_OK;
+}
+
+/* The exact ring track (wrsim/ring.h) for N wheels, fixed or moving: contact j at
+ * x_m + position_m[j] (+ V t). */
+static int make_ring(wr_model *m, wr_error *err)
+{
+    const wr_model_spec *s = &m->spec;
+    const int N = s->n_wheels;
+    double lo = s->position_m[0], hi = lo, x0[WR_MODEL_MAX_WHEELS];
+    for (int j = 1; j < N; j++) {
+        lo = fmin(lo, s->position_m[j]);
+        hi = fmax(hi, s->position_m[j]);
+    }
+    int rc = wr_ring_track_create(s->exact, hi - lo, &s->ring, &m->ring, err);
+    if (rc) return rc;
+    const double xa = s->exact->kind == WR_TRACK_DISCRETE ? s->exact->x_m : 0.0;
+    for (int j = 0; j < N; j++) x0[j] = xa + s->position_m[j];
+    wr_ring_track_info info;
+    wr_ring_track_get_info(m->ring, &info);
+    m->rep.ring = 1;
+    m->rep.ring_length_m = info.length_m;
+    m->rep.n_poles = info.n_modes;
+    m->rep.n_states = 4 * info.n_modes + N;
+    m->rep.n_blocks = 1;
+    m->rep.passivity.passive = -1;
+    double e2 = 0.0, emax = 0.0;
+    int ne = 0;
+    if (s->moving && s->exact->kind == WR_TRACK_DISCRETE) {
+        const double d = s->exact->discrete.d_m;
+        for (int i = 0; i < 4 && !rc; i++) rc = ring_error(m, i * d / 8.0, &e2, &emax, &ne, err);
+    } else {
+        rc = ring_error(m, x0[0], &e2, &emax, &ne, err);
+    }
+    if (rc) return rc;
+    m->rep.rms_dB = sqrt(e2 / ne);
+    m->rep.max_dB = emax;
+    m->sp_period_m = s->exact->kind == WR_TRACK_DISCRETE ? s->exact->discrete.d_m : 1.0;
+    return wr_subsys_track_ring(m->ring, N, x0, s->moving ? s->speed_m_s : 0.0, &m->track, err);
+}
+
 int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
 {
     *out = NULL;
@@ -347,7 +414,10 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
     spec = &m->spec;
     m->zero.fn = zero_roughness;
     const int N = spec->n_wheels;
-    if (spec->moving) rc = make_moving(m, err);
+    const int ring = spec->time_track == WR_TIME_TRACK_RING && (spec->moving || N > 1) &&
+                     spec->exact && spec->exact->kind != WR_TRACK_FINITE;
+    if (ring) rc = make_ring(m, err);
+    else if (spec->moving) rc = make_moving(m, err);
     else if (N > 1) rc = fit_mimo(m, err);
     else rc = wr_subsys_track_ss(spec->ss, &m->track, err);
     for (int j = 0; j < N && !rc; j++) {
@@ -381,6 +451,7 @@ void wr_model_destroy(wr_model *m)
     wr_subsys_destroy(&m->track);
     wr_lss_destroy(m->lss);
     wr_moving_track_destroy(m->mt);
+    wr_ring_track_destroy(m->ring);
     wr_finite_track_destroy(m->live.finite);
     wr_track_destroy(m->own_track);
     free(m);

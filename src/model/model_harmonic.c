@@ -73,7 +73,7 @@ int wr_model_harmonic_run(const wr_model *m, const wr_harmonic_params *p, int li
     const int moving = m->spec.moving;
     long mv_skip = 0, mv_Q = 0;
     if (moving) {
-        double V = m->spec.speed_m_s, d = wr_moving_track_period(m->mt);
+        double V = m->spec.speed_m_s, d = m->sp_period_m;
         double t_an = m->spec.moving_t_analyse_s > 0 ? m->spec.moving_t_analyse_s
                                                      : fmax(0.25, 4.0 * d / V);
         mv_skip = (long)ceil(m->spec.moving_t_skip_s / T - 1e-9);

@@ -343,11 +343,87 @@ done:
     return rc;
 }
 
+/* The RK4 bound of a system whose grounded subsystems are all modal with a known bound
+ * (wr_subsys.lambda_bound, a ring track): max(those bounds, the eigenvalues of each floating
+ * subsystem with its contacts held against a rigid ground, J_w = A_w - B_w K C_w). A contact
+ * on the rigid ground is stiffer than one in series with the rail, so the wheel-side
+ * eigenvalues are not underestimated; the contact's effect on the track's modes (its
+ * stiffness against the modal mass of a ring tens of metres long) is a fraction of a per cent. */
+static int bounded_lambda(wr_system *s, double *lmax, wr_error *err)
+{
+    double *K = malloc(sizeof(double) * (size_t)s->nc);
+    if (!K) return wr_error_set(err, WR_ENOMEM, "out of memory");
+    int rc = static_contacts(s, NULL, NULL, K, err);
+    double lm = 0.0;
+    for (int i = 0; i < s->nsub && !rc; i++) {
+        const wr_subsys *b = &s->sub[i];
+        if (!b->floating) {
+            lm = fmax(lm, b->lambda_bound);
+            continue;
+        }
+        const int ni = b->nstate, pi = b->nport;
+        double *J = calloc((size_t)ni * (size_t)(ni + 4) + 3 * (size_t)(ni + pi) + (size_t)pi * ni * 2,
+                           sizeof(double));
+        if (!J) {
+            rc = wr_error_set(err, WR_ENOMEM, "out of memory");
+            break;
+        }
+        double *wr = J + (size_t)ni * ni, *wi = wr + ni, *e = wi + ni, *d0 = e + ni + pi,
+               *d = d0 + ni + pi, *y = d + ni + pi, *Bm = y + (size_t)pi * ni, *Cm = Bm + (size_t)ni * pi;
+        double *ex = e, *eu = e + ni;
+        b->ops->deriv(b->self, 0.0, ex, eu, d0);
+        for (int c = 0; c < ni; c++) {
+            ex[c] = 1.0;
+            b->ops->deriv(b->self, 0.0, ex, eu, d);
+            b->ops->output(b->self, 0.0, ex, y);
+            ex[c] = 0.0;
+            for (int r = 0; r < ni; r++) J[(size_t)r * ni + c] = d[r] - d0[r];
+            for (int p = 0; p < pi; p++) Cm[(size_t)p * ni + c] = y[p];
+        }
+        for (int q = 0; q < pi; q++) {
+            eu[q] = 1.0;
+            b->ops->deriv(b->self, 0.0, ex, eu, d);
+            eu[q] = 0.0;
+            for (int r = 0; r < ni; r++) Bm[(size_t)r * pi + q] = d[r] - d0[r];
+        }
+        for (int j = 0; j < s->nc; j++) {
+            if (s->c[j].wheel != i) continue;
+            const int pw = s->c[j].wheel_port;
+            for (int r = 0; r < ni; r++)
+                for (int c = 0; c < ni; c++)
+                    J[(size_t)r * ni + c] -= Bm[(size_t)r * pi + pw] * K[j] * Cm[(size_t)pw * ni + c];
+        }
+        if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', ni, J, ni, wr, wi, NULL, 1, NULL, 1) != 0)
+            rc = wr_error_set(err, WR_ENUMERIC, "eigenvalues of a wheel subsystem: dgeev failed");
+        for (int r = 0; r < ni && !rc; r++) lm = fmax(lm, hypot(wr[r], wi[r]));
+        free(J);
+    }
+    free(K);
+    *lmax = lm;
+    return rc;
+}
+
 int wr_system_check_step(wr_system *s, double dt, double *lambda_max, wr_error *err)
 {
     int rc;
     if ((rc = wr_check_positive(err, "time step dt", dt, "s"))) return rc;
     const int n = s->n;
+    int bounded = 0, unbounded_grounded = 0;
+    for (int i = 0; i < s->nsub; i++) {
+        if (s->sub[i].lambda_bound > 0) bounded = 1;
+        else if (!s->sub[i].floating) unbounded_grounded = 1;
+    }
+    if (bounded && !unbounded_grounded) {
+        double lmax = 0.0;
+        if ((rc = bounded_lambda(s, &lmax, err))) return rc;
+        if (lambda_max) *lambda_max = lmax;
+        if (lmax * dt > WR_SYS_RK4_STABLE_Z)
+            return wr_error_set(err, WR_EINVAL,
+                                "time step dt = %g s: RK4 is unstable for this system (%d "
+                                "states, largest eigenvalue |lambda| = %.4g 1/s needs dt <= "
+                                "%.3g s)", dt, n, lmax, WR_SYS_RK4_STABLE_Z / lmax);
+        return WR_OK;
+    }
     double *J = malloc(sizeof(double) * (size_t)n * (size_t)(n + 2));
     if (!J) return wr_error_set(err, WR_ENOMEM, "out of memory");
     double *wr = J + (size_t)n * n, *wi = wr + n;

@@ -1,0 +1,797 @@
+/*
+ * The ring track: the exact time-domain track for any number of contacts, fixed or moving
+ * (wrsim/ring.h, docs/multibody.md "The ring track", issue 17).
+ *
+ * Model. A ring of P identical cells of length d (L = P d): the discrete track's sleeper bay
+ * (supports at x = n d) or, for the continuous track, one element with the foundation of its
+ * length lumped at the node. Rail: Timoshenko beam, 2-node elements of length h = d / n_e
+ * with independent linear w and psi and one-point (reduced) shear integration,
+ *     k_e = EI* / h [psi: 1 -1; -1 1] + kGA* h B^T B,  B = [-1/h, -1/2, 1/h, -1/2] on (w1,psi1,w2,psi2)
+ * or Euler-Bernoulli Hermite cubic elements on (w, w'); mass rhoA (and rhoI) with the mean of
+ * the consistent and the lumped linear mass, h/12 [5 1; 1 5] (fourth-order dispersion
+ * accuracy; the consistent cubic mass for Hermite elements); EI* = E(1 + i eta_r) I,
+ * kGA* = kappa G(1 + i eta_r) A, rail viscous c_r h/12 [5 1; 1 5]. Support at node 0 of the
+ * cell: pad K_p(1 + i eta_p) (+ C_p d/dt) to the sleeper mass M_s, ballast K_b(1 + i eta_b)
+ * (+ C_b) to the ground (one layer: pad to ground). Symbols: d cell (m), h element (m), P
+ * cells, kappa Bloch wavenumber (1/m), lambda modal pole (1/s), omega (rad/s).
+ *
+ * Bloch reduction. The ring's matrices are block-circulant: with u_{c,a} = (1/sqrt P)
+ * sum_kappa e^{i kappa c d} u_a(kappa), kappa = 2 pi k / L, k = 0..P-1, they split into P cell
+ * problems [K(kappa) + s C(kappa) + s^2 M(kappa)] u = f, assembled with the cell's end node
+ * equal to e^{i kappa d} times its first node (T^H k_e T). Each is linearised,
+ *     B z' = A z,  A = [0 I; -K -C],  B = [I 0; 0 M],  z = [u; u'],
+ * and solved by LAPACKE zggev (right and left eigenvectors v_j, w_j; n_j = w_j^H B v_j), so
+ *     alpha(x <- x') = sum_{kappa, j} C_j(x) B_j(x') / (s - lambda_j),
+ *     C_j(x)  = e^{i kappa c d} N(xi)^T v_j,top / (P n_j),   B_j(x') = conj(e^{i kappa c' d} N(xi')^T w_j,bot),
+ * x = c d + xi, N the element shape functions of w (the end node carrying its phase). This
+ * is the finite-element ring's hysteretic receptance (wr_ring_track_receptance_fe).
+ *
+ * Causal substitution. With hysteretic damping the pencil is not real: each mode has a pole
+ * lambda with Im > 0 (resonant at +omega, Re < 0) and one with Im < 0 and Re > 0 (resonant at
+ * -omega, anti-causal). The time-domain model keeps the first with its residue R and replaces
+ * the second by its conjugate with the conjugate residue: alpha_c(s) = sum R/(s - lambda) +
+ * conj(R)/(s - conj lambda), realised as one complex state q' = lambda q + B u with output
+ * 2 Re(C q). For viscous damping the Im < 0 poles of kappa are the conjugates of those of
+ * -kappa, so the substitution is exact; a real pole is kept once (weight 1/2). Modes with
+ * |lambda| > 2 pi f_cut are not integrated: their static flexibility at the contact,
+ *     D(xi) = sum_a,b N_a N_b D_e[a][b],  D_e[a][b] = sum_trunc 2 Re(C_a conj(B_b) / -lambda)
+ * (same cell, the phases cancel), is a residual state z' = (D(xi(t)) u - z) / tau per port,
+ * tau = 1 / (2 omega_cut). The residual between different contacts is neglected (the
+ * truncated modes are short waves; measured in docs/multibody.md).
+ *
+ * Valid range: damped supports (every Bloch mode damped), 2-layer supports with a sleeper
+ * mass > 0; contacts anywhere on the ring, positions reduced modulo L.
+ */
+#include "wrsim/ring.h"
+
+#include <complex.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define RING_I CMPLX(0.0, 1.0) /* complex.h's I is a float complex */
+#define RING_PRUNE_REL 1e-4 /* mode participation below this: residual only */
+#define RING_ETA_EXACT 0.0 /* modal loss factor below which a mode keeps its residue */
+#define RING_REAL_TOL 1e-10 /* |Im lambda| <= this |lambda|: a real (overdamped) pole */
+
+typedef struct ring_all {
+    double complex lam;
+    int k;
+    int type; /* 0: the partner of a kept pole (skipped), 1: resonant pair, 2: real pole */
+} ring_all;
+
+struct wr_ring_track {
+    int P, ne, nc, eb;
+    double d, h, L;
+    int nA;             /* all eigenvalues */
+    ring_all *all;
+    double complex *phiA, *psiA; /* nA x (ne + 1) x 2: nodal v_top / (P n_j) and w_bot */
+    int nm;             /* kept modes (|lambda| <= omega_cut, types 1, 2) */
+    double complex *lam;
+    int *kidx;
+    double complex *phi, *psi;   /* nm x (ne + 1) x 2, phi carries the weight (1 or 1/2) */
+    double complex *fx, *fy;     /* nm: the output is Re(C (fx q + fy q')) */
+    double complex *rho;         /* e^{2 pi i m / P}, m = 0..P-1 */
+    double *D;                   /* ne x 16: residual flexibility per element */
+    double tau, lam_max;
+};
+
+void wr_ring_track_params_default(wr_ring_track_params *p)
+{
+    p->clear_length_m = 60.0;
+    p->elements_per_bay = 24;
+    p->element_m = 0.025;
+    p->f_cut_Hz = 12000.0;
+}
+
+int wr_ring_track_params_check(const wr_ring_track_params *p, wr_error *err)
+{
+    int rc;
+    if (!p) return wr_error_set(err, WR_EINVAL, "ring track parameters must not be NULL");
+    if ((rc = wr_check_positive(err, "ring clear length", p->clear_length_m, "m")) ||
+        (rc = wr_check_positive(err, "ring element length", p->element_m, "m")) ||
+        (rc = wr_check_positive(err, "ring f_cut", p->f_cut_Hz, "Hz")))
+        return rc;
+    if (p->elements_per_bay < 2 || p->elements_per_bay > 256)
+        return wr_error_set(err, WR_EINVAL, "ring elements per bay = %d: must be 2..256",
+                            p->elements_per_bay);
+    if (p->clear_length_m < 5.0 || p->clear_length_m > 2000.0)
+        return wr_error_set(err, WR_EINVAL, "ring clear length = %g m: must be 5..2000 m",
+                            p->clear_length_m);
+    return WR_OK;
+}
+
+void wr_ring_track_destroy(wr_ring_track *rt)
+{
+    if (!rt) return;
+    free(rt->all);
+    free(rt->phiA);
+    free(rt->psiA);
+    free(rt->lam);
+    free(rt->kidx);
+    free(rt->phi);
+    free(rt->psi);
+    free(rt->fx);
+    free(rt->rho);
+    free(rt->D);
+    free(rt);
+}
+
+/* ---- the cell's element matrices ------------------------------------------------------------ */
+
+typedef struct cell_model {
+    int eb, ne, layers;
+    double h;
+    double complex EI, kGA;
+    double rhoA, rhoI, c_r;
+    double complex Kp, Kb; /* hysteretic, omega > 0 */
+    double Cp, Cb, Ms;
+} cell_model;
+
+/* Element stiffness, damping and mass (4 x 4 on node a (2 dofs), node b (2 dofs)). */
+static void element(const cell_model *cm, double complex ke[16], double ce[16], double me[16])
+{
+    const double h = cm->h;
+    memset(ke, 0, sizeof(double complex) * 16);
+    memset(ce, 0, sizeof(double) * 16);
+    memset(me, 0, sizeof(double) * 16);
+    if (!cm->eb) {
+        const double Bv[4] = {-1.0 / h, -0.5, 1.0 / h, -0.5};
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) ke[i * 4 + j] = cm->kGA * h * Bv[i] * Bv[j];
+        ke[1 * 4 + 1] += cm->EI / h;
+        ke[3 * 4 + 3] += cm->EI / h;
+        ke[1 * 4 + 3] -= cm->EI / h;
+        ke[3 * 4 + 1] -= cm->EI / h;
+        const double mw = cm->rhoA * h / 12.0, mr = cm->rhoI * h / 12.0, cw = cm->c_r * h / 12.0;
+        me[0] = 5 * mw, me[2] = mw, me[8] = mw, me[10] = 5 * mw;
+        me[5] = 5 * mr, me[7] = mr, me[13] = mr, me[15] = 5 * mr;
+        ce[0] = 5 * cw, ce[2] = cw, ce[8] = cw, ce[10] = 5 * cw;
+    } else {
+        const double k4[16] = {12, 6 * h, -12, 6 * h, 6 * h, 4 * h * h, -6 * h, 2 * h * h,
+                               -12, -6 * h, 12, -6 * h, 6 * h, 2 * h * h, -6 * h, 4 * h * h};
+        const double m4[16] = {156, 22 * h, 54, -13 * h, 22 * h, 4 * h * h, 13 * h, -3 * h * h,
+                               54, 13 * h, 156, -22 * h, -13 * h, -3 * h * h, -22 * h, 4 * h * h};
+        for (int i = 0; i < 16; i++) {
+            ke[i] = cm->EI / (h * h * h) * k4[i];
+            me[i] = cm->rhoA * h / 420.0 * m4[i];
+            ce[i] = cm->c_r * h / 420.0 * m4[i];
+        }
+    }
+}
+
+/* K(kappa), C(kappa), M(kappa) (nc x nc, column-major) with the end node = ph x node 0. */
+static void assemble(const cell_model *cm, int nc, double complex ph, double complex *K,
+                     double complex *C, double complex *M)
+{
+    const size_t nn = (size_t)nc * (size_t)nc;
+    memset(K, 0, sizeof(double complex) * nn);
+    memset(C, 0, sizeof(double complex) * nn);
+    memset(M, 0, sizeof(double complex) * nn);
+    double complex ke[16];
+    double ce[16], me[16];
+    element(cm, ke, ce, me);
+    for (int e = 0; e < cm->ne; e++) {
+        int g[4];
+        double complex t[4];
+        for (int a = 0; a < 4; a++) {
+            int node = e + a / 2;
+            t[a] = node == cm->ne ? ph : 1.0;
+            g[a] = 2 * (node == cm->ne ? 0 : node) + a % 2;
+        }
+        for (int a = 0; a < 4; a++)
+            for (int b = 0; b < 4; b++) {
+                size_t ix = (size_t)g[b] * nc + g[a]; /* row g[a], column g[b] */
+                double complex f = conj(t[a]) * t[b];
+                K[ix] += f * ke[a * 4 + b];
+                C[ix] += f * ce[a * 4 + b];
+                M[ix] += f * me[a * 4 + b];
+            }
+    }
+    /* support at node 0 (w dof 0); sleeper dof 2 ne */
+    if (cm->layers == 2) {
+        const int s = 2 * cm->ne;
+        K[0] += cm->Kp;
+        C[0] += cm->Cp;
+        K[(size_t)s * nc + s] += cm->Kp + cm->Kb;
+        C[(size_t)s * nc + s] += cm->Cp + cm->Cb;
+        K[(size_t)s * nc + 0] -= cm->Kp;
+        K[(size_t)0 * nc + s] -= cm->Kp;
+        C[(size_t)s * nc + 0] -= cm->Cp;
+        C[(size_t)0 * nc + s] -= cm->Cp;
+        M[(size_t)s * nc + s] += cm->Ms;
+    } else {
+        K[0] += cm->Kp;
+        C[0] += cm->Cp;
+    }
+}
+
+/* ---- evaluation at a position ------------------------------------------------------------ */
+
+typedef struct ring_at {
+    long c;      /* cell */
+    int e;       /* element in the cell */
+    double w[4]; /* shape weights on (node e: w, rot; node e+1: w, rot) */
+} ring_at;
+
+static void locate(const wr_ring_track *rt, double x, ring_at *a)
+{
+    double xr = fmod(x, rt->L);
+    if (xr < 0) xr += rt->L;
+    long c = (long)floor(xr / rt->d);
+    if (c >= rt->P) c = rt->P - 1;
+    if (c < 0) c = 0;
+    double xi = xr - (double)c * rt->d;
+    int e = (int)floor(xi / rt->h);
+    if (e >= rt->ne) e = rt->ne - 1;
+    if (e < 0) e = 0;
+    double s = xi / rt->h - e;
+    if (s < 0) s = 0;
+    if (s > 1) s = 1;
+    a->c = c;
+    a->e = e;
+    if (!rt->eb) {
+        a->w[0] = 1.0 - s, a->w[1] = 0.0, a->w[2] = s, a->w[3] = 0.0;
+    } else {
+        const double h = rt->h;
+        a->w[0] = 1 - 3 * s * s + 2 * s * s * s;
+        a->w[1] = h * (s - 2 * s * s + s * s * s);
+        a->w[2] = 3 * s * s - 2 * s * s * s;
+        a->w[3] = h * (-s * s + s * s * s);
+    }
+}
+
+static inline double complex interp(const double complex *v, const ring_at *a)
+{
+    const double complex *p = v + 2 * a->e;
+    return a->w[0] * p[0] + a->w[1] * p[1] + a->w[2] * p[2] + a->w[3] * p[3];
+}
+
+static inline double cabs2(double complex z) { return creal(z) * creal(z) + cimag(z) * cimag(z); }
+
+static inline double complex phase(const wr_ring_track *rt, int k, long c)
+{
+    return rt->rho[(long)(((long long)k * c) % rt->P)];
+}
+
+static double residual_at(const wr_ring_track *rt, const ring_at *a)
+{
+    const double *De = rt->D + (size_t)a->e * 16;
+    double s = 0.0;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) s += a->w[i] * a->w[j] * De[i * 4 + j];
+    return s;
+}
+
+/* ---- create ---------------------------------------------------------------------------- */
+
+static int cell_from_track(const wr_track_model *tm, const wr_ring_track_params *p,
+                           cell_model *cm, double *d, wr_error *err)
+{
+    const wr_rail *rail;
+    wr_support sup;
+    int rc;
+    memset(cm, 0, sizeof *cm);
+    if (tm->kind == WR_TRACK_DISCRETE) {
+        if ((rc = wr_track_discrete_check(&tm->discrete, err))) return rc;
+        rail = &tm->discrete.rail;
+        sup = tm->discrete.support;
+        *d = tm->discrete.d_m;
+        cm->ne = p->elements_per_bay;
+    } else if (tm->kind == WR_TRACK_CONTINUOUS) {
+        if ((rc = wr_track_continuous_check(&tm->continuous, err))) return rc;
+        rail = &tm->continuous.rail;
+        *d = p->element_m;
+        cm->ne = 1;
+        if ((rc = wr_support_from_foundation(&tm->continuous.foundation, *d, &sup, err)))
+            return rc;
+    } else {
+        return wr_error_set(err, WR_EINVAL, "ring track: the track must be continuous or "
+                            "discrete (kind %d)", (int)tm->kind);
+    }
+    cm->eb = rail->beam == WR_BEAM_EULER_BERNOULLI;
+    cm->h = *d / cm->ne;
+    cm->EI = rail->E_Pa * (1.0 + RING_I * rail->eta) * rail->I_m4;
+    cm->kGA = rail->kappa * rail->G_Pa * (1.0 + RING_I * rail->eta) * rail->A_m2;
+    cm->rhoA = wr_rail_mass_kg_m(rail);
+    cm->rhoI = cm->eb ? 0.0 : rail->rho_kg_m3 * rail->I_m4;
+    cm->c_r = rail->c_N_s_m2;
+    cm->layers = sup.layers;
+    cm->Kp = sup.K_pad_N_m * (1.0 + RING_I * sup.eta_pad);
+    cm->Cp = sup.C_pad_N_s_m;
+    cm->Kb = sup.K_ballast_N_m * (1.0 + RING_I * sup.eta_ballast);
+    cm->Cb = sup.C_ballast_N_s_m;
+    cm->Ms = sup.M_sleeper_kg;
+    if (cm->layers == 2 && !(cm->Ms > 0))
+        return wr_error_set(err, WR_EINVAL, "ring track: a two-layer support needs a sleeper "
+                            "mass > 0 kg (M_sleeper = %g kg)", cm->Ms);
+    return WR_OK;
+}
+
+/* The P Bloch eigenproblems: rt->all, phiA, psiA. */
+static int solve_cells(wr_ring_track *rt, const cell_model *cm, wr_error *err)
+{
+    const int nc = rt->nc, n2 = 2 * nc, nn = rt->ne + 1;
+    const size_t q2 = (size_t)n2 * (size_t)n2, qc = (size_t)nc * (size_t)nc;
+    double complex *K = malloc(sizeof(double complex) * qc * 3);
+    double complex *A = malloc(sizeof(double complex) * q2 * 4);
+    double complex *al = malloc(sizeof(double complex) * (size_t)n2 * 2);
+    int rc = WR_OK;
+    if (!K || !A || !al) {
+        rc = wr_error_set(err, WR_ENOMEM, "ring track: out of memory (cell of %d dofs)", nc);
+        goto done;
+    }
+    double complex *C = K + qc, *M = C + qc;
+    double complex *B = A + q2, *VL = B + q2, *VR = VL + q2, *be = al + n2;
+    for (int k = 0; k < rt->P; k++) {
+        assemble(cm, nc, rt->rho[k], K, C, M);
+        memset(A, 0, sizeof(double complex) * q2 * 2);
+        for (int i = 0; i < nc; i++) {
+            A[(size_t)(nc + i) * n2 + i] = 1.0; /* row i, column nc + i */
+            B[(size_t)i * n2 + i] = 1.0;
+            for (int j = 0; j < nc; j++) {
+                A[(size_t)j * n2 + nc + i] = -K[(size_t)j * nc + i];
+                A[(size_t)(nc + j) * n2 + nc + i] = -C[(size_t)j * nc + i];
+                B[(size_t)(nc + j) * n2 + nc + i] = M[(size_t)j * nc + i];
+            }
+        }
+        lapack_int info = LAPACKE_zggev(LAPACK_COL_MAJOR, 'V', 'V', n2, A, n2, B, n2, al, be,
+                                        VL, n2, VR, n2);
+        if (info != 0) {
+            rc = wr_error_set(err, WR_ENUMERIC, "ring track: zggev failed (info %d) at Bloch "
+                              "wavenumber %d of %d", (int)info, k, rt->P);
+            goto done;
+        }
+        for (int j = 0; j < n2; j++) {
+            const size_t m = (size_t)k * n2 + j;
+            ring_all *a = &rt->all[m];
+            if (cabs(be[j]) <= 1e-14 * cabs(al[j])) {
+                rc = wr_error_set(err, WR_ENUMERIC, "ring track: an infinite eigenvalue (a "
+                                  "massless degree of freedom?)");
+                goto done;
+            }
+            const double complex lam = al[j] / be[j];
+            const double complex *vr = VR + (size_t)j * n2, *vl = VL + (size_t)j * n2;
+            /* n_j = w^H B v = w_top^H v_top + w_bot^H M v_bot */
+            double complex nj = 0.0;
+            for (int i = 0; i < nc; i++) {
+                nj += conj(vl[i]) * vr[i];
+                double complex Mv = 0.0;
+                for (int l = 0; l < nc; l++) Mv += M[(size_t)l * nc + i] * vr[nc + l];
+                nj += conj(vl[nc + i]) * Mv;
+            }
+            if (!(cabs(nj) > 0) || !isfinite(creal(lam)) || !isfinite(cimag(lam))) {
+                rc = wr_error_set(err, WR_ENUMERIC, "ring track: a defective Bloch mode at "
+                                  "wavenumber %d", k);
+                goto done;
+            }
+            a->lam = lam;
+            a->k = k;
+            const double al_ = cabs(lam);
+            if (cimag(lam) > RING_REAL_TOL * al_) a->type = 1;
+            else if (fabs(cimag(lam)) <= RING_REAL_TOL * al_ && creal(lam) < 0) a->type = 2;
+            else a->type = 0;
+            if (a->type && !(creal(lam) < 0)) {
+                rc = wr_error_set(err, WR_EUNSTABLE, "ring track: an undamped or unstable mode "
+                                  "(lambda = %g%+gi 1/s at Bloch wavenumber %d): every layer "
+                                  "needs damping", creal(lam), cimag(lam), k);
+                goto done;
+            }
+            double complex *ph = rt->phiA + m * (size_t)nn * 2, *ps = rt->psiA + m * (size_t)nn * 2;
+            const double complex sc = 1.0 / ((double)rt->P * nj);
+            for (int node = 0; node < rt->ne; node++)
+                for (int q = 0; q < 2; q++) {
+                    ph[node * 2 + q] = vr[2 * node + q] * sc;
+                    ps[node * 2 + q] = vl[nc + 2 * node + q];
+                }
+            for (int q = 0; q < 2; q++) {
+                ph[rt->ne * 2 + q] = rt->rho[k] * ph[q];
+                ps[rt->ne * 2 + q] = rt->rho[k] * ps[q];
+            }
+        }
+    }
+done:
+    free(K);
+    free(A);
+    free(al);
+    return rc;
+}
+
+int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_track_params *p,
+                         wr_ring_track **out, wr_error *err)
+{
+    *out = NULL;
+    int rc;
+    wr_ring_track_params dp;
+    if (!p) {
+        wr_ring_track_params_default(&dp);
+        p = &dp;
+    }
+    if (!tm) return wr_error_set(err, WR_EINVAL, "ring track: no track model given");
+    if ((rc = wr_ring_track_params_check(p, err)) ||
+        (rc = wr_check_nonnegative(err, "ring contact span", span_m, "m")))
+        return rc;
+    cell_model cm;
+    double d = 0.0;
+    if ((rc = cell_from_track(tm, p, &cm, &d, err))) return rc;
+    const double Lmin = span_m + p->clear_length_m;
+    const long P = (long)ceil(Lmin / d - 1e-9);
+    if (P < 4 || P > 200000)
+        return wr_error_set(err, WR_EINVAL, "ring track: %ld cells of %g m for %g m: must be "
+                            "4..200000", P, d, Lmin);
+    wr_ring_track *rt = calloc(1, sizeof *rt);
+    if (!rt) return wr_error_set(err, WR_ENOMEM, "out of memory");
+    rt->P = (int)P;
+    rt->ne = cm.ne;
+    rt->eb = cm.eb;
+    rt->nc = 2 * cm.ne + (cm.layers == 2 ? 1 : 0);
+    rt->d = d;
+    rt->h = cm.h;
+    rt->L = (double)P * d;
+    rt->nA = rt->P * 2 * rt->nc;
+    const size_t nn = (size_t)(rt->ne + 1) * 2;
+    rt->all = calloc((size_t)rt->nA, sizeof *rt->all);
+    rt->phiA = malloc(sizeof(double complex) * (size_t)rt->nA * nn);
+    rt->psiA = malloc(sizeof(double complex) * (size_t)rt->nA * nn);
+    rt->rho = malloc(sizeof(double complex) * (size_t)rt->P);
+    rt->D = calloc((size_t)rt->ne * 16, sizeof(double));
+    if (!rt->all || !rt->phiA || !rt->psiA || !rt->rho || !rt->D) {
+        rc = wr_error_set(err, WR_ENOMEM, "ring track: out of memory (%d modes)", rt->nA);
+        goto fail;
+    }
+    for (int m = 0; m < rt->P; m++) rt->rho[m] = cexp(RING_I * 2.0 * M_PI * (double)m / rt->P);
+    if ((rc = solve_cells(rt, &cm, err))) goto fail;
+
+    /* keep |lambda| <= omega_cut; the rest goes into the residual flexibility */
+    const double wcut = 2.0 * M_PI * p->f_cut_Hz;
+    /* a mode is integrated if |lambda| <= omega_cut and its resonance peak at a rail node,
+     * max |N_j phi psi*| / (2 |Re lambda| |lambda|), reaches RING_PRUNE_REL of the static point
+     * receptance there; the others (short waves of the sleeper layer that the rail does not
+     * follow) go into the residual flexibility. */
+    const size_t nn0 = (size_t)(rt->ne + 1) * 2;
+    double a_ref = 0.0;
+    for (int m = 0; m < rt->nA; m++) {
+        const ring_all *a = &rt->all[m];
+        if (!a->type) continue;
+        const double complex *ph = rt->phiA + (size_t)m * nn0, *ps = rt->psiA + (size_t)m * nn0;
+        a_ref += (a->type == 2 ? 0.5 : 1.0) * creal(2.0 * a->lam * ph[0] * conj(ps[0])) / cabs2(a->lam);
+    }
+    a_ref = fabs(a_ref);
+    int nm = 0;
+    for (int m = 0; m < rt->nA; m++) {
+        ring_all *a = &rt->all[m];
+        if (!a->type || cabs(a->lam) > wcut) continue;
+        const double complex *ph = rt->phiA + (size_t)m * nn0, *ps = rt->psiA + (size_t)m * nn0;
+        double peak = 0.0;
+        for (int node = 0; node < rt->ne; node++)
+            peak = fmax(peak, cabs(2.0 * a->lam * ph[2 * node] * conj(ps[2 * node])));
+        peak /= 2.0 * fabs(creal(a->lam)) * cabs(a->lam);
+        if (peak >= RING_PRUNE_REL * a_ref) nm++;
+        else a->type = -a->type; /* pruned: residual */
+    }
+    if (nm < 1) {
+        rc = wr_error_set(err, WR_EINVAL, "ring track: no mode below f_cut = %g Hz",
+                          p->f_cut_Hz);
+        goto fail;
+    }
+    rt->nm = nm;
+    rt->lam = malloc(sizeof(double complex) * (size_t)nm);
+    rt->kidx = malloc(sizeof(int) * (size_t)nm);
+    rt->phi = malloc(sizeof(double complex) * (size_t)nm * nn);
+    rt->psi = malloc(sizeof(double complex) * (size_t)nm * nn);
+    rt->fx = malloc(sizeof(double complex) * (size_t)nm * 2);
+    if (!rt->lam || !rt->kidx || !rt->phi || !rt->psi || !rt->fx) {
+        rc = wr_error_set(err, WR_ENOMEM, "ring track: out of memory (%d modes)", nm);
+        goto fail;
+    }
+    rt->tau = 1.0 / (2.0 * wcut);
+    rt->fy = rt->fx + nm;
+    const double eta_A = RING_ETA_EXACT;
+    for (int m = 0, j = 0; m < rt->nA; m++) {
+        ring_all *a = &rt->all[m];
+        if (!a->type) continue;
+        const int pruned = a->type < 0;
+        if (pruned) a->type = -a->type;
+        const double wt = a->type == 2 ? 0.5 : 1.0;
+        const double complex *ph = rt->phiA + (size_t)m * nn, *ps = rt->psiA + (size_t)m * nn;
+        if (!pruned && cabs(a->lam) <= wcut) {
+            rt->lam[j] = a->lam;
+            rt->kidx[j] = a->k;
+            for (size_t i = 0; i < nn; i++) {
+                rt->phi[(size_t)j * nn + i] = wt * ph[i];
+                rt->psi[(size_t)j * nn + i] = ps[i];
+            }
+            rt->lam_max = fmax(rt->lam_max, cabs(a->lam));
+            /* a lightly damped mode keeps its residue exactly (fx = -2 conj(p), fy = 2); a
+             * heavily damped one the real second-order form (fx = 2 p, fy = 0), file header */
+            const double eta_m = 2.0 * fabs(creal(a->lam)) / cabs(a->lam);
+            if (eta_m < eta_A) {
+                rt->fx[j] = -2.0 * conj(a->lam);
+                rt->fy[j] = 2.0;
+            } else {
+                rt->fx[j] = 2.0 * a->lam;
+                rt->fy[j] = 0.0;
+            }
+            j++;
+        } else {
+            for (int e = 0; e < rt->ne; e++)
+                for (int r = 0; r < 4; r++)
+                    for (int c = 0; c < 4; c++)
+                        rt->D[(size_t)e * 16 + r * 4 + c] +=
+                            wt * creal(-2.0 * ph[2 * e + r] * conj(ps[2 * e + c]) / a->lam);
+        }
+    }
+    *out = rt;
+    return WR_OK;
+fail:
+    wr_ring_track_destroy(rt);
+    return rc;
+}
+
+void wr_ring_track_get_info(const wr_ring_track *rt, wr_ring_track_info *info)
+{
+    memset(info, 0, sizeof *info);
+    if (!rt) return;
+    info->length_m = rt->L;
+    info->cell_m = rt->d;
+    info->n_cells = rt->P;
+    info->n_modes = rt->nm;
+    int tot = 0;
+    for (int m = 0; m < rt->nA; m++) tot += rt->all[m].type != 0;
+    info->n_modes_total = tot;
+    info->lambda_max = rt->lam_max;
+    info->tau_residual_s = rt->tau;
+}
+
+/* The arguments of a receptance call checked, both positions located. */
+static int receptance_setup(const wr_ring_track *rt, double xr, double xf, double omega,
+                            const void *out, ring_at *ar, ring_at *af, wr_error *err)
+{
+    int rc;
+    if (!rt) return wr_error_set(err, WR_EINVAL, "ring track must not be NULL");
+    if ((rc = wr_check_finite(err, "x_resp_m", xr, "m")) ||
+        (rc = wr_check_finite(err, "x_force_m", xf, "m")) ||
+        (rc = wr_check_positive(err, "omega", omega, "rad/s")))
+        return rc;
+    if (!out) return wr_error_set(err, WR_EINVAL, "alpha_m_N must not be NULL");
+    locate(rt, xr, ar);
+    locate(rt, xf, af);
+    return WR_OK;
+}
+
+int wr_ring_track_receptance(const wr_ring_track *rt, double xr, double xf, double omega,
+                             double complex *alpha, wr_error *err)
+{
+    ring_at ar, af;
+    int rc = receptance_setup(rt, xr, xf, omega, alpha, &ar, &af, err);
+    if (rc) return rc;
+    const size_t nn = (size_t)(rt->ne + 1) * 2;
+    const double complex s = RING_I * omega;
+    double complex sum = 0.0;
+    for (int j = 0; j < rt->nm; j++) {
+        const int k = rt->kidx[j];
+        double complex Cj = phase(rt, k, ar.c) * interp(rt->phi + (size_t)j * nn, &ar);
+        double complex Bj = conj(phase(rt, k, af.c) * interp(rt->psi + (size_t)j * nn, &af));
+        /* phi carries N = 2 p wt / (P n_j): the pole pair's real second-order form */
+        const double complex R = Cj * Bj;
+        sum += (creal(rt->fx[j] * R) + creal(rt->fy[j] * R) * s) /
+               (s * s - 2.0 * creal(rt->lam[j]) * s + cabs2(rt->lam[j]));
+    }
+    if (xr == xf) sum += residual_at(rt, &ar) / (1.0 + s * rt->tau);
+    *alpha = sum;
+    return WR_OK;
+}
+
+int wr_ring_track_receptance_fe(const wr_ring_track *rt, double xr, double xf, double omega,
+                                double complex *alpha, wr_error *err)
+{
+    ring_at ar, af;
+    int rc = receptance_setup(rt, xr, xf, omega, alpha, &ar, &af, err);
+    if (rc) return rc;
+    const size_t nn = (size_t)(rt->ne + 1) * 2;
+    const double complex s = RING_I * omega;
+    double complex sum = 0.0;
+    for (int m = 0; m < rt->nA; m++) {
+        const int k = rt->all[m].k;
+        double complex Cj = phase(rt, k, ar.c) * interp(rt->phiA + (size_t)m * nn, &ar);
+        double complex Bj = conj(phase(rt, k, af.c) * interp(rt->psiA + (size_t)m * nn, &af));
+        sum += Cj * Bj / (s - rt->all[m].lam);
+    }
+    *alpha = sum;
+    return WR_OK;
+}
+
+/* ---- the subsystem ------------------------------------------------------------------------ */
+
+typedef struct ring_sub {
+    const wr_ring_track *rt;
+    int n;
+    double V;
+    double x0[WR_RING_MAX_PORTS];
+    double D0[WR_RING_MAX_PORTS];  /* fixed: residual at each port */
+    double complex *Cf, *Bf;       /* fixed (V = 0): nm x n maps */
+} ring_sub;
+
+static void ring_maps_at(const ring_sub *rs, int p, double t, ring_at *a)
+{
+    locate(rs->rt, rs->x0[p] + rs->V * t, a);
+}
+
+/* Mode j: q'' = 2 Re(lambda_j) q' - |lambda_j|^2 q + sum_p B_j(x_p(t)) u_p (q complex, 4 real
+ * states [Re q, Im q, Re q', Im q']); residual dz_p = (D(x_p(t)) u_p - z_p) / tau. */
+static inline void mode_deriv(const wr_ring_track *rt, int j, const double *x, double complex f,
+                              double *dx)
+{
+    const double a1 = 2.0 * creal(rt->lam[j]), a0 = cabs2(rt->lam[j]);
+    const double *q = x + 4 * j;
+    double *d = dx + 4 * j;
+    d[0] = q[2];
+    d[1] = q[3];
+    d[2] = a1 * q[2] - a0 * q[0] + creal(f);
+    d[3] = a1 * q[3] - a0 * q[1] + cimag(f);
+}
+
+static void ring_deriv(const void *self, double t, const double *x, const double *u, double *dx)
+{
+    const ring_sub *rs = self;
+    const wr_ring_track *rt = rs->rt;
+    const int nm = rt->nm, n = rs->n;
+    const size_t nn = (size_t)(rt->ne + 1) * 2;
+    if (rs->V == 0.0) {
+        for (int j = 0; j < nm; j++) {
+            const double complex *Bj = rs->Bf + (size_t)j * n;
+            double complex acc = 0.0;
+            for (int p = 0; p < n; p++) acc += Bj[p] * u[p];
+            mode_deriv(rt, j, x, acc, dx);
+        }
+        for (int p = 0; p < n; p++)
+            dx[4 * nm + p] = (rs->D0[p] * u[p] - x[4 * nm + p]) / rt->tau;
+        return;
+    }
+    ring_at at[WR_RING_MAX_PORTS];
+    for (int p = 0; p < n; p++) ring_maps_at(rs, p, t, &at[p]);
+    for (int j = 0; j < nm; j++) {
+        const int k = rt->kidx[j];
+        const double complex *ps = rt->psi + (size_t)j * nn;
+        double complex acc = 0.0;
+        for (int p = 0; p < n; p++)
+            acc += conj(phase(rt, k, at[p].c) * interp(ps, &at[p])) * u[p];
+        mode_deriv(rt, j, x, acc, dx);
+    }
+    for (int p = 0; p < n; p++)
+        dx[4 * nm + p] = (residual_at(rt, &at[p]) * u[p] - x[4 * nm + p]) / rt->tau;
+}
+
+/* fx q + fy q' of mode j. */
+static inline double complex out_mix(const wr_ring_track *rt, int j, const double *x)
+{
+    const double *q = x + 4 * j;
+    return rt->fx[j] * CMPLX(q[0], q[1]) + rt->fy[j] * CMPLX(q[2], q[3]);
+}
+
+/* y_p = sum_j Re(C_j(x_p(t)) (fx_j q_j + fy_j q_j')) + z_p. */
+static void ring_output(const void *self, double t, const double *x, double *y)
+{
+    const ring_sub *rs = self;
+    const wr_ring_track *rt = rs->rt;
+    const int nm = rt->nm, n = rs->n;
+    const size_t nn = (size_t)(rt->ne + 1) * 2;
+    if (rs->V == 0.0) {
+        for (int p = 0; p < n; p++) y[p] = x[4 * nm + p];
+        for (int j = 0; j < nm; j++) {
+            const double complex w = out_mix(rt, j, x);
+            const double qr = creal(w), qi = cimag(w);
+            const double complex *Cj = rs->Cf + (size_t)j * n;
+            for (int p = 0; p < n; p++) y[p] += creal(Cj[p]) * qr - cimag(Cj[p]) * qi;
+        }
+        return;
+    }
+    for (int p = 0; p < n; p++) {
+        ring_at a;
+        ring_maps_at(rs, p, t, &a);
+        double s = x[4 * nm + p];
+        for (int j = 0; j < nm; j++) {
+            double complex Cj = phase(rt, rt->kidx[j], a.c) * interp(rt->phi + (size_t)j * nn, &a);
+            s += creal(Cj * out_mix(rt, j, x));
+        }
+        y[p] = s;
+    }
+}
+
+static int ring_equilibrium(const void *self, const double *u, const double *y_target,
+                            double *x, wr_error *err)
+{
+    (void)y_target;
+    (void)err;
+    const ring_sub *rs = self;
+    const wr_ring_track *rt = rs->rt;
+    const int nm = rt->nm, n = rs->n;
+    const size_t nn = (size_t)(rt->ne + 1) * 2;
+    ring_at at[WR_RING_MAX_PORTS];
+    for (int p = 0; p < n; p++) ring_maps_at(rs, p, 0.0, &at[p]);
+    for (int j = 0; j < nm; j++) {
+        double complex acc = 0.0;
+        for (int p = 0; p < n; p++)
+            acc += conj(phase(rt, rt->kidx[j], at[p].c) * interp(rt->psi + (size_t)j * nn, &at[p])) * u[p];
+        double complex q = acc / cabs2(rt->lam[j]);
+        x[4 * j] = creal(q);
+        x[4 * j + 1] = cimag(q);
+        x[4 * j + 2] = 0.0;
+        x[4 * j + 3] = 0.0;
+    }
+    for (int p = 0; p < n; p++) x[4 * nm + p] = residual_at(rt, &at[p]) * u[p];
+    return WR_OK;
+}
+
+static int ring_freqresp(const void *self, double omega, double complex *H, wr_error *err)
+{
+    const ring_sub *rs = self;
+    int rc;
+    for (int p = 0; p < rs->n; p++)
+        for (int q = 0; q < rs->n; q++)
+            if ((rc = wr_ring_track_receptance(rs->rt, rs->x0[p], rs->x0[q], omega,
+                                               &H[p * rs->n + q], err)))
+                return rc;
+    return WR_OK;
+}
+
+static void ring_free(void *self)
+{
+    ring_sub *rs = self;
+    if (!rs) return;
+    free(rs->Cf);
+    free(rs);
+}
+
+static const wr_subsys_ops ring_ops = {ring_deriv, ring_output, ring_equilibrium, ring_freqresp,
+                                       NULL, ring_free};
+
+int wr_subsys_track_ring(const wr_ring_track *rt, int n, const double *x0_m, double speed_m_s,
+                         wr_subsys *out, wr_error *err)
+{
+    memset(out, 0, sizeof *out);
+    int rc;
+    if (!rt) return wr_error_set(err, WR_EINVAL, "ring track subsystem: no ring track given");
+    if (n < 1 || n > WR_RING_MAX_PORTS)
+        return wr_error_set(err, WR_EINVAL, "ring track subsystem: %d ports: must be 1..%d", n,
+                            WR_RING_MAX_PORTS);
+    if (!x0_m) return wr_error_set(err, WR_EINVAL, "ring track subsystem: no positions given");
+    if ((rc = wr_check_finite(err, "speed_m_s", speed_m_s, "m/s"))) return rc;
+    for (int p = 0; p < n; p++)
+        if ((rc = wr_check_finite(err, "contact position x0_m", x0_m[p], "m"))) return rc;
+    ring_sub *rs = calloc(1, sizeof *rs);
+    if (!rs) return wr_error_set(err, WR_ENOMEM, "out of memory");
+    rs->rt = rt;
+    rs->n = n;
+    rs->V = speed_m_s;
+    memcpy(rs->x0, x0_m, sizeof(double) * (size_t)n);
+    if (speed_m_s == 0.0) {
+        const int nm = rt->nm;
+        const size_t nn = (size_t)(rt->ne + 1) * 2;
+        rs->Cf = malloc(sizeof(double complex) * (size_t)nm * (size_t)n * 2);
+        if (!rs->Cf) {
+            free(rs);
+            return wr_error_set(err, WR_ENOMEM, "out of memory (%d modes x %d ports)", nm, n);
+        }
+        rs->Bf = rs->Cf + (size_t)nm * n;
+        for (int p = 0; p < n; p++) {
+            ring_at a;
+            locate(rt, x0_m[p], &a);
+            rs->D0[p] = residual_at(rt, &a);
+            for (int j = 0; j < nm; j++) {
+                double complex ph = phase(rt, rt->kidx[j], a.c);
+                rs->Cf[(size_t)j * n + p] = ph * interp(rt->phi + (size_t)j * nn, &a);
+                rs->Bf[(size_t)j * n + p] = conj(ph * interp(rt->psi + (size_t)j * nn, &a));
+            }
+        }
+    }
+    out->kind = (wr_subsys_kind)WR_SUBSYS_TRACK_RING;
+    out->nstate = 4 * rt->nm + n;
+    out->nport = n;
+    out->ops = &ring_ops;
+    out->self = rs;
+    out->borrowed = rt;
+    out->lambda_bound = fmax(rt->lam_max, 1.0 / rt->tau);
+    return WR_OK;
+}
