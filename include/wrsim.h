@@ -25,6 +25,7 @@
 #include "wrsim/random.h"
 #include "wrsim/noise.h"
 #include "wrsim/track_transfer.h"
+#include "wrsim/periodic.h"
 #include "wrsim/system.h"
 #include "wrsim/fit_mimo.h"
 #include "wrsim/threshold.h"
