@@ -8,11 +8,10 @@
  * masses and loss factors. The ring's modes are Bloch waves, one small eigenproblem per
  * wavenumber kappa = 2 pi k / L (LAPACKE zggev on the cell's linearised pencil, the hysteretic
  * stiffness k (1 + i eta) exact). A time-domain model must be causal, the hysteretic one is
- * not: every mode keeps its resonant pole lambda (Im lambda > 0) and its residue, and the
- * pole resonant at negative frequencies is replaced by the conjugate of that one (so the
- * impulse response is real and causal; frozen in time this is exact for viscous damping, and
- * for hysteretic damping it keeps each resonance and the real static receptance). Modes
- * above f_cut_Hz are kept as their static (residual) flexibility at each contact.
+ * not: every mode keeps its resonant pole lambda (Im lambda > 0) and its conjugate, with
+ * output weights fitted per mode to the exact (hysteretic) pair over fit_fmin..fit_fmax
+ * (exact for viscous damping). Modes above f_cut_Hz are kept as their static (residual)
+ * flexibility at each contact.
  *
  * What the model is exact to: the track model's receptance up to the element discretisation,
  * the ring's finite length (waves that go round the ring come back attenuated by its length)
@@ -42,6 +41,9 @@ typedef struct wr_ring_track_params {
     int elements_per_bay;   /* discrete track: rail elements per sleeper bay (default 24) */
     double element_m;       /* continuous track: element length = cell (default 0.025 m) */
     double f_cut_Hz;        /* modes kept up to |lambda| = 2 pi f_cut (default 12 kHz) */
+    double fit_fmin_Hz, fit_fmax_Hz; /* band of each mode's causal fit (default 10 Hz - 5 kHz) */
+    int relaxation_terms;   /* 0..6 real poles below each heavily damped mode (modal loss
+                               factor > 0.05) in its causal fit (default 0; docs/multibody.md) */
 } wr_ring_track_params;
 
 WR_API void wr_ring_track_params_default(wr_ring_track_params *p);
@@ -62,7 +64,8 @@ typedef struct wr_ring_track_info {
     double length_m;     /* ring length L */
     double cell_m;       /* cell length (bay d, or the element of the continuous track) */
     int n_cells;         /* L / cell */
-    int n_modes;         /* complex modes kept (2 real states each) */
+    int n_modes;         /* complex modes kept */
+    int n_states;        /* their real states (4 per mode, 2 more per relaxation term) */
     int n_modes_total;   /* modes before truncation */
     double lambda_max;   /* largest |lambda| kept, 1/s */
     double tau_residual_s; /* lag of the residual flexibility state */
@@ -82,7 +85,7 @@ WR_API int wr_ring_track_receptance_fe(const wr_ring_track *rt, double x_resp_m,
                                        wr_complex *alpha_m_N, wr_error *err);
 
 /* The track subsystem (kind WR_SUBSYS_TRACK_RING): n ports (1..WR_RING_MAX_PORTS), port p at
- * x0_m[p] + speed_m_s t along the rail (speed 0: fixed contacts). States: 2 per kept mode,
+ * x0_m[p] + speed_m_s t along the rail (speed 0: fixed contacts). States: info.n_states, then
  * one residual state per port. rt is borrowed. */
 #define WR_SUBSYS_TRACK_RING 6
 #define WR_RING_MAX_PORTS 64

@@ -382,7 +382,7 @@ static int make_ring(wr_model *m, wr_error *err)
     m->rep.ring = 1;
     m->rep.ring_length_m = info.length_m;
     m->rep.n_poles = info.n_modes;
-    m->rep.n_states = 4 * info.n_modes + N;
+    m->rep.n_states = info.n_states + N;
     m->rep.n_blocks = 1;
     m->rep.passivity.passive = -1;
     double e2 = 0.0, emax = 0.0;

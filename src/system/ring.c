@@ -26,18 +26,23 @@
  * x = c d + xi, N the element shape functions of w (the end node carrying its phase). This
  * is the finite-element ring's hysteretic receptance (wr_ring_track_receptance_fe).
  *
- * Causal substitution. With hysteretic damping the pencil is not real: each mode has a pole
- * lambda with Im > 0 (resonant at +omega, Re < 0) and one with Im < 0 and Re > 0 (resonant at
- * -omega, anti-causal). The time-domain model keeps the first with its residue R and replaces
- * the second by its conjugate with the conjugate residue: alpha_c(s) = sum R/(s - lambda) +
- * conj(R)/(s - conj lambda), realised as one complex state q' = lambda q + B u with output
- * 2 Re(C q). For viscous damping the Im < 0 poles of kappa are the conjugates of those of
- * -kappa, so the substitution is exact; a real pole is kept once (weight 1/2). Modes with
- * |lambda| > 2 pi f_cut are not integrated: their static flexibility at the contact,
+ * Causal form. With hysteretic damping the pencil is not real: each mode has a pole p with
+ * Im p > 0 (resonant at +omega, Re p < 0) and a partner q at the same wavenumber with
+ * Im q < 0 (q = -p, anti-causal, residue -R, for hysteretic damping; q = conj p, residue
+ * conj R, for viscous damping; the partner's nodal residues are fitted as mu R + nu conj R).
+ * Every kept mode is realised with the poles p and conj p only (a real, causal impulse
+ * response), as the complex oscillator q'' - 2 Re(p) q' + |p|^2 q = B u with output
+ * Re(C (fx q + fy q')) (+ optional relaxation states z' = -beta z + B u, output Re(C g z)),
+ * the complex weights fitted per mode by least squares to the exact pair over the fit band
+ * (causal_fit). Viscous damping is reproduced exactly; hysteretic damping cannot be (a flat
+ * magnitude with a constant phase lag violates the Bode gain-phase relation), and the fit
+ * spreads that error over the band. Modes with |lambda| > 2 pi f_cut, and modes whose
+ * resonance barely reaches the rail (RING_PRUNE_REL), are not integrated: their static
+ * flexibility at the contact,
  *     D(xi) = sum_a,b N_a N_b D_e[a][b],  D_e[a][b] = sum_trunc 2 Re(C_a conj(B_b) / -lambda)
  * (same cell, the phases cancel), is a residual state z' = (D(xi(t)) u - z) / tau per port,
  * tau = 1 / (2 omega_cut). The residual between different contacts is neglected (the
- * truncated modes are short waves; measured in docs/multibody.md).
+ * truncated modes are short waves).
  *
  * Valid range: damped supports (every Bloch mode damped), 2-layer supports with a sleeper
  * mass > 0; contacts anywhere on the ring, positions reduced modulo L.
@@ -47,12 +52,18 @@
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define RING_I CMPLX(0.0, 1.0) /* complex.h's I is a float complex */
 #define RING_PRUNE_REL 1e-4 /* mode participation below this: residual only */
-#define RING_ETA_EXACT 0.0 /* modal loss factor below which a mode keeps its residue */
+#define RING_FIT_POINTS 48 /* log-spaced frequencies of each mode's causal fit */
+#define RING_STATIC_WEIGHT 0.0 /* of the omega = 0 row in a mode's causal fit (measured: any
+                                  weight > 0 moves the error to the band) */
+#define RING_UNIFORM_WEIGHT 0.3 /* of the any-phase rows in a mode's causal fit */
+#define RING_NR 6           /* most relaxation terms of a heavily damped mode */
+#define RING_RELAX_ETA 0.05 /* modal loss factor above which a mode has them */
 #define RING_REAL_TOL 1e-10 /* |Im lambda| <= this |lambda|: a real (overdamped) pole */
 
 typedef struct ring_all {
@@ -71,7 +82,11 @@ struct wr_ring_track {
     double complex *lam;
     int *kidx;
     double complex *phi, *psi;   /* nm x (ne + 1) x 2, phi carries the weight (1 or 1/2) */
-    double complex *fx, *fy;     /* nm: the output is Re(C (fx q + fy q')) */
+    double complex *fx, *fy;     /* nm: the output is Re(C (fx q + fy q' + sum_r g_r z_r)) */
+    int *nr, *off;               /* nm: relaxation terms of mode j, its first state */
+    double *beta;                /* nm x RING_NR: relaxation rates (1/s) */
+    double complex *g;           /* nm x RING_NR: their output weights */
+    int nstate_modes;            /* states of the modes (before the residual states) */
     double complex *rho;         /* e^{2 pi i m / P}, m = 0..P-1 */
     double *D;                   /* ne x 16: residual flexibility per element */
     double tau, lam_max;
@@ -83,6 +98,9 @@ void wr_ring_track_params_default(wr_ring_track_params *p)
     p->elements_per_bay = 24;
     p->element_m = 0.025;
     p->f_cut_Hz = 12000.0;
+    p->fit_fmin_Hz = 10.0;
+    p->fit_fmax_Hz = 5000.0;
+    p->relaxation_terms = 0;
 }
 
 int wr_ring_track_params_check(const wr_ring_track_params *p, wr_error *err)
@@ -91,8 +109,16 @@ int wr_ring_track_params_check(const wr_ring_track_params *p, wr_error *err)
     if (!p) return wr_error_set(err, WR_EINVAL, "ring track parameters must not be NULL");
     if ((rc = wr_check_positive(err, "ring clear length", p->clear_length_m, "m")) ||
         (rc = wr_check_positive(err, "ring element length", p->element_m, "m")) ||
-        (rc = wr_check_positive(err, "ring f_cut", p->f_cut_Hz, "Hz")))
+        (rc = wr_check_positive(err, "ring f_cut", p->f_cut_Hz, "Hz")) ||
+        (rc = wr_check_positive(err, "ring causal fit fmin", p->fit_fmin_Hz, "Hz")) ||
+        (rc = wr_check_positive(err, "ring causal fit fmax", p->fit_fmax_Hz, "Hz")))
         return rc;
+    if (p->relaxation_terms < 0 || p->relaxation_terms > RING_NR)
+        return wr_error_set(err, WR_EINVAL, "ring relaxation terms = %d: must be 0..%d",
+                            p->relaxation_terms, RING_NR);
+    if (!(p->fit_fmax_Hz > p->fit_fmin_Hz))
+        return wr_error_set(err, WR_EINVAL, "ring causal fit band %g..%g Hz: needs fmin < fmax",
+                            p->fit_fmin_Hz, p->fit_fmax_Hz);
     if (p->elements_per_bay < 2 || p->elements_per_bay > 256)
         return wr_error_set(err, WR_EINVAL, "ring elements per bay = %d: must be 2..256",
                             p->elements_per_bay);
@@ -113,6 +139,9 @@ void wr_ring_track_destroy(wr_ring_track *rt)
     free(rt->phi);
     free(rt->psi);
     free(rt->fx);
+    free(rt->nr);
+    free(rt->beta);
+    free(rt->g);
     free(rt->rho);
     free(rt->D);
     free(rt);
@@ -262,6 +291,124 @@ static double residual_at(const wr_ring_track *rt, const ring_at *a)
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++) s += a->w[i] * a->w[j] * De[i * 4 + j];
     return s;
+}
+
+/* The causal form of one mode (file header). The finite-element ring's exact contribution of
+ * the mode p (Im p > 0, residue R = C B) and of its partner q at the same wavenumber
+ * (Im q ~ -Im p, residue R_q ~ mu R + nu conj(R) at the cell's nodes, fitted by least
+ * squares: hysteretic damping gives q = -p, R_q = -R; viscous damping q = conj p,
+ * R_q = conj R) is
+ *     R t_a(s) + conj(R) t_b(s),   t_a = 1/(s - p) + mu/(s - q),   t_b = nu/(s - q).
+ * It is realised as  R a(s) + conj(R) b(s),  a = (fx + fy s) / (2 D),  b = (conj fx + conj fy s)
+ * / (2 D),  D = (s - p)(s - conj p): the poles p and conj p, a real and causal impulse
+ * response. fx, fy minimise sum_l (|a - t_a|^2 + |b - t_b|^2) / |t_a|^2 at RING_FIT_POINTS
+ * log-spaced omega_l over the fit band (the error over the phase of R, relative to the mode's
+ * own contribution): 4 real unknowns, LAPACKE dgels. Viscous damping is represented exactly
+ * (fx = -2 conj p, fy = 2); for hysteretic damping the fit balances the residue at resonance
+ * against the 1/s tail that keeping it exactly would add. */
+static int causal_fit(double complex p, double complex q, double complex mu, double complex nu,
+                      double complex e0, int nr, const double *beta,
+                      const wr_ring_track_params *pr,
+                      double complex *fx, double complex *fy, double complex *g, wr_error *err)
+{
+    enum { L = RING_FIT_POINTS, NU = 4 + 2 * RING_NR };
+    const int nu_ = 4 + 2 * nr;
+    double A[6 * L * NU], y[6 * L];
+    const double wu = RING_UNIFORM_WEIGHT;
+    const double w1 = 2.0 * M_PI * pr->fit_fmin_Hz, w2 = 2.0 * M_PI * pr->fit_fmax_Hz;
+    for (int l = 0; l < L; l++) {
+        /* point 0 is omega = 0 (the static receptance, weight RING_STATIC_WEIGHT) */
+        const double w = l == 0 ? 0.0 : w1 * pow(w2 / w1, (double)(l - 1) / (L - 2));
+        const double complex sv = RING_I * w;
+        const double complex ta = 1.0 / (sv - p) + mu / (sv - q), tb = nu / (sv - q);
+        const double complex D2 = 2.0 * (sv * sv - 2.0 * creal(p) * sv + cabs2(p));
+        const double sc = (l == 0 ? RING_STATIC_WEIGHT : 1.0) / cabs(ta);
+        /* unknowns: fx = u0 + i u1, fy = u2 + i u3, g_r = u(4+2r) + i u(5+2r) */
+        double complex ca[NU], cb[NU];
+        ca[0] = 1.0 / D2, ca[1] = RING_I / D2, ca[2] = sv / D2, ca[3] = RING_I * sv / D2;
+        for (int r = 0; r < nr; r++) {
+            const double complex E = 1.0 / (2.0 * (sv + beta[r]));
+            ca[4 + 2 * r] = E, ca[5 + 2 * r] = RING_I * E;
+        }
+        for (int k = 0; k < nu_; k++) cb[k] = (k % 2) ? -ca[k] : ca[k];
+        /* rows 0-1: the error at the phase e0 of the point residue (R = |R| e0), rows 2-5:
+         * over every phase of R (weight wu: transfers have any phase) */
+        double *row = A + (size_t)6 * l * nu_;
+        for (int k = 0; k < nu_; k++) {
+            const double complex c0 = e0 * ca[k] + conj(e0) * cb[k];
+            row[0 * nu_ + k] = sc * creal(c0);
+            row[1 * nu_ + k] = sc * cimag(c0);
+            row[2 * nu_ + k] = wu * sc * creal(ca[k]);
+            row[3 * nu_ + k] = wu * sc * cimag(ca[k]);
+            row[4 * nu_ + k] = wu * sc * creal(cb[k]);
+            row[5 * nu_ + k] = wu * sc * cimag(cb[k]);
+        }
+        const double complex t0 = e0 * ta + conj(e0) * tb;
+        y[6 * l + 0] = sc * creal(t0);
+        y[6 * l + 1] = sc * cimag(t0);
+        y[6 * l + 2] = wu * sc * creal(ta);
+        y[6 * l + 3] = wu * sc * cimag(ta);
+        y[6 * l + 4] = wu * sc * creal(tb);
+        y[6 * l + 5] = wu * sc * cimag(tb);
+    }
+    lapack_int info = LAPACKE_dgels(LAPACK_ROW_MAJOR, 'N', 6 * L, nu_, 1, A, nu_, y, 1);
+    if (info != 0)
+        return wr_error_set(err, WR_ENUMERIC, "ring track: the causal fit of a mode failed "
+                            "(dgels info %d)", (int)info);
+    *fx = CMPLX(y[0], y[1]);
+    *fy = CMPLX(y[2], y[3]);
+    for (int r = 0; r < nr; r++) g[r] = CMPLX(y[4 + 2 * r], y[5 + 2 * r]);
+    return WR_OK;
+}
+
+/* The partner of kept eigenvalue m (file header): at the same wavenumber, Im q ~ -Im p with
+ * |q| ~ |p|; its nodal point residues as mu R + nu conj(R) (2 x 2 complex least squares). */
+static void partner(const wr_ring_track *rt, int m, double complex *q, double complex *mu,
+                    double complex *nu, double complex *e0)
+{
+    const int n2 = 2 * rt->nc, k = rt->all[m].k;
+    const size_t nn = (size_t)(rt->ne + 1) * 2;
+    const double complex p = rt->all[m].lam;
+    int best = -1;
+    double dbest = INFINITY;
+    for (int j = 0; j < n2; j++) {
+        const int i = k * n2 + j;
+        const double complex l = rt->all[i].lam;
+        if (i == m || !(cimag(l) < 0)) continue;
+        const double dd = fabs(cimag(l) + cimag(p)) + fabs(cabs(l) - cabs(p));
+        if (dd < dbest) dbest = dd, best = i;
+    }
+    /* the phase of the point residue, |R|-weighted over the rail nodes */
+    {
+        const double complex *ph0 = rt->phiA + (size_t)m * nn, *ps0 = rt->psiA + (size_t)m * nn;
+        double complex acc = 0.0;
+        for (int n = 0; n < rt->ne; n++) {
+            const double complex R = ph0[2 * n] * conj(ps0[2 * n]);
+            acc += R; /* the nodal residues of one mode share their phase to first order */
+        }
+        *e0 = cabs(acc) > 0 ? acc / cabs(acc) : 1.0;
+    }
+    *q = -p, *mu = -1.0, *nu = 0.0; /* the hysteretic pair if no partner is found */
+    if (best < 0) return;
+    *q = rt->all[best].lam;
+    /* normal equations of min sum_n |Rq - mu R - nu conj R|^2 over the rail nodes */
+    double complex a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
+    const double complex *ph = rt->phiA + (size_t)m * nn, *ps = rt->psiA + (size_t)m * nn;
+    const double complex *qh = rt->phiA + (size_t)best * nn, *qs = rt->psiA + (size_t)best * nn;
+    for (int n = 0; n < rt->ne; n++) {
+        const double complex R = ph[2 * n] * conj(ps[2 * n]), Rq = qh[2 * n] * conj(qs[2 * n]);
+        const double complex u1 = R, u2 = conj(R);
+        a11 += conj(u1) * u1, a12 += conj(u1) * u2, a22 += conj(u2) * u2;
+        b1 += conj(u1) * Rq, b2 += conj(u2) * Rq;
+    }
+    const double complex det = a11 * a22 - a12 * conj(a12);
+    if (cabs(det) <= 1e-12 * cabs(a11 * a22)) { /* R of one phase at every node */
+        *mu = b1 / a11;
+        *nu = 0.0;
+        return;
+    }
+    *mu = (b1 * a22 - a12 * b2) / det;
+    *nu = (a11 * b2 - conj(a12) * b1) / det;
 }
 
 /* ---- create ---------------------------------------------------------------------------- */
@@ -481,13 +628,18 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
     rt->phi = malloc(sizeof(double complex) * (size_t)nm * nn);
     rt->psi = malloc(sizeof(double complex) * (size_t)nm * nn);
     rt->fx = malloc(sizeof(double complex) * (size_t)nm * 2);
-    if (!rt->lam || !rt->kidx || !rt->phi || !rt->psi || !rt->fx) {
+    rt->nr = malloc(sizeof(int) * (size_t)nm * 2);
+    rt->beta = malloc(sizeof(double) * (size_t)nm * RING_NR);
+    rt->g = malloc(sizeof(double complex) * (size_t)nm * RING_NR);
+    if (!rt->lam || !rt->kidx || !rt->phi || !rt->psi || !rt->fx || !rt->nr || !rt->beta ||
+        !rt->g) {
         rc = wr_error_set(err, WR_ENOMEM, "ring track: out of memory (%d modes)", nm);
         goto fail;
     }
     rt->tau = 1.0 / (2.0 * wcut);
     rt->fy = rt->fx + nm;
-    const double eta_A = RING_ETA_EXACT;
+    rt->off = rt->nr + nm;
+    int nstm = 0;
     for (int m = 0, j = 0; m < rt->nA; m++) {
         ring_all *a = &rt->all[m];
         if (!a->type) continue;
@@ -503,16 +655,20 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
                 rt->psi[(size_t)j * nn + i] = ps[i];
             }
             rt->lam_max = fmax(rt->lam_max, cabs(a->lam));
-            /* a lightly damped mode keeps its residue exactly (fx = -2 conj(p), fy = 2); a
-             * heavily damped one the real second-order form (fx = 2 p, fy = 0), file header */
+            double complex q, mu, nu, e0;
+            partner(rt, m, &q, &mu, &nu, &e0);
+            /* a heavily damped mode (hysteretic loss far from causal) gets RING_NR relaxation
+             * poles below its resonance, |p| {1/2, 1/6, 1/20} */
             const double eta_m = 2.0 * fabs(creal(a->lam)) / cabs(a->lam);
-            if (eta_m < eta_A) {
-                rt->fx[j] = -2.0 * conj(a->lam);
-                rt->fy[j] = 2.0;
-            } else {
-                rt->fx[j] = 2.0 * a->lam;
-                rt->fy[j] = 0.0;
-            }
+            const int nr = eta_m > RING_RELAX_ETA ? p->relaxation_terms : 0;
+            static const double bf[RING_NR] = {0.5, 0.25, 0.125, 0.0625, 0.03125, 0.015625};
+            for (int r = 0; r < RING_NR; r++) rt->beta[(size_t)j * RING_NR + r] = bf[r] * cabs(a->lam);
+            rt->nr[j] = nr;
+            rt->off[j] = nstm;
+            nstm += 4 + 2 * nr;
+            if ((rc = causal_fit(a->lam, q, mu, nu, e0, nr, rt->beta + (size_t)j * RING_NR, p,
+                                 &rt->fx[j], &rt->fy[j], rt->g + (size_t)j * RING_NR, err)))
+                goto fail;
             j++;
         } else {
             for (int e = 0; e < rt->ne; e++)
@@ -522,6 +678,7 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
                             wt * creal(-2.0 * ph[2 * e + r] * conj(ps[2 * e + c]) / a->lam);
         }
     }
+    rt->nstate_modes = nstm;
     *out = rt;
     return WR_OK;
 fail:
@@ -537,6 +694,7 @@ void wr_ring_track_get_info(const wr_ring_track *rt, wr_ring_track_info *info)
     info->cell_m = rt->d;
     info->n_cells = rt->P;
     info->n_modes = rt->nm;
+    info->n_states = rt->nstate_modes;
     int tot = 0;
     for (int m = 0; m < rt->nA; m++) tot += rt->all[m].type != 0;
     info->n_modes_total = tot;
@@ -577,6 +735,8 @@ int wr_ring_track_receptance(const wr_ring_track *rt, double xr, double xf, doub
         const double complex R = Cj * Bj;
         sum += (creal(rt->fx[j] * R) + creal(rt->fy[j] * R) * s) /
                (s * s - 2.0 * creal(rt->lam[j]) * s + cabs2(rt->lam[j]));
+        for (int r = 0; r < rt->nr[j]; r++)
+            sum += creal(rt->g[(size_t)j * RING_NR + r] * R) / (s + rt->beta[(size_t)j * RING_NR + r]);
     }
     if (xr == xf) sum += residual_at(rt, &ar) / (1.0 + s * rt->tau);
     *alpha = sum;
@@ -618,18 +778,24 @@ static void ring_maps_at(const ring_sub *rs, int p, double t, ring_at *a)
     locate(rs->rt, rs->x0[p] + rs->V * t, a);
 }
 
-/* Mode j: q'' = 2 Re(lambda_j) q' - |lambda_j|^2 q + sum_p B_j(x_p(t)) u_p (q complex, 4 real
- * states [Re q, Im q, Re q', Im q']); residual dz_p = (D(x_p(t)) u_p - z_p) / tau. */
+/* Mode j: q'' = 2 Re(lambda_j) q' - |lambda_j|^2 q + f, z_r' = -beta_r z_r + f, f = sum_p
+ * B_j(x_p(t)) u_p (q, z_r complex: states [Re q, Im q, Re q', Im q', Re z_1, Im z_1, ...] from
+ * off[j]); residual dz_p = (D(x_p(t)) u_p - z_p) / tau. */
 static inline void mode_deriv(const wr_ring_track *rt, int j, const double *x, double complex f,
                               double *dx)
 {
     const double a1 = 2.0 * creal(rt->lam[j]), a0 = cabs2(rt->lam[j]);
-    const double *q = x + 4 * j;
-    double *d = dx + 4 * j;
+    const double *q = x + rt->off[j];
+    double *d = dx + rt->off[j];
     d[0] = q[2];
     d[1] = q[3];
     d[2] = a1 * q[2] - a0 * q[0] + creal(f);
     d[3] = a1 * q[3] - a0 * q[1] + cimag(f);
+    for (int r = 0; r < rt->nr[j]; r++) {
+        const double b = rt->beta[(size_t)j * RING_NR + r];
+        d[4 + 2 * r] = -b * q[4 + 2 * r] + creal(f);
+        d[5 + 2 * r] = -b * q[5 + 2 * r] + cimag(f);
+    }
 }
 
 static void ring_deriv(const void *self, double t, const double *x, const double *u, double *dx)
@@ -646,7 +812,7 @@ static void ring_deriv(const void *self, double t, const double *x, const double
             mode_deriv(rt, j, x, acc, dx);
         }
         for (int p = 0; p < n; p++)
-            dx[4 * nm + p] = (rs->D0[p] * u[p] - x[4 * nm + p]) / rt->tau;
+            dx[rt->nstate_modes + p] = (rs->D0[p] * u[p] - x[rt->nstate_modes + p]) / rt->tau;
         return;
     }
     ring_at at[WR_RING_MAX_PORTS];
@@ -660,14 +826,17 @@ static void ring_deriv(const void *self, double t, const double *x, const double
         mode_deriv(rt, j, x, acc, dx);
     }
     for (int p = 0; p < n; p++)
-        dx[4 * nm + p] = (residual_at(rt, &at[p]) * u[p] - x[4 * nm + p]) / rt->tau;
+        dx[rt->nstate_modes + p] = (residual_at(rt, &at[p]) * u[p] - x[rt->nstate_modes + p]) / rt->tau;
 }
 
-/* fx q + fy q' of mode j. */
+/* fx q + fy q' + sum_r g_r z_r of mode j. */
 static inline double complex out_mix(const wr_ring_track *rt, int j, const double *x)
 {
-    const double *q = x + 4 * j;
-    return rt->fx[j] * CMPLX(q[0], q[1]) + rt->fy[j] * CMPLX(q[2], q[3]);
+    const double *q = x + rt->off[j];
+    double complex w = rt->fx[j] * CMPLX(q[0], q[1]) + rt->fy[j] * CMPLX(q[2], q[3]);
+    for (int r = 0; r < rt->nr[j]; r++)
+        w += rt->g[(size_t)j * RING_NR + r] * CMPLX(q[4 + 2 * r], q[5 + 2 * r]);
+    return w;
 }
 
 /* y_p = sum_j Re(C_j(x_p(t)) (fx_j q_j + fy_j q_j')) + z_p. */
@@ -678,7 +847,7 @@ static void ring_output(const void *self, double t, const double *x, double *y)
     const int nm = rt->nm, n = rs->n;
     const size_t nn = (size_t)(rt->ne + 1) * 2;
     if (rs->V == 0.0) {
-        for (int p = 0; p < n; p++) y[p] = x[4 * nm + p];
+        for (int p = 0; p < n; p++) y[p] = x[rt->nstate_modes + p];
         for (int j = 0; j < nm; j++) {
             const double complex w = out_mix(rt, j, x);
             const double qr = creal(w), qi = cimag(w);
@@ -690,7 +859,7 @@ static void ring_output(const void *self, double t, const double *x, double *y)
     for (int p = 0; p < n; p++) {
         ring_at a;
         ring_maps_at(rs, p, t, &a);
-        double s = x[4 * nm + p];
+        double s = x[rt->nstate_modes + p];
         for (int j = 0; j < nm; j++) {
             double complex Cj = phase(rt, rt->kidx[j], a.c) * interp(rt->phi + (size_t)j * nn, &a);
             s += creal(Cj * out_mix(rt, j, x));
@@ -715,12 +884,18 @@ static int ring_equilibrium(const void *self, const double *u, const double *y_t
         for (int p = 0; p < n; p++)
             acc += conj(phase(rt, rt->kidx[j], at[p].c) * interp(rt->psi + (size_t)j * nn, &at[p])) * u[p];
         double complex q = acc / cabs2(rt->lam[j]);
-        x[4 * j] = creal(q);
-        x[4 * j + 1] = cimag(q);
-        x[4 * j + 2] = 0.0;
-        x[4 * j + 3] = 0.0;
+        double *xs = x + rt->off[j];
+        xs[0] = creal(q);
+        xs[1] = cimag(q);
+        xs[2] = 0.0;
+        xs[3] = 0.0;
+        for (int r = 0; r < rt->nr[j]; r++) {
+            const double complex z = acc / rt->beta[(size_t)j * RING_NR + r];
+            xs[4 + 2 * r] = creal(z);
+            xs[5 + 2 * r] = cimag(z);
+        }
     }
-    for (int p = 0; p < n; p++) x[4 * nm + p] = residual_at(rt, &at[p]) * u[p];
+    for (int p = 0; p < n; p++) x[rt->nstate_modes + p] = residual_at(rt, &at[p]) * u[p];
     return WR_OK;
 }
 
@@ -787,7 +962,7 @@ int wr_subsys_track_ring(const wr_ring_track *rt, int n, const double *x0_m, dou
         }
     }
     out->kind = (wr_subsys_kind)WR_SUBSYS_TRACK_RING;
-    out->nstate = 4 * rt->nm + n;
+    out->nstate = rt->nstate_modes + n;
     out->nport = n;
     out->ops = &ring_ops;
     out->self = rs;
