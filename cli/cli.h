@@ -230,6 +230,8 @@ typedef struct wr_cli_mb {
     int excite, moving;
     const char *split;        /* --moving-split */
     int split_id;             /* wr_moving_split */
+    const char *time_track;   /* --time-track fit|ring */
+    int time_track_id;        /* WR_TIME_TRACK_* */
     const char *wheel_modes;
     double k_s, c_s, M_b;
     double pos[WR_MODEL_MAX_WHEELS]; /* resolved positions (m) */

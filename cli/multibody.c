@@ -13,7 +13,7 @@
 static const char *const mb_names[] = {
     "wheels", "axle-spacing", "wheel-positions", "loads", "rail-spectrum", "wheel-spectrum",
     "excite", "moving", "moving-split", "wheel-modes", "suspension-stiffness", "suspension-damping",
-    "bogie-mass"};
+    "bogie-mass", "time-track"};
 
 void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
 {
@@ -49,8 +49,9 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
     if (what & WR_CLI_MB_MOVING)
         wr_opt_add(s, (wr_opt){"moving", OPT_FLAG, Q_NUMBER, &o->moving, NULL,
                                "the contact travels along the rail at --speed from --position "
-                               "(exact continuous or discrete track, one wheel: several "
-                               "moving wheels are not supported); reports sleeper_passing_Hz "
+                               "(exact continuous or discrete track; one wheel with the "
+                               "fitted track, any number with --time-track ring); reports "
+                               "sleeper_passing_Hz "
                                "and its harmonics (none on the continuous track, which has no "
                                "sleepers)", NULL});
     if (what & WR_CLI_MB_MOVING)
@@ -59,6 +60,13 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
                                "default) and the output map (C) of the time-varying track, or "
                                "SQRT (modal); frozen they agree, moving they bracket the exact "
                                "answer (docs/multibody.md gives the difference)", NULL});
+    if (what & WR_CLI_MB_MOVING) /* the simulating commands */
+        wr_opt_add(s, (wr_opt){"time-track", OPT_STRING, Q_NUMBER, &o->time_track, "fit|ring",
+                           "the time-domain track of several wheels or a moving wheel: fit "
+                           "(default: the rational fits) or ring (the modal ring of the exact "
+                           "continuous or discrete track: any number of wheels, fixed or "
+                           "--moving; its accuracy in docs/multibody.md \"The ring track\")",
+                           NULL});
     wr_opt_add(s, (wr_opt){"wheel-modes", OPT_STRING, Q_NUMBER, &o->wheel_modes, "FILE.csv",
                            "radial wheel modes at the contact: f_Hz,modal_mass_kg,damping_ratio "
                            "(two states each)", NULL});
@@ -150,9 +158,22 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
         wr_cli_error(cmd, "--moving needs --speed V (the contact travels at V)");
         return WR_EXIT_USAGE;
     }
-    if (o->moving && N > 1) {
-        wr_cli_error(cmd, "--moving with --wheels %d: not supported (the moving track model "
-                     "carries one wheel)", N);
+    o->time_track_id = WR_TIME_TRACK_FIT;
+    if (o->time_track) {
+        if (!strcmp(o->time_track, "ring")) o->time_track_id = WR_TIME_TRACK_RING;
+        else if (strcmp(o->time_track, "fit")) {
+            wr_cli_error(cmd, "--time-track %s: must be fit or ring", o->time_track);
+            return WR_EXIT_USAGE;
+        }
+    }
+    if (o->moving && N > 1 && o->time_track_id != WR_TIME_TRACK_RING) {
+        wr_cli_error(cmd, "--moving with --wheels %d: the fitted moving track carries one wheel; "
+                     "--time-track ring carries any number", N);
+        return WR_EXIT_USAGE;
+    }
+    if (o->split && o->time_track_id == WR_TIME_TRACK_RING) {
+        wr_cli_error(cmd, "--moving-split applies to the fitted moving track, not to "
+                     "--time-track ring (its modes carry the transfer exactly)");
         return WR_EXIT_USAGE;
     }
     o->split_id = WR_MOVING_SPLIT_B;
@@ -227,6 +248,7 @@ int wr_cli_mb_spec(const wr_cli_mb *o, const wr_cli_model *m, double W, double s
     sp->track = wr_model_track(m->model);
     sp->moving = o->moving;
     sp->moving_split = o->split_id;
+    sp->time_track = o->time_track_id;
     sp->speed_m_s = speed;
     return WR_EXIT_OK;
 }
@@ -235,6 +257,11 @@ int wr_cli_mb_spec(const wr_cli_mb *o, const wr_cli_model *m, double W, double s
  * model: the library refuses the others). */
 static void fit_notice(const wr_model_spec *sp, const char *cmd)
 {
+    if (sp->time_track == WR_TIME_TRACK_RING && wr_track_exact(sp->track)) {
+        fprintf(stderr, "wrsim %s: building the ring track (finite elements, Bloch modes) ...\n",
+                cmd);
+        return;
+    }
     if (sp->n_wheels < 2 || !wr_track_exact(sp->track)) return;
     int np;
     double f0, f1;
@@ -249,6 +276,10 @@ void wr_cli_mb_report(const wr_model *model, int notice, const char *cmd)
     if (notice) fit_notice(sp, cmd);
     wr_model_fit_report rep;
     wr_model_fit_report_get(model, &rep);
+    if (rep.ring)
+        fprintf(stderr, "wrsim %s: ring track: %.4g m, %d modes, %d states; point receptance "
+                "against the exact one at 100 Hz - 3.15 kHz: rms %.3g dB, max %.3g dB\n", cmd,
+                rep.ring_length_m, rep.n_poles, rep.n_states, rep.rms_dB, rep.max_dB);
     if (rep.fitted)
         fprintf(stderr, "wrsim %s: track fitted: %d poles, %d states, rms %.3g dB, max %.3g dB%s\n",
                 cmd, rep.n_poles, rep.n_states, rep.rms_dB, rep.max_dB,
@@ -308,13 +339,23 @@ void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind)
     fprintf(f, ", \"bogie_mass_kg\": ");
     wr_json_num(f, sp->wheel.bogie_mass_kg);
     fprintf(f, "}");
+    if (rep.ring) {
+        fprintf(f, ",\n%s\"track_time_domain\": {\"kind\": \"ring\", \"length_m\": ", ind);
+        wr_json_num(f, rep.ring_length_m);
+        fprintf(f, ", \"n_modes\": %d, \"n_states\": %d, \"point_rms_dB\": ", rep.n_poles,
+                rep.n_states);
+        wr_json_num(f, rep.rms_dB);
+        fprintf(f, ", \"point_max_dB\": ");
+        wr_json_num(f, rep.max_dB);
+        fprintf(f, "}");
+    }
     if (sp->moving) {
         static const char *const sn[] = {"C", "B", "SQRT"};
         fprintf(f, ",\n%s\"speed_m_s\": ", ind);
         wr_json_num(f, sp->speed_m_s);
         fprintf(f, ",\n%s\"start_position_m\": ", ind);
         wr_json_num(f, sp->exact->x_m);
-        fprintf(f, ",\n%s\"moving_split\": \"%s\"", ind, sn[sp->moving_split]);
+        if (!rep.ring) fprintf(f, ",\n%s\"moving_split\": \"%s\"", ind, sn[sp->moving_split]);
     }
     if (rep.fitted) {
         fprintf(f, ",\n%s\"track_fit\": {\"kind\": \"%s\", \"n_poles\": %d, \"n_states\": %d, "

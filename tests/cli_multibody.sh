@@ -201,4 +201,23 @@ expect_fail 2 "wheel-modes" "$W" harmonic --freq 180 --wheel-modes "$T/none.csv"
 printf 'f_Hz,modal_mass_kg\n1000,40\n' >"$T/badmodes.csv"
 expect_fail 1 "header" "$W" harmonic --freq 180 --wheel-modes "$T/badmodes.csv"
 expect_fail 1 "not both" "$W" random --spectrum corrugated --rail-spectrum corrugated --wheels 2 --axle-spacing 2 --track continuous --speed 20
+# The ring track (issue 17, docs/multibody.md "The ring track"): a bogie rolling over the
+# sleepers, 2 wheels at 2.5 m, 20 m/s, 50 kN, no roughness; each wheel's first sleeper-passing
+# harmonic against the periodic solver's (wrsim/periodic.h, Hertz linearised: 268.3 and
+# 272.5 N; measured from here 263.7 and 263.9 N with Hertz), within 5 %
+"$W" harmonic --freq 100 --amplitude 0 --track discrete --wheels 2 --axle-spacing 2.5 --moving \
+  --speed 20 --load 50kN --time-track ring --json >"$T/ring.json" 2>"$T/ring.err"
+if python3 - "$T/ring.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["track_time_domain"]["kind"] == "ring" and d["n_wheels"] == 2
+h = [w["sleeper_passing_harmonics"][0]["amplitude_N"] for w in d["wheels"]]
+ref = [268.34, 272.47]
+sys.exit(0 if all(abs(a / r - 1) < 0.05 for a, r in zip(h, ref)) else 1)
+PY
+then ok; else bad "--time-track ring bogie: $(cat "$T/ring.err")"; fi
+# a fit far from the exact matrix is refused, naming the ring (3 wheels at 2.5 m: rms 5.6 dB)
+expect_fail 1 "not accurate enough" "$W" harmonic --freq 500 --track continuous --wheels 3 --axle-spacing 2.5 --excite 1 --contact linear --load 50kN
+expect_fail 1 "must be fit or ring" "$W" harmonic --freq 100 --track discrete --time-track modal
+expect_fail 1 "not to --time-track ring" "$W" harmonic --freq 100 --track discrete --moving --speed 20 --time-track ring --moving-split C
 finish

@@ -96,6 +96,11 @@ random suspension-damping 1e3 usage --spectrum extreme --df 10 --fs 40960
 random bogie-mass 5000 usage --spectrum extreme --df 10 --fs 40960
 harmonic moving - usage
 harmonic moving-split B usage
+harmonic time-track modal usage
+random time-track modal usage --spectrum extreme --df 10 --fs 40960
+sweep time-track modal usage
+flat time-track modal usage
+study time-track modal usage
 random moving - usage --spectrum extreme --df 10 --fs 40960
 random moving-split B usage --spectrum extreme --df 10 --fs 40960
 random realisations 2 change --spectrum extreme --df 10 --fs 40960 --wheels 1 --json

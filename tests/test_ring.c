@@ -24,9 +24,9 @@ static double db(double complex a, double complex b) { return 20.0 * log10(cabs(
 
 /* 1. The receptance of the ring's time-domain model against the exact one: point receptance
  * at mid-span, above a sleeper (discrete) and anywhere (continuous), 1/3-octave centres
- * 100 Hz - 3.15 kHz. Measured (default settings): mid-span rms 0.30 dB, max 0.67 dB; above a
- * sleeper rms 0.51, max 1.70 dB (at the 1 kHz antiresonance, a minimum of |alpha|); continuous
- * rms 0.37, max 1.06 dB. The finite-element ring alone (hysteretic, every mode, no causal
+ * 100 Hz - 3.15 kHz. Measured (default settings): mid-span rms 0.32 dB, max 0.67 dB; above a
+ * sleeper rms 0.52, max 1.69 dB (at the 1 kHz antiresonance, a minimum of |alpha|); continuous
+ * rms 0.39, max 1.06 dB. The finite-element ring alone (hysteretic, every mode, no causal
  * substitution): 0.07-0.08 dB rms. The difference is the causal form of the hysteretic loss
  * factors (pad 0.25, ballast 1.0). */
 static void check_point(const wr_track_model *tm, const wr_ring_track *rt, double x,
@@ -68,7 +68,7 @@ static void test_receptance(void **state)
     check_point(&cont, rc, 0.0, 0.45, 1.2, 0.1);
     wr_ring_track_info in;
     wr_ring_track_get_info(rd, &in);
-    assert_true(in.length_m >= 60.0 && in.n_modes > 100 && in.lambda_max <= TWO_PI * 12000.0);
+    assert_true(in.length_m >= 60.0 && in.n_modes > 100 && in.lambda_max <= TWO_PI * 8000.0);
     /* the static (0.5 Hz) receptance is the real part of the exact one: Re alpha within 1 % */
     double complex ex, rg;
     assert_int_equal(wr_track_transfer(&cont, 0.0, 0.0, 0.5, &ex, &e), WR_OK);
@@ -149,7 +149,7 @@ static wr_model *ring_model(wr_track_kind kind, int N, double spacing, double W,
 /* 2. N fixed wheels at 2.5 m, wheel 1 excited (1 um), linearised Hertz at 50 kN: (a) the
  * ring's eq. (1) (its own receptances) against eq. (1) on the exact receptances at the
  * 1/3-octave centres 100 Hz - 3.15 kHz, every wheel within 30 dB of wheel 1. Measured: max
- * 1.75 / 1.40 dB (2 wheels, continuous / discrete), 2.69 / 2.78 (4), 2.79 (8, discrete):
+ * 1.77 / 1.40 dB (2 wheels, continuous / discrete), 2.67 / 2.76 (4), 2.82 (8, discrete):
  * tolerances 2 and 3 dB. The issue's 0.5 dB is not met: the causal form of the hysteretic
  * damping near the coupled resonance (docs/multibody.md "The ring track").
  * (b) the time domain (wr_model_harmonic_run, linear law) at a few frequencies against the
@@ -228,7 +228,8 @@ static void test_fixed_discrete(void **state)
 
 /* The sleeper-passing harmonics of moving wheels with no roughness (wr_model_harmonic_run with
  * amplitude 0, linearised Hertz at 50 kN). */
-static double sp1(wr_track_kind kind, int N, double spacing, double V, double *h2, double *h3)
+static double sp1(wr_track_kind kind, int N, double spacing, double V, double *h2, double *h3,
+                  double *dyn)
 {
     wr_error e = {0};
     wr_track_model tm;
@@ -243,6 +244,7 @@ static double sp1(wr_track_kind kind, int N, double spacing, double V, double *h
     double feq[16];
     wr_model_sleeper_passing sp[16];
     assert_int_equal(wr_model_harmonic_run(m, &hp, 1, 0, res, feq, sp, NULL, NULL, &e), WR_OK);
+    if (dyn) *dyn = res[0].max_dynamic_force_N;
     double a = sp[0].valid ? sp[0].harm[0].amplitude_N : 0.0;
     if (h2) *h2 = sp[0].valid ? sp[0].harm[1].amplitude_N : 0.0;
     if (h3) *h3 = sp[0].valid ? sp[0].harm[2].amplitude_N : 0.0;
@@ -285,20 +287,27 @@ static void test_moving(void **state)
 {
     (void)state;
     double ref[3], h2a, h2b, h3;
+    /* (d) the continuous track has no sleepers: moving at 30 m/s with no roughness the
+     * dynamic force is below 1 N of 50 kN (measured 0.09 N: the ring's plane-wave maps make
+     * every position alike; with the element shape functions it was 629 N, at V / h) */
+    double dyn;
+    (void)sp1(WR_TRACK_CONTINUOUS, 1, 0.0, 30.0, NULL, NULL, &dyn);
+    printf("# continuous track, moving at 30 m/s, no roughness: dynamic force %.3g N\n", dyn);
+    assert_true(fabs(dyn) < 1.0);
     VISCOUS = 1;
     const double vs[2] = {20.0, 40.0};
     for (int i = 0; i < 2; i++) {
         periodic3(1, vs[i], ref);
         double r[3];
-        r[0] = sp1(WR_TRACK_DISCRETE, 1, 0.0, vs[i], &r[1], &r[2]);
+        r[0] = sp1(WR_TRACK_DISCRETE, 1, 0.0, vs[i], &r[1], &r[2], NULL);
         printf("# viscous track, %g m/s: ring %.2f %.2f %.2f N, periodic %.2f %.2f %.2f N\n",
                vs[i], r[0], r[1], r[2], ref[0], ref[1], ref[2]);
         for (int h = 0; h < 3; h++) assert_true(fabs(r[h] / ref[h] - 1.0) < 0.03);
     }
     VISCOUS = 0;
     periodic3(0, 20.0, ref);
-    const double a20 = sp1(WR_TRACK_DISCRETE, 1, 0.0, 20.0, &h2a, &h3);
-    const double b20 = sp1(WR_TRACK_DISCRETE, 2, 60.0, 20.0, &h2b, NULL);
+    const double a20 = sp1(WR_TRACK_DISCRETE, 1, 0.0, 20.0, &h2a, &h3, NULL);
+    const double b20 = sp1(WR_TRACK_DISCRETE, 2, 60.0, 20.0, &h2b, NULL, NULL);
     printf("# Table 1 track, 50 kN, 20 m/s: ring %.1f %.1f %.1f N, periodic %.1f %.1f %.1f N; two "
            "wheels 60 m apart: %.1f N, %.1f N\n", a20, h2a, h3, ref[0], ref[1], ref[2], b20, h2b);
     assert_true(fabs(a20 / ref[0] - 1.0) < 0.05);

@@ -70,6 +70,12 @@ extern "C" {
 
 enum { WR_TIME_TRACK_FIT = 0, WR_TIME_TRACK_RING = 1 };
 
+/* The N x N fit (time_track FIT, N > 1) is refused (WR_EINVAL, the fit's errors and the
+ * ring track named) when its error against the exact matrix exceeds these: 2 wheels at 2.5 m
+ * fit to 1.4-2.0 dB rms, 5.4-8.1 dB max; 3 wheels to 5.6-6.8 dB rms, 28-33 dB max. */
+#define WR_MODEL_FIT_RMS_LIMIT_DB 3.0
+#define WR_MODEL_FIT_MAX_LIMIT_DB 12.0
+
 typedef struct wr_model_spec {
     wr_wheel_params wheel;                  /* mass, modes, suspension, bogie (load_N unused) */
     int n_wheels;                           /* 1..WR_MODEL_MAX_WHEELS */
@@ -100,7 +106,8 @@ typedef struct wr_model_spec {
      * track"): WR_TIME_TRACK_FIT (default, unchanged) the rational fits (the N x N
      * common-pole fit, the one-wheel LTV bay model with moving_split); WR_TIME_TRACK_RING the
      * modal ring of wrsim/ring.h over the continuous or discrete track (any number of wheels,
-     * fixed or moving; not yet the default: its causal damping is 1-2 dB off the hysteretic
+     * fixed or moving, one fixed wheel too when the track has its exact model; not yet the
+     * default: its causal damping is 1-2 dB off the hysteretic
      * receptance near the coupled resonance, docs/multibody.md "The ring track") */
     int time_track;
     wr_ring_track_params ring;              /* the ring's settings (wr_ring_track_params_default) */

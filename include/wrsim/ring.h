@@ -40,7 +40,7 @@ typedef struct wr_ring_track_params {
     double clear_length_m;  /* ring length beyond the contacts' span (default 60 m) */
     int elements_per_bay;   /* discrete track: rail elements per sleeper bay (default 24) */
     double element_m;       /* continuous track: element length = cell (default 0.025 m) */
-    double f_cut_Hz;        /* modes kept up to |lambda| = 2 pi f_cut (default 12 kHz) */
+    double f_cut_Hz;        /* modes kept up to |lambda| = 2 pi f_cut (default 8 kHz) */
     double fit_fmin_Hz, fit_fmax_Hz; /* band of each mode's causal fit (default 10 Hz - 5 kHz) */
     int relaxation_terms;   /* 0..6 real poles below each heavily damped mode (modal loss
                                factor > 0.05) in its causal fit (default 0; docs/multibody.md) */

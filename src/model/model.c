@@ -100,8 +100,7 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
     if (s->time_track != WR_TIME_TRACK_RING && s->time_track != WR_TIME_TRACK_FIT)
         return wr_error_set(err, WR_EINVAL, "time-domain track = %d: must be 0 (fit) or 1 "
                             "(ring)", s->time_track);
-    if ((s->n_wheels > 1 || s->moving) && s->time_track == WR_TIME_TRACK_RING &&
-        (rc = wr_ring_track_params_check(&s->ring, err)))
+    if (s->time_track == WR_TIME_TRACK_RING && (rc = wr_ring_track_params_check(&s->ring, err)))
         return rc;
     if (s->n_wheels > 1 && !s->exact)
         return wr_error_set(err, WR_EINVAL,
@@ -110,7 +109,9 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
     if (s->n_wheels > 1 && s->exact->kind == WR_TRACK_RATIONAL)
         return wr_error_set(err, WR_EINVAL, "%d wheels: a rational track model has no transfer "
                                             "receptances", s->n_wheels);
-    if (s->n_wheels == 1 && !s->moving && !s->ss)
+    const int ring = s->time_track == WR_TIME_TRACK_RING && s->exact &&
+                     (s->exact->kind == WR_TRACK_CONTINUOUS || s->exact->kind == WR_TRACK_DISCRETE);
+    if (s->n_wheels == 1 && !s->moving && !s->ss && !ring)
         return wr_error_set(err, WR_EINVAL, "one wheel: the rational track state space is missing");
     if (s->fit_points < 8 || !(s->fit_fmin_Hz > 0 && s->fit_fmax_Hz > s->fit_fmin_Hz) ||
         s->pass_points < 2 || !(s->pass_fmin_Hz > 0 && s->pass_fmax_Hz > s->pass_fmin_Hz))
@@ -296,6 +297,17 @@ static int fit_mimo(wr_model *m, wr_error *err)
     }
     if (rc) goto done;
     m->rep.rms_dB = sqrt(ss2 / wsum);
+    /* a fit this far from the exact matrix is not used (issue 17: 3 wheels at 2.5 m fit to
+     * rms 5.6-6.8 dB, max 28-33 dB, and gave forces 11 dB off); the ring track is exact */
+    if (m->rep.rms_dB > WR_MODEL_FIT_RMS_LIMIT_DB || m->rep.max_dB > WR_MODEL_FIT_MAX_LIMIT_DB) {
+        rc = wr_error_set(err, WR_EINVAL,
+                          "the %d x %d track fit is not accurate enough: rms %.3g dB, max %.3g "
+                          "dB against the exact receptances (limits %g dB rms, %g dB max); use "
+                          "the exact ring track (--time-track ring, wr_model_spec.time_track = "
+                          "WR_TIME_TRACK_RING)", N, N, m->rep.rms_dB, m->rep.max_dB,
+                          WR_MODEL_FIT_RMS_LIMIT_DB, WR_MODEL_FIT_MAX_LIMIT_DB);
+        goto done;
+    }
     if (ng == 1) {
         m->lss = blk[0];
         blk[0] = NULL;
@@ -414,8 +426,10 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
     spec = &m->spec;
     m->zero.fn = zero_roughness;
     const int N = spec->n_wheels;
-    const int ring = spec->time_track == WR_TIME_TRACK_RING && (spec->moving || N > 1) &&
-                     spec->exact && spec->exact->kind != WR_TRACK_FINITE;
+    /* the ring carries any model on the continuous or discrete track, one fixed wheel too */
+    const int ring = spec->time_track == WR_TIME_TRACK_RING && spec->exact &&
+                     (spec->exact->kind == WR_TRACK_CONTINUOUS ||
+                      spec->exact->kind == WR_TRACK_DISCRETE);
     if (ring) rc = make_ring(m, err);
     else if (spec->moving) rc = make_moving(m, err);
     else if (N > 1) rc = fit_mimo(m, err);

@@ -218,7 +218,9 @@ int wr_model_resolve_track(wr_model *m, const wr_model_spec *in, wr_error *err)
     out->track = t;
     if (!t) return WR_OK;
     if (!out->ss) out->ss = t->ss;
-    if (out->exact || !(in->n_wheels > 1 || in->moving)) return WR_OK;
+    const int ring1 = in->time_track == WR_TIME_TRACK_RING && in->n_wheels == 1 && !in->moving;
+    if (out->exact || !(in->n_wheels > 1 || in->moving || ring1)) return WR_OK;
+    if (ring1 && !t->has_exact) return WR_OK; /* one fixed wheel: the rational track serves */
     if (!t->has_exact)
         return wr_error_set(err, WR_EINVAL, "%s needs the exact track (--track continuous, "
                             "discrete%s): --track %s has no %s",

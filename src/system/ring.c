@@ -62,6 +62,7 @@
 #define RING_STATIC_WEIGHT 0.0 /* of the omega = 0 row in a mode's causal fit (measured: any
                                   weight > 0 moves the error to the band) */
 #define RING_UNIFORM_WEIGHT 0.3 /* of the any-phase rows in a mode's causal fit */
+#define RING_TAYLOR 8 /* terms of e^{i theta s}, |theta| <= 1 rad: error < 3e-6 */
 #define RING_NR 6           /* most relaxation terms of a heavily damped mode */
 #define RING_RELAX_ETA 0.05 /* modal loss factor above which a mode has them */
 #define RING_REAL_TOL 1e-10 /* |Im lambda| <= this |lambda|: a real (overdamped) pole */
@@ -89,6 +90,9 @@ struct wr_ring_track {
     int nstate_modes;            /* states of the modes (before the residual states) */
     double complex *rho;         /* e^{2 pi i m / P}, m = 0..P-1 */
     double *D;                   /* ne x 16: residual flexibility per element */
+    double *S;                   /* ne x 16: the model's static flexibility per element */
+    int uniform;                 /* continuous track: one element per cell, plane-wave maps */
+    double complex *tay;         /* uniform: nm x 2 x RING_TAYLOR Taylor terms of v0 e^{i theta s} */
     double tau, lam_max;
 };
 
@@ -97,7 +101,7 @@ void wr_ring_track_params_default(wr_ring_track_params *p)
     p->clear_length_m = 60.0;
     p->elements_per_bay = 24;
     p->element_m = 0.025;
-    p->f_cut_Hz = 12000.0;
+    p->f_cut_Hz = 8000.0;
     p->fit_fmin_Hz = 10.0;
     p->fit_fmax_Hz = 5000.0;
     p->relaxation_terms = 0;
@@ -144,6 +148,7 @@ void wr_ring_track_destroy(wr_ring_track *rt)
     free(rt->g);
     free(rt->rho);
     free(rt->D);
+    free(rt->tay);
     free(rt);
 }
 
@@ -241,6 +246,7 @@ static void assemble(const cell_model *cm, int nc, double complex ph, double com
 typedef struct ring_at {
     long c;      /* cell */
     int e;       /* element in the cell */
+    double s;    /* local coordinate in the element, 0..1 */
     double w[4]; /* shape weights on (node e: w, rot; node e+1: w, rot) */
 } ring_at;
 
@@ -260,6 +266,7 @@ static void locate(const wr_ring_track *rt, double x, ring_at *a)
     if (s > 1) s = 1;
     a->c = c;
     a->e = e;
+    a->s = s;
     if (!rt->eb) {
         a->w[0] = 1.0 - s, a->w[1] = 0.0, a->w[2] = s, a->w[3] = 0.0;
     } else {
@@ -284,13 +291,36 @@ static inline double complex phase(const wr_ring_track *rt, int k, long c)
     return rt->rho[(long)(((long long)k * c) % rt->P)];
 }
 
+/* The residual flexibility at a: its own quadratic form, plus the correction that makes the
+ * model's static point flexibility vary linearly between the element's nodes (the elements
+ * are stiffer between their nodes, by 0.4 % of the static receptance for the default mesh:
+ * a moving contact would see that at V / h; file header). */
+/* Kept mode j's output (which = 0) or input (1) map at a, before the conjugate of the input:
+ * the element shape functions of its nodal vector times the cell's Bloch phase; on the
+ * uniform (continuous) ring the plane wave v0 e^{i kappa x} itself (Taylor series in s), so
+ * that every position is alike, as on the continuous track. */
+static inline double complex kept_at(const wr_ring_track *rt, int j, int which, const ring_at *a)
+{
+    const double complex ph = phase(rt, rt->kidx[j], a->c);
+    const size_t nn = (size_t)(rt->ne + 1) * 2;
+    if (!rt->uniform) return ph * interp((which ? rt->psi : rt->phi) + (size_t)j * nn, a);
+    const double complex *t = rt->tay + ((size_t)j * 2 + (size_t)which) * RING_TAYLOR;
+    double complex v = t[RING_TAYLOR - 1];
+    for (int n = RING_TAYLOR - 2; n >= 0; n--) v = v * a->s + t[n];
+    return ph * v;
+}
+
 static double residual_at(const wr_ring_track *rt, const ring_at *a)
 {
-    const double *De = rt->D + (size_t)a->e * 16;
-    double s = 0.0;
+    const double *De = rt->D + (size_t)a->e * 16, *Se = rt->S + (size_t)a->e * 16;
+    if (rt->uniform) return De[0]; /* every position alike */
+    double s = 0.0, q = 0.0;
     for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++) s += a->w[i] * a->w[j] * De[i * 4 + j];
-    return s;
+        for (int j = 0; j < 4; j++) {
+            s += a->w[i] * a->w[j] * De[i * 4 + j];
+            q += a->w[i] * a->w[j] * Se[i * 4 + j];
+        }
+    return s + (1.0 - a->s) * Se[0] + a->s * Se[10] - q;
 }
 
 /* The causal form of one mode (file header). The finite-element ring's exact contribution of
@@ -582,11 +612,12 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
     rt->phiA = malloc(sizeof(double complex) * (size_t)rt->nA * nn);
     rt->psiA = malloc(sizeof(double complex) * (size_t)rt->nA * nn);
     rt->rho = malloc(sizeof(double complex) * (size_t)rt->P);
-    rt->D = calloc((size_t)rt->ne * 16, sizeof(double));
+    rt->D = calloc((size_t)rt->ne * 32, sizeof(double));
     if (!rt->all || !rt->phiA || !rt->psiA || !rt->rho || !rt->D) {
         rc = wr_error_set(err, WR_ENOMEM, "ring track: out of memory (%d modes)", rt->nA);
         goto fail;
     }
+    rt->S = rt->D + (size_t)rt->ne * 16;
     for (int m = 0; m < rt->P; m++) rt->rho[m] = cexp(RING_I * 2.0 * M_PI * (double)m / rt->P);
     if ((rc = solve_cells(rt, &cm, err))) goto fail;
 
@@ -678,6 +709,38 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
                             wt * creal(-2.0 * ph[2 * e + r] * conj(ps[2 * e + c]) / a->lam);
         }
     }
+    rt->uniform = tm->kind == WR_TRACK_CONTINUOUS;
+    if (rt->uniform) {
+        rt->tay = malloc(sizeof(double complex) * (size_t)nm * 2 * RING_TAYLOR);
+        if (!rt->tay) {
+            rc = wr_error_set(err, WR_ENOMEM, "ring track: out of memory (%d modes)", nm);
+            goto fail;
+        }
+        for (int j = 0; j < nm; j++) {
+            const int k = rt->kidx[j], kk = 2 * k <= rt->P ? k : k - rt->P;
+            const double theta = 2.0 * M_PI * (double)kk / rt->P; /* kappa h, |theta| <= pi */
+            for (int w = 0; w < 2; w++) {
+                double complex term = (w ? rt->psi : rt->phi)[(size_t)j * nn];
+                for (int n = 0; n < RING_TAYLOR; n++) {
+                    rt->tay[((size_t)j * 2 + (size_t)w) * RING_TAYLOR + (size_t)n] = term;
+                    term *= RING_I * theta / (double)(n + 1);
+                }
+            }
+        }
+    }
+    /* the model's static point flexibility per element: the kept modes' causal forms at
+     * s = 0 (Re(F C B), F = fx / |p|^2 + sum_r g_r / beta_r) plus the residual */
+    for (int j = 0; j < nm; j++) {
+        double complex F = rt->fx[j] / cabs2(rt->lam[j]);
+        for (int r = 0; r < rt->nr[j]; r++)
+            F += rt->g[(size_t)j * RING_NR + r] / rt->beta[(size_t)j * RING_NR + r];
+        const double complex *ph = rt->phi + (size_t)j * nn, *ps = rt->psi + (size_t)j * nn;
+        for (int e = 0; e < rt->ne; e++)
+            for (int r = 0; r < 4; r++)
+                for (int c = 0; c < 4; c++)
+                    rt->S[(size_t)e * 16 + r * 4 + c] += creal(F * ph[2 * e + r] * conj(ps[2 * e + c]));
+    }
+    for (int i = 0; i < rt->ne * 16; i++) rt->S[i] += rt->D[i];
     rt->nstate_modes = nstm;
     *out = rt;
     return WR_OK;
@@ -724,13 +787,11 @@ int wr_ring_track_receptance(const wr_ring_track *rt, double xr, double xf, doub
     ring_at ar, af;
     int rc = receptance_setup(rt, xr, xf, omega, alpha, &ar, &af, err);
     if (rc) return rc;
-    const size_t nn = (size_t)(rt->ne + 1) * 2;
     const double complex s = RING_I * omega;
     double complex sum = 0.0;
     for (int j = 0; j < rt->nm; j++) {
-        const int k = rt->kidx[j];
-        double complex Cj = phase(rt, k, ar.c) * interp(rt->phi + (size_t)j * nn, &ar);
-        double complex Bj = conj(phase(rt, k, af.c) * interp(rt->psi + (size_t)j * nn, &af));
+        double complex Cj = kept_at(rt, j, 0, &ar);
+        double complex Bj = conj(kept_at(rt, j, 1, &af));
         /* phi carries N = 2 p wt / (P n_j): the pole pair's real second-order form */
         const double complex R = Cj * Bj;
         sum += (creal(rt->fx[j] * R) + creal(rt->fy[j] * R) * s) /
@@ -803,7 +864,6 @@ static void ring_deriv(const void *self, double t, const double *x, const double
     const ring_sub *rs = self;
     const wr_ring_track *rt = rs->rt;
     const int nm = rt->nm, n = rs->n;
-    const size_t nn = (size_t)(rt->ne + 1) * 2;
     if (rs->V == 0.0) {
         for (int j = 0; j < nm; j++) {
             const double complex *Bj = rs->Bf + (size_t)j * n;
@@ -818,11 +878,9 @@ static void ring_deriv(const void *self, double t, const double *x, const double
     ring_at at[WR_RING_MAX_PORTS];
     for (int p = 0; p < n; p++) ring_maps_at(rs, p, t, &at[p]);
     for (int j = 0; j < nm; j++) {
-        const int k = rt->kidx[j];
-        const double complex *ps = rt->psi + (size_t)j * nn;
         double complex acc = 0.0;
         for (int p = 0; p < n; p++)
-            acc += conj(phase(rt, k, at[p].c) * interp(ps, &at[p])) * u[p];
+            acc += conj(kept_at(rt, j, 1, &at[p])) * u[p];
         mode_deriv(rt, j, x, acc, dx);
     }
     for (int p = 0; p < n; p++)
@@ -845,7 +903,6 @@ static void ring_output(const void *self, double t, const double *x, double *y)
     const ring_sub *rs = self;
     const wr_ring_track *rt = rs->rt;
     const int nm = rt->nm, n = rs->n;
-    const size_t nn = (size_t)(rt->ne + 1) * 2;
     if (rs->V == 0.0) {
         for (int p = 0; p < n; p++) y[p] = x[rt->nstate_modes + p];
         for (int j = 0; j < nm; j++) {
@@ -861,7 +918,7 @@ static void ring_output(const void *self, double t, const double *x, double *y)
         ring_maps_at(rs, p, t, &a);
         double s = x[rt->nstate_modes + p];
         for (int j = 0; j < nm; j++) {
-            double complex Cj = phase(rt, rt->kidx[j], a.c) * interp(rt->phi + (size_t)j * nn, &a);
+            double complex Cj = kept_at(rt, j, 0, &a);
             s += creal(Cj * out_mix(rt, j, x));
         }
         y[p] = s;
@@ -876,13 +933,12 @@ static int ring_equilibrium(const void *self, const double *u, const double *y_t
     const ring_sub *rs = self;
     const wr_ring_track *rt = rs->rt;
     const int nm = rt->nm, n = rs->n;
-    const size_t nn = (size_t)(rt->ne + 1) * 2;
     ring_at at[WR_RING_MAX_PORTS];
     for (int p = 0; p < n; p++) ring_maps_at(rs, p, 0.0, &at[p]);
     for (int j = 0; j < nm; j++) {
         double complex acc = 0.0;
         for (int p = 0; p < n; p++)
-            acc += conj(phase(rt, rt->kidx[j], at[p].c) * interp(rt->psi + (size_t)j * nn, &at[p])) * u[p];
+            acc += conj(kept_at(rt, j, 1, &at[p])) * u[p];
         double complex q = acc / cabs2(rt->lam[j]);
         double *xs = x + rt->off[j];
         xs[0] = creal(q);
@@ -943,7 +999,6 @@ int wr_subsys_track_ring(const wr_ring_track *rt, int n, const double *x0_m, dou
     memcpy(rs->x0, x0_m, sizeof(double) * (size_t)n);
     if (speed_m_s == 0.0) {
         const int nm = rt->nm;
-        const size_t nn = (size_t)(rt->ne + 1) * 2;
         rs->Cf = malloc(sizeof(double complex) * (size_t)nm * (size_t)n * 2);
         if (!rs->Cf) {
             free(rs);
@@ -955,9 +1010,8 @@ int wr_subsys_track_ring(const wr_ring_track *rt, int n, const double *x0_m, dou
             locate(rt, x0_m[p], &a);
             rs->D0[p] = residual_at(rt, &a);
             for (int j = 0; j < nm; j++) {
-                double complex ph = phase(rt, rt->kidx[j], a.c);
-                rs->Cf[(size_t)j * n + p] = ph * interp(rt->phi + (size_t)j * nn, &a);
-                rs->Bf[(size_t)j * n + p] = conj(ph * interp(rt->psi + (size_t)j * nn, &a));
+                rs->Cf[(size_t)j * n + p] = kept_at(rt, j, 0, &a);
+                rs->Bf[(size_t)j * n + p] = conj(kept_at(rt, j, 1, &a));
             }
         }
     }
