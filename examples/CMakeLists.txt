@@ -4,7 +4,7 @@ cmake_minimum_required(VERSION 3.18)
 project(wrsim_examples C CXX)
 find_package(wrsim 0.1 REQUIRED)
 
-foreach(ex harmonic receptance_fit random_measured repro bogie)
+foreach(ex harmonic receptance_fit random_measured repro bogie sleeper_passing)
   add_executable(${ex} ${ex}.c)
   target_link_libraries(${ex} PRIVATE wrsim::wrsim m)
 endforeach()
