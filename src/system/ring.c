@@ -913,15 +913,15 @@ static void ring_output(const void *self, double t, const double *x, double *y)
         }
         return;
     }
+    /* the modal mix once per mode, then every port (the sums in the same order per port) */
+    ring_at at[WR_RING_MAX_PORTS];
     for (int p = 0; p < n; p++) {
-        ring_at a;
-        ring_maps_at(rs, p, t, &a);
-        double s = x[rt->nstate_modes + p];
-        for (int j = 0; j < nm; j++) {
-            double complex Cj = kept_at(rt, j, 0, &a);
-            s += creal(Cj * out_mix(rt, j, x));
-        }
-        y[p] = s;
+        ring_maps_at(rs, p, t, &at[p]);
+        y[p] = x[rt->nstate_modes + p];
+    }
+    for (int j = 0; j < nm; j++) {
+        const double complex w = out_mix(rt, j, x);
+        for (int p = 0; p < n; p++) y[p] += creal(kept_at(rt, j, 0, &at[p]) * w);
     }
 }
 
