@@ -218,6 +218,9 @@ PY
 then ok; else bad "--time-track ring bogie: $(cat "$T/ring.err")"; fi
 # a fit far from the exact matrix is refused, naming the ring (3 wheels at 2.5 m: rms 5.6 dB)
 expect_fail 1 "not accurate enough" "$W" harmonic --freq 500 --track continuous --wheels 3 --axle-spacing 2.5 --excite 1 --contact linear --load 50kN
+# the ring needs the exact continuous or discrete track: never ignored on another
+expect_fail 1 "needs the exact continuous or discrete track" "$W" harmonic --freq 100 --time-track ring
+expect_fail 1 "needs the exact continuous or discrete track" "$W" harmonic --freq 100 --track finite --wheels 2 --axle-spacing 2.5 --excite 1 --time-track ring
 expect_fail 1 "must be fit or ring" "$W" harmonic --freq 100 --track discrete --time-track modal
 expect_fail 1 "not to --time-track ring" "$W" harmonic --freq 100 --track discrete --moving --speed 20 --time-track ring --moving-split C
 finish

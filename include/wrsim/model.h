@@ -106,7 +106,7 @@ typedef struct wr_model_spec {
      * track"): WR_TIME_TRACK_FIT (default, unchanged) the rational fits (the N x N
      * common-pole fit, the one-wheel LTV bay model with moving_split); WR_TIME_TRACK_RING the
      * modal ring of wrsim/ring.h over the continuous or discrete track (any number of wheels,
-     * fixed or moving, one fixed wheel too when the track has its exact model; not yet the
+     * fixed or moving, one fixed wheel too; any other track is refused, WR_EINVAL; not yet the
      * default: its causal damping is 1-2 dB off the hysteretic
      * receptance near the coupled resonance, docs/multibody.md "The ring track") */
     int time_track;

@@ -111,6 +111,9 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
                                             "receptances", s->n_wheels);
     const int ring = s->time_track == WR_TIME_TRACK_RING && s->exact &&
                      (s->exact->kind == WR_TRACK_CONTINUOUS || s->exact->kind == WR_TRACK_DISCRETE);
+    if (s->time_track == WR_TIME_TRACK_RING && !ring)
+        return wr_error_set(err, WR_EINVAL, "the ring track (time_track RING) needs the exact "
+                            "continuous or discrete track model");
     if (s->n_wheels == 1 && !s->moving && !s->ss && !ring)
         return wr_error_set(err, WR_EINVAL, "one wheel: the rational track state space is missing");
     if (s->fit_points < 8 || !(s->fit_fmin_Hz > 0 && s->fit_fmax_Hz > s->fit_fmin_Hz) ||

@@ -220,7 +220,12 @@ int wr_model_resolve_track(wr_model *m, const wr_model_spec *in, wr_error *err)
     if (!out->ss) out->ss = t->ss;
     const int ring1 = in->time_track == WR_TIME_TRACK_RING && in->n_wheels == 1 && !in->moving;
     if (out->exact || !(in->n_wheels > 1 || in->moving || ring1)) return WR_OK;
-    if (ring1 && !t->has_exact) return WR_OK; /* one fixed wheel: the rational track serves */
+    if (in->time_track == WR_TIME_TRACK_RING &&
+        (!t->has_exact || t->exact.kind == WR_TRACK_FINITE))
+        return wr_error_set(err, WR_EINVAL, "--time-track ring needs the exact continuous or "
+                            "discrete track: --track %s %s", t->name,
+                            t->has_exact ? "is not carried by the ring (use --time-track fit)"
+                                         : "has no exact model");
     if (!t->has_exact)
         return wr_error_set(err, WR_EINVAL, "%s needs the exact track (--track continuous, "
                             "discrete%s): --track %s has no %s",
