@@ -276,7 +276,7 @@ static void periodic3(int visc, double V, double a[3])
  * cells of the infinite exact track, harmonic balance).
  * (a) On the viscous track, where the causal form is exact, this checks the time-domain
  * method itself (the moving shape-function maps, the ring, the elements): harmonics 1-3 at
- * 20 and 40 m/s within 3 % (measured at 10, 20, 40, 60 m/s: h1 within 0.8 %, h2 1.5 %,
+ * 20 and 40 m/s within 3 % (measured at 10, 20, 40, 60 m/s: h1 within 1.0 %, h2 1.5 %,
  * h3 0.3 %).
  * (b) On the hysteretic Table 1 track: measured at 10, 20, 40, 60 m/s, harmonics within 6 %
  * except those that fall on the coupled wheel/track resonance near 50-70 Hz (10 m/s h3
