@@ -162,6 +162,7 @@ typedef struct wr_cli_model {
     wr_dlist track_b;    /* b1..b(m+1) */
     const char *track;   /* mdof | continuous | discrete | finite | FILE.json | FILE.csv */
     wr_cli_track_opts tk; /* exact-track and fitting options (cli/track_opts.c) */
+    int report_only;     /* fit, params: report a fit beyond the accuracy limits, not refuse */
     wr_model *model;     /* built by wr_cli_model_build(): owns the track; the fields below
                             are copies of (or point into) what it built */
     wr_tf tf;            /* the rational H(s) integrated and used by eq. (1) */

@@ -64,6 +64,7 @@ int wr_cli_fit(int argc, char **argv)
         return WR_EXIT_USAGE;
     }
     if (method) m.tk.fit_method = !strcmp(method, "vf") ? WR_FIT_VECTOR : WR_FIT_INVFREQS;
+    m.report_only = 1; /* the fit is what it reports, however good */
     if ((rc = wr_cli_model_build(&m, cmd.name))) {
         wr_cli_model_free(&m); /* a failed build may hold the state space */
         return rc;

@@ -101,6 +101,7 @@ int wr_cli_params(int argc, char **argv)
         wr_cli_error(cmd.name, "%s", werr.msg);
         return WR_EXIT_USAGE;
     }
+    m.report_only = 1; /* the fit is what it reports, however good */
     if ((rc = wr_cli_model_build(&m, cmd.name))) {
         wr_cli_model_free(&m); /* a failed build may hold the state space */
         return rc;

@@ -87,6 +87,7 @@ int wr_cli_model_build(wr_cli_model *m, const char *cmd)
         }
     wr_model_spec ms;
     wr_model_spec_one_wheel(&ms, m->sim.wheel_mass_kg, m->sim.load_N, &m->law_nl, &ts);
+    ms.fit_any = m->report_only;
     int rc = wr_model_create(&ms, &m->model, &err);
     if (!rc) rc = wr_model_law(m->model, 0, 1, &m->law_lin, &err);
     if (rc) {

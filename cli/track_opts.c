@@ -50,6 +50,7 @@ static const track_opt TRACK_OPTS[] = {
     {WR_TRACK_P_BALLAST_K, OPT_DOUBLE, Q_STIFF_PM, "N/m2", "ballast stiffness per metre (default 8.33e7 N/m^2)", 0, 'P', 0, 0},
     {WR_TRACK_P_BALLAST_ETA, OPT_DOUBLE, Q_NUMBER, "ETA", "ballast loss factor (default 1.0)", 0, 'N', 0, 0},
     {WR_TRACK_P_BALLAST_C, OPT_DOUBLE, Q_DAMP_PM, "Ns/m2", "ballast viscous damping per metre (default 0)", 0, 'N', 0, 0},
+    {WR_TRACK_P_SUPPORT_DAMPING, OPT_STRING, Q_NUMBER, "hysteretic|causal", "support layers' damping: hysteretic K(1 + i eta) (TM 852, default) or causal, a relaxation model of the same loss factors that the ring time-domain track carries exactly (docs/track.md)", 0, 0, 0, 0},
     {WR_TRACK_P_PAD_K_SUPPORT, OPT_DOUBLE, Q_STIFFNESS, "N/M", "discrete/finite: pad stiffness per support, instead of --pad-stiffness x spacing", 0, 'P', 0, 0},
     {WR_TRACK_P_PAD_C_SUPPORT, OPT_DOUBLE, Q_DAMPING, "NS/M", "discrete/finite: pad viscous damping per support", 0, 'N', 0, 0},
     {WR_TRACK_P_SLEEPER_M_SUPPORT, OPT_DOUBLE, Q_MASS, "KG", "discrete/finite: sleeper mass per support (half sleeper for one rail)", 0, 'N', 0, 0},
@@ -201,6 +202,8 @@ void wr_cli_track_print(FILE *f, const wr_cli_model *m)
             if (d->layers == 2)
                 fprintf(f, "    sleeper %.6g kg/m, ballast %.6g N/m^2 (eta %.4g, c %.6g N s/m^2)\n",
                         d->m_sleeper_kg_m, d->k_ballast_N_m2, d->eta_ballast, d->c_ballast_N_s_m2);
+            if (d->damping == WR_DAMPING_CAUSAL)
+                fprintf(f, "    damping causal: relaxation layers of these loss factors (docs/track.md)\n");
         } else {
             const wr_support *d = &tm->discrete.support;
             fprintf(f, "  support, each           %d layer%s: pad %.6g N/m (eta %.4g, C %.6g N s/m)\n",
@@ -208,6 +211,8 @@ void wr_cli_track_print(FILE *f, const wr_cli_model *m)
             if (d->layers == 2)
                 fprintf(f, "    sleeper %.6g kg, ballast %.6g N/m (eta %.4g, C %.6g N s/m)\n",
                         d->M_sleeper_kg, d->K_ballast_N_m, d->eta_ballast, d->C_ballast_N_s_m);
+            if (d->damping == WR_DAMPING_CAUSAL)
+                fprintf(f, "    damping causal: relaxation layers of these loss factors (docs/track.md)\n");
             fprintf(f, "  sleeper spacing d       %.6g m, force at %.6g m from a support", tm->discrete.d_m,
                     tm->x_m);
             if (tm->kind == WR_TRACK_FINITE) fprintf(f, ", %d supports", m->tk.n_supports);

@@ -115,6 +115,9 @@ multibody | wrsim harmonic --freq 180 --wheels 2 --axle-spacing 2 --loads 1e4,-5
 multibody | wrsim harmonic --freq 180 --loads 1e4 --load 2e4 | 1 | give --load (every wheel) or --loads W1,W2,.. (one per wheel), not both
 multibody | wrsim params --wheels 2 --axle-spacing 2 --loads 1e4 | 1 | --loads holds 1 loads for --wheels 2 (one per wheel)
 multibody | wrsim harmonic --freq 180 --wheels 2 --axle-spacing 2 --excite 3 | 1 | --excite 3: must name a wheel 1..2
+track fit | wrsim harmonic --freq 180 --track continuous --fit-num 2 | 1 | the track's rational fit is not accurate enough: rms 3.14 dB
+track | wrsim receptance --track continuous --support-damping viscous | 1 | support damping 'viscous': hysteretic or causal
+track | wrsim receptance --track discrete --support-damping causal --ballast-loss-factor 3 | 1 | eta_ballast = 3 (loss factor): causal support damping takes loss factors 0..2
 multibody | wrsim harmonic --freq 180 --wheels 2 --axle-spacing 2 --speed 20 | 1 | --track mdof has no transfer receptances
 multibody | wrsim random --rail-spectrum corrugated --wheels 2 --axle-spacing 2 --track continuous | 1 | give --speed
 multibody | wrsim random --roughness-file t.csv --wheels 2 --axle-spacing 2 | 1 | random synthesises the roughness of each wheel from a spectrum

@@ -169,9 +169,10 @@ expect_fail 2 "cannot open" "$W" random --roughness-file "$T/missing.csv"
 expect_fail 1 "applies to a synthesised --spectrum" "$W" random --roughness-file "$T/rs.csv" --seed 3
 expect_fail 1 "not both" "$W" harmonic --freq 180 --amplitude 1e-5 --amp-scale 3
 expect_fail 1 "--fit-den -3: must be" "$W" harmonic --freq 180 --track continuous --fit-den -3
-# a one-pole fit of one wheel is the user's choice: the N x N fit's pole range (2..96) does not apply
-"$W" harmonic --freq 200 --track continuous --fit-den 1 --fit-num 0 --json >"$T/fd1.json" 2>/dev/null \
-  && [ "$(jget "$T/fd1.json" '["max_dynamic_force_N"]')" != nan ] && ok || bad "--fit-den 1 with one wheel refused"
+# a one-pole fit of one wheel is refused for a run (issue 17: no fit beyond the limits is used
+# silently), and reported by fit, which shows the fit whatever its quality
+expect_fail 1 "not accurate enough: rms" "$W" harmonic --freq 200 --track continuous --fit-den 1 --fit-num 0
+"$W" fit --track continuous --den 1 --num 0 >/dev/null 2>&1 && ok || bad "fit --den 1 refused"
 expect_fail 1 "needs dt <=" "$W" harmonic --freq 180 --load 1e300
 
 # --- non-finite or impossible results refused, naming the option given

@@ -46,7 +46,7 @@ SHARED_TRACK="rail beam rail-loss-factor supports pad-stiffness pad-loss-factor 
 ballast-stiffness ballast-loss-factor ballast-damping sleeper-spacing position fit-method fit-num fit-den
 fit-fmin fit-fmax fit-points rail-E rail-G rail-density rail-area rail-I rail-shear-coefficient
 rail-mass rail-damping pad-stiffness-per-support pad-damping-per-support sleeper-mass-per-support
-ballast-stiffness-per-support ballast-damping-per-support n-supports"
+ballast-stiffness-per-support ballast-damping-per-support n-supports support-damping"
 
 # inputs some rows read
 "$W" roughness --spectrum corrugated $F --duration 0.5 --out "$T/rs.csv" 2>/dev/null
@@ -410,7 +410,7 @@ EOF
 TRACK_CONT="rail UIC60|beam euler|rail-loss-factor 0.05|supports 1|pad-stiffness 7e8|pad-loss-factor 0.3
 pad-damping 1e4|sleeper-mass 200|ballast-stiffness 1e8|ballast-loss-factor 1.5|ballast-damping 1e4
 rail-E 2.5e11|rail-G 9e10|rail-density 7000|rail-area 8e-3|rail-I 3.5e-5|rail-shear-coefficient 0.5
-rail-mass 70|rail-damping 100"
+rail-mass 70|rail-damping 100|support-damping causal"
 TRACK_FIT="fit-method vf|fit-num 2|fit-den 3|fit-fmin 30|fit-fmax 4000|fit-points 200"
 TRACK_DISC="sleeper-spacing 0.65|position sleeper|pad-stiffness-per-support 2e8
 pad-damping-per-support 1e3|sleeper-mass-per-support 200|ballast-stiffness-per-support 5e7
@@ -424,7 +424,9 @@ track_rows() { # COMMAND "OPTION VALUE|..." BASE...
 TABLE+=$'\n'$(
   track_rows params "$TRACK_CONT|$TRACK_FIT" --track continuous
   track_rows params "$TRACK_DISC" --track discrete $DFIT
-  track_rows harmonic "$TRACK_CONT|$TRACK_FIT" --freq 180 --track continuous
+  track_rows harmonic "$TRACK_CONT" --freq 180 --track continuous
+  # a fit band where --fit-num 2 stays within the accuracy limits (3 dB rms; 5 kHz: 3.14 dB)
+  track_rows harmonic "$TRACK_FIT" --freq 180 --track continuous --fit-fmax 2000
   track_rows harmonic "$TRACK_DISC" --freq 180 --track discrete $DFIT
   track_rows receptance "$TRACK_CONT" --track continuous --points 20
   track_rows receptance "$TRACK_DISC" --track discrete --points 20

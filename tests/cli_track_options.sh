@@ -31,7 +31,8 @@ RAIL_OPTS=("--rail UIC60" "--rail 60E1" "--rail UIC54" "--rail 54E1" "--beam eul
   "--rail-G 0.7e11" "--rail-density 7800" "--rail-area 7e-3" "--rail-I 3e-5"
   "--rail-shear-coefficient 0.34" "--rail-mass 65" "--rail-loss-factor 0.05" "--rail-damping 1e4")
 FDN_OPTS=("--supports 1" "--pad-stiffness 4e8" "--pad-loss-factor 0.3" "--pad-damping 1e4"
-  "--sleeper-mass 300" "--ballast-stiffness 1e8" "--ballast-loss-factor 0.5" "--ballast-damping 1e4")
+  "--sleeper-mass 300" "--ballast-stiffness 1e8" "--ballast-loss-factor 0.5" "--ballast-damping 1e4"
+  "--support-damping causal")
 SUP_OPTS=("--pad-stiffness-per-support 2e8" "--pad-damping-per-support 6e3"
   "--sleeper-mass-per-support 150" "--ballast-stiffness-per-support 6e7"
   "--ballast-damping-per-support 6e3" "--sleeper-spacing 0.65" "--position sleeper" "--position 0.1")
@@ -60,6 +61,8 @@ done
 for o in "--sleeper-mass 300" "--ballast-stiffness 1e8" "--ballast-loss-factor 0.5" "--ballast-damping 1e4" "--sleeper-mass-per-support 150"; do
   row discrete "refused:--supports 1 (pad on a rigid base) has no sleeper or ballast" --supports 1 $o
 done
+row continuous "refused:hysteretic or causal" --support-damping viscous
+row discrete "refused:eta_ballast = 3" --support-damping causal --ballast-loss-factor 3
 row continuous "refused:--rail-G is a parameter of --beam timoshenko" --beam euler --rail-G 0.7e11
 row continuous "refused:--rail-shear-coefficient is a parameter of --beam timoshenko" --beam euler --rail-shear-coefficient 0.3
 expect_fail 1 "--freqs gives the frequencies: --points" "$W" receptance --freqs 100,200 --points 5

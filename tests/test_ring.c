@@ -53,16 +53,31 @@ static void check_point(const wr_track_model *tm, const wr_ring_track *rt, doubl
     assert_true(sqrt(f2 / n) < fe_tol);
 }
 
+static void causal(wr_track_model *tm);
+
+/* The default rings of the discrete and continuous Table 1 tracks (causal: with causal
+ * support damping). */
+static void two_rings(int causal_damping, wr_track_model *disc, wr_track_model *cont,
+                      wr_ring_track **rd, wr_ring_track **rc)
+{
+    wr_error e = {0};
+    wr_track_model_default(disc, WR_TRACK_DISCRETE);
+    wr_track_model_default(cont, WR_TRACK_CONTINUOUS);
+    if (causal_damping) {
+        causal(disc);
+        causal(cont);
+    }
+    assert_int_equal(wr_ring_track_create(disc, 0.0, NULL, rd, &e), WR_OK);
+    assert_int_equal(wr_ring_track_create(cont, 0.0, NULL, rc, &e), WR_OK);
+}
+
 static void test_receptance(void **state)
 {
     (void)state;
     wr_error e = {0};
     wr_track_model disc, cont;
-    wr_track_model_default(&disc, WR_TRACK_DISCRETE);
-    wr_track_model_default(&cont, WR_TRACK_CONTINUOUS);
     wr_ring_track *rd = NULL, *rc = NULL;
-    assert_int_equal(wr_ring_track_create(&disc, 0.0, NULL, &rd, &e), WR_OK);
-    assert_int_equal(wr_ring_track_create(&cont, 0.0, NULL, &rc, &e), WR_OK);
+    two_rings(0, &disc, &cont, &rd, &rc);
     check_point(&disc, rd, 0.3, 0.35, 0.75, 0.1);
     check_point(&disc, rd, 0.0, 0.6, 1.9, 0.1);
     check_point(&cont, rc, 0.0, 0.45, 1.2, 0.1);
@@ -122,7 +137,16 @@ static void viscous(wr_track_model *tm)
     s->eta_ballast = 0.0;
 }
 
+/* The Table 1 track with causal support damping (wrsim/track.h WR_DAMPING_CAUSAL): the same
+ * loss factors as relaxation layers, which the ring carries exactly. */
+static void causal(wr_track_model *tm)
+{
+    tm->discrete.support.damping = WR_DAMPING_CAUSAL;
+    tm->continuous.foundation.damping = WR_DAMPING_CAUSAL;
+}
+
 static int VISCOUS; /* ring_model: the viscous track */
+static int CAUSAL;  /* ring_model: the causal track */
 
 static wr_model *ring_model(wr_track_kind kind, int N, double spacing, double W, int moving,
                             double V, wr_track_model *tm)
@@ -130,6 +154,7 @@ static wr_model *ring_model(wr_track_kind kind, int N, double spacing, double W,
     wr_error e = {0};
     wr_track_model_default(tm, kind);
     if (VISCOUS) viscous(tm);
+    if (CAUSAL) causal(tm);
     wr_model_spec s;
     wr_model_spec_default(&s);
     s.n_wheels = N;
@@ -155,7 +180,15 @@ static wr_model *ring_model(wr_track_kind kind, int N, double spacing, double W,
  * (b) the time domain (wr_model_harmonic_run, linear law) at a few frequencies against the
  * ring's own eq. (1): within 0.02 dB (the integration), and against the exact eq. (1):
  * within 2.5 dB. */
+static void fixed_wheels_tol(wr_track_kind kind, int N, const double *ftd, int nftd, double tol);
+
 static void fixed_wheels(wr_track_kind kind, int N, const double *ftd, int nftd)
+{
+    fixed_wheels_tol(kind, N, ftd, nftd, N <= 2 ? 2.0 : 3.0);
+}
+
+/* fixed_wheels with the frequency-domain tolerance tol (dB) */
+static void fixed_wheels_tol(wr_track_kind kind, int N, const double *ftd, int nftd, double tol)
 {
     wr_error e = {0};
     wr_track_model tm;
@@ -182,7 +215,7 @@ static void fixed_wheels(wr_track_kind kind, int N, const double *ftd, int nftd)
     }
     printf("# %s, %d wheels: ring eq. (1) against the exact eq. (1): max %.3f dB\n",
            kind == WR_TRACK_DISCRETE ? "discrete" : "continuous", N, worst);
-    assert_true(worst < (N <= 2 ? 2.0 : 3.0));
+    assert_true(worst < tol);
     wr_harmonic_params hp;
     wr_harmonic_params_default(&hp);
     hp.amplitude_m = 1e-6;
@@ -204,7 +237,7 @@ static void fixed_wheels(wr_track_kind kind, int N, const double *ftd, int nftd)
         printf("#   time domain at %g Hz: max %.4f dB from its own eq. (1), %.3f dB from the "
                "exact eq. (1) (wheel 1 %.2f N)\n", ftd[i], wo, w, res[0].harmonic_N[0]);
         assert_true(wo < 0.02);
-        assert_true(w < 2.5);
+        assert_true(w < (tol < 2.0 ? tol : 2.5));
     }
     wr_model_destroy(m);
 }
@@ -228,8 +261,9 @@ static void test_fixed_discrete(void **state)
 
 /* The sleeper-passing harmonics of moving wheels with no roughness (wr_model_harmonic_run with
  * amplitude 0, linearised Hertz at 50 kN). */
-static double sp1(wr_track_kind kind, int N, double spacing, double V, double *h2, double *h3,
-                  double *dyn)
+/* Harmonics 1..3 of every wheel (h[3 j + i]) of N moving wheels at spacing; dyn: wheel 1's
+ * largest dynamic force. */
+static void spN(wr_track_kind kind, int N, double spacing, double V, double *h, double *dyn)
 {
     wr_error e = {0};
     wr_track_model tm;
@@ -245,11 +279,20 @@ static double sp1(wr_track_kind kind, int N, double spacing, double V, double *h
     wr_model_sleeper_passing sp[16];
     assert_int_equal(wr_model_harmonic_run(m, &hp, 1, 0, res, feq, sp, NULL, NULL, &e), WR_OK);
     if (dyn) *dyn = res[0].max_dynamic_force_N;
-    double a = sp[0].valid ? sp[0].harm[0].amplitude_N : 0.0;
-    if (h2) *h2 = sp[0].valid ? sp[0].harm[1].amplitude_N : 0.0;
-    if (h3) *h3 = sp[0].valid ? sp[0].harm[2].amplitude_N : 0.0;
+    for (int j = 0; j < N; j++)
+        for (int i = 0; i < 3; i++) h[3 * j + i] = sp[j].valid ? sp[j].harm[i].amplitude_N : 0.0;
     wr_model_destroy(m);
-    return a;
+}
+
+/* Wheel 1's harmonics: h1 returned, h2, h3 and dyn if not NULL. */
+static double sp1(wr_track_kind kind, int N, double spacing, double V, double *h2, double *h3,
+                  double *dyn)
+{
+    double h[48];
+    spN(kind, N, spacing, V, h, dyn);
+    if (h2) *h2 = h[1];
+    if (h3) *h3 = h[2];
+    return h[0];
 }
 
 /* The periodic solver's (wrsim/periodic.h) harmonics 1..3 for one wheel (rigid 600 kg,
@@ -259,7 +302,8 @@ static void periodic3(int visc, double V, double a[3])
     wr_error e = {0};
     wr_track_model tm;
     wr_track_model_default(&tm, WR_TRACK_DISCRETE);
-    if (visc) viscous(&tm);
+    if (visc == 1) viscous(&tm);
+    if (visc == 2) causal(&tm);
     wr_contact hz;
     wr_contact_hertz(WR_TABLE1_C_H, &hz, NULL);
     double W = 50e3, u0, Kt, M = 600.0, x0 = tm.x_m;
@@ -339,8 +383,160 @@ static void test_bad_input(void **state)
     assert_null(rt);
 }
 
+#ifdef RING_CAUSAL_TESTS
+/* 4. Causal support damping (issue 17): the layer model itself, then the ring on the causal
+ * track against the exact frequency-domain answers on the same track. */
+static void test_causal_layer(void **state)
+{
+    (void)state;
+    wr_error e = {0};
+    wr_causal_layer cl;
+    /* eta = 0: a spring, exactly */
+    assert_int_equal(wr_causal_layer_default(0, 0.0, &cl, &e), WR_OK);
+    assert_int_equal(cl.n, 0);
+    assert_true(cl.a0 == 1.0);
+    /* the pad (0.25) and the ballast (1.0) loss factors: loss factor Im k / Re k within 1 % /
+     * 3 % of eta over 10 Hz - 5 kHz (measured 0.7 % and 2.6 %), Re k = K at f_ref (1e-3),
+     * every branch passive (a_j >= 0: Im k > 0 at every omega > 0) */
+    const double eta[2] = {0.25, 1.0}, tol[2] = {0.01, 0.03}, fr[2] = {500.0, 100.0};
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(wr_causal_layer_default(i, eta[i], &cl, &e), WR_OK);
+        assert_true(cl.a0 > 0.0);
+        for (int j = 0; j < cl.n; j++) assert_true(cl.a[j] >= 0.0);
+        double worst = 0.0;
+        for (double f = 10.0; f <= 5000.0 * 1.0001; f *= pow(10.0, 0.05)) {
+            const double complex k = wr_causal_layer_eval(&cl, TWO_PI * f);
+            worst = fmax(worst, fabs(cimag(k) / creal(k) / eta[i] - 1.0));
+        }
+        const double complex kr = wr_causal_layer_eval(&cl, TWO_PI * fr[i]);
+        printf("# causal layer eta %.2f: loss factor within %.2f %% over 10 Hz - 5 kHz, static "
+               "stiffness %.3f K, Re k(%g Hz) = %.4f K\n", eta[i], 100.0 * worst, cl.a0, fr[i],
+               creal(kr));
+        assert_true(worst < tol[i]);
+        assert_true(fabs(creal(kr) - 1.0) < 1e-3);
+        /* causality: k(omega) - k(inf) is analytic in the lower half plane (poles at
+         * s = -1/tau_j), checked as the Kramers-Kronig pair at one frequency by the relaxation
+         * sum's own real and imaginary parts: Im k(w) = sum a_j w tau / (1 + w^2 tau^2) */
+        double im = 0.0;
+        for (int j = 0; j < cl.n; j++) {
+            const double u = TWO_PI * 300.0 * cl.tau_s[j];
+            im += cl.a[j] * u / (1.0 + u * u);
+        }
+        assert_true(fabs(cimag(wr_causal_layer_eval(&cl, TWO_PI * 300.0)) - im) < 1e-12);
+    }
+    /* bad input: named, with the unit */
+    assert_int_equal(wr_causal_layer_fit(2.5, 10.0, 5000.0, 100.0, &cl, &e), WR_EINVAL);
+    assert_non_null(strstr(e.msg, "2.5"));
+    wr_support sup;
+    wr_support_default(&sup);
+    sup.damping = WR_DAMPING_CAUSAL;
+    sup.eta_ballast = 3.0;
+    assert_int_equal(wr_support_check(&sup, &e), WR_EINVAL);
+    assert_non_null(strstr(e.msg, "eta_ballast"));
+    sup.damping = 7;
+    assert_int_equal(wr_support_check(&sup, &e), WR_EINVAL);
+    assert_non_null(strstr(e.msg, "damping"));
+}
+
+/* N fixed wheels on the causal track: the ring's eq. (1) within 0.6 dB of eq. (1) on the exact
+ * (causal) receptances at 100 Hz - 3.15 kHz wherever a wheel is within 30 dB of wheel 1.
+ * Measured (default 60 m clear): discrete 2 / 4 / 8 wheels 0.16 / 0.55 / 0.39 dB, continuous 2
+ * wheels 0.12 dB (4 wheels 0.43 dB). The largest errors: 1 kHz (the pinned-pinned band, where
+ * waves travel far: what goes round the ring comes back; 0.18 dB for 4 wheels with 90 m
+ * clear) and 2 kHz on wheels 10-17 m away, 20-30 dB below wheel 1 (the rail's own hysteretic
+ * loss factor 0.01, realised per mode). The issue's 0.5 dB holds for 2 and 8 wheels, for 4
+ * with 90 m clear. The time domain within 0.02 dB of the ring's own eq. (1). */
+static void test_causal_fixed(void **state)
+{
+    (void)state;
+    /* the point receptance of the ring's time-domain model against the exact causal one
+     * (as check_point above): rms within 0.3 dB, max 0.8 dB, the finite elements alone 0.1 dB
+     * rms (measured in docs/multibody.md) */
+    {
+        wr_track_model disc, cont;
+        wr_ring_track *rd = NULL, *rc = NULL;
+        two_rings(1, &disc, &cont, &rd, &rc);
+        check_point(&disc, rd, 0.3, 0.3, 0.8, 0.1);
+        check_point(&disc, rd, 0.0, 0.3, 0.8, 0.1);
+        check_point(&cont, rc, 0.0, 0.3, 0.8, 0.1);
+        wr_ring_track_destroy(rd);
+        wr_ring_track_destroy(rc);
+    }
+    CAUSAL = 1;
+    const double f2[] = {250.0};
+    fixed_wheels_tol(WR_TRACK_DISCRETE, 2, f2, 1, 0.6);
+    fixed_wheels_tol(WR_TRACK_DISCRETE, 4, NULL, 0, 0.6);
+#ifndef __SANITIZE_ADDRESS__ /* the sanitizer build runs the discrete 2 and 4 only (time) */
+    fixed_wheels_tol(WR_TRACK_DISCRETE, 8, NULL, 0, 0.6);
+    fixed_wheels_tol(WR_TRACK_CONTINUOUS, 2, NULL, 0, 0.6);
+#endif
+    CAUSAL = 0;
+}
+
+/* Moving wheels on the causal track against the periodic solver on the same track (each
+ * harmonic's support stiffness the causal layers' k(omega)): one wheel, 50 kN, no roughness,
+ * at 10, 20, 40 and 60 m/s; two wheels 2.4 m (4 bays) and 2.5 m apart at 20 m/s against the
+ * periodic solver with two contacts. Harmonics 1-3 of every wheel within 2.5 % (the issue
+ * asks 5 % on h1, 10 % on h2, h3). Measured: h1 -1.0 / -0.5 / -0.04 / -0.15 %, h2 and h3
+ * within 0.7 % at 10-60 m/s; two wheels within 0.5 % (docs/multibody.md). */
+static void test_causal_moving(void **state)
+{
+    (void)state;
+    CAUSAL = 1;
+#ifdef __SANITIZE_ADDRESS__
+    const double vs[] = {20.0};
+#else
+    const double vs[] = {10.0, 20.0, 40.0, 60.0};
+#endif
+    for (size_t i = 0; i < sizeof vs / sizeof *vs; i++) {
+        double ref[3], r[3];
+        periodic3(2, vs[i], ref);
+        r[0] = sp1(WR_TRACK_DISCRETE, 1, 0.0, vs[i], &r[1], &r[2], NULL);
+        printf("# causal track, %g m/s: ring %.2f %.2f %.2f N, periodic %.2f %.2f %.2f N\n",
+               vs[i], r[0], r[1], r[2], ref[0], ref[1], ref[2]);
+        for (int h = 0; h < 3; h++) assert_true(fabs(r[h] / ref[h] - 1.0) < 0.025);
+    }
+    const double sp[2] = {2.4, 2.5};
+    for (int k = 0; k < 2; k++) {
+        wr_error e = {0};
+        wr_track_model tm;
+        wr_track_model_default(&tm, WR_TRACK_DISCRETE);
+        causal(&tm);
+        wr_contact hz;
+        wr_contact_hertz(WR_TABLE1_C_H, &hz, NULL);
+        double W[2] = {50e3, 50e3}, u0, Kt[2], M[2] = {600.0, 600.0};
+        double x0[2] = {tm.x_m, tm.x_m + sp[k]};
+        assert_int_equal(wr_contact_static(&hz, W[0], &u0, &Kt[0], &e), WR_OK);
+        Kt[1] = Kt[0];
+        wr_periodic_params pp;
+        wr_periodic_params_default(&pp);
+        wr_complex F[2 * 33];
+        assert_int_equal(wr_periodic_sleeper_passing(&tm.discrete, 2, x0, M, W, Kt, 20.0, &pp,
+                                                     F, NULL, &e), WR_OK);
+        double h[6];
+        spN(WR_TRACK_DISCRETE, 2, sp[k], 20.0, h, NULL);
+        for (int j = 0; j < 2; j++) {
+            double ref[3];
+            for (int i = 0; i < 3; i++) ref[i] = wr_periodic_amplitude_N(F, pp.n_harmonics, j, i + 1);
+            printf("# causal track, two wheels %.1f m apart, 20 m/s, wheel %d: ring %.2f %.2f "
+                   "%.2f N, periodic %.2f %.2f %.2f N\n", sp[k], j + 1, h[3 * j], h[3 * j + 1],
+                   h[3 * j + 2], ref[0], ref[1], ref[2]);
+            for (int i = 0; i < 3; i++) assert_true(fabs(h[3 * j + i] / ref[i] - 1.0) < 0.025);
+        }
+    }
+    CAUSAL = 0;
+}
+#endif
+
 int main(void)
 {
+#ifdef RING_CAUSAL_TESTS /* tests/test_ring_causal.c: a second executable, run in parallel */
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_causal_layer),
+        cmocka_unit_test(test_causal_fixed),
+        cmocka_unit_test(test_causal_moving),
+    };
+#else
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_receptance),
         cmocka_unit_test(test_fixed_continuous),
@@ -348,5 +544,6 @@ int main(void)
         cmocka_unit_test(test_moving),
         cmocka_unit_test(test_bad_input),
     };
+#endif
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

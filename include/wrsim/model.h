@@ -70,9 +70,12 @@ extern "C" {
 
 enum { WR_TIME_TRACK_FIT = 0, WR_TIME_TRACK_RING = 1 };
 
-/* The N x N fit (time_track FIT, N > 1) is refused (WR_EINVAL, the fit's errors and the
- * ring track named) when its error against the exact matrix exceeds these: 2 wheels at 2.5 m
- * fit to 1.4-2.0 dB rms, 5.4-8.1 dB max; 3 wheels to 5.6-6.8 dB rms, 28-33 dB max. */
+/* A track fit (the N x N fit of N > 1 wheels, the moving track's fit over the bay, one
+ * wheel's rational fit of an exact or measured track) is refused (WR_EINVAL, the fit's errors,
+ * the limits and the ring track or the fit's options named) when its error against the exact
+ * receptances exceeds these, unless spec.fit_any: 2 wheels at 2.5 m fit to 1.4-2.0 dB rms,
+ * 5.4-8.1 dB max; 3 wheels to 5.6-6.8 dB rms, 28-33 dB max; the default one-wheel fits of
+ * the continuous and discrete tracks to 0.02-0.2 dB rms. */
 #define WR_MODEL_FIT_RMS_LIMIT_DB 3.0
 #define WR_MODEL_FIT_MAX_LIMIT_DB 12.0
 
@@ -115,6 +118,9 @@ typedef struct wr_model_spec {
                                                wr_model_create only) */
     const wr_track *track;                  /* NULL, or a built track to borrow (not with
                                                track_spec) */
+    int fit_any;                            /* 1: keep a fit beyond WR_MODEL_FIT_*_LIMIT_DB
+                                               (for reporting it, e.g. wrsim fit, params;
+                                               default 0: refused, WR_EINVAL) */
 } wr_model_spec;
 
 /* One rigid 600 kg wheel at 25 kN at x = 0, no track (set track_spec, track, ss or exact),

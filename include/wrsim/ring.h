@@ -13,6 +13,11 @@
  * (exact for viscous damping). Modes above f_cut_Hz are kept as their static (residual)
  * flexibility at each contact.
  *
+ * With causal support damping (wr_support.damping = WR_DAMPING_CAUSAL) the supports carry
+ * their relaxation branches as states and the causal form is exact: the ring is then exact to
+ * the track model up to the element discretisation, the ring's length and the rail's own
+ * (small) hysteretic loss factor (docs/multibody.md "The ring track").
+ *
  * What the model is exact to: the track model's receptance up to the element discretisation,
  * the ring's finite length (waves that go round the ring come back attenuated by its length)
  * and the causal substitution; measured against the exact receptances in docs/multibody.md.
@@ -65,7 +70,7 @@ typedef struct wr_ring_track_info {
     double cell_m;       /* cell length (bay d, or the element of the continuous track) */
     int n_cells;         /* L / cell */
     int n_modes;         /* complex modes kept */
-    int n_states;        /* their real states (4 per mode, 2 more per relaxation term) */
+    int n_states;        /* their real states (4 per mode, 2 more per relaxation term, 2 per real pole) */
     int n_modes_total;   /* modes before truncation */
     double lambda_max;   /* largest |lambda| kept, 1/s */
     double tau_residual_s; /* lag of the residual flexibility state */

@@ -71,6 +71,44 @@ WR_API double wr_rail_mass_kg_m(const wr_rail *rail);
  * (model.md 3.4; Euler-Bernoulli: w = k^2 sqrt(EI/rhoA)). Lossless moduli. */
 WR_API int wr_rail_pinned_pinned_Hz(const wr_rail *rail, double d_m, double *f_Hz, wr_error *err);
 
+/* Causal support damping (src/track/causal.c, docs/track.md "Causal support damping"). A
+ * layer's hysteretic K (1 + i eta) is not causal; with damping = WR_DAMPING_CAUSAL each
+ * layer is instead the passive relaxation (generalised Maxwell) model
+ *     k(omega) = K [a0 + sum_j a_j i omega tau_j / (1 + i omega tau_j)] + i omega C,
+ * a0, a_j >= 0 fitted once per loss factor to K (1 + i eta) over each layer's band below. Every frequency-domain model (continuous, discrete, finite, periodic)
+ * and the ring track's time domain use the same k(omega), so the ring is exact to it. */
+typedef enum wr_damping {
+    WR_DAMPING_HYSTERETIC = 0, /* K (1 + i eta): TM 852, the default */
+    WR_DAMPING_CAUSAL = 1      /* the relaxation model of K (1 + i eta) */
+} wr_damping;
+#define WR_CAUSAL_TERMS 8
+/* Each layer's band (its loss factor held there) and reference frequency (Re k = K there):
+ * the pad over the whole band of rolling noise, the ballast where it matters (below the
+ * sleeper mass's isolation); measured in docs/track.md "Causal support damping". */
+#define WR_CAUSAL_PAD_FMIN_HZ 10.0
+#define WR_CAUSAL_PAD_FMAX_HZ 5000.0
+#define WR_CAUSAL_PAD_FREF_HZ 500.0
+#define WR_CAUSAL_BALLAST_FMIN_HZ 10.0
+#define WR_CAUSAL_BALLAST_FMAX_HZ 5000.0
+#define WR_CAUSAL_BALLAST_FREF_HZ 100.0
+typedef struct wr_causal_layer {
+    double eta;                      /* the loss factor it stands for */
+    double f_ref_Hz;                 /* where Re k = K */
+    int n;                           /* branches (0 for eta = 0) */
+    double a0;                       /* static stiffness / K */
+    double a[WR_CAUSAL_TERMS];       /* branch stiffnesses / K */
+    double tau_s[WR_CAUSAL_TERMS];   /* relaxation times (s) */
+} wr_causal_layer;
+/* The relaxation model of a layer of loss factor eta (0..2) held over fmin_Hz..fmax_Hz, with
+ * Re k = K at f_ref_Hz: WR_EINVAL (named) for bad values or no positive static stiffness. */
+WR_API int wr_causal_layer_fit(double eta, double fmin_Hz, double fmax_Hz, double f_ref_Hz,
+                               wr_causal_layer *cl, wr_error *err);
+/* The layer wrsim uses for a pad (ballast = 0) or a ballast (1) with WR_DAMPING_CAUSAL. */
+WR_API int wr_causal_layer_default(int ballast, double eta, wr_causal_layer *cl,
+                                   wr_error *err);
+/* k(omega) / K of the fitted layer (dimensionless). */
+WR_API wr_complex wr_causal_layer_eval(const wr_causal_layer *cl, double omega_rad_s);
+
 /* Continuous foundation, per metre of rail. layers = 1: pad on a rigid base (only the pad
  * fields are used); layers = 2: pad, sleeper mass, ballast (model.md 2.1). */
 typedef struct wr_foundation {
@@ -78,6 +116,7 @@ typedef struct wr_foundation {
     double k_pad_N_m2, eta_pad, c_pad_N_s_m2;
     double m_sleeper_kg_m;
     double k_ballast_N_m2, eta_ballast, c_ballast_N_s_m2;
+    int damping;                     /* wr_damping of both layers (0: hysteretic) */
 } wr_foundation;
 
 /* Discrete support, per (half-)sleeper, same layout in N/m, N s/m and kg. */
@@ -86,6 +125,7 @@ typedef struct wr_support {
     double K_pad_N_m, eta_pad, C_pad_N_s_m;
     double M_sleeper_kg;
     double K_ballast_N_m, eta_ballast, C_ballast_N_s_m;
+    int damping;                     /* wr_damping of both layers (0: hysteretic) */
 } wr_support;
 
 WR_API void wr_foundation_default(wr_foundation *fdn); /* Table 1, per metre, two layers */

@@ -72,6 +72,7 @@ typedef enum wr_track_param {
     WR_TRACK_P_BALLAST_K,
     WR_TRACK_P_BALLAST_ETA,
     WR_TRACK_P_BALLAST_C,
+    WR_TRACK_P_SUPPORT_DAMPING,   /* "support-damping": hysteretic | causal (fdn.damping) */
     WR_TRACK_P_PAD_K_SUPPORT,     /* "pad-stiffness-per-support" (N/m) ... sup's fields ... */
     WR_TRACK_P_PAD_C_SUPPORT,
     WR_TRACK_P_SLEEPER_M_SUPPORT,

@@ -181,6 +181,24 @@ done:
     return rc;
 }
 
+/* A fit this far from the exact receptances is not used (issue 17: 3 wheels at 2.5 m fit to
+ * rms 5.6-6.8 dB, max 28-33 dB, and gave forces 11 dB off): WR_EINVAL naming the fit, its
+ * errors, the limits and what to do instead (ring: the track is one the ring carries). */
+static int fit_limits(const wr_model_spec *s, const char *what, double rms_dB, double max_dB,
+                      int ring, wr_error *err)
+{
+    if (s->fit_any || (rms_dB <= WR_MODEL_FIT_RMS_LIMIT_DB && max_dB <= WR_MODEL_FIT_MAX_LIMIT_DB))
+        return WR_OK;
+    return wr_error_set(err, WR_EINVAL,
+                        "%s is not accurate enough: rms %.3g dB, max %.3g dB against the exact "
+                        "receptances (limits %g dB rms, %g dB max); %s", what, rms_dB, max_dB,
+                        WR_MODEL_FIT_RMS_LIMIT_DB, WR_MODEL_FIT_MAX_LIMIT_DB,
+                        ring ? "use the exact ring track (--time-track ring, "
+                               "wr_model_spec.time_track = WR_TIME_TRACK_RING)"
+                             : "raise the fit's order (--fit-den) or narrow its band "
+                               "(--fit-fmin, --fit-fmax)");
+}
+
 /* Groups of coupled wheels: i and j are coupled when at some fit frequency
  *   |alpha_ij| >= decouple_tol sqrt(|D_i D_j|),  D_i = alpha_W,i + 1/K_t,i + alpha_ii,
  * the diagonal of A_W + A_C + A_R that eq. (1) inverts (then the neglected transfer would move
@@ -302,14 +320,10 @@ static int fit_mimo(wr_model *m, wr_error *err)
     m->rep.rms_dB = sqrt(ss2 / wsum);
     /* a fit this far from the exact matrix is not used (issue 17: 3 wheels at 2.5 m fit to
      * rms 5.6-6.8 dB, max 28-33 dB, and gave forces 11 dB off); the ring track is exact */
-    if (m->rep.rms_dB > WR_MODEL_FIT_RMS_LIMIT_DB || m->rep.max_dB > WR_MODEL_FIT_MAX_LIMIT_DB) {
-        rc = wr_error_set(err, WR_EINVAL,
-                          "the %d x %d track fit is not accurate enough: rms %.3g dB, max %.3g "
-                          "dB against the exact receptances (limits %g dB rms, %g dB max); use "
-                          "the exact ring track (--time-track ring, wr_model_spec.time_track = "
-                          "WR_TIME_TRACK_RING)", N, N, m->rep.rms_dB, m->rep.max_dB,
-                          WR_MODEL_FIT_RMS_LIMIT_DB, WR_MODEL_FIT_MAX_LIMIT_DB);
-        goto done;
+    {
+        char what[48];
+        snprintf(what, sizeof what, "the %d x %d track fit", N, N);
+        if ((rc = fit_limits(&m->spec, what, m->rep.rms_dB, m->rep.max_dB, 1, err))) goto done;
     }
     if (ng == 1) {
         m->lss = blk[0];
@@ -354,6 +368,7 @@ static int make_moving(wr_model *m, wr_error *err)
     m->rep.rms_dB = rms;
     m->rep.max_dB = mx;
     m->rep.passivity.passive = -1; /* not checked for the time-varying model */
+    if ((rc = fit_limits(s, "the moving track's fit over the bay", rms, mx, 1, err))) return rc;
     return wr_subsys_track_moving(m->mt, (wr_moving_split)s->moving_split, s->exact->x_m, s->speed_m_s,
                                   &m->track, err);
 }
@@ -436,7 +451,16 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
     if (ring) rc = make_ring(m, err);
     else if (spec->moving) rc = make_moving(m, err);
     else if (N > 1) rc = fit_mimo(m, err);
-    else rc = wr_subsys_track_ss(spec->ss, &m->track, err);
+    else {
+        /* one fixed wheel on a fitted track (the paper's Table 2 track is given, not fitted) */
+        const wr_track_fit_report *fr = spec->track ? wr_track_fit_get(spec->track) : NULL;
+        if (fr && fr->fitted) {
+            const int rg = spec->exact && (spec->exact->kind == WR_TRACK_CONTINUOUS ||
+                                           spec->exact->kind == WR_TRACK_DISCRETE);
+            rc = fit_limits(spec, "the track's rational fit", fr->fit.rms_dB, fr->fit.max_dB, rg, err);
+        }
+        if (!rc) rc = wr_subsys_track_ss(spec->ss, &m->track, err);
+    }
     for (int j = 0; j < N && !rc; j++) {
         wr_wheel_params wp = spec->wheel;
         wp.load_N = spec->load_N[j];

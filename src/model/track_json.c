@@ -63,6 +63,8 @@ static void exact_json(FILE *f, const wr_track_spec *s, const wr_track_model *tm
     const double *v = cont ? vc : vd;
     int layers = cont ? fd->layers : sp->layers;
     fprintf(f, ",\n    \"%s\": {\"layers\": %d", cont ? "foundation_per_metre" : "support", layers);
+    fprintf(f, ", \"damping\": \"%s\"",
+            (cont ? fd->damping : sp->damping) == WR_DAMPING_CAUSAL ? "causal" : "hysteretic");
     for (int i = 0; i < (layers == 2 ? 7 : 3); i++) json_kv(f, ", ", keys[!cont][i], v[i]);
     fprintf(f, "}");
     if (!cont) {

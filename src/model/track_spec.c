@@ -59,6 +59,7 @@ static const param PARAMS[WR_TRACK_P_COUNT] = {
     [WR_TRACK_P_BALLAST_K] = {"ballast-stiffness", 'd', F(fdn.k_ballast_N_m2), U_EXACT},
     [WR_TRACK_P_BALLAST_ETA] = {"ballast-loss-factor", 'd', F(fdn.eta_ballast), U_EXACT},
     [WR_TRACK_P_BALLAST_C] = {"ballast-damping", 'd', F(fdn.c_ballast_N_s_m2), U_EXACT},
+    [WR_TRACK_P_SUPPORT_DAMPING] = {"support-damping", 't', 0, U_EXACT},
     [WR_TRACK_P_PAD_K_SUPPORT] = {"pad-stiffness-per-support", 'd', F(sup.K_pad_N_m), U_SUPPORTS},
     [WR_TRACK_P_PAD_C_SUPPORT] = {"pad-damping-per-support", 'd', F(sup.C_pad_N_s_m), U_SUPPORTS},
     [WR_TRACK_P_SLEEPER_M_SUPPORT] = {"sleeper-mass-per-support", 'd', F(sup.M_sleeper_kg), U_SUPPORTS},
@@ -196,6 +197,13 @@ int wr_track_spec_set_text(wr_track_spec *s, const char *name, const char *value
             s->beam = WR_BEAM_TIMOSHENKO;
         else
             return wr_error_set(err, WR_EINVAL, "unknown beam theory (timoshenko or euler)");
+        break;
+    case WR_TRACK_P_SUPPORT_DAMPING:
+        if (!strcasecmp(value, "hysteretic")) s->fdn.damping = WR_DAMPING_HYSTERETIC;
+        else if (!strcasecmp(value, "causal")) s->fdn.damping = WR_DAMPING_CAUSAL;
+        else
+            return wr_error_set(err, WR_EINVAL, "support damping '%s': hysteretic or causal",
+                                value);
         break;
     case WR_TRACK_P_FIT_METHOD:
         if (!strcmp(value, "vf") || !strcmp(value, "vector")) s->fit_method = WR_FIT_VECTOR;

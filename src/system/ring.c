@@ -44,6 +44,17 @@
  * tau = 1 / (2 omega_cut). The residual between different contacts is neglected (the
  * truncated modes are short waves).
  *
+ * Causal support damping (wrsim/track.h WR_DAMPING_CAUSAL). Each layer is a spring K a0 and
+ * Maxwell branches (K a_j in series with a dashpot K a_j tau_j); branch j between dofs a and b
+ * (b the sleeper or the ground) adds the first-order state y_j (the dashpot's extension),
+ *     tau_j y_j' = u_a - u_b - y_j,   force on a: -K a_j (u_a - u_b - y_j),
+ * to the pencil (z = [u; u'; y], B = diag(I, M, tau)). The supports are then real and the
+ * modes come as conjugate pairs (exact causal form) and real relaxation poles, each
+ * integrated as one complex first-order state (nr = -1). A relaxation pole that the rail's
+ * small hysteretic loss moves off the real axis (|Im| <= RING_NEAR_REAL |Re|) is kept as its
+ * real part. Real poles are pruned collectively: the smallest, whose static flexibilities
+ * sum to RING_PRUNE_REAL_SUM of the point receptance, go into the residual.
+ *
  * Valid range: damped supports (every Bloch mode damped), 2-layer supports with a sleeper
  * mass > 0; contacts anywhere on the ring, positions reduced modulo L.
  */
@@ -57,7 +68,9 @@
 #include <string.h>
 
 #define RING_I CMPLX(0.0, 1.0) /* complex.h's I is a float complex */
-#define RING_PRUNE_REL 1e-4 /* mode participation below this: residual only */
+#define RING_PRUNE_REL 1e-6 /* mode participation below this: residual only */
+#define RING_PRUNE_REAL_SUM 1e-4 /* real poles: the smallest, summing to this of the point
+                                    static receptance, go into the residual */
 #define RING_FIT_POINTS 48 /* log-spaced frequencies of each mode's causal fit */
 #define RING_STATIC_WEIGHT 0.0 /* of the omega = 0 row in a mode's causal fit (measured: any
                                   weight > 0 moves the error to the band) */
@@ -66,15 +79,19 @@
 #define RING_NR 6           /* most relaxation terms of a heavily damped mode */
 #define RING_RELAX_ETA 0.05 /* modal loss factor above which a mode has them */
 #define RING_REAL_TOL 1e-10 /* |Im lambda| <= this |lambda|: a real (overdamped) pole */
+#define RING_NEAR_REAL 0.05 /* |Im lambda| <= this |Re lambda|: a (nearly) real pole; hysteretic
+                               modes have |Im| >= |Re| at any loss factor */
 
 typedef struct ring_all {
     double complex lam;
     int k;
-    int type; /* 0: the partner of a kept pole (skipped), 1: resonant pair, 2: real pole */
+    int type; /* 0: the partner of a kept pole (skipped), 1: resonant pair, 2: real pole,
+                 3: a nearly real pole (kept as its real part; solve_cells) */
 } ring_all;
 
 struct wr_ring_track {
     int P, ne, nc, eb;
+    int nb, nz;         /* relaxation branches per cell, states per cell 2 nc + nb */
     double d, h, L;
     int nA;             /* all eigenvalues */
     ring_all *all;
@@ -159,8 +176,10 @@ typedef struct cell_model {
     double h;
     double complex EI, kGA;
     double rhoA, rhoI, c_r;
-    double complex Kp, Kb; /* hysteretic, omega > 0 */
+    double complex Kp, Kb; /* hysteretic, omega > 0 (causal: the static a0 K, real) */
     double Cp, Cb, Ms;
+    int nbp, nbb;          /* causal: relaxation branches of the pad, the ballast */
+    double kbr[2 * WR_CAUSAL_TERMS], tbr[2 * WR_CAUSAL_TERMS]; /* branch K a_j (N/m), tau_j (s) */
 } cell_model;
 
 /* Element stiffness, damping and mass (4 x 4 on node a (2 dofs), node b (2 dofs)). */
@@ -223,7 +242,24 @@ static void assemble(const cell_model *cm, int nc, double complex ph, double com
                 M[ix] += f * me[a * 4 + b];
             }
     }
-    /* support at node 0 (w dof 0); sleeper dof 2 ne */
+    /* support at node 0 (w dof 0); sleeper dof 2 ne; the relaxation branches' springs K a_j
+     * on their (a, b) pairs (their dashpot states in solve_cells) */
+    {
+        const int s = 2 * cm->ne;
+        for (int j = 0; j < cm->nbp + cm->nbb; j++) {
+            const double kj = cm->kbr[j];
+            if (j < cm->nbp) {
+                K[0] += kj;
+                if (cm->layers == 2) {
+                    K[(size_t)s * nc + s] += kj;
+                    K[(size_t)s * nc + 0] -= kj;
+                    K[(size_t)0 * nc + s] -= kj;
+                }
+            } else {
+                K[(size_t)s * nc + s] += kj;
+            }
+        }
+    }
     if (cm->layers == 2) {
         const int s = 2 * cm->ne;
         K[0] += cm->Kp;
@@ -393,10 +429,22 @@ static int causal_fit(double complex p, double complex q, double complex mu, dou
 
 /* The partner of kept eigenvalue m (file header): at the same wavenumber, Im q ~ -Im p with
  * |q| ~ |p|; its nodal point residues as mu R + nu conj(R) (2 x 2 complex least squares). */
+typedef struct ring_peak {
+    double peak;
+    int m;
+} ring_peak;
+
+static int peak_cmp(const void *a, const void *b)
+{
+    const ring_peak *x = a, *y = b;
+    if (x->peak != y->peak) return x->peak < y->peak ? -1 : 1;
+    return x->m - y->m; /* a total order: the same modes on every platform */
+}
+
 static void partner(const wr_ring_track *rt, int m, double complex *q, double complex *mu,
                     double complex *nu, double complex *e0)
 {
-    const int n2 = 2 * rt->nc, k = rt->all[m].k;
+    const int n2 = rt->nz, k = rt->all[m].k;
     const size_t nn = (size_t)(rt->ne + 1) * 2;
     const double complex p = rt->all[m].lam;
     int best = -1;
@@ -475,9 +523,31 @@ static int cell_from_track(const wr_track_model *tm, const wr_ring_track_params 
     cm->rhoI = cm->eb ? 0.0 : rail->rho_kg_m3 * rail->I_m4;
     cm->c_r = rail->c_N_s_m2;
     cm->layers = sup.layers;
-    cm->Kp = sup.K_pad_N_m * (1.0 + RING_I * sup.eta_pad);
+    if (sup.damping == WR_DAMPING_CAUSAL) {
+        /* the causal layers (wrsim/track.h): a spring K a0 and Maxwell branches K a_j, tau_j */
+        wr_causal_layer cp, cb;
+        if ((rc = wr_causal_layer_default(0, sup.eta_pad, &cp, err))) return rc;
+        cm->Kp = sup.K_pad_N_m * cp.a0;
+        for (int j = 0; j < cp.n; j++) {
+            if (!(cp.a[j] > 0)) continue;
+            cm->kbr[cm->nbp] = sup.K_pad_N_m * cp.a[j];
+            cm->tbr[cm->nbp++] = cp.tau_s[j];
+        }
+        if (sup.layers == 2) {
+            if ((rc = wr_causal_layer_default(1, sup.eta_ballast, &cb, err)))
+                return rc;
+            cm->Kb = sup.K_ballast_N_m * cb.a0;
+            for (int j = 0; j < cb.n; j++) {
+                if (!(cb.a[j] > 0)) continue;
+                cm->kbr[cm->nbp + cm->nbb] = sup.K_ballast_N_m * cb.a[j];
+                cm->tbr[cm->nbp + cm->nbb++] = cb.tau_s[j];
+            }
+        }
+    } else {
+        cm->Kp = sup.K_pad_N_m * (1.0 + RING_I * sup.eta_pad);
+        cm->Kb = sup.K_ballast_N_m * (1.0 + RING_I * sup.eta_ballast);
+    }
     cm->Cp = sup.C_pad_N_s_m;
-    cm->Kb = sup.K_ballast_N_m * (1.0 + RING_I * sup.eta_ballast);
     cm->Cb = sup.C_ballast_N_s_m;
     cm->Ms = sup.M_sleeper_kg;
     if (cm->layers == 2 && !(cm->Ms > 0))
@@ -489,7 +559,8 @@ static int cell_from_track(const wr_track_model *tm, const wr_ring_track_params 
 /* The P Bloch eigenproblems: rt->all, phiA, psiA. */
 static int solve_cells(wr_ring_track *rt, const cell_model *cm, wr_error *err)
 {
-    const int nc = rt->nc, n2 = 2 * nc, nn = rt->ne + 1;
+    const int nc = rt->nc, n2 = rt->nz, nn = rt->ne + 1, nb = cm->nbp + cm->nbb;
+    const int s_dof = 2 * cm->ne;
     const size_t q2 = (size_t)n2 * (size_t)n2, qc = (size_t)nc * (size_t)nc;
     double complex *K = malloc(sizeof(double complex) * qc * 3);
     double complex *A = malloc(sizeof(double complex) * q2 * 4);
@@ -511,6 +582,22 @@ static int solve_cells(wr_ring_track *rt, const cell_model *cm, wr_error *err)
                 A[(size_t)j * n2 + nc + i] = -K[(size_t)j * nc + i];
                 A[(size_t)(nc + j) * n2 + nc + i] = -C[(size_t)j * nc + i];
                 B[(size_t)(nc + j) * n2 + nc + i] = M[(size_t)j * nc + i];
+            }
+        }
+        /* relaxation branch j between dofs a and b (b = -1: the ground), dashpot extension y_j:
+         *     tau_j y_j' = u_a - u_b - y_j,   force on a: -K a_j (u_a - u_b - y_j)
+         * (the spring part is in K; here the + K a_j y_j on a, - on b) */
+        for (int j = 0; j < nb; j++) {
+            const int y = 2 * nc + j;
+            const int a = j < cm->nbp ? 0 : s_dof;
+            const int b = j < cm->nbp ? (cm->layers == 2 ? s_dof : -1) : -1;
+            B[(size_t)y * n2 + y] = cm->tbr[j];
+            A[(size_t)y * n2 + y] = -1.0;
+            A[(size_t)a * n2 + y] = 1.0;
+            A[(size_t)y * n2 + nc + a] += cm->kbr[j];
+            if (b >= 0) {
+                A[(size_t)b * n2 + y] = -1.0;
+                A[(size_t)y * n2 + nc + b] -= cm->kbr[j];
             }
         }
         lapack_int info = LAPACKE_zggev(LAPACK_COL_MAJOR, 'V', 'V', n2, A, n2, B, n2, al, be,
@@ -538,6 +625,7 @@ static int solve_cells(wr_ring_track *rt, const cell_model *cm, wr_error *err)
                 for (int l = 0; l < nc; l++) Mv += M[(size_t)l * nc + i] * vr[nc + l];
                 nj += conj(vl[nc + i]) * Mv;
             }
+            for (int i = 0; i < nb; i++) nj += conj(vl[2 * nc + i]) * cm->tbr[i] * vr[2 * nc + i];
             if (!(cabs(nj) > 0) || !isfinite(creal(lam)) || !isfinite(cimag(lam))) {
                 rc = wr_error_set(err, WR_ENUMERIC, "ring track: a defective Bloch mode at "
                                   "wavenumber %d", k);
@@ -546,8 +634,11 @@ static int solve_cells(wr_ring_track *rt, const cell_model *cm, wr_error *err)
             a->lam = lam;
             a->k = k;
             const double al_ = cabs(lam);
-            if (cimag(lam) > RING_REAL_TOL * al_) a->type = 1;
-            else if (fabs(cimag(lam)) <= RING_REAL_TOL * al_ && creal(lam) < 0) a->type = 2;
+            if (creal(lam) < 0 && fabs(cimag(lam)) <= RING_NEAR_REAL * fabs(creal(lam))) {
+                /* a relaxation mode of causal support damping: real, or nearly (the rail's
+                 * small hysteretic loss moves it off the axis); kept as the real pole Re lambda */
+                a->type = fabs(cimag(lam)) <= RING_REAL_TOL * al_ ? 2 : 3;
+            } else if (cimag(lam) > RING_REAL_TOL * al_) a->type = 1;
             else a->type = 0;
             if (a->type && !(creal(lam) < 0)) {
                 rc = wr_error_set(err, WR_EUNSTABLE, "ring track: an undamped or unstable mode "
@@ -603,10 +694,12 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
     rt->ne = cm.ne;
     rt->eb = cm.eb;
     rt->nc = 2 * cm.ne + (cm.layers == 2 ? 1 : 0);
+    rt->nb = cm.nbp + cm.nbb;
+    rt->nz = 2 * rt->nc + rt->nb;
     rt->d = d;
     rt->h = cm.h;
     rt->L = (double)P * d;
-    rt->nA = rt->P * 2 * rt->nc;
+    rt->nA = rt->P * rt->nz;
     const size_t nn = (size_t)(rt->ne + 1) * 2;
     rt->all = calloc((size_t)rt->nA, sizeof *rt->all);
     rt->phiA = malloc(sizeof(double complex) * (size_t)rt->nA * nn);
@@ -633,7 +726,7 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
         const ring_all *a = &rt->all[m];
         if (!a->type) continue;
         const double complex *ph = rt->phiA + (size_t)m * nn0, *ps = rt->psiA + (size_t)m * nn0;
-        a_ref += (a->type == 2 ? 0.5 : 1.0) * creal(2.0 * a->lam * ph[0] * conj(ps[0])) / cabs2(a->lam);
+        a_ref += (a->type >= 2 ? 0.5 : 1.0) * creal(2.0 * a->lam * ph[0] * conj(ps[0])) / cabs2(a->lam);
     }
     a_ref = fabs(a_ref);
     int nm = 0;
@@ -645,8 +738,40 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
         for (int node = 0; node < rt->ne; node++)
             peak = fmax(peak, cabs(2.0 * a->lam * ph[2 * node] * conj(ps[2 * node])));
         peak /= 2.0 * fabs(creal(a->lam)) * cabs(a->lam);
+        if (a->type >= 2) continue; /* real poles: below */
         if (peak >= RING_PRUNE_REL * a_ref) nm++;
         else a->type = -a->type; /* pruned: residual */
+    }
+    /* real (relaxation) poles are each small and together the layers' relaxation: the
+     * smallest go into the residual while their static flexibilities sum to at most
+     * RING_PRUNE_REAL_SUM of the point receptance, the others are integrated */
+    {
+        int nreal = 0;
+        for (int m = 0; m < rt->nA; m++)
+            if (rt->all[m].type >= 2 && cabs(rt->all[m].lam) <= wcut) nreal++;
+        ring_peak *rp = malloc(sizeof *rp * (size_t)(nreal > 0 ? nreal : 1));
+        if (!rp) {
+            rc = wr_error_set(err, WR_ENOMEM, "ring track: out of memory (%d modes)", nreal);
+            goto fail;
+        }
+        int i = 0;
+        for (int m = 0; m < rt->nA; m++) {
+            const ring_all *a = &rt->all[m];
+            if (a->type < 2 || cabs(a->lam) > wcut) continue;
+            const double complex *ph = rt->phiA + (size_t)m * nn0, *ps = rt->psiA + (size_t)m * nn0;
+            double peak = 0.0;
+            for (int node = 0; node < rt->ne; node++)
+                peak = fmax(peak, cabs(ph[2 * node] * conj(ps[2 * node])) / cabs(a->lam));
+            rp[i].peak = peak, rp[i].m = m, i++;
+        }
+        qsort(rp, (size_t)nreal, sizeof *rp, peak_cmp);
+        double cum = 0.0;
+        for (i = 0; i < nreal; i++) {
+            cum += rp[i].peak;
+            if (cum <= RING_PRUNE_REAL_SUM * a_ref) rt->all[rp[i].m].type = -rt->all[rp[i].m].type;
+            else nm++;
+        }
+        free(rp);
     }
     if (nm < 1) {
         rc = wr_error_set(err, WR_EINVAL, "ring track: no mode below f_cut = %g Hz",
@@ -676,10 +801,11 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
         if (!a->type) continue;
         const int pruned = a->type < 0;
         if (pruned) a->type = -a->type;
-        const double wt = a->type == 2 ? 0.5 : 1.0;
+        const double wt = a->type >= 2 ? 0.5 : 1.0;
+        const double complex lam = a->type >= 2 ? creal(a->lam) : a->lam;
         const double complex *ph = rt->phiA + (size_t)m * nn, *ps = rt->psiA + (size_t)m * nn;
         if (!pruned && cabs(a->lam) <= wcut) {
-            rt->lam[j] = a->lam;
+            rt->lam[j] = lam;
             rt->kidx[j] = a->k;
             for (size_t i = 0; i < nn; i++) {
                 rt->phi[(size_t)j * nn + i] = wt * ph[i];
@@ -687,6 +813,18 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
             }
             rt->lam_max = fmax(rt->lam_max, cabs(a->lam));
             double complex q, mu, nu, e0;
+            if (a->type >= 2) {
+                /* a real pole: R / (s - lambda) exactly (fx = -2 lambda, fy = 2 with the
+                 * weight 1/2 of the wavenumber pair) */
+                rt->lam_max = fmax(rt->lam_max, cabs(lam));
+                rt->nr[j] = -1; /* first order: z' = lambda z + f, output 2 Re(C z) */
+                rt->off[j] = nstm;
+                nstm += 2;
+                rt->fx[j] = -2.0 * lam;
+                rt->fy[j] = 2.0;
+                j++;
+                continue;
+            }
             partner(rt, m, &q, &mu, &nu, &e0);
             /* a heavily damped mode (hysteretic loss far from causal) gets RING_NR relaxation
              * poles below its resonance, |p| {1/2, 1/6, 1/20} */
@@ -706,7 +844,7 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
                 for (int r = 0; r < 4; r++)
                     for (int c = 0; c < 4; c++)
                         rt->D[(size_t)e * 16 + r * 4 + c] +=
-                            wt * creal(-2.0 * ph[2 * e + r] * conj(ps[2 * e + c]) / a->lam);
+                            wt * creal(-2.0 * ph[2 * e + r] * conj(ps[2 * e + c]) / lam);
         }
     }
     rt->uniform = tm->kind == WR_TRACK_CONTINUOUS;
@@ -841,13 +979,19 @@ static void ring_maps_at(const ring_sub *rs, int p, double t, ring_at *a)
 
 /* Mode j: q'' = 2 Re(lambda_j) q' - |lambda_j|^2 q + f, z_r' = -beta_r z_r + f, f = sum_p
  * B_j(x_p(t)) u_p (q, z_r complex: states [Re q, Im q, Re q', Im q', Re z_1, Im z_1, ...] from
- * off[j]); residual dz_p = (D(x_p(t)) u_p - z_p) / tau. */
+ * off[j]); a real pole (nr[j] = -1): z' = lambda_j z + f, states [Re z, Im z], the same
+ * response as q with fx = -2 lambda, fy = 2; residual dz_p = (D(x_p(t)) u_p - z_p) / tau. */
 static inline void mode_deriv(const wr_ring_track *rt, int j, const double *x, double complex f,
                               double *dx)
 {
     const double a1 = 2.0 * creal(rt->lam[j]), a0 = cabs2(rt->lam[j]);
     const double *q = x + rt->off[j];
     double *d = dx + rt->off[j];
+    if (rt->nr[j] < 0) { /* a real pole */
+        d[0] = creal(rt->lam[j]) * q[0] + creal(f);
+        d[1] = creal(rt->lam[j]) * q[1] + cimag(f);
+        return;
+    }
     d[0] = q[2];
     d[1] = q[3];
     d[2] = a1 * q[2] - a0 * q[0] + creal(f);
@@ -891,6 +1035,7 @@ static void ring_deriv(const void *self, double t, const double *x, const double
 static inline double complex out_mix(const wr_ring_track *rt, int j, const double *x)
 {
     const double *q = x + rt->off[j];
+    if (rt->nr[j] < 0) return 2.0 * CMPLX(q[0], q[1]); /* a real pole: 2 z */
     double complex w = rt->fx[j] * CMPLX(q[0], q[1]) + rt->fy[j] * CMPLX(q[2], q[3]);
     for (int r = 0; r < rt->nr[j]; r++)
         w += rt->g[(size_t)j * RING_NR + r] * CMPLX(q[4 + 2 * r], q[5 + 2 * r]);
@@ -941,6 +1086,12 @@ static int ring_equilibrium(const void *self, const double *u, const double *y_t
             acc += conj(kept_at(rt, j, 1, &at[p])) * u[p];
         double complex q = acc / cabs2(rt->lam[j]);
         double *xs = x + rt->off[j];
+        if (rt->nr[j] < 0) { /* a real pole: z = -f / lambda */
+            q = -acc / creal(rt->lam[j]);
+            xs[0] = creal(q);
+            xs[1] = cimag(q);
+            continue;
+        }
         xs[0] = creal(q);
         xs[1] = cimag(q);
         xs[2] = 0.0;

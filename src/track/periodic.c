@@ -153,7 +153,7 @@ typedef struct per_track {
     int timo;
     double complex EI, kGA; /* at w > 0 */
     double rhoA, rhoI, c;
-    const wr_support *sup;
+    wr_support_eval sup; /* the support, its causal layers fitted once */
     double d;
 } per_track;
 
@@ -172,7 +172,7 @@ static void per_mat_at(const per_track *tr, double w, per_mat *m)
     m->kGA = neg ? conj(tr->kGA) : tr->kGA;
     m->R = tr->rhoI * w * w;
     m->Q = tr->rhoA * w * w - WR_I * w * tr->c;
-    double complex Ks = wr_support_stiffness(tr->sup, fabs(w) / WR_TWO_PI);
+    double complex Ks = wr_support_eval_at(&tr->sup, fabs(w) / WR_TWO_PI);
     m->Ks = neg ? conj(Ks) : Ks;
 }
 
@@ -652,7 +652,7 @@ static void per_ctx_init(per_ctx *p, const wr_track_discrete *td, double V, doub
     p->tr.rhoA = bc.rhoA;
     p->tr.rhoI = bc.rhoI;
     p->tr.c = bc.c;
-    p->tr.sup = &td->support;
+    wr_support_eval_init(&td->support, &p->tr.sup);
     p->tr.d = td->d_m;
     p->V = V;
     p->omega = omega;

@@ -140,6 +140,7 @@ void wr_foundation_default(wr_foundation *fdn)
     fdn->k_ballast_N_m2 = 8.33e7;
     fdn->eta_ballast = 1.0;
     fdn->c_ballast_N_s_m2 = 0.0;
+    fdn->damping = WR_DAMPING_HYSTERETIC;
 }
 
 void wr_support_default(wr_support *sup)
@@ -165,7 +166,7 @@ static void support_fields(const wr_support *s, double v[7])
 }
 
 /* Every field non-negative, the stiffnesses in use positive; the pad alone for one layer. */
-static int check_layers(wr_error *err, int layers, const char *const names[7],
+static int check_layers(wr_error *err, int layers, int damping, const char *const names[7],
                         const double v[7], const char *const units[7])
 {
     int rc;
@@ -180,6 +181,15 @@ static int check_layers(wr_error *err, int layers, const char *const names[7],
         return rc;
     if (layers == 2 && (rc = wr_check_positive(err, names[4], v[4], units[4])))
         return rc;
+    if (damping != WR_DAMPING_HYSTERETIC && damping != WR_DAMPING_CAUSAL)
+        return wr_error_set(err, WR_EINVAL, "support damping = %d: must be 0 (hysteretic) or "
+                            "1 (causal)", damping);
+    if (damping == WR_DAMPING_CAUSAL) {
+        for (int i = 1; i < nfield; i += 4)
+            if (v[i] > 2.0)
+                return wr_error_set(err, WR_EINVAL, "%s = %g %s: causal support damping "
+                                    "takes loss factors 0..2", names[i], v[i], units[i]);
+    }
     return WR_OK;
 }
 
@@ -194,7 +204,7 @@ int wr_foundation_check(const wr_foundation *f, wr_error *err)
     if (!f)
         return wr_error_set(err, WR_EINVAL, "foundation must not be NULL");
     foundation_fields(f, v);
-    return check_layers(err, f->layers, names, v, units);
+    return check_layers(err, f->layers, f->damping, names, v, units);
 }
 
 int wr_support_check(const wr_support *s, wr_error *err)
@@ -208,7 +218,7 @@ int wr_support_check(const wr_support *s, wr_error *err)
     if (!s)
         return wr_error_set(err, WR_EINVAL, "support must not be NULL");
     support_fields(s, v);
-    return check_layers(err, s->layers, names, v, units);
+    return check_layers(err, s->layers, s->damping, names, v, units);
 }
 
 int wr_support_from_foundation(const wr_foundation *fdn, double d_m, wr_support *sup,
@@ -227,12 +237,23 @@ int wr_support_from_foundation(const wr_foundation *fdn, double d_m, wr_support 
     sup->K_ballast_N_m = fdn->k_ballast_N_m2 * d_m;
     sup->eta_ballast = fdn->eta_ballast;
     sup->C_ballast_N_s_m = fdn->c_ballast_N_s_m2 * d_m;
+    sup->damping = fdn->damping;
     return WR_OK;
 }
 
 double complex wr_track_element(double k, double eta, double c, double omega)
 {
     return k * (1.0 + WR_I * eta) + WR_I * omega * c;
+}
+
+/* The causal layer (a pad, or the ballast) of k (1 + i eta) (src/track/causal.c) plus
+ * i omega c. eta is checked by wr_support_check / wr_foundation_check (0..2); a fit that
+ * fails gives NaN, which every receptance caller reports. */
+double complex wr_track_element_causal(double k, double eta, double c, double omega, int ballast)
+{
+    wr_causal_layer cl;
+    if (wr_causal_layer_default(ballast, eta, &cl, NULL) != WR_OK) return NAN;
+    return k * wr_causal_layer_eval(&cl, omega) + WR_I * omega * c;
 }
 
 double complex wr_track_two_layer(double complex kp, double complex kb, double m, double omega)
@@ -244,27 +265,59 @@ double complex wr_track_two_layer(double complex kp, double complex kb, double m
 
 /* Stiffness of a pad (k_p, eta_p, c_p) over a sleeper mass m on ballast (k_b, eta_b, c_b),
  * or of the pad alone for one layer: per metre and per sleeper alike. */
-static double complex support_stiffness(int layers, const double v[7], double f_Hz)
+static double complex support_stiffness(int layers, const double v[7], int damping,
+                                        double f_Hz)
 {
     double w = WR_TWO_PI * f_Hz;
-    double complex kp = wr_track_element(v[0], v[1], v[2], w);
+    double complex kp, kb = 0.0;
+    if (damping == WR_DAMPING_CAUSAL) {
+        kp = wr_track_element_causal(v[0], v[1], v[2], w, 0);
+        if (layers == 2) kb = wr_track_element_causal(v[4], v[5], v[6], w, 1);
+    } else {
+        kp = wr_track_element(v[0], v[1], v[2], w);
+        if (layers == 2) kb = wr_track_element(v[4], v[5], v[6], w);
+    }
     if (layers == 1)
         return kp;
-    return wr_track_two_layer(kp, wr_track_element(v[4], v[5], v[6], w), v[3], w);
+    return wr_track_two_layer(kp, kb, v[3], w);
+}
+
+void wr_support_eval_init(const wr_support *sup, wr_support_eval *se)
+{
+    memset(se, 0, sizeof *se);
+    se->sup = *sup;
+    se->ok = 1;
+    if (sup->damping == WR_DAMPING_CAUSAL)
+        se->ok = wr_causal_layer_default(0, sup->eta_pad, &se->pad, NULL) == WR_OK &&
+                 (sup->layers == 1 ||
+                  wr_causal_layer_default(1, sup->eta_ballast, &se->ballast, NULL) == WR_OK);
+}
+
+double complex wr_support_eval_at(const wr_support_eval *se, double f_Hz)
+{
+    const wr_support *s = &se->sup;
+    if (s->damping != WR_DAMPING_CAUSAL) return wr_support_stiffness(s, f_Hz);
+    if (!se->ok) return NAN;
+    const double w = WR_TWO_PI * f_Hz;
+    const double complex kp = s->K_pad_N_m * wr_causal_layer_eval(&se->pad, w) + WR_I * w * s->C_pad_N_s_m;
+    if (s->layers == 1) return kp;
+    const double complex kb =
+        s->K_ballast_N_m * wr_causal_layer_eval(&se->ballast, w) + WR_I * w * s->C_ballast_N_s_m;
+    return wr_track_two_layer(kp, kb, s->M_sleeper_kg, w);
 }
 
 double complex wr_foundation_stiffness(const wr_foundation *f, double f_Hz)
 {
     double v[7];
     foundation_fields(f, v);
-    return support_stiffness(f->layers, v, f_Hz);
+    return support_stiffness(f->layers, v, f->damping, f_Hz);
 }
 
 double complex wr_support_stiffness(const wr_support *s, double f_Hz)
 {
     double v[7];
     support_fields(s, v);
-    return support_stiffness(s->layers, v, f_Hz);
+    return support_stiffness(s->layers, v, s->damping, f_Hz);
 }
 
 /* ---- the rail's two waves ---- */

@@ -38,6 +38,17 @@ double complex wr_rail_waves_eval(const wr_rail_waves *w, double x_m);
 
 /* k (1 + i eta) + i omega c: one spring element (N/m or N/m^2). */
 double complex wr_track_element(double k, double eta, double c, double omega);
+/* A support with its causal layers fitted once (wr_support_stiffness fits them per call):
+ * for the callers that evaluate one support at many frequencies. */
+typedef struct wr_support_eval {
+    wr_support sup;
+    wr_causal_layer pad, ballast; /* damping == WR_DAMPING_CAUSAL */
+    int ok;                       /* 0: a causal fit failed (wr_support_eval_at gives NaN) */
+} wr_support_eval;
+void wr_support_eval_init(const wr_support *sup, wr_support_eval *se);
+double complex wr_support_eval_at(const wr_support_eval *se, double f_Hz);
+double complex wr_track_element_causal(double k, double eta, double c, double omega,
+                                       int ballast);
 /* Two-layer series stiffness kp (kb - omega^2 m) / (kp + kb - omega^2 m) (model.md 2.1). */
 double complex wr_track_two_layer(double complex kp, double complex kb, double m,
                                   double omega);
