@@ -233,6 +233,7 @@ typedef struct wr_cli_mb {
     int split_id;             /* wr_moving_split */
     const char *time_track;   /* --time-track fit|ring */
     int time_track_id;        /* WR_TIME_TRACK_* */
+    int periodic;             /* the command runs the periodic solver, no time domain */
     const char *wheel_modes;
     double k_s, c_s, M_b;
     double pos[WR_MODEL_MAX_WHEELS]; /* resolved positions (m) */

@@ -139,6 +139,10 @@ struct wr_cli_hcase {
     wr_harmonic_result *res, *wres;
     double *wfeq, *f_eq1, *u_eq1, *u0, *Kt;
     wr_model_siso siso;      /* wr_cli_harmonic_prepare: the one-wheel model's run */
+    const char *method;      /* --method time|periodic */
+    int periodic;            /* --method periodic: the periodic solver, no time domain */
+    wr_model_sleeper_passing *psp; /* periodic: nl x NW */
+    wr_periodic_stats *pst;        /* periodic: nl */
     wr_harmonic_params run_hp;
 };
 
@@ -154,9 +158,15 @@ static const wr_cmd cmd = {
     "--moving (--speed V, exact continuous or discrete track, one wheel): the contact rolls\n"
     "from --position over the sleepers; no periodic steady state: 0.1 s is skipped and the\n"
     "next max(0.25 s, 4 d/V) analysed; --amplitude 0 is allowed; the JSON adds\n"
-    "sleeper_passing_Hz and sleeper_passing_harmonics (V/d and its first 3 harmonics).",
+    "sleeper_passing_Hz and sleeper_passing_harmonics (V/d and its first 3 harmonics).\n"
+    "--method periodic (with --moving --speed V --amplitude 0, discrete track, rigid wheels,\n"
+    "any number): the steady sleeper passing by the periodic solver instead of a time-domain\n"
+    "run: the exact infinite track (its damping exact), contacts linearised about each load;\n"
+    "harmonics 1..8 of V/d per wheel; --freq not needed.",
     "  wrsim harmonic --load 25000 --freq 180 --json\n"
-    "  wrsim harmonic --load 25kN --freq 80 --amp-scale 3 --out bounce.csv"};
+    "  wrsim harmonic --load 25kN --freq 80 --amp-scale 3 --out bounce.csv\n"
+    "  wrsim harmonic --method periodic --moving --speed 20 --amplitude 0 --track discrete \\\n"
+    "      --wheels 2 --axle-spacing 2.5 --load 50kN --json"};
 
 void wr_cli_harmonic_free(wr_cli_hcase *c)
 {
@@ -169,6 +179,8 @@ void wr_cli_harmonic_free(wr_cli_hcase *c)
     free(c->u_eq1);
     free(c->u0);
     free(c->Kt);
+    free(c->psp);
+    free(c->pst);
     wr_cli_model_free(&c->m);
     free(c);
 }
@@ -200,11 +212,17 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
     wr_opt_add(&c->s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &c->json, NULL, "print a JSON summary on stdout (an array for several loads)", NULL});
     c->speed = NAN;
     wr_opt_add(&c->s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &c->speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1); the speed of a --moving contact", NULL});
+    wr_opt_add(&c->s, (wr_opt){"method", OPT_STRING, Q_NUMBER, &c->method, "time|periodic", "time: the time-domain run (default); periodic: the steady sleeper passing of --moving wheels by the periodic solver (discrete track, --amplitude 0, rigid wheels, contacts linearised; docs/multibody.md)", NULL});
     wr_cli_mb_options(&c->mb, &c->s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &c->s, argc, argv, &ex);
     if (rc || ex) goto fail;
     const int use_mb = c->use_mb = wr_cli_mb_active(&c->mb, &c->s);
     rc = WR_EXIT_USAGE;
+    if (c->method && strcmp(c->method, "time") && strcmp(c->method, "periodic")) {
+        wr_cli_error(cmd.name, "--method %s: must be time or periodic", c->method);
+        goto fail;
+    }
+    c->periodic = c->mb.periodic = c->method && !strcmp(c->method, "periodic");
     if (use_mb && (rc = wr_cli_mb_check(&c->mb, &c->s, c->speed, cmd.name))) goto fail;
     rc = WR_EXIT_USAGE;
     if (use_mb && c->mb.loads.n) c->loads.v[0] = c->mb.loads.v[0]; /* wheel 1's, at the top level */
@@ -216,6 +234,28 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
     if (!isnan(c->speed) && !(c->speed > 0 && isfinite(c->speed))) {
         wr_cli_error(cmd.name, "--speed %g m/s: must be positive", c->speed);
         goto fail;
+    }
+    if (c->periodic) {
+        static const char *const unused[] = {"out", "periods", "amp-scale", "time-track",
+                                             "moving-split", "excite", "steps-per-period", "tol",
+                                             "t-max", "dt"};
+        if (!use_mb || !c->mb.moving) {
+            wr_cli_error(cmd.name, "--method periodic computes wheels rolling over the sleepers: "
+                                   "give --moving --speed V");
+            goto fail;
+        }
+        if (isnan(c->amp) || c->amp != 0.0) {
+            wr_cli_error(cmd.name, "--method periodic has no roughness (the sleepers excite): "
+                                   "give --amplitude 0");
+            goto fail;
+        }
+        for (size_t i = 0; i < sizeof unused / sizeof *unused; i++)
+            if (wr_opt_given(&c->s, unused[i])) {
+                wr_cli_error(cmd.name, "--%s sets the time-domain run; --method periodic has "
+                                       "none", unused[i]);
+                goto fail;
+            }
+        if (isnan(c->freq)) c->freq = 100.0; /* unused: no roughness */
     }
     if (isnan(c->freq)) {
         wr_cli_error(cmd.name, "--freq is required (roughness frequency in Hz)");
@@ -347,9 +387,78 @@ int wr_cli_harmonic_done(wr_cli_hcase *c, int st, const wr_error *err)
     return load_done(c, 0, st, err);
 }
 
+/* --method periodic: per load, the spec of the wheels and the periodic solver. */
+static int compute_periodic(wr_cli_hcase *c)
+{
+    const int nl = c->nl, NW = c->NW;
+    c->psp = calloc((size_t)nl * (size_t)NW, sizeof *c->psp);
+    c->pst = calloc((size_t)nl, sizeof *c->pst);
+    if (!c->psp || !c->pst) {
+        wr_cli_error(cmd.name, "out of memory");
+        return WR_EXIT_FAIL;
+    }
+    for (int l = 0; l < nl; l++) {
+        wr_model_spec spec;
+        wr_error err = {0};
+        int rc;
+        if ((rc = wr_cli_mb_spec(&c->mb, &c->m, c->loads.v[l], c->speed, &spec, cmd.name)))
+            return rc;
+        if ((rc = wr_model_spec_sleeper_passing(&spec, NULL, c->psp + (size_t)l * NW, &c->pst[l],
+                                                &err))) {
+            wr_cli_error(cmd.name, "%s", err.msg);
+            return wr_cli_exit_code(rc);
+        }
+    }
+    return WR_EXIT_OK;
+}
+
+/* --method periodic: JSON or text, one block per load. */
+static void write_periodic(const wr_cli_hcase *c)
+{
+    const int nl = c->nl, NW = c->NW;
+    const wr_track_model *tm = wr_track_exact(wr_model_track(c->m.model));
+    if (c->json && nl > 1) printf("[\n");
+    for (int l = 0; l < nl; l++) {
+        const wr_model_sleeper_passing *sp = c->psp + (size_t)l * NW;
+        const double W1 = c->mb.loads.n ? c->mb.loads.v[0] : c->loads.v[l];
+        if (c->json) {
+            printf("%s{\"method\": \"periodic\", \"track_model\": ", nl > 1 ? "  " : "");
+            wr_json_str(stdout, c->m.track);
+            printf(", \"speed_m_s\": ");
+            wr_json_num(stdout, c->speed);
+            printf(", \"load_N\": ");
+            wr_json_num(stdout, W1);
+            printf(", \"contact\": \"linearised\", \"n_wheels\": %d", NW);
+            wr_cli_sleeper_json(stdout, &sp[0], " ");
+            printf(", \"quadrature_points\": %ld, \"symmetry_defect\": ", c->pst[l].n_points);
+            wr_json_num(stdout, c->pst[l].symmetry_defect);
+            printf(", \"wheels\": [");
+            for (int j = 0; j < NW; j++) {
+                printf("%s{\"index\": %d, \"position_m\": ", j ? ", " : "", j + 1);
+                wr_json_num(stdout, c->mb.pos[j] - c->mb.pos[0]);
+                printf(", \"load_N\": ");
+                wr_json_num(stdout, c->mb.loads.n ? c->mb.loads.v[j] : c->loads.v[l]);
+                wr_cli_sleeper_json(stdout, &sp[j], " ");
+                printf("}");
+            }
+            printf("]}%s\n", nl > 1 && l + 1 < nl ? "," : "");
+            continue;
+        }
+        printf("sleeper passing by the periodic solver: %d wheel%s at %g m/s on the exact discrete "
+               "track (d %g m), load %.6g N, contacts linearised, no roughness\n", NW,
+               NW > 1 ? "s" : "", c->speed, tm ? tm->discrete.d_m : (double)NAN, W1);
+        for (int j = 0; j < NW; j++) {
+            printf("  wheel %d at %g m:\n", j + 1, c->mb.pos[j] - c->mb.pos[0]);
+            wr_cli_sleeper_print(stdout, &sp[j], 1);
+        }
+    }
+    if (c->json && nl > 1) printf("]\n");
+}
+
 int wr_cli_harmonic_compute(wr_cli_hcase *c)
 {
     const int nl = c->nl, NW = c->NW, use_mb = c->use_mb;
+    if (c->periodic) return compute_periodic(c);
     wr_out o;
     hist h = {NULL, NAN};
     int have_out = 0, rc = WR_EXIT_FAIL;
@@ -398,6 +507,10 @@ int wr_cli_harmonic_write(wr_cli_hcase *c)
     const int nl = c->nl, NW = c->NW, use_mb = c->use_mb;
     const wr_harmonic_result *res = c->res, *wres = c->wres;
     const double *f_eq1 = c->f_eq1, *u_eq1 = c->u_eq1, *wfeq = c->wfeq;
+    if (c->periodic) {
+        write_periodic(c);
+        return WR_EXIT_OK;
+    }
     if (c->json) {
         if (nl > 1) printf("[\n");
         for (int l = 0; l < nl; l++) {

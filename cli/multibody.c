@@ -166,7 +166,7 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
             return WR_EXIT_USAGE;
         }
     }
-    if (o->moving && N > 1 && o->time_track_id != WR_TIME_TRACK_RING) {
+    if (o->moving && N > 1 && o->time_track_id != WR_TIME_TRACK_RING && !o->periodic) {
         wr_cli_error(cmd, "--moving with --wheels %d: the fitted moving track carries one wheel; "
                      "--time-track ring carries any number", N);
         return WR_EXIT_USAGE;

@@ -201,21 +201,43 @@ expect_fail 2 "wheel-modes" "$W" harmonic --freq 180 --wheel-modes "$T/none.csv"
 printf 'f_Hz,modal_mass_kg\n1000,40\n' >"$T/badmodes.csv"
 expect_fail 1 "header" "$W" harmonic --freq 180 --wheel-modes "$T/badmodes.csv"
 expect_fail 1 "not both" "$W" random --spectrum corrugated --rail-spectrum corrugated --wheels 2 --axle-spacing 2 --track continuous --speed 20
+# --method periodic (the periodic solver, wrsim/periodic.h): one wheel at 50 kN against the
+# independent reference of issue 17 (an infinite periodic Timoshenko track by Floquet cells,
+# cross-checked by a Newmark FE run): about 60 N at 10 m/s and 280 N at 20 m/s, within 2 %
+for v in 10:60 20:280; do
+  "$W" harmonic --method periodic --moving --speed ${v%%:*} --amplitude 0 --track discrete \
+    --load 50kN --json >"$T/per.json" 2>"$T/per.err" || bad "--method periodic ${v%%:*} m/s: $(cat "$T/per.err")"
+  python3 -c "import json,sys; d=json.load(open('$T/per.json')); a=d['wheels'][0]['sleeper_passing_harmonics'][0]['amplitude_N']; sys.exit(0 if abs(a/${v##*:}-1)<0.02 else 1)" \
+    && ok || bad "--method periodic at ${v%%:*} m/s: h1 not within 2 % of ${v##*:} N"
+done
 # The ring track (issue 17, docs/multibody.md "The ring track"): a bogie rolling over the
-# sleepers, 2 wheels at 2.5 m, 20 m/s, 50 kN, no roughness; each wheel's first sleeper-passing
-# harmonic against the periodic solver's (wrsim/periodic.h, Hertz linearised: 268.3 and
-# 272.5 N; measured from here 263.7 and 263.9 N with Hertz), within 5 %
-"$W" harmonic --freq 100 --amplitude 0 --track discrete --wheels 2 --axle-spacing 2.5 --moving \
-  --speed 20 --load 50kN --time-track ring --json >"$T/ring.json" 2>"$T/ring.err"
-if python3 - "$T/ring.json" <<'PY'
+# sleepers, 2 wheels at 2.5 m, 20 m/s, 50 kN, no roughness; each wheel's sleeper-passing
+# harmonics against the periodic solver with two contacts (--method periodic, Hertz
+# linearised). Hysteretic Table 1 track: h1 within 5 % (measured 263.7 / 263.9 N with Hertz
+# against 268.3 / 272.5 N). Causal support damping (the ring exact to the track model):
+# h1-h3 within 2.5 % (measured within 0.6 %).
+BOGIE=(--amplitude 0 --track discrete --wheels 2 --axle-spacing 2.5 --moving --speed 20 --load 50kN)
+for dmp in hysteretic:0.05:1 causal:0.025:3; do
+  IFS=: read -r kind tol nh <<<"$dmp"
+  "$W" harmonic --freq 100 "${BOGIE[@]}" --support-damping $kind --time-track ring --json >"$T/ring.json" 2>"$T/ring.err"
+  "$W" harmonic --method periodic "${BOGIE[@]}" --support-damping $kind --json >"$T/per.json" 2>>"$T/ring.err"
+  if python3 - "$T/ring.json" "$T/per.json" $tol $nh <<'PY'
 import json, sys
-d = json.load(open(sys.argv[1]))
-assert d["track_time_domain"]["kind"] == "ring" and d["n_wheels"] == 2
-h = [w["sleeper_passing_harmonics"][0]["amplitude_N"] for w in d["wheels"]]
-ref = [268.34, 272.47]
-sys.exit(0 if all(abs(a / r - 1) < 0.05 for a, r in zip(h, ref)) else 1)
+d, p = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+tol, nh = float(sys.argv[3]), int(sys.argv[4])
+assert d["track_time_domain"]["kind"] == "ring" and d["n_wheels"] == 2 and p["method"] == "periodic"
+for w, q in zip(d["wheels"], p["wheels"]):
+    for h in range(nh):
+        a, r = w["sleeper_passing_harmonics"][h]["amplitude_N"], q["sleeper_passing_harmonics"][h]["amplitude_N"]
+        assert abs(a / r - 1) < tol, (h + 1, a, r)
 PY
-then ok; else bad "--time-track ring bogie: $(cat "$T/ring.err")"; fi
+  then ok; else bad "--time-track ring bogie against --method periodic ($kind): $(cat "$T/ring.err")"; fi
+done
+expect_fail 1 "needs the exact discrete track" "$W" harmonic --method periodic --moving --speed 20 --amplitude 0 --track continuous
+expect_fail 1 "give --amplitude 0" "$W" harmonic --method periodic --moving --speed 20 --track discrete
+expect_fail 1 "give --moving --speed V" "$W" harmonic --method periodic --amplitude 0 --track discrete
+expect_fail 1 "--method periodic has none" "$W" harmonic --method periodic --moving --speed 20 --amplitude 0 --track discrete --time-track ring
+expect_fail 1 "rigid wheels" "$W" harmonic --method periodic --moving --speed 20 --amplitude 0 --track discrete --suspension-stiffness 1e6 --bogie-mass 5000
 # a fit far from the exact matrix is refused, naming the ring (3 wheels at 2.5 m: rms 5.6 dB)
 expect_fail 1 "not accurate enough" "$W" harmonic --freq 500 --track continuous --wheels 3 --axle-spacing 2.5 --excite 1 --contact linear --load 50kN
 # the ring needs the exact continuous or discrete track: never ignored on another

@@ -97,6 +97,9 @@ random bogie-mass 5000 usage --spectrum extreme --df 10 --fs 40960
 harmonic moving - usage
 harmonic moving-split B usage
 harmonic time-track modal usage
+harmonic method periodic change --freq 100 --amplitude 0 --track discrete --moving --speed 20
+harmonic method periodic usage
+harmonic method fast usage
 random time-track modal usage --spectrum extreme --df 10 --fs 40960
 sweep time-track modal usage
 flat time-track modal usage

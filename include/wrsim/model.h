@@ -57,6 +57,7 @@
 #include "wrsim/harmonic.h"
 #include "wrsim/moving.h"
 #include "wrsim/ring.h"
+#include "wrsim/periodic.h"
 #include "wrsim/random.h"
 #include "wrsim/system.h"
 #include "wrsim/track.h"
@@ -199,6 +200,18 @@ typedef struct wr_model_sleeper_passing {
     wr_harmonic_amplitude harm[WR_MODEL_SP_MAX_HARM];
     double window_s; /* length of the force history fitted */
 } wr_model_sleeper_passing;
+
+/* The steady sleeper passing of the spec's wheels by the periodic solver (wrsim/periodic.h;
+ * src/model/model_periodic.c): a moving spec on the discrete track (s->exact, or the exact
+ * model of s->track), rigid wheels of s->wheel.mass_kg at x_track + position_m[i] with
+ * load_N[i], contacts linearised about each load (the tangent stiffness of s->law), no
+ * roughness; the track's damping (hysteretic or causal) exact. Fills sp[0..n_wheels) as the
+ * time domain does (sleeper_passing_Hz = V / d, harmonics 1..min(H, WR_MODEL_SP_MAX_HARM),
+ * window_s NaN). pp and stats may be NULL. No time-domain model is built. WR_EINVAL (named)
+ * for another track, a fixed contact, wheel modes, suspension or bogie. */
+WR_API int wr_model_spec_sleeper_passing(const wr_model_spec *s, const wr_periodic_params *pp,
+                                         wr_model_sleeper_passing *sp, wr_periodic_stats *stats,
+                                         wr_error *err);
 
 /* Observer of a run: time and one sample per wheel (wheel 1 first). Non-zero stops. */
 typedef int (*wr_model_observer)(void *ctx, int n_wheels, const wr_sim_sample *s);
