@@ -5,7 +5,8 @@
  * the one-wheel LTV bay model moving). Rigid 600 kg wheels at 50 kN, Hertz, 1 um harmonic rail
  * roughness at 500 Hz under every wheel, dt = 0.2 s / 20480 (the paper's step). Reported: the
  * set-up time (the model: FE ring and its eigenproblems, or the fit), the track states, and the
- * CPU time of the simulating thread per simulated second (best of 2 runs of SIM_S). Usage:
+ * CPU time of the simulating thread per simulated second (best of 2 runs of SIM_S); then the
+ * ring on the same track with causal support damping, 1, 2 and 4 wheels. Usage:
  * bench_ring [sim_seconds] (default 0.02).
  */
 #include <math.h>
@@ -21,11 +22,12 @@ static double rough_fn(const void *ctx, double t)
     return 1e-6 * sin(2.0 * M_PI * 500.0 * t);
 }
 
-static int run_case(const char *label, int time_track, int N, int moving, double sim_s)
+static int run_case(const char *label, int time_track, int causal, int N, int moving, double sim_s)
 {
     wr_error e = {0};
     wr_track_model tm;
     wr_track_model_default(&tm, WR_TRACK_DISCRETE);
+    if (causal) tm.discrete.support.damping = WR_DAMPING_CAUSAL;
     wr_model_spec s;
     wr_model_spec_default(&s);
     s.n_wheels = N;
@@ -86,10 +88,14 @@ int main(int argc, char **argv)
     printf("| track | wheels | contacts | set-up s | states | CPU s per sim. s | ns/step |\n");
     printf("|---|---|---|---|---|---|---|\n");
     int rc = 0;
-    rc |= run_case("fitted LTV bay (split B)", WR_TIME_TRACK_FIT, 1, 1, sim_s);
-    rc |= run_case("fitted 2 x 2", WR_TIME_TRACK_FIT, 2, 0, sim_s);
+    rc |= run_case("fitted LTV bay (split B)", WR_TIME_TRACK_FIT, 0, 1, 1, sim_s);
+    rc |= run_case("fitted 2 x 2", WR_TIME_TRACK_FIT, 0, 2, 0, sim_s);
     const int Ns[] = {1, 2, 4, 8, 16};
     for (int mv = 0; mv < 2; mv++)
-        for (int i = 0; i < 5; i++) rc |= run_case("ring", WR_TIME_TRACK_RING, Ns[i], mv, sim_s);
+        for (int i = 0; i < 5; i++) rc |= run_case("ring", WR_TIME_TRACK_RING, 0, Ns[i], mv, sim_s);
+    /* the causal track (docs/track.md): its relaxation poles add states */
+    for (int mv = 0; mv < 2; mv++)
+        for (int i = 0; i < 3; i++)
+            rc |= run_case("ring, causal damping", WR_TIME_TRACK_RING, 1, Ns[i], mv, sim_s);
     return rc ? 1 : 0;
 }

@@ -6,11 +6,15 @@
  *     hysteretic damping exact (wr_periodic_sleeper_passing; the reference);
  *   - ring: the modal ring track in the time domain (wr_model_spec.time_track =
  *     WR_TIME_TRACK_RING, wr_model_harmonic_run, 0.1 s transient skipped);
- *   - fit B: the fitted one-wheel LTV bay model, split B (the default of --moving).
+ *   - fit B: the fitted one-wheel LTV bay model, split B (the default of --moving);
+ * then, on the same track with causal support damping (the pad and ballast as relaxation
+ * layers of the same loss factors, wr_support.damping = WR_DAMPING_CAUSAL, docs/track.md),
+ * the periodic solver and the ring again: there the ring is exact to the track model.
  * Rigid 600 kg wheel starting at mid-span, contact the tangent of the Table 1 Hertz law at
  * 50 kN (a linear spring, as the periodic solver needs), harmonics h V/d, h = 1..3, as
  * amplitudes in N. Usage: sleeper_passing [V_m_s ...] (default 10 15 ... 60). Prints a CSV on
- * stdout: speed_m_s, then h1..h3 of each method. Exit 2 with the library's message on error.
+ * stdout: speed_m_s, then h1..h3 of each method (hysteretic track), then of the periodic
+ * solver and the ring on the causal track. Exit 2 with the library's message on error.
  * Cost: a few seconds per speed (the ring's eigenproblems and its time run dominate).
  */
 #include <stdio.h>
@@ -58,22 +62,30 @@ int main(int argc, char **argv)
     wr_contact_hertz(WR_TABLE1_C_H, &hertz, NULL);
     double W = 50e3, M = 600.0, u0, K_t, x0 = tm.x_m;
     if (wr_contact_static(&hertz, W, &u0, &K_t, &err)) goto fail;
+    wr_track_model tc = tm; /* the causal track */
+    tc.discrete.support.damping = WR_DAMPING_CAUSAL;
     wr_periodic_params pp;
     wr_periodic_params_default(&pp);
     printf("speed_m_s,periodic_h1_N,periodic_h2_N,periodic_h3_N,ring_h1_N,ring_h2_N,ring_h3_N,"
-           "fit_B_h1_N,fit_B_h2_N,fit_B_h3_N\n");
+           "fit_B_h1_N,fit_B_h2_N,fit_B_h3_N,causal_periodic_h1_N,causal_periodic_h2_N,"
+           "causal_periodic_h3_N,causal_ring_h1_N,causal_ring_h2_N,causal_ring_h3_N\n");
     for (int i = 0; i < n; i++) {
-        wr_complex F[33];
-        double ring[3], fit[3];
+        wr_complex F[33], Fc[33];
+        double ring[3], fit[3], ringc[3];
         if (wr_periodic_sleeper_passing(&tm.discrete, 1, &x0, &M, &W, &K_t, speeds[i], &pp, F,
                                         NULL, &err) ||
             time_domain(WR_TIME_TRACK_RING, &tm, speeds[i], ring, &err) ||
-            time_domain(WR_TIME_TRACK_FIT, &tm, speeds[i], fit, &err))
+            time_domain(WR_TIME_TRACK_FIT, &tm, speeds[i], fit, &err) ||
+            wr_periodic_sleeper_passing(&tc.discrete, 1, &x0, &M, &W, &K_t, speeds[i], &pp, Fc,
+                                        NULL, &err) ||
+            time_domain(WR_TIME_TRACK_RING, &tc, speeds[i], ringc, &err))
             goto fail;
         printf("%g", speeds[i]);
         for (int h = 1; h <= 3; h++) printf(",%.6g", wr_periodic_amplitude_N(F, pp.n_harmonics, 0, h));
         for (int h = 0; h < 3; h++) printf(",%.6g", ring[h]);
         for (int h = 0; h < 3; h++) printf(",%.6g", fit[h]);
+        for (int h = 1; h <= 3; h++) printf(",%.6g", wr_periodic_amplitude_N(Fc, pp.n_harmonics, 0, h));
+        for (int h = 0; h < 3; h++) printf(",%.6g", ringc[h]);
         printf("\n");
         fflush(stdout);
     }

@@ -26,7 +26,7 @@ static double db(double complex a, double complex b) { return 20.0 * log10(cabs(
  * at mid-span, above a sleeper (discrete) and anywhere (continuous), 1/3-octave centres
  * 100 Hz - 3.15 kHz. Measured (default settings): mid-span rms 0.32 dB, max 0.67 dB; above a
  * sleeper rms 0.52, max 1.69 dB (at the 1 kHz antiresonance, a minimum of |alpha|); continuous
- * rms 0.39, max 1.06 dB. The finite-element ring alone (hysteretic, every mode, no causal
+ * rms 0.38, max 0.93 dB. The finite-element ring alone (hysteretic, every mode, no causal
  * substitution): 0.07-0.08 dB rms. The difference is the causal form of the hysteretic loss
  * factors (pad 0.25, ballast 1.0). */
 static void check_point(const wr_track_model *tm, const wr_ring_track *rt, double x,
@@ -174,7 +174,7 @@ static wr_model *ring_model(wr_track_kind kind, int N, double spacing, double W,
 /* 2. N fixed wheels at 2.5 m, wheel 1 excited (1 um), linearised Hertz at 50 kN: (a) the
  * ring's eq. (1) (its own receptances) against eq. (1) on the exact receptances at the
  * 1/3-octave centres 100 Hz - 3.15 kHz, every wheel within 30 dB of wheel 1. Measured: max
- * 1.77 / 1.40 dB (2 wheels, continuous / discrete), 2.67 / 2.76 (4), 2.82 (8, discrete):
+ * 1.74 / 1.40 dB (2 wheels, continuous / discrete), 2.60 / 2.76 (4), 2.82 (8, discrete):
  * tolerances 2 and 3 dB. The issue's 0.5 dB is not met: the causal form of the hysteretic
  * damping near the coupled resonance (docs/multibody.md "The ring track").
  * (b) the time domain (wr_model_harmonic_run, linear law) at a few frequencies against the
