@@ -115,14 +115,40 @@ char **wr_batch_argv(const wr_batch *b, int r, int validate, char *msg, size_t m
     v[n++] = strdup("wrsim");
     v[n++] = strdup(cmd);
     if (ci->has_json) v[n++] = strdup("--json");
+    v[n++] = strdup("--batch-probe=case");
     if (validate) v[n++] = strdup("--batch-probe=validate");
-    for (int i = 0; i < b->ncommon; i++) v[n++] = strdup(b->common[i]);
+    /* the options after --: by their full names, and not where a case writes (--out: the
+     * table's out column, under DIR/cases/<row>/) nor the batch's own protocol */
+    for (int i = 0; i < b->ncommon && !bad; i++) {
+        const char *a = b->common[i];
+        if (strncmp(a, "--", 2)) continue; /* a value */
+        char name[128];
+        snprintf(name, sizeof name, "%s", a + 2);
+        name[strcspn(name, "=")] = 0;
+        int k = -1;
+        for (int j = 0; j < ci->nopt; j++)
+            if (!strcmp(ci->opt[j], name)) k = j;
+        if (k < 0 || !strcmp(name, "out")) {
+            snprintf(msg, msglen, "'%s' after --: %s", a,
+                     !strcmp(name, "out") ? "a case writes only into DIR/cases/<row>/ (give "
+                                            "the table's out column)"
+                                          : "not an option of this command by its full name");
+            bad = 1;
+        }
+    }
+    for (int i = 0; i < b->ncommon && !bad; i++) v[n++] = strdup(b->common[i]);
     for (int c = 0; c < t->ncols && !bad; c++) {
         const char *name = t->col[c], *val = t->cell[r][c];
         if (c == b->col_command || c == b->col_out || !*val) continue;
         int k = -1;
         for (int i = 0; i < ci->nopt; i++)
             if (!strcmp(ci->opt[i], name)) k = i;
+        if (k < 0) { /* a column names an option exactly (no prefix, no '=') */
+            snprintf(msg, msglen, "column '%.60s': not an option of wrsim %s by its full name%s",
+                     name, cmd, strchr(name, '=') ? " (a header cell holds a name, no '=')" : "");
+            bad = 1;
+            break;
+        }
         char *a = NULL;
         if (k >= 0 && !ci->has_value[k]) {
             if (is_true(val)) {

@@ -90,6 +90,11 @@ int wr_cli_flat(int argc, char **argv)
     if (use_mb && (rc = wr_cli_mb_check(&mb, &s, isnan(speed) ? speeds.v[0] : speed, cmd.name)))
         return rc;
     if (use_mb && mb.loads.n) m.sim.load_N = mb.loads.v[0]; /* wheel 1's, at the top level */
+    if (wr_opt_given(&s, "depth") && !(f.depth_m > 0)) {
+        wr_cli_error(cmd.name, "--depth %g m: a rounded flat's depth must be positive (omit "
+                               "--depth for that of a new flat of length l/sqrt 2)", f.depth_m);
+        return WR_EXIT_USAGE;
+    }
     if (!rounded && f.depth_m != 0.0) {
         wr_cli_error(cmd.name, "--depth %g m applies to a --rounded flat (a new flat's depth follows from its length)", f.depth_m);
         return WR_EXIT_USAGE;

@@ -100,6 +100,11 @@ int wr_cli_impact(int argc, char **argv)
         wr_cli_error(cmd.name, "--rounded and --depth apply to a --flat");
         return WR_EXIT_USAGE;
     }
+    if (wr_opt_given(&s, "depth") && !(depth > 0)) {
+        wr_cli_error(cmd.name, "--depth %g m: a rounded flat's depth must be positive (omit "
+                               "--depth for that of a new flat of length L/sqrt 2)", depth);
+        return WR_EXIT_USAGE;
+    }
     if (depth != 0.0 && !rounded) {
         wr_cli_error(cmd.name, "--depth %g m applies to a --rounded flat", depth);
         return WR_EXIT_USAGE;

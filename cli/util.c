@@ -271,6 +271,11 @@ static void suggest(const wr_optset *s, const char *name, char *out, size_t n)
 #define CASE_MAX_BYTES (1 << 20)
 #define CASE_MAX_LINE 4096
 
+/* "--batch-probe=case" (wrsim batch puts it in every case's argv): the case runs inside a batch
+ * directory, so a case file may not name where it writes (issue 20: an INI file with
+ * `out = /path` wrote outside DIR); the batch gives --out itself, under DIR/cases/<row>/. */
+static int batch_case;
+
 typedef struct ini_ctx {
     wr_optset *s;
     const char *cmd;
@@ -293,6 +298,12 @@ static int case_handler(void *user, const char *section, const char *name, const
         return 0;
     }
     int i = find_index(c->s, name);
+    if (i >= 0 && batch_case && !strcmp(name, "out")) {
+        snprintf(c->msg, sizeof c->msg, "out in a case file of a batch case: a case writes only "
+                 "into DIR/cases/<row>/ (give the table's out column)");
+        c->failed = 1;
+        return 0;
+    }
     if (i < 0) {
         suggest(c->s, name, hint, sizeof hint);
         snprintf(c->msg, sizeof c->msg, "unknown parameter '%s'%s (see 'wrsim %s --help')", name,
@@ -460,6 +471,27 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
             return 0;
         }
         if (!strcmp(argv[i], "--batch-probe=validate")) validate_only = 1;
+        if (!strcmp(argv[i], "--batch-probe=case")) batch_case = 1;
+        if (!strncmp(argv[i], "--", 2) && argv[i][2]) {
+            /* options by their full names only: getopt_long would take a unique prefix
+             * (issue 20: a table column 'o' became --out) */
+            char name[128];
+            snprintf(name, sizeof name, "%s", argv[i] + 2);
+            name[strcspn(name, "=")] = '\0';
+            int exact = !strcmp(name, "case") || !strcmp(name, "help") ||
+                        !strcmp(name, "batch-probe");
+            const char *full = NULL;
+            for (int j = 0; j < s->n && !exact; j++) {
+                if (!strcmp(s->o[j].name, name)) exact = 1;
+                else if (!strncmp(s->o[j].name, name, strlen(name))) full = s->o[j].name;
+            }
+            if (!exact && !full && !strncmp("case", name, strlen(name))) full = "case";
+            if (!exact && full) {
+                wr_cli_error(cmd->name, "option '--%s': give options by their full names "
+                             "(--%s?)", name, full);
+                return WR_EXIT_USAGE;
+            }
+        }
         const char *file = NULL;
         if (!strcmp(argv[i], "--case") && i + 1 < argc) file = argv[i + 1];
         else if (!strncmp(argv[i], "--case=", 7)) file = argv[i] + 7;

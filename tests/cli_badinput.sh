@@ -115,6 +115,18 @@ multibody | wrsim harmonic --freq 180 --wheels 2 --axle-spacing 2 --loads 1e4,-5
 multibody | wrsim harmonic --freq 180 --loads 1e4 --load 2e4 | 1 | give --load (every wheel) or --loads W1,W2,.. (one per wheel), not both
 multibody | wrsim params --wheels 2 --axle-spacing 2 --loads 1e4 | 1 | --loads holds 1 loads for --wheels 2 (one per wheel)
 multibody | wrsim harmonic --freq 180 --wheels 2 --axle-spacing 2 --excite 3 | 1 | --excite 3: must name a wheel 1..2
+silent nonsense | wrsim emission --speed 80km/h --axles 1.5 | 1 | axles per vehicle N_a = 1.5 axles: a whole number 1..100
+silent nonsense | wrsim emission --speed 80km/h --axles 1e300 | 1 | axles per vehicle N_a = 1e+300 axles: a whole number 1..100
+silent nonsense | wrsim impact --flat 50mm --speed 20 --wheel-radius 1e300 | 1 | wheel radius R = 1e+300 m: a railway wheel's rolling radius is 0.15..1 m
+silent nonsense | wrsim impact --flat 50mm --speed 20 --load 1e-300 | 1 | wheel load W = 1e-300 N: below 1 N
+silent nonsense | wrsim impact --flat 50mm --speed 20 --tail 1e-300 | 1 | tail time = 1e-300 s: at least 0.001 s
+silent nonsense | wrsim impact --flat 50mm --speed 20 --rounded --depth 0 | 1 | --depth 0 m: a rounded flat's depth must be positive
+silent nonsense | wrsim flat --length 50mm --speed 20 --rounded --depth 0 | 1 | --depth 0 m: a rounded flat's depth must be positive
+silent nonsense | wrsim harmonic --freq 180 --track continuous --wheel-positions 0,1e-12 --excite 1 | 1 | wheels 1 and 2 are 1e-12 m apart: at least 0.5 m
+silent nonsense | wrsim harmonic --freq 180 --track continuous --wheels 2 --axle-spacing 1e-300 --excite 1 | 1 | wheels 1 and 2 are 1e-300 m apart: at least 0.5 m
+silent nonsense | wrsim harmonic --freq 180 --track discrete --position 1e300 | 1 | position 1e+300 m: within 1000 m of a sleeper
+silent nonsense | wrsim emission --speed 1e300 | 1 | speed v = 1e+300 m/s (3.6e+300 km/h): the emission takes 1..150 m/s (3.6..540 km/h)
+options | wrsim harmonic --fr 180 | 1 | option '--fr': give options by their full names (--freq?)
 track fit | wrsim harmonic --freq 180 --track continuous --fit-num 2 | 1 | the track's rational fit is not accurate enough: rms 3.14 dB
 track | wrsim receptance --track continuous --support-damping viscous | 1 | support damping 'viscous': hysteretic or causal
 track | wrsim receptance --track discrete --support-damping causal --ballast-loss-factor 3 | 1 | eta_ballast = 3 (loss factor): causal support damping takes loss factors 0..2

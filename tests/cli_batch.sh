@@ -54,12 +54,36 @@ PY
 # bad rows: every one reported with its line, nothing created
 printf 'command,load,freq,spectrum,colour\nharmonic,25kN,200,,\nharmonic,25kg,200,,\nrandom,25kN,,,\nharmonic,25kN,200,,red\nplot,1,2,,\n' >bad.csv
 expect_fail 1 "line 6 (row 5): command 'plot'" "$W" batch bad.csv --out nb
-printf 'command,load,freq,spectrum,colour\nharmonic,25kN,200,,\nharmonic,25kg,200,,\nrandom,25kN,,,\nharmonic,25kN,200,,red\n' >bad.csv
+printf 'command,load,freq,spectrum\nharmonic,25kN,200,\nharmonic,25kg,200,\nrandom,25kN,,\n' >bad.csv
 "$W" batch bad.csv --out nb 2>err; rc=$?
 [ $rc -eq 1 ] && grep -q "line 3 (row 2): harmonic: --load 25kg: .*unit 'kg' is not a unit of N" err &&
-  grep -q "line 4 (row 3): random: give exactly one of --spectrum" err &&
-  grep -q "line 5 (row 4): harmonic: unknown option '--colour=red'" err && grep -q "3 of 4 rows are bad" err &&
+  grep -q "line 4 (row 3): random: give exactly one of --spectrum" err && grep -q "2 of 3 rows are bad" err &&
   [ ! -e nb ] && ok || bad "bad rows (exit $rc): $(cat err)"
+# a column names an option exactly (issue 20: 'o' was taken as --out): refused before anything runs
+printf 'command,load,freq,colour\nharmonic,25kN,200,\nharmonic,25kN,200,red\n' >colour.csv
+"$W" batch colour.csv --out nb 2>err; rc=$?
+[ $rc -eq 1 ] && grep -q "line 3 (row 2): column 'colour': not an option of wrsim harmonic by its full name" err &&
+  [ ! -e nb ] && ok || bad "an unknown column (exit $rc): $(cat err)"
+# Security (issue 20): a case table writes only inside --out DIR. Each way it escaped is refused
+# before anything runs, and nothing is written outside DIR.
+mkdir -p esc && rm -f esc/*
+printf 'freq,o\n180,%s/esc/evil1.csv\n' "$PWD" >sec1.csv
+expect_fail 1 "column 'o': not an option of wrsim harmonic by its full name" "$W" batch sec1.csv --out ns1 --command harmonic
+printf 'freq,out=%s/esc/evil2.csv\n180,1\n' "$PWD" >sec2.csv
+expect_fail 1 "a header cell holds a name, no '='" "$W" batch sec2.csv --out ns2 --command harmonic
+printf '[harmonic]\nout = %s/esc/evil3.csv\n' "$PWD" >sec3.ini
+printf 'freq,case\n180,%s/sec3.ini\n' "$PWD" >sec3.csv
+expect_fail 1 "out in a case file of a batch case" "$W" batch sec3.csv --out ns3 --command harmonic
+printf '[model]\nout = %s/esc/evil3m.csv\n' "$PWD" >sec3m.ini
+printf 'freq,case\n180,%s/sec3m.ini\n' "$PWD" >sec3m.csv
+expect_fail 1 "out in a case file of a batch case" "$W" batch sec3m.csv --out ns3m --command harmonic
+printf 'freq\n180\n190\n' >sec4.csv
+expect_fail 1 "'--out' after --: a case writes only into DIR/cases/<row>/" "$W" batch sec4.csv --out ns4 --command harmonic -- --out "$PWD/esc/evil4.csv"
+expect_fail 1 "'--o=x.csv' after --: not an option of this command by its full name" "$W" batch sec4.csv --out ns5 --command harmonic -- --o=x.csv
+expect_fail 1 "'--batch-probe=validate' after --" "$W" batch sec4.csv --out ns6 --command harmonic -- --batch-probe=validate
+[ -z "$(ls esc)" ] && [ ! -e ns1 ] && [ ! -e ns4 ] && ok || bad "a case table wrote outside DIR: $(ls esc)"
+# the command line takes options by their full names only (getopt's unique prefixes refused)
+expect_fail 1 "option '--fr': give options by their full names (--freq?)" "$W" harmonic --fr 180
 printf 'load,freq\n25kN,200,3\n' >ragged.csv
 expect_fail 1 "line 2: 3 cells, the header has 2" "$W" batch ragged.csv --out nb --command harmonic
 printf 'load,freq,out\n25kN,200,../x.csv\n' >esc.csv
@@ -85,7 +109,7 @@ kill -9 $pid; wait $pid 2>/dev/null
 n=$(grep -c '^@' kpart/journal)
 [ "$n" -ge 3 ] && [ "$n" -lt 10 ] && [ ! -e kpart/results.csv ] && ok || bad "kill half-way: $n of 10 committed"
 expect_fail 1 "holds an unfinished batch" "$W" batch k.csv --out kpart --command harmonic
-expect_fail 1 "differ from those of the interrupted batch" "$W" batch k.csv --out kpart --command random --resume
+expect_fail 1 "differ from those of the interrupted batch" "$W" batch k.csv --out kpart --command harmonic --resume -- --contact linear
 # a record torn by the kill (or a power cut) is dropped and its case run again
 printf '@ 10 0 900 0 0badf00d\n{"truncated' >>kpart/journal
 "$W" batch k.csv --out kpart --command harmonic --lanes off --resume 2>err || bad "resume failed: $(cat err)"

@@ -180,11 +180,7 @@ expect_fail 1 "--umax 1e+300 m: the Hertz force" "$W" contact --umax 1e300
 expect_fail 1 "not both" "$W" contact --load 25kN --loads 25kN,50kN
 expect_fail 1 "--speeds 1e+300 m/s: the flat" "$W" flat --speeds 1e300
 expect_fail 1 "--tail 10000 s: .* more than 1e8" "$W" flat --speed 20 --tail 1e4
-"$W" flat --speed 20 --wheel-radius 1e300 --json >"$T/fl.json" 2>/dev/null && python3 - "$T/fl.json" <<'PY' && ok || bad "flat --wheel-radius 1e300: a non-finite or non-zero depth"
-import json,sys
-d=json.load(open(sys.argv[1]))
-assert 0 <= d["depth_m"] < 1e-290 and abs(d["max_force_over_load"]-1) < 1e-6, d
-PY
+expect_fail 1 "wheel radius R = 1e+300 m: a railway wheel's rolling radius is 0.15..1 m" "$W" flat --speed 20 --wheel-radius 1e300
 expect_fail 1 "--realisations -1: must be 1..1000" "$W" reproduce --realisations -1 --out "$T/rp"
 python3 -c "print(','.join(['25kN']*70))" >"$T/list"
 expect_fail 1 "more than 64 values" "$W" contact --loads "$(cat "$T/list")"

@@ -154,7 +154,8 @@ expect_fail 1 "unknown (none or hertz)" "$W" random --spectrum corrugated --cont
 expect_fail 1 "non-periodic --roughness-file only" "$W" random --spectrum corrugated --welch-segment 0.1
 expect_fail 1 "empty term" "$W" roughness --spectrum corrugated+ --bands
 expect_fail 1 "empty item" "$W" study --spectra corrugated,,extreme --loads 25kN
-"$W" study --load 50kN --spectra corrugated 2>&1 >/dev/null | grep -q "1 spectra x 1 loads" && ok || bad "study --load (GNU abbreviation of --loads) runs that one load"
+# options by their full names only (issue 20): --load is not taken as --loads
+expect_fail 1 "option '--load': give options by their full names (--loads?)" "$W" study --load 50kN --spectra corrugated
 "$W" study --spectra iso3095 --loads 50kN --speed 100km/h >"$T/iso.csv" 2>/dev/null && grep -q "^iso3095,27.7778,50000" "$T/iso.csv" && ok || bad "study of a wavelength spectrum at --speed"
 expect_fail 1 "1..10000" "$W" random --spectrum corrugated --realisations 100000
 finish

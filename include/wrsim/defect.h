@@ -23,6 +23,11 @@
 #include "wrsim/contact.h"
 #include "wrsim/sim.h"
 
+/* A railway wheel's rolling radius (m): the range wr_flat_check and wr_impact take (a tram
+ * wheel 0.25-0.35 m, a locomotive's up to 0.63 m). */
+#define WR_WHEEL_RADIUS_MIN_M 0.15
+#define WR_WHEEL_RADIUS_MAX_M 1.0
+
 #ifdef __cplusplus
 extern "C" {
 #endif

@@ -68,6 +68,8 @@ extern "C" {
 #endif
 
 #define WR_MODEL_MAX_WHEELS 16
+#define WR_MODEL_MIN_SPACING_M 0.5     /* two wheels stand at least this far apart */
+#define WR_MODEL_MAX_POSITION_M 10000.0 /* |position_m[j]| at most this (a train is < 1 km) */
 
 enum { WR_TIME_TRACK_FIT = 0, WR_TIME_TRACK_RING = 1 };
 

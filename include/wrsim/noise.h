@@ -58,6 +58,11 @@ extern "C" {
 
 #define WR_CNOSSOS_NLAMBDA 35 /* wavelength bands 2000 mm .. 0.8 mm */
 #define WR_CNOSSOS_NFREQ 24   /* frequency bands 50 Hz .. 10 kHz */
+#define WR_CNOSSOS_MAX_AXLES 100 /* axles per vehicle: a whole number 1..100 */
+#define WR_CNOSSOS_SPEED_MIN_M_S 1.0   /* the speeds the emission takes: 3.6 .. */
+#define WR_CNOSSOS_SPEED_MAX_M_S 150.0 /* .. 540 km/h */
+#define WR_IMPACT_TAIL_MIN_S 1e-3 /* the shortest simulated tail after an impact */
+#define WR_LOAD_MIN_N 1.0 /* impact: a wheel load below this is refused (a unit slip) */
 
 typedef enum wr_cnossos_table {
     WR_CNOSSOS_WHEEL_ROUGHNESS = 0, /* L_r,VEH   wheel_roughness.csv          (wavelength) */

@@ -52,6 +52,8 @@ extern "C" {
 #endif
 
 /* Parameters of a track spec; the order is the order refusals are checked in. */
+#define WR_TRACK_MAX_POSITION_M 1000.0 /* |position| from a sleeper at most this (m) */
+
 typedef enum wr_track_param {
     WR_TRACK_P_RAIL,              /* "rail": section name */
     WR_TRACK_P_BEAM,              /* "beam": timoshenko | euler */

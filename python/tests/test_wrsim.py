@@ -72,6 +72,20 @@ def test_receptance_matches_cli_csv_continuous_and_discrete():
         np.testing.assert_allclose(got.imag, rows[:, 2], rtol=2e-8, atol=0)
 
 
+def test_causal_support_damping_matches_cli_and_is_refused_by_name():
+    f = np.geomspace(10.0, 5000.0, 6)
+    got = wrsim.receptance(f, track="discrete", support_damping="causal")
+    args = ["receptance", "--track", "discrete", "--fmin", "10", "--fmax", "5000", "--points",
+            "6", "--support-damping", "causal"]
+    rows = np.loadtxt(cli(*args).splitlines()[1:], delimiter=",")
+    np.testing.assert_allclose(got.real, rows[:, 1], rtol=2e-8, atol=0)
+    np.testing.assert_allclose(got.imag, rows[:, 2], rtol=2e-8, atol=0)
+    # the causal layers' static stiffness is below K (docs/track.md): softer at 10 Hz
+    assert abs(got[0]) > 1.5 * abs(wrsim.receptance(10.0, track="discrete"))
+    with pytest.raises(wrsim.WrsimValueError, match="hysteretic or causal"):
+        wrsim.receptance(100.0, track="discrete", support_damping="viscous")
+
+
 def test_receptance_of_mdof_is_its_own_rational_function():
     # H(s) = (b1 s + b2) / (s^2 + a1 s + a2) set through track_a/track_b, evaluated by numpy.
     a, b = [412.7, 3.93e7], [2.31e-6, 0.517]

@@ -132,8 +132,11 @@ int wr_api_set(wr_api *a, const char *name, double value, wr_error *err)
 int wr_api_set_text(wr_api *a, const char *name, const char *value, wr_error *err)
 {
     const setting *s = find_setting(name);
-    if (!s && wr_track_param_find(name) >= 0)
-        return wr_error_set(err, WR_EINVAL, "setting '%s' takes a number, not text", name);
+    if (!s && wr_track_param_find(name) >= 0) { /* a text track parameter (support-damping),
+                                                  or the named refusal of a numeric one */
+        a->built = 0;
+        return wr_track_spec_set_text(&a->ts, name, value, err);
+    }
     if (!s) return unknown(name, err);
     if (s->type != S_TEXT)
         return wr_error_set(err, WR_EINVAL, "setting '%s' takes a number, not text", name);

@@ -65,11 +65,21 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
     for (int j = 0; j < s->n_wheels; j++) {
         if ((rc = wr_check_positive(err, "wheel load", s->load_N[j], "N"))) return rc;
         if ((rc = wr_check_finite(err, "wheel position", s->position_m[j], "m"))) return rc;
-        for (int i = 0; i < j; i++)
+        if (fabs(s->position_m[j]) > WR_MODEL_MAX_POSITION_M)
+            return wr_error_set(err, WR_EINVAL, "wheel position %d = %g m: within %g m of "
+                                "wheel 1's", j + 1, s->position_m[j], WR_MODEL_MAX_POSITION_M);
+        for (int i = 0; i < j; i++) {
             if (s->position_m[i] == s->position_m[j])
                 return wr_error_set(err, WR_EINVAL,
                                     "wheel positions %d and %d are both %g m: two wheels cannot "
                                     "stand on one point", i + 1, j + 1, s->position_m[j]);
+            if (fabs(s->position_m[i] - s->position_m[j]) < WR_MODEL_MIN_SPACING_M)
+                return wr_error_set(err, WR_EINVAL,
+                                    "wheels %d and %d are %g m apart: at least %g m (a wheel is "
+                                    "about 0.9 m across)", i + 1, j + 1,
+                                    fabs(s->position_m[i] - s->position_m[j]),
+                                    WR_MODEL_MIN_SPACING_M);
+        }
     }
     if (!isnan(s->speed_m_s) && (rc = wr_check_positive(err, "speed", s->speed_m_s, "m/s")))
         return rc;

@@ -172,6 +172,10 @@ int wr_track_spec_set(wr_track_spec *s, const char *name, double value, wr_error
                                 name, value);
         *(int *)(void *)field = (int)value;
     } else {
+        if (p == WR_TRACK_P_POSITION && !(fabs(value) <= WR_TRACK_MAX_POSITION_M))
+            return wr_error_set(err, WR_EINVAL, "position %g m: within %g m of a sleeper (it is "
+                                "taken modulo the sleeper spacing)", value,
+                                WR_TRACK_MAX_POSITION_M);
         *(double *)(void *)field = value;
         if (p == WR_TRACK_P_POSITION) s->position = WR_TRACK_AT_X;
     }
@@ -218,6 +222,9 @@ int wr_track_spec_set_text(wr_track_spec *s, const char *name, const char *value
         else if ((x = strtod(value, &end)), end == value || *end || !isfinite(x))
             return wr_error_set(err, WR_EINVAL, "position '%s': midspan, sleeper or a distance "
                                 "in m from a sleeper", value);
+        else if (!(fabs(x) <= WR_TRACK_MAX_POSITION_M))
+            return wr_error_set(err, WR_EINVAL, "position %g m: within %g m of a sleeper (it is "
+                                "taken modulo the sleeper spacing)", x, WR_TRACK_MAX_POSITION_M);
         else {
             s->position = WR_TRACK_AT_X;
             s->position_m = x;

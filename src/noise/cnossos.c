@@ -136,7 +136,15 @@ int wr_cnossos_emission(const wr_cnossos_input *in, wr_cnossos_result *res, wr_e
     int rc;
     if (!in || !res) return wr_error_set(err, WR_EINVAL, "CNOSSOS emission: no input or result");
     if ((rc = wr_check_positive(err, "speed v", in->speed_m_s, "m/s"))) return rc;
+    if (in->speed_m_s < WR_CNOSSOS_SPEED_MIN_M_S || in->speed_m_s > WR_CNOSSOS_SPEED_MAX_M_S)
+        return wr_error_set(err, WR_EINVAL, "speed v = %g m/s (%g km/h): the emission takes "
+                            "%g..%g m/s (%g..%g km/h)", in->speed_m_s, 3.6 * in->speed_m_s,
+                            WR_CNOSSOS_SPEED_MIN_M_S, WR_CNOSSOS_SPEED_MAX_M_S,
+                            3.6 * WR_CNOSSOS_SPEED_MIN_M_S, 3.6 * WR_CNOSSOS_SPEED_MAX_M_S);
     if ((rc = wr_check_positive(err, "axles per vehicle N_a", in->axles, "axles"))) return rc;
+    if (in->axles != floor(in->axles) || in->axles > WR_CNOSSOS_MAX_AXLES)
+        return wr_error_set(err, WR_EINVAL, "axles per vehicle N_a = %g axles: a whole number "
+                            "1..%d", in->axles, WR_CNOSSOS_MAX_AXLES);
     if ((rc = need(in->wheel_roughness, WR_CNOSSOS_WHEEL_ROUGHNESS, "wheel roughness", 0, err)) ||
         (rc = need(in->rail_roughness, WR_CNOSSOS_RAIL_ROUGHNESS, "rail roughness", 0, err)) ||
         (rc = need(in->contact_filter, WR_CNOSSOS_CONTACT_FILTER, "contact filter", 0, err)) ||

@@ -87,6 +87,10 @@ int wr_impact_check(const wr_impact *imp, wr_error *err)
     const wr_joint *j = &imp->joint;
     if (imp->kind == WR_IMPACT_JOINT || imp->dip_with_joint) {
         if ((rc = wr_check_positive(err, "wheel radius R", j->wheel_radius_m, "m"))) return rc;
+        if (j->wheel_radius_m < WR_WHEEL_RADIUS_MIN_M || j->wheel_radius_m > WR_WHEEL_RADIUS_MAX_M)
+            return wr_error_set(err, WR_EINVAL, "wheel radius R = %g m: a railway wheel's "
+                                "rolling radius is %g..%g m", j->wheel_radius_m,
+                                WR_WHEEL_RADIUS_MIN_M, WR_WHEEL_RADIUS_MAX_M);
         if ((rc = wr_check_finite(err, "joint step height", j->height_m, "m"))) return rc;
         if ((rc = wr_check_nonnegative(err, "joint gap", j->gap_m, "m"))) return rc;
         if (fabs(j->height_m) > 0.02 || j->gap_m > 0.1)
@@ -231,6 +235,12 @@ int wr_impact_run(const wr_impact_params *p, const wr_impact *imp, const wr_cont
     if ((rc = wr_sim_params_check(&p->sim, err))) return rc;
     if ((rc = wr_check_nonnegative(err, "lead time", p->lead_s, "s"))) return rc;
     if ((rc = wr_check_positive(err, "tail time", p->tail_s, "s"))) return rc;
+    if (p->tail_s < WR_IMPACT_TAIL_MIN_S)
+        return wr_error_set(err, WR_EINVAL, "tail time = %g s: at least %g s, for the response "
+                            "after the impact to be seen", p->tail_s, WR_IMPACT_TAIL_MIN_S);
+    if (p->sim.load_N < WR_LOAD_MIN_N)
+        return wr_error_set(err, WR_EINVAL, "wheel load W = %g N: below %g N (a wheel load is "
+                            "some kN: give a unit, e.g. 25kN)", p->sim.load_N, WR_LOAD_MIN_N);
     if ((rc = wr_check_positive(err, "spectral resolution df", p->df_Hz, "Hz"))) return rc;
     if (!(p->fmax_Hz >= 250.0 && p->fmax_Hz <= 10000.0 * (1 + 1e-9)))
         return wr_error_set(err, WR_EINVAL, "top band fmax = %g Hz: must be 250 .. 10000 Hz",

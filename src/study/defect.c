@@ -48,6 +48,10 @@ int wr_flat_check(const wr_flat *f, wr_error *err)
 {
     int rc;
     if ((rc = wr_check_positive(err, "wheel radius R", f->wheel_radius_m, "m"))) return rc;
+    if (f->wheel_radius_m < WR_WHEEL_RADIUS_MIN_M || f->wheel_radius_m > WR_WHEEL_RADIUS_MAX_M)
+        return wr_error_set(err, WR_EINVAL, "wheel radius R = %g m: a railway wheel's rolling "
+                            "radius is %g..%g m", f->wheel_radius_m, WR_WHEEL_RADIUS_MIN_M,
+                            WR_WHEEL_RADIUS_MAX_M);
     if ((rc = wr_check_positive(err, "flat length", f->length_m, "m"))) return rc;
     if ((rc = wr_check_positive(err, "speed V", f->speed_m_s, "m/s"))) return rc;
     if ((rc = wr_check_nonnegative(err, "flat centre time", f->t_centre_s, "s"))) return rc;
