@@ -247,7 +247,11 @@ static void test_fixed_continuous(void **state)
     (void)state;
     const double f2[] = {160.0, 1000.0}, f4[] = {500.0};
     fixed_wheels(WR_TRACK_CONTINUOUS, 2, f2, 2);
+#ifndef __SANITIZE_ADDRESS__ /* the sanitizer build runs a subset (CI time); make test all */
     fixed_wheels(WR_TRACK_CONTINUOUS, 4, f4, 1);
+#else
+    (void)f4;
+#endif
 }
 
 static void test_fixed_discrete(void **state)
@@ -256,7 +260,9 @@ static void test_fixed_discrete(void **state)
     const double f2[] = {250.0, 1000.0}, f4[] = {630.0};
     fixed_wheels(WR_TRACK_DISCRETE, 2, f2, 2);
     fixed_wheels(WR_TRACK_DISCRETE, 4, f4, 1);
+#ifndef __SANITIZE_ADDRESS__
     fixed_wheels(WR_TRACK_DISCRETE, 8, NULL, 0);
+#endif
 }
 
 /* The sleeper-passing harmonics of moving wheels with no roughness (wr_model_harmonic_run with
@@ -340,7 +346,12 @@ static void test_moving(void **state)
     assert_true(fabs(dyn) < 1.0);
     VISCOUS = 1;
     const double vs[2] = {20.0, 40.0};
-    for (int i = 0; i < 2; i++) {
+#ifdef __SANITIZE_ADDRESS__
+    const int nvs = 1;
+#else
+    const int nvs = 2;
+#endif
+    for (int i = 0; i < nvs; i++) {
         periodic3(1, vs[i], ref);
         double r[3];
         r[0] = sp1(WR_TRACK_DISCRETE, 1, 0.0, vs[i], &r[1], &r[2], NULL);
@@ -465,8 +476,8 @@ static void test_causal_fixed(void **state)
     CAUSAL = 1;
     const double f2[] = {250.0};
     fixed_wheels_tol(WR_TRACK_DISCRETE, 2, f2, 1, 0.6);
+#ifndef __SANITIZE_ADDRESS__ /* the sanitizer build runs the discrete 2 only (time) */
     fixed_wheels_tol(WR_TRACK_DISCRETE, 4, NULL, 0, 0.6);
-#ifndef __SANITIZE_ADDRESS__ /* the sanitizer build runs the discrete 2 and 4 only (time) */
     fixed_wheels_tol(WR_TRACK_DISCRETE, 8, NULL, 0, 0.6);
     fixed_wheels_tol(WR_TRACK_CONTINUOUS, 2, NULL, 0, 0.6);
 #endif
@@ -497,7 +508,11 @@ static void test_causal_moving(void **state)
         for (int h = 0; h < 3; h++) assert_true(fabs(r[h] / ref[h] - 1.0) < 0.025);
     }
     const double sp[2] = {2.4, 2.5};
+#ifdef __SANITIZE_ADDRESS__
+    for (int k = 1; k < 2; k++) { /* the sanitizer build: 2.5 m only (CI time) */
+#else
     for (int k = 0; k < 2; k++) {
+#endif
         wr_error e = {0};
         wr_track_model tm;
         wr_track_model_default(&tm, WR_TRACK_DISCRETE);
