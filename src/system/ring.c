@@ -816,7 +816,6 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
             if (a->type >= 2) {
                 /* a real pole: R / (s - lambda) exactly (fx = -2 lambda, fy = 2 with the
                  * weight 1/2 of the wavenumber pair) */
-                rt->lam_max = fmax(rt->lam_max, cabs(lam));
                 rt->nr[j] = -1; /* first order: z' = lambda z + f, output 2 Re(C z) */
                 rt->off[j] = nstm;
                 nstm += 2;

@@ -246,16 +246,6 @@ double complex wr_track_element(double k, double eta, double c, double omega)
     return k * (1.0 + WR_I * eta) + WR_I * omega * c;
 }
 
-/* The causal layer (a pad, or the ballast) of k (1 + i eta) (src/track/causal.c) plus
- * i omega c. eta is checked by wr_support_check / wr_foundation_check (0..2); a fit that
- * fails gives NaN, which every receptance caller reports. */
-double complex wr_track_element_causal(double k, double eta, double c, double omega, int ballast)
-{
-    wr_causal_layer cl;
-    if (wr_causal_layer_default(ballast, eta, &cl, NULL) != WR_OK) return NAN;
-    return k * wr_causal_layer_eval(&cl, omega) + WR_I * omega * c;
-}
-
 double complex wr_track_two_layer(double complex kp, double complex kb, double m, double omega)
 {
     /* model.md 2.1: pad in series with (ballast spring - sleeper mass). */
@@ -264,33 +254,49 @@ double complex wr_track_two_layer(double complex kp, double complex kb, double m
 }
 
 /* Stiffness of a pad (k_p, eta_p, c_p) over a sleeper mass m on ballast (k_b, eta_b, c_b),
- * or of the pad alone for one layer: per metre and per sleeper alike. */
+ * or of the pad alone for one layer: per metre and per sleeper alike. pad, ballast: the
+ * fitted causal layers (k (a0 + sum ...) + i omega c, src/track/causal.c), or NULL for the
+ * hysteretic k (1 + i eta) + i omega c. */
+static double complex layered(int layers, const double v[7], const wr_causal_layer *pad,
+                              const wr_causal_layer *ballast, double w)
+{
+    const double complex kp = pad ? v[0] * wr_causal_layer_eval(pad, w) + WR_I * w * v[2]
+                                  : wr_track_element(v[0], v[1], v[2], w);
+    if (layers == 1)
+        return kp;
+    const double complex kb = ballast ? v[4] * wr_causal_layer_eval(ballast, w) + WR_I * w * v[6]
+                                      : wr_track_element(v[4], v[5], v[6], w);
+    return wr_track_two_layer(kp, kb, v[3], w);
+}
+
+/* The causal layers of v (loss factors v[1], v[5]; checked 0..2 by wr_support_check and
+ * wr_foundation_check): 0, or -1 if a fit fails. */
+static int fit_layers(int layers, const double v[7], wr_causal_layer *pad, wr_causal_layer *ballast)
+{
+    if (wr_causal_layer_default(0, v[1], pad, NULL) != WR_OK) return -1;
+    if (layers == 2 && wr_causal_layer_default(1, v[5], ballast, NULL) != WR_OK) return -1;
+    return 0;
+}
+
+/* The layered stiffness, the causal layers fitted for this call (NaN if a fit fails, which
+ * every receptance caller reports); wr_support_eval fits them once for many frequencies. */
 static double complex support_stiffness(int layers, const double v[7], int damping,
                                         double f_Hz)
 {
-    double w = WR_TWO_PI * f_Hz;
-    double complex kp, kb = 0.0;
-    if (damping == WR_DAMPING_CAUSAL) {
-        kp = wr_track_element_causal(v[0], v[1], v[2], w, 0);
-        if (layers == 2) kb = wr_track_element_causal(v[4], v[5], v[6], w, 1);
-    } else {
-        kp = wr_track_element(v[0], v[1], v[2], w);
-        if (layers == 2) kb = wr_track_element(v[4], v[5], v[6], w);
-    }
-    if (layers == 1)
-        return kp;
-    return wr_track_two_layer(kp, kb, v[3], w);
+    const double w = WR_TWO_PI * f_Hz;
+    if (damping != WR_DAMPING_CAUSAL) return layered(layers, v, NULL, NULL, w);
+    wr_causal_layer pad, ballast;
+    if (fit_layers(layers, v, &pad, &ballast)) return NAN;
+    return layered(layers, v, &pad, &ballast, w);
 }
 
 void wr_support_eval_init(const wr_support *sup, wr_support_eval *se)
 {
     memset(se, 0, sizeof *se);
     se->sup = *sup;
-    se->ok = 1;
-    if (sup->damping == WR_DAMPING_CAUSAL)
-        se->ok = wr_causal_layer_default(0, sup->eta_pad, &se->pad, NULL) == WR_OK &&
-                 (sup->layers == 1 ||
-                  wr_causal_layer_default(1, sup->eta_ballast, &se->ballast, NULL) == WR_OK);
+    double v[7];
+    support_fields(sup, v);
+    se->ok = sup->damping != WR_DAMPING_CAUSAL || !fit_layers(sup->layers, v, &se->pad, &se->ballast);
 }
 
 double complex wr_support_eval_at(const wr_support_eval *se, double f_Hz)
@@ -298,12 +304,9 @@ double complex wr_support_eval_at(const wr_support_eval *se, double f_Hz)
     const wr_support *s = &se->sup;
     if (s->damping != WR_DAMPING_CAUSAL) return wr_support_stiffness(s, f_Hz);
     if (!se->ok) return NAN;
-    const double w = WR_TWO_PI * f_Hz;
-    const double complex kp = s->K_pad_N_m * wr_causal_layer_eval(&se->pad, w) + WR_I * w * s->C_pad_N_s_m;
-    if (s->layers == 1) return kp;
-    const double complex kb =
-        s->K_ballast_N_m * wr_causal_layer_eval(&se->ballast, w) + WR_I * w * s->C_ballast_N_s_m;
-    return wr_track_two_layer(kp, kb, s->M_sleeper_kg, w);
+    double v[7];
+    support_fields(s, v);
+    return layered(s->layers, v, &se->pad, &se->ballast, WR_TWO_PI * f_Hz);
 }
 
 double complex wr_foundation_stiffness(const wr_foundation *f, double f_Hz)

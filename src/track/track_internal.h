@@ -47,8 +47,6 @@ typedef struct wr_support_eval {
 } wr_support_eval;
 void wr_support_eval_init(const wr_support *sup, wr_support_eval *se);
 double complex wr_support_eval_at(const wr_support_eval *se, double f_Hz);
-double complex wr_track_element_causal(double k, double eta, double c, double omega,
-                                       int ballast);
 /* Two-layer series stiffness kp (kb - omega^2 m) / (kp + kb - omega^2 m) (model.md 2.1). */
 double complex wr_track_two_layer(double complex kp, double complex kb, double m,
                                   double omega);
