@@ -31,8 +31,9 @@ find_package(OpenMP REQUIRED COMPONENTS C)
 set(WRSIM_MODULES "" CACHE STRING "Build only these src/ modules (developer use; empty = all)")
 include(GNUInstallDirs)
 include(cmake/modules.cmake)
-# The RK4 step is latency-bound; -O3 lets GCC keep the 4-state step in registers (bench_core).
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/sim.c ${CMAKE_SOURCE_DIR}/src/sim/sim_batch.c PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
+# The RK4 step is latency-bound; -O3 lets GCC keep the 4-state step in registers (bench_core),
+# and vectorise the ring track's modal loops (bench_ring).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/sim.c ${CMAKE_SOURCE_DIR}/src/sim/sim_batch.c ${CMAKE_SOURCE_DIR}/src/system/ring.c PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
 # Data: $WRSIM_DATA, else the installed share/wrsim, else the source tree's data/ (build tree).
 foreach(_m spectra noise)
   if(TARGET wrsim_${_m})

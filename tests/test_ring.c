@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,9 +27,10 @@ static double db(double complex a, double complex b) { return 20.0 * log10(cabs(
  * at mid-span, above a sleeper (discrete) and anywhere (continuous), 1/3-octave centres
  * 100 Hz - 3.15 kHz. Measured (default settings): mid-span rms 0.32 dB, max 0.67 dB; above a
  * sleeper rms 0.52, max 1.69 dB (at the 1 kHz antiresonance, a minimum of |alpha|); continuous
- * rms 0.38, max 0.93 dB. The finite-element ring alone (hysteretic, every mode, no causal
- * substitution): 0.07-0.08 dB rms. The difference is the causal form of the hysteretic loss
- * factors (pad 0.25, ballast 1.0). */
+ * rms 0.37, max 0.93 dB. The finite-element ring alone (hysteretic, every mode, no causal
+ * substitution): 0.025 dB rms (0.07-0.08 dB before the elements' dispersion correction and
+ * the 90 m clear length). The difference is the causal form of the hysteretic loss factors
+ * (pad 0.25, ballast 1.0). */
 static void check_point(const wr_track_model *tm, const wr_ring_track *rt, double x,
                         double rms_tol, double max_tol, double fe_tol)
 {
@@ -174,7 +176,7 @@ static wr_model *ring_model(wr_track_kind kind, int N, double spacing, double W,
 /* 2. N fixed wheels at 2.5 m, wheel 1 excited (1 um), linearised Hertz at 50 kN: (a) the
  * ring's eq. (1) (its own receptances) against eq. (1) on the exact receptances at the
  * 1/3-octave centres 100 Hz - 3.15 kHz, every wheel within 30 dB of wheel 1. Measured: max
- * 1.74 / 1.40 dB (2 wheels, continuous / discrete), 2.60 / 2.76 (4), 2.82 (8, discrete):
+ * 1.75 / 1.40 dB (2 wheels, continuous / discrete), 2.62 / 2.78 (4), 2.79 (8, discrete):
  * tolerances 2 and 3 dB. The issue's 0.5 dB is not met: the causal form of the hysteretic
  * damping near the coupled resonance (docs/multibody.md "The ring track").
  * (b) the time domain (wr_model_harmonic_run, linear law) at a few frequencies against the
@@ -327,7 +329,7 @@ static void periodic3(int visc, double V, double a[3])
  * (a) On the viscous track, where the causal form is exact, this checks the time-domain
  * method itself (the moving shape-function maps, the ring, the elements): harmonics 1-3 at
  * 20 and 40 m/s within 3 % (measured at 10, 20, 40, 60 m/s: h1 within 1.0 %, h2 1.5 %,
- * h3 0.3 %).
+ * h3 0.3 %; 20 and 40 m/s now: +1.0 / +1.6 / +1.0 % and +1.2 / +1.4 / +0.7 %).
  * (b) On the hysteretic Table 1 track: measured at 10, 20, 40, 60 m/s, harmonics within 6 %
  * except those that fall on the coupled wheel/track resonance near 50-70 Hz (10 m/s h3
  * +20 %, 20 m/s h2 +45 %, 40 m/s h1 +43 %), where the causal damping is about 20 degrees
@@ -449,14 +451,14 @@ static void test_causal_layer(void **state)
     assert_non_null(strstr(e.msg, "damping"));
 }
 
-/* N fixed wheels on the causal track: the ring's eq. (1) within 0.6 dB of eq. (1) on the exact
- * (causal) receptances at 100 Hz - 3.15 kHz wherever a wheel is within 30 dB of wheel 1.
- * Measured (default 60 m clear): discrete 2 / 4 / 8 wheels 0.16 / 0.55 / 0.39 dB, continuous 2
- * wheels 0.12 dB (4 wheels 0.43 dB). The largest errors: 1 kHz (the pinned-pinned band, where
- * waves travel far: what goes round the ring comes back; 0.18 dB for 4 wheels with 90 m
- * clear) and 2 kHz on wheels 10-17 m away, 20-30 dB below wheel 1 (the rail's own hysteretic
- * loss factor 0.01, realised per mode). The issue's 0.5 dB holds for 2 and 8 wheels, for 4
- * with 90 m clear. The time domain within 0.02 dB of the ring's own eq. (1). */
+/* N fixed wheels on the causal track: the ring's eq. (1) within the issue's 0.5 dB of eq. (1)
+ * on the exact (causal) receptances at 100 Hz - 3.15 kHz wherever a wheel is within 30 dB of
+ * wheel 1. Measured (default 90 m clear, dispersion-corrected elements): discrete 2 / 4 / 8
+ * wheels 0.13 / 0.17 / 0.36 dB, continuous 2 / 4 wheels 0.09 / 0.23 dB. Before (60 m clear,
+ * uncorrected elements): 0.16 / 0.55 / 0.39 and 0.12 / 0.43 dB: the 1 kHz error (the
+ * pinned-pinned band, where waves travel far) was the wave that goes round the ring, the
+ * 2 kHz error on wheels 10-17 m away the elements' phase error (7.8 degrees over 17.5 m; now
+ * 0.13). The time domain within 0.02 dB of the ring's own eq. (1). */
 static void test_causal_fixed(void **state)
 {
     (void)state;
@@ -475,11 +477,12 @@ static void test_causal_fixed(void **state)
     }
     CAUSAL = 1;
     const double f2[] = {250.0};
-    fixed_wheels_tol(WR_TRACK_DISCRETE, 2, f2, 1, 0.6);
+    fixed_wheels_tol(WR_TRACK_DISCRETE, 2, f2, 1, 0.5);
 #ifndef __SANITIZE_ADDRESS__ /* the sanitizer build runs the discrete 2 only (time) */
-    fixed_wheels_tol(WR_TRACK_DISCRETE, 4, NULL, 0, 0.6);
-    fixed_wheels_tol(WR_TRACK_DISCRETE, 8, NULL, 0, 0.6);
-    fixed_wheels_tol(WR_TRACK_CONTINUOUS, 2, NULL, 0, 0.6);
+    fixed_wheels_tol(WR_TRACK_DISCRETE, 4, NULL, 0, 0.5);
+    fixed_wheels_tol(WR_TRACK_DISCRETE, 8, NULL, 0, 0.5);
+    fixed_wheels_tol(WR_TRACK_CONTINUOUS, 2, NULL, 0, 0.5);
+    fixed_wheels_tol(WR_TRACK_CONTINUOUS, 4, NULL, 0, 0.5);
 #endif
     CAUSAL = 0;
 }
@@ -487,9 +490,10 @@ static void test_causal_fixed(void **state)
 /* Moving wheels on the causal track against the periodic solver on the same track (each
  * harmonic's support stiffness the causal layers' k(omega)): one wheel, 50 kN, no roughness,
  * at 10, 20, 40 and 60 m/s; two wheels 2.4 m (4 bays) and 2.5 m apart at 20 m/s against the
- * periodic solver with two contacts. Harmonics 1-3 of every wheel within 2.5 % (the issue
- * asks 5 % on h1, 10 % on h2, h3). Measured: h1 -1.0 / -0.5 / -0.04 / -0.15 %, h2 and h3
- * within 0.7 % at 10-60 m/s; two wheels within 0.5 % (docs/multibody.md). */
+ * periodic solver with two contacts. Harmonics 1-3 of every wheel within 1.5 % (the issue
+ * asks 5 % on h1, 10 % on h2, h3). Measured: h1 -0.70 / -0.15 / +0.30 / +0.19 %, h2 and h3
+ * within 0.4 % at 10-60 m/s; two wheels within 0.4 % but 2.5 m wheel 2's h3, +0.87 %
+ * (docs/multibody.md). */
 static void test_causal_moving(void **state)
 {
     (void)state;
@@ -505,7 +509,7 @@ static void test_causal_moving(void **state)
         r[0] = sp1(WR_TRACK_DISCRETE, 1, 0.0, vs[i], &r[1], &r[2], NULL);
         printf("# causal track, %g m/s: ring %.2f %.2f %.2f N, periodic %.2f %.2f %.2f N\n",
                vs[i], r[0], r[1], r[2], ref[0], ref[1], ref[2]);
-        for (int h = 0; h < 3; h++) assert_true(fabs(r[h] / ref[h] - 1.0) < 0.025);
+        for (int h = 0; h < 3; h++) assert_true(fabs(r[h] / ref[h] - 1.0) < 0.015);
     }
     const double sp[2] = {2.4, 2.5};
 #ifdef __SANITIZE_ADDRESS__
@@ -536,10 +540,73 @@ static void test_causal_moving(void **state)
             printf("# causal track, two wheels %.1f m apart, 20 m/s, wheel %d: ring %.2f %.2f "
                    "%.2f N, periodic %.2f %.2f %.2f N\n", sp[k], j + 1, h[3 * j], h[3 * j + 1],
                    h[3 * j + 2], ref[0], ref[1], ref[2]);
-            for (int i = 0; i < 3; i++) assert_true(fabs(h[3 * j + i] / ref[i] - 1.0) < 0.025);
+            for (int i = 0; i < 3; i++) assert_true(fabs(h[3 * j + i] / ref[i] - 1.0) < 0.015);
         }
     }
     CAUSAL = 0;
+}
+#endif
+
+/* 5. Systems over one model run in parallel (wrsim/system.h "Thread safety"): the moving
+ * ring keeps its per-element map coefficients in the subsystem, so each system has its own
+ * instance. Two threads, each a system of the same two-wheel moving model at 40 m/s over
+ * 2048 steps with 1 um roughness at 500 Hz (each wheel crosses 32 rail elements, one every 64
+ * steps, and each crossing refills the coefficients), must give the bytes of the same runs
+ * made one after the other. */
+#ifndef RING_CAUSAL_TESTS
+typedef struct par_run {
+    const wr_model *m;
+    double y[4];
+    int rc;
+} par_run;
+
+static double par_rough(const void *ctx, double t)
+{
+    (void)ctx;
+    return 1e-6 * sin(TWO_PI * 500.0 * t);
+}
+
+static void *par_body(void *arg)
+{
+    par_run *r = arg;
+    wr_error e = {0};
+    wr_roughness_input rin = {0};
+    rin.fn = par_rough;
+    const wr_roughness_input *rr[2] = {&rin, &rin};
+    wr_system *sys = NULL;
+    wr_driver *drv = NULL;
+    wr_driver_params dp;
+    wr_driver_params_default(&dp);
+    r->rc = wr_model_system_create(r->m, 0, rr, &sys, &e);
+    if (!r->rc) r->rc = wr_driver_create(sys, &dp, &drv, &e);
+    if (!r->rc) r->rc = wr_driver_reset(drv, 0.0, &e);
+    if (!r->rc) {
+        wr_driver_run(drv, 2048, NULL, NULL);
+        for (int j = 0; j < 2; j++) wr_driver_contact_outputs(drv, j, &r->y[2 * j], &r->y[2 * j + 1]);
+    }
+    wr_driver_destroy(drv);
+    wr_system_destroy(sys);
+    return NULL;
+}
+
+static void test_parallel_systems(void **state)
+{
+    (void)state;
+    wr_track_model tm;
+    wr_model *m = ring_model(WR_TRACK_DISCRETE, 2, 2.5, 50e3, 1, 40.0, &tm);
+    assert_non_null(m);
+    par_run seq[2] = {{m, {0}, 0}, {m, {0}, 0}}, par[2] = {{m, {0}, 0}, {m, {0}, 0}};
+    for (int i = 0; i < 2; i++) par_body(&seq[i]);
+    pthread_t th[2];
+    for (int i = 0; i < 2; i++) assert_int_equal(pthread_create(&th[i], NULL, par_body, &par[i]), 0);
+    for (int i = 0; i < 2; i++) assert_int_equal(pthread_join(th[i], NULL), 0);
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(seq[i].rc, WR_OK);
+        assert_int_equal(par[i].rc, WR_OK);
+        assert_memory_equal(seq[i].y, par[i].y, sizeof seq[i].y);
+        assert_true(fabs(seq[i].y[1]) > 1e-5); /* the rail is deflected (static ~ 0.1 mm) */
+    }
+    wr_model_destroy(m);
 }
 #endif
 
@@ -558,6 +625,7 @@ int main(void)
         cmocka_unit_test(test_fixed_discrete),
         cmocka_unit_test(test_moving),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_parallel_systems),
     };
 #endif
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -42,7 +42,7 @@ extern "C" {
 #endif
 
 typedef struct wr_ring_track_params {
-    double clear_length_m;  /* ring length beyond the contacts' span (default 60 m) */
+    double clear_length_m;  /* ring length beyond the contacts' span (default 90 m) */
     int elements_per_bay;   /* discrete track: rail elements per sleeper bay (default 24) */
     double element_m;       /* continuous track: element length = cell (default 0.025 m) */
     double f_cut_Hz;        /* modes kept up to |lambda| = 2 pi f_cut (default 8 kHz) */

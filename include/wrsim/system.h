@@ -11,6 +11,11 @@
  *
  * Ownership: a system borrows its subsystems (they must outlive it and are destroyed by the
  * caller with wr_subsys_destroy), the contact laws are copied, the roughness inputs borrowed.
+ * A subsystem that keeps work space in self (the ring track) gives each system its own
+ * instance (wr_subsys_ops.instance), which the system frees.
+ *
+ * Thread safety: a system and its driver are used by one thread at a time; any number of
+ * systems over the same subsystems may run in parallel.
  *
  * Example (the paper's configuration: Table 2 track, rigid 600 kg wheel, Hertz):
  *     wr_tf tf; wr_tf_table2(&tf); wr_ss *ss; wr_ss_from_tf(&tf, WR_SS_OBSERVABLE, &ss, &err);
@@ -62,6 +67,10 @@ typedef struct wr_subsys_ops {
     /* floating only: the port forces holding the constant loads (a wheel carrying W: -W) */
     void (*static_port_forces)(const void *self, double *u);
     void (*destroy)(void *self);
+    /* optional: a copy of self for one system (wr_system_create makes it, wr_system_destroy
+     * frees it through destroy; NULL on out of memory), for a subsystem whose deriv and output
+     * keep work space or caches in self; NULL: the system shares self */
+    void *(*instance)(const void *self);
 } wr_subsys_ops;
 
 typedef struct wr_subsys {

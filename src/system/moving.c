@@ -499,7 +499,7 @@ static int mov_freqresp(const void *self, double omega, double complex *H, wr_er
 static void mov_free(void *self) { free(self); }
 
 static const wr_subsys_ops moving_ops = {mov_deriv, mov_output, mov_equilibrium, mov_freqresp,
-                                         NULL, mov_free};
+                                         NULL, mov_free, NULL};
 
 int wr_subsys_track_moving(const wr_moving_track *mt, wr_moving_split split, double x0_m,
                            double speed_m_s, wr_subsys *out, wr_error *err)

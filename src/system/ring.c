@@ -10,7 +10,16 @@
  * or Euler-Bernoulli Hermite cubic elements on (w, w'); mass rhoA (and rhoI) with the mean of
  * the consistent and the lumped linear mass, h/12 [5 1; 1 5] (fourth-order dispersion
  * accuracy; the consistent cubic mass for Hermite elements); EI* = E(1 + i eta_r) I,
- * kGA* = kappa G(1 + i eta_r) A, rail viscous c_r h/12 [5 1; 1 5]. Support at node 0 of the
+ * kGA* = kappa G(1 + i eta_r) A, rail viscous c_r h/12 [5 1; 1 5]. Dispersion correction:
+ * the one-point shear of the linear element makes it too stiff in bending, and the mass
+ * blend too light, each by O((kappa h)^2): a bending wave's wavenumber at a given frequency
+ * is then too small (measured: a phase error of 3.6 / 7.8 / 16 degrees over 17.5 m at 1 / 2 /
+ * 3.15 kHz on the Table 1 rail, 24 elements per bay). The shear flexibility is increased,
+ *     1 / kGA_e = 1 / kGA* + c h^2 / (12 EI*),
+ * c = 1 (MacNeal's residual bending flexibility) making static bending exact at the nodes,
+ * c = 1 + 2 * 1/2 = 2 also cancelling the mass blend's error in the Euler-Bernoulli limit, and
+ * c = RING_SHEAR_CORR = 2.4 the measured best with the rail's shear and rotary inertia
+ * (the same errors then 0.14 / 0.13 / 0.13 degrees, 0.7 at 5 kHz). Support at node 0 of the
  * cell: pad K_p(1 + i eta_p) (+ C_p d/dt) to the sleeper mass M_s, ballast K_b(1 + i eta_b)
  * (+ C_b) to the ground (one layer: pad to ground). Symbols: d cell (m), h element (m), P
  * cells, kappa Bloch wavenumber (1/m), lambda modal pole (1/s), omega (rad/s).
@@ -75,6 +84,8 @@
 #define RING_STATIC_WEIGHT 0.0 /* of the omega = 0 row in a mode's causal fit (measured: any
                                   weight > 0 moves the error to the band) */
 #define RING_UNIFORM_WEIGHT 0.3 /* of the any-phase rows in a mode's causal fit */
+#define RING_SHEAR_CORR 2.4 /* c of the element's added shear flexibility c h^2 / (12 EI*)
+                               (file header) */
 #define RING_TAYLOR 8 /* terms of e^{i theta s}, |theta| <= 1 rad: error < 3e-6 */
 #define RING_NR 6           /* most relaxation terms of a heavily damped mode */
 #define RING_RELAX_ETA 0.05 /* modal loss factor above which a mode has them */
@@ -105,6 +116,8 @@ struct wr_ring_track {
     double *beta;                /* nm x RING_NR: relaxation rates (1/s) */
     double complex *g;           /* nm x RING_NR: their output weights */
     int nstate_modes;            /* states of the modes (before the residual states) */
+    int n_res;                   /* modes 0..n_res-1 resonant (nr >= 0), the rest real poles */
+    int any_relax;               /* some mode has relaxation terms (nr > 0) */
     double complex *rho;         /* e^{2 pi i m / P}, m = 0..P-1 */
     double *D;                   /* ne x 16: residual flexibility per element */
     double *S;                   /* ne x 16: the model's static flexibility per element */
@@ -115,7 +128,7 @@ struct wr_ring_track {
 
 void wr_ring_track_params_default(wr_ring_track_params *p)
 {
-    p->clear_length_m = 60.0;
+    p->clear_length_m = 90.0;
     p->elements_per_bay = 24;
     p->element_m = 0.025;
     p->f_cut_Hz = 8000.0;
@@ -191,8 +204,11 @@ static void element(const cell_model *cm, double complex ke[16], double ce[16], 
     memset(me, 0, sizeof(double) * 16);
     if (!cm->eb) {
         const double Bv[4] = {-1.0 / h, -0.5, 1.0 / h, -0.5};
+        /* the dispersion-corrected shear flexibility (file header) */
+        const double complex kGA =
+            1.0 / (1.0 / cm->kGA + RING_SHEAR_CORR * h * h / (12.0 * cm->EI));
         for (int i = 0; i < 4; i++)
-            for (int j = 0; j < 4; j++) ke[i * 4 + j] = cm->kGA * h * Bv[i] * Bv[j];
+            for (int j = 0; j < 4; j++) ke[i * 4 + j] = kGA * h * Bv[i] * Bv[j];
         ke[1 * 4 + 1] += cm->EI / h;
         ke[3 * 4 + 3] += cm->EI / h;
         ke[1 * 4 + 3] -= cm->EI / h;
@@ -796,15 +812,22 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
     rt->fy = rt->fx + nm;
     rt->off = rt->nr + nm;
     int nstm = 0;
-    for (int m = 0, j = 0; m < rt->nA; m++) {
+    /* the resonant modes first, then the real poles (rt->n_res): branch-free modal loops */
+    for (int m = 0; m < rt->nA; m++)
+        if (rt->all[m].type < 0 || cabs(rt->all[m].lam) > wcut) rt->all[m].type *= 4; /* |type| >= 4: residual */
+    rt->n_res = -1;
+    for (int pass = 0, j = 0; pass < 2; pass++)
+    for (int m = 0; m < rt->nA; m++) {
         ring_all *a = &rt->all[m];
         if (!a->type) continue;
-        const int pruned = a->type < 0;
-        if (pruned) a->type = -a->type;
-        const double wt = a->type >= 2 ? 0.5 : 1.0;
-        const double complex lam = a->type >= 2 ? creal(a->lam) : a->lam;
+        const int kept = abs(a->type) < 4, type = kept ? a->type : abs(a->type) / 4;
+        if (pass == 0 && kept && type >= 2) continue; /* a real pole: the second pass */
+        if (pass == 1 && !(kept && type >= 2)) continue;
+        if (pass == 1 && rt->n_res < 0) rt->n_res = j;
+        const double wt = type >= 2 ? 0.5 : 1.0;
+        const double complex lam = type >= 2 ? creal(a->lam) : a->lam;
         const double complex *ph = rt->phiA + (size_t)m * nn, *ps = rt->psiA + (size_t)m * nn;
-        if (!pruned && cabs(a->lam) <= wcut) {
+        if (kept) {
             rt->lam[j] = lam;
             rt->kidx[j] = a->k;
             for (size_t i = 0; i < nn; i++) {
@@ -832,6 +855,7 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
             static const double bf[RING_NR] = {0.5, 0.25, 0.125, 0.0625, 0.03125, 0.015625};
             for (int r = 0; r < RING_NR; r++) rt->beta[(size_t)j * RING_NR + r] = bf[r] * cabs(a->lam);
             rt->nr[j] = nr;
+            if (nr > 0) rt->any_relax = 1;
             rt->off[j] = nstm;
             nstm += 4 + 2 * nr;
             if ((rc = causal_fit(a->lam, q, mu, nu, e0, nr, rt->beta + (size_t)j * RING_NR, p,
@@ -846,6 +870,9 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
                             wt * creal(-2.0 * ph[2 * e + r] * conj(ps[2 * e + c]) / lam);
         }
     }
+    if (rt->n_res < 0) rt->n_res = nm;
+    for (int m = 0; m < rt->nA; m++)
+        if (abs(rt->all[m].type) >= 4) rt->all[m].type = abs(rt->all[m].type) / 4;
     rt->uniform = tm->kind == WR_TRACK_CONTINUOUS;
     if (rt->uniform) {
         rt->tay = malloc(sizeof(double complex) * (size_t)nm * 2 * RING_TAYLOR);
@@ -962,43 +989,124 @@ int wr_ring_track_receptance_fe(const wr_ring_track *rt, double xr, double xf, d
 
 /* ---- the subsystem ------------------------------------------------------------------------ */
 
+/* Port p's maps over the element it is in, as nb basis coefficients per mode (structure of
+ * arrays, conj taken for the input map): C_j(x) = sum_k b_k(s) C_kj, conj B_j(x) = sum_k
+ * b_k(s) B_kj, with b the Timoshenko element's linear w weights (nb = 2: nodes e, e+1), the
+ * Hermite weights (nb = 4) or, on the uniform ring, s^k (nb = RING_TAYLOR); the cell's Bloch
+ * phase folded in. Filled when the port enters another element (every h / V seconds), so a
+ * step costs nb dot products of length nm per port and map instead of a phase, a modulo and
+ * an interpolation per mode. A fixed port (V = 0) has its maps themselves (nb = 1). */
+typedef struct ring_port {
+    long c;
+    int e;                 /* the element the coefficients are for (c = -1: none yet) */
+    double *Cr, *Ci, *Br, *Bi; /* nb x nm each */
+} ring_port;
+
 typedef struct ring_sub {
     const wr_ring_track *rt;
-    int n;
+    int n, nb;
     double V;
     double x0[WR_RING_MAX_PORTS];
     double D0[WR_RING_MAX_PORTS];  /* fixed: residual at each port */
-    double complex *Cf, *Bf;       /* fixed (V = 0): nm x n maps */
+    ring_port port[WR_RING_MAX_PORTS];
+    double *wr, *wi, *fr, *fi;     /* nm each: modal outputs, modal inputs (work space) */
+    double *mem;
 } ring_sub;
 
-static void ring_maps_at(const ring_sub *rs, int p, double t, ring_at *a)
+/* The basis weights b_k at a (ring_port). */
+static void ring_basis(const ring_sub *rs, const ring_at *a, double *b)
 {
+    const wr_ring_track *rt = rs->rt;
+    if (rs->V == 0.0) {
+        b[0] = 1.0;
+    } else if (rt->uniform) {
+        b[0] = 1.0;
+        for (int k = 1; k < RING_TAYLOR; k++) b[k] = b[k - 1] * a->s;
+    } else if (rt->eb) {
+        for (int k = 0; k < 4; k++) b[k] = a->w[k];
+    } else {
+        b[0] = a->w[0];
+        b[1] = a->w[2];
+    }
+}
+
+/* Port p's coefficients for the element of a (ring_port). */
+static void ring_port_fill(const ring_sub *rs, ring_port *pc, const ring_at *a)
+{
+    const wr_ring_track *rt = rs->rt;
+    const int nm = rt->nm;
+    const size_t nn = (size_t)(rt->ne + 1) * 2;
+    pc->c = a->c;
+    pc->e = a->e;
+    for (int j = 0; j < nm; j++) {
+        double complex c[RING_TAYLOR], b[RING_TAYLOR];
+        const double complex ph = phase(rt, rt->kidx[j], a->c);
+        if (rs->V == 0.0) {
+            c[0] = kept_at(rt, j, 0, a);
+            b[0] = kept_at(rt, j, 1, a);
+        } else if (rt->uniform) {
+            const double complex *t = rt->tay + (size_t)j * 2 * RING_TAYLOR;
+            for (int k = 0; k < RING_TAYLOR; k++) {
+                c[k] = ph * t[k];
+                b[k] = ph * t[RING_TAYLOR + k];
+            }
+        } else {
+            const double complex *v = rt->phi + (size_t)j * nn + 2 * a->e;
+            const double complex *w = rt->psi + (size_t)j * nn + 2 * a->e;
+            const int step = rt->eb ? 1 : 2;
+            for (int k = 0; k < rs->nb; k++) {
+                c[k] = ph * v[k * step];
+                b[k] = ph * w[k * step];
+            }
+        }
+        for (int k = 0; k < rs->nb; k++) {
+            const size_t i = (size_t)k * nm + (size_t)j;
+            pc->Cr[i] = creal(c[k]);
+            pc->Ci[i] = cimag(c[k]);
+            pc->Br[i] = creal(b[k]);
+            pc->Bi[i] = -cimag(b[k]);
+        }
+    }
+}
+
+/* Port p at time t: located, its coefficients refreshed if it entered another element (the
+ * subsystem's own work space: a system's instance, wr_subsys_ops.instance), its weights b. */
+static void ring_port_at(const ring_sub *rs, int p, double t, ring_at *a, double *b)
+{
+    ring_port *pc = (ring_port *)&rs->port[p];
+    if (rs->V == 0.0) {
+        b[0] = 1.0;
+        return;
+    }
     locate(rs->rt, rs->x0[p] + rs->V * t, a);
+    if (a->c != pc->c || a->e != pc->e) ring_port_fill(rs, pc, a);
+    ring_basis(rs, a, b);
 }
 
 /* Mode j: q'' = 2 Re(lambda_j) q' - |lambda_j|^2 q + f, z_r' = -beta_r z_r + f, f = sum_p
  * B_j(x_p(t)) u_p (q, z_r complex: states [Re q, Im q, Re q', Im q', Re z_1, Im z_1, ...] from
  * off[j]); a real pole (nr[j] = -1): z' = lambda_j z + f, states [Re z, Im z], the same
  * response as q with fx = -2 lambda, fy = 2; residual dz_p = (D(x_p(t)) u_p - z_p) / tau. */
-static inline void mode_deriv(const wr_ring_track *rt, int j, const double *x, double complex f,
-                              double *dx)
+static inline void mode_deriv(const wr_ring_track *rt, int j, const double *x, double fr,
+                              double fi, double *dx)
 {
-    const double a1 = 2.0 * creal(rt->lam[j]), a0 = cabs2(rt->lam[j]);
+    const double lr = creal(rt->lam[j]), li = cimag(rt->lam[j]);
     const double *q = x + rt->off[j];
     double *d = dx + rt->off[j];
     if (rt->nr[j] < 0) { /* a real pole */
-        d[0] = creal(rt->lam[j]) * q[0] + creal(f);
-        d[1] = creal(rt->lam[j]) * q[1] + cimag(f);
+        d[0] = lr * q[0] + fr;
+        d[1] = lr * q[1] + fi;
         return;
     }
+    const double a1 = 2.0 * lr, a0 = lr * lr + li * li;
     d[0] = q[2];
     d[1] = q[3];
-    d[2] = a1 * q[2] - a0 * q[0] + creal(f);
-    d[3] = a1 * q[3] - a0 * q[1] + cimag(f);
+    d[2] = a1 * q[2] - a0 * q[0] + fr;
+    d[3] = a1 * q[3] - a0 * q[1] + fi;
     for (int r = 0; r < rt->nr[j]; r++) {
         const double b = rt->beta[(size_t)j * RING_NR + r];
-        d[4 + 2 * r] = -b * q[4 + 2 * r] + creal(f);
-        d[5 + 2 * r] = -b * q[5 + 2 * r] + cimag(f);
+        d[4 + 2 * r] = -b * q[4 + 2 * r] + fr;
+        d[5 + 2 * r] = -b * q[5 + 2 * r] + fi;
     }
 }
 
@@ -1006,39 +1114,77 @@ static void ring_deriv(const void *self, double t, const double *x, const double
 {
     const ring_sub *rs = self;
     const wr_ring_track *rt = rs->rt;
-    const int nm = rt->nm, n = rs->n;
-    if (rs->V == 0.0) {
-        for (int j = 0; j < nm; j++) {
-            const double complex *Bj = rs->Bf + (size_t)j * n;
-            double complex acc = 0.0;
-            for (int p = 0; p < n; p++) acc += Bj[p] * u[p];
-            mode_deriv(rt, j, x, acc, dx);
+    const int nm = rt->nm, n = rs->n, nb = rs->nb;
+    double *restrict fr = rs->fr, *restrict fi = rs->fi;
+    for (int j = 0; j < nm; j++) fr[j] = fi[j] = 0.0;
+    for (int p = 0; p < n; p++) {
+        ring_at a;
+        double b[RING_TAYLOR];
+        ring_port_at(rs, p, t, &a, b);
+        const ring_port *pc = &rs->port[p];
+        const double D = rs->V == 0.0 ? rs->D0[p] : residual_at(rt, &a);
+        dx[rt->nstate_modes + p] = (D * u[p] - x[rt->nstate_modes + p]) / rt->tau;
+        for (int k = 0; k < nb; k++) {
+            const double c = b[k] * u[p];
+            const double *restrict Br = pc->Br + (size_t)k * nm, *restrict Bi = pc->Bi + (size_t)k * nm;
+#pragma omp simd
+            for (int j = 0; j < nm; j++) {
+                fr[j] += c * Br[j];
+                fi[j] += c * Bi[j];
+            }
         }
-        for (int p = 0; p < n; p++)
-            dx[rt->nstate_modes + p] = (rs->D0[p] * u[p] - x[rt->nstate_modes + p]) / rt->tau;
+    }
+    if (rt->any_relax) {
+        for (int j = 0; j < nm; j++) mode_deriv(rt, j, x, fr[j], fi[j], dx);
         return;
     }
-    ring_at at[WR_RING_MAX_PORTS];
-    for (int p = 0; p < n; p++) ring_maps_at(rs, p, t, &at[p]);
-    for (int j = 0; j < nm; j++) {
-        double complex acc = 0.0;
-        for (int p = 0; p < n; p++)
-            acc += conj(kept_at(rt, j, 1, &at[p])) * u[p];
-        mode_deriv(rt, j, x, acc, dx);
+    /* no relaxation terms: resonant modes at 4 j, real poles after them (branch-free) */
+    const int nres = rt->n_res;
+    const double *lam = (const double *)rt->lam;
+#pragma omp simd
+    for (int j = 0; j < nres; j++) {
+        const double lr = lam[2 * j], li = lam[2 * j + 1];
+        const double a1 = 2.0 * lr, a0 = lr * lr + li * li;
+        const double *q = x + 4 * j;
+        double *d = dx + 4 * j;
+        d[0] = q[2];
+        d[1] = q[3];
+        d[2] = a1 * q[2] - a0 * q[0] + fr[j];
+        d[3] = a1 * q[3] - a0 * q[1] + fi[j];
     }
-    for (int p = 0; p < n; p++)
-        dx[rt->nstate_modes + p] = (residual_at(rt, &at[p]) * u[p] - x[rt->nstate_modes + p]) / rt->tau;
+    const double *z = x + 4 * nres;
+    double *dz = dx + 4 * nres;
+#pragma omp simd
+    for (int j = nres; j < nm; j++) {
+        const double lr = lam[2 * j];
+        const int i = 2 * (j - nres);
+        dz[i] = lr * z[i] + fr[j];
+        dz[i + 1] = lr * z[i + 1] + fi[j];
+    }
 }
 
-/* fx q + fy q' + sum_r g_r z_r of mode j. */
-static inline double complex out_mix(const wr_ring_track *rt, int j, const double *x)
+/* fx q + fy q' + sum_r g_r z_r of mode j (real arithmetic). */
+static inline void out_mix(const wr_ring_track *rt, int j, const double *x, double *wr,
+                           double *wi)
 {
     const double *q = x + rt->off[j];
-    if (rt->nr[j] < 0) return 2.0 * CMPLX(q[0], q[1]); /* a real pole: 2 z */
-    double complex w = rt->fx[j] * CMPLX(q[0], q[1]) + rt->fy[j] * CMPLX(q[2], q[3]);
-    for (int r = 0; r < rt->nr[j]; r++)
-        w += rt->g[(size_t)j * RING_NR + r] * CMPLX(q[4 + 2 * r], q[5 + 2 * r]);
-    return w;
+    if (rt->nr[j] < 0) { /* a real pole: 2 z */
+        *wr = 2.0 * q[0];
+        *wi = 2.0 * q[1];
+        return;
+    }
+    const double fxr = creal(rt->fx[j]), fxi = cimag(rt->fx[j]);
+    const double fyr = creal(rt->fy[j]), fyi = cimag(rt->fy[j]);
+    double re = fxr * q[0] - fxi * q[1] + fyr * q[2] - fyi * q[3];
+    double im = fxr * q[1] + fxi * q[0] + fyr * q[3] + fyi * q[2];
+    for (int r = 0; r < rt->nr[j]; r++) {
+        const double complex g = rt->g[(size_t)j * RING_NR + r];
+        const double zr = q[4 + 2 * r], zi = q[5 + 2 * r];
+        re += creal(g) * zr - cimag(g) * zi;
+        im += creal(g) * zi + cimag(g) * zr;
+    }
+    *wr = re;
+    *wi = im;
 }
 
 /* y_p = sum_j Re(C_j(x_p(t)) (fx_j q_j + fy_j q_j')) + z_p. */
@@ -1046,26 +1192,41 @@ static void ring_output(const void *self, double t, const double *x, double *y)
 {
     const ring_sub *rs = self;
     const wr_ring_track *rt = rs->rt;
-    const int nm = rt->nm, n = rs->n;
-    if (rs->V == 0.0) {
-        for (int p = 0; p < n; p++) y[p] = x[rt->nstate_modes + p];
-        for (int j = 0; j < nm; j++) {
-            const double complex w = out_mix(rt, j, x);
-            const double qr = creal(w), qi = cimag(w);
-            const double complex *Cj = rs->Cf + (size_t)j * n;
-            for (int p = 0; p < n; p++) y[p] += creal(Cj[p]) * qr - cimag(Cj[p]) * qi;
+    const int nm = rt->nm, n = rs->n, nb = rs->nb;
+    double *restrict wr = rs->wr, *restrict wi = rs->wi;
+    if (rt->any_relax) {
+        for (int j = 0; j < nm; j++) out_mix(rt, j, x, &wr[j], &wi[j]);
+    } else { /* resonant modes at 4 j, real poles after them (ring_deriv) */
+        const int nres = rt->n_res;
+        const double *fx = (const double *)rt->fx, *fy = (const double *)rt->fy;
+#pragma omp simd
+        for (int j = 0; j < nres; j++) {
+            const double *q = x + 4 * j;
+            const double fxr = fx[2 * j], fxi = fx[2 * j + 1], fyr = fy[2 * j], fyi = fy[2 * j + 1];
+            wr[j] = fxr * q[0] - fxi * q[1] + fyr * q[2] - fyi * q[3];
+            wi[j] = fxr * q[1] + fxi * q[0] + fyr * q[3] + fyi * q[2];
         }
-        return;
+        const double *z = x + 4 * nres;
+#pragma omp simd
+        for (int j = nres; j < nm; j++) {
+            wr[j] = 2.0 * z[2 * (j - nres)];
+            wi[j] = 2.0 * z[2 * (j - nres) + 1];
+        }
     }
-    /* the modal mix once per mode, then every port (the sums in the same order per port) */
-    ring_at at[WR_RING_MAX_PORTS];
     for (int p = 0; p < n; p++) {
-        ring_maps_at(rs, p, t, &at[p]);
-        y[p] = x[rt->nstate_modes + p];
-    }
-    for (int j = 0; j < nm; j++) {
-        const double complex w = out_mix(rt, j, x);
-        for (int p = 0; p < n; p++) y[p] += creal(kept_at(rt, j, 0, &at[p]) * w);
+        ring_at a;
+        double b[RING_TAYLOR];
+        ring_port_at(rs, p, t, &a, b);
+        const ring_port *pc = &rs->port[p];
+        double yp = x[rt->nstate_modes + p];
+        for (int k = 0; k < nb; k++) {
+            const double *restrict Cr = pc->Cr + (size_t)k * nm, *restrict Ci = pc->Ci + (size_t)k * nm;
+            double acc = 0.0;
+#pragma omp simd reduction(+ : acc)
+            for (int j = 0; j < nm; j++) acc += Cr[j] * wr[j] - Ci[j] * wi[j];
+            yp += b[k] * acc;
+        }
+        y[p] = yp;
     }
 }
 
@@ -1078,7 +1239,7 @@ static int ring_equilibrium(const void *self, const double *u, const double *y_t
     const wr_ring_track *rt = rs->rt;
     const int nm = rt->nm, n = rs->n;
     ring_at at[WR_RING_MAX_PORTS];
-    for (int p = 0; p < n; p++) ring_maps_at(rs, p, 0.0, &at[p]);
+    for (int p = 0; p < n; p++) locate(rt, rs->x0[p], &at[p]);
     for (int j = 0; j < nm; j++) {
         double complex acc = 0.0;
         for (int p = 0; p < n; p++)
@@ -1121,12 +1282,53 @@ static void ring_free(void *self)
 {
     ring_sub *rs = self;
     if (!rs) return;
-    free(rs->Cf);
+    free(rs->mem);
     free(rs);
 }
 
+/* A subsystem's maps and work space (ring_port), filled for a fixed subsystem. */
+static ring_sub *ring_sub_new(const wr_ring_track *rt, int n, const double *x0, double V)
+{
+    ring_sub *rs = calloc(1, sizeof *rs);
+    if (!rs) return NULL;
+    rs->rt = rt;
+    rs->n = n;
+    rs->V = V;
+    rs->nb = V == 0.0 ? 1 : rt->uniform ? RING_TAYLOR : rt->eb ? 4 : 2;
+    memcpy(rs->x0, x0, sizeof(double) * (size_t)n);
+    const size_t nm = (size_t)rt->nm;
+    rs->mem = malloc(sizeof(double) * nm * (4 + 4 * (size_t)rs->nb * (size_t)n));
+    if (!rs->mem) {
+        free(rs);
+        return NULL;
+    }
+    double *w = rs->mem;
+    rs->wr = w, rs->wi = w + nm, rs->fr = w + 2 * nm, rs->fi = w + 3 * nm;
+    w += 4 * nm;
+    for (int p = 0; p < n; p++, w += 4 * (size_t)rs->nb * nm) {
+        ring_port *pc = &rs->port[p];
+        pc->c = -1;
+        pc->Cr = w, pc->Ci = w + rs->nb * nm, pc->Br = w + 2 * rs->nb * nm,
+        pc->Bi = w + 3 * rs->nb * nm;
+        if (V == 0.0) {
+            ring_at a;
+            locate(rt, x0[p], &a);
+            rs->D0[p] = residual_at(rt, &a);
+            ring_port_fill(rs, pc, &a);
+        }
+    }
+    return rs;
+}
+
+/* wr_subsys_ops.instance: a system's own copy (its own map coefficients and work space). */
+static void *ring_instance(const void *self)
+{
+    const ring_sub *rs = self;
+    return ring_sub_new(rs->rt, rs->n, rs->x0, rs->V);
+}
+
 static const wr_subsys_ops ring_ops = {ring_deriv, ring_output, ring_equilibrium, ring_freqresp,
-                                       NULL, ring_free};
+                                       NULL, ring_free, ring_instance};
 
 int wr_subsys_track_ring(const wr_ring_track *rt, int n, const double *x0_m, double speed_m_s,
                          wr_subsys *out, wr_error *err)
@@ -1141,30 +1343,9 @@ int wr_subsys_track_ring(const wr_ring_track *rt, int n, const double *x0_m, dou
     if ((rc = wr_check_finite(err, "speed_m_s", speed_m_s, "m/s"))) return rc;
     for (int p = 0; p < n; p++)
         if ((rc = wr_check_finite(err, "contact position x0_m", x0_m[p], "m"))) return rc;
-    ring_sub *rs = calloc(1, sizeof *rs);
-    if (!rs) return wr_error_set(err, WR_ENOMEM, "out of memory");
-    rs->rt = rt;
-    rs->n = n;
-    rs->V = speed_m_s;
-    memcpy(rs->x0, x0_m, sizeof(double) * (size_t)n);
-    if (speed_m_s == 0.0) {
-        const int nm = rt->nm;
-        rs->Cf = malloc(sizeof(double complex) * (size_t)nm * (size_t)n * 2);
-        if (!rs->Cf) {
-            free(rs);
-            return wr_error_set(err, WR_ENOMEM, "out of memory (%d modes x %d ports)", nm, n);
-        }
-        rs->Bf = rs->Cf + (size_t)nm * n;
-        for (int p = 0; p < n; p++) {
-            ring_at a;
-            locate(rt, x0_m[p], &a);
-            rs->D0[p] = residual_at(rt, &a);
-            for (int j = 0; j < nm; j++) {
-                rs->Cf[(size_t)j * n + p] = kept_at(rt, j, 0, &a);
-                rs->Bf[(size_t)j * n + p] = conj(kept_at(rt, j, 1, &a));
-            }
-        }
-    }
+    ring_sub *rs = ring_sub_new(rt, n, x0_m, speed_m_s);
+    if (!rs)
+        return wr_error_set(err, WR_ENOMEM, "out of memory (%d modes x %d ports)", rt->nm, n);
     out->kind = (wr_subsys_kind)WR_SUBSYS_TRACK_RING;
     out->nstate = rt->nstate_modes + n;
     out->nport = n;

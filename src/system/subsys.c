@@ -61,7 +61,7 @@ static int ss_freqresp(const void *self, double omega, double complex *H, wr_err
 static void free_self(void *self) { free(self); }
 
 static const wr_subsys_ops ss_track_ops = {ss_deriv, ss_output, ss_equilibrium, ss_freqresp,
-                                           NULL, free_self};
+                                           NULL, free_self, NULL};
 
 int wr_subsys_track_ss(const wr_ss *ss, wr_subsys *out, wr_error *err)
 {
@@ -174,7 +174,7 @@ static void lss_free(void *self)
 }
 
 static const wr_subsys_ops lss_track_ops = {lss_deriv, lss_output, lss_equilibrium,
-                                            lss_freqresp_cb, NULL, lss_free};
+                                            lss_freqresp_cb, NULL, lss_free, NULL};
 
 int wr_subsys_track_lss(const wr_lss *m, wr_subsys *out, wr_error *err)
 {
@@ -239,7 +239,7 @@ static int rec_freqresp(const void *self, double omega, double complex *H, wr_er
     return WR_OK;
 }
 
-static const wr_subsys_ops rec_track_ops = {NULL, NULL, NULL, rec_freqresp, NULL, free_self};
+static const wr_subsys_ops rec_track_ops = {NULL, NULL, NULL, rec_freqresp, NULL, free_self, NULL};
 
 int wr_subsys_track_receptance(const wr_track_model *tm, int n, const double *x_m,
                                wr_subsys *out, wr_error *err)

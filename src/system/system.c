@@ -31,7 +31,9 @@
 
 struct wr_system {
     int nsub, nc, n;
-    wr_subsys *sub;          /* copies of the descriptors (self borrowed) */
+    wr_subsys *sub;          /* copies of the descriptors (self borrowed, or the system's
+                                own instance where own[s]) */
+    int *own;
     int *off;                /* state offset of each subsystem */
     int *poff;               /* port offset of each subsystem in y and u */
     int nports;
@@ -122,6 +124,19 @@ int wr_system_create(int nsub, const wr_subsys *subs, int nc, const wr_system_co
     sys->Hoff = sys->poff + nsub;
     sys->u = sys->y + np;
     memcpy(sys->sub, subs, sizeof *sys->sub * (size_t)nsub);
+    sys->own = calloc((size_t)nsub, sizeof(int));
+    if (!sys->own) {
+        wr_system_destroy(sys);
+        return wr_error_set(err, WR_ENOMEM, "out of memory");
+    }
+    for (int s = 0; s < nsub; s++) {
+        if (!subs[s].ops->instance) continue;
+        if (!(sys->sub[s].self = subs[s].ops->instance(subs[s].self))) {
+            wr_system_destroy(sys);
+            return wr_error_set(err, WR_ENOMEM, "out of memory (subsystem %d's work space)", s);
+        }
+        sys->own[s] = 1;
+    }
     memcpy(sys->c, c, sizeof *sys->c * (size_t)nc);
     for (int s = 0, o = 0, po = 0, ho = 0; s < nsub; s++) {
         sys->off[s] = o;
@@ -138,6 +153,9 @@ int wr_system_create(int nsub, const wr_subsys *subs, int nc, const wr_system_co
 void wr_system_destroy(wr_system *sys)
 {
     if (!sys) return;
+    for (int s = 0; sys->own && s < sys->nsub; s++)
+        if (sys->own[s] && sys->sub[s].ops->destroy) sys->sub[s].ops->destroy(sys->sub[s].self);
+    free(sys->own);
     free(sys->sub);
     free(sys->off);
     free(sys->c);

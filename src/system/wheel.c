@@ -162,7 +162,7 @@ static void wheel_static_forces(const void *self, double *u)
 static void wheel_free(void *self) { free(self); }
 
 static const wr_subsys_ops wheel_ops = {wheel_deriv,    wheel_output,        wheel_equilibrium,
-                                        wheel_freqresp, wheel_static_forces, wheel_free};
+                                        wheel_freqresp, wheel_static_forces, wheel_free, NULL};
 
 int wr_subsys_wheel(const wr_wheel_params *p, wr_subsys *out, wr_error *err)
 {
