@@ -61,12 +61,15 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
                                "SQRT (modal); frozen they agree, moving they bracket the exact "
                                "answer (docs/multibody.md gives the difference)", NULL});
     if (what & WR_CLI_MB_MOVING) /* the simulating commands */
-        wr_opt_add(s, (wr_opt){"time-track", OPT_STRING, Q_NUMBER, &o->time_track, "fit|ring",
-                           "the time-domain track of several wheels or a moving wheel: fit "
-                           "(default: the rational fits) or ring (the modal ring of the exact "
-                           "continuous or discrete track: any number of wheels, fixed or "
-                           "--moving; its accuracy in docs/multibody.md \"The ring track\")",
-                           NULL});
+        wr_opt_add(s, (wr_opt){"time-track", OPT_STRING, Q_NUMBER, &o->time_track,
+                           "auto|fit|ring",
+                           "the time-domain track of several wheels or a moving wheel: fit (the "
+                           "rational fits, refused beyond their accuracy limits), ring (the "
+                           "modal ring of the exact continuous or discrete track: any number of "
+                           "wheels, fixed or --moving; its accuracy in docs/multibody.md \"The "
+                           "ring track\") or auto (default: the fit where it is accurate "
+                           "enough, else the ring, saying why; several rolling wheels: the "
+                           "ring)", NULL});
     wr_opt_add(s, (wr_opt){"wheel-modes", OPT_STRING, Q_NUMBER, &o->wheel_modes, "FILE.csv",
                            "radial wheel modes at the contact: f_Hz,modal_mass_kg,damping_ratio "
                            "(two states each)", NULL});
@@ -158,22 +161,25 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
         wr_cli_error(cmd, "--moving needs --speed V (the contact travels at V)");
         return WR_EXIT_USAGE;
     }
-    o->time_track_id = WR_TIME_TRACK_FIT;
+    /* the simulating commands choose the time-domain track (auto); the others fit */
+    o->time_track_id = (o->what & WR_CLI_MB_MOVING) ? WR_TIME_TRACK_AUTO : WR_TIME_TRACK_FIT;
     if (o->time_track) {
         if (!strcmp(o->time_track, "ring")) o->time_track_id = WR_TIME_TRACK_RING;
-        else if (strcmp(o->time_track, "fit")) {
-            wr_cli_error(cmd, "--time-track %s: must be fit or ring", o->time_track);
+        else if (!strcmp(o->time_track, "fit")) o->time_track_id = WR_TIME_TRACK_FIT;
+        else if (strcmp(o->time_track, "auto")) {
+            wr_cli_error(cmd, "--time-track %s: must be auto, fit or ring", o->time_track);
             return WR_EXIT_USAGE;
         }
     }
-    if (o->moving && N > 1 && o->time_track_id != WR_TIME_TRACK_RING && !o->periodic) {
+    if (o->moving && N > 1 && o->time_track_id == WR_TIME_TRACK_FIT && !o->periodic) {
         wr_cli_error(cmd, "--moving with --wheels %d: the fitted moving track carries one wheel; "
-                     "--time-track ring carries any number", N);
+                     "--time-track ring (or auto, the default) carries any number", N);
         return WR_EXIT_USAGE;
     }
-    if (o->split && o->time_track_id == WR_TIME_TRACK_RING) {
-        wr_cli_error(cmd, "--moving-split applies to the fitted moving track, not to "
-                     "--time-track ring (its modes carry the transfer exactly)");
+    if (o->split && (o->time_track_id == WR_TIME_TRACK_RING ||
+                     (o->time_track_id == WR_TIME_TRACK_AUTO && o->moving && N > 1))) {
+        wr_cli_error(cmd, "--moving-split applies to the fitted moving track of one wheel, not to "
+                     "the ring track (its modes carry the transfer exactly)");
         return WR_EXIT_USAGE;
     }
     o->split_id = WR_MOVING_SPLIT_B;
@@ -257,7 +263,9 @@ int wr_cli_mb_spec(const wr_cli_mb *o, const wr_cli_model *m, double W, double s
  * model: the library refuses the others). */
 static void fit_notice(const wr_model_spec *sp, const char *cmd)
 {
-    if (sp->time_track == WR_TIME_TRACK_RING && wr_track_exact(sp->track)) {
+    if (wr_track_exact(sp->track) && (sp->time_track == WR_TIME_TRACK_RING ||
+                                      (sp->time_track == WR_TIME_TRACK_AUTO && sp->moving &&
+                                       sp->n_wheels > 1))) {
         fprintf(stderr, "wrsim %s: building the ring track (finite elements, Bloch modes) ...\n",
                 cmd);
         return;
@@ -276,6 +284,8 @@ void wr_cli_mb_report(const wr_model *model, int notice, const char *cmd)
     if (notice) fit_notice(sp, cmd);
     wr_model_fit_report rep;
     wr_model_fit_report_get(model, &rep);
+    if (rep.ring && rep.ring_reason[0])
+        fprintf(stderr, "wrsim %s: using the exact ring track: %s\n", cmd, rep.ring_reason);
     if (rep.ring)
         fprintf(stderr, "wrsim %s: ring track: %.4g m, %d modes, %d states; point receptance "
                 "against the exact one at 100 Hz - 3.15 kHz: rms %.3g dB, max %.3g dB\n", cmd,
@@ -347,6 +357,10 @@ void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind)
         wr_json_num(f, rep.rms_dB);
         fprintf(f, ", \"point_max_dB\": ");
         wr_json_num(f, rep.max_dB);
+        if (rep.ring_reason[0]) {
+            fprintf(f, ", \"chosen_because\": ");
+            wr_json_str(f, rep.ring_reason);
+        }
         fprintf(f, "}");
     }
     if (sp->moving) {

@@ -239,10 +239,34 @@ expect_fail 1 "give --moving --speed V" "$W" harmonic --method periodic --amplit
 expect_fail 1 "--method periodic has none" "$W" harmonic --method periodic --moving --speed 20 --amplitude 0 --track discrete --time-track ring
 expect_fail 1 "rigid wheels" "$W" harmonic --method periodic --moving --speed 20 --amplitude 0 --track discrete --suspension-stiffness 1e6 --bogie-mass 5000
 # a fit far from the exact matrix is refused, naming the ring (3 wheels at 2.5 m: rms 5.6 dB)
-expect_fail 1 "not accurate enough" "$W" harmonic --freq 500 --track continuous --wheels 3 --axle-spacing 2.5 --excite 1 --contact linear --load 50kN
+expect_fail 1 "not accurate enough" "$W" harmonic --freq 500 --track continuous --wheels 3 --axle-spacing 2.5 --excite 1 --contact linear --load 50kN --time-track fit
+expect_fail 1 "the fitted moving track carries one wheel" "$W" harmonic --freq 100 --track discrete --wheels 2 --axle-spacing 2.5 --moving --speed 20 --time-track fit
+# --time-track auto (the default) puts them on the exact ring instead, saying why
+"$W" harmonic --freq 500 --track continuous --wheels 3 --axle-spacing 2.5 --excite 1 --contact linear --load 50kN --json >"$T/auto3.json" 2>"$T/auto3.err"
+if grep -q "using the exact ring track: the 3 x 3 track fit is not accurate enough" "$T/auto3.err" &&
+   python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1])); d = d[0] if isinstance(d, list) else d
+t = d["track_time_domain"]
+assert t["kind"] == "ring" and "3 x 3 track fit is not accurate enough" in t["chosen_because"], t
+assert d["n_wheels"] == 3 and d["converged"]' "$T/auto3.json"
+then ok; else bad "auto: 3 fixed wheels on the ring: $(cat "$T/auto3.err")"; fi
+# several rolling wheels: the ring, the same numbers as --time-track ring asks
+for tt in auto ring; do
+  "$W" harmonic --freq 100 --amplitude 0 --track discrete --wheels 2 --axle-spacing 2.5 --moving --speed 20 --load 50kN --time-track $tt --json >"$T/roll_$tt.json" 2>"$T/roll_$tt.err"
+done
+if grep -q "using the exact ring track: 2 wheels rolling" "$T/roll_auto.err" &&
+   python3 -c '
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+a = a[0] if isinstance(a, list) else a; b = b[0] if isinstance(b, list) else b
+assert a["wheels"] == b["wheels"] and a["track_time_domain"]["kind"] == "ring"
+assert "chosen_because" not in b["track_time_domain"]' "$T/roll_auto.json" "$T/roll_ring.json"
+then ok; else bad "auto: 2 rolling wheels not the ring's answer: $(cat "$T/roll_auto.err")"; fi
 # the ring needs the exact continuous or discrete track: never ignored on another
 expect_fail 1 "needs the exact continuous or discrete track" "$W" harmonic --freq 100 --time-track ring
 expect_fail 1 "needs the exact continuous or discrete track" "$W" harmonic --freq 100 --track finite --wheels 2 --axle-spacing 2.5 --excite 1 --time-track ring
-expect_fail 1 "must be fit or ring" "$W" harmonic --freq 100 --track discrete --time-track modal
-expect_fail 1 "not to --time-track ring" "$W" harmonic --freq 100 --track discrete --moving --speed 20 --time-track ring --moving-split C
+expect_fail 1 "must be auto, fit or ring" "$W" harmonic --freq 100 --track discrete --time-track modal
+expect_fail 1 "not to the ring track" "$W" harmonic --freq 100 --track discrete --moving --speed 20 --time-track ring --moving-split C
+expect_fail 1 "not to the ring track" "$W" harmonic --freq 100 --track discrete --wheels 2 --axle-spacing 2.5 --moving --speed 20 --moving-split C
 finish

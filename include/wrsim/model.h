@@ -71,7 +71,7 @@ extern "C" {
 #define WR_MODEL_MIN_SPACING_M 0.5     /* two wheels stand at least this far apart */
 #define WR_MODEL_MAX_POSITION_M 10000.0 /* |position_m[j]| at most this (a train is < 1 km) */
 
-enum { WR_TIME_TRACK_FIT = 0, WR_TIME_TRACK_RING = 1 };
+enum { WR_TIME_TRACK_FIT = 0, WR_TIME_TRACK_RING = 1, WR_TIME_TRACK_AUTO = 2 };
 
 /* A track fit (the N x N fit of N > 1 wheels, the moving track's fit over the bay, one
  * wheel's rational fit of an exact or measured track) is refused (WR_EINVAL, the fit's errors,
@@ -109,12 +109,14 @@ typedef struct wr_model_spec {
                                                (0, default: max(0.25 s, 4 d/V)) */
     int sleeper_harmonics;                  /* harmonics of V/d reported (1..8, default 3) */
     /* the time-domain track of N > 1 wheels or a moving wheel (docs/multibody.md "The ring
-     * track"): WR_TIME_TRACK_FIT (default, unchanged) the rational fits (the N x N
-     * common-pole fit, the one-wheel LTV bay model with moving_split); WR_TIME_TRACK_RING the
+     * track"): WR_TIME_TRACK_FIT the rational fits (the N x N common-pole fit, the one-wheel
+     * LTV bay model with moving_split; refused beyond the fit limits); WR_TIME_TRACK_RING the
      * modal ring of wrsim/ring.h over the continuous or discrete track (any number of wheels,
-     * fixed or moving, one fixed wheel too; any other track is refused, WR_EINVAL; not yet the
-     * default: its causal damping is 1-2 dB off the hysteretic
-     * receptance near the coupled resonance, docs/multibody.md "The ring track") */
+     * fixed or moving, one fixed wheel too; any other track is refused, WR_EINVAL);
+     * WR_TIME_TRACK_AUTO (default) the fit where it is accurate enough, else the ring where
+     * the track is one it carries: several rolling wheels, and an N x N or moving fit beyond
+     * the limits, go to the ring (wr_model_fit_report.ring_reason says why); one fixed wheel
+     * keeps its SISO fit (the paper's path). wr_model_get_spec shows FIT or RING as used. */
     int time_track;
     wr_ring_track_params ring;              /* the ring's settings (wr_ring_track_params_default) */
     const wr_track_spec *track_spec;        /* NULL, or the track to build and own (read by
@@ -146,6 +148,7 @@ typedef struct wr_model_fit_report {
     int n_blocks;                  /* N > 1: uncoupled groups fitted on their own */
     double decoupled_max_ratio;    /* the largest |alpha_ij| / sqrt(|D_i D_j|) neglected */
     int ring;                      /* 1: the exact ring track (wrsim/ring.h), not a fit */
+    char ring_reason[512];         /* time_track AUTO chose the ring: why ("" otherwise) */
     double ring_length_m;          /* its length; n_poles = its modes, n_states its states;
                                       rms_dB / max_dB: its point receptance at wheel 1 (and,
                                       moving, over the bay) against the exact one, 1/3-octave

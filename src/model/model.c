@@ -52,7 +52,7 @@ void wr_model_spec_default(wr_model_spec *s)
     s->moving_t_skip_s = 0.1;
     s->moving_t_analyse_s = 0.0;
     s->sleeper_harmonics = 3;
-    s->time_track = WR_TIME_TRACK_FIT;
+    s->time_track = WR_TIME_TRACK_AUTO;
     wr_ring_track_params_default(&s->ring);
 }
 
@@ -89,8 +89,8 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
         if (s->n_wheels > 1 && s->time_track == WR_TIME_TRACK_FIT)
             return wr_error_set(err, WR_EINVAL,
                                 "a moving contact with %d wheels: the fitted moving track model "
-                                "carries one wheel (the ring track carries any number)",
-                                s->n_wheels);
+                                "carries one wheel (the ring track carries any number: time "
+                                "track ring or auto)", s->n_wheels);
         if (s->moving_split < WR_MOVING_SPLIT_C || s->moving_split > WR_MOVING_SPLIT_SQRT)
             return wr_error_set(err, WR_EINVAL, "moving split = %d: must be 0 (C), 1 (B) or 2 "
                                 "(SQRT)", s->moving_split);
@@ -107,10 +107,11 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
             return wr_error_set(err, WR_EINVAL, "a moving contact needs the exact continuous or "
                                                 "discrete track");
     }
-    if (s->time_track != WR_TIME_TRACK_RING && s->time_track != WR_TIME_TRACK_FIT)
-        return wr_error_set(err, WR_EINVAL, "time-domain track = %d: must be 0 (fit) or 1 "
-                            "(ring)", s->time_track);
-    if (s->time_track == WR_TIME_TRACK_RING && (rc = wr_ring_track_params_check(&s->ring, err)))
+    if (s->time_track != WR_TIME_TRACK_RING && s->time_track != WR_TIME_TRACK_FIT &&
+        s->time_track != WR_TIME_TRACK_AUTO)
+        return wr_error_set(err, WR_EINVAL, "time-domain track = %d: must be 0 (fit), 1 "
+                            "(ring) or 2 (auto)", s->time_track);
+    if (s->time_track != WR_TIME_TRACK_FIT && (rc = wr_ring_track_params_check(&s->ring, err)))
         return rc;
     if (s->n_wheels > 1 && !s->exact)
         return wr_error_set(err, WR_EINVAL,
@@ -455,13 +456,39 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
     m->zero.fn = zero_roughness;
     const int N = spec->n_wheels;
     /* the ring carries any model on the continuous or discrete track, one fixed wheel too */
-    const int ring = spec->time_track == WR_TIME_TRACK_RING && spec->exact &&
-                     (spec->exact->kind == WR_TRACK_CONTINUOUS ||
-                      spec->exact->kind == WR_TRACK_DISCRETE);
+    const int can_ring = spec->exact && (spec->exact->kind == WR_TRACK_CONTINUOUS ||
+                                         spec->exact->kind == WR_TRACK_DISCRETE);
+    const int aut = spec->time_track == WR_TIME_TRACK_AUTO && can_ring;
+    int ring = spec->time_track == WR_TIME_TRACK_RING && can_ring;
+    if (aut && spec->moving && N > 1) {
+        ring = 1;
+        snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%d wheels rolling: the "
+                 "fitted moving track carries one wheel", N);
+    }
+    if (!ring && (spec->moving || N > 1)) {
+        rc = spec->moving ? make_moving(m, err) : fit_mimo(m, err);
+        if (rc && rc != WR_ENOMEM && aut) {
+            /* the fit is refused (its limits, passivity, a failed fit): the exact ring instead,
+             * the fit's own message as the reason */
+            wr_subsys_destroy(&m->track);
+            wr_lss_destroy(m->lss);
+            wr_moving_track_destroy(m->mt);
+            m->lss = NULL;
+            m->mt = NULL;
+            memset(&m->rep, 0, sizeof m->rep);
+            snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%s", err ? err->msg : "");
+            char *adv = strstr(m->rep.ring_reason, "; use the exact ring track");
+            if (adv) *adv = '\0';
+            ring = 1;
+            rc = WR_OK;
+        }
+    }
+    if (spec->time_track == WR_TIME_TRACK_AUTO)
+        m->spec.time_track = ring ? WR_TIME_TRACK_RING : WR_TIME_TRACK_FIT; /* as used */
     if (ring) rc = make_ring(m, err);
-    else if (spec->moving) rc = make_moving(m, err);
-    else if (N > 1) rc = fit_mimo(m, err);
-    else {
+    else if (spec->moving || N > 1) {
+        /* made above */
+    } else {
         /* one fixed wheel on a fitted track (the paper's Table 2 track is given, not fitted) */
         const wr_track_fit_report *fr = spec->track ? wr_track_fit_get(spec->track) : NULL;
         if (fr && fr->fitted) {
