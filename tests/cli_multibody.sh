@@ -251,6 +251,17 @@ t = d["track_time_domain"]
 assert t["kind"] == "ring" and "3 x 3 track fit is not accurate enough" in t["chosen_because"], t
 assert d["n_wheels"] == 3 and d["converged"]' "$T/auto3.json"
 then ok; else bad "auto: 3 fixed wheels on the ring: $(cat "$T/auto3.err")"; fi
+# a stiff track (UIC60 on 500 MN/m pads) at 30 m/s: the fitted moving track has a pole far
+# above its band that the default step cannot integrate (issue 18); auto runs the ring instead
+"$W" harmonic --freq 500 --track discrete --rail UIC60 --pad-stiffness 8.333e8 --moving --speed 30 --json >"$T/stiff.json" 2>"$T/stiff.err"
+if grep -q "using the exact ring track: the fitted moving track needs dt <=" "$T/stiff.err" &&
+   python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1])); d = d[0] if isinstance(d, list) else d
+assert d["track_time_domain"]["kind"] == "ring" and abs(d["dt_s"] - 0.002 / 205) < 1e-12, d["dt_s"]
+assert d["max_dynamic_force_N"] > 0' "$T/stiff.json"
+then ok; else bad "auto: the stiff moving track at the default step: $(cat "$T/stiff.err")"; fi
+expect_fail 1 "RK4 is unstable" "$W" harmonic --freq 500 --track discrete --rail UIC60 --pad-stiffness 8.333e8 --moving --speed 30 --time-track fit
 # several rolling wheels: the ring, the same numbers as --time-track ring asks
 for tt in auto ring; do
   "$W" harmonic --freq 100 --amplitude 0 --track discrete --wheels 2 --axle-spacing 2.5 --moving --speed 20 --load 50kN --time-track $tt --json >"$T/roll_$tt.json" 2>"$T/roll_$tt.err"

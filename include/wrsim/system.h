@@ -196,8 +196,10 @@ WR_API int wr_system_equilibrium(wr_system *sys, double t_s, double *x, double *
 /* Jacobian J (nstate x nstate, row-major) of the system linearised about the static
  * equilibrium, contact stiffness K_j = f_j'(u0_j). */
 WR_API int wr_system_linearise(wr_system *sys, double *J, wr_error *err);
-/* WR_OK if max |lambda(J)| dt <= 2.5 (RK4 stability region), else WR_EINVAL naming dt and
- * the largest step allowed. lambda_max (may be NULL) receives max |lambda| in 1/s. */
+/* WR_OK if max |lambda(J)| dt <= WR_SYS_RK4_STABLE_Z (RK4 stability region), else WR_EINVAL
+ * naming dt and the largest step allowed. lambda_max (may be NULL) receives max |lambda| in
+ * 1/s. */
+#define WR_SYS_RK4_STABLE_Z 2.5
 WR_API int wr_system_check_step(wr_system *sys, double dt_s, double *lambda_max, wr_error *err);
 
 /* The receptance matrices of eq. (1) at f_Hz, each ncontact x ncontact row-major (any may be

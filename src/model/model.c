@@ -504,6 +504,33 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
         rc = wr_subsys_wheel(&wp, &m->wheel[j], err);
         if (!rc) rc = wr_contact_static(&spec->law, spec->load_N[j], &m->u0[j], &m->K_t[j], err);
     }
+    /* auto: a fit whose coupled system the default step (the paper's, 0.2 s / 20480) cannot
+     * integrate - a fitted pole far above the fitted band, coupled with the contact spring -
+     * is not used either: the exact ring, which has no pole above f_cut */
+    if (!rc && aut && !ring && (spec->moving || N > 1)) {
+        wr_system *ts = NULL;
+        wr_driver_params dp;
+        wr_driver_params_default(&dp);
+        double lmax = 0.0;
+        wr_error e2 = {0};
+        rc = wr_model_eq1_system(m, &ts, err);
+        if (!rc && wr_system_check_step(ts, dp.h_s, &lmax, &e2) == WR_EINVAL && lmax > 0) {
+            wr_subsys_destroy(&m->track);
+            wr_lss_destroy(m->lss);
+            wr_moving_track_destroy(m->mt);
+            m->lss = NULL;
+            m->mt = NULL;
+            memset(&m->rep, 0, sizeof m->rep);
+            snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason,
+                     "the fitted %s track needs dt <= %.3g s (the coupled system has a pole at "
+                     "|lambda| = %.4g 1/s, far above the fitted band), below the default step "
+                     "%.4g s", spec->moving ? "moving" : "N x N", WR_SYS_RK4_STABLE_Z / lmax,
+                     lmax, dp.h_s);
+            m->spec.time_track = WR_TIME_TRACK_RING;
+            rc = make_ring(m, err);
+        }
+        wr_system_destroy(ts);
+    }
     /* The finite track's solver work space served the fit only (fit_mimo writes to it): free
      * it, and show the track's own exact model, the same model, in the spec from now on. */
     if (!rc && m->live.finite) {

@@ -25,7 +25,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define WR_SYS_RK4_STABLE_Z 2.5
 #define WR_SYS_MAX_SUB 256
 #define WR_SYS_MAX_CONTACT 256
 
