@@ -441,6 +441,17 @@ static int make_ring(wr_model *m, wr_error *err)
     return wr_subsys_track_ring(m->ring, N, x0, s->moving ? s->speed_m_s : 0.0, &m->track, err);
 }
 
+/* A fitted time-domain track (made or half-made) dropped for the ring (time_track AUTO). */
+static void drop_fit(wr_model *m)
+{
+    wr_subsys_destroy(&m->track);
+    wr_lss_destroy(m->lss);
+    wr_moving_track_destroy(m->mt);
+    m->lss = NULL;
+    m->mt = NULL;
+    memset(&m->rep, 0, sizeof m->rep);
+}
+
 int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
 {
     *out = NULL;
@@ -470,12 +481,7 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
         if (rc && rc != WR_ENOMEM && aut) {
             /* the fit is refused (its limits, passivity, a failed fit): the exact ring instead,
              * the fit's own message as the reason */
-            wr_subsys_destroy(&m->track);
-            wr_lss_destroy(m->lss);
-            wr_moving_track_destroy(m->mt);
-            m->lss = NULL;
-            m->mt = NULL;
-            memset(&m->rep, 0, sizeof m->rep);
+            drop_fit(m);
             snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%s", err ? err->msg : "");
             char *adv = strstr(m->rep.ring_reason, "; use the exact ring track");
             if (adv) *adv = '\0';
@@ -515,12 +521,7 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
         wr_error e2 = {0};
         rc = wr_model_eq1_system(m, &ts, err);
         if (!rc && wr_system_check_step(ts, dp.h_s, &lmax, &e2) == WR_EINVAL && lmax > 0) {
-            wr_subsys_destroy(&m->track);
-            wr_lss_destroy(m->lss);
-            wr_moving_track_destroy(m->mt);
-            m->lss = NULL;
-            m->mt = NULL;
-            memset(&m->rep, 0, sizeof m->rep);
+            drop_fit(m);
             snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason,
                      "the fitted %s track needs dt <= %.3g s (the coupled system has a pole at "
                      "|lambda| = %.4g 1/s, far above the fitted band), below the default step "
