@@ -554,6 +554,55 @@ static void test_causal_moving(void **state)
  * steps, and each crossing refills the coefficients), must give the bytes of the same runs
  * made one after the other. */
 #ifndef RING_CAUSAL_TESTS
+/* 6. V -> 0 recovers the fixed result (issue 17): two wheels 2.5 m apart on the discrete ring,
+ * 1 um at 500 Hz under wheel 1 only, linearised Hertz at 50 kN. Rolling at 0.01 m/s (each
+ * wheel moves 1.5 mm in the 0.15 s run, a sixteenth of an element) the harmonic force of each
+ * wheel is that of the fixed wheels within 0.5 %; the shape-function maps, the residual and
+ * the per-element coefficients of the moving path give the fixed path's answer (measured:
+ * +0.014 % and +0.05 %). */
+static void test_slow_limit(void **state)
+{
+    (void)state;
+    wr_error e = {0};
+    double F[2][2];
+    for (int mv = 0; mv < 2; mv++) {
+        wr_track_model tm;
+        wr_track_model_default(&tm, WR_TRACK_DISCRETE);
+        wr_model_spec s;
+        wr_model_spec_default(&s);
+        s.n_wheels = 2;
+        s.position_m[0] = 0.0, s.position_m[1] = 2.5;
+        s.load_N[0] = s.load_N[1] = 50e3;
+        s.exact = &tm;
+        s.time_track = WR_TIME_TRACK_RING;
+        s.moving = mv;
+        s.speed_m_s = 0.01;
+        s.moving_t_skip_s = 0.1;
+        s.moving_t_analyse_s = 0.05;
+        wr_model *m = NULL;
+        assert_int_equal(wr_model_create(&s, &m, &e), WR_OK);
+        wr_harmonic_params hp;
+        wr_harmonic_params_default(&hp);
+        hp.freq_Hz = 500.0;
+        hp.amplitude_m = 1e-6;
+        hp.history_periods = 0;
+        wr_harmonic_result res[2];
+        assert_int_equal(wr_model_harmonic_run(m, &hp, 1, 1, res, NULL, NULL, NULL, NULL, &e),
+                         WR_OK);
+        for (int j = 0; j < 2; j++) F[mv][j] = res[j].harmonic_N[0];
+        wr_model_destroy(m);
+    }
+    printf("# V -> 0: fixed %.4f / %.4f N, rolling at 0.01 m/s %.4f / %.4f N\n", F[0][0], F[0][1],
+           F[1][0], F[1][1]);
+    for (int j = 0; j < 2; j++) {
+        assert_true(F[0][j] > 1.0);
+        assert_true(fabs(F[1][j] / F[0][j] - 1.0) < 0.005);
+    }
+}
+
+#endif
+
+#ifndef RING_CAUSAL_TESTS
 typedef struct par_run {
     const wr_model *m;
     double y[4];
@@ -626,6 +675,7 @@ int main(void)
         cmocka_unit_test(test_moving),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_parallel_systems),
+        cmocka_unit_test(test_slow_limit),
     };
 #endif
     return cmocka_run_group_tests(tests, NULL, NULL);
