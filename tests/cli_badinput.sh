@@ -146,6 +146,7 @@ multibody | wrsim receptance --track discrete --effective --hertz-constant 0 | 1
 moving | wrsim harmonic --freq 180 --moving | 1 | --moving needs --speed V
 moving | wrsim harmonic --freq 180 --moving --speed 30 | 1 | --track mdof has no position along the rail
 moving | wrsim harmonic --freq 180 --moving --speed 30 --wheels 2 --axle-spacing 2 --time-track fit | 1 | --moving with --wheels 2: the fitted moving track carries one wheel
+wheels | wrsim harmonic --freq 500 --track discrete --wheels 2 --axle-spacing 2.5 --excite 1 --load 50kN --time-track fit | 1 | the fitted 2 x 2 track makes the coupled wheel/track system unstable
 moving | wrsim harmonic --freq 180 --moving-split B | 1 | --moving-split applies to a moving contact: give --moving
 moving | wrsim flat --speed 20 --moving --moving-split Q | 1 | --moving-split Q: must be B, C or SQRT
 moving | wrsim harmonic --freq 180 --amplitude 0 | 1 | roughness amplitude 0 m (--amplitude 0): must be positive and finite

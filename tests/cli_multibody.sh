@@ -262,6 +262,18 @@ assert d["track_time_domain"]["kind"] == "ring" and abs(d["dt_s"] - 0.002 / 205)
 assert d["max_dynamic_force_N"] > 0' "$T/stiff.json"
 then ok; else bad "auto: the stiff moving track at the default step: $(cat "$T/stiff.err")"; fi
 expect_fail 1 "RK4 is unstable" "$W" harmonic --freq 500 --track discrete --rail UIC60 --pad-stiffness 8.333e8 --moving --speed 30 --time-track fit
+# two fixed wheels 2.5 m apart on the discrete track: the passive 2 x 2 fit made the coupled
+# system unstable (issue 17: "no periodic steady state ... mean force -3.5e20 N"); fit now
+# refuses it, auto runs the ring
+expect_fail 1 "makes the coupled wheel/track system unstable" "$W" harmonic --freq 500 --track discrete --wheels 2 --axle-spacing 2.5 --excite 1 --load 50kN --time-track fit
+"$W" harmonic --freq 500 --track discrete --wheels 2 --axle-spacing 2.5 --excite 1 --load 50kN --json >"$T/unst.json" 2>"$T/unst.err"
+if grep -q "using the exact ring track: the fitted 2 x 2 track makes the coupled wheel/track system unstable" "$T/unst.err" &&
+   python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1])); d = d[0] if isinstance(d, list) else d
+assert d["converged"] and d["track_time_domain"]["kind"] == "ring"
+assert 3000 < d["wheels"][0]["max_dynamic_force_N"] < 4000' "$T/unst.json"
+then ok; else bad "auto: the unstable 2 x 2 fit not replaced by the ring: $(cat "$T/unst.err")"; fi
 # several rolling wheels: the ring, the same numbers as --time-track ring asks
 for tt in auto ring; do
   "$W" harmonic --freq 100 --amplitude 0 --track discrete --wheels 2 --axle-spacing 2.5 --moving --speed 20 --load 50kN --time-track $tt --json >"$T/roll_$tt.json" 2>"$T/roll_$tt.err"

@@ -200,6 +200,10 @@ WR_API int wr_system_linearise(wr_system *sys, double *J, wr_error *err);
  * naming dt and the largest step allowed. lambda_max (may be NULL) receives max |lambda| in
  * 1/s. */
 #define WR_SYS_RK4_STABLE_Z 2.5
+/* The largest real part (1/s) of the eigenvalues of the system linearised about the static
+ * equilibrium (> 0: the coupled system is unstable, whatever the step). Dense: for systems of
+ * up to a few hundred states (the fitted tracks), not the ring. */
+WR_API int wr_system_growth_rate(wr_system *sys, double *re_max_1_s, wr_error *err);
 WR_API int wr_system_check_step(wr_system *sys, double dt_s, double *lambda_max, wr_error *err);
 
 /* The receptance matrices of eq. (1) at f_Hz, each ncontact x ncontact row-major (any may be

@@ -510,27 +510,39 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
         rc = wr_subsys_wheel(&wp, &m->wheel[j], err);
         if (!rc) rc = wr_contact_static(&spec->law, spec->load_N[j], &m->u0[j], &m->K_t[j], err);
     }
-    /* auto: a fit whose coupled system the default step (the paper's, 0.2 s / 20480) cannot
-     * integrate - a fitted pole far above the fitted band, coupled with the contact spring -
-     * is not used either: the exact ring, which has no pole above f_cut */
-    if (!rc && aut && !ring && (spec->moving || N > 1)) {
+    /* A fit the default step (the paper's, 0.2 s / 20480) cannot integrate - a fitted pole
+     * far above the fitted band, coupled with the contact spring - is not used under auto;
+     * nor is an N x N fit that makes the coupled system unstable (a passive fit over its band
+     * need not be passive outside it: 2 wheels at 2.5 m on the discrete track diverged, issue
+     * 17), refused under fit. Auto takes the exact ring instead (no pole above f_cut, every
+     * mode damped). */
+    if (!rc && !ring && (spec->moving || N > 1) && (aut || !spec->moving)) {
         wr_system *ts = NULL;
         wr_driver_params dp;
         wr_driver_params_default(&dp);
-        double lmax = 0.0;
+        double lmax = 0.0, grow = -INFINITY;
         wr_error e2 = {0};
+        char why[sizeof m->rep.ring_reason] = "";
         rc = wr_model_eq1_system(m, &ts, err);
-        if (!rc && wr_system_check_step(ts, dp.h_s, &lmax, &e2) == WR_EINVAL && lmax > 0) {
+        if (!rc && aut && wr_system_check_step(ts, dp.h_s, &lmax, &e2) == WR_EINVAL && lmax > 0)
+            snprintf(why, sizeof why, "the fitted %s track needs dt <= %.3g s (the coupled "
+                     "system has a pole at |lambda| = %.4g 1/s, far above the fitted band), "
+                     "below the default step %.4g s", spec->moving ? "moving" : "N x N",
+                     WR_SYS_RK4_STABLE_Z / lmax, lmax, dp.h_s);
+        if (!rc && !why[0] && !spec->moving && (rc = wr_system_growth_rate(ts, &grow, err)) == 0 &&
+            grow > 0.0)
+            snprintf(why, sizeof why, "the fitted %d x %d track makes the coupled wheel/track "
+                     "system unstable (an eigenvalue with Re lambda = %+.4g 1/s)", N, N, grow);
+        wr_system_destroy(ts);
+        if (!rc && why[0] && aut) {
             drop_fit(m);
-            snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason,
-                     "the fitted %s track needs dt <= %.3g s (the coupled system has a pole at "
-                     "|lambda| = %.4g 1/s, far above the fitted band), below the default step "
-                     "%.4g s", spec->moving ? "moving" : "N x N", WR_SYS_RK4_STABLE_Z / lmax,
-                     lmax, dp.h_s);
+            snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%s", why);
             m->spec.time_track = WR_TIME_TRACK_RING;
             rc = make_ring(m, err);
+        } else if (!rc && why[0]) {
+            rc = wr_error_set(err, WR_EUNSTABLE, "%s; use the exact ring track (--time-track "
+                              "ring or auto, wr_model_spec.time_track = WR_TIME_TRACK_RING)", why);
         }
-        wr_system_destroy(ts);
     }
     /* The finite track's solver work space served the fit only (fit_mimo writes to it): free
      * it, and show the track's own exact model, the same model, in the spec from now on. */

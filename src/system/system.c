@@ -420,6 +420,21 @@ static int bounded_lambda(wr_system *s, double *lmax, wr_error *err)
     return rc;
 }
 
+int wr_system_growth_rate(wr_system *s, double *re_max, wr_error *err)
+{
+    const int n = s->n;
+    *re_max = -INFINITY;
+    double *J = malloc(sizeof(double) * (size_t)n * (size_t)(n + 2));
+    if (!J) return wr_error_set(err, WR_ENOMEM, "out of memory");
+    double *wr = J + (size_t)n * n, *wi = wr + n;
+    int rc = wr_system_linearise(s, J, err);
+    if (!rc && LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n, J, n, wr, wi, NULL, 1, NULL, 1) != 0)
+        rc = wr_error_set(err, WR_ENUMERIC, "eigenvalues of the linearised system: dgeev failed");
+    for (int i = 0; i < n && !rc; i++) *re_max = fmax(*re_max, wr[i]);
+    free(J);
+    return rc;
+}
+
 int wr_system_check_step(wr_system *s, double dt, double *lambda_max, wr_error *err)
 {
     int rc;
