@@ -64,6 +64,7 @@ int main(int argc, char **argv)
         return finish("--version", WR_EXIT_OK);
     }
     wr_cli_install_cleanup();
+    (void)wr_blas_serial(); /* the same bytes on any OPENBLAS_NUM_THREADS (issue 20) */
     for (size_t i = 0; i < NCOMMANDS; i++)
         if (!strcmp(argv[1], COMMANDS[i].name))
             return finish(COMMANDS[i].name, COMMANDS[i].run(argc - 1, argv + 1));

@@ -49,8 +49,8 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
     if (what & WR_CLI_MB_MOVING)
         wr_opt_add(s, (wr_opt){"moving", OPT_FLAG, Q_NUMBER, &o->moving, NULL,
                                "the contact travels along the rail at --speed from --position "
-                               "(exact continuous or discrete track; one wheel with the "
-                               "fitted track, any number with --time-track ring); reports "
+                               "(exact continuous or discrete track; any number of wheels: "
+                               "several run on the ring track, --time-track); reports "
                                "sleeper_passing_Hz "
                                "and its harmonics (none on the continuous track, which has no "
                                "sleepers)", NULL});

@@ -18,6 +18,7 @@
 
 int main(void)
 {
+    wr_blas_serial(); /* the CLI's bytes whatever OPENBLAS_NUM_THREADS says */
     const double f_Hz = 500.0, V_m_s = 30.0, spacing_m = 2.5, W_N = 25e3;
     wr_error err = {0};
     wr_track *track = NULL;

@@ -15,6 +15,7 @@
 
 int main(int argc, char **argv)
 {
+    wr_blas_serial(); /* the CLI's bytes whatever OPENBLAS_NUM_THREADS says */
     double f_Hz = argc > 1 ? atof(argv[1]) : 180.0;
     wr_error err = {0};
     wr_track_spec ts;

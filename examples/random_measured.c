@@ -26,6 +26,7 @@ static double complex alpha_R(const void *ctx, double f_Hz)
 
 int main(int argc, char **argv)
 {
+    wr_blas_serial(); /* the CLI's bytes whatever OPENBLAS_NUM_THREADS says */
     if (argc < 2) {
         fprintf(stderr, "usage: random_measured SPECTRUM.csv [SPEED_M_S]\n");
         return 1;

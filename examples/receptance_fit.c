@@ -17,6 +17,7 @@
 
 int main(void)
 {
+    wr_blas_serial(); /* the CLI's bytes whatever OPENBLAS_NUM_THREADS says */
     wr_error err = {0};
     wr_track_model tm;
     wr_track_model_default(&tm, WR_TRACK_CONTINUOUS);

@@ -17,6 +17,7 @@ static int show(void *ctx, const char *msg)
 
 int main(int argc, char **argv)
 {
+    wr_blas_serial(); /* the CLI's bytes whatever OPENBLAS_NUM_THREADS says */
     wr_repro_options o;
     wr_repro_options_default(&o);
     o.quick = 1;

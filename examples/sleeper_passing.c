@@ -50,6 +50,7 @@ static int time_domain(int tt, const wr_track_model *tm, double V, double a[3], 
 
 int main(int argc, char **argv)
 {
+    wr_blas_serial(); /* the CLI's bytes whatever OPENBLAS_NUM_THREADS says */
     double speeds[64];
     int n = 0;
     for (int i = 1; i < argc && n < 64; i++) speeds[n++] = atof(argv[i]);

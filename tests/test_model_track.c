@@ -521,6 +521,7 @@ static void multiwheel_sweep_equals_single_runs(void **state)
 
 int main(void)
 {
+    wr_blas_serial(); /* library_reproduces_the_cli compares bytes with the CLI, which does */
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(owned_borrowed_and_raw_tracks_agree),
         cmocka_unit_test(finite_track_shared_by_two_models),

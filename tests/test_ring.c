@@ -394,6 +394,16 @@ static void test_bad_input(void **state)
     assert_int_equal(wr_ring_track_create(&tm, 0.0, &p, &rt, &e), WR_EINVAL);
     assert_non_null(strstr(e.msg, "sleeper mass"));
     assert_null(rt);
+    /* not bad input: an Euler-Bernoulli rail on the discrete track at the default 90 m clear
+     * has a 318 kHz mode (far above f_cut, residual only) whose real part zggev returns as
+     * +892 1/s; it was refused as "undamped or unstable" (every length but 60 m) */
+    wr_track_model_default(&tm, WR_TRACK_DISCRETE);
+    tm.discrete.rail.beam = WR_BEAM_EULER_BERNOULLI;
+    assert_int_equal(wr_ring_track_create(&tm, 2.5, &p, &rt, &e), WR_OK);
+    wr_ring_track_info info;
+    wr_ring_track_get_info(rt, &info);
+    assert_true(info.n_modes > 100 && info.length_m > 92.0);
+    wr_ring_track_destroy(rt);
 }
 
 #ifdef RING_CAUSAL_TESTS
@@ -547,14 +557,8 @@ static void test_causal_moving(void **state)
 }
 #endif
 
-/* 5. Systems over one model run in parallel (wrsim/system.h "Thread safety"): the moving
- * ring keeps its per-element map coefficients in the subsystem, so each system has its own
- * instance. Two threads, each a system of the same two-wheel moving model at 40 m/s over
- * 2048 steps with 1 um roughness at 500 Hz (each wheel crosses 32 rail elements, one every 64
- * steps, and each crossing refills the coefficients), must give the bytes of the same runs
- * made one after the other. */
 #ifndef RING_CAUSAL_TESTS
-/* 6. V -> 0 recovers the fixed result (issue 17): two wheels 2.5 m apart on the discrete ring,
+/* 5. V -> 0 recovers the fixed result (issue 17): two wheels 2.5 m apart on the discrete ring,
  * 1 um at 500 Hz under wheel 1 only, linearised Hertz at 50 kN. Rolling at 0.01 m/s (each
  * wheel moves 1.5 mm in the 0.15 s run, a sixteenth of an element) the harmonic force of each
  * wheel is that of the fixed wheels within 0.5 %; the shape-function maps, the residual and
@@ -602,9 +606,17 @@ static void test_slow_limit(void **state)
 
 #endif
 
+/* 6. Systems over one model run in parallel (wrsim/system.h "Thread safety"): the moving
+ * ring keeps its per-element map coefficients in the subsystem, so each system has its own
+ * instance. Two threads, each a system of the same two-wheel moving model at 40 m/s over
+ * 2048 steps with 1 um roughness at 500 Hz (each wheel crosses 32 rail elements, one every 64
+ * steps, and each crossing refills the coefficients; the second thread starts 12.3 ms later,
+ * so the two refill at different steps), must give the bytes of the same runs made one after
+ * the other. */
 #ifndef RING_CAUSAL_TESTS
 typedef struct par_run {
     const wr_model *m;
+    double t0; /* start time: the two threads cross the elements at different steps */
     double y[4];
     int rc;
 } par_run;
@@ -628,7 +640,7 @@ static void *par_body(void *arg)
     wr_driver_params_default(&dp);
     r->rc = wr_model_system_create(r->m, 0, rr, &sys, &e);
     if (!r->rc) r->rc = wr_driver_create(sys, &dp, &drv, &e);
-    if (!r->rc) r->rc = wr_driver_reset(drv, 0.0, &e);
+    if (!r->rc) r->rc = wr_driver_reset(drv, r->t0, &e);
     if (!r->rc) {
         wr_driver_run(drv, 2048, NULL, NULL);
         for (int j = 0; j < 2; j++) wr_driver_contact_outputs(drv, j, &r->y[2 * j], &r->y[2 * j + 1]);
@@ -644,7 +656,8 @@ static void test_parallel_systems(void **state)
     wr_track_model tm;
     wr_model *m = ring_model(WR_TRACK_DISCRETE, 2, 2.5, 50e3, 1, 40.0, &tm);
     assert_non_null(m);
-    par_run seq[2] = {{m, {0}, 0}, {m, {0}, 0}}, par[2] = {{m, {0}, 0}, {m, {0}, 0}};
+    par_run seq[2] = {{m, 0.0, {0}, 0}, {m, 0.0123, {0}, 0}};
+    par_run par[2] = {{m, 0.0, {0}, 0}, {m, 0.0123, {0}, 0}};
     for (int i = 0; i < 2; i++) par_body(&seq[i]);
     pthread_t th[2];
     for (int i = 0; i < 2; i++) assert_int_equal(pthread_create(&th[i], NULL, par_body, &par[i]), 0);

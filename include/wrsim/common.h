@@ -81,6 +81,14 @@ WR_API const char *wr_version(void);
  * the library); the setting does not touch the application's own OpenMP regions. */
 WR_API int wr_set_num_threads(int n, wr_error *err);
 WR_API int wr_get_num_threads(void);
+/* The BLAS/LAPACK under the fits and the ring's eigenproblems made single-threaded
+ * (OpenBLAS: openblas_set_num_threads(1)), so that their results are the same bytes whatever
+ * OPENBLAS_NUM_THREADS says (a threaded BLAS sums in an order that depends on the thread
+ * count: issue 20, 28264.342156078361 N with one thread, ...23 with two). Process-wide, for
+ * the application's own BLAS calls too; call it once at start-up (the wrsim command and the
+ * Python package do). Returns 1 if the BLAS has that control, 0 if it has none (a
+ * single-threaded reference BLAS needs none). */
+WR_API int wr_blas_serial(void);
 
 /* Static text for a status code; never NULL. */
 WR_API const char *wr_strerror(int status);

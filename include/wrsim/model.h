@@ -114,9 +114,13 @@ typedef struct wr_model_spec {
      * modal ring of wrsim/ring.h over the continuous or discrete track (any number of wheels,
      * fixed or moving, one fixed wheel too; any other track is refused, WR_EINVAL);
      * WR_TIME_TRACK_AUTO (default) the fit where it is accurate enough, else the ring where
-     * the track is one it carries: several rolling wheels, and an N x N or moving fit beyond
-     * the limits, go to the ring (wr_model_fit_report.ring_reason says why); one fixed wheel
-     * keeps its SISO fit (the paper's path). wr_model_get_spec shows FIT or RING as used. */
+     * the track is one it carries: several rolling wheels, an N x N or moving fit beyond the
+     * limits (or failed), an N x N fit that makes the coupled system unstable, and a fit
+     * whose coupled system RK4 cannot integrate at the default step 0.2 s / 20480 go to the
+     * ring (wr_model_fit_report.ring_reason says why). One fixed wheel keeps its SISO fit
+     * (the paper's path) and its refusal. The choice is made at creation (at the loads
+     * then; wr_model_set_load does not revisit it). wr_model_get_spec shows FIT or RING as
+     * used. */
     int time_track;
     wr_ring_track_params ring;              /* the ring's settings (wr_ring_track_params_default) */
     const wr_track_spec *track_spec;        /* NULL, or the track to build and own (read by

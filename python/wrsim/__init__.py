@@ -77,6 +77,7 @@ for _name, _res, _args in [
     ("wr_strerror", _S, [ctypes.c_int]),
     ("wr_set_num_threads", ctypes.c_int, [ctypes.c_int, _EP]),
     ("wr_get_num_threads", ctypes.c_int, []),
+    ("wr_blas_serial", ctypes.c_int, []),
     ("wr_api_create", ctypes.c_int, [ctypes.POINTER(_P), _EP]),
     ("wr_api_destroy", None, [_P]),
     ("wr_api_set", ctypes.c_int, [_P, _S, _D, _EP]),
@@ -101,6 +102,8 @@ for _name, _res, _args in [
     _f.argtypes = _args
 
 _WR_EINVAL = -1
+# the same bytes whatever OPENBLAS_NUM_THREADS says (wr_blas_serial, wrsim/common.h)
+_lib.wr_blas_serial()
 
 
 def library_version():

@@ -28,6 +28,16 @@ int wr_set_num_threads(int n, wr_error *err)
     return WR_OK;
 }
 
+/* OpenBLAS's control, if the BLAS linked is OpenBLAS (weak: NULL otherwise). */
+extern void openblas_set_num_threads(int num_threads) __attribute__((weak));
+
+int wr_blas_serial(void)
+{
+    if (!openblas_set_num_threads) return 0;
+    openblas_set_num_threads(1);
+    return 1;
+}
+
 int wr_get_num_threads(void)
 {
     int n = atomic_load(&wr_threads);

@@ -441,6 +441,19 @@ static int make_ring(wr_model *m, wr_error *err)
     return wr_subsys_track_ring(m->ring, N, x0, s->moving ? s->speed_m_s : 0.0, &m->track, err);
 }
 
+/* make_ring, and if auto chose it (rep.ring_reason) and it fails, both reasons in err. */
+static int make_ring_why(wr_model *m, wr_error *err)
+{
+    int rc = make_ring(m, err);
+    if (rc && err && m->rep.ring_reason[0]) {
+        char ring_msg[sizeof err->msg];
+        snprintf(ring_msg, sizeof ring_msg, "%s", err->msg);
+        wr_error_set(err, rc, "%s; the exact ring track instead: %s", m->rep.ring_reason,
+                     ring_msg);
+    }
+    return rc;
+}
+
 /* A fitted time-domain track (made or half-made) dropped for the ring (time_track AUTO). */
 static void drop_fit(wr_model *m)
 {
@@ -477,12 +490,15 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
                  "fitted moving track carries one wheel", N);
     }
     if (!ring && (spec->moving || N > 1)) {
-        rc = spec->moving ? make_moving(m, err) : fit_mimo(m, err);
+        wr_error fe = {0}; /* auto: the fit's refusal is the reason, not the caller's error */
+        wr_error *fit_err = aut ? &fe : err;
+        rc = spec->moving ? make_moving(m, fit_err) : fit_mimo(m, fit_err);
+        if (rc == WR_ENOMEM && aut && err) *err = fe;
         if (rc && rc != WR_ENOMEM && aut) {
             /* the fit is refused (its limits, passivity, a failed fit): the exact ring instead,
              * the fit's own message as the reason */
             drop_fit(m);
-            snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%s", err ? err->msg : "");
+            snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%s", fe.msg);
             char *adv = strstr(m->rep.ring_reason, "; use the exact ring track");
             if (adv) *adv = '\0';
             ring = 1;
@@ -491,7 +507,7 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
     }
     if (spec->time_track == WR_TIME_TRACK_AUTO)
         m->spec.time_track = ring ? WR_TIME_TRACK_RING : WR_TIME_TRACK_FIT; /* as used */
-    if (ring) rc = make_ring(m, err);
+    if (ring) rc = make_ring_why(m, err);
     else if (spec->moving || N > 1) {
         /* made above */
     } else {
@@ -538,7 +554,7 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
             drop_fit(m);
             snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%s", why);
             m->spec.time_track = WR_TIME_TRACK_RING;
-            rc = make_ring(m, err);
+            rc = make_ring_why(m, err);
         } else if (!rc && why[0]) {
             rc = wr_error_set(err, WR_EUNSTABLE, "%s; use the exact ring track (--time-track "
                               "ring or auto, wr_model_spec.time_track = WR_TIME_TRACK_RING)", why);

@@ -573,7 +573,7 @@ static int cell_from_track(const wr_track_model *tm, const wr_ring_track_params 
 }
 
 /* The P Bloch eigenproblems: rt->all, phiA, psiA. */
-static int solve_cells(wr_ring_track *rt, const cell_model *cm, wr_error *err)
+static int solve_cells(wr_ring_track *rt, const cell_model *cm, double wcut, wr_error *err)
 {
     const int nc = rt->nc, n2 = rt->nz, nn = rt->ne + 1, nb = cm->nbp + cm->nbb;
     const int s_dof = 2 * cm->ne;
@@ -656,7 +656,14 @@ static int solve_cells(wr_ring_track *rt, const cell_model *cm, wr_error *err)
                 a->type = fabs(cimag(lam)) <= RING_REAL_TOL * al_ ? 2 : 3;
             } else if (cimag(lam) > RING_REAL_TOL * al_) a->type = 1;
             else a->type = 0;
-            if (a->type && !(creal(lam) < 0)) {
+            /* a mode far above the cut (the residual, never integrated) may come out of zggev
+             * with a real part of rounding size and either sign: measured +892 1/s at
+             * |lambda| = 2.0e6 1/s (318 kHz) on the Euler-Bernoulli discrete ring of 90 m; its
+             * static flexibility -2 Re(R / lambda) is the same either way */
+            if (a->type && !(creal(lam) < 0) && al_ > 4.0 * wcut &&
+                fabs(creal(lam)) <= 1e-3 * al_) {
+                a->lam = CMPLX(-fabs(creal(lam)), cimag(lam));
+            } else if (a->type && !(creal(lam) < 0)) {
                 rc = wr_error_set(err, WR_EUNSTABLE, "ring track: an undamped or unstable mode "
                                   "(lambda = %g%+gi 1/s at Bloch wavenumber %d): every layer "
                                   "needs damping", creal(lam), cimag(lam), k);
@@ -728,7 +735,7 @@ int wr_ring_track_create(const wr_track_model *tm, double span_m, const wr_ring_
     }
     rt->S = rt->D + (size_t)rt->ne * 16;
     for (int m = 0; m < rt->P; m++) rt->rho[m] = cexp(RING_I * 2.0 * M_PI * (double)m / rt->P);
-    if ((rc = solve_cells(rt, &cm, err))) goto fail;
+    if ((rc = solve_cells(rt, &cm, 2.0 * M_PI * p->f_cut_Hz, err))) goto fail;
 
     /* keep |lambda| <= omega_cut; the rest goes into the residual flexibility */
     const double wcut = 2.0 * M_PI * p->f_cut_Hz;
