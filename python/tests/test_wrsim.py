@@ -168,3 +168,17 @@ def test_random_provenance_and_speed_of_a_wavelength_spectrum():
     want.pop("bands")
     got["roughness"] = want["roughness"]
     same(got, want, 1e-12)
+
+
+def test_results_do_not_depend_on_the_blas_thread_count():
+    # The package makes OpenBLAS single-threaded on import (wr_blas_serial): a harmonic case on
+    # a fitted discrete track (LAPACK least squares) gives the same bytes with 1 and 2 BLAS
+    # and OpenMP threads, in fresh interpreters so that the environment is read at load.
+    code = ("import wrsim; r = wrsim.harmonic(250.0, load_N=50e3, track='discrete'); "
+            "print(repr(r['max_dynamic_force_N']), repr(r['deflection_over_roughness']))")
+    out = []
+    for n in ("1", "2"):
+        env = dict(os.environ, OPENBLAS_NUM_THREADS=n, OMP_NUM_THREADS=n)
+        out.append(subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
+                                  text=True, env=env).stdout)
+    assert out[0] == out[1] and out[0].strip()
