@@ -1020,13 +1020,11 @@ typedef struct ring_sub {
     double *mem;
 } ring_sub;
 
-/* The basis weights b_k at a (ring_port). */
+/* The basis weights b_k at a of a moving port (ring_port; a fixed one has b_0 = 1). */
 static void ring_basis(const ring_sub *rs, const ring_at *a, double *b)
 {
     const wr_ring_track *rt = rs->rt;
-    if (rs->V == 0.0) {
-        b[0] = 1.0;
-    } else if (rt->uniform) {
+    if (rt->uniform) {
         b[0] = 1.0;
         for (int k = 1; k < RING_TAYLOR; k++) b[k] = b[k - 1] * a->s;
     } else if (rt->eb) {

@@ -420,9 +420,11 @@ static int bounded_lambda(wr_system *s, double *lmax, wr_error *err)
     return rc;
 }
 
-int wr_system_growth_rate(wr_system *s, double *re_max, wr_error *err)
+/* The eigenvalues of the linearised system (dense): the largest modulus and real part. */
+static int dense_spectrum(wr_system *s, double *mod_max, double *re_max, wr_error *err)
 {
     const int n = s->n;
+    *mod_max = 0.0;
     *re_max = -INFINITY;
     double *J = malloc(sizeof(double) * (size_t)n * (size_t)(n + 2));
     if (!J) return wr_error_set(err, WR_ENOMEM, "out of memory");
@@ -430,9 +432,18 @@ int wr_system_growth_rate(wr_system *s, double *re_max, wr_error *err)
     int rc = wr_system_linearise(s, J, err);
     if (!rc && LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n, J, n, wr, wi, NULL, 1, NULL, 1) != 0)
         rc = wr_error_set(err, WR_ENUMERIC, "eigenvalues of the linearised system: dgeev failed");
-    for (int i = 0; i < n && !rc; i++) *re_max = fmax(*re_max, wr[i]);
+    for (int i = 0; i < n && !rc; i++) {
+        *mod_max = fmax(*mod_max, hypot(wr[i], wi[i]));
+        *re_max = fmax(*re_max, wr[i]);
+    }
     free(J);
     return rc;
+}
+
+int wr_system_growth_rate(wr_system *s, double *re_max, wr_error *err)
+{
+    double lmax;
+    return dense_spectrum(s, &lmax, re_max, err);
 }
 
 int wr_system_check_step(wr_system *s, double dt, double *lambda_max, wr_error *err)
@@ -445,36 +456,17 @@ int wr_system_check_step(wr_system *s, double dt, double *lambda_max, wr_error *
         if (s->sub[i].lambda_bound > 0) bounded = 1;
         else if (!s->sub[i].floating) unbounded_grounded = 1;
     }
-    if (bounded && !unbounded_grounded) {
-        double lmax = 0.0;
-        if ((rc = bounded_lambda(s, &lmax, err))) return rc;
-        if (lambda_max) *lambda_max = lmax;
-        if (lmax * dt > WR_SYS_RK4_STABLE_Z)
-            return wr_error_set(err, WR_EINVAL,
-                                "time step dt = %g s: RK4 is unstable for this system (%d "
-                                "states, largest eigenvalue |lambda| = %.4g 1/s needs dt <= "
-                                "%.3g s)", dt, n, lmax, WR_SYS_RK4_STABLE_Z / lmax);
-        return WR_OK;
-    }
-    double *J = malloc(sizeof(double) * (size_t)n * (size_t)(n + 2));
-    if (!J) return wr_error_set(err, WR_ENOMEM, "out of memory");
-    double *wr = J + (size_t)n * n, *wi = wr + n;
-    if ((rc = wr_system_linearise(s, J, err))) goto done;
-    if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n, J, n, wr, wi, NULL, 1, NULL, 1) != 0) {
-        rc = wr_error_set(err, WR_ENUMERIC, "eigenvalues of the linearised system: dgeev failed");
-        goto done;
-    }
-    double lmax = 0.0;
-    for (int i = 0; i < n; i++) lmax = fmax(lmax, hypot(wr[i], wi[i]));
+    double lmax = 0.0, re;
+    rc = bounded && !unbounded_grounded ? bounded_lambda(s, &lmax, err)
+                                        : dense_spectrum(s, &lmax, &re, err);
+    if (rc) return rc;
     if (lambda_max) *lambda_max = lmax;
     if (lmax * dt > WR_SYS_RK4_STABLE_Z)
-        rc = wr_error_set(err, WR_EINVAL,
-                          "time step dt = %g s: RK4 is unstable for this system (%d states, "
-                          "largest eigenvalue |lambda| = %.4g 1/s needs dt <= %.3g s)",
-                          dt, n, lmax, WR_SYS_RK4_STABLE_Z / lmax);
-done:
-    free(J);
-    return rc;
+        return wr_error_set(err, WR_EINVAL,
+                            "time step dt = %g s: RK4 is unstable for this system (%d states, "
+                            "largest eigenvalue |lambda| = %.4g 1/s needs dt <= %.3g s)",
+                            dt, n, lmax, WR_SYS_RK4_STABLE_Z / lmax);
+    return WR_OK;
 }
 
 int wr_system_receptances(wr_system *s, double f_Hz, double complex *AW, double complex *AC,
