@@ -194,6 +194,9 @@ int wr_cli_emission(int argc, char **argv)
         "The CNOSSOS-EU railway rolling and impact noise source (Directive (EU) 2015/996 Annex II\n"
         "2.3.2, amended by (EU) 2021/1226) from its tables (data/cnossos-eu/). Rows are chosen as\n"
         "cnossos:<id> or FILE.csv[:<id>] (a user table in the same layout, e.g. from 'wrsim impact').\n"
+        "The wheel and rail roughness also take a roughness spectrum as 'random --spectrum' does: a\n"
+        "built-in name (iso3095, cnossos-rail, cnossos-cast-iron, ...), cnossos-rail:<id> or\n"
+        "cnossos-wheel:<id>, or a wavelength_m spectrum FILE.csv (e.g. from 'roughness --analyse').\n"
         "Total roughness per wavelength band = wheel (+) rail (energy sum) (+) impact (x joint density)\n"
         "+ contact filter; mapped to the 24 bands 50 Hz..10 kHz at the speed, f = v/lambda\n"
         "(--interp energy: band energy linear in log f, default; level: dB linear in log f). Sound\n"
@@ -224,8 +227,8 @@ int wr_cli_emission(int argc, char **argv)
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &in.speed_m_s, "V", "vehicle speed (required; e.g. 80km/h)", NULL});
     wr_opt_add(&s, (wr_opt){"axles", OPT_DOUBLE, Q_NUMBER, &in.axles, "N", "axles per vehicle N_a (default 4)", NULL});
-    wr_opt_add(&s, (wr_opt){"wheel-roughness", OPT_STRING, Q_NUMBER, &wheel, "ROW", "wheel roughness L_r,VEH (default cnossos:3, cast iron tread)", NULL});
-    wr_opt_add(&s, (wr_opt){"rail-roughness", OPT_STRING, Q_NUMBER, &rail, "ROW", "rail roughness L_r,TR (default cnossos:3, EN ISO 3095)", NULL});
+    wr_opt_add(&s, (wr_opt){"wheel-roughness", OPT_STRING, Q_NUMBER, &wheel, "ROW", "wheel roughness L_r,VEH: a row or a roughness spectrum (default cnossos:3, cast iron tread)", NULL});
+    wr_opt_add(&s, (wr_opt){"rail-roughness", OPT_STRING, Q_NUMBER, &rail, "ROW", "rail roughness L_r,TR: a row or a roughness spectrum (default cnossos:3, EN ISO 3095)", NULL});
     wr_opt_add(&s, (wr_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cf, "ROW", "contact filter A_3 (default cnossos:6, 50 kN, 920 mm)", NULL});
     wr_opt_add(&s, (wr_opt){"vehicle-transfer", OPT_STRING, Q_NUMBER, &veh, "ROW", "vehicle transfer L_H,VEH (default cnossos:6, 1200 mm wheel)", NULL});
     wr_opt_add(&s, (wr_opt){"track-transfer", OPT_STRING, Q_NUMBER, &trk, "ROW", "track transfer L_H,TR (default cnossos:7, bi-block, medium pad)", NULL});
@@ -283,7 +286,12 @@ int wr_cli_emission(int argc, char **argv)
     wr_error err = {0};
     for (int i = 0; i < 8; i++) {
         if (!*specs[i].value) continue;
-        if ((rc = wr_cnossos_row_load(specs[i].table, *specs[i].value, NULL, &rows[i], &err))) {
+        const int rough = specs[i].table == WR_CNOSSOS_WHEEL_ROUGHNESS ||
+                          specs[i].table == WR_CNOSSOS_RAIL_ROUGHNESS;
+        if ((rc = rough ? wr_cnossos_roughness_row_load(specs[i].table, *specs[i].value, NULL,
+                                                        &rows[i], &err)
+                        : wr_cnossos_row_load(specs[i].table, *specs[i].value, NULL, &rows[i],
+                                              &err))) {
             wr_cli_error(cmd.name, "--%s: %s", specs[i].opt, err.msg);
             return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
         }

@@ -103,6 +103,7 @@ typedef struct run_info {
     double speed_m_s;
     const wr_cli_model *model; /* the track model used */
     const char *sampled;       /* roughness file: "distance" or "time"; NULL for a spectrum */
+    double resampled_dev;      /* a resampled file: its largest interval deviation; else 0 */
 } run_info;
 
 /* Several wheels: the model and the per-wheel results (NULL mb: today's one wheel). */
@@ -183,6 +184,10 @@ static void json_case(FILE *f, const run_info *ri, const load_run *lr, const cha
     if (ri->sampled) {
         fprintf(f, ",\n%s  \"roughness_sampled\": ", ind);
         wr_json_str(f, ri->sampled);
+    }
+    if (ri->resampled_dev > 0.0) {
+        fprintf(f, ",\n%s  \"roughness_resampled\": true,\n%s  \"roughness_max_interval_deviation\": ", ind, ind);
+        wr_json_num(f, ri->resampled_dev);
     }
     fprintf(f, ",\n%s  \"reconstructed_tm852_spectrum\": %s", ind, ri->reconstructed ? "true" : "false");
     fprintf(f, ",\n%s  \"speed_m_s\": ", ind);
@@ -458,7 +463,7 @@ struct wr_cli_rcase {
     wr_cli_mb mb;
     const char *spec, *file, *outdir, *cfilter;
     double speed, duration, period;
-    int json, use_mb, none, nreal, go;
+    int json, use_mb, none, nreal, go, resample;
     wr_dlist loads;
     wr_synth_params sp;
     wr_rough_series *r;            /* the file's series, or the seed's synthesised one */
@@ -488,7 +493,8 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
     c->cfilter = "none";
     c->loads = (wr_dlist){1, {c->m.sim.load_N}};
     wr_opt_add(&c->s, (wr_opt){"spectrum", OPT_STRING, Q_NUMBER, &c->spec, "NAME|FILE.csv", "roughness spectrum to synthesise: a built-in name or a spectrum CSV, or A+B+.. (roughness terms energy-summed, filter terms added in dB)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"roughness-file", OPT_STRING, Q_NUMBER, &c->file, "FILE.csv", "roughness series instead of a spectrum: time-sampled t_s,roughness_m, or distance-sampled x_m,roughness_m (converted to time at --speed, then required; x uniform within 1e-6, a non-uniform file is refused naming its line); roughness_um for micrometres", NULL});
+    wr_opt_add(&c->s, (wr_opt){"roughness-file", OPT_STRING, Q_NUMBER, &c->file, "FILE.csv", "roughness series instead of a spectrum: time-sampled t_s (or t_ms), or distance-sampled x_m (or x_mm; converted to time at --speed, then required), then roughness_m, roughness_mm or roughness_um. The abscissa must be uniform within the rounding of its printed digits (and 1e-6); a non-uniform file is refused naming its line (or --resample)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"resample", OPT_FLAG, Q_NUMBER, &c->resample, NULL, "--roughness-file not uniformly sampled: interpolate it onto its mean interval (natural cubic spline through every sample; a gap over twice the interval is still refused) instead of refusing it", NULL});
     wr_opt_add(&c->s, (wr_opt){"period", OPT_DOUBLE, Q_TIME, &c->period, "S", "the roughness file is periodic with this period (it must hold whole periods)", NULL});
     wr_opt_add(&c->s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &c->speed, "M/S", "train speed: maps wavelength spectra and the paper's spectra (stated at their own speed; twice the speed moves every band up an octave; default: the file's); converts distance-sampled roughness files (x_m) to time (required for them, refused for t_s files)", NULL});
     wr_opt_add(&c->s, (wr_opt){"contact-filter", OPT_STRING, Q_NUMBER, &c->cfilter, "none|hertz", "average the roughness over the Hertz contact patch at this load (band-averaged 1-D filter |2 J1(ka)/ka|^2; default none, as TM 852)", NULL});
@@ -613,7 +619,15 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
             return WR_EXIT_USAGE;
         }
     } else {
-        rc = wr_rough_series_load_speed(c->file, c->speed, 1e-6, &c->r, &err);
+        wr_rough_load_params lp;
+        wr_rough_load_params_default(&lp);
+        lp.speed_m_s = c->speed;
+        lp.resample = c->resample;
+        rc = wr_rough_series_load_params(c->file, &lp, &c->r, &err);
+        if (!rc && c->r->resampled)
+            fprintf(stderr, "wrsim random: note: %s is not uniformly sampled (intervals up to "
+                    "%.3g %% off the mean): resampled onto the mean interval by a natural cubic "
+                    "spline\n", c->file, 100.0 * c->r->max_dev_rel);
         if (!rc && !isnan(c->period)) rc = wr_random_series_set_period(c->r, c->period, 1e-6, &err);
         snprintf(c->info.name, sizeof c->info.name, "%s", c->file);
         if (rc) {
@@ -647,11 +661,12 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
         return WR_EXIT_OK;
     }
     c->ri = (run_info){c->info.name, c->file != NULL, c->nreal, c->spec && wr_random_spectrum_tm852(c->spec), c->sp.seed,
-                   c->spec ? c->info.speed_m_s : (double)NAN, &c->m, NULL};
+                   c->spec ? c->info.speed_m_s : (double)NAN, &c->m, NULL, 0.0};
     if (c->spec && !isnan(c->speed)) c->ri.speed_m_s = c->speed;
     if (c->file) { /* a distance-sampled file: the speed its x_m was converted to time at */
         c->ri.sampled = isfinite(c->r->speed_m_s) ? "distance" : "time";
         c->ri.speed_m_s = c->r->speed_m_s;
+        if (c->r->resampled) c->ri.resampled_dev = c->r->max_dev_rel;
     }
     if (c->spec) fprintf(stderr, "wrsim random: spectrum %s, seed %u\n", c->info.name, c->sp.seed);
     c->go = 1;

@@ -35,10 +35,156 @@ static int commit_both(wr_out *o, wr_out *meta, const char *cmd)
     return meta && wr_out_commit(meta, cmd) ? WR_EXIT_FAIL : WR_EXIT_OK;
 }
 
+/* The options of --analyse (a measured profile's 1/3-octave wavelength spectrum). */
+typedef struct analyse_opts {
+    const char *file, *out, *average, *format, *table;
+    double lambda_min, lambda_max;
+    int resample, json;
+} analyse_opts;
+
+static void analyse_json(FILE *f, const analyse_opts *a, const wr_rough_profile *pr,
+                         const wr_profile_spectrum *ps)
+{
+    fprintf(f, "{\n  \"command\": \"roughness --analyse\",\n  \"file\": ");
+    wr_json_str(f, a->file);
+    fprintf(f, ",\n  \"lines\": %d,\n  \"samples\": %zu,\n  \"dx_m\": ", pr->n_lines, pr->n);
+    wr_json_num(f, pr->dx_m);
+    fprintf(f, ",\n  \"length_m\": ");
+    wr_json_num(f, (double)pr->n * pr->dx_m);
+    fprintf(f, ",\n  \"resampled\": %s,\n  \"max_interval_deviation\": ",
+            pr->resampled ? "true" : "false");
+    wr_json_num(f, pr->max_dev_rel);
+    fprintf(f, ",\n  \"average\": ");
+    wr_json_str(f, a->average);
+    fprintf(f, ",\n  \"line_names\": [");
+    for (int l = 0; l < pr->n_lines; l++) {
+        fprintf(f, "%s", l ? ", " : "");
+        wr_json_str(f, pr->name[l]);
+    }
+    fprintf(f, "],\n  \"line_rms_um\": [");
+    for (int l = 0; l < pr->n_lines; l++) {
+        fprintf(f, "%s", l ? ", " : "");
+        wr_json_num(f, 1e6 * ps->rms_m[l]);
+    }
+    fprintf(f, "],\n  \"bands\": [");
+    for (int b = 0; b < ps->n_bands; b++) {
+        fprintf(f, "%s\n    {\"lambda_mm\": ", b ? "," : "");
+        wr_json_num(f, 1e3 * ps->lambda_nominal_m[b]);
+        fprintf(f, ", \"lambda_centre_mm\": ");
+        wr_json_num(f, 1e3 * ps->lambda_centre_m[b]);
+        fprintf(f, ", \"level_dB_re_1um\": ");
+        wr_json_num(f, ps->level_dB_re_1um[b]);
+        fprintf(f, ", \"lines_dB_re_1um\": [");
+        for (int l = 0; l < ps->n_lines; l++) {
+            fprintf(f, "%s", l ? ", " : "");
+            wr_json_num(f, ps->line_dB_re_1um[l][b]);
+        }
+        fprintf(f, "]}");
+    }
+    fprintf(f, "\n  ],\n  \"spike_removal\": false\n}\n");
+}
+
+/* Write the averaged spectrum: spectrum layout (wavelength_m,level_dB_re_1um, what --spectrum
+ * FILE reads) or a CNOSSOS-EU roughness table row (what emission --rail-roughness reads). */
+static int analyse_write(FILE *f, const analyse_opts *a, const wr_rough_profile *pr,
+                         const wr_profile_spectrum *ps, wr_error *err)
+{
+    const double lo = 1e3 * ps->lambda_nominal_m[ps->n_bands - 1],
+                 hi = 1e3 * ps->lambda_nominal_m[0];
+    if (!strcmp(a->format, "cnossos")) {
+        wr_rough_spectrum *sp = NULL;
+        int rc = wr_profile_spectrum_to_spectrum(ps, a->file, &sp, err);
+        if (rc) return rc;
+        wr_cnossos_row row;
+        int held = 0;
+        rc = wr_cnossos_row_from_spectrum(strcmp(a->table, "wheel") ? WR_CNOSSOS_RAIL_ROUGHNESS
+                                                                     : WR_CNOSSOS_WHEEL_ROUGHNESS,
+                                          sp, &row, &held, err);
+        wr_rough_spectrum_destroy(sp);
+        if (rc) return rc;
+        snprintf(row.description, sizeof row.description, "measured %.60s: %d line(s), %g..%g mm "
+                 "analysed (%s average), end levels held outside", a->file, pr->n_lines, hi, lo,
+                 a->average);
+        return wr_cnossos_row_write(f, &row, "wrsim roughness --analyse", err);
+    }
+    fprintf(f, "# wrsim roughness --analyse %s: %d line(s), %zu samples at %.6g mm (%.6g m)%s\n",
+            a->file, pr->n_lines, pr->n, 1e3 * pr->dx_m, (double)pr->n * pr->dx_m,
+            pr->resampled ? ", resampled onto its mean interval" : "");
+    fprintf(f, "# 1/3-octave wavelength bands %g .. %g mm; detrended, Hann window, %s average of "
+               "the lines; no spike removal (docs/roughness.md section 6)\n", hi, lo, a->average);
+    fprintf(f, "# Wavelength domain: wavelength_m is the NOMINAL band label (m); level = band "
+               "r.m.s. roughness, 20 log10(r_rms / 1 um).\n");
+    fprintf(f, "wavelength_m,level_dB_re_1um\n");
+    for (int b = 0; b < ps->n_bands; b++)
+        fprintf(f, "%g,%.4f\n", ps->lambda_nominal_m[b], ps->level_dB_re_1um[b]);
+    return WR_OK;
+}
+
+static int analyse_cmd(const char *name, const analyse_opts *a)
+{
+    wr_rough_load_params lp;
+    wr_rough_load_params_default(&lp);
+    lp.resample = a->resample;
+    wr_profile_analysis_params pp;
+    wr_profile_analysis_params_default(&pp);
+    if (!isnan(a->lambda_min)) pp.lambda_min_m = a->lambda_min;
+    if (!isnan(a->lambda_max)) pp.lambda_max_m = a->lambda_max;
+    if (!strcmp(a->average, "energy")) pp.average = WR_PROFILE_AVERAGE_ENERGY;
+    else if (!strcmp(a->average, "level")) pp.average = WR_PROFILE_AVERAGE_LEVEL;
+    else {
+        wr_cli_error(name, "--average %s: unknown (energy or level)", a->average);
+        return WR_EXIT_USAGE;
+    }
+    if (strcmp(a->format, "spectrum") && strcmp(a->format, "cnossos")) {
+        wr_cli_error(name, "--format %s: unknown (spectrum or cnossos)", a->format);
+        return WR_EXIT_USAGE;
+    }
+    if (strcmp(a->table, "rail") && strcmp(a->table, "wheel")) {
+        wr_cli_error(name, "--cnossos-table %s: unknown (rail or wheel)", a->table);
+        return WR_EXIT_USAGE;
+    }
+    wr_error err = {0};
+    wr_rough_profile *pr = NULL;
+    int rc = wr_rough_profile_load(a->file, &lp, &pr, &err);
+    wr_profile_spectrum ps;
+    if (!rc) rc = wr_rough_profile_analyse(pr, &pp, &ps, &err);
+    if (rc) {
+        wr_cli_error(name, "--analyse %s: %s", a->file, err.msg);
+        wr_rough_profile_destroy(pr);
+        return wr_cli_exit_code(rc);
+    }
+    fprintf(stderr, "wrsim roughness: %s: %d line(s), %zu samples at %.6g mm (%.6g m); %d bands "
+            "%g .. %g mm, %s average\n", a->file, pr->n_lines, pr->n, 1e3 * pr->dx_m,
+            (double)pr->n * pr->dx_m, ps.n_bands, 1e3 * ps.lambda_nominal_m[0],
+            1e3 * ps.lambda_nominal_m[ps.n_bands - 1], a->average);
+    if (pr->resampled)
+        fprintf(stderr, "wrsim roughness: note: %s is not uniformly sampled (intervals up to %.3g "
+                "%% off the mean): resampled onto the mean interval by a natural cubic spline\n",
+                a->file, 100.0 * pr->max_dev_rel);
+    rc = WR_EXIT_OK;
+    if (!a->json || a->out) {
+        wr_out o;
+        if (wr_out_open(&o, a->out, name)) {
+            wr_rough_profile_destroy(pr);
+            return WR_EXIT_FAIL;
+        }
+        if (analyse_write(o.fp, a, pr, &ps, &err)) {
+            wr_cli_error(name, "%s", err.msg);
+            wr_out_abort(&o);
+            wr_rough_profile_destroy(pr);
+            return WR_EXIT_FAIL;
+        }
+        if (wr_out_commit(&o, name)) rc = WR_EXIT_FAIL;
+    }
+    if (a->json && rc == WR_EXIT_OK) analyse_json(stdout, a, pr, &ps);
+    wr_rough_profile_destroy(pr);
+    return rc;
+}
+
 int wr_cli_roughness(int argc, char **argv)
 {
     static const wr_cmd cmd = {
-        "roughness", "--spectrum NAME|FILE.csv [options]",
+        "roughness", "--spectrum NAME|FILE.csv [options] | --analyse PROFILE.csv [options]",
         "Converts the spectrum to 1/3-octave frequency bands (--fmin..--fmax; wavelength-domain\n"
         "spectra at --speed, default the file's '# speed_m_s'), then synthesises one period\n"
         "T = 1/df of r(t) = sum_k A_k cos(2 pi k df t + phi_k), equal energy per line, phases\n"
@@ -52,12 +198,21 @@ int wr_cli_roughness(int argc, char **argv)
         "octave (the same wavelengths). A frequency spectrum stating no speed refuses --speed. The paper's four spectra (tread-braked at 100 km/h,\n"
         "intermediate, corrugated at 140 km/h, extreme) are RECONSTRUCTED (model.md 5.4), not\n"
         "digitised from TM 852 Fig. 11. Built-in names: tread-braked, intermediate, corrugated,\n"
-        "extreme, iso3095, cnossos-cast-iron, cnossos-composite, cnossos-disc, cnossos-rail.",
+        "extreme, iso3095, cnossos-cast-iron, cnossos-composite, cnossos-disc, cnossos-rail; and\n"
+        "any row of the CNOSSOS-EU tables as cnossos-rail:<id> or cnossos-wheel:<id>.\n"
+        "With --analyse PROFILE.csv: the 1/3-octave wavelength spectrum of a measured profile\n"
+        "(one or several lines as columns): each line detrended, Hann-windowed, analysed into\n"
+        "bands of 1/lambda (2000 .. 0.8 mm, those the record resolves), averaged over the lines\n"
+        "by energy; spikes are not removed. Written in the layout --spectrum FILE reads (or a\n"
+        "CNOSSOS-EU row, --format cnossos), so a measured rail goes into random, study and\n"
+        "emission. Sampling must be uniform within the rounding of the printed x (or --resample).",
         "  wrsim roughness --spectrum corrugated --duration 0.4 --seed 3 --out r.csv\n"
-        "  wrsim roughness --spectrum iso3095 --speed 100km/h --bands"};
+        "  wrsim roughness --spectrum iso3095 --speed 100km/h --bands\n"
+        "  wrsim roughness --analyse rail.csv --out rail_spectrum.csv --json"};
     const char *spec = NULL, *out = NULL, *low = "keep";
     double speed = NAN, duration = NAN, fmin = 50, fmax = 5000;
     int bands = 0;
+    analyse_opts an = {NULL, NULL, "energy", "spectrum", "rail", NAN, NAN, 0, 0};
     wr_cli_synth so;
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"spectrum", OPT_STRING, Q_NUMBER, &spec, "NAME|FILE.csv", "roughness spectrum (required): a built-in name or a spectrum CSV, or A+B+.. (e.g. cnossos-disc+iso3095: energy sum; +cnossos-filter-50kN-920mm: contact filter added in dB)", NULL});
@@ -69,8 +224,34 @@ int wr_cli_roughness(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "highest nominal band (default 5000 Hz)", NULL});
     wr_opt_add(&s, (wr_opt){"bands", OPT_FLAG, Q_NUMBER, &bands, NULL, "write the band spectrum used and its r.m.s. instead of the series", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "output file (default stdout)", NULL});
+    wr_opt_add(&s, (wr_opt){"analyse", OPT_STRING, Q_NUMBER, &an.file, "PROFILE.csv", "instead of synthesising: the 1/3-octave wavelength spectrum of a measured profile (x_m or x_mm, then one column per line NAME_m, NAME_mm or NAME_um), per line and averaged (EN 15610 processing, docs/roughness.md section 6); writes it as --format", NULL});
+    wr_opt_add(&s, (wr_opt){"lambda-min", OPT_DOUBLE, Q_LENGTH, &an.lambda_min, "M", "--analyse: shortest nominal band (default 0.8 mm; bands the record cannot resolve are left out)", NULL});
+    wr_opt_add(&s, (wr_opt){"lambda-max", OPT_DOUBLE, Q_LENGTH, &an.lambda_max, "M", "--analyse: longest nominal band (default 2 m; a band needs 8 cycles at its longest wavelength in the record)", NULL});
+    wr_opt_add(&s, (wr_opt){"average", OPT_STRING, Q_NUMBER, &an.average, "energy|level", "--analyse: average of the lines per band: energy (mean square; default) or level (mean dB)", NULL});
+    wr_opt_add(&s, (wr_opt){"format", OPT_STRING, Q_NUMBER, &an.format, "spectrum|cnossos", "--analyse: write wavelength_m,level_dB_re_1um (what --spectrum FILE reads; default) or a CNOSSOS-EU roughness row (what emission --rail-roughness FILE.csv reads)", NULL});
+    wr_opt_add(&s, (wr_opt){"resample", OPT_FLAG, Q_NUMBER, &an.resample, NULL, "--analyse: a profile not uniformly sampled is interpolated onto its mean interval (natural cubic spline) instead of refused", NULL});
+    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &an.json, NULL, "--analyse: print the per-line and averaged bands as JSON on stdout (the CSV then only with --out)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    static const char *const synth_only[] = {"spectrum", "speed", "duration", "seed", "fs", "df",
+                                             "low-mode", "fmin", "fmax", "bands"};
+    static const char *const analyse_only[] = {"lambda-min", "lambda-max", "average", "format",
+                                               "resample", "json"};
+    if (an.file) {
+        for (size_t i = 0; i < sizeof synth_only / sizeof *synth_only; i++)
+            if (wr_opt_given(&s, synth_only[i])) {
+                wr_cli_error(cmd.name, "--%s does not apply to --analyse (a measured profile is "
+                             "analysed, not synthesised)", synth_only[i]);
+                return WR_EXIT_USAGE;
+            }
+        an.out = out;
+        return analyse_cmd(cmd.name, &an);
+    }
+    for (size_t i = 0; i < sizeof analyse_only / sizeof *analyse_only; i++)
+        if (wr_opt_given(&s, analyse_only[i])) {
+            wr_cli_error(cmd.name, "--%s applies to --analyse PROFILE.csv only", analyse_only[i]);
+            return WR_EXIT_USAGE;
+        }
     if (!spec) {
         wr_cli_error(cmd.name, "--spectrum is required (a built-in name or a spectrum CSV)");
         return WR_EXIT_USAGE;

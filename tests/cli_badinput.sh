@@ -34,13 +34,17 @@ with open('huge.csv', 'w') as f:
     f.write('t_s,roughness_m\n'); f.writelines('%.17g,%g\n' % (i/fs, 1e300 if i > 4000 else 0.0) for i in range(n))
 with open('xgap.csv', 'w') as f:
     f.write('x_m,roughness_m\n0,0\n0.001,0\n0.002,0\n0.0035,0\n0.004,0\n')
+with open('xhole.csv', 'w') as f:
+    f.write('x_m,roughness_m\n'); f.writelines('%g,0\n' % (0.001 * i) for i in range(40) if not 10 <= i <= 12)
+with open('pgap.csv', 'w') as f:
+    f.write('x_mm,a_um,b_um\n0,0,0\n0.5,1,0\n1.5,0,1\n1.75,1,1\n2,0,0\n')
 PY
 printf 't_s,roughness_m\n0,0\n1e-4,nan\n2e-4,0\n' > nan.csv
 printf 't_s,roughness_m\n0,0\n1e-4,inf\n2e-4,0\n' > inf.csv
 printf '' > empty.csv
 printf 't_s,roughness_m\n0,0\n1e-310,0\n2e-310,0\n' > tiny_dt.csv
 printf 't_s,roughness_m\n0,1e-6\n0.0001,' > trunc.csv
-printf 't_s,roughness_mm\n0,1\n1,2\n' > wrongunit.csv
+printf 't_s,roughness_in\n0,1\n1,2\n' > wrongunit.csv
 printf '\xEF\xBB\xBFf_Hz,level_dB_re_1um\r\n100,-5\r\n200,-8\r\n400,-12\r\n800,-15\r\n1600,-20\r\n3150,-25\r\n6300,-30\r\n' > spec_bom.csv
 printf 'f_Hz,level_dB_re_1um\n100,1e300\n200,1e300\n' > spec_huge.csv
 printf 'f_Hz,re_m_N,im_m_N\n100,1e-9' > rec_trunc.csv
@@ -85,6 +89,9 @@ unknown option | wrsim harmonic --freq 180 --lod 25kN | 1 | unknown option '--lo
 contradictory | wrsim random --spectrum corrugated --roughness-file t.csv | 1 | give exactly one of --spectrum NAME and --roughness-file FILE
 contradictory | wrsim random --roughness-file t.csv --speed 30 | 1 | time-sampled roughness (t_s): a train speed (30 m/s) does not apply
 non-uniform | wrsim random --roughness-file xgap.csv --speed 30 | 1 | xgap.csv:5: x_m = 0.0035
+gap | wrsim random --roughness-file xhole.csv --speed 30 --resample | 1 | xhole.csv:12: x_m = 0.013: a gap of 0.004 m
+non-uniform | wrsim roughness --analyse pgap.csv | 1 | pgap.csv:4: x_mm = 1.5: interval 1 mm
+wrong unit | wrsim roughness --analyse wrongunit.csv | 1 | first column 't_s': expected x_m or x_mm
 empty file | wrsim random --roughness-file empty.csv | 1 | empty.csv: empty file (no header line)
 empty file | wrsim roughness --spectrum empty.csv | 1 | empty.csv: empty file (no header line)
 binary file | wrsim random --roughness-file binary.csv | 1 | binary.csv:1: NUL byte: binary data

@@ -50,6 +50,19 @@ ballast-stiffness-per-support ballast-damping-per-support n-supports support-dam
 
 # inputs some rows read
 "$W" roughness --spectrum corrugated $F --duration 0.5 --out "$T/rs.csv" 2>/dev/null
+python3 - "$T" <<'PY'
+import math, sys
+d = sys.argv[1]
+with open(d + '/prof.csv', 'w') as f:  # a two-line profile, 1 m at 0.25 mm
+    f.write('x_mm,a_um,b_um\n')
+    f.writelines('%.2f,%.5f,%.5f\n' % (0.25 * i, 5 * math.sin(0.25 * i / 3.0), math.cos(0.25 * i / 0.7)) for i in range(4000))
+with open(d + '/profj.csv', 'w') as f:  # the same with jittered positions
+    f.write('x_mm,a_um\n')
+    f.writelines('%.4f,%.5f\n' % (0.25 * i + (0.05 * math.sin(i) if 0 < i < 3999 else 0), math.sin(0.25 * i / 3.0)) for i in range(4000))
+with open(d + '/rsj.csv', 'w') as f:  # a jittered distance series, 0.6 m at 0.1 mm
+    f.write('x_m,roughness_um\n')
+    f.writelines('%.7f,%.5f\n' % (1e-4 * i + (2e-5 * math.sin(i) if 0 < i < 5999 else 0), 10 * math.sin(2 * math.pi * 1e-4 * i / 0.02)) for i in range(6000))
+PY
 "$W" fit --track continuous --save "$T/fit.json" >/dev/null
 printf 'freq\n180\n' >"$T/cases.csv"
 printf 'f_Hz,modal_mass_kg,damping_ratio\n1000,100,0.01\n' >"$T/wheel_modes.csv"
@@ -241,6 +254,14 @@ roughness fmin 100 change
 roughness fmax 4000 change
 roughness bands - change
 roughness out r.csv change
+roughness analyse @T@/prof.csv change --out a.csv
+roughness lambda-min 2mm change --analyse @T@/prof.csv
+roughness lambda-max 20mm change --analyse @T@/prof.csv
+roughness average level change --analyse @T@/prof.csv
+roughness format cnossos change --analyse @T@/prof.csv
+roughness resample - change --analyse @T@/profj.csv
+roughness json - change --analyse @T@/prof.csv
+random resample - change --roughness-file @T@/rsj.csv --speed 3 --transient 0.05 --welch-segment 0.1
 random spectrum extreme change --df 10 --fs 40960
 random roughness-file @T@/rs.csv change --load 25kN
 random period 0.1 change --roughness-file @T@/rs.csv

@@ -44,6 +44,7 @@
 
 #include "wrsim/bands.h"
 #include "wrsim/common.h"
+#include "wrsim/roughness_spectrum.h"
 #include "wrsim/contact.h"
 #include "wrsim/defect.h"
 #include "wrsim/harmonic.h"
@@ -112,6 +113,20 @@ WR_API void wr_cnossos_bands(wr_band bands[WR_CNOSSOS_NFREQ]);
  * unknown id), WR_EIO (cannot open), WR_EFORMAT (header or value), with the file and line. */
 WR_API int wr_cnossos_row_load(int table, const char *spec, const char *data_dir, wr_cnossos_row *row,
                         wr_error *err);
+
+/* A roughness row (WR_CNOSSOS_WHEEL_ROUGHNESS or WR_CNOSSOS_RAIL_ROUGHNESS) from a wavelength-
+ * domain roughness spectrum (wrsim/roughness_spectrum.h): the level at each nominal wavelength
+ * 2000 mm .. 0.8 mm, linear in log lambda between the spectrum's points, the end level held
+ * outside them (their count to *n_held, may be NULL). A frequency-domain spectrum or a filter
+ * is refused (WR_EINVAL). id 0, description from the spectrum's name. */
+WR_API int wr_cnossos_row_from_spectrum(int table, const wr_rough_spectrum *s, wr_cnossos_row *row,
+                                        int *n_held, wr_error *err);
+/* A roughness row in either vocabulary: "cnossos:<id>" or a CNOSSOS-layout FILE.csv[:<id>] (as
+ * wr_cnossos_row_load), or a roughness spectrum: a built-in name (iso3095, cnossos-rail,
+ * cnossos-cast-iron, ...; wr_rough_spectrum_builtin), "cnossos-rail:<id>" /
+ * "cnossos-wheel:<id>", or a wavelength_m spectrum FILE.csv (wr_cnossos_row_from_spectrum). */
+WR_API int wr_cnossos_roughness_row_load(int table, const char *spec, const char *data_dir,
+                                         wr_cnossos_row *row, wr_error *err);
 
 /* Write a header and one row in the layout of the row's table (impact rows: id, Description,
  * JoinDensity, JoinDensityDescription, Reference, RoughnessCode, lambda_...). Values with %.2f.

@@ -71,6 +71,8 @@ typedef struct wr_rough_series {
     double *phase_rad;
     size_t *bin;      /* DFT bin index of each line: f_k = bin_k df */
     double speed_m_s; /* a distance-sampled file: the speed x was converted at; else NAN */
+    int resampled;      /* loaded with resample = 1 from a non-uniform record */
+    double max_dev_rel; /* loaded: the largest |interval - mean interval| / mean interval */
 } wr_rough_series;
 
 /* Synthesise one period of r(t) from the band spectrum spec (levels dB re 1 um):
@@ -81,21 +83,112 @@ typedef struct wr_rough_series {
 WR_API int wr_rough_synth(const wr_band_spectrum *spec, const wr_synth_params *p,
                    wr_rough_series **out, wr_error *err);
 
-/* Read a CSV "t_s,roughness_m" ('#' comments allowed). Sampling must be uniform: every
- * interval within rel_tol (e.g. 1e-6) of the mean interval; at least 2 samples. */
+/* ---------------------------------------------------------------------------------------- */
+/* Measured roughness: series, multi-line profiles (docs/roughness.md section 6)             */
+/* ---------------------------------------------------------------------------------------- */
+
+/* Reading a measured record. The abscissa (t_s, t_ms, x_m or x_mm) is uniform when every
+ * interval d_i = a_i - a_{i-1} agrees with the mean interval h = (a_{n-1} - a_0) / (n - 1)
+ * within the rounding of the printed numbers:
+ *     |d_i - h| <= rel_tol h + e_i + e_{i-1} + (e_0 + e_{n-1}) / (n - 1),
+ * e_i half a unit of the last digit a_i is written with (0.0002712669: 5e-11; 0.0003: 5e-5;
+ * an exact 0: 0). An interval within rel_tol h of h needs no allowance; one that needs it
+ * from numbers written to more than a quarter of the interval (e_i > h / 4: e.g. "0.001" at a
+ * 1 mm step, whose trailing digits may have been dropped) cannot show whether the record is
+ * uniform and is refused (resampled with resample = 1). A record that is not uniform is refused
+ * naming its first offending line, or with resample = 1 interpolated onto the uniform grid
+ * a_0 + i h, i = 0..n-1, by a natural cubic spline through every sample (GSL
+ * gsl_interp_cspline); an interval longer than 2 h (a gap) is refused either way. */
+typedef struct wr_rough_load_params {
+    double speed_m_s; /* a distance record's train speed (t = x / V); NAN for a time record */
+    double rel_tol;   /* interval tolerance beyond the printed rounding. Default 1e-6 */
+    int resample;     /* 1: a non-uniform record is resampled (above); 0: refused. Default 0 */
+} wr_rough_load_params;
+
+WR_API void wr_rough_load_params_default(wr_rough_load_params *p);
+
+/* Read a series "ABSCISSA,ROUGHNESS" ('#' comments allowed), ABSCISSA t_s or t_ms (time) or
+ * x_m or x_mm (distance, converted to time at p->speed_m_s: t = x / V), ROUGHNESS roughness_m,
+ * roughness_mm or roughness_um; at least 2 samples. speed_m_s is required (WR_EINVAL) for a
+ * distance record and refused for a time record. Bad headers, values and sampling are
+ * WR_EFORMAT naming the file and line. Input limits (line length, lines, bytes, binary data):
+ * docs/bad-input.md. A resampled series has resampled = 1 and max_dev_rel its largest
+ * |d_i - h| / h. */
+WR_API int wr_rough_series_load_params(const char *path, const wr_rough_load_params *p,
+                                       wr_rough_series **out, wr_error *err);
+/* The same with resample = 0: wr_rough_series_load reads time records only (speed NAN). */
 WR_API int wr_rough_series_load(const char *path, double rel_tol, wr_rough_series **out,
                          wr_error *err);
-/* The same, also reading distance-sampled files: header t_s,roughness_m | t_s,roughness_um
- * (time) or x_m,roughness_m | x_m,roughness_um (distance, converted to time at speed_m_s:
- * t = x / V). speed_m_s is NAN for none: required (WR_EINVAL) for a distance-sampled file and
- * refused for a time-sampled one. A non-uniform abscissa is refused (WR_EFORMAT) naming its
- * line. Input limits (line length, lines, bytes, binary data): see docs/bad-input.md. */
 WR_API int wr_rough_series_load_speed(const char *path, double speed_m_s, double rel_tol,
                                       wr_rough_series **out, wr_error *err);
 WR_API void wr_rough_series_destroy(wr_rough_series *s);
 
 /* Borrow the series as a simulation input (samples, linear interpolation; periodic flag). */
 WR_API void wr_rough_series_input(const wr_rough_series *s, wr_roughness_input *in);
+
+/* A measured roughness profile: n_lines lines (lateral positions on the rail head, or wheel
+ * circumferences) sampled at the same uniform positions x_i = x0 + i dx. CSV: first column
+ * x_m or x_mm, then one column per line named NAME_m, NAME_mm or NAME_um (at most
+ * WR_PROFILE_MAX_LINES; '#' comments allowed); the sampling rules of wr_rough_load_params
+ * (speed_m_s unused). Values in m, positive = dip (the sign does not change a spectrum). */
+#define WR_PROFILE_MAX_LINES 32
+typedef struct wr_rough_profile {
+    size_t n;                 /* samples per line */
+    double x0_m, dx_m;        /* the uniform grid */
+    int n_lines;
+    char name[WR_PROFILE_MAX_LINES][48]; /* column names without the unit */
+    double *r_m[WR_PROFILE_MAX_LINES];   /* n samples each, owned */
+    int resampled;            /* see wr_rough_series */
+    double max_dev_rel;
+} wr_rough_profile;
+
+WR_API int wr_rough_profile_load(const char *path, const wr_rough_load_params *p,
+                                 wr_rough_profile **out, wr_error *err);
+WR_API void wr_rough_profile_destroy(wr_rough_profile *prof);
+
+/* The 1/3-octave wavelength spectrum of each line and of the profile (EN 15610's data
+ * processing, the steps docs/roughness.md section 6 lists):
+ *   1. per line, the least-squares straight line a + b x is subtracted;
+ *   2. a Hann window over the whole line, w_i = 0.5 - 0.5 cos(2 pi i / n), and the one-sided
+ *      energy-scaled DFT (wrsim/spectrum.h, fs = 1/dx in 1/m): bin mean-squares ms_k at the
+ *      wavenumbers k / (n dx);
+ *   3. band b (1/3-octave in wavenumber 1/lambda, IEC 61260 base 10: exact centre
+ *      10^(j/10) 1/m, nominal wavelength the IEC label of 1000 / centre in mm, 2000 mm .. 0.8
+ *      mm as the CNOSSOS tables) holds the bins in [lower, upper); L_b = 10 lg(ms_b / (1 um)^2);
+ *   4. the profile's level per band is the energy average of its lines,
+ *      L_b = 10 lg((1/N) sum_l 10^(L_b,l / 10)) (average = WR_PROFILE_AVERAGE_ENERGY), or the
+ *      arithmetic mean of the levels (WR_PROFILE_AVERAGE_LEVEL).
+ * A band is analysed when its lower wavenumber edge holds at least 8 cycles of the record
+ * (lower >= 8 / (n dx)) and its upper edge is below the Nyquist wavenumber 1/(2 dx); the bands
+ * within [lambda_min_m, lambda_max_m] (nominal labels) that are are returned, longest first.
+ * Spikes and pits are not removed (EN 15610's spike removal is not implemented): give a record
+ * that is already free of them. */
+enum { WR_PROFILE_AVERAGE_ENERGY = 0, WR_PROFILE_AVERAGE_LEVEL = 1 };
+typedef struct wr_profile_analysis_params {
+    double lambda_min_m;  /* shortest nominal band. Default 0.8e-3 m */
+    double lambda_max_m;  /* longest nominal band. Default 2 m */
+    int average;          /* WR_PROFILE_AVERAGE_*. Default energy */
+} wr_profile_analysis_params;
+WR_API void wr_profile_analysis_params_default(wr_profile_analysis_params *p);
+
+typedef struct wr_profile_spectrum {
+    int n_bands, n_lines;
+    double lambda_nominal_m[WR_MAX_BANDS];  /* band labels, longest first */
+    double lambda_centre_m[WR_MAX_BANDS];   /* 1 / exact centre wavenumber */
+    double level_dB_re_1um[WR_MAX_BANDS];   /* the profile's (averaged) level */
+    double line_dB_re_1um[WR_PROFILE_MAX_LINES][WR_MAX_BANDS];
+    double rms_m[WR_PROFILE_MAX_LINES];     /* each detrended line's r.m.s. (all wavelengths) */
+} wr_profile_spectrum;
+
+/* WR_EINVAL naming the parameter if a parameter is out of range or no band can be analysed
+ * (the record too short or too coarse for [lambda_min, lambda_max]). */
+WR_API int wr_rough_profile_analyse(const wr_rough_profile *prof,
+                                    const wr_profile_analysis_params *p,
+                                    wr_profile_spectrum *out, wr_error *err);
+/* The analysed spectrum as a wavelength-domain roughness spectrum (wrsim/roughness_spectrum.h,
+ * what --spectrum FILE reads), named name. */
+WR_API int wr_profile_spectrum_to_spectrum(const wr_profile_spectrum *ps, const char *name,
+                                           wr_rough_spectrum **out, wr_error *err);
 
 #ifdef __cplusplus
 }

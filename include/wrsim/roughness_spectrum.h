@@ -71,7 +71,10 @@ extern WR_API const char *const wr_rough_builtin_names[];
  * built-in spectrum name into path (WR_EINVAL for an unknown name or a too-small buffer). */
 WR_API int wr_rough_builtin_path(const char *name, const char *data_dir, char *path, size_t path_size,
                           wr_error *err);
-/* wr_rough_builtin_path + wr_rough_spectrum_load. */
+/* wr_rough_builtin_path + wr_rough_spectrum_load; also "cnossos-rail:<id>" and
+ * "cnossos-wheel:<id>", a row of the CNOSSOS-EU rail or wheel roughness table
+ * (data/cnossos-eu/, wrsim/noise.h wr_cnossos_row_load) as a wavelength spectrum at its 35
+ * nominal wavelengths (the vocabulary `wrsim emission` uses, cnossos:<id>, here by table). */
 WR_API int wr_rough_spectrum_builtin(const char *name, const char *data_dir, wr_rough_spectrum **out,
                               wr_error *err);
 

@@ -25,6 +25,7 @@
 #include <sys/stat.h>
 
 #include "roughness/csv2.h"
+#include "wrsim/noise.h"
 
 const char *const wr_rough_builtin_names[WR_ROUGH_NBUILTIN] = {
     "tread-braked",      "intermediate",      "corrugated",   "extreme",      "iso3095",
@@ -164,7 +165,8 @@ int wr_rough_builtin_path(const char *name, const char *data_dir, char *path, si
             strncat(list, wr_rough_builtin_names[i], sizeof list - strlen(list) - 1);
             if (i + 1 < WR_ROUGH_NBUILTIN) strncat(list, ", ", sizeof list - strlen(list) - 1);
         }
-        return wr_error_set(err, WR_EINVAL, "unknown roughness spectrum '%s' (built-in: %s)",
+        return wr_error_set(err, WR_EINVAL, "unknown roughness spectrum '%s' (built-in: %s; "
+                            "or a CNOSSOS-EU row, cnossos-rail:<id> or cnossos-wheel:<id>)",
                             name, list);
     }
     const char *dir = data_dir && *data_dir ? data_dir : getenv("WRSIM_DATA");
@@ -179,10 +181,55 @@ int wr_rough_builtin_path(const char *name, const char *data_dir, char *path, si
     return WR_OK;
 }
 
+/* "cnossos-rail:<id>" / "cnossos-wheel:<id>": the row of the CNOSSOS-EU table
+ * (wrsim/noise.h) as a wavelength spectrum at its 35 nominal wavelengths; 1 if name is not of
+ * that form. */
+static int cnossos_row_spectrum(const char *name, const char *data_dir, wr_rough_spectrum **out,
+                                wr_error *err)
+{
+    int table;
+    const char *id;
+    if (!strncmp(name, "cnossos-rail:", 13)) table = WR_CNOSSOS_RAIL_ROUGHNESS, id = name + 13;
+    else if (!strncmp(name, "cnossos-wheel:", 14)) table = WR_CNOSSOS_WHEEL_ROUGHNESS, id = name + 14;
+    else return 1;
+    char spec[32];
+    if (!*id || strlen(id) > 6 || strspn(id, "0123456789") != strlen(id))
+        return wr_error_set(err, WR_EINVAL, "'%s': expected %.*s<id> with an integer id (a row "
+                            "of data/cnossos-eu/%s)", name, (int)(id - name), name,
+                            wr_cnossos_table_file(table));
+    snprintf(spec, sizeof spec, "cnossos:%s", id);
+    wr_cnossos_row row;
+    int rc = wr_cnossos_row_load(table, spec, data_dir, &row, err);
+    if (rc) return rc;
+    wr_rough_spectrum *s = calloc(1, sizeof *s);
+    if (!s) return wr_error_set(err, WR_ENOMEM, "out of memory");
+    s->x = malloc(WR_CNOSSOS_NLAMBDA * sizeof *s->x);
+    s->level_dB_re_1um = malloc(WR_CNOSSOS_NLAMBDA * sizeof *s->level_dB_re_1um);
+    if (!s->x || !s->level_dB_re_1um) {
+        wr_rough_spectrum_destroy(s);
+        return wr_error_set(err, WR_ENOMEM, "out of memory");
+    }
+    s->domain = WR_ROUGH_WAVELENGTH;
+    s->n = WR_CNOSSOS_NLAMBDA;
+    s->speed_m_s = NAN;
+    for (int j = 0; j < WR_CNOSSOS_NLAMBDA; j++) { /* the table runs 2000 mm .. 0.8 mm */
+        s->x[WR_CNOSSOS_NLAMBDA - 1 - j] = 1e-3 * wr_cnossos_lambda_nominal_mm(j);
+        s->level_dB_re_1um[WR_CNOSSOS_NLAMBDA - 1 - j] = row.value_dB[j];
+    }
+    snprintf(s->name, sizeof s->name, "%s", name);
+    *out = s;
+    return WR_OK;
+}
+
 int wr_rough_spectrum_builtin(const char *name, const char *data_dir, wr_rough_spectrum **out,
                               wr_error *err)
 {
     char path[4096];
+    *out = NULL;
+    if (name) {
+        int rc = cnossos_row_spectrum(name, data_dir, out, err);
+        if (rc <= 0) return rc;
+    }
     int rc = wr_rough_builtin_path(name, data_dir, path, sizeof path, err);
     if (rc) {
         *out = NULL;

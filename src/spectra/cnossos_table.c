@@ -250,6 +250,91 @@ int wr_cnossos_row_load(int table, const char *spec, const char *data_dir, wr_cn
     return WR_OK;
 }
 
+/* ---- roughness rows from spectra ------------------------------------------------------- */
+
+int wr_cnossos_row_from_spectrum(int table, const wr_rough_spectrum *s, wr_cnossos_row *row,
+                                 int *n_held, wr_error *err)
+{
+    if (table != WR_CNOSSOS_WHEEL_ROUGHNESS && table != WR_CNOSSOS_RAIL_ROUGHNESS)
+        return wr_error_set(err, WR_EINVAL, "CNOSSOS table %d: not a roughness table", table);
+    if (!s || s->n < 1 || s->is_filter || s->domain != WR_ROUGH_WAVELENGTH)
+        return wr_error_set(err, WR_EINVAL, "roughness spectrum %s: %s", s ? s->name : "(none)",
+                            !s || s->n < 1 ? "empty"
+                            : s->is_filter ? "a filter (filter_dB), not a roughness"
+                                           : "frequency domain (f_Hz): a CNOSSOS roughness row is "
+                                             "per wavelength; give a wavelength_m spectrum");
+    memset(row, 0, sizeof *row);
+    row->table = table;
+    row->join_density_per_100m = NAN;
+    row->constant_dB = NAN;
+    snprintf(row->description, sizeof row->description, "%s", s->name);
+    int held = 0;
+    for (int j = 0; j < WR_CNOSSOS_NLAMBDA; j++) {
+        const double lam = 1e-3 * lambda_nominal_mm[j];
+        double L;
+        if (lam <= s->x[0] * (1.0 + 1e-9)) {
+            L = s->level_dB_re_1um[0];
+            held += lam < s->x[0] * (1.0 - 1e-9);
+        } else if (lam >= s->x[s->n - 1] * (1.0 - 1e-9)) {
+            L = s->level_dB_re_1um[s->n - 1];
+            held += lam > s->x[s->n - 1] * (1.0 + 1e-9);
+        } else {
+            size_t i = 1;
+            while (s->x[i] < lam) i++;
+            const double u = log(lam / s->x[i - 1]) / log(s->x[i] / s->x[i - 1]);
+            L = s->level_dB_re_1um[i - 1] + u * (s->level_dB_re_1um[i] - s->level_dB_re_1um[i - 1]);
+        }
+        row->value_dB[j] = L;
+    }
+    row->nvalues = WR_CNOSSOS_NLAMBDA;
+    snprintf(row->source, sizeof row->source, "spectrum %.260s", s->name);
+    if (n_held) *n_held = held;
+    return WR_OK;
+}
+
+/* Is spec a CNOSSOS-layout file (its first line that is not a comment starts "id,")? */
+static int is_table_file(const char *spec)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s", spec);
+    char *colon = strrchr(path, ':');
+    if (colon && all_digits(colon + 1)) *colon = '\0';
+    FILE *fp = fopen(path, "r");
+    if (!fp) return 1; /* let wr_cnossos_row_load report it */
+    char line[256];
+    int table = 1;
+    while (fgets(line, sizeof line, fp)) {
+        const char *p = line;
+        if (!strncmp(p, "\xEF\xBB\xBF", 3)) p += 3;
+        while (*p == ' ' || *p == '\t') p++;
+        if (*p == '#' || *p == '\n' || *p == '\r' || !*p) continue;
+        table = strncmp(p, "id,", 3) == 0;
+        break;
+    }
+    fclose(fp);
+    return table;
+}
+
+int wr_cnossos_roughness_row_load(int table, const char *spec, const char *data_dir,
+                                  wr_cnossos_row *row, wr_error *err)
+{
+    if (!spec || !*spec)
+        return wr_error_set(err, WR_EINVAL, "no roughness row given");
+    const size_t len = strlen(spec);
+    const int path = strchr(spec, '/') != NULL || (len > 4 && !strcmp(spec + len - 4, ".csv")) ||
+                     strstr(spec, ".csv:") != NULL;
+    if (!strncmp(spec, "cnossos:", 8) || (path && is_table_file(spec)))
+        return wr_cnossos_row_load(table, spec, data_dir, row, err);
+    wr_rough_spectrum *s = NULL;
+    int rc = path ? wr_rough_spectrum_load(spec, &s, err)
+                  : wr_rough_spectrum_builtin(spec, data_dir, &s, err);
+    if (rc) return rc;
+    rc = wr_cnossos_row_from_spectrum(table, s, row, NULL, err);
+    if (!rc) snprintf(row->source, sizeof row->source, "%.280s", spec);
+    wr_rough_spectrum_destroy(s);
+    return rc;
+}
+
 /* ---- writing ---------------------------------------------------------------------------- */
 
 static void put_field(FILE *fp, const char *s)
