@@ -204,7 +204,7 @@ int wr_cli_emission(int argc, char **argv)
         "superstructure likewise, their sum (rolling); bridge: L_R + L_H,BRIDGE + 10 lg N_a (spectrum\n"
         "rows) or track part + C_bridge (constant rows). --flow Q adds per-metre levels\n"
         "L_W' = L_W,0 + 10 lg(Q/(1000 v)), v in km/h. --nonlinear runs wrsim's non-linear and\n"
-        "linearised contact (one wheel on the rail; the multi-wheel core has not landed) on the total\n"
+        "linearised contact (one wheel on the rail) on the total\n"
         "roughness synthesised at that speed (--realisations, default 5), adds dL_F = L_F,NL - L_F,L\n"
         "per band (50 Hz..--fmax) to the roughness, and gives a verdict: linear adequate when\n"
         "max |dL_F| < --threshold (1 dB); TM 852's rms/u0 < 0.35 as a cross-check.\n"
@@ -244,8 +244,7 @@ int wr_cli_emission(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "top band of the non-linear simulation (default 5000 Hz)", NULL});
     wr_cli_model_options(&m, &s);
     wr_opt_remove(&s, "contact"); /* both contact models run */
-    wr_cli_synth_options(&so, &s, 1);
-    so.nreal = 5;
+    wr_cli_synth_options(&so, &s, 5);
     int nl_end = s.n;
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the band table here", NULL});
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary", NULL});

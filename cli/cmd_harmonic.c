@@ -199,7 +199,7 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
     c->out = NULL;
     c->json = 0;
     c->loads = (wr_dlist){1, {c->m.sim.load_N}};
-    wr_opt_add(&c->s, (wr_opt){"freq", OPT_DOUBLE, Q_FREQ, &c->freq, "HZ", "roughness frequency (required)", NULL});
+    wr_opt_add(&c->s, (wr_opt){"freq", OPT_DOUBLE, Q_FREQ, &c->freq, "HZ", "roughness frequency (required; a --moving run on the discrete track with --amplitude 0 may leave it out and is analysed over whole sleeper-passing periods, V/d)", NULL});
     wr_opt_add(&c->s, (wr_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &c->scale, "X", "factor on the Fig. 4 amplitude (default 1; the paper also uses 3)", NULL});
     wr_opt_add(&c->s, (wr_opt){"amplitude", OPT_DOUBLE, Q_LENGTH, &c->amp, "M", "roughness amplitude R, instead of Fig. 4 (not with --amp-scale)", NULL});
     wr_cli_model_options(&c->m, &c->s);
@@ -257,11 +257,13 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
             }
         if (isnan(c->freq)) c->freq = 100.0; /* unused: no roughness */
     }
-    if (isnan(c->freq)) {
+    /* a wheel rolling with no roughness: the sleepers excite, --freq may be left out */
+    const int sleepers_only = use_mb && c->mb.moving && c->amp == 0.0;
+    if (isnan(c->freq) && !sleepers_only) {
         wr_cli_error(cmd.name, "--freq is required (roughness frequency in Hz)");
         goto fail;
     }
-    if (!(c->freq > 0) || !isfinite(c->freq)) {
+    if (!isnan(c->freq) && (!(c->freq > 0) || !isfinite(c->freq))) {
         wr_cli_error(cmd.name, "--freq %g Hz: must be a positive frequency", c->freq);
         goto fail;
     }
@@ -276,6 +278,14 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
     }
     if ((rc = wr_cli_model_build_loads(&c->m, &c->loads, "load", cmd.name))) goto fail;
     rc = WR_EXIT_USAGE;
+    if (isnan(c->freq)) { /* sleepers_only: the analysis period is the sleeper passing's, d/V */
+        if (!(c->m.has_exact && c->m.exact.kind == WR_TRACK_DISCRETE)) {
+            wr_cli_error(cmd.name, "--freq is required: with --amplitude 0 on the continuous "
+                         "track nothing excites the rolling wheel");
+            goto fail;
+        }
+        c->freq = c->speed / c->m.exact.discrete.d_m;
+    }
     c->hp.freq_Hz = c->freq;
     c->hp.amplitude_m = isnan(c->amp) ? wr_fig4_amplitude_m(c->freq, c->scale) : c->amp;
     const int zero_ok = use_mb && c->mb.moving; /* the force still varies at V/d */
@@ -524,30 +534,41 @@ int wr_cli_harmonic_write(wr_cli_hcase *c)
     }
     for (int l = 0; l < nl; l++) {
         const wr_harmonic_result *r = &res[l];
-        printf("harmonic roughness %.4g Hz, amplitude %.4g um, load %.6g N, %s contact\n", c->freq,
-               c->hp.amplitude_m * 1e6, c->loads.v[l], c->m.contact);
-        printf("  steady state %s after %.4g s (%d steps/period, dt %.4g s, response period %d T)\n",
-               r->converged ? "reached" : "NOT reached", r->t_steady_s, r->steps_per_period,
-               r->dt_s, r->period_multiple);
+        const int moving = use_mb && c->mb.moving, rough = c->hp.amplitude_m > 0.0;
+        if (rough)
+            printf("harmonic roughness %.4g Hz, amplitude %.4g um, load %.6g N, %s contact\n",
+                   c->freq, c->hp.amplitude_m * 1e6, c->loads.v[l], c->m.contact);
+        else
+            printf("no roughness (the sleepers excite), load %.6g N, %s contact\n", c->loads.v[l],
+                   c->m.contact);
+        if (moving) /* a rolling wheel: analysed over whole periods after a skipped transient */
+            printf("  moving at %g m/s, wheel 1 from x = %g m: %.4g s skipped, %d periods of "
+                   "%.4g Hz analysed (%d steps/period, dt %.4g s)\n", c->speed,
+                   wr_model_get_spec(c->mb.model)->exact->x_m, r->t_steady_s, r->period_multiple,
+                   c->freq, r->steps_per_period, r->dt_s);
+        else
+            printf("  steady state %s after %.4g s (%d steps/period, dt %.4g s, response period "
+                   "%d T)\n", r->converged ? "reached" : "NOT reached", r->t_steady_s,
+                   r->steps_per_period, r->dt_s, r->period_multiple);
         printf("  max dynamic force      %.6g N   (eq. 1, linear: %.6g N)\n",
                r->max_dynamic_force_N, f_eq1[l]);
         printf("  min force              %.6g N\n", r->min_force_N);
         printf("  loss of contact        %.4g %% of the time\n", 100 * r->loss_of_contact_fraction);
-        printf("  deflection/roughness   %.4g    (eq. 1: %.4g)\n", r->deflection_over_roughness,
-               u_eq1[l]);
-        printf("  harmonics (N)         ");
-        for (int k = 0; k < WR_HARMONIC_NHARM; k++) printf(" %df: %.4g", k + 1, r->harmonic_N[k]);
-        printf("\n");
-        if (use_mb && c->mb.moving) {
-            printf("  moving at %g m/s from %g m (no periodic steady state: %.4g s skipped, "
-                   "%d periods analysed)\n", c->speed, wr_model_get_spec(c->mb.model)->exact->x_m, r->t_steady_s,
-                   r->period_multiple);
-            wr_cli_mb_print_sleeper(stdout, &c->mb, 0);
+        if (rough) {
+            printf("  deflection/roughness   %.4g    (eq. 1: %.4g)\n",
+                   r->deflection_over_roughness, u_eq1[l]);
+            if (moving) printf("  harmonics of %.4g Hz (N)", c->freq); /* not the sleepers' */
+            else printf("  harmonics (N)         ");
+            for (int k = 0; k < WR_HARMONIC_NHARM; k++) printf(" %df: %.4g", k + 1, r->harmonic_N[k]);
+            printf("\n");
         }
+        if (moving) wr_cli_mb_print_sleeper(stdout, &c->mb, 0);
         for (int j = 0; use_mb && j < NW; j++) {
             const wr_harmonic_result *w = &wres[(size_t)l * NW + j];
-            printf("  wheel %d at %g m, %g N: max dynamic force %.6g N (eq. 1: %.6g N), min "
-                   "%.6g N, loss of contact %.4g %%\n", j + 1, c->mb.pos[j] - c->mb.pos[0],
+            printf("  wheel %d %s %g m, %g N: max dynamic force %.6g N (eq. 1: %.6g N), min "
+                   "%.6g N, loss of contact %.4g %%\n", j + 1, moving ? "from x =" : "at",
+                   c->mb.pos[j] - c->mb.pos[0] +
+                       (moving ? wr_model_get_spec(c->mb.model)->exact->x_m : 0.0),
                    wr_model_get_spec(c->mb.model)->load_N[j], w->max_dynamic_force_N,
                    wfeq[(size_t)l * NW + j], w->min_force_N, 100 * w->loss_of_contact_fraction);
         }

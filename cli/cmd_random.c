@@ -12,14 +12,16 @@
 const char wr_cli_random_summary[] =
     "broadband random roughness: non-linear vs linear contact force spectra (TM 852 §4.2)";
 
-void wr_cli_synth_options(wr_cli_synth *o, wr_optset *s, int with_realisations)
+void wr_cli_synth_options(wr_cli_synth *o, wr_optset *s, int default_realisations)
 {
     wr_synth_params_default(&o->sp);
     o->seed = 1;
-    o->nreal = 1;
+    o->nreal = default_realisations > 0 ? default_realisations : 1;
+    snprintf(o->nreal_help, sizeof o->nreal_help, "random-phase realisations (default %d)",
+             o->nreal);
     wr_opt_add(s, (wr_opt){"seed", OPT_DOUBLE, Q_NUMBER, &o->seed, "N", "MT19937 seed, 0..4294967295 (default 1; realisations use seed, seed+1, ...)", NULL});
-    if (with_realisations)
-        wr_opt_add(s, (wr_opt){"realisations", OPT_INT, Q_NUMBER, &o->nreal, "N", "random-phase realisations (default 1)", NULL});
+    if (default_realisations > 0)
+        wr_opt_add(s, (wr_opt){"realisations", OPT_INT, Q_NUMBER, &o->nreal, "N", o->nreal_help, NULL});
     wr_opt_add(s, (wr_opt){"fs", OPT_DOUBLE, Q_FREQ, &o->sp.fs_Hz, "HZ", "roughness sampling rate, a multiple of df (default 204800 Hz; RK4 dt = 2/fs)", NULL});
     wr_opt_add(s, (wr_opt){"df", OPT_DOUBLE, Q_FREQ, &o->sp.df_Hz, "HZ", "line spacing; period 1/df (default 5 Hz)", NULL});
 }

@@ -211,7 +211,7 @@ int wr_cli_receptance(int argc, char **argv)
     wr_wheel_params_default(&wp);
     wr_dlist ta = {0}, tb = {0};
     wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &track, "MODEL", "continuous (default), discrete, finite, mdof, or FILE.json (saved fit)", NULL});
+    wr_opt_add(&s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &track, "MODEL", "continuous (default), discrete, finite, mdof, or FILE.json (saved fit). (The simulating commands default to mdof, the paper's Table 2 rational track)", NULL});
     int tk0 = s.n - 1; /* --track and the track options, through --track-b */
     wr_cli_track_options(&t, &s, 0);
     wr_opt_add(&s, (wr_opt){"track-a", OPT_DLIST, Q_NUMBER, &ta, "a1,..,an", "mdof: denominator coefficients (default Table 2)", NULL});

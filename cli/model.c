@@ -38,7 +38,8 @@ void wr_cli_model_options(wr_cli_model *m, wr_optset *s)
                            "mdof (rational H(s), Table 2 unless --track-a/-b; default), continuous, "
                            "discrete, finite (exact models, fitted for the time domain), FILE.json (a "
                            "saved fit), FILE.csv (measured receptance f_Hz,re_m_N,im_m_N, fitted on "
-                           "load). A track option the chosen model does not use is an error",
+                           "load). A track option the chosen model does not use is an error. (receptance "
+                           "defaults to continuous: the exact model it computes from)",
                            NULL});
     wr_opt_add(s, (wr_opt){"track-a", OPT_DLIST, Q_NUMBER, &m->track_a, "a1,..,an",
                            "--track mdof: denominator of H(s), monic, descending (s^-j units)", NULL});

@@ -27,8 +27,10 @@ typedef struct wr_cli_synth {
     wr_synth_params sp;
     double seed;
     int nreal;
+    char nreal_help[64]; /* the --realisations help line, with the command's default */
 } wr_cli_synth;
-void wr_cli_synth_options(wr_cli_synth *o, wr_optset *s, int with_realisations);
+/* --seed, --fs, --df and (default_realisations > 0) --realisations with that default. */
+void wr_cli_synth_options(wr_cli_synth *o, wr_optset *s, int default_realisations);
 int wr_cli_synth_check(wr_cli_synth *o, const char *cmd);
 
 /* Several wheels (cmd_random.c): realisation k of one load on mb's model (built when k = 0 for
