@@ -38,6 +38,15 @@ void wr_batch_table_free(wr_batch_table *t);
 /* Column index of name, or -1. */
 int wr_batch_table_col(const wr_batch_table *t, const char *name);
 
+/* The Cartesian case table of --grid NAME=V1,V2,.. NAME=..: a header of the names in the given
+ * order, then one row per combination, the first name varying slowest (nested loops in the
+ * given order). Names: option names (letters, digits, '-'), each once; values: non-empty, no
+ * '"' (commas separate them). At most CLI_GRID_MAX_ROWS rows. Returns 0 with the CSV text in
+ * *bytes (malloc'd), or -1 with the reason in msg. */
+#define CLI_GRID_MAX_ROWS 1000000
+int cli_batch_grid(char *const *words, int n, char **bytes, size_t *nbytes, char *msg,
+                   size_t msglen);
+
 /* ---- the process pool (cli/batch_pool.c) ---------------------------------------------------- */
 
 typedef struct wr_batch_pool wr_batch_pool;

@@ -7,6 +7,7 @@
  * every error message names.
  */
 #include <csv.h>
+#include <ctype.h>
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -239,4 +240,97 @@ int wr_batch_table_col(const wr_batch_table *t, const char *name)
     for (int k = 0; k < t->ncols; k++)
         if (!strcmp(t->col[k], name)) return k;
     return -1;
+}
+
+int cli_batch_grid(char *const *words, int n, char **bytes, size_t *nbytes, char *msg,
+                   size_t msglen)
+{
+    enum { MAXD = 16, MAXV = 256 };
+    const char *name[MAXD];
+    size_t nlen[MAXD];
+    const char *val[MAXD][MAXV];
+    size_t vlen[MAXD][MAXV];
+    int nv[MAXD];
+    *bytes = NULL;
+    *nbytes = 0;
+    if (n < 1 || n > MAXD) {
+        snprintf(msg, msglen, "--grid: give 1 to %d NAME=V1,V2,.. words (got %d)", MAXD, n);
+        return -1;
+    }
+    double rows = 1.0;
+    for (int d = 0; d < n; d++) {
+        const char *w = words[d], *eq = strchr(w, '=');
+        if (!eq || eq == w) {
+            snprintf(msg, msglen, "--grid '%.80s': expected NAME=V1,V2,.. (an option name, then "
+                     "its values)", w);
+            return -1;
+        }
+        name[d] = w;
+        nlen[d] = (size_t)(eq - w);
+        for (const char *p = w; p < eq; p++)
+            if (!(isalnum((unsigned char)*p) || *p == '-')) {
+                snprintf(msg, msglen, "--grid '%.80s': '%.*s' is not an option name (letters, "
+                         "digits and '-', without the leading --)", w, (int)nlen[d], w);
+                return -1;
+            }
+        for (int e = 0; e < d; e++)
+            if (nlen[e] == nlen[d] && !strncmp(name[e], name[d], nlen[d])) {
+                snprintf(msg, msglen, "--grid: %.*s given twice", (int)nlen[d], name[d]);
+                return -1;
+            }
+        nv[d] = 0;
+        for (const char *p = eq + 1;;) {
+            const char *c = strchr(p, ',');
+            const size_t len = c ? (size_t)(c - p) : strlen(p);
+            if (len == 0 || memchr(p, '"', len) || nv[d] == MAXV) {
+                snprintf(msg, msglen, "--grid %.*s: %s", (int)nlen[d], name[d],
+                         nv[d] == MAXV ? "more than 256 values"
+                         : len == 0    ? "an empty value (values are separated by commas)"
+                                       : "a value with '\"'");
+                return -1;
+            }
+            val[d][nv[d]] = p;
+            vlen[d][nv[d]++] = len;
+            if (!c) break;
+            p = c + 1;
+        }
+        rows *= nv[d];
+    }
+    if (rows > CLI_GRID_MAX_ROWS) {
+        snprintf(msg, msglen, "--grid: %.0f cases, more than %d", rows, CLI_GRID_MAX_ROWS);
+        return -1;
+    }
+    size_t cap = 4096, len = 0;
+    char *b = malloc(cap);
+    int idx[MAXD] = {0};
+    for (long r = -1; b && r < (long)rows; r++) {
+        for (int d = 0; d < n && b; d++) {
+            const char *t = r < 0 ? name[d] : val[d][idx[d]];
+            const size_t tl = r < 0 ? nlen[d] : vlen[d][idx[d]];
+            if (len + tl + 2 > cap) {
+                char *nb = realloc(b, 2 * (len + tl + 2));
+                if (!nb) {
+                    free(b);
+                    b = NULL;
+                    break;
+                }
+                b = nb;
+                cap = 2 * (len + tl + 2);
+            }
+            memcpy(b + len, t, tl);
+            len += tl;
+            b[len++] = d + 1 < n ? ',' : '\n';
+        }
+        for (int d = n - 1; r >= 0 && d >= 0; d--) { /* the last name varies fastest */
+            if (++idx[d] < nv[d]) break;
+            idx[d] = 0;
+        }
+    }
+    if (!b) {
+        snprintf(msg, msglen, "--grid: out of memory");
+        return -1;
+    }
+    *bytes = b;
+    *nbytes = len;
+    return 0;
 }

@@ -238,10 +238,22 @@ static int check_structure(wr_batch *b)
     return bad;
 }
 
+/* The --grid table as DIR/grid.csv (the bytes the batch hashes: a rerun with the same --grid
+ * resumes it). */
+static int write_grid(const char *dir, const wr_batch_table *t)
+{
+    char path[4300];
+    snprintf(path, sizeof path, "%s/grid.csv", dir);
+    wr_out o;
+    if (wr_out_open(&o, path, "batch")) return -1;
+    fwrite(t->bytes, 1, t->nbytes, o.fp);
+    return wr_out_commit(&o, "batch") ? -1 : 0;
+}
+
 int wr_cli_batch(int argc, char **argv)
 {
     static const wr_cmd cmd = {
-        "batch", "CASES.csv --out DIR [options] [-- options of every case]",
+        "batch", "CASES.csv|--grid NAME=V1,V2,.. .. --out DIR [options] [-- options of every case]",
         "Runs one case per row of CASES.csv (options after -- are given to every case first, so a\n"
         "cell overrides them): a header of option names without dashes (load,\n"
         "freq, spectrum, track, speed, seed, pad-stiffness, ...; values as on the command line,\n"
@@ -263,6 +275,7 @@ int wr_cli_batch(int argc, char **argv)
         "state) is recorded with its exit code and message; the batch then exits 2.\n"
         "Progress (cases done, rate, ETA) is shown when stderr is a terminal. See docs/batch.md.",
         "  wrsim batch study.csv --out study --command random -- --spectrum corrugated\n"
+        "  wrsim batch --grid load=25kN,50kN speed=60km/h,100km/h --command random --out g -- --spectrum iso3095\n"
         "  mpirun -np 4 wrsim batch study.csv --out study --resume"};
     if (argc == 2 && !strcmp(argv[1], "--batch-worker")) return wr_batch_worker_main();
     const char *table_path = NULL, *outdir = NULL, *command = NULL;
@@ -284,8 +297,30 @@ int wr_cli_batch(int argc, char **argv)
             argc = i;
             break;
         }
+    /* --grid NAME=V1,.. NAME=..: the words after --grid up to the next option are its own; the
+     * option parser sees only the first */
+    char *grid_words[17];
+    int ngrid = 0;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--grid")) continue;
+        while (i + 1 + ngrid < argc && argv[i + 1 + ngrid][0] != '-') {
+            if (ngrid < 17) grid_words[ngrid] = argv[i + 1 + ngrid];
+            ngrid++;
+        }
+        if (ngrid == 0) {
+            wr_cli_error(cmd.name, "--grid needs NAME=V1,V2,.. words (e.g. --grid load=25kN,50kN)");
+            return WR_EXIT_USAGE;
+        }
+        for (int k = i + 2; k + ngrid - 1 < argc; k++) argv[k] = argv[k + ngrid - 1];
+        argc -= ngrid - 1;
+        break;
+    }
+    if (ngrid > 17) ngrid = 17; /* more than cli_batch_grid takes: refused there */
+    const char *grid_first = NULL, *table_out = NULL;
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "the batch directory: results.csv, journal, cases/ (required)", NULL});
+    wr_opt_add(&s, (wr_opt){"grid", OPT_STRING, Q_NUMBER, &grid_first, "NAME=V1,V2,.. ...", "instead of CASES.csv: the Cartesian table of the values given (e.g. --grid load=25kN,50kN speed=60km/h,100km/h), the first name varying slowest; written to DIR/grid.csv", NULL});
+    wr_opt_add(&s, (wr_opt){"table-out", OPT_STRING, Q_NUMBER, &table_out, "FILE.csv", "with --grid: write the case table to FILE.csv and run nothing", NULL});
     wr_opt_add(&s, (wr_opt){"command", OPT_STRING, Q_NUMBER, &command, "NAME", "command of rows without a 'command' cell", NULL});
     wr_opt_add(&s, (wr_opt){"jobs", OPT_INT, Q_NUMBER, &jobs, "N", "cases run at once by each process (default: cores / threads)", NULL});
     wr_opt_add(&s, (wr_opt){"threads", OPT_INT, Q_NUMBER, &threads, "N", "OpenMP threads of each case (default 1)", NULL});
@@ -295,8 +330,44 @@ int wr_cli_batch(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"lanes", OPT_STRING, Q_NUMBER, &lanes, "on|off", "on (default): consecutive harmonic and random rows without an out cell run in groups of up to 16, their runs (a random row's seed run: one wheel, one load, a spectrum) side by side in SIMD lanes, one process per group (the same results); off: one process per row", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    char grid_buf[4096];
+    if (grid_first && ngrid == 0) { /* from a case file: "grid = load=25kN,50kN speed=..." */
+        snprintf(grid_buf, sizeof grid_buf, "%s", grid_first);
+        for (char *t = strtok(grid_buf, " \t"); t; t = strtok(NULL, " \t")) {
+            if (ngrid < 17) grid_words[ngrid] = t;
+            ngrid += ngrid < 17;
+        }
+    }
+    char *grid_bytes = NULL;
+    size_t grid_nbytes = 0;
+    char gm[400];
+    if (grid_first && table_path) {
+        wr_cli_error(cmd.name, "give the case table (%s) or --grid, not both", table_path);
+        return WR_EXIT_USAGE;
+    }
+    if (table_out && !grid_first) {
+        wr_cli_error(cmd.name, "--table-out writes the table of --grid: give --grid");
+        return WR_EXIT_USAGE;
+    }
+    if (grid_first && cli_batch_grid(grid_words, ngrid, &grid_bytes, &grid_nbytes, gm, sizeof gm)) {
+        wr_cli_error(cmd.name, "%s", gm);
+        return WR_EXIT_USAGE;
+    }
+    if (table_out) { /* the table only */
+        wr_out o;
+        int bad = wr_out_open(&o, table_out, cmd.name);
+        if (!bad) {
+            fwrite(grid_bytes, 1, grid_nbytes, o.fp);
+            bad = wr_out_commit(&o, cmd.name);
+        }
+        free(grid_bytes);
+        return bad ? WR_EXIT_FAIL : WR_EXIT_OK;
+    }
+    free(grid_bytes); /* made again where the table is read (rank 0) */
+    grid_bytes = NULL;
+    if (grid_first) table_path = "--grid";
     if (!table_path) {
-        wr_cli_error(cmd.name, "give the case table: wrsim batch CASES.csv --out DIR");
+        wr_cli_error(cmd.name, "give the case table: wrsim batch CASES.csv --out DIR (or --grid)");
         return WR_EXIT_USAGE;
     }
     if (!outdir || !*outdir) {
@@ -349,7 +420,13 @@ int wr_cli_batch(int argc, char **argv)
     rc = WR_EXIT_OK;
     if (rank == 0) {
         wr_batch_table t;
-        int r = wr_batch_table_read(table_path, &t, msg, sizeof msg);
+        int r = grid_first ? (cli_batch_grid(grid_words, ngrid, &grid_bytes, &grid_nbytes, msg,
+                                             sizeof msg)
+                                  ? -1
+                                  : wr_batch_table_parse(grid_bytes, grid_nbytes, &t, msg,
+                                                         sizeof msg))
+                           : wr_batch_table_read(table_path, &t, msg, sizeof msg);
+        grid_bytes = NULL; /* the table owns them */
         if (r == -2) {
             wr_cli_error(cmd.name, "%s", msg);
             rc = WR_EXIT_FAIL;
@@ -438,6 +515,7 @@ int wr_cli_batch(int argc, char **argv)
     if (rank == 0 && !rc && !check_only && !resume) {
         if (prepare_dir(outdir, replace)) rc = WR_EXIT_FAIL;
         else rc = wr_batch_journal_open(&j, outdir, id, 0, rec, n, &ncommitted);
+        if (!rc && grid_first && write_grid(outdir, &b.table)) rc = WR_EXIT_FAIL;
     }
 #ifdef WRSIM_HAVE_MPI
     if (mpi) rc = wr_batch_mpi_agree(rc);

@@ -127,4 +127,21 @@ print('ok' if r[0]['exit_code']=='0' and r[1]['exit_code']=='2' and 'no periodic
 cp bf/results.csv bf1.csv
 "$W" batch fail.csv --out bf --command harmonic 2>/dev/null; cmp -s bf1.csv bf/results.csv && ok ||
   bad "re-running into a finished batch directory"
+# --grid (issue 21): the Cartesian table, first name slowest; a grid batch gives the same
+# results.csv bytes as the batch of that table; it resumes; bad grids are refused
+"$W" batch --grid load=25kN,50kN freq=180,300,420 --table-out grid.csv || bad "--grid --table-out"
+printf 'load,freq\n25kN,180\n25kN,300\n25kN,420\n50kN,180\n50kN,300\n50kN,420\n' > grid_want.csv
+cmp -s grid.csv grid_want.csv && ok || bad "--grid table: $(cat grid.csv)"
+"$W" batch grid.csv --out bg1 --command harmonic 2>/dev/null || bad "batch of the grid table"
+"$W" batch --grid load=25kN,50kN freq=180,300,420 --out bg2 --command harmonic 2>/dev/null || bad "batch --grid"
+cmp -s bg1/results.csv bg2/results.csv && ok || bad "batch --grid results differ from the table's"
+cmp -s bg2/grid.csv grid_want.csv && ok || bad "DIR/grid.csv"
+"$W" batch --grid load=25kN,50kN freq=180,300,420 --out bg2 --command harmonic --resume 2>"$T/gr.err" &&
+  grep -q '6 of 6 cases committed' "$T/gr.err" && ok || bad "--grid --resume: $(cat "$T/gr.err")"
+expect_fail 1 "expected NAME=V1,V2" "$W" batch --grid load --out bg3 --command harmonic
+expect_fail 1 "given twice" "$W" batch --grid load=1kN load=2kN --out bg3 --command harmonic
+expect_fail 1 "an empty value" "$W" batch --grid load=1kN,,2kN --out bg3 --command harmonic
+expect_fail 1 "or --grid, not both" "$W" batch grid.csv --grid load=1kN --out bg3 --command harmonic
+expect_fail 1 "give --grid" "$W" batch grid.csv --table-out x.csv
+expect_fail 1 "no-such-option" "$W" batch --grid no-such-option=1,2 --out bg3 --command harmonic
 finish

@@ -426,6 +426,8 @@ batch threads 2 same
 batch lanes off same
 batch resume - usage
 batch check - change
+batch grid freq=180,300 change --out b --command harmonic
+batch table-out g.csv change --grid load=30kN,40kN
 EOF
 )
 
