@@ -151,7 +151,7 @@ typedef struct wr_batch {
     int col_command, col_out;   /* column indices or -1 */
     int ncmd;
     wr_batch_cmdinfo cmd[8];
-    int progress;               /* print progress on stderr (a terminal) */
+    int progress;               /* print progress on stderr (rank 0; cli/progress.h) */
     int lanes;                  /* group lane-compatible rows into one job (--lanes on) */
     int ncommon;                /* options after "--" on the batch's command line, given to */
     char **common;              /* every case before its row's (so a cell overrides them) */
@@ -169,10 +169,6 @@ int wr_batch_case_dir(const wr_batch *b, int r, char *path, size_t n, char *msg,
 /* Make a finished case durable before it is committed: fsync its files and directory. */
 int wr_batch_case_sync(const char *case_dir);
 
-/* Progress line on stderr (only when b->progress). */
-void wr_batch_progress(const wr_batch *b, const char *what, int done, int total, int failed,
-                       double t0_s, int final);
-double wr_batch_now_s(void);
 
 /* MPI (cli/batch_mpi.c, when built with WRSIM_HAVE_MPI): is this process one of several ranks
  * started by mpirun/srun? Initialises MPI if so. */

@@ -306,29 +306,6 @@ int wr_batch_finish_row(const wr_batch *b, int r)
     return 0;
 }
 
-double wr_batch_now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-void wr_batch_progress(const wr_batch *b, const char *what, int done, int total, int failed,
-                       double t0_s, int final)
-{
-    static double last;
-    if (!b->progress) return;
-    double now = wr_batch_now_s();
-    if (!final && now - last < 0.25) return;
-    last = now;
-    double el = now - t0_s, rate = el > 0 ? done / el : 0.0;
-    char eta[32] = "";
-    if (!final && rate > 0 && done < total)
-        snprintf(eta, sizeof eta, ", ETA %.0f s", (total - done) / rate);
-    fprintf(stderr, "\rwrsim batch: %s %d/%d%s%.0d%s, %.3g cases/s%s   %s", what, done, total,
-            failed ? " (failed: " : "", failed, failed ? ")" : "", rate, eta, final ? "\n" : "");
-}
-
 int wr_batch_local_run(const wr_batch *b, int validate, const int *todo, int ntodo,
                        wr_batch_commit_fn commit, void *ctx)
 {

@@ -95,20 +95,23 @@ static char **make_env(int threads)
 {
     size_t n = 0;
     while (environ[n]) n++;
-    char **e = calloc(n + 3, sizeof *e);
+    char **e = calloc(n + 4, sizeof *e);
     if (!e) return NULL;
     size_t k = 0;
     for (size_t i = 0; i < n; i++)
         if (strncmp(environ[i], "OMP_NUM_THREADS=", 16) &&
-            strncmp(environ[i], "OPENBLAS_NUM_THREADS=", 21))
+            strncmp(environ[i], "OPENBLAS_NUM_THREADS=", 21) &&
+            strncmp(environ[i], "WRSIM_PROGRESS=", 15))
             e[k++] = environ[i];
     char t[48];
     snprintf(t, sizeof t, "OMP_NUM_THREADS=%d", threads);
     e[k] = strdup(t);
     e[k + 1] = strdup("OPENBLAS_NUM_THREADS=1");
-    if (!e[k] || !e[k + 1]) {
+    e[k + 2] = strdup("WRSIM_PROGRESS=0"); /* a case's stderr is its message (results.csv) */
+    if (!e[k] || !e[k + 1] || !e[k + 2]) {
         free(e[k]);
         free(e[k + 1]);
+        free(e[k + 2]);
         free(e);
         return NULL;
     }

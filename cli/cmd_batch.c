@@ -20,6 +20,7 @@
 #include <zlib.h>
 
 #include "batch.h"
+#include "progress.h"
 
 const char wr_cli_batch_summary[] = "run a table of cases in parallel (MPI, resumable): results.csv";
 
@@ -32,7 +33,7 @@ typedef struct run_ctx {
     wr_batch_journal *j;
     int done, total, failed, bad_rows;
     char **why; /* validation: the message of each bad row, printed in row order */
-    double t0;
+    cli_progress prog;
     int io_failed;
 } run_ctx;
 
@@ -56,12 +57,20 @@ static void child_error(const char *err, char *s, size_t n)
     while (l && (s[l - 1] == '\n' || s[l - 1] == '\r')) s[--l] = 0;
 }
 
+/* The batch's progress line (cli/progress.h), with the failures so far. */
+static void progress(run_ctx *c, int final)
+{
+    char extra[48] = "";
+    if (c->failed) snprintf(extra, sizeof extra, " (failed: %d)", c->failed);
+    if (final) cli_progress_end(&c->prog, c->done, c->total, extra);
+    else cli_progress_update(&c->prog, c->done, c->total, extra);
+}
+
 static int on_result(void *vctx, int row, const wr_batch_done *d)
 {
     run_ctx *c = vctx;
     if (row < 0) {
-        wr_batch_progress(c->b, c->validate ? "checked" : "cases", c->done, c->total, c->failed,
-                          c->t0, 0);
+        progress(c, 0);
         return 0;
     }
     c->done++;
@@ -106,7 +115,9 @@ static int run_rows(const wr_batch *b, int mpi, int validate, const int *todo, i
     c->validate = validate;
     c->done = c->failed = c->bad_rows = 0;
     c->total = ntodo;
-    c->t0 = wr_batch_now_s();
+    cli_progress_start(&c->prog, "batch", validate ? "rows checked" : "cases");
+    c->prog.always_end = !validate;
+    if (!b->progress) c->prog.mode = CLI_PROGRESS_OFF;
 #ifdef WRSIM_HAVE_MPI
     int rc = mpi ? wr_batch_mpi_run(b, validate, todo, ntodo, on_result, c)
                  : wr_batch_local_run(b, validate, todo, ntodo, on_result, c);
@@ -114,7 +125,7 @@ static int run_rows(const wr_batch *b, int mpi, int validate, const int *todo, i
     (void)mpi;
     int rc = wr_batch_local_run(b, validate, todo, ntodo, on_result, c);
 #endif
-    wr_batch_progress(b, validate ? "checked" : "cases", c->done, c->total, c->failed, c->t0, 1);
+    progress(c, 1);
     return rc;
 }
 
@@ -273,7 +284,8 @@ int wr_cli_batch(int argc, char **argv)
         "of jobs, threads or MPI ranks. Under mpirun the rows are shared among the ranks one at\n"
         "a time as slots free up; rank 0 writes the results. A case that fails (e.g. no steady\n"
         "state) is recorded with its exit code and message; the batch then exits 2.\n"
-        "Progress (cases done, rate, ETA) is shown when stderr is a terminal. See docs/batch.md.",
+        "Progress (cases done, ETA) on stderr: redrawn on a terminal, else a line per 10 % or 10 s\n"
+        "and a summary (WRSIM_PROGRESS=0: none). See docs/batch.md.",
         "  wrsim batch study.csv --out study --command random -- --spectrum corrugated\n"
         "  wrsim batch --grid load=25kN,50kN speed=60km/h,100km/h --command random --out g -- --spectrum iso3095\n"
         "  mpirun -np 4 wrsim batch study.csv --out study --resume"};
@@ -404,7 +416,7 @@ int wr_cli_batch(int argc, char **argv)
     b.default_command = command;
     b.threads = threads;
     b.jobs = jobs ? jobs : default_jobs(threads);
-    b.progress = rank == 0 && isatty(2);
+    b.progress = rank == 0; /* the form (terminal or lines) and WRSIM_PROGRESS: cli/progress.h */
     b.lanes = !strcmp(lanes, "on");
     b.common = common;
     b.ncommon = ncommon;

@@ -5,6 +5,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "progress.h"
 #include "cli.h"
 
 const char wr_cli_receptance_summary[] = "track point receptance: continuous, discrete, MDOF (Figs 2-3)";
@@ -86,6 +87,27 @@ static int make_grid(int thirds, int given, int lin, double fmin, double fmax, d
     if (given) return WR_OK;
     return wr_freq_grid(thirds ? WR_FREQ_THIRDS : lin ? WR_FREQ_LIN : WR_FREQ_LOG, fmin, fmax, *n,
                         f, n, err);
+}
+
+/* wr_track_effective_receptance over f[0..n-1] in about 20 chunks, reporting the frequencies
+ * done (cli/progress.h; 16 wheels take minutes). Each frequency is computed on its own, so the
+ * result is the one call's bit for bit. */
+static int effective_progress(const wr_track_model *tm, const wr_cli_mb *mb,
+                              const wr_wheel_params *wp, const wr_contact *hz, int n,
+                              const double *f, double complex *a, wr_error *err)
+{
+    cli_progress prog;
+    cli_progress_start(&prog, "receptance", "frequencies");
+    const int chunk = n / 20 > 1 ? n / 20 : 1;
+    int rc = WR_OK;
+    for (int i = 0; i < n && !rc; i += chunk) {
+        cli_progress_update(&prog, i, n, NULL);
+        rc = wr_track_effective_receptance(tm, mb->wheels, mb->pos, wp,
+                                           mb->loads.n ? mb->loads.v : NULL, hz,
+                                           i + chunk < n ? chunk : n - i, f + i, a + i, err);
+    }
+    if (!rc) cli_progress_end(&prog, n, n, NULL);
+    return rc;
 }
 
 /* The options of wr_cli_mb_options that place the wheels: only with --effective. */
@@ -348,8 +370,7 @@ int wr_cli_receptance(int argc, char **argv)
         wr_contact hz; /* the wheels of --wheels on Hertz contacts at their loads */
         if (!(rc = make_grid(thirds, freqs != NULL, lin, fmin, fmax, f, &n, &err)) &&
             !(rc = wr_contact_hertz(C_H, &hz, &err)))
-            rc = wr_track_effective_receptance(&tm, mb.wheels, mb.pos, &wp,
-                                               mb.loads.n ? mb.loads.v : NULL, &hz, n, f, a, &err);
+            rc = effective_progress(&tm, &mb, &wp, &hz, n, f, a, &err);
     } else if (!isnan(transfer)) {
         /* alpha(x0 + X <- x0), force at x0 = tm.x_m (continuous: 0; discrete/finite: --position) */
         double x0 = tm.kind == WR_TRACK_CONTINUOUS ? 0.0 : tm.x_m;

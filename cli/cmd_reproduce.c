@@ -37,13 +37,12 @@ double repro_now(void)
 
 void repro_progress(repro_ctx *c, const char *fmt, ...)
 {
-    if (!c->progress) return;
+    char msg[512];
     va_list ap;
     va_start(ap, fmt);
-    fprintf(stderr, "\r\033[K[%6.1f s] ", repro_now() - c->t_start);
-    vfprintf(stderr, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    fflush(stderr);
+    cli_progress_note(&c->prog, msg);
 }
 
 void repro_param(repro_ctx *c, const char *fmt, ...)
@@ -132,7 +131,7 @@ int wr_cli_reproduce(int argc, char **argv)
         return WR_EXIT_USAGE;
     }
     c->t_start = repro_now();
-    c->progress = isatty(2);
+    cli_progress_start(&c->prog, REPRO_CMD, "stages");
     c->nthreads = omp_get_max_threads();
     repro_gp_find(c);
     if (repro_dir_begin(c)) return WR_EXIT_FAIL;
@@ -163,7 +162,7 @@ int wr_cli_reproduce(int argc, char **argv)
         failed = interrupted || repro_report(c) != 0;
     }
     if (!failed && !interrupted) failed = repro_dir_commit(c) != 0;
-    if (c->progress) fprintf(stderr, "\r\033[K");
+    if (c->prog.mode == CLI_PROGRESS_TTY && c->prog.printed) fprintf(stderr, "\r\033[K");
     if (failed || interrupted) {
         if (interrupted) wr_cli_error(REPRO_CMD, "interrupted: %s was not written", c->out_dir);
         repro_dir_abort(c);

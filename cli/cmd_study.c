@@ -4,6 +4,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "progress.h"
 #include "random_cli.h"
 
 const char wr_cli_study_summary[] =
@@ -12,14 +13,12 @@ const char wr_cli_study_summary[] =
 #define MAX_SPECTRA 16
 
 
-static void progress_bar(void *ctx, int done, int total)
+/* The library's progress of the grid's runs (cli/progress.h: a terminal or lines). */
+static void progress_runs(void *ctx, int done, int total)
 {
-    (void)ctx;
-    int w = 40, k = total ? done * w / total : w;
-    fprintf(stderr, "\r  [%.*s%*s] %d/%d runs", k, "########################################",
-            w - k, "", done, total);
-    if (done == total) fputc('\n', stderr);
-    fflush(stderr);
+    cli_progress *p = ctx;
+    if (done < total) cli_progress_update(p, done, total, NULL);
+    else cli_progress_end(p, done, total, NULL);
 }
 
 static void spread_cols(FILE *fp, const wr_spread *s)
@@ -293,8 +292,9 @@ int wr_cli_study(int argc, char **argv)
     } else if (use_mb) {
         rc = study_mb(&mb, &m, &rp, &grid, info, speed, cases, mrows, cmd.name);
     } else {
-        rc = wr_random_study_model(m.model, &rp, &grid, isatty(2) ? progress_bar : NULL, NULL,
-                                   cases, &err);
+        cli_progress prog;
+        cli_progress_start(&prog, "study", "runs");
+        rc = wr_random_study_model(m.model, &rp, &grid, progress_runs, &prog, cases, &err);
         if (rc) wr_cli_error(cmd.name, "%s", err.msg);
         rc = rc == WR_EINVAL ? WR_EXIT_USAGE : rc ? WR_EXIT_FAIL : WR_EXIT_OK;
     }

@@ -4,8 +4,24 @@
 #include <string.h>
 
 #include "cli.h"
+#include "progress.h"
 
 const char wr_cli_sweep_summary[] = "harmonic sweep over fractional-octave centres (TM 852 Fig. 5)";
+
+/* Fig. 4's amplitude at a row, reporting the row as started (wr_model_harmonic_sweep calls it
+ * once per row, in order, on the calling thread). */
+typedef struct sweep_amp {
+    double *scale;
+    cli_progress *prog;
+    int first, total; /* rows before this load's, all rows */
+} sweep_amp;
+
+static double amplitude_progress(void *ctx, double f_Hz)
+{
+    sweep_amp *a = ctx;
+    cli_progress_update(a->prog, a->first++, a->total, NULL);
+    return wr_fig4_amplitude_fn(a->scale, f_Hz);
+}
 
 int wr_cli_sweep(int argc, char **argv)
 {
@@ -98,6 +114,8 @@ int wr_cli_sweep(int argc, char **argv)
         wr_cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
+    cli_progress prog; /* the rows of several wheels run one after another: report them */
+    cli_progress_start(&prog, "sweep", "rows");
     for (int l = 0; l < nl; l++) {
         if ((rc = wr_cli_model_set_load(&m, loads.v[l], "load", cmd.name))) break;
         hp.sim = m.sim;
@@ -105,8 +123,9 @@ int wr_cli_sweep(int argc, char **argv)
         if (use_mb) {
             if ((rc = wr_cli_mb_build(&mb, &m, loads.v[l], speed, cmd.name))) break;
             m.quiet = 1;
+            sweep_amp sa = {&scale, &prog, nb * l, nb * nl};
             st = wr_model_harmonic_sweep(mb.model, &hp, wr_opt_given(&s, "excite") ? mb.excite : 0,
-                                         f, nb, wr_fig4_amplitude_fn, &scale,
+                                         f, nb, amplitude_progress, &sa,
                                          rows + (size_t)l * nb * NW, wsp + (size_t)l * nb * NW,
                                          &err);
         } else {
@@ -119,6 +138,7 @@ int wr_cli_sweep(int argc, char **argv)
             break;
         }
     }
+    if (!rc && use_mb) cli_progress_end(&prog, (long)nb * nl, (long)nb * nl, NULL);
     const int moving = use_mb && mb.moving;
     wr_cli_mb_free(&mb);
     if (rc) {

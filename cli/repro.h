@@ -19,6 +19,7 @@
 #include <stdio.h>
 
 #include "cli.h"
+#include "progress.h"
 
 #define REPRO_CMD "reproduce"
 #define REPRO_NCLAIMS WR_REPRO_NCLAIMS
@@ -48,7 +49,7 @@ typedef struct repro_ctx {
     /* run state */
     wr_cli_outdir od;     /* the result directory (cli/outdir.c) */
     char dir[4160];       /* the temporary directory being filled (od.tmp), then the result */
-    int progress;         /* isatty(2) */
+    cli_progress prog;    /* stage messages on stderr (cli/progress.h) */
     char gnuplot[4096];   /* gnuplot executable, "" if none */
     char gnuplot_why[512];/* why there is none */
     int io_failed;        /* a write failed: the run fails */
