@@ -2,7 +2,8 @@
  * results.csv of `wrsim batch`: one row per case, in case order, with
  *   row, the case table's columns (verbatim), exit_code, error, then the case's summary:
  * the command's --json object flattened (nested keys joined by '_', array elements numbered
- * from 1: harmonics_2_amplitude_N, bands_7_diff_dB; true/false as 1/0, null as an empty cell),
+ * from 1: harmonics_2_amplitude_N; the bands of a "...bands" array by their nominal frequency
+ * or wavelength: bands_800Hz_diff_dB; true/false as 1/0, null as an empty cell),
  * or, for a command without --json (sweep), its CSV table flattened as <command>_<i>_<column>.
  * The summary columns are the union over all cases, in order of first appearance over rows
  * 1..n, so the file depends only on the cases' outputs, never on which finished first. A
@@ -71,6 +72,27 @@ static void fmt_num(double v, char *s, size_t n)
     }
 }
 
+/* The label of element c of an array named prefix: a band of a "...bands" array by its
+ * nominal frequency or wavelength (bands_800Hz, wavelength_bands_31.5mm: the same columns in
+ * every row), else its number from 1. */
+static void element_key(const char *prefix, const cJSON *c, int i, char *key, size_t n)
+{
+    const size_t pl = strlen(prefix);
+    if (pl >= 5 && !strcmp(prefix + pl - 5, "bands") && cJSON_IsObject(c)) {
+        const cJSON *f = cJSON_GetObjectItemCaseSensitive(c, "f_Hz");
+        const cJSON *w = cJSON_GetObjectItemCaseSensitive(c, "lambda_mm");
+        if (cJSON_IsNumber(f)) {
+            snprintf(key, n, "%s_%gHz", prefix, f->valuedouble);
+            return;
+        }
+        if (cJSON_IsNumber(w)) {
+            snprintf(key, n, "%s_%gmm", prefix, w->valuedouble);
+            return;
+        }
+    }
+    snprintf(key, n, "%s%s%d", prefix, *prefix ? "_" : "", i);
+}
+
 static void flatten(const cJSON *j, const char *prefix, kvlist *l)
 {
     char key[1024], val[64];
@@ -79,7 +101,7 @@ static void flatten(const cJSON *j, const char *prefix, kvlist *l)
         for (const cJSON *c = j->child; c; c = c->next) {
             i++;
             if (cJSON_IsArray(j))
-                snprintf(key, sizeof key, "%s%s%d", prefix, *prefix ? "_" : "", i);
+                element_key(prefix, c, i, key, sizeof key);
             else
                 snprintf(key, sizeof key, "%s%s%s", prefix, *prefix ? "_" : "", c->string);
             flatten(c, key, l);

@@ -34,33 +34,48 @@ static void json_row(const char *key, const wr_cnossos_row *r)
     printf("\"},\n");
 }
 
+/* The per-band CSV: every level with its reference in the header (sound power dB re 1 pW, per
+ * metre re 1 pW/m, roughness re 1 um), the A-weighted band levels (L + A(f), IEC 61672-1) of
+ * each sound power, and a last row "total" holding the A-weighted totals in those columns. */
 static void write_csv(FILE *fp, const wr_cnossos_result *r, const wr_cnossos_result *lin,
                       const wr_noise_nl_result *nl)
 {
-    fprintf(fp, "f_Hz,f_centre_Hz,roughness_total_dB_re_1um,lw_track_dB,lw_vehicle_dB");
-    if (r->has_superstructure) fprintf(fp, ",lw_superstructure_dB");
-    if (r->has_bridge) fprintf(fp, ",lw_bridge_dB");
-    fprintf(fp, ",lw_rolling_dB");
-    if (r->has_flow) fprintf(fp, ",lw_per_metre_dB");
-    if (nl) fprintf(fp, ",lw_rolling_linear_dB,delta_LF_dB,delta_LF_p05_dB,delta_LF_p95_dB");
+    /* the sound powers: name, per-band levels, total dB(A), reference */
+    typedef struct lw_col { const char *name; const double *L; double tot; const char *ref; } lw_col;
+    lw_col w[8];
+    int nw = 0;
+    w[nw++] = (lw_col){"lw_track", r->lw_track_dB, r->lw_track_dBA, "1pW"};
+    w[nw++] = (lw_col){"lw_vehicle", r->lw_vehicle_dB, r->lw_vehicle_dBA, "1pW"};
+    if (r->has_superstructure)
+        w[nw++] = (lw_col){"lw_superstructure", r->lw_superstructure_dB, r->lw_superstructure_dBA, "1pW"};
+    if (r->has_bridge) w[nw++] = (lw_col){"lw_bridge", r->lw_bridge_dB, r->lw_bridge_dBA, "1pW"};
+    w[nw++] = (lw_col){"lw_rolling", r->lw_rolling_dB, r->lw_rolling_dBA, "1pW"};
+    if (r->has_flow)
+        w[nw++] = (lw_col){"lw_per_metre", r->lw_per_metre_dB, r->lw_per_metre_dBA, "1pW_m"};
+    if (nl) w[nw++] = (lw_col){"lw_rolling_linear", lin->lw_rolling_dB, lin->lw_rolling_dBA, "1pW"};
+    fprintf(fp, "f_Hz,f_centre_Hz,roughness_total_dB_re_1um");
+    for (int k = 0; k < nw; k++) fprintf(fp, ",%s_dB_re_%s", w[k].name, w[k].ref);
+    if (nl) fprintf(fp, ",delta_LF_dB,delta_LF_p05_dB,delta_LF_p95_dB");
+    for (int k = 0; k < nw; k++) fprintf(fp, ",%s_dBA_re_%s", w[k].name, w[k].ref);
     fprintf(fp, "\n");
     for (int j = 0; j < WR_CNOSSOS_NFREQ; j++) {
-        fprintf(fp, "%g,%.4f,%.4f,%.4f,%.4f", r->f_nominal_Hz[j], r->f_centre_Hz[j],
-                r->roughness_total_dB[j], r->lw_track_dB[j], r->lw_vehicle_dB[j]);
-        if (r->has_superstructure) fprintf(fp, ",%.4f", r->lw_superstructure_dB[j]);
-        if (r->has_bridge) fprintf(fp, ",%.4f", r->lw_bridge_dB[j]);
-        fprintf(fp, ",%.4f", r->lw_rolling_dB[j]);
-        if (r->has_flow) fprintf(fp, ",%.4f", r->lw_per_metre_dB[j]);
+        const double A = wr_noise_a_weighting_dB(r->f_nominal_Hz[j]);
+        fprintf(fp, "%g,%.4f,%.4f", r->f_nominal_Hz[j], r->f_centre_Hz[j], r->roughness_total_dB[j]);
+        for (int k = 0; k < nw; k++) fprintf(fp, ",%.4f", w[k].L[j]);
         if (nl) {
-            fprintf(fp, ",%.4f", lin->lw_rolling_dB[j]);
             if (j < nl->nsim)
                 fprintf(fp, ",%.4f,%.4f,%.4f", nl->delta_dB[j], nl->delta_spread_dB[j].p05,
                         nl->delta_spread_dB[j].p95);
             else
                 fprintf(fp, ",,,");
         }
+        for (int k = 0; k < nw; k++) fprintf(fp, ",%.4f", w[k].L[j] + A);
         fprintf(fp, "\n");
     }
+    fprintf(fp, "total,,");
+    for (int k = 0; k < nw + (nl ? 3 : 0); k++) fprintf(fp, ",");
+    for (int k = 0; k < nw; k++) fprintf(fp, ",%.4f", w[k].tot);
+    fprintf(fp, "\n");
 }
 
 static void print_json(const wr_cnossos_input *in, const wr_cnossos_result *r,
@@ -86,41 +101,41 @@ static void print_json(const wr_cnossos_input *in, const wr_cnossos_result *r,
     for (int j = 0; j < WR_CNOSSOS_NFREQ; j++) {
         printf("    {");
         json_key_num("f_Hz", r->f_nominal_Hz[j], 1);
-        json_key_num("roughness_total_dB", r->roughness_total_dB[j], 1);
-        json_key_num("lw_track_dB", r->lw_track_dB[j], 1);
-        json_key_num("lw_vehicle_dB", r->lw_vehicle_dB[j], 1);
-        if (r->has_superstructure) json_key_num("lw_superstructure_dB", r->lw_superstructure_dB[j], 1);
-        if (r->has_bridge) json_key_num("lw_bridge_dB", r->lw_bridge_dB[j], 1);
-        if (r->has_flow) json_key_num("lw_per_metre_dB", r->lw_per_metre_dB[j], 1);
+        json_key_num("roughness_total_dB_re_1um", r->roughness_total_dB[j], 1);
+        json_key_num("lw_track_dB_re_1pW", r->lw_track_dB[j], 1);
+        json_key_num("lw_vehicle_dB_re_1pW", r->lw_vehicle_dB[j], 1);
+        if (r->has_superstructure) json_key_num("lw_superstructure_dB_re_1pW", r->lw_superstructure_dB[j], 1);
+        if (r->has_bridge) json_key_num("lw_bridge_dB_re_1pW", r->lw_bridge_dB[j], 1);
+        if (r->has_flow) json_key_num("lw_per_metre_dB_re_1pW_m", r->lw_per_metre_dB[j], 1);
         if (nl) {
-            json_key_num("roughness_linear_dB", lin->roughness_total_dB[j], 1);
-            json_key_num("lw_rolling_linear_dB", lin->lw_rolling_dB[j], 1);
+            json_key_num("roughness_linear_dB_re_1um", lin->roughness_total_dB[j], 1);
+            json_key_num("lw_rolling_linear_dB_re_1pW", lin->lw_rolling_dB[j], 1);
             json_key_num("delta_LF_dB", nl->delta_dB[j], 1);
             json_key_num("delta_LF_p05_dB", nl->delta_spread_dB[j].p05, 1);
             json_key_num("delta_LF_p95_dB", nl->delta_spread_dB[j].p95, 1);
         }
-        json_key_num("lw_rolling_dB", r->lw_rolling_dB[j], 0);
+        json_key_num("lw_rolling_dB_re_1pW", r->lw_rolling_dB[j], 0);
         printf("}%s\n", j + 1 < WR_CNOSSOS_NFREQ ? "," : "");
     }
     printf("  ],\n  ");
-    json_key_num("lw_track_dBA", r->lw_track_dBA, 0);
+    json_key_num("lw_track_dBA_re_1pW", r->lw_track_dBA, 0);
     printf(",\n  ");
-    json_key_num("lw_vehicle_dBA", r->lw_vehicle_dBA, 0);
+    json_key_num("lw_vehicle_dBA_re_1pW", r->lw_vehicle_dBA, 0);
     if (r->has_superstructure) {
         printf(",\n  ");
-        json_key_num("lw_superstructure_dBA", r->lw_superstructure_dBA, 0);
+        json_key_num("lw_superstructure_dBA_re_1pW", r->lw_superstructure_dBA, 0);
     }
     if (r->has_bridge) {
         printf(",\n  ");
-        json_key_num("lw_bridge_dBA", r->lw_bridge_dBA, 0);
+        json_key_num("lw_bridge_dBA_re_1pW", r->lw_bridge_dBA, 0);
     }
     if (r->has_flow) {
         printf(",\n  ");
-        json_key_num("lw_per_metre_dBA", r->lw_per_metre_dBA, 0);
+        json_key_num("lw_per_metre_dBA_re_1pW_m", r->lw_per_metre_dBA, 0);
     }
     if (nl) {
         printf(",\n  ");
-        json_key_num("lw_rolling_linear_dBA", lin->lw_rolling_dBA, 0);
+        json_key_num("lw_rolling_linear_dBA_re_1pW", lin->lw_rolling_dBA, 0);
         printf(",\n  \"nonlinear\": {\"wheels_per_rail\": 1, ");
         json_key_num("load_N", nl->load_N, 1);
         printf("\"realisations\": %d, \"first_seed\": %u, ", nl->nreal, (unsigned)nl->first_seed);
@@ -138,7 +153,7 @@ static void print_json(const wr_cnossos_input *in, const wr_cnossos_result *r,
         printf("}");
     }
     printf(",\n  ");
-    json_key_num("lw_rolling_dBA", r->lw_rolling_dBA, 0);
+    json_key_num("lw_rolling_dBA_re_1pW", r->lw_rolling_dBA, 0);
     printf("\n}\n");
 }
 

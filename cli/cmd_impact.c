@@ -208,13 +208,13 @@ int wr_cli_impact(int argc, char **argv)
         wr_json_num(stdout, r.dt_s);
         printf(",\n  \"bands\": [\n");
         for (int j = 0; j < WR_CNOSSOS_NFREQ; j++) {
-            printf("    {\"f_Hz\": %g, \"force_level_dB\": ", r.f_nominal_Hz[j]);
+            printf("    {\"f_Hz\": %g, \"force_level_dB_re_1N\": ", r.f_nominal_Hz[j]);
             wr_json_num(stdout, r.force_level_dB[j]);
             printf(", \"energy_N2s\": ");
             wr_json_num(stdout, r.energy_N2s[j]);
-            printf(", \"transfer_dB\": ");
+            printf(", \"transfer_dB_re_1N_m\": ");
             wr_json_num(stdout, r.transfer_dB[j]);
-            printf(", \"roughness_eq_dB\": ");
+            printf(", \"roughness_eq_dB_re_1um\": ");
             wr_json_num(stdout, r.roughness_eq_dB[j]);
             printf("}%s\n", j + 1 < WR_CNOSSOS_NFREQ ? "," : "");
         }
@@ -222,7 +222,7 @@ int wr_cli_impact(int argc, char **argv)
         for (int i = 0; i < WR_CNOSSOS_NLAMBDA; i++) {
             printf("    {\"lambda_mm\": %g, \"f_image_Hz\": ", wr_cnossos_lambda_nominal_mm(i));
             wr_json_num(stdout, speed / wr_cnossos_lambda_m(i));
-            printf(", \"roughness_eq_single_dB\": ");
+            printf(", \"roughness_eq_single_dB_re_1um\": ");
             wr_json_num(stdout, r.roughness_eq_lambda_dB[i]);
             printf(", \"computed\": %s}%s\n", r.lambda_computed[i] ? "true" : "false",
                    i + 1 < WR_CNOSSOS_NLAMBDA ? "," : "");

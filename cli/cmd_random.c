@@ -158,8 +158,8 @@ static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
         fprintf(f, ", \"bands\": [");
         for (int b = 0; b < q->bands.n; b++) {
             const struct { const char *k; double v; } g[] = {
-                {"f_Hz", q->bands.band[b].nominal_Hz}, {"level_nl_dB", q->nl.level_dB[b]},
-                {"level_lin_dB", q->lin.level_dB[b]}, {"level_eq1_dB", q->level_eq1_dB[b]},
+                {"f_Hz", q->bands.band[b].nominal_Hz}, {"level_nl_dB_re_1N", q->nl.level_dB[b]},
+                {"level_lin_dB_re_1N", q->lin.level_dB[b]}, {"level_eq1_dB_re_1N", q->level_eq1_dB[b]},
                 {"diff_dB", q->diff_dB[b]},
                 {"roughness_level_dB_re_1um", q->roughness_level_dB[b]}};
             fprintf(f, "%s{", b ? ", " : "");
@@ -234,8 +234,8 @@ static void json_case(FILE *f, const run_info *ri, const load_run *lr, const cha
     for (int b = 0; b < q->bands.n; b++) {
         const struct { const char *k; double v; } g[] = {
             {"f_Hz", q->bands.band[b].nominal_Hz}, {"f_centre_Hz", q->bands.band[b].centre_Hz},
-            {"level_nl_dB", q->nl.level_dB[b]}, {"level_lin_dB", q->lin.level_dB[b]},
-            {"level_eq1_dB", q->level_eq1_dB[b]}, {"diff_dB", q->diff_dB[b]},
+            {"level_nl_dB_re_1N", q->nl.level_dB[b]}, {"level_lin_dB_re_1N", q->lin.level_dB[b]},
+            {"level_eq1_dB_re_1N", q->level_eq1_dB[b]}, {"diff_dB", q->diff_dB[b]},
             {"roughness_level_dB_re_1um", q->roughness_level_dB[b]}};
         fprintf(f, "%s\n%s    {", b ? "," : "", ind);
         for (size_t i = 0; i < sizeof g / sizeof *g; i++) {
@@ -244,9 +244,9 @@ static void json_case(FILE *f, const run_info *ri, const load_run *lr, const cha
         }
         if (nreal > 1) {
             fprintf(f, ", ");
-            json_spread(f, "level_nl_dB_spread", &lr->st.level_nl_dB[b]);
+            json_spread(f, "level_nl_dB_re_1N_spread", &lr->st.level_nl_dB[b]);
             fprintf(f, ", ");
-            json_spread(f, "level_lin_dB_spread", &lr->st.level_lin_dB[b]);
+            json_spread(f, "level_lin_dB_re_1N_spread", &lr->st.level_lin_dB[b]);
             fprintf(f, ", ");
             json_spread(f, "diff_dB_spread", &lr->st.diff_dB[b]);
         }
@@ -347,17 +347,20 @@ int wr_cli_random_spectrum(const char *cmd, const char *spec, double speed_m_s, 
 }
 
 void wr_cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_random_stats *st,
-                             int header, double load_N)
+                             int header, double load_N, int wheel)
 {
     if (header) {
-        fprintf(fp, "%sf_Hz,f_centre_Hz,level_nl_dB,level_lin_dB,level_eq1_dB,diff_dB,"
-                    "roughness_level_dB_re_1um", isnan(load_N) ? "" : "load_N,");
+        fprintf(fp, "%s%sf_Hz,f_centre_Hz,level_nl_dB_re_1N,level_lin_dB_re_1N,"
+                    "level_eq1_dB_re_1N,diff_dB,roughness_level_dB_re_1um", wheel ? "wheel," : "",
+                isnan(load_N) ? "" : "load_N,");
         if (st)
             fprintf(fp, ",diff_mean_dB,diff_min_dB,diff_max_dB,diff_p05_dB,diff_p95_dB,"
-                        "level_nl_mean_dB,level_lin_mean_dB,level_nl_p05_dB,level_nl_p95_dB");
+                        "level_nl_mean_dB_re_1N,level_lin_mean_dB_re_1N,level_nl_p05_dB_re_1N,"
+                        "level_nl_p95_dB_re_1N");
         fprintf(fp, "\n");
     }
     for (int b = 0; b < r->bands.n; b++) {
+        if (wheel) fprintf(fp, "%d,", wheel);
         if (!isnan(load_N)) fprintf(fp, "%.6g,", load_N);
         fprintf(fp, "%g,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r->bands.band[b].nominal_Hz,
                 r->bands.band[b].centre_Hz, r->nl.level_dB[b], r->lin.level_dB[b],
@@ -836,9 +839,17 @@ int wr_cli_random_compute(wr_cli_rcase *c)
         have_hist = 0;
         if (wr_out_commit(&oh, cmd.name)) goto fail_io;
         if (wr_cli_outdir_file(&od, "bands.csv", &ob, cmd.name)) goto fail_io;
+        /* long format: a wheel column for several wheels (every wheel's bands), a load column
+         * for several loads */
+        const int NWb = c->use_mb ? c->NW : 1;
         for (int l = 0; l < c->nl; l++)
-            wr_cli_random_bands_csv(ob.fp, &c->lr[l].res[0], c->nreal > 1 ? &c->lr[l].st : NULL, l == 0,
-                                    c->nl > 1 ? c->lr[l].load_N : (double)NAN);
+            for (int j = 0; j < NWb; j++) {
+                const int mbw = NWb > 1;
+                const wr_random_result *rj = mbw ? &c->mcs[l].w[j] : &c->lr[l].res[0];
+                const wr_random_stats *sj = c->nreal < 2 ? NULL : mbw ? &c->mcs[l].st[j] : &c->lr[l].st;
+                wr_cli_random_bands_csv(ob.fp, rj, sj, l == 0 && j == 0,
+                                        c->nl > 1 ? c->lr[l].load_N : (double)NAN, mbw ? j + 1 : 0);
+            }
         if (wr_out_commit(&ob, cmd.name)) goto fail_io;
         if (wr_cli_outdir_file(&od, "summary.json", &oj, cmd.name)) goto fail_io;
         json_summary(oj.fp, &c->ri, c->lr, c->nl, c->use_mb ? c->mcs : NULL);

@@ -334,7 +334,7 @@ int wr_cli_study(int argc, char **argv)
                 rc = WR_EIO;
                 break;
             }
-            wr_cli_random_bands_csv(o.fp, &k->first, nreal > 1 ? &k->stats : NULL, 1, (double)NAN);
+            wr_cli_random_bands_csv(o.fp, &k->first, nreal > 1 ? &k->stats : NULL, 1, (double)NAN, 0);
             if (wr_out_commit(&o, cmd.name)) rc = WR_EIO;
         }
         if (!rc && use_mb && wr_cli_outdir_file(&od, "wheels.csv", &o, cmd.name)) rc = WR_EIO;

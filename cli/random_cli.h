@@ -7,12 +7,13 @@
 
 #include "cli.h"
 
-/* Band CSV of one case: f_Hz,f_centre_Hz,level_nl_dB,level_lin_dB,level_eq1_dB,diff_dB,
+/* bands.csv: f_Hz,f_centre_Hz,level_nl_dB_re_1N,level_lin_dB_re_1N,level_eq1_dB_re_1N,diff_dB,
  * roughness_level_dB_re_1um (levels of f - W in dB re 1 N; f_Hz nominal, f_centre_Hz exact),
  * plus the spread of diff_dB and level_nl_dB when st != NULL. The header row first (when
- * header), no comment lines; a leading load_N column unless load_N is NaN. */
+ * header), no comment lines; a leading wheel column when wheel > 0 (several wheels, long
+ * format), then a load_N column unless load_N is NaN. */
 void wr_cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_random_stats *st,
-                             int header, double load_N);
+                             int header, double load_N, int wheel);
 
 /* The spectrum argument to bands fmin..fmax (nominal), printing the error (naming --speed when a
  * wavelength-domain spectrum has no speed; refusing levels beyond +-200 dB). Returns 0 or a

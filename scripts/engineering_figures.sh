@@ -58,16 +58,16 @@ R=1um # linear regime: the force per unit roughness
 FIGS=" ${ENG_FIGS:-eng1r eng1 eng2 eng3} "
 want() { [[ "$FIGS" == *" $1 "* ]]; }
 # bands: from a random --json summary on stdin, print one CSV row per 1/3-octave band of
-# wheel 1: f_Hz, level_nl_dB (seed's realisation), min and max over the realisations,
-# level_eq1_dB, roughness_level_dB_re_1um
+# wheel 1: f_Hz, level_nl_dB_re_1N (seed's realisation), min and max over the realisations,
+# level_eq1_dB_re_1N, roughness_level_dB_re_1um
 bands() {
   python3 -c '
 import json, sys
 d = json.load(sys.stdin)
 for b in d["bands"]:
-    s = b.get("level_nl_dB_spread", {"min": b["level_nl_dB"], "max": b["level_nl_dB"]})
-    print("%g,%.4f,%.4f,%.4f,%.4f,%.4f" % (b["f_Hz"], b["level_nl_dB"], s["min"], s["max"],
-                                        b["level_eq1_dB"], b["roughness_level_dB_re_1um"]))'
+    s = b.get("level_nl_dB_re_1N_spread", {"min": b["level_nl_dB_re_1N"], "max": b["level_nl_dB_re_1N"]})
+    print("%g,%.4f,%.4f,%.4f,%.4f,%.4f" % (b["f_Hz"], b["level_nl_dB_re_1N"], s["min"], s["max"],
+                                        b["level_eq1_dB_re_1N"], b["roughness_level_dB_re_1um"]))'
 }
 # sleeper: the sleeper-passing frequency and its three harmonic amplitudes of a --json summary
 sleeper() {

@@ -103,12 +103,12 @@ def corrugated_row(out):
 def fig1(wrsim, out):
     a = emission(wrsim, "--speed", "80km/h", "--superstructure-transfer", "cnossos:3")
     b = emission(wrsim, "--speed", "80km/h", "--impact", "cnossos:3")
-    rows = [[x["f_Hz"], x["roughness_total_dB"], x["lw_track_dB"], x["lw_vehicle_dB"],
-             x["lw_superstructure_dB"], x["lw_rolling_dB"], y["lw_rolling_dB"]]
+    rows = [[x["f_Hz"], x["roughness_total_dB_re_1um"], x["lw_track_dB_re_1pW"], x["lw_vehicle_dB_re_1pW"],
+             x["lw_superstructure_dB_re_1pW"], x["lw_rolling_dB_re_1pW"], y["lw_rolling_dB_re_1pW"]]
             for x, y in zip(a["bands"], b["bands"])]
     write_csv(os.path.join(out, "noise1.csv"),
-              ["f_Hz", "roughness_total_dB_re_1um", "lw_track_dB", "lw_vehicle_dB",
-               "lw_superstructure_dB", "lw_rolling_dB", "lw_rolling_with_joint_dB"], rows)
+              ["f_Hz", "roughness_total_dB_re_1um", "lw_track_dB_re_1pW", "lw_vehicle_dB_re_1pW",
+               "lw_superstructure_dB_re_1pW", "lw_rolling_dB_re_1pW", "lw_rolling_with_joint_dB_re_1pW"], rows)
     figure(out, "noise1", "CNOSSOS-EU sound power per part, 80 km/h", "noise1.csv", """
 set logscale x
 set xrange [40:12500]
@@ -121,7 +121,7 @@ plot 'noise1.csv' skip 1 u 1:3 w lp lt 1 pt 7 ps 0.6 t 'track L_{W,0,TR}', \\
      '' skip 1 u 1:4 w lp lt 2 pt 5 ps 0.6 t 'vehicle L_{W,0,VEH}', \\
      '' skip 1 u 1:6 w l lt 3 lw 3 t 'rolling (sum)', \\
      '' skip 1 u 1:7 w l lt 4 t 'rolling + impact, 1 joint/100 m'
-""".replace("@R@", "%.1f" % a["lw_rolling_dBA"]).replace("@J@", "%.1f" % b["lw_rolling_dBA"]))
+""".replace("@R@", "%.1f" % a["lw_rolling_dBA_re_1pW"]).replace("@J@", "%.1f" % b["lw_rolling_dBA_re_1pW"]))
     return a, b
 
 
@@ -135,13 +135,13 @@ def fig2(wrsim, out, rail):
     for x, y in zip(res["25kN"]["bands"], res["50kN"]["bands"]):
         if x["delta_LF_dB"] is None:
             continue
-        rows.append([x["f_Hz"], x["roughness_linear_dB"], x["lw_rolling_linear_dB"], x["lw_rolling_dB"],
-                     x["delta_LF_dB"], x["delta_LF_p05_dB"], x["delta_LF_p95_dB"], y["lw_rolling_dB"],
+        rows.append([x["f_Hz"], x["roughness_linear_dB_re_1um"], x["lw_rolling_linear_dB_re_1pW"], x["lw_rolling_dB_re_1pW"],
+                     x["delta_LF_dB"], x["delta_LF_p05_dB"], x["delta_LF_p95_dB"], y["lw_rolling_dB_re_1pW"],
                      y["delta_LF_dB"], y["delta_LF_p05_dB"], y["delta_LF_p95_dB"]])
     write_csv(os.path.join(out, "noise2.csv"),
-              ["f_Hz", "roughness_dB_re_1um", "lw_rolling_linear_dB", "lw_rolling_nl_25kN_dB",
+              ["f_Hz", "roughness_dB_re_1um", "lw_rolling_linear_dB_re_1pW", "lw_rolling_nl_25kN_dB_re_1pW",
                "delta_LF_25kN_dB", "delta_LF_25kN_p05_dB", "delta_LF_25kN_p95_dB",
-               "lw_rolling_nl_50kN_dB", "delta_LF_50kN_dB", "delta_LF_50kN_p05_dB",
+               "lw_rolling_nl_50kN_dB_re_1pW", "delta_LF_50kN_dB", "delta_LF_50kN_p05_dB",
                "delta_LF_50kN_p95_dB"], rows)
     n25, n50 = res["25kN"]["nonlinear"], res["50kN"]["nonlinear"]
     figure(out, "noise2", "corrected against linear rolling noise, corrugated rail, 140 km/h",
@@ -163,8 +163,8 @@ set yrange [*:*]
 plot 'noise2.csv' skip 1 u 1:5:6:7 w yerrorlines lt 2 pt 5 ps 0.6 t '25 kN', \\
      '' skip 1 u 1:9:10:11 w yerrorlines lt 3 pt 9 ps 0.6 t '50 kN', 0 w l lt 6 notitle
 unset multiplot
-""".replace("@L@", "%.1f" % res["25kN"]["lw_rolling_linear_dBA"]).replace(
-        "@N25@", "%.1f" % res["25kN"]["lw_rolling_dBA"]).replace("@N50@", "%.1f" % res["50kN"]["lw_rolling_dBA"]).replace(
+""".replace("@L@", "%.1f" % res["25kN"]["lw_rolling_linear_dBA_re_1pW"]).replace(
+        "@N25@", "%.1f" % res["25kN"]["lw_rolling_dBA_re_1pW"]).replace("@N50@", "%.1f" % res["50kN"]["lw_rolling_dBA_re_1pW"]).replace(
         "@V25@", "linear adequate" if n25["linear_adequate"] else "NOT adequate").replace(
         "@V50@", "linear adequate" if n50["linear_adequate"] else "NOT adequate"), h=760)
     return res
@@ -180,7 +180,7 @@ def impact_dBA(wrsim, out, kind, v, load, rolling_rows=False):
                  "--rail-roughness", "cnossos:1")
     both = emission(wrsim, "--speed", "%gkm/h" % v, "--impact", path)
     os.remove(path)
-    return e["lw_rolling_dBA"], both["lw_rolling_dBA"]
+    return e["lw_rolling_dBA_re_1pW"], both["lw_rolling_dBA_re_1pW"]
 
 
 def slope(xs, ys):
@@ -193,8 +193,8 @@ def fig3(wrsim, out):
     speeds = [30, 40, 50, 60, 80, 100, 120, 140, 160, 180, 200]
     rows = []
     for v in speeds:
-        rc = emission(wrsim, "--speed", "%gkm/h" % v)["lw_rolling_dBA"]
-        rd = emission(wrsim, "--speed", "%gkm/h" % v, "--wheel-roughness", "cnossos:5")["lw_rolling_dBA"]
+        rc = emission(wrsim, "--speed", "%gkm/h" % v)["lw_rolling_dBA_re_1pW"]
+        rd = emission(wrsim, "--speed", "%gkm/h" % v, "--wheel-roughness", "cnossos:5")["lw_rolling_dBA_re_1pW"]
         f = {W: impact_dBA(wrsim, out, ["--flat", "50mm"], v, W) for W in ("25kN", "50kN", "100kN")}
         rows.append([v, rc, rd, f["25kN"][0], f["50kN"][0], f["100kN"][0], f["50kN"][1]])
     write_csv(os.path.join(out, "noise3.csv"),
@@ -225,9 +225,9 @@ def fig4(wrsim, out):
     speeds = [40, 60, 80, 100, 140, 200]
     rows = []
     for v in speeds:
-        rc = emission(wrsim, "--speed", "%gkm/h" % v)["lw_rolling_dBA"]
+        rc = emission(wrsim, "--speed", "%gkm/h" % v)["lw_rolling_dBA_re_1pW"]
         tab = emission(wrsim, "--speed", "%gkm/h" % v, "--impact", "cnossos:3", "--wheel-roughness",
-                       "cnossos:1", "--rail-roughness", "cnossos:1")["lw_rolling_dBA"]
+                       "cnossos:1", "--rail-roughness", "cnossos:1")["lw_rolling_dBA_re_1pW"]
         dn = impact_dBA(wrsim, out, ["--joint", "step:2mm"], v, "50kN")[0]
         up = impact_dBA(wrsim, out, ["--joint", "step:-1mm"], v, "50kN")[0]
         dp = impact_dBA(wrsim, out, ["--dip", "1mm:0.6m", "--joint", "step:0.5mm"], v, "50kN")[0]
@@ -261,13 +261,13 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     rail = corrugated_row(a.out)
     f1 = fig1(a.wrsim, a.out)
-    print("noise1: rolling %.2f dB(A), with one joint/100 m %.2f dB(A)" % (f1[0]["lw_rolling_dBA"], f1[1]["lw_rolling_dBA"]))
+    print("noise1: rolling %.2f dB(A), with one joint/100 m %.2f dB(A)" % (f1[0]["lw_rolling_dBA_re_1pW"], f1[1]["lw_rolling_dBA_re_1pW"]))
     f2 = fig2(a.wrsim, a.out, rail)
     for W, r in f2.items():
         n = r["nonlinear"]
         print("noise2 %s: linear %.2f -> NL %.2f dB(A); max |dL_F| %.2f dB at %g Hz; rms/u0 %.3f; "
               "adequate %s; rms criterion %s; loss of contact %.2f %%" %
-              (W, r["lw_rolling_linear_dBA"], r["lw_rolling_dBA"], n["max_abs_delta_LF_dB"],
+              (W, r["lw_rolling_linear_dBA_re_1pW"], r["lw_rolling_dBA_re_1pW"], n["max_abs_delta_LF_dB"],
                n["max_abs_delta_LF_f_Hz"], n["rms_over_u0"], n["linear_adequate"],
                n["rms_criterion_linear"], n["loss_of_contact_percent"]))
     rows, s = fig3(a.wrsim, a.out)

@@ -12,7 +12,8 @@ W="$1"; SRC="$2"
 cd "$T"
 
 # by_hand CMD CSV PREFIX ROW..: the command's --json of those rows of CSV (PREFIX<row>.json);
-# flat.py: a JSON summary flattened to results.csv's column names
+# flat.py: a JSON summary flattened to results.csv's column names (a "...bands" array's
+# elements by their nominal frequency or wavelength, others numbered from 1)
 by_hand() {
   local cmd=$1 csv=$2 pre=$3 i args; shift 3
   for i in "$@"; do
@@ -27,7 +28,13 @@ def flat(o, p=""):
     if isinstance(o, dict):
         for k, v in o.items(): yield from flat(v, p + k + "_")
     elif isinstance(o, list):
-        for i, v in enumerate(o): yield from flat(v, p + str(i + 1) + "_")
+        for i, v in enumerate(o):
+            if p.endswith("bands_") and isinstance(v, dict) and "f_Hz" in v:
+                yield from flat(v, p + "%gHz_" % v["f_Hz"])
+            elif p.endswith("bands_") and isinstance(v, dict) and "lambda_mm" in v:
+                yield from flat(v, p + "%gmm_" % v["lambda_mm"])
+            else:
+                yield from flat(v, p + str(i + 1) + "_")
     else: yield p[:-1], o
 PY
 

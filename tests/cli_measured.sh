@@ -60,12 +60,12 @@ head -4 "$T/spec.csv" | grep -q '^wavelength_m,level_dB_re_1um$' && ok || bad "s
 head -1 "$T/row.csv" | grep -q '^id,Description,Reference,lambda_2000mm' && ok || bad "CNOSSOS row header: $(head -1 "$T/row.csv")"
 # the measured rail into random, and into emission both ways
 "$W" random --spectrum "$T/spec.csv" --speed 30 --duration 0.2 --json >"$T/r.json" 2>"$T/r.err" && ok || bad "random --spectrum measured: $(cat "$T/r.err")"
-e1=$("$W" emission --speed 100km/h --rail-roughness "$T/spec.csv" --json | python3 -c "import json,sys; print(json.load(sys.stdin)['lw_rolling_dBA'])")
-e2=$("$W" emission --speed 100km/h --rail-roughness "$T/row.csv" --json | python3 -c "import json,sys; print(json.load(sys.stdin)['lw_rolling_dBA'])")
+e1=$("$W" emission --speed 100km/h --rail-roughness "$T/spec.csv" --json | python3 -c "import json,sys; print(json.load(sys.stdin)['lw_rolling_dBA_re_1pW'])")
+e2=$("$W" emission --speed 100km/h --rail-roughness "$T/row.csv" --json | python3 -c "import json,sys; print(json.load(sys.stdin)['lw_rolling_dBA_re_1pW'])")
 # the row is written with 2 decimals: 0.01 dB per band at most
 near "$e1" "$e2" 0.01 && ok || bad "emission: spectrum $e1 vs its CNOSSOS row $e2 dB(A)"
-e3=$("$W" emission --speed 100km/h --rail-roughness cnossos-rail --json | python3 -c "import json,sys; print(json.load(sys.stdin)['lw_rolling_dBA'])")
-e4=$("$W" emission --speed 100km/h --rail-roughness cnossos:4 --json | python3 -c "import json,sys; print(json.load(sys.stdin)['lw_rolling_dBA'])")
+e3=$("$W" emission --speed 100km/h --rail-roughness cnossos-rail --json | python3 -c "import json,sys; print(json.load(sys.stdin)['lw_rolling_dBA_re_1pW'])")
+e4=$("$W" emission --speed 100km/h --rail-roughness cnossos:4 --json | python3 -c "import json,sys; print(json.load(sys.stdin)['lw_rolling_dBA_re_1pW'])")
 [ "$e3" = "$e4" ] && ok || bad "emission cnossos-rail $e3 vs cnossos:4 $e4"
 b3=$("$W" roughness --spectrum cnossos-rail:4 --speed 30 --bands 2>/dev/null | md5sum)
 b4=$("$W" roughness --spectrum cnossos-rail --speed 30 --bands 2>/dev/null | md5sum)

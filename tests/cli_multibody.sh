@@ -43,8 +43,22 @@ python3 - "$T/r2.json" <<'PY' && ok || bad "2 wheels: linear time domain vs eq. 
 import json, sys
 d = json.load(open(sys.argv[1]))
 assert len(d['wheels']) == 2 and d['track_fit']['passivity']['passive']
-e = max(abs(b['level_lin_dB'] - b['level_eq1_dB']) for w in d['wheels'] for b in w['bands'])
+e = max(abs(b['level_lin_dB_re_1N'] - b['level_eq1_dB_re_1N']) for w in d['wheels'] for b in w['bands'])
 print('max |lin - eq1| =', e, 'dB'); sys.exit(0 if e < 0.01 else 1)
+PY
+#    --out DIR: bands.csv in long format, every wheel's bands (issue 21), equal to the JSON's
+"$W" random --spectrum corrugated --track continuous --wheels 2 --axle-spacing 2.5 --out "$T/r2d" \
+  >/dev/null 2>&1 || bad "random 2 wheels --out failed"
+python3 - "$T/r2d/bands.csv" "$T/r2.json" <<'PY' && ok || bad "2 wheels: bands.csv long format"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+d = json.load(open(sys.argv[2]))
+assert list(rows[0])[:3] == ['wheel', 'f_Hz', 'f_centre_Hz'], list(rows[0])[:3]
+for j, w in enumerate(d['wheels']):
+    mine = [r for r in rows if r['wheel'] == str(j + 1)]
+    assert len(mine) == len(w['bands']) == 21, (j, len(mine))
+    for r, b in zip(mine, w['bands']):
+        assert abs(float(r['level_nl_dB_re_1N']) - b['level_nl_dB_re_1N']) < 1e-5, (j, r['f_Hz'])
 PY
 # harmonic, two wheels through the rail (delayed): time domain linear vs eq. (1) per wheel
 "$W" harmonic --freq 300 --amplitude 1e-6 --contact linear --track continuous --wheels 2 \

@@ -14,21 +14,38 @@ python3 - "$T/e.json" <<'PY' && ok || bad "emission JSON"
 import json,sys
 d=json.load(open(sys.argv[1])); b=d["bands"]
 assert len(b)==24 and b[0]["f_Hz"]==50 and b[-1]["f_Hz"]==10000
-assert abs(b[0]["lw_rolling_dB"]-98.6704)<1e-3, b[0]
-assert "lw_superstructure_dB" not in b[0] and "lw_bridge_dB" not in b[0] and "lw_per_metre_dB" not in b[0]
-assert d["impact"]["source"]=="cnossos:1" and "lw_rolling_dBA" in d
+assert abs(b[0]["lw_rolling_dB_re_1pW"]-98.6704)<1e-3, b[0]
+assert "lw_superstructure_dB_re_1pW" not in b[0] and "lw_bridge_dB_re_1pW" not in b[0] and "lw_per_metre_dB_re_1pW_m" not in b[0]
+assert d["impact"]["source"]=="cnossos:1" and "lw_rolling_dBA_re_1pW" in d
 PY
 "$W" emission --speed 100km/h --flow 12 --superstructure-transfer cnossos:3 --bridge cnossos:4 --json >"$T/f.json" && ok || bad "emission --flow"
 python3 - "$T/f.json" <<'PY' && ok || bad "per-metre levels"
 import json,sys,math
 d=json.load(open(sys.argv[1])); b=d["bands"][10]
-tot=10*math.log10(10**(b["lw_rolling_dB"]/10)+10**(b["lw_bridge_dB"]/10))
-assert abs(b["lw_per_metre_dB"]-(tot+10*math.log10(12/(1000*100))))<1e-9
-assert "lw_superstructure_dBA" in d and "lw_per_metre_dBA" in d
+tot=10*math.log10(10**(b["lw_rolling_dB_re_1pW"]/10)+10**(b["lw_bridge_dB_re_1pW"]/10))
+assert abs(b["lw_per_metre_dB_re_1pW_m"]-(tot+10*math.log10(12/(1000*100))))<1e-9
+assert "lw_superstructure_dBA_re_1pW" in d and "lw_per_metre_dBA_re_1pW_m" in d
 PY
 "$W" emission --speed 80km/h --out "$T/e.csv" >/dev/null && ok || bad "emission --out"
-head -1 "$T/e.csv" | grep -qx 'f_Hz,f_centre_Hz,roughness_total_dB_re_1um,lw_track_dB,lw_vehicle_dB,lw_rolling_dB' && ok || bad "emission CSV header: $(head -1 "$T/e.csv")"
-[ "$(wc -l <"$T/e.csv")" -eq 25 ] && ok || bad "emission CSV rows"
+head -1 "$T/e.csv" | grep -qx 'f_Hz,f_centre_Hz,roughness_total_dB_re_1um,lw_track_dB_re_1pW,lw_vehicle_dB_re_1pW,lw_rolling_dB_re_1pW,lw_track_dBA_re_1pW,lw_vehicle_dBA_re_1pW,lw_rolling_dBA_re_1pW' && ok || bad "emission CSV header: $(head -1 "$T/e.csv")"
+[ "$(wc -l <"$T/e.csv")" -eq 26 ] && ok || bad "emission CSV rows"
+# the A-weighted bands are L + A(f), and the "total" row holds the JSON's A-weighted totals
+"$W" emission --speed 80km/h --json >"$T/e80.json"
+python3 - "$T/e.csv" "$T/e80.json" <<'PY' && ok || bad "emission CSV A-weighting or totals"
+import csv, json, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+d = json.load(open(sys.argv[2]))
+A = {50: -30.2, 1000: 0.0, 10000: -2.5}  # IEC 61672-1 1/3-octave A-weights
+for r in rows[:-1]:
+    f = float(r['f_Hz'])
+    if f in A: assert abs(float(r['lw_rolling_dBA_re_1pW']) - float(r['lw_rolling_dB_re_1pW']) - A[f]) < 1e-3, r
+tot = rows[-1]
+assert tot['f_Hz'] == 'total' and tot['lw_rolling_dB_re_1pW'] == ''
+for k in ('lw_track', 'lw_vehicle', 'lw_rolling'):
+    assert abs(float(tot[k + '_dBA_re_1pW']) - d[k + '_dBA_re_1pW']) < 1e-4, k
+    e = 10 * math.log10(sum(10 ** (float(r[k + '_dBA_re_1pW']) / 10) for r in rows[:-1]))
+    assert abs(e - d[k + '_dBA_re_1pW']) < 1e-3, (k, e)
+PY
 
 # impact -> CNOSSOS impact-roughness row -> emission
 "$W" impact --flat 50mm --speed 80km/h --load 50kN --out "$T/flat.csv" >"$T/imp.txt" 2>"$T/err" || bad "impact --flat: $(cat "$T/err")"
@@ -39,7 +56,7 @@ python3 - "$T/fi.json" "$T/e.json" <<'PY' && ok || bad "flat impact raises the e
 import json,sys
 d=json.load(open(sys.argv[1])); e=json.load(open(sys.argv[2]))
 assert abs(d["impact_joint_density_per_100m"]-100/(2*3.141592653589793*0.46))<1e-3
-assert d["lw_rolling_dBA"]>e["lw_rolling_dBA"]+1
+assert d["lw_rolling_dBA_re_1pW"]>e["lw_rolling_dBA_re_1pW"]+1
 PY
 "$W" impact --joint step:-1mm:8mm --speed 100km/h --joint-density 2 --json >"$T/j.json" 2>"$T/err" && ok || bad "impact --joint: $(cat "$T/err")"
 python3 -c "
@@ -55,7 +72,7 @@ import json,sys
 d=json.load(open(sys.argv[1])); n=d["nonlinear"]
 assert n["linear_adequate"] is True and n["rms_criterion_linear"] is True and n["wheels_per_rail"]==1
 b=d["bands"]; assert b[20]["delta_LF_dB"] is not None and b[21]["delta_LF_dB"] is None
-assert abs(b[5]["lw_rolling_dB"]-b[5]["lw_rolling_linear_dB"]-b[5]["delta_LF_dB"])<1e-9
+assert abs(b[5]["lw_rolling_dB_re_1pW"]-b[5]["lw_rolling_linear_dB_re_1pW"]-b[5]["delta_LF_dB"])<1e-9
 PY
 "$W" emission --speed 100km/h --nonlinear --load 50kN --realisations 2 | grep -q "verdict: the linear method is ADEQUATE" && ok || bad "verdict line"
 

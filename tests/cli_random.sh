@@ -59,11 +59,11 @@ printf 'f_Hz,level_dB_re_1um\n100,3\n200,abc\n' >"$T/nonnum.csv"
 r=$(py "$T/c25.json" "$T/c50.json" <<'PY'
 import json, sys
 a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2]))
-worst=max(abs(x["level_lin_dB"]-x["level_eq1_dB"]) for x in a["bands"])
+worst=max(abs(x["level_lin_dB_re_1N"]-x["level_eq1_dB_re_1N"]) for x in a["bands"])
 ok = len(a["bands"])==21 and worst<0.05 and a["loss_of_contact_percent"]>0 and b["loss_of_contact_percent"]==0
 ok = ok and a["mean_abs_diff_dB"]>b["mean_abs_diff_dB"] and abs(a["mean_force_N"]/25000-1)<1e-4
 ok = ok and abs(a["rms_over_u0"]-0.602)<0.002 and a["seed"]==1 and a["periodic"] and a["transient_converged"]
-ok = ok and all(abs(x["diff_dB"]-(x["level_nl_dB"]-x["level_lin_dB"]))<1e-9 for x in a["bands"])
+ok = ok and all(abs(x["diff_dB"]-(x["level_nl_dB_re_1N"]-x["level_lin_dB_re_1N"]))<1e-9 for x in a["bands"])
 print("ok" if ok else "bad worst=%g %r"%(worst,{k:a[k] for k in a if k!="bands"}))
 PY
 )
@@ -91,9 +91,9 @@ expect_fail 1 "exactly one" "$W" random --load 25kN
 r=$(py "$T/tb_s.json" "$T/tb_p.json" "$T/tb_w.json" <<'PY'
 import json, sys
 s,p,w=[json.load(open(f)) for f in sys.argv[1:]]
-dp=max(abs(a["level_nl_dB"]-b["level_nl_dB"]) for a,b in zip(s["bands"],p["bands"]))
+dp=max(abs(a["level_nl_dB_re_1N"]-b["level_nl_dB_re_1N"]) for a,b in zip(s["bands"],p["bands"]))
 ok = p["periodic"] and not w["periodic"] and w["welch_segments"]>=3 and dp<1e-4
-ok = ok and p["bands"][0]["level_eq1_dB"] is None
+ok = ok and p["bands"][0]["level_eq1_dB_re_1N"] is None
 print("ok" if ok else "bad dp=%g periodic=%s/%s"%(dp,p["periodic"],w["periodic"]))
 PY
 )

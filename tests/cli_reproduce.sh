@@ -24,7 +24,8 @@ expect_fail 1 "unknown option '--bogus'" "$W" reproduce --bogus
 if "$W" reproduce --quick --out "$T/res" >"$T/run.out" 2>"$T/run.err"; then ok; else
   bad "reproduce --quick failed: $(cat "$T/run.err")"; fi
 grep -q "claims agree" "$T/run.out" && ok || bad "no summary line: $(cat "$T/run.out")"
-[ ! -s "$T/run.err" ] && ok || bad "stderr not empty (progress must be off when not a tty): $(head -c 300 "$T/run.err")"
+# stderr not a tty: progress lines only (cli/progress.h), each "wrsim reproduce: [T s] ..."
+! grep -qv '^wrsim reproduce: \[[0-9.]* s\] ' "$T/run.err" && ok || bad "stderr holds more than progress lines: $(head -c 300 "$T/run.err")"
 missing=""
 for f in $FIGS; do for x in csv gp png svg; do [ -s "$T/res/$f.$x" ] || missing="$missing $f.$x"; done; done
 for f in $EXTRA; do [ -s "$T/res/$f" ] || missing="$missing $f"; done

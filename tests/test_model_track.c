@@ -308,7 +308,7 @@ static void library_reproduces_the_cli(void **state)
         double mad = json_after(&c, "mean_abs_diff_dB");
         double rms = json_after(&c, "rms_dynamic_force_N");
         double rlin = json_after(&c, "rms_dynamic_force_lin_N");
-        double eq1 = json_after(&c, "level_eq1_dB"); /* the 50 Hz band */
+        double eq1 = json_after(&c, "level_eq1_dB_re_1N"); /* the 50 Hz band */
         print_message("wheel %d: CLI mean |diff| %.17g dB, library %.17g dB\n", j + 1, mad,
                       q[j].mean_abs_diff_dB);
         assert_true(mx == q[j].nl.max_force_N);

@@ -253,8 +253,9 @@ def random(load_N=25e3, spectrum="corrugated", seed=1, realisations=1, speed_m_s
     spectra (None: the file's). params: model settings and fs_Hz, df_Hz, duration_s, tol_dB,
     max_transient_periods. Returns the summary keys of ``wrsim random --json`` (spreads over
     the realisations as dicts mean/min/max/p05/p95 when realisations > 1) and ``bands``: a
-    dict of numpy arrays (f_Hz, f_centre_Hz, level_nl_dB, level_lin_dB, level_eq1_dB, diff_dB,
-    roughness_level_dB_re_1um and, for several realisations, their *_spread dicts).
+    dict of numpy arrays (f_Hz, f_centre_Hz, level_nl_dB_re_1N, level_lin_dB_re_1N,
+    level_eq1_dB_re_1N, diff_dB, roughness_level_dB_re_1um and, for several realisations,
+    their *_spread dicts).
     """
     h = _model(load_N, track, "hertz", dict(params, seed=seed, realisations=realisations))
     # maxb: room for WR_MAX_BANDS (wrsim/bands.h), the most bands a random result holds

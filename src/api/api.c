@@ -287,9 +287,9 @@ static const char *const RANDOM_KEYS[] = {
     SPREAD("mean_abs_diff_dB"),
     SPREAD("loss_of_contact_percent"), SPREAD("max_force_over_load")};
 static const char *const RANDOM_COLS[] = {
-    "f_Hz", "f_centre_Hz", "level_nl_dB", "level_lin_dB", "level_eq1_dB", "diff_dB",
-    "roughness_level_dB_re_1um", SPREAD("level_nl_dB"), SPREAD("level_lin_dB"),
-    SPREAD("diff_dB")};
+    "f_Hz", "f_centre_Hz", "level_nl_dB_re_1N", "level_lin_dB_re_1N", "level_eq1_dB_re_1N",
+    "diff_dB", "roughness_level_dB_re_1um", SPREAD("level_nl_dB_re_1N"),
+    SPREAD("level_lin_dB_re_1N"), SPREAD("diff_dB")};
 #undef SPREAD
 #define NRANDKEYS ((int)(sizeof RANDOM_KEYS / sizeof *RANDOM_KEYS))
 #define NRANDCOLS ((int)(sizeof RANDOM_COLS / sizeof *RANDOM_COLS))
