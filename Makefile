@@ -3,6 +3,8 @@
 #   make test   install missing Debian packages, build, run every test (CTest + cmocka)
 #   make test-sanitize   the same tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench  build and run the benchmarks
+#   make figures  regenerate the documentation's figures (docs/figures: engineering, docs/noise:
+#               noise) with their data and gnuplot scripts (minutes)
 #   make fuzz   build the libFuzzer targets (clang, ASan+UBSan) and run each FUZZ_SECONDS
 #               (default 60); make fuzz-short runs each 5 s (CI). See fuzz/README.md.
 #   make install PREFIX=/usr/local   build with that prefix and install (cmake --install)
@@ -11,7 +13,7 @@ BUILD ?= build
 RESULTS ?= results
 PREFIX ?= /usr/local
 
-.PHONY: all deps build run test test-sanitize bench clean install fuzz fuzz-short fuzz-build
+.PHONY: all deps build run test test-sanitize bench clean install fuzz fuzz-short fuzz-build figures
 
 all: build
 
@@ -32,6 +34,10 @@ test-sanitize: deps
 	@cmake -S . -B $(BUILD)-san -DCMAKE_BUILD_TYPE=Debug -DWRSIM_SANITIZE=ON >/dev/null
 	@cmake --build $(BUILD)-san -j $(JOBS)
 	cd $(BUILD)-san && ASAN_OPTIONS=detect_leaks=1:exitcode=86 UBSAN_OPTIONS=print_stacktrace=1:exitcode=87 ctest --output-on-failure -j $(JOBS)
+
+figures: build
+	bash scripts/engineering_figures.sh docs/figures $(BUILD)/wrsim
+	python3 scripts/noise_figures.py --wrsim $(BUILD)/wrsim --out docs/noise
 
 bench: build
 	@cmake --build $(BUILD) -j $(JOBS) >/dev/null

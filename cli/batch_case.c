@@ -128,11 +128,13 @@ char **wr_batch_argv(const wr_batch *b, int r, int validate, char *msg, size_t m
         int k = -1;
         for (int j = 0; j < ci->nopt; j++)
             if (!strcmp(ci->opt[j], name)) k = j;
-        if (k < 0 || !strcmp(name, "out")) {
+        if (k < 0 || !strcmp(name, "out") || !strcmp(name, "plot")) {
             snprintf(msg, msglen, "'%s' after --: %s", a,
-                     !strcmp(name, "out") ? "a case writes only into DIR/cases/<row>/ (give "
-                                            "the table's out column)"
-                                          : "not an option of this command by its full name");
+                     !strcmp(name, "out")    ? "a case writes only into DIR/cases/<row>/ (give "
+                                               "the table's out column)"
+                     : !strcmp(name, "plot") ? "a case writes only into DIR/cases/<row>/ (a "
+                                               "batch does not plot its cases)"
+                                             : "not an option of this command by its full name");
             bad = 1;
         }
     }
@@ -143,6 +145,12 @@ char **wr_batch_argv(const wr_batch *b, int r, int validate, char *msg, size_t m
         int k = -1;
         for (int i = 0; i < ci->nopt; i++)
             if (!strcmp(ci->opt[i], name)) k = i;
+        if (k >= 0 && !strcmp(name, "plot")) {
+            snprintf(msg, msglen, "column 'plot': a case writes only into DIR/cases/<row>/ (a "
+                     "batch does not plot its cases; plot from results.csv)");
+            bad = 1;
+            break;
+        }
         if (k < 0) { /* a column names an option exactly (no prefix, no '=') */
             snprintf(msg, msglen, "column '%.60s': not an option of wrsim %s by its full name%s",
                      name, cmd, strchr(name, '=') ? " (a header cell holds a name, no '=')" : "");

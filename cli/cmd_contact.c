@@ -1,8 +1,10 @@
 /* wrsim contact: the Fig. 9 curves, Hertz force-deflection, tangents and NL/L ratios. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "plot.h"
 
 const char wr_cli_contact_summary[] = "contact force-deflection curves and tangents (TM 852 Fig. 9)";
 
@@ -18,7 +20,7 @@ int wr_cli_contact(int argc, char **argv)
     double C_H = WR_TABLE1_C_H, umax = 150e-6, load = NAN;
     int points = 301;
     wr_dlist loads = {2, {25e3, 50e3}};
-    const char *out = NULL;
+    const char *out = NULL, *plot = NULL;
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"loads", OPT_DLIST, Q_FORCE, &loads, "W1,W2,..", "static loads for the tangents (default 25000,50000 N)", NULL});
     wr_opt_add(&s, (wr_opt){"load", OPT_DOUBLE, Q_FORCE, &load, "N", "a single static load (replaces --loads)", NULL});
@@ -26,8 +28,10 @@ int wr_cli_contact(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"umax", OPT_DOUBLE, Q_LENGTH, &umax, "M", "largest deflection (default 150e-6 m)", NULL});
     wr_opt_add(&s, (wr_opt){"points", OPT_INT, Q_NUMBER, &points, "N", "number of deflection points (default 301)", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
+    cli_plot_option(&s, &plot, "the Hertz law and its tangents (TM 852 Fig. 9a)");
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
     if (!isnan(load) && wr_opt_given(&s, "loads")) {
         wr_cli_error(cmd.name, "give --load W or --loads W1,W2,.., not both");
         return WR_EXIT_USAGE;
@@ -66,22 +70,50 @@ int wr_cli_contact(int argc, char **argv)
                      "N/m^1.5)", umax, C_H);
         return WR_EXIT_USAGE;
     }
+    char *buf = NULL;
+    size_t len = 0;
     wr_out o;
     if (wr_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
-    fprintf(o.fp, "deflection_m,force_hertz_N");
+    FILE *t = plot ? open_memstream(&buf, &len) : o.fp; /* the table, kept for --plot */
+    if (!t) {
+        wr_out_abort(&o);
+        return WR_EXIT_FAIL;
+    }
+    fprintf(t, "deflection_m,force_hertz_N");
     for (int j = 0; j < loads.n; j++)
-        fprintf(o.fp, ",force_lin_%gN_N,ratio_nl_lin_%gN", loads.v[j], loads.v[j]);
-    fprintf(o.fp, "\n");
+        fprintf(t, ",force_lin_%gN_N,ratio_nl_lin_%gN", loads.v[j], loads.v[j]);
+    fprintf(t, "\n");
     for (int i = 0; i < points; i++) {
         double u = umax * i / (points - 1);
         double f = wr_contact_force(&hz, u, NULL);
-        fprintf(o.fp, "%.6e,%.6e", u, f);
+        fprintf(t, "%.6e,%.6e", u, f);
         for (int j = 0; j < loads.n; j++) {
             double fl = wr_contact_force(&lin[j], u, NULL);
-            fprintf(o.fp, ",%.6e,", fl);
-            if (fl > 0) fprintf(o.fp, "%.6f", f / fl);
+            fprintf(t, ",%.6e,", fl);
+            if (fl > 0) fprintf(t, "%.6f", f / fl);
         }
-        fprintf(o.fp, "\n");
+        fprintf(t, "\n");
     }
-    return wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
+    if (plot) {
+        fclose(t);
+        fwrite(buf, 1, len, o.fp);
+    }
+    rc = wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
+    if (!rc && plot) {
+        char script[1200];
+        int n = snprintf(script, sizeof script,
+                         "set xlabel 'deflection u ({/Symbol m}m)'\nset ylabel 'contact force (kN)'\n"
+                         "set key top left\nset yrange [0:*]\n"
+                         "plot @CSV@ using (1e6 * column('deflection_m')):(1e-3 * "
+                         "column('force_hertz_N')) with lines lt 1 title 'Hertz, C_H u^{1.5}'");
+        for (int j = 0; j < loads.n; j++)
+            n += snprintf(script + n, sizeof script - (size_t)n, ", \\\n     '' using (1e6 * "
+                          "column('deflection_m')):(1e-3 * column('force_lin_%gN_N')) with lines "
+                          "lt %d title 'tangent at %g kN'", loads.v[j], 2 + j % 5, 1e-3 * loads.v[j]);
+        snprintf(script + n, sizeof script - (size_t)n, "\n");
+        rc = cli_plot_table(plot, 800, 500, "the Hertz contact law and its linearisations (TM 852 "
+                            "Fig. 9a)", buf, len, script, cmd.name);
+    }
+    free(buf);
+    return rc;
 }

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "plot.h"
 #include "random_cli.h"
 
 const char wr_cli_emission_summary[] =
@@ -76,6 +77,44 @@ static void write_csv(FILE *fp, const wr_cnossos_result *r, const wr_cnossos_res
     for (int k = 0; k < nw + (nl ? 3 : 0); k++) fprintf(fp, ",");
     for (int k = 0; k < nw; k++) fprintf(fp, ",%.4f", w[k].tot);
     fprintf(fp, "\n");
+}
+
+/* --plot: the sound power of each source per band (the --out table's data), the A-weighted
+ * totals in the key. */
+static int plot_emission(const char *path, const wr_cnossos_input *in, const wr_cnossos_result *r,
+                         const wr_cnossos_result *lin, const wr_noise_nl_result *nl)
+{
+    char *buf = NULL, title[200], script[2400];
+    size_t len = 0;
+    FILE *t = open_memstream(&buf, &len);
+    if (!t) return WR_EXIT_FAIL;
+    write_csv(t, r, lin, nl);
+    fclose(t);
+    snprintf(title, sizeof title, "CNOSSOS-EU sound power per source, %.4g km/h, %g axles (per "
+             "vehicle)", 3.6 * in->speed_m_s, in->axles);
+    int n = snprintf(script, sizeof script,
+                     "set logscale x\nset xrange [40:12500]\nset xlabel '1/3-octave band (Hz)'\n"
+                     "set ylabel 'sound power level (dB re 1 pW)'\nset key bottom center\n"
+                     "plot @CSV@ using 'f_Hz':'lw_track_dB_re_1pW' with linespoints lt 1 pt 7 "
+                     "ps 0.5 title 'track (rail, sleepers): %.1f dB(A)', \\\n"
+                     "     '' using 'f_Hz':'lw_vehicle_dB_re_1pW' with linespoints lt 3 pt 5 "
+                     "ps 0.5 title 'vehicle (wheels): %.1f dB(A)', \\\n"
+                     "     '' using 'f_Hz':'lw_rolling_dB_re_1pW' with lines lt 7 lw 3 title "
+                     "'rolling%s: %.1f dB(A)'",
+                     r->lw_track_dBA, r->lw_vehicle_dBA, nl ? ", non-linear correction" : "",
+                     r->lw_rolling_dBA);
+    if (nl)
+        n += snprintf(script + n, sizeof script - (size_t)n, ", \\\n     '' using 'f_Hz':"
+                      "'lw_rolling_linear_dB_re_1pW' with lines lt 2 title 'rolling, linear: "
+                      "%.1f dB(A)'", lin->lw_rolling_dBA);
+    if (r->has_bridge)
+        n += snprintf(script + n, sizeof script - (size_t)n, ", \\\n     '' using 'f_Hz':"
+                      "'lw_bridge_dB_re_1pW' with linespoints lt 4 pt 9 ps 0.5 title 'bridge: "
+                      "%.1f dB(A)'", r->lw_bridge_dBA);
+    snprintf(script + n, sizeof script - (size_t)n, "\n");
+    int rc = cli_plot_table(path, 800, 500, title, buf, len, script, "emission");
+    free(buf);
+    return rc;
 }
 
 static void print_json(const wr_cnossos_input *in, const wr_cnossos_result *r,
@@ -235,7 +274,7 @@ int wr_cli_emission(int argc, char **argv)
     wr_cnossos_input_default(&in);
     in.speed_m_s = NAN;
     const char *wheel = "cnossos:3", *rail = "cnossos:3", *cf = "cnossos:6", *veh = "cnossos:6",
-               *trk = "cnossos:7", *imp = NULL, *sup = NULL, *bridge = NULL, *out = NULL,
+               *trk = "cnossos:7", *imp = NULL, *sup = NULL, *bridge = NULL, *out = NULL, *plot = NULL,
                *interp = "energy";
     int json = 0, nonlinear = 0;
     double threshold = 1.0, fmax = 5000.0;
@@ -262,9 +301,11 @@ int wr_cli_emission(int argc, char **argv)
     wr_cli_synth_options(&so, &s, 5);
     int nl_end = s.n;
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the band table here", NULL});
+    cli_plot_option(&s, &plot, "the sound power per source and band (and the non-linear correction's rolling noise with --nonlinear)");
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
     for (int i = nl_first; i < nl_end && !nonlinear; i++)
         if (s.given[i]) {
             wr_cli_error(cmd.name, "--%s applies to the non-linear correction: give --nonlinear "
@@ -359,5 +400,5 @@ int wr_cli_emission(int argc, char **argv)
         print_json(&in, &res, &lin, pnl);
     else
         print_text(&in, &res, &lin, pnl);
-    return WR_EXIT_OK;
+    return plot ? plot_emission(plot, &in, &res, &lin, pnl) : WR_EXIT_OK;
 }

@@ -5,8 +5,49 @@
 #include <string.h>
 
 #include "cli.h"
+#include "plot.h"
 
 const char wr_cli_fit_summary[] = "fit a rational MDOF model H(s) to a track receptance (Table 2)";
+
+/* --plot: the exact receptance (when the track is an exact model) and the fitted H(i omega),
+ * magnitude over phase, from a decade below the fitted band to a decade above it. */
+static int plot_fit(const char *path, const wr_cli_model *m, const char *track, double fmin,
+                    double fmax)
+{
+    enum { NP = 400 };
+    double f[NP];
+    wr_complex a[NP];
+    wr_error err = {0};
+    const double f0 = fmin / 5, f1 = fmax * 2;
+    for (int i = 0; i < NP; i++) f[i] = f0 * pow(f1 / f0, (double)i / (NP - 1));
+    int exact = m->has_exact && wr_track_sample(&m->exact, NP, f, a, &err) == WR_OK;
+    cli_plot p;
+    char title[200];
+    snprintf(title, sizeof title, "%s track: %sfitted H(s), m = %d, n = %d, %g-%g Hz", track,
+             exact ? "exact receptance and " : "", m->fit.tf.m, m->fit.tf.n, fmin, fmax);
+    if (cli_plot_open(&p, path, 800, 700, title, "fit")) return WR_EXIT_FAIL;
+    fprintf(p.csv.fp, "f_Hz,exact_mag_m_N,exact_phase_deg,fit_mag_m_N,fit_phase_deg\n");
+    for (int i = 0; i < NP; i++) {
+        const wr_complex h = wr_tf_eval(&m->fit.tf, 2 * M_PI * f[i]);
+        fprintf(p.csv.fp, "%.6f,", f[i]);
+        if (exact) fprintf(p.csv.fp, "%.8e,%.4f", cabs(a[i]), carg(a[i]) * 180 / M_PI);
+        else fprintf(p.csv.fp, ",");
+        fprintf(p.csv.fp, ",%.8e,%.4f\n", cabs(h), carg(h) * 180 / M_PI);
+    }
+    fprintf(p.gp.fp,
+            "set multiplot layout 2,1\nset logscale xy\nset format y '10^{%%L}'\n"
+            "set autoscale xfix\nunset xlabel\nset ylabel '|{/Symbol a}| (m/N)'\n"
+            "set key bottom left\nset arrow 1 from %g, graph 0 to %g, graph 1 nohead lt 7 dt 3 lw 1\n"
+            "set arrow 2 from %g, graph 0 to %g, graph 1 nohead lt 7 dt 3 lw 1\n"
+            "plot '%s' using 'f_Hz':'exact_mag_m_N' with lines lt 1 title 'exact', \\\n"
+            "     '' using 'f_Hz':'fit_mag_m_N' with lines lt 2 title 'fitted'\n"
+            "unset logscale y\nset format y '%%g'\nunset title\nset xlabel 'frequency (Hz)'\n"
+            "set ylabel 'phase (degrees)'\nset yrange [-180:180]\nset ytics 45\n"
+            "plot '%s' using 'f_Hz':'exact_phase_deg' with lines lt 1 title 'exact', \\\n"
+            "     '' using 'f_Hz':'fit_phase_deg' with lines lt 2 title 'fitted'\n"
+            "unset multiplot\n", fmin, fmin, fmax, fmax, p.csv_name, p.csv_name);
+    return cli_plot_finish(&p, "fit");
+}
 
 int wr_cli_fit(int argc, char **argv)
 {
@@ -23,7 +64,7 @@ int wr_cli_fit(int argc, char **argv)
         "  wrsim fit --track discrete --method vf --den 16 --num 15 --save discrete16.json"};
     wr_cli_track_opts t;
     wr_cli_track_defaults(&t);
-    const char *track = "continuous", *method = NULL, *save = NULL;
+    const char *track = "continuous", *method = NULL, *save = NULL, *plot = NULL;
     int num = INT_MIN, den = INT_MIN, json = 0; /* INT_MIN: not given */
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &track, "MODEL", "continuous (default), discrete or FILE.csv", NULL});
@@ -36,8 +77,10 @@ int wr_cli_fit(int argc, char **argv)
     wr_cli_track_options(&t, &s, 0);
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print the result as JSON", NULL});
     wr_opt_add(&s, (wr_opt){"save", OPT_STRING, Q_NUMBER, &save, "FILE.json", "save the fitted model", NULL});
+    cli_plot_option(&s, &plot, "the exact and the fitted receptance, magnitude and phase, over the fitted band");
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
     if (den != INT_MIN && (den < 1 || den > WR_TF_MAX_ORDER)) {
         wr_cli_error(cmd.name, "--den %d: the denominator order must be 1..%d", den, WR_TF_MAX_ORDER);
         return WR_EXIT_USAGE;
@@ -130,6 +173,7 @@ int wr_cli_fit(int argc, char **argv)
                        cimag(r->poles[i]), fn, zeta);
             }
     }
+    rc = plot ? plot_fit(plot, &m, track, t.fit_fmin_Hz, t.fit_fmax_Hz) : WR_EXIT_OK;
     wr_cli_model_free(&m);
-    return WR_EXIT_OK;
+    return rc;
 }

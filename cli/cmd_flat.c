@@ -4,12 +4,42 @@
 #include <string.h>
 
 #include "cli.h"
+#include "plot.h"
 
 static int flat_mb_row(void *ctx, int N, const wr_sim_sample *x)
 {
     wr_cli_mb_history_row(ctx, N, x);
     fputc('\n', (FILE *)ctx);
     return 0;
+}
+
+/* --plot: a history (force against time, loss of contact shaded) or the speed table (peak
+ * force / W and the loss of contact against speed). */
+static int plot_flat(const char *path, const char *data, size_t n, int history, int mb,
+                     double load_N, const wr_flat *f, int rounded)
+{
+    char title[200], script[1400];
+    if (history) {
+        snprintf(title, sizeof title, "contact force over a %s wheel flat of %.4g mm, %.4g km/h, "
+                 "%.4g kN", rounded ? "rounded" : "new", 1e3 * f->length_m, 3.6 * f->speed_m_s,
+                 1e-3 * load_N);
+        cli_plot p;
+        if (cli_plot_open(&p, path, 900, 500, title, "flat")) return WR_EXIT_FAIL;
+        fwrite(data, 1, n, p.csv.fp);
+        cli_plot_history_script(p.gp.fp, p.csv_name, mb, load_N);
+        return cli_plot_finish(&p, "flat");
+    }
+    snprintf(title, sizeof title, "impact of a %s wheel flat of %.4g mm against speed, %.4g kN",
+             rounded ? "rounded" : "new", 1e3 * f->length_m, 1e-3 * load_N);
+    snprintf(script, sizeof script,
+             "set xlabel 'train speed (km/h)'\nset ylabel 'peak force / static load'\n"
+             "set y2label 'loss of contact (ms)'\nset ytics nomirror\nset y2tics\n"
+             "set key top left\n"
+             "plot @CSV@ using 'speed_km_h':'max_force_over_load' with linespoints lt 1 pt 7 "
+             "title 'peak force / W', \\\n"
+             "     '' using 'speed_km_h':'loss_of_contact_ms' axes x1y2 with linespoints lt 2 "
+             "pt 5 title 'loss of contact'\n");
+    return cli_plot_table(path, 800, 500, title, data, n, script, "flat");
 }
 
 /* The JSON members of a multibody flat run: the model, sleeper passing, wheels: [...]. */
@@ -66,7 +96,7 @@ int wr_cli_flat(int argc, char **argv)
     double speed = NAN, tail = 0.05;
     int rounded = 0, json = 0;
     wr_dlist speeds = {0};
-    const char *out = NULL;
+    const char *out = NULL, *plot = NULL;
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"length", OPT_DOUBLE, Q_LENGTH, &f.length_m, "M", "flat length l (default 0.05 m)", NULL});
     wr_opt_add(&s, (wr_opt){"rounded", OPT_FLAG, Q_NUMBER, &rounded, NULL, "a rounded (worn, 1 - cos) flat instead of a new one", NULL});
@@ -78,10 +108,12 @@ int wr_cli_flat(int argc, char **argv)
     wr_cli_model_options(&m, &s);
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the history or table here (table default: stdout)", NULL});
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "one speed: print a JSON summary", NULL});
+    cli_plot_option(&s, &plot, "one speed: the contact force history, loss of contact shaded; --speeds: the peak force / W and the loss of contact against speed");
     wr_cli_mb mb;
     wr_cli_mb_options(&mb, &s, WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
     if (isnan(speed) == (speeds.n == 0)) {
         wr_cli_error(cmd.name, "give either --speed or --speeds (not both)");
         return WR_EXIT_USAGE;
@@ -151,16 +183,25 @@ int wr_cli_flat(int argc, char **argv)
         wr_cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
-    if (history && out) {
+    /* the history or table: into a buffer when it is also plotted, else straight to --out */
+    char *tbuf = NULL;
+    size_t tlen = 0;
+    FILE *tf = plot ? open_memstream(&tbuf, &tlen) : (out || !history) ? o.fp : NULL;
+    if (plot && !tf) {
+        if (out || !history) wr_out_abort(&o);
+        wr_cli_model_free(&m);
+        return WR_EXIT_FAIL;
+    }
+    if (history && tf) {
         if (use_mb) {
-            wr_cli_mb_history_header(o.fp, mb.wheels);
-            fputc('\n', o.fp);
+            wr_cli_mb_history_header(tf, mb.wheels);
+            fputc('\n', tf);
         } else {
-            fprintf(o.fp, WR_CLI_HISTORY_HEADER "\n");
+            fprintf(tf, WR_CLI_HISTORY_HEADER "\n");
         }
     }
     if (!history)
-        fprintf(o.fp, "speed_m_s,speed_km_h,max_force_N,max_force_over_load,min_force_N,"
+        fprintf(tf, "speed_m_s,speed_km_h,max_force_N,max_force_over_load,min_force_N,"
                       "loss_of_contact_ms,separations%s\n",
                 use_mb && mb.moving ? ",sleeper_passing_Hz,sleeper_passing_1_N" : "");
     wr_flat_result wr[WR_MODEL_MAX_WHEELS];
@@ -168,7 +209,7 @@ int wr_cli_flat(int argc, char **argv)
         f.speed_m_s = speeds.v[i];
         f.t_centre_s = wr_flat_lead_in_s(&f);
         wr_flat_result r;
-        FILE *hf = history && out ? o.fp : NULL;
+        FILE *hf = history ? tf : NULL;
         if (use_mb) {
             /* the moving model follows the speed; a fixed one is built once */
             if ((i == 0 || mb.moving) &&
@@ -202,15 +243,15 @@ int wr_cli_flat(int argc, char **argv)
             return WR_EXIT_FAIL;
         }
         if (!history) {
-            fprintf(o.fp, "%.4f,%.3f,%.6e,%.5f,%.6e,%.4f,%zu", r.speed_m_s, 3.6 * r.speed_m_s,
+            fprintf(tf, "%.4f,%.3f,%.6e,%.5f,%.6e,%.4f,%zu", r.speed_m_s, 3.6 * r.speed_m_s,
                     r.max_force_N, r.max_force_over_load, r.min_force_N, 1e3 * r.loss_of_contact_s,
                     r.separations);
             if (use_mb && mb.moving) {
                 const wr_model_sleeper_passing sp = mb.sp[0];
-                if (sp.valid) fprintf(o.fp, ",%.6g,%.6e", sp.sleeper_passing_Hz, sp.harm[0].amplitude_N);
-                else fprintf(o.fp, ",,");
+                if (sp.valid) fprintf(tf, ",%.6g,%.6e", sp.sleeper_passing_Hz, sp.harm[0].amplitude_N);
+                else fprintf(tf, ",,");
             }
-            fputc('\n', o.fp);
+            fputc('\n', tf);
         } else if (json) {
             printf("{\n  ");
             wr_cli_track_json(stdout, &m);
@@ -237,6 +278,12 @@ int wr_cli_flat(int argc, char **argv)
     }
     wr_cli_mb_free(&mb);
     wr_cli_model_free(&m);
-    if (out || !history) return wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
-    return WR_EXIT_OK;
+    if (plot) {
+        fclose(tf);
+        if (out || !history) fwrite(tbuf, 1, tlen, o.fp);
+    }
+    rc = (out || !history) && wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
+    if (!rc && plot) rc = plot_flat(plot, tbuf, tlen, history, use_mb, m.sim.load_N, &f, rounded);
+    free(tbuf);
+    return rc;
 }

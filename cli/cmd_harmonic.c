@@ -4,18 +4,22 @@
 #include <string.h>
 
 #include "cli.h"
+#include "plot.h"
 #include "harmonic_cli.h"
 
 const char wr_cli_harmonic_summary[] = "one harmonic-roughness run to steady state (TM 852 §3)";
 
 typedef struct hist {
-    FILE *fp;
+    FILE *fp;      /* --out, or NULL */
     double load_N; /* NaN: one load, no load_N column */
+    FILE *plot;    /* --plot's data (the first load only), or NULL */
 } hist;
 
 static int history_row(void *ctx, const wr_sim_sample *x)
 {
     const hist *h = ctx;
+    if (h->plot) wr_cli_history_row(h->plot, x);
+    if (!h->fp) return 0;
     if (!isnan(h->load_N)) fprintf(h->fp, "%.6g,", h->load_N);
     return wr_cli_history_row(h->fp, x);
 }
@@ -23,6 +27,11 @@ static int history_row(void *ctx, const wr_sim_sample *x)
 static int mb_history_row(void *ctx, int N, const wr_sim_sample *x)
 {
     const hist *h = ctx;
+    if (h->plot) {
+        wr_cli_mb_history_row(h->plot, N, x);
+        fputc('\n', h->plot);
+    }
+    if (!h->fp) return 0;
     if (!isnan(h->load_N)) fprintf(h->fp, "%.6g,", h->load_N);
     wr_cli_mb_history_row(h->fp, N, x);
     fputc('\n', h->fp);
@@ -130,7 +139,7 @@ struct wr_cli_hcase {
     wr_cli_model m;
     wr_harmonic_params hp;
     double freq, amp, scale, speed;
-    const char *out;
+    const char *out, *plot;
     int json;
     wr_dlist loads;
     wr_optset s;
@@ -196,7 +205,7 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
     wr_cli_model_defaults(&c->m);
     wr_harmonic_params_default(&c->hp);
     c->freq = NAN, c->amp = NAN, c->scale = 1.0;
-    c->out = NULL;
+    c->out = c->plot = NULL;
     c->json = 0;
     c->loads = (wr_dlist){1, {c->m.sim.load_N}};
     wr_opt_add(&c->s, (wr_opt){"freq", OPT_DOUBLE, Q_FREQ, &c->freq, "HZ", "roughness frequency (required; a --moving run on the discrete track with --amplitude 0 may leave it out and is analysed over whole sleeper-passing periods, V/d)", NULL});
@@ -209,6 +218,7 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
     wr_opt_add(&c->s, (wr_opt){"t-max", OPT_DOUBLE, Q_TIME, &c->hp.t_max_s, "S", "give up after this simulated time (default 10 s)", NULL});
     wr_opt_add(&c->s, (wr_opt){"periods", OPT_INT, Q_NUMBER, &c->hp.history_periods, "N", "periods of steady-state history written by --out (default 2)", NULL});
     wr_opt_add(&c->s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &c->out, "FILE.csv", "write the time history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N; load_N first for several loads)", NULL});
+    cli_plot_option(&c->s, &c->plot, "the contact force over the analysed periods (wheel 1, first load), loss of contact shaded");
     wr_opt_add(&c->s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &c->json, NULL, "print a JSON summary on stdout (an array for several loads)", NULL});
     c->speed = NAN;
     wr_opt_add(&c->s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &c->speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1); the speed of a --moving contact", NULL});
@@ -272,7 +282,13 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
                                "amplitude), not both");
         goto fail;
     }
-    if (!wr_opt_given(&c->s, "out") && wr_opt_given(&c->s, "periods")) {
+    if (c->plot && (rc = cli_plot_check(c->plot, cmd.name))) goto fail;
+    if (c->plot && c->periodic) {
+        wr_cli_error(cmd.name, "--plot draws the time-domain run; --method periodic has none");
+        rc = WR_EXIT_USAGE;
+        goto fail;
+    }
+    if (!wr_opt_given(&c->s, "out") && !c->plot && wr_opt_given(&c->s, "periods")) {
         wr_cli_error(cmd.name, "--periods sets the history written by --out: give --out FILE");
         goto fail;
     }
@@ -296,7 +312,7 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
                      isnan(c->amp) ? c->scale : c->amp, zero_ok ? "non-negative" : "positive");
         goto fail;
     }
-    if (c->out && c->hp.history_periods < 1) {
+    if ((c->out || c->plot) && c->hp.history_periods < 1) {
         wr_cli_error(cmd.name, "--periods %d: --out needs at least 1 period of history",
                      c->hp.history_periods);
         goto fail;
@@ -368,7 +384,7 @@ static int load_done(wr_cli_hcase *c, int l, int st, const wr_error *e)
 
 int wr_cli_harmonic_single_run(const wr_cli_hcase *c)
 {
-    return !c->use_mb && c->nl == 1 && !c->out;
+    return !c->use_mb && c->nl == 1 && !c->out && !c->plot;
 }
 
 int wr_cli_harmonic_prepare(wr_cli_hcase *c, const wr_harmonic_params **p, const wr_contact **law,
@@ -470,8 +486,20 @@ int wr_cli_harmonic_compute(wr_cli_hcase *c)
     const int nl = c->nl, NW = c->NW, use_mb = c->use_mb;
     if (c->periodic) return compute_periodic(c);
     wr_out o;
-    hist h = {NULL, NAN};
-    int have_out = 0, rc = WR_EXIT_FAIL;
+    hist h = {NULL, NAN, NULL};
+    cli_plot pl;
+    int have_out = 0, have_plot = 0, rc = WR_EXIT_FAIL;
+    if (c->plot) {
+        char title[160];
+        snprintf(title, sizeof title, "contact force, %.4g Hz roughness of %.3g um, %.4g kN, %s "
+                 "contact", c->freq, 1e6 * c->hp.amplitude_m, 1e-3 * c->loads.v[0], c->m.contact);
+        if (cli_plot_open(&pl, c->plot, 900, 500, title, cmd.name)) return WR_EXIT_FAIL;
+        have_plot = 1;
+        h.plot = pl.csv.fp;
+        if (use_mb) wr_cli_mb_history_header(h.plot, NW);
+        else fprintf(h.plot, WR_CLI_HISTORY_HEADER);
+        fputc('\n', h.plot);
+    }
     if (c->out) {
         if (wr_out_open(&o, c->out, cmd.name)) return WR_EXIT_FAIL;
         have_out = 1;
@@ -495,11 +523,12 @@ int wr_cli_harmonic_compute(wr_cli_hcase *c)
             st = wr_model_harmonic_run(c->mb.model, &c->hp, !strcmp(c->m.contact, "linear"),
                                        wr_opt_given(&c->s, "excite") ? c->mb.excite : 0,
                                        c->wres + (size_t)l * NW, c->wfeq + (size_t)l * NW,
-                                       c->mb.sp, h.fp ? mb_history_row : NULL, &h, &err);
+                                       c->mb.sp, h.fp || h.plot ? mb_history_row : NULL, &h, &err);
         } else {
             st = wr_harmonic_run_model(c->m.model, &c->hp, !strcmp(c->m.contact, "linear"),
-                                       &c->res[l], h.fp ? history_row : NULL, &h, &err);
+                                       &c->res[l], h.fp || h.plot ? history_row : NULL, &h, &err);
         }
+        h.plot = NULL; /* the plot shows the first load */
         if ((rc = load_done(c, l, st, &err))) goto done;
     }
     rc = WR_EXIT_OK;
@@ -507,8 +536,15 @@ int wr_cli_harmonic_compute(wr_cli_hcase *c)
         have_out = 0;
         if (wr_out_commit(&o, cmd.name)) rc = WR_EXIT_FAIL;
     }
+    if (have_plot) {
+        have_plot = 0;
+        cli_plot_history_script(pl.gp.fp, pl.csv_name, use_mb, c->loads.v[0]);
+        if (!rc) rc = cli_plot_finish(&pl, cmd.name);
+        else cli_plot_abort(&pl);
+    }
 done:
     if (have_out) wr_out_abort(&o);
+    if (have_plot) cli_plot_abort(&pl);
     return rc;
 }
 

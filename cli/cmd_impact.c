@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "plot.h"
 
 const char wr_cli_impact_summary[] =
     "impact force of a flat or rail joint, as equivalent roughness for CNOSSOS (beyond TM 852)";
@@ -27,6 +28,49 @@ static int two_lengths(const char *text, double *a, double *b, char *msg, size_t
         if (wr_cli_quantity(c + 1, Q_LENGTH, b, msg, n)) return -1;
     }
     return wr_cli_quantity(buf, Q_LENGTH, a, msg, n);
+}
+
+/* --plot: the impact's equivalent roughness per band beside the rolling roughness of the
+ * CNOSSOS-EU defaults (wheel cnossos:3 (+) rail cnossos:3, at the speed), over the impact's force
+ * level. */
+static int plot_impact(const char *path, const wr_impact_result *r, const char *desc)
+{
+    wr_cnossos_row w, ra;
+    wr_error err = {0};
+    double lam[WR_CNOSSOS_NLAMBDA], roll[WR_CNOSSOS_NFREQ];
+    if (wr_cnossos_row_load(WR_CNOSSOS_WHEEL_ROUGHNESS, "cnossos:3", NULL, &w, &err) ||
+        wr_cnossos_row_load(WR_CNOSSOS_RAIL_ROUGHNESS, "cnossos:3", NULL, &ra, &err)) {
+        wr_cli_error("impact", "--plot: %s", err.msg);
+        return WR_EXIT_FAIL;
+    }
+    for (int i = 0; i < WR_CNOSSOS_NLAMBDA; i++)
+        lam[i] = 10 * log10(pow(10, w.value_dB[i] / 10) + pow(10, ra.value_dB[i] / 10));
+    if (wr_cnossos_lambda_to_freq(lam, r->speed_m_s, WR_CNOSSOS_INTERP_ENERGY, roll, NULL, &err)) {
+        wr_cli_error("impact", "--plot: %s", err.msg);
+        return WR_EXIT_FAIL;
+    }
+    cli_plot p;
+    if (cli_plot_open(&p, path, 800, 700, desc, "impact")) return WR_EXIT_FAIL;
+    fprintf(p.csv.fp, "f_Hz,roughness_eq_dB_re_1um,rolling_roughness_dB_re_1um,"
+                      "force_level_dB_re_1N\n");
+    for (int j = 0; j < WR_CNOSSOS_NFREQ; j++) {
+        fprintf(p.csv.fp, "%g,", r->f_nominal_Hz[j]);
+        if (isfinite(r->roughness_eq_dB[j])) fprintf(p.csv.fp, "%.4f", r->roughness_eq_dB[j]);
+        fprintf(p.csv.fp, ",%.4f,", roll[j]);
+        if (isfinite(r->force_level_dB[j])) fprintf(p.csv.fp, "%.4f", r->force_level_dB[j]);
+        fputc('\n', p.csv.fp);
+    }
+    fprintf(p.gp.fp,
+            "set multiplot layout 2,1\nset logscale x\nset xrange [40:12500]\nunset xlabel\n"
+            "set ylabel 'roughness (dB re 1 {/Symbol m}m)'\nset key bottom left\n"
+            "plot '%s' using 'f_Hz':'roughness_eq_dB_re_1um' with linespoints lt 2 pt 7 ps 0.5 "
+            "title 'impact, equivalent roughness', \\\n"
+            "     '' using 'f_Hz':'rolling_roughness_dB_re_1um' with linespoints lt 1 pt 5 ps 0.5 "
+            "title 'rolling: CNOSSOS wheel 3 (+) rail 3'\n"
+            "unset title\nset xlabel '1/3-octave band (Hz)'\nset ylabel 'force level (dB re 1 N)'\n"
+            "plot '%s' using 'f_Hz':'force_level_dB_re_1N' with linespoints lt 4 pt 7 ps 0.5 "
+            "title 'impact force'\nunset multiplot\n", p.csv_name, p.csv_name);
+    return cli_plot_finish(&p, "impact");
 }
 
 int wr_cli_impact(int argc, char **argv)
@@ -56,7 +100,7 @@ int wr_cli_impact(int argc, char **argv)
     wr_impact_params ip;
     wr_impact_params_default(&ip);
     double flat_len = NAN, speed = NAN, R = 0.46;
-    const char *joint = NULL, *dip = NULL, *out = NULL, *cf = NULL;
+    const char *joint = NULL, *dip = NULL, *out = NULL, *cf = NULL, *plot = NULL;
     int rounded = 0, json = 0;
     double depth = 0.0;
     wr_optset s = {0};
@@ -72,9 +116,11 @@ int wr_cli_impact(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cf, "ROW", "CNOSSOS contact filter to subtract from the wavelength-band values (default none)", NULL});
     wr_cli_model_options(&m, &s);
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the CNOSSOS impact-roughness row here", NULL});
+    cli_plot_option(&s, &plot, "the impact's equivalent roughness per band against the rolling roughness of the CNOSSOS-EU default wheel and rail (cnossos:3 each), and its force level");
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary with the band spectra", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
     int nkind = !isnan(flat_len) + (joint != NULL && dip == NULL) + (dip != NULL);
     if (nkind != 1) {
         wr_cli_error(cmd.name, "give one of --flat, --joint or --dip (--joint with --dip: a dipped "
@@ -238,5 +284,5 @@ int wr_cli_impact(int argc, char **argv)
             printf("%6g %7.2f %10.2f %8.2f\n", r.f_nominal_Hz[j], r.force_level_dB[j],
                    r.transfer_dB[j], r.roughness_eq_dB[j]);
     }
-    return WR_EXIT_OK;
+    return plot ? plot_impact(plot, &r, desc) : WR_EXIT_OK;
 }

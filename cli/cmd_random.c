@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "plot.h"
 #include "random_cli.h"
 
 const char wr_cli_random_summary[] =
@@ -466,7 +467,7 @@ struct wr_cli_rcase {
     wr_random_params rp;
     wr_cli_synth so;
     wr_cli_mb mb;
-    const char *spec, *file, *outdir, *cfilter;
+    const char *spec, *file, *outdir, *cfilter, *plot;
     double speed, duration, period;
     int json, use_mb, none, nreal, go, resample;
     wr_dlist loads;
@@ -514,9 +515,11 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
     wr_opt_remove(&c->s, "contact"); /* both models always run */
     wr_opt_add(&c->s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &c->json, NULL, "print a JSON summary on stdout", NULL});
     wr_opt_add(&c->s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &c->outdir, "DIR", "write bands.csv, history.csv and summary.json into DIR (atomically)", NULL});
+    cli_plot_option(&c->s, &c->plot, "the force spectra of wheel 1 (first load), non-linear against linear and eq. (1), and their difference");
     wr_cli_mb_options(&c->mb, &c->s, WR_CLI_MB_SPECTRA | WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &c->s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (c->plot && (rc = cli_plot_check(c->plot, cmd.name))) return rc;
     c->use_mb = wr_cli_mb_active(&c->mb, &c->s);
     c->none = 0; /* --spectrum none (moving): zero roughness, the force varies at V/d */
     if (c->use_mb) {
@@ -868,6 +871,34 @@ fail:
     return wr_cli_exit_code(rc);
 }
 
+/* --plot: wheel 1's band spectra at the first load, non-linear, linear and eq. (1), over
+ * their difference (the data: bands.csv's columns). */
+static int plot_bands(const wr_cli_rcase *c)
+{
+    cli_plot p;
+    char title[200];
+    snprintf(title, sizeof title, "contact force spectra, %s, %.4g kN%s", c->ri.roughness,
+             1e-3 * c->lr[0].load_N, c->ri.reconstructed ? " (spectrum RECONSTRUCTED, TM 852 Fig. 11)" : "");
+    if (cli_plot_open(&p, c->plot, 800, 700, title, cmd.name)) return WR_EXIT_FAIL;
+    wr_cli_random_bands_csv(p.csv.fp, &c->lr[0].res[0], c->nreal > 1 ? &c->lr[0].st : NULL, 1,
+                            (double)NAN, 0);
+    fprintf(p.gp.fp,
+            "set multiplot layout 2,1\n"
+            "set logscale x\nset xrange [40:6300]\nunset xlabel\n"
+            "set ylabel 'force level (dB re 1 N)'\nset key bottom left\n"
+            "plot '%s' using 'f_Hz':'level_nl_dB_re_1N' with linespoints lt 1 pt 7 ps 0.6 "
+            "title 'non-linear (Hertz)', \\\n"
+            "     '' using 'f_Hz':'level_lin_dB_re_1N' with linespoints lt 2 pt 5 ps 0.6 "
+            "title 'linearised', \\\n"
+            "     '' using 'f_Hz':'level_eq1_dB_re_1N' with lines lt 3 title 'eq. (1)'\n"
+            "unset title\nset xlabel '1/3-octave band (Hz)'\n"
+            "set ylabel 'non-linear - linear (dB)'\nset key top left\n"
+            "plot '%s' using 'f_Hz':'diff_dB' with linespoints lt 4 pt 7 ps 0.6 "
+            "title 'difference', 0 with lines lt 7 lw 1 notitle\n"
+            "unset multiplot\n", p.csv_name, p.csv_name);
+    return cli_plot_finish(&p, cmd.name);
+}
+
 int wr_cli_random_write(wr_cli_rcase *c)
 {
     if (c->json) {
@@ -890,7 +921,7 @@ int wr_cli_random_write(wr_cli_rcase *c)
             }
         }
     }
-    return WR_EXIT_OK;
+    return c->plot ? plot_bands(c) : WR_EXIT_OK;
 }
 
 void wr_cli_random_free(wr_cli_rcase *c)

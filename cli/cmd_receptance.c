@@ -5,8 +5,9 @@
 #include <string.h>
 #include <strings.h>
 
-#include "progress.h"
 #include "cli.h"
+#include "plot.h"
+#include "progress.h"
 
 const char wr_cli_receptance_summary[] = "track point receptance: continuous, discrete, MDOF (Figs 2-3)";
 
@@ -108,6 +109,31 @@ static int effective_progress(const wr_track_model *tm, const wr_cli_mb *mb,
     }
     if (!rc) cli_progress_end(&prog, n, n, NULL);
     return rc;
+}
+
+/* --plot: |alpha| (log-log) over its phase, the data the table's. */
+static int plot_receptance(const char *path, const double *f, const double complex *a, int n,
+                           const char *what, const char *cmd)
+{
+    cli_plot p;
+    char title[128];
+    snprintf(title, sizeof title, "%s receptance", what);
+    if (cli_plot_open(&p, path, 800, 700, title, cmd)) return WR_EXIT_FAIL;
+    fprintf(p.csv.fp, "f_Hz,re_m_N,im_m_N,mag_m_N,phase_deg\n");
+    for (int i = 0; i < n; i++)
+        fprintf(p.csv.fp, "%.6f,%.8e,%.8e,%.8e,%.4f\n", f[i], creal(a[i]), cimag(a[i]),
+                cabs(a[i]), carg(a[i]) * 180 / M_PI);
+    fprintf(p.gp.fp,
+            "set multiplot layout 2,1\n"
+            "set logscale xy\nset format y '10^{%%L}'\nset ylabel '|{/Symbol a}| (m/N)'\n"
+            "unset xlabel\nset key top right\n"
+            "plot '%s' using 'f_Hz':'mag_m_N' with lines lt 1 title '|{/Symbol a}|'\n"
+            "unset logscale y\nset format y '%%g'\nunset title\n"
+            "set xlabel 'frequency (Hz)'\nset ylabel 'phase (degrees)'\nset yrange [-180:180]\n"
+            "set ytics 45\n"
+            "plot '%s' using 'f_Hz':'phase_deg' with lines lt 1 title 'phase'\n"
+            "unset multiplot\n", p.csv_name, p.csv_name);
+    return cli_plot_finish(&p, cmd);
 }
 
 /* The options of wr_cli_mb_options that place the wheels: only with --effective. */
@@ -225,7 +251,7 @@ int wr_cli_receptance(int argc, char **argv)
         "  wrsim receptance --track discrete --wheels 2 --axle-spacing 2.5 --effective --peaks"};
     wr_cli_track_opts t;
     wr_cli_track_defaults(&t);
-    const char *track = "continuous", *out = NULL, *grid = NULL, *freqs = NULL;
+    const char *track = "continuous", *out = NULL, *grid = NULL, *freqs = NULL, *plot = NULL;
     double fmin = NAN, fmax = NAN, transfer = NAN; /* NAN, INT_MIN, NULL: not given */
     int points = INT_MIN, thirds = 0, peaks = 0, wheel = 0, effective = 0;
     double C_H = WR_TABLE1_C_H;
@@ -255,8 +281,10 @@ int wr_cli_receptance(int argc, char **argv)
     wr_cli_mb_options(&mb, &s, 0);
     wr_opt_add(&s, (wr_opt){"peaks", OPT_FLAG, Q_NUMBER, &peaks, NULL, "list the peaks and minima of |alpha| on stderr", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
+    cli_plot_option(&s, &plot, "the receptance's magnitude and phase");
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
     if ((rc = check_wheel(&s, wheel, effective, tk0, tk1, &mb, &wp, cmd.name))) return rc;
     if (effective && !(C_H > 0 && isfinite(C_H))) {
         wr_cli_error(cmd.name, "--hertz-constant %g N/m^1.5: must be positive", C_H);
@@ -402,6 +430,7 @@ int wr_cli_receptance(int argc, char **argv)
                 carg(a[i]) * 180 / M_PI);
     if (peaks) print_extrema(f, a, n, stderr);
     rc = wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
+    if (!rc && plot) rc = plot_receptance(plot, f, a, n, wheel ? "wheel" : effective ? "effective rail" : !isnan(transfer) ? "transfer" : "rail", cmd.name);
 done:
     wr_finite_track_destroy(tm.finite);
     free(f);

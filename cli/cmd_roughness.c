@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "plot.h"
 #include "random_cli.h"
 
 const char wr_cli_roughness_summary[] =
@@ -25,6 +26,44 @@ static void meta_head(FILE *f, const char *what, const wr_random_spectrum_info *
                    "5.4), not digitised from TM 852\"");
 }
 
+/* --plot of --bands: the band levels against frequency. */
+static int plot_bands(const char *path, const wr_band_spectrum *bs,
+                      const wr_random_spectrum_info *info, int reconstructed)
+{
+    cli_plot p;
+    char title[200];
+    snprintf(title, sizeof title, "roughness spectrum %s%s", info->name,
+             reconstructed ? " (RECONSTRUCTED, TM 852 Fig. 11)" : "");
+    if (cli_plot_open(&p, path, 800, 500, title, "roughness")) return WR_EXIT_FAIL;
+    fprintf(p.csv.fp, "f_Hz,level_dB_re_1um\n");
+    for (int b = 0; b < bs->bands.n; b++)
+        fprintf(p.csv.fp, "%g,%.4f\n", bs->bands.band[b].nominal_Hz, bs->level_dB[b]);
+    fprintf(p.gp.fp, "set logscale x\nset xlabel '1/3-octave band (Hz)'\n"
+                     "set ylabel 'roughness level (dB re 1 {/Symbol m}m)'\nset key top right\n"
+                     "plot '%s' using 'f_Hz':'level_dB_re_1um' with linespoints lt 1 pt 7 title "
+                     "'band level'\n", p.csv_name);
+    return cli_plot_finish(&p, "roughness");
+}
+
+/* --plot of a synthesised series: r(t) over the samples written. */
+static int plot_series(const char *path, const wr_rough_series *r, size_t n,
+                       const wr_random_spectrum_info *info, uint32_t seed, int reconstructed)
+{
+    cli_plot p;
+    char title[200];
+    snprintf(title, sizeof title, "roughness synthesised from %s, seed %u%s", info->name, seed,
+             reconstructed ? " (spectrum RECONSTRUCTED)" : "");
+    if (cli_plot_open(&p, path, 900, 400, title, "roughness")) return WR_EXIT_FAIL;
+    fprintf(p.csv.fp, "t_s,roughness_m\n");
+    for (size_t i = 0; i < n; i++)
+        fprintf(p.csv.fp, "%.17g,%.10e\n", (double)i / r->fs_Hz, r->r_m[i % r->n]);
+    fprintf(p.gp.fp, "set xlabel 'time (ms)'\nset ylabel 'roughness ({/Symbol m}m, + = dip)'\n"
+                     "set autoscale xfix\nunset key\n"
+                     "plot '%s' using (1e3 * column('t_s')):(1e6 * column('roughness_m')) with "
+                     "lines lt 1 lw 1\n", p.csv_name);
+    return cli_plot_finish(&p, "roughness");
+}
+
 /* Commit the data and then its sidecar (if any); a failure of either fails the command. */
 static int commit_both(wr_out *o, wr_out *meta, const char *cmd)
 {
@@ -37,7 +76,7 @@ static int commit_both(wr_out *o, wr_out *meta, const char *cmd)
 
 /* The options of --analyse (a measured profile's 1/3-octave wavelength spectrum). */
 typedef struct analyse_opts {
-    const char *file, *out, *average, *format, *table;
+    const char *file, *out, *average, *format, *table, *plot;
     double lambda_min, lambda_max;
     int resample, json;
 } analyse_opts;
@@ -120,6 +159,36 @@ static int analyse_write(FILE *f, const analyse_opts *a, const wr_rough_profile 
     return WR_OK;
 }
 
+/* --plot of --analyse: every line's band levels and their average against wavelength. */
+static int plot_analyse(const analyse_opts *a, const wr_rough_profile *pr,
+                        const wr_profile_spectrum *ps)
+{
+    cli_plot p;
+    char title[200];
+    snprintf(title, sizeof title, "1/3-octave roughness spectrum of %.80s (%d line(s), %s "
+             "average)", a->file, pr->n_lines, a->average);
+    if (cli_plot_open(&p, a->plot, 800, 500, title, "roughness")) return WR_EXIT_FAIL;
+    fprintf(p.csv.fp, "lambda_mm,level_dB_re_1um");
+    for (int l = 0; l < pr->n_lines; l++) fprintf(p.csv.fp, ",%s_dB_re_1um", pr->name[l]);
+    fputc('\n', p.csv.fp);
+    for (int b = 0; b < ps->n_bands; b++) {
+        fprintf(p.csv.fp, "%g,%.4f", 1e3 * ps->lambda_nominal_m[b], ps->level_dB_re_1um[b]);
+        for (int l = 0; l < pr->n_lines; l++) fprintf(p.csv.fp, ",%.4f", ps->line_dB_re_1um[l][b]);
+        fputc('\n', p.csv.fp);
+    }
+    fprintf(p.gp.fp, "set logscale x\nset xrange [*:*] reverse\nset autoscale xfix\nset xlabel 'wavelength (mm)'\n"
+                     "set ylabel 'roughness level (dB re 1 {/Symbol m}m)'\nset key top right\n"
+                     "plot '%s' using 'lambda_mm':'level_dB_re_1um' with linespoints lt 7 lw 3 "
+                     "pt 7 title 'average'", p.csv_name);
+    for (int l = 0; l < pr->n_lines; l++) {
+        fprintf(p.gp.fp, ", \\\n     '' using 'lambda_mm':'%s_dB_re_1um' with lines lt %d "
+                         "lw 1 noenhanced title ", pr->name[l], 1 + l % 6);
+        cli_gp_str(p.gp.fp, pr->name[l]);
+    }
+    fprintf(p.gp.fp, "\n");
+    return cli_plot_finish(&p, "roughness");
+}
+
 static int analyse_cmd(const char *name, const analyse_opts *a)
 {
     wr_rough_load_params lp;
@@ -177,6 +246,7 @@ static int analyse_cmd(const char *name, const analyse_opts *a)
         if (wr_out_commit(&o, name)) rc = WR_EXIT_FAIL;
     }
     if (a->json && rc == WR_EXIT_OK) analyse_json(stdout, a, pr, &ps);
+    if (rc == WR_EXIT_OK && a->plot) rc = plot_analyse(a, pr, &ps);
     wr_rough_profile_destroy(pr);
     return rc;
 }
@@ -212,7 +282,7 @@ int wr_cli_roughness(int argc, char **argv)
     const char *spec = NULL, *out = NULL, *low = "keep";
     double speed = NAN, duration = NAN, fmin = 50, fmax = 5000;
     int bands = 0;
-    analyse_opts an = {NULL, NULL, "energy", "spectrum", "rail", NAN, NAN, 0, 0};
+    analyse_opts an = {NULL, NULL, "energy", "spectrum", "rail", NULL, NAN, NAN, 0, 0};
     wr_cli_synth so;
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"spectrum", OPT_STRING, Q_NUMBER, &spec, "NAME|FILE.csv", "roughness spectrum (required): a built-in name or a spectrum CSV, or A+B+.. (e.g. cnossos-disc+iso3095: energy sum; +cnossos-filter-50kN-920mm: contact filter added in dB)", NULL});
@@ -230,9 +300,11 @@ int wr_cli_roughness(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"average", OPT_STRING, Q_NUMBER, &an.average, "energy|level", "--analyse: average of the lines per band: energy (mean square; default) or level (mean dB)", NULL});
     wr_opt_add(&s, (wr_opt){"format", OPT_STRING, Q_NUMBER, &an.format, "spectrum|cnossos", "--analyse: write wavelength_m,level_dB_re_1um (what --spectrum FILE reads; default) or a CNOSSOS-EU roughness row (what emission --rail-roughness FILE.csv reads)", NULL});
     wr_opt_add(&s, (wr_opt){"resample", OPT_FLAG, Q_NUMBER, &an.resample, NULL, "--analyse: a profile not uniformly sampled is interpolated onto its mean interval (natural cubic spline) instead of refused", NULL});
+    cli_plot_option(&s, &an.plot, "the band spectrum (--bands), the series, or (--analyse) each line's spectrum and their average");
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &an.json, NULL, "--analyse: print the per-line and averaged bands as JSON on stdout (the CSV then only with --out)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (an.plot && (rc = cli_plot_check(an.plot, cmd.name))) return rc;
     static const char *const synth_only[] = {"spectrum", "speed", "duration", "seed", "fs", "df",
                                              "low-mode", "fmin", "fmax", "bands"};
     static const char *const analyse_only[] = {"lambda-min", "lambda-max", "average", "format",
@@ -307,7 +379,9 @@ int wr_cli_roughness(int argc, char **argv)
         fprintf(stderr, "wrsim roughness: rms (bands >= 250 Hz) %.4g um, all bands %.4g um%s\n",
                 rms250 * 1e6, rmsall * 1e6,
                 info.n_extrapolated ? " (some bands extrapolated: end level held)" : "");
-        return commit_both(&o, meta ? &om : NULL, cmd.name);
+        rc = commit_both(&o, meta ? &om : NULL, cmd.name);
+        if (!rc && an.plot) rc = plot_bands(an.plot, &bs, &info, reconstructed);
+        return rc;
     }
     wr_rough_series *r = NULL;
     if ((rc = wr_rough_synth(&bs, &sp, &r, &err))) {
@@ -345,6 +419,8 @@ int wr_cli_roughness(int argc, char **argv)
         fprintf(om.fp, ",\n  \"columns\": {\"t_s\": \"time\", \"roughness_m\": \"roughness, "
                        "positive = dip\"}\n}\n");
     }
+    rc = commit_both(&o, meta ? &om : NULL, cmd.name);
+    if (!rc && an.plot) rc = plot_series(an.plot, r, n, &info, sp.seed, reconstructed);
     wr_rough_series_destroy(r);
-    return commit_both(&o, meta ? &om : NULL, cmd.name);
+    return rc;
 }

@@ -4,6 +4,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "plot.h"
 #include "progress.h"
 #include "random_cli.h"
 
@@ -171,6 +172,39 @@ static void write_wheels(FILE *fp, const mb_row *rows, int ncase, int NW,
         }
 }
 
+/* --plot: mean |NL - L| against rms roughness / u0, one curve per spectrum (table.csv's data;
+ * the spread over the realisations as error bars when there are several). */
+static int plot_study(const char *path, const wr_random_case *cases, int ncase,
+                      const wr_random_spectrum_info *info, int ns, int nreal, uint32_t seed)
+{
+    cli_plot p;
+    int recon = 0;
+    for (int i = 0; i < ns; i++) recon |= wr_random_spectrum_tm852(info[i].name);
+    char title[200];
+    snprintf(title, sizeof title, "non-linear against linear contact, %d realisation(s) from seed "
+             "%u%s", nreal, seed, recon ? " (TM 852 spectra RECONSTRUCTED)" : "");
+    if (cli_plot_open(&p, path, 800, 500, title, "study")) return WR_EXIT_FAIL;
+    write_table(p.csv.fp, cases, ncase, info, nreal, seed);
+    fprintf(p.gp.fp, "set xlabel 'rms roughness / u_0'\nset ylabel 'mean |L_{NL} - L_{L}| (dB)'\n"
+                     "set key top left\nset logscale x\n");
+    fprintf(p.gp.fp, "plot ");
+    for (int i = 0; i < ns; i++) {
+        fprintf(p.gp.fp, "%s'%s' using (strcol('spectrum') eq ", i ? ", \\\n     " : "",
+                p.csv_name);
+        cli_gp_str(p.gp.fp, info[i].name);
+        if (nreal > 1)
+            fprintf(p.gp.fp, " ? column('rms_over_u0') : 1/0):'mean_abs_diff_dB':"
+                             "'mean_abs_diff_dB_min':'mean_abs_diff_dB_max' with yerrorlines "
+                             "lt %d pt 7 noenhanced title ", 1 + i % 7);
+        else
+            fprintf(p.gp.fp, " ? column('rms_over_u0') : 1/0):'mean_abs_diff_dB' with "
+                             "linespoints lt %d pt 7 noenhanced title ", 1 + i % 7);
+        cli_gp_str(p.gp.fp, info[i].name);
+    }
+    fprintf(p.gp.fp, "\n");
+    return cli_plot_finish(&p, "study");
+}
+
 int wr_cli_study(int argc, char **argv)
 {
     static const wr_cmd cmd = {
@@ -199,7 +233,8 @@ int wr_cli_study(int argc, char **argv)
     wr_cli_synth so;
     wr_dlist loads = {0};
     for (int i = 0; i < WR_TM852_NLOADS; i++) loads.v[loads.n++] = wr_tm852_loads_N()[i];
-    const char *spectra = "tread-braked,intermediate,corrugated,extreme", *outdir = NULL;
+    const char *spectra = "tread-braked,intermediate,corrugated,extreme", *outdir = NULL,
+               *plot = NULL;
     double duration = NAN, speed = NAN;
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"loads", OPT_DLIST, Q_FORCE, &loads, "W1,W2,..", "static loads (default 10,15,25,35,50,70,100 kN)", NULL});
@@ -211,10 +246,12 @@ int wr_cli_study(int argc, char **argv)
     wr_opt_remove(&s, "load");    /* the loads are --loads */
     wr_opt_remove(&s, "contact"); /* both models always run */
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "output directory (default: table on stdout)", NULL});
+    cli_plot_option(&s, &plot, "the mean non-linear - linear difference against rms roughness / u0, one curve per spectrum (TM 852 Fig. 15)");
     wr_cli_mb mb;
     wr_cli_mb_options(&mb, &s, WR_CLI_MB_MOVING | WR_CLI_MB_NO_LOADS);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
     const int use_mb = wr_cli_mb_active(&mb, &s);
     if (use_mb && (rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
     if ((rc = wr_cli_synth_check(&so, cmd.name))) return rc;
@@ -350,6 +387,7 @@ int wr_cli_study(int argc, char **argv)
         if (!rc && wr_cli_outdir_commit(&od, cmd.name)) rc = WR_EIO;
         else if (rc) wr_cli_outdir_abort(&od);
     }
+    if (!rc && plot) rc = plot_study(plot, cases, ncase, info, ns, nreal, sp.seed) ? WR_EIO : 0;
     free(cases);
     free(mrows);
     wr_cli_model_free(&m);

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "plot.h"
 #include "progress.h"
 
 const char wr_cli_sweep_summary[] = "harmonic sweep over fractional-octave centres (TM 852 Fig. 5)";
@@ -50,7 +51,7 @@ int wr_cli_sweep(int argc, char **argv)
     wr_harmonic_params_default(&hp);
     double fmin = 50, fmax = 5000, scale = 1.0;
     int per_octave = 3;
-    const char *out = NULL;
+    const char *out = NULL, *plot = NULL;
     wr_dlist loads = {1, {m.sim.load_N}};
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"fmin", OPT_DOUBLE, Q_FREQ, &fmin, "HZ", "lowest nominal band centre (default 50 Hz)", NULL});
@@ -64,12 +65,14 @@ int wr_cli_sweep(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"tol", OPT_DOUBLE, Q_NUMBER, &hp.tol, "X", "steady-state tolerance (default 1e-7)", NULL});
     wr_opt_add(&s, (wr_opt){"t-max", OPT_DOUBLE, Q_TIME, &hp.t_max_s, "S", "give up after this simulated time (default 10 s)", NULL});
     wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the table here (default stdout)", NULL});
+    cli_plot_option(&s, &plot, "the maximum dynamic force, non-linear, linearised and eq. (1), against frequency (wheel 1)");
     double speed = NAN;
     wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1); the speed of a --moving contact", NULL});
     wr_cli_mb mb;
     wr_cli_mb_options(&mb, &s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
     const int use_mb = wr_cli_mb_active(&mb, &s);
     if (use_mb && (rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
     if (use_mb && mb.loads.n) loads.v[0] = mb.loads.v[0]; /* wheel 1's */
@@ -154,12 +157,23 @@ int wr_cli_sweep(int argc, char **argv)
         wr_cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
-    fprintf(o.fp, "%sf_Hz,roughness_amplitude_m,max_force_nl_N,max_force_lin_N,max_force_eq1_N,"
+    char *tbuf = NULL;
+    size_t tlen = 0;
+    FILE *tf = plot ? open_memstream(&tbuf, &tlen) : o.fp; /* the table, kept for --plot */
+    if (!tf) {
+        wr_cli_error(cmd.name, "out of memory");
+        wr_out_abort(&o);
+        free(rows);
+        free(wsp);
+        wr_cli_model_free(&m);
+        return WR_EXIT_FAIL;
+    }
+    fprintf(tf, "%sf_Hz,roughness_amplitude_m,max_force_nl_N,max_force_lin_N,max_force_eq1_N,"
                   "ratio_nl_lin,loss_of_contact_fraction,deflection_ratio_lin,deflection_ratio_nl,"
                   "h2_over_h1_nl,period_multiple_nl,converged", nl > 1 ? "load_N," : "");
     for (int j = 2; j <= NW; j++)
-        fprintf(o.fp, ",max_force_nl_%d_N,max_force_lin_%d_N,max_force_eq1_%d_N", j, j, j);
-    fprintf(o.fp, "%s\n", moving ? ",sleeper_passing_Hz,sleeper_passing_1_N" : "");
+        fprintf(tf, ",max_force_nl_%d_N,max_force_lin_%d_N,max_force_eq1_%d_N", j, j, j);
+    fprintf(tf, "%s\n", moving ? ",sleeper_passing_Hz,sleeper_passing_1_N" : "");
     int unconverged = 0, nonfinite = 0;
     for (int l = 0; l < nl; l++)
         for (int i = 0; i < nb; i++) {
@@ -172,33 +186,62 @@ int wr_cli_sweep(int argc, char **argv)
             nonfinite += conv && !(isfinite(r->nl.max_dynamic_force_N) &&
                                    isfinite(r->lin.max_dynamic_force_N) &&
                                    isfinite(r->max_force_eq1_N));
-            if (nl > 1) fprintf(o.fp, "%.6g,", loads.v[l]);
-            fprintf(o.fp, "%.6f,%.6e,%.6e,%.6e,%.6e,", r->f_Hz, r->amplitude_m,
+            if (nl > 1) fprintf(tf, "%.6g,", loads.v[l]);
+            fprintf(tf, "%.6f,%.6e,%.6e,%.6e,%.6e,", r->f_Hz, r->amplitude_m,
                     r->nl.max_dynamic_force_N, r->lin.max_dynamic_force_N, r->max_force_eq1_N);
-            if (isfinite(ratio)) fprintf(o.fp, "%.6f", ratio); /* empty when undefined */
-            fprintf(o.fp, ",%.6f,%.6f,%.6f,", r->nl.loss_of_contact_fraction,
+            if (isfinite(ratio)) fprintf(tf, "%.6f", ratio); /* empty when undefined */
+            fprintf(tf, ",%.6f,%.6f,%.6f,", r->nl.loss_of_contact_fraction,
                     r->lin.deflection_over_roughness, r->nl.deflection_over_roughness);
-            if (isfinite(h21)) fprintf(o.fp, "%.6f", h21);
-            fprintf(o.fp, ",%d,%d", r->nl.period_multiple, conv);
+            if (isfinite(h21)) fprintf(tf, "%.6f", h21);
+            fprintf(tf, ",%d,%d", r->nl.period_multiple, conv);
             for (int j = 1; j < NW; j++)
-                fprintf(o.fp, ",%.6e,%.6e,%.6e", r[j].nl.max_dynamic_force_N,
+                fprintf(tf, ",%.6e,%.6e,%.6e", r[j].nl.max_dynamic_force_N,
                         r[j].lin.max_dynamic_force_N, r[j].max_force_eq1_N);
             if (moving) {
                 const wr_model_sleeper_passing *q = &wsp[row];
-                if (q->valid) fprintf(o.fp, ",%.6g,%.6e", q->sleeper_passing_Hz, q->harm[0].amplitude_N);
-                else fprintf(o.fp, ",,");
+                if (q->valid) fprintf(tf, ",%.6g,%.6e", q->sleeper_passing_Hz, q->harm[0].amplitude_N);
+                else fprintf(tf, ",,");
             }
-            fputc('\n', o.fp);
+            fputc('\n', tf);
         }
+    if (plot) {
+        fclose(tf);
+        fwrite(tbuf, 1, tlen, o.fp);
+    }
     free(rows);
     free(wsp);
     wr_cli_model_free(&m);
     if (nonfinite) {
         wr_cli_error(cmd.name, "%d case(s) gave a non-finite force: nothing written", nonfinite);
+        free(tbuf);
         wr_out_abort(&o);
         return WR_EXIT_FAIL;
     }
-    if (wr_out_commit(&o, cmd.name)) return WR_EXIT_FAIL;
+    if (wr_out_commit(&o, cmd.name)) {
+        free(tbuf);
+        return WR_EXIT_FAIL;
+    }
+    if (plot) {
+        char title[160], script[1600];
+        snprintf(title, sizeof title, "maximum dynamic force against roughness frequency "
+                 "(TM 852 Fig. 5)%s", nl > 1 ? ", one curve set per load" : "");
+        snprintf(script, sizeof script,
+                 "set logscale x\nset xrange [40:6300]\nset xlabel 'roughness frequency (Hz)'\n"
+                 "set ylabel 'maximum dynamic force (kN)'\nset key top left\n"
+                 "nb = %d\n"
+                 "plot for [k=0:%d] @CSV@ every ::(k*nb)::(k*nb+nb-1) using 'f_Hz':(1e-3 * "
+                 "column('max_force_nl_N')) with linespoints lt 1 pt 7 ps 0.5 title (k == 0 ? "
+                 "'non-linear (Hertz)' : ''), \\\n"
+                 "     for [k=0:%d] '' every ::(k*nb)::(k*nb+nb-1) using 'f_Hz':(1e-3 * "
+                 "column('max_force_lin_N')) with linespoints lt 2 pt 5 ps 0.5 title (k == 0 ? "
+                 "'linearised' : ''), \\\n"
+                 "     for [k=0:%d] '' every ::(k*nb)::(k*nb+nb-1) using 'f_Hz':(1e-3 * "
+                 "column('max_force_eq1_N')) with lines lt 3 title (k == 0 ? 'eq. (1)' : '')\n",
+                 nb, nl - 1, nl - 1, nl - 1);
+        int prc = cli_plot_table(plot, 800, 500, title, tbuf, tlen, script, cmd.name);
+        free(tbuf);
+        if (prc) return prc;
+    }
     if (unconverged) {
         wr_cli_error(cmd.name, "%d case(s) did not reach a periodic steady state within --t-max "
                                "(rows with converged = 0; exit 2)", unconverged);

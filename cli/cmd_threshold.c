@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "plot.h"
 #include "random_cli.h"
 
 const char wr_cli_threshold_summary[] =
@@ -22,6 +23,35 @@ static int parse_name(const char *cmd, const char *opt, const char *v, const cha
     wr_cli_error(cmd, "--%s %s: unknown (%s%s%s%s%s)", opt, v ? v : "(missing)", names[0],
                  n > 1 ? ", " : "", n > 1 ? names[1] : "", n > 2 ? " or " : "", n > 2 ? names[2] : "");
     return -1;
+}
+
+/* --plot: the signed measure g of the search (wrsim/threshold_study.h: > 0 where the condition
+ * does not hold) at every run against the parameter, the scan grid and the bisection apart,
+ * g = 0 dashed and the bracket found shaded. */
+static int plot_search(const char *path, const wr_threshold_study_result *res, const char *what,
+                       const char *over)
+{
+    const wr_threshold_result *r = &res->bracket;
+    cli_plot p;
+    char title[200];
+    snprintf(title, sizeof title, "%s against %s: %d runs%s", what, over, r->runs,
+             r->found ? "" : " (no threshold in the range)");
+    if (cli_plot_open(&p, path, 800, 500, title, "threshold")) return WR_EXIT_FAIL;
+    fprintf(p.csv.fp, "run,stage,%s_%s,g\n", over, res->unit);
+    for (int i = 0; i < r->runs && i < WR_THRESHOLD_MAX_RUNS; i++)
+        fprintf(p.csv.fp, "%d,%s,%.10g,%.10g\n", i + 1, i < r->scan_runs ? "scan" : "bisection",
+                r->x[i], r->g[i]);
+    fprintf(p.gp.fp, "set xlabel '%s (%s)'\nset ylabel 'signed measure g (> 0: the condition "
+                     "does not hold)'\nset key top right\n", over, res->unit);
+    if (r->found)
+        fprintf(p.gp.fp, "set object 1 rect from %.10g, graph 0 to %.10g, graph 1 fc rgb "
+                         "'#f4c7c3' fs solid 0.5 noborder behind\n", r->lo, r->hi);
+    fprintf(p.gp.fp, "plot '%s' using (strcol('stage') eq 'scan' ? column(3) : 1/0):4 with points "
+                     "lt 1 pt 7 title 'scan', \\\n"
+                     "     '' using (strcol('stage') eq 'bisection' ? column(3) : 1/0):4 with "
+                     "points lt 2 pt 5 title 'bisection', \\\n"
+                     "     0 with lines lt 7 dt 2 lw 1 title 'threshold (g = 0)'\n", p.csv_name);
+    return cli_plot_finish(&p, "threshold");
 }
 
 int wr_cli_threshold(int argc, char **argv)
@@ -62,6 +92,7 @@ int wr_cli_threshold(int argc, char **argv)
     const char *quantity = NULL, *over = NULL;
     double level = NAN, freq = NAN, amp = NAN, scale = 1.0, wavelength = NAN, speed = NAN;
     int json = 0;
+    const char *plot = NULL;
     wr_cli_synth so;
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"quantity", OPT_STRING, Q_NUMBER, &quantity, "loss-of-contact|nl-difference", "what begins (required)", NULL});
@@ -82,8 +113,10 @@ int wr_cli_threshold(int argc, char **argv)
     wr_cli_model_options(&m, &s);
     wr_opt_add(&s, (wr_opt){"t-max", OPT_DOUBLE, Q_TIME, &st.harmonic.t_max_s, "S", "harmonic: give up a run after this simulated time (default 10 s)", NULL});
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout", NULL});
+    cli_plot_option(&s, &plot, "the search's signed measure at every run (scan grid and bisection) against the parameter, with the bracket found");
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
     static const char *const QN[] = {"loss-of-contact", "nl-difference"};
     static const char *const ON[] = {"amplitude", "load", "speed"};
     if (parse_name(cmd.name, "quantity", quantity, QN, 2, &quantity_i) ||
@@ -255,6 +288,7 @@ int wr_cli_threshold(int argc, char **argv)
         printf("%s: no threshold between %g and %g %s (the condition %s throughout); %d runs\n",
                what, tp->from, tp->to, unit, r->g_from > 0 ? "does not hold" : "holds", r->runs);
     }
+    rc = plot ? plot_search(plot, res, what, ON[st.over]) : WR_EXIT_OK;
     free(res);
-    return WR_EXIT_OK;
+    return rc;
 }

@@ -24,6 +24,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "plot.h"
 #include "repro.h"
 
 /* Concurrent gnuplot processes while rendering. */
@@ -48,15 +49,7 @@ FILE *repro_fig_csv(repro_ctx *c, repro_fig *fig, const char *name)
     return repro_open(c, name);
 }
 
-void repro_gp_str(FILE *gp, const char *s)
-{
-    fputc('\'', gp);
-    for (; *s; s++) {
-        if (*s == '\'') fputc('\'', gp);
-        fputc(*s, gp);
-    }
-    fputc('\'', gp);
-}
+void repro_gp_str(FILE *gp, const char *s) { cli_gp_str(gp, s); }
 
 FILE *repro_gp_begin(repro_ctx *c, repro_fig *fig)
 {
@@ -87,19 +80,10 @@ FILE *repro_gp_begin(repro_ctx *c, repro_fig *fig)
             "background rgb 'white'\", W, H)\n"
             "} }\n"
             "set output '%s.'.fmt\n"
-            "reset\n"
-            "set datafile separator ','\n"
-            "set grid lc rgb '#d0d0d0'\n"
-            "set key box opaque samplen 3\n"
-            "set linetype 1 lc rgb '#0b3d91' lw 2 dt 1\n"
-            "set linetype 2 lc rgb '#c0392b' lw 2 dt 3\n"
-            "set linetype 3 lc rgb '#1e8449' lw 2 dt 2\n"
-            "set linetype 4 lc rgb '#7d3c98' lw 2 dt 4\n"
-            "set linetype 5 lc rgb '#d68910' lw 2 dt 1\n"
-            "set linetype 6 lc rgb '#117a8b' lw 2 dt 1\n"
-            "set linetype 7 lc rgb '#444444' lw 2 dt 1\n"
-            "# ---- the figure ----\n",
+            "reset\n",
             fig->width, fig->height, fig->id);
+    cli_gp_style(gp);
+    fprintf(gp, "# ---- the figure ----\n");
     return gp;
 }
 
@@ -111,42 +95,9 @@ int repro_gp_end(repro_ctx *c, repro_fig *fig, FILE *gp)
     return rc;
 }
 
-static int is_exec(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0 && S_ISREG(st.st_mode) && access(path, X_OK) == 0;
-}
-
 void repro_gp_find(repro_ctx *c)
 {
-    c->gnuplot[0] = '\0';
-    const char *env = getenv("WRSIM_GNUPLOT");
-    const char *name = env && *env ? env : "gnuplot";
-    if (!strcmp(name, "none") || !strcmp(name, "off")) {
-        snprintf(c->gnuplot_why, sizeof c->gnuplot_why, "disabled by WRSIM_GNUPLOT=%s", name);
-        return;
-    }
-    if (strchr(name, '/')) {
-        if (is_exec(name))
-            snprintf(c->gnuplot, sizeof c->gnuplot, "%s", name);
-        else
-            snprintf(c->gnuplot_why, sizeof c->gnuplot_why,
-                     "WRSIM_GNUPLOT=%s is not an executable file", name);
-        return;
-    }
-    const char *path = getenv("PATH");
-    char buf[8192];
-    snprintf(buf, sizeof buf, "%s", path ? path : "/usr/bin:/bin");
-    for (char *save = NULL, *d = strtok_r(buf, ":", &save); d; d = strtok_r(NULL, ":", &save)) {
-        char cand[4096];
-        snprintf(cand, sizeof cand, "%s/%s", *d ? d : ".", name);
-        if (is_exec(cand)) {
-            snprintf(c->gnuplot, sizeof c->gnuplot, "%s", cand);
-            return;
-        }
-    }
-    snprintf(c->gnuplot_why, sizeof c->gnuplot_why, "'%s' was not found on PATH%s", name,
-             env && *env ? " (from WRSIM_GNUPLOT)" : "");
+    cli_gnuplot_find(c->gnuplot, sizeof c->gnuplot, c->gnuplot_why, sizeof c->gnuplot_why);
 }
 
 /* Start gnuplot on fig's script in c->dir; returns the child's pid or -1. */
@@ -155,19 +106,7 @@ static pid_t spawn_gnuplot(const repro_ctx *c, const repro_fig *fig)
     char script[64], log[64];
     snprintf(script, sizeof script, "%s.gp", fig->id);
     snprintf(log, sizeof log, "%s.log", fig->id);
-    pid_t pid = fork();
-    if (pid != 0) return pid;
-    /* child: only async-signal-safe calls until exec */
-    if (chdir(c->dir) != 0) _exit(126);
-    int in = open("/dev/null", O_RDONLY);
-    int out = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in < 0 || out < 0) _exit(126);
-    dup2(in, 0);
-    dup2(out, 1);
-    dup2(out, 2);
-    char *argv[] = {(char *)c->gnuplot, script, NULL};
-    execv(c->gnuplot, argv);
-    _exit(127);
+    return cli_gnuplot_spawn(c->gnuplot, c->dir, log, NULL, script);
 }
 
 int repro_png_size(const unsigned char *b, size_t len, int *w, int *h)

@@ -298,9 +298,10 @@ static int case_handler(void *user, const char *section, const char *name, const
         return 0;
     }
     int i = find_index(c->s, name);
-    if (i >= 0 && batch_case && !strcmp(name, "out")) {
-        snprintf(c->msg, sizeof c->msg, "out in a case file of a batch case: a case writes only "
-                 "into DIR/cases/<row>/ (give the table's out column)");
+    if (i >= 0 && batch_case && (!strcmp(name, "out") || !strcmp(name, "plot"))) {
+        snprintf(c->msg, sizeof c->msg, "%s in a case file of a batch case: a case writes only "
+                 "into DIR/cases/<row>/ (%s)", name, !strcmp(name, "out")
+                     ? "give the table's out column" : "a batch does not plot its cases");
         c->failed = 1;
         return 0;
     }

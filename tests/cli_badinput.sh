@@ -92,6 +92,7 @@ non-uniform | wrsim random --roughness-file xgap.csv --speed 30 | 1 | xgap.csv:5
 gap | wrsim random --roughness-file xhole.csv --speed 30 --resample | 1 | xhole.csv:12: x_m = 0.013: a gap of 0.004 m
 non-uniform | wrsim roughness --analyse pgap.csv | 1 | pgap.csv:4: x_mm = 1.5: interval 1 mm
 wrong unit | wrsim roughness --analyse wrongunit.csv | 1 | first column 't_s': expected x_m or x_mm
+wrong unit | wrsim contact --plot fig.jpg | 1 | --plot fig.jpg: give FILE.png, FILE.svg or FILE.pdf
 empty file | wrsim random --roughness-file empty.csv | 1 | empty.csv: empty file (no header line)
 empty file | wrsim roughness --spectrum empty.csv | 1 | empty.csv: empty file (no header line)
 binary file | wrsim random --roughness-file binary.csv | 1 | binary.csv:1: NUL byte: binary data

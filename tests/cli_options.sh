@@ -427,6 +427,18 @@ batch lanes off same
 batch resume - usage
 batch check - change
 batch grid freq=180,300 change --out b --command harmonic
+harmonic plot p.png change
+sweep plot p.png change
+contact plot p.png change
+receptance plot p.png change
+fit plot p.png change
+roughness plot p.png change
+random plot p.png change
+study plot p.png change
+flat plot p.png change
+emission plot p.png change
+impact plot p.png change
+threshold plot p.png change
 batch table-out g.csv change --grid load=30kN,40kN
 EOF
 )
