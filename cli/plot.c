@@ -233,10 +233,11 @@ pid_t cli_gnuplot_spawn(const char *gnuplot, const char *dir, const char *log, c
 static int render(const char *gnuplot, const char *dir, const char *script, const char *tmp,
                   char *log, size_t log_n)
 {
-    char expr[4300];
+    char expr[4300], log_name[4300];
     snprintf(expr, sizeof expr, "outfile='%s'", tmp);
-    snprintf(log, log_n, "%s/%s.log", dir, tmp);
-    pid_t pid = cli_gnuplot_spawn(gnuplot, dir, log, expr, script);
+    snprintf(log_name, sizeof log_name, "%s.log", tmp); /* opened in dir */
+    snprintf(log, log_n, "%s/%s", dir, log_name);
+    pid_t pid = cli_gnuplot_spawn(gnuplot, dir, log_name, expr, script);
     if (pid < 0) return -1;
     int st = 0;
     while (waitpid(pid, &st, 0) < 0) {}

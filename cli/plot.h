@@ -50,8 +50,8 @@ void cli_plot_option(wr_optset *s, const char **dest, const char *what);
  * samples out of contact shaded, the static load dashed. */
 void cli_plot_history_script(FILE *gp, const char *csv, int mb, double load_N);
 
-/* Start gnuplot [-e expr] script in dir (a child, stdin /dev/null, stdout and stderr to log,
- * opened in dir); the child's pid or -1. */
+/* Start gnuplot [-e expr] script in dir (a child, stdin /dev/null, stdout and stderr to log, a
+ * path relative to dir); the child's pid or -1. */
 pid_t cli_gnuplot_spawn(const char *gnuplot, const char *dir, const char *log, const char *expr,
                         const char *script);
 

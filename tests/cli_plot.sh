@@ -44,6 +44,9 @@ check flats 800x500 'speed_m_s,speed_km_h,max_force_N' flat --speeds 5,10,20
 check emission 800x500 'f_Hz,f_centre_Hz,roughness_total_dB_re_1um,lw_track_dB_re_1pW' emission --speed 80km/h
 check impact 800x700 'f_Hz,roughness_eq_dB_re_1um,rolling_roughness_dB_re_1um' impact --flat 50mm --speed 20 --tail 0.02
 check threshold 800x500 'run,stage,amplitude_m,g' threshold --quantity loss-of-contact --over amplitude --freq 200 --tol 1e-2 --scan-points 3
+# a plot in another directory (the script runs there, by relative names)
+mkdir -p sub/dir && "$W" contact --plot sub/dir/c.png >/dev/null && [ "$(png_size sub/dir/c.png)" = "800 500" ] &&
+  [ -s sub/dir/c.csv ] && ( cd sub/dir && gnuplot c.gp ) && ok || bad "--plot into another directory"
 # the command's own output does not change with --plot
 "$W" random --spectrum corrugated --df 10 --fs 40960 --json >r0.json 2>/dev/null
 "$W" random --spectrum corrugated --df 10 --fs 40960 --json --plot rp.png >r1.json 2>/dev/null
