@@ -348,7 +348,7 @@ int wr_cli_emission(int argc, char **argv)
                         : wr_cnossos_row_load(specs[i].table, *specs[i].value, NULL, &rows[i],
                                               &err))) {
             wr_cli_error(cmd.name, "--%s: %s", specs[i].opt, err.msg);
-            return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+            return wr_cli_exit_code(rc) /* malformed content: 1, unreadable: 2 */;
         }
         *dst[i] = &rows[i];
     }

@@ -203,7 +203,7 @@ int wr_cli_impact(int argc, char **argv)
     wr_cnossos_row A3;
     if (cf && (rc = wr_cnossos_row_load(WR_CNOSSOS_CONTACT_FILTER, cf, NULL, &A3, &err))) {
         wr_cli_error(cmd.name, "--contact-filter: %s", err.msg);
-        return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+        return wr_cli_exit_code(rc) /* malformed content: 1, unreadable: 2 */;
     }
     if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
     wr_model_siso v; /* the model as the impact run takes it: law, track, eq. (1) */

@@ -13,14 +13,14 @@
 # PENDING rows (a name kept from when their fixes were on a branch): output targets, /dev/full,
 # case files, exit codes, did-you-mean; they run by default (WRSIM_BADINPUT_PENDING=0 skips them).
 set -u
-W=$(cd "$(dirname "$1")" && pwd)/$(basename "$1"); SRC="$2"
+W=$(cd "$(dirname "$1")" && pwd)/$(basename "$1"); SRC=$(realpath "$2")
 . "$(dirname "$0")/clilib.sh"
 DOC="$SRC/docs/bad-input.md"
 export W
 
 # ---- fixtures ---------------------------------------------------------------------------
 F="$T/in"; mkdir -p "$F" "$F/adir" "$F/dir.json" "$F/dir.csv" && cd "$F" || exit 1
-python3 - <<'PY'
+SRC_DIR="$SRC" python3 - <<'PY'
 import math
 n, fs, V = 16384, 40960.0, 30.0
 r = [20e-6*math.sin(2*math.pi*180*i/fs) + 5e-6*math.sin(2*math.pi*1015*i/fs) for i in range(n)]
@@ -34,6 +34,17 @@ with open('huge.csv', 'w') as f:
     f.write('t_s,roughness_m\n'); f.writelines('%.17g,%g\n' % (i/fs, 1e300 if i > 4000 else 0.0) for i in range(n))
 with open('xgap.csv', 'w') as f:
     f.write('x_m,roughness_m\n0,0\n0.001,0\n0.002,0\n0.0035,0\n0.004,0\n')
+import os
+src = os.path.join(os.environ.get('SRC_DIR', '.'), 'data/cnossos-eu/impact_roughness.csv')
+lines = open(src).read().splitlines()
+hdr, row3 = lines[0], next(l for l in lines if l.startswith('3,'))
+for name, jd in (('imp_jd_huge.csv', '1e300'), ('imp_jd_neg.csv', '-5'), ('imp_jd_nan.csv', 'nan')):
+    cells = row3.split(',')
+    cells[2] = jd
+    open(name, 'w').write(hdr + '\n' + ','.join(cells) + '\n')
+open('imp_long.csv', 'w').write(hdr + '\n3,' + 'x' * 5000 + '\n')
+open('imp_nul.csv', 'wb').write((hdr + '\n3,a\x00b\n').encode())
+open('imp_bom.csv', 'w', newline='').write('\ufeff' + hdr + '\r\n' + row3 + '\r\n')
 with open('xhole.csv', 'w') as f:
     f.write('x_m,roughness_m\n'); f.writelines('%g,0\n' % (0.001 * i) for i in range(40) if not 10 <= i <= 12)
 with open('pgap.csv', 'w') as f:
@@ -93,6 +104,12 @@ gap | wrsim random --roughness-file xhole.csv --speed 30 --resample | 1 | xhole.
 non-uniform | wrsim roughness --analyse pgap.csv | 1 | pgap.csv:4: x_mm = 1.5: interval 1 mm
 wrong unit | wrsim roughness --analyse wrongunit.csv | 1 | first column 't_s': expected x_m or x_mm
 wrong unit | wrsim contact --plot fig.jpg | 1 | --plot fig.jpg: give FILE.png, FILE.svg or FILE.pdf
+huge | wrsim emission --speed 80km/h --impact cnossos:3 --joint-density 1e300 | 1 | joint density n_J = 1e+300 joints per 100 m: at most 100
+huge | wrsim emission --speed 80km/h --impact imp_jd_huge.csv | 1 | JoinDensity = '1e300': expected empty or a number of joints per 100 m in 0..100
+negative | wrsim emission --speed 80km/h --impact imp_jd_neg.csv | 1 | JoinDensity = '-5'
+NaN | wrsim emission --speed 80km/h --impact imp_jd_nan.csv | 1 | JoinDensity = 'nan'
+huge | wrsim emission --speed 80km/h --impact imp_long.csv | 1 | imp_long.csv:2: line longer than 4095 characters
+binary file | wrsim emission --speed 80km/h --impact imp_nul.csv | 1 | imp_nul.csv:2: NUL byte: binary data
 empty file | wrsim random --roughness-file empty.csv | 1 | empty.csv: empty file (no header line)
 empty file | wrsim roughness --spectrum empty.csv | 1 | empty.csv: empty file (no header line)
 binary file | wrsim random --roughness-file binary.csv | 1 | binary.csv:1: NUL byte: binary data
@@ -220,4 +237,8 @@ if [ "${WRSIM_BADINPUT_PENDING:-1}" = 1 ]; then
 else
   echo "cli_badinput: $(grep -c . <<<"$PENDING") pending rows skipped (WRSIM_BADINPUT_PENDING=1 runs them)"
 fi
+# a CNOSSOS user table with a BOM and CRLF line ends loads like the plain one (issue 20)
+cd "$F" && a=$("$W" emission --speed 80km/h --impact imp_bom.csv --json 2>/dev/null | python3 -c "import json,sys; print(json.load(sys.stdin)['lw_rolling_dBA_re_1pW'])") &&
+  b=$("$W" emission --speed 80km/h --impact cnossos:3 --json | python3 -c "import json,sys; print(json.load(sys.stdin)['lw_rolling_dBA_re_1pW'])") &&
+  [ "$a" = "$b" ] && ok || bad "a CNOSSOS table with a BOM and CRLF: '${a:-}' vs '${b:-}'"
 finish

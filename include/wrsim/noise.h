@@ -58,6 +58,8 @@ extern "C" {
 /* ---- CNOSSOS-EU tables ------------------------------------------------------------------ */
 
 #define WR_CNOSSOS_NLAMBDA 35 /* wavelength bands 2000 mm .. 0.8 mm */
+#define WR_CNOSSOS_MAX_JOINT_DENSITY 100.0 /* joints per 100 m: one a metre (a switch or joint
+                                              is metres long; more is not a track) */
 #define WR_CNOSSOS_NFREQ 24   /* frequency bands 50 Hz .. 10 kHz */
 #define WR_CNOSSOS_MAX_AXLES 100 /* axles per vehicle: a whole number 1..100 */
 #define WR_CNOSSOS_SPEED_MIN_M_S 1.0   /* the speeds the emission takes: 3.6 .. */

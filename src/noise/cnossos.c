@@ -164,6 +164,9 @@ int wr_cnossos_emission(const wr_cnossos_input *in, wr_cnossos_result *res, wr_e
             if (!(nJ > 0)) nJ = 1.0; /* an empty or zero JoinDensity counts as one per 100 m */
         }
         if ((rc = wr_check_positive(err, "joint density n_J", nJ, "joints per 100 m"))) return rc;
+        if (nJ > WR_CNOSSOS_MAX_JOINT_DENSITY)
+            return wr_error_set(err, WR_EINVAL, "joint density n_J = %g joints per 100 m: at "
+                                "most %g (one a metre)", nJ, WR_CNOSSOS_MAX_JOINT_DENSITY);
     }
     memset(res, 0, sizeof *res);
     res->speed_m_s = in->speed_m_s;

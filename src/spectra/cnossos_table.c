@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/textio.h"
+
 static const char *const table_files[WR_CNOSSOS_NTABLES] = {
     "wheel_roughness.csv",   "rail_roughness.csv", "impact_roughness.csv",
     "contact_filter.csv",    "vehicle_transfer.csv", "track_transfer.csv",
@@ -129,15 +131,20 @@ static int read_row(int table, const char *path, int want_id, wr_cnossos_row *ro
 {
     const int wl = wr_cnossos_table_is_wavelength(table);
     const int nv = wl ? WR_CNOSSOS_NLAMBDA : WR_CNOSSOS_NFREQ;
-    FILE *fp = fopen(path, "r");
-    if (!fp) return wr_error_set(err, WR_EIO, "cannot open %s: %s", path, strerror(errno));
-    char hline[4096], line[4096], *h[MAXF], *f[MAXF];
-    int rc = WR_OK, lineno = 1, found = 0;
-    if (!fgets(hline, sizeof hline, fp)) {
-        rc = wr_error_set(err, WR_EFORMAT, "%s: empty file (expected the %s header)", path,
-                          table_files[table]);
+    /* the bounded line reader of every wrsim reader (common/textio.h): a BOM and CRLF taken,
+     * long lines, NUL bytes and endless input refused with the limit named */
+    wr_lines rd;
+    int rc = wr_lines_open(&rd, path, NULL, err);
+    if (rc) return rc;
+    char hline[WR_TEXT_MAX_LINE + 1], *line, *h[MAXF], *f[MAXF];
+    int lineno = 1, found = 0, got_line;
+    if ((got_line = wr_lines_next(&rd, &line, err)) != 1) {
+        rc = got_line < 0 ? got_line
+                          : wr_error_set(err, WR_EFORMAT, "%s: empty file (expected the %s header)",
+                                         path, table_files[table]);
         goto done;
     }
+    snprintf(hline, sizeof hline, "%s", line);
     int nh = split(hline, h);
     int c_id = col(h, nh, "id"), c_desc = col(h, nh, "Description");
     char first[32];
@@ -161,8 +168,8 @@ static int read_row(int table, const char *path, int want_id, wr_cnossos_row *ro
         }
     }
     int c_jd = col(h, nh, "JoinDensity"), c_val = col(h, nh, "Value");
-    while (fgets(line, sizeof line, fp)) {
-        lineno++;
+    while ((got_line = wr_lines_next(&rd, &line, err)) == 1) {
+        lineno = (int)rd.lineno;
         if (line[strspn(line, " \r\n")] == '\0') continue;
         int n = split(line, f);
         double idv;
@@ -186,7 +193,16 @@ static int read_row(int table, const char *path, int want_id, wr_cnossos_row *ro
         row->join_density_per_100m = NAN;
         row->constant_dB = NAN;
         double v;
-        if (c_jd >= 0 && c_jd < n && parse_num(f[c_jd], &v) == 0) row->join_density_per_100m = v;
+        if (c_jd >= 0 && c_jd < n) { /* empty: none given; else 0..100 joints per 100 m */
+            int pj = parse_num(f[c_jd], &v);
+            if (pj < 0 || (pj == 0 && !(v >= 0.0 && v <= WR_CNOSSOS_MAX_JOINT_DENSITY))) {
+                rc = wr_error_set(err, WR_EFORMAT, "%s line %d (id %d): JoinDensity = '%s': "
+                                  "expected empty or a number of joints per 100 m in 0..%g",
+                                  path, lineno, row->id, f[c_jd], WR_CNOSSOS_MAX_JOINT_DENSITY);
+                goto done;
+            }
+            if (pj == 0) row->join_density_per_100m = v;
+        }
         if (c_val >= 0 && c_val < n && parse_num(f[c_val], &v) == 0) row->constant_dB = v;
         int got = 0;
         for (int j = 0; j < nv && c0 + j < n; j++) {
@@ -207,12 +223,16 @@ static int read_row(int table, const char *path, int want_id, wr_cnossos_row *ro
         }
         if (want_id >= 0) break; /* else read on: a file without an id must hold one row */
     }
+    if (got_line < 0) {
+        rc = got_line;
+        goto done;
+    }
     if (!found)
         rc = want_id >= 0
                  ? wr_error_set(err, WR_EINVAL, "%s has no row with id %d", path, want_id)
                  : wr_error_set(err, WR_EFORMAT, "%s has no data row", path);
 done:
-    fclose(fp);
+    wr_lines_close(&rd);
     return rc;
 }
 
