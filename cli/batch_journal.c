@@ -10,8 +10,11 @@
  *                                                  batch options that change results)
  *   record:  @ <row> <exit> <nout> <nerr> <crc>\n<nout bytes of stdout><nerr bytes of stderr>\n
  * crc is the zlib CRC-32 of "<row> <exit> <nout> <nerr>" followed by both payloads. On replay a
- * record that is short (a write cut by the kill) or whose CRC does not match ends the journal:
- * the file is truncated there, and that row counts as not committed.
+ * record that is short (a write cut by the kill) or whose CRC does not match counts as not
+ * committed (its case runs again) and the replay resyncs on the next line that starts an intact
+ * record, so one bad byte loses only its record. A cut last record is truncated away; damage
+ * before intact records is removed by rewriting the journal (header and intact records into a
+ * temporary file, fdatasync, rename, fsync of the directory).
  */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -76,27 +79,71 @@ static char *dup_bytes(const char *p, size_t n)
     return d;
 }
 
-/* Replay records from b[off..n); returns the offset where intact records end. */
-static size_t replay(const char *b, size_t off, size_t n, wr_batch_record *rec, int nrows,
-                     int *ncommitted)
+/* The record at b[off..n) if it is intact (header, sizes, CRC, final newline): its length, else
+ * 0. row, ex, nout, nerr and the payloads' offsets out. */
+static size_t record_at(const char *b, size_t off, size_t n, int nrows, int *row, int *ex,
+                        size_t *nout, size_t *nerr, size_t *body)
 {
+    const char *nl = memchr(b + off, '\n', n - off);
+    unsigned crc;
+    char head[128];
+    if (!nl || b[off] != '@' || nl - (b + off) > 120) return 0;
+    if (sscanf(b + off, "@ %d %d %zu %zu %x\n", row, ex, nout, nerr, &crc) != 5) return 0;
+    *body = (size_t)(nl - b) + 1;
+    if (*row < 1 || *row > nrows || *nout > n || *nerr > n || *body + *nout + *nerr + 1 > n)
+        return 0;
+    snprintf(head, sizeof head, "%d %d %zu %zu", *row, *ex, *nout, *nerr);
+    const char *po = b + *body, *pe = po + *nout;
+    if (record_crc(head, po, *nout, pe, *nerr) != crc || pe[*nerr] != '\n') return 0;
+    return *body + *nout + *nerr + 1 - off;
+}
+
+/* Replay the records of b[off..n). A damaged record (a flipped bit, a cut write) is skipped:
+ * the replay resyncs on the next line that starts an intact record, so one bad byte loses only
+ * its record (its case runs again). *keep receives the intact records' bytes in order (NULL if
+ * nothing was skipped before the end), *skipped the damaged bytes; returns the offset where the
+ * last intact record ends. */
+static size_t replay(const char *b, size_t off, size_t n, wr_batch_record *rec, int nrows,
+                     int *ncommitted, char **keep, size_t *nkeep, size_t *skipped)
+{
+    const size_t start = off;
+    size_t end = off, cap = 0;
+    int damaged = 0, after = 0; /* damage seen; an intact record after it */
+    *keep = NULL;
+    *nkeep = *skipped = 0;
     while (off < n) {
-        const char *nl = memchr(b + off, '\n', n - off);
-        if (!nl || b[off] != '@') break;
         int row, ex;
-        size_t nout, nerr;
-        unsigned crc;
-        char head[128];
-        if (sscanf(b + off, "@ %d %d %zu %zu %x\n", &row, &ex, &nout, &nerr, &crc) != 5) break;
-        size_t body = (size_t)(nl - b) + 1;
-        if (row < 1 || row > nrows || nout > n || nerr > n || body + nout + nerr + 1 > n) break;
-        snprintf(head, sizeof head, "%d %d %zu %zu", row, ex, nout, nerr);
-        const char *po = b + body, *pe = po + nout;
-        if (record_crc(head, po, nout, pe, nerr) != crc || pe[nerr] != '\n') break;
+        size_t nout, nerr, body, len = record_at(b, off, n, nrows, &row, &ex, &nout, &nerr, &body);
+        if (!len) { /* resync: the next line starting with '@' */
+            const char *q = off + 1 < n ? memmem(b + off + 1, n - off - 1, "\n@", 2) : NULL;
+            const size_t next = q ? (size_t)(q - b) + 1 : n;
+            if (!damaged) { /* the intact records so far, kept in case later ones follow */
+                cap = 2 * (end - start) + 4096;
+                if (!(*keep = malloc(cap))) break;
+                memcpy(*keep, b + start, end - start);
+                *nkeep = end - start;
+            }
+            *skipped += next - off;
+            damaged = 1;
+            off = next;
+            continue;
+        }
+        if (damaged) {
+            if (*nkeep + len > cap) {
+                size_t nc = 2 * (*nkeep + len);
+                char *k = realloc(*keep, nc);
+                if (!k) break;
+                *keep = k;
+                cap = nc;
+            }
+            memcpy(*keep + *nkeep, b + off, len);
+            *nkeep += len;
+            after = 1;
+        }
         wr_batch_record *r = &rec[row - 1];
         if (!r->done) {
-            r->out = dup_bytes(po, nout);
-            r->err = dup_bytes(pe, nerr);
+            r->out = dup_bytes(b + body, nout);
+            r->err = dup_bytes(b + body + nout, nerr);
             if (!r->out || !r->err) break;
             r->nout = nout;
             r->nerr = nerr;
@@ -104,9 +151,35 @@ static size_t replay(const char *b, size_t off, size_t n, wr_batch_record *rec, 
             r->done = 1;
             (*ncommitted)++;
         }
-        off = body + nout + nerr + 1;
+        off += len;
+        end = off;
     }
-    return off;
+    if (!after) { /* no damage, or only a cut last record: the caller truncates at end */
+        free(*keep);
+        *keep = NULL;
+    }
+    return end;
+}
+
+/* Replace the journal by its header and the intact records (a temporary file renamed over it,
+ * both made durable), then reopen it for appending. */
+static int rewrite(wr_batch_journal *j, const char *dir, const char *head, size_t nhead,
+                   const char *keep, size_t nkeep)
+{
+    char tmp[sizeof j->path + 8];
+    snprintf(tmp, sizeof tmp, "%s.tmp", j->path);
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0 || wr_batch_write_all(fd, head, nhead) || wr_batch_write_all(fd, keep, nkeep) ||
+        fdatasync(fd)) {
+        if (fd >= 0) close(fd);
+        unlink(tmp);
+        return -1;
+    }
+    close(fd);
+    if (rename(tmp, j->path) || fsync_dir(dir)) return -1;
+    close(j->fd);
+    j->fd = open(j->path, O_RDWR | O_APPEND | O_CLOEXEC);
+    return j->fd < 0 ? -1 : 0;
 }
 
 int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, int resume,
@@ -159,7 +232,22 @@ int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, 
         j->fd = -1;
         return WR_EXIT_USAGE;
     }
-    size_t end = replay(b, (size_t)(nl - b) + 1, n, rec, nrows, ncommitted);
+    char *keep;
+    size_t nkeep, skipped;
+    const size_t nhead = (size_t)(nl - b) + 1;
+    size_t end = replay(b, nhead, n, rec, nrows, ncommitted, &keep, &nkeep, &skipped);
+    if (keep) { /* a damaged record before intact ones: keep those, drop the damage */
+        fprintf(stderr, "wrsim batch: journal: skipped %zu damaged byte(s); %d intact record(s) "
+                        "kept, the damaged ones' cases run again\n", skipped, *ncommitted);
+        int bad = rewrite(j, dir, b, nhead, keep, nkeep);
+        free(keep);
+        free(b);
+        if (bad) {
+            wr_cli_error(cmd, "cannot rewrite '%s': %s", j->path, strerror(errno));
+            goto fail;
+        }
+        return WR_EXIT_OK;
+    }
     free(b);
     if (end < n) {
         fprintf(stderr, "wrsim batch: journal: dropped an incomplete last record (%zu bytes "

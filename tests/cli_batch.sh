@@ -144,4 +144,26 @@ expect_fail 1 "an empty value" "$W" batch --grid load=1kN,,2kN --out bg3 --comma
 expect_fail 1 "or --grid, not both" "$W" batch grid.csv --grid load=1kN --out bg3 --command harmonic
 expect_fail 1 "give --grid" "$W" batch grid.csv --table-out x.csv
 expect_fail 1 "no-such-option" "$W" batch --grid no-such-option=1,2 --out bg3 --command harmonic
+# a damaged journal record (issue 20): one flipped byte in the middle of the journal loses only
+# that record; --resume runs its case again, keeps every later record, and results.csv equals
+# the undamaged batch's
+printf 'freq\n160\n180\n200\n220\n240\n260\n' > j6.csv
+"$W" batch j6.csv --out bj --command harmonic --lanes off 2>/dev/null || bad "journal batch"
+cp bj/results.csv bj_want.csv
+python3 - bj/journal <<'PY'
+import sys
+p = sys.argv[1]; b = bytearray(open(p, 'rb').read())
+starts = [i for i in range(len(b)) if b[i:i + 2] == b'@ ' and (i == 0 or b[i - 1] == 10)]
+k = starts[1] + (starts[2] - starts[1]) // 2   # inside the second record's payload
+b[k] ^= 0x20
+open(p, 'wb').write(bytes(b))
+PY
+rm bj/results.csv
+"$W" batch j6.csv --out bj --command harmonic --lanes off --resume 2>"$T/jr.err" || bad "resume after a damaged record: $(cat "$T/jr.err")"
+grep -q 'skipped [0-9]* damaged byte(s); 5 intact record(s) kept' "$T/jr.err" && grep -q '5 of 6 cases committed, 1 to run' "$T/jr.err" &&
+  ok || bad "damaged record: $(cat "$T/jr.err")"
+cmp -s bj/results.csv bj_want.csv && ok || bad "results.csv after a damaged record differs"
+"$W" batch j6.csv --out bj --command harmonic --lanes off --resume 2>"$T/jr2.err"
+grep -q '6 of 6 cases committed, 0 to run' "$T/jr2.err" && ! grep -q damaged "$T/jr2.err" && ok ||
+  bad "the rewritten journal: $(cat "$T/jr2.err")"
 finish
