@@ -12,10 +12,13 @@
 #define _GNU_SOURCE
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <sched.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -183,6 +186,40 @@ static int check_dir(const char *dir, int resume)
         return -1;
     }
     return 1;
+}
+
+/* Lock DIR for this batch: an exclusive flock(2) on DIR/.wrsim-lock, held until the process
+ * ends (a killed batch releases it), the holder's pid, host and start written into it. A
+ * second batch or --resume on a running batch is refused naming the holder. */
+static int lock_dir(const char *dir, int *fd_out)
+{
+    char path[4300], holder[256] = "";
+    snprintf(path, sizeof path, "%s/.wrsim-lock", dir);
+    int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd < 0) {
+        wr_cli_error("batch", "--out %s: cannot open its lock '%s': %s", dir, path, strerror(errno));
+        return WR_EXIT_FAIL;
+    }
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        ssize_t k = pread(fd, holder, sizeof holder - 1, 0);
+        holder[k > 0 ? k : 0] = '\0';
+        holder[strcspn(holder, "\n")] = '\0';
+        close(fd);
+        wr_cli_error("batch", "--out %s: in use by another batch (%s): wait for it, or stop it "
+                              "and --resume", dir, *holder ? holder : "holder unknown");
+        return WR_EXIT_USAGE;
+    }
+    char host[128] = "?", line[300];
+    gethostname(host, sizeof host - 1);
+    time_t now = time(NULL);
+    struct tm tm;
+    char when[32] = "";
+    if (gmtime_r(&now, &tm)) strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    int len = snprintf(line, sizeof line, "wrsim batch pid %ld on %s since %s\n", (long)getpid(),
+                       host, when);
+    if (ftruncate(fd, 0) == 0 && len > 0) (void)!pwrite(fd, line, (size_t)len, 0);
+    *fd_out = fd;
+    return WR_EXIT_OK;
 }
 
 static int prepare_dir(const char *dir, int replace)
@@ -496,9 +533,10 @@ int wr_cli_batch(int argc, char **argv)
     for (int i = 0; i < ncommon; i++) h = crc32(h, (const Bytef *)common[i], (uInt)strlen(common[i]) + 1);
     if (il > 0 && il < (int)sizeof id)
         snprintf(id + il, sizeof id - (size_t)il, " %d options, crc32 %08lx", ncommon, h);
-    int ncommitted = 0;
+    int ncommitted = 0, lock_fd = -1;
     if (rank == 0 && resume && !check_only) {
-        rc = wr_batch_journal_open(&j, outdir, id, 1, rec, n, &ncommitted);
+        rc = lock_dir(outdir, &lock_fd);
+        if (!rc) rc = wr_batch_journal_open(&j, outdir, id, 1, rec, n, &ncommitted);
         if (!rc)
             fprintf(stderr, "wrsim batch: resuming: %d of %d cases committed, %d to run\n",
                     ncommitted, n, n - ncommitted);
@@ -526,7 +564,8 @@ int wr_cli_batch(int argc, char **argv)
         fprintf(stderr, "wrsim batch: %d rows checked, all good\n", ntodo);
     if (rank == 0 && !rc && !check_only && !resume) {
         if (prepare_dir(outdir, replace)) rc = WR_EXIT_FAIL;
-        else rc = wr_batch_journal_open(&j, outdir, id, 0, rec, n, &ncommitted);
+        else if (!(rc = lock_dir(outdir, &lock_fd)))
+            rc = wr_batch_journal_open(&j, outdir, id, 0, rec, n, &ncommitted);
         if (!rc && grid_first && write_grid(outdir, &b.table)) rc = WR_EXIT_FAIL;
     }
 #ifdef WRSIM_HAVE_MPI
@@ -557,6 +596,7 @@ done:
     }
 #endif
     wr_batch_journal_close(&j);
+    if (lock_fd >= 0) close(lock_fd); /* releases the lock */
     for (int r = 0; rec && r < n; r++) {
         free(rec[r].out);
         free(rec[r].err);

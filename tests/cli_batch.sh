@@ -166,4 +166,23 @@ cmp -s bj/results.csv bj_want.csv && ok || bad "results.csv after a damaged reco
 "$W" batch j6.csv --out bj --command harmonic --lanes off --resume 2>"$T/jr2.err"
 grep -q '6 of 6 cases committed, 0 to run' "$T/jr2.err" && ! grep -q damaged "$T/jr2.err" && ok ||
   bad "the rewritten journal: $(cat "$T/jr2.err")"
+# a lock on DIR (issue 20): --resume (or a second batch) on a running batch is refused, naming
+# the holder; after it ends, --resume works
+python3 -c "
+rows = ['spectrum,seed'] + ['corrugated,%d' % (i + 1) for i in range(8)]
+open('slow.csv', 'w').write('\n'.join(rows) + '\n')"
+"$W" batch slow.csv --out bl --command random --jobs 1 --lanes off -- --df 10 --fs 40960 2>/dev/null &
+pid=$!
+for i in $(seq 100); do [ -s bl/journal ] && break; sleep 0.1; done
+"$W" batch slow.csv --out bl --command random --resume -- --df 10 --fs 40960 >/dev/null 2>"$T/lk.err"; rc=$?
+kill -0 $pid 2>/dev/null && running=1 || running=0
+wait $pid
+if [ $running = 1 ]; then
+  [ $rc -eq 1 ] && grep -q "in use by another batch (wrsim batch pid $pid on" "$T/lk.err" && ok ||
+    bad "resume on a running batch: exit $rc: $(cat "$T/lk.err")"
+else
+  echo "note: the slow batch ended before the second one started (lock not exercised)"
+fi
+"$W" batch slow.csv --out bl --command random --resume -- --df 10 --fs 40960 2>"$T/lk2.err" &&
+  grep -q '8 of 8 cases committed' "$T/lk2.err" && ok || bad "resume after the lock was released: $(cat "$T/lk2.err")"
 finish
