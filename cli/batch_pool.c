@@ -123,8 +123,9 @@ static void free_env(char **e)
     if (!e) return;
     size_t k = 0;
     while (e[k]) k++;
-    free(e[k - 1]); /* the two strings make_env added */
+    free(e[k - 1]); /* the three strings make_env added */
     free(e[k - 2]);
+    free(e[k - 3]);
     free(e);
 }
 

@@ -350,6 +350,13 @@ int wr_cli_batch(int argc, char **argv)
      * option parser sees only the first */
     char *grid_words[17];
     int ngrid = 0;
+    int grids = 0;
+    for (int i = 1; i < argc && strcmp(argv[i], "--"); i++) grids += !strcmp(argv[i], "--grid");
+    if (grids > 1) {
+        wr_cli_error(cmd.name, "--grid given %d times: give one --grid with every NAME=V1,V2,.. "
+                     "word", grids);
+        return WR_EXIT_USAGE;
+    }
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--grid")) continue;
         while (i + 1 + ngrid < argc && argv[i + 1 + ngrid][0] != '-') {
@@ -402,6 +409,16 @@ int wr_cli_batch(int argc, char **argv)
         wr_cli_error(cmd.name, "%s", gm);
         return WR_EXIT_USAGE;
     }
+    static const char *const run_opts[] = {"out", "command", "jobs", "threads", "resume", "check",
+                                           "lanes"};
+    for (size_t k = 0; table_out && k < sizeof run_opts / sizeof *run_opts; k++)
+        if (wr_opt_given(&s, run_opts[k]) || (ncommon && k == 0)) {
+            wr_cli_error(cmd.name, "--table-out writes the table and runs nothing: %s%s does not "
+                         "apply", ncommon && k == 0 ? "" : "--",
+                         ncommon && k == 0 ? "what follows --" : run_opts[k]);
+            free(grid_bytes);
+            return WR_EXIT_USAGE;
+        }
     if (table_out) { /* the table only */
         wr_out o;
         int bad = wr_out_open(&o, table_out, cmd.name);
@@ -596,7 +613,10 @@ done:
     }
 #endif
     wr_batch_journal_close(&j);
-    if (lock_fd >= 0) close(lock_fd); /* releases the lock */
+    if (lock_fd >= 0) { /* the holder's line emptied (a finished batch names nobody), then released */
+        if (ftruncate(lock_fd, 0) != 0) {}
+        close(lock_fd);
+    }
     for (int r = 0; rec && r < n; r++) {
         free(rec[r].out);
         free(rec[r].err);

@@ -31,7 +31,7 @@ int wr_cli_contact(int argc, char **argv)
     cli_plot_option(&s, &plot, "the Hertz law and its tangents (TM 852 Fig. 9a)");
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
+    if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
     if (!isnan(load) && wr_opt_given(&s, "loads")) {
         wr_cli_error(cmd.name, "give --load W or --loads W1,W2,.., not both");
         return WR_EXIT_USAGE;

@@ -305,7 +305,7 @@ int wr_cli_emission(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
+    if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
     for (int i = nl_first; i < nl_end && !nonlinear; i++)
         if (s.given[i]) {
             wr_cli_error(cmd.name, "--%s applies to the non-linear correction: give --nonlinear "

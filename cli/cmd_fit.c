@@ -34,7 +34,7 @@ static int plot_fit(const char *path, const wr_cli_model *m, const char *track, 
         else fprintf(p.csv.fp, ",");
         fprintf(p.csv.fp, ",%.8e,%.4f\n", cabs(h), carg(h) * 180 / M_PI);
     }
-    fprintf(p.gp.fp,
+    fprintf(p.script,
             "set multiplot layout 2,1\nset logscale xy\nset format y '10^{%%L}'\n"
             "set autoscale xfix\nunset xlabel\nset ylabel '|{/Symbol a}| (m/N)'\n"
             "set key bottom left\nset arrow 1 from %g, graph 0 to %g, graph 1 nohead lt 7 dt 3 lw 1\n"
@@ -80,7 +80,7 @@ int wr_cli_fit(int argc, char **argv)
     cli_plot_option(&s, &plot, "the exact and the fitted receptance, magnitude and phase, over the fitted band");
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
+    if (plot && (rc = cli_plot_check(plot, save, cmd.name))) return rc;
     if (den != INT_MIN && (den < 1 || den > WR_TF_MAX_ORDER)) {
         wr_cli_error(cmd.name, "--den %d: the denominator order must be 1..%d", den, WR_TF_MAX_ORDER);
         return WR_EXIT_USAGE;

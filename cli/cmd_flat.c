@@ -26,7 +26,7 @@ static int plot_flat(const char *path, const char *data, size_t n, int history, 
         cli_plot p;
         if (cli_plot_open(&p, path, 900, 500, title, "flat")) return WR_EXIT_FAIL;
         fwrite(data, 1, n, p.csv.fp);
-        cli_plot_history_script(p.gp.fp, p.csv_name, mb, load_N);
+        cli_plot_history_script(p.script, p.csv_name, mb, load_N);
         return cli_plot_finish(&p, "flat");
     }
     snprintf(title, sizeof title, "impact of a %s wheel flat of %.4g mm against speed, %.4g kN",
@@ -113,7 +113,7 @@ int wr_cli_flat(int argc, char **argv)
     wr_cli_mb_options(&mb, &s, WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
+    if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
     if (isnan(speed) == (speeds.n == 0)) {
         wr_cli_error(cmd.name, "give either --speed or --speeds (not both)");
         return WR_EXIT_USAGE;

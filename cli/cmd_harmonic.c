@@ -282,7 +282,7 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
                                "amplitude), not both");
         goto fail;
     }
-    if (c->plot && (rc = cli_plot_check(c->plot, cmd.name))) goto fail;
+    if (c->plot && (rc = cli_plot_check(c->plot, c->out, cmd.name))) goto fail;
     if (c->plot && c->periodic) {
         wr_cli_error(cmd.name, "--plot draws the time-domain run; --method periodic has none");
         rc = WR_EXIT_USAGE;
@@ -538,7 +538,7 @@ int wr_cli_harmonic_compute(wr_cli_hcase *c)
     }
     if (have_plot) {
         have_plot = 0;
-        cli_plot_history_script(pl.gp.fp, pl.csv_name, use_mb, c->loads.v[0]);
+        cli_plot_history_script(pl.script, pl.csv_name, use_mb, c->loads.v[0]);
         if (!rc) rc = cli_plot_finish(&pl, cmd.name);
         else cli_plot_abort(&pl);
     }

@@ -60,7 +60,7 @@ static int plot_impact(const char *path, const wr_impact_result *r, const char *
         if (isfinite(r->force_level_dB[j])) fprintf(p.csv.fp, "%.4f", r->force_level_dB[j]);
         fputc('\n', p.csv.fp);
     }
-    fprintf(p.gp.fp,
+    fprintf(p.script,
             "set multiplot layout 2,1\nset logscale x\nset xrange [40:12500]\nunset xlabel\n"
             "set ylabel 'roughness (dB re 1 {/Symbol m}m)'\nset key bottom left\n"
             "plot '%s' using 'f_Hz':'roughness_eq_dB_re_1um' with linespoints lt 2 pt 7 ps 0.5 "
@@ -120,7 +120,7 @@ int wr_cli_impact(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary with the band spectra", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
+    if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
     int nkind = !isnan(flat_len) + (joint != NULL && dip == NULL) + (dip != NULL);
     if (nkind != 1) {
         wr_cli_error(cmd.name, "give one of --flat, --joint or --dip (--joint with --dip: a dipped "

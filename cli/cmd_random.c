@@ -519,7 +519,7 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
     wr_cli_mb_options(&c->mb, &c->s, WR_CLI_MB_SPECTRA | WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &c->s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (c->plot && (rc = cli_plot_check(c->plot, cmd.name))) return rc;
+    if (c->plot && (rc = cli_plot_check(c->plot, NULL, cmd.name))) return rc;
     c->use_mb = wr_cli_mb_active(&c->mb, &c->s);
     c->none = 0; /* --spectrum none (moving): zero roughness, the force varies at V/d */
     if (c->use_mb) {
@@ -882,7 +882,7 @@ static int plot_bands(const wr_cli_rcase *c)
     if (cli_plot_open(&p, c->plot, 800, 700, title, cmd.name)) return WR_EXIT_FAIL;
     wr_cli_random_bands_csv(p.csv.fp, &c->lr[0].res[0], c->nreal > 1 ? &c->lr[0].st : NULL, 1,
                             (double)NAN, 0);
-    fprintf(p.gp.fp,
+    fprintf(p.script,
             "set multiplot layout 2,1\n"
             "set logscale x\nset xrange [40:6300]\nunset xlabel\n"
             "set ylabel 'force level (dB re 1 N)'\nset key bottom left\n"

@@ -123,7 +123,7 @@ static int plot_receptance(const char *path, const double *f, const double compl
     for (int i = 0; i < n; i++)
         fprintf(p.csv.fp, "%.6f,%.8e,%.8e,%.8e,%.4f\n", f[i], creal(a[i]), cimag(a[i]),
                 cabs(a[i]), carg(a[i]) * 180 / M_PI);
-    fprintf(p.gp.fp,
+    fprintf(p.script,
             "set multiplot layout 2,1\n"
             "set logscale xy\nset format y '10^{%%L}'\nset ylabel '|{/Symbol a}| (m/N)'\n"
             "unset xlabel\nset key top right\n"
@@ -284,7 +284,7 @@ int wr_cli_receptance(int argc, char **argv)
     cli_plot_option(&s, &plot, "the receptance's magnitude and phase");
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
+    if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
     if ((rc = check_wheel(&s, wheel, effective, tk0, tk1, &mb, &wp, cmd.name))) return rc;
     if (effective && !(C_H > 0 && isfinite(C_H))) {
         wr_cli_error(cmd.name, "--hertz-constant %g N/m^1.5: must be positive", C_H);

@@ -38,7 +38,7 @@ static int plot_bands(const char *path, const wr_band_spectrum *bs,
     fprintf(p.csv.fp, "f_Hz,level_dB_re_1um\n");
     for (int b = 0; b < bs->bands.n; b++)
         fprintf(p.csv.fp, "%g,%.4f\n", bs->bands.band[b].nominal_Hz, bs->level_dB[b]);
-    fprintf(p.gp.fp, "set logscale x\nset xlabel '1/3-octave band (Hz)'\n"
+    fprintf(p.script, "set logscale x\nset xlabel '1/3-octave band (Hz)'\n"
                      "set ylabel 'roughness level (dB re 1 {/Symbol m}m)'\nset key top right\n"
                      "plot '%s' using 'f_Hz':'level_dB_re_1um' with linespoints lt 1 pt 7 title "
                      "'band level'\n", p.csv_name);
@@ -57,7 +57,7 @@ static int plot_series(const char *path, const wr_rough_series *r, size_t n,
     fprintf(p.csv.fp, "t_s,roughness_m\n");
     for (size_t i = 0; i < n; i++)
         fprintf(p.csv.fp, "%.17g,%.10e\n", (double)i / r->fs_Hz, r->r_m[i % r->n]);
-    fprintf(p.gp.fp, "set xlabel 'time (ms)'\nset ylabel 'roughness ({/Symbol m}m, + = dip)'\n"
+    fprintf(p.script, "set xlabel 'time (ms)'\nset ylabel 'roughness ({/Symbol m}m, + = dip)'\n"
                      "set autoscale xfix\nunset key\n"
                      "plot '%s' using (1e3 * column('t_s')):(1e6 * column('roughness_m')) with "
                      "lines lt 1 lw 1\n", p.csv_name);
@@ -176,16 +176,16 @@ static int plot_analyse(const analyse_opts *a, const wr_rough_profile *pr,
         for (int l = 0; l < pr->n_lines; l++) fprintf(p.csv.fp, ",%.4f", ps->line_dB_re_1um[l][b]);
         fputc('\n', p.csv.fp);
     }
-    fprintf(p.gp.fp, "set logscale x\nset xrange [*:*] reverse\nset autoscale xfix\nset xlabel 'wavelength (mm)'\n"
+    fprintf(p.script, "set logscale x\nset xrange [*:*] reverse\nset autoscale xfix\nset xlabel 'wavelength (mm)'\n"
                      "set ylabel 'roughness level (dB re 1 {/Symbol m}m)'\nset key top right\n"
                      "plot '%s' using 'lambda_mm':'level_dB_re_1um' with linespoints lt 7 lw 3 "
                      "pt 7 title 'average'", p.csv_name);
-    for (int l = 0; l < pr->n_lines; l++) {
-        fprintf(p.gp.fp, ", \\\n     '' using 'lambda_mm':'%s_dB_re_1um' with lines lt %d "
-                         "lw 1 noenhanced title ", pr->name[l], 1 + l % 6);
-        cli_gp_str(p.gp.fp, pr->name[l]);
+    for (int l = 0; l < pr->n_lines; l++) { /* by column number: a name may be anything */
+        fprintf(p.script, ", \\\n     '' using 1:%d with lines lt %d lw 1 noenhanced title ",
+                3 + l, 1 + l % 6);
+        cli_gp_str(p.script, pr->name[l]);
     }
-    fprintf(p.gp.fp, "\n");
+    fprintf(p.script, "\n");
     return cli_plot_finish(&p, "roughness");
 }
 
@@ -222,6 +222,14 @@ static int analyse_cmd(const char *name, const analyse_opts *a)
         wr_rough_profile_destroy(pr);
         return wr_cli_exit_code(rc);
     }
+    for (int b = 0; b < ps.n_bands && (!a->json || a->out); b++)
+        if (!isfinite(ps.level_dB_re_1um[b])) {
+            wr_cli_error(name, "--analyse %s: the %g mm band has no level (a line of zeros, or "
+                         "exactly straight): nothing written", a->file,
+                         1e3 * ps.lambda_nominal_m[b]);
+            wr_rough_profile_destroy(pr);
+            return WR_EXIT_USAGE;
+        }
     fprintf(stderr, "wrsim roughness: %s: %d line(s), %zu samples at %.6g mm (%.6g m); %d bands "
             "%g .. %g mm, %s average\n", a->file, pr->n_lines, pr->n, 1e3 * pr->dx_m,
             (double)pr->n * pr->dx_m, ps.n_bands, 1e3 * ps.lambda_nominal_m[0],
@@ -304,7 +312,7 @@ int wr_cli_roughness(int argc, char **argv)
     wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &an.json, NULL, "--analyse: print the per-line and averaged bands as JSON on stdout (the CSV then only with --out)", NULL});
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (an.plot && (rc = cli_plot_check(an.plot, cmd.name))) return rc;
+    if (an.plot && (rc = cli_plot_check(an.plot, out, cmd.name))) return rc;
     static const char *const synth_only[] = {"spectrum", "speed", "duration", "seed", "fs", "df",
                                              "low-mode", "fmin", "fmax", "bands"};
     static const char *const analyse_only[] = {"lambda-min", "lambda-max", "average", "format",
@@ -317,6 +325,11 @@ int wr_cli_roughness(int argc, char **argv)
                 return WR_EXIT_USAGE;
             }
         an.out = out;
+        if (an.json && out && !strcmp(out, "-")) {
+            wr_cli_error(cmd.name, "--json and --out - would both write to stdout: give --out "
+                         "FILE.csv");
+            return WR_EXIT_USAGE;
+        }
         return analyse_cmd(cmd.name, &an);
     }
     for (size_t i = 0; i < sizeof analyse_only / sizeof *analyse_only; i++)

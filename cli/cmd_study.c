@@ -185,23 +185,23 @@ static int plot_study(const char *path, const wr_random_case *cases, int ncase,
              "%u%s", nreal, seed, recon ? " (TM 852 spectra RECONSTRUCTED)" : "");
     if (cli_plot_open(&p, path, 800, 500, title, "study")) return WR_EXIT_FAIL;
     write_table(p.csv.fp, cases, ncase, info, nreal, seed);
-    fprintf(p.gp.fp, "set xlabel 'rms roughness / u_0'\nset ylabel 'mean |L_{NL} - L_{L}| (dB)'\n"
+    fprintf(p.script, "set xlabel 'rms roughness / u_0'\nset ylabel 'mean |L_{NL} - L_{L}| (dB)'\n"
                      "set key top left\nset logscale x\n");
-    fprintf(p.gp.fp, "plot ");
+    fprintf(p.script, "plot ");
     for (int i = 0; i < ns; i++) {
-        fprintf(p.gp.fp, "%s'%s' using (strcol('spectrum') eq ", i ? ", \\\n     " : "",
+        fprintf(p.script, "%s'%s' using (strcol('spectrum') eq ", i ? ", \\\n     " : "",
                 p.csv_name);
-        cli_gp_str(p.gp.fp, info[i].name);
+        cli_gp_str(p.script, info[i].name);
         if (nreal > 1)
-            fprintf(p.gp.fp, " ? column('rms_over_u0') : 1/0):'mean_abs_diff_dB':"
+            fprintf(p.script, " ? column('rms_over_u0') : 1/0):'mean_abs_diff_dB':"
                              "'mean_abs_diff_dB_min':'mean_abs_diff_dB_max' with yerrorlines "
                              "lt %d pt 7 noenhanced title ", 1 + i % 7);
         else
-            fprintf(p.gp.fp, " ? column('rms_over_u0') : 1/0):'mean_abs_diff_dB' with "
+            fprintf(p.script, " ? column('rms_over_u0') : 1/0):'mean_abs_diff_dB' with "
                              "linespoints lt %d pt 7 noenhanced title ", 1 + i % 7);
-        cli_gp_str(p.gp.fp, info[i].name);
+        cli_gp_str(p.script, info[i].name);
     }
-    fprintf(p.gp.fp, "\n");
+    fprintf(p.script, "\n");
     return cli_plot_finish(&p, "study");
 }
 
@@ -216,7 +216,7 @@ int wr_cli_study(int argc, char **argv)
         "bands_<spectrum>_<load>N.csv per case, into --out DIR atomically (DIR.tmp.XXXXXX\n"
         "renamed when complete); without --out the table goes to stdout. Spectra at their own\n"
         "speeds (tread-braked 100 km/h, corrugated 140 km/h). The four TM 852 Fig. 11 spectra\n"
-        "are RECONSTRUCTED (model.md 5.4), not digitised. Progress on stderr when a terminal.\n"
+        "are RECONSTRUCTED (model.md 5.4), not digitised. Progress on stderr (cli/progress.h).\n"
         "Several wheels (--wheels N --axle-spacing L | --wheel-positions ..; every wheel carries\n"
         "the case's load), wheel modes, suspension, bogie or --moving (one wheel, --speed): the\n"
         "cases run one after the other on the model (random's multibody path: --spectrum means\n"
@@ -251,7 +251,7 @@ int wr_cli_study(int argc, char **argv)
     wr_cli_mb_options(&mb, &s, WR_CLI_MB_MOVING | WR_CLI_MB_NO_LOADS);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
+    if (plot && (rc = cli_plot_check(plot, NULL, cmd.name))) return rc;
     const int use_mb = wr_cli_mb_active(&mb, &s);
     if (use_mb && (rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
     if ((rc = wr_cli_synth_check(&so, cmd.name))) return rc;

@@ -72,7 +72,7 @@ int wr_cli_sweep(int argc, char **argv)
     wr_cli_mb_options(&mb, &s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
+    if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
     const int use_mb = wr_cli_mb_active(&mb, &s);
     if (use_mb && (rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
     if (use_mb && mb.loads.n) loads.v[0] = mb.loads.v[0]; /* wheel 1's */

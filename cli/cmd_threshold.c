@@ -41,12 +41,12 @@ static int plot_search(const char *path, const wr_threshold_study_result *res, c
     for (int i = 0; i < r->runs && i < WR_THRESHOLD_MAX_RUNS; i++)
         fprintf(p.csv.fp, "%d,%s,%.10g,%.10g\n", i + 1, i < r->scan_runs ? "scan" : "bisection",
                 r->x[i], r->g[i]);
-    fprintf(p.gp.fp, "set xlabel '%s (%s)'\nset ylabel 'signed measure g (> 0: the condition "
+    fprintf(p.script, "set xlabel '%s (%s)'\nset ylabel 'signed measure g (> 0: the condition "
                      "does not hold)'\nset key top right\n", over, res->unit);
     if (r->found)
-        fprintf(p.gp.fp, "set object 1 rect from %.10g, graph 0 to %.10g, graph 1 fc rgb "
+        fprintf(p.script, "set object 1 rect from %.10g, graph 0 to %.10g, graph 1 fc rgb "
                          "'#f4c7c3' fs solid 0.5 noborder behind\n", r->lo, r->hi);
-    fprintf(p.gp.fp, "plot '%s' using (strcol('stage') eq 'scan' ? column(3) : 1/0):4 with points "
+    fprintf(p.script, "plot '%s' using (strcol('stage') eq 'scan' ? column(3) : 1/0):4 with points "
                      "lt 1 pt 7 title 'scan', \\\n"
                      "     '' using (strcol('stage') eq 'bisection' ? column(3) : 1/0):4 with "
                      "points lt 2 pt 5 title 'bisection', \\\n"
@@ -116,7 +116,7 @@ int wr_cli_threshold(int argc, char **argv)
     cli_plot_option(&s, &plot, "the search's signed measure at every run (scan grid and bisection) against the parameter, with the bracket found");
     int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    if (plot && (rc = cli_plot_check(plot, cmd.name))) return rc;
+    if (plot && (rc = cli_plot_check(plot, NULL, cmd.name))) return rc;
     static const char *const QN[] = {"loss-of-contact", "nl-difference"};
     static const char *const ON[] = {"amplitude", "load", "speed"};
     if (parse_name(cmd.name, "quantity", quantity, QN, 2, &quantity_i) ||

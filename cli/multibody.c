@@ -94,6 +94,16 @@ int wr_cli_mb_active(const wr_cli_mb *o, const wr_optset *s)
 /* Checks every combination that does not need the built track model. */
 int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *cmd)
 {
+    if (o->wheel_modes) { /* read now, so that a bad file is an input error of the case (a
+                             batch's row check catches it before anything runs) */
+        wr_wheel_params wp;
+        wr_error err = {0};
+        wr_wheel_params_default(&wp);
+        if (wr_wheel_modes_load_csv(o->wheel_modes, &wp, &err)) {
+            wr_cli_error(cmd, "--wheel-modes %s", err.msg);
+            return wr_cli_exit_code(err.status);
+        }
+    }
     if (o->wheels < 1 || o->wheels > WR_MODEL_MAX_WHEELS) {
         wr_cli_error(cmd, "--wheels %d: must be 1..%d", o->wheels, WR_MODEL_MAX_WHEELS);
         return WR_EXIT_USAGE;

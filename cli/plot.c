@@ -1,7 +1,8 @@
 /* --plot of the computing commands: data, editable gnuplot script, rendered image (plot.h). */
-#define _XOPEN_SOURCE 700
+#define _GNU_SOURCE
 #include "plot.h"
 
+#include <errno.h>
 #include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
@@ -91,25 +92,6 @@ static int plot_format(const char *path, char fmt[4])
     return 0;
 }
 
-int cli_plot_check(const char *path, const char *cmd)
-{
-    char fmt[4], gp[4096], why[512];
-    if (!path || !*path || plot_format(path, fmt)) {
-        wr_cli_error(cmd, "--plot %s: give FILE.png, FILE.svg or FILE.pdf (the data and the "
-                     "gnuplot script go beside it as FILE.csv and FILE.gp)", path ? path : "");
-        return WR_EXIT_USAGE;
-    }
-    cli_gnuplot_find(gp, sizeof gp, why, sizeof why);
-    const char *env = getenv("WRSIM_GNUPLOT");
-    if (!*gp && !(env && (!strcmp(env, "none") || !strcmp(env, "off")))) {
-        wr_cli_error(cmd, "--plot %s: no gnuplot to render it (%s): install gnuplot (Debian "
-                     "gnuplot-nox) or set WRSIM_GNUPLOT=none to write the data and the script "
-                     "only", path, why);
-        return WR_EXIT_FAIL;
-    }
-    return WR_EXIT_OK;
-}
-
 /* path with its extension replaced by ext. */
 static void sibling(const char *path, const char *ext, char *out, size_t n)
 {
@@ -125,29 +107,96 @@ static const char *base(const char *p)
     return s ? s + 1 : p;
 }
 
+/* Do a and b name the same file (by device and inode when both exist, else by name)? */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    if (stat(a, &sa) == 0 && stat(b, &sb) == 0) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    return strcmp(a, b) == 0;
+}
+
+/* Is gp a script written by an earlier `wrsim ... --plot` (so its data and it may be replaced)? */
+static int earlier_plot(const char *gp)
+{
+    FILE *f = fopen(gp, "r");
+    if (!f) return 0;
+    char l1[512] = "", l2[512] = "";
+    int ok = fgets(l1, sizeof l1, f) && fgets(l2, sizeof l2, f) && l1[0] == '#' &&
+             strstr(l2, "# Written by wrsim ") == l2 && strstr(l2, "--plot");
+    fclose(f);
+    return ok;
+}
+
+int cli_plot_check(const char *path, const char *out, const char *cmd)
+{
+    char fmt[4], gp[4096], why[512], csv[4096], script[4096];
+    if (!path || !*path || plot_format(path, fmt)) {
+        wr_cli_error(cmd, "--plot %s: give FILE.png, FILE.svg or FILE.pdf (the data and the "
+                     "gnuplot script go beside it as FILE.csv and FILE.gp)", path ? path : "");
+        return WR_EXIT_USAGE;
+    }
+    if (strchr(path, '\'')) {
+        wr_cli_error(cmd, "--plot %s: a name with a single quote is refused (the gnuplot script "
+                     "quotes its file names with it)", path);
+        return WR_EXIT_USAGE;
+    }
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+        wr_cli_error(cmd, "--plot %s: is a directory", path);
+        return WR_EXIT_USAGE;
+    }
+    sibling(path, ".csv", csv, sizeof csv);
+    sibling(path, ".gp", script, sizeof script);
+    const char *mine[3] = {path, csv, script};
+    for (int k = 0; out && k < 3; k++)
+        if (same_file(mine[k], out)) {
+            wr_cli_error(cmd, "--plot %s would write %s, the command's own output: choose another "
+                         "name", path, mine[k]);
+            return WR_EXIT_USAGE;
+        }
+    const int earlier = earlier_plot(script);
+    for (int k = 1; k < 3 && !earlier; k++)
+        if (access(mine[k], F_OK) == 0) {
+            wr_cli_error(cmd, "--plot %s would replace %s, which is not an earlier plot's (it may be "
+                         "an input): choose another name", path, mine[k]);
+            return WR_EXIT_USAGE;
+        }
+    cli_gnuplot_find(gp, sizeof gp, why, sizeof why);
+    const char *env = getenv("WRSIM_GNUPLOT");
+    if (!*gp && !(env && (!strcmp(env, "none") || !strcmp(env, "off")))) {
+        wr_cli_error(cmd, "--plot %s: no gnuplot to render it (%s): install gnuplot (Debian "
+                     "gnuplot-nox) or set WRSIM_GNUPLOT=none to write the data and the script "
+                     "only", path, why);
+        return WR_EXIT_FAIL;
+    }
+    return WR_EXIT_OK;
+}
+
 int cli_plot_open(cli_plot *p, const char *path, int width, int height, const char *title,
                   const char *cmd)
 {
     memset(p, 0, sizeof *p);
-    if (cli_plot_check(path, cmd)) return WR_EXIT_USAGE;
+    if (cli_plot_check(path, NULL, cmd)) return WR_EXIT_USAGE;
     plot_format(path, p->fmt);
     snprintf(p->img, sizeof p->img, "%s", path);
     p->width = width;
     p->height = height;
-    char csv[4096], gp[4096];
+    char csv[4096];
     sibling(path, ".csv", csv, sizeof csv);
-    sibling(path, ".gp", gp, sizeof gp);
+    sibling(path, ".gp", p->gp_path, sizeof p->gp_path);
     snprintf(p->csv_name, sizeof p->csv_name, "%s", base(csv));
     snprintf(p->img_name, sizeof p->img_name, "%s", base(path));
     if (wr_out_open(&p->csv, csv, cmd)) return WR_EXIT_FAIL;
-    if (wr_out_open(&p->gp, gp, cmd)) {
+    if (!(p->script = open_memstream(&p->script_buf, &p->script_len))) {
         wr_out_abort(&p->csv);
+        wr_cli_error(cmd, "out of memory");
         return WR_EXIT_FAIL;
     }
-    FILE *g = p->gp.fp;
+    FILE *g = p->script;
     fprintf(g, "# %s: %s\n# Written by wrsim %s (`wrsim %s --plot`). Edit freely, then render it "
                "in this\n# directory with:   gnuplot %s      (reads %s, writes %s)\n",
-            base(gp), title, WRSIM_VERSION, cmd, base(gp), p->csv_name, p->img_name);
+            base(p->gp_path), title, WRSIM_VERSION, cmd, base(p->gp_path), p->csv_name,
+            p->img_name);
     fprintf(g, "W = %d; H = %d\nif (!exists(\"outfile\")) outfile = ", width, height);
     cli_gp_str(g, p->img_name);
     fprintf(g, "\n");
@@ -171,7 +220,10 @@ int cli_plot_open(cli_plot *p, const char *path, int width, int height, const ch
 void cli_plot_abort(cli_plot *p)
 {
     if (p->csv.fp) wr_out_abort(&p->csv);
-    if (p->gp.fp) wr_out_abort(&p->gp);
+    if (p->script) fclose(p->script);
+    p->script = NULL;
+    free(p->script_buf);
+    p->script_buf = NULL;
 }
 
 int cli_plot_table(const char *path, int width, int height, const char *title, const char *data,
@@ -183,17 +235,16 @@ int cli_plot_table(const char *path, int width, int height, const char *title, c
     for (const char *s = script; *s;) {
         const char *at = strstr(s, "@CSV@");
         if (!at) {
-            fputs(s, p.gp.fp);
+            fputs(s, p.script);
             break;
         }
-        fwrite(s, 1, (size_t)(at - s), p.gp.fp);
-        cli_gp_str(p.gp.fp, p.csv_name);
+        fwrite(s, 1, (size_t)(at - s), p.script);
+        cli_gp_str(p.script, p.csv_name);
         s = at + 5;
     }
     return cli_plot_finish(&p, cmd);
 }
 
-/* (plot.h) */
 void cli_plot_history_script(FILE *gp, const char *csv, int mb, double load_N)
 {
     const char *F = mb ? "force_1_N" : "force_N";
@@ -228,19 +279,22 @@ pid_t cli_gnuplot_spawn(const char *gnuplot, const char *dir, const char *log, c
     _exit(127);
 }
 
-/* Run gnuplot on the committed script in the image's directory, output to tmp (a basename);
- * 0 when it exits 0. */
-static int render(const char *gnuplot, const char *dir, const char *script, const char *tmp,
-                  char *log, size_t log_n)
+/* Run gnuplot on script (a path) in dir with outfile set to out (a path), its output to log
+ * (a path); 0 when it exits 0. */
+static int render(const char *gnuplot, const char *dir, const char *script, const char *out,
+                  const char *log)
 {
-    char expr[4300], log_name[4300];
-    snprintf(expr, sizeof expr, "outfile='%s'", tmp);
-    snprintf(log_name, sizeof log_name, "%s.log", tmp); /* opened in dir */
-    snprintf(log, log_n, "%s/%s", dir, log_name);
-    pid_t pid = cli_gnuplot_spawn(gnuplot, dir, log_name, expr, script);
+    char expr[8500];
+    FILE *e = fmemopen(expr, sizeof expr, "w");
+    if (!e) return -1;
+    fputs("outfile=", e);
+    cli_gp_str(e, out);
+    fclose(e);
+    pid_t pid = cli_gnuplot_spawn(gnuplot, dir, log, expr, script);
     if (pid < 0) return -1;
     int st = 0;
-    while (waitpid(pid, &st, 0) < 0) {}
+    while (waitpid(pid, &st, 0) < 0)
+        if (errno != EINTR) return -1;
     return WIFEXITED(st) && WEXITSTATUS(st) == 0 ? 0 : -1;
 }
 
@@ -249,7 +303,7 @@ static int rendered_ok(const cli_plot *p, const char *path)
 {
     FILE *f = fopen(path, "rb");
     if (!f) return 0;
-    unsigned char b[64];
+    unsigned char b[256];
     size_t n = fread(b, 1, sizeof b, f);
     fclose(f);
     if (!strcmp(p->fmt, "png")) {
@@ -257,57 +311,130 @@ static int rendered_ok(const cli_plot *p, const char *path)
         return repro_png_size(b, n, &w, &h) == 0 && w == p->width && h == p->height;
     }
     if (!strcmp(p->fmt, "pdf")) return n >= 5 && !memcmp(b, "%PDF-", 5);
-    return n >= 5 && (strstr((const char *)b, "<?xml") || strstr((const char *)b, "<svg"));
+    return memmem(b, n, "<?xml", 5) || memmem(b, n, "<svg", 4);
+}
+
+/* Write text to path atomically (wr_out). */
+static int write_file(const char *path, const char *text, size_t n, const char *cmd)
+{
+    wr_out o;
+    if (wr_out_open(&o, path, cmd)) return -1;
+    fwrite(text, 1, n, o.fp);
+    return wr_out_commit(&o, cmd) ? -1 : 0;
+}
+
+/* The script with the data named by path (quoted) instead of '<csv_name>', for rendering from
+ * the data's temporary file. */
+static char *render_script(const cli_plot *p, const char *path, size_t *n)
+{
+    char *buf = NULL, from[4200];
+    FILE *f = open_memstream(&buf, n);
+    if (!f) return NULL;
+    snprintf(from, sizeof from, "'%s'", p->csv_name);
+    const size_t fl = strlen(from);
+    for (const char *s = p->script_buf; *s;) {
+        const char *at = strstr(s, from);
+        if (!at) {
+            fputs(s, f);
+            break;
+        }
+        fwrite(s, 1, (size_t)(at - s), f);
+        cli_gp_str(f, path);
+        s = at + fl;
+    }
+    fclose(f);
+    return buf;
+}
+
+/* The image's final path: path itself, or the target of a symlink (written through, as every
+ * wrsim output); "" if it is a dangling symlink. */
+static void image_target(const char *path, char *out, size_t n)
+{
+    struct stat st;
+    char *r;
+    if (lstat(path, &st) == 0 && S_ISLNK(st.st_mode)) {
+        r = realpath(path, NULL);
+        snprintf(out, n, "%s", r ? r : "");
+        free(r);
+    } else {
+        snprintf(out, n, "%s", path);
+    }
 }
 
 int cli_plot_finish(cli_plot *p, const char *cmd)
 {
-    fprintf(p->gp.fp, "# ---- end of the figure ----\nset output\n");
+    fprintf(p->script, "# ---- end of the figure ----\nset output\n");
+    fclose(p->script);
+    p->script = NULL;
     char gnuplot[4096], why[512];
     cli_gnuplot_find(gnuplot, sizeof gnuplot, why, sizeof why);
-    if (wr_out_commit(&p->csv, cmd)) {
-        wr_out_abort(&p->gp);
-        return WR_EXIT_FAIL;
+    int rc = WR_EXIT_FAIL;
+    if (!*gnuplot) { /* WRSIM_GNUPLOT=none: the data and the script only */
+        if (wr_out_commit(&p->csv, cmd) == 0 && write_file(p->gp_path, p->script_buf,
+                                                           p->script_len, cmd) == 0) {
+            fprintf(stderr, "wrsim %s: --plot: %s and %s written, %s not rendered (%s)\n", cmd,
+                    p->csv.path, p->gp_path, p->img, why);
+            rc = WR_EXIT_OK;
+        }
+        free(p->script_buf);
+        p->script_buf = NULL;
+        return rc;
     }
-    if (wr_out_commit(&p->gp, cmd)) {
-        unlink(p->csv.path);
-        return WR_EXIT_FAIL;
-    }
-    if (!*gnuplot) {
-        fprintf(stderr, "wrsim %s: --plot: %s and %s written, %s not rendered (%s)\n", cmd,
-                p->csv.path, p->gp.path, p->img, why);
-        return WR_EXIT_OK;
-    }
-    char dir[4096], tmp[4200], tmp_path[8400], log[8400], script[4096];
-    snprintf(dir, sizeof dir, "%s", p->gp.path);
+    char target[4200], dir[4200], tmp_img[8704], tmp_gp[8704], log[8704], msg[300] = "";
+    image_target(p->img, target, sizeof target);
+    /* every path absolute: gnuplot runs in the image's directory */
+    snprintf(dir, sizeof dir, "%s", *target ? target : ".");
     char *slash = strrchr(dir, '/');
     if (slash) *slash = '\0';
     else snprintf(dir, sizeof dir, ".");
-    snprintf(script, sizeof script, "%s", base(p->gp.path));
-    snprintf(tmp, sizeof tmp, ".%s.tmp.%ld", p->img_name, (long)getpid());
-    snprintf(tmp_path, sizeof tmp_path, "%s/%s", dir, tmp);
-    wr_cli_temp_register(tmp_path, 0);
-    int ok = render(gnuplot, dir, script, tmp, log, sizeof log) == 0 && rendered_ok(p, tmp_path);
-    char target[8400];
-    snprintf(target, sizeof target, "%s/%s", dir, p->img_name);
-    if (ok && rename(tmp_path, target) != 0) ok = 0;
-    wr_cli_temp_forget(tmp_path);
-    if (!ok) {
-        unlink(tmp_path);
-        unlink(p->csv.path);
-        unlink(p->gp.path);
+    char *adir = realpath(*dir ? dir : "/", NULL);
+    snprintf(dir, sizeof dir, "%s", adir ? adir : ".");
+    free(adir);
+    const long pid = (long)getpid();
+    snprintf(tmp_img, sizeof tmp_img, "%s/.%s.tmp.%ld", dir, base(target), pid);
+    snprintf(tmp_gp, sizeof tmp_gp, "%s/.%s.render.tmp.%ld", dir, base(target), pid);
+    snprintf(log, sizeof log, "%s/.%s.log.tmp.%ld", dir, base(target), pid);
+    wr_cli_temp_register(tmp_img, 0);
+    wr_cli_temp_register(tmp_gp, 0);
+    wr_cli_temp_register(log, 0);
+    size_t rn = 0;
+    char *rs = NULL, csv_abs[4200] = "";
+    if (fflush(p->csv.fp) == 0) {
+        char *a = realpath(p->csv.direct ? p->csv.path : p->csv.tmp, NULL);
+        snprintf(csv_abs, sizeof csv_abs, "%s", a ? a : "");
+        free(a);
+    }
+    int ok = *target && *csv_abs && !ferror(p->csv.fp) &&
+             (rs = render_script(p, csv_abs, &rn)) &&
+             write_file(tmp_gp, rs, rn, cmd) == 0 &&
+             render(gnuplot, dir, tmp_gp, tmp_img, log) == 0 && rendered_ok(p, tmp_img);
+    free(rs);
+    if (!ok && *target) { /* the first line of gnuplot's complaint */
         FILE *lf = fopen(log, "r");
-        char line[300] = "";
         if (lf) {
-            while (fgets(line, sizeof line, lf) && !strstr(line, "rror")) {}
+            while (fgets(msg, sizeof msg, lf) && !strstr(msg, "rror")) {}
             fclose(lf);
         }
-        unlink(log);
-        line[strcspn(line, "\n")] = '\0';
-        wr_cli_error(cmd, "--plot %s: gnuplot could not render it%s%s: nothing written", p->img,
-                     *line ? ": " : "", line);
+        msg[strcspn(msg, "\n")] = '\0';
+    }
+    /* commit: the data, the script, then the image */
+    if (ok) ok = wr_out_commit(&p->csv, cmd) == 0;
+    else wr_out_abort(&p->csv);
+    if (ok) ok = write_file(p->gp_path, p->script_buf, p->script_len, cmd) == 0;
+    if (ok) ok = rename(tmp_img, target) == 0;
+    unlink(tmp_gp);
+    unlink(log);
+    unlink(tmp_img);
+    wr_cli_temp_forget(tmp_img);
+    wr_cli_temp_forget(tmp_gp);
+    wr_cli_temp_forget(log);
+    free(p->script_buf);
+    p->script_buf = NULL;
+    if (!ok) {
+        wr_cli_error(cmd, "--plot %s: %s%s%s: nothing written", p->img,
+                     *target ? "gnuplot could not render it" : "a dangling symlink",
+                     *msg ? ": " : "", msg);
         return WR_EXIT_FAIL;
     }
-    unlink(log);
     return WR_EXIT_OK;
 }

@@ -22,18 +22,28 @@ typedef struct cli_plot {
     char fmt[4];            /* png | svg | pdf */
     char csv_name[4096];    /* basenames, as the script refers to them */
     char img_name[4096];
+    char gp_path[4096];     /* the script's path */
     int width, height;      /* pixels (pdf: at 72 px per inch) */
-    wr_out csv, gp;         /* the data and the script, open until cli_plot_finish */
+    wr_out csv;             /* the data: a temporary file until cli_plot_finish commits it */
+    FILE *script;           /* the plot commands (in memory until rendered) */
+    char *script_buf;
+    size_t script_len;
 } cli_plot;
 
-/* The plot file path: png, svg or pdf by its extension; gnuplot present (or disabled by
- * WRSIM_GNUPLOT=none). Prints the error; WR_EXIT_USAGE (bad name) or WR_EXIT_FAIL (no gnuplot). */
-int cli_plot_check(const char *path, const char *cmd);
+/* The plot file path: png, svg or pdf by its extension, no "'" in it, not a directory; its
+ * FILE.csv and FILE.gp neither out (the command's own output file, may be NULL) nor existing
+ * files other than an earlier plot's (FILE.gp written by wrsim --plot): an input or an output
+ * of the command is never overwritten. gnuplot present (or disabled by WRSIM_GNUPLOT=none).
+ * Prints the error; WR_EXIT_USAGE (bad name) or WR_EXIT_FAIL (no gnuplot). */
+int cli_plot_check(const char *path, const char *out, const char *cmd);
 /* Open the data and the script of a figure titled title: p->csv.fp takes the data (its header
- * first), p->gp.fp the plot commands after the standard header (terminal, output, style). */
+ * first), p->script the plot commands after the standard header (terminal, output, style),
+ * referring to the data as '<csv_name>'. */
 int cli_plot_open(cli_plot *p, const char *path, int width, int height, const char *title,
                   const char *cmd);
-/* Commit the data and the script and render the image; a failure removes all three. */
+/* Render the image from the data and the script, both still temporary, then commit all three
+ * (the data and the script renamed into place, the image renamed from gnuplot's temporary
+ * output); on any failure nothing is replaced and every temporary file is removed. */
 int cli_plot_finish(cli_plot *p, const char *cmd);
 void cli_plot_abort(cli_plot *p);
 /* A figure whose data is a table already formatted (data[0..n), header first): the data

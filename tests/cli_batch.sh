@@ -185,4 +185,10 @@ else
 fi
 "$W" batch slow.csv --out bl --command random --resume -- --df 10 --fs 40960 2>"$T/lk2.err" &&
   grep -q '8 of 8 cases committed' "$T/lk2.err" && ok || bad "resume after the lock was released: $(cat "$T/lk2.err")"
+# a bad file cell (wheel-modes) is caught when the rows are checked, before anything runs (issue 20)
+printf 'f_Hz,modal_mass_kg\n1000,50\n' > badmodes.csv
+printf 'freq,wheel-modes\n180,\n180,badmodes.csv\n' > bwm.csv
+expect_fail 1 "nothing was run" "$W" batch bwm.csv --out bwm --command harmonic
+grep -q "line 3 (row 2): harmonic: --wheel-modes badmodes.csv line 1" "$T/err" && [ ! -e bwm/results.csv ] && ok ||
+  bad "bad wheel-modes cell: $(cat "$T/err")"
 finish

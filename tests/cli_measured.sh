@@ -87,4 +87,15 @@ expect_fail 1 "does not apply to --analyse" "$W" roughness --analyse "$T/p.csv" 
 expect_fail 1 "applies to --analyse" "$W" roughness --spectrum iso3095 --speed 30 --average level
 expect_fail 1 "x_m or x_mm" "$W" roughness --analyse "$T/spec.csv"
 expect_fail 1 "unknown (energy or level)" "$W" roughness --analyse "$T/p.csv" --average rms
+# a line of zeros has no level: refused for the spectrum (the JSON gives null); stdout twice
+python3 -c "
+open('$T/z.csv', 'w').write('x_mm,a_um\n' + ''.join('%.2f,0\n' % (0.25 * i) for i in range(4000)))"
+expect_fail 1 "has no level" "$W" roughness --analyse "$T/z.csv" --out "$T/z_spec.csv"
+[ ! -e "$T/z_spec.csv" ] && ok || bad "a spectrum without levels was written"
+expect_fail 1 "both write to stdout" "$W" roughness --analyse "$T/p.csv" --json --out -
+# a gap is named as a gap, with or without --resample
+python3 -c "
+xs = [0.5 * i for i in range(200) if not 100 <= i < 104]
+open('$T/g.csv', 'w').write('x_mm,a_um\n' + ''.join('%.1f,1\n' % x for x in xs))"
+expect_fail 1 "a gap of 2.5 mm" "$W" roughness --analyse "$T/g.csv"
 finish

@@ -80,7 +80,7 @@ expect_fail 1 "--speed is required" "$W" emission
 expect_fail 1 "no row with id 42" "$W" emission --speed 80 --track-transfer cnossos:42
 expect_fail 1 "expected cnossos:<id>" "$W" emission --speed 80 --wheel-roughness cnossos:abc
 expect_fail 2 "cannot open" "$W" emission --speed 80 --impact "$T/none.csv"
-expect_fail 2 "incomplete row" "$W" emission --speed 80 --impact cnossos:0
+expect_fail 1 "incomplete row" "$W" emission --speed 80 --impact cnossos:0
 expect_fail 1 "--joint-density applies" "$W" emission --speed 80 --joint-density 2
 expect_fail 1 "--interp cubic" "$W" emission --speed 80 --interp cubic
 expect_fail 1 "speed v = -3 m/s" "$W" emission --speed -3

@@ -70,6 +70,24 @@ WRSIM_GNUPLOT=no-such-gnuplot "$W" contact --plot fig.png >/dev/null 2>err.txt; 
 WRSIM_GNUPLOT=none "$W" contact --plot fig.png >/dev/null 2>err.txt && [ -s fig.csv ] && [ -s fig.gp ] && [ ! -e fig.png ] &&
   grep -q "not rendered" err.txt && ok || bad "WRSIM_GNUPLOT=none: $(cat err.txt); $(ls)"
 cd ..
+# never an input or output overwritten; an earlier plot replaced; a failed re-render keeps it
+mkdir clash && cd clash
+cp "$SRC/examples/data/rail_profile.csv" p.csv && md5=$(md5sum < p.csv)
+expect_fail 1 "which is not an earlier plot's" "$W" roughness --analyse p.csv --plot p.png
+[ "$(md5sum < p.csv)" = "$md5" ] && [ ! -e p.png ] && ok || bad "--plot replaced the input it analyses"
+expect_fail 1 "the command's own output" "$W" roughness --analyse p.csv --out spec.csv --plot spec.png
+expect_fail 1 "a single quote" "$W" contact --plot "it's.png"
+"$W" contact --plot c.png >/dev/null && "$W" contact --load 30kN --plot c.png >/dev/null && grep -q 30000 c.csv && ok ||
+  bad "an earlier plot is not replaced"
+cp c.csv c0.csv; cp c.gp c0.gp; cp c.png c0.png
+WRSIM_GNUPLOT=/bin/false "$W" contact --plot c.png >/dev/null 2>/dev/null
+cmp -s c.csv c0.csv && cmp -s c.gp c0.gp && cmp -s c.png c0.png && ok || bad "a failed re-render changed the earlier plot"
+[ -z "$(ls -A | grep tmp)" ] && ok || bad "temporary files left: $(ls -A)"
+mkdir real && ln -s real/target.png link.png && : > real/target.png
+"$W" contact --plot link.png >/dev/null && [ -L link.png ] && [ "$(png_size real/target.png)" = "800 500" ] && ok ||
+  bad "--plot through a symlink"
+mkdir d.png && expect_fail 1 "is a directory" "$W" contact --plot d.png
+cd ..
 # a batch case does not plot (it writes only under DIR/cases/<row>/)
 printf 'freq,plot\n180,/tmp/wrsim-evil.png\n' > pb.csv
 expect_fail 1 "a batch does not plot" "$W" batch pb.csv --out pb --command harmonic

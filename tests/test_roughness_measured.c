@@ -23,6 +23,7 @@ static char tmp_path[64];
 /* A temporary CSV written by fn(fp, ctx); its path in tmp_path. */
 static const char *write_csv(void (*fn)(FILE *, const void *), const void *ctx)
 {
+    if (tmp_path[0]) unlink(tmp_path); /* the previous one */
     snprintf(tmp_path, sizeof tmp_path, "/tmp/wrsim_test_meas_XXXXXX");
     int fd = mkstemp(tmp_path);
     assert_true(fd >= 0);
@@ -267,6 +268,7 @@ static void profile_file_and_refusals(void **state)
 {
     (void)state;
     wr_error err = {0};
+    if (tmp_path[0]) unlink(tmp_path);
     snprintf(tmp_path, sizeof tmp_path, "/tmp/wrsim_test_meas_XXXXXX");
     int fd = mkstemp(tmp_path);
     FILE *fp = fdopen(fd, "w");

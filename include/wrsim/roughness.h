@@ -98,7 +98,7 @@ WR_API int wr_rough_synth(const wr_band_spectrum *spec, const wr_synth_params *p
  * uniform and is refused (resampled with resample = 1). A record that is not uniform is refused
  * naming its first offending line, or with resample = 1 interpolated onto the uniform grid
  * a_0 + i h, i = 0..n-1, by a natural cubic spline through every sample (GSL
- * gsl_interp_cspline); an interval longer than 2 h (a gap) is refused either way. */
+ * gsl_interp_cspline); an interval longer than 2 h (a gap) is refused first, either way. */
 typedef struct wr_rough_load_params {
     double speed_m_s; /* a distance record's train speed (t = x / V); NAN for a time record */
     double rel_tol;   /* interval tolerance beyond the printed rounding. Default 1e-6 */

@@ -73,10 +73,10 @@ static int grid_check(const char *path, const char *xn, const char *xu, const do
             return wr_error_set(err, WR_EFORMAT, "%s:%zu: %s = %.12g does not increase (after "
                                 "%.17g %s)", path, line[i], xn, a[i], a[i - 1], xu);
         if (dd / *h > *dev) *dev = dd / *h;
-        if (d > 2.0 * *h && p->resample)
+        if (d > 2.0 * *h)
             return wr_error_set(err, WR_EFORMAT, "%s:%zu: %s = %.12g: a gap of %.9g %s, more "
                                 "than twice the mean interval %.9g %s: split the record at the "
-                                "gap (resampling would invent the missing samples)",
+                                "gap (neither the uniform grid nor resampling would hold)",
                                 path, line[i], xn, a[i], d, xu, *h, xu);
         if (bad || dd <= p->rel_tol * *h) continue; /* uniform without the rounding */
         const double e = fmax(res[i], res[i - 1]);
