@@ -6,7 +6,7 @@
 #    replay_main.c as fuzz_replay_<name>, and the CTest fuzz_regress replays fuzz/regress/<name>
 #    and fuzz/corpus/<name> through it (under ASan/UBSan in the sanitizer build).
 cmake_minimum_required(VERSION 3.18)
-set(WRSIM_FUZZ_TARGETS series_csv profile_csv receptance_csv spectrum_csv spectrum_expr fit_json quantity
+set(WRSIM_FUZZ_TARGETS series_csv profile_csv wheel_modes_csv cnossos_table receptance_csv spectrum_csv spectrum_expr fit_json quantity
                        optlist case_ini)
 set(WRSIM_FUZZ_CLI_TARGETS quantity optlist case_ini) # these link cli/util.c and inih
 # The CLI's sources but main(), as an archive: the linker takes cli/util.c and only what it

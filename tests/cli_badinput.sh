@@ -56,6 +56,8 @@ printf '' > empty.csv
 printf 't_s,roughness_m\n0,0\n1e-310,0\n2e-310,0\n' > tiny_dt.csv
 printf 't_s,roughness_m\n0,1e-6\n0.0001,' > trunc.csv
 printf 't_s,roughness_in\n0,1\n1,2\n' > wrongunit.csv
+printf 'f_Hz,modal_mass_kg,damping_ratio\n1e300,50,0.01\n' > modes_hf.csv
+printf 'f_Hz,modal_mass_kg,damping_ratio\n1000,1e-300,0.01\n' > modes_light.csv
 printf '\xEF\xBB\xBFf_Hz,level_dB_re_1um\r\n100,-5\r\n200,-8\r\n400,-12\r\n800,-15\r\n1600,-20\r\n3150,-25\r\n6300,-30\r\n' > spec_bom.csv
 printf 'f_Hz,level_dB_re_1um\n100,1e300\n200,1e300\n' > spec_huge.csv
 printf 'f_Hz,re_m_N,im_m_N\n100,1e-9' > rec_trunc.csv
@@ -110,6 +112,8 @@ negative | wrsim emission --speed 80km/h --impact imp_jd_neg.csv | 1 | JoinDensi
 NaN | wrsim emission --speed 80km/h --impact imp_jd_nan.csv | 1 | JoinDensity = 'nan'
 huge | wrsim emission --speed 80km/h --impact imp_long.csv | 1 | imp_long.csv:2: line longer than 4095 characters
 binary file | wrsim emission --speed 80km/h --impact imp_nul.csv | 1 | imp_nul.csv:2: NUL byte: binary data
+huge | wrsim harmonic --freq 180 --wheel-modes modes_hf.csv | 1 | mode 1e+300 Hz, modal mass 50 kg, damping ratio 0.01: need 1 <= f <= 100000 Hz
+tiny | wrsim harmonic --freq 180 --wheel-modes modes_light.csv | 1 | modal mass 1e-300 kg
 empty file | wrsim random --roughness-file empty.csv | 1 | empty.csv: empty file (no header line)
 empty file | wrsim roughness --spectrum empty.csv | 1 | empty.csv: empty file (no header line)
 binary file | wrsim random --roughness-file binary.csv | 1 | binary.csv:1: NUL byte: binary data

@@ -38,5 +38,8 @@ cmp -s r1.out r0.out && ok || bad "progress changed the receptance"
 [ "$(grep -c '^wrsim receptance: [0-9]*/40 frequencies (' r1.err)" -eq 20 ] &&
   grep -q '^wrsim receptance: 40/40 frequencies in' r1.err && ok || bad "receptance progress: $(cat r1.err)"
 # short runs stay quiet without WRSIM_PROGRESS (lines start after 2 s)
-"$W" $S >/dev/null 2>s2.err; grep -q 'wrsim sweep: [0-9]' s2.err && bad "a short sweep printed progress" || ok
+t0=$(date +%s.%N); "$W" $S >/dev/null 2>s2.err; t1=$(date +%s.%N)
+if python3 -c "import sys; sys.exit(0 if $t1 - $t0 < 1.5 else 1)"; then
+  grep -q 'wrsim sweep: [0-9]' s2.err && bad "a short sweep printed progress" || ok
+fi  # (a slow machine or the sanitizers: the run is not short, its lines are right)
 finish

@@ -116,6 +116,12 @@ typedef struct wr_wheel_mode {
 } wr_wheel_mode;
 
 #define WR_WHEEL_MAX_MODES 64
+/* The range of a wheel mode (wr_subsys_wheel refuses others, WR_EINVAL naming the mode):
+ * natural frequency (Hz) and modal mass (kg); the damping ratio is 0 <= zeta < 1. */
+#define WR_WHEEL_MODE_FMIN_HZ 1.0
+#define WR_WHEEL_MODE_FMAX_HZ 1e5
+#define WR_WHEEL_MODE_MMIN_KG 1e-3
+#define WR_WHEEL_MODE_MMAX_KG 1e5
 
 typedef struct wr_wheel_params {
     double mass_kg;            /* M_w, unsprung mass (TM 852 Table 1: 600 kg) */

@@ -56,11 +56,14 @@ int wr_wheel_modes_load_csv(const char *path, wr_wheel_params *p, wr_error *err)
                               r.lineno, WR_WHEEL_MAX_MODES);
             break;
         }
-        if (!(v[0] > 0 && isfinite(v[0])) || !(v[1] > 0 && isfinite(v[1])) ||
+        if (!(v[0] >= WR_WHEEL_MODE_FMIN_HZ && v[0] <= WR_WHEEL_MODE_FMAX_HZ) ||
+            !(v[1] >= WR_WHEEL_MODE_MMIN_KG && v[1] <= WR_WHEEL_MODE_MMAX_KG) ||
             !(v[2] >= 0 && v[2] < 1)) {
             rc = wr_error_set(err, WR_EFORMAT, "%s line %zu: mode %g Hz, modal mass %g kg, "
-                              "damping ratio %g: need f > 0, m > 0, 0 <= zeta < 1", path,
-                              r.lineno, v[0], v[1], v[2]);
+                              "damping ratio %g: need %g <= f <= %g Hz, %g <= m <= %g kg, "
+                              "0 <= zeta < 1", path, r.lineno, v[0], v[1], v[2],
+                              WR_WHEEL_MODE_FMIN_HZ, WR_WHEEL_MODE_FMAX_HZ, WR_WHEEL_MODE_MMIN_KG,
+                              WR_WHEEL_MODE_MMAX_KG);
             break;
         }
         p->modes[n].f_Hz = v[0];

@@ -173,9 +173,10 @@ static int read_row(int table, const char *path, int want_id, wr_cnossos_row *ro
         if (line[strspn(line, " \r\n")] == '\0') continue;
         int n = split(line, f);
         double idv;
-        if (c_id >= n || parse_num(f[c_id], &idv) != 0 || idv != floor(idv)) {
-            rc = wr_error_set(err, WR_EFORMAT, "%s line %d: id '%s' is not an integer", path,
-                              lineno, c_id < n ? f[c_id] : "");
+        if (c_id >= n || parse_num(f[c_id], &idv) != 0 || idv != floor(idv) || idv < 0 ||
+            idv > 999999) {
+            rc = wr_error_set(err, WR_EFORMAT, "%s line %d: id '%s' is not an integer 0..999999",
+                              path, lineno, c_id < n ? f[c_id] : "");
             goto done;
         }
         if (want_id >= 0 && (int)idv != want_id) continue;

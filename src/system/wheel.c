@@ -63,6 +63,16 @@ int wr_wheel_params_check(const wr_wheel_params *p, wr_error *err)
             (rc = wr_check_positive(err, "wheel mode modal_mass_kg", m->modal_mass_kg, "kg")) ||
             (rc = wr_check_nonnegative(err, "wheel mode damping_ratio", m->damping_ratio, "-")))
             return rc;
+        /* a wheel's modes: a natural frequency 1 Hz .. 100 kHz, a modal mass 1 g .. 100 t, a
+         * damping ratio below 1 (outside these the eigenproblem fails or means nothing) */
+        if (!(m->f_Hz >= WR_WHEEL_MODE_FMIN_HZ && m->f_Hz <= WR_WHEEL_MODE_FMAX_HZ) ||
+            !(m->modal_mass_kg >= WR_WHEEL_MODE_MMIN_KG && m->modal_mass_kg <= WR_WHEEL_MODE_MMAX_KG) ||
+            !(m->damping_ratio < 1.0))
+            return wr_error_set(err, WR_EINVAL, "wheel mode %d: %g Hz, modal mass %g kg, damping "
+                                "ratio %g: a wheel mode has %g..%g Hz, %g..%g kg and a damping "
+                                "ratio below 1", n + 1, m->f_Hz, m->modal_mass_kg,
+                                m->damping_ratio, WR_WHEEL_MODE_FMIN_HZ, WR_WHEEL_MODE_FMAX_HZ,
+                                WR_WHEEL_MODE_MMIN_KG, WR_WHEEL_MODE_MMAX_KG);
     }
     return WR_OK;
 }
