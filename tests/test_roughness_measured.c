@@ -295,6 +295,14 @@ static void profile_file_and_refusals(void **state)
     assert_true(fabs(ps.lambda_nominal_m[0] - 0.1) < 1e-12);      /* 8 cycles of the longest */
     assert_true(fabs(ps.lambda_nominal_m[ps.n_bands - 1] - 0.0008) < 1e-12); /* > 2 samples */
     wr_rough_profile_destroy(p);
+    /* the profile reader judges rounding too: x in metres with 4 decimals at a 0.25 mm step */
+    fp = fopen(tmp_path, "w");
+    fprintf(fp, "x_m,a_um,b_um\n");
+    for (int i = 0; i < 2001; i++) fprintf(fp, "%.4f,%.3f,0\n", 0.00025 * i, sin(0.05 * i));
+    fclose(fp);
+    assert_int_equal(wr_rough_profile_load(tmp_path, &lp, &p, &err), WR_OK);
+    assert_true(fabs(p->dx_m - 0.00025) < 1e-12 && !p->resampled && p->n == 2001);
+    wr_rough_profile_destroy(p);
     pp.lambda_min_m = 0.5;
     p = profile_new(100, 1e-3, 1);
     assert_int_equal(wr_rough_profile_analyse(p, &pp, &ps, &err), WR_EINVAL);
