@@ -632,6 +632,14 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
         lp.speed_m_s = c->speed;
         lp.resample = c->resample;
         rc = wr_rough_series_load_params(c->file, &lp, &c->r, &err);
+        if (!rc) { /* a roughness of millimetres or more: micrometres in a metre column? */
+            double big = 0;
+            for (size_t i = 0; i < c->r->n; i++) big = fmax(big, fabs(c->r->r_m[i]));
+            if (big > 1e-3)
+                fprintf(stderr, "wrsim random: warning: %s: roughness up to %g m (%g mm): "
+                        "micrometres in a metre column? (the header names the unit: "
+                        "roughness_um)\n", c->file, big, 1e3 * big);
+        }
         if (!rc && c->r->resampled)
             fprintf(stderr, "wrsim random: note: %s is not uniformly sampled (intervals up to "
                     "%.3g %% off the mean): resampled onto the mean interval by a natural cubic "

@@ -3,6 +3,7 @@
  * wrsim CLI. Unit conversion happens here and nowhere else.
  */
 #include <cjson/cJSON.h>
+#include <ctype.h>
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -133,11 +134,35 @@ static const char *keep_text(const char *v)
     return k->text;
 }
 
+/* The command being parsed (wr_cli_parse), for the plausibility warnings. */
+static const char *parse_cmd = "wrsim";
+
+/* A legal value that is almost surely a unit slip, given without a unit: a wheel load under
+ * 1 kN (--load 50 is 50 N: 50kN meant), a train speed over 100 m/s (--speed 160 is 576 km/h:
+ * 160km/h meant). Warns on stderr; the value stands. */
+static void plausibility(const wr_opt *o, const char *tok, double v)
+{
+    const size_t len = strlen(tok);
+    if (!len || !(isdigit((unsigned char)tok[len - 1]) || tok[len - 1] == '.')) return; /* a unit */
+    const int load = o->qty == Q_FORCE && (!strcmp(o->name, "load") || !strcmp(o->name, "loads"));
+    const int speed = o->qty == Q_SPEED && (!strcmp(o->name, "speed") || !strcmp(o->name, "speeds"));
+    if (load && v > 0 && v < 1000)
+        fprintf(stderr, "wrsim %s: warning: --%s %s: %g N is a very light wheel load; did you "
+                "mean %skN? (give a unit to say which)\n", parse_cmd, o->name, tok, v, tok);
+    else if (speed && v > 100)
+        fprintf(stderr, "wrsim %s: warning: --%s %s: %g m/s is %.0f km/h; did you mean %skm/h? "
+                "(give a unit to say which)\n", parse_cmd, o->name, tok, v, 3.6 * v, tok);
+}
+
 /* from_case: val lives in a transient buffer (the case-file parser's line). */
 static int apply(const wr_opt *o, const char *val, int from_case, char *msg, size_t n)
 {
     switch (o->type) {
-    case OPT_DOUBLE: return wr_cli_quantity(val, o->qty, (double *)o->dest, msg, n);
+    case OPT_DOUBLE: {
+        int rc = wr_cli_quantity(val, o->qty, (double *)o->dest, msg, n);
+        if (!rc) plausibility(o, val, *(double *)o->dest);
+        return rc;
+    }
     case OPT_INT: {
         char *end;
         errno = 0;
@@ -192,6 +217,7 @@ static int apply(const wr_opt *o, const char *val, int from_case, char *msg, siz
             } else if (wr_cli_quantity(tok, o->qty, &got.v[got.n], msg, n)) {
                 rc = -1;
             } else {
+                plausibility(o, tok, got.v[got.n]);
                 got.n++;
             }
         }
@@ -442,6 +468,7 @@ int wr_cli_validate_only(void) { return validate_only; }
 int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *exit_now)
 {
     *exit_now = 0;
+    parse_cmd = cmd->name;
     struct option lo[WR_MAX_OPTS + 4];
     int k = 0;
     memset(s->given, 0, sizeof s->given);

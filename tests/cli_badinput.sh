@@ -57,6 +57,7 @@ printf 't_s,roughness_m\n0,0\n1e-310,0\n2e-310,0\n' > tiny_dt.csv
 printf 't_s,roughness_m\n0,1e-6\n0.0001,' > trunc.csv
 printf 't_s,roughness_in\n0,1\n1,2\n' > wrongunit.csv
 printf 'f_Hz,modal_mass_kg,damping_ratio\n1e300,50,0.01\n' > modes_hf.csv
+printf 't_s,roughness_m\n0,5\n0.0001,-3\n0.0002,4\n' > metres.csv
 printf 'f_Hz,modal_mass_kg,damping_ratio\n1000,1e-300,0.01\n' > modes_light.csv
 printf '\xEF\xBB\xBFf_Hz,level_dB_re_1um\r\n100,-5\r\n200,-8\r\n400,-12\r\n800,-15\r\n1600,-20\r\n3150,-25\r\n6300,-30\r\n' > spec_bom.csv
 printf 'f_Hz,level_dB_re_1um\n100,1e300\n200,1e300\n' > spec_huge.csv
@@ -114,6 +115,9 @@ huge | wrsim emission --speed 80km/h --impact imp_long.csv | 1 | imp_long.csv:2:
 binary file | wrsim emission --speed 80km/h --impact imp_nul.csv | 1 | imp_nul.csv:2: NUL byte: binary data
 huge | wrsim harmonic --freq 180 --wheel-modes modes_hf.csv | 1 | mode 1e+300 Hz, modal mass 50 kg, damping ratio 0.01: need 1 <= f <= 100000 Hz
 tiny | wrsim harmonic --freq 180 --wheel-modes modes_light.csv | 1 | modal mass 1e-300 kg
+unit slip | wrsim params --load 50 | 0 | warning: --load 50: 50 N is a very light wheel load; did you mean 50kN?
+unit slip | wrsim roughness --spectrum iso3095 --speed 160 --bands | 0 | warning: --speed 160: 160 m/s is 576 km/h; did you mean 160km/h?
+unit slip | wrsim random --roughness-file metres.csv | 1 | roughness up to 5 m (5000 mm): micrometres in a metre column?
 empty file | wrsim random --roughness-file empty.csv | 1 | empty.csv: empty file (no header line)
 empty file | wrsim roughness --spectrum empty.csv | 1 | empty.csv: empty file (no header line)
 binary file | wrsim random --roughness-file binary.csv | 1 | binary.csv:1: NUL byte: binary data
