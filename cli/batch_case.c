@@ -208,16 +208,30 @@ void wr_batch_argv_free(char **argv)
     free(argv);
 }
 
-static int mkdir_p(const char *path)
+/* mkdir -p of DIR/cases/<row>: the components under DIR made if missing, and none may be a
+ * symlink (a batch directory's entries are not followed out of it: a link planted in DIR,
+ * e.g. cases/3 -> /etc, would make a case write there); ELOOP then. */
+static int mkdir_p(const char *outdir, const char *path)
 {
     char tmp[4300];
     snprintf(tmp, sizeof tmp, "%s", path);
+    const size_t skip = strlen(outdir); /* DIR itself may be reached through links */
     for (char *p = tmp + 1; *p; p++)
         if (*p == '/') {
             *p = 0;
+            struct stat st;
+            if ((size_t)(p - tmp) > skip && lstat(tmp, &st) == 0 && S_ISLNK(st.st_mode)) {
+                errno = ELOOP;
+                return -1;
+            }
             if (mkdir(tmp, 0755) && errno != EEXIST) return -1;
             *p = '/';
         }
+    struct stat st;
+    if (lstat(tmp, &st) == 0 && S_ISLNK(st.st_mode)) {
+        errno = ELOOP;
+        return -1;
+    }
     return mkdir(tmp, 0755) && errno != EEXIST ? -1 : 0;
 }
 
@@ -230,8 +244,10 @@ int wr_batch_start_row(const wr_batch *b, wr_batch_pool *pool, int r, int valida
         return -1;
     }
     if (!validate && wr_batch_case_dir(b, r, dir, sizeof dir, msg, sizeof msg) > 0 &&
-        mkdir_p(dir)) {
-        wr_cli_error("batch", "cannot create '%s': %s", dir, strerror(errno));
+        mkdir_p(b->outdir, dir)) {
+        wr_cli_error("batch", "cannot create '%s': %s%s", dir, strerror(errno),
+                     errno == ELOOP ? " (a symlink inside the batch directory is not followed)"
+                                    : "");
         wr_batch_argv_free(argv);
         return -1;
     }

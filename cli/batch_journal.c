@@ -201,10 +201,10 @@ int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, 
         }
         return WR_EXIT_OK;
     }
-    j->fd = open(j->path, O_RDWR | O_APPEND | O_CLOEXEC);
+    j->fd = open(j->path, O_RDWR | O_APPEND | O_CLOEXEC | O_NOFOLLOW); /* not a planted link */
     if (j->fd < 0) {
         wr_cli_error(cmd, "--resume: cannot open '%s': %s (is '%s' a batch directory?)", j->path,
-                     strerror(errno), dir);
+                     errno == ELOOP ? "a symlink, not followed" : strerror(errno), dir);
         return WR_EXIT_USAGE;
     }
     size_t n = 0;

@@ -13,10 +13,13 @@
  */
 #define _GNU_SOURCE
 #include <cjson/cJSON.h>
+#include <errno.h>
 #include <math.h>
 #include <search.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "batch.h"
 
@@ -233,6 +236,11 @@ int wr_batch_results_write(const char *dir, const wr_batch_table *t, const wr_ba
     vals = calloc((size_t)nkeys + 1, sizeof *vals);
     if (!vals) goto oom;
     snprintf(path, sizeof path, "%s/results.csv", dir);
+    struct stat st; /* a symlink planted as DIR/results.csv is replaced, not followed */
+    if (lstat(path, &st) == 0 && S_ISLNK(st.st_mode) && unlink(path)) {
+        wr_cli_error(cmd, "cannot remove the symlink '%s': %s", path, strerror(errno));
+        goto out;
+    }
     if (wr_out_open(&o, path, cmd)) goto out;
     opened = 1;
     fputs("row", o.fp);

@@ -292,6 +292,8 @@ static int write_grid(const char *dir, const wr_batch_table *t)
 {
     char path[4300];
     snprintf(path, sizeof path, "%s/grid.csv", dir);
+    struct stat st; /* not through a link planted in DIR */
+    if (lstat(path, &st) == 0 && S_ISLNK(st.st_mode) && unlink(path)) return -1;
     wr_out o;
     if (wr_out_open(&o, path, "batch")) return -1;
     fwrite(t->bytes, 1, t->nbytes, o.fp);

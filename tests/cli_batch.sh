@@ -191,4 +191,22 @@ printf 'freq,wheel-modes\n180,\n180,badmodes.csv\n' > bwm.csv
 expect_fail 1 "nothing was run" "$W" batch bwm.csv --out bwm --command harmonic
 grep -q "line 3 (row 2): harmonic: --wheel-modes badmodes.csv line 1" "$T/err" && [ ! -e bwm/results.csv ] && ok ||
   bad "bad wheel-modes cell: $(cat "$T/err")"
+# on resume, links planted inside DIR are not followed out of it (issue 20): results.csv as a
+# symlink is replaced by a file, the journal as a symlink is refused, a case directory that is
+# a symlink is refused; nothing is written outside DIR
+mkdir -p outside
+printf 'freq,out\n180,h1.csv\n200,h2.csv\n' > sl.csv
+"$W" batch sl.csv --out bs --command harmonic 2>/dev/null || bad "symlink batch"
+cp bs/results.csv bs_want.csv
+rm bs/results.csv && ln -s "$PWD/outside/evil.csv" bs/results.csv
+"$W" batch sl.csv --out bs --command harmonic --resume 2>/dev/null
+[ ! -e outside/evil.csv ] && [ -f bs/results.csv ] && [ ! -L bs/results.csv ] && cmp -s bs/results.csv bs_want.csv && ok ||
+  bad "resume wrote through a results.csv symlink"
+head -1 bs/journal > outside/journal && rm bs/journal && ln -s "$PWD/outside/journal" bs/journal
+expect_fail 1 "a symlink, not followed" "$W" batch sl.csv --out bs --command harmonic --resume
+rm bs/journal && cp outside/journal bs/journal          # the header only: nothing committed
+rm -r bs/cases/1 && ln -s "$PWD/outside" bs/cases/1
+"$W" batch sl.csv --out bs --command harmonic --resume >/dev/null 2>"$T/sl.err"
+grep -q "a symlink inside the batch directory is not followed" "$T/sl.err" && [ ! -e outside/h1.csv ] && ok ||
+  bad "a case directory symlink: $(cat "$T/sl.err"); $(ls outside)"
 finish
