@@ -76,7 +76,7 @@ static int commit_both(wr_out *o, wr_out *meta, const char *cmd)
 
 /* The options of --analyse (a measured profile's 1/3-octave wavelength spectrum). */
 typedef struct analyse_opts {
-    const char *file, *out, *average, *format, *table, *plot;
+    const char *file, *out, *average, *format, *plot;
     double lambda_min, lambda_max;
     int resample, json;
 } analyse_opts;
@@ -136,9 +136,7 @@ static int analyse_write(FILE *f, const analyse_opts *a, const wr_rough_profile 
         if (rc) return rc;
         wr_cnossos_row row;
         int held = 0;
-        rc = wr_cnossos_row_from_spectrum(strcmp(a->table, "wheel") ? WR_CNOSSOS_RAIL_ROUGHNESS
-                                                                     : WR_CNOSSOS_WHEEL_ROUGHNESS,
-                                          sp, &row, &held, err);
+        rc = wr_cnossos_row_from_spectrum(WR_CNOSSOS_RAIL_ROUGHNESS, sp, &row, &held, err);
         wr_rough_spectrum_destroy(sp);
         if (rc) return rc;
         snprintf(row.description, sizeof row.description, "measured %.60s: %d line(s), %g..%g mm "
@@ -206,10 +204,6 @@ static int analyse_cmd(const char *name, const analyse_opts *a)
     }
     if (strcmp(a->format, "spectrum") && strcmp(a->format, "cnossos")) {
         wr_cli_error(name, "--format %s: unknown (spectrum or cnossos)", a->format);
-        return WR_EXIT_USAGE;
-    }
-    if (strcmp(a->table, "rail") && strcmp(a->table, "wheel")) {
-        wr_cli_error(name, "--cnossos-table %s: unknown (rail or wheel)", a->table);
         return WR_EXIT_USAGE;
     }
     wr_error err = {0};
@@ -290,7 +284,7 @@ int wr_cli_roughness(int argc, char **argv)
     const char *spec = NULL, *out = NULL, *low = "keep";
     double speed = NAN, duration = NAN, fmin = 50, fmax = 5000;
     int bands = 0;
-    analyse_opts an = {NULL, NULL, "energy", "spectrum", "rail", NULL, NAN, NAN, 0, 0};
+    analyse_opts an = {NULL, NULL, "energy", "spectrum", NULL, NAN, NAN, 0, 0};
     wr_cli_synth so;
     wr_optset s = {0};
     wr_opt_add(&s, (wr_opt){"spectrum", OPT_STRING, Q_NUMBER, &spec, "NAME|FILE.csv", "roughness spectrum (required): a built-in name or a spectrum CSV, or A+B+.. (e.g. cnossos-disc+iso3095: energy sum; +cnossos-filter-50kN-920mm: contact filter added in dB)", NULL});
