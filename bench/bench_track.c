@@ -2,9 +2,11 @@
  * Track-model and fitting benchmark: receptance evaluations per second for each model
  * (continuous, discrete method B at mid-span, finite method A with 201 supports, rational)
  * over 50..5000 Hz, and the wall time of each fit of the continuous / discrete Table 1
- * track. Prints only; no timing assertions.
+ * track; and the time step and cost of a stiff track's one-wheel run with and without the
+ * fits' pole limit. Prints only; no timing assertions.
  */
 #include <complex.h>
+#include <math.h>
 #include <stdio.h>
 #include <time.h>
 
@@ -54,6 +56,113 @@ static int bench_fit(const char *name, wr_fit_method method, int n, const double
     return 0;
 }
 
+static double no_roughness(const void *ctx, double t_s)
+{
+    (void)ctx;
+    (void)t_s;
+    return 0.0;
+}
+
+/* The one-wheel system's largest |lambda| (1/s) on ss, rigid 600 kg wheel at load_N, Hertz. */
+static double lambda_max(const wr_ss *ss, double load_N)
+{
+    static const wr_roughness_input zero = {.fn = no_roughness};
+    wr_subsys sub[2];
+    wr_wheel_params wp;
+    wr_wheel_params_default(&wp);
+    wp.load_N = load_N;
+    wr_system_contact c = {.wheel = 1, .wheel_port = 0, .track = 0, .track_port = 0,
+                           .roughness = &zero};
+    wr_system *sys = NULL;
+    double lmax = -1.0;
+    if (wr_contact_hertz(9.37e10, &c.law, NULL) || wr_subsys_track_ss(ss, &sub[0], NULL) ||
+        wr_subsys_wheel(&wp, &sub[1], NULL) || wr_system_create(2, sub, 1, &c, &sys, NULL))
+        return -1.0;
+    wr_system_check_step(sys, 1e-12, &lmax, NULL);
+    wr_system_destroy(sys);
+    wr_subsys_destroy(&sub[0]);
+    wr_subsys_destroy(&sub[1]);
+    return lmax;
+}
+
+/* CPU s per simulated s of the paper's kernel on ss at step dt (0.2 s simulated, 50 kN). */
+static double cost_per_sim_s(const wr_ss *ss, double dt_s)
+{
+    wr_sim_params sp;
+    wr_sim_params_default(&sp);
+    sp.load_N = 50e3;
+    sp.dt_s = dt_s;
+    wr_contact law;
+    wr_track_ops ops;
+    wr_track_ops_from_ss(ss, &ops);
+    wr_sim *sim = NULL;
+    wr_error e = {0};
+    static const wr_roughness_input zero = {.fn = no_roughness};
+    if (wr_contact_hertz(9.37e10, &law, &e) || wr_sim_create(&sp, &law, &ops, &zero, &sim, &e)) {
+        fprintf(stderr, "stiff track at dt %g s: %s\n", dt_s, e.msg);
+        return -1.0;
+    }
+    const size_t n = (size_t)(0.2 / dt_s);
+    double best = 1e300;
+    for (int rep = 0; rep < 5; rep++) {
+        wr_sim_reset(sim, NULL);
+        double t0 = bench_cpu_s();
+        wr_sim_run(sim, n, NULL, NULL);
+        double c = (bench_cpu_s() - t0) / ((double)n * dt_s);
+        if (c < best) best = c;
+    }
+    wr_sim_destroy(sim);
+    return best;
+}
+
+/* Issues 17/18, "spurious fast poles": a UIC60 rail on 500 MN/m pads. The track's 16-pole
+ * vector fit without a pole limit has a real pole at 61 kHz and RK4 needs a step below the
+ * paper's; with the limit (the track fits' default, 20 kHz) it runs at the paper's step. */
+static int bench_stiff_track(void)
+{
+    wr_track_spec ts;
+    wr_track_spec_default(&ts);
+    ts.model = "discrete";
+    wr_track *t = NULL;
+    wr_error e = {0};
+    if (wr_track_spec_set_text(&ts, "rail", "UIC60", &e) ||
+        wr_track_spec_set(&ts, "pad-stiffness-per-support", 5e8, &e) ||
+        wr_track_create(&ts, &t, &e)) {
+        fprintf(stderr, "stiff track: %s\n", e.msg);
+        return 1;
+    }
+    double f[NPTS];
+    double complex h[NPTS];
+    wr_fit_params fp;
+    wr_fit_result fr;
+    wr_ss *free_ss = NULL;
+    wr_fit_params_default(&fp);
+    fp.method = WR_FIT_VECTOR;
+    fp.n = 16;
+    fp.m = 15;
+    if (wr_track_sample_log(wr_track_exact(t), 50.0, 5000.0, NPTS, f, h, &e) ||
+        wr_fit(&fp, NPTS, f, h, &fr, &e) || wr_ss_from_tf(&fr.tf, WR_SS_AUTO, &free_ss, &e)) {
+        fprintf(stderr, "stiff track, free fit: %s\n", e.msg);
+        wr_track_destroy(t);
+        return 1;
+    }
+    const double paper = 0.2 / 20480.0, z = 2.5; /* RK4's stable |lambda| dt, with margin */
+    const double lh = lambda_max(wr_track_ss(t), 50e3), lf = lambda_max(free_ss, 50e3);
+    const double dt_h = fmin(paper, z / lh), dt_f = fmin(paper, z / lf);
+    const double ch = cost_per_sim_s(wr_track_ss(t), dt_h), cf = cost_per_sim_s(free_ss, dt_f);
+    printf("stiff track (UIC60, 500 MN/m pads), one wheel, 50 kN, RK4 at its largest stable "
+           "step (at most the paper's):\n");
+    printf("  %-34s |lambda| %9.3g 1/s  dt %9.4g s  %.4f CPU s per simulated s\n",
+           "fit without a pole limit", lf, dt_f, cf);
+    printf("  %-34s |lambda| %9.3g 1/s  dt %9.4g s  %.4f CPU s per simulated s\n",
+           "fit, poles held at 20 kHz", lh, dt_h, ch);
+    printf("  ratio (without / with the limit): %.2f in cost, %.2f in steps\n", cf / ch,
+           dt_h / dt_f);
+    wr_ss_destroy(free_ss);
+    wr_track_destroy(t);
+    return ch < 0 || cf < 0;
+}
+
 int main(void)
 {
     int bad = 0;
@@ -92,5 +201,6 @@ int main(void)
     if (wr_track_sample_log(&tm, 50.0, 5000.0, NPTS, f, h, NULL))
         return 1;
     bad |= bench_fit("vector fit 16, discrete mid-span", WR_FIT_VECTOR, 16, f, h);
+    bad |= bench_stiff_track();
     return bad;
 }

@@ -109,12 +109,17 @@ int wr_cli_model_build(wr_cli_model *m, const char *cmd)
         m->fit = rep->fit;
         m->fit_method = rep->method == WR_FIT_VECTOR ? "vf" : "invfreqs";
         m->fit_npts = rep->points;
+        char held[96] = "";
+        if (m->fit.n_poles_held > 0)
+            snprintf(held, sizeof held, "; %d pole%s held at %g Hz (%g x the band's top)",
+                     m->fit.n_poles_held, m->fit.n_poles_held > 1 ? "s" : "",
+                     WR_FIT_POLE_MAX_FACTOR * rep->fmax_Hz, WR_FIT_POLE_MAX_FACTOR);
         if (!m->quiet)
             fprintf(stderr,
                     "wrsim %s: track '%s' fitted with m = %d, n = %d over %g-%g Hz: rms error "
-                    "%.3g dB, max %.3g dB\n",
+                    "%.3g dB, max %.3g dB%s\n",
                     cmd, m->track, m->tf.m, m->tf.n, rep->fmin_Hz, rep->fmax_Hz, m->fit.rms_dB,
-                    m->fit.max_dB);
+                    m->fit.max_dB, held);
     }
     m->u0 = wr_contact_linear_deflection(&m->law_lin);
     m->K_t = wr_contact_linear_stiffness(&m->law_lin);

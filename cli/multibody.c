@@ -49,17 +49,19 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
     if (what & WR_CLI_MB_MOVING)
         wr_opt_add(s, (wr_opt){"moving", OPT_FLAG, Q_NUMBER, &o->moving, NULL,
                                "the contact travels along the rail at --speed from --position "
-                               "(exact continuous or discrete track; any number of wheels: "
-                               "several run on the ring track, --time-track); reports "
-                               "sleeper_passing_Hz "
+                               "(exact continuous or discrete track, any number of wheels; on "
+                               "the discrete track they run on the ring track, --time-track); "
+                               "reports sleeper_passing_Hz "
                                "and its harmonics (none on the continuous track, which has no "
                                "sleepers)", NULL});
     if (what & WR_CLI_MB_MOVING)
         wr_opt_add(s, (wr_opt){"moving-split", OPT_STRING, Q_NUMBER, &o->split, "B|C|SQRT",
-                               "--moving: the split of each residue between the input map (B, "
-                               "default) and the output map (C) of the time-varying track, or "
-                               "SQRT (modal); frozen they agree, moving they bracket the exact "
-                               "answer (docs/multibody.md gives the difference)", NULL});
+                               "--moving, one wheel: run on the fitted moving track (as "
+                               "--time-track fit) with this split of each residue between the "
+                               "input map (B, default) and the output map (C) of the "
+                               "time-varying track, or SQRT (modal); frozen they agree, moving "
+                               "they bracket the exact answer and miss the sleeper-passing force "
+                               "by 20-57 % (docs/multibody.md)", NULL});
     if (what & WR_CLI_MB_MOVING) /* the simulating commands */
         wr_opt_add(s, (wr_opt){"time-track", OPT_STRING, Q_NUMBER, &o->time_track,
                            "auto|fit|ring",
@@ -68,8 +70,8 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
                            "modal ring of the exact continuous or discrete track: any number of "
                            "wheels, fixed or --moving; its accuracy in docs/multibody.md \"The "
                            "ring track\") or auto (default: the fit where it is accurate "
-                           "enough, else the ring, saying why; several rolling wheels: the "
-                           "ring)", NULL});
+                           "enough, else the ring, saying why; wheels rolling over the "
+                           "sleepers: the ring)", NULL});
     if (what & WR_CLI_MB_MOVING) /* the simulating commands */
         wr_opt_add(s, (wr_opt){"integrator", OPT_STRING, Q_NUMBER, &o->integrator,
                            "auto|rk4|exp",
@@ -204,6 +206,9 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
                      "--time-track ring (or auto, the default) carries any number", N);
         return WR_EXIT_USAGE;
     }
+    /* a split names the fitted moving track: auto then means it (one wheel) */
+    if (o->split && o->time_track_id == WR_TIME_TRACK_AUTO && N == 1)
+        o->time_track_id = WR_TIME_TRACK_FIT;
     if (o->split && (o->time_track_id == WR_TIME_TRACK_RING ||
                      (o->time_track_id == WR_TIME_TRACK_AUTO && o->moving && N > 1))) {
         wr_cli_error(cmd, "--moving-split applies to the fitted moving track of one wheel, not to "

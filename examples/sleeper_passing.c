@@ -6,7 +6,8 @@
  *     hysteretic damping exact (wr_periodic_sleeper_passing; the reference);
  *   - ring: the modal ring track in the time domain (wr_model_spec.time_track =
  *     WR_TIME_TRACK_RING, wr_model_harmonic_run, 0.1 s transient skipped);
- *   - fit B: the fitted one-wheel LTV bay model, split B (the default of --moving);
+ *   - fit B: the fitted one-wheel LTV bay model, split B (--moving-split B; the default of
+ *     --moving until issue 17 made it the ring);
  * then, on the same track with causal support damping (the pad and ballast as relaxation
  * layers of the same loss factors, wr_support.damping = WR_DAMPING_CAUSAL, docs/track.md),
  * the periodic solver and the ring again: there the ring is exact to the track model.

@@ -122,7 +122,9 @@ print('continuous moving vs slow:',d,' vs fixed:',e,'dB  no roughness:',z['max_d
 sys.exit(0 if d<1e-9 and abs(e)<0.5 and a['sleeper_passing_Hz'] is None and a['sleeper_passing_harmonics']==[] and a['moving'] and abs(z['max_dynamic_force_N'])<1e-6 else 1)" \
   && ok || bad "moving on the continuous track differs from the fixed one"
 # 5b. the sleeper-passing force at 50 kN with no roughness grows with speed (first harmonic
-#     at V/d; measured 42, 197, 1160 N at 10, 20, 40 m/s) and is reported at V/d = V/0.6 m
+#     at V/d; on the ring track, auto's choice since issue 17, measured 56.6, 276.1, 1673.4 N
+#     at 10, 20, 40 m/s; the fitted moving track, before, 42, 197, 1160 N; the periodic solver
+#     59.5, 280.1, 1167.8 N) and is reported at V/d = V/0.6 m
 for V in 10 20 40; do
   "$W" harmonic --freq 400 --amplitude 0 --track discrete --moving --speed $V --load 50kN --json \
     >"$T/sp$V.json" 2>/dev/null
@@ -265,17 +267,35 @@ t = d["track_time_domain"]
 assert t["kind"] == "ring" and "3 x 3 track fit is not accurate enough" in t["chosen_because"], t
 assert d["n_wheels"] == 3 and d["converged"]' "$T/auto3.json"
 then ok; else bad "auto: 3 fixed wheels on the ring: $(cat "$T/auto3.err")"; fi
-# a stiff track (UIC60 on 500 MN/m pads) at 30 m/s: the fitted moving track has a pole far
-# above its band that the default step cannot integrate (issue 18); auto runs the ring instead
+# a stiff track (UIC60 on 500 MN/m pads) at 30 m/s (issues 17, 18): the track's fits had a
+# pole far above their band (61 kHz one wheel, |lambda| = 6.0e5 1/s moving) that the default
+# step could not integrate. The fits now hold their poles within 4 x the band's top, and
+# --time-track fit runs at the default step; auto takes the ring, as for every wheel rolling
+# over the sleepers (the fitted moving track's sleeper-passing force is 20-57 % off)
 "$W" harmonic --freq 500 --track discrete --rail UIC60 --pad-stiffness 8.333e8 --moving --speed 30 --json >"$T/stiff.json" 2>"$T/stiff.err"
-if grep -q "using the exact ring track: the fitted moving track needs dt <=" "$T/stiff.err" &&
+if grep -q "using the exact ring track: a wheel rolling over the sleepers" "$T/stiff.err" &&
    python3 -c '
 import json, sys
 d = json.load(open(sys.argv[1])); d = d[0] if isinstance(d, list) else d
 assert d["track_time_domain"]["kind"] == "ring" and abs(d["dt_s"] - 0.002 / 205) < 1e-12, d["dt_s"]
 assert d["max_dynamic_force_N"] > 0' "$T/stiff.json"
 then ok; else bad "auto: the stiff moving track at the default step: $(cat "$T/stiff.err")"; fi
-expect_fail 1 "RK4 is unstable" "$W" harmonic --freq 500 --track discrete --rail UIC60 --pad-stiffness 8.333e8 --moving --speed 30 --time-track fit
+"$W" harmonic --freq 500 --track discrete --rail UIC60 --pad-stiffness 8.333e8 --moving --speed 30 --time-track fit --json >"$T/stifff.json" 2>"$T/stifff.err"
+if grep -q "1 pole held at 20000 Hz" "$T/stifff.err" && python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1])); f = d["track_model"]["fit"]
+assert f["poles_held"] == 1 and f["pole_max_Hz"] == 20000, f
+assert abs(d["dt_s"] - 0.002 / 205) < 1e-12 and d["converged"] and d["max_dynamic_force_N"] > 0, d' "$T/stifff.json"
+then ok; else bad "fit: the stiff moving track at the default step: $(cat "$T/stifff.err")"; fi
+# one wheel rolling on the default discrete track: auto is the ring (issue 17), a split names
+# the fitted track
+"$W" harmonic --amplitude 0 --track discrete --moving --speed 20 --load 50kN --json 2>"$T/mv1.err" >"$T/mv1.json"
+grep -q "using the exact ring track: a wheel rolling over the sleepers" "$T/mv1.err" && ok || bad "auto moving: $(cat "$T/mv1.err")"
+"$W" harmonic --amplitude 0 --track discrete --moving --speed 20 --load 50kN --moving-split C --json 2>"$T/mv2.err" >"$T/mv2.json"
+python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["moving_split"] == "C" and d["track_fit"]["kind"] == "moving-bay" and "track_time_domain" not in d, d' "$T/mv2.json" && ok || bad "--moving-split C with auto: $(cat "$T/mv2.err")"
 # two fixed wheels 2.5 m apart on the discrete track: the passive 2 x 2 fit made the coupled
 # system unstable (issue 17: "no periodic steady state ... mean force -3.5e20 N"); fit now
 # refuses it, auto runs the ring

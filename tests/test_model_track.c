@@ -17,6 +17,7 @@
  * digits: equal after strtod);
  * refusals name the option or the entry to use.
  */
+#include <complex.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -519,6 +520,95 @@ static void multiwheel_sweep_equals_single_runs(void **state)
     wr_model_destroy(m);
 }
 
+/* Issue 17/18, "spurious fast poles": a UIC60 rail on 500 MN/m pads (per support) fitted with
+ * 16 poles put a real pole at 61 kHz (the strictly proper model's stand-in for the residual
+ * flexibility), and RK4 at the paper's step refused the run (needs dt <= 6.5 us). The track's
+ * vector fit now holds its poles within 4 x the fit's top (20 kHz). Checked against what the
+ * fit was not built from: the unconstrained fit of the same points is as accurate (within
+ * 0.05 dB rms), and the time-domain force at the paper's step equals eq. (1) on the exact
+ * (method B) receptance within the fit's own error there. */
+static void stiff_pads_fit_has_no_fast_pole(void **state)
+{
+    (void)state;
+    wr_error err = {0};
+    wr_track_spec ts;
+    wr_track_spec_default(&ts);
+    ts.model = "discrete";
+    assert_int_equal(wr_track_spec_set_text(&ts, "rail", "UIC60", &err), WR_OK);
+    assert_int_equal(wr_track_spec_set(&ts, "pad-stiffness-per-support", 5e8, &err), WR_OK);
+    wr_track *t = NULL;
+    if (wr_track_create(&ts, &t, &err)) fail_msg("track: %s", err.msg);
+    const wr_track_fit_report *fr = wr_track_fit_get(t);
+    const double pmax = 2 * M_PI * WR_FIT_POLE_MAX_FACTOR * 5000.0;
+    double fastest = 0.0;
+    for (int j = 0; j < fr->fit.n_poles; j++) fastest = fmax(fastest, cabs(fr->fit.poles[j]));
+    assert_true(fastest <= pmax * (1 + 1e-9));
+    assert_true(fr->fit.n_poles_held >= 1);
+    /* the same points fitted without the limit: the fast pole, and no better accuracy */
+    const wr_track_model *ex = wr_track_exact(t);
+    enum { K = 300 };
+    double f[K];
+    wr_complex h[K];
+    for (int k = 0; k < K; k++) {
+        f[k] = 50.0 * pow(100.0, (double)k / (K - 1));
+        assert_int_equal(wr_track_receptance(ex, f[k], &h[k], &err), WR_OK);
+    }
+    wr_fit_params fp;
+    wr_fit_params_default(&fp);
+    fp.method = WR_FIT_VECTOR;
+    fp.n = 16;
+    fp.m = 15;
+    wr_fit_result free_fit, held_fit;
+    assert_int_equal(wr_fit(&fp, K, f, h, &free_fit, &err), WR_OK);
+    fp.pole_max_rad_s = pmax;
+    assert_int_equal(wr_fit(&fp, K, f, h, &held_fit, &err), WR_OK);
+    double free_fastest = 0.0;
+    for (int j = 0; j < free_fit.n_poles; j++)
+        free_fastest = fmax(free_fastest, cabs(free_fit.poles[j]));
+    print_message("fastest pole: free %.4g Hz, held %.4g Hz; rms %.4f / %.4f dB, max %.3f / "
+                  "%.3f dB; %d held\n", free_fastest / (2 * M_PI), fastest / (2 * M_PI),
+                  free_fit.rms_dB, held_fit.rms_dB, free_fit.max_dB, held_fit.max_dB,
+                  held_fit.n_poles_held);
+    assert_true(free_fastest > 2 * M_PI * 40e3);
+    assert_true(held_fit.n_poles_held >= 1);
+    assert_true(held_fit.rms_dB <= free_fit.rms_dB + 0.05);
+    /* one wheel, 50 kN, linearised Hertz, 1 um, at the paper's step: RK4 runs, and the force
+     * is eq. (1) on the exact receptance within the fit's error at that frequency */
+    wr_model_spec s;
+    wr_model_spec_default(&s);
+    s.track = t;
+    s.load_N[0] = 50e3;
+    wr_model *m = make(&s);
+    const double fq[] = {100.0, 500.0, 1000.0, 2000.0};
+    for (size_t i = 0; i < sizeof fq / sizeof *fq; i++) {
+        wr_harmonic_params hp;
+        wr_harmonic_params_default(&hp);
+        hp.freq_Hz = fq[i];
+        hp.amplitude_m = 1e-6;
+        wr_harmonic_result r;
+        if (wr_harmonic_run_model(m, &hp, 1, &r, NULL, NULL, &err))
+            fail_msg("%g Hz at the paper's step: %s", fq[i], err.msg);
+        /* the paper's step, to a whole number of steps per period (the run's own rule, >= 128
+         * steps per period, takes over above 800 Hz): RK4 refused it before */
+        if (fq[i] < 800.0) assert_true(r.dt_s <= 0.2 / 20480.0 && r.dt_s > 0.99 * 0.2 / 20480.0);
+        double u0, Kt;
+        wr_model_contact_static(m, 0, &u0, &Kt);
+        const double w = 2 * M_PI * fq[i];
+        wr_complex aR, aF = wr_model_receptance_eq1(m, fq[i]);
+        assert_int_equal(wr_track_receptance(ex, fq[i], &aR, &err), WR_OK);
+        const double Fx = 1e-6 / cabs(-1.0 / (600.0 * w * w) + 1.0 / Kt + aR);
+        const double Ff = 1e-6 / cabs(-1.0 / (600.0 * w * w) + 1.0 / Kt + aF);
+        const double e_dB = 20 * log10(r.harmonic_N[0] / Fx);
+        const double fit_dB = 20 * log10(Ff / Fx); /* the fit's own error, through eq. (1) */
+        print_message("%6.0f Hz: time domain %.2f N, eq. (1) exact %.2f N (%+.3f dB), of the "
+                      "fit %+.3f dB\n", fq[i], r.harmonic_N[0], Fx, e_dB, fit_dB);
+        assert_true(fabs(e_dB - fit_dB) < 0.01); /* the time domain is its fit's eq. (1) */
+        assert_true(fabs(e_dB) < 1.0);
+    }
+    wr_model_destroy(m);
+    wr_track_destroy(t);
+}
+
 int main(void)
 {
     wr_blas_serial(); /* library_reproduces_the_cli compares bytes with the CLI, which does */
@@ -530,6 +620,7 @@ int main(void)
         cmocka_unit_test(study_grid_equals_a_run_per_case),
         cmocka_unit_test(refusals_name_the_option_or_the_entry),
         cmocka_unit_test(multiwheel_sweep_equals_single_runs),
+        cmocka_unit_test(stiff_pads_fit_has_no_fast_pole),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,7 +10,11 @@
  *     right-half-plane roots of A. Any m < n.
  *   WR_FIT_VECTOR: relaxed vector fitting (Gustavsen 1999, 2006) with real and complex
  *     poles, unstable poles flipped at every iteration; strictly proper (d = e = 0), so
- *     m = n - 1. The pole-residue model is expanded into the monic polynomial form.
+ *     m = n - 1. The pole-residue model is expanded into the monic polynomial form. With
+ *     pole_max_rad_s > 0 a converged pole beyond it is moved onto |p| = pole_max_rad_s along
+ *     its ray (a strictly proper model fits the receptance's flat residual flexibility with a
+ *     fast real pole, which the time step must then resolve: issue 17/18); the residues are
+ *     then fitted to those poles, and the errors say what it cost.
  * Both work on omega / omega_ref and h / h_ref internally (frequency and magnitude scaling)
  * and solve every linear least-squares problem by SVD (LAPACKE dgelsd) of the stacked real
  * system with equilibrated columns; a rank-deficient problem (singular values below
@@ -37,6 +41,13 @@ extern "C" {
 
 #define WR_FIT_RCOND 1e-13
 
+/* wrsim's track fits (the one-wheel fit, the N x N fits and the moving track's) hold their
+ * poles within this factor of the fit's top frequency (pole_max_rad_s = 2 pi factor f_max):
+ * 20 kHz for the default 5 kHz. The default fits' fastest pole is 10-11 kHz (unchanged); a
+ * UIC60 rail on 500 MN/m pads put a real pole at 61 kHz, which RK4 at the paper's step
+ * cannot integrate (docs/track.md "Rational fitting"). */
+#define WR_FIT_POLE_MAX_FACTOR 4.0
+
 typedef enum wr_fit_method { WR_FIT_INVFREQS = 0, WR_FIT_VECTOR = 1 } wr_fit_method;
 
 typedef struct wr_fit_params {
@@ -50,6 +61,8 @@ typedef struct wr_fit_params {
     double gn_tol;          /* invfreqs: stop when the relative decrease of V is below */
     int vf_iter;            /* vector fitting: pole relocation iterations (default 20) */
     double vf_tol;          /* vector fitting: stop when poles move less (relative) */
+    double pole_max_rad_s;  /* vector fitting: every converged pole held at |p| <= this, rad/s,
+                               before the residues are fitted (0, default: no limit) */
 } wr_fit_params;
 
 typedef struct wr_fit_band_error {
@@ -67,6 +80,7 @@ typedef struct wr_fit_result {
     double f_max_dB_Hz;                     /* where |e_dB| is largest */
     double tf_dev_dB;  /* max |20 log10| of (polynomial form / pole-residue form) */
     int iterations;    /* SK + GN (invfreqs) or VF iterations */
+    int n_poles_held;  /* poles of the result at the pole_max_rad_s limit (conjugates counted) */
     int n_bands;
     wr_fit_band_error bands[WR_MAX_BANDS];
 } wr_fit_result;

@@ -46,6 +46,8 @@ typedef struct wr_mimo_fit_params {
     int n_poles;  /* common poles, 2..WR_MIMO_MAX_POLES (default 20) */
     int vf_iter;  /* pole relocation iterations (default 30) */
     double vf_tol;/* stop when no pole moves more than this, relative (1e-10) */
+    double pole_max_rad_s; /* every converged pole held at |p| <= this, rad/s (0, default: no
+                              limit; as wr_fit_params.pole_max_rad_s) */
 } wr_mimo_fit_params;
 
 WR_API void wr_mimo_fit_params_default(wr_mimo_fit_params *p);
@@ -58,6 +60,7 @@ typedef struct wr_mimo_fit {
     double rms_dB, max_dB;                 /* over every entry and fit point: 20 log10|H/h| */
     double rms_deg, max_deg;               /* arg(H/h) */
     int iterations;
+    int n_poles_held;                      /* poles at the pole_max_rad_s limit (conjugates counted) */
 } wr_mimo_fit;
 
 /* Fit K points (f_Hz strictly increasing, > 0) of the N x N matrix h[k * N * N + p * N + q]

@@ -116,7 +116,9 @@ typedef struct wr_model_spec {
      * modal ring of wrsim/ring.h over the continuous or discrete track (any number of wheels,
      * fixed or moving, one fixed wheel too; any other track is refused, WR_EINVAL);
      * WR_TIME_TRACK_AUTO (default) the fit where it is accurate enough, else the ring where
-     * the track is one it carries: several rolling wheels, an N x N or moving fit beyond the
+     * the track is one it carries: any wheel rolling over the sleepers of the discrete track
+     * (the fitted moving track's sleeper-passing force is 20-57 % off even where its
+     * receptance passes the limits), several rolling wheels, an N x N or moving fit beyond the
      * limits (or failed), an N x N fit that makes the coupled system unstable, and a fit
      * whose coupled system RK4 cannot integrate at the default step 0.2 s / 20480 go to the
      * ring (wr_model_fit_report.ring_reason says why). One fixed wheel keeps its SISO fit

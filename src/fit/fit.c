@@ -31,6 +31,7 @@ void wr_fit_params_default(wr_fit_params *p)
     p->gn_tol = 1e-10;
     p->vf_iter = 30;
     p->vf_tol = 1e-10;
+    p->pole_max_rad_s = 0.0;
 }
 
 int wr_fit_params_check(const wr_fit_params *p, wr_error *err)
@@ -53,6 +54,9 @@ int wr_fit_params_check(const wr_fit_params *p, wr_error *err)
         (rc = wr_check_positive(err, "gn_tol", p->gn_tol, "(relative)")) ||
         (rc = wr_check_positive(err, "vf_tol", p->vf_tol, "(relative)")))
         return rc;
+    if (!(p->pole_max_rad_s >= 0.0) || !isfinite(p->pole_max_rad_s))
+        return wr_error_set(err, WR_EINVAL, "pole_max_rad_s = %g rad/s: must be finite and >= 0 "
+                            "(0: no limit)", p->pole_max_rad_s);
     if (p->sk_iter < 0 || p->sk_iter > 1000 || p->gn_iter < 0 || p->gn_iter > 10000 ||
         p->vf_iter < 1 || p->vf_iter > 10000)
         return wr_error_set(err, WR_EINVAL, "fit iterations sk_iter = %d, gn_iter = %d, "
@@ -283,6 +287,7 @@ int wr_fit(const wr_fit_params *p, int npts, const double *f_Hz, const double co
     memset(&sc, 0, sizeof sc);
     sc.n = n;
     sc.m = m;
+    sc.pole_max = p->pole_max_rad_s / w0;
     rc = p->method == WR_FIT_VECTOR ? wr_fit_vector(p, &d, &sc, err)
                                     : wr_fit_invfreqs(p, &d, &sc, err);
     if (rc)
@@ -318,6 +323,8 @@ int wr_fit(const wr_fit_params *p, int npts, const double *f_Hz, const double co
     if ((rc = wr_tf_check(&out->tf, err)) || (rc = wr_tf_check_stable(&out->tf, err)))
         goto fail;
     out->iterations = sc.iterations;
+    for (int j = 0; j < n && sc.pole_max > 0.0; j++)
+        out->n_poles_held += cabs(sc.p[j]) >= sc.pole_max * (1.0 - 1e-12);
     double dev = 0.0;
     for (int k = 0; k < npts; k++) {
         double complex Hp = 0.0;

@@ -15,6 +15,10 @@
  *   relocation: new poles = zeros of sigma = eig(A_r - b_r ct^T / dt), A_r block-diagonal
  *   ([p] for a real pole, [[Re p, Im p], [-Im p, Re p]] for a pair) and b_r = 1 or [2, 0];
  *   unstable poles are flipped (Re p -> -Re p) at every iteration.
+ * With a limit pole_max > 0, a converged pole with |p| > pole_max is then moved to |p| =
+ * pole_max along its ray (p pole_max / |p|) before the residues are fitted. (Holding it at
+ * every relocation instead kept the iteration from settling: two wheels 100 m apart, whose
+ * receptances agree to 5e-9, then fitted 1.3 % apart.)
  * Stops after vf_iter iterations or when no pole moves by more than vf_tol |p|.
  * Final residue identification: sum c_n phi_n(s_k) = h_k (weighted), linear LS.
  * Starting poles: pairs -b/100 + i b with b log-spaced over the band (model.md 4.5), and for
@@ -156,6 +160,14 @@ int wr_vf_relocate(int N, int *ns, wr_vf_pole *P, const double *ct, double dt, d
     return WR_OK;
 }
 
+void wr_vf_hold_poles(int ns, wr_vf_pole *P, double pmax)
+{
+    for (int i = 0; i < ns && pmax > 0.0; i++) {
+        const double a = cabs(P[i].p);
+        if (a > pmax) P[i].p *= pmax / a;
+    }
+}
+
 int wr_fit_vector(const wr_fit_params *p, wr_fit_data *d, wr_fit_scaled *out, wr_error *err)
 {
     int rc, N = p->n, K = d->K, ns = 0;
@@ -183,7 +195,8 @@ int wr_fit_vector(const wr_fit_params *p, wr_fit_data *d, wr_fit_scaled *out, wr
             break;
     }
 
-    /* Residues with the final poles. */
+    /* Residues with the final poles, a fast one held at the limit first. */
+    wr_vf_hold_poles(ns, P, out->pole_max);
     for (int k = 0; k < K; k++) {
         double w = sqrt(d->wt[k]);
         wr_vf_basis(ns, P, d->s[k], phi);

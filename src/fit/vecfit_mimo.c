@@ -40,6 +40,7 @@ void wr_mimo_fit_params_default(wr_mimo_fit_params *p)
     p->n_poles = 20;
     p->vf_iter = 30;
     p->vf_tol = 1e-10;
+    p->pole_max_rad_s = 0.0;
 }
 
 void wr_mimo_fit_destroy(wr_mimo_fit *m)
@@ -110,6 +111,9 @@ int wr_mimo_fit_create(const wr_mimo_fit_params *prm, int N, int K, const double
     if (!prm || prm->n_poles < 2 || prm->n_poles > WR_MIMO_MAX_POLES || prm->vf_iter < 1)
         return wr_error_set(err, WR_EINVAL, "MIMO fit: n_poles = %d: need 2..%d",
                             prm ? prm->n_poles : 0, WR_MIMO_MAX_POLES);
+    if (!(prm->pole_max_rad_s >= 0.0) || !isfinite(prm->pole_max_rad_s))
+        return wr_error_set(err, WR_EINVAL, "MIMO fit: pole_max_rad_s = %g rad/s: must be finite "
+                            "and >= 0 (0: no limit)", prm->pole_max_rad_s);
     const int n = prm->n_poles, Ne = N * (N + 1) / 2;
     if (N < 1 || N > 16 || !f_Hz || !h)
         return wr_error_set(err, WR_EINVAL, "MIMO fit: N = %d ports, need 1..16", N);
@@ -212,13 +216,16 @@ int wr_mimo_fit_create(const wr_mimo_fit_params *prm, int N, int K, const double
             move = fmax(move, cabs(P[i].p - Pold[i].p) / cabs(P[i].p));
         if (move < prm->vf_tol) break;
     }
-    /* residues of every entry with the common poles */
+    /* residues of every entry with the common poles, a fast one held at the limit first */
+    wr_vf_hold_poles(ns, P, prm->pole_max_rad_s / wref);
     for (int k = 0; k < K; k++) wr_vf_basis(ns, P, s[k], phi + (size_t)k * n);
     m->N = N;
     m->n = n;
     for (int i = 0, q = 0; i < ns; i++) {
         m->poles[q++] = wref * P[i].p;
         if (P[i].pair) m->poles[q++] = wref * conj(P[i].p);
+        if (prm->pole_max_rad_s > 0.0 && wref * cabs(P[i].p) >= prm->pole_max_rad_s * (1.0 - 1e-12))
+            m->n_poles_held += P[i].pair ? 2 : 1;
     }
     for (int p = 0, e = 0; p < N; p++)
         for (int q = p; q < N; q++, e++) {

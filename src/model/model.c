@@ -172,6 +172,7 @@ static int fit_block(wr_model *m, int n, const int *idx, int blk, int nblk, int 
     wr_mimo_fit_params fp;
     wr_mimo_fit_params_default(&fp);
     fp.n_poles = s->fit_poles;
+    fp.pole_max_rad_s = 2.0 * M_PI * WR_FIT_POLE_MAX_FACTOR * f[K - 1]; /* as the SISO fit */
     int rc = wr_mimo_fit_create(&fp, n, K, f, hb, &fit, err);
     if (rc) goto done;
     *npoles = fit->n;
@@ -197,6 +198,12 @@ done:
     return rc;
 }
 
+/* The ring track carries the exact continuous and discrete tracks (not the finite one). */
+static int ring_carries(const wr_model_spec *s)
+{
+    return s->exact && (s->exact->kind == WR_TRACK_CONTINUOUS || s->exact->kind == WR_TRACK_DISCRETE);
+}
+
 /* A fit this far from the exact receptances is not used (issue 17: 3 wheels at 2.5 m fit to
  * rms 5.6-6.8 dB, max 28-33 dB, and gave forces 11 dB off): WR_EINVAL naming the fit, its
  * errors, the limits and what to do instead (ring: the track is one the ring carries). */
@@ -212,7 +219,8 @@ static int fit_limits(const wr_model_spec *s, const char *what, double rms_dB, d
                         ring ? "use the exact ring track (--time-track ring, "
                                "wr_model_spec.time_track = WR_TIME_TRACK_RING)"
                              : "raise the fit's order (--fit-den) or narrow its band "
-                               "(--fit-fmin, --fit-fmax)");
+                               "(--fit-fmin, --fit-fmax); the exact ring track carries the "
+                               "continuous and discrete tracks only");
 }
 
 /* Groups of coupled wheels: i and j are coupled when at some fit frequency
@@ -339,7 +347,9 @@ static int fit_mimo(wr_model *m, wr_error *err)
     {
         char what[48];
         snprintf(what, sizeof what, "the %d x %d track fit", N, N);
-        if ((rc = fit_limits(&m->spec, what, m->rep.rms_dB, m->rep.max_dB, 1, err))) goto done;
+        if ((rc = fit_limits(&m->spec, what, m->rep.rms_dB, m->rep.max_dB, ring_carries(&m->spec),
+                             err)))
+            goto done;
     }
     if (ng == 1) {
         m->lss = blk[0];
@@ -384,7 +394,8 @@ static int make_moving(wr_model *m, wr_error *err)
     m->rep.rms_dB = rms;
     m->rep.max_dB = mx;
     m->rep.passivity.passive = -1; /* not checked for the time-varying model */
-    if ((rc = fit_limits(s, "the moving track's fit over the bay", rms, mx, 1, err))) return rc;
+    if ((rc = fit_limits(s, "the moving track's fit over the bay", rms, mx, ring_carries(s), err)))
+        return rc;
     return wr_subsys_track_moving(m->mt, (wr_moving_split)s->moving_split, s->exact->x_m, s->speed_m_s,
                                   &m->track, err);
 }
@@ -493,6 +504,14 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
         ring = 1;
         snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%d wheels rolling: the "
                  "fitted moving track carries one wheel", N);
+    } else if (aut && spec->moving && spec->exact->kind == WR_TRACK_DISCRETE) {
+        /* issue 17: the fitted moving track passes its receptance limits (rms 0.8 dB) and still
+         * misses the sleeper-passing force by 20-57 % (the split of a point receptance has no
+         * transfer between where the force acted and where the wheel is now) */
+        ring = 1;
+        snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "a wheel rolling over the "
+                 "sleepers: the fitted moving track's sleeper-passing force is 20-57 %% off "
+                 "(docs/multibody.md)");
     }
     if (!ring && (spec->moving || N > 1)) {
         wr_error fe = {0}; /* auto: the fit's refusal is the reason, not the caller's error */
@@ -560,9 +579,13 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
             snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%s", why);
             m->spec.time_track = WR_TIME_TRACK_RING;
             rc = make_ring_why(m, err);
-        } else if (!rc && why[0]) {
+        } else if (!rc && why[0] && can_ring) {
             rc = wr_error_set(err, WR_EUNSTABLE, "%s; use the exact ring track (--time-track "
                               "ring or auto, wr_model_spec.time_track = WR_TIME_TRACK_RING)", why);
+        } else if (!rc && why[0]) {
+            rc = wr_error_set(err, WR_EUNSTABLE, "%s; the exact ring track carries the continuous "
+                              "and discrete tracks only: change the fit (--fit-den, --fit-fmin, "
+                              "--fit-fmax) or use the discrete track", why);
         }
     }
     /* The finite track's solver work space served the fit only (fit_mimo writes to it): free

@@ -97,6 +97,10 @@ int wr_track_json(const wr_track *t, char *buf, size_t cap, size_t *len, wr_erro
         fprintf(f, ", \"points\": %d", rep->points);
         json_kv(f, ", ", "rms_error_dB", rep->fit.rms_dB);
         json_kv(f, ", ", "max_error_dB", rep->fit.max_dB);
+        if (rep->fit.n_poles_held > 0) { /* held at the limit (track_spec.h) */
+            fprintf(f, ", \"poles_held\": %d", rep->fit.n_poles_held);
+            json_kv(f, ", ", "pole_max_Hz", WR_FIT_POLE_MAX_FACTOR * s->fit_fmax_Hz);
+        }
         fprintf(f, "}");
     }
     fprintf(f, ",\n    \"a\": [");

@@ -194,8 +194,9 @@ static int check_step_stability(const wr_sim *s, wr_error *err)
     if (lmax * s->p.dt_s > WR_RK4_STABLE_Z)
         rc = wr_error_set(err, WR_EINVAL,
                           "time step dt = %g s: RK4 is unstable for this model (largest "
-                          "eigenvalue |lambda| = %.4g 1/s needs dt <= %.3g s; use dt <= 1e-5 s "
-                          "for 5 kHz content)",
+                          "eigenvalue |lambda| = %.4g 1/s needs dt <= %.3g s): give a smaller "
+                          "dt, or the exponential step, which has no stability limit "
+                          "(--integrator exp, wr_model_spec.integrator = WR_INTEGRATOR_EXP)",
                           s->p.dt_s, lmax, WR_RK4_STABLE_Z / lmax);
 done:
     free(J);

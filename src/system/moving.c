@@ -255,6 +255,7 @@ int wr_moving_track_create(const wr_track_model *tm, double d, const wr_moving_f
     wr_mimo_fit_params mp;
     wr_mimo_fit_params_default(&mp);
     mp.n_poles = p->n_poles;
+    mp.pole_max_rad_s = 2.0 * M_PI * WR_FIT_POLE_MAX_FACTOR * p->fmax_Hz; /* as the track's fits */
     if ((rc = wr_mimo_fit_create(&mp, 2, K - 1, f + 1, h2 + 4, &mf, err))) goto done;
     mt->d = d;
     mt->M = M;
