@@ -113,11 +113,31 @@ int wr_cli_params(int argc, char **argv)
     double u0, K_t; /* the model's, at its load */
     wr_model_contact_static(m.model, 0, &u0, &K_t);
     double f_wc = wr_contact_resonance_Hz(K_t, m.sim.wheel_mass_kg);
+    /* the step: where it comes from, and RK4's limit on this one-wheel model (issue 18) */
+    double lmax = NAN;
+    {
+        static const double zs[2] = {0.0, 0.0}; /* no roughness */
+        const wr_roughness_input r0 = {.samples_m = zs, .n_samples = 2, .sample_dt_s = 1.0};
+        const wr_roughness_input *rough[1] = {&r0};
+        wr_system *sys = NULL;
+        wr_error se = {0};
+        if (!wr_model_system_create(m.model, 0, rough, &sys, &se))
+            wr_system_check_step(sys, m.sim.dt_s, &lmax, &se);
+        wr_system_destroy(sys);
+    }
+    const double dt_max = lmax > 0 ? WR_SYS_RK4_STABLE_Z / lmax : (double)NAN;
+    const char *dt_from = wr_opt_given(&s, "dt") ? "--dt" : "the paper's step 0.2 s / 20480";
     if (json) {
         printf("{\n  \"load_N\": %.17g,\n  \"wheel_mass_kg\": %.17g,\n  \"hertz_constant_N_m1.5\": %.17g,\n"
                "  \"contact\": ", m.sim.load_N, m.sim.wheel_mass_kg, m.C_H);
         wr_json_str(stdout, m.contact);
-        printf(",\n  \"dt_s\": %.17g,\n  \"track\": ", m.sim.dt_s);
+        printf(",\n  \"dt_s\": %.17g,\n  \"dt_from\": \"%s\",\n  \"rk4_lambda_max_1_s\": ",
+               m.sim.dt_s, dt_from);
+        wr_json_num(stdout, lmax);
+        printf(",\n  \"rk4_dt_max_s\": ");
+        wr_json_num(stdout, dt_max);
+        printf(",\n  \"rk4_stable\": %s,\n  \"track\": ",
+               m.sim.dt_s <= dt_max ? "true" : "false");
         wr_json_str(stdout, m.track); /* a file name may hold quotes or backslashes */
         printf(",\n  \"track_a\": [");
         for (int i = 0; i < m.tf.n; i++) printf("%s%.17g", i ? ", " : "", m.tf.a[i]);
@@ -136,7 +156,9 @@ int wr_cli_params(int argc, char **argv)
         printf("static load W             %.6g N\n", m.sim.load_N);
         printf("Hertz constant C_H        %.6g N/m^1.5\n", m.C_H);
         printf("contact law               %s\n", m.contact);
-        printf("RK4 time step (max) dt    %.6g s\n", m.sim.dt_s);
+        printf("RK4 time step (max) dt    %.6g s (%s; RK4 stable up to %.4g s: |lambda| up to "
+               "%.4g 1/s%s)\n", m.sim.dt_s, dt_from, dt_max, lmax,
+               m.sim.dt_s <= dt_max ? "" : "; UNSTABLE at this step: --dt or --integrator exp");
         wr_cli_track_print(stdout, &m);
         printf("track H(s) = B(s)/A(s)    m = %d, n = %d\n", m.tf.m, m.tf.n);
         for (int i = 0; i < m.tf.n; i++) printf("  a%-2d = %-14.6g s^-%d\n", i + 1, m.tf.a[i], i + 1);

@@ -58,6 +58,22 @@ expect_fail 1 "wheel mass M_w = -600 kg" "$W" harmonic --freq 100 --wheel-mass -
 expect_fail 1 "C_H = -1 N/m^1.5" "$W" harmonic --freq 100 --hertz-constant -1
 expect_fail 1 "time step dt = -1e-05 s" "$W" harmonic --freq 100 --dt -1e-5
 expect_fail 1 "RK4 is unstable for this model (largest eigenvalue" "$W" harmonic --freq 100 --dt 5e-4 --steps-per-period 8
+# params reports RK4's stable step (issue 18), from the system layer's eigenvalues; the
+# one-wheel run checks its own (src/sim): 5 % above the reported limit it refuses, 5 % below it
+# runs. On the Table 2 track and on a stiff UIC60 track (500 MN/m pads, its fit's fast pole
+# held at 20 kHz)
+for tr in "" "--track discrete --rail UIC60 --pad-stiffness-per-support 5e8 --load 50kN"; do
+  # shellcheck disable=SC2086
+  dtm=$("$W" params $tr --json 2>/dev/null | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["rk4_stable"] and d["dt_from"].startswith("the paper"); print(d["rk4_dt_max_s"])')
+  if [ -z "$dtm" ]; then bad "params $tr: no rk4_dt_max_s"; continue; fi
+  hi=$(python3 -c "print($dtm*1.05)"); lo=$(python3 -c "print($dtm*0.95)")
+  # shellcheck disable=SC2086
+  expect_fail 1 "RK4 is unstable for this model" "$W" harmonic --freq 20 $tr --dt "$hi" --steps-per-period 8 --t-max 2
+  # shellcheck disable=SC2086
+  if "$W" harmonic --freq 20 $tr --dt "$lo" --steps-per-period 8 --t-max 2 >/dev/null 2>"$T/lo.err" ||
+     ! grep -q "unstable" "$T/lo.err"; then ok
+  else bad "params $tr: dt $lo below the reported limit $dtm refused: $(cat "$T/lo.err")"; fi
+done
 expect_fail 1 "unstable" "$W" harmonic --freq 100 --track-a=-1770,1.26e7,7.87e9,3.93e12
 expect_fail 1 "m = 4.*n = 4" "$W" harmonic --freq 100 --track-b 1,3.28e-6,1.87e-2,23.6,3.97e4
 expect_fail 1 "unknown option '--bogus'" "$W" sweep --bogus 3
