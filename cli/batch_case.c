@@ -18,22 +18,22 @@
 
 static const char *ALLOWED[] = {"harmonic", "random", "flat", "sweep", "threshold"};
 
-int wr_batch_command_allowed(const char *name)
+int cli_batch_command_allowed(const char *name)
 {
     for (size_t i = 0; i < sizeof ALLOWED / sizeof *ALLOWED; i++)
         if (!strcmp(name, ALLOWED[i])) return 1;
     return 0;
 }
 
-int wr_batch_cmdinfo_probe(const char *name, wr_batch_cmdinfo *ci)
+int cli_batch_cmdinfo_probe(const char *name, cli_batch_cmdinfo *ci)
 {
     memset(ci, 0, sizeof *ci);
     snprintf(ci->name, sizeof ci->name, "%s", name);
     char *argv[] = {"wrsim", (char *)name, "--batch-probe=options", NULL};
-    wr_batch_done d;
+    cli_batch_done d;
     char *out = NULL;
-    if (wr_batch_run_one(argv, &d, &out) || d.exit_code != 0 || !out) {
-        wr_cli_error("batch", "cannot list the options of 'wrsim %s'", name);
+    if (cli_batch_run_one(argv, &d, &out) || d.exit_code != 0 || !out) {
+        cli_error("batch", "cannot list the options of 'wrsim %s'", name);
         free(out);
         return -1;
     }
@@ -57,7 +57,7 @@ int wr_batch_cmdinfo_probe(const char *name, wr_batch_cmdinfo *ci)
     return 0;
 }
 
-void wr_batch_cmdinfo_free(wr_batch_cmdinfo *ci)
+void cli_batch_cmdinfo_free(cli_batch_cmdinfo *ci)
 {
     for (int i = 0; i < ci->nopt; i++) free(ci->opt[i]);
     free(ci->opt);
@@ -65,14 +65,14 @@ void wr_batch_cmdinfo_free(wr_batch_cmdinfo *ci)
     memset(ci, 0, sizeof *ci);
 }
 
-static const wr_batch_cmdinfo *info_of(const wr_batch *b, const char *name)
+static const cli_batch_cmdinfo *info_of(const cli_batch_state *b, const char *name)
 {
     for (int i = 0; i < b->ncmd; i++)
         if (!strcmp(b->cmd[i].name, name)) return &b->cmd[i];
     return NULL;
 }
 
-static const char *command_of(const wr_batch *b, int r)
+static const char *command_of(const cli_batch_state *b, int r)
 {
     const char *c = b->col_command >= 0 ? b->table.cell[r][b->col_command] : "";
     return *c ? c : b->default_command;
@@ -81,7 +81,7 @@ static const char *command_of(const wr_batch *b, int r)
 static int is_true(const char *v) { return !strcmp(v, "1") || !strcmp(v, "true") || !strcmp(v, "yes"); }
 static int is_false(const char *v) { return !*v || !strcmp(v, "0") || !strcmp(v, "false") || !strcmp(v, "no"); }
 
-int wr_batch_case_dir(const wr_batch *b, int r, char *path, size_t n, char *msg, size_t msglen)
+int cli_batch_case_dir(const cli_batch_state *b, int r, char *path, size_t n, char *msg, size_t msglen)
 {
     *path = 0;
     if (b->col_out < 0) return 0;
@@ -96,11 +96,11 @@ int wr_batch_case_dir(const wr_batch *b, int r, char *path, size_t n, char *msg,
     return 1;
 }
 
-char **wr_batch_argv(const wr_batch *b, int r, int validate, char *msg, size_t msglen)
+char **cli_batch_argv(const cli_batch_state *b, int r, int validate, char *msg, size_t msglen)
 {
-    const wr_batch_table *t = &b->table;
+    const cli_batch_table *t = &b->table;
     const char *cmd = command_of(b, r);
-    const wr_batch_cmdinfo *ci = info_of(b, cmd ? cmd : "");
+    const cli_batch_cmdinfo *ci = info_of(b, cmd ? cmd : "");
     if (!ci) {
         snprintf(msg, msglen, "command '%s': not one batch runs (harmonic, random, flat, sweep, "
                               "threshold)", cmd ? cmd : "");
@@ -181,7 +181,7 @@ char **wr_batch_argv(const wr_batch *b, int r, int validate, char *msg, size_t m
     }
     char dir[4300];
     if (!bad) {
-        int has = wr_batch_case_dir(b, r, dir, sizeof dir, msg, msglen);
+        int has = cli_batch_case_dir(b, r, dir, sizeof dir, msg, msglen);
         if (has < 0) bad = 1;
         else if (has && asprintf(&v[n++], "--out=%s/%s", dir, t->cell[r][b->col_out]) < 0) {
             v[--n] = NULL;
@@ -195,13 +195,13 @@ char **wr_batch_argv(const wr_batch *b, int r, int validate, char *msg, size_t m
             bad = 1;
         }
     if (bad) {
-        wr_batch_argv_free(v);
+        cli_batch_argv_free(v);
         return NULL;
     }
     return v;
 }
 
-void wr_batch_argv_free(char **argv)
+void cli_batch_argv_free(char **argv)
 {
     if (!argv) return;
     for (char **p = argv; *p; p++) free(*p);
@@ -235,46 +235,46 @@ static int mkdir_p(const char *outdir, const char *path)
     return mkdir(tmp, 0755) && errno != EEXIST ? -1 : 0;
 }
 
-int wr_batch_start_row(const wr_batch *b, wr_batch_pool *pool, int r, int validate)
+int cli_batch_start_row(const cli_batch_state *b, cli_batch_pool *pool, int r, int validate)
 {
     char msg[512], dir[4300];
-    char **argv = wr_batch_argv(b, r, validate, msg, sizeof msg);
+    char **argv = cli_batch_argv(b, r, validate, msg, sizeof msg);
     if (!argv) {
-        wr_cli_error("batch", "line %d: %s", b->table.line[r], msg);
+        cli_error("batch", "line %d: %s", b->table.line[r], msg);
         return -1;
     }
-    if (!validate && wr_batch_case_dir(b, r, dir, sizeof dir, msg, sizeof msg) > 0 &&
+    if (!validate && cli_batch_case_dir(b, r, dir, sizeof dir, msg, sizeof msg) > 0 &&
         mkdir_p(b->outdir, dir)) {
-        wr_cli_error("batch", "cannot create '%s': %s%s", dir, strerror(errno),
+        cli_error("batch", "cannot create '%s': %s%s", dir, strerror(errno),
                      errno == ELOOP ? " (a symlink inside the batch directory is not followed)"
                                     : "");
-        wr_batch_argv_free(argv);
+        cli_batch_argv_free(argv);
         return -1;
     }
-    int rc = wr_batch_pool_start(pool, r, argv);
-    if (rc) wr_cli_error("batch", "cannot start the case of line %d: %s", b->table.line[r],
+    int rc = cli_batch_pool_start(pool, r, argv);
+    if (rc) cli_error("batch", "cannot start the case of line %d: %s", b->table.line[r],
                          strerror(errno));
-    wr_batch_argv_free(argv);
+    cli_batch_argv_free(argv);
     return rc;
 }
 
 /* May row r share a group job: a harmonic or random row that writes no --out files. */
-static int groupable(const wr_batch *b, int r)
+static int groupable(const cli_batch_state *b, int r)
 {
     char msg[512], dir[4300];
     const char *cmd = command_of(b, r) ? command_of(b, r) : "";
     return (!strcmp(cmd, "harmonic") || !strcmp(cmd, "random")) &&
-           wr_batch_case_dir(b, r, dir, sizeof dir, msg, sizeof msg) == 0;
+           cli_batch_case_dir(b, r, dir, sizeof dir, msg, sizeof msg) == 0;
 }
 
-int wr_batch_group_size(const wr_batch *b, int left, int slots)
+int cli_batch_group_size(const cli_batch_state *b, int left, int slots)
 {
     if (!b->lanes) return 1;
     int g = (left + 4 * slots - 1) / (4 * (slots > 0 ? slots : 1));
     return g < 4 ? 4 : g > WR_BATCH_GROUP_MAX ? WR_BATCH_GROUP_MAX : g;
 }
 
-int wr_batch_start_next(const wr_batch *b, wr_batch_pool *pool, const int *q, int nq, int *next,
+int cli_batch_start_next(const cli_batch_state *b, cli_batch_pool *pool, const int *q, int nq, int *next,
                         int validate, int gmax)
 {
     int k = *next, n = 1;
@@ -282,23 +282,23 @@ int wr_batch_start_next(const wr_batch *b, wr_batch_pool *pool, const int *q, in
     if (b->lanes && gmax > 1 && groupable(b, q[k]))
         while (n < gmax && k + n < nq && groupable(b, q[k + n])) n++;
     *next = k + n;
-    if (n == 1) return wr_batch_start_row(b, pool, q[k], validate);
+    if (n == 1) return cli_batch_start_row(b, pool, q[k], validate);
     char **argv[WR_BATCH_GROUP_MAX];
     long tags[WR_BATCH_GROUP_MAX];
     char msg[512];
     int rc = 0, made = 0;
     for (; made < n; made++) {
         tags[made] = q[k + made];
-        if (!(argv[made] = wr_batch_argv(b, q[k + made], validate, msg, sizeof msg))) {
-            wr_cli_error("batch", "line %d: %s", b->table.line[q[k + made]], msg);
+        if (!(argv[made] = cli_batch_argv(b, q[k + made], validate, msg, sizeof msg))) {
+            cli_error("batch", "line %d: %s", b->table.line[q[k + made]], msg);
             rc = -1;
             break;
         }
     }
-    if (!rc && (rc = wr_batch_pool_start_group(pool, tags, (char *const *const *)argv, n)))
-        wr_cli_error("batch", "cannot start the cases of lines %d to %d: %s", b->table.line[q[k]],
+    if (!rc && (rc = cli_batch_pool_start_group(pool, tags, (char *const *const *)argv, n)))
+        cli_error("batch", "cannot start the cases of lines %d to %d: %s", b->table.line[q[k]],
                      b->table.line[q[k + n - 1]], strerror(errno));
-    for (int i = 0; i < made; i++) wr_batch_argv_free(argv[i]);
+    for (int i = 0; i < made; i++) cli_batch_argv_free(argv[i]);
     return rc;
 }
 
@@ -314,52 +314,52 @@ static int sync_entry(const char *path, const struct stat *st, int flag, struct 
     return rc;
 }
 
-int wr_batch_case_sync(const char *case_dir)
+int cli_batch_case_sync(const char *case_dir)
 {
     return nftw(case_dir, sync_entry, 16, FTW_PHYS | FTW_DEPTH);
 }
 
-int wr_batch_finish_row(const wr_batch *b, int r)
+int cli_batch_finish_row(const cli_batch_state *b, int r)
 {
     char msg[512], dir[4300];
-    if (wr_batch_case_dir(b, r, dir, sizeof dir, msg, sizeof msg) <= 0) return 0;
-    if (wr_batch_case_sync(dir)) {
-        wr_cli_error("batch", "cannot sync '%s': %s", dir, strerror(errno));
+    if (cli_batch_case_dir(b, r, dir, sizeof dir, msg, sizeof msg) <= 0) return 0;
+    if (cli_batch_case_sync(dir)) {
+        cli_error("batch", "cannot sync '%s': %s", dir, strerror(errno));
         return -1;
     }
     return 0;
 }
 
-int wr_batch_local_run(const wr_batch *b, int validate, const int *todo, int ntodo,
-                       wr_batch_commit_fn commit, void *ctx)
+int cli_batch_local_run(const cli_batch_state *b, int validate, const int *todo, int ntodo,
+                       cli_batch_commit_fn commit, void *ctx)
 {
-    wr_batch_pool *pool;
-    if (wr_batch_pool_create(b->jobs, b->threads, &pool)) {
-        wr_cli_error("batch", "cannot start the process pool: %s", strerror(errno));
+    cli_batch_pool *pool;
+    if (cli_batch_pool_create(b->jobs, b->threads, &pool)) {
+        cli_error("batch", "cannot start the process pool: %s", strerror(errno));
         return -1;
     }
     int next = 0, done = 0, rc = 0;
     while (done < ntodo) {
-        while (!rc && next < ntodo && wr_batch_pool_free_slots(pool) > 0)
-            if (wr_batch_start_next(b, pool, todo, ntodo, &next, validate,
-                                    wr_batch_group_size(b, ntodo - next, b->jobs)))
+        while (!rc && next < ntodo && cli_batch_pool_free_slots(pool) > 0)
+            if (cli_batch_start_next(b, pool, todo, ntodo, &next, validate,
+                                    cli_batch_group_size(b, ntodo - next, b->jobs)))
                 rc = -1;
-        if (rc && wr_batch_pool_running(pool) == 0) break;
-        wr_batch_done d;
-        int w = wr_batch_pool_wait(pool, b->progress ? 250 : -1, &d);
+        if (rc && cli_batch_pool_running(pool) == 0) break;
+        cli_batch_done d;
+        int w = cli_batch_pool_wait(pool, b->progress ? 250 : -1, &d);
         if (w < 0) {
-            wr_cli_error("batch", "waiting for the cases: %s", strerror(errno));
+            cli_error("batch", "waiting for the cases: %s", strerror(errno));
             rc = -1;
             break;
         }
         if (w == 1) {
             done++;
             int r = (int)d.tag;
-            if (!validate && !d.signaled && wr_batch_finish_row(b, r)) rc = -1;
+            if (!validate && !d.signaled && cli_batch_finish_row(b, r)) rc = -1;
             if (!rc && commit(ctx, r, &d)) rc = -1;
         }
         if (commit(ctx, -1, NULL)) rc = -1; /* progress tick */
     }
-    wr_batch_pool_destroy(pool);
+    cli_batch_pool_destroy(pool);
     return rc;
 }

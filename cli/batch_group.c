@@ -1,6 +1,6 @@
 /*
  * A group job of `wrsim batch`: several harmonic and random cases computed together in SIMD
- * lanes (random: as below, with wr_cli_random_* of random_cli.h and wr_random_run_many), in one
+ * lanes (random: as below, with cli_random_* of random_cli.h and wr_random_run_many), in one
  * forked child of a worker (cli/batch_pool.c), each case still parsed, checked and printed by
  * the harmonic command's own code (harmonic_cli.h) and reported on its own.
  *
@@ -37,8 +37,8 @@ typedef struct gcase {
     int outfail;  /* an output of it failed for a reason of the machine (not committed) */
     int lane;     /* its run in the group's harmonic runs, or -1 */
     int rlane;    /* its seed's run in the group's random runs, or -1 */
-    wr_cli_hcase *h;
-    wr_cli_rcase *r;
+    cli_hcase *h;
+    cli_rcase *r;
 } gcase;
 
 static int memfile(void)
@@ -59,8 +59,8 @@ static void to_case(gcase *g)
     static gcase *cur;
     fflush(stdout);
     fflush(stderr);
-    if (cur && wr_cli_output_failed) cur->outfail = 1;
-    wr_cli_output_failed = 0;
+    if (cur && cli_output_failed) cur->outfail = 1;
+    cli_output_failed = 0;
     cur = g;
     if (!g) return;
     dup2(g->out, 1);
@@ -102,7 +102,7 @@ static void run_random(gcase *g, int n, const wr_random_params **rp,
         wr_random_result res[WR_BATCH_GROUP_MAX];
         int idx[WR_BATCH_GROUP_MAX], st[WR_BATCH_GROUP_MAX], m = 0;
         for (int j = k; j < n; j++)
-            if (!done[j] && (j == k || wr_cli_random_same_model(g[rcase[k]].r, g[rcase[j]].r))) {
+            if (!done[j] && (j == k || cli_random_same_model(g[rcase[k]].r, g[rcase[j]].r))) {
                 done[j] = 1;
                 idx[m] = j;
                 p[m] = rp[j];
@@ -129,7 +129,7 @@ static void run_random(gcase *g, int n, const wr_random_params **rp,
     }
 }
 
-_Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, int frame_fd,
+_Noreturn void cli_batch_group_child(int n, const int *argc, char **const *argv, int frame_fd,
                                     int err_fd)
 {
     gcase g[WR_BATCH_GROUP_MAX];
@@ -163,14 +163,14 @@ _Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, 
         }
         to_case(&g[c]);
         if (argc[c] >= 2 && !strcmp(argv[c][1], "random")) {
-            g[c].rc = wr_cli_random_parse(argc[c] - 1, argv[c] + 1, &g[c].r);
-            if (g[c].rc || !g[c].r || wr_cli_validate_only()) continue;
-            if (!wr_cli_random_single_run(g[c].r)) { /* not one run: the command's own way */
-                g[c].rc = wr_cli_random_compute(g[c].r);
-                if (!g[c].rc) g[c].rc = wr_cli_random_write(g[c].r);
+            g[c].rc = cli_random_parse(argc[c] - 1, argv[c] + 1, &g[c].r);
+            if (g[c].rc || !g[c].r || cli_validate_only()) continue;
+            if (!cli_random_single_run(g[c].r)) { /* not one run: the command's own way */
+                g[c].rc = cli_random_compute(g[c].r);
+                if (!g[c].rc) g[c].rc = cli_random_write(g[c].r);
                 continue;
             }
-            if ((g[c].rc = wr_cli_random_prepare(g[c].r, &rp[nrr], &rsiso[nrr], &rough[nrr],
+            if ((g[c].rc = cli_random_prepare(g[c].r, &rp[nrr], &rsiso[nrr], &rough[nrr],
                                                  &rdst[nrr])))
                 continue;
             rcase[nrr] = c;
@@ -181,14 +181,14 @@ _Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, 
             fprintf(stderr, "wrsim batch: error: a group runs harmonic and random cases only\n");
             continue;
         }
-        g[c].rc = wr_cli_harmonic_parse(argc[c] - 1, argv[c] + 1, &g[c].h);
-        if (g[c].rc || !g[c].h || wr_cli_validate_only()) continue;
-        if (!wr_cli_harmonic_single_run(g[c].h)) { /* not one run: the command's own way */
-            g[c].rc = wr_cli_harmonic_compute(g[c].h);
-            if (!g[c].rc) g[c].rc = wr_cli_harmonic_write(g[c].h);
+        g[c].rc = cli_harmonic_parse(argc[c] - 1, argv[c] + 1, &g[c].h);
+        if (g[c].rc || !g[c].h || cli_validate_only()) continue;
+        if (!cli_harmonic_single_run(g[c].h)) { /* not one run: the command's own way */
+            g[c].rc = cli_harmonic_compute(g[c].h);
+            if (!g[c].rc) g[c].rc = cli_harmonic_write(g[c].h);
             continue;
         }
-        if ((g[c].rc = wr_cli_harmonic_prepare(g[c].h, &p[nrun], &law[nrun], &track[nrun],
+        if ((g[c].rc = cli_harmonic_prepare(g[c].h, &p[nrun], &law[nrun], &track[nrun],
                                                &dst[nrun])))
             continue;
         g[c].lane = nrun++;
@@ -200,14 +200,14 @@ _Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, 
         const int k = g[c].lane;
         to_case(&g[c]);
         *dst[k] = res[k];
-        g[c].rc = wr_cli_harmonic_done(g[c].h, status[k], &err[k]);
-        if (!g[c].rc) g[c].rc = wr_cli_harmonic_write(g[c].h);
+        g[c].rc = cli_harmonic_done(g[c].h, status[k], &err[k]);
+        if (!g[c].rc) g[c].rc = cli_harmonic_write(g[c].h);
     }
     for (int c = 0; c < n; c++) {
         if (g[c].rlane < 0) continue;
         to_case(&g[c]);
-        g[c].rc = wr_cli_random_done(g[c].r, g[c].rc, &rerr[g[c].rlane]);
-        if (!g[c].rc) g[c].rc = wr_cli_random_write(g[c].r);
+        g[c].rc = cli_random_done(g[c].r, g[c].rc, &rerr[g[c].rlane]);
+        if (!g[c].rc) g[c].rc = cli_random_write(g[c].r);
     }
     to_case(NULL);
     dup2(err_fd, 2);
@@ -220,8 +220,8 @@ _Noreturn void wr_batch_group_child(int n, const int *argc, char **const *argv, 
         char fh[96];
         const int nc = g[c].rc && g[c].outfail; /* not committed: --resume runs it again */
         int hl = snprintf(fh, sizeof fh, "@ %d %d %zu %zu\n", g[c].rc, nc, nout, nb - nout);
-        if (wr_batch_write_all(frame_fd, fh, (size_t)hl) ||
-            wr_batch_write_all(frame_fd, b ? b : "", nb))
+        if (cli_batch_write_all(frame_fd, fh, (size_t)hl) ||
+            cli_batch_write_all(frame_fd, b ? b : "", nb))
             exit(WR_EXIT_FAIL);
         free(b);
     }

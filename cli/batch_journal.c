@@ -105,7 +105,7 @@ static size_t record_at(const char *b, size_t off, size_t n, int nrows, int *row
  * its record (its case runs again). *keep receives the intact records' bytes in order (NULL if
  * nothing was skipped before the end), *skipped the damaged bytes; returns the offset where the
  * last intact record ends. */
-size_t wr_batch_journal_replay(const char *b, size_t off, size_t n, wr_batch_record *rec,
+size_t cli_batch_journal_replay(const char *b, size_t off, size_t n, cli_batch_record *rec,
                                int nrows, int *ncommitted, char **keep, size_t *nkeep,
                                size_t *skipped)
 {
@@ -143,7 +143,7 @@ size_t wr_batch_journal_replay(const char *b, size_t off, size_t n, wr_batch_rec
             *nkeep += len;
             after = 1;
         }
-        wr_batch_record *r = &rec[row - 1];
+        cli_batch_record *r = &rec[row - 1];
         if (!r->done) {
             r->out = dup_bytes(b + body, nout);
             r->err = dup_bytes(b + body + nout, nerr);
@@ -166,13 +166,13 @@ size_t wr_batch_journal_replay(const char *b, size_t off, size_t n, wr_batch_rec
 
 /* Replace the journal by its header and the intact records (a temporary file renamed over it,
  * both made durable), then reopen it for appending. */
-static int rewrite(wr_batch_journal *j, const char *dir, const char *head, size_t nhead,
+static int rewrite(cli_batch_journal *j, const char *dir, const char *head, size_t nhead,
                    const char *keep, size_t nkeep)
 {
     char tmp[sizeof j->path + 8];
     snprintf(tmp, sizeof tmp, "%s.tmp", j->path);
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0 || wr_batch_write_all(fd, head, nhead) || wr_batch_write_all(fd, keep, nkeep) ||
+    if (fd < 0 || cli_batch_write_all(fd, head, nhead) || cli_batch_write_all(fd, keep, nkeep) ||
         fdatasync(fd)) {
         if (fd >= 0) close(fd);
         unlink(tmp);
@@ -185,8 +185,8 @@ static int rewrite(wr_batch_journal *j, const char *dir, const char *head, size_
     return j->fd < 0 ? -1 : 0;
 }
 
-int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, int resume,
-                          wr_batch_record *rec, int nrows, int *ncommitted)
+int cli_batch_journal_open(cli_batch_journal *j, const char *dir, const char *id, int resume,
+                          cli_batch_record *rec, int nrows, int *ncommitted)
 {
     static const char *cmd = "batch";
     *ncommitted = 0;
@@ -195,9 +195,9 @@ int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, 
         j->fd = open(j->path, O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0644);
         char head[512];
         snprintf(head, sizeof head, MAGIC "%s\n", id);
-        if (j->fd < 0 || wr_batch_write_all(j->fd, head, strlen(head)) || fdatasync(j->fd) ||
+        if (j->fd < 0 || cli_batch_write_all(j->fd, head, strlen(head)) || fdatasync(j->fd) ||
             fsync_dir(dir)) {
-            wr_cli_error(cmd, "cannot write '%s': %s", j->path, strerror(errno));
+            cli_error(cmd, "cannot write '%s': %s", j->path, strerror(errno));
             if (j->fd >= 0) close(j->fd);
             j->fd = -1;
             return WR_EXIT_FAIL;
@@ -206,20 +206,20 @@ int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, 
     }
     j->fd = open(j->path, O_RDWR | O_APPEND | O_CLOEXEC | O_NOFOLLOW); /* not a planted link */
     if (j->fd < 0) {
-        wr_cli_error(cmd, "--resume: cannot open '%s': %s (is '%s' a batch directory?)", j->path,
+        cli_error(cmd, "--resume: cannot open '%s': %s (is '%s' a batch directory?)", j->path,
                      errno == ELOOP ? "a symlink, not followed" : strerror(errno), dir);
         return WR_EXIT_USAGE;
     }
     size_t n = 0;
     char *b = slurp(j->fd, &n);
     if (!b) {
-        wr_cli_error(cmd, "cannot read '%s': %s", j->path, strerror(errno));
+        cli_error(cmd, "cannot read '%s': %s", j->path, strerror(errno));
         goto fail;
     }
     const char *nl = memchr(b, '\n', n);
     size_t idlen = strlen(id);
     if (!nl || strncmp(b, MAGIC, strlen(MAGIC)) != 0) {
-        wr_cli_error(cmd, "--resume: '%s' is not a wrsim batch journal", j->path);
+        cli_error(cmd, "--resume: '%s' is not a wrsim batch journal", j->path);
         free(b);
         close(j->fd);
         j->fd = -1;
@@ -227,7 +227,7 @@ int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, 
     }
     const char *jid = b + strlen(MAGIC);
     if ((size_t)(nl - jid) != idlen || strncmp(jid, id, idlen) != 0) {
-        wr_cli_error(cmd, "--resume: the case table or batch options differ from those of the "
+        cli_error(cmd, "--resume: the case table or batch options differ from those of the "
                           "interrupted batch in '%s' (journal: %.*s; now: %s)",
                      dir, (int)(nl - jid), jid, id);
         free(b);
@@ -238,7 +238,7 @@ int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, 
     char *keep;
     size_t nkeep, skipped;
     const size_t nhead = (size_t)(nl - b) + 1;
-    size_t end = wr_batch_journal_replay(b, nhead, n, rec, nrows, ncommitted, &keep, &nkeep,
+    size_t end = cli_batch_journal_replay(b, nhead, n, rec, nrows, ncommitted, &keep, &nkeep,
                                          &skipped);
     if (keep) { /* a damaged record before intact ones: keep those, drop the damage */
         fprintf(stderr, "wrsim batch: journal: skipped %zu damaged byte(s); %d intact record(s) "
@@ -247,7 +247,7 @@ int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, 
         free(keep);
         free(b);
         if (bad) {
-            wr_cli_error(cmd, "cannot rewrite '%s': %s", j->path, strerror(errno));
+            cli_error(cmd, "cannot rewrite '%s': %s", j->path, strerror(errno));
             goto fail;
         }
         return WR_EXIT_OK;
@@ -257,7 +257,7 @@ int wr_batch_journal_open(wr_batch_journal *j, const char *dir, const char *id, 
         fprintf(stderr, "wrsim batch: journal: dropped an incomplete last record (%zu bytes "
                         "at offset %zu; its case runs again)\n", n - end, end);
         if (ftruncate(j->fd, (off_t)end) || fdatasync(j->fd)) {
-            wr_cli_error(cmd, "cannot truncate '%s': %s", j->path, strerror(errno));
+            cli_error(cmd, "cannot truncate '%s': %s", j->path, strerror(errno));
             goto fail;
         }
     }
@@ -268,7 +268,7 @@ fail:
     return WR_EXIT_FAIL;
 }
 
-int wr_batch_journal_append(wr_batch_journal *j, int row, int exit_code, const char *out,
+int cli_batch_journal_append(cli_batch_journal *j, int row, int exit_code, const char *out,
                             size_t nout, const char *err, size_t nerr)
 {
     char head[128], line[160];
@@ -278,20 +278,20 @@ int wr_batch_journal_append(wr_batch_journal *j, int row, int exit_code, const c
     size_t n = (size_t)hl + nout + nerr + 1;
     char *rec = malloc(n);
     if (!rec) {
-        wr_cli_error("batch", "out of memory");
+        cli_error("batch", "out of memory");
         return -1;
     }
     memcpy(rec, line, (size_t)hl);
     if (nout) memcpy(rec + hl, out, nout);
     if (nerr) memcpy(rec + hl + nout, err, nerr);
     rec[n - 1] = '\n';
-    int rc = wr_batch_write_all(j->fd, rec, n) || fdatasync(j->fd) ? -1 : 0;
+    int rc = cli_batch_write_all(j->fd, rec, n) || fdatasync(j->fd) ? -1 : 0;
     free(rec);
-    if (rc) wr_cli_error("batch", "cannot write '%s': %s", j->path, strerror(errno));
+    if (rc) cli_error("batch", "cannot write '%s': %s", j->path, strerror(errno));
     return rc;
 }
 
-void wr_batch_journal_close(wr_batch_journal *j)
+void cli_batch_journal_close(cli_batch_journal *j)
 {
     if (j->fd >= 0) close(j->fd);
     j->fd = -1;

@@ -26,7 +26,7 @@ enum { TAG_REQ = 11, TAG_WORK = 12, TAG_RES = 13 };
 
 static int inited;
 
-int wr_batch_mpi_init(int *argc, char ***argv, int *rank, int *size)
+int cli_batch_mpi_init(int *argc, char ***argv, int *rank, int *size)
 {
     static const char *vars[] = {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE",
                                  "MPI_LOCALNRANKS"};
@@ -42,20 +42,20 @@ int wr_batch_mpi_init(int *argc, char ***argv, int *rank, int *size)
     return *size > 1;
 }
 
-void wr_batch_mpi_finalize(void)
+void cli_batch_mpi_finalize(void)
 {
     if (inited) MPI_Finalize();
     inited = 0;
 }
 
-int wr_batch_mpi_agree(int v)
+int cli_batch_mpi_agree(int v)
 {
     int out = v;
     if (inited) MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
     return out;
 }
 
-int wr_batch_mpi_bcast_bytes(char **bytes, size_t *n)
+int cli_batch_mpi_bcast_bytes(char **bytes, size_t *n)
 {
     long long len = (long long)*n;
     MPI_Bcast(&len, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
@@ -76,18 +76,18 @@ int wr_batch_mpi_bcast_bytes(char **bytes, size_t *n)
 }
 
 /* A result as one message (cli/batch_msg.c). */
-static int send_result(int row, const wr_batch_done *d)
+static int send_result(int row, const cli_batch_done *d)
 {
-    size_t n = wr_batch_result_size(d);
+    size_t n = cli_batch_result_size(d);
     char *m = malloc(n);
     if (!m) return -1;
-    wr_batch_result_encode(row, d, m);
+    cli_batch_result_encode(row, d, m);
     int rc = MPI_Send(m, (int)n, MPI_BYTE, 0, TAG_RES, MPI_COMM_WORLD) == MPI_SUCCESS ? 0 : -1;
     free(m);
     return rc;
 }
 
-static int recv_result(const MPI_Status *st, int nrows, wr_batch_commit_fn commit, void *ctx)
+static int recv_result(const MPI_Status *st, int nrows, cli_batch_commit_fn commit, void *ctx)
 {
     int n;
     MPI_Get_count(st, MPI_BYTE, &n);
@@ -95,9 +95,9 @@ static int recv_result(const MPI_Status *st, int nrows, wr_batch_commit_fn commi
     if (!m) return -1;
     MPI_Recv(m, n, MPI_BYTE, st->MPI_SOURCE, TAG_RES, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     int row, rc;
-    wr_batch_done d;
-    if (n < 0 || wr_batch_result_decode(m, (size_t)n, nrows, &row, &d)) {
-        wr_cli_error("batch", "a malformed result message (%d bytes) from rank %d", n,
+    cli_batch_done d;
+    if (n < 0 || cli_batch_result_decode(m, (size_t)n, nrows, &row, &d)) {
+        cli_error("batch", "a malformed result message (%d bytes) from rank %d", n,
                      st->MPI_SOURCE);
         rc = -1;
     } else {
@@ -107,17 +107,17 @@ static int recv_result(const MPI_Status *st, int nrows, wr_batch_commit_fn commi
     return rc;
 }
 
-static int master(const wr_batch *b, int validate, const int *todo, int ntodo, int size,
-                  wr_batch_commit_fn commit, void *ctx)
+static int master(const cli_batch_state *b, int validate, const int *todo, int ntodo, int size,
+                  cli_batch_commit_fn commit, void *ctx)
 {
-    wr_batch_pool *pool;
-    if (wr_batch_pool_create(b->jobs, b->threads, &pool)) return -1;
+    cli_batch_pool *pool;
+    if (cli_batch_pool_create(b->jobs, b->threads, &pool)) return -1;
     int next = 0, handed = 0, received = 0, finished_workers = 0, rc = 0, stop = 0;
     while (received < handed || (!stop && next < ntodo) || finished_workers < size - 1) {
-        while (!stop && next < ntodo && wr_batch_pool_free_slots(pool) > 0) {
+        while (!stop && next < ntodo && cli_batch_pool_free_slots(pool) > 0) {
             int was = next;
-            if (wr_batch_start_next(b, pool, todo, ntodo, &next, validate,
-                                    wr_batch_group_size(b, ntodo - next, size * b->jobs))) {
+            if (cli_batch_start_next(b, pool, todo, ntodo, &next, validate,
+                                    cli_batch_group_size(b, ntodo - next, size * b->jobs))) {
                 handed += next - was;
                 stop = 1; /* hand out nothing more; collect what runs */
                 rc = -1;
@@ -136,7 +136,7 @@ static int master(const wr_batch *b, int validate, const int *todo, int ntodo, i
                 /* free slots: 1..jobs (every rank has the same --jobs); a group of rows per
                  * slot with --lanes (the rank groups them) */
                 want = want < 1 ? 1 : want > b->jobs ? b->jobs : want;
-                want *= wr_batch_group_size(b, ntodo - next, size * b->jobs);
+                want *= cli_batch_group_size(b, ntodo - next, size * b->jobs);
                 int k = stop ? 0 : ntodo - next < want ? ntodo - next : want;
                 MPI_Send(todo + next, k, MPI_INT, st.MPI_SOURCE, TAG_WORK, MPI_COMM_WORLD);
                 next += k;
@@ -147,48 +147,48 @@ static int master(const wr_batch *b, int validate, const int *todo, int ntodo, i
                 received++;
             }
         }
-        wr_batch_done d;
-        int w = wr_batch_pool_wait(pool, 2, &d);
+        cli_batch_done d;
+        int w = cli_batch_pool_wait(pool, 2, &d);
         if (w < 0) {
             rc = -1;
             stop = 1;
         }
         if (w == 1) {
             int r = (int)d.tag;
-            if (!validate && !d.signaled && wr_batch_finish_row(b, r)) rc = -1;
+            if (!validate && !d.signaled && cli_batch_finish_row(b, r)) rc = -1;
             if (commit(ctx, r, &d)) rc = -1;
             received++;
         }
         commit(ctx, -1, NULL);
     }
-    wr_batch_pool_destroy(pool);
+    cli_batch_pool_destroy(pool);
     return rc;
 }
 
-static int worker(const wr_batch *b, int validate)
+static int worker(const cli_batch_state *b, int validate)
 {
-    wr_batch_pool *pool;
-    if (wr_batch_pool_create(b->jobs, b->threads, &pool)) return -1;
+    cli_batch_pool *pool;
+    if (cli_batch_pool_create(b->jobs, b->threads, &pool)) return -1;
     int nomore = 0, asked = 0, rc = 0;
     /* rows given and not yet started: rows[qnext..nrows) */
     int *rows = malloc(sizeof *rows * (size_t)b->jobs * WR_BATCH_GROUP_MAX);
     int nrows = 0, qnext = 0;
     if (!rows) return -1;
     for (;;) {
-        while (qnext < nrows && wr_batch_pool_free_slots(pool) > 0) {
+        while (qnext < nrows && cli_batch_pool_free_slots(pool) > 0) {
             int was = qnext;
-            if (wr_batch_start_next(b, pool, rows, nrows, &qnext, validate,
-                                    (nrows - qnext + wr_batch_pool_free_slots(pool) - 1) /
-                                        wr_batch_pool_free_slots(pool))) {
+            if (cli_batch_start_next(b, pool, rows, nrows, &qnext, validate,
+                                    (nrows - qnext + cli_batch_pool_free_slots(pool) - 1) /
+                                        cli_batch_pool_free_slots(pool))) {
                 /* report them as failed so that rank 0 still counts every row */
                 for (int i = was; i < qnext; i++) {
-                    wr_batch_done d = {.tag = rows[i], .exit_code = 2, .out = "", .err = "wrsim batch: error: cannot start the case\n", .nerr = 42};
+                    cli_batch_done d = {.tag = rows[i], .exit_code = 2, .out = "", .err = "wrsim batch: error: cannot start the case\n", .nerr = 42};
                     send_result(rows[i], &d);
                 }
                 rc = -1;
             }
         }
-        int free_slots = wr_batch_pool_free_slots(pool);
+        int free_slots = cli_batch_pool_free_slots(pool);
         if (!nomore && !asked && free_slots > 0 && qnext == nrows) {
             MPI_Send(&free_slots, 1, MPI_INT, 0, TAG_REQ, MPI_COMM_WORLD);
             asked = 1;
@@ -196,7 +196,7 @@ static int worker(const wr_batch *b, int validate)
         if (asked) {
             int flag = 0;
             MPI_Status st;
-            if (wr_batch_pool_running(pool) == 0)
+            if (cli_batch_pool_running(pool) == 0)
                 MPI_Probe(0, TAG_WORK, MPI_COMM_WORLD, &st), flag = 1;
             else
                 MPI_Iprobe(0, TAG_WORK, MPI_COMM_WORLD, &flag, &st);
@@ -207,9 +207,9 @@ static int worker(const wr_batch *b, int validate)
                 int *got = k > cap && k > 0 ? malloc(sizeof *got * (size_t)k) : rows;
                 if (!got) { rc = -1; break; }
                 MPI_Recv(got, k, MPI_INT, 0, TAG_WORK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-                if (got != rows || wr_batch_work_check(rows, k, cap, b->table.nrows)) {
+                if (got != rows || cli_batch_work_check(rows, k, cap, b->table.nrows)) {
                     if (got != rows) free(got);
-                    wr_cli_error("batch", "a malformed work message (%d rows) from rank 0", k);
+                    cli_error("batch", "a malformed work message (%d rows) from rank 0", k);
                     rc = -1;
                     break;
                 }
@@ -220,16 +220,16 @@ static int worker(const wr_batch *b, int validate)
                 continue; /* start them */
             }
         }
-        if (nomore && wr_batch_pool_running(pool) == 0) break;
-        wr_batch_done d;
-        int w = wr_batch_pool_wait(pool, asked ? 2 : -1, &d);
+        if (nomore && cli_batch_pool_running(pool) == 0) break;
+        cli_batch_done d;
+        int w = cli_batch_pool_wait(pool, asked ? 2 : -1, &d);
         if (w < 0) {
             rc = -1;
             break;
         }
         if (w == 1) {
             int r = (int)d.tag;
-            if (!validate && !d.signaled && wr_batch_finish_row(b, r)) {
+            if (!validate && !d.signaled && cli_batch_finish_row(b, r)) {
                 d.exit_code = 2;
                 d.signaled = 1; /* not durable: do not commit, run again on --resume */
                 rc = -1;
@@ -238,16 +238,16 @@ static int worker(const wr_batch *b, int validate)
         }
     }
     free(rows);
-    wr_batch_pool_destroy(pool);
+    cli_batch_pool_destroy(pool);
     return rc;
 }
 
-int wr_batch_mpi_run(const wr_batch *b, int validate, const int *todo, int ntodo,
-                     wr_batch_commit_fn commit, void *ctx)
+int cli_batch_mpi_run(const cli_batch_state *b, int validate, const int *todo, int ntodo,
+                     cli_batch_commit_fn commit, void *ctx)
 {
     int rank, size;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     int rc = rank == 0 ? master(b, validate, todo, ntodo, size, commit, ctx) : worker(b, validate);
-    return wr_batch_mpi_agree(rc ? 1 : 0) ? -1 : 0;
+    return cli_batch_mpi_agree(rc ? 1 : 0) ? -1 : 0;
 }

@@ -16,12 +16,12 @@
 
 #include "batch.h"
 
-size_t wr_batch_result_size(const wr_batch_done *d)
+size_t cli_batch_result_size(const cli_batch_done *d)
 {
     return WR_BATCH_RESULT_HEADER + d->nout + d->nerr;
 }
 
-void wr_batch_result_encode(int row, const wr_batch_done *d, char *m)
+void cli_batch_result_encode(int row, const cli_batch_done *d, char *m)
 {
     long long h[5] = {row, d->exit_code, d->signaled, (long long)d->nout, (long long)d->nerr};
     memcpy(m, h, sizeof h);
@@ -29,7 +29,7 @@ void wr_batch_result_encode(int row, const wr_batch_done *d, char *m)
     if (d->nerr) memcpy(m + sizeof h + d->nout, d->err, d->nerr);
 }
 
-int wr_batch_result_decode(char *m, size_t n, int nrows, int *row, wr_batch_done *d)
+int cli_batch_result_decode(char *m, size_t n, int nrows, int *row, cli_batch_done *d)
 {
     long long h[5];
     if (n < sizeof h) return -1;
@@ -44,12 +44,12 @@ int wr_batch_result_decode(char *m, size_t n, int nrows, int *row, wr_batch_done
     out[h[3]] = 0;
     err[h[4]] = 0;
     *row = (int)h[0];
-    *d = (wr_batch_done){.tag = h[0], .exit_code = (int)h[1], .signaled = (int)h[2], .out = out,
+    *d = (cli_batch_done){.tag = h[0], .exit_code = (int)h[1], .signaled = (int)h[2], .out = out,
                          .err = err, .nout = (size_t)h[3], .nerr = (size_t)h[4]};
     return 0;
 }
 
-int wr_batch_work_check(const int *rows, int k, int cap, int nrows)
+int cli_batch_work_check(const int *rows, int k, int cap, int nrows)
 {
     if (k < 0 || k > cap) return -1;
     for (int i = 0; i < k; i++)
@@ -58,7 +58,7 @@ int wr_batch_work_check(const int *rows, int k, int cap, int nrows)
 }
 
 /* Write all n bytes of p to fd (retrying short writes and EINTR); -1 on error (errno set). */
-int wr_batch_write_all(int fd, const char *p, size_t n)
+int cli_batch_write_all(int fd, const char *p, size_t n)
 {
     while (n) {
         ssize_t k = write(fd, p, n);

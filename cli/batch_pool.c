@@ -51,7 +51,7 @@ typedef struct slot {
     buf in;     /* bytes of the frame being received */
 } slot;
 
-struct wr_batch_pool {
+struct cli_batch_pool {
     int nslots;
     slot *s;
     char **envp;
@@ -128,7 +128,7 @@ static void stop_worker(slot *s)
     s->in.n = 0;
 }
 
-static int start_worker(wr_batch_pool *p, slot *s)
+static int start_worker(cli_batch_pool *p, slot *s)
 {
     int pi[2], po[2];
     if (pipe2(pi, O_CLOEXEC)) return -1;
@@ -163,18 +163,18 @@ static int start_worker(wr_batch_pool *p, slot *s)
     return 0;
 }
 
-int wr_batch_pool_create(int slots, int threads, wr_batch_pool **out)
+int cli_batch_pool_create(int slots, int threads, cli_batch_pool **out)
 {
     *out = NULL;
     signal(SIGPIPE, SIG_IGN); /* a dead worker is seen as EPIPE/EOF, not a fatal signal */
-    wr_batch_pool *p = calloc(1, sizeof *p);
+    cli_batch_pool *p = calloc(1, sizeof *p);
     if (!p) return -1;
     p->nslots = slots;
     p->s = calloc((size_t)slots, sizeof *p->s);
     p->envp = make_env(threads);
     ssize_t k = readlink("/proc/self/exe", p->exe, sizeof p->exe - 1);
     if (!p->s || !p->envp || k <= 0) {
-        wr_batch_pool_destroy(p);
+        cli_batch_pool_destroy(p);
         return -1;
     }
     p->exe[k] = 0;
@@ -183,7 +183,7 @@ int wr_batch_pool_create(int slots, int threads, wr_batch_pool **out)
     return 0;
 }
 
-void wr_batch_pool_destroy(wr_batch_pool *p)
+void cli_batch_pool_destroy(cli_batch_pool *p)
 {
     if (!p) return;
     for (int i = 0; p->s && i < p->nslots; i++) {
@@ -196,18 +196,18 @@ void wr_batch_pool_destroy(wr_batch_pool *p)
     free(p);
 }
 
-int wr_batch_pool_running(const wr_batch_pool *p)
+int cli_batch_pool_running(const cli_batch_pool *p)
 {
     int n = 0;
     for (int i = 0; i < p->nslots; i++) n += p->s[i].busy;
     return n;
 }
 
-int wr_batch_pool_free_slots(const wr_batch_pool *p) { return p->nslots - wr_batch_pool_running(p); }
+int cli_batch_pool_free_slots(const cli_batch_pool *p) { return p->nslots - cli_batch_pool_running(p); }
 
 /* Send one job to a free slot's worker: a case as "<bytes>\n" + its argv strings, or a group
  * as "g<n> <bytes>\n" + each case's argv strings followed by an empty string. */
-static int start_job(wr_batch_pool *p, const long *tags, char *const *const *argvs, int n)
+static int start_job(cli_batch_pool *p, const long *tags, char *const *const *argvs, int n)
 {
     slot *s = NULL;
     for (int i = 0; i < p->nslots && !s; i++)
@@ -231,10 +231,10 @@ static int start_job(wr_batch_pool *p, const long *tags, char *const *const *arg
         for (char *const *a = argvs[k]; *a && !rc; a++) rc = buf_add(&f, *a, strlen(*a) + 1);
         if (n > 1 && !rc) rc = buf_add(&f, "", 1);
     }
-    if (!rc && wr_batch_write_all(s->to, f.p, f.n)) {
+    if (!rc && cli_batch_write_all(s->to, f.p, f.n)) {
         /* the worker is gone: start another and try once more */
         stop_worker(s);
-        rc = start_worker(p, s) || wr_batch_write_all(s->to, f.p, f.n) ? -1 : 0;
+        rc = start_worker(p, s) || cli_batch_write_all(s->to, f.p, f.n) ? -1 : 0;
     }
     free(f.p);
     if (rc) return -1;
@@ -247,20 +247,20 @@ static int start_job(wr_batch_pool *p, const long *tags, char *const *const *arg
     return 0;
 }
 
-int wr_batch_pool_start(wr_batch_pool *p, long tag, char *const argv[])
+int cli_batch_pool_start(cli_batch_pool *p, long tag, char *const argv[])
 {
     char *const *a[1] = {argv};
     return start_job(p, &tag, a, 1);
 }
 
-int wr_batch_pool_start_group(wr_batch_pool *p, const long *tags, char *const *const *argvs, int n)
+int cli_batch_pool_start_group(cli_batch_pool *p, const long *tags, char *const *const *argvs, int n)
 {
     return start_job(p, tags, argvs, n);
 }
 
 /* A complete frame in s->in? Fill done with a copy of it (owned by the pool until the next
  * wait) and keep the bytes after it (the next case of a group). */
-static int frame(wr_batch_pool *p, slot *s, wr_batch_done *done)
+static int frame(cli_batch_pool *p, slot *s, cli_batch_done *done)
 {
     char *nl = s->in.n ? memchr(s->in.p, '\n', s->in.n) : NULL;
     if (!nl) return 0;
@@ -297,7 +297,7 @@ static int frame(wr_batch_pool *p, slot *s, wr_batch_done *done)
 }
 
 /* The next case of a dead worker's job, reported as killed. */
-static int dead_case(wr_batch_pool *p, slot *s, wr_batch_done *done)
+static int dead_case(cli_batch_pool *p, slot *s, cli_batch_done *done)
 {
     free(p->last);
     p->last = NULL;
@@ -315,7 +315,7 @@ static int dead_case(wr_batch_pool *p, slot *s, wr_batch_done *done)
 
 /* The worker of a busy slot died: drop the worker; its job's remaining cases are reported as
  * killed (not committed). */
-static int died(wr_batch_pool *p, slot *s, wr_batch_done *done)
+static int died(cli_batch_pool *p, slot *s, cli_batch_done *done)
 {
     int st = 0;
     if (s->pid > 0) waitpid(s->pid, &st, 0);
@@ -329,7 +329,7 @@ static int died(wr_batch_pool *p, slot *s, wr_batch_done *done)
     return dead_case(p, s, done);
 }
 
-int wr_batch_pool_wait(wr_batch_pool *p, int timeout_ms, wr_batch_done *done)
+int cli_batch_pool_wait(cli_batch_pool *p, int timeout_ms, cli_batch_done *done)
 {
     for (;;) {
         struct pollfd pf[p->nslots];
@@ -362,15 +362,15 @@ int wr_batch_pool_wait(wr_batch_pool *p, int timeout_ms, wr_batch_done *done)
     }
 }
 
-int wr_batch_run_one(char *const argv[], wr_batch_done *done, char **out_owned)
+int cli_batch_run_one(char *const argv[], cli_batch_done *done, char **out_owned)
 {
-    wr_batch_pool *p;
+    cli_batch_pool *p;
     *out_owned = NULL;
-    if (wr_batch_pool_create(1, 1, &p)) return -1;
-    int rc = wr_batch_pool_start(p, 0, argv);
+    if (cli_batch_pool_create(1, 1, &p)) return -1;
+    int rc = cli_batch_pool_start(p, 0, argv);
     if (!rc) {
         int w;
-        while ((w = wr_batch_pool_wait(p, -1, done)) == 0) {
+        while ((w = cli_batch_pool_wait(p, -1, done)) == 0) {
         }
         rc = w == 1 && !done->signaled ? 0 : -1;
     }
@@ -379,13 +379,13 @@ int wr_batch_run_one(char *const argv[], wr_batch_done *done, char **out_owned)
         p->last = NULL;
         done->err = NULL;
     }
-    wr_batch_pool_destroy(p);
+    cli_batch_pool_destroy(p);
     return rc;
 }
 
 /* ---- the worker ------------------------------------------------------------------------------ */
 
-static const wr_cli_command COMMANDS[] = {WR_CLI_COMMAND_TABLE};
+static const cli_command COMMANDS[] = {WR_CLI_COMMAND_TABLE};
 
 static int read_all(int fd, char *p, size_t n)
 {
@@ -411,7 +411,7 @@ static void run_case(int argc, char **argv, int out_fd, int err_fd)
         if (argc > 1 && !strcmp(argv[1], COMMANDS[i].name)) {
             int rc = COMMANDS[i].run(argc - 1, argv + 1);
             /* its output failed for a reason of the machine: not a result (not committed) */
-            exit(rc && wr_cli_output_failed ? WR_EXIT_NOT_COMMITTED : rc); /* flushes stdio */
+            exit(rc && cli_output_failed ? WR_EXIT_NOT_COMMITTED : rc); /* flushes stdio */
         }
     fprintf(stderr, "wrsim: error: unknown command '%s'\n", argc > 1 ? argv[1] : "");
     exit(WR_EXIT_USAGE);
@@ -434,7 +434,7 @@ static int forward_group(int n, const buf *b, const buf *err, int termsig)
         at += len;
         k++;
     }
-    if (at && wr_batch_write_all(1, b->p, at)) return -1;
+    if (at && cli_batch_write_all(1, b->p, at)) return -1;
     static const char msg[] = "wrsim batch: error: the process running this case's group ended "
                               "without its result\n";
     for (; k < n; k++) {
@@ -442,12 +442,12 @@ static int forward_group(int n, const buf *b, const buf *err, int termsig)
         size_t nm = err->n ? err->n : sizeof msg - 1;
         char fh[96];
         int hl = snprintf(fh, sizeof fh, "@ %d 1 0 %zu\n", termsig ? 128 + termsig : WR_EXIT_FAIL, nm);
-        if (wr_batch_write_all(1, fh, (size_t)hl) || wr_batch_write_all(1, m, nm)) return -1;
+        if (cli_batch_write_all(1, fh, (size_t)hl) || cli_batch_write_all(1, m, nm)) return -1;
     }
     return 0;
 }
 
-int wr_batch_worker_main(void)
+int cli_batch_worker_main(void)
 {
     signal(SIGPIPE, SIG_IGN);
     for (;;) {
@@ -496,7 +496,7 @@ int wr_batch_worker_main(void)
         fflush(NULL);
         pid_t pid = fork();
         if (pid == 0) {
-            if (ncase > 1) wr_batch_group_child(ncase, cargc, cargv, po[1], pe[1]);
+            if (ncase > 1) cli_batch_group_child(ncase, cargc, cargv, po[1], pe[1]);
             run_case(argc, argv, po[1], pe[1]);
         }
         close(po[1]);
@@ -557,9 +557,9 @@ int wr_batch_worker_main(void)
         } else {
             char fh[96];
             int hl = snprintf(fh, sizeof fh, "@ %d %d %zu %zu\n", ex, sig, b[0].n, b[1].n);
-            bad = wr_batch_write_all(1, fh, (size_t)hl) ||
-                  wr_batch_write_all(1, b[0].p ? b[0].p : "", b[0].n) ||
-                  wr_batch_write_all(1, b[1].p ? b[1].p : "", b[1].n);
+            bad = cli_batch_write_all(1, fh, (size_t)hl) ||
+                  cli_batch_write_all(1, b[0].p ? b[0].p : "", b[0].n) ||
+                  cli_batch_write_all(1, b[1].p ? b[1].p : "", b[1].n);
         }
         free(b[0].p);
         free(b[1].p);

@@ -124,14 +124,14 @@ static void flatten(const cJSON *j, const char *prefix, kvlist *l)
 }
 
 /* The command of row r (its cell, or the batch default). */
-static const char *row_command(const wr_batch_table *t, int r, const char *dflt)
+static const char *row_command(const cli_batch_table *t, int r, const char *dflt)
 {
-    int c = wr_batch_table_col(t, "command");
+    int c = cli_batch_table_col(t, "command");
     return c >= 0 && *t->cell[r][c] ? t->cell[r][c] : dflt;
 }
 
 /* The summary of one committed case as key/value pairs. */
-static int summary(const wr_batch_record *rec, const char *command, kvlist *l)
+static int summary(const cli_batch_record *rec, const char *command, kvlist *l)
 {
     kv_clear(l);
     if (!rec->done || rec->nout == 0) return 0;
@@ -143,19 +143,19 @@ static int summary(const wr_batch_record *rec, const char *command, kvlist *l)
         flatten(j, "", l);
         cJSON_Delete(j);
     } else { /* a CSV table on stdout */
-        wr_batch_table t;
+        cli_batch_table t;
         char msg[256];
         char *copy = malloc(rec->nout + 1);
         if (!copy) return -1;
         memcpy(copy, rec->out, rec->nout + 1);
-        if (wr_batch_table_parse(copy, rec->nout, &t, msg, sizeof msg)) return -1;
+        if (cli_batch_table_parse(copy, rec->nout, &t, msg, sizeof msg)) return -1;
         char key[1024];
         for (int r = 0; r < t.nrows; r++)
             for (int c = 0; c < t.ncols; c++) {
                 snprintf(key, sizeof key, "%s_%d_%s", command, r + 1, t.col[c]);
                 kv_add(l, key, t.cell[r][c]);
             }
-        wr_batch_table_free(&t);
+        cli_batch_table_free(&t);
     }
     return l->oom ? -1 : 0;
 }
@@ -175,7 +175,7 @@ static void csv_cell(FILE *f, const char *s)
 }
 
 /* The first line of stderr naming an error (or the last line if none does). */
-static void error_line(const wr_batch_record *rec, char *s, size_t n)
+static void error_line(const cli_batch_record *rec, char *s, size_t n)
 {
     *s = 0;
     if (rec->exit_code == 0 || !rec->err) return; /* not done: why it was not committed */
@@ -196,7 +196,7 @@ static void error_line(const wr_batch_record *rec, char *s, size_t n)
     snprintf(s, n, "%.*s", (int)(e ? e - q : (long)strlen(q)), q);
 }
 
-int wr_batch_results_write(const char *dir, const wr_batch_table *t, const wr_batch_record *rec,
+int cli_batch_results_write(const char *dir, const cli_batch_table *t, const cli_batch_record *rec,
                            const char *dflt)
 {
     const char *cmd = "batch";
@@ -214,7 +214,7 @@ int wr_batch_results_write(const char *dir, const wr_batch_table *t, const wr_ba
     /* pass 1: the union of summary keys */
     for (int r = 0; r < t->nrows; r++) {
         if (summary(&rec[r], row_command(t, r, dflt), &l)) {
-            wr_cli_error(cmd, "row %d: cannot read the case's output (%s)", r + 1,
+            cli_error(cmd, "row %d: cannot read the case's output (%s)", r + 1,
                          l.oom ? "out of memory" : "not JSON or CSV");
             goto out;
         }
@@ -238,10 +238,10 @@ int wr_batch_results_write(const char *dir, const wr_batch_table *t, const wr_ba
     snprintf(path, sizeof path, "%s/results.csv", dir);
     struct stat st; /* a symlink planted as DIR/results.csv is replaced, not followed */
     if (lstat(path, &st) == 0 && S_ISLNK(st.st_mode) && unlink(path)) {
-        wr_cli_error(cmd, "cannot remove the symlink '%s': %s", path, strerror(errno));
+        cli_error(cmd, "cannot remove the symlink '%s': %s", path, strerror(errno));
         goto out;
     }
-    if (wr_out_open(&o, path, cmd)) goto out;
+    if (cli_out_open(&o, path, cmd)) goto out;
     opened = 1;
     fputs("row", o.fp);
     for (int c = 0; c < t->ncols; c++) {
@@ -250,7 +250,7 @@ int wr_batch_results_write(const char *dir, const wr_batch_table *t, const wr_ba
     }
     fputs(",exit_code,error", o.fp);
     for (int k = 0; k < nkeys; k++) {
-        int clash = wr_batch_table_col(t, keys[k]) >= 0 || !strcmp(keys[k], "row") ||
+        int clash = cli_batch_table_col(t, keys[k]) >= 0 || !strcmp(keys[k], "row") ||
                     !strcmp(keys[k], "exit_code") || !strcmp(keys[k], "error");
         fputs(clash ? ",summary_" : ",", o.fp);
         csv_cell(o.fp, keys[k]);
@@ -286,12 +286,12 @@ int wr_batch_results_write(const char *dir, const wr_batch_table *t, const wr_ba
         fputc('\n', o.fp);
     }
     opened = 0;
-    rc = wr_out_commit(&o, cmd) ? -1 : 0;
+    rc = cli_out_commit(&o, cmd) ? -1 : 0;
     goto out;
 oom:
-    wr_cli_error(cmd, "out of memory writing the results");
+    cli_error(cmd, "out of memory writing the results");
 out:
-    if (opened) wr_out_abort(&o);
+    if (opened) cli_out_abort(&o);
     kv_clear(&l);
     free(l.a);
     free(vals);

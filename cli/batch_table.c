@@ -20,7 +20,7 @@
 #define WR_BATCH_MAX_CELL 4096 /* characters of one cell (a path, a list of 16 positions) */
 
 typedef struct parse_ctx {
-    wr_batch_table *t;
+    cli_batch_table *t;
     int line;          /* line being fed */
     int row_line;      /* line on which the current record started */
     int nf;            /* fields in the current record */
@@ -72,7 +72,7 @@ static void on_record(int term, void *data)
 {
     (void)term;
     parse_ctx *c = data;
-    wr_batch_table *t = c->t;
+    cli_batch_table *t = c->t;
     if (c->failed || c->nf == 0) {
         drop_fields(c);
         return;
@@ -142,7 +142,7 @@ static void on_record(int term, void *data)
     t->nrows++;
 }
 
-int wr_batch_table_parse(char *bytes, size_t n, wr_batch_table *t, char *msg, size_t msglen)
+int cli_batch_table_parse(char *bytes, size_t n, cli_batch_table *t, char *msg, size_t msglen)
 {
     memset(t, 0, sizeof *t);
     t->bytes = bytes;
@@ -184,13 +184,13 @@ int wr_batch_table_parse(char *bytes, size_t n, wr_batch_table *t, char *msg, si
         c.failed = 1;
     }
     if (c.failed) {
-        wr_batch_table_free(t);
+        cli_batch_table_free(t);
         return -1;
     }
     return 0;
 }
 
-int wr_batch_table_read(const char *path, wr_batch_table *t, char *msg, size_t msglen)
+int cli_batch_table_read(const char *path, cli_batch_table *t, char *msg, size_t msglen)
 {
     memset(t, 0, sizeof *t);
     FILE *f = fopen(path, "rb");
@@ -226,10 +226,10 @@ int wr_batch_table_read(const char *path, wr_batch_table *t, char *msg, size_t m
         free(b);
         return -2;
     }
-    return wr_batch_table_parse(b, n, t, msg, msglen);
+    return cli_batch_table_parse(b, n, t, msg, msglen);
 }
 
-void wr_batch_table_free(wr_batch_table *t)
+void cli_batch_table_free(cli_batch_table *t)
 {
     if (!t) return;
     for (int r = 0; r < t->nrows; r++) {
@@ -244,7 +244,7 @@ void wr_batch_table_free(wr_batch_table *t)
     memset(t, 0, sizeof *t);
 }
 
-int wr_batch_table_col(const wr_batch_table *t, const char *name)
+int cli_batch_table_col(const cli_batch_table *t, const char *name)
 {
     for (int k = 0; k < t->ncols; k++)
         if (!strcmp(t->col[k], name)) return k;

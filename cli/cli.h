@@ -1,7 +1,7 @@
 /*
  * cli.h: shared machinery of the wrsim command-line tool (not part of the library API).
  *
- * Options are declared in tables (wr_opt). One table drives getopt_long, the --help text
+ * Options are declared in tables (cli_opt). One table drives getopt_long, the --help text
  * and the case file: a case file (INI, parsed with inih) holds `name = value` lines whose
  * names are the long option names, in any section; command-line options override it.
  * Quantities are plain SI numbers, or a number with an explicit unit suffix (25kN,
@@ -21,13 +21,13 @@ enum { WR_EXIT_OK = 0, WR_EXIT_USAGE = 1, WR_EXIT_FAIL = 2 };
  * limit, an I/O error, a read-only file system): the batch does not commit it, so --resume
  * runs it again (issue 20). Outside a batch such a failure is WR_EXIT_FAIL as any other. */
 #define WR_EXIT_NOT_COMMITTED 75
-/* Set (to 1) by the output layer when such a write failed (wr_cli_output_error). */
-extern int wr_cli_output_failed;
+/* Set (to 1) by the output layer when such a write failed (cli_output_error). */
+extern int cli_output_failed;
 /* Note errno e of a failed write: a full disk, quota, size limit, I/O error or read-only file
- * system sets wr_cli_output_failed. */
-void wr_cli_output_error(int e);
+ * system sets cli_output_failed. */
+void cli_output_error(int e);
 
-typedef enum wr_qty {
+typedef enum cli_qty {
     Q_NUMBER = 0, /* dimensionless */
     Q_FORCE,      /* N */
     Q_MASS,       /* kg */
@@ -41,80 +41,80 @@ typedef enum wr_qty {
     Q_DAMPING,    /* N s/m */
     Q_DAMP_PM,    /* N s/m^2 */
     Q_MASS_PM     /* kg/m */
-} wr_qty;
+} cli_qty;
 
-const char *wr_cli_unit(wr_qty q);
+const char *cli_unit(cli_qty q);
 
 /* Parse "25000", "25kN", "1e-5", "10um", "100km/h". Returns 0 or -1 with msg filled. */
-int wr_cli_quantity(const char *text, wr_qty q, double *out, char *msg, size_t msglen);
+int cli_quantity(const char *text, cli_qty q, double *out, char *msg, size_t msglen);
 
-typedef enum wr_opt_type { OPT_DOUBLE, OPT_INT, OPT_STRING, OPT_FLAG, OPT_DLIST, OPT_FN } wr_opt_type;
+typedef enum cli_opt_type { OPT_DOUBLE, OPT_INT, OPT_STRING, OPT_FLAG, OPT_DLIST, OPT_FN } cli_opt_type;
 
-typedef struct wr_opt wr_opt;
+typedef struct cli_opt cli_opt;
 /* For OPT_FN: apply the value; return 0 or -1 with msg filled. */
-typedef int (*wr_opt_fn)(const wr_opt *o, const char *value, char *msg, size_t msglen);
+typedef int (*cli_opt_fn)(const cli_opt *o, const char *value, char *msg, size_t msglen);
 
 #define WR_DLIST_MAX 64
-typedef struct wr_dlist {
+typedef struct cli_dlist {
     int n;
     double v[WR_DLIST_MAX];
-} wr_dlist;
+} cli_dlist;
 
-struct wr_opt {
+struct cli_opt {
     const char *name;  /* long option and case-file key */
-    wr_opt_type type;
-    wr_qty qty;        /* for OPT_DOUBLE / OPT_DLIST */
-    void *dest;        /* double*, int*, const char**, int* (flag), wr_dlist*, or ctx for FN */
+    cli_opt_type type;
+    cli_qty qty;        /* for OPT_DOUBLE / OPT_DLIST */
+    void *dest;        /* double*, int*, const char**, int* (flag), cli_dlist*, or ctx for FN */
     const char *arg;   /* metavariable shown in --help, e.g. "N" */
     const char *help;
-    wr_opt_fn fn;
+    cli_opt_fn fn;
 };
 
 #define WR_MAX_OPTS 96
-typedef struct wr_optset {
-    wr_opt o[WR_MAX_OPTS];
+typedef struct cli_optset {
+    cli_opt o[WR_MAX_OPTS];
     int n;
-    unsigned char given[WR_MAX_OPTS]; /* set by wr_cli_parse: the option was given (argv or case) */
-} wr_optset;
+    unsigned char given[WR_MAX_OPTS]; /* set by cli_parse: the option was given (argv or case) */
+} cli_optset;
 
-void wr_opt_add(wr_optset *s, wr_opt o);
+void cli_opt_add(cli_optset *s, cli_opt o);
 /* Drop an option a command does not take (e.g. --contact where both models always run). */
-void wr_opt_remove(wr_optset *s, const char *name);
+void cli_opt_remove(cli_optset *s, const char *name);
 
-typedef struct wr_cmd {
+typedef struct cli_cmd {
     const char *name;
     const char *usage;   /* one line after "wrsim NAME " */
     const char *about;   /* paragraph for --help */
     const char *example; /* example line(s) */
-} wr_cmd;
+} cli_cmd;
 
 /* Parse argv (argv[0] is the command name). Handles --help (prints and returns 1 with
  * *exit_now = 1) and --case FILE. Returns 0 on success, WR_EXIT_USAGE after printing the
  * error on stderr. Positional arguments are not accepted unless npos != NULL. */
-int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *exit_now);
+int cli_parse(const cli_cmd *cmd, cli_optset *s, int argc, char **argv, int *exit_now);
 
 /* True when wrsim batch runs this command only to check a case (hidden --batch-probe=validate):
  * the command returns WR_EXIT_OK after its last input check, before computing or writing. */
-int wr_cli_validate_only(void);
+int cli_validate_only(void);
 
-void wr_cli_help(const wr_cmd *cmd, const wr_optset *s, FILE *out);
-/* Was the option given on the command line or in the case file (after wr_cli_parse)? */
-int wr_opt_given(const wr_optset *s, const char *name);
+void cli_help(const cli_cmd *cmd, const cli_optset *s, FILE *out);
+/* Was the option given on the command line or in the case file (after cli_parse)? */
+int cli_opt_given(const cli_optset *s, const char *name);
 /* Is name a wrsim command (cli/main.c)? Case-file sections name commands. */
-int wr_cli_is_command(const char *name);
+int cli_is_command(const char *name);
 /* The exit code for a library status: WR_EINVAL, WR_EFORMAT, WR_EUNSTABLE (the input is wrong)
  * give WR_EXIT_USAGE; I/O, memory, convergence and numerical failures WR_EXIT_FAIL. */
-int wr_cli_exit_code(int status);
+int cli_exit_code(int status);
 /* Report a failed write to standard output (errno) and return WR_EXIT_FAIL. */
-int wr_cli_stdout_failed(const char *cmd);
+int cli_stdout_failed(const char *cmd);
 
 /* Error reporting: "wrsim NAME: error: msg". */
-void wr_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* Atomic output: a temporary file next to path, renamed into place by wr_out_commit().
+/* Atomic output: a temporary file next to path, renamed into place by cli_out_commit().
  * path NULL, "-" or /dev/stdout means stdout; a FIFO, a device or /dev/fd/N is written
- * through (never replaced); a symlink is kept and its target replaced. wr_out_commit() checks
- * every write and the final flush/close (message, -1). wr_out_abort() removes the temporary. */
+ * through (never replaced); a symlink is kept and its target replaced. cli_out_commit() checks
+ * every write and the final flush/close (message, -1). cli_out_abort() removes the temporary. */
 typedef struct wr_out {
     FILE *fp;
     char path[4096]; /* the file replaced (a symlink's target) */
@@ -123,37 +123,37 @@ typedef struct wr_out {
     int is_stdout;
     int direct;      /* a FIFO, device or descriptor: written through, no rename */
 } wr_out;
-int wr_out_open(wr_out *o, const char *path, const char *cmd);
-/* Temporary paths removed if the process is interrupted (wr_out and wr_cli_outdir register
- * theirs); wr_cli_install_cleanup() sets the SIGINT/SIGTERM/SIGHUP handler (cli/main.c). */
-void wr_cli_temp_register(const char *path, int is_dir);
-void wr_cli_temp_forget(const char *path);
-void wr_cli_install_cleanup(void);
-int wr_out_commit(wr_out *o, const char *cmd);
-void wr_out_abort(wr_out *o);
+int cli_out_open(wr_out *o, const char *path, const char *cmd);
+/* Temporary paths removed if the process is interrupted (wr_out and cli_outdir register
+ * theirs); cli_install_cleanup() sets the SIGINT/SIGTERM/SIGHUP handler (cli/main.c). */
+void cli_temp_register(const char *path, int is_dir);
+void cli_temp_forget(const char *path);
+void cli_install_cleanup(void);
+int cli_out_commit(wr_out *o, const char *cmd);
+void cli_out_abort(wr_out *o);
 
 /* Atomic output directory (cli/outdir.c): files go into DIR.tmp.XXXXXX, which is renamed to
  * DIR only when complete, with a marker file naming it a wrsim result set. An existing DIR is
  * replaced only if it holds the same marker or is empty; any other is refused. */
 #define WR_OUTDIR_MARKER ".wrsim-output"
-typedef struct wr_cli_outdir {
+typedef struct cli_outdir {
     char dir[4096];   /* final name */
     char tmp[4160];   /* the temporary directory being filled ("" when none) */
     char marker[64];
-} wr_cli_outdir;
+} cli_outdir;
 /* Can DIR be written (absent, empty, or an earlier result with the marker)? Prints why not. */
-int wr_cli_outdir_check(const char *dir, const char *marker, const char *cmd);
-int wr_cli_outdir_open(wr_cli_outdir *d, const char *dir, const char *marker, const char *cmd);
+int cli_outdir_check(const char *dir, const char *marker, const char *cmd);
+int cli_outdir_open(cli_outdir *d, const char *dir, const char *marker, const char *cmd);
 /* Open DIR.tmp/name with wr_out (itself written atomically). */
-int wr_cli_outdir_file(wr_cli_outdir *d, const char *name, wr_out *o, const char *cmd);
+int cli_outdir_file(cli_outdir *d, const char *name, wr_out *o, const char *cmd);
 /* Write the marker and rename into place (replacing an earlier result); aborts on failure. */
-int wr_cli_outdir_commit(wr_cli_outdir *d, const char *cmd);
+int cli_outdir_commit(cli_outdir *d, const char *cmd);
 /* Remove the temporary directory and everything in it. */
-void wr_cli_outdir_abort(wr_cli_outdir *d);
-int wr_cli_rmtree(const char *path);
+void cli_outdir_abort(cli_outdir *d);
+int cli_rmtree(const char *path);
 /* Remove temporaries FINAL.tmp.PID.* (and, for directories, FINAL.old.PID.*) left by killed
  * runs: only ours, older than a minute, whose process is gone (cli/util.c). */
-void wr_cli_clean_stale(const char *final, int is_dir, const char *cmd);
+void cli_clean_stale(const char *final, int is_dir, const char *cmd);
 
 /* ---- the model shared by every simulating command ---------------------------------------- */
 
@@ -162,18 +162,18 @@ void wr_cli_clean_stale(const char *final, int is_dir, const char *cmd);
  * drives the time-domain simulation). cli/track_opts.c adds one option per parameter (with
  * its unit) and sets it through wr_track_spec_set*, which records it as given, so that one a
  * --track model does not use is refused by the library, never ignored. */
-typedef wr_track_spec wr_cli_track_opts;
+typedef wr_track_spec cli_track_opts;
 
-typedef struct wr_cli_model {
+typedef struct cli_model {
     wr_sim_params sim;   /* wheel mass, load, dt */
     double C_H;          /* N/m^1.5 */
     const char *contact; /* "hertz" | "linear" */
-    wr_dlist track_a;    /* rational track model coefficients a1..an (Table 2 default) */
-    wr_dlist track_b;    /* b1..b(m+1) */
+    cli_dlist track_a;    /* rational track model coefficients a1..an (Table 2 default) */
+    cli_dlist track_b;    /* b1..b(m+1) */
     const char *track;   /* mdof | continuous | discrete | finite | FILE.json | FILE.csv */
-    wr_cli_track_opts tk; /* exact-track and fitting options (cli/track_opts.c) */
+    cli_track_opts tk; /* exact-track and fitting options (cli/track_opts.c) */
     int report_only;     /* fit, params: report a fit beyond the accuracy limits, not refuse */
-    wr_model *model;     /* built by wr_cli_model_build(): owns the track; the fields below
+    wr_model *model;     /* built by cli_model_build(): owns the track; the fields below
                             are copies of (or point into) what it built */
     wr_tf tf;            /* the rational H(s) integrated and used by eq. (1) */
     int fitted;          /* tf was fitted on the fly to the exact or measured receptance */
@@ -188,55 +188,55 @@ typedef struct wr_cli_model {
     wr_contact law_nl, law_lin; /* Hertz and its linearisation about W (law_nl: the spec of
                                    the model and of cli/multibody.c's) */
     double u0, K_t;      /* copies; the commands read wr_model_contact_static */
-} wr_cli_model;
+} cli_model;
 
-void wr_cli_model_defaults(wr_cli_model *m);
-void wr_cli_model_options(wr_cli_model *m, wr_optset *s);
+void cli_model_defaults(cli_model *m);
+void cli_model_options(cli_model *m, cli_optset *s);
 /* Validate and build the model (m->model: a wr_model over the --track spec, which owns the
  * track, state space and fit) and the contact laws, and fill the fields above from it; prints
- * errors itself and returns a WR_EXIT_* code. wr_cli_model_set_load changes the model's load
+ * errors itself and returns a WR_EXIT_* code. cli_model_set_load changes the model's load
  * (wr_model_set_load) and the copies (sim.load_N, law_lin, u0, K_t). The studies take m->model. */
-int wr_cli_model_build(wr_cli_model *m, const char *cmd);
-void wr_cli_model_free(wr_cli_model *m);
+int cli_model_build(cli_model *m, const char *cmd);
+void cli_model_free(cli_model *m);
 
 /* Several static loads: replace the model's --load by a list option (cli/util.c), and set one
  * load on a built model (checks it, re-linearises the contact; errors name --opt; WR_EXIT_*). */
-void wr_cli_load_option(wr_optset *s, wr_dlist *loads);
-int wr_cli_model_set_load(wr_cli_model *m, double W, const char *opt, const char *cmd);
+void cli_load_option(cli_optset *s, cli_dlist *loads);
+int cli_model_set_load(cli_model *m, double W, const char *opt, const char *cmd);
 /* Refuse a value given twice in a list option (prints; WR_EXIT_*). */
-int wr_cli_dlist_unique(const wr_dlist *l, const char *opt, const char *cmd);
+int cli_dlist_unique(const cli_dlist *l, const char *opt, const char *cmd);
 /* Build the model at the first of the loads and check every one (the model is freed on
  * failure). */
-int wr_cli_model_build_loads(wr_cli_model *m, const wr_dlist *loads, const char *opt,
+int cli_model_build_loads(cli_model *m, const cli_dlist *loads, const char *opt,
                              const char *cmd);
 
 /* Track options alone (for receptance/fit, which do not simulate). */
-void wr_cli_track_defaults(wr_cli_track_opts *t);
-void wr_cli_track_options(wr_cli_track_opts *t, wr_optset *s, int with_fit);
+void cli_track_defaults(cli_track_opts *t);
+void cli_track_options(cli_track_opts *t, cli_optset *s, int with_fit);
 /* Refuse every track option given that the model `track` names (mdof, continuous, discrete,
  * finite, FILE.json, FILE.csv) does not use (wr_track_spec_check_unused). Prints the error
  * and returns a WR_EXIT_* code. */
-int wr_cli_track_refuse_unused(const wr_cli_track_opts *t, const char *track, const char *cmd);
+int cli_track_refuse_unused(const cli_track_opts *t, const char *track, const char *cmd);
 /* The track model a command used, as the JSON member "track_model": {...} (no leading
  * comma): the library's wr_track_json of the model's track (the --track name, its kind, the
  * rail and supports of an exact model, the fit that turned it into the rational H(s), and
  * H(s)'s coefficients). Every JSON summary of a simulating command writes it. */
-void wr_cli_track_json(FILE *f, const wr_cli_model *m);
+void cli_track_json(FILE *f, const cli_model *m);
 /* The same as text lines for `params` (rail section, supports, fit). */
-void wr_cli_track_print(FILE *f, const wr_cli_model *m);
+void cli_track_print(FILE *f, const cli_model *m);
 /* Does name denote a file (contains '.' or '/')? */
-int wr_cli_is_path(const char *name);
+int cli_is_path(const char *name);
 
 /* ---- several wheels, moving contact, wheel modes, suspension (cli/multibody.c) -------------- */
 
 /* NO_LOADS: the command has its own --loads (study): every wheel carries the case's load. */
 enum { WR_CLI_MB_SPECTRA = 1, WR_CLI_MB_EXCITE = 2, WR_CLI_MB_MOVING = 4, WR_CLI_MB_NO_LOADS = 8 };
 
-typedef struct wr_cli_mb {
+typedef struct cli_mb {
     unsigned what;            /* which optional groups the command took */
     int wheels;
     double axle_spacing;
-    wr_dlist positions, loads;
+    cli_dlist positions, loads;
     const char *rail_spectrum, *wheel_spectrum;
     int excite, moving;
     const char *split;        /* --moving-split */
@@ -251,55 +251,55 @@ typedef struct wr_cli_mb {
     double pos[WR_MODEL_MAX_WHEELS]; /* resolved positions (m) */
     wr_model *model;          /* on the CLI model's track (wr_model_track, borrowed) */
     wr_model_sleeper_passing sp[WR_MODEL_MAX_WHEELS]; /* of the last run on model */
-} wr_cli_mb;
+} cli_mb;
 
 /* Add --wheels .. --bogie-mass to s (what: the optional groups). */
-void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what);
+void cli_mb_options(cli_mb *o, cli_optset *s, unsigned what);
 /* Was any of them given? (Otherwise a command runs today's one-wheel path.) */
-int wr_cli_mb_active(const wr_cli_mb *o, const wr_optset *s);
+int cli_mb_active(const cli_mb *o, const cli_optset *s);
 /* Check the combinations (speed: the command's --speed or NAN); prints; WR_EXIT_*. */
-int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *cmd);
+int cli_mb_check(cli_mb *o, const cli_optset *s, double speed, const char *cmd);
 /* The wheel assembly of the options (mass and load from m, modes read from the CSV). */
-int wr_cli_mb_wheel(const wr_cli_mb *o, const wr_cli_model *m, wr_wheel_params *wp,
+int cli_mb_wheel(const cli_mb *o, const cli_model *m, wr_wheel_params *wp,
                     const char *cmd);
 /* Build the library model for load W on every wheel (unless --loads) on the built m's track
  * (borrowed: m must outlive it; the library refuses a track that cannot carry the options). */
-int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed, const char *cmd);
-/* The spec wr_cli_mb_build builds (the library's studies that build their own models take
+int cli_mb_build(cli_mb *o, const cli_model *m, double W, double speed, const char *cmd);
+/* The spec cli_mb_build builds (the library's studies that build their own models take
  * it), and the fit report of a built model on stderr (notice: with the "fitting" line first). */
-int wr_cli_mb_spec(const wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
+int cli_mb_spec(const cli_mb *o, const cli_model *m, double W, double speed,
                    wr_model_spec *sp, const char *cmd);
-void wr_cli_mb_report(const wr_model *model, int notice, const char *cmd);
-void wr_cli_mb_free(wr_cli_mb *o);
+void cli_mb_report(const wr_model *model, int notice, const char *cmd);
+void cli_mb_free(cli_mb *o);
 /* JSON members ",n_wheels, moving, wheel {...}, track_fit {...}" (leading comma). */
-void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind);
+void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind);
 /* {"index", "position_m", "load_N" of wheel j (the caller adds members and the brace). */
-void wr_cli_mb_json_wheel_head(FILE *f, const wr_cli_mb *o, int j);
+void cli_mb_json_wheel_head(FILE *f, const cli_mb *o, int j);
 /* Moving runs: ",<sep>sleeper_passing_Hz: .., sleeper_passing_harmonics: [..]" of wheel j
  * (nothing if not moving; null and [] on a track without sleepers), and the same as a line. */
-void wr_cli_mb_json_sleeper(FILE *f, const wr_cli_mb *o, int j, const char *sep);
-void wr_cli_mb_print_sleeper(FILE *f, const wr_cli_mb *o, int j);
+void cli_mb_json_sleeper(FILE *f, const cli_mb *o, int j, const char *sep);
+void cli_mb_print_sleeper(FILE *f, const cli_mb *o, int j);
 /* The same from a saved result (discrete: the track has sleepers), and the saving of every
  * wheel's (sp: o->wheels entries). */
-void wr_cli_sleeper_json(FILE *f, const wr_model_sleeper_passing *sp, const char *sep);
-void wr_cli_sleeper_print(FILE *f, const wr_model_sleeper_passing *sp, int discrete);
-void wr_cli_mb_sleeper_save(const wr_cli_mb *o, wr_model_sleeper_passing *sp);
+void cli_sleeper_json(FILE *f, const wr_model_sleeper_passing *sp, const char *sep);
+void cli_sleeper_print(FILE *f, const wr_model_sleeper_passing *sp, int discrete);
+void cli_mb_sleeper_save(const cli_mb *o, wr_model_sleeper_passing *sp);
 /* History CSV of N wheels: t_s, then roughness/wheel/rail/deflection/force of each wheel. */
-void wr_cli_mb_history_header(FILE *f, int N);
-void wr_cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s);
+void cli_mb_history_header(FILE *f, int N);
+void cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s);
 
 /* Time-history CSV of simulation samples: the header line, and an observer (ctx: FILE *). */
 #define WR_CLI_HISTORY_HEADER "t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N"
-int wr_cli_history_row(void *fp, const wr_sim_sample *s);
+int cli_history_row(void *fp, const wr_sim_sample *s);
 
 /* JSON helpers: numbers with 17 significant digits, non-finite as null. */
-void wr_json_num(FILE *f, double v);
+void cli_json_num(FILE *f, double v);
 /* The provenance sidecar of a CSV written to a file: FILE.meta.json beside FILE.csv (CSVs hold
  * no comment lines). Returns 1 (meta opened with wr_out), 0 (data goes to stdout or a device:
  * no sidecar) or -1 (error printed). */
-int wr_cli_meta_open(const wr_out *data, wr_out *meta, const char *cmd);
+int cli_meta_open(const wr_out *data, wr_out *meta, const char *cmd);
 /* A JSON string, quoted and escaped (cJSON). */
-void wr_json_str(FILE *f, const char *text);
+void cli_json_str(FILE *f, const char *text);
 
 /* The impact specs of wrsim impact (cli/cmd_impact.c): --joint step:H[:GAP] and --dip D:L
  * (either may be NULL) into imp (kind, joint height and gap, dip depth and length), a

@@ -25,15 +25,15 @@
 #include "batch.h"
 #include "progress.h"
 
-const char wr_cli_batch_summary[] = "run a table of cases in parallel (MPI, resumable): results.csv";
+const char cli_batch_summary[] = "run a table of cases in parallel (MPI, resumable): results.csv";
 
 #define BATCH_MARKER ".wrsim-batch"
 
 typedef struct run_ctx {
-    const wr_batch *b;
+    const cli_batch_state *b;
     int validate;
-    wr_batch_record *rec;
-    wr_batch_journal *j;
+    cli_batch_record *rec;
+    cli_batch_journal *j;
     int done, total, failed, bad_rows;
     char **why; /* validation: the message of each bad row, printed in row order */
     cli_progress prog;
@@ -69,7 +69,7 @@ static void progress(run_ctx *c, int final)
     else cli_progress_update(&c->prog, c->done, c->total, extra);
 }
 
-static int on_result(void *vctx, int row, const wr_batch_done *d)
+static int on_result(void *vctx, int row, const cli_batch_done *d)
 {
     run_ctx *c = vctx;
     if (row < 0) {
@@ -88,9 +88,9 @@ static int on_result(void *vctx, int row, const wr_batch_done *d)
         return 0;
     }
     if (d->exit_code != 0) c->failed++;
-    wr_batch_record *r = &c->rec[row];
+    cli_batch_record *r = &c->rec[row];
     if (!d->signaled && c->j &&
-        wr_batch_journal_append(c->j, row + 1, d->exit_code, d->out, d->nout, d->err, d->nerr)) {
+        cli_batch_journal_append(c->j, row + 1, d->exit_code, d->out, d->nout, d->err, d->nerr)) {
         c->io_failed = 1;
         return -1;
     }
@@ -112,7 +112,7 @@ static int on_result(void *vctx, int row, const wr_batch_done *d)
     return 0;
 }
 
-static int run_rows(const wr_batch *b, int mpi, int validate, const int *todo, int ntodo,
+static int run_rows(const cli_batch_state *b, int mpi, int validate, const int *todo, int ntodo,
                     run_ctx *c)
 {
     c->validate = validate;
@@ -122,11 +122,11 @@ static int run_rows(const wr_batch *b, int mpi, int validate, const int *todo, i
     c->prog.always_end = !validate;
     if (!b->progress) c->prog.mode = CLI_PROGRESS_OFF;
 #ifdef WRSIM_HAVE_MPI
-    int rc = mpi ? wr_batch_mpi_run(b, validate, todo, ntodo, on_result, c)
-                 : wr_batch_local_run(b, validate, todo, ntodo, on_result, c);
+    int rc = mpi ? cli_batch_mpi_run(b, validate, todo, ntodo, on_result, c)
+                 : cli_batch_local_run(b, validate, todo, ntodo, on_result, c);
 #else
     (void)mpi;
-    int rc = wr_batch_local_run(b, validate, todo, ntodo, on_result, c);
+    int rc = cli_batch_local_run(b, validate, todo, ntodo, on_result, c);
 #endif
     progress(c, 1);
     return rc;
@@ -149,13 +149,13 @@ static int check_dir(const char *dir, int resume)
     struct stat st;
     if (stat(dir, &st) != 0) {
         if (resume) {
-            wr_cli_error("batch", "--resume: '%s' does not exist (nothing to resume)", dir);
+            cli_error("batch", "--resume: '%s' does not exist (nothing to resume)", dir);
             return -1;
         }
         return 0;
     }
     if (!S_ISDIR(st.st_mode)) {
-        wr_cli_error("batch", "--out %s: exists and is not a directory", dir);
+        cli_error("batch", "--out %s: exists and is not a directory", dir);
         return -1;
     }
     char m[4300], res[4300];
@@ -164,7 +164,7 @@ static int check_dir(const char *dir, int resume)
     int marked = access(m, F_OK) == 0;
     if (resume) {
         if (!marked) {
-            wr_cli_error("batch", "--resume: '%s' is not a wrsim batch directory", dir);
+            cli_error("batch", "--resume: '%s' is not a wrsim batch directory", dir);
             return -1;
         }
         return 2;
@@ -176,12 +176,12 @@ static int check_dir(const char *dir, int resume)
     if (d) closedir(d);
     if (empty) return 0;
     if (!marked) {
-        wr_cli_error("batch", "--out %s: exists and is not a wrsim batch directory; it is left "
+        cli_error("batch", "--out %s: exists and is not a wrsim batch directory; it is left "
                               "alone: remove it or choose another directory", dir);
         return -1;
     }
     if (access(res, F_OK) != 0) {
-        wr_cli_error("batch", "--out %s: holds an unfinished batch: continue it with --resume, "
+        cli_error("batch", "--out %s: holds an unfinished batch: continue it with --resume, "
                               "or remove the directory", dir);
         return -1;
     }
@@ -197,7 +197,7 @@ static int lock_dir(const char *dir, int *fd_out)
     snprintf(path, sizeof path, "%s/.wrsim-lock", dir);
     int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd < 0) {
-        wr_cli_error("batch", "--out %s: cannot open its lock '%s': %s", dir, path, strerror(errno));
+        cli_error("batch", "--out %s: cannot open its lock '%s': %s", dir, path, strerror(errno));
         return WR_EXIT_FAIL;
     }
     if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
@@ -205,7 +205,7 @@ static int lock_dir(const char *dir, int *fd_out)
         holder[k > 0 ? k : 0] = '\0';
         holder[strcspn(holder, "\n")] = '\0';
         close(fd);
-        wr_cli_error("batch", "--out %s: in use by another batch (%s): wait for it, or stop it "
+        cli_error("batch", "--out %s: in use by another batch (%s): wait for it, or stop it "
                               "and --resume", dir, *holder ? holder : "holder unknown");
         return WR_EXIT_USAGE;
     }
@@ -224,19 +224,19 @@ static int lock_dir(const char *dir, int *fd_out)
 
 static int prepare_dir(const char *dir, int replace)
 {
-    if (replace && wr_cli_rmtree(dir) != 0) {
-        wr_cli_error("batch", "--out %s: cannot remove the earlier batch: %s", dir, strerror(errno));
+    if (replace && cli_rmtree(dir) != 0) {
+        cli_error("batch", "--out %s: cannot remove the earlier batch: %s", dir, strerror(errno));
         return -1;
     }
     if (mkdir(dir, 0755) && errno != EEXIST) {
-        wr_cli_error("batch", "--out %s: cannot create it: %s", dir, strerror(errno));
+        cli_error("batch", "--out %s: cannot create it: %s", dir, strerror(errno));
         return -1;
     }
     char m[4300];
     snprintf(m, sizeof m, "%s/" BATCH_MARKER, dir);
     FILE *f = fopen(m, "w");
     if (!f || fprintf(f, "a wrsim batch directory (wrsim %s)\n", WRSIM_VERSION) < 0 || fclose(f)) {
-        wr_cli_error("batch", "cannot write '%s': %s", m, strerror(errno));
+        cli_error("batch", "cannot write '%s': %s", m, strerror(errno));
         return -1;
     }
     return 0;
@@ -244,15 +244,15 @@ static int prepare_dir(const char *dir, int replace)
 
 /* Structure checks every rank makes identically: commands, special columns. Prints each
  * problem with its line; returns the number of bad rows. */
-static int check_structure(wr_batch *b)
+static int check_structure(cli_batch_state *b)
 {
-    const wr_batch_table *t = &b->table;
+    const cli_batch_table *t = &b->table;
     int bad = 0;
     static const char *reserved[] = {"json", "help", "batch-probe"};
     for (int c = 0; c < t->ncols; c++)
         for (size_t k = 0; k < sizeof reserved / sizeof *reserved; k++)
             if (!strcmp(t->col[c], reserved[k])) {
-                wr_cli_error("batch", "line 1: column '%s': the batch sets --%s itself; remove the "
+                cli_error("batch", "line 1: column '%s': the batch sets --%s itself; remove the "
                                       "column", t->col[c], t->col[c]);
                 return 1;
             }
@@ -261,48 +261,48 @@ static int check_structure(wr_batch *b)
         if (!*c) c = b->default_command;
         if (!c) {
             if (bad++ < 20)
-                wr_cli_error("batch", "line %d (row %d): no command (a 'command' cell or "
+                cli_error("batch", "line %d (row %d): no command (a 'command' cell or "
                                       "--command NAME)", t->line[r], r + 1);
             continue;
         }
-        if (!wr_batch_command_allowed(c)) {
+        if (!cli_batch_command_allowed(c)) {
             if (bad++ < 20)
-                wr_cli_error("batch", "line %d (row %d): command '%s': batch runs harmonic, "
+                cli_error("batch", "line %d (row %d): command '%s': batch runs harmonic, "
                                       "random, flat, sweep or threshold", t->line[r], r + 1, c);
             continue;
         }
         int known = 0;
         for (int i = 0; i < b->ncmd; i++) known |= !strcmp(b->cmd[i].name, c);
         if (!known && b->ncmd < (int)(sizeof b->cmd / sizeof *b->cmd)) {
-            if (wr_batch_cmdinfo_probe(c, &b->cmd[b->ncmd])) return bad + 1;
+            if (cli_batch_cmdinfo_probe(c, &b->cmd[b->ncmd])) return bad + 1;
             b->ncmd++;
         }
         char msg[512];
-        char **argv = wr_batch_argv(b, r, 1, msg, sizeof msg);
-        if (!argv && bad++ < 20) wr_cli_error("batch", "line %d (row %d): %s", t->line[r], r + 1, msg);
-        wr_batch_argv_free(argv);
+        char **argv = cli_batch_argv(b, r, 1, msg, sizeof msg);
+        if (!argv && bad++ < 20) cli_error("batch", "line %d (row %d): %s", t->line[r], r + 1, msg);
+        cli_batch_argv_free(argv);
     }
-    if (bad > 20) wr_cli_error("batch", "... and %d more bad rows", bad - 20);
+    if (bad > 20) cli_error("batch", "... and %d more bad rows", bad - 20);
     return bad;
 }
 
 /* The --grid table as DIR/grid.csv (the bytes the batch hashes: a rerun with the same --grid
  * resumes it). */
-static int write_grid(const char *dir, const wr_batch_table *t)
+static int write_grid(const char *dir, const cli_batch_table *t)
 {
     char path[4300];
     snprintf(path, sizeof path, "%s/grid.csv", dir);
     struct stat st; /* not through a link planted in DIR */
     if (lstat(path, &st) == 0 && S_ISLNK(st.st_mode) && unlink(path)) return -1;
     wr_out o;
-    if (wr_out_open(&o, path, "batch")) return -1;
+    if (cli_out_open(&o, path, "batch")) return -1;
     fwrite(t->bytes, 1, t->nbytes, o.fp);
-    return wr_out_commit(&o, "batch") ? -1 : 0;
+    return cli_out_commit(&o, "batch") ? -1 : 0;
 }
 
-int wr_cli_batch(int argc, char **argv)
+int cli_batch(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "batch", "CASES.csv|--grid NAME=V1,V2,.. .. --out DIR [options] [-- options of every case]",
         "Runs one case per row of CASES.csv (options after -- are given to every case first, so a\n"
         "cell overrides them): a header of option names without dashes (load,\n"
@@ -328,7 +328,7 @@ int wr_cli_batch(int argc, char **argv)
         "  wrsim batch study.csv --out study --command random -- --spectrum corrugated\n"
         "  wrsim batch --grid load=25kN,50kN speed=60km/h,100km/h --command random --out g -- --spectrum iso3095\n"
         "  mpirun -np 4 wrsim batch study.csv --out study --resume"};
-    if (argc == 2 && !strcmp(argv[1], "--batch-worker")) return wr_batch_worker_main();
+    if (argc == 2 && !strcmp(argv[1], "--batch-worker")) return cli_batch_worker_main();
     const char *table_path = NULL, *outdir = NULL, *command = NULL;
     /* usage: wrsim batch CASES.csv --out DIR [options] [-- options for every case] */
     int jobs = 0, threads = 1, resume = 0, check_only = 0;
@@ -355,7 +355,7 @@ int wr_cli_batch(int argc, char **argv)
     int grids = 0;
     for (int i = 1; i < argc && strcmp(argv[i], "--"); i++) grids += !strcmp(argv[i], "--grid");
     if (grids > 1) {
-        wr_cli_error(cmd.name, "--grid given %d times: give one --grid with every NAME=V1,V2,.. "
+        cli_error(cmd.name, "--grid given %d times: give one --grid with every NAME=V1,V2,.. "
                      "word", grids);
         return WR_EXIT_USAGE;
     }
@@ -366,7 +366,7 @@ int wr_cli_batch(int argc, char **argv)
             ngrid++;
         }
         if (ngrid == 0) {
-            wr_cli_error(cmd.name, "--grid needs NAME=V1,V2,.. words (e.g. --grid load=25kN,50kN)");
+            cli_error(cmd.name, "--grid needs NAME=V1,V2,.. words (e.g. --grid load=25kN,50kN)");
             return WR_EXIT_USAGE;
         }
         for (int k = i + 2; k + ngrid - 1 < argc; k++) argv[k] = argv[k + ngrid - 1];
@@ -375,18 +375,18 @@ int wr_cli_batch(int argc, char **argv)
     }
     if (ngrid > 17) ngrid = 17; /* more than cli_batch_grid takes: refused there */
     const char *grid_first = NULL, *table_out = NULL;
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "the batch directory: results.csv, journal, cases/ (required)", NULL});
-    wr_opt_add(&s, (wr_opt){"grid", OPT_STRING, Q_NUMBER, &grid_first, "NAME=V1,V2,.. ...", "instead of CASES.csv: the Cartesian table of the values given (e.g. --grid load=25kN,50kN speed=60km/h,100km/h), the first name varying slowest; written to DIR/grid.csv", NULL});
-    wr_opt_add(&s, (wr_opt){"table-out", OPT_STRING, Q_NUMBER, &table_out, "FILE.csv", "with --grid: write the case table to FILE.csv and run nothing", NULL});
-    wr_opt_add(&s, (wr_opt){"command", OPT_STRING, Q_NUMBER, &command, "NAME", "command of rows without a 'command' cell", NULL});
-    wr_opt_add(&s, (wr_opt){"jobs", OPT_INT, Q_NUMBER, &jobs, "N", "cases run at once by each process (default: cores / threads)", NULL});
-    wr_opt_add(&s, (wr_opt){"threads", OPT_INT, Q_NUMBER, &threads, "N", "OpenMP threads of each case (default 1)", NULL});
-    wr_opt_add(&s, (wr_opt){"resume", OPT_FLAG, Q_NUMBER, &resume, NULL, "continue an interrupted batch in DIR: run only the rows not committed", NULL});
-    wr_opt_add(&s, (wr_opt){"check", OPT_FLAG, Q_NUMBER, &check_only, NULL, "check every row, run none", NULL});
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "the batch directory: results.csv, journal, cases/ (required)", NULL});
+    cli_opt_add(&s, (cli_opt){"grid", OPT_STRING, Q_NUMBER, &grid_first, "NAME=V1,V2,.. ...", "instead of CASES.csv: the Cartesian table of the values given (e.g. --grid load=25kN,50kN speed=60km/h,100km/h), the first name varying slowest; written to DIR/grid.csv", NULL});
+    cli_opt_add(&s, (cli_opt){"table-out", OPT_STRING, Q_NUMBER, &table_out, "FILE.csv", "with --grid: write the case table to FILE.csv and run nothing", NULL});
+    cli_opt_add(&s, (cli_opt){"command", OPT_STRING, Q_NUMBER, &command, "NAME", "command of rows without a 'command' cell", NULL});
+    cli_opt_add(&s, (cli_opt){"jobs", OPT_INT, Q_NUMBER, &jobs, "N", "cases run at once by each process (default: cores / threads)", NULL});
+    cli_opt_add(&s, (cli_opt){"threads", OPT_INT, Q_NUMBER, &threads, "N", "OpenMP threads of each case (default 1)", NULL});
+    cli_opt_add(&s, (cli_opt){"resume", OPT_FLAG, Q_NUMBER, &resume, NULL, "continue an interrupted batch in DIR: run only the rows not committed", NULL});
+    cli_opt_add(&s, (cli_opt){"check", OPT_FLAG, Q_NUMBER, &check_only, NULL, "check every row, run none", NULL});
     const char *lanes = "on";
-    wr_opt_add(&s, (wr_opt){"lanes", OPT_STRING, Q_NUMBER, &lanes, "on|off", "on (default): consecutive harmonic and random rows without an out cell run in groups of up to 16, their runs (a random row's seed run: one wheel, one load, a spectrum) side by side in SIMD lanes, one process per group (the same results); off: one process per row", NULL});
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    cli_opt_add(&s, (cli_opt){"lanes", OPT_STRING, Q_NUMBER, &lanes, "on|off", "on (default): consecutive harmonic and random rows without an out cell run in groups of up to 16, their runs (a random row's seed run: one wheel, one load, a spectrum) side by side in SIMD lanes, one process per group (the same results); off: one process per row", NULL});
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     char grid_buf[4096];
     if (grid_first && ngrid == 0) { /* from a case file: "grid = load=25kN,50kN speed=..." */
@@ -400,22 +400,22 @@ int wr_cli_batch(int argc, char **argv)
     size_t grid_nbytes = 0;
     char gm[400];
     if (grid_first && table_path) {
-        wr_cli_error(cmd.name, "give the case table (%s) or --grid, not both", table_path);
+        cli_error(cmd.name, "give the case table (%s) or --grid, not both", table_path);
         return WR_EXIT_USAGE;
     }
     if (table_out && !grid_first) {
-        wr_cli_error(cmd.name, "--table-out writes the table of --grid: give --grid");
+        cli_error(cmd.name, "--table-out writes the table of --grid: give --grid");
         return WR_EXIT_USAGE;
     }
     if (grid_first && cli_batch_grid(grid_words, ngrid, &grid_bytes, &grid_nbytes, gm, sizeof gm)) {
-        wr_cli_error(cmd.name, "%s", gm);
+        cli_error(cmd.name, "%s", gm);
         return WR_EXIT_USAGE;
     }
     static const char *const run_opts[] = {"out", "command", "jobs", "threads", "resume", "check",
                                            "lanes"};
     for (size_t k = 0; table_out && k < sizeof run_opts / sizeof *run_opts; k++)
-        if (wr_opt_given(&s, run_opts[k]) || (ncommon && k == 0)) {
-            wr_cli_error(cmd.name, "--table-out writes the table and runs nothing: %s%s does not "
+        if (cli_opt_given(&s, run_opts[k]) || (ncommon && k == 0)) {
+            cli_error(cmd.name, "--table-out writes the table and runs nothing: %s%s does not "
                          "apply", ncommon && k == 0 ? "" : "--",
                          ncommon && k == 0 ? "what follows --" : run_opts[k]);
             free(grid_bytes);
@@ -423,10 +423,10 @@ int wr_cli_batch(int argc, char **argv)
         }
     if (table_out) { /* the table only */
         wr_out o;
-        int bad = wr_out_open(&o, table_out, cmd.name);
+        int bad = cli_out_open(&o, table_out, cmd.name);
         if (!bad) {
             fwrite(grid_bytes, 1, grid_nbytes, o.fp);
-            bad = wr_out_commit(&o, cmd.name);
+            bad = cli_out_commit(&o, cmd.name);
         }
         free(grid_bytes);
         return bad ? WR_EXIT_FAIL : WR_EXIT_OK;
@@ -435,27 +435,27 @@ int wr_cli_batch(int argc, char **argv)
     grid_bytes = NULL;
     if (grid_first) table_path = "--grid";
     if (!table_path) {
-        wr_cli_error(cmd.name, "give the case table: wrsim batch CASES.csv --out DIR (or --grid)");
+        cli_error(cmd.name, "give the case table: wrsim batch CASES.csv --out DIR (or --grid)");
         return WR_EXIT_USAGE;
     }
     if (!outdir || !*outdir) {
-        wr_cli_error(cmd.name, "--out DIR is required (the batch directory)");
+        cli_error(cmd.name, "--out DIR is required (the batch directory)");
         return WR_EXIT_USAGE;
     }
     if (threads < 1 || threads > 1024) {
-        wr_cli_error(cmd.name, "--threads %d: must be 1..1024", threads);
+        cli_error(cmd.name, "--threads %d: must be 1..1024", threads);
         return WR_EXIT_USAGE;
     }
     if (jobs < 0 || jobs > 4096) {
-        wr_cli_error(cmd.name, "--jobs %d: must be 1..4096 (0 or none: one per core)", jobs);
+        cli_error(cmd.name, "--jobs %d: must be 1..4096 (0 or none: one per core)", jobs);
         return WR_EXIT_USAGE;
     }
     if (strcmp(lanes, "on") && strcmp(lanes, "off")) {
-        wr_cli_error(cmd.name, "--lanes %s: give on or off", lanes);
+        cli_error(cmd.name, "--lanes %s: give on or off", lanes);
         return WR_EXIT_USAGE;
     }
-    if (command && !wr_batch_command_allowed(command)) {
-        wr_cli_error(cmd.name, "--command %s: batch runs harmonic, random, flat, sweep or threshold",
+    if (command && !cli_batch_command_allowed(command)) {
+        cli_error(cmd.name, "--command %s: batch runs harmonic, random, flat, sweep or threshold",
                      command);
         return WR_EXIT_USAGE;
     }
@@ -464,9 +464,9 @@ int wr_cli_batch(int argc, char **argv)
     int size = 1;
 #endif
 #ifdef WRSIM_HAVE_MPI
-    mpi = wr_batch_mpi_init(&argc, &argv, &rank, &size);
+    mpi = cli_batch_mpi_init(&argc, &argv, &rank, &size);
 #endif
-    wr_batch b;
+    cli_batch_state b;
     memset(&b, 0, sizeof b);
     b.outdir = outdir;
     b.default_command = command;
@@ -476,10 +476,10 @@ int wr_cli_batch(int argc, char **argv)
     b.lanes = !strcmp(lanes, "on");
     b.common = common;
     b.ncommon = ncommon;
-    wr_batch_record *rec = NULL;
+    cli_batch_record *rec = NULL;
     int *todo = NULL;
     char **why = NULL;
-    wr_batch_journal j = {.fd = -1};
+    cli_batch_journal j = {.fd = -1};
     int lock_fd = -1; /* before every goto done (clang: a jump past its initialisation) */
     int replace = 0, n = 0;
     /* rank 0 reads the table and checks the directory; every rank learns the outcome */
@@ -488,25 +488,25 @@ int wr_cli_batch(int argc, char **argv)
     char msg[600] = "";
     rc = WR_EXIT_OK;
     if (rank == 0) {
-        wr_batch_table t;
+        cli_batch_table t;
         int r = grid_first ? (cli_batch_grid(grid_words, ngrid, &grid_bytes, &grid_nbytes, msg,
                                              sizeof msg)
                                   ? -1
-                                  : wr_batch_table_parse(grid_bytes, grid_nbytes, &t, msg,
+                                  : cli_batch_table_parse(grid_bytes, grid_nbytes, &t, msg,
                                                          sizeof msg))
-                           : wr_batch_table_read(table_path, &t, msg, sizeof msg);
+                           : cli_batch_table_read(table_path, &t, msg, sizeof msg);
         grid_bytes = NULL; /* the table owns them */
         if (r == -2) {
-            wr_cli_error(cmd.name, "%s", msg);
+            cli_error(cmd.name, "%s", msg);
             rc = WR_EXIT_FAIL;
         } else if (r) {
-            wr_cli_error(cmd.name, "%s: %s", table_path, msg);
+            cli_error(cmd.name, "%s: %s", table_path, msg);
             rc = WR_EXIT_USAGE;
         } else {
             bytes = t.bytes; /* parsed again below, identically on every rank */
             nbytes = t.nbytes;
             t.bytes = NULL;
-            wr_batch_table_free(&t);
+            cli_batch_table_free(&t);
         }
         if (!rc) {
             int d = check_dir(outdir, resume);
@@ -516,31 +516,31 @@ int wr_cli_batch(int argc, char **argv)
     }
 #ifdef WRSIM_HAVE_MPI
     if (mpi) {
-        rc = wr_batch_mpi_agree(rc);
-        if (!rc && wr_batch_mpi_bcast_bytes(&bytes, &nbytes)) rc = WR_EXIT_FAIL;
+        rc = cli_batch_mpi_agree(rc);
+        if (!rc && cli_batch_mpi_bcast_bytes(&bytes, &nbytes)) rc = WR_EXIT_FAIL;
     }
 #endif
     if (rc) goto done;
-    int bad_table = wr_batch_table_parse(bytes, nbytes, &b.table, msg, sizeof msg);
+    int bad_table = cli_batch_table_parse(bytes, nbytes, &b.table, msg, sizeof msg);
     bytes = NULL; /* the table owns them now */
     if (bad_table) {
-        wr_cli_error(cmd.name, "%s: %s", table_path, msg);
+        cli_error(cmd.name, "%s: %s", table_path, msg);
         rc = WR_EXIT_USAGE;
         goto done;
     }
-    b.col_command = wr_batch_table_col(&b.table, "command");
-    b.col_out = wr_batch_table_col(&b.table, "out");
+    b.col_command = cli_batch_table_col(&b.table, "command");
+    b.col_out = cli_batch_table_col(&b.table, "out");
     n = b.table.nrows;
     rc = check_structure(&b) ? WR_EXIT_USAGE : WR_EXIT_OK;
 #ifdef WRSIM_HAVE_MPI
-    if (mpi) rc = wr_batch_mpi_agree(rc);
+    if (mpi) rc = cli_batch_mpi_agree(rc);
 #endif
     if (rc) goto done;
     rec = calloc((size_t)n, sizeof *rec);
     todo = malloc(sizeof *todo * (size_t)n);
     why = calloc((size_t)n, sizeof *why);
     if (!rec || !todo || !why) {
-        wr_cli_error(cmd.name, "out of memory");
+        cli_error(cmd.name, "out of memory");
         rc = WR_EXIT_FAIL;
         goto done;
     }
@@ -556,13 +556,13 @@ int wr_cli_batch(int argc, char **argv)
     int ncommitted = 0;
     if (rank == 0 && resume && !check_only) {
         rc = lock_dir(outdir, &lock_fd);
-        if (!rc) rc = wr_batch_journal_open(&j, outdir, id, 1, rec, n, &ncommitted);
+        if (!rc) rc = cli_batch_journal_open(&j, outdir, id, 1, rec, n, &ncommitted);
         if (!rc)
             fprintf(stderr, "wrsim batch: resuming: %d of %d cases committed, %d to run\n",
                     ncommitted, n, n - ncommitted);
     }
 #ifdef WRSIM_HAVE_MPI
-    if (mpi) rc = wr_batch_mpi_agree(rc);
+    if (mpi) rc = cli_batch_mpi_agree(rc);
 #endif
     if (rc) goto done;
     int ntodo = 0;
@@ -575,9 +575,9 @@ int wr_cli_batch(int argc, char **argv)
     } else if (rank == 0 && c.bad_rows) {
         for (int r = 0, k = 0; r < n; r++)
             if (c.why[r] && k++ < 20)
-                wr_cli_error(cmd.name, "line %d (row %d): %s", b.table.line[r], r + 1, c.why[r]);
-        if (c.bad_rows > 20) wr_cli_error(cmd.name, "... and %d more bad rows", c.bad_rows - 20);
-        wr_cli_error(cmd.name, "%d of %d rows are bad: nothing was run", c.bad_rows, ntodo);
+                cli_error(cmd.name, "line %d (row %d): %s", b.table.line[r], r + 1, c.why[r]);
+        if (c.bad_rows > 20) cli_error(cmd.name, "... and %d more bad rows", c.bad_rows - 20);
+        cli_error(cmd.name, "%d of %d rows are bad: nothing was run", c.bad_rows, ntodo);
         rc = WR_EXIT_USAGE;
     }
     if (rank == 0 && !rc && check_only)
@@ -585,11 +585,11 @@ int wr_cli_batch(int argc, char **argv)
     if (rank == 0 && !rc && !check_only && !resume) {
         if (prepare_dir(outdir, replace)) rc = WR_EXIT_FAIL;
         else if (!(rc = lock_dir(outdir, &lock_fd)))
-            rc = wr_batch_journal_open(&j, outdir, id, 0, rec, n, &ncommitted);
+            rc = cli_batch_journal_open(&j, outdir, id, 0, rec, n, &ncommitted);
         if (!rc && grid_first && write_grid(outdir, &b.table)) rc = WR_EXIT_FAIL;
     }
 #ifdef WRSIM_HAVE_MPI
-    if (mpi) rc = wr_batch_mpi_agree(rc);
+    if (mpi) rc = cli_batch_mpi_agree(rc);
 #endif
     if (rc || check_only) goto done;
     c.j = rank == 0 ? &j : NULL;
@@ -600,9 +600,9 @@ int wr_cli_batch(int argc, char **argv)
             notrun += !rec[r].done;
             failed += rec[r].done && rec[r].exit_code != 0;
         }
-        if (wr_batch_results_write(outdir, &b.table, rec, command)) rc = WR_EXIT_FAIL;
+        if (cli_batch_results_write(outdir, &b.table, rec, command)) rc = WR_EXIT_FAIL;
         else if (failed || notrun) {
-            wr_cli_error(cmd.name, "%d of %d cases failed%s (see exit_code and error in "
+            cli_error(cmd.name, "%d of %d cases failed%s (see exit_code and error in "
                                    "%s/results.csv)", failed + notrun, n,
                          notrun ? " or were killed or could not write their output (not "
                                   "committed: --resume runs those again)" : "", outdir);
@@ -612,11 +612,11 @@ int wr_cli_batch(int argc, char **argv)
 done:
 #ifdef WRSIM_HAVE_MPI
     if (mpi) {
-        rc = wr_batch_mpi_agree(rc);
-        wr_batch_mpi_finalize();
+        rc = cli_batch_mpi_agree(rc);
+        cli_batch_mpi_finalize();
     }
 #endif
-    wr_batch_journal_close(&j);
+    cli_batch_journal_close(&j);
     if (lock_fd >= 0) { /* the holder's line emptied (a finished batch names nobody), then released */
         if (ftruncate(lock_fd, 0) != 0) {}
         close(lock_fd);
@@ -629,8 +629,8 @@ done:
     free(why);
     free(rec);
     free(todo);
-    for (int i = 0; i < b.ncmd; i++) wr_batch_cmdinfo_free(&b.cmd[i]);
-    wr_batch_table_free(&b.table);
+    for (int i = 0; i < b.ncmd; i++) cli_batch_cmdinfo_free(&b.cmd[i]);
+    cli_batch_table_free(&b.table);
     free(bytes);
     return rc;
 }

@@ -6,11 +6,11 @@
 #include "cli.h"
 #include "plot.h"
 
-const char wr_cli_contact_summary[] = "contact force-deflection curves and tangents (TM 852 Fig. 9)";
+const char cli_contact_summary[] = "contact force-deflection curves and tangents (TM 852 Fig. 9)";
 
-int wr_cli_contact(int argc, char **argv)
+int cli_contact(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "contact", "[options]",
         "Writes the Hertz law f = C_H u^1.5 against deflection u, the tangent (linearised)\n"
         "laws f = W + K_t (u - u0) at each load, and the ratio of the non-linear to the linear\n"
@@ -19,21 +19,21 @@ int wr_cli_contact(int argc, char **argv)
         "  wrsim contact --loads 25000,50000 --out fig9.csv"};
     double C_H = WR_TABLE1_C_H, umax = 150e-6, load = NAN;
     int points = 301;
-    wr_dlist loads = {2, {25e3, 50e3}};
+    cli_dlist loads = {2, {25e3, 50e3}};
     const char *out = NULL, *plot = NULL;
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"loads", OPT_DLIST, Q_FORCE, &loads, "W1,W2,..", "static loads for the tangents (default 25000,50000 N)", NULL});
-    wr_opt_add(&s, (wr_opt){"load", OPT_DOUBLE, Q_FORCE, &load, "N", "a single static load (replaces --loads)", NULL});
-    wr_opt_add(&s, (wr_opt){"hertz-constant", OPT_DOUBLE, Q_HERTZ, &C_H, "N/m^1.5", "Hertz constant C_H (default 9.37e10)", NULL});
-    wr_opt_add(&s, (wr_opt){"umax", OPT_DOUBLE, Q_LENGTH, &umax, "M", "largest deflection (default 150e-6 m)", NULL});
-    wr_opt_add(&s, (wr_opt){"points", OPT_INT, Q_NUMBER, &points, "N", "number of deflection points (default 301)", NULL});
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"loads", OPT_DLIST, Q_FORCE, &loads, "W1,W2,..", "static loads for the tangents (default 25000,50000 N)", NULL});
+    cli_opt_add(&s, (cli_opt){"load", OPT_DOUBLE, Q_FORCE, &load, "N", "a single static load (replaces --loads)", NULL});
+    cli_opt_add(&s, (cli_opt){"hertz-constant", OPT_DOUBLE, Q_HERTZ, &C_H, "N/m^1.5", "Hertz constant C_H (default 9.37e10)", NULL});
+    cli_opt_add(&s, (cli_opt){"umax", OPT_DOUBLE, Q_LENGTH, &umax, "M", "largest deflection (default 150e-6 m)", NULL});
+    cli_opt_add(&s, (cli_opt){"points", OPT_INT, Q_NUMBER, &points, "N", "number of deflection points (default 301)", NULL});
+    cli_opt_add(&s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
     cli_plot_option(&s, &plot, "the Hertz law and its tangents (TM 852 Fig. 9a)");
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
-    if (!isnan(load) && wr_opt_given(&s, "loads")) {
-        wr_cli_error(cmd.name, "give --load W or --loads W1,W2,.., not both");
+    if (!isnan(load) && cli_opt_given(&s, "loads")) {
+        cli_error(cmd.name, "give --load W or --loads W1,W2,.., not both");
         return WR_EXIT_USAGE;
     }
     if (!isnan(load)) {
@@ -44,39 +44,39 @@ int wr_cli_contact(int argc, char **argv)
     wr_contact hz, lin[WR_DLIST_MAX];
     if (wr_contact_hertz(C_H, &hz, &err) ||
         wr_check_positive(&err, "largest deflection umax", umax, "m")) {
-        wr_cli_error(cmd.name, "%s", err.msg);
+        cli_error(cmd.name, "%s", err.msg);
         return WR_EXIT_USAGE;
     }
     if (points < 2 || points > 1000000) {
-        wr_cli_error(cmd.name, "--points %d: must be 2..1000000", points);
+        cli_error(cmd.name, "--points %d: must be 2..1000000", points);
         return WR_EXIT_USAGE;
     }
     for (int j = 0; j < loads.n; j++)
         for (int k = 0; k < j; k++)
             if (loads.v[j] == loads.v[k]) {
-                wr_cli_error(cmd.name, "--loads: %g N given twice", loads.v[j]);
+                cli_error(cmd.name, "--loads: %g N given twice", loads.v[j]);
                 return WR_EXIT_USAGE;
             }
     for (int j = 0; j < loads.n; j++)
         if (wr_contact_linearise(&hz, loads.v[j], &lin[j], &err)) {
-            wr_cli_error(cmd.name, "%s", err.msg);
+            cli_error(cmd.name, "%s", err.msg);
             return WR_EXIT_USAGE;
         }
     /* the largest force written must be a number: C_H umax^1.5 and the tangents at umax */
     double fmax_N = wr_contact_force(&hz, umax, NULL);
     for (int j = 0; j < loads.n; j++) fmax_N += fabs(wr_contact_force(&lin[j], umax, NULL));
     if (!isfinite(fmax_N) || !isfinite(C_H * umax)) {
-        wr_cli_error(cmd.name, "--umax %g m: the Hertz force C_H u^1.5 at it overflows (C_H = %g "
+        cli_error(cmd.name, "--umax %g m: the Hertz force C_H u^1.5 at it overflows (C_H = %g "
                      "N/m^1.5)", umax, C_H);
         return WR_EXIT_USAGE;
     }
     char *buf = NULL;
     size_t len = 0;
     wr_out o;
-    if (wr_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
+    if (cli_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
     FILE *t = plot ? open_memstream(&buf, &len) : o.fp; /* the table, kept for --plot */
     if (!t) {
-        wr_out_abort(&o);
+        cli_out_abort(&o);
         return WR_EXIT_FAIL;
     }
     fprintf(t, "deflection_m,force_hertz_N");
@@ -98,7 +98,7 @@ int wr_cli_contact(int argc, char **argv)
         fclose(t);
         fwrite(buf, 1, len, o.fp);
     }
-    rc = wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
+    rc = cli_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
     if (!rc && plot) {
         char script[1200];
         int n = snprintf(script, sizeof script,

@@ -7,7 +7,7 @@
 #include "plot.h"
 #include "random_cli.h"
 
-const char wr_cli_emission_summary[] =
+const char cli_emission_summary[] =
     "CNOSSOS-EU rolling/impact noise sound power, optionally corrected by the non-linear contact";
 
 
@@ -21,7 +21,7 @@ typedef struct spec_opt {
 static void json_key_num(const char *key, double v, int comma)
 {
     printf("\"%s\": ", key);
-    wr_json_num(stdout, v);
+    cli_json_num(stdout, v);
     if (comma) printf(", ");
 }
 
@@ -241,9 +241,9 @@ static void print_text(const wr_cnossos_input *in, const wr_cnossos_result *r,
     }
 }
 
-int wr_cli_emission(int argc, char **argv)
+int cli_emission(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "emission", "--speed V [--axles N] [table rows] [--nonlinear --load W] [options]",
         "The CNOSSOS-EU railway rolling and impact noise source (Directive (EU) 2015/996 Annex II\n"
         "2.3.2, amended by (EU) 2021/1226) from its tables (data/cnossos-eu/). Rows are chosen as\n"
@@ -267,9 +267,9 @@ int wr_cli_emission(int argc, char **argv)
         "  wrsim emission --speed 80km/h --axles 4 --wheel-roughness cnossos:3 --contact-filter cnossos:6 \\\n"
         "      --vehicle-transfer cnossos:6 --track-transfer cnossos:7 --rail-roughness cnossos:3 --json\n"
         "  wrsim emission --speed 140km/h --nonlinear --load 25kN --realisations 5"};
-    wr_cli_model m;
-    wr_cli_model_defaults(&m);
-    wr_cli_synth so;
+    cli_model m;
+    cli_model_defaults(&m);
+    cli_synth so;
     wr_cnossos_input in;
     wr_cnossos_input_default(&in);
     in.speed_m_s = NAN;
@@ -278,42 +278,42 @@ int wr_cli_emission(int argc, char **argv)
                *interp = "energy";
     int json = 0, nonlinear = 0;
     double threshold = 1.0, fmax = 5000.0;
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &in.speed_m_s, "V", "vehicle speed (required; e.g. 80km/h)", NULL});
-    wr_opt_add(&s, (wr_opt){"axles", OPT_DOUBLE, Q_NUMBER, &in.axles, "N", "axles per vehicle N_a (default 4)", NULL});
-    wr_opt_add(&s, (wr_opt){"wheel-roughness", OPT_STRING, Q_NUMBER, &wheel, "ROW", "wheel roughness L_r,VEH: a row or a roughness spectrum (default cnossos:3, cast iron tread)", NULL});
-    wr_opt_add(&s, (wr_opt){"rail-roughness", OPT_STRING, Q_NUMBER, &rail, "ROW", "rail roughness L_r,TR: a row or a roughness spectrum (default cnossos:3, EN ISO 3095)", NULL});
-    wr_opt_add(&s, (wr_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cf, "ROW", "contact filter A_3 (default cnossos:6, 50 kN, 920 mm)", NULL});
-    wr_opt_add(&s, (wr_opt){"vehicle-transfer", OPT_STRING, Q_NUMBER, &veh, "ROW", "vehicle transfer L_H,VEH (default cnossos:6, 1200 mm wheel)", NULL});
-    wr_opt_add(&s, (wr_opt){"track-transfer", OPT_STRING, Q_NUMBER, &trk, "ROW", "track transfer L_H,TR (default cnossos:7, bi-block, medium pad)", NULL});
-    wr_opt_add(&s, (wr_opt){"impact", OPT_STRING, Q_NUMBER, &imp, "ROW", "impact roughness L_r,IMPACT (cnossos:N or the CSV of 'wrsim impact'; default none)", NULL});
-    wr_opt_add(&s, (wr_opt){"joint-density", OPT_DOUBLE, Q_NUMBER, &in.joint_density_per_100m, "N", "joints per 100 m for --impact (default: the row's JoinDensity, else 1)", NULL});
-    wr_opt_add(&s, (wr_opt){"superstructure-transfer", OPT_STRING, Q_NUMBER, &sup, "ROW", "superstructure transfer L_H,VEH,SUP (default none)", NULL});
-    wr_opt_add(&s, (wr_opt){"bridge", OPT_STRING, Q_NUMBER, &bridge, "ROW", "bridge constant or transfer (default none)", NULL});
-    wr_opt_add(&s, (wr_opt){"flow", OPT_DOUBLE, Q_NUMBER, &in.flow_veh_h, "Q", "traffic flow, vehicles per hour: per-metre levels", NULL});
-    wr_opt_add(&s, (wr_opt){"interp", OPT_STRING, Q_NUMBER, &interp, "energy|level", "wavelength-to-frequency interpolation (default energy)", NULL});
-    wr_opt_add(&s, (wr_opt){"nonlinear", OPT_FLAG, Q_NUMBER, &nonlinear, NULL, "apply wrsim's non-linear correction (needs --load)", NULL});
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &in.speed_m_s, "V", "vehicle speed (required; e.g. 80km/h)", NULL});
+    cli_opt_add(&s, (cli_opt){"axles", OPT_DOUBLE, Q_NUMBER, &in.axles, "N", "axles per vehicle N_a (default 4)", NULL});
+    cli_opt_add(&s, (cli_opt){"wheel-roughness", OPT_STRING, Q_NUMBER, &wheel, "ROW", "wheel roughness L_r,VEH: a row or a roughness spectrum (default cnossos:3, cast iron tread)", NULL});
+    cli_opt_add(&s, (cli_opt){"rail-roughness", OPT_STRING, Q_NUMBER, &rail, "ROW", "rail roughness L_r,TR: a row or a roughness spectrum (default cnossos:3, EN ISO 3095)", NULL});
+    cli_opt_add(&s, (cli_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cf, "ROW", "contact filter A_3 (default cnossos:6, 50 kN, 920 mm)", NULL});
+    cli_opt_add(&s, (cli_opt){"vehicle-transfer", OPT_STRING, Q_NUMBER, &veh, "ROW", "vehicle transfer L_H,VEH (default cnossos:6, 1200 mm wheel)", NULL});
+    cli_opt_add(&s, (cli_opt){"track-transfer", OPT_STRING, Q_NUMBER, &trk, "ROW", "track transfer L_H,TR (default cnossos:7, bi-block, medium pad)", NULL});
+    cli_opt_add(&s, (cli_opt){"impact", OPT_STRING, Q_NUMBER, &imp, "ROW", "impact roughness L_r,IMPACT (cnossos:N or the CSV of 'wrsim impact'; default none)", NULL});
+    cli_opt_add(&s, (cli_opt){"joint-density", OPT_DOUBLE, Q_NUMBER, &in.joint_density_per_100m, "N", "joints per 100 m for --impact (default: the row's JoinDensity, else 1)", NULL});
+    cli_opt_add(&s, (cli_opt){"superstructure-transfer", OPT_STRING, Q_NUMBER, &sup, "ROW", "superstructure transfer L_H,VEH,SUP (default none)", NULL});
+    cli_opt_add(&s, (cli_opt){"bridge", OPT_STRING, Q_NUMBER, &bridge, "ROW", "bridge constant or transfer (default none)", NULL});
+    cli_opt_add(&s, (cli_opt){"flow", OPT_DOUBLE, Q_NUMBER, &in.flow_veh_h, "Q", "traffic flow, vehicles per hour: per-metre levels", NULL});
+    cli_opt_add(&s, (cli_opt){"interp", OPT_STRING, Q_NUMBER, &interp, "energy|level", "wavelength-to-frequency interpolation (default energy)", NULL});
+    cli_opt_add(&s, (cli_opt){"nonlinear", OPT_FLAG, Q_NUMBER, &nonlinear, NULL, "apply wrsim's non-linear correction (needs --load)", NULL});
     int nl_first = s.n; /* --threshold .. the synthesis options: only with --nonlinear */
-    wr_opt_add(&s, (wr_opt){"threshold", OPT_DOUBLE, Q_NUMBER, &threshold, "DB", "verdict threshold on max |dL_F| (default 1 dB)", NULL});
-    wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "top band of the non-linear simulation (default 5000 Hz)", NULL});
-    wr_cli_model_options(&m, &s);
-    wr_opt_remove(&s, "contact"); /* both contact models run */
-    wr_cli_synth_options(&so, &s, 5);
+    cli_opt_add(&s, (cli_opt){"threshold", OPT_DOUBLE, Q_NUMBER, &threshold, "DB", "verdict threshold on max |dL_F| (default 1 dB)", NULL});
+    cli_opt_add(&s, (cli_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "top band of the non-linear simulation (default 5000 Hz)", NULL});
+    cli_model_options(&m, &s);
+    cli_opt_remove(&s, "contact"); /* both contact models run */
+    cli_synth_options(&so, &s, 5);
     int nl_end = s.n;
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the band table here", NULL});
+    cli_opt_add(&s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the band table here", NULL});
     cli_plot_option(&s, &plot, "the sound power per source and band (and the non-linear correction's rolling noise with --nonlinear)");
-    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary", NULL});
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    cli_opt_add(&s, (cli_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary", NULL});
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
     for (int i = nl_first; i < nl_end && !nonlinear; i++)
         if (s.given[i]) {
-            wr_cli_error(cmd.name, "--%s applies to the non-linear correction: give --nonlinear "
+            cli_error(cmd.name, "--%s applies to the non-linear correction: give --nonlinear "
                                    "(without it the CNOSSOS tables alone are used)", s.o[i].name);
             return WR_EXIT_USAGE;
         }
     if (isnan(in.speed_m_s)) {
-        wr_cli_error(cmd.name, "--speed is required (e.g. --speed 80km/h)");
+        cli_error(cmd.name, "--speed is required (e.g. --speed 80km/h)");
         return WR_EXIT_USAGE;
     }
     if (strcmp(interp, "energy") == 0)
@@ -321,10 +321,10 @@ int wr_cli_emission(int argc, char **argv)
     else if (strcmp(interp, "level") == 0)
         in.interp = WR_CNOSSOS_INTERP_LEVEL;
     else {
-        wr_cli_error(cmd.name, "--interp %s: must be energy or level", interp);
+        cli_error(cmd.name, "--interp %s: must be energy or level", interp);
         return WR_EXIT_USAGE;
     }
-    if ((rc = wr_cli_synth_check(&so, cmd.name))) return rc;
+    if ((rc = cli_synth_check(&so, cmd.name))) return rc;
     wr_cnossos_row rows[8];
     const spec_opt specs[] = {
         {"wheel-roughness", WR_CNOSSOS_WHEEL_ROUGHNESS, &wheel, 0},
@@ -347,18 +347,18 @@ int wr_cli_emission(int argc, char **argv)
                                                         &rows[i], &err)
                         : wr_cnossos_row_load(specs[i].table, *specs[i].value, NULL, &rows[i],
                                               &err))) {
-            wr_cli_error(cmd.name, "--%s: %s", specs[i].opt, err.msg);
-            return wr_cli_exit_code(rc) /* malformed content: 1, unreadable: 2 */;
+            cli_error(cmd.name, "--%s: %s", specs[i].opt, err.msg);
+            return cli_exit_code(rc) /* malformed content: 1, unreadable: 2 */;
         }
         *dst[i] = &rows[i];
     }
     if (!in.impact && !isnan(in.joint_density_per_100m)) {
-        wr_cli_error(cmd.name, "--joint-density applies to an --impact row");
+        cli_error(cmd.name, "--joint-density applies to an --impact row");
         return WR_EXIT_USAGE;
     }
     wr_cnossos_result lin, res;
     if ((rc = wr_cnossos_emission(&in, &lin, &err))) {
-        wr_cli_error(cmd.name, "%s", err.msg);
+        cli_error(cmd.name, "%s", err.msg);
         return WR_EXIT_USAGE;
     }
     if (lin.n_held)
@@ -367,14 +367,14 @@ int wr_cli_emission(int argc, char **argv)
     res = lin;
     wr_noise_nl_result nl;
     if (nonlinear) {
-        if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
+        if ((rc = cli_model_build(&m, cmd.name))) return rc;
         wr_noise_nl_params np;
         wr_noise_nl_params_default(&np);
         wr_model_siso v; /* the model as the noise module takes it: law, track, eq. (1) */
         if ((rc = wr_model_siso_get(m.model, m.sim.dt_s, &v, &err))) {
-            wr_cli_error(cmd.name, "%s", err.msg);
-            wr_cli_model_free(&m);
-            return wr_cli_exit_code(rc);
+            cli_error(cmd.name, "%s", err.msg);
+            cli_model_free(&m);
+            return cli_exit_code(rc);
         }
         np.random.sim = v.sim;
         np.synth = so.sp;
@@ -383,18 +383,18 @@ int wr_cli_emission(int argc, char **argv)
         np.fmax_Hz = fmax;
         rc = wr_cnossos_emission_corrected(&in, &lin, &np, &v.law_nl, &v.ops, v.alpha_R,
                                            v.alpha_ctx, &res, &nl, &err);
-        wr_cli_model_free(&m);
+        cli_model_free(&m);
         if (rc) {
-            wr_cli_error(cmd.name, "%s", err.msg);
+            cli_error(cmd.name, "%s", err.msg);
             return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
         }
     }
     const wr_noise_nl_result *pnl = nonlinear ? &nl : NULL;
     if (out) {
         wr_out o;
-        if (wr_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
+        if (cli_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
         write_csv(o.fp, &res, &lin, pnl);
-        if (wr_out_commit(&o, cmd.name)) return WR_EXIT_FAIL;
+        if (cli_out_commit(&o, cmd.name)) return WR_EXIT_FAIL;
     }
     if (json)
         print_json(&in, &res, &lin, pnl);

@@ -7,11 +7,11 @@
 #include "cli.h"
 #include "plot.h"
 
-const char wr_cli_fit_summary[] = "fit a rational MDOF model H(s) to a track receptance (Table 2)";
+const char cli_fit_summary[] = "fit a rational MDOF model H(s) to a track receptance (Table 2)";
 
 /* --plot: the exact receptance (when the track is an exact model) and the fitted H(i omega),
  * magnitude over phase, from a decade below the fitted band to a decade above it. */
-static int plot_fit(const char *path, const wr_cli_model *m, const char *track, double fmin,
+static int plot_fit(const char *path, const cli_model *m, const char *track, double fmin,
                     double fmax)
 {
     enum { NP = 400 };
@@ -49,9 +49,9 @@ static int plot_fit(const char *path, const wr_cli_model *m, const char *track, 
     return cli_plot_finish(&p, "fit");
 }
 
-int wr_cli_fit(int argc, char **argv)
+int cli_fit(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "fit", "--track continuous|discrete|FILE.csv [options]",
         "Fits H(s) = B(s)/A(s) (monic A, the paper's eq. 3 form) to the exact receptance of the\n"
         "continuous or discrete track, or to a measured receptance (CSV f_Hz,re_m_N,im_m_N),\n"
@@ -62,71 +62,71 @@ int wr_cli_fit(int argc, char **argv)
         "--track FILE.json by every simulating command.",
         "  wrsim fit --track continuous --num 3 --den 4 --json\n"
         "  wrsim fit --track discrete --method vf --den 16 --num 15 --save discrete16.json"};
-    wr_cli_track_opts t;
-    wr_cli_track_defaults(&t);
+    cli_track_opts t;
+    cli_track_defaults(&t);
     const char *track = "continuous", *method = NULL, *save = NULL, *plot = NULL;
     int num = INT_MIN, den = INT_MIN, json = 0; /* INT_MIN: not given */
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &track, "MODEL", "continuous (default), discrete or FILE.csv", NULL});
-    wr_opt_add(&s, (wr_opt){"method", OPT_STRING, Q_NUMBER, &method, "invfreqs|vf", "fitting method (default invfreqs; vf for discrete)", NULL});
-    wr_opt_add(&s, (wr_opt){"num", OPT_INT, Q_NUMBER, &num, "M", "numerator order m (default n - 1)", NULL});
-    wr_opt_add(&s, (wr_opt){"den", OPT_INT, Q_NUMBER, &den, "N", "denominator order n (default 4; discrete 16)", NULL});
-    wr_opt_add(&s, (wr_opt){"fmin", OPT_DOUBLE, Q_FREQ, &t.fit_fmin_Hz, "HZ", "lowest fitted frequency (default 50 Hz)", NULL});
-    wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &t.fit_fmax_Hz, "HZ", "highest fitted frequency (default 5000 Hz)", NULL});
-    wr_opt_add(&s, (wr_opt){"points", OPT_INT, Q_NUMBER, &t.fit_points, "N", "log-spaced points (default 300)", NULL});
-    wr_cli_track_options(&t, &s, 0);
-    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print the result as JSON", NULL});
-    wr_opt_add(&s, (wr_opt){"save", OPT_STRING, Q_NUMBER, &save, "FILE.json", "save the fitted model", NULL});
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"track", OPT_STRING, Q_NUMBER, &track, "MODEL", "continuous (default), discrete or FILE.csv", NULL});
+    cli_opt_add(&s, (cli_opt){"method", OPT_STRING, Q_NUMBER, &method, "invfreqs|vf", "fitting method (default invfreqs; vf for discrete)", NULL});
+    cli_opt_add(&s, (cli_opt){"num", OPT_INT, Q_NUMBER, &num, "M", "numerator order m (default n - 1)", NULL});
+    cli_opt_add(&s, (cli_opt){"den", OPT_INT, Q_NUMBER, &den, "N", "denominator order n (default 4; discrete 16)", NULL});
+    cli_opt_add(&s, (cli_opt){"fmin", OPT_DOUBLE, Q_FREQ, &t.fit_fmin_Hz, "HZ", "lowest fitted frequency (default 50 Hz)", NULL});
+    cli_opt_add(&s, (cli_opt){"fmax", OPT_DOUBLE, Q_FREQ, &t.fit_fmax_Hz, "HZ", "highest fitted frequency (default 5000 Hz)", NULL});
+    cli_opt_add(&s, (cli_opt){"points", OPT_INT, Q_NUMBER, &t.fit_points, "N", "log-spaced points (default 300)", NULL});
+    cli_track_options(&t, &s, 0);
+    cli_opt_add(&s, (cli_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print the result as JSON", NULL});
+    cli_opt_add(&s, (cli_opt){"save", OPT_STRING, Q_NUMBER, &save, "FILE.json", "save the fitted model", NULL});
     cli_plot_option(&s, &plot, "the exact and the fitted receptance, magnitude and phase, over the fitted band");
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, save, cmd.name))) return rc;
     if (den != INT_MIN && (den < 1 || den > WR_TF_MAX_ORDER)) {
-        wr_cli_error(cmd.name, "--den %d: the denominator order must be 1..%d", den, WR_TF_MAX_ORDER);
+        cli_error(cmd.name, "--den %d: the denominator order must be 1..%d", den, WR_TF_MAX_ORDER);
         return WR_EXIT_USAGE;
     }
     if (num != INT_MIN && num < 0) {
-        wr_cli_error(cmd.name, "--num %d: the numerator order must be >= 0", num);
+        cli_error(cmd.name, "--num %d: the numerator order must be >= 0", num);
         return WR_EXIT_USAGE;
     }
     t.fit_num = num == INT_MIN ? -1 : num;
     t.fit_den = den == INT_MIN ? -1 : den;
     /* build the model through the shared path: same sampling, same defaults as --track */
-    wr_cli_model m;
-    wr_cli_model_defaults(&m);
+    cli_model m;
+    cli_model_defaults(&m);
     m.track = track;
     m.tk = t;
     m.quiet = 1; /* the fit is reported below */
     if (!strcmp(track, "mdof")) {
-        wr_cli_error(cmd.name, "--track mdof is already rational: nothing to fit");
+        cli_error(cmd.name, "--track mdof is already rational: nothing to fit");
         return WR_EXIT_USAGE;
     }
     if (method && !strcmp(method, "vector")) method = "vf";
     if (method && strcmp(method, "vf") && strcmp(method, "invfreqs")) {
-        wr_cli_error(cmd.name, "--method %s: unknown (invfreqs or vf)", method);
+        cli_error(cmd.name, "--method %s: unknown (invfreqs or vf)", method);
         return WR_EXIT_USAGE;
     }
     if (method) m.tk.fit_method = !strcmp(method, "vf") ? WR_FIT_VECTOR : WR_FIT_INVFREQS;
     m.report_only = 1; /* the fit is what it reports, however good */
-    if ((rc = wr_cli_model_build(&m, cmd.name))) {
-        wr_cli_model_free(&m); /* a failed build may hold the state space */
+    if ((rc = cli_model_build(&m, cmd.name))) {
+        cli_model_free(&m); /* a failed build may hold the state space */
         return rc;
     }
     const wr_fit_result *r = &m.fit;
     wr_error err = {0};
     int stable = wr_tf_check_stable(&r->tf, &err) == WR_OK;
     if (save && wr_fit_save_tf_json(save, &r->tf, &err)) {
-        wr_cli_error(cmd.name, "--save %s: %s", save, err.msg);
-        wr_cli_model_free(&m);
+        cli_error(cmd.name, "--save %s: %s", save, err.msg);
+        cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
     wr_tf t2;
     wr_tf_table2(&t2);
     if (json) {
         printf("{\n  ");
-        wr_cli_track_json(stdout, &m);
+        cli_track_json(stdout, &m);
         printf(",\n  \"track\": ");
-        wr_json_str(stdout, track);
+        cli_json_str(stdout, track);
         printf(",\n  \"n\": %d,\n  \"m\": %d,\n  \"a\": [", r->tf.n, r->tf.m);
         for (int i = 0; i < r->tf.n; i++) printf("%s%.10g", i ? ", " : "", r->tf.a[i]);
         printf("],\n  \"b\": [");
@@ -174,6 +174,6 @@ int wr_cli_fit(int argc, char **argv)
             }
     }
     rc = plot ? plot_fit(plot, &m, track, t.fit_fmin_Hz, t.fit_fmax_Hz) : WR_EXIT_OK;
-    wr_cli_model_free(&m);
+    cli_model_free(&m);
     return rc;
 }

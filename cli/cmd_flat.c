@@ -8,7 +8,7 @@
 
 static int flat_mb_row(void *ctx, int N, const wr_sim_sample *x)
 {
-    wr_cli_mb_history_row(ctx, N, x);
+    cli_mb_history_row(ctx, N, x);
     fputc('\n', (FILE *)ctx);
     return 0;
 }
@@ -43,14 +43,14 @@ static int plot_flat(const char *path, const char *data, size_t n, int history, 
 }
 
 /* The JSON members of a multibody flat run: the model, sleeper passing, wheels: [...]. */
-static void flat_json_wheels(FILE *f, const wr_cli_mb *mb, const wr_flat_result *w)
+static void flat_json_wheels(FILE *f, const cli_mb *mb, const wr_flat_result *w)
 {
-    wr_cli_mb_json_model(f, mb, "  ");
-    wr_cli_mb_json_sleeper(f, mb, 0, "\n  ");
+    cli_mb_json_model(f, mb, "  ");
+    cli_mb_json_sleeper(f, mb, 0, "\n  ");
     fprintf(f, ",\n  \"wheels\": [");
     for (int j = 0; j < mb->wheels; j++) {
         fprintf(f, "%s\n    ", j ? "," : "");
-        wr_cli_mb_json_wheel_head(f, mb, j);
+        cli_mb_json_wheel_head(f, mb, j);
         const struct { const char *k; double v; } v[] = {
             {"depth_m", w[j].depth_m}, {"critical_speed_m_s", w[j].critical_speed_m_s},
             {"max_force_N", w[j].max_force_N}, {"max_force_over_load", w[j].max_force_over_load},
@@ -58,20 +58,20 @@ static void flat_json_wheels(FILE *f, const wr_cli_mb *mb, const wr_flat_result 
             {"loss_of_contact_s", w[j].loss_of_contact_s}};
         for (size_t i = 0; i < sizeof v / sizeof *v; i++) {
             fprintf(f, ", \"%s\": ", v[i].k);
-            wr_json_num(f, v[i].v);
+            cli_json_num(f, v[i].v);
         }
         fprintf(f, ", \"separations\": %zu", w[j].separations);
-        wr_cli_mb_json_sleeper(f, mb, j, " ");
+        cli_mb_json_sleeper(f, mb, j, " ");
         fprintf(f, "}");
     }
     fprintf(f, "\n  ]");
 }
 
-const char wr_cli_flat_summary[] = "wheel-flat impact forces against speed (beyond TM 852)";
+const char cli_flat_summary[] = "wheel-flat impact forces against speed (beyond TM 852)";
 
-int wr_cli_flat(int argc, char **argv)
+int cli_flat(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "flat", "[--length M] (--speed V | --speeds V1,V2,..) [options]",
         "A wheel flat as a moving-irregularity input (model.md 7): a new flat, whose input is the\n"
         "wheel-centre path as the wheel pivots on its edges (a cusp of depth d = R - sqrt(R^2 - l^2/4)),\n"
@@ -89,50 +89,50 @@ int wr_cli_flat(int argc, char **argv)
         "and the table the first harmonic.",
         "  wrsim flat --length 50mm --speeds 2,5,10,20,30,40 --load 50kN\n"
         "  wrsim flat --length 50mm --speed 20 --out flat20.csv"};
-    wr_cli_model m;
-    wr_cli_model_defaults(&m);
+    cli_model m;
+    cli_model_defaults(&m);
     wr_flat f;
     wr_flat_default(&f);
     double speed = NAN, tail = 0.05;
     int rounded = 0, json = 0;
-    wr_dlist speeds = {0};
+    cli_dlist speeds = {0};
     const char *out = NULL, *plot = NULL;
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"length", OPT_DOUBLE, Q_LENGTH, &f.length_m, "M", "flat length l (default 0.05 m)", NULL});
-    wr_opt_add(&s, (wr_opt){"rounded", OPT_FLAG, Q_NUMBER, &rounded, NULL, "a rounded (worn, 1 - cos) flat instead of a new one", NULL});
-    wr_opt_add(&s, (wr_opt){"depth", OPT_DOUBLE, Q_LENGTH, &f.depth_m, "M", "rounded flat depth (default: that of a new flat of length l/sqrt 2)", NULL});
-    wr_opt_add(&s, (wr_opt){"wheel-radius", OPT_DOUBLE, Q_LENGTH, &f.wheel_radius_m, "M", "wheel rolling radius R (default 0.46 m)", NULL});
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed (one run)", NULL});
-    wr_opt_add(&s, (wr_opt){"speeds", OPT_DLIST, Q_SPEED, &speeds, "V1,V2,..", "speeds for a sweep", NULL});
-    wr_opt_add(&s, (wr_opt){"tail", OPT_DOUBLE, Q_TIME, &tail, "S", "simulated time after the flat centre passes (default 0.05 s)", NULL});
-    wr_cli_model_options(&m, &s);
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the history or table here (table default: stdout)", NULL});
-    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "one speed: print a JSON summary", NULL});
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"length", OPT_DOUBLE, Q_LENGTH, &f.length_m, "M", "flat length l (default 0.05 m)", NULL});
+    cli_opt_add(&s, (cli_opt){"rounded", OPT_FLAG, Q_NUMBER, &rounded, NULL, "a rounded (worn, 1 - cos) flat instead of a new one", NULL});
+    cli_opt_add(&s, (cli_opt){"depth", OPT_DOUBLE, Q_LENGTH, &f.depth_m, "M", "rounded flat depth (default: that of a new flat of length l/sqrt 2)", NULL});
+    cli_opt_add(&s, (cli_opt){"wheel-radius", OPT_DOUBLE, Q_LENGTH, &f.wheel_radius_m, "M", "wheel rolling radius R (default 0.46 m)", NULL});
+    cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed (one run)", NULL});
+    cli_opt_add(&s, (cli_opt){"speeds", OPT_DLIST, Q_SPEED, &speeds, "V1,V2,..", "speeds for a sweep", NULL});
+    cli_opt_add(&s, (cli_opt){"tail", OPT_DOUBLE, Q_TIME, &tail, "S", "simulated time after the flat centre passes (default 0.05 s)", NULL});
+    cli_model_options(&m, &s);
+    cli_opt_add(&s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the history or table here (table default: stdout)", NULL});
+    cli_opt_add(&s, (cli_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "one speed: print a JSON summary", NULL});
     cli_plot_option(&s, &plot, "one speed: the contact force history, loss of contact shaded; --speeds: the peak force / W and the loss of contact against speed");
-    wr_cli_mb mb;
-    wr_cli_mb_options(&mb, &s, WR_CLI_MB_MOVING);
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    cli_mb mb;
+    cli_mb_options(&mb, &s, WR_CLI_MB_MOVING);
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
     if (isnan(speed) == (speeds.n == 0)) {
-        wr_cli_error(cmd.name, "give either --speed or --speeds (not both)");
+        cli_error(cmd.name, "give either --speed or --speeds (not both)");
         return WR_EXIT_USAGE;
     }
-    const int use_mb = wr_cli_mb_active(&mb, &s);
-    if (use_mb && (rc = wr_cli_mb_check(&mb, &s, isnan(speed) ? speeds.v[0] : speed, cmd.name)))
+    const int use_mb = cli_mb_active(&mb, &s);
+    if (use_mb && (rc = cli_mb_check(&mb, &s, isnan(speed) ? speeds.v[0] : speed, cmd.name)))
         return rc;
     if (use_mb && mb.loads.n) m.sim.load_N = mb.loads.v[0]; /* wheel 1's, at the top level */
-    if (wr_opt_given(&s, "depth") && !(f.depth_m > 0)) {
-        wr_cli_error(cmd.name, "--depth %g m: a rounded flat's depth must be positive (omit "
+    if (cli_opt_given(&s, "depth") && !(f.depth_m > 0)) {
+        cli_error(cmd.name, "--depth %g m: a rounded flat's depth must be positive (omit "
                                "--depth for that of a new flat of length l/sqrt 2)", f.depth_m);
         return WR_EXIT_USAGE;
     }
     if (!rounded && f.depth_m != 0.0) {
-        wr_cli_error(cmd.name, "--depth %g m applies to a --rounded flat (a new flat's depth follows from its length)", f.depth_m);
+        cli_error(cmd.name, "--depth %g m applies to a --rounded flat (a new flat's depth follows from its length)", f.depth_m);
         return WR_EXIT_USAGE;
     }
     if (json && isnan(speed)) {
-        wr_cli_error(cmd.name, "--json applies to one --speed (a sweep writes a CSV table)");
+        cli_error(cmd.name, "--json applies to one --speed (a sweep writes a CSV table)");
         return WR_EXIT_USAGE;
     }
     f.kind = rounded ? WR_FLAT_ROUNDED : WR_FLAT_NEW;
@@ -144,7 +144,7 @@ int wr_cli_flat(int argc, char **argv)
     for (int i = 0; i < speeds.n; i++) {
         f.speed_m_s = speeds.v[i];
         if (wr_flat_check(&f, &err)) {
-            wr_cli_error(cmd.name, "%s", err.msg);
+            cli_error(cmd.name, "%s", err.msg);
             return WR_EXIT_USAGE;
         }
     }
@@ -156,22 +156,22 @@ int wr_cli_flat(int argc, char **argv)
         double steps = (t_c + tail) / dt;
         if (!(steps <= WR_FLAT_MAX_STEPS)) {
             if ((t_c + tail) / m.sim.dt_s > WR_FLAT_MAX_STEPS)
-                wr_cli_error(cmd.name, "--tail %g s: %.3g RK4 steps of %g s, more than 1e8",
+                cli_error(cmd.name, "--tail %g s: %.3g RK4 steps of %g s, more than 1e8",
                              tail, steps, dt);
             else
-                wr_cli_error(cmd.name, "%s %g m/s: the flat (--length %g m) passes in %.3g s; "
+                cli_error(cmd.name, "%s %g m/s: the flat (--length %g m) passes in %.3g s; "
                              "resolving it needs RK4 steps of %.3g s, %.3g of them, more than "
                              "1e8", isnan(speed) ? "--speeds" : "--speed", V, f.length_m,
                              f.length_m / V, dt, steps);
             return WR_EXIT_USAGE;
         }
     }
-    if ((rc = wr_cli_model_build(&m, cmd.name))) {
-        wr_cli_model_free(&m); /* a failed build may hold the state space */
+    if ((rc = cli_model_build(&m, cmd.name))) {
+        cli_model_free(&m); /* a failed build may hold the state space */
         return rc;
     }
-    if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
-        wr_cli_model_free(&m);
+    if (cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
+        cli_model_free(&m);
         return WR_EXIT_OK;
     }
     double Vc = wr_flat_critical_speed_m_s(f.wheel_radius_m, m.sim.load_N, m.sim.wheel_mass_kg);
@@ -179,8 +179,8 @@ int wr_cli_flat(int argc, char **argv)
             rounded ? "rounded" : "new", f.length_m, 1e3 * wr_flat_effective_depth_m(&f), Vc, 3.6 * Vc);
     wr_out o;
     int history = !isnan(speed);
-    if ((out || !history) && wr_out_open(&o, out, cmd.name)) {
-        wr_cli_model_free(&m);
+    if ((out || !history) && cli_out_open(&o, out, cmd.name)) {
+        cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
     /* the history or table: into a buffer when it is also plotted, else straight to --out */
@@ -188,13 +188,13 @@ int wr_cli_flat(int argc, char **argv)
     size_t tlen = 0;
     FILE *tf = plot ? open_memstream(&tbuf, &tlen) : (out || !history) ? o.fp : NULL;
     if (plot && !tf) {
-        if (out || !history) wr_out_abort(&o);
-        wr_cli_model_free(&m);
+        if (out || !history) cli_out_abort(&o);
+        cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
     if (history && tf) {
         if (use_mb) {
-            wr_cli_mb_history_header(tf, mb.wheels);
+            cli_mb_history_header(tf, mb.wheels);
             fputc('\n', tf);
         } else {
             fprintf(tf, WR_CLI_HISTORY_HEADER "\n");
@@ -213,10 +213,10 @@ int wr_cli_flat(int argc, char **argv)
         if (use_mb) {
             /* the moving model follows the speed; a fixed one is built once */
             if ((i == 0 || mb.moving) &&
-                (rc = wr_cli_mb_build(&mb, &m, m.sim.load_N, f.speed_m_s, cmd.name))) {
-                if (out || !history) wr_out_abort(&o);
-                wr_cli_mb_free(&mb);
-                wr_cli_model_free(&m);
+                (rc = cli_mb_build(&mb, &m, m.sim.load_N, f.speed_m_s, cmd.name))) {
+                if (out || !history) cli_out_abort(&o);
+                cli_mb_free(&mb);
+                cli_model_free(&m);
                 return rc;
             }
             m.quiet = 1; /* the track fit is reported once */
@@ -225,21 +225,21 @@ int wr_cli_flat(int argc, char **argv)
             r = wr[0];
         } else {
             rc = wr_flat_run_model(m.model, m.sim.dt_s, &f, tail, !strcmp(m.contact, "linear"),
-                                   hf ? wr_cli_history_row : NULL, hf, &r, &err);
+                                   hf ? cli_history_row : NULL, hf, &r, &err);
         }
         if (rc) {
-            wr_cli_error(cmd.name, "%s", err.msg);
-            if (out || !history) wr_out_abort(&o);
-            wr_cli_mb_free(&mb);
-            wr_cli_model_free(&m);
+            cli_error(cmd.name, "%s", err.msg);
+            if (out || !history) cli_out_abort(&o);
+            cli_mb_free(&mb);
+            cli_model_free(&m);
             return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
         }
         if (!isfinite(r.max_force_N) || !isfinite(r.min_force_N) || !isfinite(r.depth_m)) {
-            wr_cli_error(cmd.name, "speed %g m/s: the result is not finite (peak force %g N, "
+            cli_error(cmd.name, "speed %g m/s: the result is not finite (peak force %g N, "
                          "depth %g m): nothing written", f.speed_m_s, r.max_force_N, r.depth_m);
-            if (out || !history) wr_out_abort(&o);
-            wr_cli_mb_free(&mb);
-            wr_cli_model_free(&m);
+            if (out || !history) cli_out_abort(&o);
+            cli_mb_free(&mb);
+            cli_model_free(&m);
             return WR_EXIT_FAIL;
         }
         if (!history) {
@@ -254,7 +254,7 @@ int wr_cli_flat(int argc, char **argv)
             fputc('\n', tf);
         } else if (json) {
             printf("{\n  ");
-            wr_cli_track_json(stdout, &m);
+            cli_track_json(stdout, &m);
             printf(",\n  \"speed_m_s\": %.17g,\n  \"depth_m\": %.17g,\n  \"critical_speed_m_s\": %.17g,\n"
                    "  \"max_force_N\": %.17g,\n  \"max_force_over_load\": %.17g,\n  \"t_max_force_s\": %.17g,\n"
                    "  \"min_force_N\": %.17g,\n  \"loss_of_contact_s\": %.17g,\n  \"separations\": %zu,\n"
@@ -273,16 +273,16 @@ int wr_cli_flat(int argc, char **argv)
                        "%.4g ms\n", j + 1, mb.pos[j] - mb.pos[0],
                        wr_model_get_spec(mb.model)->load_N[j], wr[j].max_force_N,
                        wr[j].min_force_N, 1e3 * wr[j].loss_of_contact_s);
-            if (use_mb) wr_cli_mb_print_sleeper(stdout, &mb, 0);
+            if (use_mb) cli_mb_print_sleeper(stdout, &mb, 0);
         }
     }
-    wr_cli_mb_free(&mb);
-    wr_cli_model_free(&m);
+    cli_mb_free(&mb);
+    cli_model_free(&m);
     if (plot) {
         fclose(tf);
         if (out || !history) fwrite(tbuf, 1, tlen, o.fp);
     }
-    rc = (out || !history) && wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
+    rc = (out || !history) && cli_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
     if (!rc && plot) rc = plot_flat(plot, tbuf, tlen, history, use_mb, m.sim.load_N, &f, rounded);
     free(tbuf);
     return rc;

@@ -7,7 +7,7 @@
 #include "plot.h"
 #include "harmonic_cli.h"
 
-const char wr_cli_harmonic_summary[] = "one harmonic-roughness run to steady state (TM 852 §3)";
+const char cli_harmonic_summary[] = "one harmonic-roughness run to steady state (TM 852 §3)";
 
 typedef struct hist {
     FILE *fp;      /* --out, or NULL */
@@ -18,29 +18,29 @@ typedef struct hist {
 static int history_row(void *ctx, const wr_sim_sample *x)
 {
     const hist *h = ctx;
-    if (h->plot) wr_cli_history_row(h->plot, x);
+    if (h->plot) cli_history_row(h->plot, x);
     if (!h->fp) return 0;
     if (!isnan(h->load_N)) fprintf(h->fp, "%.6g,", h->load_N);
-    return wr_cli_history_row(h->fp, x);
+    return cli_history_row(h->fp, x);
 }
 
 static int mb_history_row(void *ctx, int N, const wr_sim_sample *x)
 {
     const hist *h = ctx;
     if (h->plot) {
-        wr_cli_mb_history_row(h->plot, N, x);
+        cli_mb_history_row(h->plot, N, x);
         fputc('\n', h->plot);
     }
     if (!h->fp) return 0;
     if (!isnan(h->load_N)) fprintf(h->fp, "%.6g,", h->load_N);
-    wr_cli_mb_history_row(h->fp, N, x);
+    cli_mb_history_row(h->fp, N, x);
     fputc('\n', h->fp);
     return 0;
 }
 
 /* The per-wheel results of a multibody run (mb NULL: one wheel, today's path). */
 typedef struct mb_case {
-    const wr_cli_mb *mb;
+    const cli_mb *mb;
     const wr_harmonic_result *r; /* n_wheels */
     const double *f_eq1;         /* n_wheels */
 } mb_case;
@@ -60,7 +60,7 @@ static void json_result(FILE *f, const wr_harmonic_result *r, double f_eq1, doub
         {"t_steady_s", r->t_steady_s}, {"steady_state_residual", r->residual}};
     for (size_t i = 0; i < sizeof v / sizeof *v; i++) {
         fprintf(f, ",%s%s\"%s\": ", sep, ind, v[i].k);
-        wr_json_num(f, v[i].v);
+        cli_json_num(f, v[i].v);
     }
 }
 
@@ -69,9 +69,9 @@ static void json_harmonics(FILE *f, const wr_harmonic_result *r, double freq)
     fprintf(f, "[");
     for (int k = 0; k < WR_HARMONIC_NHARM; k++) {
         fprintf(f, "%s{\"f_Hz\": ", k ? ", " : "");
-        wr_json_num(f, (k + 1) * freq);
+        cli_json_num(f, (k + 1) * freq);
         fprintf(f, ", \"amplitude_N\": ");
-        wr_json_num(f, r->harmonic_N[k]);
+        cli_json_num(f, r->harmonic_N[k]);
         fprintf(f, "}");
     }
     fprintf(f, "]");
@@ -82,41 +82,41 @@ static void json_wheels(FILE *f, const mb_case *mc, double freq, const char *ind
     const wr_model_spec *sp = wr_model_get_spec(mc->mb->model);
     char in2[16];
     snprintf(in2, sizeof in2, "%s  ", ind);
-    wr_cli_mb_json_model(f, mc->mb, in2);
+    cli_mb_json_model(f, mc->mb, in2);
     fprintf(f, ",\n%s  \"wheels\": [", ind);
     for (int j = 0; j < sp->n_wheels; j++) {
         const wr_harmonic_result *r = &mc->r[j];
         double u0, Kt;
         wr_model_contact_static(mc->mb->model, j, &u0, &Kt);
         fprintf(f, "%s\n%s    ", j ? "," : "", ind);
-        wr_cli_mb_json_wheel_head(f, mc->mb, j);
+        cli_mb_json_wheel_head(f, mc->mb, j);
         fprintf(f, ", \"roughness_amplitude_m\": ");
-        wr_json_num(f, r->amplitude_m);
+        cli_json_num(f, r->amplitude_m);
         json_result(f, r, mc->f_eq1[j],
                     wr_model_eq1_deflection_ratio(mc->mb->model, j, mc->f_eq1[j], r->amplitude_m),
                     u0, Kt, "", " ");
         fprintf(f, ", \"period_multiple\": %d, \"harmonics\": ", r->period_multiple);
         json_harmonics(f, r, freq);
-        wr_cli_mb_json_sleeper(f, mc->mb, j, " ");
+        cli_mb_json_sleeper(f, mc->mb, j, " ");
         fprintf(f, "}");
     }
     fprintf(f, "\n%s  ]", ind);
 }
 
-static void json_case(FILE *f, const wr_cli_model *m, const wr_harmonic_result *r, double W,
+static void json_case(FILE *f, const cli_model *m, const wr_harmonic_result *r, double W,
                       double freq, double R, const char *contact, double f_eq1, double u_eq1,
                       double u0, double K_t, const char *ind, const mb_case *mc)
 {
     fprintf(f, "%s{\n%s  ", ind, ind);
-    wr_cli_track_json(f, m);
+    cli_track_json(f, m);
     fprintf(f, ",\n%s  \"freq_Hz\": ", ind);
-    wr_json_num(f, freq);
+    cli_json_num(f, freq);
     fprintf(f, ",\n%s  \"load_N\": ", ind);
-    wr_json_num(f, W);
+    cli_json_num(f, W);
     fprintf(f, ",\n%s  \"contact\": ", ind);
-    wr_json_str(f, contact);
+    cli_json_str(f, contact);
     fprintf(f, ",\n%s  \"roughness_amplitude_m\": ", ind);
-    wr_json_num(f, R);
+    cli_json_num(f, R);
     char in2[16];
     snprintf(in2, sizeof in2, "%s  ", ind);
     json_result(f, r, f_eq1, u_eq1, u0, K_t, in2, "\n");
@@ -127,7 +127,7 @@ static void json_case(FILE *f, const wr_cli_model *m, const wr_harmonic_result *
     if (mc && mc->mb) {
         char sep[24];
         snprintf(sep, sizeof sep, "\n%s  ", ind);
-        wr_cli_mb_json_sleeper(f, mc->mb, 0, sep);
+        cli_mb_json_sleeper(f, mc->mb, 0, sep);
         json_wheels(f, mc, freq, ind);
     }
     fprintf(f, "\n%s}", ind);
@@ -135,19 +135,19 @@ static void json_case(FILE *f, const wr_cli_model *m, const wr_harmonic_result *
 
 /* One harmonic case: its options, model and results (harmonic_cli.h). The option table holds
  * pointers into this struct: it lives on the heap and does not move. */
-struct wr_cli_hcase {
-    wr_cli_model m;
+struct cli_hcase {
+    cli_model m;
     wr_harmonic_params hp;
     double freq, amp, scale, speed;
     const char *out, *plot;
     int json;
-    wr_dlist loads;
-    wr_optset s;
-    wr_cli_mb mb;
+    cli_dlist loads;
+    cli_optset s;
+    cli_mb mb;
     int use_mb, nl, NW;
     wr_harmonic_result *res, *wres;
     double *wfeq, *f_eq1, *u_eq1, *u0, *Kt;
-    wr_model_siso siso;      /* wr_cli_harmonic_prepare: the one-wheel model's run */
+    wr_model_siso siso;      /* cli_harmonic_prepare: the one-wheel model's run */
     const char *method;      /* --method time|periodic */
     int periodic;            /* --method periodic: the periodic solver, no time domain */
     wr_model_sleeper_passing *psp; /* periodic: nl x NW */
@@ -155,7 +155,7 @@ struct wr_cli_hcase {
     wr_harmonic_params run_hp;
 };
 
-static const wr_cmd cmd = {
+static const cli_cmd cmd = {
     "harmonic", "--freq HZ [options]",
     "Roughness r = R sin(2 pi f t) with R = 10 um x (1000 Hz/f) x scale (TM 852 Fig. 4), or\n"
     "--amplitude R. Runs eq. (7) by RK4 from static equilibrium until the response is\n"
@@ -177,10 +177,10 @@ static const wr_cmd cmd = {
     "  wrsim harmonic --method periodic --moving --speed 20 --amplitude 0 --track discrete \\\n"
     "      --wheels 2 --axle-spacing 2.5 --load 50kN --json"};
 
-void wr_cli_harmonic_free(wr_cli_hcase *c)
+void cli_harmonic_free(cli_hcase *c)
 {
     if (!c) return;
-    wr_cli_mb_free(&c->mb);
+    cli_mb_free(&c->mb);
     free(c->wres);
     free(c->wfeq);
     free(c->res);
@@ -190,59 +190,59 @@ void wr_cli_harmonic_free(wr_cli_hcase *c)
     free(c->Kt);
     free(c->psp);
     free(c->pst);
-    wr_cli_model_free(&c->m);
+    cli_model_free(&c->m);
     free(c);
 }
 
-int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
+int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
 {
     *outp = NULL;
-    wr_cli_hcase *c = calloc(1, sizeof *c);
+    cli_hcase *c = calloc(1, sizeof *c);
     if (!c) {
-        wr_cli_error(cmd.name, "out of memory");
+        cli_error(cmd.name, "out of memory");
         return WR_EXIT_FAIL;
     }
-    wr_cli_model_defaults(&c->m);
+    cli_model_defaults(&c->m);
     wr_harmonic_params_default(&c->hp);
     c->freq = NAN, c->amp = NAN, c->scale = 1.0;
     c->out = c->plot = NULL;
     c->json = 0;
-    c->loads = (wr_dlist){1, {c->m.sim.load_N}};
-    wr_opt_add(&c->s, (wr_opt){"freq", OPT_DOUBLE, Q_FREQ, &c->freq, "HZ", "roughness frequency (required; a --moving run on the discrete track with --amplitude 0 may leave it out and is analysed over whole sleeper-passing periods, V/d)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &c->scale, "X", "factor on the Fig. 4 amplitude (default 1; the paper also uses 3)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"amplitude", OPT_DOUBLE, Q_LENGTH, &c->amp, "M", "roughness amplitude R, instead of Fig. 4 (not with --amp-scale)", NULL});
-    wr_cli_model_options(&c->m, &c->s);
-    wr_cli_load_option(&c->s, &c->loads);
-    wr_opt_add(&c->s, (wr_opt){"steps-per-period", OPT_INT, Q_NUMBER, &c->hp.min_steps_per_period, "N", "at least N RK4 steps per period (default 128)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"tol", OPT_DOUBLE, Q_NUMBER, &c->hp.tol, "X", "steady-state tolerance, relative to the force range (default 1e-7)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"t-max", OPT_DOUBLE, Q_TIME, &c->hp.t_max_s, "S", "give up after this simulated time (default 10 s)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"periods", OPT_INT, Q_NUMBER, &c->hp.history_periods, "N", "periods of steady-state history written by --out (default 2)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &c->out, "FILE.csv", "write the time history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N; load_N first for several loads)", NULL});
+    c->loads = (cli_dlist){1, {c->m.sim.load_N}};
+    cli_opt_add(&c->s, (cli_opt){"freq", OPT_DOUBLE, Q_FREQ, &c->freq, "HZ", "roughness frequency (required; a --moving run on the discrete track with --amplitude 0 may leave it out and is analysed over whole sleeper-passing periods, V/d)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &c->scale, "X", "factor on the Fig. 4 amplitude (default 1; the paper also uses 3)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"amplitude", OPT_DOUBLE, Q_LENGTH, &c->amp, "M", "roughness amplitude R, instead of Fig. 4 (not with --amp-scale)", NULL});
+    cli_model_options(&c->m, &c->s);
+    cli_load_option(&c->s, &c->loads);
+    cli_opt_add(&c->s, (cli_opt){"steps-per-period", OPT_INT, Q_NUMBER, &c->hp.min_steps_per_period, "N", "at least N RK4 steps per period (default 128)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"tol", OPT_DOUBLE, Q_NUMBER, &c->hp.tol, "X", "steady-state tolerance, relative to the force range (default 1e-7)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"t-max", OPT_DOUBLE, Q_TIME, &c->hp.t_max_s, "S", "give up after this simulated time (default 10 s)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"periods", OPT_INT, Q_NUMBER, &c->hp.history_periods, "N", "periods of steady-state history written by --out (default 2)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &c->out, "FILE.csv", "write the time history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N; load_N first for several loads)", NULL});
     cli_plot_option(&c->s, &c->plot, "the contact force over the analysed periods (wheel 1, first load), loss of contact shaded");
-    wr_opt_add(&c->s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &c->json, NULL, "print a JSON summary on stdout (an array for several loads)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"json", OPT_FLAG, Q_NUMBER, &c->json, NULL, "print a JSON summary on stdout (an array for several loads)", NULL});
     c->speed = NAN;
-    wr_opt_add(&c->s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &c->speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1); the speed of a --moving contact", NULL});
-    wr_opt_add(&c->s, (wr_opt){"method", OPT_STRING, Q_NUMBER, &c->method, "time|periodic", "time: the time-domain run (default); periodic: the steady sleeper passing of --moving wheels by the periodic solver (discrete track, --amplitude 0, rigid wheels, contacts linearised; docs/multibody.md)", NULL});
-    wr_cli_mb_options(&c->mb, &c->s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
-    int ex, rc = wr_cli_parse(&cmd, &c->s, argc, argv, &ex);
+    cli_opt_add(&c->s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &c->speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1); the speed of a --moving contact", NULL});
+    cli_opt_add(&c->s, (cli_opt){"method", OPT_STRING, Q_NUMBER, &c->method, "time|periodic", "time: the time-domain run (default); periodic: the steady sleeper passing of --moving wheels by the periodic solver (discrete track, --amplitude 0, rigid wheels, contacts linearised; docs/multibody.md)", NULL});
+    cli_mb_options(&c->mb, &c->s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
+    int ex, rc = cli_parse(&cmd, &c->s, argc, argv, &ex);
     if (rc || ex) goto fail;
-    const int use_mb = c->use_mb = wr_cli_mb_active(&c->mb, &c->s);
+    const int use_mb = c->use_mb = cli_mb_active(&c->mb, &c->s);
     rc = WR_EXIT_USAGE;
     if (c->method && strcmp(c->method, "time") && strcmp(c->method, "periodic")) {
-        wr_cli_error(cmd.name, "--method %s: must be time or periodic", c->method);
+        cli_error(cmd.name, "--method %s: must be time or periodic", c->method);
         goto fail;
     }
     c->periodic = c->mb.periodic = c->method && !strcmp(c->method, "periodic");
-    if (use_mb && (rc = wr_cli_mb_check(&c->mb, &c->s, c->speed, cmd.name))) goto fail;
+    if (use_mb && (rc = cli_mb_check(&c->mb, &c->s, c->speed, cmd.name))) goto fail;
     rc = WR_EXIT_USAGE;
     if (use_mb && c->mb.loads.n) c->loads.v[0] = c->mb.loads.v[0]; /* wheel 1's, at the top level */
     if (!use_mb && !isnan(c->speed)) {
-        wr_cli_error(cmd.name, "--speed applies to several wheels (--wheels N) or a --moving "
+        cli_error(cmd.name, "--speed applies to several wheels (--wheels N) or a --moving "
                                "contact: one wheel stands on a fixed point of the track");
         goto fail;
     }
     if (!isnan(c->speed) && !(c->speed > 0 && isfinite(c->speed))) {
-        wr_cli_error(cmd.name, "--speed %g m/s: must be positive", c->speed);
+        cli_error(cmd.name, "--speed %g m/s: must be positive", c->speed);
         goto fail;
     }
     if (c->periodic) {
@@ -250,18 +250,18 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
                                              "moving-split", "excite", "steps-per-period", "tol",
                                              "t-max", "dt"};
         if (!use_mb || !c->mb.moving) {
-            wr_cli_error(cmd.name, "--method periodic computes wheels rolling over the sleepers: "
+            cli_error(cmd.name, "--method periodic computes wheels rolling over the sleepers: "
                                    "give --moving --speed V");
             goto fail;
         }
         if (isnan(c->amp) || c->amp != 0.0) {
-            wr_cli_error(cmd.name, "--method periodic has no roughness (the sleepers excite): "
+            cli_error(cmd.name, "--method periodic has no roughness (the sleepers excite): "
                                    "give --amplitude 0");
             goto fail;
         }
         for (size_t i = 0; i < sizeof unused / sizeof *unused; i++)
-            if (wr_opt_given(&c->s, unused[i])) {
-                wr_cli_error(cmd.name, "--%s sets the time-domain run; --method periodic has "
+            if (cli_opt_given(&c->s, unused[i])) {
+                cli_error(cmd.name, "--%s sets the time-domain run; --method periodic has "
                                        "none", unused[i]);
                 goto fail;
             }
@@ -270,33 +270,33 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
     /* a wheel rolling with no roughness: the sleepers excite, --freq may be left out */
     const int sleepers_only = use_mb && c->mb.moving && c->amp == 0.0;
     if (isnan(c->freq) && !sleepers_only) {
-        wr_cli_error(cmd.name, "--freq is required (roughness frequency in Hz)");
+        cli_error(cmd.name, "--freq is required (roughness frequency in Hz)");
         goto fail;
     }
     if (!isnan(c->freq) && (!(c->freq > 0) || !isfinite(c->freq))) {
-        wr_cli_error(cmd.name, "--freq %g Hz: must be a positive frequency", c->freq);
+        cli_error(cmd.name, "--freq %g Hz: must be a positive frequency", c->freq);
         goto fail;
     }
-    if (!isnan(c->amp) && wr_opt_given(&c->s, "amp-scale")) {
-        wr_cli_error(cmd.name, "give --amplitude R or --amp-scale X (a factor on the Fig. 4 "
+    if (!isnan(c->amp) && cli_opt_given(&c->s, "amp-scale")) {
+        cli_error(cmd.name, "give --amplitude R or --amp-scale X (a factor on the Fig. 4 "
                                "amplitude), not both");
         goto fail;
     }
     if (c->plot && (rc = cli_plot_check(c->plot, c->out, cmd.name))) goto fail;
     if (c->plot && c->periodic) {
-        wr_cli_error(cmd.name, "--plot draws the time-domain run; --method periodic has none");
+        cli_error(cmd.name, "--plot draws the time-domain run; --method periodic has none");
         rc = WR_EXIT_USAGE;
         goto fail;
     }
-    if (!wr_opt_given(&c->s, "out") && !c->plot && wr_opt_given(&c->s, "periods")) {
-        wr_cli_error(cmd.name, "--periods sets the history written by --out: give --out FILE");
+    if (!cli_opt_given(&c->s, "out") && !c->plot && cli_opt_given(&c->s, "periods")) {
+        cli_error(cmd.name, "--periods sets the history written by --out: give --out FILE");
         goto fail;
     }
-    if ((rc = wr_cli_model_build_loads(&c->m, &c->loads, "load", cmd.name))) goto fail;
+    if ((rc = cli_model_build_loads(&c->m, &c->loads, "load", cmd.name))) goto fail;
     rc = WR_EXIT_USAGE;
     if (isnan(c->freq)) { /* sleepers_only: the analysis period is the sleeper passing's, d/V */
         if (!(c->m.has_exact && c->m.exact.kind == WR_TRACK_DISCRETE)) {
-            wr_cli_error(cmd.name, "--freq is required: with --amplitude 0 on the continuous "
+            cli_error(cmd.name, "--freq is required: with --amplitude 0 on the continuous "
                          "track nothing excites the rolling wheel");
             goto fail;
         }
@@ -307,13 +307,13 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
     const int zero_ok = use_mb && c->mb.moving; /* the force still varies at V/d */
     if (!(c->scale > 0) || !isfinite(c->scale) || !isfinite(c->hp.amplitude_m) ||
         !(c->hp.amplitude_m > 0 || (zero_ok && c->hp.amplitude_m == 0.0))) {
-        wr_cli_error(cmd.name, "roughness amplitude %g m (%s %g): must be %s and finite",
+        cli_error(cmd.name, "roughness amplitude %g m (%s %g): must be %s and finite",
                      c->hp.amplitude_m, isnan(c->amp) ? "--amp-scale" : "--amplitude",
                      isnan(c->amp) ? c->scale : c->amp, zero_ok ? "non-negative" : "positive");
         goto fail;
     }
     if ((c->out || c->plot) && c->hp.history_periods < 1) {
-        wr_cli_error(cmd.name, "--periods %d: --out needs at least 1 period of history",
+        cli_error(cmd.name, "--periods %d: --out needs at least 1 period of history",
                      c->hp.history_periods);
         goto fail;
     }
@@ -327,37 +327,37 @@ int wr_cli_harmonic_parse(int argc, char **argv, wr_cli_hcase **outp)
     c->u0 = calloc((size_t)nl, sizeof *c->u0);
     c->Kt = calloc((size_t)nl, sizeof *c->Kt);
     if (!c->res || !c->f_eq1 || !c->u_eq1 || !c->u0 || !c->Kt || !c->wres || !c->wfeq) {
-        wr_cli_error(cmd.name, "out of memory");
+        cli_error(cmd.name, "out of memory");
         rc = WR_EXIT_FAIL;
         goto fail;
     }
     *outp = c;
     return WR_EXIT_OK;
 fail:
-    wr_cli_harmonic_free(c);
+    cli_harmonic_free(c);
     return rc;
 }
 
 /* Load l: the model at that load and the run's parameters. */
-static int set_load(wr_cli_hcase *c, int l)
+static int set_load(cli_hcase *c, int l)
 {
-    int rc = wr_cli_model_set_load(&c->m, c->loads.v[l], "load", cmd.name);
+    int rc = cli_model_set_load(&c->m, c->loads.v[l], "load", cmd.name);
     c->hp.sim = c->m.sim;
     return rc;
 }
 
 /* After load l's run (status st): the checks, eq. (1) and the static contact. */
-static int load_done(wr_cli_hcase *c, int l, int st, const wr_error *e)
+static int load_done(cli_hcase *c, int l, int st, const wr_error *e)
 {
     const int NW = c->NW;
     wr_harmonic_result *r = &c->res[l];
     if (c->use_mb) *r = c->wres[(size_t)l * NW];
     if (st) {
-        wr_cli_error(cmd.name, "%s", e->msg);
-        return wr_cli_exit_code(st);
+        cli_error(cmd.name, "%s", e->msg);
+        return cli_exit_code(st);
     }
     if (!r->converged) {
-        wr_cli_error(cmd.name,
+        cli_error(cmd.name,
                      "no periodic steady state within --t-max %g s at %g N (period-to-period "
                      "residual %.3g, mean force %.6g N): nothing written; raise --t-max or "
                      "check the case",
@@ -375,19 +375,19 @@ static int load_done(wr_cli_hcase *c, int l, int st, const wr_error *e)
         c->u_eq1[l] = wr_model_eq1_deflection_ratio(c->mb.model, 0, c->f_eq1[l], c->hp.amplitude_m);
     }
     if (!isfinite(r->max_force_N) || !isfinite(r->min_force_N) || !isfinite(c->f_eq1[l])) {
-        wr_cli_error(cmd.name, "--load %g N: the force is not finite (max %g N): nothing "
+        cli_error(cmd.name, "--load %g N: the force is not finite (max %g N): nothing "
                      "written", c->m.sim.load_N, r->max_force_N);
         return WR_EXIT_FAIL;
     }
     return WR_EXIT_OK;
 }
 
-int wr_cli_harmonic_single_run(const wr_cli_hcase *c)
+int cli_harmonic_single_run(const cli_hcase *c)
 {
     return !c->use_mb && c->nl == 1 && !c->out && !c->plot;
 }
 
-int wr_cli_harmonic_prepare(wr_cli_hcase *c, const wr_harmonic_params **p, const wr_contact **law,
+int cli_harmonic_prepare(cli_hcase *c, const wr_harmonic_params **p, const wr_contact **law,
                             const wr_track_ops **track, wr_harmonic_result **res)
 {
     int rc = set_load(c, 0);
@@ -396,8 +396,8 @@ int wr_cli_harmonic_prepare(wr_cli_hcase *c, const wr_harmonic_params **p, const
     wr_error err = {0};
     int st = wr_model_siso_get(c->m.model, c->hp.sim.dt_s, &c->siso, &err);
     if (st) {
-        wr_cli_error(cmd.name, "%s", err.msg);
-        return wr_cli_exit_code(st);
+        cli_error(cmd.name, "%s", err.msg);
+        return cli_exit_code(st);
     }
     c->run_hp = c->hp;
     c->run_hp.sim = c->siso.sim;
@@ -408,38 +408,38 @@ int wr_cli_harmonic_prepare(wr_cli_hcase *c, const wr_harmonic_params **p, const
     return WR_EXIT_OK;
 }
 
-int wr_cli_harmonic_done(wr_cli_hcase *c, int st, const wr_error *err)
+int cli_harmonic_done(cli_hcase *c, int st, const wr_error *err)
 {
     return load_done(c, 0, st, err);
 }
 
 /* --method periodic: per load, the spec of the wheels and the periodic solver. */
-static int compute_periodic(wr_cli_hcase *c)
+static int compute_periodic(cli_hcase *c)
 {
     const int nl = c->nl, NW = c->NW;
     c->psp = calloc((size_t)nl * (size_t)NW, sizeof *c->psp);
     c->pst = calloc((size_t)nl, sizeof *c->pst);
     if (!c->psp || !c->pst) {
-        wr_cli_error(cmd.name, "out of memory");
+        cli_error(cmd.name, "out of memory");
         return WR_EXIT_FAIL;
     }
     for (int l = 0; l < nl; l++) {
         wr_model_spec spec;
         wr_error err = {0};
         int rc;
-        if ((rc = wr_cli_mb_spec(&c->mb, &c->m, c->loads.v[l], c->speed, &spec, cmd.name)))
+        if ((rc = cli_mb_spec(&c->mb, &c->m, c->loads.v[l], c->speed, &spec, cmd.name)))
             return rc;
         if ((rc = wr_model_spec_sleeper_passing(&spec, NULL, c->psp + (size_t)l * NW, &c->pst[l],
                                                 &err))) {
-            wr_cli_error(cmd.name, "%s", err.msg);
-            return wr_cli_exit_code(rc);
+            cli_error(cmd.name, "%s", err.msg);
+            return cli_exit_code(rc);
         }
     }
     return WR_EXIT_OK;
 }
 
 /* --method periodic: JSON or text, one block per load. */
-static void write_periodic(const wr_cli_hcase *c)
+static void write_periodic(const cli_hcase *c)
 {
     const int nl = c->nl, NW = c->NW;
     const wr_track_model *tm = wr_track_exact(wr_model_track(c->m.model));
@@ -449,22 +449,22 @@ static void write_periodic(const wr_cli_hcase *c)
         const double W1 = c->mb.loads.n ? c->mb.loads.v[0] : c->loads.v[l];
         if (c->json) {
             printf("%s{\"method\": \"periodic\", \"track_model\": ", nl > 1 ? "  " : "");
-            wr_json_str(stdout, c->m.track);
+            cli_json_str(stdout, c->m.track);
             printf(", \"speed_m_s\": ");
-            wr_json_num(stdout, c->speed);
+            cli_json_num(stdout, c->speed);
             printf(", \"load_N\": ");
-            wr_json_num(stdout, W1);
+            cli_json_num(stdout, W1);
             printf(", \"contact\": \"linearised\", \"n_wheels\": %d", NW);
-            wr_cli_sleeper_json(stdout, &sp[0], " ");
+            cli_sleeper_json(stdout, &sp[0], " ");
             printf(", \"quadrature_points\": %ld, \"symmetry_defect\": ", c->pst[l].n_points);
-            wr_json_num(stdout, c->pst[l].symmetry_defect);
+            cli_json_num(stdout, c->pst[l].symmetry_defect);
             printf(", \"wheels\": [");
             for (int j = 0; j < NW; j++) {
                 printf("%s{\"index\": %d, \"position_m\": ", j ? ", " : "", j + 1);
-                wr_json_num(stdout, c->mb.pos[j] - c->mb.pos[0]);
+                cli_json_num(stdout, c->mb.pos[j] - c->mb.pos[0]);
                 printf(", \"load_N\": ");
-                wr_json_num(stdout, c->mb.loads.n ? c->mb.loads.v[j] : c->loads.v[l]);
-                wr_cli_sleeper_json(stdout, &sp[j], " ");
+                cli_json_num(stdout, c->mb.loads.n ? c->mb.loads.v[j] : c->loads.v[l]);
+                cli_sleeper_json(stdout, &sp[j], " ");
                 printf("}");
             }
             printf("]}%s\n", nl > 1 && l + 1 < nl ? "," : "");
@@ -475,13 +475,13 @@ static void write_periodic(const wr_cli_hcase *c)
                NW > 1 ? "s" : "", c->speed, tm ? tm->discrete.d_m : (double)NAN, W1);
         for (int j = 0; j < NW; j++) {
             printf("  wheel %d at %g m:\n", j + 1, c->mb.pos[j] - c->mb.pos[0]);
-            wr_cli_sleeper_print(stdout, &sp[j], 1);
+            cli_sleeper_print(stdout, &sp[j], 1);
         }
     }
     if (c->json && nl > 1) printf("]\n");
 }
 
-int wr_cli_harmonic_compute(wr_cli_hcase *c)
+int cli_harmonic_compute(cli_hcase *c)
 {
     const int nl = c->nl, NW = c->NW, use_mb = c->use_mb;
     if (c->periodic) return compute_periodic(c);
@@ -496,17 +496,17 @@ int wr_cli_harmonic_compute(wr_cli_hcase *c)
         if (cli_plot_open(&pl, c->plot, 900, 500, title, cmd.name)) return WR_EXIT_FAIL;
         have_plot = 1;
         h.plot = pl.csv.fp;
-        if (use_mb) wr_cli_mb_history_header(h.plot, NW);
+        if (use_mb) cli_mb_history_header(h.plot, NW);
         else fprintf(h.plot, WR_CLI_HISTORY_HEADER);
         fputc('\n', h.plot);
     }
     if (c->out) {
-        if (wr_out_open(&o, c->out, cmd.name)) return WR_EXIT_FAIL;
+        if (cli_out_open(&o, c->out, cmd.name)) return WR_EXIT_FAIL;
         have_out = 1;
         h.fp = o.fp;
         if (use_mb) {
             fprintf(h.fp, "%s", nl > 1 ? "load_N," : "");
-            wr_cli_mb_history_header(h.fp, NW);
+            cli_mb_history_header(h.fp, NW);
             fputc('\n', h.fp);
         } else {
             fprintf(h.fp, "%s" WR_CLI_HISTORY_HEADER "\n", nl > 1 ? "load_N," : "");
@@ -518,10 +518,10 @@ int wr_cli_harmonic_compute(wr_cli_hcase *c)
         wr_error err = {0};
         int st;
         if (use_mb) {
-            if ((rc = wr_cli_mb_build(&c->mb, &c->m, c->loads.v[l], c->speed, cmd.name))) goto done;
+            if ((rc = cli_mb_build(&c->mb, &c->m, c->loads.v[l], c->speed, cmd.name))) goto done;
             c->m.quiet = 1; /* the track fit is reported once */
             st = wr_model_harmonic_run(c->mb.model, &c->hp, !strcmp(c->m.contact, "linear"),
-                                       wr_opt_given(&c->s, "excite") ? c->mb.excite : 0,
+                                       cli_opt_given(&c->s, "excite") ? c->mb.excite : 0,
                                        c->wres + (size_t)l * NW, c->wfeq + (size_t)l * NW,
                                        c->mb.sp, h.fp || h.plot ? mb_history_row : NULL, &h, &err);
         } else {
@@ -534,7 +534,7 @@ int wr_cli_harmonic_compute(wr_cli_hcase *c)
     rc = WR_EXIT_OK;
     if (c->out) {
         have_out = 0;
-        if (wr_out_commit(&o, cmd.name)) rc = WR_EXIT_FAIL;
+        if (cli_out_commit(&o, cmd.name)) rc = WR_EXIT_FAIL;
     }
     if (have_plot) {
         have_plot = 0;
@@ -543,12 +543,12 @@ int wr_cli_harmonic_compute(wr_cli_hcase *c)
         else cli_plot_abort(&pl);
     }
 done:
-    if (have_out) wr_out_abort(&o);
+    if (have_out) cli_out_abort(&o);
     if (have_plot) cli_plot_abort(&pl);
     return rc;
 }
 
-int wr_cli_harmonic_write(wr_cli_hcase *c)
+int cli_harmonic_write(cli_hcase *c)
 {
     const int nl = c->nl, NW = c->NW, use_mb = c->use_mb;
     const wr_harmonic_result *res = c->res, *wres = c->wres;
@@ -598,7 +598,7 @@ int wr_cli_harmonic_write(wr_cli_hcase *c)
             for (int k = 0; k < WR_HARMONIC_NHARM; k++) printf(" %df: %.4g", k + 1, r->harmonic_N[k]);
             printf("\n");
         }
-        if (moving) wr_cli_mb_print_sleeper(stdout, &c->mb, 0);
+        if (moving) cli_mb_print_sleeper(stdout, &c->mb, 0);
         for (int j = 0; use_mb && j < NW; j++) {
             const wr_harmonic_result *w = &wres[(size_t)l * NW + j];
             printf("  wheel %d %s %g m, %g N: max dynamic force %.6g N (eq. 1: %.6g N), min "
@@ -613,17 +613,17 @@ int wr_cli_harmonic_write(wr_cli_hcase *c)
 }
 
 
-int wr_cli_harmonic(int argc, char **argv)
+int cli_harmonic(int argc, char **argv)
 {
-    wr_cli_hcase *c;
-    int rc = wr_cli_harmonic_parse(argc, argv, &c);
+    cli_hcase *c;
+    int rc = cli_harmonic_parse(argc, argv, &c);
     if (rc || !c) return rc;
-    if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
-        wr_cli_harmonic_free(c);
+    if (cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
+        cli_harmonic_free(c);
         return WR_EXIT_OK;
     }
-    rc = wr_cli_harmonic_compute(c);
-    if (!rc) rc = wr_cli_harmonic_write(c);
-    wr_cli_harmonic_free(c);
+    rc = cli_harmonic_compute(c);
+    if (!rc) rc = cli_harmonic_write(c);
+    cli_harmonic_free(c);
     return rc;
 }

@@ -8,7 +8,7 @@
 #include "cli.h"
 #include "plot.h"
 
-const char wr_cli_impact_summary[] =
+const char cli_impact_summary[] =
     "impact force of a flat or rail joint, as equivalent roughness for CNOSSOS (beyond TM 852)";
 
 
@@ -24,13 +24,13 @@ static int plot_impact(const char *path, const wr_impact_result *r, const char *
     double lam[WR_CNOSSOS_NLAMBDA], roll[WR_CNOSSOS_NFREQ];
     if (wr_cnossos_row_load(WR_CNOSSOS_WHEEL_ROUGHNESS, "cnossos:3", NULL, &w, &err) ||
         wr_cnossos_row_load(WR_CNOSSOS_RAIL_ROUGHNESS, "cnossos:3", NULL, &ra, &err)) {
-        wr_cli_error("impact", "--plot: %s", err.msg);
+        cli_error("impact", "--plot: %s", err.msg);
         return WR_EXIT_FAIL;
     }
     for (int i = 0; i < WR_CNOSSOS_NLAMBDA; i++)
         lam[i] = 10 * log10(pow(10, w.value_dB[i] / 10) + pow(10, ra.value_dB[i] / 10));
     if (wr_cnossos_lambda_to_freq(lam, r->speed_m_s, WR_CNOSSOS_INTERP_ENERGY, roll, NULL, &err)) {
-        wr_cli_error("impact", "--plot: %s", err.msg);
+        cli_error("impact", "--plot: %s", err.msg);
         return WR_EXIT_FAIL;
     }
     cli_plot p;
@@ -57,9 +57,9 @@ static int plot_impact(const char *path, const wr_impact_result *r, const char *
     return cli_plot_finish(&p, "impact");
 }
 
-int wr_cli_impact(int argc, char **argv)
+int cli_impact(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "impact", "(--flat L | --joint step:H[:GAP] | --dip D:L) --speed V [--load W] [options]",
         "Simulates one passage of an impact at --speed with the non-linear Hertz contact (loss of\n"
         "contact allowed), from static equilibrium: a wheel flat (new, or --rounded, as 'wrsim\n"
@@ -77,8 +77,8 @@ int wr_cli_impact(int argc, char **argv)
         "  wrsim impact --flat 50mm --speed 80km/h --load 50kN --out flat50.csv\n"
         "  wrsim impact --joint step:2mm --speed 100km/h --joint-density 2 --json\n"
         "  wrsim emission --speed 80km/h --impact flat50.csv"};
-    wr_cli_model m;
-    wr_cli_model_defaults(&m);
+    cli_model m;
+    cli_model_defaults(&m);
     wr_impact imp;
     wr_impact_default(&imp);
     wr_impact_params ip;
@@ -87,56 +87,56 @@ int wr_cli_impact(int argc, char **argv)
     const char *joint = NULL, *dip = NULL, *out = NULL, *cf = NULL, *plot = NULL;
     int rounded = 0, json = 0;
     double depth = 0.0;
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"flat", OPT_DOUBLE, Q_LENGTH, &flat_len, "L", "wheel flat of length L (e.g. 50mm)", NULL});
-    wr_opt_add(&s, (wr_opt){"rounded", OPT_FLAG, Q_NUMBER, &rounded, NULL, "the flat is rounded (1 - cos, as 'wrsim flat --rounded')", NULL});
-    wr_opt_add(&s, (wr_opt){"depth", OPT_DOUBLE, Q_LENGTH, &depth, "M", "rounded flat depth (default: that of a new flat of length L/sqrt 2)", NULL});
-    wr_opt_add(&s, (wr_opt){"joint", OPT_STRING, Q_NUMBER, &joint, "step:H[:GAP]", "step joint: height H (down > 0, up < 0), gap GAP (default 5 mm)", NULL});
-    wr_opt_add(&s, (wr_opt){"dip", OPT_STRING, Q_NUMBER, &dip, "D:L", "dipped joint: depth D over length L (e.g. 1mm:0.6m)", NULL});
-    wr_opt_add(&s, (wr_opt){"joint-density", OPT_DOUBLE, Q_NUMBER, &imp.joint_density_per_100m, "N", "joints per 100 m (joints, dips; default 1)", NULL});
-    wr_opt_add(&s, (wr_opt){"wheel-radius", OPT_DOUBLE, Q_LENGTH, &R, "M", "wheel rolling radius R (default 0.46 m)", NULL});
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "V", "train speed (required)", NULL});
-    wr_opt_add(&s, (wr_opt){"tail", OPT_DOUBLE, Q_TIME, &ip.tail_s, "S", "simulated time after the impact (default 0.1 s)", NULL});
-    wr_opt_add(&s, (wr_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cf, "ROW", "CNOSSOS contact filter to subtract from the wavelength-band values (default none)", NULL});
-    wr_cli_model_options(&m, &s);
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the CNOSSOS impact-roughness row here", NULL});
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"flat", OPT_DOUBLE, Q_LENGTH, &flat_len, "L", "wheel flat of length L (e.g. 50mm)", NULL});
+    cli_opt_add(&s, (cli_opt){"rounded", OPT_FLAG, Q_NUMBER, &rounded, NULL, "the flat is rounded (1 - cos, as 'wrsim flat --rounded')", NULL});
+    cli_opt_add(&s, (cli_opt){"depth", OPT_DOUBLE, Q_LENGTH, &depth, "M", "rounded flat depth (default: that of a new flat of length L/sqrt 2)", NULL});
+    cli_opt_add(&s, (cli_opt){"joint", OPT_STRING, Q_NUMBER, &joint, "step:H[:GAP]", "step joint: height H (down > 0, up < 0), gap GAP (default 5 mm)", NULL});
+    cli_opt_add(&s, (cli_opt){"dip", OPT_STRING, Q_NUMBER, &dip, "D:L", "dipped joint: depth D over length L (e.g. 1mm:0.6m)", NULL});
+    cli_opt_add(&s, (cli_opt){"joint-density", OPT_DOUBLE, Q_NUMBER, &imp.joint_density_per_100m, "N", "joints per 100 m (joints, dips; default 1)", NULL});
+    cli_opt_add(&s, (cli_opt){"wheel-radius", OPT_DOUBLE, Q_LENGTH, &R, "M", "wheel rolling radius R (default 0.46 m)", NULL});
+    cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "V", "train speed (required)", NULL});
+    cli_opt_add(&s, (cli_opt){"tail", OPT_DOUBLE, Q_TIME, &ip.tail_s, "S", "simulated time after the impact (default 0.1 s)", NULL});
+    cli_opt_add(&s, (cli_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cf, "ROW", "CNOSSOS contact filter to subtract from the wavelength-band values (default none)", NULL});
+    cli_model_options(&m, &s);
+    cli_opt_add(&s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the CNOSSOS impact-roughness row here", NULL});
     cli_plot_option(&s, &plot, "the impact's equivalent roughness per band against the rolling roughness of the CNOSSOS-EU default wheel and rail (cnossos:3 each), and its force level");
-    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary with the band spectra", NULL});
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    cli_opt_add(&s, (cli_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary with the band spectra", NULL});
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
     int nkind = !isnan(flat_len) + (joint != NULL && dip == NULL) + (dip != NULL);
     if (nkind != 1) {
-        wr_cli_error(cmd.name, "give one of --flat, --joint or --dip (--joint with --dip: a dipped "
+        cli_error(cmd.name, "give one of --flat, --joint or --dip (--joint with --dip: a dipped "
                                "joint with a step)");
         return WR_EXIT_USAGE;
     }
-    if (!isnan(flat_len) && wr_opt_given(&s, "joint-density")) {
-        wr_cli_error(cmd.name, "--joint-density applies to --joint and --dip (a flat impacts once "
+    if (!isnan(flat_len) && cli_opt_given(&s, "joint-density")) {
+        cli_error(cmd.name, "--joint-density applies to --joint and --dip (a flat impacts once "
                                "per wheel revolution, V/(2 pi R))");
         return WR_EXIT_USAGE;
     }
     if (cf && !out && !json) {
-        wr_cli_error(cmd.name, "--contact-filter %s changes only the wavelength-band values, which "
+        cli_error(cmd.name, "--contact-filter %s changes only the wavelength-band values, which "
                                "--out and --json give (the text table is per frequency band): "
                                "give one of them", cf);
         return WR_EXIT_USAGE;
     }
     if (isnan(speed)) {
-        wr_cli_error(cmd.name, "--speed is required");
+        cli_error(cmd.name, "--speed is required");
         return WR_EXIT_USAGE;
     }
     if ((rounded || depth != 0.0) && isnan(flat_len)) {
-        wr_cli_error(cmd.name, "--rounded and --depth apply to a --flat");
+        cli_error(cmd.name, "--rounded and --depth apply to a --flat");
         return WR_EXIT_USAGE;
     }
-    if (wr_opt_given(&s, "depth") && !(depth > 0)) {
-        wr_cli_error(cmd.name, "--depth %g m: a rounded flat's depth must be positive (omit "
+    if (cli_opt_given(&s, "depth") && !(depth > 0)) {
+        cli_error(cmd.name, "--depth %g m: a rounded flat's depth must be positive (omit "
                                "--depth for that of a new flat of length L/sqrt 2)", depth);
         return WR_EXIT_USAGE;
     }
     if (depth != 0.0 && !rounded) {
-        wr_cli_error(cmd.name, "--depth %g m applies to a --rounded flat", depth);
+        cli_error(cmd.name, "--depth %g m applies to a --rounded flat", depth);
         return WR_EXIT_USAGE;
     }
     char msg[256], what[160];
@@ -151,20 +151,20 @@ int wr_cli_impact(int argc, char **argv)
         snprintf(what, sizeof what, "%s %.4g mm wheel flat", rounded ? "rounded" : "new", 1e3 * flat_len);
     }
     if ((joint || dip) && cli_impact_spec(joint, dip, &imp, what, sizeof what, msg, sizeof msg)) {
-        wr_cli_error(cmd.name, "%s", msg);
+        cli_error(cmd.name, "%s", msg);
         return WR_EXIT_USAGE;
     }
     wr_error err = {0};
     if (wr_impact_check(&imp, &err)) {
-        wr_cli_error(cmd.name, "%s", err.msg);
+        cli_error(cmd.name, "%s", err.msg);
         return WR_EXIT_USAGE;
     }
     wr_cnossos_row A3;
     if (cf && (rc = wr_cnossos_row_load(WR_CNOSSOS_CONTACT_FILTER, cf, NULL, &A3, &err))) {
-        wr_cli_error(cmd.name, "--contact-filter: %s", err.msg);
-        return wr_cli_exit_code(rc) /* malformed content: 1, unreadable: 2 */;
+        cli_error(cmd.name, "--contact-filter: %s", err.msg);
+        return cli_exit_code(rc) /* malformed content: 1, unreadable: 2 */;
     }
-    if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
+    if ((rc = cli_model_build(&m, cmd.name))) return rc;
     wr_model_siso v; /* the model as the impact run takes it: law, track, eq. (1) */
     wr_impact_result r;
     rc = wr_model_siso_get(m.model, m.sim.dt_s, &v, &err);
@@ -172,9 +172,9 @@ int wr_cli_impact(int argc, char **argv)
     if (!rc)
         rc = wr_impact_run(&ip, &imp, strcmp(m.contact, "linear") ? &v.law_nl : &v.law_lin,
                            &v.ops, v.alpha_R, v.alpha_ctx, cf ? A3.value_dB : NULL, &r, &err);
-    wr_cli_model_free(&m);
+    cli_model_free(&m);
     if (rc) {
-        wr_cli_error(cmd.name, "%s", err.msg);
+        cli_error(cmd.name, "%s", err.msg);
         return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
     }
     char desc[160];
@@ -184,51 +184,51 @@ int wr_cli_impact(int argc, char **argv)
         wr_cnossos_row row;
         wr_impact_to_cnossos_row(&r, 1, desc, &row);
         wr_out o;
-        if (wr_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
+        if (cli_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
         if (wr_cnossos_row_write(o.fp, &row, cf ? "wrsim (A3 removed)" : "wrsim", &err)) {
-            wr_cli_error(cmd.name, "%s", err.msg);
-            wr_out_abort(&o);
+            cli_error(cmd.name, "%s", err.msg);
+            cli_out_abort(&o);
             return WR_EXIT_FAIL;
         }
-        if (wr_out_commit(&o, cmd.name)) return WR_EXIT_FAIL;
+        if (cli_out_commit(&o, cmd.name)) return WR_EXIT_FAIL;
     }
     if (json) {
         printf("{\n  \"description\": \"%s\",\n  \"speed_m_s\": ", desc);
-        wr_json_num(stdout, r.speed_m_s);
+        cli_json_num(stdout, r.speed_m_s);
         printf(",\n  \"load_N\": ");
-        wr_json_num(stdout, r.load_N);
+        cli_json_num(stdout, r.load_N);
         printf(",\n  \"impacts_per_100m\": ");
-        wr_json_num(stdout, r.density_per_100m);
+        cli_json_num(stdout, r.density_per_100m);
         printf(",\n  \"rate_per_s\": ");
-        wr_json_num(stdout, r.rate_per_s);
+        cli_json_num(stdout, r.rate_per_s);
         printf(",\n  \"max_force_N\": ");
-        wr_json_num(stdout, r.max_force_N);
+        cli_json_num(stdout, r.max_force_N);
         printf(",\n  \"max_force_over_load\": ");
-        wr_json_num(stdout, r.max_force_over_load);
+        cli_json_num(stdout, r.max_force_over_load);
         printf(",\n  \"min_force_N\": ");
-        wr_json_num(stdout, r.min_force_N);
+        cli_json_num(stdout, r.min_force_N);
         printf(",\n  \"loss_of_contact_s\": ");
-        wr_json_num(stdout, r.loss_of_contact_s);
+        cli_json_num(stdout, r.loss_of_contact_s);
         printf(",\n  \"separations\": %zu,\n  \"dt_s\": ", r.separations);
-        wr_json_num(stdout, r.dt_s);
+        cli_json_num(stdout, r.dt_s);
         printf(",\n  \"bands\": [\n");
         for (int j = 0; j < WR_CNOSSOS_NFREQ; j++) {
             printf("    {\"f_Hz\": %g, \"force_level_dB_re_1N\": ", r.f_nominal_Hz[j]);
-            wr_json_num(stdout, r.force_level_dB[j]);
+            cli_json_num(stdout, r.force_level_dB[j]);
             printf(", \"energy_N2s\": ");
-            wr_json_num(stdout, r.energy_N2s[j]);
+            cli_json_num(stdout, r.energy_N2s[j]);
             printf(", \"transfer_dB_re_1N_m\": ");
-            wr_json_num(stdout, r.transfer_dB[j]);
+            cli_json_num(stdout, r.transfer_dB[j]);
             printf(", \"roughness_eq_dB_re_1um\": ");
-            wr_json_num(stdout, r.roughness_eq_dB[j]);
+            cli_json_num(stdout, r.roughness_eq_dB[j]);
             printf("}%s\n", j + 1 < WR_CNOSSOS_NFREQ ? "," : "");
         }
         printf("  ],\n  \"wavelength_bands\": [\n");
         for (int i = 0; i < WR_CNOSSOS_NLAMBDA; i++) {
             printf("    {\"lambda_mm\": %g, \"f_image_Hz\": ", wr_cnossos_lambda_nominal_mm(i));
-            wr_json_num(stdout, speed / wr_cnossos_lambda_m(i));
+            cli_json_num(stdout, speed / wr_cnossos_lambda_m(i));
             printf(", \"roughness_eq_single_dB_re_1um\": ");
-            wr_json_num(stdout, r.roughness_eq_lambda_dB[i]);
+            cli_json_num(stdout, r.roughness_eq_lambda_dB[i]);
             printf(", \"computed\": %s}%s\n", r.lambda_computed[i] ? "true" : "false",
                    i + 1 < WR_CNOSSOS_NLAMBDA ? "," : "");
         }

@@ -4,14 +4,14 @@
 
 #include "cli.h"
 
-const char wr_cli_params_summary[] = "print the effective model parameters with units";
+const char cli_params_summary[] = "print the effective model parameters with units";
 
-static double wheel_load(const wr_cli_mb *mb, const wr_wheel_params *wp, int j)
+static double wheel_load(const cli_mb *mb, const wr_wheel_params *wp, int j)
 {
     return mb->loads.n ? mb->loads.v[j] : wp->load_N;
 }
 
-static void params_mb_text(const wr_cli_mb *mb, const wr_wheel_params *wp)
+static void params_mb_text(const cli_mb *mb, const wr_wheel_params *wp)
 {
     printf("wheel assembly:\n");
     printf("  unsprung mass M_w              %.6g kg\n", wp->mass_kg);
@@ -37,40 +37,40 @@ static void params_mb_text(const wr_cli_mb *mb, const wr_wheel_params *wp)
                wheel_load(mb, wp, j));
 }
 
-static void params_mb_json(const wr_cli_mb *mb, const wr_wheel_params *wp)
+static void params_mb_json(const cli_mb *mb, const wr_wheel_params *wp)
 {
     printf(",\n  \"wheel\": {\"mass_kg\": ");
-    wr_json_num(stdout, wp->mass_kg);
+    cli_json_num(stdout, wp->mass_kg);
     printf(", \"modes\": [");
     for (int k = 0; k < wp->n_modes; k++) {
         printf("%s{\"f_Hz\": ", k ? ", " : "");
-        wr_json_num(stdout, wp->modes[k].f_Hz);
+        cli_json_num(stdout, wp->modes[k].f_Hz);
         printf(", \"modal_mass_kg\": ");
-        wr_json_num(stdout, wp->modes[k].modal_mass_kg);
+        cli_json_num(stdout, wp->modes[k].modal_mass_kg);
         printf(", \"damping_ratio\": ");
-        wr_json_num(stdout, wp->modes[k].damping_ratio);
+        cli_json_num(stdout, wp->modes[k].damping_ratio);
         printf("}");
     }
     printf("], \"suspension_stiffness_N_m\": ");
-    wr_json_num(stdout, wp->k_susp_N_m);
+    cli_json_num(stdout, wp->k_susp_N_m);
     printf(", \"suspension_damping_N_s_m\": ");
-    wr_json_num(stdout, wp->c_susp_N_s_m);
+    cli_json_num(stdout, wp->c_susp_N_s_m);
     printf(", \"bogie_mass_kg\": ");
-    wr_json_num(stdout, wp->bogie_mass_kg);
+    cli_json_num(stdout, wp->bogie_mass_kg);
     printf("},\n  \"n_wheels\": %d,\n  \"wheels\": [", mb->wheels);
     for (int j = 0; j < mb->wheels; j++) {
         printf("%s{\"index\": %d, \"position_m\": ", j ? ", " : "", j + 1);
-        wr_json_num(stdout, mb->pos[j] - mb->pos[0]);
+        cli_json_num(stdout, mb->pos[j] - mb->pos[0]);
         printf(", \"load_N\": ");
-        wr_json_num(stdout, wheel_load(mb, wp, j));
+        cli_json_num(stdout, wheel_load(mb, wp, j));
         printf("}");
     }
     printf("]");
 }
 
-int wr_cli_params(int argc, char **argv)
+int cli_params(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "params", "[model options]",
         "Prints the parameters every simulating command would use (defaults: TM 852 Tables 1\n"
         "and 2), after applying a case file and options, with derived quantities: static\n"
@@ -81,29 +81,29 @@ int wr_cli_params(int argc, char **argv)
         "wheel so described (modes, suspension and bogie, |alpha_W| at 100 Hz and 1 kHz), and\n"
         "with --wheels N the position and load of every wheel.",
         "  wrsim params --load 50kN\n  wrsim params --case mycase.ini --json"};
-    wr_cli_model m;
-    wr_cli_model_defaults(&m);
+    cli_model m;
+    cli_model_defaults(&m);
     int json = 0;
-    wr_optset s = {0};
-    wr_cli_model_options(&m, &s);
-    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print JSON", NULL});
-    wr_cli_mb mb;
-    wr_cli_mb_options(&mb, &s, 0);
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    cli_optset s = {0};
+    cli_model_options(&m, &s);
+    cli_opt_add(&s, (cli_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print JSON", NULL});
+    cli_mb mb;
+    cli_mb_options(&mb, &s, 0);
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    const int use_mb = wr_cli_mb_active(&mb, &s);
-    if (use_mb && (rc = wr_cli_mb_check(&mb, &s, NAN, cmd.name))) return rc;
+    const int use_mb = cli_mb_active(&mb, &s);
+    if (use_mb && (rc = cli_mb_check(&mb, &s, NAN, cmd.name))) return rc;
     if (use_mb && mb.loads.n) m.sim.load_N = mb.loads.v[0];
     wr_wheel_params wp;
-    if (use_mb && (rc = wr_cli_mb_wheel(&mb, &m, &wp, cmd.name))) return rc;
+    if (use_mb && (rc = cli_mb_wheel(&mb, &m, &wp, cmd.name))) return rc;
     wr_error werr = {0};
     if (use_mb && wr_wheel_params_check(&wp, &werr)) {
-        wr_cli_error(cmd.name, "%s", werr.msg);
+        cli_error(cmd.name, "%s", werr.msg);
         return WR_EXIT_USAGE;
     }
     m.report_only = 1; /* the fit is what it reports, however good */
-    if ((rc = wr_cli_model_build(&m, cmd.name))) {
-        wr_cli_model_free(&m); /* a failed build may hold the state space */
+    if ((rc = cli_model_build(&m, cmd.name))) {
+        cli_model_free(&m); /* a failed build may hold the state space */
         return rc;
     }
     double complex p[WR_TF_MAX_ORDER];
@@ -126,19 +126,19 @@ int wr_cli_params(int argc, char **argv)
         wr_system_destroy(sys);
     }
     const double dt_max = lmax > 0 ? WR_SYS_RK4_STABLE_Z / lmax : (double)NAN;
-    const char *dt_from = wr_opt_given(&s, "dt") ? "--dt" : "the paper's step 0.2 s / 20480";
+    const char *dt_from = cli_opt_given(&s, "dt") ? "--dt" : "the paper's step 0.2 s / 20480";
     if (json) {
         printf("{\n  \"load_N\": %.17g,\n  \"wheel_mass_kg\": %.17g,\n  \"hertz_constant_N_m1.5\": %.17g,\n"
                "  \"contact\": ", m.sim.load_N, m.sim.wheel_mass_kg, m.C_H);
-        wr_json_str(stdout, m.contact);
+        cli_json_str(stdout, m.contact);
         printf(",\n  \"dt_s\": %.17g,\n  \"dt_from\": \"%s\",\n  \"rk4_lambda_max_1_s\": ",
                m.sim.dt_s, dt_from);
-        wr_json_num(stdout, lmax);
+        cli_json_num(stdout, lmax);
         printf(",\n  \"rk4_dt_max_s\": ");
-        wr_json_num(stdout, dt_max);
+        cli_json_num(stdout, dt_max);
         printf(",\n  \"rk4_stable\": %s,\n  \"track\": ",
                m.sim.dt_s <= dt_max ? "true" : "false");
-        wr_json_str(stdout, m.track); /* a file name may hold quotes or backslashes */
+        cli_json_str(stdout, m.track); /* a file name may hold quotes or backslashes */
         printf(",\n  \"track_a\": [");
         for (int i = 0; i < m.tf.n; i++) printf("%s%.17g", i ? ", " : "", m.tf.a[i]);
         printf("],\n  \"track_b\": [");
@@ -148,7 +148,7 @@ int wr_cli_params(int argc, char **argv)
                u0, K_t, H0, f_wc);
         for (int i = 0; i < m.tf.n; i++) printf("%s[%.17g, %.17g]", i ? ", " : "", creal(p[i]), cimag(p[i]));
         printf("],\n  ");
-        wr_cli_track_json(stdout, &m);
+        cli_track_json(stdout, &m);
         if (use_mb) params_mb_json(&mb, &wp);
         printf("\n}\n");
     } else {
@@ -159,7 +159,7 @@ int wr_cli_params(int argc, char **argv)
         printf("RK4 time step (max) dt    %.6g s (%s; RK4 stable up to %.4g s: |lambda| up to "
                "%.4g 1/s%s)\n", m.sim.dt_s, dt_from, dt_max, lmax,
                m.sim.dt_s <= dt_max ? "" : "; UNSTABLE at this step: --dt or --integrator exp");
-        wr_cli_track_print(stdout, &m);
+        cli_track_print(stdout, &m);
         printf("track H(s) = B(s)/A(s)    m = %d, n = %d\n", m.tf.m, m.tf.n);
         for (int i = 0; i < m.tf.n; i++) printf("  a%-2d = %-14.6g s^-%d\n", i + 1, m.tf.a[i], i + 1);
         for (int i = 0; i <= m.tf.m; i++) printf("  b%-2d = %-14.6g m/N s^-%d\n", i + 1, m.tf.b[i], i + 1 + m.tf.n - m.tf.m - 1);
@@ -176,6 +176,6 @@ int wr_cli_params(int argc, char **argv)
         }
         if (use_mb) params_mb_text(&mb, &wp);
     }
-    wr_cli_model_free(&m);
+    cli_model_free(&m);
     return WR_EXIT_OK;
 }

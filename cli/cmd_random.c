@@ -10,48 +10,48 @@
 #include "plot.h"
 #include "random_cli.h"
 
-const char wr_cli_random_summary[] =
+const char cli_random_summary[] =
     "broadband random roughness: non-linear vs linear contact force spectra (TM 852 §4.2)";
 
-void wr_cli_synth_options(wr_cli_synth *o, wr_optset *s, int default_realisations)
+void cli_synth_options(cli_synth *o, cli_optset *s, int default_realisations)
 {
     wr_synth_params_default(&o->sp);
     o->seed = 1;
     o->nreal = default_realisations > 0 ? default_realisations : 1;
     snprintf(o->nreal_help, sizeof o->nreal_help, "random-phase realisations (default %d)",
              o->nreal);
-    wr_opt_add(s, (wr_opt){"seed", OPT_DOUBLE, Q_NUMBER, &o->seed, "N", "MT19937 seed, 0..4294967295 (default 1; realisations use seed, seed+1, ...)", NULL});
+    cli_opt_add(s, (cli_opt){"seed", OPT_DOUBLE, Q_NUMBER, &o->seed, "N", "MT19937 seed, 0..4294967295 (default 1; realisations use seed, seed+1, ...)", NULL});
     if (default_realisations > 0)
-        wr_opt_add(s, (wr_opt){"realisations", OPT_INT, Q_NUMBER, &o->nreal, "N", o->nreal_help, NULL});
-    wr_opt_add(s, (wr_opt){"fs", OPT_DOUBLE, Q_FREQ, &o->sp.fs_Hz, "HZ", "roughness sampling rate, a multiple of df (default 204800 Hz; RK4 dt = 2/fs)", NULL});
-    wr_opt_add(s, (wr_opt){"df", OPT_DOUBLE, Q_FREQ, &o->sp.df_Hz, "HZ", "line spacing; period 1/df (default 5 Hz)", NULL});
+        cli_opt_add(s, (cli_opt){"realisations", OPT_INT, Q_NUMBER, &o->nreal, "N", o->nreal_help, NULL});
+    cli_opt_add(s, (cli_opt){"fs", OPT_DOUBLE, Q_FREQ, &o->sp.fs_Hz, "HZ", "roughness sampling rate, a multiple of df (default 204800 Hz; RK4 dt = 2/fs)", NULL});
+    cli_opt_add(s, (cli_opt){"df", OPT_DOUBLE, Q_FREQ, &o->sp.df_Hz, "HZ", "line spacing; period 1/df (default 5 Hz)", NULL});
 }
 
 /* One synthesised period holds fs/df samples (doubles, several copies): at most this many. */
 #define WR_CLI_MAX_PERIOD_SAMPLES 5e7
 
-int wr_cli_synth_check(wr_cli_synth *o, const char *cmd)
+int cli_synth_check(cli_synth *o, const char *cmd)
 {
     if (o->nreal < 1 || o->nreal > 10000) {
-        wr_cli_error(cmd, "--realisations %d: must be 1..10000", o->nreal);
+        cli_error(cmd, "--realisations %d: must be 1..10000", o->nreal);
         return WR_EXIT_USAGE;
     }
     if (!(o->seed >= 0 && o->seed <= 4294967295.0 && o->seed == floor(o->seed))) {
-        wr_cli_error(cmd, "--seed %g: must be an integer 0..4294967295", o->seed);
+        cli_error(cmd, "--seed %g: must be an integer 0..4294967295", o->seed);
         return WR_EXIT_USAGE;
     }
     if (o->seed + o->nreal - 1 > 4294967295.0) {
-        wr_cli_error(cmd, "--seed %.0f with --realisations %d: the seeds would pass 4294967295 "
+        cli_error(cmd, "--seed %.0f with --realisations %d: the seeds would pass 4294967295 "
                      "(they do not wrap round)", o->seed, o->nreal);
         return WR_EXIT_USAGE;
     }
     if (!(o->sp.fs_Hz > 0 && isfinite(o->sp.fs_Hz)) || !(o->sp.df_Hz > 0 && isfinite(o->sp.df_Hz))) {
-        wr_cli_error(cmd, "--fs %g Hz, --df %g Hz: both must be positive", o->sp.fs_Hz,
+        cli_error(cmd, "--fs %g Hz, --df %g Hz: both must be positive", o->sp.fs_Hz,
                      o->sp.df_Hz);
         return WR_EXIT_USAGE;
     }
     if (o->sp.fs_Hz / o->sp.df_Hz > WR_CLI_MAX_PERIOD_SAMPLES) {
-        wr_cli_error(cmd, "--fs %g Hz / --df %g Hz: one period of 1/df holds %.3g samples, more "
+        cli_error(cmd, "--fs %g Hz / --df %g Hz: one period of 1/df holds %.3g samples, more "
                      "than the %.0e wrsim synthesises", o->sp.fs_Hz, o->sp.df_Hz,
                      o->sp.fs_Hz / o->sp.df_Hz, WR_CLI_MAX_PERIOD_SAMPLES);
         return WR_EXIT_USAGE;
@@ -80,15 +80,15 @@ static int write_pair(void *ctx, const wr_sim_sample *n, const wr_sim_sample *l)
 static void json_spread(FILE *f, const char *key, const wr_spread *s)
 {
     fprintf(f, "\"%s\": {\"mean\": ", key);
-    wr_json_num(f, s->mean);
+    cli_json_num(f, s->mean);
     fprintf(f, ", \"min\": ");
-    wr_json_num(f, s->min);
+    cli_json_num(f, s->min);
     fprintf(f, ", \"max\": ");
-    wr_json_num(f, s->max);
+    cli_json_num(f, s->max);
     fprintf(f, ", \"p05\": ");
-    wr_json_num(f, s->p05);
+    cli_json_num(f, s->p05);
     fprintf(f, ", \"p95\": ");
-    wr_json_num(f, s->p95);
+    cli_json_num(f, s->p95);
     fprintf(f, "}");
 }
 
@@ -104,14 +104,14 @@ typedef struct run_info {
     int from_file, nreal, reconstructed;
     uint32_t seed;
     double speed_m_s;
-    const wr_cli_model *model; /* the track model used */
+    const cli_model *model; /* the track model used */
     const char *sampled;       /* roughness file: "distance" or "time"; NULL for a spectrum */
     double resampled_dev;      /* a resampled file: its largest interval deviation; else 0 */
 } run_info;
 
 /* Several wheels: the model and the per-wheel results (NULL mb: today's one wheel). */
 typedef struct mb_case {
-    const wr_cli_mb *mb;
+    const cli_mb *mb;
     const wr_random_result *w; /* n_wheels (the seed's realisation) */
     const double *delay_s;     /* n_wheels */
     const wr_random_stats *st; /* n_wheels, NULL with one realisation */
@@ -123,13 +123,13 @@ static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
     const int N = wr_model_get_spec(mc->mb->model)->n_wheels;
     char in2[16];
     snprintf(in2, sizeof in2, "%s  ", ind);
-    wr_cli_mb_json_model(f, mc->mb, in2);
+    cli_mb_json_model(f, mc->mb, in2);
     fprintf(f, ",\n%s  \"wheels\": [", ind);
     for (int j = 0; j < N; j++) {
         const wr_random_result *q = &mc->w[j];
         const double W = wr_model_get_spec(mc->mb->model)->load_N[j];
         fprintf(f, "%s\n%s    ", j ? "," : "", ind);
-        wr_cli_mb_json_wheel_head(f, mc->mb, j);
+        cli_mb_json_wheel_head(f, mc->mb, j);
         const struct { const char *k; double v; } v[] = {
             {"roughness_delay_s", mc->delay_s[j]},
             {"max_dynamic_force_N", q->nl.max_force_N - W}, {"max_force_N", q->nl.max_force_N},
@@ -144,7 +144,7 @@ static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
             {"rms_over_u0", q->rms_over_u0}, {"K_t_N_m", q->K_t_N_m}};
         for (size_t i = 0; i < sizeof v / sizeof *v; i++) {
             fprintf(f, ", \"%s\": ", v[i].k);
-            wr_json_num(f, v[i].v);
+            cli_json_num(f, v[i].v);
         }
         fprintf(f, ", \"separations\": %zu", q->nl.separations);
         if (mc->st) {
@@ -155,7 +155,7 @@ static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
             fprintf(f, ", ");
             json_spread(f, "max_force_over_load_spread", &mc->st[j].max_force_over_load);
         }
-        if (wr_model_get_spec(mc->mb->model)->moving) wr_cli_sleeper_json(f, &mc->sp[j], " ");
+        if (wr_model_get_spec(mc->mb->model)->moving) cli_sleeper_json(f, &mc->sp[j], " ");
         fprintf(f, ", \"bands\": [");
         for (int b = 0; b < q->bands.n; b++) {
             const struct { const char *k; double v; } g[] = {
@@ -166,7 +166,7 @@ static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
             fprintf(f, "%s{", b ? ", " : "");
             for (size_t i = 0; i < sizeof g / sizeof *g; i++) {
                 fprintf(f, "%s\"%s\": ", i ? ", " : "", g[i].k);
-                wr_json_num(f, g[i].v);
+                cli_json_num(f, g[i].v);
             }
             fprintf(f, "}");
         }
@@ -181,22 +181,22 @@ static void json_case(FILE *f, const run_info *ri, const load_run *lr, const cha
     const wr_random_result *q = &lr->res[0];
     const int nreal = ri->nreal;
     fprintf(f, "{\n%s  ", ind);
-    wr_cli_track_json(f, ri->model);
+    cli_track_json(f, ri->model);
     fprintf(f, ",\n%s  \"roughness\": ", ind);
-    wr_json_str(f, ri->roughness);
+    cli_json_str(f, ri->roughness);
     if (ri->sampled) {
         fprintf(f, ",\n%s  \"roughness_sampled\": ", ind);
-        wr_json_str(f, ri->sampled);
+        cli_json_str(f, ri->sampled);
     }
     if (ri->resampled_dev > 0.0) {
         fprintf(f, ",\n%s  \"roughness_resampled\": true,\n%s  \"roughness_max_interval_deviation\": ", ind, ind);
-        wr_json_num(f, ri->resampled_dev);
+        cli_json_num(f, ri->resampled_dev);
     }
     fprintf(f, ",\n%s  \"reconstructed_tm852_spectrum\": %s", ind, ri->reconstructed ? "true" : "false");
     fprintf(f, ",\n%s  \"speed_m_s\": ", ind);
-    wr_json_num(f, ri->speed_m_s);
+    cli_json_num(f, ri->speed_m_s);
     fprintf(f, ",\n%s  \"load_N\": ", ind);
-    wr_json_num(f, lr->load_N);
+    cli_json_num(f, lr->load_N);
     if (ri->from_file) fprintf(f, ",\n%s  \"seed\": null", ind); /* a measured record */
     else fprintf(f, ",\n%s  \"seed\": %u", ind, ri->seed);
     fprintf(f, ",\n%s  \"realisations\": %d,\n%s  \"periodic\": %s,\n", ind, nreal, ind,
@@ -217,7 +217,7 @@ static void json_case(FILE *f, const run_info *ri, const load_run *lr, const cha
         {"analysed_s", q->analysed_s}, {"transient_s", q->nl.transient_s}};
     for (size_t i = 0; i < sizeof v / sizeof *v; i++) {
         fprintf(f, "%s  \"%s\": ", ind, v[i].k);
-        wr_json_num(f, v[i].v);
+        cli_json_num(f, v[i].v);
         fprintf(f, ",\n");
     }
     fprintf(f, "%s  \"separations\": %zu,\n", ind, q->nl.separations);
@@ -241,7 +241,7 @@ static void json_case(FILE *f, const run_info *ri, const load_run *lr, const cha
         fprintf(f, "%s\n%s    {", b ? "," : "", ind);
         for (size_t i = 0; i < sizeof g / sizeof *g; i++) {
             fprintf(f, "%s\"%s\": ", i ? ", " : "", g[i].k);
-            wr_json_num(f, g[i].v);
+            cli_json_num(f, g[i].v);
         }
         if (nreal > 1) {
             fprintf(f, ", ");
@@ -257,7 +257,7 @@ static void json_case(FILE *f, const run_info *ri, const load_run *lr, const cha
     if (mc && mc->mb && wr_model_get_spec(mc->mb->model)->moving) {
         char sep[24];
         snprintf(sep, sizeof sep, "\n%s  ", ind);
-        wr_cli_sleeper_json(f, &mc->sp[0], sep);
+        cli_sleeper_json(f, &mc->sp[0], sep);
     }
     if (mc && mc->mb) json_wheels(f, mc, ind);
     fprintf(f, "\n%s}", ind);
@@ -322,32 +322,32 @@ static int check_result(const char *cmd, const wr_random_result *q, double W, in
     if (!wr_random_result_check(q, W, &err)) return 0;
     const char *param = strstr(err.msg, "welch_segment_s"), *open = strchr(err.msg, '(');
     if (!q->periodic && param)
-        wr_cli_error(cmd, "%.*s--welch-segment%s", (int)(param - err.msg), err.msg,
+        cli_error(cmd, "%.*s--welch-segment%s", (int)(param - err.msg), err.msg,
                      param + strlen("welch_segment_s"));
     else if (open)
-        wr_cli_error(cmd, "--load %g N: %.*s(realisation %d: %s", W, (int)(open - err.msg),
+        cli_error(cmd, "--load %g N: %.*s(realisation %d: %s", W, (int)(open - err.msg),
                      err.msg, k + 1, open + 1);
     else
-        wr_cli_error(cmd, "--load %g N: %s", W, err.msg);
+        cli_error(cmd, "--load %g N: %s", W, err.msg);
     return WR_EXIT_FAIL;
 }
 
-int wr_cli_random_spectrum(const char *cmd, const char *spec, double speed_m_s, double fmin_Hz,
+int cli_random_spectrum(const char *cmd, const char *spec, double speed_m_s, double fmin_Hz,
                            double fmax_Hz, wr_band_spectrum *bs, wr_random_spectrum_info *info)
 {
     wr_error err = {0};
     if (wr_random_spectrum_bands(spec, NULL, speed_m_s, fmin_Hz, fmax_Hz, bs, info, &err)) {
-        wr_cli_error(cmd, "%s%s", err.msg, info->needs_speed ? " (give --speed M/S)" : "");
-        return wr_cli_exit_code(err.status);
+        cli_error(cmd, "%s%s", err.msg, info->needs_speed ? " (give --speed M/S)" : "");
+        return cli_exit_code(err.status);
     }
     if (wr_band_spectrum_check(bs, &err)) {
-        wr_cli_error(cmd, "spectrum '%s': %s", spec, err.msg);
+        cli_error(cmd, "spectrum '%s': %s", spec, err.msg);
         return WR_EXIT_USAGE;
     }
     return 0;
 }
 
-void wr_cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_random_stats *st,
+void cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_random_stats *st,
                              int header, double load_N, int wheel)
 {
     if (header) {
@@ -389,7 +389,7 @@ static int mb_hist_row(void *ctx, int N, const wr_sim_sample *x)
 {
     const mb_hist *o = ctx;
     if (!isnan(o->load_N)) fprintf(o->ctx2, "%.6g,", o->load_N);
-    wr_cli_mb_history_row(o->ctx2, N, x);
+    cli_mb_history_row(o->ctx2, N, x);
     for (int j = 0; j < N; j++) fprintf(o->ctx2, ",%.10e", o->lin_force_N[j]);
     fputc('\n', o->ctx2);
     return 0;
@@ -398,14 +398,14 @@ static int mb_hist_row(void *ctx, int N, const wr_sim_sample *x)
 /* (random_cli.h) One load and realisation k of a multibody random run: the model (built when
  * k = 0), which spectrum is the rail's and which the wheels' (the seeds and the synthesis are
  * the library's: wr_model_random_spectrum_run). */
-int wr_cli_mb_random(wr_cli_mb *mb, const wr_cli_model *m, double W, double V,
+int cli_mb_random(cli_mb *mb, const cli_model *m, double W, double V,
                      const wr_random_params *rp, const wr_synth_params *sp, const char *spec,
                      const wr_band_spectrum *bs, int k, int none, wr_random_result *w,
                      double *delay, wr_model_random_obs *obs, const char *cmd)
 {
     wr_error err = {0};
     int rc;
-    if (k == 0 && (rc = wr_cli_mb_build(mb, m, W, V, cmd))) return rc;
+    if (k == 0 && (rc = cli_mb_build(mb, m, W, V, cmd))) return rc;
     const char *rs = mb->rail_spectrum, *ws = mb->wheel_spectrum;
     if (!rs && !ws) ws = spec; /* --spectrum alone: independent at every wheel */
     wr_band_spectrum b2;
@@ -414,27 +414,27 @@ int wr_cli_mb_random(wr_cli_mb *mb, const wr_cli_model *m, double W, double V,
     const wr_band_spectrum *rail = NULL;
     if (rs) {
         rail = bs;
-        if (ws && (rc = wr_cli_random_spectrum(cmd, rs, V, 50, 5000, &b2, &info))) return rc;
+        if (ws && (rc = cli_random_spectrum(cmd, rs, V, 50, 5000, &b2, &info))) return rc;
         if (ws) rail = &b2;
     }
     rc = wr_model_random_spectrum_run(mb->model, rp, rail, ws ? bs : NULL, sp, k, none, w, delay,
                                       mb->sp, obs, &err);
     if (rc) {
-        wr_cli_error(cmd, "%s", err.msg);
-        return wr_cli_exit_code(rc);
+        cli_error(cmd, "%s", err.msg);
+        return cli_exit_code(rc);
     }
     return WR_EXIT_OK;
 }
 
-static void mb_random_free(wr_cli_mb *mb, wr_random_result *w, double *delay, void *mcs)
+static void mb_random_free(cli_mb *mb, wr_random_result *w, double *delay, void *mcs)
 {
     free(w);
     free(delay);
     free(mcs);
-    wr_cli_mb_free(mb);
+    cli_mb_free(mb);
 }
 
-static const wr_cmd cmd = {
+static const cli_cmd cmd = {
         "random", "(--spectrum NAME | --roughness-file FILE.csv [--period S]) [options]",
         "Drives the non-linear Hertz contact and its tangent linearisation about W with the SAME\n"
         "roughness, from static equilibrium. Synthesised roughness (--spectrum; see 'wrsim\n"
@@ -461,16 +461,16 @@ static const wr_cmd cmd = {
         "  wrsim random --load 50kN --spectrum extreme --realisations 5 --out ex50"};
 
 /* One `wrsim random` case (random_cli.h): the options, the model, the roughness, the results. */
-struct wr_cli_rcase {
-    wr_optset s;
-    wr_cli_model m;
+struct cli_rcase {
+    cli_optset s;
+    cli_model m;
     wr_random_params rp;
-    wr_cli_synth so;
-    wr_cli_mb mb;
+    cli_synth so;
+    cli_mb mb;
     const char *spec, *file, *outdir, *cfilter, *plot;
     double speed, duration, period;
     int json, use_mb, none, nreal, go, resample;
-    wr_dlist loads;
+    cli_dlist loads;
     wr_synth_params sp;
     wr_rough_series *r;            /* the file's series, or the seed's synthesised one */
     wr_band_spectrum bs, bl;       /* the spectrum; at the load set up (contact filter) */
@@ -485,53 +485,53 @@ struct wr_cli_rcase {
     mb_case *mcs;
     mb_hist mobs;
     hist h;
-    wr_random_params lane_p;       /* wr_cli_random_prepare: the run's parameters */
+    wr_random_params lane_p;       /* cli_random_prepare: the run's parameters */
     wr_model_siso siso;
 };
 
 /* Parse and check into c (zeroed); c->go = 1 when there is something to compute. */
-static int parse_into(wr_cli_rcase *c, int argc, char **argv)
+static int parse_into(cli_rcase *c, int argc, char **argv)
 {
-    wr_cli_model_defaults(&c->m);
+    cli_model_defaults(&c->m);
     wr_random_params_default(&c->rp);
     c->file = c->outdir = c->spec = NULL;
     c->speed = c->duration = c->period = NAN;
     c->cfilter = "none";
-    c->loads = (wr_dlist){1, {c->m.sim.load_N}};
-    wr_opt_add(&c->s, (wr_opt){"spectrum", OPT_STRING, Q_NUMBER, &c->spec, "NAME|FILE.csv", "roughness spectrum to synthesise: a built-in name or a spectrum CSV, or A+B+.. (roughness terms energy-summed, filter terms added in dB)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"roughness-file", OPT_STRING, Q_NUMBER, &c->file, "FILE.csv", "roughness series instead of a spectrum: time-sampled t_s (or t_ms), or distance-sampled x_m (or x_mm; converted to time at --speed, then required), then roughness_m, roughness_mm or roughness_um. The abscissa must be uniform within the rounding of its printed digits (and 1e-6); a non-uniform file is refused naming its line (or --resample)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"resample", OPT_FLAG, Q_NUMBER, &c->resample, NULL, "--roughness-file not uniformly sampled: interpolate it onto its mean interval (natural cubic spline through every sample; a gap over twice the interval is still refused) instead of refusing it", NULL});
-    wr_opt_add(&c->s, (wr_opt){"period", OPT_DOUBLE, Q_TIME, &c->period, "S", "the roughness file is periodic with this period (it must hold whole periods)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &c->speed, "M/S", "train speed: maps wavelength spectra and the paper's spectra (stated at their own speed; twice the speed moves every band up an octave; default: the file's); converts distance-sampled roughness files (x_m) to time (required for them, refused for t_s files)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"contact-filter", OPT_STRING, Q_NUMBER, &c->cfilter, "none|hertz", "average the roughness over the Hertz contact patch at this load (band-averaged 1-D filter |2 J1(ka)/ka|^2; default none, as TM 852)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"duration", OPT_DOUBLE, Q_TIME, &c->duration, "S", "analysed time (periodic: rounded up to whole periods, default 1) or record length (file, default all)", NULL});
-    wr_cli_synth_options(&c->so, &c->s, 1);
-    wr_opt_add(&c->s, (wr_opt){"tol-dB", OPT_DOUBLE, Q_NUMBER, &c->rp.transient_tol_dB, "DB", "transient over when successive periods agree within this (default 0.01 dB)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"max-transient-periods", OPT_INT, Q_NUMBER, &c->rp.max_transient_periods, "N", "give up the transient criterion after N periods (default 20)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"transient", OPT_DOUBLE, Q_TIME, &c->rp.nonperiodic_transient_s, "S", "non-periodic file: time discarded (default 0.2 s)", NULL});
-    wr_opt_add(&c->s, (wr_opt){"welch-segment", OPT_DOUBLE, Q_TIME, &c->rp.welch_segment_s, "S", "non-periodic file: Hann segment length (default 0.2 s)", NULL});
-    wr_cli_model_options(&c->m, &c->s);
-    wr_cli_load_option(&c->s, &c->loads);
-    wr_opt_remove(&c->s, "contact"); /* both models always run */
-    wr_opt_add(&c->s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &c->json, NULL, "print a JSON summary on stdout", NULL});
-    wr_opt_add(&c->s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &c->outdir, "DIR", "write bands.csv, history.csv and summary.json into DIR (atomically)", NULL});
+    c->loads = (cli_dlist){1, {c->m.sim.load_N}};
+    cli_opt_add(&c->s, (cli_opt){"spectrum", OPT_STRING, Q_NUMBER, &c->spec, "NAME|FILE.csv", "roughness spectrum to synthesise: a built-in name or a spectrum CSV, or A+B+.. (roughness terms energy-summed, filter terms added in dB)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"roughness-file", OPT_STRING, Q_NUMBER, &c->file, "FILE.csv", "roughness series instead of a spectrum: time-sampled t_s (or t_ms), or distance-sampled x_m (or x_mm; converted to time at --speed, then required), then roughness_m, roughness_mm or roughness_um. The abscissa must be uniform within the rounding of its printed digits (and 1e-6); a non-uniform file is refused naming its line (or --resample)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"resample", OPT_FLAG, Q_NUMBER, &c->resample, NULL, "--roughness-file not uniformly sampled: interpolate it onto its mean interval (natural cubic spline through every sample; a gap over twice the interval is still refused) instead of refusing it", NULL});
+    cli_opt_add(&c->s, (cli_opt){"period", OPT_DOUBLE, Q_TIME, &c->period, "S", "the roughness file is periodic with this period (it must hold whole periods)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &c->speed, "M/S", "train speed: maps wavelength spectra and the paper's spectra (stated at their own speed; twice the speed moves every band up an octave; default: the file's); converts distance-sampled roughness files (x_m) to time (required for them, refused for t_s files)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"contact-filter", OPT_STRING, Q_NUMBER, &c->cfilter, "none|hertz", "average the roughness over the Hertz contact patch at this load (band-averaged 1-D filter |2 J1(ka)/ka|^2; default none, as TM 852)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"duration", OPT_DOUBLE, Q_TIME, &c->duration, "S", "analysed time (periodic: rounded up to whole periods, default 1) or record length (file, default all)", NULL});
+    cli_synth_options(&c->so, &c->s, 1);
+    cli_opt_add(&c->s, (cli_opt){"tol-dB", OPT_DOUBLE, Q_NUMBER, &c->rp.transient_tol_dB, "DB", "transient over when successive periods agree within this (default 0.01 dB)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"max-transient-periods", OPT_INT, Q_NUMBER, &c->rp.max_transient_periods, "N", "give up the transient criterion after N periods (default 20)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"transient", OPT_DOUBLE, Q_TIME, &c->rp.nonperiodic_transient_s, "S", "non-periodic file: time discarded (default 0.2 s)", NULL});
+    cli_opt_add(&c->s, (cli_opt){"welch-segment", OPT_DOUBLE, Q_TIME, &c->rp.welch_segment_s, "S", "non-periodic file: Hann segment length (default 0.2 s)", NULL});
+    cli_model_options(&c->m, &c->s);
+    cli_load_option(&c->s, &c->loads);
+    cli_opt_remove(&c->s, "contact"); /* both models always run */
+    cli_opt_add(&c->s, (cli_opt){"json", OPT_FLAG, Q_NUMBER, &c->json, NULL, "print a JSON summary on stdout", NULL});
+    cli_opt_add(&c->s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &c->outdir, "DIR", "write bands.csv, history.csv and summary.json into DIR (atomically)", NULL});
     cli_plot_option(&c->s, &c->plot, "the force spectra of wheel 1 (first load), non-linear against linear and eq. (1), and their difference");
-    wr_cli_mb_options(&c->mb, &c->s, WR_CLI_MB_SPECTRA | WR_CLI_MB_MOVING);
-    int ex, rc = wr_cli_parse(&cmd, &c->s, argc, argv, &ex);
+    cli_mb_options(&c->mb, &c->s, WR_CLI_MB_SPECTRA | WR_CLI_MB_MOVING);
+    int ex, rc = cli_parse(&cmd, &c->s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (c->plot && (rc = cli_plot_check(c->plot, NULL, cmd.name))) return rc;
-    c->use_mb = wr_cli_mb_active(&c->mb, &c->s);
+    c->use_mb = cli_mb_active(&c->mb, &c->s);
     c->none = 0; /* --spectrum none (moving): zero roughness, the force varies at V/d */
     if (c->use_mb) {
-        if ((rc = wr_cli_mb_check(&c->mb, &c->s, c->speed, cmd.name))) return rc;
-        if (c->file || wr_opt_given(&c->s, "contact-filter")) {
-            wr_cli_error(cmd.name, "--%s: with the multibody options (--wheels, --rail-spectrum, "
+        if ((rc = cli_mb_check(&c->mb, &c->s, c->speed, cmd.name))) return rc;
+        if (c->file || cli_opt_given(&c->s, "contact-filter")) {
+            cli_error(cmd.name, "--%s: with the multibody options (--wheels, --rail-spectrum, "
                          "--wheel-modes, --moving, ...) random synthesises the roughness of each "
                          "wheel from a spectrum", c->file ? "roughness-file" : "contact-filter");
             return WR_EXIT_USAGE;
         }
         if (c->spec && (c->mb.rail_spectrum || c->mb.wheel_spectrum)) {
-            wr_cli_error(cmd.name, "--spectrum means independent roughness at each wheel: give it, "
+            cli_error(cmd.name, "--spectrum means independent roughness at each wheel: give it, "
                          "or --rail-spectrum and/or --wheel-spectrum, not both");
             return WR_EXIT_USAGE;
         }
@@ -543,87 +543,87 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
         if (v && !strcmp(v, "none")) c->none = 1;
     }
     if (c->none && !(c->use_mb && c->mb.moving)) {
-        wr_cli_error(cmd.name, "--spectrum none: no roughness, nothing to simulate (with --moving "
+        cli_error(cmd.name, "--spectrum none: no roughness, nothing to simulate (with --moving "
                      "the force still varies at the sleeper-passing frequency V/d)");
         return WR_EXIT_USAGE;
     }
     if (c->none && ((c->mb.rail_spectrum && strcmp(c->mb.rail_spectrum, "none")) ||
                  (c->mb.wheel_spectrum && strcmp(c->mb.wheel_spectrum, "none")))) {
-        wr_cli_error(cmd.name, "--rail-spectrum/--wheel-spectrum: none with a spectrum: give none "
+        cli_error(cmd.name, "--rail-spectrum/--wheel-spectrum: none with a spectrum: give none "
                      "alone (no roughness at all)");
         return WR_EXIT_USAGE;
     }
     if (!!c->spec == !!c->file) {
-        wr_cli_error(cmd.name, "give exactly one of --spectrum NAME and --roughness-file FILE");
+        cli_error(cmd.name, "give exactly one of --spectrum NAME and --roughness-file FILE");
         return WR_EXIT_USAGE;
     }
-    if (c->spec && (wr_opt_given(&c->s, "welch-segment") || wr_opt_given(&c->s, "transient"))) {
-        wr_cli_error(cmd.name, "--welch-segment and --transient apply to a non-periodic "
+    if (c->spec && (cli_opt_given(&c->s, "welch-segment") || cli_opt_given(&c->s, "transient"))) {
+        cli_error(cmd.name, "--welch-segment and --transient apply to a non-periodic "
                                "--roughness-file only (a synthesised series is periodic)");
         return WR_EXIT_USAGE;
     }
     if (c->file && !isnan(c->period) &&
-        (wr_opt_given(&c->s, "welch-segment") || wr_opt_given(&c->s, "transient"))) {
-        wr_cli_error(cmd.name, "--welch-segment and --transient apply to a non-periodic file; "
+        (cli_opt_given(&c->s, "welch-segment") || cli_opt_given(&c->s, "transient"))) {
+        cli_error(cmd.name, "--welch-segment and --transient apply to a non-periodic file; "
                                "with --period it is analysed in whole periods");
         return WR_EXIT_USAGE;
     }
     if (c->file) {
         static const char *synth_only[] = {"seed", "fs", "df", "realisations", "contact-filter"};
         for (size_t i = 0; i < sizeof synth_only / sizeof *synth_only; i++)
-            if (wr_opt_given(&c->s, synth_only[i])) {
-                wr_cli_error(cmd.name, "--%s applies to a synthesised --spectrum, not to a "
+            if (cli_opt_given(&c->s, synth_only[i])) {
+                cli_error(cmd.name, "--%s applies to a synthesised --spectrum, not to a "
                              "--roughness-file (a measured time series)", synth_only[i]);
                 return WR_EXIT_USAGE;
             }
     }
-    if (c->file && (wr_opt_given(&c->s, "tol-dB") || wr_opt_given(&c->s, "max-transient-periods")) &&
+    if (c->file && (cli_opt_given(&c->s, "tol-dB") || cli_opt_given(&c->s, "max-transient-periods")) &&
         isnan(c->period)) {
-        wr_cli_error(cmd.name, "--tol-dB and --max-transient-periods apply to periodic roughness "
+        cli_error(cmd.name, "--tol-dB and --max-transient-periods apply to periodic roughness "
                                "(a --spectrum, or a file with --period)");
         return WR_EXIT_USAGE;
     }
-    if ((rc = wr_cli_synth_check(&c->so, cmd.name))) return rc;
+    if ((rc = cli_synth_check(&c->so, cmd.name))) return rc;
     c->sp = c->so.sp;
     c->nreal = c->so.nreal;
     if (c->use_mb) { /* realisation k, series i: seed + k S + i (mb_random) */
         int S = wr_model_random_series_per_realisation(c->mb.wheels, c->mb.rail_spectrum != NULL,
                                                        c->mb.wheel_spectrum || !c->mb.rail_spectrum);
         if ((double)c->sp.seed + (double)c->nreal * S - 1.0 > 4294967295.0) {
-            wr_cli_error(cmd.name, "--seed %u with --realisations %d: %d series per realisation "
+            cli_error(cmd.name, "--seed %u with --realisations %d: %d series per realisation "
                          "need seeds up to %.0f, beyond 4294967295", c->sp.seed, c->nreal, S,
                          (double)c->sp.seed + (double)c->nreal * S - 1.0);
             return WR_EXIT_USAGE;
         }
     }
     if (!isnan(c->duration) && !(c->duration > 0 && isfinite(c->duration))) {
-        wr_cli_error(cmd.name, "--duration %g s: must be positive", c->duration);
+        cli_error(cmd.name, "--duration %g s: must be positive", c->duration);
         return WR_EXIT_USAGE;
     }
     if (!isnan(c->period) && !c->file) {
-        wr_cli_error(cmd.name, "--period applies to --roughness-file only");
+        cli_error(cmd.name, "--period applies to --roughness-file only");
         return WR_EXIT_USAGE;
     }
     if (c->outdir && !strcmp(c->outdir, "-")) {
-        wr_cli_error(cmd.name, "--out -: random writes a directory of files; --json prints the "
+        cli_error(cmd.name, "--out -: random writes a directory of files; --json prints the "
                                "summary on stdout");
         return WR_EXIT_USAGE;
     }
-    if (c->outdir && wr_cli_outdir_check(c->outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
-    if ((rc = wr_cli_model_build_loads(&c->m, &c->loads, "load", cmd.name))) return rc;
+    if (c->outdir && cli_outdir_check(c->outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
+    if ((rc = cli_model_build_loads(&c->m, &c->loads, "load", cmd.name))) return rc;
     wr_error err = {0};
     c->r = NULL;
     memset(&c->info, 0, sizeof c->info);
     if (c->spec) {
         /* none: any spectrum gives the series' fs and period; its samples are then zeroed */
-        if ((rc = wr_cli_random_spectrum(cmd.name, c->none ? "iso3095" : c->spec, c->speed, 50, 5000, &c->bs,
+        if ((rc = cli_random_spectrum(cmd.name, c->none ? "iso3095" : c->spec, c->speed, 50, 5000, &c->bs,
                                          &c->info))) {
-            wr_cli_model_free(&c->m);
+            cli_model_free(&c->m);
             return rc;
         }
         if (strcmp(c->cfilter, "none") != 0 && strcmp(c->cfilter, "hertz") != 0) {
-            wr_cli_error(cmd.name, "--contact-filter %s: unknown (none or hertz)", c->cfilter);
-            wr_cli_model_free(&c->m);
+            cli_error(cmd.name, "--contact-filter %s: unknown (none or hertz)", c->cfilter);
+            cli_model_free(&c->m);
             return WR_EXIT_USAGE;
         }
     } else {
@@ -647,10 +647,10 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
         if (!rc && !isnan(c->period)) rc = wr_random_series_set_period(c->r, c->period, 1e-6, &err);
         snprintf(c->info.name, sizeof c->info.name, "%s", c->file);
         if (rc) {
-            wr_cli_error(cmd.name, "--roughness-file %s: %s", c->file, err.msg);
+            cli_error(cmd.name, "--roughness-file %s: %s", c->file, err.msg);
             wr_rough_series_destroy(c->r);
-            wr_cli_model_free(&c->m);
-            return wr_cli_exit_code(rc);
+            cli_model_free(&c->m);
+            return cli_exit_code(rc);
         }
     }
     /* the analysed length: whole periods of a periodic series (1/df when synthesised) */
@@ -659,11 +659,11 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
         if (!isnan(T_per)) {
             double np = wr_random_analysis_periods(c->duration, T_per);
             if (np > WR_RANDOM_MAX_ANALYSIS_PERIODS) {
-                wr_cli_error(cmd.name, "--duration %g s: %.0f periods of %g s, more than the %.0f "
+                cli_error(cmd.name, "--duration %g s: %.0f periods of %g s, more than the %.0f "
                              "analysed in one run", c->duration, np, T_per,
                              WR_RANDOM_MAX_ANALYSIS_PERIODS);
                 wr_rough_series_destroy(c->r);
-                wr_cli_model_free(&c->m);
+                cli_model_free(&c->m);
                 return WR_EXIT_USAGE;
             }
             c->rp.analysis_periods = np;
@@ -671,9 +671,9 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
             c->rp.record_s = c->duration;
         }
     }
-    if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
+    if (cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
         wr_rough_series_destroy(c->r);
-        wr_cli_model_free(&c->m);
+        cli_model_free(&c->m);
         return WR_EXIT_OK;
     }
     c->ri = (run_info){c->info.name, c->file != NULL, c->nreal, c->spec && wr_random_spectrum_tm852(c->spec), c->sp.seed,
@@ -690,11 +690,11 @@ static int parse_into(wr_cli_rcase *c, int argc, char **argv)
 }
 /* Load l's setup: the model's load and rp.sim, the history's load column, and c->bl, the
  * spectrum at that load (--contact-filter hertz). Prints; returns a WR_* status. */
-static int load_setup(wr_cli_rcase *c, int l)
+static int load_setup(cli_rcase *c, int l)
 {
     wr_error err = {0};
     const double W = c->loads.v[l];
-    if (wr_cli_model_set_load(&c->m, W, "load", cmd.name)) /* checked: cannot fail here */
+    if (cli_model_set_load(&c->m, W, "load", cmd.name)) /* checked: cannot fail here */
         return WR_EINVAL;
     c->rp.sim = c->m.sim;
     c->h.load_N = c->nl > 1 ? W : (double)NAN;
@@ -702,7 +702,7 @@ static int load_setup(wr_cli_rcase *c, int l)
     if (c->spec && !strcmp(c->cfilter, "hertz")) {
         double a_m, V = isnan(c->speed) ? c->info.speed_m_s : c->speed;
         if (!(V > 0) || wr_contact_filter_hertz_load(&c->bl, W, V, &a_m, &err)) {
-            wr_cli_error(cmd.name, "--contact-filter hertz: %s",
+            cli_error(cmd.name, "--contact-filter hertz: %s",
                          V > 0 ? err.msg : "needs a train speed (--speed)");
             return WR_EINVAL;
         }
@@ -713,20 +713,20 @@ static int load_setup(wr_cli_rcase *c, int l)
 }
 
 /* The seed's series of the load set up (synthesised from c->bl; a file's is kept). */
-static int load_series(wr_cli_rcase *c)
+static int load_series(cli_rcase *c)
 {
     wr_error err = {0};
     int rc;
     if (!c->spec) return WR_OK;
     wr_rough_series_destroy(c->r);
     c->r = NULL;
-    if ((rc = wr_rough_synth(&c->bl, &c->sp, &c->r, &err))) wr_cli_error(cmd.name, "%s", err.msg);
+    if ((rc = wr_rough_synth(&c->bl, &c->sp, &c->r, &err))) cli_error(cmd.name, "%s", err.msg);
     return rc;
 }
 
 /* Load l once its seed's run (res[0]) returned rc (details in err): the other realisations,
  * their statistics, the checks of every result, the transient warning. WR_* status. */
-static int load_finish(wr_cli_rcase *c, int l, int rc, wr_error *err)
+static int load_finish(cli_rcase *c, int l, int rc, wr_error *err)
 {
     const double W = c->loads.v[l];
     if (!rc && c->nreal > 1) {
@@ -737,7 +737,7 @@ static int load_finish(wr_cli_rcase *c, int l, int rc, wr_error *err)
     }
     if (!rc && c->nreal > 1) rc = wr_random_stats_of(c->lr[l].res, c->nreal, &c->lr[l].st, err);
     if (rc) {
-        wr_cli_error(cmd.name, "%s", err->msg);
+        cli_error(cmd.name, "%s", err->msg);
         return rc;
     }
     for (int k = 0; k < c->nreal; k++)
@@ -750,7 +750,7 @@ static int load_finish(wr_cli_rcase *c, int l, int rc, wr_error *err)
 }
 
 /* The result arrays of every load and realisation (prints; WR_OK or WR_ENOMEM). */
-static int alloc_results(wr_cli_rcase *c)
+static int alloc_results(cli_rcase *c)
 {
     c->nl = c->loads.n;
     c->lr = calloc((size_t)c->nl, sizeof *c->lr);
@@ -771,28 +771,28 @@ static int alloc_results(wr_cli_rcase *c)
         if (!(c->lr[l].res = calloc((size_t)c->nreal, sizeof *c->lr[l].res))) break;
     }
     if (!c->lr || !c->lr[c->nl - 1].res) {
-        wr_cli_error(cmd.name, "out of memory");
+        cli_error(cmd.name, "out of memory");
         return WR_ENOMEM;
     }
     return WR_OK;
 }
 
-int wr_cli_random_compute(wr_cli_rcase *c)
+int cli_random_compute(cli_rcase *c)
 {
     wr_error err = {0};
-    wr_cli_outdir od;
+    cli_outdir od;
     wr_out oh, ob, oj;
     int rc, have_dir = 0, have_hist = 0;
     if ((rc = alloc_results(c))) goto fail;
     if (c->outdir) {
-        if (wr_cli_outdir_open(&od, c->outdir, WR_OUTDIR_MARKER, cmd.name)) goto fail_io;
+        if (cli_outdir_open(&od, c->outdir, WR_OUTDIR_MARKER, cmd.name)) goto fail_io;
         have_dir = 1;
-        if (wr_cli_outdir_file(&od, "history.csv", &oh, cmd.name)) goto fail_io;
+        if (cli_outdir_file(&od, "history.csv", &oh, cmd.name)) goto fail_io;
         have_hist = 1;
         c->h.fp = oh.fp;
         if (c->use_mb) {
             fprintf(c->h.fp, "%s", c->nl > 1 ? "load_N," : "");
-            wr_cli_mb_history_header(c->h.fp, c->NW);
+            cli_mb_history_header(c->h.fp, c->NW);
             for (int j = 1; j <= c->NW; j++) fprintf(c->h.fp, ",force_lin_%d_N", j);
             fputc('\n', c->h.fp);
         } else {
@@ -809,7 +809,7 @@ int wr_cli_random_compute(wr_cli_rcase *c)
             c->mobs.load_N = c->h.load_N;
             for (int k = 0; k < c->nreal; k++) {
                 wr_random_result *wk = c->wres + ((size_t)l * c->nreal + k) * c->NW;
-                if ((rc = wr_cli_mb_random(&c->mb, &c->m, W, isnan(c->speed) ? c->info.speed_m_s : c->speed, &c->rp, &c->sp,
+                if ((rc = cli_mb_random(&c->mb, &c->m, W, isnan(c->speed) ? c->info.speed_m_s : c->speed, &c->rp, &c->sp,
                                     c->spec, &c->bs, k, c->none, wk,
                                     c->wdelay + (size_t)l * c->NW,
                                     c->outdir && k == 0 ? (wr_model_random_obs *)&c->mobs : NULL,
@@ -817,7 +817,7 @@ int wr_cli_random_compute(wr_cli_rcase *c)
                     rc = rc == WR_EXIT_USAGE ? WR_EINVAL : WR_EIO;
                     goto fail;
                 }
-                if (k == 0) wr_cli_mb_sleeper_save(&c->mb, c->sleep + (size_t)l * c->NW);
+                if (k == 0) cli_mb_sleeper_save(&c->mb, c->sleep + (size_t)l * c->NW);
                 c->lr[l].res[k] = wk[0];
                 /* no roughness: no band need hold any force, only the mean is checked */
                 if (!c->none && (rc = check_result(cmd.name, &c->lr[l].res[k], W, k))) {
@@ -830,7 +830,7 @@ int wr_cli_random_compute(wr_cli_rcase *c)
                     /* wheel j of every realisation, contiguous (lr[l].res has room: nreal) */
                     for (int k = 0; k < c->nreal; k++) c->lr[l].res[k] = c->wres[((size_t)l * c->nreal + k) * c->NW + j];
                     if ((rc = wr_random_stats_of(c->lr[l].res, c->nreal, &c->wst[(size_t)l * c->NW + j], &err))) {
-                        wr_cli_error(cmd.name, "%s", err.msg);
+                        cli_error(cmd.name, "%s", err.msg);
                         goto fail;
                     }
                 }
@@ -848,8 +848,8 @@ int wr_cli_random_compute(wr_cli_rcase *c)
     }
     if (c->outdir) {
         have_hist = 0;
-        if (wr_out_commit(&oh, cmd.name)) goto fail_io;
-        if (wr_cli_outdir_file(&od, "bands.csv", &ob, cmd.name)) goto fail_io;
+        if (cli_out_commit(&oh, cmd.name)) goto fail_io;
+        if (cli_outdir_file(&od, "bands.csv", &ob, cmd.name)) goto fail_io;
         /* long format: a wheel column for several wheels (every wheel's bands), a load column
          * for several loads */
         const int NWb = c->use_mb ? c->NW : 1;
@@ -858,13 +858,13 @@ int wr_cli_random_compute(wr_cli_rcase *c)
                 const int mbw = NWb > 1;
                 const wr_random_result *rj = mbw ? &c->mcs[l].w[j] : &c->lr[l].res[0];
                 const wr_random_stats *sj = c->nreal < 2 ? NULL : mbw ? &c->mcs[l].st[j] : &c->lr[l].st;
-                wr_cli_random_bands_csv(ob.fp, rj, sj, l == 0 && j == 0,
+                cli_random_bands_csv(ob.fp, rj, sj, l == 0 && j == 0,
                                         c->nl > 1 ? c->lr[l].load_N : (double)NAN, mbw ? j + 1 : 0);
             }
-        if (wr_out_commit(&ob, cmd.name)) goto fail_io;
-        if (wr_cli_outdir_file(&od, "summary.json", &oj, cmd.name)) goto fail_io;
+        if (cli_out_commit(&ob, cmd.name)) goto fail_io;
+        if (cli_outdir_file(&od, "summary.json", &oj, cmd.name)) goto fail_io;
         json_summary(oj.fp, &c->ri, c->lr, c->nl, c->use_mb ? c->mcs : NULL);
-        if (wr_out_commit(&oj, cmd.name) || wr_cli_outdir_commit(&od, cmd.name)) {
+        if (cli_out_commit(&oj, cmd.name) || cli_outdir_commit(&od, cmd.name)) {
             have_dir = 0;
             goto fail_io;
         }
@@ -874,21 +874,21 @@ int wr_cli_random_compute(wr_cli_rcase *c)
 fail_io:
     rc = WR_EIO;
 fail:
-    if (have_hist) wr_out_abort(&oh);
-    if (have_dir) wr_cli_outdir_abort(&od);
-    return wr_cli_exit_code(rc);
+    if (have_hist) cli_out_abort(&oh);
+    if (have_dir) cli_outdir_abort(&od);
+    return cli_exit_code(rc);
 }
 
 /* --plot: wheel 1's band spectra at the first load, non-linear, linear and eq. (1), over
  * their difference (the data: bands.csv's columns). */
-static int plot_bands(const wr_cli_rcase *c)
+static int plot_bands(const cli_rcase *c)
 {
     cli_plot p;
     char title[200];
     snprintf(title, sizeof title, "contact force spectra, %s, %.4g kN%s", c->ri.roughness,
              1e-3 * c->lr[0].load_N, c->ri.reconstructed ? " (spectrum RECONSTRUCTED, TM 852 Fig. 11)" : "");
     if (cli_plot_open(&p, c->plot, 800, 700, title, cmd.name)) return WR_EXIT_FAIL;
-    wr_cli_random_bands_csv(p.csv.fp, &c->lr[0].res[0], c->nreal > 1 ? &c->lr[0].st : NULL, 1,
+    cli_random_bands_csv(p.csv.fp, &c->lr[0].res[0], c->nreal > 1 ? &c->lr[0].st : NULL, 1,
                             (double)NAN, 0);
     fprintf(p.script,
             "set multiplot layout 2,1\n"
@@ -907,7 +907,7 @@ static int plot_bands(const wr_cli_rcase *c)
     return cli_plot_finish(&p, cmd.name);
 }
 
-int wr_cli_random_write(wr_cli_rcase *c)
+int cli_random_write(cli_rcase *c)
 {
     if (c->json) {
         json_summary(stdout, &c->ri, c->lr, c->nl, c->use_mb ? c->mcs : NULL);
@@ -923,7 +923,7 @@ int wr_cli_random_write(wr_cli_rcase *c)
                            q->mean_abs_diff_dB, 100 * q->nl.loss_of_contact_fraction,
                            q->max_force_over_load);
                 if (c->mb.moving)
-                    wr_cli_sleeper_print(stdout, &c->sleep[(size_t)l * c->NW + j],
+                    cli_sleeper_print(stdout, &c->sleep[(size_t)l * c->NW + j],
                                          wr_model_get_spec(c->mb.model)->exact->kind ==
                                              WR_TRACK_DISCRETE);
             }
@@ -932,7 +932,7 @@ int wr_cli_random_write(wr_cli_rcase *c)
     return c->plot ? plot_bands(c) : WR_EXIT_OK;
 }
 
-void wr_cli_random_free(wr_cli_rcase *c)
+void cli_random_free(cli_rcase *c)
 {
     if (!c) return;
     for (int l = 0; c->lr && l < c->nl; l++) free(c->lr[l].res);
@@ -941,16 +941,16 @@ void wr_cli_random_free(wr_cli_rcase *c)
     mb_random_free(&c->mb, c->wres, c->wdelay, c->mcs);
     free(c->wst);
     free(c->sleep);
-    wr_cli_model_free(&c->m);
+    cli_model_free(&c->m);
     free(c);
 }
 
-int wr_cli_random_parse(int argc, char **argv, wr_cli_rcase **out)
+int cli_random_parse(int argc, char **argv, cli_rcase **out)
 {
     *out = NULL;
-    wr_cli_rcase *c = calloc(1, sizeof *c);
+    cli_rcase *c = calloc(1, sizeof *c);
     if (!c) {
-        wr_cli_error(cmd.name, "out of memory");
+        cli_error(cmd.name, "out of memory");
         return WR_EXIT_FAIL;
     }
     int rc = parse_into(c, argc, argv);
@@ -962,22 +962,22 @@ int wr_cli_random_parse(int argc, char **argv, wr_cli_rcase **out)
     return WR_EXIT_OK;
 }
 
-int wr_cli_random_single_run(const wr_cli_rcase *c)
+int cli_random_single_run(const cli_rcase *c)
 {
     return !c->use_mb && c->spec && !c->file && c->loads.n == 1 && !c->outdir;
 }
 
-int wr_cli_random_prepare(wr_cli_rcase *c, const wr_random_params **p, const wr_model_siso **siso,
+int cli_random_prepare(cli_rcase *c, const wr_random_params **p, const wr_model_siso **siso,
                           const wr_rough_series **rough, wr_random_result **res)
 {
     wr_error err = {0};
     int rc;
     if ((rc = alloc_results(c)) || (rc = load_setup(c, 0)) || (rc = load_series(c)))
-        return wr_cli_exit_code(rc);
+        return cli_exit_code(rc);
     /* what wr_random_run_model runs: the model's mass and load, the step asked for */
     if ((rc = wr_model_siso_get(c->m.model, c->rp.sim.dt_s, &c->siso, &err))) {
-        wr_cli_error(cmd.name, "%s", err.msg);
-        return wr_cli_exit_code(rc);
+        cli_error(cmd.name, "%s", err.msg);
+        return cli_exit_code(rc);
     }
     c->lane_p = c->rp;
     c->lane_p.sim = c->siso.sim;
@@ -993,7 +993,7 @@ static int same_doubles(const double *x, const double *y, int n)
     return n <= 0 || !memcmp(x, y, sizeof *x * (size_t)n);
 }
 
-int wr_cli_random_same_model(const wr_cli_rcase *a, const wr_cli_rcase *b)
+int cli_random_same_model(const cli_rcase *a, const cli_rcase *b)
 {
     const wr_ss *s = a->m.ss, *u = b->m.ss;
     const wr_contact *l = &a->siso.law_nl, *k = &b->siso.law_nl;
@@ -1009,20 +1009,20 @@ int wr_cli_random_same_model(const wr_cli_rcase *a, const wr_cli_rcase *b)
            a->siso.ops.equilibrium == b->siso.ops.equilibrium;
 }
 
-int wr_cli_random_done(wr_cli_rcase *c, int st, const wr_error *err)
+int cli_random_done(cli_rcase *c, int st, const wr_error *err)
 {
     wr_error e = *err;
     int rc = load_finish(c, 0, st, &e);
-    return rc ? wr_cli_exit_code(rc) : WR_EXIT_OK;
+    return rc ? cli_exit_code(rc) : WR_EXIT_OK;
 }
 
-int wr_cli_random(int argc, char **argv)
+int cli_random(int argc, char **argv)
 {
-    wr_cli_rcase *c;
-    int rc = wr_cli_random_parse(argc, argv, &c);
+    cli_rcase *c;
+    int rc = cli_random_parse(argc, argv, &c);
     if (rc || !c) return rc;
-    rc = wr_cli_random_compute(c);
-    if (!rc) rc = wr_cli_random_write(c);
-    wr_cli_random_free(c);
+    rc = cli_random_compute(c);
+    if (!rc) rc = cli_random_write(c);
+    cli_random_free(c);
     return rc;
 }

@@ -9,7 +9,7 @@
 #include "plot.h"
 #include "progress.h"
 
-const char wr_cli_receptance_summary[] = "track point receptance: continuous, discrete, MDOF (Figs 2-3)";
+const char cli_receptance_summary[] = "track point receptance: continuous, discrete, MDOF (Figs 2-3)";
 
 /* wr_receptance_extrema of the sampled grid, printed in m/N. */
 static void print_extrema(const double *f, const double complex *a, int n, FILE *out)
@@ -37,7 +37,7 @@ static int parse_freqs(const char *text, double **f, int *n, const char *cmd)
     if ((len > 4 && !strcasecmp(text + len - 4, ".csv")) || strchr(text, '/')) {
         wr_error err = {0};
         if (wr_freq_list_load_csv(text, f, n, &err)) {
-            wr_cli_error(cmd, "--freqs %s: %s", text, err.msg);
+            cli_error(cmd, "--freqs %s: %s", text, err.msg);
             return err.status == WR_EIO ? WR_EXIT_FAIL : WR_EXIT_USAGE;
         }
         return WR_EXIT_OK;
@@ -48,7 +48,7 @@ static int parse_freqs(const char *text, double **f, int *n, const char *cmd)
     double *v = malloc(sizeof(double) * (size_t)cap);
     int rc = WR_EXIT_OK, k = 0;
     if (!buf || !v) {
-        wr_cli_error(cmd, "out of memory");
+        cli_error(cmd, "out of memory");
         rc = WR_EXIT_FAIL;
         goto done;
     }
@@ -57,13 +57,13 @@ static int parse_freqs(const char *text, double **f, int *n, const char *cmd)
         char *comma = strchr(p, ',');
         if (comma) *comma = '\0';
         char msg[512];
-        if (wr_cli_quantity(p, Q_FREQ, &v[k], msg, sizeof msg)) {
-            wr_cli_error(cmd, "--freqs: item %d: %s", i + 1, msg);
+        if (cli_quantity(p, Q_FREQ, &v[k], msg, sizeof msg)) {
+            cli_error(cmd, "--freqs: item %d: %s", i + 1, msg);
             rc = WR_EXIT_USAGE;
             goto done;
         }
         if (!(v[k] > 0) || !isfinite(v[k]) || (k > 0 && !(v[k] > v[k - 1]))) {
-            wr_cli_error(cmd, "--freqs: item %d = %g Hz: frequencies must be finite, > 0 and "
+            cli_error(cmd, "--freqs: item %d = %g Hz: frequencies must be finite, > 0 and "
                          "strictly increasing", i + 1, v[k]);
             rc = WR_EXIT_USAGE;
             goto done;
@@ -93,7 +93,7 @@ static int make_grid(int thirds, int given, int lin, double fmin, double fmax, d
 /* wr_track_effective_receptance over f[0..n-1] in about 20 chunks, reporting the frequencies
  * done (cli/progress.h; 16 wheels take minutes). Each frequency is computed on its own, so the
  * result is the one call's bit for bit. */
-static int effective_progress(const wr_track_model *tm, const wr_cli_mb *mb,
+static int effective_progress(const wr_track_model *tm, const cli_mb *mb,
                               const wr_wheel_params *wp, const wr_contact *hz, int n,
                               const double *f, double complex *a, wr_error *err)
 {
@@ -136,44 +136,44 @@ static int plot_receptance(const char *path, const double *f, const double compl
     return cli_plot_finish(&p, cmd);
 }
 
-/* The options of wr_cli_mb_options that place the wheels: only with --effective. */
+/* The options of cli_mb_options that place the wheels: only with --effective. */
 static const char *const mb_vehicle[] = {"wheels", "axle-spacing", "wheel-positions", "loads"};
 
 /* --wheel: no track option may be given (options tk0..tk1-1 of s, --transfer), the wheel
  * options only with --wheel; the wheel described (mass wp->mass_kg, modes, suspension and
  * bogie from mb) is checked and completed in wp. */
-static int check_wheel(const wr_optset *s, int wheel, int effective, int tk0, int tk1,
-                       wr_cli_mb *mb, wr_wheel_params *wp, const char *cmd)
+static int check_wheel(const cli_optset *s, int wheel, int effective, int tk0, int tk1,
+                       cli_mb *mb, wr_wheel_params *wp, const char *cmd)
 {
     static const char *const wheel_opts[] = {"wheel-mass", "wheel-modes", "suspension-stiffness",
                                              "suspension-damping", "bogie-mass"};
     static const char *const contact_opts[] = {"load", "hertz-constant"};
     for (size_t i = 0; !effective && i < sizeof mb_vehicle / sizeof *mb_vehicle; i++)
-        if (wr_opt_given(s, mb_vehicle[i])) {
-            wr_cli_error(cmd, "--%s places the wheels of --effective; give --effective to print "
+        if (cli_opt_given(s, mb_vehicle[i])) {
+            cli_error(cmd, "--%s places the wheels of --effective; give --effective to print "
                          "the receptance at wheel 1 with the others present", mb_vehicle[i]);
             return WR_EXIT_USAGE;
         }
     for (size_t i = 0; !effective && i < sizeof contact_opts / sizeof *contact_opts; i++)
-        if (wr_opt_given(s, contact_opts[i])) {
-            wr_cli_error(cmd, "--%s sets the contact stiffness of the wheels of --effective; "
+        if (cli_opt_given(s, contact_opts[i])) {
+            cli_error(cmd, "--%s sets the contact stiffness of the wheels of --effective; "
                          "give --effective", contact_opts[i]);
             return WR_EXIT_USAGE;
         }
     if (effective && wheel) {
-        wr_cli_error(cmd, "give --wheel (the wheel's receptance) or --effective (the rail's at "
+        cli_error(cmd, "give --wheel (the wheel's receptance) or --effective (the rail's at "
                      "wheel 1 with the other wheels present), not both");
         return WR_EXIT_USAGE;
     }
-    if (effective && wr_opt_given(s, "transfer")) {
-        wr_cli_error(cmd, "give --transfer X or --effective, not both (--effective: the point "
+    if (effective && cli_opt_given(s, "transfer")) {
+        cli_error(cmd, "give --transfer X or --effective, not both (--effective: the point "
                      "receptance at wheel 1 with the other wheels present)");
         return WR_EXIT_USAGE;
     }
     if (!wheel && !effective) {
         for (size_t i = 0; i < sizeof wheel_opts / sizeof *wheel_opts; i++)
-            if (wr_opt_given(s, wheel_opts[i])) {
-                wr_cli_error(cmd, "--%s describes the wheel of --wheel or --effective: give --wheel "
+            if (cli_opt_given(s, wheel_opts[i])) {
+                cli_error(cmd, "--%s describes the wheel of --wheel or --effective: give --wheel "
                              "to print its receptance", wheel_opts[i]);
                 return WR_EXIT_USAGE;
             }
@@ -181,19 +181,19 @@ static int check_wheel(const wr_optset *s, int wheel, int effective, int tk0, in
     }
     for (int i = tk0; !effective && i < tk1; i++)
         if (s->given[i]) {
-            wr_cli_error(cmd, "--wheel prints the wheel's receptance alone: --%s (a track "
+            cli_error(cmd, "--wheel prints the wheel's receptance alone: --%s (a track "
                          "option) is not used", s->o[i].name);
             return WR_EXIT_USAGE;
         }
-    if (wr_opt_given(s, "transfer")) {
-        wr_cli_error(cmd, "--wheel prints the wheel's receptance: --transfer (a track transfer "
+    if (cli_opt_given(s, "transfer")) {
+        cli_error(cmd, "--wheel prints the wheel's receptance: --transfer (a track transfer "
                      "receptance) is not used");
         return WR_EXIT_USAGE;
     }
-    int rc = wr_cli_mb_check(mb, s, NAN, cmd);
+    int rc = cli_mb_check(mb, s, NAN, cmd);
     if (rc) return rc;
     if (effective && !(wp->load_N > 0 && isfinite(wp->load_N))) {
-        wr_cli_error(cmd, "--load %g N: must be positive", wp->load_N);
+        cli_error(cmd, "--load %g N: must be positive", wp->load_N);
         return WR_EXIT_USAGE;
     }
     wr_error err = {0};
@@ -201,19 +201,19 @@ static int check_wheel(const wr_optset *s, int wheel, int effective, int tk0, in
     wp->c_susp_N_s_m = mb->c_s;
     wp->bogie_mass_kg = mb->M_b;
     if (mb->wheel_modes && (rc = wr_wheel_modes_load_csv(mb->wheel_modes, wp, &err))) {
-        wr_cli_error(cmd, "--wheel-modes %s: %s", mb->wheel_modes, err.msg);
-        return wr_cli_exit_code(rc);
+        cli_error(cmd, "--wheel-modes %s: %s", mb->wheel_modes, err.msg);
+        return cli_exit_code(rc);
     }
     if (wr_wheel_params_check(wp, &err)) {
-        wr_cli_error(cmd, "wheel: %s", err.msg);
+        cli_error(cmd, "wheel: %s", err.msg);
         return WR_EXIT_USAGE;
     }
     return WR_EXIT_OK;
 }
 
-int wr_cli_receptance(int argc, char **argv)
+int cli_receptance(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "receptance", "[--track continuous|discrete|finite|mdof|FILE.json] [options]",
         "Point receptance alpha = w/F (m/N, e^{+i omega t}, downward positive) of an infinite\n"
         "track: continuous support (exact Timoshenko or Euler-Bernoulli rail on a one- or\n"
@@ -249,45 +249,45 @@ int wr_cli_receptance(int argc, char **argv)
         "  wrsim receptance --track discrete --position sleeper --transfer 2.5 --thirds\n"
         "  wrsim receptance --wheel --wheel-modes modes.csv --suspension-stiffness 1.2MN/m --bogie-mass 1200 --thirds\n"
         "  wrsim receptance --track discrete --wheels 2 --axle-spacing 2.5 --effective --peaks"};
-    wr_cli_track_opts t;
-    wr_cli_track_defaults(&t);
+    cli_track_opts t;
+    cli_track_defaults(&t);
     const char *track = "continuous", *out = NULL, *grid = NULL, *freqs = NULL, *plot = NULL;
     double fmin = NAN, fmax = NAN, transfer = NAN; /* NAN, INT_MIN, NULL: not given */
     int points = INT_MIN, thirds = 0, peaks = 0, wheel = 0, effective = 0;
     double C_H = WR_TABLE1_C_H;
     wr_wheel_params wp;
     wr_wheel_params_default(&wp);
-    wr_dlist ta = {0}, tb = {0};
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &track, "MODEL", "continuous (default), discrete, finite, mdof, or FILE.json (saved fit). (The simulating commands default to mdof, the paper's Table 2 rational track)", NULL});
+    cli_dlist ta = {0}, tb = {0};
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"track", OPT_STRING, Q_NUMBER, &track, "MODEL", "continuous (default), discrete, finite, mdof, or FILE.json (saved fit). (The simulating commands default to mdof, the paper's Table 2 rational track)", NULL});
     int tk0 = s.n - 1; /* --track and the track options, through --track-b */
-    wr_cli_track_options(&t, &s, 0);
-    wr_opt_add(&s, (wr_opt){"track-a", OPT_DLIST, Q_NUMBER, &ta, "a1,..,an", "mdof: denominator coefficients (default Table 2)", NULL});
-    wr_opt_add(&s, (wr_opt){"track-b", OPT_DLIST, Q_NUMBER, &tb, "b1,..,bm+1", "mdof: numerator coefficients (default Table 2)", NULL});
+    cli_track_options(&t, &s, 0);
+    cli_opt_add(&s, (cli_opt){"track-a", OPT_DLIST, Q_NUMBER, &ta, "a1,..,an", "mdof: denominator coefficients (default Table 2)", NULL});
+    cli_opt_add(&s, (cli_opt){"track-b", OPT_DLIST, Q_NUMBER, &tb, "b1,..,bm+1", "mdof: numerator coefficients (default Table 2)", NULL});
     int tk1 = s.n;
-    wr_opt_add(&s, (wr_opt){"fmin", OPT_DOUBLE, Q_FREQ, &fmin, "HZ", "lowest frequency (default 10 Hz)", NULL});
-    wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "highest frequency (default 10000 Hz)", NULL});
-    wr_opt_add(&s, (wr_opt){"points", OPT_INT, Q_NUMBER, &points, "N", "points of the grid, fmin and fmax included (default 400)", NULL});
-    wr_opt_add(&s, (wr_opt){"grid", OPT_STRING, Q_NUMBER, &grid, "log|lin", "spacing of the --points grid: log (default) or lin", NULL});
-    wr_opt_add(&s, (wr_opt){"thirds", OPT_FLAG, Q_NUMBER, &thirds, NULL, "exact 1/3-octave centres in fmin..fmax instead of a grid", NULL});
-    wr_opt_add(&s, (wr_opt){"freqs", OPT_STRING, Q_NUMBER, &freqs, "F1,F2,..|FILE.csv", "these frequencies (increasing; a list with units, or a CSV, path ending .csv or containing '/', with a column f_Hz) instead of a grid", NULL});
-    wr_opt_add(&s, (wr_opt){"transfer", OPT_DOUBLE, Q_LENGTH, &transfer, "X", "transfer receptance to a point X m from the force (continuous, discrete, finite)", NULL});
-    wr_opt_add(&s, (wr_opt){"wheel", OPT_FLAG, Q_NUMBER, &wheel, NULL, "print the wheel receptance alpha_W instead (no track)", NULL});
-    wr_opt_add(&s, (wr_opt){"effective", OPT_FLAG, Q_NUMBER, &effective, NULL, "the rail receptance at wheel 1 with the other --wheels present, unexcited (continuous, discrete, finite)", NULL});
-    wr_opt_add(&s, (wr_opt){"wheel-mass", OPT_DOUBLE, Q_MASS, &wp.mass_kg, "KG", "--wheel, --effective: wheel (unsprung) mass M_w (default 600 kg, Table 1)", NULL});
-    wr_opt_add(&s, (wr_opt){"load", OPT_DOUBLE, Q_FORCE, &wp.load_N, "N", "--effective: static load of every wheel (default 25000 N)", NULL});
-    wr_opt_add(&s, (wr_opt){"hertz-constant", OPT_DOUBLE, Q_HERTZ, &C_H, "N/m^1.5", "--effective: Hertz constant C_H (default 9.37e10 N/m^1.5, Table 1)", NULL});
-    wr_cli_mb mb; /* the wheel options of the simulating commands: wheels, modes, suspension, bogie */
-    wr_cli_mb_options(&mb, &s, 0);
-    wr_opt_add(&s, (wr_opt){"peaks", OPT_FLAG, Q_NUMBER, &peaks, NULL, "list the peaks and minima of |alpha| on stderr", NULL});
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
+    cli_opt_add(&s, (cli_opt){"fmin", OPT_DOUBLE, Q_FREQ, &fmin, "HZ", "lowest frequency (default 10 Hz)", NULL});
+    cli_opt_add(&s, (cli_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "highest frequency (default 10000 Hz)", NULL});
+    cli_opt_add(&s, (cli_opt){"points", OPT_INT, Q_NUMBER, &points, "N", "points of the grid, fmin and fmax included (default 400)", NULL});
+    cli_opt_add(&s, (cli_opt){"grid", OPT_STRING, Q_NUMBER, &grid, "log|lin", "spacing of the --points grid: log (default) or lin", NULL});
+    cli_opt_add(&s, (cli_opt){"thirds", OPT_FLAG, Q_NUMBER, &thirds, NULL, "exact 1/3-octave centres in fmin..fmax instead of a grid", NULL});
+    cli_opt_add(&s, (cli_opt){"freqs", OPT_STRING, Q_NUMBER, &freqs, "F1,F2,..|FILE.csv", "these frequencies (increasing; a list with units, or a CSV, path ending .csv or containing '/', with a column f_Hz) instead of a grid", NULL});
+    cli_opt_add(&s, (cli_opt){"transfer", OPT_DOUBLE, Q_LENGTH, &transfer, "X", "transfer receptance to a point X m from the force (continuous, discrete, finite)", NULL});
+    cli_opt_add(&s, (cli_opt){"wheel", OPT_FLAG, Q_NUMBER, &wheel, NULL, "print the wheel receptance alpha_W instead (no track)", NULL});
+    cli_opt_add(&s, (cli_opt){"effective", OPT_FLAG, Q_NUMBER, &effective, NULL, "the rail receptance at wheel 1 with the other --wheels present, unexcited (continuous, discrete, finite)", NULL});
+    cli_opt_add(&s, (cli_opt){"wheel-mass", OPT_DOUBLE, Q_MASS, &wp.mass_kg, "KG", "--wheel, --effective: wheel (unsprung) mass M_w (default 600 kg, Table 1)", NULL});
+    cli_opt_add(&s, (cli_opt){"load", OPT_DOUBLE, Q_FORCE, &wp.load_N, "N", "--effective: static load of every wheel (default 25000 N)", NULL});
+    cli_opt_add(&s, (cli_opt){"hertz-constant", OPT_DOUBLE, Q_HERTZ, &C_H, "N/m^1.5", "--effective: Hertz constant C_H (default 9.37e10 N/m^1.5, Table 1)", NULL});
+    cli_mb mb; /* the wheel options of the simulating commands: wheels, modes, suspension, bogie */
+    cli_mb_options(&mb, &s, 0);
+    cli_opt_add(&s, (cli_opt){"peaks", OPT_FLAG, Q_NUMBER, &peaks, NULL, "list the peaks and minima of |alpha| on stderr", NULL});
+    cli_opt_add(&s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write here (default stdout)", NULL});
     cli_plot_option(&s, &plot, "the receptance's magnitude and phase");
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
     if ((rc = check_wheel(&s, wheel, effective, tk0, tk1, &mb, &wp, cmd.name))) return rc;
     if (effective && !(C_H > 0 && isfinite(C_H))) {
-        wr_cli_error(cmd.name, "--hertz-constant %g N/m^1.5: must be positive", C_H);
+        cli_error(cmd.name, "--hertz-constant %g N/m^1.5: must be positive", C_H);
         return WR_EXIT_USAGE;
     }
     wr_tf tf;
@@ -295,25 +295,25 @@ int wr_cli_receptance(int argc, char **argv)
     wr_error err = {0};
     const char *kind = track;
     size_t len = strlen(track);
-    if (!wheel && (rc = wr_cli_track_refuse_unused(&t, track, cmd.name))) return rc;
+    if (!wheel && (rc = cli_track_refuse_unused(&t, track, cmd.name))) return rc;
     if ((ta.n || tb.n) && strcmp(track, "mdof") != 0) {
-        wr_cli_error(cmd.name, "--%s is a parameter of --track mdof; --track %s does not use it",
+        cli_error(cmd.name, "--%s is a parameter of --track mdof; --track %s does not use it",
                      ta.n ? "track-a" : "track-b", track);
         return WR_EXIT_USAGE;
     }
     if (len > 5 && !strcmp(track + len - 5, ".json")) {
         if (wr_fit_load_tf_json(track, &tf, &err)) {
-            wr_cli_error(cmd.name, "--track %s: %s", track, err.msg);
+            cli_error(cmd.name, "--track %s: %s", track, err.msg);
             return WR_EXIT_USAGE;
         }
         kind = "mdof";
     } else if (ta.n || tb.n) {
         if (!ta.n || !tb.n) {
-            wr_cli_error(cmd.name, "--track-a and --track-b go together");
+            cli_error(cmd.name, "--track-a and --track-b go together");
             return WR_EXIT_USAGE;
         }
         if (ta.n > WR_TF_MAX_ORDER || tb.n > WR_TF_MAX_ORDER) {
-            wr_cli_error(cmd.name, "--track-a/-b: %d and %d coefficients, at most %d each",
+            cli_error(cmd.name, "--track-a/-b: %d and %d coefficients, at most %d each",
                          ta.n, tb.n, WR_TF_MAX_ORDER);
             return WR_EXIT_USAGE;
         }
@@ -324,16 +324,16 @@ int wr_cli_receptance(int argc, char **argv)
         memcpy(tf.b, tb.v, sizeof(double) * (size_t)tb.n);
     }
     if (!isnan(transfer) && !isfinite(transfer)) {
-        wr_cli_error(cmd.name, "--transfer %g m: must be finite", transfer);
+        cli_error(cmd.name, "--transfer %g m: must be finite", transfer);
         return WR_EXIT_USAGE;
     }
     if (effective && (!strcmp(kind, "mdof") || (len > 4 && !strcasecmp(track + len - 4, ".csv")))) {
-        wr_cli_error(cmd.name, "--effective: --track %s is a point model; the wheels' transfer "
+        cli_error(cmd.name, "--effective: --track %s is a point model; the wheels' transfer "
                      "receptances are defined for --track continuous, discrete and finite", track);
         return WR_EXIT_USAGE;
     }
     if (!isnan(transfer) && (!strcmp(kind, "mdof") || (len > 4 && !strcasecmp(track + len - 4, ".csv")))) {
-        wr_cli_error(cmd.name, "--transfer %g m: --track %s is a point model (%s); the transfer "
+        cli_error(cmd.name, "--transfer %g m: --track %s is a point model (%s); the transfer "
                      "receptance is defined for --track continuous, discrete and finite",
                      transfer, track,
                      strcmp(kind, "mdof") ? "a measured point receptance"
@@ -346,28 +346,28 @@ int wr_cli_receptance(int argc, char **argv)
                                grid ? "--grid" : NULL, thirds ? "--thirds" : NULL};
     for (int i = 0; freqs && i < 5; i++)
         if (grid_opts[i]) {
-            wr_cli_error(cmd.name, "--freqs gives the frequencies: %s would be ignored; give one "
+            cli_error(cmd.name, "--freqs gives the frequencies: %s would be ignored; give one "
                          "or the other", grid_opts[i]);
             return WR_EXIT_USAGE;
         }
     if (thirds && (points != INT_MIN || grid)) {
-        wr_cli_error(cmd.name, "give --points N (or --grid) or --thirds, not both");
+        cli_error(cmd.name, "give --points N (or --grid) or --thirds, not both");
         return WR_EXIT_USAGE;
     }
     int lin = 0;
     if (grid && !(lin = !strcmp(grid, "lin")) && strcmp(grid, "log") != 0) {
-        wr_cli_error(cmd.name, "--grid %s: unknown (log or lin)", grid);
+        cli_error(cmd.name, "--grid %s: unknown (log or lin)", grid);
         return WR_EXIT_USAGE;
     }
     if (isnan(fmin)) fmin = 10;
     if (isnan(fmax)) fmax = 10000;
     if (points == INT_MIN) points = 400;
     if (!(fmin > 0 && fmax > fmin && isfinite(fmax))) {
-        wr_cli_error(cmd.name, "--fmin %g Hz, --fmax %g Hz: need 0 < fmin < fmax", fmin, fmax);
+        cli_error(cmd.name, "--fmin %g Hz, --fmax %g Hz: need 0 < fmin < fmax", fmin, fmax);
         return WR_EXIT_USAGE;
     }
     if (!thirds && !freqs && (points < 2 || points > 1000000)) {
-        wr_cli_error(cmd.name, "--points %d: must be 2..1000000", points);
+        cli_error(cmd.name, "--points %d: must be 2..1000000", points);
         return WR_EXIT_USAGE;
     }
     double *f = NULL;
@@ -380,14 +380,14 @@ int wr_cli_receptance(int argc, char **argv)
     ts.model = kind;
     ts.tf = tf;
     if (!wheel && (rc = wr_track_spec_exact(&ts, &tm, &err))) {
-        wr_cli_error(cmd.name, "%s", err.msg);
+        cli_error(cmd.name, "%s", err.msg);
         free(f);
-        return wr_cli_exit_code(rc);
+        return cli_exit_code(rc);
     }
     if (!f) f = malloc(sizeof(double) * (size_t)n);
     a = malloc(sizeof(double complex) * (size_t)n);
     if (!f || !a) {
-        wr_cli_error(cmd.name, "out of memory");
+        cli_error(cmd.name, "out of memory");
         rc = WR_EXIT_FAIL;
         goto done;
     }
@@ -415,12 +415,12 @@ int wr_cli_receptance(int argc, char **argv)
         rc = wr_track_sample_log(&tm, fmin, fmax, n, f, a, &err);
     }
     if (rc) {
-        wr_cli_error(cmd.name, "%s", err.msg);
+        cli_error(cmd.name, "%s", err.msg);
         rc = rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
         goto done;
     }
     wr_out o;
-    if (wr_out_open(&o, out, cmd.name)) {
+    if (cli_out_open(&o, out, cmd.name)) {
         rc = WR_EXIT_FAIL;
         goto done;
     }
@@ -429,7 +429,7 @@ int wr_cli_receptance(int argc, char **argv)
         fprintf(o.fp, "%.6f,%.8e,%.8e,%.8e,%.4f\n", f[i], creal(a[i]), cimag(a[i]), cabs(a[i]),
                 carg(a[i]) * 180 / M_PI);
     if (peaks) print_extrema(f, a, n, stderr);
-    rc = wr_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
+    rc = cli_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
     if (!rc && plot) rc = plot_receptance(plot, f, a, n, wheel ? "wheel" : effective ? "effective rail" : !isnan(transfer) ? "transfer" : "rail", cmd.name);
 done:
     wr_finite_track_destroy(tm.finite);

@@ -20,7 +20,7 @@
 
 #include "repro.h"
 
-const char wr_cli_reproduce_summary[] =
+const char cli_reproduce_summary[] =
     "recompute every figure and table of TM 852, with a claims report";
 
 static volatile sig_atomic_t interrupted = 0;
@@ -54,7 +54,7 @@ void repro_param(repro_ctx *c, const char *fmt, ...)
     va_end(ap);
 }
 
-static int parse_seed(const wr_opt *o, const char *v, char *msg, size_t n)
+static int parse_seed(const cli_opt *o, const char *v, char *msg, size_t n)
 {
     char *end;
     errno = 0;
@@ -75,9 +75,9 @@ static int on_progress(void *ctx, const char *msg)
     return interrupted != 0;
 }
 
-int wr_cli_reproduce(int argc, char **argv)
+int cli_reproduce(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         REPRO_CMD, "[--out DIR] [--quick] [--realisations N] [--seed N] [--figures LIST]",
         "Recomputes every figure and table of Wu & Thompson, ISVR TM 852 (2000) from first\n"
         "principles and writes them to DIR: for each figure its data (figNN*.csv, unit-bearing\n"
@@ -98,22 +98,22 @@ int wr_cli_reproduce(int argc, char **argv)
     c->out_dir = "results";
     c->nreal = 0;
     c->seed = 1;
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &c->out_dir, "DIR",
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &c->out_dir, "DIR",
                             "result directory (default results)", NULL});
-    wr_opt_add(&s, (wr_opt){"quick", OPT_FLAG, Q_NUMBER, &c->quick, NULL,
+    cli_opt_add(&s, (cli_opt){"quick", OPT_FLAG, Q_NUMBER, &c->quick, NULL,
                             "coarser grids and fewer realisations (for tests; well under a minute)",
                             NULL});
-    wr_opt_add(&s, (wr_opt){"realisations", OPT_INT, Q_NUMBER, &c->nreal, "N",
+    cli_opt_add(&s, (cli_opt){"realisations", OPT_INT, Q_NUMBER, &c->nreal, "N",
                             "random-roughness realisations per case (default 5, --quick 2)", NULL});
-    wr_opt_add(&s, (wr_opt){"seed", OPT_FN, Q_NUMBER, &c->seed, "N",
+    cli_opt_add(&s, (cli_opt){"seed", OPT_FN, Q_NUMBER, &c->seed, "N",
                             "first random seed; realisation k uses seed N+k (default 1)",
                             parse_seed});
-    wr_opt_add(&s, (wr_opt){"figures", OPT_STRING, Q_NUMBER, &c->only, "LIST",
+    cli_opt_add(&s, (cli_opt){"figures", OPT_STRING, Q_NUMBER, &c->only, "LIST",
                             "only these figures, e.g. fig04,fig09 (default all; claims of the "
                             "others are then not computed)",
                             NULL});
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     wr_repro_options o;
     wr_repro_options_default(&o);
@@ -122,12 +122,12 @@ int wr_cli_reproduce(int argc, char **argv)
     o.seed = c->seed;
     o.figures = c->only;
     wr_error err = {0};
-    if (wr_opt_given(&s, "realisations") && c->nreal < 1) { /* 0 is the library's default */
-        wr_cli_error(REPRO_CMD, "--realisations %d: must be 1..1000", c->nreal);
+    if (cli_opt_given(&s, "realisations") && c->nreal < 1) { /* 0 is the library's default */
+        cli_error(REPRO_CMD, "--realisations %d: must be 1..1000", c->nreal);
         return WR_EXIT_USAGE;
     }
     if (wr_repro_options_check(&o, &err)) {
-        wr_cli_error(REPRO_CMD, "--%s", err.msg);
+        cli_error(REPRO_CMD, "--%s", err.msg);
         return WR_EXIT_USAGE;
     }
     c->t_start = repro_now();
@@ -146,7 +146,7 @@ int wr_cli_reproduce(int argc, char **argv)
     sigaction(SIGTERM, &sa, &old_term);
 
     int failed = wr_repro_run(&o, on_progress, c, &c->res, &err) != WR_OK;
-    if (failed && !interrupted) wr_cli_error(REPRO_CMD, "%s", err.msg);
+    if (failed && !interrupted) cli_error(REPRO_CMD, "%s", err.msg);
     if (!failed) {
         c->claims = c->res->claims;
         c->nreal = c->res->options.realisations;
@@ -164,7 +164,7 @@ int wr_cli_reproduce(int argc, char **argv)
     if (!failed && !interrupted) failed = repro_dir_commit(c) != 0;
     if (c->prog.mode == CLI_PROGRESS_TTY && c->prog.printed) fprintf(stderr, "\r\033[K");
     if (failed || interrupted) {
-        if (interrupted) wr_cli_error(REPRO_CMD, "interrupted: %s was not written", c->out_dir);
+        if (interrupted) cli_error(REPRO_CMD, "interrupted: %s was not written", c->out_dir);
         repro_dir_abort(c);
         wr_repro_result_destroy(c->res);
         sigaction(SIGINT, &old_int, NULL);

@@ -5,7 +5,7 @@
 #include "plot.h"
 #include "random_cli.h"
 
-const char wr_cli_roughness_summary[] =
+const char cli_roughness_summary[] =
     "random-phase roughness time series from a 1/3-octave spectrum (TM 852 §4.1)";
 
 /* The opening fields of a sidecar FILE.meta.json (the object is left open). */
@@ -13,13 +13,13 @@ static void meta_head(FILE *f, const char *what, const wr_random_spectrum_info *
                       int reconstructed)
 {
     fprintf(f, "{\n  \"command\": ");
-    wr_json_str(f, what);
+    cli_json_str(f, what);
     fprintf(f, ",\n  \"wrsim_version\": ");
-    wr_json_str(f, WRSIM_VERSION);
+    cli_json_str(f, WRSIM_VERSION);
     fprintf(f, ",\n  \"spectrum\": ");
-    wr_json_str(f, info->name);
+    cli_json_str(f, info->name);
     fprintf(f, ",\n  \"speed_m_s\": ");
-    wr_json_num(f, info->speed_m_s);
+    cli_json_num(f, info->speed_m_s);
     fprintf(f, ",\n  \"reconstructed_tm852_spectrum\": %s", reconstructed ? "true" : "false");
     if (reconstructed)
         fprintf(f, ",\n  \"note\": \"the paper's Fig. 11 spectra are RECONSTRUCTED (model.md "
@@ -67,11 +67,11 @@ static int plot_series(const char *path, const wr_rough_series *r, size_t n,
 /* Commit the data and then its sidecar (if any); a failure of either fails the command. */
 static int commit_both(wr_out *o, wr_out *meta, const char *cmd)
 {
-    if (wr_out_commit(o, cmd)) {
-        if (meta) wr_out_abort(meta);
+    if (cli_out_commit(o, cmd)) {
+        if (meta) cli_out_abort(meta);
         return WR_EXIT_FAIL;
     }
-    return meta && wr_out_commit(meta, cmd) ? WR_EXIT_FAIL : WR_EXIT_OK;
+    return meta && cli_out_commit(meta, cmd) ? WR_EXIT_FAIL : WR_EXIT_OK;
 }
 
 /* The options of --analyse (a measured profile's 1/3-octave wavelength spectrum). */
@@ -85,38 +85,38 @@ static void analyse_json(FILE *f, const analyse_opts *a, const wr_rough_profile 
                          const wr_profile_spectrum *ps)
 {
     fprintf(f, "{\n  \"command\": \"roughness --analyse\",\n  \"file\": ");
-    wr_json_str(f, a->file);
+    cli_json_str(f, a->file);
     fprintf(f, ",\n  \"lines\": %d,\n  \"samples\": %zu,\n  \"dx_m\": ", pr->n_lines, pr->n);
-    wr_json_num(f, pr->dx_m);
+    cli_json_num(f, pr->dx_m);
     fprintf(f, ",\n  \"length_m\": ");
-    wr_json_num(f, (double)pr->n * pr->dx_m);
+    cli_json_num(f, (double)pr->n * pr->dx_m);
     fprintf(f, ",\n  \"resampled\": %s,\n  \"max_interval_deviation\": ",
             pr->resampled ? "true" : "false");
-    wr_json_num(f, pr->max_dev_rel);
+    cli_json_num(f, pr->max_dev_rel);
     fprintf(f, ",\n  \"average\": ");
-    wr_json_str(f, a->average);
+    cli_json_str(f, a->average);
     fprintf(f, ",\n  \"line_names\": [");
     for (int l = 0; l < pr->n_lines; l++) {
         fprintf(f, "%s", l ? ", " : "");
-        wr_json_str(f, pr->name[l]);
+        cli_json_str(f, pr->name[l]);
     }
     fprintf(f, "],\n  \"line_rms_um\": [");
     for (int l = 0; l < pr->n_lines; l++) {
         fprintf(f, "%s", l ? ", " : "");
-        wr_json_num(f, 1e6 * ps->rms_m[l]);
+        cli_json_num(f, 1e6 * ps->rms_m[l]);
     }
     fprintf(f, "],\n  \"bands\": [");
     for (int b = 0; b < ps->n_bands; b++) {
         fprintf(f, "%s\n    {\"lambda_mm\": ", b ? "," : "");
-        wr_json_num(f, 1e3 * ps->lambda_nominal_m[b]);
+        cli_json_num(f, 1e3 * ps->lambda_nominal_m[b]);
         fprintf(f, ", \"lambda_centre_mm\": ");
-        wr_json_num(f, 1e3 * ps->lambda_centre_m[b]);
+        cli_json_num(f, 1e3 * ps->lambda_centre_m[b]);
         fprintf(f, ", \"level_dB_re_1um\": ");
-        wr_json_num(f, ps->level_dB_re_1um[b]);
+        cli_json_num(f, ps->level_dB_re_1um[b]);
         fprintf(f, ", \"lines_dB_re_1um\": [");
         for (int l = 0; l < ps->n_lines; l++) {
             fprintf(f, "%s", l ? ", " : "");
-            wr_json_num(f, ps->line_dB_re_1um[l][b]);
+            cli_json_num(f, ps->line_dB_re_1um[l][b]);
         }
         fprintf(f, "]}");
     }
@@ -199,11 +199,11 @@ static int analyse_cmd(const char *name, const analyse_opts *a)
     if (!strcmp(a->average, "energy")) pp.average = WR_PROFILE_AVERAGE_ENERGY;
     else if (!strcmp(a->average, "level")) pp.average = WR_PROFILE_AVERAGE_LEVEL;
     else {
-        wr_cli_error(name, "--average %s: unknown (energy or level)", a->average);
+        cli_error(name, "--average %s: unknown (energy or level)", a->average);
         return WR_EXIT_USAGE;
     }
     if (strcmp(a->format, "spectrum") && strcmp(a->format, "cnossos")) {
-        wr_cli_error(name, "--format %s: unknown (spectrum or cnossos)", a->format);
+        cli_error(name, "--format %s: unknown (spectrum or cnossos)", a->format);
         return WR_EXIT_USAGE;
     }
     wr_error err = {0};
@@ -212,13 +212,13 @@ static int analyse_cmd(const char *name, const analyse_opts *a)
     wr_profile_spectrum ps;
     if (!rc) rc = wr_rough_profile_analyse(pr, &pp, &ps, &err);
     if (rc) {
-        wr_cli_error(name, "--analyse %s: %s", a->file, err.msg);
+        cli_error(name, "--analyse %s: %s", a->file, err.msg);
         wr_rough_profile_destroy(pr);
-        return wr_cli_exit_code(rc);
+        return cli_exit_code(rc);
     }
     for (int b = 0; b < ps.n_bands && (!a->json || a->out); b++)
         if (!isfinite(ps.level_dB_re_1um[b])) {
-            wr_cli_error(name, "--analyse %s: the %g mm band has no level (a line of zeros, or "
+            cli_error(name, "--analyse %s: the %g mm band has no level (a line of zeros, or "
                          "exactly straight): nothing written", a->file,
                          1e3 * ps.lambda_nominal_m[b]);
             wr_rough_profile_destroy(pr);
@@ -235,17 +235,17 @@ static int analyse_cmd(const char *name, const analyse_opts *a)
     rc = WR_EXIT_OK;
     if (!a->json || a->out) {
         wr_out o;
-        if (wr_out_open(&o, a->out, name)) {
+        if (cli_out_open(&o, a->out, name)) {
             wr_rough_profile_destroy(pr);
             return WR_EXIT_FAIL;
         }
         if (analyse_write(o.fp, a, pr, &ps, &err)) {
-            wr_cli_error(name, "%s", err.msg);
-            wr_out_abort(&o);
+            cli_error(name, "%s", err.msg);
+            cli_out_abort(&o);
             wr_rough_profile_destroy(pr);
             return WR_EXIT_FAIL;
         }
-        if (wr_out_commit(&o, name)) rc = WR_EXIT_FAIL;
+        if (cli_out_commit(&o, name)) rc = WR_EXIT_FAIL;
     }
     if (a->json && rc == WR_EXIT_OK) analyse_json(stdout, a, pr, &ps);
     if (rc == WR_EXIT_OK && a->plot) rc = plot_analyse(a, pr, &ps);
@@ -253,9 +253,9 @@ static int analyse_cmd(const char *name, const analyse_opts *a)
     return rc;
 }
 
-int wr_cli_roughness(int argc, char **argv)
+int cli_roughness(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "roughness", "--spectrum NAME|FILE.csv [options] | --analyse PROFILE.csv [options]",
         "Converts the spectrum to 1/3-octave frequency bands (--fmin..--fmax; wavelength-domain\n"
         "spectra at --speed, default the file's '# speed_m_s'), then synthesises one period\n"
@@ -285,26 +285,26 @@ int wr_cli_roughness(int argc, char **argv)
     double speed = NAN, duration = NAN, fmin = 50, fmax = 5000;
     int bands = 0;
     analyse_opts an = {NULL, NULL, "energy", "spectrum", NULL, NAN, NAN, 0, 0};
-    wr_cli_synth so;
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"spectrum", OPT_STRING, Q_NUMBER, &spec, "NAME|FILE.csv", "roughness spectrum (required): a built-in name or a spectrum CSV, or A+B+.. (e.g. cnossos-disc+iso3095: energy sum; +cnossos-filter-50kN-920mm: contact filter added in dB)", NULL});
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed for wavelength-domain spectra (default: the file's speed)", NULL});
-    wr_opt_add(&s, (wr_opt){"duration", OPT_DOUBLE, Q_TIME, &duration, "S", "length of the series written (default one period, 1/df)", NULL});
-    wr_cli_synth_options(&so, &s, 0);
-    wr_opt_add(&s, (wr_opt){"low-mode", OPT_STRING, Q_NUMBER, &low, "keep|zero|redistribute", "lines below 50 Hz: keep (default), zero (TM 852 literal), redistribute", NULL});
-    wr_opt_add(&s, (wr_opt){"fmin", OPT_DOUBLE, Q_FREQ, &fmin, "HZ", "lowest nominal band (default 50 Hz)", NULL});
-    wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "highest nominal band (default 5000 Hz)", NULL});
-    wr_opt_add(&s, (wr_opt){"bands", OPT_FLAG, Q_NUMBER, &bands, NULL, "write the band spectrum used and its r.m.s. instead of the series", NULL});
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "output file (default stdout)", NULL});
-    wr_opt_add(&s, (wr_opt){"analyse", OPT_STRING, Q_NUMBER, &an.file, "PROFILE.csv", "instead of synthesising: the 1/3-octave wavelength spectrum of a measured profile (x_m or x_mm, then one column per line NAME_m, NAME_mm or NAME_um), per line and averaged (EN 15610 processing, docs/roughness.md section 6); writes it as --format", NULL});
-    wr_opt_add(&s, (wr_opt){"lambda-min", OPT_DOUBLE, Q_LENGTH, &an.lambda_min, "M", "--analyse: shortest nominal band (default 0.8 mm; bands the record cannot resolve are left out)", NULL});
-    wr_opt_add(&s, (wr_opt){"lambda-max", OPT_DOUBLE, Q_LENGTH, &an.lambda_max, "M", "--analyse: longest nominal band (default 2 m; a band needs 8 cycles at its longest wavelength in the record)", NULL});
-    wr_opt_add(&s, (wr_opt){"average", OPT_STRING, Q_NUMBER, &an.average, "energy|level", "--analyse: average of the lines per band: energy (mean square; default) or level (mean dB)", NULL});
-    wr_opt_add(&s, (wr_opt){"format", OPT_STRING, Q_NUMBER, &an.format, "spectrum|cnossos", "--analyse: write wavelength_m,level_dB_re_1um (what --spectrum FILE reads; default) or a CNOSSOS-EU roughness row (what emission --rail-roughness FILE.csv reads)", NULL});
-    wr_opt_add(&s, (wr_opt){"resample", OPT_FLAG, Q_NUMBER, &an.resample, NULL, "--analyse: a profile not uniformly sampled is interpolated onto its mean interval (natural cubic spline) instead of refused", NULL});
+    cli_synth so;
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"spectrum", OPT_STRING, Q_NUMBER, &spec, "NAME|FILE.csv", "roughness spectrum (required): a built-in name or a spectrum CSV, or A+B+.. (e.g. cnossos-disc+iso3095: energy sum; +cnossos-filter-50kN-920mm: contact filter added in dB)", NULL});
+    cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed for wavelength-domain spectra (default: the file's speed)", NULL});
+    cli_opt_add(&s, (cli_opt){"duration", OPT_DOUBLE, Q_TIME, &duration, "S", "length of the series written (default one period, 1/df)", NULL});
+    cli_synth_options(&so, &s, 0);
+    cli_opt_add(&s, (cli_opt){"low-mode", OPT_STRING, Q_NUMBER, &low, "keep|zero|redistribute", "lines below 50 Hz: keep (default), zero (TM 852 literal), redistribute", NULL});
+    cli_opt_add(&s, (cli_opt){"fmin", OPT_DOUBLE, Q_FREQ, &fmin, "HZ", "lowest nominal band (default 50 Hz)", NULL});
+    cli_opt_add(&s, (cli_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "highest nominal band (default 5000 Hz)", NULL});
+    cli_opt_add(&s, (cli_opt){"bands", OPT_FLAG, Q_NUMBER, &bands, NULL, "write the band spectrum used and its r.m.s. instead of the series", NULL});
+    cli_opt_add(&s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "output file (default stdout)", NULL});
+    cli_opt_add(&s, (cli_opt){"analyse", OPT_STRING, Q_NUMBER, &an.file, "PROFILE.csv", "instead of synthesising: the 1/3-octave wavelength spectrum of a measured profile (x_m or x_mm, then one column per line NAME_m, NAME_mm or NAME_um), per line and averaged (EN 15610 processing, docs/roughness.md section 6); writes it as --format", NULL});
+    cli_opt_add(&s, (cli_opt){"lambda-min", OPT_DOUBLE, Q_LENGTH, &an.lambda_min, "M", "--analyse: shortest nominal band (default 0.8 mm; bands the record cannot resolve are left out)", NULL});
+    cli_opt_add(&s, (cli_opt){"lambda-max", OPT_DOUBLE, Q_LENGTH, &an.lambda_max, "M", "--analyse: longest nominal band (default 2 m; a band needs 8 cycles at its longest wavelength in the record)", NULL});
+    cli_opt_add(&s, (cli_opt){"average", OPT_STRING, Q_NUMBER, &an.average, "energy|level", "--analyse: average of the lines per band: energy (mean square; default) or level (mean dB)", NULL});
+    cli_opt_add(&s, (cli_opt){"format", OPT_STRING, Q_NUMBER, &an.format, "spectrum|cnossos", "--analyse: write wavelength_m,level_dB_re_1um (what --spectrum FILE reads; default) or a CNOSSOS-EU roughness row (what emission --rail-roughness FILE.csv reads)", NULL});
+    cli_opt_add(&s, (cli_opt){"resample", OPT_FLAG, Q_NUMBER, &an.resample, NULL, "--analyse: a profile not uniformly sampled is interpolated onto its mean interval (natural cubic spline) instead of refused", NULL});
     cli_plot_option(&s, &an.plot, "the band spectrum (--bands), the series, or (--analyse) each line's spectrum and their average");
-    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &an.json, NULL, "--analyse: print the per-line and averaged bands as JSON on stdout (the CSV then only with --out)", NULL});
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    cli_opt_add(&s, (cli_opt){"json", OPT_FLAG, Q_NUMBER, &an.json, NULL, "--analyse: print the per-line and averaged bands as JSON on stdout (the CSV then only with --out)", NULL});
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (an.plot && (rc = cli_plot_check(an.plot, out, cmd.name))) return rc;
     static const char *const synth_only[] = {"spectrum", "speed", "duration", "seed", "fs", "df",
@@ -313,50 +313,50 @@ int wr_cli_roughness(int argc, char **argv)
                                                "resample", "json"};
     if (an.file) {
         for (size_t i = 0; i < sizeof synth_only / sizeof *synth_only; i++)
-            if (wr_opt_given(&s, synth_only[i])) {
-                wr_cli_error(cmd.name, "--%s does not apply to --analyse (a measured profile is "
+            if (cli_opt_given(&s, synth_only[i])) {
+                cli_error(cmd.name, "--%s does not apply to --analyse (a measured profile is "
                              "analysed, not synthesised)", synth_only[i]);
                 return WR_EXIT_USAGE;
             }
         an.out = out;
         if (an.json && out && !strcmp(out, "-")) {
-            wr_cli_error(cmd.name, "--json and --out - would both write to stdout: give --out "
+            cli_error(cmd.name, "--json and --out - would both write to stdout: give --out "
                          "FILE.csv");
             return WR_EXIT_USAGE;
         }
         return analyse_cmd(cmd.name, &an);
     }
     for (size_t i = 0; i < sizeof analyse_only / sizeof *analyse_only; i++)
-        if (wr_opt_given(&s, analyse_only[i])) {
-            wr_cli_error(cmd.name, "--%s applies to --analyse PROFILE.csv only", analyse_only[i]);
+        if (cli_opt_given(&s, analyse_only[i])) {
+            cli_error(cmd.name, "--%s applies to --analyse PROFILE.csv only", analyse_only[i]);
             return WR_EXIT_USAGE;
         }
     if (!spec) {
-        wr_cli_error(cmd.name, "--spectrum is required (a built-in name or a spectrum CSV)");
+        cli_error(cmd.name, "--spectrum is required (a built-in name or a spectrum CSV)");
         return WR_EXIT_USAGE;
     }
-    if ((rc = wr_cli_synth_check(&so, cmd.name))) return rc;
+    if ((rc = cli_synth_check(&so, cmd.name))) return rc;
     wr_synth_params sp = so.sp;
     if (!strcmp(low, "keep")) sp.low_mode = WR_SYNTH_LOW_KEEP;
     else if (!strcmp(low, "zero")) sp.low_mode = WR_SYNTH_LOW_ZERO;
     else if (!strcmp(low, "redistribute")) sp.low_mode = WR_SYNTH_LOW_REDISTRIBUTE;
     else {
-        wr_cli_error(cmd.name, "--low-mode %s: unknown (keep, zero or redistribute)", low);
+        cli_error(cmd.name, "--low-mode %s: unknown (keep, zero or redistribute)", low);
         return WR_EXIT_USAGE;
     }
     if (!isnan(duration) && !(duration > 0 && isfinite(duration))) {
-        wr_cli_error(cmd.name, "--duration %g s: must be positive", duration);
+        cli_error(cmd.name, "--duration %g s: must be positive", duration);
         return WR_EXIT_USAGE;
     }
     if (!isnan(duration) && duration * sp.fs_Hz > 5e7) {
-        wr_cli_error(cmd.name, "--duration %g s: %.3g samples at %g Hz, more than the 5e7 (about "
+        cli_error(cmd.name, "--duration %g s: %.3g samples at %g Hz, more than the 5e7 (about "
                      "1.5 GB of CSV) wrsim writes", duration, duration * sp.fs_Hz, sp.fs_Hz);
         return WR_EXIT_USAGE;
     }
     wr_band_spectrum bs;
     wr_random_spectrum_info info;
     wr_error err = {0};
-    if ((rc = wr_cli_random_spectrum(cmd.name, spec, speed, fmin, fmax, &bs, &info))) return rc;
+    if ((rc = cli_random_spectrum(cmd.name, spec, speed, fmin, fmax, &bs, &info))) return rc;
     const int reconstructed = wr_random_spectrum_tm852(spec);
     wr_out o, om;
     int meta = 0;
@@ -364,9 +364,9 @@ int wr_cli_roughness(int argc, char **argv)
         double rms250 = NAN, rmsall = NAN;
         wr_band_spectrum_rms(&bs, 250.0, 1e9, &rms250, NULL);
         wr_band_spectrum_rms(&bs, 0.0, 1e9, &rmsall, NULL);
-        if (wr_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
-        if ((meta = wr_cli_meta_open(&o, &om, cmd.name)) < 0) {
-            wr_out_abort(&o);
+        if (cli_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
+        if ((meta = cli_meta_open(&o, &om, cmd.name)) < 0) {
+            cli_out_abort(&o);
             return WR_EXIT_FAIL;
         }
         fprintf(o.fp, "f_Hz,level_dB_re_1um\n");
@@ -375,9 +375,9 @@ int wr_cli_roughness(int argc, char **argv)
         if (meta) {
             meta_head(om.fp, "roughness --bands", &info, reconstructed);
             fprintf(om.fp, ",\n  \"rms_250Hz_up_m\": ");
-            wr_json_num(om.fp, rms250);
+            cli_json_num(om.fp, rms250);
             fprintf(om.fp, ",\n  \"rms_all_bands_m\": ");
-            wr_json_num(om.fp, rmsall);
+            cli_json_num(om.fp, rmsall);
             fprintf(om.fp, ",\n  \"bands_extrapolated\": %d,\n  \"columns\": "
                            "{\"f_Hz\": \"nominal 1/3-octave band centre\", \"level_dB_re_1um\": "
                            "\"band r.m.s. roughness, 20 log10(r_rms / 1 um)\"}\n}\n",
@@ -392,19 +392,19 @@ int wr_cli_roughness(int argc, char **argv)
     }
     wr_rough_series *r = NULL;
     if ((rc = wr_rough_synth(&bs, &sp, &r, &err))) {
-        wr_cli_error(cmd.name, "%s", err.msg);
-        return wr_cli_exit_code(rc);
+        cli_error(cmd.name, "%s", err.msg);
+        return cli_exit_code(rc);
     }
     fprintf(stderr, "wrsim roughness: spectrum %s, seed %u, %zu lines, period %g s, fs %g Hz\n",
             info.name, sp.seed, r->nlines, r->period_s, r->fs_Hz);
     size_t n = isnan(duration) ? r->n : (size_t)llround(duration * r->fs_Hz);
     if (n < 1) n = 1;
-    if (wr_out_open(&o, out, cmd.name)) {
+    if (cli_out_open(&o, out, cmd.name)) {
         wr_rough_series_destroy(r);
         return WR_EXIT_FAIL;
     }
-    if ((meta = wr_cli_meta_open(&o, &om, cmd.name)) < 0) {
-        wr_out_abort(&o);
+    if ((meta = cli_meta_open(&o, &om, cmd.name)) < 0) {
+        cli_out_abort(&o);
         wr_rough_series_destroy(r);
         return WR_EXIT_FAIL;
     }
@@ -415,13 +415,13 @@ int wr_cli_roughness(int argc, char **argv)
         meta_head(om.fp, "roughness", &info, reconstructed);
         fprintf(om.fp, ",\n  \"seed\": %u,\n  \"lines\": %zu,\n  \"low_mode\": ", sp.seed,
                 r->nlines);
-        wr_json_str(om.fp, low);
+        cli_json_str(om.fp, low);
         const struct { const char *k; double v; } f[] = {{"df_Hz", sp.df_Hz}, {"fs_Hz", r->fs_Hz},
                                                           {"period_s", r->period_s},
                                                           {"duration_s", (double)n / r->fs_Hz}};
         for (size_t i = 0; i < sizeof f / sizeof *f; i++) {
             fprintf(om.fp, ",\n  \"%s\": ", f[i].k);
-            wr_json_num(om.fp, f[i].v);
+            cli_json_num(om.fp, f[i].v);
         }
         fprintf(om.fp, ",\n  \"columns\": {\"t_s\": \"time\", \"roughness_m\": \"roughness, "
                        "positive = dip\"}\n}\n");

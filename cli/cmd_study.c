@@ -8,7 +8,7 @@
 #include "progress.h"
 #include "random_cli.h"
 
-const char wr_cli_study_summary[] =
+const char cli_study_summary[] =
     "random-roughness study: spectra x loads, NL vs linear (TM 852 Figs 13-15)";
 
 #define MAX_SPECTRA 16
@@ -71,22 +71,22 @@ static int any_tm852(const wr_random_spectrum_info *info, int ns)
 /* study.json: the provenance of the result set (what the CSVs hold no comment lines for). */
 static void write_meta(FILE *fp, const wr_random_case *cases, int ncase,
                        const wr_random_spectrum_info *info, int ns, int nreal, uint32_t seed,
-                       const wr_cli_synth *so)
+                       const cli_synth *so)
 {
     fprintf(fp, "{\n  \"command\": \"study\",\n  \"wrsim_version\": ");
-    wr_json_str(fp, WRSIM_VERSION);
+    cli_json_str(fp, WRSIM_VERSION);
     fprintf(fp, ",\n  \"source\": \"Wu & Thompson, ISVR TM 852 (2000), section 4\",\n"
                 "  \"seed_first\": %u,\n  \"seed_last\": %u,\n  \"realisations\": %d,\n"
                 "  \"df_Hz\": ", seed, seed + (uint32_t)(nreal - 1), nreal);
-    wr_json_num(fp, so->sp.df_Hz);
+    cli_json_num(fp, so->sp.df_Hz);
     fprintf(fp, ",\n  \"fs_Hz\": ");
-    wr_json_num(fp, so->sp.fs_Hz);
+    cli_json_num(fp, so->sp.fs_Hz);
     fprintf(fp, ",\n  \"spectra\": [");
     for (int i = 0; i < ns; i++) {
         fprintf(fp, "%s\n    {\"name\": ", i ? "," : "");
-        wr_json_str(fp, info[i].name);
+        cli_json_str(fp, info[i].name);
         fprintf(fp, ", \"speed_m_s\": ");
-        wr_json_num(fp, info[i].speed_m_s);
+        cli_json_num(fp, info[i].speed_m_s);
         fprintf(fp, ", \"reconstructed_tm852_spectrum\": %s}", wr_random_spectrum_tm852(info[i].name) ? "true" : "false");
     }
     fprintf(fp, "\n  ],\n  \"files\": [\"table.csv\"");
@@ -95,7 +95,7 @@ static void write_meta(FILE *fp, const wr_random_case *cases, int ncase,
         snprintf(name, sizeof name, "bands_%s_%.0fN.csv", info[cases[c].spectrum].name,
                  cases[c].load_N);
         fprintf(fp, ", ");
-        wr_json_str(fp, name);
+        cli_json_str(fp, name);
     }
     fprintf(fp, "],\n  \"note\": \"the paper's Fig. 11 spectra are RECONSTRUCTED (model.md 5.4), "
                 "not digitised\"\n}\n");
@@ -111,26 +111,26 @@ typedef struct mb_row {
 /* The library's progress of the multibody grid: the fit of each case's model, then "done". */
 static void mb_progress(void *ctx, const wr_model *m, int c, int done, int total)
 {
-    if (!done) wr_cli_mb_report(m, 1, ctx);
+    if (!done) cli_mb_report(m, 1, ctx);
     else fprintf(stderr, "  case %d/%d done\n", c + 1, total);
 }
 
 /* The cases on the multibody model (wr_model_random_study: one model per case, realisations
  * with the seeds of wr_model_random_spectrum_run); wheel 1 into cases[c], every wheel's first
  * realisation into rows. */
-static int study_mb(wr_cli_mb *mb, const wr_cli_model *m, const wr_random_params *rp0,
+static int study_mb(cli_mb *mb, const cli_model *m, const wr_random_params *rp0,
                     const wr_random_grid *grid0, const wr_random_spectrum_info *info,
                     double speed, wr_random_case *cases, mb_row *rows, const char *cmd)
 {
     const int NW = mb->wheels, ns = grid0->nspectra, ncase = ns * grid0->nloads;
     wr_model_spec spec;
-    int rc = wr_cli_mb_spec(mb, m, grid0->loads_N[0], speed, &spec, cmd);
+    int rc = cli_mb_spec(mb, m, grid0->loads_N[0], speed, &spec, cmd);
     if (rc) return rc;
     double *V = malloc(sizeof(double) * (size_t)ns);
     wr_random_result *res = calloc((size_t)ncase * (size_t)NW, sizeof *res);
     wr_model_sleeper_passing *spw = calloc((size_t)ncase * (size_t)NW, sizeof *spw);
     if (!V || !res || !spw) {
-        wr_cli_error(cmd, "out of memory");
+        cli_error(cmd, "out of memory");
         rc = WR_EXIT_FAIL;
     } else {
         for (int si = 0; si < ns; si++) V[si] = isnan(speed) ? info[si].speed_m_s : speed;
@@ -140,8 +140,8 @@ static int study_mb(wr_cli_mb *mb, const wr_cli_model *m, const wr_random_params
         int st = wr_model_random_study(&spec, rp0, &grid, mb_progress, (void *)cmd, cases, res,
                                        spw, &err);
         if (st) {
-            wr_cli_error(cmd, "%s", err.msg);
-            rc = wr_cli_exit_code(st);
+            cli_error(cmd, "%s", err.msg);
+            rc = cli_exit_code(st);
         }
         for (int c = 0; !st && c < ncase; c++)
             for (int j = 0; j < NW; j++)
@@ -205,9 +205,9 @@ static int plot_study(const char *path, const wr_random_case *cases, int ncase,
     return cli_plot_finish(&p, "study");
 }
 
-int wr_cli_study(int argc, char **argv)
+int cli_study(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "study", "[--loads LIST] [--spectra LIST] [--realisations N] [--seed N] [--out DIR]",
         "Runs 'wrsim random' for every spectrum x load, both contact models, all cases and\n"
         "realisations in parallel (results independent of the thread count). Writes table.csv\n"
@@ -226,45 +226,45 @@ int wr_cli_study(int argc, char **argv)
         "sleeper_passing_Hz,sleeper_passing_1_N) of the seed's realisation.",
         "  wrsim study --out fig15\n"
         "  wrsim study --loads 25kN,50kN --spectra corrugated --realisations 5 --out c"};
-    wr_cli_model m;
-    wr_cli_model_defaults(&m);
+    cli_model m;
+    cli_model_defaults(&m);
     wr_random_params rp;
     wr_random_params_default(&rp);
-    wr_cli_synth so;
-    wr_dlist loads = {0};
+    cli_synth so;
+    cli_dlist loads = {0};
     for (int i = 0; i < WR_TM852_NLOADS; i++) loads.v[loads.n++] = wr_tm852_loads_N()[i];
     const char *spectra = "tread-braked,intermediate,corrugated,extreme", *outdir = NULL,
                *plot = NULL;
     double duration = NAN, speed = NAN;
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"loads", OPT_DLIST, Q_FORCE, &loads, "W1,W2,..", "static loads (default 10,15,25,35,50,70,100 kN)", NULL});
-    wr_opt_add(&s, (wr_opt){"spectra", OPT_STRING, Q_NUMBER, &spectra, "S1,S2,..", "spectra: names, CSV files or A+B expressions (default tread-braked,intermediate,corrugated,extreme)", NULL});
-    wr_cli_synth_options(&so, &s, 1);
-    wr_opt_add(&s, (wr_opt){"duration", OPT_DOUBLE, Q_TIME, &duration, "S", "analysed time per run, rounded up to whole periods (default one)", NULL});
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed for wavelength-domain spectra (default: the files' own)", NULL});
-    wr_cli_model_options(&m, &s);
-    wr_opt_remove(&s, "load");    /* the loads are --loads */
-    wr_opt_remove(&s, "contact"); /* both models always run */
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "output directory (default: table on stdout)", NULL});
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"loads", OPT_DLIST, Q_FORCE, &loads, "W1,W2,..", "static loads (default 10,15,25,35,50,70,100 kN)", NULL});
+    cli_opt_add(&s, (cli_opt){"spectra", OPT_STRING, Q_NUMBER, &spectra, "S1,S2,..", "spectra: names, CSV files or A+B expressions (default tread-braked,intermediate,corrugated,extreme)", NULL});
+    cli_synth_options(&so, &s, 1);
+    cli_opt_add(&s, (cli_opt){"duration", OPT_DOUBLE, Q_TIME, &duration, "S", "analysed time per run, rounded up to whole periods (default one)", NULL});
+    cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed for wavelength-domain spectra (default: the files' own)", NULL});
+    cli_model_options(&m, &s);
+    cli_opt_remove(&s, "load");    /* the loads are --loads */
+    cli_opt_remove(&s, "contact"); /* both models always run */
+    cli_opt_add(&s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &outdir, "DIR", "output directory (default: table on stdout)", NULL});
     cli_plot_option(&s, &plot, "the mean non-linear - linear difference against rms roughness / u0, one curve per spectrum (TM 852 Fig. 15)");
-    wr_cli_mb mb;
-    wr_cli_mb_options(&mb, &s, WR_CLI_MB_MOVING | WR_CLI_MB_NO_LOADS);
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    cli_mb mb;
+    cli_mb_options(&mb, &s, WR_CLI_MB_MOVING | WR_CLI_MB_NO_LOADS);
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, NULL, cmd.name))) return rc;
-    const int use_mb = wr_cli_mb_active(&mb, &s);
-    if (use_mb && (rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
-    if ((rc = wr_cli_synth_check(&so, cmd.name))) return rc;
+    const int use_mb = cli_mb_active(&mb, &s);
+    if (use_mb && (rc = cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
+    if ((rc = cli_synth_check(&so, cmd.name))) return rc;
     wr_synth_params sp = so.sp;
     const int nreal = so.nreal;
     for (int l = 0; l < loads.n; l++)
         if (!(loads.v[l] > 0 && isfinite(loads.v[l]))) {
-            wr_cli_error(cmd.name, "--loads: %g N must be a positive load", loads.v[l]);
+            cli_error(cmd.name, "--loads: %g N must be a positive load", loads.v[l]);
             return WR_EXIT_USAGE;
         }
     if (!isnan(duration)) {
         if (!(duration > 0 && isfinite(duration))) {
-            wr_cli_error(cmd.name, "--duration %g s: must be positive", duration);
+            cli_error(cmd.name, "--duration %g s: must be positive", duration);
             return WR_EXIT_USAGE;
         }
         /* the duration counted in periods of 1/df (d df, as wrsim study always rounded it) */
@@ -275,37 +275,37 @@ int wr_cli_study(int argc, char **argv)
     int ns = 0;
     char list[4096];
     if (strlen(spectra) >= sizeof list) {
-        wr_cli_error(cmd.name, "--spectra: a list of %zu characters, longer than %zu",
+        cli_error(cmd.name, "--spectra: a list of %zu characters, longer than %zu",
                      strlen(spectra), sizeof list - 1);
         return WR_EXIT_USAGE;
     }
     snprintf(list, sizeof list, "%s", spectra);
     size_t ll = strlen(list);
     if (ll == 0 || list[0] == ',' || list[ll - 1] == ',' || strstr(list, ",,")) {
-        wr_cli_error(cmd.name, "--spectra '%s': empty item in the list", spectra);
+        cli_error(cmd.name, "--spectra '%s': empty item in the list", spectra);
         return WR_EXIT_USAGE;
     }
     for (char *save = NULL, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
         if (ns >= MAX_SPECTRA) {
-            wr_cli_error(cmd.name, "--spectra: at most %d spectra", MAX_SPECTRA);
+            cli_error(cmd.name, "--spectra: at most %d spectra", MAX_SPECTRA);
             return WR_EXIT_USAGE;
         }
-        if ((rc = wr_cli_random_spectrum(cmd.name, tok, speed, 50, 5000, &bs[ns], &info[ns])))
+        if ((rc = cli_random_spectrum(cmd.name, tok, speed, 50, 5000, &bs[ns], &info[ns])))
             return rc;
         ns++;
     }
     if (ns == 0) {
-        wr_cli_error(cmd.name, "--spectra: empty list");
+        cli_error(cmd.name, "--spectra: empty list");
         return WR_EXIT_USAGE;
     }
-    if (outdir && wr_cli_outdir_check(outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
-    if ((rc = wr_cli_model_build_loads(&m, &loads, "loads", cmd.name))) return rc;
+    if (outdir && cli_outdir_check(outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
+    if ((rc = cli_model_build_loads(&m, &loads, "loads", cmd.name))) return rc;
     rp.sim = m.sim;
     const int ncase = ns * loads.n;
     wr_random_case *cases = calloc((size_t)ncase, sizeof *cases);
     if (!cases) {
-        wr_cli_error(cmd.name, "out of memory");
-        wr_cli_model_free(&m);
+        cli_error(cmd.name, "out of memory");
+        cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
     fprintf(stderr, "wrsim study: %d spectra x %d loads x %d realisations (seeds %u..%u)%s\n", ns,
@@ -324,7 +324,7 @@ int wr_cli_study(int argc, char **argv)
     grid.synth = sp;
     grid.nrealisations = nreal;
     if (use_mb && !mrows) {
-        wr_cli_error(cmd.name, "out of memory");
+        cli_error(cmd.name, "out of memory");
         rc = WR_EXIT_FAIL;
     } else if (use_mb) {
         rc = study_mb(&mb, &m, &rp, &grid, info, speed, cases, mrows, cmd.name);
@@ -332,14 +332,14 @@ int wr_cli_study(int argc, char **argv)
         cli_progress prog;
         cli_progress_start(&prog, "study", "runs");
         rc = wr_random_study_model(m.model, &rp, &grid, progress_runs, &prog, cases, &err);
-        if (rc) wr_cli_error(cmd.name, "%s", err.msg);
+        if (rc) cli_error(cmd.name, "%s", err.msg);
         rc = rc == WR_EINVAL ? WR_EXIT_USAGE : rc ? WR_EXIT_FAIL : WR_EXIT_OK;
     }
-    wr_cli_mb_free(&mb);
+    cli_mb_free(&mb);
     if (rc) {
         free(cases);
         free(mrows);
-        wr_cli_model_free(&m);
+        cli_model_free(&m);
         return rc;
     }
     int unconverged = 0;
@@ -350,46 +350,46 @@ int wr_cli_study(int argc, char **argv)
                         "(transient_converged = 0)\n", unconverged);
     wr_out o;
     if (!outdir) {
-        if (wr_out_open(&o, NULL, cmd.name)) rc = WR_EIO;
+        if (cli_out_open(&o, NULL, cmd.name)) rc = WR_EIO;
         else {
             write_table(o.fp, cases, ncase, info, nreal, sp.seed);
-            if (wr_out_commit(&o, cmd.name)) rc = WR_EIO;
+            if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
         }
     } else {
-        wr_cli_outdir od;
-        if (wr_cli_outdir_open(&od, outdir, WR_OUTDIR_MARKER, cmd.name)) rc = WR_EIO;
-        else if (wr_cli_outdir_file(&od, "table.csv", &o, cmd.name)) rc = WR_EIO;
+        cli_outdir od;
+        if (cli_outdir_open(&od, outdir, WR_OUTDIR_MARKER, cmd.name)) rc = WR_EIO;
+        else if (cli_outdir_file(&od, "table.csv", &o, cmd.name)) rc = WR_EIO;
         else {
             write_table(o.fp, cases, ncase, info, nreal, sp.seed);
-            if (wr_out_commit(&o, cmd.name)) rc = WR_EIO;
+            if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
         }
         for (int c = 0; !rc && c < ncase; c++) {
             const wr_random_case *k = &cases[c];
             char name[256];
             snprintf(name, sizeof name, "bands_%s_%.0fN.csv", info[k->spectrum].name, k->load_N);
-            if (wr_cli_outdir_file(&od, name, &o, cmd.name)) {
+            if (cli_outdir_file(&od, name, &o, cmd.name)) {
                 rc = WR_EIO;
                 break;
             }
-            wr_cli_random_bands_csv(o.fp, &k->first, nreal > 1 ? &k->stats : NULL, 1, (double)NAN, 0);
-            if (wr_out_commit(&o, cmd.name)) rc = WR_EIO;
+            cli_random_bands_csv(o.fp, &k->first, nreal > 1 ? &k->stats : NULL, 1, (double)NAN, 0);
+            if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
         }
-        if (!rc && use_mb && wr_cli_outdir_file(&od, "wheels.csv", &o, cmd.name)) rc = WR_EIO;
+        if (!rc && use_mb && cli_outdir_file(&od, "wheels.csv", &o, cmd.name)) rc = WR_EIO;
         else if (!rc && use_mb) {
             write_wheels(o.fp, mrows, ncase, NW, cases, info);
-            if (wr_out_commit(&o, cmd.name)) rc = WR_EIO;
+            if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
         }
-        if (!rc && wr_cli_outdir_file(&od, "study.json", &o, cmd.name)) rc = WR_EIO;
+        if (!rc && cli_outdir_file(&od, "study.json", &o, cmd.name)) rc = WR_EIO;
         if (!rc) {
             write_meta(o.fp, cases, ncase, info, ns, nreal, sp.seed, &so);
-            if (wr_out_commit(&o, cmd.name)) rc = WR_EIO;
+            if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
         }
-        if (!rc && wr_cli_outdir_commit(&od, cmd.name)) rc = WR_EIO;
-        else if (rc) wr_cli_outdir_abort(&od);
+        if (!rc && cli_outdir_commit(&od, cmd.name)) rc = WR_EIO;
+        else if (rc) cli_outdir_abort(&od);
     }
     if (!rc && plot) rc = plot_study(plot, cases, ncase, info, ns, nreal, sp.seed) ? WR_EIO : 0;
     free(cases);
     free(mrows);
-    wr_cli_model_free(&m);
+    cli_model_free(&m);
     return rc ? WR_EXIT_FAIL : WR_EXIT_OK;
 }

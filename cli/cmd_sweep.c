@@ -7,7 +7,7 @@
 #include "plot.h"
 #include "progress.h"
 
-const char wr_cli_sweep_summary[] = "harmonic sweep over fractional-octave centres (TM 852 Fig. 5)";
+const char cli_sweep_summary[] = "harmonic sweep over fractional-octave centres (TM 852 Fig. 5)";
 
 /* Fig. 4's amplitude at a row, reporting the row as started (wr_model_harmonic_sweep calls it
  * once per row, in order, on the calling thread). */
@@ -24,9 +24,9 @@ static double amplitude_progress(void *ctx, double f_Hz)
     return wr_fig4_amplitude_fn(a->scale, f_Hz);
 }
 
-int wr_cli_sweep(int argc, char **argv)
+int cli_sweep(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "sweep", "[options]",
         "For each exact base-10 band centre from --fmin to --fmax (nominal values), runs the\n"
         "harmonic case with the non-linear Hertz contact and with its tangent linearisation,\n"
@@ -45,61 +45,61 @@ int wr_cli_sweep(int argc, char **argv)
         "max(0.25 s, 4 d/V) (no periodic steady state) and adds sleeper_passing_Hz,\n"
         "sleeper_passing_1_N (non-linear model).",
         "  wrsim sweep --load 25000 --out sweep25.csv\n  wrsim sweep --load 25kN --amp-scale 3"};
-    wr_cli_model m;
-    wr_cli_model_defaults(&m);
+    cli_model m;
+    cli_model_defaults(&m);
     wr_harmonic_params hp;
     wr_harmonic_params_default(&hp);
     double fmin = 50, fmax = 5000, scale = 1.0;
     int per_octave = 3;
     const char *out = NULL, *plot = NULL;
-    wr_dlist loads = {1, {m.sim.load_N}};
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"fmin", OPT_DOUBLE, Q_FREQ, &fmin, "HZ", "lowest nominal band centre (default 50 Hz)", NULL});
-    wr_opt_add(&s, (wr_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "highest nominal band centre (default 5000 Hz)", NULL});
-    wr_opt_add(&s, (wr_opt){"per-octave", OPT_INT, Q_NUMBER, &per_octave, "N", "bands per octave (default 3)", NULL});
-    wr_opt_add(&s, (wr_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &scale, "X", "factor on the Fig. 4 amplitudes (default 1)", NULL});
-    wr_cli_model_options(&m, &s);
-    wr_opt_remove(&s, "contact"); /* both models always run */
-    wr_cli_load_option(&s, &loads);
-    wr_opt_add(&s, (wr_opt){"steps-per-period", OPT_INT, Q_NUMBER, &hp.min_steps_per_period, "N", "at least N RK4 steps per period (default 128)", NULL});
-    wr_opt_add(&s, (wr_opt){"tol", OPT_DOUBLE, Q_NUMBER, &hp.tol, "X", "steady-state tolerance (default 1e-7)", NULL});
-    wr_opt_add(&s, (wr_opt){"t-max", OPT_DOUBLE, Q_TIME, &hp.t_max_s, "S", "give up after this simulated time (default 10 s)", NULL});
-    wr_opt_add(&s, (wr_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the table here (default stdout)", NULL});
+    cli_dlist loads = {1, {m.sim.load_N}};
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"fmin", OPT_DOUBLE, Q_FREQ, &fmin, "HZ", "lowest nominal band centre (default 50 Hz)", NULL});
+    cli_opt_add(&s, (cli_opt){"fmax", OPT_DOUBLE, Q_FREQ, &fmax, "HZ", "highest nominal band centre (default 5000 Hz)", NULL});
+    cli_opt_add(&s, (cli_opt){"per-octave", OPT_INT, Q_NUMBER, &per_octave, "N", "bands per octave (default 3)", NULL});
+    cli_opt_add(&s, (cli_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &scale, "X", "factor on the Fig. 4 amplitudes (default 1)", NULL});
+    cli_model_options(&m, &s);
+    cli_opt_remove(&s, "contact"); /* both models always run */
+    cli_load_option(&s, &loads);
+    cli_opt_add(&s, (cli_opt){"steps-per-period", OPT_INT, Q_NUMBER, &hp.min_steps_per_period, "N", "at least N RK4 steps per period (default 128)", NULL});
+    cli_opt_add(&s, (cli_opt){"tol", OPT_DOUBLE, Q_NUMBER, &hp.tol, "X", "steady-state tolerance (default 1e-7)", NULL});
+    cli_opt_add(&s, (cli_opt){"t-max", OPT_DOUBLE, Q_TIME, &hp.t_max_s, "S", "give up after this simulated time (default 10 s)", NULL});
+    cli_opt_add(&s, (cli_opt){"out", OPT_STRING, Q_NUMBER, &out, "FILE.csv", "write the table here (default stdout)", NULL});
     cli_plot_option(&s, &plot, "the maximum dynamic force, non-linear, linearised and eq. (1), against frequency (wheel 1)");
     double speed = NAN;
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1); the speed of a --moving contact", NULL});
-    wr_cli_mb mb;
-    wr_cli_mb_options(&mb, &s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed: the rail roughness reaches wheel j after (x_j - x_1)/V (--wheels N > 1); the speed of a --moving contact", NULL});
+    cli_mb mb;
+    cli_mb_options(&mb, &s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
-    const int use_mb = wr_cli_mb_active(&mb, &s);
-    if (use_mb && (rc = wr_cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
+    const int use_mb = cli_mb_active(&mb, &s);
+    if (use_mb && (rc = cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
     if (use_mb && mb.loads.n) loads.v[0] = mb.loads.v[0]; /* wheel 1's */
     if (!use_mb && !isnan(speed)) {
-        wr_cli_error(cmd.name, "--speed applies to several wheels (--wheels N) or a --moving "
+        cli_error(cmd.name, "--speed applies to several wheels (--wheels N) or a --moving "
                                "contact: one wheel stands on a fixed point of the track");
         return WR_EXIT_USAGE;
     }
     if (!isnan(speed) && !(speed > 0 && isfinite(speed))) {
-        wr_cli_error(cmd.name, "--speed %g m/s: must be positive", speed);
+        cli_error(cmd.name, "--speed %g m/s: must be positive", speed);
         return WR_EXIT_USAGE;
     }
     if (!(scale > 0) || !isfinite(scale)) {
-        wr_cli_error(cmd.name, "--amp-scale %g: must be a positive factor", scale);
+        cli_error(cmd.name, "--amp-scale %g: must be a positive factor", scale);
         return WR_EXIT_USAGE;
     }
-    if ((rc = wr_cli_model_build_loads(&m, &loads, "load", cmd.name))) return rc;
+    if ((rc = cli_model_build_loads(&m, &loads, "load", cmd.name))) return rc;
     wr_band bands[512];
     int nb = 0;
     wr_error err = {0};
     if (wr_bands_range(fmin, fmax, per_octave, bands, 512, &nb, &err)) {
-        wr_cli_error(cmd.name, "%s", err.msg);
-        wr_cli_model_free(&m);
+        cli_error(cmd.name, "%s", err.msg);
+        cli_model_free(&m);
         return WR_EXIT_USAGE;
     }
-    if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
-        wr_cli_model_free(&m);
+    if (cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
+        cli_model_free(&m);
         return WR_EXIT_OK;
     }
     double f[512];
@@ -113,21 +113,21 @@ int wr_cli_sweep(int argc, char **argv)
     if (!rows || !wsp) {
         free(rows);
         free(wsp);
-        wr_cli_error(cmd.name, "out of memory");
-        wr_cli_model_free(&m);
+        cli_error(cmd.name, "out of memory");
+        cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
     cli_progress prog; /* the rows of several wheels run one after another: report them */
     cli_progress_start(&prog, "sweep", "rows");
     for (int l = 0; l < nl; l++) {
-        if ((rc = wr_cli_model_set_load(&m, loads.v[l], "load", cmd.name))) break;
+        if ((rc = cli_model_set_load(&m, loads.v[l], "load", cmd.name))) break;
         hp.sim = m.sim;
         int st;
         if (use_mb) {
-            if ((rc = wr_cli_mb_build(&mb, &m, loads.v[l], speed, cmd.name))) break;
+            if ((rc = cli_mb_build(&mb, &m, loads.v[l], speed, cmd.name))) break;
             m.quiet = 1;
             sweep_amp sa = {&scale, &prog, nb * l, nb * nl};
-            st = wr_model_harmonic_sweep(mb.model, &hp, wr_opt_given(&s, "excite") ? mb.excite : 0,
+            st = wr_model_harmonic_sweep(mb.model, &hp, cli_opt_given(&s, "excite") ? mb.excite : 0,
                                          f, nb, amplitude_progress, &sa,
                                          rows + (size_t)l * nb * NW, wsp + (size_t)l * nb * NW,
                                          &err);
@@ -136,36 +136,36 @@ int wr_cli_sweep(int argc, char **argv)
                                          rows + (size_t)l * (size_t)nb, &err);
         }
         if (st) {
-            wr_cli_error(cmd.name, "--load %g N: %s", loads.v[l], err.msg);
-            rc = wr_cli_exit_code(st);
+            cli_error(cmd.name, "--load %g N: %s", loads.v[l], err.msg);
+            rc = cli_exit_code(st);
             break;
         }
     }
     if (!rc && use_mb) cli_progress_end(&prog, (long)nb * nl, (long)nb * nl, NULL);
     const int moving = use_mb && mb.moving;
-    wr_cli_mb_free(&mb);
+    cli_mb_free(&mb);
     if (rc) {
         free(rows);
         free(wsp);
-        wr_cli_model_free(&m);
+        cli_model_free(&m);
         return rc;
     }
     wr_out o;
-    if (wr_out_open(&o, out, cmd.name)) {
+    if (cli_out_open(&o, out, cmd.name)) {
         free(rows);
         free(wsp);
-        wr_cli_model_free(&m);
+        cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
     char *tbuf = NULL;
     size_t tlen = 0;
     FILE *tf = plot ? open_memstream(&tbuf, &tlen) : o.fp; /* the table, kept for --plot */
     if (!tf) {
-        wr_cli_error(cmd.name, "out of memory");
-        wr_out_abort(&o);
+        cli_error(cmd.name, "out of memory");
+        cli_out_abort(&o);
         free(rows);
         free(wsp);
-        wr_cli_model_free(&m);
+        cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
     fprintf(tf, "%sf_Hz,roughness_amplitude_m,max_force_nl_N,max_force_lin_N,max_force_eq1_N,"
@@ -210,14 +210,14 @@ int wr_cli_sweep(int argc, char **argv)
     }
     free(rows);
     free(wsp);
-    wr_cli_model_free(&m);
+    cli_model_free(&m);
     if (nonfinite) {
-        wr_cli_error(cmd.name, "%d case(s) gave a non-finite force: nothing written", nonfinite);
+        cli_error(cmd.name, "%d case(s) gave a non-finite force: nothing written", nonfinite);
         free(tbuf);
-        wr_out_abort(&o);
+        cli_out_abort(&o);
         return WR_EXIT_FAIL;
     }
-    if (wr_out_commit(&o, cmd.name)) {
+    if (cli_out_commit(&o, cmd.name)) {
         free(tbuf);
         return WR_EXIT_FAIL;
     }
@@ -243,7 +243,7 @@ int wr_cli_sweep(int argc, char **argv)
         if (prc) return prc;
     }
     if (unconverged) {
-        wr_cli_error(cmd.name, "%d case(s) did not reach a periodic steady state within --t-max "
+        cli_error(cmd.name, "%d case(s) did not reach a periodic steady state within --t-max "
                                "(rows with converged = 0; exit 2)", unconverged);
         return WR_EXIT_FAIL;
     }

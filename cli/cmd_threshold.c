@@ -9,7 +9,7 @@
 #include "plot.h"
 #include "random_cli.h"
 
-const char wr_cli_threshold_summary[] =
+const char cli_threshold_summary[] =
     "where loss of contact or a NL-L difference begins: amplitude, load or speed (bisection)";
 
 static int parse_name(const char *cmd, const char *opt, const char *v, const char *const *names,
@@ -20,7 +20,7 @@ static int parse_name(const char *cmd, const char *opt, const char *v, const cha
             *out = i;
             return 0;
         }
-    wr_cli_error(cmd, "--%s %s: unknown (%s%s%s%s%s)", opt, v ? v : "(missing)", names[0],
+    cli_error(cmd, "--%s %s: unknown (%s%s%s%s%s)", opt, v ? v : "(missing)", names[0],
                  n > 1 ? ", " : "", n > 1 ? names[1] : "", n > 2 ? " or " : "", n > 2 ? names[2] : "");
     return -1;
 }
@@ -54,9 +54,9 @@ static int plot_search(const char *path, const wr_threshold_study_result *res, c
     return cli_plot_finish(&p, "threshold");
 }
 
-int wr_cli_threshold(int argc, char **argv)
+int cli_threshold(int argc, char **argv)
 {
-    static const wr_cmd cmd = {
+    static const cli_cmd cmd = {
         "threshold",
         "--quantity loss-of-contact|nl-difference --over amplitude|load|speed (--freq HZ | "
         "--wavelength M | --spectrum NAME) [options]",
@@ -82,8 +82,8 @@ int wr_cli_threshold(int argc, char **argv)
         "runs, scan_runs, simulations. No crossing within the range: found = false (exit 0).",
         "  wrsim threshold --quantity loss-of-contact --over amplitude --freq 200 --load 25kN\n"
         "  wrsim threshold --quantity nl-difference --level 1 --over load --spectrum corrugated"};
-    wr_cli_model m;
-    wr_cli_model_defaults(&m);
+    cli_model m;
+    cli_model_defaults(&m);
     m.quiet = 0;
     wr_threshold_study st;
     wr_threshold_study_default(&st);
@@ -93,28 +93,28 @@ int wr_cli_threshold(int argc, char **argv)
     double level = NAN, freq = NAN, amp = NAN, scale = 1.0, wavelength = NAN, speed = NAN;
     int json = 0;
     const char *plot = NULL;
-    wr_cli_synth so;
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"quantity", OPT_STRING, Q_NUMBER, &quantity, "loss-of-contact|nl-difference", "what begins (required)", NULL});
-    wr_opt_add(&s, (wr_opt){"over", OPT_STRING, Q_NUMBER, &over, "amplitude|load|speed", "the parameter varied (required)", NULL});
-    wr_opt_add(&s, (wr_opt){"level", OPT_DOUBLE, Q_NUMBER, &level, "X", "loss of contact: % of the time (default 0: onset); nl-difference: dB (default 1)", NULL});
-    wr_opt_add(&s, (wr_opt){"from", OPT_DOUBLE, Q_NUMBER, &tp->from, "X", "scan start, SI units of --over (default: see above)", NULL});
-    wr_opt_add(&s, (wr_opt){"to", OPT_DOUBLE, Q_NUMBER, &tp->to, "X", "scan end (default: see above)", NULL});
-    wr_opt_add(&s, (wr_opt){"scan-points", OPT_INT, Q_NUMBER, &tp->scan_points, "N", "scan grid points, both ends included (default 9)", NULL});
-    wr_opt_add(&s, (wr_opt){"tol", OPT_DOUBLE, Q_NUMBER, &tp->rel_tol, "X", "relative width of the final bracket (default 1e-3)", NULL});
-    wr_opt_add(&s, (wr_opt){"max-runs", OPT_INT, Q_NUMBER, &tp->max_runs, "N", "at most N evaluations (default 100)", NULL});
-    wr_opt_add(&s, (wr_opt){"freq", OPT_DOUBLE, Q_FREQ, &freq, "HZ", "harmonic roughness frequency", NULL});
-    wr_opt_add(&s, (wr_opt){"wavelength", OPT_DOUBLE, Q_LENGTH, &wavelength, "M", "harmonic roughness wavelength (with --over speed)", NULL});
-    wr_opt_add(&s, (wr_opt){"amplitude", OPT_DOUBLE, Q_LENGTH, &amp, "M", "harmonic roughness amplitude R (default Fig. 4's at f)", NULL});
-    wr_opt_add(&s, (wr_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &scale, "X", "factor on the Fig. 4 amplitude (default 1)", NULL});
-    wr_opt_add(&s, (wr_opt){"spectrum", OPT_STRING, Q_NUMBER, &st.spectrum, "NAME|FILE.csv", "random roughness spectrum (as for wrsim random)", NULL});
-    wr_opt_add(&s, (wr_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed for wavelength-domain spectra", NULL});
-    wr_cli_synth_options(&so, &s, 0);
-    wr_cli_model_options(&m, &s);
-    wr_opt_add(&s, (wr_opt){"t-max", OPT_DOUBLE, Q_TIME, &st.harmonic.t_max_s, "S", "harmonic: give up a run after this simulated time (default 10 s)", NULL});
-    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout", NULL});
+    cli_synth so;
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"quantity", OPT_STRING, Q_NUMBER, &quantity, "loss-of-contact|nl-difference", "what begins (required)", NULL});
+    cli_opt_add(&s, (cli_opt){"over", OPT_STRING, Q_NUMBER, &over, "amplitude|load|speed", "the parameter varied (required)", NULL});
+    cli_opt_add(&s, (cli_opt){"level", OPT_DOUBLE, Q_NUMBER, &level, "X", "loss of contact: % of the time (default 0: onset); nl-difference: dB (default 1)", NULL});
+    cli_opt_add(&s, (cli_opt){"from", OPT_DOUBLE, Q_NUMBER, &tp->from, "X", "scan start, SI units of --over (default: see above)", NULL});
+    cli_opt_add(&s, (cli_opt){"to", OPT_DOUBLE, Q_NUMBER, &tp->to, "X", "scan end (default: see above)", NULL});
+    cli_opt_add(&s, (cli_opt){"scan-points", OPT_INT, Q_NUMBER, &tp->scan_points, "N", "scan grid points, both ends included (default 9)", NULL});
+    cli_opt_add(&s, (cli_opt){"tol", OPT_DOUBLE, Q_NUMBER, &tp->rel_tol, "X", "relative width of the final bracket (default 1e-3)", NULL});
+    cli_opt_add(&s, (cli_opt){"max-runs", OPT_INT, Q_NUMBER, &tp->max_runs, "N", "at most N evaluations (default 100)", NULL});
+    cli_opt_add(&s, (cli_opt){"freq", OPT_DOUBLE, Q_FREQ, &freq, "HZ", "harmonic roughness frequency", NULL});
+    cli_opt_add(&s, (cli_opt){"wavelength", OPT_DOUBLE, Q_LENGTH, &wavelength, "M", "harmonic roughness wavelength (with --over speed)", NULL});
+    cli_opt_add(&s, (cli_opt){"amplitude", OPT_DOUBLE, Q_LENGTH, &amp, "M", "harmonic roughness amplitude R (default Fig. 4's at f)", NULL});
+    cli_opt_add(&s, (cli_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &scale, "X", "factor on the Fig. 4 amplitude (default 1)", NULL});
+    cli_opt_add(&s, (cli_opt){"spectrum", OPT_STRING, Q_NUMBER, &st.spectrum, "NAME|FILE.csv", "random roughness spectrum (as for wrsim random)", NULL});
+    cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed for wavelength-domain spectra", NULL});
+    cli_synth_options(&so, &s, 0);
+    cli_model_options(&m, &s);
+    cli_opt_add(&s, (cli_opt){"t-max", OPT_DOUBLE, Q_TIME, &st.harmonic.t_max_s, "S", "harmonic: give up a run after this simulated time (default 10 s)", NULL});
+    cli_opt_add(&s, (cli_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL, "print a JSON summary on stdout", NULL});
     cli_plot_option(&s, &plot, "the search's signed measure at every run (scan grid and bisection) against the parameter, with the bracket found");
-    int ex, rc = wr_cli_parse(&cmd, &s, argc, argv, &ex);
+    int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, NULL, cmd.name))) return rc;
     static const char *const QN[] = {"loss-of-contact", "nl-difference"};
@@ -127,58 +127,58 @@ int wr_cli_threshold(int argc, char **argv)
     st.random = st.spectrum != NULL;
     int harmonic_src = !isnan(freq) + !isnan(wavelength);
     if (st.random == (harmonic_src > 0) || harmonic_src > 1) {
-        wr_cli_error(cmd.name, "give one roughness: --freq HZ or --wavelength M (harmonic), or "
+        cli_error(cmd.name, "give one roughness: --freq HZ or --wavelength M (harmonic), or "
                                "--spectrum NAME (random)");
         return WR_EXIT_USAGE;
     }
     if (!st.random && (st.over == WR_THRESHOLD_OVER_SPEED) != !isnan(wavelength)) {
-        wr_cli_error(cmd.name, st.over == WR_THRESHOLD_OVER_SPEED
+        cli_error(cmd.name, st.over == WR_THRESHOLD_OVER_SPEED
                                    ? "--over speed with harmonic roughness needs --wavelength M (f = V/lambda)"
                                    : "--wavelength applies to --over speed (otherwise give --freq)");
         return WR_EXIT_USAGE;
     }
     if (!st.random && st.over == WR_THRESHOLD_OVER_AMPLITUDE && (!isnan(amp) || scale != 1.0)) {
-        wr_cli_error(cmd.name, "--amplitude and --amp-scale: the amplitude is what --over amplitude varies");
+        cli_error(cmd.name, "--amplitude and --amp-scale: the amplitude is what --over amplitude varies");
         return WR_EXIT_USAGE;
     }
     if (!isnan(amp) && scale != 1.0) {
-        wr_cli_error(cmd.name, "give --amplitude or --amp-scale, not both");
+        cli_error(cmd.name, "give --amplitude or --amp-scale, not both");
         return WR_EXIT_USAGE;
     }
     if (st.random && (!isnan(amp) || scale != 1.0)) {
-        wr_cli_error(cmd.name, "--amplitude and --amp-scale apply to harmonic roughness");
+        cli_error(cmd.name, "--amplitude and --amp-scale apply to harmonic roughness");
         return WR_EXIT_USAGE;
     }
     static const char *const SYNTH[] = {"seed", "fs", "df"};
     for (int i = 0; i < 3; i++)
-        if (!st.random && wr_opt_given(&s, SYNTH[i])) {
-            wr_cli_error(cmd.name, "--%s applies to random roughness (--spectrum); harmonic "
+        if (!st.random && cli_opt_given(&s, SYNTH[i])) {
+            cli_error(cmd.name, "--%s applies to random roughness (--spectrum); harmonic "
                                    "roughness (--freq, --wavelength) synthesises nothing", SYNTH[i]);
             return WR_EXIT_USAGE;
         }
     if (!st.random && (!isnan(speed))) {
-        wr_cli_error(cmd.name, "--speed applies to --spectrum (harmonic roughness: --freq, or "
+        cli_error(cmd.name, "--speed applies to --spectrum (harmonic roughness: --freq, or "
                                "--wavelength with --over speed)");
         return WR_EXIT_USAGE;
     }
     if (st.random && st.over == WR_THRESHOLD_OVER_SPEED && !isnan(speed)) {
-        wr_cli_error(cmd.name, "--speed: the speed is what --over speed varies");
+        cli_error(cmd.name, "--speed: the speed is what --over speed varies");
         return WR_EXIT_USAGE;
     }
     if (st.quantity == WR_THRESHOLD_NLDIFF && strcmp(m.contact, "hertz") != 0) {
-        wr_cli_error(cmd.name, "--contact %s: nl-difference compares the Hertz law with its "
+        cli_error(cmd.name, "--contact %s: nl-difference compares the Hertz law with its "
                                "linearisation (both always run)", m.contact);
         return WR_EXIT_USAGE;
     }
     if (st.random && strcmp(m.contact, "hertz") != 0) {
-        wr_cli_error(cmd.name, "--contact %s: random roughness runs the Hertz law (and its "
+        cli_error(cmd.name, "--contact %s: random roughness runs the Hertz law (and its "
                                "linearisation) always", m.contact);
         return WR_EXIT_USAGE;
     }
     if (isnan(level)) level = st.quantity == WR_THRESHOLD_NLDIFF ? 1.0 : 0.0;
     if (!(level >= 0 && isfinite(level)) || (st.quantity == WR_THRESHOLD_LOSS && level >= 100) ||
         (st.quantity == WR_THRESHOLD_NLDIFF && !(level > 0))) {
-        wr_cli_error(cmd.name, "--level %g: %s", level,
+        cli_error(cmd.name, "--level %g: %s", level,
                      st.quantity == WR_THRESHOLD_LOSS ? "a percentage of the time, 0 <= level < 100"
                                           : "a positive difference in dB");
         return WR_EXIT_USAGE;
@@ -189,26 +189,26 @@ int wr_cli_threshold(int argc, char **argv)
     if (isnan(tp->to)) tp->to = to;
     wr_error err = {0};
     if (wr_threshold_params_check(tp, &err)) {
-        wr_cli_error(cmd.name, "%s", err.msg);
+        cli_error(cmd.name, "%s", err.msg);
         return WR_EXIT_USAGE;
     }
     if (!(fmin(tp->from, tp->to) > 0)) {
-        wr_cli_error(cmd.name, "--from %g, --to %g: the %s must stay positive", tp->from, tp->to, ON[st.over]);
+        cli_error(cmd.name, "--from %g, --to %g: the %s must stay positive", tp->from, tp->to, ON[st.over]);
         return WR_EXIT_USAGE;
     }
     if (!isnan(freq) && !(freq > 0 && isfinite(freq))) {
-        wr_cli_error(cmd.name, "--freq %g Hz: must be a positive frequency", freq);
+        cli_error(cmd.name, "--freq %g Hz: must be a positive frequency", freq);
         return WR_EXIT_USAGE;
     }
     if (!isnan(wavelength) && !(wavelength > 0 && isfinite(wavelength))) {
-        wr_cli_error(cmd.name, "--wavelength %g m: must be positive", wavelength);
+        cli_error(cmd.name, "--wavelength %g m: must be positive", wavelength);
         return WR_EXIT_USAGE;
     }
     if (!(scale > 0 && isfinite(scale)) || (!isnan(amp) && !(amp > 0 && isfinite(amp)))) {
-        wr_cli_error(cmd.name, "roughness amplitude (--amplitude %g m, --amp-scale %g): must be positive", amp, scale);
+        cli_error(cmd.name, "roughness amplitude (--amplitude %g m, --amp-scale %g): must be positive", amp, scale);
         return WR_EXIT_USAGE;
     }
-    if (st.random && (rc = wr_cli_synth_check(&so, cmd.name))) return rc;
+    if (st.random && (rc = cli_synth_check(&so, cmd.name))) return rc;
     st.level = level;
     st.linear = st.quantity == WR_THRESHOLD_LOSS && !strcmp(m.contact, "linear");
     st.synth = so.sp;
@@ -217,39 +217,39 @@ int wr_cli_threshold(int argc, char **argv)
     st.amplitude_m = amp;
     st.amp_scale = scale;
     st.speed_m_s = speed;
-    if ((rc = wr_cli_model_build(&m, cmd.name))) return rc;
+    if ((rc = cli_model_build(&m, cmd.name))) return rc;
     if (st.random) {
         /* the spectrum must resolve (at the speed, or over the speed range) */
         wr_band_spectrum a, b;
         wr_random_spectrum_info info;
         double V1 = st.over == WR_THRESHOLD_OVER_SPEED ? tp->from : speed, V2 = st.over == WR_THRESHOLD_OVER_SPEED ? tp->to : speed;
-        if (wr_cli_random_spectrum(cmd.name, st.spectrum, V1, 50, 5000, &a, &info) ||
-            wr_cli_random_spectrum(cmd.name, st.spectrum, V2, 50, 5000, &b, &info)) {
-            wr_cli_model_free(&m);
+        if (cli_random_spectrum(cmd.name, st.spectrum, V1, 50, 5000, &a, &info) ||
+            cli_random_spectrum(cmd.name, st.spectrum, V2, 50, 5000, &b, &info)) {
+            cli_model_free(&m);
             return WR_EXIT_USAGE;
         }
     }
     st.harmonic.sim = m.sim;
     st.random_params.sim = m.sim;
     if (wr_threshold_study_check(m.model, &st, &err)) {
-        wr_cli_error(cmd.name, "%s", err.msg);
-        wr_cli_model_free(&m);
+        cli_error(cmd.name, "%s", err.msg);
+        cli_model_free(&m);
         return WR_EXIT_USAGE;
     }
-    if (wr_cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
-        wr_cli_model_free(&m);
+    if (cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
+        cli_model_free(&m);
         return WR_EXIT_OK;
     }
     wr_threshold_study_result *res = malloc(sizeof *res);
     if (!res) {
-        wr_cli_error(cmd.name, "out of memory");
-        wr_cli_model_free(&m);
+        cli_error(cmd.name, "out of memory");
+        cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
     rc = wr_threshold_study_run(m.model, &st, res, &err);
-    wr_cli_model_free(&m);
+    cli_model_free(&m);
     if (rc) {
-        wr_cli_error(cmd.name, "%s", err.msg);
+        cli_error(cmd.name, "%s", err.msg);
         free(res);
         return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
     }
@@ -260,7 +260,7 @@ int wr_cli_threshold(int argc, char **argv)
         printf("{\n  \"quantity\": \"%s\",\n  \"over\": \"%s\",\n  \"unit\": \"%s\",\n"
                "  \"roughness\": \"%s\",\n  \"level\": ",
                QN[st.quantity], ON[st.over], unit, st.random ? "random" : "harmonic");
-        wr_json_num(stdout, st.level);
+        cli_json_num(stdout, st.level);
         printf(",\n  \"level_unit\": \"%s\",\n  \"found\": %s,\n", res->level_unit,
                r->found ? "true" : "false");
         const struct { const char *k; double v; } f[] = {
@@ -269,7 +269,7 @@ int wr_cli_threshold(int argc, char **argv)
             {"scan_to", tp->to}, {"tol_rel", tp->rel_tol}};
         for (size_t i = 0; i < sizeof f / sizeof *f; i++) {
             printf("  \"%s\": ", f[i].k);
-            wr_json_num(stdout, r->found || i >= 5 ? f[i].v : (double)NAN);
+            cli_json_num(stdout, r->found || i >= 5 ? f[i].v : (double)NAN);
             printf(",\n");
         }
         printf("  \"holds_above\": %s,\n  \"runs\": %d,\n  \"scan_runs\": %d,\n"

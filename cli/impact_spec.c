@@ -22,9 +22,9 @@ static int two_lengths(const char *text, double *a, double *b, char *msg, size_t
     *b = NAN;
     if (c) {
         *c = '\0';
-        if (wr_cli_quantity(c + 1, Q_LENGTH, b, msg, n)) return -1;
+        if (cli_quantity(c + 1, Q_LENGTH, b, msg, n)) return -1;
     }
-    return wr_cli_quantity(buf, Q_LENGTH, a, msg, n);
+    return cli_quantity(buf, Q_LENGTH, a, msg, n);
 }
 
 int cli_impact_spec(const char *joint, const char *dip, wr_impact *imp, char *what, size_t nw,

@@ -9,7 +9,7 @@
 #include "cli.h"
 #include "cli_commands.h"
 
-static const wr_cli_command COMMANDS[] = {WR_CLI_COMMAND_TABLE};
+static const cli_command COMMANDS[] = {WR_CLI_COMMAND_TABLE};
 #define NCOMMANDS (sizeof COMMANDS / sizeof *COMMANDS)
 
 static void usage(FILE *out)
@@ -27,7 +27,7 @@ static void usage(FILE *out)
                  "run that does not converge, a non-finite result).\n");
 }
 
-int wr_cli_is_command(const char *name)
+int cli_is_command(const char *name)
 {
     for (size_t i = 0; i < NCOMMANDS; i++)
         if (!strcmp(name, COMMANDS[i].name)) return 1;
@@ -63,7 +63,7 @@ int main(int argc, char **argv)
         printf("wrsim %s\n", WRSIM_VERSION);
         return finish("--version", WR_EXIT_OK);
     }
-    wr_cli_install_cleanup();
+    cli_install_cleanup();
     (void)wr_blas_serial(); /* the same bytes on any OPENBLAS_NUM_THREADS (issue 20) */
     for (size_t i = 0; i < NCOMMANDS; i++)
         if (!strcmp(argv[1], COMMANDS[i].name))

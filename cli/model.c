@@ -10,58 +10,58 @@
 
 #include "cli.h"
 
-void wr_cli_model_defaults(wr_cli_model *m)
+void cli_model_defaults(cli_model *m)
 {
     memset(m, 0, sizeof *m);
     wr_sim_params_default(&m->sim);
     m->C_H = WR_TABLE1_C_H;
     m->contact = "hertz";
     m->track = "mdof";
-    wr_cli_track_defaults(&m->tk);
+    cli_track_defaults(&m->tk);
     /* track_a/track_b: n = 0 means not given (Table 2's, for --track mdof only) */
 }
 
-void wr_cli_model_options(wr_cli_model *m, wr_optset *s)
+void cli_model_options(cli_model *m, cli_optset *s)
 {
-    wr_opt_add(s, (wr_opt){"load", OPT_DOUBLE, Q_FORCE, &m->sim.load_N, "N",
+    cli_opt_add(s, (cli_opt){"load", OPT_DOUBLE, Q_FORCE, &m->sim.load_N, "N",
                            "static wheel load W (default 25000 N)", NULL});
-    wr_opt_add(s, (wr_opt){"wheel-mass", OPT_DOUBLE, Q_MASS, &m->sim.wheel_mass_kg, "KG",
+    cli_opt_add(s, (cli_opt){"wheel-mass", OPT_DOUBLE, Q_MASS, &m->sim.wheel_mass_kg, "KG",
                            "wheel (unsprung) mass M_w (default 600 kg, Table 1)", NULL});
-    wr_opt_add(s, (wr_opt){"hertz-constant", OPT_DOUBLE, Q_HERTZ, &m->C_H, "N/m^1.5",
+    cli_opt_add(s, (cli_opt){"hertz-constant", OPT_DOUBLE, Q_HERTZ, &m->C_H, "N/m^1.5",
                            "Hertz constant C_H (default 9.37e10 N/m^1.5, Table 1)", NULL});
-    wr_opt_add(s, (wr_opt){"contact", OPT_STRING, Q_NUMBER, &m->contact, "hertz|linear",
+    cli_opt_add(s, (cli_opt){"contact", OPT_STRING, Q_NUMBER, &m->contact, "hertz|linear",
                            "contact law: non-linear Hertz (default) or its tangent linearisation",
                            NULL});
-    wr_opt_add(s, (wr_opt){"dt", OPT_DOUBLE, Q_TIME, &m->sim.dt_s, "S",
+    cli_opt_add(s, (cli_opt){"dt", OPT_DOUBLE, Q_TIME, &m->sim.dt_s, "S",
                            "largest RK4 time step (default 0.2/20480 = 9.765625e-6 s)", NULL});
-    wr_opt_add(s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &m->track, "MODEL",
+    cli_opt_add(s, (cli_opt){"track", OPT_STRING, Q_NUMBER, &m->track, "MODEL",
                            "mdof (rational H(s), Table 2 unless --track-a/-b; default), continuous, "
                            "discrete, finite (exact models, fitted for the time domain), FILE.json (a "
                            "saved fit), FILE.csv (measured receptance f_Hz,re_m_N,im_m_N, fitted on "
                            "load). A track option the chosen model does not use is an error. (receptance "
                            "defaults to continuous: the exact model it computes from)",
                            NULL});
-    wr_opt_add(s, (wr_opt){"track-a", OPT_DLIST, Q_NUMBER, &m->track_a, "a1,..,an",
+    cli_opt_add(s, (cli_opt){"track-a", OPT_DLIST, Q_NUMBER, &m->track_a, "a1,..,an",
                            "--track mdof: denominator of H(s), monic, descending (s^-j units)", NULL});
-    wr_opt_add(s, (wr_opt){"track-b", OPT_DLIST, Q_NUMBER, &m->track_b, "b1,..,bm+1",
+    cli_opt_add(s, (cli_opt){"track-b", OPT_DLIST, Q_NUMBER, &m->track_b, "b1,..,bm+1",
                            "--track mdof: numerator of H(s), descending (m/N units)", NULL});
-    wr_cli_track_options(&m->tk, s, 1);
+    cli_track_options(&m->tk, s, 1);
 }
 
 /* The library model for the options: one wheel on the track --track names (wr_model with a
  * wr_track_spec: receptance, fit, state space, track ops and eq. (1) in the library). The
  * CLI only turns wr_error into messages and fills the fields other commands read. */
-int wr_cli_model_build(wr_cli_model *m, const char *cmd)
+int cli_model_build(cli_model *m, const char *cmd)
 {
     wr_error err = {0};
     m->model = NULL;
     if (wr_sim_params_check(&m->sim, &err) ||
         wr_contact_hertz(m->C_H, &m->law_nl, &err)) {
-        wr_cli_error(cmd, "%s", err.msg);
+        cli_error(cmd, "%s", err.msg);
         return WR_EXIT_USAGE;
     }
     if (strcmp(m->contact, "hertz") != 0 && strcmp(m->contact, "linear") != 0) {
-        wr_cli_error(cmd, "--contact %s: unknown contact law (hertz or linear)", m->contact);
+        cli_error(cmd, "--contact %s: unknown contact law (hertz or linear)", m->contact);
         return WR_EXIT_USAGE;
     }
     wr_track_spec ts = m->tk;
@@ -69,13 +69,13 @@ int wr_cli_model_build(wr_cli_model *m, const char *cmd)
     if (m->track_a.n) ts.given |= 1ULL << WR_TRACK_P_TRACK_A;
     if (m->track_b.n) ts.given |= 1ULL << WR_TRACK_P_TRACK_B;
     if (wr_track_spec_check_unused(&ts, &err)) {
-        wr_cli_error(cmd, "%s", err.msg);
+        cli_error(cmd, "%s", err.msg);
         return WR_EXIT_USAGE;
     }
-    const wr_dlist *ab[2] = {&m->track_a, &m->track_b};
+    const cli_dlist *ab[2] = {&m->track_a, &m->track_b};
     for (int k = 0; k < 2; k++) {
         if (ab[k]->n > WR_TF_MAX_ORDER) {
-            wr_cli_error(cmd, "--track-%s: %d coefficients, at most %d", k ? "b" : "a",
+            cli_error(cmd, "--track-%s: %d coefficients, at most %d", k ? "b" : "a",
                          ab[k]->n, WR_TF_MAX_ORDER);
             return WR_EXIT_USAGE;
         }
@@ -83,7 +83,7 @@ int wr_cli_model_build(wr_cli_model *m, const char *cmd)
     for (int k = 0; k < 2; k++)
         if (ab[k]->n && wr_track_spec_set_array(&ts, k ? "track-b" : "track-a", ab[k]->n,
                                                 ab[k]->v, &err)) {
-            wr_cli_error(cmd, "%s", err.msg);
+            cli_error(cmd, "%s", err.msg);
             return WR_EXIT_USAGE;
         }
     wr_model_spec ms;
@@ -92,9 +92,9 @@ int wr_cli_model_build(wr_cli_model *m, const char *cmd)
     int rc = wr_model_create(&ms, &m->model, &err);
     if (!rc) rc = wr_model_law(m->model, 0, 1, &m->law_lin, &err);
     if (rc) {
-        wr_cli_error(cmd, "%s", err.msg);
-        wr_cli_model_free(m);
-        return wr_cli_exit_code(rc);
+        cli_error(cmd, "%s", err.msg);
+        cli_model_free(m);
+        return cli_exit_code(rc);
     }
     const wr_track *t = wr_model_track(m->model);
     const wr_track_fit_report *rep = wr_track_fit_get(t);
@@ -126,7 +126,7 @@ int wr_cli_model_build(wr_cli_model *m, const char *cmd)
     return WR_EXIT_OK;
 }
 
-void wr_cli_model_free(wr_cli_model *m)
+void cli_model_free(cli_model *m)
 {
     wr_model_destroy(m->model);
     m->model = NULL;

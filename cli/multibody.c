@@ -15,39 +15,39 @@ static const char *const mb_names[] = {
     "excite", "moving", "moving-split", "wheel-modes", "suspension-stiffness", "suspension-damping",
     "bogie-mass", "time-track", "integrator"};
 
-void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
+void cli_mb_options(cli_mb *o, cli_optset *s, unsigned what)
 {
     memset(o, 0, sizeof *o);
     o->wheels = 1;
     o->axle_spacing = NAN;
     o->excite = 0;
     o->what = what;
-    wr_opt_add(s, (wr_opt){"wheels", OPT_INT, Q_NUMBER, &o->wheels, "N",
+    cli_opt_add(s, (cli_opt){"wheels", OPT_INT, Q_NUMBER, &o->wheels, "N",
                            "wheels on the rail (default 1); N > 1 needs --track continuous, "
                            "discrete or finite (transfer receptances, fitted with common poles) "
                            "and --axle-spacing or --wheel-positions. Results of wheel 1 stay at "
                            "the top level; the JSON adds wheels: [...]", NULL});
-    wr_opt_add(s, (wr_opt){"axle-spacing", OPT_DOUBLE, Q_LENGTH, &o->axle_spacing, "L",
+    cli_opt_add(s, (cli_opt){"axle-spacing", OPT_DOUBLE, Q_LENGTH, &o->axle_spacing, "L",
                            "equal spacing of the --wheels (m)", NULL});
-    wr_opt_add(s, (wr_opt){"wheel-positions", OPT_DLIST, Q_LENGTH, &o->positions, "X1,X2,..",
+    cli_opt_add(s, (cli_opt){"wheel-positions", OPT_DLIST, Q_LENGTH, &o->positions, "X1,X2,..",
                            "wheel positions along the rail (m), wheel 1 first", NULL});
     if (!(what & WR_CLI_MB_NO_LOADS))
-        wr_opt_add(s, (wr_opt){"loads", OPT_DLIST, Q_FORCE, &o->loads, "W1,W2,..",
+        cli_opt_add(s, (cli_opt){"loads", OPT_DLIST, Q_FORCE, &o->loads, "W1,W2,..",
                                "static load of each wheel (default --load for every wheel)", NULL});
     if (what & WR_CLI_MB_SPECTRA) {
-        wr_opt_add(s, (wr_opt){"rail-spectrum", OPT_STRING, Q_NUMBER, &o->rail_spectrum, "S",
+        cli_opt_add(s, (cli_opt){"rail-spectrum", OPT_STRING, Q_NUMBER, &o->rail_spectrum, "S",
                                "rail roughness: one profile reaching wheel j delayed by "
                                "(x_j - x_1)/V (needs --speed with several wheels)", NULL});
-        wr_opt_add(s, (wr_opt){"wheel-spectrum", OPT_STRING, Q_NUMBER, &o->wheel_spectrum, "S",
+        cli_opt_add(s, (cli_opt){"wheel-spectrum", OPT_STRING, Q_NUMBER, &o->wheel_spectrum, "S",
                                "wheel roughness: independent at each wheel (seed + j - 1 at "
                                "wheel j); --spectrum alone means the same", NULL});
     }
     if (what & WR_CLI_MB_EXCITE)
-        wr_opt_add(s, (wr_opt){"excite", OPT_INT, Q_NUMBER, &o->excite, "J",
+        cli_opt_add(s, (cli_opt){"excite", OPT_INT, Q_NUMBER, &o->excite, "J",
                                "harmonic roughness under wheel J only (default: every wheel, "
                                "through the rail, delayed: needs --speed)", NULL});
     if (what & WR_CLI_MB_MOVING)
-        wr_opt_add(s, (wr_opt){"moving", OPT_FLAG, Q_NUMBER, &o->moving, NULL,
+        cli_opt_add(s, (cli_opt){"moving", OPT_FLAG, Q_NUMBER, &o->moving, NULL,
                                "the contact travels along the rail at --speed from --position "
                                "(exact continuous or discrete track, any number of wheels; on "
                                "the discrete track they run on the ring track, --time-track); "
@@ -55,7 +55,7 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
                                "and its harmonics (none on the continuous track, which has no "
                                "sleepers)", NULL});
     if (what & WR_CLI_MB_MOVING)
-        wr_opt_add(s, (wr_opt){"moving-split", OPT_STRING, Q_NUMBER, &o->split, "B|C|SQRT",
+        cli_opt_add(s, (cli_opt){"moving-split", OPT_STRING, Q_NUMBER, &o->split, "B|C|SQRT",
                                "--moving, one wheel: run on the fitted moving track (as "
                                "--time-track fit) with this split of each residue between the "
                                "input map (B, default) and the output map (C) of the "
@@ -63,7 +63,7 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
                                "they bracket the exact answer and miss the sleeper-passing force "
                                "by 20-57 % (docs/multibody.md)", NULL});
     if (what & WR_CLI_MB_MOVING) /* the simulating commands */
-        wr_opt_add(s, (wr_opt){"time-track", OPT_STRING, Q_NUMBER, &o->time_track,
+        cli_opt_add(s, (cli_opt){"time-track", OPT_STRING, Q_NUMBER, &o->time_track,
                            "auto|fit|ring",
                            "the time-domain track of several wheels or a moving wheel: fit (the "
                            "rational fits, refused beyond their accuracy limits), ring (the "
@@ -73,7 +73,7 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
                            "enough, else the ring, saying why; wheels rolling over the "
                            "sleepers: the ring)", NULL});
     if (what & WR_CLI_MB_MOVING) /* the simulating commands */
-        wr_opt_add(s, (wr_opt){"integrator", OPT_STRING, Q_NUMBER, &o->integrator,
+        cli_opt_add(s, (cli_opt){"integrator", OPT_STRING, Q_NUMBER, &o->integrator,
                            "auto|rk4|exp",
                            "the time integration: rk4 (TM 852's), exp (the exponential step: "
                            "the linear track and wheels stepped exactly, the contacts solved "
@@ -81,29 +81,29 @@ void wr_cli_mb_options(wr_cli_mb *o, wr_optset *s, unsigned what)
                            "the fitted moving track) or auto (default: exp on the ring track, "
                            "rk4 elsewhere). Given, it runs the multi-wheel model path; its "
                            "accuracy in docs/multibody.md \"The exponential step\"", NULL});
-    wr_opt_add(s, (wr_opt){"wheel-modes", OPT_STRING, Q_NUMBER, &o->wheel_modes, "FILE.csv",
+    cli_opt_add(s, (cli_opt){"wheel-modes", OPT_STRING, Q_NUMBER, &o->wheel_modes, "FILE.csv",
                            "radial wheel modes at the contact: f_Hz,modal_mass_kg,damping_ratio "
                            "(two states each)", NULL});
-    wr_opt_add(s, (wr_opt){"suspension-stiffness", OPT_DOUBLE, Q_STIFFNESS, &o->k_s, "N/M",
+    cli_opt_add(s, (cli_opt){"suspension-stiffness", OPT_DOUBLE, Q_STIFFNESS, &o->k_s, "N/M",
                            "primary suspension between wheel and bogie (needs --bogie-mass)", NULL});
-    wr_opt_add(s, (wr_opt){"suspension-damping", OPT_DOUBLE, Q_DAMPING, &o->c_s, "NS/M",
+    cli_opt_add(s, (cli_opt){"suspension-damping", OPT_DOUBLE, Q_DAMPING, &o->c_s, "NS/M",
                            "primary suspension damping (default 0)", NULL});
-    wr_opt_add(s, (wr_opt){"bogie-mass", OPT_DOUBLE, Q_MASS, &o->M_b, "KG",
+    cli_opt_add(s, (cli_opt){"bogie-mass", OPT_DOUBLE, Q_MASS, &o->M_b, "KG",
                            "bogie mass carried by the suspension (the static load still reaches "
                            "the contact)", NULL});
 }
 
-int wr_cli_mb_active(const wr_cli_mb *o, const wr_optset *s)
+int cli_mb_active(const cli_mb *o, const cli_optset *s)
 {
     for (size_t i = 0; i < sizeof mb_names / sizeof *mb_names; i++)
         if (!((o->what & WR_CLI_MB_NO_LOADS) && !strcmp(mb_names[i], "loads")) &&
-            wr_opt_given(s, mb_names[i]))
+            cli_opt_given(s, mb_names[i]))
             return 1;
     return 0;
 }
 
 /* Checks every combination that does not need the built track model. */
-int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *cmd)
+int cli_mb_check(cli_mb *o, const cli_optset *s, double speed, const char *cmd)
 {
     if (o->wheel_modes) { /* read now, so that a bad file is an input error of the case (a
                              batch's row check catches it before anything runs) */
@@ -111,75 +111,75 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
         wr_error err = {0};
         wr_wheel_params_default(&wp);
         if (wr_wheel_modes_load_csv(o->wheel_modes, &wp, &err)) {
-            wr_cli_error(cmd, "--wheel-modes %s", err.msg);
-            return wr_cli_exit_code(err.status);
+            cli_error(cmd, "--wheel-modes %s", err.msg);
+            return cli_exit_code(err.status);
         }
     }
     if (o->wheels < 1 || o->wheels > WR_MODEL_MAX_WHEELS) {
-        wr_cli_error(cmd, "--wheels %d: must be 1..%d", o->wheels, WR_MODEL_MAX_WHEELS);
+        cli_error(cmd, "--wheels %d: must be 1..%d", o->wheels, WR_MODEL_MAX_WHEELS);
         return WR_EXIT_USAGE;
     }
     int N = o->wheels;
     if (!isnan(o->axle_spacing) && o->positions.n) {
-        wr_cli_error(cmd, "give --axle-spacing (equal spacing) or --wheel-positions, not both");
+        cli_error(cmd, "give --axle-spacing (equal spacing) or --wheel-positions, not both");
         return WR_EXIT_USAGE;
     }
-    if (o->positions.n && !wr_opt_given(s, "wheels")) N = o->wheels = o->positions.n;
+    if (o->positions.n && !cli_opt_given(s, "wheels")) N = o->wheels = o->positions.n;
     if (o->positions.n && o->positions.n != N) {
-        wr_cli_error(cmd, "--wheel-positions holds %d positions for --wheels %d", o->positions.n,
+        cli_error(cmd, "--wheel-positions holds %d positions for --wheels %d", o->positions.n,
                      N);
         return WR_EXIT_USAGE;
     }
     if (o->loads.n && o->loads.n != N) {
-        wr_cli_error(cmd, "--loads holds %d loads for --wheels %d (one per wheel)", o->loads.n, N);
+        cli_error(cmd, "--loads holds %d loads for --wheels %d (one per wheel)", o->loads.n, N);
         return WR_EXIT_USAGE;
     }
     if (o->what & WR_CLI_MB_NO_LOADS) o->loads.n = 0; /* the command's --loads are its own */
-    if (o->loads.n && wr_opt_given(s, "load")) {
-        wr_cli_error(cmd, "give --load (every wheel) or --loads W1,W2,.. (one per wheel), not both");
+    if (o->loads.n && cli_opt_given(s, "load")) {
+        cli_error(cmd, "give --load (every wheel) or --loads W1,W2,.. (one per wheel), not both");
         return WR_EXIT_USAGE;
     }
     if (N > 1 && isnan(o->axle_spacing) && !o->positions.n) {
-        wr_cli_error(cmd, "--wheels %d: give --axle-spacing L or --wheel-positions X1,X2,..", N);
+        cli_error(cmd, "--wheels %d: give --axle-spacing L or --wheel-positions X1,X2,..", N);
         return WR_EXIT_USAGE;
     }
     if (N == 1 && !isnan(o->axle_spacing)) {
-        wr_cli_error(cmd, "--axle-spacing needs --wheels N > 1");
+        cli_error(cmd, "--axle-spacing needs --wheels N > 1");
         return WR_EXIT_USAGE;
     }
     if (!isnan(o->axle_spacing) && !(o->axle_spacing > 0 && isfinite(o->axle_spacing))) {
-        wr_cli_error(cmd, "--axle-spacing %g m: must be positive", o->axle_spacing);
+        cli_error(cmd, "--axle-spacing %g m: must be positive", o->axle_spacing);
         return WR_EXIT_USAGE;
     }
     for (int j = 0; j < N; j++) {
         o->pos[j] = o->positions.n ? o->positions.v[j] : j * (isnan(o->axle_spacing) ? 0.0 : o->axle_spacing);
         if (!isfinite(o->pos[j])) {
-            wr_cli_error(cmd, "--wheel-positions: position %d is not finite", j + 1);
+            cli_error(cmd, "--wheel-positions: position %d is not finite", j + 1);
             return WR_EXIT_USAGE;
         }
         for (int i = 0; i < j; i++)
             if (o->pos[i] == o->pos[j]) {
-                wr_cli_error(cmd, "--wheel-positions: wheels %d and %d both at %g m", i + 1, j + 1,
+                cli_error(cmd, "--wheel-positions: wheels %d and %d both at %g m", i + 1, j + 1,
                              o->pos[j]);
                 return WR_EXIT_USAGE;
             }
         if (o->loads.n && !(o->loads.v[j] > 0 && isfinite(o->loads.v[j]))) {
-            wr_cli_error(cmd, "--loads: load %d = %g N must be positive", j + 1, o->loads.v[j]);
+            cli_error(cmd, "--loads: load %d = %g N must be positive", j + 1, o->loads.v[j]);
             return WR_EXIT_USAGE;
         }
     }
-    if ((o->what & WR_CLI_MB_EXCITE) && wr_opt_given(s, "excite") &&
+    if ((o->what & WR_CLI_MB_EXCITE) && cli_opt_given(s, "excite") &&
         (o->excite < 1 || o->excite > N)) {
-        wr_cli_error(cmd, "--excite %d: must name a wheel 1..%d", o->excite, N);
+        cli_error(cmd, "--excite %d: must name a wheel 1..%d", o->excite, N);
         return WR_EXIT_USAGE;
     }
-    if ((o->what & WR_CLI_MB_EXCITE) && N > 1 && !wr_opt_given(s, "excite") && isnan(speed)) {
-        wr_cli_error(cmd, "--wheels %d: the roughness reaches the wheels through the rail, one "
+    if ((o->what & WR_CLI_MB_EXCITE) && N > 1 && !cli_opt_given(s, "excite") && isnan(speed)) {
+        cli_error(cmd, "--wheels %d: the roughness reaches the wheels through the rail, one "
                      "after the other: give --speed V, or --excite 1 (under wheel 1 only)", N);
         return WR_EXIT_USAGE;
     }
     if (o->moving && isnan(speed)) {
-        wr_cli_error(cmd, "--moving needs --speed V (the contact travels at V)");
+        cli_error(cmd, "--moving needs --speed V (the contact travels at V)");
         return WR_EXIT_USAGE;
     }
     /* the simulating commands choose the time-domain track (auto); the others fit */
@@ -188,7 +188,7 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
         if (!strcmp(o->time_track, "ring")) o->time_track_id = WR_TIME_TRACK_RING;
         else if (!strcmp(o->time_track, "fit")) o->time_track_id = WR_TIME_TRACK_FIT;
         else if (strcmp(o->time_track, "auto")) {
-            wr_cli_error(cmd, "--time-track %s: must be auto, fit or ring", o->time_track);
+            cli_error(cmd, "--time-track %s: must be auto, fit or ring", o->time_track);
             return WR_EXIT_USAGE;
         }
     }
@@ -197,12 +197,12 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
         if (!strcmp(o->integrator, "rk4")) o->integrator_id = WR_INTEGRATOR_RK4;
         else if (!strcmp(o->integrator, "exp")) o->integrator_id = WR_INTEGRATOR_EXP;
         else if (strcmp(o->integrator, "auto")) {
-            wr_cli_error(cmd, "--integrator %s: must be auto, rk4 or exp", o->integrator);
+            cli_error(cmd, "--integrator %s: must be auto, rk4 or exp", o->integrator);
             return WR_EXIT_USAGE;
         }
     }
     if (o->moving && N > 1 && o->time_track_id == WR_TIME_TRACK_FIT && !o->periodic) {
-        wr_cli_error(cmd, "--moving with --wheels %d: the fitted moving track carries one wheel; "
+        cli_error(cmd, "--moving with --wheels %d: the fitted moving track carries one wheel; "
                      "--time-track ring (or auto, the default) carries any number", N);
         return WR_EXIT_USAGE;
     }
@@ -211,7 +211,7 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
         o->time_track_id = WR_TIME_TRACK_FIT;
     if (o->split && (o->time_track_id == WR_TIME_TRACK_RING ||
                      (o->time_track_id == WR_TIME_TRACK_AUTO && o->moving && N > 1))) {
-        wr_cli_error(cmd, "--moving-split applies to the fitted moving track of one wheel, not to "
+        cli_error(cmd, "--moving-split applies to the fitted moving track of one wheel, not to "
                      "the ring track (its modes carry the transfer exactly)");
         return WR_EXIT_USAGE;
     }
@@ -222,40 +222,40 @@ int wr_cli_mb_check(wr_cli_mb *o, const wr_optset *s, double speed, const char *
         for (int i = 0; i < 3; i++)
             if (!strcmp(o->split, sn[i])) k = i;
         if (!o->moving) {
-            wr_cli_error(cmd, "--moving-split applies to a moving contact: give --moving");
+            cli_error(cmd, "--moving-split applies to a moving contact: give --moving");
             return WR_EXIT_USAGE;
         }
         if (k < 0) {
-            wr_cli_error(cmd, "--moving-split %s: must be B, C or SQRT", o->split);
+            cli_error(cmd, "--moving-split %s: must be B, C or SQRT", o->split);
             return WR_EXIT_USAGE;
         }
         o->split_id = k;
     }
     if (o->rail_spectrum && N > 1 && isnan(speed)) {
-        wr_cli_error(cmd, "--rail-spectrum with --wheels %d: the profile reaches wheel j after "
+        cli_error(cmd, "--rail-spectrum with --wheels %d: the profile reaches wheel j after "
                      "(x_j - x_1)/V: give --speed", N);
         return WR_EXIT_USAGE;
     }
     if (!(o->k_s >= 0 && isfinite(o->k_s)) || !(o->c_s >= 0 && isfinite(o->c_s)) ||
         !(o->M_b >= 0 && isfinite(o->M_b))) {
-        wr_cli_error(cmd, "--suspension-stiffness %g N/m, --suspension-damping %g N s/m, "
+        cli_error(cmd, "--suspension-stiffness %g N/m, --suspension-damping %g N s/m, "
                      "--bogie-mass %g kg: must be non-negative", o->k_s, o->c_s, o->M_b);
         return WR_EXIT_USAGE;
     }
     if ((o->k_s > 0 || o->c_s > 0) != (o->M_b > 0)) {
-        wr_cli_error(cmd, "%s: the primary suspension joins the wheel to a bogie: give "
+        cli_error(cmd, "%s: the primary suspension joins the wheel to a bogie: give "
                      "--suspension-stiffness and --bogie-mass together",
                      o->M_b > 0 ? "--bogie-mass" : "--suspension-stiffness/-damping");
         return WR_EXIT_USAGE;
     }
     if (o->M_b > 0 && !(o->k_s > 0)) {
-        wr_cli_error(cmd, "--bogie-mass %g kg needs --suspension-stiffness > 0", o->M_b);
+        cli_error(cmd, "--bogie-mass %g kg needs --suspension-stiffness > 0", o->M_b);
         return WR_EXIT_USAGE;
     }
     return WR_EXIT_OK;
 }
 
-int wr_cli_mb_wheel(const wr_cli_mb *o, const wr_cli_model *m, wr_wheel_params *wp,
+int cli_mb_wheel(const cli_mb *o, const cli_model *m, wr_wheel_params *wp,
                     const char *cmd)
 {
     wr_error err = {0};
@@ -266,18 +266,18 @@ int wr_cli_mb_wheel(const wr_cli_mb *o, const wr_cli_model *m, wr_wheel_params *
     wp->c_susp_N_s_m = o->c_s;
     wp->bogie_mass_kg = o->M_b;
     if (o->wheel_modes && wr_wheel_modes_load_csv(o->wheel_modes, wp, &err)) {
-        wr_cli_error(cmd, "--wheel-modes %s", err.msg);
-        return wr_cli_exit_code(err.status);
+        cli_error(cmd, "--wheel-modes %s", err.msg);
+        return cli_exit_code(err.status);
     }
     return WR_EXIT_OK;
 }
 
-int wr_cli_mb_spec(const wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
+int cli_mb_spec(const cli_mb *o, const cli_model *m, double W, double speed,
                    wr_model_spec *sp, const char *cmd)
 {
     wr_model_spec_default(sp);
     int rc;
-    if ((rc = wr_cli_mb_wheel(o, m, &sp->wheel, cmd))) return rc;
+    if ((rc = cli_mb_wheel(o, m, &sp->wheel, cmd))) return rc;
     sp->n_wheels = o->wheels;
     for (int j = 0; j < o->wheels; j++) {
         sp->position_m[j] = o->pos[j];
@@ -312,7 +312,7 @@ static void fit_notice(const wr_model_spec *sp, const char *cmd)
             "...\n", cmd, sp->n_wheels, sp->n_wheels, np, f0, f1);
 }
 
-void wr_cli_mb_report(const wr_model *model, int notice, const char *cmd)
+void cli_mb_report(const wr_model *model, int notice, const char *cmd)
 {
     const wr_model_spec *sp = wr_model_get_spec(model);
     if (notice) fit_notice(sp, cmd);
@@ -334,104 +334,104 @@ void wr_cli_mb_report(const wr_model *model, int notice, const char *cmd)
                 rep.n_blocks, rep.decoupled_max_ratio);
 }
 
-int wr_cli_mb_build(wr_cli_mb *o, const wr_cli_model *m, double W, double speed,
+int cli_mb_build(cli_mb *o, const cli_model *m, double W, double speed,
                     const char *cmd)
 {
     wr_error err = {0};
     wr_model_spec sp;
     int rc;
-    if ((rc = wr_cli_mb_spec(o, m, W, speed, &sp, cmd))) return rc;
+    if ((rc = cli_mb_spec(o, m, W, speed, &sp, cmd))) return rc;
     if (!m->quiet) fit_notice(&sp, cmd);
     wr_model_destroy(o->model);
     o->model = NULL;
     if ((rc = wr_model_create(&sp, &o->model, &err))) {
-        wr_cli_error(cmd, "%s", err.msg);
-        return wr_cli_exit_code(rc);
+        cli_error(cmd, "%s", err.msg);
+        return cli_exit_code(rc);
     }
-    if (!m->quiet) wr_cli_mb_report(o->model, 0, cmd);
+    if (!m->quiet) cli_mb_report(o->model, 0, cmd);
     return WR_EXIT_OK;
 }
 
-void wr_cli_mb_free(wr_cli_mb *o)
+void cli_mb_free(cli_mb *o)
 {
     wr_model_destroy(o->model);
     o->model = NULL;
 }
 
-void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind)
+void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind)
 {
     const wr_model_spec *sp = wr_model_get_spec(o->model);
     wr_model_fit_report rep;
     wr_model_fit_report_get(o->model, &rep);
     fprintf(f, ",\n%s\"n_wheels\": %d,\n%s\"moving\": %s,\n%s\"wheel\": {\"mass_kg\": ", ind,
             sp->n_wheels, ind, sp->moving ? "true" : "false", ind);
-    wr_json_num(f, sp->wheel.mass_kg);
+    cli_json_num(f, sp->wheel.mass_kg);
     fprintf(f, ", \"modes\": [");
     for (int k = 0; k < sp->wheel.n_modes; k++) {
         fprintf(f, "%s{\"f_Hz\": ", k ? ", " : "");
-        wr_json_num(f, sp->wheel.modes[k].f_Hz);
+        cli_json_num(f, sp->wheel.modes[k].f_Hz);
         fprintf(f, ", \"modal_mass_kg\": ");
-        wr_json_num(f, sp->wheel.modes[k].modal_mass_kg);
+        cli_json_num(f, sp->wheel.modes[k].modal_mass_kg);
         fprintf(f, ", \"damping_ratio\": ");
-        wr_json_num(f, sp->wheel.modes[k].damping_ratio);
+        cli_json_num(f, sp->wheel.modes[k].damping_ratio);
         fprintf(f, "}");
     }
     fprintf(f, "], \"suspension_stiffness_N_m\": ");
-    wr_json_num(f, sp->wheel.k_susp_N_m);
+    cli_json_num(f, sp->wheel.k_susp_N_m);
     fprintf(f, ", \"suspension_damping_N_s_m\": ");
-    wr_json_num(f, sp->wheel.c_susp_N_s_m);
+    cli_json_num(f, sp->wheel.c_susp_N_s_m);
     fprintf(f, ", \"bogie_mass_kg\": ");
-    wr_json_num(f, sp->wheel.bogie_mass_kg);
+    cli_json_num(f, sp->wheel.bogie_mass_kg);
     fprintf(f, "},\n%s\"integrator\": \"%s\"", ind,
             sp->integrator == WR_INTEGRATOR_EXP ? "exponential" : "rk4");
     if (rep.ring) {
         fprintf(f, ",\n%s\"track_time_domain\": {\"kind\": \"ring\", \"length_m\": ", ind);
-        wr_json_num(f, rep.ring_length_m);
+        cli_json_num(f, rep.ring_length_m);
         fprintf(f, ", \"n_modes\": %d, \"n_states\": %d, \"point_rms_dB\": ", rep.n_poles,
                 rep.n_states);
-        wr_json_num(f, rep.rms_dB);
+        cli_json_num(f, rep.rms_dB);
         fprintf(f, ", \"point_max_dB\": ");
-        wr_json_num(f, rep.max_dB);
+        cli_json_num(f, rep.max_dB);
         if (rep.ring_reason[0]) {
             fprintf(f, ", \"chosen_because\": ");
-            wr_json_str(f, rep.ring_reason);
+            cli_json_str(f, rep.ring_reason);
         }
         fprintf(f, "}");
     }
     if (sp->moving) {
         static const char *const sn[] = {"C", "B", "SQRT"};
         fprintf(f, ",\n%s\"speed_m_s\": ", ind);
-        wr_json_num(f, sp->speed_m_s);
+        cli_json_num(f, sp->speed_m_s);
         fprintf(f, ",\n%s\"start_position_m\": ", ind);
-        wr_json_num(f, sp->exact->x_m);
+        cli_json_num(f, sp->exact->x_m);
         if (!rep.ring) fprintf(f, ",\n%s\"moving_split\": \"%s\"", ind, sn[sp->moving_split]);
     }
     if (rep.fitted) {
         fprintf(f, ",\n%s\"track_fit\": {\"kind\": \"%s\", \"n_poles\": %d, \"n_states\": %d, "
                 "\"rms_dB\": ", ind, sp->moving ? "moving-bay" : "mimo-common-poles",
                 rep.n_poles, rep.n_states);
-        wr_json_num(f, rep.rms_dB);
+        cli_json_num(f, rep.rms_dB);
         fprintf(f, ", \"max_dB\": ");
-        wr_json_num(f, rep.max_dB);
+        cli_json_num(f, rep.max_dB);
         if (!sp->moving) {
             fprintf(f, ", \"n_blocks\": %d, \"decouple_tol\": ", rep.n_blocks);
-            wr_json_num(f, sp->decouple_tol);
+            cli_json_num(f, sp->decouple_tol);
             fprintf(f, ", \"decoupled_max_ratio\": ");
-            wr_json_num(f, rep.decoupled_max_ratio);
+            cli_json_num(f, rep.decoupled_max_ratio);
             const wr_passivity_report *p = &rep.passivity;
             fprintf(f, ", \"passivity\": {\"fmin_Hz\": ");
-            wr_json_num(f, sp->pass_fmin_Hz);
+            cli_json_num(f, sp->pass_fmin_Hz);
             fprintf(f, ", \"fmax_Hz\": ");
-            wr_json_num(f, sp->pass_fmax_Hz);
+            cli_json_num(f, sp->pass_fmax_Hz);
             fprintf(f, ", \"checked\": %d, \"violations_before\": %d, \"passive\": %s, "
                     "\"enforced\": %s, \"refused\": %s, \"min_eig_before\": ", p->n_checked,
                     p->n_violations, p->passive ? "true" : "false",
                     p->enforced ? "true" : "false", p->refused ? "true" : "false");
-            wr_json_num(f, p->min_eig);
+            cli_json_num(f, p->min_eig);
             fprintf(f, ", \"min_eig_after\": ");
-            wr_json_num(f, p->enforced ? p->min_eig_after : p->min_eig);
+            cli_json_num(f, p->enforced ? p->min_eig_after : p->min_eig);
             fprintf(f, ", \"f_worst_Hz\": ");
-            wr_json_num(f, p->f_worst_Hz);
+            cli_json_num(f, p->f_worst_Hz);
             fprintf(f, "}");
         }
         fprintf(f, "}");
@@ -439,23 +439,23 @@ void wr_cli_mb_json_model(FILE *f, const wr_cli_mb *o, const char *ind)
 }
 
 /* {"index": j+1, "position_m": .., "load_N": .. (no closing brace) */
-void wr_cli_mb_json_wheel_head(FILE *f, const wr_cli_mb *o, int j)
+void cli_mb_json_wheel_head(FILE *f, const cli_mb *o, int j)
 {
     const wr_model_spec *sp = wr_model_get_spec(o->model);
     fprintf(f, "{\"index\": %d, \"position_m\": ", j + 1);
-    wr_json_num(f, sp->position_m[j] - sp->position_m[0]);
+    cli_json_num(f, sp->position_m[j] - sp->position_m[0]);
     fprintf(f, ", \"load_N\": ");
-    wr_json_num(f, sp->load_N[j]);
+    cli_json_num(f, sp->load_N[j]);
 }
 
-void wr_cli_mb_history_header(FILE *f, int N)
+void cli_mb_history_header(FILE *f, int N)
 {
     fprintf(f, "t_s");
     for (int j = 1; j <= N; j++)
         fprintf(f, ",roughness_%d_m,wheel_%d_m,rail_%d_m,deflection_%d_m,force_%d_N", j, j, j, j, j);
 }
 
-void wr_cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s)
+void cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s)
 {
     fprintf(f, "%.10e", s[0].t_s);
     for (int j = 0; j < N; j++)
@@ -463,39 +463,39 @@ void wr_cli_mb_history_row(FILE *f, int N, const wr_sim_sample *s)
                 s[j].deflection_m, s[j].force_N);
 }
 
-void wr_cli_sleeper_json(FILE *f, const wr_model_sleeper_passing *sp, const char *sep)
+void cli_sleeper_json(FILE *f, const wr_model_sleeper_passing *sp, const char *sep)
 {
     fprintf(f, ",%s\"sleeper_passing_Hz\": ", sep);
-    wr_json_num(f, sp->valid ? sp->sleeper_passing_Hz : (double)NAN);
+    cli_json_num(f, sp->valid ? sp->sleeper_passing_Hz : (double)NAN);
     fprintf(f, ",%s\"sleeper_passing_harmonics\": [", sep);
     for (int h = 0; sp->valid && h < sp->n_harm; h++) {
         fprintf(f, "%s{\"f_Hz\": ", h ? ", " : "");
-        wr_json_num(f, sp->harm[h].f_Hz);
+        cli_json_num(f, sp->harm[h].f_Hz);
         fprintf(f, ", \"amplitude_N\": ");
-        wr_json_num(f, sp->harm[h].amplitude_N);
+        cli_json_num(f, sp->harm[h].amplitude_N);
         fprintf(f, "}");
     }
     fprintf(f, "]");
 }
 
-void wr_cli_mb_json_sleeper(FILE *f, const wr_cli_mb *o, int j, const char *sep)
+void cli_mb_json_sleeper(FILE *f, const cli_mb *o, int j, const char *sep)
 {
     if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
-    wr_cli_sleeper_json(f, &o->sp[j], sep);
+    cli_sleeper_json(f, &o->sp[j], sep);
 }
 
-void wr_cli_mb_sleeper_save(const wr_cli_mb *o, wr_model_sleeper_passing *sp)
+void cli_mb_sleeper_save(const cli_mb *o, wr_model_sleeper_passing *sp)
 {
     for (int j = 0; j < o->wheels; j++) sp[j] = o->sp[j];
 }
 
-void wr_cli_mb_print_sleeper(FILE *f, const wr_cli_mb *o, int j)
+void cli_mb_print_sleeper(FILE *f, const cli_mb *o, int j)
 {
     if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
-    wr_cli_sleeper_print(f, &o->sp[j], wr_model_get_spec(o->model)->exact->kind == WR_TRACK_DISCRETE);
+    cli_sleeper_print(f, &o->sp[j], wr_model_get_spec(o->model)->exact->kind == WR_TRACK_DISCRETE);
 }
 
-void wr_cli_sleeper_print(FILE *f, const wr_model_sleeper_passing *psp, int discrete)
+void cli_sleeper_print(FILE *f, const wr_model_sleeper_passing *psp, int discrete)
 {
     const wr_model_sleeper_passing sp = *psp;
     if (!sp.valid) {

@@ -30,7 +30,7 @@ static int rm_entry(const char *path, const struct stat *st, int flag, struct FT
     return remove(path) == 0 ? 0 : -1;
 }
 
-int wr_cli_rmtree(const char *path) { return nftw(path, rm_entry, 16, FTW_DEPTH | FTW_PHYS); }
+int cli_rmtree(const char *path) { return nftw(path, rm_entry, 16, FTW_DEPTH | FTW_PHYS); }
 
 /* 1 if the directory has no entries other than . and .., 0 if it has, -1 if unreadable. */
 static int dir_is_empty(const char *path)
@@ -47,26 +47,26 @@ static int dir_is_empty(const char *path)
     return empty;
 }
 
-int wr_cli_outdir_check(const char *dir, const char *marker, const char *cmd)
+int cli_outdir_check(const char *dir, const char *marker, const char *cmd)
 {
     if (!dir || !*dir) {
-        wr_cli_error(cmd, "--out: empty directory name");
+        cli_error(cmd, "--out: empty directory name");
         return -1;
     }
     if (strlen(dir) > 4000) {
-        wr_cli_error(cmd, "--out %s: path too long", dir);
+        cli_error(cmd, "--out %s: path too long", dir);
         return -1;
     }
     struct stat st;
     if (stat(dir, &st) != 0) return 0;
     if (!S_ISDIR(st.st_mode)) {
-        wr_cli_error(cmd, "--out %s: exists and is not a directory", dir);
+        cli_error(cmd, "--out %s: exists and is not a directory", dir);
         return -1;
     }
     char m[4200];
     snprintf(m, sizeof m, "%s/%s", dir, marker);
     if (access(m, F_OK) != 0 && dir_is_empty(dir) != 1) {
-        wr_cli_error(cmd,
+        cli_error(cmd,
                      "--out %s: exists and is not an earlier wrsim %s result (no %s file); it is "
                      "left alone: remove it or choose another directory",
                      dir, cmd, marker);
@@ -75,43 +75,43 @@ int wr_cli_outdir_check(const char *dir, const char *marker, const char *cmd)
     return 0;
 }
 
-int wr_cli_outdir_open(wr_cli_outdir *d, const char *dir, const char *marker, const char *cmd)
+int cli_outdir_open(cli_outdir *d, const char *dir, const char *marker, const char *cmd)
 {
     memset(d, 0, sizeof *d);
-    if (wr_cli_outdir_check(dir, marker, cmd)) return -1;
+    if (cli_outdir_check(dir, marker, cmd)) return -1;
     snprintf(d->dir, sizeof d->dir, "%s", dir);
     snprintf(d->marker, sizeof d->marker, "%s", marker);
-    wr_cli_clean_stale(dir, 1, cmd);
+    cli_clean_stale(dir, 1, cmd);
     snprintf(d->tmp, sizeof d->tmp, "%s.tmp.%ld.XXXXXX", dir, (long)getpid());
     if (!mkdtemp(d->tmp)) {
-        wr_cli_output_error(errno);
-        wr_cli_error(cmd, "--out %s: cannot create the temporary directory '%s': %s", dir, d->tmp,
+        cli_output_error(errno);
+        cli_error(cmd, "--out %s: cannot create the temporary directory '%s': %s", dir, d->tmp,
                      strerror(errno));
         d->tmp[0] = '\0';
         return -1;
     }
     chmod(d->tmp, 0755);
-    wr_cli_temp_register(d->tmp, 1);
+    cli_temp_register(d->tmp, 1);
     return 0;
 }
 
-int wr_cli_outdir_file(wr_cli_outdir *d, const char *name, wr_out *o, const char *cmd)
+int cli_outdir_file(cli_outdir *d, const char *name, wr_out *o, const char *cmd)
 {
     char path[8300];
     snprintf(path, sizeof path, "%s/%s", d->tmp, name);
-    return wr_out_open(o, path, cmd);
+    return cli_out_open(o, path, cmd);
 }
 
-int wr_cli_outdir_commit(wr_cli_outdir *d, const char *cmd)
+int cli_outdir_commit(cli_outdir *d, const char *cmd)
 {
     char path[8300];
     snprintf(path, sizeof path, "%s/%s", d->tmp, d->marker);
     FILE *m = fopen(path, "w");
     if (!m || fprintf(m, "a complete wrsim %s result set (wrsim %s)\n", cmd, WRSIM_VERSION) < 0 ||
         fclose(m) != 0) {
-        wr_cli_output_error(errno);
-        wr_cli_error(cmd, "cannot write '%s': %s", path, strerror(errno));
-        wr_cli_outdir_abort(d);
+        cli_output_error(errno);
+        cli_error(cmd, "cannot write '%s': %s", path, strerror(errno));
+        cli_outdir_abort(d);
         return -1;
     }
     struct stat st;
@@ -120,32 +120,32 @@ int wr_cli_outdir_commit(wr_cli_outdir *d, const char *cmd)
         snprintf(old, sizeof old, "%s.old.%ld.XXXXXX", d->dir, (long)getpid());
         int made = mkdtemp(old) != NULL;
         if (!made || rename(d->dir, old) != 0) {
-            wr_cli_error(cmd, "--out %s: cannot move the previous result set aside: %s", d->dir,
+            cli_error(cmd, "--out %s: cannot move the previous result set aside: %s", d->dir,
                          strerror(errno));
             if (made) rmdir(old);
-            wr_cli_outdir_abort(d);
+            cli_outdir_abort(d);
             return -1;
         }
     }
     if (rename(d->tmp, d->dir) != 0) {
         int e = errno;
         if (old[0]) rename(old, d->dir); /* put the old set back */
-        wr_cli_error(cmd, "--out %s: cannot rename '%s' into place: %s", d->dir, d->tmp,
+        cli_error(cmd, "--out %s: cannot rename '%s' into place: %s", d->dir, d->tmp,
                      strerror(e));
-        wr_cli_outdir_abort(d);
+        cli_outdir_abort(d);
         return -1;
     }
-    wr_cli_temp_forget(d->tmp);
+    cli_temp_forget(d->tmp);
     d->tmp[0] = '\0';
-    if (old[0] && wr_cli_rmtree(old) != 0)
+    if (old[0] && cli_rmtree(old) != 0)
         fprintf(stderr, "wrsim %s: warning: could not remove the previous result set '%s'\n", cmd,
                 old);
     return 0;
 }
 
-void wr_cli_outdir_abort(wr_cli_outdir *d)
+void cli_outdir_abort(cli_outdir *d)
 {
-    if (d->tmp[0]) wr_cli_temp_forget(d->tmp);
-    if (d->tmp[0]) wr_cli_rmtree(d->tmp);
+    if (d->tmp[0]) cli_temp_forget(d->tmp);
+    if (d->tmp[0]) cli_rmtree(d->tmp);
     d->tmp[0] = '\0';
 }

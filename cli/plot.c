@@ -71,7 +71,7 @@ void cli_gp_str(FILE *gp, const char *s)
     fputc('\'', gp);
 }
 
-void cli_plot_option(wr_optset *s, const char **dest, const char *what)
+void cli_plot_option(cli_optset *s, const char **dest, const char *what)
 {
     static char help[8][400];
     static int k;
@@ -79,7 +79,7 @@ void cli_plot_option(wr_optset *s, const char **dest, const char *what)
     snprintf(h, sizeof help[0], "plot %s into FILE (.png, .svg or .pdf by its extension), with its "
              "data FILE.csv and an editable gnuplot script FILE.gp beside it (gnuplot needed; "
              "WRSIM_GNUPLOT=none: data and script only)", what);
-    wr_opt_add(s, (wr_opt){"plot", OPT_STRING, Q_NUMBER, dest, "FILE", h, NULL});
+    cli_opt_add(s, (cli_opt){"plot", OPT_STRING, Q_NUMBER, dest, "FILE", h, NULL});
 }
 
 /* The extension of path (png, svg, pdf) into fmt; -1 if none of them. */
@@ -131,18 +131,18 @@ int cli_plot_check(const char *path, const char *out, const char *cmd)
 {
     char fmt[4], gp[4096], why[512], csv[4096], script[4096];
     if (!path || !*path || plot_format(path, fmt)) {
-        wr_cli_error(cmd, "--plot %s: give FILE.png, FILE.svg or FILE.pdf (the data and the "
+        cli_error(cmd, "--plot %s: give FILE.png, FILE.svg or FILE.pdf (the data and the "
                      "gnuplot script go beside it as FILE.csv and FILE.gp)", path ? path : "");
         return WR_EXIT_USAGE;
     }
     if (strchr(path, '\'')) {
-        wr_cli_error(cmd, "--plot %s: a name with a single quote is refused (the gnuplot script "
+        cli_error(cmd, "--plot %s: a name with a single quote is refused (the gnuplot script "
                      "quotes its file names with it)", path);
         return WR_EXIT_USAGE;
     }
     struct stat st;
     if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
-        wr_cli_error(cmd, "--plot %s: is a directory", path);
+        cli_error(cmd, "--plot %s: is a directory", path);
         return WR_EXIT_USAGE;
     }
     sibling(path, ".csv", csv, sizeof csv);
@@ -150,21 +150,21 @@ int cli_plot_check(const char *path, const char *out, const char *cmd)
     const char *mine[3] = {path, csv, script};
     for (int k = 0; out && k < 3; k++)
         if (same_file(mine[k], out)) {
-            wr_cli_error(cmd, "--plot %s would write %s, the command's own output: choose another "
+            cli_error(cmd, "--plot %s would write %s, the command's own output: choose another "
                          "name", path, mine[k]);
             return WR_EXIT_USAGE;
         }
     const int earlier = earlier_plot(script);
     for (int k = 1; k < 3 && !earlier; k++)
         if (access(mine[k], F_OK) == 0) {
-            wr_cli_error(cmd, "--plot %s would replace %s, which is not an earlier plot's (it may be "
+            cli_error(cmd, "--plot %s would replace %s, which is not an earlier plot's (it may be "
                          "an input): choose another name", path, mine[k]);
             return WR_EXIT_USAGE;
         }
     cli_gnuplot_find(gp, sizeof gp, why, sizeof why);
     const char *env = getenv("WRSIM_GNUPLOT");
     if (!*gp && !(env && (!strcmp(env, "none") || !strcmp(env, "off")))) {
-        wr_cli_error(cmd, "--plot %s: no gnuplot to render it (%s): install gnuplot (Debian "
+        cli_error(cmd, "--plot %s: no gnuplot to render it (%s): install gnuplot (Debian "
                      "gnuplot-nox) or set WRSIM_GNUPLOT=none to write the data and the script "
                      "only", path, why);
         return WR_EXIT_FAIL;
@@ -186,10 +186,10 @@ int cli_plot_open(cli_plot *p, const char *path, int width, int height, const ch
     sibling(path, ".gp", p->gp_path, sizeof p->gp_path);
     snprintf(p->csv_name, sizeof p->csv_name, "%s", base(csv));
     snprintf(p->img_name, sizeof p->img_name, "%s", base(path));
-    if (wr_out_open(&p->csv, csv, cmd)) return WR_EXIT_FAIL;
+    if (cli_out_open(&p->csv, csv, cmd)) return WR_EXIT_FAIL;
     if (!(p->script = open_memstream(&p->script_buf, &p->script_len))) {
-        wr_out_abort(&p->csv);
-        wr_cli_error(cmd, "out of memory");
+        cli_out_abort(&p->csv);
+        cli_error(cmd, "out of memory");
         return WR_EXIT_FAIL;
     }
     FILE *g = p->script;
@@ -219,7 +219,7 @@ int cli_plot_open(cli_plot *p, const char *path, int width, int height, const ch
 
 void cli_plot_abort(cli_plot *p)
 {
-    if (p->csv.fp) wr_out_abort(&p->csv);
+    if (p->csv.fp) cli_out_abort(&p->csv);
     if (p->script) fclose(p->script);
     p->script = NULL;
     free(p->script_buf);
@@ -318,9 +318,9 @@ static int rendered_ok(const cli_plot *p, const char *path)
 static int write_file(const char *path, const char *text, size_t n, const char *cmd)
 {
     wr_out o;
-    if (wr_out_open(&o, path, cmd)) return -1;
+    if (cli_out_open(&o, path, cmd)) return -1;
     fwrite(text, 1, n, o.fp);
-    return wr_out_commit(&o, cmd) ? -1 : 0;
+    return cli_out_commit(&o, cmd) ? -1 : 0;
 }
 
 /* The script with the data named by path (quoted) instead of '<csv_name>', for rendering from
@@ -370,7 +370,7 @@ int cli_plot_finish(cli_plot *p, const char *cmd)
     cli_gnuplot_find(gnuplot, sizeof gnuplot, why, sizeof why);
     int rc = WR_EXIT_FAIL;
     if (!*gnuplot) { /* WRSIM_GNUPLOT=none: the data and the script only */
-        if (wr_out_commit(&p->csv, cmd) == 0 && write_file(p->gp_path, p->script_buf,
+        if (cli_out_commit(&p->csv, cmd) == 0 && write_file(p->gp_path, p->script_buf,
                                                            p->script_len, cmd) == 0) {
             fprintf(stderr, "wrsim %s: --plot: %s and %s written, %s not rendered (%s)\n", cmd,
                     p->csv.path, p->gp_path, p->img, why);
@@ -394,9 +394,9 @@ int cli_plot_finish(cli_plot *p, const char *cmd)
     snprintf(tmp_img, sizeof tmp_img, "%s/.%s.tmp.%ld", dir, base(target), pid);
     snprintf(tmp_gp, sizeof tmp_gp, "%s/.%s.render.tmp.%ld", dir, base(target), pid);
     snprintf(log, sizeof log, "%s/.%s.log.tmp.%ld", dir, base(target), pid);
-    wr_cli_temp_register(tmp_img, 0);
-    wr_cli_temp_register(tmp_gp, 0);
-    wr_cli_temp_register(log, 0);
+    cli_temp_register(tmp_img, 0);
+    cli_temp_register(tmp_gp, 0);
+    cli_temp_register(log, 0);
     size_t rn = 0;
     char *rs = NULL, csv_abs[4200] = "";
     if (fflush(p->csv.fp) == 0) {
@@ -418,20 +418,20 @@ int cli_plot_finish(cli_plot *p, const char *cmd)
         msg[strcspn(msg, "\n")] = '\0';
     }
     /* commit: the data, the script, then the image */
-    if (ok) ok = wr_out_commit(&p->csv, cmd) == 0;
-    else wr_out_abort(&p->csv);
+    if (ok) ok = cli_out_commit(&p->csv, cmd) == 0;
+    else cli_out_abort(&p->csv);
     if (ok) ok = write_file(p->gp_path, p->script_buf, p->script_len, cmd) == 0;
     if (ok) ok = rename(tmp_img, target) == 0;
     unlink(tmp_gp);
     unlink(log);
     unlink(tmp_img);
-    wr_cli_temp_forget(tmp_img);
-    wr_cli_temp_forget(tmp_gp);
-    wr_cli_temp_forget(log);
+    cli_temp_forget(tmp_img);
+    cli_temp_forget(tmp_gp);
+    cli_temp_forget(log);
     free(p->script_buf);
     p->script_buf = NULL;
     if (!ok) {
-        wr_cli_error(cmd, "--plot %s: %s%s%s: nothing written", p->img,
+        cli_error(cmd, "--plot %s: %s%s%s: nothing written", p->img,
                      *target ? "gnuplot could not render it" : "a dangling symlink",
                      *msg ? ": " : "", msg);
         return WR_EXIT_FAIL;

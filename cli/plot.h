@@ -53,7 +53,7 @@ int cli_plot_table(const char *path, int width, int height, const char *title, c
 
 /* Add --plot FILE.png|svg|pdf to a command's options, described as what (e.g. "the force
  * spectra, non-linear against linear"). */
-void cli_plot_option(wr_optset *s, const char **dest, const char *what);
+void cli_plot_option(cli_optset *s, const char **dest, const char *what);
 
 /* The plot commands of a time history (the --out history's columns: t_s, ..., force_N, or
  * force_1_N with several wheels, mb = 1): wheel 1's contact force in kN against time in ms, the

@@ -1,6 +1,6 @@
 /*
  * random_cli.h: helpers shared by the random-roughness subcommands (cmd_random.c, cmd_study.c),
- * defined in cmd_random.c. Their output directories are cli.h's wr_cli_outdir.
+ * defined in cmd_random.c. Their output directories are cli.h's cli_outdir.
  */
 #ifndef WRSIM_RANDOM_CLI_H
 #define WRSIM_RANDOM_CLI_H
@@ -12,66 +12,66 @@
  * plus the spread of diff_dB and level_nl_dB when st != NULL. The header row first (when
  * header), no comment lines; a leading wheel column when wheel > 0 (several wheels, long
  * format), then a load_N column unless load_N is NaN. */
-void wr_cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_random_stats *st,
+void cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_random_stats *st,
                              int header, double load_N, int wheel);
 
 /* The spectrum argument to bands fmin..fmax (nominal), printing the error (naming --speed when a
  * wavelength-domain spectrum has no speed; refusing levels beyond +-200 dB). Returns 0 or a
  * WR_EXIT_* code (2 for a file that cannot be read). */
-int wr_cli_random_spectrum(const char *cmd, const char *spec, double speed_m_s, double fmin_Hz,
+int cli_random_spectrum(const char *cmd, const char *spec, double speed_m_s, double fmin_Hz,
                            double fmax_Hz, wr_band_spectrum *bs, wr_random_spectrum_info *info);
 
 /* The synthesis options shared by roughness, random and study: --seed, --fs, --df and (if nreal
- * is not NULL) --realisations. Values land in o; wr_cli_synth_check validates them and copies
+ * is not NULL) --realisations. Values land in o; cli_synth_check validates them and copies
  * the seed into o->sp (prints the error; returns 0 or WR_EXIT_USAGE). */
-typedef struct wr_cli_synth {
+typedef struct cli_synth {
     wr_synth_params sp;
     double seed;
     int nreal;
     char nreal_help[64]; /* the --realisations help line, with the command's default */
-} wr_cli_synth;
+} cli_synth;
 /* --seed, --fs, --df and (default_realisations > 0) --realisations with that default. */
-void wr_cli_synth_options(wr_cli_synth *o, wr_optset *s, int default_realisations);
-int wr_cli_synth_check(wr_cli_synth *o, const char *cmd);
+void cli_synth_options(cli_synth *o, cli_optset *s, int default_realisations);
+int cli_synth_check(cli_synth *o, const char *cmd);
 
 /* Several wheels (cmd_random.c): realisation k of one load on mb's model (built when k = 0 for
  * load W at speed V): spec alone is independent wheel roughness, --rail-spectrum /
  * --wheel-spectrum as given; wr_model_random_spectrum_run synthesises the series (its seed
  * scheme) and runs them; none: every series zero. w and delay: one entry per wheel, the
  * sleeper passing in mb->sp. Prints; WR_EXIT_*. */
-int wr_cli_mb_random(wr_cli_mb *mb, const wr_cli_model *m, double W, double V,
+int cli_mb_random(cli_mb *mb, const cli_model *m, double W, double V,
                      const wr_random_params *rp, const wr_synth_params *sp, const char *spec,
                      const wr_band_spectrum *bs, int k, int none, wr_random_result *w,
                      double *delay, wr_model_random_obs *obs, const char *cmd);
 
 /* `wrsim random` in three steps, so that `wrsim batch` can run several random cases together in
  * SIMD lanes (cli/batch_group.c) while every case is parsed, checked and printed by the
- * command's own code: wr_cli_random() is parse, compute, write, free in sequence. */
-typedef struct wr_cli_rcase wr_cli_rcase;
+ * command's own code: cli_random() is parse, compute, write, free in sequence. */
+typedef struct cli_rcase cli_rcase;
 /* Parse and check argv (argv[0] the command name) exactly as `wrsim random` does, building the
  * track model (and reading a roughness file or resolving the spectrum); prints the error.
  * Returns a WR_EXIT_* code; *out is the case when WR_EXIT_OK and there is more to do (NULL
  * after --help or in validation mode). */
-int wr_cli_random_parse(int argc, char **argv, wr_cli_rcase **out);
+int cli_random_parse(int argc, char **argv, cli_rcase **out);
 /* Every load and realisation (and the --out files); prints errors, returns WR_EXIT_*. */
-int wr_cli_random_compute(wr_cli_rcase *c);
+int cli_random_compute(cli_rcase *c);
 /* Print the result (--json or text) on stdout; WR_EXIT_OK. */
-int wr_cli_random_write(wr_cli_rcase *c);
-void wr_cli_random_free(wr_cli_rcase *c);
+int cli_random_write(cli_rcase *c);
+void cli_random_free(cli_rcase *c);
 /* The seed's run from outside, for a case of one wheel, not moving, one load, a --spectrum and
- * no --out (1 if c is one): wr_cli_random_prepare sets the load, synthesises the seed's series
+ * no --out (1 if c is one): cli_random_prepare sets the load, synthesises the seed's series
  * and gives what wr_random_run_model would run: parameters *p (mass, load of the model), the
  * model's law, track and receptance (*siso), the series and the result slot (owned by c); the
  * caller runs wr_random_run(*p, &siso->law_nl, &siso->ops, rough, siso->alpha_R, ...) or its
- * lanes into *res with status st, error err, and wr_cli_random_done completes the case as
- * wr_cli_random_compute would (the other realisations, statistics, checks; prints; WR_EXIT_*). */
-int wr_cli_random_single_run(const wr_cli_rcase *c);
-int wr_cli_random_prepare(wr_cli_rcase *c, const wr_random_params **p, const wr_model_siso **siso,
+ * lanes into *res with status st, error err, and cli_random_done completes the case as
+ * cli_random_compute would (the other realisations, statistics, checks; prints; WR_EXIT_*). */
+int cli_random_single_run(const cli_rcase *c);
+int cli_random_prepare(cli_rcase *c, const wr_random_params **p, const wr_model_siso **siso,
                           const wr_rough_series **rough, wr_random_result **res);
-int wr_cli_random_done(wr_cli_rcase *c, int st, const wr_error *err);
-/* After wr_cli_random_prepare of both: 1 if the two cases' runs may share one
+int cli_random_done(cli_rcase *c, int st, const wr_error *err);
+/* After cli_random_prepare of both: 1 if the two cases' runs may share one
  * wr_random_run_many (law, track state space and eq. (1) receptance bit for bit the same, so
  * either case's siso computes the other's run exactly as its own). */
-int wr_cli_random_same_model(const wr_cli_rcase *a, const wr_cli_rcase *b);
+int cli_random_same_model(const cli_rcase *a, const cli_rcase *b);
 
 #endif

@@ -10,7 +10,7 @@
  * repro_report.c writes report.md, report.html (PNGs embedded as base64 data URIs),
  * claims.csv and figures.csv.
  *
- * Nothing here is library API: it is the CLI's, and it prints through wr_cli_error.
+ * Nothing here is library API: it is the CLI's, and it prints through cli_error.
  */
 #ifndef WRSIM_CLI_REPRO_H
 #define WRSIM_CLI_REPRO_H
@@ -47,7 +47,7 @@ typedef struct repro_ctx {
     uint32_t seed;        /* first seed */
     const char *only;     /* comma-separated figure ids to compute, or NULL for all */
     /* run state */
-    wr_cli_outdir od;     /* the result directory (cli/outdir.c) */
+    cli_outdir od;     /* the result directory (cli/outdir.c) */
     char dir[4160];       /* the temporary directory being filled (od.tmp), then the result */
     cli_progress prog;    /* stage messages on stderr (cli/progress.h) */
     char gnuplot[4096];   /* gnuplot executable, "" if none */

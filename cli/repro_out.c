@@ -1,5 +1,5 @@
 /*
- * Files of the `wrsim reproduce` result set. The directory itself is a wr_cli_outdir
+ * Files of the `wrsim reproduce` result set. The directory itself is a cli_outdir
  * (cli/outdir.c): built in DIR.tmp.XXXXXX, renamed into place only when complete, replacing
  * only an earlier result set (marker REPRO_MARKER) or an empty directory.
  */
@@ -11,14 +11,14 @@
 
 int repro_dir_begin(repro_ctx *c)
 {
-    if (wr_cli_outdir_open(&c->od, c->out_dir, REPRO_MARKER, REPRO_CMD)) return -1;
+    if (cli_outdir_open(&c->od, c->out_dir, REPRO_MARKER, REPRO_CMD)) return -1;
     snprintf(c->dir, sizeof c->dir, "%s", c->od.tmp);
     return 0;
 }
 
 int repro_dir_commit(repro_ctx *c)
 {
-    if (wr_cli_outdir_commit(&c->od, REPRO_CMD)) {
+    if (cli_outdir_commit(&c->od, REPRO_CMD)) {
         c->dir[0] = '\0';
         return -1;
     }
@@ -28,7 +28,7 @@ int repro_dir_commit(repro_ctx *c)
 
 void repro_dir_abort(repro_ctx *c)
 {
-    wr_cli_outdir_abort(&c->od);
+    cli_outdir_abort(&c->od);
     c->dir[0] = '\0';
 }
 
@@ -38,7 +38,7 @@ FILE *repro_open(repro_ctx *c, const char *name)
     snprintf(path, sizeof path, "%s/%s", c->dir, name);
     FILE *fp = fopen(path, "w");
     if (!fp) {
-        wr_cli_error(REPRO_CMD, "cannot write '%s': %s", path, strerror(errno));
+        cli_error(REPRO_CMD, "cannot write '%s': %s", path, strerror(errno));
         c->io_failed = 1;
     }
     return fp;
@@ -50,7 +50,7 @@ int repro_close(repro_ctx *c, FILE *fp)
     int bad = ferror(fp);
     if (fclose(fp) != 0) bad = 1;
     if (bad) {
-        wr_cli_error(REPRO_CMD, "write error in '%s': %s", c->dir, strerror(errno));
+        cli_error(REPRO_CMD, "write error in '%s': %s", c->dir, strerror(errno));
         c->io_failed = 1;
         return -1;
     }

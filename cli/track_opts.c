@@ -22,8 +22,8 @@
 
 typedef struct track_opt {
     int param;        /* wr_track_param */
-    wr_opt_type type; /* OPT_DOUBLE, OPT_INT or OPT_STRING */
-    wr_qty qty;
+    cli_opt_type type; /* OPT_DOUBLE, OPT_INT or OPT_STRING */
+    cli_qty qty;
     const char *arg, *help;
     int fit;          /* a fitting option (added only with_fit) */
     char check;       /* doubles: 'P' finite > 0, 'N' finite >= 0; ints: lo..hi; 0: none */
@@ -75,13 +75,13 @@ static const track_opt *find_opt(const char *name)
     return NULL;
 }
 
-void wr_cli_track_defaults(wr_cli_track_opts *t) { wr_track_spec_default(t); }
+void cli_track_defaults(cli_track_opts *t) { wr_track_spec_default(t); }
 
-/* OPT_FN callback: o->dest is the wr_cli_track_opts; convert the value (units, the option's
+/* OPT_FN callback: o->dest is the cli_track_opts; convert the value (units, the option's
  * range) and set it in the spec (which marks it given). */
-static int apply_track_opt(const wr_opt *o, const char *val, char *msg, size_t n)
+static int apply_track_opt(const cli_opt *o, const char *val, char *msg, size_t n)
 {
-    wr_cli_track_opts *t = o->dest;
+    cli_track_opts *t = o->dest;
     const track_opt *d = find_opt(o->name);
     if (!d || !val) {
         snprintf(msg, n, "internal: not a track option");
@@ -91,16 +91,16 @@ static int apply_track_opt(const wr_opt *o, const char *val, char *msg, size_t n
     int rc;
     if (d->type == OPT_DOUBLE) {
         double v;
-        if (wr_cli_quantity(val, d->qty, &v, msg, n)) return -1;
+        if (cli_quantity(val, d->qty, &v, msg, n)) return -1;
         if (!isfinite(v) || (d->check == 'P' && !(v > 0)) || (d->check == 'N' && !(v >= 0))) {
             snprintf(msg, n, "must be a finite number %s 0 (%s)", d->check == 'P' ? ">" : ">=",
-                     wr_cli_unit(d->qty));
+                     cli_unit(d->qty));
             return -1;
         }
         rc = wr_track_spec_set(t, o->name, v, &err);
     } else if (d->type == OPT_INT) {
         double v;
-        if (wr_cli_quantity(val, Q_NUMBER, &v, msg, n) || v != floor(v) || fabs(v) > 1e9) {
+        if (cli_quantity(val, Q_NUMBER, &v, msg, n) || v != floor(v) || fabs(v) > 1e9) {
             snprintf(msg, n, "'%s' is not an integer", val);
             return -1;
         }
@@ -112,7 +112,7 @@ static int apply_track_opt(const wr_opt *o, const char *val, char *msg, size_t n
     } else if (d->param == WR_TRACK_P_POSITION && strcmp(val, "midspan") && strcmp(val, "sleeper")) {
         double x; /* X with a unit: m from a sleeper */
         char qmsg[256];
-        int bad = wr_cli_quantity(val, Q_LENGTH, &x, qmsg, sizeof qmsg);
+        int bad = cli_quantity(val, Q_LENGTH, &x, qmsg, sizeof qmsg);
         if (bad || !isfinite(x)) {
             snprintf(msg, n, "%s (midspan, sleeper or a distance in m)", bad ? qmsg : "not finite");
             return -1;
@@ -128,25 +128,25 @@ static int apply_track_opt(const wr_opt *o, const char *val, char *msg, size_t n
     return 0;
 }
 
-void wr_cli_track_options(wr_cli_track_opts *t, wr_optset *s, int with_fit)
+void cli_track_options(cli_track_opts *t, cli_optset *s, int with_fit)
 {
     for (size_t i = 0; i < N_TRACK_OPTS; i++) {
         const track_opt *d = &TRACK_OPTS[i];
         if (d->fit && !with_fit) continue;
-        wr_opt_add(s, (wr_opt){wr_track_param_name(d->param), OPT_FN, d->qty, t, d->arg, d->help,
+        cli_opt_add(s, (cli_opt){wr_track_param_name(d->param), OPT_FN, d->qty, t, d->arg, d->help,
                                apply_track_opt});
     }
 }
 
-int wr_cli_is_path(const char *name) { return strchr(name, '.') || strchr(name, '/'); }
+int cli_is_path(const char *name) { return strchr(name, '.') || strchr(name, '/'); }
 
-int wr_cli_track_refuse_unused(const wr_cli_track_opts *t, const char *track, const char *cmd)
+int cli_track_refuse_unused(const cli_track_opts *t, const char *track, const char *cmd)
 {
     wr_track_spec s = *t;
     s.model = track;
     wr_error err = {0};
     if (wr_track_spec_check_unused(&s, &err)) {
-        wr_cli_error(cmd, "%s", err.msg);
+        cli_error(cmd, "%s", err.msg);
         return WR_EXIT_USAGE;
     }
     return WR_EXIT_OK;
@@ -156,7 +156,7 @@ int wr_cli_track_refuse_unused(const wr_cli_track_opts *t, const char *track, co
 
 /* The library's description of the model's track (wr_track_json) as the member
  * "track_model". Out of memory: the member is null (and the message on stderr). */
-void wr_cli_track_json(FILE *f, const wr_cli_model *m)
+void cli_track_json(FILE *f, const cli_model *m)
 {
     const wr_track *t = wr_model_track(m->model);
     wr_error err = {0};
@@ -174,7 +174,7 @@ void wr_cli_track_json(FILE *f, const wr_cli_model *m)
     free(buf);
 }
 
-void wr_cli_track_print(FILE *f, const wr_cli_model *m)
+void cli_track_print(FILE *f, const cli_model *m)
 {
     if (strcmp(m->track, wr_track_kind_name(m->track)) != 0)
         fprintf(f, "track model               %s (%s)\n", m->track, wr_track_kind_name(m->track));

@@ -21,7 +21,7 @@
 
 #include "cli.h"
 
-const char *wr_cli_unit(wr_qty q)
+const char *cli_unit(cli_qty q)
 {
     static const char *u[] = {"-",   "N",  "kg",   "m",     "s",       "Hz",     "m/s",
                               "N/m", "N/m^2", "N/m^1.5", "N s/m", "N s/m^2", "kg/m"};
@@ -30,7 +30,7 @@ const char *wr_cli_unit(wr_qty q)
 
 typedef struct suffix {
     const char *s;
-    wr_qty q;
+    cli_qty q;
     double factor;
 } suffix;
 
@@ -49,10 +49,10 @@ static const suffix SUFFIXES[] = {
     {"kNs/m2", Q_DAMP_PM, 1e3},  {"kg/m", Q_MASS_PM, 1.0},
 };
 
-int wr_cli_quantity(const char *text, wr_qty q, double *out, char *msg, size_t n)
+int cli_quantity(const char *text, cli_qty q, double *out, char *msg, size_t n)
 {
     if (!text || !*text) {
-        snprintf(msg, n, "empty value (expected a number in %s)", wr_cli_unit(q));
+        snprintf(msg, n, "empty value (expected a number in %s)", cli_unit(q));
         return -1;
     }
     char *end = NULL;
@@ -62,7 +62,7 @@ int wr_cli_quantity(const char *text, wr_qty q, double *out, char *msg, size_t n
     for (const char *c = text; c < end; c++) hex |= *c == 'x' || *c == 'X';
     if (end == text || errno == ERANGE || hex) {
         snprintf(msg, n, "'%s' is not a decimal number (expected %s)", text,
-                 q == Q_NUMBER ? "a number" : wr_cli_unit(q));
+                 q == Q_NUMBER ? "a number" : cli_unit(q));
         return -1;
     }
     while (*end == ' ') end++;
@@ -71,41 +71,41 @@ int wr_cli_quantity(const char *text, wr_qty q, double *out, char *msg, size_t n
         for (size_t i = 0; i < sizeof SUFFIXES / sizeof *SUFFIXES; i++)
             if (strcmp(end, SUFFIXES[i].s) == 0) hit = &SUFFIXES[i];
         if (!hit) {
-            snprintf(msg, n, "'%s': unknown unit '%s' (expected %s)", text, end, wr_cli_unit(q));
+            snprintf(msg, n, "'%s': unknown unit '%s' (expected %s)", text, end, cli_unit(q));
             return -1;
         }
         if (hit->q != q) {
-            snprintf(msg, n, "'%s': unit '%s' is not a unit of %s", text, end, wr_cli_unit(q));
+            snprintf(msg, n, "'%s': unit '%s' is not a unit of %s", text, end, cli_unit(q));
             return -1;
         }
         v *= hit->factor;
     }
     if (isnan(v)) {
         snprintf(msg, n, "'%s' is NaN (expected %s%s)", text, q == Q_NUMBER ? "a number" : "a number in ",
-                 q == Q_NUMBER ? "" : wr_cli_unit(q));
+                 q == Q_NUMBER ? "" : cli_unit(q));
         return -1;
     }
     *out = v;
     return 0;
 }
 
-void wr_opt_add(wr_optset *s, wr_opt o)
+void cli_opt_add(cli_optset *s, cli_opt o)
 {
     if (s->n < WR_MAX_OPTS) s->o[s->n++] = o;
 }
 
-void wr_opt_remove(wr_optset *s, const char *name)
+void cli_opt_remove(cli_optset *s, const char *name)
 {
     for (int i = 0; i < s->n; i++)
         if (!strcmp(s->o[i].name, name)) {
-            memmove(&s->o[i], &s->o[i + 1], sizeof(wr_opt) * (size_t)(s->n - i - 1));
+            memmove(&s->o[i], &s->o[i + 1], sizeof(cli_opt) * (size_t)(s->n - i - 1));
             memmove(&s->given[i], &s->given[i + 1], (size_t)(s->n - i - 1));
             s->n--;
             return;
         }
 }
 
-void wr_cli_error(const char *cmd, const char *fmt, ...)
+void cli_error(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -134,13 +134,13 @@ static const char *keep_text(const char *v)
     return k->text;
 }
 
-/* The command being parsed (wr_cli_parse), for the plausibility warnings. */
+/* The command being parsed (cli_parse), for the plausibility warnings. */
 static const char *parse_cmd = "wrsim";
 
 /* A legal value that is almost surely a unit slip, given without a unit: a wheel load under
  * 1 kN (--load 50 is 50 N: 50kN meant), a train speed over 100 m/s (--speed 160 is 576 km/h:
  * 160km/h meant). Warns on stderr; the value stands. */
-static void plausibility(const wr_opt *o, const char *tok, double v)
+static void plausibility(const cli_opt *o, const char *tok, double v)
 {
     const size_t len = strlen(tok);
     if (!len || !(isdigit((unsigned char)tok[len - 1]) || tok[len - 1] == '.')) return; /* a unit */
@@ -155,11 +155,11 @@ static void plausibility(const wr_opt *o, const char *tok, double v)
 }
 
 /* from_case: val lives in a transient buffer (the case-file parser's line). */
-static int apply(const wr_opt *o, const char *val, int from_case, char *msg, size_t n)
+static int apply(const cli_opt *o, const char *val, int from_case, char *msg, size_t n)
 {
     switch (o->type) {
     case OPT_DOUBLE: {
-        int rc = wr_cli_quantity(val, o->qty, (double *)o->dest, msg, n);
+        int rc = cli_quantity(val, o->qty, (double *)o->dest, msg, n);
         if (!rc) plausibility(o, val, *(double *)o->dest);
         return rc;
     }
@@ -196,7 +196,7 @@ static int apply(const wr_opt *o, const char *val, int from_case, char *msg, siz
         return -1;
     }
     case OPT_DLIST: {
-        wr_dlist *l = o->dest;
+        cli_dlist *l = o->dest;
         size_t vl = strlen(val);
         if (vl == 0 || val[0] == ',' || val[vl - 1] == ',' || strstr(val, ",,")) {
             snprintf(msg, n, "'%.64s': empty item in the list", val);
@@ -207,14 +207,14 @@ static int apply(const wr_opt *o, const char *val, int from_case, char *msg, siz
             snprintf(msg, n, "out of memory");
             return -1;
         }
-        wr_dlist got = {0};
+        cli_dlist got = {0};
         int rc = 0;
         for (char *save = NULL, *tok = strtok_r(buf, ", ", &save); tok && !rc;
              tok = strtok_r(NULL, ", ", &save)) {
             if (got.n >= WR_DLIST_MAX) {
                 snprintf(msg, n, "more than %d values", WR_DLIST_MAX);
                 rc = -1;
-            } else if (wr_cli_quantity(tok, o->qty, &got.v[got.n], msg, n)) {
+            } else if (cli_quantity(tok, o->qty, &got.v[got.n], msg, n)) {
                 rc = -1;
             } else {
                 plausibility(o, tok, got.v[got.n]);
@@ -241,14 +241,14 @@ static int apply(const wr_opt *o, const char *val, int from_case, char *msg, siz
     return -1;
 }
 
-static int find_index(const wr_optset *s, const char *name)
+static int find_index(const cli_optset *s, const char *name)
 {
     for (int i = 0; i < s->n; i++)
         if (!strcmp(s->o[i].name, name)) return i;
     return -1;
 }
 
-int wr_opt_given(const wr_optset *s, const char *name)
+int cli_opt_given(const cli_optset *s, const char *name)
 {
     int i = find_index(s, name);
     return i >= 0 && s->given[i];
@@ -272,7 +272,7 @@ static int edit_distance(const char *a, const char *b)
 }
 
 /* " (did you mean '--NAME'?)" for the option nearest to name, or "" if none is near. */
-static void suggest(const wr_optset *s, const char *name, char *out, size_t n)
+static void suggest(const cli_optset *s, const char *name, char *out, size_t n)
 {
     out[0] = '\0';
     int best = 99;
@@ -303,7 +303,7 @@ static void suggest(const wr_optset *s, const char *name, char *out, size_t n)
 static int batch_case;
 
 typedef struct ini_ctx {
-    wr_optset *s;
+    cli_optset *s;
     const char *cmd;
     int failed;
     char msg[768];
@@ -316,7 +316,7 @@ static int case_handler(void *user, const char *section, const char *name, const
     if (c->failed) return 0;
     /* A section names the command it is for; [model] (or none) holds keys for every command. */
     if (section && *section && strcmp(section, "model") != 0 && strcmp(section, c->cmd) != 0) {
-        if (wr_cli_is_command(section)) return 1; /* another command's keys */
+        if (cli_is_command(section)) return 1; /* another command's keys */
         snprintf(c->msg, sizeof c->msg,
                  "unknown section [%s] (sections: [model] or a command name, e.g. [%s])",
                  section, c->cmd);
@@ -355,12 +355,12 @@ static char *read_case(const char *cmd, const char *file, int *code)
     int fd = open(file, O_RDONLY | O_NOCTTY);
     struct stat st;
     if (fd < 0 || fstat(fd, &st) != 0) {
-        wr_cli_error(cmd, "cannot open case file '%s': %s", file, strerror(errno));
+        cli_error(cmd, "cannot open case file '%s': %s", file, strerror(errno));
         if (fd >= 0) close(fd);
         return NULL;
     }
     if (S_ISDIR(st.st_mode)) {
-        wr_cli_error(cmd, "case file '%s' is a directory", file);
+        cli_error(cmd, "case file '%s' is a directory", file);
         close(fd);
         return NULL;
     }
@@ -375,13 +375,13 @@ static char *read_case(const char *cmd, const char *file, int *code)
     int e = errno;
     close(fd);
     if (!buf || got < 0) {
-        wr_cli_error(cmd, "cannot read case file '%s': %s", file, buf ? strerror(e) : "out of memory");
+        cli_error(cmd, "cannot read case file '%s': %s", file, buf ? strerror(e) : "out of memory");
         free(buf);
         return NULL;
     }
     *code = WR_EXIT_USAGE;
     if (len > CASE_MAX_BYTES) {
-        wr_cli_error(cmd, "case file '%s': longer than %d bytes (the limit for a case file)", file,
+        cli_error(cmd, "case file '%s': longer than %d bytes (the limit for a case file)", file,
                      CASE_MAX_BYTES);
         free(buf);
         return NULL;
@@ -390,7 +390,7 @@ static char *read_case(const char *cmd, const char *file, int *code)
     size_t line = 1, col = 0;
     for (size_t i = 0; i < len; i++) {
         if (buf[i] == '\0') {
-            wr_cli_error(cmd, "%s:%zu: a NUL byte: not a text file", file, line);
+            cli_error(cmd, "%s:%zu: a NUL byte: not a text file", file, line);
             free(buf);
             return NULL;
         }
@@ -398,7 +398,7 @@ static char *read_case(const char *cmd, const char *file, int *code)
             line++;
             col = 0;
         } else if (++col > CASE_MAX_LINE) {
-            wr_cli_error(cmd, "%s:%zu: line longer than %d characters", file, line, CASE_MAX_LINE);
+            cli_error(cmd, "%s:%zu: line longer than %d characters", file, line, CASE_MAX_LINE);
             free(buf);
             return NULL;
         }
@@ -406,7 +406,7 @@ static char *read_case(const char *cmd, const char *file, int *code)
     return buf;
 }
 
-static int parse_case(const wr_cmd *cmd, wr_optset *s, const char *file)
+static int parse_case(const cli_cmd *cmd, cli_optset *s, const char *file)
 {
     int code;
     char *text = read_case(cmd->name, file, &code);
@@ -423,26 +423,26 @@ static int parse_case(const wr_cmd *cmd, wr_optset *s, const char *file)
     int r = ini_parse_string(text, case_handler, &c);
     free(text);
     if (r == -2) {
-        wr_cli_error(cmd->name, "%s: out of memory", file);
+        cli_error(cmd->name, "%s: out of memory", file);
         return WR_EXIT_FAIL;
     }
     if (c.failed) {
-        wr_cli_error(cmd->name, "%s:%d: %s", file, r, c.msg);
+        cli_error(cmd->name, "%s:%d: %s", file, r, c.msg);
         return WR_EXIT_USAGE;
     }
     if (r > 0) {
-        wr_cli_error(cmd->name, "%s:%d: malformed line (expected 'name = value' or '[section]')",
+        cli_error(cmd->name, "%s:%d: malformed line (expected 'name = value' or '[section]')",
                      file, r);
         return WR_EXIT_USAGE;
     }
     return 0;
 }
 
-void wr_cli_help(const wr_cmd *cmd, const wr_optset *s, FILE *out)
+void cli_help(const cli_cmd *cmd, const cli_optset *s, FILE *out)
 {
     fprintf(out, "usage: wrsim %s %s\n\n%s\n\noptions:\n", cmd->name, cmd->usage, cmd->about);
     for (int i = 0; i < s->n; i++) {
-        const wr_opt *o = &s->o[i];
+        const cli_opt *o = &s->o[i];
         char left[96];
         if (o->type == OPT_FLAG)
             snprintf(left, sizeof left, "--%s", o->name);
@@ -461,11 +461,11 @@ void wr_cli_help(const wr_cmd *cmd, const wr_optset *s, FILE *out)
 
 /* wrsim batch (cli/batch_*.c) probes a command with the hidden --batch-probe=MODE: "options"
  * prints its option names, one a line, with '=' after those taking a value, and exits;
- * "validate" makes wr_cli_validate_only() true, so the command stops after checking its inputs. */
+ * "validate" makes cli_validate_only() true, so the command stops after checking its inputs. */
 static int validate_only;
-int wr_cli_validate_only(void) { return validate_only; }
+int cli_validate_only(void) { return validate_only; }
 
-int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *exit_now)
+int cli_parse(const cli_cmd *cmd, cli_optset *s, int argc, char **argv, int *exit_now)
 {
     *exit_now = 0;
     parse_cmd = cmd->name;
@@ -487,9 +487,9 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--")) break;
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            wr_cli_help(cmd, s, stdout);
+            cli_help(cmd, s, stdout);
             *exit_now = 1;
-            return fflush(stdout) == 0 ? 0 : wr_cli_stdout_failed(cmd->name);
+            return fflush(stdout) == 0 ? 0 : cli_stdout_failed(cmd->name);
         }
         if (!strcmp(argv[i], "--batch-probe=options")) {
             for (int j = 0; j < s->n; j++)
@@ -515,7 +515,7 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
             }
             if (!exact && !full && !strncmp("case", name, strlen(name))) full = "case";
             if (!exact && full) {
-                wr_cli_error(cmd->name, "option '--%s': give options by their full names "
+                cli_error(cmd->name, "option '--%s': give options by their full names "
                              "(--%s?)", name, full);
                 return WR_EXIT_USAGE;
             }
@@ -534,51 +534,51 @@ int wr_cli_parse(const wr_cmd *cmd, wr_optset *s, int argc, char **argv, int *ex
         if (c == '?' || c == ':') {
             const char *bad = argv[optind - 1];
             if (c == ':' || (optopt && optopt >= 1000)) {
-                wr_cli_error(cmd->name, "option '%s' needs a value", bad);
+                cli_error(cmd->name, "option '%s' needs a value", bad);
             } else {
                 char name[128], hint[96] = "";
                 snprintf(name, sizeof name, "%s", bad + strspn(bad, "-"));
                 name[strcspn(name, "=")] = '\0';
                 suggest(s, name, hint, sizeof hint);
-                wr_cli_error(cmd->name, "unknown option '%s'%s (see 'wrsim %s --help')", bad,
+                cli_error(cmd->name, "unknown option '%s'%s (see 'wrsim %s --help')", bad,
                              hint, cmd->name);
             }
             return WR_EXIT_USAGE;
         }
         if (c >= 1000) {
-            const wr_opt *o = &s->o[c - 1000];
+            const cli_opt *o = &s->o[c - 1000];
             char msg[512];
             if (apply(o, optarg, 0, msg, sizeof msg)) {
-                wr_cli_error(cmd->name, "--%s %.200s: %s", o->name, optarg ? optarg : "", msg);
+                cli_error(cmd->name, "--%s %.200s: %s", o->name, optarg ? optarg : "", msg);
                 return WR_EXIT_USAGE;
             }
             s->given[c - 1000] = 1;
         }
     }
     if (optind < argc) {
-        wr_cli_error(cmd->name, "unexpected argument '%s' (see 'wrsim %s --help')", argv[optind],
+        cli_error(cmd->name, "unexpected argument '%s' (see 'wrsim %s --help')", argv[optind],
                      cmd->name);
         return WR_EXIT_USAGE;
     }
     return 0;
 }
 
-int wr_cli_output_failed;
+int cli_output_failed;
 
-void wr_cli_output_error(int e)
+void cli_output_error(int e)
 {
     if (e == ENOSPC || e == EDQUOT || e == EFBIG || e == EIO || e == EROFS)
-        wr_cli_output_failed = 1;
+        cli_output_failed = 1;
 }
 
-int wr_cli_stdout_failed(const char *cmd)
+int cli_stdout_failed(const char *cmd)
 {
-    wr_cli_output_error(errno ? errno : EIO);
-    wr_cli_error(cmd, "cannot write to standard output: %s", strerror(errno ? errno : EIO));
+    cli_output_error(errno ? errno : EIO);
+    cli_error(cmd, "cannot write to standard output: %s", strerror(errno ? errno : EIO));
     return WR_EXIT_FAIL;
 }
 
-int wr_cli_exit_code(int status)
+int cli_exit_code(int status)
 {
     switch (status) {
     case WR_OK: return WR_EXIT_OK;
@@ -596,7 +596,7 @@ static char temp_paths[WR_MAX_TEMPS][4160];
 static volatile sig_atomic_t temp_used[WR_MAX_TEMPS];
 static volatile sig_atomic_t temp_isdir[WR_MAX_TEMPS];
 
-void wr_cli_temp_register(const char *path, int is_dir)
+void cli_temp_register(const char *path, int is_dir)
 {
     for (int i = 0; i < WR_MAX_TEMPS; i++)
         if (!temp_used[i]) {
@@ -607,7 +607,7 @@ void wr_cli_temp_register(const char *path, int is_dir)
         }
 }
 
-void wr_cli_temp_forget(const char *path)
+void cli_temp_forget(const char *path)
 {
     for (int i = 0; i < WR_MAX_TEMPS; i++)
         if (temp_used[i] && !strcmp(temp_paths[i], path)) temp_used[i] = 0;
@@ -617,7 +617,7 @@ static void cleanup_on_signal(int sig)
 {
     for (int i = 0; i < WR_MAX_TEMPS; i++)
         if (temp_used[i]) {
-            if (temp_isdir[i]) wr_cli_rmtree(temp_paths[i]);
+            if (temp_isdir[i]) cli_rmtree(temp_paths[i]);
             else unlink(temp_paths[i]);
             temp_used[i] = 0;
         }
@@ -625,7 +625,7 @@ static void cleanup_on_signal(int sig)
     raise(sig);
 }
 
-void wr_cli_install_cleanup(void)
+void cli_install_cleanup(void)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -666,7 +666,7 @@ static int stale_name(const char *entry, const char *base, const char *kind, lon
     return 1;
 }
 
-void wr_cli_clean_stale(const char *final, int is_dir, const char *cmd)
+void cli_clean_stale(const char *final, int is_dir, const char *cmd)
 {
     char dir[4096], base[4096];
     const char *slash = strrchr(final, '/');
@@ -698,7 +698,7 @@ void wr_cli_clean_stale(const char *final, int is_dir, const char *cmd)
         if (is_dir ? !S_ISDIR(st.st_mode) : !S_ISREG(st.st_mode)) continue;
         if (difftime(now, st.st_mtime) < WR_STALE_AGE_S) continue;
         if (pid > INT_MAX || kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue;
-        int rc = is_dir ? wr_cli_rmtree(path) : unlink(path);
+        int rc = is_dir ? cli_rmtree(path) : unlink(path);
         fprintf(stderr, "wrsim %s: %s the stale %s '%s' of a run that was killed (process %ld)\n",
                 cmd, rc == 0 ? "removed" : "could not remove",
                 old ? "previous result set" : "temporary", path, pid);
@@ -723,7 +723,7 @@ static int fd_alias(const char *path)
     return *e || v < 0 || v > INT_MAX ? -1 : (int)v;
 }
 
-int wr_out_open(wr_out *o, const char *path, const char *cmd)
+int cli_out_open(wr_out *o, const char *path, const char *cmd)
 {
     memset(o, 0, sizeof *o);
     int alias = path ? fd_alias(path) : -1;
@@ -733,7 +733,7 @@ int wr_out_open(wr_out *o, const char *path, const char *cmd)
         return 0;
     }
     if (!*path || strlen(path) >= sizeof o->path - 32) {
-        wr_cli_error(cmd, "--out '%.64s': %s", path, *path ? "path too long" : "empty file name");
+        cli_error(cmd, "--out '%.64s': %s", path, *path ? "path too long" : "empty file name");
         return -1;
     }
     snprintf(o->path, sizeof o->path, "%s", path);
@@ -742,7 +742,7 @@ int wr_out_open(wr_out *o, const char *path, const char *cmd)
     int exists = stat(path, &st) == 0;
     int fd = -1;
     if (exists && S_ISDIR(st.st_mode)) {
-        wr_cli_error(cmd, "cannot write '%s': it is a directory", path);
+        cli_error(cmd, "cannot write '%s': it is a directory", path);
         return -1;
     }
     if (alias >= 0 || (exists && !S_ISREG(st.st_mode))) {
@@ -763,52 +763,52 @@ int wr_out_open(wr_out *o, const char *path, const char *cmd)
             free(real);
         }
         if (!o->direct) {
-            wr_cli_clean_stale(o->path, 0, cmd);
+            cli_clean_stale(o->path, 0, cmd);
             int e = wr_atomic_open(o->path, o->tmp, sizeof o->tmp, &o->fp);
             if (e) {
-                wr_cli_output_error(e);
-                wr_cli_error(cmd, "cannot write '%s': %s", path, strerror(e));
+                cli_output_error(e);
+                cli_error(cmd, "cannot write '%s': %s", path, strerror(e));
                 return -1;
             }
-            wr_cli_temp_register(o->tmp, 0);
+            cli_temp_register(o->tmp, 0);
             return 0;
         }
     }
     if (fd < 0 || !(o->fp = fdopen(fd, "w"))) {
-        wr_cli_output_error(errno);
-        wr_cli_error(cmd, "cannot write '%s': %s", path, strerror(errno));
+        cli_output_error(errno);
+        cli_error(cmd, "cannot write '%s': %s", path, strerror(errno));
         if (fd >= 0) close(fd);
         return -1;
     }
     return 0;
 }
 
-int wr_out_commit(wr_out *o, const char *cmd)
+int cli_out_commit(wr_out *o, const char *cmd)
 {
     errno = 0;
     if (o->is_stdout)
-        return fflush(stdout) == 0 && !ferror(stdout) ? 0 : (wr_cli_stdout_failed(cmd), -1);
-    if (!o->direct) wr_cli_temp_forget(o->tmp);
+        return fflush(stdout) == 0 && !ferror(stdout) ? 0 : (cli_stdout_failed(cmd), -1);
+    if (!o->direct) cli_temp_forget(o->tmp);
     int e = wr_atomic_commit(o->fp, o->direct ? NULL : o->tmp, o->path);
     o->fp = NULL;
     if (e) {
-        wr_cli_output_error(e);
-        wr_cli_error(cmd, "cannot write '%s': %s%s", o->name, strerror(e),
+        cli_output_error(e);
+        cli_error(cmd, "cannot write '%s': %s%s", o->name, strerror(e),
                      o->direct ? "" : " (nothing written)");
         return -1;
     }
     return 0;
 }
 
-void wr_out_abort(wr_out *o)
+void cli_out_abort(wr_out *o)
 {
     if (o->is_stdout || !o->fp) return;
-    if (!o->direct) wr_cli_temp_forget(o->tmp);
+    if (!o->direct) cli_temp_forget(o->tmp);
     wr_atomic_abort(o->fp, o->direct ? NULL : o->tmp);
     o->fp = NULL;
 }
 
-void wr_json_str(FILE *f, const char *text)
+void cli_json_str(FILE *f, const char *text)
 {
     cJSON *j = cJSON_CreateString(text ? text : "");
     char *t = j ? cJSON_PrintUnformatted(j) : NULL;
@@ -817,14 +817,14 @@ void wr_json_str(FILE *f, const char *text)
     cJSON_Delete(j);
 }
 
-int wr_cli_history_row(void *fp, const wr_sim_sample *s)
+int cli_history_row(void *fp, const wr_sim_sample *s)
 {
     fprintf(fp, "%.10e,%.10e,%.10e,%.10e,%.10e,%.10e\n", s->t_s, s->roughness_m, s->wheel_m,
             s->rail_m, s->deflection_m, s->force_N);
     return 0;
 }
 
-void wr_json_num(FILE *f, double v)
+void cli_json_num(FILE *f, double v)
 {
     if (isfinite(v))
         fprintf(f, "%.17g", v);
@@ -834,33 +834,33 @@ void wr_json_num(FILE *f, double v)
 
 /* ---- several static loads (harmonic, sweep, random) ----------------------------------- */
 
-void wr_cli_load_option(wr_optset *s, wr_dlist *loads)
+void cli_load_option(cli_optset *s, cli_dlist *loads)
 {
-    wr_opt_remove(s, "load");
-    wr_opt_add(s, (wr_opt){"load", OPT_DLIST, Q_FORCE, loads, "N[,N2,..]",
+    cli_opt_remove(s, "load");
+    cli_opt_add(s, (cli_opt){"load", OPT_DLIST, Q_FORCE, loads, "N[,N2,..]",
                            "static wheel load W (default 25000 N); several (25kN,50kN) give a row "
                            "per load with a load_N column", NULL});
 }
 
-int wr_cli_model_set_load(wr_cli_model *m, double W, const char *opt, const char *cmd)
+int cli_model_set_load(cli_model *m, double W, const char *opt, const char *cmd)
 {
     wr_error err = {0};
     wr_sim_params sp = m->sim;
     sp.load_N = W;
     wr_contact lin;
     if (wr_sim_params_check(&sp, &err) || wr_contact_linearise(&m->law_nl, W, &lin, &err)) {
-        wr_cli_error(cmd, "--%s %g N: %s", opt, W, err.msg);
+        cli_error(cmd, "--%s %g N: %s", opt, W, err.msg);
         return WR_EXIT_USAGE;
     }
     double K_t = wr_contact_linear_stiffness(&lin);
     if (wr_sim_check_contact_step(K_t, sp.wheel_mass_kg, sp.dt_s, &err)) {
         /* the library checks the step; the error names the load the user gave */
-        wr_cli_error(cmd, "--%s %g N: with C_H = %g N/m^1.5 %s", opt, W, m->C_H, err.msg);
+        cli_error(cmd, "--%s %g N: with C_H = %g N/m^1.5 %s", opt, W, m->C_H, err.msg);
         return WR_EXIT_USAGE;
     }
     /* the model is the one truth: its load, then the copies read from it */
     if (m->model && wr_model_set_load(m->model, 0, W, &err)) {
-        wr_cli_error(cmd, "--%s %g N: %s", opt, W, err.msg);
+        cli_error(cmd, "--%s %g N: %s", opt, W, err.msg);
         return WR_EXIT_USAGE;
     }
     m->sim.load_N = W;
@@ -872,38 +872,38 @@ int wr_cli_model_set_load(wr_cli_model *m, double W, const char *opt, const char
 
 /* ---- provenance sidecars ---------------------------------------------------------------- */
 
-int wr_cli_meta_open(const wr_out *data, wr_out *meta, const char *cmd)
+int cli_meta_open(const wr_out *data, wr_out *meta, const char *cmd)
 {
     if (data->is_stdout || data->direct) return 0;
     char path[4200];
     size_t n = strlen(data->name);
     int csv = n > 4 && !strcmp(data->name + n - 4, ".csv");
     snprintf(path, sizeof path, "%.*s.meta.json", (int)(csv ? n - 4 : n), data->name);
-    return wr_out_open(meta, path, cmd) ? -1 : 1;
+    return cli_out_open(meta, path, cmd) ? -1 : 1;
 }
 
-int wr_cli_dlist_unique(const wr_dlist *l, const char *opt, const char *cmd)
+int cli_dlist_unique(const cli_dlist *l, const char *opt, const char *cmd)
 {
     for (int j = 0; j < l->n; j++)
         for (int k = 0; k < j; k++)
             if (l->v[j] == l->v[k]) {
-                wr_cli_error(cmd, "--%s: %g given twice", opt, l->v[j]);
+                cli_error(cmd, "--%s: %g given twice", opt, l->v[j]);
                 return WR_EXIT_USAGE;
             }
     return WR_EXIT_OK;
 }
 
-int wr_cli_model_build_loads(wr_cli_model *m, const wr_dlist *loads, const char *opt,
+int cli_model_build_loads(cli_model *m, const cli_dlist *loads, const char *opt,
                              const char *cmd)
 {
-    int rc = wr_cli_dlist_unique(loads, opt, cmd);
+    int rc = cli_dlist_unique(loads, opt, cmd);
     if (rc) return rc;
     m->sim.load_N = loads->v[0];
-    if ((rc = wr_cli_model_build(m, cmd))) {
-        wr_cli_model_free(m); /* a failed build may hold the state space */
+    if ((rc = cli_model_build(m, cmd))) {
+        cli_model_free(m); /* a failed build may hold the state space */
         return rc;
     }
-    for (int l = 0; l < loads->n && !rc; l++) rc = wr_cli_model_set_load(m, loads->v[l], opt, cmd);
-    if (rc) wr_cli_model_free(m);
+    for (int l = 0; l < loads->n && !rc; l++) rc = cli_model_set_load(m, loads->v[l], opt, cmd);
+    if (rc) cli_model_free(m);
     return rc;
 }

@@ -15,12 +15,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const char *nl = memchr(b, '\n', size);
     if (!nl) return 0;
     const size_t off = (size_t)(nl - b) + 1;
-    wr_batch_record rec[NROWS];
+    cli_batch_record rec[NROWS];
     memset(rec, 0, sizeof rec);
     int ncommitted = 0;
     char *keep = NULL;
     size_t nkeep = 0, skipped = 0;
-    size_t end = wr_batch_journal_replay(b, off, size, rec, NROWS, &ncommitted, &keep, &nkeep,
+    size_t end = cli_batch_journal_replay(b, off, size, rec, NROWS, &ncommitted, &keep, &nkeep,
                                          &skipped);
     int done = 0;
     for (int r = 0; r < NROWS; r++) {

@@ -1,4 +1,4 @@
-/* Fuzz target: case files (INI, read with inih through cli/util.c wr_cli_parse, exactly as
+/* Fuzz target: case files (INI, read with inih through cli/util.c cli_parse, exactly as
  * `--case FILE` is read), with options of every kind. */
 #include "cli.h"
 #include "fuzz_util.h"
@@ -6,23 +6,23 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     const char *path = fuzz_as_file(data, size);
-    static const wr_cmd cmd = {"harmonic", "[options]", "fuzz target", NULL};
-    wr_dlist list = {0};
+    static const cli_cmd cmd = {"harmonic", "[options]", "fuzz target", NULL};
+    cli_dlist list = {0};
     double load = 0.0, freq = 0.0;
     int n = 0, flag = 0;
     const char *str = NULL;
-    wr_optset s = {0};
-    wr_opt_add(&s, (wr_opt){"load", OPT_DOUBLE, Q_FORCE, &load, "N", "load", NULL});
-    wr_opt_add(&s, (wr_opt){"freq", OPT_DOUBLE, Q_FREQ, &freq, "HZ", "frequency", NULL});
-    wr_opt_add(&s, (wr_opt){"track-b", OPT_DLIST, Q_NUMBER, &list, "B", "list", NULL});
-    wr_opt_add(&s, (wr_opt){"points", OPT_INT, Q_NUMBER, &n, "N", "integer", NULL});
-    wr_opt_add(&s, (wr_opt){"track", OPT_STRING, Q_NUMBER, &str, "NAME", "string", NULL});
-    wr_opt_add(&s, (wr_opt){"json", OPT_FLAG, Q_NUMBER, &flag, NULL, "flag", NULL});
+    cli_optset s = {0};
+    cli_opt_add(&s, (cli_opt){"load", OPT_DOUBLE, Q_FORCE, &load, "N", "load", NULL});
+    cli_opt_add(&s, (cli_opt){"freq", OPT_DOUBLE, Q_FREQ, &freq, "HZ", "frequency", NULL});
+    cli_opt_add(&s, (cli_opt){"track-b", OPT_DLIST, Q_NUMBER, &list, "B", "list", NULL});
+    cli_opt_add(&s, (cli_opt){"points", OPT_INT, Q_NUMBER, &n, "N", "integer", NULL});
+    cli_opt_add(&s, (cli_opt){"track", OPT_STRING, Q_NUMBER, &str, "NAME", "string", NULL});
+    cli_opt_add(&s, (cli_opt){"json", OPT_FLAG, Q_NUMBER, &flag, NULL, "flag", NULL});
     char p[64];
     snprintf(p, sizeof p, "%s", path);
     char *argv[4] = {(char *)"harmonic", (char *)"--case", p, NULL};
     int ex = 0;
-    int rc = wr_cli_parse(&cmd, &s, 3, argv, &ex);
+    int rc = cli_parse(&cmd, &s, 3, argv, &ex);
     FUZZ_CHECK(rc == 0 || rc == WR_EXIT_USAGE || rc == WR_EXIT_FAIL);
     FUZZ_CHECK(list.n >= 0 && list.n <= WR_DLIST_MAX);
     return 0;

@@ -1,4 +1,4 @@
-/* Fuzz target: the number-with-unit parser of the CLI (cli/util.c wr_cli_quantity: "25kN",
+/* Fuzz target: the number-with-unit parser of the CLI (cli/util.c cli_quantity: "25kN",
  * "100km/h", "10um"), for every quantity kind. */
 #include "cli.h"
 #include "fuzz_util.h"
@@ -11,9 +11,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         double v = 0.0;
         char msg[256];
         msg[0] = '\0';
-        if (wr_cli_quantity(text, (wr_qty)q, &v, msg, sizeof msg) != 0)
+        if (cli_quantity(text, (cli_qty)q, &v, msg, sizeof msg) != 0)
             FUZZ_CHECK(msg[0] != '\0' && memchr(msg, '\0', sizeof msg));
-        (void)wr_cli_unit((wr_qty)q);
+        (void)cli_unit((cli_qty)q);
     }
     free(text);
     return 0;
