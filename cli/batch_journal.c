@@ -16,7 +16,9 @@
  * before intact records is removed by rewriting the journal (header and intact records into a
  * temporary file, fdatasync, rename, fsync of the directory).
  */
+#ifndef _GNU_SOURCE
 #define _GNU_SOURCE
+#endif
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>

@@ -884,6 +884,8 @@ int wr_periodic_sleeper_passing(const wr_track_discrete *td, int n_wheels, const
     int nthreads = wr_get_num_threads();
 #ifdef _OPENMP
     if (omp_in_parallel()) nthreads = 1; /* called from the caller's own parallel region */
+#else
+    (void)nthreads;
 #endif
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads)
     for (int h = 0; h <= H; h++) {
