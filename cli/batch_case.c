@@ -4,7 +4,9 @@
  * child's argv, its per-case directory, making a finished case durable, and the local run
  * loop (one process, a pool of children).
  */
+#ifndef _GNU_SOURCE
 #define _GNU_SOURCE
+#endif
 #include <errno.h>
 #include <fcntl.h>
 #include <ftw.h>

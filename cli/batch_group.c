@@ -18,7 +18,9 @@
  * In validation mode (--batch-probe=validate in the argv) the cases are only parsed and
  * checked, which saves a fork per row.
  */
+#ifndef _GNU_SOURCE
 #define _GNU_SOURCE
+#endif
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>

@@ -15,7 +15,9 @@
  * OpenMP inside a case is optional, its results do not depend on the thread count). A worker
  * that dies is replaced; its case is reported as killed (not committed; --resume reruns it).
  */
+#ifndef _GNU_SOURCE
 #define _GNU_SOURCE
+#endif
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>

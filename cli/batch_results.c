@@ -11,7 +11,9 @@
  * the fewest of 15, 16 or 17 significant digits that read back to the same double (exact).
  * Two passes over the rows (collect the column set, then write), so memory stays one row.
  */
+#ifndef _GNU_SOURCE
 #define _GNU_SOURCE
+#endif
 #include <cjson/cJSON.h>
 #include <errno.h>
 #include <math.h>

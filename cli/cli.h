@@ -152,7 +152,7 @@ int cli_outdir_commit(cli_outdir *d, const char *cmd);
 void cli_outdir_abort(cli_outdir *d);
 int cli_rmtree(const char *path);
 /* Remove temporaries FINAL.tmp.PID.* (and, for directories, FINAL.old.PID.*) left by killed
- * runs: only ours, older than a minute, whose process is gone (cli/util.c). */
+ * runs: only ours, older than a minute, whose process is gone (cli/output.c). */
 void cli_clean_stale(const char *final, int is_dir, const char *cmd);
 
 /* ---- the model shared by every simulating command ---------------------------------------- */
@@ -199,7 +199,7 @@ void cli_model_options(cli_model *m, cli_optset *s);
 int cli_model_build(cli_model *m, const char *cmd);
 void cli_model_free(cli_model *m);
 
-/* Several static loads: replace the model's --load by a list option (cli/util.c), and set one
+/* Several static loads: replace the model's --load by a list option (cli/loads.c), and set one
  * load on a built model (checks it, re-linearises the contact; errors name --opt; WR_EXIT_*). */
 void cli_load_option(cli_optset *s, cli_dlist *loads);
 int cli_model_set_load(cli_model *m, double W, const char *opt, const char *cmd);

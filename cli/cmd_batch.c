@@ -9,7 +9,9 @@
  * are known to be good), create DIR and its journal, run the rows not yet committed, write
  * DIR/results.csv from the journal in row order. docs/batch.md has the design.
  */
+#ifndef _GNU_SOURCE
 #define _GNU_SOURCE
+#endif
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>

@@ -1,5 +1,7 @@
 /* --plot of the computing commands: data, editable gnuplot script, rendered image (plot.h). */
+#ifndef _GNU_SOURCE
 #define _GNU_SOURCE
+#endif
 #include "plot.h"
 
 #include <errno.h>

@@ -1,17 +1,17 @@
 # Fuzz targets (fuzz/README.md). Two ways in:
 #  - as its own project with clang (`make fuzz`: cmake -S fuzz -B build-fuzz
 #    -DCMAKE_C_COMPILER=clang): every target is a libFuzzer binary fuzz_<name> built with the
-#    library's and cli/util.c's sources under -fsanitize=fuzzer,address,undefined;
+#    library's and the CLI's option parser's sources under -fsanitize=fuzzer,address,undefined;
 #  - from the top-level build (add_subdirectory, any compiler): every target is linked with
 #    replay_main.c as fuzz_replay_<name>, and the CTest fuzz_regress replays fuzz/regress/<name>
 #    and fuzz/corpus/<name> through it (under ASan/UBSan in the sanitizer build).
 cmake_minimum_required(VERSION 3.18)
 set(WRSIM_FUZZ_TARGETS series_csv profile_csv wheel_modes_csv cnossos_table receptance_csv spectrum_csv spectrum_expr fit_json quantity
                        optlist case_ini batch_table batch_journal batch_msg impact_spec)
-# these link the CLI's archive (cli/util.c, inih, the batch's table, journal and messages)
+# these link the CLI's archive (cli/opt.c, cli/output.c, inih, the batch's table, journal and messages)
 set(WRSIM_FUZZ_CLI_TARGETS quantity optlist case_ini batch_table batch_journal batch_msg impact_spec)
-# The CLI's sources but main(), as an archive: the linker takes cli/util.c and only what it
-# needs from the rest, so a new dependency of util.c needs no change here.
+# The CLI's sources but main(), as an archive: the linker takes the option parser and only what it
+# needs from the rest, so a new dependency of opt.c needs no change here.
 file(GLOB WRSIM_FUZZ_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/../cli/*.c)
 # not main() nor the batch's processes and MPI (its table, journal and messages are fuzzed)
 list(FILTER WRSIM_FUZZ_CLI_SOURCES EXCLUDE REGEX "/(main|batch_(mpi|pool|group|case|results))\\.c$")

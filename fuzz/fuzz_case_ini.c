@@ -1,4 +1,4 @@
-/* Fuzz target: case files (INI, read with inih through cli/util.c cli_parse, exactly as
+/* Fuzz target: case files (INI, read with inih through cli/opt.c cli_parse, exactly as
  * `--case FILE` is read), with options of every kind. */
 #include "cli.h"
 #include "fuzz_util.h"

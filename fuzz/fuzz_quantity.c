@@ -1,4 +1,4 @@
-/* Fuzz target: the number-with-unit parser of the CLI (cli/util.c cli_quantity: "25kN",
+/* Fuzz target: the number-with-unit parser of the CLI (cli/opt.c cli_quantity: "25kN",
  * "100km/h", "10um"), for every quantity kind. */
 #include "cli.h"
 #include "fuzz_util.h"

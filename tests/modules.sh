@@ -159,9 +159,9 @@ case "${1:-}" in
     sed -i "s/^wr_module(common)$/wr_module(common DEPS fit)/" cmake/modules.cmake' check cycle
   # the table with lti calling fit (fit calls lti): a link cycle
   broken "cyclic link graph" "sed -i -E 's/^(\\| \`lti\` \\|.*\\| )common \\|\$/\\1common fit |/' docs/architecture.md" check cycle
-  broken "cli includes an internal header" 'sed -i "1i #include \"common/textio.h\"" cli/util.c' cli_includes common/textio.h
-  broken "cli includes <module/...>" 'sed -i "1i #include <sim/sim_internal.h>" cli/util.c' cli_includes sim/sim_internal.h
-  broken "cli includes through wrsim/../" 'sed -i "1i #include \"wrsim/../../src/common/textio.h\"" cli/util.c' cli_includes 'wrsim/\.\./'
+  broken "cli includes an internal header" 'sed -i "1i #include \"common/textio.h\"" cli/opt.c' cli_includes common/textio.h
+  broken "cli includes <module/...>" 'sed -i "1i #include <sim/sim_internal.h>" cli/opt.c' cli_includes sim/sim_internal.h
+  broken "cli includes through wrsim/../" 'sed -i "1i #include \"wrsim/../../src/common/textio.h\"" cli/opt.c' cli_includes 'wrsim/\.\./'
   broken "wrsim.h misses a public header" 'touch include/wrsim/newpart.h' cli_includes newpart.h
   echo "selftest: $n broken trees caught"
   ;;
@@ -173,7 +173,7 @@ case "${1:-}" in
   echo "ok: the $(ls "$obj"/wrsim_cli.dir/cli/*.o | wc -l) CLI objects take only exported symbols from libwrsim"
   # each check fails on a broken CLI: an internal include; an object calling a hidden function
   mkdir -p "$tmp/t" && cp -r "$root/cli" "$root/include" "$root/src" "$tmp/t/"
-  sed -i '1i #include "common/textio.h"' "$tmp/t/cli/util.c"
+  sed -i '1i #include "common/textio.h"' "$tmp/t/cli/opt.c"
   if out=$(cli_includes "$tmp/t"); then echo "FAIL: an internal include in cli/ passes"; exit 1; fi
   echo "ok: injected internal include -> $(head -1 <<<"$out")"
   hidden=$(comm -23 <(nm --defined-only -g "$obj"/wrsim_*.dir/src/*/*.o | awk 'NF==3 && $2=="T" && $3 ~ /^wr_/{print $3}' | sort -u) \
