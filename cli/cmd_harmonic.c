@@ -295,12 +295,14 @@ int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
     if ((rc = cli_model_build_loads(&c->m, &c->loads, "load", cmd.name))) goto fail;
     rc = WR_EXIT_USAGE;
     if (isnan(c->freq)) { /* sleepers_only: the analysis period is the sleeper passing's, d/V */
-        if (!(c->m.has_exact && c->m.exact.kind == WR_TRACK_DISCRETE)) {
+        const int sleepers = c->m.has_exact && (c->m.exact.kind == WR_TRACK_DISCRETE ||
+                                                c->m.exact.kind == WR_TRACK_FINITE);
+        if (!sleepers) {
             cli_error(cmd.name, "--freq is required: with --amplitude 0 on the continuous "
                          "track nothing excites the rolling wheel");
             goto fail;
         }
-        c->freq = c->speed / c->m.exact.discrete.d_m;
+        c->freq = c->speed / c->m.tk.d_m; /* the discrete and finite tracks' spacing */
     }
     c->hp.freq_Hz = c->freq;
     c->hp.amplitude_m = isnan(c->amp) ? wr_fig4_amplitude_m(c->freq, c->scale) : c->amp;

@@ -924,8 +924,7 @@ int cli_random_write(cli_rcase *c)
                            q->max_force_over_load);
                 if (c->mb.moving)
                     cli_sleeper_print(stdout, &c->sleep[(size_t)l * c->NW + j],
-                                         wr_model_get_spec(c->mb.model)->exact->kind ==
-                                             WR_TRACK_DISCRETE);
+                                         wr_model_sleeper_spacing_m(c->mb.model) > 0);
             }
         }
     }

@@ -49,8 +49,8 @@ void cli_mb_options(cli_mb *o, cli_optset *s, unsigned what)
     if (what & WR_CLI_MB_MOVING)
         cli_opt_add(s, (cli_opt){"moving", OPT_FLAG, Q_NUMBER, &o->moving, NULL,
                                "the contact travels along the rail at --speed from --position "
-                               "(exact continuous or discrete track, any number of wheels; on "
-                               "the discrete track they run on the ring track, --time-track); "
+                               "(exact continuous, discrete or finite track, any number of "
+                               "wheels; over sleepers they run on the ring track, --time-track); "
                                "reports sleeper_passing_Hz "
                                "and its harmonics (none on the continuous track, which has no "
                                "sleepers)", NULL});
@@ -67,7 +67,7 @@ void cli_mb_options(cli_mb *o, cli_optset *s, unsigned what)
                            "auto|fit|ring",
                            "the time-domain track of several wheels or a moving wheel: fit (the "
                            "rational fits, refused beyond their accuracy limits), ring (the "
-                           "modal ring of the exact continuous or discrete track: any number of "
+                           "modal ring of the exact continuous, discrete or finite track: any number of "
                            "wheels, fixed or --moving; its accuracy in docs/multibody.md \"The "
                            "ring track\") or auto (default: the fit where it is accurate "
                            "enough, else the ring, saying why; wheels rolling over the "
@@ -324,6 +324,10 @@ void cli_mb_report(const wr_model *model, int notice, const char *cmd)
         fprintf(stderr, "wrsim %s: ring track: %.4g m, %d modes, %d states; point receptance "
                 "against the exact one at 100 Hz - 3.15 kHz: rms %.3g dB, max %.3g dB\n", cmd,
                 rep.ring_length_m, rep.n_poles, rep.n_states, rep.rms_dB, rep.max_dB);
+    if (rep.ring && sp->exact && sp->exact->kind == WR_TRACK_FINITE)
+        fprintf(stderr, "wrsim %s: the ring carries the finite track as the infinite discrete "
+                "track of the same supports: they differ by %.2g dB at most at the wheels\n", cmd,
+                rep.finite_truncation_dB);
     if (rep.fitted)
         fprintf(stderr, "wrsim %s: track fitted: %d poles, %d states, rms %.3g dB, max %.3g dB%s\n",
                 cmd, rep.n_poles, rep.n_states, rep.rms_dB, rep.max_dB,
@@ -392,6 +396,11 @@ void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind)
         cli_json_num(f, rep.rms_dB);
         fprintf(f, ", \"point_max_dB\": ");
         cli_json_num(f, rep.max_dB);
+        if (sp->exact && sp->exact->kind == WR_TRACK_FINITE) {
+            fprintf(f, ", \"carries\": \"the infinite discrete track of the same supports\", "
+                       "\"finite_truncation_dB\": ");
+            cli_json_num(f, rep.finite_truncation_dB);
+        }
         if (rep.ring_reason[0]) {
             fprintf(f, ", \"chosen_because\": ");
             cli_json_str(f, rep.ring_reason);
@@ -492,7 +501,7 @@ void cli_mb_sleeper_save(const cli_mb *o, wr_model_sleeper_passing *sp)
 void cli_mb_print_sleeper(FILE *f, const cli_mb *o, int j)
 {
     if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
-    cli_sleeper_print(f, &o->sp[j], wr_model_get_spec(o->model)->exact->kind == WR_TRACK_DISCRETE);
+    cli_sleeper_print(f, &o->sp[j], wr_model_sleeper_spacing_m(o->model) > 0);
 }
 
 void cli_sleeper_print(FILE *f, const wr_model_sleeper_passing *psp, int discrete)

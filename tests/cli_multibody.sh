@@ -320,9 +320,20 @@ a = a[0] if isinstance(a, list) else a; b = b[0] if isinstance(b, list) else b
 assert a["wheels"] == b["wheels"] and a["track_time_domain"]["kind"] == "ring"
 assert "chosen_because" not in b["track_time_domain"]' "$T/roll_auto.json" "$T/roll_ring.json"
 then ok; else bad "auto: 2 rolling wheels not the ring's answer: $(cat "$T/roll_auto.err")"; fi
-# the ring needs the exact continuous or discrete track: never ignored on another
-expect_fail 1 "needs the exact continuous or discrete track" "$W" harmonic --freq 100 --time-track ring
-expect_fail 1 "needs the exact continuous or discrete track" "$W" harmonic --freq 100 --track finite --wheels 2 --axle-spacing 2.5 --excite 1 --time-track ring
+# the ring needs the exact continuous, discrete or (regular) finite track: never ignored on another
+expect_fail 1 "needs the exact continuous, discrete or finite track" "$W" harmonic --freq 100 --time-track ring
+# the finite track on the ring: as its infinite discrete track, within the truncation it reports
+# (201 supports: 3.5e-4 dB at the wheels, tests/test_ring.c); 41 supports rolling 10 m toward an
+# end differ by more than 0.1 dB and are refused naming --n-supports; the fit refuses rolling
+"$W" harmonic --freq 300 --track finite --wheels 2 --axle-spacing 2.5 --excite 1 --time-track ring --json >"$T/fin.json" 2>"$T/fin.err"
+if grep -q "the ring carries the finite track as the infinite discrete track" "$T/fin.err" && python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1])); t = d["track_time_domain"]
+assert t["kind"] == "ring" and 0 < t["finite_truncation_dB"] < 0.01, t
+assert d["converged"] and d["wheels"][1]["max_dynamic_force_N"] > 0' "$T/fin.json"
+then ok; else bad "finite track on the ring: $(cat "$T/fin.err")"; fi
+expect_fail 1 "give more supports (--n-supports)" "$W" harmonic --amplitude 0 --track finite --n-supports 41 --moving --speed 20 --load 50kN
+expect_fail 1 "the fitted moving track needs the discrete track" "$W" harmonic --amplitude 0 --track finite --moving --speed 20 --time-track fit
 expect_fail 1 "must be auto, fit or ring" "$W" harmonic --freq 100 --track discrete --time-track modal
 expect_fail 1 "not to the ring track" "$W" harmonic --freq 100 --track discrete --moving --speed 20 --time-track ring --moving-split C
 expect_fail 1 "not to the ring track" "$W" harmonic --freq 100 --track discrete --wheels 2 --axle-spacing 2.5 --moving --speed 20 --moving-split C

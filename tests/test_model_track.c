@@ -409,8 +409,9 @@ static void refusals_name_the_option_or_the_entry(void **state)
     mv.track_spec = &tf;
     mv.moving = 1;
     mv.speed_m_s = 30.0;
+    mv.time_track = WR_TIME_TRACK_FIT; /* rolling on the finite track: the ring only */
     assert_int_equal(wr_model_create(&mv, &m, &err), WR_EINVAL);
-    assert_non_null(strstr(err.msg, "--moving: --track finite is not supported"));
+    assert_non_null(strstr(err.msg, "the fitted moving track needs the discrete track"));
 
     /* a one-wheel study on two wheels names the N-wheel entry */
     wr_track_spec tc;

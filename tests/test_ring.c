@@ -497,6 +497,107 @@ static void test_causal_fixed(void **state)
     CAUSAL = 0;
 }
 
+/* The finite track (method A, 201 identical supports at 0.6 m, causal damping) on the ring as
+ * its infinite discrete track (wr_finite_track_as_discrete): the truncation measured at the
+ * wheels is reported and small; two fixed wheels 2.5 m apart against eq. (1) on the finite
+ * track's own exact receptances (method A), ring eq. (1) and the time domain, within the
+ * issue's 0.5 dB (as on the discrete track, section 4). 21 supports differ from the infinite
+ * track by more than 0.1 dB and are refused, naming --n-supports; supports that differ
+ * are refused by time_track ring, never fitted silently. */
+static wr_finite_track *finite_track(int n_half, int differ, wr_track_model *tm)
+{
+    static double x[2 * 100 + 1];
+    static wr_support sup[2 * 100 + 1];
+    wr_finite_track_params fp = {0};
+    wr_track_model_default(tm, WR_TRACK_FINITE);
+    wr_rail_default(&fp.rail);
+    wr_support_default(&fp.support);
+    fp.support.damping = WR_DAMPING_CAUSAL;
+    fp.n_supports = 2 * n_half + 1;
+    fp.x_m = x;
+    for (int i = 0; differ && i < fp.n_supports; i++) {
+        sup[i] = fp.support;
+        if (i == n_half + 3) sup[i].K_ballast_N_m *= 0.2; /* a poorly supported sleeper */
+    }
+    if (differ) fp.supports = sup;
+    wr_finite_track *ft = NULL;
+    if (wr_finite_track_regular(n_half, 0.6, x, NULL) || wr_finite_track_create(&fp, &ft, NULL))
+        return NULL;
+    tm->finite = ft;
+    tm->x_m = 0.3;
+    return ft;
+}
+
+static wr_model *finite_ring_model(wr_track_model *tm, int N, wr_error *e)
+{
+    wr_model_spec s;
+    wr_model_spec_default(&s);
+    s.n_wheels = N;
+    for (int j = 0; j < N; j++) {
+        s.position_m[j] = 2.5 * j;
+        s.load_N[j] = 50e3;
+    }
+    s.exact = tm;
+    s.time_track = WR_TIME_TRACK_RING;
+    wr_model *m = NULL;
+    wr_model_create(&s, &m, e);
+    return m;
+}
+
+static void test_finite_track(void **state)
+{
+    (void)state;
+    wr_error e = {0};
+    wr_track_model tm;
+    wr_finite_track *ft = finite_track(100, 0, &tm);
+    assert_non_null(ft);
+    wr_model *m = finite_ring_model(&tm, 2, &e);
+    if (!m) fail_msg("%s", e.msg);
+    wr_model_fit_report rep;
+    wr_model_fit_report_get(m, &rep);
+    printf("# finite track, 201 supports: truncation %.2e dB at the wheels\n",
+           rep.finite_truncation_dB);
+    assert_true(rep.ring && rep.finite_truncation_dB > 0 && rep.finite_truncation_dB < 0.01);
+    const double x[2] = {0.3, 2.8}, W = 50e3;
+    double worst = 0.0;
+    for (int b = 20; b <= 35; b++) {
+        const double f = pow(10.0, b / 10.0);
+        double complex Fx[2], Fr[2], R[2] = {1e-6, 0.0};
+        assert_int_equal(exact_eq1(&tm, 2, x, W, f, Fx, &e), WR_OK);
+        assert_int_equal(wr_model_eq1(m, f, R, Fr, &e), WR_OK);
+        for (int j = 0; j < 2; j++)
+            if (db(Fx[j], Fx[0]) >= -30.0) worst = fmax(worst, fabs(db(Fr[j], Fx[j])));
+    }
+    wr_harmonic_params hp;
+    wr_harmonic_params_default(&hp);
+    hp.amplitude_m = 1e-6;
+    hp.history_periods = 0;
+    hp.freq_Hz = 250.0;
+    wr_harmonic_result res[2];
+    double feq[2];
+    double complex Fx[2];
+    assert_int_equal(wr_model_harmonic_run(m, &hp, 1, 1, res, feq, NULL, NULL, NULL, &e), WR_OK);
+    assert_int_equal(exact_eq1(&tm, 2, x, W, 250.0, Fx, &e), WR_OK);
+    const double td = fmax(fabs(20 * log10(res[0].harmonic_N[0] / cabs(Fx[0]))),
+                           fabs(20 * log10(res[1].harmonic_N[0] / cabs(Fx[1]))));
+    printf("# finite track, 2 wheels: ring eq. (1) against method A's eq. (1): max %.3f dB; the "
+           "time domain at 250 Hz %.3f dB\n", worst, td);
+    assert_true(worst < 0.5);
+    assert_true(td < 0.5);
+    wr_model_destroy(m);
+    wr_finite_track_destroy(ft);
+    /* 21 supports: the ends are near the wheels */
+    ft = finite_track(10, 0, &tm);
+    assert_null(finite_ring_model(&tm, 2, &e));
+    assert_non_null(strstr(e.msg, "--n-supports"));
+    wr_finite_track_destroy(ft);
+    /* a sleeper whose ballast is five times softer: not periodic, refused by name */
+    ft = finite_track(100, 1, &tm);
+    assert_null(finite_ring_model(&tm, 2, &e));
+    assert_non_null(strstr(e.msg, "supports differ"));
+    wr_finite_track_destroy(ft);
+}
+
 /* Moving wheels on the causal track against the periodic solver on the same track (each
  * harmonic's support stiffness the causal layers' k(omega)): one wheel, 50 kN, no roughness,
  * at 10, 20, 40 and 60 m/s; two wheels 2.4 m (4 bays) and 2.5 m apart at 20 m/s against the
@@ -749,6 +850,7 @@ int main(void)
         cmocka_unit_test(test_causal_layer),
         cmocka_unit_test(test_causal_fixed),
         cmocka_unit_test(test_causal_moving),
+        cmocka_unit_test(test_finite_track),
     };
 #else
     const struct CMUnitTest tests[] = {

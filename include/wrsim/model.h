@@ -83,6 +83,12 @@ enum { WR_INTEGRATOR_AUTO = 0, WR_INTEGRATOR_RK4 = 1, WR_INTEGRATOR_EXP = 2 };
  * the continuous and discrete tracks to 0.02-0.2 dB rms. */
 #define WR_MODEL_FIT_RMS_LIMIT_DB 3.0
 #define WR_MODEL_FIT_MAX_LIMIT_DB 12.0
+/* A finite track of identical, equally spaced supports runs on the ring as the infinite
+ * discrete track of the same supports when their point receptances differ by at most this at
+ * every wheel (1/3-octave centres 20 Hz - 5 kHz; moving: also where each wheel is after
+ * WR_MODEL_FINITE_RING_CHECK_S of travel). 201 supports (the default): about 0.002 dB. */
+#define WR_MODEL_FINITE_RING_MAX_DB 0.1
+#define WR_MODEL_FINITE_RING_CHECK_S 0.5
 
 typedef struct wr_model_spec {
     wr_wheel_params wheel;                  /* mass, modes, suspension, bogie (load_N unused) */
@@ -164,6 +170,8 @@ typedef struct wr_model_fit_report {
     double decoupled_max_ratio;    /* the largest |alpha_ij| / sqrt(|D_i D_j|) neglected */
     int ring;                      /* 1: the exact ring track (wrsim/ring.h), not a fit */
     char ring_reason[512];         /* time_track AUTO chose the ring: why ("" otherwise) */
+    double finite_truncation_dB;   /* ring on a finite track: the largest |dB| between its and
+                                      the infinite track's point receptance at the wheels */
     double ring_length_m;          /* its length; n_poles = its modes, n_states its states;
                                       rms_dB / max_dB: its point receptance at wheel 1 (and,
                                       moving, over the bay) against the exact one, 1/3-octave
@@ -188,6 +196,9 @@ WR_API const wr_track *wr_model_track(const wr_model *m);
 WR_API int wr_model_law(const wr_model *m, int j, int linear, wr_contact *law, wr_error *err);
 /* Static deflection u0 and tangent stiffness K_t at wheel j. */
 WR_API void wr_model_contact_static(const wr_model *m, int j, double *u0_m, double *K_t_N_m);
+/* The sleeper spacing d (m) the model's wheels pass (discrete or regular finite track), 0 if
+ * the track has no sleepers. */
+WR_API double wr_model_sleeper_spacing_m(const wr_model *m);
 /* The deflection ratio of eq. (1) at wheel j: the linear contact carries F_j = K_t,j U_j, so
  * |U_j / R| = |F_j| / (K_t,j R) with f_eq1_N = |F_j| in N (wr_model_harmonic_run's f_eq1_N[j])
  * and R the roughness amplitude in m; NAN when R <= 0 (no roughness: the ratio is undefined)

@@ -188,6 +188,13 @@ WR_API void wr_finite_track_destroy(wr_finite_track *ft);
 /* Transfer receptance: response at x_resp_m for a force at x_force_m (equal: point). */
 WR_API int wr_finite_track_receptance(wr_finite_track *ft, double x_force_m, double x_resp_m,
                                double f_Hz, wr_complex *alpha_m_N, wr_error *err);
+/* The infinite discrete track of the same rail and supports (td, its quadrature defaults):
+ * WR_OK when the n >= 2 supports are identical (one wr_support) and equally spaced (within
+ * 1e-9 of the spacing), else WR_EINVAL saying which (err may be NULL). The ring track carries
+ * the finite track as this, within its measured truncation (docs/multibody.md). */
+WR_API int wr_finite_track_as_discrete(const wr_finite_track *ft, wr_track_discrete *td,
+                                       wr_error *err);
+WR_API int wr_finite_track_n_supports(const wr_finite_track *ft);
 
 /* ---- generic model ---- */
 typedef enum wr_track_kind {
@@ -210,6 +217,9 @@ typedef struct wr_track_model {
  * for WR_TRACK_DISCRETE, i.e. mid-span). */
 WR_API void wr_track_model_default(wr_track_model *tm, wr_track_kind kind);
 WR_API int wr_track_model_check(const wr_track_model *tm, wr_error *err);
+/* The sleeper spacing d (m) of a track whose contact passes sleepers: the discrete track's, a
+ * regular finite track's (wr_finite_track_as_discrete); 0 for any other. */
+WR_API double wr_track_model_sleeper_spacing_m(const wr_track_model *tm);
 WR_API int wr_track_receptance(const wr_track_model *tm, double f_Hz, wr_complex *alpha_m_N,
                         wr_error *err);
 

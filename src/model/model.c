@@ -57,6 +57,17 @@ void wr_model_spec_default(wr_model_spec *s)
     wr_ring_track_params_default(&s->ring);
 }
 
+/* The ring track carries the exact continuous and discrete tracks, and a finite track of
+ * identical, equally spaced supports as its infinite discrete track (make_ring checks the
+ * truncation). */
+static int ring_carries(const wr_model_spec *s)
+{
+    wr_track_discrete td;
+    return s->exact && (s->exact->kind == WR_TRACK_CONTINUOUS || s->exact->kind == WR_TRACK_DISCRETE ||
+                        (s->exact->kind == WR_TRACK_FINITE &&
+                         !wr_finite_track_as_discrete(s->exact->finite, &td, NULL)));
+}
+
 static int check_spec(const wr_model_spec *s, wr_error *err)
 {
     int rc;
@@ -104,9 +115,13 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
             return wr_error_set(err, WR_EINVAL, "sleeper-passing harmonics = %d: must be 1..%d",
                                 s->sleeper_harmonics, WR_MODEL_SP_MAX_HARM);
         if (!s->exact || (s->exact->kind != WR_TRACK_DISCRETE &&
-                          s->exact->kind != WR_TRACK_CONTINUOUS))
-            return wr_error_set(err, WR_EINVAL, "a moving contact needs the exact continuous or "
-                                                "discrete track");
+                          s->exact->kind != WR_TRACK_CONTINUOUS && !ring_carries(s)))
+            return wr_error_set(err, WR_EINVAL, "a moving contact needs the exact continuous, "
+                                                "discrete or regular finite track");
+        if (s->exact->kind == WR_TRACK_FINITE && s->time_track == WR_TIME_TRACK_FIT)
+            return wr_error_set(err, WR_EINVAL, "a moving contact on the finite track runs on the "
+                                "ring (time_track RING or AUTO): the fitted moving track needs "
+                                "the discrete track");
     }
     if (s->time_track != WR_TIME_TRACK_RING && s->time_track != WR_TIME_TRACK_FIT &&
         s->time_track != WR_TIME_TRACK_AUTO)
@@ -125,11 +140,15 @@ static int check_spec(const wr_model_spec *s, wr_error *err)
     if (s->n_wheels > 1 && s->exact->kind == WR_TRACK_RATIONAL)
         return wr_error_set(err, WR_EINVAL, "%d wheels: a rational track model has no transfer "
                                             "receptances", s->n_wheels);
-    const int ring = s->time_track == WR_TIME_TRACK_RING && s->exact &&
-                     (s->exact->kind == WR_TRACK_CONTINUOUS || s->exact->kind == WR_TRACK_DISCRETE);
-    if (s->time_track == WR_TIME_TRACK_RING && !ring)
+    const int ring = s->time_track == WR_TIME_TRACK_RING && ring_carries(s);
+    if (s->time_track == WR_TIME_TRACK_RING && !ring) {
+        wr_error why = {0};
+        if (s->exact && s->exact->kind == WR_TRACK_FINITE)
+            wr_finite_track_as_discrete(s->exact->finite, &(wr_track_discrete){0}, &why);
         return wr_error_set(err, WR_EINVAL, "the ring track (time_track RING) needs the exact "
-                            "continuous or discrete track model");
+                            "continuous, discrete or regular finite track model%s%s",
+                            why.msg[0] ? ": " : "", why.msg);
+    }
     if (s->n_wheels == 1 && !s->moving && !s->ss && !ring)
         return wr_error_set(err, WR_EINVAL, "one wheel: the rational track state space is missing");
     if (s->fit_points < 8 || !(s->fit_fmin_Hz > 0 && s->fit_fmax_Hz > s->fit_fmin_Hz) ||
@@ -198,11 +217,6 @@ done:
     return rc;
 }
 
-/* The ring track carries the exact continuous and discrete tracks (not the finite one). */
-static int ring_carries(const wr_model_spec *s)
-{
-    return s->exact && (s->exact->kind == WR_TRACK_CONTINUOUS || s->exact->kind == WR_TRACK_DISCRETE);
-}
 
 /* A fit this far from the exact receptances is not used (issue 17: 3 wheels at 2.5 m fit to
  * rms 5.6-6.8 dB, max 28-33 dB, and gave forces 11 dB off): WR_EINVAL naming the fit, its
@@ -220,7 +234,7 @@ static int fit_limits(const wr_model_spec *s, const char *what, double rms_dB, d
                                "wr_model_spec.time_track = WR_TIME_TRACK_RING)"
                              : "raise the fit's order (--fit-den) or narrow its band "
                                "(--fit-fmin, --fit-fmax); the exact ring track carries the "
-                               "continuous and discrete tracks only");
+                               "continuous, discrete and regular finite tracks only");
 }
 
 /* Groups of coupled wheels: i and j are coupled when at some fit frequency
@@ -419,6 +433,41 @@ static int ring_error(const wr_model *m, double x, double *e2, double *emax, int
     return WR_OK;
 }
 
+/* A regular finite track on the ring is its infinite discrete track: accepted when the two point
+ * receptances differ by at most WR_MODEL_FINITE_RING_MAX_DB at every wheel, at 1/3-octave
+ * centres 20 Hz - 5 kHz, where it stands and (moving) where it is after
+ * WR_MODEL_FINITE_RING_CHECK_S of travel; the largest difference is reported
+ * (rep.finite_truncation_dB). */
+static int finite_truncation(wr_model *m, const double *x0, wr_error *err)
+{
+    const wr_model_spec *s = &m->spec;
+    double worst = 0.0, wx = 0.0, wf = 0.0;
+    int wj = 0;
+    for (int j = 0; j < s->n_wheels; j++)
+        for (int k = 0; k < (s->moving ? 2 : 1); k++) {
+            const double x = x0[j] + (k ? s->speed_m_s * WR_MODEL_FINITE_RING_CHECK_S : 0.0);
+            for (int b = 13; b <= 37; b++) {
+                const double f = pow(10.0, b / 10.0);
+                wr_complex af, ad;
+                int rc = wr_track_transfer(s->exact, x, x, f, &af, err);
+                if (!rc) rc = wr_track_transfer(&m->ring_tm, x, x, f, &ad, err);
+                if (rc) return rc;
+                const double e = fabs(20.0 * log10(cabs(af) / cabs(ad)));
+                if (e > worst) worst = e, wx = x, wf = f, wj = j;
+            }
+        }
+    m->rep.finite_truncation_dB = worst;
+    if (worst > WR_MODEL_FINITE_RING_MAX_DB)
+        return wr_error_set(err, WR_EINVAL, "the finite track of %d supports differs from the "
+                            "infinite track of the same supports by %.3g dB at wheel %d (x = %g m, "
+                            "%.0f Hz): the ring carries it as that infinite track only within %g "
+                            "dB; give more supports (--n-supports)%s",
+                            s->exact->finite ? wr_finite_track_n_supports(s->exact->finite) : 0,
+                            worst, wj + 1, wx, wf, WR_MODEL_FINITE_RING_MAX_DB,
+                            s->moving ? " or the discrete track" : " or the fit (--time-track fit)");
+    return WR_OK;
+}
+
 /* The exact ring track (wrsim/ring.h) for N wheels, fixed or moving: contact j at
  * x_m + position_m[j] (+ V t). */
 static int make_ring(wr_model *m, wr_error *err)
@@ -430,10 +479,22 @@ static int make_ring(wr_model *m, wr_error *err)
         lo = fmin(lo, s->position_m[j]);
         hi = fmax(hi, s->position_m[j]);
     }
-    int rc = wr_ring_track_create(s->exact, hi - lo, &s->ring, &m->ring, err);
-    if (rc) return rc;
-    const double xa = s->exact->kind == WR_TRACK_DISCRETE ? s->exact->x_m : 0.0;
+    m->ring_tm = *s->exact;
+    if (s->exact->kind == WR_TRACK_FINITE) {
+        m->ring_tm.kind = WR_TRACK_DISCRETE;
+        m->ring_tm.finite = NULL;
+        int rc = wr_finite_track_as_discrete(s->exact->finite, &m->ring_tm.discrete, err);
+        if (rc) return rc;
+    }
+    const wr_track_model *rtm = &m->ring_tm;
+    const double xa = rtm->kind == WR_TRACK_DISCRETE ? s->exact->x_m : 0.0;
     for (int j = 0; j < N; j++) x0[j] = xa + s->position_m[j];
+    if (s->exact->kind == WR_TRACK_FINITE) {
+        int rc = finite_truncation(m, x0, err);
+        if (rc) return rc;
+    }
+    int rc = wr_ring_track_create(rtm, hi - lo, &s->ring, &m->ring, err);
+    if (rc) return rc;
     wr_ring_track_info info;
     wr_ring_track_get_info(m->ring, &info);
     m->rep.ring = 1;
@@ -444,8 +505,8 @@ static int make_ring(wr_model *m, wr_error *err)
     m->rep.passivity.passive = -1;
     double e2 = 0.0, emax = 0.0;
     int ne = 0;
-    if (s->moving && s->exact->kind == WR_TRACK_DISCRETE) {
-        const double d = s->exact->discrete.d_m;
+    if (s->moving && rtm->kind == WR_TRACK_DISCRETE) {
+        const double d = rtm->discrete.d_m;
         for (int i = 0; i < 4 && !rc; i++) rc = ring_error(m, i * d / 8.0, &e2, &emax, &ne, err);
     } else {
         rc = ring_error(m, x0[0], &e2, &emax, &ne, err);
@@ -453,7 +514,7 @@ static int make_ring(wr_model *m, wr_error *err)
     if (rc) return rc;
     m->rep.rms_dB = sqrt(e2 / ne);
     m->rep.max_dB = emax;
-    m->sp_period_m = s->exact->kind == WR_TRACK_DISCRETE ? s->exact->discrete.d_m : 1.0;
+    m->sp_period_m = rtm->kind == WR_TRACK_DISCRETE ? rtm->discrete.d_m : 1.0;
     return wr_subsys_track_ring(m->ring, N, x0, s->moving ? s->speed_m_s : 0.0, &m->track, err);
 }
 
@@ -495,16 +556,16 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
     spec = &m->spec;
     m->zero.fn = zero_roughness;
     const int N = spec->n_wheels;
-    /* the ring carries any model on the continuous or discrete track, one fixed wheel too */
-    const int can_ring = spec->exact && (spec->exact->kind == WR_TRACK_CONTINUOUS ||
-                                         spec->exact->kind == WR_TRACK_DISCRETE);
+    /* the ring carries any model on the continuous, discrete or regular finite track, one
+     * fixed wheel too */
+    const int can_ring = ring_carries(spec);
     const int aut = spec->time_track == WR_TIME_TRACK_AUTO && can_ring;
     int ring = spec->time_track == WR_TIME_TRACK_RING && can_ring;
     if (aut && spec->moving && N > 1) {
         ring = 1;
         snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%d wheels rolling: the "
                  "fitted moving track carries one wheel", N);
-    } else if (aut && spec->moving && spec->exact->kind == WR_TRACK_DISCRETE) {
+    } else if (aut && spec->moving && wr_track_model_sleeper_spacing_m(spec->exact) > 0) {
         /* issue 17: the fitted moving track passes its receptance limits (rms 0.8 dB) and still
          * misses the sleeper-passing force by 20-57 % (the split of a point receptance has no
          * transfer between where the force acted and where the wheel is now) */
@@ -538,8 +599,7 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
         /* one fixed wheel on a fitted track (the paper's Table 2 track is given, not fitted) */
         const wr_track_fit_report *fr = spec->track ? wr_track_fit_get(spec->track) : NULL;
         if (fr && fr->fitted) {
-            const int rg = spec->exact && (spec->exact->kind == WR_TRACK_CONTINUOUS ||
-                                           spec->exact->kind == WR_TRACK_DISCRETE);
+            const int rg = ring_carries(spec);
             rc = fit_limits(spec, "the track's rational fit", fr->fit.rms_dB, fr->fit.max_dB, rg, err);
         }
         if (!rc) rc = wr_subsys_track_ss(spec->ss, &m->track, err);
@@ -762,14 +822,21 @@ void wr_model_sp_reset(const wr_model *m, wr_model_sleeper_passing *sp)
     if (sp) memset(sp, 0, sizeof *sp * (size_t)m->spec.n_wheels);
 }
 
+double wr_model_sleeper_spacing_m(const wr_model *m)
+{
+    /* on the ring, the track it carries (a finite track's work space is gone after creation) */
+    if (m->rep.ring) return m->ring_tm.kind == WR_TRACK_DISCRETE ? m->ring_tm.discrete.d_m : 0.0;
+    return wr_track_model_sleeper_spacing_m(m->spec.exact);
+}
+
 int wr_model_sp_update(const wr_model *m, const double *f_N, size_t n, size_t stride,
                        double dt_s, double t_skip_s, wr_model_sleeper_passing *sp, wr_error *err)
 {
     const wr_model_spec *s = &m->spec;
     if (!sp) return WR_OK;
     memset(sp, 0, sizeof *sp);
-    if (!s->moving || s->exact->kind != WR_TRACK_DISCRETE) return WR_OK;
-    const double d = s->exact->discrete.d_m, V = s->speed_m_s;
+    const double d = wr_model_sleeper_spacing_m(m), V = s->speed_m_s;
+    if (!s->moving || !(d > 0)) return WR_OK;
     if (((double)n * dt_s - t_skip_s) * V / d < 1.0) return WR_OK; /* no whole period: invalid */
     double *f = malloc(sizeof(double) * (n ? n : 1));
     if (!f) return wr_error_set(err, WR_ENOMEM, "sleeper passing: out of memory");

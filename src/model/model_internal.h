@@ -12,6 +12,8 @@ struct wr_model {
     wr_lss *lss;           /* N > 1: the realisation of the fit (block-diagonal if decoupled) */
     wr_moving_track *mt;   /* moving, time_track FIT */
     wr_ring_track *ring;   /* N > 1 or moving, time_track RING */
+    wr_track_model ring_tm; /* the track the ring is built on: spec.exact, or for a regular
+                               finite track its infinite discrete track */
     double sp_period_m;    /* moving: the period of the track along the rail (d; 1 m continuous) */
     wr_model_fit_report rep;
     double u0[WR_MODEL_MAX_WHEELS], K_t[WR_MODEL_MAX_WHEELS];

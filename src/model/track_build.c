@@ -223,21 +223,21 @@ int wr_model_resolve_track(wr_model *m, const wr_model_spec *in, wr_error *err)
     if (!out->ss) out->ss = t->ss;
     const int ring1 = in->time_track == WR_TIME_TRACK_RING && in->n_wheels == 1 && !in->moving;
     if (out->exact || !(in->n_wheels > 1 || in->moving || ring1)) return WR_OK;
-    if (in->time_track == WR_TIME_TRACK_RING &&
-        (!t->has_exact || t->exact.kind == WR_TRACK_FINITE))
-        return wr_error_set(err, WR_EINVAL, "--time-track ring needs the exact continuous or "
-                            "discrete track: --track %s %s", t->name,
-                            t->has_exact ? "is not carried by the ring (use --time-track fit)"
-                                         : "has no exact model");
+    /* a track's finite model (wr_track_spec) has identical, equally spaced supports: the
+     * ring carries it (make_ring checks its truncation) */
+    if (in->time_track == WR_TIME_TRACK_RING && !t->has_exact)
+        return wr_error_set(err, WR_EINVAL, "--time-track ring needs the exact continuous, "
+                            "discrete or finite track: --track %s has no exact model", t->name);
     if (!t->has_exact)
         return wr_error_set(err, WR_EINVAL, "%s needs the exact track (--track continuous, "
                             "discrete%s): --track %s has no %s",
                             in->moving ? "--moving" : "--wheels N > 1",
                             in->moving ? "" : " or finite", t->name,
                             in->moving ? "position along the rail" : "transfer receptances");
-    if (in->moving && t->exact.kind == WR_TRACK_FINITE)
-        return wr_error_set(err, WR_EINVAL, "--moving: --track finite is not supported "
-                                            "(continuous or discrete)");
+    if (in->moving && t->exact.kind == WR_TRACK_FINITE && in->time_track == WR_TIME_TRACK_FIT)
+        return wr_error_set(err, WR_EINVAL, "--moving on --track finite runs on the ring track "
+                            "(--time-track auto or ring): the fitted moving track needs the "
+                            "discrete track");
     /* the finite track solves in a work space of its own: each model builds one */
     if (t->exact.kind == WR_TRACK_FINITE) {
         if ((rc = wr_track_spec_exact(&t->spec, &m->live, err))) return rc;

@@ -151,3 +151,25 @@ int wr_finite_track_receptance(wr_finite_track *ft, double x_force_m, double x_r
     *alpha_m_N = alpha;
     return WR_OK;
 }
+
+int wr_finite_track_as_discrete(const wr_finite_track *ft, wr_track_discrete *td, wr_error *err)
+{
+    if (!ft || !td) return wr_error_set(err, WR_EINVAL, "finite track: NULL argument");
+    if (ft->n < 2)
+        return wr_error_set(err, WR_EINVAL, "the finite track has %d support: no spacing", ft->n);
+    if (!ft->identical)
+        return wr_error_set(err, WR_EINVAL, "the finite track's supports differ from one another");
+    const double d = (ft->x[ft->n - 1] - ft->x[0]) / (ft->n - 1);
+    for (int i = 1; i < ft->n; i++)
+        if (!(fabs(ft->x[i] - ft->x[i - 1] - d) <= 1e-9 * d))
+            return wr_error_set(err, WR_EINVAL, "the finite track's supports are not equally "
+                                "spaced (supports %d and %d are %g m apart, the mean spacing is "
+                                "%g m)", i, i + 1, ft->x[i] - ft->x[i - 1], d);
+    wr_track_discrete_default(td);
+    td->rail = ft->rail;
+    td->support = ft->sup[0];
+    td->d_m = d;
+    return WR_OK;
+}
+
+int wr_finite_track_n_supports(const wr_finite_track *ft) { return ft ? ft->n : 0; }

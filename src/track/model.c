@@ -144,3 +144,13 @@ int wr_track_sample_bands(const wr_track_model *tm, double fmin_Hz, double fmax_
     *count = nb;
     return WR_OK;
 }
+
+double wr_track_model_sleeper_spacing_m(const wr_track_model *tm)
+{
+    wr_track_discrete td;
+    if (!tm) return 0.0;
+    if (tm->kind == WR_TRACK_DISCRETE) return tm->discrete.d_m;
+    if (tm->kind == WR_TRACK_FINITE && !wr_finite_track_as_discrete(tm->finite, &td, NULL))
+        return td.d_m;
+    return 0.0;
+}
