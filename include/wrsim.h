@@ -32,6 +32,7 @@
 #include "wrsim/moving.h"
 #include "wrsim/ring.h"
 #include "wrsim/track_spec.h"
+#include "wrsim/decay.h"
 #include "wrsim/model.h"
 #include "wrsim/threshold_study.h"
 #include "wrsim/api.h"

@@ -40,6 +40,7 @@ declare -A BASE=(
   [impact]="--flat 50mm --speed 20 --tail 0.02"
   [threshold]="--quantity loss-of-contact --over amplitude --freq 200 --tol 1e-3 --scan-points 3"
   [batch]="$T/cases.csv --out b --command harmonic"
+  [decay]="--fmin 1000 --fmax 1250"
 )
 # options tested only through params and harmonic (see the header)
 SHARED_TRACK="rail beam rail-loss-factor supports pad-stiffness pad-loss-factor pad-damping sleeper-mass
@@ -207,6 +208,19 @@ receptance track discrete change
 receptance track-a 1800,1.26e7,7.87e9,3.93e12 change --track mdof --points 20 --track-b 3.28e-6,1.87e-2,23.6,3.97e4
 receptance track-b 3.3e-6,1.87e-2,23.6,3.97e4 change --track mdof --points 20 --track-a 1770,1.26e7,7.87e9,3.93e12
 receptance fmin 30 change
+decay track discrete change --fmin 1250 --fmax 1250 --points-per-band 1
+decay track mdof usage
+decay fmin 800 change
+decay fmax 1600 change
+decay step 0.1 change
+decay max-distance 20 change
+decay points-per-band 1 change
+decay points-per-band 0 usage
+decay out r.csv change
+decay json - change
+decay json - usage --fmin 1000 --fmax 1250 --out r.csv
+decay pad-stiffness 1e9 change
+decay position sleeper usage
 receptance fmax 3000 change
 receptance points 30 change
 receptance thirds - usage
