@@ -4,8 +4,36 @@
 #include <string.h>
 
 #include "cli.h"
+#include "plot.h"
 
 const char cli_decay_summary[] = "track decay rate per 1/3-octave band: wave and summation (dB/m)";
+
+/* --plot: both rates (log frequency, dB/m), the data the table's. */
+static int plot_decay(const char *path, const char *track, const wr_band *b, int n,
+                      const double *wave, const double *sum, const char *cmd)
+{
+    cli_plot p;
+    char title[160];
+    snprintf(title, sizeof title, "track decay rate, %s track", track);
+    if (cli_plot_open(&p, path, 800, 500, title, cmd)) return WR_EXIT_FAIL;
+    fprintf(p.csv.fp, "f_Hz,decay_wave_dB_m,decay_sum_dB_m\n");
+    for (int i = 0; i < n; i++) {
+        fprintf(p.csv.fp, "%g,", b[i].nominal_Hz);
+        if (isfinite(wave[i])) fprintf(p.csv.fp, "%.6g", wave[i]);
+        fprintf(p.csv.fp, ",%.6g\n", sum[i]);
+    }
+    fprintf(p.script,
+            "set datafile separator ','\nset datafile missing ''\n"
+            "set logscale xy\nset xrange [40:6300]\nset xlabel '1/3-octave band centre (Hz)'\n"
+            "set ylabel 'decay rate (dB/m)'\nset key top right\n"
+            "plot '%s' using 'f_Hz':'decay_sum_dB_m' with linespoints lt 1 pt 7 "
+            "title 'summation over the transfer receptances (EN 15461 formula)'%s",
+            p.csv_name, isfinite(wave[0]) ? ", \\\n" : "\n");
+    if (isfinite(wave[0]))
+        fprintf(p.script, "     '%s' using 'f_Hz':'decay_wave_dB_m' with lines lt 2 dt 2 "
+                "title 'rail wave, 8.686 |Im k|'\n", p.csv_name);
+    return cli_plot_finish(&p, cmd);
+}
 
 int cli_decay(int argc, char **argv)
 {
@@ -26,7 +54,7 @@ int cli_decay(int argc, char **argv)
         "  wrsim decay --track discrete --fmin 500 --fmax 2000 --out tdr.csv"};
     cli_track_opts t;
     cli_track_defaults(&t);
-    const char *track = "continuous", *out = NULL;
+    const char *track = "continuous", *out = NULL, *plot = NULL;
     double fmin = 50.0, fmax = 5000.0;
     int json = 0;
     wr_decay_params dp;
@@ -51,9 +79,11 @@ int cli_decay(int argc, char **argv)
                               "write the table here (default stdout)", NULL});
     cli_opt_add(&s, (cli_opt){"json", OPT_FLAG, Q_NUMBER, &json, NULL,
                               "print a JSON summary on stdout", NULL});
+    cli_plot_option(&s, &plot, "the decay rates against frequency");
     cli_track_options(&t, &s, 0);
     int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
+    if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
     if (strcmp(track, "continuous") && strcmp(track, "discrete") && strcmp(track, "finite")) {
         cli_error(cmd.name, "--track %s: the decay rate needs an exact track with transfer "
                   "receptances (continuous, discrete or finite)", track);
@@ -92,6 +122,7 @@ int cli_decay(int argc, char **argv)
         cli_error(cmd.name, "%s", err.msg);
         return cli_exit_code(rc);
     }
+    if (plot && (rc = plot_decay(plot, track, bands, nb, wave, sum, cmd.name))) return rc;
     if (json) {
         printf("{\n  \"track\": ");
         cli_json_str(stdout, track);

@@ -451,6 +451,7 @@ harmonic plot p.png change
 sweep plot p.png change
 contact plot p.png change
 receptance plot p.png change
+decay plot p.png change
 fit plot p.png change
 roughness plot p.png change
 random plot p.png change
