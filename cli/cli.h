@@ -250,6 +250,9 @@ typedef struct cli_mb {
     double k_s, c_s, M_b;
     double pos[WR_MODEL_MAX_WHEELS]; /* resolved positions (m) */
     wr_model *model;          /* on the CLI model's track (wr_model_track, borrowed) */
+    int reusable;             /* model is on the ring whatever the load (rolling, or ring
+                                 asked for): a load loop changes its loads, not the model */
+    double built_speed;       /* the speed model was built for */
     wr_model_sleeper_passing sp[WR_MODEL_MAX_WHEELS]; /* of the last run on model */
 } cli_mb;
 
@@ -274,7 +277,8 @@ void cli_mb_free(cli_mb *o);
 /* JSON members ",n_wheels, moving, wheel {...}, track_fit {...}" (leading comma). */
 void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind);
 /* {"index", "position_m", "load_N" of wheel j (the caller adds members and the brace). */
-void cli_mb_json_wheel_head(FILE *f, const cli_mb *o, int j);
+/* {"index": j+1, "position_m", "load_N": load_N (the run's: a load loop changes the model's) */
+void cli_mb_json_wheel_head(FILE *f, const cli_mb *o, int j, double load_N);
 /* Moving runs: ",<sep>sleeper_passing_Hz: .., sleeper_passing_harmonics: [..]" of wheel j
  * (nothing if not moving; null and [] on a track without sleepers), and the same as a line. */
 void cli_mb_json_sleeper(FILE *f, const cli_mb *o, int j, const char *sep);

@@ -50,7 +50,7 @@ static void flat_json_wheels(FILE *f, const cli_mb *mb, const wr_flat_result *w)
     fprintf(f, ",\n  \"wheels\": [");
     for (int j = 0; j < mb->wheels; j++) {
         fprintf(f, "%s\n    ", j ? "," : "");
-        cli_mb_json_wheel_head(f, mb, j);
+        cli_mb_json_wheel_head(f, mb, j, wr_model_get_spec(mb->model)->load_N[j]);
         const struct { const char *k; double v; } v[] = {
             {"depth_m", w[j].depth_m}, {"critical_speed_m_s", w[j].critical_speed_m_s},
             {"max_force_N", w[j].max_force_N}, {"max_force_over_load", w[j].max_force_over_load},

@@ -43,6 +43,8 @@ typedef struct mb_case {
     const cli_mb *mb;
     const wr_harmonic_result *r; /* n_wheels */
     const double *f_eq1;         /* n_wheels */
+    const double *load_N, *u0, *Kt;     /* n_wheels, this load's (the model holds the last) */
+    const wr_model_sleeper_passing *sp; /* n_wheels, this load's */
 } mb_case;
 
 static void json_result(FILE *f, const wr_harmonic_result *r, double f_eq1, double u_eq1,
@@ -86,18 +88,17 @@ static void json_wheels(FILE *f, const mb_case *mc, double freq, const char *ind
     fprintf(f, ",\n%s  \"wheels\": [", ind);
     for (int j = 0; j < sp->n_wheels; j++) {
         const wr_harmonic_result *r = &mc->r[j];
-        double u0, Kt;
-        wr_model_contact_static(mc->mb->model, j, &u0, &Kt);
+        const double u0 = mc->u0[j], Kt = mc->Kt[j];
         fprintf(f, "%s\n%s    ", j ? "," : "", ind);
-        cli_mb_json_wheel_head(f, mc->mb, j);
+        cli_mb_json_wheel_head(f, mc->mb, j, mc->load_N[j]);
         fprintf(f, ", \"roughness_amplitude_m\": ");
         cli_json_num(f, r->amplitude_m);
         json_result(f, r, mc->f_eq1[j],
-                    wr_model_eq1_deflection_ratio(mc->mb->model, j, mc->f_eq1[j], r->amplitude_m),
+                    r->amplitude_m > 0 ? mc->f_eq1[j] / (Kt * r->amplitude_m) : (double)NAN,
                     u0, Kt, "", " ");
         fprintf(f, ", \"period_multiple\": %d, \"harmonics\": ", r->period_multiple);
         json_harmonics(f, r, freq);
-        cli_mb_json_sleeper(f, mc->mb, j, " ");
+        if (wr_model_get_spec(mc->mb->model)->moving) cli_sleeper_json(f, &mc->sp[j], " ");
         fprintf(f, "}");
     }
     fprintf(f, "\n%s  ]", ind);
@@ -127,7 +128,7 @@ static void json_case(FILE *f, const cli_model *m, const wr_harmonic_result *r, 
     if (mc && mc->mb) {
         char sep[24];
         snprintf(sep, sizeof sep, "\n%s  ", ind);
-        cli_mb_json_sleeper(f, mc->mb, 0, sep);
+        if (wr_model_get_spec(mc->mb->model)->moving) cli_sleeper_json(f, &mc->sp[0], sep);
         json_wheels(f, mc, freq, ind);
     }
     fprintf(f, "\n%s}", ind);
@@ -147,6 +148,8 @@ struct cli_hcase {
     int use_mb, nl, NW;
     wr_harmonic_result *res, *wres;
     double *wfeq, *f_eq1, *u_eq1, *u0, *Kt;
+    double *wload, *wu0, *wKt;      /* nl x NW: each load's wheel loads and static contacts */
+    wr_model_sleeper_passing *wsp;  /* nl x NW: each load's sleeper passing */
     wr_model_siso siso;      /* cli_harmonic_prepare: the one-wheel model's run */
     const char *method;      /* --method time|periodic */
     int periodic;            /* --method periodic: the periodic solver, no time domain */
@@ -183,6 +186,10 @@ void cli_harmonic_free(cli_hcase *c)
     cli_mb_free(&c->mb);
     free(c->wres);
     free(c->wfeq);
+    free(c->wload);
+    free(c->wu0);
+    free(c->wKt);
+    free(c->wsp);
     free(c->res);
     free(c->f_eq1);
     free(c->u_eq1);
@@ -324,11 +331,16 @@ int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
     c->res = calloc((size_t)nl, sizeof *c->res);
     c->wres = calloc((size_t)nl * (size_t)NW, sizeof *c->wres);
     c->wfeq = calloc((size_t)nl * (size_t)NW, sizeof *c->wfeq);
+    c->wload = calloc((size_t)nl * (size_t)NW, sizeof *c->wload);
+    c->wu0 = calloc((size_t)nl * (size_t)NW, sizeof *c->wu0);
+    c->wKt = calloc((size_t)nl * (size_t)NW, sizeof *c->wKt);
+    c->wsp = calloc((size_t)nl * (size_t)NW, sizeof *c->wsp);
     c->f_eq1 = calloc((size_t)nl, sizeof *c->f_eq1);
     c->u_eq1 = calloc((size_t)nl, sizeof *c->u_eq1);
     c->u0 = calloc((size_t)nl, sizeof *c->u0);
     c->Kt = calloc((size_t)nl, sizeof *c->Kt);
-    if (!c->res || !c->f_eq1 || !c->u_eq1 || !c->u0 || !c->Kt || !c->wres || !c->wfeq) {
+    if (!c->res || !c->f_eq1 || !c->u_eq1 || !c->u0 || !c->Kt || !c->wres || !c->wfeq ||
+        !c->wload || !c->wu0 || !c->wKt || !c->wsp) {
         cli_error(cmd.name, "out of memory");
         rc = WR_EXIT_FAIL;
         goto fail;
@@ -526,6 +538,12 @@ int cli_harmonic_compute(cli_hcase *c)
                                        cli_opt_given(&c->s, "excite") ? c->mb.excite : 0,
                                        c->wres + (size_t)l * NW, c->wfeq + (size_t)l * NW,
                                        c->mb.sp, h.fp || h.plot ? mb_history_row : NULL, &h, &err);
+            cli_mb_sleeper_save(&c->mb, c->wsp + (size_t)l * NW);
+            for (int j = 0; j < NW; j++) {
+                c->wload[(size_t)l * NW + j] = wr_model_get_spec(c->mb.model)->load_N[j];
+                wr_model_contact_static(c->mb.model, j, &c->wu0[(size_t)l * NW + j],
+                                        &c->wKt[(size_t)l * NW + j]);
+            }
         } else {
             st = wr_harmonic_run_model(c->m.model, &c->hp, !strcmp(c->m.contact, "linear"),
                                        &c->res[l], h.fp || h.plot ? history_row : NULL, &h, &err);
@@ -562,7 +580,9 @@ int cli_harmonic_write(cli_hcase *c)
     if (c->json) {
         if (nl > 1) printf("[\n");
         for (int l = 0; l < nl; l++) {
-            mb_case mc = {use_mb ? &c->mb : NULL, wres + (size_t)l * NW, wfeq + (size_t)l * NW};
+            const size_t o = (size_t)l * NW;
+            mb_case mc = {use_mb ? &c->mb : NULL, wres + o, wfeq + o, c->wload + o, c->wu0 + o,
+                          c->wKt + o, c->wsp + o};
             json_case(stdout, &c->m, &res[l], c->loads.v[l], c->freq, c->hp.amplitude_m, c->m.contact, f_eq1[l],
                       u_eq1[l], c->u0[l], c->Kt[l], nl > 1 ? "  " : "", &mc);
             printf("%s\n", nl > 1 && l + 1 < nl ? "," : "");
@@ -600,14 +620,16 @@ int cli_harmonic_write(cli_hcase *c)
             for (int k = 0; k < WR_HARMONIC_NHARM; k++) printf(" %df: %.4g", k + 1, r->harmonic_N[k]);
             printf("\n");
         }
-        if (moving) cli_mb_print_sleeper(stdout, &c->mb, 0);
+        if (moving)
+            cli_sleeper_print(stdout, &c->wsp[(size_t)l * NW],
+                              wr_model_sleeper_spacing_m(c->mb.model) > 0);
         for (int j = 0; use_mb && j < NW; j++) {
             const wr_harmonic_result *w = &wres[(size_t)l * NW + j];
             printf("  wheel %d %s %g m, %g N: max dynamic force %.6g N (eq. 1: %.6g N), min "
                    "%.6g N, loss of contact %.4g %%\n", j + 1, moving ? "from x =" : "at",
                    c->mb.pos[j] - c->mb.pos[0] +
                        (moving ? wr_model_get_spec(c->mb.model)->exact->x_m : 0.0),
-                   wr_model_get_spec(c->mb.model)->load_N[j], w->max_dynamic_force_N,
+                   c->wload[(size_t)l * NW + j], w->max_dynamic_force_N,
                    wfeq[(size_t)l * NW + j], w->min_force_N, 100 * w->loss_of_contact_fraction);
         }
     }

@@ -116,6 +116,7 @@ typedef struct mb_case {
     const double *delay_s;     /* n_wheels */
     const wr_random_stats *st; /* n_wheels, NULL with one realisation */
     const wr_model_sleeper_passing *sp; /* n_wheels (moving) */
+    const double *load_N;      /* n_wheels, this load's (a load loop changes the model's) */
 } mb_case;
 
 static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
@@ -127,9 +128,9 @@ static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
     fprintf(f, ",\n%s  \"wheels\": [", ind);
     for (int j = 0; j < N; j++) {
         const wr_random_result *q = &mc->w[j];
-        const double W = wr_model_get_spec(mc->mb->model)->load_N[j];
+        const double W = mc->load_N[j];
         fprintf(f, "%s\n%s    ", j ? "," : "", ind);
-        cli_mb_json_wheel_head(f, mc->mb, j);
+        cli_mb_json_wheel_head(f, mc->mb, j, W);
         const struct { const char *k; double v; } v[] = {
             {"roughness_delay_s", mc->delay_s[j]},
             {"max_dynamic_force_N", q->nl.max_force_N - W}, {"max_force_N", q->nl.max_force_N},
@@ -482,6 +483,7 @@ struct cli_rcase {
     wr_random_stats *wst;
     wr_model_sleeper_passing *sleep;
     double *wdelay;
+    double *wload;             /* nl x NW: each load's wheel loads */
     mb_case *mcs;
     mb_hist mobs;
     hist h;
@@ -759,10 +761,11 @@ static int alloc_results(cli_rcase *c)
     c->wst = calloc((size_t)c->nl * (size_t)c->NW, sizeof *c->wst);
     c->sleep = calloc((size_t)c->nl * (size_t)c->NW, sizeof *c->sleep);
     c->wdelay = calloc((size_t)c->nl * (size_t)c->NW, sizeof *c->wdelay);
+    c->wload = calloc((size_t)c->nl * (size_t)c->NW, sizeof *c->wload);
     c->mcs = calloc((size_t)c->nl, sizeof *c->mcs);
     c->mobs = (mb_hist){mb_hist_row, NULL, NULL, NULL, NAN};
     c->h = (hist){NULL, c->nl > 1 ? 0.0 : (double)NAN};
-    if (!c->wres || !c->wdelay || !c->mcs || !c->wst || !c->sleep) {
+    if (!c->wres || !c->wdelay || !c->mcs || !c->wst || !c->sleep || !c->wload) {
         free(c->lr);
         c->lr = NULL;
     }
@@ -818,6 +821,8 @@ int cli_random_compute(cli_rcase *c)
                     goto fail;
                 }
                 if (k == 0) cli_mb_sleeper_save(&c->mb, c->sleep + (size_t)l * c->NW);
+                for (int j = 0; k == 0 && j < c->NW; j++)
+                    c->wload[(size_t)l * c->NW + j] = wr_model_get_spec(c->mb.model)->load_N[j];
                 c->lr[l].res[k] = wk[0];
                 /* no roughness: no band need hold any force, only the mean is checked */
                 if (!c->none && (rc = check_result(cmd.name, &c->lr[l].res[k], W, k))) {
@@ -838,7 +843,8 @@ int cli_random_compute(cli_rcase *c)
                 c->lr[l].st = c->wst[(size_t)l * c->NW];
             }
             c->mcs[l] = (mb_case){&c->mb, c->wres + (size_t)l * c->nreal * c->NW, c->wdelay + (size_t)l * c->NW,
-                               c->nreal > 1 ? c->wst + (size_t)l * c->NW : NULL, c->sleep + (size_t)l * c->NW};
+                               c->nreal > 1 ? c->wst + (size_t)l * c->NW : NULL, c->sleep + (size_t)l * c->NW,
+                               c->wload + (size_t)l * c->NW};
             continue;
         }
         if ((rc = load_series(c))) goto fail;
@@ -940,6 +946,7 @@ void cli_random_free(cli_rcase *c)
     mb_random_free(&c->mb, c->wres, c->wdelay, c->mcs);
     free(c->wst);
     free(c->sleep);
+    free(c->wload);
     cli_model_free(&c->m);
     free(c);
 }

@@ -297,9 +297,11 @@ int cli_mb_spec(const cli_mb *o, const cli_model *m, double W, double speed,
  * model: the library refuses the others). */
 static void fit_notice(const wr_model_spec *sp, const char *cmd)
 {
-    if (wr_track_exact(sp->track) && (sp->time_track == WR_TIME_TRACK_RING ||
-                                      (sp->time_track == WR_TIME_TRACK_AUTO && sp->moving &&
-                                       sp->n_wheels > 1))) {
+    const wr_track_model *ex = wr_track_exact(sp->track);
+    const int sleepers = ex && (ex->kind == WR_TRACK_DISCRETE || ex->kind == WR_TRACK_FINITE);
+    if (ex && (sp->time_track == WR_TIME_TRACK_RING ||
+               (sp->time_track == WR_TIME_TRACK_AUTO && sp->moving &&
+                (sp->n_wheels > 1 || sleepers)))) {
         fprintf(stderr, "wrsim %s: building the ring track (finite elements, Bloch modes) ...\n",
                 cmd);
         return;
@@ -345,6 +347,17 @@ int cli_mb_build(cli_mb *o, const cli_model *m, double W, double speed,
     wr_model_spec sp;
     int rc;
     if ((rc = cli_mb_spec(o, m, W, speed, &sp, cmd))) return rc;
+    /* the next load of a load loop on the ring: only the wheels change (wr_model_set_load),
+     * the ring (3-5 s to build) is the track's, whatever the load; the same numbers as a
+     * model built at that load (tests/cli_multibody.sh) */
+    if (o->model && o->reusable && wr_model_track(o->model) == sp.track &&
+        (o->built_speed == speed || (isnan(o->built_speed) && isnan(speed)))) {
+        for (int j = 0; j < sp.n_wheels && !rc; j++)
+            rc = wr_model_set_load(o->model, j, sp.load_N[j], &err);
+        if (!rc) return WR_EXIT_OK;
+        cli_error(cmd, "%s", err.msg);
+        return cli_exit_code(rc);
+    }
     if (!m->quiet) fit_notice(&sp, cmd);
     wr_model_destroy(o->model);
     o->model = NULL;
@@ -352,6 +365,10 @@ int cli_mb_build(cli_mb *o, const cli_model *m, double W, double speed,
         cli_error(cmd, "%s", err.msg);
         return cli_exit_code(rc);
     }
+    wr_model_fit_report rep;
+    wr_model_fit_report_get(o->model, &rep);
+    o->reusable = rep.ring && (sp.moving || sp.time_track == WR_TIME_TRACK_RING);
+    o->built_speed = speed;
     if (!m->quiet) cli_mb_report(o->model, 0, cmd);
     return WR_EXIT_OK;
 }
@@ -448,13 +465,13 @@ void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind)
 }
 
 /* {"index": j+1, "position_m": .., "load_N": .. (no closing brace) */
-void cli_mb_json_wheel_head(FILE *f, const cli_mb *o, int j)
+void cli_mb_json_wheel_head(FILE *f, const cli_mb *o, int j, double load_N)
 {
     const wr_model_spec *sp = wr_model_get_spec(o->model);
     fprintf(f, "{\"index\": %d, \"position_m\": ", j + 1);
     cli_json_num(f, sp->position_m[j] - sp->position_m[0]);
     fprintf(f, ", \"load_N\": ");
-    cli_json_num(f, sp->load_N[j]);
+    cli_json_num(f, load_N);
 }
 
 void cli_mb_history_header(FILE *f, int N)

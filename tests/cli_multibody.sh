@@ -320,6 +320,26 @@ a = a[0] if isinstance(a, list) else a; b = b[0] if isinstance(b, list) else b
 assert a["wheels"] == b["wheels"] and a["track_time_domain"]["kind"] == "ring"
 assert "chosen_because" not in b["track_time_domain"]' "$T/roll_auto.json" "$T/roll_ring.json"
 then ok; else bad "auto: 2 rolling wheels not the ring's answer: $(cat "$T/roll_auto.err")"; fi
+# a load loop gives each load's own numbers, bit for bit those of a run at that load alone:
+# the wheels[] entries (load_N, u0, K_t, max_dynamic_force_N = max - W) and the sleeper passing
+# are each load's (before, every load showed the last load's), and on the ring the model is
+# kept and only its loads change (wr_model_set_load: the ring is built once)
+for cmdl in "harmonic --amplitude 0 --track discrete --moving --speed 20" \
+            "random --spectrum corrugated --speed 40 --seed 1 --track continuous --wheels 2 --axle-spacing 2.5"; do
+  # shellcheck disable=SC2086
+  "$W" $cmdl --load 25kN,50kN --json >"$T/ll.json" 2>"$T/ll.err"
+  # shellcheck disable=SC2086
+  "$W" $cmdl --load 25kN --json >"$T/l1.json" 2>/dev/null
+  # shellcheck disable=SC2086
+  "$W" $cmdl --load 50kN --json >"$T/l2.json" 2>/dev/null
+  if python3 -c '
+import json, sys
+two = json.load(open(sys.argv[1])); one = [json.load(open(f)) for f in sys.argv[2:]]
+assert len(two) == 2 and all(a == b for a, b in zip(two, one)), [k for k in two[0] if two[0][k] != one[0].get(k)]
+assert [w["load_N"] for w in two[0]["wheels"]][0] == 25000' "$T/ll.json" "$T/l1.json" "$T/l2.json" &&
+     { [ "${cmdl%% *}" != harmonic ] || [ "$(grep -c 'building the ring track' "$T/ll.err")" = 1 ]; }
+  then ok; else bad "a load loop (${cmdl%% *}) differs from the runs at each load: $(tail -2 "$T/ll.err")"; fi
+done
 # the ring needs the exact continuous, discrete or (regular) finite track: never ignored on another
 expect_fail 1 "needs the exact continuous, discrete or finite track" "$W" harmonic --freq 100 --time-track ring
 # the finite track on the ring: as its infinite discrete track, within the truncation it reports
