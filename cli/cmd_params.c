@@ -137,7 +137,7 @@ int cli_params(int argc, char **argv)
         printf(",\n  \"rk4_dt_max_s\": ");
         cli_json_num(stdout, dt_max);
         printf(",\n  \"rk4_stable\": %s,\n  \"track\": ",
-               m.sim.dt_s <= dt_max ? "true" : "false");
+               isnan(dt_max) ? "null" : m.sim.dt_s <= dt_max ? "true" : "false");
         cli_json_str(stdout, m.track); /* a file name may hold quotes or backslashes */
         printf(",\n  \"track_a\": [");
         for (int i = 0; i < m.tf.n; i++) printf("%s%.17g", i ? ", " : "", m.tf.a[i]);
@@ -156,9 +156,13 @@ int cli_params(int argc, char **argv)
         printf("static load W             %.6g N\n", m.sim.load_N);
         printf("Hertz constant C_H        %.6g N/m^1.5\n", m.C_H);
         printf("contact law               %s\n", m.contact);
-        printf("RK4 time step (max) dt    %.6g s (%s; RK4 stable up to %.4g s: |lambda| up to "
-               "%.4g 1/s%s)\n", m.sim.dt_s, dt_from, dt_max, lmax,
-               m.sim.dt_s <= dt_max ? "" : "; UNSTABLE at this step: --dt or --integrator exp");
+        if (isnan(dt_max))
+            printf("RK4 time step (max) dt    %.6g s (%s; RK4's limit on this model not "
+                   "computed)\n", m.sim.dt_s, dt_from);
+        else
+            printf("RK4 time step (max) dt    %.6g s (%s; RK4 stable up to %.4g s: |lambda| up to "
+                   "%.4g 1/s%s)\n", m.sim.dt_s, dt_from, dt_max, lmax,
+                   m.sim.dt_s <= dt_max ? "" : "; UNSTABLE at this step: --dt or --integrator exp");
         cli_track_print(stdout, &m);
         printf("track H(s) = B(s)/A(s)    m = %d, n = %d\n", m.tf.m, m.tf.n);
         for (int i = 0; i < m.tf.n; i++) printf("  a%-2d = %-14.6g s^-%d\n", i + 1, m.tf.a[i], i + 1);

@@ -331,9 +331,10 @@ void cli_mb_report(const wr_model *model, int notice, const char *cmd)
                 "track of the same supports: they differ by %.2g dB at most at the wheels\n", cmd,
                 rep.finite_truncation_dB);
     if (rep.fitted)
-        fprintf(stderr, "wrsim %s: track fitted: %d poles, %d states, rms %.3g dB, max %.3g dB%s\n",
+        fprintf(stderr, "wrsim %s: track fitted: %d poles, %d states, rms %.3g dB, max %.3g dB%s%s\n",
                 cmd, rep.n_poles, rep.n_states, rep.rms_dB, rep.max_dB,
-                sp->moving ? "" : rep.passivity.enforced ? ", passivity enforced" : ", passive");
+                sp->moving ? "" : rep.passivity.enforced ? ", passivity enforced" : ", passive",
+                rep.n_poles_held ? "; poles held at 4 x the band's top" : "");
     if (rep.fitted && !sp->moving && rep.n_blocks > 1)
         fprintf(stderr, "wrsim %s: the wheels form %d uncoupled groups (largest transfer "
                 "neglected %.3g of the diagonal of eq. 1): fitted as separate blocks\n", cmd,
@@ -439,6 +440,7 @@ void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind)
         cli_json_num(f, rep.rms_dB);
         fprintf(f, ", \"max_dB\": ");
         cli_json_num(f, rep.max_dB);
+        if (rep.n_poles_held) fprintf(f, ", \"poles_held\": %d", rep.n_poles_held);
         if (!sp->moving) {
             fprintf(f, ", \"n_blocks\": %d, \"decouple_tol\": ", rep.n_blocks);
             cli_json_num(f, sp->decouple_tol);

@@ -5,7 +5,8 @@ usage: answers_compare.py ANSWER NEW
 
 JSON (the output starts with '{' or '['): the same keys, lengths and strings; every number
 within RTOL |answer| + ATOL_SCALE max|answer under the same key path| (array indices do not
-count in the path, so the harmonics of one run share a scale). Anything else is read as lines:
+count in the path, so the harmonics of one run share a scale); a key ending in "residual" (a
+convergence diagnostic) within RTOL_RESIDUAL. Anything else is read as lines:
 the same number of lines, the text between numbers equal, the numbers within the same
 tolerance, their scale taken per CSV column (the field's index on a comma-separated line) or,
 on other lines, the number itself. Exit 0 when they agree, 1 with each difference listed.
@@ -16,6 +17,10 @@ import sys
 
 RTOL = 1e-6
 ATOL_SCALE = 1e-9
+# convergence diagnostics, not results: the period-to-period residual of a steady state is a
+# difference of two nearly equal periods (1e-9 of the force), which another build's rounding
+# (the sanitizer build's -O1) moves by 1e-6 of itself
+RTOL_RESIDUAL = 1e-2
 NUM = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?(?:inf|nan)\b")
 
 
@@ -86,7 +91,8 @@ def main():
         elif v != v or w != w or abs(v) == float("inf") or abs(w) == float("inf"):
             ok = repr(v) == repr(w)
         else:
-            ok = abs(v - w) <= RTOL * abs(v) + ATOL_SCALE * scale.get(path, 0.0)
+            rtol = RTOL_RESIDUAL if path.endswith("residual") else RTOL
+            ok = abs(v - w) <= rtol * abs(v) + ATOL_SCALE * scale.get(path, 0.0)
         if not ok:
             bad += 1
             if bad <= 20:

@@ -21,6 +21,8 @@ cmp_case pass "$(printf "$J" 1.0 0.001 x)" "$(printf "$J" 1.000000001 0.00100000
 cmp_case fail "$(printf "$J" 1.0 0.001 x)" "$(printf "$J" 1.00001 0.001 x)" "a 1e-5 move"
 cmp_case fail "$(printf "$J" 1.0 0.001 x)" "$(printf "$J" 1.0 0.001 y)" "a changed string"
 cmp_case fail "$(printf "$J" 1.0 0.001 x)" '{"a": 1.0, "h": [{"f_Hz": 500, "amp_N": 4321.5}], "s": "x"}\n' "a lost element"
+cmp_case pass '{"steady_state_residual": 1.1e-9}\n' '{"steady_state_residual": 1.1001e-9}\n' "a residual moved by 1e-4"
+cmp_case fail '{"steady_state_residual": 1.1e-9}\n' '{"steady_state_residual": 1.2e-9}\n' "a residual moved by 9 %"
 C='f_Hz,F_N\n100,1.5e3\n200,%s\n'
 cmp_case pass "$(printf "$C" 2.0e-3)" "$(printf "$C" 2.0000001e-3)" "CSV within tolerance"
 cmp_case fail "$(printf "$C" 2.0e-3)" "$(printf "$C" 2.1e-3)" "a moved CSV number"

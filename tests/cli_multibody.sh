@@ -3,6 +3,9 @@
 # "From the command line"). Usage: cli_multibody.sh WRSIM SRCDIR
 W="$1"; S="$2"
 . "$S/tests/clilib.sh"
+# under ASan (make test-sanitize sets ASAN_OPTIONS) the ring-building blocks are skipped; the
+# Release build (make test) runs every block
+SAN=${ASAN_OPTIONS:+1}
 cmp_json() { # A B KEYS...: relative difference of top-level keys of two JSON files <= 1e-12
   python3 - "$@" <<'PY'
 import json, sys
@@ -121,6 +124,7 @@ d=abs(a['max_dynamic_force_N']/b['max_dynamic_force_N']-1); e=20*math.log10(a['m
 print('continuous moving vs slow:',d,' vs fixed:',e,'dB  no roughness:',z['max_dynamic_force_N'],'N')
 sys.exit(0 if d<1e-9 and abs(e)<0.5 and a['sleeper_passing_Hz'] is None and a['sleeper_passing_harmonics']==[] and a['moving'] and abs(z['max_dynamic_force_N'])<1e-6 else 1)" \
   && ok || bad "moving on the continuous track differs from the fixed one"
+if [ -z "$SAN" ]; then # the sanitizer build skips this block: each run builds a ring (~20 s under ASan)
 # 5b. the sleeper-passing force at 50 kN with no roughness grows with speed (first harmonic
 #     at V/d; on the ring track, auto's choice since issue 17, measured 56.6, 276.1, 1673.4 N
 #     at 10, 20, 40 m/s; the fitted moving track, before, 42, 197, 1160 N; the periodic solver
@@ -150,6 +154,7 @@ import json,sys; a=json.load(open('$T/fm.json')); sys.exit(0 if a['sleeper_passi
   && ok || bad "flat --moving: no sleeper passing"
 "$W" sweep --fmin 200 --fmax 200 --track discrete --moving --speed 30 2>/dev/null >"$T/sw.csv"
 head -1 "$T/sw.csv" | grep -q ',sleeper_passing_Hz,sleeper_passing_1_N$' && ok || bad "sweep --moving columns"
+fi
 # 5d. a saved or MDOF track has no position along the rail
 "$W" fit --track continuous --save "$T/fit.json" >/dev/null 2>&1
 expect_fail 1 "has no position along the rail" "$W" harmonic --freq 300 --moving --speed 30 --track "$T/fit.json"
@@ -267,6 +272,7 @@ t = d["track_time_domain"]
 assert t["kind"] == "ring" and "3 x 3 track fit is not accurate enough" in t["chosen_because"], t
 assert d["n_wheels"] == 3 and d["converged"]' "$T/auto3.json"
 then ok; else bad "auto: 3 fixed wheels on the ring: $(cat "$T/auto3.err")"; fi
+if [ -z "$SAN" ]; then # the sanitizer build skips this block: each run builds a ring (~20 s under ASan)
 # a stiff track (UIC60 on 500 MN/m pads) at 30 m/s (issues 17, 18): the track's fits had a
 # pole far above their band (61 kHz one wheel, |lambda| = 6.0e5 1/s moving) that the default
 # step could not integrate. The fits now hold their poles within 4 x the band's top, and
@@ -287,6 +293,7 @@ d = json.load(open(sys.argv[1])); f = d["track_model"]["fit"]
 assert f["poles_held"] == 1 and f["pole_max_Hz"] == 20000, f
 assert abs(d["dt_s"] - 0.002 / 205) < 1e-12 and d["converged"] and d["max_dynamic_force_N"] > 0, d' "$T/stifff.json"
 then ok; else bad "fit: the stiff moving track at the default step: $(cat "$T/stifff.err")"; fi
+fi
 # one wheel rolling on the default discrete track: auto is the ring (issue 17), a split names
 # the fitted track
 "$W" harmonic --amplitude 0 --track discrete --moving --speed 20 --load 50kN --json 2>"$T/mv1.err" >"$T/mv1.json"
@@ -320,6 +327,7 @@ a = a[0] if isinstance(a, list) else a; b = b[0] if isinstance(b, list) else b
 assert a["wheels"] == b["wheels"] and a["track_time_domain"]["kind"] == "ring"
 assert "chosen_because" not in b["track_time_domain"]' "$T/roll_auto.json" "$T/roll_ring.json"
 then ok; else bad "auto: 2 rolling wheels not the ring's answer: $(cat "$T/roll_auto.err")"; fi
+if [ -z "$SAN" ]; then # the sanitizer build skips this block: each run builds a ring (~20 s under ASan)
 # a load loop gives each load's own numbers, bit for bit those of a run at that load alone:
 # the wheels[] entries (load_N, u0, K_t, max_dynamic_force_N = max - W) and the sleeper passing
 # are each load's (before, every load showed the last load's), and on the ring the model is
@@ -340,8 +348,10 @@ assert [w["load_N"] for w in two[0]["wheels"]][0] == 25000' "$T/ll.json" "$T/l1.
      { [ "${cmdl%% *}" != harmonic ] || [ "$(grep -c 'building the ring track' "$T/ll.err")" = 1 ]; }
   then ok; else bad "a load loop (${cmdl%% *}) differs from the runs at each load: $(tail -2 "$T/ll.err")"; fi
 done
+fi
 # the ring needs the exact continuous, discrete or (regular) finite track: never ignored on another
 expect_fail 1 "needs the exact continuous, discrete or finite track" "$W" harmonic --freq 100 --time-track ring
+if [ -z "$SAN" ]; then # the sanitizer build skips this block: each run builds a ring (~20 s under ASan)
 # the finite track on the ring: as its infinite discrete track, within the truncation it reports
 # (201 supports: 3.5e-4 dB at the wheels, tests/test_ring.c); 41 supports rolling 10 m toward an
 # end differ by more than 0.1 dB and are refused naming --n-supports; the fit refuses rolling
@@ -354,6 +364,7 @@ assert d["converged"] and d["wheels"][1]["max_dynamic_force_N"] > 0' "$T/fin.jso
 then ok; else bad "finite track on the ring: $(cat "$T/fin.err")"; fi
 expect_fail 1 "give more supports (--n-supports)" "$W" harmonic --amplitude 0 --track finite --n-supports 41 --moving --speed 20 --load 50kN
 expect_fail 1 "the fitted moving track needs the discrete track" "$W" harmonic --amplitude 0 --track finite --moving --speed 20 --time-track fit
+fi
 expect_fail 1 "must be auto, fit or ring" "$W" harmonic --freq 100 --track discrete --time-track modal
 expect_fail 1 "not to the ring track" "$W" harmonic --freq 100 --track discrete --moving --speed 20 --time-track ring --moving-split C
 expect_fail 1 "not to the ring track" "$W" harmonic --freq 100 --track discrete --wheels 2 --axle-spacing 2.5 --moving --speed 20 --moving-split C

@@ -336,6 +336,47 @@ static void invalid_fit_inputs_are_rejected(void **st)
     assert_int_equal(wr_fit(&p, K, f, h, NULL, &e), WR_EINVAL);
 }
 
+/* The pole limit (wr_fit_params.pole_max_rad_s): a receptance of two modes plus a flat
+ * residual that the free fit spreads over fast real poles (at about 60 and 260 kHz). Held at
+ * 20 kHz they stay distinct (two at one point made the residue fit rank-deficient), every pole
+ * is within the limit, the count is reported, and the fit stays accurate over the band; with no
+ * limit nothing is held. */
+static void fast_poles_are_held_distinct(void **state)
+{
+    (void)state;
+    enum { KF = 200 };
+    double ff[KF];
+    double complex hf[KF];
+    const double w1 = TWO_PI * 300.0, w2 = TWO_PI * 1500.0;
+    for (int k = 0; k < KF; k++) {
+        ff[k] = 50.0 * pow(100.0, (double)k / (KF - 1));
+        const double complex s = CMPLX(0.0, TWO_PI * ff[k]);
+        hf[k] = 1e-9 / (s * s / (w1 * w1) + 0.1 * s / w1 + 1.0) +
+               5e-10 / (s * s / (w2 * w2) + 0.05 * s / w2 + 1.0) +
+               2e-10 / (1.0 + s / (TWO_PI * 60e3)) + 1e-10 / (1.0 + s / (TWO_PI * 150e3)) +
+               5e-11 / (1.0 + s / (TWO_PI * 400e3));
+    }
+    wr_fit_params p;
+    wr_fit_params_default(&p);
+    p.method = WR_FIT_VECTOR;
+    p.n = 6;
+    p.m = 5;
+    wr_fit_result r0, r1;
+    wr_error e = {0};
+    assert_int_equal(wr_fit(&p, KF, ff, hf, &r0, &e), WR_OK);
+    assert_int_equal(r0.n_poles_held, 0);
+    int fast = 0;
+    for (int j = 0; j < r0.n_poles; j++) fast += cabs(r0.poles[j]) > TWO_PI * 20e3;
+    assert_true(fast >= 2);
+    p.pole_max_rad_s = TWO_PI * 20e3;
+    if (wr_fit(&p, KF, ff, hf, &r1, &e)) fail_msg("held fit: %s", e.msg);
+    for (int j = 0; j < r1.n_poles; j++) assert_true(cabs(r1.poles[j]) <= p.pole_max_rad_s * (1 + 1e-9));
+    print_message("free fit: %d poles above 20 kHz, rms %.2e dB; held: %d held, rms %.3f dB, max "
+                  "%.3f dB\n", fast, r0.rms_dB, r1.n_poles_held, r1.rms_dB, r1.max_dB);
+    assert_int_equal(r1.n_poles_held, fast);
+    assert_true(r1.max_dB < 0.5);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -347,6 +388,7 @@ int main(void)
         cmocka_unit_test(overparameterised_fit_is_reported_ill_conditioned),
         cmocka_unit_test(tf_json_round_trip_is_exact_and_rejects_bad_files),
         cmocka_unit_test(invalid_fit_inputs_are_rejected),
+        cmocka_unit_test(fast_poles_are_held_distinct),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -80,9 +80,9 @@ typedef struct wr_fit_result {
     double f_max_dB_Hz;                     /* where |e_dB| is largest */
     double tf_dev_dB;  /* max |20 log10| of (polynomial form / pole-residue form) */
     int iterations;    /* SK + GN (invfreqs) or VF iterations */
-    int n_poles_held;  /* poles of the result at the pole_max_rad_s limit (conjugates counted) */
     int n_bands;
     wr_fit_band_error bands[WR_MAX_BANDS];
+    int n_poles_held;  /* vector fitting: poles held at pole_max_rad_s (conjugates counted) */
 } wr_fit_result;
 
 /* Defaults: invfreqs, n = 4, m = 3 (TM 852 Table 2), omega_ref = 2 pi 1000 rad/s,

@@ -85,8 +85,10 @@ enum { WR_INTEGRATOR_AUTO = 0, WR_INTEGRATOR_RK4 = 1, WR_INTEGRATOR_EXP = 2 };
 #define WR_MODEL_FIT_MAX_LIMIT_DB 12.0
 /* A finite track of identical, equally spaced supports runs on the ring as the infinite
  * discrete track of the same supports when their point receptances differ by at most this at
- * every wheel (1/3-octave centres 20 Hz - 5 kHz; moving: also where each wheel is after
- * WR_MODEL_FINITE_RING_CHECK_S of travel). 201 supports (the default): about 0.002 dB. */
+ * every wheel (1/3-octave centres 20 Hz - 5 kHz; moving: also where each wheel is half-way
+ * through and at the end of max(WR_MODEL_FINITE_RING_CHECK_S, moving_t_skip_s + the analysed
+ * time) of travel; a longer run, e.g. a long random record, goes unchecked beyond). 201
+ * supports (the default): 3.5e-4 dB for fixed wheels. */
 #define WR_MODEL_FINITE_RING_MAX_DB 0.1
 #define WR_MODEL_FINITE_RING_CHECK_S 0.5
 
@@ -170,12 +172,14 @@ typedef struct wr_model_fit_report {
     double decoupled_max_ratio;    /* the largest |alpha_ij| / sqrt(|D_i D_j|) neglected */
     int ring;                      /* 1: the exact ring track (wrsim/ring.h), not a fit */
     char ring_reason[512];         /* time_track AUTO chose the ring: why ("" otherwise) */
-    double finite_truncation_dB;   /* ring on a finite track: the largest |dB| between its and
-                                      the infinite track's point receptance at the wheels */
     double ring_length_m;          /* its length; n_poles = its modes, n_states its states;
                                       rms_dB / max_dB: its point receptance at wheel 1 (and,
                                       moving, over the bay) against the exact one, 1/3-octave
                                       centres 100 Hz - 3.15 kHz */
+    double finite_truncation_dB;   /* ring on a finite track: the largest |dB| between its and
+                                      the infinite track's point receptance at the wheels */
+    int n_poles_held;              /* fitted: poles held at the fits' limit (conjugates
+                                      counted; WR_FIT_POLE_MAX_FACTOR) */
 } wr_model_fit_report;
 
 /* The N x N fit settings wr_model_create uses for s: each of fit_poles, fit_fmin_Hz,

@@ -75,6 +75,8 @@ WR_API int wr_moving_track_create(const wr_track_model *tm, double period_m,
 WR_API void wr_moving_track_destroy(wr_moving_track *mt);
 WR_API double wr_moving_track_period(const wr_moving_track *mt);
 WR_API int wr_moving_track_n_poles(const wr_moving_track *mt); /* every pole (conjugates counted) */
+/* the poles its fit held at WR_FIT_POLE_MAX_FACTOR x its top frequency (conjugates counted) */
+WR_API int wr_moving_track_n_poles_held(const wr_moving_track *mt);
 /* Fit error over the M grid positions and the fit frequencies: rms and max of
  * 20 log10 |alpha_fit / alpha| (dB). */
 WR_API void wr_moving_track_fit_error(const wr_moving_track *mt, double *rms_dB, double *max_dB);

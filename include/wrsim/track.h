@@ -189,8 +189,9 @@ WR_API void wr_finite_track_destroy(wr_finite_track *ft);
 WR_API int wr_finite_track_receptance(wr_finite_track *ft, double x_force_m, double x_resp_m,
                                double f_Hz, wr_complex *alpha_m_N, wr_error *err);
 /* The infinite discrete track of the same rail and supports (td, its quadrature defaults):
- * WR_OK when the n >= 2 supports are identical (one wr_support) and equally spaced (within
- * 1e-9 of the spacing), else WR_EINVAL saying which (err may be NULL). The ring track carries
+ * WR_OK when the n >= 2 supports are identical (one wr_support), equally spaced (within 1e-9
+ * of the spacing) and at whole spacings from x = 0, else WR_EINVAL saying which (err may be
+ * NULL). The ring track carries
  * the finite track as this, within its measured truncation (docs/multibody.md). */
 WR_API int wr_finite_track_as_discrete(const wr_finite_track *ft, wr_track_discrete *td,
                                        wr_error *err);

@@ -21,9 +21,9 @@ import numpy as np
 
 __all__ = ["harmonic", "receptance", "random", "roughness", "set_num_threads",
            "get_num_threads", "library_version", "WrsimError", "WrsimValueError"]
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
-_SONAME = "libwrsim.so.0.1"  # the ABI this package is written for (major.minor while 0.x)
+_SONAME = "libwrsim.so.0.2"  # the ABI this package is written for (major.minor while 0.x)
 
 
 class WrsimError(RuntimeError):

@@ -323,8 +323,7 @@ int wr_fit(const wr_fit_params *p, int npts, const double *f_Hz, const double co
     if ((rc = wr_tf_check(&out->tf, err)) || (rc = wr_tf_check_stable(&out->tf, err)))
         goto fail;
     out->iterations = sc.iterations;
-    for (int j = 0; j < n && sc.pole_max > 0.0; j++)
-        out->n_poles_held += cabs(sc.p[j]) >= sc.pole_max * (1.0 - 1e-12);
+    out->n_poles_held = sc.n_held; /* vector fitting only: invfreqs has no limit */
     double dev = 0.0;
     for (int k = 0; k < npts; k++) {
         double complex Hp = 0.0;

@@ -35,6 +35,7 @@ typedef struct wr_fit_scaled {
     double complex p[WR_TF_MAX_ORDER], r[WR_TF_MAX_ORDER]; /* H' = sum r/(s - p) */
     int iterations;
     double pole_max;    /* in: vector fitting's pole limit, scaled (0: none) */
+    int n_held;         /* out: poles held at it (conjugates counted) */
 } wr_fit_scaled;
 
 /* min || M x - rhs ||_2 on d->M (rows x cols) and d->rhs, by SVD (dgelsd) after scaling
@@ -65,8 +66,9 @@ int wr_vf_start_poles(int N, double wmin, double wmax, wr_vf_pole *P);
 /* New poles = zeros of sigma (eig(A_r - b_r ct'/dt)), flipped stable, sorted; H: N*N work. */
 int wr_vf_relocate(int N, int *ns, wr_vf_pole *P, const double *ct, double dt, double *H,
                    wr_error *err);
-/* Every pole with |p| > pmax moved to |p| = pmax along its ray (pmax <= 0: none), scaled. */
-void wr_vf_hold_poles(int ns, wr_vf_pole *P, double pmax);
+/* Every pole with |p| > pmax moved to |p| = pmax along its ray (pmax <= 0: none), scaled; the
+ * k-th real one (k = 0, 1, ..) to pmax (1 - 0.05 k), so that held poles stay distinct. */
+int wr_vf_hold_poles(int ns, wr_vf_pole *P, double pmax); /* returns the poles held */
 
 int wr_fit_invfreqs(const wr_fit_params *p, wr_fit_data *d, wr_fit_scaled *out,
                     wr_error *err);

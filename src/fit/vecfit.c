@@ -160,12 +160,18 @@ int wr_vf_relocate(int N, int *ns, wr_vf_pole *P, const double *ct, double dt, d
     return WR_OK;
 }
 
-void wr_vf_hold_poles(int ns, wr_vf_pole *P, double pmax)
+int wr_vf_hold_poles(int ns, wr_vf_pole *P, double pmax)
 {
+    /* the k-th real pole beyond the limit goes to -pmax (1 - 0.05 k): held poles stay distinct
+     * (two at one point would make the residue fit rank-deficient) */
+    int k = 0, held = 0;
     for (int i = 0; i < ns && pmax > 0.0; i++) {
         const double a = cabs(P[i].p);
-        if (a > pmax) P[i].p *= pmax / a;
+        if (a <= pmax) continue;
+        P[i].p *= (P[i].pair ? pmax : pmax * (1.0 - 0.05 * k++)) / a;
+        held += P[i].pair ? 2 : 1;
     }
+    return held;
 }
 
 int wr_fit_vector(const wr_fit_params *p, wr_fit_data *d, wr_fit_scaled *out, wr_error *err)
@@ -196,7 +202,7 @@ int wr_fit_vector(const wr_fit_params *p, wr_fit_data *d, wr_fit_scaled *out, wr
     }
 
     /* Residues with the final poles, a fast one held at the limit first. */
-    wr_vf_hold_poles(ns, P, out->pole_max);
+    out->n_held = wr_vf_hold_poles(ns, P, out->pole_max);
     for (int k = 0; k < K; k++) {
         double w = sqrt(d->wt[k]);
         wr_vf_basis(ns, P, d->s[k], phi);

@@ -217,15 +217,13 @@ int wr_mimo_fit_create(const wr_mimo_fit_params *prm, int N, int K, const double
         if (move < prm->vf_tol) break;
     }
     /* residues of every entry with the common poles, a fast one held at the limit first */
-    wr_vf_hold_poles(ns, P, prm->pole_max_rad_s / wref);
+    m->n_poles_held = wr_vf_hold_poles(ns, P, prm->pole_max_rad_s / wref);
     for (int k = 0; k < K; k++) wr_vf_basis(ns, P, s[k], phi + (size_t)k * n);
     m->N = N;
     m->n = n;
     for (int i = 0, q = 0; i < ns; i++) {
         m->poles[q++] = wref * P[i].p;
         if (P[i].pair) m->poles[q++] = wref * conj(P[i].p);
-        if (prm->pole_max_rad_s > 0.0 && wref * cabs(P[i].p) >= prm->pole_max_rad_s * (1.0 - 1e-12))
-            m->n_poles_held += P[i].pair ? 2 : 1;
     }
     for (int p = 0, e = 0; p < N; p++)
         for (int q = p; q < N; q++, e++) {

@@ -195,6 +195,7 @@ static int fit_block(wr_model *m, int n, const int *idx, int blk, int nblk, int 
     int rc = wr_mimo_fit_create(&fp, n, K, f, hb, &fit, err);
     if (rc) goto done;
     *npoles = fit->n;
+    m->rep.n_poles_held += fit->n_poles_held;
     rc = wr_mimo_fit_enforce_passivity(fit, K, f, hb, s->pass_fmin_Hz, s->pass_fmax_Hz,
                                        s->pass_points, 20, pr, err);
     if (rc == WR_ECONVERGE) {
@@ -404,6 +405,7 @@ static int make_moving(wr_model *m, wr_error *err)
     wr_moving_track_fit_error(m->mt, &rms, &mx);
     m->rep.fitted = 1;
     m->rep.n_poles = wr_moving_track_n_poles(m->mt);
+    m->rep.n_poles_held = wr_moving_track_n_poles_held(m->mt);
     m->rep.n_states = m->rep.n_poles;
     m->rep.rms_dB = rms;
     m->rep.max_dB = mx;
@@ -443,9 +445,18 @@ static int finite_truncation(wr_model *m, const double *x0, wr_error *err)
     const wr_model_spec *s = &m->spec;
     double worst = 0.0, wx = 0.0, wf = 0.0;
     int wj = 0;
+    /* a rolling wheel: where it stands, half-way and at the end of the harmonic run's window
+     * (skip + analysed time, at least WR_MODEL_FINITE_RING_CHECK_S) */
+    double T = 0.0;
+    if (s->moving) {
+        const double d = m->ring_tm.discrete.d_m;
+        const double ta = s->moving_t_analyse_s > 0 ? s->moving_t_analyse_s
+                                                    : fmax(0.25, 4.0 * d / s->speed_m_s);
+        T = fmax(WR_MODEL_FINITE_RING_CHECK_S, s->moving_t_skip_s + ta);
+    }
     for (int j = 0; j < s->n_wheels; j++)
-        for (int k = 0; k < (s->moving ? 2 : 1); k++) {
-            const double x = x0[j] + (k ? s->speed_m_s * WR_MODEL_FINITE_RING_CHECK_S : 0.0);
+        for (int k = 0; k < (s->moving ? 3 : 1); k++) {
+            const double x = x0[j] + (k ? s->speed_m_s * T * k / 2.0 : 0.0);
             for (int b = 13; b <= 37; b++) {
                 const double f = pow(10.0, b / 10.0);
                 wr_complex af, ad;
@@ -488,7 +499,8 @@ static int make_ring(wr_model *m, wr_error *err)
     }
     const wr_track_model *rtm = &m->ring_tm;
     const double xa = rtm->kind == WR_TRACK_DISCRETE ? s->exact->x_m : 0.0;
-    for (int j = 0; j < N; j++) x0[j] = xa + s->position_m[j];
+    /* relative to wheel 1, as the fits place them (position_m is relative) */
+    for (int j = 0; j < N; j++) x0[j] = xa + s->position_m[j] - s->position_m[0];
     if (s->exact->kind == WR_TRACK_FINITE) {
         int rc = finite_truncation(m, x0, err);
         if (rc) return rc;
@@ -648,6 +660,11 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
                               "--fit-fmax) or use the discrete track", why);
         }
     }
+    /* while a finite track's work space exists (wr_model_sleeper_spacing_m) */
+    if (!rc)
+        m->sleeper_d_m = m->rep.ring ? (m->ring_tm.kind == WR_TRACK_DISCRETE
+                                            ? m->ring_tm.discrete.d_m : 0.0)
+                                     : wr_track_model_sleeper_spacing_m(m->spec.exact);
     /* The finite track's solver work space served the fit only (fit_mimo writes to it): free
      * it, and show the track's own exact model, the same model, in the spec from now on. */
     if (!rc && m->live.finite) {
@@ -824,9 +841,7 @@ void wr_model_sp_reset(const wr_model *m, wr_model_sleeper_passing *sp)
 
 double wr_model_sleeper_spacing_m(const wr_model *m)
 {
-    /* on the ring, the track it carries (a finite track's work space is gone after creation) */
-    if (m->rep.ring) return m->ring_tm.kind == WR_TRACK_DISCRETE ? m->ring_tm.discrete.d_m : 0.0;
-    return wr_track_model_sleeper_spacing_m(m->spec.exact);
+    return m->sleeper_d_m; /* at creation (a finite track's work space is gone after it) */
 }
 
 int wr_model_sp_update(const wr_model *m, const double *f_N, size_t n, size_t stride,

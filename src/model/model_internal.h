@@ -15,6 +15,7 @@ struct wr_model {
     wr_track_model ring_tm; /* the track the ring is built on: spec.exact, or for a regular
                                finite track its infinite discrete track */
     double sp_period_m;    /* moving: the period of the track along the rail (d; 1 m continuous) */
+    double sleeper_d_m;    /* the sleeper spacing the wheels pass (0: none), set at creation */
     wr_model_fit_report rep;
     double u0[WR_MODEL_MAX_WHEELS], K_t[WR_MODEL_MAX_WHEELS];
     wr_roughness_input zero; /* r = 0 */

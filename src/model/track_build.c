@@ -52,7 +52,8 @@ static int fit_points(const wr_track_spec *s, int discrete, int n, const double 
     fp.m = s->fit_num >= 0 ? s->fit_num : fp.n - 1;
     /* no pole far above the band: a fast real pole standing for the residual flexibility
      * would set the time step (a UIC60 rail on stiff pads put one at 61-111 kHz) */
-    fp.pole_max_rad_s = 2.0 * M_PI * WR_FIT_POLE_MAX_FACTOR * s->fit_fmax_Hz;
+    if (fp.method == WR_FIT_VECTOR) /* invfreqs has no pole limit */
+        fp.pole_max_rad_s = 2.0 * M_PI * WR_FIT_POLE_MAX_FACTOR * s->fit_fmax_Hz;
     rep->method = fp.method;
     wr_error e = {0};
     int rc = wr_fit(&fp, n, f, h, &rep->fit, &e);

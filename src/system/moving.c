@@ -90,6 +90,7 @@ typedef struct spline2 {
 struct wr_moving_track {
     double d;
     int M, n, ns;                 /* grid, every pole, distinct poles */
+    int n_held;                   /* poles held at the fits' limit (conjugates counted) */
     wr_vf_pole P[WR_MIMO_MAX_POLES]; /* distinct poles (rad/s, unscaled) */
     double complex *r;            /* ns x M residues on the grid */
     double h;                     /* grid step d/M */
@@ -260,6 +261,7 @@ int wr_moving_track_create(const wr_track_model *tm, double d, const wr_moving_f
     mt->d = d;
     mt->M = M;
     mt->n = mf->n;
+    mt->n_held = mf->n_poles_held;
     for (int j = 0; j < mf->n;) {
         mt->P[mt->ns].p = mf->poles[j];
         mt->P[mt->ns].pair = cimag(mf->poles[j]) > 0.0;
@@ -369,6 +371,7 @@ done:
 
 double wr_moving_track_period(const wr_moving_track *mt) { return mt->d; }
 int wr_moving_track_n_poles(const wr_moving_track *mt) { return mt->n; }
+int wr_moving_track_n_poles_held(const wr_moving_track *mt) { return mt->n_held; }
 
 void wr_moving_track_fit_error(const wr_moving_track *mt, double *rms_dB, double *max_dB)
 {

@@ -8,8 +8,8 @@
  * per metre (N/m^2; wr_rail_waves_compute, model.md 2.3-2.5). alpha (m/N): the transfer
  * receptance from the force at x_F; |alpha|^2 averaged over the band's frequencies before the
  * ratio. S by the trapezoid rule on x_n = n h (h the step, m) until the ratio falls below
- * 10^(-down/10) or x reaches max_m, plus the tail r_N / (2 beta), 2 beta = ln(r_{N-1}/r_N)/h
- * (1/m) when the last step decays. Sources: EN 15461:2008 (the summation formula); Thompson,
+ * 10^(-down/10) or x reaches max_m, plus the tail r_N / (2 beta), 2 beta = ln(r_{N-b}/r_N)/(b h)
+ * (1/m) over the last whole bay (b h = d; b = 1 without sleepers) when it decays. Sources: EN 15461:2008 (the summation formula); Thompson,
  * Railway Noise and Vibration (Elsevier, 2009) section 3.6.
  */
 #include <complex.h>
@@ -95,22 +95,33 @@ int wr_track_decay_sum(const wr_track_model *tm, double fc_Hz, const wr_decay_pa
     for (int i = 0; i < nf; i++)
         f[i] = nf == 1 ? fc_Hz : fc_Hz * pow(2.0, (-1.0 + 2.0 * i / (nf - 1)) / 6.0);
     const double xF = tm->kind == WR_TRACK_CONTINUOUS ? 0.0 : tm->x_m;
-    double p0, prev = 1.0, S = 0.0, r = 1.0, x = 0.0;
-    if ((rc = band_power(tm, xF, 0.0, nf, f, a, &p0, err))) return rc;
+    const int nmax = (int)ceil(p->max_m / h);
+    double *rr = malloc(sizeof(double) * (size_t)(nmax + 1)); /* the ratios r_n */
+    if (!rr) return wr_error_set(err, WR_ENOMEM, "decay: out of memory for %d positions", nmax);
+    double p0, S = 0.0;
+    int n = 0;
+    if ((rc = band_power(tm, xF, 0.0, nf, f, a, &p0, err))) goto done;
+    rr[0] = 1.0;
     const double stop = pow(10.0, -p->down_dB / 10.0);
-    for (int n = 1; r > stop && x < p->max_m; n++) {
-        x = n * h;
+    while (rr[n] > stop && n < nmax) {
         double pw;
-        if ((rc = band_power(tm, xF, x, nf, f, a, &pw, err))) return rc;
-        prev = r;
-        r = pw / p0;
-        S += 0.5 * h * (prev + r);
+        if ((rc = band_power(tm, xF, (n + 1) * h, nf, f, a, &pw, err))) goto done;
+        rr[n + 1] = pw / p0;
+        S += 0.5 * h * (rr[n] + rr[n + 1]);
+        n++;
     }
-    const double two_beta = log(prev / r) / h;
-    if (two_beta > 0.0 && isfinite(two_beta)) S += r / two_beta; /* the tail beyond x */
+    /* the tail beyond x_n: the decay over the last whole bay (the response is modulated within
+     * a bay), or the last step off the sleepers */
+    const int back = d > 0.0 ? (int)fmax(1.0, round(d / h)) : 1;
+    if (n >= back) {
+        const double two_beta = log(rr[n - back] / rr[n]) / (back * h);
+        if (two_beta > 0.0 && isfinite(two_beta)) S += rr[n] / two_beta;
+    }
     *decay_dB_m = 0.5 * WR_DB_PER_NEPER / S; /* 10 log10(e) / S */
-    if (reach_m) *reach_m = x;
-    return WR_OK;
+    if (reach_m) *reach_m = n * h;
+done:
+    free(rr);
+    return rc;
 }
 
 int wr_track_decay_bands(const wr_track_model *tm, int n, const double *fc_Hz,

@@ -165,6 +165,11 @@ int wr_finite_track_as_discrete(const wr_finite_track *ft, wr_track_discrete *td
             return wr_error_set(err, WR_EINVAL, "the finite track's supports are not equally "
                                 "spaced (supports %d and %d are %g m apart, the mean spacing is "
                                 "%g m)", i, i + 1, ft->x[i] - ft->x[i - 1], d);
+    const double off = fmod(ft->x[0], d);
+    if (!(fmin(fabs(off), d - fabs(off)) <= 1e-9 * d))
+        return wr_error_set(err, WR_EINVAL, "the finite track's supports are not at whole "
+                            "spacings from x = 0 (the first at %g m, spacing %g m): the ring "
+                            "puts its sleepers at k d", ft->x[0], d);
     wr_track_discrete_default(td);
     td->rail = ft->rail;
     td->support = ft->sup[0];
