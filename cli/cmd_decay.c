@@ -47,8 +47,9 @@ int cli_decay(int argc, char **argv)
         "                   EN 15461 on a uniform grid (--step), band-averaged (--points-per-band),\n"
         "                   until the response is 40 dB down (at most --max-distance).\n"
         "CSV columns f_Hz,decay_wave_dB_m,decay_sum_dB_m (the wave empty off the continuous\n"
-        "track); --json: {track_model, bands: [{f_Hz, decay_wave_dB_m, decay_sum_dB_m,\n"
-        "reach_m}]}. The discrete track takes about a minute (method B at every position).",
+        "track); --json: {track, force_position_m, points_per_band, bands: [{f_Hz,\n"
+        "decay_wave_dB_m, decay_sum_dB_m, reach_m}]}. The discrete track takes about half a\n"
+        "minute (method B at every position).",
         "  wrsim decay --track continuous\n"
         "  wrsim decay --track discrete --pad-stiffness-per-support 150MN/m --json\n"
         "  wrsim decay --track discrete --fmin 500 --fmax 2000 --out tdr.csv"};
