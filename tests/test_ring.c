@@ -150,13 +150,11 @@ static void causal(wr_track_model *tm)
 static int VISCOUS; /* ring_model: the viscous track */
 static int CAUSAL;  /* ring_model: the causal track */
 
-static wr_model *ring_model(wr_track_kind kind, int N, double spacing, double W, int moving,
-                            double V, wr_track_model *tm)
+/* The ring model of N wheels spacing apart at load W on the track tm (as given); NULL with
+ * the refusal in *e. */
+static wr_model *ring_model_on(wr_track_model *tm, int N, double spacing, double W, int moving,
+                               double V, wr_error *e)
 {
-    wr_error e = {0};
-    wr_track_model_default(tm, kind);
-    if (VISCOUS) viscous(tm);
-    if (CAUSAL) causal(tm);
     wr_model_spec s;
     wr_model_spec_default(&s);
     s.n_wheels = N;
@@ -169,7 +167,19 @@ static wr_model *ring_model(wr_track_kind kind, int N, double spacing, double W,
     s.moving = moving;
     s.speed_m_s = V;
     wr_model *m = NULL;
-    if (wr_model_create(&s, &m, &e)) fprintf(stderr, "%s\n", e.msg);
+    wr_model_create(&s, &m, e);
+    return m;
+}
+
+static wr_model *ring_model(wr_track_kind kind, int N, double spacing, double W, int moving,
+                            double V, wr_track_model *tm)
+{
+    wr_error e = {0};
+    wr_track_model_default(tm, kind);
+    if (VISCOUS) viscous(tm);
+    if (CAUSAL) causal(tm);
+    wr_model *m = ring_model_on(tm, N, spacing, W, moving, V, &e);
+    if (!m) fprintf(stderr, "%s\n", e.msg);
     return m;
 }
 
@@ -528,22 +538,6 @@ static wr_finite_track *finite_track(int n_half, int differ, wr_track_model *tm)
     return ft;
 }
 
-static wr_model *finite_ring_model(wr_track_model *tm, int N, wr_error *e)
-{
-    wr_model_spec s;
-    wr_model_spec_default(&s);
-    s.n_wheels = N;
-    for (int j = 0; j < N; j++) {
-        s.position_m[j] = 2.5 * j;
-        s.load_N[j] = 50e3;
-    }
-    s.exact = tm;
-    s.time_track = WR_TIME_TRACK_RING;
-    wr_model *m = NULL;
-    wr_model_create(&s, &m, e);
-    return m;
-}
-
 static void test_finite_track(void **state)
 {
     (void)state;
@@ -551,7 +545,7 @@ static void test_finite_track(void **state)
     wr_track_model tm;
     wr_finite_track *ft = finite_track(100, 0, &tm);
     assert_non_null(ft);
-    wr_model *m = finite_ring_model(&tm, 2, &e);
+    wr_model *m = ring_model_on(&tm, 2, 2.5, 50e3, 0, NAN, &e);
     if (!m) fail_msg("%s", e.msg);
     wr_model_fit_report rep;
     wr_model_fit_report_get(m, &rep);
@@ -588,12 +582,12 @@ static void test_finite_track(void **state)
     wr_finite_track_destroy(ft);
     /* 21 supports: the ends are near the wheels */
     ft = finite_track(10, 0, &tm);
-    assert_null(finite_ring_model(&tm, 2, &e));
+    assert_null(ring_model_on(&tm, 2, 2.5, 50e3, 0, NAN, &e));
     assert_non_null(strstr(e.msg, "--n-supports"));
     wr_finite_track_destroy(ft);
     /* a sleeper whose ballast is five times softer: not periodic, refused by name */
     ft = finite_track(100, 1, &tm);
-    assert_null(finite_ring_model(&tm, 2, &e));
+    assert_null(ring_model_on(&tm, 2, 2.5, 50e3, 0, NAN, &e));
     assert_non_null(strstr(e.msg, "supports differ"));
     wr_finite_track_destroy(ft);
 }
