@@ -164,6 +164,8 @@ void cli_clean_stale(const char *final, int is_dir, const char *cmd);
  * --track model does not use is refused by the library, never ignored. */
 typedef wr_track_spec cli_track_opts;
 
+typedef struct cli_mb cli_mb; /* below (cli/multibody.c) */
+
 typedef struct cli_model {
     wr_sim_params sim;   /* wheel mass, load, dt */
     double C_H;          /* N/m^1.5 */
@@ -173,8 +175,18 @@ typedef struct cli_model {
     const char *track;   /* mdof | continuous | discrete | finite | FILE.json | FILE.csv */
     cli_track_opts tk; /* exact-track and fitting options (cli/track_opts.c) */
     int report_only;     /* fit, params: report a fit beyond the accuracy limits, not refuse */
-    wr_model *model;     /* built by cli_model_build(): owns the track; the fields below
-                            are copies of (or point into) what it built */
+    struct cli_mb *mb;   /* the command's wheel options when any is given (cli_mb_active,
+                            checked by cli_mb_check), else NULL: one rigid fixed wheel */
+    double speed_m_s;    /* the command's --speed (NAN: none) */
+    int track_only;      /* build the track, no model (study's wheels: the library builds a
+                            model per case from the spec) */
+    wr_track *trk;       /* built once by cli_model_build (wr_track_create) */
+    wr_model *model;     /* THE model of the command, on trk (borrowed): one wheel, or the
+                            wheels of mb; every study runs on it. The fields below are copies
+                            of (or point into) what the track built */
+    int reusable;        /* a load loop changes the model's loads (wr_model_set_load); else
+                            (the N x N fit: its decoupling follows the load) it is rebuilt */
+    double built_speed;  /* the speed the model was built for */
     wr_tf tf;            /* the rational H(s) integrated and used by eq. (1) */
     int fitted;          /* tf was fitted on the fly to the exact or measured receptance */
     int quiet;           /* do not report an on-the-fly fit on stderr */
@@ -185,24 +197,28 @@ typedef struct cli_model {
     wr_track_model exact; /* (finite: exact.discrete holds rail, support, spacing; no handle) */
     const wr_ss *ss;     /* the model's */
     wr_track_ops ops;    /* the model's; no command reads it (the studies take m->model) */
-    wr_contact law_nl, law_lin; /* Hertz and its linearisation about W (law_nl: the spec of
-                                   the model and of cli/multibody.c's) */
+    wr_contact law_nl, law_lin; /* Hertz and its linearisation about W (law_nl: the model's) */
     double u0, K_t;      /* copies; the commands read wr_model_contact_static */
 } cli_model;
 
 void cli_model_defaults(cli_model *m);
 void cli_model_options(cli_model *m, cli_optset *s);
-/* Validate and build the model (m->model: a wr_model over the --track spec, which owns the
- * track, state space and fit) and the contact laws, and fill the fields above from it; prints
- * errors itself and returns a WR_EXIT_* code. cli_model_set_load changes the model's load
- * (wr_model_set_load) and the copies (sim.load_N, law_lin, u0, K_t). The studies take m->model. */
+/* Validate and build the track (m->trk, from the --track options: receptance, fit, state
+ * space) and the one model of the command on it (m->model: one wheel at sim.load_N, or the
+ * wheels of m->mb at speed_m_s), fill the fields above; prints the fit's report and errors
+ * itself and returns a WR_EXIT_* code. cli_model_set_load changes the model's load (every
+ * wheel's, or mb's --loads) and the copies (sim.load_N, law_lin, u0, K_t); cli_model_set_speed
+ * rebuilds a moving model for another speed. The studies take m->model. */
 int cli_model_build(cli_model *m, const char *cmd);
+int cli_model_set_speed(cli_model *m, double V, const char *cmd);
 void cli_model_free(cli_model *m);
 
 /* Several static loads: replace the model's --load by a list option (cli/loads.c), and set one
  * load on a built model (checks it, re-linearises the contact; errors name --opt; WR_EXIT_*). */
 void cli_load_option(cli_optset *s, cli_dlist *loads);
 int cli_model_set_load(cli_model *m, double W, const char *opt, const char *cmd);
+/* The model's part of cli_model_set_load (cli/model.c): its wheels' loads, or a rebuild. */
+int cli_model_load_(cli_model *m, double W, const char *opt, const char *cmd);
 /* Refuse a value given twice in a list option (prints; WR_EXIT_*). */
 int cli_dlist_unique(const cli_dlist *l, const char *opt, const char *cmd);
 /* Build the model at the first of the loads and check every one (the model is freed on
@@ -232,7 +248,7 @@ int cli_is_path(const char *name);
 /* NO_LOADS: the command has its own --loads (study): every wheel carries the case's load. */
 enum { WR_CLI_MB_SPECTRA = 1, WR_CLI_MB_EXCITE = 2, WR_CLI_MB_MOVING = 4, WR_CLI_MB_NO_LOADS = 8 };
 
-typedef struct cli_mb {
+struct cli_mb {
     unsigned what;            /* which optional groups the command took */
     int wheels;
     double axle_spacing;
@@ -249,31 +265,29 @@ typedef struct cli_mb {
     const char *wheel_modes;
     double k_s, c_s, M_b;
     double pos[WR_MODEL_MAX_WHEELS]; /* resolved positions (m) */
-    wr_model *model;          /* on the CLI model's track (wr_model_track, borrowed) */
-    int reusable;             /* model is on the ring whatever the load (rolling, or ring
-                                 asked for): a load loop changes its loads, not the model */
-    double built_speed;       /* the speed model was built for */
+    const wr_model *model;    /* the command's model (cli_model.model) once built */
     wr_model_sleeper_passing sp[WR_MODEL_MAX_WHEELS]; /* of the last run on model */
-} cli_mb;
+};
 
 /* Add --wheels .. --bogie-mass to s (what: the optional groups). */
 void cli_mb_options(cli_mb *o, cli_optset *s, unsigned what);
-/* Was any of them given? (Otherwise a command runs today's one-wheel path.) */
+/* Was any of them given? (Otherwise the command's model is one rigid fixed wheel and its
+ * output shows no wheels.) */
 int cli_mb_active(const cli_mb *o, const cli_optset *s);
 /* Check the combinations (speed: the command's --speed or NAN); prints; WR_EXIT_*. */
 int cli_mb_check(cli_mb *o, const cli_optset *s, double speed, const char *cmd);
 /* The wheel assembly of the options (mass and load from m, modes read from the CSV). */
 int cli_mb_wheel(const cli_mb *o, const cli_model *m, wr_wheel_params *wp,
                     const char *cmd);
-/* Build the library model for load W on every wheel (unless --loads) on the built m's track
- * (borrowed: m must outlive it; the library refuses a track that cannot carry the options). */
-int cli_mb_build(cli_mb *o, const cli_model *m, double W, double speed, const char *cmd);
-/* The spec cli_mb_build builds (the library's studies that build their own models take
- * it), and the fit report of a built model on stderr (notice: with the "fitting" line first). */
+/* The spec of the wheels for load W on every wheel (unless --loads) on m's track (borrowed:
+ * m->trk must outlive it; the library refuses a track that cannot carry the options): what
+ * cli_model_build builds, and what the library's studies that build their own models take;
+ * and the fit report of a built model on stderr (notice: with the "fitting" line first). */
 int cli_mb_spec(const cli_mb *o, const cli_model *m, double W, double speed,
                    wr_model_spec *sp, const char *cmd);
 void cli_mb_report(const wr_model *model, int notice, const char *cmd);
-void cli_mb_free(cli_mb *o);
+/* "fitting the N x N track receptance ..." or "building the ring ..." before a build. */
+void cli_mb_notice(const wr_model_spec *sp, const char *cmd);
 /* JSON members ",n_wheels, moving, wheel {...}, track_fit {...}" (leading comma). */
 void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind);
 /* {"index", "position_m", "load_N" of wheel j (the caller adds members and the brace). */

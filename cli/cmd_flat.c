@@ -6,10 +6,18 @@
 #include "cli.h"
 #include "plot.h"
 
-static int flat_mb_row(void *ctx, int N, const wr_sim_sample *x)
+/* The history: one wheel's columns, or each wheel's when wheel options are given. */
+typedef struct flat_hist {
+    FILE *fp;
+    int wheels;
+} flat_hist;
+
+static int flat_row(void *ctx, int N, const wr_sim_sample *x)
 {
-    cli_mb_history_row(ctx, N, x);
-    fputc('\n', (FILE *)ctx);
+    const flat_hist *h = ctx;
+    if (!h->wheels) return cli_history_row(h->fp, x);
+    cli_mb_history_row(h->fp, N, x);
+    fputc('\n', h->fp);
     return 0;
 }
 
@@ -118,10 +126,10 @@ int cli_flat(int argc, char **argv)
         cli_error(cmd.name, "give either --speed or --speeds (not both)");
         return WR_EXIT_USAGE;
     }
-    const int use_mb = cli_mb_active(&mb, &s);
-    if (use_mb && (rc = cli_mb_check(&mb, &s, isnan(speed) ? speeds.v[0] : speed, cmd.name)))
+    const int wheels_given = cli_mb_active(&mb, &s);
+    if (wheels_given && (rc = cli_mb_check(&mb, &s, isnan(speed) ? speeds.v[0] : speed, cmd.name)))
         return rc;
-    if (use_mb && mb.loads.n) m.sim.load_N = mb.loads.v[0]; /* wheel 1's, at the top level */
+    if (wheels_given && mb.loads.n) m.sim.load_N = mb.loads.v[0]; /* wheel 1's, at the top level */
     if (cli_opt_given(&s, "depth") && !(f.depth_m > 0)) {
         cli_error(cmd.name, "--depth %g m: a rounded flat's depth must be positive (omit "
                                "--depth for that of a new flat of length l/sqrt 2)", f.depth_m);
@@ -166,6 +174,8 @@ int cli_flat(int argc, char **argv)
             return WR_EXIT_USAGE;
         }
     }
+    m.mb = wheels_given ? &mb : NULL; /* one model: the wheels of the options, or one wheel */
+    m.speed_m_s = speeds.v[0];
     if ((rc = cli_model_build(&m, cmd.name))) {
         cli_model_free(&m); /* a failed build may hold the state space */
         return rc;
@@ -193,7 +203,7 @@ int cli_flat(int argc, char **argv)
         return WR_EXIT_FAIL;
     }
     if (history && tf) {
-        if (use_mb) {
+        if (wheels_given) {
             cli_mb_history_header(tf, mb.wheels);
             fputc('\n', tf);
         } else {
@@ -203,34 +213,24 @@ int cli_flat(int argc, char **argv)
     if (!history)
         fprintf(tf, "speed_m_s,speed_km_h,max_force_N,max_force_over_load,min_force_N,"
                       "loss_of_contact_ms,separations%s\n",
-                use_mb && mb.moving ? ",sleeper_passing_Hz,sleeper_passing_1_N" : "");
+                wheels_given && mb.moving ? ",sleeper_passing_Hz,sleeper_passing_1_N" : "");
     wr_flat_result wr[WR_MODEL_MAX_WHEELS];
     for (int i = 0; i < speeds.n; i++) {
         f.speed_m_s = speeds.v[i];
         f.t_centre_s = wr_flat_lead_in_s(&f);
-        wr_flat_result r;
-        FILE *hf = history ? tf : NULL;
-        if (use_mb) {
-            /* the moving model follows the speed; a fixed one is built once */
-            if ((i == 0 || mb.moving) &&
-                (rc = cli_mb_build(&mb, &m, m.sim.load_N, f.speed_m_s, cmd.name))) {
-                if (out || !history) cli_out_abort(&o);
-                cli_mb_free(&mb);
-                cli_model_free(&m);
-                return rc;
-            }
-            m.quiet = 1; /* the track fit is reported once */
-            rc = wr_model_flat_run(mb.model, m.sim.dt_s, &f, tail, !strcmp(m.contact, "linear"),
-                                   wr, mb.sp, hf ? flat_mb_row : NULL, hf, &err);
-            r = wr[0];
-        } else {
-            rc = wr_flat_run_model(m.model, m.sim.dt_s, &f, tail, !strcmp(m.contact, "linear"),
-                                   hf ? cli_history_row : NULL, hf, &r, &err);
+        flat_hist hf = {history ? tf : NULL, wheels_given};
+        /* the moving model follows the speed; a fixed one is built once */
+        if ((rc = cli_model_set_speed(&m, f.speed_m_s, cmd.name))) {
+            if (out || !history) cli_out_abort(&o);
+            cli_model_free(&m);
+            return rc;
         }
+        rc = wr_model_flat_run(m.model, m.sim.dt_s, &f, tail, !strcmp(m.contact, "linear"), wr,
+                               mb.sp, hf.fp ? flat_row : NULL, &hf, &err);
+        const wr_flat_result r = wr[0];
         if (rc) {
             cli_error(cmd.name, "%s", err.msg);
             if (out || !history) cli_out_abort(&o);
-            cli_mb_free(&mb);
             cli_model_free(&m);
             return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
         }
@@ -238,7 +238,6 @@ int cli_flat(int argc, char **argv)
             cli_error(cmd.name, "speed %g m/s: the result is not finite (peak force %g N, "
                          "depth %g m): nothing written", f.speed_m_s, r.max_force_N, r.depth_m);
             if (out || !history) cli_out_abort(&o);
-            cli_mb_free(&mb);
             cli_model_free(&m);
             return WR_EXIT_FAIL;
         }
@@ -246,7 +245,7 @@ int cli_flat(int argc, char **argv)
             fprintf(tf, "%.4f,%.3f,%.6e,%.5f,%.6e,%.4f,%zu", r.speed_m_s, 3.6 * r.speed_m_s,
                     r.max_force_N, r.max_force_over_load, r.min_force_N, 1e3 * r.loss_of_contact_s,
                     r.separations);
-            if (use_mb && mb.moving) {
+            if (wheels_given && mb.moving) {
                 const wr_model_sleeper_passing sp = mb.sp[0];
                 if (sp.valid) fprintf(tf, ",%.6g,%.6e", sp.sleeper_passing_Hz, sp.harm[0].amplitude_N);
                 else fprintf(tf, ",,");
@@ -261,29 +260,28 @@ int cli_flat(int argc, char **argv)
                    "  \"dt_s\": %.17g",
                    r.speed_m_s, r.depth_m, r.critical_speed_m_s, r.max_force_N, r.max_force_over_load,
                    r.t_max_force_s, r.min_force_N, r.loss_of_contact_s, r.separations, r.dt_s);
-            if (use_mb) flat_json_wheels(stdout, &mb, wr);
+            if (wheels_given) flat_json_wheels(stdout, &mb, wr);
             printf("\n}\n");
         } else {
             printf("flat at %.4g m/s (%.4g km/h): peak force %.6g N (%.3f W) at t = %.5f s, min %.6g N, "
                    "loss of contact %.4g ms in %zu separation(s)\n",
                    r.speed_m_s, 3.6 * r.speed_m_s, r.max_force_N, r.max_force_over_load,
                    r.t_max_force_s, r.min_force_N, 1e3 * r.loss_of_contact_s, r.separations);
-            for (int j = 1; use_mb && j < mb.wheels; j++)
+            for (int j = 1; wheels_given && j < mb.wheels; j++)
                 printf("  wheel %d at %g m, %g N: peak force %.6g N, min %.6g N, loss of contact "
                        "%.4g ms\n", j + 1, mb.pos[j] - mb.pos[0],
-                       wr_model_get_spec(mb.model)->load_N[j], wr[j].max_force_N,
+                       wr_model_get_spec(m.model)->load_N[j], wr[j].max_force_N,
                        wr[j].min_force_N, 1e3 * wr[j].loss_of_contact_s);
-            if (use_mb) cli_mb_print_sleeper(stdout, &mb, 0);
+            if (wheels_given) cli_mb_print_sleeper(stdout, &mb, 0);
         }
     }
-    cli_mb_free(&mb);
     cli_model_free(&m);
     if (plot) {
         fclose(tf);
         if (out || !history) fwrite(tbuf, 1, tlen, o.fp);
     }
     rc = (out || !history) && cli_out_commit(&o, cmd.name) ? WR_EXIT_FAIL : WR_EXIT_OK;
-    if (!rc && plot) rc = plot_flat(plot, tbuf, tlen, history, use_mb, m.sim.load_N, &f, rounded);
+    if (!rc && plot) rc = plot_flat(plot, tbuf, tlen, history, wheels_given, m.sim.load_N, &f, rounded);
     free(tbuf);
     return rc;
 }

@@ -13,20 +13,18 @@ typedef struct hist {
     FILE *fp;      /* --out, or NULL */
     double load_N; /* NaN: one load, no load_N column */
     FILE *plot;    /* --plot's data (the first load only), or NULL */
+    int wheels;    /* 1: the columns of each wheel (wheel options given), 0: one wheel's */
 } hist;
 
-static int history_row(void *ctx, const wr_sim_sample *x)
+static int history_row(void *ctx, int N, const wr_sim_sample *x)
 {
     const hist *h = ctx;
-    if (h->plot) cli_history_row(h->plot, x);
-    if (!h->fp) return 0;
-    if (!isnan(h->load_N)) fprintf(h->fp, "%.6g,", h->load_N);
-    return cli_history_row(h->fp, x);
-}
-
-static int mb_history_row(void *ctx, int N, const wr_sim_sample *x)
-{
-    const hist *h = ctx;
+    if (!h->wheels) {
+        if (h->plot) cli_history_row(h->plot, x);
+        if (!h->fp) return 0;
+        if (!isnan(h->load_N)) fprintf(h->fp, "%.6g,", h->load_N);
+        return cli_history_row(h->fp, x);
+    }
     if (h->plot) {
         cli_mb_history_row(h->plot, N, x);
         fputc('\n', h->plot);
@@ -38,7 +36,7 @@ static int mb_history_row(void *ctx, int N, const wr_sim_sample *x)
     return 0;
 }
 
-/* The per-wheel results of a multibody run (mb NULL: one wheel, today's path). */
+/* The per-wheel results of a run (mb NULL: no wheel option given, no wheels block). */
 typedef struct mb_case {
     const cli_mb *mb;
     const wr_harmonic_result *r; /* n_wheels */
@@ -145,7 +143,8 @@ struct cli_hcase {
     cli_dlist loads;
     cli_optset s;
     cli_mb mb;
-    int use_mb, nl, NW;
+    int show_wheels, nl, NW; /* show_wheels: a wheel option was given (cli_mb_active): the
+                                JSON and text show each wheel */
     wr_harmonic_result *res, *wres;
     double *wfeq, *f_eq1, *u_eq1, *u0, *Kt;
     double *wload, *wu0, *wKt;      /* nl x NW: each load's wheel loads and static contacts */
@@ -183,7 +182,6 @@ static const cli_cmd cmd = {
 void cli_harmonic_free(cli_hcase *c)
 {
     if (!c) return;
-    cli_mb_free(&c->mb);
     free(c->wres);
     free(c->wfeq);
     free(c->wload);
@@ -233,17 +231,17 @@ int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
     cli_mb_options(&c->mb, &c->s, WR_CLI_MB_EXCITE | WR_CLI_MB_MOVING);
     int ex, rc = cli_parse(&cmd, &c->s, argc, argv, &ex);
     if (rc || ex) goto fail;
-    const int use_mb = c->use_mb = cli_mb_active(&c->mb, &c->s);
+    const int wheels_given = c->show_wheels = cli_mb_active(&c->mb, &c->s);
     rc = WR_EXIT_USAGE;
     if (c->method && strcmp(c->method, "time") && strcmp(c->method, "periodic")) {
         cli_error(cmd.name, "--method %s: must be time or periodic", c->method);
         goto fail;
     }
     c->periodic = c->mb.periodic = c->method && !strcmp(c->method, "periodic");
-    if (use_mb && (rc = cli_mb_check(&c->mb, &c->s, c->speed, cmd.name))) goto fail;
+    if (wheels_given && (rc = cli_mb_check(&c->mb, &c->s, c->speed, cmd.name))) goto fail;
     rc = WR_EXIT_USAGE;
-    if (use_mb && c->mb.loads.n) c->loads.v[0] = c->mb.loads.v[0]; /* wheel 1's, at the top level */
-    if (!use_mb && !isnan(c->speed)) {
+    if (wheels_given && c->mb.loads.n) c->loads.v[0] = c->mb.loads.v[0]; /* wheel 1's, at the top level */
+    if (!wheels_given && !isnan(c->speed)) {
         cli_error(cmd.name, "--speed applies to several wheels (--wheels N) or a --moving "
                                "contact: one wheel stands on a fixed point of the track");
         goto fail;
@@ -256,7 +254,7 @@ int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
         static const char *const unused[] = {"out", "periods", "amp-scale", "time-track",
                                              "moving-split", "excite", "steps-per-period", "tol",
                                              "t-max", "dt"};
-        if (!use_mb || !c->mb.moving) {
+        if (!wheels_given || !c->mb.moving) {
             cli_error(cmd.name, "--method periodic computes wheels rolling over the sleepers: "
                                    "give --moving --speed V");
             goto fail;
@@ -275,7 +273,7 @@ int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
         if (isnan(c->freq)) c->freq = 100.0; /* unused: no roughness */
     }
     /* a wheel rolling with no roughness: the sleepers excite, --freq may be left out */
-    const int sleepers_only = use_mb && c->mb.moving && c->amp == 0.0;
+    const int sleepers_only = wheels_given && c->mb.moving && c->amp == 0.0;
     if (isnan(c->freq) && !sleepers_only) {
         cli_error(cmd.name, "--freq is required (roughness frequency in Hz)");
         goto fail;
@@ -299,6 +297,10 @@ int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
         cli_error(cmd.name, "--periods sets the history written by --out: give --out FILE");
         goto fail;
     }
+    /* one model: the wheels of the options, or one wheel (the periodic solver builds its
+     * own from the spec: no time-domain model of the wheels) */
+    c->m.mb = wheels_given && !c->periodic ? &c->mb : NULL;
+    c->m.speed_m_s = c->speed;
     if ((rc = cli_model_build_loads(&c->m, &c->loads, "load", cmd.name))) goto fail;
     rc = WR_EXIT_USAGE;
     if (isnan(c->freq)) { /* sleepers_only: the analysis period is the sleeper passing's, d/V */
@@ -313,7 +315,7 @@ int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
     }
     c->hp.freq_Hz = c->freq;
     c->hp.amplitude_m = isnan(c->amp) ? wr_fig4_amplitude_m(c->freq, c->scale) : c->amp;
-    const int zero_ok = use_mb && c->mb.moving; /* the force still varies at V/d */
+    const int zero_ok = wheels_given && c->mb.moving; /* the force still varies at V/d */
     if (!(c->scale > 0) || !isfinite(c->scale) || !isfinite(c->hp.amplitude_m) ||
         !(c->hp.amplitude_m > 0 || (zero_ok && c->hp.amplitude_m == 0.0))) {
         cli_error(cmd.name, "roughness amplitude %g m (%s %g): must be %s and finite",
@@ -327,7 +329,7 @@ int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
         goto fail;
     }
     const int nl = c->nl = c->loads.n;
-    const int NW = c->NW = use_mb ? c->mb.wheels : 1;
+    const int NW = c->NW = wheels_given ? c->mb.wheels : 1;
     c->res = calloc((size_t)nl, sizeof *c->res);
     c->wres = calloc((size_t)nl * (size_t)NW, sizeof *c->wres);
     c->wfeq = calloc((size_t)nl * (size_t)NW, sizeof *c->wfeq);
@@ -365,7 +367,7 @@ static int load_done(cli_hcase *c, int l, int st, const wr_error *e)
 {
     const int NW = c->NW;
     wr_harmonic_result *r = &c->res[l];
-    if (c->use_mb) *r = c->wres[(size_t)l * NW];
+    *r = c->wres[(size_t)l * NW]; /* wheel 1's at the top level */
     if (st) {
         cli_error(cmd.name, "%s", e->msg);
         return cli_exit_code(st);
@@ -378,16 +380,10 @@ static int load_done(cli_hcase *c, int l, int st, const wr_error *e)
                      c->hp.t_max_s, c->m.sim.load_N, r->residual, r->mean_force_N);
         return WR_EXIT_FAIL;
     }
-    wr_eq1 q;
-    wr_error err = {0};
+    /* eq. (1) of the coupled system, wheel 1 */
     wr_model_contact_static(c->m.model, 0, &c->u0[l], &c->Kt[l]);
-    wr_model_eq1_eval(c->m.model, c->freq, &q, &err);
-    c->f_eq1[l] = cabs(q.F_over_R) * c->hp.amplitude_m;
-    c->u_eq1[l] = cabs(q.U_over_R);
-    if (c->use_mb) { /* eq. (1) of the coupled system, wheel 1 */
-        c->f_eq1[l] = c->wfeq[(size_t)l * NW];
-        c->u_eq1[l] = wr_model_eq1_deflection_ratio(c->mb.model, 0, c->f_eq1[l], c->hp.amplitude_m);
-    }
+    c->f_eq1[l] = c->wfeq[(size_t)l * NW];
+    c->u_eq1[l] = wr_model_eq1_deflection_ratio(c->m.model, 0, c->f_eq1[l], c->hp.amplitude_m);
     if (!isfinite(r->max_force_N) || !isfinite(r->min_force_N) || !isfinite(c->f_eq1[l])) {
         cli_error(cmd.name, "--load %g N: the force is not finite (max %g N): nothing "
                      "written", c->m.sim.load_N, r->max_force_N);
@@ -398,7 +394,7 @@ static int load_done(cli_hcase *c, int l, int st, const wr_error *e)
 
 int cli_harmonic_single_run(const cli_hcase *c)
 {
-    return !c->use_mb && c->nl == 1 && !c->out && !c->plot;
+    return !c->show_wheels && c->nl == 1 && !c->out && !c->plot;
 }
 
 int cli_harmonic_prepare(cli_hcase *c, const wr_harmonic_params **p, const wr_contact **law,
@@ -418,12 +414,17 @@ int cli_harmonic_prepare(cli_hcase *c, const wr_harmonic_params **p, const wr_co
     *p = &c->run_hp;
     *law = !strcmp(c->m.contact, "linear") ? &c->siso.law_lin : &c->siso.law_nl;
     *track = &c->siso.ops;
-    *res = &c->res[0];
+    *res = &c->wres[0];
     return WR_EXIT_OK;
 }
 
 int cli_harmonic_done(cli_hcase *c, int st, const wr_error *err)
 {
+    /* eq. (1) as wr_model_harmonic_run gives it for one wheel: |F/R| R */
+    wr_eq1 q;
+    wr_error e = {0};
+    if (!st && !wr_model_eq1_eval(c->m.model, c->freq, &q, &e))
+        c->wfeq[0] = cabs(q.F_over_R) * c->hp.amplitude_m;
     return load_done(c, 0, st, err);
 }
 
@@ -497,10 +498,10 @@ static void write_periodic(const cli_hcase *c)
 
 int cli_harmonic_compute(cli_hcase *c)
 {
-    const int nl = c->nl, NW = c->NW, use_mb = c->use_mb;
+    const int nl = c->nl, NW = c->NW, wheels_given = c->show_wheels;
     if (c->periodic) return compute_periodic(c);
     wr_out o;
-    hist h = {NULL, NAN, NULL};
+    hist h = {NULL, NAN, NULL, wheels_given};
     cli_plot pl;
     int have_out = 0, have_plot = 0, rc = WR_EXIT_FAIL;
     if (c->plot) {
@@ -510,7 +511,7 @@ int cli_harmonic_compute(cli_hcase *c)
         if (cli_plot_open(&pl, c->plot, 900, 500, title, cmd.name)) return WR_EXIT_FAIL;
         have_plot = 1;
         h.plot = pl.csv.fp;
-        if (use_mb) cli_mb_history_header(h.plot, NW);
+        if (wheels_given) cli_mb_history_header(h.plot, NW);
         else fprintf(h.plot, WR_CLI_HISTORY_HEADER);
         fputc('\n', h.plot);
     }
@@ -518,7 +519,7 @@ int cli_harmonic_compute(cli_hcase *c)
         if (cli_out_open(&o, c->out, cmd.name)) return WR_EXIT_FAIL;
         have_out = 1;
         h.fp = o.fp;
-        if (use_mb) {
+        if (wheels_given) {
             fprintf(h.fp, "%s", nl > 1 ? "load_N," : "");
             cli_mb_history_header(h.fp, NW);
             fputc('\n', h.fp);
@@ -530,23 +531,14 @@ int cli_harmonic_compute(cli_hcase *c)
         if ((rc = set_load(c, l))) goto done;
         h.load_N = nl > 1 ? c->loads.v[l] : (double)NAN;
         wr_error err = {0};
-        int st;
-        if (use_mb) {
-            if ((rc = cli_mb_build(&c->mb, &c->m, c->loads.v[l], c->speed, cmd.name))) goto done;
-            c->m.quiet = 1; /* the track fit is reported once */
-            st = wr_model_harmonic_run(c->mb.model, &c->hp, !strcmp(c->m.contact, "linear"),
+        const size_t o0 = (size_t)l * NW;
+        int st = wr_model_harmonic_run(c->m.model, &c->hp, !strcmp(c->m.contact, "linear"),
                                        cli_opt_given(&c->s, "excite") ? c->mb.excite : 0,
-                                       c->wres + (size_t)l * NW, c->wfeq + (size_t)l * NW,
-                                       c->mb.sp, h.fp || h.plot ? mb_history_row : NULL, &h, &err);
-            cli_mb_sleeper_save(&c->mb, c->wsp + (size_t)l * NW);
-            for (int j = 0; j < NW; j++) {
-                c->wload[(size_t)l * NW + j] = wr_model_get_spec(c->mb.model)->load_N[j];
-                wr_model_contact_static(c->mb.model, j, &c->wu0[(size_t)l * NW + j],
-                                        &c->wKt[(size_t)l * NW + j]);
-            }
-        } else {
-            st = wr_harmonic_run_model(c->m.model, &c->hp, !strcmp(c->m.contact, "linear"),
-                                       &c->res[l], h.fp || h.plot ? history_row : NULL, &h, &err);
+                                       c->wres + o0, c->wfeq + o0, c->wsp + o0,
+                                       h.fp || h.plot ? history_row : NULL, &h, &err);
+        for (int j = 0; j < NW; j++) {
+            c->wload[o0 + j] = wr_model_get_spec(c->m.model)->load_N[j];
+            wr_model_contact_static(c->m.model, j, &c->wu0[o0 + j], &c->wKt[o0 + j]);
         }
         h.plot = NULL; /* the plot shows the first load */
         if ((rc = load_done(c, l, st, &err))) goto done;
@@ -558,7 +550,7 @@ int cli_harmonic_compute(cli_hcase *c)
     }
     if (have_plot) {
         have_plot = 0;
-        cli_plot_history_script(pl.script, pl.csv_name, use_mb, c->loads.v[0]);
+        cli_plot_history_script(pl.script, pl.csv_name, wheels_given, c->loads.v[0]);
         if (!rc) rc = cli_plot_finish(&pl, cmd.name);
         else cli_plot_abort(&pl);
     }
@@ -570,7 +562,7 @@ done:
 
 int cli_harmonic_write(cli_hcase *c)
 {
-    const int nl = c->nl, NW = c->NW, use_mb = c->use_mb;
+    const int nl = c->nl, NW = c->NW, wheels_given = c->show_wheels;
     const wr_harmonic_result *res = c->res, *wres = c->wres;
     const double *f_eq1 = c->f_eq1, *u_eq1 = c->u_eq1, *wfeq = c->wfeq;
     if (c->periodic) {
@@ -581,7 +573,7 @@ int cli_harmonic_write(cli_hcase *c)
         if (nl > 1) printf("[\n");
         for (int l = 0; l < nl; l++) {
             const size_t o = (size_t)l * NW;
-            mb_case mc = {use_mb ? &c->mb : NULL, wres + o, wfeq + o, c->wload + o, c->wu0 + o,
+            mb_case mc = {wheels_given ? &c->mb : NULL, wres + o, wfeq + o, c->wload + o, c->wu0 + o,
                           c->wKt + o, c->wsp + o};
             json_case(stdout, &c->m, &res[l], c->loads.v[l], c->freq, c->hp.amplitude_m, c->m.contact, f_eq1[l],
                       u_eq1[l], c->u0[l], c->Kt[l], nl > 1 ? "  " : "", &mc);
@@ -592,7 +584,7 @@ int cli_harmonic_write(cli_hcase *c)
     }
     for (int l = 0; l < nl; l++) {
         const wr_harmonic_result *r = &res[l];
-        const int moving = use_mb && c->mb.moving, rough = c->hp.amplitude_m > 0.0;
+        const int moving = wheels_given && c->mb.moving, rough = c->hp.amplitude_m > 0.0;
         if (rough)
             printf("harmonic roughness %.4g Hz, amplitude %.4g um, load %.6g N, %s contact\n",
                    c->freq, c->hp.amplitude_m * 1e6, c->loads.v[l], c->m.contact);
@@ -602,7 +594,7 @@ int cli_harmonic_write(cli_hcase *c)
         if (moving) /* a rolling wheel: analysed over whole periods after a skipped transient */
             printf("  moving at %g m/s, wheel 1 from x = %g m: %.4g s skipped, %d periods of "
                    "%.4g Hz analysed (%d steps/period, dt %.4g s)\n", c->speed,
-                   wr_model_get_spec(c->mb.model)->exact->x_m, r->t_steady_s, r->period_multiple,
+                   wr_model_get_spec(c->m.model)->exact->x_m, r->t_steady_s, r->period_multiple,
                    c->freq, r->steps_per_period, r->dt_s);
         else
             printf("  steady state %s after %.4g s (%d steps/period, dt %.4g s, response period "
@@ -622,13 +614,13 @@ int cli_harmonic_write(cli_hcase *c)
         }
         if (moving)
             cli_sleeper_print(stdout, &c->wsp[(size_t)l * NW],
-                              wr_model_sleeper_spacing_m(c->mb.model) > 0);
-        for (int j = 0; use_mb && j < NW; j++) {
+                              wr_model_sleeper_spacing_m(c->m.model) > 0);
+        for (int j = 0; wheels_given && j < NW; j++) {
             const wr_harmonic_result *w = &wres[(size_t)l * NW + j];
             printf("  wheel %d %s %g m, %g N: max dynamic force %.6g N (eq. 1: %.6g N), min "
                    "%.6g N, loss of contact %.4g %%\n", j + 1, moving ? "from x =" : "at",
                    c->mb.pos[j] - c->mb.pos[0] +
-                       (moving ? wr_model_get_spec(c->mb.model)->exact->x_m : 0.0),
+                       (moving ? wr_model_get_spec(c->m.model)->exact->x_m : 0.0),
                    c->wload[(size_t)l * NW + j], w->max_dynamic_force_N,
                    wfeq[(size_t)l * NW + j], w->min_force_N, 100 * w->loss_of_contact_fraction);
         }

@@ -91,13 +91,13 @@ int cli_params(int argc, char **argv)
     cli_mb_options(&mb, &s, 0);
     int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
-    const int use_mb = cli_mb_active(&mb, &s);
-    if (use_mb && (rc = cli_mb_check(&mb, &s, NAN, cmd.name))) return rc;
-    if (use_mb && mb.loads.n) m.sim.load_N = mb.loads.v[0];
+    const int wheels_given = cli_mb_active(&mb, &s);
+    if (wheels_given && (rc = cli_mb_check(&mb, &s, NAN, cmd.name))) return rc;
+    if (wheels_given && mb.loads.n) m.sim.load_N = mb.loads.v[0];
     wr_wheel_params wp;
-    if (use_mb && (rc = cli_mb_wheel(&mb, &m, &wp, cmd.name))) return rc;
+    if (wheels_given && (rc = cli_mb_wheel(&mb, &m, &wp, cmd.name))) return rc;
     wr_error werr = {0};
-    if (use_mb && wr_wheel_params_check(&wp, &werr)) {
+    if (wheels_given && wr_wheel_params_check(&wp, &werr)) {
         cli_error(cmd.name, "%s", werr.msg);
         return WR_EXIT_USAGE;
     }
@@ -149,7 +149,7 @@ int cli_params(int argc, char **argv)
         for (int i = 0; i < m.tf.n; i++) printf("%s[%.17g, %.17g]", i ? ", " : "", creal(p[i]), cimag(p[i]));
         printf("],\n  ");
         cli_track_json(stdout, &m);
-        if (use_mb) params_mb_json(&mb, &wp);
+        if (wheels_given) params_mb_json(&mb, &wp);
         printf("\n}\n");
     } else {
         printf("wheel mass M_w            %.6g kg\n", m.sim.wheel_mass_kg);
@@ -178,7 +178,7 @@ int cli_params(int argc, char **argv)
             printf("  pole %d  %+.6g %+.6gi rad/s  (|p|/2pi = %.5g Hz, zeta = %.3f)\n", i + 1,
                    creal(p[i]), cimag(p[i]), fp, zp);
         }
-        if (use_mb) params_mb_text(&mb, &wp);
+        if (wheels_given) params_mb_text(&mb, &wp);
     }
     cli_model_free(&m);
     return WR_EXIT_OK;

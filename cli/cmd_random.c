@@ -396,17 +396,16 @@ static int mb_hist_row(void *ctx, int N, const wr_sim_sample *x)
     return 0;
 }
 
-/* (random_cli.h) One load and realisation k of a multibody random run: the model (built when
- * k = 0), which spectrum is the rail's and which the wheels' (the seeds and the synthesis are
- * the library's: wr_model_random_spectrum_run). */
-int cli_mb_random(cli_mb *mb, const cli_model *m, double W, double V,
+/* (random_cli.h) One load and realisation k of a random run with wheel options on the
+ * command's model (m->model, at that load): which spectrum is the rail's and which the
+ * wheels' (the seeds and the synthesis are the library's: wr_model_random_spectrum_run). */
+int cli_mb_random(cli_mb *mb, const cli_model *m, double V,
                      const wr_random_params *rp, const wr_synth_params *sp, const char *spec,
                      const wr_band_spectrum *bs, int k, int none, wr_random_result *w,
                      double *delay, wr_model_random_obs *obs, const char *cmd)
 {
     wr_error err = {0};
     int rc;
-    if (k == 0 && (rc = cli_mb_build(mb, m, W, V, cmd))) return rc;
     const char *rs = mb->rail_spectrum, *ws = mb->wheel_spectrum;
     if (!rs && !ws) ws = spec; /* --spectrum alone: independent at every wheel */
     wr_band_spectrum b2;
@@ -418,7 +417,7 @@ int cli_mb_random(cli_mb *mb, const cli_model *m, double W, double V,
         if (ws && (rc = cli_random_spectrum(cmd, rs, V, 50, 5000, &b2, &info))) return rc;
         if (ws) rail = &b2;
     }
-    rc = wr_model_random_spectrum_run(mb->model, rp, rail, ws ? bs : NULL, sp, k, none, w, delay,
+    rc = wr_model_random_spectrum_run(m->model, rp, rail, ws ? bs : NULL, sp, k, none, w, delay,
                                       mb->sp, obs, &err);
     if (rc) {
         cli_error(cmd, "%s", err.msg);
@@ -432,7 +431,7 @@ static void mb_random_free(cli_mb *mb, wr_random_result *w, double *delay, void 
     free(w);
     free(delay);
     free(mcs);
-    cli_mb_free(mb);
+    (void)mb;
 }
 
 static const cli_cmd cmd = {
@@ -470,7 +469,7 @@ struct cli_rcase {
     cli_mb mb;
     const char *spec, *file, *outdir, *cfilter, *plot;
     double speed, duration, period;
-    int json, use_mb, none, nreal, go, resample;
+    int json, wheels_given, none, nreal, go, resample;
     cli_dlist loads;
     wr_synth_params sp;
     wr_rough_series *r;            /* the file's series, or the seed's synthesised one */
@@ -522,9 +521,9 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
     int ex, rc = cli_parse(&cmd, &c->s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (c->plot && (rc = cli_plot_check(c->plot, NULL, cmd.name))) return rc;
-    c->use_mb = cli_mb_active(&c->mb, &c->s);
+    c->wheels_given = cli_mb_active(&c->mb, &c->s);
     c->none = 0; /* --spectrum none (moving): zero roughness, the force varies at V/d */
-    if (c->use_mb) {
+    if (c->wheels_given) {
         if ((rc = cli_mb_check(&c->mb, &c->s, c->speed, cmd.name))) return rc;
         if (c->file || cli_opt_given(&c->s, "contact-filter")) {
             cli_error(cmd.name, "--%s: with the multibody options (--wheels, --rail-spectrum, "
@@ -544,7 +543,7 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
         const char *v = i == 0 ? c->spec : i == 1 ? c->mb.rail_spectrum : c->mb.wheel_spectrum;
         if (v && !strcmp(v, "none")) c->none = 1;
     }
-    if (c->none && !(c->use_mb && c->mb.moving)) {
+    if (c->none && !(c->wheels_given && c->mb.moving)) {
         cli_error(cmd.name, "--spectrum none: no roughness, nothing to simulate (with --moving "
                      "the force still varies at the sleeper-passing frequency V/d)");
         return WR_EXIT_USAGE;
@@ -588,7 +587,7 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
     if ((rc = cli_synth_check(&c->so, cmd.name))) return rc;
     c->sp = c->so.sp;
     c->nreal = c->so.nreal;
-    if (c->use_mb) { /* realisation k, series i: seed + k S + i (mb_random) */
+    if (c->wheels_given) { /* realisation k, series i: seed + k S + i (mb_random) */
         int S = wr_model_random_series_per_realisation(c->mb.wheels, c->mb.rail_spectrum != NULL,
                                                        c->mb.wheel_spectrum || !c->mb.rail_spectrum);
         if ((double)c->sp.seed + (double)c->nreal * S - 1.0 > 4294967295.0) {
@@ -612,7 +611,6 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
         return WR_EXIT_USAGE;
     }
     if (c->outdir && cli_outdir_check(c->outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
-    if ((rc = cli_model_build_loads(&c->m, &c->loads, "load", cmd.name))) return rc;
     wr_error err = {0};
     c->r = NULL;
     memset(&c->info, 0, sizeof c->info);
@@ -654,6 +652,13 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
             cli_model_free(&c->m);
             return cli_exit_code(rc);
         }
+    }
+    /* one model: the wheels of the options (at the train speed), or one wheel */
+    c->m.mb = c->wheels_given ? &c->mb : NULL;
+    c->m.speed_m_s = isnan(c->speed) && c->spec ? c->info.speed_m_s : c->speed;
+    if ((rc = cli_model_build_loads(&c->m, &c->loads, "load", cmd.name))) {
+        wr_rough_series_destroy(c->r);
+        return rc;
     }
     /* the analysed length: whole periods of a periodic series (1/df when synthesised) */
     double T_per = c->spec ? 1.0 / c->sp.df_Hz : (c->r->periodic ? c->r->period_s : (double)NAN);
@@ -756,7 +761,7 @@ static int alloc_results(cli_rcase *c)
 {
     c->nl = c->loads.n;
     c->lr = calloc((size_t)c->nl, sizeof *c->lr);
-    c->NW = c->use_mb ? c->mb.wheels : 1;
+    c->NW = c->wheels_given ? c->mb.wheels : 1;
     c->wres = calloc((size_t)c->nl * (size_t)c->nreal * (size_t)c->NW, sizeof *c->wres);
     c->wst = calloc((size_t)c->nl * (size_t)c->NW, sizeof *c->wst);
     c->sleep = calloc((size_t)c->nl * (size_t)c->NW, sizeof *c->sleep);
@@ -793,7 +798,7 @@ int cli_random_compute(cli_rcase *c)
         if (cli_outdir_file(&od, "history.csv", &oh, cmd.name)) goto fail_io;
         have_hist = 1;
         c->h.fp = oh.fp;
-        if (c->use_mb) {
+        if (c->wheels_given) {
             fprintf(c->h.fp, "%s", c->nl > 1 ? "load_N," : "");
             cli_mb_history_header(c->h.fp, c->NW);
             for (int j = 1; j <= c->NW; j++) fprintf(c->h.fp, ",force_lin_%d_N", j);
@@ -806,13 +811,13 @@ int cli_random_compute(cli_rcase *c)
     for (int l = 0; l < c->nl; l++) {
         const double W = c->loads.v[l];
         if ((rc = load_setup(c, l))) goto fail;
-        if (c->use_mb) {
+        if (c->wheels_given) {
             c->mobs.ctx = &c->mobs;
             c->mobs.ctx2 = c->h.fp;
             c->mobs.load_N = c->h.load_N;
             for (int k = 0; k < c->nreal; k++) {
                 wr_random_result *wk = c->wres + ((size_t)l * c->nreal + k) * c->NW;
-                if ((rc = cli_mb_random(&c->mb, &c->m, W, isnan(c->speed) ? c->info.speed_m_s : c->speed, &c->rp, &c->sp,
+                if ((rc = cli_mb_random(&c->mb, &c->m, isnan(c->speed) ? c->info.speed_m_s : c->speed, &c->rp, &c->sp,
                                     c->spec, &c->bs, k, c->none, wk,
                                     c->wdelay + (size_t)l * c->NW,
                                     c->outdir && k == 0 ? (wr_model_random_obs *)&c->mobs : NULL,
@@ -822,7 +827,7 @@ int cli_random_compute(cli_rcase *c)
                 }
                 if (k == 0) cli_mb_sleeper_save(&c->mb, c->sleep + (size_t)l * c->NW);
                 for (int j = 0; k == 0 && j < c->NW; j++)
-                    c->wload[(size_t)l * c->NW + j] = wr_model_get_spec(c->mb.model)->load_N[j];
+                    c->wload[(size_t)l * c->NW + j] = wr_model_get_spec(c->m.model)->load_N[j];
                 c->lr[l].res[k] = wk[0];
                 /* no roughness: no band need hold any force, only the mean is checked */
                 if (!c->none && (rc = check_result(cmd.name, &c->lr[l].res[k], W, k))) {
@@ -858,7 +863,7 @@ int cli_random_compute(cli_rcase *c)
         if (cli_outdir_file(&od, "bands.csv", &ob, cmd.name)) goto fail_io;
         /* long format: a wheel column for several wheels (every wheel's bands), a load column
          * for several loads */
-        const int NWb = c->use_mb ? c->NW : 1;
+        const int NWb = c->wheels_given ? c->NW : 1;
         for (int l = 0; l < c->nl; l++)
             for (int j = 0; j < NWb; j++) {
                 const int mbw = NWb > 1;
@@ -869,7 +874,7 @@ int cli_random_compute(cli_rcase *c)
             }
         if (cli_out_commit(&ob, cmd.name)) goto fail_io;
         if (cli_outdir_file(&od, "summary.json", &oj, cmd.name)) goto fail_io;
-        json_summary(oj.fp, &c->ri, c->lr, c->nl, c->use_mb ? c->mcs : NULL);
+        json_summary(oj.fp, &c->ri, c->lr, c->nl, c->wheels_given ? c->mcs : NULL);
         if (cli_out_commit(&oj, cmd.name) || cli_outdir_commit(&od, cmd.name)) {
             have_dir = 0;
             goto fail_io;
@@ -916,13 +921,13 @@ static int plot_bands(const cli_rcase *c)
 int cli_random_write(cli_rcase *c)
 {
     if (c->json) {
-        json_summary(stdout, &c->ri, c->lr, c->nl, c->use_mb ? c->mcs : NULL);
+        json_summary(stdout, &c->ri, c->lr, c->nl, c->wheels_given ? c->mcs : NULL);
     } else {
         for (int l = 0; l < c->nl; l++) {
             text_summary(&c->ri, &c->lr[l]);
-            for (int j = 0; c->use_mb && j < c->NW; j++) {
+            for (int j = 0; c->wheels_given && j < c->NW; j++) {
                 const wr_random_result *q = &c->wres[(size_t)l * c->nreal * c->NW + j];
-                const double Wj = wr_model_get_spec(c->mb.model)->load_N[j];
+                const double Wj = wr_model_get_spec(c->m.model)->load_N[j];
                 if (c->NW > 1)
                     printf("  wheel %d at %g m, %g N: mean |diff| %.3f dB, loss of contact %.3f "
                            "%%, peak force / W %.3f\n", j + 1, c->mb.pos[j] - c->mb.pos[0], Wj,
@@ -930,7 +935,7 @@ int cli_random_write(cli_rcase *c)
                            q->max_force_over_load);
                 if (c->mb.moving)
                     cli_sleeper_print(stdout, &c->sleep[(size_t)l * c->NW + j],
-                                         wr_model_sleeper_spacing_m(c->mb.model) > 0);
+                                         wr_model_sleeper_spacing_m(c->m.model) > 0);
             }
         }
     }
@@ -970,7 +975,7 @@ int cli_random_parse(int argc, char **argv, cli_rcase **out)
 
 int cli_random_single_run(const cli_rcase *c)
 {
-    return !c->use_mb && c->spec && !c->file && c->loads.n == 1 && !c->outdir;
+    return !c->wheels_given && c->spec && !c->file && c->loads.n == 1 && !c->outdir;
 }
 
 int cli_random_prepare(cli_rcase *c, const wr_random_params **p, const wr_model_siso **siso,

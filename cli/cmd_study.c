@@ -252,8 +252,8 @@ int cli_study(int argc, char **argv)
     int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, NULL, cmd.name))) return rc;
-    const int use_mb = cli_mb_active(&mb, &s);
-    if (use_mb && (rc = cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
+    const int wheels_given = cli_mb_active(&mb, &s);
+    if (wheels_given && (rc = cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
     if ((rc = cli_synth_check(&so, cmd.name))) return rc;
     wr_synth_params sp = so.sp;
     const int nreal = so.nreal;
@@ -299,6 +299,7 @@ int cli_study(int argc, char **argv)
         return WR_EXIT_USAGE;
     }
     if (outdir && cli_outdir_check(outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
+    m.track_only = wheels_given; /* the wheels' models: one per case, in the library */
     if ((rc = cli_model_build_loads(&m, &loads, "loads", cmd.name))) return rc;
     rp.sim = m.sim;
     const int ncase = ns * loads.n;
@@ -313,8 +314,8 @@ int cli_study(int argc, char **argv)
             any_tm852(info, ns) ? "; the paper's Fig. 11 spectra are RECONSTRUCTED (model.md 5.4)"
                                 : "");
     wr_error err = {0};
-    const int NW = use_mb ? mb.wheels : 1;
-    mb_row *mrows = use_mb ? calloc((size_t)ncase * (size_t)NW, sizeof *mrows) : NULL;
+    const int NW = wheels_given ? mb.wheels : 1;
+    mb_row *mrows = wheels_given ? calloc((size_t)ncase * (size_t)NW, sizeof *mrows) : NULL;
     wr_random_grid grid;
     wr_random_grid_default(&grid);
     grid.spectra = bs;
@@ -323,10 +324,10 @@ int cli_study(int argc, char **argv)
     grid.nloads = loads.n;
     grid.synth = sp;
     grid.nrealisations = nreal;
-    if (use_mb && !mrows) {
+    if (wheels_given && !mrows) {
         cli_error(cmd.name, "out of memory");
         rc = WR_EXIT_FAIL;
-    } else if (use_mb) {
+    } else if (wheels_given) {
         rc = study_mb(&mb, &m, &rp, &grid, info, speed, cases, mrows, cmd.name);
     } else {
         cli_progress prog;
@@ -335,7 +336,6 @@ int cli_study(int argc, char **argv)
         if (rc) cli_error(cmd.name, "%s", err.msg);
         rc = rc == WR_EINVAL ? WR_EXIT_USAGE : rc ? WR_EXIT_FAIL : WR_EXIT_OK;
     }
-    cli_mb_free(&mb);
     if (rc) {
         free(cases);
         free(mrows);
@@ -374,8 +374,8 @@ int cli_study(int argc, char **argv)
             cli_random_bands_csv(o.fp, &k->first, nreal > 1 ? &k->stats : NULL, 1, (double)NAN, 0);
             if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
         }
-        if (!rc && use_mb && cli_outdir_file(&od, "wheels.csv", &o, cmd.name)) rc = WR_EIO;
-        else if (!rc && use_mb) {
+        if (!rc && wheels_given && cli_outdir_file(&od, "wheels.csv", &o, cmd.name)) rc = WR_EIO;
+        else if (!rc && wheels_given) {
             write_wheels(o.fp, mrows, ncase, NW, cases, info);
             if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
         }

@@ -73,10 +73,10 @@ int cli_sweep(int argc, char **argv)
     int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
-    const int use_mb = cli_mb_active(&mb, &s);
-    if (use_mb && (rc = cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
-    if (use_mb && mb.loads.n) loads.v[0] = mb.loads.v[0]; /* wheel 1's */
-    if (!use_mb && !isnan(speed)) {
+    const int wheels_given = cli_mb_active(&mb, &s);
+    if (wheels_given && (rc = cli_mb_check(&mb, &s, speed, cmd.name))) return rc;
+    if (wheels_given && mb.loads.n) loads.v[0] = mb.loads.v[0]; /* wheel 1's */
+    if (!wheels_given && !isnan(speed)) {
         cli_error(cmd.name, "--speed applies to several wheels (--wheels N) or a --moving "
                                "contact: one wheel stands on a fixed point of the track");
         return WR_EXIT_USAGE;
@@ -89,6 +89,8 @@ int cli_sweep(int argc, char **argv)
         cli_error(cmd.name, "--amp-scale %g: must be a positive factor", scale);
         return WR_EXIT_USAGE;
     }
+    m.mb = wheels_given ? &mb : NULL; /* one model: the wheels of the options, or one wheel */
+    m.speed_m_s = speed;
     if ((rc = cli_model_build_loads(&m, &loads, "load", cmd.name))) return rc;
     wr_band bands[512];
     int nb = 0;
@@ -105,7 +107,7 @@ int cli_sweep(int argc, char **argv)
     double f[512];
     for (int i = 0; i < nb; i++) f[i] = bands[i].centre_Hz;
     const int nl = loads.n;
-    const int NW = use_mb ? mb.wheels : 1;
+    const int NW = wheels_given ? mb.wheels : 1;
     /* rows[(l nb + i) NW + j]: load l, band i, wheel j (one wheel: NW = 1); the sleeper
      * passing of the non-linear run at the same index (moving) */
     wr_sweep_row *rows = calloc((size_t)nb * (size_t)nl * (size_t)NW, sizeof *rows);
@@ -117,33 +119,26 @@ int cli_sweep(int argc, char **argv)
         cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
-    cli_progress prog; /* the rows of several wheels run one after another: report them */
+    cli_progress prog; /* the rows of wheel options run one after another: report them (one
+                          wheel's run side by side in lanes) */
     cli_progress_start(&prog, "sweep", "rows");
     for (int l = 0; l < nl; l++) {
         if ((rc = cli_model_set_load(&m, loads.v[l], "load", cmd.name))) break;
         hp.sim = m.sim;
-        int st;
-        if (use_mb) {
-            if ((rc = cli_mb_build(&mb, &m, loads.v[l], speed, cmd.name))) break;
-            m.quiet = 1;
-            sweep_amp sa = {&scale, &prog, nb * l, nb * nl};
-            st = wr_model_harmonic_sweep(mb.model, &hp, cli_opt_given(&s, "excite") ? mb.excite : 0,
-                                         f, nb, amplitude_progress, &sa,
+        sweep_amp sa = {&scale, &prog, nb * l, nb * nl};
+        int st = wr_model_harmonic_sweep(m.model, &hp, cli_opt_given(&s, "excite") ? mb.excite : 0,
+                                         f, nb, wheels_given ? amplitude_progress : wr_fig4_amplitude_fn,
+                                         wheels_given ? (void *)&sa : (void *)&scale,
                                          rows + (size_t)l * nb * NW, wsp + (size_t)l * nb * NW,
                                          &err);
-        } else {
-            st = wr_harmonic_sweep_model(m.model, &hp, f, nb, wr_fig4_amplitude_fn, &scale,
-                                         rows + (size_t)l * (size_t)nb, &err);
-        }
         if (st) {
             cli_error(cmd.name, "--load %g N: %s", loads.v[l], err.msg);
             rc = cli_exit_code(st);
             break;
         }
     }
-    if (!rc && use_mb) cli_progress_end(&prog, (long)nb * nl, (long)nb * nl, NULL);
-    const int moving = use_mb && mb.moving;
-    cli_mb_free(&mb);
+    if (!rc && wheels_given) cli_progress_end(&prog, (long)nb * nl, (long)nb * nl, NULL);
+    const int moving = wheels_given && mb.moving;
     if (rc) {
         free(rows);
         free(wsp);

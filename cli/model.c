@@ -48,13 +48,60 @@ void cli_model_options(cli_model *m, cli_optset *s)
     cli_track_options(&m->tk, s, 1);
 }
 
-/* The library model for the options: one wheel on the track --track names (wr_model with a
- * wr_track_spec: receptance, fit, state space, track ops and eq. (1) in the library). The
- * CLI only turns wr_error into messages and fills the fields other commands read. */
+/* The spec of the command's model at load W (every wheel; mb's --loads win). */
+static int model_spec(const cli_model *m, double W, wr_model_spec *ms, const char *cmd)
+{
+    if (m->mb) {
+        int rc = cli_mb_spec(m->mb, m, W, m->speed_m_s, ms, cmd);
+        ms->fit_any = m->report_only;
+        return rc;
+    }
+    wr_model_spec_default(ms);
+    ms->wheel.mass_kg = m->sim.wheel_mass_kg;
+    ms->load_N[0] = W;
+    ms->law = m->law_nl;
+    ms->track = m->trk;
+    ms->fit_any = m->report_only;
+    return WR_EXIT_OK;
+}
+
+/* Build (or rebuild) m->model at load W on m->trk; report: print the wheels' fit report. */
+static int model_make(cli_model *m, double W, int report, const char *cmd)
+{
+    wr_error err = {0};
+    wr_model_spec ms;
+    int rc = model_spec(m, W, &ms, cmd);
+    if (rc) return rc;
+    if (m->mb && report) cli_mb_notice(&ms, cmd);
+    wr_model_destroy(m->model);
+    m->model = NULL;
+    if (m->mb) m->mb->model = NULL;
+    if ((rc = wr_model_create(&ms, &m->model, &err))) {
+        cli_error(cmd, "%s", err.msg);
+        return cli_exit_code(rc);
+    }
+    wr_model_fit_report rep;
+    wr_model_fit_report_get(m->model, &rep);
+    /* the next load of a load loop keeps the model (wr_model_set_load) unless an N x N fit
+     * was made at this one (its decoupling follows the load); the ring (3-5 s to build) is
+     * the track's, whatever the load: the same numbers as a model built at that load
+     * (tests/cli_multibody.sh) */
+    const wr_model_spec *sp = wr_model_get_spec(m->model);
+    m->reusable = !m->mb || (rep.ring && (sp->moving || sp->time_track == WR_TIME_TRACK_RING));
+    m->built_speed = m->speed_m_s;
+    if (m->mb) m->mb->model = m->model;
+    if (m->mb && report) cli_mb_report(m->model, 0, cmd);
+    return WR_EXIT_OK;
+}
+
+/* The track of the options (wr_track_create: receptance, fit, state space), then the one
+ * model of the command on it (model_make). The CLI only turns wr_error into messages and
+ * fills the fields other commands read. */
 int cli_model_build(cli_model *m, const char *cmd)
 {
     wr_error err = {0};
     m->model = NULL;
+    m->trk = NULL;
     if (wr_sim_params_check(&m->sim, &err) ||
         wr_contact_hertz(m->C_H, &m->law_nl, &err)) {
         cli_error(cmd, "%s", err.msg);
@@ -86,17 +133,13 @@ int cli_model_build(cli_model *m, const char *cmd)
             cli_error(cmd, "%s", err.msg);
             return WR_EXIT_USAGE;
         }
-    wr_model_spec ms;
-    wr_model_spec_one_wheel(&ms, m->sim.wheel_mass_kg, m->sim.load_N, &m->law_nl, &ts);
-    ms.fit_any = m->report_only;
-    int rc = wr_model_create(&ms, &m->model, &err);
-    if (!rc) rc = wr_model_law(m->model, 0, 1, &m->law_lin, &err);
+    int rc = wr_track_create(&ts, &m->trk, &err);
     if (rc) {
         cli_error(cmd, "%s", err.msg);
         cli_model_free(m);
         return cli_exit_code(rc);
     }
-    const wr_track *t = wr_model_track(m->model);
+    const wr_track *t = m->trk;
     const wr_track_fit_report *rep = wr_track_fit_get(t);
     const wr_track_model *ex = wr_track_exact(t);
     m->tf = *wr_track_tf(t);
@@ -109,26 +152,73 @@ int cli_model_build(cli_model *m, const char *cmd)
         m->fit = rep->fit;
         m->fit_method = rep->method == WR_FIT_VECTOR ? "vf" : "invfreqs";
         m->fit_npts = rep->points;
+    }
+    if (!wr_contact_linearise(&m->law_nl, m->sim.load_N, &m->law_lin, &err)) {
+        m->u0 = wr_contact_linear_deflection(&m->law_lin);
+        m->K_t = wr_contact_linear_stiffness(&m->law_lin);
+    }
+    /* the wheels' model is not built to check a batch row (its fits and ring take seconds;
+     * the one-wheel model is, its fit's limits are the row's input errors) */
+    if (m->track_only || (m->mb && cli_validate_only())) return WR_EXIT_OK;
+    if ((rc = model_make(m, m->sim.load_N, !m->quiet, cmd))) {
+        cli_model_free(m);
+        return rc;
+    }
+    /* the one-wheel rational fit: reported where the model integrates it */
+    wr_model_fit_report mrep;
+    wr_model_fit_report_get(m->model, &mrep);
+    const wr_model_spec *sp = wr_model_get_spec(m->model);
+    if (rep->fitted && !m->quiet && !mrep.ring && !mrep.fitted && sp->n_wheels == 1 &&
+        !sp->moving) {
         char held[96] = "";
         if (m->fit.n_poles_held > 0)
             snprintf(held, sizeof held, "; %d pole%s held at %g Hz (%g x the band's top)",
                      m->fit.n_poles_held, m->fit.n_poles_held > 1 ? "s" : "",
                      WR_FIT_POLE_MAX_FACTOR * rep->fmax_Hz, WR_FIT_POLE_MAX_FACTOR);
-        if (!m->quiet)
-            fprintf(stderr,
-                    "wrsim %s: track '%s' fitted with m = %d, n = %d over %g-%g Hz: rms error "
-                    "%.3g dB, max %.3g dB%s\n",
-                    cmd, m->track, m->tf.m, m->tf.n, rep->fmin_Hz, rep->fmax_Hz, m->fit.rms_dB,
-                    m->fit.max_dB, held);
+        fprintf(stderr,
+                "wrsim %s: track '%s' fitted with m = %d, n = %d over %g-%g Hz: rms error "
+                "%.3g dB, max %.3g dB%s\n",
+                cmd, m->track, m->tf.m, m->tf.n, rep->fmin_Hz, rep->fmax_Hz, m->fit.rms_dB,
+                m->fit.max_dB, held);
     }
-    m->u0 = wr_contact_linear_deflection(&m->law_lin);
-    m->K_t = wr_contact_linear_stiffness(&m->law_lin);
     return WR_EXIT_OK;
+}
+
+/* Load W on the command's model: its loads changed, or the model rebuilt at W (header). */
+int cli_model_load_(cli_model *m, double W, const char *opt, const char *cmd)
+{
+    if (!m->reusable) {
+        const wr_model_spec *sp = wr_model_get_spec(m->model);
+        int same = 1; /* built at this load already: nothing to do */
+        for (int j = 0; j < sp->n_wheels; j++)
+            same &= sp->load_N[j] == (m->mb && m->mb->loads.n ? m->mb->loads.v[j] : W);
+        return same ? WR_EXIT_OK : model_make(m, W, 0, cmd);
+    }
+    wr_error err = {0};
+    const int N = wr_model_get_spec(m->model)->n_wheels;
+    for (int j = 0; j < N; j++) {
+        double Wj = m->mb && m->mb->loads.n ? m->mb->loads.v[j] : W;
+        if (wr_model_set_load(m->model, j, Wj, &err)) {
+            cli_error(cmd, "--%s %g N: %s", opt, Wj, err.msg);
+            return cli_exit_code(err.status);
+        }
+    }
+    return WR_EXIT_OK;
+}
+
+int cli_model_set_speed(cli_model *m, double V, const char *cmd)
+{
+    m->speed_m_s = V;
+    if (!m->mb || !m->mb->moving || V == m->built_speed) return WR_EXIT_OK;
+    return model_make(m, m->sim.load_N, 0, cmd); /* the moving model follows the speed */
 }
 
 void cli_model_free(cli_model *m)
 {
     wr_model_destroy(m->model);
+    wr_track_destroy(m->trk);
     m->model = NULL;
+    m->trk = NULL;
     m->ss = NULL;
+    if (m->mb) m->mb->model = NULL;
 }

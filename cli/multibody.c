@@ -1,8 +1,9 @@
 /*
  * The multibody options of every simulating command (issue #9): several wheels, a moving
  * contact, wheel modes, suspension and bogie. This file only reads options, checks their
- * combinations and fills a wr_model_spec; the model and the studies are the library's
- * (wrsim/model.h). Without any of these options a command runs today's one-wheel path.
+ * combinations and fills a wr_model_spec; the command's one model is built from it by
+ * cli/model.c, and the studies are the library's (wrsim/model.h). Without any of these
+ * options the model is one rigid fixed wheel (the paper's) and the output shows no wheels.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -284,7 +285,7 @@ int cli_mb_spec(const cli_mb *o, const cli_model *m, double W, double speed,
         sp->load_N[j] = o->loads.n ? o->loads.v[j] : W;
     }
     sp->law = m->law_nl;
-    sp->track = wr_model_track(m->model);
+    sp->track = m->trk;
     sp->moving = o->moving;
     sp->moving_split = o->split_id;
     sp->time_track = o->time_track_id;
@@ -295,7 +296,7 @@ int cli_mb_spec(const cli_mb *o, const cli_model *m, double W, double speed,
 
 /* "fitting the N x N track receptance" (before the fit; only on a track that has the exact
  * model: the library refuses the others). */
-static void fit_notice(const wr_model_spec *sp, const char *cmd)
+void cli_mb_notice(const wr_model_spec *sp, const char *cmd)
 {
     const wr_track_model *ex = wr_track_exact(sp->track);
     const int sleepers = ex && (ex->kind == WR_TRACK_DISCRETE || ex->kind == WR_TRACK_FINITE);
@@ -317,7 +318,7 @@ static void fit_notice(const wr_model_spec *sp, const char *cmd)
 void cli_mb_report(const wr_model *model, int notice, const char *cmd)
 {
     const wr_model_spec *sp = wr_model_get_spec(model);
-    if (notice) fit_notice(sp, cmd);
+    if (notice) cli_mb_notice(sp, cmd);
     wr_model_fit_report rep;
     wr_model_fit_report_get(model, &rep);
     if (rep.ring && rep.ring_reason[0])
@@ -339,45 +340,6 @@ void cli_mb_report(const wr_model *model, int notice, const char *cmd)
         fprintf(stderr, "wrsim %s: the wheels form %d uncoupled groups (largest transfer "
                 "neglected %.3g of the diagonal of eq. 1): fitted as separate blocks\n", cmd,
                 rep.n_blocks, rep.decoupled_max_ratio);
-}
-
-int cli_mb_build(cli_mb *o, const cli_model *m, double W, double speed,
-                    const char *cmd)
-{
-    wr_error err = {0};
-    wr_model_spec sp;
-    int rc;
-    if ((rc = cli_mb_spec(o, m, W, speed, &sp, cmd))) return rc;
-    /* the next load of a load loop on the ring: only the wheels change (wr_model_set_load),
-     * the ring (3-5 s to build) is the track's, whatever the load; the same numbers as a
-     * model built at that load (tests/cli_multibody.sh) */
-    if (o->model && o->reusable && wr_model_track(o->model) == sp.track &&
-        (o->built_speed == speed || (isnan(o->built_speed) && isnan(speed)))) {
-        for (int j = 0; j < sp.n_wheels && !rc; j++)
-            rc = wr_model_set_load(o->model, j, sp.load_N[j], &err);
-        if (!rc) return WR_EXIT_OK;
-        cli_error(cmd, "%s", err.msg);
-        return cli_exit_code(rc);
-    }
-    if (!m->quiet) fit_notice(&sp, cmd);
-    wr_model_destroy(o->model);
-    o->model = NULL;
-    if ((rc = wr_model_create(&sp, &o->model, &err))) {
-        cli_error(cmd, "%s", err.msg);
-        return cli_exit_code(rc);
-    }
-    wr_model_fit_report rep;
-    wr_model_fit_report_get(o->model, &rep);
-    o->reusable = rep.ring && (sp.moving || sp.time_track == WR_TIME_TRACK_RING);
-    o->built_speed = speed;
-    if (!m->quiet) cli_mb_report(o->model, 0, cmd);
-    return WR_EXIT_OK;
-}
-
-void cli_mb_free(cli_mb *o)
-{
-    wr_model_destroy(o->model);
-    o->model = NULL;
 }
 
 void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind)

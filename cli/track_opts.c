@@ -158,7 +158,7 @@ int cli_track_refuse_unused(const cli_track_opts *t, const char *track, const ch
  * "track_model". Out of memory: the member is null (and the message on stderr). */
 void cli_track_json(FILE *f, const cli_model *m)
 {
-    const wr_track *t = wr_model_track(m->model);
+    const wr_track *t = m->trk;
     wr_error err = {0};
     size_t n = 0;
     char *buf = NULL;

@@ -287,7 +287,9 @@ assert d["track_time_domain"]["kind"] == "ring" and abs(d["dt_s"] - 0.002 / 205)
 assert d["max_dynamic_force_N"] > 0' "$T/stiff.json"
 then ok; else bad "auto: the stiff moving track at the default step: $(cat "$T/stiff.err")"; fi
 "$W" harmonic --freq 500 --track discrete --rail UIC60 --pad-stiffness 8.333e8 --moving --speed 30 --time-track fit --json >"$T/stifff.json" 2>"$T/stifff.err"
-if grep -q "1 pole held at 20000 Hz" "$T/stifff.err" && python3 -c '
+# (the moving track's fit holds its poles too: "track fitted: ...; poles held"; the track's
+# own one-wheel fit, which the moving run does not integrate, is in the JSON only)
+if grep -q "track fitted: .*; poles held at 4 x the band's top" "$T/stifff.err" && python3 -c '
 import json, sys
 d = json.load(open(sys.argv[1])); f = d["track_model"]["fit"]
 assert f["poles_held"] == 1 and f["pole_max_Hz"] == 20000, f

@@ -3,6 +3,10 @@
  *   - wr_harmonic_run_model, wr_harmonic_sweep_model, wr_random_run_model and
  *     wr_flat_run_model give, bit for bit, what the low-level functions give with the law,
  *     track ops, eq. (1) receptance, mass and load the model holds (Table 2 track, Hertz);
+ *   - the one study entry of any model (wr_model_harmonic_run, wr_model_harmonic_sweep,
+ *     wr_model_flat_run) on one rigid fixed wheel is that path bit for bit (Table 2 and a
+ *     fitted continuous track), its eq. (1) the coupled system's to 1e-12, and the
+ *     exponential step on the same model (the generic driver) within 0.1 %;
  *   - the sweep's amplitude callback: Fig. 4 x 3 through wr_fig4_amplitude_fn equals the
  *     low-level sweep with amp_scale 3; a constant 5 um callback sets every row's amplitude
  *     and row 0 equals a single harmonic run at 5 um;
@@ -115,6 +119,86 @@ static void harmonic_and_flat_equal_the_low_level_runs(void **state)
     assert_int_equal(wr_flat_run(&sp, &f, 0.02, &fx->hertz, &fx->ops, NULL, NULL, &fb, &err), WR_OK);
     assert_true(fa.max_force_N == fb.max_force_N && fa.t_max_force_s == fb.t_max_force_s);
     assert_true(fa.loss_of_contact_s == fb.loss_of_contact_s && fa.steps == fb.steps);
+}
+
+/* The one study entry of any model (wr_model_harmonic_run, _sweep, wr_model_flat_run) on one
+ * rigid fixed wheel runs the one-wheel fast path: bit for bit the one-wheel entries, on the
+ * Table 2 track and on a fitted continuous track; eq. (1) equals the coupled system's
+ * (wr_model_eq1, a matrix solve) to 1e-12; and the same model under the exponential step (the
+ * generic driver: not the fast path) agrees with it within 0.1 % (a second integrator). */
+static int count_one(void *ctx, int n_wheels, const wr_sim_sample *s)
+{
+    (void)s;
+    int *c = ctx;
+    c[0]++;
+    if (n_wheels != 1) c[1]++;
+    return 0;
+}
+
+static void one_entry_runs_the_paper_path(void **state)
+{
+    fixture *fx = *state;
+    wr_error err = {0};
+    wr_track_spec cs;
+    wr_track_spec_default(&cs);
+    cs.model = "continuous";
+    for (int t = 0; t < 2; t++) {
+        wr_model_spec ms;
+        wr_model_spec_one_wheel(&ms, 600.0, 25e3, &fx->hertz, t ? &cs : &fx->ts);
+        wr_model *m = NULL, *mx = NULL;
+        assert_int_equal(wr_model_create(&ms, &m, &err), WR_OK);
+        ms.integrator = WR_INTEGRATOR_EXP;
+        assert_int_equal(wr_model_create(&ms, &mx, &err), WR_OK);
+        wr_harmonic_params hp;
+        wr_harmonic_params_default(&hp);
+        hp.freq_Hz = 310.0;
+        hp.amplitude_m = wr_fig4_amplitude_m(310.0, t ? 1.0 : 3.0);
+        hp.history_periods = 1;
+        for (int linear = 0; linear < 2; linear++) {
+            wr_harmonic_result a, b, x;
+            double feq = NAN, feqx = NAN;
+            wr_model_sleeper_passing sp;
+            int cnt[2] = {0, 0};
+            assert_int_equal(wr_model_harmonic_run(m, &hp, linear, 0, &a, &feq, &sp, count_one,
+                                                   cnt, &err), WR_OK);
+            assert_int_equal(wr_harmonic_run_model(m, &hp, linear, &b, NULL, NULL, &err), WR_OK);
+            harmonic_same(&a, &b);
+            assert_true(a.period_multiple == b.period_multiple && a.residual == b.residual);
+            assert_true(sp.valid == 0);
+            assert_true(cnt[0] == a.period_multiple * a.steps_per_period && cnt[1] == 0);
+            wr_complex R = hp.amplitude_m, F;
+            assert_int_equal(wr_model_eq1(m, hp.freq_Hz, &R, &F, &err), WR_OK);
+            assert_true(fabs(feq - cabs(F)) <= 1e-12 * cabs(F));
+            assert_int_equal(wr_model_harmonic_run(mx, &hp, linear, 0, &x, &feqx, NULL, NULL,
+                                                   NULL, &err), WR_OK);
+            double d = fabs(x.max_dynamic_force_N / a.max_dynamic_force_N - 1.0);
+            assert_true(d < 1e-3); /* measured 1.0e-4 (Table 2 and continuous, 310 Hz) */
+            assert_true(fabs(feqx / feq - 1.0) < 1e-12);
+        }
+        double f[3] = {100.0, 400.0, 1600.0}, scale = 3.0;
+        wr_sweep_row ra[3], rb[3];
+        wr_model_sleeper_passing sp3[3];
+        assert_int_equal(wr_model_harmonic_sweep(m, &hp, 0, f, 3, wr_fig4_amplitude_fn, &scale,
+                                                 ra, sp3, &err), WR_OK);
+        assert_int_equal(wr_harmonic_sweep_model(m, &hp, f, 3, wr_fig4_amplitude_fn, &scale, rb,
+                                                 &err), WR_OK);
+        for (int i = 0; i < 3; i++) {
+            harmonic_same(&ra[i].nl, &rb[i].nl);
+            harmonic_same(&ra[i].lin, &rb[i].lin);
+            assert_true(ra[i].max_force_eq1_N == rb[i].max_force_eq1_N && !sp3[i].valid);
+        }
+        wr_flat fl;
+        wr_flat_default(&fl);
+        wr_flat_result fa, fb;
+        assert_int_equal(wr_model_flat_run(m, hp.sim.dt_s, &fl, 0.02, 0, &fa, NULL, NULL, NULL,
+                                           &err), WR_OK);
+        assert_int_equal(wr_flat_run_model(m, hp.sim.dt_s, &fl, 0.02, 0, NULL, NULL, &fb, &err),
+                         WR_OK);
+        assert_true(fa.max_force_N == fb.max_force_N && fa.t_max_force_s == fb.t_max_force_s);
+        assert_true(fa.loss_of_contact_s == fb.loss_of_contact_s && fa.steps == fb.steps);
+        wr_model_destroy(m);
+        wr_model_destroy(mx);
+    }
 }
 
 static double const_5um(void *ctx, double f_Hz)
@@ -398,6 +482,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(harmonic_and_flat_equal_the_low_level_runs),
+        cmocka_unit_test(one_entry_runs_the_paper_path),
         cmocka_unit_test(sweep_takes_the_amplitude_as_a_callback),
         cmocka_unit_test(random_run_equals_the_low_level_run),
         cmocka_unit_test(set_load_moves_the_whole_model),

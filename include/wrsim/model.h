@@ -252,7 +252,10 @@ WR_API int wr_model_spec_sleeper_passing(const wr_model_spec *s, const wr_period
 typedef int (*wr_model_observer)(void *ctx, int n_wheels, const wr_sim_sample *s);
 
 /* Harmonic roughness run to periodic steady state (the criterion of wr_harmonic_run, every
- * wheel steady. A moving model has no periodic steady state (the track varies at V/d): it runs
+ * wheel steady; one rigid fixed wheel on its SISO rational track under RK4 runs
+ * wr_harmonic_run_model itself, bit for bit, f_eq1_N[0] = |F/R| R of wr_model_eq1_eval, and
+ * obs gets its samples with n_wheels = 1; the same holds for wr_model_harmonic_sweep, by the
+ * lanes of wr_harmonic_sweep_model, and wr_model_flat_run, by wr_flat_run_model). A moving model has no periodic steady state (the track varies at V/d): it runs
  * ceil(moving_t_skip_s / T) periods, then Q = ceil(t_analyse / T) periods that are analysed
  * (period_multiple = Q, converged = 1, residual NaN; amplitude_m = 0 is allowed), obs receives
  * the analysed window, and the sleeper-passing force is fitted over it; p->sim.dt_s is the largest step, p->sim's mass and load are ignored: the

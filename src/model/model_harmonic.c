@@ -8,8 +8,9 @@
  * its own steady-state detector (the criterion of src/study/harmonic.c, with its load W_j);
  * steady when every wheel is, over q = lcm of their multiples. Eq. (1): |F_j| of
  * F = -(A_W + A_C + A_R)^-1 R with R_j = R e^{-i omega tau_j} (or R at the excited wheel only).
- * For one rigid wheel on the 4-state Table 2 track with the Hertz law the driver runs wr_sim's
- * fused kernel: the result equals wr_harmonic_run's bit for bit.
+ * One rigid fixed wheel on its SISO rational track under RK4 (wr_model_is_siso_) is handed
+ * to the one-wheel fast path (wr_harmonic_run, the sweep's SIMD lanes, wr_flat_run): the
+ * result is theirs bit for bit, the paper's numbers.
  *
  * Flat: the roughness wr_flat_roughness under wheel 1, none elsewhere; the step and length of
  * wr_flat_run; per wheel the peak (step ends), its time, the minimum, the time with f <= 0
@@ -62,6 +63,10 @@ int wr_model_harmonic_run(const wr_model *m, const wr_harmonic_params *p, int li
     if (excite == 0 && N > 1 && isnan(m->spec.speed_m_s))
         return wr_error_set(err, WR_EINVAL, "rail roughness reaches the %d wheels one after the "
                                             "other: it needs a speed (or excite one wheel)", N);
+    if (wr_model_is_siso_(m)) { /* the paper's path: wr_harmonic_run's fused kernel */
+        wr_model_sp_reset(m, sp);
+        return wr_model_siso_harmonic_(m, p, linear, res, f_eq1_N, obs, ctx, err);
+    }
     const double T = 1.0 / p->freq_Hz;
     int NS = (int)ceil(T / p->sim.dt_s - 1e-9);
     if (NS < p->min_steps_per_period) NS = p->min_steps_per_period;
@@ -221,6 +226,10 @@ int wr_model_harmonic_sweep(const wr_model *m, const wr_harmonic_params *base, i
 {
     if (!amplitude_m) return wr_error_set(err, WR_EINVAL, "sweep: the amplitude function is NULL");
     const int N = m->spec.n_wheels;
+    if (wr_model_is_siso_(m)) { /* one wheel: the rows side by side in SIMD lanes */
+        for (int i = 0; sp && i < nf; i++) wr_model_sp_reset(m, &sp[i]);
+        return wr_harmonic_sweep_model(m, base, f_Hz, nf, amplitude_m, amp_ctx, rows, err);
+    }
     wr_harmonic_result nl[WR_MODEL_MAX_WHEELS], lin[WR_MODEL_MAX_WHEELS];
     double feq[WR_MODEL_MAX_WHEELS];
     for (int i = 0; i < nf; i++) {
@@ -302,6 +311,10 @@ int wr_model_flat_run(const wr_model *m, double dt_max_s, const wr_flat *flat, d
     if (rc) return rc;
     if ((rc = wr_check_positive(err, "time step", dt_max_s, "s"))) return rc;
     if ((rc = wr_check_nonnegative(err, "time after the flat", tail_s, "s"))) return rc;
+    if (wr_model_is_siso_(m)) { /* the paper's path: wr_flat_run */
+        wr_model_sp_reset(m, sp);
+        return wr_model_siso_flat_(m, dt_max_s, flat, tail_s, linear, res, obs, ctx, err);
+    }
     double t_end = flat->t_centre_s + tail_s;
     if (flat->t_centre_s - 0.5 * flat->length_m / flat->speed_m_s < 0.0)
         return wr_error_set(err, WR_EINVAL, "flat centre time = %g s: the flat must not already "

@@ -46,6 +46,21 @@ void wr_model_sp_reset(const wr_model *m, wr_model_sleeper_passing *sp);
 /* The driver's parameters for the model's runs at step dt_s: its integrator (spec.integrator
  * as resolved by wr_model_create: RK4 or the exponential step). */
 void wr_model_driver_params(const wr_model *m, double dt_s, wr_driver_params *dp);
+/* 1 if m is one rigid wheel that does not move, integrated by RK4 on its SISO rational track
+ * (not the ring): the one-wheel fast path (src/study/: wr_sim's fused kernel, the SIMD lanes)
+ * runs it, and the N-wheel entries (wr_model_harmonic_run, wr_model_harmonic_sweep,
+ * wr_model_flat_run) hand such a model to it (src/model/model_study.c), so that one entry per
+ * study gives the paper's path its own numbers bit for bit. */
+int wr_model_is_siso_(const wr_model *m);
+/* The fast path of a model wr_model_is_siso_ accepts (src/model/model_study.c): the harmonic
+ * run (obs: wheel 1's samples as one-wheel observer samples; f_eq1_N[0] = |F/R| R of eq. (1)),
+ * the sweep (the lanes, rows as wr_harmonic_sweep_model) and the flat. */
+int wr_model_siso_harmonic_(const wr_model *m, const wr_harmonic_params *p, int linear,
+                            wr_harmonic_result *res, double *f_eq1_N, wr_model_observer obs,
+                            void *ctx, wr_error *err);
+int wr_model_siso_flat_(const wr_model *m, double dt_max_s, const wr_flat *flat, double tail_s,
+                        int linear, wr_flat_result *res, wr_model_observer obs, void *ctx,
+                        wr_error *err);
 int wr_model_sp_update(const wr_model *m, const double *f_N, size_t n, size_t stride,
                        double dt_s, double t_skip_s, wr_model_sleeper_passing *sp, wr_error *err);
 

@@ -14,6 +14,7 @@
 #include "model/model_internal.h"
 #include "study/harmonic_internal.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -78,6 +79,48 @@ int wr_model_siso_get(const wr_model *m, double dt_s, wr_model_siso *o, wr_error
 {
     return siso_for(m, dt_s, o, "wr_model_siso_get", "wr_model_harmonic_run, "
                     "wr_model_random_run or wr_model_flat_run", err);
+}
+
+int wr_model_is_siso_(const wr_model *m)
+{
+    const wr_model_spec *s = &m->spec;
+    return s->n_wheels == 1 && !s->moving && s->ss && !m->rep.ring && s->wheel.n_modes == 0 &&
+           !(s->wheel.bogie_mass_kg > 0) && !(s->wheel.k_susp_N_m > 0) &&
+           s->integrator == WR_INTEGRATOR_RK4;
+}
+
+/* An N-wheel observer fed by the one-wheel run: one sample, n_wheels = 1. */
+typedef struct obs1 {
+    wr_model_observer fn;
+    void *ctx;
+} obs1;
+
+static int obs1_fn(void *ctx, const wr_sim_sample *s)
+{
+    const obs1 *o = ctx;
+    return o->fn(o->ctx, 1, s);
+}
+
+int wr_model_siso_harmonic_(const wr_model *m, const wr_harmonic_params *p, int linear,
+                            wr_harmonic_result *res, double *f_eq1_N, wr_model_observer obs,
+                            void *ctx, wr_error *err)
+{
+    obs1 o = {obs, ctx};
+    int rc = wr_harmonic_run_model(m, p, linear, res, obs ? obs1_fn : NULL, &o, err);
+    if (rc || !f_eq1_N) return rc;
+    wr_eq1 q;
+    if ((rc = wr_model_eq1_eval(m, p->freq_Hz, &q, err))) return rc;
+    f_eq1_N[0] = cabs(q.F_over_R) * p->amplitude_m;
+    return WR_OK;
+}
+
+int wr_model_siso_flat_(const wr_model *m, double dt_max_s, const wr_flat *flat, double tail_s,
+                        int linear, wr_flat_result *res, wr_model_observer obs, void *ctx,
+                        wr_error *err)
+{
+    obs1 o = {obs, ctx};
+    return wr_flat_run_model(m, dt_max_s, flat, tail_s, linear, obs ? obs1_fn : NULL, &o, res,
+                             err);
 }
 
 int wr_model_eq1_eval(const wr_model *m, double f_Hz, wr_eq1 *out, wr_error *err)
