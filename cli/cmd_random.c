@@ -68,14 +68,6 @@ typedef struct hist {
     double load_N; /* NaN: one load, no load_N column */
 } hist;
 
-static int write_pair(void *ctx, const wr_sim_sample *n, const wr_sim_sample *l)
-{
-    hist *h = ctx;
-    if (!isnan(h->load_N)) fprintf(h->fp, "%.6g,", h->load_N);
-    fprintf(h->fp, "%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e\n", n->t_s, n->roughness_m,
-            n->wheel_m, n->rail_m, n->deflection_m, n->force_N, l->force_N);
-    return 0;
-}
 
 static void json_spread(FILE *f, const char *key, const wr_spread *s)
 {
@@ -377,61 +369,37 @@ void cli_random_bands_csv(FILE *fp, const wr_random_result *r, const wr_random_s
     }
 }
 
-/* History rows of several wheels: the non-linear samples, then the linear forces. */
+/* History rows: the non-linear samples, then the linear forces (the library's observer; its
+ * first three members are wr_model_random_obs's); one wheel's columns, or each wheel's. */
 typedef struct mb_hist {
     wr_model_observer fn;
     void *ctx;
     double *lin_force_N;
     FILE *ctx2;
     double load_N;
+    int wheels;
 } mb_hist;
 
 static int mb_hist_row(void *ctx, int N, const wr_sim_sample *x)
 {
     const mb_hist *o = ctx;
     if (!isnan(o->load_N)) fprintf(o->ctx2, "%.6g,", o->load_N);
+    if (!o->wheels) {
+        fprintf(o->ctx2, "%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e\n", x->t_s, x->roughness_m,
+                x->wheel_m, x->rail_m, x->deflection_m, x->force_N, o->lin_force_N[0]);
+        return 0;
+    }
     cli_mb_history_row(o->ctx2, N, x);
     for (int j = 0; j < N; j++) fprintf(o->ctx2, ",%.10e", o->lin_force_N[j]);
     fputc('\n', o->ctx2);
     return 0;
 }
 
-/* (random_cli.h) One load and realisation k of a random run with wheel options on the
- * command's model (m->model, at that load): which spectrum is the rail's and which the
- * wheels' (the seeds and the synthesis are the library's: wr_model_random_spectrum_run). */
-int cli_mb_random(cli_mb *mb, const cli_model *m, double V,
-                     const wr_random_params *rp, const wr_synth_params *sp, const char *spec,
-                     const wr_band_spectrum *bs, int k, int none, wr_random_result *w,
-                     double *delay, wr_model_random_obs *obs, const char *cmd)
-{
-    wr_error err = {0};
-    int rc;
-    const char *rs = mb->rail_spectrum, *ws = mb->wheel_spectrum;
-    if (!rs && !ws) ws = spec; /* --spectrum alone: independent at every wheel */
-    wr_band_spectrum b2;
-    wr_random_spectrum_info info;
-    memset(&info, 0, sizeof info);
-    const wr_band_spectrum *rail = NULL;
-    if (rs) {
-        rail = bs;
-        if (ws && (rc = cli_random_spectrum(cmd, rs, V, 50, 5000, &b2, &info))) return rc;
-        if (ws) rail = &b2;
-    }
-    rc = wr_model_random_spectrum_run(m->model, rp, rail, ws ? bs : NULL, sp, k, none, w, delay,
-                                      mb->sp, obs, &err);
-    if (rc) {
-        cli_error(cmd, "%s", err.msg);
-        return cli_exit_code(rc);
-    }
-    return WR_EXIT_OK;
-}
-
-static void mb_random_free(cli_mb *mb, wr_random_result *w, double *delay, void *mcs)
+static void mb_random_free(wr_random_result *w, double *delay, void *mcs)
 {
     free(w);
     free(delay);
     free(mcs);
-    (void)mb;
 }
 
 static const cli_cmd cmd = {
@@ -474,6 +442,8 @@ struct cli_rcase {
     wr_synth_params sp;
     wr_rough_series *r;            /* the file's series, or the seed's synthesised one */
     wr_band_spectrum bs, bl;       /* the spectrum; at the load set up (contact filter) */
+    wr_band_spectrum b2;           /* --rail-spectrum beside --wheel-spectrum */
+    const wr_band_spectrum *rail_b, *wheel_b; /* the rail's and the wheels' (bl or b2; NULL) */
     wr_random_spectrum_info info;
     run_info ri;
     int nl, NW;
@@ -701,7 +671,7 @@ static int load_setup(cli_rcase *c, int l)
 {
     wr_error err = {0};
     const double W = c->loads.v[l];
-    if (cli_model_set_load(&c->m, W, "load", cmd.name)) /* checked: cannot fail here */
+    if (cli_model_set_load(&c->m, W, "load", cmd.name)) /* checked; an N x N refit may fail */
         return WR_EINVAL;
     c->rp.sim = c->m.sim;
     c->h.load_N = c->nl > 1 ? W : (double)NAN;
@@ -716,10 +686,45 @@ static int load_setup(cli_rcase *c, int l)
         fprintf(stderr, "wrsim random: Hertz contact filter, half-length a = %.3g mm at %g N, %.4g m/s\n",
                 1e3 * a_m, W, V);
     }
+    /* which spectrum is the rail's and which the wheels' (--spectrum alone: the wheels',
+     * independent at every wheel; one wheel: the same roughness either way) */
+    const char *rs = c->mb.rail_spectrum, *ws = c->mb.wheel_spectrum;
+    if (!rs && !ws) ws = c->spec;
+    c->wheel_b = ws ? &c->bl : NULL;
+    c->rail_b = rs ? &c->bl : NULL;
+    if (rs && ws) {
+        wr_random_spectrum_info info;
+        memset(&info, 0, sizeof info);
+        double V = isnan(c->speed) ? c->info.speed_m_s : c->speed;
+        if (cli_random_spectrum(cmd.name, rs, V, 50, 5000, &c->b2, &info)) return WR_EINVAL;
+        c->rail_b = &c->b2;
+    }
     return WR_OK;
 }
 
-/* The seed's series of the load set up (synthesised from c->bl; a file's is kept). */
+/* Realisation 0 of load l (the seed's): its history, delays and sleeper passing; a file's
+ * series, or the spectra synthesised by the library (wr_model_random_spectrum_run). */
+static int load_first(cli_rcase *c, int l, wr_error *err)
+{
+    const int NW = c->NW;
+    c->mobs.ctx = &c->mobs;
+    c->mobs.ctx2 = c->h.fp;
+    c->mobs.load_N = c->h.load_N;
+    c->mobs.wheels = c->wheels_given;
+    wr_model_random_obs *obs = c->outdir ? (wr_model_random_obs *)&c->mobs : NULL;
+    wr_random_result *w = c->wres + (size_t)l * c->nreal * NW;
+    double *delay = c->wdelay + (size_t)l * NW;
+    wr_model_sleeper_passing *sp = c->sleep + (size_t)l * NW;
+    if (c->file) {
+        const wr_rough_series *ws[1] = {c->r};
+        return wr_model_random_run(c->m.model, &c->rp, NULL, ws, w, delay, sp, obs, err);
+    }
+    return wr_model_random_spectrum_run(c->m.model, &c->rp, c->rail_b, c->wheel_b, &c->sp, 0,
+                                        c->none, w, delay, sp, obs, err);
+}
+
+/* The seed's series of the load set up, for the batch's lanes (cli_random_prepare: the series
+ * wr_model_random_spectrum_run synthesises for realisation 0 of one wheel, from c->bl). */
 static int load_series(cli_rcase *c)
 {
     wr_error err = {0};
@@ -731,28 +736,40 @@ static int load_series(cli_rcase *c)
     return rc;
 }
 
-/* Load l once its seed's run (res[0]) returned rc (details in err): the other realisations,
- * their statistics, the checks of every result, the transient warning. WR_* status. */
+/* Load l once its seed's run (wres of realisation 0) returned rc (details in err): the other
+ * realisations (wr_model_random_realisations: one wheel in SIMD lanes), every wheel's
+ * statistics, wheel 1's at the top level, the checks of every result, the transient warning.
+ * WR_* status. */
 static int load_finish(cli_rcase *c, int l, int rc, wr_error *err)
 {
     const double W = c->loads.v[l];
-    if (!rc && c->nreal > 1) {
-        wr_synth_params s2 = c->sp;
-        s2.seed = c->sp.seed + 1;
-        rc = wr_random_realisations_model(c->m.model, &c->rp, &c->bl, &s2, c->nreal - 1,
-                                          c->lr[l].res + 1, NULL, err);
+    const int NW = c->NW, nr = c->nreal;
+    wr_random_result *w = c->wres + (size_t)l * nr * NW; /* [k NW + j] */
+    load_run *L = &c->lr[l];
+    for (int j = 0; !rc && j < NW; j++) c->wload[(size_t)l * NW + j] = wr_model_get_spec(c->m.model)->load_N[j];
+    if (!rc && nr > 1)
+        rc = wr_model_random_realisations(c->m.model, &c->rp, c->rail_b, c->wheel_b, &c->sp, 1,
+                                          nr - 1, c->none, w + NW, err);
+    for (int j = 0; !rc && nr > 1 && j < NW; j++) {
+        /* wheel j of every realisation, contiguous (L->res has room: nreal) */
+        for (int k = 0; k < nr; k++) L->res[k] = w[(size_t)k * NW + j];
+        rc = wr_random_stats_of(L->res, nr, &c->wst[(size_t)l * NW + j], err);
     }
-    if (!rc && c->nreal > 1) rc = wr_random_stats_of(c->lr[l].res, c->nreal, &c->lr[l].st, err);
     if (rc) {
         cli_error(cmd.name, "%s", err->msg);
         return rc;
     }
-    for (int k = 0; k < c->nreal; k++)
-        if (check_result(cmd.name, &c->lr[l].res[k], W, k)) return WR_ENUMERIC;
-    const wr_random_result *q = &c->lr[l].res[0];
+    for (int k = 0; k < nr; k++) L->res[k] = w[(size_t)k * NW];
+    if (nr > 1) L->st = c->wst[(size_t)l * NW];
+    /* no roughness: no band need hold any force, only the mean is checked */
+    for (int k = 0; !c->none && k < nr; k++)
+        if (check_result(cmd.name, &L->res[k], W, k)) return WR_ENUMERIC;
+    const wr_random_result *q = &L->res[0];
     if (!q->nl.transient_converged || !q->lin.transient_converged)
         fprintf(stderr, "wrsim random: warning: %g N: the transient criterion was not met "
                         "after %d periods (analysed anyway)\n", W, q->transient_periods);
+    c->mcs[l] = (mb_case){&c->mb, w, c->wdelay + (size_t)l * NW, nr > 1 ? c->wst + (size_t)l * NW : NULL,
+                          c->sleep + (size_t)l * NW, c->wload + (size_t)l * NW};
     return WR_OK;
 }
 
@@ -768,7 +785,7 @@ static int alloc_results(cli_rcase *c)
     c->wdelay = calloc((size_t)c->nl * (size_t)c->NW, sizeof *c->wdelay);
     c->wload = calloc((size_t)c->nl * (size_t)c->NW, sizeof *c->wload);
     c->mcs = calloc((size_t)c->nl, sizeof *c->mcs);
-    c->mobs = (mb_hist){mb_hist_row, NULL, NULL, NULL, NAN};
+    c->mobs = (mb_hist){mb_hist_row, NULL, NULL, NULL, NAN, 0};
     c->h = (hist){NULL, c->nl > 1 ? 0.0 : (double)NAN};
     if (!c->wres || !c->wdelay || !c->mcs || !c->wst || !c->sleep || !c->wload) {
         free(c->lr);
@@ -809,52 +826,8 @@ int cli_random_compute(cli_rcase *c)
         }
     }
     for (int l = 0; l < c->nl; l++) {
-        const double W = c->loads.v[l];
         if ((rc = load_setup(c, l))) goto fail;
-        if (c->wheels_given) {
-            c->mobs.ctx = &c->mobs;
-            c->mobs.ctx2 = c->h.fp;
-            c->mobs.load_N = c->h.load_N;
-            for (int k = 0; k < c->nreal; k++) {
-                wr_random_result *wk = c->wres + ((size_t)l * c->nreal + k) * c->NW;
-                if ((rc = cli_mb_random(&c->mb, &c->m, isnan(c->speed) ? c->info.speed_m_s : c->speed, &c->rp, &c->sp,
-                                    c->spec, &c->bs, k, c->none, wk,
-                                    c->wdelay + (size_t)l * c->NW,
-                                    c->outdir && k == 0 ? (wr_model_random_obs *)&c->mobs : NULL,
-                                    cmd.name))) {
-                    rc = rc == WR_EXIT_USAGE ? WR_EINVAL : WR_EIO;
-                    goto fail;
-                }
-                if (k == 0) cli_mb_sleeper_save(&c->mb, c->sleep + (size_t)l * c->NW);
-                for (int j = 0; k == 0 && j < c->NW; j++)
-                    c->wload[(size_t)l * c->NW + j] = wr_model_get_spec(c->m.model)->load_N[j];
-                c->lr[l].res[k] = wk[0];
-                /* no roughness: no band need hold any force, only the mean is checked */
-                if (!c->none && (rc = check_result(cmd.name, &c->lr[l].res[k], W, k))) {
-                    rc = WR_ENUMERIC;
-                    goto fail;
-                }
-            }
-            if (c->nreal > 1) {
-                for (int j = 0; j < c->NW; j++) {
-                    /* wheel j of every realisation, contiguous (lr[l].res has room: nreal) */
-                    for (int k = 0; k < c->nreal; k++) c->lr[l].res[k] = c->wres[((size_t)l * c->nreal + k) * c->NW + j];
-                    if ((rc = wr_random_stats_of(c->lr[l].res, c->nreal, &c->wst[(size_t)l * c->NW + j], &err))) {
-                        cli_error(cmd.name, "%s", err.msg);
-                        goto fail;
-                    }
-                }
-                for (int k = 0; k < c->nreal; k++) c->lr[l].res[k] = c->wres[((size_t)l * c->nreal + k) * c->NW];
-                c->lr[l].st = c->wst[(size_t)l * c->NW];
-            }
-            c->mcs[l] = (mb_case){&c->mb, c->wres + (size_t)l * c->nreal * c->NW, c->wdelay + (size_t)l * c->NW,
-                               c->nreal > 1 ? c->wst + (size_t)l * c->NW : NULL, c->sleep + (size_t)l * c->NW,
-                               c->wload + (size_t)l * c->NW};
-            continue;
-        }
-        if ((rc = load_series(c))) goto fail;
-        rc = wr_random_run_model(c->m.model, &c->rp, c->r, c->outdir ? write_pair : NULL, &c->h,
-                                 &c->lr[l].res[0], &err);
+        rc = load_first(c, l, &err);
         if ((rc = load_finish(c, l, rc, &err))) goto fail;
     }
     if (c->outdir) {
@@ -948,7 +921,7 @@ void cli_random_free(cli_rcase *c)
     for (int l = 0; c->lr && l < c->nl; l++) free(c->lr[l].res);
     free(c->lr);
     wr_rough_series_destroy(c->r);
-    mb_random_free(&c->mb, c->wres, c->wdelay, c->mcs);
+    mb_random_free(c->wres, c->wdelay, c->mcs);
     free(c->wst);
     free(c->sleep);
     free(c->wload);
@@ -995,7 +968,7 @@ int cli_random_prepare(cli_rcase *c, const wr_random_params **p, const wr_model_
     *p = &c->lane_p;
     *siso = &c->siso;
     *rough = c->r;
-    *res = &c->lr[0].res[0];
+    *res = &c->wres[0]; /* realisation 0 of wheel 1, as load_first's */
     return WR_EXIT_OK;
 }
 

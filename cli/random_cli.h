@@ -34,16 +34,6 @@ typedef struct cli_synth {
 void cli_synth_options(cli_synth *o, cli_optset *s, int default_realisations);
 int cli_synth_check(cli_synth *o, const char *cmd);
 
-/* Wheel options (cmd_random.c): realisation k of one load on the command's model m->model
- * (set to that load) at speed V: spec alone is independent wheel roughness, --rail-spectrum /
- * --wheel-spectrum as given; wr_model_random_spectrum_run synthesises the series (its seed
- * scheme) and runs them; none: every series zero. w and delay: one entry per wheel, the
- * sleeper passing in mb->sp. Prints; WR_EXIT_*. */
-int cli_mb_random(cli_mb *mb, const cli_model *m, double V,
-                     const wr_random_params *rp, const wr_synth_params *sp, const char *spec,
-                     const wr_band_spectrum *bs, int k, int none, wr_random_result *w,
-                     double *delay, wr_model_random_obs *obs, const char *cmd);
-
 /* `wrsim random` in three steps, so that `wrsim batch` can run several random cases together in
  * SIMD lanes (cli/batch_group.c) while every case is parsed, checked and printed by the
  * command's own code: cli_random() is parse, compute, write, free in sequence. */

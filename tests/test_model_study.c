@@ -7,6 +7,9 @@
  *     wr_model_flat_run) on one rigid fixed wheel is that path bit for bit (Table 2 and a
  *     fitted continuous track), its eq. (1) the coupled system's to 1e-12, and the
  *     exponential step on the same model (the generic driver) within 0.1 %;
+ *   - the random run of any model (wr_model_random_run, wr_model_random_spectrum_run) on one
+ *     wheel is wr_random_run_model's, and wr_model_random_realisations in lanes equals the
+ *     realisations run one by one (rail or wheel spectrum: one wheel has one roughness);
  *   - the sweep's amplitude callback: Fig. 4 x 3 through wr_fig4_amplitude_fn equals the
  *     low-level sweep with amp_scale 3; a constant 5 um callback sets every row's amplitude
  *     and row 0 equals a single harmonic run at 5 um;
@@ -265,6 +268,31 @@ static void random_run_equals_the_low_level_run(void **state)
         assert_true(a->level_eq1_dB[k] == b->level_eq1_dB[k]);
     }
     assert_true(a->u0_m == b->u0_m && a->K_t_N_m == b->K_t_N_m);
+    /* the one entry of any model: the same run (the series as the wheel's; the spectrum's
+     * realisation 0 is that series), and realisations 1..2 in lanes = one by one */
+    const wr_rough_series *ws[1] = {r};
+    double delay = NAN;
+    wr_model_sleeper_passing sl;
+    assert_int_equal(wr_model_random_run(fx->m, &rp, NULL, ws, b, &delay, &sl, NULL, &err), WR_OK);
+    for (int k = 0; k < a->bands.n; k++)
+        assert_true(a->nl.level_dB[k] == b->nl.level_dB[k] && a->lin.level_dB[k] == b->lin.level_dB[k]);
+    assert_true(delay == 0.0 && !sl.valid);
+    assert_int_equal(wr_model_random_spectrum_run(fx->m, &rp, NULL, &bs, &sp, 0, 0, b, NULL, NULL,
+                                                  NULL, &err), WR_OK);
+    assert_true(a->mean_abs_diff_dB == b->mean_abs_diff_dB && a->nl.max_force_N == b->nl.max_force_N);
+    wr_random_result *lanes = calloc(2, sizeof *lanes), *one = calloc(2, sizeof *one);
+    assert_int_equal(wr_model_random_realisations(fx->m, &rp, NULL, &bs, &sp, 1, 2, 0, lanes,
+                                                  &err), WR_OK);
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(wr_model_random_spectrum_run(fx->m, &rp, &bs, NULL, &sp, 1 + k, 0,
+                                                      &one[k], NULL, NULL, NULL, &err), WR_OK);
+        assert_true(lanes[k].mean_abs_diff_dB == one[k].mean_abs_diff_dB);
+        assert_true(lanes[k].nl.max_force_N == one[k].nl.max_force_N);
+        assert_true(lanes[k].nl.level_dB[3] == one[k].nl.level_dB[3]);
+    }
+    assert_true(lanes[0].nl.max_force_N != lanes[1].nl.max_force_N); /* different seeds */
+    free(lanes);
+    free(one);
     free(a);
     free(b);
     wr_rough_series_destroy(r);

@@ -269,7 +269,9 @@ WR_API int wr_model_harmonic_run(const wr_model *m, const wr_harmonic_params *p,
 
 /* Random roughness: both contact models on the same roughness, per wheel. rail (may be NULL)
  * is delayed by tau_j; wheel[j] (the array and entries may be NULL) adds at wheel j; every
- * series periodic (synthesised) with the same fs and period. res[j] as wr_random_run's
+ * series periodic (synthesised) with the same fs and period. One rigid fixed wheel on its SISO
+ * track with one series (rail or wheel[0]; any series, a measured non-periodic one too) runs
+ * wr_random_run_model, bit for bit (delay 0; obs gets its non-linear sample and linear force). res[j] as wr_random_run's
  * result for wheel j (eq. 1 line sums of the coupled system, per wheel). delay_s[j] (may be
  * NULL) receives the delay used, sp[j] (may be NULL) the sleeper passing. obs receives the
  * analysed part, non-linear model, one sample per wheel (the linear forces in lin_force_N). */
@@ -305,6 +307,17 @@ WR_API int wr_model_random_spectrum_run(const wr_model *m, const wr_random_param
                                         wr_random_result *res, double *delay_s,
                                         wr_model_sleeper_passing *sp, wr_model_random_obs *obs,
                                         wr_error *err);
+
+/* Realisations k0 .. k0 + n - 1 of wr_model_random_spectrum_run (the same seeds, series and
+ * numbers), res[(k - k0) N + j] for wheel j, without observer or sleeper passing. One rigid
+ * fixed wheel on its SISO track with one of the two spectra (and zero = 0) runs them side by
+ * side in SIMD lanes (wr_random_realisations, seeds synth->seed + k; bit for bit the
+ * one-by-one runs); any other model one after another. */
+WR_API int wr_model_random_realisations(const wr_model *m, const wr_random_params *p,
+                                        const wr_band_spectrum *rail,
+                                        const wr_band_spectrum *wheel,
+                                        const wr_synth_params *synth, int k0, int n, int zero,
+                                        wr_random_result *res, wr_error *err);
 
 /* The section 4 study grid on N-wheel models (the CLI's `study` with --wheels, --moving,
  * --wheel-modes or a suspension): for spectrum s and load l of *grid (wr_random_grid_check),

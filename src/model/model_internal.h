@@ -61,6 +61,15 @@ int wr_model_siso_harmonic_(const wr_model *m, const wr_harmonic_params *p, int 
 int wr_model_siso_flat_(const wr_model *m, double dt_max_s, const wr_flat *flat, double tail_s,
                         int linear, wr_flat_result *res, wr_model_observer obs, void *ctx,
                         wr_error *err);
+/* wr_model_random_run's and wr_model_random_realisations' fast path (model_study.c): the one
+ * series by wr_random_run (obs: wheel 1's non-linear sample and its linear force), the
+ * realisations of one spectrum by wr_random_realisations (seeds synth->seed + k). */
+int wr_model_siso_random_(const wr_model *m, const wr_random_params *p,
+                          const wr_rough_series *rough, wr_random_result *res,
+                          wr_model_random_obs *obs, wr_error *err);
+int wr_model_siso_realisations_(const wr_model *m, const wr_random_params *p,
+                                const wr_band_spectrum *spec, const wr_synth_params *synth,
+                                int nreal, wr_random_result *res, wr_error *err);
 int wr_model_sp_update(const wr_model *m, const double *f_N, size_t n, size_t stride,
                        double dt_s, double t_skip_s, wr_model_sleeper_passing *sp, wr_error *err);
 

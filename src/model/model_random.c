@@ -86,6 +86,12 @@ int wr_model_random_run(const wr_model *m, const wr_random_params *p,
     const wr_rough_series *ref = rail;
     for (int j = 0; !ref && wheel && j < N; j++) ref = wheel[j];
     if (!ref) return wr_error_set(err, WR_EINVAL, "random run: no roughness series");
+    if (wr_model_is_siso_(m) && !(rail && wheel && wheel[0])) {
+        /* the paper's path: wr_random_run on the one series (any series, periodic or not) */
+        wr_model_sp_reset(m, sp);
+        if (delay_s) delay_s[0] = 0.0;
+        return wr_model_siso_random_(m, p, ref, res, obs, err);
+    }
     for (int j = -1; j < N; j++) {
         const wr_rough_series *s = j < 0 ? rail : (wheel ? wheel[j] : NULL);
         if (!s) continue;
@@ -364,6 +370,32 @@ int wr_model_random_spectrum_run(const wr_model *m, const wr_random_params *p,
     wr_rough_series_destroy(rs);
     for (int j = 0; j < N; j++) wr_rough_series_destroy(ws[j]);
     return rc;
+}
+
+/* Realisations k0 .. k0 + n - 1: one rigid fixed wheel with one spectrum by
+ * wr_random_realisations (its SIMD lanes; seeds synth->seed + k, as S = 1), otherwise one after
+ * another by wr_model_random_spectrum_run (header). */
+int wr_model_random_realisations(const wr_model *m, const wr_random_params *p,
+                                 const wr_band_spectrum *rail, const wr_band_spectrum *wheel,
+                                 const wr_synth_params *synth, int k0, int n, int zero,
+                                 wr_random_result *res, wr_error *err)
+{
+    const int N = m->spec.n_wheels;
+    if (k0 < 0 || n < 0)
+        return wr_error_set(err, WR_EINVAL, "realisations %d .. %d: must be >= 0", k0, k0 + n - 1);
+    if (n == 0) return WR_OK;
+    if (!synth) return wr_error_set(err, WR_EINVAL, "realisations: no synthesis parameters");
+    if (wr_model_is_siso_(m) && !zero && !!rail != !!wheel) {
+        wr_synth_params s1 = *synth;
+        s1.seed = synth->seed + (uint32_t)k0;
+        return wr_model_siso_realisations_(m, p, rail ? rail : wheel, &s1, n, res, err);
+    }
+    for (int k = 0; k < n; k++) {
+        int rc = wr_model_random_spectrum_run(m, p, rail, wheel, synth, k0 + k, zero,
+                                              res + (size_t)k * N, NULL, NULL, NULL, err);
+        if (rc) return rc;
+    }
+    return WR_OK;
 }
 
 /* The grid case by case, each on its own model (the decoupling of the N x N fit and the delays

@@ -123,6 +123,35 @@ int wr_model_siso_flat_(const wr_model *m, double dt_max_s, const wr_flat *flat,
                              err);
 }
 
+/* The random observer of the one-wheel run feeding an N-wheel observer. */
+typedef struct robs1 {
+    wr_model_random_obs *o;
+    double lin;
+} robs1;
+
+static int robs1_fn(void *ctx, const wr_sim_sample *nl, const wr_sim_sample *lin)
+{
+    robs1 *r = ctx;
+    r->lin = lin->force_N;
+    r->o->lin_force_N = &r->lin;
+    return r->o->fn(r->o->ctx, 1, nl);
+}
+
+int wr_model_siso_random_(const wr_model *m, const wr_random_params *p,
+                          const wr_rough_series *rough, wr_random_result *res,
+                          wr_model_random_obs *obs, wr_error *err)
+{
+    robs1 r = {obs, 0.0};
+    return wr_random_run_model(m, p, rough, obs && obs->fn ? robs1_fn : NULL, &r, res, err);
+}
+
+int wr_model_siso_realisations_(const wr_model *m, const wr_random_params *p,
+                                const wr_band_spectrum *spec, const wr_synth_params *synth,
+                                int nreal, wr_random_result *res, wr_error *err)
+{
+    return wr_random_realisations_model(m, p, spec, synth, nreal, res, NULL, err);
+}
+
 int wr_model_eq1_eval(const wr_model *m, double f_Hz, wr_eq1 *out, wr_error *err)
 {
     wr_model_siso o;
