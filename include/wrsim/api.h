@@ -23,6 +23,19 @@
  * rail, beam (timoshenko|euler), position (midspan|sleeper|metres from a sleeper), fit-method
  * (invfreqs|vf). Arrays: track-a, track-b. An unknown name or a bad value is WR_EINVAL naming it.
  *
+ * The wheels, as the CLI's wheel options (docs/multibody.md): wheels (N), axle-spacing (m) or
+ * the array wheel-positions (m, wheel 1 first), the array loads (N, one per wheel; default
+ * load on every wheel), excite (harmonic: 0 every wheel through the rail, delayed by
+ * (x_j - x_1)/speed; j: under wheel j only), moving (1: the contact rolls at speed), speed (m/s;
+ * random: the speed_m_s argument wins), wheel-modes (a CSV f_Hz,modal_mass_kg,damping_ratio),
+ * suspension-stiffness, suspension-damping, bogie-mass, time-track (auto|fit|ring), integrator
+ * (auto|rk4|exp); random: rail-spectrum (one profile delayed to each wheel) and wheel-spectrum
+ * (independent at each wheel; the spectrum argument alone means that). Any of them makes the
+ * model that of the wheels (wr_model_spec) and the study runs wr_model_harmonic_run or
+ * wr_model_random_spectrum_run / wr_model_random_realisations: without them one rigid fixed
+ * wheel, the paper's path (bit for bit the CLI's). The studies' values are wheel 1's; every
+ * wheel's, with the same keys, by wr_api_harmonic_wheel / wr_api_random_wheel after the run.
+ *
  * Thread safety: a handle is not thread-safe (it caches the built model); use one per thread.
  */
 #ifndef WRSIM_API_H
@@ -55,7 +68,7 @@ WR_API int wr_api_receptance(wr_api *a, int n, const double *f_Hz, double *alpha
  * cap is too small). */
 WR_API int wr_api_track_json(wr_api *a, char *buf, size_t cap, size_t *len, wr_error *err);
 
-/* One harmonic case (wr_harmonic_run) with roughness amplitude amplitude_m (NAN: the Fig. 4
+/* One harmonic case (wr_model_harmonic_run) with roughness amplitude amplitude_m (NAN: the Fig. 4
  * amplitude at freq_Hz times amp_scale; else it must be positive and finite, WR_EINVAL). values receives wr_api_harmonic_nkeys()
  * numbers named by wr_api_harmonic_key(i): the keys of `wrsim harmonic --json` (booleans as
  * 0/1; the harmonics as harmonic_1_N .. harmonic_5_N). A run that reaches no steady state
@@ -64,8 +77,16 @@ WR_API int wr_api_harmonic(wr_api *a, double freq_Hz, double amplitude_m, double
                            double *values, wr_error *err);
 WR_API int wr_api_harmonic_nkeys(void);
 WR_API const char *wr_api_harmonic_key(int i);
+/* Wheel j's (0-based) values of the last harmonic run, the keys of wr_api_harmonic (n_wheels,
+ * position_m relative to wheel 1, the sleeper passing of a rolling wheel: NAN if none).
+ * WR_EINVAL if no harmonic run since the last setting, or j out of range. */
+WR_API int wr_api_harmonic_wheel(wr_api *a, int j, double *values, wr_error *err);
+/* The number of wheels of the handle's model (built; 0 on error), and whether any wheel
+ * setting was given (the results then show each wheel, as the CLI's wheels: [...]). */
+WR_API int wr_api_n_wheels(wr_api *a, int *n, wr_error *err);
+WR_API int wr_api_wheels_given(const wr_api *a);
 
-/* A random roughness case (wr_random_run; with realisations N > 1 also the spread over seeds
+/* A random roughness case (wr_model_random_spectrum_run; with realisations N > 1 also the spread over seeds
  * seed..seed+N-1, as `wrsim random`): spectrum is a built-in name, a CSV path or A+B; speed_m_s
  * NAN = the file's. values receives wr_api_random_nkeys() numbers named by
  * wr_api_random_key(i) (the summary keys of `wrsim random --json`, booleans as 0/1, the
@@ -79,6 +100,11 @@ WR_API int wr_api_random_nkeys(void);
 WR_API const char *wr_api_random_key(int i);
 WR_API int wr_api_random_ncols(void);
 WR_API const char *wr_api_random_col(int j);
+/* Wheel j's values and bands of the last random run (as wr_api_random's; delay_s: the rail
+ * roughness's delay at wheel j). WR_EINVAL if no random run since the last setting, j out of
+ * range or more bands than max_bands. */
+WR_API int wr_api_random_wheel(wr_api *a, int j, double *values, double *bands, int max_bands,
+                               int *nbands, wr_error *err);
 
 /* A synthesised roughness series (wr_rough_synth with the handle's seed, fs, df): n samples
  * r(i/fs) in m, the periodic series repeated, as `wrsim roughness --duration n/fs`. */

@@ -206,7 +206,7 @@ def test_no_silent_nonsense_from_python_arguments():
          cli_json("harmonic", "--freq", "180", "--amplitude", "30um")["max_force_N"], 1e-12)
 
 
-def test_two_names_of_one_setting_are_refused_and_cli_only_options_say_so():
+def test_two_names_of_one_setting_are_refused_and_wheel_options_are_settings():
     """Issue 19: load=50e3 with load_N=30e3 silently took one; wheels=2 was 'unknown'."""
     with pytest.raises(wrsim.WrsimValueError, match="both set --load"):
         wrsim.harmonic(180.0, load=50e3, load_N=30e3)
@@ -214,6 +214,52 @@ def test_two_names_of_one_setting_are_refused_and_cli_only_options_say_so():
         wrsim.receptance(500.0, track="discrete", pad_stiffness=5e8, pad_stiffness_N_m2=3e8)
     same(wrsim.harmonic(180.0, load=50e3)["max_force_N"],
          cli_json("harmonic", "--freq", "180", "--load", "50kN")["max_force_N"], 1e-12)
-    for kw in (dict(wheels=2), dict(moving=True), dict(wheel_modes="m.csv")):
-        with pytest.raises(wrsim.WrsimValueError, match="this interface does not take yet"):
-            wrsim.harmonic(180.0, **kw)
+    # the wheel options are settings now (issue 19), refused where the CLI refuses them
+    for kw, msg in ((dict(wheels=2), "give axle-spacing or wheel-positions"),
+                    (dict(moving=True), "moving needs speed"),
+                    (dict(wheel_modes="/nonexistent/m.csv"), "m.csv"),
+                    (dict(wheels=2, axle_spacing=2.5, wheel_positions=[0, 2.5]), "not both")):
+        with pytest.raises(wrsim.WrsimError, match=msg):
+            wrsim.harmonic(180.0, track="continuous", **kw)
+
+
+def _common(got, want, rel):
+    """The keys of want that got has too, compared (dicts and lists recursively)."""
+    keys = set(got) & set(want)
+    assert len(keys) >= 8, keys
+    for k in keys:
+        same(got[k], want[k], rel)
+
+
+def test_several_wheels_match_cli_json():
+    """Issue 19: wheels=, axle_spacing=, excite=: every wheel's result equals the CLI's."""
+    got = wrsim.harmonic(500.0, track="continuous", wheels=2, axle_spacing=2.5, excite=1,
+                         contact="linear", amplitude_m=1e-6, load_N=50e3)
+    want = cli_json("harmonic", "--freq", "500", "--track", "continuous", "--wheels", "2",
+                    "--axle-spacing", "2.5", "--excite", "1", "--contact", "linear",
+                    "--amplitude", "1e-6", "--load", "50kN")
+    assert got["n_wheels"] == want["n_wheels"] == 2 and len(got["wheels"]) == 2
+    for g, w in zip(got["wheels"], want["wheels"]):
+        same(g, w, 1e-12)
+    assert got["wheels"][1]["max_dynamic_force_N"] < 0.1 * got["wheels"][0]["max_dynamic_force_N"]
+    got = wrsim.random(load_N=25e3, spectrum="corrugated", speed_m_s=40.0, wheels=2,
+                       axle_spacing=2.5, track="continuous", seed=2)
+    want = cli_json("random", "--spectrum", "corrugated", "--speed", "40", "--wheels", "2",
+                    "--axle-spacing", "2.5", "--track", "continuous", "--seed", "2")
+    for g, w in zip(got["wheels"], want["wheels"]):
+        wb = w.pop("bands")
+        _common(g, w, 1e-12)
+        for i, row in enumerate(wb):
+            for k, x in row.items():
+                assert math.isclose(g["bands"][k][i], x, rel_tol=1e-12, abs_tol=1e-12)
+    assert got["wheels"][0]["mean_abs_diff_dB"] != got["wheels"][1]["mean_abs_diff_dB"]
+
+
+def test_rolling_wheel_matches_cli_sleeper_passing():
+    got = wrsim.harmonic(500.0, track="discrete", moving=True, speed=20.0, amplitude_m=0.0)
+    want = cli_json("harmonic", "--freq", "500", "--track", "discrete", "--moving", "--speed",
+                    "20", "--amplitude", "0")
+    same(got["sleeper_passing_Hz"], want["sleeper_passing_Hz"], 1e-12)
+    same(got["sleeper_passing_harmonics"], want["sleeper_passing_harmonics"], 1e-12)
+    same(got["max_dynamic_force_N"], want["max_dynamic_force_N"], 1e-12)
+    assert got["sleeper_passing_harmonics"][0]["amplitude_N"] > 10.0  # V/d = 33.3 Hz excites

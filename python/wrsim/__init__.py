@@ -96,6 +96,11 @@ for _name, _res, _args in [
     ("wr_api_random_ncols", ctypes.c_int, []),
     ("wr_api_random_col", _S, [ctypes.c_int]),
     ("wr_api_roughness", ctypes.c_int, [_P, _S, _D, ctypes.c_size_t, _DP, _EP]),
+    ("wr_api_harmonic_wheel", ctypes.c_int, [_P, ctypes.c_int, _DP, _EP]),
+    ("wr_api_random_wheel", ctypes.c_int, [_P, ctypes.c_int, _DP, _DP, ctypes.c_int,
+                                           ctypes.POINTER(ctypes.c_int), _EP]),
+    ("wr_api_n_wheels", ctypes.c_int, [_P, ctypes.POINTER(ctypes.c_int), _EP]),
+    ("wr_api_wheels_given", ctypes.c_int, [_P]),
 ]:
     _f = getattr(_lib, _name)
     _f.restype = _res
@@ -234,33 +239,87 @@ def _model(load_N, track, contact, kw):
     return _Handle(s)
 
 
+_WHEEL_KEYS = ("n_wheels", "position_m")
+_SLEEPER_KEYS = ("sleeper_passing_Hz", "sleeper_passing_1_N", "sleeper_passing_2_N",
+                 "sleeper_passing_3_N")
+
+
+def _sleeper(raw, freq):
+    """The sleeper passing of a rolling wheel as the CLI prints it (None when not rolling)."""
+    f = raw.pop("sleeper_passing_Hz")
+    amps = [raw.pop("sleeper_passing_%d_N" % h) for h in (1, 2, 3)]
+    if math.isnan(f):
+        return None, []
+    return f, [{"f_Hz": (h + 1) * f, "amplitude_N": x} for h, x in enumerate(amps)
+               if not math.isnan(x)]
+
+
+def _harmonic_raw(v, freq):
+    n = _lib.wr_api_harmonic_nkeys()
+    # NaN (undefined: e.g. a ratio to a zero roughness) as None, the CLI's JSON null
+    raw = {_lib.wr_api_harmonic_key(i).decode(): None if math.isnan(v[i]) else float(v[i])
+           for i in range(n)}
+    for k in ("sleeper_passing_Hz",) + tuple("sleeper_passing_%d_N" % h for h in (1, 2, 3)):
+        raw[k] = math.nan if raw[k] is None else raw[k]
+    harm = [raw.pop("harmonic_%d_N" % k) for k in range(1, 6)]
+    for k in ("steps_per_period", "period_multiple"):
+        raw[k] = int(raw[k])
+    raw["converged"] = bool(raw["converged"])
+    raw["harmonics"] = [{"f_Hz": (k + 1) * freq, "amplitude_N": a} for k, a in enumerate(harm)]
+    return raw
+
+
 def harmonic(freq_Hz, load_N=None, amp_scale=1.0, contact="hertz", track="mdof",
              amplitude_m=None, **params):
     """One harmonic roughness case run to periodic steady state (TM 852 section 3).
 
     Roughness r = R sin(2 pi f t), R = amplitude_m or the Fig. 4 amplitude
     10 um (1000 Hz / f) x amp_scale. params: any model or harmonic setting (wheel_mass_kg,
-    hertz_constant, dt_s, pad_stiffness, steps_per_period, tol, t_max_s, ...).
+    hertz_constant, dt_s, pad_stiffness, steps_per_period, tol, t_max_s, ...) and the wheel
+    settings of the CLI (wheels, axle_spacing or wheel_positions, loads, excite, moving with
+    speed, wheel_modes (CSV path), suspension_stiffness, suspension_damping, bogie_mass,
+    time_track, integrator).
     Returns a dict with the keys of ``wrsim harmonic --json`` (``track_model``: the track's
-    description, a dict as the CLI prints it).
+    description, a dict as the CLI prints it); with wheel settings also ``n_wheels`` and
+    ``wheels``: one dict per wheel (index, position_m, load_N, forces, eq. (1), harmonics and,
+    rolling, sleeper_passing_Hz and sleeper_passing_harmonics), wheel 1's also at the top level.
     """
     h = _model(load_N, track, contact, params)
     n = _lib.wr_api_harmonic_nkeys()
     v = np.empty(n)
     err = _Error()
-    amp = _positive("amplitude_m", amplitude_m, "m") if amplitude_m is not None else math.nan
+    amp = math.nan
+    if amplitude_m is not None:
+        amp = float(amplitude_m)
+        if not (amp >= 0 and math.isfinite(amp)):
+            amp = _positive("amplitude_m", amplitude_m, "m")
     _check(_lib.wr_api_harmonic(h.p, float(freq_Hz), amp, float(amp_scale), _dptr(v),
                                 ctypes.byref(err)), err)
-    raw = {_lib.wr_api_harmonic_key(i).decode(): float(v[i]) for i in range(n)}
+    raw = _harmonic_raw(v, float(freq_Hz))
     out = {"track_model": h.track_model(), "freq_Hz": raw.pop("freq_Hz"),
            "load_N": raw.pop("load_N"), "contact": contact}
-    harm = [raw.pop("harmonic_%d_N" % k) for k in range(1, 6)]
-    for k in ("steps_per_period", "period_multiple"):
-        raw[k] = int(raw[k])
-    raw["converged"] = bool(raw["converged"])
+    nw = int(raw.pop("n_wheels"))
+    raw.pop("position_m")
+    sp_f, sp_h = _sleeper(raw, out["freq_Hz"])
     out.update(raw)
-    out["harmonics"] = [{"f_Hz": (k + 1) * out["freq_Hz"], "amplitude_N": a}
-                        for k, a in enumerate(harm)]
+    if not _lib.wr_api_wheels_given(h.p):
+        return out
+    out["n_wheels"] = nw
+    if sp_f is not None:
+        out["sleeper_passing_Hz"], out["sleeper_passing_harmonics"] = sp_f, sp_h
+    wheels = []
+    for j in range(nw):
+        _check(_lib.wr_api_harmonic_wheel(h.p, j, _dptr(v), ctypes.byref(err)), err)
+        w = _harmonic_raw(v, out["freq_Hz"])
+        for k in ("freq_Hz", "n_wheels", "steps_per_period", "converged"):
+            w.pop(k)
+        f, hh = _sleeper(w, out["freq_Hz"])
+        d = {"index": j + 1, "position_m": w.pop("position_m"), "load_N": w.pop("load_N")}
+        d.update(w)
+        if f is not None:
+            d["sleeper_passing_Hz"], d["sleeper_passing_harmonics"] = f, hh
+        wheels.append(d)
+    out["wheels"] = wheels
     return out
 
 
@@ -289,29 +348,8 @@ _INT_KEYS = ("seed", "realisations", "transient_periods", "separations")
 _BOOL_KEYS = ("periodic", "transient_converged", "reconstructed_tm852_spectrum")
 
 
-def random(load_N=None, spectrum="corrugated", seed=1, realisations=1, speed_m_s=None,
-           track="mdof", **params):
-    """A broadband random roughness case, Hertz vs linearised contact (TM 852 section 4).
-
-    spectrum: a built-in name, a spectrum CSV path or A+B; speed_m_s for wavelength-domain
-    spectra (None: the file's). params: model settings and fs_Hz, df_Hz, duration_s, tol_dB,
-    max_transient_periods. Returns the summary keys of ``wrsim random --json`` (spreads over
-    the realisations as dicts mean/min/max/p05/p95 when realisations > 1) and ``bands``: a
-    dict of numpy arrays (f_Hz, f_centre_Hz, level_nl_dB_re_1N, level_lin_dB_re_1N,
-    level_eq1_dB_re_1N, diff_dB, roughness_level_dB_re_1um and, for several realisations,
-    their *_spread dicts).
-    """
-    h = _model(load_N, track, "hertz", dict(params, seed=seed, realisations=realisations))
-    # maxb: room for WR_MAX_BANDS (wrsim/bands.h), the most bands a random result holds
-    nk, nc, maxb = _lib.wr_api_random_nkeys(), _lib.wr_api_random_ncols(), 64
-    v = np.empty(nk)
-    b = np.empty((maxb, nc))
-    nb = ctypes.c_int(0)
-    err = _Error()
-    speed = math.nan if speed_m_s is None else float(speed_m_s)
-    _check(_lib.wr_api_random(h.p, _text("spectrum", spectrum), speed, _dptr(v), _dptr(b), maxb,
-                              ctypes.byref(nb), ctypes.byref(err)), err)
-    out = {"track_model": h.track_model(), "roughness": spectrum}
+def _random_raw(h, v, b, nb, nk, nc, realisations):
+    out = {}
     keys = [_lib.wr_api_random_key(i).decode() for i in range(nk)]
     for k, x in zip(keys, v):
         if "_spread_" in k:
@@ -323,7 +361,7 @@ def random(load_N=None, spectrum="corrugated", seed=1, realisations=1, speed_m_s
     bands = {}
     for j in range(nc):
         col = _lib.wr_api_random_col(j).decode()
-        data = b[:nb.value, j].copy()
+        data = b[:nb, j].copy()
         if "_spread_" in col:
             if realisations > 1:
                 base, stat = col.rsplit("_", 1)
@@ -331,6 +369,68 @@ def random(load_N=None, spectrum="corrugated", seed=1, realisations=1, speed_m_s
             continue
         bands[col] = data
     out["bands"] = bands
+    return out
+
+
+def random(load_N=None, spectrum=None, seed=1, realisations=1, speed_m_s=None,
+           track="mdof", **params):
+    """A broadband random roughness case, Hertz vs linearised contact (TM 852 section 4).
+
+    spectrum: a built-in name, a spectrum CSV path or A+B (None: corrugated, unless
+    rail_spectrum / wheel_spectrum are given); speed_m_s: the train speed, which maps
+    wavelength-domain spectra (None: the file's). params: model settings and fs_Hz, df_Hz,
+    duration_s, tol_dB, max_transient_periods, and the wheel settings of the CLI (wheels,
+    axle_spacing or wheel_positions, loads, moving, wheel_modes, suspension_stiffness,
+    suspension_damping, bogie_mass, time_track, integrator; rail_spectrum: one profile
+    delayed to each wheel, wheel_spectrum: independent at each wheel, which spectrum alone
+    means). Returns the summary keys of ``wrsim random --json`` (spreads over the
+    realisations as dicts mean/min/max/p05/p95 when realisations > 1) and ``bands``: a dict
+    of numpy arrays (f_Hz, f_centre_Hz, level_nl_dB_re_1N, level_lin_dB_re_1N,
+    level_eq1_dB_re_1N, diff_dB, roughness_level_dB_re_1um and, for several realisations,
+    their *_spread dicts); with wheel settings also ``n_wheels`` and ``wheels``: one dict per
+    wheel (index, position_m, load_N, roughness_delay_s, the summary keys and its bands),
+    wheel 1's also at the top level.
+    """
+    if spectrum is None and not any(k in params for k in ("rail_spectrum", "wheel_spectrum")):
+        spectrum = "corrugated"
+    h = _model(load_N, track, "hertz", dict(params, seed=seed, realisations=realisations))
+    # maxb: room for WR_MAX_BANDS (wrsim/bands.h), the most bands a random result holds
+    nk, nc, maxb = _lib.wr_api_random_nkeys(), _lib.wr_api_random_ncols(), 64
+    v = np.empty(nk)
+    b = np.empty((maxb, nc))
+    nb = ctypes.c_int(0)
+    err = _Error()
+    speed = math.nan if speed_m_s is None else float(speed_m_s)
+    spec = None if spectrum is None else _text("spectrum", spectrum)
+    _check(_lib.wr_api_random(h.p, spec, speed, _dptr(v), _dptr(b), maxb, ctypes.byref(nb),
+                              ctypes.byref(err)), err)
+    raw = _random_raw(h, v, b, nb.value, nk, nc, realisations)
+    out = {"track_model": h.track_model(),
+           "roughness": spectrum or params.get("wheel_spectrum") or params.get("rail_spectrum")}
+    nw = int(raw.pop("n_wheels"))
+    for k in ("position_m", "delay_s") + _SLEEPER_KEYS:
+        raw.pop(k)
+    out.update(raw)
+    if not _lib.wr_api_wheels_given(h.p):
+        return out
+    out["n_wheels"] = nw
+    wheels = []
+    for j in range(nw):
+        _check(_lib.wr_api_random_wheel(h.p, j, _dptr(v), _dptr(b), maxb, ctypes.byref(nb),
+                                        ctypes.byref(err)), err)
+        w = _random_raw(h, v, b, nb.value, nk, nc, realisations)
+        f, hh = _sleeper(w, None)
+        d = {"index": j + 1, "position_m": w.pop("position_m"), "load_N": w.pop("load_N"),
+             "roughness_delay_s": w.pop("delay_s")}
+        w.pop("n_wheels")
+        d.update({k: None if isinstance(x, float) and math.isnan(x) else x
+                  for k, x in w.items()})
+        if f is not None:
+            d["sleeper_passing_Hz"], d["sleeper_passing_harmonics"] = f, hh
+        if j == 0 and f is not None:
+            out["sleeper_passing_Hz"], out["sleeper_passing_harmonics"] = f, hh
+        wheels.append(d)
+    out["wheels"] = wheels
     return out
 
 

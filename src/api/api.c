@@ -2,9 +2,10 @@
  * The flat binding interface (wrsim/api.h): settings by name, the model of the CLI (a
  * wr_model over a wr_track_spec: track receptance -> rational fit -> state space -> track
  * ops, in the library, src/model/track_build.c; Hertz law and its tangent linearisation
- * about W, eq. 8), and the harmonic, random and roughness studies on that model
- * (wr_harmonic_run_model, wr_random_run_model, ...) returning numbers in the order of fixed
- * key lists. The CLI builds its model through the same wr_model_create, so a
+ * about W, eq. 8) with the wheels of the CLI's wheel options, and the harmonic, random and
+ * roughness studies on that model (wr_model_harmonic_run, wr_model_random_spectrum_run,
+ * wr_model_random_realisations: one entry per study whatever the model) returning numbers in
+ * the order of fixed key lists, wheel 1's and, kept in the handle, every wheel's. The CLI builds its model through the same wr_model_create, so a
  * binding and `wrsim` give the same numbers for the same settings.
  */
 #include "wrsim/api.h"
@@ -32,11 +33,23 @@ struct wr_api {
     wr_synth_params sp;
     double seed, duration_s;
     int nreal;
+    /* the wheels, as the CLI's wheel options (wrsim/model.h); given: any of them set */
+    int wheels, excite, moving, wheels_given;
+    double axle_spacing, speed, k_s, c_s, M_b;
+    int npos, nloads;
+    double positions[WR_MODEL_MAX_WHEELS], loads[WR_MODEL_MAX_WHEELS];
+    char wheel_modes[TEXT_MAX], time_track[16], integrator[16];
+    char rail_spectrum[TEXT_MAX], wheel_spectrum[TEXT_MAX];
     /* the built model (valid while built = 1) */
     int built;
+    double built_speed;  /* the train speed it was built for (random: the spectrum's) */
     wr_model *model;
     wr_contact nl;       /* the Hertz law the model is made of */
     double u0_m, K_t_N_m;
+    /* the last study's results per wheel (wr_api_*_wheel): n wheels x nvals, and bands */
+    int last, last_n, last_nbands, last_bmax; /* last: 1 harmonic, 2 random; bmax: rows
+                                                 stored per wheel */
+    double *last_values, *last_bands;
 };
 
 typedef enum { S_DOUBLE, S_INT, S_TEXT } setting_type;
@@ -59,7 +72,18 @@ static const setting SETTINGS[] = {
     SD("duration", duration_s),
     ST("contact", contact), ST("track", track), ST("rail", rail), ST("beam", beam),
     ST("position", position), ST("fit-method", fit_method),
+    /* the wheels (the CLI's names) */
+    SI("wheels", wheels), SD("axle-spacing", axle_spacing), SI("excite", excite),
+    SI("moving", moving), SD("speed", speed), SD("suspension-stiffness", k_s),
+    SD("suspension-damping", c_s), SD("bogie-mass", M_b), ST("wheel-modes", wheel_modes),
+    ST("time-track", time_track), ST("integrator", integrator),
+    ST("rail-spectrum", rail_spectrum), ST("wheel-spectrum", wheel_spectrum),
 };
+/* the settings that make the model one of wheels (and its results show each wheel) */
+static const char *const WHEEL_SETTINGS[] = {
+    "wheels", "axle-spacing", "wheel-positions", "loads", "excite", "moving", "speed",
+    "suspension-stiffness", "suspension-damping", "bogie-mass", "wheel-modes", "time-track",
+    "integrator", "rail-spectrum", "wheel-spectrum"};
 #undef SD
 #undef SI
 #undef ST
@@ -73,24 +97,16 @@ static const setting *find_setting(const char *name)
 }
 
 /* The other numbers and arrays are the track's (wr_track_param_find). */
-/* CLI options this flat interface does not carry yet (several wheels, a moving contact, wheel
- * modes, suspension, the time-domain track): said so, not called unknown (issue 19). */
-static const char *const cli_only[] = {
-    "wheels",     "axle-spacing", "wheel-positions", "loads",     "rail-spectrum",
-    "wheel-spectrum", "excite",   "moving",          "moving-split", "wheel-modes",
-    "suspension-stiffness", "suspension-damping", "bogie-mass", "time-track", "integrator",
-    "speed"};
-
 static int unknown(const char *name, wr_error *err)
 {
-    for (size_t i = 0; name && i < sizeof cli_only / sizeof *cli_only; i++)
-        if (!strcmp(name, cli_only[i]))
-            return wr_error_set(err, WR_EINVAL, "setting '%s': an option of the wrsim CLI that "
-                                "this interface does not take yet (several wheels, a moving "
-                                "contact and wheel modes are CLI-only for now; a speed is the "
-                                "argument speed_m_s where a study takes one)", name);
     return wr_error_set(err, WR_EINVAL, "unknown setting '%s' (names are the wrsim CLI's options)",
                         name ? name : "(null)");
+}
+
+static void note_wheel_setting(wr_api *a, const char *name)
+{
+    for (size_t i = 0; i < sizeof WHEEL_SETTINGS / sizeof *WHEEL_SETTINGS; i++)
+        if (!strcmp(name, WHEEL_SETTINGS[i])) a->wheels_given = 1;
 }
 
 int wr_api_create(wr_api **out, wr_error *err)
@@ -109,6 +125,12 @@ int wr_api_create(wr_api **out, wr_error *err)
     a->seed = 1.0;
     a->duration_s = NAN;
     a->nreal = 1;
+    a->wheels = 1;
+    a->axle_spacing = NAN;
+    a->speed = NAN;
+    a->built_speed = NAN;
+    strcpy(a->time_track, "auto");
+    strcpy(a->integrator, "auto");
     return WR_OK;
 }
 
@@ -116,6 +138,8 @@ void wr_api_destroy(wr_api *a)
 {
     if (!a) return;
     wr_model_destroy(a->model);
+    free(a->last_values);
+    free(a->last_bands);
     free(a);
 }
 
@@ -123,7 +147,7 @@ int wr_api_set(wr_api *a, const char *name, double value, wr_error *err)
 {
     const setting *s = find_setting(name);
     if (!s && wr_track_param_find(name) >= 0) {
-        a->built = 0;
+        a->built = a->last = 0;
         return wr_track_spec_set(&a->ts, name, value, err);
     }
     if (!s) return unknown(name, err);
@@ -139,7 +163,8 @@ int wr_api_set(wr_api *a, const char *name, double value, wr_error *err)
             return wr_error_set(err, WR_EINVAL, "setting '%s' is NaN", name);
         *(double *)(void *)p = value;
     }
-    a->built = 0;
+    note_wheel_setting(a, name);
+    a->built = a->last = 0;
     return WR_OK;
 }
 
@@ -148,7 +173,7 @@ int wr_api_set_text(wr_api *a, const char *name, const char *value, wr_error *er
     const setting *s = find_setting(name);
     if (!s && wr_track_param_find(name) >= 0) { /* a text track parameter (support-damping),
                                                   or the named refusal of a numeric one */
-        a->built = 0;
+        a->built = a->last = 0;
         return wr_track_spec_set_text(&a->ts, name, value, err);
     }
     if (!s) return unknown(name, err);
@@ -158,15 +183,31 @@ int wr_api_set_text(wr_api *a, const char *name, const char *value, wr_error *er
         return wr_error_set(err, WR_EINVAL, "setting '%s': value missing or longer than %zu bytes",
                             name, s->size - 1);
     strcpy((char *)a + s->off, value);
-    a->built = 0;
+    note_wheel_setting(a, name);
+    a->built = a->last = 0;
     return WR_OK;
 }
 
 int wr_api_set_array(wr_api *a, const char *name, int n, const double *v, wr_error *err)
 {
     int is_a = name && !strcmp(name, "track-a"), is_b = name && !strcmp(name, "track-b");
+    int is_p = name && !strcmp(name, "wheel-positions"), is_l = name && !strcmp(name, "loads");
+    if (is_p || is_l) {
+        if (n < 1 || n > WR_MODEL_MAX_WHEELS)
+            return wr_error_set(err, WR_EINVAL, "setting '%s': %d values, 1..%d wheels", name, n,
+                                WR_MODEL_MAX_WHEELS);
+        for (int j = 0; j < n; j++)
+            if (!isfinite(v[j]))
+                return wr_error_set(err, WR_EINVAL, "setting '%s': value %d = %g %s is not finite",
+                                    name, j + 1, v[j], is_p ? "m" : "N");
+        memcpy(is_p ? a->positions : a->loads, v, sizeof *v * (size_t)n);
+        *(is_p ? &a->npos : &a->nloads) = n;
+        a->wheels_given = 1;
+        a->built = a->last = 0;
+        return WR_OK;
+    }
     if (!is_a && !is_b) return unknown(name, err);
-    a->built = 0;
+    a->built = a->last = 0;
     return wr_track_spec_set_array(&a->ts, name, n, v, err);
 }
 
@@ -191,11 +232,69 @@ static int track_spec(const wr_api *a, wr_track_spec *ts, wr_error *err)
     return WR_OK;
 }
 
-static int build(wr_api *a, wr_error *err)
+/* The wheels of the settings into ms (the CLI's rules for its wheel options, the settings
+ * named): N, positions (wheel-positions, or axle-spacing apart), loads (loads, or load on every
+ * wheel), modes (the CSV wheel-modes), suspension, moving at the train speed V (NAN: none),
+ * the time-domain track and the integrator. The library checks the rest (wr_model_create). */
+static int wheels_spec(const wr_api *a, double V, wr_model_spec *ms, wr_error *err)
 {
-    if (a->built) return WR_OK;
+    int N = a->wheels;
+    if (a->npos && !isnan(a->axle_spacing))
+        return wr_error_set(err, WR_EINVAL, "give axle-spacing (equal spacing) or "
+                            "wheel-positions, not both");
+    if (a->npos && N == 1) N = a->npos;
+    if (N < 1 || N > WR_MODEL_MAX_WHEELS)
+        return wr_error_set(err, WR_EINVAL, "wheels %d: must be 1..%d", N, WR_MODEL_MAX_WHEELS);
+    if (a->npos && a->npos != N)
+        return wr_error_set(err, WR_EINVAL, "wheel-positions holds %d positions for wheels %d",
+                            a->npos, N);
+    if (a->nloads && a->nloads != N)
+        return wr_error_set(err, WR_EINVAL, "loads holds %d loads for wheels %d (one per wheel)",
+                            a->nloads, N);
+    if (N > 1 && !a->npos && isnan(a->axle_spacing))
+        return wr_error_set(err, WR_EINVAL, "wheels %d: give axle-spacing or wheel-positions", N);
+    if (!isnan(a->axle_spacing) && !(a->axle_spacing > 0 && isfinite(a->axle_spacing)))
+        return wr_error_set(err, WR_EINVAL, "axle-spacing %g m: must be positive", a->axle_spacing);
+    if (a->moving && isnan(V))
+        return wr_error_set(err, WR_EINVAL, "moving needs speed V (the contact travels at V)");
+    if (!isnan(V) && !(V > 0 && isfinite(V)))
+        return wr_error_set(err, WR_EINVAL, "speed %g m/s: must be positive", V);
+    ms->n_wheels = N;
+    for (int j = 0; j < N; j++) {
+        ms->position_m[j] = a->npos ? a->positions[j] : j * (N > 1 ? a->axle_spacing : 0.0);
+        ms->load_N[j] = a->nloads ? a->loads[j] : a->sim.load_N;
+    }
+    int rc;
+    if (a->wheel_modes[0] && (rc = wr_wheel_modes_load_csv(a->wheel_modes, &ms->wheel, err)))
+        return rc;
+    ms->wheel.k_susp_N_m = a->k_s;
+    ms->wheel.c_susp_N_s_m = a->c_s;
+    ms->wheel.bogie_mass_kg = a->M_b;
+    ms->moving = a->moving != 0;
+    ms->speed_m_s = V;
+    static const char *const tt[] = {"fit", "ring", "auto"}, *const ig[] = {"auto", "rk4", "exp"};
+    ms->time_track = -1;
+    ms->integrator = -1;
+    for (int k = 0; k < 3; k++) {
+        if (!strcmp(a->time_track, tt[k])) ms->time_track = k; /* WR_TIME_TRACK_FIT, RING, AUTO */
+        if (!strcmp(a->integrator, ig[k])) ms->integrator = k; /* WR_INTEGRATOR_AUTO, RK4, EXP */
+    }
+    if (ms->time_track < 0)
+        return wr_error_set(err, WR_EINVAL, "time-track '%s': must be auto, fit or ring",
+                            a->time_track);
+    if (ms->integrator < 0)
+        return wr_error_set(err, WR_EINVAL, "integrator '%s': must be auto, rk4 or exp",
+                            a->integrator);
+    return WR_OK;
+}
+
+/* The model of the settings at train speed V (NAN: none; only wheels use it). */
+static int build_at(wr_api *a, double V, wr_error *err)
+{
+    if (a->built && (a->built_speed == V || (isnan(a->built_speed) && isnan(V)))) return WR_OK;
     wr_model_destroy(a->model);
     a->model = NULL;
+    a->built = a->last = 0;
     int rc;
     if ((rc = wr_sim_params_check(&a->sim, err)) || (rc = wr_contact_hertz(a->C_H, &a->nl, err)))
         return rc;
@@ -205,9 +304,39 @@ static int build(wr_api *a, wr_error *err)
     if ((rc = track_spec(a, &ts, err))) return rc;
     wr_model_spec ms;
     wr_model_spec_one_wheel(&ms, a->sim.wheel_mass_kg, a->sim.load_N, &a->nl, &ts);
+    if (a->wheels_given && (rc = wheels_spec(a, V, &ms, err))) return rc;
     if ((rc = wr_model_create(&ms, &a->model, err))) return rc;
     wr_model_contact_static(a->model, 0, &a->u0_m, &a->K_t_N_m);
     a->built = 1;
+    a->built_speed = V;
+    return WR_OK;
+}
+
+static int build(wr_api *a, wr_error *err) { return build_at(a, a->speed, err); }
+
+int wr_api_n_wheels(wr_api *a, int *n, wr_error *err)
+{
+    int rc = build(a, err);
+    *n = rc ? 0 : wr_model_get_spec(a->model)->n_wheels;
+    return rc;
+}
+
+int wr_api_wheels_given(const wr_api *a) { return a->wheels_given; }
+
+/* Room for the last study's per-wheel results: n wheels x nv values, n x nb x nc bands. */
+static int keep_last(wr_api *a, int kind, int n, int nv, int nb, int nc, wr_error *err)
+{
+    free(a->last_values);
+    free(a->last_bands);
+    a->last_values = calloc((size_t)n * (size_t)nv, sizeof(double));
+    a->last_bands = nb ? calloc((size_t)n * (size_t)nb * (size_t)nc, sizeof(double)) : NULL;
+    a->last = 0;
+    if (!a->last_values || (nb && !a->last_bands))
+        return wr_error_set(err, WR_ENOMEM, "out of memory for %d wheels' results", n);
+    a->last = kind;
+    a->last_n = n;
+    a->last_nbands = 0;
+    a->last_bmax = nb;
     return WR_OK;
 }
 
@@ -236,7 +365,7 @@ int wr_api_receptance(wr_api *a, int n, const double *f_Hz, double *alpha_re_im,
 
 int wr_api_track_json(wr_api *a, char *buf, size_t cap, size_t *len, wr_error *err)
 {
-    int rc = build(a, err);
+    int rc = a->built ? WR_OK : build(a, err); /* the model as built (random: at its speed) */
     if (rc) return rc;
     return wr_track_json(wr_model_track(a->model), buf, cap, len, err);
 }
@@ -249,11 +378,21 @@ static const char *const HARMONIC_KEYS[] = {
     "deflection_over_roughness", "wheel_amplitude_m", "rail_amplitude_m", "max_force_eq1_N",
     "deflection_over_roughness_eq1", "u0_m", "K_t_N_m", "dt_s", "t_steady_s",
     "steady_state_residual", "steps_per_period", "converged", "period_multiple", "harmonic_1_N",
-    "harmonic_2_N", "harmonic_3_N", "harmonic_4_N", "harmonic_5_N"};
+    "harmonic_2_N", "harmonic_3_N", "harmonic_4_N", "harmonic_5_N",
+    /* the wheel's place among the wheels, and a rolling wheel's sleeper passing (NAN: none) */
+    "n_wheels", "position_m", "sleeper_passing_Hz", "sleeper_passing_1_N",
+    "sleeper_passing_2_N", "sleeper_passing_3_N"};
 #define NHARMKEYS ((int)(sizeof HARMONIC_KEYS / sizeof *HARMONIC_KEYS))
 
 int wr_api_harmonic_nkeys(void) { return NHARMKEYS; }
 const char *wr_api_harmonic_key(int i) { return i >= 0 && i < NHARMKEYS ? HARMONIC_KEYS[i] : NULL; }
+
+/* The sleeper-passing keys of wheel j: V/d and the first three harmonics (NAN: none). */
+static void put_sleeper(double *v, const wr_model_sleeper_passing *sp)
+{
+    v[0] = sp->valid ? sp->sleeper_passing_Hz : (double)NAN;
+    for (int h = 0; h < 3; h++) v[1 + h] = sp->valid && h < sp->n_harm ? sp->harm[h].amplitude_N : (double)NAN;
+}
 
 int wr_api_harmonic(wr_api *a, double freq_Hz, double amplitude_m, double amp_scale,
                     double *values, wr_error *err)
@@ -265,30 +404,55 @@ int wr_api_harmonic(wr_api *a, double freq_Hz, double amplitude_m, double amp_sc
     wr_harmonic_params hp = a->hp;
     hp.sim = a->sim;
     hp.freq_Hz = freq_Hz;
-    if (!isnan(amplitude_m) && (!(amplitude_m > 0) || !isfinite(amplitude_m)))
+    const wr_model_spec *spec = wr_model_get_spec(a->model);
+    const int N = spec->n_wheels, moving = spec->moving; /* rolling: R = 0 allowed (sleepers) */
+    if (!isnan(amplitude_m) && (!(amplitude_m > 0 || (moving && amplitude_m == 0.0)) ||
+                                !isfinite(amplitude_m)))
         return wr_error_set(err, WR_EINVAL, "amplitude_m = %g m: the roughness amplitude must be "
-                            "positive and finite (NAN: the Fig. 4 amplitude)", amplitude_m);
+                            "%s and finite (NAN: the Fig. 4 amplitude)", amplitude_m,
+                            moving ? "non-negative" : "positive");
     hp.amplitude_m = isnan(amplitude_m) ? wr_fig4_amplitude_m(freq_Hz, amp_scale) : amplitude_m;
-    if (!(hp.amplitude_m > 0) || !isfinite(hp.amplitude_m))
+    if (!(hp.amplitude_m > 0 || (moving && hp.amplitude_m == 0.0)) || !isfinite(hp.amplitude_m))
         return wr_error_set(err, WR_EINVAL, "roughness amplitude %g m (amp_scale %g): must be "
                             "positive", hp.amplitude_m, amp_scale);
-    wr_harmonic_result r;
-    if ((rc = wr_harmonic_run_model(a->model, &hp, !strcmp(a->contact, "linear"), &r, NULL, NULL,
-                                    err)))
+    wr_harmonic_result r[WR_MODEL_MAX_WHEELS];
+    wr_model_sleeper_passing sp[WR_MODEL_MAX_WHEELS];
+    double feq[WR_MODEL_MAX_WHEELS];
+    if ((rc = wr_model_harmonic_run(a->model, &hp, !strcmp(a->contact, "linear"), a->excite, r,
+                                    feq, sp, NULL, NULL, err)))
         return rc;
-    if (!r.converged)
+    if (!r[0].converged)
         return wr_error_set(err, WR_ECONVERGE, "no periodic steady state within t-max %g s "
-                            "(period-to-period residual %.3g)", hp.t_max_s, r.residual);
-    wr_eq1 q;
-    if ((rc = wr_model_eq1_eval(a->model, freq_Hz, &q, err))) return rc;
-    const double v[NHARMKEYS] = {
-        freq_Hz, a->sim.load_N, hp.amplitude_m, r.max_dynamic_force_N, r.max_force_N,
-        r.min_force_N, r.mean_force_N, r.loss_of_contact_fraction, r.separations_per_period,
-        r.deflection_over_roughness, r.wheel_amplitude_m, r.rail_amplitude_m,
-        cabs(q.F_over_R) * hp.amplitude_m, cabs(q.U_over_R), a->u0_m, a->K_t_N_m, r.dt_s,
-        r.t_steady_s, r.residual, r.steps_per_period, r.converged, r.period_multiple,
-        r.harmonic_N[0], r.harmonic_N[1], r.harmonic_N[2], r.harmonic_N[3], r.harmonic_N[4]};
-    memcpy(values, v, sizeof v);
+                            "(period-to-period residual %.3g)", hp.t_max_s, r[0].residual);
+    if ((rc = keep_last(a, 1, N, NHARMKEYS, 0, 0, err))) return rc;
+    for (int j = 0; j < N; j++) {
+        const wr_harmonic_result *q = &r[j];
+        double u0, K_t;
+        wr_model_contact_static(a->model, j, &u0, &K_t);
+        const double v[NHARMKEYS - 4] = {
+            freq_Hz, spec->load_N[j], q->amplitude_m, q->max_dynamic_force_N, q->max_force_N,
+            q->min_force_N, q->mean_force_N, q->loss_of_contact_fraction, q->separations_per_period,
+            q->deflection_over_roughness, q->wheel_amplitude_m, q->rail_amplitude_m, feq[j],
+            wr_model_eq1_deflection_ratio(a->model, j, feq[j], q->amplitude_m), u0, K_t, q->dt_s,
+            q->t_steady_s, q->residual, q->steps_per_period, q->converged, q->period_multiple,
+            q->harmonic_N[0], q->harmonic_N[1], q->harmonic_N[2], q->harmonic_N[3],
+            q->harmonic_N[4], N, spec->position_m[j] - spec->position_m[0]};
+        double *w = a->last_values + (size_t)j * NHARMKEYS;
+        memcpy(w, v, sizeof v);
+        put_sleeper(w + NHARMKEYS - 4, &sp[j]);
+    }
+    memcpy(values, a->last_values, sizeof(double) * NHARMKEYS);
+    return WR_OK;
+}
+
+int wr_api_harmonic_wheel(wr_api *a, int j, double *values, wr_error *err)
+{
+    if (a->last != 1)
+        return wr_error_set(err, WR_EINVAL, "harmonic wheel results: no harmonic run on this "
+                            "handle since its last setting");
+    if (j < 0 || j >= a->last_n)
+        return wr_error_set(err, WR_EINVAL, "wheel %d: the run had wheels 0..%d", j, a->last_n - 1);
+    memcpy(values, a->last_values + (size_t)j * NHARMKEYS, sizeof(double) * NHARMKEYS);
     return WR_OK;
 }
 
@@ -301,6 +465,8 @@ static const char *const RANDOM_KEYS[] = {
     "min_force_N", "mean_force_N", "mean_force_lin_N", "rms_dynamic_force_N",
     "rms_dynamic_force_lin_N", "rms_roughness_m", "u0_m", "rms_over_u0", "K_t_N_m", "dt_s",
     "analysed_s", "transient_s", "separations", "reconstructed_tm852_spectrum", "speed_m_s",
+    "n_wheels", "position_m", "delay_s", "sleeper_passing_Hz", "sleeper_passing_1_N",
+    "sleeper_passing_2_N", "sleeper_passing_3_N",
     SPREAD("mean_abs_diff_dB"),
     SPREAD("loss_of_contact_percent"), SPREAD("max_force_over_load")};
 static const char *const RANDOM_COLS[] = {
@@ -347,22 +513,57 @@ int wr_api_roughness(wr_api *a, const char *spectrum, double speed_m_s, size_t n
     return WR_OK;
 }
 
+/* The spectra of a random case: spectrum alone is the wheels' (independent at every wheel;
+ * one wheel: its roughness), rail-spectrum / wheel-spectrum as the CLI's options; each mapped
+ * at V (NAN: its own speed); the first's info. */
+static int random_spectra(const wr_api *a, const char *spectrum, double V, wr_band_spectrum *rail,
+                          wr_band_spectrum *wheel, int *have_rail, int *have_wheel,
+                          int *tm852, wr_random_spectrum_info *info, wr_error *err)
+{
+    const char *rs = a->rail_spectrum[0] ? a->rail_spectrum : NULL;
+    const char *ws = a->wheel_spectrum[0] ? a->wheel_spectrum : NULL;
+    if (spectrum && spectrum[0] && (rs || ws))
+        return wr_error_set(err, WR_EINVAL, "spectrum '%s' means independent roughness at each "
+                            "wheel: give it, or rail-spectrum and/or wheel-spectrum, not both",
+                            spectrum);
+    if (!rs && !ws) ws = spectrum;
+    if (!(rs || (ws && ws[0])))
+        return wr_error_set(err, WR_EINVAL, "random: no roughness spectrum (spectrum, "
+                            "rail-spectrum or wheel-spectrum)");
+    *have_rail = rs != NULL;
+    *have_wheel = ws != NULL;
+    *tm852 = (ws && wr_random_spectrum_tm852(ws)) || (rs && wr_random_spectrum_tm852(rs));
+    wr_random_spectrum_info i2;
+    int rc = WR_OK;
+    if (ws && !(rc = wr_random_spectrum_bands(ws, NULL, V, 50, 5000, wheel, info, err)))
+        rc = wr_band_spectrum_check(wheel, err);
+    if (!rc && rs && !(rc = wr_random_spectrum_bands(rs, NULL, V, 50, 5000, rail, ws ? &i2 : info,
+                                                      err)))
+        rc = wr_band_spectrum_check(rail, err);
+    return rc;
+}
+
 int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *values,
                   double *bands, int max_bands, int *nbands, wr_error *err)
 {
     wr_synth_params sp;
-    wr_band_spectrum bs;
+    wr_band_spectrum rb, wb;
     wr_random_spectrum_info info;
-    wr_rough_series *r = NULL;
     wr_random_result *res = NULL;
     wr_random_stats *st = NULL;
-    int rc, nreal = a->nreal;
+    int rc, nreal = a->nreal, hr = 0, hw = 0, tm = 0, N = 1;
+    memset(&info, 0, sizeof info);
     if (nreal < 1 || nreal > 10000)
         return wr_error_set(err, WR_EINVAL, "realisations %d: must be 1..10000", nreal);
-    if ((rc = build(a, err)) || (rc = synth_params(a, &sp, err)) ||
-        (rc = wr_random_spectrum_bands(spectrum, NULL, speed_m_s, 50, 5000, &bs, &info, err)) ||
-        (rc = wr_band_spectrum_check(&bs, err)) || (rc = wr_rough_synth(&bs, &sp, &r, err)))
+    /* the train speed: the argument, else the speed setting; the spectra mapped at it, the
+     * model built at it (or at a spectrum's own speed) */
+    const double V = !isnan(speed_m_s) ? speed_m_s : a->speed;
+    if ((rc = synth_params(a, &sp, err)) ||
+        (rc = random_spectra(a, spectrum, V, &rb, &wb, &hr, &hw, &tm, &info, err)) ||
+        (rc = build_at(a, isnan(V) && a->wheels_given ? info.speed_m_s : V, err)))
         goto done;
+    N = wr_model_get_spec(a->model)->n_wheels;
+    const wr_band_spectrum *rail = hr ? &rb : NULL, *wheel = hw ? &wb : NULL;
     wr_random_params rp = a->rp;
     rp.sim = a->sim;
     if (!isnan(a->duration_s)) {
@@ -370,60 +571,94 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
             rc = wr_error_set(err, WR_EINVAL, "duration %g s: must be positive", a->duration_s);
             goto done;
         }
-        rp.analysis_periods = wr_random_analysis_periods(a->duration_s, r->period_s);
+        rp.analysis_periods = wr_random_analysis_periods(a->duration_s, 1.0 / sp.df_Hz);
     }
-    res = calloc((size_t)nreal, sizeof *res);
-    st = calloc(1, sizeof *st);
+    res = calloc((size_t)nreal * (size_t)N, sizeof *res); /* [k N + j] */
+    st = calloc((size_t)N, sizeof *st);
+    double delay[WR_MODEL_MAX_WHEELS];
+    wr_model_sleeper_passing sl[WR_MODEL_MAX_WHEELS];
     if (!res || !st) {
         rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d realisations", nreal);
         goto done;
     }
-    if ((rc = wr_random_run_model(a->model, &rp, r, NULL, NULL, &res[0], err))) goto done;
-    if (nreal > 1) {
-        wr_synth_params s2 = sp;
-        s2.seed = sp.seed + 1;
-        if ((rc = wr_random_realisations_model(a->model, &rp, &bs, &s2, nreal - 1, res + 1, NULL,
-                                               err)) ||
-            (rc = wr_random_stats_of(res, nreal, st, err)))
-            goto done;
+    /* realisation 0 (the seed's), the others side by side (one wheel) or one by one */
+    if ((rc = wr_model_random_spectrum_run(a->model, &rp, rail, wheel, &sp, 0, 0, res, delay, sl,
+                                           NULL, err)) ||
+        (rc = wr_model_random_realisations(a->model, &rp, rail, wheel, &sp, 1, nreal - 1, 0,
+                                           res + N, err)))
+        goto done;
+    wr_random_result *w1 = malloc(sizeof *w1 * (size_t)nreal);
+    for (int j = 0; w1 && !rc && nreal > 1 && j < N; j++) {
+        for (int k = 0; k < nreal; k++) w1[k] = res[(size_t)k * N + j];
+        rc = wr_random_stats_of(w1, nreal, &st[j], err);
     }
     /* the CLI's rule: no steady response (or a band without a line) is an error, not numbers */
-    for (int k = 0; k < nreal; k++)
-        if ((rc = wr_random_result_check(&res[k], a->sim.load_N, err))) goto done;
-    const wr_random_result *q = &res[0];
-    if (q->bands.n > max_bands) {
-        rc = wr_error_set(err, WR_EINVAL, "%d bands, room for %d", q->bands.n, max_bands);
+    for (int k = 0; w1 && !rc && k < nreal * N; k++)
+        rc = wr_random_result_check(&res[k], wr_model_get_spec(a->model)->load_N[k % N], err);
+    free(w1);
+    if (!w1 && !rc) rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d realisations", nreal);
+    if (rc) goto done;
+    if (res[0].bands.n > max_bands) {
+        rc = wr_error_set(err, WR_EINVAL, "%d bands, room for %d", res[0].bands.n, max_bands);
         goto done;
     }
-    const double v[] = {
-        a->sim.load_N, sp.seed, nreal, q->periodic,
-        q->nl.transient_converged && q->lin.transient_converged, q->transient_periods,
-        q->mean_abs_diff_dB, 100 * q->nl.loss_of_contact_fraction, q->max_force_over_load,
-        q->nl.max_force_N, q->nl.min_force_N, q->nl.mean_force_N, q->lin.mean_force_N,
-        q->nl.rms_dynamic_force_N, q->lin.rms_dynamic_force_N, q->rms_roughness_m, q->u0_m,
-        q->rms_over_u0, q->K_t_N_m, q->dt_s, q->analysed_s, q->nl.transient_s,
-        (double)q->nl.separations, wr_random_spectrum_tm852(spectrum),
-        isnan(speed_m_s) ? info.speed_m_s : speed_m_s};
-    memcpy(values, v, sizeof v);
-    int k = (int)(sizeof v / sizeof *v);
-    put_spread(values + k, &st->mean_abs_diff_dB, nreal > 1);
-    put_spread(values + k + 5, &st->loss_of_contact_percent, nreal > 1);
-    put_spread(values + k + 10, &st->max_force_over_load, nreal > 1);
-    for (int b = 0; b < q->bands.n; b++) {
-        double *row = bands + (size_t)b * NRANDCOLS;
-        const double c[] = {q->bands.band[b].nominal_Hz, q->bands.band[b].centre_Hz,
-                            q->nl.level_dB[b],           q->lin.level_dB[b],
-                            q->level_eq1_dB[b],          q->diff_dB[b],
-                            q->roughness_level_dB[b]};
-        memcpy(row, c, sizeof c);
-        put_spread(row + 7, &st->level_nl_dB[b], nreal > 1);
-        put_spread(row + 12, &st->level_lin_dB[b], nreal > 1);
-        put_spread(row + 17, &st->diff_dB[b], nreal > 1);
+    if ((rc = keep_last(a, 2, N, NRANDKEYS, max_bands, NRANDCOLS, err))) goto done;
+    const wr_model_spec *spec = wr_model_get_spec(a->model);
+    for (int j = 0; j < N; j++) {
+        const wr_random_result *q = &res[j];
+        double *vj = a->last_values + (size_t)j * NRANDKEYS;
+        const double v[] = {
+            spec->load_N[j], sp.seed, nreal, q->periodic,
+            q->nl.transient_converged && q->lin.transient_converged, q->transient_periods,
+            q->mean_abs_diff_dB, 100 * q->nl.loss_of_contact_fraction, q->max_force_over_load,
+            q->nl.max_force_N, q->nl.min_force_N, q->nl.mean_force_N, q->lin.mean_force_N,
+            q->nl.rms_dynamic_force_N, q->lin.rms_dynamic_force_N, q->rms_roughness_m, q->u0_m,
+            q->rms_over_u0, q->K_t_N_m, q->dt_s, q->analysed_s, q->nl.transient_s,
+            (double)q->nl.separations, tm, isnan(V) ? info.speed_m_s : V, N, spec->position_m[j] - spec->position_m[0],
+            delay[j]};
+        memcpy(vj, v, sizeof v);
+        int k = (int)(sizeof v / sizeof *v);
+        put_sleeper(vj + k, &sl[j]);
+        k += 4;
+        put_spread(vj + k, &st[j].mean_abs_diff_dB, nreal > 1);
+        put_spread(vj + k + 5, &st[j].loss_of_contact_percent, nreal > 1);
+        put_spread(vj + k + 10, &st[j].max_force_over_load, nreal > 1);
+        for (int b = 0; b < q->bands.n; b++) {
+            double *row = a->last_bands + ((size_t)j * max_bands + b) * NRANDCOLS;
+            const double c[] = {q->bands.band[b].nominal_Hz, q->bands.band[b].centre_Hz,
+                                q->nl.level_dB[b],           q->lin.level_dB[b],
+                                q->level_eq1_dB[b],          q->diff_dB[b],
+                                q->roughness_level_dB[b]};
+            memcpy(row, c, sizeof c);
+            put_spread(row + 7, &st[j].level_nl_dB[b], nreal > 1);
+            put_spread(row + 12, &st[j].level_lin_dB[b], nreal > 1);
+            put_spread(row + 17, &st[j].diff_dB[b], nreal > 1);
+        }
     }
-    *nbands = q->bands.n;
+    a->last_nbands = res[0].bands.n;
+    rc = wr_api_random_wheel(a, 0, values, bands, max_bands, nbands, err);
 done:
     free(res);
     free(st);
-    wr_rough_series_destroy(r);
     return rc;
+}
+
+int wr_api_random_wheel(wr_api *a, int j, double *values, double *bands, int max_bands,
+                        int *nbands, wr_error *err)
+{
+    if (a->last != 2)
+        return wr_error_set(err, WR_EINVAL, "random wheel results: no random run on this handle "
+                            "since its last setting");
+    if (j < 0 || j >= a->last_n)
+        return wr_error_set(err, WR_EINVAL, "wheel %d: the run had wheels 0..%d", j, a->last_n - 1);
+    if (a->last_nbands > max_bands)
+        return wr_error_set(err, WR_EINVAL, "%d bands, room for %d", a->last_nbands, max_bands);
+    memcpy(values, a->last_values + (size_t)j * NRANDKEYS, sizeof(double) * NRANDKEYS);
+    /* wheel j's rows: last_bmax apart (the run's max_bands) */
+    for (int b = 0; b < a->last_nbands; b++)
+        memcpy(bands + (size_t)b * NRANDCOLS,
+               a->last_bands + ((size_t)j * a->last_bmax + b) * NRANDCOLS,
+               sizeof(double) * NRANDCOLS);
+    *nbands = a->last_nbands;
+    return WR_OK;
 }
