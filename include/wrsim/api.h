@@ -14,7 +14,8 @@
  * rational model. A track parameter set that the track model does not use is refused when the
  * model is built (WR_EINVAL naming it), as the CLI refuses the option.
  *
- * Settings (numbers, SI): load, wheel-mass, hertz-constant, dt; every numeric track parameter
+ * Settings (numbers, SI): load, wheel-mass, hertz-constant, dt, periods (harmonic history);
+ * flat: length, rounded (0/1), depth, wheel-radius, tail; every numeric track parameter
  * of wrsim/track_spec.h (rail-E .. rail-damping, supports, pad-stiffness .. ballast-damping,
  * the *-per-support values, sleeper-spacing, n-supports, fit-num, fit-den, fit-fmin,
  * fit-fmax, fit-points); harmonic: steps-per-period, tol, t-max; random and roughness: seed,
@@ -105,6 +106,36 @@ WR_API const char *wr_api_random_col(int j);
  * range or more bands than max_bands. */
 WR_API int wr_api_random_wheel(wr_api *a, int j, double *values, double *bands, int max_bands,
                                int *nbands, wr_error *err);
+
+/* The time history of the handle's last harmonic run (its last `periods` periods; setting
+ * periods, default 2) or flat run (the whole passage): *n_rows rows of 1 + 5 N doubles, t_s
+ * then each wheel's roughness_m, wheel_m, rail_m, deflection_m, force_N (the columns of the
+ * CLI's --out history), *n_wheels = N. out NULL: the sizes only; else cap doubles of room
+ * (WR_EINVAL if too few). */
+WR_API int wr_api_history(wr_api *a, double *out, size_t cap, size_t *n_rows, int *n_wheels,
+                          wr_error *err);
+
+/* One passage of a wheel flat at speed_m_s (wr_model_flat_run, as `wrsim flat --speed`): the
+ * flat from the settings length, rounded (0/1), depth (rounded only), wheel-radius and tail
+ * (the CLI's options and defaults); wheel 1's values by the keys wr_api_flat_key(i) (the keys
+ * of `wrsim flat --json`, load_N, n_wheels, position_m, the sleeper passing), wheel j's by
+ * wr_api_flat_wheel; the history by wr_api_history. */
+WR_API int wr_api_flat(wr_api *a, double speed_m_s, double *values, wr_error *err);
+WR_API int wr_api_flat_nkeys(void);
+WR_API const char *wr_api_flat_key(int i);
+WR_API int wr_api_flat_wheel(wr_api *a, int j, double *values, wr_error *err);
+
+/* The Fig. 5 sweep (wr_model_harmonic_sweep, as `wrsim sweep`): the harmonic case at every
+ * exact base-10 band centre from fmin_Hz to fmax_Hz (per_octave bands per octave) with the
+ * Fig. 4 amplitude times amp_scale, non-linear and linearised, and eq. (1). rows receives
+ * *n_rows bands x N wheels rows (row (i N + j): band i, wheel j) of wr_api_sweep_ncols()
+ * values named by wr_api_sweep_col(c) (the CLI's table columns, converged 0/1, the sleeper
+ * passing of a rolling wheel or NAN); cap: the doubles of room (WR_EINVAL if too few, *n_rows
+ * set). A row that reaches no steady state has converged = 0 (not an error, as the CLI). */
+WR_API int wr_api_sweep(wr_api *a, double fmin_Hz, double fmax_Hz, int per_octave,
+                        double amp_scale, double *rows, size_t cap, int *n_rows, wr_error *err);
+WR_API int wr_api_sweep_ncols(void);
+WR_API const char *wr_api_sweep_col(int j);
 
 /* A synthesised roughness series (wr_rough_synth with the handle's seed, fs, df): n samples
  * r(i/fs) in m, the periodic series repeated, as `wrsim roughness --duration n/fs`. */

@@ -263,3 +263,50 @@ def test_rolling_wheel_matches_cli_sleeper_passing():
     same(got["sleeper_passing_harmonics"], want["sleeper_passing_harmonics"], 1e-12)
     same(got["max_dynamic_force_N"], want["max_dynamic_force_N"], 1e-12)
     assert got["sleeper_passing_harmonics"][0]["amplitude_N"] > 10.0  # V/d = 33.3 Hz excites
+
+
+def _csv(text):
+    lines = text.strip().splitlines()
+    head = lines[0].split(",")
+    rows = [[float(x) if x else math.nan for x in l.split(",")] for l in lines[1:]]
+    return {h: np.array([r[i] for r in rows]) for i, h in enumerate(head)}
+
+
+def test_harmonic_history_matches_cli_out(tmp_path):
+    """Issue 19: time histories as arrays; the CLI's --out history printed with %.10e."""
+    got = wrsim.harmonic(310.0, amp_scale=3, history=True)["history"]
+    cli("harmonic", "--freq", "310", "--amp-scale", "3", "--out", str(tmp_path / "h.csv"))
+    want = _csv((tmp_path / "h.csv").read_text())
+    assert got["t_s"].shape == want["t_s"].shape and got["t_s"].size > 100
+    for k in ("t_s", "roughness_m", "wheel_m", "rail_m", "deflection_m", "force_N"):
+        np.testing.assert_allclose(got[k], want[k], rtol=1e-9, atol=1e-9 * np.abs(want[k]).max())
+    assert got["force_N"].min() <= 0  # 3 x Fig. 4 at 310 Hz loses contact
+
+
+def test_sweep_matches_cli_table_one_and_two_wheels():
+    got = wrsim.sweep(100, 800)
+    want = _csv(cli("sweep", "--fmin", "100", "--fmax", "800"))
+    for k, x in want.items():  # %.6e forces and amplitudes, %.6f ratios and fractions
+        fixed = k.startswith(("ratio", "loss", "deflection", "h2"))
+        np.testing.assert_allclose(np.asarray(got[k], dtype=float), x, rtol=2e-6,
+                                   atol=1e-6 if fixed else 1e-12, err_msg=k)
+    got = wrsim.sweep(200, 400, track="continuous", wheels=2, axle_spacing=2.5, excite=1)
+    want = _csv(cli("sweep", "--fmin", "200", "--fmax", "400", "--track", "continuous",
+                    "--wheels", "2", "--axle-spacing", "2.5", "--excite", "1"))
+    w2 = got["wheels"][1]
+    for k in ("max_force_nl", "max_force_lin", "max_force_eq1"):
+        np.testing.assert_allclose(w2[k + "_N"], want[k + "_2_N"], rtol=2e-6)
+    np.testing.assert_allclose(got["max_force_nl_N"], want["max_force_nl_N"], rtol=2e-6)
+
+
+def test_flat_matches_cli_json_and_history(tmp_path):
+    got = wrsim.flat(30.0, rounded=True, length=0.06, history=True)
+    want = cli_json("flat", "--speed", "30", "--rounded", "--length", "0.06")
+    hist = got.pop("history")
+    same(got, want, 1e-12)
+    cli("flat", "--speed", "30", "--rounded", "--length", "0.06", "--out",
+        str(tmp_path / "f.csv"))
+    w = _csv((tmp_path / "f.csv").read_text())
+    np.testing.assert_allclose(hist["force_N"], w["force_N"], rtol=1e-9,
+                               atol=1e-9 * np.abs(w["force_N"]).max())
+    assert abs(hist["force_N"].max() - got["max_force_N"]) < 1e-6 * got["max_force_N"]

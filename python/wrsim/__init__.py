@@ -19,7 +19,7 @@ import re
 
 import numpy as np
 
-__all__ = ["harmonic", "receptance", "random", "roughness", "set_num_threads",
+__all__ = ["harmonic", "sweep", "flat", "receptance", "random", "roughness", "set_num_threads",
            "get_num_threads", "library_version", "WrsimError", "WrsimValueError"]
 __version__ = "0.2.0"
 
@@ -101,6 +101,17 @@ for _name, _res, _args in [
                                            ctypes.POINTER(ctypes.c_int), _EP]),
     ("wr_api_n_wheels", ctypes.c_int, [_P, ctypes.POINTER(ctypes.c_int), _EP]),
     ("wr_api_wheels_given", ctypes.c_int, [_P]),
+    ("wr_api_history", ctypes.c_int, [_P, _DP, ctypes.c_size_t,
+                                      ctypes.POINTER(ctypes.c_size_t),
+                                      ctypes.POINTER(ctypes.c_int), _EP]),
+    ("wr_api_flat", ctypes.c_int, [_P, _D, _DP, _EP]),
+    ("wr_api_flat_nkeys", ctypes.c_int, []),
+    ("wr_api_flat_key", _S, [ctypes.c_int]),
+    ("wr_api_flat_wheel", ctypes.c_int, [_P, ctypes.c_int, _DP, _EP]),
+    ("wr_api_sweep", ctypes.c_int, [_P, _D, _D, ctypes.c_int, _D, _DP, ctypes.c_size_t,
+                                    ctypes.POINTER(ctypes.c_int), _EP]),
+    ("wr_api_sweep_ncols", ctypes.c_int, []),
+    ("wr_api_sweep_col", _S, [ctypes.c_int]),
 ]:
     _f = getattr(_lib, _name)
     _f.restype = _res
@@ -269,8 +280,47 @@ def _harmonic_raw(v, freq):
     return raw
 
 
+_HIST_COLS = ("roughness_m", "wheel_m", "rail_m", "deflection_m", "force_N")
+
+
+def _history(h, wheels):
+    """The handle's last time history: t_s and the CLI's --out columns as numpy arrays, shape
+    (n,) for one wheel, (N, n) with wheel settings (index [j] is wheel j + 1)."""
+    n, nw, err = ctypes.c_size_t(0), ctypes.c_int(0), _Error()
+    _check(_lib.wr_api_history(h.p, None, 0, ctypes.byref(n), ctypes.byref(nw),
+                               ctypes.byref(err)), err)
+    width = 1 + 5 * nw.value
+    buf = np.empty(max(n.value * width, 1))
+    _check(_lib.wr_api_history(h.p, _dptr(buf), buf.size, ctypes.byref(n), ctypes.byref(nw),
+                               ctypes.byref(err)), err)
+    rows = buf[:n.value * width].reshape(n.value, width)
+    out = {"t_s": rows[:, 0].copy()}
+    for c, name in enumerate(_HIST_COLS):
+        cols = rows[:, 1 + c::5][:, :nw.value].T.copy()  # (N, n)
+        out[name] = cols if wheels else cols[0]
+    return out
+
+
+def _finish(h, out, raw, history, wheel):
+    """out with raw (wheel 1's values: the top level), the history if asked and, with wheel
+    settings, n_wheels, wheel 1's sleeper passing and wheels = [wheel(j) for every wheel]."""
+    nw = int(raw.pop("n_wheels"))
+    sp_f, sp_h = _sleeper(raw, None)
+    out.update(raw)
+    given = _lib.wr_api_wheels_given(h.p)
+    if history:
+        out["history"] = _history(h, given)
+    if not given:
+        return out
+    out["n_wheels"] = nw
+    if sp_f is not None:
+        out["sleeper_passing_Hz"], out["sleeper_passing_harmonics"] = sp_f, sp_h
+    out["wheels"] = [wheel(j) for j in range(nw)]
+    return out
+
+
 def harmonic(freq_Hz, load_N=None, amp_scale=1.0, contact="hertz", track="mdof",
-             amplitude_m=None, **params):
+             amplitude_m=None, history=False, **params):
     """One harmonic roughness case run to periodic steady state (TM 852 section 3).
 
     Roughness r = R sin(2 pi f t), R = amplitude_m or the Fig. 4 amplitude
@@ -283,6 +333,9 @@ def harmonic(freq_Hz, load_N=None, amp_scale=1.0, contact="hertz", track="mdof",
     description, a dict as the CLI prints it); with wheel settings also ``n_wheels`` and
     ``wheels``: one dict per wheel (index, position_m, load_N, forces, eq. (1), harmonics and,
     rolling, sleeper_passing_Hz and sleeper_passing_harmonics), wheel 1's also at the top level.
+    history=True adds ``history``: t_s and roughness_m, wheel_m, rail_m, deflection_m, force_N
+    over the last ``periods`` periods (default 2), numpy arrays ((N, n) with wheel settings),
+    the CLI's ``--out`` history.
     """
     h = _model(load_N, track, contact, params)
     n = _lib.wr_api_harmonic_nkeys()
@@ -298,29 +351,100 @@ def harmonic(freq_Hz, load_N=None, amp_scale=1.0, contact="hertz", track="mdof",
     raw = _harmonic_raw(v, float(freq_Hz))
     out = {"track_model": h.track_model(), "freq_Hz": raw.pop("freq_Hz"),
            "load_N": raw.pop("load_N"), "contact": contact}
-    nw = int(raw.pop("n_wheels"))
     raw.pop("position_m")
-    sp_f, sp_h = _sleeper(raw, out["freq_Hz"])
-    out.update(raw)
-    if not _lib.wr_api_wheels_given(h.p):
-        return out
-    out["n_wheels"] = nw
-    if sp_f is not None:
-        out["sleeper_passing_Hz"], out["sleeper_passing_harmonics"] = sp_f, sp_h
-    wheels = []
-    for j in range(nw):
+
+    def wheel(j):
         _check(_lib.wr_api_harmonic_wheel(h.p, j, _dptr(v), ctypes.byref(err)), err)
         w = _harmonic_raw(v, out["freq_Hz"])
         for k in ("freq_Hz", "n_wheels", "steps_per_period", "converged"):
             w.pop(k)
-        f, hh = _sleeper(w, out["freq_Hz"])
+        f, hh = _sleeper(w, None)
         d = {"index": j + 1, "position_m": w.pop("position_m"), "load_N": w.pop("load_N")}
         d.update(w)
         if f is not None:
             d["sleeper_passing_Hz"], d["sleeper_passing_harmonics"] = f, hh
-        wheels.append(d)
-    out["wheels"] = wheels
+        return d
+
+    return _finish(h, out, raw, history, wheel)
+
+
+def sweep(fmin_Hz=50.0, fmax_Hz=5000.0, per_octave=3, amp_scale=1.0, load_N=None,
+          track="mdof", **params):
+    """The Fig. 5 sweep (TM 852 3.2), as ``wrsim sweep``: the harmonic case at each exact
+    base-10 band centre, non-linear and linearised, and eq. (1). params: as harmonic (model,
+    harmonic and wheel settings). Returns a dict of numpy arrays, the CLI's table columns
+    (f_Hz, roughness_amplitude_m, max_force_nl_N, max_force_lin_N, max_force_eq1_N,
+    ratio_nl_lin, loss_of_contact_fraction, deflection_ratio_lin, deflection_ratio_nl,
+    h2_over_h1_nl, period_multiple_nl, converged; NaN where the CLI leaves a cell empty); with
+    wheel settings also ``wheels``: the same per wheel (and a rolling wheel's
+    sleeper_passing_Hz, sleeper_passing_1_N). Rows that reach no steady state within t_max
+    have converged = False (the CLI then exits 2; here it is the caller's to check).
+    """
+    h = _model(load_N, track, "hertz", params)
+    nc = _lib.wr_api_sweep_ncols()
+    nw, nr, err = ctypes.c_int(0), ctypes.c_int(0), _Error()
+    _check(_lib.wr_api_n_wheels(h.p, ctypes.byref(nw), ctypes.byref(err)), err)
+    buf = np.empty(512 * nw.value * nc)
+    _check(_lib.wr_api_sweep(h.p, float(fmin_Hz), float(fmax_Hz), int(per_octave),
+                             float(amp_scale), _dptr(buf), buf.size, ctypes.byref(nr),
+                             ctypes.byref(err)), err)
+    rows = buf[:nr.value * nw.value * nc].reshape(nr.value, nw.value, nc)
+    cols = [_lib.wr_api_sweep_col(c).decode() for c in range(nc)]
+
+    def table(j):
+        t = {}
+        for c, name in enumerate(cols):
+            x = rows[:, j, c].copy()
+            if name.startswith("sleeper_passing") and np.all(np.isnan(x)):
+                continue
+            t[name] = x.astype(int) if name == "period_multiple_nl" else \
+                x.astype(bool) if name == "converged" else x
+        return t
+
+    out = table(0)
+    if _lib.wr_api_wheels_given(h.p):
+        out["wheels"] = [dict(table(j), index=j + 1) for j in range(nw.value)]
     return out
+
+
+def flat(speed_m_s, load_N=None, contact="hertz", track="mdof", history=False, **params):
+    """One passage of a wheel flat at speed_m_s, as ``wrsim flat --speed V --json``. The flat:
+    length (m, default 0.05), rounded (bool), depth (m, rounded only), wheel_radius (m,
+    default 0.46), tail (s after the flat centre, default 0.05); params: model and wheel
+    settings. Returns the keys of the CLI's JSON (speed_m_s, depth_m, critical_speed_m_s,
+    max_force_N, max_force_over_load, t_max_force_s, min_force_N, loss_of_contact_s,
+    separations, dt_s); with wheel settings ``n_wheels`` and ``wheels``; history=True adds
+    the passage's ``history`` (as harmonic's).
+    """
+    if "rounded" in params:
+        params["rounded"] = int(bool(params["rounded"]))
+    h = _model(load_N, track, contact, params)
+    nk = _lib.wr_api_flat_nkeys()
+    v = np.empty(nk)
+    err = _Error()
+    _check(_lib.wr_api_flat(h.p, _positive("speed_m_s", speed_m_s, "m/s"), _dptr(v),
+                            ctypes.byref(err)), err)
+
+    def raw_of(v):
+        r = {_lib.wr_api_flat_key(i).decode(): float(v[i]) for i in range(nk)}
+        r["separations"] = int(r["separations"])
+        return r
+
+    raw = raw_of(v)
+    out = {"track_model": h.track_model()}
+    for k in ("position_m", "load_N"):
+        raw.pop(k)
+
+    def wheel(j):
+        _check(_lib.wr_api_flat_wheel(h.p, j, _dptr(v), ctypes.byref(err)), err)
+        w = raw_of(v)
+        w.pop("n_wheels")
+        _sleeper(w, None)
+        d = {"index": j + 1, "position_m": w.pop("position_m"), "load_N": w.pop("load_N")}
+        d.update(w)
+        return d
+
+    return _finish(h, out, raw, history, wheel)
 
 
 def receptance(f_Hz, track="continuous", position=None, **track_params):

@@ -50,6 +50,14 @@ struct wr_api {
     int last, last_n, last_nbands, last_bmax; /* last: 1 harmonic, 2 random; bmax: rows
                                                  stored per wheel */
     double *last_values, *last_bands;
+    /* the last time-domain run's history (harmonic: its last `periods` periods; flat: the
+     * whole passage): rows of 1 + 5 hist_N doubles */
+    double *hist;
+    size_t hist_n, hist_cap;
+    int hist_N;
+    /* the wheel flat (flat): its settings as the CLI's flat options */
+    double flat_length, flat_depth, flat_radius, flat_tail;
+    int flat_rounded;
 };
 
 typedef enum { S_DOUBLE, S_INT, S_TEXT } setting_type;
@@ -69,7 +77,9 @@ static const setting SETTINGS[] = {
     SI("steps-per-period", hp.min_steps_per_period), SD("tol", hp.tol), SD("t-max", hp.t_max_s),
     SD("seed", seed), SD("fs", sp.fs_Hz), SD("df", sp.df_Hz), SI("realisations", nreal),
     SD("tol-dB", rp.transient_tol_dB), SI("max-transient-periods", rp.max_transient_periods),
-    SD("duration", duration_s),
+    SD("duration", duration_s), SI("periods", hp.history_periods),
+    SD("length", flat_length), SD("depth", flat_depth), SD("wheel-radius", flat_radius),
+    SD("tail", flat_tail), SI("rounded", flat_rounded),
     ST("contact", contact), ST("track", track), ST("rail", rail), ST("beam", beam),
     ST("position", position), ST("fit-method", fit_method),
     /* the wheels (the CLI's names) */
@@ -131,6 +141,12 @@ int wr_api_create(wr_api **out, wr_error *err)
     a->built_speed = NAN;
     strcpy(a->time_track, "auto");
     strcpy(a->integrator, "auto");
+    wr_flat f;
+    wr_flat_default(&f);
+    a->flat_length = f.length_m;
+    a->flat_depth = f.depth_m;
+    a->flat_radius = f.wheel_radius_m;
+    a->flat_tail = 0.05; /* the CLI's --tail */
     return WR_OK;
 }
 
@@ -140,7 +156,53 @@ void wr_api_destroy(wr_api *a)
     wr_model_destroy(a->model);
     free(a->last_values);
     free(a->last_bands);
+    free(a->hist);
     free(a);
+}
+
+/* ---- time histories ---------------------------------------------------------------------- */
+
+/* The observer of a run: one row t_s, then per wheel roughness, wheel, rail, deflection, force. */
+static int hist_row(void *ctx, int N, const wr_sim_sample *s)
+{
+    wr_api *a = ctx;
+    const size_t w = 1 + 5 * (size_t)N;
+    if (a->hist_n == a->hist_cap) {
+        size_t cap = a->hist_cap ? 2 * a->hist_cap : 4096;
+        double *h = realloc(a->hist, sizeof(double) * w * cap);
+        if (!h) return 1; /* WR_ESTOP: the run stops, the caller reports it */
+        a->hist = h;
+        a->hist_cap = cap;
+    }
+    double *r = a->hist + a->hist_n++ * w;
+    r[0] = s[0].t_s;
+    for (int j = 0; j < N; j++) {
+        const double v[5] = {s[j].roughness_m, s[j].wheel_m, s[j].rail_m, s[j].deflection_m,
+                             s[j].force_N};
+        memcpy(r + 1 + 5 * j, v, sizeof v);
+    }
+    a->hist_N = N;
+    return 0;
+}
+
+static void hist_reset(wr_api *a, int N)
+{
+    a->hist_n = 0;
+    a->hist_N = N;
+}
+
+int wr_api_history(wr_api *a, double *out, size_t cap, size_t *n_rows, int *n_wheels,
+                   wr_error *err)
+{
+    const size_t w = 1 + 5 * (size_t)a->hist_N;
+    if (n_rows) *n_rows = a->hist_n;
+    if (n_wheels) *n_wheels = a->hist_N;
+    if (!out) return WR_OK;
+    if (cap < a->hist_n * w)
+        return wr_error_set(err, WR_EINVAL, "history: %zu rows of %zu values, room for %zu values",
+                            a->hist_n, w, cap);
+    if (a->hist_n) memcpy(out, a->hist, sizeof(double) * w * a->hist_n);
+    return WR_OK;
 }
 
 int wr_api_set(wr_api *a, const char *name, double value, wr_error *err)
@@ -418,9 +480,10 @@ int wr_api_harmonic(wr_api *a, double freq_Hz, double amplitude_m, double amp_sc
     wr_harmonic_result r[WR_MODEL_MAX_WHEELS];
     wr_model_sleeper_passing sp[WR_MODEL_MAX_WHEELS];
     double feq[WR_MODEL_MAX_WHEELS];
+    hist_reset(a, N);
     if ((rc = wr_model_harmonic_run(a->model, &hp, !strcmp(a->contact, "linear"), a->excite, r,
-                                    feq, sp, NULL, NULL, err)))
-        return rc;
+                                    feq, sp, hist_row, a, err)))
+        return rc == WR_ESTOP ? wr_error_set(err, WR_ENOMEM, "out of memory for the history") : rc;
     if (!r[0].converged)
         return wr_error_set(err, WR_ECONVERGE, "no periodic steady state within t-max %g s "
                             "(period-to-period residual %.3g)", hp.t_max_s, r[0].residual);
@@ -445,15 +508,22 @@ int wr_api_harmonic(wr_api *a, double freq_Hz, double amplitude_m, double amp_sc
     return WR_OK;
 }
 
-int wr_api_harmonic_wheel(wr_api *a, int j, double *values, wr_error *err)
+/* Wheel j's nv values of the last run of this kind (1 harmonic, 2 random, 3 flat). */
+static int last_wheel(const wr_api *a, int kind, int j, int nv, double *values, wr_error *err)
 {
-    if (a->last != 1)
-        return wr_error_set(err, WR_EINVAL, "harmonic wheel results: no harmonic run on this "
-                            "handle since its last setting");
+    static const char *const study[] = {"", "harmonic", "random", "flat"};
+    if (a->last != kind)
+        return wr_error_set(err, WR_EINVAL, "%s wheel results: no %s run on this handle since "
+                            "its last setting", study[kind], study[kind]);
     if (j < 0 || j >= a->last_n)
         return wr_error_set(err, WR_EINVAL, "wheel %d: the run had wheels 0..%d", j, a->last_n - 1);
-    memcpy(values, a->last_values + (size_t)j * NHARMKEYS, sizeof(double) * NHARMKEYS);
+    memcpy(values, a->last_values + (size_t)j * nv, sizeof(double) * (size_t)nv);
     return WR_OK;
+}
+
+int wr_api_harmonic_wheel(wr_api *a, int j, double *values, wr_error *err)
+{
+    return last_wheel(a, 1, j, NHARMKEYS, values, err);
 }
 
 /* ---- random and roughness ---------------------------------------------------------------- */
@@ -646,14 +716,10 @@ done:
 int wr_api_random_wheel(wr_api *a, int j, double *values, double *bands, int max_bands,
                         int *nbands, wr_error *err)
 {
-    if (a->last != 2)
-        return wr_error_set(err, WR_EINVAL, "random wheel results: no random run on this handle "
-                            "since its last setting");
-    if (j < 0 || j >= a->last_n)
-        return wr_error_set(err, WR_EINVAL, "wheel %d: the run had wheels 0..%d", j, a->last_n - 1);
+    int rc = last_wheel(a, 2, j, NRANDKEYS, values, err);
+    if (rc) return rc;
     if (a->last_nbands > max_bands)
         return wr_error_set(err, WR_EINVAL, "%d bands, room for %d", a->last_nbands, max_bands);
-    memcpy(values, a->last_values + (size_t)j * NRANDKEYS, sizeof(double) * NRANDKEYS);
     /* wheel j's rows: last_bmax apart (the run's max_bands) */
     for (int b = 0; b < a->last_nbands; b++)
         memcpy(bands + (size_t)b * NRANDCOLS,
@@ -661,4 +727,125 @@ int wr_api_random_wheel(wr_api *a, int j, double *values, double *bands, int max
                sizeof(double) * NRANDCOLS);
     *nbands = a->last_nbands;
     return WR_OK;
+}
+
+/* ---- wheel flat ------------------------------------------------------------------------------ */
+
+static const char *const FLAT_KEYS[] = {
+    "speed_m_s", "depth_m", "critical_speed_m_s", "max_force_N", "max_force_over_load",
+    "t_max_force_s", "min_force_N", "loss_of_contact_s", "separations", "dt_s", "load_N",
+    "n_wheels", "position_m", "sleeper_passing_Hz", "sleeper_passing_1_N",
+    "sleeper_passing_2_N", "sleeper_passing_3_N"};
+#define NFLATKEYS ((int)(sizeof FLAT_KEYS / sizeof *FLAT_KEYS))
+
+int wr_api_flat_nkeys(void) { return NFLATKEYS; }
+const char *wr_api_flat_key(int i) { return i >= 0 && i < NFLATKEYS ? FLAT_KEYS[i] : NULL; }
+
+int wr_api_flat(wr_api *a, double speed_m_s, double *values, wr_error *err)
+{
+    wr_flat f;
+    wr_flat_default(&f);
+    f.kind = a->flat_rounded ? WR_FLAT_ROUNDED : WR_FLAT_NEW;
+    f.length_m = a->flat_length;
+    f.depth_m = a->flat_depth;
+    f.wheel_radius_m = a->flat_radius;
+    f.speed_m_s = speed_m_s;
+    int rc = wr_flat_check(&f, err);
+    if (rc) return rc;
+    if (!a->flat_rounded && f.depth_m != 0.0)
+        return wr_error_set(err, WR_EINVAL, "depth %g m applies to a rounded flat (a new flat's "
+                            "depth follows from its length)", f.depth_m);
+    f.t_centre_s = wr_flat_lead_in_s(&f);
+    /* the train speed is the flat's (a rolling model is built at it) */
+    if ((rc = build_at(a, a->wheels_given ? speed_m_s : a->speed, err))) return rc;
+    const wr_model_spec *spec = wr_model_get_spec(a->model);
+    const int N = spec->n_wheels;
+    wr_flat_result r[WR_MODEL_MAX_WHEELS];
+    wr_model_sleeper_passing sp[WR_MODEL_MAX_WHEELS];
+    hist_reset(a, N);
+    if ((rc = wr_model_flat_run(a->model, a->sim.dt_s, &f, a->flat_tail,
+                                !strcmp(a->contact, "linear"), r, sp, hist_row, a, err)))
+        return rc == WR_ESTOP ? wr_error_set(err, WR_ENOMEM, "out of memory for the history") : rc;
+    if ((rc = keep_last(a, 3, N, NFLATKEYS, 0, 0, err))) return rc;
+    for (int j = 0; j < N; j++) {
+        const wr_flat_result *q = &r[j];
+        if (!isfinite(q->max_force_N) || !isfinite(q->min_force_N))
+            return wr_error_set(err, WR_ENUMERIC, "speed %g m/s: the result is not finite (peak "
+                                "force %g N)", speed_m_s, q->max_force_N);
+        double *w = a->last_values + (size_t)j * NFLATKEYS;
+        const double v[NFLATKEYS - 4] = {
+            q->speed_m_s, q->depth_m, q->critical_speed_m_s, q->max_force_N,
+            q->max_force_over_load, q->t_max_force_s, q->min_force_N, q->loss_of_contact_s,
+            (double)q->separations, q->dt_s, spec->load_N[j], N,
+            spec->position_m[j] - spec->position_m[0]};
+        memcpy(w, v, sizeof v);
+        put_sleeper(w + NFLATKEYS - 4, &sp[j]);
+    }
+    memcpy(values, a->last_values, sizeof(double) * NFLATKEYS);
+    return WR_OK;
+}
+
+int wr_api_flat_wheel(wr_api *a, int j, double *values, wr_error *err)
+{
+    return last_wheel(a, 3, j, NFLATKEYS, values, err);
+}
+
+/* ---- the Fig. 5 sweep -------------------------------------------------------------------------- */
+
+static const char *const SWEEP_COLS[] = {
+    "f_Hz", "roughness_amplitude_m", "max_force_nl_N", "max_force_lin_N", "max_force_eq1_N",
+    "ratio_nl_lin", "loss_of_contact_fraction", "deflection_ratio_lin", "deflection_ratio_nl",
+    "h2_over_h1_nl", "period_multiple_nl", "converged", "sleeper_passing_Hz",
+    "sleeper_passing_1_N"};
+#define NSWEEPCOLS ((int)(sizeof SWEEP_COLS / sizeof *SWEEP_COLS))
+
+int wr_api_sweep_ncols(void) { return NSWEEPCOLS; }
+const char *wr_api_sweep_col(int j) { return j >= 0 && j < NSWEEPCOLS ? SWEEP_COLS[j] : NULL; }
+
+int wr_api_sweep(wr_api *a, double fmin_Hz, double fmax_Hz, int per_octave, double amp_scale,
+                 double *rows, size_t cap, int *n_rows, wr_error *err)
+{
+    wr_band bands[512];
+    int nb = 0, rc;
+    if (!(amp_scale > 0) || !isfinite(amp_scale))
+        return wr_error_set(err, WR_EINVAL, "amp_scale %g: must be a positive factor", amp_scale);
+    if ((rc = wr_bands_range(fmin_Hz, fmax_Hz, per_octave, bands, 512, &nb, err)) ||
+        (rc = build(a, err)))
+        return rc;
+    const int N = wr_model_get_spec(a->model)->n_wheels;
+    *n_rows = nb;
+    if (cap < (size_t)nb * (size_t)N * NSWEEPCOLS)
+        return wr_error_set(err, WR_EINVAL, "sweep: %d bands x %d wheels of %d columns, room for "
+                            "%zu values", nb, N, NSWEEPCOLS, cap);
+    double f[512];
+    for (int i = 0; i < nb; i++) f[i] = bands[i].centre_Hz;
+    wr_sweep_row *sr = calloc((size_t)nb * (size_t)N, sizeof *sr);
+    wr_model_sleeper_passing *sp = calloc((size_t)nb * (size_t)N, sizeof *sp);
+    wr_harmonic_params hp = a->hp;
+    hp.sim = a->sim;
+    if (!sr || !sp) rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d sweep rows", nb);
+    if (!rc) rc = wr_model_harmonic_sweep(a->model, &hp, a->excite, f, nb, wr_fig4_amplitude_fn,
+                                          &amp_scale, sr, sp, err);
+    for (int k = 0; !rc && k < nb * N; k++) {
+        const wr_sweep_row *r = &sr[k];
+        const int conv = r->nl.converged && r->lin.converged;
+        if (conv && !(isfinite(r->nl.max_dynamic_force_N) && isfinite(r->lin.max_dynamic_force_N) &&
+                      isfinite(r->max_force_eq1_N))) {
+            rc = wr_error_set(err, WR_ENUMERIC, "sweep: a non-finite force at %g Hz", r->f_Hz);
+            break;
+        }
+        const double h1 = r->nl.harmonic_N[0];
+        const double v[NSWEEPCOLS] = {
+            r->f_Hz, r->amplitude_m, r->nl.max_dynamic_force_N, r->lin.max_dynamic_force_N,
+            r->max_force_eq1_N, r->nl.max_dynamic_force_N / r->lin.max_dynamic_force_N,
+            r->nl.loss_of_contact_fraction, r->lin.deflection_over_roughness,
+            r->nl.deflection_over_roughness, h1 > 0 ? r->nl.harmonic_N[1] / h1 : (double)NAN,
+            r->nl.period_multiple, conv,
+            sp[k].valid ? sp[k].sleeper_passing_Hz : (double)NAN,
+            sp[k].valid && sp[k].n_harm > 0 ? sp[k].harm[0].amplitude_N : (double)NAN};
+        memcpy(rows + (size_t)k * NSWEEPCOLS, v, sizeof v);
+    }
+    free(sr);
+    free(sp);
+    return rc;
 }
