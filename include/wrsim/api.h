@@ -137,6 +137,12 @@ WR_API int wr_api_sweep(wr_api *a, double fmin_Hz, double fmax_Hz, int per_octav
 WR_API int wr_api_sweep_ncols(void);
 WR_API const char *wr_api_sweep_col(int j);
 
+/* Save the rational H(s) the handle's track integrates (Table 2 or track-a/-b, a saved fit, or
+ * the fit of an exact or measured track: its fit report is under "fit" in wr_api_track_json)
+ * as a wrsim-tf JSON file (wr_fit_save_tf_json: written to a temporary file and renamed),
+ * usable as track = FILE.json by every study and the CLI's --track. */
+WR_API int wr_api_save_track_tf(wr_api *a, const char *path, wr_error *err);
+
 /* A synthesised roughness series (wr_rough_synth with the handle's seed, fs, df): n samples
  * r(i/fs) in m, the periodic series repeated, as `wrsim roughness --duration n/fs`. */
 WR_API int wr_api_roughness(wr_api *a, const char *spectrum, double speed_m_s, size_t n,

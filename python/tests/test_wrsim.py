@@ -310,3 +310,45 @@ def test_flat_matches_cli_json_and_history(tmp_path):
     np.testing.assert_allclose(hist["force_N"], w["force_N"], rtol=1e-9,
                                atol=1e-9 * np.abs(w["force_N"]).max())
     assert abs(hist["force_N"].max() - got["max_force_N"]) < 1e-6 * got["max_force_N"]
+
+
+def test_fit_saves_a_track_every_function_takes(tmp_path):
+    path = tmp_path / "discrete.json"
+    tm = wrsim.fit(track="discrete", save=path)
+    assert tm["fit"]["rms_error_dB"] < 1.0 and tm["fit"]["n"] == 16 and path.exists()
+    a = wrsim.harmonic(500.0, track="discrete")
+    b = wrsim.harmonic(500.0, track=str(path))
+    assert math.isclose(a["max_dynamic_force_N"], b["max_dynamic_force_N"], rel_tol=1e-12)
+    want = cli_json("harmonic", "--freq", "500", "--track", str(path))
+    assert math.isclose(b["max_dynamic_force_N"], want["max_dynamic_force_N"], rel_tol=1e-12)
+
+
+def test_run_many_in_processes_and_threads_equals_serial():
+    """Issue 19: many cases through a process pool (and threads: the GIL is released)."""
+    cases = [dict(freq_Hz=f, load_N=W) for f in (100.0, 315.0) for W in (25e3, 50e3)]
+    cases.append(dict(study="random", load_N=50e3, spectrum="corrugated", seed=3))
+    serial = wrsim.run_many(cases)
+    pooled = wrsim.run_many(cases, processes=2)
+    for a, b in zip(serial, pooled):
+        a = dict(a); b = dict(b)
+        ab, bb = a.pop("bands", None), b.pop("bands", None)
+        same(a, b, 0.0)
+        if ab is not None:
+            for k in ab:
+                np.testing.assert_array_equal(ab[k], bb[k])
+    import concurrent.futures
+    import threading
+    with concurrent.futures.ThreadPoolExecutor(4) as ex:
+        threaded = list(ex.map(lambda c: wrsim.harmonic(**c), cases[:4]))
+    for a, b in zip(serial[:4], threaded):
+        same(a, b, 0.0)
+    # the GIL is released while the library computes: this thread counts meanwhile
+    done = threading.Event()
+    t = threading.Thread(target=lambda: (wrsim.random(spectrum="corrugated", realisations=2),
+                                         done.set()))
+    t.start()
+    n = 0
+    while not done.is_set():
+        n += 1
+    t.join()
+    assert n > 10000, n

@@ -19,7 +19,8 @@ import re
 
 import numpy as np
 
-__all__ = ["harmonic", "sweep", "flat", "receptance", "random", "roughness", "set_num_threads",
+__all__ = ["harmonic", "sweep", "flat", "fit", "receptance", "random", "roughness",
+           "run_many", "set_num_threads",
            "get_num_threads", "library_version", "WrsimError", "WrsimValueError"]
 __version__ = "0.2.0"
 
@@ -111,6 +112,7 @@ for _name, _res, _args in [
     ("wr_api_sweep", ctypes.c_int, [_P, _D, _D, ctypes.c_int, _D, _DP, ctypes.c_size_t,
                                     ctypes.POINTER(ctypes.c_int), _EP]),
     ("wr_api_sweep_ncols", ctypes.c_int, []),
+    ("wr_api_save_track_tf", ctypes.c_int, [_P, _S, _EP]),
     ("wr_api_sweep_col", _S, [ctypes.c_int]),
 ]:
     _f = getattr(_lib, _name)
@@ -445,6 +447,55 @@ def flat(speed_m_s, load_N=None, contact="hertz", track="mdof", history=False, *
         return d
 
     return _finish(h, out, raw, history, wheel)
+
+
+def fit(track="continuous", save=None, **track_params):
+    """The rational model H(s) of a track, as the simulating commands fit it on load (the
+    exact continuous, discrete or finite track, or a measured receptance FILE.csv; fit_method,
+    fit_num, fit_den, fit_fmin, fit_fmax, fit_points and the track parameters as settings).
+    Returns the track's description (the CLI's ``track_model``; its ``fit``: method, orders,
+    band, points, rms_error_dB and max_error_dB, poles held) and H(s) as a and b. save: a path to write the model to (wrsim-tf
+    JSON, written atomically), usable as ``track=save`` by every function and ``--track`` by
+    the CLI.
+    """
+    h = _Handle(dict(track_params, track=track))
+    out = h.track_model()
+    if save is not None:
+        err = _Error()
+        _check(_lib.wr_api_save_track_tf(h.p, _text("save", os.fspath(save)), ctypes.byref(err)),
+               err)
+    return out
+
+
+def _run_case(case):
+    kind = case.get("study", "harmonic")
+    kw = {k: v for k, v in case.items() if k != "study"}
+    funcs = {"harmonic": harmonic, "random": random, "sweep": sweep, "flat": flat}
+    if kind not in funcs:
+        raise WrsimValueError(_WR_EINVAL, "study %r: harmonic, random, sweep or flat" % kind)
+    return funcs[kind](**kw)
+
+
+def run_many(cases, processes=None):
+    """Run many independent cases, each a dict of one function's keywords with ``study``
+    naming it (harmonic by default; random, sweep, flat), and return their results in order.
+    processes: a pool of that many worker processes (None or 1: in this process, one after
+    the other). Each case builds its own model; results equal the serial runs', whatever
+    the pool (the library's numbers do not depend on the thread or process count). Threads
+    work too: every call releases the GIL while the library computes (ctypes), so
+    ``concurrent.futures.ThreadPoolExecutor`` runs cases in parallel as well.
+    """
+    cases = list(cases)
+    if not processes or processes == 1:
+        return [_run_case(c) for c in cases]
+    import concurrent.futures
+    import multiprocessing
+    # spawned workers: a forked child of a process that has run OpenMP loops can hang in
+    # libgomp (GNU OpenMP is not fork-safe)
+    ctx = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(max_workers=int(processes),
+                                                mp_context=ctx) as pool:
+        return list(pool.map(_run_case, cases))
 
 
 def receptance(f_Hz, track="continuous", position=None, **track_params):

@@ -849,3 +849,13 @@ int wr_api_sweep(wr_api *a, double fmin_Hz, double fmax_Hz, int per_octave, doub
     free(sp);
     return rc;
 }
+
+/* ---- the track's rational model ------------------------------------------------------------ */
+
+int wr_api_save_track_tf(wr_api *a, const char *path, wr_error *err)
+{
+    int rc = a->built ? WR_OK : build(a, err);
+    if (rc) return rc;
+    if (!path || !*path) return wr_error_set(err, WR_EINVAL, "save: no file name");
+    return wr_fit_save_tf_json(path, wr_track_tf(wr_model_track(a->model)), err);
+}
