@@ -285,9 +285,10 @@ int cli_mb_wheel(const cli_mb *o, const cli_model *m, wr_wheel_params *wp,
  * and the fit report of a built model on stderr (notice: with the "fitting" line first). */
 int cli_mb_spec(const cli_mb *o, const cli_model *m, double W, double speed,
                    wr_model_spec *sp, const char *cmd);
-void cli_mb_report(const wr_model *model, int notice, const char *cmd);
-/* "fitting the N x N track receptance ..." or "building the ring ..." before a build. */
-void cli_mb_notice(const wr_model_spec *sp, const char *cmd);
+void cli_mb_report(const wr_model *model, const char *cmd);
+/* wr_model_spec.notice for the CLI (ctx: the command's name): the library's "fitting the N x N
+ * track receptance ..." or "building the ring track ..." on stderr before it does so. */
+void cli_mb_notice(void *cmd, const char *what);
 /* JSON members ",n_wheels, moving, wheel {...}, track_fit {...}" (leading comma). */
 void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind);
 /* {"index", "position_m", "load_N" of wheel j (the caller adds members and the brace). */

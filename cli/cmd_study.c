@@ -111,7 +111,7 @@ typedef struct mb_row {
 /* The library's progress of the multibody grid: the fit of each case's model, then "done". */
 static void mb_progress(void *ctx, const wr_model *m, int c, int done, int total)
 {
-    if (!done) cli_mb_report(m, 1, ctx);
+    if (!done) cli_mb_report(m, ctx);
     else fprintf(stderr, "  case %d/%d done\n", c + 1, total);
 }
 
@@ -126,6 +126,8 @@ static int study_mb(cli_mb *mb, const cli_model *m, const wr_random_params *rp0,
     wr_model_spec spec;
     int rc = cli_mb_spec(mb, m, grid0->loads_N[0], speed, &spec, cmd);
     if (rc) return rc;
+    spec.notice = cli_mb_notice; /* each case's model says what takes seconds */
+    spec.notice_ctx = (void *)cmd;
     double *V = malloc(sizeof(double) * (size_t)ns);
     wr_random_result *res = calloc((size_t)ncase * (size_t)NW, sizeof *res);
     wr_model_sleeper_passing *spw = calloc((size_t)ncase * (size_t)NW, sizeof *spw);

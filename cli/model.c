@@ -72,7 +72,10 @@ static int model_make(cli_model *m, double W, int report, const char *cmd)
     wr_model_spec ms;
     int rc = model_spec(m, W, &ms, cmd);
     if (rc) return rc;
-    if (m->mb && report) cli_mb_notice(&ms, cmd);
+    if (m->mb && report) { /* the library says what takes seconds before it does it */
+        ms.notice = cli_mb_notice;
+        ms.notice_ctx = (void *)cmd;
+    }
     wr_model_destroy(m->model);
     m->model = NULL;
     if (m->mb) m->mb->model = NULL;
@@ -90,7 +93,7 @@ static int model_make(cli_model *m, double W, int report, const char *cmd)
     m->reusable = !m->mb || (rep.ring && (sp->moving || sp->time_track == WR_TIME_TRACK_RING));
     m->built_speed = m->speed_m_s;
     if (m->mb) m->mb->model = m->model;
-    if (m->mb && report) cli_mb_report(m->model, 0, cmd);
+    if (m->mb && report) cli_mb_report(m->model, cmd);
     return WR_EXIT_OK;
 }
 

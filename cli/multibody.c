@@ -294,31 +294,15 @@ int cli_mb_spec(const cli_mb *o, const cli_model *m, double W, double speed,
     return WR_EXIT_OK;
 }
 
-/* "fitting the N x N track receptance" (before the fit; only on a track that has the exact
- * model: the library refuses the others). */
-void cli_mb_notice(const wr_model_spec *sp, const char *cmd)
+/* The library's notice of a long step of wr_model_create (wr_model_spec.notice). */
+void cli_mb_notice(void *cmd, const char *what)
 {
-    const wr_track_model *ex = wr_track_exact(sp->track);
-    const int sleepers = ex && (ex->kind == WR_TRACK_DISCRETE || ex->kind == WR_TRACK_FINITE);
-    if (ex && (sp->time_track == WR_TIME_TRACK_RING ||
-               (sp->time_track == WR_TIME_TRACK_AUTO && sp->moving &&
-                (sp->n_wheels > 1 || sleepers)))) {
-        fprintf(stderr, "wrsim %s: building the ring track (finite elements, Bloch modes) ...\n",
-                cmd);
-        return;
-    }
-    if (sp->n_wheels < 2 || !wr_track_exact(sp->track)) return;
-    int np;
-    double f0, f1;
-    wr_model_fit_band(sp, &np, &f0, &f1);
-    fprintf(stderr, "wrsim %s: fitting the %d x %d track receptance (%d common poles, %g-%g Hz) "
-            "...\n", cmd, sp->n_wheels, sp->n_wheels, np, f0, f1);
+    fprintf(stderr, "wrsim %s: %s ...\n", (const char *)cmd, what);
 }
 
-void cli_mb_report(const wr_model *model, int notice, const char *cmd)
+void cli_mb_report(const wr_model *model, const char *cmd)
 {
     const wr_model_spec *sp = wr_model_get_spec(model);
-    if (notice) cli_mb_notice(sp, cmd);
     wr_model_fit_report rep;
     wr_model_fit_report_get(model, &rep);
     if (rep.ring && rep.ring_reason[0])

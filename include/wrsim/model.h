@@ -149,6 +149,12 @@ typedef struct wr_model_spec {
     int fit_any;                            /* 1: keep a fit beyond WR_MODEL_FIT_*_LIMIT_DB
                                                (for reporting it, e.g. wrsim fit, params;
                                                default 0: refused, WR_EINVAL) */
+    /* NULL, or told by wr_model_create, on the calling thread, before each step that takes
+     * seconds: "fitting the N x N track receptance (P common poles, F0-F1 Hz)", "fitting the
+     * moving track over the bay" or "building the ring track (finite elements, Bloch modes)"
+     * (auto: a refused fit is followed by the ring's notice); the CLI prints them. */
+    void (*notice)(void *ctx, const char *what);
+    void *notice_ctx;
 } wr_model_spec;
 
 /* One rigid 600 kg wheel at 25 kN at x = 0, no track (set track_spec, track, ss or exact),

@@ -530,9 +530,16 @@ static int make_ring(wr_model *m, wr_error *err)
     return wr_subsys_track_ring(m->ring, N, x0, s->moving ? s->speed_m_s : 0.0, &m->track, err);
 }
 
+/* The spec's notice of a long step (wr_model_spec.notice), if any. */
+static void notice(const wr_model *m, const char *what)
+{
+    if (m->spec.notice) m->spec.notice(m->spec.notice_ctx, what);
+}
+
 /* make_ring, and if auto chose it (rep.ring_reason) and it fails, both reasons in err. */
 static int make_ring_why(wr_model *m, wr_error *err)
 {
+    notice(m, "building the ring track (finite elements, Bloch modes)");
     int rc = make_ring(m, err);
     if (rc && err && m->rep.ring_reason[0]) {
         char ring_msg[sizeof err->msg];
@@ -589,6 +596,13 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
     if (!ring && (spec->moving || N > 1)) {
         wr_error fe = {0}; /* auto: the fit's refusal is the reason, not the caller's error */
         wr_error *fit_err = aut ? &fe : err;
+        char what[160];
+        if (spec->moving)
+            snprintf(what, sizeof what, "fitting the moving track over the bay");
+        else
+            snprintf(what, sizeof what, "fitting the %d x %d track receptance (%d common poles, "
+                     "%g-%g Hz)", N, N, spec->fit_poles, spec->fit_fmin_Hz, spec->fit_fmax_Hz);
+        notice(m, what);
         rc = spec->moving ? make_moving(m, fit_err) : fit_mimo(m, fit_err);
         if (rc == WR_ENOMEM && aut && err) *err = fe;
         if (rc && rc != WR_ENOMEM && aut) {
