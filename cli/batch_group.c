@@ -1,16 +1,17 @@
 /*
  * A group job of `wrsim batch`: several harmonic and random cases computed together in SIMD
- * lanes (random: as below, with cli_random_* of random_cli.h and wr_random_run_many), in one
+ * lanes (random: as below, with cli_random_* of random_cli.h), in one
  * forked child of a worker (cli/batch_pool.c), each case still parsed, checked and printed by
  * the harmonic command's own code (harmonic_cli.h) and reported on its own.
  *
  * The child takes the cases in order. Each case's stdout and stderr are redirected (dup2) to a
  * memory file of its own for everything done on its behalf: parsing and checking (its errors),
  * and later its result. A case that is one harmonic run (one wheel at a fixed point, one load,
- * no --out) gives its run's parameters, law and track to the group; any other case (several
+ * no --out) gives its model and run's parameters to the group; any other case (several
  * loads, wheels, --moving, ...) is computed on its own right away, exactly as the command.
- * The group's runs then advance together through wr_harmonic_run_many (the sweep's lane
- * driver; every result bit for bit wr_harmonic_run's), after which each case completes and
+ * The group's runs then advance together through the library's wr_model_harmonic_run_many and
+ * wr_model_random_run_many (one-wheel runs side by side in SIMD lanes; every result bit for
+ * bit the single run's), after which each case completes and
  * prints its result as the command does. Finally every case's captured streams go out as one
  * frame (exit code, stdout, stderr), in case order, so the batch commits each case on its own
  * and results.csv is byte for byte that of one child per case (tests/cli_batch_lanes.sh).
@@ -87,67 +88,26 @@ static int slurp(int fd, char **p, size_t *n)
     return 0;
 }
 
-static wr_error rerr[WR_BATCH_GROUP_MAX];
-
-/* The seed's runs of the random cases, those on the same model (law, track, receptance bit for
- * bit) together through one wr_random_run_many (each result wr_random_run's, bit for bit):
- * results into rdst[k], the status into g[case].rc, the error into rerr[k]. */
-static void run_random(gcase *g, int n, const wr_random_params **rp,
-                       const wr_model_siso *const *siso, const wr_rough_series **rough,
-                       wr_random_result **rdst, const int *rcase)
-{
-    int done[WR_BATCH_GROUP_MAX] = {0};
-    for (int k = 0; k < n; k++) {
-        if (done[k]) continue;
-        const wr_random_params *p[WR_BATCH_GROUP_MAX];
-        const wr_rough_series *r[WR_BATCH_GROUP_MAX];
-        wr_random_result res[WR_BATCH_GROUP_MAX];
-        int idx[WR_BATCH_GROUP_MAX], st[WR_BATCH_GROUP_MAX], m = 0;
-        for (int j = k; j < n; j++)
-            if (!done[j] && (j == k || cli_random_same_model(g[rcase[k]].r, g[rcase[j]].r))) {
-                done[j] = 1;
-                idx[m] = j;
-                p[m] = rp[j];
-                r[m++] = rough[j];
-            }
-        wr_error e = {0};
-        const wr_model_siso *o = siso[k];
-        for (int i = 0; i < m; i++) st[i] = WR_EINVAL; /* a status the call did not set fails */
-        int rc = wr_random_run_many(p, &o->law_nl, &o->ops, r, m, o->alpha_R, o->alpha_ctx, res,
-                                    st, &e);
-        for (int i = 0, first = 1; i < m; i++) {
-            /* the first failing run's error is e; a later one's is its own single run's */
-            if (st[i] && !first)
-                st[i] = wr_random_run(p[i], &o->law_nl, &o->ops, r[i], o->alpha_R, o->alpha_ctx,
-                                      NULL, NULL, &res[i], &rerr[idx[i]]);
-            else if (st[i]) {
-                rerr[idx[i]] = e;
-                st[i] = rc ? rc : st[i];
-                first = 0;
-            }
-            *rdst[idx[i]] = res[i];
-            g[rcase[idx[i]]].rc = st[i];
-        }
-    }
-}
-
 _Noreturn void cli_batch_group_child(int n, const int *argc, char **const *argv, int frame_fd,
                                     int err_fd)
 {
     gcase g[WR_BATCH_GROUP_MAX];
+    /* harmonic: each single run's model, parameters and contact (into dst) */
+    const wr_model *hm[WR_BATCH_GROUP_MAX];
     const wr_harmonic_params *p[WR_BATCH_GROUP_MAX];
-    const wr_contact *law[WR_BATCH_GROUP_MAX];
-    const wr_track_ops *track[WR_BATCH_GROUP_MAX];
+    int linear[WR_BATCH_GROUP_MAX];
     wr_harmonic_result res[WR_BATCH_GROUP_MAX], *dst[WR_BATCH_GROUP_MAX];
     int status[WR_BATCH_GROUP_MAX], nrun = 0;
     wr_error err[WR_BATCH_GROUP_MAX];
-    /* random: the seed's runs (rp, rough, into rdst), rsiso their model's law and track */
+    /* random: the seed's runs (model, rp, rough, into rdst) */
+    const wr_model *rm[WR_BATCH_GROUP_MAX];
     const wr_random_params *rp[WR_BATCH_GROUP_MAX];
-    const wr_model_siso *rsiso[WR_BATCH_GROUP_MAX];
     const wr_rough_series *rough[WR_BATCH_GROUP_MAX];
-    wr_random_result *rdst[WR_BATCH_GROUP_MAX];
-    int rcase[WR_BATCH_GROUP_MAX], nrr = 0;
+    wr_random_result rres[WR_BATCH_GROUP_MAX], *rdst[WR_BATCH_GROUP_MAX];
+    int rstatus[WR_BATCH_GROUP_MAX], nrr = 0;
+    wr_error rerr[WR_BATCH_GROUP_MAX];
     memset(err, 0, sizeof err);
+    memset(rerr, 0, sizeof rerr);
     memset(res, 0, sizeof res);
     int null = open("/dev/null", O_RDWR);
     if (null >= 0) { /* nothing reaches the worker's own stdout, the batch's frame stream */
@@ -172,10 +132,9 @@ _Noreturn void cli_batch_group_child(int n, const int *argc, char **const *argv,
                 if (!g[c].rc) g[c].rc = cli_random_write(g[c].r);
                 continue;
             }
-            if ((g[c].rc = cli_random_prepare(g[c].r, &rp[nrr], &rsiso[nrr], &rough[nrr],
-                                                 &rdst[nrr])))
+            if ((g[c].rc = cli_random_prepare(g[c].r, &rm[nrr], &rp[nrr], &rough[nrr],
+                                              &rdst[nrr])))
                 continue;
-            rcase[nrr] = c;
             g[c].rlane = nrr++;
             continue;
         }
@@ -190,13 +149,14 @@ _Noreturn void cli_batch_group_child(int n, const int *argc, char **const *argv,
             if (!g[c].rc) g[c].rc = cli_harmonic_write(g[c].h);
             continue;
         }
-        if ((g[c].rc = cli_harmonic_prepare(g[c].h, &p[nrun], &law[nrun], &track[nrun],
-                                               &dst[nrun])))
+        if ((g[c].rc = cli_harmonic_prepare(g[c].h, &hm[nrun], &p[nrun], &linear[nrun],
+                                            &dst[nrun])))
             continue;
         g[c].lane = nrun++;
     }
-    wr_harmonic_run_many(p, law, track, nrun, res, status, err);
-    run_random(g, nrr, rp, rsiso, rough, rdst, rcase);
+    /* the library's lanes: one-wheel runs side by side, equal random models together */
+    wr_model_harmonic_run_many(hm, p, linear, nrun, res, status, err);
+    wr_model_random_run_many(rm, rp, rough, nrr, rres, rstatus, rerr);
     for (int c = 0; c < n; c++) {
         if (g[c].lane < 0) continue;
         const int k = g[c].lane;
@@ -208,7 +168,8 @@ _Noreturn void cli_batch_group_child(int n, const int *argc, char **const *argv,
     for (int c = 0; c < n; c++) {
         if (g[c].rlane < 0) continue;
         to_case(&g[c]);
-        g[c].rc = cli_random_done(g[c].r, g[c].rc, &rerr[g[c].rlane]);
+        *rdst[g[c].rlane] = rres[g[c].rlane];
+        g[c].rc = cli_random_done(g[c].r, rstatus[g[c].rlane], &rerr[g[c].rlane]);
         if (!g[c].rc) g[c].rc = cli_random_write(g[c].r);
     }
     to_case(NULL);

@@ -149,12 +149,10 @@ struct cli_hcase {
     double *wfeq, *f_eq1, *u_eq1, *u0, *Kt;
     double *wload, *wu0, *wKt;      /* nl x NW: each load's wheel loads and static contacts */
     wr_model_sleeper_passing *wsp;  /* nl x NW: each load's sleeper passing */
-    wr_model_siso siso;      /* cli_harmonic_prepare: the one-wheel model's run */
     const char *method;      /* --method time|periodic */
     int periodic;            /* --method periodic: the periodic solver, no time domain */
     wr_model_sleeper_passing *psp; /* periodic: nl x NW */
     wr_periodic_stats *pst;        /* periodic: nl */
-    wr_harmonic_params run_hp;
 };
 
 static const cli_cmd cmd = {
@@ -397,23 +395,14 @@ int cli_harmonic_single_run(const cli_hcase *c)
     return !c->show_wheels && c->nl == 1 && !c->out && !c->plot;
 }
 
-int cli_harmonic_prepare(cli_hcase *c, const wr_harmonic_params **p, const wr_contact **law,
-                            const wr_track_ops **track, wr_harmonic_result **res)
+int cli_harmonic_prepare(cli_hcase *c, const wr_model **m, const wr_harmonic_params **p,
+                         int *linear, wr_harmonic_result **res)
 {
     int rc = set_load(c, 0);
     if (rc) return rc;
-    /* the run wr_harmonic_run_model would make: the model's law, track and mass/load */
-    wr_error err = {0};
-    int st = wr_model_siso_get(c->m.model, c->hp.sim.dt_s, &c->siso, &err);
-    if (st) {
-        cli_error(cmd.name, "%s", err.msg);
-        return cli_exit_code(st);
-    }
-    c->run_hp = c->hp;
-    c->run_hp.sim = c->siso.sim;
-    *p = &c->run_hp;
-    *law = !strcmp(c->m.contact, "linear") ? &c->siso.law_lin : &c->siso.law_nl;
-    *track = &c->siso.ops;
+    *m = c->m.model;
+    *p = &c->hp;
+    *linear = !strcmp(c->m.contact, "linear");
     *res = &c->wres[0];
     return WR_EXIT_OK;
 }

@@ -456,8 +456,6 @@ struct cli_rcase {
     mb_case *mcs;
     mb_hist mobs;
     hist h;
-    wr_random_params lane_p;       /* cli_random_prepare: the run's parameters */
-    wr_model_siso siso;
 };
 
 /* Parse and check into c (zeroed); c->go = 1 when there is something to compute. */
@@ -951,46 +949,17 @@ int cli_random_single_run(const cli_rcase *c)
     return !c->wheels_given && c->spec && !c->file && c->loads.n == 1 && !c->outdir;
 }
 
-int cli_random_prepare(cli_rcase *c, const wr_random_params **p, const wr_model_siso **siso,
-                          const wr_rough_series **rough, wr_random_result **res)
+int cli_random_prepare(cli_rcase *c, const wr_model **m, const wr_random_params **p,
+                       const wr_rough_series **rough, wr_random_result **res)
 {
-    wr_error err = {0};
     int rc;
     if ((rc = alloc_results(c)) || (rc = load_setup(c, 0)) || (rc = load_series(c)))
         return cli_exit_code(rc);
-    /* what wr_random_run_model runs: the model's mass and load, the step asked for */
-    if ((rc = wr_model_siso_get(c->m.model, c->rp.sim.dt_s, &c->siso, &err))) {
-        cli_error(cmd.name, "%s", err.msg);
-        return cli_exit_code(rc);
-    }
-    c->lane_p = c->rp;
-    c->lane_p.sim = c->siso.sim;
-    *p = &c->lane_p;
-    *siso = &c->siso;
+    *m = c->m.model;
+    *p = &c->rp;
     *rough = c->r;
     *res = &c->wres[0]; /* realisation 0 of wheel 1, as load_first's */
     return WR_EXIT_OK;
-}
-
-static int same_doubles(const double *x, const double *y, int n)
-{
-    return n <= 0 || !memcmp(x, y, sizeof *x * (size_t)n);
-}
-
-int cli_random_same_model(const cli_rcase *a, const cli_rcase *b)
-{
-    const wr_ss *s = a->m.ss, *u = b->m.ss;
-    const wr_contact *l = &a->siso.law_nl, *k = &b->siso.law_nl;
-    const wr_tf *f = &a->m.tf, *g = &b->m.tf;
-    return s && u && s->n == u->n && s->form == u->form && same_doubles(s->A, u->A, s->n * s->n) &&
-           same_doubles(s->B, u->B, s->n) && same_doubles(s->C, u->C, s->n) &&
-           same_doubles(&s->D, &u->D, 1) && l->force == k->force && l->kind == k->kind &&
-           l->ctx == k->ctx && same_doubles(l->p, k->p, 4) &&
-           a->siso.alpha_R == b->siso.alpha_R && f->n == g->n && f->m == g->m &&
-           same_doubles(f->a, g->a, f->n) && same_doubles(f->b, g->b, f->m + 1) &&
-           a->siso.ops.nstate == b->siso.ops.nstate && a->siso.ops.deriv == b->siso.ops.deriv &&
-           a->siso.ops.output == b->siso.ops.output &&
-           a->siso.ops.equilibrium == b->siso.ops.equilibrium;
 }
 
 int cli_random_done(cli_rcase *c, int st, const wr_error *err)

@@ -23,14 +23,14 @@ int cli_harmonic_compute(cli_hcase *c);
 int cli_harmonic_write(cli_hcase *c);
 void cli_harmonic_free(cli_hcase *c);
 
-/* The computation from outside, for a case that is one wr_harmonic_run (one wheel, fixed
- * contact point, one load, no --out): 1 if c is such a case. Then cli_harmonic_prepare
- * sets its load and gives its run's parameters, law and track (owned by c), the caller runs
- * it (into *res, with status st and error err) and cli_harmonic_done checks and completes
- * the result as cli_harmonic_compute would (prints the error; a WR_EXIT_* code). */
+/* The computation from outside, for a case that is one harmonic run (one load, no --out, no
+ * wheel options): 1 if c is such a case. Then cli_harmonic_prepare sets its load and gives its
+ * model, parameters and contact (owned by c), the caller runs it (wr_model_harmonic_run_many,
+ * into *res, with status st and error err) and cli_harmonic_done checks and completes the
+ * result as cli_harmonic_compute would (prints the error; a WR_EXIT_* code). */
 int cli_harmonic_single_run(const cli_hcase *c);
-int cli_harmonic_prepare(cli_hcase *c, const wr_harmonic_params **p, const wr_contact **law,
-                            const wr_track_ops **track, wr_harmonic_result **res);
+int cli_harmonic_prepare(cli_hcase *c, const wr_model **m, const wr_harmonic_params **p,
+                         int *linear, wr_harmonic_result **res);
 int cli_harmonic_done(cli_hcase *c, int st, const wr_error *err);
 
 #endif

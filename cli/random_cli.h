@@ -50,18 +50,13 @@ int cli_random_write(cli_rcase *c);
 void cli_random_free(cli_rcase *c);
 /* The seed's run from outside, for a case of one wheel, not moving, one load, a --spectrum and
  * no --out (1 if c is one): cli_random_prepare sets the load, synthesises the seed's series
- * and gives what wr_random_run_model would run: parameters *p (mass, load of the model), the
- * model's law, track and receptance (*siso), the series and the result slot (owned by c); the
- * caller runs wr_random_run(*p, &siso->law_nl, &siso->ops, rough, siso->alpha_R, ...) or its
- * lanes into *res with status st, error err, and cli_random_done completes the case as
- * cli_random_compute would (the other realisations, statistics, checks; prints; WR_EXIT_*). */
+ * and gives the model, parameters, series and result slot (owned by c); the caller runs
+ * wr_model_random_run_many (the library puts runs on equal models into lanes) into *res with
+ * status st, error err, and cli_random_done completes the case as cli_random_compute would
+ * (the other realisations, statistics, checks; prints; WR_EXIT_*). */
 int cli_random_single_run(const cli_rcase *c);
-int cli_random_prepare(cli_rcase *c, const wr_random_params **p, const wr_model_siso **siso,
-                          const wr_rough_series **rough, wr_random_result **res);
+int cli_random_prepare(cli_rcase *c, const wr_model **m, const wr_random_params **p,
+                       const wr_rough_series **rough, wr_random_result **res);
 int cli_random_done(cli_rcase *c, int st, const wr_error *err);
-/* After cli_random_prepare of both: 1 if the two cases' runs may share one
- * wr_random_run_many (law, track state space and eq. (1) receptance bit for bit the same, so
- * either case's siso computes the other's run exactly as its own). */
-int cli_random_same_model(const cli_rcase *a, const cli_rcase *b);
 
 #endif

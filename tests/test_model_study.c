@@ -10,6 +10,8 @@
  *   - the random run of any model (wr_model_random_run, wr_model_random_spectrum_run) on one
  *     wheel is wr_random_run_model's, and wr_model_random_realisations in lanes equals the
  *     realisations run one by one (rail or wheel spectrum: one wheel has one roughness);
+ *   - wr_model_harmonic_run_many / wr_model_random_run_many over a mix of models (one wheel in
+ *     lanes, equal models grouped, two wheels alone) equal each model's single run;
  *   - the sweep's amplitude callback: Fig. 4 x 3 through wr_fig4_amplitude_fn equals the
  *     low-level sweep with amp_scale 3; a constant 5 um callback sets every row's amplitude
  *     and row 0 equals a single harmonic run at 5 um;
@@ -202,6 +204,77 @@ static void one_entry_runs_the_paper_path(void **state)
         wr_model_destroy(m);
         wr_model_destroy(mx);
     }
+}
+
+/* The library's lanes over models: wr_model_harmonic_run_many over one-wheel models (two
+ * distinct models of the same track and one at another load) and a two-wheel model equals
+ * each model's own wr_model_harmonic_run bit for bit; wr_model_random_run_many over two
+ * distinct but equal models (one lane group) and one at another load equals the single runs. */
+static void many_runs_over_models_equal_the_single_runs(void **state)
+{
+    fixture *fx = *state;
+    wr_error err = {0};
+    wr_model *m1 = model_at(fx, 25e3), *m2 = model_at(fx, 25e3), *m3 = model_at(fx, 50e3);
+    wr_track_spec cs;
+    wr_track_spec_default(&cs);
+    cs.model = "continuous";
+    wr_model_spec ms;
+    wr_model_spec_one_wheel(&ms, 600.0, 25e3, &fx->hertz, &cs);
+    ms.n_wheels = 2;
+    ms.position_m[1] = 2.5;
+    ms.load_N[1] = 25e3;
+    ms.speed_m_s = 30.0; /* the rail roughness reaches wheel 2 after 2.5 m / 30 m/s */
+    wr_model *mw = NULL;
+    assert_int_equal(wr_model_create(&ms, &mw, &err), WR_OK);
+    wr_harmonic_params hp[4];
+    for (int i = 0; i < 4; i++) {
+        wr_harmonic_params_default(&hp[i]);
+        hp[i].freq_Hz = 150.0 + 100.0 * i;
+        hp[i].amplitude_m = wr_fig4_amplitude_m(hp[i].freq_Hz, 2.0);
+    }
+    const wr_model *m[4] = {m1, mw, m2, m3};
+    const wr_harmonic_params *pp[4] = {&hp[0], &hp[1], &hp[2], &hp[3]};
+    const int lin[4] = {0, 0, 1, 0};
+    wr_harmonic_result r[4], one[WR_MODEL_MAX_WHEELS];
+    int st[4];
+    wr_error e4[4];
+    assert_int_equal(wr_model_harmonic_run_many(m, pp, lin, 4, r, st, e4), WR_OK);
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(st[i], WR_OK);
+        assert_int_equal(wr_model_harmonic_run(m[i], pp[i], lin[i], 0, one, NULL, NULL, NULL,
+                                               NULL, &err), WR_OK);
+        harmonic_same(&r[i], &one[0]);
+    }
+    wr_band_spectrum bs;
+    assert_int_equal(wr_random_spectrum_bands("corrugated", WRSIM_DATA_DIR, NAN, 50, 5000, &bs,
+                                              NULL, &err), WR_OK);
+    wr_synth_params sp;
+    wr_synth_params_default(&sp);
+    wr_rough_series *rs[3] = {NULL, NULL, NULL};
+    wr_random_params rp;
+    wr_random_params_default(&rp);
+    for (int i = 0; i < 3; i++) {
+        sp.seed = 10u + (unsigned)i;
+        assert_int_equal(wr_rough_synth(&bs, &sp, &rs[i], &err), WR_OK);
+    }
+    const wr_model *rm[3] = {m1, m2, m3};
+    const wr_random_params *rpp[3] = {&rp, &rp, &rp};
+    const wr_rough_series *rr[3] = {rs[0], rs[1], rs[2]};
+    wr_random_result *rres = calloc(3, sizeof *rres), *r1 = calloc(1, sizeof *r1);
+    assert_int_equal(wr_model_random_run_many(rm, rpp, rr, 3, rres, st, e4), WR_OK);
+    for (int i = 0; i < 3; i++) {
+        assert_int_equal(wr_random_run_model(rm[i], &rp, rs[i], NULL, NULL, r1, &err), WR_OK);
+        assert_true(rres[i].mean_abs_diff_dB == r1->mean_abs_diff_dB);
+        assert_true(rres[i].nl.max_force_N == r1->nl.max_force_N);
+        assert_true(rres[i].nl.level_dB[5] == r1->nl.level_dB[5]);
+        wr_rough_series_destroy(rs[i]);
+    }
+    free(rres);
+    free(r1);
+    wr_model_destroy(m1);
+    wr_model_destroy(m2);
+    wr_model_destroy(m3);
+    wr_model_destroy(mw);
 }
 
 static double const_5um(void *ctx, double f_Hz)
@@ -511,6 +584,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(harmonic_and_flat_equal_the_low_level_runs),
         cmocka_unit_test(one_entry_runs_the_paper_path),
+        cmocka_unit_test(many_runs_over_models_equal_the_single_runs),
         cmocka_unit_test(sweep_takes_the_amplitude_as_a_callback),
         cmocka_unit_test(random_run_equals_the_low_level_run),
         cmocka_unit_test(set_load_moves_the_whole_model),

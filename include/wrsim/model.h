@@ -358,6 +358,24 @@ WR_API int wr_model_flat_run(const wr_model *m, double dt_max_s, const wr_flat *
  * failure the model is unchanged. Not thread-safe against runs on the same model. */
 WR_API int wr_model_set_load(wr_model *m, int j, double load_N, wr_error *err);
 
+/* n independent runs, run i on model m[i] with p[i] (linear[i]: the tangent law): res[i] (wheel
+ * 1's result), status[i] and err[i] (each may be NULL; else n entries) are exactly what
+ * wr_model_harmonic_run(m[i], p[i], linear[i], 0, ...) gives, bit for bit. The one-wheel
+ * models (wr_model_harmonic_run's fast path) advance side by side in SIMD lanes
+ * (wr_harmonic_run_many), the others one after another. Every run is attempted; returns WR_OK
+ * or the status of the first failing run (lowest i). The models may be distinct or shared. */
+WR_API int wr_model_harmonic_run_many(const wr_model *const *m,
+                                      const wr_harmonic_params *const *p, const int *linear,
+                                      int n, wr_harmonic_result *res, int *status,
+                                      wr_error *err);
+/* The same for random runs on given series (wr_model_random_run(m[i], p[i], NULL, {rough[i]},
+ * ...), wheel 1's result): one-wheel models that integrate the same track with the same law
+ * and eq. (1) receptance, bit for bit (whether or not the same object), share one
+ * wr_random_run_many, each result wr_random_run's; err[i] is run i's own error. */
+WR_API int wr_model_random_run_many(const wr_model *const *m, const wr_random_params *const *p,
+                                    const wr_rough_series *const *rough, int n,
+                                    wr_random_result *res, int *status, wr_error *err);
+
 /* ---- studies on a one-wheel model (issue #10 section 1) ----------------------------------
  * The harmonic, sweep, random and flat studies on a model: the contact law, the track ops, the
  * eq. (1) receptance, the wheel mass and the load all come from the model, so the model

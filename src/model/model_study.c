@@ -17,6 +17,7 @@
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 static wr_complex track_alpha(const void *ctx, double f_Hz)
 {
@@ -287,4 +288,172 @@ int wr_flat_run_model(const wr_model *m, double dt_max_s, const wr_flat *flat, d
     if (rc) return rc;
     return wr_flat_run(&o.sim, flat, tail_s, linear ? &o.law_lin : &o.law_nl, &o.ops, obs,
                        obs_ctx, res, err);
+}
+
+/* ---- many independent runs, the library's lanes (wrsim/model.h) ------------------------------ */
+
+static int same_doubles(const double *x, const double *y, int n)
+{
+    return n <= 0 || !memcmp(x, y, sizeof *x * (size_t)n);
+}
+
+/* Do two one-wheel models integrate the same track with the same law and eq. (1) receptance,
+ * bit for bit (so that one wr_random_run_many can carry both)? */
+static int same_siso(const wr_model *a, const wr_model *b, const wr_model_siso *oa,
+                     const wr_model_siso *ob)
+{
+    const wr_ss *s = a->spec.ss, *u = b->spec.ss;
+    const wr_contact *l = &oa->law_nl, *k = &ob->law_nl;
+    const wr_track *ta = ss_track(a), *tb = ss_track(b);
+    const wr_tf *f = ta ? wr_track_tf(ta) : NULL, *g = tb ? wr_track_tf(tb) : NULL;
+    return s->n == u->n && s->form == u->form && same_doubles(s->A, u->A, s->n * s->n) &&
+           same_doubles(s->B, u->B, s->n) && same_doubles(s->C, u->C, s->n) &&
+           same_doubles(&s->D, &u->D, 1) && l->force == k->force && l->kind == k->kind &&
+           l->ctx == k->ctx && same_doubles(l->p, k->p, 4) && oa->alpha_R == ob->alpha_R &&
+           !f == !g && (!f || (f->n == g->n && f->m == g->m && same_doubles(f->a, g->a, f->n) &&
+                               same_doubles(f->b, g->b, f->m + 1))) &&
+           oa->ops.nstate == ob->ops.nstate && oa->ops.deriv == ob->ops.deriv &&
+           oa->ops.output == ob->ops.output && oa->ops.equilibrium == ob->ops.equilibrium;
+}
+
+/* The status of the first failing run (lowest i), WR_OK if none. */
+static int first_failure(const int *status, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (status[i]) return status[i];
+    return WR_OK;
+}
+
+int wr_model_harmonic_run_many(const wr_model *const *m, const wr_harmonic_params *const *p,
+                               const int *linear, int n, wr_harmonic_result *res, int *status,
+                               wr_error *err)
+{
+    if (n <= 0) return WR_OK;
+    const wr_harmonic_params **pp = malloc(sizeof *pp * (size_t)n);
+    const wr_contact **law = malloc(sizeof *law * (size_t)n);
+    const wr_track_ops **ops = malloc(sizeof *ops * (size_t)n);
+    wr_harmonic_params *hp = malloc(sizeof *hp * (size_t)n);
+    wr_model_siso *o = malloc(sizeof *o * (size_t)n);
+    int *lane = malloc(sizeof *lane * (size_t)n), *st = malloc(sizeof *st * (size_t)n);
+    wr_harmonic_result *lr = malloc(sizeof *lr * (size_t)n);
+    wr_error *le = calloc((size_t)n, sizeof *le);
+    int *sall = calloc((size_t)n, sizeof *sall);
+    int rc = WR_OK, nl = 0;
+    if (!pp || !law || !ops || !hp || !o || !lane || !st || !lr || !le || !sall)
+        rc = wr_error_set(err ? &err[0] : NULL, WR_ENOMEM, "out of memory for %d runs", n);
+    /* the one-wheel models side by side in lanes (wr_harmonic_run_many), the others alone */
+    for (int i = 0; !rc && i < n; i++) {
+        wr_error e = {0};
+        int s = WR_OK;
+        lane[i] = -1;
+        if (wr_model_is_siso_(m[i]) && !(s = siso_for(m[i], p[i]->sim.dt_s, &o[i], "", "", &e))) {
+            hp[i] = *p[i];
+            hp[i].sim = o[i].sim;
+            pp[nl] = &hp[i];
+            law[nl] = linear[i] ? &o[i].law_lin : &o[i].law_nl;
+            ops[nl] = &o[i].ops;
+            lane[i] = nl++;
+            continue;
+        }
+        if (!s) s = wr_model_harmonic_run(m[i], p[i], linear[i], 0, &res[i], NULL, NULL, NULL,
+                                          NULL, &e);
+        sall[i] = s;
+        if (err) err[i] = e;
+    }
+    if (!rc && nl) wr_harmonic_run_many(pp, law, ops, nl, lr, st, le);
+    for (int i = 0; !rc && i < n; i++) {
+        if (lane[i] < 0) continue;
+        res[i] = lr[lane[i]];
+        sall[i] = st[lane[i]];
+        if (err) err[i] = le[lane[i]];
+    }
+    if (!rc) rc = first_failure(sall, n);
+    if (status && sall) memcpy(status, sall, sizeof *status * (size_t)n);
+    free(sall);
+    free(pp);
+    free(law);
+    free(ops);
+    free(hp);
+    free(o);
+    free(lane);
+    free(st);
+    free(lr);
+    free(le);
+    return rc;
+}
+
+int wr_model_random_run_many(const wr_model *const *m, const wr_random_params *const *p,
+                             const wr_rough_series *const *rough, int n, wr_random_result *res,
+                             int *status, wr_error *err)
+{
+    if (n <= 0) return WR_OK;
+    wr_model_siso *o = malloc(sizeof *o * (size_t)n);
+    wr_random_params *rp = malloc(sizeof *rp * (size_t)n);
+    int *done = calloc((size_t)n, sizeof *done), *idx = malloc(sizeof *idx * (size_t)n);
+    int *st = malloc(sizeof *st * (size_t)n), *s1 = malloc(sizeof *s1 * (size_t)n);
+    const wr_random_params **pp = malloc(sizeof *pp * (size_t)n);
+    const wr_rough_series **rr = malloc(sizeof *rr * (size_t)n);
+    wr_random_result *lr = malloc(sizeof *lr * (size_t)n);
+    int *sall = calloc((size_t)n, sizeof *sall);
+    int rc = WR_OK;
+    if (!o || !rp || !done || !idx || !st || !s1 || !pp || !rr || !lr || !sall)
+        rc = wr_error_set(err ? &err[0] : NULL, WR_ENOMEM, "out of memory for %d runs", n);
+    for (int i = 0; !rc && i < n; i++) { /* not one wheel: alone, through the one entry */
+        s1[i] = wr_model_is_siso_(m[i]) ? siso_for(m[i], p[i]->sim.dt_s, &o[i], "", "", NULL) : 1;
+        if (s1[i] == 0) continue;
+        wr_error e = {0};
+        const wr_rough_series *w[1] = {rough[i]};
+        sall[i] = wr_model_random_run(m[i], p[i], NULL, w, &res[i], NULL, NULL, NULL, &e);
+        done[i] = 1;
+        if (err) err[i] = e;
+    }
+    /* the one-wheel runs on the same model (track, law, receptance bit for bit) together */
+    for (int k = 0; !rc && k < n; k++) {
+        if (done[k]) continue;
+        int g = 0;
+        for (int j = k; j < n; j++)
+            if (!done[j] && (j == k || same_siso(m[k], m[j], &o[k], &o[j]))) {
+                done[j] = 1;
+                idx[g] = j;
+                rp[j] = *p[j];
+                rp[j].sim.wheel_mass_kg = o[j].sim.wheel_mass_kg;
+                rp[j].sim.load_N = o[j].sim.load_N;
+                pp[g] = &rp[j];
+                rr[g++] = rough[j];
+            }
+        wr_error e = {0};
+        const wr_model_siso *q = &o[k];
+        for (int i = 0; i < g; i++) st[i] = WR_EINVAL; /* a status the call did not set fails */
+        int r0 = wr_random_run_many(pp, &q->law_nl, &q->ops, rr, g, q->alpha_R, q->alpha_ctx, lr,
+                                    st, &e);
+        for (int i = 0, first = 1; i < g; i++) {
+            const int j = idx[i];
+            wr_error ej = {0};
+            /* the first failing run's error is e; a later one's is its own single run's */
+            if (st[i] && !first)
+                st[i] = wr_random_run(pp[i], &q->law_nl, &q->ops, rr[i], q->alpha_R,
+                                      q->alpha_ctx, NULL, NULL, &lr[i], &ej);
+            else if (st[i]) {
+                ej = e;
+                st[i] = r0 ? r0 : st[i];
+                first = 0;
+            }
+            res[j] = lr[i];
+            sall[j] = st[i];
+            if (err) err[j] = ej;
+        }
+    }
+    if (!rc) rc = first_failure(sall, n);
+    if (status && sall) memcpy(status, sall, sizeof *status * (size_t)n);
+    free(sall);
+    free(o);
+    free(rp);
+    free(done);
+    free(idx);
+    free(st);
+    free(s1);
+    free(pp);
+    free(rr);
+    free(lr);
+    return rc;
 }
