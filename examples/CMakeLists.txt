@@ -2,7 +2,7 @@
 # the install prefix). tests/install.sh builds and runs them from the installed package.
 cmake_minimum_required(VERSION 3.18)
 project(wrsim_examples C CXX)
-find_package(wrsim 0.2 REQUIRED)
+find_package(wrsim 0.3 REQUIRED)
 
 foreach(ex harmonic receptance_fit random_measured repro bogie sleeper_passing)
   add_executable(${ex} ${ex}.c)

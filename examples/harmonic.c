@@ -28,19 +28,19 @@ int main(int argc, char **argv)
     hp.freq_Hz = f_Hz;
     hp.amplitude_m = wr_fig4_amplitude_m(f_Hz, 1.0);
     wr_harmonic_result r;
-    wr_eq1 q;
+    double f_eq1_N;
     if (wr_contact_hertz(WR_TABLE1_C_H, &hertz, &err)) goto fail;
     /* one rigid 600 kg wheel under 25 kN: the model owns the track, its ops and eq. (1) */
     wr_model_spec_one_wheel(&ms, 600.0, 25e3, &hertz, &ts);
+    /* the one harmonic entry of any model (excite 0: the one wheel; no observer); |F| of eq. (1) */
     if (wr_model_create(&ms, &m, &err) ||
-        wr_harmonic_run_model(m, &hp, 0, &r, NULL, NULL, &err) ||
-        wr_model_eq1_eval(m, f_Hz, &q, &err))
+        wr_model_harmonic_run(m, &hp, 0, 0, &r, &f_eq1_N, NULL, NULL, NULL, &err))
         goto fail;
     printf("freq_Hz %.17g\n", f_Hz);
     printf("max_dynamic_force_N %.17g\n", r.max_dynamic_force_N);
     printf("min_force_N %.17g\n", r.min_force_N);
     printf("loss_of_contact_fraction %.17g\n", r.loss_of_contact_fraction);
-    printf("max_force_eq1_N %.17g\n", cabs(q.F_over_R) * hp.amplitude_m);
+    printf("max_force_eq1_N %.17g\n", f_eq1_N);
     wr_model_destroy(m);
     return 0;
 fail:

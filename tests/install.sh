@@ -39,7 +39,7 @@ for c in $("$prefix/bin/wrsim" --help | awk '/^commands:/ {on = 1; next} on && /
 done
 grep -qF 'pad\-stiffness' "$prefix/share/man/man1/wrsim-harmonic.1" || fail "wrsim-harmonic(1) lacks the track options"
 soname=$(objdump -p "$libdir/libwrsim.so" | awk '/SONAME/ {print $2}')
-[ "$soname" = "libwrsim.so.0.2" ] || fail "SONAME '$soname'"
+[ "$soname" = "libwrsim.so.0.3" ] || fail "SONAME '$soname'"
 # Only WR_API symbols are exported: no internal helper (wr_fit_lsq, wr_csv2_*) leaks.
 if nm -D --defined-only "$libdir/libwrsim.so" | awk '{print $3}' | grep -E '^wr_(fit_lsq|csv2_)'; then
   fail "internal symbols exported"
@@ -59,7 +59,7 @@ export LD_LIBRARY_PATH=$libdir
 cc -std=c11 -Wall -Wextra -pedantic -Werror harmonic.c $(pkg-config --cflags --libs wrsim) -lm -o harmonic_pc
 # (ldd's output captured first: under pipefail, grep -q closing the pipe early can SIGPIPE ldd)
 deps=$(ldd harmonic_pc)
-grep -qF "libwrsim.so.0.2 => $libdir" <<<"$deps" || fail "harmonic_pc does not use the installed libwrsim.so: $deps"
+grep -qF "libwrsim.so.0.3 => $libdir" <<<"$deps" || fail "harmonic_pc does not use the installed libwrsim.so: $deps"
 # shellcheck disable=SC2046
 cc -std=c11 harmonic.c $(pkg-config --cflags wrsim) -Wl,-Bstatic -lwrsim -Wl,-Bdynamic \
    $(pkg-config --static --libs wrsim) -o harmonic_pc_static

@@ -51,6 +51,7 @@
 #include <cmocka.h>
 
 #include "wrsim.h"
+#include "model/model_internal.h" /* the one-wheel entries (not public) */
 
 /* One 600 kg wheel at 25 kN, Hertz (Table 1), on the Table 2 track (mdof). */
 static wr_model *table1_model(void)

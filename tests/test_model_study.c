@@ -36,6 +36,7 @@
 #include <cmocka.h>
 
 #include "wrsim.h"
+#include "model/model_internal.h" /* the one-wheel entries (not public) */
 
 typedef struct fixture {
     wr_track_spec ts;

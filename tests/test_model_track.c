@@ -29,6 +29,7 @@
 #include <cmocka.h>
 
 #include "wrsim.h"
+#include "model/model_internal.h" /* the one-wheel entries (not public) */
 
 /* Two wheels at 0 and 2.5 m, 25 kN each, Hertz (Table 1), speed V. */
 static void spec_two(wr_model_spec *s, double V)

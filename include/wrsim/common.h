@@ -50,7 +50,7 @@ typedef double _Complex wr_complex;
 extern "C" {
 #endif
 
-#define WRSIM_VERSION "0.2.0"
+#define WRSIM_VERSION "0.3.0"
 
 typedef enum wr_status {
     WR_OK = 0,

@@ -405,28 +405,13 @@ typedef struct wr_model_siso {
     const void *alpha_ctx;
 } wr_model_siso;
 WR_API int wr_model_siso_get(const wr_model *m, double dt_s, wr_model_siso *o, wr_error *err);
-/* The rail receptance of eq. (1) at f_Hz for a one-wheel model: H(i 2 pi f) of the rational
- * track integrated (m/N; NAN if the model has no SISO track). */
-WR_API wr_complex wr_model_receptance_eq1(const wr_model *m, double f_Hz);
 /* Eq. (1) of a one-wheel model at f_Hz (wr_eq1_eval with its mass, K_t and receptance). */
 WR_API int wr_model_eq1_eval(const wr_model *m, double f_Hz, wr_eq1 *out, wr_error *err);
-
-/* One harmonic case (wr_harmonic_run): the model's law (linear = 1: its tangent). */
-WR_API int wr_harmonic_run_model(const wr_model *m, const wr_harmonic_params *p, int linear,
-                                 wr_harmonic_result *res, wr_sim_observer obs, void *obs_ctx,
-                                 wr_error *err);
 
 /* A roughness amplitude R(f) in m (e.g. wr_fig4_amplitude_fn). */
 typedef double (*wr_amplitude_fn)(void *ctx, double f_Hz);
 /* TM 852 Fig. 4 as a wr_amplitude_fn: ctx points to the scale factor (a double; NULL: 1). */
 WR_API double wr_fig4_amplitude_fn(void *ctx, double f_Hz);
-
-/* The Fig. 5 sweep (wr_harmonic_sweep) with amplitude_m(amp_ctx, f_Hz[i]) at row i (called
- * once per row, on the calling thread; each must be finite and >= 0): the model's law and its
- * tangent, its track and eq. (1). */
-WR_API int wr_harmonic_sweep_model(const wr_model *m, const wr_harmonic_params *base,
-                                   const double *f_Hz, int nf, wr_amplitude_fn amplitude_m,
-                                   void *amp_ctx, wr_sweep_row *rows, wr_error *err);
 
 /* The Fig. 5 sweep on a model of any number of wheels N (the rows of wrsim sweep --wheels):
  * for each f_Hz[i], R_i = amplitude_m(amp_ctx, f_Hz[i]) (called once per row, on the calling
@@ -445,29 +430,12 @@ WR_API int wr_model_harmonic_sweep(const wr_model *m, const wr_harmonic_params *
                                    void *amp_ctx, wr_sweep_row *rows,
                                    wr_model_sleeper_passing *sp, wr_error *err);
 
-/* One random case (wr_random_run), n side by side (wr_random_run_many: p[i], rough[i]), the
- * realisations of a spectrum (wr_random_realisations) and the section 4 study grid
- * (wr_random_study on a wr_random_grid: its loads replace the model's load, case by case;
- * its speeds are not read, the model's track does not move). */
-WR_API int wr_random_run_model(const wr_model *m, const wr_random_params *p,
-                               const wr_rough_series *rough, wr_random_observer obs,
-                               void *obs_ctx, wr_random_result *res, wr_error *err);
-WR_API int wr_random_run_many_model(const wr_model *m, const wr_random_params *const *p,
-                                    const wr_rough_series *const *rough, int n,
-                                    wr_random_result *res, int *status, wr_error *err);
-WR_API int wr_random_realisations_model(const wr_model *m, const wr_random_params *p,
-                                        const wr_band_spectrum *spec,
-                                        const wr_synth_params *synth, int nreal,
-                                        wr_random_result *results, wr_random_stats *stats,
-                                        wr_error *err);
+/* The section 4 study grid on a one-wheel model (wr_random_study on a wr_random_grid: its loads
+ * replace the model's load, case by case; its speeds are not read, the model's track does not
+ * move; the cases side by side in SIMD lanes and on OpenMP threads). */
 WR_API int wr_random_study_model(const wr_model *m, const wr_random_params *p,
                                  const wr_random_grid *grid, wr_random_progress progress,
                                  void *progress_ctx, wr_random_case *cases, wr_error *err);
-
-/* One passage of a wheel flat (wr_flat_run) with the step dt_max_s or finer. */
-WR_API int wr_flat_run_model(const wr_model *m, double dt_max_s, const wr_flat *flat,
-                             double tail_s, int linear, wr_sim_observer obs, void *obs_ctx,
-                             wr_flat_result *res, wr_error *err);
 
 /* Radial modes of the wheel from a CSV file with the header f_Hz,modal_mass_kg,damping_ratio
  * (at most WR_WHEEL_MAX_MODES lines; bounded reading): fills p->modes, p->n_modes. WR_EIO if

@@ -22,9 +22,9 @@ import numpy as np
 __all__ = ["harmonic", "sweep", "flat", "fit", "receptance", "random", "roughness",
            "run_many", "set_num_threads",
            "get_num_threads", "library_version", "WrsimError", "WrsimValueError"]
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
-_SONAME = "libwrsim.so.0.2"  # the ABI this package is written for (major.minor while 0.x)
+_SONAME = "libwrsim.so.0.3"  # the ABI this package is written for (major.minor while 0.x)
 
 
 class WrsimError(RuntimeError):

@@ -73,4 +73,46 @@ int wr_model_siso_realisations_(const wr_model *m, const wr_random_params *p,
 int wr_model_sp_update(const wr_model *m, const double *f_N, size_t n, size_t stride,
                        double dt_s, double t_skip_s, wr_model_sleeper_passing *sp, wr_error *err);
 
+/* ---- the one-wheel entries (not public: wr_model_harmonic_run, wr_model_harmonic_sweep,
+ * wr_model_random_run, wr_model_random_realisations, wr_model_random_run_many and
+ * wr_model_flat_run run every model and hand one rigid fixed wheel to these, bit for bit;
+ * tests and the library's own code call them) ----------------------------------------------- */
+
+/* The rail receptance of eq. (1) at f_Hz for a one-wheel model: H(i 2 pi f) of the rational
+ * track integrated (m/N; NAN if the model has no SISO track). */
+wr_complex wr_model_receptance_eq1(const wr_model *m, double f_Hz);
+/* One harmonic case (wr_harmonic_run): the model's law (linear = 1: its tangent). */
+int wr_harmonic_run_model(const wr_model *m, const wr_harmonic_params *p, int linear,
+                          wr_harmonic_result *res, wr_sim_observer obs, void *obs_ctx,
+                          wr_error *err);
+
+/* The Fig. 5 sweep (wr_harmonic_sweep) with amplitude_m(amp_ctx, f_Hz[i]) at row i (called
+ * once per row, on the calling thread; each must be finite and >= 0): the model's law and its
+ * tangent, its track and eq. (1). */
+int wr_harmonic_sweep_model(const wr_model *m, const wr_harmonic_params *base,
+                            const double *f_Hz, int nf, wr_amplitude_fn amplitude_m,
+                            void *amp_ctx, wr_sweep_row *rows, wr_error *err);
+
+/* One random case (wr_random_run), n side by side (wr_random_run_many: p[i], rough[i]), the
+ * realisations of a spectrum (wr_random_realisations) and the section 4 study grid
+ * (wr_random_study on a wr_random_grid: its loads replace the model's load, case by case;
+ * its speeds are not read, the model's track does not move). */
+int wr_random_run_model(const wr_model *m, const wr_random_params *p,
+                        const wr_rough_series *rough, wr_random_observer obs,
+                        void *obs_ctx, wr_random_result *res, wr_error *err);
+int wr_random_run_many_model(const wr_model *m, const wr_random_params *const *p,
+                             const wr_rough_series *const *rough, int n,
+                             wr_random_result *res, int *status, wr_error *err);
+int wr_random_realisations_model(const wr_model *m, const wr_random_params *p,
+                                 const wr_band_spectrum *spec,
+                                 const wr_synth_params *synth, int nreal,
+                                 wr_random_result *results, wr_random_stats *stats,
+                                 wr_error *err);
+
+/* One passage of a wheel flat (wr_flat_run) with the step dt_max_s or finer. */
+int wr_flat_run_model(const wr_model *m, double dt_max_s, const wr_flat *flat,
+                      double tail_s, int linear, wr_sim_observer obs, void *obs_ctx,
+                      wr_flat_result *res, wr_error *err);
+
+
 #endif

@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "wrsim/threshold_study.h"
+#include "model/model_internal.h" /* the one-wheel entries */
 
 #define TS_FMIN_HZ 50.0
 #define TS_FMAX_HZ 5000.0
