@@ -63,6 +63,18 @@ WR_API int wr_api_set_array(wr_api *a, const char *name, int n, const double *v,
  * alpha_re_im receives 2n doubles, re and im interleaved (the layout of wr_complex). */
 WR_API int wr_api_receptance(wr_api *a, int n, const double *f_Hz, double *alpha_re_im,
                              wr_error *err);
+/* As `wrsim receptance --transfer X`: alpha(x0 + X <- x0) of the exact track (x0 = 0
+ * continuous, the position setting on the discrete and finite tracks). */
+WR_API int wr_api_receptance_transfer(wr_api *a, double X_m, int n, const double *f_Hz,
+                                      double *alpha_re_im, wr_error *err);
+/* As `--effective`: the rail receptance at wheel 1 with the other wheels of the wheel settings
+ * standing on Hertz contacts at their loads (wr_track_effective_receptance; the exact track). */
+WR_API int wr_api_receptance_effective(wr_api *a, int n, const double *f_Hz, double *alpha_re_im,
+                                       wr_error *err);
+/* As `--wheel`: the wheel's receptance x_W/F at the contact (wheel-mass, wheel-modes,
+ * suspension, bogie: wr_model_wheel_receptance). */
+WR_API int wr_api_receptance_wheel(wr_api *a, int n, const double *f_Hz, double *alpha_re_im,
+                                   wr_error *err);
 
 /* The handle's track (the model built) as the JSON object `wrsim harmonic --json` prints under
  * "track_model" (wr_track_json: into buf of cap bytes, *len the length needed; WR_EINVAL when

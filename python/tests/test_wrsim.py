@@ -352,3 +352,25 @@ def test_run_many_in_processes_and_threads_equals_serial():
         n += 1
     t.join()
     assert n > 10000, n
+
+
+def test_transfer_effective_and_wheel_receptances_match_cli(tmp_path):
+    """Issue 19: receptance(transfer=, effective=, wheel=) as the CLI's --transfer,
+    --effective and --wheel (CSV %.8e)."""
+    modes = tmp_path / "modes.csv"
+    modes.write_text("f_Hz,modal_mass_kg,damping_ratio\n350,90,0.002\n1500,60,0.001\n")
+    f = np.array([63.0, 200.0, 700.0, 2500.0])
+    fl = ",".join(repr(x) for x in f)
+    for kw, args in (
+            (dict(track="continuous", transfer=2.5), ["--track", "continuous", "--transfer", "2.5"]),
+            (dict(track="discrete", effective=True, wheels=2, axle_spacing=2.5),
+             ["--track", "discrete", "--effective", "--wheels", "2", "--axle-spacing", "2.5"]),
+            (dict(wheel=True, wheel_modes=str(modes), suspension_stiffness=1e6, bogie_mass=2e3),
+             ["--wheel", "--wheel-modes", str(modes), "--suspension-stiffness", "1e6",
+              "--bogie-mass", "2000"])):
+        got = wrsim.receptance(f, **kw)
+        want = _csv(cli("receptance", "--freqs", fl, *args))
+        np.testing.assert_allclose(got.real, want["re_m_N"], rtol=1e-8, atol=1e-20)
+        np.testing.assert_allclose(got.imag, want["im_m_N"], rtol=1e-8, atol=1e-20)
+    with pytest.raises(wrsim.WrsimValueError, match="one of transfer, effective and wheel"):
+        wrsim.receptance(f, transfer=1.0, wheel=True)

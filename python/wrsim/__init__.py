@@ -113,6 +113,9 @@ for _name, _res, _args in [
                                     ctypes.POINTER(ctypes.c_int), _EP]),
     ("wr_api_sweep_ncols", ctypes.c_int, []),
     ("wr_api_save_track_tf", ctypes.c_int, [_P, _S, _EP]),
+    ("wr_api_receptance_transfer", ctypes.c_int, [_P, _D, ctypes.c_int, _DP, _DP, _EP]),
+    ("wr_api_receptance_effective", ctypes.c_int, [_P, ctypes.c_int, _DP, _DP, _EP]),
+    ("wr_api_receptance_wheel", ctypes.c_int, [_P, ctypes.c_int, _DP, _DP, _EP]),
     ("wr_api_sweep_col", _S, [ctypes.c_int]),
 ]:
     _f = getattr(_lib, _name)
@@ -498,22 +501,46 @@ def run_many(cases, processes=None):
         return list(pool.map(_run_case, cases))
 
 
-def receptance(f_Hz, track="continuous", position=None, **track_params):
-    """Point receptance alpha = w/F (m/N, e^{+i omega t}) of the track at f_Hz.
+def receptance(f_Hz, track="continuous", position=None, transfer=None, effective=False,
+               wheel=False, **params):
+    """Point receptance alpha = w/F (m/N, e^{+i omega t}) of the track at f_Hz, as
+    ``wrsim receptance``.
 
     track: continuous | discrete | finite | mdof | FILE.json. position (discrete, finite):
     midspan (None: the default), sleeper or metres from a sleeper; a parameter the track does
-    not use is an error, as in the CLI. track_params: rail, beam, supports, pad_stiffness, pad_loss_factor,
-    sleeper_mass, ballast_stiffness, sleeper_spacing, track_a/track_b (mdof), ...
+    not use is an error, as in the CLI. params: rail, beam, supports, pad_stiffness,
+    pad_loss_factor, sleeper_mass, ballast_stiffness, sleeper_spacing, track_a/track_b (mdof),
+    ... and, for the kinds below, the wheel settings.
+    transfer=X (m): the transfer receptance alpha(x0 + X <- x0) (``--transfer``);
+    effective=True: the rail receptance at wheel 1 with the other wheels (wheels,
+    axle_spacing or wheel_positions, loads, wheel_mass, wheel_modes, ...) standing on Hertz
+    contacts (``--effective``); wheel=True: the wheel's receptance x_W/F at the contact
+    (wheel_mass, wheel_modes, suspension_stiffness, ...: ``--wheel``).
     Returns a complex numpy array shaped like f_Hz.
     """
+    kinds = (transfer is not None) + bool(effective) + bool(wheel)
+    if kinds > 1:
+        raise WrsimValueError(_WR_EINVAL, "give one of transfer, effective and wheel")
     f = np.ascontiguousarray(np.atleast_1d(f_Hz), dtype=float)
     if position is not None and not isinstance(position, str):
         position = repr(float(position))
-    h = _Handle(dict(track_params, track=track, position=position))
+    settings = dict(params, track=track, position=position)
+    if wheel and "track" not in params and track == "continuous":
+        settings["track"] = "mdof"  # the wheel's receptance does not need the exact track
+    h = _Handle(settings)
     out = np.empty(2 * f.size)
     err = _Error()
-    _check(_lib.wr_api_receptance(h.p, f.size, _dptr(f), _dptr(out), ctypes.byref(err)), err)
+    if transfer is not None:
+        rc = _lib.wr_api_receptance_transfer(h.p, float(transfer), f.size, _dptr(f), _dptr(out),
+                                             ctypes.byref(err))
+    elif effective:
+        rc = _lib.wr_api_receptance_effective(h.p, f.size, _dptr(f), _dptr(out),
+                                              ctypes.byref(err))
+    elif wheel:
+        rc = _lib.wr_api_receptance_wheel(h.p, f.size, _dptr(f), _dptr(out), ctypes.byref(err))
+    else:
+        rc = _lib.wr_api_receptance(h.p, f.size, _dptr(f), _dptr(out), ctypes.byref(err))
+    _check(rc, err)
     alpha = out.view(np.complex128)
     return alpha.reshape(np.shape(f_Hz)) if np.ndim(f_Hz) else alpha[0]
 

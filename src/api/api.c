@@ -402,27 +402,89 @@ static int keep_last(wr_api *a, int kind, int n, int nv, int nb, int nc, wr_erro
     return WR_OK;
 }
 
-int wr_api_receptance(wr_api *a, int n, const double *f_Hz, double *alpha_re_im, wr_error *err)
+/* The receptance kinds of wr_api_receptance_of (the CLI's receptance, --transfer, --effective,
+ * --wheel). */
+enum { REC_POINT, REC_TRANSFER, REC_EFFECTIVE, REC_WHEEL };
+
+static int receptance_of(wr_api *a, int kind, double X_m, int n, const double *f_Hz,
+                         double *alpha_re_im, wr_error *err)
 {
     int rc;
     wr_track_model tm;
     int use = wr_track_model_uses(a->track);
-    if (use == WR_TRACK_USE_SAVED || use == WR_TRACK_USE_MEASURED) {
-        if ((rc = build(a, err))) return rc;
-        wr_track_model_default(&tm, WR_TRACK_RATIONAL);
-        tm.tf = *wr_track_tf(wr_model_track(a->model));
+    wr_complex *h = malloc(sizeof *h * (size_t)(n > 0 ? n : 1));
+    if (!h) return wr_error_set(err, WR_ENOMEM, "out of memory for %d frequencies", n);
+    memset(&tm, 0, sizeof tm);
+    if (kind == REC_WHEEL) { /* the wheel of the settings (mass, modes, suspension, bogie) */
+        if (!(rc = build(a, err)))
+            for (int i = 0; i < n; i++) h[i] = wr_model_wheel_receptance(a->model, 0, f_Hz[i]);
+    } else if (use == WR_TRACK_USE_SAVED || use == WR_TRACK_USE_MEASURED) {
+        rc = kind != REC_POINT ? wr_error_set(err, WR_EINVAL, "%s receptance of track '%s': it "
+                                              "needs the exact continuous, discrete or finite "
+                                              "track (a rational model has no positions)",
+                                              kind == REC_TRANSFER ? "transfer" : "effective",
+                                              a->track)
+                               : build(a, err);
+        if (!rc) {
+            wr_track_model_default(&tm, WR_TRACK_RATIONAL);
+            tm.tf = *wr_track_tf(wr_model_track(a->model));
+        }
     } else {
         wr_track_spec ts;
-        if ((rc = track_spec(a, &ts, err)) || (rc = wr_track_spec_exact(&ts, &tm, err))) return rc;
+        rc = track_spec(a, &ts, err);
+        if (!rc) rc = wr_track_spec_exact(&ts, &tm, err);
     }
-    for (int i = 0; i < n && !rc; i++) {
-        wr_complex h;
-        if ((rc = wr_track_receptance(&tm, f_Hz[i], &h, err))) break;
-        alpha_re_im[2 * i] = creal(h);
-        alpha_re_im[2 * i + 1] = cimag(h);
+    /* the force at x0 (continuous: 0; discrete, finite: the position setting) */
+    const double x0 = tm.kind == WR_TRACK_CONTINUOUS ? 0.0 : tm.x_m;
+    if (!rc && kind == REC_TRANSFER) {
+        if (!isfinite(X_m))
+            rc = wr_error_set(err, WR_EINVAL, "transfer distance %g m: must be finite", X_m);
+        else
+            rc = wr_track_transfer_sample(&tm, x0, x0 + X_m, n, f_Hz, h, err);
+    } else if (!rc && kind == REC_EFFECTIVE) { /* the wheels of the settings, on contacts */
+        wr_model_spec ms;
+        wr_model_spec_default(&ms);
+        ms.wheel.mass_kg = a->sim.wheel_mass_kg;
+        ms.load_N[0] = a->sim.load_N;
+        rc = wr_contact_hertz(a->C_H, &a->nl, err);
+        if (!rc) rc = wheels_spec(a, a->speed, &ms, err);
+        ms.wheel.load_N = a->sim.load_N;
+        if (!rc)
+            rc = wr_track_effective_receptance(&tm, ms.n_wheels, ms.position_m, &ms.wheel,
+                                               ms.load_N, &a->nl, n, f_Hz, h, err);
+    } else if (!rc && kind == REC_POINT) {
+        for (int i = 0; i < n && !rc; i++) rc = wr_track_receptance(&tm, f_Hz[i], &h[i], err);
+    }
+    for (int i = 0; !rc && i < n; i++) {
+        alpha_re_im[2 * i] = creal(h[i]);
+        alpha_re_im[2 * i + 1] = cimag(h[i]);
     }
     wr_finite_track_destroy(tm.finite);
+    free(h);
     return rc;
+}
+
+int wr_api_receptance(wr_api *a, int n, const double *f_Hz, double *alpha_re_im, wr_error *err)
+{
+    return receptance_of(a, REC_POINT, 0.0, n, f_Hz, alpha_re_im, err);
+}
+
+int wr_api_receptance_transfer(wr_api *a, double X_m, int n, const double *f_Hz,
+                               double *alpha_re_im, wr_error *err)
+{
+    return receptance_of(a, REC_TRANSFER, X_m, n, f_Hz, alpha_re_im, err);
+}
+
+int wr_api_receptance_effective(wr_api *a, int n, const double *f_Hz, double *alpha_re_im,
+                                wr_error *err)
+{
+    return receptance_of(a, REC_EFFECTIVE, 0.0, n, f_Hz, alpha_re_im, err);
+}
+
+int wr_api_receptance_wheel(wr_api *a, int n, const double *f_Hz, double *alpha_re_im,
+                            wr_error *err)
+{
+    return receptance_of(a, REC_WHEEL, 0.0, n, f_Hz, alpha_re_im, err);
 }
 
 int wr_api_track_json(wr_api *a, char *buf, size_t cap, size_t *len, wr_error *err)
