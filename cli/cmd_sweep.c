@@ -24,6 +24,74 @@ static double amplitude_progress(void *ctx, double f_Hz)
     return wr_fig4_amplitude_fn(a->scale, f_Hz);
 }
 
+/* The table: a row per load and band (rows[(l nb + i) NW + j], wsp alike), wheel 1's columns,
+ * then wheels 2..NW's forces and a rolling wheel's sleeper passing; counts the rows that did
+ * not converge and the converged rows with a non-finite force. */
+static void write_table(FILE *tf, const wr_sweep_row *rows, const wr_model_sleeper_passing *wsp,
+                        int nb, int NW, const cli_dlist *loads, int moving, int *unconverged,
+                        int *nonfinite)
+{
+    const int nl = loads->n;
+    fprintf(tf, "%sf_Hz,roughness_amplitude_m,max_force_nl_N,max_force_lin_N,max_force_eq1_N,"
+                  "ratio_nl_lin,loss_of_contact_fraction,deflection_ratio_lin,deflection_ratio_nl,"
+                  "h2_over_h1_nl,period_multiple_nl,converged", nl > 1 ? "load_N," : "");
+    for (int j = 2; j <= NW; j++)
+        fprintf(tf, ",max_force_nl_%d_N,max_force_lin_%d_N,max_force_eq1_%d_N", j, j, j);
+    fprintf(tf, "%s\n", moving ? ",sleeper_passing_Hz,sleeper_passing_1_N" : "");
+    *unconverged = *nonfinite = 0;
+    for (int l = 0; l < nl; l++)
+        for (int i = 0; i < nb; i++) {
+            const size_t row = ((size_t)l * nb + (size_t)i) * NW;
+            const wr_sweep_row *r = &rows[row];
+            int conv = r->nl.converged && r->lin.converged;
+            *unconverged += !conv;
+            double h21 = r->nl.harmonic_N[0] > 0 ? r->nl.harmonic_N[1] / r->nl.harmonic_N[0] : (double)NAN;
+            double ratio = r->nl.max_dynamic_force_N / r->lin.max_dynamic_force_N;
+            *nonfinite += conv && !(isfinite(r->nl.max_dynamic_force_N) &&
+                                   isfinite(r->lin.max_dynamic_force_N) &&
+                                   isfinite(r->max_force_eq1_N));
+            if (nl > 1) fprintf(tf, "%.6g,", loads->v[l]);
+            fprintf(tf, "%.6f,%.6e,%.6e,%.6e,%.6e,", r->f_Hz, r->amplitude_m,
+                    r->nl.max_dynamic_force_N, r->lin.max_dynamic_force_N, r->max_force_eq1_N);
+            if (isfinite(ratio)) fprintf(tf, "%.6f", ratio); /* empty when undefined */
+            fprintf(tf, ",%.6f,%.6f,%.6f,", r->nl.loss_of_contact_fraction,
+                    r->lin.deflection_over_roughness, r->nl.deflection_over_roughness);
+            if (isfinite(h21)) fprintf(tf, "%.6f", h21);
+            fprintf(tf, ",%d,%d", r->nl.period_multiple, conv);
+            for (int j = 1; j < NW; j++)
+                fprintf(tf, ",%.6e,%.6e,%.6e", r[j].nl.max_dynamic_force_N,
+                        r[j].lin.max_dynamic_force_N, r[j].max_force_eq1_N);
+            if (moving) {
+                const wr_model_sleeper_passing *q = &wsp[row];
+                if (q->valid) fprintf(tf, ",%.6g,%.6e", q->sleeper_passing_Hz, q->harm[0].amplitude_N);
+                else fprintf(tf, ",,");
+            }
+            fputc('\n', tf);
+        }
+}
+
+/* --plot: the maximum dynamic force, non-linear, linearised and eq. (1), against frequency. */
+static int plot_sweep(const char *plot, const char *tbuf, size_t tlen, int nb, int nl)
+{
+    char title[160], script[1600];
+    snprintf(title, sizeof title, "maximum dynamic force against roughness frequency "
+             "(TM 852 Fig. 5)%s", nl > 1 ? ", one curve set per load" : "");
+    snprintf(script, sizeof script,
+             "set logscale x\nset xrange [40:6300]\nset xlabel 'roughness frequency (Hz)'\n"
+             "set ylabel 'maximum dynamic force (kN)'\nset key top left\n"
+             "nb = %d\n"
+             "plot for [k=0:%d] @CSV@ every ::(k*nb)::(k*nb+nb-1) using 'f_Hz':(1e-3 * "
+             "column('max_force_nl_N')) with linespoints lt 1 pt 7 ps 0.5 title (k == 0 ? "
+             "'non-linear (Hertz)' : ''), \\\n"
+             "     for [k=0:%d] '' every ::(k*nb)::(k*nb+nb-1) using 'f_Hz':(1e-3 * "
+             "column('max_force_lin_N')) with linespoints lt 2 pt 5 ps 0.5 title (k == 0 ? "
+             "'linearised' : ''), \\\n"
+             "     for [k=0:%d] '' every ::(k*nb)::(k*nb+nb-1) using 'f_Hz':(1e-3 * "
+             "column('max_force_eq1_N')) with lines lt 3 title (k == 0 ? 'eq. (1)' : '')\n",
+             nb, nl - 1, nl - 1, nl - 1);
+    return cli_plot_table(plot, 800, 500, title, tbuf, tlen, script, "sweep");
+}
+
 int cli_sweep(int argc, char **argv)
 {
     static const cli_cmd cmd = {
@@ -163,42 +231,8 @@ int cli_sweep(int argc, char **argv)
         cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
-    fprintf(tf, "%sf_Hz,roughness_amplitude_m,max_force_nl_N,max_force_lin_N,max_force_eq1_N,"
-                  "ratio_nl_lin,loss_of_contact_fraction,deflection_ratio_lin,deflection_ratio_nl,"
-                  "h2_over_h1_nl,period_multiple_nl,converged", nl > 1 ? "load_N," : "");
-    for (int j = 2; j <= NW; j++)
-        fprintf(tf, ",max_force_nl_%d_N,max_force_lin_%d_N,max_force_eq1_%d_N", j, j, j);
-    fprintf(tf, "%s\n", moving ? ",sleeper_passing_Hz,sleeper_passing_1_N" : "");
     int unconverged = 0, nonfinite = 0;
-    for (int l = 0; l < nl; l++)
-        for (int i = 0; i < nb; i++) {
-            const size_t row = ((size_t)l * nb + (size_t)i) * NW;
-            const wr_sweep_row *r = &rows[row];
-            int conv = r->nl.converged && r->lin.converged;
-            unconverged += !conv;
-            double h21 = r->nl.harmonic_N[0] > 0 ? r->nl.harmonic_N[1] / r->nl.harmonic_N[0] : (double)NAN;
-            double ratio = r->nl.max_dynamic_force_N / r->lin.max_dynamic_force_N;
-            nonfinite += conv && !(isfinite(r->nl.max_dynamic_force_N) &&
-                                   isfinite(r->lin.max_dynamic_force_N) &&
-                                   isfinite(r->max_force_eq1_N));
-            if (nl > 1) fprintf(tf, "%.6g,", loads.v[l]);
-            fprintf(tf, "%.6f,%.6e,%.6e,%.6e,%.6e,", r->f_Hz, r->amplitude_m,
-                    r->nl.max_dynamic_force_N, r->lin.max_dynamic_force_N, r->max_force_eq1_N);
-            if (isfinite(ratio)) fprintf(tf, "%.6f", ratio); /* empty when undefined */
-            fprintf(tf, ",%.6f,%.6f,%.6f,", r->nl.loss_of_contact_fraction,
-                    r->lin.deflection_over_roughness, r->nl.deflection_over_roughness);
-            if (isfinite(h21)) fprintf(tf, "%.6f", h21);
-            fprintf(tf, ",%d,%d", r->nl.period_multiple, conv);
-            for (int j = 1; j < NW; j++)
-                fprintf(tf, ",%.6e,%.6e,%.6e", r[j].nl.max_dynamic_force_N,
-                        r[j].lin.max_dynamic_force_N, r[j].max_force_eq1_N);
-            if (moving) {
-                const wr_model_sleeper_passing *q = &wsp[row];
-                if (q->valid) fprintf(tf, ",%.6g,%.6e", q->sleeper_passing_Hz, q->harm[0].amplitude_N);
-                else fprintf(tf, ",,");
-            }
-            fputc('\n', tf);
-        }
+    write_table(tf, rows, wsp, nb, NW, &loads, moving, &unconverged, &nonfinite);
     if (plot) {
         fclose(tf);
         fwrite(tbuf, 1, tlen, o.fp);
@@ -217,23 +251,7 @@ int cli_sweep(int argc, char **argv)
         return WR_EXIT_FAIL;
     }
     if (plot) {
-        char title[160], script[1600];
-        snprintf(title, sizeof title, "maximum dynamic force against roughness frequency "
-                 "(TM 852 Fig. 5)%s", nl > 1 ? ", one curve set per load" : "");
-        snprintf(script, sizeof script,
-                 "set logscale x\nset xrange [40:6300]\nset xlabel 'roughness frequency (Hz)'\n"
-                 "set ylabel 'maximum dynamic force (kN)'\nset key top left\n"
-                 "nb = %d\n"
-                 "plot for [k=0:%d] @CSV@ every ::(k*nb)::(k*nb+nb-1) using 'f_Hz':(1e-3 * "
-                 "column('max_force_nl_N')) with linespoints lt 1 pt 7 ps 0.5 title (k == 0 ? "
-                 "'non-linear (Hertz)' : ''), \\\n"
-                 "     for [k=0:%d] '' every ::(k*nb)::(k*nb+nb-1) using 'f_Hz':(1e-3 * "
-                 "column('max_force_lin_N')) with linespoints lt 2 pt 5 ps 0.5 title (k == 0 ? "
-                 "'linearised' : ''), \\\n"
-                 "     for [k=0:%d] '' every ::(k*nb)::(k*nb+nb-1) using 'f_Hz':(1e-3 * "
-                 "column('max_force_eq1_N')) with lines lt 3 title (k == 0 ? 'eq. (1)' : '')\n",
-                 nb, nl - 1, nl - 1, nl - 1);
-        int prc = cli_plot_table(plot, 800, 500, title, tbuf, tlen, script, cmd.name);
+        int prc = plot_sweep(plot, tbuf, tlen, nb, nl);
         free(tbuf);
         if (prc) return prc;
     }
