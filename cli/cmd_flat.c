@@ -77,6 +77,48 @@ static void flat_json_wheels(FILE *f, const cli_mb *mb, const wr_flat_result *w)
 
 const char cli_flat_summary[] = "wheel-flat impact forces against speed (beyond TM 852)";
 
+/* One speed's result: a table row (--speeds), or the JSON or text of one --speed; wheel 1's
+ * r = w[0], every wheel's with wheel options (mb NULL: none). */
+static void write_speed(FILE *tf, int history, int json, const cli_model *m, const cli_mb *mb,
+                        const wr_flat_result *w)
+{
+    const wr_flat_result r = w[0];
+    const wr_flat_result *wr = w;
+    if (!history) {
+        fprintf(tf, "%.4f,%.3f,%.6e,%.5f,%.6e,%.4f,%zu", r.speed_m_s, 3.6 * r.speed_m_s,
+                r.max_force_N, r.max_force_over_load, r.min_force_N, 1e3 * r.loss_of_contact_s,
+                r.separations);
+        if (mb && mb->moving) {
+            const wr_model_sleeper_passing sp = mb->sp[0];
+            if (sp.valid) fprintf(tf, ",%.6g,%.6e", sp.sleeper_passing_Hz, sp.harm[0].amplitude_N);
+            else fprintf(tf, ",,");
+        }
+        fputc('\n', tf);
+    } else if (json) {
+        printf("{\n  ");
+        cli_track_json(stdout, m);
+        printf(",\n  \"speed_m_s\": %.17g,\n  \"depth_m\": %.17g,\n  \"critical_speed_m_s\": %.17g,\n"
+               "  \"max_force_N\": %.17g,\n  \"max_force_over_load\": %.17g,\n  \"t_max_force_s\": %.17g,\n"
+               "  \"min_force_N\": %.17g,\n  \"loss_of_contact_s\": %.17g,\n  \"separations\": %zu,\n"
+               "  \"dt_s\": %.17g",
+               r.speed_m_s, r.depth_m, r.critical_speed_m_s, r.max_force_N, r.max_force_over_load,
+               r.t_max_force_s, r.min_force_N, r.loss_of_contact_s, r.separations, r.dt_s);
+        if (mb) flat_json_wheels(stdout, mb, wr);
+        printf("\n}\n");
+    } else {
+        printf("flat at %.4g m/s (%.4g km/h): peak force %.6g N (%.3f W) at t = %.5f s, min %.6g N, "
+               "loss of contact %.4g ms in %zu separation(s)\n",
+               r.speed_m_s, 3.6 * r.speed_m_s, r.max_force_N, r.max_force_over_load,
+               r.t_max_force_s, r.min_force_N, 1e3 * r.loss_of_contact_s, r.separations);
+        for (int j = 1; mb && j < mb->wheels; j++)
+            printf("  wheel %d at %g m, %g N: peak force %.6g N, min %.6g N, loss of contact "
+                   "%.4g ms\n", j + 1, mb->pos[j] - mb->pos[0],
+                   wr_model_get_spec(m->model)->load_N[j], wr[j].max_force_N,
+                   wr[j].min_force_N, 1e3 * wr[j].loss_of_contact_s);
+        if (mb) cli_mb_print_sleeper(stdout, mb, 0);
+    }
+}
+
 int cli_flat(int argc, char **argv)
 {
     static const cli_cmd cmd = {
@@ -241,39 +283,7 @@ int cli_flat(int argc, char **argv)
             cli_model_free(&m);
             return WR_EXIT_FAIL;
         }
-        if (!history) {
-            fprintf(tf, "%.4f,%.3f,%.6e,%.5f,%.6e,%.4f,%zu", r.speed_m_s, 3.6 * r.speed_m_s,
-                    r.max_force_N, r.max_force_over_load, r.min_force_N, 1e3 * r.loss_of_contact_s,
-                    r.separations);
-            if (wheels_given && mb.moving) {
-                const wr_model_sleeper_passing sp = mb.sp[0];
-                if (sp.valid) fprintf(tf, ",%.6g,%.6e", sp.sleeper_passing_Hz, sp.harm[0].amplitude_N);
-                else fprintf(tf, ",,");
-            }
-            fputc('\n', tf);
-        } else if (json) {
-            printf("{\n  ");
-            cli_track_json(stdout, &m);
-            printf(",\n  \"speed_m_s\": %.17g,\n  \"depth_m\": %.17g,\n  \"critical_speed_m_s\": %.17g,\n"
-                   "  \"max_force_N\": %.17g,\n  \"max_force_over_load\": %.17g,\n  \"t_max_force_s\": %.17g,\n"
-                   "  \"min_force_N\": %.17g,\n  \"loss_of_contact_s\": %.17g,\n  \"separations\": %zu,\n"
-                   "  \"dt_s\": %.17g",
-                   r.speed_m_s, r.depth_m, r.critical_speed_m_s, r.max_force_N, r.max_force_over_load,
-                   r.t_max_force_s, r.min_force_N, r.loss_of_contact_s, r.separations, r.dt_s);
-            if (wheels_given) flat_json_wheels(stdout, &mb, wr);
-            printf("\n}\n");
-        } else {
-            printf("flat at %.4g m/s (%.4g km/h): peak force %.6g N (%.3f W) at t = %.5f s, min %.6g N, "
-                   "loss of contact %.4g ms in %zu separation(s)\n",
-                   r.speed_m_s, 3.6 * r.speed_m_s, r.max_force_N, r.max_force_over_load,
-                   r.t_max_force_s, r.min_force_N, 1e3 * r.loss_of_contact_s, r.separations);
-            for (int j = 1; wheels_given && j < mb.wheels; j++)
-                printf("  wheel %d at %g m, %g N: peak force %.6g N, min %.6g N, loss of contact "
-                       "%.4g ms\n", j + 1, mb.pos[j] - mb.pos[0],
-                       wr_model_get_spec(m.model)->load_N[j], wr[j].max_force_N,
-                       wr[j].min_force_N, 1e3 * wr[j].loss_of_contact_s);
-            if (wheels_given) cli_mb_print_sleeper(stdout, &mb, 0);
-        }
+        write_speed(tf, history, json, &m, wheels_given ? &mb : NULL, wr);
     }
     cli_model_free(&m);
     if (plot) {
