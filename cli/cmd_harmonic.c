@@ -381,7 +381,12 @@ static int load_done(cli_hcase *c, int l, int st, const wr_error *e)
     /* eq. (1) of the coupled system, wheel 1 */
     wr_model_contact_static(c->m.model, 0, &c->u0[l], &c->Kt[l]);
     c->f_eq1[l] = c->wfeq[(size_t)l * NW];
-    c->u_eq1[l] = wr_model_eq1_deflection_ratio(c->m.model, 0, c->f_eq1[l], c->hp.amplitude_m);
+    /* |U/R|: one rigid fixed wheel's eq. (1) gives it directly (the paper's); else |F| / K_t R */
+    wr_eq1 q;
+    wr_error qe = {0};
+    c->u_eq1[l] = !wr_model_eq1_eval(c->m.model, c->freq, &q, &qe)
+                      ? cabs(q.U_over_R)
+                      : wr_model_eq1_deflection_ratio(c->m.model, 0, c->f_eq1[l], c->hp.amplitude_m);
     if (!isfinite(r->max_force_N) || !isfinite(r->min_force_N) || !isfinite(c->f_eq1[l])) {
         cli_error(cmd.name, "--load %g N: the force is not finite (max %g N): nothing "
                      "written", c->m.sim.load_N, r->max_force_N);

@@ -11,6 +11,7 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "wrsim.h"
@@ -131,12 +132,67 @@ static void receptance_and_roughness_equal_the_direct_calls(void **state)
     wr_api_destroy(a);
 }
 
+/* One handle, two cases: one wheel, then two wheels with a longer history. The history's rows
+ * widen from 6 to 11 doubles (its buffer counts doubles, not rows: the second run overran the
+ * first run's buffer before), each wheel's values come back, and a setting or a failed run
+ * leaves no stale results behind. */
+static void history_and_wheels_follow_the_handle(void **state)
+{
+    (void)state;
+    wr_api *a = NULL;
+    wr_error err = {0};
+    double v[64], w[64];
+    size_t n1 = 0, n2 = 0;
+    int nw = 0;
+    assert_int_equal(wr_api_create(&a, &err), WR_OK);
+    assert_int_equal(wr_api_harmonic(a, 500.0, NAN, 1.0, v, &err), WR_OK);
+    assert_int_equal(wr_api_history(a, NULL, 0, &n1, &nw, &err), WR_OK);
+    assert_true(n1 > 0 && nw == 1);
+    assert_int_equal(wr_api_set_text(a, "track", "continuous", &err), WR_OK);
+    assert_int_equal(wr_api_history(a, NULL, 0, &n2, &nw, &err), WR_OK);
+    assert_true(n2 == 0); /* a setting: the old model's history is gone */
+    assert_int_equal(wr_api_set(a, "wheels", 2, &err), WR_OK);
+    assert_int_equal(wr_api_set(a, "axle-spacing", 2.5, &err), WR_OK);
+    assert_int_equal(wr_api_set(a, "speed", 30.0, &err), WR_OK);
+    assert_int_equal(wr_api_set(a, "periods", 20, &err), WR_OK);
+    assert_int_equal(wr_api_harmonic(a, 500.0, NAN, 1.0, v, &err), WR_OK);
+    assert_int_equal(wr_api_history(a, NULL, 0, &n2, &nw, &err), WR_OK);
+    assert_true(nw == 2 && n2 > 4 * n1);
+    double *h = malloc(sizeof(double) * n2 * 11);
+    assert_int_equal(wr_api_history(a, h, n2 * 11, &n2, &nw, &err), WR_OK);
+    const int kf1 = 1 + 4, kf = 1 + 5 * 1 + 4; /* wheel 1's and wheel 2's force_N */
+    double fmax = 0, fmax1 = 0, dt_min = INFINITY;
+    for (size_t i = 0; i < n2; i++) {
+        assert_true(isfinite(h[i * 11]) && isfinite(h[i * 11 + kf]));
+        fmax = fmax > h[i * 11 + kf] ? fmax : h[i * 11 + kf];
+        fmax1 = fmax1 > h[i * 11 + kf1] ? fmax1 : h[i * 11 + kf1];
+        if (i) dt_min = fmin(dt_min, h[i * 11] - h[(i - 1) * 11]);
+    }
+    assert_true(dt_min > 0); /* rows in time order */
+    const int kd = key_index(wr_api_harmonic_nkeys, wr_api_harmonic_key, "max_force_N");
+    assert_int_equal(wr_api_harmonic_wheel(a, 1, w, &err), WR_OK);
+    /* the history's largest force is wheel 2's peak (the analysed periods and the history's
+     * 20 agree to 1e-5; measured 8e-7), not wheel 1's */
+    assert_true(fabs(fmax - w[kd]) <= 1e-5 * w[kd]);
+    assert_true(fabs(fmax1 - v[kd]) <= 1e-5 * v[kd]); /* and wheel 1's, at the top level */
+    assert_int_equal(wr_api_harmonic_wheel(a, 2, w, &err), WR_EINVAL);
+    /* a failed run (no steady state within t-max) leaves neither wheels nor history */
+    assert_int_equal(wr_api_set(a, "t-max", 8e-3, &err), WR_OK); /* 4 periods */
+    assert_int_equal(wr_api_harmonic(a, 500.0, NAN, 1.0, v, &err), WR_ECONVERGE);
+    assert_int_equal(wr_api_harmonic_wheel(a, 0, w, &err), WR_EINVAL);
+    assert_int_equal(wr_api_history(a, NULL, 0, &n2, &nw, &err), WR_OK);
+    assert_true(n2 == 0);
+    free(h);
+    wr_api_destroy(a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(settings_are_checked_by_name),
         cmocka_unit_test(harmonic_equals_the_direct_call),
         cmocka_unit_test(receptance_and_roughness_equal_the_direct_calls),
+        cmocka_unit_test(history_and_wheels_follow_the_handle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

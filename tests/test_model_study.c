@@ -11,7 +11,7 @@
  *     wheel is wr_random_run_model's, and wr_model_random_realisations in lanes equals the
  *     realisations run one by one (rail or wheel spectrum: one wheel has one roughness);
  *   - wr_model_harmonic_run_many / wr_model_random_run_many over a mix of models (one wheel in
- *     lanes, equal models grouped, two wheels alone) equal each model's single run;
+ *     lanes, equal models grouped, two wheels alone and last) equal each model's single run;
  *   - the sweep's amplitude callback: Fig. 4 x 3 through wr_fig4_amplitude_fn equals the
  *     low-level sweep with amp_scale 3; a constant 5 um callback sets every row's amplitude
  *     and row 0 equals a single harmonic run at 5 um;
@@ -233,7 +233,9 @@ static void many_runs_over_models_equal_the_single_runs(void **state)
         hp[i].freq_Hz = 150.0 + 100.0 * i;
         hp[i].amplitude_m = wr_fig4_amplitude_m(hp[i].freq_Hz, 2.0);
     }
-    const wr_model *m[4] = {m1, mw, m2, m3};
+    /* the two-wheel model last: its wheel-2 result must not land past res[3] (valgrind and
+     * ASan see it) */
+    const wr_model *m[4] = {m1, m2, m3, mw};
     const wr_harmonic_params *pp[4] = {&hp[0], &hp[1], &hp[2], &hp[3]};
     const int lin[4] = {0, 0, 1, 0};
     wr_harmonic_result r[4], one[WR_MODEL_MAX_WHEELS];
@@ -258,18 +260,23 @@ static void many_runs_over_models_equal_the_single_runs(void **state)
         sp.seed = 10u + (unsigned)i;
         assert_int_equal(wr_rough_synth(&bs, &sp, &rs[i], &err), WR_OK);
     }
-    const wr_model *rm[3] = {m1, m2, m3};
-    const wr_random_params *rpp[3] = {&rp, &rp, &rp};
-    const wr_rough_series *rr[3] = {rs[0], rs[1], rs[2]};
-    wr_random_result *rres = calloc(3, sizeof *rres), *r1 = calloc(1, sizeof *r1);
-    assert_int_equal(wr_model_random_run_many(rm, rpp, rr, 3, rres, st, e4), WR_OK);
-    for (int i = 0; i < 3; i++) {
-        assert_int_equal(wr_random_run_model(rm[i], &rp, rs[i], NULL, NULL, r1, &err), WR_OK);
-        assert_true(rres[i].mean_abs_diff_dB == r1->mean_abs_diff_dB);
-        assert_true(rres[i].nl.max_force_N == r1->nl.max_force_N);
-        assert_true(rres[i].nl.level_dB[5] == r1->nl.level_dB[5]);
-        wr_rough_series_destroy(rs[i]);
+    /* and a two-wheel model last (its series is wheel 1's: the others take none) */
+    const wr_model *rm[4] = {m1, m2, m3, mw};
+    const wr_random_params *rpp[4] = {&rp, &rp, &rp, &rp};
+    const wr_rough_series *rr[4] = {rs[0], rs[1], rs[2], rs[0]};
+    wr_random_result *rres = calloc(4, sizeof *rres);
+    wr_random_result *r1 = calloc(WR_MODEL_MAX_WHEELS, sizeof *r1);
+    assert_int_equal(wr_model_random_run_many(rm, rpp, rr, 4, rres, st, e4), WR_OK);
+    for (int i = 0; i < 4; i++) {
+        const wr_rough_series *w[WR_MODEL_MAX_WHEELS] = {rr[i]};
+        assert_int_equal(wr_model_random_run(rm[i], &rp, NULL, w, r1, NULL, NULL, NULL, &err),
+                         WR_OK);
+        assert_int_equal(st[i], WR_OK);
+        assert_true(rres[i].mean_abs_diff_dB == r1[0].mean_abs_diff_dB);
+        assert_true(rres[i].nl.max_force_N == r1[0].nl.max_force_N);
+        assert_true(rres[i].nl.level_dB[5] == r1[0].nl.level_dB[5]);
     }
+    for (int i = 0; i < 3; i++) wr_rough_series_destroy(rs[i]);
     free(rres);
     free(r1);
     wr_model_destroy(m1);

@@ -62,7 +62,7 @@ WR_API double wr_flat_roughness(const void *ctx, double t_s);
  * passes at t_centre = max(0.02 s, 2 l / V), two flat lengths l (m) at speed V (m/s) and at
  * least 20 ms for the start to settle. */
 WR_API double wr_flat_lead_in_s(const wr_flat *f);
-/* The RK4 step of a passage (wr_flat_run, wr_flat_run_model): dt = min(dt_max_s, l / (200 V)),
+/* The RK4 step of a passage (wr_flat_run, wr_model_flat_run): dt = min(dt_max_s, l / (200 V)),
  * the time the contact takes to roll 1/200 of the flat length; a run of t_centre + tail_s
  * takes (t_centre + tail_s) / dt steps, at most WR_FLAT_MAX_STEPS. */
 #define WR_FLAT_MAX_STEPS 1e8
@@ -79,7 +79,7 @@ typedef struct wr_flat_result {
     size_t steps;
 } wr_flat_result;
 
-/* Low-level (a model user calls wr_flat_run_model, wrsim/model.h).
+/* Low-level (a model user calls wr_model_flat_run, wrsim/model.h).
  * Simulate one passage of the flat from static equilibrium: from t = 0 to t_centre + tail_s
  * (the impact and the decay after it). The step is the smaller of p->dt_s and the time the
  * contact takes to roll 1/200 of the flat length. obs (may be NULL) gets every step. */

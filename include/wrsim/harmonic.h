@@ -74,7 +74,7 @@ typedef struct wr_harmonic_result {
 } wr_harmonic_result;
 
 /* Low-level (the fast path the model studies run; src/repro and the SIMD tests call it with
- * their own law and track): a model user calls wr_harmonic_run_model (wrsim/model.h). */
+ * their own law and track): a model user calls wr_model_harmonic_run (wrsim/model.h). */
 /* Run one harmonic case to periodic steady state from static equilibrium. If obs is not
  * NULL it receives the last history_periods * q periods of time history. Thread-safe for
  * distinct results (law and track are read-only). */
@@ -90,7 +90,7 @@ typedef struct wr_sweep_row {
     int status;                  /* WR_OK or the failure of this row */
 } wr_sweep_row;
 
-/* Low-level (wr_harmonic_sweep_model in wrsim/model.h takes a model and an amplitude
+/* Low-level (wr_model_harmonic_sweep in wrsim/model.h takes a model and an amplitude
  * callback). The Fig. 5 sweep: for each f_Hz[i] run the harmonic case with amplitude
  * wr_fig4_amplitude_m(f, amp_scale) for the law nl and its linearisation lin, and eq. (1)
  * with alpha_R. Rows run in parallel (OpenMP), their runs side by side in SIMD lanes

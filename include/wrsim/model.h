@@ -258,10 +258,10 @@ WR_API int wr_model_spec_sleeper_passing(const wr_model_spec *s, const wr_period
 typedef int (*wr_model_observer)(void *ctx, int n_wheels, const wr_sim_sample *s);
 
 /* Harmonic roughness run to periodic steady state (the criterion of wr_harmonic_run, every
- * wheel steady; one rigid fixed wheel on its SISO rational track under RK4 runs
- * wr_harmonic_run_model itself, bit for bit, f_eq1_N[0] = |F/R| R of wr_model_eq1_eval, and
- * obs gets its samples with n_wheels = 1; the same holds for wr_model_harmonic_sweep, by the
- * lanes of wr_harmonic_sweep_model, and wr_model_flat_run, by wr_flat_run_model). A moving model has no periodic steady state (the track varies at V/d): it runs
+ * wheel steady; one rigid fixed wheel on its SISO rational track under RK4 runs the one-wheel
+ * fast path, wr_harmonic_run with the model's law and track, bit for bit, f_eq1_N[0] = |F/R| R
+ * of wr_model_eq1_eval, and obs gets its samples with n_wheels = 1; the same holds for
+ * wr_model_harmonic_sweep, by the sweep's SIMD lanes, and wr_model_flat_run, by wr_flat_run). A moving model has no periodic steady state (the track varies at V/d): it runs
  * ceil(moving_t_skip_s / T) periods, then Q = ceil(t_analyse / T) periods that are analysed
  * (period_multiple = Q, converged = 1, residual NaN; amplitude_m = 0 is allowed), obs receives
  * the analysed window, and the sleeper-passing force is fitted over it; p->sim.dt_s is the largest step, p->sim's mass and load are ignored: the
@@ -277,7 +277,8 @@ WR_API int wr_model_harmonic_run(const wr_model *m, const wr_harmonic_params *p,
  * is delayed by tau_j; wheel[j] (the array and entries may be NULL) adds at wheel j; every
  * series periodic (synthesised) with the same fs and period. One rigid fixed wheel on its SISO
  * track with one series (rail or wheel[0]; any series, a measured non-periodic one too) runs
- * wr_random_run_model, bit for bit (delay 0; obs gets its non-linear sample and linear force). res[j] as wr_random_run's
+ * wr_random_run with the model's law, track and eq. (1) receptance, bit for bit (delay 0; obs
+ * gets its non-linear sample and linear force). res[j] as wr_random_run's
  * result for wheel j (eq. 1 line sums of the coupled system, per wheel). delay_s[j] (may be
  * NULL) receives the delay used, sp[j] (may be NULL) the sleeper passing. obs receives the
  * analysed part, non-linear model, one sample per wheel (the linear forces in lin_force_N). */

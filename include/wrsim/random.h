@@ -100,8 +100,9 @@ typedef struct wr_random_result {
 typedef int (*wr_random_observer)(void *ctx, const wr_sim_sample *nl, const wr_sim_sample *lin);
 
 /* Low-level entry points (wr_random_run, _run_many, _realisations, _study): the fast paths
- * the model studies of wrsim/model.h run (wr_random_run_model, ..., wr_random_study_model,
- * which take the law, track, receptance, mass and load from a wr_model); src/repro and the
+ * the model studies of wrsim/model.h run (wr_model_random_run, wr_model_random_realisations,
+ * wr_model_random_run_many, wr_random_study_model, which take the law, track, receptance, mass
+ * and load from a wr_model); src/repro and the
  * SIMD tests call them with their own law and track.
  * Run both models on one roughness series. law_nl is the separating law; its tangent
  * linearisation about W is built inside. Time step: dt = 2 m sample_dt with the largest

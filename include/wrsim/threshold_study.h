@@ -2,7 +2,7 @@
  * wrsim/threshold_study.h: the threshold study on a one-wheel model (`wrsim threshold`): where
  * loss of contact, or a given difference between the non-linear and the linear result, begins
  * as the roughness amplitude, the static load or the train speed varies. Each evaluation runs
- * the model (wr_harmonic_run_model or wr_random_run_model, wrsim/model.h) and turns the result
+ * the model (its one-wheel harmonic or random run, wrsim/model.h) and turns the result
  * into the signed measure g of wrsim/threshold.h (> 0 where the condition does not hold), which
  * wr_threshold_find brackets and bisects:
  *

@@ -53,7 +53,7 @@ struct wr_api {
     /* the last time-domain run's history (harmonic: its last `periods` periods; flat: the
      * whole passage): rows of 1 + 5 hist_N doubles */
     double *hist;
-    size_t hist_n, hist_cap;
+    size_t hist_n, hist_cap; /* rows, and room in doubles */
     int hist_N;
     /* the wheel flat (flat): its settings as the CLI's flat options */
     double flat_length, flat_depth, flat_radius, flat_tail;
@@ -167,9 +167,10 @@ static int hist_row(void *ctx, int N, const wr_sim_sample *s)
 {
     wr_api *a = ctx;
     const size_t w = 1 + 5 * (size_t)N;
-    if (a->hist_n == a->hist_cap) {
-        size_t cap = a->hist_cap ? 2 * a->hist_cap : 4096;
-        double *h = realloc(a->hist, sizeof(double) * w * cap);
+    if ((a->hist_n + 1) * w > a->hist_cap) { /* room in doubles: rows of any width fit */
+        size_t cap = a->hist_cap ? 2 * a->hist_cap : 4096 * w;
+        while (cap < (a->hist_n + 1) * w) cap *= 2;
+        double *h = realloc(a->hist, sizeof(double) * cap);
         if (!h) return 1; /* WR_ESTOP: the run stops, the caller reports it */
         a->hist = h;
         a->hist_cap = cap;
@@ -191,6 +192,13 @@ static void hist_reset(wr_api *a, int N)
     a->hist_N = N;
 }
 
+/* A study starts: no results of an earlier one remain (wheels, history), whatever its end. */
+static void study_start(wr_api *a)
+{
+    a->last = 0;
+    a->hist_n = 0;
+}
+
 int wr_api_history(wr_api *a, double *out, size_t cap, size_t *n_rows, int *n_wheels,
                    wr_error *err)
 {
@@ -210,6 +218,7 @@ int wr_api_set(wr_api *a, const char *name, double value, wr_error *err)
     const setting *s = find_setting(name);
     if (!s && wr_track_param_find(name) >= 0) {
         a->built = a->last = 0;
+    a->hist_n = 0;
         return wr_track_spec_set(&a->ts, name, value, err);
     }
     if (!s) return unknown(name, err);
@@ -227,6 +236,7 @@ int wr_api_set(wr_api *a, const char *name, double value, wr_error *err)
     }
     note_wheel_setting(a, name);
     a->built = a->last = 0;
+    a->hist_n = 0;
     return WR_OK;
 }
 
@@ -236,6 +246,7 @@ int wr_api_set_text(wr_api *a, const char *name, const char *value, wr_error *er
     if (!s && wr_track_param_find(name) >= 0) { /* a text track parameter (support-damping),
                                                   or the named refusal of a numeric one */
         a->built = a->last = 0;
+    a->hist_n = 0;
         return wr_track_spec_set_text(&a->ts, name, value, err);
     }
     if (!s) return unknown(name, err);
@@ -247,6 +258,7 @@ int wr_api_set_text(wr_api *a, const char *name, const char *value, wr_error *er
     strcpy((char *)a + s->off, value);
     note_wheel_setting(a, name);
     a->built = a->last = 0;
+    a->hist_n = 0;
     return WR_OK;
 }
 
@@ -266,10 +278,12 @@ int wr_api_set_array(wr_api *a, const char *name, int n, const double *v, wr_err
         *(is_p ? &a->npos : &a->nloads) = n;
         a->wheels_given = 1;
         a->built = a->last = 0;
+    a->hist_n = 0;
         return WR_OK;
     }
     if (!is_a && !is_b) return unknown(name, err);
     a->built = a->last = 0;
+    a->hist_n = 0;
     return wr_track_spec_set_array(&a->ts, name, n, v, err);
 }
 
@@ -357,6 +371,7 @@ static int build_at(wr_api *a, double V, wr_error *err)
     wr_model_destroy(a->model);
     a->model = NULL;
     a->built = a->last = 0;
+    a->hist_n = 0;
     int rc;
     if ((rc = wr_sim_params_check(&a->sim, err)) || (rc = wr_contact_hertz(a->C_H, &a->nl, err)))
         return rc;
@@ -522,6 +537,7 @@ int wr_api_harmonic(wr_api *a, double freq_Hz, double amplitude_m, double amp_sc
                     double *values, wr_error *err)
 {
     int rc;
+    study_start(a);
     if ((rc = build(a, err))) return rc;
     if (!(freq_Hz > 0) || !isfinite(freq_Hz))
         return wr_error_set(err, WR_EINVAL, "freq_Hz = %g Hz: must be a positive frequency", freq_Hz);
@@ -546,10 +562,15 @@ int wr_api_harmonic(wr_api *a, double freq_Hz, double amplitude_m, double amp_sc
     if ((rc = wr_model_harmonic_run(a->model, &hp, !strcmp(a->contact, "linear"), a->excite, r,
                                     feq, sp, hist_row, a, err)))
         return rc == WR_ESTOP ? wr_error_set(err, WR_ENOMEM, "out of memory for the history") : rc;
-    if (!r[0].converged)
+    if (!r[0].converged) {
+        a->hist_n = 0; /* no steady state: no history */
         return wr_error_set(err, WR_ECONVERGE, "no periodic steady state within t-max %g s "
                             "(period-to-period residual %.3g)", hp.t_max_s, r[0].residual);
+    }
     if ((rc = keep_last(a, 1, N, NHARMKEYS, 0, 0, err))) return rc;
+    wr_eq1 q1; /* |U/R| of one rigid fixed wheel: its eq. (1) directly, as the CLI's */
+    wr_error e1 = {0};
+    const int one = N == 1 && !wr_model_eq1_eval(a->model, freq_Hz, &q1, &e1);
     for (int j = 0; j < N; j++) {
         const wr_harmonic_result *q = &r[j];
         double u0, K_t;
@@ -558,7 +579,9 @@ int wr_api_harmonic(wr_api *a, double freq_Hz, double amplitude_m, double amp_sc
             freq_Hz, spec->load_N[j], q->amplitude_m, q->max_dynamic_force_N, q->max_force_N,
             q->min_force_N, q->mean_force_N, q->loss_of_contact_fraction, q->separations_per_period,
             q->deflection_over_roughness, q->wheel_amplitude_m, q->rail_amplitude_m, feq[j],
-            wr_model_eq1_deflection_ratio(a->model, j, feq[j], q->amplitude_m), u0, K_t, q->dt_s,
+            one ? cabs(q1.U_over_R)
+                : wr_model_eq1_deflection_ratio(a->model, j, feq[j], q->amplitude_m),
+            u0, K_t, q->dt_s,
             q->t_steady_s, q->residual, q->steps_per_period, q->converged, q->period_multiple,
             q->harmonic_N[0], q->harmonic_N[1], q->harmonic_N[2], q->harmonic_N[3],
             q->harmonic_N[4], N, spec->position_m[j] - spec->position_m[0]};
@@ -684,6 +707,7 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
     wr_random_result *res = NULL;
     wr_random_stats *st = NULL;
     int rc, nreal = a->nreal, hr = 0, hw = 0, tm = 0, N = 1;
+    study_start(a);
     memset(&info, 0, sizeof info);
     if (nreal < 1 || nreal > 10000)
         return wr_error_set(err, WR_EINVAL, "realisations %d: must be 1..10000", nreal);
@@ -805,6 +829,7 @@ const char *wr_api_flat_key(int i) { return i >= 0 && i < NFLATKEYS ? FLAT_KEYS[
 
 int wr_api_flat(wr_api *a, double speed_m_s, double *values, wr_error *err)
 {
+    study_start(a);
     wr_flat f;
     wr_flat_default(&f);
     f.kind = a->flat_rounded ? WR_FLAT_ROUNDED : WR_FLAT_NEW;
@@ -831,9 +856,11 @@ int wr_api_flat(wr_api *a, double speed_m_s, double *values, wr_error *err)
     if ((rc = keep_last(a, 3, N, NFLATKEYS, 0, 0, err))) return rc;
     for (int j = 0; j < N; j++) {
         const wr_flat_result *q = &r[j];
-        if (!isfinite(q->max_force_N) || !isfinite(q->min_force_N))
+        if (!isfinite(q->max_force_N) || !isfinite(q->min_force_N)) {
+            study_start(a);
             return wr_error_set(err, WR_ENUMERIC, "speed %g m/s: the result is not finite (peak "
                                 "force %g N)", speed_m_s, q->max_force_N);
+        }
         double *w = a->last_values + (size_t)j * NFLATKEYS;
         const double v[NFLATKEYS - 4] = {
             q->speed_m_s, q->depth_m, q->critical_speed_m_s, q->max_force_N,
@@ -869,6 +896,7 @@ int wr_api_sweep(wr_api *a, double fmin_Hz, double fmax_Hz, int per_octave, doub
 {
     wr_band bands[512];
     int nb = 0, rc;
+    study_start(a);
     if (!(amp_scale > 0) || !isfinite(amp_scale))
         return wr_error_set(err, WR_EINVAL, "amp_scale %g: must be a positive factor", amp_scale);
     if ((rc = wr_bands_range(fmin_Hz, fmax_Hz, per_octave, bands, 512, &nb, err)) ||

@@ -226,6 +226,9 @@ int wr_model_harmonic_sweep(const wr_model *m, const wr_harmonic_params *base, i
 {
     if (!amplitude_m) return wr_error_set(err, WR_EINVAL, "sweep: the amplitude function is NULL");
     const int N = m->spec.n_wheels;
+    if (excite < 0 || excite > N)
+        return wr_error_set(err, WR_EINVAL, "excited wheel = %d: must be 1..%d (0: all, "
+                                            "through the rail)", excite, N);
     if (wr_model_is_siso_(m)) { /* one wheel: the rows side by side in SIMD lanes */
         for (int i = 0; sp && i < nf; i++) wr_model_sp_reset(m, &sp[i]);
         return wr_harmonic_sweep_model(m, base, f_Hz, nf, amplitude_m, amp_ctx, rows, err);

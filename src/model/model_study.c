@@ -316,6 +316,16 @@ static int same_siso(const wr_model *a, const wr_model *b, const wr_model_siso *
            oa->ops.output == ob->ops.output && oa->ops.equilibrium == ob->ops.equilibrium;
 }
 
+/* Out of memory before any run: every run's status and error say so. */
+static int many_nomem(int n, int *status, wr_error *err)
+{
+    for (int i = 0; i < n; i++) {
+        if (status) status[i] = WR_ENOMEM;
+        if (err) wr_error_set(&err[i], WR_ENOMEM, "out of memory for %d runs", n);
+    }
+    return WR_ENOMEM;
+}
+
 /* The status of the first failing run (lowest i), WR_OK if none. */
 static int first_failure(const int *status, int n)
 {
@@ -338,9 +348,10 @@ int wr_model_harmonic_run_many(const wr_model *const *m, const wr_harmonic_param
     wr_harmonic_result *lr = malloc(sizeof *lr * (size_t)n);
     wr_error *le = calloc((size_t)n, sizeof *le);
     int *sall = calloc((size_t)n, sizeof *sall);
-    int rc = WR_OK, nl = 0;
+    int rc = WR_OK, nl = 0, nomem = 0;
     if (!pp || !law || !ops || !hp || !o || !lane || !st || !lr || !le || !sall)
-        rc = wr_error_set(err ? &err[0] : NULL, WR_ENOMEM, "out of memory for %d runs", n);
+        rc = many_nomem(n, status, err);
+    nomem = rc == WR_ENOMEM;
     /* the one-wheel models side by side in lanes (wr_harmonic_run_many), the others alone */
     for (int i = 0; !rc && i < n; i++) {
         wr_error e = {0};
@@ -355,8 +366,9 @@ int wr_model_harmonic_run_many(const wr_model *const *m, const wr_harmonic_param
             lane[i] = nl++;
             continue;
         }
-        if (!s) s = wr_model_harmonic_run(m[i], p[i], linear[i], 0, &res[i], NULL, NULL, NULL,
-                                          NULL, &e);
+        wr_harmonic_result w[WR_MODEL_MAX_WHEELS]; /* every wheel's; res[i] is wheel 1's */
+        if (!s) s = wr_model_harmonic_run(m[i], p[i], linear[i], 0, w, NULL, NULL, NULL, NULL, &e);
+        if (!s) res[i] = w[0];
         sall[i] = s;
         if (err) err[i] = e;
     }
@@ -368,7 +380,7 @@ int wr_model_harmonic_run_many(const wr_model *const *m, const wr_harmonic_param
         if (err) err[i] = le[lane[i]];
     }
     if (!rc) rc = first_failure(sall, n);
-    if (status && sall) memcpy(status, sall, sizeof *status * (size_t)n);
+    if (status && !nomem) memcpy(status, sall, sizeof *status * (size_t)n);
     free(sall);
     free(pp);
     free(law);
@@ -395,15 +407,20 @@ int wr_model_random_run_many(const wr_model *const *m, const wr_random_params *c
     const wr_rough_series **rr = malloc(sizeof *rr * (size_t)n);
     wr_random_result *lr = malloc(sizeof *lr * (size_t)n);
     int *sall = calloc((size_t)n, sizeof *sall);
-    int rc = WR_OK;
+    int rc = WR_OK, nomem = 0;
     if (!o || !rp || !done || !idx || !st || !s1 || !pp || !rr || !lr || !sall)
-        rc = wr_error_set(err ? &err[0] : NULL, WR_ENOMEM, "out of memory for %d runs", n);
+        rc = many_nomem(n, status, err);
+    nomem = rc == WR_ENOMEM;
     for (int i = 0; !rc && i < n; i++) { /* not one wheel: alone, through the one entry */
         s1[i] = wr_model_is_siso_(m[i]) ? siso_for(m[i], p[i]->sim.dt_s, &o[i], "", "", NULL) : 1;
         if (s1[i] == 0) continue;
         wr_error e = {0};
-        const wr_rough_series *w[1] = {rough[i]};
-        sall[i] = wr_model_random_run(m[i], p[i], NULL, w, &res[i], NULL, NULL, NULL, &e);
+        const wr_rough_series *w[WR_MODEL_MAX_WHEELS] = {rough[i]}; /* wheel 1's series only */
+        wr_random_result *wr = calloc(WR_MODEL_MAX_WHEELS, sizeof *wr); /* every wheel's */
+        sall[i] = wr ? wr_model_random_run(m[i], p[i], NULL, w, wr, NULL, NULL, NULL, &e)
+                     : wr_error_set(&e, WR_ENOMEM, "out of memory for run %d", i);
+        if (!sall[i]) res[i] = wr[0];
+        free(wr);
         done[i] = 1;
         if (err) err[i] = e;
     }
@@ -444,7 +461,7 @@ int wr_model_random_run_many(const wr_model *const *m, const wr_random_params *c
         }
     }
     if (!rc) rc = first_failure(sall, n);
-    if (status && sall) memcpy(status, sall, sizeof *status * (size_t)n);
+    if (status && !nomem) memcpy(status, sall, sizeof *status * (size_t)n);
     free(sall);
     free(o);
     free(rp);
