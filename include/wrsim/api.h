@@ -155,6 +155,12 @@ WR_API const char *wr_api_sweep_col(int j);
  * usable as track = FILE.json by every study and the CLI's --track. */
 WR_API int wr_api_save_track_tf(wr_api *a, const char *path, wr_error *err);
 
+/* The contact law at n deflections u_m (m; > 0 compresses), as `wrsim contact`: the Hertz
+ * force C_H u^1.5 of the hertz-constant setting into f_hertz_N, and (f_lin_N not NULL) its
+ * tangent about load_N, W + K_t (u - u0), into f_lin_N (N; either may be NULL). */
+WR_API int wr_api_contact(wr_api *a, double load_N, int n, const double *u_m, double *f_hertz_N,
+                          double *f_lin_N, wr_error *err);
+
 /* A synthesised roughness series (wr_rough_synth with the handle's seed, fs, df): n samples
  * r(i/fs) in m, the periodic series repeated, as `wrsim roughness --duration n/fs`. */
 WR_API int wr_api_roughness(wr_api *a, const char *spectrum, double speed_m_s, size_t n,

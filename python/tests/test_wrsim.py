@@ -374,3 +374,16 @@ def test_transfer_effective_and_wheel_receptances_match_cli(tmp_path):
         np.testing.assert_allclose(got.imag, want["im_m_N"], rtol=1e-8, atol=1e-20)
     with pytest.raises(wrsim.WrsimValueError, match="one of transfer, effective and wheel"):
         wrsim.receptance(f, transfer=1.0, wheel=True)
+
+
+def test_contact_matches_cli_table():
+    """Issue 19: contact() as `wrsim contact` (Fig. 9): the Hertz law, its tangents and their
+    ratio (%.6e and %.6f in the CSV; empty where the tangent force <= 0: NaN here)."""
+    got = wrsim.contact(loads_N=(25e3, 80e3), umax_m=120e-6, points=61)
+    want = _csv(cli("contact", "--loads", "25000,80000", "--umax", "120e-6", "--points", "61"))
+    assert set(got) == set(want)
+    for k, x in want.items():
+        fixed = k.startswith("ratio")
+        np.testing.assert_allclose(got[k], x, rtol=2e-6, atol=1e-6 if fixed else 1e-12,
+                                   equal_nan=True, err_msg=k)
+    assert np.isnan(got["ratio_nl_lin_80000N"][0])  # the tangent is negative at u = 0

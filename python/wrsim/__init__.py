@@ -19,7 +19,7 @@ import re
 
 import numpy as np
 
-__all__ = ["harmonic", "sweep", "flat", "fit", "receptance", "random", "roughness",
+__all__ = ["harmonic", "sweep", "flat", "fit", "contact", "receptance", "random", "roughness",
            "run_many", "set_num_threads",
            "get_num_threads", "library_version", "WrsimError", "WrsimValueError"]
 __version__ = "0.3.0"
@@ -116,6 +116,7 @@ for _name, _res, _args in [
     ("wr_api_receptance_transfer", ctypes.c_int, [_P, _D, ctypes.c_int, _DP, _DP, _EP]),
     ("wr_api_receptance_effective", ctypes.c_int, [_P, ctypes.c_int, _DP, _DP, _EP]),
     ("wr_api_receptance_wheel", ctypes.c_int, [_P, ctypes.c_int, _DP, _DP, _EP]),
+    ("wr_api_contact", ctypes.c_int, [_P, _D, ctypes.c_int, _DP, _DP, _DP, _EP]),
     ("wr_api_sweep_col", _S, [ctypes.c_int]),
 ]:
     _f = getattr(_lib, _name)
@@ -499,6 +500,32 @@ def run_many(cases, processes=None):
     with concurrent.futures.ProcessPoolExecutor(max_workers=int(processes),
                                                 mp_context=ctx) as pool:
         return list(pool.map(_run_case, cases))
+
+
+def contact(loads_N=(25e3, 50e3), umax_m=150e-6, points=301, hertz_constant=None):
+    """The Hertz law and its tangents (TM 852 Fig. 9), as ``wrsim contact``: a dict of numpy
+    arrays deflection_m (0 .. umax_m), force_hertz_N, and per load W force_lin_<W>N_N (the
+    tangent W + K_t (u - u0)) and ratio_nl_lin_<W>N (Hertz / tangent; NaN where the tangent
+    force is <= 0, where the CLI leaves the cell empty). hertz_constant: C_H in N/m^1.5
+    (None: Table 1's)."""
+    n = int(points)
+    if n < 2:
+        raise WrsimValueError(_WR_EINVAL, "points = %r: at least 2" % points)
+    u = _positive("umax_m", umax_m, "m") * np.arange(n) / (n - 1)
+    h = _Handle({} if hertz_constant is None else {"hertz_constant": hertz_constant})
+    err = _Error()
+    fh = np.empty(n)
+    _check(_lib.wr_api_contact(h.p, 0.0, n, _dptr(u), _dptr(fh), None, ctypes.byref(err)), err)
+    out = {"deflection_m": u, "force_hertz_N": fh}
+    for W in np.atleast_1d(loads_N):
+        fl = np.empty(n)
+        _check(_lib.wr_api_contact(h.p, _positive("load_N", W, "N"), n, _dptr(u), None, _dptr(fl),
+                                   ctypes.byref(err)), err)
+        key = "%gN" % W
+        out["force_lin_%s_N" % key] = fl
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out["ratio_nl_lin_%s" % key] = np.where(fl > 0, fh / fl, np.nan)
+    return out
 
 
 def receptance(f_Hz, track="continuous", position=None, transfer=None, effective=False,

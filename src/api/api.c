@@ -949,3 +949,21 @@ int wr_api_save_track_tf(wr_api *a, const char *path, wr_error *err)
     if (!path || !*path) return wr_error_set(err, WR_EINVAL, "save: no file name");
     return wr_fit_save_tf_json(path, wr_track_tf(wr_model_track(a->model)), err);
 }
+
+/* ---- the contact law ------------------------------------------------------------------------ */
+
+int wr_api_contact(wr_api *a, double load_N, int n, const double *u_m, double *f_hertz_N,
+                   double *f_lin_N, wr_error *err)
+{
+    wr_contact hz, lin;
+    int rc = wr_contact_hertz(a->C_H, &hz, err);
+    if (rc) return rc;
+    if (f_lin_N && (rc = wr_contact_linearise(&hz, load_N, &lin, err))) return rc;
+    for (int i = 0; i < n; i++) {
+        if (!isfinite(u_m[i]))
+            return wr_error_set(err, WR_EINVAL, "deflection %d = %g m: must be finite", i, u_m[i]);
+        if (f_hertz_N) f_hertz_N[i] = wr_contact_force(&hz, u_m[i], NULL);
+        if (f_lin_N) f_lin_N[i] = wr_contact_force(&lin, u_m[i], NULL);
+    }
+    return WR_OK;
+}
