@@ -27,21 +27,21 @@ extern int cli_output_failed;
  * system sets cli_output_failed. */
 void cli_output_error(int e);
 
-typedef enum cli_qty {
-    Q_NUMBER = 0, /* dimensionless */
-    Q_FORCE,      /* N */
-    Q_MASS,       /* kg */
-    Q_LENGTH,     /* m */
-    Q_TIME,       /* s */
-    Q_FREQ,       /* Hz */
-    Q_SPEED,      /* m/s */
-    Q_STIFFNESS,  /* N/m */
-    Q_STIFF_PM,   /* N/m^2 (per metre of track) */
-    Q_HERTZ,      /* N/m^1.5 */
-    Q_DAMPING,    /* N s/m */
-    Q_DAMP_PM,    /* N s/m^2 */
-    Q_MASS_PM     /* kg/m */
-} cli_qty;
+/* The quantity of an option's value: the library's (wrsim/units.h). */
+typedef wr_qty cli_qty;
+#define Q_NUMBER     WR_Q_NUMBER     /* dimensionless */
+#define Q_FORCE      WR_Q_FORCE      /* N */
+#define Q_MASS       WR_Q_MASS       /* kg */
+#define Q_LENGTH     WR_Q_LENGTH     /* m */
+#define Q_TIME       WR_Q_TIME       /* s */
+#define Q_FREQ       WR_Q_FREQ       /* Hz */
+#define Q_SPEED      WR_Q_SPEED      /* m/s */
+#define Q_STIFFNESS  WR_Q_STIFFNESS  /* N/m */
+#define Q_STIFF_PM   WR_Q_STIFF_PM   /* N/m^2 (per metre of track) */
+#define Q_HERTZ      WR_Q_HERTZ      /* N/m^1.5 */
+#define Q_DAMPING    WR_Q_DAMPING    /* N s/m */
+#define Q_DAMP_PM    WR_Q_DAMP_PM    /* N s/m^2 */
+#define Q_MASS_PM    WR_Q_MASS_PM    /* kg/m */
 
 const char *cli_unit(cli_qty q);
 

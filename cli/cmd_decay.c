@@ -9,16 +9,18 @@
 const char cli_decay_summary[] = "track decay rate per 1/3-octave band: wave and summation (dB/m)";
 
 /* --plot: both rates (log frequency, dB/m), the data the table's. */
-static int plot_decay(const char *path, const char *track, const wr_band *b, int n,
-                      const double *wave, const double *sum, const char *cmd)
+static int plot_decay(const char *path, const char *track, const wr_decay_table *t,
+                      const char *cmd)
 {
+    const int n = t->n;
+    const double *wave = t->wave_dB_m, *sum = t->sum_dB_m;
     cli_plot p;
     char title[160];
     snprintf(title, sizeof title, "track decay rate, %s track", track);
     if (cli_plot_open(&p, path, 800, 500, title, cmd)) return WR_EXIT_FAIL;
     fprintf(p.csv.fp, "f_Hz,decay_wave_dB_m,decay_sum_dB_m\n");
     for (int i = 0; i < n; i++) {
-        fprintf(p.csv.fp, "%g,", b[i].nominal_Hz);
+        fprintf(p.csv.fp, "%g,", t->f_Hz[i]);
         if (isfinite(wave[i])) fprintf(p.csv.fp, "%.6g", wave[i]);
         fprintf(p.csv.fp, ",%.6g\n", sum[i]);
     }
@@ -99,7 +101,7 @@ int cli_decay(int argc, char **argv)
         cli_error(cmd.name, "give --out FILE.csv or --json, not both");
         return WR_EXIT_USAGE;
     }
-    wr_band bands[WR_MAX_BANDS];
+    wr_band bands[WR_MAX_BANDS]; /* the range checked before the track is made */
     int nb = 0;
     wr_error err = {0};
     if ((rc = wr_bands_range(fmin, fmax, 3, bands, WR_MAX_BANDS, &nb, &err)) || nb < 1) {
@@ -115,30 +117,29 @@ int cli_decay(int argc, char **argv)
         cli_error(cmd.name, "%s", err.msg);
         return cli_exit_code(rc);
     }
-    double fc[WR_MAX_BANDS], wave[WR_MAX_BANDS], sum[WR_MAX_BANDS], reach[WR_MAX_BANDS];
-    for (int i = 0; i < nb; i++) fc[i] = bands[i].centre_Hz;
-    rc = wr_track_decay_bands(&tm, nb, fc, &dp, wave, sum, reach, &err);
+    wr_decay_table dt;
+    rc = wr_track_decay_table(&tm, fmin, fmax, &dp, &dt, &err);
     wr_finite_track_destroy(tm.finite);
     if (rc) {
         cli_error(cmd.name, "%s", err.msg);
         return cli_exit_code(rc);
     }
-    if (plot && (rc = plot_decay(plot, track, bands, nb, wave, sum, cmd.name))) return rc;
+    if (plot && (rc = plot_decay(plot, track, &dt, cmd.name))) return rc;
     if (json) {
         printf("{\n  \"track\": ");
         cli_json_str(stdout, track);
         printf(",\n  \"force_position_m\": ");
-        cli_json_num(stdout, tm.kind == WR_TRACK_CONTINUOUS ? 0.0 : tm.x_m);
+        cli_json_num(stdout, dt.force_position_m);
         printf(",\n  \"points_per_band\": %d,\n  \"bands\": [", dp.points_per_band);
-        for (int i = 0; i < nb; i++) {
+        for (int i = 0; i < dt.n; i++) {
             printf("%s\n    {\"f_Hz\": ", i ? "," : "");
-            cli_json_num(stdout, bands[i].nominal_Hz);
+            cli_json_num(stdout, dt.f_Hz[i]);
             printf(", \"decay_wave_dB_m\": ");
-            cli_json_num(stdout, wave[i]);
+            cli_json_num(stdout, dt.wave_dB_m[i]);
             printf(", \"decay_sum_dB_m\": ");
-            cli_json_num(stdout, sum[i]);
+            cli_json_num(stdout, dt.sum_dB_m[i]);
             printf(", \"reach_m\": ");
-            cli_json_num(stdout, reach[i]);
+            cli_json_num(stdout, dt.reach_m[i]);
             printf("}");
         }
         printf("\n  ]\n}\n");
@@ -147,10 +148,10 @@ int cli_decay(int argc, char **argv)
     wr_out o;
     if (cli_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
     fprintf(o.fp, "f_Hz,decay_wave_dB_m,decay_sum_dB_m\n");
-    for (int i = 0; i < nb; i++) {
-        fprintf(o.fp, "%g,", bands[i].nominal_Hz);
-        if (isfinite(wave[i])) fprintf(o.fp, "%.6g", wave[i]);
-        fprintf(o.fp, ",%.6g\n", sum[i]);
+    for (int i = 0; i < dt.n; i++) {
+        fprintf(o.fp, "%g,", dt.f_Hz[i]);
+        if (isfinite(dt.wave_dB_m[i])) fprintf(o.fp, "%.6g", dt.wave_dB_m[i]);
+        fprintf(o.fp, ",%.6g\n", dt.sum_dB_m[i]);
     }
     return cli_out_commit(&o, cmd.name);
 }

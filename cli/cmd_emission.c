@@ -2,7 +2,6 @@
  * correction (docs/noise.md). */
 #include <math.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "plot.h"
 #include "random_cli.h"
@@ -10,13 +9,6 @@
 const char cli_emission_summary[] =
     "CNOSSOS-EU rolling/impact noise sound power, optionally corrected by the non-linear contact";
 
-
-typedef struct spec_opt {
-    const char *opt;  /* option name */
-    int table;
-    const char **value;
-    int optional;
-} spec_opt;
 
 static void json_key_num(const char *key, double v, int comma)
 {
@@ -241,6 +233,28 @@ static void print_text(const wr_cnossos_input *in, const wr_cnossos_result *r,
     }
 }
 
+/* --nonlinear: the correction on the command's one-wheel model (the library's, on its law,
+ * track and eq. 1), its synthesis options, --threshold and --fmax; WR_EXIT_*. */
+static int correct(cli_model *m, const cli_synth *so, double threshold, double fmax,
+                   const wr_cnossos_input *in, const wr_cnossos_result *lin,
+                   wr_cnossos_result *res, wr_noise_nl_result *nl, const char *cmd)
+{
+    int rc = cli_model_build(m, cmd);
+    if (rc) return rc;
+    wr_noise_nl_params np;
+    wr_noise_nl_params_default(&np);
+    np.random.sim.dt_s = m->sim.dt_s;
+    np.synth = so->sp;
+    np.nreal = so->nreal;
+    np.threshold_dB = threshold;
+    np.fmax_Hz = fmax;
+    wr_error err = {0};
+    rc = wr_model_emission_corrected(m->model, in, lin, &np, res, nl, &err);
+    cli_model_free(m);
+    if (rc) cli_error(cmd, "%s", err.msg);
+    return rc == WR_OK ? WR_EXIT_OK : rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+}
+
 int cli_emission(int argc, char **argv)
 {
     static const cli_cmd cmd = {
@@ -273,25 +287,25 @@ int cli_emission(int argc, char **argv)
     wr_cnossos_input in;
     wr_cnossos_input_default(&in);
     in.speed_m_s = NAN;
-    const char *wheel = "cnossos:3", *rail = "cnossos:3", *cf = "cnossos:6", *veh = "cnossos:6",
-               *trk = "cnossos:7", *imp = NULL, *sup = NULL, *bridge = NULL, *out = NULL, *plot = NULL,
-               *interp = "energy";
+    wr_emission_spec es; /* the rows by spec (the library loads them) */
+    wr_emission_spec_default(&es);
+    const char *out = NULL, *plot = NULL;
     int json = 0, nonlinear = 0;
     double threshold = 1.0, fmax = 5000.0;
     cli_optset s = {0};
     cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &in.speed_m_s, "V", "vehicle speed (required; e.g. 80km/h)", NULL});
     cli_opt_add(&s, (cli_opt){"axles", OPT_DOUBLE, Q_NUMBER, &in.axles, "N", "axles per vehicle N_a (default 4)", NULL});
-    cli_opt_add(&s, (cli_opt){"wheel-roughness", OPT_STRING, Q_NUMBER, &wheel, "ROW", "wheel roughness L_r,VEH: a row or a roughness spectrum (default cnossos:3, cast iron tread)", NULL});
-    cli_opt_add(&s, (cli_opt){"rail-roughness", OPT_STRING, Q_NUMBER, &rail, "ROW", "rail roughness L_r,TR: a row or a roughness spectrum (default cnossos:3, EN ISO 3095)", NULL});
-    cli_opt_add(&s, (cli_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cf, "ROW", "contact filter A_3 (default cnossos:6, 50 kN, 920 mm)", NULL});
-    cli_opt_add(&s, (cli_opt){"vehicle-transfer", OPT_STRING, Q_NUMBER, &veh, "ROW", "vehicle transfer L_H,VEH (default cnossos:6, 1200 mm wheel)", NULL});
-    cli_opt_add(&s, (cli_opt){"track-transfer", OPT_STRING, Q_NUMBER, &trk, "ROW", "track transfer L_H,TR (default cnossos:7, bi-block, medium pad)", NULL});
-    cli_opt_add(&s, (cli_opt){"impact", OPT_STRING, Q_NUMBER, &imp, "ROW", "impact roughness L_r,IMPACT (cnossos:N or the CSV of 'wrsim impact'; default none)", NULL});
+    cli_opt_add(&s, (cli_opt){"wheel-roughness", OPT_STRING, Q_NUMBER, &es.wheel_roughness, "ROW", "wheel roughness L_r,VEH: a row or a roughness spectrum (default cnossos:3, cast iron tread)", NULL});
+    cli_opt_add(&s, (cli_opt){"rail-roughness", OPT_STRING, Q_NUMBER, &es.rail_roughness, "ROW", "rail roughness L_r,TR: a row or a roughness spectrum (default cnossos:3, EN ISO 3095)", NULL});
+    cli_opt_add(&s, (cli_opt){"contact-filter", OPT_STRING, Q_NUMBER, &es.contact_filter, "ROW", "contact filter A_3 (default cnossos:6, 50 kN, 920 mm)", NULL});
+    cli_opt_add(&s, (cli_opt){"vehicle-transfer", OPT_STRING, Q_NUMBER, &es.vehicle_transfer, "ROW", "vehicle transfer L_H,VEH (default cnossos:6, 1200 mm wheel)", NULL});
+    cli_opt_add(&s, (cli_opt){"track-transfer", OPT_STRING, Q_NUMBER, &es.track_transfer, "ROW", "track transfer L_H,TR (default cnossos:7, bi-block, medium pad)", NULL});
+    cli_opt_add(&s, (cli_opt){"impact", OPT_STRING, Q_NUMBER, &es.impact, "ROW", "impact roughness L_r,IMPACT (cnossos:N or the CSV of 'wrsim impact'; default none)", NULL});
     cli_opt_add(&s, (cli_opt){"joint-density", OPT_DOUBLE, Q_NUMBER, &in.joint_density_per_100m, "N", "joints per 100 m for --impact (default: the row's JoinDensity, else 1)", NULL});
-    cli_opt_add(&s, (cli_opt){"superstructure-transfer", OPT_STRING, Q_NUMBER, &sup, "ROW", "superstructure transfer L_H,VEH,SUP (default none)", NULL});
-    cli_opt_add(&s, (cli_opt){"bridge", OPT_STRING, Q_NUMBER, &bridge, "ROW", "bridge constant or transfer (default none)", NULL});
+    cli_opt_add(&s, (cli_opt){"superstructure-transfer", OPT_STRING, Q_NUMBER, &es.superstructure_transfer, "ROW", "superstructure transfer L_H,VEH,SUP (default none)", NULL});
+    cli_opt_add(&s, (cli_opt){"bridge", OPT_STRING, Q_NUMBER, &es.bridge, "ROW", "bridge constant or transfer (default none)", NULL});
     cli_opt_add(&s, (cli_opt){"flow", OPT_DOUBLE, Q_NUMBER, &in.flow_veh_h, "Q", "traffic flow, vehicles per hour: per-metre levels", NULL});
-    cli_opt_add(&s, (cli_opt){"interp", OPT_STRING, Q_NUMBER, &interp, "energy|level", "wavelength-to-frequency interpolation (default energy)", NULL});
+    cli_opt_add(&s, (cli_opt){"interp", OPT_STRING, Q_NUMBER, &es.interp, "energy|level", "wavelength-to-frequency interpolation (default energy)", NULL});
     cli_opt_add(&s, (cli_opt){"nonlinear", OPT_FLAG, Q_NUMBER, &nonlinear, NULL, "apply wrsim's non-linear correction (needs --load)", NULL});
     int nl_first = s.n; /* --threshold .. the synthesis options: only with --nonlinear */
     cli_opt_add(&s, (cli_opt){"threshold", OPT_DOUBLE, Q_NUMBER, &threshold, "DB", "verdict threshold on max |dL_F| (default 1 dB)", NULL});
@@ -316,45 +330,12 @@ int cli_emission(int argc, char **argv)
         cli_error(cmd.name, "--speed is required (e.g. --speed 80km/h)");
         return WR_EXIT_USAGE;
     }
-    if (strcmp(interp, "energy") == 0)
-        in.interp = WR_CNOSSOS_INTERP_ENERGY;
-    else if (strcmp(interp, "level") == 0)
-        in.interp = WR_CNOSSOS_INTERP_LEVEL;
-    else {
-        cli_error(cmd.name, "--interp %s: must be energy or level", interp);
-        return WR_EXIT_USAGE;
-    }
     if ((rc = cli_synth_check(&so, cmd.name))) return rc;
-    wr_cnossos_row rows[8];
-    const spec_opt specs[] = {
-        {"wheel-roughness", WR_CNOSSOS_WHEEL_ROUGHNESS, &wheel, 0},
-        {"rail-roughness", WR_CNOSSOS_RAIL_ROUGHNESS, &rail, 0},
-        {"contact-filter", WR_CNOSSOS_CONTACT_FILTER, &cf, 0},
-        {"vehicle-transfer", WR_CNOSSOS_VEHICLE_TRANSFER, &veh, 0},
-        {"track-transfer", WR_CNOSSOS_TRACK_TRANSFER, &trk, 0},
-        {"impact", WR_CNOSSOS_IMPACT_ROUGHNESS, &imp, 1},
-        {"superstructure-transfer", WR_CNOSSOS_SUPERSTRUCTURE, &sup, 1},
-        {"bridge", WR_CNOSSOS_BRIDGE, &bridge, 1}};
-    const wr_cnossos_row **dst[] = {&in.wheel_roughness, &in.rail_roughness, &in.contact_filter,
-                                    &in.vehicle_transfer, &in.track_transfer, &in.impact,
-                                    &in.superstructure, &in.bridge};
     wr_error err = {0};
-    for (int i = 0; i < 8; i++) {
-        if (!*specs[i].value) continue;
-        const int rough = specs[i].table == WR_CNOSSOS_WHEEL_ROUGHNESS ||
-                          specs[i].table == WR_CNOSSOS_RAIL_ROUGHNESS;
-        if ((rc = rough ? wr_cnossos_roughness_row_load(specs[i].table, *specs[i].value, NULL,
-                                                        &rows[i], &err)
-                        : wr_cnossos_row_load(specs[i].table, *specs[i].value, NULL, &rows[i],
-                                              &err))) {
-            cli_error(cmd.name, "--%s: %s", specs[i].opt, err.msg);
-            return cli_exit_code(rc) /* malformed content: 1, unreadable: 2 */;
-        }
-        *dst[i] = &rows[i];
-    }
-    if (!in.impact && !isnan(in.joint_density_per_100m)) {
-        cli_error(cmd.name, "--joint-density applies to an --impact row");
-        return WR_EXIT_USAGE;
+    wr_cnossos_row rows[WR_CNOSSOS_NTABLES];
+    if ((rc = wr_emission_rows_load(&es, rows, &in, &err))) {
+        cli_error(cmd.name, "%s", err.msg);
+        return cli_exit_code(rc) /* malformed content: 1, unreadable: 2 */;
     }
     wr_cnossos_result lin, res;
     if ((rc = wr_cnossos_emission(&in, &lin, &err))) {
@@ -366,29 +347,8 @@ int cli_emission(int argc, char **argv)
                         "%.4g km/h: end values held\n", lin.n_held, 3.6 * in.speed_m_s);
     res = lin;
     wr_noise_nl_result nl;
-    if (nonlinear) {
-        if ((rc = cli_model_build(&m, cmd.name))) return rc;
-        wr_noise_nl_params np;
-        wr_noise_nl_params_default(&np);
-        wr_model_siso v; /* the model as the noise module takes it: law, track, eq. (1) */
-        if ((rc = wr_model_siso_get(m.model, m.sim.dt_s, &v, &err))) {
-            cli_error(cmd.name, "%s", err.msg);
-            cli_model_free(&m);
-            return cli_exit_code(rc);
-        }
-        np.random.sim = v.sim;
-        np.synth = so.sp;
-        np.nreal = so.nreal;
-        np.threshold_dB = threshold;
-        np.fmax_Hz = fmax;
-        rc = wr_cnossos_emission_corrected(&in, &lin, &np, &v.law_nl, &v.ops, v.alpha_R,
-                                           v.alpha_ctx, &res, &nl, &err);
-        cli_model_free(&m);
-        if (rc) {
-            cli_error(cmd.name, "%s", err.msg);
-            return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
-        }
-    }
+    if (nonlinear && (rc = correct(&m, &so, threshold, fmax, &in, &lin, &res, &nl, cmd.name)))
+        return rc;
     const wr_noise_nl_result *pnl = nonlinear ? &nl : NULL;
     if (out) {
         wr_out o;

@@ -57,6 +57,80 @@ static int plot_impact(const char *path, const wr_impact_result *r, const char *
     return cli_plot_finish(&p, "impact");
 }
 
+/* --json: the run's summary, its frequency bands and its wavelength bands. */
+static void write_json(const wr_impact_result *r, const char *desc)
+{
+    printf("{\n  \"description\": \"%s\",\n  \"speed_m_s\": ", desc);
+    cli_json_num(stdout, r->speed_m_s);
+    printf(",\n  \"load_N\": ");
+    cli_json_num(stdout, r->load_N);
+    printf(",\n  \"impacts_per_100m\": ");
+    cli_json_num(stdout, r->density_per_100m);
+    printf(",\n  \"rate_per_s\": ");
+    cli_json_num(stdout, r->rate_per_s);
+    printf(",\n  \"max_force_N\": ");
+    cli_json_num(stdout, r->max_force_N);
+    printf(",\n  \"max_force_over_load\": ");
+    cli_json_num(stdout, r->max_force_over_load);
+    printf(",\n  \"min_force_N\": ");
+    cli_json_num(stdout, r->min_force_N);
+    printf(",\n  \"loss_of_contact_s\": ");
+    cli_json_num(stdout, r->loss_of_contact_s);
+    printf(",\n  \"separations\": %zu,\n  \"dt_s\": ", r->separations);
+    cli_json_num(stdout, r->dt_s);
+    printf(",\n  \"bands\": [\n");
+    for (int j = 0; j < WR_CNOSSOS_NFREQ; j++) {
+        printf("    {\"f_Hz\": %g, \"force_level_dB_re_1N\": ", r->f_nominal_Hz[j]);
+        cli_json_num(stdout, r->force_level_dB[j]);
+        printf(", \"energy_N2s\": ");
+        cli_json_num(stdout, r->energy_N2s[j]);
+        printf(", \"transfer_dB_re_1N_m\": ");
+        cli_json_num(stdout, r->transfer_dB[j]);
+        printf(", \"roughness_eq_dB_re_1um\": ");
+        cli_json_num(stdout, r->roughness_eq_dB[j]);
+        printf("}%s\n", j + 1 < WR_CNOSSOS_NFREQ ? "," : "");
+    }
+    printf("  ],\n  \"wavelength_bands\": [\n");
+    for (int i = 0; i < WR_CNOSSOS_NLAMBDA; i++) {
+        printf("    {\"lambda_mm\": %g, \"f_image_Hz\": ", wr_cnossos_lambda_nominal_mm(i));
+        cli_json_num(stdout, r->speed_m_s / wr_cnossos_lambda_m(i));
+        printf(", \"roughness_eq_single_dB_re_1um\": ");
+        cli_json_num(stdout, r->roughness_eq_lambda_dB[i]);
+        printf(", \"computed\": %s}%s\n", r->lambda_computed[i] ? "true" : "false",
+               i + 1 < WR_CNOSSOS_NLAMBDA ? "," : "");
+    }
+    printf("  ]\n}\n");
+}
+
+/* The text summary and its table per frequency band. */
+static void write_text(const wr_impact_result *r, const char *desc)
+{
+    printf("%s: peak force %.6g N (%.3f W), min %.6g N, loss of contact %.4g ms in %zu "
+           "separation(s); %.4g impacts per 100 m (%.4g per s)\n",
+           desc, r->max_force_N, r->max_force_over_load, r->min_force_N,
+           1e3 * r->loss_of_contact_s, r->separations, r->density_per_100m, r->rate_per_s);
+    printf("  f_Hz  L_F_dB  |F/R|^2_dB  L_R,eq_dB_re_1um\n");
+    for (int j = 0; j < WR_CNOSSOS_NFREQ; j++)
+        printf("%6g %7.2f %10.2f %8.2f\n", r->f_nominal_Hz[j], r->force_level_dB[j],
+               r->transfer_dB[j], r->roughness_eq_dB[j]);
+}
+
+/* --out: the CNOSSOS impact-roughness row (A3 removed when a contact filter was given). */
+static int write_row(const char *out, const wr_impact_result *r, const char *desc, int filtered)
+{
+    wr_cnossos_row row;
+    wr_impact_to_cnossos_row(r, 1, desc, &row);
+    wr_out o;
+    wr_error err = {0};
+    if (cli_out_open(&o, out, "impact")) return WR_EXIT_FAIL;
+    if (wr_cnossos_row_write(o.fp, &row, filtered ? "wrsim (A3 removed)" : "wrsim", &err)) {
+        cli_error("impact", "%s", err.msg);
+        cli_out_abort(&o);
+        return WR_EXIT_FAIL;
+    }
+    return cli_out_commit(&o, "impact") ? WR_EXIT_FAIL : WR_EXIT_OK;
+}
+
 int cli_impact(int argc, char **argv)
 {
     static const cli_cmd cmd = {
@@ -79,23 +153,21 @@ int cli_impact(int argc, char **argv)
         "  wrsim emission --speed 80km/h --impact flat50.csv"};
     cli_model m;
     cli_model_defaults(&m);
-    wr_impact imp;
-    wr_impact_default(&imp);
+    wr_impact_options io; /* the impact as the options give it (NAN, NULL: not given) */
+    wr_impact_options_default(&io);
     wr_impact_params ip;
     wr_impact_params_default(&ip);
-    double flat_len = NAN, speed = NAN, R = 0.46;
-    const char *joint = NULL, *dip = NULL, *out = NULL, *cf = NULL, *plot = NULL;
-    int rounded = 0, json = 0;
-    double depth = 0.0;
+    const char *out = NULL, *cf = NULL, *plot = NULL;
+    int json = 0;
     cli_optset s = {0};
-    cli_opt_add(&s, (cli_opt){"flat", OPT_DOUBLE, Q_LENGTH, &flat_len, "L", "wheel flat of length L (e.g. 50mm)", NULL});
-    cli_opt_add(&s, (cli_opt){"rounded", OPT_FLAG, Q_NUMBER, &rounded, NULL, "the flat is rounded (1 - cos, as 'wrsim flat --rounded')", NULL});
-    cli_opt_add(&s, (cli_opt){"depth", OPT_DOUBLE, Q_LENGTH, &depth, "M", "rounded flat depth (default: that of a new flat of length L/sqrt 2)", NULL});
-    cli_opt_add(&s, (cli_opt){"joint", OPT_STRING, Q_NUMBER, &joint, "step:H[:GAP]", "step joint: height H (down > 0, up < 0), gap GAP (default 5 mm)", NULL});
-    cli_opt_add(&s, (cli_opt){"dip", OPT_STRING, Q_NUMBER, &dip, "D:L", "dipped joint: depth D over length L (e.g. 1mm:0.6m)", NULL});
-    cli_opt_add(&s, (cli_opt){"joint-density", OPT_DOUBLE, Q_NUMBER, &imp.joint_density_per_100m, "N", "joints per 100 m (joints, dips; default 1)", NULL});
-    cli_opt_add(&s, (cli_opt){"wheel-radius", OPT_DOUBLE, Q_LENGTH, &R, "M", "wheel rolling radius R (default 0.46 m)", NULL});
-    cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "V", "train speed (required)", NULL});
+    cli_opt_add(&s, (cli_opt){"flat", OPT_DOUBLE, Q_LENGTH, &io.flat_m, "L", "wheel flat of length L (e.g. 50mm)", NULL});
+    cli_opt_add(&s, (cli_opt){"rounded", OPT_FLAG, Q_NUMBER, &io.rounded, NULL, "the flat is rounded (1 - cos, as 'wrsim flat --rounded')", NULL});
+    cli_opt_add(&s, (cli_opt){"depth", OPT_DOUBLE, Q_LENGTH, &io.depth_m, "M", "rounded flat depth (default: that of a new flat of length L/sqrt 2)", NULL});
+    cli_opt_add(&s, (cli_opt){"joint", OPT_STRING, Q_NUMBER, &io.joint, "step:H[:GAP]", "step joint: height H (down > 0, up < 0), gap GAP (default 5 mm)", NULL});
+    cli_opt_add(&s, (cli_opt){"dip", OPT_STRING, Q_NUMBER, &io.dip, "D:L", "dipped joint: depth D over length L (e.g. 1mm:0.6m)", NULL});
+    cli_opt_add(&s, (cli_opt){"joint-density", OPT_DOUBLE, Q_NUMBER, &io.joint_density_per_100m, "N", "joints per 100 m (joints, dips; default 1)", NULL});
+    cli_opt_add(&s, (cli_opt){"wheel-radius", OPT_DOUBLE, Q_LENGTH, &io.wheel_radius_m, "M", "wheel rolling radius R (default 0.46 m)", NULL});
+    cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &io.speed_m_s, "V", "train speed (required)", NULL});
     cli_opt_add(&s, (cli_opt){"tail", OPT_DOUBLE, Q_TIME, &ip.tail_s, "S", "simulated time after the impact (default 0.1 s)", NULL});
     cli_opt_add(&s, (cli_opt){"contact-filter", OPT_STRING, Q_NUMBER, &cf, "ROW", "CNOSSOS contact filter to subtract from the wavelength-band values (default none)", NULL});
     cli_model_options(&m, &s);
@@ -105,15 +177,10 @@ int cli_impact(int argc, char **argv)
     int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, out, cmd.name))) return rc;
-    int nkind = !isnan(flat_len) + (joint != NULL && dip == NULL) + (dip != NULL);
-    if (nkind != 1) {
-        cli_error(cmd.name, "give one of --flat, --joint or --dip (--joint with --dip: a dipped "
-                               "joint with a step)");
-        return WR_EXIT_USAGE;
-    }
-    if (!isnan(flat_len) && cli_opt_given(&s, "joint-density")) {
-        cli_error(cmd.name, "--joint-density applies to --joint and --dip (a flat impacts once "
-                               "per wheel revolution, V/(2 pi R))");
+    wr_error err = {0};
+    wr_impact imp;
+    if (wr_impact_from_options(&io, &imp, &err)) {
+        cli_error(cmd.name, "%s", err.msg);
         return WR_EXIT_USAGE;
     }
     if (cf && !out && !json) {
@@ -122,126 +189,27 @@ int cli_impact(int argc, char **argv)
                                "give one of them", cf);
         return WR_EXIT_USAGE;
     }
-    if (isnan(speed)) {
-        cli_error(cmd.name, "--speed is required");
-        return WR_EXIT_USAGE;
-    }
-    if ((rounded || depth != 0.0) && isnan(flat_len)) {
-        cli_error(cmd.name, "--rounded and --depth apply to a --flat");
-        return WR_EXIT_USAGE;
-    }
-    if (cli_opt_given(&s, "depth") && !(depth > 0)) {
-        cli_error(cmd.name, "--depth %g m: a rounded flat's depth must be positive (omit "
-                               "--depth for that of a new flat of length L/sqrt 2)", depth);
-        return WR_EXIT_USAGE;
-    }
-    if (depth != 0.0 && !rounded) {
-        cli_error(cmd.name, "--depth %g m applies to a --rounded flat", depth);
-        return WR_EXIT_USAGE;
-    }
-    char msg[256], what[160];
-    imp.speed_m_s = speed;
-    imp.joint.wheel_radius_m = R;
-    if (!isnan(flat_len)) {
-        imp.kind = WR_IMPACT_FLAT;
-        imp.flat.kind = rounded ? WR_FLAT_ROUNDED : WR_FLAT_NEW;
-        imp.flat.length_m = flat_len;
-        imp.flat.depth_m = depth;
-        imp.flat.wheel_radius_m = R;
-        snprintf(what, sizeof what, "%s %.4g mm wheel flat", rounded ? "rounded" : "new", 1e3 * flat_len);
-    }
-    if ((joint || dip) && cli_impact_spec(joint, dip, &imp, what, sizeof what, msg, sizeof msg)) {
-        cli_error(cmd.name, "%s", msg);
-        return WR_EXIT_USAGE;
-    }
-    wr_error err = {0};
-    if (wr_impact_check(&imp, &err)) {
-        cli_error(cmd.name, "%s", err.msg);
-        return WR_EXIT_USAGE;
-    }
     wr_cnossos_row A3;
     if (cf && (rc = wr_cnossos_row_load(WR_CNOSSOS_CONTACT_FILTER, cf, NULL, &A3, &err))) {
         cli_error(cmd.name, "--contact-filter: %s", err.msg);
         return cli_exit_code(rc) /* malformed content: 1, unreadable: 2 */;
     }
     if ((rc = cli_model_build(&m, cmd.name))) return rc;
-    wr_model_siso v; /* the model as the impact run takes it: law, track, eq. (1) */
     wr_impact_result r;
-    rc = wr_model_siso_get(m.model, m.sim.dt_s, &v, &err);
-    ip.sim = v.sim;
-    if (!rc)
-        rc = wr_impact_run(&ip, &imp, strcmp(m.contact, "linear") ? &v.law_nl : &v.law_lin,
-                           &v.ops, v.alpha_R, v.alpha_ctx, cf ? A3.value_dB : NULL, &r, &err);
+    ip.sim.dt_s = m.sim.dt_s;
+    rc = wr_model_impact_run(m.model, !strcmp(m.contact, "linear"), &ip, &imp,
+                             cf ? A3.value_dB : NULL, &r, &err);
     cli_model_free(&m);
     if (rc) {
         cli_error(cmd.name, "%s", err.msg);
         return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
     }
     char desc[160];
-    snprintf(desc, sizeof desc, "wrsim impact: %.100s, %.4g km/h, %.4g kN", what, 3.6 * speed,
-             1e-3 * r.load_N);
-    if (out) {
-        wr_cnossos_row row;
-        wr_impact_to_cnossos_row(&r, 1, desc, &row);
-        wr_out o;
-        if (cli_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
-        if (wr_cnossos_row_write(o.fp, &row, cf ? "wrsim (A3 removed)" : "wrsim", &err)) {
-            cli_error(cmd.name, "%s", err.msg);
-            cli_out_abort(&o);
-            return WR_EXIT_FAIL;
-        }
-        if (cli_out_commit(&o, cmd.name)) return WR_EXIT_FAIL;
-    }
-    if (json) {
-        printf("{\n  \"description\": \"%s\",\n  \"speed_m_s\": ", desc);
-        cli_json_num(stdout, r.speed_m_s);
-        printf(",\n  \"load_N\": ");
-        cli_json_num(stdout, r.load_N);
-        printf(",\n  \"impacts_per_100m\": ");
-        cli_json_num(stdout, r.density_per_100m);
-        printf(",\n  \"rate_per_s\": ");
-        cli_json_num(stdout, r.rate_per_s);
-        printf(",\n  \"max_force_N\": ");
-        cli_json_num(stdout, r.max_force_N);
-        printf(",\n  \"max_force_over_load\": ");
-        cli_json_num(stdout, r.max_force_over_load);
-        printf(",\n  \"min_force_N\": ");
-        cli_json_num(stdout, r.min_force_N);
-        printf(",\n  \"loss_of_contact_s\": ");
-        cli_json_num(stdout, r.loss_of_contact_s);
-        printf(",\n  \"separations\": %zu,\n  \"dt_s\": ", r.separations);
-        cli_json_num(stdout, r.dt_s);
-        printf(",\n  \"bands\": [\n");
-        for (int j = 0; j < WR_CNOSSOS_NFREQ; j++) {
-            printf("    {\"f_Hz\": %g, \"force_level_dB_re_1N\": ", r.f_nominal_Hz[j]);
-            cli_json_num(stdout, r.force_level_dB[j]);
-            printf(", \"energy_N2s\": ");
-            cli_json_num(stdout, r.energy_N2s[j]);
-            printf(", \"transfer_dB_re_1N_m\": ");
-            cli_json_num(stdout, r.transfer_dB[j]);
-            printf(", \"roughness_eq_dB_re_1um\": ");
-            cli_json_num(stdout, r.roughness_eq_dB[j]);
-            printf("}%s\n", j + 1 < WR_CNOSSOS_NFREQ ? "," : "");
-        }
-        printf("  ],\n  \"wavelength_bands\": [\n");
-        for (int i = 0; i < WR_CNOSSOS_NLAMBDA; i++) {
-            printf("    {\"lambda_mm\": %g, \"f_image_Hz\": ", wr_cnossos_lambda_nominal_mm(i));
-            cli_json_num(stdout, speed / wr_cnossos_lambda_m(i));
-            printf(", \"roughness_eq_single_dB_re_1um\": ");
-            cli_json_num(stdout, r.roughness_eq_lambda_dB[i]);
-            printf(", \"computed\": %s}%s\n", r.lambda_computed[i] ? "true" : "false",
-                   i + 1 < WR_CNOSSOS_NLAMBDA ? "," : "");
-        }
-        printf("  ]\n}\n");
-    } else {
-        printf("%s: peak force %.6g N (%.3f W), min %.6g N, loss of contact %.4g ms in %zu "
-               "separation(s); %.4g impacts per 100 m (%.4g per s)\n",
-               desc, r.max_force_N, r.max_force_over_load, r.min_force_N, 1e3 * r.loss_of_contact_s,
-               r.separations, r.density_per_100m, r.rate_per_s);
-        printf("  f_Hz  L_F_dB  |F/R|^2_dB  L_R,eq_dB_re_1um\n");
-        for (int j = 0; j < WR_CNOSSOS_NFREQ; j++)
-            printf("%6g %7.2f %10.2f %8.2f\n", r.f_nominal_Hz[j], r.force_level_dB[j],
-                   r.transfer_dB[j], r.roughness_eq_dB[j]);
-    }
+    wr_impact_description(&imp, r.load_N, desc, sizeof desc);
+    if (out && (rc = write_row(out, &r, desc, cf != NULL))) return rc;
+    if (json)
+        write_json(&r, desc);
+    else
+        write_text(&r, desc);
     return plot ? plot_impact(plot, &r, desc) : WR_EXIT_OK;
 }

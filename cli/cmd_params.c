@@ -101,31 +101,24 @@ int cli_params(int argc, char **argv)
         cli_error(cmd.name, "%s", werr.msg);
         return WR_EXIT_USAGE;
     }
+    m.mb = wheels_given ? &mb : NULL; /* the model the studies run: its step limit */
+    m.speed_m_s = NAN;                /* params has no --speed: fixed wheels */
+    mb.time_track_id = WR_TIME_TRACK_AUTO; /* the studies' default (no --time-track here) */
     m.report_only = 1; /* the fit is what it reports, however good */
     if ((rc = cli_model_build(&m, cmd.name))) {
         cli_model_free(&m); /* a failed build may hold the state space */
         return rc;
     }
-    double complex p[WR_TF_MAX_ORDER];
+    wr_model_summary sm; /* u0, K_t, H(s), its poles, RK4's limit (issue 18) */
     wr_error err = {0};
-    wr_tf_poles(&m.tf, p, &err);
-    double H0 = wr_tf_static_gain(&m.tf);
-    double u0, K_t; /* the model's, at its load */
-    wr_model_contact_static(m.model, 0, &u0, &K_t);
-    double f_wc = wr_contact_resonance_Hz(K_t, m.sim.wheel_mass_kg);
-    /* the step: where it comes from, and RK4's limit on this one-wheel model (issue 18) */
-    double lmax = NAN;
-    {
-        static const double zs[2] = {0.0, 0.0}; /* no roughness */
-        const wr_roughness_input r0 = {.samples_m = zs, .n_samples = 2, .sample_dt_s = 1.0};
-        const wr_roughness_input *rough[1] = {&r0};
-        wr_system *sys = NULL;
-        wr_error se = {0};
-        if (!wr_model_system_create(m.model, 0, rough, &sys, &se))
-            wr_system_check_step(sys, m.sim.dt_s, &lmax, &se);
-        wr_system_destroy(sys);
+    if ((rc = wr_model_summary_get(m.model, m.sim.dt_s, &sm, &err))) {
+        cli_error(cmd.name, "%s", err.msg);
+        cli_model_free(&m);
+        return WR_EXIT_FAIL;
     }
-    const double dt_max = lmax > 0 ? WR_SYS_RK4_STABLE_Z / lmax : (double)NAN;
+    const double complex *p = sm.poles;
+    const double H0 = sm.H0_m_N, u0 = sm.u0_m, K_t = sm.K_t_N_m, f_wc = sm.f_contact_Hz;
+    const double lmax = sm.rk4_lambda_max_1_s, dt_max = sm.rk4_dt_max_s;
     const char *dt_from = cli_opt_given(&s, "dt") ? "--dt" : "the paper's step 0.2 s / 20480";
     if (json) {
         printf("{\n  \"load_N\": %.17g,\n  \"wheel_mass_kg\": %.17g,\n  \"hertz_constant_N_m1.5\": %.17g,\n"

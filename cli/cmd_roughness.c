@@ -123,40 +123,6 @@ static void analyse_json(FILE *f, const analyse_opts *a, const wr_rough_profile 
     fprintf(f, "\n  ],\n  \"spike_removal\": false\n}\n");
 }
 
-/* Write the averaged spectrum: spectrum layout (wavelength_m,level_dB_re_1um, what --spectrum
- * FILE reads) or a CNOSSOS-EU roughness table row (what emission --rail-roughness reads). */
-static int analyse_write(FILE *f, const analyse_opts *a, const wr_rough_profile *pr,
-                         const wr_profile_spectrum *ps, wr_error *err)
-{
-    const double lo = 1e3 * ps->lambda_nominal_m[ps->n_bands - 1],
-                 hi = 1e3 * ps->lambda_nominal_m[0];
-    if (!strcmp(a->format, "cnossos")) {
-        wr_rough_spectrum *sp = NULL;
-        int rc = wr_profile_spectrum_to_spectrum(ps, a->file, &sp, err);
-        if (rc) return rc;
-        wr_cnossos_row row;
-        int held = 0;
-        rc = wr_cnossos_row_from_spectrum(WR_CNOSSOS_RAIL_ROUGHNESS, sp, &row, &held, err);
-        wr_rough_spectrum_destroy(sp);
-        if (rc) return rc;
-        snprintf(row.description, sizeof row.description, "measured %.60s: %d line(s), %g..%g mm "
-                 "analysed (%s average), end levels held outside", a->file, pr->n_lines, hi, lo,
-                 a->average);
-        return wr_cnossos_row_write(f, &row, "wrsim roughness --analyse", err);
-    }
-    fprintf(f, "# wrsim roughness --analyse %s: %d line(s), %zu samples at %.6g mm (%.6g m)%s\n",
-            a->file, pr->n_lines, pr->n, 1e3 * pr->dx_m, (double)pr->n * pr->dx_m,
-            pr->resampled ? ", resampled onto its mean interval" : "");
-    fprintf(f, "# 1/3-octave wavelength bands %g .. %g mm; detrended, Hann window, %s average of "
-               "the lines; no spike removal (docs/roughness.md section 6)\n", hi, lo, a->average);
-    fprintf(f, "# Wavelength domain: wavelength_m is the NOMINAL band label (m); level = band "
-               "r.m.s. roughness, 20 log10(r_rms / 1 um).\n");
-    fprintf(f, "wavelength_m,level_dB_re_1um\n");
-    for (int b = 0; b < ps->n_bands; b++)
-        fprintf(f, "%g,%.4f\n", ps->lambda_nominal_m[b], ps->level_dB_re_1um[b]);
-    return WR_OK;
-}
-
 /* --plot of --analyse: every line's band levels and their average against wavelength. */
 static int plot_analyse(const analyse_opts *a, const wr_rough_profile *pr,
                         const wr_profile_spectrum *ps)
@@ -196,17 +162,13 @@ static int analyse_cmd(const char *name, const analyse_opts *a)
     wr_profile_analysis_params_default(&pp);
     if (!isnan(a->lambda_min)) pp.lambda_min_m = a->lambda_min;
     if (!isnan(a->lambda_max)) pp.lambda_max_m = a->lambda_max;
-    if (!strcmp(a->average, "energy")) pp.average = WR_PROFILE_AVERAGE_ENERGY;
-    else if (!strcmp(a->average, "level")) pp.average = WR_PROFILE_AVERAGE_LEVEL;
-    else {
-        cli_error(name, "--average %s: unknown (energy or level)", a->average);
-        return WR_EXIT_USAGE;
-    }
-    if (strcmp(a->format, "spectrum") && strcmp(a->format, "cnossos")) {
-        cli_error(name, "--format %s: unknown (spectrum or cnossos)", a->format);
-        return WR_EXIT_USAGE;
-    }
     wr_error err = {0};
+    int format;
+    if (wr_profile_average_parse(a->average, &pp.average, &err) ||
+        wr_profile_format_parse(a->format, &format, &err)) {
+        cli_error(name, "--%s", err.msg);
+        return WR_EXIT_USAGE;
+    }
     wr_rough_profile *pr = NULL;
     int rc = wr_rough_profile_load(a->file, &lp, &pr, &err);
     wr_profile_spectrum ps;
@@ -216,14 +178,11 @@ static int analyse_cmd(const char *name, const analyse_opts *a)
         wr_rough_profile_destroy(pr);
         return cli_exit_code(rc);
     }
-    for (int b = 0; b < ps.n_bands && (!a->json || a->out); b++)
-        if (!isfinite(ps.level_dB_re_1um[b])) {
-            cli_error(name, "--analyse %s: the %g mm band has no level (a line of zeros, or "
-                         "exactly straight): nothing written", a->file,
-                         1e3 * ps.lambda_nominal_m[b]);
-            wr_rough_profile_destroy(pr);
-            return WR_EXIT_USAGE;
-        }
+    if ((!a->json || a->out) && wr_profile_spectrum_check(&ps, &err)) {
+        cli_error(name, "--analyse %s: %s", a->file, err.msg);
+        wr_rough_profile_destroy(pr);
+        return WR_EXIT_USAGE;
+    }
     fprintf(stderr, "wrsim roughness: %s: %d line(s), %zu samples at %.6g mm (%.6g m); %d bands "
             "%g .. %g mm, %s average\n", a->file, pr->n_lines, pr->n, 1e3 * pr->dx_m,
             (double)pr->n * pr->dx_m, ps.n_bands, 1e3 * ps.lambda_nominal_m[0],
@@ -239,7 +198,7 @@ static int analyse_cmd(const char *name, const analyse_opts *a)
             wr_rough_profile_destroy(pr);
             return WR_EXIT_FAIL;
         }
-        if (analyse_write(o.fp, a, pr, &ps, &err)) {
+        if (wr_profile_spectrum_write(o.fp, a->file, pr, &ps, pp.average, format, &err)) {
             cli_error(name, "%s", err.msg);
             cli_out_abort(&o);
             wr_rough_profile_destroy(pr);
@@ -250,6 +209,92 @@ static int analyse_cmd(const char *name, const analyse_opts *a)
     if (a->json && rc == WR_EXIT_OK) analyse_json(stdout, a, pr, &ps);
     if (rc == WR_EXIT_OK && a->plot) rc = plot_analyse(a, pr, &ps);
     wr_rough_profile_destroy(pr);
+    return rc;
+}
+
+/* --bands: the band spectrum used (f_Hz,level_dB_re_1um) with its r.m.s. in the sidecar. */
+static int bands_cmd(const char *name, const char *out, const char *plot,
+                     const wr_band_spectrum *bs, const wr_random_spectrum_info *info,
+                     int reconstructed)
+{
+    wr_out o, om;
+    int meta = 0, rc;
+    double rms250 = NAN, rmsall = NAN;
+    wr_band_spectrum_rms(bs, 250.0, 1e9, &rms250, NULL);
+    wr_band_spectrum_rms(bs, 0.0, 1e9, &rmsall, NULL);
+    if (cli_out_open(&o, out, name)) return WR_EXIT_FAIL;
+    if ((meta = cli_meta_open(&o, &om, name)) < 0) {
+        cli_out_abort(&o);
+        return WR_EXIT_FAIL;
+    }
+    fprintf(o.fp, "f_Hz,level_dB_re_1um\n");
+    for (int b = 0; b < bs->bands.n; b++)
+        fprintf(o.fp, "%g,%.4f\n", bs->bands.band[b].nominal_Hz, bs->level_dB[b]);
+    if (meta) {
+        meta_head(om.fp, "roughness --bands", info, reconstructed);
+        fprintf(om.fp, ",\n  \"rms_250Hz_up_m\": ");
+        cli_json_num(om.fp, rms250);
+        fprintf(om.fp, ",\n  \"rms_all_bands_m\": ");
+        cli_json_num(om.fp, rmsall);
+        fprintf(om.fp, ",\n  \"bands_extrapolated\": %d,\n  \"columns\": "
+                       "{\"f_Hz\": \"nominal 1/3-octave band centre\", \"level_dB_re_1um\": "
+                       "\"band r.m.s. roughness, 20 log10(r_rms / 1 um)\"}\n}\n",
+                info->n_extrapolated);
+    }
+    fprintf(stderr, "wrsim roughness: rms (bands >= 250 Hz) %.4g um, all bands %.4g um%s\n",
+            rms250 * 1e6, rmsall * 1e6,
+            info->n_extrapolated ? " (some bands extrapolated: end level held)" : "");
+    rc = commit_both(&o, meta ? &om : NULL, name);
+    if (!rc && plot) rc = plot_bands(plot, bs, info, reconstructed);
+    return rc;
+}
+
+/* The series: t_s,roughness_m over n samples (0: one period), the provenance in the sidecar. */
+static int series_cmd(const char *name, const char *out, const char *plot, const char *low,
+                      const wr_band_spectrum *bs, const wr_random_spectrum_info *info,
+                      const wr_synth_params *sp, size_t n, int reconstructed)
+{
+    wr_out o, om;
+    int meta = 0, rc;
+    wr_error err = {0};
+    wr_rough_series *r = NULL;
+    if ((rc = wr_rough_synth(bs, sp, &r, &err))) {
+        cli_error(name, "%s", err.msg);
+        return cli_exit_code(rc);
+    }
+    fprintf(stderr, "wrsim roughness: spectrum %s, seed %u, %zu lines, period %g s, fs %g Hz\n",
+            info->name, sp->seed, r->nlines, r->period_s, r->fs_Hz);
+    if (!n) n = r->n;
+    if (cli_out_open(&o, out, name)) {
+        wr_rough_series_destroy(r);
+        return WR_EXIT_FAIL;
+    }
+    if ((meta = cli_meta_open(&o, &om, name)) < 0) {
+        cli_out_abort(&o);
+        wr_rough_series_destroy(r);
+        return WR_EXIT_FAIL;
+    }
+    fprintf(o.fp, "t_s,roughness_m\n");
+    for (size_t i = 0; i < n; i++)
+        fprintf(o.fp, "%.17g,%.10e\n", (double)i / r->fs_Hz, r->r_m[i % r->n]);
+    if (meta) {
+        meta_head(om.fp, "roughness", info, reconstructed);
+        fprintf(om.fp, ",\n  \"seed\": %u,\n  \"lines\": %zu,\n  \"low_mode\": ", sp->seed,
+                r->nlines);
+        cli_json_str(om.fp, low);
+        const struct { const char *k; double v; } f[] = {{"df_Hz", sp->df_Hz}, {"fs_Hz", r->fs_Hz},
+                                                          {"period_s", r->period_s},
+                                                          {"duration_s", (double)n / r->fs_Hz}};
+        for (size_t i = 0; i < sizeof f / sizeof *f; i++) {
+            fprintf(om.fp, ",\n  \"%s\": ", f[i].k);
+            cli_json_num(om.fp, f[i].v);
+        }
+        fprintf(om.fp, ",\n  \"columns\": {\"t_s\": \"time\", \"roughness_m\": \"roughness, "
+                       "positive = dip\"}\n}\n");
+    }
+    rc = commit_both(&o, meta ? &om : NULL, name);
+    if (!rc && plot) rc = plot_series(plot, r, n, info, sp->seed, reconstructed);
+    wr_rough_series_destroy(r);
     return rc;
 }
 
@@ -337,97 +382,17 @@ int cli_roughness(int argc, char **argv)
     }
     if ((rc = cli_synth_check(&so, cmd.name))) return rc;
     wr_synth_params sp = so.sp;
-    if (!strcmp(low, "keep")) sp.low_mode = WR_SYNTH_LOW_KEEP;
-    else if (!strcmp(low, "zero")) sp.low_mode = WR_SYNTH_LOW_ZERO;
-    else if (!strcmp(low, "redistribute")) sp.low_mode = WR_SYNTH_LOW_REDISTRIBUTE;
-    else {
-        cli_error(cmd.name, "--low-mode %s: unknown (keep, zero or redistribute)", low);
-        return WR_EXIT_USAGE;
-    }
-    if (!isnan(duration) && !(duration > 0 && isfinite(duration))) {
-        cli_error(cmd.name, "--duration %g s: must be positive", duration);
-        return WR_EXIT_USAGE;
-    }
-    if (!isnan(duration) && duration * sp.fs_Hz > 5e7) {
-        cli_error(cmd.name, "--duration %g s: %.3g samples at %g Hz, more than the 5e7 (about "
-                     "1.5 GB of CSV) wrsim writes", duration, duration * sp.fs_Hz, sp.fs_Hz);
+    wr_error err = {0};
+    size_t n; /* samples written (0: one period) */
+    if (wr_synth_low_parse(low, &sp.low_mode, &err) ||
+        wr_rough_duration_samples(duration, sp.fs_Hz, &n, &err)) {
+        cli_error(cmd.name, "--%s", err.msg);
         return WR_EXIT_USAGE;
     }
     wr_band_spectrum bs;
     wr_random_spectrum_info info;
-    wr_error err = {0};
     if ((rc = cli_random_spectrum(cmd.name, spec, speed, fmin, fmax, &bs, &info))) return rc;
     const int reconstructed = wr_random_spectrum_tm852(spec);
-    wr_out o, om;
-    int meta = 0;
-    if (bands) {
-        double rms250 = NAN, rmsall = NAN;
-        wr_band_spectrum_rms(&bs, 250.0, 1e9, &rms250, NULL);
-        wr_band_spectrum_rms(&bs, 0.0, 1e9, &rmsall, NULL);
-        if (cli_out_open(&o, out, cmd.name)) return WR_EXIT_FAIL;
-        if ((meta = cli_meta_open(&o, &om, cmd.name)) < 0) {
-            cli_out_abort(&o);
-            return WR_EXIT_FAIL;
-        }
-        fprintf(o.fp, "f_Hz,level_dB_re_1um\n");
-        for (int b = 0; b < bs.bands.n; b++)
-            fprintf(o.fp, "%g,%.4f\n", bs.bands.band[b].nominal_Hz, bs.level_dB[b]);
-        if (meta) {
-            meta_head(om.fp, "roughness --bands", &info, reconstructed);
-            fprintf(om.fp, ",\n  \"rms_250Hz_up_m\": ");
-            cli_json_num(om.fp, rms250);
-            fprintf(om.fp, ",\n  \"rms_all_bands_m\": ");
-            cli_json_num(om.fp, rmsall);
-            fprintf(om.fp, ",\n  \"bands_extrapolated\": %d,\n  \"columns\": "
-                           "{\"f_Hz\": \"nominal 1/3-octave band centre\", \"level_dB_re_1um\": "
-                           "\"band r.m.s. roughness, 20 log10(r_rms / 1 um)\"}\n}\n",
-                    info.n_extrapolated);
-        }
-        fprintf(stderr, "wrsim roughness: rms (bands >= 250 Hz) %.4g um, all bands %.4g um%s\n",
-                rms250 * 1e6, rmsall * 1e6,
-                info.n_extrapolated ? " (some bands extrapolated: end level held)" : "");
-        rc = commit_both(&o, meta ? &om : NULL, cmd.name);
-        if (!rc && an.plot) rc = plot_bands(an.plot, &bs, &info, reconstructed);
-        return rc;
-    }
-    wr_rough_series *r = NULL;
-    if ((rc = wr_rough_synth(&bs, &sp, &r, &err))) {
-        cli_error(cmd.name, "%s", err.msg);
-        return cli_exit_code(rc);
-    }
-    fprintf(stderr, "wrsim roughness: spectrum %s, seed %u, %zu lines, period %g s, fs %g Hz\n",
-            info.name, sp.seed, r->nlines, r->period_s, r->fs_Hz);
-    size_t n = isnan(duration) ? r->n : (size_t)llround(duration * r->fs_Hz);
-    if (n < 1) n = 1;
-    if (cli_out_open(&o, out, cmd.name)) {
-        wr_rough_series_destroy(r);
-        return WR_EXIT_FAIL;
-    }
-    if ((meta = cli_meta_open(&o, &om, cmd.name)) < 0) {
-        cli_out_abort(&o);
-        wr_rough_series_destroy(r);
-        return WR_EXIT_FAIL;
-    }
-    fprintf(o.fp, "t_s,roughness_m\n");
-    for (size_t i = 0; i < n; i++)
-        fprintf(o.fp, "%.17g,%.10e\n", (double)i / r->fs_Hz, r->r_m[i % r->n]);
-    if (meta) {
-        meta_head(om.fp, "roughness", &info, reconstructed);
-        fprintf(om.fp, ",\n  \"seed\": %u,\n  \"lines\": %zu,\n  \"low_mode\": ", sp.seed,
-                r->nlines);
-        cli_json_str(om.fp, low);
-        const struct { const char *k; double v; } f[] = {{"df_Hz", sp.df_Hz}, {"fs_Hz", r->fs_Hz},
-                                                          {"period_s", r->period_s},
-                                                          {"duration_s", (double)n / r->fs_Hz}};
-        for (size_t i = 0; i < sizeof f / sizeof *f; i++) {
-            fprintf(om.fp, ",\n  \"%s\": ", f[i].k);
-            cli_json_num(om.fp, f[i].v);
-        }
-        fprintf(om.fp, ",\n  \"columns\": {\"t_s\": \"time\", \"roughness_m\": \"roughness, "
-                       "positive = dip\"}\n}\n");
-    }
-    rc = commit_both(&o, meta ? &om : NULL, cmd.name);
-    if (!rc && an.plot) rc = plot_series(an.plot, r, n, &info, sp.seed, reconstructed);
-    wr_rough_series_destroy(r);
-    return rc;
+    return bands ? bands_cmd(cmd.name, out, an.plot, &bs, &info, reconstructed)
+                 : series_cmd(cmd.name, out, an.plot, low, &bs, &info, &sp, n, reconstructed);
 }

@@ -1,7 +1,6 @@
 /* wrsim study: the TM 852 §4 matrix, spectra x loads, non-linear vs linear (Figs 13-15). */
 #include <math.h>
 #include <stdlib.h>
-#include <string.h>
 #include <unistd.h>
 
 #include "plot.h"
@@ -10,8 +9,6 @@
 
 const char cli_study_summary[] =
     "random-roughness study: spectra x loads, NL vs linear (TM 852 Figs 13-15)";
-
-#define MAX_SPECTRA 16
 
 
 /* The library's progress of the grid's runs (cli/progress.h: a terminal or lines). */
@@ -207,6 +204,88 @@ static int plot_study(const char *path, const wr_random_case *cases, int ncase,
     return cli_plot_finish(&p, "study");
 }
 
+/* The grid of spectra x loads on the command's model (one wheel: the lanes) or, mb not NULL, on
+ * a model of the wheels per case (study_mb); WR_EXIT_*. */
+static int run_grid(cli_mb *mb, const cli_model *m, const wr_random_params *rp,
+                    const wr_band_spectrum *bs, int ns, const cli_dlist *loads,
+                    const cli_synth *so, const wr_random_spectrum_info *info, double speed,
+                    wr_random_case *cases, mb_row *mrows, const char *cmd)
+{
+    wr_random_grid grid;
+    wr_random_grid_default(&grid);
+    grid.spectra = bs;
+    grid.nspectra = ns;
+    grid.loads_N = loads->v;
+    grid.nloads = loads->n;
+    grid.synth = so->sp;
+    grid.nrealisations = so->nreal;
+    if (mb) return study_mb(mb, m, rp, &grid, info, speed, cases, mrows, cmd);
+    cli_progress prog;
+    cli_progress_start(&prog, "study", "runs");
+    wr_error err = {0};
+    int rc = wr_random_study_model(m->model, rp, &grid, progress_runs, &prog, cases, &err);
+    if (rc) cli_error(cmd, "%s", err.msg);
+    return rc == WR_EINVAL ? WR_EXIT_USAGE : rc ? WR_EXIT_FAIL : WR_EXIT_OK;
+}
+
+static void warn_unconverged(const wr_random_case *cases, int ncase)
+{
+    int unconverged = 0;
+    for (int c = 0; c < ncase; c++)
+        unconverged += !(cases[c].first.nl.transient_converged && cases[c].first.lin.transient_converged);
+    if (unconverged)
+        fprintf(stderr, "wrsim study: warning: %d case(s) did not meet the transient criterion "
+                        "(transient_converged = 0)\n", unconverged);
+}
+
+/* table.csv on stdout, or into outdir with the bands of every case, wheels.csv (mrows not NULL)
+ * and study.json; WR_OK or WR_EIO (the directory is not committed then). */
+static int write_results(const char *outdir, const wr_random_case *cases, int ncase,
+                         const wr_random_spectrum_info *info, int ns, const cli_synth *so,
+                         const mb_row *mrows, int NW, const char *cmd)
+{
+    const int nreal = so->nreal;
+    const uint32_t seed = so->sp.seed;
+    int rc = WR_OK;
+    wr_out o;
+    if (!outdir) {
+        if (cli_out_open(&o, NULL, cmd)) return WR_EIO;
+        write_table(o.fp, cases, ncase, info, nreal, seed);
+        return cli_out_commit(&o, cmd) ? WR_EIO : WR_OK;
+    }
+    cli_outdir od;
+    if (cli_outdir_open(&od, outdir, WR_OUTDIR_MARKER, cmd)) return WR_EIO;
+    if (cli_outdir_file(&od, "table.csv", &o, cmd)) rc = WR_EIO;
+    else {
+        write_table(o.fp, cases, ncase, info, nreal, seed);
+        if (cli_out_commit(&o, cmd)) rc = WR_EIO;
+    }
+    for (int c = 0; !rc && c < ncase; c++) {
+        const wr_random_case *k = &cases[c];
+        char name[256];
+        snprintf(name, sizeof name, "bands_%s_%.0fN.csv", info[k->spectrum].name, k->load_N);
+        if (cli_outdir_file(&od, name, &o, cmd)) {
+            rc = WR_EIO;
+            break;
+        }
+        cli_random_bands_csv(o.fp, &k->first, nreal > 1 ? &k->stats : NULL, 1, (double)NAN, 0);
+        if (cli_out_commit(&o, cmd)) rc = WR_EIO;
+    }
+    if (!rc && mrows && cli_outdir_file(&od, "wheels.csv", &o, cmd)) rc = WR_EIO;
+    else if (!rc && mrows) {
+        write_wheels(o.fp, mrows, ncase, NW, cases, info);
+        if (cli_out_commit(&o, cmd)) rc = WR_EIO;
+    }
+    if (!rc && cli_outdir_file(&od, "study.json", &o, cmd)) rc = WR_EIO;
+    if (!rc) {
+        write_meta(o.fp, cases, ncase, info, ns, nreal, seed, so);
+        if (cli_out_commit(&o, cmd)) rc = WR_EIO;
+    }
+    if (!rc && cli_outdir_commit(&od, cmd)) rc = WR_EIO;
+    else if (rc) cli_outdir_abort(&od);
+    return rc;
+}
+
 int cli_study(int argc, char **argv)
 {
     static const cli_cmd cmd = {
@@ -272,33 +351,14 @@ int cli_study(int argc, char **argv)
         /* the duration counted in periods of 1/df (d df, as wrsim study always rounded it) */
         rp.analysis_periods = wr_random_analysis_periods(duration * sp.df_Hz, 1.0);
     }
-    wr_band_spectrum bs[MAX_SPECTRA];
-    wr_random_spectrum_info info[MAX_SPECTRA];
+    wr_band_spectrum bs[WR_SPECTRUM_LIST_MAX];
+    wr_random_spectrum_info info[WR_SPECTRUM_LIST_MAX];
     int ns = 0;
-    char list[4096];
-    if (strlen(spectra) >= sizeof list) {
-        cli_error(cmd.name, "--spectra: a list of %zu characters, longer than %zu",
-                     strlen(spectra), sizeof list - 1);
-        return WR_EXIT_USAGE;
-    }
-    snprintf(list, sizeof list, "%s", spectra);
-    size_t ll = strlen(list);
-    if (ll == 0 || list[0] == ',' || list[ll - 1] == ',' || strstr(list, ",,")) {
-        cli_error(cmd.name, "--spectra '%s': empty item in the list", spectra);
-        return WR_EXIT_USAGE;
-    }
-    for (char *save = NULL, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (ns >= MAX_SPECTRA) {
-            cli_error(cmd.name, "--spectra: at most %d spectra", MAX_SPECTRA);
-            return WR_EXIT_USAGE;
-        }
-        if ((rc = cli_random_spectrum(cmd.name, tok, speed, 50, 5000, &bs[ns], &info[ns])))
-            return rc;
-        ns++;
-    }
-    if (ns == 0) {
-        cli_error(cmd.name, "--spectra: empty list");
-        return WR_EXIT_USAGE;
+    wr_error err = {0}; /* the spectra of the list (the library's) */
+    if ((rc = wr_random_spectrum_list(spectra, NULL, speed, 50, 5000, WR_SPECTRUM_LIST_MAX, bs,
+                                      info, &ns, &err))) {
+        cli_error(cmd.name, "%s", err.msg);
+        return cli_exit_code(rc);
     }
     if (outdir && cli_outdir_check(outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
     m.track_only = wheels_given; /* the wheels' models: one per case, in the library */
@@ -315,28 +375,14 @@ int cli_study(int argc, char **argv)
             loads.n, nreal, sp.seed, sp.seed + (uint32_t)(nreal - 1),
             any_tm852(info, ns) ? "; the paper's Fig. 11 spectra are RECONSTRUCTED (model.md 5.4)"
                                 : "");
-    wr_error err = {0};
     const int NW = wheels_given ? mb.wheels : 1;
     mb_row *mrows = wheels_given ? calloc((size_t)ncase * (size_t)NW, sizeof *mrows) : NULL;
-    wr_random_grid grid;
-    wr_random_grid_default(&grid);
-    grid.spectra = bs;
-    grid.nspectra = ns;
-    grid.loads_N = loads.v;
-    grid.nloads = loads.n;
-    grid.synth = sp;
-    grid.nrealisations = nreal;
     if (wheels_given && !mrows) {
         cli_error(cmd.name, "out of memory");
         rc = WR_EXIT_FAIL;
-    } else if (wheels_given) {
-        rc = study_mb(&mb, &m, &rp, &grid, info, speed, cases, mrows, cmd.name);
     } else {
-        cli_progress prog;
-        cli_progress_start(&prog, "study", "runs");
-        rc = wr_random_study_model(m.model, &rp, &grid, progress_runs, &prog, cases, &err);
-        if (rc) cli_error(cmd.name, "%s", err.msg);
-        rc = rc == WR_EINVAL ? WR_EXIT_USAGE : rc ? WR_EXIT_FAIL : WR_EXIT_OK;
+        rc = run_grid(wheels_given ? &mb : NULL, &m, &rp, bs, ns, &loads, &so, info, speed,
+                      cases, mrows, cmd.name);
     }
     if (rc) {
         free(cases);
@@ -344,51 +390,8 @@ int cli_study(int argc, char **argv)
         cli_model_free(&m);
         return rc;
     }
-    int unconverged = 0;
-    for (int c = 0; c < ncase; c++)
-        unconverged += !(cases[c].first.nl.transient_converged && cases[c].first.lin.transient_converged);
-    if (unconverged)
-        fprintf(stderr, "wrsim study: warning: %d case(s) did not meet the transient criterion "
-                        "(transient_converged = 0)\n", unconverged);
-    wr_out o;
-    if (!outdir) {
-        if (cli_out_open(&o, NULL, cmd.name)) rc = WR_EIO;
-        else {
-            write_table(o.fp, cases, ncase, info, nreal, sp.seed);
-            if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
-        }
-    } else {
-        cli_outdir od;
-        if (cli_outdir_open(&od, outdir, WR_OUTDIR_MARKER, cmd.name)) rc = WR_EIO;
-        else if (cli_outdir_file(&od, "table.csv", &o, cmd.name)) rc = WR_EIO;
-        else {
-            write_table(o.fp, cases, ncase, info, nreal, sp.seed);
-            if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
-        }
-        for (int c = 0; !rc && c < ncase; c++) {
-            const wr_random_case *k = &cases[c];
-            char name[256];
-            snprintf(name, sizeof name, "bands_%s_%.0fN.csv", info[k->spectrum].name, k->load_N);
-            if (cli_outdir_file(&od, name, &o, cmd.name)) {
-                rc = WR_EIO;
-                break;
-            }
-            cli_random_bands_csv(o.fp, &k->first, nreal > 1 ? &k->stats : NULL, 1, (double)NAN, 0);
-            if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
-        }
-        if (!rc && wheels_given && cli_outdir_file(&od, "wheels.csv", &o, cmd.name)) rc = WR_EIO;
-        else if (!rc && wheels_given) {
-            write_wheels(o.fp, mrows, ncase, NW, cases, info);
-            if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
-        }
-        if (!rc && cli_outdir_file(&od, "study.json", &o, cmd.name)) rc = WR_EIO;
-        if (!rc) {
-            write_meta(o.fp, cases, ncase, info, ns, nreal, sp.seed, &so);
-            if (cli_out_commit(&o, cmd.name)) rc = WR_EIO;
-        }
-        if (!rc && cli_outdir_commit(&od, cmd.name)) rc = WR_EIO;
-        else if (rc) cli_outdir_abort(&od);
-    }
+    warn_unconverged(cases, ncase);
+    rc = write_results(outdir, cases, ncase, info, ns, &so, mrows, NW, cmd.name);
     if (!rc && plot) rc = plot_study(plot, cases, ncase, info, ns, nreal, sp.seed) ? WR_EIO : 0;
     free(cases);
     free(mrows);

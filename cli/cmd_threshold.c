@@ -12,19 +12,6 @@
 const char cli_threshold_summary[] =
     "where loss of contact or a NL-L difference begins: amplitude, load or speed (bisection)";
 
-static int parse_name(const char *cmd, const char *opt, const char *v, const char *const *names,
-                      int n, int *out)
-{
-    for (int i = 0; i < n; i++)
-        if (v && !strcmp(v, names[i])) {
-            *out = i;
-            return 0;
-        }
-    cli_error(cmd, "--%s %s: unknown (%s%s%s%s%s)", opt, v ? v : "(missing)", names[0],
-                 n > 1 ? ", " : "", n > 1 ? names[1] : "", n > 2 ? " or " : "", n > 2 ? names[2] : "");
-    return -1;
-}
-
 /* --plot: the signed measure g of the search (wrsim/threshold_study.h: > 0 where the condition
  * does not hold) at every run against the parameter, the scan grid and the bisection apart,
  * g = 0 dashed and the bracket found shaded. */
@@ -52,6 +39,92 @@ static int plot_search(const char *path, const wr_threshold_study_result *res, c
                      "points lt 2 pt 5 title 'bisection', \\\n"
                      "     0 with lines lt 7 dt 2 lw 1 title 'threshold (g = 0)'\n", p.csv_name);
     return cli_plot_finish(&p, "threshold");
+}
+
+static const char *what_of(const wr_threshold_study *st)
+{
+    return st->quantity == WR_THRESHOLD_LOSS ? "loss of contact" : "non-linear/linear difference";
+}
+
+/* --json, or the text summary: the bracket found (or none), its midpoint and the runs. */
+static void write_result(const wr_threshold_study *st, const wr_threshold_study_result *res,
+                         int json)
+{
+    const wr_threshold_result *r = &res->bracket;
+    const wr_threshold_params *tp = &res->search;
+    const char *unit = res->unit, *over = wr_threshold_study_over_name(st->over);
+    const char *what = what_of(st);
+    if (json) {
+        printf("{\n  \"quantity\": \"%s\",\n  \"over\": \"%s\",\n  \"unit\": \"%s\",\n"
+               "  \"roughness\": \"%s\",\n  \"level\": ",
+               wr_threshold_study_quantity_name(st->quantity), over, unit,
+               st->random ? "random" : "harmonic");
+        cli_json_num(stdout, st->level);
+        printf(",\n  \"level_unit\": \"%s\",\n  \"found\": %s,\n", res->level_unit,
+               r->found ? "true" : "false");
+        const struct { const char *k; double v; } f[] = {
+            {"bracket_lo", r->lo}, {"bracket_hi", r->hi}, {"value", r->value},
+            {"measure_lo", r->g_lo}, {"measure_hi", r->g_hi}, {"scan_from", tp->from},
+            {"scan_to", tp->to}, {"tol_rel", tp->rel_tol}};
+        for (size_t i = 0; i < sizeof f / sizeof *f; i++) {
+            printf("  \"%s\": ", f[i].k);
+            cli_json_num(stdout, r->found || i >= 5 ? f[i].v : (double)NAN);
+            printf(",\n");
+        }
+        printf("  \"holds_above\": %s,\n  \"runs\": %d,\n  \"scan_runs\": %d,\n"
+               "  \"simulations\": %d\n}\n",
+               r->found && r->holds_above ? "true" : "false", r->runs, r->scan_runs,
+               res->simulations);
+    } else if (r->found) {
+        char lv[64] = " onset";
+        if (st->quantity == WR_THRESHOLD_NLDIFF || st->level > 0)
+            snprintf(lv, sizeof lv, " %s %g %s", st->quantity == WR_THRESHOLD_LOSS ? ">" : "=",
+                     st->level, st->quantity == WR_THRESHOLD_LOSS ? "% of the time" : "dB");
+        printf("%s%s over %s: between %.6g and %.6g %s (midpoint %.6g %s, relative tolerance "
+               "%g; it holds %s)\n  %d runs (%d on the scan grid), %d simulations\n",
+               what, lv, over, r->lo, r->hi, unit, r->value, unit, tp->rel_tol,
+               r->holds_above ? "above" : "below", r->runs, r->scan_runs, res->simulations);
+    } else {
+        printf("%s: no threshold between %g and %g %s (the condition %s throughout); %d runs\n",
+               what, tp->from, tp->to, unit, r->g_from > 0 ? "does not hold" : "holds", r->runs);
+    }
+}
+
+/* The model, the checks that need it and the run into res (the caller's). A WR_EXIT_* code, or
+ * -1 in validation mode (checked, nothing run); the model freed. */
+static int run_study(const char *cmd, cli_model *m, wr_threshold_study *st,
+                     wr_threshold_study_result *res)
+{
+    int rc = cli_model_build(m, cmd);
+    if (rc) return rc;
+    if (st->random) { /* the spectrum must resolve (at the speed, or over the speed range) */
+        wr_band_spectrum a, b;
+        wr_random_spectrum_info info;
+        const int speed = st->over == WR_THRESHOLD_OVER_SPEED;
+        const double V1 = speed ? st->search.from : st->speed_m_s;
+        const double V2 = speed ? st->search.to : st->speed_m_s;
+        if (cli_random_spectrum(cmd, st->spectrum, V1, 50, 5000, &a, &info) ||
+            cli_random_spectrum(cmd, st->spectrum, V2, 50, 5000, &b, &info)) {
+            cli_model_free(m);
+            return WR_EXIT_USAGE;
+        }
+    }
+    st->harmonic.sim = m->sim;
+    st->random_params.sim = m->sim;
+    wr_error err = {0};
+    if (wr_threshold_study_check(m->model, st, &err)) {
+        cli_error(cmd, "%s", err.msg);
+        cli_model_free(m);
+        return WR_EXIT_USAGE;
+    }
+    if (cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
+        cli_model_free(m);
+        return -1;
+    }
+    rc = wr_threshold_study_run(m->model, st, res, &err);
+    cli_model_free(m);
+    if (rc) cli_error(cmd, "%s", err.msg);
+    return rc == WR_OK ? WR_EXIT_OK : rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
 }
 
 int cli_threshold(int argc, char **argv)
@@ -87,28 +160,27 @@ int cli_threshold(int argc, char **argv)
     m.quiet = 0;
     wr_threshold_study st;
     wr_threshold_study_default(&st);
-    wr_threshold_params *tp = &st.search;
-    int quantity_i = 0, over_i = 0;
-    const char *quantity = NULL, *over = NULL;
-    double level = NAN, freq = NAN, amp = NAN, scale = 1.0, wavelength = NAN, speed = NAN;
+    wr_threshold_options o; /* the study as the options give it (NAN, NULL: not given) */
+    wr_threshold_options_default(&o);
+    wr_threshold_params *tp = &o.search;
     int json = 0;
     const char *plot = NULL;
     cli_synth so;
     cli_optset s = {0};
-    cli_opt_add(&s, (cli_opt){"quantity", OPT_STRING, Q_NUMBER, &quantity, "loss-of-contact|nl-difference", "what begins (required)", NULL});
-    cli_opt_add(&s, (cli_opt){"over", OPT_STRING, Q_NUMBER, &over, "amplitude|load|speed", "the parameter varied (required)", NULL});
-    cli_opt_add(&s, (cli_opt){"level", OPT_DOUBLE, Q_NUMBER, &level, "X", "loss of contact: % of the time (default 0: onset); nl-difference: dB (default 1)", NULL});
+    cli_opt_add(&s, (cli_opt){"quantity", OPT_STRING, Q_NUMBER, &o.quantity, "loss-of-contact|nl-difference", "what begins (required)", NULL});
+    cli_opt_add(&s, (cli_opt){"over", OPT_STRING, Q_NUMBER, &o.over, "amplitude|load|speed", "the parameter varied (required)", NULL});
+    cli_opt_add(&s, (cli_opt){"level", OPT_DOUBLE, Q_NUMBER, &o.level, "X", "loss of contact: % of the time (default 0: onset); nl-difference: dB (default 1)", NULL});
     cli_opt_add(&s, (cli_opt){"from", OPT_DOUBLE, Q_NUMBER, &tp->from, "X", "scan start, SI units of --over (default: see above)", NULL});
     cli_opt_add(&s, (cli_opt){"to", OPT_DOUBLE, Q_NUMBER, &tp->to, "X", "scan end (default: see above)", NULL});
     cli_opt_add(&s, (cli_opt){"scan-points", OPT_INT, Q_NUMBER, &tp->scan_points, "N", "scan grid points, both ends included (default 9)", NULL});
     cli_opt_add(&s, (cli_opt){"tol", OPT_DOUBLE, Q_NUMBER, &tp->rel_tol, "X", "relative width of the final bracket (default 1e-3)", NULL});
     cli_opt_add(&s, (cli_opt){"max-runs", OPT_INT, Q_NUMBER, &tp->max_runs, "N", "at most N evaluations (default 100)", NULL});
-    cli_opt_add(&s, (cli_opt){"freq", OPT_DOUBLE, Q_FREQ, &freq, "HZ", "harmonic roughness frequency", NULL});
-    cli_opt_add(&s, (cli_opt){"wavelength", OPT_DOUBLE, Q_LENGTH, &wavelength, "M", "harmonic roughness wavelength (with --over speed)", NULL});
-    cli_opt_add(&s, (cli_opt){"amplitude", OPT_DOUBLE, Q_LENGTH, &amp, "M", "harmonic roughness amplitude R (default Fig. 4's at f)", NULL});
-    cli_opt_add(&s, (cli_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &scale, "X", "factor on the Fig. 4 amplitude (default 1)", NULL});
-    cli_opt_add(&s, (cli_opt){"spectrum", OPT_STRING, Q_NUMBER, &st.spectrum, "NAME|FILE.csv", "random roughness spectrum (as for wrsim random)", NULL});
-    cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &speed, "M/S", "train speed for wavelength-domain spectra", NULL});
+    cli_opt_add(&s, (cli_opt){"freq", OPT_DOUBLE, Q_FREQ, &o.freq_Hz, "HZ", "harmonic roughness frequency", NULL});
+    cli_opt_add(&s, (cli_opt){"wavelength", OPT_DOUBLE, Q_LENGTH, &o.wavelength_m, "M", "harmonic roughness wavelength (with --over speed)", NULL});
+    cli_opt_add(&s, (cli_opt){"amplitude", OPT_DOUBLE, Q_LENGTH, &o.amplitude_m, "M", "harmonic roughness amplitude R (default Fig. 4's at f)", NULL});
+    cli_opt_add(&s, (cli_opt){"amp-scale", OPT_DOUBLE, Q_NUMBER, &o.amp_scale, "X", "factor on the Fig. 4 amplitude (default 1)", NULL});
+    cli_opt_add(&s, (cli_opt){"spectrum", OPT_STRING, Q_NUMBER, &o.spectrum, "NAME|FILE.csv", "random roughness spectrum (as for wrsim random)", NULL});
+    cli_opt_add(&s, (cli_opt){"speed", OPT_DOUBLE, Q_SPEED, &o.speed_m_s, "M/S", "train speed for wavelength-domain spectra", NULL});
     cli_synth_options(&so, &s, 0);
     cli_model_options(&m, &s);
     cli_opt_add(&s, (cli_opt){"t-max", OPT_DOUBLE, Q_TIME, &st.harmonic.t_max_s, "S", "harmonic: give up a run after this simulated time (default 10 s)", NULL});
@@ -117,178 +189,27 @@ int cli_threshold(int argc, char **argv)
     int ex, rc = cli_parse(&cmd, &s, argc, argv, &ex);
     if (rc || ex) return rc;
     if (plot && (rc = cli_plot_check(plot, NULL, cmd.name))) return rc;
-    static const char *const QN[] = {"loss-of-contact", "nl-difference"};
-    static const char *const ON[] = {"amplitude", "load", "speed"};
-    if (parse_name(cmd.name, "quantity", quantity, QN, 2, &quantity_i) ||
-        parse_name(cmd.name, "over", over, ON, 3, &over_i))
-        return WR_EXIT_USAGE;
-    st.quantity = (wr_threshold_quantity)quantity_i;
-    st.over = (wr_threshold_over)over_i;
-    st.random = st.spectrum != NULL;
-    int harmonic_src = !isnan(freq) + !isnan(wavelength);
-    if (st.random == (harmonic_src > 0) || harmonic_src > 1) {
-        cli_error(cmd.name, "give one roughness: --freq HZ or --wavelength M (harmonic), or "
-                               "--spectrum NAME (random)");
-        return WR_EXIT_USAGE;
-    }
-    if (!st.random && (st.over == WR_THRESHOLD_OVER_SPEED) != !isnan(wavelength)) {
-        cli_error(cmd.name, st.over == WR_THRESHOLD_OVER_SPEED
-                                   ? "--over speed with harmonic roughness needs --wavelength M (f = V/lambda)"
-                                   : "--wavelength applies to --over speed (otherwise give --freq)");
-        return WR_EXIT_USAGE;
-    }
-    if (!st.random && st.over == WR_THRESHOLD_OVER_AMPLITUDE && (!isnan(amp) || scale != 1.0)) {
-        cli_error(cmd.name, "--amplitude and --amp-scale: the amplitude is what --over amplitude varies");
-        return WR_EXIT_USAGE;
-    }
-    if (!isnan(amp) && scale != 1.0) {
-        cli_error(cmd.name, "give --amplitude or --amp-scale, not both");
-        return WR_EXIT_USAGE;
-    }
-    if (st.random && (!isnan(amp) || scale != 1.0)) {
-        cli_error(cmd.name, "--amplitude and --amp-scale apply to harmonic roughness");
-        return WR_EXIT_USAGE;
-    }
     static const char *const SYNTH[] = {"seed", "fs", "df"};
-    for (int i = 0; i < 3; i++)
-        if (!st.random && cli_opt_given(&s, SYNTH[i])) {
-            cli_error(cmd.name, "--%s applies to random roughness (--spectrum); harmonic "
-                                   "roughness (--freq, --wavelength) synthesises nothing", SYNTH[i]);
-            return WR_EXIT_USAGE;
-        }
-    if (!st.random && (!isnan(speed))) {
-        cli_error(cmd.name, "--speed applies to --spectrum (harmonic roughness: --freq, or "
-                               "--wavelength with --over speed)");
-        return WR_EXIT_USAGE;
-    }
-    if (st.random && st.over == WR_THRESHOLD_OVER_SPEED && !isnan(speed)) {
-        cli_error(cmd.name, "--speed: the speed is what --over speed varies");
-        return WR_EXIT_USAGE;
-    }
-    if (st.quantity == WR_THRESHOLD_NLDIFF && strcmp(m.contact, "hertz") != 0) {
-        cli_error(cmd.name, "--contact %s: nl-difference compares the Hertz law with its "
-                               "linearisation (both always run)", m.contact);
-        return WR_EXIT_USAGE;
-    }
-    if (st.random && strcmp(m.contact, "hertz") != 0) {
-        cli_error(cmd.name, "--contact %s: random roughness runs the Hertz law (and its "
-                               "linearisation) always", m.contact);
-        return WR_EXIT_USAGE;
-    }
-    if (isnan(level)) level = st.quantity == WR_THRESHOLD_NLDIFF ? 1.0 : 0.0;
-    if (!(level >= 0 && isfinite(level)) || (st.quantity == WR_THRESHOLD_LOSS && level >= 100) ||
-        (st.quantity == WR_THRESHOLD_NLDIFF && !(level > 0))) {
-        cli_error(cmd.name, "--level %g: %s", level,
-                     st.quantity == WR_THRESHOLD_LOSS ? "a percentage of the time, 0 <= level < 100"
-                                          : "a positive difference in dB");
-        return WR_EXIT_USAGE;
-    }
-    double from, to;
-    wr_threshold_study_range(st.random, st.over, &from, &to);
-    if (isnan(tp->from)) tp->from = from;
-    if (isnan(tp->to)) tp->to = to;
+    for (int i = 2; i >= 0; i--)
+        if (cli_opt_given(&s, SYNTH[i])) o.synth_option = SYNTH[i];
+    o.contact = m.contact;
     wr_error err = {0};
-    if (wr_threshold_params_check(tp, &err)) {
+    if (wr_threshold_study_from_options(&o, &st, &err)) {
         cli_error(cmd.name, "%s", err.msg);
-        return WR_EXIT_USAGE;
-    }
-    if (!(fmin(tp->from, tp->to) > 0)) {
-        cli_error(cmd.name, "--from %g, --to %g: the %s must stay positive", tp->from, tp->to, ON[st.over]);
-        return WR_EXIT_USAGE;
-    }
-    if (!isnan(freq) && !(freq > 0 && isfinite(freq))) {
-        cli_error(cmd.name, "--freq %g Hz: must be a positive frequency", freq);
-        return WR_EXIT_USAGE;
-    }
-    if (!isnan(wavelength) && !(wavelength > 0 && isfinite(wavelength))) {
-        cli_error(cmd.name, "--wavelength %g m: must be positive", wavelength);
-        return WR_EXIT_USAGE;
-    }
-    if (!(scale > 0 && isfinite(scale)) || (!isnan(amp) && !(amp > 0 && isfinite(amp)))) {
-        cli_error(cmd.name, "roughness amplitude (--amplitude %g m, --amp-scale %g): must be positive", amp, scale);
         return WR_EXIT_USAGE;
     }
     if (st.random && (rc = cli_synth_check(&so, cmd.name))) return rc;
-    st.level = level;
-    st.linear = st.quantity == WR_THRESHOLD_LOSS && !strcmp(m.contact, "linear");
     st.synth = so.sp;
-    st.freq_Hz = freq;
-    st.wavelength_m = wavelength;
-    st.amplitude_m = amp;
-    st.amp_scale = scale;
-    st.speed_m_s = speed;
-    if ((rc = cli_model_build(&m, cmd.name))) return rc;
-    if (st.random) {
-        /* the spectrum must resolve (at the speed, or over the speed range) */
-        wr_band_spectrum a, b;
-        wr_random_spectrum_info info;
-        double V1 = st.over == WR_THRESHOLD_OVER_SPEED ? tp->from : speed, V2 = st.over == WR_THRESHOLD_OVER_SPEED ? tp->to : speed;
-        if (cli_random_spectrum(cmd.name, st.spectrum, V1, 50, 5000, &a, &info) ||
-            cli_random_spectrum(cmd.name, st.spectrum, V2, 50, 5000, &b, &info)) {
-            cli_model_free(&m);
-            return WR_EXIT_USAGE;
-        }
-    }
-    st.harmonic.sim = m.sim;
-    st.random_params.sim = m.sim;
-    if (wr_threshold_study_check(m.model, &st, &err)) {
-        cli_error(cmd.name, "%s", err.msg);
-        cli_model_free(&m);
-        return WR_EXIT_USAGE;
-    }
-    if (cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
-        cli_model_free(&m);
-        return WR_EXIT_OK;
-    }
     wr_threshold_study_result *res = malloc(sizeof *res);
     if (!res) {
         cli_error(cmd.name, "out of memory");
-        cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
-    rc = wr_threshold_study_run(m.model, &st, res, &err);
-    cli_model_free(&m);
-    if (rc) {
-        cli_error(cmd.name, "%s", err.msg);
-        free(res);
-        return rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
+    rc = run_study(cmd.name, &m, &st, res);
+    if (rc == 0) {
+        write_result(&st, res, json);
+        if (plot) rc = plot_search(plot, res, what_of(&st), wr_threshold_study_over_name(st.over));
     }
-    const wr_threshold_result *r = &res->bracket;
-    const char *unit = res->unit;
-    const char *what = st.quantity == WR_THRESHOLD_LOSS ? "loss of contact" : "non-linear/linear difference";
-    if (json) {
-        printf("{\n  \"quantity\": \"%s\",\n  \"over\": \"%s\",\n  \"unit\": \"%s\",\n"
-               "  \"roughness\": \"%s\",\n  \"level\": ",
-               QN[st.quantity], ON[st.over], unit, st.random ? "random" : "harmonic");
-        cli_json_num(stdout, st.level);
-        printf(",\n  \"level_unit\": \"%s\",\n  \"found\": %s,\n", res->level_unit,
-               r->found ? "true" : "false");
-        const struct { const char *k; double v; } f[] = {
-            {"bracket_lo", r->lo}, {"bracket_hi", r->hi}, {"value", r->value},
-            {"measure_lo", r->g_lo}, {"measure_hi", r->g_hi}, {"scan_from", tp->from},
-            {"scan_to", tp->to}, {"tol_rel", tp->rel_tol}};
-        for (size_t i = 0; i < sizeof f / sizeof *f; i++) {
-            printf("  \"%s\": ", f[i].k);
-            cli_json_num(stdout, r->found || i >= 5 ? f[i].v : (double)NAN);
-            printf(",\n");
-        }
-        printf("  \"holds_above\": %s,\n  \"runs\": %d,\n  \"scan_runs\": %d,\n"
-               "  \"simulations\": %d\n}\n",
-               r->found && r->holds_above ? "true" : "false", r->runs, r->scan_runs, res->simulations);
-    } else if (r->found) {
-        char lv[64] = " onset";
-        if (st.quantity == WR_THRESHOLD_NLDIFF || st.level > 0)
-            snprintf(lv, sizeof lv, " %s %g %s", st.quantity == WR_THRESHOLD_LOSS ? ">" : "=", st.level,
-                     st.quantity == WR_THRESHOLD_LOSS ? "% of the time" : "dB");
-        printf("%s%s over %s: between %.6g and %.6g %s (midpoint %.6g %s, relative tolerance "
-               "%g; it holds %s)\n  %d runs (%d on the scan grid), %d simulations\n",
-               what, lv, ON[st.over], r->lo, r->hi, unit, r->value, unit, tp->rel_tol,
-               r->holds_above ? "above" : "below", r->runs, r->scan_runs, res->simulations);
-    } else {
-        printf("%s: no threshold between %g and %g %s (the condition %s throughout); %d runs\n",
-               what, tp->from, tp->to, unit, r->g_from > 0 ? "does not hold" : "holds", r->runs);
-    }
-    rc = plot ? plot_search(plot, res, what, ON[st.over]) : WR_EXIT_OK;
     free(res);
-    return rc;
+    return rc < 0 ? WR_EXIT_OK : rc;
 }

@@ -328,88 +328,14 @@ void cli_mb_report(const wr_model *model, const char *cmd)
 
 void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind)
 {
-    const wr_model_spec *sp = wr_model_get_spec(o->model);
-    wr_model_fit_report rep;
-    wr_model_fit_report_get(o->model, &rep);
-    fprintf(f, ",\n%s\"n_wheels\": %d,\n%s\"moving\": %s,\n%s\"wheel\": {\"mass_kg\": ", ind,
-            sp->n_wheels, ind, sp->moving ? "true" : "false", ind);
-    cli_json_num(f, sp->wheel.mass_kg);
-    fprintf(f, ", \"modes\": [");
-    for (int k = 0; k < sp->wheel.n_modes; k++) {
-        fprintf(f, "%s{\"f_Hz\": ", k ? ", " : "");
-        cli_json_num(f, sp->wheel.modes[k].f_Hz);
-        fprintf(f, ", \"modal_mass_kg\": ");
-        cli_json_num(f, sp->wheel.modes[k].modal_mass_kg);
-        fprintf(f, ", \"damping_ratio\": ");
-        cli_json_num(f, sp->wheel.modes[k].damping_ratio);
-        fprintf(f, "}");
-    }
-    fprintf(f, "], \"suspension_stiffness_N_m\": ");
-    cli_json_num(f, sp->wheel.k_susp_N_m);
-    fprintf(f, ", \"suspension_damping_N_s_m\": ");
-    cli_json_num(f, sp->wheel.c_susp_N_s_m);
-    fprintf(f, ", \"bogie_mass_kg\": ");
-    cli_json_num(f, sp->wheel.bogie_mass_kg);
-    fprintf(f, "},\n%s\"integrator\": \"%s\"", ind,
-            sp->integrator == WR_INTEGRATOR_EXP ? "exponential" : "rk4");
-    if (rep.ring) {
-        fprintf(f, ",\n%s\"track_time_domain\": {\"kind\": \"ring\", \"length_m\": ", ind);
-        cli_json_num(f, rep.ring_length_m);
-        fprintf(f, ", \"n_modes\": %d, \"n_states\": %d, \"point_rms_dB\": ", rep.n_poles,
-                rep.n_states);
-        cli_json_num(f, rep.rms_dB);
-        fprintf(f, ", \"point_max_dB\": ");
-        cli_json_num(f, rep.max_dB);
-        if (sp->exact && sp->exact->kind == WR_TRACK_FINITE) {
-            fprintf(f, ", \"carries\": \"the infinite discrete track of the same supports\", "
-                       "\"finite_truncation_dB\": ");
-            cli_json_num(f, rep.finite_truncation_dB);
-        }
-        if (rep.ring_reason[0]) {
-            fprintf(f, ", \"chosen_because\": ");
-            cli_json_str(f, rep.ring_reason);
-        }
-        fprintf(f, "}");
-    }
-    if (sp->moving) {
-        static const char *const sn[] = {"C", "B", "SQRT"};
-        fprintf(f, ",\n%s\"speed_m_s\": ", ind);
-        cli_json_num(f, sp->speed_m_s);
-        fprintf(f, ",\n%s\"start_position_m\": ", ind);
-        cli_json_num(f, sp->exact->x_m);
-        if (!rep.ring) fprintf(f, ",\n%s\"moving_split\": \"%s\"", ind, sn[sp->moving_split]);
-    }
-    if (rep.fitted) {
-        fprintf(f, ",\n%s\"track_fit\": {\"kind\": \"%s\", \"n_poles\": %d, \"n_states\": %d, "
-                "\"rms_dB\": ", ind, sp->moving ? "moving-bay" : "mimo-common-poles",
-                rep.n_poles, rep.n_states);
-        cli_json_num(f, rep.rms_dB);
-        fprintf(f, ", \"max_dB\": ");
-        cli_json_num(f, rep.max_dB);
-        if (rep.n_poles_held) fprintf(f, ", \"poles_held\": %d", rep.n_poles_held);
-        if (!sp->moving) {
-            fprintf(f, ", \"n_blocks\": %d, \"decouple_tol\": ", rep.n_blocks);
-            cli_json_num(f, sp->decouple_tol);
-            fprintf(f, ", \"decoupled_max_ratio\": ");
-            cli_json_num(f, rep.decoupled_max_ratio);
-            const wr_passivity_report *p = &rep.passivity;
-            fprintf(f, ", \"passivity\": {\"fmin_Hz\": ");
-            cli_json_num(f, sp->pass_fmin_Hz);
-            fprintf(f, ", \"fmax_Hz\": ");
-            cli_json_num(f, sp->pass_fmax_Hz);
-            fprintf(f, ", \"checked\": %d, \"violations_before\": %d, \"passive\": %s, "
-                    "\"enforced\": %s, \"refused\": %s, \"min_eig_before\": ", p->n_checked,
-                    p->n_violations, p->passive ? "true" : "false",
-                    p->enforced ? "true" : "false", p->refused ? "true" : "false");
-            cli_json_num(f, p->min_eig);
-            fprintf(f, ", \"min_eig_after\": ");
-            cli_json_num(f, p->enforced ? p->min_eig_after : p->min_eig);
-            fprintf(f, ", \"f_worst_Hz\": ");
-            cli_json_num(f, p->f_worst_Hz);
-            fprintf(f, "}");
-        }
-        fprintf(f, "}");
-    }
+    char *buf = NULL;
+    size_t n = 0;
+    wr_error err = {0};
+    int rc = wr_model_json(o->model, ind, NULL, 0, &n, &err);
+    if (!rc && (buf = malloc(n + 1))) rc = wr_model_json(o->model, ind, buf, n + 1, NULL, &err);
+    if (rc || !buf) fprintf(stderr, "wrsim: %s\n", rc ? err.msg : "out of memory");
+    else fprintf(f, ",\n%s%s", ind, buf);
+    free(buf);
 }
 
 /* {"index": j+1, "position_m": .., "load_N": .. (no closing brace) */

@@ -1,5 +1,5 @@
 /*
- * Option tables, unit-suffix parsing (the CLI's only unit conversion), typo suggestions, case
+ * Option tables, unit-suffix parsing (the library's wr_quantity_parse), typo suggestions, case
  * files (INI) and --help for the wrsim CLI.
  */
 #include <ctype.h>
@@ -17,72 +17,15 @@
 
 #include "cli.h"
 
-const char *cli_unit(cli_qty q)
-{
-    static const char *u[] = {"-",   "N",  "kg",   "m",     "s",       "Hz",     "m/s",
-                              "N/m", "N/m^2", "N/m^1.5", "N s/m", "N s/m^2", "kg/m"};
-    return u[q];
-}
+const char *cli_unit(cli_qty q) { return wr_qty_unit((wr_qty)q); }
 
-typedef struct suffix {
-    const char *s;
-    cli_qty q;
-    double factor;
-} suffix;
-
-static const suffix SUFFIXES[] = {
-    {"N", Q_FORCE, 1.0},         {"kN", Q_FORCE, 1e3},        {"MN", Q_FORCE, 1e6},
-    {"kg", Q_MASS, 1.0},         {"t", Q_MASS, 1e3},          {"g", Q_MASS, 1e-3},
-    {"m", Q_LENGTH, 1.0},        {"mm", Q_LENGTH, 1e-3},      {"cm", Q_LENGTH, 1e-2},
-    {"um", Q_LENGTH, 1e-6},      {"µm", Q_LENGTH, 1e-6},      {"nm", Q_LENGTH, 1e-9},
-    {"s", Q_TIME, 1.0},          {"ms", Q_TIME, 1e-3},        {"us", Q_TIME, 1e-6},
-    {"µs", Q_TIME, 1e-6},        {"Hz", Q_FREQ, 1.0},         {"kHz", Q_FREQ, 1e3},
-    {"m/s", Q_SPEED, 1.0},       {"km/h", Q_SPEED, 1.0 / 3.6}, {"mph", Q_SPEED, 0.44704},
-    {"N/m", Q_STIFFNESS, 1.0},   {"kN/m", Q_STIFFNESS, 1e3},  {"MN/m", Q_STIFFNESS, 1e6},
-    {"GN/m", Q_STIFFNESS, 1e9},  {"N/m2", Q_STIFF_PM, 1.0},   {"MN/m2", Q_STIFF_PM, 1e6},
-    {"N/m^2", Q_STIFF_PM, 1.0},  {"MN/m^2", Q_STIFF_PM, 1e6}, {"N/m^1.5", Q_HERTZ, 1.0},
-    {"Ns/m", Q_DAMPING, 1.0},    {"kNs/m", Q_DAMPING, 1e3},   {"Ns/m2", Q_DAMP_PM, 1.0},
-    {"kNs/m2", Q_DAMP_PM, 1e3},  {"kg/m", Q_MASS_PM, 1.0},
-};
-
+/* The library's unit parser (wrsim/units.h), its message into msg. */
 int cli_quantity(const char *text, cli_qty q, double *out, char *msg, size_t n)
 {
-    if (!text || !*text) {
-        snprintf(msg, n, "empty value (expected a number in %s)", cli_unit(q));
-        return -1;
-    }
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(text, &end);
-    int hex = 0; /* strtod also reads hexadecimal ("0x10"): refuse it */
-    for (const char *c = text; c < end; c++) hex |= *c == 'x' || *c == 'X';
-    if (end == text || errno == ERANGE || hex) {
-        snprintf(msg, n, "'%s' is not a decimal number (expected %s)", text,
-                 q == Q_NUMBER ? "a number" : cli_unit(q));
-        return -1;
-    }
-    while (*end == ' ') end++;
-    if (*end) {
-        const suffix *hit = NULL;
-        for (size_t i = 0; i < sizeof SUFFIXES / sizeof *SUFFIXES; i++)
-            if (strcmp(end, SUFFIXES[i].s) == 0) hit = &SUFFIXES[i];
-        if (!hit) {
-            snprintf(msg, n, "'%s': unknown unit '%s' (expected %s)", text, end, cli_unit(q));
-            return -1;
-        }
-        if (hit->q != q) {
-            snprintf(msg, n, "'%s': unit '%s' is not a unit of %s", text, end, cli_unit(q));
-            return -1;
-        }
-        v *= hit->factor;
-    }
-    if (isnan(v)) {
-        snprintf(msg, n, "'%s' is NaN (expected %s%s)", text, q == Q_NUMBER ? "a number" : "a number in ",
-                 q == Q_NUMBER ? "" : cli_unit(q));
-        return -1;
-    }
-    *out = v;
-    return 0;
+    wr_error err = {0};
+    if (wr_quantity_parse(text, (wr_qty)q, out, &err) == WR_OK) return 0;
+    snprintf(msg, n, "%s", err.msg);
+    return -1;
 }
 
 void cli_opt_add(cli_optset *s, cli_opt o)

@@ -23,7 +23,6 @@
 typedef struct track_opt {
     int param;        /* wr_track_param */
     cli_opt_type type; /* OPT_DOUBLE, OPT_INT or OPT_STRING */
-    cli_qty qty;
     const char *arg, *help;
     int fit;          /* a fitting option (added only with_fit) */
     char check;       /* doubles: 'P' finite > 0, 'N' finite >= 0; ints: lo..hi; 0: none */
@@ -31,40 +30,40 @@ typedef struct track_opt {
 } track_opt;
 
 static const track_opt TRACK_OPTS[] = {
-    {WR_TRACK_P_RAIL, OPT_STRING, Q_NUMBER, "NAME", "rail section: TM852 (Table 1, default), UIC60, 60E1, UIC54 or 54E1 (each its own A and I; EN/UIC values as commonly quoted, not checked against the standards: docs/track.md)", 0, 0, 0, 0},
-    {WR_TRACK_P_BEAM, OPT_STRING, Q_NUMBER, "timoshenko|euler", "rail beam theory (default timoshenko)", 0, 0, 0, 0},
-    {WR_TRACK_P_RAIL_E, OPT_DOUBLE, Q_NUMBER, "PA", "rail Young's modulus, overriding --rail (default 2.1e11 Pa)", 0, 'P', 0, 0},
-    {WR_TRACK_P_RAIL_G, OPT_DOUBLE, Q_NUMBER, "PA", "rail shear modulus, Timoshenko only (default 0.77e11 Pa TM852, 0.81e11 Pa others)", 0, 'P', 0, 0},
-    {WR_TRACK_P_RAIL_DENSITY, OPT_DOUBLE, Q_NUMBER, "KG/M3", "rail density (default 7850 kg/m^3)", 0, 'P', 0, 0},
-    {WR_TRACK_P_RAIL_AREA, OPT_DOUBLE, Q_NUMBER, "M2", "rail cross-section area, overriding --rail (TM852 7.69e-3 m^2)", 0, 'P', 0, 0},
-    {WR_TRACK_P_RAIL_I, OPT_DOUBLE, Q_NUMBER, "M4", "rail second moment of area, vertical bending (TM852 30.55e-6 m^4)", 0, 'P', 0, 0},
-    {WR_TRACK_P_RAIL_KAPPA, OPT_DOUBLE, Q_NUMBER, "K", "rail shear coefficient kappa, Timoshenko only (default 0.4)", 0, 'P', 0, 0},
-    {WR_TRACK_P_RAIL_MASS, OPT_DOUBLE, Q_MASS_PM, "KG/M", "rail mass per metre when it is not density x area (default density x area)", 0, 'P', 0, 0},
-    {WR_TRACK_P_RAIL_ETA, OPT_DOUBLE, Q_NUMBER, "ETA", "rail loss factor (default 0.01; 0 allowed)", 0, 'N', 0, 0},
-    {WR_TRACK_P_RAIL_DAMPING, OPT_DOUBLE, Q_DAMP_PM, "NS/M2", "rail viscous damping per metre, beside the loss factor (default 0)", 0, 'N', 0, 0},
-    {WR_TRACK_P_SUPPORTS, OPT_INT, Q_NUMBER, "1|2", "support layers: 2 = pad-sleeper-ballast (default), 1 = pad on rigid base", 0, 'I', 1, 2},
-    {WR_TRACK_P_PAD_K, OPT_DOUBLE, Q_STIFF_PM, "N/m2", "pad stiffness per metre (default 5.83e8 N/m^2)", 0, 'P', 0, 0},
-    {WR_TRACK_P_PAD_ETA, OPT_DOUBLE, Q_NUMBER, "ETA", "pad loss factor (default 0.25)", 0, 'N', 0, 0},
-    {WR_TRACK_P_PAD_C, OPT_DOUBLE, Q_DAMP_PM, "Ns/m2", "pad viscous damping per metre (default 0)", 0, 'N', 0, 0},
-    {WR_TRACK_P_SLEEPER_M, OPT_DOUBLE, Q_MASS_PM, "KG/M", "sleeper mass per metre of rail (default 270 kg/m)", 0, 'N', 0, 0},
-    {WR_TRACK_P_BALLAST_K, OPT_DOUBLE, Q_STIFF_PM, "N/m2", "ballast stiffness per metre (default 8.33e7 N/m^2)", 0, 'P', 0, 0},
-    {WR_TRACK_P_BALLAST_ETA, OPT_DOUBLE, Q_NUMBER, "ETA", "ballast loss factor (default 1.0)", 0, 'N', 0, 0},
-    {WR_TRACK_P_BALLAST_C, OPT_DOUBLE, Q_DAMP_PM, "Ns/m2", "ballast viscous damping per metre (default 0)", 0, 'N', 0, 0},
-    {WR_TRACK_P_SUPPORT_DAMPING, OPT_STRING, Q_NUMBER, "hysteretic|causal", "support layers' damping: hysteretic K(1 + i eta) (TM 852, default) or causal, a relaxation model of the same loss factors that the ring time-domain track carries exactly (docs/track.md)", 0, 0, 0, 0},
-    {WR_TRACK_P_PAD_K_SUPPORT, OPT_DOUBLE, Q_STIFFNESS, "N/M", "discrete/finite: pad stiffness per support, instead of --pad-stiffness x spacing", 0, 'P', 0, 0},
-    {WR_TRACK_P_PAD_C_SUPPORT, OPT_DOUBLE, Q_DAMPING, "NS/M", "discrete/finite: pad viscous damping per support", 0, 'N', 0, 0},
-    {WR_TRACK_P_SLEEPER_M_SUPPORT, OPT_DOUBLE, Q_MASS, "KG", "discrete/finite: sleeper mass per support (half sleeper for one rail)", 0, 'N', 0, 0},
-    {WR_TRACK_P_BALLAST_K_SUPPORT, OPT_DOUBLE, Q_STIFFNESS, "N/M", "discrete/finite: ballast stiffness per support", 0, 'P', 0, 0},
-    {WR_TRACK_P_BALLAST_C_SUPPORT, OPT_DOUBLE, Q_DAMPING, "NS/M", "discrete/finite: ballast viscous damping per support", 0, 'N', 0, 0},
-    {WR_TRACK_P_SPACING, OPT_DOUBLE, Q_LENGTH, "M", "sleeper spacing d of the discrete and finite tracks (default 0.6 m)", 0, 'P', 0, 0},
-    {WR_TRACK_P_POSITION, OPT_STRING, Q_LENGTH, "midspan|sleeper|X", "discrete/finite track: force position in the bay (X in m from a sleeper; default midspan)", 0, 0, 0, 0},
-    {WR_TRACK_P_N_SUPPORTS, OPT_INT, Q_NUMBER, "N", "finite track: number of supports, centred on the force (default 201, at most 2001)", 0, 'I', 1, WR_TRACK_FINITE_MAX_SUPPORTS},
-    {WR_TRACK_P_FIT_METHOD, OPT_STRING, Q_NUMBER, "invfreqs|vf", "how a receptance is fitted for the time domain (default invfreqs; vf for discrete, finite)", 1, 0, 0, 0},
-    {WR_TRACK_P_FIT_NUM, OPT_INT, Q_NUMBER, "M", "numerator order of the fit (default n - 1)", 1, 'I', 0, WR_TF_MAX_ORDER - 1},
-    {WR_TRACK_P_FIT_DEN, OPT_INT, Q_NUMBER, "N", "denominator order of the fit (default 4; discrete, finite 16)", 1, 'I', 1, WR_TF_MAX_ORDER},
-    {WR_TRACK_P_FIT_FMIN, OPT_DOUBLE, Q_FREQ, "HZ", "lowest fitted frequency (default 50 Hz)", 1, 'P', 0, 0},
-    {WR_TRACK_P_FIT_FMAX, OPT_DOUBLE, Q_FREQ, "HZ", "highest fitted frequency (default 5000 Hz)", 1, 'P', 0, 0},
-    {WR_TRACK_P_FIT_POINTS, OPT_INT, Q_NUMBER, "N", "log-spaced points fitted (default 300; a measured CSV is fitted at its own points)", 1, 'I', 8, 100000},
+    {WR_TRACK_P_RAIL, OPT_STRING, "NAME", "rail section: TM852 (Table 1, default), UIC60, 60E1, UIC54 or 54E1 (each its own A and I; EN/UIC values as commonly quoted, not checked against the standards: docs/track.md)", 0, 0, 0, 0},
+    {WR_TRACK_P_BEAM, OPT_STRING, "timoshenko|euler", "rail beam theory (default timoshenko)", 0, 0, 0, 0},
+    {WR_TRACK_P_RAIL_E, OPT_DOUBLE, "PA", "rail Young's modulus, overriding --rail (default 2.1e11 Pa)", 0, 'P', 0, 0},
+    {WR_TRACK_P_RAIL_G, OPT_DOUBLE, "PA", "rail shear modulus, Timoshenko only (default 0.77e11 Pa TM852, 0.81e11 Pa others)", 0, 'P', 0, 0},
+    {WR_TRACK_P_RAIL_DENSITY, OPT_DOUBLE, "KG/M3", "rail density (default 7850 kg/m^3)", 0, 'P', 0, 0},
+    {WR_TRACK_P_RAIL_AREA, OPT_DOUBLE, "M2", "rail cross-section area, overriding --rail (TM852 7.69e-3 m^2)", 0, 'P', 0, 0},
+    {WR_TRACK_P_RAIL_I, OPT_DOUBLE, "M4", "rail second moment of area, vertical bending (TM852 30.55e-6 m^4)", 0, 'P', 0, 0},
+    {WR_TRACK_P_RAIL_KAPPA, OPT_DOUBLE, "K", "rail shear coefficient kappa, Timoshenko only (default 0.4)", 0, 'P', 0, 0},
+    {WR_TRACK_P_RAIL_MASS, OPT_DOUBLE, "KG/M", "rail mass per metre when it is not density x area (default density x area)", 0, 'P', 0, 0},
+    {WR_TRACK_P_RAIL_ETA, OPT_DOUBLE, "ETA", "rail loss factor (default 0.01; 0 allowed)", 0, 'N', 0, 0},
+    {WR_TRACK_P_RAIL_DAMPING, OPT_DOUBLE, "NS/M2", "rail viscous damping per metre, beside the loss factor (default 0)", 0, 'N', 0, 0},
+    {WR_TRACK_P_SUPPORTS, OPT_INT, "1|2", "support layers: 2 = pad-sleeper-ballast (default), 1 = pad on rigid base", 0, 'I', 1, 2},
+    {WR_TRACK_P_PAD_K, OPT_DOUBLE, "N/m2", "pad stiffness per metre (default 5.83e8 N/m^2)", 0, 'P', 0, 0},
+    {WR_TRACK_P_PAD_ETA, OPT_DOUBLE, "ETA", "pad loss factor (default 0.25)", 0, 'N', 0, 0},
+    {WR_TRACK_P_PAD_C, OPT_DOUBLE, "Ns/m2", "pad viscous damping per metre (default 0)", 0, 'N', 0, 0},
+    {WR_TRACK_P_SLEEPER_M, OPT_DOUBLE, "KG/M", "sleeper mass per metre of rail (default 270 kg/m)", 0, 'N', 0, 0},
+    {WR_TRACK_P_BALLAST_K, OPT_DOUBLE, "N/m2", "ballast stiffness per metre (default 8.33e7 N/m^2)", 0, 'P', 0, 0},
+    {WR_TRACK_P_BALLAST_ETA, OPT_DOUBLE, "ETA", "ballast loss factor (default 1.0)", 0, 'N', 0, 0},
+    {WR_TRACK_P_BALLAST_C, OPT_DOUBLE, "Ns/m2", "ballast viscous damping per metre (default 0)", 0, 'N', 0, 0},
+    {WR_TRACK_P_SUPPORT_DAMPING, OPT_STRING, "hysteretic|causal", "support layers' damping: hysteretic K(1 + i eta) (TM 852, default) or causal, a relaxation model of the same loss factors that the ring time-domain track carries exactly (docs/track.md)", 0, 0, 0, 0},
+    {WR_TRACK_P_PAD_K_SUPPORT, OPT_DOUBLE, "N/M", "discrete/finite: pad stiffness per support, instead of --pad-stiffness x spacing", 0, 'P', 0, 0},
+    {WR_TRACK_P_PAD_C_SUPPORT, OPT_DOUBLE, "NS/M", "discrete/finite: pad viscous damping per support", 0, 'N', 0, 0},
+    {WR_TRACK_P_SLEEPER_M_SUPPORT, OPT_DOUBLE, "KG", "discrete/finite: sleeper mass per support (half sleeper for one rail)", 0, 'N', 0, 0},
+    {WR_TRACK_P_BALLAST_K_SUPPORT, OPT_DOUBLE, "N/M", "discrete/finite: ballast stiffness per support", 0, 'P', 0, 0},
+    {WR_TRACK_P_BALLAST_C_SUPPORT, OPT_DOUBLE, "NS/M", "discrete/finite: ballast viscous damping per support", 0, 'N', 0, 0},
+    {WR_TRACK_P_SPACING, OPT_DOUBLE, "M", "sleeper spacing d of the discrete and finite tracks (default 0.6 m)", 0, 'P', 0, 0},
+    {WR_TRACK_P_POSITION, OPT_STRING, "midspan|sleeper|X", "discrete/finite track: force position in the bay (X in m from a sleeper; default midspan)", 0, 0, 0, 0},
+    {WR_TRACK_P_N_SUPPORTS, OPT_INT, "N", "finite track: number of supports, centred on the force (default 201, at most 2001)", 0, 'I', 1, WR_TRACK_FINITE_MAX_SUPPORTS},
+    {WR_TRACK_P_FIT_METHOD, OPT_STRING, "invfreqs|vf", "how a receptance is fitted for the time domain (default invfreqs; vf for discrete, finite)", 1, 0, 0, 0},
+    {WR_TRACK_P_FIT_NUM, OPT_INT, "M", "numerator order of the fit (default n - 1)", 1, 'I', 0, WR_TF_MAX_ORDER - 1},
+    {WR_TRACK_P_FIT_DEN, OPT_INT, "N", "denominator order of the fit (default 4; discrete, finite 16)", 1, 'I', 1, WR_TF_MAX_ORDER},
+    {WR_TRACK_P_FIT_FMIN, OPT_DOUBLE, "HZ", "lowest fitted frequency (default 50 Hz)", 1, 'P', 0, 0},
+    {WR_TRACK_P_FIT_FMAX, OPT_DOUBLE, "HZ", "highest fitted frequency (default 5000 Hz)", 1, 'P', 0, 0},
+    {WR_TRACK_P_FIT_POINTS, OPT_INT, "N", "log-spaced points fitted (default 300; a measured CSV is fitted at its own points)", 1, 'I', 8, 100000},
 };
 #define N_TRACK_OPTS (sizeof TRACK_OPTS / sizeof TRACK_OPTS[0])
 
@@ -91,10 +90,10 @@ static int apply_track_opt(const cli_opt *o, const char *val, char *msg, size_t 
     int rc;
     if (d->type == OPT_DOUBLE) {
         double v;
-        if (cli_quantity(val, d->qty, &v, msg, n)) return -1;
+        if (cli_quantity(val, (cli_qty)wr_track_param_qty(d->param), &v, msg, n)) return -1;
         if (!isfinite(v) || (d->check == 'P' && !(v > 0)) || (d->check == 'N' && !(v >= 0))) {
             snprintf(msg, n, "must be a finite number %s 0 (%s)", d->check == 'P' ? ">" : ">=",
-                     cli_unit(d->qty));
+                     cli_unit((cli_qty)wr_track_param_qty(d->param)));
             return -1;
         }
         rc = wr_track_spec_set(t, o->name, v, &err);
@@ -133,7 +132,7 @@ void cli_track_options(cli_track_opts *t, cli_optset *s, int with_fit)
     for (size_t i = 0; i < N_TRACK_OPTS; i++) {
         const track_opt *d = &TRACK_OPTS[i];
         if (d->fit && !with_fit) continue;
-        cli_opt_add(s, (cli_opt){wr_track_param_name(d->param), OPT_FN, d->qty, t, d->arg, d->help,
+        cli_opt_add(s, (cli_opt){wr_track_param_name(d->param), OPT_FN, (cli_qty)wr_track_param_qty(d->param), t, d->arg, d->help,
                                apply_track_opt});
     }
 }

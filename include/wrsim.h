@@ -8,6 +8,7 @@
 
 #include "wrsim/common.h"
 #include "wrsim/atomic.h"
+#include "wrsim/units.h"
 #include "wrsim/lti.h"
 #include "wrsim/contact.h"
 #include "wrsim/bands.h"

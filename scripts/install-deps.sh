@@ -7,9 +7,13 @@ PKGS="build-essential cmake pkg-config libfftw3-dev liblapacke-dev libopenblas-d
 libcmocka-dev libinih-dev libcjson-dev libgsl-dev gnuplot-nox fonts-dejavu-core python3 \
 libcsv-dev zlib1g-dev libopenmpi-dev openmpi-bin \
 python3-numpy python3-pytest python3-setuptools python3-wheel python3-pip python3-venv \
+python3-matplotlib python3-pandas jupyter-nbconvert python3-ipykernel \
 help2man"
 # (libcsv .. openmpi-bin: wrsim batch, its case tables, journal CRC and MPI ranks;
-#  python3-* and help2man: the Python package in python/ and its tests; man pages)
+#  python3-* and help2man: the Python package in python/ and its tests; man pages;
+#  python3-matplotlib, python3-pandas: wrsim.plot and Result.to_frame, optional for users;
+#  jupyter-nbconvert, python3-ipykernel: the tour notebook python/examples/tour.ipynb, which
+#  make test executes)
 [ $# -gt 0 ] && PKGS="$*"
 missing=""
 for p in $PKGS; do

@@ -102,4 +102,12 @@ if(NOT WRSIM_SANITIZE)
                                ${CMAKE_SOURCE_DIR}/python/tests)
   set_tests_properties(python PROPERTIES TIMEOUT 300 ENVIRONMENT
     "OMP_NUM_THREADS=2;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;WRSIM_LIBRARY=$<TARGET_FILE:wrsim_shared>;WRSIM_CLI=$<TARGET_FILE:wrsim_cli>;WRSIM_DATA=${CMAKE_SOURCE_DIR}/data")
+  # The tour notebook (python/examples/tour.ipynb) executed cell by cell: any error fails
+  # (Debian jupyter-nbconvert and python3-ipykernel, installed by scripts/install-deps.sh).
+  add_test(NAME python_notebook COMMAND ${WRSIM_PYTHON3} -m nbconvert --to notebook --execute
+                                        --ExecutePreprocessor.timeout=600
+                                        --output-dir ${CMAKE_CURRENT_BINARY_DIR}/notebook
+                                        ${CMAKE_SOURCE_DIR}/python/examples/tour.ipynb)
+  set_tests_properties(python_notebook PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "OMP_NUM_THREADS=2;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;WRSIM_LIBRARY=$<TARGET_FILE:wrsim_shared>;WRSIM_DATA=${CMAKE_SOURCE_DIR}/data")
 endif()

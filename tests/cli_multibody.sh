@@ -201,7 +201,7 @@ head -1 "$T/sw2.csv" | grep -q ',max_force_nl_2_N,max_force_lin_2_N,max_force_eq
 "$W" study --loads 50kN --spectra corrugated --track continuous --wheels 2 --axle-spacing 2.5 \
   --out "$T/st" >/dev/null 2>&1
 [ "$(wc -l <"$T/st/wheels.csv")" = 3 ] && ok || bad "study wheels.csv"
-"$W" params --wheels 2 --axle-spacing 2.5 --loads 50kN,60kN --bogie-mass 5000 \
+"$W" params --track continuous --wheels 2 --axle-spacing 2.5 --loads 50kN,60kN --bogie-mass 5000 \
   --suspension-stiffness 1e6 | grep -q 'wheel 2  at        2.5 m   load 60000 N' && ok || bad "params wheels"
 "$W" random --spectrum corrugated --track continuous --wheels 2 --axle-spacing 2.5 \
   --realisations 2 --json >"$T/rr.json" 2>/dev/null

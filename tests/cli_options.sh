@@ -160,7 +160,7 @@ study suspension-damping 1e3 usage
 study bogie-mass 5000 usage
 params wheels 2 usage
 params axle-spacing 2.5 usage
-params wheel-positions 0,2.5 change
+params wheel-positions 0,2.5 change --track continuous
 params loads 30kN change
 params wheel-modes @T@/no-such-modes.csv fail
 params suspension-stiffness 1e6 usage

@@ -34,7 +34,17 @@ static void settings_are_checked_by_name(void **state)
     assert_int_equal(wr_api_set(a, "supports", 1.5, &err), WR_EINVAL);
     assert_non_null(strstr(err.msg, "supports"));
     assert_int_equal(wr_api_set(a, "track", 3.0, &err), WR_EINVAL);
-    assert_int_equal(wr_api_set_text(a, "load", "25kN", &err), WR_EINVAL);
+    /* a number as text takes its unit, as the CLI's option (wrsim/units.h) */
+    assert_int_equal(wr_api_set_text(a, "load", "25kX", &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "setting 'load': '25kX': unknown unit 'kX' (expected N)"));
+    assert_int_equal(wr_api_set_text(a, "load", "25km/h", &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "unit 'km/h' is not a unit of N"));
+    assert_int_equal(wr_api_set_text(a, "load", "50kN", &err), WR_OK);
+    double pv[32];
+    assert_true(wr_api_params_nkeys() <= 32);
+    assert_int_equal(wr_api_params(a, pv, &err), WR_OK);
+    assert_string_equal(wr_api_params_key(0), "load_N");
+    assert_true(pv[0] == 50e3); /* exactly: 50 x 1e3 */
     assert_int_equal(wr_api_set_array(a, "track-a", 0, NULL, &err), WR_EINVAL);
     assert_int_equal(wr_api_set_text(a, "track", "bumpy", &err), WR_OK);
     double v[64];

@@ -341,6 +341,86 @@ static void joint_trajectory_follows_the_rail_edges(void **state)
     assert_non_null(strstr(err.msg, "could not follow"));
 }
 
+/* The impact as `wrsim impact`'s options give it: the specs parse with units, the options'
+ * rules refuse with the option, its value and unit, and the words describe the impact. */
+static void impact_options_parse_with_units_and_refuse_naming_the_option(void **state)
+{
+    (void)state;
+    wr_impact imp;
+    wr_error err = {0};
+    wr_impact_default(&imp);
+    assert_int_equal(wr_impact_parse("step:-1mm:8mm", NULL, &imp, &err), WR_OK);
+    assert_int_equal(imp.kind, WR_IMPACT_JOINT);
+    NEAR(imp.joint.height_m, -1e-3, 0);
+    NEAR(imp.joint.gap_m, 8e-3, 0);
+    wr_impact_default(&imp);
+    assert_int_equal(wr_impact_parse("step:2.385mm", "1.5mm:0.75m", &imp, &err), WR_OK);
+    assert_int_equal(imp.kind, WR_IMPACT_DIP);
+    assert_true(imp.dip_with_joint);
+    NEAR(imp.joint.gap_m, 5e-3, 0); /* the default gap kept */
+    NEAR(imp.dip.depth_m, 1.5e-3, 0);
+    NEAR(imp.dip.length_m, 0.75, 0);
+    char w[160];
+    wr_impact_describe(&imp, w, sizeof w);
+    assert_string_equal(w, "dipped joint 1.5 mm over 0.75 m with a +2.38 mm step");
+    const struct { const char *joint, *dip, *msg; } bad[] = {
+        {"2mm", NULL, "--joint 2mm: expected step:H[:GAP], e.g. step:2mm or step:-1mm:10mm"},
+        {"step:2kN", NULL, "--joint step:2kN: '2kN': unit 'kN' is not a unit of m"},
+        {"step:1mm:x", NULL, "--joint step:1mm:x: 'x' is not a decimal number (expected m)"},
+        {NULL, "5mm", "--dip 5mm: expected D:L, e.g. 1mm:0.6m"},
+        {NULL, "1mm:2kg", "--dip 1mm:2kg: expected D:L, e.g. 1mm:0.6m"},
+        {NULL, "1xx:0.6m", "--dip 1xx:0.6m: expected D:L, e.g. 1mm:0.6m: '1xx': unknown unit 'xx' "
+                           "(expected m)"}};
+    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+        wr_impact_default(&imp);
+        assert_int_equal(wr_impact_parse(bad[i].joint, bad[i].dip, &imp, &err), WR_EINVAL);
+        assert_string_equal(err.msg, bad[i].msg);
+    }
+    /* the options */
+    wr_impact_options o;
+    wr_impact_options_default(&o);
+    o.speed_m_s = 30.0;
+    assert_int_equal(wr_impact_from_options(&o, &imp, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "give one of --flat, --joint or --dip"));
+    o.flat_m = 0.0425;
+    o.rounded = 1;
+    o.depth_m = 0.2e-3;
+    o.wheel_radius_m = 0.5;
+    assert_int_equal(wr_impact_from_options(&o, &imp, &err), WR_OK);
+    assert_true(imp.kind == WR_IMPACT_FLAT && imp.flat.kind == WR_FLAT_ROUNDED);
+    NEAR(imp.flat.length_m, 0.0425, 0);
+    NEAR(imp.flat.depth_m, 0.2e-3, 0);
+    NEAR(imp.flat.wheel_radius_m, 0.5, 0);
+    NEAR(imp.speed_m_s, 30.0, 0);
+    char d[160];
+    wr_impact_description(&imp, 27.5e3, d, sizeof d);
+    assert_string_equal(d, "wrsim impact: rounded 42.5 mm wheel flat, 108 km/h, 27.5 kN");
+    const struct {
+        double flat, depth, density, speed;
+        int rounded;
+        const char *joint, *msg;
+    } ko[] = {
+        {0.05, NAN, 2.0, 30, 0, NULL, "--joint-density applies to --joint and --dip"},
+        {0.05, NAN, NAN, NAN, 0, NULL, "--speed is required"},
+        {NAN, NAN, NAN, 30, 1, "step:1mm", "--rounded and --depth apply to a --flat"},
+        {0.05, 0.0, NAN, 30, 1, NULL, "--depth 0 m: a rounded flat's depth must be positive"},
+        {0.05, 1e-4, NAN, 30, 0, NULL, "--depth 0.0001 m applies to a --rounded flat"},
+        {NAN, NAN, 0.0, 30, 0, "step:1mm", "joint density = 0 joints per 100 m"},
+        {NAN, NAN, NAN, 30, 0, "step:30mm", "joint step 0.03 m, gap 0.005 m: at most 20 mm"}};
+    for (size_t i = 0; i < sizeof ko / sizeof *ko; i++) {
+        wr_impact_options_default(&o);
+        o.flat_m = ko[i].flat;
+        o.depth_m = ko[i].depth;
+        o.joint_density_per_100m = ko[i].density;
+        o.speed_m_s = ko[i].speed;
+        o.rounded = ko[i].rounded;
+        o.joint = ko[i].joint;
+        assert_int_equal(wr_impact_from_options(&o, &imp, &err), WR_EINVAL);
+        if (!strstr(err.msg, ko[i].msg)) fprintf(stderr, "case %zu: %s\n", i, err.msg);
+        assert_non_null(strstr(err.msg, ko[i].msg));
+    }
+}
+
 typedef struct fx {
     wr_tf tf;
     wr_ss *ss;
@@ -458,6 +538,60 @@ static void flat_impact_noise_rises_about_3_dB_when_the_load_doubles(void **stat
     assert_true(dBA[1] - dBA[0] > 2.0 && dBA[1] - dBA[0] < 4.0);
 }
 
+/* The impact on a model is the run on the model's law, track ops, eq. (1) receptance, mass and
+ * load (wr_model_siso_get + wr_impact_run, the chain the command ran before), bit for bit, for
+ * its Hertz law and its tangent; a wheel with a suspension is refused, naming the model. */
+static void model_impact_run_is_the_run_on_the_models_law_and_track(void **state)
+{
+    (void)state;
+    wr_track_spec ts;
+    wr_track_spec_default(&ts);
+    wr_contact hz;
+    wr_error err = {0};
+    assert_int_equal(wr_contact_hertz(WR_TABLE1_C_H, &hz, &err), WR_OK);
+    wr_model_spec ms;
+    wr_model_spec_one_wheel(&ms, 585.0, 38.5e3, &hz, &ts);
+    wr_model *m = NULL;
+    assert_int_equal(wr_model_create(&ms, &m, &err), WR_OK);
+    wr_impact imp;
+    wr_impact_default(&imp);
+    imp.kind = WR_IMPACT_JOINT;
+    imp.joint.height_m = 1.5e-3;
+    imp.speed_m_s = 23.85;
+    wr_impact_params p;
+    wr_impact_params_default(&p);
+    p.tail_s = 0.03;
+    p.sim.load_N = 1.0; /* not read: the model's */
+    p.sim.wheel_mass_kg = 1.0;
+    double A3[WR_CNOSSOS_NLAMBDA];
+    for (int i = 0; i < WR_CNOSSOS_NLAMBDA; i++) A3[i] = -0.25 * i;
+    double peak[2];
+    for (int linear = 0; linear < 2; linear++) {
+        wr_impact_result a, b;
+        assert_int_equal(wr_model_impact_run(m, linear, &p, &imp, A3, &a, &err), WR_OK);
+        wr_model_siso v;
+        assert_int_equal(wr_model_siso_get(m, p.sim.dt_s, &v, &err), WR_OK);
+        wr_impact_params q = p;
+        q.sim = v.sim;
+        assert_int_equal(wr_impact_run(&q, &imp, linear ? &v.law_lin : &v.law_nl, &v.ops,
+                                       v.alpha_R, v.alpha_ctx, A3, &b, &err), WR_OK);
+        assert_memory_equal(&a, &b, sizeof a);
+        NEAR(a.load_N, 38.5e3, 0);
+        peak[linear] = a.max_force_N;
+    }
+    assert_true(peak[0] != peak[1]); /* the flag chose the law */
+    wr_model_destroy(m);
+    ms.wheel.k_susp_N_m = 1e6;
+    ms.wheel.c_susp_N_s_m = 1e4;
+    ms.wheel.bogie_mass_kg = 1500.0;
+    assert_int_equal(wr_model_create(&ms, &m, &err), WR_OK);
+    wr_impact_result r;
+    assert_int_equal(wr_model_impact_run(m, 0, &p, &imp, NULL, &r, &err), WR_EINVAL);
+    assert_non_null(strstr(err.msg, "impact run on a model of 1 wheel, with radial modes or a "
+                                    "suspension"));
+    wr_model_destroy(m);
+}
+
 /* ---- the non-linear correction ---------------------------------------------------------- */
 
 static void nonlinear_correction_verdicts_and_corrected_power(void **state)
@@ -515,6 +649,8 @@ int main(void)
         cmocka_unit_test(emission_matches_noisemodelling_reference),
         cmocka_unit_test(energy_interpolation_is_at_least_the_level_one),
         cmocka_unit_test(joint_trajectory_follows_the_rail_edges),
+        cmocka_unit_test(impact_options_parse_with_units_and_refuse_naming_the_option),
+        cmocka_unit_test(model_impact_run_is_the_run_on_the_models_law_and_track),
         cmocka_unit_test_setup_teardown(equivalent_roughness_is_the_input_in_the_linear_limit, setup, teardown),
         cmocka_unit_test_setup_teardown(flat_impact_noise_rises_about_3_dB_when_the_load_doubles, setup, teardown),
         cmocka_unit_test_setup_teardown(nonlinear_correction_verdicts_and_corrected_power, setup, teardown),

@@ -11,7 +11,11 @@
  *     checked by direct runs at lo and hi after wr_model_set_load; the model's load is 25 kN
  *     again on return;
  *   - no crossing in range: WR_OK, found = 0, value NAN; a level of 100 % and an amplitude given
- *     over amplitude are refused (WR_EINVAL naming the level / amplitude).
+ *     over amplitude are refused (WR_EINVAL naming the level / amplitude);
+ *   - the study from the command's options (wr_threshold_study_from_options): the names, the
+ *     defaults (level, scan range) and the options into the study field by field, and each rule
+ *     refusing with the option named; a study so made gives what the same study set by hand
+ *     gives, bit for bit.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -183,6 +187,103 @@ static void test_not_found_and_refused(void **state)
     assert_non_null(strstr(err.msg, "amplitude_m = 1e-05 m"));
 }
 
+static void test_from_options(void **state)
+{
+    fixture *fx = *state;
+    wr_error err = {0};
+    wr_threshold_options o;
+    wr_threshold_options_default(&o);
+    o.quantity = "loss-of-contact";
+    o.over = "load";
+    o.freq_Hz = 237.5;
+    o.amp_scale = 1.5;
+    o.search.scan_points = 4;
+    o.search.rel_tol = 2e-2;
+    wr_threshold_study s;
+    wr_threshold_study_default(&s);
+    assert_int_equal(wr_threshold_study_from_options(&o, &s, &err), WR_OK);
+    assert_true(s.quantity == WR_THRESHOLD_LOSS && s.over == WR_THRESHOLD_OVER_LOAD);
+    assert_true(!s.random && !s.linear && s.level == 0.0);
+    assert_true(s.search.from == 1e3 && s.search.to == 3e5); /* the default range, resolved */
+    assert_true(s.search.scan_points == 4 && s.search.rel_tol == 2e-2);
+    assert_true(s.freq_Hz == 237.5 && isnan(s.wavelength_m) && isnan(s.amplitude_m));
+    assert_true(s.amp_scale == 1.5 && isnan(s.speed_m_s) && s.spectrum == NULL);
+    assert_string_equal(wr_threshold_study_quantity_name(s.quantity), "loss-of-contact");
+    assert_string_equal(wr_threshold_study_over_name(s.over), "load");
+    /* the same study by hand: the same search, bit for bit */
+    wr_threshold_study h;
+    wr_threshold_study_default(&h);
+    h.over = WR_THRESHOLD_OVER_LOAD;
+    h.freq_Hz = 237.5;
+    h.amp_scale = 1.5;
+    h.search.scan_points = 4;
+    h.search.rel_tol = 2e-2;
+    wr_threshold_study_result *a = fx->res, *b = malloc(sizeof *b);
+    assert_int_equal(wr_threshold_study_run(fx->m, &s, a, &err), WR_OK);
+    assert_int_equal(wr_threshold_study_run(fx->m, &h, b, &err), WR_OK);
+    assert_true(a->bracket.found && a->bracket.runs == b->bracket.runs);
+    assert_true(a->bracket.lo == b->bracket.lo && a->bracket.hi == b->bracket.hi);
+    free(b);
+    /* nl-difference: its default level; linear contact with loss of contact: s.linear */
+    o.quantity = "nl-difference";
+    assert_int_equal(wr_threshold_study_from_options(&o, &s, &err), WR_OK);
+    assert_true(s.level == 1.0);
+    o.quantity = "loss-of-contact";
+    o.contact = "linear";
+    assert_int_equal(wr_threshold_study_from_options(&o, &s, &err), WR_OK);
+    assert_true(s.linear);
+    const struct { const char *q, *ov, *spectrum, *synth, *contact; double freq, wl, amp, scale,
+                   speed, level, from; const char *msg; } ko[] = {
+        {"loss", "amplitude", NULL, NULL, "hertz", 200, NAN, NAN, 1, NAN, NAN, NAN,
+         "--quantity loss: unknown (loss-of-contact, nl-difference)"},
+        {"loss-of-contact", NULL, NULL, NULL, "hertz", 200, NAN, NAN, 1, NAN, NAN, NAN,
+         "--over (missing): unknown (amplitude, load or speed)"},
+        {"loss-of-contact", "amplitude", "corrugated", NULL, "hertz", 200, NAN, NAN, 1, NAN, NAN,
+         NAN, "give one roughness"},
+        {"loss-of-contact", "speed", NULL, NULL, "hertz", 200, NAN, NAN, 1, NAN, NAN, NAN,
+         "--over speed with harmonic roughness needs --wavelength M"},
+        {"loss-of-contact", "amplitude", NULL, NULL, "hertz", 200, NAN, 1e-5, 1, NAN, NAN, NAN,
+         "the amplitude is what --over amplitude varies"},
+        {"loss-of-contact", "load", NULL, NULL, "hertz", 200, NAN, 1e-5, 2, NAN, NAN, NAN,
+         "give --amplitude or --amp-scale, not both"},
+        {"loss-of-contact", "amplitude", NULL, "fs", "hertz", 200, NAN, NAN, 1, NAN, NAN, NAN,
+         "--fs applies to random roughness"},
+        {"loss-of-contact", "amplitude", NULL, NULL, "hertz", 200, NAN, NAN, 1, 20, NAN, NAN,
+         "--speed applies to --spectrum"},
+        {"loss-of-contact", "speed", "corrugated", NULL, "hertz", NAN, NAN, NAN, 1, 20, NAN, NAN,
+         "--speed: the speed is what --over speed varies"},
+        {"nl-difference", "load", NULL, NULL, "linear", 200, NAN, NAN, 1, NAN, NAN, NAN,
+         "--contact linear: nl-difference compares"},
+        {"loss-of-contact", "amplitude", "corrugated", NULL, "linear", NAN, NAN, NAN, 1, NAN, NAN,
+         NAN, "--contact linear: random roughness runs the Hertz law"},
+        {"loss-of-contact", "amplitude", NULL, NULL, "hertz", 200, NAN, NAN, 1, NAN, 100, NAN,
+         "--level 100: a percentage of the time, 0 <= level < 100"},
+        {"loss-of-contact", "amplitude", NULL, NULL, "hertz", 200, NAN, NAN, 1, NAN, NAN, -1,
+         "--from -1, --to 0.001: the amplitude must stay positive"},
+        {"loss-of-contact", "amplitude", NULL, NULL, "hertz", -5, NAN, NAN, 1, NAN, NAN, NAN,
+         "--freq -5 Hz: must be a positive frequency"},
+        {"loss-of-contact", "load", NULL, NULL, "hertz", 200, NAN, NAN, 0, NAN, NAN, NAN,
+         "roughness amplitude (--amplitude nan m, --amp-scale 0): must be positive"}};
+    for (size_t i = 0; i < sizeof ko / sizeof *ko; i++) {
+        wr_threshold_options_default(&o);
+        o.quantity = ko[i].q;
+        o.over = ko[i].ov;
+        o.spectrum = ko[i].spectrum;
+        o.synth_option = ko[i].synth;
+        o.contact = ko[i].contact;
+        o.freq_Hz = ko[i].freq;
+        o.wavelength_m = ko[i].wl;
+        o.amplitude_m = ko[i].amp;
+        o.amp_scale = ko[i].scale;
+        o.speed_m_s = ko[i].speed;
+        o.level = ko[i].level;
+        o.search.from = ko[i].from;
+        assert_int_equal(wr_threshold_study_from_options(&o, &s, &err), WR_EINVAL);
+        if (!strstr(err.msg, ko[i].msg)) fprintf(stderr, "case %zu: %s\n", i, err.msg);
+        assert_non_null(strstr(err.msg, ko[i].msg));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -190,6 +291,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_hertz_onset_bracket, setup, teardown),
         cmocka_unit_test_setup_teardown(test_over_load, setup, teardown),
         cmocka_unit_test_setup_teardown(test_not_found_and_refused, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_from_options, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

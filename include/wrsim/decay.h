@@ -22,6 +22,7 @@
 #ifndef WRSIM_DECAY_H
 #define WRSIM_DECAY_H
 
+#include "wrsim/bands.h"
 #include "wrsim/common.h"
 #include "wrsim/track.h"
 
@@ -57,6 +58,25 @@ WR_API int wr_track_decay_sum(const wr_track_model *tm, double fc_Hz, const wr_d
 WR_API int wr_track_decay_bands(const wr_track_model *tm, int n, const double *fc_Hz,
                                 const wr_decay_params *p, double *wave_dB_m, double *sum_dB_m,
                                 double *reach_m, wr_error *err);
+
+/* The table of `wrsim decay`: both rates in every 1/3-octave band (base 10) of nominal centre
+ * fmin_Hz..fmax_Hz. */
+typedef struct wr_decay_table {
+    int n;                           /* bands */
+    double f_Hz[WR_MAX_BANDS];       /* nominal centres */
+    double fc_Hz[WR_MAX_BANDS];      /* exact centres, where the rates are computed */
+    double wave_dB_m[WR_MAX_BANDS];  /* NAN off the continuous track */
+    double sum_dB_m[WR_MAX_BANDS];
+    double reach_m[WR_MAX_BANDS];    /* how far each sum went from the force */
+    double force_position_m;         /* x_F: 0 on the continuous track, else tm->x_m */
+} wr_decay_table;
+
+/* wr_track_decay_bands over the bands of fmin_Hz..fmax_Hz (wr_bands_range, 3 per octave) of
+ * the exact track tm (continuous, discrete or finite) into *out. WR_EINVAL for another track
+ * kind, fmin/fmax not 0 < fmin <= fmax finite ("fmin F Hz, fmax F Hz: need 0 < fmin <=
+ * fmax"), a range without a band or with more than WR_MAX_BANDS, or a bad parameter of p. */
+WR_API int wr_track_decay_table(const wr_track_model *tm, double fmin_Hz, double fmax_Hz,
+                                const wr_decay_params *p, wr_decay_table *out, wr_error *err);
 
 #ifdef __cplusplus
 }

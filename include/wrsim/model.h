@@ -206,6 +206,29 @@ WR_API const wr_track *wr_model_track(const wr_model *m);
 WR_API int wr_model_law(const wr_model *m, int j, int linear, wr_contact *law, wr_error *err);
 /* Static deflection u0 and tangent stiffness K_t at wheel j. */
 WR_API void wr_model_contact_static(const wr_model *m, int j, double *u0_m, double *K_t_N_m);
+/* What `wrsim params` reports of a model (src/model/model_summary.c): wheel 1's u0 and K_t,
+ * the wheel-on-contact-spring frequency, the one-wheel rational track H(s) (tf), its poles
+ * and H(0), and RK4's limit at step dt_s on the assembled system (max |lambda|, the largest
+ * stable step; NAN where not computed). */
+typedef struct wr_model_summary {
+    double u0_m, K_t_N_m;      /* wheel 1's static deflection (m), tangent stiffness (N/m) */
+    double f_contact_Hz;       /* sqrt(K_t / M_w) / (2 pi) */
+    wr_tf tf;                  /* H(s) = B(s)/A(s) of the one-wheel track (m/N) */
+    int n_poles;
+    wr_complex poles[WR_TF_MAX_ORDER]; /* of H (1/s) */
+    double H0_m_N;             /* H(0) */
+    double rk4_lambda_max_1_s, rk4_dt_max_s;
+} wr_model_summary;
+/* The model's description as JSON members, the text `wrsim harmonic --json` prints after
+ * "track_model" for several wheels or a rolling wheel: "n_wheels", "moving", "wheel" (mass,
+ * modes, suspension, bogie), "integrator", "track_time_domain" (the ring), "speed_m_s",
+ * "start_position_m", "moving_split", "track_fit" (the N x N or moving fit report), separated
+ * by ",\n" + indent (no braces: wrap in {} for an object). buf NULL and cap 0: *len only;
+ * else buf of cap bytes (WR_EINVAL when cap <= *len). */
+WR_API int wr_model_json(const wr_model *m, const char *indent, char *buf, size_t cap,
+                         size_t *len, wr_error *err);
+WR_API int wr_model_summary_get(const wr_model *m, double dt_s, wr_model_summary *s,
+                                wr_error *err);
 /* The sleeper spacing d (m) the model's wheels pass (discrete or regular finite track), 0 if
  * the track has no sleepers. */
 WR_API double wr_model_sleeper_spacing_m(const wr_model *m);

@@ -53,6 +53,7 @@
 #include "wrsim/contact.h"
 #include "wrsim/defect.h"
 #include "wrsim/harmonic.h"
+#include "wrsim/model.h"
 #include "wrsim/random.h"
 #include "wrsim/sim.h"
 
@@ -272,6 +273,51 @@ WR_API int wr_cnossos_emission_corrected(const wr_cnossos_input *in, const wr_cn
                                          const void *alpha_ctx, wr_cnossos_result *res,
                                          wr_noise_nl_result *nl, wr_error *err);
 
+/* ---- an emission by its row specs (`wrsim emission`, wr_api_emission) --------------------- */
+
+/* The rows of an emission by spec, named as the CLI's options: "cnossos:<id>" or a
+ * CNOSSOS-layout "FILE.csv[:<id>]" (wr_cnossos_row_load), and for the two roughness rows also
+ * a roughness spectrum (wr_cnossos_roughness_row_load). The strings are borrowed. */
+typedef struct wr_emission_spec {
+    const char *wheel_roughness;         /* L_r,VEH (--wheel-roughness; default "cnossos:3") */
+    const char *rail_roughness;          /* L_r,TR (--rail-roughness; "cnossos:3") */
+    const char *contact_filter;          /* A_3 (--contact-filter; "cnossos:6") */
+    const char *vehicle_transfer;        /* L_H,VEH (--vehicle-transfer; "cnossos:6") */
+    const char *track_transfer;          /* L_H,TR (--track-transfer; "cnossos:7") */
+    const char *impact;                  /* L_r,IMPACT (--impact; NULL: none, the default) */
+    const char *superstructure_transfer; /* L_H,VEH,SUP (--superstructure-transfer; NULL) */
+    const char *bridge;                  /* C_bridge or L_H,BRIDGE (--bridge; NULL) */
+    const char *interp;                  /* --interp: "energy" (default) or "level" */
+    const char *data_dir;                /* as wr_cnossos_row_load's (NULL: the default) */
+} wr_emission_spec;
+
+/* The CLI's defaults: the five required rows above, no impact, superstructure or bridge,
+ * energy interpolation. */
+WR_API void wr_emission_spec_default(wr_emission_spec *s);
+
+/* Load the rows of s into rows[] (indexed by wr_cnossos_table) and point the row members of in
+ * at them (NULL where s gives none); in->interp from s->interp. The numbers of in (speed,
+ * axles, joint density, flow) are the caller's and checked by wr_cnossos_emission; in stays
+ * valid while rows does. Errors (the CLI's messages): "--interp X: must be energy or level"
+ * (WR_EINVAL); "--<option>: " and the row loader's message with its status (WR_EINVAL bad spec
+ * or unknown id, WR_EFORMAT malformed file, WR_EIO unreadable), the rows read in the CLI's
+ * order; "--joint-density applies to an --impact row" (WR_EINVAL: a joint density, not NAN,
+ * without an impact row). */
+WR_API int wr_emission_rows_load(const wr_emission_spec *s,
+                                 wr_cnossos_row rows[WR_CNOSSOS_NTABLES], wr_cnossos_input *in,
+                                 wr_error *err);
+
+/* The non-linear correction on a model (src/model/model_emission.c; `wrsim emission
+ * --nonlinear`): wr_cnossos_emission_corrected of in and its linear emission lin with the
+ * model's Hertz law, track ops and eq. (1) receptance and its wheel mass and load; of p's
+ * random.sim only the step dt_s is read. One rigid wheel that does not move (WR_EINVAL from
+ * wr_model_siso_get otherwise). Errors as wr_cnossos_emission_corrected's. The model is only
+ * read. */
+WR_API int wr_model_emission_corrected(const wr_model *m, const wr_cnossos_input *in,
+                                       const wr_cnossos_result *lin, const wr_noise_nl_params *p,
+                                       wr_cnossos_result *res, wr_noise_nl_result *nl,
+                                       wr_error *err);
+
 /* ---- impacts ------------------------------------------------------------------------------ */
 
 /* A rail joint as the wheel-centre trajectory it imposes (positive = dip). The running surface
@@ -310,6 +356,42 @@ typedef struct wr_impact {
  * 100 m. */
 WR_API void wr_impact_default(wr_impact *imp);
 WR_API int wr_impact_check(const wr_impact *imp, wr_error *err);
+
+/* The impact as the options of `wrsim impact` give it (the CLI and wr_api_impact fill it; NAN or
+ * NULL: not given). Exactly one of flat_m, joint, dip (joint with dip: a dipped joint with a
+ * step at its centre). */
+typedef struct wr_impact_options {
+    double flat_m;                  /* --flat L: a wheel flat of length L in m */
+    int rounded;                    /* --rounded: the flat is rounded (1 - cos) */
+    double depth_m;                 /* --depth: a rounded flat's depth in m (> 0; NAN: that of
+                                       a new flat of length L/sqrt 2) */
+    const char *joint;              /* --joint step:H[:GAP] (lengths with units; GAP 5 mm) */
+    const char *dip;                /* --dip D:L (depth and length with units) */
+    double joint_density_per_100m;  /* --joint-density (joints and dips; NAN: 1 per 100 m) */
+    double wheel_radius_m;          /* --wheel-radius R in m (default 0.46) */
+    double speed_m_s;               /* --speed V in m/s (required) */
+} wr_impact_options;
+
+/* No impact, R = 0.46 m, nothing else given (NAN, NULL, 0). */
+WR_API void wr_impact_options_default(wr_impact_options *o);
+/* The impact of the options into *imp (from wr_impact_default), checked by wr_impact_check:
+ * WR_EINVAL naming the option, its value and unit when none or two kinds are given, when
+ * --joint-density comes with a flat, the speed is missing, --rounded / --depth come without a
+ * flat or --depth without --rounded or not positive, or a spec does not parse
+ * (wr_impact_parse). */
+WR_API int wr_impact_from_options(const wr_impact_options *o, wr_impact *imp, wr_error *err);
+/* The specs `--joint step:H[:GAP]` and `--dip D:L` (either NULL) into *imp: H (> 0 a step down,
+ * < 0 up) and the optional GAP, D and L, each a length with an optional unit suffix
+ * (wrsim/units.h: "2mm", "-1mm", "0.6m"). joint alone: kind WR_IMPACT_JOINT (GAP, when
+ * given, replaces imp->joint.gap_m); dip: WR_IMPACT_DIP, dip_with_joint when joint is given
+ * too. Values are not range-checked here (wr_impact_check does). WR_EINVAL naming the option
+ * and its value ("--joint 2mm: expected step:H[:GAP], ..."). */
+WR_API int wr_impact_parse(const char *joint, const char *dip, wr_impact *imp, wr_error *err);
+/* The impact in words ("new 50 mm wheel flat", "step joint +2 mm, gap 5 mm", "dipped joint
+ * 1 mm over 0.6 m with a +1 mm step"), and the description of its result row and JSON,
+ * "wrsim impact: <words>, <V> km/h, <W> kN" (W the run's load in N). Truncated to n bytes. */
+WR_API void wr_impact_describe(const wr_impact *imp, char *buf, size_t n);
+WR_API void wr_impact_description(const wr_impact *imp, double load_N, char *buf, size_t n);
 
 WR_API double wr_joint_profile_m(const wr_joint *j, double x_m);
 WR_API double wr_dip_profile_m(const wr_dip *d, double x_m);
@@ -361,6 +443,15 @@ typedef struct wr_impact_result {
 WR_API int wr_impact_run(const wr_impact_params *p, const wr_impact *imp, const wr_contact *law,
                   const wr_track_ops *track, wr_receptance_fn alpha_R, const void *alpha_ctx,
                   const double *contact_filter_dB, wr_impact_result *res, wr_error *err);
+
+/* The impact study on a model (src/model/model_impact.c; `wrsim impact`): wr_impact_run with
+ * the model's law (linear: its tangent about the load; 0: the model's law, Hertz, which may
+ * separate), track and eq. (1) receptance, and its wheel mass and load; of p only the step
+ * p->sim.dt_s, lead, tail, df and fmax are read. One rigid wheel that does not move (WR_EINVAL
+ * naming the model otherwise). Errors as wr_impact_run's. The model is only read. */
+WR_API int wr_model_impact_run(const wr_model *m, int linear, const wr_impact_params *p,
+                               const wr_impact *imp, const double *contact_filter_dB,
+                               wr_impact_result *r, wr_error *err);
 
 /* The result as an impact-roughness row (table WR_CNOSSOS_IMPACT_ROUGHNESS): the wavelength
  * values, JoinDensity = density_per_100m, the description given. */

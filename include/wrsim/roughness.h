@@ -21,6 +21,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "wrsim/bands.h"
 #include "wrsim/common.h"
@@ -82,6 +83,20 @@ typedef struct wr_rough_series {
  * fs <= 2 f_upper(top band), or a band has no line. */
 WR_API int wr_rough_synth(const wr_band_spectrum *spec, const wr_synth_params *p,
                    wr_rough_series **out, wr_error *err);
+
+/* The low-frequency switch by name, as `wrsim roughness --low-mode` takes it: "keep",
+ * "zero" or "redistribute" into *mode (wr_synth_low). WR_EINVAL otherwise ("low-mode X:
+ * unknown (keep, zero or redistribute)"). */
+WR_API int wr_synth_low_parse(const char *name, int *mode, wr_error *err);
+
+/* The most samples of a series wrsim writes (`wrsim roughness --duration`): about 1.5 GB of
+ * CSV. */
+#define WR_ROUGH_MAX_WRITE_SAMPLES 5e7
+/* The samples of duration_s of a series sampled at fs_Hz, as `wrsim roughness --duration`
+ * writes them: llround(duration_s fs_Hz), at least 1; duration_s NAN: *n = 0 (one period,
+ * the caller's). WR_EINVAL for a duration that is not positive and finite ("duration D s:
+ * must be positive") or more than WR_ROUGH_MAX_WRITE_SAMPLES samples. */
+WR_API int wr_rough_duration_samples(double duration_s, double fs_Hz, size_t *n, wr_error *err);
 
 /* ---------------------------------------------------------------------------------------- */
 /* Measured roughness: series, multi-line profiles (docs/roughness.md section 6)             */
@@ -189,6 +204,35 @@ WR_API int wr_rough_profile_analyse(const wr_rough_profile *prof,
  * what --spectrum FILE reads), named name. */
 WR_API int wr_profile_spectrum_to_spectrum(const wr_profile_spectrum *ps, const char *name,
                                            wr_rough_spectrum **out, wr_error *err);
+
+/* The averages and the output formats by name, as `wrsim roughness --average` and `--format`
+ * take them: "energy" | "level" (WR_PROFILE_AVERAGE_*), "spectrum" | "cnossos"
+ * (WR_PROFILE_FORMAT_*). WR_EINVAL otherwise ("average X: unknown (energy or level)",
+ * "format X: unknown (spectrum or cnossos)"). wr_profile_average_name: the name of an average. */
+enum { WR_PROFILE_FORMAT_SPECTRUM = 0, WR_PROFILE_FORMAT_CNOSSOS = 1 };
+WR_API int wr_profile_average_parse(const char *name, int *average, wr_error *err);
+WR_API int wr_profile_format_parse(const char *name, int *format, wr_error *err);
+WR_API const char *wr_profile_average_name(int average);
+
+/* Every band of ps has a finite level (a file can be written): WR_EINVAL naming the first band
+ * without one ("the 1.6 mm band has no level (a line of zeros, or exactly straight): nothing
+ * written"). */
+WR_API int wr_profile_spectrum_check(const wr_profile_spectrum *ps, wr_error *err);
+
+/* Write the averaged spectrum ps of the profile pr read from file (the name the comments and
+ * the CNOSSOS description give), analysed with average (WR_PROFILE_AVERAGE_*), to fp as
+ * `wrsim roughness --analyse` writes it: format WR_PROFILE_FORMAT_SPECTRUM, comment lines then
+ * wavelength_m,level_dB_re_1um (nominal band labels, %.4f levels; what a spectrum FILE.csv
+ * reads), or WR_PROFILE_FORMAT_CNOSSOS, a CNOSSOS-EU rail roughness row (wrsim/noise.h
+ * wr_cnossos_row_from_spectrum and wr_cnossos_row_write: what `emission --rail-roughness`
+ * reads). Check ps first (wr_profile_spectrum_check): nothing is written for a band without a
+ * level. wr_profile_spectrum_save: the same into path, written atomically (wrsim/atomic.h). */
+WR_API int wr_profile_spectrum_write(FILE *fp, const char *file, const wr_rough_profile *pr,
+                                     const wr_profile_spectrum *ps, int average, int format,
+                                     wr_error *err);
+WR_API int wr_profile_spectrum_save(const char *path, const char *file,
+                                    const wr_rough_profile *pr, const wr_profile_spectrum *ps,
+                                    int average, int format, wr_error *err);
 
 #ifdef __cplusplus
 }

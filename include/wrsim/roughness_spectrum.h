@@ -191,6 +191,20 @@ WR_API int wr_random_spectrum_bands(const char *name_or_path, const char *data_d
  * not as the paper's data; 0 otherwise (other built-ins, files, NULL). */
 WR_API int wr_random_spectrum_tm852(const char *name_or_expr);
 
+/* The spectra of a study grid (`wrsim study --spectra`, wr_api_study): list is "S1,S2,.." of
+ * at most WR_SPECTRUM_LIST_MAX_CHARS characters, each item an expression resolved by
+ * wr_random_spectrum_bands (data_dir, speed_m_s, fmin_Hz..fmax_Hz as there) and checked by
+ * wr_band_spectrum_check, into bs[i] and info[i] (room for max), their count into *n.
+ * WR_EINVAL for an empty list or item ("--spectra 'a,,b': empty item in the list"), a longer
+ * list or more than max items; an item's error with its status and message, followed by
+ * " (give --speed M/S)" when a wavelength-domain spectrum has no speed, or "spectrum 'S': "
+ * and the check's message. */
+#define WR_SPECTRUM_LIST_MAX_CHARS 4095
+#define WR_SPECTRUM_LIST_MAX 16 /* the spectra `wrsim study` takes */
+WR_API int wr_random_spectrum_list(const char *list, const char *data_dir, double speed_m_s,
+                                   double fmin_Hz, double fmax_Hz, int max, wr_band_spectrum *bs,
+                                   wr_random_spectrum_info *info, int *n, wr_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -93,6 +93,42 @@ WR_API void wr_threshold_study_range(int random, wr_threshold_over over, double 
 WR_API const char *wr_threshold_study_unit(int random, wr_threshold_over over);
 WR_API const char *wr_threshold_study_level_unit(wr_threshold_quantity q);
 
+/* The names of the quantity ("loss-of-contact", "nl-difference") and of the parameter
+ * ("amplitude", "load", "speed"), as `wrsim threshold` takes and prints them; "" if unknown. */
+WR_API const char *wr_threshold_study_quantity_name(wr_threshold_quantity q);
+WR_API const char *wr_threshold_study_over_name(wr_threshold_over o);
+
+/* The study as the options of `wrsim threshold` give it (the CLI and wr_api_threshold fill it;
+ * NAN or NULL: not given). */
+typedef struct wr_threshold_options {
+    const char *quantity;       /* --quantity loss-of-contact | nl-difference (required) */
+    const char *over;           /* --over amplitude | load | speed (required) */
+    double level;               /* --level: % of the time or dB (NAN: 0 %, or 1 dB) */
+    wr_threshold_params search; /* --from, --to (NAN: wr_threshold_study_range), --scan-points,
+                                   --tol (rel_tol), --max-runs */
+    double freq_Hz;             /* --freq (harmonic roughness over amplitude or load) */
+    double wavelength_m;        /* --wavelength (harmonic roughness over speed) */
+    double amplitude_m;         /* --amplitude R in m (NAN: Fig. 4's at f) */
+    double amp_scale;           /* --amp-scale on the Fig. 4 amplitude (default 1) */
+    const char *spectrum;       /* --spectrum (random roughness) */
+    double speed_m_s;           /* --speed for a wavelength-domain spectrum */
+    const char *synth_option;   /* the first synthesis option given ("seed", "fs", "df"; NULL:
+                                   none): refused with harmonic roughness */
+    const char *contact;        /* --contact of the model: "hertz" (default) or "linear" */
+} wr_threshold_options;
+
+/* Nothing given; amp_scale 1, search defaults (from/to NAN), contact "hertz". */
+WR_API void wr_threshold_options_default(wr_threshold_options *o);
+/* The options into s (from wr_threshold_study_default; its harmonic, random_params, synth and
+ * data_dir are left as they are): the names, one roughness (--freq or --wavelength, or
+ * --spectrum) with only the options it uses, the Hertz law for nl-difference and random
+ * roughness, the level (its default when NAN), the scan range (resolved: from/to of s->search
+ * are set) and positive roughness values. WR_EINVAL naming the option, its value and unit, in
+ * the order `wrsim threshold` checks them; the model-dependent checks are
+ * wr_threshold_study_check's. */
+WR_API int wr_threshold_study_from_options(const wr_threshold_options *o,
+                                           wr_threshold_study *s, wr_error *err);
+
 /* Check s (from/to NAN count as the default range): the names, the level, a positive scan
  * range, one roughness (freq_Hz xor wavelength_m for harmonic, the latter only over speed, no
  * amplitude over amplitude; a spectrum for random), the Hertz law for NLDIFF and random, and

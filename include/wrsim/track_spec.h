@@ -42,6 +42,7 @@
 #define WRSIM_TRACK_SPEC_H
 
 #include "wrsim/common.h"
+#include "wrsim/units.h"
 #include "wrsim/fit.h"
 #include "wrsim/lti.h"
 #include "wrsim/sim.h"
@@ -144,6 +145,8 @@ WR_API void wr_track_spec_default(wr_track_spec *s);
 WR_API int wr_track_param_find(const char *name);
 WR_API const char *wr_track_param_name(int p);
 WR_API int wr_track_param_uses(int p);
+/* The quantity of a numeric parameter (its unit, the suffixes its text value takes). */
+WR_API wr_qty wr_track_param_qty(int p);
 WR_API int wr_track_spec_given(const wr_track_spec *s, int p);
 /* The WR_TRACK_USE_* class of a model name (0: unknown). */
 WR_API int wr_track_model_uses(const char *model);
@@ -156,7 +159,8 @@ WR_API const char *wr_track_kind_name(const char *model);
  * fit-num, fit-den, fit-points; position: m from a sleeper); text for rail, beam
  * (timoshenko|euler|euler-bernoulli), position (midspan|sleeper|a number in m), fit-method
  * (invfreqs|vf|vector); arrays for track-a, track-b (at most WR_TF_MAX_ORDER). Values are
- * range-checked by wr_track_create, types here. */
+ * range-checked by wr_track_create, types here. wr_track_spec_set_text also takes a number
+ * as text with its unit ("583MN/m^2", "0.6m", "300"; wr_track_param_qty, wrsim/units.h). */
 WR_API int wr_track_spec_set(wr_track_spec *s, const char *name, double value, wr_error *err);
 WR_API int wr_track_spec_set_text(wr_track_spec *s, const char *name, const char *value,
                                   wr_error *err);

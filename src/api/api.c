@@ -16,6 +16,8 @@
 #include <strings.h>
 
 #include "wrsim.h"
+#include "api/api_internal.h"
+#include "api/api_rough.h"
 
 #define TEXT_MAX 4096
 
@@ -38,8 +40,9 @@ struct wr_api {
     double axle_spacing, speed, k_s, c_s, M_b;
     int npos, nloads;
     double positions[WR_MODEL_MAX_WHEELS], loads[WR_MODEL_MAX_WHEELS];
-    char wheel_modes[TEXT_MAX], time_track[16], integrator[16];
+    char wheel_modes[TEXT_MAX], time_track[16], integrator[16], moving_split[8];
     char rail_spectrum[TEXT_MAX], wheel_spectrum[TEXT_MAX];
+    wr_api_rough rough; /* random on a measured series, the contact filter (api_rough.c) */
     /* the built model (valid while built = 1) */
     int built;
     double built_speed;  /* the train speed it was built for (random: the spectrum's) */
@@ -66,35 +69,42 @@ typedef struct setting {
     setting_type type;
     size_t off;
     size_t size; /* text capacity */
+    wr_qty qty;  /* numbers: the unit their text takes (wr_api_set_text "25kN") */
 } setting;
 
-#define SD(n, f) {n, S_DOUBLE, offsetof(wr_api, f), 0}
-#define SI(n, f) {n, S_INT, offsetof(wr_api, f), 0}
-#define ST(n, f) {n, S_TEXT, offsetof(wr_api, f), sizeof(((wr_api *)0)->f)}
+#define SD(n, f) {n, S_DOUBLE, offsetof(wr_api, f), 0, WR_Q_NUMBER}
+#define SQ(n, f, q) {n, S_DOUBLE, offsetof(wr_api, f), 0, WR_Q_##q}
+#define SI(n, f) {n, S_INT, offsetof(wr_api, f), 0, WR_Q_NUMBER}
+#define ST(n, f) {n, S_TEXT, offsetof(wr_api, f), sizeof(((wr_api *)0)->f), WR_Q_NUMBER}
 static const setting SETTINGS[] = {
-    SD("load", sim.load_N), SD("wheel-mass", sim.wheel_mass_kg), SD("hertz-constant", C_H),
-    SD("dt", sim.dt_s),
-    SI("steps-per-period", hp.min_steps_per_period), SD("tol", hp.tol), SD("t-max", hp.t_max_s),
-    SD("seed", seed), SD("fs", sp.fs_Hz), SD("df", sp.df_Hz), SI("realisations", nreal),
+    SQ("load", sim.load_N, FORCE), SQ("wheel-mass", sim.wheel_mass_kg, MASS), SQ("hertz-constant", C_H, HERTZ),
+    SQ("dt", sim.dt_s, TIME),
+    SI("steps-per-period", hp.min_steps_per_period), SD("tol", hp.tol), SQ("t-max", hp.t_max_s, TIME),
+    SD("seed", seed), SQ("fs", sp.fs_Hz, FREQ), SQ("df", sp.df_Hz, FREQ), SI("realisations", nreal),
     SD("tol-dB", rp.transient_tol_dB), SI("max-transient-periods", rp.max_transient_periods),
-    SD("duration", duration_s), SI("periods", hp.history_periods),
-    SD("length", flat_length), SD("depth", flat_depth), SD("wheel-radius", flat_radius),
-    SD("tail", flat_tail), SI("rounded", flat_rounded),
+    SQ("duration", duration_s, TIME), SI("periods", hp.history_periods),
+    SQ("length", flat_length, LENGTH), SQ("depth", flat_depth, LENGTH), SQ("wheel-radius", flat_radius, LENGTH),
+    SQ("tail", flat_tail, TIME), SI("rounded", flat_rounded),
     ST("contact", contact), ST("track", track), ST("rail", rail), ST("beam", beam),
     ST("position", position), ST("fit-method", fit_method),
     /* the wheels (the CLI's names) */
-    SI("wheels", wheels), SD("axle-spacing", axle_spacing), SI("excite", excite),
-    SI("moving", moving), SD("speed", speed), SD("suspension-stiffness", k_s),
-    SD("suspension-damping", c_s), SD("bogie-mass", M_b), ST("wheel-modes", wheel_modes),
-    ST("time-track", time_track), ST("integrator", integrator),
+    SI("wheels", wheels), SQ("axle-spacing", axle_spacing, LENGTH), SI("excite", excite),
+    SI("moving", moving), SQ("speed", speed, SPEED), SQ("suspension-stiffness", k_s, STIFFNESS),
+    SQ("suspension-damping", c_s, DAMPING), SQ("bogie-mass", M_b, MASS), ST("wheel-modes", wheel_modes),
+    ST("time-track", time_track), ST("integrator", integrator), ST("moving-split", moving_split),
     ST("rail-spectrum", rail_spectrum), ST("wheel-spectrum", wheel_spectrum),
+    /* random on a measured series, the contact filter (api_rough.c) */
+    ST("roughness-file", rough.file), SI("resample", rough.resample),
+    SQ("period", rough.period_s, TIME), SQ("transient", rp.nonperiodic_transient_s, TIME),
+    SQ("welch-segment", rp.welch_segment_s, TIME), ST("contact-filter", rough.contact_filter),
 };
 /* the settings that make the model one of wheels (and its results show each wheel) */
 static const char *const WHEEL_SETTINGS[] = {
     "wheels", "axle-spacing", "wheel-positions", "loads", "excite", "moving", "speed",
     "suspension-stiffness", "suspension-damping", "bogie-mass", "wheel-modes", "time-track",
-    "integrator", "rail-spectrum", "wheel-spectrum"};
+    "integrator", "rail-spectrum", "wheel-spectrum", "moving-split"};
 #undef SD
+#undef SQ
 #undef SI
 #undef ST
 #define NSETTINGS (sizeof SETTINGS / sizeof *SETTINGS)
@@ -111,6 +121,20 @@ static int unknown(const char *name, wr_error *err)
 {
     return wr_error_set(err, WR_EINVAL, "unknown setting '%s' (names are the wrsim CLI's options)",
                         name ? name : "(null)");
+}
+
+/* The settings of a study, not of the model: changing one keeps the built model (a handle
+ * reused for many runs fits its track once). */
+static int study_setting(const char *name)
+{
+    static const char *const study[] = {
+        "steps-per-period", "tol", "t-max", "seed", "fs", "df", "realisations", "tol-dB",
+        "max-transient-periods", "duration", "periods", "length", "depth", "wheel-radius",
+        "tail", "rounded", "resample", "period", "transient", "welch-segment", "roughness-file",
+        "contact-filter"};
+    for (size_t i = 0; i < sizeof study / sizeof *study; i++)
+        if (!strcmp(name, study[i])) return 1;
+    return 0;
 }
 
 static void note_wheel_setting(wr_api *a, const char *name)
@@ -235,7 +259,9 @@ int wr_api_set(wr_api *a, const char *name, double value, wr_error *err)
         *(double *)(void *)p = value;
     }
     note_wheel_setting(a, name);
-    a->built = a->last = 0;
+    a->rough.given |= wr_api_rough_given_bit(name); /* the CLI's rules: what was given */
+    if (!study_setting(name)) a->built = 0; /* a study's setting keeps the built model */
+    a->last = 0;
     a->hist_n = 0;
     return WR_OK;
 }
@@ -250,14 +276,20 @@ int wr_api_set_text(wr_api *a, const char *name, const char *value, wr_error *er
         return wr_track_spec_set_text(&a->ts, name, value, err);
     }
     if (!s) return unknown(name, err);
-    if (s->type != S_TEXT)
-        return wr_error_set(err, WR_EINVAL, "setting '%s' takes a number, not text", name);
+    if (s->type != S_TEXT) { /* a number with its unit, as the CLI's option: "25kN" */
+        double v;
+        wr_error e = {0};
+        if (wr_quantity_parse(value, s->qty, &v, &e))
+            return wr_error_set(err, WR_EINVAL, "setting '%s': %s", name, e.msg);
+        return wr_api_set(a, name, v, err);
+    }
     if (!value || strlen(value) >= s->size)
         return wr_error_set(err, WR_EINVAL, "setting '%s': value missing or longer than %zu bytes",
                             name, s->size - 1);
     strcpy((char *)a + s->off, value);
     note_wheel_setting(a, name);
-    a->built = a->last = 0;
+    if (!study_setting(name)) a->built = 0; /* a study's setting keeps the built model */
+    a->last = 0;
     a->hist_n = 0;
     return WR_OK;
 }
@@ -305,6 +337,31 @@ static int track_spec(const wr_api *a, wr_track_spec *ts, wr_error *err)
         if (text[i].value[0] && wr_track_spec_set_text(ts, text[i].name, text[i].value, &e))
             return wr_error_set(err, WR_EINVAL, "%s '%s': %s", text[i].name, text[i].value, e.msg);
     }
+    return WR_OK;
+}
+
+/* moving-split (B|C|SQRT): the split of each residue of the fitted moving track of one
+ * wheel (wrsim/moving.h); naming it makes time-track auto mean that track, as the CLI's
+ * --moving-split. */
+static int moving_split(const wr_api *a, int N, wr_model_spec *ms, wr_error *err)
+{
+    if (!a->moving_split[0]) return WR_OK;
+    static const char *const sn[] = {"C", "B", "SQRT"}; /* WR_MOVING_SPLIT_C, B, SQRT */
+    int k = -1;
+    for (int i = 0; i < 3; i++)
+        if (!strcmp(a->moving_split, sn[i])) k = i;
+    if (ms->time_track == WR_TIME_TRACK_AUTO && N == 1) ms->time_track = WR_TIME_TRACK_FIT;
+    if (ms->time_track == WR_TIME_TRACK_RING || (ms->time_track == WR_TIME_TRACK_AUTO && N > 1))
+        return wr_error_set(err, WR_EINVAL, "moving-split applies to the fitted moving track of "
+                            "one wheel, not to the ring track (its modes carry the transfer "
+                            "exactly)");
+    if (!a->moving)
+        return wr_error_set(err, WR_EINVAL, "moving-split applies to a moving contact: set "
+                            "moving");
+    if (k < 0)
+        return wr_error_set(err, WR_EINVAL, "moving-split '%s': must be B, C or SQRT",
+                            a->moving_split);
+    ms->moving_split = k;
     return WR_OK;
 }
 
@@ -361,7 +418,21 @@ static int wheels_spec(const wr_api *a, double V, wr_model_spec *ms, wr_error *e
     if (ms->integrator < 0)
         return wr_error_set(err, WR_EINVAL, "integrator '%s': must be auto, rk4 or exp",
                             a->integrator);
-    return WR_OK;
+    return moving_split(a, N, ms, err);
+}
+
+/* The spec of the settings' model at train speed V (NAN: none; only wheels use it): one
+ * wheel, or the wheels of the wheel settings, on the track of *ts (filled here). */
+static int model_spec(wr_api *a, double V, wr_track_spec *ts, wr_model_spec *ms, wr_error *err)
+{
+    int rc;
+    if ((rc = wr_sim_params_check(&a->sim, err)) || (rc = wr_contact_hertz(a->C_H, &a->nl, err)))
+        return rc;
+    if (strcmp(a->contact, "hertz") && strcmp(a->contact, "linear"))
+        return wr_error_set(err, WR_EINVAL, "contact '%s': unknown (hertz or linear)", a->contact);
+    if ((rc = track_spec(a, ts, err))) return rc;
+    wr_model_spec_one_wheel(ms, a->sim.wheel_mass_kg, a->sim.load_N, &a->nl, ts);
+    return a->wheels_given ? wheels_spec(a, V, ms, err) : WR_OK;
 }
 
 /* The model of the settings at train speed V (NAN: none; only wheels use it). */
@@ -373,16 +444,10 @@ static int build_at(wr_api *a, double V, wr_error *err)
     a->built = a->last = 0;
     a->hist_n = 0;
     int rc;
-    if ((rc = wr_sim_params_check(&a->sim, err)) || (rc = wr_contact_hertz(a->C_H, &a->nl, err)))
-        return rc;
-    if (strcmp(a->contact, "hertz") && strcmp(a->contact, "linear"))
-        return wr_error_set(err, WR_EINVAL, "contact '%s': unknown (hertz or linear)", a->contact);
     wr_track_spec ts;
-    if ((rc = track_spec(a, &ts, err))) return rc;
     wr_model_spec ms;
-    wr_model_spec_one_wheel(&ms, a->sim.wheel_mass_kg, a->sim.load_N, &a->nl, &ts);
-    if (a->wheels_given && (rc = wheels_spec(a, V, &ms, err))) return rc;
-    if ((rc = wr_model_create(&ms, &a->model, err))) return rc;
+    if ((rc = model_spec(a, V, &ts, &ms, err)) || (rc = wr_model_create(&ms, &a->model, err)))
+        return rc;
     wr_model_contact_static(a->model, 0, &a->u0_m, &a->K_t_N_m);
     a->built = 1;
     a->built_speed = V;
@@ -620,7 +685,8 @@ static const char *const RANDOM_KEYS[] = {
     "min_force_N", "mean_force_N", "mean_force_lin_N", "rms_dynamic_force_N",
     "rms_dynamic_force_lin_N", "rms_roughness_m", "u0_m", "rms_over_u0", "K_t_N_m", "dt_s",
     "analysed_s", "transient_s", "separations", "reconstructed_tm852_spectrum", "speed_m_s",
-    "n_wheels", "position_m", "delay_s", "sleeper_passing_Hz", "sleeper_passing_1_N",
+    "n_wheels", "position_m", "delay_s", "loss_of_contact_fraction", "max_dynamic_force_N",
+    "sleeper_passing_Hz", "sleeper_passing_1_N",
     "sleeper_passing_2_N", "sleeper_passing_3_N",
     SPREAD("mean_abs_diff_dB"),
     SPREAD("loss_of_contact_percent"), SPREAD("max_force_over_load")};
@@ -652,21 +718,7 @@ static int synth_params(const wr_api *a, wr_synth_params *sp, wr_error *err)
     return wr_synth_params_check(sp, err);
 }
 
-int wr_api_roughness(wr_api *a, const char *spectrum, double speed_m_s, size_t n, double *r_m,
-                     wr_error *err)
-{
-    wr_synth_params sp;
-    wr_band_spectrum bs;
-    wr_rough_series *r = NULL;
-    int rc;
-    if ((rc = synth_params(a, &sp, err)) ||
-        (rc = wr_random_spectrum_bands(spectrum, NULL, speed_m_s, 50, 5000, &bs, NULL, err)) ||
-        (rc = wr_band_spectrum_check(&bs, err)) || (rc = wr_rough_synth(&bs, &sp, &r, err)))
-        return rc;
-    for (size_t i = 0; i < n; i++) r_m[i] = r->r_m[i % r->n];
-    wr_rough_series_destroy(r);
-    return WR_OK;
-}
+/* wr_api_roughness: src/api/api_rough.c */
 
 /* The spectra of a random case: spectrum alone is the wheels' (independent at every wheel;
  * one wheel: its roughness), rail-spectrum / wheel-spectrum as the CLI's options; each mapped
@@ -708,15 +760,21 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
     wr_random_stats *st = NULL;
     int rc, nreal = a->nreal, hr = 0, hw = 0, tm = 0, N = 1;
     study_start(a);
+    a->rough.from_file = 0;
     memset(&info, 0, sizeof info);
-    if (nreal < 1 || nreal > 10000)
-        return wr_error_set(err, WR_EINVAL, "realisations %d: must be 1..10000", nreal);
     /* the train speed: the argument, else the speed setting; the spectra mapped at it, the
      * model built at it (or at a spectrum's own speed) */
     const double V = !isnan(speed_m_s) ? speed_m_s : a->speed;
+    if ((rc = wr_api_rough_rules(&a->rough, spectrum, a->wheels_given, err))) return rc;
+    if (a->rough.file[0]) /* a measured series (api_rough.c) */
+        return wr_api_rough_random_file(a, &a->rough, V, values, bands, max_bands, nbands, err);
+    if (nreal < 1 || nreal > 10000)
+        return wr_error_set(err, WR_EINVAL, "realisations %d: must be 1..10000", nreal);
     if ((rc = synth_params(a, &sp, err)) ||
         (rc = random_spectra(a, spectrum, V, &rb, &wb, &hr, &hw, &tm, &info, err)) ||
-        (rc = build_at(a, isnan(V) && a->wheels_given ? info.speed_m_s : V, err)))
+        (rc = build_at(a, isnan(V) && a->wheels_given ? info.speed_m_s : V, err)) ||
+        (rc = wr_api_rough_filter(&a->rough, &wb, a->sim.load_N, isnan(V) ? info.speed_m_s : V,
+                                  err)))
         goto done;
     N = wr_model_get_spec(a->model)->n_wheels;
     const wr_band_spectrum *rail = hr ? &rb : NULL, *wheel = hw ? &wb : NULL;
@@ -753,32 +811,50 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
         rc = wr_random_result_check(&res[k], wr_model_get_spec(a->model)->load_N[k % N], err);
     free(w1);
     if (!w1 && !rc) rc = wr_error_set(err, WR_ENOMEM, "out of memory for %d realisations", nreal);
-    if (rc) goto done;
-    if (res[0].bands.n > max_bands) {
-        rc = wr_error_set(err, WR_EINVAL, "%d bands, room for %d", res[0].bands.n, max_bands);
+    if (rc || (rc = wr_api_random_keep(a, res, nreal > 1 ? st : NULL, nreal, sp.seed, tm,
+                                       isnan(V) ? info.speed_m_s : V, delay, sl, max_bands, err)))
         goto done;
-    }
-    if ((rc = keep_last(a, 2, N, NRANDKEYS, max_bands, NRANDCOLS, err))) goto done;
+    rc = wr_api_random_wheel(a, 0, values, bands, max_bands, nbands, err);
+done:
+    free(res);
+    free(st);
+    return rc;
+}
+
+/* A random run's results kept per wheel (api_rough.h): the keys of RANDOM_KEYS, the bands of
+ * RANDOM_COLS. */
+int wr_api_random_keep(wr_api *a, const wr_random_result *res, const wr_random_stats *st,
+                       int nreal, double seed, int tm, double speed_m_s, const double *delay,
+                       const wr_model_sleeper_passing *sl, int max_bands, wr_error *err)
+{
+    static const wr_random_stats none; /* one realisation: no spread (NAN) */
     const wr_model_spec *spec = wr_model_get_spec(a->model);
+    const int N = spec->n_wheels;
+    int rc;
+    if (res[0].bands.n > max_bands)
+        return wr_error_set(err, WR_EINVAL, "%d bands, room for %d", res[0].bands.n, max_bands);
+    if ((rc = keep_last(a, 2, N, NRANDKEYS, max_bands, NRANDCOLS, err))) return rc;
     for (int j = 0; j < N; j++) {
+        const wr_random_stats *sj = st ? &st[j] : &none;
         const wr_random_result *q = &res[j];
         double *vj = a->last_values + (size_t)j * NRANDKEYS;
         const double v[] = {
-            spec->load_N[j], sp.seed, nreal, q->periodic,
+            spec->load_N[j], seed, nreal, q->periodic,
             q->nl.transient_converged && q->lin.transient_converged, q->transient_periods,
             q->mean_abs_diff_dB, 100 * q->nl.loss_of_contact_fraction, q->max_force_over_load,
             q->nl.max_force_N, q->nl.min_force_N, q->nl.mean_force_N, q->lin.mean_force_N,
             q->nl.rms_dynamic_force_N, q->lin.rms_dynamic_force_N, q->rms_roughness_m, q->u0_m,
             q->rms_over_u0, q->K_t_N_m, q->dt_s, q->analysed_s, q->nl.transient_s,
-            (double)q->nl.separations, tm, isnan(V) ? info.speed_m_s : V, N, spec->position_m[j] - spec->position_m[0],
-            delay[j]};
+            (double)q->nl.separations, tm, speed_m_s, N,
+            spec->position_m[j] - spec->position_m[0], delay[j], q->nl.loss_of_contact_fraction,
+            q->nl.max_force_N - spec->load_N[j]};
         memcpy(vj, v, sizeof v);
         int k = (int)(sizeof v / sizeof *v);
         put_sleeper(vj + k, &sl[j]);
         k += 4;
-        put_spread(vj + k, &st[j].mean_abs_diff_dB, nreal > 1);
-        put_spread(vj + k + 5, &st[j].loss_of_contact_percent, nreal > 1);
-        put_spread(vj + k + 10, &st[j].max_force_over_load, nreal > 1);
+        put_spread(vj + k, &sj->mean_abs_diff_dB, nreal > 1);
+        put_spread(vj + k + 5, &sj->loss_of_contact_percent, nreal > 1);
+        put_spread(vj + k + 10, &sj->max_force_over_load, nreal > 1);
         for (int b = 0; b < q->bands.n; b++) {
             double *row = a->last_bands + ((size_t)j * max_bands + b) * NRANDCOLS;
             const double c[] = {q->bands.band[b].nominal_Hz, q->bands.band[b].centre_Hz,
@@ -786,17 +862,13 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
                                 q->level_eq1_dB[b],          q->diff_dB[b],
                                 q->roughness_level_dB[b]};
             memcpy(row, c, sizeof c);
-            put_spread(row + 7, &st[j].level_nl_dB[b], nreal > 1);
-            put_spread(row + 12, &st[j].level_lin_dB[b], nreal > 1);
-            put_spread(row + 17, &st[j].diff_dB[b], nreal > 1);
+            put_spread(row + 7, &sj->level_nl_dB[b], nreal > 1);
+            put_spread(row + 12, &sj->level_lin_dB[b], nreal > 1);
+            put_spread(row + 17, &sj->diff_dB[b], nreal > 1);
         }
     }
     a->last_nbands = res[0].bands.n;
-    rc = wr_api_random_wheel(a, 0, values, bands, max_bands, nbands, err);
-done:
-    free(res);
-    free(st);
-    return rc;
+    return WR_OK;
 }
 
 int wr_api_random_wheel(wr_api *a, int j, double *values, double *bands, int max_bands,
@@ -966,4 +1038,162 @@ int wr_api_contact(wr_api *a, double load_N, int n, const double *u_m, double *f
         if (f_lin_N) f_lin_N[i] = wr_contact_force(&lin, u_m[i], NULL);
     }
     return WR_OK;
+}
+
+/* ---- params: the model's parameters and derived quantities (`wrsim params`) ------------- */
+
+static const char *const PARAMS_KEYS[] = {
+    "load_N", "wheel_mass_kg", "hertz_constant_N_m1.5", "dt_s", "rk4_lambda_max_1_s",
+    "rk4_dt_max_s", "rk4_stable", "u0_m", "K_t_N_m", "track_static_receptance_m_N",
+    "wheel_contact_resonance_Hz", "n_wheels"};
+#define NPARAMSKEYS ((int)(sizeof PARAMS_KEYS / sizeof *PARAMS_KEYS))
+int wr_api_params_nkeys(void) { return NPARAMSKEYS; }
+const char *wr_api_params_key(int i) { return i >= 0 && i < NPARAMSKEYS ? PARAMS_KEYS[i] : NULL; }
+
+int wr_api_params(wr_api *a, double *values, wr_error *err)
+{
+    int rc = build(a, err);
+    wr_model_summary s;
+    if (rc || (rc = wr_model_summary_get(a->model, a->sim.dt_s, &s, err))) return rc;
+    const wr_model_spec *ms = wr_model_get_spec(a->model);
+    const double v[NPARAMSKEYS] = {
+        ms->load_N[0], ms->wheel.mass_kg, a->C_H, a->sim.dt_s, s.rk4_lambda_max_1_s,
+        s.rk4_dt_max_s, isnan(s.rk4_dt_max_s) ? NAN : a->sim.dt_s <= s.rk4_dt_max_s, s.u0_m,
+        s.K_t_N_m, s.H0_m_N, s.f_contact_Hz, ms->n_wheels};
+    memcpy(values, v, sizeof v);
+    return WR_OK;
+}
+
+int wr_api_params_array(wr_api *a, const char *name, double *out, int cap, int *n,
+                        wr_error *err)
+{
+    int rc = build(a, err);
+    wr_model_summary s;
+    if (rc || (rc = wr_model_summary_get(a->model, a->sim.dt_s, &s, err))) return rc;
+    const wr_model_spec *ms = wr_model_get_spec(a->model);
+    double buf[2 * WR_TF_MAX_ORDER + 2 * WR_MODEL_MAX_WHEELS];
+    int k = 0;
+    if (!name) name = "";
+    if (!strcmp(name, "track_a"))
+        for (int i = 0; i < s.tf.n; i++) buf[k++] = s.tf.a[i];
+    else if (!strcmp(name, "track_b"))
+        for (int i = 0; i <= s.tf.m; i++) buf[k++] = s.tf.b[i];
+    else if (!strcmp(name, "poles"))
+        for (int i = 0; i < s.n_poles; i++) {
+            buf[k++] = creal(s.poles[i]);
+            buf[k++] = cimag(s.poles[i]);
+        }
+    else if (!strcmp(name, "positions_m") || !strcmp(name, "loads_N"))
+        for (int j = 0; j < ms->n_wheels; j++)
+            buf[k++] = name[0] == 'p' ? ms->position_m[j] - ms->position_m[0] : ms->load_N[j];
+    else
+        return wr_error_set(err, WR_EINVAL, "params array '%s': track_a, track_b, poles, "
+                            "positions_m or loads_N", name);
+    *n = k;
+    if (k > cap) return wr_error_set(err, WR_EINVAL, "params array '%s': %d values, room for %d",
+                                     name, k, cap);
+    memcpy(out, buf, sizeof(double) * (size_t)k);
+    return WR_OK;
+}
+
+int wr_api_setting_known(const char *name)
+{
+    return name && (find_setting(name) || wr_track_param_find(name) >= 0 ||
+                    !strcmp(name, "wheel-positions") || !strcmp(name, "loads"));
+}
+
+/* ---- the sleeper passing by the periodic solver (`wrsim harmonic --method periodic`) ------ */
+
+int wr_api_periodic(wr_api *a, double *rows, int cap, int *n_wheels, double *stats,
+                    wr_error *err)
+{
+    if (!a->moving || isnan(a->speed))
+        return wr_error_set(err, WR_EINVAL, "method periodic computes wheels rolling over the "
+                            "sleepers: set moving and speed");
+    int rc;
+    if ((rc = wr_sim_params_check(&a->sim, err)) || (rc = wr_contact_hertz(a->C_H, &a->nl, err)))
+        return rc;
+    wr_track_spec ts;
+    wr_model_spec ms;
+    if ((rc = track_spec(a, &ts, err))) return rc;
+    wr_model_spec_one_wheel(&ms, a->sim.wheel_mass_kg, a->sim.load_N, &a->nl, &ts);
+    if ((rc = wheels_spec(a, a->speed, &ms, err))) return rc;
+    const int N = ms.n_wheels, w = 4 + WR_MODEL_SP_MAX_HARM;
+    *n_wheels = N;
+    if (cap < N * w)
+        return wr_error_set(err, WR_EINVAL, "periodic: %d wheels need %d doubles, room for %d",
+                            N, N * w, cap);
+    wr_model_sleeper_passing sp[WR_MODEL_MAX_WHEELS];
+    wr_periodic_stats st;
+    wr_track *trk = NULL; /* the exact track, no time-domain model */
+    if ((rc = wr_track_create(&ts, &trk, err))) return rc;
+    ms.track = trk;
+    ms.track_spec = NULL;
+    rc = wr_model_spec_sleeper_passing(&ms, NULL, sp, &st, err);
+    wr_track_destroy(trk);
+    if (rc) return rc;
+    for (int j = 0; j < N; j++) {
+        double *r = rows + (size_t)j * w;
+        r[0] = ms.position_m[j] - ms.position_m[0];
+        r[1] = ms.load_N[j];
+        r[2] = sp[j].valid ? sp[j].sleeper_passing_Hz : (double)NAN;
+        r[3] = sp[j].valid ? sp[j].n_harm : 0;
+        for (int h = 0; h < WR_MODEL_SP_MAX_HARM; h++)
+            r[4 + h] = sp[j].valid && h < sp[j].n_harm ? sp[j].harm[h].amplitude_N : (double)NAN;
+    }
+    stats[0] = (double)st.n_points;
+    stats[1] = st.symmetry_defect;
+    return WR_OK;
+}
+
+/* ---- for the module's other files (api/api_internal.h: api_noise.c, api_impact.c) -------- */
+
+void wr_api_study_begin(wr_api *a) { study_start(a); }
+
+/* api/api_rough.h (api_rough.c) */
+wr_api_rough *wr_api_rough_of(wr_api *a) { return &a->rough; }
+
+int wr_api_track_spec_get(const wr_api *a, wr_track_spec *ts, wr_error *err)
+{
+    return track_spec(a, ts, err);
+}
+
+void wr_api_model_settings_get(const wr_api *a, wr_sim_params *sim, const char **contact)
+{
+    *sim = a->sim;
+    *contact = a->contact;
+}
+
+int wr_api_model_get(wr_api *a, double V, const wr_model **m, wr_error *err)
+{
+    int rc = build_at(a, V, err);
+    *m = rc ? NULL : a->model;
+    return rc;
+}
+
+int wr_api_random_settings_get(const wr_api *a, wr_api_random_settings *s, wr_error *err)
+{
+    s->rp = a->rp;
+    s->rp.sim = a->sim;
+    s->nreal = a->nreal;
+    s->duration_s = a->duration_s;
+    return synth_params(a, &s->synth, err);
+}
+
+int wr_api_model_spec_get(wr_api *a, double V, wr_track **track, wr_model_spec *ms,
+                          wr_error *err)
+{
+    wr_track_spec ts;
+    *track = NULL;
+    int rc = model_spec(a, V, &ts, ms, err);
+    if (!rc) rc = wr_track_create(&ts, track, err);
+    ms->track_spec = NULL; /* ts dies here: the spec borrows the track built from it */
+    ms->track = *track;
+    return rc;
+}
+
+int wr_api_model_json(wr_api *a, char *buf, size_t cap, size_t *len, wr_error *err)
+{
+    int rc = a->built ? WR_OK : build(a, err); /* the last run's model (random: its speed) */
+    return rc ? rc : wr_model_json(a->model, "", buf, cap, len, err);
 }

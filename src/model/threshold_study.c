@@ -76,6 +76,145 @@ static void resolve_search(const wr_threshold_study *s, wr_threshold_params *tp)
     if (isnan(tp->to)) tp->to = to;
 }
 
+static const char *const QUANTITY_NAMES[] = {"loss-of-contact", "nl-difference"};
+static const char *const OVER_NAMES[] = {"amplitude", "load", "speed"};
+
+const char *wr_threshold_study_quantity_name(wr_threshold_quantity q)
+{
+    return q == WR_THRESHOLD_LOSS || q == WR_THRESHOLD_NLDIFF ? QUANTITY_NAMES[q] : "";
+}
+
+const char *wr_threshold_study_over_name(wr_threshold_over o)
+{
+    return over_ok(o) ? OVER_NAMES[o] : "";
+}
+
+void wr_threshold_options_default(wr_threshold_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->level = NAN;
+    wr_threshold_params_default(&o->search);
+    o->freq_Hz = NAN;
+    o->wavelength_m = NAN;
+    o->amplitude_m = NAN;
+    o->amp_scale = 1.0;
+    o->speed_m_s = NAN;
+    o->contact = "hertz";
+}
+
+/* v among the n names (the option's), or WR_EINVAL listing them. */
+static int name_of(const char *opt, const char *v, const char *const *names, int n, int *out,
+                   wr_error *err)
+{
+    for (int i = 0; i < n; i++)
+        if (v && !strcmp(v, names[i])) {
+            *out = i;
+            return WR_OK;
+        }
+    return wr_error_set(err, WR_EINVAL, "--%s %s: unknown (%s%s%s%s%s)", opt, v ? v : "(missing)",
+                        names[0], n > 1 ? ", " : "", n > 1 ? names[1] : "", n > 2 ? " or " : "",
+                        n > 2 ? names[2] : "");
+}
+
+/* The roughness options: one kind, and only the options that kind and parameter use. */
+static int options_roughness(const wr_threshold_options *o, const wr_threshold_study *s,
+                             wr_error *err)
+{
+    const int nharm = !isnan(o->freq_Hz) + !isnan(o->wavelength_m);
+    const int speed = s->over == WR_THRESHOLD_OVER_SPEED;
+    const int given = !isnan(o->amplitude_m) || o->amp_scale != 1.0; /* amplitude or scale */
+    if (s->random == (nharm > 0) || nharm > 1)
+        return wr_error_set(err, WR_EINVAL, "give one roughness: --freq HZ or --wavelength M "
+                            "(harmonic), or --spectrum NAME (random)");
+    if (!s->random && speed != !isnan(o->wavelength_m))
+        return wr_error_set(err, WR_EINVAL, "%s",
+                            speed ? "--over speed with harmonic roughness needs --wavelength M "
+                                    "(f = V/lambda)"
+                                  : "--wavelength applies to --over speed (otherwise give --freq)");
+    if (!s->random && s->over == WR_THRESHOLD_OVER_AMPLITUDE && given)
+        return wr_error_set(err, WR_EINVAL, "--amplitude and --amp-scale: the amplitude is what "
+                            "--over amplitude varies");
+    if (!isnan(o->amplitude_m) && o->amp_scale != 1.0)
+        return wr_error_set(err, WR_EINVAL, "give --amplitude or --amp-scale, not both");
+    if (s->random && given)
+        return wr_error_set(err, WR_EINVAL, "--amplitude and --amp-scale apply to harmonic "
+                            "roughness");
+    if (!s->random && o->synth_option)
+        return wr_error_set(err, WR_EINVAL, "--%s applies to random roughness (--spectrum); "
+                            "harmonic roughness (--freq, --wavelength) synthesises nothing",
+                            o->synth_option);
+    if (!s->random && !isnan(o->speed_m_s))
+        return wr_error_set(err, WR_EINVAL, "--speed applies to --spectrum (harmonic roughness: "
+                            "--freq, or --wavelength with --over speed)");
+    if (s->random && speed && !isnan(o->speed_m_s))
+        return wr_error_set(err, WR_EINVAL, "--speed: the speed is what --over speed varies");
+    const int linear = o->contact && strcmp(o->contact, "hertz") != 0;
+    if (s->quantity == WR_THRESHOLD_NLDIFF && linear)
+        return wr_error_set(err, WR_EINVAL, "--contact %s: nl-difference compares the Hertz law "
+                            "with its linearisation (both always run)", o->contact);
+    if (s->random && linear)
+        return wr_error_set(err, WR_EINVAL, "--contact %s: random roughness runs the Hertz law "
+                            "(and its linearisation) always", o->contact);
+    return WR_OK;
+}
+
+/* The level, the scan range and the roughness values: in range. */
+static int options_values(const wr_threshold_options *o, wr_threshold_study *s, wr_error *err)
+{
+    const double level = isnan(o->level) ? (s->quantity == WR_THRESHOLD_NLDIFF ? 1.0 : 0.0)
+                                          : o->level;
+    if (!(level >= 0 && isfinite(level)) || (s->quantity == WR_THRESHOLD_LOSS && level >= 100) ||
+        (s->quantity == WR_THRESHOLD_NLDIFF && !(level > 0)))
+        return wr_error_set(err, WR_EINVAL, "--level %g: %s", level,
+                            s->quantity == WR_THRESHOLD_LOSS
+                                ? "a percentage of the time, 0 <= level < 100"
+                                : "a positive difference in dB");
+    s->level = level;
+    s->search = o->search;
+    wr_threshold_params range;
+    resolve_search(s, &range); /* from/to NAN: the default range of the parameter */
+    s->search = range;
+    int rc = wr_threshold_params_check(&s->search, err);
+    if (rc) return rc;
+    const wr_threshold_params *tp = &s->search;
+    if (!(fmin(tp->from, tp->to) > 0))
+        return wr_error_set(err, WR_EINVAL, "--from %g, --to %g: the %s must stay positive",
+                            tp->from, tp->to, OVER_NAMES[s->over]);
+    if (!isnan(o->freq_Hz) && !(o->freq_Hz > 0 && isfinite(o->freq_Hz)))
+        return wr_error_set(err, WR_EINVAL, "--freq %g Hz: must be a positive frequency",
+                            o->freq_Hz);
+    if (!isnan(o->wavelength_m) && !(o->wavelength_m > 0 && isfinite(o->wavelength_m)))
+        return wr_error_set(err, WR_EINVAL, "--wavelength %g m: must be positive",
+                            o->wavelength_m);
+    if (!(o->amp_scale > 0 && isfinite(o->amp_scale)) ||
+        (!isnan(o->amplitude_m) && !(o->amplitude_m > 0 && isfinite(o->amplitude_m))))
+        return wr_error_set(err, WR_EINVAL, "roughness amplitude (--amplitude %g m, --amp-scale "
+                            "%g): must be positive", o->amplitude_m, o->amp_scale);
+    return WR_OK;
+}
+
+int wr_threshold_study_from_options(const wr_threshold_options *o, wr_threshold_study *s,
+                                    wr_error *err)
+{
+    int q = 0, ov = 0, rc;
+    if ((rc = name_of("quantity", o->quantity, QUANTITY_NAMES, 2, &q, err)) ||
+        (rc = name_of("over", o->over, OVER_NAMES, 3, &ov, err)))
+        return rc;
+    s->quantity = (wr_threshold_quantity)q;
+    s->over = (wr_threshold_over)ov;
+    s->spectrum = o->spectrum;
+    s->random = o->spectrum != NULL;
+    if ((rc = options_roughness(o, s, err)) || (rc = options_values(o, s, err))) return rc;
+    s->linear = s->quantity == WR_THRESHOLD_LOSS && o->contact && !strcmp(o->contact, "linear");
+    s->freq_Hz = o->freq_Hz;
+    s->wavelength_m = o->wavelength_m;
+    s->amplitude_m = o->amplitude_m;
+    s->amp_scale = o->amp_scale;
+    s->speed_m_s = o->speed_m_s;
+    return WR_OK;
+}
+
+
 static int check_random_spectrum(const wr_threshold_study *s, const wr_threshold_params *tp,
                                  wr_error *err)
 {
@@ -91,6 +230,10 @@ static int check_random_spectrum(const wr_threshold_study *s, const wr_threshold
     if (!rc && speed)
         rc = wr_random_spectrum_bands(s->spectrum, s->data_dir, V2, TS_FMIN_HZ, TS_FMAX_HZ, &b[1],
                                       &info, err);
+    wr_error e = {0};
+    for (int k = 0; !rc && k < 1 + speed; k++) /* levels within +-200 dB, as every study's */
+        if (wr_band_spectrum_check(&b[k], &e))
+            rc = wr_error_set(err, e.status, "spectrum '%s': %s", s->spectrum, e.msg);
     if (!rc && speed && !memcmp(b[0].level_dB, b[1].level_dB, sizeof b[0].level_dB))
         rc = wr_error_set(err, WR_EINVAL,
                           "threshold over speed: spectrum '%s' is the same at %g and %g m/s (a "

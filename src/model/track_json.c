@@ -10,29 +10,7 @@
 #include <string.h>
 
 #include "wrsim/track_spec.h"
-
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
-        if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
-        else if (*c < 0x20) fprintf(f, "\\u%04x", *c);
-        else fputc(*c, f);
-    }
-    fputc('"', f);
-}
-
-static void json_num(FILE *f, double v)
-{
-    if (isfinite(v)) fprintf(f, "%.17g", v);
-    else fputs("null", f);
-}
-
-static void json_kv(FILE *f, const char *sep, const char *key, double v)
-{
-    fprintf(f, "%s\"%s\": ", sep, key);
-    json_num(f, v);
-}
+#include "json_internal.h"
 
 static void exact_json(FILE *f, const wr_track_spec *s, const wr_track_model *tm)
 {

@@ -12,6 +12,7 @@
  */
 #include "wrsim/track_spec.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stddef.h>
@@ -36,46 +37,47 @@ typedef struct param {
     char type;  /* 'd' double, 'i' int, 't' text, 'a' array */
     size_t off; /* field of wr_track_spec ('d', 'i') */
     int uses;
+    wr_qty qty; /* the unit of a number (wrsim/units.h) */
 } param;
 
 #define F(field) offsetof(wr_track_spec, field)
 static const param PARAMS[WR_TRACK_P_COUNT] = {
-    [WR_TRACK_P_RAIL] = {"rail", 't', 0, U_EXACT},
-    [WR_TRACK_P_BEAM] = {"beam", 't', 0, U_EXACT},
-    [WR_TRACK_P_RAIL_E] = {"rail-E", 'd', F(rail_set.E_Pa), U_EXACT},
-    [WR_TRACK_P_RAIL_G] = {"rail-G", 'd', F(rail_set.G_Pa), U_EXACT},
-    [WR_TRACK_P_RAIL_DENSITY] = {"rail-density", 'd', F(rail_set.rho_kg_m3), U_EXACT},
-    [WR_TRACK_P_RAIL_AREA] = {"rail-area", 'd', F(rail_set.A_m2), U_EXACT},
-    [WR_TRACK_P_RAIL_I] = {"rail-I", 'd', F(rail_set.I_m4), U_EXACT},
-    [WR_TRACK_P_RAIL_KAPPA] = {"rail-shear-coefficient", 'd', F(rail_set.kappa), U_EXACT},
-    [WR_TRACK_P_RAIL_MASS] = {"rail-mass", 'd', F(rail_set.m_kg_m), U_EXACT},
-    [WR_TRACK_P_RAIL_ETA] = {"rail-loss-factor", 'd', F(rail_set.eta), U_EXACT},
-    [WR_TRACK_P_RAIL_DAMPING] = {"rail-damping", 'd', F(rail_set.c_N_s_m2), U_EXACT},
-    [WR_TRACK_P_SUPPORTS] = {"supports", 'i', F(layers), U_EXACT},
-    [WR_TRACK_P_PAD_K] = {"pad-stiffness", 'd', F(fdn.k_pad_N_m2), U_EXACT},
-    [WR_TRACK_P_PAD_ETA] = {"pad-loss-factor", 'd', F(fdn.eta_pad), U_EXACT},
-    [WR_TRACK_P_PAD_C] = {"pad-damping", 'd', F(fdn.c_pad_N_s_m2), U_EXACT},
-    [WR_TRACK_P_SLEEPER_M] = {"sleeper-mass", 'd', F(fdn.m_sleeper_kg_m), U_EXACT},
-    [WR_TRACK_P_BALLAST_K] = {"ballast-stiffness", 'd', F(fdn.k_ballast_N_m2), U_EXACT},
-    [WR_TRACK_P_BALLAST_ETA] = {"ballast-loss-factor", 'd', F(fdn.eta_ballast), U_EXACT},
-    [WR_TRACK_P_BALLAST_C] = {"ballast-damping", 'd', F(fdn.c_ballast_N_s_m2), U_EXACT},
-    [WR_TRACK_P_SUPPORT_DAMPING] = {"support-damping", 't', 0, U_EXACT},
-    [WR_TRACK_P_PAD_K_SUPPORT] = {"pad-stiffness-per-support", 'd', F(sup.K_pad_N_m), U_SUPPORTS},
-    [WR_TRACK_P_PAD_C_SUPPORT] = {"pad-damping-per-support", 'd', F(sup.C_pad_N_s_m), U_SUPPORTS},
-    [WR_TRACK_P_SLEEPER_M_SUPPORT] = {"sleeper-mass-per-support", 'd', F(sup.M_sleeper_kg), U_SUPPORTS},
-    [WR_TRACK_P_BALLAST_K_SUPPORT] = {"ballast-stiffness-per-support", 'd', F(sup.K_ballast_N_m), U_SUPPORTS},
-    [WR_TRACK_P_BALLAST_C_SUPPORT] = {"ballast-damping-per-support", 'd', F(sup.C_ballast_N_s_m), U_SUPPORTS},
-    [WR_TRACK_P_SPACING] = {"sleeper-spacing", 'd', F(d_m), U_SUPPORTS},
-    [WR_TRACK_P_POSITION] = {"position", 't', F(position_m), U_SUPPORTS},
-    [WR_TRACK_P_N_SUPPORTS] = {"n-supports", 'i', F(n_supports), U_FINITE},
-    [WR_TRACK_P_FIT_METHOD] = {"fit-method", 't', 0, U_FIT},
-    [WR_TRACK_P_FIT_NUM] = {"fit-num", 'i', F(fit_num), U_FIT},
-    [WR_TRACK_P_FIT_DEN] = {"fit-den", 'i', F(fit_den), U_FIT},
-    [WR_TRACK_P_FIT_FMIN] = {"fit-fmin", 'd', F(fit_fmin_Hz), U_FIT},
-    [WR_TRACK_P_FIT_FMAX] = {"fit-fmax", 'd', F(fit_fmax_Hz), U_FIT},
-    [WR_TRACK_P_FIT_POINTS] = {"fit-points", 'i', F(fit_points), U_EXACT},
-    [WR_TRACK_P_TRACK_A] = {"track-a", 'a', 0, U_MDOF},
-    [WR_TRACK_P_TRACK_B] = {"track-b", 'a', 0, U_MDOF},
+    [WR_TRACK_P_RAIL] = {"rail", 't', 0, U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_BEAM] = {"beam", 't', 0, U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_RAIL_E] = {"rail-E", 'd', F(rail_set.E_Pa), U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_RAIL_G] = {"rail-G", 'd', F(rail_set.G_Pa), U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_RAIL_DENSITY] = {"rail-density", 'd', F(rail_set.rho_kg_m3), U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_RAIL_AREA] = {"rail-area", 'd', F(rail_set.A_m2), U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_RAIL_I] = {"rail-I", 'd', F(rail_set.I_m4), U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_RAIL_KAPPA] = {"rail-shear-coefficient", 'd', F(rail_set.kappa), U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_RAIL_MASS] = {"rail-mass", 'd', F(rail_set.m_kg_m), U_EXACT, WR_Q_MASS_PM},
+    [WR_TRACK_P_RAIL_ETA] = {"rail-loss-factor", 'd', F(rail_set.eta), U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_RAIL_DAMPING] = {"rail-damping", 'd', F(rail_set.c_N_s_m2), U_EXACT, WR_Q_DAMP_PM},
+    [WR_TRACK_P_SUPPORTS] = {"supports", 'i', F(layers), U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_PAD_K] = {"pad-stiffness", 'd', F(fdn.k_pad_N_m2), U_EXACT, WR_Q_STIFF_PM},
+    [WR_TRACK_P_PAD_ETA] = {"pad-loss-factor", 'd', F(fdn.eta_pad), U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_PAD_C] = {"pad-damping", 'd', F(fdn.c_pad_N_s_m2), U_EXACT, WR_Q_DAMP_PM},
+    [WR_TRACK_P_SLEEPER_M] = {"sleeper-mass", 'd', F(fdn.m_sleeper_kg_m), U_EXACT, WR_Q_MASS_PM},
+    [WR_TRACK_P_BALLAST_K] = {"ballast-stiffness", 'd', F(fdn.k_ballast_N_m2), U_EXACT, WR_Q_STIFF_PM},
+    [WR_TRACK_P_BALLAST_ETA] = {"ballast-loss-factor", 'd', F(fdn.eta_ballast), U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_BALLAST_C] = {"ballast-damping", 'd', F(fdn.c_ballast_N_s_m2), U_EXACT, WR_Q_DAMP_PM},
+    [WR_TRACK_P_SUPPORT_DAMPING] = {"support-damping", 't', 0, U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_PAD_K_SUPPORT] = {"pad-stiffness-per-support", 'd', F(sup.K_pad_N_m), U_SUPPORTS, WR_Q_STIFFNESS},
+    [WR_TRACK_P_PAD_C_SUPPORT] = {"pad-damping-per-support", 'd', F(sup.C_pad_N_s_m), U_SUPPORTS, WR_Q_DAMPING},
+    [WR_TRACK_P_SLEEPER_M_SUPPORT] = {"sleeper-mass-per-support", 'd', F(sup.M_sleeper_kg), U_SUPPORTS, WR_Q_MASS},
+    [WR_TRACK_P_BALLAST_K_SUPPORT] = {"ballast-stiffness-per-support", 'd', F(sup.K_ballast_N_m), U_SUPPORTS, WR_Q_STIFFNESS},
+    [WR_TRACK_P_BALLAST_C_SUPPORT] = {"ballast-damping-per-support", 'd', F(sup.C_ballast_N_s_m), U_SUPPORTS, WR_Q_DAMPING},
+    [WR_TRACK_P_SPACING] = {"sleeper-spacing", 'd', F(d_m), U_SUPPORTS, WR_Q_LENGTH},
+    [WR_TRACK_P_POSITION] = {"position", 't', F(position_m), U_SUPPORTS, WR_Q_LENGTH},
+    [WR_TRACK_P_N_SUPPORTS] = {"n-supports", 'i', F(n_supports), U_FINITE, WR_Q_NUMBER},
+    [WR_TRACK_P_FIT_METHOD] = {"fit-method", 't', 0, U_FIT, WR_Q_NUMBER},
+    [WR_TRACK_P_FIT_NUM] = {"fit-num", 'i', F(fit_num), U_FIT, WR_Q_NUMBER},
+    [WR_TRACK_P_FIT_DEN] = {"fit-den", 'i', F(fit_den), U_FIT, WR_Q_NUMBER},
+    [WR_TRACK_P_FIT_FMIN] = {"fit-fmin", 'd', F(fit_fmin_Hz), U_FIT, WR_Q_FREQ},
+    [WR_TRACK_P_FIT_FMAX] = {"fit-fmax", 'd', F(fit_fmax_Hz), U_FIT, WR_Q_FREQ},
+    [WR_TRACK_P_FIT_POINTS] = {"fit-points", 'i', F(fit_points), U_EXACT, WR_Q_NUMBER},
+    [WR_TRACK_P_TRACK_A] = {"track-a", 'a', 0, U_MDOF, WR_Q_NUMBER},
+    [WR_TRACK_P_TRACK_B] = {"track-b", 'a', 0, U_MDOF, WR_Q_NUMBER},
 };
 #undef F
 _Static_assert(WR_TRACK_P_COUNT <= 64, "wr_track_spec.given holds one bit per parameter");
@@ -110,6 +112,7 @@ int wr_track_param_find(const char *name)
 }
 
 const char *wr_track_param_name(int p) { return p >= 0 && p < WR_TRACK_P_COUNT ? PARAMS[p].name : NULL; }
+wr_qty wr_track_param_qty(int p) { return p >= 0 && p < WR_TRACK_P_COUNT ? PARAMS[p].qty : WR_Q_NUMBER; }
 int wr_track_param_uses(int p) { return p >= 0 && p < WR_TRACK_P_COUNT ? PARAMS[p].uses : 0; }
 int wr_track_spec_given(const wr_track_spec *s, int p)
 {
@@ -183,8 +186,24 @@ int wr_track_spec_set(wr_track_spec *s, const char *name, double value, wr_error
     return WR_OK;
 }
 
+/* A number given as text with its unit ("5.83e8", "583MN/m^2", "0.6m"): wr_quantity_parse. */
+static int set_quantity(wr_track_spec *s, int p, const char *value, wr_error *err)
+{
+    double v;
+    wr_error e = {0};
+    if (wr_quantity_parse(value, PARAMS[p].qty, &v, &e))
+        return wr_error_set(err, WR_EINVAL, "track parameter '%s': %s", PARAMS[p].name, e.msg);
+    return wr_track_spec_set(s, PARAMS[p].name, v, err);
+}
+
 int wr_track_spec_set_text(wr_track_spec *s, const char *name, const char *value, wr_error *err)
 {
+    int q = wr_track_param_find(name);
+    if (q >= 0 && value && (PARAMS[q].type == 'd' || PARAMS[q].type == 'i'))
+        return set_quantity(s, q, value, err);
+    if (q == WR_TRACK_P_POSITION && value && value[0] && (isdigit((unsigned char)value[0]) ||
+                                              strchr("+-.", value[0])))
+        return set_quantity(s, q, value, err); /* "0.15m" */
     int p = lookup(name, 't', err);
     if (p < 0) return WR_EINVAL;
     if (!value) return wr_error_set(err, WR_EINVAL, "track parameter '%s': no value", name);

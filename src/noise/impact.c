@@ -35,6 +35,7 @@
 #include <string.h>
 
 #include "wrsim/spectrum.h"
+#include "wrsim/units.h"
 
 #define TRANSFER_POINTS 64
 #define STEPS_PER_FEATURE 200.0
@@ -111,6 +112,132 @@ int wr_impact_check(const wr_impact *imp, wr_error *err)
                                 d->depth_m, d->length_m, kmax, 1.0 / R);
     }
     return WR_OK;
+}
+
+/* ---- the impact as `wrsim impact`'s options give it ----------------------------------------- */
+
+void wr_impact_options_default(wr_impact_options *o)
+{
+    o->flat_m = NAN;
+    o->rounded = 0;
+    o->depth_m = NAN;
+    o->joint = NULL;
+    o->dip = NULL;
+    o->joint_density_per_100m = NAN;
+    o->wheel_radius_m = 0.46;
+    o->speed_m_s = NAN;
+}
+
+/* "A[:B]", both lengths with units (wr_quantity_parse); B optional (NAN). The message (no
+ * option name) into e. */
+static int two_lengths(const char *text, double *a, double *b, wr_error *e)
+{
+    char buf[128];
+    if (strlen(text) >= sizeof buf)
+        return wr_error_set(e, WR_EINVAL, "'%.40s...' too long", text);
+    snprintf(buf, sizeof buf, "%s", text);
+    char *c = strchr(buf, ':');
+    *b = NAN;
+    if (c) {
+        *c = '\0';
+        double v;
+        if (wr_quantity_parse(c + 1, WR_Q_LENGTH, &v, e)) return e->status;
+        *b = v;
+    }
+    return wr_quantity_parse(buf, WR_Q_LENGTH, a, e);
+}
+
+int wr_impact_parse(const char *joint, const char *dip, wr_impact *imp, wr_error *err)
+{
+    wr_error e = {0};
+    if (joint) {
+        if (strncmp(joint, "step:", 5) != 0)
+            return wr_error_set(err, WR_EINVAL, "--joint %.60s: expected step:H[:GAP], e.g. "
+                                "step:2mm or step:-1mm:10mm", joint);
+        double h, g;
+        if (two_lengths(joint + 5, &h, &g, &e))
+            return wr_error_set(err, WR_EINVAL, "--joint %.60s: %s", joint, e.msg);
+        imp->kind = WR_IMPACT_JOINT;
+        imp->joint.height_m = h;
+        if (!isnan(g)) imp->joint.gap_m = g;
+    }
+    if (dip) {
+        double d, L = NAN;
+        if (two_lengths(dip, &d, &L, &e) || isnan(L)) /* a bad L leaves L NAN: no detail */
+            return wr_error_set(err, WR_EINVAL, "--dip %.60s: expected D:L, e.g. 1mm:0.6m%s%s",
+                                dip, isnan(L) ? "" : ": ", isnan(L) ? "" : e.msg);
+        imp->kind = WR_IMPACT_DIP;
+        imp->dip = (wr_dip){d, L};
+        imp->dip_with_joint = joint != NULL;
+    }
+    return WR_OK;
+}
+
+/* The options' consistency, in the order the command has always checked it. */
+static int options_check(const wr_impact_options *o, wr_error *err)
+{
+    const int flat = !isnan(o->flat_m);
+    if (flat + (o->joint != NULL && o->dip == NULL) + (o->dip != NULL) != 1)
+        return wr_error_set(err, WR_EINVAL, "give one of --flat, --joint or --dip (--joint with "
+                            "--dip: a dipped joint with a step)");
+    if (flat && !isnan(o->joint_density_per_100m))
+        return wr_error_set(err, WR_EINVAL, "--joint-density applies to --joint and --dip (a "
+                            "flat impacts once per wheel revolution, V/(2 pi R))");
+    if (isnan(o->speed_m_s)) return wr_error_set(err, WR_EINVAL, "--speed is required");
+    const double depth = isnan(o->depth_m) ? 0.0 : o->depth_m;
+    if ((o->rounded || depth != 0.0) && !flat)
+        return wr_error_set(err, WR_EINVAL, "--rounded and --depth apply to a --flat");
+    if (!isnan(o->depth_m) && !(o->depth_m > 0))
+        return wr_error_set(err, WR_EINVAL, "--depth %g m: a rounded flat's depth must be "
+                            "positive (omit --depth for that of a new flat of length L/sqrt 2)",
+                            o->depth_m);
+    if (depth != 0.0 && !o->rounded)
+        return wr_error_set(err, WR_EINVAL, "--depth %g m applies to a --rounded flat", depth);
+    return WR_OK;
+}
+
+int wr_impact_from_options(const wr_impact_options *o, wr_impact *imp, wr_error *err)
+{
+    wr_impact_default(imp);
+    int rc = options_check(o, err);
+    if (rc) return rc;
+    imp->speed_m_s = o->speed_m_s;
+    imp->joint.wheel_radius_m = o->wheel_radius_m;
+    if (!isnan(o->joint_density_per_100m)) imp->joint_density_per_100m = o->joint_density_per_100m;
+    if (!isnan(o->flat_m)) {
+        imp->kind = WR_IMPACT_FLAT;
+        imp->flat.kind = o->rounded ? WR_FLAT_ROUNDED : WR_FLAT_NEW;
+        imp->flat.length_m = o->flat_m;
+        imp->flat.depth_m = isnan(o->depth_m) ? 0.0 : o->depth_m;
+        imp->flat.wheel_radius_m = o->wheel_radius_m;
+    }
+    if ((o->joint || o->dip) && (rc = wr_impact_parse(o->joint, o->dip, imp, err))) return rc;
+    return wr_impact_check(imp, err);
+}
+
+void wr_impact_describe(const wr_impact *imp, char *buf, size_t n)
+{
+    if (!n) return;
+    if (imp->kind == WR_IMPACT_FLAT) {
+        snprintf(buf, n, "%s %.4g mm wheel flat",
+                 imp->flat.kind == WR_FLAT_ROUNDED ? "rounded" : "new", 1e3 * imp->flat.length_m);
+    } else if (imp->kind == WR_IMPACT_JOINT) {
+        snprintf(buf, n, "step joint %+.3g mm, gap %.3g mm", 1e3 * imp->joint.height_m,
+                 1e3 * imp->joint.gap_m);
+    } else {
+        size_t w = (size_t)snprintf(buf, n, "dipped joint %.3g mm over %.3g m",
+                                    1e3 * imp->dip.depth_m, imp->dip.length_m);
+        if (imp->dip_with_joint && w < n)
+            snprintf(buf + w, n - w, " with a %+.3g mm step", 1e3 * imp->joint.height_m);
+    }
+}
+
+void wr_impact_description(const wr_impact *imp, double load_N, char *buf, size_t n)
+{
+    char what[160];
+    wr_impact_describe(imp, what, sizeof what);
+    if (n) snprintf(buf, n, "wrsim impact: %.100s, %.4g km/h, %.4g kN", what,
+                    3.6 * imp->speed_m_s, 1e-3 * load_N);
 }
 
 /* Wheel-centre drop over a step joint (wrsim/noise.h), as the highest of the two supports. */

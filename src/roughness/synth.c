@@ -65,6 +65,33 @@ int wr_synth_params_check(const wr_synth_params *p, wr_error *err)
     return WR_OK;
 }
 
+int wr_synth_low_parse(const char *name, int *mode, wr_error *err)
+{
+    static const char *const names[] = {"keep", "zero", "redistribute"}; /* wr_synth_low */
+    for (int i = 0; name && i < 3; i++)
+        if (!strcmp(name, names[i])) {
+            *mode = i;
+            return WR_OK;
+        }
+    return wr_error_set(err, WR_EINVAL, "low-mode %s: unknown (keep, zero or redistribute)",
+                        name ? name : "(null)");
+}
+
+int wr_rough_duration_samples(double duration_s, double fs_Hz, size_t *n, wr_error *err)
+{
+    *n = 0;
+    if (isnan(duration_s)) return WR_OK; /* one period */
+    if (!(duration_s > 0 && isfinite(duration_s)))
+        return wr_error_set(err, WR_EINVAL, "duration %g s: must be positive", duration_s);
+    if (duration_s * fs_Hz > WR_ROUGH_MAX_WRITE_SAMPLES)
+        return wr_error_set(err, WR_EINVAL, "duration %g s: %.3g samples at %g Hz, more than "
+                            "the 5e7 (about 1.5 GB of CSV) wrsim writes", duration_s,
+                            duration_s * fs_Hz, fs_Hz);
+    const long long k = llround(duration_s * fs_Hz);
+    *n = k < 1 ? 1 : (size_t)k;
+    return WR_OK;
+}
+
 void wr_rough_series_destroy(wr_rough_series *s)
 {
     if (!s) return;

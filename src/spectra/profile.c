@@ -16,6 +16,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "wrsim/atomic.h"
+#include "wrsim/noise.h"
 #include "wrsim/roughness.h"
 #include "wrsim/spectrum.h"
 
@@ -138,4 +140,121 @@ int wr_profile_spectrum_to_spectrum(const wr_profile_spectrum *ps, const char *n
     snprintf(s->name, sizeof s->name, "%s", name ? name : "profile");
     *out = s;
     return WR_OK;
+}
+
+/* ---- names and the written spectrum (`wrsim roughness --analyse --average/--format`) ---- */
+
+static int parse_name(const char *option, const char *name, const char *const *names,
+                      int *value, wr_error *err)
+{
+    for (int i = 0; name && i < 2; i++)
+        if (!strcmp(name, names[i])) {
+            *value = i;
+            return WR_OK;
+        }
+    return wr_error_set(err, WR_EINVAL, "%s %s: unknown (%s or %s)", option,
+                        name ? name : "(null)", names[0], names[1]);
+}
+
+static const char *const AVERAGES[] = {"energy", "level"};  /* WR_PROFILE_AVERAGE_* */
+static const char *const FORMATS[] = {"spectrum", "cnossos"}; /* WR_PROFILE_FORMAT_* */
+
+int wr_profile_average_parse(const char *name, int *average, wr_error *err)
+{
+    return parse_name("average", name, AVERAGES, average, err);
+}
+
+int wr_profile_format_parse(const char *name, int *format, wr_error *err)
+{
+    return parse_name("format", name, FORMATS, format, err);
+}
+
+const char *wr_profile_average_name(int average)
+{
+    return average == WR_PROFILE_AVERAGE_LEVEL ? AVERAGES[1] : AVERAGES[0];
+}
+
+int wr_profile_spectrum_check(const wr_profile_spectrum *ps, wr_error *err)
+{
+    for (int b = 0; b < ps->n_bands; b++)
+        if (!isfinite(ps->level_dB_re_1um[b]))
+            return wr_error_set(err, WR_EINVAL, "the %g mm band has no level (a line of zeros, "
+                                "or exactly straight): nothing written",
+                                1e3 * ps->lambda_nominal_m[b]);
+    return WR_OK;
+}
+
+/* The CNOSSOS-EU rail roughness row of the spectrum (end levels held outside its bands). */
+static int write_cnossos(FILE *fp, const char *file, const wr_rough_profile *pr,
+                         const wr_profile_spectrum *ps, const char *average, wr_error *err)
+{
+    const double lo = 1e3 * ps->lambda_nominal_m[ps->n_bands - 1],
+                 hi = 1e3 * ps->lambda_nominal_m[0];
+    wr_rough_spectrum *sp = NULL;
+    int rc = wr_profile_spectrum_to_spectrum(ps, file, &sp, err);
+    if (rc) return rc;
+    wr_cnossos_row row;
+    int held = 0;
+    rc = wr_cnossos_row_from_spectrum(WR_CNOSSOS_RAIL_ROUGHNESS, sp, &row, &held, err);
+    wr_rough_spectrum_destroy(sp);
+    if (rc) return rc;
+    snprintf(row.description, sizeof row.description, "measured %.60s: %d line(s), %g..%g mm "
+             "analysed (%s average), end levels held outside", file, pr->n_lines, hi, lo,
+             average);
+    return wr_cnossos_row_write(fp, &row, "wrsim roughness --analyse", err);
+}
+
+int wr_profile_spectrum_write(FILE *fp, const char *file, const wr_rough_profile *pr,
+                              const wr_profile_spectrum *ps, int average, int format,
+                              wr_error *err)
+{
+    int rc;
+    if (!fp || !file || !pr || !ps || ps->n_bands < 1)
+        return wr_error_set(err, WR_EINVAL, "profile spectrum write: NULL argument or no bands");
+    if (format != WR_PROFILE_FORMAT_SPECTRUM && format != WR_PROFILE_FORMAT_CNOSSOS)
+        return wr_error_set(err, WR_EINVAL, "format = %d: expected spectrum (0) or cnossos (1)",
+                            format);
+    if ((rc = wr_profile_spectrum_check(ps, err))) return rc;
+    const char *avg = wr_profile_average_name(average);
+    if (format == WR_PROFILE_FORMAT_CNOSSOS) return write_cnossos(fp, file, pr, ps, avg, err);
+    const double lo = 1e3 * ps->lambda_nominal_m[ps->n_bands - 1],
+                 hi = 1e3 * ps->lambda_nominal_m[0];
+    fprintf(fp, "# wrsim roughness --analyse %s: %d line(s), %zu samples at %.6g mm (%.6g m)%s\n",
+            file, pr->n_lines, pr->n, 1e3 * pr->dx_m, (double)pr->n * pr->dx_m,
+            pr->resampled ? ", resampled onto its mean interval" : "");
+    fprintf(fp, "# 1/3-octave wavelength bands %g .. %g mm; detrended, Hann window, %s average of "
+                "the lines; no spike removal (docs/roughness.md section 6)\n", hi, lo, avg);
+    fprintf(fp, "# Wavelength domain: wavelength_m is the NOMINAL band label (m); level = band "
+                "r.m.s. roughness, 20 log10(r_rms / 1 um).\n");
+    fprintf(fp, "wavelength_m,level_dB_re_1um\n");
+    for (int b = 0; b < ps->n_bands; b++)
+        fprintf(fp, "%g,%.4f\n", ps->lambda_nominal_m[b], ps->level_dB_re_1um[b]);
+    return WR_OK;
+}
+
+typedef struct save_ctx {
+    const char *file;
+    const wr_rough_profile *pr;
+    const wr_profile_spectrum *ps;
+    int average, format;
+    wr_error *err;
+} save_ctx;
+
+static int save_emit(FILE *fp, const void *ctx)
+{
+    const save_ctx *c = ctx;
+    return wr_profile_spectrum_write(fp, c->file, c->pr, c->ps, c->average, c->format, c->err);
+}
+
+int wr_profile_spectrum_save(const char *path, const char *file, const wr_rough_profile *pr,
+                             const wr_profile_spectrum *ps, int average, int format,
+                             wr_error *err)
+{
+    wr_error e = {0};
+    int rc;
+    if (ps && (rc = wr_profile_spectrum_check(ps, err))) return rc; /* before any file */
+    const save_ctx c = {file, pr, ps, average, format, &e};
+    rc = wr_atomic_write(path, save_emit, &c, err);
+    if (rc && e.status) rc = wr_error_set(err, e.status, "%s", e.msg); /* the writer's reason */
+    return rc;
 }

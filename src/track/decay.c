@@ -155,3 +155,33 @@ int wr_track_decay_bands(const wr_track_model *tm, int n, const double *fc_Hz,
     if (rc && err) *err = first;
     return rc;
 }
+
+int wr_track_decay_table(const wr_track_model *tm, double fmin_Hz, double fmax_Hz,
+                         const wr_decay_params *p, wr_decay_table *out, wr_error *err)
+{
+    if (!tm || !p || !out) return wr_error_set(err, WR_EINVAL, "decay table: NULL argument");
+    out->n = 0;
+    if (tm->kind != WR_TRACK_CONTINUOUS && tm->kind != WR_TRACK_DISCRETE &&
+        tm->kind != WR_TRACK_FINITE)
+        return wr_error_set(err, WR_EINVAL, "the decay rate needs an exact track with transfer "
+                            "receptances (continuous, discrete or finite)");
+    if (!(fmin_Hz > 0) || !(fmax_Hz >= fmin_Hz) || !isfinite(fmax_Hz))
+        return wr_error_set(err, WR_EINVAL, "fmin %g Hz, fmax %g Hz: need 0 < fmin <= fmax",
+                            fmin_Hz, fmax_Hz);
+    wr_band bands[WR_MAX_BANDS];
+    int nb = 0, rc;
+    if ((rc = wr_bands_range(fmin_Hz, fmax_Hz, 3, bands, WR_MAX_BANDS, &nb, err))) return rc;
+    if (nb < 1)
+        return wr_error_set(err, WR_EINVAL, "fmin %g Hz .. fmax %g Hz: no 1/3-octave band",
+                            fmin_Hz, fmax_Hz);
+    for (int i = 0; i < nb; i++) {
+        out->f_Hz[i] = bands[i].nominal_Hz;
+        out->fc_Hz[i] = bands[i].centre_Hz;
+    }
+    out->force_position_m = tm->kind == WR_TRACK_CONTINUOUS ? 0.0 : tm->x_m;
+    if ((rc = wr_track_decay_bands(tm, nb, out->fc_Hz, p, out->wave_dB_m, out->sum_dB_m,
+                                   out->reach_m, err)))
+        return rc;
+    out->n = nb;
+    return WR_OK;
+}
