@@ -265,7 +265,6 @@ struct cli_mb {
     const char *wheel_modes;
     double k_s, c_s, M_b;
     double pos[WR_MODEL_MAX_WHEELS]; /* resolved positions (m) */
-    const wr_model *model;    /* the command's model (cli_model.model) once built */
     wr_model_sleeper_passing sp[WR_MODEL_MAX_WHEELS]; /* of the last run on model */
 };
 
@@ -290,14 +289,15 @@ void cli_mb_report(const wr_model *model, const char *cmd);
  * track receptance ..." or "building the ring track ..." on stderr before it does so. */
 void cli_mb_notice(void *cmd, const char *what);
 /* JSON members ",n_wheels, moving, wheel {...}, track_fit {...}" (leading comma). */
-void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind);
+void cli_mb_json_model(FILE *f, const wr_model *model, const char *ind);
 /* {"index", "position_m", "load_N" of wheel j (the caller adds members and the brace). */
 /* {"index": j+1, "position_m", "load_N": load_N (the run's: a load loop changes the model's) */
-void cli_mb_json_wheel_head(FILE *f, const cli_mb *o, int j, double load_N);
+void cli_mb_json_wheel_head(FILE *f, const wr_model *model, int j, double load_N);
 /* Moving runs: ",<sep>sleeper_passing_Hz: .., sleeper_passing_harmonics: [..]" of wheel j
  * (nothing if not moving; null and [] on a track without sleepers), and the same as a line. */
-void cli_mb_json_sleeper(FILE *f, const cli_mb *o, int j, const char *sep);
-void cli_mb_print_sleeper(FILE *f, const cli_mb *o, int j);
+void cli_mb_json_sleeper(FILE *f, const cli_mb *o, const wr_model *model, int j,
+                         const char *sep);
+void cli_mb_print_sleeper(FILE *f, const cli_mb *o, const wr_model *model, int j);
 /* The same from a saved result (discrete: the track has sleepers), and the saving of every
  * wheel's (sp: o->wheels entries). */
 void cli_sleeper_json(FILE *f, const wr_model_sleeper_passing *sp, const char *sep);

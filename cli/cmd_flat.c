@@ -51,14 +51,15 @@ static int plot_flat(const char *path, const char *data, size_t n, int history, 
 }
 
 /* The JSON members of a multibody flat run: the model, sleeper passing, wheels: [...]. */
-static void flat_json_wheels(FILE *f, const cli_mb *mb, const wr_flat_result *w)
+static void flat_json_wheels(FILE *f, const cli_mb *mb, const wr_model *model,
+                             const wr_flat_result *w)
 {
-    cli_mb_json_model(f, mb, "  ");
-    cli_mb_json_sleeper(f, mb, 0, "\n  ");
+    cli_mb_json_model(f, model, "  ");
+    cli_mb_json_sleeper(f, mb, model, 0, "\n  ");
     fprintf(f, ",\n  \"wheels\": [");
     for (int j = 0; j < mb->wheels; j++) {
         fprintf(f, "%s\n    ", j ? "," : "");
-        cli_mb_json_wheel_head(f, mb, j, wr_model_get_spec(mb->model)->load_N[j]);
+        cli_mb_json_wheel_head(f, model, j, wr_model_get_spec(model)->load_N[j]);
         const struct { const char *k; double v; } v[] = {
             {"depth_m", w[j].depth_m}, {"critical_speed_m_s", w[j].critical_speed_m_s},
             {"max_force_N", w[j].max_force_N}, {"max_force_over_load", w[j].max_force_over_load},
@@ -69,7 +70,7 @@ static void flat_json_wheels(FILE *f, const cli_mb *mb, const wr_flat_result *w)
             cli_json_num(f, v[i].v);
         }
         fprintf(f, ", \"separations\": %zu", w[j].separations);
-        cli_mb_json_sleeper(f, mb, j, " ");
+        cli_mb_json_sleeper(f, mb, model, j, " ");
         fprintf(f, "}");
     }
     fprintf(f, "\n  ]");
@@ -103,7 +104,7 @@ static void write_speed(FILE *tf, int history, int json, const cli_model *m, con
                "  \"dt_s\": %.17g",
                r.speed_m_s, r.depth_m, r.critical_speed_m_s, r.max_force_N, r.max_force_over_load,
                r.t_max_force_s, r.min_force_N, r.loss_of_contact_s, r.separations, r.dt_s);
-        if (mb) flat_json_wheels(stdout, mb, wr);
+        if (mb) flat_json_wheels(stdout, mb, m->model, wr);
         printf("\n}\n");
     } else {
         printf("flat at %.4g m/s (%.4g km/h): peak force %.6g N (%.3f W) at t = %.5f s, min %.6g N, "
@@ -115,7 +116,7 @@ static void write_speed(FILE *tf, int history, int json, const cli_model *m, con
                    "%.4g ms\n", j + 1, mb->pos[j] - mb->pos[0],
                    wr_model_get_spec(m->model)->load_N[j], wr[j].max_force_N,
                    wr[j].min_force_N, 1e3 * wr[j].loss_of_contact_s);
-        if (mb) cli_mb_print_sleeper(stdout, mb, 0);
+        if (mb) cli_mb_print_sleeper(stdout, mb, m->model, 0);
     }
 }
 

@@ -36,9 +36,9 @@ static int history_row(void *ctx, int N, const wr_sim_sample *x)
     return 0;
 }
 
-/* The per-wheel results of a run (mb NULL: no wheel option given, no wheels block). */
+/* The per-wheel results of a run (model NULL: no wheel option given, no wheels block). */
 typedef struct mb_case {
-    const cli_mb *mb;
+    const wr_model *model;       /* the command's model of the wheels */
     const wr_harmonic_result *r; /* n_wheels */
     const double *f_eq1;         /* n_wheels */
     const double *load_N, *u0, *Kt;     /* n_wheels, this load's (the model holds the last) */
@@ -79,16 +79,16 @@ static void json_harmonics(FILE *f, const wr_harmonic_result *r, double freq)
 
 static void json_wheels(FILE *f, const mb_case *mc, double freq, const char *ind)
 {
-    const wr_model_spec *sp = wr_model_get_spec(mc->mb->model);
+    const wr_model_spec *sp = wr_model_get_spec(mc->model);
     char in2[16];
     snprintf(in2, sizeof in2, "%s  ", ind);
-    cli_mb_json_model(f, mc->mb, in2);
+    cli_mb_json_model(f, mc->model, in2);
     fprintf(f, ",\n%s  \"wheels\": [", ind);
     for (int j = 0; j < sp->n_wheels; j++) {
         const wr_harmonic_result *r = &mc->r[j];
         const double u0 = mc->u0[j], Kt = mc->Kt[j];
         fprintf(f, "%s\n%s    ", j ? "," : "", ind);
-        cli_mb_json_wheel_head(f, mc->mb, j, mc->load_N[j]);
+        cli_mb_json_wheel_head(f, mc->model, j, mc->load_N[j]);
         fprintf(f, ", \"roughness_amplitude_m\": ");
         cli_json_num(f, r->amplitude_m);
         json_result(f, r, mc->f_eq1[j],
@@ -96,7 +96,7 @@ static void json_wheels(FILE *f, const mb_case *mc, double freq, const char *ind
                     u0, Kt, "", " ");
         fprintf(f, ", \"period_multiple\": %d, \"harmonics\": ", r->period_multiple);
         json_harmonics(f, r, freq);
-        if (wr_model_get_spec(mc->mb->model)->moving) cli_sleeper_json(f, &mc->sp[j], " ");
+        if (wr_model_get_spec(mc->model)->moving) cli_sleeper_json(f, &mc->sp[j], " ");
         fprintf(f, "}");
     }
     fprintf(f, "\n%s  ]", ind);
@@ -123,10 +123,10 @@ static void json_case(FILE *f, const cli_model *m, const wr_harmonic_result *r, 
                "%s  \"harmonics\": ", ind, r->steps_per_period, ind, r->converged ? "true" : "false",
             ind, r->period_multiple, ind);
     json_harmonics(f, r, freq);
-    if (mc && mc->mb) {
+    if (mc && mc->model) {
         char sep[24];
         snprintf(sep, sizeof sep, "\n%s  ", ind);
-        if (wr_model_get_spec(mc->mb->model)->moving) cli_sleeper_json(f, &mc->sp[0], sep);
+        if (wr_model_get_spec(mc->model)->moving) cli_sleeper_json(f, &mc->sp[0], sep);
         json_wheels(f, mc, freq, ind);
     }
     fprintf(f, "\n%s}", ind);
@@ -567,7 +567,7 @@ int cli_harmonic_write(cli_hcase *c)
         if (nl > 1) printf("[\n");
         for (int l = 0; l < nl; l++) {
             const size_t o = (size_t)l * NW;
-            mb_case mc = {wheels_given ? &c->mb : NULL, wres + o, wfeq + o, c->wload + o, c->wu0 + o,
+            mb_case mc = {wheels_given ? c->m.model : NULL, wres + o, wfeq + o, c->wload + o, c->wu0 + o,
                           c->wKt + o, c->wsp + o};
             json_case(stdout, &c->m, &res[l], c->loads.v[l], c->freq, c->hp.amplitude_m, c->m.contact, f_eq1[l],
                       u_eq1[l], c->u0[l], c->Kt[l], nl > 1 ? "  " : "", &mc);

@@ -78,7 +78,6 @@ static int model_make(cli_model *m, double W, int report, const char *cmd)
     }
     wr_model_destroy(m->model);
     m->model = NULL;
-    if (m->mb) m->mb->model = NULL;
     if ((rc = wr_model_create(&ms, &m->model, &err))) {
         cli_error(cmd, "%s", err.msg);
         return cli_exit_code(rc);
@@ -92,7 +91,6 @@ static int model_make(cli_model *m, double W, int report, const char *cmd)
     const wr_model_spec *sp = wr_model_get_spec(m->model);
     m->reusable = !m->mb || (rep.ring && (sp->moving || sp->time_track == WR_TIME_TRACK_RING));
     m->built_speed = m->speed_m_s;
-    if (m->mb) m->mb->model = m->model;
     if (m->mb && report) cli_mb_report(m->model, cmd);
     return WR_EXIT_OK;
 }
@@ -223,5 +221,4 @@ void cli_model_free(cli_model *m)
     m->model = NULL;
     m->trk = NULL;
     m->ss = NULL;
-    if (m->mb) m->mb->model = NULL;
 }

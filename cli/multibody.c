@@ -116,143 +116,43 @@ int cli_mb_check(cli_mb *o, const cli_optset *s, double speed, const char *cmd)
             return cli_exit_code(err.status);
         }
     }
-    if (o->wheels < 1 || o->wheels > WR_MODEL_MAX_WHEELS) {
-        cli_error(cmd, "--wheels %d: must be 1..%d", o->wheels, WR_MODEL_MAX_WHEELS);
-        return WR_EXIT_USAGE;
-    }
-    int N = o->wheels;
-    if (!isnan(o->axle_spacing) && o->positions.n) {
-        cli_error(cmd, "give --axle-spacing (equal spacing) or --wheel-positions, not both");
-        return WR_EXIT_USAGE;
-    }
-    if (o->positions.n && !cli_opt_given(s, "wheels")) N = o->wheels = o->positions.n;
-    if (o->positions.n && o->positions.n != N) {
-        cli_error(cmd, "--wheel-positions holds %d positions for --wheels %d", o->positions.n,
-                     N);
-        return WR_EXIT_USAGE;
-    }
-    if (o->loads.n && o->loads.n != N) {
-        cli_error(cmd, "--loads holds %d loads for --wheels %d (one per wheel)", o->loads.n, N);
-        return WR_EXIT_USAGE;
-    }
     if (o->what & WR_CLI_MB_NO_LOADS) o->loads.n = 0; /* the command's --loads are its own */
-    if (o->loads.n && cli_opt_given(s, "load")) {
-        cli_error(cmd, "give --load (every wheel) or --loads W1,W2,.. (one per wheel), not both");
-        return WR_EXIT_USAGE;
-    }
-    if (N > 1 && isnan(o->axle_spacing) && !o->positions.n) {
-        cli_error(cmd, "--wheels %d: give --axle-spacing L or --wheel-positions X1,X2,..", N);
-        return WR_EXIT_USAGE;
-    }
-    if (N == 1 && !isnan(o->axle_spacing)) {
-        cli_error(cmd, "--axle-spacing needs --wheels N > 1");
-        return WR_EXIT_USAGE;
-    }
-    if (!isnan(o->axle_spacing) && !(o->axle_spacing > 0 && isfinite(o->axle_spacing))) {
-        cli_error(cmd, "--axle-spacing %g m: must be positive", o->axle_spacing);
-        return WR_EXIT_USAGE;
-    }
-    for (int j = 0; j < N; j++) {
-        o->pos[j] = o->positions.n ? o->positions.v[j] : j * (isnan(o->axle_spacing) ? 0.0 : o->axle_spacing);
-        if (!isfinite(o->pos[j])) {
-            cli_error(cmd, "--wheel-positions: position %d is not finite", j + 1);
-            return WR_EXIT_USAGE;
-        }
-        for (int i = 0; i < j; i++)
-            if (o->pos[i] == o->pos[j]) {
-                cli_error(cmd, "--wheel-positions: wheels %d and %d both at %g m", i + 1, j + 1,
-                             o->pos[j]);
-                return WR_EXIT_USAGE;
-            }
-        if (o->loads.n && !(o->loads.v[j] > 0 && isfinite(o->loads.v[j]))) {
-            cli_error(cmd, "--loads: load %d = %g N must be positive", j + 1, o->loads.v[j]);
-            return WR_EXIT_USAGE;
-        }
-    }
-    if ((o->what & WR_CLI_MB_EXCITE) && cli_opt_given(s, "excite") &&
-        (o->excite < 1 || o->excite > N)) {
-        cli_error(cmd, "--excite %d: must name a wheel 1..%d", o->excite, N);
-        return WR_EXIT_USAGE;
-    }
-    if ((o->what & WR_CLI_MB_EXCITE) && N > 1 && !cli_opt_given(s, "excite") && isnan(speed)) {
-        cli_error(cmd, "--wheels %d: the roughness reaches the wheels through the rail, one "
-                     "after the other: give --speed V, or --excite 1 (under wheel 1 only)", N);
-        return WR_EXIT_USAGE;
-    }
-    if (o->moving && isnan(speed)) {
-        cli_error(cmd, "--moving needs --speed V (the contact travels at V)");
-        return WR_EXIT_USAGE;
-    }
+    wr_wheels_options w; /* the library's rules (wr_wheels_resolve), with its messages */
+    wr_wheels_options_default(&w);
+    w.wheels = o->wheels;
+    w.wheels_given = cli_opt_given(s, "wheels");
+    w.axle_spacing_m = o->axle_spacing;
+    w.n_positions = o->positions.n;
+    w.positions_m = o->positions.v;
+    w.n_loads = o->loads.n;
+    w.loads_N = o->loads.v;
+    w.load_given = cli_opt_given(s, "load");
+    w.excite = o->excite;
+    w.excite_given = cli_opt_given(s, "excite");
+    w.excite_applies = (o->what & WR_CLI_MB_EXCITE) != 0;
+    w.moving = o->moving;
+    w.speed_m_s = speed;
+    w.time_track = o->time_track;
+    w.integrator = o->integrator;
+    w.moving_split = o->split;
     /* the simulating commands choose the time-domain track (auto); the others fit */
-    o->time_track_id = (o->what & WR_CLI_MB_MOVING) ? WR_TIME_TRACK_AUTO : WR_TIME_TRACK_FIT;
-    if (o->time_track) {
-        if (!strcmp(o->time_track, "ring")) o->time_track_id = WR_TIME_TRACK_RING;
-        else if (!strcmp(o->time_track, "fit")) o->time_track_id = WR_TIME_TRACK_FIT;
-        else if (strcmp(o->time_track, "auto")) {
-            cli_error(cmd, "--time-track %s: must be auto, fit or ring", o->time_track);
-            return WR_EXIT_USAGE;
-        }
-    }
-    o->integrator_id = WR_INTEGRATOR_AUTO;
-    if (o->integrator) {
-        if (!strcmp(o->integrator, "rk4")) o->integrator_id = WR_INTEGRATOR_RK4;
-        else if (!strcmp(o->integrator, "exp")) o->integrator_id = WR_INTEGRATOR_EXP;
-        else if (strcmp(o->integrator, "auto")) {
-            cli_error(cmd, "--integrator %s: must be auto, rk4 or exp", o->integrator);
-            return WR_EXIT_USAGE;
-        }
-    }
-    if (o->moving && N > 1 && o->time_track_id == WR_TIME_TRACK_FIT && !o->periodic) {
-        cli_error(cmd, "--moving with --wheels %d: the fitted moving track carries one wheel; "
-                     "--time-track ring (or auto, the default) carries any number", N);
+    w.time_track_default = (o->what & WR_CLI_MB_MOVING) ? WR_TIME_TRACK_AUTO : WR_TIME_TRACK_FIT;
+    w.periodic = o->periodic;
+    w.rail_spectrum = o->rail_spectrum != NULL;
+    w.k_susp_N_m = o->k_s;
+    w.c_susp_N_s_m = o->c_s;
+    w.bogie_mass_kg = o->M_b;
+    wr_wheels_resolved r;
+    wr_error err = {0};
+    if (wr_wheels_resolve(&w, &r, &err)) {
+        cli_error(cmd, "%s", err.msg);
         return WR_EXIT_USAGE;
     }
-    /* a split names the fitted moving track: auto then means it (one wheel) */
-    if (o->split && o->time_track_id == WR_TIME_TRACK_AUTO && N == 1)
-        o->time_track_id = WR_TIME_TRACK_FIT;
-    if (o->split && (o->time_track_id == WR_TIME_TRACK_RING ||
-                     (o->time_track_id == WR_TIME_TRACK_AUTO && o->moving && N > 1))) {
-        cli_error(cmd, "--moving-split applies to the fitted moving track of one wheel, not to "
-                     "the ring track (its modes carry the transfer exactly)");
-        return WR_EXIT_USAGE;
-    }
-    o->split_id = WR_MOVING_SPLIT_B;
-    if (o->split) {
-        static const char *const sn[] = {"C", "B", "SQRT"};
-        int k = -1;
-        for (int i = 0; i < 3; i++)
-            if (!strcmp(o->split, sn[i])) k = i;
-        if (!o->moving) {
-            cli_error(cmd, "--moving-split applies to a moving contact: give --moving");
-            return WR_EXIT_USAGE;
-        }
-        if (k < 0) {
-            cli_error(cmd, "--moving-split %s: must be B, C or SQRT", o->split);
-            return WR_EXIT_USAGE;
-        }
-        o->split_id = k;
-    }
-    if (o->rail_spectrum && N > 1 && isnan(speed)) {
-        cli_error(cmd, "--rail-spectrum with --wheels %d: the profile reaches wheel j after "
-                     "(x_j - x_1)/V: give --speed", N);
-        return WR_EXIT_USAGE;
-    }
-    if (!(o->k_s >= 0 && isfinite(o->k_s)) || !(o->c_s >= 0 && isfinite(o->c_s)) ||
-        !(o->M_b >= 0 && isfinite(o->M_b))) {
-        cli_error(cmd, "--suspension-stiffness %g N/m, --suspension-damping %g N s/m, "
-                     "--bogie-mass %g kg: must be non-negative", o->k_s, o->c_s, o->M_b);
-        return WR_EXIT_USAGE;
-    }
-    if ((o->k_s > 0 || o->c_s > 0) != (o->M_b > 0)) {
-        cli_error(cmd, "%s: the primary suspension joins the wheel to a bogie: give "
-                     "--suspension-stiffness and --bogie-mass together",
-                     o->M_b > 0 ? "--bogie-mass" : "--suspension-stiffness/-damping");
-        return WR_EXIT_USAGE;
-    }
-    if (o->M_b > 0 && !(o->k_s > 0)) {
-        cli_error(cmd, "--bogie-mass %g kg needs --suspension-stiffness > 0", o->M_b);
-        return WR_EXIT_USAGE;
-    }
+    o->wheels = r.n_wheels;
+    memcpy(o->pos, r.position_m, sizeof o->pos);
+    o->time_track_id = r.time_track;
+    o->integrator_id = r.integrator;
+    o->split_id = r.moving_split;
     return WR_EXIT_OK;
 }
 
@@ -326,22 +226,22 @@ void cli_mb_report(const wr_model *model, const char *cmd)
                 rep.n_blocks, rep.decoupled_max_ratio);
 }
 
-void cli_mb_json_model(FILE *f, const cli_mb *o, const char *ind)
+void cli_mb_json_model(FILE *f, const wr_model *model, const char *ind)
 {
     char *buf = NULL;
     size_t n = 0;
     wr_error err = {0};
-    int rc = wr_model_json(o->model, ind, NULL, 0, &n, &err);
-    if (!rc && (buf = malloc(n + 1))) rc = wr_model_json(o->model, ind, buf, n + 1, NULL, &err);
+    int rc = wr_model_json(model, ind, NULL, 0, &n, &err);
+    if (!rc && (buf = malloc(n + 1))) rc = wr_model_json(model, ind, buf, n + 1, NULL, &err);
     if (rc || !buf) fprintf(stderr, "wrsim: %s\n", rc ? err.msg : "out of memory");
     else fprintf(f, ",\n%s%s", ind, buf);
     free(buf);
 }
 
 /* {"index": j+1, "position_m": .., "load_N": .. (no closing brace) */
-void cli_mb_json_wheel_head(FILE *f, const cli_mb *o, int j, double load_N)
+void cli_mb_json_wheel_head(FILE *f, const wr_model *model, int j, double load_N)
 {
-    const wr_model_spec *sp = wr_model_get_spec(o->model);
+    const wr_model_spec *sp = wr_model_get_spec(model);
     fprintf(f, "{\"index\": %d, \"position_m\": ", j + 1);
     cli_json_num(f, sp->position_m[j] - sp->position_m[0]);
     fprintf(f, ", \"load_N\": ");
@@ -378,9 +278,10 @@ void cli_sleeper_json(FILE *f, const wr_model_sleeper_passing *sp, const char *s
     fprintf(f, "]");
 }
 
-void cli_mb_json_sleeper(FILE *f, const cli_mb *o, int j, const char *sep)
+void cli_mb_json_sleeper(FILE *f, const cli_mb *o, const wr_model *model, int j,
+                         const char *sep)
 {
-    if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
+    if (!o || !model || !wr_model_get_spec(model)->moving) return;
     cli_sleeper_json(f, &o->sp[j], sep);
 }
 
@@ -389,10 +290,10 @@ void cli_mb_sleeper_save(const cli_mb *o, wr_model_sleeper_passing *sp)
     for (int j = 0; j < o->wheels; j++) sp[j] = o->sp[j];
 }
 
-void cli_mb_print_sleeper(FILE *f, const cli_mb *o, int j)
+void cli_mb_print_sleeper(FILE *f, const cli_mb *o, const wr_model *model, int j)
 {
-    if (!o || !o->model || !wr_model_get_spec(o->model)->moving) return;
-    cli_sleeper_print(f, &o->sp[j], wr_model_sleeper_spacing_m(o->model) > 0);
+    if (!o || !model || !wr_model_get_spec(model)->moving) return;
+    cli_sleeper_print(f, &o->sp[j], wr_model_sleeper_spacing_m(model) > 0);
 }
 
 void cli_sleeper_print(FILE *f, const wr_model_sleeper_passing *psp, int discrete)

@@ -30,7 +30,8 @@
  * the array wheel-positions (m, wheel 1 first), the array loads (N, one per wheel; default
  * load on every wheel), excite (harmonic: 0 every wheel through the rail, delayed by
  * (x_j - x_1)/speed; j: under wheel j only), moving (1: the contact rolls at speed), speed (m/s;
- * random: the speed_m_s argument wins), wheel-modes (a CSV f_Hz,modal_mass_kg,damping_ratio),
+ * random: the speed_m_s argument wins), wheel-modes (a CSV f_Hz,modal_mass_kg,damping_ratio,
+ * or wr_api_set_array of n triples f_Hz, modal_mass_kg, damping_ratio),
  * suspension-stiffness, suspension-damping, bogie-mass, time-track (auto|fit|ring), moving-split
  * (B|C|SQRT: the fitted moving track of one wheel), integrator
  * (auto|rk4|exp); random: rail-spectrum (one profile delayed to each wheel) and wheel-spectrum

@@ -464,7 +464,45 @@ WR_API int wr_random_study_model(const wr_model *m, const wr_random_params *p,
 /* Radial modes of the wheel from a CSV file with the header f_Hz,modal_mass_kg,damping_ratio
  * (at most WR_WHEEL_MAX_MODES lines; bounded reading): fills p->modes, p->n_modes. WR_EIO if
  * unreadable, WR_EFORMAT naming the line otherwise. */
+/* The wheel options of the CLI and the binding (docs/multibody.md), their rules in one place
+ * (src/model/model_wheels.c): wheels (N), axle_spacing_m (NAN: none) or positions_m
+ * (n_positions; given without wheels they set N), loads_N (n_loads; one per wheel, not with
+ * load_given), excite (excite_applies: the command has --excite; excite_given), moving at
+ * speed_m_s (NAN: no speed), the names time_track (fit|ring|auto; NULL: time_track_default),
+ * integrator (auto|rk4|exp), moving_split (B|C|SQRT), periodic (the periodic solver: several
+ * rolling wheels need no ring), rail_spectrum (a profile delayed to each wheel needs a speed)
+ * and the suspension. wr_wheels_resolve checks them (WR_EINVAL naming the option as the CLI
+ * does) and resolves N, the positions and the kernels; wr_model_spec_wheels writes them and
+ * the loads (o->loads_N, else load_N on every wheel) into a spec (wheel modes and mass are the
+ * caller's: wr_wheel_modes_load_csv / wr_wheel_modes_set). */
+typedef struct wr_wheels_options {
+    int wheels, wheels_given;
+    double axle_spacing_m;
+    int n_positions;
+    const double *positions_m;
+    int n_loads, load_given;
+    const double *loads_N;
+    int excite, excite_given, excite_applies;
+    int moving;
+    double speed_m_s;
+    const char *time_track, *integrator, *moving_split;
+    int time_track_default; /* WR_TIME_TRACK_AUTO (simulating commands) or _FIT */
+    int periodic, rail_spectrum;
+    double k_susp_N_m, c_susp_N_s_m, bogie_mass_kg;
+} wr_wheels_options;
+typedef struct wr_wheels_resolved {
+    int n_wheels;
+    double position_m[WR_MODEL_MAX_WHEELS]; /* as given (wheel 1 first) */
+    int time_track, integrator, moving_split;
+} wr_wheels_resolved;
+WR_API void wr_wheels_options_default(wr_wheels_options *o);
+WR_API int wr_wheels_resolve(const wr_wheels_options *o, wr_wheels_resolved *r, wr_error *err);
+WR_API void wr_model_spec_wheels(wr_model_spec *ms, const wr_wheels_options *o,
+                                 const wr_wheels_resolved *r, double load_N);
 WR_API int wr_wheel_modes_load_csv(const char *path, wr_wheel_params *p, wr_error *err);
+/* The same modes from n triples v[3k..3k+2] = f_Hz, modal_mass_kg, damping_ratio (the ranges
+ * of the CSV; WR_EINVAL naming the mode otherwise). */
+WR_API int wr_wheel_modes_set(wr_wheel_params *p, int n, const double *v, wr_error *err);
 
 #ifdef __cplusplus
 }

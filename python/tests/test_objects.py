@@ -203,7 +203,7 @@ def test_moving_split_matches_cli_and_is_refused_as_the_cli_refuses():
         got = wrsim.harmonic(300.0, moving_split=split, **kw)
         want = cli_json("harmonic", "--freq", "300", "--moving-split", split, *args)
         same(got.to_dict(), want)
-    with pytest.raises(wrsim.WrsimValueError, match="moving-split 'X': must be B, C or SQRT"):
+    with pytest.raises(wrsim.WrsimValueError, match="--moving-split X: must be B, C or SQRT"):
         wrsim.harmonic(300.0, moving_split="X", **kw)
     with pytest.raises(wrsim.WrsimValueError, match="moving-split applies to a moving contact"):
         wrsim.harmonic(300.0, moving_split="C", track="continuous")
@@ -231,3 +231,84 @@ def test_wheels_and_rolling_results_are_the_whole_cli_json(fn, kw, args):
     """Every key of the CLI's --json, not only the common ones: the model's members
     (wheel, integrator, the time-domain track and its fit report, speed) included."""
     same(getattr(wrsim, fn)(**kw).to_dict(), cli_json(*args))
+
+
+def test_wheel_modes_as_a_csv_or_an_array_match_cli_json(tmp_path):
+    modes = [[1200.0, 120.0, 0.002], [2500.0, 90.0, 0.001]]
+    csv = tmp_path / "modes.csv"
+    csv.write_text("f_Hz,modal_mass_kg,damping_ratio\n"
+                   + "".join("%r,%r,%r\n" % tuple(m) for m in modes))
+    want = cli_json("harmonic", "--freq", "1000", "--wheel-modes", str(csv), "--amp-scale",
+                    "0.3")
+    from_csv = wrsim.harmonic(1000.0, wheel_modes=str(csv), amp_scale=0.3)
+    from_array = wrsim.harmonic(1000.0, wheel_modes=np.array(modes), amp_scale=0.3)
+    same(from_csv.to_dict(), want)
+    assert from_array == from_csv
+    assert from_csv.wheel["modes"][1] == {"f_Hz": 2500, "modal_mass_kg": 90,
+                                          "damping_ratio": 0.001}
+    f = np.array([500.0, 1200.0])
+    assert np.array_equal(wrsim.receptance(f, wheel=True, wheel_modes=modes),
+                          wrsim.receptance(f, wheel=True, wheel_modes=str(csv)))
+    with pytest.raises(wrsim.WrsimValueError, match="wheel mode 1: 0.5 Hz, modal mass 120 kg"):
+        wrsim.harmonic(1000.0, wheel_modes=[[0.5, 120.0, 0.002]])
+    with pytest.raises(wrsim.WrsimValueError, match="3 per mode"):
+        wrsim.harmonic(1000.0, wheel_modes=[1200.0, 120.0])
+
+
+def test_run_many_gives_the_numbers_of_wrsim_batch(tmp_path):
+    """run_many over a grid against `wrsim batch --grid` (lanes on, jobs 2): results.csv's
+    flattened --json summary, cell by cell (printed with 17 digits)."""
+    import csv
+    out = tmp_path / "b"
+    subprocess.run([CLI, "batch", "--grid", "load=25kN,50kN", "freq=180,310", "--command",
+                    "harmonic", "--jobs", "2", "--out", str(out), "--", "--amp-scale", "3"],
+                   check=True, capture_output=True, text=True)
+    rows = list(csv.DictReader(open(out / "results.csv")))
+    cases = [{"study": "harmonic", "load": r["load"], "freq": float(r["freq"]),
+              "amp_scale": 3} for r in rows]
+    got = wrsim.run_many(cases, processes=2)
+    assert len(got) == len(rows) == 4
+    for g, r in zip(got, rows):
+        assert r["exit_code"] == "0"
+        for k in ("max_dynamic_force_N", "max_force_N", "min_force_N",
+                  "loss_of_contact_fraction", "max_force_eq1_N"):
+            assert math.isclose(float(r[k]), g[k], rel_tol=1e-15), (k, r[k], g[k])
+        assert math.isclose(float(r["harmonics_2_amplitude_N"]), g.harmonics[1]["amplitude_N"],
+                            rel_tol=1e-15)
+
+
+def test_a_fit_is_a_model_every_function_takes():
+    fitted = wrsim.fit("continuous", rail="UIC60")
+    on_fit = wrsim.harmonic(300.0, track=fitted, load="50kN")
+    on_track = wrsim.harmonic(300.0, track="continuous", rail="UIC60", load="50kN")
+    for k in ("max_force_N", "min_force_N", "max_force_eq1_N", "loss_of_contact_fraction"):
+        assert on_fit[k] == on_track[k]  # the same H(s): the same bits
+    assert on_fit.track_model["kind"] == "rational"
+    with pytest.raises(wrsim.WrsimValueError, match="give one"):
+        wrsim.harmonic(300.0, track=fitted, track_a=[1.0])
+
+
+@pytest.mark.parametrize("kw, args", [
+    (dict(wheels=2), ["--wheels", "2"]),
+    (dict(wheels=1, wheel_positions=[0, 2.5]), ["--wheels", "1", "--wheel-positions", "0,2.5"]),
+    (dict(wheel_positions=[0, 0]), ["--wheel-positions", "0,0"]),
+    (dict(wheels=2, axle_spacing=2.5, loads=[5e4]), ["--wheels", "2", "--axle-spacing", "2.5",
+                                                     "--loads", "50kN"]),
+    (dict(axle_spacing=2.5), ["--axle-spacing", "2.5"]),
+    (dict(moving_split="C"), ["--moving-split", "C"]),
+    (dict(time_track="rings"), ["--time-track", "rings"]),
+    (dict(integrator="rk5"), ["--integrator", "rk5"]),
+    (dict(moving=True, moving_split="B", time_track="ring"),
+     ["--moving", "--moving-split", "B", "--time-track", "ring"]),
+    (dict(bogie_mass=1500), ["--bogie-mass", "1500"]),
+    (dict(suspension_stiffness=-1.0), ["--suspension-stiffness", "-1"]),
+])
+def test_the_wheel_rules_are_the_clis_with_its_messages(kw, args):
+    """One set of rules (wr_wheels_resolve) for the CLI's wheel options and the binding's."""
+    cli = subprocess.run([CLI, "flat", "--speed", "20", "--track", "continuous", *args],
+                         capture_output=True, text=True)
+    assert cli.returncode == 1, cli.stderr
+    msg = cli.stderr.split("error: ", 1)[1].strip()
+    with pytest.raises(wrsim.WrsimValueError) as e:
+        wrsim.flat(20.0, track="continuous", **kw)
+    assert str(e.value) == msg

@@ -215,8 +215,8 @@ def test_two_names_of_one_setting_are_refused_and_wheel_options_are_settings():
     same(wrsim.harmonic(180.0, load=50e3)["max_force_N"],
          cli_json("harmonic", "--freq", "180", "--load", "50kN")["max_force_N"], 1e-12)
     # the wheel options are settings now (issue 19), refused where the CLI refuses them
-    for kw, msg in ((dict(wheels=2), "give axle-spacing or wheel-positions"),
-                    (dict(moving=True), "moving needs speed"),
+    for kw, msg in ((dict(wheels=2), "--wheels 2: give --axle-spacing L or --wheel-positions"),
+                    (dict(moving=True), "--moving needs --speed V"),
                     (dict(wheel_modes="/nonexistent/m.csv"), "m.csv"),
                     (dict(wheels=2, axle_spacing=2.5, wheel_positions=[0, 2.5]), "not both")):
         with pytest.raises(wrsim.WrsimError, match=msg):

@@ -224,6 +224,11 @@ class _Handle:
     def __init__(self, settings):
         self.p, self.values = _P(), {}
         t = settings.get("track")
+        if isinstance(t, dict) and "a" in t and "b" in t:  # a fit(): its rational H(s)
+            if settings.get("track_a") is not None or settings.get("track_b") is not None:
+                raise WrsimValueError(_WR_EINVAL, "track = a fitted model and track_a / "
+                                      "track_b: give one")
+            settings = dict(settings, track="mdof", track_a=t["a"], track_b=t["b"])
         if isinstance(t, Track):  # a Track: its model name and parameters
             both = set(t.params) & {k for k, v in settings.items() if v is not None}
             if both:
@@ -267,8 +272,8 @@ class _Handle:
             b = name.encode()
             if isinstance(value, str):
                 rc = _lib.wr_api_set_text(self.p, b, value.encode(), ctypes.byref(err))
-            elif np.ndim(value) == 1:
-                arr = np.ascontiguousarray(value, dtype=float)
+            elif np.ndim(value) >= 1:  # an array; wheel_modes: rows (f_Hz, modal_mass_kg, zeta)
+                arr = np.ascontiguousarray(value, dtype=float).ravel()
                 rc = _lib.wr_api_set_array(self.p, b, len(arr), _dptr(arr), ctypes.byref(err))
             else:
                 rc = _lib.wr_api_set(self.p, b, float(value), ctypes.byref(err))
@@ -874,7 +879,8 @@ def harmonic(freq_Hz=None, load_N=None, amp_scale=1.0, contact="hertz", track="m
     10 um (1000 Hz / f) x amp_scale. params: any model or harmonic setting (wheel_mass_kg,
     hertz_constant, dt_s, pad_stiffness, steps_per_period, tol, t_max_s, ...) and the wheel
     settings of the CLI (wheels, axle_spacing or wheel_positions, loads, excite, moving with
-    speed, wheel_modes (CSV path), suspension_stiffness, suspension_damping, bogie_mass,
+    speed, wheel_modes (a CSV path, or an array of rows f_Hz, modal_mass_kg, damping_ratio),
+    suspension_stiffness, suspension_damping, bogie_mass,
     time_track, integrator).
     Returns a dict with the keys of ``wrsim harmonic --json`` (``track_model``: the track's
     description, a dict as the CLI prints it); with wheel settings also ``n_wheels`` and
@@ -926,7 +932,9 @@ def fit(track="continuous", save=None, method=None, num=None, den=None, fmin_Hz=
     Returns the track's description (the CLI's ``track_model``; its ``fit``: method, orders,
     band, points, rms_error_dB and max_error_dB, poles held) and H(s) as a and b. method, num,
     den, fmin_Hz, fmax_Hz, points: the fit's method and orders, band and points (``wrsim fit
-    --method .. --points``; the same as fit_method .. fit_points). save: a path to write the model to (wrsim-tf
+    --method .. --points``; the same as fit_method .. fit_points). The result is itself usable
+    as ``track=`` (its H(s), a and b, as track="mdof" with track_a / track_b: the same numbers
+    as the fitted track). save: a path to write the model to (wrsim-tf
     JSON, written atomically), usable as ``track=save`` by every function and ``--track`` by
     the CLI.
     """

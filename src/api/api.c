@@ -36,11 +36,13 @@ struct wr_api {
     double seed, duration_s;
     int nreal;
     /* the wheels, as the CLI's wheel options (wrsim/model.h); given: any of them set */
-    int wheels, excite, moving, wheels_given;
+    int wheels, excite, moving, wheels_given, wheels_set; /* wheels_set: "wheels" itself */
     double axle_spacing, speed, k_s, c_s, M_b;
     int npos, nloads;
     double positions[WR_MODEL_MAX_WHEELS], loads[WR_MODEL_MAX_WHEELS];
     char wheel_modes[TEXT_MAX], time_track[16], integrator[16], moving_split[8];
+    int nmodes;                                 /* wheel-modes given as an array */
+    double modes[3 * WR_WHEEL_MAX_MODES];
     char rail_spectrum[TEXT_MAX], wheel_spectrum[TEXT_MAX];
     wr_api_rough rough; /* random on a measured series, the contact filter (api_rough.c) */
     /* the built model (valid while built = 1) */
@@ -141,6 +143,7 @@ static void note_wheel_setting(wr_api *a, const char *name)
 {
     for (size_t i = 0; i < sizeof WHEEL_SETTINGS / sizeof *WHEEL_SETTINGS; i++)
         if (!strcmp(name, WHEEL_SETTINGS[i])) a->wheels_given = 1;
+    if (!strcmp(name, "wheels")) a->wheels_set = 1;
 }
 
 int wr_api_create(wr_api **out, wr_error *err)
@@ -313,6 +316,18 @@ int wr_api_set_array(wr_api *a, const char *name, int n, const double *v, wr_err
     a->hist_n = 0;
         return WR_OK;
     }
+    if (name && !strcmp(name, "wheel-modes")) { /* n triples f_Hz, modal_mass_kg, zeta */
+        if (n < 3 || n % 3 || n > 3 * WR_WHEEL_MAX_MODES)
+            return wr_error_set(err, WR_EINVAL, "setting 'wheel-modes': %d values, need 3 per "
+                                "mode (f_Hz, modal_mass_kg, damping_ratio), 1..%d modes", n,
+                                WR_WHEEL_MAX_MODES);
+        memcpy(a->modes, v, sizeof *v * (size_t)n);
+        a->nmodes = n / 3;
+        a->wheels_given = 1;
+        a->built = a->last = 0;
+        a->hist_n = 0;
+        return WR_OK;
+    }
     if (!is_a && !is_b) return unknown(name, err);
     a->built = a->last = 0;
     a->hist_n = 0;
@@ -340,85 +355,45 @@ static int track_spec(const wr_api *a, wr_track_spec *ts, wr_error *err)
     return WR_OK;
 }
 
-/* moving-split (B|C|SQRT): the split of each residue of the fitted moving track of one
- * wheel (wrsim/moving.h); naming it makes time-track auto mean that track, as the CLI's
- * --moving-split. */
-static int moving_split(const wr_api *a, int N, wr_model_spec *ms, wr_error *err)
-{
-    if (!a->moving_split[0]) return WR_OK;
-    static const char *const sn[] = {"C", "B", "SQRT"}; /* WR_MOVING_SPLIT_C, B, SQRT */
-    int k = -1;
-    for (int i = 0; i < 3; i++)
-        if (!strcmp(a->moving_split, sn[i])) k = i;
-    if (ms->time_track == WR_TIME_TRACK_AUTO && N == 1) ms->time_track = WR_TIME_TRACK_FIT;
-    if (ms->time_track == WR_TIME_TRACK_RING || (ms->time_track == WR_TIME_TRACK_AUTO && N > 1))
-        return wr_error_set(err, WR_EINVAL, "moving-split applies to the fitted moving track of "
-                            "one wheel, not to the ring track (its modes carry the transfer "
-                            "exactly)");
-    if (!a->moving)
-        return wr_error_set(err, WR_EINVAL, "moving-split applies to a moving contact: set "
-                            "moving");
-    if (k < 0)
-        return wr_error_set(err, WR_EINVAL, "moving-split '%s': must be B, C or SQRT",
-                            a->moving_split);
-    ms->moving_split = k;
-    return WR_OK;
-}
-
-/* The wheels of the settings into ms (the CLI's rules for its wheel options, the settings
- * named): N, positions (wheel-positions, or axle-spacing apart), loads (loads, or load on every
- * wheel), modes (the CSV wheel-modes), suspension, moving at the train speed V (NAN: none),
- * the time-domain track and the integrator. The library checks the rest (wr_model_create). */
+/* The wheels of the settings into ms: the CLI's rules for its wheel options
+ * (wr_wheels_resolve: N, positions, loads, the time-domain track, integrator, moving split,
+ * suspension; messages name the options, which the settings are named after), the modes (the
+ * CSV wheel-modes or the array), moving at the train speed V (NAN: none). The library checks
+ * the rest (wr_model_create). Not here: --load with --loads (the binding always has a load)
+ * and --excite's rules (a study's, checked by the run). */
 static int wheels_spec(const wr_api *a, double V, wr_model_spec *ms, wr_error *err)
 {
-    int N = a->wheels;
-    if (a->npos && !isnan(a->axle_spacing))
-        return wr_error_set(err, WR_EINVAL, "give axle-spacing (equal spacing) or "
-                            "wheel-positions, not both");
-    if (a->npos && N == 1) N = a->npos;
-    if (N < 1 || N > WR_MODEL_MAX_WHEELS)
-        return wr_error_set(err, WR_EINVAL, "wheels %d: must be 1..%d", N, WR_MODEL_MAX_WHEELS);
-    if (a->npos && a->npos != N)
-        return wr_error_set(err, WR_EINVAL, "wheel-positions holds %d positions for wheels %d",
-                            a->npos, N);
-    if (a->nloads && a->nloads != N)
-        return wr_error_set(err, WR_EINVAL, "loads holds %d loads for wheels %d (one per wheel)",
-                            a->nloads, N);
-    if (N > 1 && !a->npos && isnan(a->axle_spacing))
-        return wr_error_set(err, WR_EINVAL, "wheels %d: give axle-spacing or wheel-positions", N);
-    if (!isnan(a->axle_spacing) && !(a->axle_spacing > 0 && isfinite(a->axle_spacing)))
-        return wr_error_set(err, WR_EINVAL, "axle-spacing %g m: must be positive", a->axle_spacing);
-    if (a->moving && isnan(V))
-        return wr_error_set(err, WR_EINVAL, "moving needs speed V (the contact travels at V)");
     if (!isnan(V) && !(V > 0 && isfinite(V)))
         return wr_error_set(err, WR_EINVAL, "speed %g m/s: must be positive", V);
-    ms->n_wheels = N;
-    for (int j = 0; j < N; j++) {
-        ms->position_m[j] = a->npos ? a->positions[j] : j * (N > 1 ? a->axle_spacing : 0.0);
-        ms->load_N[j] = a->nloads ? a->loads[j] : a->sim.load_N;
-    }
-    int rc;
+    wr_wheels_options o;
+    wr_wheels_options_default(&o);
+    o.wheels = a->wheels;
+    o.wheels_given = a->wheels_set;
+    o.axle_spacing_m = a->axle_spacing;
+    o.n_positions = a->npos;
+    o.positions_m = a->positions;
+    o.n_loads = a->nloads;
+    o.loads_N = a->loads;
+    o.moving = a->moving;
+    o.speed_m_s = V;
+    o.time_track = a->time_track;
+    o.integrator = a->integrator;
+    o.moving_split = a->moving_split[0] ? a->moving_split : NULL;
+    o.rail_spectrum = a->rail_spectrum[0] != 0;
+    o.k_susp_N_m = a->k_s;
+    o.c_susp_N_s_m = a->c_s;
+    o.bogie_mass_kg = a->M_b;
+    wr_wheels_resolved r;
+    int rc = wr_wheels_resolve(&o, &r, err);
+    if (rc) return rc;
+    if (a->wheel_modes[0] && a->nmodes)
+        return wr_error_set(err, WR_EINVAL, "wheel-modes: give a CSV file or an array, not "
+                            "both");
     if (a->wheel_modes[0] && (rc = wr_wheel_modes_load_csv(a->wheel_modes, &ms->wheel, err)))
         return rc;
-    ms->wheel.k_susp_N_m = a->k_s;
-    ms->wheel.c_susp_N_s_m = a->c_s;
-    ms->wheel.bogie_mass_kg = a->M_b;
-    ms->moving = a->moving != 0;
-    ms->speed_m_s = V;
-    static const char *const tt[] = {"fit", "ring", "auto"}, *const ig[] = {"auto", "rk4", "exp"};
-    ms->time_track = -1;
-    ms->integrator = -1;
-    for (int k = 0; k < 3; k++) {
-        if (!strcmp(a->time_track, tt[k])) ms->time_track = k; /* WR_TIME_TRACK_FIT, RING, AUTO */
-        if (!strcmp(a->integrator, ig[k])) ms->integrator = k; /* WR_INTEGRATOR_AUTO, RK4, EXP */
-    }
-    if (ms->time_track < 0)
-        return wr_error_set(err, WR_EINVAL, "time-track '%s': must be auto, fit or ring",
-                            a->time_track);
-    if (ms->integrator < 0)
-        return wr_error_set(err, WR_EINVAL, "integrator '%s': must be auto, rk4 or exp",
-                            a->integrator);
-    return moving_split(a, N, ms, err);
+    if (a->nmodes && (rc = wr_wheel_modes_set(&ms->wheel, a->nmodes, a->modes, err))) return rc;
+    wr_model_spec_wheels(ms, &o, &r, a->sim.load_N);
+    return WR_OK;
 }
 
 /* The spec of the settings' model at train speed V (NAN: none; only wheels use it): one

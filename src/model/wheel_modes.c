@@ -11,6 +11,35 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* A mode (f_Hz, modal_mass_kg, damping_ratio) within the ranges wrsim/model.h states. */
+static int mode_ok(const double v[3])
+{
+    return v[0] >= WR_WHEEL_MODE_FMIN_HZ && v[0] <= WR_WHEEL_MODE_FMAX_HZ &&
+           v[1] >= WR_WHEEL_MODE_MMIN_KG && v[1] <= WR_WHEEL_MODE_MMAX_KG && v[2] >= 0 &&
+           v[2] < 1;
+}
+#define RANGES "need %g <= f <= %g Hz, %g <= m <= %g kg, 0 <= zeta < 1"
+
+int wr_wheel_modes_set(wr_wheel_params *p, int n, const double *v, wr_error *err)
+{
+    if (n < 1 || n > WR_WHEEL_MAX_MODES)
+        return wr_error_set(err, WR_EINVAL, "wheel modes: %d, need 1..%d", n,
+                            WR_WHEEL_MAX_MODES);
+    for (int k = 0; k < n; k++)
+        if (!mode_ok(v + 3 * k))
+            return wr_error_set(err, WR_EINVAL, "wheel mode %d: %g Hz, modal mass %g kg, damping "
+                                "ratio %g: " RANGES, k + 1, v[3 * k], v[3 * k + 1], v[3 * k + 2],
+                                WR_WHEEL_MODE_FMIN_HZ, WR_WHEEL_MODE_FMAX_HZ,
+                                WR_WHEEL_MODE_MMIN_KG, WR_WHEEL_MODE_MMAX_KG);
+    for (int k = 0; k < n; k++) {
+        p->modes[k].f_Hz = v[3 * k];
+        p->modes[k].modal_mass_kg = v[3 * k + 1];
+        p->modes[k].damping_ratio = v[3 * k + 2];
+    }
+    p->n_modes = n;
+    return WR_OK;
+}
+
 int wr_wheel_modes_load_csv(const char *path, wr_wheel_params *p, wr_error *err)
 {
     wr_lines r;
@@ -56,12 +85,9 @@ int wr_wheel_modes_load_csv(const char *path, wr_wheel_params *p, wr_error *err)
                               r.lineno, WR_WHEEL_MAX_MODES);
             break;
         }
-        if (!(v[0] >= WR_WHEEL_MODE_FMIN_HZ && v[0] <= WR_WHEEL_MODE_FMAX_HZ) ||
-            !(v[1] >= WR_WHEEL_MODE_MMIN_KG && v[1] <= WR_WHEEL_MODE_MMAX_KG) ||
-            !(v[2] >= 0 && v[2] < 1)) {
+        if (!mode_ok(v)) {
             rc = wr_error_set(err, WR_EFORMAT, "%s line %zu: mode %g Hz, modal mass %g kg, "
-                              "damping ratio %g: need %g <= f <= %g Hz, %g <= m <= %g kg, "
-                              "0 <= zeta < 1", path, r.lineno, v[0], v[1], v[2],
+                              "damping ratio %g: " RANGES, path, r.lineno, v[0], v[1], v[2],
                               WR_WHEEL_MODE_FMIN_HZ, WR_WHEEL_MODE_FMAX_HZ, WR_WHEEL_MODE_MMIN_KG,
                               WR_WHEEL_MODE_MMAX_KG);
             break;
