@@ -459,6 +459,33 @@ struct cli_rcase {
 };
 
 /* Parse and check into c (zeroed); c->go = 1 when there is something to compute. */
+/* The rules of the roughness input and its options (the library's wr_random_input_check):
+ * spec_given: --spectrum itself (not derived from --rail-/--wheel-spectrum). */
+static int input_check(const cli_rcase *c, int spec_given)
+{
+    static const struct { const char *opt; unsigned bit; } opts[] = {
+        {"seed", WR_RANDOM_GIVEN_SEED}, {"fs", WR_RANDOM_GIVEN_FS}, {"df", WR_RANDOM_GIVEN_DF},
+        {"realisations", WR_RANDOM_GIVEN_REALISATIONS},
+        {"contact-filter", WR_RANDOM_GIVEN_CONTACT_FILTER}, {"tol-dB", WR_RANDOM_GIVEN_TOL},
+        {"max-transient-periods", WR_RANDOM_GIVEN_MAX_TRANSIENT},
+        {"transient", WR_RANDOM_GIVEN_TRANSIENT}, {"welch-segment", WR_RANDOM_GIVEN_WELCH}};
+    wr_random_input in;
+    wr_random_input_default(&in);
+    in.spectrum = spec_given;
+    in.wheel_spectra = c->mb.rail_spectrum || c->mb.wheel_spectrum;
+    in.file = c->file;
+    in.contact_filter = c->cfilter;
+    for (size_t i = 0; i < sizeof opts / sizeof *opts; i++)
+        if (cli_opt_given(&c->s, opts[i].opt)) in.given |= opts[i].bit;
+    if (!isnan(c->period)) in.given |= WR_RANDOM_GIVEN_PERIOD;
+    in.duration_s = c->duration;
+    in.wheels = c->wheels_given;
+    wr_error err = {0};
+    if (!wr_random_input_check(&in, &err)) return WR_EXIT_OK;
+    cli_error(cmd.name, "%s", err.msg);
+    return WR_EXIT_USAGE;
+}
+
 static int parse_into(cli_rcase *c, int argc, char **argv)
 {
     cli_model_defaults(&c->m);
@@ -491,19 +518,9 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
     if (c->plot && (rc = cli_plot_check(c->plot, NULL, cmd.name))) return rc;
     c->wheels_given = cli_mb_active(&c->mb, &c->s);
     c->none = 0; /* --spectrum none (moving): zero roughness, the force varies at V/d */
+    const int spec_given = c->spec != NULL;
     if (c->wheels_given) {
         if ((rc = cli_mb_check(&c->mb, &c->s, c->speed, cmd.name))) return rc;
-        if (c->file || cli_opt_given(&c->s, "contact-filter")) {
-            cli_error(cmd.name, "--%s: with the multibody options (--wheels, --rail-spectrum, "
-                         "--wheel-modes, --moving, ...) random synthesises the roughness of each "
-                         "wheel from a spectrum", c->file ? "roughness-file" : "contact-filter");
-            return WR_EXIT_USAGE;
-        }
-        if (c->spec && (c->mb.rail_spectrum || c->mb.wheel_spectrum)) {
-            cli_error(cmd.name, "--spectrum means independent roughness at each wheel: give it, "
-                         "or --rail-spectrum and/or --wheel-spectrum, not both");
-            return WR_EXIT_USAGE;
-        }
         if (!c->spec) c->spec = c->mb.wheel_spectrum ? c->mb.wheel_spectrum : c->mb.rail_spectrum;
         if (c->mb.loads.n) c->loads.v[0] = c->mb.loads.v[0];
     }
@@ -522,36 +539,7 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
                      "alone (no roughness at all)");
         return WR_EXIT_USAGE;
     }
-    if (!!c->spec == !!c->file) {
-        cli_error(cmd.name, "give exactly one of --spectrum NAME and --roughness-file FILE");
-        return WR_EXIT_USAGE;
-    }
-    if (c->spec && (cli_opt_given(&c->s, "welch-segment") || cli_opt_given(&c->s, "transient"))) {
-        cli_error(cmd.name, "--welch-segment and --transient apply to a non-periodic "
-                               "--roughness-file only (a synthesised series is periodic)");
-        return WR_EXIT_USAGE;
-    }
-    if (c->file && !isnan(c->period) &&
-        (cli_opt_given(&c->s, "welch-segment") || cli_opt_given(&c->s, "transient"))) {
-        cli_error(cmd.name, "--welch-segment and --transient apply to a non-periodic file; "
-                               "with --period it is analysed in whole periods");
-        return WR_EXIT_USAGE;
-    }
-    if (c->file) {
-        static const char *synth_only[] = {"seed", "fs", "df", "realisations", "contact-filter"};
-        for (size_t i = 0; i < sizeof synth_only / sizeof *synth_only; i++)
-            if (cli_opt_given(&c->s, synth_only[i])) {
-                cli_error(cmd.name, "--%s applies to a synthesised --spectrum, not to a "
-                             "--roughness-file (a measured time series)", synth_only[i]);
-                return WR_EXIT_USAGE;
-            }
-    }
-    if (c->file && (cli_opt_given(&c->s, "tol-dB") || cli_opt_given(&c->s, "max-transient-periods")) &&
-        isnan(c->period)) {
-        cli_error(cmd.name, "--tol-dB and --max-transient-periods apply to periodic roughness "
-                               "(a --spectrum, or a file with --period)");
-        return WR_EXIT_USAGE;
-    }
+    if ((rc = input_check(c, spec_given))) return rc;
     if ((rc = cli_synth_check(&c->so, cmd.name))) return rc;
     c->sp = c->so.sp;
     c->nreal = c->so.nreal;
@@ -564,14 +552,6 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
                          (double)c->sp.seed + (double)c->nreal * S - 1.0);
             return WR_EXIT_USAGE;
         }
-    }
-    if (!isnan(c->duration) && !(c->duration > 0 && isfinite(c->duration))) {
-        cli_error(cmd.name, "--duration %g s: must be positive", c->duration);
-        return WR_EXIT_USAGE;
-    }
-    if (!isnan(c->period) && !c->file) {
-        cli_error(cmd.name, "--period applies to --roughness-file only");
-        return WR_EXIT_USAGE;
     }
     if (c->outdir && !strcmp(c->outdir, "-")) {
         cli_error(cmd.name, "--out -: random writes a directory of files; --json prints the "
@@ -588,11 +568,6 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
                                          &c->info))) {
             cli_model_free(&c->m);
             return rc;
-        }
-        if (strcmp(c->cfilter, "none") != 0 && strcmp(c->cfilter, "hertz") != 0) {
-            cli_error(cmd.name, "--contact-filter %s: unknown (none or hertz)", c->cfilter);
-            cli_model_free(&c->m);
-            return WR_EXIT_USAGE;
         }
     } else {
         wr_rough_load_params lp;

@@ -252,6 +252,31 @@ WR_API int wr_random_stats_of(const wr_random_result *results, int nreal, wr_ran
  * k N_p + 1 with a closing sample); the repeats must agree with the first period within
  * rel_tol of the record's r.m.s. (e.g. 1e-6). On success s->n = N_p, s->periodic = 1,
  * s->period_s = N_p dt. WR_EINVAL with the reason otherwise (s unchanged). */
+/* The roughness input of a random case and the options given with it (wr_random_input_check:
+ * the rules of `wrsim random`, in its order, messages naming its options): exactly one of a
+ * spectrum (spectrum, or wheel_spectra: --rail-spectrum / --wheel-spectrum of several wheels)
+ * and a measured record (file); the options of a synthesised spectrum (seed, fs, df,
+ * realisations, contact-filter) not with a record; --welch-segment and --transient only with a
+ * non-periodic record; --tol-dB and --max-transient-periods only with periodic roughness;
+ * --period only with a record; a positive --duration; --contact-filter none or hertz; no
+ * record or contact filter with the wheel options (wheels). */
+enum {
+    WR_RANDOM_GIVEN_SEED = 1u << 0, WR_RANDOM_GIVEN_FS = 1u << 1, WR_RANDOM_GIVEN_DF = 1u << 2,
+    WR_RANDOM_GIVEN_REALISATIONS = 1u << 3, WR_RANDOM_GIVEN_CONTACT_FILTER = 1u << 4,
+    WR_RANDOM_GIVEN_TOL = 1u << 5, WR_RANDOM_GIVEN_MAX_TRANSIENT = 1u << 6,
+    WR_RANDOM_GIVEN_TRANSIENT = 1u << 7, WR_RANDOM_GIVEN_WELCH = 1u << 8,
+    WR_RANDOM_GIVEN_PERIOD = 1u << 9
+};
+typedef struct wr_random_input {
+    int spectrum, wheel_spectra; /* given (1) or not */
+    const char *file;            /* the record, NULL: none */
+    const char *contact_filter;  /* NULL: not given */
+    unsigned given;              /* WR_RANDOM_GIVEN_* */
+    double duration_s;           /* NAN: not given */
+    int wheels;                  /* the wheel options are given */
+} wr_random_input;
+WR_API void wr_random_input_default(wr_random_input *in);
+WR_API int wr_random_input_check(const wr_random_input *in, wr_error *err);
 WR_API int wr_random_series_set_period(wr_rough_series *s, double period_s, double rel_tol,
                                 wr_error *err);
 

@@ -145,8 +145,8 @@ def test_impact_refuses_settings_the_command_has_no_option_for():
             wrsim.impact(flat="50mm", speed=20, **kw)
     # a wheel on its suspension: the impact runs one rigid wheel (the CLI has no wheel
     # options here)
-    with pytest.raises(wrsim.WrsimValueError, match="impact run on a model of 1 wheel, with "
-                                                    "radial modes or a suspension"):
+    with pytest.raises(wrsim.WrsimValueError, match="wrsim impact has no option "
+                                                    "--suspension-stiffness"):
         wrsim.impact(flat="50mm", speed=20, tail=0.02, suspension_stiffness=1e6,
                      suspension_damping=1e4, bogie_mass=1500)
 

@@ -163,9 +163,9 @@ def test_emission_refuses_the_correction_s_settings_without_nonlinear(kw):
 
 
 def test_emission_refuses_contact_and_wheel_settings():
-    with pytest.raises(wrsim.WrsimValueError, match="both contact models"):
+    with pytest.raises(wrsim.WrsimValueError, match="wrsim emission has no option --contact"):
         wrsim.emission(speed=80, contact="linear")
-    with pytest.raises(wrsim.WrsimValueError, match="wheel settings"):
+    with pytest.raises(wrsim.WrsimValueError, match="wrsim emission has no option --wheels"):
         wrsim.emission(speed=80, nonlinear=True, wheels=2, axle_spacing=2.5)
 
 

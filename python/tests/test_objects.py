@@ -179,8 +179,8 @@ def test_unit_less_names_fit_options_and_the_single_contact_load():
                 assert math.isclose(float(x), got[k][i], rel_tol=5e-7, abs_tol=1e-300)  # %.7g
     fitted = wrsim.fit("continuous", den=5, fmax="3kHz")
     same(fitted.to_dict(), cli_json("fit", "--den", "5", "--fmax", "3kHz")["track_model"])
-    with pytest.raises(wrsim.WrsimValueError, match="den and fit_den are one setting"):
-        wrsim.fit("continuous", den=5, fit_den=6)
+    with pytest.raises(wrsim.WrsimValueError, match="wrsim fit has no option --fit-den"):
+        wrsim.fit("continuous", fit_den=6)  # wrsim fit calls it --den
 
 
 def test_periodic_sleeper_passing_of_a_bogie_matches_cli_json():
@@ -312,3 +312,35 @@ def test_the_wheel_rules_are_the_clis_with_its_messages(kw, args):
     with pytest.raises(wrsim.WrsimValueError) as e:
         wrsim.flat(20.0, track="continuous", **kw)
     assert str(e.value) == msg
+
+
+def test_one_model_shared_by_threads_gives_the_serial_results():
+    """A Model's handle is one thread's at a time (its lock): four threads on one Model run
+    its studies one after the other and give the serial numbers."""
+    import concurrent.futures
+    m = wrsim.Model(track="continuous")
+    seeds = [1, 2, 3, 4, 5, 6, 7, 8]
+    serial = [m.random(seed=s, fs=51200.0, df=10.0).mean_abs_diff_dB for s in seeds]
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        par = list(pool.map(lambda s: m.random(seed=s, fs=51200.0, df=10.0).mean_abs_diff_dB,
+                            seeds))
+    assert par == serial
+
+
+def test_rail_spectrum_position_and_model_labels():
+    got = wrsim.random(rail_spectrum="corrugated", wheels=2, axle_spacing=2.5, speed=30.0,
+                       track="continuous", fs=51200.0, df=10.0, seed=3)
+    want = cli_json("random", "--rail-spectrum", "corrugated", "--wheels", "2",
+                    "--axle-spacing", "2.5", "--speed", "30", "--track", "continuous", "--fs",
+                    "51200", "--df", "10", "--seed", "3")
+    same(got.to_dict(), want)
+    f = np.array([300.0, 1000.0])
+    assert np.array_equal(wrsim.Track("discrete", position=0.15).receptance(f),
+                          wrsim.receptance(f, track="discrete", position="0.15"))
+    m = wrsim.Model()
+    m.set(contact="linear", dt="5us", track="continuous")
+    assert m.harmonic(180.0).contact == "linear"
+    p = m.params()
+    same(p.to_dict(), cli_json("params", "--contact", "linear", "--dt", "5us", "--track",
+                               "continuous"))
+    assert wrsim.Model(seed=3, realisations=2).random(fs=51200.0, df=10.0).seed == 3

@@ -59,11 +59,14 @@ def commands():
     return re.findall(r"^  ([a-z][a-z-]+)  ", text, re.M)
 
 
+PYTHON_NAMES = {"from": "from_value"}  # `from` is a Python keyword
+
+
 def accepts(fn, opt):
     params = inspect.signature(fn).parameters
-    name = opt.replace("-", "_")
-    if any(re.fullmatch(re.escape(name) + r"(_[A-Za-z0-9]+)*", p) for p in params):
-        return True
+    name = PYTHON_NAMES.get(opt, opt.replace("-", "_"))
+    if any(p == name or wrsim._UNIT.sub("", p) == name for p in params):
+        return True  # its own parameter, with or without its unit
     takes_settings = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values())
     return takes_settings and bool(wrsim._lib.wr_api_setting_known(opt.encode()))
 
@@ -98,3 +101,30 @@ def test_the_readme_table_lists_every_command():
     for cmd in commands():
         assert re.search(r"^\| `%s` \|" % re.escape(cmd), text, re.M), \
             "python/README.md: no table row for `%s`" % cmd
+
+
+def test_the_packages_option_lists_are_the_clis():
+    """python/wrsim/_options.py (python/tools/cli_options.py) is what the CLI has now."""
+    from wrsim._options import OPTIONS
+    assert sorted(OPTIONS) == sorted(commands())
+    for cmd in commands():
+        assert sorted(OPTIONS[cmd]) == cli_options(cmd), \
+            "regenerate python/wrsim/_options.py (python/tools/cli_options.py): %s" % cmd
+
+
+@pytest.mark.parametrize("fn, kw, opt", [
+    (wrsim.sweep, dict(length=0.3), "length"),
+    (wrsim.harmonic, dict(roughness_file="r.csv"), "roughness-file"),
+    (wrsim.flat, dict(seed=5), "seed"),
+    (wrsim.decay, dict(load="50kN"), "load"),
+    (wrsim.params, dict(moving=True), "moving"),
+    (wrsim.impact, dict(period=0.1), "period"),
+    (wrsim.study, dict(contact_filter="hertz"), "contact-filter"),
+])
+def test_an_option_of_another_command_is_refused_as_the_cli_refuses_it(fn, kw, opt):
+    with pytest.raises(wrsim.WrsimValueError, match="has no option --%s" % opt):
+        fn(**kw)
+    cmd = fn.__name__
+    r = subprocess.run([CLI, cmd, "--" + opt, str(next(iter(kw.values())))],
+                       capture_output=True, text=True)
+    assert r.returncode == 1 and "unknown option '--%s'" % opt in r.stderr, r.stderr

@@ -230,7 +230,7 @@ def test_measured_roughness_refusals_are_the_clis(here):
     # a model that ran a spectrum keeps its seed: a file on it is refused, a new model runs
     m = wrsim.Model()
     m.random(fs_Hz=51200.0, df_Hz=10.0)
-    with pytest.raises(wrsim.WrsimValueError, match="seed applies to a synthesised"):
+    with pytest.raises(wrsim.WrsimValueError, match="applies to a synthesised"):
         m.random(roughness_file=f, transient=0.05, welch_segment=0.1)
     assert wrsim.Model(roughness_file=f).random(transient=0.05, welch_segment=0.1)["roughness"] == f
 

@@ -124,7 +124,7 @@ def test_roughness_matches_cli_series():
 
 
 def test_library_errors_become_exceptions_with_the_message():
-    with pytest.raises(wrsim.WrsimValueError, match="unknown setting 'no-such'"):
+    with pytest.raises(wrsim.WrsimValueError, match="wrsim harmonic has no option --no-such"):
         wrsim.harmonic(100.0, no_such=3)
     with pytest.raises(wrsim.WrsimValueError, match="freq_Hz = -5"):
         wrsim.harmonic(-5.0)

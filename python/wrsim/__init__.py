@@ -222,7 +222,9 @@ class _Handle:
     """A wr_api handle with the given settings (keyword names as the CLI's options)."""
 
     def __init__(self, settings):
+        import threading
         self.p, self.values = _P(), {}
+        self.lock = threading.RLock()  # a wr_api handle is one thread's at a time
         t = settings.get("track")
         if isinstance(t, dict) and "a" in t and "b" in t:  # a fit(): its rational H(s)
             if settings.get("track_a") is not None or settings.get("track_b") is not None:
@@ -234,7 +236,8 @@ class _Handle:
             if both:
                 raise WrsimValueError(_WR_EINVAL, "%s given both in the Track and here: give "
                                       "one" % ", ".join(sorted(both)))
-            settings = dict(t.params, **dict(settings, track=t.track))
+            given = {k: v for k, v in settings.items() if v is not None}
+            settings = dict(t.params, **dict(given, track=t.track))
         seen = {}
         for k, v in settings.items():  # two names of one setting (load and load_N): refused
             if v is None:
@@ -260,6 +263,8 @@ class _Handle:
         return self.values.get(name)
 
     def set(self, key, value):
+        if _UNIT.sub("", key) == "position" and not isinstance(value, str):
+            value = repr(float(value))  # metres from a sleeper, as the CLI's --position X
         if isinstance(value, str):
             _text(key, value)
         err = _Error()
@@ -435,6 +440,18 @@ def _unit_names(f):
     return g
 
 
+def _locked(f):
+    """A Model method holding its handle's lock (a wr_api handle is not thread-safe: threads
+    sharing one Model run its studies one after the other)."""
+    import functools
+
+    @functools.wraps(f)
+    def g(self, *args, **kw):
+        with self._h.lock:
+            return f(self, *args, **kw)
+    return g
+
+
 def _results(f):
     """f returning its dict as a Result (and taking unit-less names, _unit_names)."""
     import functools
@@ -496,10 +513,11 @@ class Result(dict):
 
 
 def _is_table(d):
-    """d: a dict of equal-length 1-D arrays (a band, time or frequency table)."""
+    """d: a dict of arrays of one length along their first axis (a band, time or frequency
+    table; a column may be 2-D, e.g. one value per band and measured line)."""
     if not isinstance(d, dict) or not d:
         return False
-    lens = {np.shape(v)[0] if np.ndim(v) == 1 else -1 for v in d.values()
+    lens = {np.shape(v)[0] if np.ndim(v) >= 1 else -1 for v in d.values()
             if isinstance(v, np.ndarray)}
     return len(lens) == 1 and -1 not in lens
 
@@ -558,7 +576,9 @@ def _long_rows(r, table):
     if table is not None:
         parts = [(w.get("index", j + 1), w[table]) for j, w in enumerate(wheels)] \
             if wheels and table in wheels[0] else [(None, r[table])]
-    elif _columns(r):
+    elif _is_table({k: v for k, v in r.items() if isinstance(v, np.ndarray)}) and \
+            sum(isinstance(v, np.ndarray) for v in r.values()) * 2 >= len(r):
+        # a result that is a table (sweep, contact): its columns
         parts = [(w.get("index", j + 1), w) for j, w in enumerate(wheels)] if wheels \
             else [(None, r)]
     else:  # a summary: one row of the scalar keys (one per wheel with wheels)
@@ -629,14 +649,24 @@ class Model:
 
     def set(self, **settings):
         """Change settings of this model (CLI option names, values with units allowed)."""
-        for k, v in settings.items():
-            if v is not None:
+        with self._h.lock:
+            for k, v in settings.items():
+                if v is None:
+                    continue
                 self._h.set(k, v)
+                bare = _UNIT.sub("", k)
+                if bare == "contact":
+                    self.contact = v
+                elif bare == "dt":
+                    self._dt_given = True
+                elif bare == "track":
+                    self.track_name = v.track if isinstance(v, Track) else v
 
     @property
     def track_model(self):
         """The model's track as the CLI's ``track_model`` (its fit report under ``fit``)."""
-        return self._h.track_model()
+        with self._h.lock:
+            return self._h.track_model()
 
     def _periodic(self, amplitude_m, history):
         """harmonic(method='periodic'): the sleeper passing by the periodic solver."""
@@ -645,6 +675,11 @@ class Model:
                                   "excite): give amplitude_m=0")
         if history:
             raise WrsimValueError(_WR_EINVAL, "history: method periodic has no time-domain run")
+        for name in ("periods", "time-track", "moving-split", "excite", "steps-per-period", "tol",
+                     "t-max", "dt"):  # the CLI's list
+            if self._h.get(name) is not None:
+                raise WrsimValueError(_WR_EINVAL, "--%s sets the time-domain run; --method "
+                                      "periodic has none" % name)
         nh = 8  # WR_MODEL_SP_MAX_HARM (wrsim/model.h)
         rows, nw, st, err = np.empty(64 * (4 + nh)), ctypes.c_int(0), np.empty(2), _Error()
         _check(_lib.wr_api_periodic(self._h.p, _dptr(rows), rows.size, ctypes.byref(nw),
@@ -667,6 +702,7 @@ class Model:
         return out
 
     @_results
+    @_locked
     def params(self):
         """As :func:`wrsim.params`, of this model."""
         h, err = self._h, _Error()
@@ -705,10 +741,12 @@ class Model:
     @property
     def n_wheels(self):
         n, err = ctypes.c_int(0), _Error()
-        _check(_lib.wr_api_n_wheels(self._h.p, ctypes.byref(n), ctypes.byref(err)), err)
+        with self._h.lock:
+            _check(_lib.wr_api_n_wheels(self._h.p, ctypes.byref(n), ctypes.byref(err)), err)
         return n.value
 
     @_results
+    @_locked
     def harmonic(self, freq_Hz=None, amp_scale=1.0, amplitude_m=None, history=False,
                  method="time", **settings):
         """As :func:`wrsim.harmonic` (its keys and history), on this model."""
@@ -744,6 +782,7 @@ class Model:
         return _finish(h, out, raw, history, wheel)
 
     @_results
+    @_locked
     def sweep(self, fmin_Hz=50.0, fmax_Hz=5000.0, per_octave=3, amp_scale=1.0, **settings):
         """As :func:`wrsim.sweep`, on this model."""
         h = self._h
@@ -775,6 +814,7 @@ class Model:
         return out
 
     @_results
+    @_locked
     def flat(self, speed_m_s, history=False, **settings):
         """As :func:`wrsim.flat` (the flat: length, rounded, depth, wheel_radius, tail), on this model."""
         if "rounded" in settings:
@@ -805,6 +845,7 @@ class Model:
         return _finish(h, out, raw, history, wheel)
 
     @_results
+    @_locked
     def random(self, spectrum=None, seed=None, realisations=None, speed_m_s=None, **settings):
         """As :func:`wrsim.random`, on this model. A run of a synthesised spectrum sets seed
         (default 1) and realisations (default 1) on the model, which a later roughness_file
@@ -813,14 +854,11 @@ class Model:
         h = self._h
         self.set(**settings)
         measured = from_file(h)  # roughness_file: a measured record, no seed
-        if spectrum is None and not measured and \
-                not any(k in settings for k in ("rail_spectrum", "wheel_spectrum")):
+        per_wheel = h.get("rail-spectrum") or h.get("wheel-spectrum")
+        if spectrum is None and not measured and not per_wheel:
             spectrum = "corrugated"
-        if not measured:
-            seed = 1 if seed is None else seed
-            realisations = 1 if realisations is None else realisations
-        self.set(seed=seed, realisations=realisations)  # a file: only what is given (refused)
-        realisations = realisations or 1
+        self.set(seed=seed, realisations=realisations)  # only what is given (a file refuses)
+        realisations = int(h.get("realisations") or 1)
         # maxb: room for WR_MAX_BANDS (wrsim/bands.h), the most bands a random result holds
         nk, nc, maxb = _lib.wr_api_random_nkeys(), _lib.wr_api_random_ncols(), 64
         v = np.empty(nk)
@@ -835,7 +873,7 @@ class Model:
             v[[_lib.wr_api_random_key(i) for i in range(nk)].index(b"seed")] = 0.0
         raw = _random_raw(h, v, b, nb.value, nk, nc, realisations)
         out = {"track_model": h.track_model(),
-               "roughness": spectrum or settings.get("wheel_spectrum") or settings.get("rail_spectrum")}
+               "roughness": spectrum or h.get("wheel-spectrum") or h.get("rail-spectrum")}
         nw = int(raw.pop("n_wheels"))
         for k in ("position_m", "delay_s", "loss_of_contact_fraction",
                   "max_dynamic_force_N") + _SLEEPER_KEYS:
@@ -932,20 +970,16 @@ def fit(track="continuous", save=None, method=None, num=None, den=None, fmin_Hz=
     Returns the track's description (the CLI's ``track_model``; its ``fit``: method, orders,
     band, points, rms_error_dB and max_error_dB, poles held) and H(s) as a and b. method, num,
     den, fmin_Hz, fmax_Hz, points: the fit's method and orders, band and points (``wrsim fit
-    --method .. --points``; the same as fit_method .. fit_points). The result is itself usable
+    --method .. --points``, as the other commands' fit_method .. fit_points). The result is itself usable
     as ``track=`` (its H(s), a and b, as track="mdof" with track_a / track_b: the same numbers
     as the fitted track). save: a path to write the model to (wrsim-tf
     JSON, written atomically), usable as ``track=save`` by every function and ``--track`` by
     the CLI.
     """
+    # wrsim fit --method .. --points: the fit settings of the other commands (--fit-method ..)
     fit_options = {"fit_method": method, "fit_num": num, "fit_den": den, "fit_fmin": fmin_Hz,
-                   "fit_fmax": fmax_Hz, "fit_points": points}  # wrsim fit --method .. --points
-    for k, v in fit_options.items():
-        if v is not None and track_params.get(k) is not None:
-            raise WrsimValueError(_WR_EINVAL, "%s and %s are one setting: give one"
-                                  % (k[4:], k))
-        if v is not None:
-            track_params[k] = v
+                   "fit_fmax": fmax_Hz, "fit_points": points}
+    track_params.update({k: v for k, v in fit_options.items() if v is not None})
     h = _Handle(dict(track_params, track=track))
     out = h.track_model()
     if save is not None:
@@ -1193,3 +1227,35 @@ __all__ += ["impact", "threshold", "emission", "study", "plot"]
 from ._rough import decay  # noqa: E402
 decay = _results(decay)
 __all__ += ["decay"]
+
+
+def _cli_options_only(cmd, f):
+    """f refusing a keyword that is neither its own parameter nor an option of `wrsim cmd`
+    (python/wrsim/_options.py), as the CLI refuses an unknown option: a setting another
+    command takes (flat's length given to sweep, a roughness file to harmonic) would else be
+    set on the handle and silently unused."""
+    import functools
+    import inspect
+    from ._options import OPTIONS
+    own = set(inspect.signature(f).parameters)
+    allowed = OPTIONS[cmd]
+
+    @functools.wraps(f)
+    def g(*args, **kw):
+        for k in kw:
+            name = _UNIT.sub("", k).replace("_", "-")
+            if k in own or name in allowed or k.replace("_", "-") in allowed:
+                continue
+            raise WrsimValueError(_WR_EINVAL, "%s: wrsim %s has no option --%s (see wrsim %s "
+                                  "--help)" % (k, cmd, name, cmd))
+        return f(*args, **kw)
+    return g
+
+
+for _cmd, _name in (("harmonic", "harmonic"), ("sweep", "sweep"), ("flat", "flat"),
+                    ("random", "random"), ("params", "params"), ("fit", "fit"),
+                    ("receptance", "receptance"), ("roughness", "roughness"),
+                    ("contact", "contact"), ("impact", "impact"), ("threshold", "threshold"),
+                    ("emission", "emission"), ("study", "study"), ("decay", "decay")):
+    globals()[_name] = _cli_options_only(_cmd, globals()[_name])
+del _cmd, _name

@@ -740,7 +740,10 @@ int wr_api_random(wr_api *a, const char *spectrum, double speed_m_s, double *val
     /* the train speed: the argument, else the speed setting; the spectra mapped at it, the
      * model built at it (or at a spectrum's own speed) */
     const double V = !isnan(speed_m_s) ? speed_m_s : a->speed;
-    if ((rc = wr_api_rough_rules(&a->rough, spectrum, a->wheels_given, err))) return rc;
+    if ((rc = wr_api_rough_rules(&a->rough, spectrum,
+                                 a->rail_spectrum[0] || a->wheel_spectrum[0], a->wheels_given,
+                                 a->duration_s, err)))
+        return rc;
     if (a->rough.file[0]) /* a measured series (api_rough.c) */
         return wr_api_rough_random_file(a, &a->rough, V, values, bands, max_bands, nbands, err);
     if (nreal < 1 || nreal > 10000)
@@ -1085,14 +1088,11 @@ int wr_api_periodic(wr_api *a, double *rows, int cap, int *n_wheels, double *sta
     if (!a->moving || isnan(a->speed))
         return wr_error_set(err, WR_EINVAL, "method periodic computes wheels rolling over the "
                             "sleepers: set moving and speed");
-    int rc;
-    if ((rc = wr_sim_params_check(&a->sim, err)) || (rc = wr_contact_hertz(a->C_H, &a->nl, err)))
-        return rc;
+    study_start(a);
     wr_track_spec ts;
-    wr_model_spec ms;
-    if ((rc = track_spec(a, &ts, err))) return rc;
-    wr_model_spec_one_wheel(&ms, a->sim.wheel_mass_kg, a->sim.load_N, &a->nl, &ts);
-    if ((rc = wheels_spec(a, a->speed, &ms, err))) return rc;
+    wr_model_spec ms; /* the settings' spec (contact, track, wheels checked as for a run) */
+    int rc = model_spec(a, a->speed, &ts, &ms, err);
+    if (rc) return rc;
     const int N = ms.n_wheels, w = 4 + WR_MODEL_SP_MAX_HARM;
     *n_wheels = N;
     if (cap < N * w)
@@ -1138,6 +1138,8 @@ void wr_api_model_settings_get(const wr_api *a, wr_sim_params *sim, const char *
     *sim = a->sim;
     *contact = a->contact;
 }
+
+void wr_api_model_invalidate(wr_api *a) { a->built = 0; }
 
 int wr_api_model_get(wr_api *a, double V, const wr_model **m, wr_error *err)
 {

@@ -217,6 +217,7 @@ int wr_api_threshold(wr_api *a, const char *quantity, const char *over, const ch
     if (!res) return wr_error_set(err, WR_ENOMEM, "threshold: out of memory for the result");
     /* the handle's own model: over the load the study sets its load and restores it */
     rc = wr_threshold_study_run((wr_model *)(uintptr_t)m, &st, res, err);
+    if (rc) wr_api_model_invalidate(a); /* a failed run over the load may not have restored it */
     const wr_threshold_result *r = &res->bracket;
     const double nan = NAN, f = r->found;
     const double v[] = {st.level, f, f ? r->lo : nan, f ? r->hi : nan, f ? r->value : nan,

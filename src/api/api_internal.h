@@ -21,6 +21,8 @@ void wr_api_model_settings_get(const wr_api *a, wr_sim_params *sim, const char *
  * after a setting changes (wr_model_create over the settings' track spec and wheels), owned by
  * the handle: valid until the next setting or build. */
 int wr_api_model_get(wr_api *a, double V, const wr_model **m, wr_error *err);
+/* Build the model again on next use (a study that changed it and failed). */
+void wr_api_model_invalidate(wr_api *a);
 
 /* The settings of a random study: rp (tol-dB, max-transient-periods; rp.sim the model
  * settings' step, wheel mass and load), synth (fs, df and the seed, checked as wr_api_random

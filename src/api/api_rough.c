@@ -20,14 +20,12 @@ _Static_assert(WR_API_LINE_NAME == sizeof(((wr_rough_profile *)0)->name[0]), "li
 
 /* ---- the settings given and the CLI's rules ------------------------------------------------ */
 
-enum {
-    G_SEED = 1u << 0, G_FS = 1u << 1, G_DF = 1u << 2, G_REAL = 1u << 3, G_TOL = 1u << 4,
-    G_MAXT = 1u << 5, G_TRANSIENT = 1u << 6, G_WELCH = 1u << 7, G_PERIOD = 1u << 8
-};
 static const struct { const char *name; unsigned bit; } GIVEN[] = {
-    {"seed", G_SEED}, {"fs", G_FS}, {"df", G_DF}, {"realisations", G_REAL},
-    {"tol-dB", G_TOL}, {"max-transient-periods", G_MAXT}, {"transient", G_TRANSIENT},
-    {"welch-segment", G_WELCH}, {"period", G_PERIOD}};
+    {"seed", WR_RANDOM_GIVEN_SEED}, {"fs", WR_RANDOM_GIVEN_FS}, {"df", WR_RANDOM_GIVEN_DF},
+    {"realisations", WR_RANDOM_GIVEN_REALISATIONS}, {"tol-dB", WR_RANDOM_GIVEN_TOL},
+    {"max-transient-periods", WR_RANDOM_GIVEN_MAX_TRANSIENT},
+    {"transient", WR_RANDOM_GIVEN_TRANSIENT}, {"welch-segment", WR_RANDOM_GIVEN_WELCH},
+    {"period", WR_RANDOM_GIVEN_PERIOD}, {"contact-filter", WR_RANDOM_GIVEN_CONTACT_FILTER}};
 #define NGIVEN (sizeof GIVEN / sizeof *GIVEN)
 
 unsigned wr_api_rough_given_bit(const char *name)
@@ -37,51 +35,19 @@ unsigned wr_api_rough_given_bit(const char *name)
     return 0;
 }
 
-/* The rules of a file: the CLI's refusals of the options of a synthesised spectrum, and of a
- * non-periodic record with period. */
-static int file_rules(const wr_api_rough *ro, wr_error *err)
+int wr_api_rough_rules(const wr_api_rough *ro, const char *spectrum, int wheel_spectra,
+                       int wheels_given, double duration_s, wr_error *err)
 {
-    if ((ro->given & G_PERIOD) && (ro->given & (G_WELCH | G_TRANSIENT)))
-        return wr_error_set(err, WR_EINVAL, "welch-segment and transient apply to a "
-                            "non-periodic file; with period it is analysed in whole periods");
-    for (size_t i = 0; i < 4; i++) /* seed, fs, df, realisations */
-        if (ro->given & GIVEN[i].bit)
-            return wr_error_set(err, WR_EINVAL, "%s applies to a synthesised spectrum, not to "
-                                "a roughness-file (a measured time series)", GIVEN[i].name);
-    if (ro->contact_filter[0])
-        return wr_error_set(err, WR_EINVAL, "contact-filter applies to a synthesised spectrum, "
-                            "not to a roughness-file (a measured time series)");
-    if ((ro->given & (G_TOL | G_MAXT)) && !(ro->given & G_PERIOD))
-        return wr_error_set(err, WR_EINVAL, "tol-dB and max-transient-periods apply to "
-                            "periodic roughness (a spectrum, or a file with period)");
-    return WR_OK;
-}
-
-int wr_api_rough_rules(const wr_api_rough *ro, const char *spectrum, int wheels_given,
-                       wr_error *err)
-{
-    const int file = ro->file[0] != 0;
-    if (wheels_given && (file || ro->contact_filter[0]))
-        return wr_error_set(err, WR_EINVAL, "%s: with the wheel settings (wheels, "
-                            "rail-spectrum, wheel-modes, moving, speed, ...) random synthesises "
-                            "the roughness of each wheel from a spectrum (give a one-wheel "
-                            "train speed as the speed_m_s argument)",
-                            file ? "roughness-file" : "contact-filter");
-    if (file && spectrum && spectrum[0])
-        return wr_error_set(err, WR_EINVAL, "give exactly one of spectrum '%s' and "
-                            "roughness-file '%s'", spectrum, ro->file);
-    if (file) return file_rules(ro, err);
-    if (ro->given & (G_WELCH | G_TRANSIENT))
-        return wr_error_set(err, WR_EINVAL, "welch-segment and transient apply to a "
-                            "non-periodic roughness-file only (a synthesised series is "
-                            "periodic)");
-    if (ro->given & G_PERIOD)
-        return wr_error_set(err, WR_EINVAL, "period applies to roughness-file only");
-    if (ro->contact_filter[0] && strcmp(ro->contact_filter, "none") &&
-        strcmp(ro->contact_filter, "hertz"))
-        return wr_error_set(err, WR_EINVAL, "contact-filter %s: unknown (none or hertz)",
-                            ro->contact_filter);
-    return WR_OK;
+    wr_random_input in; /* the CLI's rules, the library's (wr_random_input_check) */
+    wr_random_input_default(&in);
+    in.spectrum = spectrum && spectrum[0];
+    in.wheel_spectra = wheel_spectra;
+    in.file = ro->file[0] ? ro->file : NULL;
+    in.contact_filter = ro->contact_filter[0] ? ro->contact_filter : NULL;
+    in.given = ro->given | (ro->contact_filter[0] ? WR_RANDOM_GIVEN_CONTACT_FILTER : 0u);
+    in.duration_s = duration_s;
+    in.wheels = wheels_given;
+    return wr_random_input_check(&in, err);
 }
 
 int wr_api_rough_filter(const wr_api_rough *ro, wr_band_spectrum *bs, double load_N, double V,
@@ -107,7 +73,7 @@ static int file_series(const wr_api_rough *ro, double V, wr_rough_series **r, wr
     lp.resample = ro->resample;
     wr_error e = {0};
     int rc = wr_rough_series_load_params(ro->file, &lp, r, &e);
-    if (!rc && (ro->given & G_PERIOD)) rc = wr_random_series_set_period(*r, ro->period_s, 1e-6, &e);
+    if (!rc && (ro->given & WR_RANDOM_GIVEN_PERIOD)) rc = wr_random_series_set_period(*r, ro->period_s, 1e-6, &e);
     return rc ? wr_error_set(err, rc, "roughness-file %s: %s", ro->file, e.msg) : WR_OK;
 }
 

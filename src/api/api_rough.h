@@ -25,17 +25,16 @@ typedef struct wr_api_rough {
     double max_dev_rel, welch_segments;
 } wr_api_rough;
 
-/* The bit of a setting whose being given the rules of wr_api_rough_rules look at (seed, fs,
- * df, realisations, tol-dB, max-transient-periods, transient, welch-segment, period), else 0:
- * api.c's wr_api_set records it. */
+/* The WR_RANDOM_GIVEN_* bit of a setting (seed, fs, df, realisations, tol-dB,
+ * max-transient-periods, transient, welch-segment, period, contact-filter), else 0: api.c's
+ * wr_api_set records it. */
 unsigned wr_api_rough_given_bit(const char *name);
 
-/* The CLI's rules for the measured-roughness settings of a random study with argument
- * spectrum (NULL or "" when none): roughness-file and contact-filter not with wheel settings,
- * roughness-file or spectrum, the settings of a synthesised spectrum not with a file, those
- * of a non-periodic file (transient, welch-segment) not with a spectrum or period, ... */
-int wr_api_rough_rules(const wr_api_rough *ro, const char *spectrum, int wheels_given,
-                       wr_error *err);
+/* The rules of the random input (wr_random_input_check, the CLI's) for the handle's settings
+ * and the study's spectrum argument (NULL or "" when none): wheel_spectra, rail-spectrum or
+ * wheel-spectrum set; duration_s the duration setting (NAN: none). */
+int wr_api_rough_rules(const wr_api_rough *ro, const char *spectrum, int wheel_spectra,
+                       int wheels_given, double duration_s, wr_error *err);
 
 /* The contact filter of the settings on the band spectrum bs of a wheel at load_N and train
  * speed V (m/s; NAN: none): nothing for none or not given, else wr_contact_filter_hertz_load. */
