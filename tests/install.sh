@@ -147,7 +147,9 @@ venv/bin/python -m pip install -q --no-build-isolation --no-index "$src/python" 
   || fail "pip install --no-build-isolation ./python"
 cp -r "$src/python/tests" pytests
 cp "$src/python/README.md" README.md # test_parity checks its table
+# (the first suite and the parity test: the whole suite runs against the build tree, `python`)
 (cd pytests && env -u PYTHONPATH -u WRSIM_LIBRARY WRSIM_CLI="$prefix/bin/wrsim" \
-   ../venv/bin/python -m pytest -q -p no:cacheprovider .) || fail "python tests against the installed package"
+   ../venv/bin/python -m pytest -q -p no:cacheprovider test_wrsim.py test_parity.py) \
+  || fail "python tests against the installed package"
 venv/bin/python -c "import wrsim; print('python: wrsim', wrsim.library_version(), 'from', wrsim.__file__)"
 echo "install: OK"
