@@ -302,34 +302,36 @@ static int write_grid(const char *dir, const cli_batch_table *t)
     return cli_out_commit(&o, "batch") ? -1 : 0;
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "batch", "CASES.csv|--grid NAME=V1,V2,.. .. --out DIR [options] [-- options of every case]",
+    "Runs one case per row of CASES.csv (options after -- are given to every case first, so a\n"
+    "cell overrides them): a header of option names without dashes (load,\n"
+    "freq, spectrum, track, speed, seed, pad-stiffness, ...; values as on the command line,\n"
+    "units accepted), a 'command' column (harmonic, random, flat, sweep, threshold) unless\n"
+    "--command gives it, an optional 'out' column naming a file (or, for random, a directory)\n"
+    "written into DIR/cases/<row>/. Empty cells take the command's default; switches take\n"
+    "true/false. Every row is checked before any is computed; a bad row is reported with its\n"
+    "line and nothing runs (exit 1). Each case is the wrsim command itself with --json,\n"
+    "run as a child process; --jobs of them at once (default: one per core), each with\n"
+    "--threads OpenMP threads (--lanes on: consecutive harmonic and random rows without an\n"
+    "out cell share a child, up to 16, their runs side by side in SIMD lanes, each row\n"
+    "parsed and "
+    "printed by the command's code: the same results). Finished cases are committed to\n"
+    "DIR/journal (fsync'd); --resume after a kill runs only the others. DIR/results.csv: row, the table's columns,\n"
+    "exit_code, error, then the flattened --json summary (harmonics_1_amplitude_N, ...; a\n"
+    "sweep's table as sweep_<i>_<column>), in row order, bit-identical whatever the number\n"
+    "of jobs, threads or MPI ranks. Under mpirun the rows are shared among the ranks one at\n"
+    "a time as slots free up; rank 0 writes the results. A case that fails (e.g. no steady\n"
+    "state) is recorded with its exit code and message; the batch then exits 2.\n"
+    "Progress (cases done, ETA) on stderr: redrawn on a terminal, else a line per 10 % or 10 s\n"
+    "and a summary (WRSIM_PROGRESS=0: none). See docs/batch.md.",
+    "  wrsim batch study.csv --out study --command random -- --spectrum corrugated\n"
+    "  wrsim batch --grid load=25kN,50kN speed=60km/h,100km/h --command random --out g -- --spectrum iso3095\n"
+    "  mpirun -np 4 wrsim batch study.csv --out study --resume"};
+
 int cli_batch(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "batch", "CASES.csv|--grid NAME=V1,V2,.. .. --out DIR [options] [-- options of every case]",
-        "Runs one case per row of CASES.csv (options after -- are given to every case first, so a\n"
-        "cell overrides them): a header of option names without dashes (load,\n"
-        "freq, spectrum, track, speed, seed, pad-stiffness, ...; values as on the command line,\n"
-        "units accepted), a 'command' column (harmonic, random, flat, sweep, threshold) unless\n"
-        "--command gives it, an optional 'out' column naming a file (or, for random, a directory)\n"
-        "written into DIR/cases/<row>/. Empty cells take the command's default; switches take\n"
-        "true/false. Every row is checked before any is computed; a bad row is reported with its\n"
-        "line and nothing runs (exit 1). Each case is the wrsim command itself with --json,\n"
-        "run as a child process; --jobs of them at once (default: one per core), each with\n"
-        "--threads OpenMP threads (--lanes on: consecutive harmonic and random rows without an\n"
-        "out cell share a child, up to 16, their runs side by side in SIMD lanes, each row\n"
-        "parsed and "
-        "printed by the command's code: the same results). Finished cases are committed to\n"
-        "DIR/journal (fsync'd); --resume after a kill runs only the others. DIR/results.csv: row, the table's columns,\n"
-        "exit_code, error, then the flattened --json summary (harmonics_1_amplitude_N, ...; a\n"
-        "sweep's table as sweep_<i>_<column>), in row order, bit-identical whatever the number\n"
-        "of jobs, threads or MPI ranks. Under mpirun the rows are shared among the ranks one at\n"
-        "a time as slots free up; rank 0 writes the results. A case that fails (e.g. no steady\n"
-        "state) is recorded with its exit code and message; the batch then exits 2.\n"
-        "Progress (cases done, ETA) on stderr: redrawn on a terminal, else a line per 10 % or 10 s\n"
-        "and a summary (WRSIM_PROGRESS=0: none). See docs/batch.md.",
-        "  wrsim batch study.csv --out study --command random -- --spectrum corrugated\n"
-        "  wrsim batch --grid load=25kN,50kN speed=60km/h,100km/h --command random --out g -- --spectrum iso3095\n"
-        "  mpirun -np 4 wrsim batch study.csv --out study --resume"};
     if (argc == 2 && !strcmp(argv[1], "--batch-worker")) return cli_batch_worker_main();
     const char *table_path = NULL, *outdir = NULL, *command = NULL;
     /* usage: wrsim batch CASES.csv --out DIR [options] [-- options for every case] */

@@ -8,15 +8,17 @@
 
 const char cli_contact_summary[] = "contact force-deflection curves and tangents (TM 852 Fig. 9)";
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "contact", "[options]",
+    "Writes the Hertz law f = C_H u^1.5 against deflection u, the tangent (linearised)\n"
+    "laws f = W + K_t (u - u0) at each load, and the ratio of the non-linear to the linear\n"
+    "force (TM 852 Fig. 9a and 9b). CSV columns: deflection_m,force_hertz_N, then per load\n"
+    "W: force_lin_<W>N_N,ratio_nl_lin_<W>N. The ratio is empty where the linear force <= 0.",
+    "  wrsim contact --loads 25000,50000 --out fig9.csv"};
+
 int cli_contact(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "contact", "[options]",
-        "Writes the Hertz law f = C_H u^1.5 against deflection u, the tangent (linearised)\n"
-        "laws f = W + K_t (u - u0) at each load, and the ratio of the non-linear to the linear\n"
-        "force (TM 852 Fig. 9a and 9b). CSV columns: deflection_m,force_hertz_N, then per load\n"
-        "W: force_lin_<W>N_N,ratio_nl_lin_<W>N. The ratio is empty where the linear force <= 0.",
-        "  wrsim contact --loads 25000,50000 --out fig9.csv"};
     double C_H = WR_TABLE1_C_H, umax = 150e-6, load = NAN;
     int points = 301;
     cli_dlist loads = {2, {25e3, 50e3}};

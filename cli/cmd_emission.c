@@ -255,32 +255,34 @@ static int correct(cli_model *m, const cli_synth *so, double threshold, double f
     return rc == WR_OK ? WR_EXIT_OK : rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "emission", "--speed V [--axles N] [table rows] [--nonlinear --load W] [options]",
+    "The CNOSSOS-EU railway rolling and impact noise source (Directive (EU) 2015/996 Annex II\n"
+    "2.3.2, amended by (EU) 2021/1226) from its tables (data/cnossos-eu/). Rows are chosen as\n"
+    "cnossos:<id> or FILE.csv[:<id>] (a user table in the same layout, e.g. from 'wrsim impact').\n"
+    "The wheel and rail roughness also take a roughness spectrum as 'random --spectrum' does: a\n"
+    "built-in name (iso3095, cnossos-rail, cnossos-cast-iron, ...), cnossos-rail:<id> or\n"
+    "cnossos-wheel:<id>, or a wavelength_m spectrum FILE.csv (e.g. from 'roughness --analyse').\n"
+    "Total roughness per wavelength band = wheel (+) rail (energy sum) (+) impact (x joint density)\n"
+    "+ contact filter; mapped to the 24 bands 50 Hz..10 kHz at the speed, f = v/lambda\n"
+    "(--interp energy: band energy linear in log f, default; level: dB linear in log f). Sound\n"
+    "power per vehicle: L_R + L_H,TR + 10 lg N_a (track), L_R + L_H,VEH + 10 lg N_a (vehicle),\n"
+    "superstructure likewise, their sum (rolling); bridge: L_R + L_H,BRIDGE + 10 lg N_a (spectrum\n"
+    "rows) or track part + C_bridge (constant rows). --flow Q adds per-metre levels\n"
+    "L_W' = L_W,0 + 10 lg(Q/(1000 v)), v in km/h. --nonlinear runs wrsim's non-linear and\n"
+    "linearised contact (one wheel on the rail) on the total\n"
+    "roughness synthesised at that speed (--realisations, default 5), adds dL_F = L_F,NL - L_F,L\n"
+    "per band (50 Hz..--fmax) to the roughness, and gives a verdict: linear adequate when\n"
+    "max |dL_F| < --threshold (1 dB); TM 852's rms/u0 < 0.35 as a cross-check.\n"
+    "Defaults: wheel cnossos:3, rail cnossos:3, contact filter cnossos:6, vehicle cnossos:6,\n"
+    "track cnossos:7, 4 axles.",
+    "  wrsim emission --speed 80km/h --axles 4 --wheel-roughness cnossos:3 --contact-filter cnossos:6 \\\n"
+    "      --vehicle-transfer cnossos:6 --track-transfer cnossos:7 --rail-roughness cnossos:3 --json\n"
+    "  wrsim emission --speed 140km/h --nonlinear --load 25kN --realisations 5"};
+
 int cli_emission(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "emission", "--speed V [--axles N] [table rows] [--nonlinear --load W] [options]",
-        "The CNOSSOS-EU railway rolling and impact noise source (Directive (EU) 2015/996 Annex II\n"
-        "2.3.2, amended by (EU) 2021/1226) from its tables (data/cnossos-eu/). Rows are chosen as\n"
-        "cnossos:<id> or FILE.csv[:<id>] (a user table in the same layout, e.g. from 'wrsim impact').\n"
-        "The wheel and rail roughness also take a roughness spectrum as 'random --spectrum' does: a\n"
-        "built-in name (iso3095, cnossos-rail, cnossos-cast-iron, ...), cnossos-rail:<id> or\n"
-        "cnossos-wheel:<id>, or a wavelength_m spectrum FILE.csv (e.g. from 'roughness --analyse').\n"
-        "Total roughness per wavelength band = wheel (+) rail (energy sum) (+) impact (x joint density)\n"
-        "+ contact filter; mapped to the 24 bands 50 Hz..10 kHz at the speed, f = v/lambda\n"
-        "(--interp energy: band energy linear in log f, default; level: dB linear in log f). Sound\n"
-        "power per vehicle: L_R + L_H,TR + 10 lg N_a (track), L_R + L_H,VEH + 10 lg N_a (vehicle),\n"
-        "superstructure likewise, their sum (rolling); bridge: L_R + L_H,BRIDGE + 10 lg N_a (spectrum\n"
-        "rows) or track part + C_bridge (constant rows). --flow Q adds per-metre levels\n"
-        "L_W' = L_W,0 + 10 lg(Q/(1000 v)), v in km/h. --nonlinear runs wrsim's non-linear and\n"
-        "linearised contact (one wheel on the rail) on the total\n"
-        "roughness synthesised at that speed (--realisations, default 5), adds dL_F = L_F,NL - L_F,L\n"
-        "per band (50 Hz..--fmax) to the roughness, and gives a verdict: linear adequate when\n"
-        "max |dL_F| < --threshold (1 dB); TM 852's rms/u0 < 0.35 as a cross-check.\n"
-        "Defaults: wheel cnossos:3, rail cnossos:3, contact filter cnossos:6, vehicle cnossos:6,\n"
-        "track cnossos:7, 4 axles.",
-        "  wrsim emission --speed 80km/h --axles 4 --wheel-roughness cnossos:3 --contact-filter cnossos:6 \\\n"
-        "      --vehicle-transfer cnossos:6 --track-transfer cnossos:7 --rail-roughness cnossos:3 --json\n"
-        "  wrsim emission --speed 140km/h --nonlinear --load 25kN --realisations 5"};
     cli_model m;
     cli_model_defaults(&m);
     cli_synth so;

@@ -49,19 +49,21 @@ static int plot_fit(const char *path, const cli_model *m, const char *track, dou
     return cli_plot_finish(&p, "fit");
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "fit", "--track continuous|discrete|FILE.csv [options]",
+    "Fits H(s) = B(s)/A(s) (monic A, the paper's eq. 3 form) to the exact receptance of the\n"
+    "continuous or discrete track, or to a measured receptance (CSV f_Hz,re_m_N,im_m_N),\n"
+    "at --points log-spaced frequencies (measured: its own points) in --fmin..--fmax, with\n"
+    "relative-error weights 1/|h|^2. Methods: invfreqs (Levy, Sanathanan-Koerner, damped\n"
+    "Gauss-Newton, pole reflection; the paper's) or vf (relaxed vector fitting). An unstable\n"
+    "or ill-conditioned result is an error. --save writes the model as JSON, usable as\n"
+    "--track FILE.json by every simulating command.",
+    "  wrsim fit --track continuous --num 3 --den 4 --json\n"
+    "  wrsim fit --track discrete --method vf --den 16 --num 15 --save discrete16.json"};
+
 int cli_fit(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "fit", "--track continuous|discrete|FILE.csv [options]",
-        "Fits H(s) = B(s)/A(s) (monic A, the paper's eq. 3 form) to the exact receptance of the\n"
-        "continuous or discrete track, or to a measured receptance (CSV f_Hz,re_m_N,im_m_N),\n"
-        "at --points log-spaced frequencies (measured: its own points) in --fmin..--fmax, with\n"
-        "relative-error weights 1/|h|^2. Methods: invfreqs (Levy, Sanathanan-Koerner, damped\n"
-        "Gauss-Newton, pole reflection; the paper's) or vf (relaxed vector fitting). An unstable\n"
-        "or ill-conditioned result is an error. --save writes the model as JSON, usable as\n"
-        "--track FILE.json by every simulating command.",
-        "  wrsim fit --track continuous --num 3 --den 4 --json\n"
-        "  wrsim fit --track discrete --method vf --den 16 --num 15 --save discrete16.json"};
     cli_track_opts t;
     cli_track_defaults(&t);
     const char *track = "continuous", *method = NULL, *save = NULL, *plot = NULL;

@@ -120,26 +120,28 @@ static void write_speed(FILE *tf, int history, int json, const cli_model *m, con
     }
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "flat", "[--length M] (--speed V | --speeds V1,V2,..) [options]",
+    "A wheel flat as a moving-irregularity input (model.md 7): a new flat, whose input is the\n"
+    "wheel-centre path as the wheel pivots on its edges (a cusp of depth d = R - sqrt(R^2 - l^2/4)),\n"
+    "or a rounded flat (1 - cos) of --length and --depth. One passage from static equilibrium,\n"
+    "non-linear Hertz contact (loss of contact allowed). With --speed, --out writes the time\n"
+    "history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N); with --speeds, the table\n"
+    "speed_m_s,speed_km_h,max_force_N,max_force_over_load,min_force_N,loss_of_contact_ms,\n"
+    "separations. The wheel loses contact above V_c = sqrt(R W/M_w) (printed).\n"
+    "Several wheels (--wheels N ...): the flat is on wheel 1, the others roll on a smooth\n"
+    "rail coupled through the track; the table and the top-level JSON are wheel 1's, the\n"
+    "JSON adds wheels: [...], the history one column set per wheel. --moving: the contact\n"
+    "travels at the speed over the sleepers (one wheel); the JSON adds sleeper_passing_Hz\n"
+    "and sleeper_passing_harmonics: the V/d content of the whole passage, impacts included\n"
+    "(null if it holds no whole passing period: raise --tail; the flat recurs every 2 pi R/V),\n"
+    "and the table the first harmonic.",
+    "  wrsim flat --length 50mm --speeds 2,5,10,20,30,40 --load 50kN\n"
+    "  wrsim flat --length 50mm --speed 20 --out flat20.csv"};
+
 int cli_flat(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "flat", "[--length M] (--speed V | --speeds V1,V2,..) [options]",
-        "A wheel flat as a moving-irregularity input (model.md 7): a new flat, whose input is the\n"
-        "wheel-centre path as the wheel pivots on its edges (a cusp of depth d = R - sqrt(R^2 - l^2/4)),\n"
-        "or a rounded flat (1 - cos) of --length and --depth. One passage from static equilibrium,\n"
-        "non-linear Hertz contact (loss of contact allowed). With --speed, --out writes the time\n"
-        "history (t_s,roughness_m,wheel_m,rail_m,deflection_m,force_N); with --speeds, the table\n"
-        "speed_m_s,speed_km_h,max_force_N,max_force_over_load,min_force_N,loss_of_contact_ms,\n"
-        "separations. The wheel loses contact above V_c = sqrt(R W/M_w) (printed).\n"
-        "Several wheels (--wheels N ...): the flat is on wheel 1, the others roll on a smooth\n"
-        "rail coupled through the track; the table and the top-level JSON are wheel 1's, the\n"
-        "JSON adds wheels: [...], the history one column set per wheel. --moving: the contact\n"
-        "travels at the speed over the sleepers (one wheel); the JSON adds sleeper_passing_Hz\n"
-        "and sleeper_passing_harmonics: the V/d content of the whole passage, impacts included\n"
-        "(null if it holds no whole passing period: raise --tail; the flat recurs every 2 pi R/V),\n"
-        "and the table the first harmonic.",
-        "  wrsim flat --length 50mm --speeds 2,5,10,20,30,40 --load 50kN\n"
-        "  wrsim flat --length 50mm --speed 20 --out flat20.csv"};
     cli_model m;
     cli_model_defaults(&m);
     wr_flat f;

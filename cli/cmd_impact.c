@@ -131,26 +131,28 @@ static int write_row(const char *out, const wr_impact_result *r, const char *des
     return cli_out_commit(&o, "impact") ? WR_EXIT_FAIL : WR_EXIT_OK;
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "impact", "(--flat L | --joint step:H[:GAP] | --dip D:L) --speed V [--load W] [options]",
+    "Simulates one passage of an impact at --speed with the non-linear Hertz contact (loss of\n"
+    "contact allowed), from static equilibrium: a wheel flat (new, or --rounded, as 'wrsim\n"
+    "flat'), a step joint (the rail surface beyond a gap GAP (default 5 mm) lies H lower; H < 0:\n"
+    "a step up) or a dipped joint (1 - cos dip of depth D over length L; with --joint too, the\n"
+    "step sits at its centre), each as the wheel-centre trajectory it imposes. The force energy\n"
+    "per passage in each 1/3-octave band times the passage rate (V/(2 pi R) for a flat, V n/100 m\n"
+    "for --joint-density n joints per 100 m) is the force spectrum; divided by the band-averaged\n"
+    "linear transfer |F/R|^2 of eq. (1) it gives the EQUIVALENT ROUGHNESS (the roughness that,\n"
+    "through the linear model, gives the same force). Per CNOSSOS wavelength band (image band\n"
+    "f = V/lambda), for one impact per 100 m, in the layout of data/cnossos-eu/impact_roughness.csv\n"
+    "(JoinDensity = impacts per 100 m), so that 'wrsim emission --impact FILE.csv' uses it. Bands\n"
+    "whose image lies outside 50 Hz..10 kHz hold the nearest computed value. --contact-filter ROW\n"
+    "subtracts that CNOSSOS A_3 so that an emission using the same filter is not filtered twice.",
+    "  wrsim impact --flat 50mm --speed 80km/h --load 50kN --out flat50.csv\n"
+    "  wrsim impact --joint step:2mm --speed 100km/h --joint-density 2 --json\n"
+    "  wrsim emission --speed 80km/h --impact flat50.csv"};
+
 int cli_impact(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "impact", "(--flat L | --joint step:H[:GAP] | --dip D:L) --speed V [--load W] [options]",
-        "Simulates one passage of an impact at --speed with the non-linear Hertz contact (loss of\n"
-        "contact allowed), from static equilibrium: a wheel flat (new, or --rounded, as 'wrsim\n"
-        "flat'), a step joint (the rail surface beyond a gap GAP (default 5 mm) lies H lower; H < 0:\n"
-        "a step up) or a dipped joint (1 - cos dip of depth D over length L; with --joint too, the\n"
-        "step sits at its centre), each as the wheel-centre trajectory it imposes. The force energy\n"
-        "per passage in each 1/3-octave band times the passage rate (V/(2 pi R) for a flat, V n/100 m\n"
-        "for --joint-density n joints per 100 m) is the force spectrum; divided by the band-averaged\n"
-        "linear transfer |F/R|^2 of eq. (1) it gives the EQUIVALENT ROUGHNESS (the roughness that,\n"
-        "through the linear model, gives the same force). Per CNOSSOS wavelength band (image band\n"
-        "f = V/lambda), for one impact per 100 m, in the layout of data/cnossos-eu/impact_roughness.csv\n"
-        "(JoinDensity = impacts per 100 m), so that 'wrsim emission --impact FILE.csv' uses it. Bands\n"
-        "whose image lies outside 50 Hz..10 kHz hold the nearest computed value. --contact-filter ROW\n"
-        "subtracts that CNOSSOS A_3 so that an emission using the same filter is not filtered twice.",
-        "  wrsim impact --flat 50mm --speed 80km/h --load 50kN --out flat50.csv\n"
-        "  wrsim impact --joint step:2mm --speed 100km/h --joint-density 2 --json\n"
-        "  wrsim emission --speed 80km/h --impact flat50.csv"};
     cli_model m;
     cli_model_defaults(&m);
     wr_impact_options io; /* the impact as the options give it (NAN, NULL: not given) */

@@ -68,19 +68,21 @@ static void params_mb_json(const cli_mb *mb, const wr_wheel_params *wp)
     printf("]");
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "params", "[model options]",
+    "Prints the parameters every simulating command would use (defaults: TM 852 Tables 1\n"
+    "and 2), after applying a case file and options, with derived quantities: static\n"
+    "deflection u0, tangent stiffness K_t, track static receptance H(0) and the poles of H.\n"
+    "For an exact --track it prints the rail section (with any --rail-* values), the\n"
+    "supports (per metre, or per support for the discrete and finite tracks) and the fit.\n"
+    "With the wheel options (--wheel-modes, --suspension-*, --bogie-mass) it prints the\n"
+    "wheel so described (modes, suspension and bogie, |alpha_W| at 100 Hz and 1 kHz), and\n"
+    "with --wheels N the position and load of every wheel.",
+    "  wrsim params --load 50kN\n  wrsim params --case mycase.ini --json"};
+
 int cli_params(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "params", "[model options]",
-        "Prints the parameters every simulating command would use (defaults: TM 852 Tables 1\n"
-        "and 2), after applying a case file and options, with derived quantities: static\n"
-        "deflection u0, tangent stiffness K_t, track static receptance H(0) and the poles of H.\n"
-        "For an exact --track it prints the rail section (with any --rail-* values), the\n"
-        "supports (per metre, or per support for the discrete and finite tracks) and the fit.\n"
-        "With the wheel options (--wheel-modes, --suspension-*, --bogie-mass) it prints the\n"
-        "wheel so described (modes, suspension and bogie, |alpha_W| at 100 Hz and 1 kHz), and\n"
-        "with --wheels N the position and load of every wheel.",
-        "  wrsim params --load 50kN\n  wrsim params --case mycase.ini --json"};
     cli_model m;
     cli_model_defaults(&m);
     int json = 0;

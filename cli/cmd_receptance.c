@@ -211,44 +211,46 @@ static int check_wheel(const cli_optset *s, int wheel, int effective, int tk0, i
     return WR_EXIT_OK;
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "receptance", "[--track continuous|discrete|finite|mdof|FILE.json] [options]",
+    "Point receptance alpha = w/F (m/N, e^{+i omega t}, downward positive) of an infinite\n"
+    "track: continuous support (exact Timoshenko or Euler-Bernoulli rail on a one- or\n"
+    "two-layer foundation), discrete supports (exact periodic model, method B, force at\n"
+    "--position), a finite set of --n-supports supports on an infinite rail (method A), or\n"
+    "the rational MDOF model H(i omega) (Table 2 unless --track-a/-b, or a saved fit).\n"
+    "Frequencies: --points on a log (default) or --grid lin grid over --fmin..--fmax,\n"
+    "--thirds (exact 1/3-octave centres), or --freqs (a list, or a CSV with a column f_Hz).\n"
+    "CSV columns f_Hz,re_m_N,im_m_N,mag_m_N,phase_deg. --peaks lists the resonances and\n"
+    "anti-resonances of |alpha| on stderr. A track option the model does not use is an error.\n"
+    "--transfer X: the transfer receptance alpha(x0 + X <- x0) = w(x0 + X)/F instead, the\n"
+    "response X m from the force (same columns; continuous: closed form; discrete:\n"
+    "method B across bays, force at --position; finite: method A). Reciprocal:\n"
+    "alpha(x0 + X <- x0) = alpha(x0 <- x0 + X). The mdof and fitted (FILE.json) tracks are\n"
+    "point models and refuse it.\n"
+    "--wheel: the wheel receptance alpha_W(omega) = x_W/F (m/N) at the contact instead, of\n"
+    "the wheel described by --wheel-mass, --wheel-modes, --suspension-stiffness,\n"
+    "--suspension-damping and --bogie-mass (the wheel of harmonic, sweep, random, ...):\n"
+    "alpha_W = 1/D + sum_n 1/(m_n (w_n^2 - w^2 + 2 i zeta_n w_n w)), D = -M_w w^2 (rigid)\n"
+    "or -M_w w^2 + Z_s (-M_b w^2)/(Z_s - M_b w^2), Z_s = k_s + i w c_s (docs/multibody.md).\n"
+    "No track option is used with it.\n"
+    "--effective: the rail receptance X_r,1/F_1 at wheel 1 with the other wheels of\n"
+    "--wheels N (--axle-spacing L or --wheel-positions, wheel 1 at --position) standing on\n"
+    "the rail, unexcited: alpha_11 - a_1^T (A_W + A_C + A_R)_rest^-1 a_1 of eq. (1) for N\n"
+    "contacts, exact transfer receptances (continuous, discrete, finite), the wheels of\n"
+    "--wheel-mass/--wheel-modes/--suspension-*/--bogie-mass, Hertz contacts (--hertz-constant)\n"
+    "at --load (or --loads). The neighbouring wheels lower the pinned-pinned peak (Wu &\n"
+    "Thompson, JSV 239 (2001)). --wheels 1 gives the point receptance.",
+    "  wrsim receptance --track discrete --position midspan --peaks --out fig2_discrete.csv\n"
+    "  wrsim receptance --track continuous --thirds\n"
+    "  wrsim receptance --track discrete --rail UIC60 --pad-stiffness-per-support 1e8 --freqs 100,500,1kHz\n"
+    "  wrsim receptance --track finite --n-supports 101 --grid lin --fmin 100 --fmax 2000 --points 20\n"
+    "  wrsim receptance --track discrete --position sleeper --transfer 2.5 --thirds\n"
+    "  wrsim receptance --wheel --wheel-modes modes.csv --suspension-stiffness 1.2MN/m --bogie-mass 1200 --thirds\n"
+    "  wrsim receptance --track discrete --wheels 2 --axle-spacing 2.5 --effective --peaks"};
+
 int cli_receptance(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "receptance", "[--track continuous|discrete|finite|mdof|FILE.json] [options]",
-        "Point receptance alpha = w/F (m/N, e^{+i omega t}, downward positive) of an infinite\n"
-        "track: continuous support (exact Timoshenko or Euler-Bernoulli rail on a one- or\n"
-        "two-layer foundation), discrete supports (exact periodic model, method B, force at\n"
-        "--position), a finite set of --n-supports supports on an infinite rail (method A), or\n"
-        "the rational MDOF model H(i omega) (Table 2 unless --track-a/-b, or a saved fit).\n"
-        "Frequencies: --points on a log (default) or --grid lin grid over --fmin..--fmax,\n"
-        "--thirds (exact 1/3-octave centres), or --freqs (a list, or a CSV with a column f_Hz).\n"
-        "CSV columns f_Hz,re_m_N,im_m_N,mag_m_N,phase_deg. --peaks lists the resonances and\n"
-        "anti-resonances of |alpha| on stderr. A track option the model does not use is an error.\n"
-        "--transfer X: the transfer receptance alpha(x0 + X <- x0) = w(x0 + X)/F instead, the\n"
-        "response X m from the force (same columns; continuous: closed form; discrete:\n"
-        "method B across bays, force at --position; finite: method A). Reciprocal:\n"
-        "alpha(x0 + X <- x0) = alpha(x0 <- x0 + X). The mdof and fitted (FILE.json) tracks are\n"
-        "point models and refuse it.\n"
-        "--wheel: the wheel receptance alpha_W(omega) = x_W/F (m/N) at the contact instead, of\n"
-        "the wheel described by --wheel-mass, --wheel-modes, --suspension-stiffness,\n"
-        "--suspension-damping and --bogie-mass (the wheel of harmonic, sweep, random, ...):\n"
-        "alpha_W = 1/D + sum_n 1/(m_n (w_n^2 - w^2 + 2 i zeta_n w_n w)), D = -M_w w^2 (rigid)\n"
-        "or -M_w w^2 + Z_s (-M_b w^2)/(Z_s - M_b w^2), Z_s = k_s + i w c_s (docs/multibody.md).\n"
-        "No track option is used with it.\n"
-        "--effective: the rail receptance X_r,1/F_1 at wheel 1 with the other wheels of\n"
-        "--wheels N (--axle-spacing L or --wheel-positions, wheel 1 at --position) standing on\n"
-        "the rail, unexcited: alpha_11 - a_1^T (A_W + A_C + A_R)_rest^-1 a_1 of eq. (1) for N\n"
-        "contacts, exact transfer receptances (continuous, discrete, finite), the wheels of\n"
-        "--wheel-mass/--wheel-modes/--suspension-*/--bogie-mass, Hertz contacts (--hertz-constant)\n"
-        "at --load (or --loads). The neighbouring wheels lower the pinned-pinned peak (Wu &\n"
-        "Thompson, JSV 239 (2001)). --wheels 1 gives the point receptance.",
-        "  wrsim receptance --track discrete --position midspan --peaks --out fig2_discrete.csv\n"
-        "  wrsim receptance --track continuous --thirds\n"
-        "  wrsim receptance --track discrete --rail UIC60 --pad-stiffness-per-support 1e8 --freqs 100,500,1kHz\n"
-        "  wrsim receptance --track finite --n-supports 101 --grid lin --fmin 100 --fmax 2000 --points 20\n"
-        "  wrsim receptance --track discrete --position sleeper --transfer 2.5 --thirds\n"
-        "  wrsim receptance --wheel --wheel-modes modes.csv --suspension-stiffness 1.2MN/m --bogie-mass 1200 --thirds\n"
-        "  wrsim receptance --track discrete --wheels 2 --axle-spacing 2.5 --effective --peaks"};
     cli_track_opts t;
     cli_track_defaults(&t);
     const char *track = "continuous", *out = NULL, *grid = NULL, *freqs = NULL, *plot = NULL;

@@ -75,23 +75,25 @@ static int on_progress(void *ctx, const char *msg)
     return interrupted != 0;
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    REPRO_CMD, "[--out DIR] [--quick] [--realisations N] [--seed N] [--figures LIST]",
+    "Recomputes every figure and table of Wu & Thompson, ISVR TM 852 (2000) from first\n"
+    "principles and writes them to DIR: for each figure its data (figNN*.csv, unit-bearing\n"
+    "headers), an editable gnuplot script (figNN.gp) and the rendered figNN.png,\n"
+    "figNN.svg and figNN.pdf (with gnuplot's pdfcairo); table2.csv/.md; report.md and a\n"
+    "self-contained report.html with a verdict\n"
+    "on each of the paper's 17 quantitative claims (model.md section 11); claims.csv and\n"
+    "figures.csv. DIR is built as DIR.tmp.XXXXXX and renamed into place only when complete;\n"
+    "an existing DIR is replaced only if it is an earlier result set.\n"
+    "gnuplot is found on PATH, or given by WRSIM_GNUPLOT=/path (WRSIM_GNUPLOT=none: do not\n"
+    "render; the report then says how to). Progress goes to stderr when it is a terminal.\n"
+    "Threads: OMP_NUM_THREADS.",
+    "  wrsim reproduce --out results\n  wrsim reproduce --quick --out /tmp/r\n"
+    "  WRSIM_GNUPLOT=none wrsim reproduce --figures fig04,fig09 --out /tmp/r"};
+
 int cli_reproduce(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        REPRO_CMD, "[--out DIR] [--quick] [--realisations N] [--seed N] [--figures LIST]",
-        "Recomputes every figure and table of Wu & Thompson, ISVR TM 852 (2000) from first\n"
-        "principles and writes them to DIR: for each figure its data (figNN*.csv, unit-bearing\n"
-        "headers), an editable gnuplot script (figNN.gp) and the rendered figNN.png,\n"
-        "figNN.svg and figNN.pdf (with gnuplot's pdfcairo); table2.csv/.md; report.md and a\n"
-        "self-contained report.html with a verdict\n"
-        "on each of the paper's 17 quantitative claims (model.md section 11); claims.csv and\n"
-        "figures.csv. DIR is built as DIR.tmp.XXXXXX and renamed into place only when complete;\n"
-        "an existing DIR is replaced only if it is an earlier result set.\n"
-        "gnuplot is found on PATH, or given by WRSIM_GNUPLOT=/path (WRSIM_GNUPLOT=none: do not\n"
-        "render; the report then says how to). Progress goes to stderr when it is a terminal.\n"
-        "Threads: OMP_NUM_THREADS.",
-        "  wrsim reproduce --out results\n  wrsim reproduce --quick --out /tmp/r\n"
-        "  WRSIM_GNUPLOT=none wrsim reproduce --figures fig04,fig09 --out /tmp/r"};
     static repro_ctx ctx; /* large: keep it off the stack */
     repro_ctx *c = &ctx;
     memset(c, 0, sizeof *c);

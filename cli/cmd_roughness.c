@@ -298,34 +298,36 @@ static int series_cmd(const char *name, const char *out, const char *plot, const
     return rc;
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "roughness", "--spectrum NAME|FILE.csv [options] | --analyse PROFILE.csv [options]",
+    "Converts the spectrum to 1/3-octave frequency bands (--fmin..--fmax; wavelength-domain\n"
+    "spectra at --speed, default the file's '# speed_m_s'), then synthesises one period\n"
+    "T = 1/df of r(t) = sum_k A_k cos(2 pi k df t + phi_k), equal energy per line, phases\n"
+    "uniform in (-pi, pi) from MT19937(--seed), sampled at --fs. Writes CSV t_s,roughness_m\n"
+    "over --duration (the periodic series repeated; default one period). With --bands,\n"
+    "writes the band spectrum used instead (f_Hz,level_dB_re_1um) and prints its r.m.s.\n"
+    "over the bands >= 250 Hz and over all bands. CSVs start with their header row; written\n"
+    "to FILE.csv, the provenance (spectrum, speed, seed, df, fs, r.m.s.) goes to a sidecar\n"
+    "FILE.meta.json. --speed maps a wavelength spectrum, and also the paper's spectra,\n"
+    "which are stated at their own speed: at twice the speed every band level moves up one\n"
+    "octave (the same wavelengths). A frequency spectrum stating no speed refuses --speed. The paper's four spectra (tread-braked at 100 km/h,\n"
+    "intermediate, corrugated at 140 km/h, extreme) are RECONSTRUCTED (model.md 5.4), not\n"
+    "digitised from TM 852 Fig. 11. Built-in names: tread-braked, intermediate, corrugated,\n"
+    "extreme, iso3095, cnossos-cast-iron, cnossos-composite, cnossos-disc, cnossos-rail; and\n"
+    "any row of the CNOSSOS-EU tables as cnossos-rail:<id> or cnossos-wheel:<id>.\n"
+    "With --analyse PROFILE.csv: the 1/3-octave wavelength spectrum of a measured profile\n"
+    "(one or several lines as columns): each line detrended, Hann-windowed, analysed into\n"
+    "bands of 1/lambda (2000 .. 0.8 mm, those the record resolves), averaged over the lines\n"
+    "by energy; spikes are not removed. Written in the layout --spectrum FILE reads (or a\n"
+    "CNOSSOS-EU row, --format cnossos), so a measured rail goes into random, study and\n"
+    "emission. Sampling must be uniform within the rounding of the printed x (or --resample).",
+    "  wrsim roughness --spectrum corrugated --duration 0.4 --seed 3 --out r.csv\n"
+    "  wrsim roughness --spectrum iso3095 --speed 100km/h --bands\n"
+    "  wrsim roughness --analyse rail.csv --out rail_spectrum.csv --json"};
+
 int cli_roughness(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "roughness", "--spectrum NAME|FILE.csv [options] | --analyse PROFILE.csv [options]",
-        "Converts the spectrum to 1/3-octave frequency bands (--fmin..--fmax; wavelength-domain\n"
-        "spectra at --speed, default the file's '# speed_m_s'), then synthesises one period\n"
-        "T = 1/df of r(t) = sum_k A_k cos(2 pi k df t + phi_k), equal energy per line, phases\n"
-        "uniform in (-pi, pi) from MT19937(--seed), sampled at --fs. Writes CSV t_s,roughness_m\n"
-        "over --duration (the periodic series repeated; default one period). With --bands,\n"
-        "writes the band spectrum used instead (f_Hz,level_dB_re_1um) and prints its r.m.s.\n"
-        "over the bands >= 250 Hz and over all bands. CSVs start with their header row; written\n"
-        "to FILE.csv, the provenance (spectrum, speed, seed, df, fs, r.m.s.) goes to a sidecar\n"
-        "FILE.meta.json. --speed maps a wavelength spectrum, and also the paper's spectra,\n"
-        "which are stated at their own speed: at twice the speed every band level moves up one\n"
-        "octave (the same wavelengths). A frequency spectrum stating no speed refuses --speed. The paper's four spectra (tread-braked at 100 km/h,\n"
-        "intermediate, corrugated at 140 km/h, extreme) are RECONSTRUCTED (model.md 5.4), not\n"
-        "digitised from TM 852 Fig. 11. Built-in names: tread-braked, intermediate, corrugated,\n"
-        "extreme, iso3095, cnossos-cast-iron, cnossos-composite, cnossos-disc, cnossos-rail; and\n"
-        "any row of the CNOSSOS-EU tables as cnossos-rail:<id> or cnossos-wheel:<id>.\n"
-        "With --analyse PROFILE.csv: the 1/3-octave wavelength spectrum of a measured profile\n"
-        "(one or several lines as columns): each line detrended, Hann-windowed, analysed into\n"
-        "bands of 1/lambda (2000 .. 0.8 mm, those the record resolves), averaged over the lines\n"
-        "by energy; spikes are not removed. Written in the layout --spectrum FILE reads (or a\n"
-        "CNOSSOS-EU row, --format cnossos), so a measured rail goes into random, study and\n"
-        "emission. Sampling must be uniform within the rounding of the printed x (or --resample).",
-        "  wrsim roughness --spectrum corrugated --duration 0.4 --seed 3 --out r.csv\n"
-        "  wrsim roughness --spectrum iso3095 --speed 100km/h --bands\n"
-        "  wrsim roughness --analyse rail.csv --out rail_spectrum.csv --json"};
     const char *spec = NULL, *out = NULL, *low = "keep";
     double speed = NAN, duration = NAN, fmin = 50, fmax = 5000;
     int bands = 0;

@@ -286,27 +286,29 @@ static int write_results(const char *outdir, const wr_random_case *cases, int nc
     return rc;
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "study", "[--loads LIST] [--spectra LIST] [--realisations N] [--seed N] [--out DIR]",
+    "Runs 'wrsim random' for every spectrum x load, both contact models, all cases and\n"
+    "realisations in parallel (results independent of the thread count). Writes table.csv\n"
+    "(one row per case: spectrum, load, rms roughness >= 250 Hz, u0, rms/u0, mean |diff|,\n"
+    "loss of contact %, peak force / W, with the spread over realisations when N > 1) and\n"
+    "bands_<spectrum>_<load>N.csv per case, into --out DIR atomically (DIR.tmp.XXXXXX\n"
+    "renamed when complete); without --out the table goes to stdout. Spectra at their own\n"
+    "speeds (tread-braked 100 km/h, corrugated 140 km/h). The four TM 852 Fig. 11 spectra\n"
+    "are RECONSTRUCTED (model.md 5.4), not digitised. Progress on stderr (cli/progress.h).\n"
+    "Several wheels (--wheels N --axle-spacing L | --wheel-positions ..; every wheel carries\n"
+    "the case's load), wheel modes, suspension, bogie or --moving (one wheel, --speed): the\n"
+    "cases run one after the other on the model (random's multibody path: --spectrum means\n"
+    "independent roughness at each wheel, --rail-spectrum is not available here); table.csv\n"
+    "holds wheel 1, and --out adds wheels.csv (spectrum,load_N,wheel,position_m,\n"
+    "mean_abs_diff_dB,loss_of_contact_percent,max_force_over_load,rms_dynamic_force_N,\n"
+    "sleeper_passing_Hz,sleeper_passing_1_N) of the seed's realisation.",
+    "  wrsim study --out fig15\n"
+    "  wrsim study --loads 25kN,50kN --spectra corrugated --realisations 5 --out c"};
+
 int cli_study(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "study", "[--loads LIST] [--spectra LIST] [--realisations N] [--seed N] [--out DIR]",
-        "Runs 'wrsim random' for every spectrum x load, both contact models, all cases and\n"
-        "realisations in parallel (results independent of the thread count). Writes table.csv\n"
-        "(one row per case: spectrum, load, rms roughness >= 250 Hz, u0, rms/u0, mean |diff|,\n"
-        "loss of contact %, peak force / W, with the spread over realisations when N > 1) and\n"
-        "bands_<spectrum>_<load>N.csv per case, into --out DIR atomically (DIR.tmp.XXXXXX\n"
-        "renamed when complete); without --out the table goes to stdout. Spectra at their own\n"
-        "speeds (tread-braked 100 km/h, corrugated 140 km/h). The four TM 852 Fig. 11 spectra\n"
-        "are RECONSTRUCTED (model.md 5.4), not digitised. Progress on stderr (cli/progress.h).\n"
-        "Several wheels (--wheels N --axle-spacing L | --wheel-positions ..; every wheel carries\n"
-        "the case's load), wheel modes, suspension, bogie or --moving (one wheel, --speed): the\n"
-        "cases run one after the other on the model (random's multibody path: --spectrum means\n"
-        "independent roughness at each wheel, --rail-spectrum is not available here); table.csv\n"
-        "holds wheel 1, and --out adds wheels.csv (spectrum,load_N,wheel,position_m,\n"
-        "mean_abs_diff_dB,loss_of_contact_percent,max_force_over_load,rms_dynamic_force_N,\n"
-        "sleeper_passing_Hz,sleeper_passing_1_N) of the seed's realisation.",
-        "  wrsim study --out fig15\n"
-        "  wrsim study --loads 25kN,50kN --spectra corrugated --realisations 5 --out c"};
     cli_model m;
     cli_model_defaults(&m);
     wr_random_params rp;

@@ -92,27 +92,29 @@ static int plot_sweep(const char *plot, const char *tbuf, size_t tlen, int nb, i
     return cli_plot_table(plot, 800, 500, title, tbuf, tlen, script, "sweep");
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "sweep", "[options]",
+    "For each exact base-10 band centre from --fmin to --fmax (nominal values), runs the\n"
+    "harmonic case with the non-linear Hertz contact and with its tangent linearisation,\n"
+    "and evaluates eq. (1). CSV columns:\n"
+    "  f_Hz,roughness_amplitude_m,max_force_nl_N,max_force_lin_N,max_force_eq1_N,\n"
+    "  ratio_nl_lin,loss_of_contact_fraction,deflection_ratio_lin,deflection_ratio_nl,\n"
+    "  h2_over_h1_nl,period_multiple_nl,converged\n"
+    "Several loads (--load 25kN,50kN) add a leading load_N column, a row per load and band.\n"
+    "A case that does not settle within --t-max is flagged converged = 0 and the command\n"
+    "exits 2 (the table is still written).\n"
+    "(max force = peak - W; loss of contact and h2/h1 of the non-linear model; deflection\n"
+    "ratio = (max u - min u)/(2R), u = x_w - x_r - r, the gap counting while contact is lost).\n"
+    "Several wheels (--wheels N ...): the rows are wheel 1's; the table adds\n"
+    "max_force_nl_J_N,max_force_lin_J_N,max_force_eq1_J_N for J = 2..N (eq. 1 of the coupled\n"
+    "system). --moving (one wheel, --speed): each row runs 0.1 s and analyses the next\n"
+    "max(0.25 s, 4 d/V) (no periodic steady state) and adds sleeper_passing_Hz,\n"
+    "sleeper_passing_1_N (non-linear model).",
+    "  wrsim sweep --load 25000 --out sweep25.csv\n  wrsim sweep --load 25kN --amp-scale 3"};
+
 int cli_sweep(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "sweep", "[options]",
-        "For each exact base-10 band centre from --fmin to --fmax (nominal values), runs the\n"
-        "harmonic case with the non-linear Hertz contact and with its tangent linearisation,\n"
-        "and evaluates eq. (1). CSV columns:\n"
-        "  f_Hz,roughness_amplitude_m,max_force_nl_N,max_force_lin_N,max_force_eq1_N,\n"
-        "  ratio_nl_lin,loss_of_contact_fraction,deflection_ratio_lin,deflection_ratio_nl,\n"
-        "  h2_over_h1_nl,period_multiple_nl,converged\n"
-        "Several loads (--load 25kN,50kN) add a leading load_N column, a row per load and band.\n"
-        "A case that does not settle within --t-max is flagged converged = 0 and the command\n"
-        "exits 2 (the table is still written).\n"
-        "(max force = peak - W; loss of contact and h2/h1 of the non-linear model; deflection\n"
-        "ratio = (max u - min u)/(2R), u = x_w - x_r - r, the gap counting while contact is lost).\n"
-        "Several wheels (--wheels N ...): the rows are wheel 1's; the table adds\n"
-        "max_force_nl_J_N,max_force_lin_J_N,max_force_eq1_J_N for J = 2..N (eq. 1 of the coupled\n"
-        "system). --moving (one wheel, --speed): each row runs 0.1 s and analyses the next\n"
-        "max(0.25 s, 4 d/V) (no periodic steady state) and adds sleeper_passing_Hz,\n"
-        "sleeper_passing_1_N (non-linear model).",
-        "  wrsim sweep --load 25000 --out sweep25.csv\n  wrsim sweep --load 25kN --amp-scale 3"};
     cli_model m;
     cli_model_defaults(&m);
     wr_harmonic_params hp;

@@ -127,34 +127,36 @@ static int run_study(const char *cmd, cli_model *m, wr_threshold_study *st,
     return rc == WR_OK ? WR_EXIT_OK : rc == WR_EINVAL ? WR_EXIT_USAGE : WR_EXIT_FAIL;
 }
 
+/* The command's usage, description and examples (--help). */
+static const cli_cmd cmd = {
+    "threshold",
+    "--quantity loss-of-contact|nl-difference --over amplitude|load|speed (--freq HZ | "
+    "--wavelength M | --spectrum NAME) [options]",
+    "Finds the value of the swept parameter at which the quantity first reaches --level,\n"
+    "scanning --scan-points values from --from to --to (geometric) until the condition\n"
+    "changes, then bisecting that interval to --tol (relative width of the bracket).\n"
+    "  loss-of-contact: the wheel leaves the rail at some instant (level 0, default) or for\n"
+    "    more than --level % of the time; the law is --contact (hertz; 'linear' finds where\n"
+    "    the linear force first reaches zero, eq. (1)'s |F| = W).\n"
+    "  nl-difference: the non-linear and linear results differ by --level dB (default 1):\n"
+    "    harmonic, |20 log10(NL/L)| of the maximum dynamic force; random, mean |diff| over\n"
+    "    the bands (Fig. 15a).\n"
+    "  --over amplitude: harmonic R in m (default scan 1 um..1 mm); random, a factor on\n"
+    "    every roughness line (default 0.1..10; phases those of --seed).\n"
+    "  --over load: W in N (default 1 kN..300 kN); loss of contact at low loads gives the\n"
+    "    largest load at which it still occurs.\n"
+    "  --over speed: V in m/s (default 5..150 m/s); harmonic roughness of --wavelength\n"
+    "    (f = V/lambda; R = --amplitude, or Fig. 4's at f); random needs a wavelength-domain\n"
+    "    spectrum.\n"
+    "Harmonic roughness with --freq (or --wavelength), random with --spectrum (one\n"
+    "realisation, --seed). Prints the bracket, its midpoint and the number of runs; --json\n"
+    "gives them as quantity, over, unit, level, found, bracket_lo/hi, value, holds_above,\n"
+    "runs, scan_runs, simulations. No crossing within the range: found = false (exit 0).",
+    "  wrsim threshold --quantity loss-of-contact --over amplitude --freq 200 --load 25kN\n"
+    "  wrsim threshold --quantity nl-difference --level 1 --over load --spectrum corrugated"};
+
 int cli_threshold(int argc, char **argv)
 {
-    static const cli_cmd cmd = {
-        "threshold",
-        "--quantity loss-of-contact|nl-difference --over amplitude|load|speed (--freq HZ | "
-        "--wavelength M | --spectrum NAME) [options]",
-        "Finds the value of the swept parameter at which the quantity first reaches --level,\n"
-        "scanning --scan-points values from --from to --to (geometric) until the condition\n"
-        "changes, then bisecting that interval to --tol (relative width of the bracket).\n"
-        "  loss-of-contact: the wheel leaves the rail at some instant (level 0, default) or for\n"
-        "    more than --level % of the time; the law is --contact (hertz; 'linear' finds where\n"
-        "    the linear force first reaches zero, eq. (1)'s |F| = W).\n"
-        "  nl-difference: the non-linear and linear results differ by --level dB (default 1):\n"
-        "    harmonic, |20 log10(NL/L)| of the maximum dynamic force; random, mean |diff| over\n"
-        "    the bands (Fig. 15a).\n"
-        "  --over amplitude: harmonic R in m (default scan 1 um..1 mm); random, a factor on\n"
-        "    every roughness line (default 0.1..10; phases those of --seed).\n"
-        "  --over load: W in N (default 1 kN..300 kN); loss of contact at low loads gives the\n"
-        "    largest load at which it still occurs.\n"
-        "  --over speed: V in m/s (default 5..150 m/s); harmonic roughness of --wavelength\n"
-        "    (f = V/lambda; R = --amplitude, or Fig. 4's at f); random needs a wavelength-domain\n"
-        "    spectrum.\n"
-        "Harmonic roughness with --freq (or --wavelength), random with --spectrum (one\n"
-        "realisation, --seed). Prints the bracket, its midpoint and the number of runs; --json\n"
-        "gives them as quantity, over, unit, level, found, bracket_lo/hi, value, holds_above,\n"
-        "runs, scan_runs, simulations. No crossing within the range: found = false (exit 0).",
-        "  wrsim threshold --quantity loss-of-contact --over amplitude --freq 200 --load 25kN\n"
-        "  wrsim threshold --quantity nl-difference --level 1 --over load --spectrum corrugated"};
     cli_model m;
     cli_model_defaults(&m);
     m.quiet = 0;
