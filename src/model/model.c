@@ -561,6 +561,127 @@ static void drop_fit(wr_model *m)
     memset(&m->rep, 0, sizeof m->rep);
 }
 
+/* Auto's reasons to take the ring before any fit (several rolling wheels; a wheel rolling
+ * over the sleepers): 1 with m->rep.ring_reason set, else 0. */
+static int ring_first(wr_model *m, int aut)
+{
+    const wr_model_spec *spec = &m->spec;
+    const int N = spec->n_wheels;
+    if (aut && spec->moving && N > 1) {
+        snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%d wheels rolling: the "
+                 "fitted moving track carries one wheel", N);
+        return 1;
+    }
+    if (aut && spec->moving && wr_track_model_sleeper_spacing_m(spec->exact) > 0) {
+        /* issue 17: the fitted moving track passes its receptance limits (rms 0.8 dB) and still
+         * misses the sleeper-passing force by 20-57 % (the split of a point receptance has no
+         * transfer between where the force acted and where the wheel is now) */
+        snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "a wheel rolling over the "
+                 "sleepers: the fitted moving track's sleeper-passing force is 20-57 %% off "
+                 "(docs/multibody.md)");
+        return 1;
+    }
+    return 0;
+}
+
+/* The fitted track of several or rolling wheels (the N x N fit, the moving bay model); under
+ * auto a refused fit sets *ring with the fit's message as the reason. */
+static int fit_wheels(wr_model *m, int aut, int *ring, wr_error *err)
+{
+    const wr_model_spec *spec = &m->spec;
+    const int N = spec->n_wheels;
+    wr_error fe = {0}; /* auto: the fit's refusal is the reason, not the caller's error */
+    wr_error *fit_err = aut ? &fe : err;
+    char what[160];
+    if (spec->moving)
+        snprintf(what, sizeof what, "fitting the moving track over the bay");
+    else
+        snprintf(what, sizeof what, "fitting the %d x %d track receptance (%d common poles, "
+                 "%g-%g Hz)", N, N, spec->fit_poles, spec->fit_fmin_Hz, spec->fit_fmax_Hz);
+    notice(m, what);
+    int rc = spec->moving ? make_moving(m, fit_err) : fit_mimo(m, fit_err);
+    if (rc == WR_ENOMEM && aut && err) *err = fe;
+    if (rc && rc != WR_ENOMEM && aut) {
+        /* the fit is refused (its limits, passivity, a failed fit): the exact ring instead,
+         * the fit's own message as the reason */
+        drop_fit(m);
+        snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%s", fe.msg);
+        char *adv = strstr(m->rep.ring_reason, "; use the exact ring track");
+        if (adv) *adv = '\0';
+        *ring = 1;
+        rc = WR_OK;
+    }
+    return rc;
+}
+
+/* A fit the default step (the paper's, 0.2 s / 20480) cannot integrate - a fitted pole far
+ * above the fitted band, coupled with the contact spring - is not used under auto; nor is an
+ * N x N fit that makes the coupled system unstable (a passive fit over its band need not be
+ * passive outside it: 2 wheels at 2.5 m on the discrete track diverged, issue 17), refused
+ * under fit. Auto takes the exact ring instead (no pole above f_cut, every mode damped). */
+static int check_fit(wr_model *m, int aut, int can_ring, wr_error *err)
+{
+    const wr_model_spec *spec = &m->spec;
+    const int N = spec->n_wheels;
+    wr_system *ts = NULL;
+    wr_driver_params dp;
+    wr_driver_params_default(&dp);
+    double lmax = 0.0, grow = -INFINITY;
+    wr_error e2 = {0};
+    char why[sizeof m->rep.ring_reason] = "";
+    int rc = wr_model_eq1_system(m, &ts, err);
+    if (!rc && aut && wr_system_check_step(ts, dp.h_s, &lmax, &e2) == WR_EINVAL && lmax > 0)
+        snprintf(why, sizeof why, "the fitted %s track needs dt <= %.3g s (the coupled "
+                 "system has a pole at |lambda| = %.4g 1/s, far above the fitted band), "
+                 "below the default step %.4g s", spec->moving ? "moving" : "N x N",
+                 WR_SYS_RK4_STABLE_Z / lmax, lmax, dp.h_s);
+    if (!rc && !why[0] && !spec->moving && (rc = wr_system_growth_rate(ts, &grow, err)) == 0 &&
+        grow > 0.0)
+        snprintf(why, sizeof why, "the fitted %d x %d track makes the coupled wheel/track "
+                 "system unstable (an eigenvalue with Re lambda = %+.4g 1/s)", N, N, grow);
+    wr_system_destroy(ts);
+    if (rc || !why[0]) return rc;
+    if (aut) {
+        drop_fit(m);
+        snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%s", why);
+        m->spec.time_track = WR_TIME_TRACK_RING;
+        return make_ring_why(m, err);
+    }
+    if (can_ring)
+        return wr_error_set(err, WR_EUNSTABLE, "%s; use the exact ring track (--time-track "
+                            "ring or auto, wr_model_spec.time_track = WR_TIME_TRACK_RING)", why);
+    return wr_error_set(err, WR_EUNSTABLE, "%s; the exact ring track carries the continuous "
+                        "and discrete tracks only: change the fit (--fit-den, --fit-fmin, "
+                        "--fit-fmax) or use the discrete track", why);
+}
+
+/* After the track: the sleeper spacing, the finite track's work space freed, the eq. (1)
+ * system built once as a check, the integrator as used. */
+static int finish(wr_model *m, wr_error *err)
+{
+    /* while a finite track's work space exists (wr_model_sleeper_spacing_m) */
+    m->sleeper_d_m = m->rep.ring ? (m->ring_tm.kind == WR_TRACK_DISCRETE
+                                        ? m->ring_tm.discrete.d_m : 0.0)
+                                 : wr_track_model_sleeper_spacing_m(m->spec.exact);
+    /* The finite track's solver work space served the fit only (fit_mimo writes to it): free
+     * it, and show the track's own exact model, the same model, in the spec from now on. */
+    if (m->live.finite) {
+        wr_finite_track_destroy(m->live.finite);
+        memset(&m->live, 0, sizeof m->live);
+        m->spec.exact = wr_track_exact(m->spec.track);
+    }
+    wr_system *sys = NULL; /* the eq. (1) system must build (each run makes its own) */
+    int rc = wr_model_eq1_system(m, &sys, err);
+    wr_system_destroy(sys);
+    if (!rc && m->spec.integrator == WR_INTEGRATOR_AUTO)
+        m->spec.integrator = m->rep.ring ? WR_INTEGRATOR_EXP : WR_INTEGRATOR_RK4; /* as used */
+    if (!rc && m->spec.integrator == WR_INTEGRATOR_EXP && m->spec.moving && !m->rep.ring)
+        rc = wr_error_set(err, WR_EINVAL, "integrator exponential: the fitted moving track "
+                          "varies in time; use the ring track (--time-track ring, time_track "
+                          "RING) or RK4 (--integrator rk4)");
+    return rc;
+}
+
 int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
 {
     *out = NULL;
@@ -579,55 +700,20 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
      * fixed wheel too */
     const int can_ring = ring_carries(spec);
     const int aut = spec->time_track == WR_TIME_TRACK_AUTO && can_ring;
-    int ring = spec->time_track == WR_TIME_TRACK_RING && can_ring;
-    if (aut && spec->moving && N > 1) {
-        ring = 1;
-        snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%d wheels rolling: the "
-                 "fitted moving track carries one wheel", N);
-    } else if (aut && spec->moving && wr_track_model_sleeper_spacing_m(spec->exact) > 0) {
-        /* issue 17: the fitted moving track passes its receptance limits (rms 0.8 dB) and still
-         * misses the sleeper-passing force by 20-57 % (the split of a point receptance has no
-         * transfer between where the force acted and where the wheel is now) */
-        ring = 1;
-        snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "a wheel rolling over the "
-                 "sleepers: the fitted moving track's sleeper-passing force is 20-57 %% off "
-                 "(docs/multibody.md)");
-    }
-    if (!ring && (spec->moving || N > 1)) {
-        wr_error fe = {0}; /* auto: the fit's refusal is the reason, not the caller's error */
-        wr_error *fit_err = aut ? &fe : err;
-        char what[160];
-        if (spec->moving)
-            snprintf(what, sizeof what, "fitting the moving track over the bay");
-        else
-            snprintf(what, sizeof what, "fitting the %d x %d track receptance (%d common poles, "
-                     "%g-%g Hz)", N, N, spec->fit_poles, spec->fit_fmin_Hz, spec->fit_fmax_Hz);
-        notice(m, what);
-        rc = spec->moving ? make_moving(m, fit_err) : fit_mimo(m, fit_err);
-        if (rc == WR_ENOMEM && aut && err) *err = fe;
-        if (rc && rc != WR_ENOMEM && aut) {
-            /* the fit is refused (its limits, passivity, a failed fit): the exact ring instead,
-             * the fit's own message as the reason */
-            drop_fit(m);
-            snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%s", fe.msg);
-            char *adv = strstr(m->rep.ring_reason, "; use the exact ring track");
-            if (adv) *adv = '\0';
-            ring = 1;
-            rc = WR_OK;
-        }
-    }
+    int ring = (spec->time_track == WR_TIME_TRACK_RING && can_ring) || ring_first(m, aut);
+    if (!ring && (spec->moving || N > 1)) rc = fit_wheels(m, aut, &ring, err);
     if (spec->time_track == WR_TIME_TRACK_AUTO)
         m->spec.time_track = ring ? WR_TIME_TRACK_RING : WR_TIME_TRACK_FIT; /* as used */
-    if (ring) rc = make_ring_why(m, err);
-    else if (spec->moving || N > 1) {
-        /* made above */
-    } else {
+    if (rc) {
+        /* the fit failed, nothing more to build */
+    } else if (ring) {
+        rc = make_ring_why(m, err);
+    } else if (!(spec->moving || N > 1)) {
         /* one fixed wheel on a fitted track (the paper's Table 2 track is given, not fitted) */
         const wr_track_fit_report *fr = spec->track ? wr_track_fit_get(spec->track) : NULL;
-        if (fr && fr->fitted) {
-            const int rg = ring_carries(spec);
-            rc = fit_limits(spec, "the track's rational fit", fr->fit.rms_dB, fr->fit.max_dB, rg, err);
-        }
+        if (fr && fr->fitted)
+            rc = fit_limits(spec, "the track's rational fit", fr->fit.rms_dB, fr->fit.max_dB,
+                            can_ring, err);
         if (!rc) rc = wr_subsys_track_ss(spec->ss, &m->track, err);
     }
     for (int j = 0; j < N && !rc; j++) {
@@ -636,64 +722,9 @@ int wr_model_create(const wr_model_spec *spec, wr_model **out, wr_error *err)
         rc = wr_subsys_wheel(&wp, &m->wheel[j], err);
         if (!rc) rc = wr_contact_static(&spec->law, spec->load_N[j], &m->u0[j], &m->K_t[j], err);
     }
-    /* A fit the default step (the paper's, 0.2 s / 20480) cannot integrate - a fitted pole
-     * far above the fitted band, coupled with the contact spring - is not used under auto;
-     * nor is an N x N fit that makes the coupled system unstable (a passive fit over its band
-     * need not be passive outside it: 2 wheels at 2.5 m on the discrete track diverged, issue
-     * 17), refused under fit. Auto takes the exact ring instead (no pole above f_cut, every
-     * mode damped). */
-    if (!rc && !ring && (spec->moving || N > 1) && (aut || !spec->moving)) {
-        wr_system *ts = NULL;
-        wr_driver_params dp;
-        wr_driver_params_default(&dp);
-        double lmax = 0.0, grow = -INFINITY;
-        wr_error e2 = {0};
-        char why[sizeof m->rep.ring_reason] = "";
-        rc = wr_model_eq1_system(m, &ts, err);
-        if (!rc && aut && wr_system_check_step(ts, dp.h_s, &lmax, &e2) == WR_EINVAL && lmax > 0)
-            snprintf(why, sizeof why, "the fitted %s track needs dt <= %.3g s (the coupled "
-                     "system has a pole at |lambda| = %.4g 1/s, far above the fitted band), "
-                     "below the default step %.4g s", spec->moving ? "moving" : "N x N",
-                     WR_SYS_RK4_STABLE_Z / lmax, lmax, dp.h_s);
-        if (!rc && !why[0] && !spec->moving && (rc = wr_system_growth_rate(ts, &grow, err)) == 0 &&
-            grow > 0.0)
-            snprintf(why, sizeof why, "the fitted %d x %d track makes the coupled wheel/track "
-                     "system unstable (an eigenvalue with Re lambda = %+.4g 1/s)", N, N, grow);
-        wr_system_destroy(ts);
-        if (!rc && why[0] && aut) {
-            drop_fit(m);
-            snprintf(m->rep.ring_reason, sizeof m->rep.ring_reason, "%s", why);
-            m->spec.time_track = WR_TIME_TRACK_RING;
-            rc = make_ring_why(m, err);
-        } else if (!rc && why[0] && can_ring) {
-            rc = wr_error_set(err, WR_EUNSTABLE, "%s; use the exact ring track (--time-track "
-                              "ring or auto, wr_model_spec.time_track = WR_TIME_TRACK_RING)", why);
-        } else if (!rc && why[0]) {
-            rc = wr_error_set(err, WR_EUNSTABLE, "%s; the exact ring track carries the continuous "
-                              "and discrete tracks only: change the fit (--fit-den, --fit-fmin, "
-                              "--fit-fmax) or use the discrete track", why);
-        }
-    }
-    /* while a finite track's work space exists (wr_model_sleeper_spacing_m) */
-    if (!rc)
-        m->sleeper_d_m = m->rep.ring ? (m->ring_tm.kind == WR_TRACK_DISCRETE
-                                            ? m->ring_tm.discrete.d_m : 0.0)
-                                     : wr_track_model_sleeper_spacing_m(m->spec.exact);
-    /* The finite track's solver work space served the fit only (fit_mimo writes to it): free
-     * it, and show the track's own exact model, the same model, in the spec from now on. */
-    if (!rc && m->live.finite) {
-        wr_finite_track_destroy(m->live.finite);
-        memset(&m->live, 0, sizeof m->live);
-        m->spec.exact = wr_track_exact(m->spec.track);
-    }
-    wr_system *sys = NULL; /* the eq. (1) system must build (each run makes its own) */
-    if (!rc) rc = wr_model_eq1_system(m, &sys, err);
-    wr_system_destroy(sys);
-    if (!rc && m->spec.integrator == WR_INTEGRATOR_AUTO)
-        m->spec.integrator = m->rep.ring ? WR_INTEGRATOR_EXP : WR_INTEGRATOR_RK4; /* as used */
-    if (!rc && m->spec.integrator == WR_INTEGRATOR_EXP && m->spec.moving && !m->rep.ring)
-        rc = wr_error_set(err, WR_EINVAL, "integrator exponential: the fitted moving track "
-                          "varies in time; use the ring track (--time-track ring, time_track RING) or RK4 (--integrator rk4)");
+    if (!rc && !ring && (spec->moving || N > 1) && (aut || !spec->moving))
+        rc = check_fit(m, aut, can_ring, err);
+    if (!rc) rc = finish(m, err);
     if (rc) {
         wr_model_destroy(m);
         return rc;
