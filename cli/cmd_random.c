@@ -103,7 +103,8 @@ typedef struct run_info {
 
 /* Several wheels: the model and the per-wheel results (NULL model: one wheel). */
 typedef struct mb_case {
-    const wr_model *model;     /* the command's model of the wheels */
+    const cli_model *cm;       /* the command's model holder: ->model when printing (a load
+                                  loop may rebuild the model after this load ran) */
     const wr_random_result *w; /* n_wheels (the seed's realisation) */
     const double *delay_s;     /* n_wheels */
     const wr_random_stats *st; /* n_wheels, NULL with one realisation */
@@ -113,16 +114,16 @@ typedef struct mb_case {
 
 static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
 {
-    const int N = wr_model_get_spec(mc->model)->n_wheels;
+    const int N = wr_model_get_spec(mc->cm->model)->n_wheels;
     char in2[16];
     snprintf(in2, sizeof in2, "%s  ", ind);
-    cli_mb_json_model(f, mc->model, in2);
+    cli_mb_json_model(f, mc->cm->model, in2);
     fprintf(f, ",\n%s  \"wheels\": [", ind);
     for (int j = 0; j < N; j++) {
         const wr_random_result *q = &mc->w[j];
         const double W = mc->load_N[j];
         fprintf(f, "%s\n%s    ", j ? "," : "", ind);
-        cli_mb_json_wheel_head(f, mc->model, j, W);
+        cli_mb_json_wheel_head(f, mc->cm->model, j, W);
         const struct { const char *k; double v; } v[] = {
             {"roughness_delay_s", mc->delay_s[j]},
             {"max_dynamic_force_N", q->nl.max_force_N - W}, {"max_force_N", q->nl.max_force_N},
@@ -148,7 +149,7 @@ static void json_wheels(FILE *f, const mb_case *mc, const char *ind)
             fprintf(f, ", ");
             json_spread(f, "max_force_over_load_spread", &mc->st[j].max_force_over_load);
         }
-        if (wr_model_get_spec(mc->model)->moving) cli_sleeper_json(f, &mc->sp[j], " ");
+        if (wr_model_get_spec(mc->cm->model)->moving) cli_sleeper_json(f, &mc->sp[j], " ");
         fprintf(f, ", \"bands\": [");
         for (int b = 0; b < q->bands.n; b++) {
             const struct { const char *k; double v; } g[] = {
@@ -247,12 +248,12 @@ static void json_case(FILE *f, const run_info *ri, const load_run *lr, const cha
         fprintf(f, "}");
     }
     fprintf(f, "\n%s  ]", ind);
-    if (mc && mc->model && wr_model_get_spec(mc->model)->moving) {
+    if (mc && mc->cm && wr_model_get_spec(mc->cm->model)->moving) {
         char sep[24];
         snprintf(sep, sizeof sep, "\n%s  ", ind);
         cli_sleeper_json(f, &mc->sp[0], sep);
     }
-    if (mc && mc->model) json_wheels(f, mc, ind);
+    if (mc && mc->cm) json_wheels(f, mc, ind);
     fprintf(f, "\n%s}", ind);
 }
 
@@ -458,7 +459,6 @@ struct cli_rcase {
     hist h;
 };
 
-/* Parse and check into c (zeroed); c->go = 1 when there is something to compute. */
 /* The rules of the roughness input and its options (the library's wr_random_input_check):
  * spec_given: --spectrum itself (not derived from --rail-/--wheel-spectrum). */
 static int input_check(const cli_rcase *c, int spec_given)
@@ -486,6 +486,7 @@ static int input_check(const cli_rcase *c, int spec_given)
     return WR_EXIT_USAGE;
 }
 
+/* Parse and check into c (zeroed); c->go = 1 when there is something to compute. */
 static int parse_into(cli_rcase *c, int argc, char **argv)
 {
     cli_model_defaults(&c->m);
@@ -741,7 +742,7 @@ static int load_finish(cli_rcase *c, int l, int rc, wr_error *err)
     if (!q->nl.transient_converged || !q->lin.transient_converged)
         fprintf(stderr, "wrsim random: warning: %g N: the transient criterion was not met "
                         "after %d periods (analysed anyway)\n", W, q->transient_periods);
-    c->mcs[l] = (mb_case){c->m.model, w, c->wdelay + (size_t)l * NW, nr > 1 ? c->wst + (size_t)l * NW : NULL,
+    c->mcs[l] = (mb_case){&c->m, w, c->wdelay + (size_t)l * NW, nr > 1 ? c->wst + (size_t)l * NW : NULL,
                           c->sleep + (size_t)l * NW, c->wload + (size_t)l * NW};
     return WR_OK;
 }

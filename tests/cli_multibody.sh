@@ -201,6 +201,14 @@ head -1 "$T/sw2.csv" | grep -q ',max_force_nl_2_N,max_force_lin_2_N,max_force_eq
 "$W" study --loads 50kN --spectra corrugated --track continuous --wheels 2 --axle-spacing 2.5 \
   --out "$T/st" >/dev/null 2>&1
 [ "$(wc -l <"$T/st/wheels.csv")" = 3 ] && ok || bad "study wheels.csv"
+# several loads on a model rebuilt per load (the N x N fit): each load's wheels printed from the
+# model of the command (a stale model per load was a use-after-free, caught under ASan)
+"$W" random --spectrum corrugated --wheels 2 --axle-spacing 2.5 --speed 20 --track continuous \
+  --load 25kN,50kN --fs 20480 --df 5 --duration 0.2 --json 2>/dev/null >"$T/r2l.json" &&
+  python3 -c 'import json, sys; a = json.load(open(sys.argv[1]))
+assert len(a) == 2 and all(len(x["wheels"]) == 2 for x in a)
+assert [x["wheels"][1]["load_N"] for x in a] == [25000, 50000]' "$T/r2l.json" \
+  && ok || bad "random: wheels at two loads"
 "$W" params --track continuous --wheels 2 --axle-spacing 2.5 --loads 50kN,60kN --bogie-mass 5000 \
   --suspension-stiffness 1e6 | grep -q 'wheel 2  at        2.5 m   load 60000 N' && ok || bad "params wheels"
 "$W" random --spectrum corrugated --track continuous --wheels 2 --axle-spacing 2.5 \

@@ -461,9 +461,6 @@ WR_API int wr_random_study_model(const wr_model *m, const wr_random_params *p,
                                  const wr_random_grid *grid, wr_random_progress progress,
                                  void *progress_ctx, wr_random_case *cases, wr_error *err);
 
-/* Radial modes of the wheel from a CSV file with the header f_Hz,modal_mass_kg,damping_ratio
- * (at most WR_WHEEL_MAX_MODES lines; bounded reading): fills p->modes, p->n_modes. WR_EIO if
- * unreadable, WR_EFORMAT naming the line otherwise. */
 /* The wheel options of the CLI and the binding (docs/multibody.md), their rules in one place
  * (src/model/model_wheels.c): wheels (N), axle_spacing_m (NAN: none) or positions_m
  * (n_positions; given without wheels they set N), loads_N (n_loads; one per wheel, not with
@@ -499,6 +496,9 @@ WR_API void wr_wheels_options_default(wr_wheels_options *o);
 WR_API int wr_wheels_resolve(const wr_wheels_options *o, wr_wheels_resolved *r, wr_error *err);
 WR_API void wr_model_spec_wheels(wr_model_spec *ms, const wr_wheels_options *o,
                                  const wr_wheels_resolved *r, double load_N);
+/* Radial modes of the wheel from a CSV file with the header f_Hz,modal_mass_kg,damping_ratio
+ * (at most WR_WHEEL_MAX_MODES lines; bounded reading): fills p->modes, p->n_modes. WR_EIO if
+ * unreadable, WR_EFORMAT naming the line otherwise. */
 WR_API int wr_wheel_modes_load_csv(const char *path, wr_wheel_params *p, wr_error *err);
 /* The same modes from n triples v[3k..3k+2] = f_Hz, modal_mass_kg, damping_ratio (the ranges
  * of the CSV; WR_EINVAL naming the mode otherwise). */

@@ -247,13 +247,9 @@ WR_API int wr_random_stats_of(const wr_random_result *results, int nreal, wr_ran
 /* (Band spectra from spectrum expressions, wr_random_spectrum_bands: wrsim/roughness_spectrum.h,
  * included through wrsim/roughness.h.) */
 
-/* Treat a loaded record as periodic with period_s: the period must be an integer number N_p of
- * samples (within 1e-6) and the record must hold k >= 1 whole periods (n = k N_p, or
- * k N_p + 1 with a closing sample); the repeats must agree with the first period within
- * rel_tol of the record's r.m.s. (e.g. 1e-6). On success s->n = N_p, s->periodic = 1,
- * s->period_s = N_p dt. WR_EINVAL with the reason otherwise (s unchanged). */
 /* The roughness input of a random case and the options given with it (wr_random_input_check:
- * the rules of `wrsim random`, in its order, messages naming its options): exactly one of a
+ * the rules of `wrsim random`, messages naming its options; when two are broken, the first in
+ * this list is reported, which may differ from the CLI's order before 0.3): exactly one of a
  * spectrum (spectrum, or wheel_spectra: --rail-spectrum / --wheel-spectrum of several wheels)
  * and a measured record (file); the options of a synthesised spectrum (seed, fs, df,
  * realisations, contact-filter) not with a record; --welch-segment and --transient only with a
@@ -277,6 +273,11 @@ typedef struct wr_random_input {
 } wr_random_input;
 WR_API void wr_random_input_default(wr_random_input *in);
 WR_API int wr_random_input_check(const wr_random_input *in, wr_error *err);
+/* Treat a loaded record as periodic with period_s: the period must be an integer number N_p of
+ * samples (within 1e-6) and the record must hold k >= 1 whole periods (n = k N_p, or
+ * k N_p + 1 with a closing sample); the repeats must agree with the first period within
+ * rel_tol of the record's r.m.s. (e.g. 1e-6). On success s->n = N_p, s->periodic = 1,
+ * s->period_s = N_p dt. WR_EINVAL with the reason otherwise (s unchanged). */
 WR_API int wr_random_series_set_period(wr_rough_series *s, double period_s, double rel_tol,
                                 wr_error *err);
 

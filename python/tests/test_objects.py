@@ -344,3 +344,27 @@ def test_rail_spectrum_position_and_model_labels():
     same(p.to_dict(), cli_json("params", "--contact", "linear", "--dt", "5us", "--track",
                                "continuous"))
     assert wrsim.Model(seed=3, realisations=2).random(fs=51200.0, df=10.0).seed == 3
+
+
+def test_tracks_fits_and_modes_set_on_a_model_and_cli_only_options():
+    fitted = wrsim.fit("continuous")
+    assert wrsim.Track(fitted).track == "mdof"
+    assert wrsim.Model(track=fitted).params()["track"] == "mdof"
+    m = wrsim.Model()
+    m.set(track=wrsim.Track("continuous", rail="UIC60"))
+    assert m.params()["track"] == "continuous"
+    assert m.track_model["rail"]["section"] == "UIC60"
+    modes = [[1200.0, 120.0, 0.002]]
+    m = wrsim.Model(wheel_modes=modes)
+    a = m.harmonic(500.0)
+    m.set(wheel_modes=np.array(modes + [[2500.0, 90.0, 0.001]]))  # the last wins
+    assert m.harmonic(500.0).wheel["modes"][1]["f_Hz"] == 2500
+    for call, msg in ((lambda: wrsim.harmonic(100.0, json=True), "--json is the CLI's"),
+                      (lambda: wrsim.flat(20.0, speeds=[10, 20]), "one speed per call"),
+                      (lambda: wrsim.harmonic(100.0, load="30kN", loads=[3e4]),
+                       "give --load .* not both")):
+        with pytest.raises(wrsim.WrsimValueError, match=msg):
+            call()
+    assert np.array_equal(wrsim.decay(fmin_Hz=500, fmax=2000)["bands"]["f_Hz"],
+                          wrsim.decay(fmin=500, fmax=2000)["bands"]["f_Hz"])
+    assert a.max_force_N > 0

@@ -227,7 +227,8 @@ def test_measured_roughness_refusals_are_the_clis(here):
         with pytest.raises(wrsim.WrsimError, match=re.escape(phrase)) as e:
             wrsim.random(**kw)
         assert isinstance(e.value, wrsim.WrsimValueError) == (r.returncode == 1), (kw, e.value)
-    # a model that ran a spectrum keeps its seed: a file on it is refused, a new model runs
+    # a model that ran a spectrum keeps its synthesis settings (fs, df): a file on it is
+    # refused, a new model runs
     m = wrsim.Model()
     m.random(fs_Hz=51200.0, df_Hz=10.0)
     with pytest.raises(wrsim.WrsimValueError, match="applies to a synthesised"):

@@ -218,6 +218,26 @@ def _q(name, value, kind):
 _UNIT = re.compile(r"_(N|kg|s|m|Hz|N_m|N_m2|N_s_m2|kg_m|m_s|N_m1p5)$")
 
 
+def _track_settings(settings):
+    """settings with track= a Track (its model name and parameters) or a fit() result (its
+    rational H(s): track mdof, track_a, track_b) expanded into settings."""
+    t = settings.get("track")
+    if isinstance(t, Track):
+        both = set(t.params) & {k for k, v in settings.items() if v is not None}
+        if both:
+            raise WrsimValueError(_WR_EINVAL, "%s given both in the Track and here: give one"
+                                  % ", ".join(sorted(both)))
+        given = {k: v for k, v in settings.items() if v is not None}
+        settings = dict(t.params, **dict(given, track=t.track))
+        t = settings["track"]
+    if isinstance(t, dict) and "a" in t and "b" in t:
+        if settings.get("track_a") is not None or settings.get("track_b") is not None:
+            raise WrsimValueError(_WR_EINVAL, "track = a fitted model and track_a / track_b: "
+                                  "give one")
+        settings = dict(settings, track="mdof", track_a=t["a"], track_b=t["b"])
+    return settings
+
+
 class _Handle:
     """A wr_api handle with the given settings (keyword names as the CLI's options)."""
 
@@ -225,19 +245,7 @@ class _Handle:
         import threading
         self.p, self.values = _P(), {}
         self.lock = threading.RLock()  # a wr_api handle is one thread's at a time
-        t = settings.get("track")
-        if isinstance(t, dict) and "a" in t and "b" in t:  # a fit(): its rational H(s)
-            if settings.get("track_a") is not None or settings.get("track_b") is not None:
-                raise WrsimValueError(_WR_EINVAL, "track = a fitted model and track_a / "
-                                      "track_b: give one")
-            settings = dict(settings, track="mdof", track_a=t["a"], track_b=t["b"])
-        if isinstance(t, Track):  # a Track: its model name and parameters
-            both = set(t.params) & {k for k, v in settings.items() if v is not None}
-            if both:
-                raise WrsimValueError(_WR_EINVAL, "%s given both in the Track and here: give "
-                                      "one" % ", ".join(sorted(both)))
-            given = {k: v for k, v in settings.items() if v is not None}
-            settings = dict(t.params, **dict(given, track=t.track))
+        settings = _track_settings(settings)
         seen = {}
         for k, v in settings.items():  # two names of one setting (load and load_N): refused
             if v is None:
@@ -263,6 +271,10 @@ class _Handle:
         return self.values.get(name)
 
     def set(self, key, value):
+        if key == "track" and not isinstance(value, str):  # a Track or a fit: its settings
+            for k, v in _track_settings({"track": value}).items():
+                self.set(k, v)
+            return
         if _UNIT.sub("", key) == "position" and not isinstance(value, str):
             value = repr(float(value))  # metres from a sleeper, as the CLI's --position X
         if isinstance(value, str):
@@ -310,6 +322,11 @@ class _Handle:
 
 
 def _model(load_N, track, contact, kw):
+    explicit = load_N is not None or any(_UNIT.sub("", k) == "load" and v is not None
+                                         for k, v in kw.items())
+    if explicit and kw.get("loads") is not None:
+        raise WrsimValueError(_WR_EINVAL, "give --load (every wheel) or --loads W1,W2,.. (one "
+                              "per wheel), not both")
     s = {"load_N": load_N, "track": track, "contact": contact}
     if load_N is None and not any(_UNIT.sub("", k) == "load" for k in kw):
         s["load_N"] = 25e3  # the default wheel load
@@ -608,6 +625,10 @@ class Track:
     def __init__(self, track="continuous", **params):
         if isinstance(track, Track):
             params, track = dict(track.params, **params), track.track
+        if isinstance(track, dict):  # a fit(): its rational H(s)
+            s = _track_settings(dict(params, track=track))
+            track = s.pop("track")
+            params = s
         self.track, self.params = track, dict(params)
         self.description = _Handle(dict(params, track=track)).track_model()
 
@@ -643,7 +664,7 @@ class Model:
 
     def __init__(self, track="mdof", load_N=None, contact="hertz", **settings):
         self.contact = contact
-        self.track_name = track.track if isinstance(track, Track) else track
+        self.track_name = _track_settings({"track": track})["track"]
         self._dt_given = any(_UNIT.sub("", k) == "dt" for k in settings)
         self._h = _model(load_N, track, contact, settings)
 
@@ -660,7 +681,7 @@ class Model:
                 elif bare == "dt":
                     self._dt_given = True
                 elif bare == "track":
-                    self.track_name = v.track if isinstance(v, Track) else v
+                    self.track_name = _track_settings({"track": v})["track"]
 
     @property
     def track_model(self):
@@ -847,9 +868,9 @@ class Model:
     @_results
     @_locked
     def random(self, spectrum=None, seed=None, realisations=None, speed_m_s=None, **settings):
-        """As :func:`wrsim.random`, on this model. A run of a synthesised spectrum sets seed
-        (default 1) and realisations (default 1) on the model, which a later roughness_file
-        run on it refuses as the CLI refuses --seed with --roughness-file: use a new model."""
+        """As :func:`wrsim.random`, on this model. seed and realisations given here stay set
+        on the model (a later roughness_file run on it refuses them, as the CLI refuses --seed
+        with --roughness-file: use a new model)."""
         from ._rough import file_result, from_file
         h = self._h
         self.set(**settings)
@@ -965,14 +986,14 @@ def flat(speed_m_s, load_N=None, contact="hertz", track="mdof", history=False, *
 def fit(track="continuous", save=None, method=None, num=None, den=None, fmin_Hz=None,
         fmax_Hz=None, points=None, **track_params):
     """The rational model H(s) of a track, as the simulating commands fit it on load (the
-    exact continuous, discrete or finite track, or a measured receptance FILE.csv; fit_method,
-    fit_num, fit_den, fit_fmin, fit_fmax, fit_points and the track parameters as settings).
-    Returns the track's description (the CLI's ``track_model``; its ``fit``: method, orders,
-    band, points, rms_error_dB and max_error_dB, poles held) and H(s) as a and b. method, num,
-    den, fmin_Hz, fmax_Hz, points: the fit's method and orders, band and points (``wrsim fit
-    --method .. --points``, as the other commands' fit_method .. fit_points). The result is itself usable
-    as ``track=`` (its H(s), a and b, as track="mdof" with track_a / track_b: the same numbers
-    as the fitted track). save: a path to write the model to (wrsim-tf
+    exact continuous, discrete or finite track, or a measured receptance FILE.csv; the track
+    parameters as settings). method, num, den, fmin_Hz, fmax_Hz, points: the fit's method and
+    orders, band and points (``wrsim fit --method .. --points``; the other functions call them
+    fit_method .. fit_points, as their commands do). Returns the track's description (the
+    CLI's ``track_model``; its ``fit``: method, orders, band, points, rms_error_dB and
+    max_error_dB, poles held) and H(s) as a and b. The result is itself usable as ``track=``
+    (its H(s), a and b, as track="mdof" with track_a / track_b: the same numbers as the
+    fitted track). save: a path to write the model to (wrsim-tf
     JSON, written atomically), usable as ``track=save`` by every function and ``--track`` by
     the CLI.
     """
@@ -1238,18 +1259,39 @@ def _cli_options_only(cmd, f):
     import inspect
     from ._options import OPTIONS
     own = set(inspect.signature(f).parameters)
-    allowed = OPTIONS[cmd]
+    own_bare = {_UNIT.sub("", p): p for p in own}
+    allowed = (OPTIONS[cmd] | _PYTHON_EXTRAS.get(cmd, frozenset())) - set(_CLI_ONLY)
 
     @functools.wraps(f)
     def g(*args, **kw):
-        for k in kw:
+        for k in list(kw):
             name = _UNIT.sub("", k).replace("_", "-")
-            if k in own or name in allowed or k.replace("_", "-") in allowed:
+            target = own_bare.get(_UNIT.sub("", k))
+            if k in own:
+                continue
+            if target is not None:  # its own parameter, with or without its unit
+                if kw.get(target) is not None:
+                    raise WrsimValueError(_WR_EINVAL, "%s = %r and %s = %r both set --%s: give "
+                                          "one" % (k, kw[k], target, kw[target], name))
+                kw[target] = kw.pop(k)
+                continue
+            if name in _CLI_ONLY:
+                raise WrsimValueError(_WR_EINVAL, "%s: --%s is the CLI's: %s" % (k, name,
+                                                                             _CLI_ONLY[name]))
+            if name in allowed or k.replace("_", "-") in allowed:
                 continue
             raise WrsimValueError(_WR_EINVAL, "%s: wrsim %s has no option --%s (see wrsim %s "
                                   "--help)" % (k, cmd, name, cmd))
         return f(*args, **kw)
     return g
+
+
+_OUTPUT = "here the result is returned (Result.to_dict(), to_frame(), wrsim.plot)"
+_CLI_ONLY = {"json": _OUTPUT, "out": _OUTPUT, "plot": _OUTPUT, "help": "help(wrsim.<function>)",
+             "case": "give the case's settings as keywords (**case)",
+             "speeds": "one speed per call (a loop, or run_many)"}
+# settings a function takes beyond its command's options (documented in its docstring)
+_PYTHON_EXTRAS = {"study": frozenset(("tol-dB", "max-transient-periods"))}
 
 
 for _cmd, _name in (("harmonic", "harmonic"), ("sweep", "sweep"), ("flat", "flat"),

@@ -290,6 +290,7 @@ int wr_api_set_text(wr_api *a, const char *name, const char *value, wr_error *er
         return wr_error_set(err, WR_EINVAL, "setting '%s': value missing or longer than %zu bytes",
                             name, s->size - 1);
     strcpy((char *)a + s->off, value);
+    if (!strcmp(name, "wheel-modes")) a->nmodes = 0; /* the last of file and array wins */
     note_wheel_setting(a, name);
     if (!study_setting(name)) a->built = 0; /* a study's setting keeps the built model */
     a->last = 0;
@@ -322,6 +323,7 @@ int wr_api_set_array(wr_api *a, const char *name, int n, const double *v, wr_err
                                 "mode (f_Hz, modal_mass_kg, damping_ratio), 1..%d modes", n,
                                 WR_WHEEL_MAX_MODES);
         memcpy(a->modes, v, sizeof *v * (size_t)n);
+        a->wheel_modes[0] = '\0'; /* the last of file and array wins */
         a->nmodes = n / 3;
         a->wheels_given = 1;
         a->built = a->last = 0;
