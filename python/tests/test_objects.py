@@ -368,3 +368,22 @@ def test_tracks_fits_and_modes_set_on_a_model_and_cli_only_options():
     assert np.array_equal(wrsim.decay(fmin_Hz=500, fmax=2000)["bands"]["f_Hz"],
                           wrsim.decay(fmin=500, fmax=2000)["bands"]["f_Hz"])
     assert a.max_force_N > 0
+
+
+@pytest.mark.parametrize("kw, args", [
+    (dict(wheels=2, axle_spacing=2.5), ["--wheels", "2", "--axle-spacing", "2.5"]),
+    (dict(wheels=2, axle_spacing=2.5, excite=3), ["--wheels", "2", "--axle-spacing", "2.5",
+                                                  "--excite", "3"]),
+    (dict(wheels=2, axle_spacing=2.5, excite=0), ["--wheels", "2", "--axle-spacing", "2.5",
+                                                  "--excite", "0"]),
+])
+def test_excite_rules_are_the_clis(kw, args):
+    cli = subprocess.run([CLI, "harmonic", "--freq", "300", "--track", "continuous", *args],
+                         capture_output=True, text=True)
+    assert cli.returncode == 1, cli.stderr
+    msg = cli.stderr.split("error: ", 1)[1].strip()
+    for fn in (lambda: wrsim.harmonic(300.0, track="continuous", **kw),
+               lambda: wrsim.sweep(200.0, 400.0, track="continuous", **kw)):
+        with pytest.raises(wrsim.WrsimValueError) as e:
+            fn()
+        assert str(e.value) == msg

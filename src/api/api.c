@@ -36,7 +36,7 @@ struct wr_api {
     double seed, duration_s;
     int nreal;
     /* the wheels, as the CLI's wheel options (wrsim/model.h); given: any of them set */
-    int wheels, excite, moving, wheels_given, wheels_set; /* wheels_set: "wheels" itself */
+    int wheels, excite, moving, wheels_given, wheels_set, excite_set; /* *_set: given */
     double axle_spacing, speed, k_s, c_s, M_b;
     int npos, nloads;
     double positions[WR_MODEL_MAX_WHEELS], loads[WR_MODEL_MAX_WHEELS];
@@ -144,6 +144,7 @@ static void note_wheel_setting(wr_api *a, const char *name)
     for (size_t i = 0; i < sizeof WHEEL_SETTINGS / sizeof *WHEEL_SETTINGS; i++)
         if (!strcmp(name, WHEEL_SETTINGS[i])) a->wheels_given = 1;
     if (!strcmp(name, "wheels")) a->wheels_set = 1;
+    if (!strcmp(name, "excite")) a->excite_set = 1;
 }
 
 int wr_api_create(wr_api **out, wr_error *err)
@@ -357,34 +358,54 @@ static int track_spec(const wr_api *a, wr_track_spec *ts, wr_error *err)
     return WR_OK;
 }
 
+/* The wheel options of the settings at train speed V (wr_wheels_options). */
+static void wheels_options(const wr_api *a, double V, wr_wheels_options *o)
+{
+    wr_wheels_options_default(o);
+    o->wheels = a->wheels;
+    o->wheels_given = a->wheels_set;
+    o->axle_spacing_m = a->axle_spacing;
+    o->n_positions = a->npos;
+    o->positions_m = a->positions;
+    o->n_loads = a->nloads;
+    o->loads_N = a->loads;
+    o->excite = a->excite;
+    o->excite_given = a->excite_set;
+    o->moving = a->moving;
+    o->speed_m_s = V;
+    o->time_track = a->time_track;
+    o->integrator = a->integrator;
+    o->moving_split = a->moving_split[0] ? a->moving_split : NULL;
+    o->rail_spectrum = a->rail_spectrum[0] != 0;
+    o->k_susp_N_m = a->k_s;
+    o->c_susp_N_s_m = a->c_s;
+    o->bogie_mass_kg = a->M_b;
+}
+
+/* A harmonic study's rules of --excite (the CLI's: a wheel 1..N; several wheels without a
+ * speed excite one wheel), beside the rest of the wheel rules. */
+static int excite_check(const wr_api *a, wr_error *err)
+{
+    if (!a->wheels_given) return WR_OK;
+    wr_wheels_options o;
+    wheels_options(a, a->speed, &o);
+    o.excite_applies = 1;
+    wr_wheels_resolved r;
+    return wr_wheels_resolve(&o, &r, err);
+}
+
 /* The wheels of the settings into ms: the CLI's rules for its wheel options
  * (wr_wheels_resolve: N, positions, loads, the time-domain track, integrator, moving split,
  * suspension; messages name the options, which the settings are named after), the modes (the
  * CSV wheel-modes or the array), moving at the train speed V (NAN: none). The library checks
- * the rest (wr_model_create). Not here: --load with --loads (the binding always has a load)
- * and --excite's rules (a study's, checked by the run). */
+ * the rest (wr_model_create). Not here: --load with --loads (the binding always has a load:
+ * Python refuses the pair) and --excite's rules (the harmonic studies', excite_check). */
 static int wheels_spec(const wr_api *a, double V, wr_model_spec *ms, wr_error *err)
 {
     if (!isnan(V) && !(V > 0 && isfinite(V)))
         return wr_error_set(err, WR_EINVAL, "speed %g m/s: must be positive", V);
     wr_wheels_options o;
-    wr_wheels_options_default(&o);
-    o.wheels = a->wheels;
-    o.wheels_given = a->wheels_set;
-    o.axle_spacing_m = a->axle_spacing;
-    o.n_positions = a->npos;
-    o.positions_m = a->positions;
-    o.n_loads = a->nloads;
-    o.loads_N = a->loads;
-    o.moving = a->moving;
-    o.speed_m_s = V;
-    o.time_track = a->time_track;
-    o.integrator = a->integrator;
-    o.moving_split = a->moving_split[0] ? a->moving_split : NULL;
-    o.rail_spectrum = a->rail_spectrum[0] != 0;
-    o.k_susp_N_m = a->k_s;
-    o.c_susp_N_s_m = a->c_s;
-    o.bogie_mass_kg = a->M_b;
+    wheels_options(a, V, &o);
     wr_wheels_resolved r;
     int rc = wr_wheels_resolve(&o, &r, err);
     if (rc) return rc;
@@ -580,7 +601,7 @@ int wr_api_harmonic(wr_api *a, double freq_Hz, double amplitude_m, double amp_sc
 {
     int rc;
     study_start(a);
-    if ((rc = build(a, err))) return rc;
+    if ((rc = excite_check(a, err)) || (rc = build(a, err))) return rc;
     if (!(freq_Hz > 0) || !isfinite(freq_Hz))
         return wr_error_set(err, WR_EINVAL, "freq_Hz = %g Hz: must be a positive frequency", freq_Hz);
     wr_harmonic_params hp = a->hp;
@@ -952,7 +973,7 @@ int wr_api_sweep(wr_api *a, double fmin_Hz, double fmax_Hz, int per_octave, doub
     if (!(amp_scale > 0) || !isfinite(amp_scale))
         return wr_error_set(err, WR_EINVAL, "amp_scale %g: must be a positive factor", amp_scale);
     if ((rc = wr_bands_range(fmin_Hz, fmax_Hz, per_octave, bands, 512, &nb, err)) ||
-        (rc = build(a, err)))
+        (rc = excite_check(a, err)) || (rc = build(a, err)))
         return rc;
     const int N = wr_model_get_spec(a->model)->n_wheels;
     *n_rows = nb;
