@@ -249,6 +249,107 @@ static const cli_cmd cmd = {
     "  wrsim receptance --wheel --wheel-modes modes.csv --suspension-stiffness 1.2MN/m --bogie-mass 1200 --thirds\n"
     "  wrsim receptance --track discrete --wheels 2 --axle-spacing 2.5 --effective --peaks"};
 
+/* H(s) of the track options: Table 2, a saved fit FILE.json, or --track-a/-b (*kind: mdof
+ * for a rational model, else the track's name). */
+static int track_tf(const char *track, const cli_dlist *ta, const cli_dlist *tb, wr_tf *tf,
+                    const char **kind)
+{
+    wr_error err = {0};
+    const size_t len = strlen(track);
+    wr_tf_table2(tf);
+    if ((ta->n || tb->n) && strcmp(track, "mdof") != 0) {
+        cli_error(cmd.name, "--%s is a parameter of --track mdof; --track %s does not use it",
+                     ta->n ? "track-a" : "track-b", track);
+        return WR_EXIT_USAGE;
+    }
+    if (len > 5 && !strcmp(track + len - 5, ".json")) {
+        if (wr_fit_load_tf_json(track, tf, &err)) {
+            cli_error(cmd.name, "--track %s: %s", track, err.msg);
+            return WR_EXIT_USAGE;
+        }
+        *kind = "mdof";
+    } else if (ta->n || tb->n) {
+        if (!ta->n || !tb->n) {
+            cli_error(cmd.name, "--track-a and --track-b go together");
+            return WR_EXIT_USAGE;
+        }
+        if (ta->n > WR_TF_MAX_ORDER || tb->n > WR_TF_MAX_ORDER) {
+            cli_error(cmd.name, "--track-a/-b: %d and %d coefficients, at most %d each",
+                         ta->n, tb->n, WR_TF_MAX_ORDER);
+            return WR_EXIT_USAGE;
+        }
+        memset(tf, 0, sizeof *tf);
+        tf->n = ta->n;
+        tf->m = tb->n - 1;
+        memcpy(tf->a, ta->v, sizeof(double) * (size_t)tf->n);
+        memcpy(tf->b, tb->v, sizeof(double) * (size_t)tb->n);
+    }
+    return WR_EXIT_OK;
+}
+
+/* --effective and --transfer need the exact track, not a point model. */
+static int point_model_refusals(const char *track, const char *kind, int effective,
+                                double transfer)
+{
+    const size_t len = strlen(track);
+    const int point = !strcmp(kind, "mdof") || (len > 4 && !strcasecmp(track + len - 4, ".csv"));
+    if (!isnan(transfer) && !isfinite(transfer)) {
+        cli_error(cmd.name, "--transfer %g m: must be finite", transfer);
+        return WR_EXIT_USAGE;
+    }
+    if (effective && point) {
+        cli_error(cmd.name, "--effective: --track %s is a point model; the wheels' transfer "
+                     "receptances are defined for --track continuous, discrete and finite", track);
+        return WR_EXIT_USAGE;
+    }
+    if (!isnan(transfer) && point) {
+        cli_error(cmd.name, "--transfer %g m: --track %s is a point model (%s); the transfer "
+                     "receptance is defined for --track continuous, discrete and finite",
+                     transfer, track,
+                     strcmp(kind, "mdof") ? "a measured point receptance"
+                     : kind != track      ? "a fitted rational receptance"
+                                          : "the rational MDOF receptance H(i omega)");
+        return WR_EXIT_USAGE;
+    }
+    return WR_EXIT_OK;
+}
+
+/* The frequency options: --freqs, or a grid (--fmin, --fmax, --points, --grid) or --thirds;
+ * the defaults 10 Hz .. 10 kHz, 400 points; *lin the linear grid. */
+static int grid_check(const char *freqs, const char *grid, int thirds, double *fmin,
+                      double *fmax, int *points, int *lin)
+{
+    const char *grid_opts[] = {!isnan(*fmin) ? "--fmin" : NULL, !isnan(*fmax) ? "--fmax" : NULL,
+                               *points != INT_MIN ? "--points" : NULL,
+                               grid ? "--grid" : NULL, thirds ? "--thirds" : NULL};
+    for (int i = 0; freqs && i < 5; i++)
+        if (grid_opts[i]) {
+            cli_error(cmd.name, "--freqs gives the frequencies: %s would be ignored; give one "
+                         "or the other", grid_opts[i]);
+            return WR_EXIT_USAGE;
+        }
+    if (thirds && (*points != INT_MIN || grid)) {
+        cli_error(cmd.name, "give --points N (or --grid) or --thirds, not both");
+        return WR_EXIT_USAGE;
+    }
+    if (grid && !(*lin = !strcmp(grid, "lin")) && strcmp(grid, "log") != 0) {
+        cli_error(cmd.name, "--grid %s: unknown (log or lin)", grid);
+        return WR_EXIT_USAGE;
+    }
+    if (isnan(*fmin)) *fmin = 10;
+    if (isnan(*fmax)) *fmax = 10000;
+    if (*points == INT_MIN) *points = 400;
+    if (!(*fmin > 0 && *fmax > *fmin && isfinite(*fmax))) {
+        cli_error(cmd.name, "--fmin %g Hz, --fmax %g Hz: need 0 < fmin < fmax", *fmin, *fmax);
+        return WR_EXIT_USAGE;
+    }
+    if (!thirds && !freqs && (*points < 2 || *points > 1000000)) {
+        cli_error(cmd.name, "--points %d: must be 2..1000000", *points);
+        return WR_EXIT_USAGE;
+    }
+    return WR_EXIT_OK;
+}
+
 int cli_receptance(int argc, char **argv)
 {
     cli_track_opts t;
@@ -293,85 +394,14 @@ int cli_receptance(int argc, char **argv)
         return WR_EXIT_USAGE;
     }
     wr_tf tf;
-    wr_tf_table2(&tf);
     wr_error err = {0};
     const char *kind = track;
-    size_t len = strlen(track);
     if (!wheel && (rc = cli_track_refuse_unused(&t, track, cmd.name))) return rc;
-    if ((ta.n || tb.n) && strcmp(track, "mdof") != 0) {
-        cli_error(cmd.name, "--%s is a parameter of --track mdof; --track %s does not use it",
-                     ta.n ? "track-a" : "track-b", track);
-        return WR_EXIT_USAGE;
-    }
-    if (len > 5 && !strcmp(track + len - 5, ".json")) {
-        if (wr_fit_load_tf_json(track, &tf, &err)) {
-            cli_error(cmd.name, "--track %s: %s", track, err.msg);
-            return WR_EXIT_USAGE;
-        }
-        kind = "mdof";
-    } else if (ta.n || tb.n) {
-        if (!ta.n || !tb.n) {
-            cli_error(cmd.name, "--track-a and --track-b go together");
-            return WR_EXIT_USAGE;
-        }
-        if (ta.n > WR_TF_MAX_ORDER || tb.n > WR_TF_MAX_ORDER) {
-            cli_error(cmd.name, "--track-a/-b: %d and %d coefficients, at most %d each",
-                         ta.n, tb.n, WR_TF_MAX_ORDER);
-            return WR_EXIT_USAGE;
-        }
-        memset(&tf, 0, sizeof tf);
-        tf.n = ta.n;
-        tf.m = tb.n - 1;
-        memcpy(tf.a, ta.v, sizeof(double) * (size_t)tf.n);
-        memcpy(tf.b, tb.v, sizeof(double) * (size_t)tb.n);
-    }
-    if (!isnan(transfer) && !isfinite(transfer)) {
-        cli_error(cmd.name, "--transfer %g m: must be finite", transfer);
-        return WR_EXIT_USAGE;
-    }
-    if (effective && (!strcmp(kind, "mdof") || (len > 4 && !strcasecmp(track + len - 4, ".csv")))) {
-        cli_error(cmd.name, "--effective: --track %s is a point model; the wheels' transfer "
-                     "receptances are defined for --track continuous, discrete and finite", track);
-        return WR_EXIT_USAGE;
-    }
-    if (!isnan(transfer) && (!strcmp(kind, "mdof") || (len > 4 && !strcasecmp(track + len - 4, ".csv")))) {
-        cli_error(cmd.name, "--transfer %g m: --track %s is a point model (%s); the transfer "
-                     "receptance is defined for --track continuous, discrete and finite",
-                     transfer, track,
-                     strcmp(kind, "mdof") ? "a measured point receptance"
-                     : kind != track      ? "a fitted rational receptance"
-                                          : "the rational MDOF receptance H(i omega)");
-        return WR_EXIT_USAGE;
-    }
-    const char *grid_opts[] = {!isnan(fmin) ? "--fmin" : NULL, !isnan(fmax) ? "--fmax" : NULL,
-                               points != INT_MIN ? "--points" : NULL,
-                               grid ? "--grid" : NULL, thirds ? "--thirds" : NULL};
-    for (int i = 0; freqs && i < 5; i++)
-        if (grid_opts[i]) {
-            cli_error(cmd.name, "--freqs gives the frequencies: %s would be ignored; give one "
-                         "or the other", grid_opts[i]);
-            return WR_EXIT_USAGE;
-        }
-    if (thirds && (points != INT_MIN || grid)) {
-        cli_error(cmd.name, "give --points N (or --grid) or --thirds, not both");
-        return WR_EXIT_USAGE;
-    }
+    if ((rc = track_tf(track, &ta, &tb, &tf, &kind)) ||
+        (rc = point_model_refusals(track, kind, effective, transfer)))
+        return rc;
     int lin = 0;
-    if (grid && !(lin = !strcmp(grid, "lin")) && strcmp(grid, "log") != 0) {
-        cli_error(cmd.name, "--grid %s: unknown (log or lin)", grid);
-        return WR_EXIT_USAGE;
-    }
-    if (isnan(fmin)) fmin = 10;
-    if (isnan(fmax)) fmax = 10000;
-    if (points == INT_MIN) points = 400;
-    if (!(fmin > 0 && fmax > fmin && isfinite(fmax))) {
-        cli_error(cmd.name, "--fmin %g Hz, --fmax %g Hz: need 0 < fmin < fmax", fmin, fmax);
-        return WR_EXIT_USAGE;
-    }
-    if (!thirds && !freqs && (points < 2 || points > 1000000)) {
-        cli_error(cmd.name, "--points %d: must be 2..1000000", points);
-        return WR_EXIT_USAGE;
-    }
+    if ((rc = grid_check(freqs, grid, thirds, &fmin, &fmax, &points, &lin))) return rc;
     double *f = NULL;
     double complex *a = NULL;
     int n = thirds ? 200 : points;
