@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "wrsim.h"
+#include "model/model_internal.h" /* wr_model_siso_get: the chain compared with */
 
 static int starts(const char *s, const char *prefix) { return !strncmp(s, prefix, strlen(prefix)); }
 

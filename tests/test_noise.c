@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "wrsim.h"
+#include "model/model_internal.h" /* wr_model_siso_get: the chain compared with */
 
 #define NEAR(a, b, tol) assert_true(fabs((a) - (b)) <= (tol))
 

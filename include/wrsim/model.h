@@ -416,19 +416,6 @@ WR_API int wr_model_random_run_many(const wr_model *const *m, const wr_random_pa
  * wheel_mass_kg and load_N are replaced by the model's. The model is read-only (the calls are
  * thread-safe on one model, as the low-level functions they run). */
 
-/* The one-wheel model as the low-level functions take it: sim (mass, load of the model; dt_s
- * as given), the law and its tangent about the load, the track ops over the rational track
- * and its eq. (1) receptance alpha_R(alpha_ctx, f). Valid while m lives and its load is not
- * changed. WR_EINVAL if the model is not one rigid fixed wheel. */
-typedef struct wr_model_siso {
-    wr_sim_params sim;
-    wr_contact law_nl, law_lin;
-    double u0_m, K_t_N_m;
-    wr_track_ops ops;
-    wr_receptance_fn alpha_R;
-    const void *alpha_ctx;
-} wr_model_siso;
-WR_API int wr_model_siso_get(const wr_model *m, double dt_s, wr_model_siso *o, wr_error *err);
 /* Eq. (1) of a one-wheel model at f_Hz (wr_eq1_eval with its mass, K_t and receptance). */
 WR_API int wr_model_eq1_eval(const wr_model *m, double f_Hz, wr_eq1 *out, wr_error *err);
 

@@ -310,8 +310,8 @@ WR_API int wr_emission_rows_load(const wr_emission_spec *s,
 /* The non-linear correction on a model (src/model/model_emission.c; `wrsim emission
  * --nonlinear`): wr_cnossos_emission_corrected of in and its linear emission lin with the
  * model's Hertz law, track ops and eq. (1) receptance and its wheel mass and load; of p's
- * random.sim only the step dt_s is read. One rigid wheel that does not move (WR_EINVAL from
- * wr_model_siso_get otherwise). Errors as wr_cnossos_emission_corrected's. The model is only
+ * random.sim only the step dt_s is read. One rigid wheel that does not move (WR_EINVAL
+ * otherwise). Errors as wr_cnossos_emission_corrected's. The model is only
  * read. */
 WR_API int wr_model_emission_corrected(const wr_model *m, const wr_cnossos_input *in,
                                        const wr_cnossos_result *lin, const wr_noise_nl_params *p,

@@ -16,6 +16,7 @@
  */
 #include "wrsim/model.h"
 #include "wrsim/noise.h"
+#include "model_internal.h"
 
 int wr_model_emission_corrected(const wr_model *m, const wr_cnossos_input *in,
                                 const wr_cnossos_result *lin, const wr_noise_nl_params *p,

@@ -18,6 +18,7 @@
 
 #include "wrsim/model.h"
 #include "wrsim/noise.h"
+#include "model_internal.h"
 
 int wr_model_impact_run(const wr_model *m, int linear, const wr_impact_params *p,
                         const wr_impact *imp, const double *contact_filter_dB,

@@ -115,4 +115,19 @@ int wr_flat_run_model(const wr_model *m, double dt_max_s, const wr_flat *flat,
                       wr_flat_result *res, wr_error *err);
 
 
+/* The one-wheel model as the low-level functions take it: sim (mass, load of the model; dt_s
+ * as given), the law and its tangent about the load, the track ops over the rational track
+ * and its eq. (1) receptance alpha_R(alpha_ctx, f). Valid while m lives and its load is not
+ * changed. WR_EINVAL if the model is not one rigid fixed wheel. Internal (issue 18): the
+ * studies on a model (wrsim/model.h, wrsim/noise.h) take the model itself. */
+typedef struct wr_model_siso {
+    wr_sim_params sim;
+    wr_contact law_nl, law_lin;
+    double u0_m, K_t_N_m;
+    wr_track_ops ops;
+    wr_receptance_fn alpha_R;
+    const void *alpha_ctx;
+} wr_model_siso;
+int wr_model_siso_get(const wr_model *m, double dt_s, wr_model_siso *o, wr_error *err);
+
 #endif
