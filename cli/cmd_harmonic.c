@@ -197,6 +197,56 @@ void cli_harmonic_free(cli_hcase *c)
     free(c);
 }
 
+/* --method periodic: wheels rolling with no roughness, none of the time domain's options. */
+static int periodic_check(cli_hcase *c, int wheels_given)
+{
+    static const char *const unused[] = {"out", "periods", "amp-scale", "time-track",
+                                         "moving-split", "excite", "steps-per-period", "tol",
+                                         "t-max", "dt"};
+    if (!wheels_given || !c->mb.moving) {
+        cli_error(cmd.name, "--method periodic computes wheels rolling over the sleepers: "
+                               "give --moving --speed V");
+        return WR_EXIT_USAGE;
+    }
+    if (isnan(c->amp) || c->amp != 0.0) {
+        cli_error(cmd.name, "--method periodic has no roughness (the sleepers excite): "
+                               "give --amplitude 0");
+        return WR_EXIT_USAGE;
+    }
+    for (size_t i = 0; i < sizeof unused / sizeof *unused; i++)
+        if (cli_opt_given(&c->s, unused[i])) {
+            cli_error(cmd.name, "--%s sets the time-domain run; --method periodic has "
+                                   "none", unused[i]);
+            return WR_EXIT_USAGE;
+        }
+    if (isnan(c->freq)) c->freq = 100.0; /* unused: no roughness */
+    return WR_EXIT_OK;
+}
+
+/* Room for the results: per load, and per load and wheel (NW wheels). */
+static int alloc_results(cli_hcase *c, int NW)
+{
+    const int nl = c->nl = c->loads.n;
+    c->NW = NW;
+    c->res = calloc((size_t)nl, sizeof *c->res);
+    c->wres = calloc((size_t)nl * (size_t)NW, sizeof *c->wres);
+    c->wfeq = calloc((size_t)nl * (size_t)NW, sizeof *c->wfeq);
+    c->wload = calloc((size_t)nl * (size_t)NW, sizeof *c->wload);
+    c->wu0 = calloc((size_t)nl * (size_t)NW, sizeof *c->wu0);
+    c->wKt = calloc((size_t)nl * (size_t)NW, sizeof *c->wKt);
+    c->wsp = calloc((size_t)nl * (size_t)NW, sizeof *c->wsp);
+    c->f_eq1 = calloc((size_t)nl, sizeof *c->f_eq1);
+    c->u_eq1 = calloc((size_t)nl, sizeof *c->u_eq1);
+    c->u0 = calloc((size_t)nl, sizeof *c->u0);
+    c->Kt = calloc((size_t)nl, sizeof *c->Kt);
+    if (!c->res || !c->f_eq1 || !c->u_eq1 || !c->u0 || !c->Kt || !c->wres || !c->wfeq ||
+        !c->wload || !c->wu0 || !c->wKt || !c->wsp) {
+        cli_error(cmd.name, "out of memory");
+        return WR_EXIT_FAIL;
+    }
+    return WR_EXIT_OK;
+}
+
 int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
 {
     *outp = NULL;
@@ -248,28 +298,7 @@ int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
         cli_error(cmd.name, "--speed %g m/s: must be positive", c->speed);
         goto fail;
     }
-    if (c->periodic) {
-        static const char *const unused[] = {"out", "periods", "amp-scale", "time-track",
-                                             "moving-split", "excite", "steps-per-period", "tol",
-                                             "t-max", "dt"};
-        if (!wheels_given || !c->mb.moving) {
-            cli_error(cmd.name, "--method periodic computes wheels rolling over the sleepers: "
-                                   "give --moving --speed V");
-            goto fail;
-        }
-        if (isnan(c->amp) || c->amp != 0.0) {
-            cli_error(cmd.name, "--method periodic has no roughness (the sleepers excite): "
-                                   "give --amplitude 0");
-            goto fail;
-        }
-        for (size_t i = 0; i < sizeof unused / sizeof *unused; i++)
-            if (cli_opt_given(&c->s, unused[i])) {
-                cli_error(cmd.name, "--%s sets the time-domain run; --method periodic has "
-                                       "none", unused[i]);
-                goto fail;
-            }
-        if (isnan(c->freq)) c->freq = 100.0; /* unused: no roughness */
-    }
+    if (c->periodic && periodic_check(c, wheels_given)) goto fail;
     /* a wheel rolling with no roughness: the sleepers excite, --freq may be left out */
     const int sleepers_only = wheels_given && c->mb.moving && c->amp == 0.0;
     if (isnan(c->freq) && !sleepers_only) {
@@ -326,25 +355,7 @@ int cli_harmonic_parse(int argc, char **argv, cli_hcase **outp)
                      c->hp.history_periods);
         goto fail;
     }
-    const int nl = c->nl = c->loads.n;
-    const int NW = c->NW = wheels_given ? c->mb.wheels : 1;
-    c->res = calloc((size_t)nl, sizeof *c->res);
-    c->wres = calloc((size_t)nl * (size_t)NW, sizeof *c->wres);
-    c->wfeq = calloc((size_t)nl * (size_t)NW, sizeof *c->wfeq);
-    c->wload = calloc((size_t)nl * (size_t)NW, sizeof *c->wload);
-    c->wu0 = calloc((size_t)nl * (size_t)NW, sizeof *c->wu0);
-    c->wKt = calloc((size_t)nl * (size_t)NW, sizeof *c->wKt);
-    c->wsp = calloc((size_t)nl * (size_t)NW, sizeof *c->wsp);
-    c->f_eq1 = calloc((size_t)nl, sizeof *c->f_eq1);
-    c->u_eq1 = calloc((size_t)nl, sizeof *c->u_eq1);
-    c->u0 = calloc((size_t)nl, sizeof *c->u0);
-    c->Kt = calloc((size_t)nl, sizeof *c->Kt);
-    if (!c->res || !c->f_eq1 || !c->u_eq1 || !c->u0 || !c->Kt || !c->wres || !c->wfeq ||
-        !c->wload || !c->wu0 || !c->wKt || !c->wsp) {
-        cli_error(cmd.name, "out of memory");
-        rc = WR_EXIT_FAIL;
-        goto fail;
-    }
+    if ((rc = alloc_results(c, wheels_given ? c->mb.wheels : 1))) goto fail;
     *outp = c;
     return WR_EXIT_OK;
 fail:
