@@ -486,6 +486,61 @@ static int input_check(const cli_rcase *c, int spec_given)
     return WR_EXIT_USAGE;
 }
 
+/* --roughness-file: the record (resampled if asked, periodic with --period), with a warning
+ * for a roughness that looks like micrometres in a metre column. Prints; a WR_EXIT_* code. */
+static int load_file(cli_rcase *c)
+{
+    wr_error err = {0};
+    wr_rough_load_params lp;
+    wr_rough_load_params_default(&lp);
+    lp.speed_m_s = c->speed;
+    lp.resample = c->resample;
+    int rc = wr_rough_series_load_params(c->file, &lp, &c->r, &err);
+    if (!rc) { /* a roughness of millimetres or more: micrometres in a metre column? */
+        double big = 0;
+        for (size_t i = 0; i < c->r->n; i++) big = fmax(big, fabs(c->r->r_m[i]));
+        if (big > 1e-3)
+            fprintf(stderr, "wrsim random: warning: %s: roughness up to %g m (%g mm): "
+                    "micrometres in a metre column? (the header names the unit: "
+                    "roughness_um)\n", c->file, big, 1e3 * big);
+    }
+    if (!rc && c->r->resampled)
+        fprintf(stderr, "wrsim random: note: %s is not uniformly sampled (intervals up to "
+                "%.3g %% off the mean): resampled onto the mean interval by a natural cubic "
+                "spline\n", c->file, 100.0 * c->r->max_dev_rel);
+    if (!rc && !isnan(c->period)) rc = wr_random_series_set_period(c->r, c->period, 1e-6, &err);
+    snprintf(c->info.name, sizeof c->info.name, "%s", c->file);
+    if (rc) {
+        cli_error(cmd.name, "--roughness-file %s: %s", c->file, err.msg);
+        wr_rough_series_destroy(c->r);
+        c->r = NULL;
+        cli_model_free(&c->m);
+        return cli_exit_code(rc);
+    }
+    return WR_EXIT_OK;
+}
+
+/* --duration: whole periods of a periodic series (1/df when synthesised), else the record
+ * length simulated. Prints; nonzero when too long. */
+static int analysis_length(cli_rcase *c)
+{
+    double T_per = c->spec ? 1.0 / c->sp.df_Hz : (c->r->periodic ? c->r->period_s : (double)NAN);
+    if (isnan(c->duration)) return 0;
+    if (isnan(T_per)) {
+        c->rp.record_s = c->duration;
+        return 0;
+    }
+    double np = wr_random_analysis_periods(c->duration, T_per);
+    if (np > WR_RANDOM_MAX_ANALYSIS_PERIODS) {
+        cli_error(cmd.name, "--duration %g s: %.0f periods of %g s, more than the %.0f "
+                     "analysed in one run", c->duration, np, T_per,
+                     WR_RANDOM_MAX_ANALYSIS_PERIODS);
+        return 1;
+    }
+    c->rp.analysis_periods = np;
+    return 0;
+}
+
 /* Parse and check into c (zeroed); c->go = 1 when there is something to compute. */
 static int parse_into(cli_rcase *c, int argc, char **argv)
 {
@@ -560,7 +615,6 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
         return WR_EXIT_USAGE;
     }
     if (c->outdir && cli_outdir_check(c->outdir, WR_OUTDIR_MARKER, cmd.name)) return WR_EXIT_USAGE;
-    wr_error err = {0};
     c->r = NULL;
     memset(&c->info, 0, sizeof c->info);
     if (c->spec) {
@@ -570,32 +624,8 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
             cli_model_free(&c->m);
             return rc;
         }
-    } else {
-        wr_rough_load_params lp;
-        wr_rough_load_params_default(&lp);
-        lp.speed_m_s = c->speed;
-        lp.resample = c->resample;
-        rc = wr_rough_series_load_params(c->file, &lp, &c->r, &err);
-        if (!rc) { /* a roughness of millimetres or more: micrometres in a metre column? */
-            double big = 0;
-            for (size_t i = 0; i < c->r->n; i++) big = fmax(big, fabs(c->r->r_m[i]));
-            if (big > 1e-3)
-                fprintf(stderr, "wrsim random: warning: %s: roughness up to %g m (%g mm): "
-                        "micrometres in a metre column? (the header names the unit: "
-                        "roughness_um)\n", c->file, big, 1e3 * big);
-        }
-        if (!rc && c->r->resampled)
-            fprintf(stderr, "wrsim random: note: %s is not uniformly sampled (intervals up to "
-                    "%.3g %% off the mean): resampled onto the mean interval by a natural cubic "
-                    "spline\n", c->file, 100.0 * c->r->max_dev_rel);
-        if (!rc && !isnan(c->period)) rc = wr_random_series_set_period(c->r, c->period, 1e-6, &err);
-        snprintf(c->info.name, sizeof c->info.name, "%s", c->file);
-        if (rc) {
-            cli_error(cmd.name, "--roughness-file %s: %s", c->file, err.msg);
-            wr_rough_series_destroy(c->r);
-            cli_model_free(&c->m);
-            return cli_exit_code(rc);
-        }
+    } else if ((rc = load_file(c))) {
+        return rc;
     }
     /* one model: the wheels of the options (at the train speed), or one wheel */
     c->m.mb = c->wheels_given ? &c->mb : NULL;
@@ -604,23 +634,10 @@ static int parse_into(cli_rcase *c, int argc, char **argv)
         wr_rough_series_destroy(c->r);
         return rc;
     }
-    /* the analysed length: whole periods of a periodic series (1/df when synthesised) */
-    double T_per = c->spec ? 1.0 / c->sp.df_Hz : (c->r->periodic ? c->r->period_s : (double)NAN);
-    if (!isnan(c->duration)) {
-        if (!isnan(T_per)) {
-            double np = wr_random_analysis_periods(c->duration, T_per);
-            if (np > WR_RANDOM_MAX_ANALYSIS_PERIODS) {
-                cli_error(cmd.name, "--duration %g s: %.0f periods of %g s, more than the %.0f "
-                             "analysed in one run", c->duration, np, T_per,
-                             WR_RANDOM_MAX_ANALYSIS_PERIODS);
-                wr_rough_series_destroy(c->r);
-                cli_model_free(&c->m);
-                return WR_EXIT_USAGE;
-            }
-            c->rp.analysis_periods = np;
-        } else {
-            c->rp.record_s = c->duration;
-        }
+    if (analysis_length(c)) {
+        wr_rough_series_destroy(c->r);
+        cli_model_free(&c->m);
+        return WR_EXIT_USAGE;
     }
     if (cli_validate_only()) { /* wrsim batch: inputs checked, nothing computed */
         wr_rough_series_destroy(c->r);
