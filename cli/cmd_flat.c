@@ -140,6 +140,53 @@ static const cli_cmd cmd = {
     "  wrsim flat --length 50mm --speeds 2,5,10,20,30,40 --load 50kN\n"
     "  wrsim flat --length 50mm --speed 20 --out flat20.csv"};
 
+/* Every speed's flat checked, and the run's RK4 steps (wr_flat_run: dt <= l/(200 V), at most
+ * 1e8 steps) named by the option that sets them (opt: --speed or --speeds). */
+static int check_speeds(wr_flat f, const cli_dlist *speeds, double tail, double dt_s,
+                        const char *opt)
+{
+    wr_error err = {0};
+    for (int i = 0; i < speeds->n; i++) {
+        f.speed_m_s = speeds->v[i];
+        if (wr_flat_check(&f, &err)) {
+            cli_error(cmd.name, "%s", err.msg);
+            return WR_EXIT_USAGE;
+        }
+    }
+    for (int i = 0; i < speeds->n; i++) {
+        double V = speeds->v[i];
+        f.speed_m_s = V;
+        double t_c = wr_flat_lead_in_s(&f), dt = wr_flat_step_s(&f, dt_s);
+        double steps = (t_c + tail) / dt;
+        if (!(steps <= WR_FLAT_MAX_STEPS)) {
+            if ((t_c + tail) / dt_s > WR_FLAT_MAX_STEPS)
+                cli_error(cmd.name, "--tail %g s: %.3g RK4 steps of %g s, more than 1e8",
+                             tail, steps, dt);
+            else
+                cli_error(cmd.name, "%s %g m/s: the flat (--length %g m) passes in %.3g s; "
+                             "resolving it needs RK4 steps of %.3g s, %.3g of them, more than "
+                             "1e8", opt, V, f.length_m, f.length_m / V, dt, steps);
+            return WR_EXIT_USAGE;
+        }
+    }
+    return WR_EXIT_OK;
+}
+
+/* The header of the history (one speed) or of the table over speeds (mb: the wheels). */
+static void write_header(FILE *tf, int history, const cli_mb *mb)
+{
+    if (history && mb) {
+        cli_mb_history_header(tf, mb->wheels);
+        fputc('\n', tf);
+    } else if (history) {
+        fprintf(tf, WR_CLI_HISTORY_HEADER "\n");
+    } else {
+        fprintf(tf, "speed_m_s,speed_km_h,max_force_N,max_force_over_load,min_force_N,"
+                      "loss_of_contact_ms,separations%s\n",
+                mb && mb->moving ? ",sleeper_passing_Hz,sleeper_passing_1_N" : "");
+    }
+}
+
 int cli_flat(int argc, char **argv)
 {
     cli_model m;
@@ -194,31 +241,8 @@ int cli_flat(int argc, char **argv)
         speeds.v[0] = speed;
     }
     wr_error err = {0};
-    for (int i = 0; i < speeds.n; i++) {
-        f.speed_m_s = speeds.v[i];
-        if (wr_flat_check(&f, &err)) {
-            cli_error(cmd.name, "%s", err.msg);
-            return WR_EXIT_USAGE;
-        }
-    }
-    /* the run's RK4 steps (wr_flat_run: dt <= l/(200 V), at most 1e8 steps): name the option */
-    for (int i = 0; i < speeds.n; i++) {
-        double V = speeds.v[i];
-        f.speed_m_s = V;
-        double t_c = wr_flat_lead_in_s(&f), dt = wr_flat_step_s(&f, m.sim.dt_s);
-        double steps = (t_c + tail) / dt;
-        if (!(steps <= WR_FLAT_MAX_STEPS)) {
-            if ((t_c + tail) / m.sim.dt_s > WR_FLAT_MAX_STEPS)
-                cli_error(cmd.name, "--tail %g s: %.3g RK4 steps of %g s, more than 1e8",
-                             tail, steps, dt);
-            else
-                cli_error(cmd.name, "%s %g m/s: the flat (--length %g m) passes in %.3g s; "
-                             "resolving it needs RK4 steps of %.3g s, %.3g of them, more than "
-                             "1e8", isnan(speed) ? "--speeds" : "--speed", V, f.length_m,
-                             f.length_m / V, dt, steps);
-            return WR_EXIT_USAGE;
-        }
-    }
+    if ((rc = check_speeds(f, &speeds, tail, m.sim.dt_s, isnan(speed) ? "--speeds" : "--speed")))
+        return rc;
     m.mb = wheels_given ? &mb : NULL; /* one model: the wheels of the options, or one wheel */
     m.speed_m_s = speeds.v[0];
     if ((rc = cli_model_build(&m, cmd.name))) {
@@ -247,18 +271,7 @@ int cli_flat(int argc, char **argv)
         cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
-    if (history && tf) {
-        if (wheels_given) {
-            cli_mb_history_header(tf, mb.wheels);
-            fputc('\n', tf);
-        } else {
-            fprintf(tf, WR_CLI_HISTORY_HEADER "\n");
-        }
-    }
-    if (!history)
-        fprintf(tf, "speed_m_s,speed_km_h,max_force_N,max_force_over_load,min_force_N,"
-                      "loss_of_contact_ms,separations%s\n",
-                wheels_given && mb.moving ? ",sleeper_passing_Hz,sleeper_passing_1_N" : "");
+    if (tf) write_header(tf, history, wheels_given ? &mb : NULL);
     wr_flat_result wr[WR_MODEL_MAX_WHEELS];
     for (int i = 0; i < speeds.n; i++) {
         f.speed_m_s = speeds.v[i];
