@@ -113,6 +113,37 @@ static const cli_cmd cmd = {
     "sleeper_passing_1_N (non-linear model).",
     "  wrsim sweep --load 25000 --out sweep25.csv\n  wrsim sweep --load 25kN --amp-scale 3"};
 
+/* The sweep at every load (rows and wsp at (l nb + i) NW + j), the model's load changed per
+ * load; with wheel options the rows run one after another and are reported as progress (one
+ * wheel's run side by side in lanes). Prints; a WR_EXIT_* code. */
+static int run_loads(cli_model *m, wr_harmonic_params *hp, const cli_dlist *loads, int excite,
+                     const double *f, int nb, int NW, int wheels_given, double *scale,
+                     wr_sweep_row *rows, wr_model_sleeper_passing *wsp)
+{
+    const int nl = loads->n;
+    int rc = WR_EXIT_OK;
+    wr_error err = {0};
+    cli_progress prog;
+    cli_progress_start(&prog, "sweep", "rows");
+    for (int l = 0; l < nl; l++) {
+        if ((rc = cli_model_set_load(m, loads->v[l], "load", cmd.name))) break;
+        hp->sim = m->sim;
+        sweep_amp sa = {scale, &prog, nb * l, nb * nl};
+        int st = wr_model_harmonic_sweep(m->model, hp, excite, f, nb,
+                                         wheels_given ? amplitude_progress : wr_fig4_amplitude_fn,
+                                         wheels_given ? (void *)&sa : (void *)scale,
+                                         rows + (size_t)l * nb * NW, wsp + (size_t)l * nb * NW,
+                                         &err);
+        if (st) {
+            cli_error(cmd.name, "--load %g N: %s", loads->v[l], err.msg);
+            rc = cli_exit_code(st);
+            break;
+        }
+    }
+    if (!rc && wheels_given) cli_progress_end(&prog, (long)nb * nl, (long)nb * nl, NULL);
+    return rc;
+}
+
 int cli_sweep(int argc, char **argv)
 {
     cli_model m;
@@ -189,25 +220,8 @@ int cli_sweep(int argc, char **argv)
         cli_model_free(&m);
         return WR_EXIT_FAIL;
     }
-    cli_progress prog; /* the rows of wheel options run one after another: report them (one
-                          wheel's run side by side in lanes) */
-    cli_progress_start(&prog, "sweep", "rows");
-    for (int l = 0; l < nl; l++) {
-        if ((rc = cli_model_set_load(&m, loads.v[l], "load", cmd.name))) break;
-        hp.sim = m.sim;
-        sweep_amp sa = {&scale, &prog, nb * l, nb * nl};
-        int st = wr_model_harmonic_sweep(m.model, &hp, cli_opt_given(&s, "excite") ? mb.excite : 0,
-                                         f, nb, wheels_given ? amplitude_progress : wr_fig4_amplitude_fn,
-                                         wheels_given ? (void *)&sa : (void *)&scale,
-                                         rows + (size_t)l * nb * NW, wsp + (size_t)l * nb * NW,
-                                         &err);
-        if (st) {
-            cli_error(cmd.name, "--load %g N: %s", loads.v[l], err.msg);
-            rc = cli_exit_code(st);
-            break;
-        }
-    }
-    if (!rc && wheels_given) cli_progress_end(&prog, (long)nb * nl, (long)nb * nl, NULL);
+    rc = run_loads(&m, &hp, &loads, cli_opt_given(&s, "excite") ? mb.excite : 0, f, nb, NW,
+                   wheels_given, &scale, rows, wsp);
     const int moving = wheels_given && mb.moving;
     if (rc) {
         free(rows);
