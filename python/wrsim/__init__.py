@@ -663,10 +663,12 @@ class Model:
     """
 
     def __init__(self, track="mdof", load_N=None, contact="hertz", **settings):
-        self.contact = contact
-        self.track_name = _track_settings({"track": track})["track"]
-        self._dt_given = any(_UNIT.sub("", k) == "dt" for k in settings)
         self._h = _model(load_N, track, contact, settings)
+
+    # the labels of the results: the settings as the handle holds them now
+    contact = property(lambda self: self._h.get("contact"))
+    track_name = property(lambda self: self._h.get("track"))
+    _dt_given = property(lambda self: self._h.get("dt") is not None)
 
     def set(self, **settings):
         """Change settings of this model (CLI option names, values with units allowed)."""
@@ -675,13 +677,6 @@ class Model:
                 if v is None:
                     continue
                 self._h.set(k, v)
-                bare = _UNIT.sub("", k)
-                if bare == "contact":
-                    self.contact = v
-                elif bare == "dt":
-                    self._dt_given = True
-                elif bare == "track":
-                    self.track_name = _track_settings({"track": v})["track"]
 
     @property
     def track_model(self):
